@@ -1,0 +1,11 @@
+# The CLI library shared by every CLI, then one folder per 3D Slicer CLI module. A CLI whose modules are not
+# part of this build (see CRANIOFACE_MODULES) is skipped.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/CLI/CMakeLists.txt AND TARGET CranioFaceIO)
+  add_subdirectory(CLI)
+endif()
+foreach(_app HeadPhantom CraniofacialSurfaces TemplateMeshRegistration BuildCraniofacialModel ReconstructFace
+    EvaluateCraniofacialModel)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_app}/CMakeLists.txt AND TARGET CranioFaceCLI)
+    add_subdirectory(${_app})
+  endif()
+endforeach()

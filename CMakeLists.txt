@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.18)
+# C is enabled as well as C++: ITK's HDF5 module runs a C try_compile while configuring.
+project(CranioFace VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(BUILD_SHARED_LIBS "Build the CranioFace module libraries as shared libraries" ON)
+option(BUILD_TESTING "Build the tests" ON)
+option(CRANIOFACE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CRANIOFACE_BUILD_EXAMPLES "Build the example programs" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# Real data used by some tests; those tests skip with a message when the folder is absent.
+set(_cf_default_shared "${PROJECT_SOURCE_DIR}/../shared/data")
+if(NOT EXISTS "${_cf_default_shared}/headsq/headsq.nhdr")
+  set(_cf_default_shared "")
+endif()
+set(CRANIOFACE_DATA_DIR "${_cf_default_shared}" CACHE PATH
+  "Folder holding optional real data (headsq/headsq.nhdr); empty to skip real-data tests")
+
+include(CMake/CranioFaceDependencies.cmake)
+include(CMake/CranioFaceModule.cmake)
+
+if(BUILD_TESTING)
+  enable_testing()
+  include(GoogleTest)
+  find_package(GTest REQUIRED)
+endif()
+
+# Modules in dependency order; each defines the library CranioFace<Name>.
+# CRANIOFACE_MODULES may be narrowed on the command line (-DCRANIOFACE_MODULES="Core;IO") to build a part.
+set(CRANIOFACE_MODULES "Core;IO;Surface;Phantom;Registration;ShapeModel" CACHE STRING "Modules to build, in dependency order")
+foreach(_m IN LISTS CRANIOFACE_MODULES)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/Modules/${_m}/CMakeLists.txt)
+    add_subdirectory(Modules/${_m})
+  endif()
+endforeach()
+
+add_subdirectory(Applications)
+if(CRANIOFACE_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/Examples/CMakeLists.txt)
+  add_subdirectory(Examples)
+endif()
+if(BUILD_TESTING OR CRANIOFACE_BUILD_BENCHMARKS)
+  add_subdirectory(Testing)
+endif()
+
+include(CMake/CranioFacePackage.cmake)

@@ -1,0 +1,54 @@
+#ifndef cfMeshMeasures_h
+#define cfMeshMeasures_h
+
+#include "cfTriangleMesh.h"
+
+namespace cf
+{
+/** Edge counts of a triangle mesh: a closed 2-manifold has no boundary and no non-manifold edges.
+ * \ingroup CranioFaceCore */
+struct EdgeTopology
+{
+  std::int64_t NumberOfEdges{ 0 };
+  std::int64_t BoundaryEdges{ 0 };     ///< edges used by exactly one triangle
+  std::int64_t NonManifoldEdges{ 0 };  ///< edges used by three or more triangles
+  std::int64_t InconsistentEdges{ 0 }; ///< interior edges traversed in the same direction by both triangles
+  bool
+  IsClosedManifold() const
+  {
+    return NumberOfEdges > 0 && BoundaryEdges == 0 && NonManifoldEdges == 0;
+  }
+};
+
+/** Counts boundary, non-manifold and orientation-inconsistent edges. */
+EdgeTopology
+ComputeEdgeTopology(const TriangleMesh & mesh);
+
+/** Signed enclosed volume (divergence theorem) in mm³; positive when triangles are oriented with outward
+ * normals (counter-clockwise seen from outside). Meaningful for closed meshes. */
+double
+ComputeEnclosedVolume(const TriangleMesh & mesh);
+
+/** Total triangle area in mm². */
+double
+ComputeSurfaceArea(const TriangleMesh & mesh);
+
+/** Unit normals per triangle (F×3), from the right-hand rule on (p0, p1, p2). */
+TriangleMesh::PointArrayType
+ComputeTriangleNormals(const TriangleMesh & mesh);
+
+/** Area-weighted unit normals per vertex (N×3); zero for vertices used by no triangle. */
+TriangleMesh::PointArrayType
+ComputeVertexNormals(const TriangleMesh & mesh);
+
+/** Number of points that coincide (within `tolerance` mm) with an earlier point. */
+std::int64_t
+CountDuplicatePoints(const TriangleMesh & mesh, double tolerance = 1e-9);
+
+/** Keeps only the listed triangles and the points they use, re-indexed in their original order; point data
+ * follows. The building block of connectivity and cropping filters. */
+TriangleMesh::Pointer
+ExtractTriangles(const TriangleMesh & mesh, const std::vector<TriangleMesh::IndexType> & triangleIds);
+} // namespace cf
+
+#endif

@@ -1,0 +1,109 @@
+#include "cfMeshMeasures.h"
+#include "cfTriangleMesh.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace
+{
+// Unit cube [0,1]^3 as 12 outward-oriented triangles.
+cf::TriangleMesh::Pointer
+MakeCube(double side = 1.0)
+{
+  auto                             mesh = cf::TriangleMesh::New();
+  cf::TriangleMesh::PointArrayType p(8, 3);
+  for (int i = 0; i < 8; ++i)
+  {
+    p.row(i) << side * (i & 1), side * ((i >> 1) & 1), side * ((i >> 2) & 1);
+  }
+  cf::TriangleMesh::TriangleArrayType t(12, 3);
+  t << 0, 2, 1, 1, 2, 3, // z = 0, normal -z
+    4, 5, 6, 5, 7, 6,    // z = 1, normal +z
+    0, 1, 4, 1, 5, 4,    // y = 0, normal -y
+    2, 6, 3, 3, 6, 7,    // y = 1, normal +y
+    0, 4, 2, 2, 4, 6,    // x = 0, normal -x
+    1, 3, 5, 3, 7, 5;    // x = 1, normal +x
+  mesh->SetPoints(p);
+  mesh->SetTriangles(t);
+  return mesh;
+}
+} // namespace
+
+TEST(TriangleMesh, CubeMeasuresAreExact)
+{
+  auto mesh = MakeCube(2.0);
+  EXPECT_NEAR(cf::ComputeEnclosedVolume(*mesh), 8.0, 1e-12);
+  EXPECT_NEAR(cf::ComputeSurfaceArea(*mesh), 24.0, 1e-12);
+  const auto topo = cf::ComputeEdgeTopology(*mesh);
+  EXPECT_TRUE(topo.IsClosedManifold());
+  EXPECT_EQ(topo.NumberOfEdges, 18);
+  EXPECT_EQ(topo.InconsistentEdges, 0);
+  EXPECT_EQ(cf::CountDuplicatePoints(*mesh), 0);
+  const auto b = mesh->GetBounds();
+  EXPECT_DOUBLE_EQ(b[1], 2.0);
+  EXPECT_DOUBLE_EQ(b[4], 0.0);
+}
+
+TEST(TriangleMesh, FlippedTriangleIsInconsistentAndNormalsPointOutward)
+{
+  auto       mesh = MakeCube();
+  const auto n = cf::ComputeVertexNormals(*mesh);
+  // Vertex 7 = (1,1,1): its normal points along (1,1,1).
+  EXPECT_GT(n.row(7).dot(Eigen::RowVector3d(1, 1, 1).normalized()), 0.99);
+  mesh->GetTriangles().row(0) << 0, 1, 2;
+  mesh->Modified();
+  EXPECT_EQ(cf::ComputeEdgeTopology(*mesh).InconsistentEdges, 3);
+}
+
+TEST(TriangleMesh, PointDataFollowsPointsAndRejectsWrongSize)
+{
+  auto                            mesh = MakeCube();
+  cf::TriangleMesh::DataArrayType labels = cf::TriangleMesh::DataArrayType::Constant(8, 1, 3.0);
+  mesh->SetPointData("Region", labels, true);
+  EXPECT_TRUE(mesh->HasPointData("Region"));
+  EXPECT_THROW(mesh->SetPointData("Bad", cf::TriangleMesh::DataArrayType::Zero(7, 1)), itk::ExceptionObject);
+  EXPECT_THROW(mesh->GetPointData("Missing"), itk::ExceptionObject);
+  // Removing a triangle keeps all points in ExtractTriangles only when they are still used.
+  auto sub = cf::ExtractTriangles(*mesh, { 0, 1 });
+  EXPECT_EQ(sub->GetNumberOfPoints(), 4);
+  EXPECT_EQ(sub->GetNumberOfTriangles(), 2);
+  EXPECT_EQ(sub->GetPointData("Region").rows(), 4);
+  EXPECT_DOUBLE_EQ(sub->GetPointData("Region")(3, 0), 3.0);
+  // New points with another count drop arrays that no longer fit.
+  mesh->SetPoints(cf::TriangleMesh::PointArrayType::Zero(3, 3));
+  EXPECT_FALSE(mesh->HasPointData("Region"));
+}
+
+TEST(TriangleMesh, ValidateNamesTheProblem)
+{
+  auto empty = cf::TriangleMesh::New();
+  try
+  {
+    empty->Validate("skin.vtk");
+    FAIL() << "an empty mesh was accepted";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("skin.vtk: empty mesh"), std::string::npos);
+  }
+  auto mesh = MakeCube();
+  mesh->GetPoints()(5, 1) = std::nan("");
+  EXPECT_THROW(mesh->Validate("m"), itk::ExceptionObject);
+  mesh = MakeCube();
+  mesh->GetTriangles()(2, 2) = 8;
+  EXPECT_THROW(mesh->Validate("m"), itk::ExceptionObject);
+  EXPECT_NO_THROW(MakeCube()->Validate("m"));
+}
+
+TEST(TriangleMesh, GraftCopiesGeometryAndData)
+{
+  auto src = MakeCube();
+  src->SetPointData("d", cf::TriangleMesh::DataArrayType::Ones(8, 2));
+  auto dst = cf::TriangleMesh::New();
+  dst->Graft(src);
+  EXPECT_EQ(dst->GetNumberOfTriangles(), 12);
+  EXPECT_EQ(dst->GetPointData("d").cols(), 2);
+  dst->Initialize();
+  EXPECT_EQ(dst->GetNumberOfPoints(), 0);
+}
