@@ -1,1 +1,35 @@
+# Cross-module regression tests (Testing/Regression/<Area>/) and Google Benchmark programs
+# (Testing/Benchmarks/<Area>/). Each area folder is added when it exists; an area whose module is not part of
+# this build guards itself with if(TARGET ...).
+if(BUILD_TESTING)
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
+  file(GLOB _cf_regression_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/Regression/*)
+  foreach(_d IN LISTS _cf_regression_areas)
+    if(IS_DIRECTORY ${_d} AND EXISTS ${_d}/CMakeLists.txt)
+      add_subdirectory(${_d})
+    endif()
+  endforeach()
+endif()
 
+if(CRANIOFACE_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    # cf_add_benchmark(<name> SOURCES ... LIBRARIES ...): a program in build/benchmarks/, run by
+    # `./cranioface bench`; never part of ctest (timings belong in benchmarks, not tests).
+    function(cf_add_benchmark name)
+      cmake_parse_arguments(B "" "" "SOURCES;LIBRARIES" ${ARGN})
+      add_executable(${name} ${B_SOURCES})
+      target_link_libraries(${name} PRIVATE ${B_LIBRARIES} benchmark::benchmark)
+      target_compile_definitions(${name} PRIVATE CRANIOFACE_DATA_DIR="${CRANIOFACE_DATA_DIR}")
+      set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+    endfunction()
+    file(GLOB _cf_bench_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/*)
+    foreach(_d IN LISTS _cf_bench_areas)
+      if(IS_DIRECTORY ${_d} AND EXISTS ${_d}/CMakeLists.txt)
+        add_subdirectory(${_d})
+      endif()
+    endforeach()
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks are not built (./cranioface setup installs it)")
+  endif()
+endif()
