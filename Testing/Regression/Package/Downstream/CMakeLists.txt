@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.18)
+project(CranioFaceDownstream LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(CranioFace REQUIRED)
+add_executable(downstream main.cxx)
+target_link_libraries(downstream PRIVATE CranioFace::Core)
