@@ -1,0 +1,67 @@
+# Functions for the CLI folders Applications/<Name>/ (included from Applications/CLI/CMakeLists.txt, so they
+# exist before those folders are added).
+#
+#   cf_add_cli(<Name> SOURCES src... [LIBRARIES lib...] [NO_INSTALL])
+#     The executable <Name> in build/bin, linked to CranioFaceCLI and the given libraries, installed to bin/
+#     and to lib/CranioFace/cli-modules/ (the folder to add to Slicer's module paths), with the tests of
+#     cf_add_slicer_cli_tests(<Name>).
+#
+#   cf_add_slicer_cli_tests(<target>)
+#     ctest tests <target>.SlicerXML (`<target> --xml` exits 0 within 5 s, writes nothing to stderr and its
+#     output passes cfSlicerXMLCheck, the rules of Slicer's ModuleDescriptionParser) and <target>.Help
+#     (`<target> --help` exits 0 and prints a usage).
+#
+#   cf_add_slicer_cli_invocation_test(<target> <TestName> [WORKING_DIRECTORY dir] [ARGS name=value...])
+#     Runs <target> the way Slicer does from the assignments (flagged values as `--longflag value` in the
+#     order of the XML, booleans as the bare flag when true, then positional values in index order, plus
+#     `--returnparameterfile FILE` when the module has return parameters) and checks: exit 0, progress tags
+#     well formed (every filter-start ended, fractions in [0, 1]), every line of the return parameter file
+#     `name = value` for a declared return parameter, every declared return parameter present.
+
+set(CRANIOFACE_CLI_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/CranioFace/cli-modules CACHE INTERNAL
+  "Install folder of the Slicer CLI modules, relative to the prefix")
+
+function(cf_add_slicer_cli_tests target)
+  if(NOT BUILD_TESTING)
+    return()
+  endif()
+  add_test(NAME ${target}.SlicerXML
+    COMMAND cfSlicerXMLCheck --run $<TARGET_FILE:${target}>
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
+  add_test(NAME ${target}.Help
+    COMMAND cfSlicerXMLCheck --help-of $<TARGET_FILE:${target}>
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
+  set_tests_properties(${target}.SlicerXML ${target}.Help PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 30)
+endfunction()
+
+function(cf_add_slicer_cli_invocation_test target test_name)
+  if(NOT BUILD_TESTING)
+    return()
+  endif()
+  cmake_parse_arguments(I "" "WORKING_DIRECTORY" "ARGS" ${ARGN})
+  if(NOT I_WORKING_DIRECTORY)
+    set(I_WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
+  endif()
+  add_test(NAME ${target}.${test_name}
+    COMMAND cfSlicerXMLCheck --invoke $<TARGET_FILE:${target}> ${I_ARGS}
+    WORKING_DIRECTORY ${I_WORKING_DIRECTORY})
+  set_tests_properties(${target}.${test_name} PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 600)
+endfunction()
+
+function(cf_add_cli name)
+  cmake_parse_arguments(C "NO_INSTALL" "" "SOURCES;LIBRARIES" ${ARGN})
+  if(name MATCHES "\\.")
+    message(FATAL_ERROR "cf_add_cli(${name}): Slicer skips module executables whose name contains '.'")
+  endif()
+  add_executable(${name} ${C_SOURCES})
+  target_link_libraries(${name} PRIVATE CranioFaceCLI ${C_LIBRARIES})
+  set_target_properties(${name} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
+    # One RPATH serves both install places: bin/ -> ../lib, lib/CranioFace/cli-modules/ -> ../..
+    INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
+  if(NOT C_NO_INSTALL)
+    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(TARGETS ${name} RUNTIME DESTINATION ${CRANIOFACE_CLI_MODULE_DIR})
+  endif()
+  cf_add_slicer_cli_tests(${name})
+endfunction()

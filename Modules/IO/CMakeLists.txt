@@ -1,0 +1,15 @@
+cf_add_module(IO
+  SOURCES
+    src/cfTemporaryOutputPath.cxx
+    src/cfMeshFileChecks.cxx
+    src/cfMeshFileReader.cxx
+    src/cfMeshFileWriter.cxx
+    src/cfMeshIO.cxx
+    src/cfImageIO.cxx
+    src/cfLandmarkSet.cxx
+    src/cfLandmarkIO.cxx
+  DEPENDS Core
+  LIBRARIES ${ITK_LIBRARIES} ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
+
+cf_add_gtest(IO cfIOGTests
+  SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx)

@@ -1,0 +1,19 @@
+#ifndef cfMeshIO_h
+#define cfMeshIO_h
+
+#include "cfTriangleMesh.h"
+
+#include <string>
+
+namespace cf
+{
+/** Reads a mesh in LPS with cf::MeshFileReader (unmarked files taken as LPS). \ingroup CranioFaceIO */
+TriangleMesh::Pointer
+ReadMesh(const std::string & path);
+
+/** Writes a mesh with cf::MeshFileWriter (binary, legacy .vtk in the 4.2 layout). \ingroup CranioFaceIO */
+void
+WriteMesh(const TriangleMesh * mesh, const std::string & path, bool binary = true);
+} // namespace cf
+
+#endif

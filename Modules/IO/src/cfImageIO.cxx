@@ -1,0 +1,486 @@
+#include "cfImageIO.h"
+
+#include "cfMacro.h"
+#include "cfTemporaryOutputPath.h"
+
+// Including the reader brings in ITK's IO factory register manager (ITK_USE_FILE defines
+// ITK_IO_FACTORY_REGISTER_MANAGER), so loading this library registers the NRRD, Meta, NIfTI, GDCM, ... IOs.
+#include "itkGDCMImageIO.h"
+#include "itkGDCMSeriesFileNames.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageIOFactory.h"
+#include "itkImageSeriesReader.h"
+#include "itkImageSeriesWriter.h"
+#include "itkMetaDataObject.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <random>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace cf
+{
+namespace
+{
+/** ITK's descriptions run over several lines and start with "itk::ERROR: NrrdImageIO(0x...): "; a user needs
+ * the first sentence. */
+std::string
+ShortMessage(const itk::ExceptionObject & e)
+{
+  std::string text = e.GetDescription();
+  const auto  marker = text.find("): ");
+  if (text.rfind("itk::ERROR", 0) == 0 && marker != std::string::npos)
+  {
+    text = text.substr(marker + 3);
+  }
+  std::istringstream lines(text);
+  std::string        line;
+  std::string        first;
+  while (std::getline(lines, line))
+  {
+    const auto start = line.find_first_not_of(" \t\r");
+    if (start != std::string::npos)
+    {
+      first = line.substr(start);
+      break;
+    }
+  }
+  while (!first.empty() && (first.back() == '\r' || first.back() == ' '))
+  {
+    first.pop_back();
+  }
+  if (first.size() > 160)
+  {
+    first = first.substr(0, 157) + "...";
+  }
+  return first.empty() ? std::string("unknown error") : first;
+}
+
+std::vector<std::pair<std::string, std::vector<std::string>>>
+ScanDICOMFolder(const std::string & folder)
+{
+  auto names = itk::GDCMSeriesFileNames::New();
+  // Series details split one SeriesInstanceUID into stacks of equal orientation and size (a localizer filed
+  // under the same UID would otherwise be read as a slice of the volume).
+  names->SetUseSeriesDetails(true);
+  names->SetGlobalWarningDisplay(false);
+  std::vector<std::pair<std::string, std::vector<std::string>>> series;
+  try
+  {
+    names->SetDirectory(folder);
+    for (const auto & uid : names->GetSeriesUIDs())
+    {
+      series.emplace_back(uid, names->GetFileNames(uid)); // sorted by position along the slice normal
+    }
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    cfThrowMacro(folder << ": cannot scan DICOM folder (" << ShortMessage(e) << ")");
+  }
+  return series;
+}
+
+std::pair<std::string, std::vector<std::string>>
+ChooseDICOMSeries(const std::string & folder, const std::string & seriesUID)
+{
+  const auto series = ScanDICOMFolder(folder);
+  if (series.empty())
+  {
+    cfThrowMacro(folder << ": folder holds no DICOM series (and a folder is not an image file)");
+  }
+  const std::pair<std::string, std::vector<std::string>> * best = nullptr;
+  for (const auto & s : series)
+  {
+    // With series details GDCM appends attributes to the UID ("<SeriesInstanceUID>.<more>").
+    const bool matches = seriesUID.empty() || s.first == seriesUID ||
+                         (s.first.size() > seriesUID.size() && s.first.compare(0, seriesUID.size(), seriesUID) == 0 &&
+                          s.first[seriesUID.size()] == '.');
+    if (matches && (best == nullptr || s.second.size() > best->second.size()))
+    {
+      best = &s;
+    }
+  }
+  if (best == nullptr)
+  {
+    cfThrowMacro(folder << ": no DICOM series with UID " << seriesUID << " (" << series.size()
+                        << " series in the folder)");
+  }
+  if (best->second.empty())
+  {
+    cfThrowMacro(folder << ": DICOM series " << best->first << " has no readable files");
+  }
+  return *best;
+}
+
+/** A DICOM UID under the 2.25 root (ISO/IEC 9834-8: a random 128-bit UUID written as one decimal number). */
+std::string
+GenerateUID()
+{
+  std::random_device               device;
+  std::uniform_int_distribution<std::uint64_t> draw;
+  unsigned __int128 value = (static_cast<unsigned __int128>(draw(device)) << 64) | draw(device);
+  value &= ~(static_cast<unsigned __int128>(0xF000) << 48); // UUID version 4 ...
+  value |= static_cast<unsigned __int128>(0x4000) << 48;
+  std::string digits;
+  do
+  {
+    digits.insert(digits.begin(), static_cast<char>('0' + static_cast<int>(value % 10)));
+    value /= 10;
+  } while (value != 0);
+  return "2.25." + digits;
+}
+
+bool
+IsFolder(const std::string & path)
+{
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+void
+CheckExists(const std::string & path)
+{
+  std::error_code ec;
+  if (path.empty())
+  {
+    cfThrowMacro("image path is empty");
+  }
+  if (!fs::exists(path, ec))
+  {
+    cfThrowMacro(path << ": file or folder does not exist");
+  }
+}
+
+void
+FillGeometry(ImageInformation & info, const itk::ImageIOBase * io)
+{
+  info.Dimension = io->GetNumberOfDimensions();
+  info.ComponentType = itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType());
+  info.PixelType = itk::ImageIOBase::GetPixelTypeAsString(io->GetPixelType());
+  info.NumberOfComponents = io->GetNumberOfComponents();
+  info.Size.clear();
+  info.Spacing.clear();
+  info.Origin.clear();
+  info.Direction.assign(info.Dimension, std::vector<double>(info.Dimension, 0.0));
+  for (unsigned d = 0; d < info.Dimension; ++d)
+  {
+    info.Size.push_back(io->GetDimensions(d));
+    info.Spacing.push_back(io->GetSpacing(d));
+    info.Origin.push_back(io->GetOrigin(d));
+    const auto column = io->GetDirection(d);
+    for (unsigned r = 0; r < info.Dimension && r < column.size(); ++r)
+    {
+      info.Direction[r][d] = column[r];
+    }
+  }
+}
+
+void
+CheckScalarVolume(const ImageInformation & info, const std::string & path)
+{
+  if (info.NumberOfComponents != 1)
+  {
+    cfThrowMacro(path << ": " << info.PixelType << " image with " << info.NumberOfComponents
+                      << " components per voxel; a scalar (grey-level) volume is needed");
+  }
+  if (info.Dimension < 3)
+  {
+    cfThrowMacro(path << ": " << info.Dimension << "D image; a 3D volume is needed");
+  }
+  for (unsigned d = 3; d < info.Dimension; ++d)
+  {
+    if (info.Size[d] > 1)
+    {
+      cfThrowMacro(path << ": " << info.Dimension << "D image with " << info.Size[d]
+                        << " volumes; a single 3D volume is needed");
+    }
+  }
+}
+
+std::string
+JoinNumbers(std::initializer_list<double> values)
+{
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << std::setprecision(10);
+  bool first = true;
+  for (const double v : values)
+  {
+    out << (first ? "" : "\\") << (std::abs(v) < 1e-12 ? 0.0 : v);
+    first = false;
+  }
+  return out.str();
+}
+} // namespace
+
+ImageInformation
+ReadImageInformation(const std::string & path, const std::string & seriesUID)
+{
+  CheckExists(path);
+  ImageInformation info;
+  if (IsFolder(path))
+  {
+    const auto series = ChooseDICOMSeries(path, seriesUID);
+    using SeriesReaderType = itk::ImageSeriesReader<itk::Image<float, 3>>;
+    auto io = itk::GDCMImageIO::New();
+    auto reader = SeriesReaderType::New();
+    reader->SetImageIO(io);
+    reader->SetFileNames(series.second);
+    try
+    {
+      reader->UpdateOutputInformation(); // reads headers; spacing along the normal from slice positions
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      cfThrowMacro(path << ": cannot read DICOM series header (" << ShortMessage(e) << ")");
+    }
+    FillGeometry(info, io);
+    const auto * output = reader->GetOutput();
+    info.Dimension = 3;
+    info.Size.assign(3, 0);
+    info.Spacing.assign(3, 0.0);
+    info.Origin.assign(3, 0.0);
+    info.Direction.assign(3, std::vector<double>(3, 0.0));
+    for (unsigned d = 0; d < 3; ++d)
+    {
+      info.Size[d] = output->GetLargestPossibleRegion().GetSize()[d];
+      info.Spacing[d] = output->GetSpacing()[d];
+      info.Origin[d] = output->GetOrigin()[d];
+      for (unsigned r = 0; r < 3; ++r)
+      {
+        info.Direction[r][d] = output->GetDirection()(r, d);
+      }
+    }
+    info.IsDICOMSeries = true;
+    info.SeriesUID = series.first;
+    info.FileNames = series.second;
+    return info;
+  }
+  itk::ImageIOBase::Pointer io =
+    itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (io.IsNull())
+  {
+    cfThrowMacro(path << ": not an image file ITK can read");
+  }
+  io->SetFileName(path);
+  try
+  {
+    io->ReadImageInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    cfThrowMacro(path << ": cannot read image header (" << ShortMessage(e) << ")");
+  }
+  FillGeometry(info, io);
+  info.FileNames = { path };
+  return info;
+}
+
+template <typename TImage>
+typename TImage::Pointer
+ReadImage(const std::string & path, const std::string & seriesUID)
+{
+  static_assert(TImage::ImageDimension == 3, "ReadImage reads 3D volumes");
+  const ImageInformation info = ReadImageInformation(path, seriesUID);
+  CheckScalarVolume(info, path);
+  typename TImage::Pointer image;
+  try
+  {
+    if (info.IsDICOMSeries)
+    {
+      auto reader = itk::ImageSeriesReader<TImage>::New();
+      reader->SetImageIO(itk::GDCMImageIO::New());
+      reader->SetFileNames(info.FileNames);
+      reader->Update();
+      image = reader->GetOutput();
+    }
+    else
+    {
+      auto reader = itk::ImageFileReader<TImage>::New();
+      reader->SetFileName(path);
+      reader->Update();
+      image = reader->GetOutput();
+    }
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    cfThrowMacro(path << ": cannot read image data, file truncated or corrupt (" << ShortMessage(e) << ")");
+  }
+  image->DisconnectPipeline();
+  return image;
+}
+
+template <typename TImage>
+void
+WriteImage(const TImage * image, const std::string & path, bool compress)
+{
+  if (image == nullptr)
+  {
+    cfThrowMacro(path << ": no image to write");
+  }
+  if (image->GetLargestPossibleRegion().GetNumberOfPixels() == 0)
+  {
+    cfThrowMacro(path << ": image to write is empty");
+  }
+  if (IsFolder(path))
+  {
+    cfThrowMacro(path << ": is a folder (use WriteDICOMSeries for a DICOM series)");
+  }
+  itk::ImageIOBase::Pointer io =
+    itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::WriteMode);
+  if (io.IsNull())
+  {
+    cfThrowMacro(path << ": no image writer for this extension (e.g. .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz)");
+  }
+  TemporaryOutputPath output(path);
+  try
+  {
+    auto writer = itk::ImageFileWriter<TImage>::New();
+    writer->SetInput(image);
+    writer->SetFileName(output.GetPath());
+    writer->SetUseCompression(compress);
+    writer->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    cfThrowMacro(path << ": cannot write image (" << ShortMessage(e) << ")");
+  }
+  output.Commit();
+}
+
+std::string
+WriteDICOMSeries(const itk::Image<short, 3> * image, const std::string & folder, const DICOMSeriesOptions & options)
+{
+  using ImageType = itk::Image<short, 3>;
+  using SliceType = itk::Image<short, 2>;
+  if (image == nullptr)
+  {
+    cfThrowMacro(folder << ": no image to write");
+  }
+  const auto region = image->GetLargestPossibleRegion();
+  const auto size = region.GetSize();
+  if (region.GetNumberOfPixels() == 0)
+  {
+    cfThrowMacro(folder << ": image to write is empty");
+  }
+  if (IsFolder(folder) && !fs::is_empty(folder))
+  {
+    cfThrowMacro(folder << ": folder exists and is not empty; a DICOM series needs a new or empty folder");
+  }
+  if (fs::exists(folder) && !IsFolder(folder))
+  {
+    cfThrowMacro(folder << ": exists and is a file; a DICOM series is written to a folder");
+  }
+
+  const std::string studyUID = options.StudyInstanceUID.empty() ? GenerateUID() : options.StudyInstanceUID;
+  const std::string seriesUID = options.SeriesInstanceUID.empty() ? GenerateUID() : options.SeriesInstanceUID;
+  if (seriesUID.size() > 57)
+  {
+    cfThrowMacro(folder << ": SeriesInstanceUID longer than 57 characters (instance UIDs append up to 7)");
+  }
+  // Instance and frame-of-reference UIDs derive from the series UID: given the study and series UIDs, the
+  // files written are identical from run to run.
+  const std::string frameUID = seriesUID + ".0";
+
+  const auto & direction = image->GetDirection();
+  const auto & spacing = image->GetSpacing();
+  const double normal[3] = { direction(1, 0) * direction(2, 1) - direction(2, 0) * direction(1, 1),
+                             direction(2, 0) * direction(0, 1) - direction(0, 0) * direction(2, 1),
+                             direction(0, 0) * direction(1, 1) - direction(1, 0) * direction(0, 1) };
+  const std::string orientation = JoinNumbers(
+    { direction(0, 0), direction(1, 0), direction(2, 0), direction(0, 1), direction(1, 1), direction(2, 1) });
+
+  // One dictionary per slice: the GDCM IO takes position, orientation and spacing from these tags
+  // (a 2D slice has no 3D origin of its own).
+  std::vector<itk::MetaDataDictionary>   dictionaries(size[2]);
+  itk::ImageSeriesWriter<ImageType, SliceType>::DictionaryArrayType dictionaryPointers;
+  std::vector<std::string>               fileNames;
+  TemporaryOutputPath                    output(folder);
+  std::error_code                        ec;
+  fs::create_directory(output.GetPath(), ec);
+  if (ec)
+  {
+    cfThrowMacro(folder << ": cannot create folder (" << ec.message() << ")");
+  }
+  for (unsigned k = 0; k < size[2]; ++k)
+  {
+    auto & d = dictionaries[k];
+    auto   index = region.GetIndex();
+    index[2] += k;
+    ImageType::PointType position;
+    image->TransformIndexToPhysicalPoint(index, position);
+    std::ostringstream instance;
+    instance << std::setw(5) << std::setfill('0') << k + 1;
+    itk::EncapsulateMetaData<std::string>(d, "0008|0016", "1.2.840.10008.5.1.4.1.1.2"); // CT Image Storage
+    itk::EncapsulateMetaData<std::string>(d, "0008|0018", seriesUID + "." + std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(d, "0008|0060", "CT");
+    itk::EncapsulateMetaData<std::string>(d, "0008|1030", options.StudyDescription);
+    itk::EncapsulateMetaData<std::string>(d, "0008|103e", options.SeriesDescription);
+    itk::EncapsulateMetaData<std::string>(d, "0010|0010", options.PatientName);
+    itk::EncapsulateMetaData<std::string>(d, "0010|0020", options.PatientID);
+    itk::EncapsulateMetaData<std::string>(d, "0020|000d", studyUID);
+    itk::EncapsulateMetaData<std::string>(d, "0020|000e", seriesUID);
+    itk::EncapsulateMetaData<std::string>(d, "0020|0052", frameUID);
+    itk::EncapsulateMetaData<std::string>(d, "0020|0011", std::to_string(options.SeriesNumber));
+    itk::EncapsulateMetaData<std::string>(d, "0020|0013", std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(d, "0020|0032", JoinNumbers({ position[0], position[1], position[2] }));
+    itk::EncapsulateMetaData<std::string>(d, "0020|0037", orientation);
+    itk::EncapsulateMetaData<std::string>(
+      d, "0020|1041", JoinNumbers({ position[0] * normal[0] + position[1] * normal[1] + position[2] * normal[2] }));
+    itk::EncapsulateMetaData<std::string>(d, "0028|0030", JoinNumbers({ spacing[1], spacing[0] })); // row\column
+    itk::EncapsulateMetaData<std::string>(d, "0018|0050", JoinNumbers({ spacing[2] }));
+    itk::EncapsulateMetaData<std::string>(d, "0028|1052", "0"); // rescale intercept: values are HU already
+    itk::EncapsulateMetaData<std::string>(d, "0028|1053", "1");
+    itk::EncapsulateMetaData<std::string>(d, "0028|1054", "HU");
+    dictionaryPointers.push_back(&d);
+    fileNames.push_back((fs::path(output.GetPath()) / ("IM" + instance.str() + ".dcm")).string());
+  }
+  try
+  {
+    auto io = itk::GDCMImageIO::New();
+    io->KeepOriginalUIDOn(); // use the UIDs above, so that every slice belongs to the same series
+    auto writer = itk::ImageSeriesWriter<ImageType, SliceType>::New();
+    writer->SetInput(image);
+    writer->SetImageIO(io);
+    writer->SetFileNames(fileNames);
+    writer->SetMetaDataDictionaryArray(&dictionaryPointers);
+    writer->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    cfThrowMacro(folder << ": cannot write DICOM series (" << ShortMessage(e) << ")");
+  }
+  output.Commit();
+  return seriesUID;
+}
+
+std::vector<std::pair<std::string, std::size_t>>
+GetDICOMSeries(const std::string & folder)
+{
+  CheckExists(folder);
+  if (!IsFolder(folder))
+  {
+    cfThrowMacro(folder << ": not a folder");
+  }
+  std::vector<std::pair<std::string, std::size_t>> result;
+  for (const auto & s : ScanDICOMFolder(folder))
+  {
+    result.emplace_back(s.first, s.second.size());
+  }
+  return result;
+}
+
+#define CF_INSTANTIATE_IMAGE_IO(T)                                                                                     \
+  template itk::Image<T, 3>::Pointer ReadImage<itk::Image<T, 3>>(const std::string &, const std::string &);           \
+  template void WriteImage<itk::Image<T, 3>>(const itk::Image<T, 3> *, const std::string &, bool)
+
+CF_INSTANTIATE_IMAGE_IO(short);
+CF_INSTANTIATE_IMAGE_IO(unsigned short);
+CF_INSTANTIATE_IMAGE_IO(unsigned char);
+CF_INSTANTIATE_IMAGE_IO(float);
+} // namespace cf

@@ -1,0 +1,1099 @@
+#include "cfMeshFileChecks.h"
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+#include <cctype>
+#include <cstdint>
+#include <cstdlib>
+#include <sstream>
+
+namespace cf
+{
+namespace detail
+{
+namespace
+{
+class Scanner
+{
+public:
+  explicit Scanner(const std::string & bytes)
+    : m_Bytes(bytes)
+  {}
+
+  bool
+  AtEnd()
+  {
+    this->SkipSpace();
+    return m_Position >= m_Bytes.size();
+  }
+
+  /** Next whitespace-delimited word, lower-cased; "" at the end of the file. */
+  std::string
+  Word()
+  {
+    this->SkipSpace();
+    std::string word;
+    while (m_Position < m_Bytes.size() && !std::isspace(static_cast<unsigned char>(m_Bytes[m_Position])))
+    {
+      word += static_cast<char>(std::tolower(static_cast<unsigned char>(m_Bytes[m_Position++])));
+      if (word.size() > 256)
+      {
+        break; // a binary blob, not a keyword
+      }
+    }
+    return word;
+  }
+
+  std::string
+  PeekWord()
+  {
+    const std::size_t saved = m_Position;
+    std::string       word = this->Word();
+    m_Position = saved;
+    return word;
+  }
+
+  bool
+  Count(std::int64_t & value)
+  {
+    const std::string word = this->Word();
+    if (word.empty() || word.size() > 19 || !std::all_of(word.begin(), word.end(), ::isdigit))
+    {
+      return false;
+    }
+    value = std::strtoll(word.c_str(), nullptr, 10);
+    return true;
+  }
+
+  /** Rest of the current line (the binary data of a block starts on the next one). */
+  std::string
+  RestOfLine()
+  {
+    std::string line;
+    while (m_Position < m_Bytes.size() && m_Bytes[m_Position] != '\n')
+    {
+      line += m_Bytes[m_Position++];
+    }
+    if (m_Position < m_Bytes.size())
+    {
+      ++m_Position;
+    }
+    return line;
+  }
+
+  bool
+  SkipBytes(std::int64_t count)
+  {
+    if (count < 0 || static_cast<std::uint64_t>(count) > m_Bytes.size() - m_Position)
+    {
+      return false;
+    }
+    m_Position += static_cast<std::size_t>(count);
+    return true;
+  }
+
+  /** Skips `count` ASCII numbers, each of which must parse completely (VTK's reader stops at the first bad
+   * character and, for points, reads on from a closed stream). */
+  bool
+  SkipNumbers(std::int64_t count, bool integral)
+  {
+    // Each ASCII value takes at least two bytes: reject impossible counts before looping over them.
+    if (!this->PlausibleCount(count))
+    {
+      return false;
+    }
+    for (std::int64_t i = 0; i < count; ++i)
+    {
+      std::int64_t value = 0;
+      if (integral ? !this->Integer(value) : !this->Real())
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  bool
+  PlausibleCount(std::int64_t count) const
+  {
+    return count >= 0 && static_cast<std::uint64_t>(count) <= (m_Bytes.size() - m_Position + 1) / 2 + 1;
+  }
+
+  bool
+  Integer(std::int64_t & value)
+  {
+    const std::string word = this->Word();
+    if (word.empty() || word.size() > 20)
+    {
+      return false;
+    }
+    char * end = nullptr;
+    value = std::strtoll(word.c_str(), &end, 10);
+    return end != nullptr && *end == '\0';
+  }
+
+  bool
+  Real()
+  {
+    const std::string word = this->Word();
+    if (word.empty() || word.size() > 64)
+    {
+      return false;
+    }
+    char * end = nullptr;
+    std::strtod(word.c_str(), &end);
+    return end != nullptr && *end == '\0';
+  }
+
+  /** Reads one big-endian signed integer of `size` bytes (4 or 8) from binary data. */
+  bool
+  BinaryInteger(int size, std::int64_t & value)
+  {
+    if (static_cast<std::size_t>(size) > m_Bytes.size() - m_Position)
+    {
+      return false;
+    }
+    std::uint64_t bits = 0;
+    for (int i = 0; i < size; ++i)
+    {
+      bits = (bits << 8) | static_cast<unsigned char>(m_Bytes[m_Position + i]);
+    }
+    m_Position += static_cast<std::size_t>(size);
+    value = size == 4 ? static_cast<std::int64_t>(static_cast<std::int32_t>(bits)) : static_cast<std::int64_t>(bits);
+    return true;
+  }
+
+  std::size_t
+  Remaining() const
+  {
+    return m_Bytes.size() - m_Position;
+  }
+
+private:
+  void
+  SkipSpace()
+  {
+    while (m_Position < m_Bytes.size() && std::isspace(static_cast<unsigned char>(m_Bytes[m_Position])))
+    {
+      ++m_Position;
+    }
+  }
+
+  const std::string & m_Bytes;
+  std::size_t         m_Position{ 0 };
+};
+
+bool
+IsStringType(const std::string & type)
+{
+  return type == "string" || type == "utf8_string" || type == "variant";
+}
+
+bool
+IsIntegralType(const std::string & type)
+{
+  return type != "float" && type != "double";
+}
+
+/** Bytes per value in a binary block; 0 for types that are not fixed-size numbers; -1 for bits. */
+int
+TypeSize(const std::string & type)
+{
+  if (type == "bit")
+  {
+    return -1;
+  }
+  if (type == "char" || type == "unsigned_char" || type == "signed_char")
+  {
+    return 1;
+  }
+  if (type == "short" || type == "unsigned_short")
+  {
+    return 2;
+  }
+  // vtkDataWriter writes vtkIdType arrays as 32-bit ints in legacy files.
+  if (type == "int" || type == "unsigned_int" || type == "float" || type == "vtkidtype" || type == "vtktypeint32" ||
+      type == "vtktypeuint32")
+  {
+    return 4;
+  }
+  if (type == "double" || type == "long" || type == "unsigned_long" || type == "vtktypeint64" ||
+      type == "vtktypeuint64" || type == "long_long" || type == "unsigned_long_long" || type == "__int64" ||
+      type == "unsigned___int64")
+  {
+    return 8;
+  }
+  return 0;
+}
+
+class Checker
+{
+public:
+  Checker(const std::string & bytes, bool binary)
+    : m_Scanner(bytes)
+    , m_Binary(binary)
+  {}
+
+  Scanner &
+  GetScanner()
+  {
+    return m_Scanner;
+  }
+
+  /** A block of `count` values of `type` that starts on the next line (binary) or with the next word. */
+  std::string
+  Block(std::int64_t count, const std::string & type, const std::string & what)
+  {
+    if (count < 0 || count > (std::int64_t{ 1 } << 40))
+    {
+      return what + ": impossible size " + std::to_string(count);
+    }
+    const int size = TypeSize(type);
+    if (size == 0)
+    {
+      if (IsStringType(type))
+      {
+        m_Opaque = true; // strings, variants: VTK reads them; we stop checking here
+        return "";
+      }
+      return what + ": unknown data type '" + type.substr(0, 40) + "'";
+    }
+    bool ok = true;
+    if (m_Binary)
+    {
+      m_Scanner.RestOfLine();
+      ok = m_Scanner.SkipBytes(size < 0 ? (count + 7) / 8 : count * size);
+    }
+    else
+    {
+      ok = m_Scanner.SkipNumbers(count, IsIntegralType(type));
+    }
+    if (!ok)
+    {
+      return what + ": file ends inside its data (truncated)";
+    }
+    this->SkipMetaData();
+    return "";
+  }
+
+  /** 4.2 cells: `size` integers "n id... n id..." for `cells` cells, ids below `points`. VTK's
+   * vtkCellArray::AppendLegacyFormat trusts every n. */
+  std::string
+  LegacyCells(std::int64_t cells, std::int64_t size, std::int64_t points, const std::string & what)
+  {
+    if (cells < 0 || size < 0 || size > (std::int64_t{ 1 } << 40) || !m_Scanner.PlausibleCount(size / 4))
+    {
+      return what + ": impossible size";
+    }
+    if (m_Binary)
+    {
+      m_Scanner.RestOfLine();
+    }
+    std::int64_t read = 0;
+    auto         next = [&](std::int64_t & value) {
+      ++read;
+      return m_Binary ? m_Scanner.BinaryInteger(4, value) : m_Scanner.Integer(value);
+    };
+    for (std::int64_t c = 0; c < cells; ++c)
+    {
+      std::int64_t n = 0;
+      if (read >= size || !next(n))
+      {
+        return what + ": file ends inside the cells (truncated)";
+      }
+      if (n < 0 || n > size - read)
+      {
+        return what + ": cell " + std::to_string(c) + " claims " + std::to_string(n) + " points";
+      }
+      for (std::int64_t k = 0; k < n; ++k)
+      {
+        std::int64_t id = 0;
+        if (!next(id))
+        {
+          return what + ": file ends inside the cells (truncated)";
+        }
+        if (id < 0 || id >= points)
+        {
+          return what + ": cell " + std::to_string(c) + " refers to point " + std::to_string(id) + " of " +
+                 std::to_string(points);
+        }
+      }
+    }
+    if (read != size)
+    {
+      return what + ": cell sizes do not add up to the declared size";
+    }
+    this->SkipMetaData();
+    return "";
+  }
+
+  /** 5.1 cells: OFFSETS (n+1 values from 0, non-decreasing, ending at the connectivity size) then
+   * CONNECTIVITY (ids below `points`). */
+  std::string
+  Cells5(std::int64_t offsets, std::int64_t connectivity, std::int64_t points, const std::string & what)
+  {
+    if (offsets < 0 || connectivity < 0 || !m_Scanner.PlausibleCount(offsets / 4) ||
+        !m_Scanner.PlausibleCount(connectivity / 4))
+    {
+      return what + ": impossible size";
+    }
+    for (int part = 0; part < 2; ++part)
+    {
+      if (m_Scanner.Word() != (part == 0 ? "offsets" : "connectivity"))
+      {
+        return what + (part == 0 ? ": OFFSETS expected" : ": CONNECTIVITY expected");
+      }
+      const std::string type = m_Scanner.Word();
+      const int         size = TypeSize(type);
+      if (size != 4 && size != 8)
+      {
+        return what + ": unexpected cell array type '" + type.substr(0, 40) + "'";
+      }
+      if (m_Binary)
+      {
+        m_Scanner.RestOfLine();
+      }
+      const std::int64_t count = part == 0 ? offsets : connectivity;
+      std::int64_t       previous = 0;
+      for (std::int64_t i = 0; i < count; ++i)
+      {
+        std::int64_t value = 0;
+        if (!(m_Binary ? m_Scanner.BinaryInteger(size, value) : m_Scanner.Integer(value)))
+        {
+          return what + ": file ends inside the cells (truncated)";
+        }
+        if (part == 0)
+        {
+          if ((i == 0 && value != 0) || value < previous || value > connectivity ||
+              (i == count - 1 && value != connectivity))
+          {
+            return what + ": inconsistent OFFSETS";
+          }
+          previous = value;
+        }
+        else if (value < 0 || value >= points)
+        {
+          return what + ": refers to point " + std::to_string(value) + " of " + std::to_string(points);
+        }
+      }
+      this->SkipMetaData();
+    }
+    return "";
+  }
+
+  /** VTK 9 may follow an array with "METADATA" lines up to a blank line. */
+  void
+  SkipMetaData()
+  {
+    if (m_Scanner.PeekWord() != "metadata")
+    {
+      return;
+    }
+    m_Scanner.Word();
+    m_Scanner.RestOfLine();
+    while (m_Scanner.Remaining() > 0)
+    {
+      const std::string line = m_Scanner.RestOfLine();
+      if (std::all_of(line.begin(), line.end(), [](unsigned char c) { return std::isspace(c); }))
+      {
+        break;
+      }
+    }
+  }
+
+  std::string
+  FieldData(const std::string & what)
+  {
+    m_Scanner.Word(); // name
+    std::int64_t arrays = 0;
+    if (!m_Scanner.Count(arrays) || arrays > 100000)
+    {
+      return what + ": bad FIELD header";
+    }
+    for (std::int64_t a = 0; a < arrays && !m_Opaque; ++a)
+    {
+      const std::string name = m_Scanner.Word();
+      std::int64_t      components = 0;
+      std::int64_t      tuples = 0;
+      if (name.empty() || !m_Scanner.Count(components) || !m_Scanner.Count(tuples))
+      {
+        return what + ": bad FIELD array header";
+      }
+      const std::string type = m_Scanner.Word();
+      if (components > 100000)
+      {
+        return what + ": impossible number of components";
+      }
+      const std::string error = this->Block(components * tuples, type, what + " array " + name);
+      if (!error.empty())
+      {
+        return error;
+      }
+    }
+    return "";
+  }
+
+  /** POINT_DATA or CELL_DATA attributes, up to the next section or the end. */
+  std::string
+  Attributes(std::int64_t n, const std::string & what)
+  {
+    while (!m_Scanner.AtEnd() && !m_Opaque)
+    {
+      const std::string key = m_Scanner.PeekWord();
+      if (key == "point_data" || key == "cell_data")
+      {
+        return "";
+      }
+      m_Scanner.Word();
+      std::string error;
+      if (key == "scalars")
+      {
+        std::istringstream line(m_Scanner.RestOfLine());
+        std::string        name;
+        std::string        type;
+        std::int64_t       components = 1;
+        line >> name >> type;
+        if (!(line >> components))
+        {
+          components = 1;
+        }
+        std::transform(type.begin(), type.end(), type.begin(), ::tolower);
+        if (m_Scanner.PeekWord() == "lookup_table")
+        {
+          m_Scanner.Word();
+          m_Scanner.Word();
+        }
+        if (components < 1 || components > 4096)
+        {
+          return what + ": bad SCALARS component count";
+        }
+        error = this->Block(n * components, type, what + " SCALARS " + name);
+      }
+      else if (key == "color_scalars")
+      {
+        m_Scanner.Word();
+        std::int64_t components = 0;
+        if (!m_Scanner.Count(components) || components > 4096)
+        {
+          return what + ": bad COLOR_SCALARS header";
+        }
+        error = this->Block(n * components, m_Binary ? "unsigned_char" : "float", what + " COLOR_SCALARS");
+      }
+      else if (key == "lookup_table")
+      {
+        m_Scanner.Word();
+        std::int64_t size = 0;
+        if (!m_Scanner.Count(size))
+        {
+          return what + ": bad LOOKUP_TABLE header";
+        }
+        error = this->Block(4 * size, m_Binary ? "unsigned_char" : "float", what + " LOOKUP_TABLE");
+      }
+      else if (key == "vectors" || key == "normals")
+      {
+        m_Scanner.Word();
+        error = this->Block(3 * n, m_Scanner.Word(), what + " " + key);
+      }
+      else if (key == "texture_coordinates")
+      {
+        m_Scanner.Word();
+        std::int64_t dim = 0;
+        if (!m_Scanner.Count(dim) || dim > 3)
+        {
+          return what + ": bad TEXTURE_COORDINATES header";
+        }
+        error = this->Block(dim * n, m_Scanner.Word(), what + " TEXTURE_COORDINATES");
+      }
+      else if (key == "tensors" || key == "tensors6")
+      {
+        m_Scanner.Word();
+        error = this->Block((key == "tensors" ? 9 : 6) * n, m_Scanner.Word(), what + " TENSORS");
+      }
+      else if (key == "global_ids" || key == "pedigree_ids")
+      {
+        m_Scanner.Word();
+        error = this->Block(n, m_Scanner.Word(), what + " " + key);
+      }
+      else if (key == "field")
+      {
+        error = this->FieldData(what);
+      }
+      else if (key == "metadata")
+      {
+        m_Scanner.RestOfLine();
+        while (m_Scanner.Remaining() > 0)
+        {
+          const std::string line = m_Scanner.RestOfLine();
+          if (std::all_of(line.begin(), line.end(), [](unsigned char c) { return std::isspace(c); }))
+          {
+            break;
+          }
+        }
+      }
+      else
+      {
+        return what + ": unrecognized keyword '" + key.substr(0, 40) + "'";
+      }
+      if (!error.empty())
+      {
+        return error;
+      }
+    }
+    return "";
+  }
+
+  bool
+  Opaque() const
+  {
+    return m_Opaque;
+  }
+
+private:
+  Scanner m_Scanner;
+  bool    m_Binary;
+  bool    m_Opaque{ false };
+};
+} // namespace
+
+std::string
+CheckLegacyVTKFile(const std::string & bytes)
+{
+  // The three header lines.
+  std::istringstream head(bytes.substr(0, 1024));
+  std::string        version;
+  std::string        title;
+  std::string        encoding;
+  std::getline(head, version);
+  std::getline(head, title);
+  std::getline(head, encoding);
+  if (version.rfind("# vtk DataFile Version", 0) != 0)
+  {
+    return "not a legacy VTK file (first line)";
+  }
+  const bool fileVersion5 = version.find("Version 5") != std::string::npos;
+  std::transform(encoding.begin(), encoding.end(), encoding.begin(), ::tolower);
+  const bool binary = encoding.rfind("binary", 0) == 0;
+  if (!binary && encoding.rfind("ascii", 0) != 0)
+  {
+    return "third line is neither ASCII nor BINARY";
+  }
+  const std::size_t start = static_cast<std::size_t>(head.tellg());
+  if (head.fail() || start > bytes.size())
+  {
+    return "file ends inside its header";
+  }
+  const std::string body = bytes.substr(start);
+  Checker           checker(body, binary);
+  Scanner &         scanner = checker.GetScanner();
+  if (scanner.Word() != "dataset" || scanner.Word() != "polydata")
+  {
+    return "not a POLYDATA dataset";
+  }
+  std::int64_t numberOfPoints = 0;
+  std::int64_t numberOfCells = 0;
+  bool         sawPoints = false;
+  while (!scanner.AtEnd() && !checker.Opaque())
+  {
+    const std::string key = scanner.Word();
+    std::string       error;
+    if (key == "field")
+    {
+      error = checker.FieldData("FIELD");
+    }
+    else if (key == "points")
+    {
+      if (!scanner.Count(numberOfPoints))
+      {
+        return "bad POINTS header";
+      }
+      error = checker.Block(3 * numberOfPoints, scanner.Word(), "POINTS");
+      sawPoints = true;
+    }
+    else if (key == "vertices" || key == "lines" || key == "polygons" || key == "triangle_strips")
+    {
+      std::int64_t first = 0;
+      std::int64_t second = 0;
+      if (!scanner.Count(first) || !scanner.Count(second))
+      {
+        return "bad " + key + " header";
+      }
+      if (fileVersion5)
+      {
+        // "POLYGONS <offsets> <connectivity>", then OFFSETS and CONNECTIVITY arrays with their types.
+        error = checker.Cells5(first, second, numberOfPoints, key);
+        numberOfCells += std::max<std::int64_t>(first - 1, 0);
+      }
+      else
+      {
+        error = checker.LegacyCells(first, second, numberOfPoints, key); // "<cells> <size>", then <size> ints
+        numberOfCells += first;
+      }
+    }
+    else if (key == "point_data" || key == "cell_data")
+    {
+      std::int64_t n = 0;
+      if (!scanner.Count(n))
+      {
+        return "bad " + key + " header";
+      }
+      if (key == "point_data" && n != numberOfPoints)
+      {
+        return "POINT_DATA count differs from the number of points";
+      }
+      if (key == "cell_data" && n != numberOfCells)
+      {
+        return "CELL_DATA count differs from the number of cells";
+      }
+      error = checker.Attributes(n, key == "point_data" ? "POINT_DATA" : "CELL_DATA");
+    }
+    else
+    {
+      return "unrecognized keyword '" + key.substr(0, 40) + "'";
+    }
+    if (!error.empty())
+    {
+      return error;
+    }
+  }
+  if (!sawPoints)
+  {
+    return "no POINTS section";
+  }
+  return "";
+}
+
+namespace
+{
+int
+PLYTypeSize(const std::string & type)
+{
+  if (type == "char" || type == "int8" || type == "uchar" || type == "uint8")
+  {
+    return 1;
+  }
+  if (type == "short" || type == "int16" || type == "ushort" || type == "uint16")
+  {
+    return 2;
+  }
+  if (type == "int" || type == "int32" || type == "uint" || type == "uint32" || type == "float" || type == "float32")
+  {
+    return 4;
+  }
+  if (type == "double" || type == "float64")
+  {
+    return 8;
+  }
+  return 0;
+}
+
+struct PLYProperty
+{
+  std::string Name;
+  bool        IsList{ false };
+  int         CountSize{ 0 };
+  bool        CountSigned{ false };
+  int         Size{ 0 };
+  bool        ItemSigned{ false };
+  bool        ItemIntegral{ false };
+  /** vtkPLYReader uses face indices unchecked (vtkCell::Initialize reads the points they name). */
+  bool
+  IsVertexIndexList() const
+  {
+    return IsList && (Name == "vertex_indices" || Name == "vertex_index");
+  }
+};
+
+bool
+PLYSigned(const std::string & type)
+{
+  return type == "char" || type == "int8" || type == "short" || type == "int16" || type == "int" || type == "int32";
+}
+
+struct PLYElement
+{
+  std::string              Name;
+  std::uint64_t            Count{ 0 };
+  std::vector<PLYProperty> Properties;
+};
+
+/** Reads an unsigned list count of `size` bytes; negative signed counts come back as huge and fail later. */
+std::uint64_t
+ReadCount(const unsigned char * p, int size, bool bigEndian, bool isSigned)
+{
+  std::uint64_t value = 0;
+  for (int i = 0; i < size; ++i)
+  {
+    const int byte = bigEndian ? i : size - 1 - i;
+    value = (value << 8) | p[byte];
+  }
+  if (isSigned && size < 8 && (value >> (8 * size - 1)) != 0)
+  {
+    return ~std::uint64_t{ 0 };
+  }
+  return value;
+}
+} // namespace
+
+std::string
+CheckPLYFile(const std::string & bytes)
+{
+  const std::size_t headerEnd = bytes.find("end_header");
+  if (bytes.compare(0, 3, "ply") != 0 || headerEnd == std::string::npos || headerEnd > (1u << 20))
+  {
+    return "no PLY header (missing 'ply' or 'end_header')";
+  }
+  std::istringstream      header(bytes.substr(0, headerEnd));
+  std::string             line;
+  std::string             format;
+  std::vector<PLYElement> elements;
+  while (std::getline(header, line))
+  {
+    std::istringstream words(line);
+    std::string        keyword;
+    words >> keyword;
+    if (keyword == "format")
+    {
+      words >> format;
+    }
+    else if (keyword == "element")
+    {
+      PLYElement  element;
+      std::string count;
+      words >> element.Name >> count;
+      if (count.empty() || count.size() > 18 || !std::all_of(count.begin(), count.end(), ::isdigit))
+      {
+        return "bad element count for '" + element.Name.substr(0, 40) + "'";
+      }
+      element.Count = std::strtoull(count.c_str(), nullptr, 10);
+      elements.push_back(element);
+    }
+    else if (keyword == "property")
+    {
+      if (elements.empty())
+      {
+        return "property before any element";
+      }
+      std::string type;
+      words >> type;
+      PLYProperty property;
+      if (type == "list")
+      {
+        std::string countType;
+        std::string itemType;
+        words >> countType >> itemType;
+        property.IsList = true;
+        property.CountSize = PLYTypeSize(countType);
+        property.CountSigned = PLYSigned(countType);
+        property.Size = PLYTypeSize(itemType);
+        property.ItemSigned = PLYSigned(itemType);
+        property.ItemIntegral = itemType.find("float") == std::string::npos && itemType != "double";
+        words >> property.Name;
+        if (property.CountSize == 0 || property.Size == 0 || countType.find("float") != std::string::npos ||
+            countType == "double")
+        {
+          return "bad list property types";
+        }
+      }
+      else
+      {
+        property.Size = PLYTypeSize(type);
+        if (property.Size == 0)
+        {
+          return "unknown property type '" + type.substr(0, 40) + "'";
+        }
+      }
+      if (!property.IsList)
+      {
+        words >> property.Name;
+      }
+      elements.back().Properties.push_back(property);
+    }
+    else if (!keyword.empty() && keyword != "ply" && keyword != "comment" && keyword != "obj_info")
+    {
+      return "unknown header line '" + line.substr(0, 40) + "'";
+    }
+  }
+  // vtkPLYReader assumes what it looks for is there (a face element without vertex indices crashes it).
+  for (const auto & element : elements)
+  {
+    auto has = [&element](const char * name, bool list) {
+      return std::any_of(element.Properties.begin(), element.Properties.end(), [&](const PLYProperty & p) {
+        return p.Name == name && p.IsList == list;
+      });
+    };
+    if (element.Name == "vertex" && !(has("x", false) && has("y", false) && has("z", false)))
+    {
+      return "vertex element without x, y, z properties";
+    }
+    if (element.Name == "face" && !(has("vertex_indices", true) || has("vertex_index", true)))
+    {
+      return "face element without a vertex_indices list";
+    }
+  }
+  std::size_t position = bytes.find('\n', headerEnd);
+  if (position == std::string::npos)
+  {
+    return "file ends after its header";
+  }
+  ++position;
+  const std::size_t size = bytes.size();
+  std::uint64_t     numberOfVertices = 0;
+  for (const auto & element : elements)
+  {
+    if (element.Name == "vertex")
+    {
+      numberOfVertices = element.Count;
+    }
+  }
+  if (format == "ascii")
+  {
+    std::istringstream body(bytes.substr(position));
+    for (const auto & element : elements)
+    {
+      if (element.Count > size)
+      {
+        return "element '" + element.Name.substr(0, 40) + "' count exceeds the file size";
+      }
+      for (std::uint64_t item = 0; item < element.Count; ++item)
+      {
+        std::string row;
+        do
+        {
+          if (!std::getline(body, row))
+          {
+            return "file ends inside element '" + element.Name.substr(0, 40) + "' (truncated)";
+          }
+        } while (row.find_first_not_of(" \t\r") == std::string::npos);
+        std::istringstream values(row);
+        std::string        value;
+        for (const auto & property : element.Properties)
+        {
+          std::uint64_t count = 1;
+          if (property.IsList)
+          {
+            if (!(values >> value) || value.empty() || !std::all_of(value.begin(), value.end(), ::isdigit) ||
+                value.size() > 9)
+            {
+              return "bad list count in element '" + element.Name.substr(0, 40) + "'";
+            }
+            count = std::strtoull(value.c_str(), nullptr, 10);
+          }
+          for (std::uint64_t k = 0; k < count; ++k)
+          {
+            if (!(values >> value))
+            {
+              return "short row in element '" + element.Name.substr(0, 40) + "' (truncated)";
+            }
+            if (property.IsVertexIndexList())
+            {
+              char *             end = nullptr;
+              const long long id = std::strtoll(value.c_str(), &end, 10);
+              if (*end != '\0' || id < 0 || static_cast<std::uint64_t>(id) >= numberOfVertices)
+              {
+                return "face refers to vertex '" + value.substr(0, 20) + "' of " + std::to_string(numberOfVertices);
+              }
+            }
+          }
+        }
+      }
+    }
+    return "";
+  }
+  const bool bigEndian = format == "binary_big_endian";
+  if (!bigEndian && format != "binary_little_endian")
+  {
+    return "unknown PLY format '" + format.substr(0, 40) + "'";
+  }
+  const auto * data = reinterpret_cast<const unsigned char *>(bytes.data());
+  for (const auto & element : elements)
+  {
+    const bool hasList = std::any_of(
+      element.Properties.begin(), element.Properties.end(), [](const PLYProperty & p) { return p.IsList; });
+    if (!hasList)
+    {
+      std::uint64_t row = 0;
+      for (const auto & property : element.Properties)
+      {
+        row += static_cast<std::uint64_t>(property.Size);
+      }
+      if (row > 0 && element.Count > (size - position) / row)
+      {
+        return "file ends inside element '" + element.Name.substr(0, 40) + "' (truncated)";
+      }
+      position += static_cast<std::size_t>(row * element.Count);
+      continue;
+    }
+    if (element.Count > size - position)
+    {
+      return "element '" + element.Name.substr(0, 40) + "' count exceeds the file size";
+    }
+    for (std::uint64_t item = 0; item < element.Count; ++item)
+    {
+      for (const auto & property : element.Properties)
+      {
+        std::uint64_t bytesNeeded = static_cast<std::uint64_t>(property.Size);
+        if (property.IsList)
+        {
+          if (static_cast<std::uint64_t>(property.CountSize) > size - position)
+          {
+            return "file ends inside element '" + element.Name.substr(0, 40) + "' (truncated)";
+          }
+          const std::uint64_t count = ReadCount(data + position, property.CountSize, bigEndian, property.CountSigned);
+          position += static_cast<std::size_t>(property.CountSize);
+          if (count > size)
+          {
+            return "impossible list length in element '" + element.Name.substr(0, 40) + "'";
+          }
+          bytesNeeded = count * static_cast<std::uint64_t>(property.Size);
+        }
+        if (bytesNeeded > size - position)
+        {
+          return "file ends inside element '" + element.Name.substr(0, 40) + "' (truncated)";
+        }
+        if (property.IsVertexIndexList() && property.ItemIntegral)
+        {
+          for (std::uint64_t k = 0; k < bytesNeeded; k += static_cast<std::uint64_t>(property.Size))
+          {
+            const std::uint64_t id = ReadCount(data + position + k, property.Size, bigEndian, property.ItemSigned);
+            if (id >= numberOfVertices)
+            {
+              return "face refers to a vertex beyond the " + std::to_string(numberOfVertices) + " declared";
+            }
+          }
+        }
+        position += static_cast<std::size_t>(bytesNeeded);
+      }
+    }
+  }
+  return "";
+}
+
+std::string
+CheckSTLFile(const std::string & bytes)
+{
+  if (bytes.size() >= 84)
+  {
+    std::uint32_t count = 0;
+    std::memcpy(&count, bytes.data() + 80, 4); // little endian by the format, as on every platform we build
+    const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
+    if (expected == bytes.size())
+    {
+      return "";
+    }
+    const bool looksAscii = bytes.compare(0, 5, "solid") == 0 && bytes.find("facet") != std::string::npos;
+    if (!looksAscii)
+    {
+      return expected > bytes.size() ? "binary STL shorter than its " + std::to_string(count) +
+                                         " triangles need (truncated)"
+                                     : std::string("neither binary STL (size does not match) nor ASCII STL");
+    }
+    return "";
+  }
+  if (bytes.compare(0, 5, "solid") != 0)
+  {
+    return "too short for a binary STL and not an ASCII STL";
+  }
+  return "";
+}
+
+std::string
+CheckOBJFile(const std::string & bytes)
+{
+  struct Reference
+  {
+    std::int64_t Vertex, Texture, Normal;
+    std::size_t  Line;
+  };
+  std::vector<Reference> references;
+  std::int64_t           vertices = 0;
+  std::int64_t           textures = 0;
+  std::int64_t           normals = 0;
+  std::size_t            lineNumber = 0;
+  std::size_t            start = 0;
+  auto isNumber = [](const std::string & word) {
+    char * end = nullptr;
+    std::strtod(word.c_str(), &end);
+    return !word.empty() && end != nullptr && *end == '\0';
+  };
+  auto parseIndex = [](const std::string & text, std::int64_t & value) {
+    if (text.empty())
+    {
+      value = 0; // absent
+      return true;
+    }
+    if (text.size() > 18 || !std::all_of(text.begin(), text.end(), ::isdigit))
+    {
+      return false;
+    }
+    value = std::strtoll(text.c_str(), nullptr, 10);
+    return value > 0;
+  };
+  while (start < bytes.size())
+  {
+    std::size_t end = bytes.find('\n', start);
+    if (end == std::string::npos)
+    {
+      end = bytes.size();
+    }
+    const std::string line = bytes.substr(start, end - start);
+    start = end + 1;
+    ++lineNumber;
+    std::istringstream words(line);
+    std::string        keyword;
+    words >> keyword;
+    const std::string where = "line " + std::to_string(lineNumber);
+    if (keyword == "v" || keyword == "vn" || keyword == "vt")
+    {
+      std::string word;
+      int         count = 0;
+      while (words >> word)
+      {
+        if (!isNumber(word))
+        {
+          return where + ": '" + word.substr(0, 30) + "' is not a number";
+        }
+        ++count;
+      }
+      if (count < (keyword == "vt" ? 1 : 3))
+      {
+        return where + ": too few coordinates";
+      }
+      (keyword == "v" ? vertices : (keyword == "vn" ? normals : textures))++;
+    }
+    else if (keyword == "f" || keyword == "l" || keyword == "p")
+    {
+      std::string word;
+      int         count = 0;
+      while (words >> word)
+      {
+        Reference         r{ 0, 0, 0, lineNumber };
+        const std::size_t slash1 = word.find('/');
+        const std::size_t slash2 = slash1 == std::string::npos ? std::string::npos : word.find('/', slash1 + 1);
+        const std::string a = word.substr(0, slash1);
+        const std::string b = slash1 == std::string::npos ? "" : word.substr(slash1 + 1, slash2 - slash1 - 1);
+        const std::string c = slash2 == std::string::npos ? "" : word.substr(slash2 + 1);
+        if (!parseIndex(a, r.Vertex) || r.Vertex == 0 || !parseIndex(b, r.Texture) || !parseIndex(c, r.Normal))
+        {
+          return where + ": bad index '" + word.substr(0, 30) + "' (positive indices expected)";
+        }
+        references.push_back(r);
+        ++count;
+      }
+      if (count == 0)
+      {
+        return where + ": element without vertices";
+      }
+    }
+  }
+  for (const auto & r : references)
+  {
+    if (r.Vertex > vertices || r.Texture > textures || r.Normal > normals)
+    {
+      return "line " + std::to_string(r.Line) + ": refers to a vertex, texture coordinate or normal that is not there";
+    }
+  }
+  return "";
+}
+} // namespace detail
+} // namespace cf

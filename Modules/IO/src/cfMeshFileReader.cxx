@@ -1,0 +1,261 @@
+#include "cfMeshFileReader.h"
+
+#include "cfMeshFileChecks.h"
+#include "cfMacro.h"
+#include "cfVTKErrorCapture.h"
+#include "cfVTKMeshBridge.h"
+
+#include <vtkFieldData.h>
+#include <vtkOBJReader.h>
+#include <vtkPLYReader.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataReader.h>
+#include <vtkSTLReader.h>
+#include <vtkStringArray.h>
+#include <vtkTransform.h>
+#include <vtkTransformPolyDataFilter.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace cf
+{
+namespace
+{
+std::string
+LowerCaseExtension(const std::string & fileName)
+{
+  std::string ext = std::filesystem::path(fileName).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+/** -1: no marking; 0: LPS; 1: RAS. Same test as Slicer's vtkMRMLModelStorageNode. */
+int
+CoordinateSystemFromText(const char * text)
+{
+  if (text == nullptr)
+  {
+    return -1;
+  }
+  const std::string s(text);
+  if (s.find("SPACE=RAS") != std::string::npos)
+  {
+    return 1;
+  }
+  if (s.find("SPACE=LPS") != std::string::npos)
+  {
+    return 0;
+  }
+  return -1;
+}
+
+/** Runs a VTK reader with its errors captured; throws naming the file when it reports one. */
+void
+RunReader(vtkAlgorithm * reader, const std::string & fileName, MeshFileReader * owner)
+{
+  auto capture = vtkSmartPointer<detail::VTKErrorCapture>::New();
+  capture->Watch(reader);
+  capture->Progress = [owner](double p) { owner->UpdateProgress(static_cast<float>(0.8 * p)); };
+  reader->Update();
+  if (capture->HasError() || reader->GetErrorCode() != 0)
+  {
+    cfThrowMacro(fileName << ": cannot read mesh (" << (capture->HasError() ? capture->Errors : "read error")
+                          << ")");
+  }
+}
+} // namespace
+
+bool
+MeshFileReader::CanReadFile(const std::string & fileName)
+{
+  const std::string ext = LowerCaseExtension(fileName);
+  return ext == ".vtk" || ext == ".vtp" || ext == ".stl" || ext == ".ply" || ext == ".obj";
+}
+
+void
+MeshFileReader::GenerateData()
+{
+  const std::string & fileName = m_FileName;
+  if (fileName.empty())
+  {
+    cfThrowMacro("mesh reader: no file name given");
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(fileName, ec))
+  {
+    cfThrowMacro(fileName << ": file does not exist");
+  }
+  if (std::filesystem::is_directory(fileName, ec))
+  {
+    cfThrowMacro(fileName << ": is a folder, not a mesh file");
+  }
+  if (!CanReadFile(fileName))
+  {
+    cfThrowMacro(fileName << ": unknown mesh format '" << LowerCaseExtension(fileName)
+                          << "' (readable: .vtk .vtp .stl .ply .obj)");
+  }
+  if (!std::ifstream(fileName, std::ios::binary).good())
+  {
+    cfThrowMacro(fileName << ": cannot open file");
+  }
+  if (std::filesystem::file_size(fileName, ec) == 0)
+  {
+    cfThrowMacro(fileName << ": file is empty");
+  }
+  this->UpdateProgress(0.0f);
+
+  const std::string ext = LowerCaseExtension(fileName);
+  if (ext != ".vtp") // vtkXMLPolyDataReader validates its input (expat, declared sizes)
+  {
+    std::ifstream      in(fileName, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    const std::string problem = ext == ".vtk"   ? detail::CheckLegacyVTKFile(bytes.str())
+                                : ext == ".ply" ? detail::CheckPLYFile(bytes.str())
+                                : ext == ".stl" ? detail::CheckSTLFile(bytes.str())
+                                                : detail::CheckOBJFile(bytes.str());
+    if (!problem.empty())
+    {
+      cfThrowMacro(fileName << ": malformed or truncated " << ext.substr(1) << " file (" << problem << ")");
+    }
+  }
+  vtkSmartPointer<vtkPolyData> polyData;
+  int                          marking = -1;
+  if (ext == ".vtk")
+  {
+    auto reader = vtkSmartPointer<vtkPolyDataReader>::New();
+    reader->SetFileName(fileName.c_str());
+    {
+      // IsFilePolyData() opens the file and reads its header, reporting errors of its own.
+      auto capture = vtkSmartPointer<detail::VTKErrorCapture>::New();
+      capture->Watch(reader);
+      if (!reader->IsFilePolyData())
+      {
+        cfThrowMacro(fileName << ": not a VTK legacy file of polygonal data"
+                              << (capture->HasError() ? " (" + capture->Errors + ")" : std::string()));
+      }
+      reader->RemoveAllObservers();
+    }
+    reader->ReadAllScalarsOn();
+    reader->ReadAllVectorsOn();
+    reader->ReadAllNormalsOn();
+    reader->ReadAllTensorsOn();
+    reader->ReadAllColorScalarsOn();
+    reader->ReadAllTCoordsOn();
+    reader->ReadAllFieldsOn();
+    RunReader(reader, fileName, this);
+    polyData = reader->GetOutput();
+    marking = CoordinateSystemFromText(reader->GetHeader());
+  }
+  else if (ext == ".vtp")
+  {
+    auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+    reader->SetFileName(fileName.c_str());
+    // The XML parser and the array readers are internal objects with error reports of their own.
+    auto internalErrors = vtkSmartPointer<detail::VTKErrorCapture>::New();
+    reader->SetParserErrorObserver(internalErrors);
+    reader->SetReaderErrorObserver(internalErrors);
+    RunReader(reader, fileName, this);
+    if (internalErrors->HasError())
+    {
+      cfThrowMacro(fileName << ": cannot read mesh (" << internalErrors->Errors << ")");
+    }
+    polyData = reader->GetOutput();
+    if (polyData != nullptr && polyData->GetFieldData() != nullptr)
+    {
+      auto * space = vtkStringArray::SafeDownCast(polyData->GetFieldData()->GetAbstractArray("SPACE"));
+      if (space != nullptr && space->GetNumberOfValues() > 0)
+      {
+        const std::string value = space->GetValue(0);
+        marking = value.find("RAS") != std::string::npos ? 1 : (value.find("LPS") != std::string::npos ? 0 : -1);
+      }
+    }
+  }
+  else if (ext == ".stl")
+  {
+    auto reader = vtkSmartPointer<vtkSTLReader>::New();
+    reader->SetFileName(fileName.c_str());
+    RunReader(reader, fileName, this);
+    polyData = reader->GetOutput();
+    marking = CoordinateSystemFromText(reader->GetHeader());
+  }
+  else if (ext == ".ply")
+  {
+    // vtkPLYReader::CanReadFile checks the magic line; the reader itself reports little on a foreign file.
+    if (!vtkPLYReader::CanReadFile(fileName.c_str()))
+    {
+      cfThrowMacro(fileName << ": not a PLY file");
+    }
+    auto reader = vtkSmartPointer<vtkPLYReader>::New();
+    reader->SetFileName(fileName.c_str());
+    RunReader(reader, fileName, this);
+    polyData = reader->GetOutput();
+    if (vtkStringArray * comments = reader->GetComments())
+    {
+      for (vtkIdType i = 0; i < comments->GetNumberOfValues() && marking < 0; ++i)
+      {
+        marking = CoordinateSystemFromText(comments->GetValue(i).c_str());
+      }
+    }
+  }
+  else // .obj
+  {
+    auto reader = vtkSmartPointer<vtkOBJReader>::New();
+    reader->SetFileName(fileName.c_str());
+    RunReader(reader, fileName, this);
+    polyData = reader->GetOutput();
+    marking = CoordinateSystemFromText(reader->GetComment());
+  }
+
+  if (polyData == nullptr || polyData->GetNumberOfPoints() == 0)
+  {
+    cfThrowMacro(fileName << ": no points in the file (empty, truncated or not a " << ext << " mesh)");
+  }
+  m_FileHasCoordinateSystem = marking >= 0;
+  m_FileCoordinateSystem =
+    marking < 0 ? m_DefaultCoordinateSystem : (marking == 1 ? CoordinateSystem::RAS : CoordinateSystem::LPS);
+
+  if (m_FileCoordinateSystem == CoordinateSystem::RAS)
+  {
+    // vtkTransformPolyDataFilter also turns normal and vector arrays, which a plain negation of the points
+    // would leave pointing the wrong way.
+    auto rasToLps = vtkSmartPointer<vtkTransform>::New();
+    rasToLps->Scale(-1.0, -1.0, 1.0);
+    auto transform = vtkSmartPointer<vtkTransformPolyDataFilter>::New();
+    transform->SetTransform(rasToLps);
+    transform->SetInputData(polyData);
+    transform->Update();
+    polyData = transform->GetOutput();
+  }
+  this->UpdateProgress(0.85f);
+
+  TriangleMesh::Pointer mesh;
+  try
+  {
+    mesh = PolyDataToTriangleMesh(polyData, true);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    cfThrowMacro(fileName << ": " << e.GetDescription());
+  }
+  mesh->Validate(fileName);
+  this->GetOutput()->Graft(mesh);
+  this->UpdateProgress(1.0f);
+}
+
+void
+MeshFileReader::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << m_FileName << '\n';
+  os << indent << "DefaultCoordinateSystem: " << m_DefaultCoordinateSystem << '\n';
+  os << indent << "FileCoordinateSystem: " << m_FileCoordinateSystem << '\n';
+  os << indent << "FileHasCoordinateSystem: " << (m_FileHasCoordinateSystem ? "true" : "false") << '\n';
+}
+} // namespace cf

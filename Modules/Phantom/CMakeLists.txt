@@ -1,0 +1,28 @@
+# CranioFacePhantom: synthetic CT heads with ground truth (see README.md).
+set(_cf_phantom_sources
+  src/cfHeadAnatomy.cxx
+  src/cfHeadPhantomLatentModel.cxx
+  src/cfHeadPhantomSubject.cxx
+  src/cfHeadPhantomImageSource.cxx)
+foreach(_f cfHeadPhantomGroundTruth cfHeadPhantomOracle cfHeadPhantomCohortWriter)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${_f}.cxx)
+    list(APPEND _cf_phantom_sources src/${_f}.cxx)
+  endif()
+endforeach()
+
+set(_cf_phantom_depends Core)
+if(TARGET CranioFaceIO)
+  list(APPEND _cf_phantom_depends IO)
+endif()
+cf_add_module(Phantom
+  SOURCES ${_cf_phantom_sources}
+  DEPENDS ${_cf_phantom_depends}
+  LIBRARIES nlohmann_json::nlohmann_json)
+if(TARGET CranioFaceIO)
+  target_compile_definitions(CranioFacePhantom PRIVATE CRANIOFACE_PHANTOM_WITH_IO=1)
+endif()
+
+file(GLOB _cf_phantom_tests ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cxx)
+if(_cf_phantom_tests)
+  cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests})
+endif()

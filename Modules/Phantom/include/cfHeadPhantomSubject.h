@@ -1,0 +1,156 @@
+#ifndef cfHeadPhantomSubject_h
+#define cfHeadPhantomSubject_h
+
+#include "cfHeadAnatomy.h"
+#include "cfHeadPhantomLatentModel.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace cf
+{
+/** \class HeadPhantomSubject
+ * \brief One phantom subject: its latent vector and the smooth invertible map from the canonical head.
+ *
+ * The subject map is phi(x) = G (x + u(x)) with G a diagonal scale (size, cranial breadth/length/height)
+ * and u a sum of smooth windowed affine displacements (facial height and width, prognathism, orbits,
+ * aperture, jaw width, chin, sex dimorphism of brow and mastoids) plus a low-amplitude Gaussian-RBF residual,
+ * kept small enough (|grad u| < 0.4) that phi is a diffeomorphism. The mandible is first rotated about the
+ * condylar axis by the mouth opening; the soft tissue of the lower face follows that rotation with the
+ * weight HeadAnatomy::JawWeight(). The skin is the canonical skin field with the subject's soft-tissue
+ * parameters.
+ *
+ * Forward maps (canonical -> subject) are exact and cheap; they produce the ground truth. Rendering needs
+ * the inverse: PrepareInverse() tabulates it on a 4 mm grid (fixed-point iteration at each node) and
+ * InverseMap() interpolates it trilinearly; the resulting iso-surfaces differ from the ground truth by
+ * less than 0.1 mm (tested).
+ * \ingroup CranioFacePhantom
+ */
+class HeadPhantomSubject
+{
+public:
+  using Vec3 = Eigen::Vector3d;
+  using VectorType = HeadPhantomLatentModel::VectorType;
+  using SoftTissueParameters = HeadAnatomy::SoftTissueParameters;
+
+  /** A subject from an explicit latent vector (validated and clamped). */
+  explicit HeadPhantomSubject(const VectorType & latent);
+  /** Subject `index` of cohort `seed`. */
+  HeadPhantomSubject(std::uint64_t seed, std::uint64_t index);
+
+  const VectorType &
+  GetLatentVector() const
+  {
+    return m_Latent;
+  }
+  /** +1 male, -1 female, in between for latent sex values near zero. */
+  double
+  GetSexScore() const
+  {
+    return m_Sex;
+  }
+  bool
+  IsMale() const
+  {
+    return m_Latent[HeadPhantomLatentModel::Sex] >= 0.0;
+  }
+  double
+  GetMouthOpeningDegrees() const
+  {
+    return m_MouthDegrees;
+  }
+  const SoftTissueParameters &
+  GetSoftTissueParameters() const
+  {
+    return m_Soft;
+  }
+  Vec3
+  GetScale() const
+  {
+    return m_Scale;
+  }
+
+  /** Replaces the face (soft-tissue) factors, keeping the skull; used by the oracle. */
+  void
+  SetFaceFactors(const Eigen::VectorXd & faceFactors);
+
+  /** phi: canonical cranium frame -> subject. */
+  Vec3
+  Map(const Vec3 & x) const;
+  /** Canonical mandible point -> subject (rotated by the mouth opening, then phi). */
+  Vec3
+  MapMandible(const Vec3 & x) const;
+  /** Canonical mean-skin point -> subject skin: projected onto this subject's skin along the field
+   * gradient, then carried by the jaw rotation weight and phi. */
+  Vec3
+  MapSkin(const Vec3 & x) const;
+  /** The skin-frame point on this subject's skin nearest (along the gradient) to x. */
+  Vec3
+  ProjectOntoSkin(const Vec3 & x) const;
+  /** Soft tissue warp of the lower face (canonical skin frame -> canonical cranium frame). */
+  Vec3
+  JawWarp(const Vec3 & x) const;
+  Vec3
+  JawUnwarp(const Vec3 & x) const;
+
+  /** Tabulates the inverse map; needed by InverseMap() and the subject-space fields. Idempotent. */
+  void
+  PrepareInverse();
+  bool
+  IsInversePrepared() const
+  {
+    return !m_Grid.empty();
+  }
+  /** phi^-1 (interpolated). Returns false when y lies outside the tabulated domain (then far outside the
+   * head). */
+  bool
+  InverseMap(const Vec3 & y, Vec3 & x) const;
+
+  /** Noise-free CT value (HU) at subject point y; `width` is the partial-volume ramp half-width in mm. */
+  double
+  Value(const Vec3 & y, double width, double * skinDistance = nullptr) const;
+  /** Signed fields in subject space (canonical millimetres). */
+  double
+  CraniumField(const Vec3 & y) const;
+  double
+  MandibleField(const Vec3 & y) const;
+  double
+  SkinField(const Vec3 & y) const;
+
+  /** The displacement u(x) of the subject map (for tests and diagnostics). */
+  Vec3
+  Displacement(const Vec3 & x) const;
+
+private:
+  struct Term
+  {
+    Vec3            Center;
+    Vec3            InvTwoSigma2;
+    Eigen::Matrix3d Linear;
+    Vec3            Anchor;
+    Vec3            Shift;
+  };
+  void
+  Build();
+  Vec3
+  RotateJaw(const Vec3 & x, double angle) const;
+
+  VectorType           m_Latent;
+  double               m_Sex{ 0.0 };
+  double               m_MouthDegrees{ 0.0 };
+  double               m_MouthRadians{ 0.0 };
+  Vec3                 m_Scale{ 1.0, 1.0, 1.0 };
+  SoftTissueParameters m_Soft;
+  std::vector<Term>    m_Terms;
+
+  // Inverse displacement x - G^-1 y on a regular grid in G^-1 space.
+  Vec3               m_GridOrigin{ -115.0, -150.0, -200.0 };
+  double             m_GridSpacing{ 4.0 };
+  int                m_GridSize[3]{ 58, 73, 85 };
+  std::vector<float> m_Grid;
+};
+} // namespace cf
+
+#endif

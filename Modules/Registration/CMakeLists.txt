@@ -1,0 +1,14 @@
+cf_add_module(Registration
+  SOURCES
+    src/cfOctreeTrilinearTransform.cxx
+    src/cfTriangleMeshPointLocator.cxx
+    src/cfSparseLevenbergMarquardtOptimizer.cxx
+    src/cfMeshToMeshRegistrationFilter.cxx
+  DEPENDS Core)
+
+cf_add_gtest(Registration cfRegistrationTransformGTests
+  SOURCES test/cfOctreeTrilinearTransformGTest.cxx test/cfTriangleMeshPointLocatorGTest.cxx
+          test/cfSparseLevenbergMarquardtOptimizerGTest.cxx)
+cf_add_gtest(Registration cfRegistrationFilterGTests
+  SOURCES test/cfMeshToMeshRegistrationFilterGTest.cxx)
+cf_add_gtest(Registration zzSpeed SOURCES test/zzSpeed.cxx)

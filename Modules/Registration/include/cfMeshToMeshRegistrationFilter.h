@@ -1,0 +1,235 @@
+#ifndef cfMeshToMeshRegistrationFilter_h
+#define cfMeshToMeshRegistrationFilter_h
+
+// Debian's ITK 5.2 bundles an unmangled Eigen 3.3.9 (itkeigen) that its transforms include; the system
+// Eigen 3.4 modules must come first so that one Eigen version is used throughout.
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+
+#include "cfOctreeTrilinearTransform.h"
+#include "cfTriangleMesh.h"
+
+#include "itkMeshToMeshFilter.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace cf
+{
+/** A named point (Slicer markup control point); template and subject landmarks are paired by label.
+ * \ingroup CranioFaceRegistration */
+struct Landmark
+{
+  std::string           Label;
+  std::array<double, 3> Point{ { 0, 0, 0 } };
+};
+using LandmarkList = std::vector<Landmark>;
+
+/** Figures of one fit, for tables and CLI return parameters. Distances in mm. Template→subject: from each valid
+ * deformed template vertex to the subject surface. Subject→template: from each subject point whose closest
+ * point on the deformed template is not on the template's open boundary.
+ * \ingroup CranioFaceRegistration */
+struct RegistrationSummary
+{
+  double       TemplateToSubjectMean{ 0 }, TemplateToSubjectP95{ 0 }, TemplateToSubjectP99{ 0 }, TemplateToSubjectMax{ 0 };
+  double       SubjectToTemplateMean{ 0 }, SubjectToTemplateP95{ 0 }, SubjectToTemplateP99{ 0 }, SubjectToTemplateMax{ 0 };
+  double       LandmarkRMS{ 0 };       ///< after the fit, over matched landmarks
+  unsigned int MatchedLandmarks{ 0 };
+  std::int64_t ValidVertices{ 0 };     ///< template vertices with a real counterpart on the subject
+  std::int64_t SubjectPointsUsed{ 0 }; ///< subject points in the subject→template figures
+  double       MinimumJacobianDeterminant{ 0 }; ///< over template vertices and active cell centres
+  std::int64_t FlippedTriangles{ 0 };
+  unsigned int Iterations{ 0 };  ///< accepted Levenberg–Marquardt steps, all levels
+  unsigned int Evaluations{ 0 }; ///< cost evaluations (closest-point passes), all levels
+  unsigned int NumberOfParameters{ 0 };
+  double       Seconds{ 0 };
+};
+
+/** \class MeshToMeshRegistrationFilter
+ * \brief Fits a template mesh (input 0, moving) onto a subject surface (FixedMesh) with a similarity start and an
+ * octree trilinear deformation (cf::OctreeTrilinearTransform), by sparse Levenberg–Marquardt.
+ *
+ * Cost (paper §2.2, symmetric form): mean squared point-to-plane distance from the deformed template vertices to
+ * the subject surface + SymmetricWeight × mean squared distance from (subsampled) subject points to the deformed
+ * template surface + Rw × mean squared landmark distance (Rw = LandmarkWeight × LandmarkWeightDecay^level) + a
+ * membrane regulariser on the displacement of neighbouring grid nodes of the level being optimised. Residuals are
+ * truncated at a robust threshold (max(MinimumRejectionDistance, RejectionFactor × median distance)); pairs whose
+ * closest point falls on an open boundary are rejected: a template vertex whose counterpart is on the scan's cut
+ * border is flagged invalid (partial scans) instead of being dragged onto it, and a subject point whose counterpart
+ * is on the template's border (neck and scalp around a face template) is left out.
+ *
+ * Coarse to fine: level 0 is one cube over the template's bounding box; each finer level halves the cube size and
+ * activates only the cubes (and their neighbours) holding points whose distance exceeds RefinementDistance.
+ * Closest points are recomputed at every cost evaluation (ICP-like). Steps that would make det(∇T) fall below
+ * MinimumJacobianDeterminant or flip a template triangle are rejected by the optimizer, so the output never folds.
+ *
+ * Output 0: the deformed template (same triangles and point data) plus the point arrays "Distance" (mm, to the
+ * subject surface) and "Valid" (1 when the vertex has a real counterpart). GetTransform() and GetSummary() give the
+ * transform and the figures. Deterministic whatever the number of threads.
+ * \ingroup CranioFaceRegistration
+ */
+class MeshToMeshRegistrationFilter : public itk::MeshToMeshFilter<TriangleMesh, TriangleMesh>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(MeshToMeshRegistrationFilter);
+
+  using Self = MeshToMeshRegistrationFilter;
+  using Superclass = itk::MeshToMeshFilter<TriangleMesh, TriangleMesh>;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(MeshToMeshRegistrationFilter, MeshToMeshFilter);
+
+  using TransformType = OctreeTrilinearTransform;
+
+  /** The template (moving mesh) is input 0: SetInput / SetMovingMesh. */
+  void
+  SetMovingMesh(const TriangleMesh * mesh)
+  {
+    this->SetInput(mesh);
+  }
+  /** The subject surface. */
+  void
+  SetFixedMesh(const TriangleMesh * mesh);
+  const TriangleMesh *
+  GetFixedMesh() const;
+
+  /** Landmarks on the template and on the subject, paired by label. */
+  void
+  SetMovingLandmarks(const LandmarkList & landmarks)
+  {
+    m_MovingLandmarks = landmarks;
+    this->Modified();
+  }
+  const LandmarkList &
+  GetMovingLandmarks() const
+  {
+    return m_MovingLandmarks;
+  }
+  void
+  SetFixedLandmarks(const LandmarkList & landmarks)
+  {
+    m_FixedLandmarks = landmarks;
+    this->Modified();
+  }
+  const LandmarkList &
+  GetFixedLandmarks() const
+  {
+    return m_FixedLandmarks;
+  }
+
+  /** Octree levels of the deformation (0 = similarity only; level l has 2^l cubes per axis). */
+  itkSetMacro(NumberOfLevels, unsigned int);
+  itkGetConstMacro(NumberOfLevels, unsigned int);
+  itkSetMacro(MaximumIterationsPerLevel, unsigned int);
+  itkGetConstMacro(MaximumIterationsPerLevel, unsigned int);
+  /** ICP iterations of the similarity start. */
+  itkSetMacro(SimilarityIterations, unsigned int);
+  itkGetConstMacro(SimilarityIterations, unsigned int);
+  /** Similarity (7 dof) rather than rigid (6 dof) start. */
+  itkSetMacro(EstimateScale, bool);
+  itkGetConstMacro(EstimateScale, bool);
+  itkBooleanMacro(EstimateScale);
+  /** Align the centroids before the similarity ICP (otherwise start from identity, or from the landmarks when
+   * at least 3 are paired). Off by default: CT meshes share the scanner's patient space. */
+  itkSetMacro(AlignCentroids, bool);
+  itkGetConstMacro(AlignCentroids, bool);
+  itkBooleanMacro(AlignCentroids);
+  /** Add the subject→template term (default on; off gives the paper's one-sided cost). */
+  itkSetMacro(Symmetric, bool);
+  itkGetConstMacro(Symmetric, bool);
+  itkBooleanMacro(Symmetric);
+  itkSetMacro(SymmetricWeight, double);
+  itkGetConstMacro(SymmetricWeight, double);
+  /** Rw at level 0, multiplied by LandmarkWeightDecay at each finer level. */
+  itkSetMacro(LandmarkWeight, double);
+  itkGetConstMacro(LandmarkWeight, double);
+  itkSetMacro(LandmarkWeightDecay, double);
+  itkGetConstMacro(LandmarkWeightDecay, double);
+  /** Membrane regulariser weight at level 0, multiplied by LevelRegularizationFactor at each finer level (< 1:
+   * smaller cubes may deform more). */
+  itkSetMacro(RegularizationWeight, double);
+  itkGetConstMacro(RegularizationWeight, double);
+  itkSetMacro(LevelRegularizationFactor, double);
+  itkGetConstMacro(LevelRegularizationFactor, double);
+  /** Subject points used by the symmetric term (evenly strided subsample); 0 = all. */
+  itkSetMacro(MaximumNumberOfSubjectPoints, unsigned int);
+  itkGetConstMacro(MaximumNumberOfSubjectPoints, unsigned int);
+  itkSetMacro(RejectionFactor, double);
+  itkGetConstMacro(RejectionFactor, double);
+  itkSetMacro(MinimumRejectionDistance, double);
+  itkGetConstMacro(MinimumRejectionDistance, double);
+  /** Cubes holding points farther than this (mm) are refined at the next level. */
+  itkSetMacro(RefinementDistance, double);
+  itkGetConstMacro(RefinementDistance, double);
+  itkSetMacro(MinimumJacobianDeterminant, double);
+  itkGetConstMacro(MinimumJacobianDeterminant, double);
+  /** Relative margin of the octree's root box around the template's bounding box. */
+  itkSetMacro(GridMargin, double);
+  itkGetConstMacro(GridMargin, double);
+  /** Template vertices whose counterpart lies on the subject's open boundary are invalid (partial scans). */
+  itkSetMacro(RejectSubjectBoundary, bool);
+  itkGetConstMacro(RejectSubjectBoundary, bool);
+  itkBooleanMacro(RejectSubjectBoundary);
+  /** Fail when fewer than this fraction of template vertices lie within 10 % of the template's size of the
+   * subject after the similarity start. */
+  itkSetMacro(MinimumOverlapFraction, double);
+  itkGetConstMacro(MinimumOverlapFraction, double);
+  /** 0 = ITK's default. */
+  itkSetMacro(NumberOfThreads, unsigned int);
+  itkGetConstMacro(NumberOfThreads, unsigned int);
+
+  /** The fitted transform (template space → subject space), valid after Update(). */
+  const TransformType *
+  GetTransform() const
+  {
+    return m_Transform;
+  }
+  const RegistrationSummary &
+  GetSummary() const
+  {
+    return m_Summary;
+  }
+
+protected:
+  MeshToMeshRegistrationFilter();
+  ~MeshToMeshRegistrationFilter() override = default;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  class Implementation;
+
+  LandmarkList m_MovingLandmarks;
+  LandmarkList m_FixedLandmarks;
+  unsigned int m_NumberOfLevels{ 6 };
+  unsigned int m_MaximumIterationsPerLevel{ 12 };
+  unsigned int m_SimilarityIterations{ 20 };
+  bool         m_EstimateScale{ true };
+  bool         m_AlignCentroids{ false };
+  bool         m_Symmetric{ true };
+  double       m_SymmetricWeight{ 1.0 };
+  double       m_LandmarkWeight{ 10.0 };
+  double       m_LandmarkWeightDecay{ 0.5 };
+  double       m_RegularizationWeight{ 1.0 };
+  double       m_LevelRegularizationFactor{ 0.5 };
+  unsigned int m_MaximumNumberOfSubjectPoints{ 10000 };
+  double       m_RejectionFactor{ 3.0 };
+  double       m_MinimumRejectionDistance{ 2.0 };
+  double       m_RefinementDistance{ 0.2 };
+  double       m_MinimumJacobianDeterminant{ 0.1 };
+  double       m_GridMargin{ 0.1 };
+  bool         m_RejectSubjectBoundary{ true };
+  double       m_MinimumOverlapFraction{ 0.1 };
+  unsigned int m_NumberOfThreads{ 0 };
+
+  TransformType::Pointer m_Transform;
+  RegistrationSummary    m_Summary;
+};
+} // namespace cf
+
+#endif

@@ -1,0 +1,126 @@
+#ifndef cfTriangleMeshPointLocator_h
+#define cfTriangleMeshPointLocator_h
+
+// Debian's ITK 5.2 bundles an unmangled Eigen 3.3.9 (itkeigen) that its transforms include; the system
+// Eigen 3.4 modules must come first so that one Eigen version is used throughout.
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+
+#include "cfTriangleMesh.h"
+
+#include "itkObject.h"
+#include "itkObjectFactory.h"
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace cf
+{
+/** \class TriangleMeshPointLocator
+ * \brief Exact closest point on a triangle mesh (on the triangles, not the vertices), thread-safe.
+ *
+ * A bounding-volume hierarchy (median split on the longest axis, 4 triangles per leaf) over the triangles,
+ * queried nearest-child-first with pruning by box distance. Why our own tree rather than
+ * vtkStaticCellLocator: on the same 400k-triangle surface with queries within 3 mm of it, this tree answers
+ * several times more queries per second on one thread (figures in
+ * Testing/Benchmarks/Registration/cfClosestPointBenchmark.cxx and Modules/Registration/README.md), needs no
+ * per-thread vtkGenericCell and returns the barycentric coordinates and the closest feature (face, edge or
+ * vertex) the registration needs to spread residuals and to reject pairs on an open boundary.
+ *
+ * Queries are const and may run concurrently; FindClosestPoints parallelises over queries with ITK's thread
+ * pool, each result written to its own slot, so results do not depend on the thread count.
+ * \ingroup CranioFaceRegistration
+ */
+class TriangleMeshPointLocator : public itk::Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(TriangleMeshPointLocator);
+
+  using Self = TriangleMeshPointLocator;
+  using Superclass = itk::Object;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(TriangleMeshPointLocator, Object);
+
+  using IndexType = TriangleMesh::IndexType;
+  using PointArrayType = TriangleMesh::PointArrayType;
+  using TriangleArrayType = TriangleMesh::TriangleArrayType;
+
+  /** The closest point of a query. Barycentric weights refer to the triangle's vertices in order; on an
+   * edge or vertex some weights are exactly zero. OnBoundary: the closest feature is an edge used by one
+   * triangle or a vertex on such an edge (only when built with boundary detection). */
+  struct Result
+  {
+    double    SquaredDistance{ std::numeric_limits<double>::infinity() };
+    double    Point[3]{ 0, 0, 0 };
+    double    Barycentric[3]{ 0, 0, 0 };
+    IndexType Triangle{ -1 };
+    bool      OnBoundary{ false };
+    bool
+    Found() const
+    {
+      return Triangle >= 0;
+    }
+  };
+
+  /** Builds the tree over the mesh's triangles (copies the geometry). `detectBoundary` marks the open-boundary
+   * edges and vertices so that results report OnBoundary. Throws when the mesh has no triangle. */
+  void
+  Build(const PointArrayType & points, const TriangleArrayType & triangles, bool detectBoundary = false);
+  void
+  Build(const TriangleMesh & mesh, bool detectBoundary = false);
+
+  /** Closest point to x among points closer than maximumDistance (infinite: always found for a built tree). */
+  void
+  FindClosestPoint(const double x[3], Result & result,
+                   double maximumDistance = std::numeric_limits<double>::infinity()) const;
+
+  /** All rows of `queries`, in parallel; results[i] belongs to row i. */
+  void
+  FindClosestPoints(const PointArrayType & queries, std::vector<Result> & results,
+                    double maximumDistance = std::numeric_limits<double>::infinity()) const;
+
+  IndexType
+  GetNumberOfTriangles() const
+  {
+    return static_cast<IndexType>(m_Triangles.size() / 3);
+  }
+  /** Unit normal of a triangle (right-hand rule), zero for a degenerate one. */
+  void
+  GetTriangleNormal(IndexType triangle, double normal[3]) const;
+
+  itkGetConstMacro(NumberOfThreads, unsigned int);
+  /** 0 = ITK's global default. */
+  itkSetMacro(NumberOfThreads, unsigned int);
+
+protected:
+  TriangleMeshPointLocator() = default;
+  ~TriangleMeshPointLocator() override = default;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  struct Node
+  {
+    float        Min[3];
+    float        Max[3];
+    std::int32_t Start;  // leaf: first triangle in m_Order; inner: index of the right child (left = this + 1)
+    std::int32_t Count;  // leaf: number of triangles; inner: 0
+  };
+  std::int32_t
+  BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth);
+
+  std::vector<double>       m_Points;    // 3 per vertex
+  std::vector<IndexType>    m_Triangles; // 3 per triangle, in tree order
+  std::vector<IndexType>    m_Order;     // tree order -> original triangle id
+  std::vector<std::int32_t> m_Slot;      // original triangle id -> tree order
+  std::vector<std::uint8_t> m_Boundary;  // per triangle in tree order: bit k = edge (k, k+1) open, bit 3+k = vertex k
+  std::vector<Node>         m_Nodes;
+  unsigned int              m_NumberOfThreads{ 0 };
+};
+} // namespace cf
+
+#endif

@@ -1,0 +1,1132 @@
+#include "cfMeshToMeshRegistrationFilter.h"
+
+#include "cfMacro.h"
+#include "cfSparseLevenbergMarquardtOptimizer.h"
+#include "cfTriangleMeshPointLocator.h"
+
+#include "itkMultiThreaderBase.h"
+#include "itkVersor.h"
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+
+namespace cf
+{
+namespace
+{
+using PointArrayType = TriangleMesh::PointArrayType;
+using LocatorType = TriangleMeshPointLocator;
+using ResultType = LocatorType::Result;
+using SparseMatrixType = SparseLevenbergMarquardtOptimizer::SparseMatrixType;
+using VectorType = SparseLevenbergMarquardtOptimizer::VectorType;
+using Triplet = Eigen::Triplet<double>;
+
+/** Runs f(begin, end) over [0, n) in chunks on ITK's pool; every index is handled by exactly one call, so results
+ * written per index do not depend on the thread count. */
+template <typename F>
+void
+ParallelFor(Eigen::Index n, unsigned int threads, F && f)
+{
+  if (n <= 0)
+  {
+    return;
+  }
+  auto threader = itk::MultiThreaderBase::New();
+  if (threads > 0)
+  {
+    threader->SetMaximumNumberOfThreads(threads);
+    threader->SetNumberOfWorkUnits(threads);
+  }
+  const Eigen::Index chunk = 128;
+  threader->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>((n + chunk - 1) / chunk),
+    [&](itk::SizeValueType c) {
+      const Eigen::Index begin = static_cast<Eigen::Index>(c) * chunk;
+      f(begin, std::min(n, begin + chunk));
+    },
+    nullptr);
+}
+
+double
+Quantile(std::vector<double> v, double q)
+{
+  if (v.empty())
+  {
+    return 0.0;
+  }
+  const size_t k = static_cast<size_t>(std::floor(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+/** Weighted similarity (Umeyama) from src to dst: dst ≈ s·R·src + t. */
+void
+WeightedSimilarity(const std::vector<Eigen::Vector3d> & src, const std::vector<Eigen::Vector3d> & dst,
+                   const std::vector<double> & w, bool scale, Eigen::Matrix3d & A, Eigen::Vector3d & t)
+{
+  double          W = 0;
+  Eigen::Vector3d mx = Eigen::Vector3d::Zero(), my = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < src.size(); ++i)
+  {
+    W += w[i];
+    mx += w[i] * src[i];
+    my += w[i] * dst[i];
+  }
+  mx /= W;
+  my /= W;
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  double          varX = 0;
+  for (size_t i = 0; i < src.size(); ++i)
+  {
+    C += w[i] * (dst[i] - my) * (src[i] - mx).transpose();
+    varX += w[i] * (src[i] - mx).squaredNorm();
+  }
+  C /= W;
+  varX /= W;
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(C, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d                   d(1, 1, (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1);
+  const Eigen::Matrix3d             R = svd.matrixU() * d.asDiagonal() * svd.matrixV().transpose();
+  const double s = scale && varX > 0 ? svd.singularValues().dot(d) / varX : 1.0;
+  A = s * R;
+  t = my - A * mx;
+}
+
+inline Eigen::Vector3d
+Row(const PointArrayType & p, Eigen::Index i)
+{
+  return p.row(i).transpose();
+}
+
+inline OctreeTrilinearTransform::InputPointType
+ToPoint(const double * x)
+{
+  OctreeTrilinearTransform::InputPointType p;
+  p[0] = x[0];
+  p[1] = x[1];
+  p[2] = x[2];
+  return p;
+}
+} // namespace
+
+/** State of one GenerateData() run. */
+class MeshToMeshRegistrationFilter::Implementation
+{
+public:
+  const MeshToMeshRegistrationFilter & F;
+  const TriangleMesh &                 Template;
+  const TriangleMesh &                 Subject;
+  TransformType *                      T;
+  unsigned int                         Threads;
+
+  PointArrayType              X; // template vertices
+  PointArrayType              S; // subject samples (symmetric term)
+  PointArrayType              SubjectNormals;
+  LocatorType::Pointer        SubjectLocator;
+  std::vector<Eigen::Vector3d> LandmarkX, LandmarkS;
+
+  // Pair selection, refreshed after each accepted step.
+  std::vector<char>   ForwardMask, SymmetricMask;
+  std::vector<double> ForwardDistance, SymmetricDistance;
+  std::vector<Eigen::Vector3d> SymmetricTemplatePoint; // template-space position of each sample's counterpart
+  std::vector<Eigen::Vector3d> ForwardPoint;           // closest subject point of each template vertex
+  double TauForward{ std::numeric_limits<double>::infinity() }, TauSymmetric{ std::numeric_limits<double>::infinity() };
+
+  // Current level.
+  unsigned int                                 Level{ 0 };
+  std::int64_t                                 Offset{ 0 };
+  Eigen::Index                                 NumberOfUnknowns{ 0 };
+  std::vector<std::pair<std::int64_t, std::int64_t>> Edges; // local node ranks; second -1 = fixed (inactive) node
+  PointArrayType                               CellCentres;
+  PointArrayType                               SimilarityNormals; // template triangle normals under S only
+  double                                       LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
+  unsigned int                                 Evaluations{ 0 }, Iterations{ 0 };
+  std::vector<Triplet>    ForwardTriplets, SymmetricTriplets, AllTriplets;
+  std::vector<int>        ForwardCount, SymmetricCount;
+  std::vector<ResultType> LastForward, LastSymmetric; // closest points of the last evaluation
+
+  Implementation(const MeshToMeshRegistrationFilter & f, const TriangleMesh & t, const TriangleMesh & s,
+                 TransformType * transform)
+    : F(f)
+    , Template(t)
+    , Subject(s)
+    , T(transform)
+    , Threads(f.GetNumberOfThreads())
+  {
+    X = Template.GetPoints();
+  }
+
+  void
+  Deform(PointArrayType & Y) const
+  {
+    Y.resize(X.rows(), 3);
+    ParallelFor(X.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
+      for (Eigen::Index i = b; i < e; ++i)
+      {
+        const auto y = T->TransformPoint(ToPoint(X.data() + 3 * i));
+        Y(i, 0) = y[0];
+        Y(i, 1) = y[1];
+        Y(i, 2) = y[2];
+      }
+    });
+  }
+
+  LocatorType::Pointer
+  TemplateLocator(const PointArrayType & Y) const
+  {
+    auto locator = LocatorType::New();
+    locator->SetNumberOfThreads(Threads);
+    locator->Build(Y, Template.GetTriangles(), true);
+    return locator;
+  }
+
+  double
+  Tau(const std::vector<double> & d, const std::vector<char> & usable) const
+  {
+    std::vector<double> v;
+    for (size_t i = 0; i < d.size(); ++i)
+    {
+      if (usable[i])
+      {
+        v.push_back(d[i]);
+      }
+    }
+    return std::max(F.GetMinimumRejectionDistance(), F.GetRejectionFactor() * Quantile(v, 0.5));
+  }
+
+  /** Closest points at the current transform: distances, thresholds and the pairs that take part. With
+   * `reuseLastEvaluation`, the closest points found by the last cost evaluation (at the current transform, searched
+   * up to the thresholds) are used instead of new queries: it halves the queries of a level. */
+  void
+  RefreshPairs(bool reuseLastEvaluation = false)
+  {
+    PointArrayType Y;
+    std::vector<ResultType> res;
+    const double limitF = reuseLastEvaluation ? TauForward : (std::isfinite(TauForward) ? 4.0 * TauForward : TauForward);
+    const double limitS =
+      reuseLastEvaluation ? TauSymmetric : (std::isfinite(TauSymmetric) ? 4.0 * TauSymmetric : TauSymmetric);
+    if (reuseLastEvaluation)
+    {
+      res = LastForward;
+    }
+    else
+    {
+      this->Deform(Y);
+      // Searching only up to a few thresholds keeps queries cheap; points beyond are rejected anyway.
+      SubjectLocator->FindClosestPoints(Y, res, limitF);
+    }
+    const auto n = static_cast<size_t>(X.rows());
+    ForwardDistance.resize(n);
+    ForwardPoint.resize(n);
+    std::vector<char> usable(n);
+    for (size_t i = 0; i < n; ++i)
+    {
+      ForwardDistance[i] = res[i].Found() ? std::sqrt(res[i].SquaredDistance) : limitF;
+      ForwardPoint[i] = Eigen::Vector3d(res[i].Point[0], res[i].Point[1], res[i].Point[2]);
+      usable[i] = res[i].Found() && !(F.GetRejectSubjectBoundary() && res[i].OnBoundary);
+    }
+    TauForward = this->Tau(ForwardDistance, usable);
+    ForwardMask.resize(n);
+    for (size_t i = 0; i < n; ++i)
+    {
+      ForwardMask[i] = usable[i] && ForwardDistance[i] <= TauForward;
+    }
+    if (!F.GetSymmetric())
+    {
+      return;
+    }
+    if (reuseLastEvaluation)
+    {
+      res = LastSymmetric;
+    }
+    else
+    {
+      this->TemplateLocator(Y)->FindClosestPoints(S, res, limitS);
+    }
+    const auto m = static_cast<size_t>(S.rows());
+    SymmetricDistance.resize(m);
+    SymmetricTemplatePoint.resize(m);
+    usable.resize(m);
+    const auto & tri = Template.GetTriangles();
+    for (size_t j = 0; j < m; ++j)
+    {
+      SymmetricDistance[j] = res[j].Found() ? std::sqrt(res[j].SquaredDistance) : limitS;
+      usable[j] = res[j].Found() && !res[j].OnBoundary;
+      if (!usable[j])
+      {
+        SymmetricTemplatePoint[j].setZero();
+        continue;
+      }
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k)
+      {
+        p += res[j].Barycentric[k] * Row(X, tri(res[j].Triangle, k));
+      }
+      SymmetricTemplatePoint[j] = p;
+    }
+    TauSymmetric = this->Tau(SymmetricDistance, usable);
+    SymmetricMask.resize(m);
+    for (size_t j = 0; j < m; ++j)
+    {
+      SymmetricMask[j] = usable[j] && SymmetricDistance[j] <= TauSymmetric;
+    }
+  }
+
+  void
+  SetSimilarity(const Eigen::Matrix3d & A, const Eigen::Vector3d & t)
+  {
+    const double          s = std::cbrt(A.determinant());
+    const Eigen::Matrix3d R = A / s;
+    itk::Matrix<double, 3, 3> m;
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        m(r, c) = R(r, c);
+      }
+    }
+    itk::Versor<double> versor;
+    versor.Set(m);
+    double q[3] = { versor.GetX(), versor.GetY(), versor.GetZ() };
+    if (versor.GetW() < 0)
+    {
+      q[0] = -q[0];
+      q[1] = -q[1];
+      q[2] = -q[2];
+    }
+    const auto      c = T->GetCenter();
+    Eigen::Vector3d ce(c[0], c[1], c[2]);
+    const Eigen::Vector3d translation = A * ce + t - ce;
+    TransformType::SimilarityTransformType::ParametersType p(7);
+    p[0] = q[0];
+    p[1] = q[1];
+    p[2] = q[2];
+    p[3] = translation[0];
+    p[4] = translation[1];
+    p[5] = translation[2];
+    p[6] = s;
+    T->SetSimilarityParameters(p);
+  }
+
+  void
+  Similarity()
+  {
+    // Start: landmarks when three or more are paired, else the centroids (option) or the identity.
+    Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    if (LandmarkX.size() >= 3)
+    {
+      WeightedSimilarity(LandmarkX, LandmarkS, std::vector<double>(LandmarkX.size(), 1.0), F.GetEstimateScale(), A, t);
+    }
+    else if (F.GetAlignCentroids())
+    {
+      t = Eigen::Vector3d(Subject.GetPoints().colwise().mean().transpose()) -
+          Eigen::Vector3d(X.colwise().mean().transpose());
+    }
+    this->SetSimilarity(A, t);
+
+    // No overlap after the start: the fit would be meaningless, so say so rather than return something.
+    {
+      const auto   b = Template.GetBounds();
+      const double diagonal = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+                                        (b[5] - b[4]) * (b[5] - b[4]));
+      PointArrayType Y;
+      this->Deform(Y);
+      std::vector<ResultType> res;
+      SubjectLocator->FindClosestPoints(Y, res, 0.1 * diagonal);
+      const auto near = std::count_if(res.begin(), res.end(), [](const ResultType & r) { return r.Found(); });
+      if (near < F.GetMinimumOverlapFraction() * static_cast<double>(res.size()))
+      {
+        cfThrowMacro("subject mesh: no overlap with the template after the "
+                     << (LandmarkX.size() >= 3 ? "landmark" : (F.GetAlignCentroids() ? "centroid" : "identity"))
+                     << " start (" << near << " of " << res.size() << " template vertices within "
+                     << 0.1 * diagonal << " mm of the subject)");
+      }
+    }
+
+    double previous = std::numeric_limits<double>::infinity();
+    for (unsigned int it = 0; it < F.GetSimilarityIterations(); ++it)
+    {
+      this->RefreshPairs();
+      std::vector<Eigen::Vector3d> src, dst;
+      std::vector<double>          w;
+      size_t nf = 0;
+      for (size_t i = 0; i < ForwardMask.size(); ++i)
+      {
+        nf += ForwardMask[i];
+      }
+      double cost = 0;
+      for (size_t i = 0; i < ForwardMask.size(); ++i)
+      {
+        if (ForwardMask[i])
+        {
+          src.push_back(Row(X, static_cast<Eigen::Index>(i)));
+          dst.push_back(ForwardPoint[i]);
+          w.push_back(1.0 / static_cast<double>(nf));
+          cost += ForwardDistance[i] * ForwardDistance[i] / static_cast<double>(nf);
+        }
+      }
+      if (F.GetSymmetric())
+      {
+        size_t ns = 0;
+        for (char c : SymmetricMask)
+        {
+          ns += c;
+        }
+        for (size_t j = 0; j < SymmetricMask.size(); ++j)
+        {
+          if (SymmetricMask[j])
+          {
+            src.push_back(SymmetricTemplatePoint[j]);
+            dst.push_back(Row(S, static_cast<Eigen::Index>(j)));
+            w.push_back(F.GetSymmetricWeight() / static_cast<double>(ns));
+          }
+        }
+      }
+      for (size_t k = 0; k < LandmarkX.size(); ++k)
+      {
+        src.push_back(LandmarkX[k]);
+        dst.push_back(LandmarkS[k]);
+        w.push_back(F.GetLandmarkWeight() / static_cast<double>(LandmarkX.size()));
+      }
+      if (src.size() < 4)
+      {
+        cfThrowMacro("subject mesh: fewer than 4 template points found a counterpart on the subject");
+      }
+      WeightedSimilarity(src, dst, w, F.GetEstimateScale(), A, t);
+      this->SetSimilarity(A, t);
+      if (std::abs(previous - cost) <= 1e-3 * cost)
+      {
+        break;
+      }
+      previous = cost;
+    }
+    this->RefreshPairs();
+  }
+
+  /** Cubes of `level` to refine: those holding template vertices or subject counterparts farther than the
+   * refinement distance, dilated by one cube so the deformation fades out smoothly. */
+  std::vector<TransformType::LinearNodeIndex>
+  CellsToRefine(unsigned int level) const
+  {
+    const auto                                c = static_cast<std::int64_t>(1) << level;
+    std::set<TransformType::LinearNodeIndex> seeds;
+    for (size_t i = 0; i < ForwardMask.size(); ++i)
+    {
+      if (ForwardMask[i] && ForwardDistance[i] > F.GetRefinementDistance())
+      {
+        seeds.insert(T->GetCellIndex(level, ToPoint(X.data() + 3 * i)));
+      }
+    }
+    for (size_t j = 0; j < SymmetricMask.size(); ++j)
+    {
+      if (SymmetricMask[j] && SymmetricDistance[j] > F.GetRefinementDistance())
+      {
+        seeds.insert(T->GetCellIndex(level, ToPoint(SymmetricTemplatePoint[j].data())));
+      }
+    }
+    std::set<TransformType::LinearNodeIndex> cells;
+    for (const auto s : seeds)
+    {
+      const std::int64_t i = s % c, j = (s / c) % c, k = s / (c * c);
+      for (std::int64_t dk = -1; dk <= 1; ++dk)
+        for (std::int64_t dj = -1; dj <= 1; ++dj)
+          for (std::int64_t di = -1; di <= 1; ++di)
+          {
+            const std::int64_t a = i + di, b = j + dj, d = k + dk;
+            if (a >= 0 && b >= 0 && d >= 0 && a < c && b < c && d < c)
+            {
+              cells.insert(a + c * (b + c * d));
+            }
+          }
+    }
+    return { cells.begin(), cells.end() };
+  }
+
+  void
+  PrepareLevel(unsigned int level)
+  {
+    Level = level;
+    Offset = T->GetLevelParameterOffset(level);
+    const auto & nodes = T->GetActiveNodes(level);
+    NumberOfUnknowns = 3 * static_cast<Eigen::Index>(nodes.size());
+    const std::int64_t n = T->GetNodesPerAxis(level);
+    Edges.clear();
+    auto rankOf = [&nodes](std::int64_t node) -> std::int64_t {
+      const auto it = std::lower_bound(nodes.begin(), nodes.end(), node);
+      return (it != nodes.end() && *it == node) ? static_cast<std::int64_t>(it - nodes.begin()) : -1;
+    };
+    std::set<std::int64_t> cellSet;
+    for (size_t r = 0; r < nodes.size(); ++r)
+    {
+      const std::int64_t node = nodes[r];
+      const std::int64_t idx[3] = { node % n, (node / n) % n, node / (n * n) };
+      for (int axis = 0; axis < 3; ++axis)
+      {
+        for (int sign = -1; sign <= 1; sign += 2)
+        {
+          std::int64_t nb[3] = { idx[0], idx[1], idx[2] };
+          nb[axis] += sign;
+          if (nb[axis] < 0 || nb[axis] >= n)
+          {
+            continue;
+          }
+          const std::int64_t neighbour = nb[0] + n * (nb[1] + n * nb[2]);
+          const std::int64_t rank = rankOf(neighbour);
+          if (rank < 0)
+          {
+            Edges.emplace_back(static_cast<std::int64_t>(r), -1);
+          }
+          else if (rank > static_cast<std::int64_t>(r))
+          {
+            Edges.emplace_back(static_cast<std::int64_t>(r), rank);
+          }
+        }
+      }
+      // Cells whose lower corner is this node and that are entirely active: their centres are checked for folds.
+      if (idx[0] < n - 1 && idx[1] < n - 1 && idx[2] < n - 1)
+      {
+        cellSet.insert(idx[0] + (n - 1) * (idx[1] + (n - 1) * idx[2]));
+      }
+    }
+    const double h = T->GetCellSize(level);
+    const auto   o = T->GetGridOrigin();
+    CellCentres.resize(static_cast<Eigen::Index>(cellSet.size()), 3);
+    Eigen::Index row = 0;
+    for (const auto cell : cellSet)
+    {
+      const std::int64_t c = n - 1;
+      CellCentres.row(row++) << o[0] + h * (cell % c + 0.5), o[1] + h * ((cell / c) % c + 0.5),
+        o[2] + h * (cell / (c * c) + 0.5);
+    }
+    LandmarkWeight = F.GetLandmarkWeight() * std::pow(F.GetLandmarkWeightDecay(), level);
+    RegularizationWeight =
+      F.GetRegularizationWeight() * std::pow(F.GetLevelRegularizationFactor(), level) / static_cast<double>(X.rows());
+  }
+
+  void
+  SetLevelValues(const VectorType & v)
+  {
+    auto p = T->GetParameters();
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+    {
+      p[static_cast<unsigned int>(Offset + i)] = v[i];
+    }
+    T->SetParameters(p);
+  }
+
+  VectorType
+  GetLevelValues() const
+  {
+    VectorType v(NumberOfUnknowns);
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+    {
+      v[i] = T->GetParameters()[static_cast<unsigned int>(Offset + i)];
+    }
+    return v;
+  }
+
+  /** Minimum det(I + ∇D) over template vertices and active cell centres, and the number of flipped triangles. */
+  void
+  FoldCheck(const PointArrayType & Y, double & minDet, std::int64_t & flipped) const
+  {
+    const double   s3 = std::pow(T->GetSimilarityTransform()->GetScale(), 3);
+    PointArrayType P(X.rows() + CellCentres.rows(), 3);
+    P << X, CellCentres;
+    std::vector<double> det(static_cast<size_t>(P.rows()));
+    ParallelFor(P.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
+      for (Eigen::Index i = b; i < e; ++i)
+      {
+        det[static_cast<size_t>(i)] = T->ComputeJacobianDeterminant(ToPoint(P.data() + 3 * i)) / s3;
+      }
+    });
+    minDet = *std::min_element(det.begin(), det.end());
+    flipped = 0;
+    const auto & tri = Template.GetTriangles();
+    for (Eigen::Index f = 0; f < tri.rows(); ++f)
+    {
+      const Eigen::Vector3d n =
+        (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
+      if (SimilarityNormals.row(f).squaredNorm() > 0 && n.dot(Row(SimilarityNormals, f)) <= 0)
+      {
+        ++flipped;
+      }
+    }
+  }
+
+  void
+  ComputeSimilarityNormals()
+  {
+    const auto *   sim = T->GetSimilarityTransform();
+    PointArrayType Y(X.rows(), 3);
+    for (Eigen::Index i = 0; i < X.rows(); ++i)
+    {
+      const auto y = sim->TransformPoint(ToPoint(X.data() + 3 * i));
+      Y.row(i) << y[0], y[1], y[2];
+    }
+    const auto & tri = Template.GetTriangles();
+    SimilarityNormals.resize(tri.rows(), 3);
+    for (Eigen::Index f = 0; f < tri.rows(); ++f)
+    {
+      SimilarityNormals.row(f) =
+        (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0))).transpose();
+    }
+  }
+
+  /** Residuals (and Jacobian) of the level's cost at level values v. */
+  bool
+  Evaluate(const VectorType & v, VectorType & r, SparseMatrixType * J)
+  {
+    ++Evaluations;
+    this->SetLevelValues(v);
+    PointArrayType Y;
+    this->Deform(Y);
+    double       minDet;
+    std::int64_t flipped;
+    this->FoldCheck(Y, minDet, flipped);
+    if (minDet < F.GetMinimumJacobianDeterminant() || flipped > 0)
+    {
+      return false;
+    }
+    const Eigen::Index N = X.rows(), M = F.GetSymmetric() ? S.rows() : 0;
+    const auto         K = static_cast<Eigen::Index>(LandmarkX.size());
+    const auto         E = static_cast<Eigen::Index>(Edges.size());
+    const Eigen::Index rows = N + M + 3 * K + 3 * E;
+    r.setZero(rows);
+    const auto & Mat = T->GetSimilarityTransform()->GetMatrix();
+    Eigen::Matrix3d Ms;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        Ms(a, b) = Mat(a, b);
+
+    constexpr int ForwardCapacity = 24, SymmetricCapacity = 72;
+    // Buffers kept between evaluations: zero-filling 25 MB of triplets each time cost ~10 % in page faults.
+    auto & forward = ForwardTriplets;
+    auto & symmetric = SymmetricTriplets;
+    auto & forwardCount = ForwardCount;
+    auto & symmetricCount = SymmetricCount;
+    if (J)
+    {
+      forward.resize(static_cast<size_t>(N * ForwardCapacity));
+      forwardCount.assign(static_cast<size_t>(N), 0);
+      symmetric.resize(static_cast<size_t>(M * SymmetricCapacity));
+      symmetricCount.assign(static_cast<size_t>(M), 0);
+    }
+
+    // Template → subject, point-to-plane (exact distance gradient off the faces).
+    {
+      const double            wf = std::sqrt(1.0 / static_cast<double>(std::max<Eigen::Index>(1, N)));
+      auto & res = LastForward;
+      SubjectLocator->FindClosestPoints(Y, res, TauForward);
+      const auto & stri = Subject.GetTriangles();
+      (void)stri;
+      ParallelFor(N, Threads, [&](Eigen::Index b, Eigen::Index e) {
+        TransformType::NodeWeights nw;
+        for (Eigen::Index i = b; i < e; ++i)
+        {
+          if (!ForwardMask[static_cast<size_t>(i)])
+          {
+            continue;
+          }
+          const ResultType & q = res[static_cast<size_t>(i)];
+          if (!q.Found() || (F.GetRejectSubjectBoundary() && q.OnBoundary))
+          {
+            r[i] = wf * TauForward; // truncated
+            continue;
+          }
+          const Eigen::Vector3d y = Row(Y, i), c(q.Point[0], q.Point[1], q.Point[2]);
+          Eigen::Vector3d       n;
+          const bool            interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
+          if (!interior && (y - c).norm() > 1e-9)
+          {
+            n = (y - c).normalized();
+          }
+          else
+          {
+            n = Row(SubjectNormals, q.Triangle);
+          }
+          r[i] = wf * n.dot(y - c);
+          if (J)
+          {
+            const Eigen::Vector3d g = wf * (Ms.transpose() * n);
+            T->ComputeNodeWeights(ToPoint(X.data() + 3 * i), nw, Level, Level);
+            Triplet * out = forward.data() + i * ForwardCapacity;
+            int       cnt = 0;
+            for (unsigned int k = 0; k < nw.Count; ++k)
+            {
+              const auto col = nw.Parameter[k] - Offset;
+              for (int a = 0; a < 3; ++a)
+              {
+                out[cnt++] = Triplet(static_cast<int>(i), static_cast<int>(col + a), nw.Weight[k] * g[a]);
+              }
+            }
+            forwardCount[static_cast<size_t>(i)] = cnt;
+          }
+        }
+      });
+    }
+
+    // Subject → deformed template: the residual spreads over the closest triangle's 3 vertices.
+    if (M > 0)
+    {
+      const double            ws = std::sqrt(F.GetSymmetricWeight() / static_cast<double>(M));
+      auto   locator = this->TemplateLocator(Y);
+      auto & res = LastSymmetric;
+      locator->FindClosestPoints(S, res, TauSymmetric);
+      const auto & tri = Template.GetTriangles();
+      ParallelFor(M, Threads, [&](Eigen::Index b, Eigen::Index e) {
+        TransformType::NodeWeights nw;
+        for (Eigen::Index j = b; j < e; ++j)
+        {
+          if (!SymmetricMask[static_cast<size_t>(j)])
+          {
+            continue;
+          }
+          const ResultType & q = res[static_cast<size_t>(j)];
+          const Eigen::Index row = N + j;
+          if (!q.Found() || q.OnBoundary)
+          {
+            r[row] = ws * TauSymmetric;
+            continue;
+          }
+          const Eigen::Vector3d s = Row(S, j), c(q.Point[0], q.Point[1], q.Point[2]);
+          Eigen::Vector3d       n;
+          const bool            interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
+          if (!interior && (c - s).norm() > 1e-9)
+          {
+            n = (c - s).normalized();
+          }
+          else
+          {
+            const auto f = q.Triangle;
+            n = (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
+            const double len = n.norm();
+            n = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+          }
+          r[row] = ws * n.dot(c - s);
+          if (J)
+          {
+            const Eigen::Vector3d g = ws * (Ms.transpose() * n);
+            // Merge the node weights of the three vertices (usually the same cube: 8 distinct nodes).
+            std::array<std::int64_t, 24> col;
+            std::array<double, 24>       wt;
+            int                          distinct = 0;
+            for (int k = 0; k < 3; ++k)
+            {
+              if (q.Barycentric[k] == 0.0)
+              {
+                continue;
+              }
+              T->ComputeNodeWeights(ToPoint(X.data() + 3 * tri(q.Triangle, k)), nw, Level, Level);
+              for (unsigned int m = 0; m < nw.Count; ++m)
+              {
+                const auto c0 = nw.Parameter[m] - Offset;
+                int        slot = 0;
+                while (slot < distinct && col[slot] != c0)
+                {
+                  ++slot;
+                }
+                if (slot == distinct)
+                {
+                  col[distinct] = c0;
+                  wt[distinct] = 0;
+                  ++distinct;
+                }
+                wt[slot] += q.Barycentric[k] * nw.Weight[m];
+              }
+            }
+            Triplet * out = symmetric.data() + j * SymmetricCapacity;
+            int       cnt = 0;
+            for (int m = 0; m < distinct; ++m)
+            {
+              for (int a = 0; a < 3; ++a)
+              {
+                out[cnt++] = Triplet(static_cast<int>(row), static_cast<int>(col[m] + a), wt[m] * g[a]);
+              }
+            }
+            symmetricCount[static_cast<size_t>(j)] = cnt;
+          }
+        }
+      });
+    }
+
+    auto & triplets = AllTriplets;
+    triplets.clear();
+    if (J)
+    {
+      size_t total = 0;
+      for (int c : forwardCount)
+        total += static_cast<size_t>(c);
+      for (int c : symmetricCount)
+        total += static_cast<size_t>(c);
+      triplets.reserve(total + static_cast<size_t>(24 * 3 * K + 6 * E));
+      for (Eigen::Index i = 0; i < N; ++i)
+        triplets.insert(triplets.end(), forward.begin() + i * ForwardCapacity,
+                        forward.begin() + i * ForwardCapacity + forwardCount[static_cast<size_t>(i)]);
+      for (Eigen::Index j = 0; j < M; ++j)
+        triplets.insert(triplets.end(), symmetric.begin() + j * SymmetricCapacity,
+                        symmetric.begin() + j * SymmetricCapacity + symmetricCount[static_cast<size_t>(j)]);
+    }
+
+    // Landmarks.
+    if (K > 0)
+    {
+      const double               wl = std::sqrt(LandmarkWeight / static_cast<double>(K));
+      TransformType::NodeWeights nw;
+      for (Eigen::Index k = 0; k < K; ++k)
+      {
+        const auto        y = T->TransformPoint(ToPoint(LandmarkX[static_cast<size_t>(k)].data()));
+        const Eigen::Index row = N + M + 3 * k;
+        for (int a = 0; a < 3; ++a)
+        {
+          r[row + a] = wl * (y[a] - LandmarkS[static_cast<size_t>(k)][a]);
+        }
+        if (J)
+        {
+          T->ComputeNodeWeights(ToPoint(LandmarkX[static_cast<size_t>(k)].data()), nw, Level, Level);
+          for (unsigned int m = 0; m < nw.Count; ++m)
+          {
+            for (int out = 0; out < 3; ++out)
+              for (int a = 0; a < 3; ++a)
+                triplets.emplace_back(static_cast<int>(row + out), static_cast<int>(nw.Parameter[m] - Offset + a),
+                                      wl * nw.Weight[m] * Ms(out, a));
+          }
+        }
+      }
+    }
+
+    // Membrane regulariser on the level's nodes (inactive neighbours are fixed at zero).
+    {
+      const double wr = std::sqrt(RegularizationWeight);
+      for (Eigen::Index e = 0; e < E; ++e)
+      {
+        const auto [a, b] = Edges[static_cast<size_t>(e)];
+        const Eigen::Index row = N + M + 3 * K + 3 * e;
+        for (int c = 0; c < 3; ++c)
+        {
+          r[row + c] = wr * (v[3 * a + c] - (b >= 0 ? v[3 * b + c] : 0.0));
+          if (J)
+          {
+            triplets.emplace_back(static_cast<int>(row + c), static_cast<int>(3 * a + c), wr);
+            if (b >= 0)
+            {
+              triplets.emplace_back(static_cast<int>(row + c), static_cast<int>(3 * b + c), -wr);
+            }
+          }
+        }
+      }
+    }
+    if (J)
+    {
+      J->resize(rows, NumberOfUnknowns);
+      J->setFromTriplets(triplets.begin(), triplets.end());
+    }
+    return true;
+  }
+};
+
+MeshToMeshRegistrationFilter::MeshToMeshRegistrationFilter()
+{
+  this->SetNumberOfRequiredInputs(2);
+  m_Transform = TransformType::New();
+}
+
+void
+MeshToMeshRegistrationFilter::SetFixedMesh(const TriangleMesh * mesh)
+{
+  this->ProcessObject::SetNthInput(1, const_cast<TriangleMesh *>(mesh));
+}
+
+const TriangleMesh *
+MeshToMeshRegistrationFilter::GetFixedMesh() const
+{
+  return dynamic_cast<const TriangleMesh *>(this->ProcessObject::GetInput(1));
+}
+
+void
+MeshToMeshRegistrationFilter::GenerateData()
+{
+  const auto   start = std::chrono::steady_clock::now();
+  const auto * moving = this->GetInput();
+  const auto * fixed = this->GetFixedMesh();
+  if (moving == nullptr)
+  {
+    cfThrowMacro("template mesh: not set");
+  }
+  if (fixed == nullptr)
+  {
+    cfThrowMacro("subject mesh: not set");
+  }
+  moving->Validate("template mesh");
+  fixed->Validate("subject mesh");
+  if (m_NumberOfLevels > TransformType::MaximumNumberOfLevels)
+  {
+    cfThrowMacro("registration: NumberOfLevels " << m_NumberOfLevels << " exceeds "
+                                                  << TransformType::MaximumNumberOfLevels);
+  }
+  if (!(m_SymmetricWeight >= 0) || !(m_LandmarkWeight >= 0) || !(m_RegularizationWeight >= 0) ||
+      !(m_RejectionFactor > 0) || !(m_MinimumRejectionDistance > 0))
+  {
+    cfThrowMacro("registration: weights must be non-negative and rejection thresholds positive");
+  }
+
+  // A new transform per run: a caller holding the previous one keeps it unchanged.
+  auto transform = TransformType::New();
+  Implementation impl(*this, *moving, *fixed, transform);
+
+  // Landmarks, paired by label.
+  if (!m_MovingLandmarks.empty() || !m_FixedLandmarks.empty())
+  {
+    std::map<std::string, std::array<double, 3>> subject;
+    for (const auto & l : m_FixedLandmarks)
+    {
+      if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
+      {
+        cfThrowMacro("subject landmarks: '" << l.Label << "' has a non-finite coordinate");
+      }
+      if (!subject.emplace(l.Label, l.Point).second)
+      {
+        cfThrowMacro("subject landmarks: label '" << l.Label << "' appears twice");
+      }
+    }
+    std::set<std::string> seen;
+    std::string           unmatched;
+    for (const auto & l : m_MovingLandmarks)
+    {
+      if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
+      {
+        cfThrowMacro("template landmarks: '" << l.Label << "' has a non-finite coordinate");
+      }
+      if (!seen.insert(l.Label).second)
+      {
+        cfThrowMacro("template landmarks: label '" << l.Label << "' appears twice");
+      }
+      const auto it = subject.find(l.Label);
+      if (it == subject.end())
+      {
+        unmatched += (unmatched.empty() ? "" : ", ") + l.Label;
+        continue;
+      }
+      impl.LandmarkX.emplace_back(l.Point[0], l.Point[1], l.Point[2]);
+      impl.LandmarkS.emplace_back(it->second[0], it->second[1], it->second[2]);
+    }
+    for (const auto & kv : subject)
+    {
+      if (!seen.count(kv.first))
+      {
+        unmatched += (unmatched.empty() ? "" : ", ") + kv.first;
+      }
+    }
+    if (impl.LandmarkX.empty())
+    {
+      cfThrowMacro("landmarks: no template landmark label matches a subject landmark label");
+    }
+    if (!unmatched.empty())
+    {
+      itkWarningMacro("landmarks without a partner, ignored: " << unmatched);
+    }
+  }
+
+  // Subject: locator (with its open boundary) and an evenly strided subsample for the symmetric term.
+  impl.SubjectLocator = TriangleMeshPointLocator::New();
+  impl.SubjectLocator->SetNumberOfThreads(m_NumberOfThreads);
+  impl.SubjectLocator->Build(*fixed, true);
+  {
+    const auto & sp = fixed->GetPoints();
+    const auto & st = fixed->GetTriangles();
+    impl.SubjectNormals.resize(st.rows(), 3);
+    for (Eigen::Index f = 0; f < st.rows(); ++f)
+    {
+      const Eigen::Vector3d n = (Row(sp, st(f, 1)) - Row(sp, st(f, 0))).cross(Row(sp, st(f, 2)) - Row(sp, st(f, 0)));
+      const double          len = n.norm();
+      impl.SubjectNormals.row(f) = len > 0 ? Eigen::RowVector3d(n.transpose() / len) : Eigen::RowVector3d::Zero();
+    }
+    // Only points used by a triangle: isolated points are not on the surface.
+    std::vector<char> used(static_cast<size_t>(sp.rows()), 0);
+    for (Eigen::Index f = 0; f < st.rows(); ++f)
+      for (int k = 0; k < 3; ++k)
+        used[static_cast<size_t>(st(f, k))] = 1;
+    std::vector<Eigen::Index> ids;
+    for (Eigen::Index i = 0; i < sp.rows(); ++i)
+      if (used[static_cast<size_t>(i)])
+        ids.push_back(i);
+    const size_t m = (m_MaximumNumberOfSubjectPoints == 0) ? ids.size()
+                                                           : std::min<size_t>(ids.size(), m_MaximumNumberOfSubjectPoints);
+    impl.S.resize(static_cast<Eigen::Index>(m), 3);
+    for (size_t j = 0; j < m; ++j)
+    {
+      impl.S.row(static_cast<Eigen::Index>(j)) = sp.row(ids[j * ids.size() / m]);
+    }
+  }
+
+  // Similarity start.
+  const auto b = moving->GetBounds();
+  transform->SetGridFromBounds(b, m_GridMargin, std::max(1u, m_NumberOfLevels));
+  OctreeTrilinearTransform::InputPointType centre;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    centre[a] = 0.5 * (b[2 * a] + b[2 * a + 1]);
+  }
+  transform->SetCenter(centre);
+  this->UpdateProgress(0.0f);
+  impl.Similarity();
+  impl.ComputeSimilarityNormals();
+  const bool trace = std::getenv("CF_REG_TRACE") != nullptr;
+  auto       lap = [&](const char * what) {
+    if (trace)
+      std::cerr << what << " at " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+                << " s, evaluations " << impl.Evaluations << "\n";
+  };
+  lap("similarity");
+  const float levelsTotal = static_cast<float>(m_NumberOfLevels + 1);
+  this->UpdateProgress(1.0f / levelsTotal);
+
+  // Coarse to fine.
+  for (unsigned int level = 0; level < m_NumberOfLevels; ++level)
+  {
+    if (level == 0)
+    {
+      transform->ActivateCells(0, { 0 });
+    }
+    else
+    {
+      const auto cells = impl.CellsToRefine(level);
+      if (cells.empty())
+      {
+        break; // every point is already within the refinement distance
+      }
+      transform->ActivateCells(level, cells);
+    }
+    impl.PrepareLevel(level);
+    auto optimizer = SparseLevenbergMarquardtOptimizer::New();
+    optimizer->SetMaximumNumberOfIterations(m_MaximumIterationsPerLevel);
+    optimizer->SetFunctionTolerance(1e-3);
+    optimizer->SetCostFunction(
+      [&impl](const VectorType & x, VectorType & r, SparseMatrixType * J) { return impl.Evaluate(x, r, J); });
+    optimizer->SetIterationCallback([&](const SparseLevenbergMarquardtOptimizer::IterationReport & report) {
+      this->UpdateProgress((1.0f + level + static_cast<float>(report.Iteration) / m_MaximumIterationsPerLevel) /
+                           levelsTotal);
+      impl.RefreshPairs(true);
+      return SparseLevenbergMarquardtOptimizer::CallbackAction::ProblemChanged;
+    });
+    VectorType x = impl.GetLevelValues();
+    optimizer->Optimize(x);
+    // The optimizer's last evaluation may have been a rejected trial: restore the accepted values.
+    impl.SetLevelValues(x);
+    impl.Iterations += optimizer->GetNumberOfIterations();
+    impl.RefreshPairs();
+    if (trace)
+      std::cerr << "level " << level << ": " << impl.NumberOfUnknowns << " unknowns, " << optimizer->GetNumberOfIterations() << " its, stop: " << SparseLevenbergMarquardtOptimizer::StopConditionToString(optimizer->GetStopCondition()) << ", tau " << impl.TauForward << "/" << impl.TauSymmetric << "; ";
+    lap("level");
+  }
+
+  // Outputs.
+  lap("levels");
+  PointArrayType Y;
+  impl.Deform(Y);
+  auto * output = this->GetOutput();
+  output->DeepCopy(moving);
+  output->SetPoints(Y);
+
+  RegistrationSummary summary;
+  std::vector<ResultType> res;
+  impl.SubjectLocator->FindClosestPoints(Y, res);
+  TriangleMesh::DataArrayType distance(Y.rows(), 1), valid(Y.rows(), 1);
+  std::vector<double>         forward;
+  for (Eigen::Index i = 0; i < Y.rows(); ++i)
+  {
+    distance(i, 0) = std::sqrt(res[static_cast<size_t>(i)].SquaredDistance);
+    const bool ok = impl.ForwardMask[static_cast<size_t>(i)] != 0;
+    valid(i, 0) = ok ? 1.0 : 0.0;
+    if (ok)
+    {
+      forward.push_back(distance(i, 0));
+    }
+  }
+  output->SetPointData("Distance", std::move(distance));
+  output->SetPointData("Valid", std::move(valid), true);
+  auto fill = [](const std::vector<double> & d, double & mean, double & p95, double & p99, double & mx) {
+    mean = d.empty() ? 0.0 : std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
+    p95 = Quantile(d, 0.95);
+    p99 = Quantile(d, 0.99);
+    mx = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
+  };
+  fill(forward, summary.TemplateToSubjectMean, summary.TemplateToSubjectP95, summary.TemplateToSubjectP99,
+       summary.TemplateToSubjectMax);
+  summary.ValidVertices = static_cast<std::int64_t>(forward.size());
+  {
+    auto locator = impl.TemplateLocator(Y);
+    locator->FindClosestPoints(fixed->GetPoints(), res);
+    std::vector<double> backward;
+    for (const auto & q : res)
+    {
+      if (!q.OnBoundary)
+      {
+        backward.push_back(std::sqrt(q.SquaredDistance));
+      }
+    }
+    fill(backward, summary.SubjectToTemplateMean, summary.SubjectToTemplateP95, summary.SubjectToTemplateP99,
+         summary.SubjectToTemplateMax);
+    summary.SubjectPointsUsed = static_cast<std::int64_t>(backward.size());
+  }
+  if (!impl.LandmarkX.empty())
+  {
+    double sum = 0;
+    for (size_t k = 0; k < impl.LandmarkX.size(); ++k)
+    {
+      const auto y = transform->TransformPoint(ToPoint(impl.LandmarkX[k].data()));
+      sum += (Eigen::Vector3d(y[0], y[1], y[2]) - impl.LandmarkS[k]).squaredNorm();
+    }
+    summary.LandmarkRMS = std::sqrt(sum / static_cast<double>(impl.LandmarkX.size()));
+    summary.MatchedLandmarks = static_cast<unsigned int>(impl.LandmarkX.size());
+  }
+  impl.FoldCheck(Y, summary.MinimumJacobianDeterminant, summary.FlippedTriangles);
+  summary.MinimumJacobianDeterminant *= std::pow(transform->GetSimilarityTransform()->GetScale(), 3);
+  summary.Iterations = impl.Iterations;
+  summary.Evaluations = impl.Evaluations;
+  summary.NumberOfParameters = transform->GetNumberOfParameters();
+  summary.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  m_Summary = summary;
+  m_Transform = transform;
+  this->UpdateProgress(1.0f);
+}
+
+void
+MeshToMeshRegistrationFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "MovingLandmarks: " << m_MovingLandmarks.size() << '\n';
+  os << indent << "FixedLandmarks: " << m_FixedLandmarks.size() << '\n';
+  os << indent << "NumberOfLevels: " << m_NumberOfLevels << '\n';
+  os << indent << "MaximumIterationsPerLevel: " << m_MaximumIterationsPerLevel << '\n';
+  os << indent << "SimilarityIterations: " << m_SimilarityIterations << '\n';
+  os << indent << "EstimateScale: " << m_EstimateScale << '\n';
+  os << indent << "AlignCentroids: " << m_AlignCentroids << '\n';
+  os << indent << "Symmetric: " << m_Symmetric << '\n';
+  os << indent << "SymmetricWeight: " << m_SymmetricWeight << '\n';
+  os << indent << "LandmarkWeight: " << m_LandmarkWeight << '\n';
+  os << indent << "LandmarkWeightDecay: " << m_LandmarkWeightDecay << '\n';
+  os << indent << "RegularizationWeight: " << m_RegularizationWeight << '\n';
+  os << indent << "LevelRegularizationFactor: " << m_LevelRegularizationFactor << '\n';
+  os << indent << "MaximumNumberOfSubjectPoints: " << m_MaximumNumberOfSubjectPoints << '\n';
+  os << indent << "RejectionFactor: " << m_RejectionFactor << '\n';
+  os << indent << "MinimumRejectionDistance: " << m_MinimumRejectionDistance << '\n';
+  os << indent << "RefinementDistance: " << m_RefinementDistance << '\n';
+  os << indent << "MinimumJacobianDeterminant: " << m_MinimumJacobianDeterminant << '\n';
+  os << indent << "GridMargin: " << m_GridMargin << '\n';
+  os << indent << "RejectSubjectBoundary: " << m_RejectSubjectBoundary << '\n';
+  os << indent << "MinimumOverlapFraction: " << m_MinimumOverlapFraction << '\n';
+  os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
+  os << indent << "Summary: mean " << m_Summary.TemplateToSubjectMean << " mm, max " << m_Summary.TemplateToSubjectMax
+     << " mm, " << m_Summary.Iterations << " iterations, " << m_Summary.Seconds << " s\n";
+}
+} // namespace cf

@@ -1,0 +1,719 @@
+#include "cfOctreeTrilinearTransform.h"
+
+#include "cfMacro.h"
+
+#include "itkTransformFactory.h"
+#include "vnl/vnl_det.h"
+#include "vnl/vnl_inverse.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+namespace cf
+{
+namespace
+{
+// Cell and local coordinate of x along one axis of a level: clamped to the box so that D extends
+// continuously (constant) outside it; `inside` is false where clamped (the derivative is then zero).
+inline void
+AxisCoordinate(double x, double origin, double cellSize, unsigned int cells, unsigned int & cell, double & t,
+               bool & inside)
+{
+  double u = (x - origin) / cellSize;
+  inside = true;
+  if (!(u > 0.0))
+  {
+    u = 0.0;
+    inside = false;
+  }
+  else if (u >= cells)
+  {
+    u = cells;
+    inside = false;
+  }
+  unsigned int c = static_cast<unsigned int>(u);
+  if (c >= cells)
+  {
+    c = cells - 1;
+  }
+  cell = c;
+  t = u - c;
+}
+} // namespace
+
+OctreeTrilinearTransform::OctreeTrilinearTransform()
+  : Superclass(0)
+{
+  m_Similarity = SimilarityTransformType::New();
+  m_Origin.Fill(0.0);
+  this->SetGrid(m_Origin, 1.0, 1);
+}
+
+void
+OctreeTrilinearTransform::SetGrid(const InputPointType & origin, double side, unsigned int numberOfLevels)
+{
+  if (!(side > 0.0) || !std::isfinite(side))
+  {
+    cfThrowMacro("OctreeTrilinearTransform grid: side must be positive and finite, got " << side);
+  }
+  if (numberOfLevels < 1 || numberOfLevels > MaximumNumberOfLevels)
+  {
+    cfThrowMacro("OctreeTrilinearTransform grid: number of levels must be in [1, " << MaximumNumberOfLevels
+                                                                                    << "], got " << numberOfLevels);
+  }
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    if (!std::isfinite(origin[i]))
+    {
+      cfThrowMacro("OctreeTrilinearTransform grid: origin is not finite");
+    }
+  }
+  m_Origin = origin;
+  m_Side = side;
+  m_Levels.assign(numberOfLevels, Level{});
+  for (unsigned int l = 0; l < numberOfLevels; ++l)
+  {
+    m_Levels[l].Cells = 1u << l;
+    m_Levels[l].CellSize = side / m_Levels[l].Cells;
+  }
+  this->RebuildLayout(std::vector<std::vector<double>>(numberOfLevels));
+}
+
+void
+OctreeTrilinearTransform::SetGridFromBounds(const std::array<double, 6> & bounds, double margin,
+                                            unsigned int numberOfLevels)
+{
+  double side = 0.0;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    side = std::max(side, bounds[2 * i + 1] - bounds[2 * i]);
+  }
+  side = std::max(side, 1e-6) * (1.0 + 2.0 * margin);
+  InputPointType origin;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    origin[i] = 0.5 * (bounds[2 * i] + bounds[2 * i + 1]) - 0.5 * side;
+  }
+  this->SetGrid(origin, side, numberOfLevels);
+}
+
+double
+OctreeTrilinearTransform::GetCellSize(unsigned int level) const
+{
+  return m_Levels.at(level).CellSize;
+}
+
+unsigned int
+OctreeTrilinearTransform::GetNodesPerAxis(unsigned int level) const
+{
+  return m_Levels.at(level).Cells + 1;
+}
+
+const std::vector<OctreeTrilinearTransform::LinearNodeIndex> &
+OctreeTrilinearTransform::GetActiveNodes(unsigned int level) const
+{
+  return m_Levels.at(level).ActiveNodes;
+}
+
+std::int64_t
+OctreeTrilinearTransform::GetLevelParameterOffset(unsigned int level) const
+{
+  return m_Levels.at(level).Offset;
+}
+
+OctreeTrilinearTransform::LinearNodeIndex
+OctreeTrilinearTransform::GetCellIndex(unsigned int level, const InputPointType & x) const
+{
+  const Level & L = m_Levels.at(level);
+  unsigned int  c[3];
+  double        t;
+  bool          inside;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    AxisCoordinate(x[a], m_Origin[a], L.CellSize, L.Cells, c[a], t, inside);
+  }
+  return c[0] + static_cast<LinearNodeIndex>(L.Cells) * (c[1] + static_cast<LinearNodeIndex>(L.Cells) * c[2]);
+}
+
+std::vector<std::vector<double>>
+OctreeTrilinearTransform::CollectNodeValues() const
+{
+  std::vector<std::vector<double>> values(m_Levels.size());
+  for (size_t l = 0; l < m_Levels.size(); ++l)
+  {
+    const Level & L = m_Levels[l];
+    values[l].assign(this->m_Parameters.data_block() + L.Offset,
+                     this->m_Parameters.data_block() + L.Offset + 3 * L.ActiveNodes.size());
+  }
+  return values;
+}
+
+void
+OctreeTrilinearTransform::SetActiveNodes(unsigned int level, std::vector<LinearNodeIndex> nodes)
+{
+  if (level >= m_Levels.size())
+  {
+    cfThrowMacro("OctreeTrilinearTransform: level " << level << " does not exist (" << m_Levels.size() << " levels)");
+  }
+  Level &               L = m_Levels[level];
+  const LinearNodeIndex n = L.Cells + 1;
+  const LinearNodeIndex total = n * n * n;
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  if (!nodes.empty() && (nodes.front() < 0 || nodes.back() >= total))
+  {
+    cfThrowMacro("OctreeTrilinearTransform: node index out of range at level " << level);
+  }
+  auto values = this->CollectNodeValues();
+  // Re-map the kept values of this level onto the new node list.
+  std::vector<double> newValues(3 * nodes.size(), 0.0);
+  for (size_t r = 0; r < nodes.size(); ++r)
+  {
+    const auto it = std::lower_bound(L.ActiveNodes.begin(), L.ActiveNodes.end(), nodes[r]);
+    if (it != L.ActiveNodes.end() && *it == nodes[r])
+    {
+      const size_t old = static_cast<size_t>(it - L.ActiveNodes.begin());
+      for (int a = 0; a < 3; ++a)
+      {
+        newValues[3 * r + a] = values[level][3 * old + a];
+      }
+    }
+  }
+  values[level] = std::move(newValues);
+  L.ActiveNodes = std::move(nodes);
+  this->RebuildLayout(values);
+}
+
+void
+OctreeTrilinearTransform::ActivateCells(unsigned int level, const std::vector<LinearNodeIndex> & cells)
+{
+  if (level >= m_Levels.size())
+  {
+    cfThrowMacro("OctreeTrilinearTransform: level " << level << " does not exist (" << m_Levels.size() << " levels)");
+  }
+  const Level &                L = m_Levels[level];
+  const LinearNodeIndex        c = L.Cells, n = L.Cells + 1;
+  std::vector<LinearNodeIndex> nodes = L.ActiveNodes;
+  for (const LinearNodeIndex cell : cells)
+  {
+    if (cell < 0 || cell >= c * c * c)
+    {
+      cfThrowMacro("OctreeTrilinearTransform: cell index out of range at level " << level);
+    }
+    const LinearNodeIndex i = cell % c, j = (cell / c) % c, k = cell / (c * c);
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      nodes.push_back((i + (corner & 1)) + n * ((j + ((corner >> 1) & 1)) + n * (k + ((corner >> 2) & 1))));
+    }
+  }
+  this->SetActiveNodes(level, std::move(nodes));
+}
+
+void
+OctreeTrilinearTransform::RebuildLayout(const std::vector<std::vector<double>> & keptValues)
+{
+  const ParametersType old = this->m_Parameters;
+  std::int64_t         offset = NumberOfSimilarityParameters;
+  for (auto & L : m_Levels)
+  {
+    const LinearNodeIndex n = L.Cells + 1;
+    L.Lookup.assign(static_cast<size_t>(n * n * n), -1);
+    for (size_t r = 0; r < L.ActiveNodes.size(); ++r)
+    {
+      L.Lookup[static_cast<size_t>(L.ActiveNodes[r])] = static_cast<std::int32_t>(r);
+    }
+    L.Offset = offset;
+    offset += 3 * static_cast<std::int64_t>(L.ActiveNodes.size());
+  }
+  this->m_Parameters.SetSize(static_cast<itk::SizeValueType>(offset));
+  this->m_Parameters.Fill(0.0);
+  const ParametersType sim = m_Similarity->GetParameters();
+  for (unsigned int i = 0; i < NumberOfSimilarityParameters; ++i)
+  {
+    this->m_Parameters[i] = sim[i];
+  }
+  for (size_t l = 0; l < m_Levels.size(); ++l)
+  {
+    if (keptValues[l].size() == 3 * m_Levels[l].ActiveNodes.size())
+    {
+      std::copy(keptValues[l].begin(), keptValues[l].end(), this->m_Parameters.data_block() + m_Levels[l].Offset);
+    }
+  }
+  this->UpdateFixedParameters();
+  this->Modified();
+}
+
+void
+OctreeTrilinearTransform::UpdateFixedParameters()
+{
+  size_t count = 8;
+  for (const auto & L : m_Levels)
+  {
+    count += 1 + L.ActiveNodes.size();
+  }
+  this->m_FixedParameters.SetSize(static_cast<itk::SizeValueType>(count));
+  size_t i = 0;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    this->m_FixedParameters[i++] = m_Similarity->GetCenter()[a];
+  }
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    this->m_FixedParameters[i++] = m_Origin[a];
+  }
+  this->m_FixedParameters[i++] = m_Side;
+  this->m_FixedParameters[i++] = static_cast<double>(m_Levels.size());
+  for (const auto & L : m_Levels)
+  {
+    this->m_FixedParameters[i++] = static_cast<double>(L.ActiveNodes.size());
+    for (const auto node : L.ActiveNodes)
+    {
+      this->m_FixedParameters[i++] = static_cast<double>(node);
+    }
+  }
+}
+
+void
+OctreeTrilinearTransform::SetFixedParameters(const FixedParametersType & fp)
+{
+  const size_t size = fp.Size();
+  if (size < 8)
+  {
+    cfThrowMacro("OctreeTrilinearTransform fixed parameters: " << size << " values, at least 8 expected");
+  }
+  InputPointType center, origin;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    center[a] = fp[a];
+    origin[a] = fp[3 + a];
+  }
+  const double levels = fp[7];
+  if (!(levels >= 1 && levels <= MaximumNumberOfLevels) || levels != std::floor(levels))
+  {
+    cfThrowMacro("OctreeTrilinearTransform fixed parameters: invalid number of levels " << levels);
+  }
+  m_Similarity->SetCenter(center);
+  this->SetGrid(origin, fp[6], static_cast<unsigned int>(levels));
+  size_t i = 8;
+  for (auto & L : m_Levels)
+  {
+    if (i >= size)
+    {
+      cfThrowMacro("OctreeTrilinearTransform fixed parameters: truncated node list");
+    }
+    const auto count = static_cast<size_t>(fp[i++]);
+    if (i + count > size)
+    {
+      cfThrowMacro("OctreeTrilinearTransform fixed parameters: truncated node list");
+    }
+    L.ActiveNodes.resize(count);
+    const LinearNodeIndex n = L.Cells + 1;
+    for (size_t r = 0; r < count; ++r)
+    {
+      L.ActiveNodes[r] = static_cast<LinearNodeIndex>(fp[i++]);
+      if (L.ActiveNodes[r] < 0 || L.ActiveNodes[r] >= n * n * n || (r > 0 && L.ActiveNodes[r] <= L.ActiveNodes[r - 1]))
+      {
+        cfThrowMacro("OctreeTrilinearTransform fixed parameters: node indices must be increasing and in range");
+      }
+    }
+  }
+  if (i != size)
+  {
+    cfThrowMacro("OctreeTrilinearTransform fixed parameters: " << size - i << " unexpected trailing values");
+  }
+  this->RebuildLayout(std::vector<std::vector<double>>(m_Levels.size()));
+}
+
+void
+OctreeTrilinearTransform::SetCenter(const InputPointType & center)
+{
+  m_Similarity->SetCenter(center);
+  this->UpdateFixedParameters();
+  this->Modified();
+}
+
+void
+OctreeTrilinearTransform::SetSimilarityParameters(const SimilarityTransformType::ParametersType & p)
+{
+  m_Similarity->SetParameters(p);
+  const ParametersType sim = m_Similarity->GetParameters();
+  for (unsigned int i = 0; i < NumberOfSimilarityParameters; ++i)
+  {
+    this->m_Parameters[i] = sim[i];
+  }
+  this->Modified();
+}
+
+void
+OctreeTrilinearTransform::SetParameters(const ParametersType & parameters)
+{
+  if (parameters.Size() != this->m_Parameters.Size())
+  {
+    cfThrowMacro("OctreeTrilinearTransform parameters: " << parameters.Size() << " values, "
+                                                          << this->m_Parameters.Size()
+                                                          << " expected for the current octree");
+  }
+  if (&parameters != &this->m_Parameters)
+  {
+    this->m_Parameters = parameters;
+  }
+  SimilarityTransformType::ParametersType sim(NumberOfSimilarityParameters);
+  for (unsigned int i = 0; i < NumberOfSimilarityParameters; ++i)
+  {
+    sim[i] = parameters[i];
+  }
+  m_Similarity->SetParameters(sim);
+  this->Modified();
+}
+
+void
+OctreeTrilinearTransform::SetIdentity()
+{
+  m_Similarity->SetIdentity();
+  const ParametersType sim = m_Similarity->GetParameters();
+  this->m_Parameters.Fill(0.0);
+  for (unsigned int i = 0; i < NumberOfSimilarityParameters; ++i)
+  {
+    this->m_Parameters[i] = sim[i];
+  }
+  this->Modified();
+}
+
+void
+OctreeTrilinearTransform::EvaluateDeformation(const double x[3], double d[3], double * gradient) const
+{
+  d[0] = d[1] = d[2] = 0.0;
+  if (gradient)
+  {
+    std::fill(gradient, gradient + 9, 0.0);
+  }
+  const double * values = this->m_Parameters.data_block();
+  for (const auto & L : m_Levels)
+  {
+    if (L.ActiveNodes.empty())
+    {
+      continue;
+    }
+    unsigned int c[3];
+    double       t[3];
+    bool         inside[3];
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      AxisCoordinate(x[a], m_Origin[a], L.CellSize, L.Cells, c[a], t[a], inside[a]);
+    }
+    const LinearNodeIndex n = L.Cells + 1;
+    const LinearNodeIndex base = c[0] + n * (c[1] + n * static_cast<LinearNodeIndex>(c[2]));
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const int             bx = corner & 1, by = (corner >> 1) & 1, bz = (corner >> 2) & 1;
+      const LinearNodeIndex node = base + bx + n * (by + n * bz);
+      const std::int32_t    rank = L.Lookup[static_cast<size_t>(node)];
+      if (rank < 0)
+      {
+        continue;
+      }
+      const double   wx = bx ? t[0] : 1.0 - t[0], wy = by ? t[1] : 1.0 - t[1], wz = bz ? t[2] : 1.0 - t[2];
+      const double   w = wx * wy * wz;
+      const double * v = values + L.Offset + 3 * static_cast<std::int64_t>(rank);
+      d[0] += w * v[0];
+      d[1] += w * v[1];
+      d[2] += w * v[2];
+      if (gradient)
+      {
+        const double inv = 1.0 / L.CellSize;
+        const double g[3] = { inside[0] ? (bx ? 1.0 : -1.0) * wy * wz * inv : 0.0,
+                              inside[1] ? (by ? 1.0 : -1.0) * wx * wz * inv : 0.0,
+                              inside[2] ? (bz ? 1.0 : -1.0) * wx * wy * inv : 0.0 };
+        for (int r = 0; r < 3; ++r)
+        {
+          for (int col = 0; col < 3; ++col)
+          {
+            gradient[3 * r + col] += v[r] * g[col];
+          }
+        }
+      }
+    }
+  }
+}
+
+void
+OctreeTrilinearTransform::ComputeNodeWeights(const InputPointType & x, NodeWeights & weights, unsigned int firstLevel,
+                                             unsigned int lastLevel) const
+{
+  weights.Count = 0;
+  const unsigned int last = std::min<unsigned int>(lastLevel, static_cast<unsigned int>(m_Levels.size()) - 1);
+  for (unsigned int l = firstLevel; l <= last; ++l)
+  {
+    const Level & L = m_Levels[l];
+    if (L.ActiveNodes.empty())
+    {
+      continue;
+    }
+    unsigned int c[3];
+    double       t[3];
+    bool         inside;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      AxisCoordinate(x[a], m_Origin[a], L.CellSize, L.Cells, c[a], t[a], inside);
+    }
+    const LinearNodeIndex n = L.Cells + 1;
+    const LinearNodeIndex base = c[0] + n * (c[1] + n * static_cast<LinearNodeIndex>(c[2]));
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const int             bx = corner & 1, by = (corner >> 1) & 1, bz = (corner >> 2) & 1;
+      const std::int32_t    rank = L.Lookup[static_cast<size_t>(base + bx + n * (by + n * bz))];
+      const double          w = (bx ? t[0] : 1.0 - t[0]) * (by ? t[1] : 1.0 - t[1]) * (bz ? t[2] : 1.0 - t[2]);
+      if (rank < 0 || w == 0.0)
+      {
+        continue;
+      }
+      weights.Parameter[weights.Count] = L.Offset + 3 * static_cast<std::int64_t>(rank);
+      weights.Weight[weights.Count] = w;
+      ++weights.Count;
+    }
+  }
+}
+
+itk::Vector<double, 3>
+OctreeTrilinearTransform::ComputeDeformation(const InputPointType & x) const
+{
+  itk::Vector<double, 3> d;
+  this->EvaluateDeformation(x.GetDataPointer(), d.GetDataPointer(), nullptr);
+  return d;
+}
+
+OctreeTrilinearTransform::OutputPointType
+OctreeTrilinearTransform::TransformPoint(const InputPointType & x) const
+{
+  double d[3];
+  this->EvaluateDeformation(x.GetDataPointer(), d, nullptr);
+  InputPointType p;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    p[a] = x[a] + d[a];
+  }
+  return m_Similarity->TransformPoint(p);
+}
+
+void
+OctreeTrilinearTransform::ComputeJacobianWithRespectToPosition(const InputPointType & x,
+                                                               JacobianPositionType & jacobian) const
+{
+  double d[3], g[9];
+  this->EvaluateDeformation(x.GetDataPointer(), d, g);
+  const auto & M = m_Similarity->GetMatrix();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      double s = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        s += M(r, k) * ((k == c ? 1.0 : 0.0) + g[3 * k + c]);
+      }
+      jacobian(r, c) = s;
+    }
+  }
+}
+
+double
+OctreeTrilinearTransform::ComputeJacobianDeterminant(const InputPointType & x) const
+{
+  JacobianPositionType j;
+  this->ComputeJacobianWithRespectToPosition(x, j);
+  return vnl_det(j);
+}
+
+OctreeTrilinearTransform::OutputVectorType
+OctreeTrilinearTransform::TransformVector(const InputVectorType & v, const InputPointType & x) const
+{
+  JacobianPositionType j;
+  this->ComputeJacobianWithRespectToPosition(x, j);
+  OutputVectorType out;
+  for (int r = 0; r < 3; ++r)
+  {
+    out[r] = j(r, 0) * v[0] + j(r, 1) * v[1] + j(r, 2) * v[2];
+  }
+  return out;
+}
+
+OctreeTrilinearTransform::OutputVnlVectorType
+OctreeTrilinearTransform::TransformVector(const InputVnlVectorType & v, const InputPointType & x) const
+{
+  JacobianPositionType j;
+  this->ComputeJacobianWithRespectToPosition(x, j);
+  return j * v;
+}
+
+OctreeTrilinearTransform::OutputCovariantVectorType
+OctreeTrilinearTransform::TransformCovariantVector(const InputCovariantVectorType & v, const InputPointType & x) const
+{
+  // Normals transform with the inverse transpose of the spatial Jacobian.
+  JacobianPositionType j;
+  this->ComputeJacobianWithRespectToPosition(x, j);
+  const vnl_matrix_fixed<double, 3, 3> invT = vnl_inverse(j).transpose();
+  OutputCovariantVectorType            out;
+  for (int r = 0; r < 3; ++r)
+  {
+    out[r] = invT(r, 0) * v[0] + invT(r, 1) * v[1] + invT(r, 2) * v[2];
+  }
+  return out;
+}
+
+void
+OctreeTrilinearTransform::ComputeJacobianWithRespectToParameters(const InputPointType & x,
+                                                                 JacobianType &         jacobian) const
+{
+  jacobian.SetSize(3, this->GetNumberOfParameters());
+  jacobian.Fill(0.0);
+  double d[3];
+  this->EvaluateDeformation(x.GetDataPointer(), d, nullptr);
+  InputPointType p;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    p[a] = x[a] + d[a];
+  }
+  JacobianType js;
+  m_Similarity->ComputeJacobianWithRespectToParameters(p, js);
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    for (unsigned int c = 0; c < NumberOfSimilarityParameters; ++c)
+    {
+      jacobian(r, c) = js(r, c);
+    }
+  }
+  NodeWeights w;
+  this->ComputeNodeWeights(x, w);
+  const auto & M = m_Similarity->GetMatrix();
+  for (unsigned int i = 0; i < w.Count; ++i)
+  {
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      for (unsigned int r = 0; r < 3; ++r)
+      {
+        jacobian(r, static_cast<unsigned int>(w.Parameter[i]) + a) = w.Weight[i] * M(r, a);
+      }
+    }
+  }
+}
+
+OctreeTrilinearTransform::InputPointType
+OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, double tolerance,
+                                                unsigned int maximumIterations) const
+{
+  // S is invertible in closed form; only x + D(x) = z needs Newton.
+  const auto &               M = m_Similarity->GetMatrix();
+  const vnl_matrix<double>   Minv = vnl_inverse(M.GetVnlMatrix().as_matrix());
+  const auto                 c = m_Similarity->GetCenter();
+  const auto                 t = m_Similarity->GetTranslation();
+  double                     z[3];
+  for (int r = 0; r < 3; ++r)
+  {
+    z[r] = 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      z[r] += Minv(r, k) * (y[k] - c[k] - t[k]);
+    }
+    z[r] += c[r];
+  }
+  double x[3], d[3], g[9];
+  this->EvaluateDeformation(z, d, nullptr);
+  for (int a = 0; a < 3; ++a)
+  {
+    x[a] = z[a] - d[a];
+  }
+  for (unsigned int it = 0; it < maximumIterations; ++it)
+  {
+    this->EvaluateDeformation(x, d, g);
+    const double f[3] = { x[0] + d[0] - z[0], x[1] + d[1] - z[1], x[2] + d[2] - z[2] };
+    if (std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) < tolerance)
+    {
+      InputPointType out;
+      out[0] = x[0];
+      out[1] = x[1];
+      out[2] = x[2];
+      return out;
+    }
+    vnl_matrix_fixed<double, 3, 3> J;
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int col = 0; col < 3; ++col)
+      {
+        J(r, col) = (r == col ? 1.0 : 0.0) + g[3 * r + col];
+      }
+    }
+    const double det = vnl_det(J);
+    if (!(det > 0.0))
+    {
+      break;
+    }
+    const vnl_matrix_fixed<double, 3, 3> Ji = vnl_inverse(J);
+    for (int r = 0; r < 3; ++r)
+    {
+      x[r] -= Ji(r, 0) * f[0] + Ji(r, 1) * f[1] + Ji(r, 2) * f[2];
+    }
+  }
+  cfThrowMacro("OctreeTrilinearTransform inverse: Newton iteration did not converge at (" << y[0] << ", " << y[1]
+                                                                                           << ", " << y[2] << ")");
+}
+
+OctreeTrilinearTransform::DisplacementFieldTransformType::Pointer
+OctreeTrilinearTransform::ComputeDisplacementFieldTransform(const InputPointType &        origin,
+                                                            const itk::Vector<double, 3> & spacing,
+                                                            const itk::Size<3> &           size) const
+{
+  auto field = DisplacementFieldType::New();
+  field->SetRegions(DisplacementFieldType::RegionType(size));
+  field->SetOrigin(origin);
+  field->SetSpacing(spacing);
+  field->Allocate();
+  const itk::SizeValueType nx = size[0], ny = size[1], nz = size[2];
+  auto *                   buffer = field->GetBufferPointer();
+  for (itk::SizeValueType k = 0; k < nz; ++k)
+  {
+    for (itk::SizeValueType j = 0; j < ny; ++j)
+    {
+      for (itk::SizeValueType i = 0; i < nx; ++i)
+      {
+        InputPointType x;
+        x[0] = origin[0] + spacing[0] * i;
+        x[1] = origin[1] + spacing[1] * j;
+        x[2] = origin[2] + spacing[2] * k;
+        const auto y = this->TransformPoint(x);
+        auto &     v = buffer[i + nx * (j + ny * k)];
+        for (unsigned int a = 0; a < 3; ++a)
+        {
+          v[a] = y[a] - x[a];
+        }
+      }
+    }
+  }
+  auto transform = DisplacementFieldTransformType::New();
+  transform->SetDisplacementField(field);
+  return transform;
+}
+
+void
+OctreeTrilinearTransform::RegisterWithTransformFactory()
+{
+  static std::once_flag once;
+  std::call_once(once, [] { itk::TransformFactory<OctreeTrilinearTransform>::RegisterTransform(); });
+}
+
+void
+OctreeTrilinearTransform::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "GridOrigin: " << m_Origin << '\n';
+  os << indent << "GridSide: " << m_Side << '\n';
+  os << indent << "NumberOfLevels: " << m_Levels.size() << '\n';
+  for (size_t l = 0; l < m_Levels.size(); ++l)
+  {
+    os << indent << "Level " << l << ": " << m_Levels[l].Cells << " cells per axis of " << m_Levels[l].CellSize
+       << " mm, " << m_Levels[l].ActiveNodes.size() << " active nodes\n";
+  }
+  os << indent << "Similarity:\n";
+  m_Similarity->Print(os, indent.GetNextIndent());
+}
+} // namespace cf

@@ -1,0 +1,481 @@
+#include "cfTriangleMeshPointLocator.h"
+
+#include "cfMacro.h"
+
+#include "itkMultiThreaderBase.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace cf
+{
+namespace
+{
+constexpr std::int32_t LeafSize = 4;
+
+// Float bounds rounded outward so that box distances never exceed the true distance.
+inline float
+FloatDown(double v)
+{
+  float f = static_cast<float>(v);
+  return (static_cast<double>(f) > v) ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+inline float
+FloatUp(double v)
+{
+  float f = static_cast<float>(v);
+  return (static_cast<double>(f) < v) ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
+/** Closest point on triangle (a, b, c) to p with barycentric weights (Ericson, Real-Time Collision
+ * Detection, 5.1.5): the Voronoi-region tests give exact zeros on edges and vertices. */
+inline void
+ClosestPointOnTriangle(const double * p, const double * t, double * q, double * bary)
+{
+  const double * a = t;
+  const double * b = t + 3;
+  const double * c = t + 6;
+  double         ab[3], ac[3], ap[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    ab[i] = b[i] - a[i];
+    ac[i] = c[i] - a[i];
+    ap[i] = p[i] - a[i];
+  }
+  auto         dot = [](const double * u, const double * v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0)
+  {
+    bary[0] = 1;
+    bary[1] = bary[2] = 0;
+  }
+  else
+  {
+    double bp[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      bp[i] = p[i] - b[i];
+    }
+    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    if (d3 >= 0.0 && d4 <= d3)
+    {
+      bary[1] = 1;
+      bary[0] = bary[2] = 0;
+    }
+    else
+    {
+      const double vc = d1 * d4 - d3 * d2;
+      if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
+      {
+        const double v = d1 / (d1 - d3);
+        bary[0] = 1 - v;
+        bary[1] = v;
+        bary[2] = 0;
+      }
+      else
+      {
+        double cp[3];
+        for (int i = 0; i < 3; ++i)
+        {
+          cp[i] = p[i] - c[i];
+        }
+        const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+        if (d6 >= 0.0 && d5 <= d6)
+        {
+          bary[2] = 1;
+          bary[0] = bary[1] = 0;
+        }
+        else
+        {
+          const double vb = d5 * d2 - d1 * d6;
+          if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
+          {
+            const double w = d2 / (d2 - d6);
+            bary[0] = 1 - w;
+            bary[1] = 0;
+            bary[2] = w;
+          }
+          else
+          {
+            const double va = d3 * d6 - d5 * d4;
+            if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+            {
+              const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+              bary[0] = 0;
+              bary[1] = 1 - w;
+              bary[2] = w;
+            }
+            else
+            {
+              const double denom = va + vb + vc;
+              if (!(denom > 0.0))
+              {
+                // Degenerate (zero-area) triangle: fall back to its vertex a.
+                bary[0] = 1;
+                bary[1] = bary[2] = 0;
+              }
+              else
+              {
+                const double v = vb / denom, w = vc / denom;
+                bary[0] = 1 - v - w;
+                bary[1] = v;
+                bary[2] = w;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    q[i] = bary[0] * a[i] + bary[1] * b[i] + bary[2] * c[i];
+  }
+}
+
+inline double
+BoxDistance2(const float * mn, const float * mx, const double * p)
+{
+  double d2 = 0.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    const double lo = mn[i] - p[i], hi = p[i] - mx[i];
+    const double d = lo > 0 ? lo : (hi > 0 ? hi : 0.0);
+    d2 += d * d;
+  }
+  return d2;
+}
+} // namespace
+
+void
+TriangleMeshPointLocator::Build(const TriangleMesh & mesh, bool detectBoundary)
+{
+  this->Build(mesh.GetPoints(), mesh.GetTriangles(), detectBoundary);
+}
+
+void
+TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArrayType & triangles,
+                                bool detectBoundary)
+{
+  const auto nt = static_cast<std::int32_t>(triangles.rows());
+  if (nt == 0)
+  {
+    cfThrowMacro("closest-point locator: the mesh has no triangle");
+  }
+  if (triangles.minCoeff() < 0 || triangles.maxCoeff() >= points.rows())
+  {
+    cfThrowMacro("closest-point locator: a triangle refers to a point outside [0, " << points.rows() << ")");
+  }
+  m_Order.resize(static_cast<size_t>(nt));
+  std::iota(m_Order.begin(), m_Order.end(), IndexType{ 0 });
+  std::vector<float> centroids(3 * static_cast<size_t>(nt));
+  for (std::int32_t f = 0; f < nt; ++f)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      centroids[3 * f + a] =
+        static_cast<float>((points(triangles(f, 0), a) + points(triangles(f, 1), a) + points(triangles(f, 2), a)) / 3.0);
+    }
+  }
+  m_Nodes.clear();
+  m_Nodes.reserve(2 * static_cast<size_t>(nt) / LeafSize + 2);
+  // BuildNode needs the per-triangle coordinates in the original order while it permutes m_Order.
+  m_Points.resize(9 * static_cast<size_t>(nt));
+  for (std::int32_t f = 0; f < nt; ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        m_Points[9 * f + 3 * k + a] = points(triangles(f, k), a);
+      }
+    }
+  }
+  this->BuildNode(0, nt, centroids, 0);
+
+  // Re-lay triangle coordinates and indices in tree order for cache-friendly leaves.
+  std::vector<double> ordered(m_Points.size());
+  m_Triangles.resize(3 * static_cast<size_t>(nt));
+  for (std::int32_t r = 0; r < nt; ++r)
+  {
+    const auto f = m_Order[r];
+    std::copy(m_Points.begin() + 9 * f, m_Points.begin() + 9 * f + 9, ordered.begin() + 9 * r);
+    for (int k = 0; k < 3; ++k)
+    {
+      m_Triangles[3 * r + k] = triangles(f, k);
+    }
+  }
+  m_Points.swap(ordered);
+  m_Slot.resize(static_cast<size_t>(nt));
+  for (std::int32_t r = 0; r < nt; ++r)
+  {
+    m_Slot[static_cast<size_t>(m_Order[r])] = r;
+  }
+
+  m_Boundary.assign(static_cast<size_t>(nt), 0);
+  if (detectBoundary)
+  {
+    struct Edge
+    {
+      IndexType    a, b;
+      std::int32_t slot; // 3 * tree-order triangle + edge number
+      bool
+      operator<(const Edge & o) const
+      {
+        return a != o.a ? a < o.a : (b != o.b ? b < o.b : slot < o.slot);
+      }
+    };
+    std::vector<Edge> edges;
+    edges.reserve(3 * static_cast<size_t>(nt));
+    for (std::int32_t r = 0; r < nt; ++r)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        const IndexType u = m_Triangles[3 * r + k], v = m_Triangles[3 * r + (k + 1) % 3];
+        edges.push_back({ std::min(u, v), std::max(u, v), 3 * r + k });
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    std::vector<std::uint8_t> boundaryVertex(static_cast<size_t>(points.rows()), 0);
+    for (size_t i = 0; i < edges.size();)
+    {
+      size_t j = i;
+      while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b)
+      {
+        ++j;
+      }
+      if (j - i == 1)
+      {
+        m_Boundary[edges[i].slot / 3] |= static_cast<std::uint8_t>(1u << (edges[i].slot % 3));
+        boundaryVertex[static_cast<size_t>(edges[i].a)] = 1;
+        boundaryVertex[static_cast<size_t>(edges[i].b)] = 1;
+      }
+      i = j;
+    }
+    for (std::int32_t r = 0; r < nt; ++r)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        if (boundaryVertex[static_cast<size_t>(m_Triangles[3 * r + k])])
+        {
+          m_Boundary[r] |= static_cast<std::uint8_t>(1u << (3 + k));
+        }
+      }
+    }
+  }
+  this->Modified();
+}
+
+std::int32_t
+TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth)
+{
+  const auto index = static_cast<std::int32_t>(m_Nodes.size());
+  m_Nodes.push_back(Node{});
+  double mn[3] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity() };
+  double mx[3] = { -mn[0], -mn[1], -mn[2] };
+  float  cmn[3] = { std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                   std::numeric_limits<float>::infinity() };
+  float  cmx[3] = { -cmn[0], -cmn[1], -cmn[2] };
+  for (std::int32_t r = begin; r < end; ++r)
+  {
+    const auto f = m_Order[r];
+    for (int k = 0; k < 3; ++k)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        const double v = m_Points[9 * f + 3 * k + a];
+        mn[a] = std::min(mn[a], v);
+        mx[a] = std::max(mx[a], v);
+      }
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      cmn[a] = std::min(cmn[a], centroids[3 * f + a]);
+      cmx[a] = std::max(cmx[a], centroids[3 * f + a]);
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    m_Nodes[index].Min[a] = FloatDown(mn[a]);
+    m_Nodes[index].Max[a] = FloatUp(mx[a]);
+  }
+  const std::int32_t count = end - begin;
+  int                axis = 0;
+  for (int a = 1; a < 3; ++a)
+  {
+    if (cmx[a] - cmn[a] > cmx[axis] - cmn[axis])
+    {
+      axis = a;
+    }
+  }
+  if (count <= LeafSize || depth > 60 || !(cmx[axis] > cmn[axis]))
+  {
+    m_Nodes[index].Start = begin;
+    m_Nodes[index].Count = count;
+    return index;
+  }
+  const std::int32_t mid = begin + count / 2;
+  std::nth_element(m_Order.begin() + begin, m_Order.begin() + mid, m_Order.begin() + end,
+                   [&centroids, axis](IndexType u, IndexType v) {
+                     const float cu = centroids[3 * u + axis], cv = centroids[3 * v + axis];
+                     return cu != cv ? cu < cv : u < v; // ties by id: a deterministic tree
+                   });
+  this->BuildNode(begin, mid, centroids, depth + 1);
+  const std::int32_t right = this->BuildNode(mid, end, centroids, depth + 1);
+  m_Nodes[index].Start = right;
+  m_Nodes[index].Count = 0;
+  return index;
+}
+
+void
+TriangleMeshPointLocator::FindClosestPoint(const double x[3], Result & result, double maximumDistance) const
+{
+  result = Result{};
+  if (m_Nodes.empty())
+  {
+    return;
+  }
+  double best = std::isfinite(maximumDistance) ? maximumDistance * maximumDistance
+                                               : std::numeric_limits<double>::infinity();
+  std::int32_t bestSlot = -1;
+  double       bestPoint[3] = { 0, 0, 0 }, bestBary[3] = { 0, 0, 0 };
+
+  struct Entry
+  {
+    std::int32_t node;
+    double       d2;
+  };
+  Entry stack[128];
+  int   top = 0;
+  stack[top++] = { 0, BoxDistance2(m_Nodes[0].Min, m_Nodes[0].Max, x) };
+  while (top > 0)
+  {
+    const Entry e = stack[--top];
+    if (e.d2 >= best)
+    {
+      continue;
+    }
+    const Node & node = m_Nodes[e.node];
+    if (node.Count > 0)
+    {
+      for (std::int32_t r = node.Start; r < node.Start + node.Count; ++r)
+      {
+        double q[3], b[3];
+        ClosestPointOnTriangle(x, m_Points.data() + 9 * r, q, b);
+        const double d2 = (q[0] - x[0]) * (q[0] - x[0]) + (q[1] - x[1]) * (q[1] - x[1]) + (q[2] - x[2]) * (q[2] - x[2]);
+        if (d2 < best)
+        {
+          best = d2;
+          bestSlot = r;
+          std::copy(q, q + 3, bestPoint);
+          std::copy(b, b + 3, bestBary);
+        }
+      }
+      continue;
+    }
+    const std::int32_t left = e.node + 1, right = node.Start;
+    const double       dl = BoxDistance2(m_Nodes[left].Min, m_Nodes[left].Max, x);
+    const double       dr = BoxDistance2(m_Nodes[right].Min, m_Nodes[right].Max, x);
+    // Push the farther child first so that the nearer one is explored first and tightens `best`.
+    if (dl <= dr)
+    {
+      if (dr < best)
+        stack[top++] = { right, dr };
+      if (dl < best)
+        stack[top++] = { left, dl };
+    }
+    else
+    {
+      if (dl < best)
+        stack[top++] = { left, dl };
+      if (dr < best)
+        stack[top++] = { right, dr };
+    }
+  }
+  if (bestSlot < 0)
+  {
+    return;
+  }
+  result.SquaredDistance = best;
+  std::copy(bestPoint, bestPoint + 3, result.Point);
+  std::copy(bestBary, bestBary + 3, result.Barycentric);
+  result.Triangle = m_Order[bestSlot];
+  const std::uint8_t flags = m_Boundary[bestSlot];
+  if (flags)
+  {
+    int zeros = 0, zeroAt = -1, oneAt = -1;
+    for (int k = 0; k < 3; ++k)
+    {
+      if (bestBary[k] == 0.0)
+      {
+        ++zeros;
+        zeroAt = k;
+      }
+      else
+      {
+        oneAt = k;
+      }
+    }
+    if (zeros == 2)
+    {
+      result.OnBoundary = (flags >> (3 + oneAt)) & 1u;
+    }
+    else if (zeros == 1)
+    {
+      result.OnBoundary = (flags >> ((zeroAt + 1) % 3)) & 1u; // the edge opposite vertex zeroAt
+    }
+  }
+}
+
+void
+TriangleMeshPointLocator::FindClosestPoints(const PointArrayType & queries, std::vector<Result> & results,
+                                            double maximumDistance) const
+{
+  results.resize(static_cast<size_t>(queries.rows()));
+  auto threader = itk::MultiThreaderBase::New();
+  if (m_NumberOfThreads > 0)
+  {
+    threader->SetMaximumNumberOfThreads(m_NumberOfThreads);
+    threader->SetNumberOfWorkUnits(m_NumberOfThreads);
+  }
+  const Eigen::Index n = queries.rows();
+  const Eigen::Index chunk = 256;
+  threader->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>((n + chunk - 1) / chunk),
+    [&](itk::SizeValueType c) {
+      const Eigen::Index end = std::min<Eigen::Index>(n, (static_cast<Eigen::Index>(c) + 1) * chunk);
+      for (Eigen::Index i = static_cast<Eigen::Index>(c) * chunk; i < end; ++i)
+      {
+        const double x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
+        this->FindClosestPoint(x, results[static_cast<size_t>(i)], maximumDistance);
+      }
+    },
+    nullptr);
+}
+
+void
+TriangleMeshPointLocator::GetTriangleNormal(IndexType triangle, double normal[3]) const
+{
+  const double * t = m_Points.data() + 9 * m_Slot[static_cast<size_t>(triangle)];
+  const double   e1[3] = { t[3] - t[0], t[4] - t[1], t[5] - t[2] };
+  const double   e2[3] = { t[6] - t[0], t[7] - t[1], t[8] - t[2] };
+  double         n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
+  const double   len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (int a = 0; a < 3; ++a)
+  {
+    normal[a] = len > 0 ? n[a] / len : 0.0;
+  }
+}
+
+void
+TriangleMeshPointLocator::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfTriangles: " << this->GetNumberOfTriangles() << '\n';
+  os << indent << "NumberOfNodes: " << m_Nodes.size() << '\n';
+  os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
+}
+} // namespace cf

@@ -1,0 +1,333 @@
+#include "cfOctreeTrilinearTransform.h"
+
+#include "itkTransformFileReader.h"
+#include "itkTransformFileWriter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace
+{
+using TransformType = cf::OctreeTrilinearTransform;
+using PointType = TransformType::InputPointType;
+
+PointType
+MakePoint(double x, double y, double z)
+{
+  PointType p;
+  p[0] = x;
+  p[1] = y;
+  p[2] = z;
+  return p;
+}
+
+// A transform with three levels, every level partly active and random (moderate) displacements: the
+// configuration the registration produces.
+TransformType::Pointer
+MakeDeformedTransform(unsigned int seed)
+{
+  auto t = TransformType::New();
+  t->SetGrid(MakePoint(-50, -40, -30), 100.0, 4);
+  t->SetCenter(MakePoint(1, 2, 3));
+  t->ActivateCells(0, { 0 });
+  t->ActivateCells(1, { 0, 1, 3, 5, 6 });
+  std::vector<TransformType::LinearNodeIndex> cells;
+  for (TransformType::LinearNodeIndex c = 0; c < 64; c += 3)
+  {
+    cells.push_back(c);
+  }
+  t->ActivateCells(2, cells);
+  t->ActivateCells(3, { 100, 101, 140, 300 });
+  std::mt19937                           rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto                                   p = t->GetParameters();
+  p[0] = 0.05; // versor
+  p[1] = -0.03;
+  p[2] = 0.02;
+  p[3] = 2.0; // translation
+  p[4] = -1.0;
+  p[5] = 0.5;
+  p[6] = 1.05; // scale
+  for (unsigned int l = 0; l < t->GetNumberOfLevels(); ++l)
+  {
+    // Displacements below 0.2 × cell size keep det(I + ∇D) > 0 (trilinear gradients are bounded by 2·max|d|/h
+    // per component).
+    const double amplitude = 0.08 * t->GetCellSize(l);
+    for (size_t i = 0; i < 3 * t->GetActiveNodes(l).size(); ++i)
+    {
+      p[static_cast<unsigned int>(t->GetLevelParameterOffset(l) + i)] = amplitude * u(rng);
+    }
+  }
+  t->SetParameters(p);
+  return t;
+}
+
+std::vector<PointType>
+RandomPoints(unsigned int count, unsigned int seed)
+{
+  std::mt19937                           rng(seed);
+  std::uniform_real_distribution<double> u(-55.0, 55.0); // also a little outside the box
+  std::vector<PointType>                 pts;
+  for (unsigned int i = 0; i < count; ++i)
+  {
+    pts.push_back(MakePoint(u(rng), u(rng) + 10, u(rng) + 20));
+  }
+  return pts;
+}
+} // namespace
+
+TEST(OctreeTrilinearTransform, IdentityByDefaultAndParameterLayout)
+{
+  auto t = TransformType::New();
+  t->SetGrid(MakePoint(0, 0, 0), 10.0, 3);
+  EXPECT_EQ(t->GetNumberOfParameters(), 7u);
+  const auto y = t->TransformPoint(MakePoint(1.5, 2.5, 3.5));
+  EXPECT_DOUBLE_EQ(y[0], 1.5);
+  EXPECT_DOUBLE_EQ(y[2], 3.5);
+  t->ActivateCells(2, { 0 });
+  EXPECT_EQ(t->GetNumberOfParameters(), 7u + 8u * 3u);
+  EXPECT_EQ(t->GetLevelParameterOffset(2), 7);
+  EXPECT_DOUBLE_EQ(t->GetCellSize(2), 2.5);
+  EXPECT_THROW(t->SetGrid(MakePoint(0, 0, 0), -1.0, 3), itk::ExceptionObject);
+  EXPECT_THROW(t->SetGrid(MakePoint(0, 0, 0), 1.0, 0), itk::ExceptionObject);
+  EXPECT_THROW(t->ActivateCells(5, { 0 }), itk::ExceptionObject);
+  EXPECT_THROW(t->SetParameters(TransformType::ParametersType(3)), itk::ExceptionObject);
+}
+
+TEST(OctreeTrilinearTransform, ActivatingCellsKeepsExistingDisplacements)
+{
+  auto t = MakeDeformedTransform(1);
+  const auto x = MakePoint(3, -4, 5);
+  const auto before = t->TransformPoint(x);
+  t->ActivateCells(3, { 0, 511 }); // far from x: new nodes start at zero
+  const auto after = t->TransformPoint(x);
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    EXPECT_DOUBLE_EQ(before[a], after[a]);
+  }
+}
+
+TEST(OctreeTrilinearTransform, ParameterJacobianMatchesFiniteDifferences)
+{
+  auto         t = MakeDeformedTransform(2);
+  const auto   p0 = t->GetParameters();
+  const double h = 1e-6;
+  double       worst = 0.0;
+  for (const auto & x : RandomPoints(20, 3))
+  {
+    TransformType::JacobianType j;
+    t->ComputeJacobianWithRespectToParameters(x, j);
+    ASSERT_EQ(j.cols(), p0.size());
+    for (unsigned int k = 0; k < p0.size(); ++k)
+    {
+      auto pp = p0, pm = p0;
+      pp[k] += h;
+      pm[k] -= h;
+      t->SetParameters(pp);
+      const auto yp = t->TransformPoint(x);
+      t->SetParameters(pm);
+      const auto ym = t->TransformPoint(x);
+      for (unsigned int r = 0; r < 3; ++r)
+      {
+        worst = std::max(worst, std::abs((yp[r] - ym[r]) / (2 * h) - j(r, k)));
+      }
+    }
+    t->SetParameters(p0);
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+TEST(OctreeTrilinearTransform, SparseNodeWeightsMatchDenseJacobian)
+{
+  auto t = MakeDeformedTransform(4);
+  const auto & M = t->GetSimilarityTransform()->GetMatrix();
+  for (const auto & x : RandomPoints(50, 5))
+  {
+    TransformType::JacobianType j;
+    t->ComputeJacobianWithRespectToParameters(x, j);
+    TransformType::NodeWeights w;
+    t->ComputeNodeWeights(x, w);
+    vnl_matrix<double> rebuilt(3, j.cols(), 0.0);
+    for (unsigned int i = 0; i < w.Count; ++i)
+    {
+      for (unsigned int a = 0; a < 3; ++a)
+      {
+        for (unsigned int r = 0; r < 3; ++r)
+        {
+          rebuilt(r, static_cast<unsigned int>(w.Parameter[i]) + a) += w.Weight[i] * M(r, a);
+        }
+      }
+    }
+    for (unsigned int c = TransformType::NumberOfSimilarityParameters; c < j.cols(); ++c)
+    {
+      for (unsigned int r = 0; r < 3; ++r)
+      {
+        ASSERT_NEAR(rebuilt(r, c), j(r, c), 1e-14);
+      }
+    }
+  }
+}
+
+TEST(OctreeTrilinearTransform, SpatialJacobianMatchesFiniteDifferencesAndIsPositive)
+{
+  auto         t = MakeDeformedTransform(6);
+  const double h = 1e-5;
+  double       worst = 0.0, minDet = 1e9;
+  for (const auto & x : RandomPoints(200, 7))
+  {
+    TransformType::JacobianPositionType j;
+    t->ComputeJacobianWithRespectToPosition(x, j);
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      auto xp = x, xm = x;
+      xp[c] += h;
+      xm[c] -= h;
+      const auto yp = t->TransformPoint(xp), ym = t->TransformPoint(xm);
+      for (unsigned int r = 0; r < 3; ++r)
+      {
+        worst = std::max(worst, std::abs((yp[r] - ym[r]) / (2 * h) - j(r, c)));
+      }
+    }
+    minDet = std::min(minDet, t->ComputeJacobianDeterminant(x));
+  }
+  // Points on a cell face have one-sided derivatives; random points almost surely avoid them.
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(minDet, 0.0);
+}
+
+TEST(OctreeTrilinearTransform, ContinuousAcrossCubeBorders)
+{
+  // The largest jump of T across any cell face of any level, probed just on both sides of the face.
+  auto         t = MakeDeformedTransform(8);
+  const double eps = 1e-9;
+  double       largestJump = 0.0;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (unsigned int l = 1; l < t->GetNumberOfLevels(); ++l)
+  {
+    const double h = t->GetCellSize(l);
+    const auto   cells = static_cast<int>(t->GetNodesPerAxis(l)) - 1;
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      for (int face = 1; face < cells; ++face)
+      {
+        for (int s = 0; s < 20; ++s)
+        {
+          PointType x;
+          for (int a = 0; a < 3; ++a)
+          {
+            x[a] = t->GetGridOrigin()[a] + t->GetGridSide() * u(rng);
+          }
+          x[axis] = t->GetGridOrigin()[axis] + face * h;
+          auto xm = x, xp = x;
+          xm[axis] -= eps;
+          xp[axis] += eps;
+          const auto ym = t->TransformPoint(xm), yp = t->TransformPoint(xp);
+          largestJump = std::max(largestJump, (ym - yp).GetNorm());
+        }
+      }
+    }
+  }
+  // 2e-9 mm apart the displacement may differ by |∇T|·2e-9 ≈ 2e-9 mm; a discontinuity would be ≥ 1e-3 mm.
+  EXPECT_LT(largestJump, 1e-7);
+}
+
+TEST(OctreeTrilinearTransform, InverseRoundTripBelowOneNanometre)
+{
+  auto   t = MakeDeformedTransform(10);
+  double worst = 0.0;
+  for (const auto & x : RandomPoints(500, 11))
+  {
+    const auto y = t->TransformPoint(x);
+    const auto back = t->TransformPointInverse(y);
+    worst = std::max(worst, (back - x).GetNorm());
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+namespace
+{
+void
+ExpectSameTransform(const TransformType * a, const TransformType * b)
+{
+  ASSERT_EQ(a->GetNumberOfParameters(), b->GetNumberOfParameters());
+  for (unsigned int i = 0; i < a->GetNumberOfParameters(); ++i)
+  {
+    ASSERT_EQ(a->GetParameters()[i], b->GetParameters()[i]) << "parameter " << i;
+  }
+  ASSERT_EQ(a->GetFixedParameters().size(), b->GetFixedParameters().size());
+  for (unsigned int i = 0; i < a->GetFixedParameters().size(); ++i)
+  {
+    ASSERT_EQ(a->GetFixedParameters()[i], b->GetFixedParameters()[i]) << "fixed parameter " << i;
+  }
+  for (const auto & x : RandomPoints(100, 12))
+  {
+    const auto ya = a->TransformPoint(x), yb = b->TransformPoint(x);
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      ASSERT_EQ(ya[r], yb[r]);
+    }
+  }
+}
+
+TransformType::Pointer
+WriteAndRead(const TransformType * t, const std::string & file)
+{
+  cf::OctreeTrilinearTransform::RegisterWithTransformFactory();
+  auto writer = itk::TransformFileWriterTemplate<double>::New();
+  writer->SetInput(t);
+  writer->SetFileName(file);
+  writer->Update();
+  auto reader = itk::TransformFileReaderTemplate<double>::New();
+  reader->SetFileName(file);
+  reader->Update();
+  const auto list = reader->GetTransformList();
+  EXPECT_EQ(list->size(), 1u);
+  auto * read = dynamic_cast<TransformType *>(list->front().GetPointer());
+  EXPECT_NE(read, nullptr) << "read back as " << list->front()->GetNameOfClass();
+  return read;
+}
+} // namespace
+
+TEST(OctreeTrilinearTransform, SaveLoadRoundTripIsExactInHDF5)
+{
+  auto t = MakeDeformedTransform(13);
+  auto read = WriteAndRead(t, std::string(CRANIOFACE_TEST_OUTPUT_DIR) + "/octree_transform.h5");
+  ASSERT_NE(read, nullptr);
+  ExpectSameTransform(t, read);
+}
+
+TEST(OctreeTrilinearTransform, SaveLoadRoundTripIsExactInText)
+{
+  auto t = MakeDeformedTransform(14);
+  auto read = WriteAndRead(t, std::string(CRANIOFACE_TEST_OUTPUT_DIR) + "/octree_transform.tfm");
+  ASSERT_NE(read, nullptr);
+  ExpectSameTransform(t, read);
+}
+
+TEST(OctreeTrilinearTransform, DisplacementFieldReproducesTheTransformAtGridPoints)
+{
+  auto t = MakeDeformedTransform(15);
+  PointType origin = MakePoint(-40, -30, -20);
+  itk::Vector<double, 3> spacing;
+  spacing.Fill(4.0);
+  itk::Size<3> size = { { 21, 21, 21 } };
+  auto         field = t->ComputeDisplacementFieldTransform(origin, spacing, size);
+  double       worst = 0.0;
+  for (const auto & x : { MakePoint(-40, -30, -20), MakePoint(0, 10, 20), MakePoint(40, 50, 60), MakePoint(-8, 2, 4) })
+  {
+    worst = std::max(worst, (field->TransformPoint(x) - t->TransformPoint(x)).GetNorm());
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(OctreeTrilinearTransform, PrintShowsTheOctree)
+{
+  auto              t = MakeDeformedTransform(16);
+  std::ostringstream os;
+  t->Print(os);
+  EXPECT_NE(os.str().find("GridSide: 100"), std::string::npos);
+  EXPECT_NE(os.str().find("Level 3: 8 cells per axis"), std::string::npos);
+}

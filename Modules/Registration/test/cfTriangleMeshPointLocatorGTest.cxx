@@ -1,0 +1,181 @@
+#include "cfTriangleMeshPointLocator.h"
+#include "cfVTKMeshBridge.h"
+
+#include <vtkPlaneSource.h>
+#include <vtkSphereSource.h>
+#include <vtkStaticCellLocator.h>
+#include <vtkGenericCell.h>
+#include <vtkPolyData.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace
+{
+cf::TriangleMesh::Pointer
+BumpySphere(int resolution)
+{
+  auto sphere = vtkSmartPointer<vtkSphereSource>::New();
+  sphere->SetRadius(40.0);
+  sphere->SetThetaResolution(resolution);
+  sphere->SetPhiResolution(resolution);
+  sphere->Update();
+  auto mesh = cf::PolyDataToTriangleMesh(sphere->GetOutput());
+  auto & p = mesh->GetPoints();
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+  {
+    const double bump = 1.0 + 0.1 * std::sin(3 * p(i, 0) / 40.0) * std::cos(2 * p(i, 1) / 40.0);
+    p.row(i) *= bump;
+  }
+  return mesh;
+}
+
+cf::TriangleMesh::PointArrayType
+RandomQueries(int count, double spread, unsigned int seed)
+{
+  std::mt19937                     rng(seed);
+  std::uniform_real_distribution<> u(-spread, spread);
+  cf::TriangleMesh::PointArrayType q(count, 3);
+  for (int i = 0; i < count; ++i)
+  {
+    q.row(i) << u(rng), u(rng), u(rng);
+  }
+  return q;
+}
+} // namespace
+
+TEST(TriangleMeshPointLocator, MatchesBruteForceAndVTK)
+{
+  auto mesh = BumpySphere(40);
+  auto locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(*mesh);
+  const auto queries = RandomQueries(500, 60.0, 1);
+  std::vector<cf::TriangleMeshPointLocator::Result> results;
+  locator->FindClosestPoints(queries, results);
+
+  auto poly = cf::TriangleMeshToPolyData(*mesh);
+  auto vtkLocator = vtkSmartPointer<vtkStaticCellLocator>::New();
+  vtkLocator->SetDataSet(poly);
+  vtkLocator->BuildLocator();
+  auto   cell = vtkSmartPointer<vtkGenericCell>::New();
+  double worst = 0.0;
+  for (int i = 0; i < queries.rows(); ++i)
+  {
+    double    x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
+    double    closest[3], d2;
+    vtkIdType cellId;
+    int       subId;
+    vtkLocator->FindClosestPoint(x, closest, cell, cellId, subId, d2);
+    ASSERT_TRUE(results[i].Found());
+    worst = std::max(worst, std::abs(std::sqrt(results[i].SquaredDistance) - std::sqrt(d2)));
+    // The returned point lies on the returned triangle with the returned weights.
+    const auto & tri = mesh->GetTriangles();
+    for (int a = 0; a < 3; ++a)
+    {
+      double q = 0;
+      for (int k = 0; k < 3; ++k)
+      {
+        q += results[i].Barycentric[k] * mesh->GetPoints()(tri(results[i].Triangle, k), a);
+      }
+      ASSERT_NEAR(q, results[i].Point[a], 1e-9);
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+
+  // Brute force over all triangles on a few queries: the exact minimum.
+  for (int i = 0; i < 20; ++i)
+  {
+    double best = 1e300;
+    const auto & P = mesh->GetPoints();
+    const auto & T = mesh->GetTriangles();
+    for (Eigen::Index f = 0; f < T.rows(); ++f)
+    {
+      // Dense sampling of the triangle bounds the exact distance from above.
+      for (int s = 0; s <= 10; ++s)
+      {
+        for (int r = 0; r <= 10 - s; ++r)
+        {
+          const double b1 = s / 10.0, b2 = r / 10.0, b0 = 1 - b1 - b2;
+          Eigen::RowVector3d q = b0 * P.row(T(f, 0)) + b1 * P.row(T(f, 1)) + b2 * P.row(T(f, 2));
+          best = std::min(best, (q - queries.row(i)).squaredNorm());
+        }
+      }
+    }
+    EXPECT_LE(std::sqrt(results[i].SquaredDistance), std::sqrt(best) + 1e-12);
+  }
+}
+
+TEST(TriangleMeshPointLocator, MaximumDistanceLimitsTheSearch)
+{
+  auto mesh = BumpySphere(20);
+  auto locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(*mesh);
+  const double                             x[3] = { 0, 0, 0 }; // ≥ 36 mm from the surface
+  cf::TriangleMeshPointLocator::Result     r;
+  locator->FindClosestPoint(x, r, 10.0);
+  EXPECT_FALSE(r.Found());
+  locator->FindClosestPoint(x, r);
+  EXPECT_TRUE(r.Found());
+  EXPECT_GT(std::sqrt(r.SquaredDistance), 30.0);
+}
+
+TEST(TriangleMeshPointLocator, FlagsTheOpenBoundary)
+{
+  auto plane = vtkSmartPointer<vtkPlaneSource>::New();
+  plane->SetOrigin(0, 0, 0);
+  plane->SetPoint1(10, 0, 0);
+  plane->SetPoint2(0, 10, 0);
+  plane->SetResolution(5, 5);
+  plane->Update();
+  auto mesh = cf::PolyDataToTriangleMesh(plane->GetOutput());
+  auto locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(*mesh, true);
+  cf::TriangleMeshPointLocator::Result r;
+  const double inside[3] = { 5.1, 4.3, 2.0 };
+  locator->FindClosestPoint(inside, r);
+  EXPECT_FALSE(r.OnBoundary);
+  EXPECT_NEAR(r.SquaredDistance, 4.0, 1e-12);
+  const double beyondEdge[3] = { 12.0, 4.3, 1.0 };
+  locator->FindClosestPoint(beyondEdge, r);
+  EXPECT_TRUE(r.OnBoundary);
+  const double beyondCorner[3] = { -1.0, -2.0, 0.5 };
+  locator->FindClosestPoint(beyondCorner, r);
+  EXPECT_TRUE(r.OnBoundary);
+  EXPECT_NEAR(r.Point[0], 0.0, 1e-12);
+  EXPECT_NEAR(r.Point[1], 0.0, 1e-12);
+  // Interior edges of the grid are not boundary, even when the closest point lies on one.
+  const double aboveInteriorEdge[3] = { 4.0, 4.0, 3.0 };
+  locator->FindClosestPoint(aboveInteriorEdge, r);
+  EXPECT_FALSE(r.OnBoundary);
+}
+
+TEST(TriangleMeshPointLocator, ResultsDoNotDependOnThreadCount)
+{
+  auto mesh = BumpySphere(60);
+  auto locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(*mesh);
+  const auto queries = RandomQueries(3000, 50.0, 2);
+  std::vector<cf::TriangleMeshPointLocator::Result> one, two;
+  locator->SetNumberOfThreads(1);
+  locator->FindClosestPoints(queries, one);
+  locator->SetNumberOfThreads(2);
+  locator->FindClosestPoints(queries, two);
+  for (size_t i = 0; i < one.size(); ++i)
+  {
+    ASSERT_EQ(one[i].Triangle, two[i].Triangle);
+    ASSERT_EQ(one[i].SquaredDistance, two[i].SquaredDistance);
+  }
+}
+
+TEST(TriangleMeshPointLocator, RejectsAMeshWithoutTriangles)
+{
+  auto locator = cf::TriangleMeshPointLocator::New();
+  cf::TriangleMesh::PointArrayType    p(3, 3);
+  p.setZero();
+  cf::TriangleMesh::TriangleArrayType t(0, 3);
+  EXPECT_THROW(locator->Build(p, t), itk::ExceptionObject);
+  t.resize(1, 3);
+  t << 0, 1, 5;
+  EXPECT_THROW(locator->Build(p, t), itk::ExceptionObject);
+}

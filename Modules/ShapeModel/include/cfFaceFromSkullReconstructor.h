@@ -1,0 +1,209 @@
+#ifndef cfFaceFromSkullReconstructor_h
+#define cfFaceFromSkullReconstructor_h
+
+#include "cfShapeModel.h"
+
+#include "itkProcessObject.h"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace cf
+{
+/** \class FaceFromSkullReconstructor
+ * \brief Predicts the face (the target segment) of a subject from its skull (the known segments, in
+ * correspondence with the model's templates and aligned to the model's frame) with a ShapeModel.
+ *
+ * With B = U·D (k modes), Q = B_g its rows on the valid known points g, r = s_g − μ_g:
+ * - LeastSquares (the paper): ᾱ = (QᵀQ)⁺Qᵀr, face = μ_f + B_f ᾱ.
+ * - Posterior (Gaussian conditioning of the PPCA model): M = QᵀQ + σ²I, ᾱ = M⁻¹Qᵀr, coefficient covariance
+ *   σ²M⁻¹. σ² is chosen by an inner leave-one-out over the model's training subjects (minimum face error; 0,
+ *   i.e. least squares, is a candidate, so the choice is never worse than least squares on that criterion) or
+ *   fixed. Each face vertex v gets the predictive covariance Σ_v = c·B_v σ²M⁻¹ B_vᵀ + τ²I (τ² the model's
+ *   noise variance, c a calibration factor from the same leave-one-out: observed / predicted squared face error),
+ *   written as point data "PredictedStd" (mm, along the vertex normal: the error a surface distance measures)
+ *   and "PredictedStd3D" (mm, √tr Σ_v).
+ * - PartialLeastSquares: kernel PLS2 from skull to face coordinates on the model's training shapes, the number
+ *   of components by 10-fold cross-validation unless set.
+ *
+ * The leave-one-out and PLS work on the training subjects' model coordinates (ShapeModel::GetScores), in the
+ * model's m-dimensional space, so they cost O(n·m³), never a pass over the meshes per fold; a model without
+ * scores falls back to σ² = the model's noise variance. Results are cached per model, parameters and validity
+ * mask: a prediction for a new skull with the same mask costs two products with the basis (see the benchmark).
+ *
+ * The skull's Mahalanobis distance ‖ᾱ‖ is reported; when its square exceeds the 99.9 % quantile of χ²_k the
+ * skull lies far outside the model: GetOutsideModel() is true and a warning is issued.
+ * \ingroup CranioFaceShapeModel
+ */
+class FaceFromSkullReconstructor : public itk::ProcessObject
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(FaceFromSkullReconstructor);
+
+  using Self = FaceFromSkullReconstructor;
+  using Superclass = itk::ProcessObject;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(FaceFromSkullReconstructor, ProcessObject);
+
+  enum class MethodType
+  {
+    LeastSquares,
+    Posterior,
+    PartialLeastSquares
+  };
+  enum class NoiseVarianceSelectionType
+  {
+    LeaveOneOut,
+    Fixed
+  };
+
+  using IndexType = ShapeRepresenter::IndexType;
+  using VectorType = Eigen::VectorXd;
+  using ValidityType = ShapeRepresenter::ValidityType;
+
+  /** Point data arrays written on the output face. */
+  static constexpr const char * PredictedStdArrayName = "PredictedStd";
+  static constexpr const char * PredictedStd3DArrayName = "PredictedStd3D";
+
+  void
+  SetModel(const ShapeModel * model);
+  const ShapeModel *
+  GetModel() const;
+  /** The subject's mesh of a known segment, at template resolution (a "Valid" array marks partial scans). */
+  void
+  SetSegmentInput(const std::string & segment, const TriangleMesh * mesh);
+  const TriangleMesh *
+  GetSegmentInput(const std::string & segment) const;
+  /** The predicted target segment with the uncertainty arrays. */
+  TriangleMesh *
+  GetOutput();
+
+  /** Segments used as known (default: every segment but the target). */
+  void
+  SetKnownSegments(const std::vector<std::string> & segments);
+  const std::vector<std::string> &
+  GetKnownSegments() const
+  {
+    return m_KnownSegments;
+  }
+  void
+  SetTargetSegment(const std::string & segment);
+  const std::string &
+  GetTargetSegment() const
+  {
+    return m_TargetSegment;
+  }
+  itkSetMacro(Method, MethodType);
+  itkGetConstMacro(Method, MethodType);
+  /** Modes used (0 = all the model's). */
+  itkSetMacro(NumberOfModes, unsigned);
+  itkGetConstMacro(NumberOfModes, unsigned);
+  itkSetMacro(NoiseVarianceSelection, NoiseVarianceSelectionType);
+  itkGetConstMacro(NoiseVarianceSelection, NoiseVarianceSelectionType);
+  /** σ² (mm²) with NoiseVarianceSelection = Fixed. */
+  itkSetMacro(NoiseVariance, double);
+  itkGetConstMacro(NoiseVariance, double);
+  /** Scale the predicted covariance by the leave-one-out calibration factor c (default on). */
+  itkSetMacro(CalibrateUncertainty, bool);
+  itkGetConstMacro(CalibrateUncertainty, bool);
+  itkBooleanMacro(CalibrateUncertainty);
+  /** PLS components (0 = chosen by 10-fold cross-validation, at most 20). */
+  itkSetMacro(NumberOfPLSComponents, unsigned);
+  itkGetConstMacro(NumberOfPLSComponents, unsigned);
+
+  /** After a prediction. */
+  itkGetConstMacro(SelectedNoiseVariance, double);
+  itkGetConstMacro(UncertaintyScale, double);
+  itkGetConstMacro(SelectedNumberOfPLSComponents, unsigned);
+  /** Inner leave-one-out RMS face error (mm per vertex) at the selected σ² or PLS size; 0 when not run. */
+  itkGetConstMacro(LeaveOneOutRMS, double);
+  itkGetConstMacro(MahalanobisDistance, double);
+  itkGetConstMacro(SkullResidualRMS, double);
+  itkGetConstMacro(OutsideModel, bool);
+  itkGetConstMacro(MeanPredictedStd, double);
+
+  /** A prediction in the model's vector space. */
+  struct Prediction
+  {
+    VectorType Shape;          ///< full predicted shape (all segments)
+    VectorType PredictedStd;   ///< per target point, along the normal (empty for LS and PLS)
+    VectorType PredictedStd3D; ///< per target point, √tr Σ_v (empty for LS and PLS)
+    double     MahalanobisDistance{ 0.0 };
+    double     SkullResidualRMS{ 0.0 };
+    bool       OutsideModel{ false };
+  };
+  /** Predicts from a shape vector of the model's representer; only the valid points of the known segments are
+   * read. Throws when fewer than 3 such points are valid or a value is not finite. */
+  Prediction
+  Predict(const VectorType & x, const ValidityType & valid);
+
+protected:
+  FaceFromSkullReconstructor();
+  ~FaceFromSkullReconstructor() override = default;
+  void
+  GenerateData() override;
+  itk::DataObject::Pointer
+  MakeOutput(DataObjectPointerArraySizeType idx) override;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  void
+  Prepare(const ValidityType & observed);
+  void
+  SelectNoiseVarianceByLeaveOneOut();
+  void
+  PreparePLS();
+
+  std::vector<std::string>   m_KnownSegments;
+  std::string                m_TargetSegment{ "face" };
+  MethodType                 m_Method{ MethodType::Posterior };
+  unsigned                   m_NumberOfModes{ 0 };
+  NoiseVarianceSelectionType m_NoiseVarianceSelection{ NoiseVarianceSelectionType::LeaveOneOut };
+  double                     m_NoiseVariance{ 1.0 };
+  bool                       m_CalibrateUncertainty{ true };
+  unsigned                   m_NumberOfPLSComponents{ 0 };
+
+  double   m_SelectedNoiseVariance{ 0.0 };
+  double   m_UncertaintyScale{ 1.0 };
+  unsigned m_SelectedNumberOfPLSComponents{ 0 };
+  double   m_LeaveOneOutRMS{ 0.0 };
+  double   m_MahalanobisDistance{ 0.0 };
+  double   m_SkullResidualRMS{ 0.0 };
+  bool     m_OutsideModel{ false };
+  double   m_MeanPredictedStd{ 0.0 };
+
+  /** Everything that depends on the model, the parameters and the observed mask only. */
+  struct Cache
+  {
+    const ShapeModel *       Model{ nullptr };
+    itk::ModifiedTimeType    ModelTime{ 0 };
+    itk::ModifiedTimeType    ParametersTime{ 0 };
+    ValidityType             Observed;
+    bool                     Valid{ false };
+    IndexType                K{ 0 };
+    std::vector<IndexType>   ObservedRows;
+    std::vector<IndexType>   TargetRows;
+    Eigen::MatrixXd          Cg;     // U_gᵀU_g, all m modes
+    Eigen::MatrixXd          Cf;     // U_fᵀU_f, all m modes
+    Eigen::MatrixXd          E;      // eigenvectors of P = D_k Cg_k D_k
+    Eigen::VectorXd          Lambda; // eigenvalues of P
+    Eigen::MatrixXd          StdFactor; // B_f·L with Σα = L·Lᵀ (3·n_f × k)
+    Eigen::MatrixXd          PLSMap;    // m×m map of model coordinates of the skull to the predicted ones
+  };
+  Cache                 m_Cache;
+  itk::ModifiedTimeType m_ParametersTime{ 0 };
+  std::vector<double>   m_LastParameters;
+};
+
+std::ostream &
+operator<<(std::ostream & os, FaceFromSkullReconstructor::MethodType v);
+std::ostream &
+operator<<(std::ostream & os, FaceFromSkullReconstructor::NoiseVarianceSelectionType v);
+} // namespace cf
+
+#endif

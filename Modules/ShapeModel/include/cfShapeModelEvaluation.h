@@ -1,0 +1,85 @@
+#ifndef cfShapeModelEvaluation_h
+#define cfShapeModelEvaluation_h
+
+#include "cfCSVTable.h"
+#include "cfFaceFromSkullReconstructor.h"
+#include "cfPCAShapeModelEstimator.h"
+#include "cfShapeModel.h"
+#include "cfShapeSampleSet.h"
+
+#include <string>
+#include <vector>
+
+namespace cf
+{
+/** \defgroup CranioFaceShapeModelEvaluation Shape-model evaluation
+ * Model metrics as commonly defined (compactness, generalisation, specificity), the paper's reconstruction
+ * error against the number of modes (Fig. 6) and leave-one-out face prediction per subject and region
+ * (Fig. 7) with the per-vertex mean error (Fig. 8). Distances are Euclidean per vertex in mm, averaged over the
+ * vertices that are valid (and modelled); every function returns a CSVTable.
+ * \ingroup CranioFaceShapeModel
+ */
+
+/** Re-expresses samples on another representer with the same segment names (e.g. a minimal-fitting-volume
+ * model's subset): each target point is read from the source point with the same template id; points that
+ * the source lacks are marked invalid. \ingroup CranioFaceShapeModelEvaluation */
+ShapeSampleSet::Pointer
+MapSamplesToRepresenter(const ShapeSampleSet & samples, const ShapeRepresenter * target);
+
+/** Columns modes, variance, cumulative_fraction (of the total variance Σvar + σ²·d).
+ * \ingroup CranioFaceShapeModelEvaluation */
+CSVTable
+ComputeCompactness(const ShapeModel & model);
+
+/** Paper Fig. 6: each subject is reconstructed from all its valid points with k = 0..K modes (least squares)
+ * and the error measured on `segment` (empty: all). Columns modes, mean_error_mm, max_error_mm.
+ * \ingroup CranioFaceShapeModelEvaluation */
+CSVTable
+ComputeReconstructionErrorVersusModes(const ShapeModel & model, const ShapeSampleSet & samples,
+                                      const std::string & segment = "", unsigned maximumModes = 0);
+
+/** Generalisation: for each subject, a model from the others (`estimator`'s settings) reconstructs it from its
+ * valid points with k = 1..K modes; the error is measured on its valid points of `segment` that the model
+ * covers. Columns modes, mean_error_mm, sd_error_mm, coverage (fraction of the valid segment points the model
+ * covers). \ingroup CranioFaceShapeModelEvaluation */
+CSVTable
+ComputeGeneralization(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,
+                      const std::string & segment = "", unsigned maximumModes = 0);
+
+/** Specificity: mean distance of `numberOfSamples` random model shapes (k modes) to the closest training shape,
+ * on `segment`, for k = 1..K. Columns modes, mean_error_mm, sd_error_mm. Deterministic for a seed.
+ * \ingroup CranioFaceShapeModelEvaluation */
+CSVTable
+ComputeSpecificity(const ShapeModel & model, const ShapeSampleSet & samples, const std::string & segment = "",
+                   unsigned maximumModes = 0, unsigned numberOfSamples = 100, unsigned seed = 1);
+
+/** Face prediction results: one row per subject and a per-vertex summary. */
+struct FacePredictionEvaluation
+{
+  /** subject, mean_error_mm, max_error_mm, one mean_error_<region> column per region label, within_2sd
+   * (fraction of target vertices with |n·e| ≤ 2·PredictedStd; empty when no std), mean_predicted_std_mm,
+   * mahalanobis, outside_model, noise_variance. */
+  CSVTable PerSubject;
+  /** One row: the means over subjects of PerSubject's numeric columns. */
+  CSVTable Summary;
+  /** The target template with point data "MeanError" (mean over subjects, mm) and, when available,
+   * "MeanPredictedStd" (Fig. 8). */
+  TriangleMesh::Pointer ErrorMesh;
+};
+
+/** Predicts the target segment of every subject with `model` (the subjects may be the training ones: the error on
+ * training subjects). `reconstructor` carries the method and settings. \ingroup CranioFaceShapeModelEvaluation */
+FacePredictionEvaluation
+EvaluateFacePrediction(const ShapeModel & model, const ShapeSampleSet & samples,
+                       FaceFromSkullReconstructor * reconstructor);
+
+/** Leave-one-out face prediction (paper Fig. 7): for each subject a model from the others (`estimator`), then
+ * the prediction of its target segment from its known segments (`reconstructor`). The subjects must already be
+ * aligned (GeneralizedProcrustesFilter on the whole cohort, as in the paper).
+ * \ingroup CranioFaceShapeModelEvaluation */
+FacePredictionEvaluation
+EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,
+                                  FaceFromSkullReconstructor * reconstructor);
+} // namespace cf
+
+#endif

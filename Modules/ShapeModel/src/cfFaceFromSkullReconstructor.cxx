@@ -1,0 +1,638 @@
+#include "cfFaceFromSkullReconstructor.h"
+
+#include "cfMacro.h"
+#include "cfMeshMeasures.h"
+#include "cfShapeModelLinearAlgebra.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace cf
+{
+namespace
+{
+/** Wilson–Hilferty approximation of the χ²_k quantile at standard-normal quantile z. */
+double
+ChiSquareQuantile(double k, double z)
+{
+  const double a = 2.0 / (9.0 * k);
+  const double c = 1.0 - a + z * std::sqrt(a);
+  return k * c * c * c;
+}
+
+void
+SortedEigen(const Eigen::MatrixXd & S, Eigen::VectorXd & values, Eigen::MatrixXd & vectors)
+{
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+  values = eig.eigenvalues().reverse().cwiseMax(0.0);
+  vectors = eig.eigenvectors().rowwise().reverse();
+}
+
+/** (Λ + σ²)⁻¹ with a pseudo-inverse at σ² = 0. */
+Eigen::VectorXd
+InverseShifted(const Eigen::VectorXd & lambda, double sigma2)
+{
+  Eigen::VectorXd inv(lambda.size());
+  const double    tol = 1e-10 * (lambda.size() ? lambda.maxCoeff() : 0.0);
+  for (Eigen::Index j = 0; j < lambda.size(); ++j)
+  {
+    const double v = lambda[j] + sigma2;
+    inv[j] = (sigma2 > 0.0 || lambda[j] > tol) && v > 0.0 ? 1.0 / v : 0.0;
+  }
+  return inv;
+}
+
+/** Kernel PLS2 (NIPALS on kernels): score vectors T and U (n×A) from centred kernels Kx, Ky. */
+void
+KernelPLS(Eigen::MatrixXd Kx, Eigen::MatrixXd Ky, Eigen::Index A, Eigen::MatrixXd & T, Eigen::MatrixXd & U)
+{
+  const Eigen::Index n = Kx.rows();
+  T.setZero(n, A);
+  U.setZero(n, A);
+  for (Eigen::Index a = 0; a < A; ++a)
+  {
+    Eigen::Index start = 0;
+    Ky.diagonal().maxCoeff(&start);
+    Eigen::VectorXd u = Ky.col(start);
+    if (u.norm() == 0.0)
+    {
+      u = Kx.col(0);
+    }
+    u.normalize();
+    Eigen::VectorXd t = Eigen::VectorXd::Zero(n);
+    for (int it = 0; it < 500; ++it)
+    {
+      Eigen::VectorXd tn = Kx * u;
+      const double    norm = tn.norm();
+      if (norm == 0.0)
+      {
+        break;
+      }
+      tn /= norm;
+      u = Ky * tn;
+      const double un = u.norm();
+      if (un > 0.0)
+      {
+        u /= un;
+      }
+      const double change = (tn - t).norm();
+      t = tn;
+      if (change < 1e-12)
+      {
+        break;
+      }
+    }
+    T.col(a) = t;
+    U.col(a) = u;
+    const Eigen::MatrixXd D = Eigen::MatrixXd::Identity(n, n) - t * t.transpose();
+    Kx = D * Kx * D;
+    Ky = D * Ky * D;
+  }
+}
+
+/** Map from the (centred) model coordinates of a test skull, already multiplied by the skull Gram Cg, to the
+ * predicted model coordinates: z = Ytr·Ua (TaᵀK Ua)⁻¹ Taᵀ Ytrᵀ (Cg y). */
+Eigen::MatrixXd
+PLSMap(const Eigen::MatrixXd & Ytr, const Eigen::MatrixXd & K, const Eigen::MatrixXd & T, const Eigen::MatrixXd & U,
+       Eigen::Index a)
+{
+  const Eigen::MatrixXd Ta = T.leftCols(a), Ua = U.leftCols(a);
+  const Eigen::MatrixXd S = Ta.transpose() * K * Ua;
+  return Ytr * Ua * S.completeOrthogonalDecomposition().solve(Ta.transpose() * Ytr.transpose());
+}
+} // namespace
+
+FaceFromSkullReconstructor::FaceFromSkullReconstructor()
+{
+  this->SetNumberOfRequiredInputs(1);
+  this->SetNumberOfRequiredOutputs(1);
+  this->SetNthOutput(0, this->MakeOutput(0));
+}
+
+void
+FaceFromSkullReconstructor::SetModel(const ShapeModel * model)
+{
+  this->SetNthInput(0, const_cast<ShapeModel *>(model));
+}
+
+const ShapeModel *
+FaceFromSkullReconstructor::GetModel() const
+{
+  return dynamic_cast<const ShapeModel *>(this->GetPrimaryInput());
+}
+
+void
+FaceFromSkullReconstructor::SetSegmentInput(const std::string & segment, const TriangleMesh * mesh)
+{
+  this->SetInput("segment:" + segment, const_cast<TriangleMesh *>(mesh));
+}
+
+const TriangleMesh *
+FaceFromSkullReconstructor::GetSegmentInput(const std::string & segment) const
+{
+  return dynamic_cast<const TriangleMesh *>(this->itk::ProcessObject::GetInput("segment:" + segment));
+}
+
+TriangleMesh *
+FaceFromSkullReconstructor::GetOutput()
+{
+  return dynamic_cast<TriangleMesh *>(this->GetPrimaryOutput());
+}
+
+itk::DataObject::Pointer
+FaceFromSkullReconstructor::MakeOutput(DataObjectPointerArraySizeType)
+{
+  return TriangleMesh::New().GetPointer();
+}
+
+void
+FaceFromSkullReconstructor::SetKnownSegments(const std::vector<std::string> & segments)
+{
+  if (segments != m_KnownSegments)
+  {
+    m_KnownSegments = segments;
+    this->Modified();
+  }
+}
+
+void
+FaceFromSkullReconstructor::SetTargetSegment(const std::string & segment)
+{
+  if (segment != m_TargetSegment)
+  {
+    m_TargetSegment = segment;
+    this->Modified();
+  }
+}
+
+void
+FaceFromSkullReconstructor::GenerateData()
+{
+  const ShapeModel * model = this->GetModel();
+  if (model == nullptr || model->GetRepresenter() == nullptr)
+  {
+    cfThrowMacro("face reconstruction: no model");
+  }
+  const ShapeRepresenter * rep = model->GetRepresenter();
+  const unsigned           target = rep->RequireSegment(m_TargetSegment);
+  VectorType               x = VectorType::Zero(rep->GetDimension());
+  ValidityType             valid = ValidityType::Constant(rep->GetNumberOfPoints(), false);
+  unsigned                 given = 0;
+  for (unsigned s = 0; s < rep->GetNumberOfSegments(); ++s)
+  {
+    if (s == target)
+    {
+      continue;
+    }
+    const TriangleMesh * mesh = this->GetSegmentInput(rep->GetSegmentName(s));
+    if (mesh != nullptr)
+    {
+      rep->SegmentToVector(s, mesh, rep->GetSegmentName(s) + " input", x, valid);
+      ++given;
+    }
+  }
+  if (given == 0)
+  {
+    cfThrowMacro("face reconstruction: no skull segment given (SetSegmentInput with one of the model's segments)");
+  }
+  this->UpdateProgress(0.1f);
+  const Prediction p = this->Predict(x, valid);
+  this->UpdateProgress(0.9f);
+  auto face = rep->VectorToMesh(p.Shape, target);
+  if (p.PredictedStd.size() == face->GetNumberOfPoints())
+  {
+    face->SetPointData(PredictedStdArrayName, p.PredictedStd);
+    face->SetPointData(PredictedStd3DArrayName, p.PredictedStd3D);
+  }
+  this->GetOutput()->Graft(face);
+  this->UpdateProgress(1.0f);
+}
+
+void
+FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
+{
+  const ShapeModel * model = this->GetModel();
+  std::ostringstream key;
+  key << m_Method << ' ' << m_NumberOfModes << ' ' << m_NoiseVarianceSelection << ' ' << m_NoiseVariance << ' '
+      << m_CalibrateUncertainty << ' ' << m_NumberOfPLSComponents << ' ' << m_TargetSegment;
+  for (const auto & s : m_KnownSegments)
+  {
+    key << ' ' << s;
+  }
+  std::vector<double> parameters;
+  for (const char c : key.str())
+  {
+    parameters.push_back(c);
+  }
+  if (m_Cache.Valid && m_Cache.Model == model && m_Cache.ModelTime == model->GetMTime() &&
+      parameters == m_LastParameters && m_Cache.Observed.size() == observed.size() &&
+      (m_Cache.Observed == observed).all())
+  {
+    return;
+  }
+  m_LastParameters = parameters;
+  m_Cache = Cache();
+  m_Cache.Model = model;
+  m_Cache.ModelTime = model->GetMTime();
+  m_Cache.Observed = observed;
+
+  const ShapeRepresenter * rep = model->GetRepresenter();
+  const IndexType          m = model->GetNumberOfModes();
+  if (m == 0)
+  {
+    cfThrowMacro("face reconstruction: the model has no modes");
+  }
+  m_Cache.K = (m_NumberOfModes == 0 || m_NumberOfModes > m) ? m : m_NumberOfModes;
+  const unsigned  target = rep->RequireSegment(m_TargetSegment);
+  const IndexType t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
+  for (IndexType i = 0; i < observed.size(); ++i)
+  {
+    if (observed[i])
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        m_Cache.ObservedRows.push_back(3 * i + c);
+      }
+    }
+  }
+  for (IndexType r = 3 * t0; r < 3 * (t0 + nt); ++r)
+  {
+    m_Cache.TargetRows.push_back(r);
+  }
+  const Eigen::MatrixXd & U = model->GetBasis();
+  Eigen::MatrixXd         Ug(static_cast<Eigen::Index>(m_Cache.ObservedRows.size()), m);
+  for (size_t r = 0; r < m_Cache.ObservedRows.size(); ++r)
+  {
+    Ug.row(static_cast<Eigen::Index>(r)) = U.row(m_Cache.ObservedRows[r]);
+  }
+  m_Cache.Cg = Ug.transpose() * Ug;
+  m_Cache.Cf = U.middleRows(3 * t0, 3 * nt).transpose() * U.middleRows(3 * t0, 3 * nt);
+
+  const IndexType       k = m_Cache.K;
+  const Eigen::VectorXd d = model->GetVariance().head(k).cwiseSqrt();
+  const Eigen::MatrixXd P = d.asDiagonal() * m_Cache.Cg.topLeftCorner(k, k) * d.asDiagonal();
+  SortedEigen(P, m_Cache.Lambda, m_Cache.E);
+
+  m_LeaveOneOutRMS = 0.0;
+  m_UncertaintyScale = 1.0;
+  if (m_Method == MethodType::LeastSquares)
+  {
+    m_SelectedNoiseVariance = 0.0;
+  }
+  else if (m_Method == MethodType::Posterior)
+  {
+    if (m_NoiseVarianceSelection == NoiseVarianceSelectionType::Fixed)
+    {
+      if (!(m_NoiseVariance >= 0.0))
+      {
+        cfThrowMacro("face reconstruction: noise variance " << m_NoiseVariance << " must be ≥ 0");
+      }
+      m_SelectedNoiseVariance = m_NoiseVariance;
+    }
+    else if (model->GetScores().cols() >= 4)
+    {
+      this->SelectNoiseVarianceByLeaveOneOut();
+    }
+    else
+    {
+      itkWarningMacro(<< "the model has no training scores: σ² is the model's noise variance");
+      m_SelectedNoiseVariance = model->GetNoiseVariance();
+    }
+    // Σα = c·σ²·E(Λ+σ²)⁻¹Eᵀ = L·Lᵀ; the face factor B_f·L gives every vertex's covariance.
+    const double          s2 = m_SelectedNoiseVariance;
+    const Eigen::VectorXd inv = InverseShifted(m_Cache.Lambda, s2);
+    const double          c = m_CalibrateUncertainty ? m_UncertaintyScale : 1.0;
+    const Eigen::VectorXd l = (c * s2 * inv).cwiseMax(0.0).cwiseSqrt();
+    const Eigen::MatrixXd L = m_Cache.E * l.asDiagonal();
+    m_Cache.StdFactor = (U.middleRows(3 * t0, 3 * nt).leftCols(k) * d.asDiagonal()) * L;
+  }
+  else
+  {
+    this->PreparePLS();
+  }
+  m_Cache.Valid = true;
+}
+
+void
+FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
+{
+  const ShapeModel *    model = this->GetModel();
+  const Eigen::MatrixXd Y = model->GetTrainingCoordinates(); // m×n
+  const Eigen::Index    m = Y.rows(), n = Y.cols();
+  const Eigen::Index    k = m_Cache.K;
+  const Eigen::MatrixXd & Cg = m_Cache.Cg;
+  const Eigen::MatrixXd & Cf = m_Cache.Cf;
+
+  // σ² candidates relative to the skull rows' mean variance per coordinate; 0 is least squares.
+  const double        vg = std::max(m_Cache.Lambda.sum() / static_cast<double>(std::max<size_t>(1, m_Cache.ObservedRows.size())),
+                             std::numeric_limits<double>::min());
+  std::vector<double> grid{ 0.0 };
+  for (int e = -60; e <= 20; e += 2)
+  {
+    grid.push_back(vg * std::pow(10.0, e / 10.0));
+  }
+  const size_t nGrid = grid.size();
+
+  // At most 200 folds, evenly spread, so that very large cohorts stay fast.
+  const Eigen::Index step = (n + 199) / 200;
+  std::vector<Eigen::Index> folds;
+  for (Eigen::Index i = 0; i < n; i += step)
+  {
+    folds.push_back(i);
+  }
+  std::vector<std::vector<double>> sse(folds.size(), std::vector<double>(nGrid, 0.0));
+  std::vector<std::vector<double>> pred(folds.size(), std::vector<double>(nGrid, 0.0));
+  detail::ParallelFor(static_cast<Eigen::Index>(folds.size()), [&](Eigen::Index f) {
+    const Eigen::Index i = folds[static_cast<size_t>(f)];
+    Eigen::MatrixXd    Yi(m, n - 1);
+    Yi << Y.leftCols(i), Y.rightCols(n - 1 - i);
+    const Eigen::VectorXd c = Yi.rowwise().mean();
+    Yi.colwise() -= c;
+    Eigen::VectorXd s2;
+    Eigen::MatrixXd Ub;
+    SortedEigen(Yi * Yi.transpose() / static_cast<double>(n - 2), s2, Ub);
+    Eigen::Index kf = 0;
+    while (kf < std::min<Eigen::Index>(k, n - 2) && s2[kf] > 1e-12 * s2[0])
+    {
+      ++kf;
+    }
+    const Eigen::MatrixXd Bf = Ub.leftCols(kf) * s2.head(kf).cwiseSqrt().asDiagonal();
+    const Eigen::MatrixXd CgB = Cg * Bf;
+    Eigen::VectorXd       lam;
+    Eigen::MatrixXd       E;
+    SortedEigen(Bf.transpose() * CgB, lam, E);
+    const Eigen::VectorXd r = Y.col(i) - c;
+    const Eigen::VectorXd h = E.transpose() * (CgB.transpose() * r);
+    const Eigen::MatrixXd BE = Bf * E;
+    const Eigen::VectorXd hd = (BE.transpose() * Cf * BE).diagonal();
+    for (size_t g = 0; g < nGrid; ++g)
+    {
+      const Eigen::VectorXd inv = InverseShifted(lam, grid[g]);
+      const Eigen::VectorXd e = BE * inv.cwiseProduct(h) - r;
+      sse[static_cast<size_t>(f)][g] = e.dot(Cf * e);
+      pred[static_cast<size_t>(f)][g] = grid[g] * inv.dot(hd);
+    }
+  });
+  size_t best = 0;
+  double bestSSE = std::numeric_limits<double>::infinity();
+  std::vector<double> total(nGrid, 0.0), totalPred(nGrid, 0.0);
+  for (size_t g = 0; g < nGrid; ++g)
+  {
+    for (size_t f = 0; f < folds.size(); ++f)
+    {
+      total[g] += sse[f][g];
+      totalPred[g] += pred[f][g];
+    }
+    // Strictly smaller: ties keep the smaller σ² (closest to least squares).
+    if (total[g] < bestSSE * (1.0 - 1e-12))
+    {
+      bestSSE = total[g];
+      best = g;
+    }
+  }
+  m_SelectedNoiseVariance = grid[best];
+  const double nf = static_cast<double>(m_Cache.TargetRows.size()) / 3.0;
+  m_LeaveOneOutRMS = std::sqrt(bestSSE / (static_cast<double>(folds.size()) * nf));
+  m_UncertaintyScale = totalPred[best] > 0.0 ? total[best] / totalPred[best] : 1.0;
+}
+
+void
+FaceFromSkullReconstructor::PreparePLS()
+{
+  const ShapeModel *    model = this->GetModel();
+  const Eigen::MatrixXd Y0 = model->GetTrainingCoordinates();
+  const Eigen::Index    n = Y0.cols();
+  if (n < 4)
+  {
+    cfThrowMacro("face reconstruction: PLS needs the model's training scores of at least 4 subjects (found " << n << ")");
+  }
+  const Eigen::MatrixXd & Cg = m_Cache.Cg;
+  const Eigen::MatrixXd & Cf = m_Cache.Cf;
+  auto                    fit = [&](const Eigen::MatrixXd & Ytr, Eigen::Index A, Eigen::MatrixXd & K, Eigen::MatrixXd & T,
+                 Eigen::MatrixXd & U) {
+    K = Ytr.transpose() * Cg * Ytr;
+    KernelPLS(K, Ytr.transpose() * Cf * Ytr, A, T, U);
+  };
+  Eigen::Index A = m_NumberOfPLSComponents;
+  m_LeaveOneOutRMS = 0.0;
+  if (A == 0)
+  {
+    // 10-fold cross-validation (contiguous folds: deterministic).
+    const Eigen::Index  folds = std::min<Eigen::Index>(10, n);
+    const Eigen::Index  Amax = std::max<Eigen::Index>(1, std::min<Eigen::Index>(20, n - 1 - (n + folds - 1) / folds));
+    std::vector<double> sse(static_cast<size_t>(Amax), 0.0);
+    for (Eigen::Index f = 0; f < folds; ++f)
+    {
+      std::vector<Eigen::Index> train, test;
+      for (Eigen::Index i = 0; i < n; ++i)
+      {
+        (i * folds / n == f ? test : train).push_back(i);
+      }
+      Eigen::MatrixXd Ytr(Y0.rows(), static_cast<Eigen::Index>(train.size()));
+      for (size_t j = 0; j < train.size(); ++j)
+      {
+        Ytr.col(static_cast<Eigen::Index>(j)) = Y0.col(train[j]);
+      }
+      const Eigen::VectorXd c = Ytr.rowwise().mean();
+      Ytr.colwise() -= c;
+      Eigen::MatrixXd K, T, U;
+      fit(Ytr, Amax, K, T, U);
+      for (Eigen::Index a = 1; a <= Amax; ++a)
+      {
+        const Eigen::MatrixXd map = PLSMap(Ytr, K, T, U, a);
+        for (const Eigen::Index i : test)
+        {
+          const Eigen::VectorXd r = Y0.col(i) - c;
+          const Eigen::VectorXd e = map * (Cg * r) - r;
+          sse[static_cast<size_t>(a - 1)] += e.dot(Cf * e);
+        }
+      }
+    }
+    A = 1;
+    for (Eigen::Index a = 2; a <= Amax; ++a)
+    {
+      if (sse[static_cast<size_t>(a - 1)] < sse[static_cast<size_t>(A - 1)])
+      {
+        A = a;
+      }
+    }
+    const double nf = static_cast<double>(m_Cache.TargetRows.size()) / 3.0;
+    m_LeaveOneOutRMS = std::sqrt(sse[static_cast<size_t>(A - 1)] / (static_cast<double>(n) * nf));
+  }
+  A = std::min<Eigen::Index>(A, n - 1);
+  Eigen::MatrixXd Y = Y0;
+  Y.colwise() -= Y0.rowwise().mean();
+  Eigen::MatrixXd K, T, U;
+  fit(Y, A, K, T, U);
+  m_Cache.PLSMap = PLSMap(Y, K, T, U, A);
+  m_SelectedNumberOfPLSComponents = static_cast<unsigned>(A);
+}
+
+FaceFromSkullReconstructor::Prediction
+FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & valid)
+{
+  const ShapeModel * model = this->GetModel();
+  if (model == nullptr || model->GetRepresenter() == nullptr)
+  {
+    cfThrowMacro("face reconstruction: no model");
+  }
+  const ShapeRepresenter * rep = model->GetRepresenter();
+  if (x.size() != rep->GetDimension() || valid.size() != rep->GetNumberOfPoints())
+  {
+    cfThrowMacro("face reconstruction: skull vector of length " << x.size() << " for a model of dimension "
+                                                                << rep->GetDimension());
+  }
+  const unsigned target = rep->RequireSegment(m_TargetSegment);
+  std::vector<std::string> known = m_KnownSegments;
+  if (known.empty())
+  {
+    for (unsigned s = 0; s < rep->GetNumberOfSegments(); ++s)
+    {
+      if (s != target)
+      {
+        known.push_back(rep->GetSegmentName(s));
+      }
+    }
+  }
+  for (const auto & s : known)
+  {
+    if (s == m_TargetSegment)
+    {
+      cfThrowMacro("face reconstruction: segment '" << s << "' is both known and the target");
+    }
+  }
+  const ValidityType observed = rep->GetSegmentsMask(known) && valid;
+  if (observed.count() < 3)
+  {
+    cfThrowMacro("face reconstruction: only " << observed.count() << " valid skull point(s); at least 3 are needed");
+  }
+  this->Prepare(observed);
+
+  const IndexType         k = m_Cache.K;
+  const Eigen::MatrixXd & U = model->GetBasis();
+  const VectorType &      mu = model->GetMean();
+  const Eigen::VectorXd   d = model->GetVariance().head(k).cwiseSqrt();
+  const auto &            rows = m_Cache.ObservedRows;
+  VectorType              r(static_cast<Eigen::Index>(rows.size()));
+  for (size_t i = 0; i < rows.size(); ++i)
+  {
+    r[static_cast<Eigen::Index>(i)] = x[rows[i]] - mu[rows[i]];
+  }
+  if (!r.allFinite())
+  {
+    cfThrowMacro("face reconstruction: the skull has a non-finite coordinate (NaN or infinity)");
+  }
+  // Uᵀ_g r over all modes: the only pass over the skull rows.
+  Eigen::VectorXd ugr = Eigen::VectorXd::Zero(U.cols());
+  for (size_t i = 0; i < rows.size(); ++i)
+  {
+    ugr.noalias() += U.row(rows[i]).transpose() * r[static_cast<Eigen::Index>(i)];
+  }
+  Prediction p;
+  Eigen::VectorXd alphaStd; // coefficients on U·D (k)
+  const Eigen::VectorXd h = m_Cache.E.transpose() * d.cwiseProduct(ugr.head(k));
+  {
+    // Mahalanobis distance and skull residual from the posterior (or least-squares) coefficients.
+    const double          s2 = m_Method == MethodType::Posterior ? m_SelectedNoiseVariance : 0.0;
+    const Eigen::VectorXd a = m_Cache.E * InverseShifted(m_Cache.Lambda, s2).cwiseProduct(h);
+    alphaStd = a;
+    // ‖r − Qa‖² = rᵀr − 2aᵀQᵀr + aᵀQᵀQa, with Qᵀr = D·Ugᵀr and QᵀQ = P.
+    const Eigen::VectorXd Qtr = d.cwiseProduct(ugr.head(k));
+    const Eigen::VectorXd Pa = m_Cache.E * m_Cache.Lambda.cwiseProduct(m_Cache.E.transpose() * a);
+    const double          res2 = std::max(0.0, r.squaredNorm() - 2.0 * a.dot(Qtr) + a.dot(Pa));
+    p.SkullResidualRMS = std::sqrt(res2 / (static_cast<double>(rows.size()) / 3.0));
+    p.MahalanobisDistance = a.norm();
+    p.OutsideModel = a.squaredNorm() > ChiSquareQuantile(static_cast<double>(k), 3.090);
+  }
+  if (m_Method == MethodType::PartialLeastSquares)
+  {
+    const Eigen::VectorXd z = m_Cache.PLSMap * ugr; // predicted model coordinates (all m modes)
+    p.Shape = mu + U * z;
+  }
+  else
+  {
+    p.Shape = mu + U.leftCols(k) * d.cwiseProduct(alphaStd);
+  }
+  if (m_Method == MethodType::Posterior)
+  {
+    const IndexType nt = rep->GetSegmentNumberOfPoints(target);
+    auto            face = rep->VectorToMesh(p.Shape, target);
+    const auto      normals = ComputeVertexNormals(*face);
+    const double    tau2 = model->GetNoiseVariance();
+    const auto &    G = m_Cache.StdFactor;
+    p.PredictedStd.resize(nt);
+    p.PredictedStd3D.resize(nt);
+    for (IndexType v = 0; v < nt; ++v)
+    {
+      const Eigen::Vector3d nv = normals.row(v).transpose();
+      const auto            Gv = G.middleRows(3 * v, 3);
+      p.PredictedStd[v] = std::sqrt((nv.transpose() * Gv).squaredNorm() + tau2 * nv.squaredNorm());
+      p.PredictedStd3D[v] = std::sqrt(Gv.squaredNorm() + 3.0 * tau2);
+    }
+    m_MeanPredictedStd = p.PredictedStd.mean();
+  }
+  else
+  {
+    m_MeanPredictedStd = 0.0;
+  }
+  m_MahalanobisDistance = p.MahalanobisDistance;
+  m_SkullResidualRMS = p.SkullResidualRMS;
+  m_OutsideModel = p.OutsideModel;
+  if (p.OutsideModel)
+  {
+    itkWarningMacro(<< "the skull lies far outside the model (Mahalanobis distance " << p.MahalanobisDistance << " over "
+                    << k << " modes; skull residual " << p.SkullResidualRMS << " mm RMS)");
+  }
+  return p;
+}
+
+void
+FaceFromSkullReconstructor::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Method: " << m_Method << '\n';
+  os << indent << "TargetSegment: " << m_TargetSegment << '\n';
+  os << indent << "KnownSegments:";
+  for (const auto & s : m_KnownSegments)
+  {
+    os << ' ' << s;
+  }
+  os << (m_KnownSegments.empty() ? " (all but the target)" : "") << '\n';
+  os << indent << "NumberOfModes: " << m_NumberOfModes << '\n';
+  os << indent << "NoiseVarianceSelection: " << m_NoiseVarianceSelection << '\n';
+  os << indent << "NoiseVariance: " << m_NoiseVariance << '\n';
+  os << indent << "CalibrateUncertainty: " << (m_CalibrateUncertainty ? "on" : "off") << '\n';
+  os << indent << "NumberOfPLSComponents: " << m_NumberOfPLSComponents << '\n';
+  os << indent << "SelectedNoiseVariance: " << m_SelectedNoiseVariance << '\n';
+  os << indent << "UncertaintyScale: " << m_UncertaintyScale << '\n';
+  os << indent << "SelectedNumberOfPLSComponents: " << m_SelectedNumberOfPLSComponents << '\n';
+  os << indent << "LeaveOneOutRMS: " << m_LeaveOneOutRMS << '\n';
+  os << indent << "MahalanobisDistance: " << m_MahalanobisDistance << '\n';
+  os << indent << "SkullResidualRMS: " << m_SkullResidualRMS << '\n';
+  os << indent << "OutsideModel: " << (m_OutsideModel ? "yes" : "no") << '\n';
+  os << indent << "MeanPredictedStd: " << m_MeanPredictedStd << '\n';
+}
+
+std::ostream &
+operator<<(std::ostream & os, FaceFromSkullReconstructor::MethodType v)
+{
+  switch (v)
+  {
+    case FaceFromSkullReconstructor::MethodType::LeastSquares:
+      return os << "LeastSquares";
+    case FaceFromSkullReconstructor::MethodType::Posterior:
+      return os << "Posterior";
+    default:
+      return os << "PartialLeastSquares";
+  }
+}
+std::ostream &
+operator<<(std::ostream & os, FaceFromSkullReconstructor::NoiseVarianceSelectionType v)
+{
+  return os << (v == FaceFromSkullReconstructor::NoiseVarianceSelectionType::LeaveOneOut ? "LeaveOneOut" : "Fixed");
+}
+} // namespace cf

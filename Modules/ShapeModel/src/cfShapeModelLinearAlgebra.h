@@ -1,0 +1,85 @@
+#ifndef cfShapeModelLinearAlgebra_h
+#define cfShapeModelLinearAlgebra_h
+
+// Private to CranioFaceShapeModel: the two big products of model building, threaded so that the result does
+// not depend on the number of threads (each output tile is computed by one task in a fixed order).
+
+#include "itkMultiThreaderBase.h"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <vector>
+
+namespace cf
+{
+namespace detail
+{
+/** G = XᵀX (n×n) for a d×n matrix, by tiles of the lower triangle. */
+inline Eigen::MatrixXd
+ComputeGram(const Eigen::Ref<const Eigen::MatrixXd> & X)
+{
+  const Eigen::Index n = X.cols();
+  Eigen::MatrixXd    G(n, n);
+  const Eigen::Index tile = std::max<Eigen::Index>(32, std::min<Eigen::Index>(256, (n + 3) / 4));
+  const Eigen::Index nt = (n + tile - 1) / tile;
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> tiles;
+  for (Eigen::Index I = 0; I < nt; ++I)
+  {
+    for (Eigen::Index J = 0; J <= I; ++J)
+    {
+      tiles.emplace_back(I, J);
+    }
+  }
+  auto threader = itk::MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0,
+    tiles.size(),
+    [&](itk::SizeValueType t) {
+      const Eigen::Index i0 = tiles[t].first * tile, j0 = tiles[t].second * tile;
+      const Eigen::Index ni = std::min(tile, n - i0), nj = std::min(tile, n - j0);
+      G.block(i0, j0, ni, nj).noalias() = X.middleCols(i0, ni).transpose() * X.middleCols(j0, nj);
+    },
+    nullptr);
+  G.triangularView<Eigen::StrictlyUpper>() = G.transpose();
+  return G;
+}
+
+/** Y = X·W (d×k) by blocks of rows. */
+inline Eigen::MatrixXd
+MultiplyByRowBlocks(const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & W)
+{
+  const Eigen::Index d = X.rows();
+  Eigen::MatrixXd    Y(d, W.cols());
+  const Eigen::Index block = 2048;
+  const Eigen::Index nb = (d + block - 1) / block;
+  auto               threader = itk::MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>(nb),
+    [&](itk::SizeValueType b) {
+      const Eigen::Index r0 = static_cast<Eigen::Index>(b) * block;
+      const Eigen::Index nr = std::min(block, d - r0);
+      Y.middleRows(r0, nr).noalias() = X.middleRows(r0, nr) * W;
+    },
+    nullptr);
+  return Y;
+}
+
+/** Applies f(i) for i in [0, n) on ITK's thread pool. */
+template <typename F>
+void
+ParallelFor(Eigen::Index n, F && f)
+{
+  if (n <= 0)
+  {
+    return;
+  }
+  auto threader = itk::MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0, static_cast<itk::SizeValueType>(n), [&](itk::SizeValueType i) { f(static_cast<Eigen::Index>(i)); }, nullptr);
+}
+} // namespace detail
+} // namespace cf
+
+#endif

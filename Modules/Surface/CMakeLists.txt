@@ -1,0 +1,26 @@
+# Surface extraction from CT: iso-surface, clean-up (connectivity, smoothing, decimation, plane clip),
+# outer skin, mandible separation and the composite CraniofacialSurfacesFilter.
+# Only Core is needed by the library itself; reading files is the CLI's job (Modules/IO).
+cf_add_module(Surface
+  SOURCES
+    src/cfIsoSurfaceExtraction.cxx
+    src/cfIsoSurfaceMeshFilter.cxx
+    src/cfTriangleMeshToTriangleMeshFilter.cxx
+    src/cfMeshConnectivityFilter.cxx
+    src/cfWindowedSincSmoothMeshFilter.cxx
+    src/cfDecimateMeshFilter.cxx
+    src/cfPlaneClipMeshFilter.cxx
+    src/cfVoxelConnectivity.cxx
+    src/cfOuterSkinMaskImageFilter.cxx
+    src/cfMandibleSeparationImageFilter.cxx
+    src/cfLabelIsoSurfaceMeshFilter.cxx
+    src/cfCTThresholdsCalculator.cxx
+    src/cfCraniofacialSurfacesFilter.cxx
+  DEPENDS Core)
+
+cf_add_gtest(Surface cfSurfaceGTests
+  SOURCES
+    test/cfIsoSurfaceMeshFilterGTest.cxx
+    test/cfMeshCleanupFiltersGTest.cxx
+    test/cfCraniofacialSurfacesFilterGTest.cxx
+    test/cfHeadsqSurfacesGTest.cxx)

@@ -1,0 +1,149 @@
+#ifndef cfCTThresholdsCalculator_hxx
+#define cfCTThresholdsCalculator_hxx
+
+#include "cfCTThresholdsCalculator.h"
+
+#include "cfMacro.h"
+
+#include "itkHistogram.h"
+#include "itkOtsuMultipleThresholdsCalculator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace cf
+{
+template <typename TInputImage>
+CTThresholdsCalculator<TInputImage>::CTThresholdsCalculator()
+{
+  this->SetNumberOfRequiredInputs(1);
+  this->SetNumberOfRequiredOutputs(3);
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    this->SetNthOutput(i, this->MakeOutput(i));
+  }
+}
+
+template <typename TInputImage>
+itk::DataObject::Pointer
+CTThresholdsCalculator<TInputImage>::MakeOutput(DataObjectPointerArraySizeType)
+{
+  return DecoratedType::New().GetPointer();
+}
+
+template <typename TInputImage>
+void
+CTThresholdsCalculator<TInputImage>::SetInput(const TInputImage * image)
+{
+  this->SetNthInput(0, const_cast<TInputImage *>(image));
+}
+
+template <typename TInputImage>
+const TInputImage *
+CTThresholdsCalculator<TInputImage>::GetInput() const
+{
+  return static_cast<const TInputImage *>(this->itk::ProcessObject::GetInput(0));
+}
+
+template <typename TInputImage>
+bool
+CTThresholdsCalculator<TInputImage>::ChooseThresholds(ModeType mode,
+                                                      double   fixedBone,
+                                                      double   fixedSkin,
+                                                      double & bone,
+                                                      double & skin) const
+{
+  const bool otsu = mode == ModeType::Otsu || (mode == ModeType::Automatic && !this->GetIsHounsfield());
+  bone = otsu ? this->GetOtsuBoneThreshold() : fixedBone;
+  skin = otsu ? this->GetOtsuSkinThreshold() : fixedSkin;
+  return otsu;
+}
+
+template <typename TInputImage>
+const char *
+CTThresholdsCalculator<TInputImage>::ModeName(ModeType m)
+{
+  return m == ModeType::Automatic ? "Automatic" : (m == ModeType::Fixed ? "Fixed" : "Otsu");
+}
+
+template <typename TInputImage>
+void
+CTThresholdsCalculator<TInputImage>::GenerateData()
+{
+  const TInputImage * image = this->GetInput();
+  const auto *        v = image->GetBufferPointer();
+  const auto          n = static_cast<std::int64_t>(image->GetBufferedRegion().GetNumberOfPixels());
+  if (n == 0)
+  {
+    cfThrowMacro("CT image: no voxels");
+  }
+  // Percentiles from a regular subsample (at most ~1M voxels): deterministic and cheap.
+  const std::int64_t  stride = std::max<std::int64_t>(1, n / 1000000);
+  std::vector<double> sample;
+  sample.reserve(static_cast<size_t>(n / stride + 1));
+  for (std::int64_t i = 0; i < n; i += stride)
+  {
+    sample.push_back(static_cast<double>(v[i]));
+  }
+  auto percentile = [&sample](double q) {
+    const auto k = static_cast<size_t>(q * static_cast<double>(sample.size() - 1));
+    std::nth_element(sample.begin(), sample.begin() + static_cast<std::ptrdiff_t>(k), sample.end());
+    return sample[k];
+  };
+  const double p01 = percentile(0.01);
+  const double lo = percentile(0.001);
+  const double hi = percentile(0.999);
+
+  m_LowPercentile = lo;
+  m_HighPercentile = hi;
+  double skin = lo, bone = hi;
+  if (hi > lo)
+  {
+    // Bin counts in one pass over the buffer, then Otsu on the ITK histogram.
+    constexpr int              bins = 256;
+    std::vector<std::int64_t>  counts(bins, 0);
+    const double               scale = bins / (hi - lo);
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const auto b = static_cast<int>((std::clamp(static_cast<double>(v[i]), lo, hi) - lo) * scale);
+      ++counts[std::min(b, bins - 1)];
+    }
+    using HistogramType = itk::Statistics::Histogram<double>;
+    auto                                 histogram = HistogramType::New();
+    HistogramType::SizeType              size(1);
+    HistogramType::MeasurementVectorType lower(1), upper(1);
+    size[0] = bins;
+    lower[0] = lo;
+    upper[0] = hi;
+    histogram->SetMeasurementVectorSize(1);
+    histogram->Initialize(size, lower, upper);
+    for (int b = 0; b < bins; ++b)
+    {
+      histogram->SetFrequency(static_cast<HistogramType::InstanceIdentifier>(b),
+                              static_cast<HistogramType::AbsoluteFrequencyType>(counts[b]));
+    }
+    auto otsu = itk::OtsuMultipleThresholdsCalculator<HistogramType>::New();
+    otsu->SetInputHistogram(histogram);
+    otsu->SetNumberOfThresholds(2);
+    otsu->Compute();
+    skin = otsu->GetOutput()[0];
+    bone = otsu->GetOutput()[1];
+  }
+  this->UpdateProgress(1.0f);
+  static_cast<DecoratedType *>(this->itk::ProcessObject::GetOutput(0))->Set(skin);
+  static_cast<DecoratedType *>(this->itk::ProcessObject::GetOutput(1))->Set(bone);
+  static_cast<DecoratedType *>(this->itk::ProcessObject::GetOutput(2))->Set(p01 <= -500.0 ? 1.0 : 0.0);
+}
+
+template <typename TInputImage>
+void
+CTThresholdsCalculator<TInputImage>::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "LowPercentile: " << m_LowPercentile << '\n';
+  os << indent << "HighPercentile: " << m_HighPercentile << '\n';
+}
+} // namespace cf
+
+#endif

@@ -1,0 +1,251 @@
+#ifndef cfCraniofacialSurfacesFilter_h
+#define cfCraniofacialSurfacesFilter_h
+
+#include "cfCTThresholdsCalculator.h"
+#include "cfDecimateMeshFilter.h"
+#include "cfLabelIsoSurfaceMeshFilter.h"
+#include "cfMandibleSeparationImageFilter.h"
+#include "cfMeshConnectivityFilter.h"
+#include "cfOuterSkinMaskImageFilter.h"
+#include "cfPlaneClipMeshFilter.h"
+#include "cfWindowedSincSmoothMeshFilter.h"
+
+#include "itkImageToMeshFilter.h"
+
+namespace cf
+{
+/** \class CraniofacialSurfacesFilter
+ * \brief From a head CT to three surfaces: cranium (output 0), mandible (1) and outer skin (2).
+ *
+ * A mini-pipeline of the Surface module's filters, each re-running only when its own inputs or parameters
+ * changed (changing the skin threshold re-runs the skin branch only; a second Update() runs nothing):
+ *
+ *   thresholds:  CTThresholdsCalculator (image statistics; skipped in Fixed mode)
+ *   bone:        MandibleSeparationImageFilter → LabelIsoSurfaceMeshFilter (labels 1, 2) →
+ *                per bone: MeshConnectivityFilter (largest) → WindowedSincSmoothMeshFilter → DecimateMeshFilter
+ *   skin:        OuterSkinMaskImageFilter → LabelIsoSurfaceMeshFilter → MeshConnectivityFilter (largest) →
+ *                [PlaneClipMeshFilter] → WindowedSincSmoothMeshFilter → DecimateMeshFilter
+ *
+ * The 8-bit label volumes are released once contoured (they are the largest intermediates; see the memory
+ * figures in Testing/Benchmarks/Surface). No bone or no skin surface at the chosen threshold is an error
+ * naming InputName and the threshold; a mandible that cannot be separated is not: the mandible output is
+ * then empty, GetSeparationMethod() says NotSeparated and the cranium holds the whole skull.
+ * Explicitly instantiated for 3D short, unsigned short and float images.
+ * \ingroup CranioFaceSurface
+ */
+template <typename TInputImage>
+class CraniofacialSurfacesFilter : public itk::ImageToMeshFilter<TInputImage, TriangleMesh>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(CraniofacialSurfacesFilter);
+
+  using Self = CraniofacialSurfacesFilter;
+  using Superclass = itk::ImageToMeshFilter<TInputImage, TriangleMesh>;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(CraniofacialSurfacesFilter, ImageToMeshFilter);
+
+  using InputImageType = TInputImage;
+  using ThresholdsCalculatorType = CTThresholdsCalculator<TInputImage>;
+  using ThresholdModeType = typename ThresholdsCalculatorType::ModeType;
+  using MandibleFilterType = MandibleSeparationImageFilter<TInputImage>;
+  using MandibleMethodType = typename MandibleFilterType::MethodType;
+  using SeparationType = typename MandibleFilterType::SeparationType;
+  using SkinMaskFilterType = OuterSkinMaskImageFilter<TInputImage>;
+  using LabelSurfaceFilterType = LabelIsoSurfaceMeshFilter<TInputImage>;
+  using PointType = itk::Point<double, 3>;
+  using VectorType = itk::Vector<double, 3>;
+  using PointListType = std::vector<PointType>;
+
+  /** Output indices. */
+  enum : unsigned int
+  {
+    Cranium = 0,
+    Mandible = 1,
+    Skin = 2
+  };
+
+  /** Name of the input in error messages (the CLI passes the file name); "CT image" by default. */
+  itkSetStringMacro(InputName);
+  itkGetStringMacro(InputName);
+
+  // Thresholds
+  itkSetEnumMacro(ThresholdMode, ThresholdModeType);
+  itkGetEnumMacro(ThresholdMode, ThresholdModeType);
+  itkSetMacro(BoneThreshold, double);
+  itkGetConstMacro(BoneThreshold, double);
+  itkSetMacro(SkinThreshold, double);
+  itkGetConstMacro(SkinThreshold, double);
+
+  // Mandible
+  itkSetEnumMacro(MandibleMethod, MandibleMethodType);
+  itkGetEnumMacro(MandibleMethod, MandibleMethodType);
+  itkSetMacro(MaximumErosionRadius, unsigned int);
+  itkGetConstMacro(MaximumErosionRadius, unsigned int);
+  void
+  SetMandibleSeeds(const PointListType & seeds);
+  const PointListType &
+  GetMandibleSeeds() const
+  {
+    return m_MandibleSeeds;
+  }
+  itkSetMacro(MandiblePlaneOrigin, PointType);
+  itkGetConstMacro(MandiblePlaneOrigin, PointType);
+  itkSetMacro(MandiblePlaneNormal, VectorType);
+  itkGetConstMacro(MandiblePlaneNormal, VectorType);
+
+  // Skin
+  itkSetMacro(SkinOpeningRadius, unsigned int);
+  itkGetConstMacro(SkinOpeningRadius, unsigned int);
+  /** Keep only the skin on the side of the plane its normal points to (off by default). */
+  itkSetMacro(ClipSkin, bool);
+  itkGetConstMacro(ClipSkin, bool);
+  itkBooleanMacro(ClipSkin);
+  itkSetMacro(SkinPlaneOrigin, PointType);
+  itkGetConstMacro(SkinPlaneOrigin, PointType);
+  itkSetMacro(SkinPlaneNormal, VectorType);
+  itkGetConstMacro(SkinPlaneNormal, VectorType);
+
+  // Clean-up
+  itkSetMacro(SmoothingIterations, unsigned int);
+  itkGetConstMacro(SmoothingIterations, unsigned int);
+  itkSetMacro(SmoothingPassBand, double);
+  itkGetConstMacro(SmoothingPassBand, double);
+  /** Target vertex counts; 0 (default) keeps the full resolution. */
+  itkSetMacro(CraniumTargetNumberOfPoints, TriangleMesh::IndexType);
+  itkGetConstMacro(CraniumTargetNumberOfPoints, TriangleMesh::IndexType);
+  itkSetMacro(MandibleTargetNumberOfPoints, TriangleMesh::IndexType);
+  itkGetConstMacro(MandibleTargetNumberOfPoints, TriangleMesh::IndexType);
+  itkSetMacro(SkinTargetNumberOfPoints, TriangleMesh::IndexType);
+  itkGetConstMacro(SkinTargetNumberOfPoints, TriangleMesh::IndexType);
+
+  TriangleMesh *
+  GetCraniumOutput()
+  {
+    return this->GetOutput(Cranium);
+  }
+  TriangleMesh *
+  GetMandibleOutput()
+  {
+    return this->GetOutput(Mandible);
+  }
+  TriangleMesh *
+  GetSkinOutput()
+  {
+    return this->GetOutput(Skin);
+  }
+  TriangleMesh *
+  GetOutput(unsigned int i)
+  {
+    return static_cast<TriangleMesh *>(this->itk::ProcessObject::GetOutput(i));
+  }
+
+  /** Results of the last update. */
+  itkGetConstMacro(ChosenBoneThreshold, double);
+  itkGetConstMacro(ChosenSkinThreshold, double);
+  itkGetConstMacro(UsedOtsu, bool);
+  SeparationType
+  GetSeparationMethod() const
+  {
+    return m_MandibleFilter->GetSeparationMethod();
+  }
+
+  /** The inner filters, for observers (progress, execution counts) and inspection. */
+  const ThresholdsCalculatorType *
+  GetThresholdsCalculator() const
+  {
+    return m_Thresholds;
+  }
+  const MandibleFilterType *
+  GetMandibleSeparationFilter() const
+  {
+    return m_MandibleFilter;
+  }
+  const LabelSurfaceFilterType *
+  GetBoneSurfaceFilter() const
+  {
+    return m_BoneSurface;
+  }
+  const SkinMaskFilterType *
+  GetSkinMaskFilter() const
+  {
+    return m_SkinMask;
+  }
+  const LabelSurfaceFilterType *
+  GetSkinSurfaceFilter() const
+  {
+    return m_SkinSurface;
+  }
+  /** Clean-up chains, indexed by output (Cranium, Mandible, Skin). */
+  const MeshConnectivityFilter *
+  GetConnectivityFilter(unsigned int i) const
+  {
+    return m_Connectivity[i];
+  }
+  const WindowedSincSmoothMeshFilter *
+  GetSmoothingFilter(unsigned int i) const
+  {
+    return m_Smoothing[i];
+  }
+  const DecimateMeshFilter *
+  GetDecimationFilter(unsigned int i) const
+  {
+    return m_Decimation[i];
+  }
+
+protected:
+  CraniofacialSurfacesFilter();
+  ~CraniofacialSurfacesFilter() override = default;
+  void
+  GenerateOutputInformation() override
+  {}
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  std::string             m_InputName{ "CT image" };
+  ThresholdModeType       m_ThresholdMode{ ThresholdModeType::Automatic };
+  double                  m_BoneThreshold{ 300.0 };
+  double                  m_SkinThreshold{ -500.0 };
+  MandibleMethodType      m_MandibleMethod{ MandibleMethodType::Automatic };
+  unsigned int            m_MaximumErosionRadius{ 2 };
+  PointListType           m_MandibleSeeds;
+  PointType               m_MandiblePlaneOrigin;
+  VectorType              m_MandiblePlaneNormal;
+  unsigned int            m_SkinOpeningRadius{ 0 };
+  bool                    m_ClipSkin{ false };
+  PointType               m_SkinPlaneOrigin;
+  VectorType              m_SkinPlaneNormal;
+  unsigned int            m_SmoothingIterations{ 15 };
+  double                  m_SmoothingPassBand{ 0.1 };
+  TriangleMesh::IndexType m_CraniumTargetNumberOfPoints{ 0 };
+  TriangleMesh::IndexType m_MandibleTargetNumberOfPoints{ 0 };
+  TriangleMesh::IndexType m_SkinTargetNumberOfPoints{ 0 };
+
+  double m_ChosenBoneThreshold{ 0.0 };
+  double m_ChosenSkinThreshold{ 0.0 };
+  bool   m_UsedOtsu{ false };
+
+  typename ThresholdsCalculatorType::Pointer     m_Thresholds;
+  typename MandibleFilterType::Pointer           m_MandibleFilter;
+  typename LabelSurfaceFilterType::Pointer       m_BoneSurface;
+  typename SkinMaskFilterType::Pointer           m_SkinMask;
+  typename LabelSurfaceFilterType::Pointer       m_SkinSurface;
+  PlaneClipMeshFilter::Pointer                   m_SkinClip;
+  std::array<MeshConnectivityFilter::Pointer, 3> m_Connectivity;
+  std::array<WindowedSincSmoothMeshFilter::Pointer, 3> m_Smoothing;
+  std::array<DecimateMeshFilter::Pointer, 3>           m_Decimation;
+};
+
+extern template class CraniofacialSurfacesFilter<itk::Image<short, 3>>;
+extern template class CraniofacialSurfacesFilter<itk::Image<unsigned short, 3>>;
+extern template class CraniofacialSurfacesFilter<itk::Image<float, 3>>;
+} // namespace cf
+
+#endif

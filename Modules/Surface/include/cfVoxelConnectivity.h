@@ -1,0 +1,75 @@
+#ifndef cfVoxelConnectivity_h
+#define cfVoxelConnectivity_h
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace cf
+{
+/** \brief A view of a contiguous 8-bit volume (x fastest, as ITK stores images), edited in place by the
+ * functions below.
+ *
+ * Why not itk::ConnectedComponentImageFilter: on a 512×512×300 CT its label image alone is 8 bytes a voxel
+ * (630 MB, four times the CT itself), against the 2.5× budget of CraniofacialSurfaces. These functions work
+ * in the one 8-bit mask, marking states by value. Single-threaded and in index order, hence deterministic.
+ * \ingroup CranioFaceSurface */
+struct VoxelVolume
+{
+  std::uint8_t *              Data{ nullptr };
+  std::array<std::int64_t, 3> Size{ { 0, 0, 0 } };
+  std::int64_t
+  NumberOfVoxels() const
+  {
+    return Size[0] * Size[1] * Size[2];
+  }
+};
+
+enum class VoxelConnectivity
+{
+  Face,  ///< 6 neighbours
+  Full   ///< 26 neighbours
+};
+
+/** Replaces `from` by `to` in every voxel reachable from the seeds through voxels holding `from`; seeds not
+ * holding `from` are skipped. Returns the number of voxels changed. \ingroup CranioFaceSurface */
+std::int64_t
+FloodFill(VoxelVolume &                     volume,
+          const std::vector<std::int64_t> & seeds,
+          std::uint8_t                      from,
+          std::uint8_t                      to,
+          VoxelConnectivity                 connectivity);
+
+/** One connected component: a voxel of it (the first in index order), its size, the mean of its voxel
+ * indices and its index bounding box {imin, imax, jmin, jmax, kmin, kmax}. */
+struct VoxelComponent
+{
+  std::int64_t                Seed{ -1 };
+  std::int64_t                Size{ 0 };
+  std::array<double, 3>       Centroid{ { 0.0, 0.0, 0.0 } };
+  std::array<std::int64_t, 6> Bounds{ { 0, -1, 0, -1, 0, -1 } };
+};
+
+/** Finds the connected components of the voxels holding `value`, marking each visited voxel `visited`
+ * (≠ value). Returns the components by decreasing size (ties: smaller seed first). \ingroup CranioFaceSurface */
+std::vector<VoxelComponent>
+FindComponents(VoxelVolume & volume, std::uint8_t value, std::uint8_t visited, VoxelConnectivity connectivity);
+
+/** Grows labels into the voxels holding `unassigned` (breadth-first, from every voxel whose value is in
+ * `labels`): each such voxel takes the label that reaches it first, i.e. a geodesic Voronoi partition.
+ * Returns the number of voxels assigned. \ingroup CranioFaceSurface */
+std::int64_t
+GrowLabels(VoxelVolume &                     volume,
+           const std::vector<std::uint8_t> & labels,
+           std::uint8_t                      unassigned,
+           VoxelConnectivity                 connectivity);
+
+/** Index of voxel (i, j, k). */
+inline std::int64_t
+VoxelIndex(const VoxelVolume & v, std::int64_t i, std::int64_t j, std::int64_t k)
+{
+  return i + v.Size[0] * (j + v.Size[1] * k);
+}
+} // namespace cf
+
+#endif

@@ -1,0 +1,244 @@
+#include "cfCraniofacialSurfacesFilter.h"
+#include "cfMeshMeasures.h"
+#include "cfSurfaceTestUtilities.h"
+
+#include <gtest/gtest.h>
+
+namespace
+{
+using ShortImage = itk::Image<short, 3>;
+using UShortImage = itk::Image<unsigned short, 3>;
+using FilterType = cf::CraniofacialSurfacesFilter<ShortImage>;
+using Phantom = cf::test::HeadPhantom;
+
+FilterType::Pointer
+MakeFilter(const ShortImage * image)
+{
+  auto f = FilterType::New();
+  f->SetInput(image);
+  f->SetThresholdMode(FilterType::ThresholdModeType::Fixed);
+  f->SetBoneThreshold(300);
+  f->SetSkinThreshold(-500);
+  return f;
+}
+
+const ShortImage *
+PhantomImage(bool touching)
+{
+  static ShortImage::Pointer images[2];
+  auto &                     image = images[touching ? 1 : 0];
+  if (!image)
+  {
+    Phantom p;
+    p.Touching = touching;
+    image = p.Make<ShortImage>();
+  }
+  return image;
+}
+} // namespace
+
+TEST(CraniofacialSurfacesFilter, SeparatesDisconnectedMandibleAndDropsTableCavityAndVertebra)
+{
+  auto f = MakeFilter(PhantomImage(false));
+  f->Update();
+  EXPECT_EQ(f->GetSeparationMethod(), FilterType::SeparationType::Disconnected);
+
+  const auto cranium = f->GetCraniumOutput()->GetBounds();
+  EXPECT_NEAR(cranium[0], -Phantom::SkullA, 1.5);
+  EXPECT_NEAR(cranium[1], Phantom::SkullA, 1.5);
+  EXPECT_NEAR(cranium[3], Phantom::SkullB, 1.5);
+  EXPECT_NEAR(cranium[4], -Phantom::SkullC, 1.5) << "the vertebra below must not be part of the cranium";
+  EXPECT_TRUE(cf::ComputeEdgeTopology(*f->GetCraniumOutput()).IsClosedManifold());
+
+  const auto mandible = f->GetMandibleOutput()->GetBounds();
+  const double outer = Phantom::MandibleR + Phantom::MandibleTube;
+  EXPECT_NEAR(mandible[0], -outer, 1.5);
+  EXPECT_NEAR(mandible[1], outer, 1.5);
+  EXPECT_NEAR(mandible[2], -outer, 1.5);
+  EXPECT_NEAR(mandible[4], Phantom::MandibleZ - Phantom::MandibleTube, 1.5);
+  EXPECT_NEAR(mandible[5], Phantom::MandibleZ + Phantom::MandibleTube, 1.5);
+  EXPECT_TRUE(cf::ComputeEdgeTopology(*f->GetMandibleOutput()).IsClosedManifold());
+  EXPECT_GT(cf::ComputeEnclosedVolume(*f->GetMandibleOutput()), 0.0);
+
+  // Skin: no table behind the head (y up to the head's 100 mm, not the table's 112+), one outer surface, no
+  // cavity surface, open only where the volume's bottom cuts the neck.
+  const auto * skin = f->GetSkinOutput();
+  const auto   b = skin->GetBounds();
+  EXPECT_NEAR(b[3], Phantom::HeadCy + Phantom::HeadB, 1.5);
+  EXPECT_NEAR(b[5], Phantom::HeadCz + Phantom::HeadC, 1.5);
+  EXPECT_NEAR(b[4], -130.0, 0.5); // the volume border; smoothing may move vertices next to the rim slightly
+  const Eigen::RowVector3d cavity(0.0, Phantom::CavityY, Phantom::CavityZ);
+  EXPECT_GT((skin->GetPoints().rowwise() - cavity).rowwise().norm().minCoeff(), 10.0);
+  const auto topology = cf::ComputeEdgeTopology(*skin);
+  EXPECT_GT(topology.BoundaryEdges, 0);
+  EXPECT_EQ(topology.NonManifoldEdges, 0);
+  EXPECT_EQ(topology.InconsistentEdges, 0);
+  for (Eigen::Index i = 0; i < skin->GetNumberOfPoints(); ++i)
+  {
+    if (skin->GetPoints()(i, 2) > -128.0)
+    {
+      const double y = skin->GetPoints()(i, 1);
+      ASSERT_LT(y, Phantom::TableY - 5.0) << "a skin vertex on the table";
+    }
+  }
+}
+
+TEST(CraniofacialSurfacesFilter, SplitsTouchingJawsByErosionSeedsOrPlane)
+{
+  auto f = MakeFilter(PhantomImage(true));
+  f->Update();
+  ASSERT_EQ(f->GetSeparationMethod(), FilterType::SeparationType::Eroded);
+  EXPECT_GE(f->GetMandibleSeparationFilter()->GetErosionRadiusUsed(), 1u);
+  const auto   mandible = f->GetMandibleOutput()->GetBounds();
+  const double outer = Phantom::MandibleR + Phantom::MandibleTube;
+  EXPECT_NEAR(mandible[0], -outer, 1.5);
+  EXPECT_NEAR(mandible[4], Phantom::MandibleZ - Phantom::MandibleTube, 1.5);
+  // The bridges are split along the contact: the mandible reaches at most part way up them.
+  EXPECT_LT(mandible[5], -55.0);
+  EXPECT_GT(f->GetCraniumOutput()->GetBounds()[4], -Phantom::SkullC - 1.5 - 30.0);
+  EXPECT_TRUE(cf::ComputeEdgeTopology(*f->GetMandibleOutput()).IsClosedManifold());
+
+  // Seeds on the mandible pick it even with the position rule out of the way.
+  FilterType::PointType seed;
+  seed[0] = 0.0;
+  seed[1] = -Phantom::MandibleR;
+  seed[2] = Phantom::MandibleZ;
+  f->SetMandibleSeeds({ seed });
+  f->Update();
+  EXPECT_EQ(f->GetSeparationMethod(), FilterType::SeparationType::Eroded);
+  EXPECT_NEAR(f->GetMandibleOutput()->GetBounds()[2], -outer, 1.5);
+
+  // No erosion allowed: not separated, an empty mandible and the whole skull as cranium.
+  f->SetMaximumErosionRadius(0);
+  f->Update();
+  EXPECT_EQ(f->GetSeparationMethod(), FilterType::SeparationType::NotSeparated);
+  EXPECT_EQ(f->GetMandibleOutput()->GetNumberOfPoints(), 0);
+  EXPECT_NEAR(f->GetCraniumOutput()->GetBounds()[4], Phantom::MandibleZ - Phantom::MandibleTube, 1.5);
+
+  // The manual fallback: a cutting plane at z = -70, mandible below.
+  f->SetMandibleMethod(FilterType::MandibleMethodType::CuttingPlane);
+  FilterType::PointType o;
+  o.Fill(0.0);
+  o[2] = -70.0;
+  f->SetMandiblePlaneOrigin(o);
+  FilterType::VectorType down;
+  down.Fill(0.0);
+  down[2] = -1.0;
+  f->SetMandiblePlaneNormal(down);
+  f->Update();
+  EXPECT_EQ(f->GetSeparationMethod(), FilterType::SeparationType::CuttingPlane);
+  EXPECT_LT(f->GetMandibleOutput()->GetBounds()[5], -68.0);
+  EXPECT_NEAR(f->GetMandibleOutput()->GetBounds()[4], Phantom::MandibleZ - Phantom::MandibleTube, 1.5);
+  EXPECT_GT(f->GetCraniumOutput()->GetBounds()[4], -72.0);
+}
+
+TEST(CraniofacialSurfacesFilter, UpdatesLazily)
+{
+  auto f = MakeFilter(PhantomImage(false));
+  using cf::test::CountEvents;
+  const itk::StartEvent start;
+  auto                  thresholds = CountEvents(f->GetThresholdsCalculator(), start);
+  auto                  separation = CountEvents(f->GetMandibleSeparationFilter(), start);
+  auto                  boneSurface = CountEvents(f->GetBoneSurfaceFilter(), start);
+  auto                  skinMask = CountEvents(f->GetSkinMaskFilter(), start);
+  auto                  skinSurface = CountEvents(f->GetSkinSurfaceFilter(), start);
+  std::vector<cf::test::EventCounter::Pointer> smoothing, decimation;
+  for (unsigned i = 0; i < 3; ++i)
+  {
+    smoothing.push_back(CountEvents(f->GetSmoothingFilter(i), start));
+    decimation.push_back(CountEvents(f->GetDecimationFilter(i), start));
+  }
+  auto whole = CountEvents(f, start);
+
+  f->Update();
+  EXPECT_EQ(whole->Count, 1);
+  EXPECT_EQ(thresholds->Count, 0) << "Fixed thresholds need no image statistics";
+  EXPECT_EQ(separation->Count, 1);
+  EXPECT_EQ(skinMask->Count, 1);
+  for (unsigned i = 0; i < 3; ++i)
+  {
+    EXPECT_EQ(decimation[i]->Count, 1);
+  }
+  const auto skinPoints = f->GetSkinOutput()->GetNumberOfPoints();
+
+  f->Update(); // nothing changed: nothing runs
+  EXPECT_EQ(whole->Count, 1);
+  EXPECT_EQ(separation->Count, 1);
+  EXPECT_EQ(skinSurface->Count, 1);
+
+  f->SetSkinThreshold(-300); // only the skin branch re-runs
+  f->Update();
+  EXPECT_EQ(whole->Count, 2);
+  EXPECT_EQ(separation->Count, 1);
+  EXPECT_EQ(boneSurface->Count, 1);
+  EXPECT_EQ(smoothing[FilterType::Cranium]->Count, 1);
+  EXPECT_EQ(decimation[FilterType::Mandible]->Count, 1);
+  EXPECT_EQ(skinMask->Count, 2);
+  EXPECT_EQ(skinSurface->Count, 2);
+  EXPECT_EQ(smoothing[FilterType::Skin]->Count, 2);
+  EXPECT_EQ(decimation[FilterType::Skin]->Count, 2);
+  EXPECT_NE(f->GetSkinOutput()->GetNumberOfPoints(), skinPoints);
+
+  f->SetCraniumTargetNumberOfPoints(3000); // only the cranium's decimation re-runs
+  f->Update();
+  EXPECT_EQ(separation->Count, 1);
+  EXPECT_EQ(smoothing[FilterType::Cranium]->Count, 1);
+  EXPECT_EQ(decimation[FilterType::Cranium]->Count, 2);
+  EXPECT_EQ(skinMask->Count, 2);
+  EXPECT_EQ(decimation[FilterType::Skin]->Count, 2);
+  EXPECT_NEAR(static_cast<double>(f->GetCraniumOutput()->GetNumberOfPoints()), 3000.0, 60.0);
+}
+
+TEST(CraniofacialSurfacesFilter, ClipsSkinAndDecimatesToTargets)
+{
+  auto f = MakeFilter(PhantomImage(false));
+  f->SetClipSkin(true);
+  FilterType::PointType o;
+  o.Fill(0.0);
+  o[2] = -100.0;
+  f->SetSkinPlaneOrigin(o);
+  f->SetSkinTargetNumberOfPoints(2000);
+  f->SetMandibleTargetNumberOfPoints(1100);
+  f->Update();
+  EXPECT_NEAR(f->GetSkinOutput()->GetBounds()[4], -100.0, 0.5);
+  EXPECT_NEAR(static_cast<double>(f->GetSkinOutput()->GetNumberOfPoints()), 2000.0, 40.0);
+  EXPECT_NEAR(static_cast<double>(f->GetMandibleOutput()->GetNumberOfPoints()), 1100.0, 22.0);
+}
+
+TEST(CraniofacialSurfacesFilter, ChoosesThresholdsForUncalibratedDataAndRejectsImpossibleOnes)
+{
+  // The same head stored without calibration (air at 0, as in VTK's headsq): Otsu's thresholds.
+  Phantom p;
+  auto    raw = p.Make<UShortImage>(nullptr, 1000.0);
+  auto    f = cf::CraniofacialSurfacesFilter<UShortImage>::New();
+  f->SetInput(raw);
+  f->Update();
+  EXPECT_TRUE(f->GetUsedOtsu());
+  EXPECT_GT(f->GetChosenSkinThreshold(), 100.0);  // above air (0)
+  EXPECT_LT(f->GetChosenSkinThreshold(), 1000.0); // below soft tissue (1040)
+  EXPECT_GT(f->GetChosenBoneThreshold(), 1100.0); // above soft tissue
+  EXPECT_LT(f->GetChosenBoneThreshold(), 2100.0); // below bone (2200)
+  EXPECT_EQ(f->GetSeparationMethod(), cf::MandibleSeparationImageFilter<UShortImage>::SeparationType::Disconnected);
+
+  // Calibrated data in Automatic mode use the fixed Hounsfield values.
+  auto g = FilterType::New();
+  g->SetInput(PhantomImage(false));
+  g->Update();
+  EXPECT_FALSE(g->GetUsedOtsu());
+  EXPECT_EQ(g->GetChosenBoneThreshold(), 300.0);
+  EXPECT_EQ(g->GetChosenSkinThreshold(), -500.0);
+
+  auto h = MakeFilter(PhantomImage(false));
+  h->SetInputName("head.nrrd");
+  h->SetBoneThreshold(5000);
+  try
+  {
+    h->Update();
+    FAIL() << "a bone threshold above the data must be an error";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_EQ(std::string(e.GetDescription()).rfind("head.nrrd: no bone surface at threshold 5000", 0), 0u)
+      << e.GetDescription();
+  }
+}

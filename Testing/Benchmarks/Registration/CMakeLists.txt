@@ -1,0 +1,3 @@
+if(TARGET CranioFaceRegistration)
+  cf_add_benchmark(cfClosestPointBenchmark SOURCES cfClosestPointBenchmark.cxx LIBRARIES CranioFaceRegistration)
+endif()
