@@ -4,7 +4,8 @@
 #   cf_add_cli(<Name> SOURCES src... [LIBRARIES lib...] [NO_INSTALL])
 #     The executable <Name> in build/bin, linked to CranioFaceCLI and the given libraries, installed to bin/
 #     and to lib/CranioFace/cli-modules/ (the folder to add to Slicer's module paths), with the tests of
-#     cf_add_slicer_cli_tests(<Name>).
+#     cf_add_slicer_cli_tests(<Name>). Skipped (with a status message) when a CranioFace<Module> library it
+#     names is not part of this build.
 #
 #   cf_add_slicer_cli_tests(<target>)
 #     ctest tests <target>.SlicerXML (`<target> --xml` exits 0 within 5 s, writes nothing to stderr and its
@@ -22,7 +23,7 @@ set(CRANIOFACE_CLI_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/CranioFace/cli-modules CAC
   "Install folder of the Slicer CLI modules, relative to the prefix")
 
 function(cf_add_slicer_cli_tests target)
-  if(NOT BUILD_TESTING)
+  if(NOT BUILD_TESTING OR NOT TARGET ${target}) # no target: cf_add_cli skipped it
     return()
   endif()
   add_test(NAME ${target}.SlicerXML
@@ -35,7 +36,7 @@ function(cf_add_slicer_cli_tests target)
 endfunction()
 
 function(cf_add_slicer_cli_invocation_test target test_name)
-  if(NOT BUILD_TESTING)
+  if(NOT BUILD_TESTING OR NOT TARGET ${target}) # no target: cf_add_cli skipped it
     return()
   endif()
   cmake_parse_arguments(I "" "WORKING_DIRECTORY" "ARGS" ${ARGN})
@@ -50,6 +51,14 @@ endfunction()
 
 function(cf_add_cli name)
   cmake_parse_arguments(C "NO_INSTALL" "" "SOURCES;LIBRARIES" ${ARGN})
+  # A CLI whose CranioFace modules are not in this build (CRANIOFACE_MODULES) is skipped, not broken: the
+  # modules are all added before Applications/, so their targets exist by now if they exist at all.
+  foreach(_lib IN LISTS C_LIBRARIES)
+    if(_lib MATCHES "^CranioFace[A-Za-z]+$" AND NOT TARGET ${_lib})
+      message(STATUS "CLI ${name} skipped: ${_lib} is not part of this build")
+      return()
+    endif()
+  endforeach()
   if(name MATCHES "\\.")
     message(FATAL_ERROR "cf_add_cli(${name}): Slicer skips module executables whose name contains '.'")
   endif()

@@ -13,3 +13,8 @@ cf_add_module(IO
 
 cf_add_gtest(IO cfIOGTests
   SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx)
+# The markups schema test reads shared/reference beside the source tree.
+if(TARGET cfIOGTests)
+  target_compile_definitions(cfIOGTests PRIVATE CRANIOFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+cf_add_gtest(IO cfIOFactoryGTests SOURCES test/cfIOFactoryGTest.cxx)

@@ -11,4 +11,3 @@ cf_add_gtest(Registration cfRegistrationTransformGTests
           test/cfSparseLevenbergMarquardtOptimizerGTest.cxx)
 cf_add_gtest(Registration cfRegistrationFilterGTests
   SOURCES test/cfMeshToMeshRegistrationFilterGTest.cxx)
-cf_add_gtest(Registration zzSpeed SOURCES test/zzSpeed.cxx)

@@ -9,6 +9,5 @@ cf_add_gtest(CLI cfCLIGTests
   SOURCES cfCLIModuleDescriptionGTest.cxx cfCLIRunGTest.cxx cfCLIFixtureGTest.cxx)
 target_compile_definitions(cfCLIGTests PRIVATE
   CF_CLI_FIXTURE="$<TARGET_FILE:cfCLITestMeshCopy>")
-target_include_directories(cfCLIGTests PRIVATE ${PROJECT_SOURCE_DIR}/Applications/CLI/src)
 add_dependencies(cfCLIGTests cfCLITestMeshCopy)
 target_link_libraries(cfCLIGTests PRIVATE cfSlicerXMLChecker)

@@ -1,10 +1,13 @@
 #ifndef cfTriangleMesh_h
 #define cfTriangleMesh_h
 
+// The system's Eigen 3.4 comes before any ITK header: Debian's ITK 5.2 bundles Eigen 3.3.9 (itkeigen/,
+// reached through itkSymmetricEigenAnalysis.h) under the same include guards, and a translation unit that
+// mixes the two fails to compile. Including <Eigen/Dense> first makes every module see one Eigen.
+#include <Eigen/Dense>
+
 #include "itkDataObject.h"
 #include "itkObjectFactory.h"
-
-#include <Eigen/Core>
 
 #include <array>
 #include <cstdint>

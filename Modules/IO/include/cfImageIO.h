@@ -12,16 +12,16 @@ namespace cf
 struct ImageInformation
 {
   unsigned int                     Dimension{ 0 };
-  std::string                      ComponentType;      ///< ITK's name: "short", "unsigned_short", "float", ...
-  std::string                      PixelType;          ///< ITK's name: "scalar", "rgb", "vector", ...
+  std::string                      ComponentType; ///< ITK's name: "short", "unsigned_short", "float", ...
+  std::string                      PixelType;     ///< ITK's name: "scalar", "rgb", "vector", ...
   unsigned int                     NumberOfComponents{ 0 };
-  std::vector<std::size_t>         Size;               ///< voxels per axis
-  std::vector<double>              Spacing;            ///< mm
-  std::vector<double>              Origin;             ///< LPS mm, centre of the first voxel
-  std::vector<std::vector<double>> Direction;          ///< Direction[r][c]: column c is the direction of axis c
+  std::vector<std::size_t>         Size;      ///< voxels per axis
+  std::vector<double>              Spacing;   ///< mm
+  std::vector<double>              Origin;    ///< LPS mm, centre of the first voxel
+  std::vector<std::vector<double>> Direction; ///< Direction[r][c]: column c is the direction of axis c
   bool                             IsDICOMSeries{ false };
-  std::string                      SeriesUID;          ///< GDCM's series identifier (DICOM folders)
-  std::vector<std::string>         FileNames;          ///< the files read, in slice order (DICOM folders)
+  std::string                      SeriesUID; ///< GDCM's series identifier (DICOM folders)
+  std::vector<std::string>         FileNames; ///< the files read, in slice order (DICOM folders)
 };
 
 /** Reads the header of an image file (any format ITK's ImageIOFactory reads: NRRD, MetaImage, NIfTI, ...)

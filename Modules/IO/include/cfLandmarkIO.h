@@ -4,6 +4,8 @@
 #include "cfCoordinateSystem.h"
 #include "cfLandmarkSet.h"
 
+#include "itkMacro.h" // itk::ExceptionObject, thrown on errors
+
 #include <string>
 
 namespace cf

@@ -121,7 +121,7 @@ ChooseDICOMSeries(const std::string & folder, const std::string & seriesUID)
 std::string
 GenerateUID()
 {
-  std::random_device               device;
+  std::random_device                           device;
   std::uniform_int_distribution<std::uint64_t> draw;
   unsigned __int128 value = (static_cast<unsigned __int128>(draw(device)) << 64) | draw(device);
   value &= ~(static_cast<unsigned __int128>(0xF000) << 48); // UUID version 4 ...
@@ -387,21 +387,21 @@ WriteDICOMSeries(const itk::Image<short, 3> * image, const std::string & folder,
   // files written are identical from run to run.
   const std::string frameUID = seriesUID + ".0";
 
-  const auto & direction = image->GetDirection();
-  const auto & spacing = image->GetSpacing();
-  const double normal[3] = { direction(1, 0) * direction(2, 1) - direction(2, 0) * direction(1, 1),
-                             direction(2, 0) * direction(0, 1) - direction(0, 0) * direction(2, 1),
-                             direction(0, 0) * direction(1, 1) - direction(1, 0) * direction(0, 1) };
+  const auto &      direction = image->GetDirection();
+  const auto &      spacing = image->GetSpacing();
+  const double      normal[3] = { direction(1, 0) * direction(2, 1) - direction(2, 0) * direction(1, 1),
+                                  direction(2, 0) * direction(0, 1) - direction(0, 0) * direction(2, 1),
+                                  direction(0, 0) * direction(1, 1) - direction(1, 0) * direction(0, 1) };
   const std::string orientation = JoinNumbers(
     { direction(0, 0), direction(1, 0), direction(2, 0), direction(0, 1), direction(1, 1), direction(2, 1) });
 
   // One dictionary per slice: the GDCM IO takes position, orientation and spacing from these tags
   // (a 2D slice has no 3D origin of its own).
-  std::vector<itk::MetaDataDictionary>   dictionaries(size[2]);
+  std::vector<itk::MetaDataDictionary>                              dictionaries(size[2]);
   itk::ImageSeriesWriter<ImageType, SliceType>::DictionaryArrayType dictionaryPointers;
-  std::vector<std::string>               fileNames;
-  TemporaryOutputPath                    output(folder);
-  std::error_code                        ec;
+  std::vector<std::string>                                          fileNames;
+  TemporaryOutputPath                                               output(folder);
+  std::error_code                                                   ec;
   fs::create_directory(output.GetPath(), ec);
   if (ec)
   {
@@ -434,6 +434,7 @@ WriteDICOMSeries(const itk::Image<short, 3> * image, const std::string & folder,
       d, "0020|1041", JoinNumbers({ position[0] * normal[0] + position[1] * normal[1] + position[2] * normal[2] }));
     itk::EncapsulateMetaData<std::string>(d, "0028|0030", JoinNumbers({ spacing[1], spacing[0] })); // row\column
     itk::EncapsulateMetaData<std::string>(d, "0018|0050", JoinNumbers({ spacing[2] }));
+    itk::EncapsulateMetaData<std::string>(d, "0028|0004", "MONOCHROME2");
     itk::EncapsulateMetaData<std::string>(d, "0028|1052", "0"); // rescale intercept: values are HU already
     itk::EncapsulateMetaData<std::string>(d, "0028|1053", "1");
     itk::EncapsulateMetaData<std::string>(d, "0028|1054", "HU");
@@ -476,8 +477,8 @@ GetDICOMSeries(const std::string & folder)
 }
 
 #define CF_INSTANTIATE_IMAGE_IO(T)                                                                                     \
-  template itk::Image<T, 3>::Pointer ReadImage<itk::Image<T, 3>>(const std::string &, const std::string &);           \
-  template void WriteImage<itk::Image<T, 3>>(const itk::Image<T, 3> *, const std::string &, bool)
+  template itk::Image<T, 3>::Pointer ReadImage<itk::Image<T, 3>>(const std::string &, const std::string &);            \
+  template void                      WriteImage<itk::Image<T, 3>>(const itk::Image<T, 3> *, const std::string &, bool)
 
 CF_INSTANTIATE_IMAGE_IO(short);
 CF_INSTANTIATE_IMAGE_IO(unsigned short);

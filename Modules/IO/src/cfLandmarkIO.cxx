@@ -158,9 +158,10 @@ ReadMarkupsJson(const std::string & path)
     double scale = 1.0;
     if (markup->contains("coordinateUnits"))
     {
-      const auto & units = markup->at("coordinateUnits");
-      const std::string unit = units.is_array() && !units.empty() ? units[0].get<std::string>()
-                                                                  : (units.is_string() ? units.get<std::string>() : "mm");
+      const auto &      units = markup->at("coordinateUnits");
+      const std::string unit = units.is_array() && !units.empty()
+                                 ? units[0].get<std::string>()
+                                 : (units.is_string() ? units.get<std::string>() : "mm");
       if (unit == "um")
       {
         scale = 0.001;
@@ -349,8 +350,8 @@ ReadFcsv(const std::string & path)
   std::string              line;
   std::size_t              lineNumber = 0;
   CoordinateSystem         system = CoordinateSystem::RAS; // files without the line predate LPS files
-  std::vector<std::string> columns = { "id", "x", "y", "z", "ow", "ox", "oy", "oz", "vis", "sel", "lock", "label",
-                                       "desc", "associatedNodeID" };
+  std::vector<std::string> columns = { "id", "x",   "y",   "z",    "ow",    "ox",   "oy",
+                                       "oz", "vis", "sel", "lock", "label", "desc", "associatedNodeID" };
   auto                     column = [&columns](const std::string & name) -> int {
     const auto it = std::find(columns.begin(), columns.end(), name);
     return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
@@ -415,8 +416,7 @@ ReadFcsv(const std::string & path)
     const int needed = std::max({ xc, yc, zc }) + 1;
     if (static_cast<int>(fields.size()) < needed)
     {
-      cfThrowMacro(path << ":" << lineNumber << ": " << fields.size() << " fields, at least " << needed
-                        << " expected");
+      cfThrowMacro(path << ":" << lineNumber << ": " << fields.size() << " fields, at least " << needed << " expected");
     }
     Landmark landmark;
     landmark.Position = { { ParseNumber(fields[xc], path, lineNumber, "x"),
@@ -441,7 +441,8 @@ ReadFcsv(const std::string & path)
     set.Add(landmark);
     sawData = true;
   }
-  if (!sawData && text.find("# Markups fiducial file") == std::string::npos && text.find("# columns") == std::string::npos)
+  if (!sawData && text.find("# Markups fiducial file") == std::string::npos &&
+      text.find("# columns") == std::string::npos)
   {
     cfThrowMacro(path << ": not a Slicer .fcsv file (no header, no points)");
   }

@@ -17,8 +17,9 @@ namespace
 class Scanner
 {
 public:
-  explicit Scanner(const std::string & bytes)
+  Scanner(const std::string & bytes, std::size_t start)
     : m_Bytes(bytes)
+    , m_Position(start)
   {}
 
   bool
@@ -230,8 +231,8 @@ TypeSize(const std::string & type)
 class Checker
 {
 public:
-  Checker(const std::string & bytes, bool binary)
-    : m_Scanner(bytes)
+  Checker(const std::string & bytes, std::size_t start, bool binary)
+    : m_Scanner(bytes, start)
     , m_Binary(binary)
   {}
 
@@ -583,9 +584,8 @@ CheckLegacyVTKFile(const std::string & bytes)
   {
     return "file ends inside its header";
   }
-  const std::string body = bytes.substr(start);
-  Checker           checker(body, binary);
-  Scanner &         scanner = checker.GetScanner();
+  Checker   checker(bytes, start, binary);
+  Scanner & scanner = checker.GetScanner();
   if (scanner.Word() != "dataset" || scanner.Word() != "polydata")
   {
     return "not a POLYDATA dataset";
@@ -887,7 +887,7 @@ CheckPLYFile(const std::string & bytes)
             }
             if (property.IsVertexIndexList())
             {
-              char *             end = nullptr;
+              char *          end = nullptr;
               const long long id = std::strtoll(value.c_str(), &end, 10);
               if (*end != '\0' || id < 0 || static_cast<std::uint64_t>(id) >= numberOfVertices)
               {
@@ -908,8 +908,8 @@ CheckPLYFile(const std::string & bytes)
   const auto * data = reinterpret_cast<const unsigned char *>(bytes.data());
   for (const auto & element : elements)
   {
-    const bool hasList = std::any_of(
-      element.Properties.begin(), element.Properties.end(), [](const PLYProperty & p) { return p.IsList; });
+    const bool hasList =
+      std::any_of(element.Properties.begin(), element.Properties.end(), [](const PLYProperty & p) { return p.IsList; });
     if (!hasList)
     {
       std::uint64_t row = 0;
@@ -984,9 +984,9 @@ CheckSTLFile(const std::string & bytes)
     const bool looksAscii = bytes.compare(0, 5, "solid") == 0 && bytes.find("facet") != std::string::npos;
     if (!looksAscii)
     {
-      return expected > bytes.size() ? "binary STL shorter than its " + std::to_string(count) +
-                                         " triangles need (truncated)"
-                                     : std::string("neither binary STL (size does not match) nor ASCII STL");
+      return expected > bytes.size()
+               ? "binary STL shorter than its " + std::to_string(count) + " triangles need (truncated)"
+               : std::string("neither binary STL (size does not match) nor ASCII STL");
     }
     return "";
   }
@@ -1011,7 +1011,7 @@ CheckOBJFile(const std::string & bytes)
   std::int64_t           normals = 0;
   std::size_t            lineNumber = 0;
   std::size_t            start = 0;
-  auto isNumber = [](const std::string & word) {
+  auto                   isNumber = [](const std::string & word) {
     char * end = nullptr;
     std::strtod(word.c_str(), &end);
     return !word.empty() && end != nullptr && *end == '\0';
@@ -1091,6 +1091,53 @@ CheckOBJFile(const std::string & bytes)
     if (r.Vertex > vertices || r.Texture > textures || r.Normal > normals)
     {
       return "line " + std::to_string(r.Line) + ": refers to a vertex, texture coordinate or normal that is not there";
+    }
+  }
+  return "";
+}
+
+std::string
+CheckVTPFile(const std::string & bytes)
+{
+  static const char * const types[] = { "Int8",  "UInt8",  "Int16",   "UInt16",  "Int32",  "UInt32",
+                                        "Int64", "UInt64", "Float32", "Float64", "String", "Bit" };
+  const std::size_t         appended = bytes.find("<AppendedData");
+  const std::string         text = bytes.substr(0, appended);
+  if (text.find("<VTKFile") == std::string::npos)
+  {
+    return "no <VTKFile> element";
+  }
+  auto attribute = [](const std::string & tag, const std::string & name, std::string & value) {
+    const std::size_t at = tag.find(" " + name + "=\"");
+    if (at == std::string::npos)
+    {
+      return false;
+    }
+    const std::size_t begin = at + name.size() + 3;
+    const std::size_t end = tag.find('"', begin);
+    value = end == std::string::npos ? tag.substr(begin) : tag.substr(begin, end - begin);
+    return true;
+  };
+  for (const char * element : { "<DataArray", "<Array" })
+  {
+    for (std::size_t at = text.find(element); at != std::string::npos; at = text.find(element, at + 1))
+    {
+      const std::size_t close = text.find('>', at);
+      const std::string tag = text.substr(at, close == std::string::npos ? std::string::npos : close - at);
+      std::string       value;
+      if (!attribute(tag, "type", value) ||
+          std::none_of(std::begin(types), std::end(types), [&](const char * t) { return value == t; }))
+      {
+        return "array element with unknown type '" + value.substr(0, 30) + "'";
+      }
+      for (const char * name : { "NumberOfComponents", "NumberOfTuples", "offset" })
+      {
+        if (attribute(tag, name, value) &&
+            (value.empty() || value.size() > 18 || !std::all_of(value.begin(), value.end(), ::isdigit)))
+        {
+          return std::string("bad ") + name + " '" + value.substr(0, 30) + "'";
+        }
+      }
     }
   }
   return "";

@@ -35,6 +35,12 @@ CheckSTLFile(const std::string & bytes);
  * A truncated OBJ that ends between complete lines cannot be recognised: OBJ states no counts. */
 std::string
 CheckOBJFile(const std::string & bytes);
+
+/** VTK XML: vtkXMLReader (VTK 9.1) dereferences a null array when a DataArray or Array names an unknown type;
+ * every array element before the appended data must name a known type and numeric sizes. The rest (XML
+ * syntax, declared sizes, compression) vtkXMLPolyDataReader checks itself. */
+std::string
+CheckVTPFile(const std::string & bytes);
 } // namespace detail
 } // namespace cf
 

@@ -65,8 +65,7 @@ RunReader(vtkAlgorithm * reader, const std::string & fileName, MeshFileReader * 
   reader->Update();
   if (capture->HasError() || reader->GetErrorCode() != 0)
   {
-    cfThrowMacro(fileName << ": cannot read mesh (" << (capture->HasError() ? capture->Errors : "read error")
-                          << ")");
+    cfThrowMacro(fileName << ": cannot read mesh (" << (capture->HasError() ? capture->Errors : "read error") << ")");
   }
 }
 } // namespace
@@ -111,15 +110,19 @@ MeshFileReader::GenerateData()
   this->UpdateProgress(0.0f);
 
   const std::string ext = LowerCaseExtension(fileName);
-  if (ext != ".vtp") // vtkXMLPolyDataReader validates its input (expat, declared sizes)
   {
-    std::ifstream      in(fileName, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    const std::string problem = ext == ".vtk"   ? detail::CheckLegacyVTKFile(bytes.str())
-                                : ext == ".ply" ? detail::CheckPLYFile(bytes.str())
-                                : ext == ".stl" ? detail::CheckSTLFile(bytes.str())
-                                                : detail::CheckOBJFile(bytes.str());
+    // One read into a buffer of the file's size: the checks cost a fraction of VTK's own parsing.
+    std::string   bytes(static_cast<std::size_t>(std::filesystem::file_size(fileName, ec)), '\0');
+    std::ifstream in(fileName, std::ios::binary);
+    if (!in.read(&bytes[0], static_cast<std::streamsize>(bytes.size())))
+    {
+      cfThrowMacro(fileName << ": cannot read file");
+    }
+    const std::string problem = ext == ".vtk"   ? detail::CheckLegacyVTKFile(bytes)
+                                : ext == ".ply" ? detail::CheckPLYFile(bytes)
+                                : ext == ".stl" ? detail::CheckSTLFile(bytes)
+                                : ext == ".vtp" ? detail::CheckVTPFile(bytes)
+                                                : detail::CheckOBJFile(bytes);
     if (!problem.empty())
     {
       cfThrowMacro(fileName << ": malformed or truncated " << ext.substr(1) << " file (" << problem << ")");
@@ -245,7 +248,15 @@ MeshFileReader::GenerateData()
     cfThrowMacro(fileName << ": " << e.GetDescription());
   }
   mesh->Validate(fileName);
-  this->GetOutput()->Graft(mesh);
+  // Move the arrays into the output instead of Graft()'s deep copy (8% of a 400k-triangle read).
+  TriangleMesh * output = this->GetOutput();
+  output->Initialize();
+  output->SetPoints(std::move(mesh->GetPoints()));
+  output->SetTriangles(std::move(mesh->GetTriangles()));
+  for (const auto & array : mesh->GetPointDataArrays())
+  {
+    output->SetPointData(array.first, array.second.Values, array.second.Integral);
+  }
   this->UpdateProgress(1.0f);
 }
 

@@ -47,8 +47,7 @@ RunWriter(TWriter * writer, const std::string & fileName, MeshFileWriter * owner
   const int ok = writer->Write();
   if (!ok || capture->HasError() || writer->GetErrorCode() != 0)
   {
-    cfThrowMacro(fileName << ": cannot write mesh (" << (capture->HasError() ? capture->Errors : "write error")
-                          << ")");
+    cfThrowMacro(fileName << ": cannot write mesh (" << (capture->HasError() ? capture->Errors : "write error") << ")");
   }
 }
 

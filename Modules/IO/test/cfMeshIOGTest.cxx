@@ -51,7 +51,7 @@ MakeMesh()
   sphere->SetCenter(1.25, -3.5, 7.0);
   sphere->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
   sphere->Update();
-  auto mesh = cf::PolyDataToTriangleMesh(sphere->GetOutput());
+  auto                            mesh = cf::PolyDataToTriangleMesh(sphere->GetOutput());
   const auto                      n = mesh->GetNumberOfPoints();
   cf::TriangleMesh::DataArrayType thickness(n, 1);
   cf::TriangleMesh::DataArrayType region(n, 1);
@@ -159,10 +159,11 @@ TEST_P(MeshRoundTrip, GeometryTrianglesAndArraysAsDocumented)
     {
       for (int k = 0; k < 3; ++k)
       {
-        worst = std::max(worst, (back->GetPoints().row(back->GetTriangles()(t, k)) -
-                                 mesh->GetPoints().row(mesh->GetTriangles()(t, k)))
-                                  .cwiseAbs()
-                                  .maxCoeff());
+        worst = std::max(
+          worst,
+          (back->GetPoints().row(back->GetTriangles()(t, k)) - mesh->GetPoints().row(mesh->GetTriangles()(t, k)))
+            .cwiseAbs()
+            .maxCoeff());
       }
     }
     EXPECT_LE(worst, tolerance);
@@ -185,18 +186,13 @@ TEST_P(MeshRoundTrip, GeometryTrianglesAndArraysAsDocumented)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFormats,
-                         MeshRoundTrip,
-                         ::testing::Values(FormatCase{ ".vtk", true, true, true, true },
-                                           FormatCase{ ".vtk", false, true, true, true },
-                                           FormatCase{ ".vtp", true, true, true, true },
-                                           FormatCase{ ".vtp", false, true, true, true },
-                                           FormatCase{ ".stl", true, false, false, false },
-                                           FormatCase{ ".stl", false, false, false, false },
-                                           FormatCase{ ".ply", true, false, false, true },
-                                           FormatCase{ ".ply", false, false, false, true },
-                                           FormatCase{ ".obj", false, false, false, true },
-                                           FormatCase{ ".VTK", true, true, true, true }));
+INSTANTIATE_TEST_SUITE_P(
+  AllFormats, MeshRoundTrip,
+  ::testing::Values(FormatCase{ ".vtk", true, true, true, true }, FormatCase{ ".vtk", false, true, true, true },
+                    FormatCase{ ".vtp", true, true, true, true }, FormatCase{ ".vtp", false, true, true, true },
+                    FormatCase{ ".stl", true, false, false, false }, FormatCase{ ".stl", false, false, false, false },
+                    FormatCase{ ".ply", true, false, false, true }, FormatCase{ ".ply", false, false, false, true },
+                    FormatCase{ ".obj", false, false, false, true }, FormatCase{ ".VTK", true, true, true, true }));
 
 TEST(MeshFileWriter, LegacyVtkIs42ByDefaultAnd51OnRequestBothMarkedLPS)
 {
@@ -426,10 +422,10 @@ TEST(MeshFileReader, BadPathsThrowNamingTheFile)
  * formats that state their sizes (binary .vtk, .vtp, .ply, binary .stl) must reject truncation. */
 TEST(MeshFileReader, TruncatedAndGarbageFilesThrowInsteadOfCrashing)
 {
-  auto                mesh = MakeMesh();
-  static unsigned     run = 0; // --gtest_repeat=N explores N seeds; one run is deterministic
-  std::mt19937        random(7 + run++);
-  const std::string   folder = OutputDir();
+  auto              mesh = MakeMesh();
+  static unsigned   run = 0; // --gtest_repeat=N explores N seeds; one run is deterministic
+  std::mt19937      random(7 + run++);
+  const std::string folder = OutputDir();
   struct Case
   {
     std::string Extension;
@@ -477,8 +473,7 @@ TEST(MeshFileReader, TruncatedAndGarbageFilesThrowInsteadOfCrashing)
         cf::ReadMesh(path)->Validate(path);
       }
       catch (const itk::ExceptionObject &)
-      {
-      }
+      {}
     }
     // Garbage: random bytes, then the real header followed by random bytes.
     for (int trial = 0; trial < 3; ++trial)
@@ -500,8 +495,7 @@ TEST(MeshFileReader, TruncatedAndGarbageFilesThrowInsteadOfCrashing)
         back->Validate(path); // only acceptable outcome without exception: a valid mesh
       }
       catch (const itk::ExceptionObject &)
-      {
-      }
+      {}
     }
   }
   const std::string text = OutputPath("text.ply");

@@ -70,9 +70,10 @@ public:
   /** Mandible (with lower teeth) in the closed-mouth pose. */
   double
   Mandible(const Vec3 & x, double * interiorHU = nullptr) const;
-  /** Skin (outer body surface) for the given soft-tissue parameters. */
+  /** Skin (outer body surface) for the given soft-tissue parameters; without the nose when `withNose` is
+   * false (used to label the nose region). */
   double
-  Skin(const Vec3 & x, const SoftTissueParameters & p) const;
+  Skin(const Vec3 & x, const SoftTissueParameters & p, bool withNose = true) const;
   /** Soft-tissue thickness (mm) that Skin() adds over the closed bone envelope at x. */
   double
   TissueThickness(const Vec3 & x, const SoftTissueParameters & p) const;

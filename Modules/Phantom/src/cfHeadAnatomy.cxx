@@ -80,7 +80,7 @@ MakeArch(double y0, double c, bool upper)
 const int    kBodyPoints = 7;
 const double kBodyX[kBodyPoints] = { 0.0, 10.0, 18.0, 25.0, 31.0, 40.0, 46.0 };
 const double kBodyY[kBodyPoints] = { -78.0, -72.8, -61.2, -45.5, -30.0, -18.0, -12.0 };
-const double kBodyLow[kBodyPoints] = { -98.0, -97.0, -95.0, -93.0, -91.5, -90.5, -90.0 };
+const double kBodyLow[kBodyPoints] = { -94.0, -93.0, -91.5, -90.0, -89.0, -88.5, -88.0 };
 const double kBodyHalf[kBodyPoints] = { 6.5, 6.3, 6.0, 5.7, 5.5, 5.2, 5.0 };
 const double kAlveolarTop = -72.0;
 
@@ -201,7 +201,9 @@ HeadAnatomy::Cranium(const Vec3 & x, double * interiorHU) const
   if (x.y() > -10.0 && x.z() < 10.0)
   {
     vault = SMin(vault, Ellipsoid(m - Vec3(50.0, 20.0, -16.0), Vec3(9.0, 10.0, 13.0)), 4.0);
-    vault = SMin(vault, Capsule(m, Vec3(61.0, 2.0, -4.0), Vec3(52.0, 8.0, -2.0), 5.0), 3.0);
+    vault = SMin(vault, Capsule(m, Vec3(59.0, 2.0, -4.0), Vec3(52.0, 8.0, -2.0), 5.0), 3.0);
+    // Tympanic part of the temporal bone around the external acoustic meatus.
+    vault = SMin(vault, Ellipsoid(m - Vec3(55.0, 12.0, -12.0), Vec3(8.0, 7.0, 8.0)), 3.0);
   }
   double skull = vault;
 
@@ -232,8 +234,10 @@ HeadAnatomy::Cranium(const Vec3 & x, double * interiorHU) const
   // the temporal fossa open behind them.
   if (ax > 45.0 && x.y() > -70.0 && x.y() < 12.0 && x.z() > -20.0 && x.z() < 10.0)
   {
-    const Vec3   q(ax, x.y(), x.z() * (4.0 / 6.0));
-    const double arch = Capsule(q, Vec3(58.0, -58.0, -6.0 * 4.0 / 6.0), Vec3(61.0, 2.0, -4.0 * 4.0 / 6.0), 4.0);
+    // Bowed outward: the zygion (most lateral point) lies mid-arch.
+    const Vec3 q(ax, x.y(), x.z() * (4.0 / 6.0));
+    double     arch = Capsule(q, Vec3(57.0, -58.0, -6.0 * 4.0 / 6.0), Vec3(62.5, -30.0, -5.0 * 4.0 / 6.0), 4.0);
+    arch = SMin(arch, Capsule(q, Vec3(62.5, -30.0, -5.0 * 4.0 / 6.0), Vec3(59.0, 2.0, -4.0 * 4.0 / 6.0), 4.0), 2.0);
     face = SMin(face, arch, 3.0);
   }
   const bool isFace = face < vault;
@@ -244,9 +248,9 @@ HeadAnatomy::Cranium(const Vec3 & x, double * interiorHU) const
   {
     skull = SMax(skull, -Ellipsoid(x - Vec3(0.0, 22.0, -40.0), Vec3(14.0, 17.0, 32.0)), 2.0);
   }
-  if (ax > 45.0 && std::abs(x.y() - 12.0) < 6.0 && std::abs(x.z()) < 6.0)
+  if (ax > 45.0 && std::abs(x.y() - 12.0) < 6.0 && std::abs(x.z() + 12.0) < 6.0)
   {
-    skull = SMax(skull, -Capsule(m, Vec3(52.0, 12.0, 0.0), Vec3(75.0, 12.0, 0.0), 3.5), 1.5);
+    skull = SMax(skull, -Capsule(m, Vec3(53.0, 12.0, -12.0), Vec3(75.0, 12.0, -12.0), 3.5), 1.5);
   }
   skull = SMax(skull, -this->AirCarve(x), 1.5);
 
@@ -299,7 +303,7 @@ HeadAnatomy::MandibleSolid(const Vec3 & x, bool closed) const
     d = SMin(d, Round2(dh - half, std::abs(x.z() - zc) - hz, 3.0), 3.0);
   }
   // Mental protuberance (chin).
-  d = SMin(d, Ellipsoid(x - Vec3(0.0, -83.0, -90.0), Vec3(14.0, 6.0, 9.0)), 4.0);
+  d = SMin(d, Ellipsoid(x - Vec3(0.0, -83.0, -87.0), Vec3(14.0, 6.0, 8.0)), 4.0);
   // Ramus: a plate in the y-z plane, 9 mm thick.
   {
     double       t;
@@ -364,7 +368,8 @@ HeadAnatomy::ClosedBone(const Vec3 & x) const
     face = SMin(face, maxilla, 8.0);
     face = SMin(face, Capsule(m, Vec3(4.0, -86.0, 18.0), Vec3(4.0, -96.0, -4.0), 4.0), 4.0);
     const Vec3 q(ax, x.y(), x.z() * (4.0 / 6.0));
-    face = SMin(face, Capsule(q, Vec3(58.0, -58.0, -4.0), Vec3(61.0, 2.0, -2.7), 4.0), 8.0);
+    face = SMin(face, Capsule(q, Vec3(57.0, -58.0, -4.0), Vec3(62.5, -30.0, -3.3), 4.0), 8.0);
+    face = SMin(face, Capsule(q, Vec3(62.5, -30.0, -3.3), Vec3(59.0, 2.0, -2.7), 4.0), 8.0);
     face = SMin(face, Sphere(m - kEyeCenter, kEyeRadius + 0.5), 5.0);
     face = SMin(face, Ellipsoid(m - Vec3(50.0, 20.0, -16.0), Vec3(9.0, 10.0, 13.0)), 6.0);
     face = SMin(face, this->MandibleSolid(x, true), 8.0);
@@ -388,18 +393,18 @@ struct DepthAnchor
 // see Modules/Phantom/README.md.
 const DepthAnchor kAnchors[] = {
   { 0.0, -91.0, 36.0, 5.5, 12.0, 0.3, 0, 0, 0, 0.3, false },    // glabella
-  { 0.0, -86.0, 20.0, 6.5, 7.0, 0.3, 0, 0, 0, 0.3, false },     // nasion
+  { 0.0, -86.0, 22.0, 3.0, 7.0, 0.3, 0, 0, 0, 0.3, false },     // nasion
   { 0.0, -96.0, -4.0, 3.0, 6.0, 0.2, 0, 0, 0, 0.0, false },     // rhinion
   { 0.0, -85.0, -45.0, 11.5, 8.0, 0.4, 0.6, 0, 0, 0.8, false }, // mid-philtrum
   { 0.0, -83.0, -58.0, 12.5, 6.0, 0.4, 1.0, 0, 0, 0.8, false }, // labrale superius
   { 0.0, -82.0, -73.0, 13.5, 6.0, 0.4, 1.0, 0, 0, 0.6, false }, // labrale inferius
   { 0.0, -86.0, -81.0, 10.5, 5.0, 0.5, 0.3, 0, 0.5, 0.5, false }, // mentolabial sulcus
-  { 0.0, -89.0, -90.0, 10.5, 7.0, 0.8, 0, 0, 1.0, 0.6, false }, // pogonion
-  { 0.0, -80.0, -100.0, 7.5, 8.0, 0.8, 0, 0, 0.7, 0.3, false }, // menton
+  { 0.0, -89.0, -87.0, 11.5, 7.0, 0.8, 0, 0, 1.0, 0.6, false }, // pogonion
+  { 0.0, -80.0, -96.0, 7.5, 8.0, 0.8, 0, 0, 0.7, 0.3, false },  // menton
   { 33.0, -88.0, 30.0, 6.0, 9.0, 0.3, 0, 0, 0, 0.2, true },     // supraorbital
   { 33.0, -86.0, -12.0, 7.0, 7.0, 0.6, 0, 0.5, 0, 0.0, true },  // infraorbital
   { 50.0, -78.0, -14.0, 10.0, 9.0, 0.8, 0, 1.0, 0, -0.3, true }, // malar
-  { 64.0, -40.0, -4.0, 7.5, 11.0, 0.8, 0, 0.5, 0, 0.0, true },  // zygomatic arch
+  { 67.0, -30.0, -4.0, 7.0, 11.0, 0.8, 0, 0.5, 0, 0.0, true },  // zygomatic arch
   { 44.0, -62.0, -58.0, 20.0, 11.0, 1.0, 0, 1.0, 0, -0.5, true }, // buccal
   { 54.0, -10.0, -55.0, 16.0, 13.0, 1.0, 0, 0.6, 0, 0.5, true }, // mid-ramus (masseter)
   { 50.0, -8.0, -90.0, 13.0, 11.0, 1.0, 0, 0.3, 0, 0.5, true },  // gonion
@@ -430,7 +435,7 @@ HeadAnatomy::TissueThickness(const Vec3 & x, const SoftTissueParameters & p) con
 }
 
 double
-HeadAnatomy::Skin(const Vec3 & x, const SoftTissueParameters & p) const
+HeadAnatomy::Skin(const Vec3 & x, const SoftTissueParameters & p, bool withNose) const
 {
   const auto   bb = SkinBounds();
   const double lb = BoxLowerBound(x, Vec3(bb[0], bb[1], bb[2] - 400.0), Vec3(bb[3], bb[4], bb[5]));
@@ -458,10 +463,14 @@ HeadAnatomy::Skin(const Vec3 & x, const SoftTissueParameters & p) const
       d = closed - this->TissueThickness(x, p);
     }
   }
-  // Neck.
-  d = SMin(d, Ellipsoid(x - Vec3(0.0, 22.0, -200.0), Vec3(50.0, 55.0, 150.0)), 20.0);
+  // Soft tissue under the skull base (pharynx, tongue, floor of the mouth, parotids) and the neck.
+  if (x.z() < 0.0)
+  {
+    d = SMin(d, Ellipsoid(x - Vec3(0.0, -8.0, -62.0), Vec3(50.0, 58.0, 42.0)), 15.0);
+    d = SMin(d, Ellipsoid(x - Vec3(0.0, 12.0, -200.0), Vec3(50.0, 56.0, 150.0)), 20.0);
+  }
 
-  if (x.y() < -70.0 && x.z() < 25.0 && x.z() > -80.0 && ax < 40.0)
+  if (withNose && x.y() < -70.0 && x.z() < 25.0 && x.z() > -80.0 && ax < 40.0)
   {
     // Cartilaginous nose: dorsum, tip, alae, columella.
     const double wn = 1.0 + p.NoseWidth;

@@ -10,10 +10,10 @@ HeadPhantomLatentModel::GetFactors()
 {
   static const std::vector<Factor> factors = [] {
     std::vector<Factor> f = {
-      { "size", "overall scale of the head, 3.5 %", true },
+      { "size", "overall scale of the head, 2.5 %", true },
       { "sex", "sign gives the sex (+ male); males 3 % larger, stronger brow ridges, mastoids and jaw", true },
-      { "cranialBreadth", "left-right scale of the head, 3.5 %", true },
-      { "cranialLength", "anterior-posterior scale of the head, 3 %", true },
+      { "cranialBreadth", "left-right scale of the head, 3 %", true },
+      { "cranialLength", "anterior-posterior scale of the head, 2.5 %", true },
       { "vaultHeight", "vertical scale of the head, 3 %", true },
       { "facialHeight", "vertical stretch of the face below the nasion, 4 %", true },
       { "facialWidth", "left-right stretch of the mid-face (bizygomatic breadth), 3.5 %", true },

@@ -64,8 +64,8 @@ HeadPhantomSubject::Build()
   const auto & z = m_Latent;
   m_Sex = Clamp(4.0 * z[LM::Sex], -1.0, 1.0);
   const double s = m_Sex;
-  const double size = 1.0 + 0.035 * z[LM::Size] + 0.03 * s;
-  m_Scale = size * Vec3(1.0 + 0.035 * z[LM::CranialBreadth], 1.0 + 0.03 * z[LM::CranialLength],
+  const double size = 1.0 + 0.025 * z[LM::Size] + 0.03 * s;
+  m_Scale = size * Vec3(1.0 + 0.03 * z[LM::CranialBreadth], 1.0 + 0.025 * z[LM::CranialLength],
                         1.0 + 0.03 * z[LM::VaultHeight]);
   m_MouthDegrees = Clamp(2.0 + 1.5 * z[LM::MouthOpening], 0.0, 6.0);
   m_MouthRadians = m_MouthDegrees * 3.14159265358979323846 / 180.0;
@@ -197,39 +197,40 @@ HeadPhantomSubject::JawUnwarp(const Vec3 & x) const
 HeadPhantomSubject::Vec3
 HeadPhantomSubject::ProjectOntoSkin(const Vec3 & x0) const
 {
-  const auto & anatomy = HeadAnatomy::Instance();
-  Vec3         x = x0;
-  const double e = 0.02;
-  for (int it = 0; it < 6; ++it)
+  // The subject's skin point on the line through x0 along the mean skin's normal there: a 1-D search
+  // along a fixed direction keeps neighbouring vertices in order (no flips), unlike a projection along the
+  // subject field's own gradient, which can jump across narrow grooves (mouth line, nostrils).
+  const auto &               anatomy = HeadAnatomy::Instance();
+  const SoftTissueParameters mean;
+  const double               e = 0.01;
+  const double               f0 = anatomy.Skin(x0, mean);
+  Vec3                       n;
+  for (int k = 0; k < 3; ++k)
   {
-    const double f = anatomy.Skin(x, m_Soft);
-    if (std::abs(f) < 1e-7)
-    {
-      break;
-    }
-    Vec3 g;
-    for (int k = 0; k < 3; ++k)
-    {
-      Vec3 a = x, b = x;
-      a[k] += e;
-      b[k] -= e;
-      g[k] = (anatomy.Skin(a, m_Soft) - anatomy.Skin(b, m_Soft)) / (2.0 * e);
-    }
-    const double g2 = g.squaredNorm();
-    if (g2 < 1e-12)
-    {
-      break;
-    }
-    Vec3 step = f * g / g2;
-    // Bounded steps keep the projection on the nearby sheet of the surface.
-    const double n = step.norm();
-    if (n > 3.0)
-    {
-      step *= 3.0 / n;
-    }
-    x -= step;
+    Vec3 a = x0;
+    a[k] += e;
+    n[k] = (anatomy.Skin(a, mean) - f0) / e;
   }
-  return x;
+  if (n.squaredNorm() < 1e-12)
+  {
+    return x0;
+  }
+  n.normalize();
+  double t = 0.0;
+  for (int it = 0; it < 12; ++it)
+  {
+    const Vec3   x = x0 + t * n;
+    const double f = anatomy.Skin(x, m_Soft);
+    if (std::abs(f) < 1e-5)
+    {
+      break;
+    }
+    const double df = (anatomy.Skin(x + e * n, m_Soft) - f) / e;
+    double       step = std::abs(df) > 0.05 ? -f / df : -f;
+    step = Clamp(step, -1.5, 1.5);
+    t += step;
+  }
+  return x0 + t * n;
 }
 
 HeadPhantomSubject::Vec3

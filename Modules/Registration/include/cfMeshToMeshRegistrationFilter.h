@@ -32,13 +32,13 @@ using LandmarkList = std::vector<Landmark>;
  * \ingroup CranioFaceRegistration */
 struct RegistrationSummary
 {
-  double       TemplateToSubjectMean{ 0 }, TemplateToSubjectP95{ 0 }, TemplateToSubjectP99{ 0 }, TemplateToSubjectMax{ 0 };
-  double       SubjectToTemplateMean{ 0 }, SubjectToTemplateP95{ 0 }, SubjectToTemplateP99{ 0 }, SubjectToTemplateMax{ 0 };
-  double       LandmarkRMS{ 0 };       ///< after the fit, over matched landmarks
+  double TemplateToSubjectMean{ 0 }, TemplateToSubjectP95{ 0 }, TemplateToSubjectP99{ 0 }, TemplateToSubjectMax{ 0 };
+  double SubjectToTemplateMean{ 0 }, SubjectToTemplateP95{ 0 }, SubjectToTemplateP99{ 0 }, SubjectToTemplateMax{ 0 };
+  double LandmarkRMS{ 0 }; ///< after the fit, over matched landmarks
   unsigned int MatchedLandmarks{ 0 };
-  std::int64_t ValidVertices{ 0 };     ///< template vertices with a real counterpart on the subject
-  std::int64_t SubjectPointsUsed{ 0 }; ///< subject points in the subject→template figures
-  double       MinimumJacobianDeterminant{ 0 }; ///< over template vertices and active cell centres
+  std::int64_t ValidVertices{ 0 };              ///< template vertices with a real counterpart on the subject
+  std::int64_t SubjectPointsUsed{ 0 };          ///< subject points in the subject→template figures
+  double       MinimumJacobianDeterminant{ 0 }; ///< det(∇T) over template vertices and triangle centroids
   std::int64_t FlippedTriangles{ 0 };
   unsigned int Iterations{ 0 };  ///< accepted Levenberg–Marquardt steps, all levels
   unsigned int Evaluations{ 0 }; ///< cost evaluations (closest-point passes), all levels
@@ -161,6 +161,10 @@ public:
   itkGetConstMacro(RejectionFactor, double);
   itkSetMacro(MinimumRejectionDistance, double);
   itkGetConstMacro(MinimumRejectionDistance, double);
+  /** Subject points farther than this (mm) from the deformed template are left out of the symmetric term;
+   * 0 (default) = 10 % of the template's bounding-box diagonal. */
+  itkSetMacro(SymmetricRejectionDistance, double);
+  itkGetConstMacro(SymmetricRejectionDistance, double);
   /** Cubes holding points farther than this (mm) are refined at the next level. */
   itkSetMacro(RefinementDistance, double);
   itkGetConstMacro(RefinementDistance, double);
@@ -208,7 +212,7 @@ private:
   LandmarkList m_FixedLandmarks;
   unsigned int m_NumberOfLevels{ 6 };
   unsigned int m_MaximumIterationsPerLevel{ 12 };
-  unsigned int m_SimilarityIterations{ 20 };
+  unsigned int m_SimilarityIterations{ 10 };
   bool         m_EstimateScale{ true };
   bool         m_AlignCentroids{ false };
   bool         m_Symmetric{ true };
@@ -220,6 +224,7 @@ private:
   unsigned int m_MaximumNumberOfSubjectPoints{ 10000 };
   double       m_RejectionFactor{ 3.0 };
   double       m_MinimumRejectionDistance{ 2.0 };
+  double       m_SymmetricRejectionDistance{ 0.0 };
   double       m_RefinementDistance{ 0.2 };
   double       m_MinimumJacobianDeterminant{ 0.1 };
   double       m_GridMargin{ 0.1 };

@@ -75,9 +75,9 @@ public:
    * x parameter (y and z follow), Weight[i] its trilinear weight. At most 8 per level. */
   struct NodeWeights
   {
-    unsigned int                                           Count{ 0 };
+    unsigned int                                        Count{ 0 };
     std::array<std::int64_t, 8 * MaximumNumberOfLevels> Parameter;
-    std::array<double, 8 * MaximumNumberOfLevels>        Weight;
+    std::array<double, 8 * MaximumNumberOfLevels>       Weight;
   };
 
   /** Defines the root box (cubic) and the number of levels; clears every active node and resets D to zero.
@@ -173,10 +173,8 @@ public:
   /** Sparse Jacobian of the deformation: dy/d(node parameter p+a) = Weight * M.col(a), M = scale × rotation
    * of S. Only levels [firstLevel, lastLevel] are listed. */
   void
-  ComputeNodeWeights(const InputPointType & x,
-                     NodeWeights &          weights,
-                     unsigned int           firstLevel = 0,
-                     unsigned int           lastLevel = MaximumNumberOfLevels) const;
+  ComputeNodeWeights(const InputPointType & x, NodeWeights & weights, unsigned int firstLevel = 0,
+                     unsigned int lastLevel = MaximumNumberOfLevels) const;
 
   /** D(x), the displacement before the similarity. */
   itk::Vector<double, 3>
@@ -193,9 +191,8 @@ public:
   /** Samples y - x on a grid (origin, spacing, size; identity direction) as a displacement field transform
    * that ITK and 3D Slicer read (write it with itk::TransformFileWriter as .h5 or the field as .nrrd). */
   DisplacementFieldTransformType::Pointer
-  ComputeDisplacementFieldTransform(const InputPointType &        origin,
-                                    const itk::Vector<double, 3> & spacing,
-                                    const itk::Size<3> &           size) const;
+  ComputeDisplacementFieldTransform(const InputPointType & origin, const itk::Vector<double, 3> & spacing,
+                                    const itk::Size<3> & size) const;
 
   TransformCategoryEnum
   GetTransformCategory() const override

@@ -73,6 +73,12 @@ public:
   void
   Build(const TriangleMesh & mesh, bool detectBoundary = false);
 
+  /** Moves the vertices of the mesh the tree was built on (same triangles) and refits the boxes bottom-up instead of
+   * rebuilding: the registration deforms its template at every cost evaluation, and a refit costs a fraction of a
+   * build (no sorting). The tree stays exact; only its balance may degrade under large deformations. */
+  void
+  UpdatePoints(const PointArrayType & points);
+
   /** Closest point to x among points closer than maximumDistance (infinite: always found for a built tree). */
   void
   FindClosestPoint(const double x[3], Result & result,
@@ -107,9 +113,11 @@ private:
   {
     float        Min[3];
     float        Max[3];
-    std::int32_t Start;  // leaf: first triangle in m_Order; inner: index of the right child (left = this + 1)
-    std::int32_t Count;  // leaf: number of triangles; inner: 0
+    std::int32_t Start; // leaf: first triangle in m_Order; inner: index of the right child (left = this + 1)
+    std::int32_t Count; // leaf: number of triangles; inner: 0
   };
+  void
+  FitNode(std::int32_t index);
   std::int32_t
   BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth);
 

@@ -96,7 +96,7 @@ WeightedSimilarity(const std::vector<Eigen::Vector3d> & src, const std::vector<E
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(C, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Vector3d                   d(1, 1, (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1);
   const Eigen::Matrix3d             R = svd.matrixU() * d.asDiagonal() * svd.matrixV().transpose();
-  const double s = scale && varX > 0 ? svd.singularValues().dot(d) / varX : 1.0;
+  const double                      s = scale && varX > 0 ? svd.singularValues().dot(d) / varX : 1.0;
   A = s * R;
   t = my - A * mx;
 }
@@ -128,30 +128,31 @@ public:
   TransformType *                      T;
   unsigned int                         Threads;
 
-  PointArrayType              X; // template vertices
-  PointArrayType              S; // subject samples (symmetric term)
-  PointArrayType              SubjectNormals;
-  LocatorType::Pointer        SubjectLocator;
+  PointArrayType               X; // template vertices
+  PointArrayType               S; // subject samples (symmetric term)
+  PointArrayType               SubjectNormals;
+  LocatorType::Pointer         SubjectLocator;
   std::vector<Eigen::Vector3d> LandmarkX, LandmarkS;
 
   // Pair selection, refreshed after each accepted step.
-  std::vector<char>   ForwardMask, SymmetricMask;
-  std::vector<double> ForwardDistance, SymmetricDistance;
+  std::vector<char>            ForwardMask, SymmetricMask;
+  std::vector<double>          ForwardDistance, SymmetricDistance;
   std::vector<Eigen::Vector3d> SymmetricTemplatePoint; // template-space position of each sample's counterpart
   std::vector<Eigen::Vector3d> ForwardPoint;           // closest subject point of each template vertex
   double TauForward{ std::numeric_limits<double>::infinity() }, TauSymmetric{ std::numeric_limits<double>::infinity() };
+  double SymmetricRejection{ std::numeric_limits<double>::infinity() };
 
   // Current level.
-  unsigned int                                 Level{ 0 };
-  std::int64_t                                 Offset{ 0 };
-  Eigen::Index                                 NumberOfUnknowns{ 0 };
+  unsigned int                                       Level{ 0 };
+  std::int64_t                                       Offset{ 0 };
+  Eigen::Index                                       NumberOfUnknowns{ 0 };
   std::vector<std::pair<std::int64_t, std::int64_t>> Edges; // local node ranks; second -1 = fixed (inactive) node
-  PointArrayType                               CellCentres;
-  PointArrayType                               SimilarityNormals; // template triangle normals under S only
-  double                                       LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
-  unsigned int                                 Evaluations{ 0 }, Iterations{ 0 };
-  std::vector<Triplet>    ForwardTriplets, SymmetricTriplets, AllTriplets;
-  std::vector<int>        ForwardCount, SymmetricCount;
+  PointArrayType                                     CellCentres;
+  PointArrayType                                     SimilarityNormals; // template triangle normals under S only
+  double                                             LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
+  unsigned int                                       Evaluations{ 0 }, Iterations{ 0 };
+  std::vector<Triplet>                               ForwardTriplets, SymmetricTriplets, AllTriplets;
+  std::vector<int>                                   ForwardCount, SymmetricCount;
   std::vector<ResultType> LastForward, LastSymmetric; // closest points of the last evaluation
 
   Implementation(const MeshToMeshRegistrationFilter & f, const TriangleMesh & t, const TriangleMesh & s,
@@ -180,14 +181,23 @@ public:
     });
   }
 
-  LocatorType::Pointer
-  TemplateLocator(const PointArrayType & Y) const
+  /** The deformed template's locator: built once, then refitted to the new vertex positions. */
+  LocatorType *
+  TemplateLocator(const PointArrayType & Y)
   {
-    auto locator = LocatorType::New();
-    locator->SetNumberOfThreads(Threads);
-    locator->Build(Y, Template.GetTriangles(), true);
-    return locator;
+    if (!DeformedTemplateLocator)
+    {
+      DeformedTemplateLocator = LocatorType::New();
+      DeformedTemplateLocator->SetNumberOfThreads(Threads);
+      DeformedTemplateLocator->Build(Y, Template.GetTriangles(), true);
+    }
+    else
+    {
+      DeformedTemplateLocator->UpdatePoints(Y);
+    }
+    return DeformedTemplateLocator;
   }
+  LocatorType::Pointer DeformedTemplateLocator;
 
   double
   Tau(const std::vector<double> & d, const std::vector<char> & usable) const
@@ -209,9 +219,10 @@ public:
   void
   RefreshPairs(bool reuseLastEvaluation = false)
   {
-    PointArrayType Y;
+    PointArrayType          Y;
     std::vector<ResultType> res;
-    const double limitF = reuseLastEvaluation ? TauForward : (std::isfinite(TauForward) ? 4.0 * TauForward : TauForward);
+    const double            limitF =
+      reuseLastEvaluation ? TauForward : (std::isfinite(TauForward) ? 4.0 * TauForward : TauForward);
     const double limitS =
       reuseLastEvaluation ? TauSymmetric : (std::isfinite(TauSymmetric) ? 4.0 * TauSymmetric : TauSymmetric);
     if (reuseLastEvaluation)
@@ -273,7 +284,10 @@ public:
       }
       SymmetricTemplatePoint[j] = p;
     }
-    TauSymmetric = this->Tau(SymmetricDistance, usable);
+    // The symmetric term exists to pull the template over the parts of the subject it does not cover yet, which
+    // are far by definition: a median-based threshold would discard exactly them (cone-on-sphere test). So only
+    // the open boundary and an absolute distance reject subject points here.
+    TauSymmetric = SymmetricRejection;
     SymmetricMask.resize(m);
     for (size_t j = 0; j < m; ++j)
     {
@@ -284,8 +298,8 @@ public:
   void
   SetSimilarity(const Eigen::Matrix3d & A, const Eigen::Vector3d & t)
   {
-    const double          s = std::cbrt(A.determinant());
-    const Eigen::Matrix3d R = A / s;
+    const double              s = std::cbrt(A.determinant());
+    const Eigen::Matrix3d     R = A / s;
     itk::Matrix<double, 3, 3> m;
     for (int r = 0; r < 3; ++r)
     {
@@ -303,9 +317,9 @@ public:
       q[1] = -q[1];
       q[2] = -q[2];
     }
-    const auto      c = T->GetCenter();
-    Eigen::Vector3d ce(c[0], c[1], c[2]);
-    const Eigen::Vector3d translation = A * ce + t - ce;
+    const auto                                             c = T->GetCenter();
+    Eigen::Vector3d                                        ce(c[0], c[1], c[2]);
+    const Eigen::Vector3d                                  translation = A * ce + t - ce;
     TransformType::SimilarityTransformType::ParametersType p(7);
     p[0] = q[0];
     p[1] = q[1];
@@ -337,8 +351,8 @@ public:
     // No overlap after the start: the fit would be meaningless, so say so rather than return something.
     {
       const auto   b = Template.GetBounds();
-      const double diagonal = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-                                        (b[5] - b[4]) * (b[5] - b[4]));
+      const double diagonal =
+        std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
       PointArrayType Y;
       this->Deform(Y);
       std::vector<ResultType> res;
@@ -348,8 +362,8 @@ public:
       {
         cfThrowMacro("subject mesh: no overlap with the template after the "
                      << (LandmarkX.size() >= 3 ? "landmark" : (F.GetAlignCentroids() ? "centroid" : "identity"))
-                     << " start (" << near << " of " << res.size() << " template vertices within "
-                     << 0.1 * diagonal << " mm of the subject)");
+                     << " start (" << near << " of " << res.size() << " template vertices within " << 0.1 * diagonal
+                     << " mm of the subject)");
       }
     }
 
@@ -359,7 +373,7 @@ public:
       this->RefreshPairs();
       std::vector<Eigen::Vector3d> src, dst;
       std::vector<double>          w;
-      size_t nf = 0;
+      size_t                       nf = 0;
       for (size_t i = 0; i < ForwardMask.size(); ++i)
       {
         nf += ForwardMask[i];
@@ -418,7 +432,7 @@ public:
   std::vector<TransformType::LinearNodeIndex>
   CellsToRefine(unsigned int level) const
   {
-    const auto                                c = static_cast<std::int64_t>(1) << level;
+    const auto                               c = static_cast<std::int64_t>(1) << level;
     std::set<TransformType::LinearNodeIndex> seeds;
     for (size_t i = 0; i < ForwardMask.size(); ++i)
     {
@@ -492,7 +506,7 @@ public:
           }
         }
       }
-      // Cells whose lower corner is this node and that are entirely active: their centres are checked for folds.
+      // Centres of the level's cells (kept for diagnostics; folds are checked at template points, see FoldCheck).
       if (idx[0] < n - 1 && idx[1] < n - 1 && idx[2] < n - 1)
       {
         cellSet.insert(idx[0] + (n - 1) * (idx[1] + (n - 1) * idx[2]));
@@ -535,14 +549,15 @@ public:
     return v;
   }
 
-  /** Minimum det(I + ∇D) over template vertices and active cell centres, and the number of flipped triangles. */
+  /** Minimum det(I + ∇D) over template vertices and triangle centroids, and the number of flipped triangles. */
   void
   FoldCheck(const PointArrayType & Y, double & minDet, std::int64_t & flipped) const
   {
-    const double   s3 = std::pow(T->GetSimilarityTransform()->GetScale(), 3);
-    PointArrayType P(X.rows() + CellCentres.rows(), 3);
-    P << X, CellCentres;
-    std::vector<double> det(static_cast<size_t>(P.rows()));
+    const double s3 = std::pow(T->GetSimilarityTransform()->GetScale(), 3);
+    // Checked where the template lives (vertices and triangle centroids): cell centres of a freshly refined level
+    // can sit in empty space compressed by coarser levels, and rejecting every step for them would stall the fit.
+    const PointArrayType & P = CheckPoints;
+    std::vector<double>    det(static_cast<size_t>(P.rows()));
     ParallelFor(P.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
       for (Eigen::Index i = b; i < e; ++i)
       {
@@ -554,8 +569,7 @@ public:
     const auto & tri = Template.GetTriangles();
     for (Eigen::Index f = 0; f < tri.rows(); ++f)
     {
-      const Eigen::Vector3d n =
-        (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
+      const Eigen::Vector3d n = (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
       if (SimilarityNormals.row(f).squaredNorm() > 0 && n.dot(Row(SimilarityNormals, f)) <= 0)
       {
         ++flipped;
@@ -563,9 +577,18 @@ public:
     }
   }
 
+  PointArrayType CheckPoints;
+
   void
   ComputeSimilarityNormals()
   {
+    const auto & t = Template.GetTriangles();
+    CheckPoints.resize(X.rows() + t.rows(), 3);
+    CheckPoints.topRows(X.rows()) = X;
+    for (Eigen::Index f = 0; f < t.rows(); ++f)
+    {
+      CheckPoints.row(X.rows() + f) = (X.row(t(f, 0)) + X.row(t(f, 1)) + X.row(t(f, 2))) / 3.0;
+    }
     const auto *   sim = T->GetSimilarityTransform();
     PointArrayType Y(X.rows(), 3);
     for (Eigen::Index i = 0; i < X.rows(); ++i)
@@ -595,6 +618,8 @@ public:
     this->FoldCheck(Y, minDet, flipped);
     if (minDet < F.GetMinimumJacobianDeterminant() || flipped > 0)
     {
+      if (F.GetDebug())
+        std::cerr << "infeasible: min det " << minDet << ", flipped " << flipped << "\n";
       return false;
     }
     const Eigen::Index N = X.rows(), M = F.GetSymmetric() ? S.rows() : 0;
@@ -602,7 +627,7 @@ public:
     const auto         E = static_cast<Eigen::Index>(Edges.size());
     const Eigen::Index rows = N + M + 3 * K + 3 * E;
     r.setZero(rows);
-    const auto & Mat = T->GetSimilarityTransform()->GetMatrix();
+    const auto &    Mat = T->GetSimilarityTransform()->GetMatrix();
     Eigen::Matrix3d Ms;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
@@ -624,8 +649,8 @@ public:
 
     // Template → subject, point-to-plane (exact distance gradient off the faces).
     {
-      const double            wf = std::sqrt(1.0 / static_cast<double>(std::max<Eigen::Index>(1, N)));
-      auto & res = LastForward;
+      const double wf = std::sqrt(1.0 / static_cast<double>(std::max<Eigen::Index>(1, N)));
+      auto &       res = LastForward;
       SubjectLocator->FindClosestPoints(Y, res, TauForward);
       const auto & stri = Subject.GetTriangles();
       (void)stri;
@@ -678,9 +703,9 @@ public:
     // Subject → deformed template: the residual spreads over the closest triangle's 3 vertices.
     if (M > 0)
     {
-      const double            ws = std::sqrt(F.GetSymmetricWeight() / static_cast<double>(M));
-      auto   locator = this->TemplateLocator(Y);
-      auto & res = LastSymmetric;
+      const double ws = std::sqrt(F.GetSymmetricWeight() / static_cast<double>(M));
+      auto *       locator = this->TemplateLocator(Y);
+      auto &       res = LastSymmetric;
       locator->FindClosestPoints(S, res, TauSymmetric);
       const auto & tri = Template.GetTriangles();
       ParallelFor(M, Threads, [&](Eigen::Index b, Eigen::Index e) {
@@ -770,10 +795,12 @@ public:
         total += static_cast<size_t>(c);
       triplets.reserve(total + static_cast<size_t>(24 * 3 * K + 6 * E));
       for (Eigen::Index i = 0; i < N; ++i)
-        triplets.insert(triplets.end(), forward.begin() + i * ForwardCapacity,
+        triplets.insert(triplets.end(),
+                        forward.begin() + i * ForwardCapacity,
                         forward.begin() + i * ForwardCapacity + forwardCount[static_cast<size_t>(i)]);
       for (Eigen::Index j = 0; j < M; ++j)
-        triplets.insert(triplets.end(), symmetric.begin() + j * SymmetricCapacity,
+        triplets.insert(triplets.end(),
+                        symmetric.begin() + j * SymmetricCapacity,
                         symmetric.begin() + j * SymmetricCapacity + symmetricCount[static_cast<size_t>(j)]);
     }
 
@@ -784,7 +811,7 @@ public:
       TransformType::NodeWeights nw;
       for (Eigen::Index k = 0; k < K; ++k)
       {
-        const auto        y = T->TransformPoint(ToPoint(LandmarkX[static_cast<size_t>(k)].data()));
+        const auto         y = T->TransformPoint(ToPoint(LandmarkX[static_cast<size_t>(k)].data()));
         const Eigen::Index row = N + M + 3 * k;
         for (int a = 0; a < 3; ++a)
         {
@@ -797,7 +824,8 @@ public:
           {
             for (int out = 0; out < 3; ++out)
               for (int a = 0; a < 3; ++a)
-                triplets.emplace_back(static_cast<int>(row + out), static_cast<int>(nw.Parameter[m] - Offset + a),
+                triplets.emplace_back(static_cast<int>(row + out),
+                                      static_cast<int>(nw.Parameter[m] - Offset + a),
                                       wl * nw.Weight[m] * Ms(out, a));
           }
         }
@@ -871,7 +899,7 @@ MeshToMeshRegistrationFilter::GenerateData()
   if (m_NumberOfLevels > TransformType::MaximumNumberOfLevels)
   {
     cfThrowMacro("registration: NumberOfLevels " << m_NumberOfLevels << " exceeds "
-                                                  << TransformType::MaximumNumberOfLevels);
+                                                 << TransformType::MaximumNumberOfLevels);
   }
   if (!(m_SymmetricWeight >= 0) || !(m_LandmarkWeight >= 0) || !(m_RegularizationWeight >= 0) ||
       !(m_RejectionFactor > 0) || !(m_MinimumRejectionDistance > 0))
@@ -880,7 +908,7 @@ MeshToMeshRegistrationFilter::GenerateData()
   }
 
   // A new transform per run: a caller holding the previous one keeps it unchanged.
-  auto transform = TransformType::New();
+  auto           transform = TransformType::New();
   Implementation impl(*this, *moving, *fixed, transform);
 
   // Landmarks, paired by label.
@@ -959,8 +987,8 @@ MeshToMeshRegistrationFilter::GenerateData()
     for (Eigen::Index i = 0; i < sp.rows(); ++i)
       if (used[static_cast<size_t>(i)])
         ids.push_back(i);
-    const size_t m = (m_MaximumNumberOfSubjectPoints == 0) ? ids.size()
-                                                           : std::min<size_t>(ids.size(), m_MaximumNumberOfSubjectPoints);
+    const size_t m =
+      (m_MaximumNumberOfSubjectPoints == 0) ? ids.size() : std::min<size_t>(ids.size(), m_MaximumNumberOfSubjectPoints);
     impl.S.resize(static_cast<Eigen::Index>(m), 3);
     for (size_t j = 0; j < m; ++j)
     {
@@ -977,10 +1005,14 @@ MeshToMeshRegistrationFilter::GenerateData()
     centre[a] = 0.5 * (b[2 * a] + b[2 * a + 1]);
   }
   transform->SetCenter(centre);
+  impl.SymmetricRejection =
+    m_SymmetricRejectionDistance > 0
+      ? m_SymmetricRejectionDistance
+      : 0.1 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
   this->UpdateProgress(0.0f);
   impl.Similarity();
   impl.ComputeSimilarityNormals();
-  const bool trace = std::getenv("CF_REG_TRACE") != nullptr;
+  const bool trace = this->GetDebug(); // DebugOn(): per-level timings on stderr
   auto       lap = [&](const char * what) {
     if (trace)
       std::cerr << what << " at " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
@@ -1010,6 +1042,8 @@ MeshToMeshRegistrationFilter::GenerateData()
     auto optimizer = SparseLevenbergMarquardtOptimizer::New();
     optimizer->SetMaximumNumberOfIterations(m_MaximumIterationsPerLevel);
     optimizer->SetFunctionTolerance(1e-3);
+    // Above ~2000 nodes the fill-in of LDLT on a 3D grid costs seconds; CG on the damped system takes milliseconds.
+    optimizer->SetDirectSolverLimit(6000);
     optimizer->SetCostFunction(
       [&impl](const VectorType & x, VectorType & r, SparseMatrixType * J) { return impl.Evaluate(x, r, J); });
     optimizer->SetIterationCallback([&](const SparseLevenbergMarquardtOptimizer::IterationReport & report) {
@@ -1025,7 +1059,10 @@ MeshToMeshRegistrationFilter::GenerateData()
     impl.Iterations += optimizer->GetNumberOfIterations();
     impl.RefreshPairs();
     if (trace)
-      std::cerr << "level " << level << ": " << impl.NumberOfUnknowns << " unknowns, " << optimizer->GetNumberOfIterations() << " its, stop: " << SparseLevenbergMarquardtOptimizer::StopConditionToString(optimizer->GetStopCondition()) << ", tau " << impl.TauForward << "/" << impl.TauSymmetric << "; ";
+      std::cerr << "level " << level << ": " << impl.NumberOfUnknowns << " unknowns, "
+                << optimizer->GetNumberOfIterations() << " its, stop: "
+                << SparseLevenbergMarquardtOptimizer::StopConditionToString(optimizer->GetStopCondition()) << ", tau "
+                << impl.TauForward << "/" << impl.TauSymmetric << "; ";
     lap("level");
   }
 
@@ -1037,7 +1074,7 @@ MeshToMeshRegistrationFilter::GenerateData()
   output->DeepCopy(moving);
   output->SetPoints(Y);
 
-  RegistrationSummary summary;
+  RegistrationSummary     summary;
   std::vector<ResultType> res;
   impl.SubjectLocator->FindClosestPoints(Y, res);
   TriangleMesh::DataArrayType distance(Y.rows(), 1), valid(Y.rows(), 1);
@@ -1060,7 +1097,10 @@ MeshToMeshRegistrationFilter::GenerateData()
     p99 = Quantile(d, 0.99);
     mx = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
   };
-  fill(forward, summary.TemplateToSubjectMean, summary.TemplateToSubjectP95, summary.TemplateToSubjectP99,
+  fill(forward,
+       summary.TemplateToSubjectMean,
+       summary.TemplateToSubjectP95,
+       summary.TemplateToSubjectP99,
        summary.TemplateToSubjectMax);
   summary.ValidVertices = static_cast<std::int64_t>(forward.size());
   {
@@ -1074,7 +1114,10 @@ MeshToMeshRegistrationFilter::GenerateData()
         backward.push_back(std::sqrt(q.SquaredDistance));
       }
     }
-    fill(backward, summary.SubjectToTemplateMean, summary.SubjectToTemplateP95, summary.SubjectToTemplateP99,
+    fill(backward,
+         summary.SubjectToTemplateMean,
+         summary.SubjectToTemplateP95,
+         summary.SubjectToTemplateP99,
          summary.SubjectToTemplateMax);
     summary.SubjectPointsUsed = static_cast<std::int64_t>(backward.size());
   }
@@ -1120,6 +1163,7 @@ MeshToMeshRegistrationFilter::PrintSelf(std::ostream & os, itk::Indent indent) c
   os << indent << "MaximumNumberOfSubjectPoints: " << m_MaximumNumberOfSubjectPoints << '\n';
   os << indent << "RejectionFactor: " << m_RejectionFactor << '\n';
   os << indent << "MinimumRejectionDistance: " << m_MinimumRejectionDistance << '\n';
+  os << indent << "SymmetricRejectionDistance: " << m_SymmetricRejectionDistance << '\n';
   os << indent << "RefinementDistance: " << m_RefinementDistance << '\n';
   os << indent << "MinimumJacobianDeterminant: " << m_MinimumJacobianDeterminant << '\n';
   os << indent << "GridMargin: " << m_GridMargin << '\n';

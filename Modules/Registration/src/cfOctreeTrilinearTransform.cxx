@@ -59,8 +59,8 @@ OctreeTrilinearTransform::SetGrid(const InputPointType & origin, double side, un
   }
   if (numberOfLevels < 1 || numberOfLevels > MaximumNumberOfLevels)
   {
-    cfThrowMacro("OctreeTrilinearTransform grid: number of levels must be in [1, " << MaximumNumberOfLevels
-                                                                                    << "], got " << numberOfLevels);
+    cfThrowMacro("OctreeTrilinearTransform grid: number of levels must be in [1, " << MaximumNumberOfLevels << "], got "
+                                                                                   << numberOfLevels);
   }
   for (unsigned int i = 0; i < 3; ++i)
   {
@@ -351,8 +351,8 @@ OctreeTrilinearTransform::SetParameters(const ParametersType & parameters)
   if (parameters.Size() != this->m_Parameters.Size())
   {
     cfThrowMacro("OctreeTrilinearTransform parameters: " << parameters.Size() << " values, "
-                                                          << this->m_Parameters.Size()
-                                                          << " expected for the current octree");
+                                                         << this->m_Parameters.Size()
+                                                         << " expected for the current octree");
   }
   if (&parameters != &this->m_Parameters)
   {
@@ -461,9 +461,9 @@ OctreeTrilinearTransform::ComputeNodeWeights(const InputPointType & x, NodeWeigh
     const LinearNodeIndex base = c[0] + n * (c[1] + n * static_cast<LinearNodeIndex>(c[2]));
     for (int corner = 0; corner < 8; ++corner)
     {
-      const int             bx = corner & 1, by = (corner >> 1) & 1, bz = (corner >> 2) & 1;
-      const std::int32_t    rank = L.Lookup[static_cast<size_t>(base + bx + n * (by + n * bz))];
-      const double          w = (bx ? t[0] : 1.0 - t[0]) * (by ? t[1] : 1.0 - t[1]) * (bz ? t[2] : 1.0 - t[2]);
+      const int          bx = corner & 1, by = (corner >> 1) & 1, bz = (corner >> 2) & 1;
+      const std::int32_t rank = L.Lookup[static_cast<size_t>(base + bx + n * (by + n * bz))];
+      const double       w = (bx ? t[0] : 1.0 - t[0]) * (by ? t[1] : 1.0 - t[1]) * (bz ? t[2] : 1.0 - t[2]);
       if (rank < 0 || w == 0.0)
       {
         continue;
@@ -603,11 +603,11 @@ OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, doubl
                                                 unsigned int maximumIterations) const
 {
   // S is invertible in closed form; only x + D(x) = z needs Newton.
-  const auto &               M = m_Similarity->GetMatrix();
-  const vnl_matrix<double>   Minv = vnl_inverse(M.GetVnlMatrix().as_matrix());
-  const auto                 c = m_Similarity->GetCenter();
-  const auto                 t = m_Similarity->GetTranslation();
-  double                     z[3];
+  const auto &             M = m_Similarity->GetMatrix();
+  const vnl_matrix<double> Minv = vnl_inverse(M.GetVnlMatrix().as_matrix());
+  const auto               c = m_Similarity->GetCenter();
+  const auto               t = m_Similarity->GetTranslation();
+  double                   z[3];
   for (int r = 0; r < 3; ++r)
   {
     z[r] = 0.0;
@@ -655,11 +655,11 @@ OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, doubl
     }
   }
   cfThrowMacro("OctreeTrilinearTransform inverse: Newton iteration did not converge at (" << y[0] << ", " << y[1]
-                                                                                           << ", " << y[2] << ")");
+                                                                                          << ", " << y[2] << ")");
 }
 
 OctreeTrilinearTransform::DisplacementFieldTransformType::Pointer
-OctreeTrilinearTransform::ComputeDisplacementFieldTransform(const InputPointType &        origin,
+OctreeTrilinearTransform::ComputeDisplacementFieldTransform(const InputPointType &         origin,
                                                             const itk::Vector<double, 3> & spacing,
                                                             const itk::Size<3> &           size) const
 {

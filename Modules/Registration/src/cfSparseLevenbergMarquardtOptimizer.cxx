@@ -23,7 +23,7 @@ SparseLevenbergMarquardtOptimizer::Solve(const SparseMatrixType & A, const Vecto
     return ldlt.info() == Eigen::Success && x.allFinite();
   }
   Eigen::ConjugateGradient<SparseMatrixType, Eigen::Lower | Eigen::Upper> cg;
-  cg.setTolerance(1e-8);
+  cg.setTolerance(1e-6); // an LM step need not be exact: the damping is a trust region anyway
   cg.setMaxIterations(std::max<Eigen::Index>(200, A.rows() / 10));
   cg.compute(A);
   x = cg.solve(b);

@@ -155,8 +155,7 @@ TriangleMeshPointLocator::Build(const TriangleMesh & mesh, bool detectBoundary)
 }
 
 void
-TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArrayType & triangles,
-                                bool detectBoundary)
+TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArrayType & triangles, bool detectBoundary)
 {
   const auto nt = static_cast<std::int32_t>(triangles.rows());
   if (nt == 0)
@@ -174,8 +173,8 @@ TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArr
   {
     for (int a = 0; a < 3; ++a)
     {
-      centroids[3 * f + a] =
-        static_cast<float>((points(triangles(f, 0), a) + points(triangles(f, 1), a) + points(triangles(f, 2), a)) / 3.0);
+      centroids[3 * f + a] = static_cast<float>(
+        (points(triangles(f, 0), a) + points(triangles(f, 1), a) + points(triangles(f, 2), a)) / 3.0);
     }
   }
   m_Nodes.clear();
@@ -267,16 +266,84 @@ TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArr
   this->Modified();
 }
 
+void
+TriangleMeshPointLocator::FitNode(std::int32_t index)
+{
+  Node & node = m_Nodes[static_cast<size_t>(index)];
+  if (node.Count > 0)
+  {
+    double mn[3] = { std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::infinity() };
+    double mx[3] = { -mn[0], -mn[1], -mn[2] };
+    for (std::int32_t r = node.Start; r < node.Start + node.Count; ++r)
+    {
+      for (int k = 0; k < 9; ++k)
+      {
+        const double v = m_Points[9 * static_cast<size_t>(r) + k];
+        mn[k % 3] = std::min(mn[k % 3], v);
+        mx[k % 3] = std::max(mx[k % 3], v);
+      }
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      node.Min[a] = FloatDown(mn[a]);
+      node.Max[a] = FloatUp(mx[a]);
+    }
+    return;
+  }
+  const Node & l = m_Nodes[static_cast<size_t>(index) + 1];
+  const Node & r = m_Nodes[static_cast<size_t>(node.Start)];
+  for (int a = 0; a < 3; ++a)
+  {
+    node.Min[a] = std::min(l.Min[a], r.Min[a]);
+    node.Max[a] = std::max(l.Max[a], r.Max[a]);
+  }
+}
+
+void
+TriangleMeshPointLocator::UpdatePoints(const PointArrayType & points)
+{
+  if (m_Nodes.empty())
+  {
+    cfThrowMacro("closest-point locator: UpdatePoints before Build");
+  }
+  const auto nt = static_cast<std::int64_t>(m_Triangles.size() / 3);
+  for (std::int64_t r = 0; r < nt; ++r)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto v = m_Triangles[3 * r + k];
+      if (v >= points.rows())
+      {
+        cfThrowMacro("closest-point locator: UpdatePoints with fewer points than the mesh uses");
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        m_Points[9 * r + 3 * k + a] = points(v, a);
+      }
+    }
+  }
+  // Children always follow their parent in m_Nodes, so a reverse sweep fits children first.
+  for (auto i = static_cast<std::int32_t>(m_Nodes.size()) - 1; i >= 0; --i)
+  {
+    this->FitNode(i);
+  }
+  this->Modified();
+}
+
 std::int32_t
 TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth)
 {
   const auto index = static_cast<std::int32_t>(m_Nodes.size());
   m_Nodes.push_back(Node{});
-  double mn[3] = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+  double mn[3] = { std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::infinity() };
   double mx[3] = { -mn[0], -mn[1], -mn[2] };
-  float  cmn[3] = { std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
-                   std::numeric_limits<float>::infinity() };
+  float  cmn[3] = { std::numeric_limits<float>::infinity(),
+                    std::numeric_limits<float>::infinity(),
+                    std::numeric_limits<float>::infinity() };
   float  cmx[3] = { -cmn[0], -cmn[1], -cmn[2] };
   for (std::int32_t r = begin; r < end; ++r)
   {
@@ -317,7 +384,9 @@ TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::v
     return index;
   }
   const std::int32_t mid = begin + count / 2;
-  std::nth_element(m_Order.begin() + begin, m_Order.begin() + mid, m_Order.begin() + end,
+  std::nth_element(m_Order.begin() + begin,
+                   m_Order.begin() + mid,
+                   m_Order.begin() + end,
                    [&centroids, axis](IndexType u, IndexType v) {
                      const float cu = centroids[3 * u + axis], cv = centroids[3 * v + axis];
                      return cu != cv ? cu < cv : u < v; // ties by id: a deterministic tree
@@ -337,8 +406,8 @@ TriangleMeshPointLocator::FindClosestPoint(const double x[3], Result & result, d
   {
     return;
   }
-  double best = std::isfinite(maximumDistance) ? maximumDistance * maximumDistance
-                                               : std::numeric_limits<double>::infinity();
+  double best =
+    std::isfinite(maximumDistance) ? maximumDistance * maximumDistance : std::numeric_limits<double>::infinity();
   std::int32_t bestSlot = -1;
   double       bestPoint[3] = { 0, 0, 0 }, bestBary[3] = { 0, 0, 0 };
 

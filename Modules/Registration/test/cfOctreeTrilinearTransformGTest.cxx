@@ -98,7 +98,7 @@ TEST(OctreeTrilinearTransform, IdentityByDefaultAndParameterLayout)
 
 TEST(OctreeTrilinearTransform, ActivatingCellsKeepsExistingDisplacements)
 {
-  auto t = MakeDeformedTransform(1);
+  auto       t = MakeDeformedTransform(1);
   const auto x = MakePoint(3, -4, 5);
   const auto before = t->TransformPoint(x);
   t->ActivateCells(3, { 0, 511 }); // far from x: new nodes start at zero
@@ -141,7 +141,7 @@ TEST(OctreeTrilinearTransform, ParameterJacobianMatchesFiniteDifferences)
 
 TEST(OctreeTrilinearTransform, SparseNodeWeightsMatchDenseJacobian)
 {
-  auto t = MakeDeformedTransform(4);
+  auto         t = MakeDeformedTransform(4);
   const auto & M = t->GetSimilarityTransform()->GetMatrix();
   for (const auto & x : RandomPoints(50, 5))
   {
@@ -200,10 +200,10 @@ TEST(OctreeTrilinearTransform, SpatialJacobianMatchesFiniteDifferencesAndIsPosit
 TEST(OctreeTrilinearTransform, ContinuousAcrossCubeBorders)
 {
   // The largest jump of T across any cell face of any level, probed just on both sides of the face.
-  auto         t = MakeDeformedTransform(8);
-  const double eps = 1e-9;
-  double       largestJump = 0.0;
-  std::mt19937 rng(9);
+  auto                                   t = MakeDeformedTransform(8);
+  const double                           eps = 1e-9;
+  double                                 largestJump = 0.0;
+  std::mt19937                           rng(9);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (unsigned int l = 1; l < t->GetNumberOfLevels(); ++l)
   {
@@ -309,8 +309,8 @@ TEST(OctreeTrilinearTransform, SaveLoadRoundTripIsExactInText)
 
 TEST(OctreeTrilinearTransform, DisplacementFieldReproducesTheTransformAtGridPoints)
 {
-  auto t = MakeDeformedTransform(15);
-  PointType origin = MakePoint(-40, -30, -20);
+  auto                   t = MakeDeformedTransform(15);
+  PointType              origin = MakePoint(-40, -30, -20);
   itk::Vector<double, 3> spacing;
   spacing.Fill(4.0);
   itk::Size<3> size = { { 21, 21, 21 } };
@@ -325,7 +325,7 @@ TEST(OctreeTrilinearTransform, DisplacementFieldReproducesTheTransformAtGridPoin
 
 TEST(OctreeTrilinearTransform, PrintShowsTheOctree)
 {
-  auto              t = MakeDeformedTransform(16);
+  auto               t = MakeDeformedTransform(16);
   std::ostringstream os;
   t->Print(os);
   EXPECT_NE(os.str().find("GridSide: 100"), std::string::npos);

@@ -64,10 +64,9 @@ TEST(SparseLevenbergMarquardtOptimizer, StopsWhenTheCallbackAsks)
 {
   auto optimizer = Optimizer::New();
   optimizer->SetCostFunction(DecayResiduals);
-  optimizer->SetIterationCallback(
-    [](const Optimizer::IterationReport & report) {
-      return report.Iteration >= 2 ? Optimizer::CallbackAction::Stop : Optimizer::CallbackAction::Continue;
-    });
+  optimizer->SetIterationCallback([](const Optimizer::IterationReport & report) {
+    return report.Iteration >= 2 ? Optimizer::CallbackAction::Stop : Optimizer::CallbackAction::Continue;
+  });
   Optimizer::VectorType x(3);
   x << 1.0, 0.2, 0.0;
   EXPECT_EQ(optimizer->Optimize(x), Optimizer::StopCondition::StoppedByCallback);
@@ -78,21 +77,21 @@ TEST(SparseLevenbergMarquardtOptimizer, RejectsInfeasibleStepsAndStaysFeasible)
 {
   // Minimise (x - 3)² subject to x < 2 expressed as infeasibility: the optimizer must end at x < 2, close to 2.
   auto optimizer = Optimizer::New();
-  optimizer->SetCostFunction([](const Optimizer::VectorType & x, Optimizer::VectorType & r,
-                                Optimizer::SparseMatrixType * J) {
-    if (x[0] >= 2.0)
-    {
-      return false;
-    }
-    r.resize(1);
-    r[0] = x[0] - 3.0;
-    if (J)
-    {
-      J->resize(1, 1);
-      J->insert(0, 0) = 1.0;
-    }
-    return true;
-  });
+  optimizer->SetCostFunction(
+    [](const Optimizer::VectorType & x, Optimizer::VectorType & r, Optimizer::SparseMatrixType * J) {
+      if (x[0] >= 2.0)
+      {
+        return false;
+      }
+      r.resize(1);
+      r[0] = x[0] - 3.0;
+      if (J)
+      {
+        J->resize(1, 1);
+        J->insert(0, 0) = 1.0;
+      }
+      return true;
+    });
   optimizer->SetMaximumNumberOfIterations(100);
   optimizer->SetFunctionTolerance(0);
   Optimizer::VectorType x(1);
@@ -108,25 +107,25 @@ TEST(SparseLevenbergMarquardtOptimizer, LargeSparseSystemUsesConjugateGradient)
   const int n = 3000;
   auto      optimizer = Optimizer::New();
   optimizer->SetDirectSolverLimit(100);
-  optimizer->SetCostFunction([n](const Optimizer::VectorType & x, Optimizer::VectorType & r,
-                                 Optimizer::SparseMatrixType * J) {
-    r.resize(n);
-    std::vector<Eigen::Triplet<double>> t;
-    r[0] = x[0] - 1.0;
-    t.emplace_back(0, 0, 1.0);
-    for (int i = 1; i < n; ++i)
-    {
-      r[i] = x[i] - x[i - 1];
-      t.emplace_back(i, i, 1.0);
-      t.emplace_back(i, i - 1, -1.0);
-    }
-    if (J)
-    {
-      J->resize(n, n);
-      J->setFromTriplets(t.begin(), t.end());
-    }
-    return true;
-  });
+  optimizer->SetCostFunction(
+    [n](const Optimizer::VectorType & x, Optimizer::VectorType & r, Optimizer::SparseMatrixType * J) {
+      r.resize(n);
+      std::vector<Eigen::Triplet<double>> t;
+      r[0] = x[0] - 1.0;
+      t.emplace_back(0, 0, 1.0);
+      for (int i = 1; i < n; ++i)
+      {
+        r[i] = x[i] - x[i - 1];
+        t.emplace_back(i, i, 1.0);
+        t.emplace_back(i, i - 1, -1.0);
+      }
+      if (J)
+      {
+        J->resize(n, n);
+        J->setFromTriplets(t.begin(), t.end());
+      }
+      return true;
+    });
   optimizer->SetMaximumNumberOfIterations(30);
   Optimizer::VectorType x = Optimizer::VectorType::Zero(n);
   optimizer->Optimize(x);
@@ -139,10 +138,11 @@ TEST(SparseLevenbergMarquardtOptimizer, ThrowsWithoutACostFunctionOrOnANonFinite
   Optimizer::VectorType x(1);
   x << 0.0;
   EXPECT_THROW(optimizer->Optimize(x), itk::ExceptionObject);
-  optimizer->SetCostFunction([](const Optimizer::VectorType &, Optimizer::VectorType & r, Optimizer::SparseMatrixType *) {
-    r.resize(1);
-    r[0] = std::nan("");
-    return true;
-  });
+  optimizer->SetCostFunction(
+    [](const Optimizer::VectorType &, Optimizer::VectorType & r, Optimizer::SparseMatrixType *) {
+      r.resize(1);
+      r[0] = std::nan("");
+      return true;
+    });
   EXPECT_THROW(optimizer->Optimize(x), itk::ExceptionObject);
 }

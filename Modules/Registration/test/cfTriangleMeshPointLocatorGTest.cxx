@@ -21,7 +21,7 @@ BumpySphere(int resolution)
   sphere->SetThetaResolution(resolution);
   sphere->SetPhiResolution(resolution);
   sphere->Update();
-  auto mesh = cf::PolyDataToTriangleMesh(sphere->GetOutput());
+  auto   mesh = cf::PolyDataToTriangleMesh(sphere->GetOutput());
   auto & p = mesh->GetPoints();
   for (Eigen::Index i = 0; i < p.rows(); ++i)
   {
@@ -50,7 +50,7 @@ TEST(TriangleMeshPointLocator, MatchesBruteForceAndVTK)
   auto mesh = BumpySphere(40);
   auto locator = cf::TriangleMeshPointLocator::New();
   locator->Build(*mesh);
-  const auto queries = RandomQueries(500, 60.0, 1);
+  const auto                                        queries = RandomQueries(500, 60.0, 1);
   std::vector<cf::TriangleMeshPointLocator::Result> results;
   locator->FindClosestPoints(queries, results);
 
@@ -86,7 +86,7 @@ TEST(TriangleMeshPointLocator, MatchesBruteForceAndVTK)
   // Brute force over all triangles on a few queries: the exact minimum.
   for (int i = 0; i < 20; ++i)
   {
-    double best = 1e300;
+    double       best = 1e300;
     const auto & P = mesh->GetPoints();
     const auto & T = mesh->GetTriangles();
     for (Eigen::Index f = 0; f < T.rows(); ++f)
@@ -96,7 +96,7 @@ TEST(TriangleMeshPointLocator, MatchesBruteForceAndVTK)
       {
         for (int r = 0; r <= 10 - s; ++r)
         {
-          const double b1 = s / 10.0, b2 = r / 10.0, b0 = 1 - b1 - b2;
+          const double       b1 = s / 10.0, b2 = r / 10.0, b0 = 1 - b1 - b2;
           Eigen::RowVector3d q = b0 * P.row(T(f, 0)) + b1 * P.row(T(f, 1)) + b2 * P.row(T(f, 2));
           best = std::min(best, (q - queries.row(i)).squaredNorm());
         }
@@ -111,8 +111,8 @@ TEST(TriangleMeshPointLocator, MaximumDistanceLimitsTheSearch)
   auto mesh = BumpySphere(20);
   auto locator = cf::TriangleMeshPointLocator::New();
   locator->Build(*mesh);
-  const double                             x[3] = { 0, 0, 0 }; // ≥ 36 mm from the surface
-  cf::TriangleMeshPointLocator::Result     r;
+  const double                         x[3] = { 0, 0, 0 }; // ≥ 36 mm from the surface
+  cf::TriangleMeshPointLocator::Result r;
   locator->FindClosestPoint(x, r, 10.0);
   EXPECT_FALSE(r.Found());
   locator->FindClosestPoint(x, r);
@@ -132,7 +132,7 @@ TEST(TriangleMeshPointLocator, FlagsTheOpenBoundary)
   auto locator = cf::TriangleMeshPointLocator::New();
   locator->Build(*mesh, true);
   cf::TriangleMeshPointLocator::Result r;
-  const double inside[3] = { 5.1, 4.3, 2.0 };
+  const double                         inside[3] = { 5.1, 4.3, 2.0 };
   locator->FindClosestPoint(inside, r);
   EXPECT_FALSE(r.OnBoundary);
   EXPECT_NEAR(r.SquaredDistance, 4.0, 1e-12);
@@ -155,7 +155,7 @@ TEST(TriangleMeshPointLocator, ResultsDoNotDependOnThreadCount)
   auto mesh = BumpySphere(60);
   auto locator = cf::TriangleMeshPointLocator::New();
   locator->Build(*mesh);
-  const auto queries = RandomQueries(3000, 50.0, 2);
+  const auto                                        queries = RandomQueries(3000, 50.0, 2);
   std::vector<cf::TriangleMeshPointLocator::Result> one, two;
   locator->SetNumberOfThreads(1);
   locator->FindClosestPoints(queries, one);
@@ -170,12 +170,36 @@ TEST(TriangleMeshPointLocator, ResultsDoNotDependOnThreadCount)
 
 TEST(TriangleMeshPointLocator, RejectsAMeshWithoutTriangles)
 {
-  auto locator = cf::TriangleMeshPointLocator::New();
-  cf::TriangleMesh::PointArrayType    p(3, 3);
+  auto                             locator = cf::TriangleMeshPointLocator::New();
+  cf::TriangleMesh::PointArrayType p(3, 3);
   p.setZero();
   cf::TriangleMesh::TriangleArrayType t(0, 3);
   EXPECT_THROW(locator->Build(p, t), itk::ExceptionObject);
   t.resize(1, 3);
   t << 0, 1, 5;
   EXPECT_THROW(locator->Build(p, t), itk::ExceptionObject);
+}
+
+TEST(TriangleMeshPointLocator, RefitAfterMovingPointsMatchesARebuild)
+{
+  auto mesh = BumpySphere(40);
+  auto refit = cf::TriangleMeshPointLocator::New();
+  refit->Build(*mesh, true);
+  auto & p = mesh->GetPoints();
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+  {
+    p(i, 0) = 1.3 * p(i, 0) + 0.2 * p(i, 1) + 5.0; // a shear and stretch moves every box
+    p(i, 2) += 3.0 * std::sin(p(i, 1) / 10.0);
+  }
+  refit->UpdatePoints(p);
+  auto rebuilt = cf::TriangleMeshPointLocator::New();
+  rebuilt->Build(*mesh, true);
+  const auto                                        queries = RandomQueries(2000, 70.0, 3);
+  std::vector<cf::TriangleMeshPointLocator::Result> a, b;
+  refit->FindClosestPoints(queries, a);
+  rebuilt->FindClosestPoints(queries, b);
+  for (size_t i = 0; i < a.size(); ++i)
+  {
+    ASSERT_NEAR(a[i].SquaredDistance, b[i].SquaredDistance, 1e-9);
+  }
 }

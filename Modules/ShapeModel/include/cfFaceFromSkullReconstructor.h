@@ -32,8 +32,10 @@ namespace cf
  * scores falls back to σ² = the model's noise variance. Results are cached per model, parameters and validity
  * mask: a prediction for a new skull with the same mask costs two products with the basis (see the benchmark).
  *
- * The skull's Mahalanobis distance ‖ᾱ‖ is reported; when its square exceeds the 99.9 % quantile of χ²_k the
- * skull lies far outside the model: GetOutsideModel() is true and a warning is issued.
+ * The skull's Mahalanobis distance ‖ᾱ‖ and its RMS residual after fitting are reported. The skull lies far
+ * outside the model (GetOutsideModel() is true and a warning is issued) when the residual exceeds twice the
+ * skull's typical deviation from the mean under the model, or when ‖ᾱ‖² exceeds the 99.9 % quantile of χ²_k
+ * inflated by (n² − 1)/(n(n − k)) (Hotelling's T² for a new subject; used when n − k ≥ 5).
  * \ingroup CranioFaceShapeModel
  */
 class FaceFromSkullReconstructor : public itk::ProcessObject
@@ -180,20 +182,20 @@ private:
   /** Everything that depends on the model, the parameters and the observed mask only. */
   struct Cache
   {
-    const ShapeModel *       Model{ nullptr };
-    itk::ModifiedTimeType    ModelTime{ 0 };
-    itk::ModifiedTimeType    ParametersTime{ 0 };
-    ValidityType             Observed;
-    bool                     Valid{ false };
-    IndexType                K{ 0 };
-    std::vector<IndexType>   ObservedRows;
-    std::vector<IndexType>   TargetRows;
-    Eigen::MatrixXd          Cg;     // U_gᵀU_g, all m modes
-    Eigen::MatrixXd          Cf;     // U_fᵀU_f, all m modes
-    Eigen::MatrixXd          E;      // eigenvectors of P = D_k Cg_k D_k
-    Eigen::VectorXd          Lambda; // eigenvalues of P
-    Eigen::MatrixXd          StdFactor; // B_f·L with Σα = L·Lᵀ (3·n_f × k)
-    Eigen::MatrixXd          PLSMap;    // m×m map of model coordinates of the skull to the predicted ones
+    const ShapeModel *     Model{ nullptr };
+    itk::ModifiedTimeType  ModelTime{ 0 };
+    itk::ModifiedTimeType  ParametersTime{ 0 };
+    ValidityType           Observed;
+    bool                   Valid{ false };
+    IndexType              K{ 0 };
+    std::vector<IndexType> ObservedRows;
+    std::vector<IndexType> TargetRows;
+    Eigen::MatrixXd        Cg;        // U_gᵀU_g, all m modes
+    Eigen::MatrixXd        Cf;        // U_fᵀU_f, all m modes
+    Eigen::MatrixXd        E;         // eigenvectors of P = D_k Cg_k D_k
+    Eigen::VectorXd        Lambda;    // eigenvalues of P
+    Eigen::MatrixXd        StdFactor; // B_f·L with Σα = L·Lᵀ (3·n_f × k)
+    Eigen::MatrixXd        PLSMap;    // m×m map of model coordinates of the skull to the predicted ones
   };
   Cache                 m_Cache;
   itk::ModifiedTimeType m_ParametersTime{ 0 };

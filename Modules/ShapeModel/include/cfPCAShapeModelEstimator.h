@@ -88,7 +88,7 @@ public:
   /** EM (PPCA with missing data) stops after this many iterations ... */
   itkSetMacro(MaximumNumberOfIterations, unsigned);
   itkGetConstMacro(MaximumNumberOfIterations, unsigned);
-  /** ... or when the relative change of the basis and of σ² falls below this. */
+  /** ... or when the relative changes of the covariance WWᵀ, the mean and σ² fall below this. */
   itkSetMacro(Tolerance, double);
   itkGetConstMacro(Tolerance, double);
 
@@ -134,7 +134,7 @@ private:
   MissingDataMethodType m_MissingDataMethod{ MissingDataMethodType::MinimalFittingVolume };
   NoiseVarianceModeType m_NoiseVarianceMode{ NoiseVarianceModeType::MaximumLikelihood };
   double                m_NoiseVariance{ 0.0 };
-  unsigned              m_MaximumNumberOfIterations{ 200 };
+  unsigned              m_MaximumNumberOfIterations{ 500 };
   double                m_Tolerance{ 1e-6 };
 
   Eigen::VectorXd m_SampleEigenvalues;

@@ -62,11 +62,8 @@ public:
    * and triangles `templateTriangles`; `modelMesh` holds the kept points, in the order of the ids. Used by
    * CreateSubset and by the model reader. */
   void
-  AddSegmentSubset(const std::string &                        name,
-                   const TriangleMesh *                       modelMesh,
-                   std::vector<IndexType>                     templatePointIds,
-                   IndexType                                  templateNumberOfPoints,
-                   const TriangleMesh::TriangleArrayType &    templateTriangles);
+  AddSegmentSubset(const std::string & name, const TriangleMesh * modelMesh, std::vector<IndexType> templatePointIds,
+                   IndexType templateNumberOfPoints, const TriangleMesh::TriangleArrayType & templateTriangles);
 
   unsigned
   GetNumberOfSegments() const

@@ -95,14 +95,15 @@ KernelPLS(Eigen::MatrixXd Kx, Eigen::MatrixXd Ky, Eigen::Index A, Eigen::MatrixX
 }
 
 /** Map from the (centred) model coordinates of a test skull, already multiplied by the skull Gram Cg, to the
- * predicted model coordinates: z = Ytr·Ua (TaᵀK Ua)⁻¹ Taᵀ Ytrᵀ (Cg y). */
+ * predicted model coordinates: z = Ytr·Ta (UaᵀK Ta)⁻¹ Uaᵀ Ytrᵀ (Cg y). */
 Eigen::MatrixXd
 PLSMap(const Eigen::MatrixXd & Ytr, const Eigen::MatrixXd & K, const Eigen::MatrixXd & T, const Eigen::MatrixXd & U,
        Eigen::Index a)
 {
+  // Rosipal & Trejo (2001): Ŷ = K_t·U(TᵀKU)⁻¹Tᵀ·Y, written for column vectors.
   const Eigen::MatrixXd Ta = T.leftCols(a), Ua = U.leftCols(a);
-  const Eigen::MatrixXd S = Ta.transpose() * K * Ua;
-  return Ytr * Ua * S.completeOrthogonalDecomposition().solve(Ta.transpose() * Ytr.transpose());
+  const Eigen::MatrixXd S = Ua.transpose() * K * Ta;
+  return Ytr * Ta * S.completeOrthogonalDecomposition().solve(Ua.transpose() * Ytr.transpose());
 }
 } // namespace
 
@@ -320,16 +321,18 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
 void
 FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
 {
-  const ShapeModel *    model = this->GetModel();
-  const Eigen::MatrixXd Y = model->GetTrainingCoordinates(); // m×n
-  const Eigen::Index    m = Y.rows(), n = Y.cols();
-  const Eigen::Index    k = m_Cache.K;
+  const ShapeModel *      model = this->GetModel();
+  const Eigen::MatrixXd   Y = model->GetTrainingCoordinates(); // m×n
+  const Eigen::Index      m = Y.rows(), n = Y.cols();
+  const Eigen::Index      k = m_Cache.K;
   const Eigen::MatrixXd & Cg = m_Cache.Cg;
   const Eigen::MatrixXd & Cf = m_Cache.Cf;
+  const double            tau2 = model->GetNoiseVariance();
 
   // σ² candidates relative to the skull rows' mean variance per coordinate; 0 is least squares.
-  const double        vg = std::max(m_Cache.Lambda.sum() / static_cast<double>(std::max<size_t>(1, m_Cache.ObservedRows.size())),
-                             std::numeric_limits<double>::min());
+  const double vg =
+    std::max(m_Cache.Lambda.sum() / static_cast<double>(std::max<size_t>(1, m_Cache.ObservedRows.size())),
+             std::numeric_limits<double>::min());
   std::vector<double> grid{ 0.0 };
   for (int e = -60; e <= 20; e += 2)
   {
@@ -338,7 +341,7 @@ FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
   const size_t nGrid = grid.size();
 
   // At most 200 folds, evenly spread, so that very large cohorts stay fast.
-  const Eigen::Index step = (n + 199) / 200;
+  const Eigen::Index        step = (n + 199) / 200;
   std::vector<Eigen::Index> folds;
   for (Eigen::Index i = 0; i < n; i += step)
   {
@@ -373,12 +376,15 @@ FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
     {
       const Eigen::VectorXd inv = InverseShifted(lam, grid[g]);
       const Eigen::VectorXd e = BE * inv.cwiseProduct(h) - r;
-      sse[static_cast<size_t>(f)][g] = e.dot(Cf * e);
+      // The coordinates hold the skull's projection only: its noise outside the span (τ² per coordinate)
+      // enters the coefficients too, adding τ²·Σ_j hd_j λ_j inv_j² to the expected face error.
+      const double noiseTerm = tau2 * (hd.array() * lam.array() * inv.array().square()).sum();
+      sse[static_cast<size_t>(f)][g] = e.dot(Cf * e) + noiseTerm;
       pred[static_cast<size_t>(f)][g] = grid[g] * inv.dot(hd);
     }
   });
-  size_t best = 0;
-  double bestSSE = std::numeric_limits<double>::infinity();
+  size_t              best = 0;
+  double              bestSSE = std::numeric_limits<double>::infinity();
   std::vector<double> total(nGrid, 0.0), totalPred(nGrid, 0.0);
   for (size_t g = 0; g < nGrid; ++g)
   {
@@ -408,15 +414,16 @@ FaceFromSkullReconstructor::PreparePLS()
   const Eigen::Index    n = Y0.cols();
   if (n < 4)
   {
-    cfThrowMacro("face reconstruction: PLS needs the model's training scores of at least 4 subjects (found " << n << ")");
+    cfThrowMacro("face reconstruction: PLS needs the model's training scores of at least 4 subjects (found " << n
+                                                                                                             << ")");
   }
   const Eigen::MatrixXd & Cg = m_Cache.Cg;
   const Eigen::MatrixXd & Cf = m_Cache.Cf;
-  auto                    fit = [&](const Eigen::MatrixXd & Ytr, Eigen::Index A, Eigen::MatrixXd & K, Eigen::MatrixXd & T,
-                 Eigen::MatrixXd & U) {
-    K = Ytr.transpose() * Cg * Ytr;
-    KernelPLS(K, Ytr.transpose() * Cf * Ytr, A, T, U);
-  };
+  auto                    fit =
+    [&](const Eigen::MatrixXd & Ytr, Eigen::Index A, Eigen::MatrixXd & K, Eigen::MatrixXd & T, Eigen::MatrixXd & U) {
+      K = Ytr.transpose() * Cg * Ytr;
+      KernelPLS(K, Ytr.transpose() * Cf * Ytr, A, T, U);
+    };
   Eigen::Index A = m_NumberOfPLSComponents;
   m_LeaveOneOutRMS = 0.0;
   if (A == 0)
@@ -486,7 +493,7 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
     cfThrowMacro("face reconstruction: skull vector of length " << x.size() << " for a model of dimension "
                                                                 << rep->GetDimension());
   }
-  const unsigned target = rep->RequireSegment(m_TargetSegment);
+  const unsigned           target = rep->RequireSegment(m_TargetSegment);
   std::vector<std::string> known = m_KnownSegments;
   if (known.empty())
   {
@@ -532,8 +539,8 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
   {
     ugr.noalias() += U.row(rows[i]).transpose() * r[static_cast<Eigen::Index>(i)];
   }
-  Prediction p;
-  Eigen::VectorXd alphaStd; // coefficients on U·D (k)
+  Prediction            p;
+  Eigen::VectorXd       alphaStd; // coefficients on U·D (k)
   const Eigen::VectorXd h = m_Cache.E.transpose() * d.cwiseProduct(ugr.head(k));
   {
     // Mahalanobis distance and skull residual from the posterior (or least-squares) coefficients.
@@ -546,7 +553,23 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
     const double          res2 = std::max(0.0, r.squaredNorm() - 2.0 * a.dot(Qtr) + a.dot(Pa));
     p.SkullResidualRMS = std::sqrt(res2 / (static_cast<double>(rows.size()) / 3.0));
     p.MahalanobisDistance = a.norm();
-    p.OutsideModel = a.squaredNorm() > ChiSquareQuantile(static_cast<double>(k), 3.090);
+    // Far outside: the skull's residual after fitting exceeds twice its typical deviation from the mean under
+    // the model, or ‖ᾱ‖² exceeds the 99.9 % quantile of χ²_k inflated as Hotelling's T² for a new subject of a
+    // model estimated from n subjects (only when n − k ≥ 5: closer to n the coefficients carry no evidence).
+    const double typical =
+      std::sqrt(m_Cache.Lambda.sum() / (static_cast<double>(rows.size()) / 3.0) + 3.0 * model->GetNoiseVariance());
+    const double n = static_cast<double>(model->GetScores().cols());
+    bool         outside = p.SkullResidualRMS > 2.0 * typical;
+    if (n == 0.0)
+    {
+      outside = outside || a.squaredNorm() > ChiSquareQuantile(static_cast<double>(k), 3.090);
+    }
+    else if (n - static_cast<double>(k) >= 5.0)
+    {
+      const double inflation = (n * n - 1.0) / (n * (n - static_cast<double>(k)));
+      outside = outside || a.squaredNorm() > inflation * ChiSquareQuantile(static_cast<double>(k), 3.090);
+    }
+    p.OutsideModel = outside;
   }
   if (m_Method == MethodType::PartialLeastSquares)
   {
@@ -584,8 +607,8 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
   m_OutsideModel = p.OutsideModel;
   if (p.OutsideModel)
   {
-    itkWarningMacro(<< "the skull lies far outside the model (Mahalanobis distance " << p.MahalanobisDistance << " over "
-                    << k << " modes; skull residual " << p.SkullResidualRMS << " mm RMS)");
+    itkWarningMacro(<< "the skull lies far outside the model (Mahalanobis distance " << p.MahalanobisDistance
+                    << " over " << k << " modes; skull residual " << p.SkullResidualRMS << " mm RMS)");
   }
   return p;
 }

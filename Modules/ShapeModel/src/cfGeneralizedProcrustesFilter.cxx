@@ -92,14 +92,14 @@ GeneralizedProcrustesFilter::GenerateData()
   {
     cfThrowMacro("Procrustes: " << n << " subject(s); at least 2 are needed");
   }
-  const Eigen::Index p = input->GetDimension() / 3;
+  const Eigen::Index             p = input->GetDimension() / 3;
   ShapeRepresenter::ValidityType alignMask = ShapeRepresenter::ValidityType::Constant(p, true);
   if (input->GetRepresenter() != nullptr && !m_AlignmentSegments.empty())
   {
     alignMask = input->GetRepresenter()->GetSegmentsMask(m_AlignmentSegments);
   }
-  const auto X = input->GetData();
-  const auto V = input->GetValidity();
+  const auto   X = input->GetData();
+  const auto   V = input->GetValidity();
   const auto & names = input->GetSubjectNames();
 
   // Alignment points of every subject (3×p views of the columns).
@@ -113,9 +113,9 @@ GeneralizedProcrustesFilter::GenerateData()
   }
 
   // Reference frame: the first subject.
-  Points3                        mean = pointsOf(0);
-  ShapeRepresenter::ValidityType meanDefined = V.col(0) && alignMask;
-  const Points3                  reference = mean;
+  Points3                              mean = pointsOf(0);
+  ShapeRepresenter::ValidityType       meanDefined = V.col(0) && alignMask;
+  const Points3                        reference = mean;
   const ShapeRepresenter::ValidityType referenceDefined = meanDefined;
 
   std::vector<Eigen::Matrix4d> T(static_cast<size_t>(n), Eigen::Matrix4d::Identity());
@@ -130,7 +130,7 @@ GeneralizedProcrustesFilter::GenerateData()
       {
         return; // reported below
       }
-      Points3 src(3, k), dst(3, k);
+      Points3    src(3, k), dst(3, k);
       const auto P = pointsOf(j);
       for (Eigen::Index i = 0, c = 0; i < p; ++i)
       {
@@ -147,7 +147,8 @@ GeneralizedProcrustesFilter::GenerateData()
     {
       if ((V.col(j) && meanDefined).count() < 3)
       {
-        cfThrowMacro(names[static_cast<size_t>(j)] << ": fewer than 3 valid alignment points shared with the other subjects");
+        cfThrowMacro(names[static_cast<size_t>(j)]
+                     << ": fewer than 3 valid alignment points shared with the other subjects");
       }
     }
     // New mean of the aligned subjects.
@@ -195,8 +196,8 @@ GeneralizedProcrustesFilter::GenerateData()
       newMean = (F.topLeftCorner<3, 3>() * newMean).colwise() + F.topRightCorner<3, 1>();
       if (m_Scaling)
       {
-        const double          g = std::exp(logScale / static_cast<double>(n));
-        Eigen::Vector3d       c = Eigen::Vector3d::Zero();
+        const double    g = std::exp(logScale / static_cast<double>(n));
+        Eigen::Vector3d c = Eigen::Vector3d::Zero();
         for (Eigen::Index i = 0; i < p; ++i)
         {
           if (newDefined[i])

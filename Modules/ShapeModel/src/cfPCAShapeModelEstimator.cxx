@@ -164,13 +164,13 @@ PCAShapeModelEstimator::Estimate(const ShapeSampleSet & samples)
     const auto common = samples.GetCommonValidity();
     if (common.count() < 3)
     {
-      cfThrowMacro("PCA shape model: only " << common.count()
-                                            << " point(s) are valid in every subject; the minimal fitting volume is empty");
+      cfThrowMacro("PCA shape model: only "
+                   << common.count() << " point(s) are valid in every subject; the minimal fitting volume is empty");
     }
-    auto                   subset = samples.GetRepresenter()->CreateSubset(common);
-    const auto             ids = ShapeRepresenter::SubsetPointIds(common);
-    const auto             X = samples.GetData();
-    Eigen::MatrixXd        Xs(3 * static_cast<Eigen::Index>(ids.size()), n);
+    auto            subset = samples.GetRepresenter()->CreateSubset(common);
+    const auto      ids = ShapeRepresenter::SubsetPointIds(common);
+    const auto      X = samples.GetData();
+    Eigen::MatrixXd Xs(3 * static_cast<Eigen::Index>(ids.size()), n);
     for (size_t i = 0; i < ids.size(); ++i)
     {
       Xs.middleRows(3 * static_cast<Eigen::Index>(i), 3) = X.middleRows(3 * ids[i], 3);
@@ -179,8 +179,8 @@ PCAShapeModelEstimator::Estimate(const ShapeSampleSet & samples)
   }
   else
   {
-    model = this->EstimateWithMissingData(samples.GetData(), samples.GetValidity(), samples.GetRepresenter(),
-                                          samples.GetSubjectNames());
+    model = this->EstimateWithMissingData(
+      samples.GetData(), samples.GetValidity(), samples.GetRepresenter(), samples.GetSubjectNames());
   }
   this->UpdateProgress(1.0f);
   return model;
@@ -188,8 +188,7 @@ PCAShapeModelEstimator::Estimate(const ShapeSampleSet & samples)
 
 ShapeModel::Pointer
 PCAShapeModelEstimator::EstimateComplete(const Eigen::Ref<const Eigen::MatrixXd> & X,
-                                         const ShapeRepresenter *                  representer,
-                                         const std::vector<std::string> &          names)
+                                         const ShapeRepresenter * representer, const std::vector<std::string> & names)
 {
   const IndexType       d = X.rows();
   const IndexType       n = X.cols();
@@ -257,10 +256,10 @@ PCAShapeModelEstimator::EstimateComplete(const Eigen::Ref<const Eigen::MatrixXd>
 }
 
 ShapeModel::Pointer
-PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::MatrixXd> & Xin,
+PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::MatrixXd> &  Xin,
                                                 const ShapeSampleSet::ValidityMatrixType & Vin,
-                                                const ShapeRepresenter *                  representerIn,
-                                                const std::vector<std::string> &          names)
+                                                const ShapeRepresenter *                   representerIn,
+                                                const std::vector<std::string> &           names)
 {
   const IndexType n = Xin.cols();
   // Points seen by nobody cannot be estimated: drop them.
@@ -309,7 +308,7 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     }
     mu0.segment<3>(3 * i) = s / static_cast<double>(c);
   }
-  Eigen::MatrixXd Xc = X.colwise() - mu0;
+  Eigen::MatrixXd                     Xc = X.colwise() - mu0;
   std::vector<std::vector<IndexType>> missingRows(static_cast<size_t>(n));
   for (IndexType j = 0; j < n; ++j)
   {
@@ -354,15 +353,15 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
   }
   Eigen::VectorXd mu = Xc.rowwise().mean();
 
-  Eigen::MatrixXd Z(q, n);
+  Eigen::MatrixXd              Z(q, n);
   std::vector<Eigen::MatrixXd> Sigma(static_cast<size_t>(n));
-  Eigen::MatrixXd Xhat = Xc;
+  Eigen::MatrixXd              Xhat = Xc;
   m_Converged = false;
   unsigned iteration = 0;
   for (; iteration < m_MaximumNumberOfIterations; ++iteration)
   {
-    const Eigen::MatrixXd WtW = W.transpose() * W;
-    Eigen::VectorXd       extraSquares = Eigen::VectorXd::Zero(n);
+    const Eigen::MatrixXd        WtW = W.transpose() * W;
+    Eigen::VectorXd              extraSquares = Eigen::VectorXd::Zero(n);
     std::vector<Eigen::MatrixXd> WmSigma(static_cast<size_t>(n));
     // E-step, one subject per task (independent, so the result does not depend on the thread count).
     detail::ParallelFor(n, [&](Eigen::Index j) {
@@ -389,8 +388,8 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
           Xhat(rows[k], j) = mu[rows[k]] + xm[static_cast<Eigen::Index>(k)];
         }
         WmSigma[static_cast<size_t>(j)] = Wm * Sigma[static_cast<size_t>(j)];
-        extraSquares[j] = (WmSigma[static_cast<size_t>(j)].cwiseProduct(Wm)).sum() +
-                          static_cast<double>(rows.size()) * sigma2;
+        extraSquares[j] =
+          (WmSigma[static_cast<size_t>(j)].cwiseProduct(Wm)).sum() + static_cast<double>(rows.size()) * sigma2;
       }
     });
     // M-step with the mean as an extra latent coordinate fixed at 1: [W μ] = Ã B̃⁻¹.
@@ -413,15 +412,21 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     }
     const Eigen::MatrixXd Wt = Bt.ldlt().solve(At.transpose()).transpose();
     const double          sumSquares = Xhat.squaredNorm() + extraSquares.sum();
-    const double newSigma2 =
-      std::max(floor2, (sumSquares - (Wt.cwiseProduct(At)).sum()) / static_cast<double>(n * d));
+    const double newSigma2 = std::max(floor2, (sumSquares - (Wt.cwiseProduct(At)).sum()) / static_cast<double>(n * d));
     const Eigen::MatrixXd Wnew = Wt.leftCols(q);
-    const double          change = (Wnew - W).norm() / std::max(W.norm(), 1e-300);
-    const double          sigmaChange = std::abs(newSigma2 - sigma2) / sigma2;
+    // W is identified only up to a rotation, so convergence is judged on the covariance WWᵀ (through q×q
+    // products: ‖AAᵀ − BBᵀ‖² = ‖AᵀA‖² − 2‖AᵀB‖² + ‖BᵀB‖²), the mean and σ².
+    const Eigen::MatrixXd BtB = W.transpose() * W;
+    const double          covChange2 =
+      (Wnew.transpose() * Wnew).squaredNorm() - 2.0 * (Wnew.transpose() * W).squaredNorm() + BtB.squaredNorm();
+    const double change = std::sqrt(std::max(0.0, covChange2)) / std::max(BtB.norm(), 1e-300) +
+                          (Wt.col(q) - mu).norm() / std::sqrt(std::max(BtB.trace(), 1e-300));
+    const double sigmaChange = std::abs(newSigma2 - sigma2) / sigma2;
     W = Wnew;
     mu = Wt.col(q);
     sigma2 = newSigma2;
-    this->UpdateProgress(0.1f + 0.8f * static_cast<float>(iteration + 1) / static_cast<float>(m_MaximumNumberOfIterations));
+    this->UpdateProgress(0.1f +
+                         0.8f * static_cast<float>(iteration + 1) / static_cast<float>(m_MaximumNumberOfIterations));
     if (change < m_Tolerance && sigmaChange < m_Tolerance)
     {
       m_Converged = true;

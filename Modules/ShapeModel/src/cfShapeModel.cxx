@@ -10,11 +10,8 @@
 namespace cf
 {
 void
-ShapeModel::SetParameters(const ShapeRepresenter * representer,
-                          VectorType               mean,
-                          MatrixType               basis,
-                          VectorType               variance,
-                          double                   noiseVariance)
+ShapeModel::SetParameters(const ShapeRepresenter * representer, VectorType mean, MatrixType basis, VectorType variance,
+                          double noiseVariance)
 {
   if (representer == nullptr)
   {
@@ -144,10 +141,8 @@ ShapeModel::ComputeCoefficients(const VectorType & x) const
 }
 
 ShapeModel::VectorType
-ShapeModel::ComputeCoefficientsForPartialShape(const VectorType &   x,
-                                               const ValidityType & valid,
-                                               IndexType            numberOfModes,
-                                               double               noiseVariance) const
+ShapeModel::ComputeCoefficientsForPartialShape(const VectorType & x, const ValidityType & valid,
+                                               IndexType numberOfModes, double noiseVariance) const
 {
   if (x.size() != m_Mean.size() || valid.size() * 3 != m_Mean.size())
   {
@@ -199,7 +194,7 @@ ShapeModel::DrawSample(const VectorType & coefficients) const
 ShapeModel::VectorType
 ShapeModel::DrawRandomSample(std::mt19937_64 & generator, IndexType numberOfModes, bool addNoise) const
 {
-  const IndexType                  k = (numberOfModes <= 0 || numberOfModes > m_Basis.cols()) ? m_Basis.cols() : numberOfModes;
+  const IndexType k = (numberOfModes <= 0 || numberOfModes > m_Basis.cols()) ? m_Basis.cols() : numberOfModes;
   std::normal_distribution<double> normal(0.0, 1.0);
   VectorType                       a(k);
   for (IndexType j = 0; j < k; ++j)

@@ -125,14 +125,20 @@ public:
   Matrix(const std::string & path, const Eigen::Ref<const RowMajorMatrix> & m)
   {
     const RowMajorMatrix c = m;
-    this->Dataset(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                  { static_cast<hsize_t>(c.rows()), static_cast<hsize_t>(c.cols()) }, c.data());
+    this->Dataset(path,
+                  H5T_IEEE_F64LE,
+                  H5T_NATIVE_DOUBLE,
+                  { static_cast<hsize_t>(c.rows()), static_cast<hsize_t>(c.cols()) },
+                  c.data());
   }
   void
   IndexMatrix(const std::string & path, const RowMajorIndexMatrix & m)
   {
-    this->Dataset(path, H5T_STD_I64LE, H5T_NATIVE_INT64,
-                  { static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols()) }, m.data());
+    this->Dataset(path,
+                  H5T_STD_I64LE,
+                  H5T_NATIVE_INT64,
+                  { static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols()) },
+                  m.data());
   }
   void
   IndexVector(const std::string & path, const std::vector<std::int64_t> & v)
@@ -243,8 +249,8 @@ public:
   std::vector<hsize_t>
   Dims(const std::string & path) const
   {
-    Handle d(this->Open(path), H5Dclose);
-    Handle space(H5Dget_space(d.get()), H5Sclose);
+    Handle    d(this->Open(path), H5Dclose);
+    Handle    space(H5Dget_space(d.get()), H5Sclose);
     const int rank = H5Sget_simple_extent_ndims(space.get());
     if (rank < 0)
     {
@@ -259,8 +265,8 @@ public:
   std::vector<double>
   Doubles(const std::string & path, std::vector<hsize_t> & dims) const
   {
-    Handle d(this->Open(path), H5Dclose);
-    Handle type(H5Dget_type(d.get()), H5Tclose);
+    Handle            d(this->Open(path), H5Dclose);
+    Handle            type(H5Dget_type(d.get()), H5Tclose);
     const H5T_class_t cls = H5Tget_class(type.get());
     if (cls != H5T_FLOAT && cls != H5T_INTEGER)
     {
@@ -334,9 +340,8 @@ public:
     }
     Handle a(H5Aopen_by_name(m_File, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     Handle type(H5Aget_type(a.get()), H5Tclose);
-    return this->ReadString(object + "@" + name, type.get(), [&](hid_t mem, void * buf) {
-      return H5Aread(a.get(), mem, buf);
-    });
+    return this->ReadString(
+      object + "@" + name, type.get(), [&](hid_t mem, void * buf) { return H5Aread(a.get(), mem, buf); });
   }
 
   [[noreturn]] void
@@ -392,6 +397,8 @@ private:
     std::vector<char> buffer(size + 1, '\0');
     Handle            mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), size);
+    // NULLPAD keeps every byte; the buffer's extra zero terminates the string.
+    H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);
     if (read(mem.get(), buffer.data()) < 0)
     {
       this->Fail(path, "cannot be read");
@@ -436,8 +443,11 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName)
       {
         Eigen::Matrix<std::uint32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> cells =
           union_->GetTriangles().transpose().cast<std::uint32_t>();
-        w.Dataset("/representer/cells", H5T_STD_U32LE, H5T_NATIVE_UINT32,
-                  { static_cast<hsize_t>(cells.rows()), static_cast<hsize_t>(cells.cols()) }, cells.data());
+        w.Dataset("/representer/cells",
+                  H5T_STD_U32LE,
+                  H5T_NATIVE_UINT32,
+                  { static_cast<hsize_t>(cells.rows()), static_cast<hsize_t>(cells.cols()) },
+                  cells.data());
       }
 
       w.Group("/model");
@@ -472,7 +482,7 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName)
       w.Int("/cranioface/numberOfSegments", static_cast<int>(rep->GetNumberOfSegments()));
       for (unsigned s = 0; s < rep->GetNumberOfSegments(); ++s)
       {
-        const std::string g = "/cranioface/segment_" + std::to_string(s);
+        const std::string    g = "/cranioface/segment_" + std::to_string(s);
         const TriangleMesh * mesh = rep->GetSegmentMesh(s);
         w.Group(g);
         w.String(g + "/name", rep->GetSegmentName(s));
@@ -570,10 +580,9 @@ ShapeModelHDF5IO::Read(const std::string & fileName)
   {
     r.Fail("/representer/points", "a 3×N array was expected");
   }
-  const Eigen::Index   N = static_cast<Eigen::Index>(dims[1]);
-  TriangleMesh::PointArrayType points =
-    Eigen::Map<const RowMajorMatrix>(pts.data(), 3, N).transpose();
-  const auto cellsRaw = r.Int64s("/representer/cells", dims);
+  const Eigen::Index           N = static_cast<Eigen::Index>(dims[1]);
+  TriangleMesh::PointArrayType points = Eigen::Map<const RowMajorMatrix>(pts.data(), 3, N).transpose();
+  const auto                   cellsRaw = r.Int64s("/representer/cells", dims);
   if (dims.size() != 2 || dims[0] != 3)
   {
     r.Fail("/representer/cells", "a 3×F array was expected");
@@ -593,9 +602,9 @@ ShapeModelHDF5IO::Read(const std::string & fileName)
   const auto meanRaw = r.Doubles("/model/mean", dims);
   if (dims.size() != 1 || static_cast<Eigen::Index>(dims[0]) != 3 * N)
   {
-    r.Fail("/model/mean", "length " + (dims.empty() ? std::string("0") : std::to_string(dims[0])) +
-                            " but the representer has " + std::to_string(N) + " points (3N = " + std::to_string(3 * N) +
-                            " expected)");
+    r.Fail("/model/mean",
+           "length " + (dims.empty() ? std::string("0") : std::to_string(dims[0])) + " but the representer has " +
+             std::to_string(N) + " points (3N = " + std::to_string(3 * N) + " expected)");
   }
   Eigen::VectorXd mean = Eigen::Map<const Eigen::VectorXd>(meanRaw.data(), 3 * N);
   const auto      basisRaw = r.Doubles("/model/pcaBasis", dims);
@@ -608,8 +617,9 @@ ShapeModelHDF5IO::Read(const std::string & fileName)
   const auto         varRaw = r.Doubles("/model/pcaVariance", dims);
   if (dims.size() != 1 || static_cast<Eigen::Index>(dims[0]) != m)
   {
-    r.Fail("/model/pcaVariance", "length " + (dims.empty() ? std::string("0") : std::to_string(dims[0])) + " for " +
-                                   std::to_string(m) + " modes");
+    r.Fail("/model/pcaVariance",
+           "length " + (dims.empty() ? std::string("0") : std::to_string(dims[0])) + " for " + std::to_string(m) +
+             " modes");
   }
   Eigen::VectorXd variance = Eigen::Map<const Eigen::VectorXd>(varRaw.data(), m);
   const double    noise = r.Scalar("/model/noiseVariance");
@@ -686,20 +696,20 @@ ShapeModelHDF5IO::Read(const std::string & fileName)
       {
         r.Fail(g + "/templateCells", "a triangle refers to a point outside the template");
       }
-      const auto idsRaw = r.Int64s(g + "/templatePointIds", dims);
+      const auto                idsRaw = r.Int64s(g + "/templatePointIds", dims);
       std::vector<std::int64_t> ids(idsRaw.begin(), idsRaw.end());
-      auto mesh = TriangleMesh::New();
+      auto                      mesh = TriangleMesh::New();
       mesh->SetPoints(points.middleRows(off, np));
       mesh->SetTriangles(tri);
       const std::string pd = g + "/pointData";
       if (r.Exists(pd))
       {
-        Handle group(H5Gopen2(file.get(), pd.c_str(), H5P_DEFAULT), H5Gclose);
+        Handle     group(H5Gopen2(file.get(), pd.c_str(), H5P_DEFAULT), H5Gclose);
         H5G_info_t info;
         H5Gget_info(group.get(), &info);
         for (hsize_t k = 0; k < info.nlinks; ++k)
         {
-          char        linkName[1024] = { 0 };
+          char linkName[1024] = { 0 };
           H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, linkName, sizeof(linkName), H5P_DEFAULT);
           const std::string path = pd + "/" + linkName;
           const auto        values = r.Doubles(path, dims);

@@ -18,10 +18,8 @@ ShapeRepresenter::AddSegment(const std::string & name, const TriangleMesh * refe
 }
 
 void
-ShapeRepresenter::AddSegmentSubset(const std::string &                     name,
-                                   const TriangleMesh *                    modelMesh,
-                                   std::vector<IndexType>                  templatePointIds,
-                                   IndexType                               templateNumberOfPoints,
+ShapeRepresenter::AddSegmentSubset(const std::string & name, const TriangleMesh * modelMesh,
+                                   std::vector<IndexType> templatePointIds, IndexType templateNumberOfPoints,
                                    const TriangleMesh::TriangleArrayType & templateTriangles)
 {
   if (name.empty())
@@ -177,11 +175,8 @@ ShapeRepresenter::GetSegmentsMask(const std::vector<std::string> & segments) con
 }
 
 void
-ShapeRepresenter::SegmentToVector(unsigned             segment,
-                                  const TriangleMesh * mesh,
-                                  const std::string &  what,
-                                  VectorType &         x,
-                                  ValidityType &       valid) const
+ShapeRepresenter::SegmentToVector(unsigned segment, const TriangleMesh * mesh, const std::string & what, VectorType & x,
+                                  ValidityType & valid) const
 {
   const Segment & s = this->GetSegment(segment);
   if (x.size() != this->GetDimension())
@@ -204,8 +199,8 @@ ShapeRepresenter::SegmentToVector(unsigned             segment,
     cfThrowMacro(what << ": " << mesh->GetNumberOfPoints() << " points but the " << s.Name << " template has "
                       << s.TemplateNumberOfPoints << " (meshes must be in correspondence with the template)");
   }
-  if (mesh->GetNumberOfTriangles() > 0 && !(mesh->GetTriangles().rows() == s.TemplateTriangles.rows() &&
-                                            mesh->GetTriangles() == s.TemplateTriangles))
+  if (mesh->GetNumberOfTriangles() > 0 &&
+      !(mesh->GetTriangles().rows() == s.TemplateTriangles.rows() && mesh->GetTriangles() == s.TemplateTriangles))
   {
     cfThrowMacro(what << ": triangles differ from the " << s.Name
                       << " template (a different topology; meshes must be in correspondence with the template)");
@@ -234,10 +229,8 @@ ShapeRepresenter::SegmentToVector(unsigned             segment,
 }
 
 void
-ShapeRepresenter::MeshesToVector(const std::vector<const TriangleMesh *> & meshes,
-                                 const std::string &                       what,
-                                 VectorType &                              x,
-                                 ValidityType &                            valid) const
+ShapeRepresenter::MeshesToVector(const std::vector<const TriangleMesh *> & meshes, const std::string & what,
+                                 VectorType & x, ValidityType & valid) const
 {
   if (meshes.size() != m_Segments.size())
   {

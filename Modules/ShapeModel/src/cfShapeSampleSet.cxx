@@ -141,7 +141,8 @@ ShapeSampleSet::SetData(MatrixType data, ValidityMatrixType validity, std::vecto
       }
       else if (!data.col(j).segment<3>(3 * i).allFinite())
       {
-        cfThrowMacro(names[static_cast<size_t>(j)] << ": point " << i << " has a non-finite coordinate (NaN or infinity)");
+        cfThrowMacro(names[static_cast<size_t>(j)] << ": point " << i
+                                                   << " has a non-finite coordinate (NaN or infinity)");
       }
     }
   }
@@ -220,9 +221,9 @@ ShapeSampleSet::GetSubjectMeshes(IndexType subject) const
   {
     cfThrowMacro("sample set: subject index " << subject << " outside [0, " << m_NumberOfSubjects << ")");
   }
-  const VectorType   x = m_Data.col(subject);
-  const ValidityType v = m_Validity.col(subject);
-  const bool         partial = !v.all();
+  const VectorType                   x = m_Data.col(subject);
+  const ValidityType                 v = m_Validity.col(subject);
+  const bool                         partial = !v.all();
   std::vector<TriangleMesh::Pointer> meshes;
   for (unsigned s = 0; s < m_Representer->GetNumberOfSegments(); ++s)
   {

@@ -18,8 +18,8 @@ template <typename TInputImage>
 CTThresholdsCalculator<TInputImage>::CTThresholdsCalculator()
 {
   this->SetNumberOfRequiredInputs(1);
-  this->SetNumberOfRequiredOutputs(3);
-  for (unsigned int i = 0; i < 3; ++i)
+  this->SetNumberOfRequiredOutputs(5);
+  for (unsigned int i = 0; i < 5; ++i)
   {
     this->SetNthOutput(i, this->MakeOutput(i));
   }
@@ -48,16 +48,25 @@ CTThresholdsCalculator<TInputImage>::GetInput() const
 
 template <typename TInputImage>
 bool
-CTThresholdsCalculator<TInputImage>::ChooseThresholds(ModeType mode,
-                                                      double   fixedBone,
-                                                      double   fixedSkin,
-                                                      double & bone,
+CTThresholdsCalculator<TInputImage>::ChooseThresholds(ModeType mode, double fixedBone, double fixedSkin, double & bone,
                                                       double & skin) const
 {
-  const bool otsu = mode == ModeType::Otsu || (mode == ModeType::Automatic && !this->GetIsHounsfield());
-  bone = otsu ? this->GetOtsuBoneThreshold() : fixedBone;
-  skin = otsu ? this->GetOtsuSkinThreshold() : fixedSkin;
-  return otsu;
+  bone = fixedBone;
+  skin = fixedSkin;
+  if (mode == ModeType::Otsu)
+  {
+    bone = this->GetOtsuBoneThreshold();
+    skin = this->GetOtsuSkinThreshold();
+    return true;
+  }
+  if (mode == ModeType::Automatic && !this->GetIsHounsfield())
+  {
+    const double air = this->GetAirPeak(), scale = (this->GetSoftTissuePeak() - air) / 1000.0;
+    bone = air + (fixedBone + 1000.0) * scale;
+    skin = air + (fixedSkin + 1000.0) * scale;
+    return true;
+  }
+  return false;
 }
 
 template <typename TInputImage>
@@ -97,13 +106,13 @@ CTThresholdsCalculator<TInputImage>::GenerateData()
 
   m_LowPercentile = lo;
   m_HighPercentile = hi;
-  double skin = lo, bone = hi;
+  double skin = lo, bone = hi, airPeak = lo, softPeak = hi;
   if (hi > lo)
   {
     // Bin counts in one pass over the buffer, then Otsu on the ITK histogram.
-    constexpr int              bins = 256;
-    std::vector<std::int64_t>  counts(bins, 0);
-    const double               scale = bins / (hi - lo);
+    constexpr int             bins = 256;
+    std::vector<std::int64_t> counts(bins, 0);
+    const double              scale = bins / (hi - lo);
     for (std::int64_t i = 0; i < n; ++i)
     {
       const auto b = static_cast<int>((std::clamp(static_cast<double>(v[i]), lo, hi) - lo) * scale);
@@ -129,11 +138,28 @@ CTThresholdsCalculator<TInputImage>::GenerateData()
     otsu->Compute();
     skin = otsu->GetOutput()[0];
     bone = otsu->GetOutput()[1];
+    // Peaks: the most frequent bin (its centre) of the air and of the soft-tissue class.
+    auto peak = [&](double from, double to) {
+      int best = -1;
+      for (int b = 0; b < bins; ++b)
+      {
+        const double centre = lo + (b + 0.5) / scale;
+        if (centre >= from && centre < to && (best < 0 || counts[b] > counts[best]))
+        {
+          best = b;
+        }
+      }
+      return best < 0 ? 0.5 * (from + to) : lo + (best + 0.5) / scale;
+    };
+    airPeak = peak(lo, skin);
+    softPeak = peak(skin, bone);
   }
   this->UpdateProgress(1.0f);
   static_cast<DecoratedType *>(this->itk::ProcessObject::GetOutput(0))->Set(skin);
   static_cast<DecoratedType *>(this->itk::ProcessObject::GetOutput(1))->Set(bone);
   static_cast<DecoratedType *>(this->itk::ProcessObject::GetOutput(2))->Set(p01 <= -500.0 ? 1.0 : 0.0);
+  static_cast<DecoratedType *>(this->itk::ProcessObject::GetOutput(3))->Set(airPeak);
+  static_cast<DecoratedType *>(this->itk::ProcessObject::GetOutput(4))->Set(softPeak);
 }
 
 template <typename TInputImage>

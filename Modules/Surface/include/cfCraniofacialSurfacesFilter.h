@@ -232,13 +232,13 @@ private:
   double m_ChosenSkinThreshold{ 0.0 };
   bool   m_UsedOtsu{ false };
 
-  typename ThresholdsCalculatorType::Pointer     m_Thresholds;
-  typename MandibleFilterType::Pointer           m_MandibleFilter;
-  typename LabelSurfaceFilterType::Pointer       m_BoneSurface;
-  typename SkinMaskFilterType::Pointer           m_SkinMask;
-  typename LabelSurfaceFilterType::Pointer       m_SkinSurface;
-  PlaneClipMeshFilter::Pointer                   m_SkinClip;
-  std::array<MeshConnectivityFilter::Pointer, 3> m_Connectivity;
+  typename ThresholdsCalculatorType::Pointer           m_Thresholds;
+  typename MandibleFilterType::Pointer                 m_MandibleFilter;
+  typename LabelSurfaceFilterType::Pointer             m_BoneSurface;
+  typename SkinMaskFilterType::Pointer                 m_SkinMask;
+  typename LabelSurfaceFilterType::Pointer             m_SkinSurface;
+  PlaneClipMeshFilter::Pointer                         m_SkinClip;
+  std::array<MeshConnectivityFilter::Pointer, 3>       m_Connectivity;
   std::array<WindowedSincSmoothMeshFilter::Pointer, 3> m_Smoothing;
   std::array<DecimateMeshFilter::Pointer, 3>           m_Decimation;
 };

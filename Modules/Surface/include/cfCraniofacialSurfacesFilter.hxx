@@ -205,8 +205,8 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
     m_SkinClip->Update();
     if (m_SkinClip->GetOutput()->GetNumberOfTriangles() == 0)
     {
-      cfThrowMacro(m_InputName << ": no skin lies above the clipping plane (origin " << m_SkinPlaneOrigin
-                               << ", normal " << m_SkinPlaneNormal << ")");
+      cfThrowMacro(m_InputName << ": no skin lies above the clipping plane (origin " << m_SkinPlaneOrigin << ", normal "
+                               << m_SkinPlaneNormal << ")");
     }
   }
   m_Decimation[Skin]->Update();
@@ -223,7 +223,8 @@ CraniofacialSurfacesFilter<TInputImage>::PrintSelf(std::ostream & os, itk::Inden
   os << indent << "ThresholdMode: " << ThresholdsCalculatorType::ModeName(m_ThresholdMode) << '\n';
   os << indent << "BoneThreshold: " << m_BoneThreshold << '\n';
   os << indent << "SkinThreshold: " << m_SkinThreshold << '\n';
-  os << indent << "MandibleMethod: " << (m_MandibleMethod == MandibleMethodType::Automatic ? "Automatic" : "CuttingPlane")
+  os << indent
+     << "MandibleMethod: " << (m_MandibleMethod == MandibleMethodType::Automatic ? "Automatic" : "CuttingPlane")
      << '\n';
   os << indent << "MaximumErosionRadius: " << m_MaximumErosionRadius << '\n';
   os << indent << "MandibleSeeds: " << m_MandibleSeeds.size() << '\n';

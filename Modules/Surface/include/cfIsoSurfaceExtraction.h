@@ -18,13 +18,12 @@ namespace cf
  * index-to-physical matrix (spacing and direction cosines) once per output point. Triangles are ordered so
  * that their right-hand normals point toward values below the iso-value (outward for bone and skin), also
  * when det(indexToPhysical) < 0. Flying edges already merges the vertices shared by neighbouring cubes.
- * `progress`, when set, receives fractions in [0, 1].
+ * The result replaces the geometry of `output` (moved in, not copied: on 512×512×300 voxels the mesh is
+ * ~60 MB). `progress`, when set, receives fractions in [0, 1].
  * \ingroup CranioFaceSurface */
-TriangleMesh::Pointer
-ExtractIsoSurface(vtkImageData *                      indexSpaceImage,
-                  double                              isoValue,
-                  const Eigen::Matrix3d &             indexToPhysical,
-                  const Eigen::Vector3d &             firstVoxel,
+void
+ExtractIsoSurface(vtkImageData * indexSpaceImage, double isoValue, const Eigen::Matrix3d & indexToPhysical,
+                  const Eigen::Vector3d & firstVoxel, TriangleMesh & output,
                   const std::function<void(double)> & progress = {});
 } // namespace cf
 

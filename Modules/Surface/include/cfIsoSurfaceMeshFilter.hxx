@@ -62,9 +62,8 @@ IsoSurfaceMeshFilter<TInputImage>::GenerateData()
   wrapped->SetDimensions(static_cast<int>(size[0]), static_cast<int>(size[1]), static_cast<int>(size[2]));
   auto scalars = vtkSmartPointer<vtkAOSDataArrayTemplate<InputPixelType>>::New();
   // save = 1: the buffer stays owned by the ITK image, which outlives this function.
-  scalars->SetArray(const_cast<InputPixelType *>(image->GetBufferPointer()),
-                    static_cast<vtkIdType>(region.GetNumberOfPixels()),
-                    1);
+  scalars->SetArray(
+    const_cast<InputPixelType *>(image->GetBufferPointer()), static_cast<vtkIdType>(region.GetNumberOfPixels()), 1);
   scalars->SetName("scalars");
   wrapped->GetPointData()->SetScalars(scalars);
 
@@ -81,9 +80,9 @@ IsoSurfaceMeshFilter<TInputImage>::GenerateData()
   image->TransformIndexToPhysicalPoint(region.GetIndex(), first);
   const Eigen::Vector3d origin(first[0], first[1], first[2]);
 
-  auto mesh = ExtractIsoSurface(
-    wrapped, m_IsoValue, m, origin, [this](double f) { this->UpdateProgress(static_cast<float>(0.95 * f)); });
-  this->GetOutput()->Graft(mesh);
+  ExtractIsoSurface(wrapped, m_IsoValue, m, origin, *this->GetOutput(), [this](double f) {
+    this->UpdateProgress(static_cast<float>(0.95 * f));
+  });
   this->UpdateProgress(1.0f);
 }
 

@@ -95,10 +95,10 @@ LabelIsoSurfaceMeshFilter<TInputImage>::GenerateData()
   {
     cfThrowMacro("label iso-surface: the label image does not cover the grey-value image's voxels");
   }
-  const auto          size = region.GetSize();
-  const std::int64_t  nx = size[0], ny = size[1], nz = size[2];
-  const auto *        grey = image->GetBufferPointer();
-  const auto *        lab = labels->GetBufferPointer();
+  const auto         size = region.GetSize();
+  const std::int64_t nx = size[0], ny = size[1], nz = size[2];
+  const auto *       grey = image->GetBufferPointer();
+  const auto *       lab = labels->GetBufferPointer();
 
   // Bounding boxes of every label, and the data range for the replacement values, in one pass.
   std::array<std::array<std::int64_t, 6>, 256> box;
@@ -188,10 +188,10 @@ LabelIsoSurfaceMeshFilter<TInputImage>::GenerateData()
     typename TInputImage::PointType p;
     image->TransformIndexToPhysicalPoint(corner, p);
     const float start = share * static_cast<float>(li);
-    auto        mesh = ExtractIsoSurface(cropped, t, m, Eigen::Vector3d(p[0], p[1], p[2]), [&](double f) {
+    scalars = nullptr;
+    ExtractIsoSurface(cropped, t, m, Eigen::Vector3d(p[0], p[1], p[2]), *out, [&](double f) {
       this->UpdateProgress(start + share * static_cast<float>(f));
     });
-    out->Graft(mesh);
   }
   this->UpdateProgress(1.0f);
 }

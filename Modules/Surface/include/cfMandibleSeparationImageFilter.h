@@ -24,7 +24,9 @@ namespace cf
  *  3. Otherwise the cranium component is eroded with a ball of radius 1, 2, … MaximumErosionRadius voxels
  *     until step 2 finds a mandible among the eroded parts; the eroded cranium and mandible cores are then
  *     grown back, breadth-first inside the original bone, so every bone voxel of the touching component
- *     goes to the nearer core (a geodesic split along the contact).
+ *     goes to the nearer core (a geodesic split along the contact). A split whose mandible grows back to
+ *     more than MaximumMandibleFraction of the cranium is rejected (the erosion broke the skull, not the
+ *     jaw joint) and the next radius is tried.
  *  4. If nothing separates, the whole largest component is the cranium, the mandible label is empty and
  *     GetSeparationMethod() returns NotSeparated; the manual fallbacks below then apply.
  * MandibleSeeds (physical points on the mandible, e.g. Slicer landmarks) replace the position rule of step 2:
@@ -66,11 +68,11 @@ public:
   /** What the last update did. */
   enum class SeparationType
   {
-    NoBone,        ///< no voxel reached the bone threshold
-    Disconnected,  ///< the mandible was a separate component at the threshold
-    Eroded,        ///< separated after an erosion of GetErosionRadiusUsed() voxels
-    CuttingPlane,  ///< split by the cutting plane
-    NotSeparated   ///< no mandible found; the cranium label holds the whole largest bone component
+    NoBone,       ///< no voxel reached the bone threshold
+    Disconnected, ///< the mandible was a separate component at the threshold
+    Eroded,       ///< separated after an erosion of GetErosionRadiusUsed() voxels
+    CuttingPlane, ///< split by the cutting plane
+    NotSeparated  ///< no mandible found; the cranium label holds the whole largest bone component
   };
 
   itkSetMacro(BoneThreshold, double);
@@ -86,6 +88,10 @@ public:
   /** Smallest mandible candidate as a fraction of the cranium's voxels; 0.03 by default. */
   itkSetMacro(MinimumMandibleFraction, double);
   itkGetConstMacro(MinimumMandibleFraction, double);
+
+  /** Largest mandible accepted after an erosion, as a fraction of the grown-back cranium; 0.5 by default. */
+  itkSetMacro(MaximumMandibleFraction, double);
+  itkGetConstMacro(MaximumMandibleFraction, double);
 
   /** Physical points on the mandible; empty (default) = use the position rule. */
   void
@@ -128,6 +134,7 @@ private:
   MethodType     m_Method{ MethodType::Automatic };
   unsigned int   m_MaximumErosionRadius{ 2 };
   double         m_MinimumMandibleFraction{ 0.03 };
+  double         m_MaximumMandibleFraction{ 0.5 };
   PointListType  m_MandibleSeeds;
   PointType      m_PlaneOrigin;
   VectorType     m_PlaneNormal;

@@ -124,11 +124,12 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
   OutputImageType * output = this->GetOutput();
   output->SetBufferedRegion(output->GetRequestedRegion());
   output->Allocate();
-  const auto   region = output->GetBufferedRegion();
-  const auto   size = region.GetSize();
-  VoxelVolume  vol{ output->GetBufferPointer(),
-                   { { static_cast<std::int64_t>(size[0]), static_cast<std::int64_t>(size[1]),
-                       static_cast<std::int64_t>(size[2]) } } };
+  const auto  region = output->GetBufferedRegion();
+  const auto  size = region.GetSize();
+  VoxelVolume vol{
+    output->GetBufferPointer(),
+    { { static_cast<std::int64_t>(size[0]), static_cast<std::int64_t>(size[1]), static_cast<std::int64_t>(size[2]) } }
+  };
   const auto   n = vol.NumberOfVoxels();
   const auto * in = input->GetBufferPointer();
   auto *       d = vol.Data;
@@ -163,8 +164,8 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
   }
 
   // Picks the mandible among `parts` (of `v`, whose voxel (0,0,0) maps by `map`), or returns -1.
-  auto chooseMandible = [this](VoxelVolume & v, const std::vector<VoxelComponent> & parts,
-                               const detail::VoxelToPhysical & map) -> int {
+  auto chooseMandible =
+    [this](VoxelVolume & v, const std::vector<VoxelComponent> & parts, const detail::VoxelToPhysical & map) -> int {
     const auto & main = parts.front();
     const auto   c0 = map(main.Centroid[0], main.Centroid[1], main.Centroid[2]);
     for (size_t c = 1; c < parts.size(); ++c)
@@ -238,11 +239,11 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
   }
 
   // Erosion on the largest component's bounding box only (plus a margin), to spare time and memory.
-  const auto &                      main = components.front();
+  const auto & main = components.front();
   FloodFill(vol, { main.Seed }, 4, 5, VoxelConnectivity::Full);
-  const std::int64_t                margin = static_cast<std::int64_t>(m_MaximumErosionRadius) + 1;
-  std::array<std::int64_t, 3>       lo, hi;
-  OutputImageType::RegionType       cropRegion;
+  const std::int64_t          margin = static_cast<std::int64_t>(m_MaximumErosionRadius) + 1;
+  std::array<std::int64_t, 3> lo, hi;
+  OutputImageType::RegionType cropRegion;
   for (int a = 0; a < 3; ++a)
   {
     lo[a] = std::max<std::int64_t>(0, main.Bounds[2 * a] - margin);
@@ -298,6 +299,18 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
       e = (cv.Data[i] == 1 && e != CraniumLabel && e != MandibleLabel) ? 3 : (cv.Data[i] == 1 ? e : 0);
     }
     GrowLabels(ev, { CraniumLabel, MandibleLabel }, 3, VoxelConnectivity::Full);
+    // Grown back, a true mandible stays well below the cranium's size; a fragment that took over most of
+    // the bone means the erosion cut the skull itself, not the jaw joint.
+    std::int64_t grownCranium = 0, grownMandible = 0;
+    for (std::int64_t i = 0; i < cn; ++i)
+    {
+      grownCranium += ev.Data[i] == CraniumLabel || ev.Data[i] == 3;
+      grownMandible += ev.Data[i] == MandibleLabel;
+    }
+    if (static_cast<double>(grownMandible) > m_MaximumMandibleFraction * static_cast<double>(grownCranium))
+    {
+      continue;
+    }
     for (std::int64_t k = 0; k < cv.Size[2]; ++k)
       for (std::int64_t j = 0; j < cv.Size[1]; ++j)
         for (std::int64_t i = 0; i < cv.Size[0]; ++i)
@@ -324,6 +337,7 @@ MandibleSeparationImageFilter<TInputImage>::PrintSelf(std::ostream & os, itk::In
   os << indent << "Method: " << (m_Method == MethodType::Automatic ? "Automatic" : "CuttingPlane") << '\n';
   os << indent << "MaximumErosionRadius: " << m_MaximumErosionRadius << '\n';
   os << indent << "MinimumMandibleFraction: " << m_MinimumMandibleFraction << '\n';
+  os << indent << "MaximumMandibleFraction: " << m_MaximumMandibleFraction << '\n';
   os << indent << "MandibleSeeds: " << m_MandibleSeeds.size() << '\n';
   for (const auto & s : m_MandibleSeeds)
   {

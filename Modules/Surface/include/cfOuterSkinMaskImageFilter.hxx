@@ -51,13 +51,14 @@ OuterSkinMaskImageFilter<TInputImage>::GenerateData()
   OutputImageType * output = this->GetOutput();
   output->SetBufferedRegion(output->GetRequestedRegion());
   output->Allocate();
-  const auto           size = output->GetBufferedRegion().GetSize();
-  VoxelVolume          vol{ output->GetBufferPointer(),
-                   { { static_cast<std::int64_t>(size[0]), static_cast<std::int64_t>(size[1]),
-                       static_cast<std::int64_t>(size[2]) } } };
-  const std::int64_t   n = vol.NumberOfVoxels();
-  const auto *         in = input->GetBufferPointer();
-  std::uint8_t *       d = vol.Data;
+  const auto  size = output->GetBufferedRegion().GetSize();
+  VoxelVolume vol{
+    output->GetBufferPointer(),
+    { { static_cast<std::int64_t>(size[0]), static_cast<std::int64_t>(size[1]), static_cast<std::int64_t>(size[2]) } }
+  };
+  const std::int64_t n = vol.NumberOfVoxels();
+  const auto *       in = input->GetBufferPointer();
+  std::uint8_t *     d = vol.Data;
   for (std::int64_t i = 0; i < n; ++i)
   {
     d[i] = static_cast<double>(in[i]) >= m_SkinThreshold ? 1 : 0;

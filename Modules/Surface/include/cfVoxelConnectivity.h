@@ -27,18 +27,15 @@ struct VoxelVolume
 
 enum class VoxelConnectivity
 {
-  Face,  ///< 6 neighbours
-  Full   ///< 26 neighbours
+  Face, ///< 6 neighbours
+  Full  ///< 26 neighbours
 };
 
 /** Replaces `from` by `to` in every voxel reachable from the seeds through voxels holding `from`; seeds not
  * holding `from` are skipped. Returns the number of voxels changed. \ingroup CranioFaceSurface */
 std::int64_t
-FloodFill(VoxelVolume &                     volume,
-          const std::vector<std::int64_t> & seeds,
-          std::uint8_t                      from,
-          std::uint8_t                      to,
-          VoxelConnectivity                 connectivity);
+FloodFill(VoxelVolume & volume, const std::vector<std::int64_t> & seeds, std::uint8_t from, std::uint8_t to,
+          VoxelConnectivity connectivity);
 
 /** One connected component: a voxel of it (the first in index order), its size, the mean of its voxel
  * indices and its index bounding box {imin, imax, jmin, jmax, kmin, kmax}. */
@@ -59,10 +56,8 @@ FindComponents(VoxelVolume & volume, std::uint8_t value, std::uint8_t visited, V
  * `labels`): each such voxel takes the label that reaches it first, i.e. a geodesic Voronoi partition.
  * Returns the number of voxels assigned. \ingroup CranioFaceSurface */
 std::int64_t
-GrowLabels(VoxelVolume &                     volume,
-           const std::vector<std::uint8_t> & labels,
-           std::uint8_t                      unassigned,
-           VoxelConnectivity                 connectivity);
+GrowLabels(VoxelVolume & volume, const std::vector<std::uint8_t> & labels, std::uint8_t unassigned,
+           VoxelConnectivity connectivity);
 
 /** Index of voxel (i, j, k). */
 inline std::int64_t

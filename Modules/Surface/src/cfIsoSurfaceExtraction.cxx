@@ -30,12 +30,9 @@ ForwardProgress(vtkObject * caller, unsigned long, void * clientData, void *)
 }
 } // namespace
 
-TriangleMesh::Pointer
-ExtractIsoSurface(vtkImageData *                      indexSpaceImage,
-                  double                              isoValue,
-                  const Eigen::Matrix3d &             indexToPhysical,
-                  const Eigen::Vector3d &             firstVoxel,
-                  const std::function<void(double)> & progress)
+void
+ExtractIsoSurface(vtkImageData * indexSpaceImage, double isoValue, const Eigen::Matrix3d & indexToPhysical,
+                  const Eigen::Vector3d & firstVoxel, TriangleMesh & mesh, const std::function<void(double)> & progress)
 {
   if (indexSpaceImage == nullptr)
   {
@@ -59,7 +56,7 @@ ExtractIsoSurface(vtkImageData *                      indexSpaceImage,
   fe->Update();
   vtkPolyData * pd = fe->GetOutput();
 
-  auto            mesh = TriangleMesh::New();
+  mesh.Initialize();
   const vtkIdType n = pd->GetNumberOfPoints();
   vtkCellArray *  polys = pd->GetPolys();
   const vtkIdType f = polys != nullptr ? polys->GetNumberOfCells() : 0;
@@ -69,7 +66,7 @@ ExtractIsoSurface(vtkImageData *                      indexSpaceImage,
     {
       progress(1.0);
     }
-    return mesh; // no surface at this value: an empty mesh, for the caller to judge
+    return; // no surface at this value: an empty mesh, for the caller to judge
   }
 
   // Index space -> physical space in one affine map over the contiguous point array.
@@ -118,12 +115,13 @@ ExtractIsoSurface(vtkImageData *                      indexSpaceImage,
   {
     tri.col(1).swap(tri.col(2));
   }
-  mesh->SetPoints(std::move(pts));
-  mesh->SetTriangles(std::move(tri));
+  fe = nullptr; // free VTK's copy before the caller goes on
+  mesh.SetPoints(std::move(pts));
+  mesh.SetTriangles(std::move(tri));
+  mesh.Modified();
   if (progress)
   {
     progress(1.0);
   }
-  return mesh;
 }
 } // namespace cf

@@ -50,12 +50,8 @@ ForEachNeighbour(const VoxelVolume & v, std::int64_t idx, VoxelConnectivity c, F
 
 template <typename Visit>
 std::int64_t
-Fill(VoxelVolume &                     volume,
-     const std::vector<std::int64_t> & seeds,
-     std::uint8_t                      from,
-     std::uint8_t                      to,
-     VoxelConnectivity                 connectivity,
-     Visit &&                          visit)
+Fill(VoxelVolume & volume, const std::vector<std::int64_t> & seeds, std::uint8_t from, std::uint8_t to,
+     VoxelConnectivity connectivity, Visit && visit)
 {
   if (from == to)
   {
@@ -93,11 +89,8 @@ Fill(VoxelVolume &                     volume,
 } // namespace
 
 std::int64_t
-FloodFill(VoxelVolume &                     volume,
-          const std::vector<std::int64_t> & seeds,
-          std::uint8_t                      from,
-          std::uint8_t                      to,
-          VoxelConnectivity                 connectivity)
+FloodFill(VoxelVolume & volume, const std::vector<std::int64_t> & seeds, std::uint8_t from, std::uint8_t to,
+          VoxelConnectivity connectivity)
 {
   return Fill(volume, seeds, from, to, connectivity, [](std::int64_t) {});
 }
@@ -111,9 +104,9 @@ FindComponents(VoxelVolume & volume, std::uint8_t value, std::uint8_t visited, V
   {
     if (volume.Data[idx] == value)
     {
-      VoxelComponent     c;
+      VoxelComponent        c;
       std::array<double, 3> sum{ { 0.0, 0.0, 0.0 } };
-      const std::int64_t nx = volume.Size[0], ny = volume.Size[1];
+      const std::int64_t    nx = volume.Size[0], ny = volume.Size[1];
       c.Seed = idx;
       c.Bounds = { { nx, -1, ny, -1, volume.Size[2], -1 } };
       c.Size = Fill(volume, { idx }, value, visited, connectivity, [&](std::int64_t m) {
@@ -139,10 +132,8 @@ FindComponents(VoxelVolume & volume, std::uint8_t value, std::uint8_t visited, V
 }
 
 std::int64_t
-GrowLabels(VoxelVolume &                     volume,
-           const std::vector<std::uint8_t> & labels,
-           std::uint8_t                      unassigned,
-           VoxelConnectivity                 connectivity)
+GrowLabels(VoxelVolume & volume, const std::vector<std::uint8_t> & labels, std::uint8_t unassigned,
+           VoxelConnectivity connectivity)
 {
   std::uint8_t *           d = volume.Data;
   const std::int64_t       n = volume.NumberOfVoxels();

@@ -50,7 +50,7 @@ TEST(CraniofacialSurfacesFilter, SeparatesDisconnectedMandibleAndDropsTableCavit
   EXPECT_NEAR(cranium[4], -Phantom::SkullC, 1.5) << "the vertebra below must not be part of the cranium";
   EXPECT_TRUE(cf::ComputeEdgeTopology(*f->GetCraniumOutput()).IsClosedManifold());
 
-  const auto mandible = f->GetMandibleOutput()->GetBounds();
+  const auto   mandible = f->GetMandibleOutput()->GetBounds();
   const double outer = Phantom::MandibleR + Phantom::MandibleTube;
   EXPECT_NEAR(mandible[0], -outer, 1.5);
   EXPECT_NEAR(mandible[1], outer, 1.5);
@@ -136,12 +136,12 @@ TEST(CraniofacialSurfacesFilter, UpdatesLazily)
 {
   auto f = MakeFilter(PhantomImage(false));
   using cf::test::CountEvents;
-  const itk::StartEvent start;
-  auto                  thresholds = CountEvents(f->GetThresholdsCalculator(), start);
-  auto                  separation = CountEvents(f->GetMandibleSeparationFilter(), start);
-  auto                  boneSurface = CountEvents(f->GetBoneSurfaceFilter(), start);
-  auto                  skinMask = CountEvents(f->GetSkinMaskFilter(), start);
-  auto                  skinSurface = CountEvents(f->GetSkinSurfaceFilter(), start);
+  const itk::StartEvent                        start;
+  auto                                         thresholds = CountEvents(f->GetThresholdsCalculator(), start);
+  auto                                         separation = CountEvents(f->GetMandibleSeparationFilter(), start);
+  auto                                         boneSurface = CountEvents(f->GetBoneSurfaceFilter(), start);
+  auto                                         skinMask = CountEvents(f->GetSkinMaskFilter(), start);
+  auto                                         skinSurface = CountEvents(f->GetSkinSurfaceFilter(), start);
   std::vector<cf::test::EventCounter::Pointer> smoothing, decimation;
   for (unsigned i = 0; i < 3; ++i)
   {

@@ -1,7 +1,8 @@
+// ITK's reader pulls in ITK's bundled Eigen, which must come before the system Eigen of cfTriangleMesh.h.
+#include "itkImageFileReader.h"
+
 #include "cfCraniofacialSurfacesFilter.h"
 #include "cfMeshMeasures.h"
-
-#include "itkImageFileReader.h"
 
 #include <gtest/gtest.h>
 
@@ -40,6 +41,8 @@ TEST(HeadsqSurfaces, AutomaticThresholdsGiveSkinAndBoneInsideTheHead)
   EXPECT_LT(f->GetChosenSkinThreshold(), 700.0);
   EXPECT_GT(f->GetChosenBoneThreshold(), 800.0);
   EXPECT_LT(f->GetChosenBoneThreshold(), 1500.0);
+  EXPECT_NEAR(f->GetChosenSkinThreshold(), 590.0, 60.0) << "peak calibration: -500 HU";
+  EXPECT_NEAR(f->GetChosenBoneThreshold(), 1370.0, 100.0) << "peak calibration: 300 HU";
   const auto skin = f->GetSkinOutput()->GetBounds();
   const auto cranium = f->GetCraniumOutput()->GetBounds();
   // Bone lies inside the skin (within a voxel).

@@ -95,8 +95,8 @@ TEST(IsoSurfaceMeshFilter, SphereVerticesAndVolumeMatchTheAnalyticSurface)
   origin[1] = -7.0 - 0.5 * 35 * 1.1 - 0.21;
   origin[2] = 11.0 - 0.5 * 43 * 0.8 + 0.05;
   const Sphere sphere;
-  auto image = cf::test::SampleField<FloatImage>(size, spacing, origin, Identity(), sphere);
-  auto mesh = Contour(image, 0.0);
+  auto         image = cf::test::SampleField<FloatImage>(size, spacing, origin, Identity(), sphere);
+  auto         mesh = Contour(image, 0.0);
 
   ASSERT_GT(mesh->GetNumberOfPoints(), 1000);
   const double voxel = 0.8; // the smallest spacing
@@ -119,10 +119,10 @@ TEST(IsoSurfaceMeshFilter, SphereVerticesAndVolumeMatchTheAnalyticSurface)
 
 TEST(IsoSurfaceMeshFilter, ClosedManifoldWithOutwardNormalsAndNoDuplicates)
 {
-  auto mesh = Contour(EllipsoidVolume(Identity()), 0.0);
+  auto       mesh = Contour(EllipsoidVolume(Identity()), 0.0);
   const auto topology = cf::ComputeEdgeTopology(*mesh);
-  EXPECT_TRUE(topology.IsClosedManifold()) << topology.BoundaryEdges << " boundary, " << topology.NonManifoldEdges
-                                           << " non-manifold edges";
+  EXPECT_TRUE(topology.IsClosedManifold())
+    << topology.BoundaryEdges << " boundary, " << topology.NonManifoldEdges << " non-manifold edges";
   EXPECT_EQ(topology.InconsistentEdges, 0);
   EXPECT_EQ(cf::CountDuplicatePoints(*mesh, 1e-6), 0);
   EXPECT_GT(cf::ComputeEnclosedVolume(*mesh), 0.0);
@@ -143,7 +143,7 @@ TEST(IsoSurfaceMeshFilter, ObliqueAndMirroredScansGiveTheSamePhysicalSurface)
   auto axial = Contour(EllipsoidVolume(Identity()), 0.0);
 
   // Rotation by 50 degrees about an axis that is aligned with nothing.
-  const Eigen::Matrix3d     r = Eigen::AngleAxisd(0.87, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.87, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
   FloatImage::DirectionType oblique;
   for (unsigned i = 0; i < 3; ++i)
   {
@@ -152,7 +152,7 @@ TEST(IsoSurfaceMeshFilter, ObliqueAndMirroredScansGiveTheSamePhysicalSurface)
       oblique(i, j) = r(i, j);
     }
   }
-  auto                      obliqueMesh = Contour(EllipsoidVolume(oblique), 0.0);
+  auto obliqueMesh = Contour(EllipsoidVolume(oblique), 0.0);
   EXPECT_LT(cf::test::HausdorffDistance(*axial, *obliqueMesh), 0.05);
   EXPECT_GT(cf::ComputeEnclosedVolume(*obliqueMesh), 0.0);
 
@@ -226,8 +226,8 @@ TEST(IsoSurfaceMeshFilter, ValueOutsideTheDataGivesAnEmptyMeshAndBadInputThrows)
 
 TEST(IsoSurfaceMeshFilter, ReportsProgressAndRunsOnlyWhenSomethingChanged)
 {
-  auto   image = EllipsoidVolume(Identity(), 1.0);
-  auto   filter = cf::IsoSurfaceMeshFilter<FloatImage>::New();
+  auto image = EllipsoidVolume(Identity(), 1.0);
+  auto filter = cf::IsoSurfaceMeshFilter<FloatImage>::New();
   auto starts = cf::test::CountEvents(filter, itk::StartEvent());
   auto progress = cf::test::CountEvents(filter, itk::ProgressEvent());
   filter->SetInput(image);

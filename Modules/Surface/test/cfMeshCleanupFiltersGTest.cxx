@@ -20,9 +20,10 @@ constexpr double Pi = 3.14159265358979323846;
 cf::TriangleMesh::Pointer
 TwoBalls(double noise = 0.0, double spacing = 1.0)
 {
-  const auto           n = static_cast<itk::SizeValueType>(std::lround(70.0 / spacing));
-  FloatImage::SizeType size = { { n, static_cast<itk::SizeValueType>(std::lround(40.0 / spacing)),
-                                  static_cast<itk::SizeValueType>(std::lround(40.0 / spacing)) } };
+  const auto              n = static_cast<itk::SizeValueType>(std::lround(70.0 / spacing));
+  FloatImage::SizeType    size = { { n,
+                                     static_cast<itk::SizeValueType>(std::lround(40.0 / spacing)),
+                                     static_cast<itk::SizeValueType>(std::lround(40.0 / spacing)) } };
   FloatImage::SpacingType sp;
   sp.Fill(spacing);
   FloatImage::PointType origin;

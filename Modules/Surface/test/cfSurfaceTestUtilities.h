@@ -61,10 +61,8 @@ CountEvents(const itk::Object * object, const itk::EventObject & event)
 /** An image of the given size/spacing/origin/direction whose voxels hold field(physical point). */
 template <typename TImage>
 typename TImage::Pointer
-SampleField(const typename TImage::SizeType &      size,
-            const typename TImage::SpacingType &   spacing,
-            const typename TImage::PointType &     origin,
-            const typename TImage::DirectionType & direction,
+SampleField(const typename TImage::SizeType & size, const typename TImage::SpacingType & spacing,
+            const typename TImage::PointType & origin, const typename TImage::DirectionType & direction,
             const std::function<double(const typename TImage::PointType &)> & field)
 {
   auto image = TImage::New();
@@ -143,10 +141,10 @@ struct HeadPhantom
   typename TImage::Pointer
   Make(const typename TImage::DirectionType * direction = nullptr, double offset = 0.0) const
   {
-    const double                  x0 = -100, x1 = 100, y0 = -120, y1 = 125, z0 = -130, z1 = 110;
-    typename TImage::SizeType     size;
-    typename TImage::SpacingType  sp;
-    typename TImage::PointType    origin;
+    const double                   x0 = -100, x1 = 100, y0 = -120, y1 = 125, z0 = -130, z1 = 110;
+    typename TImage::SizeType      size;
+    typename TImage::SpacingType   sp;
+    typename TImage::PointType     origin;
     typename TImage::DirectionType d;
     d.SetIdentity();
     if (direction)
@@ -190,8 +188,8 @@ struct HeadPhantom
     put(EllipsoidDistance(x, y - HeadCy, z - HeadCz, HeadA, HeadB, HeadC), 40.0);
     put(EllipsoidDistance(x, y - CavityY, z - CavityZ, 10, 5, 10), -1000.0);
     const double outer = EllipsoidDistance(x, y, z, SkullA, SkullB, SkullC);
-    const double inner = EllipsoidDistance(x, y, z, SkullA - SkullThickness, SkullB - SkullThickness,
-                                           SkullC - SkullThickness);
+    const double inner =
+      EllipsoidDistance(x, y, z, SkullA - SkullThickness, SkullB - SkullThickness, SkullC - SkullThickness);
     const double foramen = 15.0 - std::sqrt(x * x + (y - 20) * (y - 20)); // > 0 inside the opening
     double       shell = std::max(outer, -inner);
     if (z < 0)

@@ -1,3 +1,6 @@
 if(TARGET CranioFaceRegistration)
   cf_add_benchmark(cfClosestPointBenchmark SOURCES cfClosestPointBenchmark.cxx LIBRARIES CranioFaceRegistration)
 endif()
+if(TARGET CranioFaceRegistration)
+  cf_add_benchmark(cfRegistrationBenchmark SOURCES cfRegistrationBenchmark.cxx LIBRARIES CranioFaceRegistration)
+endif()

@@ -8,42 +8,39 @@
 #  include "cfHeadPhantomGroundTruth.h"
 #endif
 
-#include "itkImageFileWriter.h"
-#include "itkRGBPixel.h"
 
 #include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
 
+void
+WriteRGBPicture(const unsigned char * rgb, unsigned width, unsigned height, const std::string & file);
+
 namespace
 {
-using RGB = itk::RGBPixel<unsigned char>;
-using PictureType = itk::Image<RGB, 2>;
 using CTImage = cf::HeadPhantomImageSource::OutputImageType;
 
-PictureType::Pointer
-NewPicture(unsigned w, unsigned h)
+struct Picture
 {
-  auto            p = PictureType::New();
-  PictureType::RegionType r;
-  r.SetSize({ { w, h } });
-  p->SetRegions(r);
-  p->Allocate();
-  RGB black;
-  black.Fill(0);
-  p->FillBuffer(black);
-  return p;
-}
+  unsigned                   Width, Height;
+  std::vector<unsigned char> Pixels;
+  Picture(unsigned w, unsigned h)
+    : Width(w)
+    , Height(h)
+    , Pixels(3 * static_cast<size_t>(w) * h, 0)
+  {}
+  unsigned char *
+  At(unsigned u, unsigned v)
+  {
+    return &Pixels[3 * (static_cast<size_t>(v) * Width + u)];
+  }
+};
 
 void
-Write(const PictureType * p, const std::string & file)
+Write(const Picture & p, const std::string & file)
 {
-  auto w = itk::ImageFileWriter<PictureType>::New();
-  w->SetInput(p);
-  w->SetFileName(file);
-  w->Update();
-  std::cout << "wrote " << file << '\n';
+  WriteRGBPicture(p.Pixels.data(), p.Width, p.Height, file);
 }
 
 unsigned char
@@ -60,7 +57,7 @@ SlicePicture(const CTImage * ct, int axis, long index, double lo, double hi, con
   const auto size = ct->GetLargestPossibleRegion().GetSize();
   const int  a = axis == 0 ? 1 : 0;            // horizontal image axis
   const int  b = axis == 2 ? 1 : 2;            // vertical image axis
-  auto       p = NewPicture(size[a], size[b]);
+  Picture    p(size[a], size[b]);
   for (unsigned u = 0; u < size[a]; ++u)
   {
     for (unsigned v = 0; v < size[b]; ++v)
@@ -71,9 +68,8 @@ SlicePicture(const CTImage * ct, int axis, long index, double lo, double hi, con
       idx[b] = v;
       // Vertical: superior (z) or anterior (-y for axial) at the top.
       const unsigned row = axis == 2 ? v : size[b] - 1 - v;
-      RGB            c;
-      c.Fill(Window(ct->GetPixel(idx), lo, hi));
-      p->SetPixel({ { static_cast<long>(u), static_cast<long>(row) } }, c);
+      unsigned char * c = p.At(u, row);
+      c[0] = c[1] = c[2] = Window(ct->GetPixel(idx), lo, hi);
     }
   }
   Write(p, file);

@@ -1,0 +1,282 @@
+// CraniofacialSurfaces: extracts the cranium, mandible and outer skin of a head CT as triangle meshes.
+// A thin shell over cf::CraniofacialSurfacesFilter (Modules/Surface); see README.md beside this file.
+#include "cfCLIModule.h"
+#include "cfCraniofacialSurfacesFilter.h"
+#include "cfImageIO.h"
+#include "cfMacro.h"
+#include "cfMeshIO.h"
+
+#include <iostream>
+
+namespace
+{
+cf::cli::ModuleDescription
+Describe()
+{
+  cf::cli::ModuleDescription m("CraniofacialSurfaces");
+  m.Title("Craniofacial Surfaces")
+    .Category("CranioFace")
+    .Description("Extracts the cranium, the mandible and the outer skin of a head CT as triangle meshes "
+                 "(iso-surfaces with sub-voxel accuracy in physical LPS millimetres). Bone and skin thresholds "
+                 "are in Hounsfield units; for uncalibrated data they are mapped through the air and "
+                 "soft-tissue peaks of the histogram. The mandible is separated automatically where it is "
+                 "disconnected from the cranium at the bone threshold or after a small erosion; otherwise "
+                 "give a cutting plane or seed points.")
+    .Version("0.1.0")
+    .Contributor("CranioFace developers")
+    .License("Apache-2.0")
+    .DocumentationURL("https://github.com/cranioface/cranioface/blob/main/Applications/CraniofacialSurfaces/README.md");
+
+  const std::string meshExtensions = ".vtk,.vtp,.stl,.ply,.obj";
+  m.Group("Input/Output", "The CT volume and the meshes to write");
+  m.AddImage("inputVolume", "Input CT volume")
+    .Index(0)
+    .Description("Head CT (NRRD, MetaImage, NIfTI or a DICOM folder), one scalar component, 3D");
+  m.AddGeometry("craniumMesh", "Cranium")
+    .LongFlag("cranium")
+    .Output()
+    .FileExtensions(meshExtensions)
+    .Description("Cranium surface (the skull without the mandible), written by extension");
+  m.AddGeometry("mandibleMesh", "Mandible")
+    .LongFlag("mandible")
+    .Output()
+    .FileExtensions(meshExtensions)
+    .Description("Mandible surface; when the mandible cannot be separated the run fails (nothing is written) "
+                 "and asks for a cutting plane or seeds");
+  m.AddGeometry("skinMesh", "Skin")
+    .LongFlag("skin")
+    .Output()
+    .FileExtensions(meshExtensions)
+    .Description("Outer skin surface (no airways or internal cavities)");
+
+  m.Group("Thresholds", "Iso-values of bone and skin");
+  m.AddStringEnumeration("thresholdMode", "Threshold mode", { "auto", "fixed", "otsu" })
+    .LongFlag("thresholdMode")
+    .Default("auto")
+    .Description("auto: the thresholds below in Hounsfield units; for uncalibrated data (1st percentile "
+                 "above -500) mapped linearly so that the air peak is -1000 HU and the soft-tissue peak 0 HU. "
+                 "fixed: the thresholds below in the data's own units. otsu: a three-class Otsu split of the "
+                 "histogram");
+  m.AddDouble("boneThreshold", "Bone threshold")
+    .LongFlag("boneThreshold")
+    .Default(300.0)
+    .Description("Bone iso-value (HU in auto mode)");
+  m.AddDouble("skinThreshold", "Skin threshold")
+    .LongFlag("skinThreshold")
+    .Default(-500.0)
+    .Description("Skin iso-value (HU in auto mode)");
+
+  m.Group("Mandible", "Separation of the mandible from the cranium");
+  m.AddStringEnumeration("mandibleMethod", "Mandible method", { "automatic", "plane" })
+    .LongFlag("mandibleMethod")
+    .Default("automatic")
+    .Description("automatic: disconnected bone component or erosion; plane: bone on the side of the cutting "
+                 "plane's normal is mandible");
+  m.AddInteger("maximumErosionRadius", "Maximum erosion radius")
+    .LongFlag("maximumErosionRadius")
+    .Default(2)
+    .Constraints(0, 10, 1)
+    .Description("Largest erosion (voxels) tried to separate touching jaws");
+  m.AddPoint("mandibleSeeds", "Mandible seeds")
+    .LongFlag("mandibleSeeds")
+    .Multiple()
+    .Description("Points on the mandible (LPS); they choose the mandible among the separated parts");
+  m.AddPoint("mandiblePlaneOrigin", "Cutting plane point")
+    .LongFlag("mandiblePlaneOrigin")
+    .Description("A point of the cutting plane (plane method), LPS mm");
+  m.AddDoubleVector("mandiblePlaneNormal", "Cutting plane normal")
+    .LongFlag("mandiblePlaneNormal")
+    .Default(std::vector<double>{ 0.0, 0.0, -1.0 })
+    .Description("Normal of the cutting plane, pointing toward the mandible (LPS)");
+
+  m.Group("Skin", "Outer skin options", true);
+  m.AddInteger("skinOpeningRadius", "Opening radius")
+    .LongFlag("skinOpeningRadius")
+    .Default(0)
+    .Constraints(0, 10, 1)
+    .Description("Opening (voxels) before keeping the largest tissue part; detaches a head-rest touching the "
+                 "head");
+  m.AddBoolean("clipSkin", "Keep skin above a plane").LongFlag("clipSkin").Default(false);
+  m.AddPoint("skinPlaneOrigin", "Skin plane point").LongFlag("skinPlaneOrigin").Description("LPS mm");
+  m.AddDoubleVector("skinPlaneNormal", "Skin plane normal")
+    .LongFlag("skinPlaneNormal")
+    .Default(std::vector<double>{ 0.0, 0.0, 1.0 })
+    .Description("Points toward the part kept (LPS; 0,0,1 keeps what is superior)");
+
+  m.Group("Clean-up", "Smoothing and decimation", true);
+  m.AddInteger("smoothingIterations", "Smoothing iterations")
+    .LongFlag("smoothingIterations")
+    .Default(15)
+    .Constraints(0, 200, 1)
+    .Description("Windowed-sinc smoothing order (does not shrink); 0 = none");
+  m.AddDouble("smoothingPassBand", "Smoothing pass band")
+    .LongFlag("smoothingPassBand")
+    .Default(0.1)
+    .Constraints(0.001, 1.999, 0.01);
+  m.AddInteger("craniumVertices", "Cranium vertices")
+    .LongFlag("craniumVertices")
+    .Default(0)
+    .Description("Decimate the cranium to about this many vertices; 0 = full resolution");
+  m.AddInteger("mandibleVertices", "Mandible vertices").LongFlag("mandibleVertices").Default(0);
+  m.AddInteger("skinVertices", "Skin vertices").LongFlag("skinVertices").Default(0);
+
+  m.AddReturnInteger("craniumVertexCount", "Vertices of the cranium");
+  m.AddReturnInteger("mandibleVertexCount", "Vertices of the mandible (0 when not separated)");
+  m.AddReturnInteger("skinVertexCount", "Vertices of the skin");
+  m.AddReturnDouble("boneThresholdUsed", "Bone threshold used (data units)");
+  m.AddReturnDouble("skinThresholdUsed", "Skin threshold used (data units)");
+  m.AddReturnString("mandibleSeparation", "How the mandible was separated");
+  return m;
+}
+
+itk::Point<double, 3>
+ToPoint(const std::array<double, 3> & a)
+{
+  itk::Point<double, 3> p;
+  for (unsigned i = 0; i < 3; ++i)
+  {
+    p[i] = a[i];
+  }
+  return p;
+}
+
+itk::Vector<double, 3>
+ToVector(const std::vector<double> & v, const std::string & name)
+{
+  if (v.size() != 3)
+  {
+    cfThrowMacro("--" << name << ": three numbers (x,y,z) expected, " << v.size() << " given");
+  }
+  itk::Vector<double, 3> r;
+  for (unsigned i = 0; i < 3; ++i)
+  {
+    r[i] = v[i];
+  }
+  return r;
+}
+
+template <typename TImage>
+int
+Extract(cf::cli::Context & ctx)
+{
+  using FilterType = cf::CraniofacialSurfacesFilter<TImage>;
+  const std::string input = ctx.GetString("inputVolume");
+  ctx.StartStage("Reading", input);
+  auto image = cf::ReadImage<TImage>(input);
+  ctx.EndStage();
+
+  auto f = FilterType::New();
+  f->SetInput(image);
+  f->SetInputName(input);
+  const std::string mode = ctx.GetString("thresholdMode");
+  f->SetThresholdMode(mode == "fixed" ? FilterType::ThresholdModeType::Fixed
+                                      : (mode == "otsu" ? FilterType::ThresholdModeType::Otsu
+                                                        : FilterType::ThresholdModeType::Automatic));
+  f->SetBoneThreshold(ctx.GetDouble("boneThreshold"));
+  f->SetSkinThreshold(ctx.GetDouble("skinThreshold"));
+  const bool plane = ctx.GetString("mandibleMethod") == "plane";
+  f->SetMandibleMethod(plane ? FilterType::MandibleMethodType::CuttingPlane
+                             : FilterType::MandibleMethodType::Automatic);
+  f->SetMaximumErosionRadius(static_cast<unsigned int>(ctx.GetInteger("maximumErosionRadius")));
+  if (ctx.IsSet("mandibleSeeds"))
+  {
+    typename FilterType::PointListType seeds;
+    for (const auto & p : ctx.GetPoints("mandibleSeeds"))
+    {
+      seeds.push_back(ToPoint(p));
+    }
+    f->SetMandibleSeeds(seeds);
+  }
+  if (plane)
+  {
+    if (!ctx.IsSet("mandiblePlaneOrigin"))
+    {
+      cfThrowMacro("--mandibleMethod plane needs --mandiblePlaneOrigin (a point of the cutting plane)");
+    }
+    f->SetMandiblePlaneOrigin(ToPoint(ctx.GetPoint("mandiblePlaneOrigin")));
+    f->SetMandiblePlaneNormal(ToVector(ctx.GetDoubleVector("mandiblePlaneNormal"), "mandiblePlaneNormal"));
+  }
+  f->SetSkinOpeningRadius(static_cast<unsigned int>(ctx.GetInteger("skinOpeningRadius")));
+  if (ctx.GetBoolean("clipSkin"))
+  {
+    if (!ctx.IsSet("skinPlaneOrigin"))
+    {
+      cfThrowMacro("--clipSkin needs --skinPlaneOrigin (a point of the plane)");
+    }
+    f->SetClipSkin(true);
+    f->SetSkinPlaneOrigin(ToPoint(ctx.GetPoint("skinPlaneOrigin")));
+    f->SetSkinPlaneNormal(ToVector(ctx.GetDoubleVector("skinPlaneNormal"), "skinPlaneNormal"));
+  }
+  f->SetSmoothingIterations(static_cast<unsigned int>(ctx.GetInteger("smoothingIterations")));
+  f->SetSmoothingPassBand(ctx.GetDouble("smoothingPassBand"));
+  for (const char * name : { "craniumVertices", "mandibleVertices", "skinVertices" })
+  {
+    if (ctx.GetInteger(name) < 0)
+    {
+      cfThrowMacro("--" << name << ": must not be negative");
+    }
+  }
+  f->SetCraniumTargetNumberOfPoints(ctx.GetInteger("craniumVertices"));
+  f->SetMandibleTargetNumberOfPoints(ctx.GetInteger("mandibleVertices"));
+  f->SetSkinTargetNumberOfPoints(ctx.GetInteger("skinVertices"));
+
+  ctx.Observe(f, "Craniofacial surfaces", "bone, mandible and skin surfaces");
+  f->Update();
+
+  const auto * mandible = f->GetMandibleOutput();
+  if (mandible->GetNumberOfPoints() == 0 && ctx.IsSet("mandibleMesh"))
+  {
+    // Writing a cranium that still holds the jaw under the name of a separated cranium, or an empty mandible,
+    // would only move the failure downstream; the run fails as a whole (nothing is written) and says how to
+    // proceed. Without --mandible the run succeeds and mandibleSeparation reports "not separated".
+    cfThrowMacro(input << ": the mandible could not be separated from the cranium at bone threshold "
+                       << f->GetChosenBoneThreshold() << " (erosion up to " << ctx.GetInteger("maximumErosionRadius")
+                       << " voxels); give --mandibleMethod plane with --mandiblePlaneOrigin, or --mandibleSeeds, "
+                          "or leave out --mandible");
+  }
+  if (ctx.IsSet("craniumMesh"))
+  {
+    cf::WriteMesh(f->GetCraniumOutput(), ctx.OutputPath("craniumMesh"));
+  }
+  if (ctx.IsSet("mandibleMesh"))
+  {
+    cf::WriteMesh(mandible, ctx.OutputPath("mandibleMesh"));
+  }
+  if (ctx.IsSet("skinMesh"))
+  {
+    cf::WriteMesh(f->GetSkinOutput(), ctx.OutputPath("skinMesh"));
+  }
+  ctx.SetReturn("craniumVertexCount", f->GetCraniumOutput()->GetNumberOfPoints());
+  ctx.SetReturn("mandibleVertexCount", mandible->GetNumberOfPoints());
+  ctx.SetReturn("skinVertexCount", f->GetSkinOutput()->GetNumberOfPoints());
+  ctx.SetReturn("boneThresholdUsed", f->GetChosenBoneThreshold());
+  ctx.SetReturn("skinThresholdUsed", f->GetChosenSkinThreshold());
+  ctx.SetReturn("mandibleSeparation",
+                std::string(cf::MandibleSeparationImageFilter<TImage>::SeparationTypeName(f->GetSeparationMethod())));
+  return 0;
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  const auto description = Describe();
+  return cf::cli::Run(argc, argv, description, [](cf::cli::Context & ctx) {
+    if (!ctx.IsSet("craniumMesh") && !ctx.IsSet("mandibleMesh") && !ctx.IsSet("skinMesh"))
+    {
+      cfThrowMacro("no output requested: give --cranium, --mandible and/or --skin");
+    }
+    // The pixel type follows the file so a 512×512×300 int16 CT costs 157 MB, not 315 MB as float.
+    const auto   info = cf::ReadImageInformation(ctx.GetString("inputVolume"));
+    const auto & c = info.ComponentType;
+    if (c == "unsigned_short")
+    {
+      return Extract<itk::Image<unsigned short, 3>>(ctx);
+    }
+    if (c == "short" || c == "char" || c == "unsigned_char")
+    {
+      return Extract<itk::Image<short, 3>>(ctx);
+    }
+    return Extract<itk::Image<float, 3>>(ctx);
+  });
+}

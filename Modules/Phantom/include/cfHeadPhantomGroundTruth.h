@@ -1,0 +1,122 @@
+#ifndef cfHeadPhantomGroundTruth_h
+#define cfHeadPhantomGroundTruth_h
+
+#include "cfHeadPhantomSubject.h"
+#include "cfTriangleMesh.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace cf
+{
+/** Which ground-truth surface a landmark lies on. \ingroup CranioFacePhantom */
+enum class HeadPhantomPart
+{
+  Cranium,
+  Mandible,
+  Skin
+};
+
+/** Face regions stored per vertex (point data array "region") on the face and skin meshes.
+ * \ingroup CranioFacePhantom */
+enum HeadPhantomFaceRegion : int
+{
+  RegionOther = 0, ///< skin outside the face (scalp, ears, neck below the face template)
+  RegionForehead = 1,
+  RegionEyes = 2,
+  RegionNose = 3,
+  RegionCheeks = 4,
+  RegionLips = 5,
+  RegionChin = 6,
+  RegionJaw = 7,
+  RegionBoundary = 8, ///< within 10 mm of the face template's border (and the neck under the chin)
+  NumberOfFaceRegions = 9
+};
+const char *
+HeadPhantomFaceRegionName(int region);
+
+/** A named landmark: a fixed vertex of a ground-truth mesh, hence the same anatomical point in every
+ * subject. \ingroup CranioFacePhantom */
+struct HeadPhantomLandmark
+{
+  std::string             Name;
+  std::string             Description;
+  HeadPhantomPart         Part{ HeadPhantomPart::Cranium };
+  TriangleMesh::IndexType Vertex{ -1 };         ///< in the full-resolution mesh of Part (skin for soft tissue)
+  TriangleMesh::IndexType TemplateVertex{ -1 }; ///< in the template mesh of Part (face template for skin)
+  Eigen::Vector3d         Position{ 0.0, 0.0, 0.0 };
+};
+
+/** \class HeadPhantomCanonicalMeshes
+ * \brief The canonical (mean-subject) surfaces, extracted once and shared by every subject.
+ *
+ * Each surface is the zero set of its HeadAnatomy field, extracted with vtkFlyingEdges3D on a fine grid
+ * (1 mm), reduced to its largest connected component, oriented with outward
+ * normals and projected onto the exact zero set by Newton steps along the field gradient. Templates are
+ * quadric decimations (cranium 3500, mandible 1100, face 5800 vertices), projected again. The face is the
+ * anterior part of the skin (y < -25 mm, -118 < z < 75 mm) with per-vertex region labels.
+ *
+ * Built on first use (a few seconds, thread-safe). Get() returns the process-wide instance.
+ * \ingroup CranioFacePhantom
+ */
+class HeadPhantomCanonicalMeshes
+{
+public:
+  static const HeadPhantomCanonicalMeshes &
+  Get();
+
+  TriangleMesh::Pointer Cranium, Mandible, Skin, Face;
+  TriangleMesh::Pointer CraniumTemplate, MandibleTemplate, FaceTemplate;
+  /** For each face vertex, its index in Skin (the face is a cut of the skin). */
+  std::vector<TriangleMesh::IndexType> FaceToSkin;
+  std::vector<HeadPhantomLandmark>     Landmarks;
+
+  static constexpr double CraniumSpacing = 1.0;
+  static constexpr double SkinSpacing = 1.0;
+  static constexpr int    CraniumTemplateVertices = 3500;
+  static constexpr int    MandibleTemplateVertices = 1100;
+  static constexpr int    FaceTemplateVertices = 5800;
+
+private:
+  HeadPhantomCanonicalMeshes();
+};
+
+/** \class HeadPhantomGroundTruth
+ * \brief The ground truth of one subject: meshes in dense correspondence, landmarks and measures.
+ *
+ * Canonical vertices are carried to the subject by the subject's exact forward maps (cranium: phi;
+ * mandible: jaw rotation then phi; skin: projection onto the subject's skin field, jaw weight, phi), so the
+ * vertex index is the anatomical identity. With `fullResolution` false only the template-resolution meshes
+ * are mapped (fast: what cohort statistics need); Cranium/Mandible/Skin/Face are then null.
+ * \ingroup CranioFacePhantom
+ */
+class HeadPhantomGroundTruth
+{
+public:
+  static HeadPhantomGroundTruth
+  Compute(const HeadPhantomSubject & subject, bool fullResolution = true);
+
+  TriangleMesh::Pointer Cranium, Mandible, Skin, Face;
+  TriangleMesh::Pointer CraniumTemplate, MandibleTemplate, FaceTemplate;
+  std::vector<HeadPhantomLandmark> Landmarks;
+  /** Anthropometric measures (mm): maximumCranialLength (g-op), maximumCranialBreadth (eu-eu),
+   * bizygomaticBreadth (zy-zy), morphologicalFaceHeight (n-gn), bigonialBreadth (go-go), and soft-tissue
+   * depths depthGlabella, depthNasion, depthMidPhiltrum, depthPogonion, depthMenton, depthZygion,
+   * depthGonion (distance from the bony landmark to the skin surface). */
+  std::map<std::string, double> Measures;
+
+  const HeadPhantomLandmark &
+  GetLandmark(const std::string & name) const;
+};
+
+/** Maps a set of canonical face-template vertices for a subject (used by the oracle). */
+TriangleMesh::PointArrayType
+MapFaceTemplate(const HeadPhantomSubject & subject);
+
+/** Distance from a point to a triangle mesh (exact point-triangle distance over the triangles). */
+double
+PointToMeshDistance(const Eigen::Vector3d & p, const TriangleMesh & mesh);
+} // namespace cf
+
+#endif

@@ -1,0 +1,814 @@
+#include "cfHeadPhantomGroundTruth.h"
+
+#include "cfMacro.h"
+#include "cfMeshMeasures.h"
+#include "cfPhantomMath.h"
+#include "cfVTKMeshBridge.h"
+
+#include "itkMultiThreaderBase.h"
+
+#include <vtkFloatArray.h>
+#include <vtkFlyingEdges3D.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataConnectivityFilter.h>
+#include <vtkQuadricDecimation.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include "itksys/SystemTools.hxx"
+
+#include <cstdio>
+#include <cstdlib>
+
+#include <functional>
+#include <numeric>
+#include <limits>
+
+namespace cf
+{
+using namespace phantom;
+using Field = std::function<double(const Vec3 &)>;
+using IndexType = TriangleMesh::IndexType;
+
+const char *
+HeadPhantomFaceRegionName(int region)
+{
+  static const char * names[NumberOfFaceRegions] = { "other", "forehead", "eyes",     "nose",    "cheeks",
+                                                      "lips",  "chin",     "jaw",      "boundary" };
+  return region >= 0 && region < NumberOfFaceRegions ? names[region] : "unknown";
+}
+
+namespace
+{
+template <typename F>
+void
+ParallelFor(IndexType n, F && f)
+{
+  if (n <= 0)
+  {
+    return;
+  }
+  // Chunks of independent items: the result does not depend on the number of threads.
+  const IndexType chunk = 256;
+  const IndexType chunks = (n + chunk - 1) / chunk;
+  itk::MultiThreaderBase::New()->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>(chunks),
+    [&](itk::SizeValueType c) {
+      const IndexType b = static_cast<IndexType>(c) * chunk, e = std::min(n, b + chunk);
+      for (IndexType i = b; i < e; ++i)
+      {
+        f(i);
+      }
+    },
+    nullptr);
+}
+
+Vec3
+Gradient(const Field & f, const Vec3 & x, double e = 0.02)
+{
+  Vec3 g;
+  for (int k = 0; k < 3; ++k)
+  {
+    Vec3 a = x, b = x;
+    a[k] += e;
+    b[k] -= e;
+    g[k] = (f(a) - f(b)) / (2.0 * e);
+  }
+  return g;
+}
+
+Vec3
+ProjectOnto(const Field & f, Vec3 x)
+{
+  for (int it = 0; it < 5; ++it)
+  {
+    const double v = f(x);
+    if (std::abs(v) < 1e-6)
+    {
+      break;
+    }
+    Vec3 g;
+    for (int k = 0; k < 3; ++k)
+    {
+      Vec3 a = x;
+      a[k] += 0.01;
+      g[k] = (f(a) - v) / 0.01;
+    }
+    const double g2 = g.squaredNorm();
+    if (g2 < 1e-12)
+    {
+      break;
+    }
+    Vec3         step = v * g / g2;
+    const double n = step.norm();
+    if (n > 1.0)
+    {
+      step *= 1.0 / n;
+    }
+    x -= step;
+  }
+  return x;
+}
+
+void
+ProjectMesh(TriangleMesh & mesh, const Field & f)
+{
+  auto & p = mesh.GetPoints();
+  ParallelFor(p.rows(), [&](IndexType i) {
+    const Vec3 x = ProjectOnto(f, Vec3(p.row(i).transpose()));
+    p.row(i) = x.transpose();
+  });
+  mesh.Modified();
+}
+
+// Triangles wound so that normals point along the field gradient (outward).
+void
+Orient(TriangleMesh & mesh, const Field & f)
+{
+  const auto & p = mesh.GetPoints();
+  auto &       t = mesh.GetTriangles();
+  const auto   n = ComputeTriangleNormals(mesh);
+  int          agree = 0, total = 0;
+  for (IndexType i = 0; i < t.rows(); i += std::max<IndexType>(1, t.rows() / 500))
+  {
+    const Vec3 c = (p.row(t(i, 0)) + p.row(t(i, 1)) + p.row(t(i, 2))).transpose() / 3.0;
+    agree += Gradient(f, c, 0.1).dot(n.row(i).transpose()) > 0.0 ? 1 : 0;
+    ++total;
+  }
+  if (2 * agree < total)
+  {
+    t.col(1).swap(t.col(2));
+    mesh.Modified();
+  }
+}
+
+TriangleMesh::Pointer
+Extract(const Field & f, const std::array<double, 6> & b, double h)
+{
+  const int nx = static_cast<int>(std::ceil((b[3] - b[0]) / h)) + 1;
+  const int ny = static_cast<int>(std::ceil((b[4] - b[1]) / h)) + 1;
+  const int nz = static_cast<int>(std::ceil((b[5] - b[2]) / h)) + 1;
+  auto      image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(nx, ny, nz);
+  image->SetOrigin(b[0], b[1], b[2]);
+  image->SetSpacing(h, h, h);
+  auto values = vtkSmartPointer<vtkFloatArray>::New();
+  values->SetNumberOfValues(static_cast<vtkIdType>(nx) * ny * nz);
+  float * v = values->GetPointer(0);
+  itk::MultiThreaderBase::New()->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>(nz),
+    [&](itk::SizeValueType k) {
+      for (int j = 0; j < ny; ++j)
+      {
+        for (int i = 0; i < nx; ++i)
+        {
+          const Vec3 x(b[0] + i * h, b[1] + j * h, b[2] + static_cast<double>(k) * h);
+          v[i + static_cast<size_t>(nx) * (j + static_cast<size_t>(ny) * k)] = static_cast<float>(f(x));
+        }
+      }
+    },
+    nullptr);
+  image->GetPointData()->SetScalars(values);
+  auto fe = vtkSmartPointer<vtkFlyingEdges3D>::New();
+  fe->SetInputData(image);
+  fe->SetValue(0, 0.0);
+  fe->ComputeNormalsOff();
+  fe->ComputeGradientsOff();
+  fe->ComputeScalarsOff();
+  auto cc = vtkSmartPointer<vtkPolyDataConnectivityFilter>::New();
+  cc->SetInputConnection(fe->GetOutputPort());
+  cc->SetExtractionModeToLargestRegion();
+  cc->Update();
+  auto compact = vtkSmartPointer<vtkPolyData>::New();
+  compact->DeepCopy(cc->GetOutput());
+  // The connectivity filter keeps unused points; drop them.
+  auto mesh = PolyDataToTriangleMesh(compact);
+  std::vector<IndexType> all(static_cast<size_t>(mesh->GetNumberOfTriangles()));
+  std::iota(all.begin(), all.end(), 0);
+  mesh = ExtractTriangles(*mesh, all);
+  Orient(*mesh, f);
+  ProjectMesh(*mesh, f);
+  return mesh;
+}
+
+TriangleMesh::Pointer
+Decimate(const TriangleMesh & mesh, int targetVertices, const Field & f)
+{
+  TriangleMesh::Pointer out;
+  double                reduction = 1.0 - static_cast<double>(targetVertices) / mesh.GetNumberOfPoints();
+  const auto            inputBoundary = ComputeEdgeTopology(mesh).BoundaryEdges;
+  TriangleMesh::Pointer best;
+  for (int attempt = 0; attempt < 8; ++attempt)
+  {
+    auto q = vtkSmartPointer<vtkQuadricDecimation>::New();
+    q->SetInputData(TriangleMeshToPolyData(mesh));
+    q->SetTargetReduction(Clamp(reduction, 0.0, 0.999));
+    q->VolumePreservationOn();
+    q->Update();
+    out = PolyDataToTriangleMesh(q->GetOutput());
+
+    std::vector<IndexType> all(static_cast<size_t>(out->GetNumberOfTriangles()));
+    std::iota(all.begin(), all.end(), 0);
+    out = ExtractTriangles(*out, all);
+    const double ratio = static_cast<double>(out->GetNumberOfPoints()) / targetVertices;
+    const auto   topo = ComputeEdgeTopology(*out);
+    // Quadric decimation can pinch thin parts into non-manifold edges; another collapse order (a slightly
+    // different target) usually avoids it.
+    const bool manifold = topo.NonManifoldEdges == 0 && topo.InconsistentEdges == 0 && topo.BoundaryEdges <= inputBoundary;
+    if (std::abs(ratio - 1.0) < 0.03 && (manifold || !best))
+    {
+      best = out;
+      if (manifold)
+      {
+        break;
+      }
+    }
+    reduction = std::abs(ratio - 1.0) < 0.03 ? reduction + 0.0007 * (attempt + 1) : 1.0 - (1.0 - reduction) / ratio;
+  }
+  if (best)
+  {
+    out = best;
+  }
+  Orient(*out, f);
+  ProjectMesh(*out, f);
+  return out;
+}
+
+IndexType
+NearestVertex(const TriangleMesh & mesh, const Vec3 & x)
+{
+  IndexType best = -1;
+  double    bd = std::numeric_limits<double>::infinity();
+  for (IndexType i = 0; i < mesh.GetNumberOfPoints(); ++i)
+  {
+    const double d = (mesh.GetPoints().row(i).transpose() - x).squaredNorm();
+    if (d < bd)
+    {
+      bd = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
+struct LandmarkRule
+{
+  const char *    Name;
+  const char *    Description;
+  HeadPhantomPart Part;
+  bool            Ray; // true: first crossing along Direction from Origin; false: extremal vertex in a box
+  Vec3            Direction;
+  Vec3            Origin; // ray start, or box low corner
+  Vec3            High;   // box high corner
+};
+
+std::vector<LandmarkRule>
+Rules()
+{
+  using P = HeadPhantomPart;
+  std::vector<LandmarkRule> r = {
+    { "glabella", "most anterior point of the frontal bone between the brows", P::Cranium, false, { 0, -1, 0 },
+      { -3, -130, 25 }, { 3, -60, 50 } },
+    { "nasion", "deepest point of the fronto-nasal profile", P::Cranium, false, { 0, 1, 0 }, { -2, -130, 12 },
+      { 2, -80, 32 } },
+    { "bregma", "top of the vault on the midline over the coronal suture", P::Cranium, true, { 0, 0, -1 },
+      { 0, -15, 200 }, {} },
+    { "opisthocranion", "most posterior point of the vault on the midline", P::Cranium, false, { 0, 1, 0 },
+      { -3, 0, -10 }, { 3, 160, 90 } },
+    { "euryon_L", "most lateral point of the vault, left", P::Cranium, false, { 1, 0, 0 }, { 0, -60, 5 },
+      { 110, 110, 95 } },
+    { "euryon_R", "most lateral point of the vault, right", P::Cranium, false, { -1, 0, 0 }, { -110, -60, 5 },
+      { 0, 110, 95 } },
+    { "zygion_L", "most lateral point of the zygomatic arch, left", P::Cranium, false, { 1, 0, 0 }, { 0, -65, -20 },
+      { 110, 5, 10 } },
+    { "zygion_R", "most lateral point of the zygomatic arch, right", P::Cranium, false, { -1, 0, 0 },
+      { -110, -65, -20 }, { 0, 5, 10 } },
+    { "orbitale_L", "lowest point of the left orbital margin", P::Cranium, true, { 0, 0, -1 }, { 33, -84, 8 }, {} },
+    { "orbitale_R", "lowest point of the right orbital margin", P::Cranium, true, { 0, 0, -1 }, { -33, -84, 8 }, {} },
+    { "porion_L", "top of the left external acoustic meatus", P::Cranium, true, { 0, 0, 1 }, { 58, 12, -12 }, {} },
+    { "porion_R", "top of the right external acoustic meatus", P::Cranium, true, { 0, 0, 1 }, { -58, 12, -12 },
+      {} },
+    { "rhinion", "lower end of the nasal bones", P::Cranium, false, { 0, -1, 0 }, { -3, -130, -8 }, { 3, -80, 0 } },
+    { "subspinale", "deepest point of the maxilla between spine and prosthion (mid-philtrum level)", P::Cranium,
+      true, { 0, 1, 0 }, { 0, -130, -45 }, {} },
+    { "prosthion", "most anterior point of the upper alveolar process", P::Cranium, true, { 0, 1, 0 },
+      { 0, -130, -53 }, {} },
+    { "pogonion", "most anterior point of the chin", P::Mandible, false, { 0, -1, 0 }, { -3, -130, -100 },
+      { 3, -60, -78 } },
+    { "gnathion", "antero-inferior point of the chin", P::Mandible, true, { 0, 0.70710678, 0.70710678 },
+      { 0, -140, -152 }, {} },
+    { "menton", "lowest point of the chin", P::Mandible, false, { 0, 0, -1 }, { -3, -110, -130 }, { 3, -60, -80 } },
+    { "gonion_L", "angle of the mandible, left", P::Mandible, false, { 0.32, 0.5, -0.8 }, { 20, -40, -110 },
+      { 80, 20, -60 } },
+    { "gonion_R", "angle of the mandible, right", P::Mandible, false, { -0.32, 0.5, -0.8 }, { -80, -40, -110 },
+      { -20, 20, -60 } },
+    { "condylion_L", "top of the left condyle", P::Mandible, false, { 0, 0, 1 }, { 35, -15, -30 }, { 70, 15, 0 } },
+    { "condylion_R", "top of the right condyle", P::Mandible, false, { 0, 0, 1 }, { -70, -15, -30 }, { -35, 15, 0 } },
+    { "glabella_soft", "soft-tissue glabella", P::Skin, false, { 0, -1, 0 }, { -3, -150, 25 }, { 3, -80, 50 } },
+    { "nasion_soft", "soft-tissue nasion", P::Skin, false, { 0, 1, 0 }, { -2, -150, 5 }, { 2, -85, 30 } },
+    { "pronasale", "tip of the nose", P::Skin, false, { 0, -1, 0 }, { -3, -160, -40 }, { 3, -90, 10 } },
+    { "subnasale", "junction of columella and upper lip", P::Skin, false, { 0, 1, 0 }, { -1.5, -150, -42 },
+      { 1.5, -90, -35 } },
+    { "alare_L", "most lateral point of the left nasal ala", P::Skin, false, { 1, 0, 0 }, { 0, -150, -40 },
+      { 35, -92, -22 } },
+    { "alare_R", "most lateral point of the right nasal ala", P::Skin, false, { -1, 0, 0 }, { -35, -150, -40 },
+      { 0, -92, -22 } },
+    { "midphiltrum_soft", "middle of the philtrum", P::Skin, false, { 0, -1, 0 }, { -2, -150, -47 },
+      { 2, -85, -43 } },
+    { "labrale_superius", "most anterior point of the upper lip", P::Skin, false, { 0, -1, 0 }, { -3, -150, -62 },
+      { 3, -85, -50 } },
+    { "stomion", "midpoint of the mouth line", P::Skin, false, { 0, 1, 0 }, { -2, -150, -68 }, { 2, -90, -62 } },
+    { "labrale_inferius", "most anterior point of the lower lip", P::Skin, false, { 0, -1, 0 }, { -3, -150, -80 },
+      { 3, -85, -67 } },
+    { "pogonion_soft", "soft-tissue pogonion", P::Skin, false, { 0, -1, 0 }, { -3, -150, -108 }, { 3, -85, -85 } },
+    { "gnathion_soft", "soft-tissue gnathion", P::Skin, false, { 0, -0.70710678, -0.70710678 }, { -3, -150, -140 },
+      { 3, -60, -90 } },
+    { "zygion_soft_L", "soft tissue over the left zygion", P::Skin, false, { 1, 0, 0 }, { 0, -60, -15 },
+      { 130, -10, 8 } },
+    { "zygion_soft_R", "soft tissue over the right zygion", P::Skin, false, { -1, 0, 0 }, { -130, -60, -15 },
+      { 0, -10, 8 } },
+  };
+  return r;
+}
+
+Vec3
+RayCrossing(const Field & f, const Vec3 & origin, const Vec3 & dir)
+{
+  double t = 0.0, fa = f(origin);
+  for (; t < 300.0; t += 0.25)
+  {
+    const double fb = f(origin + (t + 0.25) * dir);
+    if ((fa > 0.0) != (fb > 0.0))
+    {
+      double lo = t, hi = t + 0.25;
+      for (int k = 0; k < 50; ++k)
+      {
+        const double mid = 0.5 * (lo + hi);
+        ((f(origin + mid * dir) > 0.0) == (fa > 0.0) ? lo : hi) = mid;
+      }
+      return origin + 0.5 * (lo + hi) * dir;
+    }
+    fa = fb;
+  }
+  cfThrowMacro("phantom landmark: ray from " << origin.transpose() << " does not meet the surface");
+}
+
+int
+FaceRegion(const Vec3 & x, double noseHeight)
+{
+  const double ax = std::abs(x.x());
+  int          r = RegionCheeks;
+  if (x.z() > 22.0)
+  {
+    r = RegionForehead;
+  }
+  if (x.z() < -62.0 && ax > 24.0)
+  {
+    r = RegionJaw;
+  }
+  if (x.z() < -80.0 && ax <= 24.0)
+  {
+    r = RegionChin;
+  }
+  if ((x.x() / 27.0) * (x.x() / 27.0) + ((x.z() + 64.0) / 15.0) * ((x.z() + 64.0) / 15.0) < 1.0)
+  {
+    r = RegionLips;
+  }
+  if (std::hypot(ax - 33.0, x.z() - 7.0) < 17.0 && x.y() < -78.0)
+  {
+    r = RegionEyes;
+  }
+  if (noseHeight > 1.0 && x.z() > -44.0 && ax < 26.0)
+  {
+    r = RegionNose;
+  }
+  if (x.z() < -108.0)
+  {
+    r = RegionBoundary;
+  }
+  return r;
+}
+
+bool
+InFace(const Vec3 & x)
+{
+  return x.y() < -25.0 && x.z() > -118.0 && x.z() < 75.0;
+}
+
+// The face: the skin triangles in the face mask (largest component), with region labels.
+TriangleMesh::Pointer
+CutFace(const TriangleMesh & skin, std::vector<IndexType> * faceToSkin)
+{
+  const auto &           p = skin.GetPoints();
+  const auto &           t = skin.GetTriangles();
+  std::vector<IndexType> tris;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    bool in = true;
+    for (int k = 0; k < 3 && in; ++k)
+    {
+      in = InFace(p.row(t(f, k)).transpose());
+    }
+    if (in)
+    {
+      tris.push_back(f);
+    }
+  }
+  // ExtractTriangles keeps points in their original order: the map back to the skin is monotone.
+  auto                   face = ExtractTriangles(skin, tris);
+  std::vector<char>      used(static_cast<size_t>(skin.GetNumberOfPoints()), 0);
+  for (IndexType f : tris)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      used[static_cast<size_t>(t(f, k))] = 1;
+    }
+  }
+  if (faceToSkin)
+  {
+    faceToSkin->clear();
+    for (size_t i = 0; i < used.size(); ++i)
+    {
+      if (used[i])
+      {
+        faceToSkin->push_back(static_cast<IndexType>(i));
+      }
+    }
+  }
+  return face;
+}
+
+void
+LabelRegions(TriangleMesh & mesh, bool isFace)
+{
+  const auto &                 anatomy = HeadAnatomy::Instance();
+  const HeadAnatomy::SoftTissueParameters mean;
+  const auto &                 p = mesh.GetPoints();
+  TriangleMesh::DataArrayType  labels(p.rows(), 1);
+  ParallelFor(p.rows(), [&](IndexType i) {
+    const Vec3 x = p.row(i).transpose();
+    if (!InFace(x))
+    {
+      labels(i, 0) = RegionOther;
+      return;
+    }
+    const double noseHeight = anatomy.Skin(x, mean, false);
+    labels(i, 0) = FaceRegion(x, noseHeight);
+  });
+  if (isFace)
+  {
+    // Boundary band: within 10 mm of the face's border.
+    const auto                    topo = mesh.GetTriangles();
+    std::map<std::pair<IndexType, IndexType>, int> edges;
+    for (IndexType f = 0; f < topo.rows(); ++f)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        IndexType a = topo(f, k), b = topo(f, (k + 1) % 3);
+        if (a > b)
+        {
+          std::swap(a, b);
+        }
+        ++edges[{ a, b }];
+      }
+    }
+    std::vector<Vec3> border;
+    for (const auto & e : edges)
+    {
+      if (e.second == 1)
+      {
+        border.push_back(p.row(e.first.first).transpose());
+      }
+    }
+    ParallelFor(p.rows(), [&](IndexType i) {
+      const Vec3 x = p.row(i).transpose();
+      for (const auto & b : border)
+      {
+        if ((b - x).squaredNorm() < 100.0)
+        {
+          labels(i, 0) = RegionBoundary;
+          return;
+        }
+      }
+    });
+  }
+  mesh.SetPointData("region", std::move(labels), true);
+}
+} // namespace
+
+namespace
+{
+// Bump when the anatomy or the extraction changes: old cache files are then ignored.
+const char * const kCacheVersion = "cfphantom-4";
+
+std::string
+CacheFile(const std::string & dir, const char * name)
+{
+  return dir + "/" + kCacheVersion + "-" + name + ".vtp";
+}
+
+TriangleMesh::Pointer
+ReadCached(const std::string & file)
+{
+  if (!itksys::SystemTools::FileExists(file.c_str(), true))
+  {
+    return nullptr;
+  }
+  auto r = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+  r->SetFileName(file.c_str());
+  r->Update();
+  if (r->GetErrorCode() != 0 || r->GetOutput()->GetNumberOfPoints() == 0)
+  {
+    return nullptr;
+  }
+  return PolyDataToTriangleMesh(r->GetOutput());
+}
+
+void
+WriteCached(const TriangleMesh & mesh, const std::string & file)
+{
+  // Written under a unique name and renamed: concurrent test processes never see half a file.
+  const std::string tmp = file + ".tmp" + std::to_string(Hash(reinterpret_cast<std::uintptr_t>(&mesh), std::rand()));
+  auto              w = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+  w->SetInputData(TriangleMeshToPolyData(mesh));
+  w->SetFileName(tmp.c_str());
+  w->SetDataModeToAppended();
+  w->EncodeAppendedDataOff();
+  if (w->Write() == 1)
+  {
+    std::rename(tmp.c_str(), file.c_str());
+  }
+  else
+  {
+    std::remove(tmp.c_str());
+  }
+}
+} // namespace
+
+HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
+{
+  const auto &                            a = HeadAnatomy::Instance();
+  const HeadAnatomy::SoftTissueParameters mean;
+  const Field cranium = [&a](const Vec3 & x) { return a.Cranium(x); };
+  const Field mandible = [&a](const Vec3 & x) { return a.Mandible(x); };
+  const Field skin = [&a, mean](const Vec3 & x) { return a.Skin(x, mean); };
+
+  const char *      env = std::getenv("CRANIOFACE_PHANTOM_CACHE_DIR");
+  const std::string dir = env ? env : "";
+  const char *      names[6] = { "cranium", "mandible", "skin", "cranium-template", "mandible-template",
+                                 "face-template" };
+  TriangleMesh::Pointer * slots[6] = { &Cranium, &Mandible, &Skin, &CraniumTemplate, &MandibleTemplate,
+                                       &FaceTemplate };
+  bool cached = !dir.empty();
+  for (int i = 0; i < 6 && cached; ++i)
+  {
+    *slots[i] = ReadCached(CacheFile(dir, names[i]));
+    cached = slots[i]->IsNotNull();
+  }
+  if (cached)
+  {
+    Face = CutFace(*Skin, &FaceToSkin);
+    LabelRegions(*Face, true);
+  }
+  else
+  {
+  Cranium = Extract(cranium, HeadAnatomy::CraniumBounds(), CraniumSpacing);
+  Mandible = Extract(mandible, HeadAnatomy::MandibleBounds(), CraniumSpacing);
+  Skin = Extract(skin, HeadAnatomy::SkinBounds(), SkinSpacing);
+  LabelRegions(*Skin, false);
+  Face = CutFace(*Skin, &FaceToSkin);
+  LabelRegions(*Face, true);
+
+  // Templates: decimations of coarser extractions (same surfaces, a quarter of the decimation work).
+  CraniumTemplate = Decimate(*Extract(cranium, HeadAnatomy::CraniumBounds(), 2.0), CraniumTemplateVertices, cranium);
+  MandibleTemplate =
+    Decimate(*Extract(mandible, HeadAnatomy::MandibleBounds(), 1.5), MandibleTemplateVertices, mandible);
+  FaceTemplate = Decimate(*CutFace(*Extract(skin, HeadAnatomy::SkinBounds(), 2.0), nullptr), FaceTemplateVertices, skin);
+  LabelRegions(*FaceTemplate, true);
+  if (!dir.empty())
+  {
+    itksys::SystemTools::MakeDirectory(dir);
+    for (int i = 0; i < 6; ++i)
+    {
+      WriteCached(**slots[i], CacheFile(dir, names[i]));
+    }
+  }
+  }
+
+  for (const auto & r : Rules())
+  {
+    HeadPhantomLandmark l;
+    l.Name = r.Name;
+    l.Description = r.Description;
+    l.Part = r.Part;
+    const TriangleMesh & full = r.Part == HeadPhantomPart::Cranium
+                                  ? *Cranium
+                                  : (r.Part == HeadPhantomPart::Mandible ? *Mandible : *Skin);
+    const TriangleMesh & tmpl = r.Part == HeadPhantomPart::Cranium
+                                  ? *CraniumTemplate
+                                  : (r.Part == HeadPhantomPart::Mandible ? *MandibleTemplate : *FaceTemplate);
+    if (r.Ray)
+    {
+      const Field & f = r.Part == HeadPhantomPart::Cranium ? cranium
+                                                           : (r.Part == HeadPhantomPart::Mandible ? mandible : skin);
+      l.Vertex = NearestVertex(full, RayCrossing(f, r.Origin, r.Direction.normalized()));
+    }
+    else
+    {
+      double best = -std::numeric_limits<double>::infinity();
+      for (IndexType i = 0; i < full.GetNumberOfPoints(); ++i)
+      {
+        const Vec3 x = full.GetPoints().row(i).transpose();
+        if ((x.array() >= r.Origin.array()).all() && (x.array() <= r.High.array()).all() &&
+            x.dot(r.Direction) > best)
+        {
+          best = x.dot(r.Direction);
+          l.Vertex = i;
+        }
+      }
+      if (l.Vertex < 0)
+      {
+        cfThrowMacro("phantom landmark " << r.Name << ": no vertex in its search box");
+      }
+    }
+    l.Position = full.GetPoints().row(l.Vertex).transpose();
+    l.TemplateVertex = NearestVertex(tmpl, l.Position);
+    Landmarks.push_back(l);
+  }
+}
+
+const HeadPhantomCanonicalMeshes &
+HeadPhantomCanonicalMeshes::Get()
+{
+  static const HeadPhantomCanonicalMeshes meshes;
+  return meshes;
+}
+
+
+namespace
+{
+TriangleMesh::Pointer
+MapMesh(const TriangleMesh & canonical, const std::function<Vec3(const Vec3 &)> & map)
+{
+  auto out = TriangleMesh::New();
+  out->DeepCopy(&canonical);
+  auto & p = out->GetPoints();
+  ParallelFor(p.rows(), [&](IndexType i) { p.row(i) = map(Vec3(p.row(i).transpose())).transpose(); });
+  out->Modified();
+  return out;
+}
+
+// Closest point on triangle (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3
+ClosestOnTriangle(const Vec3 & p, const Vec3 & a, const Vec3 & b, const Vec3 & c)
+{
+  const Vec3   ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0)
+    return a;
+  const Vec3   bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3)
+    return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return a + ab * (d1 / (d1 - d3));
+  const Vec3   cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6)
+    return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+} // namespace
+
+double
+PointToMeshDistance(const Vec3 & p, const TriangleMesh & mesh)
+{
+  const auto & v = mesh.GetPoints();
+  const auto & t = mesh.GetTriangles();
+  double       best = std::numeric_limits<double>::infinity();
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    const Vec3 a = v.row(t(f, 0)).transpose();
+    // Cheap reject: a triangle whose first vertex is farther than best + 20 mm (triangle size) cannot win.
+    if ((a - p).squaredNorm() > (std::sqrt(best) + 20.0) * (std::sqrt(best) + 20.0) && std::isfinite(best))
+    {
+      continue;
+    }
+    const Vec3   q = ClosestOnTriangle(p, a, v.row(t(f, 1)).transpose(), v.row(t(f, 2)).transpose());
+    const double d = (q - p).squaredNorm();
+    best = std::min(best, d);
+  }
+  return std::sqrt(best);
+}
+
+TriangleMesh::PointArrayType
+MapFaceTemplate(const HeadPhantomSubject & subject)
+{
+  const auto &                 c = HeadPhantomCanonicalMeshes::Get();
+  const auto &                 p = c.FaceTemplate->GetPoints();
+  TriangleMesh::PointArrayType out(p.rows(), 3);
+  ParallelFor(p.rows(), [&](IndexType i) { out.row(i) = subject.MapSkin(Vec3(p.row(i).transpose())).transpose(); });
+  return out;
+}
+
+const HeadPhantomLandmark &
+HeadPhantomGroundTruth::GetLandmark(const std::string & name) const
+{
+  for (const auto & l : Landmarks)
+  {
+    if (l.Name == name)
+    {
+      return l;
+    }
+  }
+  cfThrowMacro("phantom landmark '" << name << "': unknown name");
+}
+
+HeadPhantomGroundTruth
+HeadPhantomGroundTruth::Compute(const HeadPhantomSubject & subject, bool fullResolution)
+{
+  const auto &           c = HeadPhantomCanonicalMeshes::Get();
+  HeadPhantomGroundTruth gt;
+  const auto             mapCranium = [&subject](const Vec3 & x) { return subject.Map(x); };
+  const auto             mapMandible = [&subject](const Vec3 & x) { return subject.MapMandible(x); };
+  const auto             mapSkin = [&subject](const Vec3 & x) { return subject.MapSkin(x); };
+  gt.CraniumTemplate = MapMesh(*c.CraniumTemplate, mapCranium);
+  gt.MandibleTemplate = MapMesh(*c.MandibleTemplate, mapMandible);
+  gt.FaceTemplate = MapMesh(*c.FaceTemplate, mapSkin);
+  if (fullResolution)
+  {
+    gt.Cranium = MapMesh(*c.Cranium, mapCranium);
+    gt.Mandible = MapMesh(*c.Mandible, mapMandible);
+    gt.Skin = MapMesh(*c.Skin, mapSkin);
+    gt.Face = TriangleMesh::New();
+    gt.Face->DeepCopy(c.Face);
+    auto & fp = gt.Face->GetPoints();
+    for (IndexType i = 0; i < fp.rows(); ++i)
+    {
+      fp.row(i) = gt.Skin->GetPoints().row(c.FaceToSkin[static_cast<size_t>(i)]);
+    }
+    gt.Face->Modified();
+  }
+  for (auto l : c.Landmarks)
+  {
+    l.Position = l.Part == HeadPhantomPart::Cranium
+                   ? subject.Map(l.Position)
+                   : (l.Part == HeadPhantomPart::Mandible ? subject.MapMandible(l.Position) : subject.MapSkin(l.Position));
+    gt.Landmarks.push_back(l);
+  }
+
+  // Measures.
+  const TriangleMesh & cranium = fullResolution ? *gt.Cranium : *gt.CraniumTemplate;
+  const TriangleMesh & skinMesh = fullResolution ? *gt.Face : *gt.FaceTemplate;
+  const auto &         cp = cranium.GetPoints();
+  const Vec3           g = gt.GetLandmark("glabella").Position;
+  const Vec3           s = subject.GetScale();
+  double               length = 0.0, xmin = 1e9, xmax = -1e9, zmin = 1e9, zmax = -1e9;
+  for (IndexType i = 0; i < cp.rows(); ++i)
+  {
+    const Vec3 x = cp.row(i).transpose();
+    if (std::abs(x.x() - g.x()) < 5.0 && x.y() > 0.0)
+    {
+      length = std::max(length, (x - g).norm());
+    }
+    if (x.z() > 5.0 * s.z() && x.y() > -60.0 * s.y() && x.y() < 90.0 * s.y())
+    {
+      xmin = std::min(xmin, x.x());
+      xmax = std::max(xmax, x.x());
+    }
+    if (x.z() > -20.0 * s.z() && x.z() < 10.0 * s.z() && x.y() > -65.0 * s.y() && x.y() < 5.0 * s.y())
+    {
+      zmin = std::min(zmin, x.x());
+      zmax = std::max(zmax, x.x());
+    }
+  }
+  auto L = [&gt](const char * n) { return gt.GetLandmark(n).Position; };
+  gt.Measures["maximumCranialLength"] = length;
+  gt.Measures["maximumCranialBreadth"] = xmax - xmin;
+  gt.Measures["bizygomaticBreadth"] = zmax - zmin;
+  gt.Measures["morphologicalFaceHeight"] = (L("nasion") - L("gnathion")).norm();
+  gt.Measures["bigonialBreadth"] = (L("gonion_L") - L("gonion_R")).norm();
+  gt.Measures["depthGlabella"] = PointToMeshDistance(L("glabella"), skinMesh);
+  gt.Measures["depthNasion"] = PointToMeshDistance(L("nasion"), skinMesh);
+  gt.Measures["depthMidPhiltrum"] = PointToMeshDistance(L("subspinale"), skinMesh);
+  gt.Measures["depthPogonion"] = PointToMeshDistance(L("pogonion"), skinMesh);
+  gt.Measures["depthMenton"] = PointToMeshDistance(L("menton"), skinMesh);
+  gt.Measures["depthZygion"] =
+    0.5 * (PointToMeshDistance(L("zygion_L"), skinMesh) + PointToMeshDistance(L("zygion_R"), skinMesh));
+  gt.Measures["mouthOpeningDegrees"] = subject.GetMouthOpeningDegrees();
+  return gt;
+}
+} // namespace cf

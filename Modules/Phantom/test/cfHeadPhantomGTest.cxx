@@ -1,0 +1,429 @@
+#include "cfHeadPhantomImageSource.h"
+#include "cfHeadPhantomOracle.h"
+#include "cfMeshMeasures.h"
+#include "cfVTKImageBridge.h"
+#include "cfVTKMeshBridge.h"
+
+#include "itkCommand.h"
+
+#include <gtest/gtest.h>
+
+#include <vtkFlyingEdges3D.h>
+#include <vtkGenericCell.h>
+#include <vtkPolyData.h>
+#include <vtkStaticCellLocator.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <iomanip>
+#include <iostream>
+
+namespace
+{
+using ImageType = cf::HeadPhantomImageSource::OutputImageType;
+
+// Every test process shares the canonical meshes through a cache in the build tree (built once, ~20 s).
+const bool kCacheSet = [] {
+  setenv("CRANIOFACE_PHANTOM_CACHE_DIR", CRANIOFACE_TEST_OUTPUT_DIR "/phantom-cache", 0);
+  return true;
+}();
+
+vtkSmartPointer<vtkPolyData>
+IsoSurface(const ImageType * image, double value)
+{
+  auto fe = vtkSmartPointer<vtkFlyingEdges3D>::New();
+  fe->SetInputData(cf::ImageToVTKImageData(image));
+  fe->SetValue(0, value);
+  fe->ComputeNormalsOff();
+  fe->ComputeScalarsOff();
+  fe->Update();
+  return fe->GetOutput();
+}
+
+struct DistanceStats
+{
+  double Mean{ 0 }, Max{ 0 };
+  long   Count{ 0 };
+};
+
+// Distances from mesh vertices (those well inside the field of view) to a surface.
+DistanceStats
+Distances(const cf::TriangleMesh & mesh, vtkPolyData * surface, const ImageType * image, double margin)
+{
+  auto locator = vtkSmartPointer<vtkStaticCellLocator>::New();
+  locator->SetDataSet(surface);
+  locator->BuildLocator();
+  auto          cell = vtkSmartPointer<vtkGenericCell>::New();
+  DistanceStats s;
+  const auto    o = image->GetOrigin();
+  const auto    size = image->GetLargestPossibleRegion().GetSize();
+  const auto    sp = image->GetSpacing();
+  for (cf::TriangleMesh::IndexType i = 0; i < mesh.GetNumberOfPoints(); ++i)
+  {
+    double p[3] = { mesh.GetPoints()(i, 0), mesh.GetPoints()(i, 1), mesh.GetPoints()(i, 2) };
+    bool   inside = true;
+    for (int k = 0; k < 3; ++k)
+    {
+      inside = inside && p[k] > o[k] + margin && p[k] < o[k] + (size[k] - 1) * sp[k] - margin;
+    }
+    if (!inside)
+    {
+      continue;
+    }
+    double    closest[3], d2;
+    vtkIdType cellId;
+    int       subId;
+    locator->FindClosestPoint(p, closest, cell, cellId, subId, d2);
+    const double d = std::sqrt(d2);
+    s.Mean += d;
+    s.Max = std::max(s.Max, d);
+    ++s.Count;
+  }
+  s.Mean /= std::max<long>(1, s.Count);
+  return s;
+}
+
+double
+LandmarkDistance(const Eigen::Vector3d & x, vtkPolyData * surface)
+{
+  auto locator = vtkSmartPointer<vtkStaticCellLocator>::New();
+  locator->SetDataSet(surface);
+  locator->BuildLocator();
+  double    p[3] = { x.x(), x.y(), x.z() }, closest[3], d2;
+  vtkIdType cellId;
+  int       subId;
+  locator->FindClosestPoint(p, closest, cellId, subId, d2);
+  return std::sqrt(d2);
+}
+} // namespace
+
+TEST(HeadPhantom, GroundTruthMatchesRenderedIsoSurfaces)
+{
+  const double spacing = 2.0;
+  auto         source = cf::HeadPhantomImageSource::New();
+  source->SetSeed(7);
+  source->SetSubjectIndex(3);
+  source->SetSpacing(spacing);
+  source->Update();
+  const ImageType * ct = source->GetOutput();
+  // Template vertices are exact surface points (projected onto the zero sets), so their distances to the
+  // iso-surface measure the agreement; full-resolution meshes would only make the test slower.
+  const auto gt = cf::HeadPhantomGroundTruth::Compute(source->MakeSubject(), false);
+
+  auto bone = IsoSurface(ct, cf::HeadAnatomy::BoneThresholdHU);
+  auto skin = IsoSurface(ct, cf::HeadAnatomy::SkinThresholdHU);
+  const auto cr = Distances(*gt.CraniumTemplate, bone, ct, 2 * spacing);
+  const auto md = Distances(*gt.MandibleTemplate, bone, ct, 2 * spacing);
+  const auto sk = Distances(*gt.FaceTemplate, skin, ct, 2 * spacing);
+  std::cout << "GT to iso-surface at " << spacing << " mm (mean / max mm): cranium " << cr.Mean << " / " << cr.Max
+            << ", mandible " << md.Mean << " / " << md.Max << ", skin " << sk.Mean << " / " << sk.Max << '\n';
+  const double boneMean = (cr.Mean * cr.Count + md.Mean * md.Count) / (cr.Count + md.Count);
+  EXPECT_GT(cr.Count, 3000);
+  EXPECT_GT(sk.Count, 5000);
+  EXPECT_LT(boneMean, 0.25 * spacing);
+  EXPECT_LT(sk.Mean, 0.25 * spacing);
+
+  double worst = 0.0;
+  for (const auto & l : gt.Landmarks)
+  {
+    const double d = LandmarkDistance(l.Position, l.Part == cf::HeadPhantomPart::Skin ? skin : bone);
+    worst = std::max(worst, d);
+    EXPECT_LE(d, 0.5) << l.Name;
+  }
+  std::cout << "largest landmark distance to its iso-surface: " << worst << " mm\n";
+}
+
+TEST(HeadPhantom, DeterministicAtAnyThreadCountAndHonoursGeometry)
+{
+  auto render = [](unsigned int workUnits, std::uint64_t index) {
+    auto source = cf::HeadPhantomImageSource::New();
+    source->SetSeed(11);
+    source->SetSubjectIndex(index);
+    source->SetAutomaticFieldOfView(false);
+    source->SetSpacing(2.0);
+    cf::HeadPhantomImageSource::SizeType size = { { 48, 40, 44 } };
+    source->SetSize(size);
+    cf::HeadPhantomImageSource::PointType origin;
+    origin[0] = -45;
+    origin[1] = -125;
+    origin[2] = -95;
+    source->SetOrigin(origin);
+    // An oblique scan: 20 degrees about z.
+    cf::HeadPhantomImageSource::DirectionType d;
+    d.SetIdentity();
+    const double a = 20.0 * 3.14159265358979 / 180.0;
+    d(0, 0) = std::cos(a);
+    d(0, 1) = -std::sin(a);
+    d(1, 0) = std::sin(a);
+    d(1, 1) = std::cos(a);
+    source->SetDirection(d);
+    source->SetNoiseSigma(20.0);
+    source->SetMetalArtifacts(true);
+    source->SetNumberOfWorkUnits(workUnits);
+    source->Update();
+    ImageType::Pointer out = source->GetOutput();
+    out->DisconnectPipeline();
+    return out;
+  };
+  const auto a = render(1, 0), b = render(7, 0), c = render(2, 1);
+  const size_t n = a->GetLargestPossibleRegion().GetNumberOfPixels();
+  EXPECT_EQ(0, std::memcmp(a->GetBufferPointer(), b->GetBufferPointer(), n * sizeof(short)));
+  EXPECT_NE(0, std::memcmp(a->GetBufferPointer(), c->GetBufferPointer(), n * sizeof(short)));
+
+  // Physical positions are honoured: without noise, a voxel holds the subject's value at its physical point.
+  auto source = cf::HeadPhantomImageSource::New();
+  source->SetSeed(11);
+  source->SetAutomaticFieldOfView(false);
+  source->SetSpacing(2.0);
+  source->SetSize(a->GetLargestPossibleRegion().GetSize());
+  source->SetOrigin(a->GetOrigin());
+  source->SetDirection(a->GetDirection());
+  source->Update();
+  auto subject = source->MakeSubject();
+  subject.PrepareInverse();
+  int bright = 0;
+  for (long k = 0; k < 44; k += 7)
+  {
+    for (long j = 0; j < 40; j += 5)
+    {
+      for (long i = 0; i < 48; i += 5)
+      {
+        ImageType::IndexType idx = { { i, j, k } };
+        ImageType::PointType p;
+        source->GetOutput()->TransformIndexToPhysicalPoint(idx, p);
+        const double v = subject.Value(Eigen::Vector3d(p[0], p[1], p[2]), 2.0 / subject.GetScale().minCoeff());
+        EXPECT_NEAR(source->GetOutput()->GetPixel(idx), std::max(-1024.0, std::min(3071.0, v)), 0.51);
+        bright += v > 300.0;
+      }
+    }
+  }
+  EXPECT_GT(bright, 5); // the sample does cross bone
+}
+
+TEST(HeadPhantom, PartialCoverageProgressAndPrint)
+{
+  auto full = cf::HeadPhantomImageSource::New();
+  full->SetSpacing(3.0);
+  full->UpdateOutputInformation();
+  auto cut = cf::HeadPhantomImageSource::New();
+  cut->SetSpacing(3.0);
+  cut->SetVaultCutHeight(40.0);
+  long events = 0;
+  auto command = itk::CStyleCommand::New();
+  command->SetClientData(&events);
+  command->SetCallback([](itk::Object *, const itk::EventObject &, void * data) { ++*static_cast<long *>(data); });
+  cut->AddObserver(itk::ProgressEvent(), command);
+  cut->Update();
+  const auto * out = cut->GetOutput();
+  const double top = out->GetOrigin()[2] + (out->GetLargestPossibleRegion().GetSize()[2] - 1) * 3.0;
+  EXPECT_LE(top, 40.0);
+  EXPECT_GT(top, 36.0);
+  EXPECT_LT(out->GetLargestPossibleRegion().GetSize()[2], full->GetOutput()->GetLargestPossibleRegion().GetSize()[2]);
+  EXPECT_GT(events, 2);
+  EXPECT_DOUBLE_EQ(cut->GetProgress(), 1.0);
+  std::ostringstream os;
+  cut->Print(os);
+  for (const char * p : { "Seed", "Spacing", "NoiseSigma", "VaultCutHeight", "MetalArtifacts", "PartialVolumeWidth" })
+  {
+    EXPECT_NE(os.str().find(p), std::string::npos) << p;
+  }
+}
+
+TEST(HeadPhantom, BadInputGivesClearErrors)
+{
+  auto expectError = [](const std::function<void()> & f, const std::string & word) {
+    try
+    {
+      f();
+      ADD_FAILURE() << "no exception; expected one about " << word;
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      EXPECT_NE(std::string(e.GetDescription()).find(word), std::string::npos) << e.GetDescription();
+    }
+  };
+  expectError(
+    [] {
+      auto s = cf::HeadPhantomImageSource::New();
+      s->SetSpacing(-1.0);
+      s->Update();
+    },
+    "spacing");
+  expectError(
+    [] {
+      auto s = cf::HeadPhantomImageSource::New();
+      s->SetAutomaticFieldOfView(false);
+      s->Update();
+    },
+    "size");
+  expectError(
+    [] {
+      auto s = cf::HeadPhantomImageSource::New();
+      s->SetSpacing(3.0);
+      s->SetVaultCutHeight(-500.0);
+      s->Update();
+    },
+    "vault cut height");
+  expectError([] { cf::HeadPhantomSubject s(Eigen::VectorXd::Zero(3)); }, "latent vector");
+  expectError(
+    [] {
+      Eigen::VectorXd z = cf::HeadPhantomLatentModel::Mean();
+      z[4] = std::numeric_limits<double>::quiet_NaN();
+      cf::HeadPhantomSubject s(z);
+    },
+    "non-finite");
+  expectError([] { cf::HeadPhantomOracle::Estimate(cf::HeadPhantomSubject(1, 1), 0); }, "draws");
+  expectError([] { cf::HeadPhantomLatentModel::GetFactorIndex("noseLength"); }, "noseLength");
+}
+
+TEST(HeadPhantom, DenseCorrespondenceAcrossSubjects)
+{
+  const auto a = cf::HeadPhantomGroundTruth::Compute(cf::HeadPhantomSubject(5, 0), true);
+  const auto b = cf::HeadPhantomGroundTruth::Compute(cf::HeadPhantomSubject(5, 1), false);
+  const cf::TriangleMesh * pairs[][2] = { { a.CraniumTemplate, b.CraniumTemplate },
+                                          { a.MandibleTemplate, b.MandibleTemplate },
+                                          { a.FaceTemplate, b.FaceTemplate } };
+  for (const auto & pr : pairs)
+  {
+    const auto & A = *pr[0];
+    const auto & B = *pr[1];
+    ASSERT_EQ(A.GetNumberOfPoints(), B.GetNumberOfPoints());
+    ASSERT_TRUE((A.GetTriangles().array() == B.GetTriangles().array()).all());
+    const auto na = cf::ComputeTriangleNormals(A), nb = cf::ComputeTriangleNormals(B);
+    long       flips = 0;
+    double     worstStretch = 1.0, meanMove = 0.0;
+    for (Eigen::Index f = 0; f < na.rows(); ++f)
+    {
+      flips += na.row(f).dot(nb.row(f)) < 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        const auto   i = A.GetTriangles()(f, k), j = A.GetTriangles()(f, (k + 1) % 3);
+        const double la = (A.GetPoints().row(i) - A.GetPoints().row(j)).norm();
+        const double lb = (B.GetPoints().row(i) - B.GetPoints().row(j)).norm();
+        if (la > 0.05 && lb > 0.05)
+        {
+          worstStretch = std::max(worstStretch, std::max(la / lb, lb / la));
+        }
+      }
+    }
+    meanMove = (A.GetPoints() - B.GetPoints()).rowwise().norm().mean();
+    std::cout << A.GetNumberOfPoints() << " vertices: " << flips << " flipped triangles, largest edge stretch "
+              << worstStretch << ", mean displacement between the subjects " << meanMove << " mm\n";
+    EXPECT_EQ(flips, 0);
+    EXPECT_LT(worstStretch, 1.6);
+    EXPECT_GT(meanMove, 1.0); // they are different people
+  }
+  // Landmarks are fixed vertices.
+  ASSERT_EQ(a.Landmarks.size(), b.Landmarks.size());
+  for (size_t k = 0; k < a.Landmarks.size(); ++k)
+  {
+    const auto & la = a.Landmarks[k];
+    const auto & lb = b.Landmarks[k];
+    EXPECT_EQ(la.Vertex, lb.Vertex);
+    EXPECT_EQ(la.TemplateVertex, lb.TemplateVertex);
+    const cf::TriangleMesh & m = la.Part == cf::HeadPhantomPart::Cranium
+                                   ? *a.Cranium
+                                   : (la.Part == cf::HeadPhantomPart::Mandible ? *a.Mandible : *a.Skin);
+    EXPECT_LT((m.GetPoints().row(la.Vertex).transpose() - la.Position).norm(), 1e-9) << la.Name;
+  }
+  EXPECT_GE(a.Landmarks.size(), 30u);
+}
+
+TEST(HeadPhantom, CohortStatisticsInPublishedRanges)
+{
+  // 100 subjects from the latent model and template-resolution ground truth; no CT is rendered.
+  // Ranges: Modules/Phantom/README.md (Howells 1973; Farkas 1994; Stephan & Simpson 2008; De Greef 2006).
+  struct Range
+  {
+    const char * Name;
+    double       MeanLo, MeanHi, SdLo, SdHi;
+  };
+  const Range ranges[] = {
+    { "maximumCranialLength", 176, 192, 4, 10 },  { "maximumCranialBreadth", 134, 150, 3.5, 9 },
+    { "bizygomaticBreadth", 122, 138, 3.5, 9 },   { "morphologicalFaceHeight", 110, 128, 4, 10 },
+    { "depthGlabella", 4.5, 6.5, 0.2, 1.5 },      { "depthNasion", 5.5, 8.0, 0.2, 1.5 },
+    { "depthMidPhiltrum", 10.0, 13.0, 0.4, 2.5 }, { "depthPogonion", 9.5, 12.5, 0.5, 2.5 },
+    { "depthZygion", 5.0, 10.0, 0.3, 2.5 },
+  };
+  const int                                  n = 100;
+  std::map<std::string, std::vector<double>> values;
+  std::vector<bool>                          male;
+  for (int i = 0; i < n; ++i)
+  {
+    const cf::HeadPhantomSubject s(2024, static_cast<std::uint64_t>(i));
+    const auto                   gt = cf::HeadPhantomGroundTruth::Compute(s, false);
+    for (const auto & kv : gt.Measures)
+    {
+      values[kv.first].push_back(kv.second);
+    }
+    male.push_back(s.IsMale());
+  }
+  std::cout << std::fixed << std::setprecision(1);
+  for (const auto & r : ranges)
+  {
+    const auto & v = values[r.Name];
+    ASSERT_EQ(v.size(), static_cast<size_t>(n));
+    double m = 0, mm = 0, fm = 0, s2 = 0;
+    int    nm = 0;
+    for (int i = 0; i < n; ++i)
+    {
+      m += v[i] / n;
+      (male[i] ? mm : fm) += v[i];
+      nm += male[i];
+    }
+    for (double x : v)
+    {
+      s2 += (x - m) * (x - m) / (n - 1);
+    }
+    const double sd = std::sqrt(s2);
+    std::cout << r.Name << ": mean " << m << " sd " << sd << " (male " << mm / nm << ", female " << fm / (n - nm)
+              << ")\n";
+    EXPECT_GE(m, r.MeanLo) << r.Name;
+    EXPECT_LE(m, r.MeanHi) << r.Name;
+    EXPECT_GE(sd, r.SdLo) << r.Name;
+    EXPECT_LE(sd, r.SdHi) << r.Name;
+    if (std::string(r.Name) == "maximumCranialLength" || std::string(r.Name) == "bizygomaticBreadth")
+    {
+      const double dimorphism = (mm / nm) / (fm / (n - nm)) - 1.0;
+      EXPECT_GT(dimorphism, 0.03) << r.Name;
+      EXPECT_LT(dimorphism, 0.12) << r.Name;
+    }
+  }
+
+  // The oracle: the irreducible error of predicting the face from the skull, per region.
+  std::array<double, cf::NumberOfFaceRegions> region{};
+  double                                      mean = 0.0;
+  const int                                   m = 8;
+  for (int i = 0; i < m; ++i)
+  {
+    const auto r = cf::HeadPhantomOracle::Estimate(cf::HeadPhantomSubject(2024, static_cast<std::uint64_t>(i)), 12);
+    mean += r.MeanError / m;
+    for (int g = 0; g < cf::NumberOfFaceRegions; ++g)
+    {
+      region[g] += r.RegionError[g] / m;
+    }
+  }
+  std::cout << std::setprecision(2) << "oracle error (mean over " << m << " subjects): " << mean << " mm;";
+  for (int g = 1; g < cf::NumberOfFaceRegions; ++g)
+  {
+    std::cout << ' ' << cf::HeadPhantomFaceRegionName(g) << ' ' << region[g];
+  }
+  std::cout << '\n';
+  EXPECT_GT(mean, 0.3);
+  EXPECT_LT(mean, 4.0);
+  EXPECT_GT(region[cf::RegionNose], region[cf::RegionForehead]);
+  EXPECT_GT(region[cf::RegionLips], region[cf::RegionForehead]);
+}
+
+TEST(HeadPhantom, OracleIsReproducibleAndBelowTheFaceVariation)
+{
+  const cf::HeadPhantomSubject s(3, 2);
+  const auto                   a = cf::HeadPhantomOracle::Estimate(s, 8, 42);
+  const auto                   b = cf::HeadPhantomOracle::Estimate(s, 8, 42);
+  EXPECT_EQ(a.MeanError, b.MeanError);
+  // The conditional mean is closer to the truth than the population mean face (which ignores the skull).
+  const auto meanFace = cf::MapFaceTemplate(cf::HeadPhantomSubject(cf::HeadPhantomLatentModel::Mean()));
+  const double population = (a.TrueFace - meanFace).rowwise().norm().mean();
+  std::cout << "oracle " << a.MeanError << " mm vs mean face " << population << " mm\n";
+  EXPECT_LT(a.MeanError, 0.5 * population);
+}

@@ -1,0 +1,216 @@
+#include "cfFaceFromSkullReconstructor.h"
+#include "cfMeshMeasures.h"
+#include "cfPCAShapeModelEstimator.h"
+#include "cfShapeModelTestData.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+using namespace cf;
+using Method = FaceFromSkullReconstructor::MethodType;
+
+namespace
+{
+ShapeModel::Pointer
+BuildModel(const ShapeSampleSet * samples, unsigned modes = 0)
+{
+  auto estimator = PCAShapeModelEstimator::New();
+  estimator->SetInput(samples);
+  if (modes > 0)
+  {
+    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
+    estimator->SetNumberOfModes(modes);
+  }
+  else
+  {
+    estimator->SetRetainedVariance(1.0);
+  }
+  estimator->Update();
+  ShapeModel::Pointer model = estimator->GetOutput();
+  model->DisconnectPipeline();
+  return model;
+}
+
+/** Mean face vertex error of predictions for the held-out subjects. */
+double
+FaceError(FaceFromSkullReconstructor * r, const ShapeSampleSet & test)
+{
+  const auto * rep = test.GetRepresenter();
+  const auto   f = rep->RequireSegment("face");
+  const auto   o = rep->GetSegmentPointOffset(f), nf = rep->GetSegmentNumberOfPoints(f);
+  double       sum = 0.0;
+  for (Eigen::Index j = 0; j < test.GetNumberOfSubjects(); ++j)
+  {
+    const Eigen::VectorXd x = test.GetData().col(j);
+    const auto            p = r->Predict(x, test.GetValidity().col(j));
+    for (Eigen::Index v = 0; v < nf; ++v)
+    {
+      sum += (p.Shape.segment<3>(3 * (o + v)) - x.segment<3>(3 * (o + v))).norm();
+    }
+  }
+  return sum / static_cast<double>(nf * test.GetNumberOfSubjects());
+}
+
+/** Latent factors shared by skull and face, skull-only factors (which do not predict the face) and face-only
+ * factors (which nothing predicts). */
+test::GaussianShapeModel
+MakeSkullFaceModel(const ShapeRepresenter * rep, int shared, int skullOnly, int faceOnly, double noise, unsigned seed)
+{
+  auto         m = test::MakeGaussianShapeModel(rep, shared + skullOnly + faceOnly, noise, seed);
+  const auto   f = rep->RequireSegment("face");
+  const auto   o = 3 * rep->GetSegmentPointOffset(f), nf = 3 * rep->GetSegmentNumberOfPoints(f);
+  const double rows = static_cast<double>(m.W.rows());
+  for (int j = 0; j < m.W.cols(); ++j)
+  {
+    double rms = 4.0;
+    if (j >= shared && j < shared + skullOnly)
+    {
+      m.W.col(j).segment(o, nf).setZero();
+      rms = 2.0;
+    }
+    else if (j >= shared + skullOnly)
+    {
+      m.W.col(j).head(o).setZero();
+      rms = 1.5;
+    }
+    m.W.col(j) *= rms / (m.W.col(j).norm() / std::sqrt(rows));
+  }
+  return m;
+}
+} // namespace
+
+TEST(FaceFromSkullReconstructor, LeastSquaresIsExactOnANoiselessLowRankCohort)
+{
+  auto            rep = test::MakeCraniofacialRepresenter(8);
+  auto            truth = test::MakeGaussianShapeModel(rep, 4, 0.0, 3);
+  std::mt19937_64 g(1);
+  auto            train = truth.DrawSamples(20, g);
+  auto            model = BuildModel(train);
+  EXPECT_EQ(model->GetNumberOfModes(), 4);
+  auto r = FaceFromSkullReconstructor::New();
+  r->SetModel(model);
+  r->SetMethod(Method::LeastSquares);
+  auto test = truth.DrawSamples(5, g);
+  EXPECT_LT(FaceError(r, *test), 1e-6);
+}
+
+TEST(FaceFromSkullReconstructor, PosteriorIsNeverWorseThanOverfittingLeastSquares)
+{
+  auto            rep = test::MakeCraniofacialRepresenter(8);
+  auto            truth = MakeSkullFaceModel(rep, 3, 30, 3, 0.2, 17);
+  std::mt19937_64 g(2);
+  auto            train = truth.DrawSamples(40, g);
+  auto            test = truth.DrawSamples(30, g);
+  auto            model = BuildModel(train); // all 39 modes: least squares overfits
+
+  auto r = FaceFromSkullReconstructor::New();
+  r->SetModel(model);
+  r->SetMethod(Method::LeastSquares);
+  const double ls = FaceError(r, *test);
+  r->SetMethod(Method::Posterior);
+  const double post = FaceError(r, *test);
+  r->SetMethod(Method::PartialLeastSquares);
+  const double pls = FaceError(r, *test);
+  // predicting the mean face: the error with no information
+  r->SetMethod(Method::Posterior);
+  r->SetNoiseVarianceSelection(FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
+  r->SetNoiseVariance(1e12);
+  const double meanFace = FaceError(r, *test);
+  std::cout << "face error (mm): least squares " << ls << ", posterior " << post << ", PLS " << pls << ", mean face "
+            << meanFace << '\n';
+  EXPECT_LE(post, ls);
+  EXPECT_LT(post, 0.9 * ls); // clearly better where least squares overfits
+  EXPECT_LT(post, meanFace);
+  EXPECT_LT(pls, 0.9 * meanFace);
+}
+
+TEST(FaceFromSkullReconstructor, PredictedStandardDeviationIsCalibrated)
+{
+  auto            rep = test::MakeCraniofacialRepresenter(8);
+  auto            truth = test::MakeGaussianShapeModel(rep, 5, 0.5, 23);
+  std::mt19937_64 g(3);
+  auto            train = truth.DrawSamples(200, g);
+  auto            model = BuildModel(train, 5);
+  auto            r = FaceFromSkullReconstructor::New();
+  r->SetModel(model);
+  auto         test = truth.DrawSamples(50, g);
+  const auto   f = rep->RequireSegment("face");
+  const auto   o = rep->GetSegmentPointOffset(f), nf = rep->GetSegmentNumberOfPoints(f);
+  Eigen::Index within = 0, total = 0;
+  for (Eigen::Index j = 0; j < test->GetNumberOfSubjects(); ++j)
+  {
+    const Eigen::VectorXd x = test->GetData().col(j);
+    const auto            p = r->Predict(x, test->GetValidity().col(j));
+    ASSERT_EQ(p.PredictedStd.size(), nf);
+    const auto normals = ComputeVertexNormals(*rep->VectorToMesh(p.Shape, f));
+    for (Eigen::Index v = 0; v < nf; ++v)
+    {
+      const Eigen::Vector3d e = x.segment<3>(3 * (o + v)) - p.Shape.segment<3>(3 * (o + v));
+      within += std::abs(normals.row(v).dot(e.transpose())) <= 2.0 * p.PredictedStd[v] ? 1 : 0;
+      ++total;
+    }
+    EXPECT_FALSE(p.OutsideModel) << "subject " << j << " Mahalanobis " << p.MahalanobisDistance;
+  }
+  const double fraction = static_cast<double>(within) / static_cast<double>(total);
+  std::cout << "fraction within 2 sd: " << fraction << ", selected sigma2 " << r->GetSelectedNoiseVariance()
+            << ", calibration " << r->GetUncertaintyScale() << '\n';
+  EXPECT_GE(fraction, 0.90);
+  EXPECT_LE(fraction, 0.98);
+}
+
+TEST(FaceFromSkullReconstructor, PipelineOutputAndBadInput)
+{
+  auto            rep = test::MakeCraniofacialRepresenter(8);
+  auto            truth = test::MakeGaussianShapeModel(rep, 5, 0.3, 5);
+  std::mt19937_64 g(4);
+  auto            train = truth.DrawSamples(30, g);
+  auto            model = BuildModel(train, 5);
+  auto            subject = truth.DrawSamples(1, g);
+  auto            meshes = subject->GetSubjectMeshes(0);
+
+  auto r = FaceFromSkullReconstructor::New();
+  r->SetModel(model);
+  r->SetSegmentInput("cranium", meshes[0]);
+  r->SetSegmentInput("mandible", meshes[1]);
+  r->Update();
+  const TriangleMesh * face = r->GetOutput();
+  ASSERT_EQ(face->GetNumberOfPoints(), rep->GetSegmentNumberOfPoints(2));
+  EXPECT_TRUE(face->GetTriangles() == rep->GetSegmentMesh(2)->GetTriangles());
+  ASSERT_TRUE(face->HasPointData(FaceFromSkullReconstructor::PredictedStdArrayName));
+  EXPECT_GT(face->GetPointData(FaceFromSkullReconstructor::PredictedStdArrayName).minCoeff(), 0.0);
+  EXPECT_GT(r->GetMeanPredictedStd(), 0.0);
+  const double err = (face->GetPoints() - meshes[2]->GetPoints()).rowwise().norm().mean();
+  EXPECT_LT(err, 2.0);
+  EXPECT_FALSE(r->GetOutsideModel());
+
+  // A skull that is not a skull: the cranium replaced by a small sphere.
+  auto sphere = test::MakeSpherePatch(8, 16, 40.0, Eigen::Vector3d(0, 0, 40), -0.3, 1.4);
+  r->SetSegmentInput("cranium", sphere);
+  r->Update();
+  EXPECT_TRUE(r->GetOutsideModel());
+  EXPECT_GT(r->GetSkullResidualRMS(), 10.0);
+  EXPECT_GT(r->GetMahalanobisDistance(), 3.0);
+
+  // Different vertex count, NaN: clear errors naming the input, no output change.
+  auto wrong = test::MakeSpherePatch(5, 5, 80.0, Eigen::Vector3d::Zero(), -0.3, 1.4);
+  r->SetSegmentInput("cranium", wrong);
+  try
+  {
+    r->Update();
+    FAIL() << "a cranium with another vertex count accepted";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("cranium input"), std::string::npos) << e.GetDescription();
+  }
+  auto nan = TriangleMesh::New();
+  nan->DeepCopy(meshes[0]);
+  nan->GetPoints()(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  r->SetSegmentInput("cranium", nan);
+  EXPECT_THROW(r->Update(), itk::ExceptionObject);
+  // An unknown target segment.
+  r->SetSegmentInput("cranium", meshes[0]);
+  r->SetTargetSegment("ears");
+  EXPECT_THROW(r->Update(), itk::ExceptionObject);
+}

@@ -1,0 +1,3 @@
+if(TARGET CranioFaceIO)
+  cf_add_benchmark(cfMeshIOBenchmark SOURCES cfMeshIOBenchmark.cxx LIBRARIES CranioFaceIO)
+endif()
