@@ -168,6 +168,7 @@ Extract(cf::cli::Context & ctx)
   auto f = FilterType::New();
   f->SetInput(image);
   f->SetInputName(input);
+  f->ReleaseIntermediateDataOn(); // one run: keep the peak memory near the CT plus the meshes
   const std::string mode = ctx.GetString("thresholdMode");
   f->SetThresholdMode(mode == "fixed" ? FilterType::ThresholdModeType::Fixed
                                       : (mode == "otsu" ? FilterType::ThresholdModeType::Otsu

@@ -17,12 +17,26 @@ namespace
 using ShortImage = itk::Image<short, 3>;
 using FloatImage = itk::Image<float, 3>;
 
+/** A folder of its own for each test, so that tests running in parallel (ctest -j) never see each other's
+ * temporary outputs. */
+std::filesystem::path
+TestFolder(const char * area)
+{
+  const auto * info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string  name = std::string(info->test_suite_name()) + "." + info->name();
+  for (auto & c : name)
+  {
+    c = (c == '/' ? '_' : c);
+  }
+  const auto dir = std::filesystem::path(CRANIOFACE_TEST_OUTPUT_DIR) / "IO" / area / name;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 std::string
 OutputPath(const std::string & name)
 {
-  const fs::path dir = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "IO" / "Image";
-  fs::create_directories(dir);
-  return (dir / name).string();
+  return (TestFolder("Image") / name).string();
 }
 
 /** A small CT-like volume: oblique (rotated about all three axes, right-handed), anisotropic, off-origin,

@@ -26,12 +26,26 @@ namespace fs = std::filesystem;
 
 namespace
 {
+/** A folder of its own for each test, so that tests running in parallel (ctest -j) never see each other's
+ * temporary outputs. */
+std::filesystem::path
+TestFolder(const char * area)
+{
+  const auto * info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string  name = std::string(info->test_suite_name()) + "." + info->name();
+  for (auto & c : name)
+  {
+    c = (c == '/' ? '_' : c);
+  }
+  const auto dir = std::filesystem::path(CRANIOFACE_TEST_OUTPUT_DIR) / "IO" / area / name;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 std::string
 OutputDir()
 {
-  const fs::path dir = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "IO" / "Mesh";
-  fs::create_directories(dir);
-  return dir.string();
+  return TestFolder("Mesh").string();
 }
 
 std::string
@@ -356,6 +370,27 @@ TEST(MeshFileReader, UnmarkedFilesFollowTheDefaultCoordinateSystem)
   EXPECT_EQ(reader->GetFileCoordinateSystem(), cf::CoordinateSystem::RAS);
   EXPECT_NEAR(reader->GetOutput()->GetPoints()(0, 0), -mesh->GetPoints()(0, 0), 1e-12);
   EXPECT_NEAR(reader->GetOutput()->GetPoints()(0, 2), mesh->GetPoints()(0, 2), 1e-12);
+}
+
+TEST(MeshFileReader, ReadsAgainOnlyWhenAParameterChanges)
+{
+  const std::string path = OutputPath("lazy.vtp");
+  cf::WriteMesh(MakeMesh(), path);
+  auto reader = cf::MeshFileReader::New();
+  int  executions = 0;
+  auto counter = itk::CStyleCommand::New();
+  counter->SetClientData(&executions);
+  counter->SetCallback([](itk::Object *, const itk::EventObject &, void * data) { ++*static_cast<int *>(data); });
+  reader->AddObserver(itk::StartEvent(), counter);
+  reader->SetFileName(path);
+  reader->Update();
+  reader->Update();
+  reader->SetFileName(path); // same value: no Modified()
+  reader->Update();
+  EXPECT_EQ(executions, 1);
+  reader->SetDefaultCoordinateSystem(cf::CoordinateSystem::RAS);
+  reader->Update();
+  EXPECT_EQ(executions, 2);
 }
 
 TEST(MeshFileReader, ReportsProgressAndPrintsItsParameters)

@@ -14,7 +14,8 @@ namespace
 fs::path
 Folder()
 {
-  const fs::path dir = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "IO" / "Temporary";
+  const auto *   info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "IO" / "Temporary" / info->name();
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -68,6 +68,9 @@ public:
 
   TriangleMesh::Pointer Cranium, Mandible, Skin, Face;
   TriangleMesh::Pointer CraniumTemplate, MandibleTemplate, FaceTemplate;
+  /** Point data "searchDirection" (3 components) on Skin, Face and FaceTemplate: the vertex normals smoothed
+   * over ~12 mm, along which each vertex finds its subject's skin. */
+  static constexpr const char * SearchDirectionName = "searchDirection";
   /** For each face vertex, its index in Skin (the face is a cut of the skin). */
   std::vector<TriangleMesh::IndexType> FaceToSkin;
   std::vector<HeadPhantomLandmark>     Landmarks;
@@ -97,8 +100,8 @@ public:
   static HeadPhantomGroundTruth
   Compute(const HeadPhantomSubject & subject, bool fullResolution = true);
 
-  TriangleMesh::Pointer Cranium, Mandible, Skin, Face;
-  TriangleMesh::Pointer CraniumTemplate, MandibleTemplate, FaceTemplate;
+  TriangleMesh::Pointer            Cranium, Mandible, Skin, Face;
+  TriangleMesh::Pointer            CraniumTemplate, MandibleTemplate, FaceTemplate;
   std::vector<HeadPhantomLandmark> Landmarks;
   /** Anthropometric measures (mm): maximumCranialLength (g-op), maximumCranialBreadth (eu-eu),
    * bizygomaticBreadth (zy-zy), morphologicalFaceHeight (n-gn), bigonialBreadth (go-go), and soft-tissue

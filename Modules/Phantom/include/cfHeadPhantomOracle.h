@@ -23,12 +23,12 @@ class HeadPhantomOracle
 public:
   struct Result
   {
-    TriangleMesh::PointArrayType                ConditionalMean; ///< face-template vertices (subject space)
-    TriangleMesh::PointArrayType                TrueFace;
-    Eigen::VectorXd                             VertexError; ///< mm per face-template vertex
-    double                                      MeanError{ 0.0 };
-    std::array<double, NumberOfFaceRegions>      RegionError{};  ///< mean error per HeadPhantomFaceRegion
-    std::array<long, NumberOfFaceRegions>        RegionCount{};
+    TriangleMesh::PointArrayType            ConditionalMean; ///< face-template vertices (subject space)
+    TriangleMesh::PointArrayType            TrueFace;
+    Eigen::VectorXd                         VertexError; ///< mm per face-template vertex
+    double                                  MeanError{ 0.0 };
+    std::array<double, NumberOfFaceRegions> RegionError{}; ///< mean error per HeadPhantomFaceRegion
+    std::array<long, NumberOfFaceRegions>   RegionCount{};
   };
 
   /** Throws when draws is zero. */

@@ -86,9 +86,16 @@ public:
    * gradient, then carried by the jaw rotation weight and phi. */
   Vec3
   MapSkin(const Vec3 & x) const;
-  /** The skin-frame point on this subject's skin nearest (along the gradient) to x. */
+  /** As above, searching along `direction` (unit; the canonical meshes use smoothed normals, which keeps
+   * the map injective in concave regions). */
+  Vec3
+  MapSkin(const Vec3 & x, const Vec3 & direction) const;
+  /** The skin-frame point of this subject's skin on the line through x along `direction` (default: the
+   * mean skin's normal at x). */
   Vec3
   ProjectOntoSkin(const Vec3 & x) const;
+  Vec3
+  ProjectOntoSkin(const Vec3 & x, const Vec3 & direction) const;
   /** Soft tissue warp of the lower face (canonical skin frame -> canonical cranium frame). */
   Vec3
   JawWarp(const Vec3 & x) const;

@@ -18,9 +18,9 @@ const Vec3   kVaultRadii(71.0, 88.0, 72.0);
 const double kVaultThickness = 6.5;
 const double kTableThickness = 1.8;
 
-const Vec3 kOrbitCenter(33.0, -82.0, 8.0); // x mirrored
-const Vec3 kOrbitRadii(19.0, 27.0, 17.0);
-const Vec3 kEyeCenter(33.0, -75.0, 8.0);
+const Vec3   kOrbitCenter(33.0, -82.0, 8.0); // x mirrored
+const Vec3   kOrbitRadii(19.0, 27.0, 17.0);
+const Vec3   kEyeCenter(33.0, -75.0, 8.0);
 const double kEyeRadius = 12.0;
 
 inline double
@@ -45,9 +45,9 @@ std::vector<HeadAnatomy::Tooth>
 MakeArch(double y0, double c, bool upper)
 {
   // Per side: central and lateral incisor, canine, two premolars, first molar (mesio-distal half widths).
-  const double along[6] = { 4.0, 3.1, 3.6, 3.4, 3.4, 4.8 };
-  const double bucco[6] = { 3.0, 2.8, 3.6, 4.2, 4.2, 5.0 };
-  const double vert[6] = { 5.5, 5.3, 6.0, 5.0, 5.0, 5.0 };
+  const double                    along[6] = { 4.0, 3.1, 3.6, 3.4, 3.4, 4.8 };
+  const double                    bucco[6] = { 3.0, 2.8, 3.6, 4.2, 4.2, 5.0 };
+  const double                    vert[6] = { 5.5, 5.3, 6.0, 5.0, 5.0, 5.0 };
   std::vector<HeadAnatomy::Tooth> teeth;
   double                          s = 0.0;
   for (int k = 0; k < 6; ++k)
@@ -158,7 +158,7 @@ HeadAnatomy::AirCarve(const Vec3 & x) const
   }
   // Piriform aperture (pear-shaped: an ellipsoid), nasal cavity, ethmoid air between the orbits, maxillary
   // sinuses opening into the cavity.
-  double       d = Ellipsoid(x - Vec3(0.0, -84.0, -24.0), Vec3(12.0, 10.0, 18.0));
+  double d = Ellipsoid(x - Vec3(0.0, -84.0, -24.0), Vec3(12.0, 10.0, 18.0));
   d = SMin(d, RoundBox(x - Vec3(0.0, -60.0, -26.0), Vec3(10.0, 24.0, 14.0), 4.0), 3.0);
   d = SMin(d, Ellipsoid(x - Vec3(0.0, -68.0, -2.0), Vec3(8.0, 16.0, 14.0)), 3.0);
   const Vec3 s(std::abs(x.x()) - 20.0, x.y() + 54.0, x.z() + 26.0);
@@ -214,7 +214,7 @@ HeadAnatomy::Cranium(const Vec3 & x, double * interiorHU) const
     // Supraorbital ridges (brow): prominence varies with the subject map (sex dimorphism).
     double brow = Capsule(m, Vec3(0.0, -85.0, 36.0), Vec3(38.0, -75.0, 34.0), 6.0);
     // Upper facial block: frontal process, zygomatic frontal processes, interorbital region.
-    double upper = RoundBox(x - Vec3(0.0, -69.0, 8.0), Vec3(56.0, 17.0, 20.0), 6.0);
+    double       upper = RoundBox(x - Vec3(0.0, -69.0, 8.0), Vec3(56.0, 17.0, 20.0), 6.0);
     const double zyg = Ellipsoid(m - Vec3(50.0, -66.0, -6.0), Vec3(13.0, 12.0, 13.0));
     upper = SMin(upper, zyg, 4.0);
     const double nasal = Capsule(m, Vec3(4.0, -86.0, 18.0), Vec3(4.0, -96.0, -4.0), 4.0);
@@ -363,8 +363,7 @@ HeadAnatomy::ClosedBone(const Vec3 & x) const
     face = SMin(face, Ellipsoid(m - Vec3(50.0, -66.0, -6.0), Vec3(13.0, 12.0, 13.0)), 6.0);
     const double c = 0.045;
     double       maxilla = RoundBox(x - Vec3(0.0, -61.0, -33.0), Vec3(33.0, 23.0, 24.0), 6.0);
-    maxilla =
-      SMax(maxilla, (-84.0 + c * x.x() * x.x() - x.y()) / std::sqrt(1.0 + 4.0 * c * c * x.x() * x.x()), 4.0);
+    maxilla = SMax(maxilla, (-84.0 + c * x.x() * x.x() - x.y()) / std::sqrt(1.0 + 4.0 * c * c * x.x() * x.x()), 4.0);
     face = SMin(face, maxilla, 8.0);
     face = SMin(face, Capsule(m, Vec3(4.0, -86.0, 18.0), Vec3(4.0, -96.0, -4.0), 4.0), 4.0);
     const Vec3 q(ax, x.y(), x.z() * (4.0 / 6.0));
@@ -382,32 +381,32 @@ namespace
 {
 struct DepthAnchor
 {
-  double x, y, z;   // canonical position (x mirrored when Mirror)
-  double Depth;     // mean soft-tissue depth (mm)
-  double Sigma;     // radius of influence (mm)
-  double Mass;      // response to body mass
+  double x, y, z; // canonical position (x mirrored when Mirror)
+  double Depth;   // mean soft-tissue depth (mm)
+  double Sigma;   // radius of influence (mm)
+  double Mass;    // response to body mass
   double Lips, Cheeks, Chin, Male;
   bool   Mirror;
 };
 // Mean depths in the ranges of published forensic tables (Stephan & Simpson 2008; De Greef et al. 2006),
 // see Modules/Phantom/README.md.
 const DepthAnchor kAnchors[] = {
-  { 0.0, -91.0, 36.0, 5.5, 12.0, 0.3, 0, 0, 0, 0.3, false },    // glabella
-  { 0.0, -86.0, 22.0, 3.0, 7.0, 0.3, 0, 0, 0, 0.3, false },     // nasion
-  { 0.0, -96.0, -4.0, 3.0, 6.0, 0.2, 0, 0, 0, 0.0, false },     // rhinion
-  { 0.0, -85.0, -45.0, 11.5, 8.0, 0.4, 0.6, 0, 0, 0.8, false }, // mid-philtrum
-  { 0.0, -83.0, -58.0, 12.5, 6.0, 0.4, 1.0, 0, 0, 0.8, false }, // labrale superius
-  { 0.0, -82.0, -73.0, 13.5, 6.0, 0.4, 1.0, 0, 0, 0.6, false }, // labrale inferius
+  { 0.0, -91.0, 36.0, 5.5, 12.0, 0.3, 0, 0, 0, 0.3, false },      // glabella
+  { 0.0, -86.0, 22.0, 3.0, 7.0, 0.3, 0, 0, 0, 0.3, false },       // nasion
+  { 0.0, -96.0, -4.0, 3.0, 6.0, 0.2, 0, 0, 0, 0.0, false },       // rhinion
+  { 0.0, -85.0, -45.0, 11.5, 8.0, 0.4, 0.6, 0, 0, 0.8, false },   // mid-philtrum
+  { 0.0, -83.0, -58.0, 12.5, 6.0, 0.4, 1.0, 0, 0, 0.8, false },   // labrale superius
+  { 0.0, -82.0, -73.0, 13.5, 6.0, 0.4, 1.0, 0, 0, 0.6, false },   // labrale inferius
   { 0.0, -86.0, -81.0, 10.5, 5.0, 0.5, 0.3, 0, 0.5, 0.5, false }, // mentolabial sulcus
-  { 0.0, -89.0, -87.0, 11.5, 7.0, 0.8, 0, 0, 1.0, 0.6, false }, // pogonion
-  { 0.0, -80.0, -96.0, 7.5, 8.0, 0.8, 0, 0, 0.7, 0.3, false },  // menton
-  { 33.0, -88.0, 30.0, 6.0, 9.0, 0.3, 0, 0, 0, 0.2, true },     // supraorbital
-  { 33.0, -86.0, -12.0, 7.0, 7.0, 0.6, 0, 0.5, 0, 0.0, true },  // infraorbital
-  { 50.0, -78.0, -14.0, 10.0, 9.0, 0.8, 0, 1.0, 0, -0.3, true }, // malar
-  { 67.0, -30.0, -4.0, 7.0, 11.0, 0.8, 0, 0.5, 0, 0.0, true },  // zygomatic arch
-  { 44.0, -62.0, -58.0, 20.0, 11.0, 1.0, 0, 1.0, 0, -0.5, true }, // buccal
-  { 54.0, -10.0, -55.0, 16.0, 13.0, 1.0, 0, 0.6, 0, 0.5, true }, // mid-ramus (masseter)
-  { 50.0, -8.0, -90.0, 13.0, 11.0, 1.0, 0, 0.3, 0, 0.5, true },  // gonion
+  { 0.0, -89.0, -87.0, 11.5, 7.0, 0.8, 0, 0, 1.0, 0.6, false },   // pogonion
+  { 0.0, -80.0, -96.0, 7.5, 8.0, 0.8, 0, 0, 0.7, 0.3, false },    // menton
+  { 33.0, -88.0, 30.0, 6.0, 9.0, 0.3, 0, 0, 0, 0.2, true },       // supraorbital
+  { 33.0, -86.0, -12.0, 7.0, 7.0, 0.6, 0, 0.5, 0, 0.0, true },    // infraorbital
+  { 50.0, -78.0, -14.0, 9.5, 11.0, 0.8, 0, 1.0, 0, -0.3, true },  // malar
+  { 67.0, -30.0, -4.0, 7.0, 11.0, 0.8, 0, 0.5, 0, 0.0, true },    // zygomatic arch
+  { 44.0, -62.0, -58.0, 17.0, 16.0, 0.8, 0, 1.0, 0, -0.5, true }, // buccal
+  { 54.0, -10.0, -55.0, 15.0, 16.0, 0.8, 0, 0.6, 0, 0.5, true },  // mid-ramus (masseter)
+  { 50.0, -8.0, -90.0, 12.0, 13.0, 0.8, 0, 0.3, 0, 0.5, true },   // gonion
 };
 const double kBackgroundDepth = 5.5; // scalp
 } // namespace
@@ -426,8 +425,8 @@ HeadAnatomy::TissueThickness(const Vec3 & x, const SoftTissueParameters & p) con
       continue;
     }
     const double w = std::exp(-r2);
-    const double t = a.Depth * (1.0 + a.Mass * p.BodyMass) + a.Lips * p.Lips + a.Cheeks * p.Cheeks +
-                     a.Chin * p.Chin + a.Male * p.Sex * 0.5;
+    const double t = a.Depth * (1.0 + a.Mass * p.BodyMass) + a.Lips * p.Lips + a.Cheeks * p.Cheeks + a.Chin * p.Chin +
+                     a.Male * p.Sex * 0.5;
     wsum += w;
     tsum += w * t;
   }
@@ -482,7 +481,8 @@ HeadAnatomy::Skin(const Vec3 & x, const SoftTissueParameters & p, bool withNose)
     nose = SMin(nose, Capsule(x, tip, Vec3(0.0, -100.0, -37.0), 4.0), 4.0);
     d = SMin(d, nose, 5.0);
     // Nostrils, mouth line between the lips, closed eyelid fissures.
-    d = SMax(d, -Ellipsoid(m - Vec3(5.0 * wn, -106.0 - 0.6 * p.NoseProjection, -35.5 - p.NoseDroop), Vec3(2.6, 4.5, 2.2)),
+    d = SMax(d,
+             -Ellipsoid(m - Vec3(5.0 * wn, -106.0 - 0.6 * p.NoseProjection, -35.5 - p.NoseDroop), Vec3(2.6, 4.5, 2.2)),
              1.0);
     d = SMax(d, -Ellipsoid(x - Vec3(0.0, -98.0, -65.5), Vec3(24.0, 10.0, 1.1)), 1.0);
     d = SMax(d, -Ellipsoid(m - Vec3(33.0, -90.0, 6.0), Vec3(12.0, 3.5, 0.8)), 0.8);

@@ -36,8 +36,8 @@ using IndexType = TriangleMesh::IndexType;
 const char *
 HeadPhantomFaceRegionName(int region)
 {
-  static const char * names[NumberOfFaceRegions] = { "other", "forehead", "eyes",     "nose",    "cheeks",
-                                                      "lips",  "chin",     "jaw",      "boundary" };
+  static const char * names[NumberOfFaceRegions] = { "other", "forehead", "eyes", "nose",    "cheeks",
+                                                     "lips",  "chin",     "jaw",  "boundary" };
   return region >= 0 && region < NumberOfFaceRegions ? names[region] : "unknown";
 }
 
@@ -187,7 +187,7 @@ Extract(const Field & f, const std::array<double, 6> & b, double h)
   auto compact = vtkSmartPointer<vtkPolyData>::New();
   compact->DeepCopy(cc->GetOutput());
   // The connectivity filter keeps unused points; drop them.
-  auto mesh = PolyDataToTriangleMesh(compact);
+  auto                   mesh = PolyDataToTriangleMesh(compact);
   std::vector<IndexType> all(static_cast<size_t>(mesh->GetNumberOfTriangles()));
   std::iota(all.begin(), all.end(), 0);
   mesh = ExtractTriangles(*mesh, all);
@@ -219,7 +219,8 @@ Decimate(const TriangleMesh & mesh, int targetVertices, const Field & f)
     const auto   topo = ComputeEdgeTopology(*out);
     // Quadric decimation can pinch thin parts into non-manifold edges; another collapse order (a slightly
     // different target) usually avoids it.
-    const bool manifold = topo.NonManifoldEdges == 0 && topo.InconsistentEdges == 0 && topo.BoundaryEdges <= inputBoundary;
+    const bool manifold =
+      topo.NonManifoldEdges == 0 && topo.InconsistentEdges == 0 && topo.BoundaryEdges <= inputBoundary;
     if (std::abs(ratio - 1.0) < 0.03 && (manifold || !best))
     {
       best = out;
@@ -237,6 +238,35 @@ Decimate(const TriangleMesh & mesh, int targetVertices, const Field & f)
   Orient(*out, f);
   ProjectMesh(*out, f);
   return out;
+}
+
+// Vertex normals smoothed over about `radius` mm: the skin's subject point is searched along them.
+void
+AddSearchDirections(TriangleMesh & mesh, double radius)
+{
+  const auto &                 t = mesh.GetTriangles();
+  TriangleMesh::PointArrayType n = ComputeVertexNormals(mesh);
+  double                       edge = 0.0;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    edge += (mesh.GetPoints().row(t(f, 0)) - mesh.GetPoints().row(t(f, 1))).norm();
+  }
+  edge /= std::max<IndexType>(1, t.rows());
+  const int iterations = static_cast<int>(std::ceil((radius / edge) * (radius / edge)));
+  for (int it = 0; it < iterations; ++it)
+  {
+    TriangleMesh::PointArrayType acc = n;
+    for (IndexType f = 0; f < t.rows(); ++f)
+    {
+      const Eigen::RowVector3d s = n.row(t(f, 0)) + n.row(t(f, 1)) + n.row(t(f, 2));
+      for (int k = 0; k < 3; ++k)
+      {
+        acc.row(t(f, k)) += s;
+      }
+    }
+    n = acc.rowwise().normalized();
+  }
+  mesh.SetPointData(HeadPhantomCanonicalMeshes::SearchDirectionName, n);
 }
 
 IndexType
@@ -272,65 +302,173 @@ Rules()
 {
   using P = HeadPhantomPart;
   std::vector<LandmarkRule> r = {
-    { "glabella", "most anterior point of the frontal bone between the brows", P::Cranium, false, { 0, -1, 0 },
-      { -3, -130, 25 }, { 3, -60, 50 } },
-    { "nasion", "deepest point of the fronto-nasal profile", P::Cranium, false, { 0, 1, 0 }, { -2, -130, 12 },
+    { "glabella",
+      "most anterior point of the frontal bone between the brows",
+      P::Cranium,
+      false,
+      { 0, -1, 0 },
+      { -3, -130, 25 },
+      { 3, -60, 50 } },
+    { "nasion",
+      "deepest point of the fronto-nasal profile",
+      P::Cranium,
+      false,
+      { 0, 1, 0 },
+      { -2, -130, 12 },
       { 2, -80, 32 } },
-    { "bregma", "top of the vault on the midline over the coronal suture", P::Cranium, true, { 0, 0, -1 },
-      { 0, -15, 200 }, {} },
-    { "opisthocranion", "most posterior point of the vault on the midline", P::Cranium, false, { 0, 1, 0 },
-      { -3, 0, -10 }, { 3, 160, 90 } },
-    { "euryon_L", "most lateral point of the vault, left", P::Cranium, false, { 1, 0, 0 }, { 0, -60, 5 },
+    { "bregma",
+      "top of the vault on the midline over the coronal suture",
+      P::Cranium,
+      true,
+      { 0, 0, -1 },
+      { 0, -15, 200 },
+      {} },
+    { "opisthocranion",
+      "most posterior point of the vault on the midline",
+      P::Cranium,
+      false,
+      { 0, 1, 0 },
+      { -3, 0, -10 },
+      { 3, 160, 90 } },
+    { "euryon_L",
+      "most lateral point of the vault, left",
+      P::Cranium,
+      false,
+      { 1, 0, 0 },
+      { 0, -60, 5 },
       { 110, 110, 95 } },
-    { "euryon_R", "most lateral point of the vault, right", P::Cranium, false, { -1, 0, 0 }, { -110, -60, 5 },
+    { "euryon_R",
+      "most lateral point of the vault, right",
+      P::Cranium,
+      false,
+      { -1, 0, 0 },
+      { -110, -60, 5 },
       { 0, 110, 95 } },
-    { "zygion_L", "most lateral point of the zygomatic arch, left", P::Cranium, false, { 1, 0, 0 }, { 0, -65, -20 },
+    { "zygion_L",
+      "most lateral point of the zygomatic arch, left",
+      P::Cranium,
+      false,
+      { 1, 0, 0 },
+      { 0, -65, -20 },
       { 110, 5, 10 } },
-    { "zygion_R", "most lateral point of the zygomatic arch, right", P::Cranium, false, { -1, 0, 0 },
-      { -110, -65, -20 }, { 0, 5, 10 } },
+    { "zygion_R",
+      "most lateral point of the zygomatic arch, right",
+      P::Cranium,
+      false,
+      { -1, 0, 0 },
+      { -110, -65, -20 },
+      { 0, 5, 10 } },
     { "orbitale_L", "lowest point of the left orbital margin", P::Cranium, true, { 0, 0, -1 }, { 33, -84, 8 }, {} },
     { "orbitale_R", "lowest point of the right orbital margin", P::Cranium, true, { 0, 0, -1 }, { -33, -84, 8 }, {} },
     { "porion_L", "top of the left external acoustic meatus", P::Cranium, true, { 0, 0, 1 }, { 58, 12, -12 }, {} },
-    { "porion_R", "top of the right external acoustic meatus", P::Cranium, true, { 0, 0, 1 }, { -58, 12, -12 },
-      {} },
+    { "porion_R", "top of the right external acoustic meatus", P::Cranium, true, { 0, 0, 1 }, { -58, 12, -12 }, {} },
     { "rhinion", "lower end of the nasal bones", P::Cranium, false, { 0, -1, 0 }, { -3, -130, -8 }, { 3, -80, 0 } },
-    { "subspinale", "deepest point of the maxilla between spine and prosthion (mid-philtrum level)", P::Cranium,
-      true, { 0, 1, 0 }, { 0, -130, -45 }, {} },
-    { "prosthion", "most anterior point of the upper alveolar process", P::Cranium, true, { 0, 1, 0 },
-      { 0, -130, -53 }, {} },
-    { "pogonion", "most anterior point of the chin", P::Mandible, false, { 0, -1, 0 }, { -3, -130, -100 },
+    { "subspinale",
+      "deepest point of the maxilla between spine and prosthion (mid-philtrum level)",
+      P::Cranium,
+      true,
+      { 0, 1, 0 },
+      { 0, -130, -45 },
+      {} },
+    { "prosthion",
+      "most anterior point of the upper alveolar process",
+      P::Cranium,
+      true,
+      { 0, 1, 0 },
+      { 0, -130, -53 },
+      {} },
+    { "pogonion",
+      "most anterior point of the chin",
+      P::Mandible,
+      false,
+      { 0, -1, 0 },
+      { -3, -130, -100 },
       { 3, -60, -78 } },
-    { "gnathion", "antero-inferior point of the chin", P::Mandible, true, { 0, 0.70710678, 0.70710678 },
-      { 0, -140, -152 }, {} },
+    { "gnathion",
+      "antero-inferior point of the chin",
+      P::Mandible,
+      true,
+      { 0, 0.70710678, 0.70710678 },
+      { 0, -140, -152 },
+      {} },
     { "menton", "lowest point of the chin", P::Mandible, false, { 0, 0, -1 }, { -3, -110, -130 }, { 3, -60, -80 } },
-    { "gonion_L", "angle of the mandible, left", P::Mandible, false, { 0.32, 0.5, -0.8 }, { 20, -40, -110 },
+    { "gonion_L",
+      "angle of the mandible, left",
+      P::Mandible,
+      false,
+      { 0.32, 0.5, -0.8 },
+      { 20, -40, -110 },
       { 80, 20, -60 } },
-    { "gonion_R", "angle of the mandible, right", P::Mandible, false, { -0.32, 0.5, -0.8 }, { -80, -40, -110 },
+    { "gonion_R",
+      "angle of the mandible, right",
+      P::Mandible,
+      false,
+      { -0.32, 0.5, -0.8 },
+      { -80, -40, -110 },
       { -20, 20, -60 } },
     { "condylion_L", "top of the left condyle", P::Mandible, false, { 0, 0, 1 }, { 35, -15, -30 }, { 70, 15, 0 } },
     { "condylion_R", "top of the right condyle", P::Mandible, false, { 0, 0, 1 }, { -70, -15, -30 }, { -35, 15, 0 } },
     { "glabella_soft", "soft-tissue glabella", P::Skin, false, { 0, -1, 0 }, { -3, -150, 25 }, { 3, -80, 50 } },
     { "nasion_soft", "soft-tissue nasion", P::Skin, false, { 0, 1, 0 }, { -2, -150, 5 }, { 2, -85, 30 } },
     { "pronasale", "tip of the nose", P::Skin, false, { 0, -1, 0 }, { -3, -160, -40 }, { 3, -90, 10 } },
-    { "subnasale", "junction of columella and upper lip", P::Skin, false, { 0, 1, 0 }, { -1.5, -150, -42 },
+    { "subnasale",
+      "junction of columella and upper lip",
+      P::Skin,
+      false,
+      { 0, 1, 0 },
+      { -1.5, -150, -42 },
       { 1.5, -90, -35 } },
-    { "alare_L", "most lateral point of the left nasal ala", P::Skin, false, { 1, 0, 0 }, { 0, -150, -40 },
+    { "alare_L",
+      "most lateral point of the left nasal ala",
+      P::Skin,
+      false,
+      { 1, 0, 0 },
+      { 0, -150, -40 },
       { 35, -92, -22 } },
-    { "alare_R", "most lateral point of the right nasal ala", P::Skin, false, { -1, 0, 0 }, { -35, -150, -40 },
+    { "alare_R",
+      "most lateral point of the right nasal ala",
+      P::Skin,
+      false,
+      { -1, 0, 0 },
+      { -35, -150, -40 },
       { 0, -92, -22 } },
-    { "midphiltrum_soft", "middle of the philtrum", P::Skin, false, { 0, -1, 0 }, { -2, -150, -47 },
-      { 2, -85, -43 } },
-    { "labrale_superius", "most anterior point of the upper lip", P::Skin, false, { 0, -1, 0 }, { -3, -150, -62 },
+    { "midphiltrum_soft", "middle of the philtrum", P::Skin, false, { 0, -1, 0 }, { -2, -150, -47 }, { 2, -85, -43 } },
+    { "labrale_superius",
+      "most anterior point of the upper lip",
+      P::Skin,
+      false,
+      { 0, -1, 0 },
+      { -3, -150, -62 },
       { 3, -85, -50 } },
     { "stomion", "midpoint of the mouth line", P::Skin, false, { 0, 1, 0 }, { -2, -150, -68 }, { 2, -90, -62 } },
-    { "labrale_inferius", "most anterior point of the lower lip", P::Skin, false, { 0, -1, 0 }, { -3, -150, -80 },
+    { "labrale_inferius",
+      "most anterior point of the lower lip",
+      P::Skin,
+      false,
+      { 0, -1, 0 },
+      { -3, -150, -80 },
       { 3, -85, -67 } },
     { "pogonion_soft", "soft-tissue pogonion", P::Skin, false, { 0, -1, 0 }, { -3, -150, -108 }, { 3, -85, -85 } },
-    { "gnathion_soft", "soft-tissue gnathion", P::Skin, false, { 0, -0.70710678, -0.70710678 }, { -3, -150, -140 },
+    { "gnathion_soft",
+      "soft-tissue gnathion",
+      P::Skin,
+      false,
+      { 0, -0.70710678, -0.70710678 },
+      { -3, -150, -140 },
       { 3, -60, -90 } },
-    { "zygion_soft_L", "soft tissue over the left zygion", P::Skin, false, { 1, 0, 0 }, { 0, -60, -15 },
+    { "zygion_soft_L",
+      "soft tissue over the left zygion",
+      P::Skin,
+      false,
+      { 1, 0, 0 },
+      { 0, -60, -15 },
       { 130, -10, 8 } },
-    { "zygion_soft_R", "soft tissue over the right zygion", P::Skin, false, { -1, 0, 0 }, { -130, -60, -15 },
+    { "zygion_soft_R",
+      "soft tissue over the right zygion",
+      P::Skin,
+      false,
+      { -1, 0, 0 },
+      { -130, -60, -15 },
       { 0, -10, 8 } },
   };
   return r;
@@ -420,8 +558,8 @@ CutFace(const TriangleMesh & skin, std::vector<IndexType> * faceToSkin)
     }
   }
   // ExtractTriangles keeps points in their original order: the map back to the skin is monotone.
-  auto                   face = ExtractTriangles(skin, tris);
-  std::vector<char>      used(static_cast<size_t>(skin.GetNumberOfPoints()), 0);
+  auto              face = ExtractTriangles(skin, tris);
+  std::vector<char> used(static_cast<size_t>(skin.GetNumberOfPoints()), 0);
   for (IndexType f : tris)
   {
     for (int k = 0; k < 3; ++k)
@@ -446,10 +584,10 @@ CutFace(const TriangleMesh & skin, std::vector<IndexType> * faceToSkin)
 void
 LabelRegions(TriangleMesh & mesh, bool isFace)
 {
-  const auto &                 anatomy = HeadAnatomy::Instance();
+  const auto &                            anatomy = HeadAnatomy::Instance();
   const HeadAnatomy::SoftTissueParameters mean;
-  const auto &                 p = mesh.GetPoints();
-  TriangleMesh::DataArrayType  labels(p.rows(), 1);
+  const auto &                            p = mesh.GetPoints();
+  TriangleMesh::DataArrayType             labels(p.rows(), 1);
   ParallelFor(p.rows(), [&](IndexType i) {
     const Vec3 x = p.row(i).transpose();
     if (!InFace(x))
@@ -463,7 +601,7 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
   if (isFace)
   {
     // Boundary band: within 10 mm of the face's border.
-    const auto                    topo = mesh.GetTriangles();
+    const auto                                     topo = mesh.GetTriangles();
     std::map<std::pair<IndexType, IndexType>, int> edges;
     for (IndexType f = 0; f < topo.rows(); ++f)
     {
@@ -504,7 +642,7 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
 namespace
 {
 // Bump when the anatomy or the extraction changes: old cache files are then ignored.
-const char * const kCacheVersion = "cfphantom-4";
+const char * const kCacheVersion = "cfphantom-6";
 
 std::string
 CacheFile(const std::string & dir, const char * name)
@@ -554,68 +692,68 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
 {
   const auto &                            a = HeadAnatomy::Instance();
   const HeadAnatomy::SoftTissueParameters mean;
-  const Field cranium = [&a](const Vec3 & x) { return a.Cranium(x); };
-  const Field mandible = [&a](const Vec3 & x) { return a.Mandible(x); };
-  const Field skin = [&a, mean](const Vec3 & x) { return a.Skin(x, mean); };
+  const Field                             cranium = [&a](const Vec3 & x) { return a.Cranium(x); };
+  const Field                             mandible = [&a](const Vec3 & x) { return a.Mandible(x); };
+  const Field                             skin = [&a, mean](const Vec3 & x) { return a.Skin(x, mean); };
 
   const char *      env = std::getenv("CRANIOFACE_PHANTOM_CACHE_DIR");
   const std::string dir = env ? env : "";
-  const char *      names[6] = { "cranium", "mandible", "skin", "cranium-template", "mandible-template",
-                                 "face-template" };
-  TriangleMesh::Pointer * slots[6] = { &Cranium, &Mandible, &Skin, &CraniumTemplate, &MandibleTemplate,
-                                       &FaceTemplate };
-  bool cached = !dir.empty();
+  const char * names[6] = { "cranium", "mandible", "skin", "cranium-template", "mandible-template", "face-template" };
+  TriangleMesh::Pointer * slots[6] = { &Cranium, &Mandible, &Skin, &CraniumTemplate, &MandibleTemplate, &FaceTemplate };
+  bool                    cached = !dir.empty();
   for (int i = 0; i < 6 && cached; ++i)
   {
     *slots[i] = ReadCached(CacheFile(dir, names[i]));
     cached = slots[i]->IsNotNull();
   }
-  if (cached)
+  if (!cached)
   {
-    Face = CutFace(*Skin, &FaceToSkin);
-    LabelRegions(*Face, true);
-  }
-  else
-  {
-  Cranium = Extract(cranium, HeadAnatomy::CraniumBounds(), CraniumSpacing);
-  Mandible = Extract(mandible, HeadAnatomy::MandibleBounds(), CraniumSpacing);
-  Skin = Extract(skin, HeadAnatomy::SkinBounds(), SkinSpacing);
-  LabelRegions(*Skin, false);
-  Face = CutFace(*Skin, &FaceToSkin);
-  LabelRegions(*Face, true);
+    Cranium = Extract(cranium, HeadAnatomy::CraniumBounds(), CraniumSpacing);
+    Mandible = Extract(mandible, HeadAnatomy::MandibleBounds(), CraniumSpacing);
+    Skin = Extract(skin, HeadAnatomy::SkinBounds(), SkinSpacing);
+    LabelRegions(*Skin, false);
 
-  // Templates: decimations of coarser extractions (same surfaces, a quarter of the decimation work).
-  CraniumTemplate = Decimate(*Extract(cranium, HeadAnatomy::CraniumBounds(), 2.0), CraniumTemplateVertices, cranium);
-  MandibleTemplate =
-    Decimate(*Extract(mandible, HeadAnatomy::MandibleBounds(), 1.5), MandibleTemplateVertices, mandible);
-  FaceTemplate = Decimate(*CutFace(*Extract(skin, HeadAnatomy::SkinBounds(), 2.0), nullptr), FaceTemplateVertices, skin);
-  LabelRegions(*FaceTemplate, true);
-  if (!dir.empty())
-  {
-    itksys::SystemTools::MakeDirectory(dir);
-    for (int i = 0; i < 6; ++i)
+    // Templates: decimations of coarser extractions (same surfaces, a quarter of the decimation work).
+    CraniumTemplate = Decimate(*Extract(cranium, HeadAnatomy::CraniumBounds(), 2.0), CraniumTemplateVertices, cranium);
+    MandibleTemplate =
+      Decimate(*Extract(mandible, HeadAnatomy::MandibleBounds(), 1.5), MandibleTemplateVertices, mandible);
+    FaceTemplate =
+      Decimate(*CutFace(*Extract(skin, HeadAnatomy::SkinBounds(), 2.0), nullptr), FaceTemplateVertices, skin);
+    LabelRegions(*FaceTemplate, true);
+    AddSearchDirections(*Skin, 12.0);
+    AddSearchDirections(*FaceTemplate, 12.0);
+    if (!dir.empty())
     {
-      WriteCached(**slots[i], CacheFile(dir, names[i]));
+      itksys::SystemTools::MakeDirectory(dir);
+      for (int i = 0; i < 6; ++i)
+      {
+        WriteCached(**slots[i], CacheFile(dir, names[i]));
+      }
     }
   }
-  }
 
+  if (!Skin->HasPointData(SearchDirectionName) || !FaceTemplate->HasPointData(SearchDirectionName))
+  {
+    AddSearchDirections(*Skin, 12.0);
+    AddSearchDirections(*FaceTemplate, 12.0);
+  }
+  Face = CutFace(*Skin, &FaceToSkin);
+  LabelRegions(*Face, true);
   for (const auto & r : Rules())
   {
     HeadPhantomLandmark l;
     l.Name = r.Name;
     l.Description = r.Description;
     l.Part = r.Part;
-    const TriangleMesh & full = r.Part == HeadPhantomPart::Cranium
-                                  ? *Cranium
-                                  : (r.Part == HeadPhantomPart::Mandible ? *Mandible : *Skin);
+    const TriangleMesh & full =
+      r.Part == HeadPhantomPart::Cranium ? *Cranium : (r.Part == HeadPhantomPart::Mandible ? *Mandible : *Skin);
     const TriangleMesh & tmpl = r.Part == HeadPhantomPart::Cranium
                                   ? *CraniumTemplate
                                   : (r.Part == HeadPhantomPart::Mandible ? *MandibleTemplate : *FaceTemplate);
     if (r.Ray)
     {
-      const Field & f = r.Part == HeadPhantomPart::Cranium ? cranium
-                                                           : (r.Part == HeadPhantomPart::Mandible ? mandible : skin);
+      const Field & f =
+        r.Part == HeadPhantomPart::Cranium ? cranium : (r.Part == HeadPhantomPart::Mandible ? mandible : skin);
       l.Vertex = NearestVertex(full, RayCrossing(f, r.Origin, r.Direction.normalized()));
     }
     else
@@ -624,8 +762,7 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
       for (IndexType i = 0; i < full.GetNumberOfPoints(); ++i)
       {
         const Vec3 x = full.GetPoints().row(i).transpose();
-        if ((x.array() >= r.Origin.array()).all() && (x.array() <= r.High.array()).all() &&
-            x.dot(r.Direction) > best)
+        if ((x.array() >= r.Origin.array()).all() && (x.array() <= r.High.array()).all() && x.dot(r.Direction) > best)
         {
           best = x.dot(r.Direction);
           l.Vertex = i;
@@ -659,6 +796,20 @@ MapMesh(const TriangleMesh & canonical, const std::function<Vec3(const Vec3 &)> 
   out->DeepCopy(&canonical);
   auto & p = out->GetPoints();
   ParallelFor(p.rows(), [&](IndexType i) { p.row(i) = map(Vec3(p.row(i).transpose())).transpose(); });
+  out->Modified();
+  return out;
+}
+
+TriangleMesh::Pointer
+MapSkinMesh(const TriangleMesh & canonical, const HeadPhantomSubject & subject)
+{
+  auto out = TriangleMesh::New();
+  out->DeepCopy(&canonical);
+  auto &       p = out->GetPoints();
+  const auto & n = canonical.GetPointData(HeadPhantomCanonicalMeshes::SearchDirectionName);
+  ParallelFor(p.rows(), [&](IndexType i) {
+    p.row(i) = subject.MapSkin(Vec3(p.row(i).transpose()), Vec3(n.row(i).transpose())).transpose();
+  });
   out->Modified();
   return out;
 }
@@ -717,11 +868,8 @@ PointToMeshDistance(const Vec3 & p, const TriangleMesh & mesh)
 TriangleMesh::PointArrayType
 MapFaceTemplate(const HeadPhantomSubject & subject)
 {
-  const auto &                 c = HeadPhantomCanonicalMeshes::Get();
-  const auto &                 p = c.FaceTemplate->GetPoints();
-  TriangleMesh::PointArrayType out(p.rows(), 3);
-  ParallelFor(p.rows(), [&](IndexType i) { out.row(i) = subject.MapSkin(Vec3(p.row(i).transpose())).transpose(); });
-  return out;
+  const auto & c = HeadPhantomCanonicalMeshes::Get();
+  return MapSkinMesh(*c.FaceTemplate, subject)->GetPoints();
 }
 
 const HeadPhantomLandmark &
@@ -744,15 +892,14 @@ HeadPhantomGroundTruth::Compute(const HeadPhantomSubject & subject, bool fullRes
   HeadPhantomGroundTruth gt;
   const auto             mapCranium = [&subject](const Vec3 & x) { return subject.Map(x); };
   const auto             mapMandible = [&subject](const Vec3 & x) { return subject.MapMandible(x); };
-  const auto             mapSkin = [&subject](const Vec3 & x) { return subject.MapSkin(x); };
   gt.CraniumTemplate = MapMesh(*c.CraniumTemplate, mapCranium);
   gt.MandibleTemplate = MapMesh(*c.MandibleTemplate, mapMandible);
-  gt.FaceTemplate = MapMesh(*c.FaceTemplate, mapSkin);
+  gt.FaceTemplate = MapSkinMesh(*c.FaceTemplate, subject);
   if (fullResolution)
   {
     gt.Cranium = MapMesh(*c.Cranium, mapCranium);
     gt.Mandible = MapMesh(*c.Mandible, mapMandible);
-    gt.Skin = MapMesh(*c.Skin, mapSkin);
+    gt.Skin = MapSkinMesh(*c.Skin, subject);
     gt.Face = TriangleMesh::New();
     gt.Face->DeepCopy(c.Face);
     auto & fp = gt.Face->GetPoints();
@@ -762,11 +909,14 @@ HeadPhantomGroundTruth::Compute(const HeadPhantomSubject & subject, bool fullRes
     }
     gt.Face->Modified();
   }
+  const auto & skinDirections = c.Skin->GetPointData(HeadPhantomCanonicalMeshes::SearchDirectionName);
   for (auto l : c.Landmarks)
   {
     l.Position = l.Part == HeadPhantomPart::Cranium
                    ? subject.Map(l.Position)
-                   : (l.Part == HeadPhantomPart::Mandible ? subject.MapMandible(l.Position) : subject.MapSkin(l.Position));
+                   : (l.Part == HeadPhantomPart::Mandible
+                        ? subject.MapMandible(l.Position)
+                        : subject.MapSkin(l.Position, Vec3(skinDirections.row(l.Vertex).transpose())));
     gt.Landmarks.push_back(l);
   }
 

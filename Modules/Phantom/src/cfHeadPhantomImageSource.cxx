@@ -185,7 +185,7 @@ HeadPhantomImageSource::DynamicThreadedGenerateData(const OutputImageRegionType 
   const double maxSpacing = std::max({ m_Spacing[0], m_Spacing[1], m_Spacing[2] });
   const double minScale = subject.GetScale().minCoeff();
   // The ramp is defined in canonical millimetres; one subject voxel must fit in it.
-  const double width = (m_PartialVolumeWidth > 0.0 ? m_PartialVolumeWidth : maxSpacing) / minScale;
+  const double        width = (m_PartialVolumeWidth > 0.0 ? m_PartialVolumeWidth : maxSpacing) / minScale;
   const std::uint64_t noiseKey =
     m_NoiseSeed != 0 ? m_NoiseSeed : Hash(m_Seed + 0x5eedULL, m_HasLatentVector ? 0xFFFFFFFFULL : m_SubjectIndex, 7);
 

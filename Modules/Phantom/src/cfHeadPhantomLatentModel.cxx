@@ -22,27 +22,26 @@ HeadPhantomLatentModel::GetFactors()
       { "apertureSize", "scale of the piriform aperture and nose base, 8 %", true },
       { "jawWidth", "left-right stretch of the mandible (bigonial breadth), 5 %", true },
       { "chinProjection", "forward shift of the chin, 2 mm", true },
-      { "mouthOpening", "mandible rotation about the condylar axis: 2 deg + 1.5 deg per unit, in [0, 6] deg",
-        true },
+      { "mouthOpening", "mandible rotation about the condylar axis: 2 deg + 1.5 deg per unit, in [0, 6] deg", true },
     };
     const char axis[3] = { 'x', 'y', 'z' };
     for (unsigned int k = 0; k < NumberOfResidualCenters; ++k)
     {
       for (int a = 0; a < 3; ++a)
       {
-        f.push_back({ "residual" + std::to_string(k) + axis[a],
-                      "smooth residual displacement (Gaussian RBF, sigma 35 mm) at centre " + std::to_string(k) +
-                        ", 1.2 mm",
-                      true });
+        f.push_back(
+          { "residual" + std::to_string(k) + axis[a],
+            "smooth residual displacement (Gaussian RBF, sigma 35 mm) at centre " + std::to_string(k) + ", 1.2 mm",
+            true });
       }
     }
     const std::vector<Factor> face = {
-      { "bodyMass", "soft-tissue thickness, 14 % at cheeks, jaw and chin, less on forehead and nose", false },
+      { "bodyMass", "soft-tissue thickness, 12 % at chin, 10 % at cheeks and jaw, less on forehead and nose", false },
       { "noseProjection", "nose tip forward, 2.5 mm", false },
       { "noseWidth", "alar width, 8 %", false },
       { "noseDroop", "nose tip downward, 2 mm", false },
       { "lipFullness", "lip thickness, 1.5 mm", false },
-      { "cheekFullness", "buccal and malar thickness, 1.5 mm", false },
+      { "cheekFullness", "buccal and malar thickness, 1 mm", false },
       { "chinSoftTissue", "chin soft-tissue thickness, 1.2 mm", false },
     };
     f.insert(f.end(), face.begin(), face.end());

@@ -16,9 +16,8 @@ namespace
 {
 // Centres of the residual RBF displacements (canonical mm), spread over skull and face.
 const double kResidualCenters[LM::NumberOfResidualCenters][3] = {
-  { 0.0, -85.0, 30.0 },  { 40.0, -70.0, -20.0 }, { -40.0, -70.0, -20.0 }, { 0.0, -80.0, -80.0 },
-  { 50.0, 0.0, 40.0 },   { -50.0, 0.0, 40.0 },   { 0.0, 60.0, 60.0 },     { 0.0, -30.0, 90.0 },
-  { 45.0, -20.0, -70.0 }, { -45.0, -20.0, -70.0 }
+  { 0.0, -85.0, 30.0 }, { 40.0, -70.0, -20.0 }, { -40.0, -70.0, -20.0 }, { 0.0, -80.0, -80.0 },  { 50.0, 0.0, 40.0 },
+  { -50.0, 0.0, 40.0 }, { 0.0, 60.0, 60.0 },    { 0.0, -30.0, 90.0 },    { 45.0, -20.0, -70.0 }, { -45.0, -20.0, -70.0 }
 };
 const double kResidualSigma = 35.0;
 const double kResidualAmplitude = 1.2;
@@ -41,19 +40,18 @@ HeadPhantomSubject::SetFaceFactors(const Eigen::VectorXd & faceFactors)
 {
   if (faceFactors.size() != static_cast<Eigen::Index>(LM::NumberOfFaceFactors))
   {
-    cfThrowMacro("face factors: " << faceFactors.size() << " values given, " << LM::NumberOfFaceFactors
-                                  << " expected");
+    cfThrowMacro("face factors: " << faceFactors.size() << " values given, " << LM::NumberOfFaceFactors << " expected");
   }
   VectorType z = m_Latent;
   z.tail(LM::NumberOfFaceFactors) = faceFactors;
   m_Latent = LM::Validate(z);
   const auto & f = m_Latent;
-  m_Soft.BodyMass = 0.14 * f[LM::BodyMass];
+  m_Soft.BodyMass = 0.12 * f[LM::BodyMass];
   m_Soft.NoseProjection = 2.5 * f[LM::NoseProjection];
   m_Soft.NoseWidth = 0.08 * f[LM::NoseWidth];
   m_Soft.NoseDroop = 2.0 * f[LM::NoseDroop];
   m_Soft.Lips = 1.5 * f[LM::LipFullness];
-  m_Soft.Cheeks = 1.5 * f[LM::CheekFullness];
+  m_Soft.Cheeks = 1.0 * f[LM::CheekFullness];
   m_Soft.Chin = 1.2 * f[LM::ChinSoftTissue];
   m_Soft.Sex = m_Sex;
 }
@@ -65,31 +63,36 @@ HeadPhantomSubject::Build()
   m_Sex = Clamp(4.0 * z[LM::Sex], -1.0, 1.0);
   const double s = m_Sex;
   const double size = 1.0 + 0.025 * z[LM::Size] + 0.03 * s;
-  m_Scale = size * Vec3(1.0 + 0.03 * z[LM::CranialBreadth], 1.0 + 0.025 * z[LM::CranialLength],
-                        1.0 + 0.03 * z[LM::VaultHeight]);
+  m_Scale =
+    size *
+    Vec3(1.0 + 0.03 * z[LM::CranialBreadth], 1.0 + 0.025 * z[LM::CranialLength], 1.0 + 0.03 * z[LM::VaultHeight]);
   m_MouthDegrees = Clamp(2.0 + 1.5 * z[LM::MouthOpening], 0.0, 6.0);
   m_MouthRadians = m_MouthDegrees * 3.14159265358979323846 / 180.0;
 
   m_Terms.clear();
-  auto add = [this](const Vec3 & c, const Vec3 & sigma, const Eigen::Matrix3d & linear, const Vec3 & anchor,
-                    const Vec3 & shift) {
-    Term t;
-    t.Center = c;
-    t.InvTwoSigma2 = (2.0 * sigma.cwiseProduct(sigma)).cwiseInverse();
-    t.Linear = linear;
-    t.Anchor = anchor;
-    t.Shift = shift;
-    m_Terms.push_back(t);
-  };
+  auto add =
+    [this](
+      const Vec3 & c, const Vec3 & sigma, const Eigen::Matrix3d & linear, const Vec3 & anchor, const Vec3 & shift) {
+      Term t;
+      t.Center = c;
+      t.InvTwoSigma2 = (2.0 * sigma.cwiseProduct(sigma)).cwiseInverse();
+      t.Linear = linear;
+      t.Anchor = anchor;
+      t.Shift = shift;
+      m_Terms.push_back(t);
+    };
   const Eigen::Matrix3d zero = Eigen::Matrix3d::Zero();
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  auto diag = [](double a, double b, double c) { return Vec3(a, b, c).asDiagonal().toDenseMatrix(); };
+  auto                  diag = [](double a, double b, double c) { return Vec3(a, b, c).asDiagonal().toDenseMatrix(); };
   // Facial height: stretch below the nasion.
-  add(Vec3(0, -70, -35), Vec3(60, 40, 45), diag(0, 0, 0.04 * z[LM::FacialHeight] + 0.01 * s), Vec3(0, -70, 20),
+  add(Vec3(0, -70, -35),
+      Vec3(60, 40, 45),
+      diag(0, 0, 0.04 * z[LM::FacialHeight] + 0.01 * s),
+      Vec3(0, -70, 20),
       Vec3::Zero());
   // Facial (bizygomatic) width.
-  add(Vec3(0, -55, -10), Vec3(65, 45, 35), diag(0.035 * z[LM::FacialWidth] + 0.01 * s, 0, 0), Vec3::Zero(),
-      Vec3::Zero());
+  add(
+    Vec3(0, -55, -10), Vec3(65, 45, 35), diag(0.035 * z[LM::FacialWidth] + 0.01 * s, 0, 0), Vec3::Zero(), Vec3::Zero());
   // Prognathism: both jaws forward (-y is anterior).
   add(Vec3(0, -78, -65), Vec3(45, 28, 30), zero, Vec3::Zero(), Vec3(0, -2.5 * z[LM::Prognathism], 0));
   // Orbits (and eyes) about their centres.
@@ -99,11 +102,13 @@ HeadPhantomSubject::Build()
     add(c, Vec3(17, 18, 16), 0.06 * z[LM::OrbitSize] * I, c, Vec3::Zero());
   }
   // Piriform aperture and nose base.
-  add(Vec3(0, -88, -26), Vec3(15, 14, 18), diag(0.08, 0.024, 0.08) * z[LM::ApertureSize], Vec3(0, -88, -26),
+  add(Vec3(0, -88, -26),
+      Vec3(15, 14, 18),
+      diag(0.08, 0.024, 0.08) * z[LM::ApertureSize],
+      Vec3(0, -88, -26),
       Vec3::Zero());
   // Mandible width (bigonial), stronger in males.
-  add(Vec3(0, -40, -85), Vec3(70, 50, 28), diag(0.05 * z[LM::JawWidth] + 0.015 * s, 0, 0), Vec3::Zero(),
-      Vec3::Zero());
+  add(Vec3(0, -40, -85), Vec3(70, 50, 28), diag(0.05 * z[LM::JawWidth] + 0.015 * s, 0, 0), Vec3::Zero(), Vec3::Zero());
   // Chin projection.
   add(Vec3(0, -86, -92), Vec3(20, 15, 15), zero, Vec3::Zero(), Vec3(0, -2.0 * z[LM::ChinProjection] - 0.8 * s, 0));
   // Sex dimorphism of the brow ridges and mastoids.
@@ -215,8 +220,15 @@ HeadPhantomSubject::ProjectOntoSkin(const Vec3 & x0) const
   {
     return x0;
   }
-  n.normalize();
-  double t = 0.0;
+  return this->ProjectOntoSkin(x0, n.normalized());
+}
+
+HeadPhantomSubject::Vec3
+HeadPhantomSubject::ProjectOntoSkin(const Vec3 & x0, const Vec3 & n) const
+{
+  const auto & anatomy = HeadAnatomy::Instance();
+  const double e = 0.01;
+  double       t = 0.0;
   for (int it = 0; it < 12; ++it)
   {
     const Vec3   x = x0 + t * n;
@@ -239,6 +251,12 @@ HeadPhantomSubject::MapSkin(const Vec3 & x) const
   return this->Map(this->JawWarp(this->ProjectOntoSkin(x)));
 }
 
+HeadPhantomSubject::Vec3
+HeadPhantomSubject::MapSkin(const Vec3 & x, const Vec3 & direction) const
+{
+  return this->Map(this->JawWarp(this->ProjectOntoSkin(x, direction)));
+}
+
 void
 HeadPhantomSubject::PrepareInverse()
 {
@@ -246,7 +264,7 @@ HeadPhantomSubject::PrepareInverse()
   {
     return;
   }
-  const int      nx = m_GridSize[0], ny = m_GridSize[1], nz = m_GridSize[2];
+  const int          nx = m_GridSize[0], ny = m_GridSize[1], nz = m_GridSize[2];
   std::vector<float> grid(static_cast<size_t>(nx) * ny * nz * 3);
   // Each node is independent: parallel and deterministic.
   itk::MultiThreaderBase::New()->ParallelizeArray(
@@ -285,19 +303,18 @@ HeadPhantomSubject::InverseMap(const Vec3 & y, Vec3 & x) const
 {
   const Vec3 z = y.cwiseQuotient(m_Scale);
   Vec3       g = (z - m_GridOrigin) / m_GridSpacing;
-  if (g.x() < 0.0 || g.y() < 0.0 || g.x() > m_GridSize[0] - 1 || g.y() > m_GridSize[1] - 1 ||
-      g.z() > m_GridSize[2] - 1)
+  if (g.x() < 0.0 || g.y() < 0.0 || g.x() > m_GridSize[0] - 1 || g.y() > m_GridSize[1] - 1 || g.z() > m_GridSize[2] - 1)
   {
     x = z;
     return false;
   }
   // Below the grid (neck): the displacement of the lowest layer is continued downward.
   g.z() = std::max(g.z(), 0.0);
-  const int    i = std::min(static_cast<int>(g.x()), m_GridSize[0] - 2);
-  const int    j = std::min(static_cast<int>(g.y()), m_GridSize[1] - 2);
-  const int    k = std::min(static_cast<int>(g.z()), m_GridSize[2] - 2);
-  const double fx = g.x() - i, fy = g.y() - j, fz = g.z() - k;
-  const size_t sx = 3, sy = 3 * static_cast<size_t>(m_GridSize[0]), sz = sy * m_GridSize[1];
+  const int     i = std::min(static_cast<int>(g.x()), m_GridSize[0] - 2);
+  const int     j = std::min(static_cast<int>(g.y()), m_GridSize[1] - 2);
+  const int     k = std::min(static_cast<int>(g.z()), m_GridSize[2] - 2);
+  const double  fx = g.x() - i, fy = g.y() - j, fz = g.z() - k;
+  const size_t  sx = 3, sy = 3 * static_cast<size_t>(m_GridSize[0]), sz = sy * m_GridSize[1];
   const float * p = m_Grid.data() + i * sx + j * sy + k * sz;
   for (int c = 0; c < 3; ++c)
   {

@@ -151,6 +151,16 @@ public:
   PointArrayType                                     SimilarityNormals; // template triangle normals under S only
   double                                             LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
   unsigned int                                       Evaluations{ 0 }, Iterations{ 0 };
+  // Seconds spent per stage, printed with DebugOn() (how the time of a fit was found, see README.md).
+  std::map<std::string, double> Seconds;
+  using Clock = std::chrono::steady_clock;
+  void
+  Charge(const char * stage, Clock::time_point & since)
+  {
+    const auto now = Clock::now();
+    Seconds[stage] += std::chrono::duration<double>(now - since).count();
+    since = now;
+  }
   std::vector<Triplet>                               ForwardTriplets, SymmetricTriplets, AllTriplets;
   std::vector<int>                                   ForwardCount, SymmetricCount;
   std::vector<ResultType> LastForward, LastSymmetric; // closest points of the last evaluation
@@ -610,12 +620,15 @@ public:
   Evaluate(const VectorType & v, VectorType & r, SparseMatrixType * J)
   {
     ++Evaluations;
+    auto clock = Clock::now();
     this->SetLevelValues(v);
     PointArrayType Y;
     this->Deform(Y);
+    this->Charge("evaluate: deform", clock);
     double       minDet;
     std::int64_t flipped;
     this->FoldCheck(Y, minDet, flipped);
+    this->Charge("evaluate: fold check", clock);
     if (minDet < F.GetMinimumJacobianDeterminant() || flipped > 0)
     {
       if (F.GetDebug())
@@ -700,6 +713,7 @@ public:
       });
     }
 
+    this->Charge("evaluate: template->subject", clock);
     // Subject → deformed template: the residual spreads over the closest triangle's 3 vertices.
     if (M > 0)
     {
@@ -784,6 +798,7 @@ public:
       });
     }
 
+    this->Charge("evaluate: subject->template", clock);
     auto & triplets = AllTriplets;
     triplets.clear();
     if (J)
@@ -858,6 +873,7 @@ public:
       J->resize(rows, NumberOfUnknowns);
       J->setFromTriplets(triplets.begin(), triplets.end());
     }
+    this->Charge("evaluate: assembly", clock);
     return true;
   }
 };
@@ -1010,7 +1026,9 @@ MeshToMeshRegistrationFilter::GenerateData()
       ? m_SymmetricRejectionDistance
       : 0.1 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
   this->UpdateProgress(0.0f);
+  auto stageClock = Implementation::Clock::now();
   impl.Similarity();
+  impl.Charge("similarity", stageClock);
   impl.ComputeSimilarityNormals();
   const bool trace = this->GetDebug(); // DebugOn(): per-level timings on stderr
   auto       lap = [&](const char * what) {
@@ -1049,11 +1067,15 @@ MeshToMeshRegistrationFilter::GenerateData()
     optimizer->SetIterationCallback([&](const SparseLevenbergMarquardtOptimizer::IterationReport & report) {
       this->UpdateProgress((1.0f + level + static_cast<float>(report.Iteration) / m_MaximumIterationsPerLevel) /
                            levelsTotal);
+      auto refreshClock = Implementation::Clock::now();
       impl.RefreshPairs(true);
+      impl.Charge("refresh pairs", refreshClock);
       return SparseLevenbergMarquardtOptimizer::CallbackAction::ProblemChanged;
     });
     VectorType x = impl.GetLevelValues();
+    stageClock = Implementation::Clock::now();
     optimizer->Optimize(x);
+    impl.Charge("levels: optimizer (all)", stageClock);
     // The optimizer's last evaluation may have been a rejected trial: restore the accepted values.
     impl.SetLevelValues(x);
     impl.Iterations += optimizer->GetNumberOfIterations();
@@ -1068,6 +1090,7 @@ MeshToMeshRegistrationFilter::GenerateData()
 
   // Outputs.
   lap("levels");
+  stageClock = Implementation::Clock::now();
   PointArrayType Y;
   impl.Deform(Y);
   auto * output = this->GetOutput();
@@ -1140,6 +1163,14 @@ MeshToMeshRegistrationFilter::GenerateData()
   summary.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_Summary = summary;
   m_Transform = transform;
+  impl.Charge("outputs and summary", stageClock);
+  if (trace)
+  {
+    for (const auto & kv : impl.Seconds)
+    {
+      std::cerr << "  " << kv.first << ": " << kv.second << " s\n";
+    }
+  }
   this->UpdateProgress(1.0f);
 }
 

@@ -7,6 +7,8 @@
 #include <Eigen/Eigenvalues>
 
 #include <chrono>
+#include <cstdlib>
+#include <iostream>
 #include <cmath>
 #include <ctime>
 #include <sstream>
@@ -422,8 +424,19 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     const double change = std::sqrt(std::max(0.0, covChange2)) / std::max(BtB.norm(), 1e-300) +
                           (Wt.col(q) - mu).norm() / std::sqrt(std::max(BtB.trace(), 1e-300));
     const double sigmaChange = std::abs(newSigma2 - sigma2) / sigma2;
+    if (std::getenv("CF_EM_DEBUG")) std::cerr << iteration << " " << change << " " << sigmaChange << " " << newSigma2 << "\n";
+    // Parameter expansion (PX-EM, Liu, Rubin & Wu 1998): the M-step is also taken over the latent mean m and
+    // covariance S, then folded back (μ += W·m, W ← W·chol(S)). Plain EM crawls along exactly those directions
+    // when data are missing (measured: no convergence in 500 iterations on the partial-vault test cohort).
+    const Eigen::VectorXd m = Z.rowwise().mean();
+    Eigen::MatrixXd       S = Bt.topLeftCorner(q, q) / static_cast<double>(n) - m * m.transpose();
+    Eigen::LLT<Eigen::MatrixXd> llt(S);
     W = Wnew;
-    mu = Wt.col(q);
+    mu = Wt.col(q) + Wnew * m;
+    if (llt.info() == Eigen::Success)
+    {
+      W = Wnew * Eigen::MatrixXd(llt.matrixL());
+    }
     sigma2 = newSigma2;
     this->UpdateProgress(0.1f +
                          0.8f * static_cast<float>(iteration + 1) / static_cast<float>(m_MaximumNumberOfIterations));

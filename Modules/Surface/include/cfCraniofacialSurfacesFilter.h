@@ -108,6 +108,13 @@ public:
   itkSetMacro(SkinPlaneNormal, VectorType);
   itkGetConstMacro(SkinPlaneNormal, VectorType);
 
+  /** Free every intermediate result once used (off by default). Keeps the peak memory of a one-shot run
+   * (the CLI) near the CT's size plus the meshes, at the cost of laziness: any later change re-runs the
+   * whole branch it affects. */
+  itkSetMacro(ReleaseIntermediateData, bool);
+  itkGetConstMacro(ReleaseIntermediateData, bool);
+  itkBooleanMacro(ReleaseIntermediateData);
+
   // Clean-up
   itkSetMacro(SmoothingIterations, unsigned int);
   itkGetConstMacro(SmoothingIterations, unsigned int);
@@ -222,6 +229,7 @@ private:
   bool                    m_ClipSkin{ false };
   PointType               m_SkinPlaneOrigin;
   VectorType              m_SkinPlaneNormal;
+  bool                    m_ReleaseIntermediateData{ false };
   unsigned int            m_SmoothingIterations{ 15 };
   double                  m_SmoothingPassBand{ 0.1 };
   TriangleMesh::IndexType m_CraniumTargetNumberOfPoints{ 0 };

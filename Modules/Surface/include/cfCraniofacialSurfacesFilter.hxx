@@ -112,6 +112,22 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
     progress->RegisterInternalFilter(m_Decimation[i], 0.02f);
   }
 
+  for (itk::ProcessObject * po : std::initializer_list<itk::ProcessObject *>{ m_BoneSurface,
+                                                                              m_SkinSurface,
+                                                                              m_SkinClip,
+                                                                              m_Connectivity[0],
+                                                                              m_Connectivity[1],
+                                                                              m_Connectivity[2],
+                                                                              m_Smoothing[0],
+                                                                              m_Smoothing[1],
+                                                                              m_Smoothing[2],
+                                                                              m_Decimation[0],
+                                                                              m_Decimation[1],
+                                                                              m_Decimation[2] })
+  {
+    po->SetReleaseDataFlag(m_ReleaseIntermediateData);
+  }
+
   // Thresholds: the image statistics are computed only when a mode needs them.
   if (m_ThresholdMode == ThresholdModeType::Fixed)
   {
@@ -173,6 +189,10 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
                                                           : m_MandibleTargetNumberOfPoints);
     m_Decimation[i]->Update();
     this->GetOutput(i)->Graft(m_Decimation[i]->GetOutput());
+    if (m_ReleaseIntermediateData)
+    {
+      m_Decimation[i]->GetOutput()->ReleaseData();
+    }
   }
 
   // Skin branch.
@@ -211,6 +231,10 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
   }
   m_Decimation[Skin]->Update();
   this->GetOutput(Skin)->Graft(m_Decimation[Skin]->GetOutput());
+  if (m_ReleaseIntermediateData)
+  {
+    m_Decimation[Skin]->GetOutput()->ReleaseData();
+  }
   this->UpdateProgress(1.0f);
 }
 
@@ -234,6 +258,7 @@ CraniofacialSurfacesFilter<TInputImage>::PrintSelf(std::ostream & os, itk::Inden
   os << indent << "ClipSkin: " << m_ClipSkin << '\n';
   os << indent << "SkinPlaneOrigin: " << m_SkinPlaneOrigin << '\n';
   os << indent << "SkinPlaneNormal: " << m_SkinPlaneNormal << '\n';
+  os << indent << "ReleaseIntermediateData: " << m_ReleaseIntermediateData << '\n';
   os << indent << "SmoothingIterations: " << m_SmoothingIterations << '\n';
   os << indent << "SmoothingPassBand: " << m_SmoothingPassBand << '\n';
   os << indent << "CraniumTargetNumberOfPoints: " << m_CraniumTargetNumberOfPoints << '\n';

@@ -57,9 +57,11 @@ Fill(VoxelVolume & volume, const std::vector<std::int64_t> & seeds, std::uint8_t
   {
     return 0;
   }
-  std::uint8_t *            d = volume.Data;
-  std::vector<std::int64_t> stack;
-  std::int64_t              count = 0;
+  // Breadth-first: the queue holds only the advancing front (about a slice), where a depth-first stack can
+  // grow to most of the region (hundreds of MB for the background of a 512×512×300 CT).
+  std::uint8_t *           d = volume.Data;
+  std::deque<std::int64_t> queue;
+  std::int64_t             count = 0;
   for (std::int64_t s : seeds)
   {
     if (d[s] == from)
@@ -67,20 +69,20 @@ Fill(VoxelVolume & volume, const std::vector<std::int64_t> & seeds, std::uint8_t
       d[s] = to;
       ++count;
       visit(s);
-      stack.push_back(s);
+      queue.push_back(s);
     }
   }
-  while (!stack.empty())
+  while (!queue.empty())
   {
-    const std::int64_t idx = stack.back();
-    stack.pop_back();
+    const std::int64_t idx = queue.front();
+    queue.pop_front();
     ForEachNeighbour(volume, idx, connectivity, [&](std::int64_t n) {
       if (d[n] == from)
       {
         d[n] = to;
         ++count;
         visit(n);
-        stack.push_back(n);
+        queue.push_back(n);
       }
     });
   }

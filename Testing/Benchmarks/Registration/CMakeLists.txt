@@ -1,6 +1,6 @@
 if(TARGET CranioFaceRegistration)
   cf_add_benchmark(cfClosestPointBenchmark SOURCES cfClosestPointBenchmark.cxx LIBRARIES CranioFaceRegistration)
-endif()
-if(TARGET CranioFaceRegistration)
   cf_add_benchmark(cfRegistrationBenchmark SOURCES cfRegistrationBenchmark.cxx LIBRARIES CranioFaceRegistration)
+  # One fit of a synthetic pair, for whole-process timers and for --trace (where the time goes).
+  cf_add_benchmark(cfRegistrationTiming SOURCES cfRegistrationTiming.cxx LIBRARIES CranioFaceRegistration)
 endif()

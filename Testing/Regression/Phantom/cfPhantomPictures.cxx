@@ -55,8 +55,8 @@ void
 SlicePicture(const CTImage * ct, int axis, long index, double lo, double hi, const std::string & file)
 {
   const auto size = ct->GetLargestPossibleRegion().GetSize();
-  const int  a = axis == 0 ? 1 : 0;            // horizontal image axis
-  const int  b = axis == 2 ? 1 : 2;            // vertical image axis
+  const int  a = axis == 0 ? 1 : 0; // horizontal image axis
+  const int  b = axis == 2 ? 1 : 2; // vertical image axis
   Picture    p(size[a], size[b]);
   for (unsigned u = 0; u < size[a]; ++u)
   {
@@ -67,7 +67,7 @@ SlicePicture(const CTImage * ct, int axis, long index, double lo, double hi, con
       idx[a] = u;
       idx[b] = v;
       // Vertical: superior (z) or anterior (-y for axial) at the top.
-      const unsigned row = axis == 2 ? v : size[b] - 1 - v;
+      const unsigned  row = axis == 2 ? v : size[b] - 1 - v;
       unsigned char * c = p.At(u, row);
       c[0] = c[1] = c[2] = Window(ct->GetPixel(idx), lo, hi);
     }
@@ -84,7 +84,7 @@ main(int argc, char * argv[])
     std::cerr << "usage: cfPhantomPictures <output-directory> [seed]\n";
     return 1;
   }
-  const std::string  dir = argv[1];
+  const std::string   dir = argv[1];
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   try
   {

@@ -1,0 +1,3 @@
+if(TARGET CranioFacePhantom)
+  cf_add_benchmark(cfPhantomBenchmark SOURCES cfPhantomBenchmark.cxx LIBRARIES CranioFacePhantom)
+endif()

@@ -1,0 +1,63 @@
+// One template fit of a synthetic pair, timed: the program to run under an external whole-process timer, and with
+// --trace to see where the time goes (the filter's DebugOn timers on stderr).
+//   cfRegistrationTiming face|cranium [--threads N] [--trace] [--levels L] [--subject-points M]
+// Prints the filter's own wall time, the process CPU time and the accuracy (mean/max distance, valid vertices).
+#include "cfSyntheticRegistrationPairs.h"
+
+#include "cfMeshToMeshRegistrationFilter.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+#include <string>
+
+int
+main(int argc, char * argv[])
+{
+  if (argc < 2)
+  {
+    std::cerr << "usage: " << argv[0] << " face|cranium [--threads N] [--trace] [--levels L] [--subject-points M]\n";
+    return 2;
+  }
+  const std::string which = argv[1];
+  unsigned int      threads = 0;
+  bool              trace = false;
+  int               levels = -1, subjectPoints = -1;
+  for (int i = 2; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    if (a == "--threads" && i + 1 < argc)
+      threads = static_cast<unsigned int>(std::atoi(argv[++i]));
+    else if (a == "--trace")
+      trace = true;
+    else if (a == "--levels" && i + 1 < argc)
+      levels = std::atoi(argv[++i]);
+    else if (a == "--subject-points" && i + 1 < argc)
+      subjectPoints = std::atoi(argv[++i]);
+  }
+  const auto pair = cf::bench::MakeRegistrationPair(which == "cranium" ? 0 : 1);
+  auto       filter = cf::MeshToMeshRegistrationFilter::New();
+  filter->SetMovingMesh(pair.Template);
+  filter->SetFixedMesh(pair.Subject);
+  filter->SetNumberOfThreads(threads);
+  if (levels >= 0)
+    filter->SetNumberOfLevels(static_cast<unsigned int>(levels));
+  if (subjectPoints >= 0)
+    filter->SetMaximumNumberOfSubjectPoints(static_cast<unsigned int>(subjectPoints));
+  filter->SetDebug(trace);
+  filter->GlobalWarningDisplayOff();
+  const auto    t0 = std::chrono::steady_clock::now();
+  const clock_t c0 = std::clock();
+  filter->Update();
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto & s = filter->GetSummary();
+  std::cout << which << ": template " << pair.Template->GetNumberOfPoints() << " vertices, subject "
+            << pair.Subject->GetNumberOfPoints() << " vertices; fit " << wall << " s wall, " << cpu
+            << " s CPU; template->subject mean " << s.TemplateToSubjectMean << " max " << s.TemplateToSubjectMax
+            << " mm; subject->template mean " << s.SubjectToTemplateMean << " max " << s.SubjectToTemplateMax
+            << " mm; valid " << s.ValidVertices << "; iterations " << s.Iterations << ", evaluations "
+            << s.Evaluations << ", parameters " << s.NumberOfParameters << "\n";
+  return 0;
+}
