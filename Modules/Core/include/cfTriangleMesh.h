@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -59,33 +60,33 @@ public:
   IndexType
   GetNumberOfPoints() const
   {
-    return m_Points.rows();
+    return m_Storage->Points.rows();
   }
   IndexType
   GetNumberOfTriangles() const
   {
-    return m_Triangles.rows();
+    return m_Storage->Triangles.rows();
   }
 
   const PointArrayType &
   GetPoints() const
   {
-    return m_Points;
+    return m_Storage->Points;
   }
   PointArrayType &
   GetPoints()
   {
-    return m_Points;
+    return m_Storage->Points;
   }
   const TriangleArrayType &
   GetTriangles() const
   {
-    return m_Triangles;
+    return m_Storage->Triangles;
   }
   TriangleArrayType &
   GetTriangles()
   {
-    return m_Triangles;
+    return m_Storage->Triangles;
   }
 
   /** Replace the geometry. Point data whose row count no longer matches is dropped. */
@@ -105,7 +106,7 @@ public:
   const PointDataMapType &
   GetPointDataArrays() const
   {
-    return m_PointData;
+    return m_Storage->PointData;
   }
   void
   RemovePointData(const std::string & name);
@@ -114,7 +115,7 @@ public:
   std::array<double, 6>
   GetBounds() const;
 
-  /** Deep copy of geometry and point data from another mesh. */
+  /** Deep copy of geometry and point data from another mesh (Graft() shares them instead). */
   void
   DeepCopy(const TriangleMesh * other);
 
@@ -136,9 +137,16 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  PointArrayType    m_Points;
-  TriangleArrayType m_Triangles;
-  PointDataMapType  m_PointData;
+  /** The arrays live in one shared block so that Graft() shares them, as ITK's image graft shares the pixel
+   * container: a composite filter passing a 500k-triangle mesh from its mini-pipeline to its output costs
+   * nothing instead of a copy (Surface's CLI peak memory). */
+  struct Storage
+  {
+    PointArrayType    Points;
+    TriangleArrayType Triangles;
+    PointDataMapType  PointData;
+  };
+  std::shared_ptr<Storage> m_Storage{ std::make_shared<Storage>() };
 };
 } // namespace cf
 

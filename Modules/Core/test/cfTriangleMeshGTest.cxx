@@ -96,7 +96,7 @@ TEST(TriangleMesh, ValidateNamesTheProblem)
   EXPECT_NO_THROW(MakeCube()->Validate("m"));
 }
 
-TEST(TriangleMesh, GraftCopiesGeometryAndData)
+TEST(TriangleMesh, GraftSharesArraysAndSurvivesReinitialisation)
 {
   auto src = MakeCube();
   src->SetPointData("d", cf::TriangleMesh::DataArrayType::Ones(8, 2));
@@ -104,6 +104,13 @@ TEST(TriangleMesh, GraftCopiesGeometryAndData)
   dst->Graft(src);
   EXPECT_EQ(dst->GetNumberOfTriangles(), 12);
   EXPECT_EQ(dst->GetPointData("d").cols(), 2);
-  dst->Initialize();
-  EXPECT_EQ(dst->GetNumberOfPoints(), 0);
+  EXPECT_EQ(dst->GetPoints().data(), src->GetPoints().data()); // shared, not copied
+  // The upstream filter re-running initialises its output: the grafted mesh keeps its arrays.
+  src->Initialize();
+  EXPECT_EQ(src->GetNumberOfPoints(), 0);
+  EXPECT_EQ(dst->GetNumberOfPoints(), 8);
+  auto copy = cf::TriangleMesh::New();
+  copy->DeepCopy(dst);
+  EXPECT_NE(copy->GetPoints().data(), dst->GetPoints().data());
+  EXPECT_EQ(copy->GetPoints(), dst->GetPoints());
 }

@@ -17,14 +17,15 @@
 
 namespace cf
 {
-/** A named point (Slicer markup control point); template and subject landmarks are paired by label.
- * \ingroup CranioFaceRegistration */
-struct Landmark
+/** A named point (Slicer markup control point, LPS mm); template and subject landmarks are paired by label.
+ * Not called Landmark: CranioFaceIO's cf::Landmark (cfLandmarkSet.h) is the file-level type, and a CLI includes
+ * both. \ingroup CranioFaceRegistration */
+struct LabeledPoint
 {
   std::string           Label;
   std::array<double, 3> Point{ { 0, 0, 0 } };
 };
-using LandmarkList = std::vector<Landmark>;
+using LandmarkList = std::vector<LabeledPoint>;
 
 /** Figures of one fit, for tables and CLI return parameters. Distances in mm. Template→subject: from each valid
  * deformed template vertex to the subject surface. Subject→template: from each subject point whose closest
@@ -184,6 +185,15 @@ public:
   /** 0 = ITK's default. */
   itkSetMacro(NumberOfThreads, unsigned int);
   itkGetConstMacro(NumberOfThreads, unsigned int);
+  /** Names of the inputs in error messages (a CLI sets the file names): "<name>: <problem>". */
+  itkSetMacro(MovingMeshName, std::string);
+  itkGetConstReferenceMacro(MovingMeshName, std::string);
+  itkSetMacro(FixedMeshName, std::string);
+  itkGetConstReferenceMacro(FixedMeshName, std::string);
+  itkSetMacro(MovingLandmarksName, std::string);
+  itkGetConstReferenceMacro(MovingLandmarksName, std::string);
+  itkSetMacro(FixedLandmarksName, std::string);
+  itkGetConstReferenceMacro(FixedLandmarksName, std::string);
 
   /** The fitted transform (template space → subject space), valid after Update(). */
   const TransformType *
@@ -221,7 +231,7 @@ private:
   double       m_LandmarkWeightDecay{ 0.5 };
   double       m_RegularizationWeight{ 1.0 };
   double       m_LevelRegularizationFactor{ 0.5 };
-  unsigned int m_MaximumNumberOfSubjectPoints{ 10000 };
+  unsigned int m_MaximumNumberOfSubjectPoints{ 5000 };
   double       m_RejectionFactor{ 3.0 };
   double       m_MinimumRejectionDistance{ 2.0 };
   double       m_SymmetricRejectionDistance{ 0.0 };
@@ -231,6 +241,10 @@ private:
   bool         m_RejectSubjectBoundary{ true };
   double       m_MinimumOverlapFraction{ 0.1 };
   unsigned int m_NumberOfThreads{ 0 };
+  std::string  m_MovingMeshName{ "template mesh" };
+  std::string  m_FixedMeshName{ "subject mesh" };
+  std::string  m_MovingLandmarksName{ "template landmarks" };
+  std::string  m_FixedLandmarksName{ "subject landmarks" };
 
   TransformType::Pointer m_Transform;
   RegistrationSummary    m_Summary;

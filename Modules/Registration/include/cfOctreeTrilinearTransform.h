@@ -188,11 +188,29 @@ public:
   InputPointType
   TransformPointInverse(const OutputPointType & y, double tolerance = 1e-10, unsigned int maximumIterations = 50) const;
 
+  /** T⁻¹(y) without throwing: false when Newton does not reach `tolerance` (x is then the best iterate found). */
+  bool
+  TransformPointInverse(const OutputPointType & y, InputPointType & x, double tolerance,
+                        unsigned int maximumIterations) const;
+
   /** Samples y - x on a grid (origin, spacing, size; identity direction) as a displacement field transform
-   * that ITK and 3D Slicer read (write it with itk::TransformFileWriter as .h5 or the field as .nrrd). */
+   * that ITK and 3D Slicer read (write it with itk::TransformFileWriter as .h5 or the field as .nrrd).
+   * The grid is in template space and the vectors move template points into subject space: the mesh direction. */
   DisplacementFieldTransformType::Pointer
   ComputeDisplacementFieldTransform(const InputPointType & origin, const itk::Vector<double, 3> & spacing,
                                     const itk::Size<3> & size) const;
+
+  /** The inverse in ITK's resampling convention, the one 3D Slicer expects of a grid transform file: the grid
+   * (origin, spacing, size; identity direction) lies in subject (fixed) space and the vector at subject point p is
+   * T⁻¹(p) − p, from the subject to the corresponding template (moving) point, in LPS millimetres. Slicer loads it
+   * as a grid transform; applied to the template model it moves the template onto the subject, and resampling an
+   * image in template space through it brings the image into subject space. Newton per grid point, in parallel
+   * (`threads`, 0 = ITK's default); `unconverged` (optional) counts points where the inverse did not converge
+   * (folds in empty space far from the template), which get their best Newton iterate. */
+  DisplacementFieldTransformType::Pointer
+  ComputeInverseDisplacementFieldTransform(const InputPointType & origin, const itk::Vector<double, 3> & spacing,
+                                           const itk::Size<3> & size, unsigned int threads = 0,
+                                           std::int64_t * unconverged = nullptr) const;
 
   TransformCategoryEnum
   GetTransformCategory() const override

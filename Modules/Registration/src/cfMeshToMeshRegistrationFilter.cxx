@@ -101,6 +101,22 @@ WeightedSimilarity(const std::vector<Eigen::Vector3d> & src, const std::vector<E
   t = my - A * mx;
 }
 
+/** At most `count` indices spread evenly over [0, n). */
+std::vector<Eigen::Index>
+StridedSubset(Eigen::Index n, Eigen::Index count)
+{
+  const Eigen::Index        m = std::min(n, count);
+  std::vector<Eigen::Index> ids(static_cast<size_t>(m));
+  for (Eigen::Index k = 0; k < m; ++k)
+  {
+    ids[static_cast<size_t>(k)] = k * n / m;
+  }
+  return ids;
+}
+
+/** Template vertices and subject points per ICP iteration of the similarity start. */
+constexpr Eigen::Index SimilaritySamples = 2000;
+
 inline Eigen::Vector3d
 Row(const PointArrayType & p, Eigen::Index i)
 {
@@ -150,7 +166,7 @@ public:
   PointArrayType                                     CellCentres;
   PointArrayType                                     SimilarityNormals; // template triangle normals under S only
   double                                             LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
-  unsigned int                                       Evaluations{ 0 }, Iterations{ 0 };
+  unsigned int                                       Evaluations{ 0 }, Iterations{ 0 }, SimilarityIterationsDone{ 0 };
   // Seconds spent per stage, printed with DebugOn() (how the time of a fit was found, see README.md).
   std::map<std::string, double> Seconds;
   using Clock = std::chrono::steady_clock;
@@ -370,51 +386,79 @@ public:
       const auto near = std::count_if(res.begin(), res.end(), [](const ResultType & r) { return r.Found(); });
       if (near < F.GetMinimumOverlapFraction() * static_cast<double>(res.size()))
       {
-        cfThrowMacro("subject mesh: no overlap with the template after the "
+        cfThrowMacro(F.GetFixedMeshName() << ": no overlap with the template after the "
                      << (LandmarkX.size() >= 3 ? "landmark" : (F.GetAlignCentroids() ? "centroid" : "identity"))
                      << " start (" << near << " of " << res.size() << " template vertices within " << 0.1 * diagonal
                      << " mm of the subject)");
       }
     }
 
-    double previous = std::numeric_limits<double>::infinity();
+    // ICP on evenly strided subsets: 7 parameters need far fewer pairs than the deformation levels, and the full sets
+    // made the similarity start 0.69 s of a 2.0 s face fit (5.7k + 10k closest points per iteration); with 2000 + 2000
+    // the fitted similarity differs by well under the fit's own error (README.md, "Measured").
+    const auto & tri = Template.GetTriangles();
+    const auto   forwardIds = StridedSubset(X.rows(), SimilaritySamples);
+    const auto   symmetricIds = StridedSubset(F.GetSymmetric() ? S.rows() : 0, SimilaritySamples);
+    PointArrayType Ss(static_cast<Eigen::Index>(symmetricIds.size()), 3);
+    for (size_t j = 0; j < symmetricIds.size(); ++j)
+    {
+      Ss.row(static_cast<Eigen::Index>(j)) = S.row(symmetricIds[j]);
+    }
+    double         tau = std::numeric_limits<double>::infinity();
+    double         previous = std::numeric_limits<double>::infinity();
+    PointArrayType Y, Ys(static_cast<Eigen::Index>(forwardIds.size()), 3);
+    std::vector<ResultType> res;
     for (unsigned int it = 0; it < F.GetSimilarityIterations(); ++it)
     {
-      this->RefreshPairs();
+      this->Deform(Y);
+      for (size_t k = 0; k < forwardIds.size(); ++k)
+      {
+        Ys.row(static_cast<Eigen::Index>(k)) = Y.row(forwardIds[k]);
+      }
+      // Searching only up to a few thresholds keeps queries cheap; points beyond are rejected anyway.
+      SubjectLocator->FindClosestPoints(Ys, res, std::isfinite(tau) ? 4.0 * tau : tau);
+      std::vector<double> d(res.size());
+      std::vector<char>   usable(res.size());
+      for (size_t k = 0; k < res.size(); ++k)
+      {
+        usable[k] = res[k].Found() && !(F.GetRejectSubjectBoundary() && res[k].OnBoundary);
+        d[k] = res[k].Found() ? std::sqrt(res[k].SquaredDistance) : 0.0;
+      }
+      tau = this->Tau(d, usable);
       std::vector<Eigen::Vector3d> src, dst;
       std::vector<double>          w;
-      size_t                       nf = 0;
-      for (size_t i = 0; i < ForwardMask.size(); ++i)
+      double                       cost = 0;
+      for (size_t k = 0; k < res.size(); ++k)
       {
-        nf += ForwardMask[i];
-      }
-      double cost = 0;
-      for (size_t i = 0; i < ForwardMask.size(); ++i)
-      {
-        if (ForwardMask[i])
+        if (usable[k] && d[k] <= tau)
         {
-          src.push_back(Row(X, static_cast<Eigen::Index>(i)));
-          dst.push_back(ForwardPoint[i]);
-          w.push_back(1.0 / static_cast<double>(nf));
-          cost += ForwardDistance[i] * ForwardDistance[i] / static_cast<double>(nf);
+          src.push_back(Row(X, forwardIds[k]));
+          dst.emplace_back(res[k].Point[0], res[k].Point[1], res[k].Point[2]);
+          cost += d[k] * d[k];
         }
       }
-      if (F.GetSymmetric())
+      const size_t nf = src.size();
+      w.assign(nf, 1.0 / static_cast<double>(std::max<size_t>(1, nf)));
+      cost /= static_cast<double>(std::max<size_t>(1, nf));
+      if (Ss.rows() > 0)
       {
-        size_t ns = 0;
-        for (char c : SymmetricMask)
+        this->TemplateLocator(Y)->FindClosestPoints(Ss, res, SymmetricRejection);
+        const size_t first = src.size();
+        for (size_t j = 0; j < res.size(); ++j)
         {
-          ns += c;
-        }
-        for (size_t j = 0; j < SymmetricMask.size(); ++j)
-        {
-          if (SymmetricMask[j])
+          if (res[j].Found() && !res[j].OnBoundary)
           {
-            src.push_back(SymmetricTemplatePoint[j]);
-            dst.push_back(Row(S, static_cast<Eigen::Index>(j)));
-            w.push_back(F.GetSymmetricWeight() / static_cast<double>(ns));
+            Eigen::Vector3d p = Eigen::Vector3d::Zero();
+            for (int k = 0; k < 3; ++k)
+            {
+              p += res[j].Barycentric[k] * Row(X, tri(res[j].Triangle, k));
+            }
+            src.push_back(p);
+            dst.push_back(Row(Ss, static_cast<Eigen::Index>(j)));
           }
         }
+        const size_t ns = src.size() - first;
+        w.resize(src.size(), F.GetSymmetricWeight() / static_cast<double>(std::max<size_t>(1, ns)));
       }
       for (size_t k = 0; k < LandmarkX.size(); ++k)
       {
@@ -422,18 +466,20 @@ public:
         dst.push_back(LandmarkS[k]);
         w.push_back(F.GetLandmarkWeight() / static_cast<double>(LandmarkX.size()));
       }
-      if (src.size() < 4)
+      if (src.size() < 4 || nf == 0)
       {
-        cfThrowMacro("subject mesh: fewer than 4 template points found a counterpart on the subject");
+        cfThrowMacro(F.GetFixedMeshName() << ": fewer than 4 template points found a counterpart on the subject");
       }
       WeightedSimilarity(src, dst, w, F.GetEstimateScale(), A, t);
       this->SetSimilarity(A, t);
+      ++SimilarityIterationsDone;
       if (std::abs(previous - cost) <= 1e-3 * cost)
       {
         break;
       }
       previous = cost;
     }
+    TauForward = tau;
     this->RefreshPairs();
   }
 
@@ -589,6 +635,12 @@ public:
 
   PointArrayType CheckPoints;
 
+  // The last feasible evaluation: its level values and deformed template (closest points in LastForward/Symmetric).
+  bool           CacheValid{ false };
+  unsigned int   CachedLevel{ 0 };
+  VectorType     CachedValues;
+  PointArrayType CachedY;
+
   void
   ComputeSimilarityNormals()
   {
@@ -621,19 +673,27 @@ public:
   {
     ++Evaluations;
     auto clock = Clock::now();
+    // After an accepted step the optimizer evaluates the same point again with the re-selected pairs: the deformed
+    // template and its closest points are those of the trial (the pairs kept were found within the old thresholds,
+    // see RefreshPairs), so only residuals and Jacobian are rebuilt. Half of a level's evaluations are such repeats.
+    const bool repeat = CacheValid && CachedLevel == Level && CachedValues.size() == v.size() && CachedValues == v;
+    CacheValid = false;
     this->SetLevelValues(v);
-    PointArrayType Y;
-    this->Deform(Y);
-    this->Charge("evaluate: deform", clock);
-    double       minDet;
-    std::int64_t flipped;
-    this->FoldCheck(Y, minDet, flipped);
-    this->Charge("evaluate: fold check", clock);
-    if (minDet < F.GetMinimumJacobianDeterminant() || flipped > 0)
+    PointArrayType & Y = CachedY;
+    if (!repeat)
     {
-      if (F.GetDebug())
-        std::cerr << "infeasible: min det " << minDet << ", flipped " << flipped << "\n";
-      return false;
+      this->Deform(Y);
+      this->Charge("evaluate: deform", clock);
+      double       minDet;
+      std::int64_t flipped;
+      this->FoldCheck(Y, minDet, flipped);
+      this->Charge("evaluate: fold check", clock);
+      if (minDet < F.GetMinimumJacobianDeterminant() || flipped > 0)
+      {
+        if (F.GetDebug())
+          std::cerr << "infeasible: min det " << minDet << ", flipped " << flipped << "\n";
+        return false;
+      }
     }
     const Eigen::Index N = X.rows(), M = F.GetSymmetric() ? S.rows() : 0;
     const auto         K = static_cast<Eigen::Index>(LandmarkX.size());
@@ -664,7 +724,10 @@ public:
     {
       const double wf = std::sqrt(1.0 / static_cast<double>(std::max<Eigen::Index>(1, N)));
       auto &       res = LastForward;
-      SubjectLocator->FindClosestPoints(Y, res, TauForward);
+      if (!repeat)
+      {
+        SubjectLocator->FindClosestPoints(Y, res, TauForward);
+      }
       const auto & stri = Subject.GetTriangles();
       (void)stri;
       ParallelFor(N, Threads, [&](Eigen::Index b, Eigen::Index e) {
@@ -676,9 +739,17 @@ public:
             continue;
           }
           const ResultType & q = res[static_cast<size_t>(i)];
-          if (!q.Found() || (F.GetRejectSubjectBoundary() && q.OnBoundary))
+          // A pair that left the surface during a trial (beyond the threshold, or onto the subject's open boundary)
+          // keeps its true distance, capped at the threshold, with no gradient. A constant at the threshold instead
+          // makes the cost jump by Tau² for every pair that crosses, and the optimizer rejected 3 of 4 trials for it.
+          if (!q.Found())
           {
-            r[i] = wf * TauForward; // truncated
+            r[i] = wf * TauForward;
+            continue;
+          }
+          if (F.GetRejectSubjectBoundary() && q.OnBoundary)
+          {
+            r[i] = wf * std::min(std::sqrt(q.SquaredDistance), TauForward);
             continue;
           }
           const Eigen::Vector3d y = Row(Y, i), c(q.Point[0], q.Point[1], q.Point[2]);
@@ -718,9 +789,11 @@ public:
     if (M > 0)
     {
       const double ws = std::sqrt(F.GetSymmetricWeight() / static_cast<double>(M));
-      auto *       locator = this->TemplateLocator(Y);
-      auto &       res = LastSymmetric;
-      locator->FindClosestPoints(S, res, TauSymmetric);
+      auto & res = LastSymmetric;
+      if (!repeat)
+      {
+        this->TemplateLocator(Y)->FindClosestPoints(S, res, TauSymmetric);
+      }
       const auto & tri = Template.GetTriangles();
       ParallelFor(M, Threads, [&](Eigen::Index b, Eigen::Index e) {
         TransformType::NodeWeights nw;
@@ -732,9 +805,14 @@ public:
           }
           const ResultType & q = res[static_cast<size_t>(j)];
           const Eigen::Index row = N + j;
-          if (!q.Found() || q.OnBoundary)
+          if (!q.Found())
           {
             r[row] = ws * TauSymmetric;
+            continue;
+          }
+          if (q.OnBoundary) // as above: continuous, no gradient (it must not pull the template's border outward)
+          {
+            r[row] = ws * std::min(std::sqrt(q.SquaredDistance), TauSymmetric);
             continue;
           }
           const Eigen::Vector3d s = Row(S, j), c(q.Point[0], q.Point[1], q.Point[2]);
@@ -799,6 +877,31 @@ public:
     }
 
     this->Charge("evaluate: subject->template", clock);
+    if (F.GetDebug())
+    {
+      double       fc = 0, sc = 0, ft = 0, st = 0;
+      std::int64_t fn = 0, sn = 0;
+      for (Eigen::Index i = 0; i < N; ++i)
+      {
+        fc += 0.5 * r[i] * r[i];
+        if (ForwardMask[static_cast<size_t>(i)] && !(LastForward[static_cast<size_t>(i)].Found() && !(F.GetRejectSubjectBoundary() && LastForward[static_cast<size_t>(i)].OnBoundary)))
+        {
+          ++fn;
+          ft += 0.5 * r[i] * r[i];
+        }
+      }
+      for (Eigen::Index j = 0; j < M; ++j)
+      {
+        sc += 0.5 * r[N + j] * r[N + j];
+        if (SymmetricMask[static_cast<size_t>(j)] && !(LastSymmetric[static_cast<size_t>(j)].Found() && !LastSymmetric[static_cast<size_t>(j)].OnBoundary))
+        {
+          ++sn;
+          st += 0.5 * r[N + j] * r[N + j];
+        }
+      }
+      std::cerr << "  eval: forward " << fc << " (" << fn << " truncated: " << ft << "), symmetric " << sc << " (" << sn
+                << " truncated: " << st << ")\n";
+    }
     auto & triplets = AllTriplets;
     triplets.clear();
     if (J)
@@ -874,6 +977,9 @@ public:
       J->setFromTriplets(triplets.begin(), triplets.end());
     }
     this->Charge("evaluate: assembly", clock);
+    CacheValid = true;
+    CachedLevel = Level;
+    CachedValues = v;
     return true;
   }
 };
@@ -904,14 +1010,14 @@ MeshToMeshRegistrationFilter::GenerateData()
   const auto * fixed = this->GetFixedMesh();
   if (moving == nullptr)
   {
-    cfThrowMacro("template mesh: not set");
+    cfThrowMacro(m_MovingMeshName << ": not set");
   }
   if (fixed == nullptr)
   {
-    cfThrowMacro("subject mesh: not set");
+    cfThrowMacro(m_FixedMeshName << ": not set");
   }
-  moving->Validate("template mesh");
-  fixed->Validate("subject mesh");
+  moving->Validate(m_MovingMeshName);
+  fixed->Validate(m_FixedMeshName);
   if (m_NumberOfLevels > TransformType::MaximumNumberOfLevels)
   {
     cfThrowMacro("registration: NumberOfLevels " << m_NumberOfLevels << " exceeds "
@@ -935,11 +1041,11 @@ MeshToMeshRegistrationFilter::GenerateData()
     {
       if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
       {
-        cfThrowMacro("subject landmarks: '" << l.Label << "' has a non-finite coordinate");
+        cfThrowMacro(m_FixedLandmarksName << ": '" << l.Label << "' has a non-finite coordinate");
       }
       if (!subject.emplace(l.Label, l.Point).second)
       {
-        cfThrowMacro("subject landmarks: label '" << l.Label << "' appears twice");
+        cfThrowMacro(m_FixedLandmarksName << ": label '" << l.Label << "' appears twice");
       }
     }
     std::set<std::string> seen;
@@ -948,11 +1054,11 @@ MeshToMeshRegistrationFilter::GenerateData()
     {
       if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
       {
-        cfThrowMacro("template landmarks: '" << l.Label << "' has a non-finite coordinate");
+        cfThrowMacro(m_MovingLandmarksName << ": '" << l.Label << "' has a non-finite coordinate");
       }
       if (!seen.insert(l.Label).second)
       {
-        cfThrowMacro("template landmarks: label '" << l.Label << "' appears twice");
+        cfThrowMacro(m_MovingLandmarksName << ": label '" << l.Label << "' appears twice");
       }
       const auto it = subject.find(l.Label);
       if (it == subject.end())
@@ -972,7 +1078,7 @@ MeshToMeshRegistrationFilter::GenerateData()
     }
     if (impl.LandmarkX.empty())
     {
-      cfThrowMacro("landmarks: no template landmark label matches a subject landmark label");
+      cfThrowMacro(m_FixedLandmarksName << ": no label matches a label of " << m_MovingLandmarksName);
     }
     if (!unmatched.empty())
     {
@@ -981,9 +1087,11 @@ MeshToMeshRegistrationFilter::GenerateData()
   }
 
   // Subject: locator (with its open boundary) and an evenly strided subsample for the symmetric term.
+  auto setupClock = Implementation::Clock::now();
   impl.SubjectLocator = TriangleMeshPointLocator::New();
   impl.SubjectLocator->SetNumberOfThreads(m_NumberOfThreads);
   impl.SubjectLocator->Build(*fixed, true);
+  impl.Charge("setup: subject locator", setupClock);
   {
     const auto & sp = fixed->GetPoints();
     const auto & st = fixed->GetTriangles();
@@ -1012,6 +1120,7 @@ MeshToMeshRegistrationFilter::GenerateData()
     }
   }
 
+  impl.Charge("setup: subject locator, normals, samples", setupClock);
   // Similarity start.
   const auto b = moving->GetBounds();
   transform->SetGridFromBounds(b, m_GridMargin, std::max(1u, m_NumberOfLevels));
@@ -1037,6 +1146,8 @@ MeshToMeshRegistrationFilter::GenerateData()
                 << " s, evaluations " << impl.Evaluations << "\n";
   };
   lap("similarity");
+  if (trace)
+    std::cerr << "similarity ICP iterations " << impl.SimilarityIterationsDone << "\n";
   const float levelsTotal = static_cast<float>(m_NumberOfLevels + 1);
   this->UpdateProgress(1.0f / levelsTotal);
 
@@ -1059,6 +1170,7 @@ MeshToMeshRegistrationFilter::GenerateData()
     impl.PrepareLevel(level);
     auto optimizer = SparseLevenbergMarquardtOptimizer::New();
     optimizer->SetMaximumNumberOfIterations(m_MaximumIterationsPerLevel);
+    optimizer->SetDebug(this->GetDebug());
     optimizer->SetFunctionTolerance(1e-3);
     // Above ~2000 nodes the fill-in of LDLT on a 3D grid costs seconds; CG on the damped system takes milliseconds.
     optimizer->SetDirectSolverLimit(6000);
@@ -1201,6 +1313,10 @@ MeshToMeshRegistrationFilter::PrintSelf(std::ostream & os, itk::Indent indent) c
   os << indent << "RejectSubjectBoundary: " << m_RejectSubjectBoundary << '\n';
   os << indent << "MinimumOverlapFraction: " << m_MinimumOverlapFraction << '\n';
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
+  os << indent << "MovingMeshName: " << m_MovingMeshName << '\n';
+  os << indent << "FixedMeshName: " << m_FixedMeshName << '\n';
+  os << indent << "MovingLandmarksName: " << m_MovingLandmarksName << '\n';
+  os << indent << "FixedLandmarksName: " << m_FixedLandmarksName << '\n';
   os << indent << "Summary: mean " << m_Summary.TemplateToSubjectMean << " mm, max " << m_Summary.TemplateToSubjectMax
      << " mm, " << m_Summary.Iterations << " iterations, " << m_Summary.Seconds << " s\n";
 }

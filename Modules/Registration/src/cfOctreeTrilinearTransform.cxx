@@ -2,13 +2,16 @@
 
 #include "cfMacro.h"
 
+#include "itkMultiThreaderBase.h"
 #include "itkTransformFactory.h"
 #include "vnl/vnl_det.h"
 #include "vnl/vnl_inverse.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
+#include <numeric>
 
 namespace cf
 {
@@ -602,6 +605,19 @@ OctreeTrilinearTransform::InputPointType
 OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, double tolerance,
                                                 unsigned int maximumIterations) const
 {
+  InputPointType x;
+  if (!this->TransformPointInverse(y, x, tolerance, maximumIterations))
+  {
+    cfThrowMacro("OctreeTrilinearTransform inverse: Newton iteration did not converge at (" << y[0] << ", " << y[1]
+                                                                                            << ", " << y[2] << ")");
+  }
+  return x;
+}
+
+bool
+OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, InputPointType & out, double tolerance,
+                                                unsigned int maximumIterations) const
+{
   // S is invertible in closed form; only x + D(x) = z needs Newton.
   const auto &             M = m_Similarity->GetMatrix();
   const vnl_matrix<double> Minv = vnl_inverse(M.GetVnlMatrix().as_matrix());
@@ -623,17 +639,26 @@ OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, doubl
   {
     x[a] = z[a] - d[a];
   }
-  for (unsigned int it = 0; it < maximumIterations; ++it)
+  double best = std::numeric_limits<double>::infinity();
+  for (unsigned int it = 0; it <= maximumIterations; ++it)
   {
     this->EvaluateDeformation(x, d, g);
     const double f[3] = { x[0] + d[0] - z[0], x[1] + d[1] - z[1], x[2] + d[2] - z[2] };
-    if (std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) < tolerance)
+    const double residual = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    if (residual < best)
     {
-      InputPointType out;
+      best = residual;
       out[0] = x[0];
       out[1] = x[1];
       out[2] = x[2];
-      return out;
+    }
+    if (residual < tolerance)
+    {
+      return true;
+    }
+    if (it == maximumIterations)
+    {
+      break;
     }
     vnl_matrix_fixed<double, 3, 3> J;
     for (int r = 0; r < 3; ++r)
@@ -654,8 +679,65 @@ OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, doubl
       x[r] -= Ji(r, 0) * f[0] + Ji(r, 1) * f[1] + Ji(r, 2) * f[2];
     }
   }
-  cfThrowMacro("OctreeTrilinearTransform inverse: Newton iteration did not converge at (" << y[0] << ", " << y[1]
-                                                                                          << ", " << y[2] << ")");
+  return false;
+}
+
+OctreeTrilinearTransform::DisplacementFieldTransformType::Pointer
+OctreeTrilinearTransform::ComputeInverseDisplacementFieldTransform(const InputPointType &         origin,
+                                                                   const itk::Vector<double, 3> & spacing,
+                                                                   const itk::Size<3> &           size,
+                                                                   unsigned int                   threads,
+                                                                   std::int64_t *                 unconverged) const
+{
+  auto field = DisplacementFieldType::New();
+  field->SetRegions(DisplacementFieldType::RegionType(size));
+  field->SetOrigin(origin);
+  field->SetSpacing(spacing);
+  field->Allocate();
+  const itk::SizeValueType nx = size[0], ny = size[1], nz = size[2];
+  auto *                   buffer = field->GetBufferPointer();
+  // One slice per work item, each voxel written once: the result does not depend on the thread count.
+  std::vector<std::int64_t> failures(nz, 0);
+  auto                      threader = itk::MultiThreaderBase::New();
+  if (threads > 0)
+  {
+    threader->SetMaximumNumberOfThreads(threads);
+    threader->SetNumberOfWorkUnits(threads);
+  }
+  threader->ParallelizeArray(
+    0,
+    nz,
+    [&](itk::SizeValueType k) {
+      for (itk::SizeValueType j = 0; j < ny; ++j)
+      {
+        for (itk::SizeValueType i = 0; i < nx; ++i)
+        {
+          OutputPointType y;
+          y[0] = origin[0] + spacing[0] * i;
+          y[1] = origin[1] + spacing[1] * j;
+          y[2] = origin[2] + spacing[2] * k;
+          InputPointType x;
+          // 1e-6 mm: far below any voxel; 50 iterations: Newton on a fold-free map converges in a handful.
+          if (!this->TransformPointInverse(y, x, 1e-6, 50))
+          {
+            ++failures[k];
+          }
+          auto & v = buffer[i + nx * (j + ny * k)];
+          for (unsigned int a = 0; a < 3; ++a)
+          {
+            v[a] = x[a] - y[a];
+          }
+        }
+      }
+    },
+    nullptr);
+  if (unconverged)
+  {
+    *unconverged = std::accumulate(failures.begin(), failures.end(), std::int64_t{ 0 });
+  }
+  auto transform = DisplacementFieldTransformType::New();
+  transform->SetDisplacementField(field);
+  return transform;
 }
 
 OctreeTrilinearTransform::DisplacementFieldTransformType::Pointer

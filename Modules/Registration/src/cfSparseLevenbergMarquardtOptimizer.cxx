@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <cmath>
+#include <iostream>
 
 namespace cf
 {
@@ -93,7 +94,14 @@ SparseLevenbergMarquardtOptimizer::Optimize(VectorType & x)
           break;
         }
         const VectorType xTrial = x + step;
-        if (evaluate(xTrial, rTrial, &JTrial))
+        const bool feasible = evaluate(xTrial, rTrial, &JTrial);
+        if (this->GetDebug())
+        {
+          std::cerr << "LM trial: lambda " << lambda << ", step " << stepNorm << ", cost " << cost << " -> "
+                    << (feasible ? 0.5 * rTrial.squaredNorm() : std::nan("")) << (feasible ? "" : " (infeasible)")
+                    << "\n";
+        }
+        if (feasible)
         {
           trialCost = 0.5 * rTrial.squaredNorm();
           if (trialCost < cost)

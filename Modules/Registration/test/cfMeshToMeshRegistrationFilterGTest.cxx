@@ -305,7 +305,7 @@ TEST(MeshToMeshRegistrationFilter, BadInputGivesClearErrorsAndNoOutput)
   expectError(templ, far, "subject mesh: no overlap with the template");
   expectError(templ,
               subject,
-              "landmarks: no template landmark label matches",
+              "subject landmarks: no label matches a label of template landmarks",
               { { "nasion", { 0, 0, 40 } } },
               { { "gnathion", { 0, 0, -40 } } });
   expectError(templ,

@@ -7,8 +7,6 @@
 #include <Eigen/Eigenvalues>
 
 #include <chrono>
-#include <cstdlib>
-#include <iostream>
 #include <cmath>
 #include <ctime>
 #include <sstream>
@@ -192,10 +190,11 @@ ShapeModel::Pointer
 PCAShapeModelEstimator::EstimateComplete(const Eigen::Ref<const Eigen::MatrixXd> & X,
                                          const ShapeRepresenter * representer, const std::vector<std::string> & names)
 {
-  const IndexType       d = X.rows();
-  const IndexType       n = X.cols();
-  const Eigen::VectorXd mean = X.rowwise().mean();
-  Eigen::MatrixXd       X0 = X.colwise() - mean;
+  const IndexType d = X.rows();
+  const IndexType n = X.cols();
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd X0;
+  detail::CenterColumns(X, mean, X0);
   this->UpdateProgress(0.1f);
   Eigen::MatrixXd G = detail::ComputeGram(X0);
   G /= static_cast<double>(n - 1);
@@ -424,12 +423,11 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     const double change = std::sqrt(std::max(0.0, covChange2)) / std::max(BtB.norm(), 1e-300) +
                           (Wt.col(q) - mu).norm() / std::sqrt(std::max(BtB.trace(), 1e-300));
     const double sigmaChange = std::abs(newSigma2 - sigma2) / sigma2;
-    if (std::getenv("CF_EM_DEBUG")) std::cerr << iteration << " " << change << " " << sigmaChange << " " << newSigma2 << "\n";
     // Parameter expansion (PX-EM, Liu, Rubin & Wu 1998): the M-step is also taken over the latent mean m and
     // covariance S, then folded back (μ += W·m, W ← W·chol(S)). Plain EM crawls along exactly those directions
     // when data are missing (measured: no convergence in 500 iterations on the partial-vault test cohort).
-    const Eigen::VectorXd m = Z.rowwise().mean();
-    Eigen::MatrixXd       S = Bt.topLeftCorner(q, q) / static_cast<double>(n) - m * m.transpose();
+    const Eigen::VectorXd       m = Z.rowwise().mean();
+    Eigen::MatrixXd             S = Bt.topLeftCorner(q, q) / static_cast<double>(n) - m * m.transpose();
     Eigen::LLT<Eigen::MatrixXd> llt(S);
     W = Wnew;
     mu = Wt.col(q) + Wnew * m;

@@ -66,6 +66,38 @@ MultiplyByRowBlocks(const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Re
   return Y;
 }
 
+/** Column mean of a d×n matrix and the centred copy, by blocks of rows (each row's sum runs over the columns
+ * in order, so the result does not depend on the thread count). */
+inline void
+CenterColumns(const Eigen::Ref<const Eigen::MatrixXd> & X, Eigen::VectorXd & mean, Eigen::MatrixXd & X0)
+{
+  const Eigen::Index d = X.rows(), n = X.cols();
+  mean.resize(d);
+  X0.resize(d, n);
+  const Eigen::Index block = 4096;
+  const Eigen::Index nb = (d + block - 1) / block;
+  auto               threader = itk::MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>(nb),
+    [&](itk::SizeValueType b) {
+      const Eigen::Index r0 = static_cast<Eigen::Index>(b) * block;
+      const Eigen::Index nr = std::min(block, d - r0);
+      Eigen::VectorXd    s = Eigen::VectorXd::Zero(nr);
+      for (Eigen::Index j = 0; j < n; ++j)
+      {
+        s += X.col(j).segment(r0, nr);
+      }
+      s /= static_cast<double>(n);
+      mean.segment(r0, nr) = s;
+      for (Eigen::Index j = 0; j < n; ++j)
+      {
+        X0.col(j).segment(r0, nr) = X.col(j).segment(r0, nr) - s;
+      }
+    },
+    nullptr);
+}
+
 /** Applies f(i) for i in [0, n) on ITK's thread pool. */
 template <typename F>
 void

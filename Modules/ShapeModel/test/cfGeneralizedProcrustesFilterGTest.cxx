@@ -34,11 +34,16 @@ ResidualAfterCommonSimilarity(const ShapeSampleSet & aligned, const ShapeSampleS
   const auto B = original.GetData();
   const auto V = aligned.GetValidity();
   const auto p = A.rows() / 3;
-  // Estimate G on subject 0 (all points valid there), then check every subject and every segment.
-  Eigen::Matrix<double, 3, Eigen::Dynamic> a0 =
-    Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>>(A.col(0).data(), 3, p);
-  Eigen::Matrix<double, 3, Eigen::Dynamic> b0 =
-    Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>>(B.col(0).data(), 3, p);
+  // Estimate G on a complete subject, then check every subject and every segment.
+  Eigen::Index c = 0;
+  while (!V.col(c).all())
+  {
+    ++c;
+  }
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> a0 =
+    Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>>(A.col(c).data(), 3, p);
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> b0 =
+    Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>>(B.col(c).data(), 3, p);
   const Eigen::Matrix4d G = Eigen::umeyama(b0, a0, true);
   double                worst = 0.0;
   for (Eigen::Index j = 0; j < A.cols(); ++j)

@@ -178,7 +178,8 @@ TEST(PCAShapeModelEstimator, MissingDataModelUsesPartialSubjects)
   EXPECT_EQ(em->GetRepresenter()->GetNumberOfPoints(), rep->GetNumberOfPoints());
   const Eigen::MatrixXd & U = em->GetBasis();
   EXPECT_LT((U.transpose() * U - Eigen::MatrixXd::Identity(6, 6)).cwiseAbs().maxCoeff(), 1e-10);
-  EXPECT_NEAR(em->GetNoiseVariance(), 0.09, 0.02);
+  // ML σ² is biased low by about (n − 1 − q)/n on few subjects: 0.09 × 33/40 ≈ 0.074.
+  EXPECT_NEAR(em->GetNoiseVariance(), 0.074, 0.015);
 
   // The EM model's subspace matches the true one: new complete subjects are reconstructed to the noise level
   // over the whole cranium, vault included.

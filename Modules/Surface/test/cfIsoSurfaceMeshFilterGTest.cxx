@@ -114,6 +114,7 @@ TEST(IsoSurfaceMeshFilter, SphereVerticesAndVolumeMatchTheAnalyticSurface)
 
   const double analytic = 4.0 / 3.0 * Pi * std::pow(sphere.r, 3);
   const double volume = cf::ComputeEnclosedVolume(*mesh);
+  std::cout << "sphere: worst vertex error " << worst / voxel << " voxel, volume ratio " << volume / analytic << '\n';
   EXPECT_NEAR(volume / analytic, 1.0, 0.005) << "enclosed " << volume << " mm3, analytic " << analytic;
 }
 
@@ -152,8 +153,10 @@ TEST(IsoSurfaceMeshFilter, ObliqueAndMirroredScansGiveTheSamePhysicalSurface)
       oblique(i, j) = r(i, j);
     }
   }
-  auto obliqueMesh = Contour(EllipsoidVolume(oblique), 0.0);
-  EXPECT_LT(cf::test::HausdorffDistance(*axial, *obliqueMesh), 0.05);
+  auto         obliqueMesh = Contour(EllipsoidVolume(oblique), 0.0);
+  const double hausdorff = cf::test::HausdorffDistance(*axial, *obliqueMesh);
+  std::cout << "axial vs oblique Hausdorff " << hausdorff << " mm\n";
+  EXPECT_LT(hausdorff, 0.05);
   EXPECT_GT(cf::ComputeEnclosedVolume(*obliqueMesh), 0.0);
 
   // det(direction) = -1 (one axis flipped, as between LPS and a left-handed scanner frame).
