@@ -169,6 +169,7 @@ Extract(cf::cli::Context & ctx)
   f->SetInput(image);
   f->SetInputName(input);
   f->ReleaseIntermediateDataOn(); // one run: keep the peak memory near the CT plus the meshes
+  f->ReleaseInputDataOn();        // the skin stage may take over the CT's buffer: nothing reads it afterwards
   const std::string mode = ctx.GetString("thresholdMode");
   f->SetThresholdMode(mode == "fixed" ? FilterType::ThresholdModeType::Fixed
                                       : (mode == "otsu" ? FilterType::ThresholdModeType::Otsu

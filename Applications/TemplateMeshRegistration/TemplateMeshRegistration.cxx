@@ -242,7 +242,7 @@ CheckExtension(const std::string & path, const std::string & option, const std::
 vtkIdType
 CountNonTriangleCells(const std::string & path)
 {
-  const std::string             lower = Lower(path);
+  const std::string            lower = Lower(path);
   vtkSmartPointer<vtkPolyData> poly;
   if (EndsWith(lower, ".vtk"))
   {
@@ -304,8 +304,8 @@ WriteDisplacementField(cf::cli::Context & ctx, const cf::OctreeTrilinearTransfor
                        const cf::TriangleMesh & fitted, const std::string & extension, unsigned int threads)
 {
   using FieldTransformType = cf::OctreeTrilinearTransform::DisplacementFieldTransformType;
-  const double spacing = ctx.GetDouble("displacementFieldSpacing");
-  const auto   b = fitted.GetBounds();
+  const double                                 spacing = ctx.GetDouble("displacementFieldSpacing");
+  const auto                                   b = fitted.GetBounds();
   cf::OctreeTrilinearTransform::InputPointType origin;
   itk::Vector<double, 3>                       step;
   itk::Size<3>                                 size;
@@ -321,7 +321,7 @@ WriteDisplacementField(cf::cli::Context & ctx, const cf::OctreeTrilinearTransfor
   if (voxels > 64e6)
   {
     cfThrowMacro("--displacementFieldSpacing " << spacing << ": the field would have " << voxels
-                                                << " voxels (more than 64 million); give a larger spacing");
+                                               << " voxels (more than 64 million); give a larger spacing");
   }
   ctx.StartStage("Displacement field", "inverse of the fit sampled in subject space");
   std::int64_t unconverged = 0;
@@ -360,8 +360,8 @@ Fit(cf::cli::Context & ctx)
   }
   if (ctx.IsSet("templateLandmarks") != ctx.IsSet("subjectLandmarks"))
   {
-    cfThrowMacro(ctx.IsSet("templateLandmarks") ? "--templateLandmarks needs --subjectLandmarks (paired by label)"
-                                                : "--subjectLandmarks needs --templateLandmarks (paired by label)");
+    cfThrowMacro((ctx.IsSet("templateLandmarks") ? "--templateLandmarks needs --subjectLandmarks (paired by label)"
+                                                 : "--subjectLandmarks needs --templateLandmarks (paired by label)"));
   }
   if (ctx.IsSet("fittedMesh"))
   {
@@ -388,8 +388,8 @@ Fit(cf::cli::Context & ctx)
                               << " cells are not triangles; a template must be a triangle mesh (triangulate it once, "
                                  "e.g. with vtkTriangleFilter, and use that file for every subject)");
   }
-  const auto subject = cf::ReadMesh(subjectPath);
-  cf::LandmarkList movingLandmarks, fixedLandmarks;
+  const auto        subject = cf::ReadMesh(subjectPath);
+  cf::LandmarkList  movingLandmarks, fixedLandmarks;
   const std::string templateLandmarksPath = ctx.GetString("templateLandmarks");
   const std::string subjectLandmarksPath = ctx.GetString("subjectLandmarks");
   if (ctx.IsSet("templateLandmarks"))

@@ -4,15 +4,17 @@ set(_cf_phantom_sources
   src/cfHeadPhantomLatentModel.cxx
   src/cfHeadPhantomSubject.cxx
   src/cfHeadPhantomImageSource.cxx)
-foreach(_f cfHeadPhantomGroundTruth cfHeadPhantomOracle cfHeadPhantomCohortWriter)
+foreach(_f cfHeadPhantomGroundTruth cfHeadPhantomOracle)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${_f}.cxx)
     list(APPEND _cf_phantom_sources src/${_f}.cxx)
   endif()
 endforeach()
 
+# The cohort writer (files, Slicer markups, DICOM) needs IO; without IO the phantom itself still builds.
 set(_cf_phantom_depends Core)
 if(TARGET CranioFaceIO)
   list(APPEND _cf_phantom_depends IO)
+  list(APPEND _cf_phantom_sources src/cfHeadPhantomCohortWriter.cxx)
 endif()
 cf_add_module(Phantom
   SOURCES ${_cf_phantom_sources}

@@ -12,6 +12,7 @@ cf_add_module(Surface
     src/cfPlaneClipMeshFilter.cxx
     src/cfVoxelConnectivity.cxx
     src/cfOuterSkinMaskImageFilter.cxx
+    src/cfOuterSkinGreyImageFilter.cxx
     src/cfMandibleSeparationImageFilter.cxx
     src/cfLabelIsoSurfaceMeshFilter.cxx
     src/cfCTThresholdsCalculator.cxx

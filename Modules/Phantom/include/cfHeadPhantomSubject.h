@@ -23,7 +23,7 @@ namespace cf
  * parameters.
  *
  * Forward maps (canonical -> subject) are exact and cheap; they produce the ground truth. Rendering needs
- * the inverse: PrepareInverse() tabulates it on a 4 mm grid (fixed-point iteration at each node) and
+ * the inverse: PrepareInverse() tabulates it on a 4 mm grid (chord-Newton solve at each node) and
  * InverseMap() interpolates it trilinearly; the resulting iso-surfaces differ from the ground truth by
  * less than 0.1 mm (tested).
  * \ingroup CranioFacePhantom
@@ -118,6 +118,17 @@ public:
   /** Noise-free CT value (HU) at subject point y; `width` is the partial-volume ramp half-width in mm. */
   double
   Value(const Vec3 & y, double width, double * skinDistance = nullptr) const;
+  /** Value() for a voxel of a block that a bound has classified: `skinInside` (the skin field is below
+   * -width at y) skips the skin field, `boneFar` (cranium and mandible fields above width) skips the bone
+   * fields. With honest flags the result equals Value(y, width). */
+  double
+  Value(const Vec3 & y, double width, bool skinInside, bool boneFar) const;
+  /** The canonical skin field and the smaller of the cranium and mandible fields at subject point y, as
+   * Value() sees them (the mandible without Value()'s region gate); a null pointer skips that field. False
+   * outside the tabulated domain, where Value() is air. Used to classify blocks of voxels by a Lipschitz
+   * bound. */
+  bool
+  ClassificationFields(const Vec3 & y, double * skin, double * bone) const;
   /** Signed fields in subject space (canonical millimetres). */
   double
   CraniumField(const Vec3 & y) const;
@@ -141,13 +152,23 @@ private:
   };
   void
   Build();
+  /** u(x) and its Jacobian (for the Newton inversion). */
+  Vec3
+  Displacement(const Vec3 & x, Eigen::Matrix3d & jacobian) const;
   Vec3
   RotateJaw(const Vec3 & x, double angle) const;
+  /** RotateJaw(x, -mouth opening) with the sine and cosine computed once (hot in rendering). */
+  Vec3
+  CloseJaw(const Vec3 & x) const;
+  double
+  Evaluate(const Vec3 & y, double width, bool skinInside, bool boneFar, double * skinDistance) const;
 
   VectorType           m_Latent;
   double               m_Sex{ 0.0 };
   double               m_MouthDegrees{ 0.0 };
   double               m_MouthRadians{ 0.0 };
+  double               m_CloseCos{ 1.0 };
+  double               m_CloseSin{ 0.0 };
   Vec3                 m_Scale{ 1.0, 1.0, 1.0 };
   SoftTissueParameters m_Soft;
   std::vector<Term>    m_Terms;

@@ -371,7 +371,12 @@ HeadAnatomy::ClosedBone(const Vec3 & x) const
     face = SMin(face, Capsule(q, Vec3(62.5, -30.0, -3.3), Vec3(59.0, 2.0, -2.7), 4.0), 8.0);
     face = SMin(face, Sphere(m - kEyeCenter, kEyeRadius + 0.5), 5.0);
     face = SMin(face, Ellipsoid(m - Vec3(50.0, 20.0, -16.0), Vec3(9.0, 10.0, 13.0)), 6.0);
-    face = SMin(face, this->MandibleSolid(x, true), 8.0);
+    // The mandible only changes the union within the blend radius (8): skip it when its box is far.
+    const auto mb = MandibleBounds();
+    if (BoxLowerBound(x, Vec3(mb[0], mb[1], mb[2]), Vec3(mb[3], mb[4], mb[5])) < face + 20.0)
+    {
+      face = SMin(face, this->MandibleSolid(x, true), 8.0);
+    }
     d = SMin(d, face, 10.0);
   }
   return d;

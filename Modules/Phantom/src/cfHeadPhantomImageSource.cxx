@@ -3,7 +3,6 @@
 #include "cfMacro.h"
 #include "cfPhantomMath.h"
 
-#include "itkImageScanlineIterator.h"
 #include "itkTotalProgressReporter.h"
 
 #include <cmath>
@@ -174,105 +173,254 @@ HeadPhantomImageSource::AfterThreadedGenerateData()
   m_Subject.reset();
 }
 
+namespace
+{
+// Voxels are filled in blocks aligned to the largest possible region (not to the requested piece), so that
+// every voxel sees the same classification whatever the split into work units: the output is identical at
+// any thread count. A block is classified once by the fields at its centre and a Lipschitz bound.
+constexpr itk::IndexValueType kTopBlock = 16;
+constexpr itk::IndexValueType kLeafBlock = 2;
+// Bound on |grad| of the canonical fields with respect to subject millimetres, times the smallest scale:
+// the fields are distance-like (|grad| <= ~1.3 with the thickness blend), phi^-1 stretches by at most
+// 1 / (1 - 0.4). Checked against the voxel-by-voxel evaluation by the tests.
+constexpr double kLipschitz = 2.5;
+
+struct BlockFiller
+{
+  using ImageType = HeadPhantomImageSource::OutputImageType;
+  using RegionType = ImageType::RegionType;
+  using IndexType = ImageType::IndexType;
+
+  const HeadPhantomSubject *           Subject;
+  const std::vector<Eigen::Vector3d> * Fillings;
+  Eigen::Matrix3d                      IndexToPoint; // direction * spacing
+  Eigen::Vector3d                      Origin;
+  double                               Width;
+  double                               BoundPerMillimetre; // canonical field change per subject mm
+  double                               NoiseSigma;
+  std::uint64_t                        NoiseKey;
+  double                               Cut;
+  IndexType                            LargestIndex;
+  itk::IndexValueType                  LargestSize[3];
+  IndexType                            RegionLo, RegionHi; // requested piece, [lo, hi)
+  short *                              Buffer;
+  IndexType                            BufferIndex;
+  itk::OffsetValueType                 BufferStride[3];
+
+  Eigen::Vector3d
+  Point(double i, double j, double k) const
+  {
+    return Origin + IndexToPoint * Eigen::Vector3d(i, j, k);
+  }
+
+  // [lo, hi) in image indices, clipped to the largest region; flags inherited from the enclosing block.
+  void
+  Fill(const itk::IndexValueType lo[3], const itk::IndexValueType hi[3], bool air, bool skinInside, bool boneFar) const
+  {
+    for (int d = 0; d < 3; ++d)
+    {
+      if (hi[d] <= RegionLo[d] || lo[d] >= RegionHi[d])
+      {
+        return;
+      }
+    }
+    if (!air && !(skinInside && boneFar))
+    {
+      const Eigen::Vector3d c =
+        this->Point(0.5 * (lo[0] + hi[0] - 1), 0.5 * (lo[1] + hi[1] - 1), 0.5 * (lo[2] + hi[2] - 1));
+      const double radius =
+        0.5 * (IndexToPoint * Eigen::Vector3d(hi[0] - lo[0] - 1, hi[1] - lo[1] - 1, hi[2] - lo[2] - 1)).norm();
+      const double margin = BoundPerMillimetre * radius;
+      double       ds = 0.0, db = 0.0;
+      if (Subject->ClassificationFields(c, skinInside ? nullptr : &ds, boneFar ? nullptr : &db))
+      {
+        air = !skinInside && ds > 1.5 * Width + 0.5 + margin;
+        skinInside = skinInside || ds < -Width - margin;
+        boneFar = boneFar || db > Width + margin;
+      }
+    }
+    const bool leaf = air || (skinInside && boneFar) ||
+                      (hi[0] - lo[0] <= kLeafBlock && hi[1] - lo[1] <= kLeafBlock && hi[2] - lo[2] <= kLeafBlock);
+    if (!leaf)
+    {
+      itk::IndexValueType mid[3];
+      for (int d = 0; d < 3; ++d)
+      {
+        mid[d] = hi[d] - lo[d] > kLeafBlock ? lo[d] + (hi[d] - lo[d] + 1) / 2 : hi[d];
+      }
+      for (int c = 0; c < 8; ++c)
+      {
+        itk::IndexValueType l[3], h[3];
+        bool                empty = false;
+        for (int d = 0; d < 3; ++d)
+        {
+          const bool upper = (c >> d) & 1;
+          l[d] = upper ? mid[d] : lo[d];
+          h[d] = upper ? hi[d] : mid[d];
+          empty = empty || l[d] >= h[d];
+        }
+        if (!empty)
+        {
+          this->Fill(l, h, false, skinInside, boneFar);
+        }
+      }
+      return;
+    }
+    for (itk::IndexValueType k = std::max(lo[2], RegionLo[2]); k < std::min(hi[2], RegionHi[2]); ++k)
+    {
+      for (itk::IndexValueType j = std::max(lo[1], RegionLo[1]); j < std::min(hi[1], RegionHi[1]); ++j)
+      {
+        const itk::IndexValueType i0 = std::max(lo[0], RegionLo[0]), i1 = std::min(hi[0], RegionHi[0]);
+        short * out = Buffer + (i0 - BufferIndex[0]) * BufferStride[0] + (j - BufferIndex[1]) * BufferStride[1] +
+                      (k - BufferIndex[2]) * BufferStride[2];
+        const std::uint64_t base =
+          static_cast<std::uint64_t>((j - LargestIndex[1]) * LargestSize[0] +
+                                     (k - LargestIndex[2]) * LargestSize[0] * LargestSize[1] - LargestIndex[0]);
+        // Box-Muller gives two independent normals per pair of uniforms: voxels 2m and 2m+1 (linear index in
+        // the largest region) share one pair, which halves the cost of the noise.
+        std::uint64_t pair = ~std::uint64_t{ 0 };
+        double        normal[2] = { 0.0, 0.0 };
+        for (itk::IndexValueType i = i0; i < i1; ++i, ++out)
+        {
+          const Eigen::Vector3d y = this->Point(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
+          if (y.z() > Cut)
+          {
+            *out = HeadPhantomImageSource::PaddingValue;
+            continue;
+          }
+          double v = air ? HeadAnatomy::AirHU : Subject->Value(y, Width, skinInside, boneFar);
+          this->Artifacts(y, v);
+          if (NoiseSigma > 0.0)
+          {
+            const std::uint64_t linear = base + static_cast<std::uint64_t>(i);
+            if ((linear >> 1) != pair)
+            {
+              pair = linear >> 1;
+              const double r = std::sqrt(-2.0 * std::log(Uniform(Hash(NoiseKey, pair, 0))));
+              const double a = 6.283185307179586 * Uniform(Hash(NoiseKey, pair, 1));
+              normal[0] = r * std::cos(a);
+              normal[1] = r * std::sin(a);
+            }
+            v += NoiseSigma * normal[linear & 1];
+          }
+          // std::lround (half away from zero) without the library call.
+          const double c = Clamp(v, -1024.0, 3071.0);
+          *out = static_cast<short>(c >= 0.0 ? static_cast<int>(c + 0.5) : -static_cast<int>(0.5 - c));
+        }
+      }
+    }
+  }
+
+  void
+  Artifacts(const Eigen::Vector3d & y, double & v) const
+  {
+    for (const auto & f : *Fillings)
+    {
+      const Eigen::Vector3d d = y - f;
+      const double          r = d.norm();
+      if (r < 3.0)
+      {
+        v = std::max(v, Mix(v, HeadAnatomy::MetalHU, Clamp(0.5 - (r - 2.2) / (2.0 * Width), 0.0, 1.0)));
+      }
+      if (std::abs(d.z()) < 8.0)
+      {
+        const double rp = std::hypot(d.x(), d.y());
+        const double ang = std::atan2(d.y(), d.x());
+        v += 700.0 * (1.0 - SmoothStep(2.0, 8.0, std::abs(d.z()))) * std::exp(-rp / 70.0) * std::cos(14.0 * ang) *
+             SmoothStep(2.5, 6.0, rp);
+      }
+    }
+    if (Fillings->size() == 2)
+    {
+      // Beam hardening: a dark band between the two fillings.
+      const Eigen::Vector3d a = (*Fillings)[0], b = (*Fillings)[1];
+      const Eigen::Vector3d ab = b - a;
+      const double          t = Clamp((y - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const double          dl = (y - a - t * ab).norm();
+      if (dl < 12.0)
+      {
+        v -= 500.0 * std::exp(-dl * dl / 18.0);
+      }
+    }
+  }
+};
+} // namespace
+
 void
 HeadPhantomImageSource::DynamicThreadedGenerateData(const OutputImageRegionType & region)
 {
   OutputImageType *             out = this->GetOutput();
   const OutputImageRegionType & largest = out->GetLargestPossibleRegion();
+  const OutputImageRegionType & buffered = out->GetBufferedRegion();
   itk::TotalProgressReporter    progress(this, largest.GetNumberOfPixels());
   const HeadPhantomSubject &    subject = *m_Subject;
 
   const double maxSpacing = std::max({ m_Spacing[0], m_Spacing[1], m_Spacing[2] });
   const double minScale = subject.GetScale().minCoeff();
+  BlockFiller  f;
+  f.Subject = &subject;
+  f.Fillings = &m_Fillings;
   // The ramp is defined in canonical millimetres; one subject voxel must fit in it.
-  const double        width = (m_PartialVolumeWidth > 0.0 ? m_PartialVolumeWidth : maxSpacing) / minScale;
-  const std::uint64_t noiseKey =
+  f.Width = (m_PartialVolumeWidth > 0.0 ? m_PartialVolumeWidth : maxSpacing) / minScale;
+  f.BoundPerMillimetre = kLipschitz / minScale;
+  f.NoiseSigma = m_NoiseSigma;
+  f.NoiseKey =
     m_NoiseSeed != 0 ? m_NoiseSeed : Hash(m_Seed + 0x5eedULL, m_HasLatentVector ? 0xFFFFFFFFULL : m_SubjectIndex, 7);
-
-  const auto &    D = out->GetDirection();
-  Eigen::Vector3d step;
+  f.Cut = m_VaultCutHeight;
+  const auto & D = out->GetDirection();
+  const auto   o = out->GetOrigin();
   for (int r = 0; r < 3; ++r)
   {
-    step[r] = D(r, 0) * m_Spacing[0];
-  }
-  // Sphere tracing through air: the skin field is (roughly) 1-Lipschitz in canonical mm, so a voxel whose
-  // skin distance is D is followed by D / (L * |step|) voxels of pure air.
-  const double stepCanonical = step.norm() * 1.6 / minScale;
-  const double cut = m_VaultCutHeight;
-  const auto   sz0 = static_cast<std::uint64_t>(largest.GetSize(0));
-  const auto   sz1 = static_cast<std::uint64_t>(largest.GetSize(1));
-
-  itk::ImageScanlineIterator<OutputImageType> it(out, region);
-  while (!it.IsAtEnd())
-  {
-    const auto index = it.GetIndex();
-    PointType  p0;
-    out->TransformIndexToPhysicalPoint(index, p0);
-    const Eigen::Vector3d y0(p0[0], p0[1], p0[2]);
-    const std::uint64_t   base = static_cast<std::uint64_t>(index[0] - largest.GetIndex(0)) +
-                               sz0 * (static_cast<std::uint64_t>(index[1] - largest.GetIndex(1)) +
-                                      sz1 * static_cast<std::uint64_t>(index[2] - largest.GetIndex(2)));
-    const itk::SizeValueType n = region.GetSize(0);
-    itk::SizeValueType       skipUntil = 0;
-    for (itk::SizeValueType i = 0; i < n; ++i, ++it)
+    f.Origin[r] = o[r];
+    for (int c = 0; c < 3; ++c)
     {
-      const Eigen::Vector3d y = y0 + static_cast<double>(i) * step;
-      double                v;
-      if (y.z() > cut)
-      {
-        it.Set(PaddingValue);
-        continue;
-      }
-      if (i < skipUntil)
-      {
-        v = HeadAnatomy::AirHU;
-      }
-      else
-      {
-        double ds = 0.0;
-        v = subject.Value(y, width, &ds);
-        if (ds > 1.5 * width + 1.0)
-        {
-          const double k = std::floor((ds - 1.5 * width - 1.0) / stepCanonical);
-          skipUntil = i + 1 + static_cast<itk::SizeValueType>(std::max(k, 0.0));
-        }
-      }
-      for (const auto & f : m_Fillings)
-      {
-        const Eigen::Vector3d d = y - f;
-        const double          r = d.norm();
-        if (r < 3.0)
-        {
-          v = std::max(v, Mix(v, HeadAnatomy::MetalHU, Clamp(0.5 - (r - 2.2) / (2.0 * width), 0.0, 1.0)));
-        }
-        if (std::abs(d.z()) < 8.0)
-        {
-          const double rp = std::hypot(d.x(), d.y());
-          const double ang = std::atan2(d.y(), d.x());
-          v += 700.0 * (1.0 - SmoothStep(2.0, 8.0, std::abs(d.z()))) * std::exp(-rp / 70.0) * std::cos(14.0 * ang) *
-               SmoothStep(2.5, 6.0, rp);
-        }
-      }
-      if (m_Fillings.size() == 2)
-      {
-        // Beam hardening: a dark band between the two fillings.
-        const Eigen::Vector3d a = m_Fillings[0], b = m_Fillings[1];
-        const Eigen::Vector3d ab = b - a;
-        const double          t = Clamp((y - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-        const double          dl = (y - a - t * ab).norm();
-        if (dl < 12.0)
-        {
-          v -= 500.0 * std::exp(-dl * dl / 18.0);
-        }
-      }
-      if (m_NoiseSigma > 0.0)
-      {
-        v += m_NoiseSigma * Normal(noiseKey, base + i, 0);
-      }
-      it.Set(static_cast<short>(std::lround(Clamp(v, -1024.0, 3071.0))));
+      f.IndexToPoint(r, c) = D(r, c) * m_Spacing[c];
     }
-    progress.Completed(n);
-    it.NextLine();
+  }
+  f.LargestIndex = largest.GetIndex();
+  f.Buffer = out->GetBufferPointer();
+  f.BufferIndex = buffered.GetIndex();
+  f.BufferStride[0] = 1;
+  f.BufferStride[1] = static_cast<itk::OffsetValueType>(buffered.GetSize(0));
+  f.BufferStride[2] = f.BufferStride[1] * static_cast<itk::OffsetValueType>(buffered.GetSize(1));
+  for (int d = 0; d < 3; ++d)
+  {
+    f.LargestSize[d] = static_cast<itk::IndexValueType>(largest.GetSize(d));
+    f.RegionLo[d] = region.GetIndex(d);
+    f.RegionHi[d] = region.GetIndex(d) + static_cast<itk::IndexValueType>(region.GetSize(d));
+  }
+  // The linear index in the largest region keys the noise (independent of the split).
+  f.LargestIndex[0] = largest.GetIndex(0);
+
+  // Top-level blocks on the grid of the largest region that meet the requested piece.
+  itk::IndexValueType first[3], last[3];
+  for (int d = 0; d < 3; ++d)
+  {
+    first[d] = largest.GetIndex(d) + (f.RegionLo[d] - largest.GetIndex(d)) / kTopBlock * kTopBlock;
+    last[d] = f.RegionHi[d];
+  }
+  const itk::IndexValueType end[3] = { largest.GetIndex(0) + f.LargestSize[0],
+                                       largest.GetIndex(1) + f.LargestSize[1],
+                                       largest.GetIndex(2) + f.LargestSize[2] };
+  for (itk::IndexValueType k = first[2]; k < last[2]; k += kTopBlock)
+  {
+    for (itk::IndexValueType j = first[1]; j < last[1]; j += kTopBlock)
+    {
+      for (itk::IndexValueType i = first[0]; i < last[0]; i += kTopBlock)
+      {
+        const itk::IndexValueType lo[3] = { i, j, k };
+        const itk::IndexValueType hi[3] = { std::min(i + kTopBlock, end[0]),
+                                            std::min(j + kTopBlock, end[1]),
+                                            std::min(k + kTopBlock, end[2]) };
+        f.Fill(lo, hi, false, false, false);
+        itk::SizeValueType n = 1;
+        for (int d = 0; d < 3; ++d)
+        {
+          n *= static_cast<itk::SizeValueType>(std::min(hi[d], f.RegionHi[d]) - std::max(lo[d], f.RegionLo[d]));
+        }
+        progress.Completed(n);
+      }
+    }
   }
 }
 

@@ -5,6 +5,8 @@
 
 #include "itkMultiThreaderBase.h"
 
+#include <Eigen/LU>
+
 #include <cmath>
 
 namespace cf
@@ -68,6 +70,8 @@ HeadPhantomSubject::Build()
     Vec3(1.0 + 0.03 * z[LM::CranialBreadth], 1.0 + 0.025 * z[LM::CranialLength], 1.0 + 0.03 * z[LM::VaultHeight]);
   m_MouthDegrees = Clamp(2.0 + 1.5 * z[LM::MouthOpening], 0.0, 6.0);
   m_MouthRadians = m_MouthDegrees * 3.14159265358979323846 / 180.0;
+  m_CloseCos = std::cos(-m_MouthRadians);
+  m_CloseSin = std::sin(-m_MouthRadians);
 
   m_Terms.clear();
   auto add =
@@ -148,6 +152,27 @@ HeadPhantomSubject::Displacement(const Vec3 & x) const
 }
 
 HeadPhantomSubject::Vec3
+HeadPhantomSubject::Displacement(const Vec3 & x, Eigen::Matrix3d & jacobian) const
+{
+  Vec3 u = Vec3::Zero();
+  jacobian.setZero();
+  for (const auto & t : m_Terms)
+  {
+    const Vec3   d = x - t.Center;
+    const double r2 = d.cwiseProduct(d).dot(t.InvTwoSigma2);
+    if (r2 > 16.0)
+    {
+      continue;
+    }
+    const double g = std::exp(-r2);
+    const Vec3   v = t.Linear * (x - t.Anchor) + t.Shift;
+    u += g * v;
+    jacobian += g * (t.Linear - v * (2.0 * d.cwiseProduct(t.InvTwoSigma2)).transpose());
+  }
+  return u;
+}
+
+HeadPhantomSubject::Vec3
 HeadPhantomSubject::Map(const Vec3 & x) const
 {
   return (x + this->Displacement(x)).cwiseProduct(m_Scale);
@@ -161,6 +186,14 @@ HeadPhantomSubject::RotateJaw(const Vec3 & x, double angle) const
   const double c = std::cos(angle), s = std::sin(angle);
   const double y = x.y() - a.y(), z = x.z() - a.z();
   return Vec3(x.x(), a.y() + c * y - s * z, a.z() + s * y + c * z);
+}
+
+HeadPhantomSubject::Vec3
+HeadPhantomSubject::CloseJaw(const Vec3 & x) const
+{
+  const Vec3   a = HeadAnatomy::CondylarAxisPoint();
+  const double y = x.y() - a.y(), z = x.z() - a.z();
+  return Vec3(x.x(), a.y() + m_CloseCos * y - m_CloseSin * z, a.z() + m_CloseSin * y + m_CloseCos * z);
 }
 
 HeadPhantomSubject::Vec3
@@ -276,16 +309,22 @@ HeadPhantomSubject::PrepareInverse()
         for (int i = 0; i < nx; ++i)
         {
           const Vec3 z = m_GridOrigin + m_GridSpacing * Vec3(i, j, static_cast<double>(k));
-          Vec3       x = z;
+          // Newton on x + u(x) = z, with the Jacobian of the first step kept (chord method): 3-4 cheap steps
+          // where the fixed-point iteration x <- z - u(x), contracting only by |grad u| ~ 0.4, needs 12.
+          Eigen::Matrix3d J;
+          Vec3            x = z;
+          Vec3            F = this->Displacement(x, J);
+          J.diagonal().array() += 1.0;
+          const Eigen::Matrix3d Jinv = J.inverse();
           for (int it = 0; it < 12; ++it)
           {
-            const Vec3 next = z - this->Displacement(x);
-            const bool done = (next - x).squaredNorm() < 1e-10;
-            x = next;
-            if (done)
+            const Vec3 step = Jinv * F;
+            x -= step;
+            if (step.squaredNorm() < 1e-12)
             {
               break;
             }
+            F = x + this->Displacement(x) - z;
           }
           const size_t o = 3 * (static_cast<size_t>(i) + static_cast<size_t>(nx) * (j + static_cast<size_t>(ny) * k));
           grid[o] = static_cast<float>(x.x() - z.x());
@@ -341,7 +380,7 @@ HeadPhantomSubject::MandibleField(const Vec3 & y) const
 {
   Vec3 x;
   this->InverseMap(y, x);
-  return HeadAnatomy::Instance().Mandible(this->RotateJaw(x, -m_MouthRadians));
+  return HeadAnatomy::Instance().Mandible(this->CloseJaw(x));
 }
 
 double
@@ -354,6 +393,38 @@ HeadPhantomSubject::SkinField(const Vec3 & y) const
 
 double
 HeadPhantomSubject::Value(const Vec3 & y, double width, double * skinDistance) const
+{
+  return this->Evaluate(y, width, false, false, skinDistance);
+}
+
+double
+HeadPhantomSubject::Value(const Vec3 & y, double width, bool skinInside, bool boneFar) const
+{
+  return this->Evaluate(y, width, skinInside, boneFar, nullptr);
+}
+
+bool
+HeadPhantomSubject::ClassificationFields(const Vec3 & y, double * skin, double * bone) const
+{
+  const auto & anatomy = HeadAnatomy::Instance();
+  Vec3         x;
+  if (!this->InverseMap(y, x))
+  {
+    return false;
+  }
+  if (skin)
+  {
+    *skin = anatomy.Skin(this->JawUnwarp(x), m_Soft);
+  }
+  if (bone)
+  {
+    *bone = std::min(anatomy.Cranium(x), anatomy.Mandible(this->CloseJaw(x)));
+  }
+  return true;
+}
+
+double
+HeadPhantomSubject::Evaluate(const Vec3 & y, double width, bool skinInside, bool boneFar, double * skinDistance) const
 {
   constexpr double Air = HeadAnatomy::AirHU;
   constexpr double Ts = HeadAnatomy::SkinThresholdHU;
@@ -369,30 +440,43 @@ HeadPhantomSubject::Value(const Vec3 & y, double width, double * skinDistance) c
     return Air;
   }
   const double h = width;
-  const double ds = anatomy.Skin(this->JawUnwarp(x), m_Soft);
-  if (skinDistance)
+  double       v;
+  if (skinInside)
   {
-    *skinDistance = ds;
+    // Known to be below -h: the branch the full evaluation would take.
+    v = anatomy.SoftTissue(x, h);
   }
-  if (ds > 1.5 * h + 0.5)
+  else
   {
-    return Air;
+    const double ds = anatomy.Skin(this->JawUnwarp(x), m_Soft);
+    if (skinDistance)
+    {
+      *skinDistance = ds;
+    }
+    if (ds > 1.5 * h + 0.5)
+    {
+      return Air;
+    }
+    // Skin: linear in the field over [-h, h] (slope set by the inner value, so that marching cubes
+    // interpolates the crossing exactly), then saturating at air.
+    const double inner = anatomy.SoftTissue(x, h);
+    const double kin = std::max(inner - Ts, 100.0) / h;
+    v = Ts - kin * ds;
+    v = ds < 0.0 ? std::min(v, std::max(inner, Ts + 100.0)) : std::max(v, Air);
+    if (ds < -h)
+    {
+      v = inner;
+    }
   }
-  // Skin: linear in the field over [-h, h] (slope set by the inner value, so that marching cubes
-  // interpolates the crossing exactly), then saturating at air.
-  const double inner = anatomy.SoftTissue(x, h);
-  const double kin = std::max(inner - Ts, 100.0) / h;
-  double       v = Ts - kin * ds;
-  v = ds < 0.0 ? std::min(v, std::max(inner, Ts + 100.0)) : std::max(v, Air);
-  if (ds < -h)
+  if (boneFar)
   {
-    v = inner;
+    return v;
   }
   // Bone over the soft value: linear over [-h, h] with the slope of the outside, then rising to the
   // interior value (cortical, diploe, enamel) within 0.5 mm.
   double       vc = 0.0, vm = 0.0;
   const double dc = anatomy.Cranium(x, &vc);
-  const double dm = (x.z() < 0.0 && x.y() < 30.0) ? anatomy.Mandible(this->RotateJaw(x, -m_MouthRadians), &vm) : 1e9;
+  const double dm = (x.z() < 0.0 && x.y() < 30.0) ? anatomy.Mandible(this->CloseJaw(x), &vm) : 1e9;
   const double d = std::min(dc, dm);
   if (d >= h)
   {

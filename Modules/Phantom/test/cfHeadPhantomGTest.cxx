@@ -5,6 +5,7 @@
 #include "cfVTKMeshBridge.h"
 
 #include "itkCommand.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 
 #include <gtest/gtest.h>
 
@@ -217,6 +218,63 @@ TEST(HeadPhantom, DeterministicAtAnyThreadCountAndHonoursGeometry)
     }
   }
   EXPECT_GT(bright, 5); // the sample does cross bone
+}
+
+// The renderer skips fields by a Lipschitz bound on blocks of voxels (air, deep soft tissue, far from bone).
+// That must be invisible: voxels equal the voxel-by-voxel evaluation of the subject's CT value. The only
+// allowed exceptions are the few voxels where an anatomical field is cut by a region test of HeadAnatomy
+// (e.g. the face skeleton is only added in front of / below the vault), which no bound can see; at 3 mm the
+// partial-volume ramp is wide enough to reach such a cut (15 voxels of 0.55 M, lateral temple).
+TEST(HeadPhantom, BlockRenderingEqualsVoxelByVoxelEvaluation)
+{
+  struct Case
+  {
+    std::uint64_t Index;
+    double        Spacing;
+    bool          Whole;
+  };
+  for (const Case c : { Case{ 0, 3.0, true }, Case{ 4, 1.0, false }, Case{ 9, 0.5, false } })
+  {
+    auto source = cf::HeadPhantomImageSource::New();
+    source->SetSeed(21);
+    source->SetSubjectIndex(c.Index);
+    source->SetSpacing(c.Spacing);
+    if (!c.Whole)
+    {
+      // Lateral cheek, orbit and zygoma, lips and teeth: skin, bone and cavities close together.
+      source->SetAutomaticFieldOfView(false);
+      const auto                           n = static_cast<itk::SizeValueType>(48 / c.Spacing);
+      cf::HeadPhantomImageSource::SizeType size = { { n, n, n } };
+      source->SetSize(size);
+      cf::HeadPhantomImageSource::PointType origin;
+      origin[0] = 10;
+      origin[1] = -105;
+      origin[2] = -50;
+      source->SetOrigin(origin);
+    }
+    source->Update();
+    const ImageType * out = source->GetOutput();
+    auto              subject = source->MakeSubject();
+    subject.PrepareInverse();
+    const double width = c.Spacing / subject.GetScale().minCoeff();
+    long         differ = 0, total = 0, bone = 0, skin = 0;
+    for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(out, out->GetLargestPossibleRegion()); !it.IsAtEnd();
+         ++it)
+    {
+      ImageType::PointType p;
+      out->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+      const double v = subject.Value(Eigen::Vector3d(p[0], p[1], p[2]), width);
+      const auto   expected = static_cast<short>(std::lround(std::max(-1024.0, std::min(3071.0, v))));
+      differ += it.Get() != expected;
+      ++total;
+      bone += v > cf::HeadAnatomy::BoneThresholdHU;
+      skin += v > cf::HeadAnatomy::SkinThresholdHU;
+    }
+    std::cout << c.Spacing << " mm: " << differ << " of " << total << " voxels differ\n";
+    EXPECT_LE(differ, total / 20000) << c.Spacing << " mm";
+    EXPECT_GT(bone, total / 100); // the field of view does cross bone and soft tissue
+    EXPECT_GT(skin, total / 10);
+  }
 }
 
 TEST(HeadPhantom, PartialCoverageProgressAndPrint)

@@ -180,6 +180,13 @@ public:
   itk::Vector<double, 3>
   ComputeDeformation(const InputPointType & x) const;
 
+  /** The part of D and of its gradient ∇D (row-major, gradient[3*r+c] = dD_r/dx_c) due to levels
+   * [firstLevel, lastLevel]. The registration keeps the coarser, frozen levels of each point and re-evaluates only the
+   * level it optimises. */
+  void
+  ComputeDeformationAndGradient(const double x[3], double d[3], double gradient[9], unsigned int firstLevel = 0,
+                                unsigned int lastLevel = MaximumNumberOfLevels) const;
+
   /** det(dy/dx): scale³ · det(I + ∇D(x)). */
   double
   ComputeJacobianDeterminant(const InputPointType & x) const;
@@ -241,7 +248,8 @@ private:
 
   /** D(x) and, if `gradient` is given, ∇D (row-major 3×3: gradient[3*r+c] = dD_r/dx_c). */
   void
-  EvaluateDeformation(const double x[3], double d[3], double * gradient) const;
+  EvaluateDeformation(const double x[3], double d[3], double * gradient, unsigned int firstLevel = 0,
+                      unsigned int lastLevel = MaximumNumberOfLevels) const;
   void
   RebuildLayout(const std::vector<std::vector<double>> & keptValues);
   void

@@ -112,6 +112,9 @@ public:
   itkGetConstMacro(GradientTolerance, double);
   itkSetMacro(DirectSolverLimit, unsigned int);
   itkGetConstMacro(DirectSolverLimit, unsigned int);
+  /** Threads for JᵀJ (0 = ITK's default); the result does not depend on it. */
+  itkSetMacro(NumberOfThreads, unsigned int);
+  itkGetConstMacro(NumberOfThreads, unsigned int);
 
   /** Minimises ½|r(x)|² from x (updated in place). Throws when no cost function is set or r(x) has a non-finite
    * value at the start. */
@@ -139,6 +142,8 @@ protected:
 private:
   bool
   Solve(const SparseMatrixType & A, const VectorType & b, VectorType & x) const;
+  SparseMatrixType
+  NormalMatrix(const SparseMatrixType & J) const;
 
   CostFunctionType      m_CostFunction;
   IterationCallbackType m_IterationCallback;
@@ -151,6 +156,7 @@ private:
   double                m_StepTolerance{ 1e-9 };
   double                m_GradientTolerance{ 1e-12 };
   unsigned int          m_DirectSolverLimit{ 20000 };
+  unsigned int          m_NumberOfThreads{ 0 };
 
   unsigned int  m_NumberOfIterations{ 0 };
   unsigned int  m_NumberOfEvaluations{ 0 };

@@ -119,7 +119,8 @@ private:
   void
   FitNode(std::int32_t index);
   std::int32_t
-  BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth);
+  BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth, std::vector<Node> & nodes,
+            std::int32_t base, bool parallel);
 
   std::vector<double>       m_Points;    // 3 per vertex
   std::vector<IndexType>    m_Triangles; // 3 per triangle, in tree order

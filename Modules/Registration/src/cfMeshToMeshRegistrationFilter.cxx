@@ -163,7 +163,6 @@ public:
   std::int64_t                                       Offset{ 0 };
   Eigen::Index                                       NumberOfUnknowns{ 0 };
   std::vector<std::pair<std::int64_t, std::int64_t>> Edges; // local node ranks; second -1 = fixed (inactive) node
-  PointArrayType                                     CellCentres;
   PointArrayType                                     SimilarityNormals; // template triangle normals under S only
   double                                             LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
   unsigned int                                       Evaluations{ 0 }, Iterations{ 0 }, SimilarityIterationsDone{ 0 };
@@ -177,8 +176,8 @@ public:
     Seconds[stage] += std::chrono::duration<double>(now - since).count();
     since = now;
   }
-  std::vector<Triplet>                               ForwardTriplets, SymmetricTriplets, AllTriplets;
-  std::vector<int>                                   ForwardCount, SymmetricCount;
+  std::vector<Triplet>    ForwardTriplets, SymmetricTriplets, AllTriplets;
+  std::vector<int>        ForwardCount, SymmetricCount;
   std::vector<ResultType> LastForward, LastSymmetric; // closest points of the last evaluation
 
   Implementation(const MeshToMeshRegistrationFilter & f, const TriangleMesh & t, const TriangleMesh & s,
@@ -249,8 +248,8 @@ public:
     std::vector<ResultType> res;
     const double            limitF =
       reuseLastEvaluation ? TauForward : (std::isfinite(TauForward) ? 4.0 * TauForward : TauForward);
-    const double limitS =
-      reuseLastEvaluation ? TauSymmetric : (std::isfinite(TauSymmetric) ? 4.0 * TauSymmetric : TauSymmetric);
+    // The symmetric threshold is a constant (below), so searching beyond it finds only pairs that are dropped.
+    const double limitS = SymmetricRejection;
     if (reuseLastEvaluation)
     {
       res = LastForward;
@@ -386,7 +385,8 @@ public:
       const auto near = std::count_if(res.begin(), res.end(), [](const ResultType & r) { return r.Found(); });
       if (near < F.GetMinimumOverlapFraction() * static_cast<double>(res.size()))
       {
-        cfThrowMacro(F.GetFixedMeshName() << ": no overlap with the template after the "
+        cfThrowMacro(F.GetFixedMeshName()
+                     << ": no overlap with the template after the "
                      << (LandmarkX.size() >= 3 ? "landmark" : (F.GetAlignCentroids() ? "centroid" : "identity"))
                      << " start (" << near << " of " << res.size() << " template vertices within " << 0.1 * diagonal
                      << " mm of the subject)");
@@ -396,17 +396,17 @@ public:
     // ICP on evenly strided subsets: 7 parameters need far fewer pairs than the deformation levels, and the full sets
     // made the similarity start 0.69 s of a 2.0 s face fit (5.7k + 10k closest points per iteration); with 2000 + 2000
     // the fitted similarity differs by well under the fit's own error (README.md, "Measured").
-    const auto & tri = Template.GetTriangles();
-    const auto   forwardIds = StridedSubset(X.rows(), SimilaritySamples);
-    const auto   symmetricIds = StridedSubset(F.GetSymmetric() ? S.rows() : 0, SimilaritySamples);
+    const auto &   tri = Template.GetTriangles();
+    const auto     forwardIds = StridedSubset(X.rows(), SimilaritySamples);
+    const auto     symmetricIds = StridedSubset(F.GetSymmetric() ? S.rows() : 0, SimilaritySamples);
     PointArrayType Ss(static_cast<Eigen::Index>(symmetricIds.size()), 3);
     for (size_t j = 0; j < symmetricIds.size(); ++j)
     {
       Ss.row(static_cast<Eigen::Index>(j)) = S.row(symmetricIds[j]);
     }
-    double         tau = std::numeric_limits<double>::infinity();
-    double         previous = std::numeric_limits<double>::infinity();
-    PointArrayType Y, Ys(static_cast<Eigen::Index>(forwardIds.size()), 3);
+    double                  tau = std::numeric_limits<double>::infinity();
+    double                  previous = std::numeric_limits<double>::infinity();
+    PointArrayType          Y, Ys(static_cast<Eigen::Index>(forwardIds.size()), 3);
     std::vector<ResultType> res;
     for (unsigned int it = 0; it < F.GetSimilarityIterations(); ++it)
     {
@@ -535,7 +535,6 @@ public:
       const auto it = std::lower_bound(nodes.begin(), nodes.end(), node);
       return (it != nodes.end() && *it == node) ? static_cast<std::int64_t>(it - nodes.begin()) : -1;
     };
-    std::set<std::int64_t> cellSet;
     for (size_t r = 0; r < nodes.size(); ++r)
     {
       const std::int64_t node = nodes[r];
@@ -562,21 +561,17 @@ public:
           }
         }
       }
-      // Centres of the level's cells (kept for diagnostics; folds are checked at template points, see FoldCheck).
-      if (idx[0] < n - 1 && idx[1] < n - 1 && idx[2] < n - 1)
-      {
-        cellSet.insert(idx[0] + (n - 1) * (idx[1] + (n - 1) * idx[2]));
-      }
     }
-    const double h = T->GetCellSize(level);
-    const auto   o = T->GetGridOrigin();
-    CellCentres.resize(static_cast<Eigen::Index>(cellSet.size()), 3);
-    Eigen::Index row = 0;
-    for (const auto cell : cellSet)
+    FrozenGradient.setZero(CheckPoints.rows(), 9);
+    if (level > 0)
     {
-      const std::int64_t c = n - 1;
-      CellCentres.row(row++) << o[0] + h * (cell % c + 0.5), o[1] + h * ((cell / c) % c + 0.5),
-        o[2] + h * (cell / (c * c) + 0.5);
+      ParallelFor(CheckPoints.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
+        for (Eigen::Index i = b; i < e; ++i)
+        {
+          double d[3];
+          T->ComputeDeformationAndGradient(CheckPoints.data() + 3 * i, d, FrozenGradient.data() + 9 * i, 0, level - 1);
+        }
+      });
     }
     LandmarkWeight = F.GetLandmarkWeight() * std::pow(F.GetLandmarkWeightDecay(), level);
     RegularizationWeight =
@@ -609,15 +604,30 @@ public:
   void
   FoldCheck(const PointArrayType & Y, double & minDet, std::int64_t & flipped) const
   {
-    const double s3 = std::pow(T->GetSimilarityTransform()->GetScale(), 3);
     // Checked where the template lives (vertices and triangle centroids): cell centres of a freshly refined level
     // can sit in empty space compressed by coarser levels, and rejecting every step for them would stall the fit.
     const PointArrayType & P = CheckPoints;
     std::vector<double>    det(static_cast<size_t>(P.rows()));
+    // The coarser levels are frozen while a level is optimised: their gradient is kept per point (PrepareLevel) and
+    // only the current level is evaluated (the full sum cost 17 % of a face fit).
+    const bool         frozen = FrozenGradient.rows() == P.rows();
+    const unsigned int first = frozen ? Level : 0;
+    const unsigned int last = frozen ? Level : TransformType::MaximumNumberOfLevels;
     ParallelFor(P.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
       for (Eigen::Index i = b; i < e; ++i)
       {
-        det[static_cast<size_t>(i)] = T->ComputeJacobianDeterminant(ToPoint(P.data() + 3 * i)) / s3;
+        double d[3], g[9];
+        T->ComputeDeformationAndGradient(P.data() + 3 * i, d, g, first, last);
+        if (frozen)
+        {
+          for (int k = 0; k < 9; ++k)
+          {
+            g[k] += FrozenGradient(i, k);
+          }
+        }
+        const Eigen::Matrix3d G =
+          Eigen::Matrix3d::Identity() + Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g);
+        det[static_cast<size_t>(i)] = G.determinant();
       }
     });
     minDet = *std::min_element(det.begin(), det.end());
@@ -634,6 +644,8 @@ public:
   }
 
   PointArrayType CheckPoints;
+  // ∇D of the levels coarser than Level at each check point (row-major 3×3 per row).
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> FrozenGradient;
 
   // The last feasible evaluation: its level values and deformed template (closest points in LastForward/Symmetric).
   bool           CacheValid{ false };
@@ -789,7 +801,7 @@ public:
     if (M > 0)
     {
       const double ws = std::sqrt(F.GetSymmetricWeight() / static_cast<double>(M));
-      auto & res = LastSymmetric;
+      auto &       res = LastSymmetric;
       if (!repeat)
       {
         this->TemplateLocator(Y)->FindClosestPoints(S, res, TauSymmetric);
@@ -884,7 +896,9 @@ public:
       for (Eigen::Index i = 0; i < N; ++i)
       {
         fc += 0.5 * r[i] * r[i];
-        if (ForwardMask[static_cast<size_t>(i)] && !(LastForward[static_cast<size_t>(i)].Found() && !(F.GetRejectSubjectBoundary() && LastForward[static_cast<size_t>(i)].OnBoundary)))
+        if (ForwardMask[static_cast<size_t>(i)] &&
+            !(LastForward[static_cast<size_t>(i)].Found() &&
+              !(F.GetRejectSubjectBoundary() && LastForward[static_cast<size_t>(i)].OnBoundary)))
         {
           ++fn;
           ft += 0.5 * r[i] * r[i];
@@ -893,7 +907,8 @@ public:
       for (Eigen::Index j = 0; j < M; ++j)
       {
         sc += 0.5 * r[N + j] * r[N + j];
-        if (SymmetricMask[static_cast<size_t>(j)] && !(LastSymmetric[static_cast<size_t>(j)].Found() && !LastSymmetric[static_cast<size_t>(j)].OnBoundary))
+        if (SymmetricMask[static_cast<size_t>(j)] &&
+            !(LastSymmetric[static_cast<size_t>(j)].Found() && !LastSymmetric[static_cast<size_t>(j)].OnBoundary))
         {
           ++sn;
           st += 0.5 * r[N + j] * r[N + j];
@@ -1171,6 +1186,7 @@ MeshToMeshRegistrationFilter::GenerateData()
     auto optimizer = SparseLevenbergMarquardtOptimizer::New();
     optimizer->SetMaximumNumberOfIterations(m_MaximumIterationsPerLevel);
     optimizer->SetDebug(this->GetDebug());
+    optimizer->SetNumberOfThreads(m_NumberOfThreads);
     optimizer->SetFunctionTolerance(1e-3);
     // Above ~2000 nodes the fill-in of LDLT on a 3D grid costs seconds; CG on the damped system takes milliseconds.
     optimizer->SetDirectSolverLimit(6000);

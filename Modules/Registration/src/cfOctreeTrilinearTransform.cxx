@@ -384,16 +384,26 @@ OctreeTrilinearTransform::SetIdentity()
 }
 
 void
-OctreeTrilinearTransform::EvaluateDeformation(const double x[3], double d[3], double * gradient) const
+OctreeTrilinearTransform::ComputeDeformationAndGradient(const double x[3], double d[3], double gradient[9],
+                                                        unsigned int firstLevel, unsigned int lastLevel) const
+{
+  this->EvaluateDeformation(x, d, gradient, firstLevel, lastLevel);
+}
+
+void
+OctreeTrilinearTransform::EvaluateDeformation(const double x[3], double d[3], double * gradient,
+                                              unsigned int firstLevel, unsigned int lastLevel) const
 {
   d[0] = d[1] = d[2] = 0.0;
   if (gradient)
   {
     std::fill(gradient, gradient + 9, 0.0);
   }
-  const double * values = this->m_Parameters.data_block();
-  for (const auto & L : m_Levels)
+  const double *     values = this->m_Parameters.data_block();
+  const unsigned int end = std::min<unsigned int>(lastLevel + 1, static_cast<unsigned int>(m_Levels.size()));
+  for (unsigned int l = firstLevel; l < end; ++l)
   {
+    const Level & L = m_Levels[l];
     if (L.ActiveNodes.empty())
     {
       continue;
@@ -685,9 +695,8 @@ OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, Input
 OctreeTrilinearTransform::DisplacementFieldTransformType::Pointer
 OctreeTrilinearTransform::ComputeInverseDisplacementFieldTransform(const InputPointType &         origin,
                                                                    const itk::Vector<double, 3> & spacing,
-                                                                   const itk::Size<3> &           size,
-                                                                   unsigned int                   threads,
-                                                                   std::int64_t *                 unconverged) const
+                                                                   const itk::Size<3> & size, unsigned int threads,
+                                                                   std::int64_t * unconverged) const
 {
   auto field = DisplacementFieldType::New();
   field->SetRegions(DisplacementFieldType::RegionType(size));

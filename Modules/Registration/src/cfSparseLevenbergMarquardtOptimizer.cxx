@@ -2,10 +2,14 @@
 
 #include "cfMacro.h"
 
+#include "itkMultiThreaderBase.h"
+
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <iostream>
 
 namespace cf
@@ -29,6 +33,61 @@ SparseLevenbergMarquardtOptimizer::Solve(const SparseMatrixType & A, const Vecto
   cg.compute(A);
   x = cg.solve(b);
   return x.allFinite();
+}
+
+SparseLevenbergMarquardtOptimizer::SparseMatrixType
+SparseLevenbergMarquardtOptimizer::NormalMatrix(const SparseMatrixType & J) const
+{
+  const SparseMatrixType Jt = J.transpose();
+  const Eigen::Index     n = J.cols();
+  // JᵀJ was the largest serial part of a fit (15 % of a face fit's instructions). Column j of the product depends
+  // only on J and column j, so fixed column blocks computed on ITK's pool give exactly the serial result, whatever
+  // the number of threads.
+  constexpr int Blocks = 8;
+  if (n < 8 * Blocks)
+  {
+    SparseMatrixType A = Jt * J;
+    A.makeCompressed();
+    return A;
+  }
+  std::vector<SparseMatrixType> parts(Blocks);
+  auto                          threader = itk::MultiThreaderBase::New();
+  if (m_NumberOfThreads > 0)
+  {
+    threader->SetMaximumNumberOfThreads(m_NumberOfThreads);
+    threader->SetNumberOfWorkUnits(m_NumberOfThreads);
+  }
+  threader->ParallelizeArray(
+    0,
+    Blocks,
+    [&](itk::SizeValueType k) {
+      const Eigen::Index begin = static_cast<Eigen::Index>(k) * n / Blocks;
+      const Eigen::Index end = static_cast<Eigen::Index>(k + 1) * n / Blocks;
+      parts[k] = Jt * J.middleCols(begin, end - begin);
+      parts[k].makeCompressed();
+    },
+    nullptr);
+  Eigen::Index nnz = 0;
+  for (const auto & p : parts)
+  {
+    nnz += p.nonZeros();
+  }
+  SparseMatrixType A(n, n);
+  A.resizeNonZeros(nnz);
+  Eigen::Index column = 0, offset = 0;
+  for (const auto & p : parts)
+  {
+    std::copy(p.innerIndexPtr(), p.innerIndexPtr() + p.nonZeros(), A.innerIndexPtr() + offset);
+    std::copy(p.valuePtr(), p.valuePtr() + p.nonZeros(), A.valuePtr() + offset);
+    for (Eigen::Index c = 0; c < p.cols(); ++c)
+    {
+      A.outerIndexPtr()[column + c] = static_cast<SparseMatrixType::StorageIndex>(offset + p.outerIndexPtr()[c]);
+    }
+    column += p.cols();
+    offset += p.nonZeros();
+  }
+  A.outerIndexPtr()[n] = static_cast<SparseMatrixType::StorageIndex>(offset);
+  return A;
 }
 
 SparseLevenbergMarquardtOptimizer::StopCondition
@@ -66,10 +125,9 @@ SparseLevenbergMarquardtOptimizer::Optimize(VectorType & x)
       m_StopCondition = StopCondition::GradientTolerance;
       break;
     }
-    SparseMatrixType A = SparseMatrixType(J.transpose()) * J;
-    A.makeCompressed();
-    VectorType   diag = A.diagonal();
-    const double floor = std::max(1e-12, 1e-9 * diag.maxCoeff());
+    SparseMatrixType A = this->NormalMatrix(J);
+    VectorType       diag = A.diagonal();
+    const double     floor = std::max(1e-12, 1e-9 * diag.maxCoeff());
     for (Eigen::Index i = 0; i < diag.size(); ++i)
     {
       diag[i] = std::max(diag[i], floor);
@@ -94,7 +152,7 @@ SparseLevenbergMarquardtOptimizer::Optimize(VectorType & x)
           break;
         }
         const VectorType xTrial = x + step;
-        const bool feasible = evaluate(xTrial, rTrial, &JTrial);
+        const bool       feasible = evaluate(xTrial, rTrial, &JTrial);
         if (this->GetDebug())
         {
           std::cerr << "LM trial: lambda " << lambda << ", step " << stepNorm << ", cost " << cost << " -> "
@@ -204,6 +262,7 @@ SparseLevenbergMarquardtOptimizer::PrintSelf(std::ostream & os, itk::Indent inde
   os << indent << "StepTolerance: " << m_StepTolerance << '\n';
   os << indent << "GradientTolerance: " << m_GradientTolerance << '\n';
   os << indent << "DirectSolverLimit: " << m_DirectSolverLimit << '\n';
+  os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
   os << indent << "NumberOfIterations: " << m_NumberOfIterations << '\n';
   os << indent << "NumberOfEvaluations: " << m_NumberOfEvaluations << '\n';
   os << indent << "StopCondition: " << StopConditionToString(m_StopCondition) << '\n';

@@ -191,7 +191,8 @@ TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArr
       }
     }
   }
-  this->BuildNode(0, nt, centroids, 0);
+  // Half of the tree each on two threads above 20k triangles (a 360k-triangle subject's build took 0.2 s serially).
+  this->BuildNode(0, nt, centroids, 0, m_Nodes, 0, nt > 20000);
 
   // Re-lay triangle coordinates and indices in tree order for cache-friendly leaves.
   std::vector<double> ordered(m_Points.size());
@@ -215,42 +216,57 @@ TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArr
   m_Boundary.assign(static_cast<size_t>(nt), 0);
   if (detectBoundary)
   {
-    struct Edge
-    {
-      IndexType    a, b;
-      std::int32_t slot; // 3 * tree-order triangle + edge number
-      bool
-      operator<(const Edge & o) const
-      {
-        return a != o.a ? a < o.a : (b != o.b ? b < o.b : slot < o.slot);
-      }
-    };
-    std::vector<Edge> edges;
-    edges.reserve(3 * static_cast<size_t>(nt));
+    // Edges bucketed by their smaller vertex (counting sort), then matched within each bucket (a handful of
+    // entries): linear time, where sorting all 3F edges took 7 % of a face fit (callgrind, 120k triangles).
+    const auto                nv = static_cast<size_t>(points.rows());
+    std::vector<std::int64_t> start(nv + 1, 0);
     for (std::int32_t r = 0; r < nt; ++r)
     {
       for (int k = 0; k < 3; ++k)
       {
         const IndexType u = m_Triangles[3 * r + k], v = m_Triangles[3 * r + (k + 1) % 3];
-        edges.push_back({ std::min(u, v), std::max(u, v), 3 * r + k });
+        ++start[static_cast<size_t>(std::min(u, v)) + 1];
       }
     }
-    std::sort(edges.begin(), edges.end());
-    std::vector<std::uint8_t> boundaryVertex(static_cast<size_t>(points.rows()), 0);
-    for (size_t i = 0; i < edges.size();)
+    for (size_t i = 0; i < nv; ++i)
     {
-      size_t j = i;
-      while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b)
+      start[i + 1] += start[i];
+    }
+    struct Edge
+    {
+      IndexType    b;    // larger vertex
+      std::int32_t slot; // 3 * tree-order triangle + edge number
+    };
+    std::vector<Edge>         edges(3 * static_cast<size_t>(nt));
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::int32_t r = 0; r < nt; ++r)
+    {
+      for (int k = 0; k < 3; ++k)
       {
-        ++j;
+        const IndexType u = m_Triangles[3 * r + k], v = m_Triangles[3 * r + (k + 1) % 3];
+        edges[static_cast<size_t>(fill[static_cast<size_t>(std::min(u, v))]++)] = { std::max(u, v), 3 * r + k };
       }
-      if (j - i == 1)
+    }
+    std::vector<std::uint8_t> boundaryVertex(nv, 0);
+    for (size_t a = 0; a < nv; ++a)
+    {
+      const auto first = edges.begin() + start[a], last = edges.begin() + start[a + 1];
+      std::sort(first, last, [](const Edge & x, const Edge & y) { return x.b != y.b ? x.b < y.b : x.slot < y.slot; });
+      for (auto i = first; i != last;)
       {
-        m_Boundary[edges[i].slot / 3] |= static_cast<std::uint8_t>(1u << (edges[i].slot % 3));
-        boundaryVertex[static_cast<size_t>(edges[i].a)] = 1;
-        boundaryVertex[static_cast<size_t>(edges[i].b)] = 1;
+        auto j = i;
+        while (j != last && j->b == i->b)
+        {
+          ++j;
+        }
+        if (j - i == 1)
+        {
+          m_Boundary[static_cast<size_t>(i->slot / 3)] |= static_cast<std::uint8_t>(1u << (i->slot % 3));
+          boundaryVertex[a] = 1;
+          boundaryVertex[static_cast<size_t>(i->b)] = 1;
+        }
+        i = j;
       }
-      i = j;
     }
     for (std::int32_t r = 0; r < nt; ++r)
     {
@@ -333,10 +349,11 @@ TriangleMeshPointLocator::UpdatePoints(const PointArrayType & points)
 }
 
 std::int32_t
-TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth)
+TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth,
+                                    std::vector<Node> & nodes, std::int32_t base, bool parallel)
 {
-  const auto index = static_cast<std::int32_t>(m_Nodes.size());
-  m_Nodes.push_back(Node{});
+  const auto index = static_cast<std::int32_t>(nodes.size());
+  nodes.push_back(Node{});
   double mn[3] = { std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::infinity() };
@@ -365,8 +382,8 @@ TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::v
   }
   for (int a = 0; a < 3; ++a)
   {
-    m_Nodes[index].Min[a] = FloatDown(mn[a]);
-    m_Nodes[index].Max[a] = FloatUp(mx[a]);
+    nodes[index].Min[a] = FloatDown(mn[a]);
+    nodes[index].Max[a] = FloatUp(mx[a]);
   }
   const std::int32_t count = end - begin;
   int                axis = 0;
@@ -379,8 +396,8 @@ TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::v
   }
   if (count <= LeafSize || depth > 60 || !(cmx[axis] > cmn[axis]))
   {
-    m_Nodes[index].Start = begin;
-    m_Nodes[index].Count = count;
+    nodes[index].Start = begin;
+    nodes[index].Count = count;
     return index;
   }
   const std::int32_t mid = begin + count / 2;
@@ -391,10 +408,51 @@ TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::v
                      const float cu = centroids[3 * u + axis], cv = centroids[3 * v + axis];
                      return cu != cv ? cu < cv : u < v; // ties by id: a deterministic tree
                    });
-  this->BuildNode(begin, mid, centroids, depth + 1);
-  const std::int32_t right = this->BuildNode(mid, end, centroids, depth + 1);
-  m_Nodes[index].Start = right;
-  m_Nodes[index].Count = 0;
+  if (!parallel)
+  {
+    this->BuildNode(begin, mid, centroids, depth + 1, nodes, base, false);
+    const std::int32_t right = this->BuildNode(mid, end, centroids, depth + 1, nodes, base, false);
+    nodes[index].Start = right;
+    nodes[index].Count = 0;
+    return index;
+  }
+  // The two halves are built at once into their own arrays, then laid out as the serial recursion would (left
+  // subtree right after its parent, then the right subtree): the tree, hence every query, is the serial one. The
+  // build was the largest serial step of a fit onto a 180k-vertex subject.
+  std::vector<Node> halves[2];
+  auto              threader = itk::MultiThreaderBase::New();
+  if (m_NumberOfThreads > 0)
+  {
+    threader->SetMaximumNumberOfThreads(m_NumberOfThreads);
+    threader->SetNumberOfWorkUnits(m_NumberOfThreads);
+  }
+  threader->ParallelizeArray(
+    0,
+    2,
+    [&](itk::SizeValueType h) {
+      halves[h].reserve(static_cast<size_t>(2 * (h == 0 ? mid - begin : end - mid) / LeafSize + 2));
+      if (h == 0)
+        this->BuildNode(begin, mid, centroids, depth + 1, halves[0], 0, false);
+      else
+        this->BuildNode(mid, end, centroids, depth + 1, halves[1], 0, false);
+    },
+    nullptr);
+  const auto leftBase = static_cast<std::int32_t>(nodes.size());
+  const auto rightBase = leftBase + static_cast<std::int32_t>(halves[0].size());
+  for (int h = 0; h < 2; ++h)
+  {
+    const std::int32_t offset = base + (h == 0 ? leftBase : rightBase);
+    for (Node n : halves[h])
+    {
+      if (n.Count == 0)
+      {
+        n.Start += offset; // inner node: index of its right child
+      }
+      nodes.push_back(n);
+    }
+  }
+  nodes[index].Start = base + rightBase;
+  nodes[index].Count = 0;
   return index;
 }
 

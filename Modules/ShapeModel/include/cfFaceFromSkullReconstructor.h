@@ -113,6 +113,15 @@ public:
   itkSetMacro(CalibrateUncertainty, bool);
   itkGetConstMacro(CalibrateUncertainty, bool);
   itkBooleanMacro(CalibrateUncertainty);
+  /** Update() (the mesh route) first aligns the skull's valid points to the model mean's skull by a similarity
+   * (or rigid, AlignmentScaling off) transform, predicts in the model's frame and maps the face back, so the
+   * face comes out in the subject's frame and size (default on). Predict() works in the model's frame. */
+  itkSetMacro(AlignToModel, bool);
+  itkGetConstMacro(AlignToModel, bool);
+  itkBooleanMacro(AlignToModel);
+  itkSetMacro(AlignmentScaling, bool);
+  itkGetConstMacro(AlignmentScaling, bool);
+  itkBooleanMacro(AlignmentScaling);
   /** PLS components (0 = chosen by 10-fold cross-validation, at most 20). */
   itkSetMacro(NumberOfPLSComponents, unsigned);
   itkGetConstMacro(NumberOfPLSComponents, unsigned);
@@ -169,6 +178,8 @@ private:
   double                     m_NoiseVariance{ 1.0 };
   bool                       m_CalibrateUncertainty{ true };
   unsigned                   m_NumberOfPLSComponents{ 0 };
+  bool                       m_AlignToModel{ true };
+  bool                       m_AlignmentScaling{ true };
 
   double   m_SelectedNoiseVariance{ 0.0 };
   double   m_UncertaintyScale{ 1.0 };

@@ -13,7 +13,7 @@ namespace cf
  * Written: /version/{majorVersion=0, minorVersion=9}; /representer (attributes name, version,
  * datasetType="POLYGON_MESH"; datasets points 3×N, cells 3×F) holding all segments side by side;
  * /model/{mean (3N), pcaBasis (3N×m, orthonormal columns), pcaVariance (m), noiseVariance (scalar)};
- * /modelinfo/{scores (m×n), build-time, builderInfo/builder_0/{builderName, buildTime, parameters/*}}.
+ * /modelinfo/{scores (m×n), build-time, builderInfo/builder_0/{builderName, buildTime, parameters/...}}.
  * CranioFace's extra information lives in /cranioface (segment table, template ids and triangles, per-vertex
  * arrays such as "Region", landmarks, subject names), which other tools ignore. Values are stored as
  * doubles, so a round trip is exact; HDF5 converts them for readers asking for floats.

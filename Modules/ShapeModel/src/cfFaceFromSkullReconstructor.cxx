@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <limits>
@@ -201,8 +202,49 @@ FaceFromSkullReconstructor::GenerateData()
     cfThrowMacro("face reconstruction: no skull segment given (SetSegmentInput with one of the model's segments)");
   }
   this->UpdateProgress(0.1f);
-  const Prediction p = this->Predict(x, valid);
+  // Into the model's frame: the similarity taking the skull's valid points onto the model mean's.
+  Eigen::Matrix4d toModel = Eigen::Matrix4d::Identity();
+  if (m_AlignToModel)
+  {
+    const Eigen::Index                       np = valid.count();
+    Eigen::Matrix<double, 3, Eigen::Dynamic> src(3, np), dst(3, np);
+    for (Eigen::Index i = 0, c = 0; i < valid.size(); ++i)
+    {
+      if (valid[i])
+      {
+        src.col(c) = x.segment<3>(3 * i);
+        dst.col(c) = model->GetMean().segment<3>(3 * i);
+        ++c;
+      }
+    }
+    if (np < 3)
+    {
+      cfThrowMacro("face reconstruction: only " << np << " valid skull point(s); at least 3 are needed");
+    }
+    toModel = Eigen::umeyama(src, dst, m_AlignmentScaling);
+    for (Eigen::Index i = 0; i < valid.size(); ++i)
+    {
+      if (valid[i])
+      {
+        x.segment<3>(3 * i) = toModel.topLeftCorner<3, 3>() * x.segment<3>(3 * i) + toModel.topRightCorner<3, 1>();
+      }
+    }
+  }
+  Prediction p = this->Predict(x, valid);
   this->UpdateProgress(0.9f);
+  if (m_AlignToModel)
+  {
+    // Back to the subject's frame; lengths (the predicted σ) scale with it.
+    const Eigen::Matrix4d back = toModel.inverse();
+    for (Eigen::Index i = 0; i < p.Shape.size() / 3; ++i)
+    {
+      p.Shape.segment<3>(3 * i) = back.topLeftCorner<3, 3>() * p.Shape.segment<3>(3 * i) + back.topRightCorner<3, 1>();
+    }
+    const double scale = std::cbrt(back.topLeftCorner<3, 3>().determinant());
+    p.PredictedStd *= scale;
+    p.PredictedStd3D *= scale;
+    m_MeanPredictedStd *= scale;
+  }
   auto face = rep->VectorToMesh(p.Shape, target);
   if (p.PredictedStd.size() == face->GetNumberOfPoints())
   {
@@ -630,6 +672,8 @@ FaceFromSkullReconstructor::PrintSelf(std::ostream & os, itk::Indent indent) con
   os << indent << "NoiseVariance: " << m_NoiseVariance << '\n';
   os << indent << "CalibrateUncertainty: " << (m_CalibrateUncertainty ? "on" : "off") << '\n';
   os << indent << "NumberOfPLSComponents: " << m_NumberOfPLSComponents << '\n';
+  os << indent << "AlignToModel: " << (m_AlignToModel ? "on" : "off") << '\n';
+  os << indent << "AlignmentScaling: " << (m_AlignmentScaling ? "similarity" : "rigid") << '\n';
   os << indent << "SelectedNoiseVariance: " << m_SelectedNoiseVariance << '\n';
   os << indent << "UncertaintyScale: " << m_UncertaintyScale << '\n';
   os << indent << "SelectedNumberOfPLSComponents: " << m_SelectedNumberOfPLSComponents << '\n';

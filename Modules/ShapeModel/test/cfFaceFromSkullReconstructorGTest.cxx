@@ -1,4 +1,9 @@
 #include "cfFaceFromSkullReconstructor.h"
+#include "cfGeneralizedProcrustesFilter.h"
+
+#include "itkCommand.h"
+
+#include <Eigen/Geometry>
 #include "cfMeshMeasures.h"
 #include "cfPCAShapeModelEstimator.h"
 #include "cfShapeModelTestData.h"
@@ -171,6 +176,8 @@ TEST(FaceFromSkullReconstructor, PipelineOutputAndBadInput)
 
   auto r = FaceFromSkullReconstructor::New();
   r->SetModel(model);
+  // This model was built without Procrustes (its modes include pose), so the skull is used as it is.
+  r->SetAlignToModel(false);
   r->SetSegmentInput("cranium", meshes[0]);
   r->SetSegmentInput("mandible", meshes[1]);
   r->Update();
@@ -213,4 +220,76 @@ TEST(FaceFromSkullReconstructor, PipelineOutputAndBadInput)
   r->SetSegmentInput("cranium", meshes[0]);
   r->SetTargetSegment("ears");
   EXPECT_THROW(r->Update(), itk::ExceptionObject);
+}
+
+TEST(FaceFromSkullReconstructor, FaceComesBackInTheSubjectsFrame)
+{
+  auto            rep = test::MakeCraniofacialRepresenter(8);
+  auto            truth = test::MakeGaussianShapeModel(rep, 5, 0.3, 5);
+  std::mt19937_64 g(9);
+  auto            model = BuildModel(truth.DrawSamples(30, g), 5);
+  auto            subject = truth.DrawSamples(1, g);
+  auto            meshes = subject->GetSubjectMeshes(0);
+  auto            r = FaceFromSkullReconstructor::New();
+  r->SetModel(model);
+  r->SetSegmentInput("cranium", meshes[0]);
+  r->SetSegmentInput("mandible", meshes[1]);
+  r->Update();
+  const TriangleMesh::PointArrayType inModelFrame = r->GetOutput()->GetPoints();
+  const double                       std0 = r->GetMeanPredictedStd();
+
+  // The same subject scanned elsewhere: rotated, shifted and 10 % larger.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t(40, -25, 300);
+  std::vector<TriangleMesh::Pointer> moved;
+  for (unsigned s = 0; s < 2; ++s)
+  {
+    auto m = TriangleMesh::New();
+    m->DeepCopy(meshes[s]);
+    m->GetPoints() = ((1.1 * m->GetPoints() * R.transpose()).rowwise() + t.transpose()).eval();
+    moved.push_back(m);
+  }
+  r->SetSegmentInput("cranium", moved[0]);
+  r->SetSegmentInput("mandible", moved[1]);
+  r->Update();
+  const TriangleMesh::PointArrayType expected = ((1.1 * inModelFrame * R.transpose()).rowwise() + t.transpose()).eval();
+  EXPECT_LT((r->GetOutput()->GetPoints() - expected).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_NEAR(r->GetMeanPredictedStd(), 1.1 * std0, 1e-9);
+  EXPECT_FALSE(r->GetOutsideModel());
+}
+
+TEST(ShapeModelPipeline, OnlyOutOfDateStepsRerun)
+{
+  auto            rep = test::MakeCraniofacialRepresenter(6);
+  auto            truth = test::MakeGaussianShapeModel(rep, 4, 0.3, 5);
+  std::mt19937_64 g(10);
+  auto            samples = truth.DrawSamples(12, g);
+  auto            gpa = GeneralizedProcrustesFilter::New();
+  gpa->SetInput(samples);
+  auto estimator = PCAShapeModelEstimator::New();
+  estimator->SetInput(gpa->GetOutput());
+  int  gpaRuns = 0, pcaRuns = 0;
+  auto countGPA = itk::CStyleCommand::New();
+  countGPA->SetClientData(&gpaRuns);
+  countGPA->SetCallback([](itk::Object *, const itk::EventObject &, void * n) { ++*static_cast<int *>(n); });
+  auto countPCA = itk::CStyleCommand::New();
+  countPCA->SetClientData(&pcaRuns);
+  countPCA->SetCallback([](itk::Object *, const itk::EventObject &, void * n) { ++*static_cast<int *>(n); });
+  gpa->AddObserver(itk::StartEvent(), countGPA);
+  estimator->AddObserver(itk::StartEvent(), countPCA);
+  estimator->Update();
+  EXPECT_EQ(gpaRuns, 1);
+  EXPECT_EQ(pcaRuns, 1);
+  estimator->Update();
+  EXPECT_EQ(pcaRuns, 1); // nothing changed
+  estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
+  estimator->SetNumberOfModes(2);
+  estimator->Update();
+  EXPECT_EQ(gpaRuns, 1); // alignment is not redone
+  EXPECT_EQ(pcaRuns, 2);
+  EXPECT_EQ(estimator->GetOutput()->GetNumberOfModes(), 2);
+  gpa->SetScaling(false);
+  estimator->Update();
+  EXPECT_EQ(gpaRuns, 2);
+  EXPECT_EQ(pcaRuns, 3);
 }

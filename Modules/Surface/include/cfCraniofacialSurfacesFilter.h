@@ -3,10 +3,11 @@
 
 #include "cfCTThresholdsCalculator.h"
 #include "cfDecimateMeshFilter.h"
+#include "cfIsoSurfaceMeshFilter.h"
 #include "cfLabelIsoSurfaceMeshFilter.h"
 #include "cfMandibleSeparationImageFilter.h"
 #include "cfMeshConnectivityFilter.h"
-#include "cfOuterSkinMaskImageFilter.h"
+#include "cfOuterSkinGreyImageFilter.h"
 #include "cfPlaneClipMeshFilter.h"
 #include "cfWindowedSincSmoothMeshFilter.h"
 
@@ -23,15 +24,14 @@ namespace cf
  *   thresholds:  CTThresholdsCalculator (image statistics; skipped in Fixed mode)
  *   bone:        MandibleSeparationImageFilter → LabelIsoSurfaceMeshFilter (labels 1, 2) →
  *                per bone: MeshConnectivityFilter (largest) → WindowedSincSmoothMeshFilter → DecimateMeshFilter
- *   skin:        OuterSkinMaskImageFilter → LabelIsoSurfaceMeshFilter → MeshConnectivityFilter (largest) →
+ *   skin:        OuterSkinGreyImageFilter → IsoSurfaceMeshFilter → MeshConnectivityFilter (largest) →
  *                [PlaneClipMeshFilter] → WindowedSincSmoothMeshFilter → DecimateMeshFilter
  *
- * The 8-bit label volumes are released once contoured (they are the largest intermediates; see the memory
- * figures in Testing/Benchmarks/Surface). No bone or no skin surface at the chosen threshold is an error
- * naming InputName and the threshold; a mandible that cannot be separated is not: the mandible output is
- * then empty, GetSeparationMethod() says NotSeparated and the cranium holds the whole skull.
- * Explicitly instantiated for 3D short, unsigned short and float images.
- * \ingroup CranioFaceSurface
+ * The bone label volume and the skin's masked grey volume are released once contoured (they are the largest
+ * intermediates; see the memory figures in Testing/Benchmarks/Surface). No bone or no skin surface at the chosen
+ * threshold is an error naming InputName and the threshold; a mandible that cannot be separated is not: the mandible
+ * output is then empty, GetSeparationMethod() says NotSeparated and the cranium holds the whole skull. Explicitly
+ * instantiated for 3D short, unsigned short and float images. \ingroup CranioFaceSurface
  */
 template <typename TInputImage>
 class CraniofacialSurfacesFilter : public itk::ImageToMeshFilter<TInputImage, TriangleMesh>
@@ -53,7 +53,8 @@ public:
   using MandibleFilterType = MandibleSeparationImageFilter<TInputImage>;
   using MandibleMethodType = typename MandibleFilterType::MethodType;
   using SeparationType = typename MandibleFilterType::SeparationType;
-  using SkinMaskFilterType = OuterSkinMaskImageFilter<TInputImage>;
+  using SkinMaskFilterType = OuterSkinGreyImageFilter<TInputImage>;
+  using SkinSurfaceFilterType = IsoSurfaceMeshFilter<TInputImage>;
   using LabelSurfaceFilterType = LabelIsoSurfaceMeshFilter<TInputImage>;
   using PointType = itk::Point<double, 3>;
   using VectorType = itk::Vector<double, 3>;
@@ -114,6 +115,13 @@ public:
   itkSetMacro(ReleaseIntermediateData, bool);
   itkGetConstMacro(ReleaseIntermediateData, bool);
   itkBooleanMacro(ReleaseIntermediateData);
+
+  /** Let the skin stage, the last to read the CT, overwrite the input image's voxels and release it (off by
+   * default). Saves one CT-sized buffer in a one-shot run (the CLI); the input holds no voxels afterwards,
+   * so a later Update() needs the input set again. */
+  itkSetMacro(ReleaseInputData, bool);
+  itkGetConstMacro(ReleaseInputData, bool);
+  itkBooleanMacro(ReleaseInputData);
 
   // Clean-up
   itkSetMacro(SmoothingIterations, unsigned int);
@@ -180,7 +188,7 @@ public:
   {
     return m_SkinMask;
   }
-  const LabelSurfaceFilterType *
+  const SkinSurfaceFilterType *
   GetSkinSurfaceFilter() const
   {
     return m_SkinSurface;
@@ -230,6 +238,7 @@ private:
   PointType               m_SkinPlaneOrigin;
   VectorType              m_SkinPlaneNormal;
   bool                    m_ReleaseIntermediateData{ false };
+  bool                    m_ReleaseInputData{ false };
   unsigned int            m_SmoothingIterations{ 15 };
   double                  m_SmoothingPassBand{ 0.1 };
   TriangleMesh::IndexType m_CraniumTargetNumberOfPoints{ 0 };
@@ -244,7 +253,7 @@ private:
   typename MandibleFilterType::Pointer                 m_MandibleFilter;
   typename LabelSurfaceFilterType::Pointer             m_BoneSurface;
   typename SkinMaskFilterType::Pointer                 m_SkinMask;
-  typename LabelSurfaceFilterType::Pointer             m_SkinSurface;
+  typename SkinSurfaceFilterType::Pointer              m_SkinSurface;
   PlaneClipMeshFilter::Pointer                         m_SkinClip;
   std::array<MeshConnectivityFilter::Pointer, 3>       m_Connectivity;
   std::array<WindowedSincSmoothMeshFilter::Pointer, 3> m_Smoothing;

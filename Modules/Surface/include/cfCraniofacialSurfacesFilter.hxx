@@ -31,7 +31,8 @@ CraniofacialSurfacesFilter<TInputImage>::CraniofacialSurfacesFilter()
   m_MandibleFilter = MandibleFilterType::New();
   m_BoneSurface = LabelSurfaceFilterType::New();
   m_SkinMask = SkinMaskFilterType::New();
-  m_SkinSurface = LabelSurfaceFilterType::New();
+  m_SkinSurface = SkinSurfaceFilterType::New();
+  m_SkinSurface->SetInputName("skin");
   m_SkinClip = PlaneClipMeshFilter::New();
   const char * names[3] = { "cranium surface", "mandible surface", "skin surface" };
   for (unsigned int i = 0; i < 3; ++i)
@@ -52,12 +53,11 @@ CraniofacialSurfacesFilter<TInputImage>::CraniofacialSurfacesFilter()
   m_BoneSurface->SetLabels({ MandibleFilterType::CraniumLabel, MandibleFilterType::MandibleLabel });
   m_Connectivity[Cranium]->SetInput(m_BoneSurface->GetOutput(0));
   m_Connectivity[Mandible]->SetInput(m_BoneSurface->GetOutput(1));
-  m_SkinSurface->SetLabelImage(m_SkinMask->GetOutput());
-  m_SkinSurface->SetLabels({ 1 });
-  m_Connectivity[Skin]->SetInput(m_SkinSurface->GetOutput(0));
+  m_SkinSurface->SetInput(m_SkinMask->GetOutput());
+  m_Connectivity[Skin]->SetInput(m_SkinSurface->GetOutput());
   m_SkinClip->SetInput(m_Connectivity[Skin]->GetOutput());
 
-  // The 8-bit label volumes are the largest intermediates: free them once contoured.
+  // The bone labels and the skin's masked grey values are the largest intermediates: free them once contoured.
   m_MandibleFilter->ReleaseDataFlagOn();
   m_SkinMask->ReleaseDataFlagOn();
 }
@@ -91,6 +91,10 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
   if (input == nullptr)
   {
     cfThrowMacro(m_InputName << ": no image");
+  }
+  if (input->GetBufferPointer() == nullptr)
+  {
+    cfThrowMacro(m_InputName << ": the image holds no voxels (an earlier update with ReleaseInputData consumed them)");
   }
   const auto size = input->GetBufferedRegion().GetSize();
   if (size[0] < 2 || size[1] < 2 || size[2] < 2)
@@ -199,13 +203,15 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
   m_SkinMask->SetInput(input);
   m_SkinMask->SetSkinThreshold(m_ChosenSkinThreshold);
   m_SkinMask->SetOpeningRadius(m_SkinOpeningRadius);
-  m_SkinSurface->SetInput(input);
+  // Last reader of the CT: it may take over the input's buffer (the input is released after it).
+  m_SkinMask->SetInPlace(m_ReleaseInputData);
   m_SkinSurface->SetIsoValue(m_ChosenSkinThreshold);
   m_SkinSurface->Update();
-  if (m_SkinSurface->GetOutput(0)->GetNumberOfTriangles() == 0)
+  if (m_SkinSurface->GetOutput()->GetNumberOfTriangles() == 0)
   {
-    cfThrowMacro(m_InputName << ": no skin surface at threshold " << m_ChosenSkinThreshold << " (" << dataRange()
-                             << ")");
+    // The input may have been released: the range comes from the skin stage's record of it.
+    cfThrowMacro(m_InputName << ": no skin surface at threshold " << m_ChosenSkinThreshold << " (voxel values "
+                             << m_SkinMask->GetInputMinimum() << " to " << m_SkinMask->GetInputMaximum() << ")");
   }
   if (m_ClipSkin)
   {
@@ -259,6 +265,7 @@ CraniofacialSurfacesFilter<TInputImage>::PrintSelf(std::ostream & os, itk::Inden
   os << indent << "SkinPlaneOrigin: " << m_SkinPlaneOrigin << '\n';
   os << indent << "SkinPlaneNormal: " << m_SkinPlaneNormal << '\n';
   os << indent << "ReleaseIntermediateData: " << m_ReleaseIntermediateData << '\n';
+  os << indent << "ReleaseInputData: " << m_ReleaseInputData << '\n';
   os << indent << "SmoothingIterations: " << m_SmoothingIterations << '\n';
   os << indent << "SmoothingPassBand: " << m_SmoothingPassBand << '\n';
   os << indent << "CraniumTargetNumberOfPoints: " << m_CraniumTargetNumberOfPoints << '\n';

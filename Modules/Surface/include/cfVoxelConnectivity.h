@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace cf
@@ -58,6 +59,18 @@ FindComponents(VoxelVolume & volume, std::uint8_t value, std::uint8_t visited, V
 std::int64_t
 GrowLabels(VoxelVolume & volume, const std::vector<std::uint8_t> & labels, std::uint8_t unassigned,
            VoxelConnectivity connectivity);
+
+/** The outer-skin mask, computed in place: on entry 1 marks tissue (voxels at or above the skin threshold)
+ * and 0 the rest; on return 1 marks the inside of the outer skin and 0 the outside. Keeps the largest
+ * 26-connected tissue part (after an opening of `openingRadius` voxels, when > 0, that detaches a head-rest;
+ * what the opening shaved off within that radius of the kept part is put back) and, with `fillCavities`,
+ * counts whatever a face-connected flood of the background from the volume border does not reach as
+ * inside. Returns the voxels of the kept part (before filling). `progress`, when set, receives fractions
+ * in [0, 1]. Needs no memory beyond the mask itself unless the opening is asked for.
+ * Shared by OuterSkinMaskImageFilter and OuterSkinGreyImageFilter. \ingroup CranioFaceSurface */
+std::int64_t
+OuterSkinMaskInPlace(VoxelVolume & volume, unsigned int openingRadius, bool fillCavities,
+                     const std::function<void(float)> & progress = {});
 
 /** Index of voxel (i, j, k). */
 inline std::int64_t

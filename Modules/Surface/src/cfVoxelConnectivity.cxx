@@ -1,5 +1,10 @@
 #include "cfVoxelConnectivity.h"
 
+#include "itkBinaryBallStructuringElement.h"
+#include "itkBinaryDilateImageFilter.h"
+#include "itkBinaryMorphologicalOpeningImageFilter.h"
+#include "itkImage.h"
+
 #include <algorithm>
 #include <deque>
 
@@ -174,5 +179,116 @@ GrowLabels(VoxelVolume & volume, const std::vector<std::uint8_t> & labels, std::
     });
   }
   return count;
+}
+
+std::int64_t
+OuterSkinMaskInPlace(VoxelVolume & vol, unsigned int openingRadius, bool fillCavities,
+                     const std::function<void(float)> & progress)
+{
+  auto report = [&progress](float f) {
+    if (progress)
+    {
+      progress(f);
+    }
+  };
+  const std::int64_t n = vol.NumberOfVoxels();
+  std::uint8_t *     d = vol.Data;
+  // States: 0 background, 1 tissue, 2 kept component, 3 reached from outside, 4 other tissue.
+  if (openingRadius > 0)
+  {
+    using MaskImageType = itk::Image<unsigned char, 3>;
+    using BallType = itk::BinaryBallStructuringElement<unsigned char, 3>;
+    // The caller's buffer seen as an ITK image, not copied and not owned.
+    auto                    mask = MaskImageType::New();
+    MaskImageType::SizeType size;
+    for (unsigned a = 0; a < 3; ++a)
+    {
+      size[a] = static_cast<itk::SizeValueType>(vol.Size[a]);
+    }
+    mask->SetRegions(MaskImageType::RegionType(size));
+    mask->GetPixelContainer()->SetImportPointer(d, static_cast<itk::SizeValueType>(n), false);
+    BallType ball;
+    ball.SetRadius(openingRadius);
+    ball.CreateStructuringElement();
+    auto opening = itk::BinaryMorphologicalOpeningImageFilter<MaskImageType, MaskImageType, BallType>::New();
+    opening->SetInput(mask);
+    opening->SetKernel(ball);
+    opening->SetForegroundValue(1);
+    opening->SetBackgroundValue(0);
+    opening->Update();
+    auto        opened = opening->GetOutput();
+    VoxelVolume ov{ opened->GetBufferPointer(), vol.Size };
+    auto        parts = FindComponents(ov, 1, 4, VoxelConnectivity::Full);
+    if (!parts.empty())
+    {
+      FloodFill(ov, { parts.front().Seed }, 4, 1, VoxelConnectivity::Full);
+      for (std::int64_t i = 0; i < n; ++i)
+      {
+        ov.Data[i] = ov.Data[i] == 1 ? 1 : 0;
+      }
+      // Put back what the opening shaved off within its radius of the kept part.
+      auto dilate = itk::BinaryDilateImageFilter<MaskImageType, MaskImageType, BallType>::New();
+      dilate->SetInput(opened);
+      dilate->SetKernel(ball);
+      dilate->SetForegroundValue(1);
+      dilate->Update();
+      const std::uint8_t * grown = dilate->GetOutput()->GetBufferPointer();
+      for (std::int64_t i = 0; i < n; ++i)
+      {
+        d[i] = (d[i] == 1 && grown[i] == 1) ? 1 : 0;
+      }
+    }
+  }
+  report(0.3f);
+  auto components = FindComponents(vol, 1, 4, VoxelConnectivity::Full);
+  report(0.5f);
+  const std::int64_t kept = components.empty() ? 0 : components.front().Size;
+  if (!components.empty())
+  {
+    FloodFill(vol, { components.front().Seed }, 4, 2, VoxelConnectivity::Full);
+  }
+  for (std::int64_t i = 0; i < n; ++i)
+  {
+    d[i] = d[i] == 4 ? 0 : d[i];
+  }
+  if (fillCavities)
+  {
+    // Face connectivity for the background is the complement of the component's full connectivity: the
+    // background cannot leak between two diagonally touching tissue voxels.
+    std::vector<std::int64_t> border;
+    const auto                nx = vol.Size[0], ny = vol.Size[1], nz = vol.Size[2];
+    for (std::int64_t k = 0; k < nz; ++k)
+    {
+      for (std::int64_t j = 0; j < ny; ++j)
+      {
+        for (std::int64_t i = 0; i < nx; ++i)
+        {
+          if (i == 0 || j == 0 || k == 0 || i == nx - 1 || j == ny - 1 || k == nz - 1)
+          {
+            border.push_back(VoxelIndex(vol, i, j, k));
+          }
+          else if (i == 1 && nx > 2)
+          {
+            i = nx - 2; // skip the interior of the row
+          }
+        }
+      }
+    }
+    FloodFill(vol, border, 0, 3, VoxelConnectivity::Face);
+    report(0.9f);
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      d[i] = d[i] == 3 ? 0 : 1;
+    }
+  }
+  else
+  {
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      d[i] = d[i] == 2 ? 1 : 0;
+    }
+  }
+  report(1.0f);
+  return kept;
 }
 } // namespace cf

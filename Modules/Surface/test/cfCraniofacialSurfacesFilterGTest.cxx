@@ -1,4 +1,5 @@
 #include "cfCraniofacialSurfacesFilter.h"
+#include "cfOuterSkinMaskImageFilter.h"
 #include "cfMeshMeasures.h"
 #include "cfSurfaceTestUtilities.h"
 
@@ -239,6 +240,99 @@ TEST(CraniofacialSurfacesFilter, ChoosesThresholdsForUncalibratedDataAndRejectsI
   catch (const itk::ExceptionObject & e)
   {
     EXPECT_EQ(std::string(e.GetDescription()).rfind("head.nrrd: no bone surface at threshold 5000", 0), 0u)
+      << e.GetDescription();
+  }
+}
+
+TEST(OuterSkinGreyImageFilter, MasksInItsOwnBufferOrInPlaceWithTheSameResultAsTheLabelRoute)
+{
+  Phantom p;
+  auto    image = p.Make<ShortImage>();
+  auto    copy = cf::OuterSkinGreyImageFilter<ShortImage>::New();
+  copy->SetInput(image);
+  copy->SetSkinThreshold(-500);
+  copy->Update();
+  EXPECT_NE(copy->GetOutput()->GetBufferPointer(), image->GetBufferPointer());
+
+  // The reference: the 8-bit mask and LabelIsoSurfaceMeshFilter, the route this filter replaces.
+  auto mask = cf::OuterSkinMaskImageFilter<ShortImage>::New();
+  mask->SetInput(image);
+  mask->SetSkinThreshold(-500);
+  auto label = cf::LabelIsoSurfaceMeshFilter<ShortImage>::New();
+  label->SetInput(image);
+  label->SetLabelImage(mask->GetOutput());
+  label->SetIsoValue(-500);
+  label->Update();
+  auto iso = cf::IsoSurfaceMeshFilter<ShortImage>::New();
+  iso->SetInput(copy->GetOutput());
+  iso->SetIsoValue(-500);
+  iso->Update();
+  ASSERT_GT(label->GetOutput()->GetNumberOfPoints(), 1000);
+  EXPECT_EQ(iso->GetOutput()->GetNumberOfPoints(), label->GetOutput()->GetNumberOfPoints());
+  EXPECT_EQ(iso->GetOutput()->GetNumberOfTriangles(), label->GetOutput()->GetNumberOfTriangles());
+  // The label route contours a crop: flying edges' float index coordinates then differ in the last bits.
+  EXPECT_LT(cf::test::HausdorffDistance(*iso->GetOutput(), *label->GetOutput()), 1e-4);
+  EXPECT_EQ(copy->GetNumberOfTissueVoxels(), mask->GetNumberOfTissueVoxels());
+
+  // Every voxel: the table (outside, above the threshold) is pushed below it, the airway (inside, below it)
+  // above it, the rest unchanged; the mask bytes left in the buffer by the expansion would break this.
+  const auto * m = mask->GetOutput()->GetBufferPointer();
+  const auto * g = copy->GetOutput()->GetBufferPointer();
+  const auto * v = image->GetBufferPointer();
+  const auto   n = image->GetBufferedRegion().GetNumberOfPixels();
+  size_t       wrong = 0, pushedDown = 0, pushedUp = 0;
+  for (size_t i = 0; i < n; ++i)
+  {
+    const bool reaches = v[i] >= -500;
+    wrong += (m[i] == 1) != (g[i] >= -500);
+    pushedDown += m[i] == 0 && reaches;
+    pushedUp += m[i] == 1 && !reaches;
+    wrong += (m[i] == 1) == reaches && g[i] != v[i];
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(pushedDown, 0u) << "the table should be outside";
+  EXPECT_GT(pushedUp, 0u) << "the airway should be inside";
+
+  // In place: the same voxels, in the input's buffer, and the input is released afterwards.
+  std::vector<short> expected(g, g + n);
+  const short *      buffer = image->GetBufferPointer();
+  auto               inPlace = cf::OuterSkinGreyImageFilter<ShortImage>::New();
+  inPlace->SetInput(image);
+  inPlace->SetSkinThreshold(-500);
+  inPlace->InPlaceOn();
+  inPlace->Update();
+  EXPECT_EQ(inPlace->GetOutput()->GetBufferPointer(), buffer);
+  EXPECT_EQ(image->GetBufferPointer(), nullptr);
+  EXPECT_TRUE(std::equal(expected.begin(), expected.end(), inPlace->GetOutput()->GetBufferPointer()));
+}
+
+TEST(CraniofacialSurfacesFilter, ReleaseInputDataGivesTheSameSurfacesAndConsumesTheInput)
+{
+  const auto reference = MakeFilter(PhantomImage(false));
+  reference->Update();
+
+  Phantom p;
+  auto    image = p.Make<ShortImage>();
+  auto    f = MakeFilter(image);
+  f->SetInputName("head.nrrd");
+  f->ReleaseIntermediateDataOn();
+  f->ReleaseInputDataOn();
+  f->Update();
+  EXPECT_EQ(image->GetBufferPointer(), nullptr) << "the skin stage should have taken over the CT's buffer";
+  for (unsigned i = 0; i < 3; ++i)
+  {
+    EXPECT_EQ(f->GetOutput(i)->GetNumberOfPoints(), reference->GetOutput(i)->GetNumberOfPoints()) << i;
+    EXPECT_LT(cf::test::HausdorffDistance(*f->GetOutput(i), *reference->GetOutput(i)), 1e-9) << i;
+  }
+  f->SetSkinThreshold(-300);
+  try
+  {
+    f->Update();
+    FAIL() << "an update after the input was consumed must fail";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("head.nrrd: the image holds no voxels"), std::string::npos)
       << e.GetDescription();
   }
 }

@@ -1,12 +1,14 @@
 // Speed of cf::HeadPhantomImageSource: one whole head at 1 mm (target <= 2 s on 2 cores) and 0.5 mm
 // (target <= 15 s), with the peak resident memory growth over the volume size (target <= 2).
-// Peer: itk::GaussianImageSource filling the same grid (a lower bound for "an analytic ITK image source").
+// Peer: itk::GaussianImageSource filling the same grid (a lower bound for "an analytic ITK image source"),
+// timed in the same run; counters give both times and the ratio.
 #include "cfHeadPhantomImageSource.h"
 
 #include "itkGaussianImageSource.h"
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <fstream>
 #include <string>
 
@@ -31,20 +33,41 @@ void
 BM_HeadPhantom(benchmark::State & state)
 {
   const double spacing = state.range(0) / 10.0;
-  double       voxels = 0, before = PeakResidentMB(), megabytes = 0;
+  double       voxels = 0, before = PeakResidentMB(), megabytes = 0, seconds = 0, peerSeconds = 0, growth = 0;
   for (auto _ : state)
   {
+    auto t0 = std::chrono::steady_clock::now();
     auto source = cf::HeadPhantomImageSource::New();
     source->SetSeed(1);
     source->SetSpacing(spacing);
     source->SetNoiseSigma(20.0);
     source->Update();
-    voxels = static_cast<double>(source->GetOutput()->GetLargestPossibleRegion().GetNumberOfPixels());
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto * out = source->GetOutput();
+    voxels = static_cast<double>(out->GetLargestPossibleRegion().GetNumberOfPixels());
     megabytes = voxels * sizeof(short) / 1048576.0;
+    growth = (PeakResidentMB() - before) / megabytes;
+
+    // The peer on the very same grid, in the same process (after the peak memory was read).
+    state.PauseTiming();
+    using ImageType = cf::HeadPhantomImageSource::OutputImageType;
+    auto g = itk::GaussianImageSource<ImageType>::New();
+    g->SetSize(out->GetLargestPossibleRegion().GetSize());
+    g->SetSpacing(out->GetSpacing());
+    g->SetOrigin(out->GetOrigin());
+    g->SetScale(1000.0);
+    source = nullptr;
+    t0 = std::chrono::steady_clock::now();
+    g->Update();
+    peerSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.ResumeTiming();
   }
   state.counters["voxels"] = voxels;
   state.counters["volumeMB"] = megabytes;
-  state.counters["peakGrowthOverVolume"] = (PeakResidentMB() - before) / megabytes;
+  state.counters["peakGrowthOverVolume"] = growth;
+  state.counters["phantomSeconds"] = seconds;
+  state.counters["gaussianPeerSeconds"] = peerSeconds;
+  state.counters["ratioToPeer"] = seconds / peerSeconds;
 }
 BENCHMARK(BM_HeadPhantom)->Arg(10)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
 

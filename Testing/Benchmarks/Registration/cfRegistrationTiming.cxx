@@ -57,7 +57,7 @@ main(int argc, char * argv[])
             << pair.Subject->GetNumberOfPoints() << " vertices; fit " << wall << " s wall, " << cpu
             << " s CPU; template->subject mean " << s.TemplateToSubjectMean << " max " << s.TemplateToSubjectMax
             << " mm; subject->template mean " << s.SubjectToTemplateMean << " max " << s.SubjectToTemplateMax
-            << " mm; valid " << s.ValidVertices << "; iterations " << s.Iterations << ", evaluations "
-            << s.Evaluations << ", parameters " << s.NumberOfParameters << "\n";
+            << " mm; valid " << s.ValidVertices << "; iterations " << s.Iterations << ", evaluations " << s.Evaluations
+            << ", parameters " << s.NumberOfParameters << "\n";
   return 0;
 }

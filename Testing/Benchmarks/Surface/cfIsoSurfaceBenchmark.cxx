@@ -76,6 +76,7 @@ constexpr double Voxels = 512.0 * 512.0 * 300.0;
 void
 BM_vtkFlyingEdges3D(benchmark::State & state)
 {
+  Wrapped(); // the volume is made before any timing
   vtkIdType points = 0;
   for (auto _ : state)
   {
@@ -88,6 +89,7 @@ BM_vtkFlyingEdges3D(benchmark::State & state)
 void
 BM_IsoSurfaceMeshFilter(benchmark::State & state)
 {
+  Wrapped(); // the volume is made before any timing
   std::int64_t points = 0;
   for (auto _ : state)
   {
@@ -97,18 +99,34 @@ BM_IsoSurfaceMeshFilter(benchmark::State & state)
   state.counters["points"] = static_cast<double>(points);
 }
 
-// Alternates the two so that both see the same machine state; ratio = VTK time / our time (= our throughput
-// as a fraction of VTK's).
+// Alternates the two so that both see the same machine state, and which one goes first, since the second
+// reuses the pages the first has just freed; ratio = VTK time / our time (= our throughput as a fraction of
+// VTK's).
 void
 BM_Ratio(benchmark::State & state)
 {
+  Wrapped(); // the volume is made before any timing
   double       vtk = 0, ours = 0;
   vtkIdType    vp = 0;
   std::int64_t op = 0;
+  bool         vtkFirst = true;
   for (auto _ : state)
   {
-    vtk += RunVTK(vp);
-    ours += RunOurs(op);
+    if (vtkFirst)
+    {
+      vtk += RunVTK(vp);
+      ours += RunOurs(op);
+    }
+    else
+    {
+      ours += RunOurs(op);
+      vtk += RunVTK(vp);
+    }
+    vtkFirst = !vtkFirst;
+  }
+  if (vp != op)
+  {
+    state.SkipWithError("the two surfaces differ in their number of points");
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["vtk_s"] = vtk / n;

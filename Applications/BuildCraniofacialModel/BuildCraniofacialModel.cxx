@@ -1,0 +1,116 @@
+// BuildCraniofacialModel: a cohort folder of fitted cranium / mandible / face meshes -> statismo .h5 skull-face
+// model (3D Slicer CLI module).
+#include "cfCLIModule.h"
+#include "cfCraniofacialCohortReader.h"
+#include "cfGeneralizedProcrustesFilter.h"
+#include "cfMacro.h"
+#include "cfPCAShapeModelEstimator.h"
+#include "cfShapeModelHDF5IO.h"
+
+int
+main(int argc, char * argv[])
+{
+  cf::cli::ModuleDescription m("BuildCraniofacialModel");
+  m.Title("Build Craniofacial Model")
+    .Category("CranioFace")
+    .Version("0.1.0")
+    .Description("Statistical skull-face model (PCA, statismo .h5) from a cohort folder with one sub-folder per "
+                 "subject holding its fitted cranium.vtk, mandible.vtk and face.vtk in dense correspondence (with "
+                 "groundTruth: a HeadPhantom cohort's cranium_template.vtk, mandible_template.vtk, "
+                 "face_template.vtk).")
+    .Contributor("CranioFace developers")
+    .License("Apache 2.0")
+    .DocumentationURL("https://github.com/cranioface/cranioface");
+
+  m.Group("Input/Output", "Cohort and model");
+  m.AddDirectory("cohortDirectory", "Cohort folder")
+    .Index(0)
+    .Description("One sub-folder per subject (hidden folders are skipped)");
+  m.AddFile("outputModel", "Model (.h5)").Index(1).Output().FileExtensions(".h5");
+  m.AddBoolean("groundTruth", "Ground-truth meshes")
+    .LongFlag("groundTruth")
+    .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
+
+  m.Group("Model", "Alignment and modes");
+  m.AddStringEnumeration("alignment", "Alignment", { "similarity", "rigid", "none" })
+    .LongFlag("alignment")
+    .Description("Generalised Procrustes alignment on the cranium: similarity (with scale), rigid, or none");
+  m.AddDouble("retainedVariance", "Retained variance")
+    .LongFlag("retainedVariance")
+    .Default(0.95)
+    .Constraints(0.01, 1.0, 0.01)
+    .Description("Fraction of the variance the modes keep (ignored when numberOfModes > 0)");
+  m.AddInteger("numberOfModes", "Number of modes")
+    .LongFlag("numberOfModes")
+    .Default(0)
+    .Constraints(0, 10000, 1)
+    .Description("Fixed number of modes; 0 = by retained variance");
+  m.AddStringEnumeration("missingData", "Missing data", { "minimalFittingVolume", "ppca" })
+    .LongFlag("missingData")
+    .Description("Partial subjects (Valid point array): keep the points valid in all (minimalFittingVolume) or "
+                 "probabilistic PCA by EM (ppca)");
+
+  m.AddReturnInteger("numberOfSubjects", "Subjects");
+  m.AddReturnInteger("numberOfModesUsed", "Modes in the model");
+  m.AddReturnDouble("retainedVarianceFraction", "Fraction of the sample variance retained");
+
+  return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
+    ctx.StartStage("Read cohort", "Subject meshes");
+    cf::ShapeSampleSet::Pointer samples = cf::ReadCraniofacialCohort(
+      ctx.GetString("cohortDirectory"), ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
+    ctx.EndStage();
+
+    auto                                     estimator = cf::PCAShapeModelEstimator::New();
+    cf::GeneralizedProcrustesFilter::Pointer procrustes;
+    const std::string                        alignment = ctx.GetString("alignment");
+    if (alignment == "none")
+    {
+      estimator->SetInput(samples);
+    }
+    else
+    {
+      procrustes = cf::GeneralizedProcrustesFilter::New();
+      procrustes->SetInput(samples);
+      procrustes->SetScaling(alignment == "similarity");
+      ctx.Observe(procrustes, "Procrustes alignment");
+      estimator->SetInput(procrustes->GetOutput());
+    }
+    const long long modes = ctx.GetInteger("numberOfModes");
+    if (modes > 0)
+    {
+      if (modes > static_cast<long long>(samples->GetNumberOfSubjects()) - 1)
+      {
+        cfThrowMacro("numberOfModes: " << modes << " modes need at least " << modes + 1 << " subjects, the cohort has "
+                                       << samples->GetNumberOfSubjects());
+      }
+      estimator->SetModeSelection(cf::PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
+      estimator->SetNumberOfModes(static_cast<unsigned>(modes));
+    }
+    else
+    {
+      estimator->SetModeSelection(cf::PCAShapeModelEstimator::ModeSelectionType::RetainedVariance);
+      estimator->SetRetainedVariance(ctx.GetDouble("retainedVariance"));
+    }
+    estimator->SetMissingDataMethod(ctx.GetString("missingData") == "ppca"
+                                      ? cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA
+                                      : cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume);
+    ctx.Observe(estimator, "PCA");
+    estimator->Update();
+    cf::ShapeModel * model = estimator->GetOutput();
+
+    ctx.StartStage("Write model");
+    cf::ShapeModelHDF5IO::Write(model, ctx.OutputPath("outputModel"));
+    ctx.EndStage();
+
+    const Eigen::VectorXd & lambda = estimator->GetSampleEigenvalues();
+    const double            total = lambda.sum();
+    const auto              m = static_cast<Eigen::Index>(model->GetNumberOfModes());
+    const double            retained = total > 0.0 ? lambda.head(std::min(m, lambda.size())).sum() / total : 1.0;
+    ctx.SetReturn("numberOfSubjects", static_cast<long long>(samples->GetNumberOfSubjects()));
+    ctx.SetReturn("numberOfModesUsed", static_cast<long long>(model->GetNumberOfModes()));
+    ctx.SetReturn("retainedVarianceFraction", retained);
+    std::cout << "BuildCraniofacialModel: " << samples->GetNumberOfSubjects() << " subjects, "
+              << model->GetNumberOfModes() << " modes, " << retained * 100.0 << " % of the variance" << std::endl;
+    return 0;
+  });
+}

@@ -1,0 +1,320 @@
+// HeadPhantom: synthetic head CT volumes with ground truth (one subject, a cohort, or the generic templates).
+// A thin shell over cf::HeadPhantomCohortWriter (Modules/Phantom); see README.md beside this file.
+#include "cfCLIModule.h"
+#include "cfHeadPhantomCohortWriter.h"
+#include "cfImageIO.h"
+#include "cfMacro.h"
+#include "cfMeshIO.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace
+{
+cf::cli::ModuleDescription
+Describe()
+{
+  cf::cli::ModuleDescription m("HeadPhantom");
+  m.Title("Head Phantom")
+    .Category("CranioFace")
+    .Description("Synthetic head CT volumes (Hounsfield units) with exact ground truth: cranium, mandible and "
+                 "skin meshes in dense correspondence, 36 landmarks, face regions and anthropometric measures. "
+                 "Writes one subject (outputs chosen one by one), a cohort (one complete folder per subject, "
+                 "resumable) or the generic templates (the mean subject's template meshes).")
+    .Version("0.1.0")
+    .Contributor("CranioFace developers")
+    .License("Apache-2.0")
+    .DocumentationURL("https://github.com/cranioface/cranioface/blob/main/Applications/HeadPhantom/README.md");
+
+  m.Group("Subject", "Which subjects of which cohort");
+  m.AddInteger("seed", "Cohort seed")
+    .LongFlag("seed")
+    .Default(0)
+    .Description("Seed of the cohort; subject (seed, index) is always the same head");
+  m.AddInteger("index", "Subject index")
+    .LongFlag("index")
+    .Default(0)
+    .Description("Index of the subject (of the first subject with --count)");
+  m.AddInteger("count", "Number of subjects")
+    .LongFlag("count")
+    .Default(1)
+    .Constraints(1, 1000000, 1)
+    .Description("Cohort mode (with --outputDirectory): subjects index .. index + count - 1");
+
+  const std::string meshExtensions = ".vtk,.vtp,.stl,.ply,.obj";
+  m.Group("One subject", "Outputs of one subject; give any of them");
+  m.AddImage("outputVolume", "CT volume")
+    .LongFlag("outputVolume")
+    .Output()
+    .FileExtensions(".nrrd,.nhdr,.mha,.mhd,.nii.gz,.nii")
+    .Description("CT volume in HU (short), LPS, written by extension");
+  m.AddDirectory("outputDICOM", "CT as DICOM series")
+    .LongFlag("outputDICOM")
+    .Output()
+    .Description("The CT as a DICOM series (one file per slice) in a new or empty folder");
+  m.AddGeometry("craniumMesh", "Cranium")
+    .LongFlag("cranium")
+    .Output()
+    .FileExtensions(meshExtensions)
+    .Description("Full-resolution cranium (about 236k vertices)");
+  m.AddGeometry("mandibleMesh", "Mandible")
+    .LongFlag("mandible")
+    .Output()
+    .FileExtensions(meshExtensions)
+    .Description("Full-resolution mandible");
+  m.AddGeometry("skinMesh", "Skin")
+    .LongFlag("skin")
+    .Output()
+    .FileExtensions(meshExtensions)
+    .Description("Full-resolution skin with point data 'region'");
+  m.AddGeometry("craniumTemplateMesh", "Cranium (template resolution)")
+    .LongFlag("craniumTemplate")
+    .Output()
+    .FileExtensions(meshExtensions)
+    .Description("Cranium at template resolution, vertex i = the same anatomical point in every subject");
+  m.AddGeometry("mandibleTemplateMesh", "Mandible (template resolution)")
+    .LongFlag("mandibleTemplate")
+    .Output()
+    .FileExtensions(meshExtensions);
+  m.AddGeometry("faceTemplateMesh", "Face (template resolution)")
+    .LongFlag("faceTemplate")
+    .Output()
+    .FileExtensions(meshExtensions)
+    .Description("Face at template resolution with point data 'region' (1 forehead .. 8 boundary)");
+  m.AddPointFile("landmarks", "Landmarks")
+    .LongFlag("landmarks")
+    .Output()
+    .FileExtensions(".mrk.json,.fcsv")
+    .Description("The 36 ground-truth landmarks (Slicer markups, LPS)");
+  m.AddFile("subjectDescription", "Subject description")
+    .LongFlag("subjectDescription")
+    .Output()
+    .FileExtensions(".json")
+    .Description("JSON: seed, index, sex, latent vector with factor names, measures, scanner, volume geometry");
+
+  m.Group("Cohort and templates", "Many subjects, or the generic templates");
+  m.AddDirectory("outputDirectory", "Cohort folder")
+    .LongFlag("outputDirectory")
+    .Description("Existing folder receiving one folder per subject (subject_00000, ...); complete subject "
+                 "folders from an earlier run with the same parameters are kept (resume)");
+  m.AddStringEnumeration("volumeFormat", "Volume format", { "nrrd", "dicom" })
+    .LongFlag("volumeFormat")
+    .Default("nrrd")
+    .Description("Cohort volumes as ct.nrrd or as a DICOM series ct_dicom/");
+  m.AddStringEnumeration("meshFormat", "Mesh format", { "vtk", "vtp", "stl", "ply", "obj" })
+    .LongFlag("meshFormat")
+    .Default("vtk")
+    .Description("Cohort and template meshes (stl, ply, obj drop the region array)");
+  m.AddBoolean("templateResolutionOnly", "Template resolution only")
+    .LongFlag("templateResolutionOnly")
+    .Default(false)
+    .Description("Cohort: leave out the full-resolution meshes (about 10 MB per subject)");
+  m.AddDirectory("templateDirectory", "Generic templates")
+    .LongFlag("template")
+    .Output()
+    .Description("Writes the generic templates (mean subject's template meshes, landmarks, regions) into this "
+                 "new or empty folder");
+
+  m.Group("Scanner", "Acquisition of the CT volume");
+  m.AddDouble("spacing", "Spacing (mm)")
+    .LongFlag("spacing")
+    .Default(1.0)
+    .Constraints(0.2, 10.0, 0.1)
+    .Description("Isotropic voxel spacing; the field of view covers the whole head");
+  m.AddDouble("noiseSigma", "Noise (HU)")
+    .LongFlag("noiseSigma")
+    .Default(0.0)
+    .Constraints(0.0, 2000.0, 1.0)
+    .Description("Standard deviation of additive Gaussian noise");
+  m.AddDouble("blurSigma", "Blur (mm)")
+    .LongFlag("blurSigma")
+    .Default(0.0)
+    .Constraints(0.0, 20.0, 0.1)
+    .Description("Gaussian point-spread function applied before the noise; 0 = none");
+  m.AddDouble("partialVolumeWidth", "Partial-volume width (mm)")
+    .LongFlag("partialVolumeWidth")
+    .Default(0.0)
+    .Constraints(0.0, 20.0, 0.1)
+    .Description("Width of the linear ramp across each surface; 0 = the spacing");
+  m.AddDouble("vaultCutHeight", "Vault cut height (mm)")
+    .LongFlag("vaultCutHeight")
+    .Description("Nothing above this height (z, LPS mm; the ear canals are at 0) is scanned; unset = whole head");
+  m.AddBoolean("metalArtifacts", "Metal streaks")
+    .LongFlag("metalArtifacts")
+    .Default(false)
+    .Description("Two amalgam fillings with streak artifacts");
+
+  m.AddReturnInteger("numberOfSubjectsWritten", "Subjects written");
+  m.AddReturnInteger("numberOfSubjectsSkipped", "Subjects skipped (complete from an earlier run)");
+  m.AddReturnString("volumeSize", "Size of the (last) volume in voxels, i,j,k");
+  m.AddReturnString("sex", "Sex of the subject (one subject; n/a otherwise)");
+  return m;
+}
+
+std::uint64_t
+NonNegative(cf::cli::Context & ctx, const char * name)
+{
+  const long long v = ctx.GetInteger(name);
+  if (v < 0)
+  {
+    cfThrowMacro("--" << name << ": must not be negative, got " << v);
+  }
+  return static_cast<std::uint64_t>(v);
+}
+
+std::string
+SizeText(const cf::HeadPhantomCohortWriter::ImageType * image)
+{
+  const auto &       s = image->GetLargestPossibleRegion().GetSize();
+  std::ostringstream o;
+  o << s[0] << ',' << s[1] << ',' << s[2];
+  return o.str();
+}
+
+const char * const OneSubjectOutputs[] = { "outputVolume",         "outputDICOM",      "craniumMesh",
+                                           "mandibleMesh",         "skinMesh",         "craniumTemplateMesh",
+                                           "mandibleTemplateMesh", "faceTemplateMesh", "landmarks",
+                                           "subjectDescription" };
+
+int
+OneSubject(cf::cli::Context & ctx, cf::HeadPhantomCohortWriter * writer)
+{
+  const std::uint64_t index = writer->GetFirstIndex();
+  if (ctx.GetInteger("count") != 1)
+  {
+    cfThrowMacro("--count: needs --outputDirectory (one-subject outputs hold one subject)");
+  }
+  cf::HeadPhantomCohortWriter::ImageType::Pointer volume;
+  if (ctx.IsSet("outputVolume") || ctx.IsSet("outputDICOM") || ctx.IsSet("subjectDescription"))
+  {
+    ctx.Observe(writer, "CT volume", "rendering subject " + std::to_string(index));
+    writer->InvokeEvent(itk::StartEvent());
+    volume = writer->RenderVolume(index);
+    writer->InvokeEvent(itk::EndEvent());
+    ctx.SetReturn("volumeSize", SizeText(volume));
+  }
+  if (ctx.IsSet("outputVolume"))
+  {
+    ctx.StartStage("Writing volume", ctx.GetString("outputVolume"));
+    cf::WriteImage<cf::HeadPhantomCohortWriter::ImageType>(volume, ctx.OutputPath("outputVolume"));
+    ctx.EndStage();
+  }
+  if (ctx.IsSet("outputDICOM"))
+  {
+    ctx.StartStage("Writing DICOM", ctx.GetString("outputDICOM"));
+    cf::WriteDICOMSeries(volume, ctx.OutputPath("outputDICOM"));
+    ctx.EndStage();
+  }
+  const cf::HeadPhantomSubject subject(writer->GetSeed(), index);
+  ctx.SetReturn("sex", std::string(subject.IsMale() ? "male" : "female"));
+  ctx.SetReturn("numberOfSubjectsWritten", 1);
+  const bool full = ctx.IsSet("craniumMesh") || ctx.IsSet("mandibleMesh") || ctx.IsSet("skinMesh");
+  const bool truthNeeded = full || ctx.IsSet("craniumTemplateMesh") || ctx.IsSet("mandibleTemplateMesh") ||
+                           ctx.IsSet("faceTemplateMesh") || ctx.IsSet("landmarks") || ctx.IsSet("subjectDescription");
+  if (!truthNeeded)
+  {
+    return 0;
+  }
+  ctx.StartStage("Ground truth", full ? "full and template resolution" : "template resolution");
+  const auto truth = cf::HeadPhantomGroundTruth::Compute(subject, full);
+  ctx.Progress(0.7);
+  const std::pair<const char *, const cf::TriangleMesh *> meshes[] = { { "craniumMesh", truth.Cranium },
+                                                                       { "mandibleMesh", truth.Mandible },
+                                                                       { "skinMesh", truth.Skin },
+                                                                       { "craniumTemplateMesh", truth.CraniumTemplate },
+                                                                       { "mandibleTemplateMesh",
+                                                                         truth.MandibleTemplate },
+                                                                       { "faceTemplateMesh", truth.FaceTemplate } };
+  for (const auto & m : meshes)
+  {
+    if (ctx.IsSet(m.first))
+    {
+      auto copy = cf::TriangleMesh::New();
+      copy->DeepCopy(m.second);
+      if (copy->HasPointData(cf::HeadPhantomCanonicalMeshes::SearchDirectionName))
+      {
+        copy->RemovePointData(cf::HeadPhantomCanonicalMeshes::SearchDirectionName);
+      }
+      cf::WriteMesh(copy, ctx.OutputPath(m.first));
+    }
+  }
+  if (ctx.IsSet("landmarks"))
+  {
+    cf::HeadPhantomCohortWriter::WriteLandmarks(truth, ctx.OutputPath("landmarks"));
+  }
+  if (ctx.IsSet("subjectDescription"))
+  {
+    writer->WriteSubjectDescription(subject, index, truth, volume, ctx.OutputPath("subjectDescription"));
+  }
+  ctx.EndStage();
+  return 0;
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  const auto description = Describe();
+  return cf::cli::Run(argc, argv, description, [](cf::cli::Context & ctx) {
+    bool oneSubject = false;
+    for (const char * name : OneSubjectOutputs)
+    {
+      oneSubject = oneSubject || ctx.IsSet(name);
+    }
+    const bool cohort = ctx.IsSet("outputDirectory");
+    const bool templates = ctx.IsSet("templateDirectory");
+    if (int(oneSubject) + int(cohort) + int(templates) != 1)
+    {
+      cfThrowMacro((oneSubject || cohort || templates ? "choose one mode: " : "no output requested: give ")
+                   << "one-subject outputs (--outputVolume, --faceTemplate, ...), --outputDirectory (cohort) or "
+                      "--template (generic templates)");
+    }
+    const std::string meshExtension = "." + ctx.GetString("meshFormat");
+    // Every return parameter gets a value in every mode (Slicer shows them all).
+    ctx.SetReturn("numberOfSubjectsWritten", 0);
+    ctx.SetReturn("numberOfSubjectsSkipped", 0);
+    ctx.SetReturn("volumeSize", std::string("0,0,0"));
+    ctx.SetReturn("sex", std::string("n/a"));
+    if (templates)
+    {
+      ctx.StartStage("Templates", "the mean subject's template meshes");
+      cf::HeadPhantomCohortWriter::WriteTemplates(ctx.OutputPath("templateDirectory"), meshExtension);
+      ctx.EndStage();
+      return 0;
+    }
+
+    auto writer = cf::HeadPhantomCohortWriter::New();
+    writer->SetSeed(NonNegative(ctx, "seed"));
+    writer->SetFirstIndex(NonNegative(ctx, "index"));
+    writer->SetNumberOfSubjects(static_cast<std::uint64_t>(ctx.GetInteger("count")));
+    writer->SetSpacing(ctx.GetDouble("spacing"));
+    writer->SetNoiseSigma(ctx.GetDouble("noiseSigma"));
+    writer->SetBlurSigma(ctx.GetDouble("blurSigma"));
+    writer->SetPartialVolumeWidth(ctx.GetDouble("partialVolumeWidth"));
+    if (ctx.IsSet("vaultCutHeight"))
+    {
+      writer->SetVaultCutHeight(ctx.GetDouble("vaultCutHeight"));
+    }
+    writer->SetMetalArtifacts(ctx.GetBoolean("metalArtifacts"));
+    writer->SetMeshExtension(meshExtension);
+    writer->CheckParameters();
+    if (oneSubject)
+    {
+      return OneSubject(ctx, writer);
+    }
+
+    writer->SetOutputDirectory(ctx.GetString("outputDirectory"));
+    writer->SetVolumeFormat(ctx.GetString("volumeFormat") == "dicom"
+                              ? cf::HeadPhantomCohortWriter::VolumeFormatEnum::DICOM
+                              : cf::HeadPhantomCohortWriter::VolumeFormatEnum::NRRD);
+    writer->SetFullResolutionMeshes(!ctx.GetBoolean("templateResolutionOnly"));
+    ctx.Observe(writer, "Cohort", std::to_string(ctx.GetInteger("count")) + " subjects");
+    writer->Update();
+    ctx.SetReturn("numberOfSubjectsWritten", writer->GetNumberOfSubjectsWritten());
+    ctx.SetReturn("numberOfSubjectsSkipped", writer->GetNumberOfSubjectsSkipped());
+    const auto & size = writer->GetLastVolumeSize();
+    ctx.SetReturn("volumeSize",
+                  std::to_string(size[0]) + "," + std::to_string(size[1]) + "," + std::to_string(size[2]));
+    return 0;
+  });
+}

@@ -1,0 +1,570 @@
+#include "cfHeadPhantomCohortWriter.h"
+
+#include "cfHeadPhantomImageSource.h"
+#include "cfImageIO.h"
+#include "cfLandmarkIO.h"
+#include "cfMacro.h"
+#include "cfMeshIO.h"
+#include "cfTemporaryOutputPath.h"
+
+#include "itkSmoothingRecursiveGaussianImageFilter.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace cf
+{
+namespace
+{
+std::uint64_t
+SplitMix64(std::uint64_t x)
+{
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+double
+Uniform(std::uint64_t h)
+{
+  return (static_cast<double>(h >> 11) + 0.5) * (1.0 / 9007199254740992.0); // (0, 1)
+}
+
+/** A DICOM UID under the UUID-derived root 2.25 (ITU-T X.667), reproducible from the subject. */
+std::string
+DerivedUID(std::uint64_t a, std::uint64_t b, std::uint64_t kind)
+{
+  const std::uint64_t h = SplitMix64(SplitMix64(SplitMix64(a) ^ b) ^ kind);
+  return "2.25." + std::to_string(h | 1ULL); // never a leading-zero component
+}
+
+const char *
+PartName(HeadPhantomPart part)
+{
+  return part == HeadPhantomPart::Cranium ? "cranium" : (part == HeadPhantomPart::Mandible ? "mandible" : "skin");
+}
+
+/** Writes a copy without the internal search directions (meaningless outside the phantom). */
+void
+WriteCleanMesh(const TriangleMesh * mesh, const std::string & path)
+{
+  auto copy = TriangleMesh::New();
+  copy->DeepCopy(mesh);
+  if (copy->HasPointData(HeadPhantomCanonicalMeshes::SearchDirectionName))
+  {
+    copy->RemovePointData(HeadPhantomCanonicalMeshes::SearchDirectionName);
+  }
+  WriteMesh(copy, path);
+}
+
+nlohmann::json
+Number(double v)
+{
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+void
+WriteJSON(const nlohmann::json & j, const std::string & path)
+{
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  out.close();
+  if (!out)
+  {
+    cfThrowMacro(path << ": cannot write");
+  }
+}
+
+bool
+ProcessIsAlive(long pid)
+{
+  return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+}
+
+/** Removes `.subject_*.tmp-<pid>-<n>` folders left by runs that were killed (their process is gone). */
+void
+RemoveStaleTemporaries(const fs::path & dir)
+{
+  std::error_code ec;
+  for (const auto & e : fs::directory_iterator(dir, ec))
+  {
+    const std::string name = e.path().filename().string();
+    const auto        tmp = name.find(".tmp-");
+    if (name.rfind(".subject_", 0) != 0 || tmp == std::string::npos || !e.is_directory(ec))
+    {
+      continue;
+    }
+    const long pid = std::strtol(name.c_str() + tmp + 5, nullptr, 10);
+    if (!ProcessIsAlive(pid))
+    {
+      fs::remove_all(e.path(), ec);
+    }
+  }
+}
+} // namespace
+
+HeadPhantomCohortWriter::HeadPhantomCohortWriter()
+{
+  // Not a pipeline filter: Update() writes files and produces no data object.
+  this->SetNumberOfRequiredInputs(0);
+  this->SetNumberOfRequiredOutputs(0);
+}
+
+std::string
+HeadPhantomCohortWriter::SubjectFolderName(std::uint64_t index)
+{
+  std::ostringstream s;
+  s << "subject_" << std::setw(5) << std::setfill('0') << index;
+  return s.str();
+}
+
+void
+HeadPhantomCohortWriter::CheckParameters() const
+{
+  if (!(m_Spacing > 0.0) || !std::isfinite(m_Spacing))
+  {
+    cfThrowMacro("spacing: must be a positive number of mm, got " << m_Spacing);
+  }
+  if (m_Spacing < 0.2)
+  {
+    cfThrowMacro("spacing: " << m_Spacing << " mm would need over 2 G voxels for a head; use 0.2 mm or more");
+  }
+  if (!(m_NoiseSigma >= 0.0) || !std::isfinite(m_NoiseSigma))
+  {
+    cfThrowMacro("noiseSigma: must be zero or positive (HU), got " << m_NoiseSigma);
+  }
+  if (!(m_BlurSigma >= 0.0) || !std::isfinite(m_BlurSigma))
+  {
+    cfThrowMacro("blurSigma: must be zero or positive (mm), got " << m_BlurSigma);
+  }
+  if (!(m_PartialVolumeWidth >= 0.0) || !std::isfinite(m_PartialVolumeWidth))
+  {
+    cfThrowMacro("partialVolumeWidth: must be zero or positive (mm), got " << m_PartialVolumeWidth);
+  }
+  if (std::isnan(m_VaultCutHeight))
+  {
+    cfThrowMacro("vaultCutHeight: not a number");
+  }
+  if (m_NumberOfSubjects == 0)
+  {
+    cfThrowMacro("count: at least one subject is needed, got 0");
+  }
+  if (m_FirstIndex > std::numeric_limits<std::uint64_t>::max() - m_NumberOfSubjects)
+  {
+    cfThrowMacro("index: " << m_FirstIndex << " + count " << m_NumberOfSubjects << " overflows");
+  }
+  if (!MeshFileWriterExtensionIsKnown(m_MeshExtension))
+  {
+    cfThrowMacro("meshExtension: '" << m_MeshExtension << "' is not one of .vtk, .vtp, .stl, .ply, .obj");
+  }
+}
+
+bool
+HeadPhantomCohortWriter::MeshFileWriterExtensionIsKnown(const std::string & ext)
+{
+  std::string e = ext;
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e == ".vtk" || e == ".vtp" || e == ".stl" || e == ".ply" || e == ".obj";
+}
+
+HeadPhantomCohortWriter::ImageType::Pointer
+HeadPhantomCohortWriter::RenderVolume(std::uint64_t index, float progressStart, float progressEnd)
+{
+  this->CheckParameters();
+  auto source = HeadPhantomImageSource::New();
+  source->SetSeed(m_Seed);
+  source->SetSubjectIndex(index);
+  source->SetSpacing(m_Spacing);
+  source->SetPartialVolumeWidth(m_PartialVolumeWidth);
+  source->SetVaultCutHeight(m_VaultCutHeight);
+  source->SetMetalArtifacts(m_MetalArtifacts);
+  // With blur the noise is added after it (own generator), as the detector noise of a real scanner is not
+  // blurred by the focal spot.
+  const bool blur = m_BlurSigma > 0.0;
+  source->SetNoiseSigma(blur ? 0.0 : m_NoiseSigma);
+  const float renderEnd = blur ? progressStart + 0.8f * (progressEnd - progressStart) : progressEnd;
+  source->AddObserver(itk::ProgressEvent(), [this, &source, progressStart, renderEnd](const itk::EventObject &) {
+    this->UpdateProgress(progressStart + (renderEnd - progressStart) * source->GetProgress());
+  });
+  source->Update();
+  ImageType::Pointer image = source->GetOutput();
+  image->DisconnectPipeline();
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    m_LastVolumeSize[d] = image->GetLargestPossibleRegion().GetSize(d);
+  }
+  if (!blur)
+  {
+    return image;
+  }
+
+  using BlurType = itk::SmoothingRecursiveGaussianImageFilter<ImageType, ImageType>;
+  auto smoother = BlurType::New();
+  smoother->SetInput(image);
+  smoother->SetSigma(m_BlurSigma);
+  smoother->Update();
+  ImageType::Pointer blurred = smoother->GetOutput();
+  blurred->DisconnectPipeline();
+  this->UpdateProgress(progressStart + 0.9f * (progressEnd - progressStart));
+
+  if (m_NoiseSigma > 0.0)
+  {
+    // Counter-based (keyed by seed, subject and voxel), so the values do not depend on the thread count.
+    const std::uint64_t key = SplitMix64(SplitMix64(m_Seed ^ 0x626c75726e6f6973ULL) ^ index);
+    short *             v = blurred->GetBufferPointer();
+    const std::size_t   n = blurred->GetBufferedRegion().GetNumberOfPixels();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (v[i] == HeadPhantomImageSource::PaddingValue)
+      {
+        continue;
+      }
+      const std::uint64_t h = SplitMix64(key ^ (2 * i));
+      const double g = std::sqrt(-2.0 * std::log(Uniform(h))) * std::cos(6.283185307179586 * Uniform(SplitMix64(h)));
+      const double x = std::round(v[i] + m_NoiseSigma * g);
+      v[i] = static_cast<short>(std::clamp(x, -32768.0, 32767.0));
+    }
+  }
+  this->UpdateProgress(progressEnd);
+  return blurred;
+}
+
+void
+HeadPhantomCohortWriter::WriteLandmarks(const HeadPhantomGroundTruth & truth, const std::string & path)
+{
+  LandmarkSet set;
+  set.Name = "PhantomLandmarks";
+  for (const auto & l : truth.Landmarks)
+  {
+    std::ostringstream d;
+    d << l.Description << " (" << PartName(l.Part) << " vertex " << l.Vertex << ", template vertex " << l.TemplateVertex
+      << ")";
+    set.Add(l.Name, { { l.Position.x(), l.Position.y(), l.Position.z() } }, d.str());
+  }
+  cf::WriteLandmarks(set, path, CoordinateSystem::LPS);
+}
+
+std::string
+HeadPhantomCohortWriter::ScannerDescription() const
+{
+  nlohmann::json s;
+  s["spacing"] = m_Spacing;
+  s["noiseSigma"] = m_NoiseSigma;
+  s["blurSigma"] = m_BlurSigma;
+  s["partialVolumeWidth"] = m_PartialVolumeWidth;
+  s["vaultCutHeight"] = Number(m_VaultCutHeight);
+  s["metalArtifacts"] = m_MetalArtifacts;
+  s["volumeFormat"] = m_VolumeFormat == VolumeFormatEnum::DICOM ? "dicom" : "nrrd";
+  s["fullResolutionMeshes"] = m_FullResolutionMeshes;
+  s["meshExtension"] = m_MeshExtension;
+  return s.dump();
+}
+
+void
+HeadPhantomCohortWriter::WriteSubjectDescription(const HeadPhantomSubject & subject, std::uint64_t index,
+                                                 const HeadPhantomGroundTruth & truth, const ImageType * volume,
+                                                 const std::string & path) const
+{
+  nlohmann::json j;
+  j["format"] = "CranioFace phantom subject";
+  j["formatVersion"] = 1;
+  j["coordinateSystem"] = "LPS";
+  j["units"] = "mm";
+  j["seed"] = m_Seed;
+  j["index"] = index;
+  j["sex"] = subject.IsMale() ? "male" : "female";
+  j["sexScore"] = subject.GetSexScore();
+  j["mouthOpeningDegrees"] = subject.GetMouthOpeningDegrees();
+  nlohmann::json latent = nlohmann::json::array();
+  const auto &   factors = HeadPhantomLatentModel::GetFactors();
+  const auto &   z = subject.GetLatentVector();
+  for (std::size_t i = 0; i < factors.size(); ++i)
+  {
+    latent.push_back({ { "name", factors[i].Name },
+                       { "value", z[static_cast<Eigen::Index>(i)] },
+                       { "skull", factors[i].Skull },
+                       { "description", factors[i].Description } });
+  }
+  j["latent"] = latent;
+  nlohmann::json measures = nlohmann::json::object();
+  for (const auto & m : truth.Measures)
+  {
+    measures[m.first] = Number(m.second);
+  }
+  j["measures"] = measures;
+  j["scanner"] = nlohmann::json::parse(this->ScannerDescription());
+  if (volume != nullptr)
+  {
+    const auto &   r = volume->GetLargestPossibleRegion();
+    nlohmann::json v;
+    v["size"] = { r.GetSize(0), r.GetSize(1), r.GetSize(2) };
+    v["spacing"] = { volume->GetSpacing()[0], volume->GetSpacing()[1], volume->GetSpacing()[2] };
+    v["origin"] = { volume->GetOrigin()[0], volume->GetOrigin()[1], volume->GetOrigin()[2] };
+    nlohmann::json d = nlohmann::json::array();
+    for (unsigned int row = 0; row < 3; ++row)
+    {
+      d.push_back({ volume->GetDirection()[row][0], volume->GetDirection()[row][1], volume->GetDirection()[row][2] });
+    }
+    v["direction"] = d;
+    v["units"] = "HU";
+    j["volume"] = v;
+  }
+  // The folder's files, so a reader finds them without knowing the naming rules.
+  nlohmann::json  files = nlohmann::json::object();
+  std::error_code ec;
+  const fs::path  folder = fs::path(path).parent_path();
+  for (const auto & e : fs::directory_iterator(folder.empty() ? fs::path(".") : folder, ec))
+  {
+    const std::string name = e.path().filename().string();
+    if (name[0] != '.' && name != fs::path(path).filename().string())
+    {
+      files[name.substr(0, name.find('.'))] = name; // landmarks.mrk.json -> landmarks
+    }
+  }
+  if (!files.empty())
+  {
+    j["files"] = files;
+  }
+  WriteJSON(j, path);
+}
+
+void
+HeadPhantomCohortWriter::WriteSubject(std::uint64_t index, const std::string & folder, float progressStart,
+                                      float progressEnd)
+{
+  const float              mid = progressStart + 0.6f * (progressEnd - progressStart);
+  const HeadPhantomSubject subject(m_Seed, index);
+  const ImageType::Pointer volume = this->RenderVolume(index, progressStart, mid);
+  const fs::path           dir(folder);
+  if (m_VolumeFormat == VolumeFormatEnum::DICOM)
+  {
+    DICOMSeriesOptions options;
+    options.PatientName = "Phantom^" + SubjectFolderName(index);
+    options.PatientID = SubjectFolderName(index);
+    options.SeriesDescription = "CranioFace phantom CT, seed " + std::to_string(m_Seed);
+    options.StudyInstanceUID = DerivedUID(m_Seed, index, 1);
+    options.SeriesInstanceUID = DerivedUID(m_Seed, index, 2);
+    WriteDICOMSeries(volume, (dir / "ct_dicom").string(), options);
+  }
+  else
+  {
+    WriteImage<ImageType>(volume, (dir / "ct.nrrd").string());
+  }
+  this->UpdateProgress(mid + 0.1f * (progressEnd - progressStart));
+
+  const HeadPhantomGroundTruth truth = HeadPhantomGroundTruth::Compute(subject, m_FullResolutionMeshes);
+  this->UpdateProgress(mid + 0.25f * (progressEnd - progressStart));
+  const std::string & ext = m_MeshExtension;
+  if (m_FullResolutionMeshes)
+  {
+    WriteCleanMesh(truth.Cranium, (dir / ("cranium" + ext)).string());
+    WriteCleanMesh(truth.Mandible, (dir / ("mandible" + ext)).string());
+    WriteCleanMesh(truth.Skin, (dir / ("skin" + ext)).string());
+  }
+  WriteCleanMesh(truth.CraniumTemplate, (dir / ("cranium_template" + ext)).string());
+  WriteCleanMesh(truth.MandibleTemplate, (dir / ("mandible_template" + ext)).string());
+  WriteCleanMesh(truth.FaceTemplate, (dir / ("face_template" + ext)).string());
+  WriteLandmarks(truth, (dir / "landmarks.mrk.json").string());
+  // Last: a subject.json present means every other file was written.
+  this->WriteSubjectDescription(subject, index, truth, volume, (dir / "subject.json").string());
+  this->UpdateProgress(progressEnd);
+}
+
+bool
+HeadPhantomCohortWriter::IsComplete(const std::string & folder, std::uint64_t index) const
+{
+  std::error_code ec;
+  if (!fs::exists(folder, ec))
+  {
+    return false;
+  }
+  const std::string description = (fs::path(folder) / "subject.json").string();
+  std::ifstream     in(description);
+  nlohmann::json    j;
+  try
+  {
+    in >> j;
+  }
+  catch (const std::exception &)
+  {
+    cfThrowMacro(folder << ": exists but is not a complete phantom subject folder (no readable subject.json); "
+                           "remove it or choose another output directory");
+  }
+  if (!j.is_object() || j.value("seed", std::uint64_t(0)) != m_Seed || j.value("index", ~std::uint64_t(0)) != index)
+  {
+    cfThrowMacro(folder << ": holds another subject (seed " << j.value("seed", std::uint64_t(0)) << ", index "
+                        << j.value("index", ~std::uint64_t(0)) << "); choose another output directory");
+  }
+  if (!j.contains("scanner") || j["scanner"] != nlohmann::json::parse(this->ScannerDescription()))
+  {
+    cfThrowMacro(folder << ": was written with other scanner parameters ("
+                        << (j.contains("scanner") ? j["scanner"].dump() : "none")
+                        << "); choose another output directory");
+  }
+  return true;
+}
+
+void
+HeadPhantomCohortWriter::Update()
+{
+  this->InvokeEvent(itk::StartEvent());
+  this->UpdateProgress(0.0f);
+  this->GenerateData();
+  this->UpdateProgress(1.0f);
+  this->InvokeEvent(itk::EndEvent());
+}
+
+void
+HeadPhantomCohortWriter::GenerateData()
+{
+  m_NumberOfSubjectsWritten = 0;
+  m_NumberOfSubjectsSkipped = 0;
+  if (m_OutputDirectory.empty())
+  {
+    cfThrowMacro("outputDirectory: not set");
+  }
+  this->CheckParameters();
+  const fs::path  out(m_OutputDirectory);
+  std::error_code ec;
+  bool            created = false;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+  {
+    cfThrowMacro(m_OutputDirectory << ": is a file, not a folder");
+  }
+  if (!fs::exists(out, ec))
+  {
+    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent, ec))
+    {
+      cfThrowMacro(m_OutputDirectory << ": folder " << parent.string() << " does not exist");
+    }
+    if (!fs::create_directory(out, ec))
+    {
+      cfThrowMacro(m_OutputDirectory << ": cannot create the folder (" << ec.message() << ")");
+    }
+    created = true;
+  }
+  if (::access(out.c_str(), W_OK | X_OK) != 0)
+  {
+    cfThrowMacro(m_OutputDirectory << ": folder is not writable");
+  }
+  RemoveStaleTemporaries(out);
+
+  const double share = 1.0 / static_cast<double>(m_NumberOfSubjects);
+  try
+  {
+    for (std::uint64_t k = 0; k < m_NumberOfSubjects; ++k)
+    {
+      const std::uint64_t index = m_FirstIndex + k;
+      const std::string   folder = (out / SubjectFolderName(index)).string();
+      const auto          start = static_cast<float>(k * share);
+      const auto          end = static_cast<float>((k + 1) * share);
+      if (this->IsComplete(folder, index))
+      {
+        ++m_NumberOfSubjectsSkipped;
+        this->UpdateProgress(end);
+        continue;
+      }
+      TemporaryOutputPath tmp(folder);
+      fs::create_directories(tmp.GetPath());
+      this->WriteSubject(index, tmp.GetPath(), start, end);
+      tmp.Commit();
+      ++m_NumberOfSubjectsWritten;
+    }
+  }
+  catch (...)
+  {
+    // A folder this run created and left empty would look like the start of a cohort: leave nothing.
+    if (created && m_NumberOfSubjectsWritten == 0 && fs::is_empty(out, ec))
+    {
+      fs::remove(out, ec);
+    }
+    throw;
+  }
+}
+
+void
+HeadPhantomCohortWriter::WriteTemplates(const std::string & folder, const std::string & meshExtension)
+{
+  if (!MeshFileWriterExtensionIsKnown(meshExtension))
+  {
+    cfThrowMacro("meshExtension: '" << meshExtension << "' is not one of .vtk, .vtp, .stl, .ply, .obj");
+  }
+  TemporaryOutputPath tmp(folder);
+  fs::create_directories(tmp.GetPath());
+  const fs::path dir(tmp.GetPath());
+
+  const HeadPhantomSubject     mean(HeadPhantomLatentModel::Mean());
+  const HeadPhantomGroundTruth truth = HeadPhantomGroundTruth::Compute(mean, false);
+  const std::string &          ext = meshExtension;
+  WriteCleanMesh(truth.CraniumTemplate, (dir / ("cranium_template" + ext)).string());
+  WriteCleanMesh(truth.MandibleTemplate, (dir / ("mandible_template" + ext)).string());
+  WriteCleanMesh(truth.FaceTemplate, (dir / ("face_template" + ext)).string());
+  WriteLandmarks(truth, (dir / "landmarks.mrk.json").string());
+
+  nlohmann::json j;
+  j["format"] = "CranioFace phantom templates";
+  j["formatVersion"] = 1;
+  j["coordinateSystem"] = "LPS";
+  j["units"] = "mm";
+  j["meshes"] = { { "cranium", "cranium_template" + ext },
+                  { "mandible", "mandible_template" + ext },
+                  { "face", "face_template" + ext } };
+  j["numberOfVertices"] = { { "cranium", truth.CraniumTemplate->GetNumberOfPoints() },
+                            { "mandible", truth.MandibleTemplate->GetNumberOfPoints() },
+                            { "face", truth.FaceTemplate->GetNumberOfPoints() } };
+  nlohmann::json regions = nlohmann::json::array();
+  for (int r = 0; r < NumberOfFaceRegions; ++r)
+  {
+    regions.push_back({ { "label", r }, { "name", HeadPhantomFaceRegionName(r) } });
+  }
+  j["regionArray"] = "region";
+  j["regions"] = regions;
+  nlohmann::json landmarks = nlohmann::json::array();
+  for (const auto & l : truth.Landmarks)
+  {
+    const char * mesh = l.Part == HeadPhantomPart::Skin ? "face" : PartName(l.Part);
+    landmarks.push_back({ { "name", l.Name },
+                          { "description", l.Description },
+                          { "mesh", mesh },
+                          { "templateVertex", l.TemplateVertex },
+                          { "position", { l.Position.x(), l.Position.y(), l.Position.z() } } });
+  }
+  j["landmarks"] = landmarks;
+  WriteJSON(j, (dir / "template.json").string());
+  tmp.Commit();
+}
+
+void
+HeadPhantomCohortWriter::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "OutputDirectory: " << m_OutputDirectory << '\n';
+  os << indent << "Seed: " << m_Seed << '\n';
+  os << indent << "FirstIndex: " << m_FirstIndex << '\n';
+  os << indent << "NumberOfSubjects: " << m_NumberOfSubjects << '\n';
+  os << indent << "Spacing: " << m_Spacing << '\n';
+  os << indent << "NoiseSigma: " << m_NoiseSigma << '\n';
+  os << indent << "BlurSigma: " << m_BlurSigma << '\n';
+  os << indent << "PartialVolumeWidth: " << m_PartialVolumeWidth << '\n';
+  os << indent << "VaultCutHeight: " << m_VaultCutHeight << '\n';
+  os << indent << "MetalArtifacts: " << m_MetalArtifacts << '\n';
+  os << indent << "VolumeFormat: " << (m_VolumeFormat == VolumeFormatEnum::DICOM ? "DICOM" : "NRRD") << '\n';
+  os << indent << "FullResolutionMeshes: " << m_FullResolutionMeshes << '\n';
+  os << indent << "MeshExtension: " << m_MeshExtension << '\n';
+  os << indent << "NumberOfSubjectsWritten: " << m_NumberOfSubjectsWritten << '\n';
+  os << indent << "NumberOfSubjectsSkipped: " << m_NumberOfSubjectsSkipped << '\n';
+}
+} // namespace cf

@@ -1,0 +1,62 @@
+# Regression tests of the ShapeModel CLIs (BuildCraniofacialModel, ReconstructFace, EvaluateCraniofacialModel)
+# on a small synthetic cohort (cfMakeSyntheticCraniofacialCohort: 8 subjects drawn from a known linear model),
+# run the way 3D Slicer runs them, plus bad inputs.
+if(NOT TARGET CranioFaceShapeModel OR NOT TARGET BuildCraniofacialModel)
+  return()
+endif()
+add_executable(cfMakeSyntheticCraniofacialCohort cfMakeSyntheticCraniofacialCohort.cxx
+  ${PROJECT_SOURCE_DIR}/Modules/ShapeModel/test/cfShapeModelTestData.cxx)
+target_include_directories(cfMakeSyntheticCraniofacialCohort PRIVATE ${PROJECT_SOURCE_DIR}/Modules/ShapeModel/test)
+target_link_libraries(cfMakeSyntheticCraniofacialCohort PRIVATE CranioFaceShapeModel CranioFaceIO)
+
+set(_tmp ${PROJECT_BINARY_DIR}/Testing/Temporary/ShapeModelCLI)
+set(_gen $<TARGET_FILE:cfMakeSyntheticCraniofacialCohort>)
+file(MAKE_DIRECTORY ${_tmp})
+
+add_test(NAME ShapeModelCLI.Cohort COMMAND ${_gen} ${_tmp}/cohort 8)
+set_tests_properties(ShapeModelCLI.Cohort PROPERTIES FIXTURES_SETUP ShapeModelCohort TIMEOUT 60)
+
+cf_add_slicer_cli_invocation_test(BuildCraniofacialModel SlicerRun
+  ARGS cohortDirectory=${_tmp}/cohort outputModel=${_tmp}/model.h5 numberOfModes=5)
+set_tests_properties(BuildCraniofacialModel.SlicerRun PROPERTIES FIXTURES_REQUIRED ShapeModelCohort
+  FIXTURES_SETUP ShapeModelModel)
+
+set(_build $<TARGET_FILE:BuildCraniofacialModel>)
+foreach(_case nan mismatch missing)
+  add_test(NAME BuildCraniofacialModel.Bad_${_case}
+    COMMAND ${CMAKE_COMMAND} "-DSETUP=${_gen};${_tmp}/bad_${_case};4;${_case}"
+      "-DCOMMAND=${_build};${_tmp}/bad_${_case};${_tmp}/bad_${_case}.h5" -DEXPECT=subject_03
+      -DOUTPUT=${_tmp}/bad_${_case}.h5 -P ${CMAKE_CURRENT_SOURCE_DIR}/cfExpectCLIFailure.cmake)
+endforeach()
+add_test(NAME BuildCraniofacialModel.Bad_TooFewSubjects
+  COMMAND ${CMAKE_COMMAND} "-DSETUP=${_gen};${_tmp}/bad_few;2"
+    "-DCOMMAND=${_build};${_tmp}/bad_few;${_tmp}/bad_few.h5" "-DEXPECT=at least 3"
+    -DOUTPUT=${_tmp}/bad_few.h5 -P ${CMAKE_CURRENT_SOURCE_DIR}/cfExpectCLIFailure.cmake)
+set_tests_properties(BuildCraniofacialModel.Bad_nan BuildCraniofacialModel.Bad_mismatch
+  BuildCraniofacialModel.Bad_missing BuildCraniofacialModel.Bad_TooFewSubjects PROPERTIES
+  LABELS "CLI" TIMEOUT 60)
+
+if(TARGET ReconstructFace)
+  cf_add_slicer_cli_invocation_test(ReconstructFace SlicerRun
+    ARGS inputModel=${_tmp}/model.h5 craniumMesh=${_tmp}/cohort/subject_01/cranium.vtk
+      mandibleMesh=${_tmp}/cohort/subject_01/mandible.vtk outputFace=${_tmp}/face.vtp)
+  set_tests_properties(ReconstructFace.SlicerRun PROPERTIES FIXTURES_REQUIRED "ShapeModelCohort;ShapeModelModel")
+endif()
+if(TARGET EvaluateCraniofacialModel)
+  cf_add_slicer_cli_invocation_test(EvaluateCraniofacialModel SlicerRun
+    ARGS cohortDirectory=${_tmp}/cohort outputDirectory=${_tmp}/evaluation specificitySamples=20)
+  set_tests_properties(EvaluateCraniofacialModel.SlicerRun PROPERTIES FIXTURES_REQUIRED ShapeModelCohort)
+endif()
+
+# End to end with assertions on the results (model file, face accuracy, LOO error below the mean face's).
+if(TARGET ReconstructFace AND TARGET EvaluateCraniofacialModel)
+  cf_add_gtest(ShapeModel cfShapeModelCLIRegressionGTests SOURCES cfShapeModelCLIRegressionGTest.cxx
+    LIBRARIES CranioFaceIO)
+  target_compile_definitions(cfShapeModelCLIRegressionGTests PRIVATE
+    CF_COHORT_GENERATOR="$<TARGET_FILE:cfMakeSyntheticCraniofacialCohort>"
+    CF_BUILD_CLI="$<TARGET_FILE:BuildCraniofacialModel>"
+    CF_RECONSTRUCT_CLI="$<TARGET_FILE:ReconstructFace>"
+    CF_EVALUATE_CLI="$<TARGET_FILE:EvaluateCraniofacialModel>")
+  add_dependencies(cfShapeModelCLIRegressionGTests cfMakeSyntheticCraniofacialCohort BuildCraniofacialModel
+    ReconstructFace EvaluateCraniofacialModel)
+endif()

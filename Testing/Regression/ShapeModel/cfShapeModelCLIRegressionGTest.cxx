@@ -1,0 +1,214 @@
+// The ShapeModel CLIs end to end on a synthetic cohort (cfMakeSyntheticCraniofacialCohort, 8 subjects from a
+// known linear model): build a model, predict a face, evaluate; assertions on the results a user reads.
+#include "cfMeshIO.h"
+#include "cfShapeModelHDF5IO.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+// One folder per test: ctest runs the tests of this program in parallel processes.
+fs::path Work;
+
+struct Result
+{
+  int                                rc{ -1 };
+  std::map<std::string, std::string> returns;
+  std::string                        err;
+};
+
+Result
+RunCLI(const std::string & exe, const std::string & args)
+{
+  fs::create_directories(Work);
+  const fs::path rp = Work / "returns.txt";
+  const fs::path err = Work / "stderr.txt";
+  fs::remove(rp);
+  const std::string cmd =
+    exe + " " + args + " --quiet --returnparameterfile " + rp.string() + " > /dev/null 2> " + err.string();
+  Result    r;
+  const int status = std::system(cmd.c_str());
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(rp);
+  for (std::string line; std::getline(in, line);)
+  {
+    const auto eq = line.find(" = ");
+    if (eq != std::string::npos)
+    {
+      r.returns[line.substr(0, eq)] = line.substr(eq + 3);
+    }
+  }
+  std::ifstream     e(err);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+double
+Number(const Result & r, const std::string & name)
+{
+  const auto it = r.returns.find(name);
+  return it == r.returns.end() ? std::nan("") : std::stod(it->second);
+}
+
+void
+MakeCohort(const fs::path & folder, int n, const std::string & defect = "")
+{
+  const std::string cmd =
+    std::string(CF_COHORT_GENERATOR) + " " + folder.string() + " " + std::to_string(n) + " " + defect;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+class ShapeModelCLI : public ::testing::Test
+{
+protected:
+  void
+  SetUp() override
+  {
+    Work = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "ShapeModelCLIGTest" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(Work);
+    fs::create_directories(Work);
+    MakeCohort(Work / "cohort", 8);
+  }
+};
+
+TEST_F(ShapeModelCLI, BuildModelReportsSubjectsModesVariance)
+{
+  const fs::path model = Work / "model.h5";
+  Result r = RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + model.string() + " --retainedVariance 0.9");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(Number(r, "numberOfSubjects"), 8);
+  const double modes = Number(r, "numberOfModesUsed");
+  EXPECT_GE(modes, 1);
+  EXPECT_LE(modes, 7);
+  EXPECT_GE(Number(r, "retainedVarianceFraction"), 0.9);
+  EXPECT_LE(Number(r, "retainedVarianceFraction"), 1.0 + 1e-12);
+  auto m = cf::ShapeModelHDF5IO::Read(model.string());
+  EXPECT_EQ(static_cast<double>(m->GetNumberOfModes()), modes);
+  EXPECT_EQ(m->GetRepresenter()->GetNumberOfSegments(), 3u);
+
+  // A fixed number of modes and rigid alignment.
+  r = RunCLI(CF_BUILD_CLI,
+             (Work / "cohort").string() + " " + (Work / "model3.h5").string() + " --numberOfModes 3 --alignment rigid");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(Number(r, "numberOfModesUsed"), 3);
+  EXPECT_LT(Number(r, "retainedVarianceFraction"), 1.0);
+}
+
+TEST_F(ShapeModelCLI, ReconstructFaceFromTrainingSkull)
+{
+  const fs::path model = Work / "model_all.h5";
+  ASSERT_EQ(RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + model.string() + " --retainedVariance 0.99").rc, 0);
+  const fs::path subject = Work / "cohort" / "subject_02";
+  const fs::path face = Work / "face.vtk";
+  Result         r = RunCLI(CF_RECONSTRUCT_CLI,
+                    model.string() + " " + (subject / "cranium.vtk").string() + " " + face.string() + " --mandible " +
+                      (subject / "mandible.vtk").string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const double std = Number(r, "meanPredictedStd");
+  EXPECT_TRUE(std::isfinite(std) && std > 0.0) << std;
+  EXPECT_TRUE(std::isfinite(Number(r, "mahalanobisDistance")));
+  EXPECT_EQ(r.returns["outsideModel"], "false");
+
+  // The predicted face is close to the subject's true face (a training subject, in its own frame).
+  auto predicted = cf::ReadMesh(face.string());
+  auto truth = cf::ReadMesh((subject / "face.vtk").string());
+  ASSERT_EQ(predicted->GetNumberOfPoints(), truth->GetNumberOfPoints());
+  ASSERT_TRUE(predicted->HasPointData("PredictedStd"));
+  const double error = (predicted->GetPoints() - truth->GetPoints()).rowwise().norm().mean();
+  const double spread = (truth->GetPoints().rowwise() - truth->GetPoints().colwise().mean()).rowwise().norm().mean();
+  EXPECT_LT(error, 0.05 * spread) << "mean error " << error << " mm";
+
+  for (const char * method : { "leastSquares", "pls" })
+  {
+    r = RunCLI(CF_RECONSTRUCT_CLI,
+               model.string() + " " + (subject / "cranium.vtk").string() + " " + (Work / "face2.vtk").string() +
+                 " --method " + method);
+    EXPECT_EQ(r.rc, 0) << method << ": " << r.err;
+  }
+}
+
+TEST_F(ShapeModelCLI, ReconstructFaceBadInputs)
+{
+  const fs::path model = Work / "model_bad.h5";
+  ASSERT_EQ(RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + model.string()).rc, 0);
+  const fs::path out = Work / "bad_face.vtk";
+  // Another vertex count.
+  MakeCohort(Work / "mismatch", 4, "mismatch");
+  Result r = RunCLI(CF_RECONSTRUCT_CLI,
+                    model.string() + " " + (Work / "mismatch/subject_03/cranium.vtk").string() + " " + out.string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("vertices"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // A file that is not a model.
+  r = RunCLI(CF_RECONSTRUCT_CLI,
+             (Work / "cohort/subject_00/face.vtk").string() + " " + (Work / "cohort/subject_00/cranium.vtk").string() +
+               " " + out.string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // A sphere as skull: a face is written, with a one-line warning naming the Mahalanobis distance.
+  MakeCohort(Work / "sphere", 3, "sphere");
+  r = RunCLI(CF_RECONSTRUCT_CLI,
+             model.string() + " " + (Work / "sphere/subject_00/cranium.vtk").string() + " " + out.string());
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.returns["outsideModel"], "true");
+  EXPECT_NE(r.err.find("Mahalanobis distance"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST_F(ShapeModelCLI, EvaluateWritesTablesAndBeatsMeanFace)
+{
+  const fs::path out = Work / "evaluation";
+  Result r = RunCLI(CF_EVALUATE_CLI, (Work / "cohort").string() + " " + out.string() + " --specificitySamples 20");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(Number(r, "numberOfSubjects"), 8);
+  const double loo = Number(r, "looMeanError");
+  const double meanFace = Number(r, "meanFaceLooError");
+  ASSERT_TRUE(std::isfinite(loo));
+  EXPECT_GT(loo, 0.0);
+  EXPECT_LT(loo, 0.7 * meanFace) << "leave-one-out " << loo << " mm, mean face " << meanFace << " mm";
+  for (const char * file : { "reconstruction_error_vs_modes.csv",
+                             "loo_per_subject.csv",
+                             "loo_summary.csv",
+                             "compactness.csv",
+                             "generalization.csv",
+                             "specificity.csv",
+                             "mean_loo_error.vtk" })
+  {
+    EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
+  }
+  std::ifstream in(out / "loo_per_subject.csv");
+  std::string   header;
+  std::getline(in, header);
+  EXPECT_NE(header.find("mean_error_"), std::string::npos) << header;
+  int rows = 0;
+  for (std::string line; std::getline(in, line);)
+  {
+    rows += !line.empty();
+  }
+  EXPECT_EQ(rows, 8);
+  auto mesh = cf::ReadMesh((out / "mean_loo_error.vtk").string());
+  ASSERT_TRUE(mesh->HasPointData("MeanError"));
+  EXPECT_NEAR(mesh->GetPointData("MeanError").mean(), loo, 0.05 * loo + 1e-9);
+  // No stray temporary folder beside the results.
+  for (const auto & e : fs::directory_iterator(Work))
+  {
+    EXPECT_EQ(e.path().filename().string().find(".evaluation"), std::string::npos) << e.path();
+  }
+}
+} // namespace
