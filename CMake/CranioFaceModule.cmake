@@ -33,14 +33,15 @@ function(cf_add_module name)
   set_property(GLOBAL APPEND PROPERTY CRANIOFACE_MODULE_TARGETS ${target})
 endfunction()
 
-# cf_add_gtest(<Module> <TestName> SOURCES src... [LIBRARIES lib...])
+# cf_add_gtest(<Module> <TestName> SOURCES src... [LIBRARIES lib...] [PROPERTIES prop value...])
 #   A GoogleTest program for a module; its tests are discovered when ctest runs (not at build time, which
-#   would run every test program once more during the build).
+#   would run every test program once more during the build). PROPERTIES are set on every discovered test
+#   (e.g. FIXTURES_REQUIRED).
 function(cf_add_gtest module name)
   if(NOT BUILD_TESTING)
     return()
   endif()
-  cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE CranioFace${module} ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -49,5 +50,5 @@ function(cf_add_gtest module name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   gtest_discover_tests(${name} TEST_PREFIX "${module}." DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary
-    PROPERTIES ENVIRONMENT "CRANIOFACE_BIN_DIR=${PROJECT_BINARY_DIR}/bin")
+    PROPERTIES ENVIRONMENT "CRANIOFACE_BIN_DIR=${PROJECT_BINARY_DIR}/bin" ${T_PROPERTIES})
 endfunction()

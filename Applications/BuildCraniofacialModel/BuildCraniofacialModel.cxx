@@ -19,8 +19,7 @@ main(int argc, char * argv[])
                  "groundTruth: a HeadPhantom cohort's cranium_template.vtk, mandible_template.vtk, "
                  "face_template.vtk).")
     .Contributor("CranioFace developers")
-    .License("Apache 2.0")
-    .DocumentationURL("https://github.com/cranioface/cranioface");
+    .License("Apache 2.0");
 
   m.Group("Input/Output", "Cohort and model");
   m.AddDirectory("cohortDirectory", "Cohort folder")
@@ -34,7 +33,8 @@ main(int argc, char * argv[])
   m.Group("Model", "Alignment and modes");
   m.AddStringEnumeration("alignment", "Alignment", { "similarity", "rigid", "none" })
     .LongFlag("alignment")
-    .Description("Generalised Procrustes alignment on the cranium: similarity (with scale), rigid, or none");
+    .Description(
+      "Generalised Procrustes alignment on the skull (cranium and mandible): similarity (with scale), rigid, or none");
   m.AddDouble("retainedVariance", "Retained variance")
     .LongFlag("retainedVariance")
     .Default(0.95)
@@ -71,6 +71,8 @@ main(int argc, char * argv[])
     {
       procrustes = cf::GeneralizedProcrustesFilter::New();
       procrustes->SetInput(samples);
+      // The whole skull, as ReconstructFace aligns a new skull to the model: the same frame for both.
+      procrustes->SetAlignmentSegments({ "cranium", "mandible" });
       procrustes->SetScaling(alignment == "similarity");
       ctx.Observe(procrustes, "Procrustes alignment");
       estimator->SetInput(procrustes->GetOutput());

@@ -1,5 +1,5 @@
 // CraniofacialSurfaces: extracts the cranium, mandible and outer skin of a head CT as triangle meshes.
-// A thin shell over cf::CraniofacialSurfacesFilter (Modules/Surface); see README.md beside this file.
+// A thin shell over cf::CraniofacialSurfacesFilter (Modules/Surface); user guide: Documentation/CraniofacialSurfaces.md.
 #include "cfCLIModule.h"
 #include "cfCraniofacialSurfacesFilter.h"
 #include "cfImageIO.h"
@@ -24,8 +24,7 @@ Describe()
                  "give a cutting plane or seed points.")
     .Version("0.1.0")
     .Contributor("CranioFace developers")
-    .License("Apache-2.0")
-    .DocumentationURL("https://github.com/cranioface/cranioface/blob/main/Applications/CraniofacialSurfaces/README.md");
+    .License("Apache-2.0");
 
   const std::string meshExtensions = ".vtk,.vtp,.stl,.ply,.obj";
   m.Group("Input/Output", "The CT volume and the meshes to write");

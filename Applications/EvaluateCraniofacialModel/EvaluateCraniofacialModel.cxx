@@ -68,8 +68,7 @@ main(int argc, char * argv[])
                  "generalization.csv, specificity.csv and mean_loo_error.vtk (point data MeanError, "
                  "MeanPredictedStd). The folder appears complete or not at all.")
     .Contributor("CranioFace developers")
-    .License("Apache 2.0")
-    .DocumentationURL("https://github.com/cranioface/cranioface");
+    .License("Apache 2.0");
 
   m.Group("Input/Output", "Cohort and results");
   m.AddDirectory("cohortDirectory", "Cohort folder").Index(0);
@@ -115,6 +114,8 @@ main(int argc, char * argv[])
     if (alignment != "none")
     {
       procrustes->SetInput(samples);
+      // The whole skull, as ReconstructFace aligns a new skull to the model: the same frame for both.
+      procrustes->SetAlignmentSegments({ "cranium", "mandible" });
       procrustes->SetScaling(alignment == "similarity");
       ctx.Observe(procrustes, "Procrustes alignment");
       procrustes->Update();

@@ -1,5 +1,5 @@
 // HeadPhantom: synthetic head CT volumes with ground truth (one subject, a cohort, or the generic templates).
-// A thin shell over cf::HeadPhantomCohortWriter (Modules/Phantom); see README.md beside this file.
+// A thin shell over cf::HeadPhantomCohortWriter (Modules/Phantom); user guide: Documentation/HeadPhantom.md.
 #include "cfCLIModule.h"
 #include "cfHeadPhantomCohortWriter.h"
 #include "cfImageIO.h"
@@ -23,8 +23,7 @@ Describe()
                  "resumable) or the generic templates (the mean subject's template meshes).")
     .Version("0.1.0")
     .Contributor("CranioFace developers")
-    .License("Apache-2.0")
-    .DocumentationURL("https://github.com/cranioface/cranioface/blob/main/Applications/HeadPhantom/README.md");
+    .License("Apache-2.0");
 
   m.Group("Subject", "Which subjects of which cohort");
   m.AddInteger("seed", "Cohort seed")

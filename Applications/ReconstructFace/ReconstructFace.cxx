@@ -20,8 +20,7 @@ main(int argc, char * argv[])
                  "templates (TemplateMeshRegistration); they are aligned to the model first and the face comes out "
                  "in the subject's frame, with point data PredictedStd (mm along the normal) for posterior.")
     .Contributor("CranioFace developers")
-    .License("Apache 2.0")
-    .DocumentationURL("https://github.com/cranioface/cranioface");
+    .License("Apache 2.0");
 
   m.Group("Input/Output", "Model and meshes");
   m.AddFile("inputModel", "Model (.h5)").Index(0).FileExtensions(".h5");

@@ -1,5 +1,5 @@
 // TemplateMeshRegistration: fits a generic template mesh onto a subject's surface (dense correspondence).
-// A thin shell over cf::MeshToMeshRegistrationFilter (Modules/Registration); see README.md beside this file.
+// A thin shell over cf::MeshToMeshRegistrationFilter (Modules/Registration); user guide: Documentation/TemplateMeshRegistration.md.
 #include "cfCLIModule.h"
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
@@ -46,9 +46,7 @@ Describe()
       "'Valid' (0 where the subject has no surface, e.g. the vault missing from a scan) arrays.")
     .Version("0.1.0")
     .Contributor("CranioFace developers")
-    .License("Apache-2.0")
-    .DocumentationURL(
-      "https://github.com/cranioface/cranioface/blob/main/Applications/TemplateMeshRegistration/README.md");
+    .License("Apache-2.0");
 
   m.Group("Input/Output", "The meshes, landmarks and results");
   m.AddGeometry("templateMesh", "Template mesh")

@@ -26,5 +26,7 @@ endif()
 
 file(GLOB _cf_phantom_tests ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cxx)
 if(_cf_phantom_tests)
-  cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests})
+  # After Phantom.Templates (Testing/Regression/Phantom), which fills the canonical-mesh cache once, instead
+  # of every test process building the meshes (about a minute each) at the same time.
+  cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests} PROPERTIES FIXTURES_REQUIRED PhantomTemplates)
 endif()

@@ -667,6 +667,27 @@ ReadCached(const std::string & file)
   return PolyDataToTriangleMesh(r->GetOutput());
 }
 
+// Building the canonical meshes takes 45-100 s on 2 cores, loading them 1.5 s, so they are cached:
+// in $CRANIOFACE_PHANTOM_CACHE_DIR when set (an empty value disables the cache), otherwise in the user's
+// cache folder ($XDG_CACHE_HOME or ~/.cache, then cranioface/phantom).
+std::string
+CacheDirectory()
+{
+  if (const char * env = std::getenv("CRANIOFACE_PHANTOM_CACHE_DIR"))
+  {
+    return env;
+  }
+  if (const char * xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0')
+  {
+    return std::string(xdg) + "/cranioface/phantom";
+  }
+  if (const char * home = std::getenv("HOME"); home != nullptr && *home != '\0')
+  {
+    return std::string(home) + "/.cache/cranioface/phantom";
+  }
+  return "";
+}
+
 void
 WriteCached(const TriangleMesh & mesh, const std::string & file)
 {
@@ -696,8 +717,7 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
   const Field                             mandible = [&a](const Vec3 & x) { return a.Mandible(x); };
   const Field                             skin = [&a, mean](const Vec3 & x) { return a.Skin(x, mean); };
 
-  const char *      env = std::getenv("CRANIOFACE_PHANTOM_CACHE_DIR");
-  const std::string dir = env ? env : "";
+  const std::string dir = CacheDirectory();
   const char * names[6] = { "cranium", "mandible", "skin", "cranium-template", "mandible-template", "face-template" };
   TriangleMesh::Pointer * slots[6] = { &Cranium, &Mandible, &Skin, &CraniumTemplate, &MandibleTemplate, &FaceTemplate };
   bool                    cached = !dir.empty();
@@ -724,7 +744,7 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
     AddSearchDirections(*FaceTemplate, 12.0);
     if (!dir.empty())
     {
-      itksys::SystemTools::MakeDirectory(dir);
+      itksys::SystemTools::MakeDirectory(dir); // a cache that cannot be written is simply not used
       for (int i = 0; i < 6; ++i)
       {
         WriteCached(**slots[i], CacheFile(dir, names[i]));

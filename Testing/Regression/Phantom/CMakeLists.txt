@@ -12,7 +12,8 @@ endif()
 if(TARGET HeadPhantom)
   cf_add_gtest(Phantom cfHeadPhantomCLIRegressionGTests
     SOURCES cfHeadPhantomCLIRegressionGTest.cxx cfHeadPhantomCohortWriterGTest.cxx
-    LIBRARIES CranioFaceIO nlohmann_json::nlohmann_json)
+    LIBRARIES CranioFaceIO nlohmann_json::nlohmann_json
+    PROPERTIES FIXTURES_REQUIRED PhantomTemplates)
   target_compile_definitions(cfHeadPhantomCLIRegressionGTests PRIVATE
     CRANIOFACE_HEADPHANTOM_CLI="$<TARGET_FILE:HeadPhantom>")
   add_dependencies(cfHeadPhantomCLIRegressionGTests HeadPhantom)

@@ -1,12 +1,14 @@
 // Writes a small synthetic cohort for the ShapeModel CLI tests: one folder per subject with cranium.vtk,
 // mandible.vtk and face.vtk drawn from a known linear Gaussian model (the ShapeModel test data), so the
 // skull predicts the face. A defect can be planted to test the CLIs' bad-input handling.
-//   cfMakeSyntheticCraniofacialCohort <folder> <subjects> [nan|mismatch|missing|sphere]
+//   cfMakeSyntheticCraniofacialCohort <folder> <subjects> [nan|mismatch|missing|distorted]
 #include "cfMeshIO.h"
 #include "cfShapeModelTestData.h"
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <limits>
 #include <string>
 
@@ -15,7 +17,7 @@ main(int argc, char * argv[])
 {
   if (argc < 3)
   {
-    std::cerr << "usage: " << argv[0] << " folder subjects [nan|mismatch|missing|sphere]" << std::endl;
+    std::cerr << "usage: " << argv[0] << " folder subjects [nan|mismatch|missing|distorted]" << std::endl;
     return 2;
   }
   namespace fs = std::filesystem;
@@ -44,24 +46,35 @@ main(int argc, char * argv[])
         {
           continue;
         }
-        if (last && defect == "nan" && s == 0)
-        {
-          mesh->GetPoints()(3, 1) = std::numeric_limits<double>::quiet_NaN();
-        }
         if (last && defect == "mismatch" && s == 0)
         {
           mesh = cf::test::MakeSpherePatch(5, 5, 80.0, Eigen::Vector3d::Zero(), -0.5, 1.4);
         }
-        if (defect == "sphere" && s < 2)
+        if (defect == "distorted" && s < 2)
         {
-          // Same vertex count and triangles as the template, but every vertex pushed onto a sphere.
-          auto & points = mesh->GetPoints();
-          for (Eigen::Index k = 0; k < points.rows(); ++k)
-          {
-            points.row(k) *= 200.0 / std::max(points.row(k).norm(), 1e-9);
-          }
+          // Same vertex count and triangles as the templates (which are sphere patches here, so a sphere
+          // would be a plausible skull): a stretch that no similarity transform or mode explains.
+          mesh->GetPoints().col(0) *= 2.5;
+          mesh->GetPoints().col(2) *= 0.4;
         }
-        cf::WriteMesh(mesh, (subject / (std::string(names[s]) + ".vtk")).string());
+        const std::string file = (subject / (std::string(names[s]) + ".vtk")).string();
+        if (last && defect == "nan" && s == 0)
+        {
+          // Our writer refuses NaNs, so the NaN is planted in the binary file: the first coordinate after the
+          // POINTS line (big-endian double) becomes a quiet NaN.
+          cf::WriteMesh(mesh, file);
+          std::ifstream     in(file, std::ios::binary);
+          std::stringstream bytes;
+          bytes << in.rdbuf();
+          in.close();
+          std::string  content = bytes.str();
+          const size_t first = content.find('\n', content.find("POINTS")) + 1;
+          const char   nan[8] = { '\x7f', '\xf8', 0, 0, 0, 0, 0, 0 };
+          content.replace(first, 8, nan, 8);
+          std::ofstream(file, std::ios::binary) << content;
+          continue;
+        }
+        cf::WriteMesh(mesh, file);
       }
     }
   }

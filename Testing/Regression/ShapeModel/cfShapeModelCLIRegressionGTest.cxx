@@ -110,7 +110,7 @@ TEST_F(ShapeModelCLI, BuildModelReportsSubjectsModesVariance)
 TEST_F(ShapeModelCLI, ReconstructFaceFromTrainingSkull)
 {
   const fs::path model = Work / "model_all.h5";
-  ASSERT_EQ(RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + model.string() + " --retainedVariance 0.99").rc, 0);
+  ASSERT_EQ(RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + model.string() + " --numberOfModes 6").rc, 0);
   const fs::path subject = Work / "cohort" / "subject_02";
   const fs::path face = Work / "face.vtk";
   Result         r = RunCLI(CF_RECONSTRUCT_CLI,
@@ -129,8 +129,15 @@ TEST_F(ShapeModelCLI, ReconstructFaceFromTrainingSkull)
   ASSERT_EQ(predicted->GetNumberOfPoints(), truth->GetNumberOfPoints());
   ASSERT_TRUE(predicted->HasPointData("PredictedStd"));
   const double error = (predicted->GetPoints() - truth->GetPoints()).rowwise().norm().mean();
-  const double spread = (truth->GetPoints().rowwise() - truth->GetPoints().colwise().mean()).rowwise().norm().mean();
-  EXPECT_LT(error, 0.05 * spread) << "mean error " << error << " mm";
+  // Against the mean face of the cohort (the synthetic subjects share one frame).
+  cf::TriangleMesh::PointArrayType meanFace = cf::TriangleMesh::PointArrayType::Zero(truth->GetNumberOfPoints(), 3);
+  for (int i = 0; i < 8; ++i)
+  {
+    meanFace +=
+      cf::ReadMesh((Work / "cohort" / ("subject_0" + std::to_string(i)) / "face.vtk").string())->GetPoints() / 8.0;
+  }
+  const double meanFaceError = (meanFace - truth->GetPoints()).rowwise().norm().mean();
+  EXPECT_LT(error, 0.25 * meanFaceError) << "mean error " << error << " mm, mean face " << meanFaceError << " mm";
 
   for (const char * method : { "leastSquares", "pls" })
   {
@@ -161,10 +168,12 @@ TEST_F(ShapeModelCLI, ReconstructFaceBadInputs)
   EXPECT_NE(r.rc, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(out));
-  // A sphere as skull: a face is written, with a one-line warning naming the Mahalanobis distance.
-  MakeCohort(Work / "sphere", 3, "sphere");
+  // A skull no model shape explains (the synthetic templates are sphere patches, so a sphere would not do): a
+  // face is written, with a one-line warning naming the Mahalanobis distance.
+  MakeCohort(Work / "distorted", 3, "distorted");
   r = RunCLI(CF_RECONSTRUCT_CLI,
-             model.string() + " " + (Work / "sphere/subject_00/cranium.vtk").string() + " " + out.string());
+             model.string() + " " + (Work / "distorted/subject_00/cranium.vtk").string() + " " + out.string() +
+               " --mandible " + (Work / "distorted/subject_00/mandible.vtk").string());
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.returns["outsideModel"], "true");
   EXPECT_NE(r.err.find("Mahalanobis distance"), std::string::npos) << r.err;
