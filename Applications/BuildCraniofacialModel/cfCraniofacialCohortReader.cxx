@@ -58,6 +58,11 @@ ReadCraniofacialCohort(const std::string & folder, bool groundTruth, const std::
       {
         cfThrowMacro(file.string() << ": empty mesh");
       }
+      // HeadPhantom writes the face regions as "region"; the representer's per-region tables read "Region".
+      if (!mesh->HasPointData(ShapeRepresenter::RegionArrayName) && mesh->HasPointData("region"))
+      {
+        mesh->SetPointData(ShapeRepresenter::RegionArrayName, mesh->GetPointData("region"), true);
+      }
       meshes.push_back(mesh);
     }
     if (!representer)

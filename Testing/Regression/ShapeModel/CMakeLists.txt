@@ -14,6 +14,9 @@ set(_gen $<TARGET_FILE:cfMakeSyntheticCraniofacialCohort>)
 file(MAKE_DIRECTORY ${_tmp})
 
 add_test(NAME ShapeModelCLI.Cohort COMMAND ${_gen} ${_tmp}/cohort 8)
+# The CLIs never overwrite a non-empty output folder: clear the last run's evaluation first.
+add_test(NAME ShapeModelCLI.Clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${_tmp}/evaluation)
+set_tests_properties(ShapeModelCLI.Clean PROPERTIES FIXTURES_SETUP ShapeModelCohort)
 set_tests_properties(ShapeModelCLI.Cohort PROPERTIES FIXTURES_SETUP ShapeModelCohort TIMEOUT 60)
 
 cf_add_slicer_cli_invocation_test(BuildCraniofacialModel SlicerRun
