@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The demo behind `./cranioface demo`: the longest pipeline that exists, on built-in data.
 #   demo.sh <build-dir> <output-dir>
-# Today: a synthetic CT head from the phantom → cranium, mandible and skin surfaces, compared with the
-# phantom's ground truth; and the same surfaces from the real headsq CT when ../shared/data is present.
+# Today: a synthetic CT head from the phantom → cranium, mandible and skin surfaces; and the same surfaces
+# from the real headsq CT when ../shared/data is present.
 set -euo pipefail
 BUILD="$1"
 OUT="$2"
@@ -65,7 +65,8 @@ if [ -x "$BIN/HeadPhantom" ]; then
     exit 1
   }
   echo "$P/ct.nrrd ($(elapsed "$t0") s)"
-  surfaces "$P/ct.nrrd" "$P" "phantom subject 0 (1 mm)" --mandible "$P/mandible.vtk"
+  # -400 HU is the skin iso-value the phantom's ground truth is defined at (Modules/Phantom/README.md).
+  surfaces "$P/ct.nrrd" "$P" "phantom subject 0 (1 mm)" --mandible "$P/mandible.vtk" --skinThreshold -400
 else
   echo "[demo] HeadPhantom is not built yet: skipping the synthetic head"
 fi
