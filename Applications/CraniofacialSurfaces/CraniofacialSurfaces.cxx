@@ -1,5 +1,6 @@
 // CraniofacialSurfaces: extracts the cranium, mandible and outer skin of a head CT as triangle meshes.
-// A thin shell over cf::CraniofacialSurfacesFilter (Modules/Surface); user guide: Documentation/CraniofacialSurfaces.md.
+// A thin shell over cf::CraniofacialSurfacesFilter (Modules/Surface); user guide:
+// Documentation/CraniofacialSurfaces.md.
 #include "cfCLIModule.h"
 #include "cfCraniofacialSurfacesFilter.h"
 #include "cfImageIO.h"

@@ -1,5 +1,6 @@
 // TemplateMeshRegistration: fits a generic template mesh onto a subject's surface (dense correspondence).
-// A thin shell over cf::MeshToMeshRegistrationFilter (Modules/Registration); user guide: Documentation/TemplateMeshRegistration.md.
+// A thin shell over cf::MeshToMeshRegistrationFilter (Modules/Registration); user guide:
+// Documentation/TemplateMeshRegistration.md.
 #include "cfCLIModule.h"
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
