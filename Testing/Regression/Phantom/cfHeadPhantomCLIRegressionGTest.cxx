@@ -22,6 +22,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "../Common/cfCLITestRunner.h"
+
 namespace fs = std::filesystem;
 
 namespace
@@ -32,53 +34,18 @@ const bool kCacheSet = [] {
   return true;
 }();
 
-struct RunResult
-{
-  int                                ExitCode{ -1 };
-  std::vector<std::string>           StderrLines;
-  std::string                        Stdout;
-  std::map<std::string, std::string> Returns;
-};
+using RunResult = cf::regression::CLIRunResult;
 
 fs::path
 WorkDir(const std::string & name)
 {
-  const fs::path dir = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "HeadPhantom" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return cf::regression::FreshTestFolder("HeadPhantom", name);
 }
 
 RunResult
 RunCLI(const std::string & arguments, const fs::path & dir)
 {
-  const fs::path    err = dir / "stderr.txt";
-  const fs::path    out = dir / "stdout.txt";
-  const fs::path    ret = dir / "returns.txt";
-  const std::string command = std::string("\"") + CRANIOFACE_HEADPHANTOM_CLI + "\" " + arguments +
-                              " --returnparameterfile \"" + ret.string() + "\" > \"" + out.string() + "\" 2> \"" +
-                              err.string() + "\"";
-  fs::remove(ret);
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.ExitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  std::ifstream e(err);
-  for (std::string line; std::getline(e, line);)
-  {
-    r.StderrLines.push_back(line);
-  }
-  std::ifstream o(out);
-  r.Stdout.assign(std::istreambuf_iterator<char>(o), std::istreambuf_iterator<char>());
-  std::ifstream rp(ret);
-  for (std::string line; std::getline(rp, line);)
-  {
-    const auto eq = line.find(" = ");
-    if (eq != std::string::npos)
-    {
-      r.Returns[line.substr(0, eq)] = line.substr(eq + 3);
-    }
-  }
-  return r;
+  return cf::regression::RunCLI(CRANIOFACE_HEADPHANTOM_CLI, arguments, dir, true);
 }
 
 nlohmann::json

@@ -20,24 +20,18 @@
 #include <string>
 #include <vector>
 
+#include "../Common/cfCLITestRunner.h"
+
 namespace fs = std::filesystem;
 
 namespace
 {
-struct RunResult
-{
-  int                      ExitCode{ -1 };
-  std::vector<std::string> StderrLines;
-  std::string              Stdout;
-};
+using RunResult = cf::regression::CLIRunResult;
 
 fs::path
 WorkDir(const std::string & name)
 {
-  const fs::path dir = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "TemplateMeshRegistration" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return cf::regression::FreshTestFolder("TemplateMeshRegistration", name);
 }
 
 /** The test inputs, written once per test process into a folder of the test's own (ctest -j runs each test in
@@ -62,20 +56,7 @@ Q(const fs::path & p)
 RunResult
 RunCLI(const std::string & arguments, const fs::path & dir)
 {
-  const fs::path    err = dir / "stderr.txt", out = dir / "stdout.txt";
-  const std::string command =
-    std::string("\"") + CRANIOFACE_REGISTRATION_CLI + "\" " + arguments + " > " + Q(out) + " 2> " + Q(err);
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.ExitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  std::ifstream in(err);
-  for (std::string line; std::getline(in, line);)
-  {
-    r.StderrLines.push_back(line);
-  }
-  std::ifstream o(out);
-  r.Stdout.assign(std::istreambuf_iterator<char>(o), std::istreambuf_iterator<char>());
-  return r;
+  return cf::regression::RunCLI(CRANIOFACE_REGISTRATION_CLI, arguments, dir);
 }
 
 std::map<std::string, double>

@@ -13,40 +13,24 @@
 #include <string>
 #include <vector>
 
+#include "../Common/cfCLITestRunner.h"
+
 namespace fs = std::filesystem;
 
 namespace
 {
-struct RunResult
-{
-  int                      ExitCode{ -1 };
-  std::vector<std::string> StderrLines;
-};
+using RunResult = cf::regression::CLIRunResult;
 
 fs::path
 WorkDir(const std::string & name)
 {
-  const fs::path dir = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "CraniofacialSurfaces" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return cf::regression::FreshTestFolder("CraniofacialSurfaces", name);
 }
 
 RunResult
 RunCLI(const std::string & arguments, const fs::path & dir)
 {
-  const fs::path    err = dir / "stderr.txt";
-  const std::string command = std::string("\"") + CRANIOFACE_SURFACES_CLI + "\" " + arguments + " > \"" +
-                              (dir / "stdout.txt").string() + "\" 2> \"" + err.string() + "\"";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.ExitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  std::ifstream in(err);
-  for (std::string line; std::getline(in, line);)
-  {
-    r.StderrLines.push_back(line);
-  }
-  return r;
+  return cf::regression::RunCLI(CRANIOFACE_SURFACES_CLI, arguments, dir);
 }
 
 std::string
