@@ -8,23 +8,11 @@
 
 namespace fs = std::filesystem;
 
+#include "cfIOTestFolder.h"
+
 namespace
 {
-/** A folder of its own for each test, so that tests running in parallel (ctest -j) never see each other's
- * temporary outputs. */
-std::filesystem::path
-TestFolder(const char * area)
-{
-  const auto * info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string  name = std::string(info->test_suite_name()) + "." + info->name();
-  for (auto & c : name)
-  {
-    c = (c == '/' ? '_' : c);
-  }
-  const auto dir = std::filesystem::path(CRANIOFACE_TEST_OUTPUT_DIR) / "IO" / area / name;
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+using cf::iotest::TestFolder;
 
 std::string
 OutputPath(const std::string & name)
