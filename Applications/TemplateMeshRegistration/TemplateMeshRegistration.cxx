@@ -167,6 +167,13 @@ Describe()
     .Constraints(0.01, 1000.0, 0.5)
     .Description("Template vertices farther than max(this, 3 x median distance) from the subject are left out and "
                  "flagged invalid");
+  m.AddDouble("symmetricRejectionDistance", "Symmetric rejection distance")
+    .LongFlag("symmetricRejectionDistance")
+    .Default(0.0)
+    .Constraints(0.0, 1000.0, 0.5)
+    .Description("Subject points farther than this (mm) from the deformed template are left out of the "
+                 "subject-to-template term; 0 = 10 % of the template's diagonal for a closed template, 2 % for an "
+                 "open one (a face patch on a whole-head skin)");
   m.AddBoolean("keepSubjectBoundary", "Keep pairs on the subject's border")
     .LongFlag("keepSubjectBoundary")
     .Description("Also pair template vertices whose closest subject point is on the subject's open border (by "
@@ -456,6 +463,7 @@ Fit(cf::cli::Context & ctx)
   filter->SetAlignCentroids(ctx.GetBoolean("alignCentroids"));
   filter->SetRefinementDistance(ctx.GetDouble("refinementDistance"));
   filter->SetMinimumRejectionDistance(ctx.GetDouble("minimumRejectionDistance"));
+  filter->SetSymmetricRejectionDistance(ctx.GetDouble("symmetricRejectionDistance"));
   filter->SetRejectSubjectBoundary(!ctx.GetBoolean("keepSubjectBoundary"));
   filter->SetMinimumOverlapFraction(ctx.GetDouble("minimumOverlap"));
   filter->SetNumberOfThreads(threads);

@@ -163,7 +163,7 @@ public:
   itkSetMacro(MinimumRejectionDistance, double);
   itkGetConstMacro(MinimumRejectionDistance, double);
   /** Subject points farther than this (mm) from the deformed template are left out of the symmetric term;
-   * 0 (default) = 10 % of the template's bounding-box diagonal. */
+   * 0 (default) = 10 % of the template's bounding-box diagonal for a closed template, 2 % for an open one. */
   itkSetMacro(SymmetricRejectionDistance, double);
   itkGetConstMacro(SymmetricRejectionDistance, double);
   /** Cubes holding points farther than this (mm) are refined at the next level. */

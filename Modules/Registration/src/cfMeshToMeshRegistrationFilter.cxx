@@ -1,6 +1,7 @@
 #include "cfMeshToMeshRegistrationFilter.h"
 
 #include "cfMacro.h"
+#include "cfMeshMeasures.h"
 #include "cfSparseLevenbergMarquardtOptimizer.h"
 #include "cfTriangleMeshPointLocator.h"
 
@@ -1145,10 +1146,16 @@ MeshToMeshRegistrationFilter::GenerateData()
     centre[a] = 0.5 * (b[2 * a] + b[2 * a + 1]);
   }
   transform->SetCenter(centre);
+  // An open template (a face patch) fitted onto a whole-head skin: subject points of the scalp, ears and neck
+  // that do not land on the patch's border still lie a few mm to cm away, and at 10 % of the diagonal (~25 mm)
+  // they pulled the patch off the face (phantom subject 0: 1526 of 5862 vertices invalid, correspondence error
+  // 4.9 mm); at 2 % (~5 mm) 29 invalid, 0.99 mm. A closed template covers its whole subject, so the wide default
+  // stays: it is what lets the symmetric term pull a sparse template over parts it does not cover yet.
+  const double diagonal =
+    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  const bool openTemplate = ComputeEdgeTopology(*moving).BoundaryEdges > 0;
   impl.SymmetricRejection =
-    m_SymmetricRejectionDistance > 0
-      ? m_SymmetricRejectionDistance
-      : 0.1 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+    m_SymmetricRejectionDistance > 0 ? m_SymmetricRejectionDistance : (openTemplate ? 0.02 : 0.1) * diagonal;
   this->UpdateProgress(0.0f);
   auto stageClock = Implementation::Clock::now();
   impl.Similarity();
