@@ -40,7 +40,12 @@ endif()
 
 # Modules in dependency order; each defines the library CranioFace<Name>.
 # CRANIOFACE_MODULES may be narrowed on the command line (-DCRANIOFACE_MODULES="Core;IO") to build a part.
-set(CRANIOFACE_MODULES "Core;IO;Surface;Phantom;Registration;ShapeModel" CACHE STRING "Modules to build, in dependency order")
+set(_cf_all_modules "Core;IO;Surface;Phantom;Registration;ShapeModel;Pipeline")
+set(CRANIOFACE_MODULES "${_cf_all_modules}" CACHE STRING "Modules to build, in dependency order")
+# A build tree configured before the Pipeline module existed keeps its old full list: bring it up to date.
+if(CRANIOFACE_MODULES STREQUAL "Core;IO;Surface;Phantom;Registration;ShapeModel")
+  set(CRANIOFACE_MODULES "${_cf_all_modules}" CACHE STRING "Modules to build, in dependency order" FORCE)
+endif()
 foreach(_m IN LISTS CRANIOFACE_MODULES)
   if(EXISTS ${PROJECT_SOURCE_DIR}/Modules/${_m}/CMakeLists.txt)
     add_subdirectory(Modules/${_m})

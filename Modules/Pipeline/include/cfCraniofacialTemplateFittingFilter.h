@@ -1,0 +1,138 @@
+#ifndef cfCraniofacialTemplateFittingFilter_h
+#define cfCraniofacialTemplateFittingFilter_h
+
+#include "cfCraniofacialSurfacesFilter.h"
+#include "cfCraniofacialTemplates.h"
+#include "cfMeshToMeshRegistrationFilter.h"
+
+#include "itkImageToMeshFilter.h"
+
+#include <array>
+
+namespace cf
+{
+/** \class CraniofacialTemplateFittingFilter
+ * \brief From a head CT to the generic templates fitted onto it: fitted cranium (output 0), mandible (1), face (2).
+ *
+ * The fitting step of the method (paper §2.2) for one subject, as a mini-pipeline:
+ *
+ *   CT → CraniofacialSurfacesFilter → cranium, mandible, skin surfaces
+ *        → MeshToMeshRegistrationFilter × 3 (cranium template → cranium, mandible → mandible, face → skin)
+ *
+ * Each output has the template's vertices and triangles (dense correspondence) plus the point arrays "Distance"
+ * and "Valid" of the registration. Subject landmarks (optional, paired by label) are split by the templates: a
+ * cranium landmark guides only the cranium fit, a soft-tissue one only the face fit. Every inner filter re-runs
+ * only when its own inputs or parameters change: GetSurfacesFilter() and GetRegistrationFilter(part) set their
+ * options, and a change of, e.g., the face fit's landmark weight re-runs the face fit alone (GetMTime() includes
+ * the inner filters').
+ *
+ * A mandible that the surface stage cannot separate is an error naming the input (set a cutting plane or seeds
+ * on the surfaces filter). Explicitly instantiated for 3D short and float images. \ingroup CranioFacePipeline
+ */
+template <typename TInputImage>
+class CraniofacialTemplateFittingFilter : public itk::ImageToMeshFilter<TInputImage, TriangleMesh>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(CraniofacialTemplateFittingFilter);
+
+  using Self = CraniofacialTemplateFittingFilter;
+  using Superclass = itk::ImageToMeshFilter<TInputImage, TriangleMesh>;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(CraniofacialTemplateFittingFilter, ImageToMeshFilter);
+
+  using InputImageType = TInputImage;
+  using SurfacesFilterType = CraniofacialSurfacesFilter<TInputImage>;
+  using RegistrationFilterType = MeshToMeshRegistrationFilter;
+
+  /** Name of the input in error messages (the CLI passes the file name); "CT image" by default. */
+  itkSetStringMacro(InputName);
+  itkGetStringMacro(InputName);
+
+  /** The generic templates and their landmarks. */
+  void
+  SetTemplates(const CraniofacialTemplates & templates);
+  const CraniofacialTemplates &
+  GetTemplates() const
+  {
+    return m_Templates;
+  }
+
+  /** The subject's landmarks (LPS), any labels; those the templates do not have are ignored. Empty = none. */
+  void
+  SetSubjectLandmarks(const LandmarkList & landmarks);
+  const LandmarkList &
+  GetSubjectLandmarks() const
+  {
+    return m_SubjectLandmarks;
+  }
+
+  /** Threads of the registrations (0 = ITK's default); results do not depend on it. */
+  itkSetMacro(NumberOfThreads, unsigned int);
+  itkGetConstMacro(NumberOfThreads, unsigned int);
+
+  /** The inner filters, to set their options and read their results. */
+  SurfacesFilterType *
+  GetSurfacesFilter()
+  {
+    return m_Surfaces;
+  }
+  RegistrationFilterType *
+  GetRegistrationFilter(CraniofacialPart part)
+  {
+    return m_Registration[static_cast<unsigned int>(part)];
+  }
+  const RegistrationFilterType *
+  GetRegistrationFilter(CraniofacialPart part) const
+  {
+    return m_Registration[static_cast<unsigned int>(part)];
+  }
+  /** Figures of the last fit of a part. */
+  const RegistrationSummary &
+  GetSummary(CraniofacialPart part) const
+  {
+    return this->GetRegistrationFilter(part)->GetSummary();
+  }
+  /** Wall-clock seconds of the surface stage in the last Update() (0 when it did not re-run). */
+  itkGetConstMacro(SurfaceSeconds, double);
+
+  TriangleMesh *
+  GetOutput(CraniofacialPart part)
+  {
+    return static_cast<TriangleMesh *>(this->itk::ProcessObject::GetOutput(static_cast<unsigned int>(part)));
+  }
+
+  itk::ModifiedTimeType
+  GetMTime() const override;
+
+protected:
+  CraniofacialTemplateFittingFilter();
+  ~CraniofacialTemplateFittingFilter() override = default;
+  void
+  GenerateOutputInformation() override
+  {}
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  std::string           m_InputName{ "CT image" };
+  CraniofacialTemplates m_Templates;
+  LandmarkList          m_SubjectLandmarks;
+  unsigned int          m_NumberOfThreads{ 0 };
+  double                m_SurfaceSeconds{ 0.0 };
+
+  typename SurfacesFilterType::Pointer                                   m_Surfaces;
+  std::array<RegistrationFilterType::Pointer, NumberOfCraniofacialParts> m_Registration;
+};
+
+extern template class CraniofacialTemplateFittingFilter<itk::Image<short, 3>>;
+extern template class CraniofacialTemplateFittingFilter<itk::Image<float, 3>>;
+} // namespace cf
+
+#endif

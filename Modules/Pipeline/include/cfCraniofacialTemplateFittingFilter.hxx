@@ -1,0 +1,152 @@
+#ifndef cfCraniofacialTemplateFittingFilter_hxx
+#define cfCraniofacialTemplateFittingFilter_hxx
+
+#include "cfCraniofacialTemplateFittingFilter.h"
+
+#include "cfMacro.h"
+
+#include "itkProgressAccumulator.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace cf
+{
+template <typename TInputImage>
+CraniofacialTemplateFittingFilter<TInputImage>::CraniofacialTemplateFittingFilter()
+{
+  this->SetNumberOfRequiredInputs(1);
+  this->SetNumberOfRequiredOutputs(NumberOfCraniofacialParts);
+  for (unsigned int i = 1; i < NumberOfCraniofacialParts; ++i)
+  {
+    this->SetNthOutput(i, this->MakeOutput(i));
+  }
+  m_Surfaces = SurfacesFilterType::New();
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    m_Registration[p] = RegistrationFilterType::New();
+    m_Registration[p]->SetFixedMesh(m_Surfaces->GetOutput(p)); // Cranium, Mandible, Skin
+  }
+}
+
+template <typename TInputImage>
+void
+CraniofacialTemplateFittingFilter<TInputImage>::SetTemplates(const CraniofacialTemplates & templates)
+{
+  m_Templates = templates;
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    m_Registration[p]->SetMovingMesh(templates.Meshes[p]);
+  }
+  this->SetSubjectLandmarks(m_SubjectLandmarks); // re-pair with the new templates' labels
+  this->Modified();
+}
+
+template <typename TInputImage>
+void
+CraniofacialTemplateFittingFilter<TInputImage>::SetSubjectLandmarks(const LandmarkList & landmarks)
+{
+  m_SubjectLandmarks = landmarks;
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    // Pairs only: the subject's landmarks of this part, and the template's that have a partner.
+    const LandmarkList subject = SelectLandmarksByLabel(landmarks, m_Templates.Landmarks[p]);
+    const LandmarkList moving = SelectLandmarksByLabel(m_Templates.Landmarks[p], subject);
+    auto               same = [](const LandmarkList & a, const LandmarkList & b) {
+      return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const LabeledPoint & x, const LabeledPoint & y) {
+        return x.Label == y.Label && x.Point == y.Point;
+      });
+    };
+    // Setting the same pairs again must not re-run the fit (lazy update).
+    if (!same(moving, m_Registration[p]->GetMovingLandmarks()) ||
+        !same(subject, m_Registration[p]->GetFixedLandmarks()))
+    {
+      m_Registration[p]->SetMovingLandmarks(moving);
+      m_Registration[p]->SetFixedLandmarks(subject);
+    }
+  }
+}
+
+template <typename TInputImage>
+itk::ModifiedTimeType
+CraniofacialTemplateFittingFilter<TInputImage>::GetMTime() const
+{
+  itk::ModifiedTimeType t = std::max(Superclass::GetMTime(), m_Surfaces->GetMTime());
+  for (const auto & r : m_Registration)
+  {
+    t = std::max(t, r->GetMTime());
+  }
+  return t;
+}
+
+template <typename TInputImage>
+void
+CraniofacialTemplateFittingFilter<TInputImage>::GenerateInputRequestedRegion()
+{
+  if (auto * input = const_cast<TInputImage *>(this->GetInput()))
+  {
+    input->SetRequestedRegionToLargestPossibleRegion();
+  }
+}
+
+template <typename TInputImage>
+void
+CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
+{
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    if (m_Templates.Meshes[p].IsNull())
+    {
+      cfThrowMacro(m_InputName << ": no " << CraniofacialPartName(static_cast<CraniofacialPart>(p))
+                               << " template (SetTemplates)");
+    }
+  }
+  // Weights: the share of each stage's time on a phantom head at 1 mm (surfaces ~25 %, cranium fit ~35 %).
+  auto progress = itk::ProgressAccumulator::New();
+  progress->SetMiniPipelineFilter(this);
+  progress->RegisterInternalFilter(m_Surfaces, 0.25f);
+  progress->RegisterInternalFilter(m_Registration[0], 0.35f);
+  progress->RegisterInternalFilter(m_Registration[1], 0.15f);
+  progress->RegisterInternalFilter(m_Registration[2], 0.25f);
+
+  m_Surfaces->SetInput(this->GetInput());
+  m_Surfaces->SetInputName(m_InputName);
+  const auto start = std::chrono::steady_clock::now();
+  const auto before = m_Surfaces->GetCraniumOutput()->GetUpdateMTime();
+  m_Surfaces->Update();
+  m_SurfaceSeconds = m_Surfaces->GetCraniumOutput()->GetUpdateMTime() != before
+                       ? std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+                       : 0.0;
+  if (m_Surfaces->GetMandibleOutput()->GetNumberOfPoints() == 0)
+  {
+    cfThrowMacro(m_InputName << ": the mandible could not be separated from the cranium; give the surfaces filter "
+                             << "a cutting plane or seeds");
+  }
+  const char * surfaceNames[NumberOfCraniofacialParts] = { "cranium surface", "mandible surface", "skin surface" };
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    auto & r = m_Registration[p];
+    r->SetMovingMeshName(m_Templates.Folder.empty()
+                           ? std::string(CraniofacialPartName(static_cast<CraniofacialPart>(p))) + " template"
+                           : m_Templates.Folder + "/" + CraniofacialPartName(static_cast<CraniofacialPart>(p)) +
+                               "_template");
+    r->SetFixedMeshName(m_InputName + " " + surfaceNames[p]);
+    r->SetNumberOfThreads(m_NumberOfThreads);
+    r->Update();
+    this->GetOutput(static_cast<CraniofacialPart>(p))->Graft(r->GetOutput());
+  }
+}
+
+template <typename TInputImage>
+void
+CraniofacialTemplateFittingFilter<TInputImage>::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "InputName: " << m_InputName << '\n';
+  os << indent << "Templates: " << (m_Templates.Folder.empty() ? "(in memory)" : m_Templates.Folder) << '\n';
+  os << indent << "SubjectLandmarks: " << m_SubjectLandmarks.size() << '\n';
+  os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
+}
+} // namespace cf
+
+#endif

@@ -1,0 +1,177 @@
+// The fitting step on a phantom subject: CT at 1 mm with the default scanner noise → surfaces → the three templates
+// fitted, compared with the subject's ground truth (the same anatomical point for every template vertex).
+#include "cfCraniofacialTemplateFittingFilter.h"
+#include "cfHeadPhantomCohortWriter.h"
+#include "cfHeadPhantomGroundTruth.h"
+#include "cfHeadPhantomImageSource.h"
+
+#include "itkCommand.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace
+{
+namespace fs = std::filesystem;
+using ImageType = itk::Image<short, 3>;
+using FilterType = cf::CraniofacialTemplateFittingFilter<ImageType>;
+
+const cf::CraniofacialTemplates &
+Templates()
+{
+  static const cf::CraniofacialTemplates templates = [] {
+    const fs::path folder = fs::temp_directory_path() / ("cfPipelineTemplates-" + std::to_string(::getpid()));
+    fs::remove_all(folder);
+    cf::HeadPhantomCohortWriter::WriteTemplates(folder.string());
+    auto t = cf::CraniofacialTemplates::Read(folder.string());
+    fs::remove_all(folder);
+    return t;
+  }();
+  return templates;
+}
+
+/** Mean distance between vertex i of the fit and vertex i of the truth, over the fit's valid vertices. */
+double
+CorrespondenceError(const cf::TriangleMesh & fit, const cf::TriangleMesh & truth, long * validCount = nullptr)
+{
+  const auto & valid = fit.GetPointData("Valid");
+  double       sum = 0.0;
+  long         n = 0;
+  for (Eigen::Index i = 0; i < fit.GetNumberOfPoints(); ++i)
+  {
+    if (valid(i, 0) > 0.5)
+    {
+      sum += (fit.GetPoints().row(i) - truth.GetPoints().row(i)).norm();
+      ++n;
+    }
+  }
+  if (validCount)
+  {
+    *validCount = n;
+  }
+  return n ? sum / n : 0.0;
+}
+
+cf::LandmarkList
+TrueLandmarks(const cf::HeadPhantomGroundTruth & truth)
+{
+  cf::LandmarkList l;
+  for (const auto & m : truth.Landmarks)
+  {
+    l.push_back(cf::LabeledPoint{ m.Name, { m.Position[0], m.Position[1], m.Position[2] } });
+  }
+  return l;
+}
+
+struct StartCounter
+{
+  explicit StartCounter(itk::Object * o)
+  {
+    auto c = itk::SimpleMemberCommand<StartCounter>::New();
+    c->SetCallbackFunction(this, &StartCounter::Count);
+    o->AddObserver(itk::StartEvent(), c);
+  }
+  void
+  Count()
+  {
+    ++Starts;
+  }
+  int Starts{ 0 };
+};
+} // namespace
+
+TEST(CraniofacialTemplateFittingFilter, TemplatesFolderSplitsLandmarksByPart)
+{
+  const auto & t = Templates();
+  EXPECT_EQ(t.GetMesh(cf::CraniofacialPart::Cranium)->GetNumberOfPoints(),
+            cf::HeadPhantomCanonicalMeshes::Get().CraniumTemplate->GetNumberOfPoints());
+  EXPECT_GE(t.GetLandmarks(cf::CraniofacialPart::Cranium).size(), 10u);
+  EXPECT_GE(t.GetLandmarks(cf::CraniofacialPart::Mandible).size(), 5u);
+  EXPECT_GE(t.GetLandmarks(cf::CraniofacialPart::Face).size(), 10u);
+  // Soft-tissue landmarks guide the face fit only; bony ones never do.
+  for (const auto & l : t.GetLandmarks(cf::CraniofacialPart::Face))
+  {
+    EXPECT_NE(l.Label, "nasion");
+    EXPECT_NE(l.Label, "pogonion");
+  }
+  EXPECT_THROW(cf::CraniofacialTemplates::Read("/nonexistent/templates"), itk::ExceptionObject);
+}
+
+// Issue 4's targets for one subject: surface distance mean ≤ 0.3 mm and max ≤ 3 mm; correspondence error
+// ≤ 1.5 mm (cranium, mandible). The face's target, ≤ 1.0 mm, is a cohort mean (Documentation/Results.md); single
+// subjects range 0.7-1.1 mm, so one subject is held to 1.25 mm here. Then lazy update: a change of the face fit alone
+// re-runs it alone.
+TEST(CraniofacialTemplateFittingFilter, FitsAPhantomCTWithinTheTargetsAndUpdatesLazily)
+{
+  auto source = cf::HeadPhantomImageSource::New();
+  source->SetSeed(1);
+  source->SetSubjectIndex(3);
+  source->SetNoiseSigma(20.0);
+  const auto truth = cf::HeadPhantomGroundTruth::Compute(source->MakeSubject(), false);
+
+  auto fitter = FilterType::New();
+  fitter->SetInput(source->GetOutput());
+  fitter->SetTemplates(Templates());
+  fitter->SetSubjectLandmarks(TrueLandmarks(truth));
+  fitter->GetSurfacesFilter()->SetSkinThreshold(-400.0); // the phantom skin's iso-value
+  StartCounter surfaces(fitter->GetSurfacesFilter());
+  StartCounter cranium(fitter->GetRegistrationFilter(cf::CraniofacialPart::Cranium));
+  StartCounter face(fitter->GetRegistrationFilter(cf::CraniofacialPart::Face));
+  fitter->Update();
+
+  const cf::TriangleMesh * truths[3] = { truth.CraniumTemplate, truth.MandibleTemplate, truth.FaceTemplate };
+  const double             targets[3] = { 1.5, 1.5, 1.25 };
+  for (unsigned int p = 0; p < 3; ++p)
+  {
+    const auto part = static_cast<cf::CraniofacialPart>(p);
+    SCOPED_TRACE(cf::CraniofacialPartName(part));
+    const auto & s = fitter->GetSummary(part);
+    long         valid = 0;
+    const double e = CorrespondenceError(*fitter->GetOutput(part), *truths[p], &valid);
+    std::cout << cf::CraniofacialPartName(part) << ": distance mean " << s.TemplateToSubjectMean << " p99 "
+              << s.TemplateToSubjectP99 << " max " << s.TemplateToSubjectMax << " mm; correspondence " << e
+              << " mm; valid " << valid << "/" << fitter->GetOutput(part)->GetNumberOfPoints() << "; landmarks "
+              << s.MatchedLandmarks << "; " << s.Seconds << " s\n";
+    EXPECT_EQ(fitter->GetOutput(part)->GetNumberOfPoints(), Templates().Meshes[p]->GetNumberOfPoints());
+    EXPECT_LE(s.TemplateToSubjectMean, 0.3);
+    EXPECT_LE(s.TemplateToSubjectMax, 3.0);
+    EXPECT_LE(e, targets[p]);
+    EXPECT_GT(s.MinimumJacobianDeterminant, 0.0);
+    EXPECT_GE(valid, 0.95 * fitter->GetOutput(part)->GetNumberOfPoints());
+    EXPECT_GE(s.MatchedLandmarks, 5u);
+  }
+  EXPECT_EQ(surfaces.Starts, 1);
+
+  fitter->Update(); // nothing changed
+  EXPECT_EQ(surfaces.Starts, 1);
+  EXPECT_EQ(cranium.Starts, 1);
+  EXPECT_EQ(face.Starts, 1);
+
+  fitter->GetRegistrationFilter(cf::CraniofacialPart::Face)->SetLandmarkWeight(5.0);
+  fitter->Update();
+  EXPECT_EQ(surfaces.Starts, 1);
+  EXPECT_EQ(cranium.Starts, 1);
+  EXPECT_EQ(face.Starts, 2);
+}
+
+TEST(CraniofacialTemplateFittingFilter, MissingTemplatesAreAnError)
+{
+  auto                                    source = cf::HeadPhantomImageSource::New();
+  cf::HeadPhantomImageSource::SpacingType spacing;
+  spacing.Fill(4.0);
+  source->SetSpacing(spacing);
+  auto fitter = FilterType::New();
+  fitter->SetInput(source->GetOutput());
+  fitter->SetInputName("ct.nrrd");
+  try
+  {
+    fitter->Update();
+    FAIL() << "no templates: expected an error";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("ct.nrrd: no cranium template"), std::string::npos)
+      << e.GetDescription();
+  }
+}
