@@ -11,6 +11,8 @@ if(BUILD_TESTING)
   endforeach()
 endif()
 
+add_subdirectory(Studies)
+
 if(CRANIOFACE_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)

@@ -1,0 +1,890 @@
+// The phantom study: the method's accuracy measured against the phantom's ground truth, the tables of
+// Documentation/Results.md (issue 4's Table 1 and partial scans, issue 5's face-prediction tables).
+//
+//   cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] [--stages
+//   fit,predict,partial]
+//
+// fit:      N phantom CTs (1 mm, default scanner noise 20 HU) → CraniofacialTemplateFittingFilter, with and without the
+//           subject's landmarks, and (partial) with the vault cut 30 mm above nasion. Each fitted subject is kept in
+//           <out>/fits-<variant>/subject_xxxxx/ (the cohort layout BuildCraniofacialModel reads) with metrics.csv;
+//           a rerun reuses them, so an interrupted study resumes.
+// predict:  leave-one-out face prediction at each size (first n subjects fitted with landmarks): least squares
+//           (the paper) and the posterior, errors against the TRUE face, per region, beside the oracle's.
+// partial:  half the subjects without vault: the missing-data (PPCA) model against the minimal fitting volume.
+// Writes <out>/*.csv and <out>/results.md.
+#include "cfCraniofacialTemplateFittingFilter.h"
+#include "cfFaceFromSkullReconstructor.h"
+#include "cfGeneralizedProcrustesFilter.h"
+#include "cfHeadPhantomCohortWriter.h"
+#include "cfHeadPhantomGroundTruth.h"
+#include "cfHeadPhantomImageSource.h"
+#include "cfHeadPhantomOracle.h"
+#include "cfMeshIO.h"
+#include "cfPCAShapeModelEstimator.h"
+#include "cfShapeModelEvaluation.h"
+
+#include "itkMultiThreaderBase.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace
+{
+namespace fs = std::filesystem;
+using ImageType = itk::Image<short, 3>;
+using Clock = std::chrono::steady_clock;
+constexpr unsigned P = cf::NumberOfCraniofacialParts;
+const char *       kPart[P] = { "cranium", "mandible", "face" };
+
+struct Options
+{
+  fs::path              Out;
+  unsigned              Subjects{ 20 };
+  std::uint64_t         Seed{ 1 };
+  unsigned              Threads{ 2 };
+  std::vector<unsigned> Sizes{ 9, 30, 100 };
+  std::string           Stages{ "fit,predict,partial" };
+  bool
+  Stage(const std::string & s) const
+  {
+    return ("," + Stages + ",").find("," + s + ",") != std::string::npos;
+  }
+};
+
+double
+Seconds(Clock::time_point t0)
+{
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string
+SubjectName(unsigned i)
+{
+  std::ostringstream s;
+  s << "subject_" << std::setw(5) << std::setfill('0') << i;
+  return s.str();
+}
+
+/** The vault cut of the partial-scan variant: 30 mm above nasion (the level of the orbits' roofs). */
+double
+VaultCutHeight(const cf::HeadPhantomGroundTruth & truth)
+{
+  return truth.GetLandmark("nasion").Position[2] + 30.0;
+}
+
+cf::LandmarkList
+Landmarks(const cf::HeadPhantomGroundTruth & truth, double maximumHeight)
+{
+  cf::LandmarkList l;
+  for (const auto & m : truth.Landmarks)
+  {
+    if (m.Position[2] < maximumHeight - 2.0) // a user marks only what the scan shows
+    {
+      l.push_back(cf::LabeledPoint{ m.Name, { m.Position[0], m.Position[1], m.Position[2] } });
+    }
+  }
+  return l;
+}
+
+const cf::TriangleMesh *
+TruthMesh(const cf::HeadPhantomGroundTruth & t, unsigned p)
+{
+  return p == 0   ? t.CraniumTemplate.GetPointer()
+         : p == 1 ? t.MandibleTemplate.GetPointer()
+                  : t.FaceTemplate.GetPointer();
+}
+
+double
+Quantile(std::vector<double> v, double q)
+{
+  if (v.empty())
+  {
+    return 0.0;
+  }
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+}
+
+double
+Mean(const std::vector<double> & v)
+{
+  double s = 0.0;
+  for (double x : v)
+  {
+    s += x;
+  }
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Stage "fit"
+
+enum class Variant
+{
+  Landmarks,
+  NoLandmarks,
+  PartialScan
+};
+const char *
+VariantName(Variant v)
+{
+  return v == Variant::Landmarks ? "landmarks" : v == Variant::NoLandmarks ? "nolandmarks" : "vault";
+}
+
+/** Column names of a subject's metrics.csv (one row). */
+std::vector<std::string>
+MetricNames()
+{
+  std::vector<std::string> n{ "subject", "render_s", "surfaces_s" };
+  for (const char * p : kPart)
+  {
+    for (const char * m : { "fit_s",
+                            "dist_mean",
+                            "dist_p99",
+                            "dist_max",
+                            "corr_mean",
+                            "corr_p95",
+                            "corr_max",
+                            "valid_fraction",
+                            "min_jacobian",
+                            "landmarks",
+                            "covered_corr_mean",
+                            "covered_dist_mean",
+                            "covered_dist_max",
+                            "uncovered_flagged" })
+    {
+      n.push_back(std::string(p) + "_" + m);
+    }
+  }
+  return n;
+}
+
+/** Fits one subject and writes its folder atomically; returns the metrics row. */
+std::vector<double>
+FitSubject(const Options & o, Variant v, unsigned index, const cf::CraniofacialTemplates & templates,
+           const fs::path & folder)
+{
+  auto       source = cf::HeadPhantomImageSource::New();
+  const auto t0 = Clock::now();
+  source->SetSeed(o.Seed);
+  source->SetSubjectIndex(index);
+  source->SetNoiseSigma(20.0);
+  const auto   truth = cf::HeadPhantomGroundTruth::Compute(source->MakeSubject(), false);
+  const double cut = v == Variant::PartialScan ? VaultCutHeight(truth) : std::numeric_limits<double>::infinity();
+  if (v == Variant::PartialScan)
+  {
+    source->SetVaultCutHeight(cut);
+  }
+  source->Update();
+  const double render = Seconds(t0);
+
+  auto fitter = cf::CraniofacialTemplateFittingFilter<ImageType>::New();
+  fitter->SetInput(source->GetOutput());
+  fitter->SetInputName(SubjectName(index));
+  fitter->SetTemplates(templates);
+  fitter->SetNumberOfThreads(1);
+  fitter->GetSurfacesFilter()->SetSkinThreshold(-400.0); // the phantom skin's iso-value
+  if (v != Variant::NoLandmarks)
+  {
+    fitter->SetSubjectLandmarks(Landmarks(truth, cut));
+  }
+  fitter->Update();
+
+  std::vector<double> row{ static_cast<double>(index), render, fitter->GetSurfaceSeconds() };
+  const fs::path      partial = folder.parent_path() / ("." + folder.filename().string() + ".partial");
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+  for (unsigned p = 0; p < P; ++p)
+  {
+    const auto               part = static_cast<cf::CraniofacialPart>(p);
+    const cf::TriangleMesh * fit = fitter->GetOutput(part);
+    const cf::TriangleMesh * gt = TruthMesh(truth, p);
+    const auto &             valid = fit->GetPointData("Valid");
+    const auto &             dist = fit->GetPointData("Distance");
+    std::vector<double>      corr, coveredCorr, coveredDist;
+    long                     uncovered = 0, uncoveredFlagged = 0;
+    for (Eigen::Index i = 0; i < fit->GetNumberOfPoints(); ++i)
+    {
+      const double z = gt->GetPoints()(i, 2);
+      const bool   isValid = valid(i, 0) > 0.5;
+      if (z > cut + 2.0) // the anatomy here was not scanned
+      {
+        ++uncovered;
+        uncoveredFlagged += isValid ? 0 : 1;
+      }
+      if (!isValid)
+      {
+        continue;
+      }
+      const double e = (fit->GetPoints().row(i) - gt->GetPoints().row(i)).norm();
+      corr.push_back(e);
+      if (z < cut - 5.0) // well inside the scanned part
+      {
+        coveredCorr.push_back(e);
+        coveredDist.push_back(dist(i, 0));
+      }
+    }
+    const auto & s = fitter->GetSummary(part);
+    const double n = static_cast<double>(fit->GetNumberOfPoints());
+    for (double x : { s.Seconds,
+                      s.TemplateToSubjectMean,
+                      s.TemplateToSubjectP99,
+                      s.TemplateToSubjectMax,
+                      Mean(corr),
+                      Quantile(corr, 0.95),
+                      corr.empty() ? 0.0 : *std::max_element(corr.begin(), corr.end()),
+                      static_cast<double>(corr.size()) / n,
+                      s.MinimumJacobianDeterminant,
+                      static_cast<double>(s.MatchedLandmarks),
+                      Mean(coveredCorr),
+                      Mean(coveredDist),
+                      coveredDist.empty() ? 0.0 : *std::max_element(coveredDist.begin(), coveredDist.end()),
+                      uncovered ? static_cast<double>(uncoveredFlagged) / static_cast<double>(uncovered) : 1.0 })
+    {
+      row.push_back(x);
+    }
+    cf::WriteMesh(fit, (partial / (std::string(kPart[p]) + ".vtk")).string());
+  }
+  std::ofstream csv(partial / "metrics.csv");
+  const auto    names = MetricNames();
+  for (size_t k = 0; k < names.size(); ++k)
+  {
+    csv << names[k] << (k + 1 < names.size() ? "," : "\n");
+  }
+  csv << std::setprecision(10);
+  for (size_t k = 0; k < row.size(); ++k)
+  {
+    csv << row[k] << (k + 1 < row.size() ? "," : "\n");
+  }
+  csv.close();
+  fs::remove_all(folder);
+  fs::rename(partial, folder);
+  return row;
+}
+
+std::vector<double>
+ReadMetrics(const fs::path & folder)
+{
+  std::ifstream in(folder / "metrics.csv");
+  std::string   header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  std::vector<double> row;
+  std::stringstream   ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');)
+  {
+    row.push_back(std::stod(cell));
+  }
+  if (row.size() != MetricNames().size())
+  {
+    throw std::runtime_error((folder / "metrics.csv").string() + ": malformed (delete the folder to refit)");
+  }
+  return row;
+}
+
+size_t
+Column(const std::string & name);
+
+/** Fits subjects 0..n-1 of a variant (reusing complete folders), in parallel over subjects. */
+std::vector<std::vector<double>>
+FitCohort(const Options & o, Variant v, unsigned n, const cf::CraniofacialTemplates & templates)
+{
+  const fs::path dir = o.Out / (std::string("fits-") + VariantName(v));
+  fs::create_directories(dir);
+  std::vector<std::vector<double>> rows(n);
+  std::atomic<unsigned>            next{ 0 }, done{ 0 };
+  std::mutex                       print;
+  const auto                       t0 = Clock::now();
+  std::string                      error;
+  auto                             work = [&] {
+    for (unsigned i = next++; i < n; i = next++)
+    {
+      const fs::path folder = dir / SubjectName(i);
+      try
+      {
+        rows[i] = fs::exists(folder / "metrics.csv") ? ReadMetrics(folder) : FitSubject(o, v, i, templates, folder);
+      }
+      catch (const std::exception & e)
+      {
+        std::lock_guard<std::mutex> lock(print);
+        error = SubjectName(i) + ": " + e.what();
+        next = n;
+        return;
+      }
+      std::lock_guard<std::mutex> lock(print);
+      const unsigned              d = ++done;
+      const double                elapsed = Seconds(t0);
+      std::cout << "[fit " << VariantName(v) << "] " << d << "/" << n << " " << SubjectName(i) << "  face corr "
+                << std::fixed << std::setprecision(2) << rows[i][Column("face_corr_mean")] << " mm  elapsed "
+                << std::setprecision(0) << elapsed << " s  ETA " << elapsed / d * (n - d) << " s" << std::defaultfloat
+                << std::endl;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < std::max(1u, o.Threads); ++t)
+  {
+    pool.emplace_back(work);
+  }
+  for (auto & t : pool)
+  {
+    t.join();
+  }
+  if (!error.empty())
+  {
+    throw std::runtime_error(error);
+  }
+  return rows;
+}
+
+size_t
+Column(const std::string & name)
+{
+  const auto names = MetricNames();
+  return static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+/** Mean over subjects of a column (or the maximum for "max" columns). */
+double
+Aggregate(const std::vector<std::vector<double>> & rows, const std::string & name, bool maximum = false)
+{
+  std::vector<double> v;
+  for (const auto & r : rows)
+  {
+    v.push_back(r[Column(name)]);
+  }
+  return maximum ? *std::max_element(v.begin(), v.end()) : Mean(v);
+}
+
+double
+Minimum(const std::vector<std::vector<double>> & rows, const std::string & name)
+{
+  double m = std::numeric_limits<double>::infinity();
+  for (const auto & r : rows)
+  {
+    m = std::min(m, r[Column(name)]);
+  }
+  return m;
+}
+
+void
+WriteRegistrationTables(const Options & o, std::ostream & md, const std::vector<std::vector<double>> & lm,
+                        const std::vector<std::vector<double>> & nolm)
+{
+  std::ofstream csv(o.Out / "registration_table.csv");
+  csv << "landmarks,part,dist_mean,dist_p99_mean,dist_max,corr_mean,corr_p95_mean,corr_max,valid_fraction,"
+         "min_jacobian,fit_seconds\n";
+  const double paper[P][2] = { { 4, 36 }, { 2, 8 }, { 1, 5 } };
+  const double target[P] = { 1.5, 1.5, 1.0 };
+  md << "## Template fitting (paper Table 1)\n\n"
+     << lm.size() << " phantom subjects (seed " << o.Seed
+     << "), CT at 1 mm with 20 HU noise, templates fitted onto the surfaces CraniofacialSurfaces extracts (not onto "
+        "the ground truth). Distance: template vertex → subject surface (valid vertices; mean over subjects of each "
+        "subject's mean and 99th percentile, maximum over all). Correspondence: fitted vertex → ground-truth "
+        "position of the same anatomical point. Paper: mean / max distance on 9 CT subjects.\n\n"
+     << "| part | landmarks | distance mean | p99 | max | correspondence mean | p95 | max | valid | min det J | "
+        "paper mean / max | targets |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << std::fixed << std::setprecision(2);
+  for (unsigned p = 0; p < P; ++p)
+  {
+    for (int withLandmarks = 1; withLandmarks >= 0; --withLandmarks)
+    {
+      const auto &      rows = withLandmarks ? lm : nolm;
+      const std::string c = kPart[p];
+      if (rows.empty())
+      {
+        continue;
+      }
+      const double v[] = { Aggregate(rows, c + "_dist_mean"),      Aggregate(rows, c + "_dist_p99"),
+                           Aggregate(rows, c + "_dist_max", true), Aggregate(rows, c + "_corr_mean"),
+                           Aggregate(rows, c + "_corr_p95"),       Aggregate(rows, c + "_corr_max", true),
+                           Aggregate(rows, c + "_valid_fraction"), Minimum(rows, c + "_min_jacobian"),
+                           Aggregate(rows, c + "_fit_s") };
+      csv << (withLandmarks ? "yes" : "no") << "," << c;
+      for (double x : v)
+      {
+        csv << "," << x;
+      }
+      csv << "\n";
+      md << "| " << c << " | " << (withLandmarks ? "yes" : "no") << " | " << v[0] << " | " << v[1] << " | " << v[2]
+         << " | " << v[3] << " | " << v[4] << " | " << v[5] << " | " << std::setprecision(3) << v[6] << " | " << v[7]
+         << std::setprecision(2) << " | " << paper[p][0] << " / " << paper[p][1]
+         << " | ≤0.3 / p99 ≤1.5 / max ≤3; corr ≤" << target[p] << " |\n";
+    }
+  }
+  md << "\nFit time per subject (s, one thread each, " << o.Threads << " subjects at a time): surfaces "
+     << Aggregate(lm, "surfaces_s") << ", cranium " << Aggregate(lm, "cranium_fit_s") << ", mandible "
+     << Aggregate(lm, "mandible_fit_s") << ", face " << Aggregate(lm, "face_fit_s") << "; rendering the CT "
+     << Aggregate(lm, "render_s") << ".\n\n"
+     << std::defaultfloat;
+}
+
+void
+WritePartialScanTable(const Options & o, std::ostream & md, const std::vector<std::vector<double>> & vault)
+{
+  std::ofstream csv(o.Out / "partial_scan_table.csv");
+  csv << "part,covered_dist_mean,covered_dist_max,covered_corr_mean,uncovered_flagged_fraction,valid_fraction\n";
+  md << "## Partial scans: vault cut 30 mm above nasion\n\n"
+     << vault.size()
+     << " subjects, same CTs with nothing scanned above the cut; landmarks below the cut only. Covered: template "
+        "vertices whose true position is more than 5 mm below the cut. Uncovered: true position more than 2 mm above "
+        "it; flagged = marked invalid by the fit (not dragged onto the cut).\n\n"
+     << "| part | covered: distance mean | max | correspondence mean | uncovered flagged | valid |\n"
+     << "|---|---|---|---|---|---|\n"
+     << std::fixed << std::setprecision(2);
+  for (unsigned p = 0; p < P; ++p)
+  {
+    const std::string c = kPart[p];
+    const double      v[] = { Aggregate(vault, c + "_covered_dist_mean"),
+                              Aggregate(vault, c + "_covered_dist_max", true),
+                              Aggregate(vault, c + "_covered_corr_mean"),
+                              Aggregate(vault, c + "_uncovered_flagged"),
+                              Aggregate(vault, c + "_valid_fraction") };
+    csv << c << "," << v[0] << "," << v[1] << "," << v[2] << "," << v[3] << "," << v[4] << "\n";
+    md << "| " << c << " | " << v[0] << " | " << v[1] << " | " << v[2] << " | " << std::setprecision(3) << v[3] << " | "
+       << v[4] << std::setprecision(2) << " |\n";
+  }
+  md << "\n" << std::defaultfloat;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Stage "predict"
+
+struct Subject
+{
+  std::array<cf::TriangleMesh::Pointer, P> Fit;
+  cf::TriangleMesh::Pointer                TrueFace;
+  cf::HeadPhantomOracle::Result            Oracle;
+};
+
+std::vector<Subject>
+LoadSubjects(const Options & o, const std::vector<std::pair<Variant, unsigned>> & which)
+{
+  std::vector<Subject> s(which.size());
+  std::atomic<size_t>  next{ 0 };
+  auto                 work = [&] {
+    for (size_t k = next++; k < which.size(); k = next++)
+    {
+      const fs::path folder =
+        o.Out / (std::string("fits-") + VariantName(which[k].first)) / SubjectName(which[k].second);
+      for (unsigned p = 0; p < P; ++p)
+      {
+        s[k].Fit[p] = cf::ReadMesh((folder / (std::string(kPart[p]) + ".vtk")).string());
+      }
+      const cf::HeadPhantomSubject subject(o.Seed, which[k].second);
+      s[k].TrueFace = cf::HeadPhantomGroundTruth::Compute(subject, false).FaceTemplate;
+      s[k].Oracle = cf::HeadPhantomOracle::Estimate(subject);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < std::max(1u, o.Threads); ++t)
+  {
+    pool.emplace_back(work);
+  }
+  for (auto & t : pool)
+  {
+    t.join();
+  }
+  return s;
+}
+
+cf::ShapeRepresenter::Pointer
+MakeRepresenter(const cf::CraniofacialTemplates & templates)
+{
+  auto r = cf::ShapeRepresenter::New();
+  for (unsigned p = 0; p < P; ++p)
+  {
+    auto mesh = cf::TriangleMesh::New();
+    mesh->Graft(templates.Meshes[p]);
+    if (mesh->HasPointData("region") && !mesh->HasPointData(cf::ShapeRepresenter::RegionArrayName))
+    {
+      auto copy = cf::TriangleMesh::New();
+      copy->SetPoints(mesh->GetPoints());
+      copy->SetTriangles(mesh->GetTriangles());
+      copy->SetPointData(cf::ShapeRepresenter::RegionArrayName, mesh->GetPointData("region"), true);
+      mesh = copy;
+    }
+    r->AddSegment(kPart[p], mesh);
+  }
+  return r;
+}
+
+struct FoldResult
+{
+  std::array<double, cf::NumberOfFaceRegions> RegionSum{};
+  std::array<long, cf::NumberOfFaceRegions>   RegionCount{};
+  double                                      MeanError{ 0 }, MeanErrorVsFit{ 0 }, Within2Sd{ -1 }, MeanStd{ 0 };
+};
+
+/** Leave `left` out of `subjects`, build the model from the others, predict its face from its fitted skull. */
+FoldResult
+PredictLeftOut(const std::vector<Subject> & subjects, size_t left, const cf::ShapeRepresenter * representer,
+               cf::FaceFromSkullReconstructor::MethodType        method,
+               cf::PCAShapeModelEstimator::MissingDataMethodType missing)
+{
+  auto samples = cf::ShapeSampleSet::New();
+  samples->SetRepresenter(representer);
+  for (size_t k = 0; k < subjects.size(); ++k)
+  {
+    if (k != left)
+    {
+      samples->AddSubject(SubjectName(static_cast<unsigned>(k)),
+                          { subjects[k].Fit[0], subjects[k].Fit[1], subjects[k].Fit[2] });
+    }
+  }
+  auto procrustes = cf::GeneralizedProcrustesFilter::New();
+  procrustes->SetInput(samples);
+  procrustes->SetAlignmentSegments({ "cranium", "mandible" });
+  auto estimator = cf::PCAShapeModelEstimator::New();
+  estimator->SetInput(procrustes->GetOutput());
+  estimator->SetMissingDataMethod(missing);
+  estimator->Update();
+  auto reconstructor = cf::FaceFromSkullReconstructor::New();
+  reconstructor->SetModel(estimator->GetOutput());
+  reconstructor->SetSegmentInput("cranium", subjects[left].Fit[0]);
+  reconstructor->SetSegmentInput("mandible", subjects[left].Fit[1]);
+  reconstructor->SetKnownSegments({ "cranium", "mandible" });
+  reconstructor->SetTargetSegment("face");
+  reconstructor->SetMethod(method);
+  reconstructor->Update();
+  const cf::TriangleMesh * face = reconstructor->GetOutput();
+  // A minimal-fitting-volume model keeps only the face vertices valid in every training subject: the predicted
+  // face then has fewer vertices, point k being template vertex ids[k].
+  const auto & ids = estimator->GetOutput()->GetRepresenter()->GetSegmentTemplatePointIds(2);
+  auto         templateId = [&ids](Eigen::Index k) { return ids.empty() ? k : static_cast<Eigen::Index>(ids[k]); };
+  const cf::TriangleMesh & truth = *subjects[left].TrueFace;
+  const cf::TriangleMesh & fitted = *subjects[left].Fit[2];
+  const auto &             region =
+    representer->GetSegmentMesh(2)->GetPointData(cf::ShapeRepresenter::RegionArrayName); // template's
+  const bool hasStd = face->HasPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName);
+  // Vertex normals of the true face, for the calibration of the normal-direction standard deviation.
+  Eigen::MatrixXd normals = Eigen::MatrixXd::Zero(truth.GetNumberOfPoints(), 3);
+  for (Eigen::Index t = 0; t < truth.GetNumberOfTriangles(); ++t)
+  {
+    const auto            tri = truth.GetTriangles().row(t);
+    const Eigen::Vector3d a = truth.GetPoints().row(tri(0)), b = truth.GetPoints().row(tri(1)),
+                          c = truth.GetPoints().row(tri(2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k)
+    {
+      normals.row(tri(k)) += n.transpose();
+    }
+  }
+  FoldResult r;
+  long       within = 0;
+  double     sum = 0, sumFit = 0, sumStd = 0;
+  for (Eigen::Index k = 0; k < face->GetNumberOfPoints(); ++k)
+  {
+    const Eigen::Index    i = templateId(k);
+    const Eigen::Vector3d d = face->GetPoints().row(k) - truth.GetPoints().row(i);
+    const double          e = d.norm();
+    sum += e;
+    sumFit += (face->GetPoints().row(k) - fitted.GetPoints().row(i)).norm();
+    const int g = std::clamp(static_cast<int>(region(i, 0)), 0, cf::NumberOfFaceRegions - 1);
+    r.RegionSum[g] += e;
+    ++r.RegionCount[g];
+    if (hasStd)
+    {
+      const double sd = face->GetPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName)(k, 0);
+      const double en = std::abs(d.dot(normals.row(i).normalized()));
+      within += en <= 2.0 * sd ? 1 : 0;
+      sumStd += sd;
+    }
+  }
+  const double n = static_cast<double>(face->GetNumberOfPoints());
+  r.MeanError = sum / n;
+  r.MeanErrorVsFit = sumFit / n;
+  if (hasStd)
+  {
+    r.Within2Sd = static_cast<double>(within) / n;
+    r.MeanStd = sumStd / n;
+  }
+  return r;
+}
+
+struct LOOSummary
+{
+  double                                      Mean{ 0 }, MeanVsFit{ 0 }, Within2Sd{ 0 }, MeanStd{ 0 }, Oracle{ 0 };
+  std::array<double, cf::NumberOfFaceRegions> Region{}, OracleRegion{};
+};
+
+LOOSummary
+LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::ShapeRepresenter * representer,
+            cf::FaceFromSkullReconstructor::MethodType        method,
+            cf::PCAShapeModelEstimator::MissingDataMethodType missing, const std::string & label)
+{
+  std::vector<FoldResult> folds(subjects.size());
+  std::atomic<size_t>     next{ 0 };
+  auto                    work = [&] {
+    for (size_t k = next++; k < subjects.size(); k = next++)
+    {
+      folds[k] = PredictLeftOut(subjects, k, representer, method, missing);
+    }
+  };
+  const auto               t0 = Clock::now();
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < std::max(1u, o.Threads); ++t)
+  {
+    pool.emplace_back(work);
+  }
+  for (auto & t : pool)
+  {
+    t.join();
+  }
+  LOOSummary                                  s;
+  std::array<double, cf::NumberOfFaceRegions> regionSum{}, oracleSum{};
+  std::array<long, cf::NumberOfFaceRegions>   regionCount{}, oracleCount{};
+  const double                                n = static_cast<double>(subjects.size());
+  bool                                        allHaveStd = true;
+  for (size_t k = 0; k < subjects.size(); ++k)
+  {
+    s.Mean += folds[k].MeanError / n;
+    s.MeanVsFit += folds[k].MeanErrorVsFit / n;
+    allHaveStd = allHaveStd && folds[k].Within2Sd >= 0;
+    s.Within2Sd += folds[k].Within2Sd / n;
+    s.MeanStd += folds[k].MeanStd / n;
+    s.Oracle += subjects[k].Oracle.MeanError / n;
+    for (int g = 0; g < cf::NumberOfFaceRegions; ++g)
+    {
+      regionSum[g] += folds[k].RegionSum[g];
+      regionCount[g] += folds[k].RegionCount[g];
+      oracleSum[g] += subjects[k].Oracle.RegionError[g] * subjects[k].Oracle.RegionCount[g];
+      oracleCount[g] += subjects[k].Oracle.RegionCount[g];
+    }
+  }
+  if (!allHaveStd)
+  {
+    s.Within2Sd = -1;
+  }
+  for (int g = 0; g < cf::NumberOfFaceRegions; ++g)
+  {
+    s.Region[g] = regionCount[g] ? regionSum[g] / regionCount[g] : 0.0;
+    s.OracleRegion[g] = oracleCount[g] ? oracleSum[g] / oracleCount[g] : 0.0;
+  }
+  std::cout << "[predict] " << label << ": LOO face error " << s.Mean << " mm (oracle " << s.Oracle << ") in "
+            << Seconds(t0) << " s" << std::endl;
+  return s;
+}
+
+const int kRegions[] = { cf::RegionForehead, cf::RegionEyes, cf::RegionNose, cf::RegionCheeks,
+                         cf::RegionLips,     cf::RegionChin, cf::RegionJaw,  cf::RegionBoundary };
+
+void
+WritePredictionTable(const Options & o, std::ostream & md, const cf::CraniofacialTemplates & templates)
+{
+  const unsigned                            largest = *std::max_element(o.Sizes.begin(), o.Sizes.end());
+  std::vector<std::pair<Variant, unsigned>> which;
+  for (unsigned i = 0; i < largest; ++i)
+  {
+    which.emplace_back(Variant::Landmarks, i);
+  }
+  const auto    all = LoadSubjects(o, which);
+  const auto    representer = MakeRepresenter(templates);
+  std::ofstream csv(o.Out / "prediction_table.csv");
+  csv << "subjects,method,mean_error_mm,mean_error_vs_fitted_face_mm,oracle_mm,ratio_to_oracle,within_2sd,"
+         "mean_predicted_std_mm";
+  for (int g : kRegions)
+  {
+    csv << ",error_" << cf::HeadPhantomFaceRegionName(g) << ",oracle_" << cf::HeadPhantomFaceRegionName(g);
+  }
+  csv << "\n";
+  md << "## Face prediction from the skull (paper §3, Fig. 7)\n\n"
+     << "Leave-one-out over the first n subjects fitted with landmarks: for each subject a model (Procrustes on the "
+        "skull, PCA at 95 % variance) from the others, its face predicted from its fitted cranium and mandible, the "
+        "error measured per vertex against its TRUE face (the phantom's ground truth, the same anatomical point), "
+        "mean over the face template and subjects. Oracle: the error of the best prediction any method can make "
+        "from the skull (E[face | skull], Modules/Phantom). Within 2σ: fraction of face vertices whose error along "
+        "the normal is within twice the predicted standard deviation. The paper reports ≈7 mm on 9 subjects "
+        "(vertex-to-vertex against the fitted face).\n\n"
+     << "| n | method | error (mm) | vs fitted face | oracle | ratio | within 2σ | mean σ |";
+  for (int g : kRegions)
+  {
+    md << " " << cf::HeadPhantomFaceRegionName(g) << " |";
+  }
+  md << "\n|---|---|---|---|---|---|---|---|";
+  for (size_t g = 0; g < std::size(kRegions); ++g)
+  {
+    md << "---|";
+  }
+  md << "\n" << std::fixed << std::setprecision(2);
+  for (unsigned n : o.Sizes)
+  {
+    const std::vector<Subject> subjects(all.begin(), all.begin() + n);
+    for (auto method : { cf::FaceFromSkullReconstructor::MethodType::LeastSquares,
+                         cf::FaceFromSkullReconstructor::MethodType::Posterior })
+    {
+      const std::string name =
+        method == cf::FaceFromSkullReconstructor::MethodType::LeastSquares ? "least squares" : "posterior";
+      const auto s = LeaveOneOut(o,
+                                 subjects,
+                                 representer,
+                                 method,
+                                 cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
+                                 "n=" + std::to_string(n) + " " + name);
+      csv << n << "," << name << "," << s.Mean << "," << s.MeanVsFit << "," << s.Oracle << "," << s.Mean / s.Oracle
+          << "," << s.Within2Sd << "," << s.MeanStd;
+      md << "| " << n << " | " << name << " | " << s.Mean << " | " << s.MeanVsFit << " | " << s.Oracle << " | "
+         << s.Mean / s.Oracle << " | " << (s.Within2Sd >= 0 ? std::to_string(s.Within2Sd).substr(0, 5) : "—") << " | "
+         << (s.Within2Sd >= 0 ? std::to_string(s.MeanStd).substr(0, 4) : "—") << " |";
+      for (int g : kRegions)
+      {
+        csv << "," << s.Region[g] << "," << s.OracleRegion[g];
+        md << " " << s.Region[g] << " (" << s.OracleRegion[g] << ") |";
+      }
+      csv << "\n";
+      md << "\n";
+    }
+  }
+  md << "\nRegion columns: error (oracle). Paper, n = 9: ≈7 mm.\n\n" << std::defaultfloat;
+}
+
+void
+WriteMissingDataTable(const Options & o, std::ostream & md, const cf::CraniofacialTemplates & templates, unsigned n)
+{
+  // Even subjects without vault, odd ones whole.
+  std::vector<std::pair<Variant, unsigned>> which;
+  for (unsigned i = 0; i < n; ++i)
+  {
+    which.emplace_back(i % 2 == 0 ? Variant::PartialScan : Variant::Landmarks, i);
+  }
+  const auto    subjects = LoadSubjects(o, which);
+  const auto    representer = MakeRepresenter(templates);
+  std::ofstream csv(o.Out / "missing_data_table.csv");
+  csv << "method,loo_face_error_mm,cranium_generalization_mm_at_k,k,coverage\n";
+  md << "## Missing data: half the cohort without vault\n\n"
+     << n << " subjects, the even ones scanned without vault (cut 30 mm above nasion: their vault vertices are "
+     << "invalid). Minimal fitting volume (the paper): the model keeps only vertices valid in every subject. PPCA: "
+        "every subject's valid part (EM). Generalisation: a model from the others reconstructs each subject's valid "
+        "cranium vertices (mean error at the largest number of modes, and the fraction of them the model covers).\n\n"
+     << "| model | LOO face error (mm) | cranium generalisation (mm) | modes | cranium coverage "
+        "|\n|---|---|---|---|---|\n"
+     << std::fixed << std::setprecision(3);
+  for (auto missing : { cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
+                        cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA })
+  {
+    const std::string name = missing == cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA
+                               ? "PPCA (missing data)"
+                               : "minimal fitting volume";
+    const auto        s =
+      LeaveOneOut(o, subjects, representer, cf::FaceFromSkullReconstructor::MethodType::Posterior, missing, name);
+    auto samples = cf::ShapeSampleSet::New();
+    samples->SetRepresenter(representer);
+    for (size_t k = 0; k < subjects.size(); ++k)
+    {
+      samples->AddSubject(SubjectName(static_cast<unsigned>(k)),
+                          { subjects[k].Fit[0], subjects[k].Fit[1], subjects[k].Fit[2] });
+    }
+    auto procrustes = cf::GeneralizedProcrustesFilter::New();
+    procrustes->SetInput(samples);
+    procrustes->SetAlignmentSegments({ "cranium", "mandible" });
+    procrustes->Update();
+    auto estimator = cf::PCAShapeModelEstimator::New();
+    estimator->SetMissingDataMethod(missing);
+    const cf::CSVTable g = cf::ComputeGeneralization(*procrustes->GetOutput(), estimator, "cranium");
+    const size_t       last = g.GetNumberOfRows() - 1;
+    const double       err = g.GetNumber(last, "mean_error_mm"), k = g.GetNumber(last, "modes"),
+                 coverage = g.GetNumber(last, "coverage");
+    csv << name << "," << s.Mean << "," << err << "," << k << "," << coverage << "\n";
+    md << "| " << name << " | " << s.Mean << " | " << err << " | " << k << " | " << coverage << " |\n";
+  }
+  md << "\n" << std::defaultfloat;
+}
+
+int
+Usage()
+{
+  std::cerr << "usage: cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] "
+               "[--stages fit,predict,partial]\n";
+  return 2;
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  if (argc < 2)
+  {
+    return Usage();
+  }
+  Options o;
+  o.Out = argv[1];
+  for (int a = 2; a + 1 < argc; a += 2)
+  {
+    const std::string k = argv[a], v = argv[a + 1];
+    if (k == "--subjects")
+      o.Subjects = static_cast<unsigned>(std::stoul(v));
+    else if (k == "--seed")
+      o.Seed = std::stoull(v);
+    else if (k == "--threads")
+      o.Threads = static_cast<unsigned>(std::stoul(v));
+    else if (k == "--stages")
+      o.Stages = v;
+    else if (k == "--sizes")
+    {
+      o.Sizes.clear();
+      std::stringstream ss(v);
+      for (std::string c; std::getline(ss, c, ',');)
+        o.Sizes.push_back(static_cast<unsigned>(std::stoul(c)));
+    }
+    else
+      return Usage();
+  }
+  try
+  {
+    // One thread per subject pipeline, subjects in parallel: the same total work, no oversubscription.
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+    fs::create_directories(o.Out);
+    const fs::path templatesFolder = o.Out / "templates";
+    if (!fs::exists(templatesFolder / "template.json"))
+    {
+      cf::HeadPhantomCohortWriter::WriteTemplates(templatesFolder.string());
+    }
+    const auto templates = cf::CraniofacialTemplates::Read(templatesFolder.string());
+    unsigned   needed = o.Subjects;
+    if (o.Stage("predict"))
+    {
+      for (unsigned n : o.Sizes)
+        needed = std::max(needed, n);
+    }
+    std::ostringstream md;
+    md << "# Phantom study\n\nGenerated by `cfPhantomStudy " << o.Out.filename().string() << " --subjects "
+       << o.Subjects << " --seed " << o.Seed << "` (Testing/Studies); machine: " << std::thread::hardware_concurrency()
+       << " hardware threads.\n\n";
+    if (o.Stage("fit"))
+    {
+      const auto lm = FitCohort(o, Variant::Landmarks, needed, templates);
+      const auto nolm = FitCohort(o, Variant::NoLandmarks, o.Subjects, templates);
+      WriteRegistrationTables(o, md, std::vector<std::vector<double>>(lm.begin(), lm.begin() + o.Subjects), nolm);
+    }
+    if (o.Stage("partial"))
+    {
+      const auto vault = FitCohort(o, Variant::PartialScan, o.Subjects, templates);
+      WritePartialScanTable(o, md, vault);
+    }
+    if (o.Stage("predict"))
+    {
+      FitCohort(o, Variant::Landmarks, needed, templates);
+      WritePredictionTable(o, md, templates);
+    }
+    if (o.Stage("partial") && o.Stage("predict"))
+    {
+      WriteMissingDataTable(o, md, templates, o.Subjects);
+    }
+    std::ofstream(o.Out / "results.md") << md.str();
+    std::cout << md.str();
+  }
+  catch (const std::exception & e)
+  {
+    std::cerr << "cfPhantomStudy: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}
