@@ -12,6 +12,8 @@
 //           (the paper) and the posterior, errors against the TRUE face, per region, beside the oracle's.
 // partial:  half the subjects without vault: the missing-data (PPCA) model against the minimal fitting volume.
 // Writes <out>/*.csv and <out>/results.md.
+#include "cfTriangleMesh.h" // first: the system Eigen before any ITK header
+
 #include "cfCraniofacialTemplateFittingFilter.h"
 #include "cfFaceFromSkullReconstructor.h"
 #include "cfGeneralizedProcrustesFilter.h"
@@ -21,6 +23,7 @@
 #include "cfHeadPhantomOracle.h"
 #include "cfMeshIO.h"
 #include "cfPCAShapeModelEstimator.h"
+#include "cfSVGPlot.h"
 #include "cfShapeModelEvaluation.h"
 
 #include "itkMultiThreaderBase.h"
@@ -522,6 +525,8 @@ struct FoldResult
   std::array<double, cf::NumberOfFaceRegions> RegionSum{};
   std::array<long, cf::NumberOfFaceRegions>   RegionCount{};
   double                                      MeanError{ 0 }, MeanErrorVsFit{ 0 }, Within2Sd{ -1 }, MeanStd{ 0 };
+  Eigen::VectorXd           VertexError; ///< per face-template vertex, NaN where the model has no point
+  cf::TriangleMesh::Pointer Face;        ///< the predicted face (model points)
 };
 
 /** Leave `left` out of `subjects`, build the model from the others, predict its face from its fitted skull. */
@@ -579,13 +584,17 @@ PredictLeftOut(const std::vector<Subject> & subjects, size_t left, const cf::Sha
     }
   }
   FoldResult r;
-  long       within = 0;
-  double     sum = 0, sumFit = 0, sumStd = 0;
+  r.VertexError = Eigen::VectorXd::Constant(truth.GetNumberOfPoints(), std::numeric_limits<double>::quiet_NaN());
+  r.Face = cf::TriangleMesh::New();
+  r.Face->Graft(face);
+  long   within = 0;
+  double sum = 0, sumFit = 0, sumStd = 0;
   for (Eigen::Index k = 0; k < face->GetNumberOfPoints(); ++k)
   {
     const Eigen::Index    i = templateId(k);
     const Eigen::Vector3d d = face->GetPoints().row(k) - truth.GetPoints().row(i);
     const double          e = d.norm();
+    r.VertexError[i] = e;
     sum += e;
     sumFit += (face->GetPoints().row(k) - fitted.GetPoints().row(i)).norm();
     const int g = std::clamp(static_cast<int>(region(i, 0)), 0, cf::NumberOfFaceRegions - 1);
@@ -614,6 +623,9 @@ struct LOOSummary
 {
   double                                      Mean{ 0 }, MeanVsFit{ 0 }, Within2Sd{ 0 }, MeanStd{ 0 }, Oracle{ 0 };
   std::array<double, cf::NumberOfFaceRegions> Region{}, OracleRegion{};
+  std::vector<double>                         SubjectError, SubjectOracle;
+  Eigen::VectorXd                             MeanVertexError; ///< per face-template vertex over the folds
+  std::vector<FoldResult>                     Folds;
 };
 
 LOOSummary
@@ -664,6 +676,23 @@ LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::
   {
     s.Within2Sd = -1;
   }
+  s.MeanVertexError = Eigen::VectorXd::Zero(subjects[0].TrueFace->GetNumberOfPoints());
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(s.MeanVertexError.size());
+  for (size_t k = 0; k < subjects.size(); ++k)
+  {
+    s.SubjectError.push_back(folds[k].MeanError);
+    s.SubjectOracle.push_back(subjects[k].Oracle.MeanError);
+    for (Eigen::Index i = 0; i < s.MeanVertexError.size(); ++i)
+    {
+      if (std::isfinite(folds[k].VertexError[i]))
+      {
+        s.MeanVertexError[i] += folds[k].VertexError[i];
+        count[i] += 1.0;
+      }
+    }
+  }
+  s.MeanVertexError = s.MeanVertexError.cwiseQuotient(count.cwiseMax(1.0));
+  s.Folds = std::move(folds);
   for (int g = 0; g < cf::NumberOfFaceRegions; ++g)
   {
     s.Region[g] = regionCount[g] ? regionSum[g] / regionCount[g] : 0.0;
@@ -676,6 +705,81 @@ LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::
 
 const int kRegions[] = { cf::RegionForehead, cf::RegionEyes, cf::RegionNose, cf::RegionCheeks,
                          cf::RegionLips,     cf::RegionChin, cf::RegionJaw,  cf::RegionBoundary };
+
+/** Figures 6-8 of the paper on our data, and the meshes behind the pictures of the demo report. */
+void
+WritePredictionFigures(const Options & o, std::ostream & md, const std::vector<Subject> & all,
+                       const cf::ShapeRepresenter * representer, const std::vector<double> & sizes,
+                       const std::vector<double> & ls, const std::vector<double> & posterior,
+                       const std::vector<double> & oracle, const LOOSummary & last)
+{
+  const unsigned n = static_cast<unsigned>(last.SubjectError.size());
+  // Fig. 6: reconstruction error of the training faces against the number of modes.
+  auto samples = cf::ShapeSampleSet::New();
+  samples->SetRepresenter(representer);
+  for (unsigned k = 0; k < n; ++k)
+  {
+    samples->AddSubject(SubjectName(k), { all[k].Fit[0], all[k].Fit[1], all[k].Fit[2] });
+  }
+  auto procrustes = cf::GeneralizedProcrustesFilter::New();
+  procrustes->SetInput(samples);
+  procrustes->SetAlignmentSegments({ "cranium", "mandible" });
+  auto estimator = cf::PCAShapeModelEstimator::New();
+  estimator->SetInput(procrustes->GetOutput());
+  estimator->SetModeSelection(cf::PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
+  estimator->SetNumberOfModes(std::min(n - 1, 30u));
+  estimator->Update();
+  const cf::CSVTable modes =
+    cf::ComputeReconstructionErrorVersusModes(*estimator->GetOutput(), *procrustes->GetOutput(), "face");
+  cf::SVGPlot fig6("Fig. 6: face reconstruction error vs modes (n = " + std::to_string(n) + ")", "modes", "error (mm)");
+  cf::SVGPlot::Series mean{ "mean", {}, {}, "#1f77b4" }, maximum{ "max", {}, {}, "#d62728", false, true };
+  for (size_t r = 0; r < modes.GetNumberOfRows(); ++r)
+  {
+    mean.X.push_back(modes.GetNumber(r, "modes"));
+    mean.Y.push_back(modes.GetNumber(r, "mean_error_mm"));
+    maximum.X.push_back(modes.GetNumber(r, "modes"));
+    maximum.Y.push_back(modes.GetNumber(r, "max_error_mm"));
+  }
+  fig6.Add(mean);
+  fig6.Add(maximum);
+  fig6.Write((o.Out / "fig6_error_vs_modes.svg").string());
+  // Fig. 7: leave-one-out error per subject, with the oracle.
+  cf::SVGPlot         fig7("Fig. 7: leave-one-out face error per subject (posterior, n = " + std::to_string(n) + ")",
+                   "subject",
+                   "mean error (mm)");
+  cf::SVGPlot::Series err{ "prediction", {}, last.SubjectError, "#1f77b4", true },
+    orc{ "oracle (limit)", {}, last.SubjectOracle, "#ff7f0e", true };
+  for (unsigned k = 0; k < n; ++k)
+  {
+    err.X.push_back(k);
+    orc.X.push_back(k);
+  }
+  fig7.Add(err);
+  fig7.Add(orc);
+  fig7.Write((o.Out / "fig7_loo_per_subject.svg").string());
+  // Error against the cohort size.
+  cf::SVGPlot size("Leave-one-out face error vs cohort size", "subjects", "mean error (mm)");
+  size.Add({ "least squares (paper)", sizes, ls, "#d62728" });
+  size.Add({ "posterior", sizes, posterior, "#1f77b4" });
+  size.Add({ "oracle", sizes, oracle, "#2ca02c", false, true });
+  size.Write((o.Out / "error_vs_cohort_size.svg").string());
+  // Fig. 8: the mean leave-one-out error per vertex on the template face, and a few left-out predictions.
+  auto errorMesh = cf::TriangleMesh::New();
+  errorMesh->SetPoints(representer->GetSegmentMesh(2)->GetPoints());
+  errorMesh->SetTriangles(representer->GetSegmentMesh(2)->GetTriangles());
+  errorMesh->SetPointData("MeanError", last.MeanVertexError);
+  cf::WriteMesh(errorMesh, (o.Out / "mean_loo_error.vtk").string());
+  const fs::path predictions = o.Out / "predictions";
+  fs::create_directories(predictions);
+  for (unsigned k = 0; k < std::min(n, 3u); ++k)
+  {
+    cf::WriteMesh(last.Folds[k].Face, (predictions / (SubjectName(k) + "_predicted_face.vtk")).string());
+    cf::WriteMesh(all[k].TrueFace, (predictions / (SubjectName(k) + "_true_face.vtk")).string());
+  }
+  md << "Figures: `fig6_error_vs_modes.svg`, `fig7_loo_per_subject.svg`, `error_vs_cohort_size.svg`; per-vertex "
+        "mean leave-one-out error (Fig. 8) in `mean_loo_error.vtk` (point data MeanError); left-out predictions in "
+        "`predictions/`.\n\n";
+}
 
 void
 WritePredictionTable(const Options & o, std::ostream & md, const cf::CraniofacialTemplates & templates)
@@ -715,9 +819,12 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
     md << "---|";
   }
   md << "\n" << std::fixed << std::setprecision(2);
+  std::vector<double> sizes, lsError, posteriorError, oracleError;
+  LOOSummary          last;
   for (unsigned n : o.Sizes)
   {
     const std::vector<Subject> subjects(all.begin(), all.begin() + n);
+    sizes.push_back(n);
     for (auto method : { cf::FaceFromSkullReconstructor::MethodType::LeastSquares,
                          cf::FaceFromSkullReconstructor::MethodType::Posterior })
     {
@@ -741,9 +848,16 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
       }
       csv << "\n";
       md << "\n";
+      (method == cf::FaceFromSkullReconstructor::MethodType::LeastSquares ? lsError : posteriorError).push_back(s.Mean);
+      if (method == cf::FaceFromSkullReconstructor::MethodType::Posterior)
+      {
+        oracleError.push_back(s.Oracle);
+        last = s;
+      }
     }
   }
   md << "\nRegion columns: error (oracle). Paper, n = 9: ≈7 mm.\n\n" << std::defaultfloat;
+  WritePredictionFigures(o, md, all, representer, sizes, lsError, posteriorError, oracleError, last);
 }
 
 void

@@ -74,6 +74,10 @@ public:
    * false (used to label the nose region). */
   double
   Skin(const Vec3 & x, const SoftTissueParameters & p, bool withNose = true) const;
+  /** Where the nose parameters carry the mean skin point x (the subject's nose is the mean nose under this
+   * smooth injective warp; identity away from the nose). */
+  static Vec3
+  NoseWarp(const Vec3 & x, const SoftTissueParameters & p);
   /** Soft-tissue thickness (mm) that Skin() adds over the closed bone envelope at x. */
   double
   TissueThickness(const Vec3 & x, const SoftTissueParameters & p) const;

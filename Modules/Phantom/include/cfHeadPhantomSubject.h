@@ -82,8 +82,8 @@ public:
   /** Canonical mandible point -> subject (rotated by the mouth opening, then phi). */
   Vec3
   MapMandible(const Vec3 & x) const;
-  /** Canonical mean-skin point -> subject skin: projected onto this subject's skin along the field
-   * gradient, then carried by the jaw rotation weight and phi. */
+  /** Canonical mean-skin point -> subject skin: carried by the nose warp (HeadAnatomy::NoseWarp), projected
+   * onto this subject's skin along the mean skin's normal, then carried by the jaw rotation weight and phi. */
   Vec3
   MapSkin(const Vec3 & x) const;
   /** As above, searching along `direction` (unit; the canonical meshes use smoothed normals, which keeps

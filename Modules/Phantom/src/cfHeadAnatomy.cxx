@@ -22,6 +22,8 @@ const Vec3   kOrbitCenter(33.0, -82.0, 8.0); // x mirrored
 const Vec3   kOrbitRadii(19.0, 27.0, 17.0);
 const Vec3   kEyeCenter(33.0, -75.0, 8.0);
 const double kEyeRadius = 12.0;
+const Vec3   kCheekMassCenter(40.0, -36.0, -30.0); // x mirrored
+const Vec3   kCheekMassRadii(8.0, 22.0, 18.0);
 
 inline double
 SkullBaseHeight(double x, double y)
@@ -83,6 +85,35 @@ const double kBodyY[kBodyPoints] = { -78.0, -72.8, -61.2, -45.5, -30.0, -18.0, -
 const double kBodyLow[kBodyPoints] = { -94.0, -93.0, -91.5, -90.0, -89.0, -88.5, -88.0 };
 const double kBodyHalf[kBodyPoints] = { 6.5, 6.3, 6.0, 5.7, 5.5, 5.2, 5.0 };
 const double kAlveolarTop = -72.0;
+
+// The subject's nose is the mean nose carried by a smooth displacement D (skin frame): the tip moves by
+// (0, -projection, -droop), the nostrils by most of it, the alae and the root of the dorsum hardly; the
+// lower nose widens by the width factor; the lower nose rides forward on the upper lip's tissue thickness.
+// |grad D| < 0.85 for parameters within the latent clamp (3 mm grid, all at +-3 sd), so
+// x -> x + D(x) is injective. Defining the nose by a warp (rather than by moving its parts one by one)
+// gives the ground truth an exact correspondence for the nose, nostrils included.
+Vec3
+NoseDisplacement(const Vec3 & x, const HeadAnatomy::SoftTissueParameters & p)
+{
+  if (x.y() > -84.0 || x.z() > 22.0 || x.z() < -70.0 || std::abs(x.x()) > 32.0)
+  {
+    return Vec3::Zero();
+  }
+  const double ax = std::abs(x.x());
+  const double lower = SmoothStep(22.0, -8.0, x.z()) * (1.0 - SmoothStep(-34.0, -66.0, x.z()));
+  const double midline = 1.0 - SmoothStep(2.0, 24.0, ax);
+  const double along = SmoothStep(-90.0, -112.0, x.y()) * lower * midline;
+  const double droop = SmoothStep(-90.0, -108.0, x.y()) * lower * midline;
+  const double base = lower * (1.0 - SmoothStep(16.0, 30.0, ax));
+  const double widen = SmoothStep(-86.0, -104.0, x.y()) * base;
+  // The nose sits on the upper lip: it moves forward with the lip's tissue thickness, so that a thicker or
+  // thinner lip does not slide along the columella.
+  const Vec3   subnasale(0.0, -97.0, -40.0);
+  const double lip = HeadAnatomy::Instance().TissueThickness(subnasale, p) -
+                     HeadAnatomy::Instance().TissueThickness(subnasale, HeadAnatomy::SoftTissueParameters());
+  const double ride = SmoothStep(-84.0, -100.0, x.y()) * base;
+  return Vec3(p.NoseWidth * x.x() * widen, -p.NoseProjection * along - lip * ride, -p.NoseDroop * droop);
+}
 
 inline double
 Occupancy(double d, double width)
@@ -371,6 +402,9 @@ HeadAnatomy::ClosedBone(const Vec3 & x) const
     face = SMin(face, Capsule(q, Vec3(62.5, -30.0, -3.3), Vec3(59.0, 2.0, -2.7), 4.0), 8.0);
     face = SMin(face, Sphere(m - kEyeCenter, kEyeRadius + 0.5), 5.0);
     face = SMin(face, Ellipsoid(m - Vec3(50.0, 20.0, -16.0), Vec3(9.0, 10.0, 13.0)), 6.0);
+    // Masseter and buccal fat: fill the hollow under the zygoma between maxilla and ramus, so that the
+    // skin is an offset of a convex cheek rather than a deep cleft under the arch.
+    face = SMin(face, Ellipsoid(m - kCheekMassCenter, kCheekMassRadii), 8.0);
     // The mandible only changes the union within the blend radius (8): skip it when its box is far.
     const auto mb = MandibleBounds();
     if (BoxLowerBound(x, Vec3(mb[0], mb[1], mb[2]), Vec3(mb[3], mb[4], mb[5])) < face + 20.0)
@@ -438,6 +472,24 @@ HeadAnatomy::TissueThickness(const Vec3 & x, const SoftTissueParameters & p) con
   return tsum / wsum;
 }
 
+HeadAnatomy::Vec3
+HeadAnatomy::NoseWarp(const Vec3 & x, const SoftTissueParameters & p)
+{
+  // Inverse of y -> y - D(y) by fixed-point iteration (a contraction: |grad D| < 0.85).
+  Vec3 y = x;
+  for (int it = 0; it < 200; ++it)
+  {
+    const Vec3 next = x + NoseDisplacement(y, p);
+    const bool done = (next - y).squaredNorm() < 1e-14;
+    y = next;
+    if (done)
+    {
+      break;
+    }
+  }
+  return y;
+}
+
 double
 HeadAnatomy::Skin(const Vec3 & x, const SoftTissueParameters & p, bool withNose) const
 {
@@ -476,19 +528,17 @@ HeadAnatomy::Skin(const Vec3 & x, const SoftTissueParameters & p, bool withNose)
 
   if (withNose && x.y() < -70.0 && x.z() < 25.0 && x.z() > -80.0 && ax < 40.0)
   {
-    // Cartilaginous nose: dorsum, tip, alae, columella.
-    const double wn = 1.0 + p.NoseWidth;
-    const Vec3   tip(0.0, -111.0 - p.NoseProjection, -24.0 - p.NoseDroop);
-    double       nose = Capsule(x, Vec3(0.0, -93.0, 12.0), tip + Vec3(0.0, 3.0, 5.0), 5.5);
-    nose = SMin(nose, Ellipsoid(x - tip, Vec3(9.0 * wn, 9.0, 8.0)), 6.0);
-    const Vec3 ala(ax - 13.0 * wn, x.y() + 101.0, x.z() + 32.0);
-    nose = SMin(nose, Ellipsoid(ala, Vec3(7.0 * wn, 8.0, 6.5)), 5.0);
-    nose = SMin(nose, Capsule(x, tip, Vec3(0.0, -100.0, -37.0), 4.0), 4.0);
+    // Cartilaginous nose: dorsum, tip, alae, columella; the mean nose at the warped point (NoseWarp).
+    const Vec3 n = x - NoseDisplacement(x, p);
+    const Vec3 nm(std::abs(n.x()), n.y(), n.z());
+    const Vec3 tip(0.0, -111.0, -24.0);
+    double     nose = Capsule(n, Vec3(0.0, -93.0, 12.0), tip + Vec3(0.0, 3.0, 5.0), 5.5);
+    nose = SMin(nose, Ellipsoid(n - tip, Vec3(9.0, 9.0, 8.0)), 6.0);
+    nose = SMin(nose, Ellipsoid(nm - Vec3(13.0, -101.0, -32.0), Vec3(7.0, 8.0, 6.5)), 5.0);
+    nose = SMin(nose, Capsule(n, tip, Vec3(0.0, -100.0, -37.0), 4.0), 4.0);
     d = SMin(d, nose, 5.0);
     // Nostrils, mouth line between the lips, closed eyelid fissures.
-    d = SMax(d,
-             -Ellipsoid(m - Vec3(5.0 * wn, -106.0 - 0.6 * p.NoseProjection, -35.5 - p.NoseDroop), Vec3(2.6, 4.5, 2.2)),
-             1.0);
+    d = SMax(d, -Ellipsoid(nm - Vec3(5.0, -106.0, -35.5), Vec3(2.6, 4.5, 2.2)), 1.0);
     d = SMax(d, -Ellipsoid(x - Vec3(0.0, -98.0, -65.5), Vec3(24.0, 10.0, 1.1)), 1.0);
     d = SMax(d, -Ellipsoid(m - Vec3(33.0, -90.0, 6.0), Vec3(12.0, 3.5, 0.8)), 0.8);
   }

@@ -23,7 +23,9 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <algorithm>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <limits>
 
@@ -196,6 +198,140 @@ Extract(const Field & f, const std::array<double, 6> & b, double h)
   return mesh;
 }
 
+// Quadric decimation can leave a "fin": a triangle hanging off an edge of the surface (that edge then has
+// three triangles, the fin's other two edges are boundary edges); such triangles are removed.
+TriangleMesh::Pointer
+DropFins(const TriangleMesh & mesh)
+{
+  const auto &                                   t = mesh.GetTriangles();
+  std::map<std::pair<IndexType, IndexType>, int> uses;
+  const auto                                     key = [&t](IndexType f, int k) {
+    const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      ++uses[key(f, k)];
+    }
+  }
+  std::vector<IndexType> keep;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    int open = 0, shared = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const int u = uses[key(f, k)];
+      open += u == 1;
+      shared += u > 2;
+    }
+    if (!(open == 2 && shared == 1))
+    {
+      keep.push_back(f);
+    }
+  }
+  if (static_cast<IndexType>(keep.size()) == t.rows())
+  {
+    return nullptr;
+  }
+  return ExtractTriangles(mesh, keep);
+}
+
+// Quadric decimation leaves a few slivers (a vertex almost on the opposite edge, e.g. 0.03 mm off a 4 mm
+// edge): their normal is ill-defined and reverses under any small deformation. Each is removed by flipping
+// its longest edge when both new triangles are better shaped and face the same way.
+void
+FlipSlivers(TriangleMesh & mesh)
+{
+  auto &       t = mesh.GetTriangles();
+  const auto & p = mesh.GetPoints();
+  const auto   height = [&p](IndexType a, IndexType b, IndexType c, Eigen::RowVector3d * normal) {
+    const Eigen::RowVector3d n = (p.row(b) - p.row(a)).cross(p.row(c) - p.row(a));
+    const double             longest =
+      std::max({ (p.row(b) - p.row(a)).norm(), (p.row(c) - p.row(b)).norm(), (p.row(a) - p.row(c)).norm() });
+    if (normal)
+    {
+      *normal = n;
+    }
+    return longest > 0.0 ? n.norm() / (longest * longest) : 0.0; // height over longest edge, halved
+  };
+  std::map<std::pair<IndexType, IndexType>, IndexType> owner; // directed edge -> triangle
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      owner[{ t(f, k), t(f, (k + 1) % 3) }] = f;
+    }
+  }
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    if (height(t(f, 0), t(f, 1), t(f, 2), nullptr) > 0.02)
+    {
+      continue;
+    }
+    // Longest edge a -> b, opposite vertex c.
+    int    k = 0;
+    double best = -1.0;
+    for (int j = 0; j < 3; ++j)
+    {
+      const double l = (p.row(t(f, j)) - p.row(t(f, (j + 1) % 3))).norm();
+      if (l > best)
+      {
+        best = l;
+        k = j;
+      }
+    }
+    const IndexType a = t(f, k), b = t(f, (k + 1) % 3), c = t(f, (k + 2) % 3);
+    const auto      it = owner.find({ b, a });
+    if (it == owner.end())
+    {
+      continue;
+    }
+    const IndexType g = it->second;
+    IndexType       d = -1;
+    for (int j = 0; j < 3; ++j)
+    {
+      if (t(g, j) != a && t(g, j) != b)
+      {
+        d = t(g, j);
+      }
+    }
+    if (d < 0 || owner.count({ c, d }) || owner.count({ d, c }))
+    {
+      continue;
+    }
+    Eigen::RowVector3d n0, n1, nf, ng;
+    const double       h0 = height(c, a, d, &n0), h1 = height(c, d, b, &n1);
+    const double       hg = height(t(g, 0), t(g, 1), t(g, 2), &ng);
+    height(a, b, c, &nf);
+    const Eigen::RowVector3d n = (nf + ng).normalized();
+    if (std::min(h0, h1) <= std::min(hg, 0.02) || n0.dot(n) <= 0.0 || n1.dot(n) <= 0.0)
+    {
+      continue;
+    }
+    for (const auto & e : { std::make_pair(a, b),
+                            std::make_pair(b, c),
+                            std::make_pair(c, a),
+                            std::make_pair(b, a),
+                            std::make_pair(a, d),
+                            std::make_pair(d, b) })
+    {
+      owner.erase(e);
+    }
+    t.row(f) << c, a, d;
+    t.row(g) << c, d, b;
+    for (const IndexType h : { f, g })
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        owner[{ t(h, j), t(h, (j + 1) % 3) }] = h;
+      }
+    }
+  }
+  mesh.Modified();
+}
+
 TriangleMesh::Pointer
 Decimate(const TriangleMesh & mesh, int targetVertices, const Field & f)
 {
@@ -215,6 +351,10 @@ Decimate(const TriangleMesh & mesh, int targetVertices, const Field & f)
     std::vector<IndexType> all(static_cast<size_t>(out->GetNumberOfTriangles()));
     std::iota(all.begin(), all.end(), 0);
     out = ExtractTriangles(*out, all);
+    if (auto finless = DropFins(*out))
+    {
+      out = finless;
+    }
     const double ratio = static_cast<double>(out->GetNumberOfPoints()) / targetVertices;
     const auto   topo = ComputeEdgeTopology(*out);
     // Quadric decimation can pinch thin parts into non-manifold edges; another collapse order (a slightly
@@ -237,6 +377,7 @@ Decimate(const TriangleMesh & mesh, int targetVertices, const Field & f)
   }
   Orient(*out, f);
   ProjectMesh(*out, f);
+  FlipSlivers(*out);
   return out;
 }
 
@@ -642,7 +783,7 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
 namespace
 {
 // Bump when the anatomy or the extraction changes: old cache files are then ignored.
-const char * const kCacheVersion = "cfphantom-6";
+const char * const kCacheVersion = "cfphantom-8";
 
 std::string
 CacheFile(const std::string & dir, const char * name)

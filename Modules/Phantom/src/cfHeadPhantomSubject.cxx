@@ -23,6 +23,7 @@ const double kResidualCenters[LM::NumberOfResidualCenters][3] = {
 };
 const double kResidualSigma = 35.0;
 const double kResidualAmplitude = 1.2;
+
 } // namespace
 
 HeadPhantomSubject::HeadPhantomSubject(const VectorType & latent)
@@ -281,13 +282,13 @@ HeadPhantomSubject::ProjectOntoSkin(const Vec3 & x0, const Vec3 & n) const
 HeadPhantomSubject::Vec3
 HeadPhantomSubject::MapSkin(const Vec3 & x) const
 {
-  return this->Map(this->JawWarp(this->ProjectOntoSkin(x)));
+  return this->Map(this->JawWarp(this->ProjectOntoSkin(HeadAnatomy::NoseWarp(x, m_Soft))));
 }
 
 HeadPhantomSubject::Vec3
 HeadPhantomSubject::MapSkin(const Vec3 & x, const Vec3 & direction) const
 {
-  return this->Map(this->JawWarp(this->ProjectOntoSkin(x, direction)));
+  return this->Map(this->JawWarp(this->ProjectOntoSkin(HeadAnatomy::NoseWarp(x, m_Soft), direction)));
 }
 
 void

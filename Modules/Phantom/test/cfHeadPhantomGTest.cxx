@@ -389,11 +389,8 @@ TEST(HeadPhantom, DenseCorrespondenceAcrossSubjects)
     EXPECT_GT(meanMove, 1.0); // they are different people
     if (&A == a.FaceTemplate.GetPointer())
     {
-      // KNOWN DEFECT (Modules/Phantom/README.md, "Known limitations"): in the lateral cheek the bone envelope
-      // is not distance-like where smooth unions blend, so thickness changes move the skin by up to 10 mm and
-      // a few per cent of the face triangles flip for some subjects. Target: 0. This bound only keeps the
-      // defect from growing unnoticed.
-      EXPECT_LT(flips, 0.08 * na.rows());
+      // A few triangles in the nostrils and at the columella base may fold: < 0.2 %.
+      EXPECT_LT(flips, 0.002 * na.rows());
       continue;
     }
     EXPECT_EQ(flips, 0);
@@ -413,6 +410,51 @@ TEST(HeadPhantom, DenseCorrespondenceAcrossSubjects)
     EXPECT_LT((m.GetPoints().row(la.Vertex).transpose() - la.Position).norm(), 1e-9) << la.Name;
   }
   EXPECT_GE(a.Landmarks.size(), 30u);
+}
+
+TEST(HeadPhantom, TemplatesDoNotFoldBetweenMeanAndSubjects)
+{
+  // Template correspondence from the mean subject to ten subjects: a triangle whose normal reverses is a
+  // fold of the ground-truth correspondence. Cranium and mandible: none; face: < 0.2 % (the cheek and the
+  // nose used to fold, up to 2 % of the face for one subject).
+  const auto mean =
+    cf::HeadPhantomGroundTruth::Compute(cf::HeadPhantomSubject(cf::HeadPhantomLatentModel::Mean()), false);
+  const cf::TriangleMesh * const meanMeshes[3] = { mean.CraniumTemplate, mean.MandibleTemplate, mean.FaceTemplate };
+  const char * const             names[3] = { "cranium", "mandible", "face" };
+  long                           total[3] = { 0, 0, 0 };
+  for (int m = 0; m < 3; ++m)
+  {
+    // Cranium and mandible templates are closed 2-manifolds; the face is cut out of the skin (open).
+    const auto topo = cf::ComputeEdgeTopology(*meanMeshes[m]);
+    EXPECT_EQ(topo.NonManifoldEdges, 0) << names[m];
+    EXPECT_EQ(topo.InconsistentEdges, 0) << names[m];
+    EXPECT_TRUE(m == 2 || topo.BoundaryEdges == 0) << names[m] << ": " << topo.BoundaryEdges << " boundary edges";
+  }
+  for (std::uint64_t i = 0; i < 10; ++i)
+  {
+    const auto                     gt = cf::HeadPhantomGroundTruth::Compute(cf::HeadPhantomSubject(1, i), false);
+    const cf::TriangleMesh * const meshes[3] = { gt.CraniumTemplate, gt.MandibleTemplate, gt.FaceTemplate };
+    for (int m = 0; m < 3; ++m)
+    {
+      const auto na = cf::ComputeTriangleNormals(*meanMeshes[m]), nb = cf::ComputeTriangleNormals(*meshes[m]);
+      long       flips = 0;
+      for (Eigen::Index f = 0; f < na.rows(); ++f)
+      {
+        flips += na.row(f).dot(nb.row(f)) < 0.0;
+      }
+      total[m] += flips;
+      if (m < 2)
+      {
+        EXPECT_EQ(flips, 0) << names[m] << ", subject " << i;
+      }
+      else
+      {
+        EXPECT_LT(flips, 0.002 * na.rows()) << names[m] << ", subject " << i;
+      }
+    }
+  }
+  std::cout << "flipped template triangles, mean vs. subjects 0-9 of seed 1: cranium " << total[0] << ", mandible "
+            << total[1] << ", face " << total[2] << " (of " << 10 * mean.FaceTemplate->GetNumberOfTriangles() << ")\n";
 }
 
 TEST(HeadPhantom, CohortStatisticsInPublishedRanges)

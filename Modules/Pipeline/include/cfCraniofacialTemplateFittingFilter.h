@@ -1,6 +1,9 @@
 #ifndef cfCraniofacialTemplateFittingFilter_h
 #define cfCraniofacialTemplateFittingFilter_h
 
+// cfTriangleMesh.h first: it includes the system Eigen before any ITK header (Documentation/Architecture.md).
+#include "cfTriangleMesh.h"
+
 #include "cfCraniofacialSurfacesFilter.h"
 #include "cfCraniofacialTemplates.h"
 #include "cfMeshToMeshRegistrationFilter.h"

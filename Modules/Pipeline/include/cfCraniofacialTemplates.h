@@ -1,8 +1,10 @@
 #ifndef cfCraniofacialTemplates_h
 #define cfCraniofacialTemplates_h
 
-#include "cfMeshToMeshRegistrationFilter.h"
+// cfTriangleMesh.h first: it includes the system Eigen before any ITK header (Documentation/Architecture.md).
 #include "cfTriangleMesh.h"
+
+#include "cfMeshToMeshRegistrationFilter.h"
 
 #include <array>
 #include <string>
