@@ -2,9 +2,7 @@
 // model (3D Slicer CLI module).
 #include "cfCLIModule.h"
 #include "cfCraniofacialCohortReader.h"
-#include "cfGeneralizedProcrustesFilter.h"
-#include "cfMacro.h"
-#include "cfPCAShapeModelEstimator.h"
+#include "cfCraniofacialModelBuilder.h"
 #include "cfShapeModelHDF5IO.h"
 
 int
@@ -60,54 +58,20 @@ main(int argc, char * argv[])
       ctx.GetString("cohortDirectory"), ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
     ctx.EndStage();
 
-    auto                                     estimator = cf::PCAShapeModelEstimator::New();
-    cf::GeneralizedProcrustesFilter::Pointer procrustes;
-    const std::string                        alignment = ctx.GetString("alignment");
-    if (alignment == "none")
-    {
-      estimator->SetInput(samples);
-    }
-    else
-    {
-      procrustes = cf::GeneralizedProcrustesFilter::New();
-      procrustes->SetInput(samples);
-      // The whole skull, as ReconstructFace aligns a new skull to the model: the same frame for both.
-      procrustes->SetAlignmentSegments({ "cranium", "mandible" });
-      procrustes->SetScaling(alignment == "similarity");
-      ctx.Observe(procrustes, "Procrustes alignment");
-      estimator->SetInput(procrustes->GetOutput());
-    }
-    const long long modes = ctx.GetInteger("numberOfModes");
-    if (modes > 0)
-    {
-      if (modes > static_cast<long long>(samples->GetNumberOfSubjects()) - 1)
-      {
-        cfThrowMacro("numberOfModes: " << modes << " modes need at least " << modes + 1 << " subjects, the cohort has "
-                                       << samples->GetNumberOfSubjects());
-      }
-      estimator->SetModeSelection(cf::PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
-      estimator->SetNumberOfModes(static_cast<unsigned>(modes));
-    }
-    else
-    {
-      estimator->SetModeSelection(cf::PCAShapeModelEstimator::ModeSelectionType::RetainedVariance);
-      estimator->SetRetainedVariance(ctx.GetDouble("retainedVariance"));
-    }
-    estimator->SetMissingDataMethod(ctx.GetString("missingData") == "ppca"
-                                      ? cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA
-                                      : cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume);
-    ctx.Observe(estimator, "PCA");
-    estimator->Update();
-    cf::ShapeModel * model = estimator->GetOutput();
+    cf::CraniofacialModelOptions options;
+    options.Alignment = ctx.GetString("alignment");
+    options.RetainedVariance = ctx.GetDouble("retainedVariance");
+    options.NumberOfModes = static_cast<unsigned>(ctx.GetInteger("numberOfModes"));
+    options.PPCA = ctx.GetString("missingData") == "ppca";
+    const cf::CraniofacialModelResult result = cf::BuildCraniofacialShapeModel(
+      samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
+    cf::ShapeModel * model = result.Model;
 
     ctx.StartStage("Write model");
     cf::ShapeModelHDF5IO::Write(model, ctx.OutputPath("outputModel"));
     ctx.EndStage();
 
-    const Eigen::VectorXd & lambda = estimator->GetSampleEigenvalues();
-    const double            total = lambda.sum();
-    const auto              m = static_cast<Eigen::Index>(model->GetNumberOfModes());
-    const double            retained = total > 0.0 ? lambda.head(std::min(m, lambda.size())).sum() / total : 1.0;
+    const double retained = result.RetainedVarianceFraction;
     ctx.SetReturn("numberOfSubjects", static_cast<long long>(samples->GetNumberOfSubjects()));
     ctx.SetReturn("numberOfModesUsed", static_cast<long long>(model->GetNumberOfModes()));
     ctx.SetReturn("retainedVarianceFraction", retained);

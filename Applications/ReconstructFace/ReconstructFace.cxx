@@ -1,12 +1,17 @@
-// ReconstructFace: a skull-face model and a subject's fitted cranium (and mandible) -> the predicted face with
-// its per-vertex uncertainty (3D Slicer CLI module).
+// ReconstructFace: a skull-face model and a subject's skull (fitted cranium and mandible, raw skull surfaces, or
+// the CT) -> the predicted face with its per-vertex uncertainty (3D Slicer CLI module).
 #include "cfCLIModule.h"
+#include "cfCraniofacialTemplateFittingFilter.h"
 #include "cfFaceFromSkullReconstructor.h"
+#include "cfImageIO.h"
+#include "cfLandmarkIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 #include "cfShapeModelHDF5IO.h"
 
 #include <iostream>
+#include <map>
+#include <sstream>
 
 int
 main(int argc, char * argv[])
@@ -16,20 +21,57 @@ main(int argc, char * argv[])
     .Category("CranioFace")
     .Version("0.1.0")
     .Description("Predicts the face of a subject from its skull with a skull-face model (BuildCraniofacialModel). "
-                 "The cranium (and mandible) must be fitted meshes in dense correspondence with the model's "
-                 "templates (TemplateMeshRegistration); they are aligned to the model first and the face comes out "
-                 "in the subject's frame, with point data PredictedStd (mm along the normal) for posterior.")
+                 "The skull is given as fitted meshes in dense correspondence with the model's templates "
+                 "(FitCraniofacialCohort, TemplateMeshRegistration), as raw skull surfaces (another vertex count: "
+                 "the templates are fitted onto them first, needs templateDirectory), or as the CT (surfaces and "
+                 "template fits first, needs templateDirectory). The skull is aligned to the model and the face "
+                 "comes out in the subject's frame, with point data PredictedStd (mm along the normal) for "
+                 "posterior.")
     .Contributor("CranioFace developers")
     .License("Apache 2.0");
 
-  m.Group("Input/Output", "Model and meshes");
+  m.Group("Input/Output", "Model, skull and face");
   m.AddFile("inputModel", "Model (.h5)").Index(0).FileExtensions(".h5");
-  m.AddGeometry("craniumMesh", "Cranium").Index(1).FileExtensions(".vtk,.vtp,.stl,.ply,.obj");
-  m.AddGeometry("outputFace", "Predicted face").Index(2).Output().FileExtensions(".vtk,.vtp,.stl,.ply,.obj");
+  m.AddGeometry("outputFace", "Predicted face").Index(1).Output().FileExtensions(".vtk,.vtp,.stl,.ply,.obj");
+  m.AddGeometry("craniumMesh", "Cranium")
+    .LongFlag("cranium")
+    .FileExtensions(".vtk,.vtp,.stl,.ply,.obj")
+    .Description("The subject's cranium: fitted (the model's vertex count) or a raw surface (with "
+                 "templateDirectory); or give inputVolume instead");
   m.AddGeometry("mandibleMesh", "Mandible")
     .LongFlag("mandible")
     .FileExtensions(".vtk,.vtp,.stl,.ply,.obj")
-    .Description("Optional: without it the face is predicted from the cranium alone");
+    .Description("Optional, with craniumMesh: fitted or raw; without it the face is predicted from the cranium "
+                 "alone");
+  m.AddImage("inputVolume", "CT volume")
+    .LongFlag("inputVolume")
+    .Description("Instead of the meshes: the subject's head CT (a file or a DICOM folder); its cranium and mandible "
+                 "are segmented and the templates fitted onto them (needs templateDirectory)");
+  m.AddDirectory("templateDirectory", "Templates folder")
+    .LongFlag("templates")
+    .Description("The generic templates the model was built with (HeadPhantom --template); needed for a CT or "
+                 "raw skull surfaces");
+  m.AddPointFile("landmarks", "Subject landmarks")
+    .LongFlag("landmarks")
+    .FileExtensions(".mrk.json,.fcsv")
+    .Description("Optional: the subject's landmarks (LPS or RAS file), guiding the template fits");
+  m.AddGeometry("outputCranium", "Fitted cranium")
+    .LongFlag("outputCranium")
+    .Output()
+    .FileExtensions(".vtk,.vtp,.stl,.ply,.obj")
+    .Description("Optional: the cranium the prediction used (fitted template)");
+  m.AddGeometry("outputMandible", "Fitted mandible")
+    .LongFlag("outputMandible")
+    .Output()
+    .FileExtensions(".vtk,.vtp,.stl,.ply,.obj")
+    .Description("Optional: the mandible the prediction used (fitted template)");
+
+  m.Group("Surfaces", "CT iso-values (Hounsfield units), for inputVolume", true);
+  m.AddDouble("boneThreshold", "Bone threshold").LongFlag("boneThreshold").Default(300.0).Description("Bone (HU)");
+  m.AddDouble("skinThreshold", "Skin threshold")
+    .LongFlag("skinThreshold")
+    .Default(-500.0)
+    .Description("Skin (HU); -400 for HeadPhantom CTs");
 
   m.Group("Prediction", "Method");
   m.AddStringEnumeration("method", "Method", { "posterior", "leastSquares", "pls" })
@@ -66,35 +108,122 @@ main(int argc, char * argv[])
     }
     auto reconstructor = cf::FaceFromSkullReconstructor::New();
     reconstructor->SetModel(model);
-    std::vector<std::string>                         known{ "cranium" };
-    std::vector<std::pair<std::string, std::string>> inputs{ { "cranium", "craniumMesh" } };
-    if (ctx.IsSet("mandibleMesh"))
+    if (ctx.IsSet("craniumMesh") == ctx.IsSet("inputVolume"))
     {
-      if (representer->GetSegmentIndex("mandible") < 0)
-      {
-        cfThrowMacro(modelFile << ": the model has no mandible, do not give one");
-      }
-      known.push_back("mandible");
-      inputs.emplace_back("mandible", "mandibleMesh");
+      cfThrowMacro("give the skull as exactly one of --cranium (with optional --mandible) and --inputVolume");
     }
-    std::vector<cf::TriangleMesh::Pointer> meshes;
-    for (const auto & [segment, parameter] : inputs)
+    if (ctx.IsSet("inputVolume") && ctx.IsSet("mandibleMesh"))
     {
-      const std::string         file = ctx.GetString(parameter);
-      cf::TriangleMesh::Pointer mesh = cf::ReadMesh(file);
-      const unsigned            s = representer->RequireSegment(segment);
-      if (static_cast<cf::TriangleMesh::IndexType>(mesh->GetNumberOfPoints()) !=
-          representer->GetSegmentTemplateNumberOfPoints(s))
+      cfThrowMacro("--mandible: not with --inputVolume (the mandible is taken from the CT)");
+    }
+    const bool hasMandible = representer->GetSegmentIndex("mandible") >= 0;
+    if (ctx.IsSet("mandibleMesh") && !hasMandible)
+    {
+      cfThrowMacro(modelFile << ": the model has no mandible, do not give one");
+    }
+    cf::CraniofacialTemplates templates;
+    auto                      needTemplates = [&](const std::string & why) {
+      if (!ctx.IsSet("templateDirectory"))
       {
-        cfThrowMacro(file << ": " << mesh->GetNumberOfPoints() << " vertices, the model's " << segment
-                          << " template has " << representer->GetSegmentTemplateNumberOfPoints(s)
-                          << " (fit the template first)");
+        cfThrowMacro(why << " (fit the template first, or give --templates)");
       }
+      if (templates.Folder.empty())
+      {
+        templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
+        for (const char * segment : { "cranium", "mandible" })
+        {
+          const int    s = representer->GetSegmentIndex(segment);
+          const auto & t = templates.Meshes[std::string(segment) == "cranium" ? 0 : 1];
+          if (s >= 0 && static_cast<cf::TriangleMesh::IndexType>(t->GetNumberOfPoints()) !=
+                          representer->GetSegmentTemplateNumberOfPoints(static_cast<unsigned>(s)))
+          {
+            cfThrowMacro(ctx.GetString("templateDirectory")
+                         << ": the " << segment << " template has " << t->GetNumberOfPoints()
+                         << " vertices, the model's "
+                         << representer->GetSegmentTemplateNumberOfPoints(static_cast<unsigned>(s))
+                         << " (not the templates of " << modelFile << ")");
+          }
+        }
+      }
+    };
+    cf::LandmarkList landmarks;
+    if (ctx.IsSet("landmarks"))
+    {
+      for (const auto & l : cf::ReadLandmarks(ctx.GetString("landmarks")))
+      {
+        landmarks.push_back(cf::LabeledPoint{ l.Label, l.Position });
+      }
+    }
+    std::vector<std::string>                         known{ "cranium" };
+    std::map<std::string, cf::TriangleMesh::Pointer> skull;
+    ctx.EndStage();
+    if (ctx.IsSet("inputVolume"))
+    {
+      const std::string volume = ctx.GetString("inputVolume");
+      needTemplates(volume + ": a CT needs the templates");
+      using ImageType = itk::Image<short, 3>;
+      auto fitter = cf::CraniofacialTemplateFittingFilter<ImageType>::New();
+      ctx.StartStage("Read CT");
+      fitter->SetInput(cf::ReadImage<ImageType>(volume));
+      ctx.EndStage();
+      fitter->SetInputName(volume);
+      fitter->SetTemplates(templates);
+      fitter->SetSubjectLandmarks(landmarks);
+      fitter->GetSurfacesFilter()->SetBoneThreshold(ctx.GetDouble("boneThreshold"));
+      fitter->GetSurfacesFilter()->SetSkinThreshold(ctx.GetDouble("skinThreshold"));
+      ctx.Observe(fitter, "Template fitting", "Surfaces, then the cranium, mandible and face templates");
+      fitter->Update();
+      skull["cranium"] = fitter->GetOutput(cf::CraniofacialPart::Cranium);
+      if (hasMandible)
+      {
+        skull["mandible"] = fitter->GetOutput(cf::CraniofacialPart::Mandible);
+      }
+    }
+    else
+    {
+      std::vector<std::pair<std::string, std::string>> inputs{ { "cranium", "craniumMesh" } };
+      if (ctx.IsSet("mandibleMesh"))
+      {
+        inputs.emplace_back("mandible", "mandibleMesh");
+      }
+      for (const auto & [segment, parameter] : inputs)
+      {
+        const std::string         file = ctx.GetString(parameter);
+        cf::TriangleMesh::Pointer mesh = cf::ReadMesh(file);
+        const unsigned            s = representer->RequireSegment(segment);
+        const auto                expected = representer->GetSegmentTemplateNumberOfPoints(s);
+        if (static_cast<cf::TriangleMesh::IndexType>(mesh->GetNumberOfPoints()) != expected)
+        {
+          // A raw skull surface: fit the template onto it first.
+          std::ostringstream why;
+          why << file << ": " << mesh->GetNumberOfPoints() << " vertices, the model's " << segment << " template has "
+              << expected;
+          needTemplates(why.str());
+          const auto part = segment == "cranium" ? cf::CraniofacialPart::Cranium : cf::CraniofacialPart::Mandible;
+          auto       registration = cf::MeshToMeshRegistrationFilter::New();
+          registration->SetMovingMesh(templates.GetMesh(part));
+          registration->SetFixedMesh(mesh);
+          registration->SetMovingMeshName(templates.Folder + "/" + segment + "_template");
+          registration->SetFixedMeshName(file);
+          const cf::LandmarkList subject = cf::SelectLandmarksByLabel(landmarks, templates.GetLandmarks(part));
+          registration->SetMovingLandmarks(cf::SelectLandmarksByLabel(templates.GetLandmarks(part), subject));
+          registration->SetFixedLandmarks(subject);
+          ctx.Observe(registration, "Fit the " + segment + " template");
+          registration->Update();
+          mesh = registration->GetOutput();
+        }
+        skull[segment] = mesh;
+      }
+    }
+    for (const auto & [segment, mesh] : skull)
+    {
       reconstructor->SetSegmentInput(segment, mesh);
-      meshes.push_back(mesh);
+      if (segment != "cranium")
+      {
+        known.push_back(segment);
+      }
     }
     reconstructor->SetKnownSegments(known);
-    ctx.EndStage();
 
     const std::string method = ctx.GetString("method");
     reconstructor->SetMethod(method == "leastSquares" ? cf::FaceFromSkullReconstructor::MethodType::LeastSquares
@@ -109,6 +238,18 @@ main(int argc, char * argv[])
 
     ctx.StartStage("Write face");
     cf::WriteMesh(reconstructor->GetOutput(), ctx.OutputPath("outputFace"));
+    for (const auto & [segment, parameter] : std::vector<std::pair<std::string, std::string>>{
+           { "cranium", "outputCranium" }, { "mandible", "outputMandible" } })
+    {
+      if (ctx.IsSet(parameter))
+      {
+        if (skull.count(segment) == 0)
+        {
+          cfThrowMacro("--" << parameter << ": no " << segment << " was given or fitted");
+        }
+        cf::WriteMesh(skull[segment], ctx.OutputPath(parameter));
+      }
+    }
     ctx.EndStage();
 
     ctx.SetReturn("meanPredictedStd", reconstructor->GetMeanPredictedStd());
@@ -117,7 +258,8 @@ main(int argc, char * argv[])
     ctx.SetReturn("outsideModel", reconstructor->GetOutsideModel());
     if (reconstructor->GetOutsideModel())
     {
-      std::cerr << "ReconstructFace: warning: " << ctx.GetString("craniumMesh")
+      std::cerr << "ReconstructFace: warning: "
+                << ctx.GetString(ctx.IsSet("inputVolume") ? "inputVolume" : "craniumMesh")
                 << ": the skull lies far outside the model (Mahalanobis distance "
                 << reconstructor->GetMahalanobisDistance() << ", skull RMS residual "
                 << reconstructor->GetSkullResidualRMS() << " mm); the face is unreliable" << std::endl;

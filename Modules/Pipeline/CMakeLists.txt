@@ -1,14 +1,18 @@
-# The method's steps composed per subject: the templates folder, CT → fitted templates (surfaces + three fits).
+# The method's steps composed: the templates folder, CT → fitted templates (surfaces + three fits), a cohort of CTs
+# fitted in parallel and resumably, the cohort reader and the skull-face model building shared by the CLIs.
 cf_add_module(Pipeline
   SOURCES
     src/cfCraniofacialTemplates.cxx
     src/cfCraniofacialTemplateFittingFilter.cxx
+    src/cfCraniofacialCohortReader.cxx
+    src/cfCraniofacialModelBuilder.cxx
+    src/cfCraniofacialCohortFitter.cxx
   DEPENDS Core IO Surface Registration ShapeModel
   LIBRARIES nlohmann_json::nlohmann_json)
 
 # The tests take their subjects and templates from the phantom.
 if(TARGET CranioFacePhantom)
   cf_add_gtest(Pipeline cfPipelineGTests
-    SOURCES test/cfCraniofacialTemplateFittingFilterGTest.cxx
+    SOURCES test/cfCraniofacialTemplateFittingFilterGTest.cxx test/cfCraniofacialCohortFitterGTest.cxx
     LIBRARIES CranioFacePhantom)
 endif()

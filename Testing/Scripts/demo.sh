@@ -1,85 +1,153 @@
 #!/usr/bin/env bash
-# The demo behind `./cranioface demo`: the longest pipeline that exists, on built-in data.
-#   demo.sh <build-dir> <output-dir>
-# Today: a synthetic CT head from the phantom → cranium, mandible and skin surfaces; and the same surfaces
-# from the real headsq CT when ../shared/data is present.
+# The demo behind `./cranioface demo`: the whole method on a synthetic cohort with known truth, then the real CT.
+#   demo.sh <build-dir> <output-dir> [--subjects N] [--keep]
+#
+# 1. N phantom subjects (default 16): CT at 1 mm with scanner noise → CraniofacialSurfaces → the three templates
+#    fitted with landmarks (Testing/Studies/cfPhantomStudy, in parallel over subjects), compared with the truth.
+# 2. Leave-one-out face prediction from the skull (least squares as in the paper, and the posterior), with the
+#    oracle limit, Figures 6-8 and pictures (cfRenderStudyPictures, off screen; under xvfb-run without a display).
+# 3. The surfaces of the real headsq CT when ../shared/data is present.
+# Writes <output-dir>/report.md (with figures and pictures) and prints the headline figures.
+# --keep reuses the fitted subjects of an earlier run (by default the study starts afresh).
 set -euo pipefail
 BUILD="$1"
 OUT="$2"
+shift 2
+SUBJECTS=16
+KEEP=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --subjects) SUBJECTS="$2"; shift 2 ;;
+    --keep) KEEP=1; shift ;;
+    *) echo "demo: unknown option $1 (options: --subjects N, --keep)" >&2; exit 2 ;;
+  esac
+done
+if ! [[ "$SUBJECTS" =~ ^[0-9]+$ ]] || [ "$SUBJECTS" -lt 4 ]; then
+  echo "demo: --subjects must be a number ≥ 4" >&2
+  exit 2
+fi
 BIN="$BUILD/bin"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 mkdir -p "$OUT"
-# Share the canonical-mesh cache with the test suite (building it takes about a minute the first time).
+# Share the canonical-mesh cache with the test suite (building it takes about 25 s the first time).
 export CRANIOFACE_PHANTOM_CACHE_DIR="${CRANIOFACE_PHANTOM_CACHE_DIR:-$BUILD/Testing/Temporary/phantom-cache}"
 
 now() { date +%s.%N; }
-elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
-# Value of `name = value` in a Slicer return-parameter file.
+elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.0f", b - a }'; }
 ret() { sed -n "s/^$2 = //p" "$1"; }
-stage() { printf '[demo] %-44s' "$1"; }
+# Value of column $2 in the row of CSV $1 whose first columns match $3 (a regex on the whole line).
+csv() { awk -F, -v col="$2" -v pat="$3" 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+  $0 ~ pat { printf "%.2f", $(c[col]); exit }' "$1"; }
 
-SUMMARY="$OUT/summary.md"
-{
-  echo "# CranioFace demo"
-  echo
-  echo "Machine: $(nproc) cores, $(awk '/MemTotal/ { printf "%.0f GiB", $2 / 1048576 }' /proc/meminfo); $(date -u '+%Y-%m-%d %H:%M UTC')"
-  echo
-  echo "| input | cranium vertices | mandible vertices | skin vertices | bone / skin threshold | mandible | time (s) |"
-  echo "| --- | --- | --- | --- | --- | --- | --- |"
-} > "$SUMMARY"
-
-# Runs CraniofacialSurfaces on $1 (a CT) into folder $2 with a label $3; extra CLI options follow.
-surfaces() {
-  local ct="$1" dir="$2" label="$3"
-  shift 3
-  mkdir -p "$dir"
-  local t0
-  t0=$(now)
-  stage "surfaces of $label"
-  "$BIN/CraniofacialSurfaces" "$ct" --cranium "$dir/cranium.vtk" --skin "$dir/skin.vtk" "$@" \
-    --returnparameterfile "$dir/surfaces.txt" --quiet > "$dir/surfaces.log" 2>&1 || {
-    echo "failed"
-    sed 's/^/    /' "$dir/surfaces.log" >&2
-    return 1
-  }
-  local dt
-  dt=$(elapsed "$t0")
-  local r="$dir/surfaces.txt"
-  printf 'cranium %s, mandible %s, skin %s vertices (%s s)\n' "$(ret "$r" craniumVertexCount)" \
-    "$(ret "$r" mandibleVertexCount)" "$(ret "$r" skinVertexCount)" "$dt"
-  printf '| %s | %s | %s | %s | %s / %s | %s | %s |\n' "$label" "$(ret "$r" craniumVertexCount)" \
-    "$(ret "$r" mandibleVertexCount)" "$(ret "$r" skinVertexCount)" "$(ret "$r" boneThresholdUsed)" \
-    "$(ret "$r" skinThresholdUsed)" "$(ret "$r" mandibleSeparation)" "$dt" >> "$SUMMARY"
-}
-
-# 1. A synthetic CT head with known anatomy.
-if [ -x "$BIN/HeadPhantom" ]; then
-  P="$OUT/phantom"
-  mkdir -p "$P"
-  stage "phantom CT (subject 0, 1 mm)"
-  t0=$(now)
-  "$BIN/HeadPhantom" --seed 1 --index 0 --spacing 1 --outputVolume "$P/ct.nrrd" \
-    --returnparameterfile "$P/phantom.txt" --quiet > "$P/phantom.log" 2>&1 || {
-    echo "failed"
-    cat "$P/phantom.log" >&2
-    exit 1
-  }
-  echo "$P/ct.nrrd ($(elapsed "$t0") s)"
-  # -400 HU is the skin iso-value the phantom's ground truth is defined at (Modules/Phantom/README.md).
-  surfaces "$P/ct.nrrd" "$P" "phantom subject 0 (1 mm)" --mandible "$P/mandible.vtk" --skinThreshold -400
-else
-  echo "[demo] HeadPhantom is not built yet: skipping the synthetic head"
+T0=$(now)
+STUDY="$OUT/study"
+[ "$KEEP" = 1 ] || rm -rf "$STUDY"
+echo "[demo] 1/3 fitting the templates onto $SUBJECTS phantom CTs (1 mm, 20 HU noise), $(nproc) at a time"
+"$BIN/cfPhantomStudy" "$STUDY" --subjects "$SUBJECTS" --sizes "$SUBJECTS" --threads "$(nproc)" \
+  --stages fit,predict --compareLandmarks 0 > "$OUT/study.log" 2> "$OUT/study.err" &
+STUDY_PID=$!
+# Progress: the study prints one line per subject (count, elapsed, ETA) and one per prediction run.
+shown=0
+while kill -0 "$STUDY_PID" 2> /dev/null; do
+  sleep 1
+  lines=$(grep -c '^\[' "$OUT/study.log" || true)
+  if [ "$lines" -gt "$shown" ]; then
+    sed -n "$((shown + 1)),${lines}p" "$OUT/study.log" | sed 's/^/[demo]     /'
+    shown=$lines
+  fi
+done
+if ! wait "$STUDY_PID"; then
+  echo "[demo] the study failed:" >&2
+  cat "$OUT/study.err" >&2
+  exit 1
 fi
+lines=$(grep -c '^\[' "$OUT/study.log" || true)
+[ "$lines" -le "$shown" ] || sed -n "$((shown + 1)),${lines}p" "$OUT/study.log" | sed 's/^/[demo]     /'
+echo "[demo]     study done in $(elapsed "$T0") s"
 
-# 2. The real head CT shipped beside the project, when present.
+echo "[demo] 2/3 pictures"
+PICTURES="$OUT/pictures"
+render() { "$BIN/cfRenderStudyPictures" "$STUDY" "$PICTURES" 3; }
+if [ ! -x "$BIN/cfRenderStudyPictures" ]; then
+  echo "[demo]     cfRenderStudyPictures is not built (VTK rendering missing): no pictures"
+elif [ -n "${DISPLAY:-}" ]; then
+  render > "$OUT/pictures.log" 2>&1 || echo "[demo]     rendering failed (see $OUT/pictures.log)"
+elif command -v xvfb-run > /dev/null; then
+  xvfb-run -a -s "-screen 0 1920x1080x24" "$BIN/cfRenderStudyPictures" "$STUDY" "$PICTURES" 3 \
+    > "$OUT/pictures.log" 2>&1 || echo "[demo]     rendering failed (see $OUT/pictures.log)"
+else
+  echo "[demo]     no display and no xvfb-run (Debian package xvfb; ./cranioface setup installs it): no pictures"
+fi
+[ -f "$PICTURES/loo_subjects.png" ] && echo "[demo]     $PICTURES/loo_subjects.png, mean_loo_error.png"
+
+echo "[demo] 3/3 the real CT"
 HEADSQ="${CRANIOFACE_DATA_DIR:-$ROOT/../shared/data}/headsq/headsq.nhdr"
+HEADSQ_LINE=""
 if [ -f "$HEADSQ" ]; then
-  surfaces "$HEADSQ" "$OUT/headsq" "headsq (real CT, 3.2×3.2×1.5 mm)"
+  H="$OUT/headsq"
+  mkdir -p "$H"
+  t0=$(now)
+  if "$BIN/CraniofacialSurfaces" "$HEADSQ" --cranium "$H/cranium.vtk" --skin "$H/skin.vtk" \
+    --returnparameterfile "$H/surfaces.txt" --quiet > "$H/surfaces.log" 2>&1; then
+    HEADSQ_LINE="headsq (real CT, 3.2×3.2×1.5 mm): cranium $(ret "$H/surfaces.txt" craniumVertexCount), skin $(ret "$H/surfaces.txt" skinVertexCount) vertices, thresholds $(ret "$H/surfaces.txt" boneThresholdUsed) / $(ret "$H/surfaces.txt" skinThresholdUsed) in $(elapsed "$t0") s"
+    echo "[demo]     $HEADSQ_LINE"
+  else
+    echo "[demo]     CraniofacialSurfaces failed on headsq:" >&2
+    sed 's/^/    /' "$H/surfaces.log" >&2
+  fi
 else
-  echo "[demo] $HEADSQ not found: skipping the real CT"
+  echo "[demo]     $HEADSQ not found: skipped"
 fi
 
+# The report: headline, the study's tables and figures, the pictures.
+R="$STUDY/registration_table.csv"
+P="$STUDY/prediction_table.csv"
+face_corr=$(csv "$R" corr_mean '^yes,face')
+cranium_corr=$(csv "$R" corr_mean '^yes,cranium')
+mandible_corr=$(csv "$R" corr_mean '^yes,mandible')
+face_dist=$(csv "$R" dist_mean '^yes,face')
+post=$(csv "$P" mean_error_mm ',posterior,')
+ls_err=$(csv "$P" mean_error_mm ',least squares,')
+oracle=$(csv "$P" oracle_mm ',posterior,')
+within=$(csv "$P" within_2sd ',posterior,')
+TOTAL=$(elapsed "$T0")
+REPORT="$OUT/report.md"
+{
+  echo "# CranioFace demo report"
+  echo
+  echo "$(date -u '+%Y-%m-%d %H:%M UTC'); machine: $(nproc) cores, $(awk '/MemTotal/ { printf "%.0f GiB", $2 / 1048576 }' /proc/meminfo); whole demo $TOTAL s."
+  echo
+  echo "## Headline ($SUBJECTS phantom subjects)"
+  echo
+  echo "| figure | ours | paper (Berar et al. 2005) |"
+  echo "|---|---|---|"
+  echo "| face template → skin surface, mean distance | $face_dist mm | 1 mm |"
+  echo "| correspondence error (fitted vertex → true anatomical point): cranium / mandible / face | $cranium_corr / $mandible_corr / $face_corr mm | not measurable on real data |"
+  echo "| leave-one-out face prediction, posterior | $post mm | — |"
+  echo "| leave-one-out face prediction, least squares (the paper's method) | $ls_err mm | ≈ 7 mm (9 subjects) |"
+  echo "| oracle: the best any skull-based prediction can do on this cohort | $oracle mm | — |"
+  echo "| face vertices within 2 predicted σ | $within | — |"
+  echo
+  if [ -f "$PICTURES/loo_subjects.png" ]; then
+    echo "![Left-out subjects: fitted skull, true face, predicted face coloured by error](pictures/loo_subjects.png)"
+    echo
+    echo "![Mean leave-one-out error per vertex (paper Fig. 8)](pictures/mean_loo_error.png)"
+    echo
+  fi
+  echo "Figures: [Fig. 6 error vs modes](study/fig6_error_vs_modes.svg), [Fig. 7 leave-one-out per subject](study/fig7_loo_per_subject.svg)."
+  echo
+  sed '1,/^## /{/^## /!d}' "$STUDY/results.md"
+  if [ -n "$HEADSQ_LINE" ]; then
+    echo "## Real CT"
+    echo
+    echo "$HEADSQ_LINE."
+    echo
+  fi
+} > "$REPORT.partial"
+mv "$REPORT.partial" "$REPORT"
+
 echo
-cat "$SUMMARY"
-echo
-echo "[demo] meshes, logs and summary.md are in $OUT"
+echo "[demo] done in $TOTAL s"
+echo "[demo]   correspondence error cranium / mandible / face: $cranium_corr / $mandible_corr / $face_corr mm"
+echo "[demo]   face from skull, leave-one-out: posterior $post mm, least squares $ls_err mm (paper ≈ 7 mm), oracle $oracle mm"
+echo "[demo]   report: $REPORT"

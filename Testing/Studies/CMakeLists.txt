@@ -5,3 +5,14 @@ if(NOT TARGET CranioFacePipeline OR NOT TARGET CranioFacePhantom OR NOT TARGET C
 endif()
 add_executable(cfPhantomStudy cfPhantomStudy.cxx)
 target_link_libraries(cfPhantomStudy PRIVATE CranioFacePipeline CranioFacePhantom CranioFaceShapeModel)
+
+find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
+  InteractionStyle IOImage)
+if(TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType AND TARGET VTK::RenderingAnnotation)
+  add_executable(cfRenderStudyPictures cfRenderStudyPictures.cxx)
+  target_include_directories(cfRenderStudyPictures PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+  target_link_libraries(cfRenderStudyPictures PRIVATE CranioFaceIO VTK::RenderingCore VTK::RenderingOpenGL2
+    VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle VTK::IOImage)
+  vtk_module_autoinit(TARGETS cfRenderStudyPictures
+    MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
+endif()

@@ -56,6 +56,7 @@ struct Options
   unsigned              Threads{ 2 };
   std::vector<unsigned> Sizes{ 9, 30, 100 };
   std::string           Stages{ "fit,predict,partial" };
+  bool                  CompareLandmarks{ true }; ///< also fit without landmarks (Table 1's second column)
   bool
   Stage(const std::string & s) const
   {
@@ -126,6 +127,47 @@ Mean(const std::vector<double> & v)
     s += x;
   }
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+
+/** Runs fn(0..n-1) on `threads` threads; the first exception thrown stops the others and is rethrown. */
+template <typename F>
+void
+ParallelFor(size_t n, unsigned threads, F fn)
+{
+  std::atomic<size_t>      next{ 0 };
+  std::exception_ptr       error;
+  std::mutex               lock;
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < std::max(1u, threads); ++t)
+  {
+    pool.emplace_back([&] {
+      for (size_t k = next++; k < n; k = next++)
+      {
+        try
+        {
+          fn(k);
+        }
+        catch (...)
+        {
+          std::lock_guard<std::mutex> guard(lock);
+          if (!error)
+          {
+            error = std::current_exception();
+          }
+          next = n;
+        }
+      }
+    });
+  }
+  for (auto & t : pool)
+  {
+    t.join();
+  }
+  if (error)
+  {
+    std::rethrow_exception(error);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -472,30 +514,22 @@ std::vector<Subject>
 LoadSubjects(const Options & o, const std::vector<std::pair<Variant, unsigned>> & which)
 {
   std::vector<Subject> s(which.size());
-  std::atomic<size_t>  next{ 0 };
-  auto                 work = [&] {
-    for (size_t k = next++; k < which.size(); k = next++)
+  ParallelFor(which.size(), o.Threads, [&](size_t k) {
+    const fs::path folder = o.Out / (std::string("fits-") + VariantName(which[k].first)) / SubjectName(which[k].second);
+    for (unsigned p = 0; p < P; ++p)
     {
-      const fs::path folder =
-        o.Out / (std::string("fits-") + VariantName(which[k].first)) / SubjectName(which[k].second);
-      for (unsigned p = 0; p < P; ++p)
-      {
-        s[k].Fit[p] = cf::ReadMesh((folder / (std::string(kPart[p]) + ".vtk")).string());
-      }
-      const cf::HeadPhantomSubject subject(o.Seed, which[k].second);
-      s[k].TrueFace = cf::HeadPhantomGroundTruth::Compute(subject, false).FaceTemplate;
-      s[k].Oracle = cf::HeadPhantomOracle::Estimate(subject);
+      s[k].Fit[p] = cf::ReadMesh((folder / (std::string(kPart[p]) + ".vtk")).string());
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < std::max(1u, o.Threads); ++t)
-  {
-    pool.emplace_back(work);
-  }
-  for (auto & t : pool)
-  {
-    t.join();
-  }
+    const cf::HeadPhantomSubject subject(o.Seed, which[k].second);
+    s[k].TrueFace = cf::HeadPhantomGroundTruth::Compute(subject, false).FaceTemplate;
+    s[k].Oracle = cf::HeadPhantomOracle::Estimate(subject);
+    if (s[k].TrueFace->GetNumberOfPoints() != s[k].Fit[2]->GetNumberOfPoints())
+    {
+      throw std::runtime_error(folder.string() + ": fitted with other templates than this phantom's (" +
+                               std::to_string(s[k].Fit[2]->GetNumberOfPoints()) + " face vertices, not " +
+                               std::to_string(s[k].TrueFace->GetNumberOfPoints()) + "); delete the study folder");
+    }
+  });
   return s;
 }
 
@@ -608,6 +642,12 @@ PredictLeftOut(const std::vector<Subject> & subjects, size_t left, const cf::Sha
       sumStd += sd;
     }
   }
+  Eigen::VectorXd pointError(face->GetNumberOfPoints());
+  for (Eigen::Index k = 0; k < face->GetNumberOfPoints(); ++k)
+  {
+    pointError[k] = r.VertexError[templateId(k)];
+  }
+  r.Face->SetPointData("Error", pointError); // mm to the true face, for the pictures
   const double n = static_cast<double>(face->GetNumberOfPoints());
   r.MeanError = sum / n;
   r.MeanErrorVsFit = sumFit / n;
@@ -634,23 +674,10 @@ LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::
             cf::PCAShapeModelEstimator::MissingDataMethodType missing, const std::string & label)
 {
   std::vector<FoldResult> folds(subjects.size());
-  std::atomic<size_t>     next{ 0 };
-  auto                    work = [&] {
-    for (size_t k = next++; k < subjects.size(); k = next++)
-    {
-      folds[k] = PredictLeftOut(subjects, k, representer, method, missing);
-    }
-  };
-  const auto               t0 = Clock::now();
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < std::max(1u, o.Threads); ++t)
-  {
-    pool.emplace_back(work);
-  }
-  for (auto & t : pool)
-  {
-    t.join();
-  }
+  const auto              t0 = Clock::now();
+  ParallelFor(subjects.size(), o.Threads, [&](size_t k) {
+    folds[k] = PredictLeftOut(subjects, k, representer, method, missing);
+  });
   LOOSummary                                  s;
   std::array<double, cf::NumberOfFaceRegions> regionSum{}, oracleSum{};
   std::array<long, cf::NumberOfFaceRegions>   regionCount{}, oracleCount{};
@@ -916,7 +943,7 @@ int
 Usage()
 {
   std::cerr << "usage: cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] "
-               "[--stages fit,predict,partial]\n";
+               "[--stages fit,predict,partial] [--compareLandmarks 0|1]\n";
   return 2;
 }
 } // namespace
@@ -941,6 +968,8 @@ main(int argc, char * argv[])
       o.Threads = static_cast<unsigned>(std::stoul(v));
     else if (k == "--stages")
       o.Stages = v;
+    else if (k == "--compareLandmarks")
+      o.CompareLandmarks = v != "0";
     else if (k == "--sizes")
     {
       o.Sizes.clear();
@@ -975,7 +1004,8 @@ main(int argc, char * argv[])
     if (o.Stage("fit"))
     {
       const auto lm = FitCohort(o, Variant::Landmarks, needed, templates);
-      const auto nolm = FitCohort(o, Variant::NoLandmarks, o.Subjects, templates);
+      const auto nolm = o.CompareLandmarks ? FitCohort(o, Variant::NoLandmarks, o.Subjects, templates)
+                                           : std::vector<std::vector<double>>();
       WriteRegistrationTables(o, md, std::vector<std::vector<double>>(lm.begin(), lm.begin() + o.Subjects), nolm);
     }
     if (o.Stage("partial"))

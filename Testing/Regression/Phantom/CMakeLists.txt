@@ -52,6 +52,7 @@ endforeach()
 find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle IOImage)
 if(TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType AND TARGET VTK::IOImage)
   add_executable(cfPhantomRender3D cfPhantomRender3D.cxx)
+  target_include_directories(cfPhantomRender3D PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
   target_link_libraries(cfPhantomRender3D PRIVATE CranioFacePhantom VTK::RenderingCore VTK::RenderingOpenGL2
     VTK::RenderingFreeType VTK::InteractionStyle VTK::IOImage)
   vtk_module_autoinit(TARGETS cfPhantomRender3D

@@ -114,8 +114,8 @@ TEST_F(ShapeModelCLI, ReconstructFaceFromTrainingSkull)
   const fs::path subject = Work / "cohort" / "subject_02";
   const fs::path face = Work / "face.vtk";
   Result         r = RunCLI(CF_RECONSTRUCT_CLI,
-                    model.string() + " " + (subject / "cranium.vtk").string() + " " + face.string() + " --mandible " +
-                      (subject / "mandible.vtk").string());
+                    model.string() + " " + face.string() + " --cranium " + (subject / "cranium.vtk").string() +
+                      " --mandible " + (subject / "mandible.vtk").string());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const double std = Number(r, "meanPredictedStd");
@@ -142,8 +142,8 @@ TEST_F(ShapeModelCLI, ReconstructFaceFromTrainingSkull)
   for (const char * method : { "leastSquares", "pls" })
   {
     r = RunCLI(CF_RECONSTRUCT_CLI,
-               model.string() + " " + (subject / "cranium.vtk").string() + " " + (Work / "face2.vtk").string() +
-                 " --method " + method);
+               model.string() + " " + (Work / "face2.vtk").string() + " --cranium " +
+                 (subject / "cranium.vtk").string() + " --method " + method);
     EXPECT_EQ(r.rc, 0) << method << ": " << r.err;
   }
 }
@@ -155,25 +155,27 @@ TEST_F(ShapeModelCLI, ReconstructFaceBadInputs)
   const fs::path out = Work / "bad_face.vtk";
   // Another vertex count.
   MakeCohort(Work / "mismatch", 4, "mismatch");
-  Result r = RunCLI(CF_RECONSTRUCT_CLI,
-                    model.string() + " " + (Work / "mismatch/subject_03/cranium.vtk").string() + " " + out.string());
+  Result r =
+    RunCLI(CF_RECONSTRUCT_CLI,
+           model.string() + " " + out.string() + " --cranium " + (Work / "mismatch/subject_03/cranium.vtk").string());
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.err.find("vertices"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(out));
   // A file that is not a model.
   r = RunCLI(CF_RECONSTRUCT_CLI,
-             (Work / "cohort/subject_00/face.vtk").string() + " " + (Work / "cohort/subject_00/cranium.vtk").string() +
-               " " + out.string());
+             (Work / "cohort/subject_00/face.vtk").string() + " " + out.string() + " --cranium " +
+               (Work / "cohort/subject_00/cranium.vtk").string());
   EXPECT_NE(r.rc, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(out));
   // A skull no model shape explains (the synthetic templates are sphere patches, so a sphere would not do): a
   // face is written, with a one-line warning naming the Mahalanobis distance.
   MakeCohort(Work / "distorted", 3, "distorted");
-  r = RunCLI(CF_RECONSTRUCT_CLI,
-             model.string() + " " + (Work / "distorted/subject_00/cranium.vtk").string() + " " + out.string() +
-               " --mandible " + (Work / "distorted/subject_00/mandible.vtk").string());
+  r =
+    RunCLI(CF_RECONSTRUCT_CLI,
+           model.string() + " " + out.string() + " --cranium " + (Work / "distorted/subject_00/cranium.vtk").string() +
+             " --mandible " + (Work / "distorted/subject_00/mandible.vtk").string());
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.returns["outsideModel"], "true");
   EXPECT_NE(r.err.find("Mahalanobis distance"), std::string::npos) << r.err;

@@ -39,6 +39,25 @@ ReadCraniofacialCohort(const std::string & folder, bool groundTruth, const std::
   {
     cfThrowMacro(folder << ": " << subjects.size() << " subject folder(s), a model needs at least 3");
   }
+  std::vector<std::string> names;
+  for (const auto & s : subjects)
+  {
+    names.push_back(s.string());
+  }
+  return ReadCraniofacialCohort(names, groundTruth, progress);
+}
+
+ShapeSampleSet::Pointer
+ReadCraniofacialCohort(const std::vector<std::string> & subjectFolders, bool groundTruth,
+                       const std::function<void(double)> & progress)
+{
+  std::error_code       ec;
+  std::vector<fs::path> subjects(subjectFolders.begin(), subjectFolders.end());
+  if (subjects.size() < 3)
+  {
+    cfThrowMacro((subjects.empty() ? std::string("cohort") : subjects.front().parent_path().string())
+                 << ": " << subjects.size() << " subject(s), a model needs at least 3");
+  }
 
   const std::vector<std::string> segments{ "cranium", "mandible", "face" };
   ShapeSampleSet::Pointer        samples = ShapeSampleSet::New();

@@ -18,10 +18,16 @@ namespace cf
  * folder name so the result does not depend on the file system's order. The first subject's meshes are the
  * representer's references. Throws one line naming the folder or file: fewer than 3 subjects, a missing file,
  * meshes not in correspondence, NaNs. `progress` (may be empty) receives the fraction read.
- * \ingroup CranioFaceShapeModel
+ * \ingroup CranioFacePipeline
  */
 ShapeSampleSet::Pointer
 ReadCraniofacialCohort(const std::string & folder, bool groundTruth,
+                       const std::function<void(double)> & progress = std::function<void(double)>());
+
+/** The same from a list of subject folders (in this order; the first's meshes are the references), e.g. the
+ * subjects of one FitCraniofacialCohort run. Throws as above. */
+ShapeSampleSet::Pointer
+ReadCraniofacialCohort(const std::vector<std::string> & subjectFolders, bool groundTruth,
                        const std::function<void(double)> & progress = std::function<void(double)>());
 
 /** The file name of segment `segment` ("cranium", "mandible", "face") in a subject folder. */

@@ -1,0 +1,190 @@
+// FitCraniofacialCohort: a cohort of head CTs and the generic templates -> the templates fitted onto every subject
+// (cranium.vtk, mandible.vtk, face.vtk, fit.json per subject), resumable, in parallel over subjects; optionally the
+// skull-face model of the subjects fitted (3D Slicer CLI module).
+#include "cfCLIModule.h"
+#include "cfCraniofacialCohortFitter.h"
+#include "cfCraniofacialCohortReader.h"
+#include "cfCraniofacialModelBuilder.h"
+#include "cfMacro.h"
+#include "cfShapeModelHDF5IO.h"
+
+#include <cstring>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+int
+main(int argc, char * argv[])
+{
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i)
+  {
+    quiet = quiet || std::strcmp(argv[i], "--quiet") == 0;
+  }
+  cf::cli::ModuleDescription m("FitCraniofacialCohort");
+  m.Title("Fit Craniofacial Cohort")
+    .Category("CranioFace")
+    .Version("0.1.0")
+    .Description(
+      "Fits the generic cranium, mandible and face templates onto every CT of a cohort (surfaces, then three "
+      "template fits) and writes one folder per subject with cranium.vtk, mandible.vtk, face.vtk and fit.json, "
+      "ready for BuildCraniofacialModel. Input: a folder whose entries are CT files, DICOM series folders or "
+      "HeadPhantom subject folders (ct.nrrd or ct_dicom/), or a text file listing CT paths. Completed subjects "
+      "of an earlier run are reused (an interrupted run resumes); a subject that fails is listed with its reason "
+      "in failures.csv and the others continue. Exits non-zero only when no subject could be fitted "
+      "(or the model cannot be built).")
+    .Contributor("CranioFace developers")
+    .License("Apache 2.0");
+
+  m.Group("Input/Output", "Cohort, templates and output");
+  m.AddDirectory("outputDirectory", "Output folder")
+    .Index(0)
+    .Description("An existing folder; one sub-folder per subject is written here, earlier results are reused");
+  m.AddDirectory("inputDirectory", "Cohort folder")
+    .LongFlag("inputDirectory")
+    .Description("Entries: CT files (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz), DICOM series folders, HeadPhantom "
+                 "subject folders (ct.nrrd or ct_dicom/); hidden entries and other files are ignored");
+  m.AddFile("inputList", "Cohort list")
+    .LongFlag("inputList")
+    .Description("Instead of inputDirectory: a text file with one CT file or folder per line (relative to the "
+                 "list's folder; # comments)");
+  m.AddDirectory("templateDirectory", "Templates folder")
+    .LongFlag("templates")
+    .Description("Required: the generic templates (HeadPhantom --template)");
+  m.AddFile("outputModel", "Model (.h5)")
+    .LongFlag("outputModel")
+    .Output()
+    .FileExtensions(".h5")
+    .Description("Optional: the skull-face model (BuildCraniofacialModel's defaults) of the subjects fitted");
+  m.AddBoolean("useLandmarks", "Use subject landmarks")
+    .LongFlag("useLandmarks")
+    .Description("Guide the fits with each subject's landmarks.mrk.json (or <name>.mrk.json beside a CT file) when "
+                 "present");
+
+  m.Group("Surfaces", "Iso-values of bone and skin (Hounsfield units)");
+  m.AddDouble("boneThreshold", "Bone threshold").LongFlag("boneThreshold").Default(300.0).Description("Bone (HU)");
+  m.AddDouble("skinThreshold", "Skin threshold")
+    .LongFlag("skinThreshold")
+    .Default(-500.0)
+    .Description("Skin (HU); -400 for HeadPhantom CTs");
+
+  m.Group("Execution", "Parallelism", true);
+  m.AddInteger("threads", "Subjects in parallel")
+    .LongFlag("threads")
+    .Default(0)
+    .Constraints(0, 256, 1)
+    .Description("Subjects fitted at a time, each single-threaded (0 = one per core); results do not depend on it");
+
+  m.AddReturnInteger("numberOfSubjectsFitted", "Subjects fitted in this run");
+  m.AddReturnInteger("numberOfSubjectsReused", "Subjects reused from an earlier run");
+  m.AddReturnInteger("numberOfSubjectsFailed", "Subjects that failed (see failures.csv)");
+
+  return cf::cli::Run(argc, argv, m, [quiet](cf::cli::Context & ctx) {
+    if (!ctx.IsSet("templateDirectory"))
+    {
+      cfThrowMacro("--templates: the templates folder is required (HeadPhantom --template <folder> writes one)");
+    }
+    if (ctx.IsSet("inputDirectory") == ctx.IsSet("inputList"))
+    {
+      cfThrowMacro("give the cohort as exactly one of --inputDirectory and --inputList");
+    }
+    const std::string input = ctx.GetString(ctx.IsSet("inputDirectory") ? "inputDirectory" : "inputList");
+    const std::string out = ctx.GetString("outputDirectory");
+    auto              fitter = cf::CraniofacialCohortFitter::New();
+    std::vector<cf::CraniofacialCohortSubject> subjects;
+    for (auto s : cf::CraniofacialCohortFitter::FindSubjects(input))
+    {
+      std::error_code ec;
+      if (std::filesystem::equivalent(s.ImagePath, out, ec))
+      {
+        continue; // the output folder inside the cohort folder is not a DICOM subject
+      }
+      if (!ctx.GetBoolean("useLandmarks"))
+      {
+        s.LandmarksPath.clear();
+      }
+      subjects.push_back(s);
+    }
+    fitter->SetSubjects(subjects);
+    fitter->SetTemplates(cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory")));
+    fitter->SetOutputDirectory(out);
+    fitter->SetNumberOfWorkers(static_cast<unsigned>(ctx.GetInteger("threads")));
+    fitter->SetBoneThreshold(ctx.GetDouble("boneThreshold"));
+    fitter->SetSkinThreshold(ctx.GetDouble("skinThreshold"));
+    fitter->SetProgressCallback([&ctx, quiet](const cf::CraniofacialCohortProgress & p) {
+      ctx.Progress(double(p.Done) / double(p.Total));
+      if (quiet)
+      {
+        return;
+      }
+      std::ostringstream line;
+      line << "FitCraniofacialCohort: [" << p.Done << "/" << p.Total << "] " << p.Last->Name << ": ";
+      switch (p.Last->Status)
+      {
+        case cf::CraniofacialCohortOutcome::StatusType::Fitted:
+          line << "fitted in " << std::fixed << std::setprecision(1) << p.Last->Seconds << " s";
+          break;
+        case cf::CraniofacialCohortOutcome::StatusType::Reused:
+          line << "reused";
+          break;
+        case cf::CraniofacialCohortOutcome::StatusType::Failed:
+          line << "FAILED: " << p.Last->Reason;
+          break;
+      }
+      if (p.Done < p.Total && p.RemainingSeconds > 0.0)
+      {
+        line << std::fixed << std::setprecision(0) << "; about " << p.RemainingSeconds << " s left";
+      }
+      std::cout << line.str() << std::endl;
+    });
+    ctx.StartStage("Fit subjects", "Surfaces and template fits, per subject");
+    fitter->Run();
+    ctx.EndStage();
+
+    using Status = cf::CraniofacialCohortOutcome::StatusType;
+    const auto fitted = fitter->GetNumberOf(Status::Fitted);
+    const auto reused = fitter->GetNumberOf(Status::Reused);
+    const auto failed = fitter->GetNumberOf(Status::Failed);
+    ctx.SetReturn("numberOfSubjectsFitted", static_cast<long long>(fitted));
+    ctx.SetReturn("numberOfSubjectsReused", static_cast<long long>(reused));
+    ctx.SetReturn("numberOfSubjectsFailed", static_cast<long long>(failed));
+    if (fitted + reused == 0)
+    {
+      cfThrowMacro(input << ": no subject could be fitted (" << failed << " failed, see " << out << "/failures.csv)");
+    }
+    if (!quiet)
+    {
+      std::cout << "FitCraniofacialCohort: " << fitted << " fitted, " << reused << " reused, " << failed << " failed"
+                << (failed ? " (see " + out + "/failures.csv)" : std::string()) << std::endl;
+    }
+
+    if (ctx.IsSet("outputModel"))
+    {
+      ctx.StartStage("Read fitted cohort", "Subject meshes");
+      // The subjects of this cohort only (the output folder may hold others); failed ones have no folder.
+      std::vector<std::string> folders;
+      for (const auto & o : fitter->GetOutcomes())
+      {
+        if (o.Status != Status::Failed)
+        {
+          folders.push_back(out + "/" + o.Name);
+        }
+      }
+      cf::ShapeSampleSet::Pointer samples =
+        cf::ReadCraniofacialCohort(folders, false, [&ctx](double f) { ctx.Progress(f); });
+      ctx.EndStage();
+      const cf::CraniofacialModelResult model = cf::BuildCraniofacialShapeModel(
+        samples, cf::CraniofacialModelOptions(), [&ctx](itk::Object * o, const std::string & s) { ctx.Observe(o, s); });
+      ctx.StartStage("Write model");
+      cf::ShapeModelHDF5IO::Write(model.Model, ctx.OutputPath("outputModel"));
+      ctx.EndStage();
+      if (!quiet)
+      {
+        std::cout << "FitCraniofacialCohort: model of " << model.NumberOfSubjects << " subjects, "
+                  << model.Model->GetNumberOfModes() << " modes" << std::endl;
+      }
+    }
+    return 0;
+  });
+}

@@ -1,0 +1,46 @@
+#ifndef cfCraniofacialModelBuilder_h
+#define cfCraniofacialModelBuilder_h
+
+#include "cfShapeModel.h"
+#include "cfShapeSampleSet.h"
+
+#include <functional>
+#include <string>
+
+namespace itk
+{
+class Object;
+}
+
+namespace cf
+{
+/** Options of a skull-face model (BuildCraniofacialModel's). \ingroup CranioFacePipeline */
+struct CraniofacialModelOptions
+{
+  /** Generalised Procrustes alignment on the skull (cranium and mandible): "similarity", "rigid" or "none". */
+  std::string Alignment{ "similarity" };
+  double      RetainedVariance{ 0.95 }; ///< fraction of the variance kept (when NumberOfModes is 0)
+  unsigned    NumberOfModes{ 0 };       ///< fixed number of modes; 0 = by RetainedVariance
+  bool        PPCA{ false };            ///< partial subjects by probabilistic PCA (else minimal fitting volume)
+};
+
+/** The model and the figures BuildCraniofacialModel reports. \ingroup CranioFacePipeline */
+struct CraniofacialModelResult
+{
+  ShapeModel::Pointer Model;
+  unsigned            NumberOfSubjects{ 0 };
+  double              RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the model's modes
+};
+
+/** Builds the statistical skull-face model of a cohort (ReadCraniofacialCohort): Procrustes alignment on the
+ * skull, then PCA. The one code path of BuildCraniofacialModel and FitCraniofacialCohort --outputModel.
+ * `observe` (may be empty) is called with each process object before it runs (Procrustes, PCA) and a stage name,
+ * for progress reporting. Throws when NumberOfModes needs more subjects than the cohort has.
+ * \ingroup CranioFacePipeline */
+CraniofacialModelResult
+BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialModelOptions & options,
+                            const std::function<void(itk::Object *, const std::string &)> & observe =
+                              std::function<void(itk::Object *, const std::string &)>());
+} // namespace cf
+
+#endif

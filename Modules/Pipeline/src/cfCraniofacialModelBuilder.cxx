@@ -1,0 +1,71 @@
+#include "cfCraniofacialModelBuilder.h"
+
+#include "cfGeneralizedProcrustesFilter.h"
+#include "cfMacro.h"
+#include "cfPCAShapeModelEstimator.h"
+
+#include <algorithm>
+
+namespace cf
+{
+CraniofacialModelResult
+BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialModelOptions & options,
+                            const std::function<void(itk::Object *, const std::string &)> & observe)
+{
+  if (options.Alignment != "similarity" && options.Alignment != "rigid" && options.Alignment != "none")
+  {
+    cfThrowMacro("alignment: '" << options.Alignment << "' is not one of similarity, rigid, none");
+  }
+  auto                                 estimator = PCAShapeModelEstimator::New();
+  GeneralizedProcrustesFilter::Pointer procrustes;
+  if (options.Alignment == "none")
+  {
+    estimator->SetInput(samples);
+  }
+  else
+  {
+    procrustes = GeneralizedProcrustesFilter::New();
+    procrustes->SetInput(samples);
+    // The whole skull, as ReconstructFace aligns a new skull to the model: the same frame for both.
+    procrustes->SetAlignmentSegments({ "cranium", "mandible" });
+    procrustes->SetScaling(options.Alignment == "similarity");
+    if (observe)
+    {
+      observe(procrustes, "Procrustes alignment");
+    }
+    estimator->SetInput(procrustes->GetOutput());
+  }
+  const auto subjects = static_cast<unsigned>(samples->GetNumberOfSubjects());
+  if (options.NumberOfModes > 0)
+  {
+    if (options.NumberOfModes + 1 > subjects)
+    {
+      cfThrowMacro("numberOfModes: " << options.NumberOfModes << " modes need at least " << options.NumberOfModes + 1
+                                     << " subjects, the cohort has " << subjects);
+    }
+    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
+    estimator->SetNumberOfModes(options.NumberOfModes);
+  }
+  else
+  {
+    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::RetainedVariance);
+    estimator->SetRetainedVariance(options.RetainedVariance);
+  }
+  estimator->SetMissingDataMethod(options.PPCA ? PCAShapeModelEstimator::MissingDataMethodType::PPCA
+                                               : PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume);
+  if (observe)
+  {
+    observe(estimator, "PCA");
+  }
+  estimator->Update();
+
+  CraniofacialModelResult result;
+  result.Model = estimator->GetOutput();
+  result.NumberOfSubjects = subjects;
+  const Eigen::VectorXd & lambda = estimator->GetSampleEigenvalues();
+  const double            total = lambda.sum();
+  const auto              m = static_cast<Eigen::Index>(result.Model->GetNumberOfModes());
+  result.RetainedVarianceFraction = total > 0.0 ? lambda.head(std::min(m, lambda.size())).sum() / total : 1.0;
+  return result;
+}
+} // namespace cf

@@ -1,0 +1,80 @@
+// The whole pipeline per subject (issue 6: ≤ 10 s per subject on 2 cores): a phantom CT at 1 mm over the whole
+// head → CraniofacialTemplateFittingFilter (surfaces, then the cranium, mandible and face templates fitted with the
+// subject's landmarks). Counters give the time of each stage and the total; rendering the CT is set-up, not timed.
+// Peer: the surface stage alone is CraniofacialSurfacesFilter, whose own benchmark compares it with VTK
+// (Testing/Benchmarks/Surface); here the figure that matters is the total against the target.
+#include "cfTriangleMesh.h" // first: the system Eigen before any ITK header
+
+#include "cfCraniofacialTemplateFittingFilter.h"
+#include "cfHeadPhantomCohortWriter.h"
+#include "cfHeadPhantomGroundTruth.h"
+#include "cfHeadPhantomImageSource.h"
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <unistd.h>
+#include <filesystem>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+const cf::CraniofacialTemplates &
+Templates()
+{
+  static const cf::CraniofacialTemplates t = [] {
+    const fs::path folder = fs::temp_directory_path() / ("cfPipelineBenchmark-" + std::to_string(::getpid()));
+    fs::remove_all(folder);
+    cf::HeadPhantomCohortWriter::WriteTemplates(folder.string());
+    auto templates = cf::CraniofacialTemplates::Read(folder.string());
+    fs::remove_all(folder);
+    return templates;
+  }();
+  return t;
+}
+
+void
+BM_SubjectPipeline(benchmark::State & state)
+{
+  const auto subjectIndex = static_cast<std::uint64_t>(state.range(0));
+  auto       source = cf::HeadPhantomImageSource::New();
+  source->SetSeed(1);
+  source->SetSubjectIndex(subjectIndex);
+  source->SetNoiseSigma(20.0);
+  source->Update();
+  const auto       truth = cf::HeadPhantomGroundTruth::Compute(source->MakeSubject(), false);
+  cf::LandmarkList landmarks;
+  for (const auto & l : truth.Landmarks)
+  {
+    landmarks.push_back(cf::LabeledPoint{ l.Name, { l.Position[0], l.Position[1], l.Position[2] } });
+  }
+  double surfaces = 0, fits[3] = { 0, 0, 0 }, total = 0;
+  for (auto _ : state)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto       fitter = cf::CraniofacialTemplateFittingFilter<itk::Image<short, 3>>::New();
+    fitter->SetInput(source->GetOutput());
+    fitter->SetTemplates(Templates());
+    fitter->SetSubjectLandmarks(landmarks);
+    fitter->GetSurfacesFilter()->SetSkinThreshold(-400.0);
+    fitter->Update();
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    surfaces += fitter->GetSurfaceSeconds();
+    for (unsigned p = 0; p < 3; ++p)
+    {
+      fits[p] += fitter->GetSummary(static_cast<cf::CraniofacialPart>(p)).Seconds;
+    }
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["surfaces_s"] = surfaces / n;
+  state.counters["cranium_fit_s"] = fits[0] / n;
+  state.counters["mandible_fit_s"] = fits[1] / n;
+  state.counters["face_fit_s"] = fits[2] / n;
+  state.counters["total_s"] = total / n;
+  state.counters["target_s"] = 10.0;
+}
+BENCHMARK(BM_SubjectPipeline)->Arg(0)->Arg(7)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+} // namespace
+
+BENCHMARK_MAIN();
