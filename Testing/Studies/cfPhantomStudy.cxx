@@ -347,6 +347,7 @@ FitCohort(const Options & o, Variant v, unsigned n, const cf::CraniofacialTempla
   fs::create_directories(dir);
   std::vector<std::vector<double>> rows(n);
   std::atomic<unsigned>            next{ 0 }, done{ 0 };
+  unsigned                         reused = 0; // under `print`
   std::mutex                       print;
   const auto                       t0 = Clock::now();
   std::string                      error;
@@ -354,9 +355,10 @@ FitCohort(const Options & o, Variant v, unsigned n, const cf::CraniofacialTempla
     for (unsigned i = next++; i < n; i = next++)
     {
       const fs::path folder = dir / SubjectName(i);
+      const bool     reuse = fs::exists(folder / "metrics.csv");
       try
       {
-        rows[i] = fs::exists(folder / "metrics.csv") ? ReadMetrics(folder) : FitSubject(o, v, i, templates, folder);
+        rows[i] = reuse ? ReadMetrics(folder) : FitSubject(o, v, i, templates, folder);
       }
       catch (const std::exception & e)
       {
@@ -367,11 +369,17 @@ FitCohort(const Options & o, Variant v, unsigned n, const cf::CraniofacialTempla
       }
       std::lock_guard<std::mutex> lock(print);
       const unsigned              d = ++done;
-      const double                elapsed = Seconds(t0);
-      std::cout << "[fit " << VariantName(v) << "] " << d << "/" << n << " " << SubjectName(i) << "  face corr "
-                << std::fixed << std::setprecision(2) << rows[i][Column("face_corr_mean")] << " mm  elapsed "
-                << std::setprecision(0) << elapsed << " s  ETA " << elapsed / d * (n - d) << " s" << std::defaultfloat
-                << std::endl;
+      if (reuse)
+      {
+        ++reused;
+        continue;
+      }
+      const double       elapsed = Seconds(t0);
+      std::ostringstream line; // not on std::cout directly: its formatting state must not change
+      line << "[fit " << VariantName(v) << "] " << d << "/" << n << " " << SubjectName(i) << "  face corr "
+           << std::fixed << std::setprecision(2) << rows[i][Column("face_corr_mean")] << " mm  elapsed "
+           << std::setprecision(0) << elapsed << " s  ETA " << elapsed / (d - reused) * (n - d) << " s";
+      std::cout << line.str() << std::endl;
     }
   };
   std::vector<std::thread> pool;
@@ -386,6 +394,11 @@ FitCohort(const Options & o, Variant v, unsigned n, const cf::CraniofacialTempla
   if (!error.empty())
   {
     throw std::runtime_error(error);
+  }
+  if (reused > 0)
+  {
+    std::cout << "[fit " << VariantName(v) << "] " << reused << " of " << n << " subjects reused from " << dir.string()
+              << std::endl;
   }
   return rows;
 }
@@ -725,8 +738,10 @@ LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::
     s.Region[g] = regionCount[g] ? regionSum[g] / regionCount[g] : 0.0;
     s.OracleRegion[g] = oracleCount[g] ? oracleSum[g] / oracleCount[g] : 0.0;
   }
-  std::cout << "[predict] " << label << ": LOO face error " << s.Mean << " mm (oracle " << s.Oracle << ") in "
-            << Seconds(t0) << " s" << std::endl;
+  std::ostringstream line;
+  line << "[predict] " << label << ": LOO face error " << std::fixed << std::setprecision(2) << s.Mean << " mm (oracle "
+       << s.Oracle << ") in " << std::setprecision(1) << Seconds(t0) << " s";
+  std::cout << line.str() << std::endl;
   return s;
 }
 
