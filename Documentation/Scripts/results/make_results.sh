@@ -2,7 +2,8 @@
 # Regenerates Documentation/Results.md and Documentation/Images/results/ from the phantom study
 # (Testing/Studies/cfPhantomStudy): 100 subjects fitted with landmarks (20 also without, 20 without vault), the
 # registration, partial-scan, face-prediction (n = 9, 30, 100) and missing-data tables, Figures 6-8, pictures.
-#   make_results.sh [build dir] [study folder]
+#   make_results.sh [build dir] [study folder] [--tables-done]
+# --tables-done: the study folder already holds a finished run (results.md); only the pictures and the page are made.
 # Takes about 25 minutes on 2 cores; the study folder keeps the fitted subjects, so a rerun only redoes the tables.
 # The pictures need a display or xvfb-run (Debian package xvfb).
 set -euo pipefail
@@ -11,7 +12,9 @@ BUILD="${1:-$ROOT/build}"
 STUDY="${2:-$BUILD/results-study}"
 IMAGES="$ROOT/Documentation/Images/results"
 cmake --build "$BUILD" --target cfPhantomStudy cfRenderStudyPictures
-"$BUILD/bin/cfPhantomStudy" "$STUDY" --subjects 20 --sizes 9,30,100 --threads "$(nproc)"
+if [ "${3:-}" != "--tables-done" ] || [ ! -f "$STUDY/results.md" ]; then
+  "$BUILD/bin/cfPhantomStudy" "$STUDY" --subjects 20 --sizes 9,30,100 --threads "$(nproc)"
+fi
 mkdir -p "$IMAGES"
 if [ -n "${DISPLAY:-}" ]; then
   "$BUILD/bin/cfRenderStudyPictures" "$STUDY" "$IMAGES" 3
