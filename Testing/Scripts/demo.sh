@@ -2,7 +2,7 @@
 # The demo behind `./cranioface demo`: the whole method on a synthetic cohort with known truth, then the real CT.
 #   demo.sh <build-dir> <output-dir> [--subjects N] [--keep]
 #
-# 1. N phantom subjects (default 16): CT at 1 mm with scanner noise → CraniofacialSurfaces → the three templates
+# 1. N phantom subjects (default 30): CT at 1 mm with scanner noise → CraniofacialSurfaces → the three templates
 #    fitted with landmarks (Testing/Studies/cfPhantomStudy, in parallel over subjects), compared with the truth.
 # 2. Leave-one-out face prediction from the skull (least squares as in the paper, and the posterior), with the
 #    oracle limit, Figures 6-8 and pictures (cfRenderStudyPictures, off screen; under xvfb-run without a display).
@@ -13,7 +13,7 @@ set -euo pipefail
 BUILD="$1"
 OUT="$2"
 shift 2
-SUBJECTS=16
+SUBJECTS=30
 KEEP=0
 while [ $# -gt 0 ]; do
   case "$1" in
