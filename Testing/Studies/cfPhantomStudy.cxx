@@ -346,55 +346,35 @@ FitCohort(const Options & o, Variant v, unsigned n, const cf::CraniofacialTempla
   const fs::path dir = o.Out / (std::string("fits-") + VariantName(v));
   fs::create_directories(dir);
   std::vector<std::vector<double>> rows(n);
-  std::atomic<unsigned>            next{ 0 }, done{ 0 };
-  unsigned                         reused = 0; // under `print`
+  unsigned                         done = 0, reused = 0; // under `print`
   std::mutex                       print;
   const auto                       t0 = Clock::now();
-  std::string                      error;
-  auto                             work = [&] {
-    for (unsigned i = next++; i < n; i = next++)
+  ParallelFor(n, o.Threads, [&](size_t i) {
+    const auto     index = static_cast<unsigned>(i);
+    const fs::path folder = dir / SubjectName(index);
+    const bool     reuse = fs::exists(folder / "metrics.csv");
+    try
     {
-      const fs::path folder = dir / SubjectName(i);
-      const bool     reuse = fs::exists(folder / "metrics.csv");
-      try
-      {
-        rows[i] = reuse ? ReadMetrics(folder) : FitSubject(o, v, i, templates, folder);
-      }
-      catch (const std::exception & e)
-      {
-        std::lock_guard<std::mutex> lock(print);
-        error = SubjectName(i) + ": " + e.what();
-        next = n;
-        return;
-      }
-      std::lock_guard<std::mutex> lock(print);
-      const unsigned              d = ++done;
-      if (reuse)
-      {
-        ++reused;
-        continue;
-      }
-      const double       elapsed = Seconds(t0);
-      std::ostringstream line; // not on std::cout directly: its formatting state must not change
-      line << "[fit " << VariantName(v) << "] " << d << "/" << n << " " << SubjectName(i) << "  face corr "
-           << std::fixed << std::setprecision(2) << rows[i][Column("face_corr_mean")] << " mm  elapsed "
-           << std::setprecision(0) << elapsed << " s  ETA " << elapsed / (d - reused) * (n - d) << " s";
-      std::cout << line.str() << std::endl;
+      rows[i] = reuse ? ReadMetrics(folder) : FitSubject(o, v, index, templates, folder);
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < std::max(1u, o.Threads); ++t)
-  {
-    pool.emplace_back(work);
-  }
-  for (auto & t : pool)
-  {
-    t.join();
-  }
-  if (!error.empty())
-  {
-    throw std::runtime_error(error);
-  }
+    catch (const std::exception & e)
+    {
+      throw std::runtime_error(SubjectName(index) + ": " + e.what());
+    }
+    std::lock_guard<std::mutex> lock(print);
+    ++done;
+    if (reuse)
+    {
+      ++reused;
+      return;
+    }
+    const double       elapsed = Seconds(t0);
+    std::ostringstream line; // not on std::cout directly: its formatting state must not change
+    line << "[fit " << VariantName(v) << "] " << done << "/" << n << " " << SubjectName(index) << "  face corr "
+         << std::fixed << std::setprecision(2) << rows[i][Column("face_corr_mean")] << " mm  elapsed "
+         << std::setprecision(0) << elapsed << " s  ETA " << elapsed / (done - reused) * (n - done) << " s";
+    std::cout << line.str() << std::endl;
+  });
   if (reused > 0)
   {
     std::cout << "[fit " << VariantName(v) << "] " << reused << " of " << n << " subjects reused from " << dir.string()
