@@ -3,6 +3,7 @@
 #include "cfCLIModule.h"
 #include "cfCraniofacialCohortReader.h"
 #include "cfCraniofacialModelBuilder.h"
+#include "cfMacro.h"
 #include "cfShapeModelHDF5IO.h"
 
 int
@@ -48,9 +49,19 @@ main(int argc, char * argv[])
     .Description("Partial subjects (Valid point array): keep the points valid in all (minimalFittingVolume) or "
                  "probabilistic PCA by EM (ppca)");
 
+  m.Group("Prediction", "Calibration of face prediction");
+  m.AddInteger("calibrationFolds", "Calibration folds")
+    .LongFlag("calibrationFolds")
+    .Default(5)
+    .Constraints(0, 100, 1)
+    .Description("k-fold cross-validation on the cohort's meshes that chooses the posterior's noise variance and "
+                 "scales its predicted uncertainty (stored in the model, used by ReconstructFace); 0 = none");
+
   m.AddReturnInteger("numberOfSubjects", "Subjects");
   m.AddReturnInteger("numberOfModesUsed", "Modes in the model");
   m.AddReturnDouble("retainedVarianceFraction", "Fraction of the sample variance retained");
+  m.AddReturnDouble("predictionNoiseVariance", "Posterior noise variance (mm², cross-validated; -1 = none)");
+  m.AddReturnDouble("crossValidatedFaceError", "Cross-validated mean face error (mm; -1 = not calibrated)");
 
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
     ctx.StartStage("Read cohort", "Subject meshes");
@@ -63,6 +74,12 @@ main(int argc, char * argv[])
     options.RetainedVariance = ctx.GetDouble("retainedVariance");
     options.NumberOfModes = static_cast<unsigned>(ctx.GetInteger("numberOfModes"));
     options.PPCA = ctx.GetString("missingData") == "ppca";
+    const long long folds = ctx.GetInteger("calibrationFolds");
+    if (folds == 1 || folds < 0)
+    {
+      cfThrowMacro("calibrationFolds: " << folds << " (0 = none, or at least 2 folds)");
+    }
+    options.CalibrationFolds = static_cast<unsigned>(folds);
     const cf::CraniofacialModelResult result = cf::BuildCraniofacialShapeModel(
       samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
     cf::ShapeModel * model = result.Model;
@@ -77,6 +94,25 @@ main(int argc, char * argv[])
     ctx.SetReturn("retainedVarianceFraction", retained);
     std::cout << "BuildCraniofacialModel: " << samples->GetNumberOfSubjects() << " subjects, "
               << model->GetNumberOfModes() << " modes, " << retained * 100.0 << " % of the variance" << std::endl;
+    if (result.Calibrated)
+    {
+      const auto & c = model->GetPredictionCalibration();
+      ctx.SetReturn("predictionNoiseVariance", c.NoiseVariance);
+      ctx.SetReturn("crossValidatedFaceError", c.MeanError);
+      std::cout << "  face prediction, " << c.NumberOfFolds << "-fold cross-validated: mean error " << c.MeanError
+                << " mm (least squares " << c.LeastSquaresMeanError << " mm), noise variance " << c.NoiseVariance
+                << " mm², uncertainty scale " << c.UncertaintyScale << ", " << c.FractionWithin2Sd * 100.0
+                << " % of vertices within 2 sd" << std::endl;
+    }
+    else
+    {
+      ctx.SetReturn("predictionNoiseVariance", -1.0);
+      ctx.SetReturn("crossValidatedFaceError", -1.0);
+      if (!result.CalibrationNote.empty())
+      {
+        std::cerr << "BuildCraniofacialModel: warning: " << result.CalibrationNote << std::endl;
+      }
+    }
     return 0;
   });
 }

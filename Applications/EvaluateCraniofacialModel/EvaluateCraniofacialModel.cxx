@@ -94,6 +94,13 @@ main(int argc, char * argv[])
     .LongFlag("specificitySamples")
     .Default(100)
     .Constraints(1, 100000, 1);
+  m.AddInteger("calibrationFolds", "Calibration folds")
+    .LongFlag("calibrationFolds")
+    .Default(5)
+    .Constraints(0, 100, 1)
+    .Description("posterior: each left-out model calibrated by this many folds of cross-validation on the other "
+                 "subjects, as BuildCraniofacialModel does (0 = the reconstructor's in-sample fallback); skipped "
+                 "when the cohort is too small for it");
 
   m.AddReturnInteger("numberOfSubjects", "Subjects");
   m.AddReturnDouble("looMeanError", "Leave-one-out face error (mm)");
@@ -175,8 +182,20 @@ main(int argc, char * argv[])
     reconstructor->SetMethod(method == "leastSquares" ? cf::FaceFromSkullReconstructor::MethodType::LeastSquares
                              : method == "pls"        ? cf::FaceFromSkullReconstructor::MethodType::PartialLeastSquares
                                                       : cf::FaceFromSkullReconstructor::MethodType::Posterior);
+    long long folds = method == "posterior" ? ctx.GetInteger("calibrationFolds") : 0;
+    if (folds == 1)
+    {
+      cfThrowMacro("calibrationFolds: 1 (0 = none, or at least 2 folds)");
+    }
+    if (folds > 0 && (folds > n - 1 || (n - 1) - ((n - 1) + folds - 1) / folds < 3))
+    {
+      std::cerr << "EvaluateCraniofacialModel: warning: " << n << " subjects are too few for " << folds
+                << "-fold calibration of each left-out model; using the reconstructor's in-sample choice\n";
+      folds = 0;
+    }
     ctx.StartStage("Leave-one-out face prediction");
-    cf::FacePredictionEvaluation loo = cf::EvaluateLeaveOneOutFacePrediction(*aligned, looEstimator, reconstructor);
+    cf::FacePredictionEvaluation loo =
+      cf::EvaluateLeaveOneOutFacePrediction(*aligned, looEstimator, reconstructor, static_cast<unsigned>(folds));
     ctx.EndStage();
     loo.PerSubject.Write((out / "loo_per_subject.csv").string());
     loo.Summary.Write((out / "loo_summary.csv").string());

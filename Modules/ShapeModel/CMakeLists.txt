@@ -12,6 +12,7 @@ cf_add_module(ShapeModel
     src/cfGeneralizedProcrustesFilter.cxx
     src/cfShapeModelHDF5IO.cxx
     src/cfFaceFromSkullReconstructor.cxx
+    src/cfFacePredictionCalibrator.cxx
     src/cfShapeModelEvaluation.cxx
     src/cfCSVTable.cxx
   DEPENDS Core)
@@ -28,6 +29,7 @@ cf_add_gtest(ShapeModel cfShapeModelGTests
     test/cfGeneralizedProcrustesFilterGTest.cxx
     test/cfShapeModelHDF5IOGTest.cxx
     test/cfFaceFromSkullReconstructorGTest.cxx
+    test/cfFacePredictionCalibratorGTest.cxx
     test/cfShapeModelEvaluationGTest.cxx
   LIBRARIES ${HDF5_C_LIBRARIES})
 if(TARGET cfShapeModelGTests)

@@ -14,6 +14,7 @@
 // Writes <out>/*.csv and <out>/results.md.
 #include "cfTriangleMesh.h" // first: the system Eigen before any ITK header
 
+#include "cfCraniofacialModelBuilder.h"
 #include "cfCraniofacialTemplateFittingFilter.h"
 #include "cfFaceFromSkullReconstructor.h"
 #include "cfGeneralizedProcrustesFilter.h"
@@ -22,6 +23,7 @@
 #include "cfHeadPhantomImageSource.h"
 #include "cfHeadPhantomOracle.h"
 #include "cfMeshIO.h"
+#include "cfMeshMeasures.h"
 #include "cfPCAShapeModelEstimator.h"
 #include "cfSVGPlot.h"
 #include "cfShapeModelEvaluation.h"
@@ -57,6 +59,8 @@ struct Options
   std::vector<unsigned> Sizes{ 9, 30, 100 };
   std::string           Stages{ "fit,predict,partial" };
   bool                  CompareLandmarks{ true }; ///< also fit without landmarks (Table 1's second column)
+  double                NoiseVariance{ -1.0 };    ///< --noiseVariance: a fixed σ² for the posterior (< 0: calibrated)
+  unsigned              Modes{ 0 };               ///< --modes: models with this many modes (0: 95 % of the variance)
   bool
   Stage(const std::string & s) const
   {
@@ -556,16 +560,13 @@ struct FoldResult
   cf::TriangleMesh::Pointer Face;        ///< the predicted face (model points)
 };
 
-// Experiment knobs (--noiseVariance, --modes): a fixed σ² for the posterior instead of its own choice, and the
-// number of modes the reconstructor uses (0 = all the model's).
-double   g_FixedNoiseVariance = -1.0;
-unsigned g_Modes = 0;
-
-/** A model (Procrustes on the skull, PCA) from the subjects for which `use` is true, disconnected from the
- * pipeline that made it (whose filters end with this function). */
+/** A model (Procrustes on the skull, PCA) from the subjects for which `use` is true, as BuildCraniofacialModel
+ * builds it; `calibrate`: with its cross-validated face-prediction calibration (σ² of the posterior and the
+ * uncertainty scale, FacePredictionCalibrator). */
 cf::ShapeModel::Pointer
-TrainModel(const std::vector<Subject> & subjects, const std::vector<char> & use,
-           const cf::ShapeRepresenter * representer, cf::PCAShapeModelEstimator::MissingDataMethodType missing)
+TrainModel(const Options & o, const std::vector<Subject> & subjects, const std::vector<char> & use,
+           const cf::ShapeRepresenter * representer, cf::PCAShapeModelEstimator::MissingDataMethodType missing,
+           bool calibrate)
 {
   auto samples = cf::ShapeSampleSet::New();
   samples->SetRepresenter(representer);
@@ -577,22 +578,18 @@ TrainModel(const std::vector<Subject> & subjects, const std::vector<char> & use,
                           { subjects[k].Fit[0], subjects[k].Fit[1], subjects[k].Fit[2] });
     }
   }
-  auto procrustes = cf::GeneralizedProcrustesFilter::New();
-  procrustes->SetInput(samples);
-  procrustes->SetAlignmentSegments({ "cranium", "mandible" });
-  auto estimator = cf::PCAShapeModelEstimator::New();
-  estimator->SetInput(procrustes->GetOutput());
-  estimator->SetMissingDataMethod(missing);
-  estimator->Update();
-  cf::ShapeModel::Pointer model = estimator->GetOutput();
-  model->DisconnectPipeline();
-  return model;
+  cf::CraniofacialModelOptions options;
+  options.PPCA = missing == cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA;
+  options.NumberOfModes = o.Modes;
+  options.CalibrationFolds = calibrate ? 5 : 0;
+  return cf::BuildCraniofacialShapeModel(samples, options).Model;
 }
 
-/** The face of `subject` predicted from its fitted skull, in its frame. σ² < 0: the reconstructor's own choice. */
+/** The face of `subject` predicted from its fitted skull, in its frame. σ² < 0: the reconstructor's default (the
+ * model's calibration). */
 cf::TriangleMesh::Pointer
 PredictFace(const cf::ShapeModel * model, const Subject & subject, cf::FaceFromSkullReconstructor::MethodType method,
-            double noiseVariance, bool calibrate)
+            double noiseVariance)
 {
   auto reconstructor = cf::FaceFromSkullReconstructor::New();
   reconstructor->SetModel(model);
@@ -606,32 +603,12 @@ PredictFace(const cf::ShapeModel * model, const Subject & subject, cf::FaceFromS
     reconstructor->SetNoiseVarianceSelection(cf::FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
     reconstructor->SetNoiseVariance(noiseVariance);
   }
-  reconstructor->SetCalibrateUncertainty(calibrate);
-  reconstructor->SetNumberOfModes(g_Modes);
   reconstructor->Update();
   auto face = cf::TriangleMesh::New();
   face->Graft(reconstructor->GetOutput());
   return face;
 }
 
-/** Per-vertex normals (area-weighted, not normalised) of a mesh. */
-Eigen::MatrixXd
-VertexNormals(const cf::TriangleMesh & mesh)
-{
-  Eigen::MatrixXd normals = Eigen::MatrixXd::Zero(mesh.GetNumberOfPoints(), 3);
-  for (Eigen::Index t = 0; t < mesh.GetNumberOfTriangles(); ++t)
-  {
-    const auto            tri = mesh.GetTriangles().row(t);
-    const Eigen::Vector3d a = mesh.GetPoints().row(tri(0)), b = mesh.GetPoints().row(tri(1)),
-                          c = mesh.GetPoints().row(tri(2));
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    for (int k = 0; k < 3; ++k)
-    {
-      normals.row(tri(k)) += n.transpose();
-    }
-  }
-  return normals;
-}
 
 /** The posterior's σ² and uncertainty scale chosen by 5-fold cross-validation on the training subjects only
  * (their fitted faces are the truth there). The reconstructor's own choice works on the model's scores, i.e. on
@@ -639,93 +616,17 @@ VertexNormals(const cf::TriangleMesh & mesh)
  * so it picks σ² ≈ 0 (least squares) and a far too small uncertainty (25-43 % of the vertices within 2σ at
  * n = 9-100, this study). Candidates include 0, so the choice is never worse than least squares on this
  * criterion. */
-struct NoiseVarianceChoice
-{
-  double NoiseVariance{ 0 }, UncertaintyScale{ 1 };
-};
-NoiseVarianceChoice
-ChooseNoiseVariance(const std::vector<Subject> & subjects, const std::vector<char> & training,
-                    const cf::ShapeRepresenter * representer, cf::PCAShapeModelEstimator::MissingDataMethodType missing)
-{
-  const std::vector<double> candidates{ 0, 1, 3, 10, 30, 100, 300, 1000 };
-  std::vector<size_t>       members;
-  for (size_t k = 0; k < subjects.size(); ++k)
-  {
-    if (training[k])
-    {
-      members.push_back(k);
-    }
-  }
-  const size_t        folds = std::min<size_t>(5, members.size());
-  std::vector<double> error(candidates.size(), 0.0), squaredNormalError(candidates.size(), 0.0),
-    predictedVariance(candidates.size(), 0.0);
-  for (size_t f = 0; f < folds; ++f)
-  {
-    std::vector<char> use = training;
-    for (size_t m = f; m < members.size(); m += folds)
-    {
-      use[members[m]] = 0;
-    }
-    const auto   model = TrainModel(subjects, use, representer, missing);
-    const auto & ids = model->GetRepresenter()->GetSegmentTemplatePointIds(2);
-    for (size_t m = f; m < members.size(); m += folds)
-    {
-      const Subject &       held = subjects[members[m]];
-      const Eigen::MatrixXd normals = VertexNormals(*held.Fit[2]);
-      for (size_t c = 0; c < candidates.size(); ++c)
-      {
-        const auto face =
-          PredictFace(model, held, cf::FaceFromSkullReconstructor::MethodType::Posterior, candidates[c], false);
-        const bool hasStd = face->HasPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName);
-        for (Eigen::Index k = 0; k < face->GetNumberOfPoints(); ++k)
-        {
-          const Eigen::Index    i = ids.empty() ? k : static_cast<Eigen::Index>(ids[k]);
-          const Eigen::Vector3d d = face->GetPoints().row(k) - held.Fit[2]->GetPoints().row(i);
-          error[c] += d.norm() / static_cast<double>(face->GetNumberOfPoints());
-          if (hasStd)
-          {
-            const double en = d.dot(normals.row(i).normalized());
-            const double sd = face->GetPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName)(k, 0);
-            squaredNormalError[c] += en * en;
-            predictedVariance[c] += sd * sd;
-          }
-        }
-      }
-    }
-  }
-  const size_t        best = static_cast<size_t>(std::min_element(error.begin(), error.end()) - error.begin());
-  NoiseVarianceChoice choice;
-  choice.NoiseVariance = candidates[best];
-  choice.UncertaintyScale =
-    predictedVariance[best] > 0 ? std::sqrt(squaredNormalError[best] / predictedVariance[best]) : 1.0;
-  return choice;
-}
-
 /** Leave `left` out of `subjects`, build the model from the others, predict its face from its fitted skull. */
 FoldResult
-PredictLeftOut(const std::vector<Subject> & subjects, size_t left, const cf::ShapeRepresenter * representer,
-               cf::FaceFromSkullReconstructor::MethodType        method,
+PredictLeftOut(const Options & o, const std::vector<Subject> & subjects, size_t left,
+               const cf::ShapeRepresenter * representer, cf::FaceFromSkullReconstructor::MethodType method,
                cf::PCAShapeModelEstimator::MissingDataMethodType missing)
 {
   std::vector<char> use(subjects.size(), 1);
   use[left] = 0;
-  const auto model = TrainModel(subjects, use, representer, missing);
-  double     noiseVariance = g_FixedNoiseVariance, scale = 1.0;
-  const bool crossValidate =
-    method == cf::FaceFromSkullReconstructor::MethodType::Posterior && g_FixedNoiseVariance < 0;
-  if (crossValidate)
-  {
-    const auto choice = ChooseNoiseVariance(subjects, use, representer, missing);
-    noiseVariance = choice.NoiseVariance;
-    scale = choice.UncertaintyScale;
-  }
-  const auto reconstructed = PredictFace(model, subjects[left], method, noiseVariance, !crossValidate);
-  if (crossValidate && reconstructed->HasPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName))
-  {
-    reconstructed->SetPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName,
-                                reconstructed->GetPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName) *
-                                  scale);
-  }
+  const bool calibrate = method == cf::FaceFromSkullReconstructor::MethodType::Posterior && o.NoiseVariance < 0;
+  const auto model = TrainModel(o, subjects, use, representer, missing, calibrate);
+  const auto reconstructed = PredictFace(model, subjects[left], method, o.NoiseVariance);
   const cf::TriangleMesh * face = reconstructed;
   // A minimal-fitting-volume model keeps only the face vertices valid in every training subject: the predicted
   // face then has fewer vertices, point k being template vertex ids[k].
@@ -737,7 +638,7 @@ PredictLeftOut(const std::vector<Subject> & subjects, size_t left, const cf::Sha
     representer->GetSegmentMesh(2)->GetPointData(cf::ShapeRepresenter::RegionArrayName); // template's
   const bool hasStd = face->HasPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName);
   // Vertex normals of the true face, for the calibration of the normal-direction standard deviation.
-  const Eigen::MatrixXd normals = VertexNormals(truth);
+  const Eigen::MatrixXd normals = cf::ComputeVertexNormals(truth);
   FoldResult            r;
   r.VertexError = Eigen::VectorXd::Constant(truth.GetNumberOfPoints(), std::numeric_limits<double>::quiet_NaN());
   r.Face = cf::TriangleMesh::New();
@@ -797,7 +698,7 @@ LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::
   std::vector<FoldResult> folds(subjects.size());
   const auto              t0 = Clock::now();
   ParallelFor(subjects.size(), o.Threads, [&](size_t k) {
-    folds[k] = PredictLeftOut(subjects, k, representer, method, missing);
+    folds[k] = PredictLeftOut(o, subjects, k, representer, method, missing);
   });
   LOOSummary                                  s;
   std::array<double, cf::NumberOfFaceRegions> regionSum{}, oracleSum{};
@@ -1066,7 +967,7 @@ int
 Usage()
 {
   std::cerr << "usage: cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] "
-               "[--stages fit,predict,partial] [--compareLandmarks 0|1]\n";
+               "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--noiseVariance mm2] [--modes k]\n";
   return 2;
 }
 } // namespace
@@ -1092,9 +993,9 @@ main(int argc, char * argv[])
     else if (k == "--stages")
       o.Stages = v;
     else if (k == "--noiseVariance")
-      g_FixedNoiseVariance = std::stod(v);
+      o.NoiseVariance = std::stod(v);
     else if (k == "--modes")
-      g_Modes = static_cast<unsigned>(std::stoul(v));
+      o.Modes = static_cast<unsigned>(std::stoul(v));
     else if (k == "--compareLandmarks")
       o.CompareLandmarks = v != "0";
     else if (k == "--sizes")

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace itk
 {
@@ -22,6 +23,10 @@ struct CraniofacialModelOptions
   double      RetainedVariance{ 0.95 }; ///< fraction of the variance kept (when NumberOfModes is 0)
   unsigned    NumberOfModes{ 0 };       ///< fixed number of modes; 0 = by RetainedVariance
   bool        PPCA{ false };            ///< partial subjects by probabilistic PCA (else minimal fitting volume)
+  /** Folds of the cross-validation that calibrates the face prediction (FacePredictionCalibrator: σ² of the
+   * posterior and its uncertainty scale, stored in the model); 0 = none. Skipped, with a note in the result,
+   * when the cohort is too small for it (fewer than 3 training subjects per fold). */
+  unsigned CalibrationFolds{ 5 };
 };
 
 /** The model and the figures BuildCraniofacialModel reports. \ingroup CranioFacePipeline */
@@ -30,13 +35,18 @@ struct CraniofacialModelResult
   ShapeModel::Pointer Model;
   unsigned            NumberOfSubjects{ 0 };
   double              RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the model's modes
+  bool                Calibrated{ false };             ///< the model holds a PredictionCalibration
+  std::string         CalibrationNote;                 ///< why it was skipped, when it was
+  std::vector<double> CalibrationCandidates;           ///< σ² tried (mm²)
+  std::vector<double> CalibrationMeanErrors;           ///< cross-validated mean face error of each (mm)
 };
 
 /** Builds the statistical skull-face model of a cohort (ReadCraniofacialCohort): Procrustes alignment on the
- * skull, then PCA. The one code path of BuildCraniofacialModel and FitCraniofacialCohort --outputModel.
- * `observe` (may be empty) is called with each process object before it runs (Procrustes, PCA) and a stage name,
- * for progress reporting. Throws when NumberOfModes needs more subjects than the cohort has.
- * \ingroup CranioFacePipeline */
+ * skull, then PCA, then (CalibrationFolds > 0) the cross-validated calibration of face-from-skull prediction, each
+ * fold's model built by this same function. The one code path of BuildCraniofacialModel and FitCraniofacialCohort
+ * --outputModel. `observe` (may be empty) is called with each process object before it runs (Procrustes, PCA) and a
+ * stage name, for progress reporting. Throws when NumberOfModes needs more subjects than the cohort has. \ingroup
+ * CranioFacePipeline */
 CraniofacialModelResult
 BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialModelOptions & options,
                             const std::function<void(itk::Object *, const std::string &)> & observe =

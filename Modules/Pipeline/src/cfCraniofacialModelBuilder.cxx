@@ -1,5 +1,7 @@
 #include "cfCraniofacialModelBuilder.h"
 
+#include "cfFacePredictionCalibrator.h"
+
 #include "cfGeneralizedProcrustesFilter.h"
 #include "cfMacro.h"
 #include "cfPCAShapeModelEstimator.h"
@@ -66,6 +68,40 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
   const double            total = lambda.sum();
   const auto              m = static_cast<Eigen::Index>(result.Model->GetNumberOfModes());
   result.RetainedVarianceFraction = total > 0.0 ? lambda.head(std::min(m, lambda.size())).sum() / total : 1.0;
+
+  if (options.CalibrationFolds > 0)
+  {
+    const unsigned folds = options.CalibrationFolds;
+    if (folds < 2 || subjects < folds || subjects - (subjects + folds - 1) / folds < 3)
+    {
+      result.CalibrationNote = "face prediction not calibrated: " + std::to_string(folds) +
+                               "-fold cross-validation of " + std::to_string(subjects) +
+                               " subjects leaves fewer than 3 training subjects per fold";
+      return result;
+    }
+    CraniofacialModelOptions foldOptions = options;
+    foldOptions.CalibrationFolds = 0;
+    auto calibrator = FacePredictionCalibrator::New();
+    calibrator->SetSamples(samples);
+    calibrator->SetKnownSegments({ "cranium", "mandible" });
+    calibrator->SetTargetSegment("face");
+    calibrator->SetModelBuilder([foldOptions](const ShapeSampleSet * fold) {
+      CraniofacialModelOptions o = foldOptions;
+      const auto               n = static_cast<unsigned>(fold->GetNumberOfSubjects());
+      o.NumberOfModes = std::min(o.NumberOfModes, n - 1); // a fixed count the fold's subjects can carry
+      return BuildCraniofacialShapeModel(fold, o).Model;
+    });
+    calibrator->SetNumberOfFolds(folds);
+    if (observe)
+    {
+      observe(calibrator, "Calibrate face prediction");
+    }
+    calibrator->Compute();
+    calibrator->ApplyTo(result.Model);
+    result.Calibrated = true;
+    result.CalibrationCandidates = calibrator->GetCandidates();
+    result.CalibrationMeanErrors = calibrator->GetCandidateMeanErrors();
+  }
   return result;
 }
 } // namespace cf

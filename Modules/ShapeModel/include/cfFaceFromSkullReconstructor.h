@@ -18,9 +18,10 @@ namespace cf
  * With B = U·D (k modes), Q = B_g its rows on the valid known points g, r = s_g − μ_g:
  * - LeastSquares (the paper): ᾱ = (QᵀQ)⁺Qᵀr, face = μ_f + B_f ᾱ.
  * - Posterior (Gaussian conditioning of the PPCA model): M = QᵀQ + σ²I, ᾱ = M⁻¹Qᵀr, coefficient covariance
- *   σ²M⁻¹. σ² is chosen by an inner leave-one-out over the model's training subjects (minimum face error; 0,
- *   i.e. least squares, is a candidate, so the choice is never worse than least squares on that criterion) or
- *   fixed. Each face vertex v gets the predictive covariance Σ_v = c·B_v σ²M⁻¹ B_vᵀ + τ²I (τ² the model's
+ *   σ²M⁻¹. σ² comes by default from the model's PredictionCalibration (a k-fold cross-validation on the training
+ *   meshes, FacePredictionCalibrator, run by BuildCraniofacialModel; 0, i.e. least squares, is a candidate, so the
+ *   choice is never worse than least squares on that criterion), else from an inner leave-one-out on the training
+ *   scores, or is fixed. Each face vertex v gets the predictive covariance Σ_v = c·B_v σ²M⁻¹ B_vᵀ + τ²I (τ² the model's
  *   noise variance, c a calibration factor from the same leave-one-out: observed / predicted squared face error),
  *   written as point data "PredictedStd" (mm, along the vertex normal: the error a surface distance measures)
  *   and "PredictedStd3D" (mm, √tr Σ_v).
@@ -57,8 +58,14 @@ public:
     Posterior,
     PartialLeastSquares
   };
+  /** How the posterior's σ² (and the uncertainty calibration) is chosen. Automatic: the model's
+   * PredictionCalibration (cross-validated on the training meshes when the model was built) when it matches this
+   * prediction's segments and modes, else LeaveOneOut with a warning. LeaveOneOut: the inner leave-one-out on the
+   * training scores (in-sample: it favours small σ² and under-states the uncertainty; kept for models without a
+   * calibration). Fixed: NoiseVariance, uncalibrated unless the model's calibration scale is applied by hand. */
   enum class NoiseVarianceSelectionType
   {
+    Automatic,
     LeaveOneOut,
     Fixed
   };
@@ -113,6 +120,11 @@ public:
   itkSetMacro(CalibrateUncertainty, bool);
   itkGetConstMacro(CalibrateUncertainty, bool);
   itkBooleanMacro(CalibrateUncertainty);
+  /** Compute the per-vertex predicted standard deviations (Posterior; default on). Off skips their cost, e.g. in a
+   * sweep over σ². */
+  itkSetMacro(ComputeUncertainty, bool);
+  itkGetConstMacro(ComputeUncertainty, bool);
+  itkBooleanMacro(ComputeUncertainty);
   /** Update() (the mesh route) first aligns the skull's valid points to the model mean's skull by a similarity
    * (or rigid, AlignmentScaling off) transform, predicts in the model's frame and maps the face back, so the
    * face comes out in the subject's frame and size (default on). Predict() works in the model's frame. */
@@ -129,8 +141,11 @@ public:
   /** After a prediction. */
   itkGetConstMacro(SelectedNoiseVariance, double);
   itkGetConstMacro(UncertaintyScale, double);
+  /** True when σ² and the uncertainty scale came from the model's PredictionCalibration. */
+  itkGetConstMacro(UsedModelCalibration, bool);
   itkGetConstMacro(SelectedNumberOfPLSComponents, unsigned);
-  /** Inner leave-one-out RMS face error (mm per vertex) at the selected σ² or PLS size; 0 when not run. */
+  /** Cross-validated face error at the selected σ² or PLS size (mm per vertex): the inner leave-one-out RMS, or the
+   * mean error of the model's PredictionCalibration when that was used; 0 when not run. */
   itkGetConstMacro(LeaveOneOutRMS, double);
   itkGetConstMacro(MahalanobisDistance, double);
   itkGetConstMacro(SkullResidualRMS, double);
@@ -166,7 +181,11 @@ private:
   void
   Prepare(const ValidityType & observed);
   void
+  SelectNoiseVariance();
+  void
   SelectNoiseVarianceByLeaveOneOut();
+  void
+  UpdateStdFactor();
   void
   PreparePLS();
 
@@ -174,15 +193,17 @@ private:
   std::string                m_TargetSegment{ "face" };
   MethodType                 m_Method{ MethodType::Posterior };
   unsigned                   m_NumberOfModes{ 0 };
-  NoiseVarianceSelectionType m_NoiseVarianceSelection{ NoiseVarianceSelectionType::LeaveOneOut };
+  NoiseVarianceSelectionType m_NoiseVarianceSelection{ NoiseVarianceSelectionType::Automatic };
   double                     m_NoiseVariance{ 1.0 };
   bool                       m_CalibrateUncertainty{ true };
+  bool                       m_ComputeUncertainty{ true };
   unsigned                   m_NumberOfPLSComponents{ 0 };
   bool                       m_AlignToModel{ true };
   bool                       m_AlignmentScaling{ true };
 
   double   m_SelectedNoiseVariance{ 0.0 };
   double   m_UncertaintyScale{ 1.0 };
+  bool     m_UsedModelCalibration{ false };
   unsigned m_SelectedNumberOfPLSComponents{ 0 };
   double   m_LeaveOneOutRMS{ 0.0 };
   double   m_MahalanobisDistance{ 0.0 };
@@ -205,8 +226,15 @@ private:
     Eigen::MatrixXd        Cf;        // U_fᵀU_f, all m modes
     Eigen::MatrixXd        E;         // eigenvectors of P = D_k Cg_k D_k
     Eigen::VectorXd        Lambda;    // eigenvalues of P
-    Eigen::MatrixXd        StdFactor; // B_f·L with Σα = L·Lᵀ (3·n_f × k)
-    Eigen::MatrixXd        PLSMap;    // m×m map of model coordinates of the skull to the predicted ones
+    Eigen::MatrixXd        StdFactor; // B_f·L with Σα = L·Lᵀ (3·n_f × k), for σ² and c below
+    double                 StdFactorNoiseVariance{ -1.0 };
+    double                 StdFactorScale{ -1.0 };
+    bool                   LeaveOneOutDone{ false };
+    double                 LeaveOneOutNoiseVariance{ 0.0 };
+    double                 LeaveOneOutScale{ 1.0 };
+    double                 LeaveOneOutError{ 0.0 };
+    bool                   WarnedCalibrationMismatch{ false };
+    Eigen::MatrixXd        PLSMap; // m×m map of model coordinates of the skull to the predicted ones
   };
   Cache                 m_Cache;
   itk::ModifiedTimeType m_ParametersTime{ 0 };

@@ -75,11 +75,13 @@ EvaluateFacePrediction(const ShapeModel & model, const ShapeSampleSet & samples,
 
 /** Leave-one-out face prediction (paper Fig. 7): for each subject a model from the others (`estimator`), then
  * the prediction of its target segment from its known segments (`reconstructor`). The subjects must already be
- * aligned (GeneralizedProcrustesFilter on the whole cohort, as in the paper).
+ * aligned (GeneralizedProcrustesFilter on the whole cohort, as in the paper). `calibrationFolds` > 0: each
+ * left-out model is calibrated as BuildCraniofacialModel calibrates a model (FacePredictionCalibrator on the other
+ * subjects, that many folds), so that a posterior with the default σ² selection is evaluated as it is used.
  * \ingroup CranioFaceShapeModelEvaluation */
 FacePredictionEvaluation
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,
-                                  FaceFromSkullReconstructor * reconstructor);
+                                  FaceFromSkullReconstructor * reconstructor, unsigned calibrationFolds = 0);
 } // namespace cf
 
 #endif

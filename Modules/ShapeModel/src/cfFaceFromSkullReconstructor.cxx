@@ -260,8 +260,10 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
 {
   const ShapeModel * model = this->GetModel();
   std::ostringstream key;
-  key << m_Method << ' ' << m_NumberOfModes << ' ' << m_NoiseVarianceSelection << ' ' << m_NoiseVariance << ' '
-      << m_CalibrateUncertainty << ' ' << m_NumberOfPLSComponents << ' ' << m_TargetSegment;
+  // What the σ²-independent part depends on; σ², its selection and the uncertainty calibration are chosen after
+  // it (SelectNoiseVariance) and the uncertainty factor only when asked (UpdateStdFactor), so that a sweep over σ²
+  // (FacePredictionCalibrator) costs one pass over the skull rows per prediction.
+  key << m_Method << ' ' << m_NumberOfModes << ' ' << m_NumberOfPLSComponents << ' ' << m_TargetSegment;
   for (const auto & s : m_KnownSegments)
   {
     key << ' ' << s;
@@ -275,6 +277,7 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
       parameters == m_LastParameters && m_Cache.Observed.size() == observed.size() &&
       (m_Cache.Observed == observed).all())
   {
+    this->SelectNoiseVariance();
     return;
   }
   m_LastParameters = parameters;
@@ -320,44 +323,120 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   const Eigen::MatrixXd P = d.asDiagonal() * m_Cache.Cg.topLeftCorner(k, k) * d.asDiagonal();
   SortedEigen(P, m_Cache.Lambda, m_Cache.E);
 
+  if (m_Method == MethodType::PartialLeastSquares)
+  {
+    this->PreparePLS();
+  }
+  m_Cache.Valid = true;
+  this->SelectNoiseVariance();
+}
+
+void
+FaceFromSkullReconstructor::SelectNoiseVariance()
+{
+  const ShapeModel * model = this->GetModel();
+  m_UsedModelCalibration = false;
+  if (m_Method == MethodType::PartialLeastSquares)
+  {
+    return;
+  }
   m_LeaveOneOutRMS = 0.0;
   m_UncertaintyScale = 1.0;
   if (m_Method == MethodType::LeastSquares)
   {
     m_SelectedNoiseVariance = 0.0;
+    return;
   }
-  else if (m_Method == MethodType::Posterior)
+  if (m_NoiseVarianceSelection == NoiseVarianceSelectionType::Fixed)
   {
-    if (m_NoiseVarianceSelection == NoiseVarianceSelectionType::Fixed)
+    if (!(m_NoiseVariance >= 0.0) || !std::isfinite(m_NoiseVariance))
     {
-      if (!(m_NoiseVariance >= 0.0))
+      cfThrowMacro("face reconstruction: noise variance " << m_NoiseVariance << " must be finite and ≥ 0");
+    }
+    m_SelectedNoiseVariance = m_NoiseVariance;
+    return;
+  }
+  if (m_NoiseVarianceSelection == NoiseVarianceSelectionType::Automatic)
+  {
+    if (model->HasPredictionCalibration())
+    {
+      const auto &             c = model->GetPredictionCalibration();
+      std::vector<std::string> known = m_KnownSegments;
+      if (known.empty())
       {
-        cfThrowMacro("face reconstruction: noise variance " << m_NoiseVariance << " must be ≥ 0");
+        const ShapeRepresenter * rep = model->GetRepresenter();
+        for (unsigned s = 0; s < rep->GetNumberOfSegments(); ++s)
+        {
+          if (rep->GetSegmentName(s) != m_TargetSegment)
+          {
+            known.push_back(rep->GetSegmentName(s));
+          }
+        }
       }
-      m_SelectedNoiseVariance = m_NoiseVariance;
+      if (c.TargetSegment == m_TargetSegment && c.KnownSegments == known && c.NumberOfModes == m_Cache.K)
+      {
+        m_SelectedNoiseVariance = c.NoiseVariance;
+        m_UncertaintyScale = c.UncertaintyScale;
+        m_LeaveOneOutRMS = c.MeanError;
+        m_UsedModelCalibration = true;
+        return;
+      }
+      if (!m_Cache.WarnedCalibrationMismatch)
+      {
+        itkWarningMacro(<< "the model's prediction calibration is for " << c.TargetSegment << " from "
+                        << c.KnownSegments.size() << " segment(s) with " << c.NumberOfModes
+                        << " modes, not this prediction: σ² from the in-sample leave-one-out");
+        m_Cache.WarnedCalibrationMismatch = true;
+      }
     }
-    else if (model->GetScores().cols() >= 4)
+    else if (!m_Cache.WarnedCalibrationMismatch)
     {
-      this->SelectNoiseVarianceByLeaveOneOut();
+      itkWarningMacro(<< "the model has no prediction calibration (BuildCraniofacialModel --calibrationFolds): σ² "
+                         "from the in-sample leave-one-out, which under-regularises and under-states the "
+                         "uncertainty");
+      m_Cache.WarnedCalibrationMismatch = true;
     }
-    else
-    {
-      itkWarningMacro(<< "the model has no training scores: σ² is the model's noise variance");
-      m_SelectedNoiseVariance = model->GetNoiseVariance();
-    }
-    // Σα = c·σ²·E(Λ+σ²)⁻¹Eᵀ = L·Lᵀ; the face factor B_f·L gives every vertex's covariance.
-    const double          s2 = m_SelectedNoiseVariance;
-    const Eigen::VectorXd inv = InverseShifted(m_Cache.Lambda, s2);
-    const double          c = m_CalibrateUncertainty ? m_UncertaintyScale : 1.0;
-    const Eigen::VectorXd l = (c * s2 * inv).cwiseMax(0.0).cwiseSqrt();
-    const Eigen::MatrixXd L = m_Cache.E * l.asDiagonal();
-    m_Cache.StdFactor = (U.middleRows(3 * t0, 3 * nt).leftCols(k) * d.asDiagonal()) * L;
   }
-  else
+  if (model->GetScores().cols() < 4)
   {
-    this->PreparePLS();
+    m_SelectedNoiseVariance = model->GetNoiseVariance();
+    return;
   }
-  m_Cache.Valid = true;
+  if (!m_Cache.LeaveOneOutDone)
+  {
+    this->SelectNoiseVarianceByLeaveOneOut();
+    m_Cache.LeaveOneOutNoiseVariance = m_SelectedNoiseVariance;
+    m_Cache.LeaveOneOutScale = m_UncertaintyScale;
+    m_Cache.LeaveOneOutError = m_LeaveOneOutRMS;
+    m_Cache.LeaveOneOutDone = true;
+  }
+  m_SelectedNoiseVariance = m_Cache.LeaveOneOutNoiseVariance;
+  m_UncertaintyScale = m_Cache.LeaveOneOutScale;
+  m_LeaveOneOutRMS = m_Cache.LeaveOneOutError;
+}
+
+void
+FaceFromSkullReconstructor::UpdateStdFactor()
+{
+  // Σα = c·σ²·E(Λ+σ²)⁻¹Eᵀ = L·Lᵀ; the face factor B_f·L gives every vertex's covariance.
+  const double s2 = m_SelectedNoiseVariance;
+  const double c = m_CalibrateUncertainty ? m_UncertaintyScale : 1.0;
+  if (m_Cache.StdFactor.size() > 0 && m_Cache.StdFactorNoiseVariance == s2 && m_Cache.StdFactorScale == c)
+  {
+    return;
+  }
+  const ShapeModel *       model = this->GetModel();
+  const ShapeRepresenter * rep = model->GetRepresenter();
+  const unsigned           target = rep->RequireSegment(m_TargetSegment);
+  const IndexType          t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
+  const IndexType          k = m_Cache.K;
+  const Eigen::VectorXd    d = model->GetVariance().head(k).cwiseSqrt();
+  const Eigen::VectorXd    inv = InverseShifted(m_Cache.Lambda, s2);
+  const Eigen::VectorXd    l = (c * s2 * inv).cwiseMax(0.0).cwiseSqrt();
+  const Eigen::MatrixXd    L = m_Cache.E * l.asDiagonal();
+  m_Cache.StdFactor = (model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(k) * d.asDiagonal()) * L;
+  m_Cache.StdFactorNoiseVariance = s2;
+  m_Cache.StdFactorScale = c;
 }
 
 void
@@ -622,8 +701,9 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
   {
     p.Shape = mu + U.leftCols(k) * d.cwiseProduct(alphaStd);
   }
-  if (m_Method == MethodType::Posterior)
+  if (m_Method == MethodType::Posterior && m_ComputeUncertainty)
   {
+    this->UpdateStdFactor();
     const IndexType nt = rep->GetSegmentNumberOfPoints(target);
     auto            face = rep->VectorToMesh(p.Shape, target);
     const auto      normals = ComputeVertexNormals(*face);
@@ -671,6 +751,8 @@ FaceFromSkullReconstructor::PrintSelf(std::ostream & os, itk::Indent indent) con
   os << indent << "NoiseVarianceSelection: " << m_NoiseVarianceSelection << '\n';
   os << indent << "NoiseVariance: " << m_NoiseVariance << '\n';
   os << indent << "CalibrateUncertainty: " << (m_CalibrateUncertainty ? "on" : "off") << '\n';
+  os << indent << "ComputeUncertainty: " << (m_ComputeUncertainty ? "on" : "off") << '\n';
+  os << indent << "UsedModelCalibration: " << (m_UsedModelCalibration ? "yes" : "no") << '\n';
   os << indent << "NumberOfPLSComponents: " << m_NumberOfPLSComponents << '\n';
   os << indent << "AlignToModel: " << (m_AlignToModel ? "on" : "off") << '\n';
   os << indent << "AlignmentScaling: " << (m_AlignmentScaling ? "similarity" : "rigid") << '\n';
@@ -700,6 +782,14 @@ operator<<(std::ostream & os, FaceFromSkullReconstructor::MethodType v)
 std::ostream &
 operator<<(std::ostream & os, FaceFromSkullReconstructor::NoiseVarianceSelectionType v)
 {
-  return os << (v == FaceFromSkullReconstructor::NoiseVarianceSelectionType::LeaveOneOut ? "LeaveOneOut" : "Fixed");
+  switch (v)
+  {
+    case FaceFromSkullReconstructor::NoiseVarianceSelectionType::Automatic:
+      return os << "Automatic";
+    case FaceFromSkullReconstructor::NoiseVarianceSelectionType::LeaveOneOut:
+      return os << "LeaveOneOut";
+    default:
+      return os << "Fixed";
+  }
 }
 } // namespace cf

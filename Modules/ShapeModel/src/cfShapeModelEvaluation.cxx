@@ -1,5 +1,7 @@
 #include "cfShapeModelEvaluation.h"
 
+#include "cfFacePredictionCalibrator.h"
+
 #include "cfMacro.h"
 #include "cfMeshMeasures.h"
 
@@ -457,7 +459,7 @@ EvaluateFacePrediction(const ShapeModel & model, const ShapeSampleSet & samples,
 
 FacePredictionEvaluation
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,
-                                  FaceFromSkullReconstructor * reconstructor)
+                                  FaceFromSkullReconstructor * reconstructor, unsigned calibrationFolds)
 {
   if (reconstructor == nullptr || estimator == nullptr)
   {
@@ -478,7 +480,20 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelE
   }
   for (IndexType i = 0; i < n; ++i)
   {
-    const auto model = estimator->Estimate(*samples.CreateLeaveOneOut(i));
+    const auto others = samples.CreateLeaveOneOut(i);
+    const auto model = estimator->Estimate(*others);
+    if (calibrationFolds > 0)
+    {
+      auto calibrator = FacePredictionCalibrator::New();
+      calibrator->SetSamples(others);
+      calibrator->SetModelBuilder([estimator](const ShapeSampleSet * s) { return estimator->Estimate(*s); });
+      calibrator->SetNumberOfFolds(calibrationFolds);
+      calibrator->SetKnownSegments(reconstructor->GetKnownSegments());
+      calibrator->SetTargetSegment(reconstructor->GetTargetSegment());
+      calibrator->SetNumberOfModes(reconstructor->GetNumberOfModes());
+      calibrator->Compute();
+      calibrator->ApplyTo(model);
+    }
     EvaluateInto(*model, *samples.CreateSubset({ i }), reconstructor, acc, table);
   }
   return Finish(*full, reconstructor->GetTargetSegment(), acc, std::move(table));

@@ -4,6 +4,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -513,6 +514,20 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName)
       w.String("/cranioface/landmarkSegments", JoinLines(segments));
       w.IndexVector("/cranioface/landmarkPointIds", ids);
       w.String("/cranioface/subjectNames", JoinLines(model->GetSubjectNames()));
+      if (model->HasPredictionCalibration())
+      {
+        const auto & c = model->GetPredictionCalibration();
+        w.Group("/cranioface/prediction");
+        w.String("/cranioface/prediction/targetSegment", c.TargetSegment);
+        w.String("/cranioface/prediction/knownSegments", JoinLines(c.KnownSegments));
+        w.Int("/cranioface/prediction/numberOfModes", static_cast<int>(c.NumberOfModes));
+        w.Double("/cranioface/prediction/noiseVariance", c.NoiseVariance);
+        w.Double("/cranioface/prediction/uncertaintyScale", c.UncertaintyScale);
+        w.Int("/cranioface/prediction/numberOfFolds", static_cast<int>(c.NumberOfFolds));
+        w.Double("/cranioface/prediction/meanError", c.MeanError);
+        w.Double("/cranioface/prediction/leastSquaresMeanError", c.LeastSquaresMeanError);
+        w.Double("/cranioface/prediction/fractionWithin2Sd", c.FractionWithin2Sd);
+      }
     }
     catch (...)
     {
@@ -784,6 +799,32 @@ ShapeModelHDF5IO::Read(const std::string & fileName)
     catch (const itk::ExceptionObject & e)
     {
       cfThrowMacro(fileName << ": " << e.GetDescription());
+    }
+  }
+  if (r.Exists("/cranioface/prediction"))
+  {
+    const std::string                 g = "/cranioface/prediction/";
+    ShapeModel::PredictionCalibration c;
+    c.TargetSegment = r.String(g + "targetSegment");
+    const std::string known = r.String(g + "knownSegments");
+    if (!known.empty())
+    {
+      c.KnownSegments = SplitLines(known, static_cast<size_t>(std::count(known.begin(), known.end(), '\n') + 1));
+    }
+    c.NumberOfModes = static_cast<ShapeModel::IndexType>(r.Scalar(g + "numberOfModes"));
+    c.NoiseVariance = r.Scalar(g + "noiseVariance");
+    c.UncertaintyScale = r.Scalar(g + "uncertaintyScale");
+    c.NumberOfFolds = static_cast<unsigned>(r.Scalar(g + "numberOfFolds"));
+    c.MeanError = r.Scalar(g + "meanError");
+    c.LeastSquaresMeanError = r.Scalar(g + "leastSquaresMeanError");
+    c.FractionWithin2Sd = r.Scalar(g + "fractionWithin2Sd");
+    try
+    {
+      model->SetPredictionCalibration(c);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      cfThrowMacro(fileName << ": /cranioface/prediction: " << e.GetDescription());
     }
   }
   std::string                        builderName, buildTime;

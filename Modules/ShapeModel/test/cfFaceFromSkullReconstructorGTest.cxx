@@ -17,72 +17,9 @@ using Method = FaceFromSkullReconstructor::MethodType;
 
 namespace
 {
-ShapeModel::Pointer
-BuildModel(const ShapeSampleSet * samples, unsigned modes = 0)
-{
-  auto estimator = PCAShapeModelEstimator::New();
-  estimator->SetInput(samples);
-  if (modes > 0)
-  {
-    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
-    estimator->SetNumberOfModes(modes);
-  }
-  else
-  {
-    estimator->SetRetainedVariance(1.0);
-  }
-  estimator->Update();
-  ShapeModel::Pointer model = estimator->GetOutput();
-  model->DisconnectPipeline();
-  return model;
-}
-
-/** Mean face vertex error of predictions for the held-out subjects. */
-double
-FaceError(FaceFromSkullReconstructor * r, const ShapeSampleSet & test)
-{
-  const auto * rep = test.GetRepresenter();
-  const auto   f = rep->RequireSegment("face");
-  const auto   o = rep->GetSegmentPointOffset(f), nf = rep->GetSegmentNumberOfPoints(f);
-  double       sum = 0.0;
-  for (Eigen::Index j = 0; j < test.GetNumberOfSubjects(); ++j)
-  {
-    const Eigen::VectorXd x = test.GetData().col(j);
-    const auto            p = r->Predict(x, test.GetValidity().col(j));
-    for (Eigen::Index v = 0; v < nf; ++v)
-    {
-      sum += (p.Shape.segment<3>(3 * (o + v)) - x.segment<3>(3 * (o + v))).norm();
-    }
-  }
-  return sum / static_cast<double>(nf * test.GetNumberOfSubjects());
-}
-
-/** Latent factors shared by skull and face, skull-only factors (which do not predict the face) and face-only
- * factors (which nothing predicts). */
-test::GaussianShapeModel
-MakeSkullFaceModel(const ShapeRepresenter * rep, int shared, int skullOnly, int faceOnly, double noise, unsigned seed)
-{
-  auto         m = test::MakeGaussianShapeModel(rep, shared + skullOnly + faceOnly, noise, seed);
-  const auto   f = rep->RequireSegment("face");
-  const auto   o = 3 * rep->GetSegmentPointOffset(f), nf = 3 * rep->GetSegmentNumberOfPoints(f);
-  const double rows = static_cast<double>(m.W.rows());
-  for (int j = 0; j < m.W.cols(); ++j)
-  {
-    double rms = 4.0;
-    if (j >= shared && j < shared + skullOnly)
-    {
-      m.W.col(j).segment(o, nf).setZero();
-      rms = 2.0;
-    }
-    else if (j >= shared + skullOnly)
-    {
-      m.W.col(j).head(o).setZero();
-      rms = 1.5;
-    }
-    m.W.col(j) *= rms / (m.W.col(j).norm() / std::sqrt(rows));
-  }
-  return m;
-}
+using test::BuildModel;
+using test::MakeSkullFaceModel;
+using test::MeanFaceError;
 } // namespace
 
 TEST(FaceFromSkullReconstructor, LeastSquaresIsExactOnANoiselessLowRankCohort)
@@ -97,7 +34,7 @@ TEST(FaceFromSkullReconstructor, LeastSquaresIsExactOnANoiselessLowRankCohort)
   r->SetModel(model);
   r->SetMethod(Method::LeastSquares);
   auto test = truth.DrawSamples(5, g);
-  EXPECT_LT(FaceError(r, *test), 1e-6);
+  EXPECT_LT(MeanFaceError(r, *test), 1e-6);
 }
 
 TEST(FaceFromSkullReconstructor, PosteriorIsNeverWorseThanOverfittingLeastSquares)
@@ -112,16 +49,16 @@ TEST(FaceFromSkullReconstructor, PosteriorIsNeverWorseThanOverfittingLeastSquare
   auto r = FaceFromSkullReconstructor::New();
   r->SetModel(model);
   r->SetMethod(Method::LeastSquares);
-  const double ls = FaceError(r, *test);
+  const double ls = MeanFaceError(r, *test);
   r->SetMethod(Method::Posterior);
-  const double post = FaceError(r, *test);
+  const double post = MeanFaceError(r, *test);
   r->SetMethod(Method::PartialLeastSquares);
-  const double pls = FaceError(r, *test);
+  const double pls = MeanFaceError(r, *test);
   // predicting the mean face: the error with no information
   r->SetMethod(Method::Posterior);
   r->SetNoiseVarianceSelection(FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
   r->SetNoiseVariance(1e12);
-  const double meanFace = FaceError(r, *test);
+  const double meanFace = MeanFaceError(r, *test);
   std::cout << "face error (mm): least squares " << ls << ", posterior " << post << ", PLS " << pls << ", mean face "
             << meanFace << '\n';
   EXPECT_LE(post, ls);

@@ -1,5 +1,8 @@
 #include "cfShapeModelTestData.h"
 
+#include "cfFaceFromSkullReconstructor.h"
+#include "cfPCAShapeModelEstimator.h"
+
 #include <cmath>
 
 namespace cf
@@ -158,5 +161,70 @@ RelativeDifference(const Eigen::MatrixXd & a, const Eigen::MatrixXd & b)
 {
   return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
 }
+
+ShapeModel::Pointer
+BuildModel(const ShapeSampleSet * samples, unsigned modes)
+{
+  auto estimator = PCAShapeModelEstimator::New();
+  estimator->SetInput(samples);
+  if (modes > 0)
+  {
+    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
+    estimator->SetNumberOfModes(modes);
+  }
+  else
+  {
+    estimator->SetRetainedVariance(1.0);
+  }
+  estimator->Update();
+  ShapeModel::Pointer model = estimator->GetOutput();
+  model->DisconnectPipeline();
+  return model;
+}
+
+test::GaussianShapeModel
+MakeSkullFaceModel(const ShapeRepresenter * rep, int shared, int skullOnly, int faceOnly, double noise, unsigned seed)
+{
+  auto         m = test::MakeGaussianShapeModel(rep, shared + skullOnly + faceOnly, noise, seed);
+  const auto   f = rep->RequireSegment("face");
+  const auto   o = 3 * rep->GetSegmentPointOffset(f), nf = 3 * rep->GetSegmentNumberOfPoints(f);
+  const double rows = static_cast<double>(m.W.rows());
+  for (int j = 0; j < m.W.cols(); ++j)
+  {
+    double rms = 4.0;
+    if (j >= shared && j < shared + skullOnly)
+    {
+      m.W.col(j).segment(o, nf).setZero();
+      rms = 2.0;
+    }
+    else if (j >= shared + skullOnly)
+    {
+      m.W.col(j).head(o).setZero();
+      rms = 1.5;
+    }
+    m.W.col(j) *= rms / (m.W.col(j).norm() / std::sqrt(rows));
+  }
+  return m;
+}
+
+double
+MeanFaceError(FaceFromSkullReconstructor * r, const ShapeSampleSet & test)
+{
+  const auto * rep = test.GetRepresenter();
+  const auto   f = rep->RequireSegment("face");
+  const auto   o = rep->GetSegmentPointOffset(f), nf = rep->GetSegmentNumberOfPoints(f);
+  double       sum = 0.0;
+  for (Eigen::Index j = 0; j < test.GetNumberOfSubjects(); ++j)
+  {
+    const Eigen::VectorXd x = test.GetData().col(j);
+    const auto            p = r->Predict(x, test.GetValidity().col(j));
+    for (Eigen::Index v = 0; v < nf; ++v)
+    {
+      sum += (p.Shape.segment<3>(3 * (o + v)) - x.segment<3>(3 * (o + v))).norm();
+    }
+  }
+  return sum / static_cast<double>(nf * test.GetNumberOfSubjects());
+}
+
 } // namespace test
 } // namespace cf

@@ -5,6 +5,7 @@
 // "cranium", "mandible" and "face", and subjects drawn from a known linear Gaussian model, so that every
 // statistic has a known truth.
 
+#include "cfShapeModel.h"
 #include "cfShapeSampleSet.h"
 
 #include <Eigen/Core>
@@ -13,6 +14,7 @@
 
 namespace cf
 {
+class FaceFromSkullReconstructor;
 namespace test
 {
 /** A patch of a sphere: nu × nv grid between the given latitudes (radians), "Region" = latitude band (0..2). */
@@ -42,6 +44,19 @@ struct GaussianShapeModel
 /** A model whose q latent factors move every segment smoothly (low-frequency fields with decaying scales). */
 GaussianShapeModel
 MakeGaussianShapeModel(const ShapeRepresenter * representer, int q, double noiseSD, unsigned seed);
+
+/** Latent factors shared by skull and face, skull-only factors (which do not predict the face) and face-only
+ * factors (which nothing predicts): the cohort where least squares over many modes overfits. */
+GaussianShapeModel
+MakeSkullFaceModel(const ShapeRepresenter * rep, int shared, int skullOnly, int faceOnly, double noise, unsigned seed);
+
+/** PCA of `samples` (no alignment): `modes` modes, or every mode with non-zero variance when 0. */
+ShapeModel::Pointer
+BuildModel(const ShapeSampleSet * samples, unsigned modes = 0);
+
+/** Mean face vertex error (mm) of r's predictions (Predict, the model's frame) for the subjects of `test`. */
+double
+MeanFaceError(FaceFromSkullReconstructor * r, const ShapeSampleSet & test);
 
 /** Marks the points of `segment` above height z (the "vault") invalid in every second subject. */
 void

@@ -98,6 +98,32 @@ TEST_F(ShapeModelCLI, BuildModelReportsSubjectsModesVariance)
   auto m = cf::ShapeModelHDF5IO::Read(model.string());
   EXPECT_EQ(static_cast<double>(m->GetNumberOfModes()), modes);
   EXPECT_EQ(m->GetRepresenter()->GetNumberOfSegments(), 3u);
+  // The face prediction is calibrated by 5-fold cross-validation (the default) and the result kept in the file.
+  ASSERT_TRUE(m->HasPredictionCalibration());
+  const auto & c = m->GetPredictionCalibration();
+  EXPECT_EQ(c.NumberOfFolds, 5u);
+  EXPECT_EQ(c.TargetSegment, "face");
+  EXPECT_EQ(Number(r, "predictionNoiseVariance"), c.NoiseVariance);
+  EXPECT_EQ(Number(r, "crossValidatedFaceError"), c.MeanError);
+  EXPECT_GT(c.MeanError, 0.0);
+  EXPECT_LE(c.MeanError, c.LeastSquaresMeanError) << "σ² = 0 (least squares) is a candidate";
+
+  // Without calibration; an impossible number of folds is an error that writes nothing.
+  r = RunCLI(CF_BUILD_CLI,
+             (Work / "cohort").string() + " " + (Work / "uncalibrated.h5").string() + " --calibrationFolds 0");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(Number(r, "crossValidatedFaceError"), -1.0);
+  EXPECT_FALSE(cf::ShapeModelHDF5IO::Read((Work / "uncalibrated.h5").string())->HasPredictionCalibration());
+  r = RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + (Work / "bad.h5").string() + " --calibrationFolds 1");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("calibrationFolds"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(Work / "bad.h5"));
+  // More folds than subjects: the model is written, uncalibrated, with a one-line warning.
+  r = RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + (Work / "few.h5").string() + " --calibrationFolds 9");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("not calibrated"), std::string::npos) << r.err;
+  EXPECT_EQ(Number(r, "crossValidatedFaceError"), -1.0);
 
   // A fixed number of modes and rigid alignment.
   r = RunCLI(CF_BUILD_CLI,

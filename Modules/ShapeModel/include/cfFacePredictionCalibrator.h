@@ -1,0 +1,116 @@
+#ifndef cfFacePredictionCalibrator_h
+#define cfFacePredictionCalibrator_h
+
+#include "cfShapeModel.h"
+#include "cfShapeSampleSet.h"
+
+#include "itkProcessObject.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace cf
+{
+/** \class FacePredictionCalibrator
+ * \brief Chooses the posterior's noise variance σ² and the uncertainty calibration of face prediction by k-fold
+ * cross-validation on the training meshes, for storing in the model (ShapeModel::PredictionCalibration).
+ *
+ * Why not on the model's own training scores (FaceFromSkullReconstructor's LeaveOneOut): in the model's span a
+ * training subject's skull is represented without the variation the modes do not hold, so least squares looks
+ * exact there; on the phantom it chose σ² ≈ 0 (the posterior equalled least squares, 3.20 mm against 1.50 mm with
+ * this calibration at n = 100) and 25–43 % of face vertices fell within 2σ instead of ≈ 95 %.
+ *
+ * For each fold (subject i is in fold i mod k), a model is built from the other subjects with the ModelBuilder (the
+ * same one as the final model: Procrustes, PCA, missing-data method), and each held-out subject's face is predicted
+ * from its known segments, through the mesh route (the skull aligned to the fold model's mean, the face mapped back),
+ * for every candidate σ² (0 = the paper's least squares). The chosen σ² minimises the mean vertex distance to the
+ * held-out subjects' own faces over their valid vertices; ties keep the smaller σ². At the chosen σ² the uncertainty
+ * scale c = Σ e_n² / Σ sd_n² (errors along the held-out face's normals against the predicted standard deviations)
+ * makes the predicted covariance match the observed error.
+ *
+ * Cost: k model builds plus n × candidates predictions that reuse the fold's factorisation (one pass over the skull
+ * rows each). Compute() invokes StartEvent, ProgressEvent after each fold (GetProgress) and EndEvent, as a filter's
+ * Update does (it has no data output: the result is GetCalibration). Deterministic. Compute() throws when there are
+ * fewer than 2 folds' worth of subjects (k ≥ 2 and every training fold ≥ 3 subjects). \ingroup CranioFaceShapeModel
+ */
+class FacePredictionCalibrator : public itk::ProcessObject
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(FacePredictionCalibrator);
+
+  using Self = FacePredictionCalibrator;
+  using Superclass = itk::ProcessObject;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(FacePredictionCalibrator, ProcessObject);
+
+  /** Builds a model from a subset of the samples (the fold's training subjects). */
+  using ModelBuilderType = std::function<ShapeModel::Pointer(const ShapeSampleSet *)>;
+
+  /** The training subjects, unaligned, as the ModelBuilder takes them. */
+  void
+  SetSamples(const ShapeSampleSet * samples);
+  void
+  SetModelBuilder(ModelBuilderType builder);
+  itkSetMacro(NumberOfFolds, unsigned);
+  itkGetConstMacro(NumberOfFolds, unsigned);
+  /** Modes the predictions use (0 = all of each fold's model; the final model's count is recorded). */
+  itkSetMacro(NumberOfModes, unsigned);
+  itkGetConstMacro(NumberOfModes, unsigned);
+  void
+  SetTargetSegment(const std::string & segment);
+  /** Empty = every segment but the target. */
+  void
+  SetKnownSegments(const std::vector<std::string> & segments);
+  /** Candidate σ² (mm²); the default is 0 and 10^(e/2) for e = −4 … 7 (0.01 … 3162 mm², half a decade apart:
+   * the error is flat near its minimum). */
+  void
+  SetCandidates(const std::vector<double> & candidates);
+  const std::vector<double> &
+  GetCandidates() const
+  {
+    return m_Candidates;
+  }
+  /** Runs the cross-validation; GetCalibration() is then ready for a model with `finalNumberOfModes` modes. */
+  void
+  Compute();
+  /** The result, for ShapeModel::SetPredictionCalibration (NumberOfModes to be set for the final model). */
+  const ShapeModel::PredictionCalibration &
+  GetCalibration() const
+  {
+    return m_Calibration;
+  }
+  /** Cross-validated mean face vertex error (mm) of each candidate. */
+  const std::vector<double> &
+  GetCandidateMeanErrors() const
+  {
+    return m_CandidateMeanErrors;
+  }
+  /** Records the calibration in `model` (its modes, or NumberOfModes when set). */
+  void
+  ApplyTo(ShapeModel * model) const;
+
+protected:
+  FacePredictionCalibrator();
+  ~FacePredictionCalibrator() override = default;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  ShapeSampleSet::ConstPointer      m_Samples;
+  ModelBuilderType                  m_ModelBuilder;
+  unsigned                          m_NumberOfFolds{ 5 };
+  unsigned                          m_NumberOfModes{ 0 };
+  std::string                       m_TargetSegment{ "face" };
+  std::vector<std::string>          m_KnownSegments;
+  std::vector<double>               m_Candidates;
+  ShapeModel::PredictionCalibration m_Calibration;
+  std::vector<double>               m_CandidateMeanErrors;
+  bool                              m_Computed{ false };
+};
+} // namespace cf
+
+#endif
