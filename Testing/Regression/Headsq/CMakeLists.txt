@@ -1,0 +1,26 @@
+# Real data: the generic face template fitted onto the skin of VTK's headsq CT with the landmarks of
+# Testing/Data/headsq/headsq-face.mrk.json (skips when headsq is not in CRANIOFACE_DATA_DIR).
+# Documentation/HeadsqFaceFit.md gives the figures and the matching TemplateMeshRegistration command.
+if(TARGET CranioFacePipeline AND TARGET CranioFacePhantom)
+  cf_add_gtest(Registration cfHeadsqFaceFitGTests
+    SOURCES cfHeadsqFaceFitGTest.cxx
+    LIBRARIES CranioFacePipeline CranioFacePhantom CranioFaceSurface CranioFaceIO)
+  if(TARGET cfHeadsqFaceFitGTests)
+    target_compile_definitions(cfHeadsqFaceFitGTests PRIVATE
+      CRANIOFACE_HEADSQ_LANDMARKS="${PROJECT_SOURCE_DIR}/Testing/Data/headsq/headsq-face.mrk.json")
+  endif()
+endif()
+
+# The picture of Documentation/HeadsqFaceFit.md (not a test): skin beside the fitted template's distance map.
+find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
+  InteractionStyle IOImage)
+if(TARGET CranioFaceIO AND TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType
+   AND TARGET VTK::RenderingAnnotation AND TARGET VTK::IOImage)
+  add_executable(cfHeadsqFaceFitPicture cfHeadsqFaceFitPicture.cxx)
+  target_include_directories(cfHeadsqFaceFitPicture PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+  target_link_libraries(cfHeadsqFaceFitPicture PRIVATE CranioFaceIO VTK::RenderingCore VTK::RenderingOpenGL2
+    VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle VTK::IOImage)
+  vtk_module_autoinit(TARGETS cfHeadsqFaceFitPicture
+    MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
+  set_target_properties(cfHeadsqFaceFitPicture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
