@@ -61,6 +61,7 @@ struct Options
   bool                  CompareLandmarks{ true }; ///< also fit without landmarks (Table 1's second column)
   double                NoiseVariance{ -1.0 };    ///< --noiseVariance: a fixed σ² for the posterior (< 0: calibrated)
   unsigned              Modes{ 0 };               ///< --modes: models with this many modes (0: 95 % of the variance)
+  bool GroundTruthTraining{ false }; ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
   bool
   Stage(const std::string & s) const
   {
@@ -518,7 +519,13 @@ LoadSubjects(const Options & o, const std::vector<std::pair<Variant, unsigned>> 
       s[k].Fit[p] = cf::ReadMesh((folder / (std::string(kPart[p]) + ".vtk")).string());
     }
     const cf::HeadPhantomSubject subject(o.Seed, which[k].second);
-    s[k].TrueFace = cf::HeadPhantomGroundTruth::Compute(subject, false).FaceTemplate;
+    const auto                   truth = cf::HeadPhantomGroundTruth::Compute(subject, false);
+    s[k].TrueFace = truth.FaceTemplate;
+    if (o.GroundTruthTraining)
+    {
+      // The model's own limit: the subjects' true template-resolution meshes in place of the fitted ones.
+      s[k].Fit = { truth.CraniumTemplate, truth.MandibleTemplate, truth.FaceTemplate };
+    }
     s[k].Oracle = cf::HeadPhantomOracle::Estimate(subject);
     if (s[k].TrueFace->GetNumberOfPoints() != s[k].Fit[2]->GetNumberOfPoints())
     {
@@ -923,14 +930,18 @@ WriteMissingDataTable(const Options & o, std::ostream & md, const cf::Craniofaci
   const auto    subjects = LoadSubjects(o, which);
   const auto    representer = MakeRepresenter(templates);
   std::ofstream csv(o.Out / "missing_data_table.csv");
-  csv << "method,loo_face_error_mm,cranium_generalization_mm_at_k,k,coverage\n";
+  csv << "method,loo_face_error_mm,cranium_generalization_mm_at_k,k,coverage,shared_region_mm,missing_region_mm,"
+         "missing_region_coverage\n";
   md << "## Missing data: half the cohort without vault\n\n"
      << n << " subjects, the even ones scanned without vault (cut 30 mm above nasion: their vault vertices are "
      << "invalid). Minimal fitting volume (the paper): the model keeps only vertices valid in every subject. PPCA: "
         "every subject's valid part (EM). Generalisation: a model from the others reconstructs each subject's valid "
-        "cranium vertices (mean error at the largest number of modes, and the fraction of them the model covers).\n\n"
-     << "| model | LOO face error (mm) | cranium generalisation (mm) | modes | cranium coverage "
-        "|\n|---|---|---|---|---|\n"
+        "cranium vertices (mean error at the largest number of modes); over the whole cranium (and the fraction of "
+        "it the model covers), over the shared region (the vertices every subject has: both models see the same "
+        "data there) and over the missing region (the vault of the whole subjects, which the minimal fitting "
+        "volume cannot represent). Face: leave-one-out, posterior with the calibrated σ².\n\n"
+     << "| model | LOO face error (mm) | cranium generalisation (mm) | coverage | shared region (mm) | missing "
+        "region (mm) | missing region covered | modes |\n|---|---|---|---|---|---|---|---|\n"
      << std::fixed << std::setprecision(3);
   for (auto missing : { cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
                         cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA })
@@ -953,12 +964,23 @@ WriteMissingDataTable(const Options & o, std::ostream & md, const cf::Craniofaci
     procrustes->Update();
     auto estimator = cf::PCAShapeModelEstimator::New();
     estimator->SetMissingDataMethod(missing);
-    const cf::CSVTable g = cf::ComputeGeneralization(*procrustes->GetOutput(), estimator, "cranium");
-    const size_t       last = g.GetNumberOfRows() - 1;
-    const double       err = g.GetNumber(last, "mean_error_mm"), k = g.GetNumber(last, "modes"),
-                 coverage = g.GetNumber(last, "coverage");
-    csv << name << "," << s.Mean << "," << err << "," << k << "," << coverage << "\n";
-    md << "| " << name << " | " << s.Mean << " | " << err << " | " << k << " | " << coverage << " |\n";
+    const cf::ShapeSampleSet *               aligned = procrustes->GetOutput();
+    const cf::ShapeRepresenter::ValidityType shared = aligned->GetCommonValidity();
+    const cf::ShapeRepresenter::ValidityType missingRegion = !shared;
+    const cf::CSVTable                       g = cf::ComputeGeneralization(*aligned, estimator, "cranium");
+    const cf::CSVTable                       gs = cf::ComputeGeneralization(*aligned, estimator, "cranium", 0, shared);
+    const cf::CSVTable gm = cf::ComputeGeneralization(*aligned, estimator, "cranium", 0, missingRegion);
+    auto               atLast = [](const cf::CSVTable & t, const char * column) {
+      return t.GetNumber(t.GetNumberOfRows() - 1, column);
+    };
+    const double err = atLast(g, "mean_error_mm"), k = atLast(g, "modes"), coverage = atLast(g, "coverage");
+    const double sharedErr = atLast(gs, "mean_error_mm"), missingErr = atLast(gm, "mean_error_mm"),
+                 missingCoverage = atLast(gm, "coverage");
+    csv << name << "," << s.Mean << "," << err << "," << k << "," << coverage << "," << sharedErr << "," << missingErr
+        << "," << missingCoverage << "\n";
+    md << "| " << name << " | " << s.Mean << " | " << err << " | " << coverage << " | " << sharedErr << " | "
+       << (std::isnan(missingErr) ? std::string("not modelled") : std::to_string(missingErr).substr(0, 5)) << " | "
+       << missingCoverage << " | " << k << " |\n";
   }
   md << "\n" << std::defaultfloat;
 }
@@ -967,7 +989,8 @@ int
 Usage()
 {
   std::cerr << "usage: cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] "
-               "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--noiseVariance mm2] [--modes k]\n";
+               "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--noiseVariance mm2] [--modes k] "
+               "[--groundTruthTraining 0|1]\n";
   return 2;
 }
 } // namespace
@@ -996,6 +1019,8 @@ main(int argc, char * argv[])
       o.NoiseVariance = std::stod(v);
     else if (k == "--modes")
       o.Modes = static_cast<unsigned>(std::stoul(v));
+    else if (k == "--groundTruthTraining")
+      o.GroundTruthTraining = v != "0";
     else if (k == "--compareLandmarks")
       o.CompareLandmarks = v != "0";
     else if (k == "--sizes")

@@ -40,11 +40,14 @@ ComputeReconstructionErrorVersusModes(const ShapeModel & model, const ShapeSampl
 
 /** Generalisation: for each subject, a model from the others (`estimator`'s settings) reconstructs it from its
  * valid points with k = 1..K modes; the error is measured on its valid points of `segment` that the model
- * covers. Columns modes, mean_error_mm, sd_error_mm, coverage (fraction of the valid segment points the model
- * covers). \ingroup CranioFaceShapeModelEvaluation */
+ * covers, restricted to `evaluationMask` (over the samples' points; empty = all), e.g. the region every subject
+ * covers or the part some subjects miss. Columns modes, mean_error_mm, sd_error_mm, coverage (fraction of the
+ * valid evaluated segment points the model covers; a model covering none of them gives NaN errors).
+ * \ingroup CranioFaceShapeModelEvaluation */
 CSVTable
 ComputeGeneralization(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,
-                      const std::string & segment = "", unsigned maximumModes = 0);
+                      const std::string & segment = "", unsigned maximumModes = 0,
+                      const ShapeRepresenter::ValidityType & evaluationMask = ShapeRepresenter::ValidityType());
 
 /** Specificity: mean distance of `numberOfSamples` random model shapes (k modes) to the closest training shape,
  * on `segment`, for k = 1..K. Columns modes, mean_error_mm, sd_error_mm. Deterministic for a seed.

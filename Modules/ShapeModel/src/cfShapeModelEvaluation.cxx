@@ -364,12 +364,17 @@ ComputeReconstructionErrorVersusModes(const ShapeModel & model, const ShapeSampl
 
 CSVTable
 ComputeGeneralization(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator, const std::string & segment,
-                      unsigned maximumModes)
+                      unsigned maximumModes, const ShapeRepresenter::ValidityType & evaluationMask)
 {
   const IndexType n = samples.GetNumberOfSubjects();
   if (n < 4)
   {
     cfThrowMacro("generalisation: " << n << " subjects; at least 4 are needed (3 to build each model)");
+  }
+  if (evaluationMask.size() > 0 && evaluationMask.size() != samples.GetRepresenter()->GetNumberOfPoints())
+  {
+    cfThrowMacro("generalisation: the evaluation mask has " << evaluationMask.size() << " points, the samples "
+                                                            << samples.GetRepresenter()->GetNumberOfPoints());
   }
   std::map<IndexType, std::vector<double>> errors;
   std::vector<double>                      coverage;
@@ -380,15 +385,27 @@ ComputeGeneralization(const ShapeSampleSet & samples, PCAShapeModelEstimator * e
     const IndexType Ki =
       (maximumModes == 0 || maximumModes > model->GetNumberOfModes()) ? model->GetNumberOfModes() : maximumModes;
     K = i == 0 ? Ki : std::min(K, Ki);
-    const auto            left = MapSamplesToRepresenter(*samples.CreateSubset({ i }), model->GetRepresenter());
-    const Eigen::VectorXd x = left->GetData().col(0);
+    const auto                           subject = samples.CreateSubset({ i });
+    const auto                           left = MapSamplesToRepresenter(*subject, model->GetRepresenter());
+    const Eigen::VectorXd                x = left->GetData().col(0);
     const ShapeRepresenter::ValidityType valid = left->GetValidity().col(0);
-    const ShapeRepresenter::ValidityType mask = SegmentMask(*model->GetRepresenter(), segment) && valid;
-    // coverage relative to the subject's valid points of the segment in its own representer
-    const ShapeRepresenter::ValidityType ownMask =
+    // The subject's own valid points of the segment (and of the evaluation mask), in its representer.
+    ShapeRepresenter::ValidityType ownMask =
       SegmentMask(*samples.GetRepresenter(), segment) && samples.GetValidity().col(i);
-    coverage.push_back(static_cast<double>(mask.count()) /
-                       static_cast<double>(std::max<Eigen::Index>(1, ownMask.count())));
+    ShapeRepresenter::ValidityType mask = SegmentMask(*model->GetRepresenter(), segment) && valid;
+    if (evaluationMask.size() > 0)
+    {
+      ownMask = ownMask && evaluationMask;
+      // The mask carried onto the model's points as the validity of a copy of the subject.
+      ShapeSampleSet::ValidityMatrixType V(ownMask.size(), 1);
+      V.col(0) = ownMask;
+      subject->SetData(subject->GetData(), V, subject->GetSubjectNames());
+      mask = mask && MapSamplesToRepresenter(*subject, model->GetRepresenter())->GetValidity().col(0);
+    }
+    if (ownMask.count() > 0) // subjects with nothing to evaluate (e.g. a partial scan's vault) do not count
+    {
+      coverage.push_back(static_cast<double>(mask.count()) / static_cast<double>(ownMask.count()));
+    }
     for (IndexType k = 1; k <= Ki; ++k)
     {
       const Eigen::VectorXd s = model->DrawSample(model->ComputeCoefficientsForPartialShape(x, valid, k, 0.0));

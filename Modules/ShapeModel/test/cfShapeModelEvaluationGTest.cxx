@@ -97,4 +97,28 @@ TEST(ShapeModelEvaluation, MissingDataModelBeatsMinimalFittingVolume)
   EXPECT_LT(covMFV, 0.95);
   EXPECT_LT(errEM, 1.2 * errMFV); // over more points (the vault) at about the same error
   EXPECT_LE(fEM, 1.05 * fMFV);
+
+  // Region by region: on the points every subject has, both models see the same data; on the vault only the
+  // missing-data model has anything to say.
+  const ShapeRepresenter::ValidityType shared = samples->GetCommonValidity();
+  const ShapeRepresenter::ValidityType vault = !shared;
+  estimator->SetMissingDataMethod(PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume);
+  const auto sharedMFV = ComputeGeneralization(*samples, estimator, "cranium", 5, shared);
+  const auto vaultMFV = ComputeGeneralization(*samples, estimator, "cranium", 5, vault);
+  estimator->SetMissingDataMethod(PCAShapeModelEstimator::MissingDataMethodType::PPCA);
+  const auto sharedEM = ComputeGeneralization(*samples, estimator, "cranium", 5, shared);
+  const auto vaultEM = ComputeGeneralization(*samples, estimator, "cranium", 5, vault);
+  std::cout << "shared region: MFV " << sharedMFV.GetNumber(4, "mean_error_mm") << " mm, PPCA "
+            << sharedEM.GetNumber(4, "mean_error_mm") << " mm; vault: PPCA " << vaultEM.GetNumber(4, "mean_error_mm")
+            << " mm on " << vaultEM.GetNumber(4, "coverage") << " of it\n";
+  EXPECT_NEAR(sharedMFV.GetNumber(4, "coverage"), 1.0, 1e-12);
+  EXPECT_NEAR(sharedEM.GetNumber(4, "coverage"), 1.0, 1e-12);
+  EXPECT_EQ(vaultMFV.GetNumber(4, "coverage"), 0.0);
+  EXPECT_TRUE(std::isnan(vaultMFV.GetNumber(4, "mean_error_mm")));
+  EXPECT_NEAR(vaultEM.GetNumber(4, "coverage"), 1.0, 1e-12);
+  EXPECT_LT(sharedEM.GetNumber(4, "mean_error_mm"), 1.2 * sharedMFV.GetNumber(4, "mean_error_mm"));
+  EXPECT_LT(vaultEM.GetNumber(4, "mean_error_mm"), 3.0 * sharedEM.GetNumber(4, "mean_error_mm"));
+  EXPECT_THROW(
+    ComputeGeneralization(*samples, estimator, "cranium", 5, ShapeRepresenter::ValidityType::Constant(3, true)),
+    itk::ExceptionObject);
 }
