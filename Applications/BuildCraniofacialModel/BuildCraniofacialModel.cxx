@@ -36,7 +36,7 @@ main(int argc, char * argv[])
       "Generalised Procrustes alignment on the skull (cranium and mandible): similarity (with scale), rigid, or none");
   m.AddDouble("retainedVariance", "Retained variance")
     .LongFlag("retainedVariance")
-    .Default(0.95)
+    .Default(1.0)
     .Constraints(0.01, 1.0, 0.01)
     .Description("Fraction of the variance the modes keep (ignored when numberOfModes > 0)");
   m.AddInteger("numberOfModes", "Number of modes")

@@ -81,7 +81,7 @@ main(int argc, char * argv[])
   m.AddStringEnumeration("alignment", "Alignment", { "similarity", "rigid", "none" }).LongFlag("alignment");
   m.AddDouble("retainedVariance", "Retained variance")
     .LongFlag("retainedVariance")
-    .Default(0.95)
+    .Default(1.0)
     .Constraints(0.01, 1.0, 0.01);
   m.AddInteger("numberOfModes", "Number of modes")
     .LongFlag("numberOfModes")

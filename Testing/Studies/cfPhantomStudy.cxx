@@ -60,7 +60,7 @@ struct Options
   std::string           Stages{ "fit,predict,partial" };
   bool                  CompareLandmarks{ true }; ///< also fit without landmarks (Table 1's second column)
   double                NoiseVariance{ -1.0 };    ///< --noiseVariance: a fixed σ² for the posterior (< 0: calibrated)
-  unsigned              Modes{ 0 };               ///< --modes: models with this many modes (0: 95 % of the variance)
+  unsigned              Modes{ 0 };               ///< --modes: models with this many modes (0: all)
   bool GroundTruthTraining{ false }; ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
   bool
   Stage(const std::string & s) const
@@ -860,7 +860,7 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
   csv << "\n";
   md << "## Face prediction from the skull (paper §3, Fig. 7)\n\n"
      << "Leave-one-out over the first n subjects fitted with landmarks: for each subject a model (Procrustes on the "
-        "skull, PCA at 95 % variance) from the others, its face predicted from its fitted cranium and mandible, the "
+        "skull, PCA with all modes, as BuildCraniofacialModel builds it) from the others, its face predicted from its fitted cranium and mandible, the "
         "error measured per vertex against its TRUE face (the phantom's ground truth, the same anatomical point), "
         "mean over the face template and subjects. Oracle: the error of the best prediction any method can make "
         "from the skull (E[face | skull], Modules/Phantom). Within 2σ: fraction of face vertices whose error along "
