@@ -860,7 +860,8 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
   csv << "\n";
   md << "## Face prediction from the skull (paper §3, Fig. 7)\n\n"
      << "Leave-one-out over the first n subjects fitted with landmarks: for each subject a model (Procrustes on the "
-        "skull, PCA with all modes, as BuildCraniofacialModel builds it) from the others, its face predicted from its fitted cranium and mandible, the "
+        "skull, PCA with all modes, as BuildCraniofacialModel builds it) from the others, its face predicted from its "
+        "fitted cranium and mandible, the "
         "error measured per vertex against its TRUE face (the phantom's ground truth, the same anatomical point), "
         "mean over the face template and subjects. Oracle: the error of the best prediction any method can make "
         "from the skull (E[face | skull], Modules/Phantom). Within 2σ: fraction of face vertices whose error along "
@@ -930,28 +931,61 @@ WriteMissingDataTable(const Options & o, std::ostream & md, const cf::Craniofaci
   const auto    subjects = LoadSubjects(o, which);
   const auto    representer = MakeRepresenter(templates);
   std::ofstream csv(o.Out / "missing_data_table.csv");
-  csv << "method,loo_face_error_mm,cranium_generalization_mm_at_k,k,coverage,shared_region_mm,missing_region_mm,"
-         "missing_region_coverage\n";
+  csv << "method,loo_face_error_mm,loo_face_error_shared_vertices_mm,cranium_generalization_mm_at_k,k,coverage,"
+         "shared_region_mm,missing_region_mm,missing_region_coverage\n";
   md << "## Missing data: half the cohort without vault\n\n"
      << n << " subjects, the even ones scanned without vault (cut 30 mm above nasion: their vault vertices are "
      << "invalid). Minimal fitting volume (the paper): the model keeps only vertices valid in every subject. PPCA: "
         "every subject's valid part (EM). Generalisation: a model from the others reconstructs each subject's valid "
-        "cranium vertices (mean error at the largest number of modes); over the whole cranium (and the fraction of "
+        "cranium vertices (PCA at 95 % of the variance, mean error at the largest number of modes); over the whole "
+        "cranium (and the fraction of "
         "it the model covers), over the shared region (the vertices every subject has: both models see the same "
         "data there) and over the missing region (the vault of the whole subjects, which the minimal fitting "
-        "volume cannot represent). Face: leave-one-out, posterior with the calibrated σ².\n\n"
-     << "| model | LOO face error (mm) | cranium generalisation (mm) | coverage | shared region (mm) | missing "
-        "region (mm) | missing region covered | modes |\n|---|---|---|---|---|---|---|---|\n"
+        "volume cannot represent). Face: leave-one-out, posterior with the calibrated σ², over each model's face "
+        "vertices and over the vertices both predict.\n\n"
+     << "| model | LOO face error (mm) | on shared face vertices | cranium generalisation (mm) | coverage | shared "
+        "region (mm) | missing region (mm) | missing region covered | modes |\n|---|---|---|---|---|---|---|---|---|\n"
      << std::fixed << std::setprecision(3);
-  for (auto missing : { cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
-                        cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA })
+  const std::array<cf::PCAShapeModelEstimator::MissingDataMethodType, 2> methods{
+    cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
+    cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA
+  };
+  std::array<LOOSummary, 2> loo;
+  for (size_t m = 0; m < methods.size(); ++m)
   {
-    const std::string name = missing == cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA
-                               ? "PPCA (missing data)"
-                               : "minimal fitting volume";
-    const auto        s =
-      LeaveOneOut(o, subjects, representer, cf::FaceFromSkullReconstructor::MethodType::Posterior, missing, name);
-    auto samples = cf::ShapeSampleSet::New();
+    loo[m] = LeaveOneOut(o,
+                         subjects,
+                         representer,
+                         cf::FaceFromSkullReconstructor::MethodType::Posterior,
+                         methods[m],
+                         m == 0 ? "minimal fitting volume" : "PPCA (missing data)");
+  }
+  // The face vertices both models predict (a minimal-fitting-volume model drops those missing in any subject):
+  // the like-for-like face comparison.
+  std::array<double, 2> sharedFace{ 0.0, 0.0 };
+  for (size_t k = 0; k < subjects.size(); ++k)
+  {
+    const Eigen::VectorXd & a = loo[0].Folds[k].VertexError;
+    const Eigen::VectorXd & b = loo[1].Folds[k].VertexError;
+    double                  sa = 0, sb = 0, c = 0;
+    for (Eigen::Index v = 0; v < a.size(); ++v)
+    {
+      if (std::isfinite(a[v]) && std::isfinite(b[v]))
+      {
+        sa += a[v];
+        sb += b[v];
+        ++c;
+      }
+    }
+    sharedFace[0] += sa / c / static_cast<double>(subjects.size());
+    sharedFace[1] += sb / c / static_cast<double>(subjects.size());
+  }
+  for (size_t m = 0; m < methods.size(); ++m)
+  {
+    const auto         missing = methods[m];
+    const std::string  name = m == 0 ? "minimal fitting volume" : "PPCA (missing data)";
+    const LOOSummary & s = loo[m];
+    auto               samples = cf::ShapeSampleSet::New();
     samples->SetRepresenter(representer);
     for (size_t k = 0; k < subjects.size(); ++k)
     {
@@ -976,9 +1010,10 @@ WriteMissingDataTable(const Options & o, std::ostream & md, const cf::Craniofaci
     const double err = atLast(g, "mean_error_mm"), k = atLast(g, "modes"), coverage = atLast(g, "coverage");
     const double sharedErr = atLast(gs, "mean_error_mm"), missingErr = atLast(gm, "mean_error_mm"),
                  missingCoverage = atLast(gm, "coverage");
-    csv << name << "," << s.Mean << "," << err << "," << k << "," << coverage << "," << sharedErr << "," << missingErr
-        << "," << missingCoverage << "\n";
-    md << "| " << name << " | " << s.Mean << " | " << err << " | " << coverage << " | " << sharedErr << " | "
+    csv << name << "," << s.Mean << "," << sharedFace[m] << "," << err << "," << k << "," << coverage << ","
+        << sharedErr << "," << missingErr << "," << missingCoverage << "\n";
+    md << "| " << name << " | " << s.Mean << " | " << sharedFace[m] << " | " << err << " | " << coverage << " | "
+       << sharedErr << " | "
        << (std::isnan(missingErr) ? std::string("not modelled") : std::to_string(missingErr).substr(0, 5)) << " | "
        << missingCoverage << " | " << k << " |\n";
   }
