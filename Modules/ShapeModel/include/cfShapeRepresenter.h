@@ -80,6 +80,9 @@ public:
   RequireSegment(const std::string & name) const;
   std::vector<std::string>
   GetSegmentNames() const;
+  /** `segments` when not empty, else every segment but `target` (the default known segments of a prediction). */
+  std::vector<std::string>
+  GetKnownSegmentNames(const std::vector<std::string> & segments, const std::string & target) const;
 
   /** The mesh of the modelled points of a segment (topology and point data of the template). */
   const TriangleMesh *

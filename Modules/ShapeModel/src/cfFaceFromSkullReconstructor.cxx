@@ -360,19 +360,9 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
   {
     if (model->HasPredictionCalibration())
     {
-      const auto &             c = model->GetPredictionCalibration();
-      std::vector<std::string> known = m_KnownSegments;
-      if (known.empty())
-      {
-        const ShapeRepresenter * rep = model->GetRepresenter();
-        for (unsigned s = 0; s < rep->GetNumberOfSegments(); ++s)
-        {
-          if (rep->GetSegmentName(s) != m_TargetSegment)
-          {
-            known.push_back(rep->GetSegmentName(s));
-          }
-        }
-      }
+      const auto &                   c = model->GetPredictionCalibration();
+      const std::vector<std::string> known =
+        model->GetRepresenter()->GetKnownSegmentNames(m_KnownSegments, m_TargetSegment);
       if (c.TargetSegment == m_TargetSegment && c.KnownSegments == known && c.NumberOfModes == m_Cache.K)
       {
         m_SelectedNoiseVariance = c.NoiseVariance;
@@ -614,18 +604,8 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
     cfThrowMacro("face reconstruction: skull vector of length " << x.size() << " for a model of dimension "
                                                                 << rep->GetDimension());
   }
-  const unsigned           target = rep->RequireSegment(m_TargetSegment);
-  std::vector<std::string> known = m_KnownSegments;
-  if (known.empty())
-  {
-    for (unsigned s = 0; s < rep->GetNumberOfSegments(); ++s)
-    {
-      if (s != target)
-      {
-        known.push_back(rep->GetSegmentName(s));
-      }
-    }
-  }
+  const unsigned                 target = rep->RequireSegment(m_TargetSegment);
+  const std::vector<std::string> known = rep->GetKnownSegmentNames(m_KnownSegments, m_TargetSegment);
   for (const auto & s : known)
   {
     if (s == m_TargetSegment)

@@ -92,18 +92,8 @@ FacePredictionCalibrator::Compute()
     cfThrowMacro("prediction calibration: " << k << "-fold cross-validation of " << n
                                             << " subjects needs k ≥ 2 and at least 3 training subjects per fold");
   }
-  const unsigned           target = rep->RequireSegment(m_TargetSegment);
-  std::vector<std::string> known = m_KnownSegments;
-  if (known.empty())
-  {
-    for (unsigned s = 0; s < rep->GetNumberOfSegments(); ++s)
-    {
-      if (s != target)
-      {
-        known.push_back(rep->GetSegmentName(s));
-      }
-    }
-  }
+  const unsigned                 target = rep->RequireSegment(m_TargetSegment);
+  const std::vector<std::string> known = rep->GetKnownSegmentNames(m_KnownSegments, m_TargetSegment);
   // Template point id → point of the samples' target segment.
   const auto &                      sampleIds = rep->GetSegmentTemplatePointIds(target);
   const ShapeRepresenter::IndexType t0 = rep->GetSegmentPointOffset(target);

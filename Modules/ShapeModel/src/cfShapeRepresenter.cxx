@@ -126,6 +126,24 @@ ShapeRepresenter::GetSegmentNames() const
   return names;
 }
 
+std::vector<std::string>
+ShapeRepresenter::GetKnownSegmentNames(const std::vector<std::string> & segments, const std::string & target) const
+{
+  if (!segments.empty())
+  {
+    return segments;
+  }
+  std::vector<std::string> names;
+  for (const auto & s : m_Segments)
+  {
+    if (s.Name != target)
+    {
+      names.push_back(s.Name);
+    }
+  }
+  return names;
+}
+
 const TriangleMesh *
 ShapeRepresenter::GetSegmentMesh(unsigned segment) const
 {
