@@ -182,7 +182,16 @@ main(int argc, char * argv[])
       if (!quiet)
       {
         std::cout << "FitCraniofacialCohort: model of " << model.NumberOfSubjects << " subjects, "
-                  << model.Model->GetNumberOfModes() << " modes" << std::endl;
+                  << model.Model->GetNumberOfModes() << " modes";
+        if (model.Calibrated)
+        {
+          std::cout << ", cross-validated face error " << model.Model->GetPredictionCalibration().MeanError << " mm";
+        }
+        std::cout << std::endl;
+      }
+      if (!model.Calibrated && !model.CalibrationNote.empty())
+      {
+        std::cerr << "FitCraniofacialCohort: warning: " << model.CalibrationNote << std::endl;
       }
     }
     return 0;

@@ -23,12 +23,12 @@ struct CraniofacialModelOptions
   /** Fraction of the variance kept (when NumberOfModes is 0). All modes by default: the low-variance modes carry
    * much of the skull–face coupling, and the calibrated posterior keeps them from overfitting (phantom, n = 100
    * leave-one-out: 1.53 mm at 0.95, 1.40 mm with all modes; least squares 3.21 → 1.79 mm). */
-  double RetainedVariance{ 1.0 };
-  unsigned    NumberOfModes{ 0 };       ///< fixed number of modes; 0 = by RetainedVariance
-  bool        PPCA{ false };            ///< partial subjects by probabilistic PCA (else minimal fitting volume)
+  double   RetainedVariance{ 1.0 };
+  unsigned NumberOfModes{ 0 }; ///< fixed number of modes; 0 = by RetainedVariance
+  bool     PPCA{ false };      ///< partial subjects by probabilistic PCA (else minimal fitting volume)
   /** Folds of the cross-validation that calibrates the face prediction (FacePredictionCalibrator: σ² of the
-   * posterior and its uncertainty scale, stored in the model); 0 = none. Skipped, with a note in the result,
-   * when the cohort is too small for it (fewer than 3 training subjects per fold). */
+   * posterior and its uncertainty scale, stored in the model); 0 = none. A cohort with fewer subjects than folds gets
+   * leave-one-out; one too small for that (fewer than 4 subjects) is left uncalibrated, with a note in the result. */
   unsigned CalibrationFolds{ 5 };
 };
 

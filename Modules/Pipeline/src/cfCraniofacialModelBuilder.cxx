@@ -71,11 +71,11 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
 
   if (options.CalibrationFolds > 0)
   {
-    const unsigned folds = options.CalibrationFolds;
-    if (folds < 2 || subjects < folds || subjects - (subjects + folds - 1) / folds < 3)
+    // A cohort smaller than the number of folds gets leave-one-out.
+    const unsigned folds = std::min(options.CalibrationFolds, subjects);
+    if (folds < 2 || subjects - (subjects + folds - 1) / folds < 3)
     {
-      result.CalibrationNote = "face prediction not calibrated: " + std::to_string(folds) +
-                               "-fold cross-validation of " + std::to_string(subjects) +
+      result.CalibrationNote = "face prediction not calibrated: cross-validation of " + std::to_string(subjects) +
                                " subjects leaves fewer than 3 training subjects per fold";
       return result;
     }

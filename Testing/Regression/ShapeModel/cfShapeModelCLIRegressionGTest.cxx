@@ -119,10 +119,16 @@ TEST_F(ShapeModelCLI, BuildModelReportsSubjectsModesVariance)
   EXPECT_NE(r.err.find("calibrationFolds"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(Work / "bad.h5"));
-  // More folds than subjects: the model is written, uncalibrated, with a one-line warning.
-  r = RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + (Work / "few.h5").string() + " --calibrationFolds 9");
+  // More folds than subjects: leave-one-out.
+  r = RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + (Work / "loo.h5").string() + " --calibrationFolds 9");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(cf::ShapeModelHDF5IO::Read((Work / "loo.h5").string())->GetPredictionCalibration().NumberOfFolds, 8u);
+  // Too few subjects to calibrate at all: the model is written, uncalibrated, with a one-line warning.
+  MakeCohort(Work / "three", 3);
+  r = RunCLI(CF_BUILD_CLI, (Work / "three").string() + " " + (Work / "three.h5").string());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.err.find("not calibrated"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(Number(r, "crossValidatedFaceError"), -1.0);
 
   // A fixed number of modes and rigid alignment.
