@@ -41,5 +41,16 @@ cp "$STUDY"/*.svg "$IMAGES/"
   echo "[error vs cohort size](Images/results/error_vs_cohort_size.svg)."
   echo
   sed '1,/^## /{/^## /!d}' "$STUDY/results.md" | sed 's/`mean_loo_error.vtk`/the study folder'"'"'s `mean_loo_error.vtk`/'
+  cat <<'TEXT'
+## Where the gap to the oracle comes from
+
+Measured separately (2026-12-13, same machine) with the model trained on the subjects' ground-truth meshes instead of
+the fitted ones, the model's own limit: `cfPhantomStudy <folder> --subjects 100 --sizes 100 --stages predict
+--groundTruthTraining 1`. At n = 100 the calibrated posterior gives 1.21 mm (1.24 × the oracle) against 1.40 mm from the
+fitted subjects: of the 0.42 mm excess over the oracle, 0.19 mm comes from the registration's correspondence error and
+0.23 mm from the linear model itself. Least squares with all modes is unstable on noise-free meshes (5.86 mm). The
+issue's target (≤ 1.15 × the oracle at n = 100) is not reached, even with perfect correspondence; a non-linear
+skull-to-face regression would be the next step.
+TEXT
 } > "$ROOT/Documentation/Results.md"
 echo "wrote $ROOT/Documentation/Results.md"
