@@ -15,4 +15,7 @@ if(TARGET CranioFacePhantom)
   cf_add_gtest(Pipeline cfPipelineGTests
     SOURCES test/cfCraniofacialTemplateFittingFilterGTest.cxx test/cfCraniofacialCohortFitterGTest.cxx
     LIBRARIES CranioFacePhantom)
+  if(TARGET cfPipelineGTests)
+    target_include_directories(cfPipelineGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+  endif()
 endif()

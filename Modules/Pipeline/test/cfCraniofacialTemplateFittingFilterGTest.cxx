@@ -2,6 +2,7 @@
 // fitted, compared with the subject's ground truth (the same anatomical point for every template vertex).
 #include "cfCraniofacialTemplateFittingFilter.h"
 #include "cfHeadPhantomCohortWriter.h"
+#include "cfPhantomTemplates.h"
 #include "cfHeadPhantomGroundTruth.h"
 #include "cfHeadPhantomImageSource.h"
 
@@ -20,15 +21,7 @@ using FilterType = cf::CraniofacialTemplateFittingFilter<ImageType>;
 const cf::CraniofacialTemplates &
 Templates()
 {
-  static const cf::CraniofacialTemplates templates = [] {
-    const fs::path folder = fs::temp_directory_path() / ("cfPipelineTemplates-" + std::to_string(::getpid()));
-    fs::remove_all(folder);
-    cf::HeadPhantomCohortWriter::WriteTemplates(folder.string());
-    auto t = cf::CraniofacialTemplates::Read(folder.string());
-    fs::remove_all(folder);
-    return t;
-  }();
-  return templates;
+  return cf::test::PhantomTemplates();
 }
 
 /** Mean distance between vertex i of the fit and vertex i of the truth, over the fit's valid vertices. */

@@ -7,6 +7,7 @@
 
 #include "cfCraniofacialTemplateFittingFilter.h"
 #include "cfHeadPhantomCohortWriter.h"
+#include "cfPhantomTemplates.h"
 #include "cfHeadPhantomGroundTruth.h"
 #include "cfHeadPhantomImageSource.h"
 
@@ -23,15 +24,7 @@ namespace fs = std::filesystem;
 const cf::CraniofacialTemplates &
 Templates()
 {
-  static const cf::CraniofacialTemplates t = [] {
-    const fs::path folder = fs::temp_directory_path() / ("cfPipelineBenchmark-" + std::to_string(::getpid()));
-    fs::remove_all(folder);
-    cf::HeadPhantomCohortWriter::WriteTemplates(folder.string());
-    auto templates = cf::CraniofacialTemplates::Read(folder.string());
-    fs::remove_all(folder);
-    return templates;
-  }();
-  return t;
+  return cf::test::PhantomTemplates();
 }
 
 void

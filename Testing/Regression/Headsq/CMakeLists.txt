@@ -6,6 +6,7 @@ if(TARGET CranioFacePipeline AND TARGET CranioFacePhantom)
     SOURCES cfHeadsqFaceFitGTest.cxx
     LIBRARIES CranioFacePipeline CranioFacePhantom CranioFaceSurface CranioFaceIO)
   if(TARGET cfHeadsqFaceFitGTests)
+    target_include_directories(cfHeadsqFaceFitGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
     target_compile_definitions(cfHeadsqFaceFitGTests PRIVATE
       CRANIOFACE_HEADSQ_LANDMARKS="${PROJECT_SOURCE_DIR}/Testing/Data/headsq/headsq-face.mrk.json")
   endif()

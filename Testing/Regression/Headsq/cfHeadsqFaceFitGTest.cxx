@@ -7,7 +7,7 @@
 #include "cfTriangleMeshPointLocator.h"
 
 #include "cfCraniofacialSurfacesFilter.h"
-#include "cfHeadPhantomCohortWriter.h"
+#include "cfPhantomTemplates.h"
 #include "cfImageIO.h"
 #include "cfLandmarkIO.h"
 
@@ -55,11 +55,7 @@ struct HeadsqFace
       surfaces->SetInput(cf::ReadImage<ImageType>(HeadsqPath()));
       surfaces->Update();
       d.Skin = surfaces->GetSkinOutput();
-      const fs::path folder = fs::temp_directory_path() / ("cfHeadsqTemplates-" + std::to_string(::getpid()));
-      fs::remove_all(folder);
-      cf::HeadPhantomCohortWriter::WriteTemplates(folder.string());
-      d.Templates = cf::CraniofacialTemplates::Read(folder.string());
-      fs::remove_all(folder);
+      d.Templates = cf::test::PhantomTemplates();
       for (const auto & l : cf::ReadLandmarks(CRANIOFACE_HEADSQ_LANDMARKS))
       {
         d.Landmarks.push_back({ l.Label, l.Position });
