@@ -1,9 +1,12 @@
 // One template fit of a synthetic pair, timed: the program to run under an external whole-process timer, and with
 // --trace to see where the time goes (the filter's DebugOn timers on stderr).
 //   cfRegistrationTiming face|cranium [--threads N] [--trace] [--levels L] [--subject-points M]
+//   cfRegistrationTiming files --template T --subject S [...]   (a real pair, e.g. a phantom skin and the face
+//   template)
 // Prints the filter's own wall time, the process CPU time and the accuracy (mean/max distance, valid vertices).
 #include "cfSyntheticRegistrationPairs.h"
 
+#include "cfMeshIO.h"
 #include "cfMeshToMeshRegistrationFilter.h"
 
 #include <chrono>
@@ -17,13 +20,16 @@ main(int argc, char * argv[])
 {
   if (argc < 2)
   {
-    std::cerr << "usage: " << argv[0] << " face|cranium [--threads N] [--trace] [--levels L] [--subject-points M]\n";
+    std::cerr << "usage: " << argv[0]
+              << " face|cranium|files [--template T --subject S] [--threads N] [--trace] [--levels L] "
+                 "[--subject-points M]\n";
     return 2;
   }
   const std::string which = argv[1];
   unsigned int      threads = 0;
   bool              trace = false;
   int               levels = -1, subjectPoints = -1;
+  std::string       templateFile, subjectFile;
   for (int i = 2; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -35,9 +41,27 @@ main(int argc, char * argv[])
       levels = std::atoi(argv[++i]);
     else if (a == "--subject-points" && i + 1 < argc)
       subjectPoints = std::atoi(argv[++i]);
+    else if (a == "--template" && i + 1 < argc)
+      templateFile = argv[++i];
+    else if (a == "--subject" && i + 1 < argc)
+      subjectFile = argv[++i];
   }
-  const auto pair = cf::bench::MakeRegistrationPair(which == "cranium" ? 0 : 1);
-  auto       filter = cf::MeshToMeshRegistrationFilter::New();
+  cf::bench::RegistrationPair pair;
+  if (which == "files")
+  {
+    if (templateFile.empty() || subjectFile.empty())
+    {
+      std::cerr << "files: --template and --subject are needed\n";
+      return 2;
+    }
+    pair.Template = cf::ReadMesh(templateFile);
+    pair.Subject = cf::ReadMesh(subjectFile);
+  }
+  else
+  {
+    pair = cf::bench::MakeRegistrationPair(which == "cranium" ? 0 : 1);
+  }
+  auto filter = cf::MeshToMeshRegistrationFilter::New();
   filter->SetMovingMesh(pair.Template);
   filter->SetFixedMesh(pair.Subject);
   filter->SetNumberOfThreads(threads);
