@@ -1195,8 +1195,12 @@ MeshToMeshRegistrationFilter::GenerateData()
     optimizer->SetDebug(this->GetDebug());
     optimizer->SetNumberOfThreads(m_NumberOfThreads);
     optimizer->SetFunctionTolerance(1e-3);
-    // Above ~2000 nodes the fill-in of LDLT on a 3D grid costs seconds; CG on the damped system takes milliseconds.
-    optimizer->SetDirectSolverLimit(6000);
+    // Above ~1000 nodes the fill-in of LDLT on a 3D grid dominates (44 % of a phantom face fit in SimplicialLDLT's
+    // factorisation at 3177 / 4410 unknowns); CG on the damped system is far cheaper and as good for an LM step.
+    // Measured (idle 2 cores, phantom subject 7's 208k-vertex skin, cfRegistrationTiming files): limit 6000 → 3000
+    // unknowns, face fit 2.93 → 1.45 s wall, same fit; phantom subjects 0–3: every distance and correspondence figure
+    // of the study identical to 4 decimals.
+    optimizer->SetDirectSolverLimit(3000);
     optimizer->SetCostFunction(
       [&impl](const VectorType & x, VectorType & r, SparseMatrixType * J) { return impl.Evaluate(x, r, J); });
     optimizer->SetIterationCallback([&](const SparseLevenbergMarquardtOptimizer::IterationReport & report) {
