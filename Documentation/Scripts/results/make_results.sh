@@ -51,6 +51,14 @@ fitted subjects: of the 0.42 mm excess over the oracle, 0.19 mm comes from the r
 0.23 mm from the linear model itself. Least squares with all modes is unstable on noise-free meshes (5.86 mm). The
 issue's target (≤ 1.15 × the oracle at n = 100) is not reached, even with perfect correspondence; a non-linear
 skull-to-face regression would be the next step.
+
+## Speed
+
+The fit times in the registration table are those of the cached fits (one thread each, two subjects at a time), made
+before the registration's switch to conjugate gradients above 3000 unknowns (2026-12-13), which halves the face fit
+and leaves every figure of four re-fitted subjects unchanged to 4 decimals. Current per-subject times, idle 2 cores
+(`build/benchmarks/cfSubjectPipelineBenchmark`, subjects 0 / 7): cranium 2.8 / 3.9 s (target ≤ 5 s), face 1.5 / 1.4 s
+(target ≤ 2 s), mandible 0.7 s, surfaces 1.9 / 1.3 s, all of it 6.9 / 7.3 s.
 TEXT
 } > "$ROOT/Documentation/Results.md"
 echo "wrote $ROOT/Documentation/Results.md"
