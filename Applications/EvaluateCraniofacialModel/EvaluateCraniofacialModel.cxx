@@ -3,6 +3,7 @@
 // specificity) and the per-vertex mean leave-one-out error mesh (3D Slicer CLI module).
 #include "cfCLIModule.h"
 #include "cfCraniofacialCohortReader.h"
+#include "cfFacePredictionCalibrator.h"
 #include "cfGeneralizedProcrustesFilter.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
@@ -182,20 +183,23 @@ main(int argc, char * argv[])
     reconstructor->SetMethod(method == "leastSquares" ? cf::FaceFromSkullReconstructor::MethodType::LeastSquares
                              : method == "pls"        ? cf::FaceFromSkullReconstructor::MethodType::PartialLeastSquares
                                                       : cf::FaceFromSkullReconstructor::MethodType::Posterior);
-    long long folds = method == "posterior" ? ctx.GetInteger("calibrationFolds") : 0;
-    if (folds == 1)
+    const long long requested = method == "posterior" ? ctx.GetInteger("calibrationFolds") : 0;
+    if (requested == 1)
     {
       cfThrowMacro("calibrationFolds: 1 (0 = none, or at least 2 folds)");
     }
-    if (folds > 0 && (folds > n - 1 || (n - 1) - ((n - 1) + folds - 1) / folds < 3))
+    // Each left-out model is calibrated on the n − 1 others (leave-one-out when they are fewer than the folds).
+    const unsigned folds = cf::FacePredictionCalibrator::FeasibleNumberOfFolds(static_cast<unsigned>(requested),
+                                                                               static_cast<unsigned>(n - 1));
+    if (requested > 0 && folds == 0)
     {
-      std::cerr << "EvaluateCraniofacialModel: warning: " << n << " subjects are too few for " << folds
-                << "-fold calibration of each left-out model; using the reconstructor's in-sample choice\n";
-      folds = 0;
+      std::cerr << "EvaluateCraniofacialModel: warning: " << n
+                << " subjects are too few to calibrate each left-out model; using the reconstructor's in-sample "
+                   "choice\n";
     }
     ctx.StartStage("Leave-one-out face prediction");
     cf::FacePredictionEvaluation loo =
-      cf::EvaluateLeaveOneOutFacePrediction(*aligned, looEstimator, reconstructor, static_cast<unsigned>(folds));
+      cf::EvaluateLeaveOneOutFacePrediction(*aligned, looEstimator, reconstructor, folds);
     ctx.EndStage();
     loo.PerSubject.Write((out / "loo_per_subject.csv").string());
     loo.Summary.Write((out / "loo_summary.csv").string());

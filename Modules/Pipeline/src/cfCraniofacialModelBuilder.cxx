@@ -72,8 +72,8 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
   if (options.CalibrationFolds > 0)
   {
     // A cohort smaller than the number of folds gets leave-one-out.
-    const unsigned folds = std::min(options.CalibrationFolds, subjects);
-    if (folds < 2 || subjects - (subjects + folds - 1) / folds < 3)
+    const unsigned folds = FacePredictionCalibrator::FeasibleNumberOfFolds(options.CalibrationFolds, subjects);
+    if (folds == 0)
     {
       result.CalibrationNote = "face prediction not calibrated: cross-validation of " + std::to_string(subjects) +
                                " subjects leaves fewer than 3 training subjects per fold";

@@ -74,6 +74,12 @@ public:
   {
     return m_Candidates;
   }
+  /** The folds a calibration of `subjects` subjects can use when `requested` are asked for: at most one per subject
+   * (leave-one-out), and 0 when `requested` < 2 or even that leaves fewer than 3 training subjects per fold. The one
+   * rule of BuildCraniofacialModel, EvaluateCraniofacialModel and Compute(). */
+  static unsigned
+  FeasibleNumberOfFolds(unsigned requested, unsigned subjects);
+
   /** Runs the cross-validation; GetCalibration() is then ready for a model with `finalNumberOfModes` modes. */
   void
   Compute();

@@ -4,6 +4,7 @@
 #include "cfMacro.h"
 #include "cfMeshMeasures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -70,6 +71,13 @@ FacePredictionCalibrator::SetCandidates(const std::vector<double> & candidates)
   this->Modified();
 }
 
+unsigned
+FacePredictionCalibrator::FeasibleNumberOfFolds(unsigned requested, unsigned subjects)
+{
+  const unsigned k = std::min(requested, subjects);
+  return (requested < 2 || k < 2 || subjects - (subjects + k - 1) / k < 3) ? 0u : k;
+}
+
 void
 FacePredictionCalibrator::Compute()
 {
@@ -87,7 +95,7 @@ FacePredictionCalibrator::Compute()
   const ShapeRepresenter * rep = samples.GetRepresenter();
   const auto               n = static_cast<unsigned>(samples.GetNumberOfSubjects());
   const unsigned           k = m_NumberOfFolds;
-  if (k < 2 || n < k || n - (n + k - 1) / k < 3)
+  if (FeasibleNumberOfFolds(k, n) != k)
   {
     cfThrowMacro("prediction calibration: " << k << "-fold cross-validation of " << n
                                             << " subjects needs k ≥ 2 and at least 3 training subjects per fold");

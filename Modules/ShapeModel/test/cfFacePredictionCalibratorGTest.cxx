@@ -178,4 +178,12 @@ TEST(FacePredictionCalibrator, RejectsTooFewSubjectsAndMissingBuilder)
   EXPECT_THROW(none->Compute(), itk::ExceptionObject);
   EXPECT_THROW(c->SetCandidates({ -1.0 }), itk::ExceptionObject);
   EXPECT_THROW(none->ApplyTo(test::BuildModel(few)), itk::ExceptionObject);
+
+  // The callers' rule: at most one fold per subject, none when a fold would keep fewer than 3 training subjects.
+  EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(5, 100), 5u);
+  EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(5, 4), 4u);
+  EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(6, 5), 5u);
+  EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(5, 3), 0u);
+  EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(1, 10), 0u);
+  EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(0, 10), 0u);
 }
