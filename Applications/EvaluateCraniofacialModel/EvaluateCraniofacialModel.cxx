@@ -100,8 +100,8 @@ main(int argc, char * argv[])
     .Default(5)
     .Constraints(0, 100, 1)
     .Description("posterior: each left-out model calibrated by this many folds of cross-validation on the other "
-                 "subjects, as BuildCraniofacialModel does (0 = the reconstructor's in-sample fallback); skipped "
-                 "when the cohort is too small for it");
+                 "subjects, as BuildCraniofacialModel does (0 = the reconstructor's in-sample fallback); "
+                 "leave-one-out when the other subjects are fewer than the folds, none below 4 of them");
 
   m.AddReturnInteger("numberOfSubjects", "Subjects");
   m.AddReturnDouble("looMeanError", "Leave-one-out face error (mm)");

@@ -233,7 +233,7 @@ private:
     double                 LeaveOneOutNoiseVariance{ 0.0 };
     double                 LeaveOneOutScale{ 1.0 };
     double                 LeaveOneOutError{ 0.0 };
-    bool                   WarnedCalibrationMismatch{ false };
+    bool                   WarnedAboutCalibration{ false };
     Eigen::MatrixXd        PLSMap; // m×m map of model coordinates of the skull to the predicted ones
   };
   Cache                 m_Cache;

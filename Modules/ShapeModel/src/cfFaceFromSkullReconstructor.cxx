@@ -371,20 +371,20 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
         m_UsedModelCalibration = true;
         return;
       }
-      if (!m_Cache.WarnedCalibrationMismatch)
+      if (!m_Cache.WarnedAboutCalibration)
       {
         itkWarningMacro(<< "the model's prediction calibration is for " << c.TargetSegment << " from "
                         << c.KnownSegments.size() << " segment(s) with " << c.NumberOfModes
                         << " modes, not this prediction: σ² from the in-sample leave-one-out");
-        m_Cache.WarnedCalibrationMismatch = true;
+        m_Cache.WarnedAboutCalibration = true;
       }
     }
-    else if (!m_Cache.WarnedCalibrationMismatch)
+    else if (!m_Cache.WarnedAboutCalibration)
     {
       itkWarningMacro(<< "the model has no prediction calibration (BuildCraniofacialModel --calibrationFolds): σ² "
                          "from the in-sample leave-one-out, which under-regularises and under-states the "
                          "uncertainty");
-      m_Cache.WarnedCalibrationMismatch = true;
+      m_Cache.WarnedAboutCalibration = true;
     }
   }
   if (model->GetScores().cols() < 4)
