@@ -56,6 +56,11 @@ main(int argc, char * argv[])
     .Constraints(0, 100, 1)
     .Description("k-fold cross-validation on the cohort's meshes that chooses the posterior's noise variance and "
                  "scales its predicted uncertainty (stored in the model, used by ReconstructFace); 0 = none");
+  m.AddBoolean("noSkullWarp", "Without skull warp")
+    .LongFlag("noSkullWarp")
+    .Description("Calibrate predictions without the skull warp (the thin-plate spline that carries the skull's "
+                 "residual, unexplained by the modes, onto the face; ReconstructFace must then be run with "
+                 "--noSkullWarp too)");
 
   m.AddReturnInteger("numberOfSubjects", "Subjects");
   m.AddReturnInteger("numberOfModesUsed", "Modes in the model");
@@ -80,6 +85,7 @@ main(int argc, char * argv[])
       cfThrowMacro("calibrationFolds: " << folds << " (0 = none, or at least 2 folds)");
     }
     options.CalibrationFolds = static_cast<unsigned>(folds);
+    options.SkullWarp = !ctx.GetBoolean("noSkullWarp");
     const cf::CraniofacialModelResult result = cf::BuildCraniofacialShapeModel(
       samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
     cf::ShapeModel * model = result.Model;

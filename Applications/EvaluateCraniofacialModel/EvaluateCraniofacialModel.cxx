@@ -91,6 +91,10 @@ main(int argc, char * argv[])
     .Description("Fixed number of modes of each leave-one-out model; 0 = by retained variance");
   m.AddStringEnumeration("missingData", "Missing data", { "minimalFittingVolume", "ppca" }).LongFlag("missingData");
   m.AddStringEnumeration("method", "Prediction method", { "posterior", "leastSquares", "pls" }).LongFlag("method");
+  m.AddBoolean("noSkullWarp", "Without skull warp")
+    .LongFlag("noSkullWarp")
+    .Description("posterior: predict without the skull warp (the thin-plate spline carrying the skull's residual "
+                 "onto the face)");
   m.AddInteger("specificitySamples", "Specificity samples")
     .LongFlag("specificitySamples")
     .Default(100)
@@ -183,6 +187,7 @@ main(int argc, char * argv[])
     reconstructor->SetMethod(method == "leastSquares" ? cf::FaceFromSkullReconstructor::MethodType::LeastSquares
                              : method == "pls"        ? cf::FaceFromSkullReconstructor::MethodType::PartialLeastSquares
                                                       : cf::FaceFromSkullReconstructor::MethodType::Posterior);
+    reconstructor->SetSkullWarp(!ctx.GetBoolean("noSkullWarp"));
     const long long requested = method == "posterior" ? ctx.GetInteger("calibrationFolds") : 0;
     if (requested == 1)
     {

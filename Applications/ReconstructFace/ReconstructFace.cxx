@@ -83,6 +83,10 @@ main(int argc, char * argv[])
     .Default(0)
     .Constraints(0, 10000, 1)
     .Description("Modes used; 0 = all of the model's");
+  m.AddBoolean("noSkullWarp", "Without skull warp")
+    .LongFlag("noSkullWarp")
+    .Description("posterior: do not carry the skull's residual (what the modes do not explain) onto the face by the "
+                 "thin-plate spline; use it for a model built with BuildCraniofacialModel --noSkullWarp");
   m.AddStringEnumeration("alignment", "Alignment to the model", { "similarity", "rigid", "none" })
     .LongFlag("alignment")
     .Description("How the skull is aligned to the model's mean skull before the prediction");
@@ -230,6 +234,7 @@ main(int argc, char * argv[])
                              : method == "pls"        ? cf::FaceFromSkullReconstructor::MethodType::PartialLeastSquares
                                                       : cf::FaceFromSkullReconstructor::MethodType::Posterior);
     reconstructor->SetNumberOfModes(static_cast<unsigned>(ctx.GetInteger("numberOfModes")));
+    reconstructor->SetSkullWarp(!ctx.GetBoolean("noSkullWarp"));
     const std::string alignment = ctx.GetString("alignment");
     reconstructor->SetAlignToModel(alignment != "none");
     reconstructor->SetAlignmentScaling(alignment == "similarity");

@@ -61,7 +61,10 @@ struct Options
   bool                  CompareLandmarks{ true }; ///< also fit without landmarks (Table 1's second column)
   double                NoiseVariance{ -1.0 };    ///< --noiseVariance: a fixed σ² for the posterior (< 0: calibrated)
   unsigned              Modes{ 0 };               ///< --modes: models with this many modes (0: all)
-  bool GroundTruthTraining{ false }; ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
+  bool     GroundTruthTraining{ false };  ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
+  unsigned SkullWarpControlPoints{ 200 }; ///< --skullWarpPoints: the posterior's skull warp (0: without it)
+  double   SkullWarpSmoothing{ 0.0 };     ///< --skullWarpSmoothing (mm)
+  bool     CompareWithoutWarp{ true };    ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
   bool
   Stage(const std::string & s) const
   {
@@ -567,13 +570,21 @@ struct FoldResult
   cf::TriangleMesh::Pointer Face;        ///< the predicted face (model points)
 };
 
+/** One row of the prediction table: the method and, for the posterior, whether it uses the skull warp. */
+struct Predictor
+{
+  std::string                                Name;
+  cf::FaceFromSkullReconstructor::MethodType Method;
+  bool                                       SkullWarp;
+};
+
 /** A model (Procrustes on the skull, PCA) from the subjects for which `use` is true, as BuildCraniofacialModel
  * builds it; `calibrate`: with its cross-validated face-prediction calibration (σ² of the posterior and the
- * uncertainty scale, FacePredictionCalibrator). */
+ * uncertainty scale, FacePredictionCalibrator, for predictions with or without the skull warp). */
 cf::ShapeModel::Pointer
 TrainModel(const Options & o, const std::vector<Subject> & subjects, const std::vector<char> & use,
            const cf::ShapeRepresenter * representer, cf::PCAShapeModelEstimator::MissingDataMethodType missing,
-           bool calibrate)
+           bool calibrate, bool skullWarp)
 {
   auto samples = cf::ShapeSampleSet::New();
   samples->SetRepresenter(representer);
@@ -589,14 +600,16 @@ TrainModel(const Options & o, const std::vector<Subject> & subjects, const std::
   options.PPCA = missing == cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA;
   options.NumberOfModes = o.Modes;
   options.CalibrationFolds = calibrate ? 5 : 0;
+  options.SkullWarp = skullWarp && o.SkullWarpControlPoints > 0;
+  options.SkullWarpControlPoints = o.SkullWarpControlPoints;
+  options.SkullWarpSmoothing = o.SkullWarpSmoothing;
   return cf::BuildCraniofacialShapeModel(samples, options).Model;
 }
 
 /** The face of `subject` predicted from its fitted skull, in its frame. σ² < 0: the reconstructor's default (the
  * model's calibration). */
 cf::TriangleMesh::Pointer
-PredictFace(const cf::ShapeModel * model, const Subject & subject, cf::FaceFromSkullReconstructor::MethodType method,
-            double noiseVariance)
+PredictFace(const Options & o, const cf::ShapeModel * model, const Subject & subject, const Predictor & predictor)
 {
   auto reconstructor = cf::FaceFromSkullReconstructor::New();
   reconstructor->SetModel(model);
@@ -604,11 +617,14 @@ PredictFace(const cf::ShapeModel * model, const Subject & subject, cf::FaceFromS
   reconstructor->SetSegmentInput("mandible", subject.Fit[1]);
   reconstructor->SetKnownSegments({ "cranium", "mandible" });
   reconstructor->SetTargetSegment("face");
-  reconstructor->SetMethod(method);
-  if (noiseVariance >= 0)
+  reconstructor->SetMethod(predictor.Method);
+  reconstructor->SetSkullWarp(predictor.SkullWarp && o.SkullWarpControlPoints > 0);
+  reconstructor->SetSkullWarpControlPoints(o.SkullWarpControlPoints);
+  reconstructor->SetSkullWarpSmoothing(o.SkullWarpSmoothing);
+  if (o.NoiseVariance >= 0)
   {
     reconstructor->SetNoiseVarianceSelection(cf::FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
-    reconstructor->SetNoiseVariance(noiseVariance);
+    reconstructor->SetNoiseVariance(o.NoiseVariance);
   }
   reconstructor->Update();
   auto face = cf::TriangleMesh::New();
@@ -616,24 +632,18 @@ PredictFace(const cf::ShapeModel * model, const Subject & subject, cf::FaceFromS
   return face;
 }
 
-
-/** The posterior's σ² and uncertainty scale chosen by 5-fold cross-validation on the training subjects only
- * (their fitted faces are the truth there). The reconstructor's own choice works on the model's scores, i.e. on
- * the training subjects as the model represents them: in that space their skulls determine their faces exactly,
- * so it picks σ² ≈ 0 (least squares) and a far too small uncertainty (25-43 % of the vertices within 2σ at
- * n = 9-100, this study). Candidates include 0, so the choice is never worse than least squares on this
- * criterion. */
 /** Leave `left` out of `subjects`, build the model from the others, predict its face from its fitted skull. */
 FoldResult
 PredictLeftOut(const Options & o, const std::vector<Subject> & subjects, size_t left,
-               const cf::ShapeRepresenter * representer, cf::FaceFromSkullReconstructor::MethodType method,
+               const cf::ShapeRepresenter * representer, const Predictor & predictor,
                cf::PCAShapeModelEstimator::MissingDataMethodType missing)
 {
   std::vector<char> use(subjects.size(), 1);
   use[left] = 0;
-  const bool calibrate = method == cf::FaceFromSkullReconstructor::MethodType::Posterior && o.NoiseVariance < 0;
-  const auto model = TrainModel(o, subjects, use, representer, missing, calibrate);
-  const auto reconstructed = PredictFace(model, subjects[left], method, o.NoiseVariance);
+  const bool calibrate =
+    predictor.Method == cf::FaceFromSkullReconstructor::MethodType::Posterior && o.NoiseVariance < 0;
+  const auto               model = TrainModel(o, subjects, use, representer, missing, calibrate, predictor.SkullWarp);
+  const auto               reconstructed = PredictFace(o, model, subjects[left], predictor);
   const cf::TriangleMesh * face = reconstructed;
   // A minimal-fitting-volume model keeps only the face vertices valid in every training subject: the predicted
   // face then has fewer vertices, point k being template vertex ids[k].
@@ -699,13 +709,13 @@ struct LOOSummary
 
 LOOSummary
 LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::ShapeRepresenter * representer,
-            cf::FaceFromSkullReconstructor::MethodType        method,
-            cf::PCAShapeModelEstimator::MissingDataMethodType missing, const std::string & label)
+            const Predictor & predictor, cf::PCAShapeModelEstimator::MissingDataMethodType missing,
+            const std::string & label)
 {
   std::vector<FoldResult> folds(subjects.size());
   const auto              t0 = Clock::now();
   ParallelFor(subjects.size(), o.Threads, [&](size_t k) {
-    folds[k] = PredictLeftOut(o, subjects, k, representer, method, missing);
+    folds[k] = PredictLeftOut(o, subjects, k, representer, predictor, missing);
   });
   LOOSummary                                  s;
   std::array<double, cf::NumberOfFaceRegions> regionSum{}, oracleSum{};
@@ -768,7 +778,7 @@ const int kRegions[] = { cf::RegionForehead, cf::RegionEyes, cf::RegionNose, cf:
 void
 WritePredictionFigures(const Options & o, std::ostream & md, const std::vector<Subject> & all,
                        const cf::ShapeRepresenter * representer, const std::vector<double> & sizes,
-                       const std::vector<double> & ls, const std::vector<double> & posterior,
+                       const std::vector<Predictor> & predictors, const std::vector<std::vector<double>> & errors,
                        const std::vector<double> & oracle, const LOOSummary & last)
 {
   const unsigned n = static_cast<unsigned>(last.SubjectError.size());
@@ -817,8 +827,16 @@ WritePredictionFigures(const Options & o, std::ostream & md, const std::vector<S
   fig7.Write((o.Out / "fig7_loo_per_subject.svg").string());
   // Error against the cohort size.
   cf::SVGPlot size("Leave-one-out face error vs cohort size", "subjects", "mean error (mm)");
-  size.Add({ "least squares (paper)", sizes, ls, "#d62728" });
-  size.Add({ "posterior", sizes, posterior, "#1f77b4" });
+  for (size_t p = 0; p < predictors.size(); ++p)
+  {
+    const bool ls = predictors[p].Method == cf::FaceFromSkullReconstructor::MethodType::LeastSquares;
+    size.Add({ ls ? "least squares (paper)" : predictors[p].Name,
+               sizes,
+               errors[p],
+               ls                                  ? "#d62728"
+               : predictors[p].Name == "posterior" ? "#1f77b4"
+                                                   : "#9467bd" });
+  }
   size.Add({ "oracle", sizes, oracle, "#2ca02c", false, true });
   size.Write((o.Out / "error_vs_cohort_size.svg").string());
   // Fig. 8: the mean leave-one-out error per vertex on the template face, and a few left-out predictions.
@@ -878,21 +896,32 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
     md << "---|";
   }
   md << "\n" << std::fixed << std::setprecision(2);
-  std::vector<double> sizes, lsError, posteriorError, oracleError;
-  LOOSummary          last;
+  // The paper's least squares, the posterior without the skull warp, and the posterior (with it: the default).
+  using Method = cf::FaceFromSkullReconstructor::MethodType;
+  std::vector<Predictor> predictors{ { "least squares", Method::LeastSquares, false } };
+  const bool             warp = o.SkullWarpControlPoints > 0;
+  if (o.CompareWithoutWarp || !warp)
+  {
+    predictors.push_back({ warp ? "posterior, no skull warp" : "posterior", Method::Posterior, false });
+  }
+  if (warp)
+  {
+    predictors.push_back({ "posterior", Method::Posterior, true });
+  }
+  std::vector<double>              sizes, oracleError;
+  std::vector<std::vector<double>> errors(predictors.size());
+  LOOSummary                       last;
   for (unsigned n : o.Sizes)
   {
     const std::vector<Subject> subjects(all.begin(), all.begin() + n);
     sizes.push_back(n);
-    for (auto method : { cf::FaceFromSkullReconstructor::MethodType::LeastSquares,
-                         cf::FaceFromSkullReconstructor::MethodType::Posterior })
+    for (size_t p = 0; p < predictors.size(); ++p)
     {
-      const std::string name =
-        method == cf::FaceFromSkullReconstructor::MethodType::LeastSquares ? "least squares" : "posterior";
-      const auto s = LeaveOneOut(o,
+      const std::string & name = predictors[p].Name;
+      const auto          s = LeaveOneOut(o,
                                  subjects,
                                  representer,
-                                 method,
+                                 predictors[p],
                                  cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
                                  "n=" + std::to_string(n) + " " + name);
       csv << n << "," << name << "," << s.Mean << "," << s.MeanVsFit << "," << s.Oracle << "," << s.Mean / s.Oracle
@@ -907,8 +936,8 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
       }
       csv << "\n";
       md << "\n";
-      (method == cf::FaceFromSkullReconstructor::MethodType::LeastSquares ? lsError : posteriorError).push_back(s.Mean);
-      if (method == cf::FaceFromSkullReconstructor::MethodType::Posterior)
+      errors[p].push_back(s.Mean);
+      if (p + 1 == predictors.size())
       {
         oracleError.push_back(s.Oracle);
         last = s;
@@ -916,7 +945,7 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
     }
   }
   md << "\nRegion columns: error (oracle). Paper, n = 9: ≈7 mm.\n\n" << std::defaultfloat;
-  WritePredictionFigures(o, md, all, representer, sizes, lsError, posteriorError, oracleError, last);
+  WritePredictionFigures(o, md, all, representer, sizes, predictors, errors, oracleError, last);
 }
 
 void
@@ -956,7 +985,7 @@ WriteMissingDataTable(const Options & o, std::ostream & md, const cf::Craniofaci
     loo[m] = LeaveOneOut(o,
                          subjects,
                          representer,
-                         cf::FaceFromSkullReconstructor::MethodType::Posterior,
+                         Predictor{ "posterior", cf::FaceFromSkullReconstructor::MethodType::Posterior, true },
                          methods[m],
                          m == 0 ? "minimal fitting volume" : "PPCA (missing data)");
   }
@@ -1025,7 +1054,8 @@ Usage()
 {
   std::cerr << "usage: cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] "
                "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--noiseVariance mm2] [--modes k] "
-               "[--groundTruthTraining 0|1]\n";
+               "[--groundTruthTraining 0|1] [--skullWarpPoints n (0: none)] [--skullWarpSmoothing mm] "
+               "[--compareWithoutWarp 0|1]\n";
   return 2;
 }
 } // namespace
@@ -1056,6 +1086,12 @@ main(int argc, char * argv[])
       o.Modes = static_cast<unsigned>(std::stoul(v));
     else if (k == "--groundTruthTraining")
       o.GroundTruthTraining = v != "0";
+    else if (k == "--skullWarpPoints")
+      o.SkullWarpControlPoints = static_cast<unsigned>(std::stoul(v));
+    else if (k == "--skullWarpSmoothing")
+      o.SkullWarpSmoothing = std::stod(v);
+    else if (k == "--compareWithoutWarp")
+      o.CompareWithoutWarp = v != "0";
     else if (k == "--compareLandmarks")
       o.CompareLandmarks = v != "0";
     else if (k == "--sizes")

@@ -30,6 +30,11 @@ struct CraniofacialModelOptions
    * posterior and its uncertainty scale, stored in the model); 0 = none. A cohort with fewer subjects than folds gets
    * leave-one-out; one too small for that (fewer than 4 subjects) is left uncalibrated, with a note in the result. */
   unsigned CalibrationFolds{ 5 };
+  /** The calibrated predictions use the posterior's skull warp (FaceFromSkullReconstructor::SkullWarp); a
+   * reconstructor uses the stored calibration only with the same setting. */
+  bool     SkullWarp{ true };
+  unsigned SkullWarpControlPoints{ 200 }; ///< its control points and smoothing (FaceFromSkullReconstructor's)
+  double   SkullWarpSmoothing{ 0.0 };
 };
 
 /** The model and the figures BuildCraniofacialModel reports. \ingroup CranioFacePipeline */

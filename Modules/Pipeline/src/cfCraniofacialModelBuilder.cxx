@@ -92,6 +92,9 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
       return BuildCraniofacialShapeModel(fold, o).Model;
     });
     calibrator->SetNumberOfFolds(folds);
+    calibrator->SetSkullWarp(options.SkullWarp);
+    calibrator->SetSkullWarpControlPoints(options.SkullWarpControlPoints);
+    calibrator->SetSkullWarpSmoothing(options.SkullWarpSmoothing);
     if (observe)
     {
       observe(calibrator, "Calibrate face prediction");

@@ -5,6 +5,8 @@
 
 #include "itkProcessObject.h"
 
+#include <Eigen/LU>
+
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -25,6 +27,14 @@ namespace cf
  *   noise variance, c a calibration factor from the same leave-one-out: observed / predicted squared face error),
  *   written as point data "PredictedStd" (mm, along the vertex normal: the error a surface distance measures)
  *   and "PredictedStd3D" (mm, √tr Σ_v).
+ * - SkullWarp (Posterior, on by default): the coefficients ᾱ explain only part of a new skull's deviation from the
+ *   mean (the rest lies outside the modes or is shrunk away by σ²). The face follows that residual too, as soft
+ *   tissue follows bone: a thin-plate spline on the model mean (3-D kernel |r| plus the affine part, control points
+ *   c = SkullWarpControlPoints farthest-point samples of the valid skull points, SkullWarpSmoothing added to its
+ *   diagonal) carries the residual at c onto the face vertices, face = μ_f + B_f ᾱ + W·(s_c − μ_c − B_c ᾱ). This is
+ *   the same Gaussian conditioning written for the face's offset from the warped mean face (f − W·s): regression
+ *   coefficients shrunk towards the warp instead of towards zero. The uncertainty uses B_f − W·B_c in place of B_f.
+ *   On the phantom it lowers the leave-one-out face error by about a fifth (Documentation/Results.md).
  * - PartialLeastSquares: kernel PLS2 from skull to face coordinates on the model's training shapes, the number
  *   of components by 10-fold cross-validation unless set.
  *
@@ -134,6 +144,16 @@ public:
   itkSetMacro(AlignmentScaling, bool);
   itkGetConstMacro(AlignmentScaling, bool);
   itkBooleanMacro(AlignmentScaling);
+  /** The skull warp of the Posterior (see the class comment). Default on, 200 control points, smoothing 0 (the spline
+   * interpolates). Phantom, n = 30 leave-one-out: 100 / 200 / 400 / 800 points gave 1.23 / 1.20 / 1.21 / 1.20 mm,
+   * smoothing 10 / 100 gave 1.22 / 1.29 mm. LeastSquares stays the paper's method, without it. */
+  itkSetMacro(SkullWarp, bool);
+  itkGetConstMacro(SkullWarp, bool);
+  itkBooleanMacro(SkullWarp);
+  itkSetMacro(SkullWarpControlPoints, unsigned);
+  itkGetConstMacro(SkullWarpControlPoints, unsigned);
+  itkSetMacro(SkullWarpSmoothing, double);
+  itkGetConstMacro(SkullWarpSmoothing, double);
   /** PLS components (0 = chosen by 10-fold cross-validation, at most 20). */
   itkSetMacro(NumberOfPLSComponents, unsigned);
   itkGetConstMacro(NumberOfPLSComponents, unsigned);
@@ -188,6 +208,8 @@ private:
   UpdateStdFactor();
   void
   PreparePLS();
+  void
+  PrepareSkullWarp();
 
   std::vector<std::string>   m_KnownSegments;
   std::string                m_TargetSegment{ "face" };
@@ -200,6 +222,9 @@ private:
   unsigned                   m_NumberOfPLSComponents{ 0 };
   bool                       m_AlignToModel{ true };
   bool                       m_AlignmentScaling{ true };
+  bool                       m_SkullWarp{ true };
+  unsigned                   m_SkullWarpControlPoints{ 200 };
+  double                     m_SkullWarpSmoothing{ 0.0 };
 
   double   m_SelectedNoiseVariance{ 0.0 };
   double   m_UncertaintyScale{ 1.0 };
@@ -214,27 +239,31 @@ private:
   /** Everything that depends on the model, the parameters and the observed mask only. */
   struct Cache
   {
-    const ShapeModel *     Model{ nullptr };
-    itk::ModifiedTimeType  ModelTime{ 0 };
-    itk::ModifiedTimeType  ParametersTime{ 0 };
-    ValidityType           Observed;
-    bool                   Valid{ false };
-    IndexType              K{ 0 };
-    std::vector<IndexType> ObservedRows;
-    std::vector<IndexType> TargetRows;
-    Eigen::MatrixXd        Cg;        // U_gᵀU_g, all m modes
-    Eigen::MatrixXd        Cf;        // U_fᵀU_f, all m modes
-    Eigen::MatrixXd        E;         // eigenvectors of P = D_k Cg_k D_k
-    Eigen::VectorXd        Lambda;    // eigenvalues of P
-    Eigen::MatrixXd        StdFactor; // B_f·L with Σα = L·Lᵀ (3·n_f × k), for σ² and c below
-    double                 StdFactorNoiseVariance{ -1.0 };
-    double                 StdFactorScale{ -1.0 };
-    bool                   LeaveOneOutDone{ false };
-    double                 LeaveOneOutNoiseVariance{ 0.0 };
-    double                 LeaveOneOutScale{ 1.0 };
-    double                 LeaveOneOutError{ 0.0 };
-    bool                   WarnedAboutCalibration{ false };
-    Eigen::MatrixXd        PLSMap; // m×m map of model coordinates of the skull to the predicted ones
+    const ShapeModel *                   Model{ nullptr };
+    itk::ModifiedTimeType                ModelTime{ 0 };
+    itk::ModifiedTimeType                ParametersTime{ 0 };
+    ValidityType                         Observed;
+    bool                                 Valid{ false };
+    IndexType                            K{ 0 };
+    std::vector<IndexType>               ObservedRows;
+    std::vector<IndexType>               TargetRows;
+    Eigen::MatrixXd                      Cg;        // U_gᵀU_g, all m modes
+    Eigen::MatrixXd                      Cf;        // U_fᵀU_f, all m modes
+    Eigen::MatrixXd                      E;         // eigenvectors of P = D_k Cg_k D_k
+    Eigen::VectorXd                      Lambda;    // eigenvalues of P
+    Eigen::MatrixXd                      StdFactor; // B_f·L with Σα = L·Lᵀ (3·n_f × k), for σ² and c below
+    double                               StdFactorNoiseVariance{ -1.0 };
+    double                               StdFactorScale{ -1.0 };
+    bool                                 LeaveOneOutDone{ false };
+    double                               LeaveOneOutNoiseVariance{ 0.0 };
+    double                               LeaveOneOutScale{ 1.0 };
+    double                               LeaveOneOutError{ 0.0 };
+    bool                                 WarnedAboutCalibration{ false };
+    Eigen::MatrixXd                      PLSMap; // m×m map of model coordinates of the skull to the predicted ones
+    std::vector<IndexType>               WarpControlPoints; // point ids of the spline's control points
+    Eigen::PartialPivLU<Eigen::MatrixXd> WarpSystem;        // the spline's (n_c + 4)² system on the mean skull
+    Eigen::MatrixXd                      WarpEvaluation;  // n_f × (n_c + 4): kernel and affine terms at the mean face
+    Eigen::MatrixXd                      WarpedFaceBasis; // U_f − W·U_c (3·n_f × k), for the uncertainty
   };
   Cache                 m_Cache;
   itk::ModifiedTimeType m_ParametersTime{ 0 };

@@ -65,6 +65,15 @@ public:
   /** Empty = every segment but the target. */
   void
   SetKnownSegments(const std::vector<std::string> & segments);
+  /** The predictions' skull warp (FaceFromSkullReconstructor::SkullWarp, on by default) and its parameters; the
+   * calibration records them, and a reconstructor uses the calibration only with the same settings. */
+  itkSetMacro(SkullWarp, bool);
+  itkGetConstMacro(SkullWarp, bool);
+  itkBooleanMacro(SkullWarp);
+  itkSetMacro(SkullWarpControlPoints, unsigned);
+  itkGetConstMacro(SkullWarpControlPoints, unsigned);
+  itkSetMacro(SkullWarpSmoothing, double);
+  itkGetConstMacro(SkullWarpSmoothing, double);
   /** Candidate σ² (mm²); the default is 0 and 10^(e/2) for e = −4 … 7 (0.01 … 3162 mm², half a decade apart:
    * the error is flat near its minimum). */
   void
@@ -113,6 +122,9 @@ private:
   std::string                       m_TargetSegment{ "face" };
   std::vector<std::string>          m_KnownSegments;
   std::vector<double>               m_Candidates;
+  bool                              m_SkullWarp{ true };
+  unsigned                          m_SkullWarpControlPoints{ 200 };
+  double                            m_SkullWarpSmoothing{ 0.0 };
   ShapeModel::PredictionCalibration m_Calibration;
   std::vector<double>               m_CandidateMeanErrors;
   bool                              m_Computed{ false };

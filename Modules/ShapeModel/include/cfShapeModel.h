@@ -178,6 +178,8 @@ public:
     double                   MeanError{ 0.0 };             ///< cross-validated mean face vertex error (mm)
     double                   LeastSquaresMeanError{ 0.0 }; ///< the same for σ² = 0 (the paper's least squares)
     double                   FractionWithin2Sd{ 0.0 };     ///< cross-validated, after calibration, along the normals
+    unsigned                 SkullWarpControlPoints{ 0 };  ///< the predictions' skull warp (0: without it)
+    double                   SkullWarpSmoothing{ 0.0 };    ///< its smoothing (mm)
   };
   void
   SetPredictionCalibration(const PredictionCalibration & calibration);

@@ -110,6 +110,7 @@ PLSMap(const Eigen::MatrixXd & Ytr, const Eigen::MatrixXd & K, const Eigen::Matr
 
 FaceFromSkullReconstructor::FaceFromSkullReconstructor()
 {
+
   this->SetNumberOfRequiredInputs(1);
   this->SetNumberOfRequiredOutputs(1);
   this->SetNthOutput(0, this->MakeOutput(0));
@@ -263,7 +264,8 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   // What the σ²-independent part depends on; σ², its selection and the uncertainty calibration are chosen after
   // it (SelectNoiseVariance) and the uncertainty factor only when asked (UpdateStdFactor), so that a sweep over σ²
   // (FacePredictionCalibrator) costs one pass over the skull rows per prediction.
-  key << m_Method << ' ' << m_NumberOfModes << ' ' << m_NumberOfPLSComponents << ' ' << m_TargetSegment;
+  key << m_Method << ' ' << m_NumberOfModes << ' ' << m_NumberOfPLSComponents << ' ' << m_TargetSegment << ' '
+      << m_SkullWarp << ' ' << m_SkullWarpControlPoints << ' ' << m_SkullWarpSmoothing;
   for (const auto & s : m_KnownSegments)
   {
     key << ' ' << s;
@@ -327,6 +329,10 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   {
     this->PreparePLS();
   }
+  else if (m_SkullWarp && m_Method == MethodType::Posterior)
+  {
+    this->PrepareSkullWarp();
+  }
   m_Cache.Valid = true;
   this->SelectNoiseVariance();
 }
@@ -363,7 +369,9 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
       const auto &                   c = model->GetPredictionCalibration();
       const std::vector<std::string> known =
         model->GetRepresenter()->GetKnownSegmentNames(m_KnownSegments, m_TargetSegment);
-      if (c.TargetSegment == m_TargetSegment && c.KnownSegments == known && c.NumberOfModes == m_Cache.K)
+      const bool sameWarp = c.SkullWarpControlPoints == (m_SkullWarp ? m_SkullWarpControlPoints : 0u) &&
+                            (!m_SkullWarp || c.SkullWarpSmoothing == m_SkullWarpSmoothing);
+      if (c.TargetSegment == m_TargetSegment && c.KnownSegments == known && c.NumberOfModes == m_Cache.K && sameWarp)
       {
         m_SelectedNoiseVariance = c.NoiseVariance;
         m_UncertaintyScale = c.UncertaintyScale;
@@ -374,8 +382,9 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
       if (!m_Cache.WarnedAboutCalibration)
       {
         itkWarningMacro(<< "the model's prediction calibration is for " << c.TargetSegment << " from "
-                        << c.KnownSegments.size() << " segment(s) with " << c.NumberOfModes
-                        << " modes, not this prediction: σ² from the in-sample leave-one-out");
+                        << c.KnownSegments.size() << " segment(s) with " << c.NumberOfModes << " modes, skull warp "
+                        << (c.SkullWarpControlPoints > 0 ? "on" : "off")
+                        << ", not this prediction: σ² from the in-sample leave-one-out");
         m_Cache.WarnedAboutCalibration = true;
       }
     }
@@ -424,7 +433,30 @@ FaceFromSkullReconstructor::UpdateStdFactor()
   const Eigen::VectorXd    inv = InverseShifted(m_Cache.Lambda, s2);
   const Eigen::VectorXd    l = (c * s2 * inv).cwiseMax(0.0).cwiseSqrt();
   const Eigen::MatrixXd    L = m_Cache.E * l.asDiagonal();
-  m_Cache.StdFactor = (model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(k) * d.asDiagonal()) * L;
+  if (m_Cache.WarpSystem.rows() > 0 && m_Cache.WarpedFaceBasis.size() == 0)
+  {
+    // U_f − W·U_c: the face's response to the coefficients once the spline has taken the skull's residual.
+    const Eigen::MatrixXd & U = model->GetBasis();
+    const Eigen::Index      nc = static_cast<Eigen::Index>(m_Cache.WarpControlPoints.size());
+    m_Cache.WarpedFaceBasis = U.middleRows(3 * t0, 3 * nt).leftCols(k);
+    for (int c = 0; c < 3; ++c)
+    {
+      Eigen::MatrixXd Uc = Eigen::MatrixXd::Zero(nc + 4, k);
+      for (Eigen::Index j = 0; j < nc; ++j)
+      {
+        Uc.row(j) = U.row(3 * m_Cache.WarpControlPoints[static_cast<size_t>(j)] + c).head(k);
+      }
+      const Eigen::MatrixXd WUc = m_Cache.WarpEvaluation * m_Cache.WarpSystem.solve(Uc);
+      for (IndexType v = 0; v < nt; ++v)
+      {
+        m_Cache.WarpedFaceBasis.row(3 * v + c) -= WUc.row(v);
+      }
+    }
+  }
+  const Eigen::MatrixXd & Bf = m_Cache.WarpedFaceBasis.size() > 0
+                                 ? m_Cache.WarpedFaceBasis
+                                 : Eigen::MatrixXd(model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(k));
+  m_Cache.StdFactor = (Bf * d.asDiagonal()) * L;
   m_Cache.StdFactorNoiseVariance = s2;
   m_Cache.StdFactorScale = c;
 }
@@ -590,6 +622,76 @@ FaceFromSkullReconstructor::PreparePLS()
   m_SelectedNumberOfPLSComponents = static_cast<unsigned>(A);
 }
 
+void
+FaceFromSkullReconstructor::PrepareSkullWarp()
+{
+  // Control points: farthest-point samples of the observed skull points on the model mean (deterministic: from the
+  // first observed point). The spline (3-D kernel |r| plus the affine part) interpolates a displacement given at
+  // them; ITK's ThinPlateSplineKernelTransform computes one warp, the prediction needs the linear operator (applied
+  // to every skull and entering the uncertainty), hence the system is assembled here.
+  const ShapeModel *       model = this->GetModel();
+  const ShapeRepresenter * rep = model->GetRepresenter();
+  const VectorType &       mu = model->GetMean();
+  std::vector<IndexType>   observed;
+  for (IndexType i = 0; i < m_Cache.Observed.size(); ++i)
+  {
+    if (m_Cache.Observed[i])
+    {
+      observed.push_back(i);
+    }
+  }
+  const size_t        nc = std::min<size_t>(std::max(4u, m_SkullWarpControlPoints), observed.size());
+  std::vector<double> distance(observed.size(), std::numeric_limits<double>::infinity());
+  auto &              ctrl = m_Cache.WarpControlPoints;
+  ctrl.clear();
+  size_t next = 0;
+  while (ctrl.size() < nc)
+  {
+    ctrl.push_back(observed[next]);
+    const Eigen::Vector3d c = mu.segment<3>(3 * observed[next]);
+    size_t                far = 0;
+    for (size_t i = 0; i < observed.size(); ++i)
+    {
+      distance[i] = std::min(distance[i], (mu.segment<3>(3 * observed[i]) - c).norm());
+      if (distance[i] > distance[far])
+      {
+        far = i;
+      }
+    }
+    next = far;
+  }
+  const Eigen::Index n = static_cast<Eigen::Index>(nc);
+  Eigen::MatrixXd    L = Eigen::MatrixXd::Zero(n + 4, n + 4);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    const Eigen::Vector3d pi = mu.segment<3>(3 * ctrl[static_cast<size_t>(i)]);
+    for (Eigen::Index j = 0; j < i; ++j)
+    {
+      L(i, j) = L(j, i) = (pi - mu.segment<3>(3 * ctrl[static_cast<size_t>(j)])).norm();
+    }
+    L(i, i) = -m_SkullWarpSmoothing; // the kernel |r| is conditionally negative definite: smoothing subtracts
+    L(i, n) = L(n, i) = 1.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      L(i, n + 1 + c) = L(n + 1 + c, i) = pi[c];
+    }
+  }
+  m_Cache.WarpSystem.compute(L);
+  const unsigned  target = rep->RequireSegment(m_TargetSegment);
+  const IndexType t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
+  m_Cache.WarpEvaluation.resize(nt, n + 4);
+  for (IndexType v = 0; v < nt; ++v)
+  {
+    const Eigen::Vector3d q = mu.segment<3>(3 * (t0 + v));
+    for (Eigen::Index j = 0; j < n; ++j)
+    {
+      m_Cache.WarpEvaluation(v, j) = (q - mu.segment<3>(3 * ctrl[static_cast<size_t>(j)])).norm();
+    }
+    m_Cache.WarpEvaluation(v, n) = 1.0;
+    m_Cache.WarpEvaluation.block<1, 3>(v, n + 1) = q.transpose();
+  }
+}
+
 FaceFromSkullReconstructor::Prediction
 FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & valid)
 {
@@ -680,6 +782,23 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
   else
   {
     p.Shape = mu + U.leftCols(k) * d.cwiseProduct(alphaStd);
+    if (m_Cache.WarpSystem.rows() > 0)
+    {
+      // The skull's residual at the control points, interpolated onto the face by the spline.
+      const Eigen::Index nc = static_cast<Eigen::Index>(m_Cache.WarpControlPoints.size());
+      Eigen::MatrixXd    rc = Eigen::MatrixXd::Zero(nc + 4, 3);
+      for (Eigen::Index j = 0; j < nc; ++j)
+      {
+        const IndexType id = m_Cache.WarpControlPoints[static_cast<size_t>(j)];
+        rc.row(j) = (x.segment<3>(3 * id) - p.Shape.segment<3>(3 * id)).transpose();
+      }
+      const Eigen::MatrixXd df = m_Cache.WarpEvaluation * m_Cache.WarpSystem.solve(rc);
+      const IndexType       t0 = rep->GetSegmentPointOffset(target);
+      for (Eigen::Index v = 0; v < df.rows(); ++v)
+      {
+        p.Shape.segment<3>(3 * (t0 + v)) += df.row(v).transpose();
+      }
+    }
   }
   if (m_Method == MethodType::Posterior && m_ComputeUncertainty)
   {
@@ -734,6 +853,8 @@ FaceFromSkullReconstructor::PrintSelf(std::ostream & os, itk::Indent indent) con
   os << indent << "ComputeUncertainty: " << (m_ComputeUncertainty ? "on" : "off") << '\n';
   os << indent << "UsedModelCalibration: " << (m_UsedModelCalibration ? "yes" : "no") << '\n';
   os << indent << "NumberOfPLSComponents: " << m_NumberOfPLSComponents << '\n';
+  os << indent << "SkullWarp: " << (m_SkullWarp ? "on" : "off") << " (" << m_SkullWarpControlPoints
+     << " control points, smoothing " << m_SkullWarpSmoothing << ")\n";
   os << indent << "AlignToModel: " << (m_AlignToModel ? "on" : "off") << '\n';
   os << indent << "AlignmentScaling: " << (m_AlignmentScaling ? "similarity" : "rigid") << '\n';
   os << indent << "SelectedNoiseVariance: " << m_SelectedNoiseVariance << '\n';

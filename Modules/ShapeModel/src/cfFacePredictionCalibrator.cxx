@@ -131,6 +131,9 @@ FacePredictionCalibrator::Compute()
   reconstructor->SetNoiseVarianceSelection(FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
   reconstructor->SetCalibrateUncertainty(false);
   reconstructor->SetNumberOfModes(m_NumberOfModes);
+  reconstructor->SetSkullWarp(m_SkullWarp);
+  reconstructor->SetSkullWarpControlPoints(m_SkullWarpControlPoints);
+  reconstructor->SetSkullWarpSmoothing(m_SkullWarpSmoothing);
 
   auto setSubject = [&](const std::vector<TriangleMesh::Pointer> & meshes) {
     for (const auto & s : known)
@@ -262,6 +265,8 @@ FacePredictionCalibrator::Compute()
   m_Calibration.NoiseVariance = m_Candidates[best];
   m_Calibration.UncertaintyScale = scale > 0.0 && std::isfinite(scale) ? scale : 1.0;
   m_Calibration.NumberOfFolds = k;
+  m_Calibration.SkullWarpControlPoints = m_SkullWarp ? m_SkullWarpControlPoints : 0;
+  m_Calibration.SkullWarpSmoothing = m_SkullWarp ? m_SkullWarpSmoothing : 0.0;
   m_Calibration.MeanError = m_CandidateMeanErrors[best];
   double leastSquares = std::numeric_limits<double>::quiet_NaN();
   for (size_t c = 0; c < nc; ++c)
@@ -303,6 +308,8 @@ FacePredictionCalibrator::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "NumberOfModes: " << m_NumberOfModes << '\n';
   os << indent << "TargetSegment: " << m_TargetSegment << '\n';
   os << indent << "Candidates: " << m_Candidates.size() << '\n';
+  os << indent << "SkullWarp: " << (m_SkullWarp ? "on" : "off") << " (" << m_SkullWarpControlPoints
+     << " control points, smoothing " << m_SkullWarpSmoothing << ")\n";
   if (m_Computed)
   {
     os << indent << "NoiseVariance: " << m_Calibration.NoiseVariance << '\n';

@@ -311,11 +311,14 @@ ShapeModel::SetPredictionCalibration(const PredictionCalibration & c)
   }
   if (!(std::isfinite(c.NoiseVariance) && c.NoiseVariance >= 0.0) ||
       !(std::isfinite(c.UncertaintyScale) && c.UncertaintyScale > 0.0) || !std::isfinite(c.MeanError) ||
-      c.NumberOfModes < 1 || c.NumberOfModes > m_Basis.cols())
+      !(std::isfinite(c.SkullWarpSmoothing) && c.SkullWarpSmoothing >= 0.0) || c.NumberOfModes < 1 ||
+      c.NumberOfModes > m_Basis.cols())
   {
     cfThrowMacro("prediction calibration: σ² " << c.NoiseVariance << ", uncertainty scale " << c.UncertaintyScale
                                                << ", modes " << c.NumberOfModes << " of " << m_Basis.cols()
-                                               << ": σ² ≥ 0, scale > 0 and 1 ≤ modes ≤ the model's are required");
+                                               << ", skull warp smoothing " << c.SkullWarpSmoothing
+                                               << ": σ² ≥ 0, scale > 0, smoothing ≥ 0 and 1 ≤ modes ≤ the model's "
+                                                  "are required");
   }
   m_PredictionCalibration = c;
   m_HasPredictionCalibration = true;

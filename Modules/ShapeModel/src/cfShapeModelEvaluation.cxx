@@ -508,6 +508,9 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelE
       calibrator->SetKnownSegments(reconstructor->GetKnownSegments());
       calibrator->SetTargetSegment(reconstructor->GetTargetSegment());
       calibrator->SetNumberOfModes(reconstructor->GetNumberOfModes());
+      calibrator->SetSkullWarp(reconstructor->GetSkullWarp());
+      calibrator->SetSkullWarpControlPoints(reconstructor->GetSkullWarpControlPoints());
+      calibrator->SetSkullWarpSmoothing(reconstructor->GetSkullWarpSmoothing());
       calibrator->Compute();
       calibrator->ApplyTo(model);
     }

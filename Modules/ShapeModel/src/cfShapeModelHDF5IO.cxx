@@ -527,6 +527,8 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName)
         w.Double("/cranioface/prediction/meanError", c.MeanError);
         w.Double("/cranioface/prediction/leastSquaresMeanError", c.LeastSquaresMeanError);
         w.Double("/cranioface/prediction/fractionWithin2Sd", c.FractionWithin2Sd);
+        w.Int("/cranioface/prediction/skullWarpControlPoints", static_cast<int>(c.SkullWarpControlPoints));
+        w.Double("/cranioface/prediction/skullWarpSmoothing", c.SkullWarpSmoothing);
       }
     }
     catch (...)
@@ -818,6 +820,16 @@ ShapeModelHDF5IO::Read(const std::string & fileName)
     c.MeanError = r.Scalar(g + "meanError");
     c.LeastSquaresMeanError = r.Scalar(g + "leastSquaresMeanError");
     c.FractionWithin2Sd = r.Scalar(g + "fractionWithin2Sd");
+    if (r.Exists(g + "skullWarpControlPoints")) // absent in files written before the skull warp
+    {
+      const double points = r.Scalar(g + "skullWarpControlPoints");
+      if (!(points >= 0.0 && points <= 1e9))
+      {
+        cfThrowMacro(fileName << ": " << g << "skullWarpControlPoints is " << points << " (a count ≥ 0 was expected)");
+      }
+      c.SkullWarpControlPoints = static_cast<unsigned>(points);
+      c.SkullWarpSmoothing = r.Scalar(g + "skullWarpSmoothing");
+    }
     try
     {
       model->SetPredictionCalibration(c);

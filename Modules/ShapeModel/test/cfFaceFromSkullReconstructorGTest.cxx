@@ -67,6 +67,85 @@ TEST(FaceFromSkullReconstructor, PosteriorIsNeverWorseThanOverfittingLeastSquare
   EXPECT_LT(pls, 0.9 * meanFace);
 }
 
+TEST(FaceFromSkullReconstructor, SkullWarpCarriesAnAffineSkullDeformationOntoTheFace)
+{
+  // A skull deformed by an affine map the model has never seen: with the coefficients held at zero (σ² huge) the
+  // face comes only from the spline, which reproduces affine maps exactly.
+  auto            rep = test::MakeCraniofacialRepresenter(8);
+  auto            truth = test::MakeGaussianShapeModel(rep, 3, 0.0, 31);
+  std::mt19937_64 g(6);
+  auto            model = BuildModel(truth.DrawSamples(10, g));
+  Eigen::Matrix3d M;
+  M << 1.08, 0.05, 0.0, -0.03, 0.94, 0.04, 0.02, 0.0, 1.03;
+  const Eigen::Vector3d t(3.0, -2.0, 1.5);
+  const auto &          mu = model->GetMean();
+  Eigen::VectorXd       x(mu.size());
+  for (Eigen::Index i = 0; i < mu.size() / 3; ++i)
+  {
+    x.segment<3>(3 * i) = M * mu.segment<3>(3 * i) + t;
+  }
+  auto r = FaceFromSkullReconstructor::New();
+  r->SetModel(model);
+  r->SetNoiseVarianceSelection(FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
+  r->SetNoiseVariance(1e12);
+  const auto f = rep->RequireSegment("face");
+  const auto o = rep->GetSegmentPointOffset(f), nf = rep->GetSegmentNumberOfPoints(f);
+  auto       faceError = [&](bool warp) {
+    r->SetSkullWarp(warp);
+    const auto p = r->Predict(x, ShapeRepresenter::ValidityType::Constant(rep->GetNumberOfPoints(), true));
+    EXPECT_EQ(p.PredictedStd.size(), nf);
+    EXPECT_TRUE(p.PredictedStd.allFinite());
+    return (p.Shape.segment(3 * o, 3 * nf) - x.segment(3 * o, 3 * nf)).cwiseAbs().maxCoeff();
+  };
+  const double withWarp = faceError(true), without = faceError(false);
+  std::cout << "affine skull deformation, max face error: with the skull warp " << withWarp << " mm, without "
+            << without << " mm\n";
+  EXPECT_LT(withWarp, 1e-6);
+  EXPECT_GT(without, 3.0);
+}
+
+TEST(FaceFromSkullReconstructor, SkullWarpHelpsWhenTheFaceFollowsTheSkull)
+{
+  // Every factor is a smooth (quadratic) displacement field moving skull and face alike, all of the same size, and
+  // there are more of them (30) than training subjects (12): the model cannot learn them all, the spline carries
+  // what it misses.
+  auto            rep = test::MakeCraniofacialRepresenter(8);
+  auto            truth = test::MakeGaussianShapeModel(rep, 1, 0.05, 41);
+  std::mt19937_64 g(7);
+  truth.W.resize(truth.Mean.size(), 30);
+  for (Eigen::Index j = 0; j < truth.W.cols(); ++j)
+  {
+    const int a = static_cast<int>(j % 3), m = static_cast<int>(j / 3); // coordinate, monomial
+    for (Eigen::Index i = 0; i < truth.Mean.size() / 3; ++i)
+    {
+      const Eigen::Vector3d y = truth.Mean.segment<3>(3 * i) / 80.0;
+      const double          monomial[] = { 1,           y[0],        y[1],        y[2],        y[0] * y[0],
+                                           y[1] * y[1], y[2] * y[2], y[0] * y[1], y[1] * y[2], y[0] * y[2] };
+      truth.W.col(j).segment<3>(3 * i).setZero();
+      truth.W(3 * i + a, j) = 3.0 * monomial[m];
+    }
+  }
+  auto model = BuildModel(truth.DrawSamples(12, g));
+  auto test = truth.DrawSamples(20, g);
+  auto r = FaceFromSkullReconstructor::New();
+  r->SetModel(model);
+  r->SetNoiseVarianceSelection(FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
+  auto best = [&](bool warp) {
+    r->SetSkullWarp(warp);
+    double e = std::numeric_limits<double>::infinity();
+    for (double s2 : { 0.0, 0.01, 0.1, 1.0, 10.0, 100.0, 1e4 })
+    {
+      r->SetNoiseVariance(s2);
+      e = std::min(e, MeanFaceError(r, *test));
+    }
+    return e;
+  };
+  const double withWarp = best(true), without = best(false);
+  std::cout << "face error at the best sigma2: with the skull warp " << withWarp << " mm, without " << without
+            << " mm\n";
+  EXPECT_LT(withWarp, 0.5 * without);
+}
+
 TEST(FaceFromSkullReconstructor, PredictedStandardDeviationIsCalibrated)
 {
   auto            rep = test::MakeCraniofacialRepresenter(8);

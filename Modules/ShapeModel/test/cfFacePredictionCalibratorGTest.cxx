@@ -101,6 +101,13 @@ TEST(FacePredictionCalibrator, CrossValidatedNoiseVarianceBeatsLeastSquaresOnNew
   EXPECT_GE(within, 0.90);
   EXPECT_LE(within, 0.995);
 
+  // Calibrated with the skull warp (the default): a reconstructor without it does not use the calibration.
+  EXPECT_EQ(c.SkullWarpControlPoints, calibrator->GetSkullWarpControlPoints());
+  r->SetSkullWarp(false);
+  test::MeanFaceError(r, *test);
+  EXPECT_FALSE(r->GetUsedModelCalibration());
+  r->SetSkullWarp(true);
+
   // Another target or other known segments: the calibration does not apply.
   r->SetKnownSegments({ "cranium" });
   test::MeanFaceError(r, *test);
@@ -137,6 +144,9 @@ TEST(FacePredictionCalibrator, IsStoredInTheModelFileAndRejectsImpossibleValues)
   EXPECT_EQ(b.MeanError, a.MeanError);
   EXPECT_EQ(b.LeastSquaresMeanError, a.LeastSquaresMeanError);
   EXPECT_EQ(b.FractionWithin2Sd, a.FractionWithin2Sd);
+  EXPECT_EQ(b.SkullWarpControlPoints, a.SkullWarpControlPoints);
+  EXPECT_GT(b.SkullWarpControlPoints, 0u);
+  EXPECT_EQ(b.SkullWarpSmoothing, a.SkullWarpSmoothing);
   // A truncated copy with fewer modes than the calibration used drops it.
   EXPECT_FALSE(model->CreateTruncated(1)->HasPredictionCalibration());
 
@@ -148,6 +158,9 @@ TEST(FacePredictionCalibrator, IsStoredInTheModelFileAndRejectsImpossibleValues)
   EXPECT_THROW(model->SetPredictionCalibration(bad), itk::ExceptionObject);
   bad = a;
   bad.UncertaintyScale = 0.0;
+  EXPECT_THROW(model->SetPredictionCalibration(bad), itk::ExceptionObject);
+  bad = a;
+  bad.SkullWarpSmoothing = -1.0;
   EXPECT_THROW(model->SetPredictionCalibration(bad), itk::ExceptionObject);
   bad = a;
   bad.NumberOfModes = model->GetNumberOfModes() + 1;
