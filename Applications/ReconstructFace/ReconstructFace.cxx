@@ -261,6 +261,16 @@ main(int argc, char * argv[])
     ctx.SetReturn("mahalanobisDistance", reconstructor->GetMahalanobisDistance());
     ctx.SetReturn("skullResidualRMS", reconstructor->GetSkullResidualRMS());
     ctx.SetReturn("outsideModel", reconstructor->GetOutsideModel());
+    if (reconstructor->GetMethod() == cf::FaceFromSkullReconstructor::MethodType::Posterior &&
+        !reconstructor->GetUsedModelCalibration())
+    {
+      std::cerr << "ReconstructFace: warning: " << modelFile << ": "
+                << (model->HasPredictionCalibration()
+                      ? std::string("its prediction calibration was made for other settings (segments, modes or "
+                                    "--noSkullWarp)")
+                      : std::string("no prediction calibration (BuildCraniofacialModel --calibrationFolds)"))
+                << "; noise variance from the in-sample leave-one-out, the predicted std is too small" << std::endl;
+    }
     if (reconstructor->GetOutsideModel())
     {
       std::cerr << "ReconstructFace: warning: "

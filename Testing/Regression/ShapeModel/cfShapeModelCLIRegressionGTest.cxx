@@ -107,6 +107,7 @@ TEST_F(ShapeModelCLI, BuildModelReportsSubjectsModesVariance)
   EXPECT_EQ(Number(r, "crossValidatedFaceError"), c.MeanError);
   EXPECT_GT(c.MeanError, 0.0);
   EXPECT_LE(c.MeanError, c.LeastSquaresMeanError) << "σ² = 0 (least squares) is a candidate";
+  EXPECT_GT(c.SkullWarpControlPoints, 0u) << "calibrated for the posterior with the skull warp (the default)";
 
   // Without calibration; an impossible number of folds is an error that writes nothing.
   r = RunCLI(CF_BUILD_CLI,
@@ -170,6 +171,26 @@ TEST_F(ShapeModelCLI, ReconstructFaceFromTrainingSkull)
   }
   const double meanFaceError = (meanFace - truth->GetPoints()).rowwise().norm().mean();
   EXPECT_LT(error, 0.25 * meanFaceError) << "mean error " << error << " mm, mean face " << meanFaceError << " mm";
+
+  // A model calibrated without the skull warp: ReconstructFace with it (the default) warns that the calibration
+  // does not apply; with --noSkullWarp it is used, silently.
+  const fs::path noWarp = Work / "model_nowarp.h5";
+  ASSERT_EQ(
+    RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + noWarp.string() + " --numberOfModes 6 --noSkullWarp").rc,
+    0);
+  EXPECT_EQ(cf::ShapeModelHDF5IO::Read(noWarp.string())->GetPredictionCalibration().SkullWarpControlPoints, 0u);
+  const std::string skull =
+    " --cranium " + (subject / "cranium.vtk").string() + " --mandible " + (subject / "mandible.vtk").string();
+  r = RunCLI(CF_RECONSTRUCT_CLI, noWarp.string() + " " + (Work / "face3.vtk").string() + skull);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("calibration"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  r = RunCLI(CF_RECONSTRUCT_CLI, noWarp.string() + " " + (Work / "face3.vtk").string() + skull + " --noSkullWarp");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const double noWarpError =
+    (cf::ReadMesh((Work / "face3.vtk").string())->GetPoints() - truth->GetPoints()).rowwise().norm().mean();
+  EXPECT_LT(noWarpError, 0.25 * meanFaceError) << noWarpError;
 
   for (const char * method : { "leastSquares", "pls" })
   {
