@@ -213,25 +213,29 @@ Prediction()
 
 double g_OurPredictionSeconds = 0.0;
 
+/** One prediction with the uncertainty, with the skull warp (the default; state.range(0) = 1) or without. */
 void
 BM_FacePrediction_Posterior(benchmark::State & state)
 {
   auto &                               f = Prediction();
   const ShapeRepresenter::ValidityType valid =
     ShapeRepresenter::ValidityType::Constant(f.Model->GetRepresenter()->GetNumberOfPoints(), true);
+  f.Reconstructor->SetSkullWarp(state.range(0) != 0);
+  f.Reconstructor->Predict(f.Subjects.col(0), valid); // the per-mask factorisation, outside the timing
   Eigen::Index j = 0;
   for (auto _ : state)
   {
     auto p = f.Reconstructor->Predict(f.Subjects.col(j++ % f.Subjects.cols()), valid);
     benchmark::DoNotOptimize(p.Shape.data());
   }
+  state.SetLabel(state.range(0) != 0 ? "with skull warp" : "without skull warp");
   g_OurPredictionSeconds = 0.0; // set from the timing below
   state.counters["modes"] = static_cast<double>(f.Model->GetNumberOfModes());
   state.counters["setup_seconds_incl_sigma2_LOO"] = f.SetupSeconds;
   state.counters["per_prediction_ms"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1e-3,
                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_FacePrediction_Posterior)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FacePrediction_Posterior)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void
 BM_Peer_StatismoStylePosterior(benchmark::State & state)
