@@ -44,13 +44,16 @@ cp "$STUDY"/*.svg "$IMAGES/"
   cat <<'TEXT'
 ## Where the gap to the oracle comes from
 
-Measured separately (2026-12-13, same machine) with the model trained on the subjects' ground-truth meshes instead of
-the fitted ones, the model's own limit: `cfPhantomStudy <folder> --subjects 100 --sizes 100 --stages predict
---groundTruthTraining 1`. At n = 100 the calibrated posterior gives 1.21 mm (1.24 × the oracle) against 1.40 mm from the
-fitted subjects: of the 0.42 mm excess over the oracle, 0.19 mm comes from the registration's correspondence error and
-0.23 mm from the linear model itself. Least squares with all modes is unstable on noise-free meshes (5.86 mm). The
-issue's target (≤ 1.15 × the oracle at n = 100) is not reached, even with perfect correspondence; a non-linear
-skull-to-face regression would be the next step.
+The skull warp (FaceFromSkullReconstructor::SkullWarp, the default posterior; "posterior, no skull warp" is the plain
+Gaussian conditioning) carries the part of the skull the modes do not explain onto the face by a thin-plate spline;
+it lowers the error at every size, most at n = 9, where the modes explain least. Measured separately (2026-12-13, same
+machine) with the model trained on the subjects' ground-truth meshes instead of the fitted ones, the model's own
+limit: `cfPhantomStudy <folder> --subjects 100 --sizes 100 --stages predict --groundTruthTraining 1`. At n = 100 the
+posterior then gives 1.07 mm (1.09 × the oracle; without the skull warp 1.21 mm, 1.24 ×) against 1.21 mm from the
+fitted subjects: of the 0.23 mm excess over the oracle, 0.14 mm comes from the registration's correspondence error
+and 0.09 mm from the model itself. The issue's target (≤ 1.15 × the oracle at n = 100) is met with perfect
+correspondence and missed (1.24 ×) from the subjects our registration fitted. Least squares with all modes is
+unstable on noise-free meshes (5.86 mm).
 
 ## Speed
 

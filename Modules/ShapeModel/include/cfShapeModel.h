@@ -175,11 +175,11 @@ public:
     double                   NoiseVariance{ 0.0 };    ///< σ² (mm², in the model's frame)
     double                   UncertaintyScale{ 1.0 }; ///< observed / predicted squared error along the normals
     unsigned                 NumberOfFolds{ 0 };
-    double                   MeanError{ 0.0 };             ///< cross-validated mean face vertex error (mm)
-    double                   LeastSquaresMeanError{ 0.0 }; ///< the same for σ² = 0 (the paper's least squares)
-    double                   FractionWithin2Sd{ 0.0 };     ///< cross-validated, after calibration, along the normals
-    unsigned                 SkullWarpControlPoints{ 0 };  ///< the predictions' skull warp (0: without it)
-    double                   SkullWarpSmoothing{ 0.0 };    ///< its smoothing (mm)
+    double                   MeanError{ 0.0 }; ///< cross-validated mean face vertex error (mm)
+    double   LeastSquaresMeanError{ 0.0 };     ///< the same for σ² = 0 (least squares; with the warp if used)
+    double   FractionWithin2Sd{ 0.0 };         ///< cross-validated, after calibration, along the normals
+    unsigned SkullWarpControlPoints{ 0 };      ///< the predictions' skull warp (0: without it)
+    double   SkullWarpSmoothing{ 0.0 };        ///< its smoothing (mm)
   };
   void
   SetPredictionCalibration(const PredictionCalibration & calibration);
