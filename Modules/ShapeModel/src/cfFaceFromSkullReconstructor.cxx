@@ -677,6 +677,15 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
     }
   }
   m_Cache.WarpSystem.compute(L);
+  if (n < 10 || !(m_Cache.WarpSystem.rcond() > 1e-13))
+  {
+    // Too few or degenerate (e.g. coplanar) skull points for a spline: predict without it.
+    itkWarningMacro(<< "skull warp: " << n << " control point(s) with condition " << m_Cache.WarpSystem.rcond()
+                    << "; predicting without the warp");
+    m_Cache.WarpSystem = Eigen::PartialPivLU<Eigen::MatrixXd>();
+    m_Cache.WarpControlPoints.clear();
+    return;
+  }
   const unsigned  target = rep->RequireSegment(m_TargetSegment);
   const IndexType t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
   m_Cache.WarpEvaluation.resize(nt, n + 4);

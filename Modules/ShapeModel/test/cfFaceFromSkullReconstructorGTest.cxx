@@ -102,6 +102,13 @@ TEST(FaceFromSkullReconstructor, SkullWarpCarriesAnAffineSkullDeformationOntoThe
             << without << " mm\n";
   EXPECT_LT(withWarp, 1e-6);
   EXPECT_GT(without, 3.0);
+
+  // Too few valid skull points for a spline (5): the prediction goes on without it.
+  ShapeRepresenter::ValidityType few = ShapeRepresenter::ValidityType::Constant(rep->GetNumberOfPoints(), false);
+  few.head(5).setConstant(true);
+  r->SetSkullWarp(true);
+  const auto p = r->Predict(x, few);
+  EXPECT_TRUE(p.Shape.allFinite());
 }
 
 TEST(FaceFromSkullReconstructor, SkullWarpHelpsWhenTheFaceFollowsTheSkull)
