@@ -661,7 +661,13 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
     next = far;
   }
   const Eigen::Index n = static_cast<Eigen::Index>(nc);
-  Eigen::MatrixXd    L = Eigen::MatrixXd::Zero(n + 4, n + 4);
+  // The affine part in coordinates about the control points' centroid, for the conditioning of the system.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const IndexType id : ctrl)
+  {
+    centroid += mu.segment<3>(3 * id) / static_cast<double>(n);
+  }
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n + 4, n + 4);
   for (Eigen::Index i = 0; i < n; ++i)
   {
     const Eigen::Vector3d pi = mu.segment<3>(3 * ctrl[static_cast<size_t>(i)]);
@@ -673,7 +679,7 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
     L(i, n) = L(n, i) = 1.0;
     for (int c = 0; c < 3; ++c)
     {
-      L(i, n + 1 + c) = L(n + 1 + c, i) = pi[c];
+      L(i, n + 1 + c) = L(n + 1 + c, i) = pi[c] - centroid[c];
     }
   }
   m_Cache.WarpSystem.compute(L);
@@ -697,7 +703,7 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
       m_Cache.WarpEvaluation(v, j) = (q - mu.segment<3>(3 * ctrl[static_cast<size_t>(j)])).norm();
     }
     m_Cache.WarpEvaluation(v, n) = 1.0;
-    m_Cache.WarpEvaluation.block<1, 3>(v, n + 1) = q.transpose();
+    m_Cache.WarpEvaluation.block<1, 3>(v, n + 1) = (q - centroid).transpose();
   }
 }
 
