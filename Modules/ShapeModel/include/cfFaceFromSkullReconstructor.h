@@ -29,12 +29,13 @@ namespace cf
  *   and "PredictedStd3D" (mm, √tr Σ_v).
  * - SkullWarp (Posterior, on by default): the coefficients ᾱ explain only part of a new skull's deviation from the
  *   mean (the rest lies outside the modes or is shrunk away by σ²). The face follows that residual too, as soft
- *   tissue follows bone: a thin-plate spline on the model mean (3-D kernel |r| plus the affine part, control points
- *   c = SkullWarpControlPoints farthest-point samples of the valid skull points, SkullWarpSmoothing added to its
- *   diagonal) carries the residual at c onto the face vertices, face = μ_f + B_f ᾱ + W·(s_c − μ_c − B_c ᾱ). This is
- *   the same Gaussian conditioning written for the face's offset from the warped mean face (f − W·s): regression
- *   coefficients shrunk towards the warp instead of towards zero. The uncertainty uses B_f − W·B_c in place of B_f.
- *   On the phantom it lowers the leave-one-out face error by about a fifth (Documentation/Results.md).
+ *   tissue follows bone: a thin-plate spline on the model mean (3-D kernel |r| plus the affine part; control
+ *   points c: SkullWarpControlPoints (≥ 10) farthest-point samples of the valid skull points; smoothing λ =
+ *   SkullWarpSmoothing mm, −λ on the diagonal as |r| is conditionally negative definite) carries the residual at c
+ *   onto the face vertices: face = μ_f + B_f ᾱ + W·(s_c − μ_c − B_c ᾱ). This is the same Gaussian conditioning
+ *   written for the face's offset from the warped mean face (f − W·s): regression coefficients shrunk towards the
+ *   warp instead of towards zero. The uncertainty uses B_f − W·B_c in place of B_f. Phantom, leave-one-out: 2.24 →
+ *   1.31 mm at n = 9, 1.40 → 1.21 mm at n = 100 (Documentation/Results.md).
  * - PartialLeastSquares: kernel PLS2 from skull to face coordinates on the model's training shapes, the number
  *   of components by 10-fold cross-validation unless set.
  *

@@ -110,7 +110,6 @@ PLSMap(const Eigen::MatrixXd & Ytr, const Eigen::MatrixXd & K, const Eigen::Matr
 
 FaceFromSkullReconstructor::FaceFromSkullReconstructor()
 {
-
   this->SetNumberOfRequiredInputs(1);
   this->SetNumberOfRequiredOutputs(1);
   this->SetNthOutput(0, this->MakeOutput(0));
@@ -453,10 +452,15 @@ FaceFromSkullReconstructor::UpdateStdFactor()
       }
     }
   }
-  const Eigen::MatrixXd & Bf = m_Cache.WarpedFaceBasis.size() > 0
-                                 ? m_Cache.WarpedFaceBasis
-                                 : Eigen::MatrixXd(model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(k));
-  m_Cache.StdFactor = (Bf * d.asDiagonal()) * L;
+  const Eigen::MatrixXd DL = d.asDiagonal() * L;
+  if (m_Cache.WarpedFaceBasis.size() > 0)
+  {
+    m_Cache.StdFactor = m_Cache.WarpedFaceBasis * DL;
+  }
+  else
+  {
+    m_Cache.StdFactor = model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(k) * DL;
+  }
   m_Cache.StdFactorNoiseVariance = s2;
   m_Cache.StdFactorScale = c;
 }
@@ -640,7 +644,7 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
       observed.push_back(i);
     }
   }
-  const size_t        nc = std::min<size_t>(std::max(4u, m_SkullWarpControlPoints), observed.size());
+  const size_t        nc = std::min<size_t>(std::max(10u, m_SkullWarpControlPoints), observed.size());
   std::vector<double> distance(observed.size(), std::numeric_limits<double>::infinity());
   auto &              ctrl = m_Cache.WarpControlPoints;
   ctrl.clear();
@@ -685,7 +689,7 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
   m_Cache.WarpSystem.compute(L);
   if (n < 10 || !(m_Cache.WarpSystem.rcond() > 1e-13))
   {
-    // Too few or degenerate (e.g. coplanar) skull points for a spline: predict without it.
+    // Fewer than 10 valid skull points, or degenerate (e.g. coplanar) ones: predict without the spline.
     itkWarningMacro(<< "skull warp: " << n << " control point(s) with condition " << m_Cache.WarpSystem.rcond()
                     << "; predicting without the warp");
     m_Cache.WarpSystem = Eigen::PartialPivLU<Eigen::MatrixXd>();
