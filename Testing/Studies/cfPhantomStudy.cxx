@@ -970,7 +970,7 @@ WriteMissingDataTable(const Options & o, std::ostream & md, const cf::Craniofaci
         "cranium (and the fraction of "
         "it the model covers), over the shared region (the vertices every subject has: both models see the same "
         "data there) and over the missing region (the vault of the whole subjects, which the minimal fitting "
-        "volume cannot represent). Face: leave-one-out, posterior with the calibrated σ², over each model's face "
+        "volume cannot represent). Face: leave-one-out, posterior (skull warp, calibrated σ²), over each model's face "
         "vertices and over the vertices both predict.\n\n"
      << "| model | LOO face error (mm) | on shared face vertices | cranium generalisation (mm) | coverage | shared "
         "region (mm) | missing region (mm) | missing region covered | modes |\n|---|---|---|---|---|---|---|---|---|\n"
