@@ -902,7 +902,8 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
   const bool             warp = o.SkullWarpControlPoints > 0;
   if (o.CompareWithoutWarp || !warp)
   {
-    predictors.push_back({ warp ? "posterior, no skull warp" : "posterior", Method::Posterior, false });
+    // No comma in a name: it is a field of prediction_table.csv.
+    predictors.push_back({ warp ? "posterior without skull warp" : "posterior", Method::Posterior, false });
   }
   if (warp)
   {

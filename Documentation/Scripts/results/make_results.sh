@@ -44,7 +44,7 @@ cp "$STUDY"/*.svg "$IMAGES/"
   cat <<'TEXT'
 ## Where the gap to the oracle comes from
 
-The skull warp (FaceFromSkullReconstructor::SkullWarp, the default posterior; "posterior, no skull warp" is the plain
+The skull warp (FaceFromSkullReconstructor::SkullWarp, the default posterior; "posterior without skull warp" is the plain
 Gaussian conditioning) carries the part of the skull the modes do not explain onto the face by a thin-plate spline;
 it lowers the error at every size, most at n = 9, where the modes explain least. Measured separately (2026-12-13, same
 machine) with the model trained on the subjects' ground-truth meshes instead of the fitted ones, the model's own
