@@ -174,6 +174,12 @@ Describe()
     .Description("Subject points farther than this (mm) from the deformed template are left out of the "
                  "subject-to-template term; 0 = 10 % of the template's diagonal for a closed template, 2 % for an "
                  "open one (a face patch on a whole-head skin)");
+  m.AddDouble("maximumNormalAngle", "Maximum normal angle")
+    .LongFlag("maximumNormalAngle")
+    .Default(cf::MeshToMeshRegistrationFilter::New()->GetMaximumNormalAngle())
+    .Constraints(1.0, 180.0, 5.0)
+    .Description("Largest angle (degrees) between the template's and the subject's surface normals for a pair, so "
+                 "that an outer-surface template is not pulled onto a CT's inner table; 180 turns the rule off");
   m.AddBoolean("keepSubjectBoundary", "Keep pairs on the subject's border")
     .LongFlag("keepSubjectBoundary")
     .Description("Also pair template vertices whose closest subject point is on the subject's open border (by "
@@ -464,6 +470,7 @@ Fit(cf::cli::Context & ctx)
   filter->SetRefinementDistance(ctx.GetDouble("refinementDistance"));
   filter->SetMinimumRejectionDistance(ctx.GetDouble("minimumRejectionDistance"));
   filter->SetSymmetricRejectionDistance(ctx.GetDouble("symmetricRejectionDistance"));
+  filter->SetMaximumNormalAngle(ctx.GetDouble("maximumNormalAngle"));
   filter->SetRejectSubjectBoundary(!ctx.GetBoolean("keepSubjectBoundary"));
   filter->SetMinimumOverlapFraction(ctx.GetDouble("minimumOverlap"));
   filter->SetNumberOfThreads(threads);

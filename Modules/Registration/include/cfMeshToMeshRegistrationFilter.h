@@ -29,7 +29,10 @@ using LandmarkList = std::vector<LabeledPoint>;
 
 /** Figures of one fit, for tables and CLI return parameters. Distances in mm. Template→subject: from each valid
  * deformed template vertex to the subject surface. Subject→template: from each subject point whose closest
- * point on the deformed template is not on the template's open boundary.
+ * point on the deformed template is not on the template's open boundary. With the normal rule (MaximumNormalAngle)
+ * both are distances to the closest compatible point, and a subject point near the template only on its back side
+ * (within the symmetric rejection distance, but no compatible point there: the inner table under an outer-surface
+ * template) is left out of the subject→template figures.
  * \ingroup CranioFaceRegistration */
 struct RegistrationSummary
 {
@@ -58,7 +61,9 @@ struct RegistrationSummary
  * truncated at a robust threshold (max(MinimumRejectionDistance, RejectionFactor × median distance)); pairs whose
  * closest point falls on an open boundary are rejected: a template vertex whose counterpart is on the scan's cut
  * border is flagged invalid (partial scans) instead of being dragged onto it, and a subject point whose counterpart
- * is on the template's border (neck and scalp around a face template) is left out.
+ * is on the template's border (neck and scalp around a face template) is left out. Pairs join only points whose
+ * normals agree (MaximumNormalAngle): a template vertex whose closest compatible subject point is beyond the threshold
+ * is invalid like any other rejected vertex.
  *
  * Coarse to fine: level 0 is one cube over the template's bounding box; each finer level halves the cube size and
  * activates only the cubes (and their neighbours) holding points whose distance exceeds RefinementDistance.
@@ -66,9 +71,9 @@ struct RegistrationSummary
  * MinimumJacobianDeterminant or flip a template triangle are rejected by the optimizer, so the output never folds.
  *
  * Output 0: the deformed template (same triangles and point data) plus the point arrays "Distance" (mm, to the
- * subject surface) and "Valid" (1 when the vertex has a real counterpart). GetTransform() and GetSummary() give the
- * transform and the figures. Deterministic whatever the number of threads.
- * \ingroup CranioFaceRegistration
+ * subject surface; to its closest compatible point with the normal rule) and "Valid" (1 when the vertex has a real
+ * counterpart). GetTransform() and GetSummary() give the transform and the figures. Deterministic whatever the number
+ * of threads. \ingroup CranioFaceRegistration
  */
 class MeshToMeshRegistrationFilter : public itk::MeshToMeshFilter<TriangleMesh, TriangleMesh>
 {
@@ -166,6 +171,16 @@ public:
    * 0 (default) = 10 % of the template's bounding-box diagonal for a closed template, 2 % for an open one. */
   itkSetMacro(SymmetricRejectionDistance, double);
   itkGetConstMacro(SymmetricRejectionDistance, double);
+  /** Orientation compatibility (degrees): a template point and a subject point are paired only when the angle
+   * between their surface normals is below this, in both terms and in the similarity start, and each point is paired
+   * with its closest *compatible* counterpart. It keeps an outer-surface template off the inner table of a CT's bone
+   * surface (normals toward the brain) and off the far wall of a sinus. Where the template's own normal is uncertain
+   * (a crease: the angle to its faces' normals is added) or its wall is thinner than 1 mm (both sides there: the rule
+   * is not applied) the test is widened. Both meshes must be oriented alike (outward normals, as the iso-surface filter
+   * writes them; a warning says when most pairs disagree). 180 or more turns the rule off: plain closest points.
+   * Default 90 (Modules/Registration/README.md, "Orientation"). */
+  itkSetMacro(MaximumNormalAngle, double);
+  itkGetConstMacro(MaximumNormalAngle, double);
   /** Cubes holding points farther than this (mm) are refined at the next level. */
   itkSetMacro(RefinementDistance, double);
   itkGetConstMacro(RefinementDistance, double);
@@ -235,6 +250,7 @@ private:
   double       m_RejectionFactor{ 3.0 };
   double       m_MinimumRejectionDistance{ 2.0 };
   double       m_SymmetricRejectionDistance{ 0.0 };
+  double       m_MaximumNormalAngle{ 90.0 };
   double       m_RefinementDistance{ 0.2 };
   double       m_MinimumJacobianDeterminant{ 0.1 };
   double       m_GridMargin{ 0.1 };

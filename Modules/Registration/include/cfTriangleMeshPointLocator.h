@@ -89,6 +89,33 @@ public:
   FindClosestPoints(const PointArrayType & queries, std::vector<Result> & results,
                     double maximumDistance = std::numeric_limits<double>::infinity()) const;
 
+  /** Replaces the normals the compatible queries test (one unit row per triangle, in the mesh's order) until the next
+   * Build or UpdatePoints, which restore the triangles' own. For a noisy surface (a CT iso-surface, whose facets
+   * scatter around the true orientation) smoothed normals keep the compatible subset free of holes. */
+  void
+  SetOrientationNormals(const PointArrayType & normals);
+
+  /** An angle (radians) per triangle, in the mesh's order, added to every compatible query's angle for that triangle
+   * (0 after Build; kept by UpdatePoints): where a surface is sharp (a crease, the rim of a thin plate) its normal is
+   * only known within the spread of the faces around it. */
+  void
+  SetOrientationTolerances(const std::vector<double> & angles);
+
+  /** Closest point to x on the triangles whose normal m makes an angle below maximumAngle (radians) + the triangle's
+   * tolerance with `normal` (orientation compatibility: an outer surface never pairs with an inner one). The search
+   * is exact over that subset: the box pruning still holds because a box's distance bounds every triangle in it. A
+   * zero `normal` (a vertex used by no triangle) or an angle of π or more disables the test for that query. */
+  void
+  FindClosestCompatiblePoint(const double x[3], const double normal[3], double maximumAngle, Result & result,
+                             double maximumDistance = std::numeric_limits<double>::infinity()) const;
+
+  /** All rows of `queries` with the unit normals and angles of the same rows, in parallel; results[i] belongs to
+   * row i. */
+  void
+  FindClosestCompatiblePoints(const PointArrayType & queries, const PointArrayType & normals,
+                              const std::vector<double> & maximumAngles, std::vector<Result> & results,
+                              double maximumDistance = std::numeric_limits<double>::infinity()) const;
+
   IndexType
   GetNumberOfTriangles() const
   {
@@ -118,6 +145,10 @@ private:
   };
   void
   FitNode(std::int32_t index);
+  void
+  ComputeNormals();
+  void
+  Search(const double x[3], const double * normal, double maximumAngle, Result & result, double maximumDistance) const;
   std::int32_t
   BuildNode(std::int32_t begin, std::int32_t end, std::vector<float> & centroids, int depth, std::vector<Node> & nodes,
             std::int32_t base, bool parallel);
@@ -127,6 +158,8 @@ private:
   std::vector<IndexType>    m_Order;     // tree order -> original triangle id
   std::vector<std::int32_t> m_Slot;      // original triangle id -> tree order
   std::vector<std::uint8_t> m_Boundary;  // per triangle in tree order: bit k = edge (k, k+1) open, bit 3+k = vertex k
+  std::vector<float>        m_Normals;   // 3 per triangle in tree order: unit normal tested by compatible queries
+  std::vector<float>        m_Tolerance; // 3 per triangle in tree order: angle, cos, sin (empty: no tolerances)
   std::vector<Node>         m_Nodes;
   unsigned int              m_NumberOfThreads{ 0 };
 };

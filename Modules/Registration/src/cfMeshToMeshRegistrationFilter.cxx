@@ -19,6 +19,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <sstream>
 
 namespace cf
 {
@@ -115,6 +116,69 @@ StridedSubset(Eigen::Index n, Eigen::Index count)
   return ids;
 }
 
+/** Area-weighted unit vertex normals of points P with triangles `tri`, and how far each normal can be trusted: the
+ * largest angle between a vertex's normal and the normals of its faces (π for a vertex whose faces all have zero area),
+ * and per triangle the largest of its vertices'. A smooth surface has a few degrees; a crease or the rim of a plate
+ * of zero thickness (the phantom's cranium template has such walls, with coincident vertices) tens to 180. Serial: a
+ * few thousand triangles per call, and the sums stay in a fixed order. */
+void
+NormalCones(const PointArrayType & P, const TriangleMesh::TriangleArrayType & tri, PointArrayType & n,
+            std::vector<double> & vertexSpread, std::vector<double> & triangleSpread,
+            const std::vector<char> * twoSided = nullptr)
+{
+  constexpr double Pi = 3.14159265358979323846;
+  n.setZero(P.rows(), 3);
+  PointArrayType faces(tri.rows(), 3);
+  for (Eigen::Index f = 0; f < tri.rows(); ++f)
+  {
+    const Eigen::RowVector3d w = (P.row(tri(f, 1)) - P.row(tri(f, 0))).cross(P.row(tri(f, 2)) - P.row(tri(f, 0)));
+    for (int k = 0; k < 3; ++k)
+    {
+      n.row(tri(f, k)) += w;
+    }
+    const double len = w.norm();
+    faces.row(f) = len > 0 ? Eigen::RowVector3d(w / len) : Eigen::RowVector3d::Zero();
+  }
+  for (Eigen::Index i = 0; i < n.rows(); ++i)
+  {
+    const double len = n.row(i).norm();
+    if (len > 0)
+    {
+      n.row(i) /= len;
+    }
+  }
+  vertexSpread.assign(static_cast<size_t>(P.rows()), 0.0);
+  std::vector<char> seen(static_cast<size_t>(P.rows()), 0);
+  for (Eigen::Index f = 0; f < tri.rows(); ++f)
+  {
+    if (faces.row(f).squaredNorm() == 0)
+    {
+      continue;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto   v = static_cast<size_t>(tri(f, k));
+      const double c = std::max(-1.0, std::min(1.0, n.row(tri(f, k)).dot(faces.row(f))));
+      vertexSpread[v] = std::max(vertexSpread[v], std::acos(c));
+      seen[v] = 1;
+    }
+  }
+  for (size_t v = 0; v < seen.size(); ++v)
+  {
+    if (!seen[v] || n.row(static_cast<Eigen::Index>(v)).squaredNorm() == 0 || (twoSided && (*twoSided)[v]))
+    {
+      vertexSpread[v] = Pi;
+    }
+  }
+  triangleSpread.resize(static_cast<size_t>(tri.rows()));
+  for (Eigen::Index f = 0; f < tri.rows(); ++f)
+  {
+    triangleSpread[static_cast<size_t>(f)] = std::max({ vertexSpread[static_cast<size_t>(tri(f, 0))],
+                                                        vertexSpread[static_cast<size_t>(tri(f, 1))],
+                                                        vertexSpread[static_cast<size_t>(tri(f, 2))] });
+  }
+}
+
 /** Template vertices and subject points per ICP iteration of the similarity start. */
 constexpr Eigen::Index SimilaritySamples = 2000;
 
@@ -145,11 +209,17 @@ public:
   TransformType *                      T;
   unsigned int                         Threads;
 
-  PointArrayType               X; // template vertices
-  PointArrayType               S; // subject samples (symmetric term)
-  PointArrayType               SubjectNormals;
+  PointArrayType X;             // template vertices
+  PointArrayType S;             // subject samples (symmetric term)
+  PointArrayType SampleNormals; // subject vertex normals at the samples
+  PointArrayType SubjectVertexNormals;
+  PointArrayType SubjectNormals; // per subject triangle
+  // Orientation compatibility (MaximumNormalAngle): pairs only between points whose normals agree.
+  bool                         NormalRule{ false };
+  double                       MaximumAngle{ 0.0 }; // radians
   LocatorType::Pointer         SubjectLocator;
   std::vector<Eigen::Vector3d> LandmarkX, LandmarkS;
+  std::string                  Warning; // for the filter to issue (itkWarningMacro needs the filter)
 
   // Pair selection, refreshed after each accepted step.
   std::vector<char>            ForwardMask, SymmetricMask;
@@ -221,9 +291,98 @@ public:
     {
       DeformedTemplateLocator->UpdatePoints(Y);
     }
+    if (NormalRule)
+    {
+      PointArrayType      n;
+      std::vector<double> vertexSpread;
+      NormalCones(Y, Template.GetTriangles(), n, vertexSpread, TemplateTriangleSpread, &TwoSided);
+      DeformedTemplateLocator->SetOrientationTolerances(TemplateTriangleSpread);
+    }
     return DeformedTemplateLocator;
   }
   LocatorType::Pointer DeformedTemplateLocator;
+  std::vector<double>  TemplateTriangleSpread;
+  // Template vertices on a wall thinner than ThinWall (the template's own opposite-facing surface that close): a CT
+  // does not resolve the wall's two sides, and a wall of zero thickness (coincident vertices, as in the phantom's
+  // cranium template) cannot lie on both, so the normal rule is not applied there.
+  std::vector<char>       TwoSided;
+  static constexpr double ThinWall = 1.0;
+
+  void
+  FindTwoSidedVertices()
+  {
+    TwoSided.assign(static_cast<size_t>(X.rows()), 0);
+    if (!NormalRule)
+    {
+      return;
+    }
+    auto locator = LocatorType::New();
+    locator->SetNumberOfThreads(Threads);
+    locator->Build(X, Template.GetTriangles());
+    PointArrayType      n;
+    std::vector<double> vertexSpread, triangleSpread;
+    NormalCones(X, Template.GetTriangles(), n, vertexSpread, triangleSpread);
+    const PointArrayType    reversed = -n;
+    std::vector<ResultType> res;
+    locator->FindClosestCompatiblePoints(
+      X, reversed, std::vector<double>(static_cast<size_t>(X.rows()), MaximumAngle), res, ThinWall);
+    for (size_t i = 0; i < res.size(); ++i)
+    {
+      TwoSided[i] = res[i].Found();
+    }
+  }
+
+  /** Closest (compatible, with the normal rule) subject points of the rows `ids` of the deformed template Y (all
+   * rows when `ids` is null). */
+  void
+  QuerySubject(const PointArrayType & Y, const std::vector<Eigen::Index> * ids, std::vector<ResultType> & res,
+               double limit) const
+  {
+    PointArrayType Q;
+    if (ids)
+    {
+      Q.resize(static_cast<Eigen::Index>(ids->size()), 3);
+      for (size_t k = 0; k < ids->size(); ++k)
+      {
+        Q.row(static_cast<Eigen::Index>(k)) = Y.row((*ids)[k]);
+      }
+    }
+    const PointArrayType & queries = ids ? Q : Y;
+    if (!NormalRule)
+    {
+      SubjectLocator->FindClosestPoints(queries, res, limit);
+      return;
+    }
+    PointArrayType      n;
+    std::vector<double> spread, triangleSpread;
+    NormalCones(Y, Template.GetTriangles(), n, spread, triangleSpread, &TwoSided);
+    const size_t        count = ids ? ids->size() : static_cast<size_t>(Y.rows());
+    PointArrayType      m(static_cast<Eigen::Index>(count), 3);
+    std::vector<double> angle(count);
+    for (size_t k = 0; k < count; ++k)
+    {
+      const Eigen::Index v = ids ? (*ids)[k] : static_cast<Eigen::Index>(k);
+      m.row(static_cast<Eigen::Index>(k)) = n.row(v);
+      angle[k] = MaximumAngle + spread[static_cast<size_t>(v)];
+    }
+    SubjectLocator->FindClosestCompatiblePoints(queries, m, angle, res, limit);
+  }
+
+  /** Closest (compatible) points on the deformed template (its locator must be up to date) of subject samples. */
+  void
+  QueryTemplate(LocatorType * locator, const PointArrayType & samples, const PointArrayType & normals,
+                std::vector<ResultType> & res, double limit) const
+  {
+    if (NormalRule)
+    {
+      locator->FindClosestCompatiblePoints(
+        samples, normals, std::vector<double>(static_cast<size_t>(samples.rows()), MaximumAngle), res, limit);
+    }
+    else
+    {
+      locator->FindClosestPoints(samples, res, limit);
+    }
+  }
 
   double
   Tau(const std::vector<double> & d, const std::vector<char> & usable) const
@@ -259,7 +418,7 @@ public:
     {
       this->Deform(Y);
       // Searching only up to a few thresholds keeps queries cheap; points beyond are rejected anyway.
-      SubjectLocator->FindClosestPoints(Y, res, limitF);
+      this->QuerySubject(Y, nullptr, res, limitF);
     }
     const auto n = static_cast<size_t>(X.rows());
     ForwardDistance.resize(n);
@@ -287,7 +446,7 @@ public:
     }
     else
     {
-      this->TemplateLocator(Y)->FindClosestPoints(S, res, limitS);
+      this->QueryTemplate(this->TemplateLocator(Y), S, SampleNormals, res, limitS);
     }
     const auto m = static_cast<size_t>(S.rows());
     SymmetricDistance.resize(m);
@@ -392,6 +551,29 @@ public:
                      << " start (" << near << " of " << res.size() << " template vertices within " << 0.1 * diagonal
                      << " mm of the subject)");
       }
+      if (NormalRule)
+      {
+        // Meshes oriented oppositely (an STL with inward normals) would leave the rule almost nothing to pair. Not an
+        // error: a template started inside a CT's skull is also nearest to the inner table, and the compatible search
+        // finds the outer one.
+        PointArrayType      n;
+        std::vector<double> vertexSpread, triangleSpread;
+        NormalCones(Y, Template.GetTriangles(), n, vertexSpread, triangleSpread);
+        std::int64_t opposed = 0;
+        for (Eigen::Index i = 0; i < Y.rows(); ++i)
+        {
+          const auto & q = res[static_cast<size_t>(i)];
+          opposed += q.Found() && n.row(i).dot(SubjectNormals.row(q.Triangle)) < 0;
+        }
+        if (opposed > 0.75 * static_cast<double>(near))
+        {
+          std::ostringstream os;
+          os << F.GetFixedMeshName() << ": " << opposed << " of " << near
+             << " template vertices near the subject face away from their closest subject triangle; both meshes need "
+                "outward normals for the normal rule (MaximumNormalAngle 180 turns it off)";
+          Warning = os.str();
+        }
+      }
     }
 
     // ICP on evenly strided subsets: 7 parameters need far fewer pairs than the deformation levels, and the full sets
@@ -400,24 +582,21 @@ public:
     const auto &   tri = Template.GetTriangles();
     const auto     forwardIds = StridedSubset(X.rows(), SimilaritySamples);
     const auto     symmetricIds = StridedSubset(F.GetSymmetric() ? S.rows() : 0, SimilaritySamples);
-    PointArrayType Ss(static_cast<Eigen::Index>(symmetricIds.size()), 3);
+    PointArrayType Ss(static_cast<Eigen::Index>(symmetricIds.size()), 3), Ns(Ss.rows(), 3);
     for (size_t j = 0; j < symmetricIds.size(); ++j)
     {
       Ss.row(static_cast<Eigen::Index>(j)) = S.row(symmetricIds[j]);
+      Ns.row(static_cast<Eigen::Index>(j)) = SampleNormals.row(symmetricIds[j]);
     }
     double                  tau = std::numeric_limits<double>::infinity();
     double                  previous = std::numeric_limits<double>::infinity();
-    PointArrayType          Y, Ys(static_cast<Eigen::Index>(forwardIds.size()), 3);
+    PointArrayType          Y;
     std::vector<ResultType> res;
     for (unsigned int it = 0; it < F.GetSimilarityIterations(); ++it)
     {
       this->Deform(Y);
-      for (size_t k = 0; k < forwardIds.size(); ++k)
-      {
-        Ys.row(static_cast<Eigen::Index>(k)) = Y.row(forwardIds[k]);
-      }
       // Searching only up to a few thresholds keeps queries cheap; points beyond are rejected anyway.
-      SubjectLocator->FindClosestPoints(Ys, res, std::isfinite(tau) ? 4.0 * tau : tau);
+      this->QuerySubject(Y, &forwardIds, res, std::isfinite(tau) ? 4.0 * tau : tau);
       std::vector<double> d(res.size());
       std::vector<char>   usable(res.size());
       for (size_t k = 0; k < res.size(); ++k)
@@ -443,7 +622,7 @@ public:
       cost /= static_cast<double>(std::max<size_t>(1, nf));
       if (Ss.rows() > 0)
       {
-        this->TemplateLocator(Y)->FindClosestPoints(Ss, res, SymmetricRejection);
+        this->QueryTemplate(this->TemplateLocator(Y), Ss, Ns, res, SymmetricRejection);
         const size_t first = src.size();
         for (size_t j = 0; j < res.size(); ++j)
         {
@@ -739,7 +918,7 @@ public:
       auto &       res = LastForward;
       if (!repeat)
       {
-        SubjectLocator->FindClosestPoints(Y, res, TauForward);
+        this->QuerySubject(Y, nullptr, res, TauForward);
       }
       const auto & stri = Subject.GetTriangles();
       (void)stri;
@@ -805,7 +984,7 @@ public:
       auto &       res = LastSymmetric;
       if (!repeat)
       {
-        this->TemplateLocator(Y)->FindClosestPoints(S, res, TauSymmetric);
+        this->QueryTemplate(this->TemplateLocator(Y), S, SampleNormals, res, TauSymmetric);
       }
       const auto & tri = Template.GetTriangles();
       ParallelFor(M, Threads, [&](Eigen::Index b, Eigen::Index e) {
@@ -1044,10 +1223,16 @@ MeshToMeshRegistrationFilter::GenerateData()
   {
     cfThrowMacro("registration: weights must be non-negative and rejection thresholds positive");
   }
+  if (!(m_MaximumNormalAngle > 0))
+  {
+    cfThrowMacro("registration: MaximumNormalAngle must be positive (degrees; 180 turns the normal rule off)");
+  }
 
   // A new transform per run: a caller holding the previous one keeps it unchanged.
   auto           transform = TransformType::New();
   Implementation impl(*this, *moving, *fixed, transform);
+  impl.NormalRule = m_MaximumNormalAngle < 180.0;
+  impl.MaximumAngle = m_MaximumNormalAngle * 3.14159265358979323846 / 180.0;
 
   // Landmarks, paired by label.
   if (!m_MovingLandmarks.empty() || !m_FixedLandmarks.empty())
@@ -1130,9 +1315,29 @@ MeshToMeshRegistrationFilter::GenerateData()
     const size_t m =
       (m_MaximumNumberOfSubjectPoints == 0) ? ids.size() : std::min<size_t>(ids.size(), m_MaximumNumberOfSubjectPoints);
     impl.S.resize(static_cast<Eigen::Index>(m), 3);
+    impl.SampleNormals.resize(static_cast<Eigen::Index>(m), 3);
+    if (impl.NormalRule)
+    {
+      impl.SubjectVertexNormals = ComputeVertexNormals(*fixed);
+      // The rule tests each subject triangle by the mean of its vertices' normals, not by its own facet normal: a CT
+      // iso-surface's facets scatter around the surface's orientation, and a stray facet must not punch a hole in the
+      // compatible surface.
+      PointArrayType orientation(st.rows(), 3);
+      for (Eigen::Index f = 0; f < st.rows(); ++f)
+      {
+        const Eigen::RowVector3d n = impl.SubjectVertexNormals.row(st(f, 0)) + impl.SubjectVertexNormals.row(st(f, 1)) +
+                                     impl.SubjectVertexNormals.row(st(f, 2));
+        const double len = n.norm();
+        orientation.row(f) = len > 0 ? Eigen::RowVector3d(n / len) : Eigen::RowVector3d::Zero();
+      }
+      impl.SubjectLocator->SetOrientationNormals(orientation);
+    }
     for (size_t j = 0; j < m; ++j)
     {
       impl.S.row(static_cast<Eigen::Index>(j)) = sp.row(ids[j * ids.size() / m]);
+      impl.SampleNormals.row(static_cast<Eigen::Index>(j)) =
+        impl.NormalRule ? Eigen::RowVector3d(impl.SubjectVertexNormals.row(ids[j * ids.size() / m]))
+                        : Eigen::RowVector3d::Zero();
     }
   }
 
@@ -1158,7 +1363,12 @@ MeshToMeshRegistrationFilter::GenerateData()
     m_SymmetricRejectionDistance > 0 ? m_SymmetricRejectionDistance : (openTemplate ? 0.02 : 0.1) * diagonal;
   this->UpdateProgress(0.0f);
   auto stageClock = Implementation::Clock::now();
+  impl.FindTwoSidedVertices();
   impl.Similarity();
+  if (!impl.Warning.empty())
+  {
+    itkWarningMacro(<< impl.Warning);
+  }
   impl.Charge("similarity", stageClock);
   impl.ComputeSimilarityNormals();
   const bool trace = this->GetDebug(); // DebugOn(): per-level timings on stderr
@@ -1238,7 +1448,19 @@ MeshToMeshRegistrationFilter::GenerateData()
 
   RegistrationSummary     summary;
   std::vector<ResultType> res;
-  impl.SubjectLocator->FindClosestPoints(Y, res);
+  // With the normal rule the distance is to the counterpart the fit used (the closest compatible point); a vertex with
+  // no compatible triangle at all keeps its plain distance.
+  impl.QuerySubject(Y, nullptr, res, std::numeric_limits<double>::infinity());
+  if (impl.NormalRule)
+  {
+    for (Eigen::Index i = 0; i < Y.rows(); ++i)
+    {
+      if (!res[static_cast<size_t>(i)].Found())
+      {
+        impl.SubjectLocator->FindClosestPoint(Y.data() + 3 * i, res[static_cast<size_t>(i)]);
+      }
+    }
+  }
   TriangleMesh::DataArrayType distance(Y.rows(), 1), valid(Y.rows(), 1);
   std::vector<double>         forward;
   for (Eigen::Index i = 0; i < Y.rows(); ++i)
@@ -1268,10 +1490,37 @@ MeshToMeshRegistrationFilter::GenerateData()
   {
     auto locator = impl.TemplateLocator(Y);
     locator->FindClosestPoints(fixed->GetPoints(), res);
+    if (impl.NormalRule)
+    {
+      // A subject point near the template only on its back side (the inner table under an outer-surface template) is a
+      // surface the template does not model: left out, as in the fit. A point far from the template in every
+      // orientation is a part it does not cover yet and still counts, at its distance to the closest compatible point.
+      // Whether a point lies beyond the template's open border is decided by the plain closest point, as without the
+      // rule: the back of the head has compatible points far away on a face template, and they swamped the figures.
+      const auto & sp = fixed->GetPoints();
+      const double reach = impl.SymmetricRejection;
+      ParallelFor(sp.rows(), m_NumberOfThreads, [&](Eigen::Index b, Eigen::Index e) {
+        for (Eigen::Index j = b; j < e; ++j)
+        {
+          auto & q = res[static_cast<size_t>(j)];
+          if (q.OnBoundary)
+          {
+            continue;
+          }
+          const bool   near = q.SquaredDistance <= reach * reach;
+          const double x[3] = { sp(j, 0), sp(j, 1), sp(j, 2) };
+          const double n[3] = { impl.SubjectVertexNormals(j, 0),
+                                impl.SubjectVertexNormals(j, 1),
+                                impl.SubjectVertexNormals(j, 2) };
+          locator->FindClosestCompatiblePoint(
+            x, n, impl.MaximumAngle, q, near ? reach : std::numeric_limits<double>::infinity());
+        }
+      });
+    }
     std::vector<double> backward;
     for (const auto & q : res)
     {
-      if (!q.OnBoundary)
+      if (q.Found() && !q.OnBoundary)
       {
         backward.push_back(std::sqrt(q.SquaredDistance));
       }
@@ -1334,6 +1583,7 @@ MeshToMeshRegistrationFilter::PrintSelf(std::ostream & os, itk::Indent indent) c
   os << indent << "RejectionFactor: " << m_RejectionFactor << '\n';
   os << indent << "MinimumRejectionDistance: " << m_MinimumRejectionDistance << '\n';
   os << indent << "SymmetricRejectionDistance: " << m_SymmetricRejectionDistance << '\n';
+  os << indent << "MaximumNormalAngle: " << m_MaximumNormalAngle << '\n';
   os << indent << "RefinementDistance: " << m_RefinementDistance << '\n';
   os << indent << "MinimumJacobianDeterminant: " << m_MinimumJacobianDeterminant << '\n';
   os << indent << "GridMargin: " << m_GridMargin << '\n';

@@ -13,6 +13,7 @@ namespace cf
 namespace
 {
 constexpr std::int32_t LeafSize = 4;
+constexpr double       Pi = 3.14159265358979323846;
 
 // Float bounds rounded outward so that box distances never exceed the true distance.
 inline float
@@ -207,6 +208,8 @@ TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArr
     }
   }
   m_Points.swap(ordered);
+  this->ComputeNormals();
+  m_Tolerance.clear();
   m_Slot.resize(static_cast<size_t>(nt));
   for (std::int32_t r = 0; r < nt; ++r)
   {
@@ -318,6 +321,62 @@ TriangleMeshPointLocator::FitNode(std::int32_t index)
 }
 
 void
+TriangleMeshPointLocator::ComputeNormals()
+{
+  const size_t nt = m_Points.size() / 9;
+  m_Normals.resize(3 * nt);
+  for (size_t r = 0; r < nt; ++r)
+  {
+    const double * t = m_Points.data() + 9 * r;
+    const double   e1[3] = { t[3] - t[0], t[4] - t[1], t[5] - t[2] };
+    const double   e2[3] = { t[6] - t[0], t[7] - t[1], t[8] - t[2] };
+    const double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int a = 0; a < 3; ++a)
+    {
+      m_Normals[3 * r + a] = len > 0 ? static_cast<float>(n[a] / len) : 0.0f;
+    }
+  }
+}
+
+void
+TriangleMeshPointLocator::SetOrientationNormals(const PointArrayType & normals)
+{
+  if (normals.rows() != this->GetNumberOfTriangles())
+  {
+    cfThrowMacro("closest-point locator: " << normals.rows() << " orientation normals for "
+                                           << this->GetNumberOfTriangles() << " triangles");
+  }
+  for (Eigen::Index f = 0; f < normals.rows(); ++f)
+  {
+    const size_t r = static_cast<size_t>(m_Slot[static_cast<size_t>(f)]);
+    for (int a = 0; a < 3; ++a)
+    {
+      m_Normals[3 * r + a] = static_cast<float>(normals(f, a));
+    }
+  }
+}
+
+void
+TriangleMeshPointLocator::SetOrientationTolerances(const std::vector<double> & angles)
+{
+  if (static_cast<IndexType>(angles.size()) != this->GetNumberOfTriangles())
+  {
+    cfThrowMacro("closest-point locator: " << angles.size() << " orientation tolerances for "
+                                           << this->GetNumberOfTriangles() << " triangles");
+  }
+  m_Tolerance.resize(3 * angles.size());
+  for (size_t f = 0; f < angles.size(); ++f)
+  {
+    const size_t r = static_cast<size_t>(m_Slot[f]);
+    const double a = std::max(0.0, angles[f]);
+    m_Tolerance[3 * r] = static_cast<float>(a);
+    m_Tolerance[3 * r + 1] = static_cast<float>(std::cos(a));
+    m_Tolerance[3 * r + 2] = static_cast<float>(std::sin(a));
+  }
+}
+
+void
 TriangleMeshPointLocator::UpdatePoints(const PointArrayType & points)
 {
   if (m_Nodes.empty())
@@ -340,6 +399,7 @@ TriangleMeshPointLocator::UpdatePoints(const PointArrayType & points)
       }
     }
   }
+  this->ComputeNormals();
   // Children always follow their parent in m_Nodes, so a reverse sweep fits children first.
   for (auto i = static_cast<std::int32_t>(m_Nodes.size()) - 1; i >= 0; --i)
   {
@@ -459,6 +519,21 @@ TriangleMeshPointLocator::BuildNode(std::int32_t begin, std::int32_t end, std::v
 void
 TriangleMeshPointLocator::FindClosestPoint(const double x[3], Result & result, double maximumDistance) const
 {
+  this->Search(x, nullptr, Pi, result, maximumDistance);
+}
+
+void
+TriangleMeshPointLocator::FindClosestCompatiblePoint(const double x[3], const double normal[3], double maximumAngle,
+                                                     Result & result, double maximumDistance) const
+{
+  const bool none = (normal[0] == 0.0 && normal[1] == 0.0 && normal[2] == 0.0) || !(maximumAngle < Pi);
+  this->Search(x, none ? nullptr : normal, maximumAngle, result, maximumDistance);
+}
+
+void
+TriangleMeshPointLocator::Search(const double x[3], const double * normal, double maximumAngle, Result & result,
+                                 double maximumDistance) const
+{
   result = Result{};
   if (m_Nodes.empty())
   {
@@ -468,6 +543,7 @@ TriangleMeshPointLocator::FindClosestPoint(const double x[3], Result & result, d
     std::isfinite(maximumDistance) ? maximumDistance * maximumDistance : std::numeric_limits<double>::infinity();
   std::int32_t bestSlot = -1;
   double       bestPoint[3] = { 0, 0, 0 }, bestBary[3] = { 0, 0, 0 };
+  const double queryCos = normal ? std::cos(maximumAngle) : 0.0, querySin = normal ? std::sin(maximumAngle) : 0.0;
 
   struct Entry
   {
@@ -489,6 +565,22 @@ TriangleMeshPointLocator::FindClosestPoint(const double x[3], Result & result, d
     {
       for (std::int32_t r = node.Start; r < node.Start + node.Count; ++r)
       {
+        if (normal)
+        {
+          // angle(m, normal) < maximumAngle + tolerance  <=>  dot > cos(maximumAngle + tolerance) below π.
+          const float * m = m_Normals.data() + 3 * static_cast<size_t>(r);
+          const double  dot = m[0] * normal[0] + m[1] * normal[1] + m[2] * normal[2];
+          double        bound = queryCos;
+          if (!m_Tolerance.empty())
+          {
+            const float * t = m_Tolerance.data() + 3 * static_cast<size_t>(r);
+            bound = (maximumAngle + t[0] >= Pi) ? -2.0 : queryCos * t[1] - querySin * t[2];
+          }
+          if (!(dot > bound))
+          {
+            continue;
+          }
+        }
         double q[3], b[3];
         ClosestPointOnTriangle(x, m_Points.data() + 9 * r, q, b);
         const double d2 = (q[0] - x[0]) * (q[0] - x[0]) + (q[1] - x[1]) * (q[1] - x[1]) + (q[2] - x[2]) * (q[2] - x[2]);
@@ -578,6 +670,41 @@ TriangleMeshPointLocator::FindClosestPoints(const PointArrayType & queries, std:
       {
         const double x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
         this->FindClosestPoint(x, results[static_cast<size_t>(i)], maximumDistance);
+      }
+    },
+    nullptr);
+}
+
+void
+TriangleMeshPointLocator::FindClosestCompatiblePoints(const PointArrayType & queries, const PointArrayType & normals,
+                                                      const std::vector<double> & maximumAngles,
+                                                      std::vector<Result> & results, double maximumDistance) const
+{
+  if (normals.rows() != queries.rows() || static_cast<Eigen::Index>(maximumAngles.size()) != queries.rows())
+  {
+    cfThrowMacro("closest-point locator: " << normals.rows() << " normals and " << maximumAngles.size()
+                                           << " angles for " << queries.rows() << " queries");
+  }
+  results.resize(static_cast<size_t>(queries.rows()));
+  auto threader = itk::MultiThreaderBase::New();
+  if (m_NumberOfThreads > 0)
+  {
+    threader->SetMaximumNumberOfThreads(m_NumberOfThreads);
+    threader->SetNumberOfWorkUnits(m_NumberOfThreads);
+  }
+  const Eigen::Index n = queries.rows();
+  const Eigen::Index chunk = 256;
+  threader->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>((n + chunk - 1) / chunk),
+    [&](itk::SizeValueType c) {
+      const Eigen::Index end = std::min<Eigen::Index>(n, (static_cast<Eigen::Index>(c) + 1) * chunk);
+      for (Eigen::Index i = static_cast<Eigen::Index>(c) * chunk; i < end; ++i)
+      {
+        const double x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
+        const double m[3] = { normals(i, 0), normals(i, 1), normals(i, 2) };
+        this->FindClosestCompatiblePoint(
+          x, m, maximumAngles[static_cast<size_t>(i)], results[static_cast<size_t>(i)], maximumDistance);
       }
     },
     nullptr);

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 
 namespace
 {
@@ -313,6 +314,13 @@ TEST(MeshToMeshRegistrationFilter, BadInputGivesClearErrorsAndNoOutput)
               "subject landmarks: label 'a' appears twice",
               { { "a", { 0, 0, 40 } } },
               { { "a", { 0, 0, 40 } }, { "a", { 0, 0, 41 } } });
+  {
+    auto filter = Filter::New();
+    filter->SetMovingMesh(templ);
+    filter->SetFixedMesh(subject);
+    filter->SetMaximumNormalAngle(0.0);
+    EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+  }
   auto missing = Filter::New();
   missing->SetMovingMesh(templ);
   EXPECT_THROW(missing->Update(), itk::ExceptionObject);
@@ -364,7 +372,144 @@ TEST(MeshToMeshRegistrationFilter, RunsAgainOnlyWhenAParameterChanges)
   filter->SetLandmarkWeight(5.0);
   filter->Update();
   EXPECT_EQ(runs, 2);
+  filter->SetMaximumNormalAngle(75.0);
+  filter->Update();
+  EXPECT_EQ(runs, 3);
   std::ostringstream os;
   filter->Print(os);
   EXPECT_NE(os.str().find("LandmarkWeight: 5"), std::string::npos);
+  EXPECT_NE(os.str().find("MaximumNormalAngle: 75"), std::string::npos);
+}
+
+namespace
+{
+/** Two closed shells in one mesh, like a skull vault on CT: `outer` (outward normals) and the same surface moved
+ * `thickness` inward along its vertex normals with its triangles reversed, so that its normals face the centre (the
+ * inner table, normals toward the brain, as the bone iso-surface has them). */
+cf::TriangleMesh::Pointer
+WithInnerShell(const cf::TriangleMesh & outer, double thickness)
+{
+  const auto &                     P = outer.GetPoints();
+  const auto &                     T = outer.GetTriangles();
+  const auto                       n = cf::ComputeVertexNormals(outer);
+  cf::TriangleMesh::PointArrayType points(2 * P.rows(), 3);
+  points << P, P - thickness * n;
+  cf::TriangleMesh::TriangleArrayType triangles(2 * T.rows(), 3);
+  triangles.topRows(T.rows()) = T;
+  triangles.bottomRows(T.rows()) << T.col(0).array() + P.rows(), T.col(2).array() + P.rows(),
+    T.col(1).array() + P.rows();
+  auto mesh = cf::TriangleMesh::New();
+  mesh->SetPoints(points);
+  mesh->SetTriangles(triangles);
+  return mesh;
+}
+
+/** The bumpy ellipsoid at a skull's size (semi-axes about 74, 64, 54 mm). */
+cf::TriangleMesh::Pointer
+OuterTable(int resolution)
+{
+  auto mesh = BumpyEllipsoid(resolution);
+  mesh->GetPoints() *= 1.6;
+  return mesh;
+}
+} // namespace
+
+// An outer-surface template (a dry skull's scan) onto a CT-like bone surface that also has the inner table 6 mm inside
+// with inward normals. Without the normal rule the inner table is within the symmetric rejection distance: it pulls
+// the template inward and vertices snap onto it. With the rule every pair joins surfaces facing the same way.
+TEST(MeshToMeshRegistrationFilter, OuterTemplateStaysOnTheOuterShellOfATwoShellSubject)
+{
+  auto         templ = Sphere(70.0, 56); // 3026 vertices
+  auto         outer = OuterTable(200);
+  auto         subject = WithInnerShell(*outer, 6.0);
+  double       toOuter[2];
+  std::int64_t valid[2];
+  for (int rule = 1; rule >= 0; --rule)
+  {
+    auto filter = Filter::New();
+    filter->SetMovingMesh(templ);
+    filter->SetFixedMesh(subject);
+    if (!rule)
+    {
+      filter->SetMaximumNormalAngle(180.0);
+    }
+    filter->Update();
+    const auto & s = filter->GetSummary();
+    const auto * out = filter->GetOutput();
+    toOuter[rule] = MeanDistance(*out, *outer);
+    valid[rule] = s.ValidVertices;
+    std::cout << (rule ? "normal rule on (90 deg)" : "normal rule off") << ": mean distance to the outer shell "
+              << toOuter[rule] << " mm; summary t->s mean " << s.TemplateToSubjectMean << " max "
+              << s.TemplateToSubjectMax << ", s->t mean " << s.SubjectToTemplateMean << " over " << s.SubjectPointsUsed
+              << " subject points; valid " << s.ValidVertices << " of " << templ->GetNumberOfPoints() << "; "
+              << s.Evaluations << " evaluations, " << s.Seconds << " s\n";
+    EXPECT_EQ(s.FlippedTriangles, 0);
+    EXPECT_GT(cf::ComputeEnclosedVolume(*out), 0.0);
+  }
+  EXPECT_LT(toOuter[1], 0.3);
+  EXPECT_EQ(valid[1], templ->GetNumberOfPoints());
+  // Without the rule the fit is pulled between the shells (README.md, "Orientation"): the rule makes the difference.
+  EXPECT_GT(toOuter[0], 1.0);
+  EXPECT_GT(toOuter[0], 10.0 * toOuter[1]);
+}
+
+namespace
+{
+/** The triangles [first, first + count) of a mesh, as a mesh. */
+cf::TriangleMesh::Pointer
+Part(const cf::TriangleMesh & mesh, Eigen::Index first, Eigen::Index count)
+{
+  std::vector<cf::TriangleMesh::IndexType> ids(static_cast<size_t>(count));
+  std::iota(ids.begin(), ids.end(), static_cast<cf::TriangleMesh::IndexType>(first));
+  return cf::ExtractTriangles(mesh, ids);
+}
+
+/** Mean distance from the points [first, first + count) of `from` to `to`. */
+double
+MeanDistance(const cf::TriangleMesh & from, Eigen::Index first, Eigen::Index count, const cf::TriangleMesh & to)
+{
+  auto locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(to);
+  std::vector<cf::TriangleMeshPointLocator::Result> res;
+  locator->FindClosestPoints(from.GetPoints().middleRows(first, count), res);
+  double sum = 0;
+  for (const auto & r : res)
+    sum += std::sqrt(r.SquaredDistance);
+  return sum / static_cast<double>(res.size());
+}
+} // namespace
+
+// A template that has both surfaces itself (the phantom's cranium template) onto a subject that has both: each
+// template shell must land on its own subject shell, with the rule as without it.
+TEST(MeshToMeshRegistrationFilter, TwoShellTemplateFitsBothShellsOfATwoShellSubject)
+{
+  auto               sphere = Sphere(70.0, 40);
+  auto               templ = WithInnerShell(*sphere, 6.0);
+  auto               outer = OuterTable(160);
+  auto               subject = WithInnerShell(*outer, 6.0);
+  const Eigen::Index half = sphere->GetNumberOfPoints();
+  auto               subjectInner = Part(*subject, outer->GetNumberOfTriangles(), outer->GetNumberOfTriangles());
+  double             outerMean[2], innerMean[2];
+  for (int rule = 1; rule >= 0; --rule)
+  {
+    auto filter = Filter::New();
+    filter->SetMovingMesh(templ);
+    filter->SetFixedMesh(subject);
+    if (!rule)
+    {
+      filter->SetMaximumNormalAngle(180.0);
+    }
+    filter->Update();
+    const auto & s = filter->GetSummary();
+    outerMean[rule] = MeanDistance(*filter->GetOutput(), 0, half, *outer);
+    innerMean[rule] = MeanDistance(*filter->GetOutput(), half, half, *subjectInner);
+    std::cout << (rule ? "normal rule on" : "normal rule off") << ": template outer shell -> subject outer "
+              << outerMean[rule] << " mm, template inner shell -> subject inner " << innerMean[rule] << " mm; valid "
+              << s.ValidVertices << " of " << templ->GetNumberOfPoints() << ", " << s.Seconds << " s\n";
+    EXPECT_EQ(s.FlippedTriangles, 0);
+  }
+  EXPECT_LT(outerMean[1], 0.3);
+  EXPECT_LT(innerMean[1], 0.3);
+  EXPECT_LE(outerMean[1], 1.1 * outerMean[0] + 0.01);
+  EXPECT_LE(innerMean[1], 1.1 * innerMean[0] + 0.01);
 }

@@ -1,3 +1,4 @@
+#include "cfMeshMeasures.h"
 #include "cfTriangleMeshPointLocator.h"
 #include "cfVTKMeshBridge.h"
 
@@ -201,5 +202,105 @@ TEST(TriangleMeshPointLocator, RefitAfterMovingPointsMatchesARebuild)
   for (size_t i = 0; i < a.size(); ++i)
   {
     ASSERT_NEAR(a[i].SquaredDistance, b[i].SquaredDistance, 1e-9);
+  }
+}
+
+namespace
+{
+/** Unit normal of a triangle of `mesh` (right-hand rule). */
+Eigen::RowVector3d
+Normal(const cf::TriangleMesh & mesh, Eigen::Index f)
+{
+  const auto &             P = mesh.GetPoints();
+  const auto &             T = mesh.GetTriangles();
+  const Eigen::RowVector3d n = (P.row(T(f, 1)) - P.row(T(f, 0))).cross(P.row(T(f, 2)) - P.row(T(f, 0)));
+  return n.normalized();
+}
+} // namespace
+
+// The compatible query must be the plain query on the subset of triangles that face the query's way: checked against
+// a locator built on that subset alone, for a shell with an inner copy facing inward (both orientations present),
+// and again after the points are mirrored (every normal flips: UpdatePoints must refresh them).
+TEST(TriangleMeshPointLocator, CompatibleQueryIsTheClosestPointAmongTrianglesFacingTheSameWay)
+{
+  auto outer = BumpySphere(40);
+  auto mesh = cf::TriangleMesh::New();
+  {
+    const auto &                     P = outer->GetPoints();
+    const auto &                     T = outer->GetTriangles();
+    cf::TriangleMesh::PointArrayType points(2 * P.rows(), 3);
+    points << P, 0.85 * P;
+    cf::TriangleMesh::TriangleArrayType triangles(2 * T.rows(), 3);
+    triangles.topRows(T.rows()) = T;
+    triangles.bottomRows(T.rows()) << T.col(0).array() + P.rows(), T.col(2).array() + P.rows(),
+      T.col(1).array() + P.rows();
+    mesh->SetPoints(points);
+    mesh->SetTriangles(triangles);
+  }
+  const double                          angle = 60.0 * 3.14159265358979 / 180.0, cosine = std::cos(angle);
+  const std::vector<Eigen::RowVector3d> directions = { { 1, 0, 0 }, { 0, -1, 0 }, { 0, 0, 1 }, { -0.6, 0.8, 0 } };
+  const auto                            queries = RandomQueries(400, 60.0, 7);
+  for (int mirrored = 0; mirrored < 2; ++mirrored)
+  {
+    auto locator = cf::TriangleMeshPointLocator::New();
+    locator->Build(*mesh);
+    if (mirrored)
+    {
+      mesh->GetPoints().col(0) *= -1.0;
+      locator->UpdatePoints(mesh->GetPoints());
+    }
+    cf::TriangleMesh::PointArrayType normals(queries.rows(), 3);
+    for (Eigen::Index i = 0; i < queries.rows(); ++i)
+    {
+      normals.row(i) = directions[static_cast<size_t>(i) % directions.size()];
+    }
+    std::vector<cf::TriangleMeshPointLocator::Result> results, plain, tolerated;
+    locator->FindClosestCompatiblePoints(queries, normals, std::vector<double>(queries.rows(), angle), results);
+    // 20° of the angle given per triangle instead of per query: the same test.
+    locator->SetOrientationTolerances(std::vector<double>(mesh->GetNumberOfTriangles(), angle / 3));
+    locator->FindClosestCompatiblePoints(
+      queries, normals, std::vector<double>(queries.rows(), 2 * angle / 3), tolerated);
+    for (size_t i = 0; i < results.size(); ++i)
+    {
+      ASSERT_NEAR(tolerated[i].SquaredDistance, results[i].SquaredDistance, 1e-9);
+    }
+    locator->FindClosestPoints(queries, plain);
+    std::int64_t differs = 0;
+    for (size_t d = 0; d < directions.size(); ++d)
+    {
+      std::vector<cf::TriangleMesh::IndexType> kept;
+      for (Eigen::Index f = 0; f < mesh->GetNumberOfTriangles(); ++f)
+      {
+        if (Normal(*mesh, f).dot(directions[d]) > cosine)
+        {
+          kept.push_back(f);
+        }
+      }
+      auto subset = cf::TriangleMeshPointLocator::New();
+      subset->Build(*cf::ExtractTriangles(*mesh, kept));
+      for (Eigen::Index i = static_cast<Eigen::Index>(d); i < queries.rows();
+           i += static_cast<Eigen::Index>(directions.size()))
+      {
+        const double                         x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
+        cf::TriangleMeshPointLocator::Result expected;
+        subset->FindClosestPoint(x, expected);
+        const auto & r = results[static_cast<size_t>(i)];
+        ASSERT_TRUE(r.Found());
+        EXPECT_NEAR(r.SquaredDistance, expected.SquaredDistance, 1e-9) << "query " << i << ", mirrored " << mirrored;
+        EXPECT_GT(Normal(*mesh, r.Triangle).dot(directions[d]), cosine);
+        differs += r.SquaredDistance > plain[static_cast<size_t>(i)].SquaredDistance + 1e-9;
+      }
+    }
+    EXPECT_GT(differs, queries.rows() / 4) << "the test must exercise rejected closest triangles";
+    // A zero normal disables the test for its query.
+    std::vector<cf::TriangleMeshPointLocator::Result> unfiltered;
+    locator->FindClosestCompatiblePoints(queries,
+                                         cf::TriangleMesh::PointArrayType::Zero(queries.rows(), 3),
+                                         std::vector<double>(queries.rows(), angle),
+                                         unfiltered);
+    for (size_t i = 0; i < plain.size(); ++i)
+    {
+      ASSERT_EQ(unfiltered[i].SquaredDistance, plain[i].SquaredDistance);
+    }
   }
 }
