@@ -12,6 +12,7 @@ if(BUILD_TESTING)
 endif()
 
 add_subdirectory(Studies)
+add_subdirectory(Tools)
 
 if(CRANIOFACE_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)

@@ -1,6 +1,7 @@
 // HeadPhantom: synthetic head CT volumes with ground truth (one subject, a cohort, or the generic templates).
 // A thin shell over cf::HeadPhantomCohortWriter (Modules/Phantom); user guide: Documentation/HeadPhantom.md.
 #include "cfCLIModule.h"
+#include "cfHeadAnatomy.h"
 #include "cfHeadPhantomCohortWriter.h"
 #include "cfImageIO.h"
 #include "cfMacro.h"
@@ -113,6 +114,12 @@ Describe()
     .Output()
     .Description("Writes the generic templates (mean subject's template meshes, landmarks, regions) into this "
                  "new or empty folder");
+
+  m.AddStringEnumeration("anatomy", "Anatomy", { "schematic", "real" })
+    .LongFlag("anatomy")
+    .Default(cf::HeadAnatomyKindName(cf::HeadAnatomy::GetDefaultKind()))
+    .Description("Mean head the subjects and templates are built on: schematic (analytic parts) or real (the bone "
+                 "of a real skull, CC BY 3.0; its soft tissue is provisional, see Documentation/RealHead.md)");
 
   m.Group("Scanner", "Acquisition of the CT volume");
   m.AddDouble("spacing", "Spacing (mm)")
@@ -268,6 +275,7 @@ main(int argc, char * argv[])
                    << "one-subject outputs (--outputVolume, --faceTemplate, ...), --outputDirectory (cohort) or "
                       "--template (generic templates)");
     }
+    cf::HeadAnatomy::SetDefaultKind(cf::HeadAnatomyKindFromName(ctx.GetString("anatomy")));
     const std::string meshExtension = "." + ctx.GetString("meshFormat");
     // Every return parameter gets a value in every mode (Slicer shows them all).
     ctx.SetReturn("numberOfSubjectsWritten", 0);

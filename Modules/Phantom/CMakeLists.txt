@@ -30,3 +30,11 @@ if(_cf_phantom_tests)
   # of every test process building the meshes (about a minute each) at the same time.
   cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests} PROPERTIES FIXTURES_REQUIRED PhantomTemplates)
 endif()
+
+# The real head's data (the real skull's bone as distance grids, Modules/Phantom/data/RealHead, CC BY 3.0) is
+# read at run time: from CRANIOFACE_PHANTOM_DATA_DIR, the installed share folder, or this source tree.
+include(GNUInstallDirs)
+target_compile_definitions(CranioFacePhantom PRIVATE
+  CRANIOFACE_PHANTOM_SOURCE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  CRANIOFACE_PHANTOM_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/CranioFace/Phantom")
+install(DIRECTORY data/RealHead DESTINATION ${CMAKE_INSTALL_DATADIR}/CranioFace/Phantom)

@@ -1,15 +1,39 @@
 #ifndef cfHeadAnatomy_h
 #define cfHeadAnatomy_h
 
-#include <Eigen/Core>
+// <Eigen/Dense>, not Core: ITK headers reached later must find the system Eigen complete (cfTriangleMesh.h).
+#include <Eigen/Dense>
 
 #include <array>
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace cf
 {
+/** Which mean head the phantom is built on. `Real`: the bone of a real skull (Modules/Phantom/data/RealHead,
+ * CC BY 3.0, see its README) with synthesised inner structure, the skin draped over it by published tissue
+ * depths. `Schematic`: the earlier parametric head of ellipsoids and boxes, kept for tests that need analytic
+ * parts. */
+enum class HeadAnatomyKind
+{
+  Real,
+  Schematic
+};
+/** "real", "schematic". */
+const char *
+HeadAnatomyKindName(HeadAnatomyKind kind);
+/** Inverse of HeadAnatomyKindName; throws itk::ExceptionObject for another name. */
+HeadAnatomyKind
+HeadAnatomyKindFromName(const std::string & name);
+
 /** \class HeadAnatomy
  * \brief The canonical (mean) head of the phantom as smooth implicit fields in a reference space.
+ *
+ * Two kinds (HeadAnatomyKind): the real head (default) reads the real skull's bone as signed distance grids and
+ * synthesises what a surface scan lacks (inner table and diploe, endocranial cavity, foramen magnum, ear canals,
+ * nasal cavity and sinuses behind thin walls); the schematic head is built from analytic parts. Soft tissue
+ * (tissue-depth field, nose, lips, eyelids, neck, brain, eyes, airways) is shared.
  *
  * Coordinates are LPS millimetres (+x toward the subject's left, +y posterior, +z superior) with the origin
  * between the ear canals on the Frankfurt horizontal. Each field is signed-distance-like (negative inside,
@@ -60,13 +84,46 @@ public:
   static constexpr double BoneThresholdHU = 300.0;
   static constexpr double SkinThresholdHU = -400.0;
 
-  HeadAnatomy();
+  explicit HeadAnatomy(HeadAnatomyKind kind = HeadAnatomyKind::Schematic);
+  ~HeadAnatomy();
+  HeadAnatomy(const HeadAnatomy &) = delete;
+  HeadAnatomy &
+  operator=(const HeadAnatomy &) = delete;
+
+  /** The anatomy of the default kind (see SetDefaultKind), built on first use. */
   static const HeadAnatomy &
   Instance();
+  /** The anatomy of a given kind, built on first use. */
+  static const HeadAnatomy &
+  Instance(HeadAnatomyKind kind);
+  /** The kind Instance() returns: Schematic unless set here, or by the environment variable
+   * CRANIOFACE_PHANTOM_ANATOMY (real|schematic). Set it before the first phantom object is used (a process uses one
+   * kind). */
+  static void
+  SetDefaultKind(HeadAnatomyKind kind);
+  static HeadAnatomyKind
+  GetDefaultKind();
+  HeadAnatomyKind
+  GetKind() const
+  {
+    return m_Kind;
+  }
+  /** A short tag naming the data this anatomy is built from (kind, and a checksum of the real head's description),
+   * so that cached meshes of other data are not reused. */
+  std::string
+  GetSignature() const;
+  /** Folder holding the real head's data: $CRANIOFACE_PHANTOM_DATA_DIR, else the installed share folder, else the
+   * source tree's Modules/Phantom/data. */
+  static std::string
+  DataDirectory();
 
   /** Cranium (with upper teeth); `interiorHU` receives the value deep inside the bone at x. */
   double
   Cranium(const Vec3 & x, double * interiorHU = nullptr) const;
+  /** The cranium's outer surface only (no endocranial cavity, foramina or sinuses): the surface a surface scan of a
+   * dry skull shows, from which the cranium template is made. Equals Cranium() for the schematic head. */
+  double
+  CraniumOuter(const Vec3 & x) const;
   /** Mandible (with lower teeth) in the closed-mouth pose. */
   double
   Mandible(const Vec3 & x, double * interiorHU = nullptr) const;
@@ -98,14 +155,40 @@ public:
     return Vec3(0.0, 0.0, -17.0);
   }
 
-  /** Canonical bounding boxes {xmin, ymin, zmin, xmax, ymax, zmax} containing each solid. */
+  /** Where the real head's data places a bone landmark (the schematic templates' landmarks carried onto the real
+   * skull by the data generator's fit, a few mm from the anatomical point); false for an unknown name or the
+   * schematic head. The ground truth refines it with the landmark's rule. */
+  bool
+  ApproximateLandmark(const std::string & name, Vec3 & position) const;
+
+  /** How far the real head's bone landmark lies from the same landmark on the schematic head (zero for the
+   * schematic head): the soft-tissue landmark rules, written for the schematic face, move with it. */
+  Vec3
+  LandmarkOffset(const std::string & boneLandmark) const;
+
+  /** Canonical bounding boxes {xmin, ymin, zmin, xmax, ymax, zmax} containing each solid (of the default kind). */
   static std::array<double, 6>
-  CraniumBounds();
+  CraniumBounds()
+  {
+    return Instance().GetCraniumBounds();
+  }
   static std::array<double, 6>
-  MandibleBounds();
+  MandibleBounds()
+  {
+    return Instance().GetMandibleBounds();
+  }
   /** The skin is cut at the bottom of this box (the neck continues below). */
   static std::array<double, 6>
-  SkinBounds();
+  SkinBounds()
+  {
+    return Instance().GetSkinBounds();
+  }
+  std::array<double, 6>
+  GetCraniumBounds() const;
+  std::array<double, 6>
+  GetMandibleBounds() const;
+  std::array<double, 6>
+  GetSkinBounds() const;
 
   struct Tooth
   {
@@ -126,6 +209,12 @@ public:
   }
 
 private:
+  struct RealBone;
+
+  double
+  RealCranium(const Vec3 & x, double * interiorHU) const;
+  double
+  RealEndocranium(const Vec3 & x, double outer) const;
   double
   VaultBody(const Vec3 & x) const;
   double
@@ -137,8 +226,10 @@ private:
   static double
   Teeth(const std::vector<Tooth> & teeth, const Vec3 & x);
 
-  std::vector<Tooth> m_UpperTeeth;
-  std::vector<Tooth> m_LowerTeeth;
+  HeadAnatomyKind           m_Kind;
+  std::unique_ptr<RealBone> m_Real;
+  std::vector<Tooth>        m_UpperTeeth;
+  std::vector<Tooth>        m_LowerTeeth;
 };
 } // namespace cf
 

@@ -2,7 +2,22 @@
 
 #include "cfPhantomMath.h"
 
+#include "cfMacro.h"
+
+#include <itkImage.h>
+#include <itkImageFileReader.h>
+#include <itkNrrdImageIO.h>
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <iterator>
+#include <fstream>
+#include <map>
 
 namespace cf
 {
@@ -122,34 +137,307 @@ Occupancy(double d, double width)
 }
 } // namespace
 
-HeadAnatomy::HeadAnatomy()
+const char *
+HeadAnatomyKindName(HeadAnatomyKind kind)
+{
+  return kind == HeadAnatomyKind::Real ? "real" : "schematic";
+}
+
+HeadAnatomyKind
+HeadAnatomyKindFromName(const std::string & name)
+{
+  if (name == "real")
+  {
+    return HeadAnatomyKind::Real;
+  }
+  if (name == "schematic")
+  {
+    return HeadAnatomyKind::Schematic;
+  }
+  cfThrowMacro("unknown phantom anatomy '" << name << "' (real or schematic)");
+}
+
+// A signed distance sampled on a regular grid (mm; negative inside), trilinear between the nodes. The grids hold
+// exact values within Clamp mm of the surface and "at least Clamp" beyond; outside the grid the distance to its box
+// plus Clamp is a lower bound.
+struct HeadAnatomy::RealBone
+{
+  struct Grid
+  {
+    std::vector<float> Values;
+    Vec3               Origin{ Vec3::Zero() };
+    double             Spacing{ 1.0 };
+    int                Size[3]{ 0, 0, 0 };
+    double             Saturation{ 8.0 };
+
+    std::array<double, 6>
+    Bounds() const
+    {
+      return { Origin.x(),
+               Origin.y(),
+               Origin.z(),
+               Origin.x() + (Size[0] - 1) * Spacing,
+               Origin.y() + (Size[1] - 1) * Spacing,
+               Origin.z() + (Size[2] - 1) * Spacing };
+    }
+
+    double
+    operator()(const Vec3 & x) const
+    {
+      const Vec3 u = (x - Origin) / Spacing;
+      int        i[3];
+      double     f[3];
+      double     outside = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double c = Clamp(u[k], 0.0, Size[k] - 1.000001);
+        outside = std::max(outside, std::abs(u[k] - c) * Spacing);
+        i[k] = static_cast<int>(c);
+        f[k] = c - i[k];
+      }
+      if (outside > 0.0)
+      {
+        return Saturation + outside;
+      }
+      const size_t  sx = 1, sy = static_cast<size_t>(Size[0]), sz = sy * static_cast<size_t>(Size[1]);
+      const float * v = Values.data() + i[0] * sx + i[1] * sy + i[2] * sz;
+      const double  c00 = v[0] + f[0] * (v[sx] - v[0]);
+      const double  c10 = v[sy] + f[0] * (v[sy + sx] - v[sy]);
+      const double  c01 = v[sz] + f[0] * (v[sz + sx] - v[sz]);
+      const double  c11 = v[sz + sy] + f[0] * (v[sz + sy + sx] - v[sz + sy]);
+      const double  c0 = c00 + f[1] * (c10 - c00);
+      const double  c1 = c01 + f[1] * (c11 - c01);
+      return c0 + f[2] * (c1 - c0);
+    }
+  };
+
+  Grid                        Cranium, Mandible, Envelope;
+  std::map<std::string, Vec3> Landmarks, SchematicLandmarks;
+  std::string                 Checksum;
+
+  static Grid
+  Read(const std::string & path, double step, double clamp)
+  {
+    using ImageType = itk::Image<short, 3>;
+    auto reader = itk::ImageFileReader<ImageType>::New();
+    reader->SetImageIO(itk::NrrdImageIO::New());
+    reader->SetFileName(path);
+    try
+    {
+      reader->Update();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      cfThrowMacro(path << ": cannot read the real head's distance grid (" << e.GetDescription() << ")");
+    }
+    const ImageType * image = reader->GetOutput();
+    Grid              g;
+    const auto        size = image->GetLargestPossibleRegion().GetSize();
+    for (int k = 0; k < 3; ++k)
+    {
+      g.Size[k] = static_cast<int>(size[k]);
+      g.Origin[k] = image->GetOrigin()[k];
+    }
+    g.Spacing = image->GetSpacing()[0];
+    g.Saturation = clamp;
+    const size_t n = image->GetLargestPossibleRegion().GetNumberOfPixels();
+    g.Values.resize(n);
+    for (size_t k = 0; k < n; ++k)
+    {
+      g.Values[k] = static_cast<float>(image->GetBufferPointer()[k] * step);
+    }
+    return g;
+  }
+
+  explicit RealBone(const std::string & folder)
+  {
+    const std::string description = folder + "/real_head.json";
+    std::ifstream     in(description);
+    if (!in)
+    {
+      cfThrowMacro(description << ": cannot open the real head's description (set CRANIOFACE_PHANTOM_DATA_DIR to the "
+                                  "folder holding RealHead/, or use the schematic anatomy)");
+    }
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::uint64_t     hash = 1469598103934665603ull; // FNV-1a
+    for (const char c : text)
+    {
+      hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    }
+    char buffer[17];
+    std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(hash));
+    Checksum.assign(buffer, 8);
+    nlohmann::json d;
+    try
+    {
+      d = nlohmann::json::parse(text);
+      const double step = d.at("distanceStep").get<double>();
+      const double clamp = d.at("distanceClamp").get<double>();
+      Cranium = Read(folder + "/" + d.at("grids").at("cranium").get<std::string>(), step, clamp);
+      Mandible = Read(folder + "/" + d.at("grids").at("mandible").get<std::string>(), step, clamp);
+      Envelope =
+        Read(folder + "/" + d.at("grids").at("envelope").get<std::string>(), step, d.at("envelopeClamp").get<double>());
+      for (const auto & l : d.at("fittedLandmarks").items())
+      {
+        const auto p = l.value().get<std::vector<double>>();
+        Landmarks[l.key()] = Vec3(p.at(0), p.at(1), p.at(2));
+      }
+      for (const auto & l : d.at("schematicLandmarks").items())
+      {
+        const auto p = l.value().get<std::vector<double>>();
+        SchematicLandmarks[l.key()] = Vec3(p.at(0), p.at(1), p.at(2));
+      }
+    }
+    catch (const nlohmann::json::exception & e)
+    {
+      cfThrowMacro(description << ": not a real head description (" << e.what() << ")");
+    }
+  }
+};
+
+namespace
+{
+std::atomic<int> gDefaultKind{ -1 };
+}
+
+HeadAnatomy::HeadAnatomy(HeadAnatomyKind kind)
+  : m_Kind(kind)
 {
   m_UpperTeeth = MakeArch(-80.0, 0.05, true);
   m_LowerTeeth = MakeArch(-78.0, 0.052, false);
+  if (kind == HeadAnatomyKind::Real)
+  {
+    m_Real = std::make_unique<RealBone>(DataDirectory() + "/RealHead");
+  }
+}
+
+HeadAnatomy::~HeadAnatomy() = default;
+
+std::string
+HeadAnatomy::DataDirectory()
+{
+  if (const char * env = std::getenv("CRANIOFACE_PHANTOM_DATA_DIR"))
+  {
+    return env;
+  }
+#ifdef CRANIOFACE_PHANTOM_INSTALLED_DATA_DIR
+  if (std::ifstream(std::string(CRANIOFACE_PHANTOM_INSTALLED_DATA_DIR) + "/RealHead/real_head.json"))
+  {
+    return CRANIOFACE_PHANTOM_INSTALLED_DATA_DIR;
+  }
+#endif
+#ifdef CRANIOFACE_PHANTOM_SOURCE_DATA_DIR
+  return CRANIOFACE_PHANTOM_SOURCE_DATA_DIR;
+#else
+  return "data";
+#endif
+}
+
+void
+HeadAnatomy::SetDefaultKind(HeadAnatomyKind kind)
+{
+  gDefaultKind = static_cast<int>(kind);
+}
+
+HeadAnatomyKind
+HeadAnatomy::GetDefaultKind()
+{
+  int k = gDefaultKind.load();
+  if (k < 0)
+  {
+    const char * env = std::getenv("CRANIOFACE_PHANTOM_ANATOMY");
+    // The schematic head stays the default until the real head's soft tissue and the tests built on the phantom
+    // are ready for it (Documentation/RealHead.md).
+    k = static_cast<int>(env && *env ? HeadAnatomyKindFromName(env) : HeadAnatomyKind::Schematic);
+    int expected = -1;
+    gDefaultKind.compare_exchange_strong(expected, k);
+    k = gDefaultKind.load();
+  }
+  return static_cast<HeadAnatomyKind>(k);
 }
 
 const HeadAnatomy &
 HeadAnatomy::Instance()
 {
-  static const HeadAnatomy anatomy;
-  return anatomy;
+  return Instance(GetDefaultKind());
+}
+
+const HeadAnatomy &
+HeadAnatomy::Instance(HeadAnatomyKind kind)
+{
+  if (kind == HeadAnatomyKind::Real)
+  {
+    static const HeadAnatomy real(HeadAnatomyKind::Real);
+    return real;
+  }
+  static const HeadAnatomy schematic(HeadAnatomyKind::Schematic);
+  return schematic;
+}
+
+HeadAnatomy::Vec3
+HeadAnatomy::LandmarkOffset(const std::string & boneLandmark) const
+{
+  if (!m_Real)
+  {
+    return Vec3::Zero();
+  }
+  const auto a = m_Real->Landmarks.find(boneLandmark);
+  const auto b = m_Real->SchematicLandmarks.find(boneLandmark);
+  return a == m_Real->Landmarks.end() || b == m_Real->SchematicLandmarks.end() ? Vec3::Zero()
+                                                                               : Vec3(a->second - b->second);
+}
+
+std::string
+HeadAnatomy::GetSignature() const
+{
+  return m_Real ? std::string("real-") + m_Real->Checksum : std::string("schematic");
+}
+
+bool
+HeadAnatomy::ApproximateLandmark(const std::string & name, Vec3 & position) const
+{
+  if (!m_Real)
+  {
+    return false;
+  }
+  const auto it = m_Real->Landmarks.find(name);
+  if (it == m_Real->Landmarks.end())
+  {
+    return false;
+  }
+  position = it->second;
+  return true;
 }
 
 std::array<double, 6>
-HeadAnatomy::CraniumBounds()
+HeadAnatomy::GetCraniumBounds() const
 {
+  if (m_Real)
+  {
+    return m_Real->Cranium.Bounds();
+  }
   return { -80.0, -102.0, -78.0, 80.0, 102.0, 108.0 };
 }
 
 std::array<double, 6>
-HeadAnatomy::MandibleBounds()
+HeadAnatomy::GetMandibleBounds() const
 {
+  if (m_Real)
+  {
+    return m_Real->Mandible.Bounds();
+  }
   return { -64.0, -96.0, -106.0, 64.0, 12.0, -6.0 };
 }
 
 std::array<double, 6>
-HeadAnatomy::SkinBounds()
+HeadAnatomy::GetSkinBounds() const
 {
+  if (m_Real)
+  {
+    // The envelope plus the thickest tissue (cheeks, nose); the neck is cut at the phantom's usual height.
+    auto b = m_Real->Envelope.Bounds();
+    return { b[0] - 20.0, b[1] - 30.0, -160.0, b[3] + 20.0, b[4] + 20.0, b[5] + 15.0 };
+  }
   return { -96.0, -130.0, -160.0, 96.0, 120.0, 120.0 };
 }
 
@@ -209,10 +497,67 @@ HeadAnatomy::Airway(const Vec3 & x) const
   return d;
 }
 
+// The endocranial cavity (negative inside): the outer surface offset inward by the vault's thickness, above the
+// skull base; the foramen magnum opens it below.
+double
+HeadAnatomy::RealEndocranium(const Vec3 & x, double outer) const
+{
+  return std::max(outer + kVaultThickness, SkullBaseHeight(x.x(), x.y()) - x.z());
+}
+
+double
+HeadAnatomy::RealCranium(const Vec3 & x, double * interiorHU) const
+{
+  const double outer = m_Real->Cranium(x);
+  if (outer > 4.0)
+  {
+    if (interiorHU)
+    {
+      *interiorHU = CorticalBoneHU;
+    }
+    return outer;
+  }
+  const double ax = std::abs(x.x());
+  const Vec3   m(ax, x.y(), x.z());
+  double       skull = SMax(outer, -this->RealEndocranium(x, outer), 1.0);
+  if (x.z() < -5.0 && std::abs(x.y() - 22.0) < 20.0 && ax < 16.0)
+  {
+    skull = SMax(skull, -Ellipsoid(x - Vec3(0.0, 22.0, -40.0), Vec3(14.0, 17.0, 32.0)), 2.0);
+  }
+  if (ax > 45.0 && std::abs(x.y() - 12.0) < 6.0 && std::abs(x.z() + 12.0) < 6.0)
+  {
+    skull = SMax(skull, -Capsule(m, Vec3(53.0, 12.0, -12.0), Vec3(75.0, 12.0, -12.0), 3.5), 1.5);
+  }
+  // Nasal cavity and sinuses behind walls at least 1.2 mm thick; the piriform aperture opens in front.
+  const double air = this->AirCarve(x);
+  if (air < 2.0)
+  {
+    skull = SMax(skull, -(x.y() < -80.0 ? air : std::max(air, outer + 1.2)), 1.0);
+  }
+  if (interiorHU)
+  {
+    // Enamel in the crowns below the alveolar crest; elsewhere cortical within ~2 mm of a surface, diploe and
+    // cancellous bone deeper.
+    const bool crown = x.z() < -55.0 && x.y() < -30.0 && ax < 42.0;
+    *interiorHU = crown ? ToothHU : Mix(CorticalBoneHU, CancellousBoneHU, SmoothStep(1.6, 2.6, -skull));
+  }
+  return skull;
+}
+
+double
+HeadAnatomy::CraniumOuter(const Vec3 & x) const
+{
+  return m_Real ? m_Real->Cranium(x) : this->Cranium(x);
+}
+
 double
 HeadAnatomy::Cranium(const Vec3 & x, double * interiorHU) const
 {
-  const auto   bb = CraniumBounds();
+  if (m_Real)
+  {
+    return this->RealCranium(x, interiorHU);
+  }
+  const auto   bb = this->GetCraniumBounds();
   const double lb = BoxLowerBound(x, Vec3(bb[0], bb[1], bb[2]), Vec3(bb[3], bb[4], bb[5]));
   if (lb > 6.0)
   {
@@ -354,7 +699,17 @@ HeadAnatomy::MandibleSolid(const Vec3 & x, bool closed) const
 double
 HeadAnatomy::Mandible(const Vec3 & x, double * interiorHU) const
 {
-  const auto   bb = MandibleBounds();
+  if (m_Real)
+  {
+    const double d = m_Real->Mandible(x);
+    if (interiorHU)
+    {
+      const bool crown = x.z() > -70.0 && x.y() < -30.0 && std::abs(x.x()) < 42.0;
+      *interiorHU = crown ? ToothHU : Mix(CorticalBoneHU, CancellousBoneHU + 100.0, SmoothStep(1.5, 3.5, -d));
+    }
+    return d;
+  }
+  const auto   bb = this->GetMandibleBounds();
   const double lb = BoxLowerBound(x, Vec3(bb[0], bb[1], bb[2]), Vec3(bb[3], bb[4], bb[5]));
   if (lb > 6.0)
   {
@@ -386,7 +741,19 @@ HeadAnatomy::ClosedBone(const Vec3 & x) const
   // The bone envelope the skin is draped over: no orbits, aperture or fossae; eyes in the orbits.
   const double ax = std::abs(x.x());
   const Vec3   m(ax, x.y(), x.z());
-  double       d = this->VaultBody(x);
+  if (m_Real)
+  {
+    // The real skull closed by a 12 mm ball (made by the data generator), the eyes, and the masseter and buccal
+    // mass under the zygoma.
+    double d = m_Real->Envelope(x);
+    if (d < 30.0 && x.y() < -10.0)
+    {
+      d = SMin(d, Sphere(m - kEyeCenter, kEyeRadius + 0.5), 5.0);
+      d = SMin(d, Ellipsoid(m - kCheekMassCenter, kCheekMassRadii), 8.0);
+    }
+    return d;
+  }
+  double d = this->VaultBody(x);
   if (x.y() < -10.0 || x.z() < 0.0)
   {
     double face = RoundBox(x - Vec3(0.0, -69.0, 8.0), Vec3(56.0, 17.0, 20.0), 6.0);
@@ -406,7 +773,7 @@ HeadAnatomy::ClosedBone(const Vec3 & x) const
     // skin is an offset of a convex cheek rather than a deep cleft under the arch.
     face = SMin(face, Ellipsoid(m - kCheekMassCenter, kCheekMassRadii), 8.0);
     // The mandible only changes the union within the blend radius (8): skip it when its box is far.
-    const auto mb = MandibleBounds();
+    const auto mb = this->GetMandibleBounds();
     if (BoxLowerBound(x, Vec3(mb[0], mb[1], mb[2]), Vec3(mb[3], mb[4], mb[5])) < face + 20.0)
     {
       face = SMin(face, this->MandibleSolid(x, true), 8.0);
@@ -493,7 +860,7 @@ HeadAnatomy::NoseWarp(const Vec3 & x, const SoftTissueParameters & p)
 double
 HeadAnatomy::Skin(const Vec3 & x, const SoftTissueParameters & p, bool withNose) const
 {
-  const auto   bb = SkinBounds();
+  const auto   bb = this->GetSkinBounds();
   const double lb = BoxLowerBound(x, Vec3(bb[0], bb[1], bb[2] - 400.0), Vec3(bb[3], bb[4], bb[5]));
   if (lb > 8.0)
   {
@@ -551,11 +918,14 @@ HeadAnatomy::SoftTissue(const Vec3 & x, double width) const
   double       v = SoftTissueHU;
   const double ax = std::abs(x.x());
   // Brain in the endocranium: cortex over white matter, lateral ventricles.
-  const double endo = this->VaultBody(x) + kVaultThickness;
+  const double schematicEndo = this->VaultBody(x) + kVaultThickness;
+  const double endo = m_Real ? this->RealEndocranium(x, m_Real->Cranium(x)) : schematicEndo;
   if (endo < 2.0)
   {
     const double inBrain = Occupancy(endo, 1.0);
-    double       brain = Mix(BrainGreyHU, BrainWhiteHU, SmoothStep(-4.0, -9.0, endo));
+    // The real grids saturate a few mm inside: the white matter follows the schematic vault's depth there.
+    double brain =
+      Mix(BrainGreyHU, BrainWhiteHU, SmoothStep(-4.0, -9.0, m_Real ? std::max(endo, schematicEndo) : endo));
     const double ventricle = Ellipsoid(Vec3(ax - 8.0, x.y() - 12.0, x.z() - 45.0), Vec3(5.0, 24.0, 9.0));
     brain = Mix(brain, CerebrospinalFluidHU, Occupancy(ventricle, 1.0));
     v = Mix(v, brain, inBrain);

@@ -1,5 +1,7 @@
 #include "cfHeadPhantomCohortWriter.h"
 
+#include "cfHeadAnatomy.h"
+
 #include "cfHeadPhantomImageSource.h"
 #include "cfImageIO.h"
 #include "cfLandmarkIO.h"
@@ -282,6 +284,7 @@ HeadPhantomCohortWriter::WriteSubjectDescription(const HeadPhantomSubject & subj
   j["formatVersion"] = 1;
   j["coordinateSystem"] = "LPS";
   j["units"] = "mm";
+  j["anatomy"] = HeadAnatomy::Instance().GetSignature();
   j["seed"] = m_Seed;
   j["index"] = index;
   j["sex"] = subject.IsMale() ? "male" : "female";
@@ -407,6 +410,13 @@ HeadPhantomCohortWriter::IsComplete(const std::string & folder, std::uint64_t in
     cfThrowMacro(folder << ": holds another subject (seed " << j.value("seed", std::uint64_t(0)) << ", index "
                         << j.value("index", ~std::uint64_t(0)) << "); choose another output directory");
   }
+  // Folders written before the real head existed carry no anatomy: they are schematic.
+  const std::string anatomy = j.value("anatomy", std::string("schematic"));
+  if (anatomy != HeadAnatomy::Instance().GetSignature())
+  {
+    cfThrowMacro(folder << ": was written with another phantom anatomy (" << anatomy << ", this run "
+                        << HeadAnatomy::Instance().GetSignature() << "); choose another output directory");
+  }
   if (!j.contains("scanner") || j["scanner"] != nlohmann::json::parse(this->ScannerDescription()))
   {
     cfThrowMacro(folder << ": was written with other scanner parameters ("
@@ -522,6 +532,7 @@ HeadPhantomCohortWriter::WriteTemplates(const std::string & folder, const std::s
   j["meshes"] = { { "cranium", "cranium_template" + ext },
                   { "mandible", "mandible_template" + ext },
                   { "face", "face_template" + ext } };
+  j["anatomy"] = HeadAnatomy::Instance().GetSignature();
   j["numberOfVertices"] = { { "cranium", truth.CraniumTemplate->GetNumberOfPoints() },
                             { "mandible", truth.MandibleTemplate->GetNumberOfPoints() },
                             { "face", truth.FaceTemplate->GetNumberOfPoints() } };

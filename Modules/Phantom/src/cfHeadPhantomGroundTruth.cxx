@@ -615,6 +615,21 @@ Rules()
   return r;
 }
 
+// The bone landmark a soft-tissue landmark lies over ("" for a bone landmark).
+std::string
+UnderlyingBoneLandmark(const std::string & skin)
+{
+  static const std::map<std::string, std::string> under = {
+    { "glabella_soft", "glabella" },      { "nasion_soft", "nasion" },         { "pronasale", "rhinion" },
+    { "subnasale", "subspinale" },        { "alare_L", "subspinale" },         { "alare_R", "subspinale" },
+    { "midphiltrum_soft", "subspinale" }, { "labrale_superius", "prosthion" }, { "stomion", "prosthion" },
+    { "labrale_inferius", "prosthion" },  { "pogonion_soft", "pogonion" },     { "gnathion_soft", "gnathion" },
+    { "zygion_soft_L", "zygion_L" },      { "zygion_soft_R", "zygion_R" },
+  };
+  const auto it = under.find(skin);
+  return it == under.end() ? std::string() : it->second;
+}
+
 Vec3
 RayCrossing(const Field & f, const Vec3 & origin, const Vec3 & dir)
 {
@@ -783,12 +798,12 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
 namespace
 {
 // Bump when the anatomy or the extraction changes: old cache files are then ignored.
-const char * const kCacheVersion = "cfphantom-8";
+const char * const kCacheVersion = "cfphantom-9";
 
 std::string
 CacheFile(const std::string & dir, const char * name)
 {
-  return dir + "/" + kCacheVersion + "-" + name + ".vtp";
+  return dir + "/" + kCacheVersion + "-" + HeadAnatomy::Instance().GetSignature() + "-" + name + ".vtp";
 }
 
 TriangleMesh::Pointer
@@ -855,8 +870,11 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
   const auto &                            a = HeadAnatomy::Instance();
   const HeadAnatomy::SoftTissueParameters mean;
   const Field                             cranium = [&a](const Vec3 & x) { return a.Cranium(x); };
-  const Field                             mandible = [&a](const Vec3 & x) { return a.Mandible(x); };
-  const Field                             skin = [&a, mean](const Vec3 & x) { return a.Skin(x, mean); };
+  // The cranium template is the outer surface (what a surface scan of a dry skull shows; a CT's inner table
+  // is left to the fit's normal test).
+  const Field craniumOuter = [&a](const Vec3 & x) { return a.CraniumOuter(x); };
+  const Field mandible = [&a](const Vec3 & x) { return a.Mandible(x); };
+  const Field skin = [&a, mean](const Vec3 & x) { return a.Skin(x, mean); };
 
   const std::string dir = CacheDirectory();
   const char * names[6] = { "cranium", "mandible", "skin", "cranium-template", "mandible-template", "face-template" };
@@ -875,7 +893,14 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
     LabelRegions(*Skin, false);
 
     // Templates: decimations of coarser extractions (same surfaces, a quarter of the decimation work).
-    CraniumTemplate = Decimate(*Extract(cranium, HeadAnatomy::CraniumBounds(), 2.0), CraniumTemplateVertices, cranium);
+    // The real skull has thin parts (arches, orbital rims) that quadric decimation pinches into non-manifold
+    // edges: its template is decimated from a coarser extraction of a surface 1 mm outside the bone, then
+    // projected onto the bone (Documentation/RealHead.md).
+    const bool   real = a.GetKind() == HeadAnatomyKind::Real;
+    const double thicken = real ? 1.0 : 0.0;
+    const Field  outside = [&a, thicken](const Vec3 & x) { return a.CraniumOuter(x) - thicken; };
+    CraniumTemplate = Decimate(
+      *Extract(outside, HeadAnatomy::CraniumBounds(), real ? 3.0 : 2.0), CraniumTemplateVertices, craniumOuter);
     MandibleTemplate =
       Decimate(*Extract(mandible, HeadAnatomy::MandibleBounds(), 1.5), MandibleTemplateVertices, mandible);
     FaceTemplate =
@@ -911,11 +936,32 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
     const TriangleMesh & tmpl = r.Part == HeadPhantomPart::Cranium
                                   ? *CraniumTemplate
                                   : (r.Part == HeadPhantomPart::Mandible ? *MandibleTemplate : *FaceTemplate);
+    // On the real head the rule is applied around the data's approximate position: the ray starts 12 mm before
+    // it, the box is 20 mm wide around it.
+    // A soft-tissue rule moves with the bone landmark beneath it.
+    Vec3       approximate;
+    const bool near = a.ApproximateLandmark(r.Name, approximate);
+    const Vec3 shift = a.LandmarkOffset(UnderlyingBoneLandmark(r.Name));
+    const Vec3 origin =
+      near ? (r.Ray ? Vec3(approximate - 12.0 * r.Direction.normalized()) : Vec3(approximate - Vec3::Constant(10.0)))
+           : Vec3(r.Origin + shift);
+    const Vec3 high = near ? Vec3(approximate + Vec3::Constant(10.0)) : Vec3(r.High + shift);
     if (r.Ray)
     {
       const Field & f =
         r.Part == HeadPhantomPart::Cranium ? cranium : (r.Part == HeadPhantomPart::Mandible ? mandible : skin);
-      l.Vertex = NearestVertex(full, RayCrossing(f, r.Origin, r.Direction.normalized()));
+      try
+      {
+        l.Vertex = NearestVertex(full, RayCrossing(f, origin, r.Direction.normalized()));
+      }
+      catch (const itk::ExceptionObject &)
+      {
+        if (!near)
+        {
+          throw;
+        }
+        l.Vertex = NearestVertex(full, approximate); // the ray misses the real bone there (e.g. a concave fossa)
+      }
     }
     else
     {
@@ -923,11 +969,15 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
       for (IndexType i = 0; i < full.GetNumberOfPoints(); ++i)
       {
         const Vec3 x = full.GetPoints().row(i).transpose();
-        if ((x.array() >= r.Origin.array()).all() && (x.array() <= r.High.array()).all() && x.dot(r.Direction) > best)
+        if ((x.array() >= origin.array()).all() && (x.array() <= high.array()).all() && x.dot(r.Direction) > best)
         {
           best = x.dot(r.Direction);
           l.Vertex = i;
         }
+      }
+      if (l.Vertex < 0 && near)
+      {
+        l.Vertex = NearestVertex(full, approximate);
       }
       if (l.Vertex < 0)
       {

@@ -1,0 +1,185 @@
+// The real head: the phantom's real-anatomy templates (the bone of a real skull at template resolution) and the
+// cranium template fitted onto that real skull, converted from its file as its README describes. Figures and the
+// matching commands: Documentation/RealHead.md.
+// cfTriangleMesh.h (through the registration header) first: the system Eigen before any ITK header.
+#include "cfMeshToMeshRegistrationFilter.h"
+#include "cfTriangleMeshPointLocator.h"
+
+#include "cfHeadAnatomy.h"
+#include "cfHeadPhantomGroundTruth.h"
+#include "cfMeshIO.h"
+#include "cfMeshMeasures.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+// Every phantom object of this process is built on the real head.
+const bool kRealHead = (cf::HeadAnatomy::SetDefaultKind(cf::HeadAnatomyKind::Real), true);
+
+std::string
+RealSkullPath()
+{
+  const std::string dir = CRANIOFACE_DATA_DIR;
+  const std::string path = dir + "/real-skull/skull.obj";
+  return (!dir.empty() && std::ifstream(path).good()) ? path : std::string();
+}
+
+nlohmann::json
+RealHeadDescription()
+{
+  std::ifstream in(std::string(CRANIOFACE_REAL_HEAD_DATA) + "/real_head.json");
+  return nlohmann::json::parse(in);
+}
+
+// The README's conversion: (x, -z, y) is LPS; the scale is the one the data generator found by matching the
+// skull's craniometric landmarks (README: "scale it by a craniometric length measured on the mesh").
+cf::TriangleMesh::Pointer
+RealSkullInLPSMillimetres()
+{
+  auto                             raw = cf::ReadMesh(RealSkullPath());
+  const double                     s = RealHeadDescription().at("rawToPhantomScale").get<double>();
+  cf::TriangleMesh::PointArrayType p(raw->GetNumberOfPoints(), 3);
+  p.col(0) = s * raw->GetPoints().col(0);
+  p.col(1) = -s * raw->GetPoints().col(2);
+  p.col(2) = s * raw->GetPoints().col(1);
+  auto skull = cf::TriangleMesh::New();
+  skull->SetPoints(p);
+  skull->SetTriangles(raw->GetTriangles());
+  return skull;
+}
+
+std::vector<double>
+DistancesTo(const cf::TriangleMesh & points, const cf::TriangleMesh & surface)
+{
+  auto locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(surface);
+  std::vector<cf::TriangleMeshPointLocator::Result> closest;
+  locator->FindClosestPoints(points.GetPoints(), closest);
+  std::vector<double> d;
+  for (const auto & c : closest)
+  {
+    d.push_back(std::sqrt(c.SquaredDistance));
+  }
+  std::sort(d.begin(), d.end());
+  return d;
+}
+
+double
+Quantile(const std::vector<double> & sorted, double q)
+{
+  return sorted.empty() ? 0.0 : sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))];
+}
+} // namespace
+
+TEST(RealHead, AnatomyIsTheRealHead)
+{
+  ASSERT_TRUE(kRealHead);
+  EXPECT_EQ(cf::HeadAnatomy::Instance().GetKind(), cf::HeadAnatomyKind::Real);
+  cf::HeadAnatomy::Vec3 nasion;
+  EXPECT_TRUE(cf::HeadAnatomy::Instance().ApproximateLandmark("nasion", nasion));
+  // The real skull's vault: inside the cranium at 3 mm under bregma, outside 20 mm above it.
+  const cf::HeadAnatomy::Vec3 bregma = [] {
+    cf::HeadAnatomy::Vec3 b;
+    cf::HeadAnatomy::Instance().ApproximateLandmark("bregma", b);
+    return b;
+  }();
+  EXPECT_LT(cf::HeadAnatomy::Instance().CraniumOuter(bregma - cf::HeadAnatomy::Vec3(0, 0, 3)), 0.0);
+  EXPECT_GT(cf::HeadAnatomy::Instance().CraniumOuter(bregma + cf::HeadAnatomy::Vec3(0, 0, 20)), 5.0);
+}
+
+// The bone templates are closed 2-manifolds near their target vertex counts, and neither enters the other (the
+// generator cut the fused skull along the occlusal contact and at the joints, leaving a gap).
+TEST(RealHead, BoneTemplatesAreClosedManifoldsThatDoNotOverlap)
+{
+  const auto & c = cf::HeadPhantomCanonicalMeshes::Get();
+  for (const auto * m : { c.CraniumTemplate.GetPointer(), c.MandibleTemplate.GetPointer() })
+  {
+    const auto t = cf::ComputeEdgeTopology(*m);
+    EXPECT_TRUE(t.IsClosedManifold()) << t.BoundaryEdges << " boundary, " << t.NonManifoldEdges << " non-manifold, "
+                                      << t.InconsistentEdges << " inconsistent edges";
+    EXPECT_GT(cf::ComputeEnclosedVolume(*m), 0.0) << "outward orientation";
+  }
+  EXPECT_NEAR(c.CraniumTemplate->GetNumberOfPoints(),
+              cf::HeadPhantomCanonicalMeshes::CraniumTemplateVertices,
+              0.05 * cf::HeadPhantomCanonicalMeshes::CraniumTemplateVertices);
+  EXPECT_NEAR(c.MandibleTemplate->GetNumberOfPoints(),
+              cf::HeadPhantomCanonicalMeshes::MandibleTemplateVertices,
+              0.05 * cf::HeadPhantomCanonicalMeshes::MandibleTemplateVertices);
+  const auto & anatomy = cf::HeadAnatomy::Instance();
+  int          inside = 0;
+  for (Eigen::Index i = 0; i < c.MandibleTemplate->GetNumberOfPoints(); ++i)
+  {
+    inside += anatomy.CraniumOuter(c.MandibleTemplate->GetPoints().row(i).transpose()) < 0.0;
+  }
+  for (Eigen::Index i = 0; i < c.CraniumTemplate->GetNumberOfPoints(); ++i)
+  {
+    inside += anatomy.Mandible(c.CraniumTemplate->GetPoints().row(i).transpose()) < 0.0;
+  }
+  EXPECT_EQ(inside, 0) << "template vertices inside the other bone";
+}
+
+// Issue 12's targets on the real skull the templates were made from, converted from its file as its README says:
+// the cranium and mandible templates fitted together with default settings (after a centroid start: the file's
+// frame is not the template's) onto the fused skull; the cranium's vertices >= 98 % valid, mean <= 0.5, p99 <= 2,
+// max <= 4 mm; the skull's surface back to the fitted templates: median <= 1 mm.
+TEST(RealHead, BoneTemplatesFitTheRealSkull)
+{
+  if (RealSkullPath().empty())
+  {
+    GTEST_SKIP() << "the real skull is not available (CRANIOFACE_DATA_DIR='" << CRANIOFACE_DATA_DIR << "')";
+  }
+  const auto & c = cf::HeadPhantomCanonicalMeshes::Get();
+  // One template of both bones: the skull in the file is fused at the teeth and the joints.
+  const auto                       nc = c.CraniumTemplate->GetNumberOfPoints();
+  cf::TriangleMesh::PointArrayType p(nc + c.MandibleTemplate->GetNumberOfPoints(), 3);
+  p << c.CraniumTemplate->GetPoints(), c.MandibleTemplate->GetPoints();
+  cf::TriangleMesh::TriangleArrayType t(
+    c.CraniumTemplate->GetNumberOfTriangles() + c.MandibleTemplate->GetNumberOfTriangles(), 3);
+  t << c.CraniumTemplate->GetTriangles(), (c.MandibleTemplate->GetTriangles().array() + nc).matrix();
+  auto bone = cf::TriangleMesh::New();
+  bone->SetPoints(p);
+  bone->SetTriangles(t);
+
+  auto skull = RealSkullInLPSMillimetres();
+  auto fit = cf::MeshToMeshRegistrationFilter::New();
+  fit->SetMovingMesh(bone);
+  fit->SetFixedMesh(skull);
+  fit->AlignCentroidsOn();
+  fit->Update();
+  const auto &        fitted = *fit->GetOutput();
+  const auto &        distance = fitted.GetPointData("Distance");
+  const auto &        valid = fitted.GetPointData("Valid");
+  std::vector<double> d;
+  for (Eigen::Index i = 0; i < nc; ++i)
+  {
+    if (valid(i, 0) > 0.5)
+    {
+      d.push_back(distance(i, 0));
+    }
+  }
+  std::sort(d.begin(), d.end());
+  double mean = 0.0;
+  for (const double x : d)
+  {
+    mean += x / static_cast<double>(std::max<size_t>(1, d.size()));
+  }
+  std::cout << "cranium template -> real skull: valid " << d.size() << " / " << nc << ", mean " << mean << ", p99 "
+            << Quantile(d, 0.99) << ", max " << (d.empty() ? 0.0 : d.back()) << " mm\n";
+  EXPECT_GE(static_cast<double>(d.size()), 0.98 * static_cast<double>(nc));
+  EXPECT_LE(mean, 0.5);
+  EXPECT_LE(Quantile(d, 0.99), 2.0);
+  EXPECT_LE(d.empty() ? 1e9 : d.back(), 4.0);
+  const auto back = DistancesTo(*skull, fitted);
+  std::cout << "real skull -> fitted templates: median " << Quantile(back, 0.5) << ", p95 " << Quantile(back, 0.95)
+            << " mm\n";
+  EXPECT_LE(Quantile(back, 0.5), 1.0);
+}
