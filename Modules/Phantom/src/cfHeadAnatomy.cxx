@@ -164,7 +164,8 @@ struct HeadAnatomy::RealBone
 {
   struct Grid
   {
-    std::vector<float> Values;
+    std::vector<short> Values; // in steps of Step mm (as stored: half the memory of floats)
+    double             Step{ 0.05 };
     Vec3               Origin{ Vec3::Zero() };
     double             Spacing{ 1.0 };
     int                Size[3]{ 0, 0, 0 };
@@ -200,14 +201,14 @@ struct HeadAnatomy::RealBone
         return Saturation + outside;
       }
       const size_t  sx = 1, sy = static_cast<size_t>(Size[0]), sz = sy * static_cast<size_t>(Size[1]);
-      const float * v = Values.data() + i[0] * sx + i[1] * sy + i[2] * sz;
+      const short * v = Values.data() + i[0] * sx + i[1] * sy + i[2] * sz;
       const double  c00 = v[0] + f[0] * (v[sx] - v[0]);
       const double  c10 = v[sy] + f[0] * (v[sy + sx] - v[sy]);
       const double  c01 = v[sz] + f[0] * (v[sz + sx] - v[sz]);
       const double  c11 = v[sz + sy] + f[0] * (v[sz + sy + sx] - v[sz + sy]);
       const double  c0 = c00 + f[1] * (c10 - c00);
       const double  c1 = c01 + f[1] * (c11 - c01);
-      return c0 + f[2] * (c1 - c0);
+      return Step * (c0 + f[2] * (c1 - c0));
     }
   };
 
@@ -241,11 +242,8 @@ struct HeadAnatomy::RealBone
     g.Spacing = image->GetSpacing()[0];
     g.Saturation = clamp;
     const size_t n = image->GetLargestPossibleRegion().GetNumberOfPixels();
-    g.Values.resize(n);
-    for (size_t k = 0; k < n; ++k)
-    {
-      g.Values[k] = static_cast<float>(image->GetBufferPointer()[k] * step);
-    }
+    g.Step = step;
+    g.Values.assign(image->GetBufferPointer(), image->GetBufferPointer() + n);
     return g;
   }
 

@@ -1,7 +1,9 @@
-// Speed of cf::HeadPhantomImageSource: one whole head at 1 mm (target <= 2 s on 2 cores) and 0.5 mm
-// (target <= 15 s), with the peak resident memory growth over the volume size (target <= 2).
+// Speed of cf::HeadPhantomImageSource: one whole head at 1 mm (target <= 2 s on 2 cores; issue 12: <= 3 s on the
+// real head) and 0.5 mm (target <= 15 s), with the peak resident memory growth over the volume size (target <= 2),
+// on the schematic head (second argument 0) and the real head (1).
 // Peer: itk::GaussianImageSource filling the same grid (a lower bound for "an analytic ITK image source"),
 // timed in the same run; counters give both times and the ratio.
+#include "cfHeadAnatomy.h"
 #include "cfHeadPhantomImageSource.h"
 
 #include "itkGaussianImageSource.h"
@@ -33,7 +35,10 @@ void
 BM_HeadPhantom(benchmark::State & state)
 {
   const double spacing = state.range(0) / 10.0;
-  double       voxels = 0, before = PeakResidentMB(), megabytes = 0, seconds = 0, peerSeconds = 0, growth = 0;
+  // The rendering asks HeadAnatomy::Instance() for the anatomy of the default kind at every use.
+  cf::HeadAnatomy::SetDefaultKind(state.range(1) ? cf::HeadAnatomyKind::Real : cf::HeadAnatomyKind::Schematic);
+  state.SetLabel(state.range(1) ? "real head" : "schematic head");
+  double voxels = 0, before = PeakResidentMB(), megabytes = 0, seconds = 0, peerSeconds = 0, growth = 0;
   for (auto _ : state)
   {
     auto t0 = std::chrono::steady_clock::now();
@@ -69,7 +74,13 @@ BM_HeadPhantom(benchmark::State & state)
   state.counters["gaussianPeerSeconds"] = peerSeconds;
   state.counters["ratioToPeer"] = seconds / peerSeconds;
 }
-BENCHMARK(BM_HeadPhantom)->Arg(10)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_HeadPhantom)
+  ->Args({ 10, 0 })
+  ->Args({ 10, 1 })
+  ->Args({ 5, 0 })
+  ->Args({ 5, 1 })
+  ->Unit(benchmark::kMillisecond)
+  ->Iterations(1);
 
 void
 BM_GaussianPeer(benchmark::State & state)
