@@ -195,6 +195,8 @@ constexpr double EnvelopeRadius = 12.0; // mm
 // (it is smooth).
 constexpr double EnvelopeClamp = 40.0;
 constexpr double EnvelopeSpacing = 1.5;
+// Gaussian smoothing (mm) of the envelope's distance map: less leaves the voxel steps as rings on the skin.
+constexpr double EnvelopeSmoothing = 3.0;
 
 // Samples f (mm) on a grid over `box` with spacing h (int16, in steps of Step mm). f is evaluated exactly on a coarse
 // grid (4h) and, at the fine grid, only where the coarse values say the surface is within `band` mm; farther away the
@@ -562,7 +564,7 @@ main(int argc, char * argv[])
       auto closed = SignedDistanceMap(mask);
       auto smooth = itk::SmoothingRecursiveGaussianImageFilter<FloatImage, FloatImage>::New();
       smooth->SetInput(closed);
-      smooth->SetSigma(1.5);
+      smooth->SetSigma(EnvelopeSmoothing);
       smooth->Update();
       auto envelope = ShortImage::New();
       envelope->CopyInformation(closed);
@@ -601,6 +603,7 @@ main(int argc, char * argv[])
                    { "envelope", "envelope_distance.nrrd" } };
     d["envelopeRadius"] = EnvelopeRadius;
     d["envelopeClamp"] = EnvelopeClamp;
+    d["envelopeSmoothing"] = EnvelopeSmoothing;
     nlohmann::json landmarks = nlohmann::json::object();
     for (const auto & l : fitted.Landmarks)
     {
