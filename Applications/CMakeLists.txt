@@ -4,7 +4,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/CLI/CMakeLists.txt AND TARGET CranioFaceIO
   add_subdirectory(CLI)
 endif()
 foreach(_app HeadPhantom CraniofacialSurfaces TemplateMeshRegistration BuildCraniofacialModel ReconstructFace
-    EvaluateCraniofacialModel FitCraniofacialCohort)
+    EvaluateCraniofacialModel FitCraniofacialCohort BuildCraniofacialTemplates)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_app}/CMakeLists.txt AND TARGET CranioFaceCLI)
     add_subdirectory(${_app})
   endif()

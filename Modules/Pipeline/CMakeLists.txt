@@ -1,4 +1,4 @@
-# The method's steps composed: the templates folder, CT → fitted templates (surfaces + three fits), a cohort of CTs
+# The method's steps composed: the templates folder (read, written, built from a reference subject), CT → fitted templates (surfaces + three fits), a cohort of CTs
 # fitted in parallel and resumably, the cohort reader and the skull-face model building shared by the CLIs.
 cf_add_module(Pipeline
   SOURCES
@@ -7,6 +7,7 @@ cf_add_module(Pipeline
     src/cfCraniofacialCohortReader.cxx
     src/cfCraniofacialModelBuilder.cxx
     src/cfCraniofacialCohortFitter.cxx
+    src/cfCraniofacialTemplateBuilder.cxx
   DEPENDS Core IO Surface Registration ShapeModel
   LIBRARIES nlohmann_json::nlohmann_json)
 
@@ -14,8 +15,10 @@ cf_add_module(Pipeline
 if(TARGET CranioFacePhantom)
   cf_add_gtest(Pipeline cfPipelineGTests
     SOURCES test/cfCraniofacialTemplateFittingFilterGTest.cxx test/cfCraniofacialCohortFitterGTest.cxx
+      test/cfCraniofacialTemplateBuilderGTest.cxx
     LIBRARIES CranioFacePhantom)
   if(TARGET cfPipelineGTests)
-    target_include_directories(cfPipelineGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+    target_include_directories(cfPipelineGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common
+      ${PROJECT_SOURCE_DIR}/Testing/Regression/Templates)
   endif()
 endif()

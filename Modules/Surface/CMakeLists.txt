@@ -1,4 +1,5 @@
-# Surface extraction from CT: iso-surface, clean-up (connectivity, smoothing, decimation, plane clip),
+# Surface extraction from CT: iso-surface, clean-up (connectivity, smoothing, decimation, remeshing to template
+# resolution, plane clip),
 # outer skin, mandible separation and the composite CraniofacialSurfacesFilter.
 # Only Core is needed by the library itself; reading files is the CLI's job (Modules/IO).
 cf_add_module(Surface
@@ -9,6 +10,7 @@ cf_add_module(Surface
     src/cfMeshConnectivityFilter.cxx
     src/cfWindowedSincSmoothMeshFilter.cxx
     src/cfDecimateMeshFilter.cxx
+    src/cfTemplateResolutionRemeshFilter.cxx
     src/cfPlaneClipMeshFilter.cxx
     src/cfVoxelConnectivity.cxx
     src/cfOuterSkinMaskImageFilter.cxx
@@ -24,4 +26,5 @@ cf_add_gtest(Surface cfSurfaceGTests
     test/cfIsoSurfaceMeshFilterGTest.cxx
     test/cfMeshCleanupFiltersGTest.cxx
     test/cfCraniofacialSurfacesFilterGTest.cxx
-    test/cfHeadsqSurfacesGTest.cxx)
+    test/cfHeadsqSurfacesGTest.cxx
+    test/cfTemplateResolutionRemeshFilterGTest.cxx)

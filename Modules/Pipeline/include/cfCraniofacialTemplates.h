@@ -7,7 +7,10 @@
 #include "cfMeshToMeshRegistrationFilter.h"
 
 #include <array>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace cf
 {
@@ -27,9 +30,10 @@ CraniofacialPartName(CraniofacialPart part);
 /** \class CraniofacialTemplates
  * \brief The generic template meshes (cranium, mandible, face) and the landmarks placed on each.
  *
- * Read from a templates folder as `HeadPhantom --template` writes it (cranium_template.vtk, mandible_template.vtk,
- * face_template.vtk, landmarks.mrk.json and template.json, which says on which mesh each landmark lies). Landmarks
- * pair with a subject's by label, one part at a time: a soft-tissue landmark guides only the face fit.
+ * Read from a templates folder as `HeadPhantom --template` and `BuildCraniofacialTemplates` write it
+ * (cranium_template.vtk, mandible_template.vtk, face_template.vtk, landmarks.mrk.json and template.json, which says
+ * on which mesh each landmark lies and names the face regions). Landmarks pair with a subject's by label, one part at
+ * a time: a soft-tissue landmark guides only the face fit.
  * \ingroup CranioFacePipeline
  */
 struct CraniofacialTemplates
@@ -37,6 +41,11 @@ struct CraniofacialTemplates
   std::array<TriangleMesh::Pointer, NumberOfCraniofacialParts> Meshes;
   std::array<LandmarkList, NumberOfCraniofacialParts>          Landmarks;
   std::string                                                  Folder; ///< where they were read from
+  /** Per-landmark description (template.json's "description"), by label; may be empty. */
+  std::map<std::string, std::string> LandmarkDescriptions;
+  /** The face mesh's region labels and their names (template.json's "regions"), and the point array holding them. */
+  std::vector<std::pair<int, std::string>> Regions;
+  std::string                              RegionArrayName{ "region" };
 
   const TriangleMesh *
   GetMesh(CraniofacialPart part) const
@@ -53,6 +62,14 @@ struct CraniofacialTemplates
    * that is not triangles, template.json naming a mesh that is not one of the three). */
   static CraniofacialTemplates
   Read(const std::string & folder);
+
+  /** Writes a templates folder that Read() and every --templates option read: the three meshes (`meshExtension`:
+   * .vtk, .vtp, .stl, .ply or .obj; only .vtk, .vtp and .ply keep the region array), landmarks.mrk.json and
+   * template.json (format, meshes, vertex counts, regions, and per landmark its mesh, description, position and
+   * closest vertex). The folder is written under a temporary name and renamed when complete; an existing non-empty
+   * folder is an error naming it. `source` is recorded in template.json (what the templates were made from). */
+  void
+  Write(const std::string & folder, const std::string & meshExtension = ".vtk", const std::string & source = "") const;
 };
 
 /** The landmarks of `subject` whose labels are among `templateLandmarks`' (same order as the subject's). */

@@ -168,10 +168,11 @@ nlohmann::json
 CorrespondenceError(const TriangleMesh & fit, const std::string & truthFile)
 {
   TriangleMesh::Pointer truth = ReadMesh(truthFile);
-  if (truth->GetNumberOfPoints() != fit.GetNumberOfPoints())
+  // Templates other than the phantom's generic ones (e.g. built with BuildCraniofacialTemplates) have no
+  // vertex-by-vertex truth in a phantom subject folder: no figure rather than a failed subject.
+  if (truth->GetNumberOfPoints() != fit.GetNumberOfPoints() || truth->GetTriangles() != fit.GetTriangles())
   {
-    cfThrowMacro(truthFile << ": " << truth->GetNumberOfPoints() << " vertices, the fitted template has "
-                           << fit.GetNumberOfPoints() << " (not the ground truth of these templates)");
+    return nlohmann::json(nullptr);
   }
   const bool          hasValid = fit.HasPointData("Valid");
   std::vector<double> d;

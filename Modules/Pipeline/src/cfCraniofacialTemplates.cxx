@@ -3,10 +3,13 @@
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
+#include "cfTemporaryOutputPath.h"
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 
 namespace cf
@@ -85,6 +88,24 @@ CraniofacialTemplates::Read(const std::string & folder)
         cfThrowMacro(descriptionPath << ": landmark \"" << label << "\" is on mesh \"" << mesh
                                      << "\", not cranium, mandible or face");
       }
+      if (l.contains("description") && l["description"].is_string())
+      {
+        t.LandmarkDescriptions[label] = l["description"].get<std::string>();
+      }
+    }
+  }
+  if (description.contains("regionArray") && description["regionArray"].is_string())
+  {
+    t.RegionArrayName = description["regionArray"].get<std::string>();
+  }
+  if (description.contains("regions") && description["regions"].is_array())
+  {
+    for (const auto & r : description["regions"])
+    {
+      if (r.contains("label") && r["label"].is_number_integer())
+      {
+        t.Regions.emplace_back(r["label"].get<int>(), r.value("name", ""));
+      }
     }
   }
   const std::string landmarksPath = folder + "/landmarks.mrk.json";
@@ -101,6 +122,88 @@ CraniofacialTemplates::Read(const std::string & folder)
     }
   }
   return t;
+}
+
+namespace
+{
+TriangleMesh::IndexType
+ClosestVertex(const TriangleMesh & mesh, const std::array<double, 3> & x)
+{
+  const Eigen::RowVector3d q(x[0], x[1], x[2]);
+  Eigen::Index             best = -1;
+  (mesh.GetPoints().rowwise() - q).rowwise().squaredNorm().minCoeff(&best);
+  return best;
+}
+} // namespace
+
+void
+CraniofacialTemplates::Write(const std::string & folder, const std::string & meshExtension,
+                             const std::string & source) const
+{
+  static const std::set<std::string> extensions{ ".vtk", ".vtp", ".stl", ".ply", ".obj" };
+  if (extensions.count(meshExtension) == 0)
+  {
+    cfThrowMacro("mesh extension '" << meshExtension << "': not one of .vtk, .vtp, .stl, .ply, .obj");
+  }
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    if (Meshes[p].IsNull() || Meshes[p]->GetNumberOfPoints() == 0)
+    {
+      cfThrowMacro(folder << ": no " << CraniofacialPartName(static_cast<CraniofacialPart>(p)) << " template to write");
+    }
+  }
+  TemporaryOutputPath tmp(folder);
+  std::filesystem::create_directories(tmp.GetPath());
+  const std::filesystem::path dir(tmp.GetPath());
+
+  nlohmann::json j;
+  j["format"] = "CranioFace templates";
+  j["formatVersion"] = 1;
+  j["coordinateSystem"] = "LPS";
+  j["units"] = "mm";
+  if (!source.empty())
+  {
+    j["source"] = source;
+  }
+  LandmarkSet    set;
+  nlohmann::json landmarks = nlohmann::json::array();
+  set.Name = "TemplateLandmarks";
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    const std::string name = CraniofacialPartName(static_cast<CraniofacialPart>(p));
+    const std::string file = name + "_template" + meshExtension;
+    WriteMesh(Meshes[p], (dir / file).string());
+    j["meshes"][name] = file;
+    j["numberOfVertices"][name] = Meshes[p]->GetNumberOfPoints();
+    for (const auto & l : Landmarks[p])
+    {
+      const auto        d = LandmarkDescriptions.find(l.Label);
+      const std::string text = d == LandmarkDescriptions.end() ? std::string() : d->second;
+      set.Add(l.Label, l.Point, text);
+      landmarks.push_back({ { "name", l.Label },
+                            { "description", text },
+                            { "mesh", name },
+                            { "templateVertex", ClosestVertex(*Meshes[p], l.Point) },
+                            { "position", { l.Point[0], l.Point[1], l.Point[2] } } });
+    }
+  }
+  WriteLandmarks(set, (dir / "landmarks.mrk.json").string(), CoordinateSystem::LPS);
+  j["regionArray"] = RegionArrayName;
+  j["regions"] = nlohmann::json::array();
+  for (const auto & r : Regions)
+  {
+    j["regions"].push_back({ { "label", r.first }, { "name", r.second } });
+  }
+  j["landmarks"] = landmarks;
+  const std::string descriptionPath = (dir / "template.json").string();
+  std::ofstream     out(descriptionPath);
+  out << j.dump(2) << '\n';
+  out.close();
+  if (!out)
+  {
+    cfThrowMacro(folder << "/template.json: cannot write");
+  }
+  tmp.Commit();
 }
 
 LandmarkList

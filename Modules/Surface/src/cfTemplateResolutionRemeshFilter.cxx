@@ -1,0 +1,662 @@
+#include "cfTemplateResolutionRemeshFilter.h"
+
+#include "cfMacro.h"
+#include "cfMeshMeasures.h"
+#include "cfVTKMeshBridge.h"
+#include "cfWindowedSincSmoothMeshFilter.h"
+
+#include "itkMultiThreaderBase.h"
+
+#include <vtkGenericCell.h>
+#include <vtkLinearSubdivisionFilter.h>
+#include <vtkPolyData.h>
+#include <vtkQuadricDecimation.h>
+#include <vtkSmartPointer.h>
+#include <vtkStaticCellLocator.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+#include <vector>
+
+namespace cf
+{
+namespace
+{
+using IndexType = TriangleMesh::IndexType;
+using Row = Eigen::RowVector3d;
+
+/** Directed edge a -> b as one key (vertex indices fit in 32 bits at template and CT resolutions). */
+inline std::uint64_t
+EdgeKey(IndexType a, IndexType b)
+{
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
+}
+
+using EdgeOwnerMap = std::unordered_map<std::uint64_t, IndexType>;
+
+EdgeOwnerMap
+DirectedEdgeOwners(const TriangleMesh::TriangleArrayType & t)
+{
+  EdgeOwnerMap owner;
+  owner.reserve(static_cast<size_t>(3 * t.rows()));
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      owner[EdgeKey(t(f, k), t(f, (k + 1) % 3))] = f;
+    }
+  }
+  return owner;
+}
+
+TriangleMesh::Pointer
+WithoutUnusedPoints(const TriangleMesh & mesh)
+{
+  std::vector<IndexType> all(static_cast<size_t>(mesh.GetNumberOfTriangles()));
+  std::iota(all.begin(), all.end(), 0);
+  return ExtractTriangles(mesh, all);
+}
+
+/** Removes the triangles quadric decimation leaves hanging off an edge used three times (two open edges, one
+ * over-used); returns the input when there is none. */
+TriangleMesh::Pointer
+WithoutFins(const TriangleMesh::Pointer & mesh)
+{
+  const auto &                           t = mesh->GetTriangles();
+  std::unordered_map<std::uint64_t, int> uses;
+  const auto                             undirected = [&t](IndexType f, int k) {
+    const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
+    return EdgeKey(std::min(a, b), std::max(a, b));
+  };
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      ++uses[undirected(f, k)];
+    }
+  }
+  std::vector<IndexType> keep;
+  keep.reserve(static_cast<size_t>(t.rows()));
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    int open = 0, over = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const int u = uses[undirected(f, k)];
+      open += u == 1;
+      over += u > 2;
+    }
+    if (!(open == 2 && over == 1))
+    {
+      keep.push_back(f);
+    }
+  }
+  return static_cast<IndexType>(keep.size()) == t.rows() ? mesh : ExtractTriangles(*mesh, keep);
+}
+
+TriangleMesh::Pointer
+QuadricDecimation(vtkPolyData * input, double reduction)
+{
+  auto q = vtkSmartPointer<vtkQuadricDecimation>::New();
+  q->SetInputData(input);
+  q->SetTargetReduction(std::clamp(reduction, 0.0, 0.9995));
+  q->VolumePreservationOn();
+  q->Update();
+  return WithoutFins(WithoutUnusedPoints(*PolyDataToTriangleMesh(q->GetOutput())));
+}
+
+/** Where decimation pinched two sheets of a thin part together (an edge or a vertex shared by both), gives each
+ * sheet its own copy of the shared vertices: around every vertex, the triangles are grouped by the manifold edges they
+ * share, and every group but the first gets a new vertex at the same place. The copies then follow their own sheet
+ * in the relaxation. */
+TriangleMesh::Pointer
+SplitPinchedVertices(const TriangleMesh & mesh)
+{
+  const auto &                           t = mesh.GetTriangles();
+  std::unordered_map<std::uint64_t, int> uses;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
+      ++uses[EdgeKey(std::min(a, b), std::max(a, b))];
+    }
+  }
+  std::vector<std::vector<IndexType>> around(static_cast<size_t>(mesh.GetNumberOfPoints()));
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      around[static_cast<size_t>(t(f, k))].push_back(f);
+    }
+  }
+  TriangleMesh::TriangleArrayType triangles = t;
+  std::vector<Row>                added;
+  for (IndexType v = 0; v < static_cast<IndexType>(around.size()); ++v)
+  {
+    const auto &     fan = around[static_cast<size_t>(v)];
+    std::vector<int> group(fan.size());
+    std::iota(group.begin(), group.end(), 0);
+    const auto find = [&group](int i) {
+      while (group[static_cast<size_t>(i)] != i)
+      {
+        i = group[static_cast<size_t>(i)] = group[static_cast<size_t>(group[static_cast<size_t>(i)])];
+      }
+      return i;
+    };
+    // Two triangles of the fan are neighbours when they share an edge (v, w) that only they use.
+    std::unordered_map<IndexType, std::vector<int>> byOther;
+    for (size_t i = 0; i < fan.size(); ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        if (t(fan[i], k) != v)
+        {
+          byOther[t(fan[i], k)].push_back(static_cast<int>(i));
+        }
+      }
+    }
+    for (const auto & [w, list] : byOther)
+    {
+      if (list.size() == 2 && uses[EdgeKey(std::min(v, w), std::max(v, w))] == 2)
+      {
+        group[static_cast<size_t>(find(list[0]))] = find(list[1]);
+      }
+    }
+    std::unordered_map<int, IndexType> copyOfGroup;
+    for (size_t i = 0; i < fan.size(); ++i)
+    {
+      const int g = find(static_cast<int>(i));
+      if (copyOfGroup.empty())
+      {
+        copyOfGroup[g] = v;
+      }
+      if (!copyOfGroup.count(g))
+      {
+        copyOfGroup[g] = mesh.GetNumberOfPoints() + static_cast<IndexType>(added.size());
+        added.push_back(mesh.GetPoints().row(v));
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        if (t(fan[i], k) == v)
+        {
+          triangles(fan[i], k) = copyOfGroup[g];
+        }
+      }
+    }
+  }
+  if (added.empty())
+  {
+    return nullptr;
+  }
+  TriangleMesh::PointArrayType points(mesh.GetNumberOfPoints() + static_cast<IndexType>(added.size()), 3);
+  points.topRows(mesh.GetNumberOfPoints()) = mesh.GetPoints();
+  for (size_t i = 0; i < added.size(); ++i)
+  {
+    points.row(mesh.GetNumberOfPoints() + static_cast<IndexType>(i)) = added[i];
+  }
+  auto out = TriangleMesh::New();
+  out->SetPoints(points);
+  out->SetTriangles(triangles);
+  return out;
+}
+
+/** Closes the small holes (up to 12 edges) that dropping fins can leave in a surface that was closed, with a fan of
+ * triangles oriented like their neighbours; returns null when there is none. */
+TriangleMesh::Pointer
+CloseSmallHoles(const TriangleMesh & mesh)
+{
+  const auto &                             t = mesh.GetTriangles();
+  const EdgeOwnerMap                       owner = DirectedEdgeOwners(t);
+  std::unordered_map<IndexType, IndexType> next;
+  std::unordered_map<IndexType, int>       outgoing;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
+      if (!owner.count(EdgeKey(b, a)))
+      {
+        next[a] = b;
+        ++outgoing[a];
+      }
+    }
+  }
+  std::vector<Eigen::Matrix<IndexType, 1, 3>> added;
+  std::unordered_map<IndexType, bool>         done;
+  for (const auto & [start, unused] : next)
+  {
+    if (done[start] || outgoing[start] != 1)
+    {
+      continue;
+    }
+    std::vector<IndexType> loop{ start };
+    bool                   simple = true;
+    for (IndexType v = next[start]; v != start && simple; v = next.count(v) ? next[v] : start)
+    {
+      simple = next.count(v) && outgoing[v] == 1 && loop.size() < 12;
+      loop.push_back(v);
+    }
+    for (const IndexType v : loop)
+    {
+      done[v] = true;
+    }
+    if (!simple || loop.size() < 3)
+    {
+      continue;
+    }
+    // A fan from a vertex none of whose diagonals is an edge already (that would make it non-manifold).
+    const size_t n = loop.size();
+    for (size_t r = 0; r < n; ++r)
+    {
+      bool free = true;
+      for (size_t i = 2; i + 1 < n && free; ++i)
+      {
+        const IndexType a = loop[r], b = loop[(r + i) % n];
+        free = !owner.count(EdgeKey(a, b)) && !owner.count(EdgeKey(b, a));
+      }
+      if (free)
+      {
+        for (size_t i = 1; i + 1 < n; ++i)
+        {
+          added.emplace_back(loop[r], loop[(r + i + 1) % n], loop[(r + i) % n]);
+        }
+        break;
+      }
+    }
+  }
+  if (added.empty())
+  {
+    return nullptr;
+  }
+  TriangleMesh::TriangleArrayType triangles(t.rows() + static_cast<IndexType>(added.size()), 3);
+  triangles.topRows(t.rows()) = t;
+  for (size_t i = 0; i < added.size(); ++i)
+  {
+    triangles.row(t.rows() + static_cast<IndexType>(i)) = added[i];
+  }
+  auto out = TriangleMesh::New();
+  out->SetPoints(mesh.GetPoints());
+  out->SetTriangles(triangles);
+  return out;
+}
+
+double
+MinimumAngle(const Row & a, const Row & b, const Row & c)
+{
+  const auto angle = [](const Row & u, const Row & v) {
+    const double nu = u.norm(), nv = v.norm();
+    return nu > 0 && nv > 0 ? std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0, 1.0)) : 0.0;
+  };
+  return std::min({ angle(b - a, c - a), angle(a - b, c - b), angle(a - c, b - c) });
+}
+
+Row
+UnitNormal(const Row & a, const Row & b, const Row & c)
+{
+  const Row    n = (b - a).cross(c - a);
+  const double l = n.norm();
+  return l > 0 ? Row(n / l) : Row(Row::Zero());
+}
+
+/** One pass of edge flips: an interior edge is flipped when that raises the smaller minimum angle of its two
+ * triangles, the new edge does not exist yet, no vertex drops below valence 4, the two triangles are nearly
+ * coplanar (flipping across a crease would change the shape) and both new triangles face the old way; a sliver (under
+ * 10°) may leave a vertex of valence 3. */
+IndexType
+FlipEdges(TriangleMesh & mesh)
+{
+  auto &                 t = mesh.GetTriangles();
+  const auto &           p = mesh.GetPoints();
+  EdgeOwnerMap           owner = DirectedEdgeOwners(t);
+  std::vector<IndexType> valence(static_cast<size_t>(p.rows()), 0);
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      ++valence[static_cast<size_t>(t(f, k))];
+    }
+  }
+  const double coplanar = std::cos(35.0 * M_PI / 180.0);
+  const double sliver = 10.0 * M_PI / 180.0;
+  IndexType    flips = 0;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const IndexType a = t(f, k), b = t(f, (k + 1) % 3), c = t(f, (k + 2) % 3);
+      const auto      it = owner.find(EdgeKey(b, a));
+      if (it == owner.end() || it->second == f)
+      {
+        continue;
+      }
+      const IndexType g = it->second;
+      IndexType       d = -1;
+      for (int j = 0; j < 3; ++j)
+      {
+        if (t(g, j) != a && t(g, j) != b)
+        {
+          d = t(g, j);
+        }
+      }
+      if (d < 0 || d == c || owner.count(EdgeKey(c, d)) || owner.count(EdgeKey(d, c)))
+      {
+        continue;
+      }
+      const Row    pa = p.row(a), pb = p.row(b), pc = p.row(c), pd = p.row(d);
+      const Row    nf = UnitNormal(pa, pb, pc), ng = UnitNormal(pb, pa, pd);
+      const double af = MinimumAngle(pa, pb, pc), ag = MinimumAngle(pb, pa, pd);
+      const double before = std::min(af, ag);
+      // A sliver's normal is ill-defined (decimation leaves some turned over): it is removed by a flip whatever the
+      // crease, judged by its neighbour's normal alone.
+      const bool      isSliver = before < sliver;
+      const IndexType lowest = isSliver ? 3 : 4;
+      if ((!isSliver && nf.dot(ng) < coplanar) || valence[static_cast<size_t>(a)] <= lowest ||
+          valence[static_cast<size_t>(b)] <= lowest)
+      {
+        continue;
+      }
+      const double after = std::min(MinimumAngle(pc, pa, pd), MinimumAngle(pc, pd, pb));
+      const Row    n = isSliver ? (af < ag ? ng : nf) : Row(nf + ng);
+      if (after <= before + 1e-3 || UnitNormal(pc, pa, pd).dot(n) <= 0.0 || UnitNormal(pc, pd, pb).dot(n) <= 0.0)
+      {
+        continue;
+      }
+      for (const IndexType h : { f, g })
+      {
+        for (int j = 0; j < 3; ++j)
+        {
+          owner.erase(EdgeKey(t(h, j), t(h, (j + 1) % 3)));
+        }
+      }
+      t.row(f) << c, a, d;
+      t.row(g) << c, d, b;
+      for (const IndexType h : { f, g })
+      {
+        for (int j = 0; j < 3; ++j)
+        {
+          owner[EdgeKey(t(h, j), t(h, (j + 1) % 3))] = h;
+        }
+      }
+      --valence[static_cast<size_t>(a)];
+      --valence[static_cast<size_t>(b)];
+      ++valence[static_cast<size_t>(c)];
+      ++valence[static_cast<size_t>(d)];
+      ++flips;
+      break; // f changed: its other edges are looked at in the next pass
+    }
+  }
+  mesh.Modified();
+  return flips;
+}
+
+/** Closest points on the reference surface, thread-safe queries (one vtkGenericCell per chunk). */
+class ReferenceSurface
+{
+public:
+  explicit ReferenceSurface(const TriangleMesh & mesh)
+    : m_PolyData(TriangleMeshToPolyData(mesh))
+    , m_Normals(ComputeTriangleNormals(mesh))
+  {
+    m_Locator = vtkSmartPointer<vtkStaticCellLocator>::New();
+    m_Locator->SetDataSet(m_PolyData);
+    m_Locator->BuildLocator();
+  }
+
+  /** Moves each row of `x` to its closest reference point unless that point is farther than `maximumStep` or on a
+   * reference triangle facing against `normals` (a thin part's other side); then the row keeps `fallback`. */
+  void
+  Project(TriangleMesh::PointArrayType & x, const TriangleMesh::PointArrayType & normals,
+          const TriangleMesh::PointArrayType & fallback, double maximumStep) const
+  {
+    const IndexType chunk = 256;
+    const IndexType chunks = (x.rows() + chunk - 1) / chunk;
+    itk::MultiThreaderBase::New()->ParallelizeArray(
+      0,
+      static_cast<itk::SizeValueType>(chunks),
+      [&](itk::SizeValueType c) {
+        auto            cell = vtkSmartPointer<vtkGenericCell>::New();
+        const IndexType begin = static_cast<IndexType>(c) * chunk, end = std::min(x.rows(), begin + chunk);
+        for (IndexType i = begin; i < end; ++i)
+        {
+          double    q[3] = { x(i, 0), x(i, 1), x(i, 2) }, closest[3], d2 = 0.0;
+          vtkIdType cellId = -1;
+          int       subId = 0;
+          m_Locator->FindClosestPoint(q, closest, cell, cellId, subId, d2);
+          const bool facing =
+            cellId >= 0 && (normals.row(i).squaredNorm() == 0.0 || m_Normals.row(cellId).dot(normals.row(i)) > 0.0);
+          if (facing && d2 <= maximumStep * maximumStep)
+          {
+            x.row(i) << closest[0], closest[1], closest[2];
+          }
+          else
+          {
+            x.row(i) = fallback.row(i);
+          }
+        }
+      },
+      nullptr);
+  }
+
+private:
+  vtkSmartPointer<vtkPolyData>          m_PolyData;
+  TriangleMesh::PointArrayType          m_Normals;
+  vtkSmartPointer<vtkStaticCellLocator> m_Locator;
+};
+
+double
+MeanEdgeLength(const TriangleMesh & mesh)
+{
+  const auto & t = mesh.GetTriangles();
+  const auto & p = mesh.GetPoints();
+  double       sum = 0.0;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      sum += (p.row(t(f, k)) - p.row(t(f, (k + 1) % 3))).norm();
+    }
+  }
+  return t.rows() ? sum / (3.0 * static_cast<double>(t.rows())) : 0.0;
+}
+
+/** Tangential smoothing towards the neighbours' centroid (interior vertices) or along the boundary (boundary
+ * vertices, towards the midpoint of their two boundary neighbours), then projection onto the reference. */
+void
+RelaxVertices(TriangleMesh & mesh, const ReferenceSurface & reference, double step)
+{
+  const auto &       t = mesh.GetTriangles();
+  auto &             p = mesh.GetPoints();
+  const IndexType    n = p.rows();
+  const EdgeOwnerMap owner = DirectedEdgeOwners(t);
+  std::vector<Row>   interiorSum(static_cast<size_t>(n), Row::Zero()), boundarySum(interiorSum);
+  std::vector<int>   interiorCount(static_cast<size_t>(n), 0), boundaryCount(interiorCount);
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
+      const bool      open = owner.count(EdgeKey(b, a)) == 0;
+      // Each interior edge is seen once per direction; a boundary edge once, so it adds both ends here.
+      interiorSum[static_cast<size_t>(a)] += p.row(b);
+      ++interiorCount[static_cast<size_t>(a)];
+      if (open)
+      {
+        interiorSum[static_cast<size_t>(b)] += p.row(a);
+        ++interiorCount[static_cast<size_t>(b)];
+        boundarySum[static_cast<size_t>(a)] += p.row(b);
+        boundarySum[static_cast<size_t>(b)] += p.row(a);
+        ++boundaryCount[static_cast<size_t>(a)];
+        ++boundaryCount[static_cast<size_t>(b)];
+      }
+    }
+  }
+  const TriangleMesh::PointArrayType normals = ComputeVertexNormals(mesh);
+  const TriangleMesh::PointArrayType before = p;
+  TriangleMesh::PointArrayType       moved = p;
+  for (IndexType i = 0; i < n; ++i)
+  {
+    const size_t s = static_cast<size_t>(i);
+    if (boundaryCount[s] == 2)
+    {
+      moved.row(i) += 0.5 * (boundarySum[s] / 2.0 - p.row(i));
+    }
+    else if (boundaryCount[s] == 0 && interiorCount[s] > 0)
+    {
+      Row d = interiorSum[s] / interiorCount[s] - p.row(i);
+      d -= d.dot(normals.row(i)) * normals.row(i);
+      moved.row(i) += 0.5 * d;
+    }
+  }
+  reference.Project(moved, normals, before, step);
+
+  // Undo the moves that turn a triangle over or make it degenerate (a few rounds: undoing one can expose another).
+  const TriangleMesh::PointArrayType oldNormals = ComputeTriangleNormals(mesh);
+  p = moved;
+  for (int round = 0; round < 4; ++round)
+  {
+    bool undone = false;
+    for (IndexType f = 0; f < t.rows(); ++f)
+    {
+      const Row nf = UnitNormal(p.row(t(f, 0)), p.row(t(f, 1)), p.row(t(f, 2)));
+      if (nf.dot(oldNormals.row(f)) < 0.2)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          undone = undone || p.row(t(f, k)) != before.row(t(f, k));
+          p.row(t(f, k)) = before.row(t(f, k));
+        }
+      }
+    }
+    if (!undone)
+    {
+      break;
+    }
+  }
+  mesh.Modified();
+}
+} // namespace
+
+void
+TemplateResolutionRemeshFilter::GenerateData()
+{
+  const TriangleMesh * input = this->GetValidatedInput();
+  if (m_TargetNumberOfPoints < 4)
+  {
+    cfThrowMacro(this->GetInputName() << ": target vertex count " << m_TargetNumberOfPoints
+                                      << " (a surface needs at least 4 vertices)");
+  }
+  if (!(m_VertexCountTolerance > 0.0 && m_VertexCountTolerance < 1.0))
+  {
+    cfThrowMacro("vertex count tolerance " << m_VertexCountTolerance << ": must lie in (0, 1)");
+  }
+  // Geometry only: the input's point arrays do not map onto the new vertices.
+  TriangleMesh::Pointer reference = TriangleMesh::New();
+  {
+    const auto used = WithoutUnusedPoints(*input);
+    reference->SetPoints(used->GetPoints());
+    reference->SetTriangles(used->GetTriangles());
+  }
+  if (m_SmoothingIterations > 0)
+  {
+    auto smooth = WindowedSincSmoothMeshFilter::New();
+    smooth->SetInput(reference);
+    smooth->SetInputName(this->GetInputName());
+    smooth->SetNumberOfIterations(m_SmoothingIterations);
+    smooth->SetPassBand(m_SmoothingPassBand);
+    smooth->Update();
+    reference = smooth->GetOutput();
+    reference->DisconnectPipeline();
+  }
+  m_ReferenceSurface = reference;
+  this->UpdateProgress(0.1f);
+
+  auto source = TriangleMeshToPolyData(*reference);
+  while (source->GetNumberOfPoints() < 2 * m_TargetNumberOfPoints)
+  {
+    auto subdivide = vtkSmartPointer<vtkLinearSubdivisionFilter>::New();
+    subdivide->SetInputData(source);
+    subdivide->SetNumberOfSubdivisions(1);
+    subdivide->Update();
+    source = subdivide->GetOutput();
+  }
+
+  // Quadric decimation can pinch thin parts into non-manifold edges or miss the count; another collapse order (a
+  // slightly different target) often avoids both.
+  const auto   inputTopology = ComputeEdgeTopology(*reference);
+  const double target = static_cast<double>(m_TargetNumberOfPoints);
+  const auto   acceptable = [&](const TriangleMesh & m, bool * manifold) {
+    const auto topology = ComputeEdgeTopology(m);
+    *manifold = topology.NonManifoldEdges == 0 && topology.InconsistentEdges == 0 &&
+                topology.BoundaryEdges <= inputTopology.BoundaryEdges;
+    return std::abs(static_cast<double>(m.GetNumberOfPoints()) / target - 1.0) < m_VertexCountTolerance;
+  };
+  double                reduction = 1.0 - target / static_cast<double>(source->GetNumberOfPoints());
+  TriangleMesh::Pointer best;
+  bool                  bestIsManifold = false;
+  for (int attempt = 0; attempt < 6 && !bestIsManifold; ++attempt)
+  {
+    auto       out = QuadricDecimation(source, reduction);
+    bool       manifold = false;
+    const bool counted = acceptable(*out, &manifold);
+    if (counted && (manifold || !best))
+    {
+      best = out;
+      bestIsManifold = manifold;
+    }
+    const double ratio = static_cast<double>(out->GetNumberOfPoints()) / target;
+    reduction = counted ? reduction + 0.0007 * (attempt + 1) : 1.0 - (1.0 - reduction) / ratio;
+    this->UpdateProgress(0.1f + 0.04f * static_cast<float>(attempt + 1));
+  }
+  // Still pinched (thin bone at a coarse resolution): the sheets are given their own vertices.
+  if (best && !bestIsManifold)
+  {
+    if (auto split = SplitPinchedVertices(*best))
+    {
+      best = split;
+    }
+    if (inputTopology.BoundaryEdges == 0)
+    {
+      if (auto closed = CloseSmallHoles(*best))
+      {
+        best = closed;
+      }
+    }
+  }
+  if (!best)
+  {
+    cfThrowMacro(this->GetInputName() << ": could not decimate to " << m_TargetNumberOfPoints << " vertices (within "
+                                      << 100.0 * m_VertexCountTolerance << " %)");
+  }
+  this->UpdateProgress(0.5f);
+
+  const ReferenceSurface surface(*reference);
+  const double           edge = MeanEdgeLength(*best);
+  // Quadric decimation places vertices off the surface (at the quadric's minimum): start from the surface.
+  TriangleMesh::PointArrayType onSurface = best->GetPoints();
+  surface.Project(onSurface, ComputeVertexNormals(*best), best->GetPoints(), edge);
+  best->GetPoints() = onSurface;
+  for (unsigned int it = 0; it < m_RelaxationIterations; ++it)
+  {
+    FlipEdges(*best);
+    RelaxVertices(*best, surface, 0.5 * edge);
+    this->UpdateProgress(0.5f + 0.5f * static_cast<float>(it + 1) / static_cast<float>(m_RelaxationIterations));
+  }
+  FlipEdges(*best);
+  this->GetOutput()->Graft(best);
+  this->UpdateProgress(1.0f);
+}
+
+void
+TemplateResolutionRemeshFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "TargetNumberOfPoints: " << m_TargetNumberOfPoints << '\n';
+  os << indent << "VertexCountTolerance: " << m_VertexCountTolerance << '\n';
+  os << indent << "SmoothingIterations: " << m_SmoothingIterations << '\n';
+  os << indent << "SmoothingPassBand: " << m_SmoothingPassBand << '\n';
+  os << indent << "RelaxationIterations: " << m_RelaxationIterations << '\n';
+}
+} // namespace cf
