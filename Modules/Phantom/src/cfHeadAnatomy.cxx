@@ -32,6 +32,7 @@ const Vec3   kVaultCenter(0.0, 5.0, 30.0);
 const Vec3   kVaultRadii(71.0, 88.0, 72.0);
 const double kVaultThickness = 6.5;
 const double kTableThickness = 1.8;
+const double kSinusWall = 1.2; // the real head's thinnest wall around a synthesised air cavity, mm
 
 const Vec3   kOrbitCenter(33.0, -82.0, 8.0); // x mirrored
 const Vec3   kOrbitRadii(19.0, 27.0, 17.0);
@@ -526,16 +527,16 @@ HeadAnatomy::RealCranium(const Vec3 & x, double * interiorHU) const
   {
     skull = SMax(skull, -Capsule(m, Vec3(53.0, 12.0, -12.0), Vec3(75.0, 12.0, -12.0), 3.5), 1.5);
   }
-  // Nasal cavity and sinuses behind walls at least 1.2 mm thick; the piriform aperture opens in front.
+  // Nasal cavity and sinuses behind walls of at least kSinusWall; the piriform aperture opens in front.
   const double air = this->AirCarve(x);
   if (air < 2.0)
   {
-    skull = SMax(skull, -(x.y() < -80.0 ? air : std::max(air, outer + 1.2)), 1.0);
+    skull = SMax(skull, -(x.y() < -80.0 ? air : std::max(air, outer + kSinusWall)), 1.0);
   }
   if (interiorHU)
   {
-    // Enamel in the crowns below the alveolar crest; elsewhere cortical within ~2 mm of a surface, diploe and
-    // cancellous bone deeper.
+    // Enamel in the crowns below the alveolar crest; elsewhere cortical near a surface, diploe and cancellous bone
+    // deeper.
     const bool crown = x.z() < -55.0 && x.y() < -30.0 && ax < 42.0;
     *interiorHU = crown ? ToothHU : Mix(CorticalBoneHU, CancellousBoneHU, SmoothStep(1.6, 2.6, -skull));
   }
@@ -741,8 +742,8 @@ HeadAnatomy::ClosedBone(const Vec3 & x) const
   const Vec3   m(ax, x.y(), x.z());
   if (m_Real)
   {
-    // The real skull closed by a 12 mm ball (made by the data generator), the eyes, and the masseter and buccal
-    // mass under the zygoma.
+    // The real skull closed by a ball (envelopeRadius in real_head.json, made by the data generator), the eyes, and
+    // the masseter and buccal mass under the zygoma.
     double d = m_Real->Envelope(x);
     if (d < 30.0 && x.y() < -10.0)
     {

@@ -894,7 +894,7 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
 
     // Templates: decimations of coarser extractions (same surfaces, a quarter of the decimation work).
     // The real skull has thin parts (arches, orbital rims) that quadric decimation pinches into non-manifold
-    // edges: its template is decimated from a coarser extraction of a surface 1 mm outside the bone, then
+    // edges: its template is decimated from a coarser extraction of a surface `thicken` outside the bone, then
     // projected onto the bone (Documentation/RealHead.md).
     const bool   real = a.GetKind() == HeadAnatomyKind::Real;
     const double thicken = real ? 1.0 : 0.0;
@@ -936,8 +936,8 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
     const TriangleMesh & tmpl = r.Part == HeadPhantomPart::Cranium
                                   ? *CraniumTemplate
                                   : (r.Part == HeadPhantomPart::Mandible ? *MandibleTemplate : *FaceTemplate);
-    // On the real head the rule is applied around the data's approximate position: the ray starts 12 mm before
-    // it, the box is 20 mm wide around it.
+    // On the real head the rule is applied around the data's approximate position (a ray starting a little before
+    // it, a box around it).
     // A soft-tissue rule moves with the bone landmark beneath it.
     Vec3       approximate;
     const bool near = a.ApproximateLandmark(r.Name, approximate);
