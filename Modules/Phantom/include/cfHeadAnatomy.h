@@ -303,9 +303,9 @@ private:
   AirCarve(const Vec3 & x) const;
   double
   ClosedBone(const Vec3 & x) const;
-  /** The point of ClosedBone()'s zero set near x (x itself when none is found close by). */
+  /** Where the line through x along `inward` enters ClosedBone() nearest to x (x itself when it does not). */
   Vec3
-  ProjectOntoClosedBone(const Vec3 & x) const;
+  ProjectOntoClosedBone(const Vec3 & x, const Vec3 & inward) const;
   double
   MandibleSolid(const Vec3 & x, bool closed) const;
   static double
@@ -332,8 +332,14 @@ private:
   void
                   BuildSoftTissueFrame();
   SoftTissueFrame m_SoftFrame;
-  /** The real face's own tissue depth at each depth anchor (Skin() replaces it by AnchorDepths()). */
-  std::vector<double> m_FaceDepths;
+  /** The real face's depth minus the mean published depth, interpolated smoothly from the anchors headsq covers. */
+  double
+  FaceDepthCorrection(const Vec3 & x) const;
+  void
+                      BuildFaceDepthCorrection();
+  std::vector<Vec3>   m_FaceCorrectionCenters;
+  std::vector<double> m_FaceCorrectionWeights;
+  double              m_FaceCorrectionConstant{ 0.0 };
 };
 } // namespace cf
 

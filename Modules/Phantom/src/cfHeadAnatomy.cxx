@@ -257,8 +257,21 @@ HeadAnatomyKindFromName(const std::string & name)
 // cut and above its bottom cut, blended across the top cut (kFaceBlendOut, kFaceTopBlendIn), above the bottom cut and
 // in front of the ears.
 constexpr double kFaceTopMargin = 2.0;
+// The midline profile (mm): rays along +y from kProfileFront over kProfileDepth; each midline landmark is searched
+// within kMidlineWindow of its fitted height (of the nasal bones' tip).
+constexpr double kProfileFront = -140.0;
+constexpr double kProfileDepth = 120.0;
+constexpr double kMidlineWindow = 12.0;
+constexpr double kSymphysisInside = 8.0;     // mm behind pogonion and above menton: inside the chin's bone
 constexpr double kAnchorOnBone = 1.0;        // mm: a depth anchor this close to the envelope measures headsq's depth
 constexpr double kMaximumAnchorShift = 22.0; // mm: how far an anchor may move onto the real head's envelope
+// Radius (mm) of the basis that interpolates the real face's depth corrections between the depth anchors: about the
+// anchors' spacing over the face.
+constexpr double kFaceCorrectionSigma = 10;
+// Ridge on the basis: anchors a few mm apart (pogonion, menton) with different corrections are averaged, not fitted
+// by large opposite weights.
+constexpr double kFaceCorrectionSmoothing = 0.05;
+constexpr double kFaceCorrectionInvTwoSigma2 = 1.0 / (2.0 * kFaceCorrectionSigma * kFaceCorrectionSigma);
 constexpr double kFaceBottomMargin = 2.0;
 // Beyond its cuts the face grid holds the vertical walls that closed headsq's open skin (a continuation of the skin
 // that is close for a few mm): the blend runs from kFaceBlendOut mm beyond a cut to kFaceBlendIn mm inside it.
@@ -479,6 +492,156 @@ struct HeadAnatomy::RealBone
     char buffer[17];
     std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(hash));
     Checksum.assign(buffer, 8);
+    this->PlaceMidlineLandmarks();
+  }
+
+  /** Where the line from `from` along `direction` first enters the bone `g` within `length` mm (false: it does not). */
+  static bool
+  Entry(const Grid & g, const Vec3 & from, const Vec3 & direction, double length, Vec3 & entry)
+  {
+    constexpr double kStep = 0.25;
+    if (g(from) <= 0.0)
+    {
+      return false;
+    }
+    for (double t = kStep; t <= length; t += kStep)
+    {
+      if (g(from + t * direction) <= 0.0)
+      {
+        double lo = t - kStep, hi = t;
+        for (int it = 0; it < 20; ++it)
+        {
+          const double mid = 0.5 * (lo + hi);
+          (g(from + mid * direction) > 0.0 ? lo : hi) = mid;
+        }
+        entry = from + hi * direction;
+        return true;
+      }
+    }
+    return false;
+  }
+  /** The bone's midline profile seen from the front at height z: where a ray along +y at x = 0 enters it. */
+  static bool
+  FrontAt(const Grid & g, double z, Vec3 & entry)
+  {
+    return Entry(g, Vec3(0.0, kProfileFront, z), Vec3(0.0, 1.0, 0.0), kProfileDepth, entry);
+  }
+
+  /**
+   * The midline landmarks by their definitions on the real bone's profile (the fitted schematic templates leave them
+   * several mm off it: the chin's 12 mm in front of the real chin). The other landmarks keep their fitted positions.
+   */
+  void
+  PlaceMidlineLandmarks()
+  {
+    // The extreme of the front profile over heights [z0, z1]: most anterior (sign +1) or most posterior (-1).
+    auto extreme = [](const Grid & g, double z0, double z1, double sign, Vec3 & best) {
+      bool found = false;
+      for (double z = z0; z <= z1; z += 0.25)
+      {
+        Vec3 e;
+        if (FrontAt(g, z, e) && (!found || sign * (best.y() - e.y()) > 0.0))
+        {
+          best = e;
+          found = true;
+        }
+      }
+      return found;
+    };
+    auto set = [this](const char * name, const Vec3 & p) { Landmarks[name] = p; };
+    // The deepest point of the profile between heights z0 < z1: farthest behind the chord between its ends (the
+    // definition of nasion and subspinale; also where the profile has no local maximum there).
+    auto deepest = [](const Grid & g, double z0, double z1, Vec3 & best) {
+      Vec3 a, b;
+      if (!FrontAt(g, z0, a) || !FrontAt(g, z1, b))
+      {
+        return false;
+      }
+      const Vec3 chord = (b - a).normalized();
+      double     depth = -1e9;
+      for (double z = z0; z <= z1; z += 0.25)
+      {
+        Vec3 e;
+        if (FrontAt(g, z, e))
+        {
+          // Behind the chord: +y side of it in the midline plane.
+          const Vec3   r = e - a;
+          const double d = r.y() * chord.z() - r.z() * chord.y();
+          if (d > depth)
+          {
+            depth = d;
+            best = e;
+          }
+        }
+      }
+      return depth > -1e9;
+    };
+    Vec3 p;
+    // Rhinion: the nasal bones' tip, the most anterior point of the profile around its fitted height (below it the
+    // profile falls back into the piriform aperture); glabella: the most anterior point of the frontal bone above the
+    // nasion; nasion: the deepest point of the profile between the two.
+    Vec3 rhinion, glabella;
+    if (!extreme(Cranium,
+                 Landmarks.at("rhinion").z() - kMidlineWindow / 2.0,
+                 Landmarks.at("rhinion").z() + kMidlineWindow,
+                 1.0,
+                 rhinion) ||
+        !extreme(Cranium, rhinion.z() + kMidlineWindow, rhinion.z() + 3.0 * kMidlineWindow, 1.0, glabella) ||
+        !deepest(Cranium, rhinion.z(), glabella.z(), p))
+    {
+      return;
+    }
+    set("rhinion", rhinion);
+    set("glabella", glabella);
+    set("nasion", p);
+    // The maxilla: prosthion on the profile at its fitted height; the anterior nasal spine the most anterior point
+    // below the aperture; subspinale the deepest point between them.
+    Vec3 prosthion, spine;
+    if (FrontAt(Cranium, Landmarks.at("prosthion").z(), prosthion) &&
+        extreme(Cranium, prosthion.z(), rhinion.z() - kMidlineWindow, 1.0, spine) &&
+        deepest(Cranium, prosthion.z(), spine.z(), p))
+    {
+      set("prosthion", prosthion);
+      set("subspinale", p);
+    }
+    // Orbitale: the fitted point moved back onto the front of the bone (the fitted one lies up to ~10 mm in front of
+    // the real margin); the margin's lowest point itself is not searched (the floor rises behind it).
+    for (const char * name : { "orbitale_L", "orbitale_R" })
+    {
+      const Vec3 fitted = Landmarks.at(name);
+      if (Entry(Cranium, Vec3(fitted.x(), kProfileFront, fitted.z()), Vec3(0.0, 1.0, 0.0), kProfileDepth, p))
+      {
+        set(name, p);
+      }
+    }
+    // The chin: pogonion the most anterior point of the symphysis, menton its lowest, gnathion between them on the
+    // outline (the bisector of the two directions, from inside the symphysis).
+    const Vec3 pogonion = Landmarks.at("pogonion");
+    Vec3       pog;
+    if (!extreme(Mandible, pogonion.z() - kMidlineWindow, pogonion.z() + kMidlineWindow, 1.0, pog))
+    {
+      return;
+    }
+    set("pogonion", pog);
+    Vec3 men = Landmarks.at("menton");
+    bool foundMenton = false;
+    for (double y = pog.y(); y <= pog.y() + 2.0 * kMidlineWindow; y += 0.25)
+    {
+      Vec3 e;
+      if (Entry(Mandible, Vec3(0.0, y, pog.z() - kProfileDepth / 2.0), Vec3(0.0, 0.0, 1.0), kProfileDepth / 2.0, e) &&
+          (!foundMenton || e.z() < men.z()))
+      {
+        men = e;
+        foundMenton = true;
+      }
+    }
+    set("menton", men);
+    const Vec3 inside(0.0, pog.y() + kSymphysisInside, men.z() + kSymphysisInside);
+    const Vec3 out = Vec3(0.0, -1.0, -1.0).normalized();
+    if (Mandible(inside) < 0.0 && Entry(Mandible, inside + 40.0 * out, -out, 40.0, p))
+    {
+      set("gnathion", p);
+    }
   }
 };
 
@@ -497,23 +660,7 @@ HeadAnatomy::HeadAnatomy(HeadAnatomyKind kind)
     m_Real = std::make_unique<RealBone>(DataDirectory() + "/RealHead");
   }
   this->BuildDepthField();
-  if (m_Real && m_Real->HasFace)
-  {
-    // headsq's own tissue depth at each anchor the face covers (the anchors lie on the bone: its envelope minus its
-    // skin there); elsewhere the mean depth, so that only the published depths differ from headsq's.
-    const auto & anchors = this->GetDepthAnchorPositions();
-    m_FaceDepths = this->AnchorDepths(SoftTissueParameters());
-    for (size_t k = 0; k + 1 < anchors.size(); ++k)
-    {
-      // Only the anchors on the bone's envelope (the published depths are measured from bone landmarks; the secondary
-      // anchors of the local modes lie off it, in the eyelids and the folds).
-      const double onBone = std::abs(this->ClosedBone(anchors[k]));
-      if (m_Real->FaceCovers(anchors[k]) && onBone < kAnchorOnBone)
-      {
-        m_FaceDepths[k] = this->ClosedBone(anchors[k]) - m_Real->Face(anchors[k]);
-      }
-    }
-  }
+  this->BuildFaceDepthCorrection();
   this->BuildSoftTissueFrame();
 }
 
@@ -1012,11 +1159,44 @@ HeadAnatomy::Mandible(const Vec3 & x, double * interiorHU) const
 }
 
 HeadAnatomy::Vec3
-HeadAnatomy::ProjectOntoClosedBone(const Vec3 & x0) const
+HeadAnatomy::ProjectOntoClosedBone(const Vec3 & x0, const Vec3 & inward) const
 {
-  // Newton steps on the closed bone's distance field (a few mm at a time); a point that does not land within
-  // kAnchorOnBone, or lands farther than kMaximumAnchorShift from where it started, stays where it was.
-  Vec3 x = x0;
+  // Where the line through x0 along `inward` enters the closed bone, the entry nearest to x0 within
+  // kMaximumAnchorShift (x0 itself when the line does not meet it). A line rather than the distance's gradient: from a
+  // start in front of a concave part (the orbits' rims, the chin) the gradient slides into the hollow.
+  const Vec3       n = inward.normalized();
+  constexpr double kStep = 0.5;
+  double           best = kMaximumAnchorShift;
+  Vec3             x = x0;
+  double           previous = this->ClosedBone(x0 - kMaximumAnchorShift * n);
+  for (double t = -kMaximumAnchorShift + kStep; t <= kMaximumAnchorShift; t += kStep)
+  {
+    const double d = this->ClosedBone(x0 + t * n);
+    if (previous > 0.0 && d <= 0.0)
+    {
+      // Bisection between t - kStep (outside) and t (inside).
+      double lo = t - kStep, hi = t;
+      for (int it = 0; it < 30; ++it)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (this->ClosedBone(x0 + mid * n) > 0.0 ? lo : hi) = mid;
+      }
+      const double entry = 0.5 * (lo + hi);
+      if (std::abs(entry) < best)
+      {
+        best = std::abs(entry);
+        x = x0 + entry * n;
+      }
+    }
+    previous = d;
+  }
+  if (best < kMaximumAnchorShift)
+  {
+    return x;
+  }
+  // The line misses the bone (it passes in front of the chin or under the arch): Newton steps on the distance, a few
+  // mm at a time; a point that does not land, or lands too far, stays where it was.
+  x = x0;
   for (int it = 0; it < 40; ++it)
   {
     const double d = this->ClosedBone(x);
@@ -1038,6 +1218,18 @@ HeadAnatomy::ProjectOntoClosedBone(const Vec3 & x0) const
 }
 
 double
+HeadAnatomy::FaceDepthCorrection(const Vec3 & x) const
+{
+  double c = m_FaceCorrectionConstant;
+  for (size_t k = 0; k < m_FaceCorrectionWeights.size(); ++k)
+  {
+    const double r2 = (x - m_FaceCorrectionCenters[k]).squaredNorm() * kFaceCorrectionInvTwoSigma2;
+    c += r2 < 30.0 ? m_FaceCorrectionWeights[k] * std::exp(-r2) : 0.0;
+  }
+  return c;
+}
+
+double
 HeadAnatomy::ClosedBone(const Vec3 & x) const
 {
   // The bone envelope the skin is draped over: no orbits, aperture or fossae; eyes in the orbits.
@@ -1050,7 +1242,10 @@ HeadAnatomy::ClosedBone(const Vec3 & x) const
     double d = m_Real->Envelope(x);
     if (d < 30.0 && x.y() < -10.0)
     {
-      d = SMin(d, Sphere(m - kEyeCenter - m_Real->EyeOffset, kEyeRadius + 0.5), 5.0);
+      if (!m_Real->HasFace) // the real face has its own eyes
+      {
+        d = SMin(d, Sphere(m - kEyeCenter - m_Real->EyeOffset, kEyeRadius + 0.5), 5.0);
+      }
       d = SMin(d, Ellipsoid(m - kCheekMassCenter, kCheekMassRadii), 8.0);
     }
     return d;
@@ -1107,34 +1302,37 @@ struct AnchorRow
   double       Age;          // mm per year
   double       AgeLate;      // mm per 30 year^2 above 50 years (ageing accelerates)
   double       Male;         // male minus female, mm
+  char         Axis;         // the depth is measured along: 'y' front to back, 'x' lateral, 'z' from below
 };
 const AnchorRow kAnchorRows[] = {
-  // name, position, sigma, mirror, primary, depth, bmi, curvature, age, late, male
-  { "glabella", 0.0, -91.0, 36.0, 12.0, false, true, 5.5, 0.08, 0.0, 0.005, 0.0, 0.5 },
-  { "nasion", 0.0, -86.0, 22.0, 7.0, false, true, 3.0, 0.06, 0.0, 0.005, 0.0, 0.2 },
-  { "rhinion", 0.0, -96.0, -4.0, 6.0, false, true, 3.0, 0.03, 0.0, 0.008, 0.0, 0.3 },
-  { "mid_philtrum", 0.0, -85.0, -45.0, 8.0, false, true, 11.5, 0.12, 0.0, -0.03, -0.05, 1.6 },
-  { "labrale_superius", 0.0, -83.0, -58.0, 6.0, false, true, 12.5, 0.10, 0.0, -0.06, -0.10, 1.3 },
-  { "labrale_inferius", 0.0, -82.0, -73.0, 6.0, false, true, 13.5, 0.10, 0.0, -0.04, -0.06, 1.0 },
-  { "mentolabial_sulcus", 0.0, -86.0, -81.0, 5.0, false, true, 10.5, 0.15, 0.0, 0.0, 0.0, 0.6 },
-  { "pogonion", 0.0, -89.0, -87.0, 7.0, false, true, 11.5, 0.25, 0.0, 0.0, 0.0, 0.8 },
-  { "menton", 0.0, -80.0, -96.0, 8.0, false, true, 7.5, 0.30, 0.5, 0.01, 0.15, 0.5 },
-  { "supraorbital", 33.0, -88.0, 30.0, 9.0, true, true, 6.0, 0.08, 0.0, 0.0, 0.0, 0.3 },
-  { "infraorbital", 33.0, -86.0, -12.0, 7.0, true, true, 7.0, 0.15, 0.0, -0.01, 0.0, -0.2 },
-  { "malar", 50.0, -78.0, -14.0, 11.0, true, true, 9.5, 0.35, 0.0, -0.01, -0.10, -1.0 },
-  { "zygomatic_arch", 67.0, -30.0, -4.0, 11.0, true, true, 7.0, 0.20, 0.0, 0.01, 0.0, -0.2 },
-  { "buccal", 44.0, -62.0, -58.0, 16.0, true, true, 17.0, 0.45, 0.2, 0.0, 0.10, -1.0 },
-  { "mid_ramus", 54.0, -10.0, -55.0, 16.0, true, true, 15.0, 0.40, 0.0, -0.02, 0.0, 1.0 },
-  { "gonion", 50.0, -8.0, -90.0, 13.0, true, true, 12.0, 0.35, 0.2, 0.0, 0.10, 0.3 },
-  { "nasolabial", 22.0, -68.0, -40.0, 7.0, true, false, 0.0, 0.30, 0.0, -0.03, -0.15, 0.3 },
-  { "cheilion", 24.0, -72.0, -66.0, 6.0, true, false, 0.0, 0.25, 0.0, -0.02, -0.05, 0.6 },
-  { "jowl", 40.0, -60.0, -88.0, 8.0, true, false, 0.0, 0.45, 0.3, 0.01, 0.35, 0.3 },
-  { "submental", 0.0, -60.0, -100.0, 10.0, false, false, 0.0, 0.50, 0.6, 0.01, 0.30, 0.5 },
-  { "upper_eyelid", 33.0, -84.0, 16.0, 5.0, true, false, 0.0, 0.05, 0.0, 0.0, 0.05, 0.0 },
+  // name, position, sigma, mirror, primary, depth, bmi, curvature, age, late, male, axis
+  { "glabella", 0.0, -91.0, 36.0, 12.0, false, true, 5.5, 0.08, 0.0, 0.005, 0.0, 0.5, 'y' },
+  { "nasion", 0.0, -86.0, 22.0, 7.0, false, true, 3.0, 0.06, 0.0, 0.005, 0.0, 0.2, 'y' },
+  { "rhinion", 0.0, -96.0, -4.0, 6.0, false, true, 3.0, 0.03, 0.0, 0.008, 0.0, 0.3, 'y' },
+  { "mid_philtrum", 0.0, -85.0, -45.0, 8.0, false, true, 11.5, 0.12, 0.0, -0.03, -0.05, 1.6, 'y' },
+  { "labrale_superius", 0.0, -83.0, -58.0, 6.0, false, true, 12.5, 0.10, 0.0, -0.06, -0.10, 1.3, 'y' },
+  { "labrale_inferius", 0.0, -82.0, -73.0, 6.0, false, true, 13.5, 0.10, 0.0, -0.04, -0.06, 1.0, 'y' },
+  { "mentolabial_sulcus", 0.0, -86.0, -81.0, 5.0, false, true, 10.5, 0.15, 0.0, 0.0, 0.0, 0.6, 'y' },
+  { "pogonion", 0.0, -89.0, -87.0, 7.0, false, true, 11.5, 0.25, 0.0, 0.0, 0.0, 0.8, 'y' },
+  { "menton", 0.0, -80.0, -96.0, 8.0, false, true, 7.5, 0.30, 0.5, 0.01, 0.15, 0.5, 'z' },
+  { "supraorbital", 33.0, -88.0, 30.0, 9.0, true, true, 6.0, 0.08, 0.0, 0.0, 0.0, 0.3, 'y' },
+  { "infraorbital", 33.0, -86.0, -12.0, 7.0, true, true, 7.0, 0.15, 0.0, -0.01, 0.0, -0.2, 'y' },
+  { "malar", 50.0, -78.0, -14.0, 11.0, true, true, 9.5, 0.35, 0.0, -0.01, -0.10, -1.0, 'y' },
+  { "zygomatic_arch", 67.0, -30.0, -4.0, 11.0, true, true, 7.0, 0.20, 0.0, 0.01, 0.0, -0.2, 'x' },
+  { "buccal", 44.0, -62.0, -58.0, 16.0, true, true, 17.0, 0.45, 0.2, 0.0, 0.10, -1.0, 'x' },
+  { "mid_ramus", 54.0, -10.0, -55.0, 16.0, true, true, 15.0, 0.40, 0.0, -0.02, 0.0, 1.0, 'x' },
+  { "gonion", 50.0, -8.0, -90.0, 13.0, true, true, 12.0, 0.35, 0.2, 0.0, 0.10, 0.3, 'x' },
+  { "nasolabial", 22.0, -68.0, -40.0, 7.0, true, false, 0.0, 0.30, 0.0, -0.03, -0.15, 0.3, 'y' },
+  { "cheilion", 24.0, -72.0, -66.0, 6.0, true, false, 0.0, 0.25, 0.0, -0.02, -0.05, 0.6, 'y' },
+  { "jowl", 40.0, -60.0, -88.0, 8.0, true, false, 0.0, 0.45, 0.3, 0.01, 0.35, 0.3, 'y' },
+  { "submental", 0.0, -60.0, -100.0, 10.0, false, false, 0.0, 0.50, 0.6, 0.01, 0.30, 0.5, 'z' },
+  { "upper_eyelid", 33.0, -84.0, 16.0, 5.0, true, false, 0.0, 0.05, 0.0, 0.0, 0.05, 0.0, 'y' },
 };
 // The scalp far from every anchor (constant weight 0.02); listed at the vertex.
-const AnchorRow kBackgroundRow = { "background", 0.0, 5.0, 102.0, 0.0, false, true, 5.5, 0.04, 0.0, 0.0, 0.0, 0.2 };
-const double    kBackgroundWeight = 0.02;
+const AnchorRow kBackgroundRow = {
+  "background", 0.0, 5.0, 102.0, 0.0, false, true, 5.5, 0.04, 0.0, 0.0, 0.0, 0.2, 'z'
+};
+const double kBackgroundWeight = 0.02;
 
 // The local depth modes: which anchors (by row name; both sides of a mirrored row) each one thickens, per mm.
 struct ModeLoading
@@ -1274,7 +1472,11 @@ HeadAnatomy::BuildDepthField()
     {
       // The published depths are measured from the bone: on the real head the anchor goes onto the closed bone the
       // skin is offset from (the landmark offsets alone leave it up to ~12 mm off the real bone, e.g. at the chin).
-      a.Position = this->ProjectOntoClosedBone(a.Position);
+      // Along the axis its published depth is measured in on a CT (the schematic bone's normals follow the schematic
+      // head's own concavities: the orbit's floor turns the infraorbital's upward, the mouth the lower lip's down).
+      const Vec3 line =
+        r.Axis == 'x' ? Vec3(-side, 0.0, 0.0) : (r.Axis == 'z' ? Vec3(0.0, 0.0, 1.0) : Vec3(0.0, 1.0, 0.0));
+      a.Position = this->ProjectOntoClosedBone(a.Position, line);
     }
     a.Mirrored = Vec3(std::abs(a.Position.x()), a.Position.y(), a.Position.z());
     a.InvTwoSigma2 = r.Sigma > 0.0 ? 1.0 / (2.0 * r.Sigma * r.Sigma) : 0.0;
@@ -1388,6 +1590,54 @@ HeadAnatomy::BuildDepthField()
     m_Depth->SubnasaleWeights[static_cast<size_t>(k)] =
       this->InterpolateDepths(kSubnasale + m_Depth->NoseOffset, unit.data());
     unit[static_cast<size_t>(k)] = 0.0;
+  }
+}
+
+void
+HeadAnatomy::BuildFaceDepthCorrection()
+{
+  if (!m_Real || !m_Real->HasFace)
+  {
+    return;
+  }
+  // headsq's own tissue depth at each anchor the face covers (the anchors lie on the bone: its envelope minus its
+  // skin there) minus the mean published depth. Only the anchors on the bone's envelope: the published depths are
+  // measured from bone landmarks; the secondary anchors of the local modes lie off it, in the eyelids and folds.
+  const auto &        anchors = this->GetDepthAnchorPositions();
+  const auto          mean = this->AnchorDepths(SoftTissueParameters());
+  std::vector<double> corrections;
+  for (size_t k = 0; k + 1 < anchors.size(); ++k)
+  {
+    const bool secondary =
+      std::find(m_Depth->Secondary.begin(), m_Depth->Secondary.end(), static_cast<int>(k)) != m_Depth->Secondary.end();
+    if (!secondary && m_Real->FaceCovers(anchors[k]) && std::abs(this->ClosedBone(anchors[k])) < kAnchorOnBone)
+    {
+      m_FaceCorrectionCenters.push_back(anchors[k]);
+      corrections.push_back(this->ClosedBone(anchors[k]) - m_Real->Face(anchors[k]) - mean[k]);
+    }
+  }
+  // A Gaussian radial basis with a constant term through the corrections: smooth across the face and exact at the
+  // anchors. The depth field's own Shepard blend (small radii, falling to the background between anchors) left
+  // rings of correction around the orbits.
+  const auto      n = static_cast<Eigen::Index>(corrections.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n + 1);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    for (Eigen::Index j = 0; j < n; ++j)
+    {
+      A(i, j) = std::exp(-(m_FaceCorrectionCenters[i] - m_FaceCorrectionCenters[j]).squaredNorm() *
+                         kFaceCorrectionInvTwoSigma2);
+    }
+    A(i, i) += kFaceCorrectionSmoothing;
+    A(i, n) = A(n, i) = 1.0;
+    b(i) = corrections[static_cast<size_t>(i)];
+  }
+  if (n > 0)
+  {
+    const Eigen::VectorXd a = A.colPivHouseholderQr().solve(b);
+    m_FaceCorrectionWeights.assign(a.data(), a.data() + n);
+    m_FaceCorrectionConstant = a(n);
   }
 }
 
@@ -1594,7 +1844,8 @@ HeadAnatomy::Skin(const Vec3 & x, const SoftTissueParameters & p, bool withNose)
       // The real face: headsq's skin (at the point the face modes carry here) with headsq's own depth added back, so
       // that subtracting the depth below leaves the published depth at the anchors and headsq's shape between them.
       const Vec3 q = x - this->FaceDisplacement(x, p);
-      closed = (1.0 - w) * closed + w * (m_Real->Face(q) + this->InterpolateDepths(q, m_FaceDepths));
+      closed = (1.0 - w) * closed + w * (m_Real->Face(q) + this->InterpolateDepths(q, m_Depth->MeanDepths.data()) +
+                                         this->FaceDepthCorrection(q));
     }
     // The thickness is at most ~30 mm: far from the envelope only the sign matters.
     if (closed > 40.0)

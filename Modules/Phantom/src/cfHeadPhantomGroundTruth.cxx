@@ -936,36 +936,28 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
     const TriangleMesh & tmpl = r.Part == HeadPhantomPart::Cranium
                                   ? *CraniumTemplate
                                   : (r.Part == HeadPhantomPart::Mandible ? *MandibleTemplate : *FaceTemplate);
-    // On the real head the rule is applied around the data's approximate position (a ray starting a little before
-    // it, a box around it).
-    // A soft-tissue rule moves with the bone landmark beneath it.
-    Vec3       approximate;
-    const bool near = a.ApproximateLandmark(r.Name, approximate);
-    const Vec3 shift = a.LandmarkOffset(UnderlyingBoneLandmark(r.Name));
-    const Vec3 origin =
-      near ? (r.Ray ? Vec3(approximate - 12.0 * r.Direction.normalized()) : Vec3(approximate - Vec3::Constant(10.0)))
-           : Vec3(r.Origin + shift);
-    const Vec3 high = near ? Vec3(approximate + Vec3::Constant(10.0)) : Vec3(r.High + shift);
-    if (r.Ray)
+    // On the real head the data places the landmark (HeadAnatomy::ApproximateLandmark: the bone landmarks by their
+    // definitions on the real bone, the face's from headsq's hand landmarks): its nearest vertex. The rules' boxes
+    // and rays are the schematic head's: on real anatomy a box's extreme runs to the box's edge (a nasion 10 mm
+    // lateral, a subspinale inside the maxilla).
+    Vec3 approximate;
+    if (a.ApproximateLandmark(r.Name, approximate))
     {
+      l.Vertex = NearestVertex(full, approximate);
+    }
+    else if (r.Ray)
+    {
+      // A soft-tissue rule moves with the bone landmark beneath it.
+      const Vec3    shift = a.LandmarkOffset(UnderlyingBoneLandmark(r.Name));
       const Field & f =
         r.Part == HeadPhantomPart::Cranium ? cranium : (r.Part == HeadPhantomPart::Mandible ? mandible : skin);
-      try
-      {
-        l.Vertex = NearestVertex(full, RayCrossing(f, origin, r.Direction.normalized()));
-      }
-      catch (const itk::ExceptionObject &)
-      {
-        if (!near)
-        {
-          throw;
-        }
-        l.Vertex = NearestVertex(full, approximate); // the ray misses the real bone there (e.g. a concave fossa)
-      }
+      l.Vertex = NearestVertex(full, RayCrossing(f, r.Origin + shift, r.Direction.normalized()));
     }
     else
     {
-      double best = -std::numeric_limits<double>::infinity();
+      const Vec3 shift = a.LandmarkOffset(UnderlyingBoneLandmark(r.Name));
+      const Vec3 origin = r.Origin + shift, high = r.High + shift;
+      double     best = -std::numeric_limits<double>::infinity();
       for (IndexType i = 0; i < full.GetNumberOfPoints(); ++i)
       {
         const Vec3 x = full.GetPoints().row(i).transpose();
@@ -974,10 +966,6 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
           best = x.dot(r.Direction);
           l.Vertex = i;
         }
-      }
-      if (l.Vertex < 0 && near)
-      {
-        l.Vertex = NearestVertex(full, approximate);
       }
       if (l.Vertex < 0)
       {

@@ -29,6 +29,8 @@ constexpr double kLandmarkOnSkin = 4.0;
 // The distance from an anchor to the mean skin is the published depth (the field interpolates the depths smoothly, and
 // the nearest skin point is not the one along the bone's normal), mm.
 constexpr double kDepthTolerance = 2.0;
+// A landmark placed on the real bone's distance grids lies on the bone's surface within the grids' interpolation, mm.
+constexpr double kOnBone = 0.5;
 
 // Every phantom object of this process is built on the real head.
 const bool kRealHead = (cf::HeadAnatomy::SetDefaultKind(cf::HeadAnatomyKind::Real), true);
@@ -102,6 +104,53 @@ TEST(RealHead, AnatomyIsTheRealHead)
   }();
   EXPECT_LT(cf::HeadAnatomy::Instance().CraniumOuter(bregma - cf::HeadAnatomy::Vec3(0, 0, 3)), 0.0);
   EXPECT_GT(cf::HeadAnatomy::Instance().CraniumOuter(bregma + cf::HeadAnatomy::Vec3(0, 0, 20)), 5.0);
+}
+
+// The bone landmarks are where their definitions put them on the real bone, not where the fitted schematic templates
+// left them (up to 12 mm in front of the chin and the orbits): the midline ones on the midline and on the bone, in
+// their anatomical order down the profile, the chin's around the symphysis.
+TEST(RealHead, BoneLandmarksLieOnTheRealBoneInAnatomicalOrder)
+{
+  const auto & a = cf::HeadAnatomy::Instance();
+  auto         at = [&a](const char * name) {
+    cf::HeadAnatomy::Vec3 p;
+    EXPECT_TRUE(a.ApproximateLandmark(name, p)) << name;
+    return p;
+  };
+  for (const char * name : { "glabella", "nasion", "rhinion", "subspinale", "prosthion" })
+  {
+    const auto p = at(name);
+    EXPECT_NEAR(p.x(), 0.0, 1e-9) << name;
+    EXPECT_LT(std::abs(a.CraniumOuter(p)), kOnBone) << name;
+  }
+  for (const char * name : { "pogonion", "gnathion", "menton" })
+  {
+    const auto p = at(name);
+    EXPECT_NEAR(p.x(), 0.0, 1e-9) << name;
+    EXPECT_LT(std::abs(a.Mandible(p)), kOnBone) << name;
+  }
+  for (const char * name : { "orbitale_L", "orbitale_R" })
+  {
+    EXPECT_LT(std::abs(a.CraniumOuter(at(name))), kOnBone) << name;
+  }
+  // Down the profile: glabella, nasion (behind both neighbours), rhinion, subspinale, prosthion; the chin: pogonion in
+  // front of gnathion, gnathion in front of and above menton.
+  EXPECT_GT(at("glabella").z(), at("nasion").z());
+  EXPECT_GT(at("nasion").z(), at("rhinion").z());
+  EXPECT_GT(at("nasion").y(), at("glabella").y());
+  EXPECT_GT(at("nasion").y(), at("rhinion").y());
+  EXPECT_GT(at("rhinion").z(), at("subspinale").z());
+  EXPECT_GT(at("subspinale").z(), at("prosthion").z());
+  EXPECT_LT(at("pogonion").y(), at("gnathion").y());
+  EXPECT_LT(at("gnathion").y(), at("menton").y());
+  EXPECT_GT(at("pogonion").z(), at("gnathion").z());
+  EXPECT_GT(at("gnathion").z(), at("menton").z());
+  // The chin's front: no bone of the mandible in front of pogonion at its height.
+  const auto pogonion = at("pogonion");
+  for (double dy = 1.0; dy < 30.0; dy += 1.0)
+  {
+    EXPECT_GT(a.Mandible(pogonion - cf::HeadAnatomy::Vec3(0.0, dy, 0.0)), 0.0);
+  }
 }
 
 // The real head's face is headsq's (a real face: its hand-placed landmarks lie on the phantom's mean skin, the nose
