@@ -4,7 +4,7 @@ set(_cf_phantom_sources
   src/cfHeadPhantomLatentModel.cxx
   src/cfHeadPhantomSubject.cxx
   src/cfHeadPhantomImageSource.cxx)
-foreach(_f cfHeadPhantomGroundTruth cfHeadPhantomOracle)
+foreach(_f cfHeadPhantomGroundTruth cfHeadPhantomOracle cfHeadPhantomAnthropometry)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${_f}.cxx)
     list(APPEND _cf_phantom_sources src/${_f}.cxx)
   endif()

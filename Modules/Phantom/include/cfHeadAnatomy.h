@@ -306,6 +306,9 @@ private:
   /** Where the line through x along `inward` enters ClosedBone() nearest to x (x itself when it does not). */
   Vec3
   ProjectOntoClosedBone(const Vec3 & x, const Vec3 & inward) const;
+  /** How far behind x (on ClosedBone()) along `inward` the bone's surface is (negative: in front). */
+  double
+  BoneBehindClosedBone(const Vec3 & x, const Vec3 & inward) const;
   double
   MandibleSolid(const Vec3 & x, bool closed) const;
   static double

@@ -105,8 +105,9 @@ public:
   std::vector<HeadPhantomLandmark> Landmarks;
   /** Anthropometric measures (mm): maximumCranialLength (g-op), maximumCranialBreadth (eu-eu),
    * bizygomaticBreadth (zy-zy), morphologicalFaceHeight (n-gn), bigonialBreadth (go-go), and soft-tissue
-   * depths depthGlabella, depthNasion, depthMidPhiltrum, depthPogonion, depthMenton, depthZygion,
-   * depthGonion (distance from the bony landmark to the skin surface). */
+   * depths depthGlabella, depthNasion, depthRhinion, depthMidPhiltrum (from subspinale), depthUpperLip (from
+   * prosthion), depthPogonion, depthMenton, depthInfraorbital (from the orbitales), depthZygion (distance from the
+   * bony landmark to the face's skin; bilateral ones averaged). */
   std::map<std::string, double> Measures;
 
   const HeadPhantomLandmark &

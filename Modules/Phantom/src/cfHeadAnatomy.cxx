@@ -1218,6 +1218,29 @@ HeadAnatomy::ProjectOntoClosedBone(const Vec3 & x0, const Vec3 & inward) const
 }
 
 double
+HeadAnatomy::BoneBehindClosedBone(const Vec3 & x, const Vec3 & inward) const
+{
+  // The bone's entry along the line nearest to x (the bone: cranium's outer surface or mandible), as a signed
+  // distance along `inward` (negative: the bone stands out of the closed bone there); 0 when the line misses it.
+  const Vec3       n = inward.normalized();
+  constexpr double kStep = 0.25, kReach = 15.0;
+  auto             bone = [this](const Vec3 & p) { return std::min(this->CraniumOuter(p), this->Mandible(p)); };
+  double           best = 0.0, nearest = kReach;
+  double           previous = bone(x - kReach * n);
+  for (double t = -kReach + kStep; t <= kReach; t += kStep)
+  {
+    const double d = bone(x + t * n);
+    if (previous > 0.0 && d <= 0.0 && std::abs(t) < nearest)
+    {
+      nearest = std::abs(t);
+      best = t - kStep * d / (d - previous); // linear between the two samples
+    }
+    previous = d;
+  }
+  return best;
+}
+
+double
 HeadAnatomy::FaceDepthCorrection(const Vec3 & x) const
 {
   double c = m_FaceCorrectionConstant;
@@ -1303,30 +1326,33 @@ struct AnchorRow
   double       AgeLate;      // mm per 30 year^2 above 50 years (ageing accelerates)
   double       Male;         // male minus female, mm
   char         Axis;         // the depth is measured along: 'y' front to back, 'x' lateral, 'z' from below
+  // Over a bony landmark where the schematic's closed bone is bone (not teeth, muscle, the eyeball or the cheek's
+  // mass): on the real head the depth is kept from the bone.
+  bool OnBone;
 };
 const AnchorRow kAnchorRows[] = {
-  // name, position, sigma, mirror, primary, depth, bmi, curvature, age, late, male, axis
-  { "glabella", 0.0, -91.0, 36.0, 12.0, false, true, 5.5, 0.08, 0.0, 0.005, 0.0, 0.5, 'y' },
-  { "nasion", 0.0, -86.0, 22.0, 7.0, false, true, 3.0, 0.06, 0.0, 0.005, 0.0, 0.2, 'y' },
-  { "rhinion", 0.0, -96.0, -4.0, 6.0, false, true, 3.0, 0.03, 0.0, 0.008, 0.0, 0.3, 'y' },
-  { "mid_philtrum", 0.0, -85.0, -45.0, 8.0, false, true, 11.5, 0.12, 0.0, -0.03, -0.05, 1.6, 'y' },
-  { "labrale_superius", 0.0, -83.0, -58.0, 6.0, false, true, 12.5, 0.10, 0.0, -0.06, -0.10, 1.3, 'y' },
-  { "labrale_inferius", 0.0, -82.0, -73.0, 6.0, false, true, 13.5, 0.10, 0.0, -0.04, -0.06, 1.0, 'y' },
-  { "mentolabial_sulcus", 0.0, -86.0, -81.0, 5.0, false, true, 10.5, 0.15, 0.0, 0.0, 0.0, 0.6, 'y' },
-  { "pogonion", 0.0, -89.0, -87.0, 7.0, false, true, 11.5, 0.25, 0.0, 0.0, 0.0, 0.8, 'y' },
-  { "menton", 0.0, -80.0, -96.0, 8.0, false, true, 7.5, 0.30, 0.5, 0.01, 0.15, 0.5, 'z' },
-  { "supraorbital", 33.0, -88.0, 30.0, 9.0, true, true, 6.0, 0.08, 0.0, 0.0, 0.0, 0.3, 'y' },
-  { "infraorbital", 33.0, -86.0, -12.0, 7.0, true, true, 7.0, 0.15, 0.0, -0.01, 0.0, -0.2, 'y' },
-  { "malar", 50.0, -78.0, -14.0, 11.0, true, true, 9.5, 0.35, 0.0, -0.01, -0.10, -1.0, 'y' },
-  { "zygomatic_arch", 67.0, -30.0, -4.0, 11.0, true, true, 7.0, 0.20, 0.0, 0.01, 0.0, -0.2, 'x' },
-  { "buccal", 44.0, -62.0, -58.0, 16.0, true, true, 17.0, 0.45, 0.2, 0.0, 0.10, -1.0, 'x' },
-  { "mid_ramus", 54.0, -10.0, -55.0, 16.0, true, true, 15.0, 0.40, 0.0, -0.02, 0.0, 1.0, 'x' },
-  { "gonion", 50.0, -8.0, -90.0, 13.0, true, true, 12.0, 0.35, 0.2, 0.0, 0.10, 0.3, 'x' },
-  { "nasolabial", 22.0, -68.0, -40.0, 7.0, true, false, 0.0, 0.30, 0.0, -0.03, -0.15, 0.3, 'y' },
-  { "cheilion", 24.0, -72.0, -66.0, 6.0, true, false, 0.0, 0.25, 0.0, -0.02, -0.05, 0.6, 'y' },
-  { "jowl", 40.0, -60.0, -88.0, 8.0, true, false, 0.0, 0.45, 0.3, 0.01, 0.35, 0.3, 'y' },
-  { "submental", 0.0, -60.0, -100.0, 10.0, false, false, 0.0, 0.50, 0.6, 0.01, 0.30, 0.5, 'z' },
-  { "upper_eyelid", 33.0, -84.0, 16.0, 5.0, true, false, 0.0, 0.05, 0.0, 0.0, 0.05, 0.0, 'y' },
+  // name, position, sigma, mirror, primary, depth, bmi, curvature, age, late, male, axis, on bone
+  { "glabella", 0.0, -91.0, 36.0, 12.0, false, true, 5.5, 0.08, 0.0, 0.005, 0.0, 0.5, 'y', true },
+  { "nasion", 0.0, -86.0, 22.0, 7.0, false, true, 3.0, 0.06, 0.0, 0.005, 0.0, 0.2, 'y', true },
+  { "rhinion", 0.0, -96.0, -4.0, 6.0, false, true, 3.0, 0.03, 0.0, 0.008, 0.0, 0.3, 'y', true },
+  { "mid_philtrum", 0.0, -85.0, -45.0, 8.0, false, true, 11.5, 0.12, 0.0, -0.03, -0.05, 1.6, 'y', false },
+  { "labrale_superius", 0.0, -83.0, -58.0, 6.0, false, true, 12.5, 0.10, 0.0, -0.06, -0.10, 1.3, 'y', false },
+  { "labrale_inferius", 0.0, -82.0, -73.0, 6.0, false, true, 13.5, 0.10, 0.0, -0.04, -0.06, 1.0, 'y', false },
+  { "mentolabial_sulcus", 0.0, -86.0, -81.0, 5.0, false, true, 10.5, 0.15, 0.0, 0.0, 0.0, 0.6, 'y', false },
+  { "pogonion", 0.0, -89.0, -87.0, 7.0, false, true, 11.5, 0.25, 0.0, 0.0, 0.0, 0.8, 'y', true },
+  { "menton", 0.0, -80.0, -96.0, 8.0, false, true, 7.5, 0.30, 0.5, 0.01, 0.15, 0.5, 'z', true },
+  { "supraorbital", 33.0, -88.0, 30.0, 9.0, true, true, 6.0, 0.08, 0.0, 0.0, 0.0, 0.3, 'y', true },
+  { "infraorbital", 33.0, -86.0, -12.0, 7.0, true, true, 7.0, 0.15, 0.0, -0.01, 0.0, -0.2, 'y', false },
+  { "malar", 50.0, -78.0, -14.0, 11.0, true, true, 9.5, 0.35, 0.0, -0.01, -0.10, -1.0, 'y', false },
+  { "zygomatic_arch", 67.0, -30.0, -4.0, 11.0, true, true, 7.0, 0.20, 0.0, 0.01, 0.0, -0.2, 'x', true },
+  { "buccal", 44.0, -62.0, -58.0, 16.0, true, true, 17.0, 0.45, 0.2, 0.0, 0.10, -1.0, 'x', false },
+  { "mid_ramus", 54.0, -10.0, -55.0, 16.0, true, true, 15.0, 0.40, 0.0, -0.02, 0.0, 1.0, 'x', false },
+  { "gonion", 50.0, -8.0, -90.0, 13.0, true, true, 12.0, 0.35, 0.2, 0.0, 0.10, 0.3, 'x', true },
+  { "nasolabial", 22.0, -68.0, -40.0, 7.0, true, false, 0.0, 0.30, 0.0, -0.03, -0.15, 0.3, 'y', false },
+  { "cheilion", 24.0, -72.0, -66.0, 6.0, true, false, 0.0, 0.25, 0.0, -0.02, -0.05, 0.6, 'y', false },
+  { "jowl", 40.0, -60.0, -88.0, 8.0, true, false, 0.0, 0.45, 0.3, 0.01, 0.35, 0.3, 'y', false },
+  { "submental", 0.0, -60.0, -100.0, 10.0, false, false, 0.0, 0.50, 0.6, 0.01, 0.30, 0.5, 'z', false },
+  { "upper_eyelid", 33.0, -84.0, 16.0, 5.0, true, false, 0.0, 0.05, 0.0, 0.0, 0.05, 0.0, 'y', false },
 };
 // The scalp far from every anchor (constant weight 0.02); listed at the vertex.
 const AnchorRow kBackgroundRow = {
@@ -1368,6 +1394,7 @@ const Vec3   kSubnasale(0.0, -97.0, -40.0);  // the nose rides on the upper lip'
 const Vec3   kRhinion(3.0, -99.9, -4.0);     // the nose warp moves with the real head's rhinion
 const Vec3   kSagCenter(45.0, -45.0, -75.0); // the sag moves with the nearest landmark (a gonion)
 const double kMinimumDepth = 0.5;
+const double kMidlineBlend = 5.0; // mm each side of the midline over which left and right anchors or offsets blend
 } // namespace
 
 struct HeadAnatomy::DepthField
@@ -1421,7 +1448,7 @@ struct HeadAnatomy::DepthField
         continue;
       }
       // Each side's anchor on its side, blended over |x| < 5 mm (equal to the mirrored anchor for a symmetric head).
-      const double h = SmoothStep(-5.0, 5.0, x.x());
+      const double h = SmoothStep(-kMidlineBlend, kMidlineBlend, x.x());
       const double wl = h > 0.0 ? weight(s.Left) : 0.0;
       const double wr = h < 1.0 ? weight(s.Right) : 0.0;
       if (wl > 0.0 || wr > 0.0)
@@ -1467,6 +1494,7 @@ HeadAnatomy::BuildDepthField()
   auto add = [&](const AnchorRow & r, double side) {
     DepthField::Anchor a;
     const Vec3         schematic(side * r.x, r.y, r.z);
+    double             depth = r.Depth;
     a.Position = schematic + this->NearestLandmarkOffset(schematic, !r.Mirror);
     if (m_Real && r.Primary)
     {
@@ -1477,10 +1505,20 @@ HeadAnatomy::BuildDepthField()
       const Vec3 line =
         r.Axis == 'x' ? Vec3(-side, 0.0, 0.0) : (r.Axis == 'z' ? Vec3(0.0, 0.0, 1.0) : Vec3(0.0, 1.0, 0.0));
       a.Position = this->ProjectOntoClosedBone(a.Position, line);
+      // The table's depths are from the schematic head's closed bone, whose distance from the schematic bone along
+      // the line is not the real one's (the schematic fills the nasion, the real envelope lies inside the convex
+      // glabella and chin): keep the depth from the bone, which is what the published tables give.
+      const HeadAnatomy & reference = Instance(HeadAnatomyKind::Schematic);
+      const Vec3          onReference = reference.ProjectOntoClosedBone(schematic, line);
+      if (r.OnBone && std::abs(reference.ClosedBone(onReference)) < 0.5 * kAnchorOnBone &&
+          std::abs(this->ClosedBone(a.Position)) < 0.5 * kAnchorOnBone)
+      {
+        depth += reference.BoneBehindClosedBone(onReference, line) - this->BoneBehindClosedBone(a.Position, line);
+      }
     }
     a.Mirrored = Vec3(std::abs(a.Position.x()), a.Position.y(), a.Position.z());
     a.InvTwoSigma2 = r.Sigma > 0.0 ? 1.0 / (2.0 * r.Sigma * r.Sigma) : 0.0;
-    a.Depth = r.Depth;
+    a.Depth = depth;
     a.Bmi = r.Bmi;
     a.BmiCurvature = r.BmiCurvature;
     a.Age = r.Age;
@@ -1796,8 +1834,11 @@ HeadAnatomy::FaceDisplacement(const Vec3 & x, const SoftTissueParameters & p) co
   const double sag = SagAmount(p.Age);
   if (sag != 0.0)
   {
-    const Vec3 o =
-      x.x() >= 0.0 ? f.SagOffsetLeft : Vec3(-f.SagOffsetRight.x(), f.SagOffsetRight.y(), f.SagOffsetRight.z());
+    // Each side's offset on its side, blended across the midline (the real gonions are not mirror images: a switch at
+    // x = 0 made the sag under the chin jump there).
+    const double h = SmoothStep(-kMidlineBlend, kMidlineBlend, x.x());
+    const Vec3   o =
+      h * f.SagOffsetLeft + (1.0 - h) * Vec3(-f.SagOffsetRight.x(), f.SagOffsetRight.y(), f.SagOffsetRight.z());
     const double w = SagWeight(x - o);
     D.z() -= sag * w;
   }

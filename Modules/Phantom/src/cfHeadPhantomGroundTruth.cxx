@@ -1157,6 +1157,10 @@ HeadPhantomGroundTruth::Compute(const HeadPhantomSubject & subject, bool fullRes
   gt.Measures["depthMenton"] = PointToMeshDistance(L("menton"), skinMesh);
   gt.Measures["depthZygion"] =
     0.5 * (PointToMeshDistance(L("zygion_L"), skinMesh) + PointToMeshDistance(L("zygion_R"), skinMesh));
+  gt.Measures["depthRhinion"] = PointToMeshDistance(L("rhinion"), skinMesh);
+  gt.Measures["depthUpperLip"] = PointToMeshDistance(L("prosthion"), skinMesh);
+  gt.Measures["depthInfraorbital"] =
+    0.5 * (PointToMeshDistance(L("orbitale_L"), skinMesh) + PointToMeshDistance(L("orbitale_R"), skinMesh));
   gt.Measures["mouthOpeningDegrees"] = subject.GetMouthOpeningDegrees();
   return gt;
 }

@@ -1,5 +1,6 @@
 #include "cfHeadPhantomImageSource.h"
 #include "cfHeadPhantomOracle.h"
+#include "cfHeadPhantomAnthropometry.h"
 #include "cfMeshMeasures.h"
 #include "cfVTKImageBridge.h"
 #include "cfVTKMeshBridge.h"
@@ -14,6 +15,7 @@
 #include <vtkPolyData.h>
 #include <vtkStaticCellLocator.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <iomanip>
@@ -460,62 +462,19 @@ TEST(HeadPhantom, TemplatesDoNotFoldBetweenMeanAndSubjects)
 TEST(HeadPhantom, CohortStatisticsInPublishedRanges)
 {
   // 100 subjects from the latent model and template-resolution ground truth; no CT is rendered.
-  // Ranges: Modules/Phantom/README.md (Howells 1973; Farkas 1994; Stephan & Simpson 2008; De Greef 2006).
-  struct Range
+  // Ranges: cf::HeadPhantomAnthropometry::PublishedRanges (sources in Modules/Phantom/README.md).
+  const auto               cohort = cf::HeadPhantomAnthropometry::Measure(2024, 100);
+  std::vector<std::string> measures;
+  for (const auto & r : cf::HeadPhantomAnthropometry::PublishedRanges())
   {
-    const char * Name;
-    double       MeanLo, MeanHi, SdLo, SdHi;
-  };
-  const Range ranges[] = {
-    { "maximumCranialLength", 176, 192, 4, 10 },  { "maximumCranialBreadth", 134, 150, 3.5, 9 },
-    { "bizygomaticBreadth", 122, 138, 3.5, 9 },   { "morphologicalFaceHeight", 110, 128, 4, 10 },
-    { "depthGlabella", 4.5, 6.5, 0.2, 1.5 },      { "depthNasion", 5.5, 8.0, 0.2, 1.5 },
-    { "depthMidPhiltrum", 10.0, 13.0, 0.4, 2.5 }, { "depthPogonion", 9.5, 12.5, 0.5, 2.5 },
-    { "depthZygion", 5.0, 10.0, 0.3, 2.5 },
-  };
-  const int                                  n = 100;
-  std::map<std::string, std::vector<double>> values;
-  std::vector<bool>                          male;
-  for (int i = 0; i < n; ++i)
-  {
-    const cf::HeadPhantomSubject s(2024, static_cast<std::uint64_t>(i));
-    const auto                   gt = cf::HeadPhantomGroundTruth::Compute(s, false);
-    for (const auto & kv : gt.Measures)
-    {
-      values[kv.first].push_back(kv.second);
-    }
-    male.push_back(s.IsMale());
+    measures.emplace_back(r.Measure);
   }
-  std::cout << std::fixed << std::setprecision(1);
-  for (const auto & r : ranges)
+  std::cout << cohort.MarkdownTable(measures, cf::HeadPhantomAnthropometry::StandardGroups());
+  // All but the rhinion: the schematic nasal bones' capsule leaves 4.9 mm there (published about 3).
+  measures.erase(std::find(measures.begin(), measures.end(), "depthRhinion"));
+  for (const auto & miss : cohort.OutOfPublishedRanges(measures))
   {
-    const auto & v = values[r.Name];
-    ASSERT_EQ(v.size(), static_cast<size_t>(n));
-    double m = 0, mm = 0, fm = 0, s2 = 0;
-    int    nm = 0;
-    for (int i = 0; i < n; ++i)
-    {
-      m += v[i] / n;
-      (male[i] ? mm : fm) += v[i];
-      nm += male[i];
-    }
-    for (double x : v)
-    {
-      s2 += (x - m) * (x - m) / (n - 1);
-    }
-    const double sd = std::sqrt(s2);
-    std::cout << r.Name << ": mean " << m << " sd " << sd << " (male " << mm / nm << ", female " << fm / (n - nm)
-              << ")\n";
-    EXPECT_GE(m, r.MeanLo) << r.Name;
-    EXPECT_LE(m, r.MeanHi) << r.Name;
-    EXPECT_GE(sd, r.SdLo) << r.Name;
-    EXPECT_LE(sd, r.SdHi) << r.Name;
-    if (std::string(r.Name) == "maximumCranialLength" || std::string(r.Name) == "bizygomaticBreadth")
-    {
-      const double dimorphism = (mm / nm) / (fm / (n - nm)) - 1.0;
-      EXPECT_GT(dimorphism, 0.03) << r.Name;
-      EXPECT_LT(dimorphism, 0.12) << r.Name;
-    }
+    ADD_FAILURE() << miss;
   }
 
   // The oracle: the irreducible error of predicting the face from the skull, per region.
