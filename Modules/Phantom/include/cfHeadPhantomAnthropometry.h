@@ -49,6 +49,9 @@ public:
   /** The ranges the phantom is held to, one per measure (sources: Modules/Phantom/README.md, "Cohort statistics"). */
   static const std::vector<PublishedRange> &
   PublishedRanges();
+  /** The measures PublishedRanges() names, in its order. */
+  static std::vector<std::string>
+  PublishedMeasures();
 
   /** Subjects index 0 .. count - 1 of cohort `seed`, on the default anatomy (no CT is rendered). */
   static HeadPhantomAnthropometry

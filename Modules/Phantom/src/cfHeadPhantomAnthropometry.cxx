@@ -48,6 +48,17 @@ HeadPhantomAnthropometry::PublishedRanges()
   return ranges;
 }
 
+std::vector<std::string>
+HeadPhantomAnthropometry::PublishedMeasures()
+{
+  std::vector<std::string> names;
+  for (const auto & r : PublishedRanges())
+  {
+    names.emplace_back(r.Measure);
+  }
+  return names;
+}
+
 std::vector<HeadPhantomAnthropometry::Group>
 HeadPhantomAnthropometry::StandardGroups()
 {

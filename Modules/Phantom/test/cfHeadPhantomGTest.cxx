@@ -463,12 +463,8 @@ TEST(HeadPhantom, CohortStatisticsInPublishedRanges)
 {
   // 100 subjects from the latent model and template-resolution ground truth; no CT is rendered.
   // Ranges: cf::HeadPhantomAnthropometry::PublishedRanges (sources in Modules/Phantom/README.md).
-  const auto               cohort = cf::HeadPhantomAnthropometry::Measure(2024, 100);
-  std::vector<std::string> measures;
-  for (const auto & r : cf::HeadPhantomAnthropometry::PublishedRanges())
-  {
-    measures.emplace_back(r.Measure);
-  }
+  const auto cohort = cf::HeadPhantomAnthropometry::Measure(2024, 100);
+  auto       measures = cf::HeadPhantomAnthropometry::PublishedMeasures();
   std::cout << cohort.MarkdownTable(measures, cf::HeadPhantomAnthropometry::StandardGroups());
   // All but the rhinion: the schematic nasal bones' capsule leaves 4.9 mm there (published about 3).
   measures.erase(std::find(measures.begin(), measures.end(), "depthRhinion"));

@@ -159,12 +159,8 @@ TEST(RealHead, BoneLandmarksLieOnTheRealBoneInAnatomicalOrder)
 // (the table by sex and BMI class is Documentation/RealHead.md's).
 TEST(RealHead, CohortAnthropometryInPublishedRanges)
 {
-  const auto               cohort = cf::HeadPhantomAnthropometry::Measure(2024, 100);
-  std::vector<std::string> measures;
-  for (const auto & r : cf::HeadPhantomAnthropometry::PublishedRanges())
-  {
-    measures.emplace_back(r.Measure);
-  }
+  const auto cohort = cf::HeadPhantomAnthropometry::Measure(2024, 100);
+  auto       measures = cf::HeadPhantomAnthropometry::PublishedMeasures();
   std::cout << cohort.MarkdownTable(measures, cf::HeadPhantomAnthropometry::StandardGroups());
   // Not yet within them (Documentation/RealHead.md, "Anthropometry"): the cranial breadth (the real skull is narrow at
   // the phantom frame's scale), the rhinion depth's spread (headsq's nose over the real nasal bones) and the menton.
