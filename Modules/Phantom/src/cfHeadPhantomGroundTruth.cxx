@@ -688,10 +688,16 @@ FaceRegion(const Vec3 & x, double noseHeight)
   return r;
 }
 
+// The real head's cervicomental angle (mm, phantom frame): behind kThroat and below kUnderChin is neck.
+constexpr double kThroat = -38.0;
+constexpr double kUnderChin = -95.0;
+
 bool
 InFace(const Vec3 & x)
 {
-  return x.y() < -25.0 && x.z() > -118.0 && x.z() < 75.0;
+  // The real head's face stops at the angle between the chin and the neck (its skin there folded between subjects).
+  const bool neck = HeadAnatomy::Instance().GetKind() == HeadAnatomyKind::Real && x.z() < kUnderChin && x.y() > kThroat;
+  return x.y() < -25.0 && x.z() > -118.0 && x.z() < 75.0 && !neck;
 }
 
 // The face: the skin triangles in the face mask (largest component), with region labels.
@@ -798,7 +804,7 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
 namespace
 {
 // Bump when the anatomy or the extraction changes: old cache files are then ignored.
-const char * const kCacheVersion = "cfphantom-10";
+const char * const kCacheVersion = "cfphantom-11";
 
 std::string
 CacheFile(const std::string & dir, const char * name)
