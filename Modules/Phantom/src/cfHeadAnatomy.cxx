@@ -262,7 +262,8 @@ constexpr double kFaceTopMargin = 2.0;
 constexpr double kProfileFront = -140.0;
 constexpr double kProfileDepth = 120.0;
 constexpr double kMidlineWindow = 12.0;
-constexpr double kSymphysisInside = 8.0;     // mm behind pogonion and above menton: inside the chin's bone
+constexpr double kApertureAboveSubspinale = 8.0; // mm: the aperture's floor over subspinale (the nasal spine's base)
+constexpr double kSymphysisInside = 8.0;         // mm behind pogonion and above menton: inside the chin's bone
 constexpr double kAnchorOnBone = 1.0;        // mm: a depth anchor this close to the envelope measures headsq's depth
 constexpr double kMaximumAnchorShift = 22.0; // mm: how far an anchor may move onto the real head's envelope
 // Radius (mm) of the basis that interpolates the real face's depth corrections between the depth anchors: about the
@@ -336,6 +337,7 @@ struct HeadAnatomy::RealBone
   };
 
   Grid                        Cranium, Mandible, Envelope;
+  double                      ApertureFloor{ 0.0 }; // height of the piriform aperture's floor (midline)
   std::map<std::string, Vec3> Landmarks, SchematicLandmarks;
   std::string                 Checksum;
 
@@ -493,6 +495,7 @@ struct HeadAnatomy::RealBone
     std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(hash));
     Checksum.assign(buffer, 8);
     this->PlaceMidlineLandmarks();
+    ApertureFloor = Landmarks.at("subspinale").z() + kApertureAboveSubspinale;
   }
 
   /** Where the line from `from` along `direction` first enters the bone `g` within `length` mm (false: it does not). */
@@ -948,7 +951,9 @@ HeadAnatomy::RealCranium(const Vec3 & x, double * interiorHU) const
   const double air = this->AirCarve(x);
   if (air < 2.0)
   {
-    skull = SMax(skull, -(x.y() < -80.0 ? air : std::max(air, outer + kSinusWall)), 1.0);
+    // Open in front only above the real aperture's floor (below it the schematic aperture would cut the maxilla).
+    const bool aperture = x.y() < -80.0 && x.z() > m_Real->ApertureFloor;
+    skull = SMax(skull, -(aperture ? air : std::max(air, outer + kSinusWall)), 1.0);
   }
   if (interiorHU)
   {

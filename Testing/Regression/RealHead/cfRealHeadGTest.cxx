@@ -5,11 +5,15 @@
 #include "cfMeshToMeshRegistrationFilter.h"
 #include "cfTriangleMeshPointLocator.h"
 
+#include "cfCraniofacialSurfacesFilter.h"
 #include "cfHeadAnatomy.h"
 #include "cfHeadPhantomAnthropometry.h"
 #include "cfHeadPhantomGroundTruth.h"
+#include "cfImageIO.h"
+#include "cfLandmarkIO.h"
 #include "cfMeshIO.h"
 #include "cfMeshMeasures.h"
+#include "cfPhantomTemplates.h"
 
 #include <nlohmann/json.hpp>
 
@@ -31,6 +35,11 @@ constexpr double kLandmarkOnSkin = 5.0;
 // The distance from an anchor to the mean skin is the published depth (the field interpolates the depths smoothly, and
 // the nearest skin point is not the one along the bone's normal), mm.
 constexpr double kDepthTolerance = 2.0;
+// Face template -> headsq's skin (issue 12's targets): valid mean (mm) and the valid share of the vertices headsq
+// covers, those kCutMargin mm inside its first and last slices.
+constexpr double kHeadsqFaceMean = 1.0;
+constexpr double kHeadsqCoveredValid = 0.95;
+constexpr double kCutMargin = 3.0;
 // A landmark placed on the real bone's distance grids lies on the bone's surface within the grids' interpolation, mm.
 constexpr double kOnBone = 0.5;
 
@@ -315,4 +324,64 @@ TEST(RealHead, BoneTemplatesFitTheRealSkull)
   std::cout << "real skull -> fitted templates: median " << Quantile(back, 0.5) << ", p95 " << Quantile(back, 0.95)
             << " mm\n";
   EXPECT_LE(Quantile(back, 0.5), 1.0);
+}
+
+// The real head's face template fitted onto headsq's skin with the hand landmarks (the command of RealHead.md,
+// "Figures"): close to the skin, and valid wherever headsq has skin (between its first and last slices). The face
+// template is headsq's face carried onto the real skull, so this checks that the template keeps that face, not how
+// it fits another person: the maintainers' heads do that.
+TEST(RealHead, FaceTemplateFitsHeadsqSkin)
+{
+  const std::string dir = CRANIOFACE_DATA_DIR;
+  const std::string headsq = dir + "/headsq/headsq.nhdr";
+  if (dir.empty() || !std::ifstream(headsq).good())
+  {
+    GTEST_SKIP() << "headsq not available (CRANIOFACE_DATA_DIR='" << dir << "')";
+  }
+  using ImageType = itk::Image<unsigned short, 3>;
+  auto surfaces = cf::CraniofacialSurfacesFilter<ImageType>::New();
+  surfaces->SetInput(cf::ReadImage<ImageType>(headsq));
+  surfaces->Update();
+  const cf::TriangleMesh * skin = surfaces->GetSkinOutput();
+  cf::LandmarkList         placed;
+  for (const auto & l : cf::ReadLandmarks(CRANIOFACE_HEADSQ_LANDMARKS))
+  {
+    placed.push_back({ l.Label, l.Position });
+  }
+  const auto & templates = cf::test::PhantomTemplates();
+  auto         fit = cf::MeshToMeshRegistrationFilter::New();
+  fit->SetMovingMesh(templates.GetMesh(cf::CraniofacialPart::Face));
+  fit->SetFixedMesh(skin);
+  fit->SetMovingLandmarks(cf::SelectLandmarksByLabel(templates.GetLandmarks(cf::CraniofacialPart::Face), placed));
+  fit->SetFixedLandmarks(placed);
+  fit->Update();
+  const auto & s = fit->GetSummary();
+  const auto * fitted = fit->GetOutput();
+  // Covered: the fitted vertex lies between headsq's first and last slices (kCutMargin inside them).
+  double b[6];
+  {
+    const auto & p = skin->GetPoints();
+    b[4] = p.col(2).minCoeff();
+    b[5] = p.col(2).maxCoeff();
+  }
+  const auto & valid = fitted->GetPointData("Valid");
+  long         covered = 0, coveredValid = 0;
+  for (Eigen::Index i = 0; i < fitted->GetNumberOfPoints(); ++i)
+  {
+    const double z = fitted->GetPoints()(i, 2);
+    if (z > b[4] + kCutMargin && z < b[5] - kCutMargin)
+    {
+      ++covered;
+      coveredValid += valid(i, 0) > 0.5;
+    }
+  }
+  const double fraction = static_cast<double>(coveredValid) / static_cast<double>(std::max(covered, 1L));
+  std::cout << "real face template -> headsq skin (" << s.MatchedLandmarks << " landmarks): valid mean "
+            << s.TemplateToSubjectMean << " mm, p99 " << s.TemplateToSubjectP99 << " mm, max " << s.TemplateToSubjectMax
+            << " mm; valid " << s.ValidVertices << " of " << fitted->GetNumberOfPoints() << ", " << coveredValid
+            << " of the " << covered << " covered (" << 100.0 * fraction << " %)\n";
+  EXPECT_EQ(s.MatchedLandmarks, placed.size());
+  EXPECT_LE(s.TemplateToSubjectMean, kHeadsqFaceMean);
+  EXPECT_GE(fraction, kHeadsqCoveredValid);
+  EXPECT_EQ(s.FlippedTriangles, 0);
 }
