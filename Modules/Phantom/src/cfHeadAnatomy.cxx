@@ -263,6 +263,9 @@ constexpr double kProfileFront = -140.0;
 constexpr double kProfileDepth = 120.0;
 constexpr double kMidlineWindow = 12.0;
 constexpr double kApertureAboveSubspinale = 8.0; // mm: the aperture's floor over subspinale (the nasal spine's base)
+constexpr double kLateralStart = 110.0;          // mm from the midline: lateral rays start outside every head
+constexpr double kEuryonWindow = 15.0;           // mm around the fitted euryon (front-back and up-down)
+constexpr double kZygionWindow = 12.0;           // mm front-back around the fitted zygion (half that up-down)
 constexpr double kSymphysisInside = 8.0;         // mm behind pogonion and above menton: inside the chin's bone
 constexpr double kAnchorOnBone = 1.0;        // mm: a depth anchor this close to the envelope measures headsq's depth
 constexpr double kMaximumAnchorShift = 22.0; // mm: how far an anchor may move onto the real head's envelope
@@ -531,8 +534,9 @@ struct HeadAnatomy::RealBone
   }
 
   /**
-   * The midline landmarks by their definitions on the real bone's profile (the fitted schematic templates leave them
-   * several mm off it: the chin's 12 mm in front of the real chin). The other landmarks keep their fitted positions.
+   * The midline landmarks (and the orbitales, euryons, zygia) by their definitions on the real bone (the fitted
+   * schematic templates leave them several mm off it: the chin's 12 mm in front of the real chin). The other landmarks
+   * keep their fitted positions.
    */
   void
   PlaceMidlineLandmarks()
@@ -616,6 +620,38 @@ struct HeadAnatomy::RealBone
       {
         set(name, p);
       }
+    }
+    // Euryon and zygion: the most lateral points of the vault and of the zygomatic arch, rays from the side over a
+    // window around the fitted point (the fitted euryons lay 3.5 mm outside the vault).
+    auto lateral = [this](const char * name, double halfY, double halfZ) {
+      const Vec3   fitted = Landmarks.at(name);
+      const double side = fitted.x() >= 0.0 ? 1.0 : -1.0;
+      Vec3         best = fitted, e;
+      bool         found = false;
+      for (double y = fitted.y() - halfY; y <= fitted.y() + halfY; y += 0.5)
+      {
+        for (double z = fitted.z() - halfZ; z <= fitted.z() + halfZ; z += 0.5)
+        {
+          if (Entry(Cranium, Vec3(side * kLateralStart, y, z), Vec3(-side, 0.0, 0.0), kLateralStart, e) &&
+              (!found || side * e.x() > side * best.x()))
+          {
+            best = e;
+            found = true;
+          }
+        }
+      }
+      if (found)
+      {
+        Landmarks[name] = best;
+      }
+    };
+    for (const char * name : { "euryon_L", "euryon_R" })
+    {
+      lateral(name, kEuryonWindow, kEuryonWindow);
+    }
+    for (const char * name : { "zygion_L", "zygion_R" })
+    {
+      lateral(name, kZygionWindow, kZygionWindow / 2.0);
     }
     // The chin: pogonion the most anterior point of the symphysis, menton its lowest, gnathion between them on the
     // outline (the bisector of the two directions, from inside the symphysis).
