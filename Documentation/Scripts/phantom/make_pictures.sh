@@ -16,10 +16,17 @@ mkdir -p "$OUT"
 export CRANIOFACE_PHANTOM_CACHE_DIR="${CRANIOFACE_PHANTOM_CACHE_DIR:-$BUILD/Testing/Temporary/phantom-cache}"
 cmake --build "$BUILD" --target cfPhantomPictures cfPhantomRender3D
 "$BUILD/bin/cfPhantomPictures" "$OUT" "$SEED"
-if [[ -n "${DISPLAY:-}" ]]; then
-  "$BUILD/bin/cfPhantomRender3D" "$OUT" "$SEED" "$SUBJECTS"
-elif command -v xvfb-run > /dev/null; then
-  xvfb-run -a -s "-screen 0 1920x1080x24" "$BUILD/bin/cfPhantomRender3D" "$OUT" "$SEED" "$SUBJECTS"
+# The 3D subjects on both heads (phantom-3d-subjects.png, phantom-3d-subjects-real.png).
+render3d() {
+  if [[ -n "${DISPLAY:-}" ]]; then
+    "$BUILD/bin/cfPhantomRender3D" "$OUT" "$SEED" "$SUBJECTS"
+  else
+    xvfb-run -a -s "-screen 0 1920x1080x24" "$BUILD/bin/cfPhantomRender3D" "$OUT" "$SEED" "$SUBJECTS"
+  fi
+}
+if [[ -n "${DISPLAY:-}" ]] || command -v xvfb-run > /dev/null; then
+  CRANIOFACE_PHANTOM_ANATOMY=schematic render3d
+  CRANIOFACE_PHANTOM_ANATOMY=real render3d
 else
   echo "make_pictures.sh: no X display and no xvfb-run (Debian package xvfb): 3D pictures not made" >&2
   exit 1

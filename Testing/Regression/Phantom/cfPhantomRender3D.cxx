@@ -2,11 +2,15 @@
 // the ground-truth skull (cranium + mandible) and skin of several subjects side by side, rendered with VTK
 // off screen. Debian's VTK 9.1 renders through GLX, so without a display run it under `xvfb-run -a`.
 //   cfPhantomRender3D <output folder> [seed] [number of subjects]
+// On the real head (CRANIOFACE_PHANTOM_ANATOMY=real) the picture is phantom-3d-subjects-real.png.
 #include "cfTriangleMesh.h"
+
+#include "cfHeadAnatomy.h"
 
 #include "cfHeadPhantomGroundTruth.h"
 #include "cfOffscreenRendering.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -59,13 +63,16 @@ main(int argc, char * argv[])
       PlaceCamera(renderer, 35.0);
       if (row == 0)
       {
+        char covariates[64];
+        std::snprintf(covariates, sizeof(covariates), ", %.0f y, BMI %.0f", subject.GetAge(), subject.GetBodyMassIndex());
         AddLabel(renderer,
                  "seed " + std::to_string(seed) + ", subject " + std::to_string(k) +
-                   (subject.IsMale() ? ", male" : ", female"));
+                   (subject.IsMale() ? ", male" : ", female") + covariates);
       }
       window->AddRenderer(renderer);
     }
   }
-  WritePNG(window, dir + "/phantom-3d-subjects.png");
+  const bool real = cf::HeadAnatomy::GetDefaultKind() == cf::HeadAnatomyKind::Real;
+  WritePNG(window, dir + (real ? "/phantom-3d-subjects-real.png" : "/phantom-3d-subjects.png"));
   return 0;
 }
