@@ -64,7 +64,8 @@ main(int argc, char * argv[])
       if (row == 0)
       {
         char covariates[64];
-        std::snprintf(covariates, sizeof(covariates), ", %.0f y, BMI %.0f", subject.GetAge(), subject.GetBodyMassIndex());
+        std::snprintf(
+          covariates, sizeof(covariates), ", %.0f y, BMI %.0f", subject.GetAge(), subject.GetBodyMassIndex());
         AddLabel(renderer,
                  "seed " + std::to_string(seed) + ", subject " + std::to_string(k) +
                    (subject.IsMale() ? ", male" : ", female") + covariates);
