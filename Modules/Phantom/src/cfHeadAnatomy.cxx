@@ -497,7 +497,7 @@ struct HeadAnatomy::RealBone
     char buffer[17];
     std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(hash));
     Checksum.assign(buffer, 8);
-    this->PlaceMidlineLandmarks();
+    this->PlaceLandmarksByDefinition();
     ApertureFloor = Landmarks.at("subspinale").z() + kApertureAboveSubspinale;
   }
 
@@ -539,7 +539,7 @@ struct HeadAnatomy::RealBone
    * keep their fitted positions.
    */
   void
-  PlaceMidlineLandmarks()
+  PlaceLandmarksByDefinition()
   {
     // The extreme of the front profile over heights [z0, z1]: most anterior (sign +1) or most posterior (-1).
     auto extreme = [](const Grid & g, double z0, double z1, double sign, Vec3 & best) {
@@ -1199,45 +1199,58 @@ HeadAnatomy::Mandible(const Vec3 & x, double * interiorHU) const
   return d;
 }
 
-HeadAnatomy::Vec3
-HeadAnatomy::ProjectOntoClosedBone(const Vec3 & x0, const Vec3 & inward) const
+namespace
 {
-  // Where the line through x0 along `inward` enters the closed bone, the entry nearest to x0 within
-  // kMaximumAnchorShift (x0 itself when the line does not meet it). A line rather than the distance's gradient: from a
-  // start in front of a concave part (the orbits' rims, the chin) the gradient slides into the hollow.
-  const Vec3       n = inward.normalized();
-  constexpr double kStep = 0.5;
-  double           best = kMaximumAnchorShift;
-  Vec3             x = x0;
-  double           previous = this->ClosedBone(x0 - kMaximumAnchorShift * n);
-  for (double t = -kMaximumAnchorShift + kStep; t <= kMaximumAnchorShift; t += kStep)
+// Where the line through x along n (unit) enters the field's zero set (outside to inside) nearest to x within
+// +-reach, as the signed distance along n; false when the line does not enter it. Sampled every `step`, then
+// bisected.
+template <typename Field>
+bool
+NearestEntryAlongLine(const Field & f, const HeadAnatomy::Vec3 & x, const HeadAnatomy::Vec3 & n, double reach,
+                      double step, double & entry)
+{
+  bool   found = false;
+  double previous = f(HeadAnatomy::Vec3(x - reach * n));
+  for (double t = -reach + step; t <= reach; t += step)
   {
-    const double d = this->ClosedBone(x0 + t * n);
+    const double d = f(HeadAnatomy::Vec3(x + t * n));
     if (previous > 0.0 && d <= 0.0)
     {
-      // Bisection between t - kStep (outside) and t (inside).
-      double lo = t - kStep, hi = t;
+      double lo = t - step, hi = t;
       for (int it = 0; it < 30; ++it)
       {
         const double mid = 0.5 * (lo + hi);
-        (this->ClosedBone(x0 + mid * n) > 0.0 ? lo : hi) = mid;
+        (f(HeadAnatomy::Vec3(x + mid * n)) > 0.0 ? lo : hi) = mid;
       }
-      const double entry = 0.5 * (lo + hi);
-      if (std::abs(entry) < best)
+      const double e = 0.5 * (lo + hi);
+      if (!found || std::abs(e) < std::abs(entry))
       {
-        best = std::abs(entry);
-        x = x0 + entry * n;
+        entry = e;
+        found = true;
       }
     }
     previous = d;
   }
-  if (best < kMaximumAnchorShift)
+  return found;
+}
+} // namespace
+
+HeadAnatomy::Vec3
+HeadAnatomy::ProjectOntoClosedBone(const Vec3 & x0, const Vec3 & inward) const
+{
+  // Where the line through x0 along `inward` enters the closed bone, the entry nearest to x0 within
+  // kMaximumAnchorShift. A line rather than the distance's gradient: from a start in front of a concave part (the
+  // orbits' rims, the chin) the gradient slides into the hollow.
+  const Vec3 n = inward.normalized();
+  double     entry = 0.0;
+  if (NearestEntryAlongLine(
+        [this](const Vec3 & p) { return this->ClosedBone(p); }, x0, n, kMaximumAnchorShift, 0.5, entry))
   {
-    return x;
+    return x0 + entry * n;
   }
   // The line misses the bone (it passes in front of the chin or under the arch): Newton steps on the distance, a few
   // mm at a time; a point that does not land, or lands too far, stays where it was.
-  x = x0;
+  Vec3 x = x0;
   for (int it = 0; it < 40; ++it)
   {
     const double d = this->ClosedBone(x);
@@ -1263,22 +1276,10 @@ HeadAnatomy::BoneBehindClosedBone(const Vec3 & x, const Vec3 & inward) const
 {
   // The bone's entry along the line nearest to x (the bone: cranium's outer surface or mandible), as a signed
   // distance along `inward` (negative: the bone stands out of the closed bone there); 0 when the line misses it.
-  const Vec3       n = inward.normalized();
-  constexpr double kStep = 0.25, kReach = 15.0;
-  auto             bone = [this](const Vec3 & p) { return std::min(this->CraniumOuter(p), this->Mandible(p)); };
-  double           best = 0.0, nearest = kReach;
-  double           previous = bone(x - kReach * n);
-  for (double t = -kReach + kStep; t <= kReach; t += kStep)
-  {
-    const double d = bone(x + t * n);
-    if (previous > 0.0 && d <= 0.0 && std::abs(t) < nearest)
-    {
-      nearest = std::abs(t);
-      best = t - kStep * d / (d - previous); // linear between the two samples
-    }
-    previous = d;
-  }
-  return best;
+  constexpr double kReach = 15.0;
+  double           entry = 0.0;
+  const auto       bone = [this](const Vec3 & p) { return std::min(this->CraniumOuter(p), this->Mandible(p)); };
+  return NearestEntryAlongLine(bone, x, inward.normalized(), kReach, 0.25, entry) ? entry : 0.0;
 }
 
 double

@@ -804,7 +804,7 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
 namespace
 {
 // Bump when the anatomy or the extraction changes: old cache files are then ignored.
-const char * const kCacheVersion = "cfphantom-12";
+const char * const kCacheVersion = "cfphantom-13";
 
 std::string
 CacheFile(const std::string & dir, const char * name)
