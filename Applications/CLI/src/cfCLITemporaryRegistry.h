@@ -9,7 +9,8 @@ namespace cf
 {
 namespace cli
 {
-/** `path` is unlinked (or rmdir'ed) and then `folder` (its hidden temporary folder, may be empty) rmdir'ed. */
+/** On a signal `path` is unlinked (or removed with all it holds) and then `folder` (its hidden temporary
+ * folder, may be empty) is removed with all it holds: a writer killed mid-write leaves its own files there. */
 void
 RegisterTemporary(const std::string & path, const std::string & folder = "");
 void

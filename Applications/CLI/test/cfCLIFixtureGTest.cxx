@@ -78,6 +78,49 @@ protected:
     std::sort(names.begin(), names.end());
     return names;
   }
+  /** Starts the fixture writing out.vtk and holding, waits until `ready` (relative to work/, may hold a
+   * wildcard `*` for the hidden folder's pid part) exists, sends SIGTERM as Slicer's Cancel does, and returns
+   * what is left in work/. */
+  std::vector<std::string>
+  CancelAfter(const std::vector<std::string> & extraArguments, const std::string & inside) const
+  {
+    const pid_t pid = fork();
+    if (pid == 0)
+    {
+      const int null = ::open("/dev/null", O_WRONLY);
+      dup2(null, 1);
+      dup2(null, 2);
+      const std::string         out = P("out.vtk");
+      std::vector<const char *> argv{ CF_CLI_FIXTURE, out.c_str(), "--holdSeconds", "30" };
+      for (const std::string & a : extraArguments)
+      {
+        argv.push_back(a.c_str());
+      }
+      argv.push_back(nullptr);
+      execv(CF_CLI_FIXTURE, const_cast<char * const *>(argv.data()));
+      _exit(127);
+    }
+    EXPECT_GE(pid, 0);
+    bool ready = false;
+    for (int i = 0; i < 400 && !ready; ++i) // up to 20 s
+    {
+      for (const std::string & name : Listing())
+      {
+        std::error_code ec;
+        ready = ready || (name.rfind(".out.vtk.tmp-", 0) == 0 && fs::exists(fs::path(P(name)) / inside, ec));
+      }
+      if (!ready)
+      {
+        usleep(50000);
+      }
+    }
+    EXPECT_TRUE(ready) << "the temporary output " << inside << " never appeared";
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
+    return Listing();
+  }
   fs::path m_Folder;
 };
 } // namespace
@@ -91,7 +134,7 @@ TEST_F(CLIFixture, XMLProbeIsWhatSlicerAccepts)
   const auto            violations = cf::slicer::CheckModuleDescription(p.Out, &module);
   EXPECT_TRUE(violations.empty()) << violations.front();
   EXPECT_EQ(module.Title, "CLI Test: Mesh Copy");
-  EXPECT_EQ(module.Parameters.size(), 12u);
+  EXPECT_EQ(module.Parameters.size(), 13u);
 }
 
 TEST_F(CLIFixture, SlicerStyleRunWritesMeshProgressAndReturnParameters)
@@ -181,35 +224,16 @@ TEST_F(CLIFixture, UnwritableOutputFailsBeforeAnyWork)
 
 TEST_F(CLIFixture, CancelledRunLeavesNoTemporary)
 {
-  // Slicer's Cancel sends SIGTERM. Hold the fixture after it has written its temporary output, kill it, and
-  // check that the hidden temporary folder went with it.
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0)
-  {
-    const int null = ::open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    const std::string out = P("out.vtk");
-    execl(CF_CLI_FIXTURE, CF_CLI_FIXTURE, out.c_str(), "--holdSeconds", "30", static_cast<char *>(nullptr));
-    _exit(127);
-  }
-  bool written = false;
-  for (int i = 0; i < 200 && !written; ++i) // up to 10 s
-  {
-    for (const std::string & name : Listing())
-    {
-      written = written || (name.rfind(".out.vtk.tmp-", 0) == 0 && !fs::is_empty(m_Folder / "work" / name));
-    }
-    if (!written)
-    {
-      usleep(50000);
-    }
-  }
-  EXPECT_TRUE(written) << "the temporary output never appeared";
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
-  EXPECT_TRUE(Listing().empty()) << "leftover " << Listing().front();
+  // Wait for the written file itself: the hidden folder exists (and is not empty) while the writer is
+  // still at work.
+  const std::vector<std::string> left = CancelAfter({}, "out.vtk");
+  EXPECT_TRUE(left.empty()) << "leftover " << left.front();
+}
+
+TEST_F(CLIFixture, RunCancelledMidWriteLeavesNoTemporary)
+{
+  // A writer killed mid-write leaves its own hidden folder and companion files inside ours.
+  const std::vector<std::string> left =
+    CancelAfter({ "--unfinishedWrite" }, "out.vtk.unfinished/.out.vtk.tmp-0-0/out.vtk");
+  EXPECT_TRUE(left.empty()) << "leftover " << left.front();
 }

@@ -9,6 +9,7 @@
 #include "cfMeshFileWriter.h"
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <thread>
 #include <fstream>
@@ -57,6 +58,7 @@ main(int argc, char * argv[])
   m.AddPoint("seed", "Seed").LongFlag("seed").Multiple();
   m.AddBoolean("failAfterWriting", "Fail after writing").LongFlag("failAfterWriting");
   m.AddDouble("holdSeconds", "Hold after writing (s)").LongFlag("holdSeconds").Default(0.0).Constraints(0, 60, 1);
+  m.AddBoolean("unfinishedWrite", "Leave an unfinished write").LongFlag("unfinishedWrite");
   m.AddReturnInteger("vertexCount", "Vertices");
   m.AddReturnInteger("triangleCount", "Triangles");
   m.AddReturnInteger("seedCount", "Seeds");
@@ -100,6 +102,14 @@ main(int argc, char * argv[])
     {
       std::ofstream report(ctx.OutputPath("reportFolder") + "/report.txt");
       report << "vertices " << mesh->GetNumberOfPoints() << "\n";
+    }
+    if (ctx.GetBoolean("unfinishedWrite"))
+    {
+      // What a writer killed mid-write leaves beside our output: its own hidden folder and a companion file.
+      const std::string folder = ctx.OutputPath("outputMesh") + ".unfinished";
+      std::filesystem::create_directories(folder + "/.out.vtk.tmp-0-0");
+      std::ofstream(folder + "/.out.vtk.tmp-0-0/out.vtk") << "# vtk DataFile Version";
+      std::ofstream(folder + "/out.raw") << "0";
     }
     if (ctx.GetDouble("holdSeconds") > 0) // lets a test cancel the run while a temporary output exists
     {
