@@ -184,6 +184,11 @@ Describe()
     .LongFlag("keepSubjectBoundary")
     .Description("Also pair template vertices whose closest subject point is on the subject's open border (by "
                  "default they are flagged invalid: a partial scan's cut is not anatomy)");
+  m.AddBoolean("keepOccludedSubjectPoints", "Keep occluded subject points")
+    .LongFlag("keepOccludedSubjectPoints")
+    .Description("Also pair subject points that lie behind another part of the subject as seen from the template "
+                 "(by default they are left out of the subject-to-template term: a CT's inner table, skull base, "
+                 "sinus walls and turbinates inside an outer-surface template)");
   m.AddDouble("minimumOverlap", "Minimum overlap")
     .LongFlag("minimumOverlap")
     .Default(0.1)
@@ -472,6 +477,7 @@ Fit(cf::cli::Context & ctx)
   filter->SetSymmetricRejectionDistance(ctx.GetDouble("symmetricRejectionDistance"));
   filter->SetMaximumNormalAngle(ctx.GetDouble("maximumNormalAngle"));
   filter->SetRejectSubjectBoundary(!ctx.GetBoolean("keepSubjectBoundary"));
+  filter->SetRejectOccludedSubjectPoints(!ctx.GetBoolean("keepOccludedSubjectPoints"));
   filter->SetMinimumOverlapFraction(ctx.GetDouble("minimumOverlap"));
   filter->SetNumberOfThreads(threads);
   ctx.Observe(filter, "Template fitting", "similarity start and octree levels");

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <array>
 #include <map>
 #include <numeric>
 #include <limits>
@@ -124,6 +125,103 @@ ProjectMesh(TriangleMesh & mesh, const Field & f)
     const Vec3 x = ProjectOnto(f, Vec3(p.row(i).transpose()));
     p.row(i) = x.transpose();
   });
+  mesh.Modified();
+}
+
+// Projects a decimated mesh onto the field's surface. On a curved, thin surface (the real skull's arches, orbital
+// rims and temporal lines) the projection can fold a triangle over its neighbours: it then faces inward and pairs
+// with the inner surfaces of a CT under the registration's normal rule (the real cranium template had 9 such folds,
+// one on the vault). The vertices of each fold are moved half-way to their neighbours' centroid and projected again,
+// up to 20 times; the mesh with the fewest folds is kept.
+void
+ProjectAndUnfold(TriangleMesh & mesh, const Field & f)
+{
+  auto &                              p = mesh.GetPoints();
+  const auto &                        t = mesh.GetTriangles();
+  std::vector<std::vector<IndexType>> neighbours(static_cast<size_t>(p.rows()));
+  for (IndexType i = 0; i < t.rows(); ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      neighbours[static_cast<size_t>(t(i, k))].push_back(t(i, (k + 1) % 3));
+      neighbours[static_cast<size_t>(t(i, k))].push_back(t(i, (k + 2) % 3));
+    }
+  }
+  // A fold faces against its edge neighbours (the sum of their normals). The two sides of a zero-thickness wall share
+  // no edge.
+  std::map<std::pair<IndexType, IndexType>, IndexType> owner; // directed edge -> triangle
+  for (IndexType i = 0; i < t.rows(); ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      owner[{ t(i, k), t(i, (k + 1) % 3) }] = i;
+    }
+  }
+  std::vector<std::array<IndexType, 3>> across(static_cast<size_t>(t.rows()));
+  for (IndexType i = 0; i < t.rows(); ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto it = owner.find({ t(i, (k + 1) % 3), t(i, k) });
+      across[static_cast<size_t>(i)][static_cast<size_t>(k)] = it == owner.end() ? -1 : it->second;
+    }
+  }
+  ProjectMesh(mesh, f);
+  const auto folded = [&mesh, &t, &across]() {
+    const auto             tn = ComputeTriangleNormals(mesh);
+    std::vector<IndexType> list;
+    for (IndexType i = 0; i < t.rows(); ++i)
+    {
+      Eigen::RowVector3d m = Eigen::RowVector3d::Zero();
+      for (const IndexType j : across[static_cast<size_t>(i)])
+      {
+        if (j >= 0)
+        {
+          m += tn.row(j);
+        }
+      }
+      if (tn.row(i).dot(m) < 0)
+      {
+        list.push_back(i);
+      }
+    }
+    return list;
+  };
+  std::vector<IndexType>       folds = folded();
+  TriangleMesh::PointArrayType best = p;
+  size_t                       fewest = folds.size();
+  for (int it = 0; it < 20 && !folds.empty(); ++it)
+  {
+    const TriangleMesh::PointArrayType before = p;
+    std::vector<char>                  moved(static_cast<size_t>(p.rows()), 0);
+    for (const IndexType i : folds)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        const IndexType v = t(i, k);
+        if (moved[static_cast<size_t>(v)])
+        {
+          continue;
+        }
+        moved[static_cast<size_t>(v)] = 1;
+        Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+        for (const IndexType n : neighbours[static_cast<size_t>(v)])
+        {
+          c += before.row(n);
+        }
+        c /= static_cast<double>(neighbours[static_cast<size_t>(v)].size());
+        p.row(v) = ProjectOnto(f, Vec3((0.5 * (c + before.row(v))).transpose())).transpose();
+      }
+    }
+    mesh.Modified();
+    folds = folded();
+    if (folds.size() < fewest)
+    {
+      fewest = folds.size();
+      best = p;
+    }
+  }
+  p = best; // a relaxation that made things worse is not kept
   mesh.Modified();
 }
 
@@ -376,7 +474,7 @@ Decimate(const TriangleMesh & mesh, int targetVertices, const Field & f)
     out = best;
   }
   Orient(*out, f);
-  ProjectMesh(*out, f);
+  ProjectAndUnfold(*out, f);
   FlipSlivers(*out);
   return out;
 }
@@ -804,7 +902,7 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
 namespace
 {
 // Bump when the anatomy or the extraction changes: old cache files are then ignored.
-const char * const kCacheVersion = "cfphantom-13";
+const char * const kCacheVersion = "cfphantom-14";
 
 std::string
 CacheFile(const std::string & dir, const char * name)

@@ -189,6 +189,13 @@ public:
   /** Relative margin of the octree's root box around the template's bounding box. */
   itkSetMacro(GridMargin, double);
   itkGetConstMacro(GridMargin, double);
+  /** Subject points behind another part of the subject as seen from the template (inside the deformed template,
+   * with a subject surface much nearer their counterpart: a CT's inner table, endocranial base, sinus walls and
+   * turbinates under an outer-surface template) are left out of the symmetric term. Default on
+   * (Modules/Registration/README.md, "Occluded subject points"). */
+  itkSetMacro(RejectOccludedSubjectPoints, bool);
+  itkGetConstMacro(RejectOccludedSubjectPoints, bool);
+  itkBooleanMacro(RejectOccludedSubjectPoints);
   /** Template vertices whose counterpart lies on the subject's open boundary are invalid (partial scans). */
   itkSetMacro(RejectSubjectBoundary, bool);
   itkGetConstMacro(RejectSubjectBoundary, bool);
@@ -255,6 +262,7 @@ private:
   double       m_MinimumJacobianDeterminant{ 0.1 };
   double       m_GridMargin{ 0.1 };
   bool         m_RejectSubjectBoundary{ true };
+  bool         m_RejectOccludedSubjectPoints{ true };
   double       m_MinimumOverlapFraction{ 0.1 };
   unsigned int m_NumberOfThreads{ 0 };
   std::string  m_MovingMeshName{ "template mesh" };

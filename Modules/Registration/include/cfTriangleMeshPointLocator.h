@@ -116,6 +116,20 @@ public:
                               const std::vector<double> & maximumAngles, std::vector<Result> & results,
                               double maximumDistance = std::numeric_limits<double>::infinity()) const;
 
+  /** Whether the segment from `a` to `b` meets a triangle (either side; a touch at an end point counts). */
+  bool
+  IntersectsSegment(const double a[3], const double b[3]) const;
+
+  /** Number of triangles the segment from `a` to `b` meets: its parity says whether `a` is inside a closed mesh when
+   * `b` is outside it (a ray through an edge or a vertex can count twice; a direction in no symmetry plane keeps that
+   * rare). */
+  int
+  CountSegmentCrossings(const double a[3], const double b[3]) const;
+
+  /** IntersectsSegment for the rows of `from` and `to`, in parallel; hits[i] belongs to row i. */
+  void
+  IntersectSegments(const PointArrayType & from, const PointArrayType & to, std::vector<char> & hits) const;
+
   IndexType
   GetNumberOfTriangles() const
   {

@@ -220,6 +220,7 @@ public:
   LocatorType::Pointer         SubjectLocator;
   std::vector<Eigen::Vector3d> LandmarkX, LandmarkS;
   std::string                  Warning; // for the filter to issue (itkWarningMacro needs the filter)
+  bool                         ClosedTemplate{ false };
 
   // Pair selection, refreshed after each accepted step.
   std::vector<char>            ForwardMask, SymmetricMask;
@@ -384,6 +385,131 @@ public:
     }
   }
 
+  /** Leaves out (clears `usable[j]`) the subject samples that lie behind another part of the subject as seen from
+   * their counterpart on the deformed template Y, by two tests. (1) The sample is inside the template (for a closed
+   * template: inside the solid, by the parity of a ray's crossings; for an open one: behind its counterpart's face) and
+   * the subject has a compatible point at less than half the sample's distance (minus MinimumRejectionDistance) from
+   * that counterpart: the inner table, endocranial base, sinus walls, turbinates and the inner walls of the temporal
+   * squama inside an outer-surface template that already lies on the outer surface there. (2) The line of sight from
+   * the counterpart to the sample crosses the subject's surface farther than MinimumRejectionDistance from the
+   * counterpart. A template too large for its subject keeps its pairs (its counterparts see their samples across empty
+   * space, and their nearest subject points are about as far as the samples), and so do the parts of the subject the
+   * template has still to cover (outside it, or seen through the solid from inside a protrusion). The deformed
+   * template's locator must be up to date (it is after QueryTemplate). */
+  void
+  RejectOccludedSamples(const PointArrayType & Y, const PointArrayType & samples, const std::vector<ResultType> & res,
+                        std::vector<char> & usable) const
+  {
+    if (!F.GetRejectOccludedSubjectPoints())
+    {
+      return;
+    }
+    const auto &              tri = Template.GetTriangles();
+    const double              margin = F.GetMinimumRejectionDistance();
+    constexpr double          sampleEnd = 0.5; // the sample's own triangles touch the line of sight at its end
+    std::vector<Eigen::Index> sighted;
+    PointArrayType            from(static_cast<Eigen::Index>(res.size()), 3), to(from.rows(), 3);
+    for (size_t j = 0; j < res.size(); ++j)
+    {
+      const double d = res[j].Found() ? std::sqrt(res[j].SquaredDistance) : 0.0;
+      if (!usable[j] || d <= margin + sampleEnd)
+      {
+        continue;
+      }
+      const Eigen::Vector3d c(res[j].Point[0], res[j].Point[1], res[j].Point[2]);
+      const Eigen::Vector3d x = Row(samples, static_cast<Eigen::Index>(j));
+      const Eigen::Vector3d u = (x - c) / d;
+      const auto            k = static_cast<Eigen::Index>(sighted.size());
+      from.row(k) = (c + margin * u).transpose();
+      to.row(k) = (x - sampleEnd * u).transpose();
+      sighted.push_back(static_cast<Eigen::Index>(j));
+    }
+    if (sighted.empty())
+    {
+      return;
+    }
+    from.conservativeResize(static_cast<Eigen::Index>(sighted.size()), 3);
+    to.conservativeResize(from.rows(), 3);
+    std::vector<char> crossed;
+    SubjectLocator->IntersectSegments(from, to, crossed);
+
+    // Inside the template: the parity of a ray to beyond the deformed template's box (a direction off the axes and
+    // the diagonals, so that it rarely runs through an edge).
+    std::vector<char>     inside(sighted.size(), 0);
+    const double          reach = 2.0 * (Y.colwise().maxCoeff() - Y.colwise().minCoeff()).norm();
+    const Eigen::Vector3d ray = Eigen::Vector3d(0.5406, 0.6014, 0.5882).normalized() * reach;
+    ParallelFor(static_cast<Eigen::Index>(sighted.size()), Threads, [&](Eigen::Index b, Eigen::Index e) {
+      for (Eigen::Index k = b; k < e; ++k)
+      {
+        const Eigen::Index j = sighted[static_cast<size_t>(k)];
+        const ResultType & q = res[static_cast<size_t>(j)];
+        const double       x[3] = { samples(j, 0), samples(j, 1), samples(j, 2) };
+        if (ClosedTemplate)
+        {
+          const double far[3] = { x[0] + ray[0], x[1] + ray[1], x[2] + ray[2] };
+          inside[static_cast<size_t>(k)] = DeformedTemplateLocator->CountSegmentCrossings(x, far) % 2 == 1;
+        }
+        else
+        {
+          const Eigen::Index    f = q.Triangle;
+          const Eigen::Vector3d n =
+            (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
+          inside[static_cast<size_t>(k)] =
+            (Row(samples, j) - Eigen::Vector3d(q.Point[0], q.Point[1], q.Point[2])).dot(n) < 0;
+        }
+      }
+    });
+    std::vector<Eigen::Index> behind;
+    std::vector<double>       within;
+    PointArrayType            Q(static_cast<Eigen::Index>(sighted.size()), 3), Nq(Q.rows(), 3);
+    double                    limit = 0;
+    for (size_t k = 0; k < sighted.size(); ++k)
+    {
+      const Eigen::Index j = sighted[k];
+      if (crossed[k])
+      {
+        usable[static_cast<size_t>(j)] = 0;
+        continue;
+      }
+      if (!inside[k])
+      {
+        continue;
+      }
+      const ResultType &    q = res[static_cast<size_t>(j)];
+      const Eigen::Index    f = q.Triangle;
+      const Eigen::Vector3d n = (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
+      const auto            h = static_cast<Eigen::Index>(behind.size());
+      Q.row(h) << q.Point[0], q.Point[1], q.Point[2];
+      Nq.row(h) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized().transpose()) : Eigen::RowVector3d::Zero();
+      behind.push_back(j);
+      within.push_back(0.5 * (std::sqrt(q.SquaredDistance) - margin));
+      limit = std::max(limit, within.back());
+    }
+    if (behind.empty())
+    {
+      return;
+    }
+    Q.conservativeResize(static_cast<Eigen::Index>(behind.size()), 3);
+    Nq.conservativeResize(Q.rows(), 3);
+    std::vector<ResultType> nearer;
+    if (NormalRule)
+    {
+      SubjectLocator->FindClosestCompatiblePoints(
+        Q, Nq, std::vector<double>(behind.size(), MaximumAngle), nearer, limit);
+    }
+    else
+    {
+      SubjectLocator->FindClosestPoints(Q, nearer, limit);
+    }
+    for (size_t k = 0; k < behind.size(); ++k)
+    {
+      if (nearer[k].Found() && std::sqrt(nearer[k].SquaredDistance) < within[k])
+      {
+        usable[static_cast<size_t>(behind[k])] = 0;
+      }
+    }
+  }
+
   double
   Tau(const std::vector<double> & d, const std::vector<char> & usable) const
   {
@@ -469,6 +595,11 @@ public:
       }
       SymmetricTemplatePoint[j] = p;
     }
+    if (reuseLastEvaluation)
+    {
+      this->Deform(Y);
+    }
+    this->RejectOccludedSamples(Y, S, res, usable);
     // The symmetric term exists to pull the template over the parts of the subject it does not cover yet, which
     // are far by definition: a median-based threshold would discard exactly them (cone-on-sphere test). So only
     // the open boundary and an absolute distance reject subject points here.
@@ -623,10 +754,16 @@ public:
       if (Ss.rows() > 0)
       {
         this->QueryTemplate(this->TemplateLocator(Y), Ss, Ns, res, SymmetricRejection);
+        std::vector<char> usableSample(res.size());
+        for (size_t j = 0; j < res.size(); ++j)
+        {
+          usableSample[j] = res[j].Found() && !res[j].OnBoundary;
+        }
+        this->RejectOccludedSamples(Y, Ss, res, usableSample);
         const size_t first = src.size();
         for (size_t j = 0; j < res.size(); ++j)
         {
-          if (res[j].Found() && !res[j].OnBoundary)
+          if (usableSample[j])
           {
             Eigen::Vector3d p = Eigen::Vector3d::Zero();
             for (int k = 0; k < 3; ++k)
@@ -1359,6 +1496,7 @@ MeshToMeshRegistrationFilter::GenerateData()
   const double diagonal =
     std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
   const bool openTemplate = ComputeEdgeTopology(*moving).BoundaryEdges > 0;
+  impl.ClosedTemplate = !openTemplate;
   impl.SymmetricRejection =
     m_SymmetricRejectionDistance > 0 ? m_SymmetricRejectionDistance : (openTemplate ? 0.02 : 0.1) * diagonal;
   this->UpdateProgress(0.0f);
@@ -1588,6 +1726,7 @@ MeshToMeshRegistrationFilter::PrintSelf(std::ostream & os, itk::Indent indent) c
   os << indent << "MinimumJacobianDeterminant: " << m_MinimumJacobianDeterminant << '\n';
   os << indent << "GridMargin: " << m_GridMargin << '\n';
   os << indent << "RejectSubjectBoundary: " << m_RejectSubjectBoundary << '\n';
+  os << indent << "RejectOccludedSubjectPoints: " << m_RejectOccludedSubjectPoints << '\n';
   os << indent << "MinimumOverlapFraction: " << m_MinimumOverlapFraction << '\n';
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
   os << indent << "MovingMeshName: " << m_MovingMeshName << '\n';

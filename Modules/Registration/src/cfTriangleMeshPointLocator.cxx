@@ -648,19 +648,20 @@ TriangleMeshPointLocator::Search(const double x[3], const double * normal, doubl
   }
 }
 
-void
-TriangleMeshPointLocator::FindClosestPoints(const PointArrayType & queries, std::vector<Result> & results,
-                                            double maximumDistance) const
+namespace
 {
-  results.resize(static_cast<size_t>(queries.rows()));
+/** Calls row(i) for i in [0, n), in chunks of 256 rows over ITK's threads (`threads` 0: ITK's default). */
+template <typename Row>
+void
+ForEachRow(unsigned int threads, Eigen::Index n, Row && row)
+{
   auto threader = itk::MultiThreaderBase::New();
-  if (m_NumberOfThreads > 0)
+  if (threads > 0)
   {
-    threader->SetMaximumNumberOfThreads(m_NumberOfThreads);
-    threader->SetNumberOfWorkUnits(m_NumberOfThreads);
+    threader->SetMaximumNumberOfThreads(threads);
+    threader->SetNumberOfWorkUnits(threads);
   }
-  const Eigen::Index n = queries.rows();
-  const Eigen::Index chunk = 256;
+  constexpr Eigen::Index chunk = 256;
   threader->ParallelizeArray(
     0,
     static_cast<itk::SizeValueType>((n + chunk - 1) / chunk),
@@ -668,11 +669,157 @@ TriangleMeshPointLocator::FindClosestPoints(const PointArrayType & queries, std:
       const Eigen::Index end = std::min<Eigen::Index>(n, (static_cast<Eigen::Index>(c) + 1) * chunk);
       for (Eigen::Index i = static_cast<Eigen::Index>(c) * chunk; i < end; ++i)
       {
-        const double x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
-        this->FindClosestPoint(x, results[static_cast<size_t>(i)], maximumDistance);
+        row(i);
       }
     },
     nullptr);
+}
+} // namespace
+
+namespace
+{
+// Slab test of the segment a + t (b - a), t in [0, 1], against a box.
+bool
+SegmentMeetsBox(const float * lo, const float * hi, const double a[3], const double d[3])
+{
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (std::abs(d[k]) < 1e-300)
+    {
+      if (a[k] < lo[k] || a[k] > hi[k])
+      {
+        return false;
+      }
+      continue;
+    }
+    double u = (lo[k] - a[k]) / d[k], v = (hi[k] - a[k]) / d[k];
+    if (u > v)
+    {
+      std::swap(u, v);
+    }
+    t0 = std::max(t0, u);
+    t1 = std::min(t1, v);
+    if (t0 > t1)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Moller-Trumbore, both sides, t in [0, 1].
+bool
+SegmentMeetsTriangle(const double * p, const double a[3], const double d[3])
+{
+  const double e1[3] = { p[3] - p[0], p[4] - p[1], p[5] - p[2] }, e2[3] = { p[6] - p[0], p[7] - p[1], p[8] - p[2] };
+  const double h[3] = { d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2], d[0] * e2[1] - d[1] * e2[0] };
+  const double det = e1[0] * h[0] + e1[1] * h[1] + e1[2] * h[2];
+  if (std::abs(det) < 1e-14)
+  {
+    return false; // parallel (or degenerate): a grazing segment is not a crossing
+  }
+  const double inv = 1.0 / det, s[3] = { a[0] - p[0], a[1] - p[1], a[2] - p[2] };
+  const double u = inv * (s[0] * h[0] + s[1] * h[1] + s[2] * h[2]);
+  if (u < 0.0 || u > 1.0)
+  {
+    return false;
+  }
+  const double q[3] = { s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0] };
+  const double v = inv * (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]);
+  if (v < 0.0 || u + v > 1.0)
+  {
+    return false;
+  }
+  const double t = inv * (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]);
+  return t >= 0.0 && t <= 1.0;
+}
+} // namespace
+
+namespace
+{
+/** Visits the triangles (tree slots) the segment a + t d, t in [0, 1], meets until `visit` returns false. */
+template <typename Node, typename Visit>
+void
+ForEachSegmentHit(const std::vector<Node> & nodes, const std::vector<double> & points, const double a[3],
+                  const double d[3], Visit && visit)
+{
+  if (nodes.empty())
+  {
+    return;
+  }
+  std::int32_t stack[128];
+  int          top = 0;
+  stack[top++] = 0;
+  while (top > 0)
+  {
+    const std::int32_t index = stack[--top];
+    const Node &       node = nodes[static_cast<size_t>(index)];
+    if (!SegmentMeetsBox(node.Min, node.Max, a, d))
+    {
+      continue;
+    }
+    if (node.Count > 0)
+    {
+      for (std::int32_t r = node.Start; r < node.Start + node.Count; ++r)
+      {
+        if (SegmentMeetsTriangle(points.data() + 9 * static_cast<size_t>(r), a, d) && !visit(r))
+        {
+          return;
+        }
+      }
+      continue;
+    }
+    stack[top++] = node.Start;
+    stack[top++] = index + 1;
+  }
+}
+} // namespace
+
+bool
+TriangleMeshPointLocator::IntersectsSegment(const double a[3], const double b[3]) const
+{
+  const double d[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  bool         hit = false;
+  ForEachSegmentHit(m_Nodes, m_Points, a, d, [&hit](std::int32_t) {
+    hit = true;
+    return false;
+  });
+  return hit;
+}
+
+int
+TriangleMeshPointLocator::CountSegmentCrossings(const double a[3], const double b[3]) const
+{
+  const double d[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  int          count = 0;
+  ForEachSegmentHit(m_Nodes, m_Points, a, d, [&count](std::int32_t) {
+    ++count;
+    return true;
+  });
+  return count;
+}
+
+void
+TriangleMeshPointLocator::IntersectSegments(const PointArrayType & from, const PointArrayType & to,
+                                            std::vector<char> & hits) const
+{
+  hits.assign(static_cast<size_t>(from.rows()), 0);
+  ForEachRow(m_NumberOfThreads, from.rows(), [&](Eigen::Index i) {
+    const double a[3] = { from(i, 0), from(i, 1), from(i, 2) }, b[3] = { to(i, 0), to(i, 1), to(i, 2) };
+    hits[static_cast<size_t>(i)] = this->IntersectsSegment(a, b);
+  });
+}
+
+void
+TriangleMeshPointLocator::FindClosestPoints(const PointArrayType & queries, std::vector<Result> & results,
+                                            double maximumDistance) const
+{
+  results.resize(static_cast<size_t>(queries.rows()));
+  ForEachRow(m_NumberOfThreads, queries.rows(), [&](Eigen::Index i) {
+    const double x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
+    this->FindClosestPoint(x, results[static_cast<size_t>(i)], maximumDistance);
+  });
 }
 
 void
@@ -686,28 +833,12 @@ TriangleMeshPointLocator::FindClosestCompatiblePoints(const PointArrayType & que
                                            << " angles for " << queries.rows() << " queries");
   }
   results.resize(static_cast<size_t>(queries.rows()));
-  auto threader = itk::MultiThreaderBase::New();
-  if (m_NumberOfThreads > 0)
-  {
-    threader->SetMaximumNumberOfThreads(m_NumberOfThreads);
-    threader->SetNumberOfWorkUnits(m_NumberOfThreads);
-  }
-  const Eigen::Index n = queries.rows();
-  const Eigen::Index chunk = 256;
-  threader->ParallelizeArray(
-    0,
-    static_cast<itk::SizeValueType>((n + chunk - 1) / chunk),
-    [&](itk::SizeValueType c) {
-      const Eigen::Index end = std::min<Eigen::Index>(n, (static_cast<Eigen::Index>(c) + 1) * chunk);
-      for (Eigen::Index i = static_cast<Eigen::Index>(c) * chunk; i < end; ++i)
-      {
-        const double x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
-        const double m[3] = { normals(i, 0), normals(i, 1), normals(i, 2) };
-        this->FindClosestCompatiblePoint(
-          x, m, maximumAngles[static_cast<size_t>(i)], results[static_cast<size_t>(i)], maximumDistance);
-      }
-    },
-    nullptr);
+  ForEachRow(m_NumberOfThreads, queries.rows(), [&](Eigen::Index i) {
+    const double x[3] = { queries(i, 0), queries(i, 1), queries(i, 2) };
+    const double m[3] = { normals(i, 0), normals(i, 1), normals(i, 2) };
+    this->FindClosestCompatiblePoint(
+      x, m, maximumAngles[static_cast<size_t>(i)], results[static_cast<size_t>(i)], maximumDistance);
+  });
 }
 
 void

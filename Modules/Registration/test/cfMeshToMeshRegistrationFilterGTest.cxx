@@ -385,9 +385,10 @@ namespace
 {
 /** Two closed shells in one mesh, like a skull vault on CT: `outer` (outward normals) and the same surface moved
  * `thickness` inward along its vertex normals with its triangles reversed, so that its normals face the centre (the
- * inner table, normals toward the brain, as the bone iso-surface has them). */
+ * inner table, normals toward the brain, as the bone iso-surface has them). With `facingOut`, the inner shell keeps
+ * the outer one's orientation instead: the back wall of a sinus behind the forehead, facing the same way. */
 cf::TriangleMesh::Pointer
-WithInnerShell(const cf::TriangleMesh & outer, double thickness)
+WithInnerShell(const cf::TriangleMesh & outer, double thickness, bool facingOut = false)
 {
   const auto &                     P = outer.GetPoints();
   const auto &                     T = outer.GetTriangles();
@@ -398,6 +399,10 @@ WithInnerShell(const cf::TriangleMesh & outer, double thickness)
   triangles.topRows(T.rows()) = T;
   triangles.bottomRows(T.rows()) << T.col(0).array() + P.rows(), T.col(2).array() + P.rows(),
     T.col(1).array() + P.rows();
+  if (facingOut)
+  {
+    triangles.bottomRows(T.rows()) = T.array() + P.rows();
+  }
   auto mesh = cf::TriangleMesh::New();
   mesh->SetPoints(points);
   mesh->SetTriangles(triangles);
@@ -429,6 +434,7 @@ TEST(MeshToMeshRegistrationFilter, OuterTemplateStaysOnTheOuterShellOfATwoShellS
     auto filter = Filter::New();
     filter->SetMovingMesh(templ);
     filter->SetFixedMesh(subject);
+    filter->SetRejectOccludedSubjectPoints(false); // the normal rule alone (the occlusion rule also helps here)
     if (!rule)
     {
       filter->SetMaximumNormalAngle(180.0);
@@ -451,6 +457,41 @@ TEST(MeshToMeshRegistrationFilter, OuterTemplateStaysOnTheOuterShellOfATwoShellS
   // Without the rule the fit is pulled between the shells (README.md, "Orientation"): the rule makes the difference.
   EXPECT_GT(toOuter[0], 1.0);
   EXPECT_GT(toOuter[0], 10.0 * toOuter[1]);
+}
+
+// The same outer-surface template onto a subject whose inner shell (8 mm inside) faces outward like the outer one: the
+// back wall of a frontal sinus, turbinates and the other walls a CT shows behind the outer surface, which the normal
+// rule cannot tell from the outer surface. Its points lie inside the template and are seen through the outer shell, so
+// the symmetric term leaves them out (README.md, "Occluded subject points"); kept, they pull the template inward.
+TEST(MeshToMeshRegistrationFilter, SubjectPointsBehindTheOuterSurfaceDoNotPullTheTemplateIn)
+{
+  // The template starts near the outer surface, as a generic skull template does after its start: a coarser copy of
+  // it, 4 % larger.
+  auto templ = OuterTable(60);
+  templ->GetPoints() *= 1.04;
+  auto   outer = OuterTable(200);
+  auto   subject = WithInnerShell(*outer, 8.0, true);
+  double toOuter[2];
+  for (int rule = 1; rule >= 0; --rule)
+  {
+    auto filter = Filter::New();
+    filter->SetMovingMesh(templ);
+    filter->SetFixedMesh(subject);
+    filter->SetRejectOccludedSubjectPoints(rule == 1);
+    filter->Update();
+    const auto & s = filter->GetSummary();
+    toOuter[rule] = MeanDistance(*filter->GetOutput(), *outer);
+    std::cout << (rule ? "occluded points left out" : "occluded points kept") << ": mean distance to the outer shell "
+              << toOuter[rule] << " mm; valid " << s.ValidVertices << " of " << templ->GetNumberOfPoints() << "; "
+              << s.Evaluations << " evaluations\n";
+    EXPECT_EQ(s.FlippedTriangles, 0);
+    if (rule)
+    {
+      EXPECT_EQ(s.ValidVertices, templ->GetNumberOfPoints());
+    }
+  }
+  EXPECT_LT(toOuter[1], 0.3);
+  EXPECT_GT(toOuter[0], 3.0 * toOuter[1]);
 }
 
 namespace

@@ -304,3 +304,57 @@ TEST(TriangleMeshPointLocator, CompatibleQueryIsTheClosestPointAmongTrianglesFac
     }
   }
 }
+
+TEST(TriangleMeshPointLocator, SegmentTestMatchesEveryTriangle)
+{
+  // Against a brute-force test of every triangle (the parametric plane crossing inside the triangle), for segments
+  // that start inside, outside and across the bumpy sphere (radius 36-44 mm), at one and two threads.
+  auto         mesh = BumpySphere(30);
+  const auto & P = mesh->GetPoints();
+  const auto & T = mesh->GetTriangles();
+  auto         locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(*mesh);
+  const auto   from = RandomQueries(300, 60.0, 11), to = RandomQueries(300, 60.0, 12);
+  std::int64_t hits = 0;
+  for (Eigen::Index i = 0; i < from.rows(); ++i)
+  {
+    const Eigen::RowVector3d a = from.row(i), d = to.row(i) - from.row(i);
+    bool                     expected = false;
+    for (Eigen::Index f = 0; f < T.rows() && !expected; ++f)
+    {
+      const Eigen::RowVector3d p0 = P.row(T(f, 0)), e1 = P.row(T(f, 1)) - p0, e2 = P.row(T(f, 2)) - p0;
+      const Eigen::RowVector3d n = e1.cross(e2);
+      const double             den = n.dot(d);
+      if (std::abs(den) < 1e-12)
+      {
+        continue;
+      }
+      const double t = n.dot(p0 - a) / den;
+      if (t < 0 || t > 1)
+      {
+        continue;
+      }
+      const Eigen::RowVector3d x = a + t * d - p0;
+      // Barycentric coordinates of x in (e1, e2).
+      const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2), x1 = x.dot(e1), x2 = x.dot(e2);
+      const double det = d11 * d22 - d12 * d12, u = (d22 * x1 - d12 * x2) / det, v = (d11 * x2 - d12 * x1) / det;
+      expected = u >= -1e-9 && v >= -1e-9 && u + v <= 1 + 1e-9;
+    }
+    const double aa[3] = { from(i, 0), from(i, 1), from(i, 2) }, bb[3] = { to(i, 0), to(i, 1), to(i, 2) };
+    EXPECT_EQ(locator->IntersectsSegment(aa, bb), expected) << "segment " << i;
+    hits += expected;
+  }
+  EXPECT_GT(hits, 50);
+  EXPECT_LT(hits, 250);
+  for (unsigned int threads : { 1u, 2u })
+  {
+    locator->SetNumberOfThreads(threads);
+    std::vector<char> batch;
+    locator->IntersectSegments(from, to, batch);
+    for (Eigen::Index i = 0; i < from.rows(); ++i)
+    {
+      const double aa[3] = { from(i, 0), from(i, 1), from(i, 2) }, bb[3] = { to(i, 0), to(i, 1), to(i, 2) };
+      ASSERT_EQ(batch[static_cast<size_t>(i)] != 0, locator->IntersectsSegment(aa, bb));
+    }
+  }
+}
