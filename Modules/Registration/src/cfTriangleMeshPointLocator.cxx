@@ -569,8 +569,14 @@ TriangleMeshPointLocator::Search(const double x[3], const double * normal, doubl
         {
           // angle(m, normal) < maximumAngle + tolerance  <=>  dot > cos(maximumAngle + tolerance) below π.
           const float * m = m_Normals.data() + 3 * static_cast<size_t>(r);
-          const double  dot = m[0] * normal[0] + m[1] * normal[1] + m[2] * normal[2];
-          double        bound = queryCos;
+          if (m[0] == 0.0f && m[1] == 0.0f && m[2] == 0.0f)
+          {
+            // A degenerate triangle has no orientation, and would otherwise pass every test (dot 0). Its edges are
+            // its neighbours' edges, so the closest point is still found on them.
+            continue;
+          }
+          const double dot = m[0] * normal[0] + m[1] * normal[1] + m[2] * normal[2];
+          double       bound = queryCos;
           if (!m_Tolerance.empty())
           {
             const float * t = m_Tolerance.data() + 3 * static_cast<size_t>(r);

@@ -358,3 +358,26 @@ TEST(TriangleMeshPointLocator, SegmentTestMatchesEveryTriangle)
     }
   }
 }
+
+TEST(TriangleMeshPointLocator, DegenerateTriangleIsNeverCompatible)
+{
+  // A zero-area triangle (decimation and iso-surfaces leave them) has no orientation; with a zero normal it passed
+  // every compatible test and drew the CT inner table onto an outer-surface template.
+  auto                             mesh = cf::TriangleMesh::New();
+  cf::TriangleMesh::PointArrayType p(5, 3);
+  p << 0, 0, 0, 10, 0, 0, 0, 10, 0, 0, 0, 5, 0, 0, 5;
+  cf::TriangleMesh::TriangleArrayType t(2, 3);
+  t << 0, 1, 2, 3, 4, 3; // a facing-up square's half at z = 0, and a collapsed triangle at (0, 0, 5)
+  mesh->SetPoints(p);
+  mesh->SetTriangles(t);
+  auto locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(*mesh);
+  const double                         x[3] = { 1, 1, 6 }, up[3] = { 0, 0, 1 };
+  cf::TriangleMeshPointLocator::Result plain, compatible;
+  locator->FindClosestPoint(x, plain);
+  EXPECT_EQ(plain.Triangle, 1); // the plain query does see it
+  locator->FindClosestCompatiblePoint(x, up, 80.0 * 3.14159265358979 / 180.0, compatible);
+  ASSERT_TRUE(compatible.Found());
+  EXPECT_EQ(compatible.Triangle, 0);
+  EXPECT_NEAR(compatible.SquaredDistance, 36.0, 1e-9);
+}
