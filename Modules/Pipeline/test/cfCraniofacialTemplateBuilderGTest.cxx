@@ -144,17 +144,24 @@ TEST(CraniofacialTemplateBuilder, BuildsTemplatesFromAPhantomSubjectsSurfaces)
 
   // Landmarks: carried over by the fit, then on a vertex; against the subject's true landmarks.
   std::vector<double> errors;
+  std::string         worst;
+  double              worstError = -1.0;
   for (unsigned int p = 0; p < 3; ++p)
   {
     for (const auto & l : t.Landmarks[p])
     {
       const auto & truePosition = truth.GetLandmark(l.Label).Position;
       errors.push_back((Eigen::Vector3d(l.Point[0], l.Point[1], l.Point[2]) - truePosition).norm());
+      if (errors.back() > worstError)
+      {
+        worstError = errors.back();
+        worst = l.Label;
+      }
     }
   }
   std::sort(errors.begin(), errors.end());
   std::cout << errors.size() << " landmarks: median error " << errors[errors.size() / 2] << " mm, max " << errors.back()
-            << " mm\n";
+            << " mm (" << worst << ")\n";
   EXPECT_LT(errors[errors.size() / 2], 2.0);
   EXPECT_LT(errors.back(), 5.0);
 
