@@ -32,7 +32,8 @@ using LandmarkList = std::vector<LabeledPoint>;
  * point on the deformed template is not on the template's open boundary. With the normal rule (MaximumNormalAngle)
  * both are distances to the closest compatible point, and a subject point near the template only on its back side
  * (within the symmetric rejection distance, but no compatible point there: the inner table under an outer-surface
- * template) is left out of the subject→template figures.
+ * template) is left out of the subject→template figures, and so are subject points seen through the subject
+ * (RejectOccludedSubjectPoints) when the fit leaves them out.
  * \ingroup CranioFaceRegistration */
 struct RegistrationSummary
 {

@@ -1655,12 +1655,20 @@ MeshToMeshRegistrationFilter::GenerateData()
         }
       });
     }
-    std::vector<double> backward;
-    for (const auto & q : res)
+    // Points seen through the subject (a CT's sinus walls and endocranial base inside an outer-surface template) are
+    // left out as in the fit: they made a 0.07 mm fit report 4.4 mm subject to template.
+    std::vector<char> counted(res.size());
+    for (size_t j = 0; j < res.size(); ++j)
     {
-      if (q.Found() && !q.OnBoundary)
+      counted[j] = res[j].Found() && !res[j].OnBoundary;
+    }
+    impl.RejectOccludedSamples(Y, fixed->GetPoints(), res, counted);
+    std::vector<double> backward;
+    for (size_t j = 0; j < res.size(); ++j)
+    {
+      if (counted[j])
       {
-        backward.push_back(std::sqrt(q.SquaredDistance));
+        backward.push_back(std::sqrt(res[j].SquaredDistance));
       }
     }
     fill(backward,

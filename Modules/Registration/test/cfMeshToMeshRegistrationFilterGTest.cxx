@@ -483,11 +483,14 @@ TEST(MeshToMeshRegistrationFilter, SubjectPointsBehindTheOuterSurfaceDoNotPullTh
     toOuter[rule] = MeanDistance(*filter->GetOutput(), *outer);
     std::cout << (rule ? "occluded points left out" : "occluded points kept") << ": mean distance to the outer shell "
               << toOuter[rule] << " mm; valid " << s.ValidVertices << " of " << templ->GetNumberOfPoints() << "; "
-              << s.Evaluations << " evaluations\n";
+              << s.Evaluations << " evaluations; subject to template " << s.SubjectToTemplateMean << " mm over "
+              << s.SubjectPointsUsed << " points\n";
     EXPECT_EQ(s.FlippedTriangles, 0);
     if (rule)
     {
       EXPECT_EQ(s.ValidVertices, templ->GetNumberOfPoints());
+      // The summary leaves the inner shell out as the fit does: it reports the fit, not the shell's depth.
+      EXPECT_LT(s.SubjectToTemplateMean, 0.3);
     }
   }
   EXPECT_LT(toOuter[1], 0.3);
