@@ -534,9 +534,9 @@ struct HeadAnatomy::RealBone
   }
 
   /**
-   * The midline landmarks (and the orbitales, euryons, zygia) by their definitions on the real bone (the fitted
-   * schematic templates leave them several mm off it: the chin's 12 mm in front of the real chin). The other landmarks
-   * keep their fitted positions.
+   * The midline landmarks (and the orbitales, euryons, zygia) by their definitions on the real bone: the fitted
+   * schematic templates leave them off it (Documentation/RealHead.md says by how much). The other landmarks keep their
+   * fitted positions.
    */
   void
   PlaceLandmarksByDefinition()
@@ -622,7 +622,7 @@ struct HeadAnatomy::RealBone
       }
     }
     // Euryon and zygion: the most lateral points of the vault and of the zygomatic arch, rays from the side over a
-    // window around the fitted point (the fitted euryons lay 3.5 mm outside the vault).
+    // window around the fitted point (the fitted euryons lay outside the vault).
     auto lateral = [this](const char * name, double halfY, double halfZ) {
       const Vec3   fitted = Landmarks.at(name);
       const double side = fitted.x() >= 0.0 ? 1.0 : -1.0;

@@ -1656,7 +1656,8 @@ MeshToMeshRegistrationFilter::GenerateData()
       });
     }
     // Points seen through the subject (a CT's sinus walls and endocranial base inside an outer-surface template) are
-    // left out as in the fit: they made a 0.07 mm fit report 4.4 mm subject to template.
+    // left out as in the fit: counted, they buried a close fit's figures under the walls' depth (README.md,
+    // "Occluded subject points").
     std::vector<char> counted(res.size());
     for (size_t j = 0; j < res.size(); ++j)
     {
