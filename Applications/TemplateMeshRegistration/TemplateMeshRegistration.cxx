@@ -36,6 +36,8 @@ cf::cli::ModuleDescription
 Describe()
 {
   cf::cli::ModuleDescription m("TemplateMeshRegistration");
+  // Every default is the filter's (one source of truth).
+  const auto defaults = cf::MeshToMeshRegistrationFilter::New();
   m.Title("Template Mesh Registration")
     .Category("CranioFace")
     .Description(
@@ -97,56 +99,56 @@ Describe()
   m.Group("Registration", "The deformation and the cost");
   m.AddInteger("levels", "Octree levels")
     .LongFlag("levels")
-    .Default(6)
+    .Default(static_cast<int>(defaults->GetNumberOfLevels()))
     .Constraints(0, 8, 1)
     .Description("Levels of trilinear deformation (0: similarity only; level l has 2^l cubes per axis over the "
                  "template's box); finer levels are added only where points are farther than the refinement "
                  "distance");
   m.AddInteger("iterationsPerLevel", "Iterations per level")
     .LongFlag("iterationsPerLevel")
-    .Default(12)
+    .Default(static_cast<int>(defaults->GetMaximumIterationsPerLevel()))
     .Constraints(1, 200, 1)
     .Description("Maximum Levenberg-Marquardt iterations per level");
   m.AddInteger("similarityIterations", "Similarity iterations")
     .LongFlag("similarityIterations")
-    .Default(10)
+    .Default(static_cast<int>(defaults->GetSimilarityIterations()))
     .Constraints(0, 200, 1)
     .Description("ICP iterations of the similarity start");
   m.AddStringEnumeration("matching", "Matching", { "symmetric", "one-sided" })
     .LongFlag("matching")
-    .Default("symmetric")
+    .Default(defaults->GetSymmetric() ? "symmetric" : "one-sided")
     .Description("symmetric: template-to-subject plus subject-to-template distances (keeps a sparse template "
                  "from collapsing onto part of the subject); one-sided: template-to-subject only (the paper's "
                  "cost)");
   m.AddDouble("symmetricWeight", "Symmetric weight")
     .LongFlag("symmetricWeight")
-    .Default(1.0)
+    .Default(defaults->GetSymmetricWeight())
     .Constraints(0.0, 100.0, 0.1)
     .Description("Weight of the subject-to-template term");
   m.AddDouble("landmarkWeight", "Landmark weight")
     .LongFlag("landmarkWeight")
-    .Default(10.0)
+    .Default(defaults->GetLandmarkWeight())
     .Constraints(0.0, 1000.0, 0.5)
     .Description("Weight of the paired-landmark term at the first level (mean squared distance, like the surface "
                  "terms)");
   m.AddDouble("landmarkWeightDecay", "Landmark weight decay")
     .LongFlag("landmarkWeightDecay")
-    .Default(0.5)
+    .Default(defaults->GetLandmarkWeightDecay())
     .Constraints(0.0, 1.0, 0.05)
     .Description("Factor applied to the landmark weight at each finer level (the weight decreases over the fit)");
   m.AddDouble("regularization", "Regulariser weight")
     .LongFlag("regularization")
-    .Default(1.0)
+    .Default(defaults->GetRegularizationWeight())
     .Constraints(0.0, 1000.0, 0.1)
     .Description("Weight of the membrane regulariser (smoothness of the deformation) at the first level");
   m.AddDouble("levelRegularizationFactor", "Regulariser factor per level")
     .LongFlag("levelRegularizationFactor")
-    .Default(0.5)
+    .Default(defaults->GetLevelRegularizationFactor())
     .Constraints(0.0, 1.0, 0.05)
     .Description("Factor applied to the regulariser at each finer level (smaller cubes may deform more)");
   m.AddInteger("subjectPoints", "Subject points")
     .LongFlag("subjectPoints")
-    .Default(5000)
+    .Default(static_cast<int>(defaults->GetMaximumNumberOfSubjectPoints()))
     .Constraints(0, 10000000, 1000)
     .Description("Subject points (evenly subsampled) in the subject-to-template term; 0 = all");
   m.AddBoolean("rigid", "Rigid start").LongFlag("rigid").Description("Rigid (6 dof) start instead of similarity (7)");
@@ -158,25 +160,25 @@ Describe()
   m.Group("Advanced", "Thresholds and threads", true);
   m.AddDouble("refinementDistance", "Refinement distance")
     .LongFlag("refinementDistance")
-    .Default(0.2)
+    .Default(defaults->GetRefinementDistance())
     .Constraints(0.0, 100.0, 0.05)
     .Description("Cubes holding points farther than this (mm) from the other surface are refined at the next level");
   m.AddDouble("minimumRejectionDistance", "Minimum rejection distance")
     .LongFlag("minimumRejectionDistance")
-    .Default(2.0)
+    .Default(defaults->GetMinimumRejectionDistance())
     .Constraints(0.01, 1000.0, 0.5)
     .Description("Template vertices farther than max(this, 3 x median distance) from the subject are left out and "
                  "flagged invalid");
   m.AddDouble("symmetricRejectionDistance", "Symmetric rejection distance")
     .LongFlag("symmetricRejectionDistance")
-    .Default(0.0)
+    .Default(defaults->GetSymmetricRejectionDistance())
     .Constraints(0.0, 1000.0, 0.5)
     .Description("Subject points farther than this (mm) from the deformed template are left out of the "
                  "subject-to-template term; 0 = 10 % of the template's diagonal for a closed template, 2 % for an "
                  "open one (a face patch on a whole-head skin)");
   m.AddDouble("maximumNormalAngle", "Maximum normal angle")
     .LongFlag("maximumNormalAngle")
-    .Default(cf::MeshToMeshRegistrationFilter::New()->GetMaximumNormalAngle())
+    .Default(defaults->GetMaximumNormalAngle())
     .Constraints(1.0, 180.0, 5.0)
     .Description("Largest angle (degrees) between the template's and the subject's surface normals for a pair, so "
                  "that an outer-surface template is not pulled onto a CT's inner table; 180 turns the rule off");
@@ -191,7 +193,7 @@ Describe()
                  "sinus walls and turbinates inside an outer-surface template)");
   m.AddDouble("minimumOverlap", "Minimum overlap")
     .LongFlag("minimumOverlap")
-    .Default(0.1)
+    .Default(defaults->GetMinimumOverlapFraction())
     .Constraints(0.0, 1.0, 0.05)
     .Description("Fail when fewer than this fraction of template vertices lie near the subject after the start");
   m.AddInteger("threads", "Threads")

@@ -41,6 +41,13 @@ ComputeTriangleNormals(const TriangleMesh & mesh);
 TriangleMesh::PointArrayType
 ComputeVertexNormals(const TriangleMesh & mesh);
 
+/** The guard of a move that must not turn a triangle over: puts back, from `before` (the same mesh's points before
+ * the move), the vertices of every triangle whose normal now makes a cosine below `minimumCosine` with its normal
+ * before the move, or that became degenerate, in rounds until none is left (putting one back can turn another; at
+ * most 4 rounds). Triangles degenerate before the move are not judged. Returns whether anything was put back. */
+bool
+RestoreTurnedTriangles(TriangleMesh & mesh, const TriangleMesh::PointArrayType & before, double minimumCosine);
+
 /** Number of points that coincide (within `tolerance` mm) with an earlier point. */
 std::int64_t
 CountDuplicatePoints(const TriangleMesh & mesh, double tolerance = 1e-9);

@@ -111,6 +111,51 @@ ComputeTriangleNormals(const TriangleMesh & mesh)
   return n;
 }
 
+bool
+RestoreTurnedTriangles(TriangleMesh & mesh, const TriangleMesh::PointArrayType & before, double minimumCosine)
+{
+  auto &       p = mesh.GetPoints();
+  const auto & tri = mesh.GetTriangles();
+  const auto   cross = [&tri](const TriangleMesh::PointArrayType & x, Eigen::Index f) {
+    return Eigen::RowVector3d((x.row(tri(f, 1)) - x.row(tri(f, 0))).cross(x.row(tri(f, 2)) - x.row(tri(f, 0))));
+  };
+  TriangleMesh::PointArrayType old(tri.rows(), 3);
+  for (Eigen::Index f = 0; f < tri.rows(); ++f)
+  {
+    const Eigen::RowVector3d n = cross(before, f);
+    old.row(f) = n.norm() > 0.0 ? Eigen::RowVector3d(n.normalized()) : Eigen::RowVector3d::Zero();
+  }
+  bool any = false;
+  for (int round = 0; round < 4; ++round)
+  {
+    bool undone = false;
+    for (Eigen::Index f = 0; f < tri.rows(); ++f)
+    {
+      if (old.row(f).squaredNorm() == 0.0)
+      {
+        continue;
+      }
+      const Eigen::RowVector3d n = cross(p, f);
+      const double             c = n.norm() > 0.0 ? n.normalized().dot(old.row(f)) : -1.0;
+      if (c < minimumCosine)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          undone = undone || p.row(tri(f, k)) != before.row(tri(f, k));
+          p.row(tri(f, k)) = before.row(tri(f, k));
+        }
+      }
+    }
+    any = any || undone;
+    if (!undone)
+    {
+      break;
+    }
+  }
+  mesh.Modified();
+  return any;
+}
+
 TriangleMesh::PointArrayType
 ComputeVertexNormals(const TriangleMesh & mesh)
 {

@@ -119,7 +119,7 @@ public:
   static constexpr double BoneThresholdHU = 300.0;
   static constexpr double SkinThresholdHU = -400.0;
 
-  explicit HeadAnatomy(HeadAnatomyKind kind = HeadAnatomyKind::Schematic);
+  explicit HeadAnatomy(HeadAnatomyKind kind = HeadAnatomyKind::Real);
   ~HeadAnatomy();
   HeadAnatomy(const HeadAnatomy &) = delete;
   HeadAnatomy &
@@ -131,7 +131,7 @@ public:
   /** The anatomy of a given kind, built on first use. */
   static const HeadAnatomy &
   Instance(HeadAnatomyKind kind);
-  /** The kind Instance() returns: Schematic unless set here, or by the environment variable
+  /** The kind Instance() returns: Real unless set here, or by the environment variable
    * CRANIOFACE_PHANTOM_ANATOMY (real|schematic). Set it before the first phantom object is used (a process uses one
    * kind). */
   static void

@@ -780,9 +780,7 @@ HeadAnatomy::GetDefaultKind()
   if (k < 0)
   {
     const char * env = std::getenv("CRANIOFACE_PHANTOM_ANATOMY");
-    // The schematic head stays the default until the real head's soft tissue and the tests built on the phantom
-    // are ready for it (Documentation/RealHead.md).
-    k = static_cast<int>(env && *env ? HeadAnatomyKindFromName(env) : HeadAnatomyKind::Schematic);
+    k = static_cast<int>(env && *env ? HeadAnatomyKindFromName(env) : HeadAnatomyKind::Real);
     int expected = -1;
     gDefaultKind.compare_exchange_strong(expected, k);
     k = gDefaultKind.load();

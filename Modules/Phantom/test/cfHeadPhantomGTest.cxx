@@ -459,8 +459,10 @@ TEST(HeadPhantom, TemplatesDoNotFoldBetweenMeanAndSubjects)
             << total[1] << ", face " << total[2] << " (of " << 10 * mean.FaceTemplate->GetNumberOfTriangles() << ")\n";
 }
 
-TEST(HeadPhantom, CohortStatisticsInPublishedRanges)
+// The schematic head's cohort (the real head's is RealHead.CohortAnthropometryInPublishedRanges).
+TEST(HeadPhantom, SchematicCohortStatisticsInPublishedRanges)
 {
+  cf::HeadAnatomy::SetDefaultKind(cf::HeadAnatomyKind::Schematic); // each test runs in a process of its own
   // 100 subjects from the latent model and template-resolution ground truth; no CT is rendered.
   // Ranges: cf::HeadPhantomAnthropometry::PublishedRanges (sources in Modules/Phantom/README.md).
   const auto cohort = cf::HeadPhantomAnthropometry::Measure(2024, 100);

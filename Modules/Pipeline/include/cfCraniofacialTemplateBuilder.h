@@ -26,8 +26,8 @@ namespace cf
  * (skin within FaceCutDistance of it, not next to its border, holes closed); each part is remeshed to template
  * resolution (TemplateResolutionRemeshFilter; by default the generic template's vertex count). Landmarks are
  * carried over by the fit: a generic landmark's point on its template (triangle and barycentric weights) is read on
- * the fitted template, or the subject's own landmark is used when given, and moved to the closest new vertex. Every
- * point array of the generic face template (the face regions, "region") is carried over from the nearest fitted
+ * the fitted template, or the subject's own landmark is used when given, and the closest new vertex is moved onto it.
+ * Every point array of the generic face template (the face regions, "region") is carried over from the nearest fitted
  * generic face vertex.
  *
  * Outputs 0, 1, 2: the new cranium, mandible and face templates; GetTemplates() has them with their landmarks, ready
@@ -180,7 +180,8 @@ public:
     return m_Summaries[static_cast<unsigned int>(part)];
   }
   /** For each landmark of the new templates (part by part, in order), its distance (mm) from the carried-over
-   * point to the vertex it was moved to. */
+   * point to the vertex it is on: 0 where the closest vertex was moved onto the point, the distance to the closest
+   * vertex where moving it would have turned a triangle over or another landmark holds it. */
   const std::vector<double> &
   GetLandmarkSnapDistances() const
   {

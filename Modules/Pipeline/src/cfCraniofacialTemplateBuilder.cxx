@@ -87,6 +87,64 @@ PointOnTriangle(const TriangleMesh & mesh, const TriangleMeshPointLocator::Resul
   }
   return x;
 }
+
+/** Moves vertex v to x unless one of its triangles then turns by more than 60 degrees or degenerates. */
+bool
+MoveVertexIfNoTriangleTurns(TriangleMesh & mesh, IndexType v, const Eigen::RowVector3d & x)
+{
+  auto &                   p = mesh.GetPoints();
+  const auto &             t = mesh.GetTriangles();
+  const Eigen::RowVector3d old = p.row(v);
+  const auto               normal = [&](IndexType f) {
+    return Eigen::RowVector3d((p.row(t(f, 1)) - p.row(t(f, 0))).cross(p.row(t(f, 2)) - p.row(t(f, 0))));
+  };
+  std::vector<std::pair<IndexType, Eigen::RowVector3d>> around;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    if (t(f, 0) == v || t(f, 1) == v || t(f, 2) == v)
+    {
+      around.emplace_back(f, normal(f));
+    }
+  }
+  p.row(v) = x;
+  for (const auto & [f, before] : around)
+  {
+    const Eigen::RowVector3d after = normal(f);
+    if (after.norm() < 1e-3 * before.norm() || after.normalized().dot(before.normalized()) < 0.5)
+    {
+      p.row(v) = old;
+      return false;
+    }
+  }
+  mesh.Modified();
+  return true;
+}
+
+/** Moves each vertex of `mesh` to the closest point of `subject` that faces the same way (within 60 degrees) and
+ * lies within `maximumDistance`, unless that turns one of its triangles by more than 60 degrees. */
+void
+ProjectOntoSubject(TriangleMesh & mesh, const TriangleMesh & subject, double maximumDistance)
+{
+  auto locator = TriangleMeshPointLocator::New();
+  locator->Build(subject);
+  const auto                                    normals = ComputeVertexNormals(mesh);
+  std::vector<TriangleMeshPointLocator::Result> closest;
+  locator->FindClosestCompatiblePoints(mesh.GetPoints(),
+                                       normals,
+                                       std::vector<double>(static_cast<size_t>(mesh.GetNumberOfPoints()), M_PI / 3.0),
+                                       closest,
+                                       maximumDistance);
+  const TriangleMesh::PointArrayType before = mesh.GetPoints();
+  auto &                             p = mesh.GetPoints();
+  for (size_t i = 0; i < closest.size(); ++i)
+  {
+    if (closest[i].Found())
+    {
+      p.row(static_cast<IndexType>(i)) << closest[i].Point[0], closest[i].Point[1], closest[i].Point[2];
+    }
+  }
+  RestoreTurnedTriangles(mesh, before, 0.5);
+}
 } // namespace
 
 TriangleMesh::Pointer
@@ -226,6 +284,9 @@ CraniofacialTemplateBuilder::CraniofacialTemplateBuilder()
     m_Registration[p] = RegistrationFilterType::New();
     m_Remesh[p] = RemeshFilterType::New();
   }
+  // The bone templates are remeshed from the fitted generic templates, which are smooth already (below).
+  m_Remesh[0]->SetSmoothingIterations(0);
+  m_Remesh[1]->SetSmoothingIterations(0);
   m_Fitting = FittingFilterType::New();
 }
 
@@ -423,12 +484,20 @@ CraniofacialTemplateBuilder::GenerateData()
   {
     const auto part = static_cast<CraniofacialPart>(p);
     auto &     r = m_Remesh[p];
-    r->SetInput(p == 2 ? face.GetPointer() : subject[p].GetPointer());
-    r->SetInputName(p == 2 ? faceName + " (face cut)" : this->GetInputVolume() ? m_InputVolumeName : m_InputNames[p]);
+    // Bone: the fitted generic template, remeshed and put back onto the subject's surface. A CT's bone surface also
+    // has the inner table, the sinus walls and the skull base inside; the template is the outer surface, closed and
+    // manifold like the generic one. The face is the subject's skin where the fitted generic face covers it.
+    const std::string name = this->GetInputVolume() ? m_InputVolumeName : m_InputNames[p];
+    r->SetInput(p == 2 ? face.GetPointer() : m_Fitted[p].GetPointer());
+    r->SetInputName(p == 2 ? faceName + " (face cut)" : "generic template fitted onto " + name);
     r->SetTargetNumberOfPoints(this->GetTargetNumberOfPoints(part));
     r->Update();
     remeshed[p] = TriangleMesh::New();
     remeshed[p]->DeepCopy(r->GetOutput());
+    if (p < 2)
+    {
+      ProjectOntoSubject(*remeshed[p], *subject[p], 2.0);
+    }
     this->UpdateProgress(0.6f + 0.1f * static_cast<float>(p + 1));
   }
 
@@ -474,6 +543,7 @@ CraniofacialTemplateBuilder::GenerateData()
     const TriangleMesh & generic = *m_GenericTemplates.Meshes[p];
     auto                 locator = TriangleMeshPointLocator::New();
     locator->Build(generic);
+    std::set<IndexType> movedVertices; // a vertex two landmarks share stays at the first one
     for (const auto & l : m_GenericTemplates.Landmarks[p])
     {
       std::array<double, 3> x{ { 0, 0, 0 } };
@@ -493,7 +563,11 @@ CraniofacialTemplateBuilder::GenerateData()
       const Eigen::RowVector3d q(x[0], x[1], x[2]);
       Eigen::Index             v = 0;
       const double             d2 = (remeshed[p]->GetPoints().rowwise() - q).rowwise().squaredNorm().minCoeff(&v);
-      m_LandmarkSnapDistances.push_back(std::sqrt(d2));
+      // The closest vertex moves onto the landmark unless that turns one of its triangles over (the landmark is then
+      // exact on the template, instead of up to an edge away).
+      const bool moved = movedVertices.insert(static_cast<IndexType>(v)).second &&
+                         MoveVertexIfNoTriangleTurns(*remeshed[p], static_cast<IndexType>(v), q);
+      m_LandmarkSnapDistances.push_back(moved ? 0.0 : std::sqrt(d2));
       const auto row = remeshed[p]->GetPoints().row(v);
       m_Templates.Landmarks[p].push_back(LabeledPoint{ l.Label, { { row(0), row(1), row(2) } } });
     }

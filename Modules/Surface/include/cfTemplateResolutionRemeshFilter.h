@@ -11,16 +11,19 @@ namespace cf
  *
  * Steps: an optional windowed-sinc smoothing of the input (a CT iso-surface has voxel terraces that would otherwise
  * show at every template vertex; the smoothed input is the *reference surface*); linear subdivision when the input
- * has fewer than twice the wanted vertices; quadric decimation to TargetNumberOfPoints, retried with slightly
- * different targets until the result is within VertexCountTolerance, edge-manifold and has no more boundary than
- * the input (fins — triangles hanging off an edge used three times — are dropped first); when every try pinches a
- * thin part (thinner than the template's edges) into a non-manifold edge, the pinched vertices are split so that each
- * sheet has its own (a few more vertices, still within the tolerance) and the few holes left where fins were dropped
- * are closed; then
+ * has fewer than twice the wanted vertices; quadric decimation to about TargetNumberOfPoints, retried with slightly
+ * different targets until the result is edge-manifold and has no more boundary than the input (fins — triangles
+ * hanging off an edge used three times — are dropped first); when every try pinches a thin part (thinner than the
+ * template's edges) into a non-manifold edge, the pinched vertices are split so that each sheet has its own and the
+ * few holes left where fins were dropped are closed. Then IsotropicIterations rounds of isotropic remeshing (Botsch &
+ * Kobbelt 2004): edges longer than 4/3 L split, edges shorter than 4/5 L collapsed onto an end where the topology
+ * allows it, flips, two rounds of relaxation; L is the edge length of equilateral triangles covering the surface
+ * with the wanted count. Then the exact count (the shortest edges collapsed or the longest split), and
  * RelaxationIterations rounds of (edge flips that raise the smaller minimum angle of the two triangles, tangential
  * smoothing of the vertices towards the centroid of their neighbours, boundary vertices along their boundary,
- * closest-point projection onto the reference surface). A move that would turn a triangle over is undone. Flips
- * keep the mesh manifold and closed; the vertex count stays that of the decimation.
+ * closest-point projection onto the reference surface). A move that would turn a triangle over is undone. The mesh
+ * stays manifold and closed where the input is; the vertex count is TargetNumberOfPoints (within
+ * VertexCountTolerance when the isotropic rounds are off).
  *
  * The output has no point data (the input's arrays do not map onto new vertices). Errors name the input
  * (SetInputName): an empty mesh, a target below 4 vertices.
@@ -55,6 +58,12 @@ public:
   itkSetMacro(SmoothingPassBand, double);
   itkGetConstMacro(SmoothingPassBand, double);
 
+  /** Rounds of isotropic remeshing after the decimation (split long edges, collapse short ones, flip, relax,
+   * project; the target edge length follows the vertex count); 0 = none (quadric decimation leaves large
+   * triangles on flat parts and slivers at creases). */
+  itkSetMacro(IsotropicIterations, unsigned int);
+  itkGetConstMacro(IsotropicIterations, unsigned int);
+
   /** Rounds of flips, tangential smoothing and projection after the decimation. */
   itkSetMacro(RelaxationIterations, unsigned int);
   itkGetConstMacro(RelaxationIterations, unsigned int);
@@ -78,6 +87,7 @@ private:
   TriangleMesh::IndexType m_TargetNumberOfPoints{ 0 };
   double                  m_VertexCountTolerance{ 0.03 };
   unsigned int            m_SmoothingIterations{ 15 };
+  unsigned int            m_IsotropicIterations{ 12 };
   double                  m_SmoothingPassBand{ 0.05 };
   unsigned int            m_RelaxationIterations{ 15 };
   TriangleMesh::Pointer   m_ReferenceSurface;

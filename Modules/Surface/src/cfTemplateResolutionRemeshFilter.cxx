@@ -15,6 +15,9 @@
 #include <vtkStaticCellLocator.h>
 
 #include <algorithm>
+#include <array>
+#include <iterator>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
@@ -512,30 +515,345 @@ RelaxVertices(TriangleMesh & mesh, const ReferenceSurface & reference, double st
   }
   reference.Project(moved, normals, before, step);
 
-  // Undo the moves that turn a triangle over or make it degenerate (a few rounds: undoing one can expose another).
-  const TriangleMesh::PointArrayType oldNormals = ComputeTriangleNormals(mesh);
+  // Undo the moves that turn a triangle over or make it degenerate.
   p = moved;
-  for (int round = 0; round < 4; ++round)
+  RestoreTurnedTriangles(mesh, before, 0.2);
+}
+
+/** Undirected edges with the triangles using them. */
+std::unordered_map<std::uint64_t, std::vector<IndexType>>
+EdgeTriangles(const std::vector<Eigen::Matrix<IndexType, 1, 3>> & t)
+{
+  std::unordered_map<std::uint64_t, std::vector<IndexType>> edges;
+  edges.reserve(3 * t.size());
+  for (size_t f = 0; f < t.size(); ++f)
   {
-    bool undone = false;
-    for (IndexType f = 0; f < t.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
     {
-      const Row nf = UnitNormal(p.row(t(f, 0)), p.row(t(f, 1)), p.row(t(f, 2)));
-      if (nf.dot(oldNormals.row(f)) < 0.2)
+      const IndexType a = t[f](k), b = t[f]((k + 1) % 3);
+      edges[EdgeKey(std::min(a, b), std::max(a, b))].push_back(static_cast<IndexType>(f));
+    }
+  }
+  return edges;
+}
+
+/** Splits, at their midpoint, the edges longer than `longest` (longest first; each triangle once per pass). */
+size_t
+SplitLongEdges(std::vector<Row> & p, std::vector<Eigen::Matrix<IndexType, 1, 3>> & t, double longest,
+               size_t limit = std::numeric_limits<size_t>::max())
+{
+  const auto                                    edges = EdgeTriangles(t);
+  std::vector<std::pair<double, std::uint64_t>> order;
+  for (const auto & [key, list] : edges)
+  {
+    const auto   a = static_cast<IndexType>(key >> 32), b = static_cast<IndexType>(key & 0xffffffffu);
+    const double l = (p[static_cast<size_t>(a)] - p[static_cast<size_t>(b)]).norm();
+    if (l > longest && list.size() <= 2)
+    {
+      order.emplace_back(l, key);
+    }
+  }
+  std::sort(order.begin(), order.end(), [](const auto & x, const auto & y) {
+    return x.first > y.first || (x.first == y.first && x.second < y.second);
+  });
+  std::vector<char> touched(t.size(), 0);
+  size_t            splits = 0;
+  for (const auto & [l, key] : order)
+  {
+    if (splits == limit)
+    {
+      break;
+    }
+    const auto & list = edges.at(key);
+    if (std::any_of(list.begin(), list.end(), [&](IndexType f) { return touched[static_cast<size_t>(f)] != 0; }))
+    {
+      continue;
+    }
+    const auto      u = static_cast<IndexType>(key >> 32), v = static_cast<IndexType>(key & 0xffffffffu);
+    const IndexType m = static_cast<IndexType>(p.size());
+    p.push_back(0.5 * (p[static_cast<size_t>(u)] + p[static_cast<size_t>(v)]));
+    for (const IndexType f : list)
+    {
+      auto & tri = t[static_cast<size_t>(f)];
+      int    k = 0;
+      while (!((tri(k) == u || tri(k) == v) && (tri((k + 1) % 3) == u || tri((k + 1) % 3) == v)))
+      {
+        ++k;
+      }
+      const IndexType a = tri(k), b = tri((k + 1) % 3), c = tri((k + 2) % 3);
+      tri << a, m, c;
+      t.emplace_back(m, b, c);
+      touched[static_cast<size_t>(f)] = 1;
+      touched.push_back(1);
+    }
+    ++splits;
+  }
+  return splits;
+}
+
+/** Collapses the edges shorter than `shortest` (shortest first) where that keeps the mesh a manifold of the same
+ * topology (link condition, no vertex left with fewer than 3 triangles), creates no edge longer than `longest` and
+ * turns no triangle by more than 60 degrees. An edge collapses onto one of its ends (its border end when it touches
+ * the border, so that border vertices stay on the border). Each vertex takes part in one collapse per pass. */
+size_t
+CollapseShortEdges(std::vector<Row> & p, std::vector<Eigen::Matrix<IndexType, 1, 3>> & t, double shortest,
+                   double longest, size_t limit = std::numeric_limits<size_t>::max())
+{
+  const auto                          edges = EdgeTriangles(t);
+  std::vector<char>                   border(p.size(), 0), manifold(p.size(), 1);
+  std::vector<std::vector<IndexType>> around(p.size());
+  for (size_t f = 0; f < t.size(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      around[static_cast<size_t>(t[f](k))].push_back(static_cast<IndexType>(f));
+    }
+  }
+  for (const auto & [key, list] : edges)
+  {
+    const auto a = static_cast<size_t>(key >> 32), b = static_cast<size_t>(key & 0xffffffffu);
+    if (list.size() == 1)
+    {
+      border[a] = border[b] = 1;
+    }
+    if (list.size() > 2)
+    {
+      manifold[a] = manifold[b] = 0;
+    }
+  }
+  std::vector<std::pair<double, std::uint64_t>> order;
+  for (const auto & [key, list] : edges)
+  {
+    const auto   a = static_cast<size_t>(key >> 32), b = static_cast<size_t>(key & 0xffffffffu);
+    const double l = (p[a] - p[b]).norm();
+    if (l < shortest && manifold[a] && manifold[b])
+    {
+      order.emplace_back(l, key);
+    }
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<char> locked(p.size(), 0), removed(t.size(), 0);
+  size_t            collapses = 0;
+  const auto        ring = [&](IndexType v) {
+    std::vector<IndexType> r;
+    for (const IndexType f : around[static_cast<size_t>(v)])
+    {
+      if (!removed[static_cast<size_t>(f)])
       {
         for (int k = 0; k < 3; ++k)
         {
-          undone = undone || p.row(t(f, k)) != before.row(t(f, k));
-          p.row(t(f, k)) = before.row(t(f, k));
+          if (t[static_cast<size_t>(f)](k) != v)
+          {
+            r.push_back(t[static_cast<size_t>(f)](k));
+          }
         }
       }
     }
-    if (!undone)
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+    return r;
+  };
+  const auto valence = [&](IndexType v) {
+    return std::count_if(around[static_cast<size_t>(v)].begin(),
+                         around[static_cast<size_t>(v)].end(),
+                         [&](IndexType f) { return !removed[static_cast<size_t>(f)]; });
+  };
+  for (const auto & [l, key] : order)
+  {
+    if (collapses == limit)
+    {
+      break;
+    }
+    IndexType u = static_cast<IndexType>(key >> 32), v = static_cast<IndexType>(key & 0xffffffffu);
+    if (locked[static_cast<size_t>(u)] || locked[static_cast<size_t>(v)])
+    {
+      continue;
+    }
+    const auto & shared = edges.at(key);
+    const bool   borderEdge = shared.size() == 1;
+    const bool   bu = border[static_cast<size_t>(u)] != 0, bv = border[static_cast<size_t>(v)] != 0;
+    if (bu && bv && !borderEdge)
+    {
+      continue; // an interior edge between two border vertices: collapsing it would pinch the surface
+    }
+    if (bu && !bv)
+    {
+      std::swap(u, v); // u goes, v (on the border) stays
+    }
+    // Onto an end, which lies on the surface (a midpoint would not, and on a thin part it may not project back).
+    const Row target = p[static_cast<size_t>(v)];
+    // Link condition: u and v share exactly the vertices opposite the edge.
+    const auto             ru = ring(u), rv = ring(v);
+    std::vector<IndexType> common;
+    std::set_intersection(ru.begin(), ru.end(), rv.begin(), rv.end(), std::back_inserter(common));
+    if (common.size() != shared.size())
+    {
+      continue;
+    }
+    bool ok = true;
+    for (const IndexType f : shared)
+    {
+      for (int k = 0; k < 3 && ok; ++k)
+      {
+        const IndexType w = t[static_cast<size_t>(f)](k);
+        ok = w == u || w == v || valence(w) > (border[static_cast<size_t>(w)] ? 2 : 3);
+      }
+    }
+    if (!ok || valence(u) + valence(v) - 2 * static_cast<long>(shared.size()) < 3)
+    {
+      continue;
+    }
+    // The triangles that move: around u or v, not on the edge.
+    for (const IndexType w : { u, v })
+    {
+      for (const IndexType f : around[static_cast<size_t>(w)])
+      {
+        const auto & tri = t[static_cast<size_t>(f)];
+        if (!ok || removed[static_cast<size_t>(f)] || std::find(shared.begin(), shared.end(), f) != shared.end())
+        {
+          continue;
+        }
+        std::array<Row, 3> before, after;
+        for (int k = 0; k < 3; ++k)
+        {
+          before[static_cast<size_t>(k)] = p[static_cast<size_t>(tri(k))];
+          after[static_cast<size_t>(k)] = tri(k) == u || tri(k) == v ? target : before[static_cast<size_t>(k)];
+        }
+        const Row nb = (before[1] - before[0]).cross(before[2] - before[0]);
+        const Row na = (after[1] - after[0]).cross(after[2] - after[0]);
+        // A degenerate triangle (decimation and projection leave some) has no direction to keep.
+        const double scale = (before[1] - before[0]).squaredNorm() + (before[2] - before[0]).squaredNorm();
+        ok = nb.norm() <= 1e-9 * scale || (na.norm() > 0.0 && na.normalized().dot(nb.normalized()) > 0.5);
+        for (int k = 0; k < 3 && ok; ++k)
+        {
+          ok = (after[static_cast<size_t>(k)] - after[static_cast<size_t>((k + 1) % 3)]).norm() < longest;
+        }
+      }
+    }
+    if (!ok)
+    {
+      continue;
+    }
+    for (const IndexType f : shared)
+    {
+      removed[static_cast<size_t>(f)] = 1;
+    }
+    for (const IndexType f : around[static_cast<size_t>(u)])
+    {
+      if (!removed[static_cast<size_t>(f)])
+      {
+        auto & tri = t[static_cast<size_t>(f)];
+        for (int k = 0; k < 3; ++k)
+        {
+          tri(k) = tri(k) == u ? v : tri(k);
+        }
+        around[static_cast<size_t>(v)].push_back(f);
+      }
+    }
+    p[static_cast<size_t>(v)] = target;
+    for (const IndexType w : ru)
+    {
+      locked[static_cast<size_t>(w)] = 1;
+    }
+    for (const IndexType w : rv)
+    {
+      locked[static_cast<size_t>(w)] = 1;
+    }
+    locked[static_cast<size_t>(u)] = locked[static_cast<size_t>(v)] = 1;
+    ++collapses;
+  }
+  std::vector<Eigen::Matrix<IndexType, 1, 3>> kept;
+  kept.reserve(t.size());
+  for (size_t f = 0; f < t.size(); ++f)
+  {
+    if (!removed[f])
+    {
+      kept.push_back(t[f]);
+    }
+  }
+  t.swap(kept);
+  return collapses;
+}
+
+TriangleMesh::Pointer
+ToMesh(const std::vector<Row> & p, const std::vector<Eigen::Matrix<IndexType, 1, 3>> & t)
+{
+  TriangleMesh::PointArrayType    points(static_cast<IndexType>(p.size()), 3);
+  TriangleMesh::TriangleArrayType triangles(static_cast<IndexType>(t.size()), 3);
+  for (size_t i = 0; i < p.size(); ++i)
+  {
+    points.row(static_cast<IndexType>(i)) = p[i];
+  }
+  for (size_t f = 0; f < t.size(); ++f)
+  {
+    triangles.row(static_cast<IndexType>(f)) = t[f];
+  }
+  auto out = TriangleMesh::New();
+  out->SetPoints(points);
+  out->SetTriangles(triangles);
+  return WithoutUnusedPoints(*out);
+}
+
+/** Isotropic remeshing (Botsch & Kobbelt 2004): split the edges longer than 4/3 L, collapse those shorter than
+ * 4/5 L, flip towards better angles, relax tangentially and project onto the reference; L follows the vertex
+ * count towards the target. */
+TriangleMesh::Pointer
+IsotropicRemesh(const TriangleMesh & mesh, const ReferenceSurface & reference, IndexType targetPoints,
+                unsigned int iterations)
+{
+  TriangleMesh::Pointer out = TriangleMesh::New();
+  out->DeepCopy(&mesh);
+  // A triangulated surface has about twice as many triangles as vertices, each √3/4 L² for edge length L.
+  const double edge = std::sqrt(2.0 * ComputeSurfaceArea(mesh) / (std::sqrt(3.0) * static_cast<double>(targetPoints)));
+  std::vector<Row>                            p;
+  std::vector<Eigen::Matrix<IndexType, 1, 3>> t;
+  const auto                                  unpack = [&]() {
+    p.resize(static_cast<size_t>(out->GetNumberOfPoints()));
+    t.resize(static_cast<size_t>(out->GetNumberOfTriangles()));
+    for (size_t i = 0; i < p.size(); ++i)
+    {
+      p[i] = out->GetPoints().row(static_cast<IndexType>(i));
+    }
+    for (size_t f = 0; f < t.size(); ++f)
+    {
+      t[f] = out->GetTriangles().row(static_cast<IndexType>(f));
+    }
+  };
+  const auto pack = [&]() {
+    out = ToMesh(p, t);
+    // Split midpoints lie on chords and collapsed vertices between their ends: back onto the reference.
+    TriangleMesh::PointArrayType onSurface = out->GetPoints();
+    reference.Project(onSurface, ComputeVertexNormals(*out), out->GetPoints(), edge);
+    out->GetPoints() = onSurface;
+  };
+  for (unsigned int it = 0; it < iterations; ++it)
+  {
+    unpack();
+    SplitLongEdges(p, t, 4.0 / 3.0 * edge);
+    CollapseShortEdges(p, t, 0.8 * edge, 4.0 / 3.0 * edge);
+    pack();
+    FlipEdges(*out);
+    RelaxVertices(*out, reference, 0.5 * edge);
+    RelaxVertices(*out, reference, 0.5 * edge);
+  }
+  // The exact count: the shortest edges collapsed, or the longest split, a few at a time.
+  for (int round = 0; round < 50 && out->GetNumberOfPoints() != targetPoints; ++round)
+  {
+    unpack();
+    const IndexType excess = out->GetNumberOfPoints() - targetPoints;
+    const size_t    done =
+      excess > 0
+           ? CollapseShortEdges(p, t, std::numeric_limits<double>::infinity(), 1.6 * edge, static_cast<size_t>(excess))
+           : SplitLongEdges(p, t, 0.0, static_cast<size_t>(-excess));
+    pack();
+    FlipEdges(*out);
+    RelaxVertices(*out, reference, 0.5 * edge);
+    if (done == 0)
     {
       break;
     }
   }
-  mesh.Modified();
+  return out;
 }
 } // namespace
 
@@ -591,7 +909,9 @@ TemplateResolutionRemeshFilter::GenerateData()
     const auto topology = ComputeEdgeTopology(m);
     *manifold = topology.NonManifoldEdges == 0 && topology.InconsistentEdges == 0 &&
                 topology.BoundaryEdges <= inputTopology.BoundaryEdges;
-    return std::abs(static_cast<double>(m.GetNumberOfPoints()) / target - 1.0) < m_VertexCountTolerance;
+    // The isotropic remeshing sets the final count: the decimation only has to come near it.
+    const double tolerance = m_IsotropicIterations > 0 ? std::max(0.5, m_VertexCountTolerance) : m_VertexCountTolerance;
+    return std::abs(static_cast<double>(m.GetNumberOfPoints()) / target - 1.0) < tolerance;
   };
   double                reduction = 1.0 - target / static_cast<double>(source->GetNumberOfPoints());
   TriangleMesh::Pointer best;
@@ -638,6 +958,17 @@ TemplateResolutionRemeshFilter::GenerateData()
   TriangleMesh::PointArrayType onSurface = best->GetPoints();
   surface.Project(onSurface, ComputeVertexNormals(*best), best->GetPoints(), edge);
   best->GetPoints() = onSurface;
+  if (m_IsotropicIterations > 0)
+  {
+    best = IsotropicRemesh(*best, surface, m_TargetNumberOfPoints, m_IsotropicIterations);
+    this->UpdateProgress(0.75f);
+    if (std::abs(static_cast<double>(best->GetNumberOfPoints()) / target - 1.0) >= m_VertexCountTolerance)
+    {
+      cfThrowMacro(this->GetInputName() << ": remeshed to " << best->GetNumberOfPoints() << " vertices, not "
+                                        << m_TargetNumberOfPoints << " (within " << 100.0 * m_VertexCountTolerance
+                                        << " %)");
+    }
+  }
   for (unsigned int it = 0; it < m_RelaxationIterations; ++it)
   {
     FlipEdges(*best);
@@ -657,6 +988,7 @@ TemplateResolutionRemeshFilter::PrintSelf(std::ostream & os, itk::Indent indent)
   os << indent << "VertexCountTolerance: " << m_VertexCountTolerance << '\n';
   os << indent << "SmoothingIterations: " << m_SmoothingIterations << '\n';
   os << indent << "SmoothingPassBand: " << m_SmoothingPassBand << '\n';
+  os << indent << "IsotropicIterations: " << m_IsotropicIterations << '\n';
   os << indent << "RelaxationIterations: " << m_RelaxationIterations << '\n';
 }
 } // namespace cf

@@ -3,6 +3,8 @@
 // ReconstructFace tests.
 #include "cfPipelineCLITestHelpers.h"
 
+#include <map>
+
 using namespace cfPipelineTest;
 
 // The whole cohort with 2 workers: 4 subjects fitted (one from DICOM), the truncated volume reported with its file
@@ -34,6 +36,7 @@ TEST(FitCraniofacialCohortCLI, FitsReportsFailuresBuildsTheModelReusesAndResumes
   EXPECT_NE(r.Stdout.find("broken: FAILED"), std::string::npos) << r.Stdout;
   EXPECT_NE(r.Stdout.find("4 fitted, 0 reused, 1 failed"), std::string::npos) << r.Stdout;
 
+  std::map<std::string, double> meanCorrespondence;
   for (int i = 0; i < 4; ++i)
   {
     const std::string name = "subject_0000" + std::to_string(i);
@@ -53,12 +56,19 @@ TEST(FitCraniofacialCohortCLI, FitsReportsFailuresBuildsTheModelReusesAndResumes
       const auto & e = fit.at("correspondenceError").at(part);
       std::cout << name << " " << part << ": correspondence mean " << e.at("mean") << " p95 " << e.at("p95") << " max "
                 << e.at("max") << " mm\n";
-      // Issue 4's targets for one subject (cfCraniofacialTemplateFittingFilterGTest), at 1.5 mm voxels here.
-      EXPECT_LE(e.at("mean").get<double>(), std::string(part) == "face" ? 1.25 : 1.5);
+      // Every subject within the bone parts' target (at 1.5 mm voxels here); the cohort means below.
+      EXPECT_LE(e.at("mean").get<double>(), 1.5);
+      meanCorrespondence[part] += e.at("mean").get<double>() / 4.0;
       EXPECT_LE(e.at("mean").get<double>(), e.at("p95").get<double>());
       EXPECT_LE(e.at("p95").get<double>(), e.at("max").get<double>());
       EXPECT_GE(e.at("validVertices").get<double>(), 0.9 * mesh->GetNumberOfPoints());
     }
+  }
+  // Issue 12's targets for the cohort mean: 1.5 / 1.5 / 1.0 mm (cranium / mandible / face).
+  for (const char * part : Parts)
+  {
+    std::cout << part << ": cohort mean correspondence " << meanCorrespondence[part] << " mm\n";
+    EXPECT_LE(meanCorrespondence[part], std::string(part) == "face" ? 1.0 : 1.5) << part;
   }
   EXPECT_GT(fs::file_size(dir / "model.h5"), 1000u);
   EXPECT_FALSE(HasHiddenEntries(out));
