@@ -118,8 +118,8 @@ Describe()
   m.AddStringEnumeration("anatomy", "Anatomy", { "schematic", "real" })
     .LongFlag("anatomy")
     .Default(cf::HeadAnatomyKindName(cf::HeadAnatomy::GetDefaultKind()))
-    .Description("Mean head the subjects and templates are built on: schematic (analytic parts) or real (the bone "
-                 "of a real skull, CC BY 3.0; its soft tissue is provisional, see Documentation/RealHead.md)");
+    .Description("Mean head the subjects and templates are built on: real (the bone of a real skull, CC BY 3.0, and "
+                 "headsq's face carried onto it; Documentation/RealHead.md) or schematic (analytic parts)");
 
   m.Group("Scanner", "Acquisition of the CT volume");
   m.AddDouble("spacing", "Spacing (mm)")
