@@ -88,38 +88,6 @@ PointOnTriangle(const TriangleMesh & mesh, const TriangleMeshPointLocator::Resul
   return x;
 }
 
-/** Moves vertex v to x unless one of its triangles then turns by more than 60 degrees or degenerates. */
-bool
-MoveVertexIfNoTriangleTurns(TriangleMesh & mesh, IndexType v, const Eigen::RowVector3d & x)
-{
-  auto &                   p = mesh.GetPoints();
-  const auto &             t = mesh.GetTriangles();
-  const Eigen::RowVector3d old = p.row(v);
-  const auto               normal = [&](IndexType f) {
-    return Eigen::RowVector3d((p.row(t(f, 1)) - p.row(t(f, 0))).cross(p.row(t(f, 2)) - p.row(t(f, 0))));
-  };
-  std::vector<std::pair<IndexType, Eigen::RowVector3d>> around;
-  for (IndexType f = 0; f < t.rows(); ++f)
-  {
-    if (t(f, 0) == v || t(f, 1) == v || t(f, 2) == v)
-    {
-      around.emplace_back(f, normal(f));
-    }
-  }
-  p.row(v) = x;
-  for (const auto & [f, before] : around)
-  {
-    const Eigen::RowVector3d after = normal(f);
-    if (after.norm() < 1e-3 * before.norm() || after.normalized().dot(before.normalized()) < 0.5)
-    {
-      p.row(v) = old;
-      return false;
-    }
-  }
-  mesh.Modified();
-  return true;
-}
-
 /** Moves each vertex of `mesh` to the closest point of `subject` that faces the same way (within 60 degrees) and
  * lies within `maximumDistance`, unless that turns one of its triangles by more than 60 degrees. */
 void
@@ -565,8 +533,13 @@ CraniofacialTemplateBuilder::GenerateData()
       const double             d2 = (remeshed[p]->GetPoints().rowwise() - q).rowwise().squaredNorm().minCoeff(&v);
       // The closest vertex moves onto the landmark unless that turns one of its triangles over (the landmark is then
       // exact on the template, instead of up to an edge away).
-      const bool moved = movedVertices.insert(static_cast<IndexType>(v)).second &&
-                         MoveVertexIfNoTriangleTurns(*remeshed[p], static_cast<IndexType>(v), q);
+      bool moved = false;
+      if (movedVertices.insert(static_cast<IndexType>(v)).second)
+      {
+        const TriangleMesh::PointArrayType before = remeshed[p]->GetPoints();
+        remeshed[p]->GetPoints().row(v) = q;
+        moved = !RestoreTurnedTriangles(*remeshed[p], before, 0.5);
+      }
       m_LandmarkSnapDistances.push_back(moved ? 0.0 : std::sqrt(d2));
       const auto row = remeshed[p]->GetPoints().row(v);
       m_Templates.Landmarks[p].push_back(LabeledPoint{ l.Label, { { row(0), row(1), row(2) } } });
