@@ -94,10 +94,12 @@ main(int argc, char * argv[])
     .Constraints(0.1, 50.0, 0.5)
     .Description("Skin within this distance (mm) of the fitted generic face, and not next to its border, becomes "
                  "the new face template");
-  m.AddBoolean("alignCentroids", "Align centroids")
-    .LongFlag("alignCentroids")
-    .Description("Meshes only: start each fit by moving the generic template's centroid onto the part's (meshes "
-                 "that are not in the generic templates' frame)");
+  m.AddStringEnumeration("start", "Start", { "search", "centroids", "identity" })
+    .LongFlag("start")
+    .Default(cf::RegistrationStartName(builder->GetStart()))
+    .Description("How the generic cranium template's fit starts without landmarks (the mandible and face start "
+                 "from its pose). search: finds the pose from any position and orientation; centroids: moves the "
+                 "template's centroid onto the part's; identity: the meshes as they are");
 
   m.Group("Surfaces", "Iso-values of bone and skin in the CT (Hounsfield units)");
   m.AddDouble("boneThreshold", "Bone threshold")
@@ -199,7 +201,7 @@ main(int argc, char * argv[])
     builder->SetMandibleNumberOfPoints(ctx.GetInteger("mandibleVertices"));
     builder->SetFaceNumberOfPoints(ctx.GetInteger("faceVertices"));
     builder->SetFaceCutDistance(ctx.GetDouble("faceCutDistance"));
-    builder->SetAlignCentroids(ctx.GetBoolean("alignCentroids"));
+    builder->SetStart(cf::RegistrationStartFromName(ctx.GetString("start")));
     builder->SetMaximumSizeRatio(ctx.GetDouble("maximumSizeRatio"));
     builder->SetMinimumValidFraction(ctx.GetDouble("minimumValidFraction"));
     builder->SetMaximumFitDistance(ctx.GetDouble("maximumFitDistance"));

@@ -190,6 +190,7 @@ main(int argc, char * argv[])
       {
         inputs.emplace_back("mandible", "mandibleMesh");
       }
+      cf::MeshToMeshRegistrationFilter::Pointer craniumFit; // the mandible's fit starts from its pose
       for (const auto & [segment, parameter] : inputs)
       {
         const std::string         file = ctx.GetString(parameter);
@@ -212,6 +213,14 @@ main(int argc, char * argv[])
           const cf::LandmarkList subject = cf::SelectLandmarksByLabel(landmarks, templates.GetLandmarks(part));
           registration->SetMovingLandmarks(cf::SelectLandmarksByLabel(templates.GetLandmarks(part), subject));
           registration->SetFixedLandmarks(subject);
+          if (part == cf::CraniofacialPart::Cranium)
+          {
+            craniumFit = registration;
+          }
+          else if (craniumFit)
+          {
+            cf::StartFromCraniumPose(*craniumFit, *registration);
+          }
           ctx.Observe(registration, "Fit the " + segment + " template");
           registration->Update();
           mesh = registration->GetOutput();

@@ -152,10 +152,12 @@ Describe()
     .Constraints(0, 10000000, 1000)
     .Description("Subject points (evenly subsampled) in the subject-to-template term; 0 = all");
   m.AddBoolean("rigid", "Rigid start").LongFlag("rigid").Description("Rigid (6 dof) start instead of similarity (7)");
-  m.AddBoolean("alignCentroids", "Align centroids")
-    .LongFlag("alignCentroids")
-    .Description("Start by moving the template's centroid onto the subject's (for meshes not in the same scanner "
-                 "space); ignored when three or more landmarks are paired");
+  m.AddStringEnumeration("start", "Start", { "search", "centroids", "identity" })
+    .LongFlag("start")
+    .Default(cf::RegistrationStartName(defaults->GetStart()))
+    .Description("How the fit starts when fewer than three landmarks pair. search: finds the template's pose on the "
+                 "subject from any position and orientation (a scanner's frame need not be the template's); "
+                 "centroids: moves the template's centroid onto the subject's; identity: the meshes as they are");
 
   m.Group("Advanced", "Thresholds and threads", true);
   m.AddDouble("refinementDistance", "Refinement distance")
@@ -215,6 +217,10 @@ Describe()
   m.AddReturnInteger("matchedLandmarks", "Landmarks paired by label");
   m.AddReturnDouble("landmarkRMS", "RMS landmark distance after the fit (mm)");
   m.AddReturnDouble("minimumJacobianDeterminant", "Smallest det of the deformation gradient at the template");
+  m.AddReturnString("startedFrom", "What the fit started from (landmarks, pose search, centroids, identity)");
+  m.AddReturnDouble("poseSearchScore",
+                    "Pose search: fraction of the template's samples it put on the subject (0 when not searched)");
+  m.AddReturnDouble("poseSearchRotation", "Pose search: the rotation it found (degrees from the template's frame)");
   return m;
 }
 
@@ -473,7 +479,7 @@ Fit(cf::cli::Context & ctx)
   filter->SetLevelRegularizationFactor(ctx.GetDouble("levelRegularizationFactor"));
   filter->SetMaximumNumberOfSubjectPoints(static_cast<unsigned int>(ctx.GetInteger("subjectPoints")));
   filter->SetEstimateScale(!ctx.GetBoolean("rigid"));
-  filter->SetAlignCentroids(ctx.GetBoolean("alignCentroids"));
+  filter->SetStart(cf::RegistrationStartFromName(ctx.GetString("start")));
   filter->SetRefinementDistance(ctx.GetDouble("refinementDistance"));
   filter->SetMinimumRejectionDistance(ctx.GetDouble("minimumRejectionDistance"));
   filter->SetSymmetricRejectionDistance(ctx.GetDouble("symmetricRejectionDistance"));
@@ -520,6 +526,9 @@ Fit(cf::cli::Context & ctx)
   ctx.SetReturn("matchedLandmarks", s.MatchedLandmarks);
   ctx.SetReturn("landmarkRMS", s.LandmarkRMS);
   ctx.SetReturn("minimumJacobianDeterminant", s.MinimumJacobianDeterminant);
+  ctx.SetReturn("startedFrom", s.Start);
+  ctx.SetReturn("poseSearchScore", s.PoseSearchScore);
+  ctx.SetReturn("poseSearchRotation", s.PoseSearchRotation);
   return 0;
 }
 } // namespace

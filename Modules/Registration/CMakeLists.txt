@@ -4,10 +4,11 @@ cf_add_module(Registration
     src/cfTriangleMeshPointLocator.cxx
     src/cfSparseLevenbergMarquardtOptimizer.cxx
     src/cfMeshToMeshRegistrationFilter.cxx
+    src/cfTemplatePoseSearch.cxx
   DEPENDS Core)
 
 cf_add_gtest(Registration cfRegistrationTransformGTests
   SOURCES test/cfOctreeTrilinearTransformGTest.cxx test/cfTriangleMeshPointLocatorGTest.cxx
           test/cfSparseLevenbergMarquardtOptimizerGTest.cxx)
 cf_add_gtest(Registration cfRegistrationFilterGTests
-  SOURCES test/cfMeshToMeshRegistrationFilterGTest.cxx)
+  SOURCES test/cfMeshToMeshRegistrationFilterGTest.cxx test/cfTemplatePoseSearchGTest.cxx)

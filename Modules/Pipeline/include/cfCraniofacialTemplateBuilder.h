@@ -123,11 +123,10 @@ public:
   itkSetMacro(MaximumFitDistance, double);
   itkGetConstMacro(MaximumFitDistance, double);
 
-  /** For meshes only: start each fit by aligning the template's centroid with the part's (meshes that are not in
-   * the generic templates' frame). A CT's surfaces are fitted as CraniofacialTemplateFittingFilter does. */
-  itkSetMacro(AlignCentroids, bool);
-  itkGetConstMacro(AlignCentroids, bool);
-  itkBooleanMacro(AlignCentroids);
+  /** How the generic cranium template's fit starts without landmarks (default: the pose search); the mandible and
+   * face fits start from the cranium's pose (StartFromCraniumPose). For a CT as for meshes. */
+  itkSetEnumMacro(Start, RegistrationStart);
+  itkGetEnumMacro(Start, RegistrationStart);
 
   /** Threads of the fits (0 = ITK's default). */
   itkSetMacro(NumberOfThreads, unsigned int);
@@ -230,7 +229,7 @@ private:
   double                                             m_MaximumSizeRatio{ 2.0 };
   double                                             m_MinimumValidFraction{ 0.8 };
   double                                             m_MaximumFitDistance{ 1.5 };
-  bool                                               m_AlignCentroids{ false };
+  RegistrationStart                                  m_Start{ RegistrationStart::PoseSearch };
   unsigned int                                       m_NumberOfThreads{ 0 };
 
   FittingFilterType::Pointer                                             m_Fitting;

@@ -132,6 +132,10 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
                                "_template");
     r->SetFixedMeshName(m_InputName + " " + surfaceNames[p]);
     r->SetNumberOfThreads(m_NumberOfThreads);
+    if (p != static_cast<unsigned int>(CraniofacialPart::Cranium))
+    {
+      StartFromCraniumPose(*m_Registration[0], *r);
+    }
     r->Update();
     this->GetOutput(static_cast<CraniofacialPart>(p))->Graft(r->GetOutput());
   }

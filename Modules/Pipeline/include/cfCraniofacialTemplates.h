@@ -72,6 +72,13 @@ struct CraniofacialTemplates
   Write(const std::string & folder, const std::string & meshExtension = ".vtk", const std::string & source = "") const;
 };
 
+/** The generic templates share one head frame, so the cranium's fitted pose places the mandible and the face too:
+ * `part` gets the similarity `cranium` fitted as its initial pose, when `part` would otherwise search for its own
+ * (Start PoseSearch; a partial face patch or a mandible alone is far less distinctive than the skull). Otherwise the
+ * initial pose is removed. Cheap to call again: the same pose does not re-run the fit. */
+void
+StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshRegistrationFilter & part);
+
 /** The landmarks of `subject` whose labels are among `templateLandmarks`' (same order as the subject's). */
 LandmarkList
 SelectLandmarksByLabel(const LandmarkList & subject, const LandmarkList & templateLandmarks);

@@ -160,6 +160,9 @@ SummaryToJSON(const RegistrationSummary & s)
            { "iterations", s.Iterations },
            { "evaluations", s.Evaluations },
            { "numberOfParameters", s.NumberOfParameters },
+           { "start", s.Start },
+           { "poseSearchScore", s.PoseSearchScore },
+           { "poseSearchRotation", s.PoseSearchRotation },
            { "seconds", s.Seconds } };
 }
 

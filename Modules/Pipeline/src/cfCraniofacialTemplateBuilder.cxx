@@ -382,6 +382,7 @@ CraniofacialTemplateBuilder::FitGenericTemplates(
     m_Fitting->SetTemplates(m_GenericTemplates);
     m_Fitting->SetSubjectLandmarks(m_SubjectLandmarks);
     m_Fitting->SetNumberOfThreads(m_NumberOfThreads);
+    m_Fitting->GetRegistrationFilter(CraniofacialPart::Cranium)->SetStart(m_Start);
     m_Fitting->Update();
     for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
     {
@@ -417,7 +418,11 @@ CraniofacialTemplateBuilder::FitGenericTemplates(
     r->SetFixedMesh(subject[p]);
     r->SetMovingLandmarks(SelectLandmarksByLabel(m_GenericTemplates.Landmarks[p], fixed));
     r->SetFixedLandmarks(fixed);
-    r->SetAlignCentroids(m_AlignCentroids);
+    r->SetStart(m_Start);
+    if (p != static_cast<unsigned int>(CraniofacialPart::Cranium))
+    {
+      StartFromCraniumPose(*m_Registration[0], *r);
+    }
     r->SetNumberOfThreads(m_NumberOfThreads);
     r->SetMovingMeshName(std::string("generic ") + CraniofacialPartName(part) + " template");
     r->SetFixedMeshName(m_InputNames[p]);
@@ -574,7 +579,7 @@ CraniofacialTemplateBuilder::PrintSelf(std::ostream & os, itk::Indent indent) co
   os << indent << "MaximumSizeRatio: " << m_MaximumSizeRatio << '\n';
   os << indent << "MinimumValidFraction: " << m_MinimumValidFraction << '\n';
   os << indent << "MaximumFitDistance: " << m_MaximumFitDistance << '\n';
-  os << indent << "AlignCentroids: " << m_AlignCentroids << '\n';
+  os << indent << "Start: " << RegistrationStartName(m_Start) << '\n';
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
 }
 } // namespace cf

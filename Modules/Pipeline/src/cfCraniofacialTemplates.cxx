@@ -224,4 +224,17 @@ SelectLandmarksByLabel(const LandmarkList & subject, const LandmarkList & templa
   }
   return selected;
 }
+void
+StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshRegistrationFilter & part)
+{
+  if (part.GetStart() != RegistrationStart::PoseSearch)
+  {
+    part.RemoveInitialPose();
+    return;
+  }
+  Eigen::Matrix3d matrix;
+  Eigen::Vector3d offset;
+  cranium.GetFittedSimilarity(matrix, offset);
+  part.SetInitialPose(matrix, offset);
+}
 } // namespace cf

@@ -168,3 +168,67 @@ TEST(CraniofacialTemplateFittingFilter, MissingTemplatesAreAnError)
       << e.GetDescription();
   }
 }
+
+// Issue 13's pose invariance: the CT's surfaces moved as a rotated direction and a shifted origin would move them (the
+// head turned in the scanner, or a header whose axes are not the anatomy's) give the same fitted cranium and face,
+// mapped back, with no landmarks: the pose search finds the cranium and the face fit starts from its pose. (On the CT
+// itself the mandible split still assumes the LPS frame: issue 13, part 2.)
+TEST(CraniofacialTemplateFittingFilter, SameFitInAnyScannerFrame)
+{
+  auto source = cf::HeadPhantomImageSource::New(); // the subject of the test above, 1 mm
+  source->SetSeed(1);
+  source->SetSubjectIndex(3);
+  source->SetNoiseSigma(20.0);
+  auto reference = FilterType::New();
+  reference->SetInput(source->GetOutput());
+  reference->SetTemplates(Templates());
+  reference->GetSurfacesFilter()->SetSkinThreshold(-400.0);
+  reference->Update();
+  const cf::CraniofacialPart parts[] = { cf::CraniofacialPart::Cranium, cf::CraniofacialPart::Face };
+  struct Frame
+  {
+    double          ax, ay, az;
+    Eigen::Vector3d shift;
+  };
+  // Turned 30°, 15°, 10°; and feet-first prone (180° about y), tilted by 20°.
+  for (const auto & f : { Frame{ 30, 15, 10, { 120, -200, 75 } }, Frame{ 20, 180, 0, { -40, 60, 300 } } })
+  {
+    SCOPED_TRACE(std::to_string(f.ax) + " " + std::to_string(f.ay) + " " + std::to_string(f.az));
+    const double          d = 3.14159265358979323846 / 180.0;
+    const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(f.az * d, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(f.ay * d, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(f.ax * d, Eigen::Vector3d::UnitX()))
+        .toRotationMatrix();
+    std::array<cf::MeshToMeshRegistrationFilter::Pointer, 2> fits;
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      const auto part = parts[k];
+      auto       surface = cf::TriangleMesh::New();
+      surface->DeepCopy(reference->GetSurfacesFilter()->GetOutput(static_cast<unsigned int>(part)));
+      auto & p = surface->GetPoints();
+      for (Eigen::Index i = 0; i < p.rows(); ++i)
+        p.row(i) = (R * p.row(i).transpose() + f.shift).transpose();
+      surface->Modified();
+      fits[k] = cf::MeshToMeshRegistrationFilter::New();
+      fits[k]->SetMovingMesh(Templates().GetMesh(part));
+      fits[k]->SetFixedMesh(surface);
+      if (k == 1)
+        cf::StartFromCraniumPose(*fits[0], *fits[1]);
+      fits[k]->Update();
+      const auto & a = reference->GetOutput(part)->GetPoints();
+      const auto & b = fits[k]->GetOutput()->GetPoints();
+      ASSERT_EQ(a.rows(), b.rows());
+      double sum = 0;
+      for (Eigen::Index i = 0; i < a.rows(); ++i)
+      {
+        sum += (a.row(i).transpose() - R.transpose() * (b.row(i).transpose() - f.shift)).norm();
+      }
+      const double mean = sum / static_cast<double>(a.rows());
+      std::cout << cf::CraniofacialPartName(part) << ": mean " << mean << " mm from the fit in the CT's own frame ("
+                << fits[k]->GetSummary().Start << ", surface mean " << fits[k]->GetSummary().TemplateToSubjectMean
+                << " mm)\n";
+      EXPECT_LE(mean, 0.1) << cf::CraniofacialPartName(part);
+      EXPECT_LE(fits[k]->GetSummary().TemplateToSubjectMean, 0.3);
+    }
+  }
+}

@@ -27,6 +27,22 @@ struct LabeledPoint
 };
 using LandmarkList = std::vector<LabeledPoint>;
 
+/** How a fit starts when fewer than three landmarks pair and no initial pose is set: a search for the template's pose
+ * on the subject from any position and orientation (cf::TemplatePoseSearch; the default), the template's centroid
+ * moved onto the subject's, or the meshes as they are. \ingroup CranioFaceRegistration */
+enum class RegistrationStart
+{
+  PoseSearch,
+  Centroids,
+  Identity
+};
+/** "search", "centroids", "identity": the names the CLIs take. */
+const char *
+RegistrationStartName(RegistrationStart start);
+/** The start named `name`; throws naming the valid names otherwise. */
+RegistrationStart
+RegistrationStartFromName(const std::string & name);
+
 /** Figures of one fit, for tables and CLI return parameters. Distances in mm. Template→subject: from each valid
  * deformed template vertex to the subject surface. Subject→template: from each subject point whose closest
  * point on the deformed template is not on the template's open boundary. With the normal rule (MaximumNormalAngle)
@@ -39,7 +55,12 @@ struct RegistrationSummary
 {
   double TemplateToSubjectMean{ 0 }, TemplateToSubjectP95{ 0 }, TemplateToSubjectP99{ 0 }, TemplateToSubjectMax{ 0 };
   double SubjectToTemplateMean{ 0 }, SubjectToTemplateP95{ 0 }, SubjectToTemplateP99{ 0 }, SubjectToTemplateMax{ 0 };
-  double LandmarkRMS{ 0 }; ///< after the fit, over matched landmarks
+  /** What the fit started from: "landmarks", "initial pose", "pose search", "centroids" or "identity". */
+  std::string Start;
+  /** With the pose search: the fraction of template samples it put within its inlier distance of the subject, and
+   * the rotation (degrees) it found. */
+  double       PoseSearchScore{ 0 }, PoseSearchRotation{ 0 };
+  double       LandmarkRMS{ 0 }; ///< after the fit, over matched landmarks
   unsigned int MatchedLandmarks{ 0 };
   std::int64_t ValidVertices{ 0 };              ///< template vertices with a real counterpart on the subject
   std::int64_t SubjectPointsUsed{ 0 };          ///< subject points in the subject→template figures
@@ -139,11 +160,34 @@ public:
   itkSetMacro(EstimateScale, bool);
   itkGetConstMacro(EstimateScale, bool);
   itkBooleanMacro(EstimateScale);
-  /** Align the centroids before the similarity ICP (otherwise start from identity, or from the landmarks when
-   * at least 3 are paired). Off by default: CT meshes share the scanner's patient space. */
-  itkSetMacro(AlignCentroids, bool);
-  itkGetConstMacro(AlignCentroids, bool);
-  itkBooleanMacro(AlignCentroids);
+  /** The start of the similarity ICP when fewer than 3 landmarks pair and no initial pose is set. Default
+   * PoseSearch: a CT's scanner frame has nothing to do with the template's (any origin, any orientation). */
+  itkSetEnumMacro(Start, RegistrationStart);
+  itkGetEnumMacro(Start, RegistrationStart);
+  /** A pose to start from (template point x ↦ matrix · x + offset, a similarity) instead of the Start mode: a
+   * pipeline passes the cranium's pose to the mandible and face fits. Three or more paired landmarks still win. */
+  void
+  SetInitialPose(const Eigen::Matrix3d & matrix, const Eigen::Vector3d & offset);
+  void
+  RemoveInitialPose();
+  bool
+  HasInitialPose() const
+  {
+    return m_HasInitialPose;
+  }
+  const Eigen::Matrix3d &
+  GetInitialMatrix() const
+  {
+    return m_InitialMatrix;
+  }
+  const Eigen::Vector3d &
+  GetInitialOffset() const
+  {
+    return m_InitialOffset;
+  }
+  /** The similarity part of the fitted transform as matrix and offset (valid after Update()). */
+  void
+  GetFittedSimilarity(Eigen::Matrix3d & matrix, Eigen::Vector3d & offset) const;
   /** Add the subject→template term (default on; off gives the paper's one-sided cost). */
   itkSetMacro(Symmetric, bool);
   itkGetConstMacro(Symmetric, bool);
@@ -241,35 +285,38 @@ protected:
 private:
   class Implementation;
 
-  LandmarkList m_MovingLandmarks;
-  LandmarkList m_FixedLandmarks;
-  unsigned int m_NumberOfLevels{ 6 };
-  unsigned int m_MaximumIterationsPerLevel{ 12 };
-  unsigned int m_SimilarityIterations{ 10 };
-  bool         m_EstimateScale{ true };
-  bool         m_AlignCentroids{ false };
-  bool         m_Symmetric{ true };
-  double       m_SymmetricWeight{ 1.0 };
-  double       m_LandmarkWeight{ 10.0 };
-  double       m_LandmarkWeightDecay{ 0.5 };
-  double       m_RegularizationWeight{ 1.0 };
-  double       m_LevelRegularizationFactor{ 0.5 };
-  unsigned int m_MaximumNumberOfSubjectPoints{ 5000 };
-  double       m_RejectionFactor{ 3.0 };
-  double       m_MinimumRejectionDistance{ 2.0 };
-  double       m_SymmetricRejectionDistance{ 0.0 };
-  double       m_MaximumNormalAngle{ 90.0 };
-  double       m_RefinementDistance{ 0.2 };
-  double       m_MinimumJacobianDeterminant{ 0.1 };
-  double       m_GridMargin{ 0.1 };
-  bool         m_RejectSubjectBoundary{ true };
-  bool         m_RejectOccludedSubjectPoints{ true };
-  double       m_MinimumOverlapFraction{ 0.1 };
-  unsigned int m_NumberOfThreads{ 0 };
-  std::string  m_MovingMeshName{ "template mesh" };
-  std::string  m_FixedMeshName{ "subject mesh" };
-  std::string  m_MovingLandmarksName{ "template landmarks" };
-  std::string  m_FixedLandmarksName{ "subject landmarks" };
+  LandmarkList      m_MovingLandmarks;
+  LandmarkList      m_FixedLandmarks;
+  unsigned int      m_NumberOfLevels{ 6 };
+  unsigned int      m_MaximumIterationsPerLevel{ 12 };
+  unsigned int      m_SimilarityIterations{ 10 };
+  bool              m_EstimateScale{ true };
+  RegistrationStart m_Start{ RegistrationStart::PoseSearch };
+  bool              m_HasInitialPose{ false };
+  Eigen::Matrix3d   m_InitialMatrix{ Eigen::Matrix3d::Identity() };
+  Eigen::Vector3d   m_InitialOffset{ Eigen::Vector3d::Zero() };
+  bool              m_Symmetric{ true };
+  double            m_SymmetricWeight{ 1.0 };
+  double            m_LandmarkWeight{ 10.0 };
+  double            m_LandmarkWeightDecay{ 0.5 };
+  double            m_RegularizationWeight{ 1.0 };
+  double            m_LevelRegularizationFactor{ 0.5 };
+  unsigned int      m_MaximumNumberOfSubjectPoints{ 5000 };
+  double            m_RejectionFactor{ 3.0 };
+  double            m_MinimumRejectionDistance{ 2.0 };
+  double            m_SymmetricRejectionDistance{ 0.0 };
+  double            m_MaximumNormalAngle{ 90.0 };
+  double            m_RefinementDistance{ 0.2 };
+  double            m_MinimumJacobianDeterminant{ 0.1 };
+  double            m_GridMargin{ 0.1 };
+  bool              m_RejectSubjectBoundary{ true };
+  bool              m_RejectOccludedSubjectPoints{ true };
+  double            m_MinimumOverlapFraction{ 0.1 };
+  unsigned int      m_NumberOfThreads{ 0 };
+  std::string       m_MovingMeshName{ "template mesh" };
+  std::string       m_FixedMeshName{ "subject mesh" };
+  std::string       m_MovingLandmarksName{ "template landmarks" };
+  std::string       m_FixedLandmarksName{ "subject landmarks" };
 
   TransformType::Pointer m_Transform;
   RegistrationSummary    m_Summary;

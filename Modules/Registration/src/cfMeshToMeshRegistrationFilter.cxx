@@ -1,4 +1,5 @@
 #include "cfMeshToMeshRegistrationFilter.h"
+#include "cfTemplatePoseSearch.h"
 
 #include "cfMacro.h"
 #include "cfMeshMeasures.h"
@@ -238,6 +239,8 @@ public:
   PointArrayType                                     SimilarityNormals; // template triangle normals under S only
   double                                             LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
   unsigned int                                       Evaluations{ 0 }, Iterations{ 0 }, SimilarityIterationsDone{ 0 };
+  std::string                                        StartName;
+  double                                             PoseSearchScore{ 0 }, PoseSearchRotation{ 0 };
   // Seconds spent per stage, printed with DebugOn() (how the time of a fit was found, see README.md).
   std::map<std::string, double> Seconds;
   using Clock = std::chrono::steady_clock;
@@ -650,17 +653,45 @@ public:
   void
   Similarity()
   {
-    // Start: landmarks when three or more are paired, else the centroids (option) or the identity.
+    // Start: landmarks when three or more are paired, else the initial pose, else the Start mode.
     Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
     Eigen::Vector3d t = Eigen::Vector3d::Zero();
     if (LandmarkX.size() >= 3)
     {
       WeightedSimilarity(LandmarkX, LandmarkS, std::vector<double>(LandmarkX.size(), 1.0), F.GetEstimateScale(), A, t);
+      StartName = "landmarks";
     }
-    else if (F.GetAlignCentroids())
+    else if (F.HasInitialPose())
+    {
+      A = F.GetInitialMatrix();
+      t = F.GetInitialOffset();
+      StartName = "initial pose";
+    }
+    else if (F.GetStart() == RegistrationStart::Centroids)
     {
       t = Eigen::Vector3d(Subject.GetPoints().colwise().mean().transpose()) -
           Eigen::Vector3d(X.colwise().mean().transpose());
+      StartName = "centroids";
+    }
+    else if (F.GetStart() == RegistrationStart::PoseSearch)
+    {
+      auto search = TemplatePoseSearch::New();
+      search->SetTemplate(&Template);
+      search->SetSubject(&Subject);
+      search->SetSubjectLocator(SubjectLocator);
+      search->SetEstimateScale(F.GetEstimateScale());
+      search->SetNumberOfThreads(F.GetNumberOfThreads());
+      search->SetSubjectName(F.GetFixedMeshName());
+      search->Compute();
+      A = search->GetPose().Matrix;
+      t = search->GetPose().Offset;
+      PoseSearchScore = search->GetPose().Score;
+      PoseSearchRotation = search->GetPose().RotationAngle;
+      StartName = "pose search";
+    }
+    else
+    {
+      StartName = "identity";
     }
     this->SetSimilarity(A, t);
 
@@ -677,10 +708,8 @@ public:
       if (near < F.GetMinimumOverlapFraction() * static_cast<double>(res.size()))
       {
         cfThrowMacro(F.GetFixedMeshName()
-                     << ": no overlap with the template after the "
-                     << (LandmarkX.size() >= 3 ? "landmark" : (F.GetAlignCentroids() ? "centroid" : "identity"))
-                     << " start (" << near << " of " << res.size() << " template vertices within " << 0.1 * diagonal
-                     << " mm of the subject)");
+                     << ": no overlap with the template after the " << StartName << " start (" << near << " of "
+                     << res.size() << " template vertices within " << 0.1 * diagonal << " mm of the subject)");
       }
       if (NormalRule)
       {
@@ -1334,6 +1363,77 @@ MeshToMeshRegistrationFilter::GetFixedMesh() const
   return dynamic_cast<const TriangleMesh *>(this->ProcessObject::GetInput(1));
 }
 
+const char *
+RegistrationStartName(RegistrationStart start)
+{
+  switch (start)
+  {
+    case RegistrationStart::PoseSearch:
+      return "search";
+    case RegistrationStart::Centroids:
+      return "centroids";
+    case RegistrationStart::Identity:
+      return "identity";
+  }
+  return "search";
+}
+
+RegistrationStart
+RegistrationStartFromName(const std::string & name)
+{
+  for (const auto s : { RegistrationStart::PoseSearch, RegistrationStart::Centroids, RegistrationStart::Identity })
+  {
+    if (name == RegistrationStartName(s))
+    {
+      return s;
+    }
+  }
+  cfThrowMacro("unknown start '" << name << "' (search, centroids or identity)");
+}
+
+void
+MeshToMeshRegistrationFilter::SetInitialPose(const Eigen::Matrix3d & matrix, const Eigen::Vector3d & offset)
+{
+  if (!matrix.allFinite() || !offset.allFinite() || !(matrix.determinant() > 0))
+  {
+    cfThrowMacro(
+      m_MovingMeshName << ": the initial pose is not a similarity (non-finite or not orientation-preserving)");
+  }
+  if (!m_HasInitialPose || matrix != m_InitialMatrix || offset != m_InitialOffset)
+  {
+    m_HasInitialPose = true;
+    m_InitialMatrix = matrix;
+    m_InitialOffset = offset;
+    this->Modified();
+  }
+}
+
+void
+MeshToMeshRegistrationFilter::RemoveInitialPose()
+{
+  if (m_HasInitialPose)
+  {
+    m_HasInitialPose = false;
+    this->Modified();
+  }
+}
+
+void
+MeshToMeshRegistrationFilter::GetFittedSimilarity(Eigen::Matrix3d & matrix, Eigen::Vector3d & offset) const
+{
+  const auto * sim = m_Transform->GetSimilarityTransform();
+  const auto & m = sim->GetMatrix();
+  const auto & o = sim->GetOffset();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      matrix(r, c) = m(r, c);
+    }
+    offset[r] = o[r];
+  }
+}
+
 void
 MeshToMeshRegistrationFilter::GenerateData()
 {
@@ -1694,6 +1794,9 @@ MeshToMeshRegistrationFilter::GenerateData()
   summary.MinimumJacobianDeterminant *= std::pow(transform->GetSimilarityTransform()->GetScale(), 3);
   summary.Iterations = impl.Iterations;
   summary.Evaluations = impl.Evaluations;
+  summary.Start = impl.StartName;
+  summary.PoseSearchScore = impl.PoseSearchScore;
+  summary.PoseSearchRotation = impl.PoseSearchRotation;
   summary.NumberOfParameters = transform->GetNumberOfParameters();
   summary.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_Summary = summary;
@@ -1719,7 +1822,8 @@ MeshToMeshRegistrationFilter::PrintSelf(std::ostream & os, itk::Indent indent) c
   os << indent << "MaximumIterationsPerLevel: " << m_MaximumIterationsPerLevel << '\n';
   os << indent << "SimilarityIterations: " << m_SimilarityIterations << '\n';
   os << indent << "EstimateScale: " << m_EstimateScale << '\n';
-  os << indent << "AlignCentroids: " << m_AlignCentroids << '\n';
+  os << indent << "Start: " << RegistrationStartName(m_Start) << '\n';
+  os << indent << "InitialPose: " << (m_HasInitialPose ? "set" : "none") << '\n';
   os << indent << "Symmetric: " << m_Symmetric << '\n';
   os << indent << "SymmetricWeight: " << m_SymmetricWeight << '\n';
   os << indent << "LandmarkWeight: " << m_LandmarkWeight << '\n';

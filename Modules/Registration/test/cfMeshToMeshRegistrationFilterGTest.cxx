@@ -139,6 +139,8 @@ TEST(MeshToMeshRegistrationFilter, ConeOnSphereOneSidedCollapsesSymmetricDoesNot
     filter->SetFixedMesh(sphere);
     filter->SetSymmetric(symmetric == 1);
     filter->SetNumberOfLevels(4);
+    // The cone is centred in the sphere, as in the paper's figure; a sphere has no pose of its own to search for.
+    filter->SetStart(cf::RegistrationStart::Identity);
     filter->Update();
     const auto & s = filter->GetSummary();
     uncovered[symmetric] = UncoveredFraction(*sphere, *filter->GetOutput(), 3.0);
@@ -276,8 +278,10 @@ TEST(MeshToMeshRegistrationFilter, BadInputGivesClearErrorsAndNoOutput)
                          const cf::TriangleMesh::Pointer & s,
                          const std::string &               fragment,
                          const cf::LandmarkList &          lm = {},
-                         const cf::LandmarkList &          ls = {}) {
+                         const cf::LandmarkList &          ls = {},
+                         cf::RegistrationStart             start = cf::RegistrationStart::PoseSearch) {
     auto filter = Filter::New();
+    filter->SetStart(start);
     filter->SetMovingMesh(t);
     filter->SetFixedMesh(s);
     filter->SetMovingLandmarks(lm);
@@ -303,7 +307,13 @@ TEST(MeshToMeshRegistrationFilter, BadInputGivesClearErrorsAndNoOutput)
   auto far = cf::TriangleMesh::New();
   far->DeepCopy(subject);
   far->GetPoints().col(0).array() += 1000.0;
-  expectError(templ, far, "subject mesh: no overlap with the template");
+  // Far away, the pose search finds it; from the identity there is nothing to pair.
+  expectError(templ,
+              far,
+              "subject mesh: no overlap with the template after the identity start",
+              {},
+              {},
+              cf::RegistrationStart::Identity);
   expectError(templ,
               subject,
               "subject landmarks: no label matches a label of template landmarks",

@@ -296,7 +296,7 @@ TEST(RealHead, BoneTemplatesFitTheRealSkull)
   auto fit = cf::MeshToMeshRegistrationFilter::New();
   fit->SetMovingMesh(bone);
   fit->SetFixedMesh(skull);
-  fit->AlignCentroidsOn();
+  fit->SetStart(cf::RegistrationStart::Centroids);
   fit->Update();
   const auto &        fitted = *fit->GetOutput();
   const auto &        distance = fitted.GetPointData("Distance");

@@ -67,9 +67,14 @@ ReadReturnParameters(const fs::path & path)
   for (std::string line; std::getline(in, line);)
   {
     const auto eq = line.find(" = ");
-    if (eq != std::string::npos)
+    char *     end = nullptr;
+    if (eq == std::string::npos)
+      continue;
+    const std::string text = line.substr(eq + 3);
+    const double      value = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() && *end == '\0')
     {
-      values[line.substr(0, eq)] = std::stod(line.substr(eq + 3));
+      values[line.substr(0, eq)] = value; // numbers only: "startedFrom" is a word
     }
   }
   return values;
@@ -276,17 +281,20 @@ TEST(TemplateMeshRegistrationCLI, UnmatchedLandmarkLabelsFailCleanly)
 TEST(TemplateMeshRegistrationCLI, SubjectWithoutOverlapFailsCleanly)
 {
   const auto dir = WorkDir("far");
-  const auto r =
-    RunCLI(Q(Data() / "template.vtk") + " " + Q(Data() / "far.vtp") + " --fittedMesh " + Q(dir / "fitted.vtp") +
-             " --outputTransform " + Q(dir / "fit.h5") + " --returnparameterfile " + Q(dir / "ret.txt"),
-           dir);
-  ExpectCleanFailure(r, dir, { "far.vtp", "no overlap with the template" });
-  // --alignCentroids is the remedy the README gives for meshes in different spaces: it then fits.
-  const auto ok = RunCLI(Q(Data() / "template.vtk") + " " + Q(Data() / "far.vtp") + " --alignCentroids" +
-                           " --fittedMesh " + Q(dir / "fitted.vtp") + " --returnparameterfile " + Q(dir / "ret.txt"),
-                         dir);
-  ASSERT_EQ(ok.ExitCode, 0) << (ok.StderrLines.empty() ? "" : ok.StderrLines[0]);
-  EXPECT_LT(ReadReturnParameters(dir / "ret.txt")["meanDistance"], 0.15);
+  const auto r = RunCLI(Q(Data() / "template.vtk") + " " + Q(Data() / "far.vtp") + " --start identity --fittedMesh " +
+                          Q(dir / "fitted.vtp") + " --outputTransform " + Q(dir / "fit.h5") +
+                          " --returnparameterfile " + Q(dir / "ret.txt"),
+                        dir);
+  ExpectCleanFailure(r, dir, { "far.vtp", "no overlap with the template", "identity start" });
+  // The default start searches for the pose, and --start centroids is the simple remedy: both then fit.
+  for (const std::string start : { "", " --start centroids" })
+  {
+    const auto ok = RunCLI(Q(Data() / "template.vtk") + " " + Q(Data() / "far.vtp") + start + " --fittedMesh " +
+                             Q(dir / "fitted.vtp") + " --returnparameterfile " + Q(dir / "ret.txt"),
+                           dir);
+    ASSERT_EQ(ok.ExitCode, 0) << start << ": " << (ok.StderrLines.empty() ? "" : ok.StderrLines[0]);
+    EXPECT_LT(ReadReturnParameters(dir / "ret.txt")["meanDistance"], 0.15) << start;
+  }
 }
 
 TEST(TemplateMeshRegistrationCLI, BadOptionsFailBeforeAnyWork)

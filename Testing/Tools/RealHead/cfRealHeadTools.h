@@ -81,7 +81,7 @@ FitTemplate(const TriangleMesh * templ, const cf::LandmarkList & landmarks, cons
   reg->SetMovingMesh(templ);
   reg->SetFixedMesh(subject);
   reg->SetNumberOfLevels(levels);
-  reg->SetAlignCentroids(alignCentroids);
+  reg->SetStart(alignCentroids ? cf::RegistrationStart::Centroids : cf::RegistrationStart::Identity);
   reg->SetSimilarityIterations(40);
   reg->Update();
   const auto & s = reg->GetSummary();
