@@ -3,6 +3,8 @@
 // Documentation/CraniofacialSurfaces.md.
 #include "cfCLIModule.h"
 #include "cfCraniofacialSurfacesFilter.h"
+#include "cfCraniofacialTemplates.h"
+#include "cfTemplateBoneSplitFilter.h"
 #include "cfImageIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
@@ -88,6 +90,11 @@ Describe()
     .LongFlag("mandiblePlaneNormal")
     .Default(std::vector<double>{ 0.0, 0.0, -1.0 })
     .Description("Normal of the cutting plane, pointing toward the mandible (LPS)");
+  m.AddDirectory("templateDirectory", "Templates folder")
+    .LongFlag("templates")
+    .Description("Generic templates (HeadPhantom --template): when the image shows no gap between the jaws (teeth in "
+                 "occlusion, condyles in their fossae), the cranium and mandible templates are fitted onto the skull "
+                 "together and split it");
 
   m.Group("Skin", "Outer skin options", true);
   m.AddInteger("skinOpeningRadius", "Opening radius")
@@ -225,7 +232,24 @@ Extract(cf::cli::Context & ctx)
   ctx.Observe(f, "Craniofacial surfaces", "bone, mandible and skin surfaces");
   f->Update();
 
-  const auto * mandible = f->GetMandibleOutput();
+  const cf::TriangleMesh * cranium = f->GetCraniumOutput();
+  const cf::TriangleMesh * mandible = f->GetMandibleOutput();
+  std::string separation = cf::MandibleSeparationImageFilter<TImage>::SeparationTypeName(f->GetSeparationMethod());
+  auto        split = cf::TemplateBoneSplitFilter::New();
+  if (mandible->GetNumberOfPoints() == 0 && ctx.IsSet("templateDirectory") &&
+      (ctx.IsSet("mandibleMesh") || ctx.IsSet("craniumMesh")))
+  {
+    const auto templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
+    split->SetInput(cranium);
+    split->SetInputName(input + " bone surface");
+    split->SetTemplates(templates.GetMesh(cf::CraniofacialPart::Cranium),
+                        templates.GetMesh(cf::CraniofacialPart::Mandible));
+    ctx.Observe(split, "Split by the templates", "cranium and mandible templates fitted onto the closed skull");
+    split->Update();
+    cranium = split->GetCraniumOutput();
+    mandible = split->GetMandibleOutput();
+    separation = "templates fitted together (closed bite)";
+  }
   if (mandible->GetNumberOfPoints() == 0 && ctx.IsSet("mandibleMesh"))
   {
     // Writing a cranium that still holds the jaw under the name of a separated cranium, or an empty mandible,
@@ -233,12 +257,12 @@ Extract(cf::cli::Context & ctx)
     // proceed. Without --mandible the run succeeds and mandibleSeparation reports "not separated".
     cfThrowMacro(input << ": the mandible could not be separated from the cranium at bone threshold "
                        << f->GetChosenBoneThreshold() << " (erosion up to " << ctx.GetInteger("maximumErosionRadius")
-                       << " voxels); give --mandibleMethod plane with --mandiblePlaneOrigin, or --mandibleSeeds, "
-                          "or leave out --mandible");
+                       << " voxels); give --templates (the templates split a closed bite), --mandibleMethod plane "
+                          "with --mandiblePlaneOrigin, or --mandibleSeeds, or leave out --mandible");
   }
   if (ctx.IsSet("craniumMesh"))
   {
-    cf::WriteMesh(f->GetCraniumOutput(), ctx.OutputPath("craniumMesh"));
+    cf::WriteMesh(cranium, ctx.OutputPath("craniumMesh"));
   }
   if (ctx.IsSet("mandibleMesh"))
   {
@@ -248,13 +272,12 @@ Extract(cf::cli::Context & ctx)
   {
     cf::WriteMesh(f->GetSkinOutput(), ctx.OutputPath("skinMesh"));
   }
-  ctx.SetReturn("craniumVertexCount", f->GetCraniumOutput()->GetNumberOfPoints());
+  ctx.SetReturn("craniumVertexCount", cranium->GetNumberOfPoints());
   ctx.SetReturn("mandibleVertexCount", mandible->GetNumberOfPoints());
   ctx.SetReturn("skinVertexCount", f->GetSkinOutput()->GetNumberOfPoints());
   ctx.SetReturn("boneThresholdUsed", f->GetChosenBoneThreshold());
   ctx.SetReturn("skinThresholdUsed", f->GetChosenSkinThreshold());
-  ctx.SetReturn("mandibleSeparation",
-                std::string(cf::MandibleSeparationImageFilter<TImage>::SeparationTypeName(f->GetSeparationMethod())));
+  ctx.SetReturn("mandibleSeparation", separation);
   return 0;
 }
 } // namespace

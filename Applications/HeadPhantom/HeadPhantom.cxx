@@ -145,6 +145,12 @@ Describe()
   m.AddDouble("vaultCutHeight", "Vault cut height (mm)")
     .LongFlag("vaultCutHeight")
     .Description("Nothing above this height (z, LPS mm; the ear canals are at 0) is scanned; unset = whole head");
+  m.AddDouble("mouthOpening", "Mouth opening (degrees)")
+    .LongFlag("mouthOpening")
+    .Constraints(-10.0, 30.0, 0.5)
+    .Description("Every subject's jaw opening about the condylar axis instead of its own (0 to 6 degrees); 0 puts "
+                 "the teeth in occlusion, a negative angle presses them together (a closed bite with no gap in the "
+                 "CT); unset = each subject's own");
   m.AddBoolean("metalArtifacts", "Metal streaks")
     .LongFlag("metalArtifacts")
     .Default(false)
@@ -211,7 +217,7 @@ OneSubject(cf::cli::Context & ctx, cf::HeadPhantomCohortWriter * writer)
     cf::WriteDICOMSeries(volume, ctx.OutputPath("outputDICOM"));
     ctx.EndStage();
   }
-  const cf::HeadPhantomSubject subject(writer->GetSeed(), index);
+  const cf::HeadPhantomSubject subject = writer->MakeSubject(index);
   ctx.SetReturn("sex", std::string(subject.IsMale() ? "male" : "female"));
   ctx.SetReturn("numberOfSubjectsWritten", 1);
   const bool full = ctx.IsSet("craniumMesh") || ctx.IsSet("mandibleMesh") || ctx.IsSet("skinMesh");
@@ -303,6 +309,10 @@ main(int argc, char * argv[])
       writer->SetVaultCutHeight(ctx.GetDouble("vaultCutHeight"));
     }
     writer->SetMetalArtifacts(ctx.GetBoolean("metalArtifacts"));
+    if (ctx.IsSet("mouthOpening"))
+    {
+      writer->SetMouthOpeningDegrees(ctx.GetDouble("mouthOpening"));
+    }
     writer->SetMeshExtension(meshExtension);
     writer->CheckParameters();
     if (oneSubject)

@@ -8,6 +8,7 @@ cf_add_module(Pipeline
     src/cfCraniofacialModelBuilder.cxx
     src/cfCraniofacialCohortFitter.cxx
     src/cfCraniofacialTemplateBuilder.cxx
+    src/cfTemplateBoneSplitFilter.cxx
   DEPENDS Core IO Surface Registration ShapeModel
   LIBRARIES nlohmann_json::nlohmann_json)
 
@@ -15,7 +16,7 @@ cf_add_module(Pipeline
 if(TARGET CranioFacePhantom)
   cf_add_gtest(Pipeline cfPipelineGTests
     SOURCES test/cfCraniofacialTemplateFittingFilterGTest.cxx test/cfCraniofacialCohortFitterGTest.cxx
-      test/cfCraniofacialTemplateBuilderGTest.cxx
+      test/cfCraniofacialTemplateBuilderGTest.cxx test/cfTemplateBoneSplitFilterGTest.cxx
     LIBRARIES CranioFacePhantom)
   if(TARGET cfPipelineGTests)
     target_include_directories(cfPipelineGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common

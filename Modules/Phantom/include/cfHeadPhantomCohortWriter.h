@@ -93,6 +93,13 @@ public:
   itkSetMacro(MetalArtifacts, bool);
   itkGetConstMacro(MetalArtifacts, bool);
   itkBooleanMacro(MetalArtifacts);
+  /** Subject `index` of the seed as the writer renders it (with the mouth opening override, if any). */
+  HeadPhantomSubject
+  MakeSubject(std::uint64_t index) const;
+  /** Every subject's mouth opening in degrees instead of its own (HeadPhantomSubject::SetMouthOpeningDegrees; 0 or
+   * less: a closed bite); NaN (default) keeps each subject's. */
+  itkSetMacro(MouthOpeningDegrees, double);
+  itkGetConstMacro(MouthOpeningDegrees, double);
 
   itkSetEnumMacro(VolumeFormat, VolumeFormatEnum);
   itkGetEnumMacro(VolumeFormat, VolumeFormatEnum);
@@ -174,6 +181,7 @@ private:
   double                     m_BlurSigma{ 0.0 };
   double                     m_PartialVolumeWidth{ 0.0 };
   double                     m_VaultCutHeight{ std::numeric_limits<double>::infinity() };
+  double                     m_MouthOpeningDegrees{ std::numeric_limits<double>::quiet_NaN() };
   bool                       m_MetalArtifacts{ false };
   VolumeFormatEnum           m_VolumeFormat{ VolumeFormatEnum::NRRD };
   bool                       m_FullResolutionMeshes{ true };

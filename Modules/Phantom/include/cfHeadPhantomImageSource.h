@@ -66,6 +66,10 @@ public:
   {
     return m_HasLatentVector;
   }
+  /** The subject's mouth opening in degrees instead of its own (HeadPhantomSubject::SetMouthOpeningDegrees: 0 or
+   * less is a closed bite); NaN (default) keeps the subject's. */
+  itkSetMacro(MouthOpeningDegrees, double);
+  itkGetConstMacro(MouthOpeningDegrees, double);
   /** The subject that is (or will be) rendered. */
   HeadPhantomSubject
   MakeSubject() const;
@@ -132,6 +136,7 @@ private:
   std::uint64_t    m_SubjectIndex{ 0 };
   bool             m_HasLatentVector{ false };
   LatentVectorType m_LatentVector;
+  double           m_MouthOpeningDegrees{ std::numeric_limits<double>::quiet_NaN() };
   SpacingType      m_Spacing;
   bool             m_AutomaticFieldOfView{ true };
   SizeType         m_Size;

@@ -4,6 +4,8 @@
 #include "cfHeadAnatomy.h"
 #include "cfHeadPhantomLatentModel.h"
 
+#include <limits>
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -75,6 +77,11 @@ public:
   {
     return m_MouthDegrees;
   }
+  /** Overrides the mouth opening that the latent vector gives (degrees about the condylar axis; 0 puts the teeth in
+   * occlusion, a negative angle presses them together so that upper and lower teeth and the condyles touch their
+   * fossae: a closed bite as a CT sees it). NaN restores the subject's own. */
+  void
+  SetMouthOpeningDegrees(double degrees);
   const SoftTissueParameters &
   GetSoftTissueParameters() const
   {
@@ -182,6 +189,7 @@ private:
   VectorType           m_Latent;
   double               m_Sex{ 0.0 };
   double               m_MouthDegrees{ 0.0 };
+  double               m_MouthOverride{ std::numeric_limits<double>::quiet_NaN() };
   double               m_MouthRadians{ 0.0 };
   double               m_CloseCos{ 1.0 };
   double               m_CloseSin{ 0.0 };

@@ -181,6 +181,17 @@ HeadPhantomCohortWriter::MeshFileWriterExtensionIsKnown(const std::string & ext)
   return e == ".vtk" || e == ".vtp" || e == ".stl" || e == ".ply" || e == ".obj";
 }
 
+HeadPhantomSubject
+HeadPhantomCohortWriter::MakeSubject(std::uint64_t index) const
+{
+  HeadPhantomSubject subject(m_Seed, index);
+  if (!std::isnan(m_MouthOpeningDegrees))
+  {
+    subject.SetMouthOpeningDegrees(m_MouthOpeningDegrees);
+  }
+  return subject;
+}
+
 HeadPhantomCohortWriter::ImageType::Pointer
 HeadPhantomCohortWriter::RenderVolume(std::uint64_t index, float progressStart, float progressEnd)
 {
@@ -192,6 +203,7 @@ HeadPhantomCohortWriter::RenderVolume(std::uint64_t index, float progressStart, 
   source->SetPartialVolumeWidth(m_PartialVolumeWidth);
   source->SetVaultCutHeight(m_VaultCutHeight);
   source->SetMetalArtifacts(m_MetalArtifacts);
+  source->SetMouthOpeningDegrees(m_MouthOpeningDegrees);
   // With blur the noise is added after it (own generator), as the detector noise of a real scanner is not
   // blurred by the focal spot.
   const bool blur = m_BlurSigma > 0.0;
@@ -268,6 +280,10 @@ HeadPhantomCohortWriter::ScannerDescription() const
   s["partialVolumeWidth"] = m_PartialVolumeWidth;
   s["vaultCutHeight"] = Number(m_VaultCutHeight);
   s["metalArtifacts"] = m_MetalArtifacts;
+  if (!std::isnan(m_MouthOpeningDegrees))
+  {
+    s["mouthOpeningDegrees"] = m_MouthOpeningDegrees;
+  }
   s["volumeFormat"] = m_VolumeFormat == VolumeFormatEnum::DICOM ? "dicom" : "nrrd";
   s["fullResolutionMeshes"] = m_FullResolutionMeshes;
   s["meshExtension"] = m_MeshExtension;
@@ -350,7 +366,7 @@ HeadPhantomCohortWriter::WriteSubject(std::uint64_t index, const std::string & f
                                       float progressEnd)
 {
   const float              mid = progressStart + 0.6f * (progressEnd - progressStart);
-  const HeadPhantomSubject subject(m_Seed, index);
+  const HeadPhantomSubject subject = this->MakeSubject(index);
   const ImageType::Pointer volume = this->RenderVolume(index, progressStart, mid);
   const fs::path           dir(folder);
   if (m_VolumeFormat == VolumeFormatEnum::DICOM)
@@ -591,6 +607,7 @@ HeadPhantomCohortWriter::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "PartialVolumeWidth: " << m_PartialVolumeWidth << '\n';
   os << indent << "VaultCutHeight: " << m_VaultCutHeight << '\n';
   os << indent << "MetalArtifacts: " << m_MetalArtifacts << '\n';
+  os << indent << "MouthOpeningDegrees: " << m_MouthOpeningDegrees << '\n';
   os << indent << "VolumeFormat: " << (m_VolumeFormat == VolumeFormatEnum::DICOM ? "DICOM" : "NRRD") << '\n';
   os << indent << "FullResolutionMeshes: " << m_FullResolutionMeshes << '\n';
   os << indent << "MeshExtension: " << m_MeshExtension << '\n';

@@ -40,7 +40,13 @@ HeadPhantomImageSource::ClearLatentVector()
 HeadPhantomSubject
 HeadPhantomImageSource::MakeSubject() const
 {
-  return m_HasLatentVector ? HeadPhantomSubject(m_LatentVector) : HeadPhantomSubject(m_Seed, m_SubjectIndex);
+  HeadPhantomSubject subject =
+    m_HasLatentVector ? HeadPhantomSubject(m_LatentVector) : HeadPhantomSubject(m_Seed, m_SubjectIndex);
+  if (!std::isnan(m_MouthOpeningDegrees))
+  {
+    subject.SetMouthOpeningDegrees(m_MouthOpeningDegrees);
+  }
+  return subject;
 }
 
 void

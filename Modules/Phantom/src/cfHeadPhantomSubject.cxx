@@ -52,6 +52,17 @@ HeadPhantomSubject::SetFaceFactors(const Eigen::VectorXd & faceFactors)
 }
 
 void
+HeadPhantomSubject::SetMouthOpeningDegrees(double degrees)
+{
+  if (!std::isnan(degrees) && !(degrees >= -10.0 && degrees <= 30.0))
+  {
+    cfThrowMacro("mouth opening " << degrees << " degrees: must lie within -10 to 30");
+  }
+  m_MouthOverride = degrees;
+  this->Build();
+}
+
+void
 HeadPhantomSubject::Build()
 {
   const auto & z = m_Latent;
@@ -61,7 +72,7 @@ HeadPhantomSubject::Build()
   m_Scale =
     size *
     Vec3(1.0 + 0.03 * z[LM::CranialBreadth], 1.0 + 0.025 * z[LM::CranialLength], 1.0 + 0.03 * z[LM::VaultHeight]);
-  m_MouthDegrees = Clamp(2.0 + 1.5 * z[LM::MouthOpening], 0.0, 6.0);
+  m_MouthDegrees = std::isnan(m_MouthOverride) ? Clamp(2.0 + 1.5 * z[LM::MouthOpening], 0.0, 6.0) : m_MouthOverride;
   m_MouthRadians = m_MouthDegrees * 3.14159265358979323846 / 180.0;
   m_CloseCos = std::cos(-m_MouthRadians);
   m_CloseSin = std::sin(-m_MouthRadians);

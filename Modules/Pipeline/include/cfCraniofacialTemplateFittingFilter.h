@@ -7,6 +7,7 @@
 #include "cfCraniofacialSurfacesFilter.h"
 #include "cfCraniofacialTemplates.h"
 #include "cfMeshToMeshRegistrationFilter.h"
+#include "cfTemplateBoneSplitFilter.h"
 
 #include "itkImageToMeshFilter.h"
 
@@ -29,8 +30,12 @@ namespace cf
  * options, and a change of, e.g., the face fit's landmark weight re-runs the face fit alone (GetMTime() includes
  * the inner filters').
  *
- * A mandible that the surface stage cannot separate is an error naming the input (set a cutting plane or seeds
- * on the surfaces filter). Explicitly instantiated for 3D short and float images. \ingroup CranioFacePipeline
+ * Every fit starts by itself from any scanner frame: the cranium's by the pose search (cf::TemplatePoseSearch), the
+ * mandible's and the face's from the cranium's fitted pose (StartFromCraniumPose); three paired landmarks start a fit
+ * instead. A mandible that the surface stage cannot separate from the cranium (teeth in occlusion, condyles in their
+ * fossae) is split from it by the cranium and mandible templates fitted together (cf::TemplateBoneSplitFilter,
+ * GetBoneSplitFilter(); GetMandibleSplitByTemplates() says when). Explicitly instantiated for 3D short and float
+ * images. \ingroup CranioFacePipeline
  */
 template <typename TInputImage>
 class CraniofacialTemplateFittingFilter : public itk::ImageToMeshFilter<TInputImage, TriangleMesh>
@@ -98,6 +103,14 @@ public:
   {
     return this->GetRegistrationFilter(part)->GetSummary();
   }
+  /** The split of a closed bite, used when the surface stage finds no mandible of its own. */
+  TemplateBoneSplitFilter *
+  GetBoneSplitFilter()
+  {
+    return m_BoneSplit;
+  }
+  /** Whether the last Update() split cranium and mandible by the templates (the image could not). */
+  itkGetConstMacro(MandibleSplitByTemplates, bool);
   /** Wall-clock seconds of the surface stage in the last Update() (0 when it did not re-run). */
   itkGetConstMacro(SurfaceSeconds, double);
 
@@ -129,8 +142,10 @@ private:
   LandmarkList          m_SubjectLandmarks;
   unsigned int          m_NumberOfThreads{ 0 };
   double                m_SurfaceSeconds{ 0.0 };
+  bool                  m_MandibleSplitByTemplates{ false };
 
   typename SurfacesFilterType::Pointer                                   m_Surfaces;
+  TemplateBoneSplitFilter::Pointer                                       m_BoneSplit;
   std::array<RegistrationFilterType::Pointer, NumberOfCraniofacialParts> m_Registration;
 };
 

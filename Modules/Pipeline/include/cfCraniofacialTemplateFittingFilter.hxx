@@ -8,6 +8,7 @@
 #include "itkProgressAccumulator.h"
 
 #include <algorithm>
+#include <initializer_list>
 #include <chrono>
 
 namespace cf
@@ -22,6 +23,7 @@ CraniofacialTemplateFittingFilter<TInputImage>::CraniofacialTemplateFittingFilte
     this->SetNthOutput(i, this->MakeOutput(i));
   }
   m_Surfaces = SurfacesFilterType::New();
+  m_BoneSplit = TemplateBoneSplitFilter::New();
   for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
   {
     m_Registration[p] = RegistrationFilterType::New();
@@ -37,6 +39,10 @@ CraniofacialTemplateFittingFilter<TInputImage>::SetTemplates(const CraniofacialT
   for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
   {
     m_Registration[p]->SetMovingMesh(templates.Meshes[p]);
+  }
+  if (templates.Meshes[0] && templates.Meshes[1])
+  {
+    m_BoneSplit->SetTemplates(templates.Meshes[0], templates.Meshes[1]);
   }
   this->SetSubjectLandmarks(m_SubjectLandmarks); // re-pair with the new templates' labels
   this->Modified();
@@ -71,7 +77,7 @@ template <typename TInputImage>
 itk::ModifiedTimeType
 CraniofacialTemplateFittingFilter<TInputImage>::GetMTime() const
 {
-  itk::ModifiedTimeType t = std::max(Superclass::GetMTime(), m_Surfaces->GetMTime());
+  itk::ModifiedTimeType t = std::max({ Superclass::GetMTime(), m_Surfaces->GetMTime(), m_BoneSplit->GetMTime() });
   for (const auto & r : m_Registration)
   {
     t = std::max(t, r->GetMTime());
@@ -117,10 +123,19 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
   m_SurfaceSeconds = m_Surfaces->GetCraniumOutput()->GetUpdateMTime() != before
                        ? std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
                        : 0.0;
-  if (m_Surfaces->GetMandibleOutput()->GetNumberOfPoints() == 0)
+  const TriangleMesh * subject[NumberOfCraniofacialParts] = { m_Surfaces->GetCraniumOutput(),
+                                                              m_Surfaces->GetMandibleOutput(),
+                                                              m_Surfaces->GetSkinOutput() };
+  m_MandibleSplitByTemplates = m_Surfaces->GetMandibleOutput()->GetNumberOfPoints() == 0;
+  if (m_MandibleSplitByTemplates)
   {
-    cfThrowMacro(m_InputName << ": the mandible could not be separated from the cranium; give the surfaces filter "
-                             << "a cutting plane or seeds");
+    // A closed bite: no bone-free gap between the jaws in the image; the templates fitted together split the skull.
+    m_BoneSplit->SetInput(m_Surfaces->GetCraniumOutput());
+    m_BoneSplit->SetInputName(m_InputName + " bone surface");
+    m_BoneSplit->GetRegistrationFilter()->SetNumberOfThreads(m_NumberOfThreads);
+    m_BoneSplit->Update();
+    subject[0] = m_BoneSplit->GetCraniumOutput();
+    subject[1] = m_BoneSplit->GetMandibleOutput();
   }
   const char * surfaceNames[NumberOfCraniofacialParts] = { "cranium surface", "mandible surface", "skin surface" };
   for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
@@ -130,11 +145,20 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
                            ? std::string(CraniofacialPartName(static_cast<CraniofacialPart>(p))) + " template"
                            : m_Templates.Folder + "/" + CraniofacialPartName(static_cast<CraniofacialPart>(p)) +
                                "_template");
+    r->SetFixedMesh(subject[p]);
     r->SetFixedMeshName(m_InputName + " " + surfaceNames[p]);
     r->SetNumberOfThreads(m_NumberOfThreads);
     if (p != static_cast<unsigned int>(CraniofacialPart::Cranium))
     {
       StartFromCraniumPose(*m_Registration[0], *r);
+    }
+    else if (m_MandibleSplitByTemplates)
+    {
+      StartFromCraniumPose(*m_BoneSplit->GetRegistrationFilter(), *r); // the joint fit found the head already
+    }
+    else
+    {
+      r->RemoveInitialPose();
     }
     r->Update();
     this->GetOutput(static_cast<CraniofacialPart>(p))->Graft(r->GetOutput());

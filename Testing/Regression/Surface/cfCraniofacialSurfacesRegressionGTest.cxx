@@ -1,6 +1,7 @@
 // Runs the CraniofacialSurfaces CLI as a user would: real data against recorded baselines, and bad input
 // (each must give one line on stderr, a non-zero exit code and no output file).
 #include "cfMeshIO.h"
+#include "cfTriangleMeshPointLocator.h"
 
 #include <gtest/gtest.h>
 
@@ -174,6 +175,58 @@ TEST(CraniofacialSurfacesCLI, HeadsqMandibleNeedsTheFallbackAndTheFallbackWorks)
   const auto c = cf::ReadMesh(cranium.string())->GetBounds();
   EXPECT_LT(m[5], 40.0 + 1.0);
   EXPECT_GT(c[4], 40.0 - 1.0);
+
+  // With the templates, the closed bite is split by them: the mandible from the condyles (about z = 30; headsq's z
+  // grows toward the feet) to the chin in the last slices, the cervical spine behind it left with the cranium.
+  r = RunCLI("\"" + input + "\" --cranium \"" + cranium.string() + "\" --mandible \"" + mandible.string() +
+               "\" --templates \"" CF_TEMPLATES "\" --returnparameterfile \"" + (dir / "ret.txt").string() + "\"",
+             dir);
+  ASSERT_EQ(r.ExitCode, 0) << (r.StderrLines.empty() ? "" : r.StderrLines[0]);
+  const auto jaw = cf::ReadMesh(mandible.string());
+  const auto jb = jaw->GetBounds();
+  std::cout << "headsq mandible by the templates: " << jaw->GetNumberOfPoints() << " vertices, x " << jb[0] << " to "
+            << jb[1] << ", y " << jb[2] << " to " << jb[3] << ", z " << jb[4] << " to " << jb[5] << "\n";
+  EXPECT_GT(jaw->GetNumberOfPoints(), 2000);
+  EXPECT_GT(jb[1] - jb[0], 80.0); // from gonion to gonion
+  EXPECT_LT(jb[4], 50.0);         // up to the condyles
+  EXPECT_GT(jb[5], 125.0);        // down to the chin
+}
+
+// A phantom CT with a closed bite (the jaw turned 2° past occlusion: the teeth pressed together, no bone-free gap):
+// the image method cannot separate it, the templates can, and the mandible they cut is the true one.
+TEST(CraniofacialSurfacesCLI, ClosedBiteIsSplitByTheTemplates)
+{
+  const auto dir = WorkDir("closed-bite");
+  const auto ct = dir / "ct.nrrd", truth = dir / "true-mandible.vtk";
+  const auto mandible = dir / "mandible.vtk", cranium = dir / "cranium.vtk";
+  const auto phantom = cf::regression::RunCLI(CF_HEADPHANTOM_CLI,
+                                              "--index 3 --spacing 1.5 --mouthOpening -2 --outputVolume \"" +
+                                                ct.string() + "\" --mandible \"" + truth.string() + "\"",
+                                              dir);
+  ASSERT_EQ(phantom.ExitCode, 0) << (phantom.StderrLines.empty() ? "" : phantom.StderrLines[0]);
+  auto r = RunCLI("\"" + ct.string() + "\" --skinThreshold -400 --cranium \"" + cranium.string() + "\" --mandible \"" +
+                    mandible.string() + "\"",
+                  dir);
+  ExpectCleanFailure(r, { mandible, cranium }, "--templates");
+  r = RunCLI("\"" + ct.string() + "\" --skinThreshold -400 --cranium \"" + cranium.string() + "\" --mandible \"" +
+               mandible.string() + "\" --templates \"" CF_TEMPLATES "\"",
+             dir);
+  ASSERT_EQ(r.ExitCode, 0) << (r.StderrLines.empty() ? "" : r.StderrLines[0]);
+  const auto cut = cf::ReadMesh(mandible.string());
+  const auto locator = cf::TriangleMeshPointLocator::New();
+  locator->Build(*cf::ReadMesh(truth.string()));
+  std::vector<cf::TriangleMeshPointLocator::Result> res;
+  locator->FindClosestPoints(cut->GetPoints(), res);
+  double sum = 0, worst = 0;
+  for (const auto & q : res)
+  {
+    sum += std::sqrt(q.SquaredDistance);
+    worst = std::max(worst, std::sqrt(q.SquaredDistance));
+  }
+  std::cout << "closed bite: mandible " << cut->GetNumberOfPoints() << " vertices, mean " << sum / res.size()
+            << " mm, max " << worst << " mm from the true mandible\n";
+  EXPECT_LE(sum / res.size(), 0.3);
+  EXPECT_LE(worst, 3.0) << "a tooth on the wrong side";
 }
 
 TEST(CraniofacialSurfacesCLI, SmallSyntheticHeadSucceeds)

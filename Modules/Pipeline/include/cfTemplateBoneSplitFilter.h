@@ -1,0 +1,89 @@
+#ifndef cfTemplateBoneSplitFilter_h
+#define cfTemplateBoneSplitFilter_h
+
+// cfTriangleMesh.h first: it includes the system Eigen before any ITK header (Documentation/Architecture.md).
+#include "cfTriangleMesh.h"
+
+#include "cfMeshToMeshRegistrationFilter.h"
+
+#include "itkMeshToMeshFilter.h"
+
+namespace cf
+{
+/** \class TemplateBoneSplitFilter
+ * \brief Splits a skull surface whose mandible touches the cranium (teeth in occlusion, condyles in their fossae)
+ * into cranium (output 0) and mandible (output 1), by the generic templates fitted onto it together.
+ *
+ * The image-based separation (MandibleSeparationImageFilter) needs a gap of bone-free voxels between the jaws; with
+ * the mouth closed there is none. Here the cranium and mandible templates, merged into one mesh (they share the head
+ * frame), are fitted onto the whole bone surface (MeshToMeshRegistrationFilter: pose search, then the deformation),
+ * and every triangle of the bone goes to the part whose fitted template is nearer to it. The mandible is then the
+ * largest connected piece of the triangles that went to it (stray bits near the contacts go back to the cranium), and
+ * pieces of cranium enclosed by mandible become mandible. Both outputs are open at the cut; the fits that follow flag
+ * the template vertices whose counterparts lie on it (RejectSubjectBoundary).
+ *
+ * Inputs: the bone surface (input 0), the cranium and mandible templates (SetTemplates). GetRegistrationFilter() sets
+ * the joint fit's options. \ingroup CranioFacePipeline */
+class TemplateBoneSplitFilter : public itk::MeshToMeshFilter<TriangleMesh, TriangleMesh>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(TemplateBoneSplitFilter);
+
+  using Self = TemplateBoneSplitFilter;
+  using Superclass = itk::MeshToMeshFilter<TriangleMesh, TriangleMesh>;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(TemplateBoneSplitFilter, MeshToMeshFilter);
+
+  /** The generic cranium and mandible templates (the same frame). */
+  void
+  SetTemplates(const TriangleMesh * cranium, const TriangleMesh * mandible);
+
+  /** Name of the bone surface in error messages. */
+  itkSetMacro(InputName, std::string);
+  itkGetConstReferenceMacro(InputName, std::string);
+
+  MeshToMeshRegistrationFilter *
+  GetRegistrationFilter()
+  {
+    return m_Registration;
+  }
+  /** The merged templates fitted onto the bone (valid after Update()). */
+  const TriangleMesh *
+  GetFittedTemplates() const
+  {
+    return m_Registration->GetOutput();
+  }
+
+  TriangleMesh *
+  GetCraniumOutput()
+  {
+    return this->GetOutput(0);
+  }
+  TriangleMesh *
+  GetMandibleOutput()
+  {
+    return static_cast<TriangleMesh *>(this->itk::ProcessObject::GetOutput(1));
+  }
+
+  itk::ModifiedTimeType
+  GetMTime() const override;
+
+protected:
+  TemplateBoneSplitFilter();
+  ~TemplateBoneSplitFilter() override = default;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  TriangleMesh::Pointer                 m_JointTemplate;
+  TriangleMesh::IndexType               m_CraniumPoints{ 0 }, m_CraniumTriangles{ 0 };
+  std::string                           m_InputName{ "bone surface" };
+  MeshToMeshRegistrationFilter::Pointer m_Registration;
+};
+} // namespace cf
+
+#endif

@@ -1,0 +1,238 @@
+#include "cfTemplateBoneSplitFilter.h"
+
+#include "cfMacro.h"
+#include "cfMeshMeasures.h"
+#include "cfTriangleMeshPointLocator.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace cf
+{
+namespace
+{
+using IndexType = TriangleMesh::IndexType;
+
+/** Connected pieces of the triangles with label `label` (sharing an edge): piece id per triangle, -1 for the others.
+ * Returns the number of pieces. */
+IndexType
+Pieces(const TriangleMesh::TriangleArrayType & t, const std::vector<char> & labels, char label,
+       const std::vector<std::vector<IndexType>> & neighbours, std::vector<IndexType> & piece)
+{
+  piece.assign(static_cast<size_t>(t.rows()), -1);
+  IndexType              count = 0;
+  std::vector<IndexType> stack;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    if (labels[static_cast<size_t>(f)] != label || piece[static_cast<size_t>(f)] >= 0)
+      continue;
+    piece[static_cast<size_t>(f)] = count;
+    stack.assign(1, f);
+    while (!stack.empty())
+    {
+      const IndexType g = stack.back();
+      stack.pop_back();
+      for (const IndexType h : neighbours[static_cast<size_t>(g)])
+      {
+        if (labels[static_cast<size_t>(h)] == label && piece[static_cast<size_t>(h)] < 0)
+        {
+          piece[static_cast<size_t>(h)] = count;
+          stack.push_back(h);
+        }
+      }
+    }
+    ++count;
+  }
+  return count;
+}
+
+/** Triangles sharing an edge with each triangle. */
+std::vector<std::vector<IndexType>>
+EdgeNeighbours(const TriangleMesh::TriangleArrayType & t)
+{
+  struct Edge
+  {
+    IndexType A, B, Triangle;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(static_cast<size_t>(3 * t.rows()));
+  for (IndexType f = 0; f < t.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+    {
+      const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
+      edges.push_back({ std::min(a, b), std::max(a, b), f });
+    }
+  std::sort(edges.begin(), edges.end(), [](const Edge & x, const Edge & y) {
+    return x.A < y.A || (x.A == y.A && (x.B < y.B || (x.B == y.B && x.Triangle < y.Triangle)));
+  });
+  std::vector<std::vector<IndexType>> n(static_cast<size_t>(t.rows()));
+  for (size_t i = 0; i < edges.size();)
+  {
+    size_t j = i;
+    while (j < edges.size() && edges[j].A == edges[i].A && edges[j].B == edges[i].B)
+      ++j;
+    for (size_t p = i; p < j; ++p)
+      for (size_t q = i; q < j; ++q)
+        if (p != q)
+          n[static_cast<size_t>(edges[p].Triangle)].push_back(edges[q].Triangle);
+    i = j;
+  }
+  return n;
+}
+
+TriangleMesh::Pointer
+Part(const TriangleMesh & joint, IndexType firstPoint, IndexType points, IndexType firstTriangle, IndexType triangles)
+{
+  auto out = TriangleMesh::New();
+  out->SetPoints(joint.GetPoints().middleRows(firstPoint, points));
+  TriangleMesh::TriangleArrayType t = joint.GetTriangles().middleRows(firstTriangle, triangles);
+  t.array() -= firstPoint;
+  out->SetTriangles(t);
+  return out;
+}
+} // namespace
+
+TemplateBoneSplitFilter::TemplateBoneSplitFilter()
+{
+  this->SetNumberOfRequiredOutputs(2);
+  this->SetNthOutput(1, this->MakeOutput(1));
+  m_Registration = MeshToMeshRegistrationFilter::New();
+}
+
+void
+TemplateBoneSplitFilter::SetTemplates(const TriangleMesh * cranium, const TriangleMesh * mandible)
+{
+  if (!cranium || !mandible || cranium->GetNumberOfTriangles() == 0 || mandible->GetNumberOfTriangles() == 0)
+  {
+    cfThrowMacro("bone split: the cranium and mandible templates must both have triangles");
+  }
+  m_CraniumPoints = cranium->GetNumberOfPoints();
+  m_CraniumTriangles = cranium->GetNumberOfTriangles();
+  TriangleMesh::PointArrayType    p(cranium->GetNumberOfPoints() + mandible->GetNumberOfPoints(), 3);
+  TriangleMesh::TriangleArrayType t(cranium->GetNumberOfTriangles() + mandible->GetNumberOfTriangles(), 3);
+  p << cranium->GetPoints(), mandible->GetPoints();
+  t << cranium->GetTriangles(), (mandible->GetTriangles().array() + m_CraniumPoints).matrix();
+  m_JointTemplate = TriangleMesh::New();
+  m_JointTemplate->SetPoints(p);
+  m_JointTemplate->SetTriangles(t);
+  m_Registration->SetMovingMesh(m_JointTemplate);
+  m_Registration->SetMovingMeshName("cranium + mandible templates");
+  this->Modified();
+}
+
+itk::ModifiedTimeType
+TemplateBoneSplitFilter::GetMTime() const
+{
+  return std::max(Superclass::GetMTime(), m_Registration->GetMTime());
+}
+
+void
+TemplateBoneSplitFilter::GenerateData()
+{
+  const TriangleMesh * bone = this->GetInput();
+  if (m_JointTemplate.IsNull())
+  {
+    cfThrowMacro(m_InputName << ": bone split without templates (SetTemplates)");
+  }
+  if (!bone || bone->GetNumberOfTriangles() == 0)
+  {
+    cfThrowMacro(m_InputName << ": no triangles to split into cranium and mandible");
+  }
+  m_Registration->SetFixedMesh(bone);
+  m_Registration->SetFixedMeshName(m_InputName);
+  m_Registration->Update();
+  const TriangleMesh & fitted = *m_Registration->GetOutput();
+  const auto           cranium = Part(fitted, 0, m_CraniumPoints, 0, m_CraniumTriangles);
+  const auto           mandible = Part(fitted,
+                             m_CraniumPoints,
+                             fitted.GetNumberOfPoints() - m_CraniumPoints,
+                             m_CraniumTriangles,
+                             fitted.GetNumberOfTriangles() - m_CraniumTriangles);
+
+  // Each bone triangle to the part whose fitted template has the nearer point facing the same way: where the teeth
+  // touch, an upper tooth's biting surface faces down and a lower one's up, however near they are.
+  const auto &                 p = bone->GetPoints();
+  const auto &                 t = bone->GetTriangles();
+  TriangleMesh::PointArrayType centroids(t.rows(), 3), normals(t.rows(), 3);
+  const auto                   vertexNormals = ComputeVertexNormals(*bone);
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    centroids.row(f) = (p.row(t(f, 0)) + p.row(t(f, 1)) + p.row(t(f, 2))) / 3.0;
+    const Eigen::RowVector3d n = vertexNormals.row(t(f, 0)) + vertexNormals.row(t(f, 1)) + vertexNormals.row(t(f, 2));
+    normals.row(f) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized()) : Eigen::RowVector3d::Zero();
+  }
+  const std::vector<double>                     angles(static_cast<size_t>(t.rows()), 0.5 * 3.14159265358979323846);
+  std::vector<TriangleMeshPointLocator::Result> toCranium, toMandible, anyCranium, anyMandible;
+  {
+    auto locator = TriangleMeshPointLocator::New();
+    locator->SetNumberOfThreads(m_Registration->GetNumberOfThreads());
+    locator->Build(*cranium);
+    locator->FindClosestCompatiblePoints(centroids, normals, angles, toCranium);
+    locator->FindClosestPoints(centroids, anyCranium);
+    locator->Build(*mandible);
+    locator->FindClosestCompatiblePoints(centroids, normals, angles, toMandible);
+    locator->FindClosestPoints(centroids, anyMandible);
+  }
+  constexpr char    Cranium = 0, Mandible = 1;
+  std::vector<char> labels(static_cast<size_t>(t.rows()));
+  for (size_t f = 0; f < labels.size(); ++f)
+  {
+    // Compatible distances when both parts have a compatible point, plain ones otherwise.
+    const bool   both = toCranium[f].Found() && toMandible[f].Found();
+    const double dc = both ? toCranium[f].SquaredDistance : anyCranium[f].SquaredDistance;
+    const double dm = both ? toMandible[f].SquaredDistance : anyMandible[f].SquaredDistance;
+    labels[f] = dm < dc ? Mandible : Cranium;
+  }
+
+  // The mandible is one piece: its largest; the other bits near the contacts go back to the cranium, and cranium bits
+  // surrounded by mandible join it.
+  const auto             neighbours = EdgeNeighbours(t);
+  std::vector<IndexType> piece;
+  const IndexType        mandiblePieces = Pieces(t, labels, Mandible, neighbours, piece);
+  if (mandiblePieces == 0)
+  {
+    cfThrowMacro(m_InputName << ": no bone lies nearer the fitted mandible template than the cranium's");
+  }
+  std::vector<IndexType> size(static_cast<size_t>(mandiblePieces), 0);
+  for (const IndexType q : piece)
+    if (q >= 0)
+      ++size[static_cast<size_t>(q)];
+  const IndexType largest = std::max_element(size.begin(), size.end()) - size.begin();
+  for (size_t f = 0; f < labels.size(); ++f)
+    if (piece[f] >= 0 && piece[f] != largest)
+      labels[f] = Cranium;
+  const IndexType        craniumPieces = Pieces(t, labels, Cranium, neighbours, piece);
+  std::vector<IndexType> craniumSize(static_cast<size_t>(craniumPieces), 0);
+  std::vector<char>      touchesCranium(static_cast<size_t>(craniumPieces), 0), touchesMandible(craniumSize.size(), 0);
+  for (size_t f = 0; f < labels.size(); ++f)
+  {
+    if (piece[f] < 0)
+      continue;
+    ++craniumSize[static_cast<size_t>(piece[f])];
+    for (const IndexType h : neighbours[f])
+      if (labels[static_cast<size_t>(h)] == Mandible)
+        touchesMandible[static_cast<size_t>(piece[f])] = 1;
+  }
+  const IndexType craniumLargest = std::max_element(craniumSize.begin(), craniumSize.end()) - craniumSize.begin();
+  for (size_t f = 0; f < labels.size(); ++f)
+  {
+    // A cranium piece cut off from the main one by mandible lies inside the mandible.
+    if (piece[f] >= 0 && piece[f] != craniumLargest && touchesMandible[static_cast<size_t>(piece[f])])
+      labels[f] = Mandible;
+  }
+
+  std::vector<IndexType> ids[2];
+  for (size_t f = 0; f < labels.size(); ++f)
+    ids[static_cast<size_t>(labels[f])].push_back(static_cast<IndexType>(f));
+  this->GetCraniumOutput()->Graft(ExtractTriangles(*bone, ids[0]));
+  this->GetMandibleOutput()->Graft(ExtractTriangles(*bone, ids[1]));
+}
+
+void
+TemplateBoneSplitFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "InputName: " << m_InputName << '\n';
+  os << indent << "Templates: " << (m_JointTemplate ? "set" : "none") << '\n';
+}
+} // namespace cf
