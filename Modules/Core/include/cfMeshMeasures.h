@@ -52,6 +52,10 @@ RestoreTurnedTriangles(TriangleMesh & mesh, const TriangleMesh::PointArrayType &
 std::int64_t
 CountDuplicatePoints(const TriangleMesh & mesh, double tolerance = 1e-9);
 
+/** The points and triangles of `b` after those of `a` (b's triangles re-indexed), in one mesh; no point data. */
+TriangleMesh::Pointer
+AppendMeshes(const TriangleMesh & a, const TriangleMesh & b);
+
 /** Keeps only the listed triangles and the points they use, re-indexed in their original order; point data
  * follows. The building block of connectivity and cropping filters. */
 TriangleMesh::Pointer

@@ -206,6 +206,19 @@ CountDuplicatePoints(const TriangleMesh & mesh, double tolerance)
 }
 
 TriangleMesh::Pointer
+AppendMeshes(const TriangleMesh & a, const TriangleMesh & b)
+{
+  TriangleMesh::PointArrayType    p(a.GetNumberOfPoints() + b.GetNumberOfPoints(), 3);
+  TriangleMesh::TriangleArrayType t(a.GetNumberOfTriangles() + b.GetNumberOfTriangles(), 3);
+  p << a.GetPoints(), b.GetPoints();
+  t << a.GetTriangles(), (b.GetTriangles().array() + a.GetNumberOfPoints()).matrix();
+  auto out = TriangleMesh::New();
+  out->SetPoints(p);
+  out->SetTriangles(t);
+  return out;
+}
+
+TriangleMesh::Pointer
 ExtractTriangles(const TriangleMesh & mesh, const std::vector<TriangleMesh::IndexType> & triangleIds)
 {
   using IndexType = TriangleMesh::IndexType;

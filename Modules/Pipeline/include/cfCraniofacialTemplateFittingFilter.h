@@ -33,8 +33,9 @@ namespace cf
  * Every fit starts by itself from any scanner frame: the cranium's by the pose search (cf::TemplatePoseSearch), the
  * mandible's and the face's from the cranium's fitted pose (StartFromCraniumPose); three paired landmarks start a fit
  * instead. A mandible that the surface stage cannot separate from the cranium (teeth in occlusion, condyles in their
- * fossae) is split from it by the cranium and mandible templates fitted together (cf::TemplateBoneSplitFilter,
- * GetBoneSplitFilter(); GetMandibleSplitByTemplates() says when). Explicitly instantiated for 3D short and float
+ * fossae), or whose separated part is not where the cranium's fit puts the mandible template, is split from it by the
+ * cranium and mandible templates fitted together (cf::TemplateBoneSplitFilter, GetBoneSplitFilter();
+ * GetMandibleSplitByTemplates() says when). Explicitly instantiated for 3D short and float
  * images. \ingroup CranioFacePipeline
  */
 template <typename TInputImage>
@@ -137,6 +138,10 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
+  /** Whether the image's mandible surface lies where the cranium's fit puts the mandible template. */
+  bool
+  MandibleLiesWhereTheCraniumPutsIt(const TriangleMesh & mandible) const;
+
   std::string           m_InputName{ "CT image" };
   CraniofacialTemplates m_Templates;
   LandmarkList          m_SubjectLandmarks;

@@ -4,6 +4,8 @@
 #include "cfCraniofacialTemplateFittingFilter.h"
 
 #include "cfMacro.h"
+#include "cfMeshMeasures.h"
+#include "cfTriangleMeshPointLocator.h"
 
 #include "itkProgressAccumulator.h"
 
@@ -126,20 +128,8 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
   const TriangleMesh * subject[NumberOfCraniofacialParts] = { m_Surfaces->GetCraniumOutput(),
                                                               m_Surfaces->GetMandibleOutput(),
                                                               m_Surfaces->GetSkinOutput() };
-  m_MandibleSplitByTemplates = m_Surfaces->GetMandibleOutput()->GetNumberOfPoints() == 0;
-  if (m_MandibleSplitByTemplates)
-  {
-    // A closed bite: no bone-free gap between the jaws in the image; the templates fitted together split the skull.
-    m_BoneSplit->SetInput(m_Surfaces->GetCraniumOutput());
-    m_BoneSplit->SetInputName(m_InputName + " bone surface");
-    m_BoneSplit->GetRegistrationFilter()->SetNumberOfThreads(m_NumberOfThreads);
-    m_BoneSplit->Update();
-    subject[0] = m_BoneSplit->GetCraniumOutput();
-    subject[1] = m_BoneSplit->GetMandibleOutput();
-  }
   const char * surfaceNames[NumberOfCraniofacialParts] = { "cranium surface", "mandible surface", "skin surface" };
-  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
-  {
+  auto         fit = [&](unsigned int p) {
     auto & r = m_Registration[p];
     r->SetMovingMeshName(m_Templates.Folder.empty()
                            ? std::string(CraniofacialPartName(static_cast<CraniofacialPart>(p))) + " template"
@@ -161,8 +151,64 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
       r->RemoveInitialPose();
     }
     r->Update();
-    this->GetOutput(static_cast<CraniofacialPart>(p))->Graft(r->GetOutput());
+  };
+
+  // The image-based separation needs a gap between the jaws, and it picks the mandible among the bone's parts by
+  // where it lies in the scanner's axes. With no gap (a closed bite), or when the part it picked is not where the
+  // cranium's fit puts the mandible template (a turned head, a vertebra taken for the jaw), the templates fitted
+  // together split the skull instead.
+  m_MandibleSplitByTemplates = m_Surfaces->GetMandibleOutput()->GetNumberOfPoints() == 0;
+  TriangleMesh::ConstPointer bone = m_Surfaces->GetCraniumOutput();
+  if (!m_MandibleSplitByTemplates)
+  {
+    fit(0);
+    if (!this->MandibleLiesWhereTheCraniumPutsIt(*subject[1]))
+    {
+      m_MandibleSplitByTemplates = true;
+      bone = AppendMeshes(*subject[0], *subject[1]);
+    }
   }
+  if (m_MandibleSplitByTemplates)
+  {
+    m_BoneSplit->SetInput(bone);
+    m_BoneSplit->SetInputName(m_InputName + " bone surface");
+    m_BoneSplit->GetRegistrationFilter()->SetNumberOfThreads(m_NumberOfThreads);
+    m_BoneSplit->Update();
+    subject[0] = m_BoneSplit->GetCraniumOutput();
+    subject[1] = m_BoneSplit->GetMandibleOutput();
+  }
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    fit(p); // the cranium's again only when its subject changed
+    this->GetOutput(static_cast<CraniofacialPart>(p))->Graft(m_Registration[p]->GetOutput());
+  }
+}
+
+template <typename TInputImage>
+bool
+CraniofacialTemplateFittingFilter<TInputImage>::MandibleLiesWhereTheCraniumPutsIt(const TriangleMesh & mandible) const
+{
+  // At least half the mandible template, placed by the cranium's fitted similarity, within 10 % of its size of the
+  // surface the image called mandible (the jaw opening moves the chin by a few mm, never by that much).
+  Eigen::Matrix3d A;
+  Eigen::Vector3d t;
+  m_Registration[0]->GetFittedSimilarity(A, t);
+  const TriangleMesh &         templ = *m_Templates.Meshes[static_cast<unsigned int>(CraniofacialPart::Mandible)];
+  TriangleMesh::PointArrayType placed = templ.GetPoints();
+  for (Eigen::Index i = 0; i < placed.rows(); ++i)
+  {
+    placed.row(i) = (A * placed.row(i).transpose() + t).transpose();
+  }
+  const auto   b = templ.GetBounds();
+  const double diagonal =
+    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  auto locator = TriangleMeshPointLocator::New();
+  locator->SetNumberOfThreads(m_NumberOfThreads);
+  locator->Build(mandible);
+  std::vector<TriangleMeshPointLocator::Result> res;
+  locator->FindClosestPoints(placed, res, 0.1 * diagonal * std::cbrt(A.determinant()));
+  const auto near = std::count_if(res.begin(), res.end(), [](const auto & r) { return r.Found(); });
+  return near >= 0.5 * static_cast<double>(res.size());
 }
 
 template <typename TInputImage>

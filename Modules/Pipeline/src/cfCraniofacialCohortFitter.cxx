@@ -163,6 +163,7 @@ SummaryToJSON(const RegistrationSummary & s)
            { "start", s.Start },
            { "poseSearchScore", s.PoseSearchScore },
            { "poseSearchRotation", s.PoseSearchRotation },
+           { "poseSearchSeconds", s.PoseSearchSeconds },
            { "seconds", s.Seconds } };
 }
 

@@ -108,13 +108,7 @@ TemplateBoneSplitFilter::SetTemplates(const TriangleMesh * cranium, const Triang
   }
   m_CraniumPoints = cranium->GetNumberOfPoints();
   m_CraniumTriangles = cranium->GetNumberOfTriangles();
-  TriangleMesh::PointArrayType    p(cranium->GetNumberOfPoints() + mandible->GetNumberOfPoints(), 3);
-  TriangleMesh::TriangleArrayType t(cranium->GetNumberOfTriangles() + mandible->GetNumberOfTriangles(), 3);
-  p << cranium->GetPoints(), mandible->GetPoints();
-  t << cranium->GetTriangles(), (mandible->GetTriangles().array() + m_CraniumPoints).matrix();
-  m_JointTemplate = TriangleMesh::New();
-  m_JointTemplate->SetPoints(p);
-  m_JointTemplate->SetTriangles(t);
+  m_JointTemplate = AppendMeshes(*cranium, *mandible);
   m_Registration->SetMovingMesh(m_JointTemplate);
   m_Registration->SetMovingMeshName("cranium + mandible templates");
   this->Modified();

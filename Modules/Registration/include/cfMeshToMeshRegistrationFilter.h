@@ -60,6 +60,7 @@ struct RegistrationSummary
   /** With the pose search: the fraction of template samples it put within its inlier distance of the subject, and
    * the rotation (degrees) it found. */
   double       PoseSearchScore{ 0 }, PoseSearchRotation{ 0 };
+  double       PoseSearchSeconds{ 0 }; ///< wall-clock seconds of the pose search
   double       LandmarkRMS{ 0 }; ///< after the fit, over matched landmarks
   unsigned int MatchedLandmarks{ 0 };
   std::int64_t ValidVertices{ 0 };              ///< template vertices with a real counterpart on the subject

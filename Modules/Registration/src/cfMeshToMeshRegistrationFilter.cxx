@@ -240,7 +240,7 @@ public:
   double                                             LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
   unsigned int                                       Evaluations{ 0 }, Iterations{ 0 }, SimilarityIterationsDone{ 0 };
   std::string                                        StartName;
-  double                                             PoseSearchScore{ 0 }, PoseSearchRotation{ 0 };
+  double                                             PoseSearchScore{ 0 }, PoseSearchRotation{ 0 }, PoseSearchSeconds{ 0 };
   // Seconds spent per stage, printed with DebugOn() (how the time of a fit was found, see README.md).
   std::map<std::string, double> Seconds;
   using Clock = std::chrono::steady_clock;
@@ -682,7 +682,9 @@ public:
       search->SetEstimateScale(F.GetEstimateScale());
       search->SetNumberOfThreads(F.GetNumberOfThreads());
       search->SetSubjectName(F.GetFixedMeshName());
+      const auto searchStart = std::chrono::steady_clock::now();
       search->Compute();
+      PoseSearchSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - searchStart).count();
       A = search->GetPose().Matrix;
       t = search->GetPose().Offset;
       PoseSearchScore = search->GetPose().Score;
@@ -1797,6 +1799,7 @@ MeshToMeshRegistrationFilter::GenerateData()
   summary.Start = impl.StartName;
   summary.PoseSearchScore = impl.PoseSearchScore;
   summary.PoseSearchRotation = impl.PoseSearchRotation;
+  summary.PoseSearchSeconds = impl.PoseSearchSeconds;
   summary.NumberOfParameters = transform->GetNumberOfParameters();
   summary.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m_Summary = summary;

@@ -1,6 +1,8 @@
 // The whole pipeline per subject (issue 6: ≤ 10 s per subject on 2 cores): a phantom CT at 1 mm over the whole
-// head → CraniofacialTemplateFittingFilter (surfaces, then the cranium, mandible and face templates fitted with the
-// subject's landmarks). Counters give the time of each stage and the total; rendering the CT is set-up, not timed.
+// head → CraniofacialTemplateFittingFilter (surfaces, then the cranium, mandible and face templates fitted).
+// Second argument: 0 = with the subject's landmarks (they start each fit), 1 = without (the cranium's pose search
+// starts the fits, issue 13: ≤ 1 s more), 2 = without, and a closed bite (the templates split the skull first).
+// Counters give the time of each stage and the total; rendering the CT is set-up, not timed.
 // Peer: the surface stage alone is CraniofacialSurfacesFilter, whose own benchmark compares it with VTK
 // (Testing/Benchmarks/Surface); here the figure that matters is the total against the target.
 #include "cfTriangleMesh.h" // first: the system Eigen before any ITK header
@@ -31,18 +33,25 @@ void
 BM_SubjectPipeline(benchmark::State & state)
 {
   const auto subjectIndex = static_cast<std::uint64_t>(state.range(0));
+  const auto mode = state.range(1);
   auto       source = cf::HeadPhantomImageSource::New();
   source->SetSeed(1);
   source->SetSubjectIndex(subjectIndex);
+  if (mode == 2)
+  {
+    source->SetMouthOpeningDegrees(-2.0); // teeth pressed together: no gap in the image
+  }
   source->SetNoiseSigma(20.0);
   source->Update();
   const auto       truth = cf::HeadPhantomGroundTruth::Compute(source->MakeSubject(), false);
   cf::LandmarkList landmarks;
   for (const auto & l : truth.Landmarks)
   {
+    if (mode != 0)
+      break;
     landmarks.push_back(cf::LabeledPoint{ l.Name, { l.Position[0], l.Position[1], l.Position[2] } });
   }
-  double surfaces = 0, fits[3] = { 0, 0, 0 }, total = 0;
+  double surfaces = 0, fits[3] = { 0, 0, 0 }, total = 0, search = 0, split = 0;
   for (auto _ : state)
   {
     const auto t0 = std::chrono::steady_clock::now();
@@ -58,16 +67,30 @@ BM_SubjectPipeline(benchmark::State & state)
     {
       fits[p] += fitter->GetSummary(static_cast<cf::CraniofacialPart>(p)).Seconds;
     }
+    search += fitter->GetSummary(cf::CraniofacialPart::Cranium).PoseSearchSeconds;
+    if (fitter->GetMandibleSplitByTemplates())
+    {
+      const auto & joint = fitter->GetBoneSplitFilter()->GetRegistrationFilter()->GetSummary();
+      split += joint.Seconds;
+      search += joint.PoseSearchSeconds;
+    }
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["surfaces_s"] = surfaces / n;
   state.counters["cranium_fit_s"] = fits[0] / n;
   state.counters["mandible_fit_s"] = fits[1] / n;
   state.counters["face_fit_s"] = fits[2] / n;
+  state.counters["pose_search_s"] = search / n;
+  state.counters["closed_bite_split_fit_s"] = split / n;
   state.counters["total_s"] = total / n;
   state.counters["target_s"] = 10.0;
 }
-BENCHMARK(BM_SubjectPipeline)->Arg(0)->Arg(7)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_SubjectPipeline)
+  ->ArgsProduct({ { 0, 7 }, { 0, 1, 2 } })
+  ->ArgNames({ "subject", "start" })
+  ->Unit(benchmark::kSecond)
+  ->Iterations(1)
+  ->UseRealTime();
 } // namespace
 
 BENCHMARK_MAIN();
