@@ -34,14 +34,20 @@ struct TemplatePose
  *    normal direction, so both sides of a thin wall stay). For each of NumberOfRotations rotations spread evenly over
  *    the whole rotation group (plus the 24 that map the axes onto the axes, the identity among them), every pair of a
  *    rotated template sample and a subject sample whose normals agree within 45° votes for the translation that puts
- *    one on the other. The best translation of a rotation is the peak of its accumulator (3 × 3 × 3 cells): the
- *    largest overlap at that scale, which extra structures (vertebrae, a head-rest, a tube, the shoulders) and missing
- *    ones (a partial field of view, a face patch on a whole head) do not move.
- * 2. **Refinement.** The NumberOfCandidates best distinct (rotation, translation) pairs, and the identity, are each
- *    refined by a trimmed similarity ICP (compatible closest points, shrinking threshold, scale within 0.6–1.6).
- * 3. **Choice.** The refined candidate with the largest fraction of template samples within InlierDistance of a
- *    compatible subject point (ties: the smaller mean distance).
+ *    one on the other.
+ * 2. **Peaks judged by distinct matches.** A rotation's few largest accumulator cells are scored by how many template
+ *    samples they put near a compatible subject sample, each counted once (a large flat surface such as a head-rest
+ *    collects votes from every sample at its depth); the best is the rotation's translation. Extra structures
+ *    (vertebrae, a head-rest, a tube) and missing ones (a partial field of view, a face patch on a whole head) do not
+ *    move it.
+ * 3. **Refinement.** The NumberOfCandidates best distinct (rotation, translation) pairs, and the pose as given, are
+ *    each refined by a few trimmed point-to-plane similarity ICP steps (compatible closest points, a shrinking
+ *    threshold, scale within 0.6–1.6) on a few samples; the best three again on more.
+ * 4. **Choice.** The refined candidate with the largest fraction of template samples within InlierDistance of a
+ *    compatible subject point, among the samples inside the subject's bounding box (at least half of them count: what
+ *    the scan did not see is not held against a pose); ties: the smaller mean distance.
  *
+ * Modules/Registration/README.md ("Pose search") gives the figures and what was tried.
  * Deterministic whatever the number of threads (each rotation votes on its own; results are merged in order).
  * \ingroup CranioFaceRegistration */
 class TemplatePoseSearch : public itk::Object
