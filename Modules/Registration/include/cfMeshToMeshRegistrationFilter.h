@@ -61,7 +61,7 @@ struct RegistrationSummary
    * the rotation (degrees) it found. */
   double       PoseSearchScore{ 0 }, PoseSearchRotation{ 0 };
   double       PoseSearchSeconds{ 0 }; ///< wall-clock seconds of the pose search
-  double       LandmarkRMS{ 0 }; ///< after the fit, over matched landmarks
+  double       LandmarkRMS{ 0 };       ///< after the fit, over matched landmarks
   unsigned int MatchedLandmarks{ 0 };
   std::int64_t ValidVertices{ 0 };              ///< template vertices with a real counterpart on the subject
   std::int64_t SubjectPointsUsed{ 0 };          ///< subject points in the subject→template figures

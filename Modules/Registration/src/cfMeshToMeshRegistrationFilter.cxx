@@ -240,7 +240,7 @@ public:
   double                                             LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
   unsigned int                                       Evaluations{ 0 }, Iterations{ 0 }, SimilarityIterationsDone{ 0 };
   std::string                                        StartName;
-  double                                             PoseSearchScore{ 0 }, PoseSearchRotation{ 0 }, PoseSearchSeconds{ 0 };
+  double PoseSearchScore{ 0 }, PoseSearchRotation{ 0 }, PoseSearchSeconds{ 0 };
   // Seconds spent per stage, printed with DebugOn() (how the time of a fit was found, see README.md).
   std::map<std::string, double> Seconds;
   using Clock = std::chrono::steady_clock;

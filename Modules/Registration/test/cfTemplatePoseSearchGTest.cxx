@@ -110,6 +110,20 @@ const Case Cases[] = { { 0, 0, 0, 0, 0, 0 },
                        { 15, 180, 35, -120, -20, 75 },
                        { 90, -60, 120, 400, 0, -250 },
                        { -160, -35, 170, 60, -300, 10 } };
+/** Searches `templ` on `surface` moved by case `c`; the pose error (mm) against the true pose, and the search. */
+double
+SearchMoved(const cf::TriangleMesh::Pointer & templ, const cf::TriangleMesh & surface, const Case & c,
+            cf::TemplatePose & pose)
+{
+  const Eigen::Matrix3d R = Rotation(c.ax, c.ay, c.az);
+  const Eigen::Vector3d t(c.tx, c.ty, c.tz);
+  auto                  search = cf::TemplatePoseSearch::New();
+  search->SetTemplate(templ);
+  search->SetSubject(Moved(surface, R, t));
+  search->Compute();
+  pose = search->GetPose();
+  return PoseError(*templ, pose, R, t);
+}
 } // namespace
 
 TEST(TemplatePoseSearch, FindsTheShapeFromAnyOrientationAndPosition)
@@ -118,17 +132,12 @@ TEST(TemplatePoseSearch, FindsTheShapeFromAnyOrientationAndPosition)
   const auto surface = Potato(130); // the subject's surface before it is moved
   for (const auto & c : Cases)
   {
-    const Eigen::Matrix3d R = Rotation(c.ax, c.ay, c.az);
-    const Eigen::Vector3d t(c.tx, c.ty, c.tz);
-    auto                  search = cf::TemplatePoseSearch::New();
-    search->SetTemplate(templ);
-    search->SetSubject(Moved(*surface, R, t));
-    search->Compute();
-    const double error = PoseError(*templ, search->GetPose(), R, t);
+    cf::TemplatePose pose;
+    const double     error = SearchMoved(templ, *surface, c, pose);
     std::cout << "rotation " << c.ax << ", " << c.ay << ", " << c.az << ": pose error " << error << " mm, score "
-              << search->GetPose().Score << "\n";
+              << pose.Score << "\n";
     EXPECT_LT(error, 1.0) << c.ax << " " << c.ay << " " << c.az;
-    EXPECT_GT(search->GetPose().Score, 0.95);
+    EXPECT_GT(pose.Score, 0.95);
   }
 }
 
@@ -153,13 +162,8 @@ TEST(TemplatePoseSearch, PlacesAPatchOnAWholeSurfaceWithClutterAndACutField)
   const auto scene = cf::PolyDataToTriangleMesh(append->GetOutput());
   for (const auto & c : { Cases[1], Cases[3], Cases[6] })
   {
-    const Eigen::Matrix3d R = Rotation(c.ax, c.ay, c.az);
-    const Eigen::Vector3d t(c.tx, c.ty, c.tz);
-    auto                  search = cf::TemplatePoseSearch::New();
-    search->SetTemplate(patch);
-    search->SetSubject(Moved(*scene, R, t));
-    search->Compute();
-    const double error = PoseError(*patch, search->GetPose(), R, t);
+    cf::TemplatePose pose;
+    const double     error = SearchMoved(patch, *scene, c, pose);
     std::cout << "patch, rotation " << c.ax << ", " << c.ay << ", " << c.az << ": pose error " << error << " mm\n";
     EXPECT_LT(error, 1.5) << c.ax << " " << c.ay << " " << c.az;
   }
