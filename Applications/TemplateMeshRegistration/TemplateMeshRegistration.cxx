@@ -221,6 +221,7 @@ Describe()
   m.AddReturnDouble("poseSearchScore",
                     "Pose search: fraction of the template's samples it put on the subject (0 when not searched)");
   m.AddReturnDouble("poseSearchRotation", "Pose search: the rotation it found (degrees from the template's frame)");
+  m.AddReturnDouble("poseSearchSeconds", "Pose search: wall-clock seconds it took");
   return m;
 }
 
@@ -529,6 +530,7 @@ Fit(cf::cli::Context & ctx)
   ctx.SetReturn("startedFrom", s.Start);
   ctx.SetReturn("poseSearchScore", s.PoseSearchScore);
   ctx.SetReturn("poseSearchRotation", s.PoseSearchRotation);
+  ctx.SetReturn("poseSearchSeconds", s.PoseSearchSeconds);
   return 0;
 }
 } // namespace

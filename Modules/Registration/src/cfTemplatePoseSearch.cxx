@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
+#include <limits>
 
 namespace cf
 {
@@ -180,7 +180,8 @@ struct NormalBins
   }
 };
 
-/** Subject samples by grid cell, to ask whether a point has a compatible sample near it. */
+/** Subject samples by grid cell (a dense grid over their bounding box, cells listed in one array), to ask whether a
+ * point has a compatible sample near it: asked for every template sample of every vote peak. */
 class SampleGrid
 {
 public:
@@ -188,27 +189,54 @@ public:
     : m_Samples(s)
     , m_Cell(cell)
   {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto & p : s.Points)
+    {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    m_Lo = lo;
+    for (int a = 0; a < 3; ++a)
+    {
+      m_Size[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / cell)) + 1;
+    }
+    std::vector<std::int64_t> cellOf(s.Points.size());
+    m_Start.assign(static_cast<size_t>(m_Size[0] * m_Size[1] * m_Size[2] + 1), 0);
     for (size_t j = 0; j < s.Points.size(); ++j)
     {
-      m_Cells[Key(s.Points[j])].push_back(j);
+      cellOf[j] = this->Cell(s.Points[j]);
+      ++m_Start[static_cast<size_t>(cellOf[j]) + 1];
+    }
+    std::partial_sum(m_Start.begin(), m_Start.end(), m_Start.begin());
+    m_Ids.resize(s.Points.size());
+    std::vector<std::int64_t> next(m_Start.begin(), m_Start.end() - 1);
+    for (size_t j = 0; j < s.Points.size(); ++j)
+    {
+      m_Ids[static_cast<size_t>(next[static_cast<size_t>(cellOf[j])]++)] = j;
     }
   }
 
-  /** Whether a sample lies within `radius` (at most one cell) of p with a normal within 45° of n. */
+  /** Whether a sample lies within `radius` (about a cell) of p with a normal within 45° of n. */
   bool
   HasMatch(const Eigen::Vector3d & p, const Eigen::Vector3d & n, double radius) const
   {
     const double r2 = radius * radius;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      c[a] = static_cast<std::int64_t>(std::floor((p[a] - m_Lo[a]) / m_Cell));
+      if (c[a] < -1 || c[a] > m_Size[a])
+        return false;
+    }
+    for (std::int64_t k = std::max<std::int64_t>(0, c[2] - 1); k <= std::min(m_Size[2] - 1, c[2] + 1); ++k)
+      for (std::int64_t j = std::max<std::int64_t>(0, c[1] - 1); j <= std::min(m_Size[1] - 1, c[1] + 1); ++j)
+        for (std::int64_t i = std::max<std::int64_t>(0, c[0] - 1); i <= std::min(m_Size[0] - 1, c[0] + 1); ++i)
         {
-          const auto it = m_Cells.find(Key(p + m_Cell * Eigen::Vector3d(dx, dy, dz)));
-          if (it == m_Cells.end())
-            continue;
-          for (const size_t j : it->second)
+          const auto cell = static_cast<size_t>(i + m_Size[0] * (j + m_Size[1] * k));
+          for (auto q = m_Start[cell]; q < m_Start[cell + 1]; ++q)
           {
-            if ((m_Samples.Points[j] - p).squaredNorm() <= r2 && m_Samples.Normals[j].dot(n) >= VoteCosine)
+            const size_t id = m_Ids[static_cast<size_t>(q)];
+            if ((m_Samples.Points[id] - p).squaredNorm() <= r2 && m_Samples.Normals[id].dot(n) >= VoteCosine)
               return true;
           }
         }
@@ -216,20 +244,24 @@ public:
   }
 
 private:
-  std::uint64_t
-  Key(const Eigen::Vector3d & p) const
+  std::int64_t
+  Cell(const Eigen::Vector3d & p) const
   {
-    std::uint64_t key = 0;
+    std::int64_t c[3];
     for (int a = 0; a < 3; ++a)
     {
-      key = key * (1u << 21) + static_cast<std::uint64_t>(std::floor(p[a] / m_Cell) + (1 << 20));
+      c[a] =
+        std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((p[a] - m_Lo[a]) / m_Cell)), 0, m_Size[a] - 1);
     }
-    return key;
+    return c[0] + m_Size[0] * (c[1] + m_Size[1] * c[2]);
   }
 
-  const Samples &                                        m_Samples;
-  double                                                 m_Cell;
-  std::unordered_map<std::uint64_t, std::vector<size_t>> m_Cells;
+  const Samples &           m_Samples;
+  double                    m_Cell;
+  Eigen::Vector3d           m_Lo;
+  std::int64_t              m_Size[3]{ 1, 1, 1 };
+  std::vector<std::int64_t> m_Start; // cell c's samples are m_Ids[m_Start[c] .. m_Start[c + 1])
+  std::vector<size_t>       m_Ids;
 };
 
 struct Peak
