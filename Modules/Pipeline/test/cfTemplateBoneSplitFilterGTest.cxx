@@ -96,8 +96,8 @@ TEST(TemplateBoneSplitFilter, SplitsClosedJawsAsTheTruthDoes)
   }
 }
 
-// The fitting pipeline on a closed bite: the templates split the skull, and the three fits meet the registration
-// targets against the truth (correspondence ≤ 1.5 mm for cranium and mandible, Documentation/Results.md).
+// The fitting pipeline on a closed bite: the templates split the skull, and the cranium and mandible fits meet the
+// registration issue's correspondence targets against the truth (the bounds asserted below).
 TEST(TemplateBoneSplitFilter, FittingPipelineFitsAClosedBite)
 {
   auto       source = ClosedJawSubject(3);
