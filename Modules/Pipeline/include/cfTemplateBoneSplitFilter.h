@@ -5,8 +5,7 @@
 #include "cfTriangleMesh.h"
 
 #include "cfMeshToMeshRegistrationFilter.h"
-
-#include "itkMeshToMeshFilter.h"
+#include "cfTriangleMeshToTriangleMeshFilter.h"
 
 namespace cf
 {
@@ -22,27 +21,24 @@ namespace cf
  * pieces of cranium enclosed by mandible become mandible. Both outputs are open at the cut; the fits that follow flag
  * the template vertices whose counterparts lie on it (RejectSubjectBoundary).
  *
- * Inputs: the bone surface (input 0), the cranium and mandible templates (SetTemplates). GetRegistrationFilter() sets
+ * Inputs: the bone surface (input 0; SetInputName names it in errors), the cranium and mandible templates
+ * (SetTemplates). GetRegistrationFilter() sets
  * the joint fit's options. \ingroup CranioFacePipeline */
-class TemplateBoneSplitFilter : public itk::MeshToMeshFilter<TriangleMesh, TriangleMesh>
+class TemplateBoneSplitFilter : public TriangleMeshToTriangleMeshFilter
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TemplateBoneSplitFilter);
 
   using Self = TemplateBoneSplitFilter;
-  using Superclass = itk::MeshToMeshFilter<TriangleMesh, TriangleMesh>;
+  using Superclass = TriangleMeshToTriangleMeshFilter;
   using Pointer = itk::SmartPointer<Self>;
   using ConstPointer = itk::SmartPointer<const Self>;
   itkNewMacro(Self);
-  itkTypeMacro(TemplateBoneSplitFilter, MeshToMeshFilter);
+  itkTypeMacro(TemplateBoneSplitFilter, TriangleMeshToTriangleMeshFilter);
 
   /** The generic cranium and mandible templates (the same frame). */
   void
   SetTemplates(const TriangleMesh * cranium, const TriangleMesh * mandible);
-
-  /** Name of the bone surface in error messages. */
-  itkSetMacro(InputName, std::string);
-  itkGetConstReferenceMacro(InputName, std::string);
 
   MeshToMeshRegistrationFilter *
   GetRegistrationFilter()
@@ -81,7 +77,6 @@ protected:
 private:
   TriangleMesh::Pointer                 m_JointTemplate;
   TriangleMesh::IndexType               m_CraniumPoints{ 0 }, m_CraniumTriangles{ 0 };
-  std::string                           m_InputName{ "bone surface" };
   MeshToMeshRegistrationFilter::Pointer m_Registration;
 };
 } // namespace cf

@@ -123,17 +123,13 @@ TemplateBoneSplitFilter::GetMTime() const
 void
 TemplateBoneSplitFilter::GenerateData()
 {
-  const TriangleMesh * bone = this->GetInput();
   if (m_JointTemplate.IsNull())
   {
-    cfThrowMacro(m_InputName << ": bone split without templates (SetTemplates)");
+    cfThrowMacro(this->GetInputName() << ": bone split without templates (SetTemplates)");
   }
-  if (!bone || bone->GetNumberOfTriangles() == 0)
-  {
-    cfThrowMacro(m_InputName << ": no triangles to split into cranium and mandible");
-  }
+  const TriangleMesh * bone = this->GetValidatedInput(); // throws, naming the input, on an empty or corrupt mesh
   m_Registration->SetFixedMesh(bone);
-  m_Registration->SetFixedMeshName(m_InputName);
+  m_Registration->SetFixedMeshName(this->GetInputName());
   m_Registration->Update();
   const TriangleMesh & fitted = *m_Registration->GetOutput();
   const auto           cranium = Part(fitted, 0, m_CraniumPoints, 0, m_CraniumTriangles);
@@ -185,7 +181,7 @@ TemplateBoneSplitFilter::GenerateData()
   const IndexType        mandiblePieces = Pieces(t, labels, Mandible, neighbours, piece);
   if (mandiblePieces == 0)
   {
-    cfThrowMacro(m_InputName << ": no bone lies nearer the fitted mandible template than the cranium's");
+    cfThrowMacro(this->GetInputName() << ": no bone lies nearer the fitted mandible template than the cranium's");
   }
   std::vector<IndexType> size(static_cast<size_t>(mandiblePieces), 0);
   for (const IndexType q : piece)
@@ -226,7 +222,6 @@ void
 TemplateBoneSplitFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "InputName: " << m_InputName << '\n';
   os << indent << "Templates: " << (m_JointTemplate ? "set" : "none") << '\n';
 }
 } // namespace cf
