@@ -8,13 +8,27 @@
 #include "cfMeshIO.h"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace
 {
+std::string
+Number(double v)
+{
+  std::ostringstream o;
+  o << std::setprecision(3) << v;
+  return o.str();
+}
+
 cf::cli::ModuleDescription
 Describe()
 {
+  // Every default is the library's.
+  const auto defaults = cf::HeadPhantomCohortWriter::New();
+  auto       vector3 = [](const cf::HeadPhantomCohortWriter::VectorType & v) {
+    return std::vector<double>{ v[0], v[1], v[2] };
+  };
   cf::cli::ModuleDescription m("HeadPhantom");
   m.Title("Head Phantom")
     .Category("CranioFace")
@@ -124,22 +138,23 @@ Describe()
   m.Group("Scanner", "Acquisition of the CT volume");
   m.AddDouble("spacing", "Spacing (mm)")
     .LongFlag("spacing")
-    .Default(1.0)
+    .Default(defaults->GetSpacing())
     .Constraints(0.2, 10.0, 0.1)
-    .Description("Isotropic voxel spacing; the field of view covers the whole head");
+    .Description("Voxel spacing (in-plane, and along z unless --sliceSpacing); the field of view covers the whole "
+                 "head");
   m.AddDouble("noiseSigma", "Noise (HU)")
     .LongFlag("noiseSigma")
-    .Default(0.0)
+    .Default(defaults->GetNoiseSigma())
     .Constraints(0.0, 2000.0, 1.0)
     .Description("Standard deviation of additive Gaussian noise");
   m.AddDouble("blurSigma", "Blur (mm)")
     .LongFlag("blurSigma")
-    .Default(0.0)
+    .Default(defaults->GetBlurSigma())
     .Constraints(0.0, 20.0, 0.1)
     .Description("Gaussian point-spread function applied before the noise; 0 = none");
   m.AddDouble("partialVolumeWidth", "Partial-volume width (mm)")
     .LongFlag("partialVolumeWidth")
-    .Default(0.0)
+    .Default(defaults->GetPartialVolumeWidth())
     .Constraints(0.0, 20.0, 0.1)
     .Description("Width of the linear ramp across each surface; 0 = the spacing");
   m.AddDouble("vaultCutHeight", "Vault cut height (mm)")
@@ -153,8 +168,65 @@ Describe()
                  "CT); unset = each subject's own");
   m.AddBoolean("metalArtifacts", "Metal streaks")
     .LongFlag("metalArtifacts")
+    .Default(defaults->GetMetalArtifacts())
+    .Description("Two amalgam fillings with streak artifacts (every subject)");
+
+  m.Group("Scanning conditions",
+          "How the head lies in the scanner and what else the CT shows (Documentation/HeadPhantom.md, \"Scanning "
+          "conditions\"); meshes and landmarks are written in the volume's (scanner) frame");
+  m.AddBoolean("clinical", "Clinical conditions")
+    .LongFlag("clinical")
     .Default(false)
-    .Description("Two amalgam fillings with streak artifacts");
+    .Description("Preset: rotations up to " + Number(cf::HeadPhantomCohortWriter::ClinicalMaximumRotationDegrees) +
+                 " degrees and translations up to " + Number(cf::HeadPhantomCohortWriter::ClinicalMaximumTranslation) +
+                 " mm per axis, closed jaws in " + Number(cf::HeadPhantomCohortWriter::ClinicalClosedJawFraction) +
+                 " and fillings in " + Number(cf::HeadPhantomCohortWriter::ClinicalFillingFraction) +
+                 " of the subjects, head-rest and couch, vertebrae; the flags below given too override it");
+  m.AddDouble("sliceSpacing", "Slice spacing (mm)")
+    .LongFlag("sliceSpacing")
+    .Default(defaults->GetSliceSpacing())
+    .Constraints(0.0, 10.0, 0.1)
+    .Description("Spacing along z (anisotropic voxels, e.g. --spacing 0.45 --sliceSpacing 2.5); 0 = --spacing");
+  m.AddDoubleVector("rotation", "Head rotation (degrees)")
+    .LongFlag("rotation")
+    .Default(vector3(defaults->GetHeadRotationDegrees()))
+    .Description("rx,ry,rz: the head's rotation about x (chin to chest), then y (ear to shoulder), then z (turning "
+                 "the face), about the point between the ear canals; added to each subject's draw");
+  m.AddDoubleVector("translation", "Head translation (mm)")
+    .LongFlag("translation")
+    .Default(vector3(defaults->GetHeadTranslation()))
+    .Description("x,y,z: the head's offset in the scanner after the rotation (LPS mm); added to each subject's draw");
+  m.AddDouble("maxRotation", "Maximum rotation (degrees)")
+    .LongFlag("maxRotation")
+    .Default(defaults->GetMaximumRotationDegrees())
+    .Constraints(0.0, 180.0, 1.0)
+    .Description("Per subject, each angle drawn uniform in +-this (from the seed and the index)");
+  m.AddDouble("maxTranslation", "Maximum translation (mm)")
+    .LongFlag("maxTranslation")
+    .Default(defaults->GetMaximumTranslation())
+    .Constraints(0.0, 1000.0, 1.0)
+    .Description("Per subject, each offset drawn uniform in +-this");
+  m.AddDouble("closedJawFraction", "Closed-jaw fraction")
+    .LongFlag("closedJawFraction")
+    .Default(defaults->GetClosedJawFraction())
+    .Constraints(0.0, 1.0, 0.05)
+    .Description("This fraction of the subjects has a closed bite (teeth pressed together, mouth opening " +
+                 Number(cf::HeadPhantomCohortWriter::ClosedBiteMouthOpeningDegrees) + " degrees)");
+  m.AddDouble("fillingFraction", "Filling fraction")
+    .LongFlag("fillingFraction")
+    .Default(defaults->GetFillingFraction())
+    .Constraints(0.0, 1.0, 0.05)
+    .Description("This fraction of the subjects has two amalgam fillings with streaks");
+  m.AddBoolean("vertebrae", "Vertebrae C1-C3")
+    .LongFlag("vertebrae")
+    .Default(defaults->GetVertebrae())
+    .Description("Cervical vertebrae C1-C3 as bone, the atlas touching the occipital condyles (not in the ground "
+                 "truth)");
+  m.AddBoolean("headRest", "Head-rest and couch")
+    .LongFlag("headRest")
+    .Default(defaults->GetHeadRest())
+    .Description("A head-rest trough under the back of the head (the skin pressing into it) on a couch slab, both "
+                 "below the bone threshold");
 
   m.AddReturnInteger("numberOfSubjectsWritten", "Subjects written");
   m.AddReturnInteger("numberOfSubjectsSkipped", "Subjects skipped (complete from an earlier run)");
@@ -172,6 +244,26 @@ NonNegative(cf::cli::Context & ctx, const char * name)
     cfThrowMacro("--" << name << ": must not be negative, got " << v);
   }
   return static_cast<std::uint64_t>(v);
+}
+
+cf::HeadPhantomCohortWriter::VectorType
+Vector3(cf::cli::Context & ctx, const char * name)
+{
+  const std::vector<double> v = ctx.GetDoubleVector(name);
+  if (v.size() != 3)
+  {
+    cfThrowMacro("--" << name << ": needs three comma-separated numbers (x,y,z), got " << v.size());
+  }
+  cf::HeadPhantomCohortWriter::VectorType out;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    if (!std::isfinite(v[i]))
+    {
+      cfThrowMacro("--" << name << ": " << v[i] << " is not a finite number");
+    }
+    out[i] = v[i];
+  }
+  return out;
 }
 
 std::string
@@ -228,7 +320,7 @@ OneSubject(cf::cli::Context & ctx, cf::HeadPhantomCohortWriter * writer)
     return 0;
   }
   ctx.StartStage("Ground truth", full ? "full and template resolution" : "template resolution");
-  const auto truth = cf::HeadPhantomGroundTruth::Compute(subject, full);
+  const auto truth = writer->ComputeGroundTruth(index, full);
   ctx.Progress(0.7);
   const std::pair<const char *, const cf::TriangleMesh *> meshes[] = { { "craniumMesh", truth.Cranium },
                                                                        { "mandibleMesh", truth.Mandible },
@@ -312,6 +404,41 @@ main(int argc, char * argv[])
     if (ctx.IsSet("mouthOpening"))
     {
       writer->SetMouthOpeningDegrees(ctx.GetDouble("mouthOpening"));
+    }
+    if (ctx.GetBoolean("clinical"))
+    {
+      writer->SetClinicalScanningConditions();
+    }
+    // A flag given on the command line overrides the preset; without the preset its default is the writer's.
+    if (ctx.WasGiven("sliceSpacing"))
+    {
+      writer->SetSliceSpacing(ctx.GetDouble("sliceSpacing"));
+    }
+    writer->SetHeadRotationDegrees(Vector3(ctx, "rotation"));
+    writer->SetHeadTranslation(Vector3(ctx, "translation"));
+    if (ctx.WasGiven("maxRotation"))
+    {
+      writer->SetMaximumRotationDegrees(ctx.GetDouble("maxRotation"));
+    }
+    if (ctx.WasGiven("maxTranslation"))
+    {
+      writer->SetMaximumTranslation(ctx.GetDouble("maxTranslation"));
+    }
+    if (ctx.WasGiven("closedJawFraction"))
+    {
+      writer->SetClosedJawFraction(ctx.GetDouble("closedJawFraction"));
+    }
+    if (ctx.WasGiven("fillingFraction"))
+    {
+      writer->SetFillingFraction(ctx.GetDouble("fillingFraction"));
+    }
+    if (ctx.GetBoolean("vertebrae"))
+    {
+      writer->SetVertebrae(true);
+    }
+    if (ctx.GetBoolean("headRest"))
+    {
+      writer->SetHeadRest(true);
     }
     writer->SetMeshExtension(meshExtension);
     writer->CheckParameters();

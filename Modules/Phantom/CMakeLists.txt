@@ -2,6 +2,7 @@
 set(_cf_phantom_sources
   src/cfHeadAnatomy.cxx
   src/cfHeadPhantomLatentModel.cxx
+  src/cfHeadPhantomCervicalSpine.cxx
   src/cfHeadPhantomSubject.cxx
   src/cfHeadPhantomImageSource.cxx)
 foreach(_f cfHeadPhantomGroundTruth cfHeadPhantomOracle cfHeadPhantomAnthropometry)

@@ -2,10 +2,12 @@
 #define cfHeadPhantomCohortWriter_h
 
 #include "cfHeadPhantomGroundTruth.h"
+#include "cfHeadPhantomScannerPose.h"
 #include "cfHeadPhantomSubject.h"
 
 #include "itkImage.h"
 #include "itkProcessObject.h"
+#include "itkVector.h"
 
 #include <array>
 #include <cstdint>
@@ -38,6 +40,18 @@ namespace cf
  * function (mm) applied to the noise-free volume before the noise, as in a real scanner (blurring after the
  * noise would shrink it). The output is identical at any thread count.
  *
+ * Scanning conditions (all off by default, when the cohort is what it was before they existed): each subject's head
+ * pose (HeadRotationDegrees and HeadTranslation plus, per subject, angles uniform in +-MaximumRotationDegrees about
+ * each axis and offsets uniform in +-MaximumTranslation along each), a closed bite (mouth opening
+ * ClosedBiteMouthOpeningDegrees) for ClosedJawFraction of the subjects, fillings with streaks (MetalArtifacts) for
+ * FillingFraction of them, Vertebrae, HeadRest (see HeadPhantomImageSource) and SliceSpacing (the z spacing). The
+ * per-subject draws (GetScanningConditions) are pure functions of Seed and the subject index: the same whatever
+ * FirstIndex, the count or the threads. The fractions use a low-discrepancy sequence (frac(u + index * alpha) <
+ * fraction, u drawn from the seed, alpha an irrational number per condition), so that any run of n consecutive
+ * subjects has the fraction's count to within about 2. With a pose every file of a subject folder describes its
+ * volume, in the scanner frame: meshes and landmarks are posed, and subject.json records the pose
+ * (`scanningConditions`: angles, translation, the 4x4 anatomical-to-scanner matrix, and the other conditions).
+ *
  * WriteTemplates() writes the generic templates: the mean subject's template-resolution meshes, their
  * landmarks (with the template vertex ids in `template.json`) and the face region labels.
  *
@@ -54,6 +68,7 @@ public:
   using Pointer = itk::SmartPointer<Self>;
   using ConstPointer = itk::SmartPointer<const Self>;
   using ImageType = itk::Image<short, 3>;
+  using VectorType = itk::Vector<double, 3>;
 
   itkNewMacro(Self);
   itkTypeMacro(HeadPhantomCohortWriter, ProcessObject);
@@ -93,13 +108,77 @@ public:
   itkSetMacro(MetalArtifacts, bool);
   itkGetConstMacro(MetalArtifacts, bool);
   itkBooleanMacro(MetalArtifacts);
-  /** Subject `index` of the seed as the writer renders it (with the mouth opening override, if any). */
+  /** Subject `index` of the seed as the writer renders it (with the mouth opening override, if any, or its closed
+   * bite, and its vertebrae). */
   HeadPhantomSubject
   MakeSubject(std::uint64_t index) const;
   /** Every subject's mouth opening in degrees instead of its own (HeadPhantomSubject::SetMouthOpeningDegrees; 0 or
    * less: a closed bite); NaN (default) keeps each subject's. */
   itkSetMacro(MouthOpeningDegrees, double);
   itkGetConstMacro(MouthOpeningDegrees, double);
+
+  /** Slice spacing (mm along z; > 0, or 0, the default, for Spacing): anisotropic voxels Spacing x Spacing x
+   * SliceSpacing, as clinical CTs have. */
+  itkSetMacro(SliceSpacing, double);
+  itkGetConstMacro(SliceSpacing, double);
+  /** The head pose every subject starts from (degrees about x, y, z, HeadPhantomScannerPose; mm); zeros by default. */
+  itkSetMacro(HeadRotationDegrees, VectorType);
+  itkGetConstMacro(HeadRotationDegrees, VectorType);
+  itkSetMacro(HeadTranslation, VectorType);
+  itkGetConstMacro(HeadTranslation, VectorType);
+  /** Per subject, each angle is drawn uniform in +- this (degrees, 0-180; default 0). */
+  itkSetMacro(MaximumRotationDegrees, double);
+  itkGetConstMacro(MaximumRotationDegrees, double);
+  /** Per subject, each translation component is drawn uniform in +- this (mm, >= 0; default 0). */
+  itkSetMacro(MaximumTranslation, double);
+  itkGetConstMacro(MaximumTranslation, double);
+  /** The fraction of subjects (0-1; default 0) rendered with a closed bite, ClosedBiteMouthOpeningDegrees. */
+  itkSetMacro(ClosedJawFraction, double);
+  itkGetConstMacro(ClosedJawFraction, double);
+  /** The fraction of subjects (0-1; default 0) with two amalgam fillings and their streaks (all with
+   * MetalArtifacts on). */
+  itkSetMacro(FillingFraction, double);
+  itkGetConstMacro(FillingFraction, double);
+  /** Cervical vertebrae C1-C3 in every volume (default off). */
+  itkSetMacro(Vertebrae, bool);
+  itkGetConstMacro(Vertebrae, bool);
+  itkBooleanMacro(Vertebrae);
+  /** Head-rest and couch in every volume (default off). */
+  itkSetMacro(HeadRest, bool);
+  itkGetConstMacro(HeadRest, bool);
+  itkBooleanMacro(HeadRest);
+
+  /** The mouth opening of a closed bite (HeadPhantomSubject::SetMouthOpeningDegrees: teeth pressed together). */
+  static constexpr double ClosedBiteMouthOpeningDegrees = -2.0;
+  /** The "clinical" conditions (SetClinicalScanningConditions): what a clinical head CT database must show. */
+  static constexpr double ClinicalMaximumRotationDegrees = 45.0;
+  static constexpr double ClinicalMaximumTranslation = 150.0;
+  static constexpr double ClinicalClosedJawFraction = 0.5;
+  static constexpr double ClinicalFillingFraction = 1.0 / 3.0;
+  /** Rotations up to ClinicalMaximumRotationDegrees, translations up to ClinicalMaximumTranslation, closed jaws in
+   * ClinicalClosedJawFraction and fillings in ClinicalFillingFraction of the subjects, head-rest and couch,
+   * vertebrae. */
+  void
+  SetClinicalScanningConditions();
+
+  /** What one subject is scanned with. */
+  struct ScanningConditions
+  {
+    HeadPhantomScannerPose Pose;
+    bool                   ClosedBite{ false };
+    bool                   Fillings{ false };
+    bool                   Vertebrae{ false };
+    bool                   HeadRest{ false };
+  };
+  /** The conditions of subject `index` (drawn from Seed and index only). */
+  ScanningConditions
+  GetScanningConditions(std::uint64_t index) const;
+  /** True when any scanning condition is asked for (then subject.json has `scanningConditions`). */
+  bool
+  HasScanningConditions() const;
+  /** The ground truth of subject `index` in the frame of its volume (posed when it has a pose). */
+  HeadPhantomGroundTruth
+  ComputeGroundTruth(std::uint64_t index, bool fullResolution) const;
 
   itkSetEnumMacro(VolumeFormat, VolumeFormatEnum);
   itkGetEnumMacro(VolumeFormat, VolumeFormatEnum);
@@ -183,6 +262,15 @@ private:
   double                     m_VaultCutHeight{ std::numeric_limits<double>::infinity() };
   double                     m_MouthOpeningDegrees{ std::numeric_limits<double>::quiet_NaN() };
   bool                       m_MetalArtifacts{ false };
+  double                     m_SliceSpacing{ 0.0 };
+  itk::Vector<double, 3>     m_HeadRotationDegrees{ 0.0 };
+  itk::Vector<double, 3>     m_HeadTranslation{ 0.0 };
+  double                     m_MaximumRotationDegrees{ 0.0 };
+  double                     m_MaximumTranslation{ 0.0 };
+  double                     m_ClosedJawFraction{ 0.0 };
+  double                     m_FillingFraction{ 0.0 };
+  bool                       m_Vertebrae{ false };
+  bool                       m_HeadRest{ false };
   VolumeFormatEnum           m_VolumeFormat{ VolumeFormatEnum::NRRD };
   bool                       m_FullResolutionMeshes{ true };
   std::string                m_MeshExtension{ ".vtk" };

@@ -1,6 +1,7 @@
 #ifndef cfHeadPhantomGroundTruth_h
 #define cfHeadPhantomGroundTruth_h
 
+#include "cfHeadPhantomScannerPose.h"
 #include "cfHeadPhantomSubject.h"
 #include "cfTriangleMesh.h"
 
@@ -112,6 +113,12 @@ public:
 
   const HeadPhantomLandmark &
   GetLandmark(const std::string & name) const;
+
+  /** Carries meshes (points and the search directions) and landmarks from the anatomical frame into the scanner
+   * frame of a posed volume (HeadPhantomImageSource::SetHeadPose), so that they describe that volume. The measures
+   * (distances) do not change. Nothing happens for the identity pose. */
+  void
+  ApplyPose(const HeadPhantomScannerPose & pose);
 };
 
 /** Maps a set of canonical face-template vertices for a subject (used by the oracle). */

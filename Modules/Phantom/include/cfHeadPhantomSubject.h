@@ -4,6 +4,11 @@
 #include "cfHeadAnatomy.h"
 #include "cfHeadPhantomLatentModel.h"
 
+namespace cf
+{
+class HeadPhantomCervicalSpine;
+}
+
 #include <limits>
 
 #include <Eigen/Core>
@@ -82,6 +87,19 @@ public:
    * fossae: a closed bite as a CT sees it). NaN restores the subject's own. */
   void
   SetMouthOpeningDegrees(double degrees);
+  /** Renders the cervical vertebrae C1-C3 (HeadPhantomCervicalSpine, in the canonical frame, so they follow the subject
+   * map and any pose) as bone in Value() and ClassificationFields(); off by default. They are not part of the
+   * cranium or mandible ground truth. */
+  void
+  SetVertebrae(bool on);
+  bool
+  GetVertebrae() const
+  {
+    return m_Spine != nullptr;
+  }
+  /** The vertebrae's field at subject point y (canonical mm; needs PrepareInverse), whether or not they are on. */
+  double
+  VertebraeField(const Vec3 & y) const;
   const SoftTissueParameters &
   GetSoftTissueParameters() const
   {
@@ -196,6 +214,8 @@ private:
   Vec3                 m_Scale{ 1.0, 1.0, 1.0 };
   SoftTissueParameters m_Soft;
   std::vector<Term>    m_Terms;
+  // The vertebrae when on (HeadPhantomCervicalSpine::Instance()), null otherwise.
+  const HeadPhantomCervicalSpine * m_Spine{ nullptr };
 
   // Inverse displacement x - G^-1 y on a regular grid in G^-1 space.
   Vec3               m_GridOrigin{ -115.0, -150.0, -200.0 };

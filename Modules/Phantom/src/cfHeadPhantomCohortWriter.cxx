@@ -159,6 +159,37 @@ HeadPhantomCohortWriter::CheckParameters() const
   {
     cfThrowMacro("vaultCutHeight: not a number");
   }
+  if (!(m_SliceSpacing >= 0.0) || !std::isfinite(m_SliceSpacing) || (m_SliceSpacing > 0.0 && m_SliceSpacing < 0.2))
+  {
+    cfThrowMacro("sliceSpacing: must be 0 (the spacing) or at least 0.2 mm, got " << m_SliceSpacing);
+  }
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    if (!std::isfinite(m_HeadRotationDegrees[i]))
+    {
+      cfThrowMacro("rotation: must be three finite angles (degrees), got " << m_HeadRotationDegrees);
+    }
+    if (!std::isfinite(m_HeadTranslation[i]))
+    {
+      cfThrowMacro("translation: must be three finite offsets (mm), got " << m_HeadTranslation);
+    }
+  }
+  if (!(m_MaximumRotationDegrees >= 0.0 && m_MaximumRotationDegrees <= 180.0))
+  {
+    cfThrowMacro("maxRotation: must lie within 0 to 180 degrees, got " << m_MaximumRotationDegrees);
+  }
+  if (!(m_MaximumTranslation >= 0.0) || !std::isfinite(m_MaximumTranslation))
+  {
+    cfThrowMacro("maxTranslation: must be zero or positive (mm), got " << m_MaximumTranslation);
+  }
+  if (!(m_ClosedJawFraction >= 0.0 && m_ClosedJawFraction <= 1.0))
+  {
+    cfThrowMacro("closedJawFraction: must lie within 0 to 1, got " << m_ClosedJawFraction);
+  }
+  if (!(m_FillingFraction >= 0.0 && m_FillingFraction <= 1.0))
+  {
+    cfThrowMacro("fillingFraction: must lie within 0 to 1, got " << m_FillingFraction);
+  }
   if (m_NumberOfSubjects == 0)
   {
     cfThrowMacro("count: at least one subject is needed, got 0");
@@ -181,29 +212,103 @@ HeadPhantomCohortWriter::MeshFileWriterExtensionIsKnown(const std::string & ext)
   return e == ".vtk" || e == ".vtp" || e == ".stl" || e == ".ply" || e == ".obj";
 }
 
+void
+HeadPhantomCohortWriter::SetClinicalScanningConditions()
+{
+  this->SetMaximumRotationDegrees(ClinicalMaximumRotationDegrees);
+  this->SetMaximumTranslation(ClinicalMaximumTranslation);
+  this->SetClosedJawFraction(ClinicalClosedJawFraction);
+  this->SetFillingFraction(ClinicalFillingFraction);
+  this->SetHeadRest(true);
+  this->SetVertebrae(true);
+}
+
+bool
+HeadPhantomCohortWriter::HasScanningConditions() const
+{
+  const itk::Vector<double, 3> zero(0.0);
+  return m_HeadRotationDegrees != zero || m_HeadTranslation != zero || m_MaximumRotationDegrees > 0.0 ||
+         m_MaximumTranslation > 0.0 || m_ClosedJawFraction > 0.0 || m_FillingFraction > 0.0 || m_Vertebrae ||
+         m_HeadRest || m_SliceSpacing > 0.0;
+}
+
+HeadPhantomCohortWriter::ScanningConditions
+HeadPhantomCohortWriter::GetScanningConditions(std::uint64_t index) const
+{
+  // Counter-based: every draw is a hash of (seed, index, what), so a subject's conditions do not depend on FirstIndex,
+  // the count or the order of the subjects.
+  const std::uint64_t key = SplitMix64(m_Seed ^ 0x7363616e636f6e64ULL); // "scancond"
+  auto uniform = [key, index](std::uint64_t what) { return Uniform(SplitMix64(SplitMix64(key ^ index) ^ what)); };
+  ScanningConditions c;
+  for (int i = 0; i < 3; ++i)
+  {
+    c.Pose.RotationDegrees[i] =
+      m_HeadRotationDegrees[i] +
+      (m_MaximumRotationDegrees > 0.0 ? m_MaximumRotationDegrees * (2.0 * uniform(1 + i) - 1.0) : 0.0);
+    c.Pose.Translation[i] =
+      m_HeadTranslation[i] + (m_MaximumTranslation > 0.0 ? m_MaximumTranslation * (2.0 * uniform(4 + i) - 1.0) : 0.0);
+  }
+  // Low-discrepancy fractions: frac(u + index * alpha) < fraction, u from the seed, alpha irrational (the golden
+  // ratio's and sqrt(2)'s fractional parts, so that the two conditions are not correlated).
+  auto share = [key](std::uint64_t what, double alpha, std::uint64_t index, double fraction) {
+    const double u = Uniform(SplitMix64(key ^ what));
+    const double t = std::fmod(u + std::fmod(static_cast<double>(index) * alpha, 1.0), 1.0);
+    return t < fraction;
+  };
+  c.ClosedBite = share(11, 0.6180339887498949, index, m_ClosedJawFraction);
+  c.Fillings = m_MetalArtifacts || share(12, 0.4142135623730950, index, m_FillingFraction);
+  c.Vertebrae = m_Vertebrae;
+  c.HeadRest = m_HeadRest;
+  return c;
+}
+
 HeadPhantomSubject
 HeadPhantomCohortWriter::MakeSubject(std::uint64_t index) const
 {
-  HeadPhantomSubject subject(m_Seed, index);
-  if (!std::isnan(m_MouthOpeningDegrees))
+  HeadPhantomSubject       subject(m_Seed, index);
+  const ScanningConditions c = this->GetScanningConditions(index);
+  if (c.ClosedBite)
+  {
+    subject.SetMouthOpeningDegrees(ClosedBiteMouthOpeningDegrees);
+  }
+  else if (!std::isnan(m_MouthOpeningDegrees))
   {
     subject.SetMouthOpeningDegrees(m_MouthOpeningDegrees);
   }
+  subject.SetVertebrae(c.Vertebrae);
   return subject;
+}
+
+HeadPhantomGroundTruth
+HeadPhantomCohortWriter::ComputeGroundTruth(std::uint64_t index, bool fullResolution) const
+{
+  HeadPhantomGroundTruth truth = HeadPhantomGroundTruth::Compute(this->MakeSubject(index), fullResolution);
+  truth.ApplyPose(this->GetScanningConditions(index).Pose);
+  return truth;
 }
 
 HeadPhantomCohortWriter::ImageType::Pointer
 HeadPhantomCohortWriter::RenderVolume(std::uint64_t index, float progressStart, float progressEnd)
 {
   this->CheckParameters();
-  auto source = HeadPhantomImageSource::New();
+  const ScanningConditions conditions = this->GetScanningConditions(index);
+  auto                     source = HeadPhantomImageSource::New();
   source->SetSeed(m_Seed);
   source->SetSubjectIndex(index);
-  source->SetSpacing(m_Spacing);
+  HeadPhantomImageSource::SpacingType spacing;
+  spacing.Fill(m_Spacing);
+  if (m_SliceSpacing > 0.0)
+  {
+    spacing[2] = m_SliceSpacing;
+  }
+  source->SetSpacing(spacing);
   source->SetPartialVolumeWidth(m_PartialVolumeWidth);
   source->SetVaultCutHeight(m_VaultCutHeight);
-  source->SetMetalArtifacts(m_MetalArtifacts);
-  source->SetMouthOpeningDegrees(m_MouthOpeningDegrees);
+  source->SetMetalArtifacts(conditions.Fillings);
+  source->SetMouthOpeningDegrees(conditions.ClosedBite ? ClosedBiteMouthOpeningDegrees : m_MouthOpeningDegrees);
+  source->SetHeadPose(conditions.Pose);
+  source->SetVertebrae(conditions.Vertebrae);
+  source->SetHeadRest(conditions.HeadRest);
   // With blur the noise is added after it (own generator), as the detector noise of a real scanner is not
   // blurred by the focal spot.
   const bool blur = m_BlurSigma > 0.0;
@@ -284,6 +389,21 @@ HeadPhantomCohortWriter::ScannerDescription() const
   {
     s["mouthOpeningDegrees"] = m_MouthOpeningDegrees;
   }
+  // The scanning conditions only when asked for, so that a cohort without them has the description it always had.
+  if (this->HasScanningConditions())
+  {
+    nlohmann::json c;
+    c["sliceSpacing"] = m_SliceSpacing;
+    c["headRotationDegrees"] = { m_HeadRotationDegrees[0], m_HeadRotationDegrees[1], m_HeadRotationDegrees[2] };
+    c["headTranslation"] = { m_HeadTranslation[0], m_HeadTranslation[1], m_HeadTranslation[2] };
+    c["maximumRotationDegrees"] = m_MaximumRotationDegrees;
+    c["maximumTranslation"] = m_MaximumTranslation;
+    c["closedJawFraction"] = m_ClosedJawFraction;
+    c["fillingFraction"] = m_FillingFraction;
+    c["vertebrae"] = m_Vertebrae;
+    c["headRest"] = m_HeadRest;
+    s["scanningConditions"] = c;
+  }
   s["volumeFormat"] = m_VolumeFormat == VolumeFormatEnum::DICOM ? "dicom" : "nrrd";
   s["fullResolutionMeshes"] = m_FullResolutionMeshes;
   s["meshExtension"] = m_MeshExtension;
@@ -326,6 +446,28 @@ HeadPhantomCohortWriter::WriteSubjectDescription(const HeadPhantomSubject & subj
   }
   j["measures"] = measures;
   j["scanner"] = nlohmann::json::parse(this->ScannerDescription());
+  if (this->HasScanningConditions())
+  {
+    // Everything in the folder is in the scanner frame (the volume's); this maps the anatomical frame onto it.
+    const ScanningConditions c = this->GetScanningConditions(index);
+    const Eigen::Matrix4d    m = c.Pose.Matrix();
+    nlohmann::json           sc;
+    sc["rotationDegrees"] = { c.Pose.RotationDegrees.x(), c.Pose.RotationDegrees.y(), c.Pose.RotationDegrees.z() };
+    sc["rotationOrder"] = "x, then y, then z about the scanner axes: R = Rz * Ry * Rx";
+    sc["translation"] = { c.Pose.Translation.x(), c.Pose.Translation.y(), c.Pose.Translation.z() };
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r)
+    {
+      rows.push_back({ m(r, 0), m(r, 1), m(r, 2), m(r, 3) });
+    }
+    sc["anatomicalToScanner"] = rows;
+    sc["frame"] = "meshes, landmarks and volume are in the scanner frame; anatomical = R^T (scanner - translation)";
+    sc["closedBite"] = c.ClosedBite;
+    sc["fillings"] = c.Fillings;
+    sc["vertebrae"] = c.Vertebrae;
+    sc["headRest"] = c.HeadRest;
+    j["scanningConditions"] = sc;
+  }
   if (volume != nullptr)
   {
     const auto &   r = volume->GetLargestPossibleRegion();
@@ -385,7 +527,7 @@ HeadPhantomCohortWriter::WriteSubject(std::uint64_t index, const std::string & f
   }
   this->UpdateProgress(mid + 0.1f * (progressEnd - progressStart));
 
-  const HeadPhantomGroundTruth truth = HeadPhantomGroundTruth::Compute(subject, m_FullResolutionMeshes);
+  const HeadPhantomGroundTruth truth = this->ComputeGroundTruth(index, m_FullResolutionMeshes);
   this->UpdateProgress(mid + 0.25f * (progressEnd - progressStart));
   const std::string & ext = m_MeshExtension;
   if (m_FullResolutionMeshes)
@@ -608,6 +750,15 @@ HeadPhantomCohortWriter::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "VaultCutHeight: " << m_VaultCutHeight << '\n';
   os << indent << "MetalArtifacts: " << m_MetalArtifacts << '\n';
   os << indent << "MouthOpeningDegrees: " << m_MouthOpeningDegrees << '\n';
+  os << indent << "SliceSpacing: " << m_SliceSpacing << '\n';
+  os << indent << "HeadRotationDegrees: " << m_HeadRotationDegrees << '\n';
+  os << indent << "HeadTranslation: " << m_HeadTranslation << '\n';
+  os << indent << "MaximumRotationDegrees: " << m_MaximumRotationDegrees << '\n';
+  os << indent << "MaximumTranslation: " << m_MaximumTranslation << '\n';
+  os << indent << "ClosedJawFraction: " << m_ClosedJawFraction << '\n';
+  os << indent << "FillingFraction: " << m_FillingFraction << '\n';
+  os << indent << "Vertebrae: " << m_Vertebrae << '\n';
+  os << indent << "HeadRest: " << m_HeadRest << '\n';
   os << indent << "VolumeFormat: " << (m_VolumeFormat == VolumeFormatEnum::DICOM ? "DICOM" : "NRRD") << '\n';
   os << indent << "FullResolutionMeshes: " << m_FullResolutionMeshes << '\n';
   os << indent << "MeshExtension: " << m_MeshExtension << '\n';

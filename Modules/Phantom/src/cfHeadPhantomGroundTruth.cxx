@@ -1268,4 +1268,47 @@ HeadPhantomGroundTruth::Compute(const HeadPhantomSubject & subject, bool fullRes
   gt.Measures["mouthOpeningDegrees"] = subject.GetMouthOpeningDegrees();
   return gt;
 }
+
+void
+HeadPhantomGroundTruth::ApplyPose(const HeadPhantomScannerPose & pose)
+{
+  if (pose.IsIdentity())
+  {
+    return;
+  }
+  const Eigen::Matrix3d R = pose.Rotation();
+  const Vec3            t = pose.Translation;
+  for (TriangleMesh * mesh : { Cranium.GetPointer(),
+                               Mandible.GetPointer(),
+                               Skin.GetPointer(),
+                               Face.GetPointer(),
+                               CraniumTemplate.GetPointer(),
+                               MandibleTemplate.GetPointer(),
+                               FaceTemplate.GetPointer() })
+  {
+    if (mesh == nullptr)
+    {
+      continue;
+    }
+    auto & points = mesh->GetPoints();
+    for (IndexType i = 0; i < points.rows(); ++i)
+    {
+      points.row(i) = (R * points.row(i).transpose() + t).transpose();
+    }
+    if (mesh->HasPointData(HeadPhantomCanonicalMeshes::SearchDirectionName))
+    {
+      TriangleMesh::DataArrayType d = mesh->GetPointData(HeadPhantomCanonicalMeshes::SearchDirectionName);
+      for (IndexType i = 0; i < d.rows(); ++i)
+      {
+        d.row(i) = (R * d.row(i).transpose()).transpose();
+      }
+      mesh->SetPointData(HeadPhantomCanonicalMeshes::SearchDirectionName, d);
+    }
+    mesh->Modified();
+  }
+  for (auto & l : Landmarks)
+  {
+    l.Position = R * l.Position + t;
+  }
+}
 } // namespace cf

@@ -3,9 +3,11 @@
 #include "cfMacro.h"
 #include "cfPhantomMath.h"
 
+#include "itkMultiThreaderBase.h"
 #include "itkTotalProgressReporter.h"
 
 #include <cmath>
+#include <vector>
 
 namespace cf
 {
@@ -46,7 +48,124 @@ HeadPhantomImageSource::MakeSubject() const
   {
     subject.SetMouthOpeningDegrees(m_MouthOpeningDegrees);
   }
+  subject.SetVertebrae(m_Vertebrae);
   return subject;
+}
+
+void
+HeadPhantomImageSource::SetHeadPose(const HeadPhantomScannerPose & pose)
+{
+  if (pose != m_HeadPose)
+  {
+    m_HeadPose = pose;
+    this->Modified();
+  }
+}
+
+void
+HeadPhantomImageSource::SetHeadRotationDegrees(const itk::Vector<double, 3> & degrees)
+{
+  HeadPhantomScannerPose pose = m_HeadPose;
+  pose.RotationDegrees = Eigen::Vector3d(degrees[0], degrees[1], degrees[2]);
+  this->SetHeadPose(pose);
+}
+
+itk::Vector<double, 3>
+HeadPhantomImageSource::GetHeadRotationDegrees() const
+{
+  itk::Vector<double, 3> v;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    v[i] = m_HeadPose.RotationDegrees[i];
+  }
+  return v;
+}
+
+void
+HeadPhantomImageSource::SetHeadTranslation(const itk::Vector<double, 3> & millimetres)
+{
+  HeadPhantomScannerPose pose = m_HeadPose;
+  pose.Translation = Eigen::Vector3d(millimetres[0], millimetres[1], millimetres[2]);
+  this->SetHeadPose(pose);
+}
+
+itk::Vector<double, 3>
+HeadPhantomImageSource::GetHeadTranslation() const
+{
+  itk::Vector<double, 3> v;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    v[i] = m_HeadPose.Translation[i];
+  }
+  return v;
+}
+
+void
+HeadPhantomImageSource::HeadBox(const Eigen::Vector3d & scale, Eigen::Vector3d & lo, Eigen::Vector3d & hi)
+{
+  // The whole head of this subject with a 4 mm margin; the neck is cut at a fixed height.
+  const double l[3] = { -98.0, -134.0, -150.0 }, h[3] = { 98.0, 124.0, 124.0 };
+  for (int i = 0; i < 3; ++i)
+  {
+    lo[i] = i == 2 ? l[i] : l[i] * scale[i] - 4.0;
+    hi[i] = h[i] * scale[i] + 4.0;
+  }
+}
+
+double
+HeadPhantomImageSource::HeadRestGeometry::HeadRestDistance(const Eigen::Vector3d & y) const
+{
+  // A stroked arc (exact signed distance): the arc of radius InnerRadius + Thickness / 2 within HalfAngle of +y,
+  // thickened by Thickness / 2, with round ends.
+  const double qx = y.x() - AxisX, qy = y.y() - AxisY;
+  const double mid = InnerRadius + 0.5 * Thickness;
+  if (std::atan2(std::abs(qx), qy) <= HalfAngle)
+  {
+    return std::abs(std::hypot(qx, qy) - mid) - 0.5 * Thickness;
+  }
+  const double ex = (qx < 0.0 ? -mid : mid) * std::sin(HalfAngle), ey = mid * std::cos(HalfAngle);
+  return std::hypot(qx - ex, qy - ey) - 0.5 * Thickness;
+}
+
+double
+HeadPhantomImageSource::HeadRestGeometry::CouchDistance(const Eigen::Vector3d & y) const
+{
+  return std::abs(y.y() - CouchTop - 0.5 * CouchThickness) - 0.5 * CouchThickness;
+}
+
+bool
+HeadPhantomImageSource::HeadRestGeometry::Clipped(const Eigen::Vector3d & y) const
+{
+  const double qx = y.x() - AxisX, qy = y.y() - AxisY;
+  const double r = std::hypot(qx, qy);
+  return y.y() > CouchTop || (r > InnerRadius + HeadRestPressDepth && qy >= r * std::cos(HalfAngle));
+}
+
+double
+HeadPhantomImageSource::HeadRestGeometry::Apply(const Eigen::Vector3d & y, double v, double width) const
+{
+  if (this->Clipped(y))
+  {
+    v = HeadAnatomy::AirHU;
+  }
+  auto ramp = [width](double d, double inside) {
+    return HeadAnatomy::AirHU + (inside - HeadAnatomy::AirHU) * Clamp(0.5 - 0.5 * d / width, 0.0, 1.0);
+  };
+  v = std::max(v, ramp(this->HeadRestDistance(y), HeadRestHU));
+  return std::max(v, ramp(this->CouchDistance(y), CouchHU));
+}
+
+bool
+HeadPhantomImageSource::HeadRestGeometry::ClipFree(const Eigen::Vector3d & c, double radius) const
+{
+  if (c.y() + radius > CouchTop)
+  {
+    return false;
+  }
+  const double qx = c.x() - AxisX, qy = c.y() - AxisY;
+  const double r = std::hypot(qx, qy);
+  // Inside the trough's inner surface, or outside its arc (qy - r cos(HalfAngle) is 2-Lipschitz).
+  return r + radius < InnerRadius + HeadRestPressDepth || qy - r * std::cos(HalfAngle) + 2.0 * radius < 0.0;
 }
 
 void
@@ -79,6 +198,11 @@ HeadPhantomImageSource::VerifyPreconditions() ITKv5_CONST
   {
     cfThrowMacro("vault cut height: NaN");
   }
+  if (!m_HeadPose.IsFinite())
+  {
+    cfThrowMacro("head pose: rotation " << m_HeadPose.RotationDegrees.transpose() << " degrees, translation "
+                                        << m_HeadPose.Translation.transpose() << " mm; must be finite");
+  }
   if (std::abs(vnl_determinant(m_Direction.GetVnlMatrix()) - 1.0) > 1e-3 &&
       std::abs(vnl_determinant(m_Direction.GetVnlMatrix()) + 1.0) > 1e-3)
   {
@@ -93,19 +217,46 @@ HeadPhantomImageSource::GenerateOutputInformation()
   SizeType          size = m_Size;
   PointType         origin = m_Origin;
   DirectionType     direction = m_Direction;
+  m_Subject.reset();
+  m_HeadRestGeometry = HeadRestGeometry();
+  if (m_HeadRest)
+  {
+    // The trough is placed against the posed skin: the subject's fields are needed now (and kept for the rendering).
+    m_Subject = std::make_unique<HeadPhantomSubject>(this->MakeSubject());
+    m_Subject->PrepareInverse();
+    m_HeadRestGeometry = this->PlaceHeadRest(*m_Subject);
+  }
   if (m_AutomaticFieldOfView)
   {
-    // The whole head of this subject, with a margin, axial.
+    // The whole head of this subject, with a margin, axial; posed, the bounding box of the posed head box.
     const Eigen::Vector3d s = this->MakeSubject().GetScale();
-    const double          lo[3] = { -98.0, -134.0, -150.0 }, hi[3] = { 98.0, 124.0, 124.0 };
+    Eigen::Vector3d       lo, hi;
+    HeadBox(s, lo, hi);
+    if (!m_HeadPose.IsIdentity())
+    {
+      Eigen::Vector3d plo = Eigen::Vector3d::Constant(1e300), phi = Eigen::Vector3d::Constant(-1e300);
+      for (int c = 0; c < 8; ++c)
+      {
+        const Eigen::Vector3d corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+        const Eigen::Vector3d p = m_HeadPose.ToScanner(corner);
+        plo = plo.cwiseMin(p);
+        phi = phi.cwiseMax(p);
+      }
+      lo = plo;
+      hi = phi;
+    }
+    if (m_HeadRest)
+    {
+      // A real CT sees the head-rest under the head and the couch under it.
+      hi.y() = std::max(hi.y(), m_HeadRestGeometry.CouchTop + m_HeadRestGeometry.CouchThickness + 2.0);
+    }
     direction.SetIdentity();
     for (unsigned int i = 0; i < 3; ++i)
     {
-      double a = lo[i] * s[i] - 4.0;
-      double b = hi[i] * s[i] + 4.0;
+      const double a = lo[i];
+      double       b = hi[i];
       if (i == 2)
       {
-        a = lo[i]; // the neck is cut at a fixed height
         b = std::min(b, m_VaultCutHeight);
         if (b <= a)
         {
@@ -149,7 +300,10 @@ HeadPhantomImageSource::GenerateOutputInformation()
 void
 HeadPhantomImageSource::BeforeThreadedGenerateData()
 {
-  m_Subject = std::make_unique<HeadPhantomSubject>(this->MakeSubject());
+  if (!m_Subject)
+  {
+    m_Subject = std::make_unique<HeadPhantomSubject>(this->MakeSubject());
+  }
   m_Subject->PrepareInverse();
   m_Fillings.clear();
   if (m_MetalArtifacts)
@@ -160,14 +314,14 @@ HeadPhantomImageSource::BeforeThreadedGenerateData()
     {
       if (t.Semi.x() > 4.5 && t.Center.x() > 0.0)
       {
-        m_Fillings.push_back(m_Subject->Map(t.Center + Eigen::Vector3d(0.0, 0.0, -2.5)));
+        m_Fillings.push_back(m_HeadPose.ToScanner(m_Subject->Map(t.Center + Eigen::Vector3d(0.0, 0.0, -2.5))));
       }
     }
     for (const auto & t : a.GetLowerTeeth())
     {
       if (t.Semi.x() > 4.5 && t.Center.x() < 0.0)
       {
-        m_Fillings.push_back(m_Subject->MapMandible(t.Center + Eigen::Vector3d(0.0, 0.0, 2.5)));
+        m_Fillings.push_back(m_HeadPose.ToScanner(m_Subject->MapMandible(t.Center + Eigen::Vector3d(0.0, 0.0, 2.5))));
       }
     }
   }
@@ -199,32 +353,46 @@ struct BlockFiller
   using RegionType = ImageType::RegionType;
   using IndexType = ImageType::IndexType;
 
+  using HeadRestGeometry = HeadPhantomImageSource::HeadRestGeometry;
+
   const HeadPhantomSubject *           Subject;
   const std::vector<Eigen::Vector3d> * Fillings;
-  Eigen::Matrix3d                      IndexToPoint; // direction * spacing
+  Eigen::Matrix3d                      IndexToPoint; // anatomical frame: pose^-1 * direction * spacing
   Eigen::Vector3d                      Origin;
-  double                               Width;
-  double                               BoundPerMillimetre;      // canonical field change per subject mm
-  double                               LayerBoundPerMillimetre; // the same for HeadAnatomy::SkinLayerDepth
-  double                               NoiseSigma;
-  std::uint64_t                        NoiseKey;
-  double                               Cut;
-  IndexType                            LargestIndex;
-  itk::IndexValueType                  LargestSize[3];
-  IndexType                            RegionLo, RegionHi; // requested piece, [lo, hi)
-  short *                              Buffer;
-  IndexType                            BufferIndex;
-  itk::OffsetValueType                 BufferStride[3];
+  // With a pose, the scanner frame's (the volume's) geometry; the cut, the fillings and the head-rest live there.
+  bool                     Posed{ false };
+  Eigen::Matrix3d          ScannerIndexToPoint;
+  Eigen::Vector3d          ScannerOrigin;
+  const HeadRestGeometry * Scene{ nullptr };  // head-rest and couch, when on
+  double                   SceneWidth{ 1.0 }; // their ramp half-width, scanner mm
+  double                   Width;
+  double                   BoundPerMillimetre;      // canonical field change per subject mm
+  double                   LayerBoundPerMillimetre; // the same for HeadAnatomy::SkinLayerDepth
+  double                   NoiseSigma;
+  std::uint64_t            NoiseKey;
+  double                   Cut;
+  IndexType                LargestIndex;
+  itk::IndexValueType      LargestSize[3];
+  IndexType                RegionLo, RegionHi; // requested piece, [lo, hi)
+  short *                  Buffer;
+  IndexType                BufferIndex;
+  itk::OffsetValueType     BufferStride[3];
 
   Eigen::Vector3d
   Point(double i, double j, double k) const
   {
     return Origin + IndexToPoint * Eigen::Vector3d(i, j, k);
   }
+  Eigen::Vector3d
+  ScannerPoint(double i, double j, double k) const
+  {
+    return ScannerOrigin + ScannerIndexToPoint * Eigen::Vector3d(i, j, k);
+  }
 
   // [lo, hi) in image indices, clipped to the largest region; flags inherited from the enclosing block.
   void
-  Fill(const itk::IndexValueType lo[3], const itk::IndexValueType hi[3], bool air, bool skinInside, bool boneFar) const
+  Fill(const itk::IndexValueType lo[3], const itk::IndexValueType hi[3], bool air, bool skinInside, bool boneFar,
+       bool sceneFar) const
   {
     for (int d = 0; d < 3; ++d)
     {
@@ -232,6 +400,17 @@ struct BlockFiller
       {
         return;
       }
+    }
+    if (!sceneFar)
+    {
+      // Head-rest and couch: exact distances (Lipschitz 1) in the scanner frame; a block that may meet their ramp
+      // evaluates them at every voxel (cheap), whatever the head's classification.
+      const Eigen::Vector3d cs =
+        this->ScannerPoint(0.5 * (lo[0] + hi[0] - 1), 0.5 * (lo[1] + hi[1] - 1), 0.5 * (lo[2] + hi[2] - 1));
+      const double radius =
+        0.5 * (IndexToPoint * Eigen::Vector3d(hi[0] - lo[0] - 1, hi[1] - lo[1] - 1, hi[2] - lo[2] - 1)).norm();
+      sceneFar = std::min(Scene->HeadRestDistance(cs), Scene->CouchDistance(cs)) - radius > SceneWidth &&
+                 Scene->ClipFree(cs, radius);
     }
     if (!air && !(skinInside && boneFar))
     {
@@ -277,7 +456,7 @@ struct BlockFiller
         }
         if (!empty)
         {
-          this->Fill(l, h, false, skinInside, boneFar);
+          this->Fill(l, h, false, skinInside, boneFar, sceneFar);
         }
       }
       return;
@@ -298,14 +477,20 @@ struct BlockFiller
         double        normal[2] = { 0.0, 0.0 };
         for (itk::IndexValueType i = i0; i < i1; ++i, ++out)
         {
-          const Eigen::Vector3d y = this->Point(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
-          if (y.z() > Cut)
+          const double          fi = static_cast<double>(i), fj = static_cast<double>(j), fk = static_cast<double>(k);
+          const Eigen::Vector3d y = this->Point(fi, fj, fk);
+          const Eigen::Vector3d ys = Posed ? this->ScannerPoint(fi, fj, fk) : y;
+          if (ys.z() > Cut)
           {
             *out = HeadPhantomImageSource::PaddingValue;
             continue;
           }
           double v = air ? HeadAnatomy::AirHU : Subject->Value(y, Width, skinInside, boneFar);
-          this->Artifacts(y, v);
+          if (!sceneFar)
+          {
+            v = Scene->Apply(ys, v, SceneWidth);
+          }
+          this->Artifacts(ys, v);
           if (NoiseSigma > 0.0)
           {
             const std::uint64_t linear = base + static_cast<std::uint64_t>(i);
@@ -394,6 +579,26 @@ HeadPhantomImageSource::DynamicThreadedGenerateData(const OutputImageRegionType 
       f.IndexToPoint(r, c) = D(r, c) * m_Spacing[c];
     }
   }
+  if (!m_HeadPose.IsIdentity())
+  {
+    // Each voxel's scanner point is mapped back to the anatomical frame: anatomical = R^T (scanner - t).
+    const Eigen::Matrix3d Rt = m_HeadPose.Rotation().transpose();
+    f.Posed = true;
+    f.ScannerOrigin = f.Origin;
+    f.ScannerIndexToPoint = f.IndexToPoint;
+    f.Origin = Rt * (f.ScannerOrigin - m_HeadPose.Translation);
+    f.IndexToPoint = Rt * f.ScannerIndexToPoint;
+  }
+  else
+  {
+    f.ScannerOrigin = f.Origin;
+    f.ScannerIndexToPoint = f.IndexToPoint;
+  }
+  if (m_HeadRest)
+  {
+    f.Scene = &m_HeadRestGeometry;
+    f.SceneWidth = m_PartialVolumeWidth > 0.0 ? m_PartialVolumeWidth : maxSpacing;
+  }
   f.LargestIndex = largest.GetIndex();
   f.Buffer = out->GetBufferPointer();
   f.BufferIndex = buffered.GetIndex();
@@ -429,7 +634,7 @@ HeadPhantomImageSource::DynamicThreadedGenerateData(const OutputImageRegionType 
         const itk::IndexValueType hi[3] = { std::min(i + kTopBlock, end[0]),
                                             std::min(j + kTopBlock, end[1]),
                                             std::min(k + kTopBlock, end[2]) };
-        f.Fill(lo, hi, false, false, false);
+        f.Fill(lo, hi, false, false, false, f.Scene == nullptr);
         itk::SizeValueType n = 1;
         for (int d = 0; d < 3; ++d)
         {
@@ -439,6 +644,123 @@ HeadPhantomImageSource::DynamicThreadedGenerateData(const OutputImageRegionType 
       }
     }
   }
+}
+
+HeadPhantomImageSource::HeadRestGeometry
+HeadPhantomImageSource::PlaceHeadRest(const HeadPhantomSubject & subject) const
+{
+  // The posterior profile of the posed head: for the columns (x, z) of the field of view, the largest y where the skin
+  // of the head (above HeadRestSupportLevel in the anatomical frame: the occiput, not the neck) is; the patient lies
+  // supine, +y down. Sphere tracing along -y with the skin field's Lipschitz bound, then bisection. The neck, rigid
+  // with the head, may reach beyond the trough with a large forward tilt: the rendering clips it there.
+  Eigen::Vector3d lo, hi;
+  HeadBox(subject.GetScale(), lo, hi);
+  Eigen::Vector3d slo = Eigen::Vector3d::Constant(1e300), shi = Eigen::Vector3d::Constant(-1e300);
+  for (int c = 0; c < 8; ++c)
+  {
+    const Eigen::Vector3d p = m_HeadPose.ToScanner(
+      Eigen::Vector3d((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z()));
+    slo = slo.cwiseMin(p);
+    shi = shi.cwiseMax(p);
+  }
+  const double    start = shi.y();
+  const double    lipschitz = kLipschitz / subject.GetScale().minCoeff();
+  Eigen::Vector3d headLo = lo;
+  headLo.z() = HeadRestSupportLevel * subject.GetScale().z();
+  auto field = [&](double x, double y, double z) {
+    const Eigen::Vector3d a = m_HeadPose.ToAnatomical(Eigen::Vector3d(x, y, z));
+    const double          outside = BoxLowerBound(a, headLo, hi);
+    return outside > 0.0 ? lipschitz * outside + 1.0 : subject.SkinField(a);
+  };
+  auto profile = [&](double x, double z) {
+    double y = start, previous = y;
+    while (y > slo.y())
+    {
+      const double f = field(x, y, z);
+      if (f < 0.0)
+      {
+        double a = previous, b = y; // outside at a, inside at b
+        for (int it = 0; it < 16; ++it)
+        {
+          const double m = 0.5 * (a + b);
+          (field(x, m, z) < 0.0 ? b : a) = m;
+        }
+        return b;
+      }
+      previous = y;
+      y -= std::max(0.5, f / lipschitz);
+    }
+    return -1e300;
+  };
+  // Coarse columns every 4 mm (in parallel; each column is independent, so the result does not depend on threads),
+  // then the deepest one refined every 0.5 mm.
+  constexpr double    coarse = 4.0, fine = 0.5;
+  const int           nx = static_cast<int>(std::floor((shi.x() - slo.x()) / coarse)) + 1;
+  const int           nz = static_cast<int>(std::floor((shi.z() - slo.z()) / coarse)) + 1;
+  std::vector<double> depth(static_cast<size_t>(nx) * nz);
+  itk::MultiThreaderBase::New()->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>(nz),
+    [&](itk::SizeValueType k) {
+      for (int i = 0; i < nx; ++i)
+      {
+        depth[i + static_cast<size_t>(nx) * k] = profile(slo.x() + coarse * i, slo.z() + coarse * k);
+      }
+    },
+    nullptr);
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < nz; ++k)
+  {
+    for (int i = 0; i < nx; ++i)
+    {
+      const double y = depth[i + static_cast<size_t>(nx) * k];
+      if (y > -1e299)
+      {
+        points.emplace_back(slo.x() + coarse * i, y, slo.z() + coarse * k);
+      }
+    }
+  }
+  if (points.empty())
+  {
+    cfThrowMacro("head-rest: no skin found in the field of view");
+  }
+  auto deepest = [&points]() {
+    return *std::max_element(
+      points.begin(), points.end(), [](const Eigen::Vector3d & a, const Eigen::Vector3d & b) { return a.y() < b.y(); });
+  };
+  const Eigen::Vector3d c0 = deepest();
+  for (double dz = -coarse; dz <= coarse; dz += fine)
+  {
+    for (double dx = -coarse; dx <= coarse; dx += fine)
+    {
+      const double y = profile(c0.x() + dx, c0.z() + dz);
+      if (y > -1e299)
+      {
+        points.emplace_back(c0.x() + dx, y, c0.z() + dz);
+      }
+    }
+  }
+  HeadRestGeometry g;
+  g.Contact = deepest();
+  g.InnerRadius = HeadRestInnerRadius;
+  g.Thickness = HeadRestThickness;
+  g.HalfAngle = HeadRestHalfAngleDegrees * 3.14159265358979323846 / 180.0;
+  g.CouchThickness = CouchThickness;
+  g.AxisX = g.Contact.x();
+  // The axis as low (large y) as the skin allows: every profile point within the trough's arc ends at most
+  // HeadRestPressDepth outside the inner surface, the deepest ones exactly.
+  const double reach = HeadRestInnerRadius + HeadRestPressDepth;
+  g.AxisY = -1e300;
+  for (const auto & p : points)
+  {
+    const double dx = p.x() - g.AxisX;
+    if (std::abs(dx) <= reach * std::sin(g.HalfAngle))
+    {
+      g.AxisY = std::max(g.AxisY, p.y() - std::sqrt(reach * reach - dx * dx));
+    }
+  }
+  g.CouchTop = g.AxisY + HeadRestInnerRadius + HeadRestThickness;
+  return g;
 }
 
 void
@@ -462,5 +784,9 @@ HeadPhantomImageSource::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "NoiseSeed: " << m_NoiseSeed << '\n';
   os << indent << "VaultCutHeight: " << m_VaultCutHeight << '\n';
   os << indent << "MetalArtifacts: " << m_MetalArtifacts << '\n';
+  os << indent << "HeadRotationDegrees: " << m_HeadPose.RotationDegrees.transpose() << '\n';
+  os << indent << "HeadTranslation: " << m_HeadPose.Translation.transpose() << '\n';
+  os << indent << "Vertebrae: " << m_Vertebrae << '\n';
+  os << indent << "HeadRest: " << m_HeadRest << '\n';
 }
 } // namespace cf

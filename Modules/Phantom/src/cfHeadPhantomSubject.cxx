@@ -1,5 +1,7 @@
 #include "cfHeadPhantomSubject.h"
 
+#include "cfHeadPhantomCervicalSpine.h"
+
 #include "cfMacro.h"
 #include "cfPhantomMath.h"
 
@@ -60,6 +62,20 @@ HeadPhantomSubject::SetMouthOpeningDegrees(double degrees)
   }
   m_MouthOverride = degrees;
   this->Build();
+}
+
+void
+HeadPhantomSubject::SetVertebrae(bool on)
+{
+  m_Spine = on ? &HeadPhantomCervicalSpine::Instance() : nullptr;
+}
+
+double
+HeadPhantomSubject::VertebraeField(const Vec3 & y) const
+{
+  Vec3 x;
+  this->InverseMap(y, x);
+  return HeadPhantomCervicalSpine::Instance().Field(x);
 }
 
 void
@@ -456,6 +472,10 @@ HeadPhantomSubject::ClassificationFields(const Vec3 & y, double * skin, double *
   if (bone)
   {
     *bone = std::min(anatomy.Cranium(x), anatomy.Mandible(this->CloseJaw(x)));
+    if (m_Spine)
+    {
+      *bone = std::min(*bone, m_Spine->Field(x));
+    }
   }
   return true;
 }
@@ -515,12 +535,23 @@ HeadPhantomSubject::Evaluate(const Vec3 & y, double width, bool skinInside, bool
   double       vc = 0.0, vm = 0.0;
   const double dc = anatomy.Cranium(x, &vc);
   const double dm = (x.z() < 0.0 && x.y() < 30.0) ? anatomy.Mandible(this->CloseJaw(x), &vm) : 1e9;
-  const double d = std::min(dc, dm);
+  double       d = std::min(dc, dm);
+  double       vint = dc <= dm ? vc : vm;
+  if (m_Spine)
+  {
+    double vv = 0.0;
+    // The box bound beyond the ramp only: inside it the bone's ramp needs the true field.
+    const double dv = m_Spine->Field(x, &vv, std::max(4.0, h + 0.5));
+    if (dv < d)
+    {
+      d = dv;
+      vint = vv;
+    }
+  }
   if (d >= h)
   {
     return v;
   }
-  const double vint = dc <= dm ? vc : vm;
   const double kb = std::max(Tb - v, 100.0) / h;
   if (d >= -h)
   {
