@@ -8,6 +8,7 @@
 #include "cfImageIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
+#include "cfMeshMeasures.h"
 
 #include <iostream>
 
@@ -97,12 +98,18 @@ Describe()
                  "together and split it");
 
   m.Group("Skin", "Outer skin options", true);
-  m.AddInteger("skinOpeningRadius", "Opening radius")
+  m.AddDouble("skinOpeningRadius", "Opening radius")
     .LongFlag("skinOpeningRadius")
-    .Default(0)
-    .Constraints(0, 10, 1)
-    .Description("Opening (voxels) before keeping the largest tissue part; detaches a head-rest touching the "
-                 "head");
+    .Default(cf::CraniofacialSurfacesFilter<itk::Image<short, 3>>::New()->GetSkinOpeningRadius())
+    .Constraints(0.0, 20.0, 0.5)
+    .Description("Opening (mm) before keeping the largest tissue part: detaches what touches the head through "
+                 "parts thinner than twice this (head-rest, couch pad, tubes, wires); 0 = none");
+  m.AddDouble("skinReachFromBone", "Reach from the bone")
+    .LongFlag("skinReachFromBone")
+    .Default(cf::CraniofacialSurfacesFilter<itk::Image<short, 3>>::New()->GetSkinMaximumDistanceFromBone())
+    .Constraints(0.0, 200.0, 1.0)
+    .Description("A thin part the opening detaches goes only when it reaches farther than this (mm) from the bone "
+                 "(a head-rest, a tube out of the mouth); ears and nostril rims stay. 0 = every detached part goes");
   m.AddBoolean("clipSkin", "Keep skin above a plane").LongFlag("clipSkin").Default(false);
   m.AddPoint("skinPlaneOrigin", "Skin plane point").LongFlag("skinPlaneOrigin").Description("LPS mm");
   m.AddDoubleVector("skinPlaneNormal", "Skin plane normal")
@@ -205,7 +212,8 @@ Extract(cf::cli::Context & ctx)
     f->SetMandiblePlaneOrigin(ToPoint(ctx.GetPoint("mandiblePlaneOrigin")));
     f->SetMandiblePlaneNormal(ToVector(ctx.GetDoubleVector("mandiblePlaneNormal"), "mandiblePlaneNormal"));
   }
-  f->SetSkinOpeningRadius(static_cast<unsigned int>(ctx.GetInteger("skinOpeningRadius")));
+  f->SetSkinOpeningRadius(ctx.GetDouble("skinOpeningRadius"));
+  f->SetSkinMaximumDistanceFromBone(ctx.GetDouble("skinReachFromBone"));
   if (ctx.GetBoolean("clipSkin"))
   {
     if (!ctx.IsSet("skinPlaneOrigin"))
@@ -240,7 +248,15 @@ Extract(cf::cli::Context & ctx)
       (ctx.IsSet("mandibleMesh") || ctx.IsSet("craniumMesh")))
   {
     const auto templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
-    split->SetInput(cranium);
+    // The image's other bone too: a jaw the position rule did not recognise may be among it; what fits neither
+    // template (vertebrae) is left out.
+    const cf::TriangleMesh *       other = f->GetOtherBoneOutput();
+    cf::TriangleMesh::ConstPointer bone = cranium;
+    if (other->GetNumberOfTriangles() > 0)
+    {
+      bone = cf::AppendMeshes(*cranium, *other);
+    }
+    split->SetInput(bone);
     split->SetInputName(input + " bone surface");
     split->SetTemplates(templates.GetMesh(cf::CraniofacialPart::Cranium),
                         templates.GetMesh(cf::CraniofacialPart::Mandible));

@@ -3,6 +3,8 @@
 
 #include "cfTriangleMesh.h"
 
+#include <vector>
+
 namespace cf
 {
 /** Edge counts of a triangle mesh: a closed 2-manifold has no boundary and no non-manifold edges.
@@ -60,6 +62,11 @@ AppendMeshes(const TriangleMesh & a, const TriangleMesh & b);
  * follows. The building block of connectivity and cropping filters. */
 TriangleMesh::Pointer
 ExtractTriangles(const TriangleMesh & mesh, const std::vector<TriangleMesh::IndexType> & triangleIds);
+
+/** The triangles of each connected piece (triangles sharing a point are connected), pieces in the order of their
+ * first triangle, triangles in mesh order. */
+std::vector<std::vector<TriangleMesh::IndexType>>
+ConnectedPieces(const TriangleMesh & mesh);
 } // namespace cf
 
 #endif

@@ -267,4 +267,48 @@ ExtractTriangles(const TriangleMesh & mesh, const std::vector<TriangleMesh::Inde
   }
   return out;
 }
+std::vector<std::vector<TriangleMesh::IndexType>>
+ConnectedPieces(const TriangleMesh & mesh)
+{
+  using IndexType = TriangleMesh::IndexType;
+  // Union-find over the points, joined along each triangle.
+  std::vector<IndexType> parent(static_cast<size_t>(mesh.GetNumberOfPoints()));
+  for (size_t i = 0; i < parent.size(); ++i)
+  {
+    parent[i] = static_cast<IndexType>(i);
+  }
+  auto root = [&parent](IndexType i) {
+    while (parent[static_cast<size_t>(i)] != i)
+    {
+      parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+      i = parent[static_cast<size_t>(i)];
+    }
+    return i;
+  };
+  const auto & t = mesh.GetTriangles();
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 1; k < 3; ++k)
+    {
+      const IndexType a = root(t(f, 0)), b = root(t(f, k));
+      if (a != b)
+      {
+        parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
+      }
+    }
+  }
+  std::vector<IndexType>              pieceOfRoot(parent.size(), -1);
+  std::vector<std::vector<IndexType>> pieces;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    auto & q = pieceOfRoot[static_cast<size_t>(root(t(f, 0)))];
+    if (q < 0)
+    {
+      q = static_cast<IndexType>(pieces.size());
+      pieces.emplace_back();
+    }
+    pieces[static_cast<size_t>(q)].push_back(f);
+  }
+  return pieces;
+}
 } // namespace cf

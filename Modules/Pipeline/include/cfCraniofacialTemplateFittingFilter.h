@@ -138,9 +138,13 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  /** Whether the image's mandible surface lies where the cranium's fit puts the mandible template. */
-  bool
-  MandibleLiesWhereTheCraniumPutsIt(const TriangleMesh & mandible) const;
+  /** The mandible template placed by the cranium's fitted similarity. */
+  TriangleMesh::Pointer
+  PlacedMandibleTemplate() const;
+  /** Of the image's mandible and other bone, the pieces that lie where the cranium's fit puts the mandible template,
+   * if they cover it; null otherwise. */
+  TriangleMesh::Pointer
+  FindMandibleWhereTheCraniumPutsIt(const TriangleMesh & candidates) const;
 
   std::string           m_InputName{ "CT image" };
   CraniofacialTemplates m_Templates;

@@ -154,22 +154,39 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
   };
 
   // The image-based separation needs a gap between the jaws, and it picks the mandible among the bone's parts by
-  // where it lies in the scanner's axes. With no gap (a closed bite), or when the part it picked is not where the
-  // cranium's fit puts the mandible template (a turned head, a vertebra taken for the jaw), the templates fitted
-  // together split the skull instead.
-  m_MandibleSplitByTemplates = m_Surfaces->GetMandibleOutput()->GetNumberOfPoints() == 0;
-  TriangleMesh::ConstPointer bone = m_Surfaces->GetCraniumOutput();
-  if (!m_MandibleSplitByTemplates)
+  // where it lies in the scanner's axes. So the jaw is looked for where the cranium's fit puts the mandible template,
+  // among the image's mandible and its other bone (a turned head: the jaw is there; a vertebra taken for the jaw: it is
+  // not kept). With no gap (a closed bite), or nothing there, the templates fitted together split the skull instead.
+  TriangleMesh::ConstPointer candidates = m_Surfaces->GetMandibleOutput();
+  if (m_Surfaces->GetOtherBoneOutput()->GetNumberOfTriangles() > 0)
+  {
+    candidates = candidates->GetNumberOfTriangles() > 0
+                   ? TriangleMesh::ConstPointer(AppendMeshes(*candidates, *m_Surfaces->GetOtherBoneOutput()))
+                   : TriangleMesh::ConstPointer(m_Surfaces->GetOtherBoneOutput());
+  }
+  TriangleMesh::Pointer jaw;
+  if (candidates->GetNumberOfTriangles() > 0)
   {
     fit(0);
-    if (!this->MandibleLiesWhereTheCraniumPutsIt(*subject[1]))
-    {
-      m_MandibleSplitByTemplates = true;
-      bone = AppendMeshes(*subject[0], *subject[1]);
-    }
+    jaw = this->FindMandibleWhereTheCraniumPutsIt(*candidates);
+  }
+  m_MandibleSplitByTemplates = jaw.IsNull();
+  const TriangleMesh * imageMandible = m_Surfaces->GetMandibleOutput();
+  if (jaw && (jaw->GetNumberOfTriangles() != imageMandible->GetNumberOfTriangles() ||
+              jaw->GetNumberOfPoints() != imageMandible->GetNumberOfPoints()))
+  {
+    subject[1] = jaw; // the jaw is not just the image's mandible (which stays the fit's input, for lazy updates)
   }
   if (m_MandibleSplitByTemplates)
   {
+    TriangleMesh::ConstPointer bone = m_Surfaces->GetCraniumOutput();
+    for (const TriangleMesh * more : { m_Surfaces->GetMandibleOutput(), m_Surfaces->GetOtherBoneOutput() })
+    {
+      if (more->GetNumberOfTriangles() > 0)
+      {
+        bone = AppendMeshes(*bone, *more);
+      }
+    }
     m_BoneSplit->SetInput(bone);
     m_BoneSplit->SetInputName(m_InputName + " bone surface");
     m_BoneSplit->GetRegistrationFilter()->SetNumberOfThreads(m_NumberOfThreads);
@@ -185,30 +202,61 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
 }
 
 template <typename TInputImage>
-bool
-CraniofacialTemplateFittingFilter<TInputImage>::MandibleLiesWhereTheCraniumPutsIt(const TriangleMesh & mandible) const
+TriangleMesh::Pointer
+CraniofacialTemplateFittingFilter<TInputImage>::PlacedMandibleTemplate() const
 {
-  // At least half the mandible template, placed by the cranium's fitted similarity, within 10 % of its size of the
-  // surface the image called mandible (the jaw opening moves the chin by a few mm, never by that much).
   Eigen::Matrix3d A;
   Eigen::Vector3d t;
   m_Registration[0]->GetFittedSimilarity(A, t);
-  const TriangleMesh &         templ = *m_Templates.Meshes[static_cast<unsigned int>(CraniofacialPart::Mandible)];
-  TriangleMesh::PointArrayType placed = templ.GetPoints();
-  for (Eigen::Index i = 0; i < placed.rows(); ++i)
+  const TriangleMesh & templ = *m_Templates.Meshes[static_cast<unsigned int>(CraniofacialPart::Mandible)];
+  auto                 placed = TriangleMesh::New();
+  placed->SetTriangles(templ.GetTriangles());
+  TriangleMesh::PointArrayType p = templ.GetPoints();
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
   {
-    placed.row(i) = (A * placed.row(i).transpose() + t).transpose();
+    p.row(i) = (A * p.row(i).transpose() + t).transpose();
   }
-  const auto   b = templ.GetBounds();
-  const double diagonal =
-    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  placed->SetPoints(p);
+  return placed;
+}
+
+template <typename TInputImage>
+TriangleMesh::Pointer
+CraniofacialTemplateFittingFilter<TInputImage>::FindMandibleWhereTheCraniumPutsIt(const TriangleMesh & candidates) const
+{
+  // Near = within 10 % of the placed template's size (the jaw opening moves the chin by a few mm, never by that
+  // much). A piece of the candidates is the jaw's when most of it is near the placed template; together the pieces
+  // must be near at least half of the template.
+  const auto   placed = this->PlacedMandibleTemplate();
+  const auto   b = placed->GetBounds();
+  const double near =
+    0.1 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
   auto locator = TriangleMeshPointLocator::New();
   locator->SetNumberOfThreads(m_NumberOfThreads);
-  locator->Build(mandible);
+  locator->Build(*placed);
   std::vector<TriangleMeshPointLocator::Result> res;
-  locator->FindClosestPoints(placed, res, 0.1 * diagonal * std::cbrt(A.determinant()));
-  const auto near = std::count_if(res.begin(), res.end(), [](const auto & r) { return r.Found(); });
-  return near >= 0.5 * static_cast<double>(res.size());
+  locator->FindClosestPoints(candidates.GetPoints(), res, near);
+  std::vector<TriangleMesh::IndexType> jawTriangles;
+  for (const auto & piece : ConnectedPieces(candidates))
+  {
+    const auto nearTriangles = std::count_if(piece.begin(), piece.end(), [&](TriangleMesh::IndexType f) {
+      return res[static_cast<size_t>(candidates.GetTriangles()(f, 0))].Found();
+    });
+    if (2 * nearTriangles >= static_cast<std::ptrdiff_t>(piece.size()))
+    {
+      jawTriangles.insert(jawTriangles.end(), piece.begin(), piece.end());
+    }
+  }
+  if (jawTriangles.empty())
+  {
+    return nullptr;
+  }
+  std::sort(jawTriangles.begin(), jawTriangles.end());
+  auto jaw = ExtractTriangles(candidates, jawTriangles);
+  locator->Build(*jaw);
+  locator->FindClosestPoints(placed->GetPoints(), res, near);
+  const auto covered = std::count_if(res.begin(), res.end(), [](const auto & r) { return r.Found(); });
+  return 2 * covered >= static_cast<std::ptrdiff_t>(res.size()) ? jaw : nullptr;
 }
 
 template <typename TInputImage>

@@ -18,8 +18,9 @@ namespace cf
  * frame), are fitted onto the whole bone surface (MeshToMeshRegistrationFilter: pose search, then the deformation),
  * and every triangle of the bone goes to the part whose fitted template is nearer to it. The mandible is then the
  * largest connected piece of the triangles that went to it (stray bits near the contacts go back to the cranium), and
- * pieces of cranium enclosed by mandible become mandible. Both outputs are open at the cut; the fits that follow flag
- * the template vertices whose counterparts lie on it (RejectSubjectBoundary).
+ * pieces of cranium enclosed by mandible become mandible; connected pieces of the input that lie mostly away from
+ * both fitted templates (vertebrae, the hyoid) are left out (MaximumDistance). Both outputs are open at the cut; the
+ * fits that follow flag the template vertices whose counterparts lie on it (RejectSubjectBoundary).
  *
  * Inputs: the bone surface (input 0; SetInputName names it in errors), the cranium and mandible templates
  * (SetTemplates). GetRegistrationFilter() sets
@@ -39,6 +40,13 @@ public:
   /** The generic cranium and mandible templates (the same frame). */
   void
   SetTemplates(const TriangleMesh * cranium, const TriangleMesh * mandible);
+
+  /** A connected piece of the bone of which most lies farther than this (mm) from both fitted templates is neither
+   * cranium nor mandible (a vertebra, the hyoid, a loose fragment) and is left out of both outputs; 10 by default. */
+  itkSetMacro(MaximumDistance, double);
+  itkGetConstMacro(MaximumDistance, double);
+  /** Bone triangles left out by the last update. */
+  itkGetConstMacro(NumberOfDroppedTriangles, TriangleMesh::IndexType);
 
   MeshToMeshRegistrationFilter *
   GetRegistrationFilter()
@@ -77,6 +85,8 @@ protected:
 private:
   TriangleMesh::Pointer                 m_JointTemplate;
   TriangleMesh::IndexType               m_CraniumPoints{ 0 }, m_CraniumTriangles{ 0 };
+  double                                m_MaximumDistance{ 10.0 };
+  TriangleMesh::IndexType               m_NumberOfDroppedTriangles{ 0 };
   MeshToMeshRegistrationFilter::Pointer m_Registration;
 };
 } // namespace cf

@@ -163,22 +163,52 @@ TemplateBoneSplitFilter::GenerateData()
     locator->FindClosestCompatiblePoints(centroids, normals, angles, toMandible);
     locator->FindClosestPoints(centroids, anyMandible);
   }
-  constexpr char    Cranium = 0, Mandible = 1;
-  std::vector<char> labels(static_cast<size_t>(t.rows()));
+  constexpr char         Cranium = 0, Mandible = 1, Neither = 2;
+  std::vector<char>      labels(static_cast<size_t>(t.rows()));
+  const auto             neighbours = EdgeNeighbours(t);
+  std::vector<IndexType> piece;
+  // Bone apart from the skull (a vertebra, the hyoid, a fragment): a connected piece of the input of which most lies
+  // farther than MaximumDistance from both fitted templates belongs to neither.
+  const IndexType        inputPieces = Pieces(t, labels, 0, neighbours, piece);
+  std::vector<IndexType> near(static_cast<size_t>(inputPieces), 0), all(static_cast<size_t>(inputPieces), 0);
+  const double           d2 = m_MaximumDistance * m_MaximumDistance;
   for (size_t f = 0; f < labels.size(); ++f)
   {
+    ++all[static_cast<size_t>(piece[f])];
+    near[static_cast<size_t>(piece[f])] +=
+      std::min(anyCranium[f].SquaredDistance, anyMandible[f].SquaredDistance) <= d2 ? 1 : 0;
+  }
+  m_NumberOfDroppedTriangles = 0;
+  for (size_t f = 0; f < labels.size(); ++f)
+  {
+    if (2 * near[static_cast<size_t>(piece[f])] < all[static_cast<size_t>(piece[f])])
+    {
+      labels[f] = Neither;
+      ++m_NumberOfDroppedTriangles;
+      continue;
+    }
     // Compatible distances when both parts have a compatible point, plain ones otherwise.
     const bool   both = toCranium[f].Found() && toMandible[f].Found();
     const double dc = both ? toCranium[f].SquaredDistance : anyCranium[f].SquaredDistance;
     const double dm = both ? toMandible[f].SquaredDistance : anyMandible[f].SquaredDistance;
     labels[f] = dm < dc ? Mandible : Cranium;
   }
+  // A piece of the input that is mostly mandible is all mandible: where the image did separate the jaws (the mandible
+  // came as its own piece, only its condyles near the cranium's template), the cut is the image's. (Not the other way:
+  // with a closed bite the mandible is a small share of the one piece.)
+  std::vector<IndexType> mandibleVotes(static_cast<size_t>(inputPieces), 0);
+  for (size_t f = 0; f < labels.size(); ++f)
+    mandibleVotes[static_cast<size_t>(piece[f])] += labels[f] == Mandible ? 1 : 0;
+  for (size_t f = 0; f < labels.size(); ++f)
+  {
+    const auto q = static_cast<size_t>(piece[f]);
+    if (labels[f] != Neither && 10 * mandibleVotes[q] >= 8 * all[q])
+      labels[f] = Mandible;
+  }
 
   // The mandible is one piece: its largest; the other bits near the contacts go back to the cranium, and cranium bits
   // surrounded by mandible join it.
-  const auto             neighbours = EdgeNeighbours(t);
-  std::vector<IndexType> piece;
-  const IndexType        mandiblePieces = Pieces(t, labels, Mandible, neighbours, piece);
+  const IndexType mandiblePieces = Pieces(t, labels, Mandible, neighbours, piece);
   if (mandiblePieces == 0)
   {
     cfThrowMacro(this->GetInputName() << ": no bone lies nearer the fitted mandible template than the cranium's");
@@ -211,7 +241,7 @@ TemplateBoneSplitFilter::GenerateData()
       labels[f] = Mandible;
   }
 
-  std::vector<IndexType> ids[2];
+  std::vector<IndexType> ids[3];
   for (size_t f = 0; f < labels.size(); ++f)
     ids[static_cast<size_t>(labels[f])].push_back(static_cast<IndexType>(f));
   this->GetCraniumOutput()->Graft(ExtractTriangles(*bone, ids[0]));
@@ -223,5 +253,7 @@ TemplateBoneSplitFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "Templates: " << (m_JointTemplate ? "set" : "none") << '\n';
+  os << indent << "MaximumDistance: " << m_MaximumDistance << '\n';
+  os << indent << "NumberOfDroppedTriangles: " << m_NumberOfDroppedTriangles << '\n';
 }
 } // namespace cf

@@ -175,16 +175,18 @@ TEST(CraniofacialTemplateFittingFilter, MissingTemplatesAreAnError)
 // itself the mandible split still assumes the LPS frame: issue 13, part 2.)
 TEST(CraniofacialTemplateFittingFilter, SameFitInAnyScannerFrame)
 {
+  // The same CT with its direction cosines and origin rewritten (the head turned and moved in the scanner's frame):
+  // every fitted template, mapped back, lands where it did in the original frame.
   auto source = cf::HeadPhantomImageSource::New(); // the subject of the test above, 1 mm
   source->SetSeed(1);
   source->SetSubjectIndex(3);
   source->SetNoiseSigma(20.0);
+  source->Update();
   auto reference = FilterType::New();
   reference->SetInput(source->GetOutput());
   reference->SetTemplates(Templates());
   reference->GetSurfacesFilter()->SetSkinThreshold(-400.0);
   reference->Update();
-  const cf::CraniofacialPart parts[] = { cf::CraniofacialPart::Cranium, cf::CraniofacialPart::Face };
   struct Frame
   {
     double          ax, ay, az;
@@ -199,24 +201,33 @@ TEST(CraniofacialTemplateFittingFilter, SameFitInAnyScannerFrame)
       (Eigen::AngleAxisd(f.az * d, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(f.ay * d, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(f.ax * d, Eigen::Vector3d::UnitX()))
         .toRotationMatrix();
-    std::array<cf::MeshToMeshRegistrationFilter::Pointer, 2> fits;
-    for (unsigned int k = 0; k < 2; ++k)
+    auto ct = ImageType::New();
+    ct->Graft(source->GetOutput());
+    ImageType::DirectionType direction;
+    ImageType::PointType     origin;
+    for (unsigned r = 0; r < 3; ++r)
     {
-      const auto part = parts[k];
-      auto       surface = cf::TriangleMesh::New();
-      surface->DeepCopy(reference->GetSurfacesFilter()->GetOutput(static_cast<unsigned int>(part)));
-      auto & p = surface->GetPoints();
-      for (Eigen::Index i = 0; i < p.rows(); ++i)
-        p.row(i) = (R * p.row(i).transpose() + f.shift).transpose();
-      surface->Modified();
-      fits[k] = cf::MeshToMeshRegistrationFilter::New();
-      fits[k]->SetMovingMesh(Templates().GetMesh(part));
-      fits[k]->SetFixedMesh(surface);
-      if (k == 1)
-        cf::StartFromCraniumPose(*fits[0], *fits[1]);
-      fits[k]->Update();
+      origin[r] = f.shift[r];
+      for (unsigned c = 0; c < 3; ++c)
+      {
+        origin[r] += R(r, c) * source->GetOutput()->GetOrigin()[c];
+        direction(r, c) = 0.0;
+        for (unsigned k = 0; k < 3; ++k)
+          direction(r, c) += R(r, k) * source->GetOutput()->GetDirection()(k, c);
+      }
+    }
+    ct->SetDirection(direction);
+    ct->SetOrigin(origin);
+    auto turned = FilterType::New();
+    turned->SetInput(ct);
+    turned->SetTemplates(Templates());
+    turned->GetSurfacesFilter()->SetSkinThreshold(-400.0);
+    turned->Update();
+    for (unsigned int p = 0; p < cf::NumberOfCraniofacialParts; ++p)
+    {
+      const auto   part = static_cast<cf::CraniofacialPart>(p);
       const auto & a = reference->GetOutput(part)->GetPoints();
-      const auto & b = fits[k]->GetOutput()->GetPoints();
+      const auto & b = turned->GetOutput(part)->GetPoints();
       ASSERT_EQ(a.rows(), b.rows());
       double sum = 0;
       for (Eigen::Index i = 0; i < a.rows(); ++i)
@@ -225,10 +236,9 @@ TEST(CraniofacialTemplateFittingFilter, SameFitInAnyScannerFrame)
       }
       const double mean = sum / static_cast<double>(a.rows());
       std::cout << cf::CraniofacialPartName(part) << ": mean " << mean << " mm from the fit in the CT's own frame ("
-                << fits[k]->GetSummary().Start << ", surface mean " << fits[k]->GetSummary().TemplateToSubjectMean
-                << " mm)\n";
+                << turned->GetRegistrationFilter(part)->GetSummary().Start << ", jaw split by templates "
+                << turned->GetMandibleSplitByTemplates() << ")\n";
       EXPECT_LE(mean, 0.1) << cf::CraniofacialPartName(part);
-      EXPECT_LE(fits[k]->GetSummary().TemplateToSubjectMean, 0.3);
     }
   }
 }

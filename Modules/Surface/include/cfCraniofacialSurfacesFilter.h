@@ -16,16 +16,18 @@
 namespace cf
 {
 /** \class CraniofacialSurfacesFilter
- * \brief From a head CT to three surfaces: cranium (output 0), mandible (1) and outer skin (2).
+ * \brief From a head CT to three surfaces: cranium (output 0), mandible (1) and outer skin (2), and the other bone
+ * (3: the bone components the separation gave to neither part, e.g. vertebrae, or a jaw it did not recognise).
  *
  * A mini-pipeline of the Surface module's filters, each re-running only when its own inputs or parameters
  * changed (changing the skin threshold re-runs the skin branch only; a second Update() runs nothing):
  *
  *   thresholds:  CTThresholdsCalculator (image statistics; skipped in Fixed mode)
- *   bone:        MandibleSeparationImageFilter → LabelIsoSurfaceMeshFilter (labels 1, 2) →
- *                per bone: MeshConnectivityFilter (largest) → WindowedSincSmoothMeshFilter → DecimateMeshFilter
- *   skin:        OuterSkinGreyImageFilter → IsoSurfaceMeshFilter → MeshConnectivityFilter (largest) →
- *                [PlaneClipMeshFilter] → WindowedSincSmoothMeshFilter → DecimateMeshFilter
+ *   bone:        MandibleSeparationImageFilter → LabelIsoSurfaceMeshFilter (labels 1, 2, 3) →
+ *                cranium, mandible: MeshConnectivityFilter (largest) → WindowedSincSmoothMeshFilter →
+ * DecimateMeshFilter other bone: WindowedSincSmoothMeshFilter → DecimateMeshFilter (every piece) skin:
+ * OuterSkinGreyImageFilter → IsoSurfaceMeshFilter → MeshConnectivityFilter (largest) → [PlaneClipMeshFilter] →
+ * WindowedSincSmoothMeshFilter → DecimateMeshFilter
  *
  * The bone label volume and the skin's masked grey volume are released once contoured (they are the largest
  * intermediates; see the memory figures in Testing/Benchmarks/Surface). No bone or no skin surface at the chosen
@@ -65,7 +67,8 @@ public:
   {
     Cranium = 0,
     Mandible = 1,
-    Skin = 2
+    Skin = 2,
+    OtherBone = 3
   };
 
   /** Name of the input in error messages (the CLI passes the file name); "CT image" by default. */
@@ -98,8 +101,27 @@ public:
   itkGetConstMacro(MandiblePlaneNormal, VectorType);
 
   // Skin
-  itkSetMacro(SkinOpeningRadius, unsigned int);
-  itkGetConstMacro(SkinOpeningRadius, unsigned int);
+  /** Opening (mm) before the largest tissue part is kept: detaches what touches the head through parts thinner than
+   * twice this (head-rest shells, couch pads, tubes, wires); what it shaved off within this distance of the head is put
+   * back. 0 = none. Default 2.5 mm (Documentation/CraniofacialSurfaces.md, "Only the head"). */
+  itkSetMacro(SkinOpeningRadius, double);
+  itkGetConstMacro(SkinOpeningRadius, double);
+  /** The thin parts the opening detaches go only when they reach farther than this (mm) from the bone
+   * (OuterSkinGreyImageFilter::SetMaximumDistanceFromBone; 0 = all of them go). */
+  void
+  SetSkinMaximumDistanceFromBone(double millimetres)
+  {
+    if (millimetres != m_SkinMask->GetMaximumDistanceFromBone())
+    {
+      m_SkinMask->SetMaximumDistanceFromBone(millimetres);
+      this->Modified();
+    }
+  }
+  double
+  GetSkinMaximumDistanceFromBone() const
+  {
+    return m_SkinMask->GetMaximumDistanceFromBone();
+  }
   /** Keep only the skin on the side of the plane its normal points to (off by default). */
   itkSetMacro(ClipSkin, bool);
   itkGetConstMacro(ClipSkin, bool);
@@ -151,6 +173,12 @@ public:
   {
     return this->GetOutput(Skin);
   }
+  /** Bone components assigned to neither part (empty when there are none). */
+  TriangleMesh *
+  GetOtherBoneOutput()
+  {
+    return this->GetOutput(OtherBone);
+  }
   TriangleMesh *
   GetOutput(unsigned int i)
   {
@@ -193,7 +221,7 @@ public:
   {
     return m_SkinSurface;
   }
-  /** Clean-up chains, indexed by output (Cranium, Mandible, Skin). */
+  /** Clean-up chains, indexed by output (Cranium, Mandible, Skin; smoothing and decimation also OtherBone). */
   const MeshConnectivityFilter *
   GetConnectivityFilter(unsigned int i) const
   {
@@ -233,7 +261,7 @@ private:
   PointListType           m_MandibleSeeds;
   PointType               m_MandiblePlaneOrigin;
   VectorType              m_MandiblePlaneNormal;
-  unsigned int            m_SkinOpeningRadius{ 0 };
+  double                  m_SkinOpeningRadius{ 2.5 };
   bool                    m_ClipSkin{ false };
   PointType               m_SkinPlaneOrigin;
   VectorType              m_SkinPlaneNormal;
@@ -256,8 +284,8 @@ private:
   typename SkinSurfaceFilterType::Pointer              m_SkinSurface;
   PlaneClipMeshFilter::Pointer                         m_SkinClip;
   std::array<MeshConnectivityFilter::Pointer, 3>       m_Connectivity;
-  std::array<WindowedSincSmoothMeshFilter::Pointer, 3> m_Smoothing;
-  std::array<DecimateMeshFilter::Pointer, 3>           m_Decimation;
+  std::array<WindowedSincSmoothMeshFilter::Pointer, 4> m_Smoothing;
+  std::array<DecimateMeshFilter::Pointer, 4>           m_Decimation;
 };
 
 extern template class CraniofacialSurfacesFilter<itk::Image<short, 3>>;

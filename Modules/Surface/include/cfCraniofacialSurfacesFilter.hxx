@@ -15,8 +15,8 @@ template <typename TInputImage>
 CraniofacialSurfacesFilter<TInputImage>::CraniofacialSurfacesFilter()
 {
   this->SetNumberOfRequiredInputs(1);
-  this->SetNumberOfRequiredOutputs(3);
-  for (unsigned int i = 1; i < 3; ++i)
+  this->SetNumberOfRequiredOutputs(4);
+  for (unsigned int i = 1; i < 4; ++i)
   {
     this->SetNthOutput(i, this->MakeOutput(i));
   }
@@ -47,12 +47,19 @@ CraniofacialSurfacesFilter<TInputImage>::CraniofacialSurfacesFilter()
     m_Decimation[i]->SetInput(m_Smoothing[i]->GetOutput());
   }
   m_SkinClip->SetInputName(names[Skin]);
+  m_Smoothing[OtherBone] = WindowedSincSmoothMeshFilter::New();
+  m_Smoothing[OtherBone]->SetInputName("other bone surface");
+  m_Decimation[OtherBone] = DecimateMeshFilter::New();
+  m_Decimation[OtherBone]->SetInputName("other bone surface");
+  m_Decimation[OtherBone]->SetInput(m_Smoothing[OtherBone]->GetOutput());
 
   // The fixed wiring; GenerateData only passes the input and the parameters.
   m_BoneSurface->SetLabelImage(m_MandibleFilter->GetOutput());
-  m_BoneSurface->SetLabels({ MandibleFilterType::CraniumLabel, MandibleFilterType::MandibleLabel });
+  m_BoneSurface->SetLabels(
+    { MandibleFilterType::CraniumLabel, MandibleFilterType::MandibleLabel, MandibleFilterType::OtherBoneLabel });
   m_Connectivity[Cranium]->SetInput(m_BoneSurface->GetOutput(0));
   m_Connectivity[Mandible]->SetInput(m_BoneSurface->GetOutput(1));
+  m_Smoothing[OtherBone]->SetInput(m_BoneSurface->GetOutput(2));
   m_SkinSurface->SetInput(m_SkinMask->GetOutput());
   m_Connectivity[Skin]->SetInput(m_SkinSurface->GetOutput());
   m_SkinClip->SetInput(m_Connectivity[Skin]->GetOutput());
@@ -125,9 +132,11 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
                                                                               m_Smoothing[0],
                                                                               m_Smoothing[1],
                                                                               m_Smoothing[2],
+                                                                              m_Smoothing[3],
                                                                               m_Decimation[0],
                                                                               m_Decimation[1],
-                                                                              m_Decimation[2] })
+                                                                              m_Decimation[2],
+                                                                              m_Decimation[3] })
   {
     po->SetReleaseDataFlag(m_ReleaseIntermediateData);
   }
@@ -199,10 +208,28 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
     }
   }
 
+  if (m_BoneSurface->GetOutput(2)->GetNumberOfTriangles() == 0)
+  {
+    this->GetOutput(OtherBone)->Initialize();
+  }
+  else
+  {
+    m_Smoothing[OtherBone]->SetNumberOfIterations(m_SmoothingIterations);
+    m_Smoothing[OtherBone]->SetPassBand(m_SmoothingPassBand);
+    m_Decimation[OtherBone]->SetTargetNumberOfPoints(m_MandibleTargetNumberOfPoints);
+    m_Decimation[OtherBone]->Update();
+    this->GetOutput(OtherBone)->Graft(m_Decimation[OtherBone]->GetOutput());
+    if (m_ReleaseIntermediateData)
+    {
+      m_Decimation[OtherBone]->GetOutput()->ReleaseData();
+    }
+  }
+
   // Skin branch.
   m_SkinMask->SetInput(input);
   m_SkinMask->SetSkinThreshold(m_ChosenSkinThreshold);
   m_SkinMask->SetOpeningRadius(m_SkinOpeningRadius);
+  m_SkinMask->SetBoneThreshold(m_ChosenBoneThreshold);
   // Last reader of the CT: it may take over the input's buffer (the input is released after it).
   m_SkinMask->SetInPlace(m_ReleaseInputData);
   m_SkinSurface->SetIsoValue(m_ChosenSkinThreshold);
@@ -261,6 +288,7 @@ CraniofacialSurfacesFilter<TInputImage>::PrintSelf(std::ostream & os, itk::Inden
   os << indent << "MandiblePlaneOrigin: " << m_MandiblePlaneOrigin << '\n';
   os << indent << "MandiblePlaneNormal: " << m_MandiblePlaneNormal << '\n';
   os << indent << "SkinOpeningRadius: " << m_SkinOpeningRadius << '\n';
+  os << indent << "SkinMaximumDistanceFromBone: " << this->GetSkinMaximumDistanceFromBone() << '\n';
   os << indent << "ClipSkin: " << m_ClipSkin << '\n';
   os << indent << "SkinPlaneOrigin: " << m_SkinPlaneOrigin << '\n';
   os << indent << "SkinPlaneNormal: " << m_SkinPlaneNormal << '\n';

@@ -140,6 +140,7 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
   m_ErosionRadiusUsed = 0;
   m_NumberOfCraniumVoxels = 0;
   m_NumberOfMandibleVoxels = 0;
+  m_NumberOfOtherBoneVoxels = 0;
   this->UpdateProgress(0.05f);
 
   // States in the output buffer: 0 none, 1 cranium, 2 mandible, 4 bone not yet assigned, 5 largest component.
@@ -149,11 +150,26 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
 
   auto finish = [&](SeparationType how) {
     m_SeparationMethod = how;
+    // The other large components stay, as other bone: a pipeline that knows the head's shape may find the jaw (or a
+    // vertebra to leave out) among them.
+    for (size_t c = 1; c < components.size(); ++c)
+    {
+      const auto & part = components[c];
+      if (static_cast<double>(part.Size) < m_MinimumOtherBoneFraction * static_cast<double>(components.front().Size))
+      {
+        break; // sorted by size
+      }
+      if (d[part.Seed] == 4)
+      {
+        FloodFill(vol, { part.Seed }, 4, OtherBoneLabel, VoxelConnectivity::Full);
+      }
+    }
     for (std::int64_t i = 0; i < n; ++i)
     {
       d[i] = d[i] == 5 ? CraniumLabel : (d[i] == 4 ? 0 : d[i]);
       m_NumberOfCraniumVoxels += d[i] == CraniumLabel;
       m_NumberOfMandibleVoxels += d[i] == MandibleLabel;
+      m_NumberOfOtherBoneVoxels += d[i] == OtherBoneLabel;
     }
     this->UpdateProgress(1.0f);
   };
@@ -265,8 +281,10 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
   const auto cropToPhysical = detail::MakeVoxelToPhysical(input, cropRegion.GetIndex());
 
   using BallType = itk::BinaryBallStructuringElement<unsigned char, 3>;
-  for (unsigned int r = 1; r <= m_MaximumErosionRadius; ++r)
-  {
+  // With the position rule first; then, without seeds, the largest eroded-off part of mandible size is kept as other
+  // bone (the rule assumes the head upright in the scanner's axes; a pipeline that knows the head's shape may find the
+  // jaw in it).
+  auto erodeAndSplit = [&](unsigned int r, bool byRule) -> bool {
     BallType ball;
     ball.SetRadius(r);
     ball.CreateStructuringElement();
@@ -279,15 +297,18 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
     auto        eroded = erode->GetOutput();
     VoxelVolume ev{ eroded->GetBufferPointer(), cv.Size };
     auto        parts = FindComponents(ev, 1, 4, VoxelConnectivity::Full);
-    this->UpdateProgress(0.3f + 0.6f * static_cast<float>(r) / static_cast<float>(m_MaximumErosionRadius));
     if (parts.size() < 2)
     {
-      continue;
+      return false;
     }
-    const int m = chooseMandible(ev, parts, cropToPhysical);
+    const int m =
+      byRule
+        ? chooseMandible(ev, parts, cropToPhysical)
+        : (static_cast<double>(parts[1].Size) >= m_MinimumMandibleFraction * static_cast<double>(parts[0].Size) ? 1
+                                                                                                                : -1);
     if (m < 0)
     {
-      continue;
+      return false;
     }
     // Cores 1 and 2; the rest of the original component (3) is grown into from the cores.
     FloodFill(ev, { parts.front().Seed }, 4, CraniumLabel, VoxelConnectivity::Full);
@@ -309,7 +330,7 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
     }
     if (static_cast<double>(grownMandible) > m_MaximumMandibleFraction * static_cast<double>(grownCranium))
     {
-      continue;
+      return false;
     }
     for (std::int64_t k = 0; k < cv.Size[2]; ++k)
       for (std::int64_t j = 0; j < cv.Size[1]; ++j)
@@ -318,12 +339,28 @@ MandibleSeparationImageFilter<TInputImage>::GenerateData()
           const auto e = ev.Data[VoxelIndex(cv, i, j, k)];
           if (e != 0)
           {
-            d[VoxelIndex(vol, i + lo[0], j + lo[1], k + lo[2])] = e == 3 ? CraniumLabel : e;
+            d[VoxelIndex(vol, i + lo[0], j + lo[1], k + lo[2])] =
+              e == 3 ? CraniumLabel : (e == MandibleLabel && !byRule ? OtherBoneLabel : e);
           }
         }
     m_ErosionRadiusUsed = r;
-    finish(SeparationType::Eroded);
-    return;
+    return true;
+  };
+  for (unsigned int r = 1; r <= m_MaximumErosionRadius; ++r)
+  {
+    this->UpdateProgress(0.3f + 0.5f * static_cast<float>(r) / static_cast<float>(m_MaximumErosionRadius));
+    if (erodeAndSplit(r, true))
+    {
+      finish(SeparationType::Eroded);
+      return;
+    }
+  }
+  for (unsigned int r = 1; r <= m_MaximumErosionRadius && m_MandibleSeeds.empty(); ++r)
+  {
+    if (erodeAndSplit(r, false))
+    {
+      break;
+    }
   }
   finish(SeparationType::NotSeparated);
 }
@@ -338,6 +375,7 @@ MandibleSeparationImageFilter<TInputImage>::PrintSelf(std::ostream & os, itk::In
   os << indent << "MaximumErosionRadius: " << m_MaximumErosionRadius << '\n';
   os << indent << "MinimumMandibleFraction: " << m_MinimumMandibleFraction << '\n';
   os << indent << "MaximumMandibleFraction: " << m_MaximumMandibleFraction << '\n';
+  os << indent << "MinimumOtherBoneFraction: " << m_MinimumOtherBoneFraction << '\n';
   os << indent << "MandibleSeeds: " << m_MandibleSeeds.size() << '\n';
   for (const auto & s : m_MandibleSeeds)
   {
@@ -349,6 +387,7 @@ MandibleSeparationImageFilter<TInputImage>::PrintSelf(std::ostream & os, itk::In
   os << indent << "ErosionRadiusUsed: " << m_ErosionRadiusUsed << '\n';
   os << indent << "NumberOfCraniumVoxels: " << m_NumberOfCraniumVoxels << '\n';
   os << indent << "NumberOfMandibleVoxels: " << m_NumberOfMandibleVoxels << '\n';
+  os << indent << "NumberOfOtherBoneVoxels: " << m_NumberOfOtherBoneVoxels << '\n';
 }
 } // namespace cf
 

@@ -4,6 +4,8 @@
 #include "itkImage.h"
 #include "itkInPlaceImageFilter.h"
 
+#include <limits>
+
 #include <cstdint>
 
 namespace cf
@@ -12,7 +14,7 @@ namespace cf
  * \brief The CT's grey values edited so that their iso-surface at SkinThreshold is the outer skin alone.
  *
  * Computes the outer-skin mask of OuterSkinMaskImageFilter (largest 26-connected tissue part, optional
- * opening of OpeningRadius voxels against a touching head-rest, cavities not reached from the volume border
+ * opening of OpeningRadius mm against a touching head-rest, cavities not reached from the volume border
  * count as inside) and writes the grey values masked by it: outside the skin, voxels that reach the
  * threshold (table, head-rest, debris) are set below it (to the data minimum); inside, voxels below it
  * (airways, sinuses) are set above it (to the data maximum); all others keep their value. Contouring the
@@ -50,9 +52,26 @@ public:
   itkSetMacro(SkinThreshold, double);
   itkGetConstMacro(SkinThreshold, double);
 
-  /** Radius (voxels) of the opening applied before choosing the largest component; 0 (default) = none. */
-  itkSetMacro(OpeningRadius, unsigned int);
-  itkGetConstMacro(OpeningRadius, unsigned int);
+  /** Radius (mm) of the opening applied before choosing the largest component (whole voxels along each axis,
+   * VoxelRadii); 0 (default) = none. */
+  itkSetMacro(OpeningRadius, double);
+  itkGetConstMacro(OpeningRadius, double);
+
+  /** With an opening: the bone (voxels at or above BoneThreshold) and the reach of the head from it. A thin part the
+   * opening detached is removed only if some of it lies farther than MaximumDistanceFromBone (mm, measured on a
+   * 4 mm grid, so to within about 3 mm) from any bone: a head-rest, a tube out of the mouth, a wire; ears and
+   * nostril rims come back. A distance of 0 removes every thin part the opening detached; with no bone threshold (NaN,
+   * the default) only the size test below applies. */
+  itkSetMacro(BoneThreshold, double);
+  itkGetConstMacro(BoneThreshold, double);
+  itkSetMacro(MaximumDistanceFromBone, double);
+  itkGetConstMacro(MaximumDistanceFromBone, double);
+
+  /** With an opening: a thin part the opening detached whose bounding box has a larger diagonal than this (mm) is
+   * removed whatever its distance from the bone (a head-rest cradling the head, a couch pad); an ear is about
+   * 60–75 mm long. 0 = no size test. Default 100 mm. */
+  itkSetMacro(MaximumThinPartExtent, double);
+  itkGetConstMacro(MaximumThinPartExtent, double);
 
   /** Voxels of the kept tissue part (before cavity filling) after the last update. */
   itkGetConstMacro(NumberOfTissueVoxels, std::int64_t);
@@ -74,7 +93,10 @@ protected:
 
 private:
   double       m_SkinThreshold{ -500.0 };
-  unsigned int m_OpeningRadius{ 0 };
+  double       m_OpeningRadius{ 0.0 };
+  double       m_BoneThreshold{ std::numeric_limits<double>::quiet_NaN() };
+  double       m_MaximumDistanceFromBone{ 40.0 };
+  double       m_MaximumThinPartExtent{ 100.0 };
   std::int64_t m_NumberOfTissueVoxels{ 0 };
   double       m_InputMinimum{ 0.0 };
   double       m_InputMaximum{ 0.0 };

@@ -11,7 +11,7 @@ namespace cf
  * included), 0 outside; the CT table, head-rest and debris are outside.
  *
  * Thresholds at SkinThreshold (voxels ≥ threshold are tissue), keeps the largest 26-connected tissue
- * component (after an optional opening of OpeningRadius voxels that detaches a head-rest touching the head;
+ * component (after an optional opening of OpeningRadius mm that detaches a head-rest touching the head;
  * what the opening removed within that radius of the head is put back), then flood-fills the background
  * from the volume border through face-connected voxels: whatever the flood does not reach is inside.
  * Cavities open to the outside through passages the flood can enter (nostrils at fine resolution) stay
@@ -43,9 +43,10 @@ public:
   itkSetMacro(SkinThreshold, double);
   itkGetConstMacro(SkinThreshold, double);
 
-  /** Radius (voxels) of the opening applied before choosing the largest component; 0 (default) = none. */
-  itkSetMacro(OpeningRadius, unsigned int);
-  itkGetConstMacro(OpeningRadius, unsigned int);
+  /** Radius (mm) of the opening applied before choosing the largest component (whole voxels along each axis,
+   * VoxelRadii); 0 (default) = none. */
+  itkSetMacro(OpeningRadius, double);
+  itkGetConstMacro(OpeningRadius, double);
 
   /** Whether cavities not reached from outside count as inside (default on). */
   itkSetMacro(FillCavities, bool);
@@ -69,7 +70,7 @@ protected:
 
 private:
   double       m_SkinThreshold{ -500.0 };
-  unsigned int m_OpeningRadius{ 0 };
+  double       m_OpeningRadius{ 0.0 };
   bool         m_FillCavities{ true };
   std::int64_t m_NumberOfTissueVoxels{ 0 };
 };

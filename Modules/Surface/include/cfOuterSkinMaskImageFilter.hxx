@@ -44,6 +44,10 @@ OuterSkinMaskImageFilter<TInputImage>::GenerateData()
   {
     cfThrowMacro("skin threshold: not a finite number");
   }
+  if (!(m_OpeningRadius >= 0.0) || !std::isfinite(m_OpeningRadius))
+  {
+    cfThrowMacro("skin opening radius: " << m_OpeningRadius << " mm; must be zero or positive");
+  }
   OutputImageType * output = this->GetOutput();
   output->SetBufferedRegion(output->GetRequestedRegion());
   output->Allocate();
@@ -60,8 +64,10 @@ OuterSkinMaskImageFilter<TInputImage>::GenerateData()
     d[i] = static_cast<double>(in[i]) >= m_SkinThreshold ? 1 : 0;
   }
   this->UpdateProgress(0.1f);
-  m_NumberOfTissueVoxels = OuterSkinMaskInPlace(
-    vol, m_OpeningRadius, m_FillCavities, [this](float f) { this->UpdateProgress(0.1f + 0.9f * f); });
+  m_NumberOfTissueVoxels = OuterSkinMaskInPlace(vol,
+                                                VoxelRadii(m_OpeningRadius, input->GetSpacing().GetDataPointer()),
+                                                m_FillCavities,
+                                                [this](float f) { this->UpdateProgress(0.1f + 0.9f * f); });
   this->UpdateProgress(1.0f);
 }
 

@@ -2,6 +2,7 @@
 #define cfVoxelConnectivity_h
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -60,17 +61,41 @@ std::int64_t
 GrowLabels(VoxelVolume & volume, const std::vector<std::uint8_t> & labels, std::uint8_t unassigned,
            VoxelConnectivity connectivity);
 
+/** Which thin parts of the tissue (detached from the head by the skin's opening) are not the head. Either test
+ * true removes the part; with neither set, every detached part is removed. \ingroup CranioFaceSurface */
+struct ThinPartRule
+{
+  /** Is this voxel (index) too far from the head's bone? */
+  std::function<bool(std::int64_t)> FarFromHead;
+  /** Is this whole part too large to be an ear or a nostril rim? */
+  std::function<bool(const VoxelComponent &)> TooLarge;
+};
+
 /** The outer-skin mask, computed in place: on entry 1 marks tissue (voxels at or above the skin threshold)
  * and 0 the rest; on return 1 marks the inside of the outer skin and 0 the outside. Keeps the largest
- * 26-connected tissue part (after an opening of `openingRadius` voxels, when > 0, that detaches a head-rest;
- * what the opening shaved off within that radius of the kept part is put back) and, with `fillCavities`,
- * counts whatever a face-connected flood of the background from the volume border does not reach as
+ * 26-connected tissue part (after an opening by the ellipsoid of `openingRadius` voxels along each axis, when
+ * not all 0, that detaches a head-rest, a tube or a wire; what the opening shaved off within that radius of the kept
+ * part is put back, and with a `thinParts` rule set, so is every thin part it took away that the rule does not
+ * reject: ears and nostril rims stay, what reaches away from the head or is too large goes) and, with
+ * `fillCavities`, counts whatever a face-connected flood of the background from the volume border does not reach as
  * inside. Returns the voxels of the kept part (before filling). `progress`, when set, receives fractions
  * in [0, 1]. Needs no memory beyond the mask itself unless the opening is asked for.
  * Shared by OuterSkinMaskImageFilter and OuterSkinGreyImageFilter. \ingroup CranioFaceSurface */
 std::int64_t
-OuterSkinMaskInPlace(VoxelVolume & volume, unsigned int openingRadius, bool fillCavities,
-                     const std::function<void(float)> & progress = {});
+OuterSkinMaskInPlace(VoxelVolume & volume, const std::array<unsigned int, 3> & openingRadius, bool fillCavities,
+                     const std::function<void(float)> & progress = {}, const ThinPartRule & thinParts = {});
+
+/** A radius in mm as whole voxels along each axis of a grid with this spacing (0 where it is under half a voxel). */
+inline std::array<unsigned int, 3>
+VoxelRadii(double millimetres, const double spacing[3])
+{
+  std::array<unsigned int, 3> r{ { 0, 0, 0 } };
+  for (unsigned a = 0; a < 3; ++a)
+  {
+    r[a] = millimetres > 0.0 ? static_cast<unsigned int>(std::lround(millimetres / spacing[a])) : 0u;
+  }
+  return r;
+}
 
 /** Index of voxel (i, j, k). */
 inline std::int64_t

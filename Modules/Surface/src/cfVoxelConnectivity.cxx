@@ -182,8 +182,8 @@ GrowLabels(VoxelVolume & volume, const std::vector<std::uint8_t> & labels, std::
 }
 
 std::int64_t
-OuterSkinMaskInPlace(VoxelVolume & vol, unsigned int openingRadius, bool fillCavities,
-                     const std::function<void(float)> & progress)
+OuterSkinMaskInPlace(VoxelVolume & vol, const std::array<unsigned int, 3> & openingRadius, bool fillCavities,
+                     const std::function<void(float)> & progress, const ThinPartRule & thinParts)
 {
   auto report = [&progress](float f) {
     if (progress)
@@ -194,21 +194,56 @@ OuterSkinMaskInPlace(VoxelVolume & vol, unsigned int openingRadius, bool fillCav
   const std::int64_t n = vol.NumberOfVoxels();
   std::uint8_t *     d = vol.Data;
   // States: 0 background, 1 tissue, 2 kept component, 3 reached from outside, 4 other tissue.
-  if (openingRadius > 0)
+  if (openingRadius[0] > 0 || openingRadius[1] > 0 || openingRadius[2] > 0)
   {
     using MaskImageType = itk::Image<unsigned char, 3>;
     using BallType = itk::BinaryBallStructuringElement<unsigned char, 3>;
-    // The caller's buffer seen as an ITK image, not copied and not owned.
+    // Fine grids (a 0.45 mm scan) are opened on blocks of voxels, each tissue when half of it is: the opening only has
+    // to tell thin parts from the head, and its cost grows with the ball's size in voxels.
+    std::array<std::int64_t, 3> factor, coarseSize;
+    BallType::SizeType          radius;
+    for (unsigned a = 0; a < 3; ++a)
+    {
+      factor[a] = std::max<std::int64_t>(1, openingRadius[a] / 2);
+      radius[a] = static_cast<itk::SizeValueType>(
+        std::lround(static_cast<double>(openingRadius[a]) / static_cast<double>(factor[a])));
+      coarseSize[a] = (vol.Size[a] + factor[a] - 1) / factor[a];
+    }
+    const bool              blocks = factor[0] > 1 || factor[1] > 1 || factor[2] > 1;
     auto                    mask = MaskImageType::New();
     MaskImageType::SizeType size;
     for (unsigned a = 0; a < 3; ++a)
     {
-      size[a] = static_cast<itk::SizeValueType>(vol.Size[a]);
+      size[a] = static_cast<itk::SizeValueType>(coarseSize[a]);
     }
     mask->SetRegions(MaskImageType::RegionType(size));
-    mask->GetPixelContainer()->SetImportPointer(d, static_cast<itk::SizeValueType>(n), false);
+    const std::int64_t cn = coarseSize[0] * coarseSize[1] * coarseSize[2];
+    auto               cellOf = [&](std::int64_t i) {
+      const std::int64_t x = i % vol.Size[0], y = (i / vol.Size[0]) % vol.Size[1], z = i / (vol.Size[0] * vol.Size[1]);
+      return x / factor[0] + coarseSize[0] * (y / factor[1] + coarseSize[1] * (z / factor[2]));
+    };
+    if (blocks)
+    {
+      mask->Allocate();
+      std::vector<std::uint32_t> tissue(static_cast<size_t>(cn), 0), total(static_cast<size_t>(cn), 0);
+      for (std::int64_t i = 0; i < n; ++i)
+      {
+        const auto c = static_cast<size_t>(cellOf(i));
+        tissue[c] += d[i] == 1;
+        ++total[c];
+      }
+      for (std::int64_t c = 0; c < cn; ++c)
+      {
+        mask->GetBufferPointer()[c] = 2 * tissue[static_cast<size_t>(c)] >= total[static_cast<size_t>(c)] ? 1 : 0;
+      }
+    }
+    else
+    {
+      // The caller's buffer seen as an ITK image, not copied and not owned.
+      mask->GetPixelContainer()->SetImportPointer(d, static_cast<itk::SizeValueType>(n), false);
+    }
     BallType ball;
-    ball.SetRadius(openingRadius);
+    ball.SetRadius(radius);
     ball.CreateStructuringElement();
     auto opening = itk::BinaryMorphologicalOpeningImageFilter<MaskImageType, MaskImageType, BallType>::New();
     opening->SetInput(mask);
@@ -217,12 +252,12 @@ OuterSkinMaskInPlace(VoxelVolume & vol, unsigned int openingRadius, bool fillCav
     opening->SetBackgroundValue(0);
     opening->Update();
     auto        opened = opening->GetOutput();
-    VoxelVolume ov{ opened->GetBufferPointer(), vol.Size };
+    VoxelVolume ov{ opened->GetBufferPointer(), coarseSize };
     auto        parts = FindComponents(ov, 1, 4, VoxelConnectivity::Full);
     if (!parts.empty())
     {
       FloodFill(ov, { parts.front().Seed }, 4, 1, VoxelConnectivity::Full);
-      for (std::int64_t i = 0; i < n; ++i)
+      for (std::int64_t i = 0; i < cn; ++i)
       {
         ov.Data[i] = ov.Data[i] == 1 ? 1 : 0;
       }
@@ -232,10 +267,79 @@ OuterSkinMaskInPlace(VoxelVolume & vol, unsigned int openingRadius, bool fillCav
       dilate->SetKernel(ball);
       dilate->SetForegroundValue(1);
       dilate->Update();
-      const std::uint8_t * grown = dilate->GetOutput()->GetBufferPointer();
-      for (std::int64_t i = 0; i < n; ++i)
+      const std::uint8_t * grownCells = dilate->GetOutput()->GetBufferPointer();
+      auto                 grown = [&](std::int64_t i) { return grownCells[blocks ? cellOf(i) : i]; };
+      if (!thinParts.FarFromHead && !thinParts.TooLarge)
       {
-        d[i] = (d[i] == 1 && grown[i] == 1) ? 1 : 0;
+        for (std::int64_t i = 0; i < n; ++i)
+        {
+          d[i] = (d[i] == 1 && grown(i) == 1) ? 1 : 0;
+        }
+      }
+      else
+      {
+        // Of the thin parts (tissue the opening took away, beyond its radius of the kept part) only those that reach
+        // far from the head or are too large to be an ear go: a head-rest, a tube, a wire; ears and nostril rims stay.
+        // States: 5 thin part, 6 being sized, 7 put-back rim (within the radius of the kept part, not in it), 8 gone.
+        const auto *              keptCells = ov.Data;
+        std::vector<std::int64_t> seeds;
+        for (std::int64_t i = 0; i < n; ++i)
+        {
+          if (d[i] != 1)
+          {
+            continue;
+          }
+          if (grown(i) == 0)
+          {
+            d[i] = 5;
+            if (thinParts.FarFromHead && thinParts.FarFromHead(i))
+            {
+              seeds.push_back(i);
+            }
+          }
+          else if (keptCells[blocks ? cellOf(i) : i] != 1)
+          {
+            d[i] = 7;
+          }
+        }
+        if (thinParts.TooLarge)
+        {
+          for (const auto & part : FindComponents(vol, 5, 6, VoxelConnectivity::Full))
+          {
+            FloodFill(vol, { part.Seed }, 6, thinParts.TooLarge(part) ? 8 : 5, VoxelConnectivity::Full);
+          }
+        }
+        FloodFill(vol, seeds, 5, 8, VoxelConnectivity::Full);
+        // The rim a removed part leaves where it met the head (the head-rest's foot) goes with it, as far as the rim
+        // reaches: the opening's radius.
+        std::vector<std::int64_t> front;
+        for (std::int64_t i = 0; i < n; ++i)
+        {
+          if (d[i] == 8)
+          {
+            front.push_back(i);
+          }
+        }
+        const unsigned int steps = *std::max_element(openingRadius.begin(), openingRadius.end());
+        for (unsigned int step = 0; step < steps && !front.empty(); ++step)
+        {
+          std::vector<std::int64_t> next;
+          for (const std::int64_t i : front)
+          {
+            ForEachNeighbour(vol, i, VoxelConnectivity::Full, [&](std::int64_t m) {
+              if (d[m] == 7)
+              {
+                d[m] = 8;
+                next.push_back(m);
+              }
+            });
+          }
+          front.swap(next);
+        }
+        for (std::int64_t i = 0; i < n; ++i)
+        {
+          d[i] = d[i] == 8 ? 0 : (d[i] == 5 || d[i] == 7 ? 1 : d[i]);
+        }
       }
     }
   }

@@ -61,6 +61,16 @@ TEST(CraniofacialSurfacesFilter, SeparatesDisconnectedMandibleAndDropsTableCavit
   EXPECT_TRUE(cf::ComputeEdgeTopology(*f->GetMandibleOutput()).IsClosedManifold());
   EXPECT_GT(cf::ComputeEnclosedVolume(*f->GetMandibleOutput()), 0.0);
 
+  // The vertebra (a 10 mm cylinder at y = 45 below z = -90) is kept apart, as other bone, for a pipeline that knows
+  // the head's shape.
+  ASSERT_GT(f->GetOtherBoneOutput()->GetNumberOfTriangles(), 0);
+  const auto other = f->GetOtherBoneOutput()->GetBounds();
+  EXPECT_NEAR(other[0], -10.0, 1.5);
+  EXPECT_NEAR(other[1], 10.0, 1.5);
+  EXPECT_NEAR(other[2], 35.0, 1.5);
+  EXPECT_NEAR(other[3], 55.0, 1.5);
+  EXPECT_NEAR(other[5], -90.0, 1.5);
+
   // Skin: no table behind the head (y up to the head's 100 mm, not the table's 112+), one outer surface, no
   // cavity surface, open only where the volume's bottom cuts the neck.
   const auto * skin = f->GetSkinOutput();
@@ -242,6 +252,41 @@ TEST(CraniofacialSurfacesFilter, ChoosesThresholdsForUncalibratedDataAndRejectsI
     EXPECT_EQ(std::string(e.GetDescription()).rfind("head.nrrd: no bone surface at threshold 5000", 0), 0u)
       << e.GetDescription();
   }
+}
+
+TEST(CraniofacialSurfacesFilter, RemovesATouchingHeadRestAndKeepsTheEars)
+{
+  Phantom p;
+  p.HeadRestAndEar = true;
+  const auto image = p.Make<ShortImage>();
+  auto       f = MakeFilter(image);
+  f->Update();
+  // By default the plate under the head (y 99 to 103, 160 × 100 mm) goes but for its foot: where it pressed into the
+  // head (a patch of about 25 × 35 mm around x = 0, z = -20) plate and head are one thick body; the ear stays.
+  auto outsideTheFoot = [](const cf::TriangleMesh & skin) {
+    long n = 0;
+    for (Eigen::Index i = 0; i < skin.GetNumberOfPoints(); ++i)
+    {
+      const auto p = skin.GetPoints().row(i);
+      n += p[1] > Phantom::HeadCy + Phantom::HeadB + 0.5 && (std::abs(p[0]) > 25.0 || std::abs(p[2] + 20.0) > 30.0);
+    }
+    return n;
+  };
+  EXPECT_EQ(outsideTheFoot(*f->GetSkinOutput()), 0) << "the head-rest is still on the skin";
+  const auto b = f->GetSkinOutput()->GetBounds();
+  EXPECT_NEAR(b[1], Phantom::EarX, 1.5) << "the ear must stay";
+  EXPECT_NEAR(b[0], -Phantom::HeadA, 1.5);
+
+  // Without the opening the plate is part of the skin; with a reach of 0 and no size test every thin part goes, the
+  // ear too.
+  f->SetSkinOpeningRadius(0.0);
+  f->Update();
+  EXPECT_NEAR(f->GetSkinOutput()->GetBounds()[3], Phantom::HeadRestY + 4, 1.5);
+  EXPECT_GT(outsideTheFoot(*f->GetSkinOutput()), 1000);
+  f->SetSkinOpeningRadius(2.5);
+  f->SetSkinMaximumDistanceFromBone(0.0);
+  f->Update();
+  EXPECT_LT(f->GetSkinOutput()->GetBounds()[1], Phantom::HeadA + 3.0) << "every thin part goes";
 }
 
 TEST(OuterSkinGreyImageFilter, MasksInItsOwnBufferOrInPlaceWithTheSameResultAsTheLabelRoute)

@@ -129,6 +129,9 @@ struct HeadPhantom
 {
   bool   Touching{ false };
   double Spacing{ 2.0 };
+  /** A 4 mm head-rest plate (100 HU) pressed 1 mm into the back of the head, and an ear: a 4 mm flap from the left side
+   * (x 85 to 100 mm, 30 mm from the skull). */
+  bool HeadRestAndEar{ false };
 
   // Geometry, for the tests' expectations.
   static constexpr double SkullA = 70, SkullB = 85, SkullC = 75, SkullThickness = 6;
@@ -136,6 +139,7 @@ struct HeadPhantom
   static constexpr double HeadCy = -5, HeadCz = -20, HeadA = 90, HeadB = 105, HeadC = 125;
   static constexpr double CavityY = -92, CavityZ = -40;
   static constexpr double TableY = 112;
+  static constexpr double HeadRestY = 99, EarX = 100;
 
   template <typename TImage>
   typename TImage::Pointer
@@ -164,9 +168,9 @@ struct HeadPhantom
         origin[r] -= d(r, c) * Spacing * 0.5 * static_cast<double>(size[c] - 1);
       }
     }
-    const bool touching = Touching;
-    return SampleField<TImage>(size, sp, origin, d, [touching, offset](const typename TImage::PointType & p) {
-      return offset + Value(p[0], p[1], p[2], touching);
+    const bool touching = Touching, extras = HeadRestAndEar;
+    return SampleField<TImage>(size, sp, origin, d, [touching, extras, offset](const typename TImage::PointType & p) {
+      return offset + Value(p[0], p[1], p[2], touching, extras);
     });
   }
 
@@ -181,7 +185,7 @@ struct HeadPhantom
     return (std::sqrt(x * x / (a * a) + y * y / (b * b) + z * z / (c * c)) - 1.0) * std::min({ a, b, c });
   }
   static double
-  Value(double x, double y, double z, bool touching)
+  Value(double x, double y, double z, bool touching, bool extras = false)
   {
     double v = -1000.0;
     auto   put = [&v](double sd, double value) { v += Occupancy(sd) * (value - v); };
@@ -213,6 +217,11 @@ struct HeadPhantom
     // Vertebra behind and below, table behind the head.
     put(std::max(std::sqrt(x * x + (y - 45) * (y - 45)) - 10.0, z + 90.0), 1200.0);
     put(std::max(TableY - y, y - (TableY + 10)), 100.0);
+    if (extras)
+    {
+      put(std::max({ HeadRestY - y, y - (HeadRestY + 4), std::abs(x) - 80, std::abs(z + 10) - 50 }), 100.0);
+      put(std::max({ 80 - x, x - EarX, std::abs(y) - 2, std::abs(z + 15) - 25 }), 40.0);
+    }
     return v;
   }
 };
