@@ -16,6 +16,7 @@ cf_add_module(Surface
     src/cfOuterSkinMaskImageFilter.cxx
     src/cfOuterSkinGreyImageFilter.cxx
     src/cfMandibleSeparationImageFilter.cxx
+    src/cfMetalArtifactRegions.cxx
     src/cfLabelIsoSurfaceMeshFilter.cxx
     src/cfCTThresholdsCalculator.cxx
     src/cfCraniofacialSurfacesFilter.cxx

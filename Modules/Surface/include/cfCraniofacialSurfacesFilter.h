@@ -6,6 +6,7 @@
 #include "cfIsoSurfaceMeshFilter.h"
 #include "cfLabelIsoSurfaceMeshFilter.h"
 #include "cfMandibleSeparationImageFilter.h"
+#include "cfMetalArtifactRegions.h"
 #include "cfMeshConnectivityFilter.h"
 #include "cfOuterSkinGreyImageFilter.h"
 #include "cfPlaneClipMeshFilter.h"
@@ -130,6 +131,24 @@ public:
   itkGetConstMacro(SkinPlaneOrigin, PointType);
   itkSetMacro(SkinPlaneNormal, VectorType);
   itkGetConstMacro(SkinPlaneNormal, VectorType);
+
+  // Metal
+  /** Voxels at or above this (HU, mapped like the bone and skin thresholds; not used in Otsu mode) are metal; around
+   * each piece, MetalArtifactRadius mm within its slices and MetalArtifactSliceMargin mm across them, streaks may
+   * spoil the surfaces, which are cut out of all outputs there (the fits then treat the region as not scanned, like
+   * the uncovered part of a partial scan). Default 2800 HU (enamel is about 2000 to 2600 HU; amalgam saturates the scale); +infinity turns it off. */
+  itkSetMacro(MetalThreshold, double);
+  itkGetConstMacro(MetalThreshold, double);
+  itkSetMacro(MetalArtifactRadius, double);
+  itkGetConstMacro(MetalArtifactRadius, double);
+  itkSetMacro(MetalArtifactSliceMargin, double);
+  itkGetConstMacro(MetalArtifactSliceMargin, double);
+  /** The metal found by the last update and the regions cut out around it. */
+  const std::vector<MetalArtifactRegion> &
+  GetMetalArtifactRegions() const
+  {
+    return m_MetalRegions;
+  }
 
   /** Free every intermediate result once used (off by default). Keeps the peak memory of a one-shot run
    * (the CLI) near the CT's size plus the meshes, at the cost of laziness: any later change re-runs the
@@ -272,6 +291,11 @@ private:
   TriangleMesh::IndexType m_CraniumTargetNumberOfPoints{ 0 };
   TriangleMesh::IndexType m_MandibleTargetNumberOfPoints{ 0 };
   TriangleMesh::IndexType m_SkinTargetNumberOfPoints{ 0 };
+
+  double                           m_MetalThreshold{ 2800.0 };
+  double                           m_MetalArtifactRadius{ 40.0 };
+  double                           m_MetalArtifactSliceMargin{ 4.0 };
+  std::vector<MetalArtifactRegion> m_MetalRegions;
 
   double m_ChosenBoneThreshold{ 0.0 };
   double m_ChosenSkinThreshold{ 0.0 };

@@ -173,6 +173,22 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
     return os.str();
   };
 
+  // Metal, before the skin stage may take over the input's buffer. Its threshold maps like the other two: the line
+  // through (skin, bone) in the user's values and the chosen ones (identity in Fixed mode, the peak calibration for
+  // uncalibrated data).
+  m_MetalRegions.clear();
+  if (std::isfinite(m_MetalThreshold) && m_ThresholdMode != ThresholdModeType::Otsu &&
+      m_BoneThreshold != m_SkinThreshold)
+  {
+    const double metal = m_ChosenSkinThreshold + (m_ChosenBoneThreshold - m_ChosenSkinThreshold) /
+                                                   (m_BoneThreshold - m_SkinThreshold) *
+                                                   (m_MetalThreshold - m_SkinThreshold);
+    m_MetalRegions = FindMetalArtifactRegions(input, metal, m_MetalArtifactRadius, m_MetalArtifactSliceMargin);
+  }
+  auto withoutMetal = [this, input](const TriangleMesh * mesh) {
+    return RemoveMetalArtifactRegions(*mesh, input, m_MetalRegions);
+  };
+
   // Bone branch.
   m_MandibleFilter->SetInput(input);
   m_MandibleFilter->SetBoneThreshold(m_ChosenBoneThreshold);
@@ -201,7 +217,8 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
     m_Decimation[i]->SetTargetNumberOfPoints(i == Cranium ? m_CraniumTargetNumberOfPoints
                                                           : m_MandibleTargetNumberOfPoints);
     m_Decimation[i]->Update();
-    this->GetOutput(i)->Graft(m_Decimation[i]->GetOutput());
+    this->GetOutput(i)->Graft(m_MetalRegions.empty() ? TriangleMesh::Pointer(m_Decimation[i]->GetOutput())
+                                                     : withoutMetal(m_Decimation[i]->GetOutput()));
     if (m_ReleaseIntermediateData)
     {
       m_Decimation[i]->GetOutput()->ReleaseData();
@@ -218,7 +235,9 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
     m_Smoothing[OtherBone]->SetPassBand(m_SmoothingPassBand);
     m_Decimation[OtherBone]->SetTargetNumberOfPoints(m_MandibleTargetNumberOfPoints);
     m_Decimation[OtherBone]->Update();
-    this->GetOutput(OtherBone)->Graft(m_Decimation[OtherBone]->GetOutput());
+    this->GetOutput(OtherBone)->Graft(m_MetalRegions.empty()
+                                        ? TriangleMesh::Pointer(m_Decimation[OtherBone]->GetOutput())
+                                        : withoutMetal(m_Decimation[OtherBone]->GetOutput()));
     if (m_ReleaseIntermediateData)
     {
       m_Decimation[OtherBone]->GetOutput()->ReleaseData();
@@ -263,7 +282,8 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
     }
   }
   m_Decimation[Skin]->Update();
-  this->GetOutput(Skin)->Graft(m_Decimation[Skin]->GetOutput());
+  this->GetOutput(Skin)->Graft(m_MetalRegions.empty() ? TriangleMesh::Pointer(m_Decimation[Skin]->GetOutput())
+                                                      : withoutMetal(m_Decimation[Skin]->GetOutput()));
   if (m_ReleaseIntermediateData)
   {
     m_Decimation[Skin]->GetOutput()->ReleaseData();
@@ -287,6 +307,10 @@ CraniofacialSurfacesFilter<TInputImage>::PrintSelf(std::ostream & os, itk::Inden
   os << indent << "MandibleSeeds: " << m_MandibleSeeds.size() << '\n';
   os << indent << "MandiblePlaneOrigin: " << m_MandiblePlaneOrigin << '\n';
   os << indent << "MandiblePlaneNormal: " << m_MandiblePlaneNormal << '\n';
+  os << indent << "MetalThreshold: " << m_MetalThreshold << '\n';
+  os << indent << "MetalArtifactRadius: " << m_MetalArtifactRadius << '\n';
+  os << indent << "MetalArtifactSliceMargin: " << m_MetalArtifactSliceMargin << '\n';
+  os << indent << "MetalArtifactRegions: " << m_MetalRegions.size() << '\n';
   os << indent << "SkinOpeningRadius: " << m_SkinOpeningRadius << '\n';
   os << indent << "SkinMaximumDistanceFromBone: " << this->GetSkinMaximumDistanceFromBone() << '\n';
   os << indent << "ClipSkin: " << m_ClipSkin << '\n';

@@ -3,6 +3,10 @@
 #include "cfMeshMeasures.h"
 #include "cfSurfaceTestUtilities.h"
 
+#include "itkImageRegionIteratorWithIndex.h"
+
+#include <limits>
+
 #include <gtest/gtest.h>
 
 namespace
@@ -380,4 +384,42 @@ TEST(CraniofacialSurfacesFilter, ReleaseInputDataGivesTheSameSurfacesAndConsumes
     EXPECT_NE(std::string(e.GetDescription()).find("head.nrrd: the image holds no voxels"), std::string::npos)
       << e.GetDescription();
   }
+}
+
+TEST(CraniofacialSurfacesFilter, CutsTheSlicesAroundMetalOutOfEverySurface)
+{
+  // The test head with an amalgam ball (3071 HU, radius 2 mm) in the mandible's front: every surface loses the
+  // region within 40 mm of it in its slices (4 mm across them), and keeps the rest.
+  Phantom      p;
+  auto         image = p.Make<ShortImage>();
+  const double m[3] = { 0.0, -Phantom::MandibleR, Phantom::MandibleZ };
+  for (itk::ImageRegionIteratorWithIndex<ShortImage> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    ShortImage::PointType q;
+    image->TransformIndexToPhysicalPoint(it.GetIndex(), q);
+    if (std::hypot(q[0] - m[0], q[1] - m[1], q[2] - m[2]) <= 2.0)
+    {
+      it.Set(3071);
+    }
+  }
+  auto f = MakeFilter(image);
+  f->Update();
+  ASSERT_EQ(f->GetMetalArtifactRegions().size(), 1u);
+  auto inRegion = [&](const cf::TriangleMesh & mesh) {
+    long n = 0;
+    for (Eigen::Index i = 0; i < mesh.GetNumberOfPoints(); ++i)
+    {
+      const auto v = mesh.GetPoints().row(i);
+      n += std::abs(v[2] - m[2]) < 4.0 && std::hypot(v[0] - m[0], v[1] - m[1]) < 38.0;
+    }
+    return n;
+  };
+  EXPECT_EQ(inRegion(*f->GetMandibleOutput()), 0);
+  EXPECT_EQ(inRegion(*f->GetSkinOutput()), 0);
+  EXPECT_GT(f->GetMandibleOutput()->GetNumberOfPoints(), 1000) << "the rest of the mandible stays";
+
+  f->SetMetalThreshold(std::numeric_limits<double>::infinity());
+  f->Update();
+  EXPECT_TRUE(f->GetMetalArtifactRegions().empty());
+  EXPECT_GT(inRegion(*f->GetMandibleOutput()), 100);
 }
