@@ -521,7 +521,8 @@ struct BlockFiller
       const double          r = d.norm();
       if (r < 3.0)
       {
-        v = std::max(v, Mix(v, HeadAnatomy::MetalHU, Clamp(0.5 - (r - 2.2) / (2.0 * Width), 0.0, 1.0)));
+        // Amalgam attenuates far beyond the scale: all but the filling's partial-volume rim saturates at MetalHU.
+        v = std::max(v, Mix(v, 4.0 * HeadAnatomy::MetalHU, Clamp(0.5 - (r - 2.2) / (2.0 * Width), 0.0, 1.0)));
       }
       if (std::abs(d.z()) < 8.0)
       {

@@ -206,8 +206,8 @@ TemplateBoneSplitFilter::GenerateData()
       labels[f] = Mandible;
   }
 
-  // The mandible is one piece: its largest; the other bits near the contacts go back to the cranium, and cranium bits
-  // surrounded by mandible join it.
+  // The mandible is its largest piece and what touches nothing else; the other bits near the contacts go back to the
+  // cranium, and cranium bits surrounded by mandible join it.
   const IndexType mandiblePieces = Pieces(t, labels, Mandible, neighbours, piece);
   if (mandiblePieces == 0)
   {
@@ -218,8 +218,16 @@ TemplateBoneSplitFilter::GenerateData()
     if (q >= 0)
       ++size[static_cast<size_t>(q)];
   const IndexType largest = std::max_element(size.begin(), size.end()) - size.begin();
+  // Bits that touch the cranium go back to it; pieces of mandible touching nothing (the jaw cut into pieces where the
+  // surfaces lost the region around a filling) stay.
+  std::vector<char> touchesCraniumPiece(static_cast<size_t>(mandiblePieces), 0);
   for (size_t f = 0; f < labels.size(); ++f)
-    if (piece[f] >= 0 && piece[f] != largest)
+    if (piece[f] >= 0)
+      for (const IndexType h : neighbours[f])
+        if (labels[static_cast<size_t>(h)] == Cranium)
+          touchesCraniumPiece[static_cast<size_t>(piece[f])] = 1;
+  for (size_t f = 0; f < labels.size(); ++f)
+    if (piece[f] >= 0 && piece[f] != largest && touchesCraniumPiece[static_cast<size_t>(piece[f])])
       labels[f] = Cranium;
   const IndexType        craniumPieces = Pieces(t, labels, Cranium, neighbours, piece);
   std::vector<IndexType> craniumSize(static_cast<size_t>(craniumPieces), 0);

@@ -40,11 +40,16 @@ FindMetalArtifactRegions(const TImage * image, double metalThreshold, double inP
     }
     MetalArtifactRegion r;
     r.NumberOfMetalVoxels = c.Size;
-    for (unsigned a = 0; a < 3; ++a)
+    for (unsigned a = 0; a < 2; ++a)
     {
       r.Low[a] = static_cast<double>(region.GetIndex(a) + c.Bounds[2 * a]) - widen[a];
       r.High[a] = static_cast<double>(region.GetIndex(a) + c.Bounds[2 * a + 1]) + widen[a];
     }
+    // Across the slices: the metal's own slices, at most a filling's height (8 mm) about its centre; what else reaches
+    // the threshold there (enamel brightened by the streaks) does not throw streaks of its own.
+    const double halfHeight = std::min(0.5 * static_cast<double>(c.Bounds[5] - c.Bounds[4]), 4.0 / spacing[2]);
+    r.Low[2] = static_cast<double>(region.GetIndex(2)) + c.Centroid[2] - halfHeight - widen[2];
+    r.High[2] = static_cast<double>(region.GetIndex(2)) + c.Centroid[2] + halfHeight + widen[2];
     regions.push_back(r);
   }
   return regions;
