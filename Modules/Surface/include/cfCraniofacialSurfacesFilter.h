@@ -136,7 +136,8 @@ public:
   /** Voxels at or above this (HU, mapped like the bone and skin thresholds; not used in Otsu mode) are metal; around
    * each piece, MetalArtifactRadius mm within its slices and MetalArtifactSliceMargin mm across them, streaks may
    * spoil the surfaces, which are cut out of all outputs there (the fits then treat the region as not scanned, like
-   * the uncovered part of a partial scan). Default 2800 HU (enamel is about 2000 to 2600 HU; amalgam saturates the scale); +infinity turns it off. */
+   * the uncovered part of a partial scan). Default 2800 HU (enamel is about 2000 to 2600 HU; amalgam saturates the
+   * scale); +infinity turns it off. */
   itkSetMacro(MetalThreshold, double);
   itkGetConstMacro(MetalThreshold, double);
   itkSetMacro(MetalArtifactRadius, double);
