@@ -34,10 +34,10 @@ namespace cf
  * - **Head-rest and couch** (HeadRest): fixed in the scanner frame under the head (+y, the patient supine): a
  *   cylindrical trough shell (axis along z, HeadRestInnerRadius, HeadRestThickness, HeadRestHU) placed under the
  *   most posterior point of the posed head's skin (above HeadRestSupportLevel) so that the skin presses
- *   HeadRestPressDepth into it (at the skin threshold head-rest and skin are one component), on a couch slab
- *   (CouchThickness, CouchHU) spanning x and z. Both stay below HeadAnatomy::BoneThresholdHU. Whatever of the body
- *   would pass through them (the neck, rigid with the head, under a large forward tilt) is cut away. The automatic
- *   field of view reaches down to the couch's underside.
+ *   HeadRestPressDepth into it (at the skin threshold head-rest and skin are one component), on a couch top
+ *   (CouchThickness: two CouchSkinThickness skins at CouchHU on a foam core) spanning x and z. Both stay below
+ * HeadAnatomy::BoneThresholdHU. Whatever of the body would pass through them (the neck, rigid with the head, under a
+ * large forward tilt) is cut away. The automatic field of view reaches down to the couch's underside.
  *
  * Without noise and metal, the volume crosses HeadAnatomy::BoneThresholdHU exactly on the ground-truth
  * cranium and mandible surfaces and HeadAnatomy::SkinThresholdHU on the ground-truth skin, with a profile
@@ -202,6 +202,8 @@ public:
   static constexpr double HeadRestHU = 150.0;
   /** The couch under the head-rest (carbon-fibre and foam: about +100 HU in CT). */
   static constexpr double CouchThickness = 10.0;
+  /** Each of the couch top's two carbon-fibre skins (the core between them is foam, below the skin threshold). */
+  static constexpr double CouchSkinThickness = 2.0;
   static constexpr double CouchHU = 100.0;
 
   /** The box (anatomical frame, mm) that the automatic field of view covers for a subject of scale `scale`

@@ -130,7 +130,10 @@ HeadPhantomImageSource::HeadRestGeometry::HeadRestDistance(const Eigen::Vector3d
 double
 HeadPhantomImageSource::HeadRestGeometry::CouchDistance(const Eigen::Vector3d & y) const
 {
-  return std::abs(y.y() - CouchTop - 0.5 * CouchThickness) - 0.5 * CouchThickness;
+  // A sandwich panel, as couch tops are: two carbon-fibre skins on a foam core that reads as air.
+  const double s = HeadPhantomImageSource::CouchSkinThickness;
+  return std::min(std::abs(y.y() - CouchTop - 0.5 * s), std::abs(y.y() - CouchTop - CouchThickness + 0.5 * s)) -
+         0.5 * s;
 }
 
 bool

@@ -398,7 +398,7 @@ TEST(HeadPhantomScanningConditions, HeadRestTouchesTheSkinAndIsNotBone)
 
   // The couch and the head are one component at the skin threshold (through the head-rest).
   const auto labels = Components(with, cf::HeadAnatomy::SkinThresholdHU);
-  const Vec3 couch(g.AxisX, g.CouchTop + 0.5 * g.CouchThickness, g.Contact.z());
+  const Vec3 couch(g.AxisX, g.CouchTop + 0.5 * cf::HeadPhantomImageSource::CouchSkinThickness, g.Contact.z());
   const Vec3 brain = pose.ToScanner(Vec3(0.0, 10.0, 40.0));
   const auto couchLabel = labels->GetPixel(IndexOf(with, couch));
   ASSERT_NE(couchLabel, 0u);
