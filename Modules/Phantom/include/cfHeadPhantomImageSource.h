@@ -202,6 +202,9 @@ public:
   static constexpr double HeadRestHU = 150.0;
   /** The couch under the head-rest (carbon-fibre and foam: about +100 HU in CT). */
   static constexpr double CouchThickness = 10.0;
+  /** The head-rest stands in its holder this far above the couch top (a trough lying along the couch would make one
+   * thick body with it along its whole length). */
+  static constexpr double HeadRestCouchGap = 3.0;
   /** Each of the couch top's two carbon-fibre skins (the core between them is foam, below the skin threshold). */
   static constexpr double CouchSkinThickness = 2.0;
   static constexpr double CouchHU = 100.0;

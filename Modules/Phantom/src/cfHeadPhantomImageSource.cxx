@@ -763,7 +763,7 @@ HeadPhantomImageSource::PlaceHeadRest(const HeadPhantomSubject & subject) const
       g.AxisY = std::max(g.AxisY, p.y() - std::sqrt(reach * reach - dx * dx));
     }
   }
-  g.CouchTop = g.AxisY + HeadRestInnerRadius + HeadRestThickness;
+  g.CouchTop = g.AxisY + HeadRestInnerRadius + HeadRestThickness + HeadRestCouchGap;
   return g;
 }
 

@@ -396,13 +396,17 @@ TEST(HeadPhantomScanningConditions, HeadRestTouchesTheSkinAndIsNotBone)
   const double yEnd = with->GetOrigin()[1] + (with->GetLargestPossibleRegion().GetSize(1) - 1) * with->GetSpacing()[1];
   EXPECT_GT(yEnd, g.CouchTop + g.CouchThickness);
 
-  // The couch and the head are one component at the skin threshold (through the head-rest).
+  // The head-rest and the head are one component at the skin threshold (the head presses into it); the couch top, a
+  // few mm under the head-rest, is tissue too but apart.
   const auto labels = Components(with, cf::HeadAnatomy::SkinThresholdHU);
+  const Vec3 rest(
+    g.AxisX, g.AxisY + g.InnerRadius + 0.5 * cf::HeadPhantomImageSource::HeadRestThickness, g.Contact.z());
   const Vec3 couch(g.AxisX, g.CouchTop + 0.5 * cf::HeadPhantomImageSource::CouchSkinThickness, g.Contact.z());
   const Vec3 brain = pose.ToScanner(Vec3(0.0, 10.0, 40.0));
-  const auto couchLabel = labels->GetPixel(IndexOf(with, couch));
-  ASSERT_NE(couchLabel, 0u);
-  EXPECT_EQ(labels->GetPixel(IndexOf(with, brain)), couchLabel) << "the skin does not touch the head-rest";
+  const auto restLabel = labels->GetPixel(IndexOf(with, rest));
+  ASSERT_NE(restLabel, 0u);
+  EXPECT_EQ(labels->GetPixel(IndexOf(with, brain)), restLabel) << "the skin does not touch the head-rest";
+  EXPECT_NE(labels->GetPixel(IndexOf(with, couch)), 0u) << "the couch top is not tissue";
 
   // Bone is the same with and without them; they add voxels, all below the bone threshold.
   const size_t n = with->GetLargestPossibleRegion().GetNumberOfPixels();
