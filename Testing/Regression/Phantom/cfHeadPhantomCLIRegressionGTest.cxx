@@ -380,3 +380,50 @@ TEST(HeadPhantomCLI, CohortAsDICOMReadsBackWithTheRecordedGeometry)
   }
   EXPECT_TRUE(cf::ReadMesh((s / "face_template.vtp").string())->HasPointData("region"));
 }
+
+TEST(HeadPhantomCLI, ClinicalScanningConditionsAreDrawnRecordedAndChecked)
+{
+  const fs::path dir = WorkDir("Clinical");
+  const fs::path out = dir / "cohort";
+  fs::create_directories(out);
+  // --clinical with one flag overridden: poses within ±20°, everything else as the preset says.
+  RunResult r = RunCLI("--count 3 --seed 5 --spacing 4 --templateResolutionOnly --clinical --maxRotation 20 "
+                       "--outputDirectory \"" +
+                         out.string() + "\"",
+                       dir);
+  ASSERT_EQ(r.ExitCode, 0) << (r.StderrLines.empty() ? "" : r.StderrLines[0]);
+  int headRests = 0, vertebrae = 0;
+  for (const char * name : { "subject_00000", "subject_00001", "subject_00002" })
+  {
+    const auto j = ReadJSON(out / name / "subject.json");
+    ASSERT_TRUE(j.contains("scanningConditions")) << name;
+    const auto & c = j["scanningConditions"];
+    for (int a = 0; a < 3; ++a)
+    {
+      EXPECT_LE(std::abs(c["rotationDegrees"][a].get<double>()), 20.0) << name;
+      EXPECT_LE(std::abs(c["translation"][a].get<double>()), 150.0) << name;
+    }
+    headRests += c["headRest"].get<bool>();
+    vertebrae += c["vertebrae"].get<bool>();
+    // The recorded matrix is a rotation (the frame rule: meshes and landmarks are posed by it).
+    double       det = 0.0;
+    const auto & m = c["anatomicalToScanner"];
+    for (int k = 0; k < 3; ++k)
+    {
+      det += m[0][k].get<double>() * (m[1][(k + 1) % 3].get<double>() * m[2][(k + 2) % 3].get<double>() -
+                                      m[1][(k + 2) % 3].get<double>() * m[2][(k + 1) % 3].get<double>());
+    }
+    EXPECT_NEAR(det, 1.0, 1e-9) << name;
+  }
+  EXPECT_EQ(headRests, 3);
+  EXPECT_EQ(vertebrae, 3);
+
+  // An impossible value: one line naming the flag, nothing written.
+  const fs::path bad = dir / "bad";
+  fs::create_directories(bad);
+  r = RunCLI("--count 1 --maxRotation 200 --outputDirectory \"" + bad.string() + "\"", dir);
+  EXPECT_NE(r.ExitCode, 0);
+  ASSERT_EQ(r.StderrLines.size(), 1u);
+  EXPECT_NE(r.StderrLines[0].find("--maxRotation"), std::string::npos) << r.StderrLines[0];
+  EXPECT_TRUE(fs::is_empty(bad));
+}
