@@ -12,23 +12,10 @@ namespace cf
  * mm), placed on that head's own skull base.
  *
  * A CT of the head shows the top of the spine: without it the bone iso-surface of a phantom is exactly cranium plus
- * mandible, which real CTs never are. Shapes (adult sizes; rounded boxes, capsules and elliptical tubes):
- * - **C1 (atlas)**: a ring of anterior and posterior arches (canal 26 mm across and 24 mm front to back; the posterior
- * arch slopes down backwards, away from the phantom's thin nape) between two lateral masses whose flat upper facets
- * press 0.6 mm into the skull base beside the foramen magnum, where the occipital condyles are: at
- * HeadAnatomy::BoneThresholdHU the cranium and C1 are one connected bone, as partial volume fuses the atlanto-occipital
- * joints on real CTs; transverse processes about 83 mm tip to tip.
- * - **C2 (axis)**: the dens (10 mm thick) rising inside the atlas ring 1.5 mm behind its anterior arch, up to 4 mm
- *   below the facet plane; a body 19 mm tall; superior facets 2 mm under C1's lateral masses (16 mm tall); laminae, a
- *   spinous process and transverse processes.
- * - **C3**: body 16 mm tall 5 mm below C2's (the disc is soft tissue), articular pillars, laminae, transverse and
- *   spinous processes.
- *
- * Placement (computed once from the anatomy's cranium field): the basion is the front edge of the foramen magnum on
- * the midline (the longest run of columns without bone between z = -70 and 0 mm); the dens stands under it (its axis
- * 2 mm in front) and the canal's centre 3.5 mm behind it; the facet plane is 0.6 mm above the lowest bone under the
- * facets (the highest of those points, so that each facet touches the base over its whole face). Everything lies inside
- * the canonical skin (the phantom's neck) and clear of the pharynx and the mandible.
+ * mandible, which real CTs never are. C1 (atlas) with lateral masses whose facets press into the skull base beside the
+ * foramen magnum, so that at HeadAnatomy::BoneThresholdHU the cranium and C1 are one connected bone (as partial volume
+ * fuses the atlanto-occipital joints on real CTs); C2 (axis) with its dens inside the atlas ring; C3 below. Shapes,
+ * sizes and placement: Modules/Phantom/README.md, "Vertebrae" (the constants below are the source of truth).
  *
  * Not part of the cranium or mandible ground truth. Interior values: cortical bone at the surface, cancellous
  * (HeadAnatomy::CancellousBoneHU + 100, as in the face and mandible) from 2.6 mm in.
