@@ -6,7 +6,8 @@
 #    fitted with landmarks (Testing/Studies/cfPhantomStudy, in parallel over subjects), compared with the truth.
 # 2. Leave-one-out face prediction from the skull (least squares as in the paper, and the posterior), with the
 #    oracle limit, Figures 6-8 and pictures (cfRenderStudyPictures, off screen; under xvfb-run without a display).
-# 3. The surfaces of the real headsq CT when ../shared/data is present.
+# 3. The real headsq CT when ../shared/data is present: the user path of Documentation/YourOwnCT.md
+#    (Testing/Scripts/real_ct.sh) with a model built from the study's subjects, pictures in the report.
 # Writes <output-dir>/report.md (with figures and pictures) and prints the headline figures.
 # --keep reuses the fitted subjects of an earlier run (by default the study starts afresh).
 set -euo pipefail
@@ -80,20 +81,24 @@ else
 fi
 [ -f "$PICTURES/loo_subjects.png" ] && echo "[demo]     $PICTURES/loo_subjects.png, mean_loo_error.png"
 
-echo "[demo] 3/3 the real CT"
+echo "[demo] 3/3 the real CT: headsq with the default commands (no landmarks, no manual cut)"
 HEADSQ="${CRANIOFACE_DATA_DIR:-$ROOT/../shared/data}/headsq/headsq.nhdr"
-HEADSQ_LINE=""
+H="$OUT/headsq"
+HEADSQ_OK=0
 if [ -f "$HEADSQ" ]; then
-  H="$OUT/headsq"
+  rm -rf "$H"
   mkdir -p "$H"
   t0=$(now)
-  if "$BIN/CraniofacialSurfaces" "$HEADSQ" --cranium "$H/cranium.vtk" --skin "$H/skin.vtk" \
-    --returnparameterfile "$H/surfaces.txt" --quiet > "$H/surfaces.log" 2>&1; then
-    HEADSQ_LINE="headsq (real CT, 3.2×3.2×1.5 mm): cranium $(ret "$H/surfaces.txt" craniumVertexCount), skin $(ret "$H/surfaces.txt" skinVertexCount) vertices, thresholds $(ret "$H/surfaces.txt" boneThresholdUsed) / $(ret "$H/surfaces.txt" skinThresholdUsed) in $(elapsed "$t0") s"
-    echo "[demo]     $HEADSQ_LINE"
-  else
-    echo "[demo]     CraniofacialSurfaces failed on headsq:" >&2
-    sed 's/^/    /' "$H/surfaces.log" >&2
+  # The demo's model: the study's subjects as fitted, built as a user builds one.
+  if ! "$BIN/BuildCraniofacialModel" "$STUDY/fits-landmarks" "$OUT/model.h5" --quiet > "$H/model.log" 2>&1; then
+    echo "[demo]     BuildCraniofacialModel failed:" >&2
+    sed 's/^/    /' "$H/model.log" >&2
+  elif bash "$ROOT/Testing/Scripts/real_ct.sh" "$BUILD" "$HEADSQ" "$STUDY/templates" "$OUT/model.h5" "$H"; then
+    HEADSQ_OK=1
+    S="$H/summary.txt"
+    echo "[demo]     surfaces: cranium $(ret "$S" craniumVertexCount), mandible $(ret "$S" mandibleVertexCount), skin $(ret "$S" skinVertexCount) vertices ($(ret "$S" mandibleSeparation))"
+    echo "[demo]     face template on the skin: mean $(ret "$S" faceFitMeanDistance | cut -c1-5) mm, $(ret "$S" faceFitValidVertexCount) vertices valid"
+    echo "[demo]     face predicted from the skull: $(ret "$S" predictedToSkinMean) mm mean from headsq's skin ($(ret "$S" comparedVertices) covered vertices), in $(elapsed "$t0") s"
   fi
 else
   echo "[demo]     $HEADSQ not found: skipped"
@@ -137,11 +142,30 @@ REPORT="$OUT/report.md"
   echo "Figures: [Fig. 6 error vs modes](study/fig6_error_vs_modes.svg), [Fig. 7 leave-one-out per subject](study/fig7_loo_per_subject.svg)."
   echo
   sed '1,/^## /{/^## /!d}' "$STUDY/results.md"
-  if [ -n "$HEADSQ_LINE" ]; then
-    echo "## Real CT"
+  if [ "$HEADSQ_OK" = 1 ]; then
+    S="$H/summary.txt"
+    short() { ret "$S" "$1" | awk '{ printf "%.2f", $1 }'; }
+    echo "## Real CT: headsq, from the scanner's volume to a predicted face"
     echo
-    echo "$HEADSQ_LINE."
+    echo "VTK's headsq (3.2 × 3.2 × 1.5 mm, eyebrows to chin, teeth in occlusion, a tube out of the mouth) with the"
+    echo "default commands of Documentation/YourOwnCT.md (Testing/Scripts/real_ct.sh): no landmarks, no manual cut. The"
+    echo "model is this demo's, built from its $SUBJECTS phantom subjects: a real face predicted from a phantom population."
     echo
+    echo "| step | result |"
+    echo "|---|---|"
+    echo "| CraniofacialSurfaces | cranium $(ret "$S" craniumVertexCount), mandible $(ret "$S" mandibleVertexCount), skin $(ret "$S" skinVertexCount) vertices; mandible: $(ret "$S" mandibleSeparation); $(ret "$S" surfacesSeconds) s |"
+    echo "| face template → skin (TemplateMeshRegistration, $(ret "$S" faceFitStartedFrom)) | mean $(short faceFitMeanDistance) mm, $(ret "$S" faceFitValidVertexCount) vertices valid; $(ret "$S" faceFitSeconds) s |"
+    echo "| ReconstructFace --inputVolume | Mahalanobis distance $(short mahalanobisDistance), skull residual $(short skullResidualRMS) mm RMS, outside the model: $(ret "$S" outsideModel); $(ret "$S" reconstructSeconds) s |"
+    echo "| predicted face → headsq's skin, where headsq covers the face | mean $(ret "$S" predictedToSkinMean), median $(ret "$S" predictedToSkinMedian), p90 $(ret "$S" predictedToSkinP90) mm over $(ret "$S" comparedVertices) of $(ret "$S" faceVertices) vertices |"
+    echo
+    if [ -f "$H/pictures/prediction.png" ]; then
+      echo "![headsq: the surfaces](headsq/pictures/surfaces.png)"
+      echo
+      echo "![headsq: the templates fitted without landmarks, coloured by distance](headsq/pictures/fits.png)"
+      echo
+      echo "![headsq: its skin, the face predicted from its skull, their distance](headsq/pictures/prediction.png)"
+      echo
+    fi
   fi
 } > "$REPORT.partial"
 mv "$REPORT.partial" "$REPORT"
@@ -150,4 +174,5 @@ echo
 echo "[demo] done in $TOTAL s"
 echo "[demo]   correspondence error cranium / mandible / face: $cranium_corr / $mandible_corr / $face_corr mm"
 echo "[demo]   face from skull, leave-one-out: posterior $post mm, least squares $ls_err mm (paper ≈ 7 mm), oracle $oracle mm"
+[ "$HEADSQ_OK" = 1 ] && echo "[demo]   headsq (real CT): face predicted from its skull $(ret "$H/summary.txt" predictedToSkinMean) mm mean from its skin"
 echo "[demo]   report: $REPORT"

@@ -25,3 +25,24 @@ if(TARGET CranioFaceIO AND TARGET VTK::RenderingOpenGL2 AND TARGET VTK::Renderin
     MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
   set_target_properties(cfHeadsqFaceFitPicture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()
+
+# The pictures of a real CT's path to a predicted face (Documentation/YourOwnCT.md, the demo's report; not a test).
+if(TARGET CranioFacePipeline AND TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType
+   AND TARGET VTK::RenderingAnnotation AND TARGET VTK::IOImage)
+  add_executable(cfRealCTPictures cfRealCTPictures.cxx)
+  target_include_directories(cfRealCTPictures PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+  target_link_libraries(cfRealCTPictures PRIVATE CranioFacePipeline CranioFaceRegistration CranioFaceIO
+    VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle
+    VTK::IOImage)
+  vtk_module_autoinit(TARGETS cfRealCTPictures
+    MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
+  set_target_properties(cfRealCTPictures PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+
+# The demo's real-CT step (Testing/Scripts/real_ct.sh) on headsq; skipped without the data.
+if(TARGET CranioFacePipeline)
+  add_test(NAME RealCT.HeadsqUserPath
+    COMMAND bash ${PROJECT_SOURCE_DIR}/Testing/Scripts/test_real_ct.sh ${PROJECT_BINARY_DIR} ${CRANIOFACE_DATA_DIR}
+      ${PROJECT_BINARY_DIR}/Testing/Temporary/RealCT)
+  set_tests_properties(RealCT.HeadsqUserPath PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
