@@ -140,6 +140,7 @@ Describe()
   m.AddReturnDouble("boneThresholdUsed", "Bone threshold used (data units)");
   m.AddReturnDouble("skinThresholdUsed", "Skin threshold used (data units)");
   m.AddReturnString("mandibleSeparation", "How the mandible was separated");
+  m.AddReturnDouble("softTissueDepth", "Median depth of the bone under the skin (mm)");
   return m;
 }
 
@@ -294,6 +295,7 @@ Extract(cf::cli::Context & ctx)
   ctx.SetReturn("boneThresholdUsed", f->GetChosenBoneThreshold());
   ctx.SetReturn("skinThresholdUsed", f->GetChosenSkinThreshold());
   ctx.SetReturn("mandibleSeparation", separation);
+  ctx.SetReturn("softTissueDepth", f->GetSoftTissueDepth());
   return 0;
 }
 } // namespace

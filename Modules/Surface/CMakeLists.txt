@@ -1,7 +1,8 @@
 # Surface extraction from CT: iso-surface, clean-up (connectivity, smoothing, decimation, remeshing to template
 # resolution, plane clip),
 # outer skin, mandible separation and the composite CraniofacialSurfacesFilter.
-# Only Core is needed by the library itself; reading files is the CLI's job (Modules/IO).
+# Needs Core, and Registration's point locator (the soft-tissue depth check); reading files is the CLI's job
+# (Modules/IO).
 cf_add_module(Surface
   SOURCES
     src/cfIsoSurfaceExtraction.cxx
@@ -20,7 +21,8 @@ cf_add_module(Surface
     src/cfLabelIsoSurfaceMeshFilter.cxx
     src/cfCTThresholdsCalculator.cxx
     src/cfCraniofacialSurfacesFilter.cxx
-  DEPENDS Core)
+    src/cfSoftTissueDepth.cxx
+  DEPENDS Core Registration)
 
 cf_add_gtest(Surface cfSurfaceGTests
   SOURCES

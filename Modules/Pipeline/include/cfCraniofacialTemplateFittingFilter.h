@@ -78,6 +78,17 @@ public:
     return m_SubjectLandmarks;
   }
 
+  /** Is there a head in the scan? The first fit that looks for the skull (the cranium's, or the cranium and mandible
+   * templates' together for a closed bite) must, when it starts from the pose search, put at least this fraction of
+   * the template near bone (RegistrationSummary::PoseSearchScore; a chest's ribs and spine: about 0.15, a skull with
+   * neither vault nor neck: above 0.5). Default 0.25; 0 turns the check off. */
+  itkSetClampMacro(MinimumPoseSearchScore, double, 0.0, 1.0);
+  itkGetConstMacro(MinimumPoseSearchScore, double);
+  /** Is the jaw in the scan? At least this fraction of the mandible template, placed by that fit, must lie inside the
+   * image's field of view (a scan of the vault only has none of it there). Default 0.5; 0 turns the check off. */
+  itkSetClampMacro(MinimumMandibleInFieldOfView, double, 0.0, 1.0);
+  itkGetConstMacro(MinimumMandibleInFieldOfView, double);
+
   /** Threads of the registrations (0 = ITK's default); results do not depend on it. */
   itkSetMacro(NumberOfThreads, unsigned int);
   itkGetConstMacro(NumberOfThreads, unsigned int);
@@ -138,9 +149,13 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  /** The mandible template placed by the cranium's fitted similarity. */
+  /** The mandible template placed by the fitted similarity of `headFit` (the cranium's fit or the joint fit). */
   TriangleMesh::Pointer
-  PlacedMandibleTemplate() const;
+  PlacedMandibleTemplate(const RegistrationFilterType & headFit) const;
+  /** Throws, naming the input, when the fit that looked for the skull did not find one (MinimumPoseSearchScore) or
+   * puts the jaw outside the scan (MinimumMandibleInFieldOfView). */
+  void
+  CheckTheHeadIsInTheScan(const RegistrationFilterType & headFit) const;
   /** Of the image's mandible and other bone, the pieces that lie where the cranium's fit puts the mandible template,
    * if they cover it; null otherwise. */
   TriangleMesh::Pointer
@@ -150,6 +165,8 @@ private:
   CraniofacialTemplates m_Templates;
   LandmarkList          m_SubjectLandmarks;
   unsigned int          m_NumberOfThreads{ 0 };
+  double                m_MinimumPoseSearchScore{ 0.25 };
+  double                m_MinimumMandibleInFieldOfView{ 0.5 };
   double                m_SurfaceSeconds{ 0.0 };
   bool                  m_MandibleSplitByTemplates{ false };
 

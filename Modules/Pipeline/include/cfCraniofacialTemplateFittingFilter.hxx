@@ -10,6 +10,7 @@
 #include "itkProgressAccumulator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <initializer_list>
 #include <chrono>
 
@@ -168,6 +169,7 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
   if (candidates->GetNumberOfTriangles() > 0)
   {
     fit(0);
+    this->CheckTheHeadIsInTheScan(*m_Registration[0]);
     jaw = this->FindMandibleWhereTheCraniumPutsIt(*candidates);
   }
   m_MandibleSplitByTemplates = jaw.IsNull();
@@ -190,7 +192,20 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
     m_BoneSplit->SetInput(bone);
     m_BoneSplit->SetInputName(m_InputName + " bone surface");
     m_BoneSplit->GetRegistrationFilter()->SetNumberOfThreads(m_NumberOfThreads);
-    m_BoneSplit->Update();
+    try
+    {
+      m_BoneSplit->Update();
+    }
+    catch (const itk::ExceptionObject &)
+    {
+      // A split that fails on a scan with no head, or no jaw, in it: say that rather than how the split failed.
+      if (!m_BoneSplit->GetRegistrationFilter()->GetSummary().Start.empty())
+      {
+        this->CheckTheHeadIsInTheScan(*m_BoneSplit->GetRegistrationFilter());
+      }
+      throw;
+    }
+    this->CheckTheHeadIsInTheScan(*m_BoneSplit->GetRegistrationFilter());
     subject[0] = m_BoneSplit->GetCraniumOutput();
     subject[1] = m_BoneSplit->GetMandibleOutput();
   }
@@ -203,11 +218,11 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
 
 template <typename TInputImage>
 TriangleMesh::Pointer
-CraniofacialTemplateFittingFilter<TInputImage>::PlacedMandibleTemplate() const
+CraniofacialTemplateFittingFilter<TInputImage>::PlacedMandibleTemplate(const RegistrationFilterType & headFit) const
 {
   Eigen::Matrix3d A;
   Eigen::Vector3d t;
-  m_Registration[0]->GetFittedSimilarity(A, t);
+  headFit.GetFittedSimilarity(A, t);
   const TriangleMesh & templ = *m_Templates.Meshes[static_cast<unsigned int>(CraniofacialPart::Mandible)];
   auto                 placed = TriangleMesh::New();
   placed->SetTriangles(templ.GetTriangles());
@@ -227,7 +242,7 @@ CraniofacialTemplateFittingFilter<TInputImage>::FindMandibleWhereTheCraniumPutsI
   // Near = within 10 % of the placed template's size (the jaw opening moves the chin by a few mm, never by that
   // much). A piece of the candidates is the jaw's when most of it is near the placed template; together the pieces
   // must be near at least half of the template.
-  const auto   placed = this->PlacedMandibleTemplate();
+  const auto   placed = this->PlacedMandibleTemplate(*m_Registration[0]);
   const auto   b = placed->GetBounds();
   const double near =
     0.1 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
@@ -261,6 +276,61 @@ CraniofacialTemplateFittingFilter<TInputImage>::FindMandibleWhereTheCraniumPutsI
 
 template <typename TInputImage>
 void
+CraniofacialTemplateFittingFilter<TInputImage>::CheckTheHeadIsInTheScan(const RegistrationFilterType & headFit) const
+{
+  const auto & s = headFit.GetSummary();
+  if (s.Start == "pose search" && s.PoseSearchScore < m_MinimumPoseSearchScore)
+  {
+    cfThrowMacro(m_InputName << ": no skull in the scan: the cranium template's best pose puts only "
+                             << static_cast<int>(std::lround(100.0 * s.PoseSearchScore))
+                             << " % of it near bone (at least "
+                             << static_cast<int>(std::lround(100.0 * m_MinimumPoseSearchScore))
+                             << " % for a head): a CT of another part of the body, or of no body?");
+  }
+  if (m_MinimumMandibleInFieldOfView <= 0.0)
+  {
+    return;
+  }
+  // The field of view in continuous index space (voxel centres at integers), so any direction cosines work.
+  const TInputImage * image = this->itk::ProcessObject::GetInput(0)
+                                ? static_cast<const TInputImage *>(this->itk::ProcessObject::GetInput(0))
+                                : nullptr;
+  if (!image)
+  {
+    return;
+  }
+  const auto   region = image->GetLargestPossibleRegion();
+  const auto   placed = this->PlacedMandibleTemplate(headFit);
+  std::int64_t inside = 0;
+  for (Eigen::Index i = 0; i < placed->GetNumberOfPoints(); ++i)
+  {
+    typename TInputImage::PointType x;
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      x[k] = placed->GetPoints()(i, k);
+    }
+    const auto c = image->template TransformPhysicalPointToContinuousIndex<double>(x);
+    bool       in = true;
+    for (unsigned int k = 0; k < 3 && in; ++k)
+    {
+      const double low = static_cast<double>(region.GetIndex(k)) - 0.5;
+      in = c[k] >= low && c[k] <= low + static_cast<double>(region.GetSize(k));
+    }
+    inside += in ? 1 : 0;
+  }
+  const double fraction =
+    static_cast<double>(inside) / static_cast<double>(std::max<Eigen::Index>(1, placed->GetNumberOfPoints()));
+  if (fraction < m_MinimumMandibleInFieldOfView)
+  {
+    cfThrowMacro(m_InputName << ": the jaw is not in the scan: where the skull's fit puts the mandible, "
+                             << static_cast<int>(std::lround(100.0 * (1.0 - fraction)))
+                             << " % of it lies outside the field of view (a scan of the vault only?); the face is "
+                                "predicted from the cranium and the mandible");
+  }
+}
+
+template <typename TInputImage>
+void
 CraniofacialTemplateFittingFilter<TInputImage>::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
@@ -268,6 +338,8 @@ CraniofacialTemplateFittingFilter<TInputImage>::PrintSelf(std::ostream & os, itk
   os << indent << "Templates: " << (m_Templates.Folder.empty() ? "(in memory)" : m_Templates.Folder) << '\n';
   os << indent << "SubjectLandmarks: " << m_SubjectLandmarks.size() << '\n';
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
+  os << indent << "MinimumPoseSearchScore: " << m_MinimumPoseSearchScore << '\n';
+  os << indent << "MinimumMandibleInFieldOfView: " << m_MinimumMandibleInFieldOfView << '\n';
 }
 } // namespace cf
 

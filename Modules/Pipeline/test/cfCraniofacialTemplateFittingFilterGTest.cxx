@@ -6,7 +6,10 @@
 #include "cfHeadPhantomGroundTruth.h"
 #include "cfHeadPhantomImageSource.h"
 
+#include "cfNotAHeadImages.h"
+
 #include "itkCommand.h"
+#include "itkRegionOfInterestImageFilter.h"
 
 #include <gtest/gtest.h>
 
@@ -240,5 +243,70 @@ TEST(CraniofacialTemplateFittingFilter, SameFitInAnyScannerFrame)
                 << turned->GetMandibleSplitByTemplates() << ")\n";
       EXPECT_LE(mean, 0.1) << cf::CraniofacialPartName(part);
     }
+  }
+}
+
+namespace
+{
+/** The one-line message of the exception `fitter->Update()` throws; fails the test when it throws none. */
+std::string
+UpdateError(FilterType * fitter)
+{
+  try
+  {
+    fitter->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    return e.GetDescription();
+  }
+  ADD_FAILURE() << "the update did not fail";
+  return "";
+}
+} // namespace
+
+TEST(CraniofacialTemplateFittingFilter, SaysSoWhenTheScanHoldsNoSkullOrNoJaw)
+{
+  // A chest CT: bone and skin, and no skull.
+  const auto chest = cf::test::MakeChestCT();
+  auto       fitter = FilterType::New();
+  fitter->SetInput(chest);
+  fitter->SetInputName("chest.nrrd");
+  fitter->SetTemplates(Templates());
+  std::string message = UpdateError(fitter);
+  std::cout << message << '\n';
+  EXPECT_EQ(message.rfind("chest.nrrd: no skull in the scan", 0), 0u) << message;
+
+  // A phantom head scanned from the orbits' roof up (the vault only): the skull is found, the jaw is not there.
+  auto source = cf::HeadPhantomImageSource::New();
+  source->SetSeed(1);
+  source->SetSubjectIndex(2);
+  source->SetSpacing(1.5);
+  source->Update();
+  auto       region = source->GetOutput()->GetLargestPossibleRegion();
+  const auto keep = static_cast<itk::SizeValueType>(70.0 / source->GetOutput()->GetSpacing()[2]);
+  region.SetIndex(2, region.GetIndex(2) + static_cast<itk::IndexValueType>(region.GetSize(2) - keep));
+  region.SetSize(2, keep);
+  auto vault = itk::RegionOfInterestImageFilter<ImageType, ImageType>::New();
+  vault->SetInput(source->GetOutput());
+  vault->SetRegionOfInterest(region);
+  vault->Update();
+  fitter->SetInput(vault->GetOutput());
+  fitter->SetInputName("vault.nrrd");
+  fitter->GetSurfacesFilter()->SetSkinThreshold(-400.0);
+  message = UpdateError(fitter);
+  std::cout << message << '\n';
+  EXPECT_EQ(message.rfind("vault.nrrd: the jaw is not in the scan", 0), 0u) << message;
+
+  // The checks can be turned off: then the fit fails further on, or fits what it finds.
+  EXPECT_EQ(fitter->GetMinimumPoseSearchScore(), 0.25);
+  fitter->SetMinimumMandibleInFieldOfView(0.0);
+  try
+  {
+    fitter->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_EQ(std::string(e.GetDescription()).find("the jaw is not in the scan"), std::string::npos);
   }
 }

@@ -151,6 +151,14 @@ public:
     return m_MetalRegions;
   }
 
+  // Is it a head CT?
+  /** The least median depth (mm) of the bone under the skin (cf::MedianSoftTissueDepth) a head CT may have: a head has
+   * soft tissue between skin and bone everywhere, an MR image's brightest tissue (fat) lies right under the skin, and
+   * so does "bone" when the thresholds take soft tissue for it. Below it the update fails, naming the depth. Default
+   * 1.5 mm; 0 turns the check off. */
+  itkSetMacro(MinimumSoftTissueDepth, double);
+  itkGetConstMacro(MinimumSoftTissueDepth, double);
+
   /** Free every intermediate result once used (off by default). Keeps the peak memory of a one-shot run
    * (the CLI) near the CT's size plus the meshes, at the cost of laziness: any later change re-runs the
    * whole branch it affects. */
@@ -209,6 +217,9 @@ public:
   itkGetConstMacro(ChosenBoneThreshold, double);
   itkGetConstMacro(ChosenSkinThreshold, double);
   itkGetConstMacro(UsedOtsu, bool);
+  /** The median depth of the bone under the skin found by the last update (mm; not computed, 0, when the check is
+   * off). */
+  itkGetConstMacro(SoftTissueDepth, double);
   SeparationType
   GetSeparationMethod() const
   {
@@ -296,11 +307,13 @@ private:
   double                           m_MetalThreshold{ 2800.0 };
   double                           m_MetalArtifactRadius{ 40.0 };
   double                           m_MetalArtifactSliceMargin{ 4.0 };
+  double                           m_MinimumSoftTissueDepth{ 1.5 };
   std::vector<MetalArtifactRegion> m_MetalRegions;
 
   double m_ChosenBoneThreshold{ 0.0 };
   double m_ChosenSkinThreshold{ 0.0 };
   bool   m_UsedOtsu{ false };
+  double m_SoftTissueDepth{ 0.0 };
 
   typename ThresholdsCalculatorType::Pointer           m_Thresholds;
   typename MandibleFilterType::Pointer                 m_MandibleFilter;

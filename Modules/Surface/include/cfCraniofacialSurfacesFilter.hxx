@@ -4,6 +4,7 @@
 #include "cfCraniofacialSurfacesFilter.h"
 
 #include "cfMacro.h"
+#include "cfSoftTissueDepth.h"
 
 #include "itkProgressAccumulator.h"
 
@@ -288,6 +289,20 @@ CraniofacialSurfacesFilter<TInputImage>::GenerateData()
   {
     m_Decimation[Skin]->GetOutput()->ReleaseData();
   }
+  m_SoftTissueDepth = 0.0;
+  if (m_MinimumSoftTissueDepth > 0.0)
+  {
+    m_SoftTissueDepth = MedianSoftTissueDepth(
+      *this->GetOutput(Skin), { this->GetOutput(Cranium), this->GetOutput(Mandible), this->GetOutput(OtherBone) });
+    if (m_SoftTissueDepth < m_MinimumSoftTissueDepth)
+    {
+      cfThrowMacro(m_InputName << ": not a head CT: the bone lies right under the skin (median depth "
+                               << m_SoftTissueDepth << " mm, a head has at least " << m_MinimumSoftTissueDepth
+                               << " mm of soft tissue over it): an MR image, or thresholds (bone "
+                               << m_ChosenBoneThreshold << ", skin " << m_ChosenSkinThreshold
+                               << ") that take soft tissue for bone?");
+    }
+  }
   this->UpdateProgress(1.0f);
 }
 
@@ -311,6 +326,8 @@ CraniofacialSurfacesFilter<TInputImage>::PrintSelf(std::ostream & os, itk::Inden
   os << indent << "MetalArtifactRadius: " << m_MetalArtifactRadius << '\n';
   os << indent << "MetalArtifactSliceMargin: " << m_MetalArtifactSliceMargin << '\n';
   os << indent << "MetalArtifactRegions: " << m_MetalRegions.size() << '\n';
+  os << indent << "MinimumSoftTissueDepth: " << m_MinimumSoftTissueDepth << '\n';
+  os << indent << "SoftTissueDepth: " << m_SoftTissueDepth << '\n';
   os << indent << "SkinOpeningRadius: " << m_SkinOpeningRadius << '\n';
   os << indent << "SkinMaximumDistanceFromBone: " << this->GetSkinMaximumDistanceFromBone() << '\n';
   os << indent << "ClipSkin: " << m_ClipSkin << '\n';

@@ -423,3 +423,61 @@ TEST(CraniofacialSurfacesFilter, CutsTheSlicesAroundMetalOutOfEverySurface)
   EXPECT_TRUE(f->GetMetalArtifactRegions().empty());
   EXPECT_GT(inRegion(*f->GetMandibleOutput()), 100);
 }
+
+TEST(CraniofacialSurfacesFilter, RefusesAnMRImageByTheDepthOfTheBoneUnderTheSkin)
+{
+  // A CT head: bone lies under centimetres of soft tissue, the skull under the scalp.
+  auto ct = FilterType::New();
+  ct->SetInput(PhantomImage(false));
+  ct->Update();
+  std::cout << "CT phantom: median soft-tissue depth " << ct->GetSoftTissueDepth() << " mm\n";
+  EXPECT_GT(ct->GetSoftTissueDepth(), 3.0 * ct->GetMinimumSoftTissueDepth());
+
+  // The same head as a T1 MR image shows it (not in Hounsfield units: air reads 20): a bright layer of fat right under
+  // the skin, dark cortical bone, grey brain. Otsu's brightest class, taken for bone, is the fat.
+  using P = Phantom;
+  UShortImage::SizeType      size;
+  UShortImage::SpacingType   spacing;
+  UShortImage::PointType     origin;
+  UShortImage::DirectionType direction;
+  direction.SetIdentity();
+  spacing.Fill(2.0);
+  size[0] = 101;
+  size[1] = 123;
+  size[2] = 121;
+  origin[0] = -100;
+  origin[1] = -120;
+  origin[2] = -130;
+  auto mr = cf::test::SampleField<UShortImage>(size, spacing, origin, direction, [](const UShortImage::PointType & p) {
+    const double x = p[0], y = p[1], z = p[2];
+    double       v = 20.0;
+    auto         put = [&v](double sd, double value) { v += P::Occupancy(sd) * (value - v); };
+    const double head = P::EllipsoidDistance(x, y - P::HeadCy, z - P::HeadCz, P::HeadA, P::HeadB, P::HeadC);
+    put(head, 500.0);
+    put(std::max(head, -(head + 4.0)), 900.0); // subcutaneous fat
+    const double outer = P::EllipsoidDistance(x, y, z, P::SkullA, P::SkullB, P::SkullC);
+    const double inner = P::EllipsoidDistance(
+      x, y, z, P::SkullA - P::SkullThickness, P::SkullB - P::SkullThickness, P::SkullC - P::SkullThickness);
+    put(std::max(outer, -inner), 50.0);
+    put(inner, 600.0);
+    return v;
+  });
+  auto f = cf::CraniofacialSurfacesFilter<UShortImage>::New();
+  f->SetInput(mr);
+  f->SetInputName("t1.nrrd");
+  try
+  {
+    f->Update();
+    FAIL() << "an MR image must not pass for a head CT";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string message = e.GetDescription();
+    EXPECT_EQ(message.rfind("t1.nrrd: not a head CT: the bone lies right under the skin", 0), 0u) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos);
+  }
+  EXPECT_LT(f->GetSoftTissueDepth(), f->GetMinimumSoftTissueDepth());
+  f->SetMinimumSoftTissueDepth(0.0); // the check off: the fat comes out as "bone"
+  f->Update();
+  EXPECT_GT(f->GetCraniumOutput()->GetNumberOfPoints(), 0);
+}

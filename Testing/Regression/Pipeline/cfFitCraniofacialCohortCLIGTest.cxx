@@ -137,3 +137,39 @@ TEST(FitCraniofacialCohortCLI, BadInputsAreOneLineErrors)
   EXPECT_NE(r.StderrLines[0].find("no subject could be fitted"), std::string::npos) << r.StderrLines[0];
   EXPECT_EQ(Lines(out / "failures.csv").size(), 2u);
 }
+
+// Scans that are not a head CT, among good ones: an empty volume, a chest CT, a head scanned over the vault only and
+// an MR image of a head. FitCraniofacialCohort fits the good subject and lists each of the others in failures.csv with
+// a reason that says what is wrong; ReconstructFace stops with that one line and writes nothing.
+TEST(FitCraniofacialCohortCLI, ScansThatAreNotAHeadCTAreListedAsFailures)
+{
+  const fs::path dir = FreshTestFolder("PipelineCLI", "notahead");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  const auto    expected = WriteScansThatAreNotAHeadCT(dir);
+  std::ofstream list(dir / "list.txt");
+  list << (Data / "cohort" / "subject_00000").string() << "\n";
+  for (const auto & e : expected)
+  {
+    list << e.first << ".nrrd\n";
+  }
+  list.close();
+  const CLIRunResult r = RunTimed(CF_FIT_COHORT_CLI,
+                                  "--inputList " + Q(dir / "list.txt") + " --templates " + Q(Templates) +
+                                    " --skinThreshold -400 --threads 2 " + Q(out),
+                                  dir);
+  ASSERT_EQ(r.ExitCode, 0) << Errors(r);
+  EXPECT_EQ(r.Returns.at("numberOfSubjectsFitted"), "1");
+  EXPECT_EQ(r.Returns.at("numberOfSubjectsFailed"), std::to_string(expected.size()));
+  std::map<std::string, std::string> reason;
+  for (const auto & line : Lines(out / "failures.csv"))
+  {
+    reason[line.substr(0, line.find(','))] = line;
+  }
+  for (const auto & [name, what] : expected)
+  {
+    ASSERT_EQ(reason.count(name), 1u) << name;
+    EXPECT_NE(reason[name].find(what), std::string::npos) << reason[name];
+    EXPECT_FALSE(fs::exists(out / name / "face.vtk")) << name;
+  }
+}

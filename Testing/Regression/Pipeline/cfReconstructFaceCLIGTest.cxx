@@ -101,3 +101,22 @@ TEST(ReconstructFaceCLI, PredictsTheFaceFromACTOrRawSkullSurfaces)
   EXPECT_NE(r.StderrLines[0].find("--templates"), std::string::npos) << r.StderrLines[0];
   EXPECT_FALSE(fs::exists(dir / "face_bad.vtk"));
 }
+
+// A scan that is not a head CT (empty, a chest, the vault only, an MR image): one line saying what is wrong, a
+// non-zero exit, no face written.
+TEST(ReconstructFaceCLI, ScansThatAreNotAHeadCTAreOneLineErrors)
+{
+  const fs::path dir = FreshTestFolder("PipelineCLI", "reconstruct-notahead");
+  for (const auto & [name, what] : WriteScansThatAreNotAHeadCT(dir))
+  {
+    const fs::path     face = dir / (name + "_face.vtk");
+    const CLIRunResult r = RunTimed(CF_RECONSTRUCT_CLI,
+                                    Q(Model) + " " + Q(face) + " --inputVolume " + Q(dir / (name + ".nrrd")) +
+                                      " --templates " + Q(Templates) + " --skinThreshold -400",
+                                    dir);
+    EXPECT_NE(r.ExitCode, 0) << name;
+    ASSERT_EQ(r.StderrLines.size(), 1u) << Errors(r);
+    EXPECT_NE(r.StderrLines[0].find(what), std::string::npos) << r.StderrLines[0];
+    EXPECT_FALSE(fs::exists(face)) << name;
+  }
+}
