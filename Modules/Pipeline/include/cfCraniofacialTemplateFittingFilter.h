@@ -149,7 +149,9 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  /** The mandible template placed by the fitted similarity of `headFit` (the cranium's fit or the joint fit). */
+  TriangleMesh::IndexType
+  NumberOfCraniumTemplatePoints() const;
+  /** The mandible template placed where `headFit` (the cranium's fit, or the joint fit's mandible part) put it. */
   TriangleMesh::Pointer
   PlacedMandibleTemplate(const RegistrationFilterType & headFit) const;
   /** Throws, naming the input, when the fit that looked for the skull did not find one (MinimumPoseSearchScore) or

@@ -139,7 +139,13 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
     r->SetFixedMesh(subject[p]);
     r->SetFixedMeshName(m_InputName + " " + surfaceNames[p]);
     r->SetNumberOfThreads(m_NumberOfThreads);
-    if (p != static_cast<unsigned int>(CraniofacialPart::Cranium))
+    if (p == static_cast<unsigned int>(CraniofacialPart::Mandible) && m_MandibleSplitByTemplates)
+    {
+      // Where the joint fit put the mandible template: a skull fitted without the jaw (no vault, a spine fused to
+      // it) may be turned by degrees about the jaw.
+      StartFromCraniumPose(*m_BoneSplit->GetRegistrationFilter(), *r, this->NumberOfCraniumTemplatePoints());
+    }
+    else if (p != static_cast<unsigned int>(CraniofacialPart::Cranium))
     {
       StartFromCraniumPose(*m_Registration[0], *r);
     }
@@ -217,12 +223,22 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
 }
 
 template <typename TInputImage>
+TriangleMesh::IndexType
+CraniofacialTemplateFittingFilter<TInputImage>::NumberOfCraniumTemplatePoints() const
+{
+  return static_cast<TriangleMesh::IndexType>(
+    m_Templates.Meshes[static_cast<unsigned int>(CraniofacialPart::Cranium)]->GetNumberOfPoints());
+}
+
+template <typename TInputImage>
 TriangleMesh::Pointer
 CraniofacialTemplateFittingFilter<TInputImage>::PlacedMandibleTemplate(const RegistrationFilterType & headFit) const
 {
   Eigen::Matrix3d A;
   Eigen::Vector3d t;
-  headFit.GetFittedSimilarity(A, t);
+  // The joint fit's template is the cranium's followed by the mandible's: where it put the latter.
+  GetFittedPartSimilarity(
+    headFit, &headFit == m_BoneSplit->GetRegistrationFilter() ? this->NumberOfCraniumTemplatePoints() : 0, -1, A, t);
   const TriangleMesh & templ = *m_Templates.Meshes[static_cast<unsigned int>(CraniofacialPart::Mandible)];
   auto                 placed = TriangleMesh::New();
   placed->SetTriangles(templ.GetTriangles());

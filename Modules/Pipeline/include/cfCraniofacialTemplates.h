@@ -72,12 +72,24 @@ struct CraniofacialTemplates
   Write(const std::string & folder, const std::string & meshExtension = ".vtk", const std::string & source = "") const;
 };
 
-/** The generic templates share one head frame, so the cranium's fitted pose places the mandible and the face too:
- * `part` gets the similarity `cranium` fitted as its initial pose, when `part` would otherwise search for its own
- * (Start PoseSearch; a partial face patch or a mandible alone is far less distinctive than the skull). Otherwise the
- * initial pose is removed. Cheap to call again: the same pose does not re-run the fit. */
+/** Where a fit put its template, or a part of it: the similarity (least squares over the valid vertices, Umeyama)
+ * that maps vertices [first, first + count) of `fit`'s template onto the same vertices of its output; count < 0: to
+ * the last vertex. Not the fit's own global similarity, which may take a different share of the motion than its
+ * deformation does (on a skull without vault it can turn by degrees while the deformation turns back). With fewer
+ * than 3 valid vertices, the fit's global similarity. Valid after the fit's Update(). */
 void
-StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshRegistrationFilter & part);
+GetFittedPartSimilarity(const MeshToMeshRegistrationFilter & fit, TriangleMesh::IndexType first,
+                        TriangleMesh::IndexType count, Eigen::Matrix3d & matrix, Eigen::Vector3d & offset);
+
+/** The generic templates share one head frame, so where the cranium's fit put the cranium template places the
+ * mandible and the face too: `part` gets that similarity (GetFittedPartSimilarity over the whole template of
+ * `cranium`, or over vertices [first, first + count) of it, e.g. the mandible's share of the cranium and mandible
+ * templates fitted together) as its initial pose, when `part` would otherwise search for its own (Start PoseSearch; a
+ * partial face patch or a mandible alone is far less distinctive than the skull). Otherwise the initial pose is
+ * removed. Cheap to call again: the same pose does not re-run the fit. */
+void
+StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshRegistrationFilter & part,
+                     TriangleMesh::IndexType first = 0, TriangleMesh::IndexType count = -1);
 
 /** The landmarks of `subject` whose labels are among `templateLandmarks`' (same order as the subject's). */
 LandmarkList

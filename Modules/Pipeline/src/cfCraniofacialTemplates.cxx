@@ -1,5 +1,7 @@
 #include "cfCraniofacialTemplates.h"
 
+#include <Eigen/Geometry>
+
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
@@ -7,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -225,7 +228,46 @@ SelectLandmarksByLabel(const LandmarkList & subject, const LandmarkList & templa
   return selected;
 }
 void
-StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshRegistrationFilter & part)
+GetFittedPartSimilarity(const MeshToMeshRegistrationFilter & fit, TriangleMesh::IndexType first,
+                        TriangleMesh::IndexType count, Eigen::Matrix3d & matrix, Eigen::Vector3d & offset)
+{
+  fit.GetFittedSimilarity(matrix, offset);
+  const TriangleMesh * templ = fit.GetInput();
+  // itk::MeshSource has no const GetOutput(); reading it changes nothing.
+  const TriangleMesh * fitted = const_cast<MeshToMeshRegistrationFilter &>(fit).GetOutput();
+  if (!templ || !fitted || templ->GetNumberOfPoints() != fitted->GetNumberOfPoints() || !fitted->HasPointData("Valid"))
+  {
+    return;
+  }
+  const auto                           n = static_cast<TriangleMesh::IndexType>(templ->GetNumberOfPoints());
+  const auto                           end = count < 0 ? n : std::min(n, first + count);
+  const auto &                         valid = fitted->GetPointData("Valid");
+  std::vector<TriangleMesh::IndexType> ids;
+  for (auto i = std::max<TriangleMesh::IndexType>(0, first); i < end; ++i)
+  {
+    if (valid(i, 0) > 0.5)
+    {
+      ids.push_back(i);
+    }
+  }
+  if (ids.size() < 3)
+  {
+    return;
+  }
+  Eigen::Matrix3Xd from(3, ids.size()), to(3, ids.size());
+  for (size_t k = 0; k < ids.size(); ++k)
+  {
+    from.col(static_cast<Eigen::Index>(k)) = templ->GetPoints().row(ids[k]).transpose();
+    to.col(static_cast<Eigen::Index>(k)) = fitted->GetPoints().row(ids[k]).transpose();
+  }
+  const Eigen::Matrix4d T = Eigen::umeyama(from, to, true);
+  matrix = T.topLeftCorner<3, 3>();
+  offset = T.topRightCorner<3, 1>();
+}
+
+void
+StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshRegistrationFilter & part,
+                     TriangleMesh::IndexType first, TriangleMesh::IndexType count)
 {
   if (part.GetStart() != RegistrationStart::PoseSearch)
   {
@@ -234,7 +276,7 @@ StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshReg
   }
   Eigen::Matrix3d matrix;
   Eigen::Vector3d offset;
-  cranium.GetFittedSimilarity(matrix, offset);
+  GetFittedPartSimilarity(cranium, first, count, matrix, offset);
   part.SetInitialPose(matrix, offset);
 }
 } // namespace cf

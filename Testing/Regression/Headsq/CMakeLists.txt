@@ -46,3 +46,13 @@ if(TARGET CranioFacePipeline)
       ${PROJECT_BINARY_DIR}/Testing/Temporary/RealCT)
   set_tests_properties(RealCT.HeadsqUserPath PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+
+# headsq and headsq with a turned and moved header through ReconstructFace: both run; the differences are printed.
+if(TARGET ReconstructFace AND TARGET HeadPhantom AND TARGET BuildCraniofacialModel)
+  cf_add_gtest(Pipeline cfHeadsqPoseGTests SOURCES cfHeadsqPoseGTest.cxx LIBRARIES CranioFaceIO
+    PROPERTIES LABELS CLI)
+  if(TARGET cfHeadsqPoseGTests)
+    target_include_directories(cfHeadsqPoseGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+    add_dependencies(cfHeadsqPoseGTests ReconstructFace HeadPhantom BuildCraniofacialModel)
+  endif()
+endif()
