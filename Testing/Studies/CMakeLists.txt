@@ -5,6 +5,7 @@ if(NOT TARGET CranioFacePipeline OR NOT TARGET CranioFacePhantom OR NOT TARGET C
 endif()
 add_executable(cfPhantomStudy cfPhantomStudy.cxx)
 target_link_libraries(cfPhantomStudy PRIVATE CranioFacePipeline CranioFacePhantom CranioFaceShapeModel)
+target_include_directories(cfPhantomStudy PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
 
 find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   InteractionStyle IOImage)
@@ -16,3 +17,8 @@ if(TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType AND TARGET VTK
   vtk_module_autoinit(TARGETS cfRenderStudyPictures
     MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
 endif()
+
+# A HeadPhantom cohort's surfaces against the truth: the mandible split and the skin (issue 13's targets).
+add_executable(cfEvaluateCohortSurfaces cfEvaluateCohortSurfaces.cxx)
+target_link_libraries(cfEvaluateCohortSurfaces PRIVATE CranioFacePipeline nlohmann_json::nlohmann_json)
+target_include_directories(cfEvaluateCohortSurfaces PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)

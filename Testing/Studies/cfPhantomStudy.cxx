@@ -25,6 +25,7 @@
 #include "cfMeshIO.h"
 #include "cfMeshMeasures.h"
 #include "cfPCAShapeModelEstimator.h"
+#include "cfSampleStatistics.h"
 #include "cfSVGPlot.h"
 #include "cfShapeModelEvaluation.h"
 
@@ -44,6 +45,8 @@
 
 namespace
 {
+using cf::test::Mean;
+using cf::test::Quantile;
 namespace fs = std::filesystem;
 using ImageType = itk::Image<short, 3>;
 using Clock = std::chrono::steady_clock;
@@ -113,28 +116,6 @@ TruthMesh(const cf::HeadPhantomGroundTruth & t, unsigned p)
   return p == 0   ? t.CraniumTemplate.GetPointer()
          : p == 1 ? t.MandibleTemplate.GetPointer()
                   : t.FaceTemplate.GetPointer();
-}
-
-double
-Quantile(std::vector<double> v, double q)
-{
-  if (v.empty())
-  {
-    return 0.0;
-  }
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
-}
-
-double
-Mean(const std::vector<double> & v)
-{
-  double s = 0.0;
-  for (double x : v)
-  {
-    s += x;
-  }
-  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
 

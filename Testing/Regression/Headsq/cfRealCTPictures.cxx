@@ -13,6 +13,7 @@
 #include "cfCraniofacialTemplates.h"
 #include "cfMeshIO.h"
 #include "cfOffscreenRendering.h"
+#include "cfSampleStatistics.h"
 #include "cfTriangleMeshPointLocator.h"
 
 #include <Eigen/Geometry>
@@ -29,6 +30,7 @@ using namespace cf::rendering;
 
 namespace
 {
+using cf::test::Quantile;
 /** The subject's anatomical frame in the scan: the rotation taking the template's (LPS) axes to the subject's and a
  * centre, from the valid vertices of a fitted template against the template. */
 struct AnatomicalFrame
@@ -174,17 +176,6 @@ RenderTiles(const std::vector<Tile> & tiles, const AnatomicalFrame & frame, doub
   WritePNG(window, file);
 }
 
-double
-Quantile(std::vector<double> v, double q)
-{
-  if (v.empty())
-  {
-    return 0.0;
-  }
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 /** The predicted face's distance to the CT's skin at the vertices the scan covers, in a Distance array (Valid: 0
  * where not covered). Covered: the closest point on the fitted face template lies on a triangle of valid vertices,
