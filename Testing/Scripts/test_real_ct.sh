@@ -13,10 +13,7 @@ if [ ! -f "$HEADSQ" ]; then
   exit 77
 fi
 rm -rf "$W"
-mkdir -p "$W/cohort"
-"$BUILD/bin/HeadPhantom" --template "$W/templates" --quiet
-"$BUILD/bin/HeadPhantom" --count 6 --templateResolutionOnly --outputDirectory "$W/cohort" --quiet
-"$BUILD/bin/BuildCraniofacialModel" "$W/cohort" "$W/model.h5" --groundTruth --quiet
+bash "$ROOT/Testing/Scripts/phantom_model.sh" "$BUILD" 6 "$W"
 bash "$ROOT/Testing/Scripts/real_ct.sh" "$BUILD" "$HEADSQ" "$W/templates" "$W/model.h5" "$W/headsq"
 S="$W/headsq/summary.txt"
 cat "$S"

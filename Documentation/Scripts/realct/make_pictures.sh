@@ -12,10 +12,7 @@ W="$BUILD/Documentation/realct"
 cmake --build "$BUILD" --target HeadPhantom BuildCraniofacialModel CraniofacialSurfaces TemplateMeshRegistration \
   ReconstructFace cfRealCTPictures
 rm -rf "$W"
-mkdir -p "$W/cohort"
-"$BUILD/bin/HeadPhantom" --template "$W/templates" --quiet
-"$BUILD/bin/HeadPhantom" --count 30 --templateResolutionOnly --outputDirectory "$W/cohort" --quiet
-"$BUILD/bin/BuildCraniofacialModel" "$W/cohort" "$W/model.h5" --groundTruth --quiet
+bash "$ROOT/Testing/Scripts/phantom_model.sh" "$BUILD" 30 "$W"
 bash "$ROOT/Testing/Scripts/real_ct.sh" "$BUILD" "$DATA/headsq/headsq.nhdr" "$W/templates" "$W/model.h5" "$W/headsq"
 for p in surfaces fits prediction; do
   cp "$W/headsq/pictures/$p.png" "$ROOT/Documentation/Images/realct-$p.png"

@@ -80,8 +80,8 @@ public:
 
   /** Is there a head in the scan? The first fit that looks for the skull (the cranium's, or the cranium and mandible
    * templates' together for a closed bite) must, when it starts from the pose search, put at least this fraction of
-   * the template near bone (RegistrationSummary::PoseSearchScore; a chest's ribs and spine: about 0.15, a skull with
-   * neither vault nor neck: above 0.5). Default 0.25; 0 turns the check off. */
+   * the template near bone (RegistrationSummary::PoseSearchScore; the scores of a chest, a partial and a whole head
+   * are in Documentation/FitCraniofacialCohort.md). Default 0.25; 0 turns the check off. */
   itkSetClampMacro(MinimumPoseSearchScore, double, 0.0, 1.0);
   itkGetConstMacro(MinimumPoseSearchScore, double);
   /** Is the jaw in the scan? At least this fraction of the mandible template, placed by that fit, must lie inside the
