@@ -2,14 +2,14 @@
 # ctest RealCT.HeadsqUserPath: Testing/Scripts/real_ct.sh (the demo's real-CT step, the user path of
 # Documentation/YourOwnCT.md) on headsq, with a small model built from phantom ground truth, must give the three
 # surfaces, a landmark-free face fit that finds headsq's skin, and a predicted face on headsq's face.
-#   test_real_ct.sh <build-dir> <data-dir> <work-dir>      (exit 77: headsq not in <data-dir>, skipped)
+#   test_real_ct.sh <build-dir> <work-dir> [data-dir]      (exit 77: no data dir, or headsq not in it: skipped)
 set -euo pipefail
 BUILD="$1"
-HEADSQ="$2/headsq/headsq.nhdr"
-W="$3"
+W="$2"
+HEADSQ="${3:-}/headsq/headsq.nhdr"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 if [ ! -f "$HEADSQ" ]; then
-  echo "skipped: $HEADSQ not found (set CRANIOFACE_DATA_DIR)"
+  echo "skipped: headsq not found (${3:-no data folder}; set CRANIOFACE_DATA_DIR)"
   exit 77
 fi
 rm -rf "$W"

@@ -42,8 +42,8 @@ endif()
 # The demo's real-CT step (Testing/Scripts/real_ct.sh) on headsq; skipped without the data.
 if(TARGET CranioFacePipeline)
   add_test(NAME RealCT.HeadsqUserPath
-    COMMAND bash ${PROJECT_SOURCE_DIR}/Testing/Scripts/test_real_ct.sh ${PROJECT_BINARY_DIR} ${CRANIOFACE_DATA_DIR}
-      ${PROJECT_BINARY_DIR}/Testing/Temporary/RealCT)
+    COMMAND bash ${PROJECT_SOURCE_DIR}/Testing/Scripts/test_real_ct.sh ${PROJECT_BINARY_DIR}
+      ${PROJECT_BINARY_DIR}/Testing/Temporary/RealCT ${CRANIOFACE_DATA_DIR})
   set_tests_properties(RealCT.HeadsqUserPath PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
