@@ -13,8 +13,9 @@ namespace cf
  * the mesh's order), the distance to the closest point of the bone surfaces; infinite when there is no bone or no
  * skin.
  *
- * A head CT has soft tissue between skin and bone everywhere (the scalp a few mm, the face 3–25 mm), so its median
- * depth is several millimetres; in an MR image the brightest tissue taken for bone (fat) lies right under the skin.
+ * A head CT has soft tissue between skin and bone everywhere, so its median depth is several millimetres; in an MR
+ * image the brightest tissue taken for bone (fat) lies right under the skin. Measured depths: CraniofacialSurfaces.md,
+ * "Is it a head CT?".
  * \ingroup CranioFaceSurface */
 double
 MedianSoftTissueDepth(const TriangleMesh & skin, const std::vector<const TriangleMesh *> & bone,
