@@ -238,6 +238,7 @@ Extract(cf::cli::Context & ctx)
   f->SetMandibleTargetNumberOfPoints(ctx.GetInteger("mandibleVertices"));
   f->SetSkinTargetNumberOfPoints(ctx.GetInteger("skinVertices"));
 
+  const cf::FieldOfView field = cf::FieldOfViewOfImage(*image); // before the skin stage may take the CT's buffer
   ctx.Observe(f, "Craniofacial surfaces", "bone, mandible and skin surfaces");
   f->Update();
 
@@ -259,6 +260,7 @@ Extract(cf::cli::Context & ctx)
     }
     split->SetInput(bone);
     split->SetInputName(input + " bone surface");
+    split->GetRegistrationFilter()->SetSubjectFieldOfView(field);
     split->SetTemplates(templates.GetMesh(cf::CraniofacialPart::Cranium),
                         templates.GetMesh(cf::CraniofacialPart::Mandible));
     ctx.Observe(split, "Split by the templates", "cranium and mandible templates fitted onto the closed skull");

@@ -3,6 +3,7 @@
 
 #include "cfCraniofacialTemplateFittingFilter.h"
 
+#include "cfFieldOfView.h"
 #include "cfMacro.h"
 #include "cfMeshMeasures.h"
 #include "cfTriangleMeshPointLocator.h"
@@ -130,7 +131,10 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
                                                               m_Surfaces->GetMandibleOutput(),
                                                               m_Surfaces->GetSkinOutput() };
   const char * surfaceNames[NumberOfCraniofacialParts] = { "cranium surface", "mandible surface", "skin surface" };
-  auto         fit = [&](unsigned int p) {
+  // The pose searches judge a pose by what the scan saw: the same in any scanner frame.
+  const FieldOfView field = FieldOfViewOfImage(*this->GetInput());
+  m_BoneSplit->GetRegistrationFilter()->SetSubjectFieldOfView(field);
+  auto fit = [&](unsigned int p) {
     auto & r = m_Registration[p];
     r->SetMovingMeshName(m_Templates.Folder.empty()
                            ? std::string(CraniofacialPartName(static_cast<CraniofacialPart>(p))) + " template"
@@ -139,6 +143,7 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
     r->SetFixedMesh(subject[p]);
     r->SetFixedMeshName(m_InputName + " " + surfaceNames[p]);
     r->SetNumberOfThreads(m_NumberOfThreads);
+    r->SetSubjectFieldOfView(field);
     if (p == static_cast<unsigned int>(CraniofacialPart::Mandible) && m_MandibleSplitByTemplates)
     {
       // Where the joint fit put the mandible template: a skull fitted without the jaw (no vault, a spine fused to
@@ -307,7 +312,6 @@ CraniofacialTemplateFittingFilter<TInputImage>::CheckTheHeadIsInTheScan(const Re
   {
     return;
   }
-  // The field of view in continuous index space (voxel centres at integers), so any direction cosines work.
   const TInputImage * image = this->itk::ProcessObject::GetInput(0)
                                 ? static_cast<const TInputImage *>(this->itk::ProcessObject::GetInput(0))
                                 : nullptr;
@@ -315,24 +319,12 @@ CraniofacialTemplateFittingFilter<TInputImage>::CheckTheHeadIsInTheScan(const Re
   {
     return;
   }
-  const auto   region = image->GetLargestPossibleRegion();
-  const auto   placed = this->PlacedMandibleTemplate(headFit);
-  std::int64_t inside = 0;
+  const FieldOfView field = FieldOfViewOfImage(*image);
+  const auto        placed = this->PlacedMandibleTemplate(headFit);
+  std::int64_t      inside = 0;
   for (Eigen::Index i = 0; i < placed->GetNumberOfPoints(); ++i)
   {
-    typename TInputImage::PointType x;
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      x[k] = placed->GetPoints()(i, k);
-    }
-    const auto c = image->template TransformPhysicalPointToContinuousIndex<double>(x);
-    bool       in = true;
-    for (unsigned int k = 0; k < 3 && in; ++k)
-    {
-      const double low = static_cast<double>(region.GetIndex(k)) - 0.5;
-      in = c[k] >= low && c[k] <= low + static_cast<double>(region.GetSize(k));
-    }
-    inside += in ? 1 : 0;
+    inside += field.Contains(placed->GetPoints().row(i).transpose()) ? 1 : 0;
   }
   const double fraction =
     static_cast<double>(inside) / static_cast<double>(std::max<Eigen::Index>(1, placed->GetNumberOfPoints()));

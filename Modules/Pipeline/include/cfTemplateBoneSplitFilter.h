@@ -17,7 +17,9 @@ namespace cf
  * the mouth closed there is none. Here the cranium and mandible templates, merged into one mesh (they share the head
  * frame), are fitted onto the whole bone surface (MeshToMeshRegistrationFilter: pose search, then the deformation),
  * and every triangle of the bone goes to the part whose fitted template is nearer to it. The mandible is then the
- * largest connected piece of the triangles that went to it (stray bits near the contacts go back to the cranium), and
+ * connected piece of the triangles that went to it that is nearest to most of the fitted mandible template (not the
+ * largest: a cervical spine fused to the skull base can send more triangles to the mandible than a jaw the fit left
+ * in pieces; stray bits near the contacts go back to the cranium), and
  * pieces of cranium enclosed by mandible become mandible; connected pieces of the input that lie mostly away from
  * both fitted templates (vertebrae, the hyoid) are left out (MaximumDistance). Both outputs are open at the cut; the
  * fits that follow flag the template vertices whose counterparts lie on it (RejectSubjectBoundary).

@@ -206,18 +206,44 @@ TemplateBoneSplitFilter::GenerateData()
       labels[f] = Mandible;
   }
 
-  // The mandible is its largest piece and what touches nothing else; the other bits near the contacts go back to the
-  // cranium, and cranium bits surrounded by mandible join it.
+  // The mandible is the piece that covers most of the fitted mandible template (not the largest: a cervical spine
+  // fused to the skull base lies between the rami, and parts of it nearer the mandible's template than the cranium's
+  // can outnumber a jaw that the fit left in pieces), and what touches nothing else; the other bits near the contacts
+  // go back to the cranium, and cranium bits surrounded by mandible join it.
   const IndexType mandiblePieces = Pieces(t, labels, Mandible, neighbours, piece);
   if (mandiblePieces == 0)
   {
     cfThrowMacro(this->GetInputName() << ": no bone lies nearer the fitted mandible template than the cranium's");
   }
-  std::vector<IndexType> size(static_cast<size_t>(mandiblePieces), 0);
-  for (const IndexType q : piece)
-    if (q >= 0)
-      ++size[static_cast<size_t>(q)];
-  const IndexType largest = std::max_element(size.begin(), size.end()) - size.begin();
+  std::vector<IndexType> size(static_cast<size_t>(mandiblePieces), 0), covered(size.size(), 0);
+  std::vector<IndexType> mandibleTriangles;
+  for (size_t f = 0; f < piece.size(); ++f)
+  {
+    if (piece[f] >= 0)
+    {
+      ++size[static_cast<size_t>(piece[f])];
+      mandibleTriangles.push_back(static_cast<IndexType>(f));
+    }
+  }
+  {
+    auto locator = TriangleMeshPointLocator::New();
+    locator->SetNumberOfThreads(m_Registration->GetNumberOfThreads());
+    locator->Build(*ExtractTriangles(*bone, mandibleTriangles));
+    std::vector<TriangleMeshPointLocator::Result> toBone;
+    locator->FindClosestPoints(mandible->GetPoints(), toBone, m_MaximumDistance);
+    for (const auto & r : toBone)
+    {
+      if (r.Found())
+        ++covered[static_cast<size_t>(piece[static_cast<size_t>(mandibleTriangles[static_cast<size_t>(r.Triangle)])])];
+    }
+  }
+  IndexType largest = 0;
+  for (IndexType q = 1; q < mandiblePieces; ++q)
+  {
+    const auto a = static_cast<size_t>(q), b = static_cast<size_t>(largest);
+    if (covered[a] > covered[b] || (covered[a] == covered[b] && size[a] > size[b]))
+      largest = q;
+  }
   // Bits that touch the cranium go back to it; pieces of mandible touching nothing (the jaw cut into pieces where the
   // surfaces lost the region around a filling) stay.
   std::vector<char> touchesCraniumPiece(static_cast<size_t>(mandiblePieces), 0);

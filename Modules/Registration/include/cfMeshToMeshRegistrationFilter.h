@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 
+#include "cfFieldOfView.h"
 #include "cfOctreeTrilinearTransform.h"
 #include "cfTriangleMesh.h"
 
@@ -186,6 +187,23 @@ public:
   {
     return m_InitialOffset;
   }
+  /** What the subject's scan saw, for the pose search's judgement of a pose (cf::TemplatePoseSearch::SetFieldOfView):
+   * a pipeline that made the subject surface from a CT passes the CT's FieldOfViewOfImage, so that the search is the
+   * same in any scanner frame. Without it, the subject's bounding box. */
+  void
+  SetSubjectFieldOfView(const FieldOfView & field);
+  void
+  RemoveSubjectFieldOfView();
+  bool
+  HasSubjectFieldOfView() const
+  {
+    return m_HasSubjectFieldOfView;
+  }
+  const FieldOfView &
+  GetSubjectFieldOfView() const
+  {
+    return m_SubjectFieldOfView;
+  }
   /** The similarity part of the fitted transform as matrix and offset (valid after Update()). */
   void
   GetFittedSimilarity(Eigen::Matrix3d & matrix, Eigen::Vector3d & offset) const;
@@ -296,6 +314,8 @@ private:
   bool              m_HasInitialPose{ false };
   Eigen::Matrix3d   m_InitialMatrix{ Eigen::Matrix3d::Identity() };
   Eigen::Vector3d   m_InitialOffset{ Eigen::Vector3d::Zero() };
+  bool              m_HasSubjectFieldOfView{ false };
+  FieldOfView       m_SubjectFieldOfView;
   bool              m_Symmetric{ true };
   double            m_SymmetricWeight{ 1.0 };
   double            m_LandmarkWeight{ 10.0 };

@@ -4,6 +4,7 @@
 // The system Eigen before any ITK header (Documentation/Architecture.md).
 #include <Eigen/Dense>
 
+#include "cfFieldOfView.h"
 #include "cfTriangleMesh.h"
 #include "cfTriangleMeshPointLocator.h"
 
@@ -44,8 +45,10 @@ struct TemplatePose
  *    each refined by a few trimmed point-to-plane similarity ICP steps (compatible closest points, a shrinking
  *    threshold, scale within 0.6–1.6) on a few samples; the best three again on more.
  * 4. **Choice.** The refined candidate with the largest fraction of template samples within InlierDistance of a
- *    compatible subject point, among the samples inside the subject's bounding box (at least half of them count: what
- *    the scan did not see is not held against a pose); ties: the smaller mean distance.
+ *    compatible subject point, among the samples inside the scan's field of view (SetFieldOfView; by default the
+ *    subject's bounding box; at least half of them count: what the scan did not see is not held against a pose); ties:
+ *    the smaller mean distance.
+
  *
  * Modules/Registration/README.md ("Pose search") gives the figures and what was tried.
  * Deterministic whatever the number of threads (each rotation votes on its own; results are merged in order).
@@ -94,6 +97,16 @@ public:
   /** Cell of the sampling and of the vote (mm); 0 = 4 % of the template's bounding-box diagonal. */
   itkSetMacro(CellSize, double);
   itkGetConstMacro(CellSize, double);
+  /** What the scan saw (e.g. FieldOfViewOfImage of the CT the subject surface comes from): template samples outside
+   * it are not judged. Without it, the subject's bounding box along the physical axes, which for a turned scan
+   * holds corners the scan never saw, so the score then depends on the scanner's frame. */
+  void
+  SetFieldOfView(const FieldOfView & field)
+  {
+    m_FieldOfView = field;
+    m_HasFieldOfView = true;
+    this->Modified();
+  }
   /** Similarity (scale too) rather than rigid refinement. */
   itkSetMacro(EstimateScale, bool);
   itkGetConstMacro(EstimateScale, bool);
@@ -134,6 +147,8 @@ private:
   unsigned int                           m_NumberOfRotations{ 1000 };
   unsigned int                           m_NumberOfCandidates{ 30 };
   double                                 m_CellSize{ 0 };
+  FieldOfView                            m_FieldOfView;
+  bool                                   m_HasFieldOfView{ false };
   bool                                   m_EstimateScale{ true };
   unsigned int                           m_NumberOfThreads{ 0 };
   std::string                            m_SubjectName{ "subject mesh" };

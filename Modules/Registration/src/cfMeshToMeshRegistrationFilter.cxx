@@ -682,6 +682,10 @@ public:
       search->SetEstimateScale(F.GetEstimateScale());
       search->SetNumberOfThreads(F.GetNumberOfThreads());
       search->SetSubjectName(F.GetFixedMeshName());
+      if (F.HasSubjectFieldOfView())
+      {
+        search->SetFieldOfView(F.GetSubjectFieldOfView());
+      }
       const auto searchStart = std::chrono::steady_clock::now();
       search->Compute();
       PoseSearchSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - searchStart).count();
@@ -1421,6 +1425,29 @@ MeshToMeshRegistrationFilter::RemoveInitialPose()
 }
 
 void
+MeshToMeshRegistrationFilter::SetSubjectFieldOfView(const FieldOfView & field)
+{
+  const bool same = m_HasSubjectFieldOfView && field.Axes == m_SubjectFieldOfView.Axes &&
+                    field.Minimum == m_SubjectFieldOfView.Minimum && field.Maximum == m_SubjectFieldOfView.Maximum;
+  if (!same)
+  {
+    m_HasSubjectFieldOfView = true;
+    m_SubjectFieldOfView = field;
+    this->Modified();
+  }
+}
+
+void
+MeshToMeshRegistrationFilter::RemoveSubjectFieldOfView()
+{
+  if (m_HasSubjectFieldOfView)
+  {
+    m_HasSubjectFieldOfView = false;
+    this->Modified();
+  }
+}
+
+void
 MeshToMeshRegistrationFilter::GetFittedSimilarity(Eigen::Matrix3d & matrix, Eigen::Vector3d & offset) const
 {
   const auto * sim = m_Transform->GetSimilarityTransform();
@@ -1827,6 +1854,7 @@ MeshToMeshRegistrationFilter::PrintSelf(std::ostream & os, itk::Indent indent) c
   os << indent << "EstimateScale: " << m_EstimateScale << '\n';
   os << indent << "Start: " << RegistrationStartName(m_Start) << '\n';
   os << indent << "InitialPose: " << (m_HasInitialPose ? "set" : "none") << '\n';
+  os << indent << "SubjectFieldOfView: " << (m_HasSubjectFieldOfView ? "set" : "none") << '\n';
   os << indent << "Symmetric: " << m_Symmetric << '\n';
   os << indent << "SymmetricWeight: " << m_SymmetricWeight << '\n';
   os << indent << "LandmarkWeight: " << m_LandmarkWeight << '\n';

@@ -352,8 +352,8 @@ private:
 
 /** Trimmed similarity ICP from a pose, then its score. */
 TemplatePose
-Refine(const Locator & subject, const Eigen::AlignedBox3d & field, const Samples & check, Eigen::Matrix3d A,
-       Eigen::Vector3d t, unsigned iterations, double startDistance, double inlierDistance, bool estimateScale)
+Refine(const Locator & subject, const FieldOfView & field, const Samples & check, Eigen::Matrix3d A, Eigen::Vector3d t,
+       unsigned iterations, double startDistance, double inlierDistance, bool estimateScale)
 {
   const auto                   m = static_cast<Eigen::Index>(check.Points.size());
   PointArrayType               Y(m, 3), N(m, 3);
@@ -434,14 +434,14 @@ Refine(const Locator & subject, const Eigen::AlignedBox3d & field, const Samples
   pose.Matrix = A;
   pose.Offset = t;
   pose.InlierDistance = inlierDistance;
-  // Samples outside the subject's bounding box are not judged: the scan did not see there (a vault above a CT's
-  // field of view). At least half the samples are, so that a pose cannot win by leaving the subject.
+  // Samples outside the field of view are not judged: the scan did not see there (a vault above a CT's field of
+  // view). At least half the samples are, so that a pose cannot win by leaving the subject.
   double       sum = 0;
   std::int64_t inliers = 0, seen = 0;
   for (Eigen::Index i = 0; i < m; ++i)
   {
     const auto & r = res[static_cast<size_t>(i)];
-    seen += field.contains(Eigen::Vector3d(Y.row(i).transpose()));
+    seen += field.Contains(Y.row(i).transpose(), inlierDistance);
     if (r.Found())
     {
       sum += std::sqrt(r.SquaredDistance);
@@ -508,13 +508,12 @@ TemplatePoseSearch::Compute()
   {
     radius = std::max(radius, p.norm());
   }
-  const NormalBins          bins(subjectSamples, 48);
-  const SampleGrid          grid(subjectSamples, cell);
-  const auto &              S = m_Subject->GetPoints();
-  const Eigen::Vector3d     slo = S.colwise().minCoeff().transpose(), shi = S.colwise().maxCoeff().transpose();
-  const Eigen::Vector3d     margin = Eigen::Vector3d::Constant(radius + 2 * cell);
-  const Eigen::AlignedBox3d field(slo - Eigen::Vector3d::Constant(inlierDistance),
-                                  shi + Eigen::Vector3d::Constant(inlierDistance));
+  const NormalBins      bins(subjectSamples, 48);
+  const SampleGrid      grid(subjectSamples, cell);
+  const auto &          S = m_Subject->GetPoints();
+  const Eigen::Vector3d slo = S.colwise().minCoeff().transpose(), shi = S.colwise().maxCoeff().transpose();
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(radius + 2 * cell);
+  const FieldOfView     field = m_HasFieldOfView ? m_FieldOfView : FieldOfView::OfPoints(S);
 
   // 1. Votes, rotation by rotation.
   const auto        rotations = RotationSet(m_NumberOfRotations);
@@ -634,6 +633,7 @@ TemplatePoseSearch::Compute()
                              m_EstimateScale);
   }
   std::stable_sort(m_Candidates.begin(), m_Candidates.begin() + std::min(FineCandidates, m_Candidates.size()), better);
+
   m_Pose = m_Candidates.front();
 }
 
@@ -644,6 +644,7 @@ TemplatePoseSearch::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "NumberOfRotations: " << m_NumberOfRotations << '\n';
   os << indent << "NumberOfCandidates: " << m_NumberOfCandidates << '\n';
   os << indent << "CellSize: " << m_CellSize << '\n';
+  os << indent << "FieldOfView: " << (m_HasFieldOfView ? "set" : "the subject's bounding box") << '\n';
   os << indent << "EstimateScale: " << m_EstimateScale << '\n';
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << '\n';
 }

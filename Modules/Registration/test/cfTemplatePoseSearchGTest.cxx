@@ -169,6 +169,42 @@ TEST(TemplatePoseSearch, PlacesAPatchOnAWholeSurfaceWithClutterAndACutField)
   }
 }
 
+TEST(TemplatePoseSearch, JudgesAPoseByWhatTheScanSawInAnyScannerFrame)
+{
+  // A scan without the top of the shape (a CT without the vault), once along the shape's axes and once turned in the
+  // scanner: given the scan's field of view, the search judges a pose by the same samples in both frames. The
+  // bounding box of the turned scan along the physical axes holds corners the scan never saw (the vault among them),
+  // which would count against the right pose.
+  const auto            templ = Potato(48);
+  const auto            cut = Patch(*Potato(130), [](const Eigen::Vector3d & c) { return c.z() < 40; });
+  const cf::FieldOfView axial = cf::FieldOfView::OfPoints(cut->GetPoints());
+  const Case &          c = Cases[2];
+  const Eigen::Matrix3d R = Rotation(c.ax, c.ay, c.az);
+  const Eigen::Vector3d t(c.tx, c.ty, c.tz);
+  cf::FieldOfView       turned = axial;
+  turned.Axes = R;
+  turned.Minimum += R.transpose() * t;
+  turned.Maximum += R.transpose() * t;
+  const auto search = [&](const cf::TriangleMesh::Pointer & subject, const cf::FieldOfView * field) {
+    auto s = cf::TemplatePoseSearch::New();
+    s->SetTemplate(templ);
+    s->SetSubject(subject);
+    if (field)
+      s->SetFieldOfView(*field);
+    s->Compute();
+    return s->GetPose();
+  };
+  const cf::TemplatePose inAxes = search(cut, &axial);
+  const cf::TemplatePose inTurned = search(Moved(*cut, R, t), &turned);
+  const cf::TemplatePose inTurnedBox = search(Moved(*cut, R, t), nullptr);
+  std::cout << "score along the axes " << inAxes.Score << ", turned with the field of view " << inTurned.Score
+            << ", turned with the subject's bounding box " << inTurnedBox.Score << "\n";
+  EXPECT_LT(PoseError(*templ, inAxes, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()), 1.0);
+  EXPECT_LT(PoseError(*templ, inTurned, R, t), 1.0);
+  EXPECT_NEAR(inTurned.Score, inAxes.Score, 0.02);
+  EXPECT_LT(inTurnedBox.Score, inAxes.Score - 0.05) << "the bounding box of a turned scan counts what it never saw";
+}
+
 TEST(TemplatePoseSearch, SameResultWhateverTheThreads)
 {
   const auto            templ = Potato(40);

@@ -4,9 +4,10 @@
 // The model: 6 phantom subjects' ground truth. Skips when headsq is not in CRANIOFACE_DATA_DIR.
 //
 // Not yet invariant on headsq (issue 13's target: 0.1 mm): the two pose searches land about 3° apart (rotations are
-// sampled in the scanner's frame and the partial skull's ICP optimum is flat), and the fits of the skull without vault
-// diverge from there (Documentation/YourOwnCT.md, "Not yet"). The test holds what works: both frames run through, the
-// turned one as well as the original (it used to stop at the mandible's fit), and it prints the differences.
+// sampled in the scanner's frame and the partial skull's ICP optimum is flat), and the joint fit of the skull without
+// vault ends in a different optimum from there (Documentation/YourOwnCT.md, "Not yet"). The test holds what works: both
+// frames run through, the turned one as well as the original (it used to stop at the mandible's fit), and it prints the
+// differences.
 #include "cfTriangleMesh.h"
 
 #include "cfCLITestRunner.h"
