@@ -13,6 +13,10 @@ namespace
 {
 using IndexType = TriangleMesh::IndexType;
 
+/** A piece of the mandible apart from the rest is the jaw's (a fragment cut off around a filling) when its median
+ * distance from the fitted mandible template is within this share of MaximumDistance. */
+constexpr double JawFragmentDistance = 0.65;
+
 /** Connected pieces of the triangles with label `label` (sharing an edge): piece id per triangle, -1 for the others.
  * Returns the number of pieces. */
 IndexType
@@ -244,17 +248,43 @@ TemplateBoneSplitFilter::GenerateData()
     if (covered[a] > covered[b] || (covered[a] == covered[b] && size[a] > size[b]))
       largest = q;
   }
-  // Bits that touch the cranium go back to it; pieces of mandible touching nothing (the jaw cut into pieces where the
-  // surfaces lost the region around a filling) stay.
+  // Bits that touch the cranium go back to it. Pieces of mandible touching nothing stay when they follow the fitted
+  // mandible template (the jaw cut into pieces where the surfaces lost the region around a filling); the others are a
+  // vertebra or the hyoid near the rami (their median distance from the template is about twice a fragment's) and
+  // belong to neither.
   std::vector<char> touchesCraniumPiece(static_cast<size_t>(mandiblePieces), 0);
   for (size_t f = 0; f < labels.size(); ++f)
     if (piece[f] >= 0)
       for (const IndexType h : neighbours[f])
         if (labels[static_cast<size_t>(h)] == Cranium)
           touchesCraniumPiece[static_cast<size_t>(piece[f])] = 1;
+  std::vector<std::vector<double>> fragmentDistances(static_cast<size_t>(mandiblePieces));
   for (size_t f = 0; f < labels.size(); ++f)
-    if (piece[f] >= 0 && piece[f] != largest && touchesCraniumPiece[static_cast<size_t>(piece[f])])
+    if (piece[f] >= 0 && piece[f] != largest && !touchesCraniumPiece[static_cast<size_t>(piece[f])])
+      fragmentDistances[static_cast<size_t>(piece[f])].push_back(anyMandible[f].SquaredDistance);
+  std::vector<char> apart(static_cast<size_t>(mandiblePieces), 0);
+  const double      fragment2 = JawFragmentDistance * JawFragmentDistance * d2;
+  for (size_t q = 0; q < apart.size(); ++q)
+  {
+    auto & d = fragmentDistances[q];
+    if (d.empty())
+      continue;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    apart[q] = d[d.size() / 2] > fragment2;
+  }
+  for (size_t f = 0; f < labels.size(); ++f)
+  {
+    if (piece[f] < 0 || piece[f] == largest)
+      continue;
+    const auto q = static_cast<size_t>(piece[f]);
+    if (touchesCraniumPiece[q])
       labels[f] = Cranium;
+    else if (apart[q])
+    {
+      labels[f] = Neither;
+      ++m_NumberOfDroppedTriangles;
+    }
+  }
   const IndexType        craniumPieces = Pieces(t, labels, Cranium, neighbours, piece);
   std::vector<IndexType> craniumSize(static_cast<size_t>(craniumPieces), 0);
   std::vector<char>      touchesCranium(static_cast<size_t>(craniumPieces), 0), touchesMandible(craniumSize.size(), 0);

@@ -5,6 +5,8 @@
 #include "cfHeadPhantomGroundTruth.h"
 #include "cfHeadPhantomImageSource.h"
 #include "cfPhantomTemplates.h"
+#include "cfHeadPhantomCohortWriter.h"
+#include "cfMeshMeasures.h"
 #include "cfTriangleMeshPointLocator.h"
 
 #include <gtest/gtest.h>
@@ -94,6 +96,44 @@ TEST(TemplateBoneSplitFilter, SplitsClosedJawsAsTheTruthDoes)
     EXPECT_LE(mandibleWrongMax, 3.0) << "a tooth on the wrong side";
     EXPECT_LE(craniumWrongMax, 3.0) << "a tooth on the wrong side";
   }
+}
+
+TEST(TemplateBoneSplitFilter, LeavesTheVertebraeOutOfTheMandible)
+{
+  // Subject 19 of `HeadPhantom --clinical --seed 7` (closed bite, no fillings, C1-C3 touching the skull base,
+  // head-rest, turned and moved in the scanner): the vertebrae near the rami went to the fitted mandible template
+  // rather than the cranium's, and a piece of mandible touching nothing stayed mandible, so the jaw took them in (6.4
+  // mm mean from the true mandible). A piece apart from the jaw that does not follow the fitted template is neither
+  // part.
+  auto writer = cf::HeadPhantomCohortWriter::New();
+  writer->SetSeed(7);
+  writer->SetClinicalScanningConditions();
+  const std::uint64_t index = 19;
+  const auto          conditions = writer->GetScanningConditions(index);
+  ASSERT_TRUE(conditions.ClosedBite && conditions.Vertebrae && !conditions.Fillings);
+  const auto truth = writer->ComputeGroundTruth(index, true);
+  auto       surfaces = cf::CraniofacialSurfacesFilter<cf::HeadPhantomCohortWriter::ImageType>::New();
+  surfaces->SetInput(writer->RenderVolume(index));
+  surfaces->SetSkinThreshold(-400.0);
+  surfaces->Update();
+  cf::TriangleMesh::ConstPointer bone = surfaces->GetCraniumOutput();
+  for (const cf::TriangleMesh * more : { surfaces->GetMandibleOutput(), surfaces->GetOtherBoneOutput() })
+    if (more->GetNumberOfTriangles() > 0)
+      bone = cf::AppendMeshes(*bone, *more);
+
+  const auto & templates = cf::test::PhantomTemplates();
+  auto         split = cf::TemplateBoneSplitFilter::New();
+  split->SetInput(bone);
+  split->SetTemplates(templates.GetMesh(cf::CraniofacialPart::Cranium),
+                      templates.GetMesh(cf::CraniofacialPart::Mandible));
+  split->Update();
+  double mean, wrong, wrongMax;
+  Compare(*split->GetMandibleOutput(), *truth.Mandible, *truth.Cranium, mean, wrong, wrongMax);
+  std::cout << "mandible " << split->GetMandibleOutput()->GetNumberOfPoints() << " vertices, mean " << mean
+            << " mm from the true mandible, " << 100 * wrong << " % on the cranium's side; "
+            << split->GetNumberOfDroppedTriangles() << " triangles dropped\n";
+  EXPECT_LE(mean, 0.3);
+  EXPECT_LE(wrong, 0.005);
 }
 
 // The fitting pipeline on a closed bite: the templates split the skull, and the cranium and mandible fits meet the
