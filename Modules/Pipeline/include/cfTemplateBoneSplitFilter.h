@@ -19,9 +19,11 @@ namespace cf
  * and every triangle of the bone goes to the part whose fitted template is nearer to it. The mandible is then the
  * connected piece of the triangles that went to it that is nearest to most of the fitted mandible template (not the
  * largest: a cervical spine fused to the skull base can send more triangles to the mandible than a jaw the fit left
- * in pieces; stray bits near the contacts go back to the cranium), and
- * pieces of cranium enclosed by mandible become mandible; connected pieces of the input that lie mostly away from
- * both fitted templates (vertebrae, the hyoid) are left out (MaximumDistance). Both outputs are open at the cut; the
+ * in pieces; stray bits near the contacts go back to the cranium), with the pieces that touch nothing and follow
+ * the fitted template (fragments of the jaw cut off around a filling), and pieces of cranium enclosed by mandible
+ * become mandible. Left out (GetNumberOfDroppedTriangles): connected pieces of the input that lie mostly away from
+ * both fitted templates (MaximumDistance), and pieces apart from the jaw that went to the mandible without following
+ * its template (a vertebra or the hyoid near the rami). Both outputs are open at the cut; the
  * fits that follow flag the template vertices whose counterparts lie on it (RejectSubjectBoundary).
  *
  * Inputs: the bone surface (input 0; SetInputName names it in errors), the cranium and mandible templates
