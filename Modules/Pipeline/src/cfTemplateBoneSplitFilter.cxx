@@ -241,12 +241,12 @@ TemplateBoneSplitFilter::GenerateData()
         ++covered[static_cast<size_t>(piece[static_cast<size_t>(mandibleTriangles[static_cast<size_t>(r.Triangle)])])];
     }
   }
-  IndexType largest = 0;
+  IndexType mainPiece = 0;
   for (IndexType q = 1; q < mandiblePieces; ++q)
   {
-    const auto a = static_cast<size_t>(q), b = static_cast<size_t>(largest);
+    const auto a = static_cast<size_t>(q), b = static_cast<size_t>(mainPiece);
     if (covered[a] > covered[b] || (covered[a] == covered[b] && size[a] > size[b]))
-      largest = q;
+      mainPiece = q;
   }
   // Bits that touch the cranium go back to it. Pieces of mandible touching nothing stay when they follow the fitted
   // mandible template (the jaw cut into pieces where the surfaces lost the region around a filling); the others are a
@@ -260,7 +260,7 @@ TemplateBoneSplitFilter::GenerateData()
           touchesCraniumPiece[static_cast<size_t>(piece[f])] = 1;
   std::vector<std::vector<double>> fragmentDistances(static_cast<size_t>(mandiblePieces));
   for (size_t f = 0; f < labels.size(); ++f)
-    if (piece[f] >= 0 && piece[f] != largest && !touchesCraniumPiece[static_cast<size_t>(piece[f])])
+    if (piece[f] >= 0 && piece[f] != mainPiece && !touchesCraniumPiece[static_cast<size_t>(piece[f])])
       fragmentDistances[static_cast<size_t>(piece[f])].push_back(anyMandible[f].SquaredDistance);
   std::vector<char> apart(static_cast<size_t>(mandiblePieces), 0);
   const double      fragment2 = JawFragmentDistance * JawFragmentDistance * d2;
@@ -274,7 +274,7 @@ TemplateBoneSplitFilter::GenerateData()
   }
   for (size_t f = 0; f < labels.size(); ++f)
   {
-    if (piece[f] < 0 || piece[f] == largest)
+    if (piece[f] < 0 || piece[f] == mainPiece)
       continue;
     const auto q = static_cast<size_t>(piece[f]);
     if (touchesCraniumPiece[q])
