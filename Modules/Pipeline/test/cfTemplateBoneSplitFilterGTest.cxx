@@ -102,9 +102,9 @@ TEST(TemplateBoneSplitFilter, LeavesTheVertebraeOutOfTheMandible)
 {
   // Subject 19 of `HeadPhantom --clinical --seed 7` (closed bite, no fillings, C1-C3 touching the skull base,
   // head-rest, turned and moved in the scanner): the vertebrae near the rami went to the fitted mandible template
-  // rather than the cranium's, and a piece of mandible touching nothing stayed mandible, so the jaw took them in (6.4
-  // mm mean from the true mandible). A piece apart from the jaw that does not follow the fitted template is neither
-  // part.
+  // rather than the cranium's, and a piece of mandible touching nothing stayed mandible, so the jaw took them in
+  // (Documentation/CraniofacialSurfaces.md, "Measured against the truth"). A piece apart from the jaw that does not
+  // follow the fitted template is neither part.
   auto writer = cf::HeadPhantomCohortWriter::New();
   writer->SetSeed(7);
   writer->SetClinicalScanningConditions();
