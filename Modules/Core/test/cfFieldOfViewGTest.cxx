@@ -8,7 +8,7 @@
 
 TEST(FieldOfView, OfATurnedImageHoldsItsVoxelsAndNothingBeyondThem)
 {
-  // A 10 × 20 × 5 grid of 0.5 × 0.5 × 2 mm voxels, turned 30° about z and 20° about x, far from the origin.
+  // A small grid of anisotropic voxels, turned about two axes, far from the origin (the values below).
   using ImageType = itk::Image<short, 3>;
   auto                  image = ImageType::New();
   ImageType::RegionType region;
