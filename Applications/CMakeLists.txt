@@ -1,7 +1,10 @@
-# The CLI library shared by every CLI, then one folder per 3D Slicer CLI module. A CLI whose modules are not
-# part of this build (see CRANIOFACE_MODULES) is skipped.
+# The CLI library shared by every CLI, the option groups several CLIs declare (Options), then one folder per 3D
+# Slicer CLI module. A CLI whose modules are not part of this build (see CRANIOFACE_MODULES) is skipped.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/CLI/CMakeLists.txt AND TARGET CranioFaceIO)
   add_subdirectory(CLI)
+  if(TARGET CranioFaceRegistration AND TARGET CranioFaceSurface)
+    add_subdirectory(Options)
+  endif()
 endif()
 foreach(_app HeadPhantom CraniofacialSurfaces TemplateMeshRegistration BuildCraniofacialModel ReconstructFace
     EvaluateCraniofacialModel FitCraniofacialCohort BuildCraniofacialTemplates)

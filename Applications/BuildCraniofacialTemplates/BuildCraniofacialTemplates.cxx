@@ -2,6 +2,7 @@
 // the user's own, a CT or its surfaces, in the folder format every --templates option reads. A thin shell over
 // cf::CraniofacialTemplateBuilder (Modules/Pipeline); user guide: Documentation/BuildCraniofacialTemplates.md.
 #include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
 #include "cfCraniofacialTemplateBuilder.h"
 #include "cfImageIO.h"
 #include "cfLandmarkIO.h"
@@ -102,14 +103,7 @@ main(int argc, char * argv[])
                  "template's centroid onto the part's; identity: the meshes as they are");
 
   m.Group("Surfaces", "Iso-values of bone and skin in the CT (Hounsfield units)");
-  m.AddDouble("boneThreshold", "Bone threshold")
-    .LongFlag("boneThreshold")
-    .Default(surfaces->GetBoneThreshold())
-    .Description("Bone (HU)");
-  m.AddDouble("skinThreshold", "Skin threshold")
-    .LongFlag("skinThreshold")
-    .Default(surfaces->GetSkinThreshold())
-    .Description("Skin (HU); -400 for HeadPhantom CTs");
+  cf::cli::AddCTThresholdOptions(m);
 
   m.Group("Checks", "When an input is refused", true);
   m.AddDouble("maximumSizeRatio", "Maximum size ratio")
@@ -181,8 +175,7 @@ main(int argc, char * argv[])
       source = ctx.GetString("inputVolume");
       builder->SetInputVolume(cf::ReadImage<cf::CraniofacialTemplateBuilder::ImageType>(source));
       builder->SetInputVolumeName(source);
-      surfaces->SetBoneThreshold(ctx.GetDouble("boneThreshold"));
-      surfaces->SetSkinThreshold(ctx.GetDouble("skinThreshold"));
+      cf::cli::ApplyCTThresholdOptions(ctx, *surfaces);
     }
     else
     {

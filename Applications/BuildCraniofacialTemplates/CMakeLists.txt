@@ -4,4 +4,4 @@
 if(NOT TARGET CranioFacePipeline)
   return()
 endif()
-cf_add_cli(BuildCraniofacialTemplates SOURCES BuildCraniofacialTemplates.cxx LIBRARIES CranioFacePipeline)
+cf_add_cli(BuildCraniofacialTemplates SOURCES BuildCraniofacialTemplates.cxx LIBRARIES CranioFaceCLIOptions CranioFacePipeline)

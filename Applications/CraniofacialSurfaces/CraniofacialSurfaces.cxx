@@ -2,13 +2,13 @@
 // A thin shell over cf::CraniofacialSurfacesFilter (Modules/Surface); user guide:
 // Documentation/CraniofacialSurfaces.md.
 #include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
 #include "cfCraniofacialSurfacesFilter.h"
 #include "cfCraniofacialTemplates.h"
 #include "cfTemplateBoneSplitFilter.h"
 #include "cfImageIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
-#include "cfMeshMeasures.h"
 
 #include <iostream>
 
@@ -17,6 +17,7 @@ namespace
 cf::cli::ModuleDescription
 Describe()
 {
+  const auto                 defaults = cf::CraniofacialSurfacesFilter<itk::Image<short, 3>>::New();
   cf::cli::ModuleDescription m("CraniofacialSurfaces");
   m.Title("Craniofacial Surfaces")
     .Category("CranioFace")
@@ -60,14 +61,7 @@ Describe()
                  "above -500) mapped linearly so that the air peak is -1000 HU and the soft-tissue peak 0 HU. "
                  "fixed: the thresholds below in the data's own units. otsu: a three-class Otsu split of the "
                  "histogram");
-  m.AddDouble("boneThreshold", "Bone threshold")
-    .LongFlag("boneThreshold")
-    .Default(300.0)
-    .Description("Bone iso-value (HU in auto mode)");
-  m.AddDouble("skinThreshold", "Skin threshold")
-    .LongFlag("skinThreshold")
-    .Default(-500.0)
-    .Description("Skin iso-value (HU in auto mode)");
+  cf::cli::AddCTThresholdOptions(m);
 
   m.Group("Mandible", "Separation of the mandible from the cranium");
   m.AddStringEnumeration("mandibleMethod", "Mandible method", { "automatic", "plane" })
@@ -77,7 +71,7 @@ Describe()
                  "plane's normal is mandible");
   m.AddInteger("maximumErosionRadius", "Maximum erosion radius")
     .LongFlag("maximumErosionRadius")
-    .Default(2)
+    .Default(static_cast<int>(defaults->GetMaximumErosionRadius()))
     .Constraints(0, 10, 1)
     .Description("Largest erosion (voxels) tried to separate touching jaws");
   m.AddPoint("mandibleSeeds", "Mandible seeds")
@@ -89,7 +83,7 @@ Describe()
     .Description("A point of the cutting plane (plane method), LPS mm");
   m.AddDoubleVector("mandiblePlaneNormal", "Cutting plane normal")
     .LongFlag("mandiblePlaneNormal")
-    .Default(std::vector<double>{ 0.0, 0.0, -1.0 })
+    .Default(cf::cli::AsDoubleVector(defaults->GetMandiblePlaneNormal()))
     .Description("Normal of the cutting plane, pointing toward the mandible (LPS)");
   m.AddDirectory("templateDirectory", "Templates folder")
     .LongFlag("templates")
@@ -100,13 +94,13 @@ Describe()
   m.Group("Skin", "Outer skin options", true);
   m.AddDouble("skinOpeningRadius", "Opening radius")
     .LongFlag("skinOpeningRadius")
-    .Default(cf::CraniofacialSurfacesFilter<itk::Image<short, 3>>::New()->GetSkinOpeningRadius())
+    .Default(defaults->GetSkinOpeningRadius())
     .Constraints(0.0, 20.0, 0.5)
     .Description("Opening (mm) before keeping the largest tissue part: detaches what touches the head through "
                  "parts thinner than twice this (head-rest, couch pad, tubes, wires); 0 = none");
   m.AddDouble("skinReachFromBone", "Reach from the bone")
     .LongFlag("skinReachFromBone")
-    .Default(cf::CraniofacialSurfacesFilter<itk::Image<short, 3>>::New()->GetSkinMaximumDistanceFromBone())
+    .Default(defaults->GetSkinMaximumDistanceFromBone())
     .Constraints(0.0, 200.0, 1.0)
     .Description("A thin part the opening detaches goes only when it reaches farther than this (mm) from the bone "
                  "(a head-rest, a tube out of the mouth); ears and nostril rims stay. 0 = every detached part goes");
@@ -114,25 +108,29 @@ Describe()
   m.AddPoint("skinPlaneOrigin", "Skin plane point").LongFlag("skinPlaneOrigin").Description("LPS mm");
   m.AddDoubleVector("skinPlaneNormal", "Skin plane normal")
     .LongFlag("skinPlaneNormal")
-    .Default(std::vector<double>{ 0.0, 0.0, 1.0 })
+    .Default(cf::cli::AsDoubleVector(defaults->GetSkinPlaneNormal()))
     .Description("Points toward the part kept (LPS; 0,0,1 keeps what is superior)");
 
   m.Group("Clean-up", "Smoothing and decimation", true);
   m.AddInteger("smoothingIterations", "Smoothing iterations")
     .LongFlag("smoothingIterations")
-    .Default(15)
+    .Default(static_cast<int>(defaults->GetSmoothingIterations()))
     .Constraints(0, 200, 1)
     .Description("Windowed-sinc smoothing order (does not shrink); 0 = none");
   m.AddDouble("smoothingPassBand", "Smoothing pass band")
     .LongFlag("smoothingPassBand")
-    .Default(0.1)
+    .Default(defaults->GetSmoothingPassBand())
     .Constraints(0.001, 1.999, 0.01);
   m.AddInteger("craniumVertices", "Cranium vertices")
     .LongFlag("craniumVertices")
-    .Default(0)
+    .Default(static_cast<long long>(defaults->GetCraniumTargetNumberOfPoints()))
     .Description("Decimate the cranium to about this many vertices; 0 = full resolution");
-  m.AddInteger("mandibleVertices", "Mandible vertices").LongFlag("mandibleVertices").Default(0);
-  m.AddInteger("skinVertices", "Skin vertices").LongFlag("skinVertices").Default(0);
+  m.AddInteger("mandibleVertices", "Mandible vertices")
+    .LongFlag("mandibleVertices")
+    .Default(static_cast<long long>(defaults->GetMandibleTargetNumberOfPoints()));
+  m.AddInteger("skinVertices", "Skin vertices")
+    .LongFlag("skinVertices")
+    .Default(static_cast<long long>(defaults->GetSkinTargetNumberOfPoints()));
 
   m.AddReturnInteger("craniumVertexCount", "Vertices of the cranium");
   m.AddReturnInteger("mandibleVertexCount", "Vertices of the mandible (0 when not separated)");
@@ -142,32 +140,6 @@ Describe()
   m.AddReturnString("mandibleSeparation", "How the mandible was separated");
   m.AddReturnDouble("softTissueDepth", "Median depth of the bone under the skin (mm)");
   return m;
-}
-
-itk::Point<double, 3>
-ToPoint(const std::array<double, 3> & a)
-{
-  itk::Point<double, 3> p;
-  for (unsigned i = 0; i < 3; ++i)
-  {
-    p[i] = a[i];
-  }
-  return p;
-}
-
-itk::Vector<double, 3>
-ToVector(const std::vector<double> & v, const std::string & name)
-{
-  if (v.size() != 3)
-  {
-    cfThrowMacro("--" << name << ": three numbers (x,y,z) expected, " << v.size() << " given");
-  }
-  itk::Vector<double, 3> r;
-  for (unsigned i = 0; i < 3; ++i)
-  {
-    r[i] = v[i];
-  }
-  return r;
 }
 
 template <typename TImage>
@@ -189,8 +161,7 @@ Extract(cf::cli::Context & ctx)
   f->SetThresholdMode(mode == "fixed" ? FilterType::ThresholdModeType::Fixed
                                       : (mode == "otsu" ? FilterType::ThresholdModeType::Otsu
                                                         : FilterType::ThresholdModeType::Automatic));
-  f->SetBoneThreshold(ctx.GetDouble("boneThreshold"));
-  f->SetSkinThreshold(ctx.GetDouble("skinThreshold"));
+  cf::cli::ApplyCTThresholdOptions(ctx, *f);
   const bool plane = ctx.GetString("mandibleMethod") == "plane";
   f->SetMandibleMethod(plane ? FilterType::MandibleMethodType::CuttingPlane
                              : FilterType::MandibleMethodType::Automatic);
@@ -200,7 +171,7 @@ Extract(cf::cli::Context & ctx)
     typename FilterType::PointListType seeds;
     for (const auto & p : ctx.GetPoints("mandibleSeeds"))
     {
-      seeds.push_back(ToPoint(p));
+      seeds.push_back(typename FilterType::PointType(p.data()));
     }
     f->SetMandibleSeeds(seeds);
   }
@@ -210,8 +181,8 @@ Extract(cf::cli::Context & ctx)
     {
       cfThrowMacro("--mandibleMethod plane needs --mandiblePlaneOrigin (a point of the cutting plane)");
     }
-    f->SetMandiblePlaneOrigin(ToPoint(ctx.GetPoint("mandiblePlaneOrigin")));
-    f->SetMandiblePlaneNormal(ToVector(ctx.GetDoubleVector("mandiblePlaneNormal"), "mandiblePlaneNormal"));
+    f->SetMandiblePlaneOrigin(cf::cli::GetItkPoint(ctx, "mandiblePlaneOrigin"));
+    f->SetMandiblePlaneNormal(cf::cli::GetItkVector(ctx, "mandiblePlaneNormal"));
   }
   f->SetSkinOpeningRadius(ctx.GetDouble("skinOpeningRadius"));
   f->SetSkinMaximumDistanceFromBone(ctx.GetDouble("skinReachFromBone"));
@@ -222,8 +193,8 @@ Extract(cf::cli::Context & ctx)
       cfThrowMacro("--clipSkin needs --skinPlaneOrigin (a point of the plane)");
     }
     f->SetClipSkin(true);
-    f->SetSkinPlaneOrigin(ToPoint(ctx.GetPoint("skinPlaneOrigin")));
-    f->SetSkinPlaneNormal(ToVector(ctx.GetDoubleVector("skinPlaneNormal"), "skinPlaneNormal"));
+    f->SetSkinPlaneOrigin(cf::cli::GetItkPoint(ctx, "skinPlaneOrigin"));
+    f->SetSkinPlaneNormal(cf::cli::GetItkVector(ctx, "skinPlaneNormal"));
   }
   f->SetSmoothingIterations(static_cast<unsigned int>(ctx.GetInteger("smoothingIterations")));
   f->SetSmoothingPassBand(ctx.GetDouble("smoothingPassBand"));
@@ -250,15 +221,7 @@ Extract(cf::cli::Context & ctx)
       (ctx.IsSet("mandibleMesh") || ctx.IsSet("craniumMesh")))
   {
     const auto templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
-    // The image's other bone too: a jaw the position rule did not recognise may be among it; what fits neither
-    // template (vertebrae) is left out.
-    const cf::TriangleMesh *       other = f->GetOtherBoneOutput();
-    cf::TriangleMesh::ConstPointer bone = cranium;
-    if (other->GetNumberOfTriangles() > 0)
-    {
-      bone = cf::AppendMeshes(*cranium, *other);
-    }
-    split->SetInput(bone);
+    split->SetInputBone(cranium, mandible, f->GetOtherBoneOutput());
     split->SetInputName(input + " bone surface");
     split->GetRegistrationFilter()->SetSubjectFieldOfView(field);
     split->SetTemplates(templates.GetMesh(cf::CraniofacialPart::Cranium),

@@ -2,6 +2,7 @@
 // (cranium.vtk, mandible.vtk, face.vtk, fit.json per subject), resumable, in parallel over subjects; optionally the
 // skull-face model of the subjects fitted (3D Slicer CLI module).
 #include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
 #include "cfCraniofacialCohortFitter.h"
 #include "cfCraniofacialCohortReader.h"
 #include "cfCraniofacialModelBuilder.h"
@@ -63,16 +64,12 @@ main(int argc, char * argv[])
                  "present");
 
   m.Group("Surfaces", "Iso-values of bone and skin (Hounsfield units)");
-  m.AddDouble("boneThreshold", "Bone threshold").LongFlag("boneThreshold").Default(300.0).Description("Bone (HU)");
-  m.AddDouble("skinThreshold", "Skin threshold")
-    .LongFlag("skinThreshold")
-    .Default(-500.0)
-    .Description("Skin (HU); -400 for HeadPhantom CTs");
+  cf::cli::AddCTThresholdOptions(m);
 
   m.Group("Execution", "Parallelism", true);
   m.AddInteger("threads", "Subjects in parallel")
     .LongFlag("threads")
-    .Default(0)
+    .Default(static_cast<long long>(cf::CraniofacialCohortFitter::New()->GetNumberOfWorkers()))
     .Constraints(0, 256, 1)
     .Description("Subjects fitted at a time, each single-threaded (0 = one per core); results do not depend on it");
 
@@ -110,8 +107,7 @@ main(int argc, char * argv[])
     fitter->SetTemplates(cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory")));
     fitter->SetOutputDirectory(out);
     fitter->SetNumberOfWorkers(static_cast<unsigned>(ctx.GetInteger("threads")));
-    fitter->SetBoneThreshold(ctx.GetDouble("boneThreshold"));
-    fitter->SetSkinThreshold(ctx.GetDouble("skinThreshold"));
+    cf::cli::ApplyCTThresholdOptions(ctx, *fitter);
     fitter->SetProgressCallback([&ctx, quiet](const cf::CraniofacialCohortProgress & p) {
       ctx.Progress(double(p.Done) / double(p.Total));
       if (quiet)

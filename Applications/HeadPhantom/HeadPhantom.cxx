@@ -1,11 +1,10 @@
 // HeadPhantom: synthetic head CT volumes with ground truth (one subject, a cohort, or the generic templates).
 // A thin shell over cf::HeadPhantomCohortWriter (Modules/Phantom); user guide: Documentation/HeadPhantom.md.
 #include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
 #include "cfHeadAnatomy.h"
 #include "cfHeadPhantomCohortWriter.h"
-#include "cfImageIO.h"
 #include "cfMacro.h"
-#include "cfMeshIO.h"
 
 #include <cmath>
 #include <iomanip>
@@ -21,14 +20,31 @@ Number(double v)
   return o.str();
 }
 
+/** The one-subject meshes: parameter, flag, label, description. */
+struct OneSubjectMesh
+{
+  const char *Name, *Flag, *Label, *Description;
+};
+const OneSubjectMesh OneSubjectMeshes[] = {
+  { "craniumMesh", "cranium", "Cranium", "Full-resolution cranium (about 236k vertices)" },
+  { "mandibleMesh", "mandible", "Mandible", "Full-resolution mandible" },
+  { "skinMesh", "skin", "Skin", "Full-resolution skin with point data 'region'" },
+  { "craniumTemplateMesh",
+    "craniumTemplate",
+    "Cranium (template resolution)",
+    "Cranium at template resolution, vertex i = the same anatomical point in every subject" },
+  { "mandibleTemplateMesh", "mandibleTemplate", "Mandible (template resolution)", "Mandible at template resolution" },
+  { "faceTemplateMesh",
+    "faceTemplate",
+    "Face (template resolution)",
+    "Face at template resolution with point data 'region' (1 forehead .. 8 boundary)" }
+};
+
 cf::cli::ModuleDescription
 Describe()
 {
   // Every default is the library's.
-  const auto defaults = cf::HeadPhantomCohortWriter::New();
-  auto       vector3 = [](const cf::HeadPhantomCohortWriter::VectorType & v) {
-    return std::vector<double>{ v[0], v[1], v[2] };
-  };
+  const auto                 defaults = cf::HeadPhantomCohortWriter::New();
   cf::cli::ModuleDescription m("HeadPhantom");
   m.Title("Head Phantom")
     .Category("CranioFace")
@@ -43,15 +59,15 @@ Describe()
   m.Group("Subject", "Which subjects of which cohort");
   m.AddInteger("seed", "Cohort seed")
     .LongFlag("seed")
-    .Default(0)
+    .Default(static_cast<long long>(defaults->GetSeed()))
     .Description("Seed of the cohort; subject (seed, index) is always the same head");
   m.AddInteger("index", "Subject index")
     .LongFlag("index")
-    .Default(0)
+    .Default(static_cast<long long>(defaults->GetFirstIndex()))
     .Description("Index of the subject (of the first subject with --count)");
   m.AddInteger("count", "Number of subjects")
     .LongFlag("count")
-    .Default(1)
+    .Default(static_cast<long long>(defaults->GetNumberOfSubjects()))
     .Constraints(1, 1000000, 1)
     .Description("Cohort mode (with --outputDirectory): subjects index .. index + count - 1");
 
@@ -66,35 +82,14 @@ Describe()
     .LongFlag("outputDICOM")
     .Output()
     .Description("The CT as a DICOM series (one file per slice) in a new or empty folder");
-  m.AddGeometry("craniumMesh", "Cranium")
-    .LongFlag("cranium")
-    .Output()
-    .FileExtensions(meshExtensions)
-    .Description("Full-resolution cranium (about 236k vertices)");
-  m.AddGeometry("mandibleMesh", "Mandible")
-    .LongFlag("mandible")
-    .Output()
-    .FileExtensions(meshExtensions)
-    .Description("Full-resolution mandible");
-  m.AddGeometry("skinMesh", "Skin")
-    .LongFlag("skin")
-    .Output()
-    .FileExtensions(meshExtensions)
-    .Description("Full-resolution skin with point data 'region'");
-  m.AddGeometry("craniumTemplateMesh", "Cranium (template resolution)")
-    .LongFlag("craniumTemplate")
-    .Output()
-    .FileExtensions(meshExtensions)
-    .Description("Cranium at template resolution, vertex i = the same anatomical point in every subject");
-  m.AddGeometry("mandibleTemplateMesh", "Mandible (template resolution)")
-    .LongFlag("mandibleTemplate")
-    .Output()
-    .FileExtensions(meshExtensions);
-  m.AddGeometry("faceTemplateMesh", "Face (template resolution)")
-    .LongFlag("faceTemplate")
-    .Output()
-    .FileExtensions(meshExtensions)
-    .Description("Face at template resolution with point data 'region' (1 forehead .. 8 boundary)");
+  for (const auto & mesh : OneSubjectMeshes)
+  {
+    m.AddGeometry(mesh.Name, mesh.Label)
+      .LongFlag(mesh.Flag)
+      .Output()
+      .FileExtensions(meshExtensions)
+      .Description(mesh.Description);
+  }
   m.AddPointFile("landmarks", "Landmarks")
     .LongFlag("landmarks")
     .Output()
@@ -189,12 +184,12 @@ Describe()
     .Description("Spacing along z (anisotropic voxels, e.g. --spacing 0.45 --sliceSpacing 2.5); 0 = --spacing");
   m.AddDoubleVector("rotation", "Head rotation (degrees)")
     .LongFlag("rotation")
-    .Default(vector3(defaults->GetHeadRotationDegrees()))
+    .Default(cf::cli::AsDoubleVector(defaults->GetHeadRotationDegrees()))
     .Description("rx,ry,rz: the head's rotation about x (chin to chest), then y (ear to shoulder), then z (turning "
                  "the face), about the point between the ear canals; added to each subject's draw");
   m.AddDoubleVector("translation", "Head translation (mm)")
     .LongFlag("translation")
-    .Default(vector3(defaults->GetHeadTranslation()))
+    .Default(cf::cli::AsDoubleVector(defaults->GetHeadTranslation()))
     .Description("x,y,z: the head's offset in the scanner after the rotation (LPS mm); added to each subject's draw");
   m.AddDouble("maxRotation", "Maximum rotation (degrees)")
     .LongFlag("maxRotation")
@@ -246,39 +241,25 @@ NonNegative(cf::cli::Context & ctx, const char * name)
   return static_cast<std::uint64_t>(v);
 }
 
-cf::HeadPhantomCohortWriter::VectorType
-Vector3(cf::cli::Context & ctx, const char * name)
-{
-  const std::vector<double> v = ctx.GetDoubleVector(name);
-  if (v.size() != 3)
-  {
-    cfThrowMacro("--" << name << ": needs three comma-separated numbers (x,y,z), got " << v.size());
-  }
-  cf::HeadPhantomCohortWriter::VectorType out;
-  for (unsigned int i = 0; i < 3; ++i)
-  {
-    if (!std::isfinite(v[i]))
-    {
-      cfThrowMacro("--" << name << ": " << v[i] << " is not a finite number");
-    }
-    out[i] = v[i];
-  }
-  return out;
-}
+/** The one-subject outputs and the file each names. */
+const std::pair<const char *, std::string cf::HeadPhantomSubjectFiles::*> OneSubjectOutputs[] = {
+  { "outputVolume", &cf::HeadPhantomSubjectFiles::Volume },
+  { "outputDICOM", &cf::HeadPhantomSubjectFiles::DICOMFolder },
+  { "craniumMesh", &cf::HeadPhantomSubjectFiles::Cranium },
+  { "mandibleMesh", &cf::HeadPhantomSubjectFiles::Mandible },
+  { "skinMesh", &cf::HeadPhantomSubjectFiles::Skin },
+  { "craniumTemplateMesh", &cf::HeadPhantomSubjectFiles::CraniumTemplate },
+  { "mandibleTemplateMesh", &cf::HeadPhantomSubjectFiles::MandibleTemplate },
+  { "faceTemplateMesh", &cf::HeadPhantomSubjectFiles::FaceTemplate },
+  { "landmarks", &cf::HeadPhantomSubjectFiles::Landmarks },
+  { "subjectDescription", &cf::HeadPhantomSubjectFiles::Description }
+};
 
 std::string
-SizeText(const cf::HeadPhantomCohortWriter::ImageType * image)
+SizeText(const std::array<std::size_t, 3> & size)
 {
-  const auto &       s = image->GetLargestPossibleRegion().GetSize();
-  std::ostringstream o;
-  o << s[0] << ',' << s[1] << ',' << s[2];
-  return o.str();
+  return std::to_string(size[0]) + "," + std::to_string(size[1]) + "," + std::to_string(size[2]);
 }
-
-const char * const OneSubjectOutputs[] = { "outputVolume",         "outputDICOM",      "craniumMesh",
-                                           "mandibleMesh",         "skinMesh",         "craniumTemplateMesh",
-                                           "mandibleTemplateMesh", "faceTemplateMesh", "landmarks",
-                                           "subjectDescription" };
 
 int
 OneSubject(cf::cli::Context & ctx, cf::HeadPhantomCohortWriter * writer)
@@ -288,69 +269,24 @@ OneSubject(cf::cli::Context & ctx, cf::HeadPhantomCohortWriter * writer)
   {
     cfThrowMacro("--count: needs --outputDirectory (one-subject outputs hold one subject)");
   }
-  cf::HeadPhantomCohortWriter::ImageType::Pointer volume;
-  if (ctx.IsSet("outputVolume") || ctx.IsSet("outputDICOM") || ctx.IsSet("subjectDescription"))
+  cf::HeadPhantomSubjectFiles files;
+  for (const auto & [name, file] : OneSubjectOutputs)
   {
-    ctx.Observe(writer, "CT volume", "rendering subject " + std::to_string(index));
-    writer->InvokeEvent(itk::StartEvent());
-    volume = writer->RenderVolume(index);
-    writer->InvokeEvent(itk::EndEvent());
-    ctx.SetReturn("volumeSize", SizeText(volume));
-  }
-  if (ctx.IsSet("outputVolume"))
-  {
-    ctx.StartStage("Writing volume", ctx.GetString("outputVolume"));
-    cf::WriteImage<cf::HeadPhantomCohortWriter::ImageType>(volume, ctx.OutputPath("outputVolume"));
-    ctx.EndStage();
-  }
-  if (ctx.IsSet("outputDICOM"))
-  {
-    ctx.StartStage("Writing DICOM", ctx.GetString("outputDICOM"));
-    cf::WriteDICOMSeries(volume, ctx.OutputPath("outputDICOM"));
-    ctx.EndStage();
-  }
-  const cf::HeadPhantomSubject subject = writer->MakeSubject(index);
-  ctx.SetReturn("sex", std::string(subject.IsMale() ? "male" : "female"));
-  ctx.SetReturn("numberOfSubjectsWritten", 1);
-  const bool full = ctx.IsSet("craniumMesh") || ctx.IsSet("mandibleMesh") || ctx.IsSet("skinMesh");
-  const bool truthNeeded = full || ctx.IsSet("craniumTemplateMesh") || ctx.IsSet("mandibleTemplateMesh") ||
-                           ctx.IsSet("faceTemplateMesh") || ctx.IsSet("landmarks") || ctx.IsSet("subjectDescription");
-  if (!truthNeeded)
-  {
-    return 0;
-  }
-  ctx.StartStage("Ground truth", full ? "full and template resolution" : "template resolution");
-  const auto truth = writer->ComputeGroundTruth(index, full);
-  ctx.Progress(0.7);
-  const std::pair<const char *, const cf::TriangleMesh *> meshes[] = { { "craniumMesh", truth.Cranium },
-                                                                       { "mandibleMesh", truth.Mandible },
-                                                                       { "skinMesh", truth.Skin },
-                                                                       { "craniumTemplateMesh", truth.CraniumTemplate },
-                                                                       { "mandibleTemplateMesh",
-                                                                         truth.MandibleTemplate },
-                                                                       { "faceTemplateMesh", truth.FaceTemplate } };
-  for (const auto & m : meshes)
-  {
-    if (ctx.IsSet(m.first))
+    if (ctx.IsSet(name))
     {
-      auto copy = cf::TriangleMesh::New();
-      copy->DeepCopy(m.second);
-      if (copy->HasPointData(cf::HeadPhantomCanonicalMeshes::SearchDirectionName))
-      {
-        copy->RemovePointData(cf::HeadPhantomCanonicalMeshes::SearchDirectionName);
-      }
-      cf::WriteMesh(copy, ctx.OutputPath(m.first));
+      files.*file = ctx.OutputPath(name);
     }
   }
-  if (ctx.IsSet("landmarks"))
+  ctx.Observe(writer, "Subject", "subject " + std::to_string(index) + ": CT volume and ground truth");
+  writer->InvokeEvent(itk::StartEvent());
+  writer->WriteSubjectFiles(index, files);
+  writer->InvokeEvent(itk::EndEvent());
+  if (files.NeedsVolume())
   {
-    cf::HeadPhantomCohortWriter::WriteLandmarks(truth, ctx.OutputPath("landmarks"));
+    ctx.SetReturn("volumeSize", SizeText(writer->GetLastVolumeSize()));
   }
-  if (ctx.IsSet("subjectDescription"))
-  {
-    writer->WriteSubjectDescription(subject, index, truth, volume, ctx.OutputPath("subjectDescription"));
-  }
-  ctx.EndStage();
+  ctx.SetReturn("sex", std::string(writer->MakeSubject(index).IsMale() ? "male" : "female"));
+  ctx.SetReturn("numberOfSubjectsWritten", 1);
   return 0;
 }
 } // namespace
@@ -361,9 +297,9 @@ main(int argc, char * argv[])
   const auto description = Describe();
   return cf::cli::Run(argc, argv, description, [](cf::cli::Context & ctx) {
     bool oneSubject = false;
-    for (const char * name : OneSubjectOutputs)
+    for (const auto & output : OneSubjectOutputs)
     {
-      oneSubject = oneSubject || ctx.IsSet(name);
+      oneSubject = oneSubject || ctx.IsSet(output.first);
     }
     const bool cohort = ctx.IsSet("outputDirectory");
     const bool templates = ctx.IsSet("templateDirectory");
@@ -414,8 +350,8 @@ main(int argc, char * argv[])
     {
       writer->SetSliceSpacing(ctx.GetDouble("sliceSpacing"));
     }
-    writer->SetHeadRotationDegrees(Vector3(ctx, "rotation"));
-    writer->SetHeadTranslation(Vector3(ctx, "translation"));
+    writer->SetHeadRotationDegrees(cf::cli::GetItkVector(ctx, "rotation"));
+    writer->SetHeadTranslation(cf::cli::GetItkVector(ctx, "translation"));
     if (ctx.WasGiven("maxRotation"))
     {
       writer->SetMaximumRotationDegrees(ctx.GetDouble("maxRotation"));
@@ -456,9 +392,7 @@ main(int argc, char * argv[])
     writer->Update();
     ctx.SetReturn("numberOfSubjectsWritten", writer->GetNumberOfSubjectsWritten());
     ctx.SetReturn("numberOfSubjectsSkipped", writer->GetNumberOfSubjectsSkipped());
-    const auto & size = writer->GetLastVolumeSize();
-    ctx.SetReturn("volumeSize",
-                  std::to_string(size[0]) + "," + std::to_string(size[1]) + "," + std::to_string(size[2]));
+    ctx.SetReturn("volumeSize", SizeText(writer->GetLastVolumeSize()));
     return 0;
   });
 }

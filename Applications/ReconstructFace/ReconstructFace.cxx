@@ -1,6 +1,8 @@
 // ReconstructFace: a skull-face model and a subject's skull (fitted cranium and mandible, raw skull surfaces, or
 // the CT) -> the predicted face with its per-vertex uncertainty (3D Slicer CLI module).
 #include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
+#include "cfCraniofacialSurfacesFittingFilter.h"
 #include "cfCraniofacialTemplateFittingFilter.h"
 #include "cfFaceFromSkullReconstructor.h"
 #include "cfImageIO.h"
@@ -11,7 +13,6 @@
 
 #include <iostream>
 #include <map>
-#include <sstream>
 
 int
 main(int argc, char * argv[])
@@ -67,11 +68,7 @@ main(int argc, char * argv[])
     .Description("Optional: the mandible the prediction used (fitted template)");
 
   m.Group("Surfaces", "CT iso-values (Hounsfield units), for inputVolume", true);
-  m.AddDouble("boneThreshold", "Bone threshold").LongFlag("boneThreshold").Default(300.0).Description("Bone (HU)");
-  m.AddDouble("skinThreshold", "Skin threshold")
-    .LongFlag("skinThreshold")
-    .Default(-500.0)
-    .Description("Skin (HU); -400 for HeadPhantom CTs");
+  cf::cli::AddCTThresholdOptions(m);
 
   m.Group("Prediction", "Method");
   m.AddStringEnumeration("method", "Method", { "posterior", "leastSquares", "pls" })
@@ -126,30 +123,10 @@ main(int argc, char * argv[])
       cfThrowMacro(modelFile << ": the model has no mandible, do not give one");
     }
     cf::CraniofacialTemplates templates;
-    auto                      needTemplates = [&](const std::string & why) {
-      if (!ctx.IsSet("templateDirectory"))
-      {
-        cfThrowMacro(why << " (fit the template first, or give --templates)");
-      }
-      if (templates.Folder.empty())
-      {
-        templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
-        for (const char * segment : { "cranium", "mandible" })
-        {
-          const int    s = representer->GetSegmentIndex(segment);
-          const auto & t = templates.Meshes[std::string(segment) == "cranium" ? 0 : 1];
-          if (s >= 0 && static_cast<cf::TriangleMesh::IndexType>(t->GetNumberOfPoints()) !=
-                          representer->GetSegmentTemplateNumberOfPoints(static_cast<unsigned>(s)))
-          {
-            cfThrowMacro(ctx.GetString("templateDirectory")
-                         << ": the " << segment << " template has " << t->GetNumberOfPoints()
-                         << " vertices, the model's "
-                         << representer->GetSegmentTemplateNumberOfPoints(static_cast<unsigned>(s))
-                         << " (not the templates of " << modelFile << ")");
-          }
-        }
-      }
-    };
+    if (ctx.IsSet("templateDirectory"))
+    {
+      templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
+    }
     cf::LandmarkList landmarks;
     if (ctx.IsSet("landmarks"))
     {
@@ -164,7 +141,19 @@ main(int argc, char * argv[])
     if (ctx.IsSet("inputVolume"))
     {
       const std::string volume = ctx.GetString("inputVolume");
-      needTemplates(volume + ": a CT needs the templates");
+      if (!ctx.IsSet("templateDirectory"))
+      {
+        cfThrowMacro(volume << ": a CT needs the templates (--templates)");
+      }
+      for (const auto part : { cf::CraniofacialPart::Cranium, cf::CraniofacialPart::Mandible })
+      {
+        const int s = representer->GetSegmentIndex(cf::CraniofacialPartName(part));
+        if (s >= 0)
+        {
+          templates.RequireNumberOfPoints(
+            part, representer->GetSegmentTemplateNumberOfPoints(static_cast<unsigned>(s)), "the model's");
+        }
+      }
       using ImageType = itk::Image<short, 3>;
       auto fitter = cf::CraniofacialTemplateFittingFilter<ImageType>::New();
       ctx.StartStage("Read CT");
@@ -173,8 +162,7 @@ main(int argc, char * argv[])
       fitter->SetInputName(volume);
       fitter->SetTemplates(templates);
       fitter->SetSubjectLandmarks(landmarks);
-      fitter->GetSurfacesFilter()->SetBoneThreshold(ctx.GetDouble("boneThreshold"));
-      fitter->GetSurfacesFilter()->SetSkinThreshold(ctx.GetDouble("skinThreshold"));
+      cf::cli::ApplyCTThresholdOptions(ctx, *fitter->GetSurfacesFilter());
       ctx.Observe(fitter, "Template fitting", "Surfaces, then the cranium, mandible and face templates");
       fitter->Update();
       skull["cranium"] = fitter->GetOutput(cf::CraniofacialPart::Cranium);
@@ -185,47 +173,29 @@ main(int argc, char * argv[])
     }
     else
     {
-      std::vector<std::pair<std::string, std::string>> inputs{ { "cranium", "craniumMesh" } };
-      if (ctx.IsSet("mandibleMesh"))
+      // Fitted meshes pass through; onto a raw surface (another vertex count) the template is fitted first.
+      auto fitter = cf::CraniofacialSurfacesFittingFilter::New();
+      fitter->SetTemplates(templates);
+      fitter->SetTemplatesName("the templates (--templates)");
+      fitter->SetSubjectLandmarks(landmarks);
+      for (const auto & [part, parameter] : { std::pair{ cf::CraniofacialPart::Cranium, "craniumMesh" },
+                                              std::pair{ cf::CraniofacialPart::Mandible, "mandibleMesh" } })
       {
-        inputs.emplace_back("mandible", "mandibleMesh");
-      }
-      cf::MeshToMeshRegistrationFilter::Pointer craniumFit; // the mandible's fit starts from its pose
-      for (const auto & [segment, parameter] : inputs)
-      {
-        const std::string         file = ctx.GetString(parameter);
-        cf::TriangleMesh::Pointer mesh = cf::ReadMesh(file);
-        const unsigned            s = representer->RequireSegment(segment);
-        const auto                expected = representer->GetSegmentTemplateNumberOfPoints(s);
-        if (static_cast<cf::TriangleMesh::IndexType>(mesh->GetNumberOfPoints()) != expected)
+        if (ctx.IsSet(parameter))
         {
-          // A raw skull surface: fit the template onto it first.
-          std::ostringstream why;
-          why << file << ": " << mesh->GetNumberOfPoints() << " vertices, the model's " << segment << " template has "
-              << expected;
-          needTemplates(why.str());
-          const auto part = segment == "cranium" ? cf::CraniofacialPart::Cranium : cf::CraniofacialPart::Mandible;
-          auto       registration = cf::MeshToMeshRegistrationFilter::New();
-          registration->SetMovingMesh(templates.GetMesh(part));
-          registration->SetFixedMesh(mesh);
-          registration->SetMovingMeshName(templates.Folder + "/" + segment + "_template");
-          registration->SetFixedMeshName(file);
-          const cf::LandmarkList subject = cf::SelectLandmarksByLabel(landmarks, templates.GetLandmarks(part));
-          registration->SetMovingLandmarks(cf::SelectLandmarksByLabel(templates.GetLandmarks(part), subject));
-          registration->SetFixedLandmarks(subject);
-          if (part == cf::CraniofacialPart::Cranium)
-          {
-            craniumFit = registration;
-          }
-          else if (craniumFit)
-          {
-            cf::StartFromCraniumPose(*craniumFit, *registration);
-          }
-          ctx.Observe(registration, "Fit the " + segment + " template");
-          registration->Update();
-          mesh = registration->GetOutput();
+          const unsigned s = representer->RequireSegment(cf::CraniofacialPartName(part));
+          fitter->SetFittedNumberOfPoints(part, representer->GetSegmentTemplateNumberOfPoints(s));
+          fitter->SetSurface(part, cf::ReadMesh(ctx.GetString(parameter)), ctx.GetString(parameter));
         }
-        skull[segment] = mesh;
+      }
+      ctx.Observe(fitter, "Skull", "the templates fitted onto raw skull surfaces");
+      fitter->Update();
+      for (const auto part : { cf::CraniofacialPart::Cranium, cf::CraniofacialPart::Mandible })
+      {
+        if (fitter->GetSurface(part))
+        {
+          skull[cf::CraniofacialPartName(part)] = fitter->GetOutput(part);
+        }
       }
     }
     for (const auto & [segment, mesh] : skull)

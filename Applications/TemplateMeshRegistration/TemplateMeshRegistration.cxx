@@ -2,6 +2,7 @@
 // A thin shell over cf::MeshToMeshRegistrationFilter (Modules/Registration); user guide:
 // Documentation/TemplateMeshRegistration.md.
 #include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
@@ -10,14 +11,6 @@
 
 #include "itkImageFileWriter.h"
 #include "itkTransformFileWriter.h"
-
-#include <vtkCellArray.h>
-#include <vtkOBJReader.h>
-#include <vtkPLYReader.h>
-#include <vtkPolyData.h>
-#include <vtkPolyDataReader.h>
-#include <vtkSmartPointer.h>
-#include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
 #include <cctype>
@@ -36,8 +29,6 @@ cf::cli::ModuleDescription
 Describe()
 {
   cf::cli::ModuleDescription m("TemplateMeshRegistration");
-  // Every default is the filter's (one source of truth).
-  const auto defaults = cf::MeshToMeshRegistrationFilter::New();
   m.Title("Template Mesh Registration")
     .Category("CranioFace")
     .Description(
@@ -92,136 +83,13 @@ Describe()
                  "hold the vectors; .h5 holds an itk::DisplacementFieldTransform");
   m.AddDouble("displacementFieldSpacing", "Displacement field spacing")
     .LongFlag("displacementFieldSpacing")
-    .Default(2.0)
+    .Default(cf::OctreeTrilinearTransform::DefaultDisplacementFieldSpacing)
     .Constraints(0.1, 50.0, 0.1)
     .Description("Grid spacing (mm) of the displacement field; the grid covers the fitted template with a margin");
 
-  m.Group("Registration", "The deformation and the cost");
-  m.AddInteger("levels", "Octree levels")
-    .LongFlag("levels")
-    .Default(static_cast<int>(defaults->GetNumberOfLevels()))
-    .Constraints(0, 8, 1)
-    .Description("Levels of trilinear deformation (0: similarity only; level l has 2^l cubes per axis over the "
-                 "template's box); finer levels are added only where points are farther than the refinement "
-                 "distance");
-  m.AddInteger("iterationsPerLevel", "Iterations per level")
-    .LongFlag("iterationsPerLevel")
-    .Default(static_cast<int>(defaults->GetMaximumIterationsPerLevel()))
-    .Constraints(1, 200, 1)
-    .Description("Maximum Levenberg-Marquardt iterations per level");
-  m.AddInteger("similarityIterations", "Similarity iterations")
-    .LongFlag("similarityIterations")
-    .Default(static_cast<int>(defaults->GetSimilarityIterations()))
-    .Constraints(0, 200, 1)
-    .Description("ICP iterations of the similarity start");
-  m.AddStringEnumeration("matching", "Matching", { "symmetric", "one-sided" })
-    .LongFlag("matching")
-    .Default(defaults->GetSymmetric() ? "symmetric" : "one-sided")
-    .Description("symmetric: template-to-subject plus subject-to-template distances (keeps a sparse template "
-                 "from collapsing onto part of the subject); one-sided: template-to-subject only (the paper's "
-                 "cost)");
-  m.AddDouble("symmetricWeight", "Symmetric weight")
-    .LongFlag("symmetricWeight")
-    .Default(defaults->GetSymmetricWeight())
-    .Constraints(0.0, 100.0, 0.1)
-    .Description("Weight of the subject-to-template term");
-  m.AddDouble("landmarkWeight", "Landmark weight")
-    .LongFlag("landmarkWeight")
-    .Default(defaults->GetLandmarkWeight())
-    .Constraints(0.0, 1000.0, 0.5)
-    .Description("Weight of the paired-landmark term at the first level (mean squared distance, like the surface "
-                 "terms)");
-  m.AddDouble("landmarkWeightDecay", "Landmark weight decay")
-    .LongFlag("landmarkWeightDecay")
-    .Default(defaults->GetLandmarkWeightDecay())
-    .Constraints(0.0, 1.0, 0.05)
-    .Description("Factor applied to the landmark weight at each finer level (the weight decreases over the fit)");
-  m.AddDouble("regularization", "Regulariser weight")
-    .LongFlag("regularization")
-    .Default(defaults->GetRegularizationWeight())
-    .Constraints(0.0, 1000.0, 0.1)
-    .Description("Weight of the membrane regulariser (smoothness of the deformation) at the first level");
-  m.AddDouble("levelRegularizationFactor", "Regulariser factor per level")
-    .LongFlag("levelRegularizationFactor")
-    .Default(defaults->GetLevelRegularizationFactor())
-    .Constraints(0.0, 1.0, 0.05)
-    .Description("Factor applied to the regulariser at each finer level (smaller cubes may deform more)");
-  m.AddInteger("subjectPoints", "Subject points")
-    .LongFlag("subjectPoints")
-    .Default(static_cast<int>(defaults->GetMaximumNumberOfSubjectPoints()))
-    .Constraints(0, 10000000, 1000)
-    .Description("Subject points (evenly subsampled) in the subject-to-template term; 0 = all");
-  m.AddBoolean("rigid", "Rigid start").LongFlag("rigid").Description("Rigid (6 dof) start instead of similarity (7)");
-  m.AddStringEnumeration("start", "Start", { "search", "centroids", "identity" })
-    .LongFlag("start")
-    .Default(cf::RegistrationStartName(defaults->GetStart()))
-    .Description("How the fit starts when fewer than three landmarks pair. search: finds the template's pose on the "
-                 "subject from any position and orientation (a scanner's frame need not be the template's); "
-                 "centroids: moves the template's centroid onto the subject's; identity: the meshes as they are");
+  cf::cli::AddRegistrationOptions(m);
 
-  m.Group("Advanced", "Thresholds and threads", true);
-  m.AddDouble("refinementDistance", "Refinement distance")
-    .LongFlag("refinementDistance")
-    .Default(defaults->GetRefinementDistance())
-    .Constraints(0.0, 100.0, 0.05)
-    .Description("Cubes holding points farther than this (mm) from the other surface are refined at the next level");
-  m.AddDouble("minimumRejectionDistance", "Minimum rejection distance")
-    .LongFlag("minimumRejectionDistance")
-    .Default(defaults->GetMinimumRejectionDistance())
-    .Constraints(0.01, 1000.0, 0.5)
-    .Description("Template vertices farther than max(this, 3 x median distance) from the subject are left out and "
-                 "flagged invalid");
-  m.AddDouble("symmetricRejectionDistance", "Symmetric rejection distance")
-    .LongFlag("symmetricRejectionDistance")
-    .Default(defaults->GetSymmetricRejectionDistance())
-    .Constraints(0.0, 1000.0, 0.5)
-    .Description("Subject points farther than this (mm) from the deformed template are left out of the "
-                 "subject-to-template term; 0 = 10 % of the template's diagonal for a closed template, 2 % for an "
-                 "open one (a face patch on a whole-head skin)");
-  m.AddDouble("maximumNormalAngle", "Maximum normal angle")
-    .LongFlag("maximumNormalAngle")
-    .Default(defaults->GetMaximumNormalAngle())
-    .Constraints(1.0, 180.0, 5.0)
-    .Description("Largest angle (degrees) between the template's and the subject's surface normals for a pair, so "
-                 "that an outer-surface template is not pulled onto a CT's inner table; 180 turns the rule off");
-  m.AddBoolean("keepSubjectBoundary", "Keep pairs on the subject's border")
-    .LongFlag("keepSubjectBoundary")
-    .Description("Also pair template vertices whose closest subject point is on the subject's open border (by "
-                 "default they are flagged invalid: a partial scan's cut is not anatomy)");
-  m.AddBoolean("keepOccludedSubjectPoints", "Keep occluded subject points")
-    .LongFlag("keepOccludedSubjectPoints")
-    .Description("Also pair subject points that lie behind another part of the subject as seen from the template "
-                 "(by default they are left out of the subject-to-template term: a CT's inner table, skull base, "
-                 "sinus walls and turbinates inside an outer-surface template)");
-  m.AddDouble("minimumOverlap", "Minimum overlap")
-    .LongFlag("minimumOverlap")
-    .Default(defaults->GetMinimumOverlapFraction())
-    .Constraints(0.0, 1.0, 0.05)
-    .Description("Fail when fewer than this fraction of template vertices lie near the subject after the start");
-  m.AddInteger("threads", "Threads")
-    .LongFlag("threads")
-    .Default(0)
-    .Constraints(0, 256, 1)
-    .Description("Threads to use; 0 = all (results do not depend on it)");
-
-  m.AddReturnDouble("meanDistance", "Mean distance template to subject (mm, valid vertices)");
-  m.AddReturnDouble("maxDistance", "Maximum distance template to subject (mm, valid vertices)");
-  m.AddReturnDouble("p95Distance", "95th percentile distance template to subject (mm)");
-  m.AddReturnDouble("p99Distance", "99th percentile distance template to subject (mm)");
-  m.AddReturnDouble("reverseMeanDistance", "Mean distance subject to fitted template (mm)");
-  m.AddReturnDouble("reverseMaxDistance", "Maximum distance subject to fitted template (mm)");
-  m.AddReturnDouble("reverseP95Distance", "95th percentile distance subject to fitted template (mm)");
-  m.AddReturnDouble("reverseP99Distance", "99th percentile distance subject to fitted template (mm)");
-  m.AddReturnInteger("validVertexCount", "Template vertices with a counterpart on the subject");
-  m.AddReturnInteger("iterations", "Accepted Levenberg-Marquardt iterations, all levels");
-  m.AddReturnInteger("matchedLandmarks", "Landmarks paired by label");
-  m.AddReturnDouble("landmarkRMS", "RMS landmark distance after the fit (mm)");
-  m.AddReturnDouble("minimumJacobianDeterminant", "Smallest det of the deformation gradient at the template");
-  m.AddReturnString("startedFrom", "What the fit started from (landmarks, pose search, centroids, identity)");
-  m.AddReturnDouble("poseSearchScore",
-                    "Pose search: fraction of the template's samples it put on the subject (0 when not searched)");
-  m.AddReturnDouble("poseSearchRotation", "Pose search: the rotation it found (degrees from the template's frame)");
-  m.AddReturnDouble("poseSearchSeconds", "Pose search: wall-clock seconds it took");
+  cf::cli::AddRegistrationReturnParameters(m);
   return m;
 }
 
@@ -262,57 +130,6 @@ CheckExtension(const std::string & path, const std::string & option, const std::
   return best;
 }
 
-/** Polygons with more than three points in a template file. cf::ReadMesh triangulates them, which would change the
- * template's triangles without saying so: the fitted mesh would no longer share triangles with other fits of the
- * same template (nor with a model built on them). STL holds triangles only. */
-vtkIdType
-CountNonTriangleCells(const std::string & path)
-{
-  const std::string            lower = Lower(path);
-  vtkSmartPointer<vtkPolyData> poly;
-  if (EndsWith(lower, ".vtk"))
-  {
-    auto r = vtkSmartPointer<vtkPolyDataReader>::New();
-    r->SetFileName(path.c_str());
-    r->Update();
-    poly = r->GetOutput();
-  }
-  else if (EndsWith(lower, ".vtp"))
-  {
-    auto r = vtkSmartPointer<vtkXMLPolyDataReader>::New();
-    r->SetFileName(path.c_str());
-    r->Update();
-    poly = r->GetOutput();
-  }
-  else if (EndsWith(lower, ".ply"))
-  {
-    auto r = vtkSmartPointer<vtkPLYReader>::New();
-    r->SetFileName(path.c_str());
-    r->Update();
-    poly = r->GetOutput();
-  }
-  else if (EndsWith(lower, ".obj"))
-  {
-    auto r = vtkSmartPointer<vtkOBJReader>::New();
-    r->SetFileName(path.c_str());
-    r->Update();
-    poly = r->GetOutput();
-  }
-  if (!poly)
-  {
-    return 0;
-  }
-  vtkIdType count = poly->GetNumberOfStrips();
-  if (vtkCellArray * polys = poly->GetPolys())
-  {
-    for (vtkIdType c = 0; c < polys->GetNumberOfCells(); ++c)
-    {
-      count += polys->GetCellSize(c) != 3;
-    }
-  }
-  return count;
-}
-
 cf::LandmarkList
 ToLandmarkList(const cf::LandmarkSet & set)
 {
@@ -324,38 +141,19 @@ ToLandmarkList(const cf::LandmarkSet & set)
   return list;
 }
 
-/** Writes the inverse field over the fitted template's subject-space box (margin max(10 mm, 10 %) per side). */
+/** Writes the inverse of the fit sampled in subject space over the fitted template's box. */
 void
 WriteDisplacementField(cf::cli::Context & ctx, const cf::OctreeTrilinearTransform & transform,
                        const cf::TriangleMesh & fitted, const std::string & extension, unsigned int threads)
 {
-  using FieldTransformType = cf::OctreeTrilinearTransform::DisplacementFieldTransformType;
-  const double                                 spacing = ctx.GetDouble("displacementFieldSpacing");
-  const auto                                   b = fitted.GetBounds();
-  cf::OctreeTrilinearTransform::InputPointType origin;
-  itk::Vector<double, 3>                       step;
-  itk::Size<3>                                 size;
-  double                                       voxels = 1;
-  for (unsigned int a = 0; a < 3; ++a)
-  {
-    const double margin = std::max(10.0, 0.1 * (b[2 * a + 1] - b[2 * a]));
-    origin[a] = b[2 * a] - margin;
-    step[a] = spacing;
-    size[a] = static_cast<itk::SizeValueType>(std::ceil((b[2 * a + 1] - b[2 * a] + 2 * margin) / spacing)) + 1;
-    voxels *= static_cast<double>(size[a]);
-  }
-  if (voxels > 64e6)
-  {
-    cfThrowMacro("--displacementFieldSpacing " << spacing << ": the field would have " << voxels
-                                               << " voxels (more than 64 million); give a larger spacing");
-  }
   ctx.StartStage("Displacement field", "inverse of the fit sampled in subject space");
   std::int64_t unconverged = 0;
-  const auto   field = transform.ComputeInverseDisplacementFieldTransform(origin, step, size, threads, &unconverged);
+  const auto   field = transform.ComputeInverseDisplacementFieldTransform(
+    fitted.GetBounds(), ctx.GetDouble("displacementFieldSpacing"), threads, &unconverged);
   if (unconverged > 0)
   {
-    std::cerr << "TemplateMeshRegistration: warning: the inverse did not converge at " << unconverged << " of "
-              << voxels << " grid points (far from the template); they hold the closest Newton iterate\n";
+    std::cerr << "TemplateMeshRegistration: warning: the inverse did not converge at " << unconverged
+              << " grid points (far from the template); they hold the closest Newton iterate\n";
   }
   const std::string path = ctx.OutputPath("displacementField");
   if (extension == ".h5")
@@ -367,7 +165,8 @@ WriteDisplacementField(cf::cli::Context & ctx, const cf::OctreeTrilinearTransfor
   }
   else
   {
-    auto writer = itk::ImageFileWriter<FieldTransformType::DisplacementFieldType>::New();
+    using FieldType = cf::OctreeTrilinearTransform::DisplacementFieldTransformType::DisplacementFieldType;
+    auto writer = itk::ImageFileWriter<FieldType>::New();
     writer->SetFileName(path);
     writer->SetInput(field->GetDisplacementField());
     writer->SetUseCompression(true);
@@ -406,14 +205,7 @@ Fit(cf::cli::Context & ctx)
   const std::string templatePath = ctx.GetString("templateMesh");
   const std::string subjectPath = ctx.GetString("subjectMesh");
   ctx.StartStage("Reading", "template and subject meshes");
-  const auto templ = cf::ReadMesh(templatePath); // throws "<file>: <problem>" on empty, non-finite, unreadable
-  const auto nonTriangles = CountNonTriangleCells(templatePath);
-  if (nonTriangles > 0)
-  {
-    cfThrowMacro(templatePath << ": " << nonTriangles
-                              << " cells are not triangles; a template must be a triangle mesh (triangulate it once, "
-                                 "e.g. with vtkTriangleFilter, and use that file for every subject)");
-  }
+  const auto        templ = cf::ReadTemplateMesh(templatePath); // throws "<file>: <problem>" naming what is wrong
   const auto        subject = cf::ReadMesh(subjectPath);
   cf::LandmarkList  movingLandmarks, fixedLandmarks;
   const std::string templateLandmarksPath = ctx.GetString("templateLandmarks");
@@ -469,26 +261,7 @@ Fit(cf::cli::Context & ctx)
   filter->SetFixedLandmarks(fixedLandmarks);
   filter->SetMovingLandmarksName(templateLandmarksPath);
   filter->SetFixedLandmarksName(subjectLandmarksPath);
-  filter->SetNumberOfLevels(static_cast<unsigned int>(ctx.GetInteger("levels")));
-  filter->SetMaximumIterationsPerLevel(static_cast<unsigned int>(ctx.GetInteger("iterationsPerLevel")));
-  filter->SetSimilarityIterations(static_cast<unsigned int>(ctx.GetInteger("similarityIterations")));
-  filter->SetSymmetric(ctx.GetString("matching") == "symmetric");
-  filter->SetSymmetricWeight(ctx.GetDouble("symmetricWeight"));
-  filter->SetLandmarkWeight(ctx.GetDouble("landmarkWeight"));
-  filter->SetLandmarkWeightDecay(ctx.GetDouble("landmarkWeightDecay"));
-  filter->SetRegularizationWeight(ctx.GetDouble("regularization"));
-  filter->SetLevelRegularizationFactor(ctx.GetDouble("levelRegularizationFactor"));
-  filter->SetMaximumNumberOfSubjectPoints(static_cast<unsigned int>(ctx.GetInteger("subjectPoints")));
-  filter->SetEstimateScale(!ctx.GetBoolean("rigid"));
-  filter->SetStart(cf::RegistrationStartFromName(ctx.GetString("start")));
-  filter->SetRefinementDistance(ctx.GetDouble("refinementDistance"));
-  filter->SetMinimumRejectionDistance(ctx.GetDouble("minimumRejectionDistance"));
-  filter->SetSymmetricRejectionDistance(ctx.GetDouble("symmetricRejectionDistance"));
-  filter->SetMaximumNormalAngle(ctx.GetDouble("maximumNormalAngle"));
-  filter->SetRejectSubjectBoundary(!ctx.GetBoolean("keepSubjectBoundary"));
-  filter->SetRejectOccludedSubjectPoints(!ctx.GetBoolean("keepOccludedSubjectPoints"));
-  filter->SetMinimumOverlapFraction(ctx.GetDouble("minimumOverlap"));
-  filter->SetNumberOfThreads(threads);
+  cf::cli::ApplyRegistrationOptions(ctx, *filter);
   ctx.Observe(filter, "Template fitting", "similarity start and octree levels");
   filter->Update();
 
@@ -513,24 +286,7 @@ Fit(cf::cli::Context & ctx)
     WriteDisplacementField(ctx, *transform, *fitted, fieldExtension, threads);
   }
 
-  const auto & s = filter->GetSummary();
-  ctx.SetReturn("meanDistance", s.TemplateToSubjectMean);
-  ctx.SetReturn("maxDistance", s.TemplateToSubjectMax);
-  ctx.SetReturn("p95Distance", s.TemplateToSubjectP95);
-  ctx.SetReturn("p99Distance", s.TemplateToSubjectP99);
-  ctx.SetReturn("reverseMeanDistance", s.SubjectToTemplateMean);
-  ctx.SetReturn("reverseMaxDistance", s.SubjectToTemplateMax);
-  ctx.SetReturn("reverseP95Distance", s.SubjectToTemplateP95);
-  ctx.SetReturn("reverseP99Distance", s.SubjectToTemplateP99);
-  ctx.SetReturn("validVertexCount", s.ValidVertices);
-  ctx.SetReturn("iterations", s.Iterations);
-  ctx.SetReturn("matchedLandmarks", s.MatchedLandmarks);
-  ctx.SetReturn("landmarkRMS", s.LandmarkRMS);
-  ctx.SetReturn("minimumJacobianDeterminant", s.MinimumJacobianDeterminant);
-  ctx.SetReturn("startedFrom", s.Start);
-  ctx.SetReturn("poseSearchScore", s.PoseSearchScore);
-  ctx.SetReturn("poseSearchRotation", s.PoseSearchRotation);
-  ctx.SetReturn("poseSearchSeconds", s.PoseSearchSeconds);
+  cf::cli::SetRegistrationReturnParameters(ctx, filter->GetSummary());
   return 0;
 }
 } // namespace

@@ -12,7 +12,8 @@ cf_add_module(IO
   LIBRARIES ${ITK_LIBRARIES} ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
 
 cf_add_gtest(IO cfIOGTests
-  SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx)
+  SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx
+    test/cfReadTemplateMeshGTest.cxx)
 # The markups schema test reads shared/reference beside the source tree.
 if(TARGET cfIOGTests)
   target_compile_definitions(cfIOGTests PRIVATE CRANIOFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

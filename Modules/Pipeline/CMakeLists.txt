@@ -1,9 +1,11 @@
-# The method's steps composed: the templates folder (read, written, built from a reference subject), CT → fitted templates (surfaces + three fits), a cohort of CTs
-# fitted in parallel and resumably, the cohort reader and the skull-face model building shared by the CLIs.
+# The method's steps composed: the templates folder (read, written, built from a reference subject), CT → fitted
+# templates (surfaces + three fits), given surfaces → fitted templates, a cohort of CTs fitted in parallel and
+# resumably, the cohort reader and the skull-face model building shared by the CLIs.
 cf_add_module(Pipeline
   SOURCES
     src/cfCraniofacialTemplates.cxx
     src/cfCraniofacialTemplateFittingFilter.cxx
+    src/cfCraniofacialSurfacesFittingFilter.cxx
     src/cfCraniofacialCohortReader.cxx
     src/cfCraniofacialModelBuilder.cxx
     src/cfCraniofacialCohortFitter.cxx
@@ -17,6 +19,7 @@ if(TARGET CranioFacePhantom)
   cf_add_gtest(Pipeline cfPipelineGTests
     SOURCES test/cfCraniofacialTemplateFittingFilterGTest.cxx test/cfCraniofacialCohortFitterGTest.cxx
       test/cfCraniofacialTemplateBuilderGTest.cxx test/cfTemplateBoneSplitFilterGTest.cxx
+      test/cfCraniofacialSurfacesFittingFilterGTest.cxx
     LIBRARIES CranioFacePhantom)
   if(TARGET cfPipelineGTests)
     target_include_directories(cfPipelineGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common

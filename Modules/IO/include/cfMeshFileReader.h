@@ -6,6 +6,7 @@
 
 #include "itkMeshSource.h"
 
+#include <cstdint>
 #include <string>
 
 namespace cf
@@ -53,6 +54,8 @@ public:
   itkGetConstMacro(FileCoordinateSystem, CoordinateSystem);
   /** Whether the last file read carried a SPACE marking. */
   itkGetConstMacro(FileHasCoordinateSystem, bool);
+  /** Polygon and strip cells of the last file read that were not triangles (the output holds their triangulation). */
+  itkGetConstMacro(NumberOfNonTriangleCells, std::int64_t);
 
   /** True when the reader knows the extension of `fileName` (.vtk .vtp .stl .ply .obj, any case). */
   static bool
@@ -71,6 +74,7 @@ private:
   CoordinateSystem m_DefaultCoordinateSystem{ CoordinateSystem::LPS };
   CoordinateSystem m_FileCoordinateSystem{ CoordinateSystem::LPS };
   bool             m_FileHasCoordinateSystem{ false };
+  std::int64_t     m_NumberOfNonTriangleCells{ 0 };
 };
 } // namespace cf
 

@@ -11,6 +11,11 @@ namespace cf
 TriangleMesh::Pointer
 ReadMesh(const std::string & path);
 
+/** Reads a template mesh: like ReadMesh, but a file with cells that are not triangles is refused, naming the file
+ * and the count. Triangulating a template would change its triangles without saying so: its fits would no longer
+ * share triangles with other fits of the same template, nor with a model built on them. \ingroup CranioFaceIO */
+TriangleMesh::Pointer
+ReadTemplateMesh(const std::string & path);
 /** Writes a mesh with cf::MeshFileWriter (binary, legacy .vtk in the 4.2 layout). \ingroup CranioFaceIO */
 void
 WriteMesh(const TriangleMesh * mesh, const std::string & path, bool binary = true);

@@ -5,6 +5,7 @@
 #include "cfVTKErrorCapture.h"
 #include "cfVTKMeshBridge.h"
 
+#include <vtkCellArray.h>
 #include <vtkFieldData.h>
 #include <vtkOBJReader.h>
 #include <vtkPLYReader.h>
@@ -238,6 +239,14 @@ MeshFileReader::GenerateData()
   }
   this->UpdateProgress(0.85f);
 
+  m_NumberOfNonTriangleCells = polyData->GetNumberOfStrips();
+  if (vtkCellArray * polys = polyData->GetPolys())
+  {
+    for (vtkIdType c = 0; c < polys->GetNumberOfCells(); ++c)
+    {
+      m_NumberOfNonTriangleCells += polys->GetCellSize(c) != 3;
+    }
+  }
   TriangleMesh::Pointer mesh;
   try
   {
@@ -268,5 +277,6 @@ MeshFileReader::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "DefaultCoordinateSystem: " << m_DefaultCoordinateSystem << '\n';
   os << indent << "FileCoordinateSystem: " << m_FileCoordinateSystem << '\n';
   os << indent << "FileHasCoordinateSystem: " << (m_FileHasCoordinateSystem ? "true" : "false") << '\n';
+  os << indent << "NumberOfNonTriangleCells: " << m_NumberOfNonTriangleCells << '\n';
 }
 } // namespace cf

@@ -2,6 +2,7 @@
 
 #include "cfMeshFileReader.h"
 #include "cfMeshFileWriter.h"
+#include "cfMacro.h"
 
 namespace cf
 {
@@ -11,6 +12,23 @@ ReadMesh(const std::string & path)
   auto reader = MeshFileReader::New();
   reader->SetFileName(path);
   reader->Update();
+  TriangleMesh::Pointer mesh = reader->GetOutput();
+  mesh->DisconnectPipeline();
+  return mesh;
+}
+
+TriangleMesh::Pointer
+ReadTemplateMesh(const std::string & path)
+{
+  auto reader = MeshFileReader::New();
+  reader->SetFileName(path);
+  reader->Update();
+  if (reader->GetNumberOfNonTriangleCells() > 0)
+  {
+    cfThrowMacro(path << ": " << reader->GetNumberOfNonTriangleCells()
+                      << " cells are not triangles; a template must be a triangle mesh (triangulate it once, e.g. "
+                         "with vtkTriangleFilter, and use that file for every subject)");
+  }
   TriangleMesh::Pointer mesh = reader->GetOutput();
   mesh->DisconnectPipeline();
   return mesh;

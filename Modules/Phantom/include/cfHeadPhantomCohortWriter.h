@@ -16,6 +16,37 @@
 
 namespace cf
 {
+/** The files of one phantom subject to write; an empty path is not written. \ingroup CranioFacePhantom */
+struct HeadPhantomSubjectFiles
+{
+  std::string Volume;                  ///< the CT in HU (short), by extension (.nrrd, .nhdr, .mha, .mhd, .nii.gz, .nii)
+  std::string DICOMFolder;             ///< the CT as a DICOM series (one file per slice) in a new or empty folder
+  std::string Cranium, Mandible, Skin; ///< full-resolution ground truth
+  std::string CraniumTemplate, MandibleTemplate, FaceTemplate; ///< template resolution, dense correspondence
+  std::string Landmarks;                                       ///< the landmarks (.mrk.json or .fcsv, LPS)
+  std::string Description;                                     ///< subject.json
+
+  /** Whether any file needs the CT rendered (the volume, or the description, which records its geometry). */
+  bool
+  NeedsVolume() const
+  {
+    return !Volume.empty() || !DICOMFolder.empty() || !Description.empty();
+  }
+  /** Whether any file needs the full-resolution ground truth. */
+  bool
+  NeedsFullResolution() const
+  {
+    return !Cranium.empty() || !Mandible.empty() || !Skin.empty();
+  }
+  /** Whether any file needs the ground truth. */
+  bool
+  NeedsGroundTruth() const
+  {
+    return this->NeedsFullResolution() || !CraniumTemplate.empty() || !MandibleTemplate.empty() ||
+           !FaceTemplate.empty() || !Landmarks.empty() || !Description.empty();
+  }
+};
+
 /** \class HeadPhantomCohortWriter
  * \brief Writes phantom subjects (CT volume and ground truth) as one folder each, and the generic templates.
  *
@@ -222,6 +253,14 @@ public:
   void
   WriteSubjectDescription(const HeadPhantomSubject & subject, std::uint64_t index, const HeadPhantomGroundTruth & truth,
                           const ImageType * volume, const std::string & path) const;
+
+  /** Writes the files of subject `index` that `files` names, and no more: the CT is rendered only when a volume or the
+   * description is asked for, the ground truth only when a mesh, the landmarks or the description is (full resolution
+   * only for full-resolution meshes). The description is written last. Progress between `progressStart` and
+   * `progressEnd`. GetLastVolumeSize() gives the rendered volume's size. */
+  void
+  WriteSubjectFiles(std::uint64_t index, const HeadPhantomSubjectFiles & files, float progressStart = 0.0f,
+                    float progressEnd = 1.0f);
 
   /** The generic templates (mean subject) into `folder` (created; must not exist or be empty), written under
    * a temporary name and renamed when complete: cranium_template, mandible_template, face_template (with

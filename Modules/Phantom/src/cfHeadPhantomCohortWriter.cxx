@@ -507,11 +507,38 @@ void
 HeadPhantomCohortWriter::WriteSubject(std::uint64_t index, const std::string & folder, float progressStart,
                                       float progressEnd)
 {
+  const fs::path          dir(folder);
+  const std::string &     ext = m_MeshExtension;
+  HeadPhantomSubjectFiles files;
+  (m_VolumeFormat == VolumeFormatEnum::DICOM ? files.DICOMFolder : files.Volume) =
+    (dir / (m_VolumeFormat == VolumeFormatEnum::DICOM ? "ct_dicom" : "ct.nrrd")).string();
+  if (m_FullResolutionMeshes)
+  {
+    files.Cranium = (dir / ("cranium" + ext)).string();
+    files.Mandible = (dir / ("mandible" + ext)).string();
+    files.Skin = (dir / ("skin" + ext)).string();
+  }
+  files.CraniumTemplate = (dir / ("cranium_template" + ext)).string();
+  files.MandibleTemplate = (dir / ("mandible_template" + ext)).string();
+  files.FaceTemplate = (dir / ("face_template" + ext)).string();
+  files.Landmarks = (dir / "landmarks.mrk.json").string();
+  // A subject.json present means every other file was written (WriteSubjectFiles writes it last).
+  files.Description = (dir / "subject.json").string();
+  this->WriteSubjectFiles(index, files, progressStart, progressEnd);
+}
+
+void
+HeadPhantomCohortWriter::WriteSubjectFiles(std::uint64_t index, const HeadPhantomSubjectFiles & files,
+                                           float progressStart, float progressEnd)
+{
   const float              mid = progressStart + 0.6f * (progressEnd - progressStart);
   const HeadPhantomSubject subject = this->MakeSubject(index);
-  const ImageType::Pointer volume = this->RenderVolume(index, progressStart, mid);
-  const fs::path           dir(folder);
-  if (m_VolumeFormat == VolumeFormatEnum::DICOM)
+  ImageType::Pointer       volume;
+  if (files.NeedsVolume())
+  {
+    volume = this->RenderVolume(index, progressStart, mid);
+  }
+  if (!files.DICOMFolder.empty())
   {
     DICOMSeriesOptions options;
     options.PatientName = "Phantom^" + SubjectFolderName(index);
@@ -519,29 +546,41 @@ HeadPhantomCohortWriter::WriteSubject(std::uint64_t index, const std::string & f
     options.SeriesDescription = "CranioFace phantom CT, seed " + std::to_string(m_Seed);
     options.StudyInstanceUID = DerivedUID(m_Seed, index, 1);
     options.SeriesInstanceUID = DerivedUID(m_Seed, index, 2);
-    WriteDICOMSeries(volume, (dir / "ct_dicom").string(), options);
+    WriteDICOMSeries(volume, files.DICOMFolder, options);
   }
-  else
+  if (!files.Volume.empty())
   {
-    WriteImage<ImageType>(volume, (dir / "ct.nrrd").string());
+    WriteImage<ImageType>(volume, files.Volume);
   }
   this->UpdateProgress(mid + 0.1f * (progressEnd - progressStart));
-
-  const HeadPhantomGroundTruth truth = this->ComputeGroundTruth(index, m_FullResolutionMeshes);
-  this->UpdateProgress(mid + 0.25f * (progressEnd - progressStart));
-  const std::string & ext = m_MeshExtension;
-  if (m_FullResolutionMeshes)
+  if (!files.NeedsGroundTruth())
   {
-    WriteCleanMesh(truth.Cranium, (dir / ("cranium" + ext)).string());
-    WriteCleanMesh(truth.Mandible, (dir / ("mandible" + ext)).string());
-    WriteCleanMesh(truth.Skin, (dir / ("skin" + ext)).string());
+    this->UpdateProgress(progressEnd);
+    return;
   }
-  WriteCleanMesh(truth.CraniumTemplate, (dir / ("cranium_template" + ext)).string());
-  WriteCleanMesh(truth.MandibleTemplate, (dir / ("mandible_template" + ext)).string());
-  WriteCleanMesh(truth.FaceTemplate, (dir / ("face_template" + ext)).string());
-  WriteLandmarks(truth, (dir / "landmarks.mrk.json").string());
-  // Last: a subject.json present means every other file was written.
-  this->WriteSubjectDescription(subject, index, truth, volume, (dir / "subject.json").string());
+
+  const HeadPhantomGroundTruth truth = this->ComputeGroundTruth(index, files.NeedsFullResolution());
+  this->UpdateProgress(mid + 0.25f * (progressEnd - progressStart));
+  for (const auto & [mesh, path] : { std::pair{ truth.Cranium, &files.Cranium },
+                                     std::pair{ truth.Mandible, &files.Mandible },
+                                     std::pair{ truth.Skin, &files.Skin },
+                                     std::pair{ truth.CraniumTemplate, &files.CraniumTemplate },
+                                     std::pair{ truth.MandibleTemplate, &files.MandibleTemplate },
+                                     std::pair{ truth.FaceTemplate, &files.FaceTemplate } })
+  {
+    if (!path->empty())
+    {
+      WriteCleanMesh(mesh, *path);
+    }
+  }
+  if (!files.Landmarks.empty())
+  {
+    WriteLandmarks(truth, files.Landmarks);
+  }
+  if (!files.Description.empty())
+  {
+    this->WriteSubjectDescription(subject, index, truth, volume, files.Description);
+  }
   this->UpdateProgress(progressEnd);
 }
 

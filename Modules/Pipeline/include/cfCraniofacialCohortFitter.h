@@ -1,6 +1,7 @@
 #ifndef cfCraniofacialCohortFitter_h
 #define cfCraniofacialCohortFitter_h
 
+#include "cfCTDefaultThresholds.h"
 #include "cfCraniofacialTemplates.h"
 
 #include "itkObject.h"
@@ -166,8 +167,8 @@ private:
   CraniofacialTemplates                  m_Templates;
   std::string                            m_OutputDirectory;
   unsigned int                           m_NumberOfWorkers{ 0 };
-  double                                 m_BoneThreshold{ 300.0 };
-  double                                 m_SkinThreshold{ -500.0 };
+  double                                 m_BoneThreshold{ DefaultBoneThresholdHU };
+  double                                 m_SkinThreshold{ DefaultSkinThresholdHU };
   ProgressCallbackType                   m_ProgressCallback;
   std::vector<CraniofacialCohortOutcome> m_Outcomes;
 };

@@ -192,15 +192,8 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
   }
   if (m_MandibleSplitByTemplates)
   {
-    TriangleMesh::ConstPointer bone = m_Surfaces->GetCraniumOutput();
-    for (const TriangleMesh * more : { m_Surfaces->GetMandibleOutput(), m_Surfaces->GetOtherBoneOutput() })
-    {
-      if (more->GetNumberOfTriangles() > 0)
-      {
-        bone = AppendMeshes(*bone, *more);
-      }
-    }
-    m_BoneSplit->SetInput(bone);
+    m_BoneSplit->SetInputBone(
+      m_Surfaces->GetCraniumOutput(), m_Surfaces->GetMandibleOutput(), m_Surfaces->GetOtherBoneOutput());
     m_BoneSplit->SetInputName(m_InputName + " bone surface");
     m_BoneSplit->GetRegistrationFilter()->SetNumberOfThreads(m_NumberOfThreads);
     try

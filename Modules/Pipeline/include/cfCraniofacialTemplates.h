@@ -58,6 +58,11 @@ struct CraniofacialTemplates
     return Landmarks[static_cast<unsigned int>(part)];
   }
 
+  /** Throws, naming the folder, when the part's template does not have `count` vertices: meshes (or a model) in
+   * correspondence with other templates than these. `what` names the count's owner, e.g. "the model's". */
+  void
+  RequireNumberOfPoints(CraniofacialPart part, TriangleMesh::IndexType count, const std::string & what) const;
+
   /** Reads a templates folder; throws itk::ExceptionObject naming the file and the problem (missing mesh, a mesh
    * that is not triangles, template.json naming a mesh that is not one of the three). */
   static CraniofacialTemplates

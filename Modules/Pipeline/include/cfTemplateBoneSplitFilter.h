@@ -45,6 +45,12 @@ public:
   void
   SetTemplates(const TriangleMesh * cranium, const TriangleMesh * mandible);
 
+  /** Input 0 from a CT's surface stage: its cranium (which holds a jaw the image could not separate) with its
+   * mandible and other bone when they are not empty (a jaw the position rule did not recognise may be among the
+   * other bone; what fits neither template, a vertebra, is left out of both outputs). */
+  void
+  SetInputBone(const TriangleMesh * cranium, const TriangleMesh * mandible, const TriangleMesh * otherBone);
+
   /** A connected piece of the bone of which most lies farther than this (mm) from both fitted templates is neither
    * cranium nor mandible (a vertebra, the hyoid, a loose fragment) and is left out of both outputs; 10 by default. */
   itkSetMacro(MaximumDistance, double);

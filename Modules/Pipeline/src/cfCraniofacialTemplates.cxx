@@ -32,6 +32,19 @@ CraniofacialPartName(CraniofacialPart part)
   return "?";
 }
 
+void
+CraniofacialTemplates::RequireNumberOfPoints(CraniofacialPart part, TriangleMesh::IndexType count,
+                                             const std::string & what) const
+{
+  const TriangleMesh * mesh = this->GetMesh(part);
+  const auto           have = mesh ? static_cast<TriangleMesh::IndexType>(mesh->GetNumberOfPoints()) : 0;
+  if (have != count)
+  {
+    cfThrowMacro(Folder << ": the " << CraniofacialPartName(part) << " template has " << have << " vertices, " << what
+                        << " " << count << " (not the same templates)");
+  }
+}
+
 CraniofacialTemplates
 CraniofacialTemplates::Read(const std::string & folder)
 {

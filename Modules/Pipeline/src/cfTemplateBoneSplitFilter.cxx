@@ -104,6 +104,21 @@ TemplateBoneSplitFilter::TemplateBoneSplitFilter()
 }
 
 void
+TemplateBoneSplitFilter::SetInputBone(const TriangleMesh * cranium, const TriangleMesh * mandible,
+                                      const TriangleMesh * otherBone)
+{
+  TriangleMesh::ConstPointer bone = cranium;
+  for (const TriangleMesh * more : { mandible, otherBone })
+  {
+    if (more != nullptr && more->GetNumberOfTriangles() > 0)
+    {
+      bone = AppendMeshes(*bone, *more);
+    }
+  }
+  this->SetInput(bone);
+}
+
+void
 TemplateBoneSplitFilter::SetTemplates(const TriangleMesh * cranium, const TriangleMesh * mandible)
 {
   if (!cranium || !mandible || cranium->GetNumberOfTriangles() == 0 || mandible->GetNumberOfTriangles() == 0)

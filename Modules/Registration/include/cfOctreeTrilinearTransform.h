@@ -219,6 +219,17 @@ public:
                                            const itk::Size<3> & size, unsigned int threads = 0,
                                            std::int64_t * unconverged = nullptr) const;
 
+  /** The same inverse on a grid of `spacing` mm covering `bounds` ({xmin, xmax, ymin, ymax, zmin, zmax} in subject
+   * space, e.g. the fitted template's) with a margin of max(10 mm, 10 % of the extent) per side. Throws when the
+   * spacing is not positive or the grid would exceed MaximumDisplacementFieldVoxels. */
+  DisplacementFieldTransformType::Pointer
+  ComputeInverseDisplacementFieldTransform(const std::array<double, 6> & bounds, double spacing,
+                                           unsigned int threads = 0, std::int64_t * unconverged = nullptr) const;
+  /** The grid spacing (mm) of a displacement field by default: finer than the fit's finest cubes on a head. */
+  static constexpr double DefaultDisplacementFieldSpacing = 2.0;
+  /** The largest displacement field grid sampled (a 3-vector of doubles per voxel: 1.5 GB). */
+  static constexpr double MaximumDisplacementFieldVoxels = 64e6;
+
   TransformCategoryEnum
   GetTransformCategory() const override
   {

@@ -693,6 +693,37 @@ OctreeTrilinearTransform::TransformPointInverse(const OutputPointType & y, Input
 }
 
 OctreeTrilinearTransform::DisplacementFieldTransformType::Pointer
+OctreeTrilinearTransform::ComputeInverseDisplacementFieldTransform(const std::array<double, 6> & bounds, double spacing,
+                                                                   unsigned int   threads,
+                                                                   std::int64_t * unconverged) const
+{
+  if (!(spacing > 0.0))
+  {
+    cfThrowMacro("displacement field spacing " << spacing << " mm: must be positive");
+  }
+  InputPointType         origin;
+  itk::Vector<double, 3> step;
+  itk::Size<3>           size;
+  double                 voxels = 1;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    const double extent = bounds[2 * a + 1] - bounds[2 * a];
+    const double margin = std::max(10.0, 0.1 * extent);
+    origin[a] = bounds[2 * a] - margin;
+    step[a] = spacing;
+    size[a] = static_cast<itk::SizeValueType>(std::ceil((extent + 2 * margin) / spacing)) + 1;
+    voxels *= static_cast<double>(size[a]);
+  }
+  if (voxels > MaximumDisplacementFieldVoxels)
+  {
+    cfThrowMacro("displacement field spacing "
+                 << spacing << " mm: the field would have " << voxels << " voxels (more than "
+                 << static_cast<long long>(MaximumDisplacementFieldVoxels) << "); give a larger spacing");
+  }
+  return this->ComputeInverseDisplacementFieldTransform(origin, step, size, threads, unconverged);
+}
+
+OctreeTrilinearTransform::DisplacementFieldTransformType::Pointer
 OctreeTrilinearTransform::ComputeInverseDisplacementFieldTransform(const InputPointType &         origin,
                                                                    const itk::Vector<double, 3> & spacing,
                                                                    const itk::Size<3> & size, unsigned int threads,

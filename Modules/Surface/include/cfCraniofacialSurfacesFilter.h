@@ -1,6 +1,7 @@
 #ifndef cfCraniofacialSurfacesFilter_h
 #define cfCraniofacialSurfacesFilter_h
 
+#include "cfCTDefaultThresholds.h"
 #include "cfCTThresholdsCalculator.h"
 #include "cfDecimateMeshFilter.h"
 #include "cfIsoSurfaceMeshFilter.h"
@@ -285,8 +286,8 @@ protected:
 private:
   std::string             m_InputName{ "CT image" };
   ThresholdModeType       m_ThresholdMode{ ThresholdModeType::Automatic };
-  double                  m_BoneThreshold{ 300.0 };
-  double                  m_SkinThreshold{ -500.0 };
+  double                  m_BoneThreshold{ DefaultBoneThresholdHU };
+  double                  m_SkinThreshold{ DefaultSkinThresholdHU };
   MandibleMethodType      m_MandibleMethod{ MandibleMethodType::Automatic };
   unsigned int            m_MaximumErosionRadius{ 2 };
   PointListType           m_MandibleSeeds;

@@ -1,6 +1,7 @@
 #ifndef cfMandibleSeparationImageFilter_h
 #define cfMandibleSeparationImageFilter_h
 
+#include "cfCTDefaultThresholds.h"
 #include "itkImage.h"
 #include "itkImageToImageFilter.h"
 #include "itkPoint.h"
@@ -140,7 +141,7 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  double         m_BoneThreshold{ 300.0 };
+  double         m_BoneThreshold{ DefaultBoneThresholdHU };
   MethodType     m_Method{ MethodType::Automatic };
   unsigned int   m_MaximumErosionRadius{ 2 };
   double         m_MinimumMandibleFraction{ 0.03 };

@@ -1,6 +1,7 @@
 #ifndef cfOuterSkinGreyImageFilter_h
 #define cfOuterSkinGreyImageFilter_h
 
+#include "cfCTDefaultThresholds.h"
 #include "itkImage.h"
 #include "itkInPlaceImageFilter.h"
 
@@ -92,7 +93,7 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  double       m_SkinThreshold{ -500.0 };
+  double       m_SkinThreshold{ DefaultSkinThresholdHU };
   double       m_OpeningRadius{ 0.0 };
   double       m_BoneThreshold{ std::numeric_limits<double>::quiet_NaN() };
   double       m_MaximumDistanceFromBone{ 40.0 };

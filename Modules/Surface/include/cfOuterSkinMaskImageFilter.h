@@ -1,6 +1,7 @@
 #ifndef cfOuterSkinMaskImageFilter_h
 #define cfOuterSkinMaskImageFilter_h
 
+#include "cfCTDefaultThresholds.h"
 #include "itkImage.h"
 #include "itkImageToImageFilter.h"
 
@@ -69,7 +70,7 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  double       m_SkinThreshold{ -500.0 };
+  double       m_SkinThreshold{ DefaultSkinThresholdHU };
   double       m_OpeningRadius{ 0.0 };
   bool         m_FillCavities{ true };
   std::int64_t m_NumberOfTissueVoxels{ 0 };

@@ -1,0 +1,66 @@
+#ifndef cfCLIOptionGroups_h
+#define cfCLIOptionGroups_h
+
+// cfTriangleMesh.h first: it includes the system Eigen before any ITK header (Documentation/Architecture.md).
+#include "cfTriangleMesh.h"
+
+#include "cfCLIContext.h"
+#include "cfCLIModuleDescription.h"
+#include "cfMeshToMeshRegistrationFilter.h"
+
+#include "itkPoint.h"
+#include "itkVector.h"
+
+#include <string>
+#include <vector>
+
+namespace cf
+{
+namespace cli
+{
+/** \file
+ * Option groups that several CranioFace CLIs declare: each is declared once here, with the defaults and limits of the
+ * library object it sets (one source of truth), and applied to that object by the matching Apply function.
+ * \ingroup CranioFaceCLI */
+
+/** --boneThreshold and --skinThreshold (the CT iso-values, Hounsfield units) in the current group, with
+ * cf::CraniofacialSurfacesFilter's defaults. */
+void
+AddCTThresholdOptions(ModuleDescription & m);
+/** Sets the thresholds of a CraniofacialSurfacesFilter (any pixel type). */
+template <typename TSurfacesFilter>
+void
+ApplyCTThresholdOptions(const Context & ctx, TSurfacesFilter & surfaces)
+{
+  surfaces.SetBoneThreshold(ctx.GetDouble("boneThreshold"));
+  surfaces.SetSkinThreshold(ctx.GetDouble("skinThreshold"));
+}
+
+/** The template fit's options: the groups "Registration" (the deformation and the cost) and "Advanced" (thresholds
+ * and threads), with cf::MeshToMeshRegistrationFilter's defaults and limits. */
+void
+AddRegistrationOptions(ModuleDescription & m);
+/** Sets every option AddRegistrationOptions declared on the filter. */
+void
+ApplyRegistrationOptions(const Context & ctx, MeshToMeshRegistrationFilter & filter);
+
+/** The figures of one fit (RegistrationSummary) as return parameters: distances both ways, valid vertices, iterations,
+ * landmarks, the smallest Jacobian determinant, and what the fit started from. */
+void
+AddRegistrationReturnParameters(ModuleDescription & m);
+void
+SetRegistrationReturnParameters(Context & ctx, const RegistrationSummary & summary);
+
+/** A point parameter as an ITK point (LPS mm). */
+itk::Point<double, 3>
+GetItkPoint(const Context & ctx, const std::string & name);
+/** A double-vector parameter of three numbers as an ITK vector; throws naming the flag otherwise. */
+itk::Vector<double, 3>
+GetItkVector(const Context & ctx, const std::string & name);
+/** An ITK vector as a double-vector parameter's default. */
+std::vector<double>
+AsDoubleVector(const itk::Vector<double, 3> & v);
+} // namespace cli
+} // namespace cf
+
+#endif

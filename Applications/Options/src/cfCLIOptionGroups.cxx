@@ -1,0 +1,249 @@
+#include "cfCLIOptionGroups.h"
+
+#include "cfCraniofacialSurfacesFilter.h"
+#include "cfMacro.h"
+#include "cfOctreeTrilinearTransform.h"
+
+#include "itkImage.h"
+
+namespace cf
+{
+namespace cli
+{
+void
+AddCTThresholdOptions(ModuleDescription & m)
+{
+  // The thresholds do not depend on the pixel type the CT is read with.
+  const auto defaults = CraniofacialSurfacesFilter<itk::Image<short, 3>>::New();
+  m.AddDouble("boneThreshold", "Bone threshold")
+    .LongFlag("boneThreshold")
+    .Default(defaults->GetBoneThreshold())
+    .Description("Bone iso-value (HU)");
+  m.AddDouble("skinThreshold", "Skin threshold")
+    .LongFlag("skinThreshold")
+    .Default(defaults->GetSkinThreshold())
+    .Description("Skin iso-value (HU); -400 for HeadPhantom CTs");
+}
+
+void
+AddRegistrationOptions(ModuleDescription & m)
+{
+  const auto defaults = MeshToMeshRegistrationFilter::New();
+  m.Group("Registration", "The deformation and the cost");
+  m.AddInteger("levels", "Octree levels")
+    .LongFlag("levels")
+    .Default(static_cast<int>(defaults->GetNumberOfLevels()))
+    .Constraints(0, OctreeTrilinearTransform::MaximumNumberOfLevels, 1)
+    .Description("Levels of trilinear deformation (0: similarity only; level l has 2^l cubes per axis over the "
+                 "template's box); finer levels are added only where points are farther than the refinement "
+                 "distance");
+  m.AddInteger("iterationsPerLevel", "Iterations per level")
+    .LongFlag("iterationsPerLevel")
+    .Default(static_cast<int>(defaults->GetMaximumIterationsPerLevel()))
+    .Constraints(1, 200, 1)
+    .Description("Maximum Levenberg-Marquardt iterations per level");
+  m.AddInteger("similarityIterations", "Similarity iterations")
+    .LongFlag("similarityIterations")
+    .Default(static_cast<int>(defaults->GetSimilarityIterations()))
+    .Constraints(0, 200, 1)
+    .Description("ICP iterations of the similarity start");
+  m.AddStringEnumeration("matching", "Matching", { "symmetric", "one-sided" })
+    .LongFlag("matching")
+    .Default(defaults->GetSymmetric() ? "symmetric" : "one-sided")
+    .Description("symmetric: template-to-subject plus subject-to-template distances (keeps a sparse template "
+                 "from collapsing onto part of the subject); one-sided: template-to-subject only (the paper's "
+                 "cost)");
+  m.AddDouble("symmetricWeight", "Symmetric weight")
+    .LongFlag("symmetricWeight")
+    .Default(defaults->GetSymmetricWeight())
+    .Constraints(0.0, 100.0, 0.1)
+    .Description("Weight of the subject-to-template term");
+  m.AddDouble("landmarkWeight", "Landmark weight")
+    .LongFlag("landmarkWeight")
+    .Default(defaults->GetLandmarkWeight())
+    .Constraints(0.0, 1000.0, 0.5)
+    .Description("Weight of the paired-landmark term at the first level (mean squared distance, like the surface "
+                 "terms)");
+  m.AddDouble("landmarkWeightDecay", "Landmark weight decay")
+    .LongFlag("landmarkWeightDecay")
+    .Default(defaults->GetLandmarkWeightDecay())
+    .Constraints(0.0, 1.0, 0.05)
+    .Description("Factor applied to the landmark weight at each finer level (the weight decreases over the fit)");
+  m.AddDouble("regularization", "Regulariser weight")
+    .LongFlag("regularization")
+    .Default(defaults->GetRegularizationWeight())
+    .Constraints(0.0, 1000.0, 0.1)
+    .Description("Weight of the membrane regulariser (smoothness of the deformation) at the first level");
+  m.AddDouble("levelRegularizationFactor", "Regulariser factor per level")
+    .LongFlag("levelRegularizationFactor")
+    .Default(defaults->GetLevelRegularizationFactor())
+    .Constraints(0.0, 1.0, 0.05)
+    .Description("Factor applied to the regulariser at each finer level (smaller cubes may deform more)");
+  m.AddInteger("subjectPoints", "Subject points")
+    .LongFlag("subjectPoints")
+    .Default(static_cast<int>(defaults->GetMaximumNumberOfSubjectPoints()))
+    .Constraints(0, 10000000, 1000)
+    .Description("Subject points (evenly subsampled) in the subject-to-template term; 0 = all");
+  m.AddBoolean("rigid", "Rigid start")
+    .LongFlag("rigid")
+    .Default(!defaults->GetEstimateScale())
+    .Description("Rigid (6 dof) start instead of similarity (7)");
+  m.AddStringEnumeration("start", "Start", { "search", "centroids", "identity" })
+    .LongFlag("start")
+    .Default(RegistrationStartName(defaults->GetStart()))
+    .Description("How the fit starts when fewer than three landmarks pair. search: finds the template's pose on the "
+                 "subject from any position and orientation (a scanner's frame need not be the template's); "
+                 "centroids: moves the template's centroid onto the subject's; identity: the meshes as they are");
+
+  m.Group("Advanced", "Thresholds and threads", true);
+  m.AddDouble("refinementDistance", "Refinement distance")
+    .LongFlag("refinementDistance")
+    .Default(defaults->GetRefinementDistance())
+    .Constraints(0.0, 100.0, 0.05)
+    .Description("Cubes holding points farther than this (mm) from the other surface are refined at the next level");
+  m.AddDouble("minimumRejectionDistance", "Minimum rejection distance")
+    .LongFlag("minimumRejectionDistance")
+    .Default(defaults->GetMinimumRejectionDistance())
+    .Constraints(0.01, 1000.0, 0.5)
+    .Description("Template vertices farther than max(this, 3 x median distance) from the subject are left out and "
+                 "flagged invalid");
+  m.AddDouble("symmetricRejectionDistance", "Symmetric rejection distance")
+    .LongFlag("symmetricRejectionDistance")
+    .Default(defaults->GetSymmetricRejectionDistance())
+    .Constraints(0.0, 1000.0, 0.5)
+    .Description("Subject points farther than this (mm) from the deformed template are left out of the "
+                 "subject-to-template term; 0 = 10 % of the template's diagonal for a closed template, 2 % for an "
+                 "open one (a face patch on a whole-head skin)");
+  m.AddDouble("maximumNormalAngle", "Maximum normal angle")
+    .LongFlag("maximumNormalAngle")
+    .Default(defaults->GetMaximumNormalAngle())
+    .Constraints(1.0, 180.0, 5.0)
+    .Description("Largest angle (degrees) between the template's and the subject's surface normals for a pair, so "
+                 "that an outer-surface template is not pulled onto a CT's inner table; 180 turns the rule off");
+  m.AddBoolean("keepSubjectBoundary", "Keep pairs on the subject's border")
+    .LongFlag("keepSubjectBoundary")
+    .Default(!defaults->GetRejectSubjectBoundary())
+    .Description("Also pair template vertices whose closest subject point is on the subject's open border (by "
+                 "default they are flagged invalid: a partial scan's cut is not anatomy)");
+  m.AddBoolean("keepOccludedSubjectPoints", "Keep occluded subject points")
+    .LongFlag("keepOccludedSubjectPoints")
+    .Default(!defaults->GetRejectOccludedSubjectPoints())
+    .Description("Also pair subject points that lie behind another part of the subject as seen from the template "
+                 "(by default they are left out of the subject-to-template term: a CT's inner table, skull base, "
+                 "sinus walls and turbinates inside an outer-surface template)");
+  m.AddDouble("minimumOverlap", "Minimum overlap")
+    .LongFlag("minimumOverlap")
+    .Default(defaults->GetMinimumOverlapFraction())
+    .Constraints(0.0, 1.0, 0.05)
+    .Description("Fail when fewer than this fraction of template vertices lie near the subject after the start");
+  m.AddInteger("threads", "Threads")
+    .LongFlag("threads")
+    .Default(static_cast<int>(defaults->GetNumberOfThreads()))
+    .Constraints(0, 256, 1)
+    .Description("Threads to use; 0 = all (results do not depend on it)");
+}
+
+void
+ApplyRegistrationOptions(const Context & ctx, MeshToMeshRegistrationFilter & filter)
+{
+  filter.SetNumberOfLevels(static_cast<unsigned int>(ctx.GetInteger("levels")));
+  filter.SetMaximumIterationsPerLevel(static_cast<unsigned int>(ctx.GetInteger("iterationsPerLevel")));
+  filter.SetSimilarityIterations(static_cast<unsigned int>(ctx.GetInteger("similarityIterations")));
+  filter.SetSymmetric(ctx.GetString("matching") == "symmetric");
+  filter.SetSymmetricWeight(ctx.GetDouble("symmetricWeight"));
+  filter.SetLandmarkWeight(ctx.GetDouble("landmarkWeight"));
+  filter.SetLandmarkWeightDecay(ctx.GetDouble("landmarkWeightDecay"));
+  filter.SetRegularizationWeight(ctx.GetDouble("regularization"));
+  filter.SetLevelRegularizationFactor(ctx.GetDouble("levelRegularizationFactor"));
+  filter.SetMaximumNumberOfSubjectPoints(static_cast<unsigned int>(ctx.GetInteger("subjectPoints")));
+  filter.SetEstimateScale(!ctx.GetBoolean("rigid"));
+  filter.SetStart(RegistrationStartFromName(ctx.GetString("start")));
+  filter.SetRefinementDistance(ctx.GetDouble("refinementDistance"));
+  filter.SetMinimumRejectionDistance(ctx.GetDouble("minimumRejectionDistance"));
+  filter.SetSymmetricRejectionDistance(ctx.GetDouble("symmetricRejectionDistance"));
+  filter.SetMaximumNormalAngle(ctx.GetDouble("maximumNormalAngle"));
+  filter.SetRejectSubjectBoundary(!ctx.GetBoolean("keepSubjectBoundary"));
+  filter.SetRejectOccludedSubjectPoints(!ctx.GetBoolean("keepOccludedSubjectPoints"));
+  filter.SetMinimumOverlapFraction(ctx.GetDouble("minimumOverlap"));
+  filter.SetNumberOfThreads(static_cast<unsigned int>(ctx.GetInteger("threads")));
+}
+
+void
+AddRegistrationReturnParameters(ModuleDescription & m)
+{
+  m.AddReturnDouble("meanDistance", "Mean distance template to subject (mm, valid vertices)");
+  m.AddReturnDouble("maxDistance", "Maximum distance template to subject (mm, valid vertices)");
+  m.AddReturnDouble("p95Distance", "95th percentile distance template to subject (mm)");
+  m.AddReturnDouble("p99Distance", "99th percentile distance template to subject (mm)");
+  m.AddReturnDouble("reverseMeanDistance", "Mean distance subject to fitted template (mm)");
+  m.AddReturnDouble("reverseMaxDistance", "Maximum distance subject to fitted template (mm)");
+  m.AddReturnDouble("reverseP95Distance", "95th percentile distance subject to fitted template (mm)");
+  m.AddReturnDouble("reverseP99Distance", "99th percentile distance subject to fitted template (mm)");
+  m.AddReturnInteger("validVertexCount", "Template vertices with a counterpart on the subject");
+  m.AddReturnInteger("iterations", "Accepted Levenberg-Marquardt iterations, all levels");
+  m.AddReturnInteger("matchedLandmarks", "Landmarks paired by label");
+  m.AddReturnDouble("landmarkRMS", "RMS landmark distance after the fit (mm)");
+  m.AddReturnDouble("minimumJacobianDeterminant", "Smallest det of the deformation gradient at the template");
+  m.AddReturnString("startedFrom", "What the fit started from (landmarks, pose search, centroids, identity)");
+  m.AddReturnDouble("poseSearchScore",
+                    "Pose search: fraction of the template's samples it put on the subject (0 when not searched)");
+  m.AddReturnDouble("poseSearchRotation", "Pose search: the rotation it found (degrees from the template's frame)");
+  m.AddReturnDouble("poseSearchSeconds", "Pose search: wall-clock seconds it took");
+}
+
+void
+SetRegistrationReturnParameters(Context & ctx, const RegistrationSummary & s)
+{
+  ctx.SetReturn("meanDistance", s.TemplateToSubjectMean);
+  ctx.SetReturn("maxDistance", s.TemplateToSubjectMax);
+  ctx.SetReturn("p95Distance", s.TemplateToSubjectP95);
+  ctx.SetReturn("p99Distance", s.TemplateToSubjectP99);
+  ctx.SetReturn("reverseMeanDistance", s.SubjectToTemplateMean);
+  ctx.SetReturn("reverseMaxDistance", s.SubjectToTemplateMax);
+  ctx.SetReturn("reverseP95Distance", s.SubjectToTemplateP95);
+  ctx.SetReturn("reverseP99Distance", s.SubjectToTemplateP99);
+  ctx.SetReturn("validVertexCount", s.ValidVertices);
+  ctx.SetReturn("iterations", s.Iterations);
+  ctx.SetReturn("matchedLandmarks", s.MatchedLandmarks);
+  ctx.SetReturn("landmarkRMS", s.LandmarkRMS);
+  ctx.SetReturn("minimumJacobianDeterminant", s.MinimumJacobianDeterminant);
+  ctx.SetReturn("startedFrom", s.Start);
+  ctx.SetReturn("poseSearchScore", s.PoseSearchScore);
+  ctx.SetReturn("poseSearchRotation", s.PoseSearchRotation);
+  ctx.SetReturn("poseSearchSeconds", s.PoseSearchSeconds);
+}
+
+itk::Point<double, 3>
+GetItkPoint(const Context & ctx, const std::string & name)
+{
+  const auto            a = ctx.GetPoint(name);
+  itk::Point<double, 3> p;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    p[i] = a[i];
+  }
+  return p;
+}
+
+itk::Vector<double, 3>
+GetItkVector(const Context & ctx, const std::string & name)
+{
+  const std::vector<double> v = ctx.GetDoubleVector(name);
+  if (v.size() != 3)
+  {
+    cfThrowMacro("--" << name << ": three numbers (x,y,z) expected, " << v.size() << " given");
+  }
+  itk::Vector<double, 3> r;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    r[i] = v[i];
+  }
+  return r;
+}
+std::vector<double>
+AsDoubleVector(const itk::Vector<double, 3> & v)
+{
+  return { v[0], v[1], v[2] };
+}
+} // namespace cli
+} // namespace cf

@@ -1,0 +1,170 @@
+#include "cfCraniofacialSurfacesFittingFilter.h"
+
+#include "cfMacro.h"
+
+#include "itkProgressAccumulator.h"
+
+#include <algorithm>
+
+namespace cf
+{
+CraniofacialSurfacesFittingFilter::CraniofacialSurfacesFittingFilter()
+{
+  this->SetNumberOfRequiredInputs(0);
+  this->SetNumberOfRequiredOutputs(NumberOfCraniofacialParts);
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    this->SetNthOutput(p, this->MakeOutput(p));
+    m_Registration[p] = RegistrationFilterType::New();
+  }
+}
+
+itk::DataObject::Pointer
+CraniofacialSurfacesFittingFilter::MakeOutput(DataObjectPointerArraySizeType)
+{
+  return TriangleMesh::New().GetPointer();
+}
+
+void
+CraniofacialSurfacesFittingFilter::SetTemplates(const CraniofacialTemplates & templates)
+{
+  m_Templates = templates;
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    m_Registration[p]->SetMovingMesh(templates.Meshes[p]);
+    m_Registration[p]->SetMovingMeshName(templates.Folder + "/" + CraniofacialPartName(CraniofacialPart(p)) +
+                                         "_template");
+  }
+  this->SetSubjectLandmarks(m_SubjectLandmarks); // re-pair with the new templates' labels
+  this->Modified();
+}
+
+void
+CraniofacialSurfacesFittingFilter::SetSubjectLandmarks(const LandmarkList & landmarks)
+{
+  m_SubjectLandmarks = landmarks;
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    // Pairs only: the subject's landmarks of this part, and the template's that have a partner.
+    const LandmarkList subject = SelectLandmarksByLabel(landmarks, m_Templates.Landmarks[p]);
+    m_Registration[p]->SetMovingLandmarks(SelectLandmarksByLabel(m_Templates.Landmarks[p], subject));
+    m_Registration[p]->SetFixedLandmarks(subject);
+  }
+}
+
+void
+CraniofacialSurfacesFittingFilter::SetSurface(CraniofacialPart part, const TriangleMesh * surface,
+                                              const std::string & name)
+{
+  const auto p = static_cast<unsigned int>(part);
+  this->SetNthInput(p, const_cast<TriangleMesh *>(surface));
+  m_SurfaceNames[p] = name;
+  m_Registration[p]->SetFixedMeshName(name);
+}
+
+const TriangleMesh *
+CraniofacialSurfacesFittingFilter::GetSurface(CraniofacialPart part) const
+{
+  const auto p = static_cast<unsigned int>(part);
+  return p < this->GetNumberOfIndexedInputs() ? static_cast<const TriangleMesh *>(this->GetInput(p)) : nullptr;
+}
+
+void
+CraniofacialSurfacesFittingFilter::SetFittedNumberOfPoints(CraniofacialPart part, TriangleMesh::IndexType count)
+{
+  const auto p = static_cast<unsigned int>(part);
+  if (m_FittedNumberOfPoints[p] != count)
+  {
+    m_FittedNumberOfPoints[p] = count;
+    this->Modified();
+  }
+}
+
+itk::ModifiedTimeType
+CraniofacialSurfacesFittingFilter::GetMTime() const
+{
+  itk::ModifiedTimeType t = Superclass::GetMTime();
+  for (const auto & r : m_Registration)
+  {
+    t = std::max(t, r->GetMTime());
+  }
+  return t;
+}
+
+bool
+CraniofacialSurfacesFittingFilter::NeedsFit(unsigned int p) const
+{
+  const char *         part = CraniofacialPartName(CraniofacialPart(p));
+  const TriangleMesh * templ = m_Templates.Meshes[p];
+  const auto           templateCount = templ ? static_cast<TriangleMesh::IndexType>(templ->GetNumberOfPoints()) : 0;
+  if (templ && m_FittedNumberOfPoints[p] > 0)
+  {
+    m_Templates.RequireNumberOfPoints(CraniofacialPart(p), m_FittedNumberOfPoints[p], std::string("a fitted ") + part);
+  }
+  const auto fitted = m_FittedNumberOfPoints[p] > 0 ? m_FittedNumberOfPoints[p] : templateCount;
+  const auto count = static_cast<TriangleMesh::IndexType>(this->GetSurface(CraniofacialPart(p))->GetNumberOfPoints());
+  if (count == fitted)
+  {
+    return false;
+  }
+  if (!templ)
+  {
+    cfThrowMacro(m_SurfaceNames[p] << ": " << count << " vertices, a fitted " << part << " has " << fitted
+                                   << ": a raw surface needs " << m_TemplatesName << " to be fitted onto it");
+  }
+  return true;
+}
+
+void
+CraniofacialSurfacesFittingFilter::GenerateData()
+{
+  auto progress = itk::ProgressAccumulator::New();
+  progress->SetMiniPipelineFilter(this);
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    progress->RegisterInternalFilter(m_Registration[p], 1.0f / NumberOfCraniofacialParts);
+  }
+  // The cranium first: the other parts' fits start from its pose.
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    TriangleMesh *       output = this->GetOutput(CraniofacialPart(p));
+    const TriangleMesh * surface = this->GetSurface(CraniofacialPart(p));
+    m_Fitted[p] = surface != nullptr && this->NeedsFit(p);
+    if (surface == nullptr)
+    {
+      output->Initialize();
+      continue;
+    }
+    if (!m_Fitted[p])
+    {
+      output->Graft(surface);
+      continue;
+    }
+    RegistrationFilterType & registration = *m_Registration[p];
+    registration.SetFixedMesh(surface);
+    if (p != 0 && m_Fitted[0])
+    {
+      StartFromCraniumPose(*m_Registration[0], registration);
+    }
+    else if (p != 0)
+    {
+      registration.RemoveInitialPose(); // a pose from an earlier update's cranium fit
+    }
+    registration.Update();
+    output->Graft(registration.GetOutput());
+  }
+}
+
+void
+CraniofacialSurfacesFittingFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Templates: " << (m_Templates.Folder.empty() ? "(none)" : m_Templates.Folder) << '\n';
+  os << indent << "SubjectLandmarks: " << m_SubjectLandmarks.size() << '\n';
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    os << indent << CraniofacialPartName(CraniofacialPart(p)) << ": " << m_SurfaceNames[p] << " (fitted vertex count "
+       << m_FittedNumberOfPoints[p] << ", fitted " << m_Fitted[p] << ")\n";
+  }
+}
+} // namespace cf
