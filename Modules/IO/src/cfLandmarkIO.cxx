@@ -1,6 +1,7 @@
 #include "cfLandmarkIO.h"
 
 #include "cfMacro.h"
+#include "cfStringUtilities.h"
 #include "cfTemporaryOutputPath.h"
 
 #include <nlohmann/json.hpp>
@@ -21,25 +22,6 @@ namespace
 const char * const MarkupsSchema = "https://raw.githubusercontent.com/slicer/slicer/master/Modules/Loadable/Markups/"
                                    "Resources/Schema/markups-schema-v1.0.3.json#";
 
-std::string
-Lower(std::string s)
-{
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-std::string
-Trim(const std::string & s)
-{
-  const auto first = s.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos)
-  {
-    return "";
-  }
-  const auto last = s.find_last_not_of(" \t\r\n");
-  return s.substr(first, last - first + 1);
-}
-
 enum class LandmarkFormat
 {
   Json,
@@ -50,7 +32,7 @@ enum class LandmarkFormat
 LandmarkFormat
 FormatOf(const std::string & path)
 {
-  const std::string ext = Lower(std::filesystem::path(path).extension().string());
+  const std::string ext = ToLower(std::filesystem::path(path).extension().string());
   if (ext == ".json")
   {
     return LandmarkFormat::Json;

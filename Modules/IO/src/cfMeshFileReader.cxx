@@ -1,7 +1,8 @@
 #include "cfMeshFileReader.h"
 
-#include "cfMeshFileChecks.h"
 #include "cfMacro.h"
+#include "cfMeshFileChecks.h"
+#include "cfStringUtilities.h"
 #include "cfVTKErrorCapture.h"
 #include "cfVTKMeshBridge.h"
 
@@ -28,14 +29,6 @@ namespace cf
 {
 namespace
 {
-std::string
-LowerCaseExtension(const std::string & fileName)
-{
-  std::string ext = std::filesystem::path(fileName).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 /** -1: no marking; 0: LPS; 1: RAS. Same test as Slicer's vtkMRMLModelStorageNode. */
 int
 CoordinateSystemFromText(const char * text)
@@ -74,7 +67,7 @@ RunReader(vtkAlgorithm * reader, const std::string & fileName, MeshFileReader * 
 bool
 MeshFileReader::CanReadFile(const std::string & fileName)
 {
-  const std::string ext = LowerCaseExtension(fileName);
+  const std::string ext = ToLower(std::filesystem::path(fileName).extension().string());
   return ext == ".vtk" || ext == ".vtp" || ext == ".stl" || ext == ".ply" || ext == ".obj";
 }
 
@@ -97,7 +90,7 @@ MeshFileReader::GenerateData()
   }
   if (!CanReadFile(fileName))
   {
-    cfThrowMacro(fileName << ": unknown mesh format '" << LowerCaseExtension(fileName)
+    cfThrowMacro(fileName << ": unknown mesh format '" << ToLower(std::filesystem::path(fileName).extension().string())
                           << "' (readable: .vtk .vtp .stl .ply .obj)");
   }
   if (!std::ifstream(fileName, std::ios::binary).good())
@@ -110,7 +103,7 @@ MeshFileReader::GenerateData()
   }
   this->UpdateProgress(0.0f);
 
-  const std::string ext = LowerCaseExtension(fileName);
+  const std::string ext = ToLower(std::filesystem::path(fileName).extension().string());
   {
     // One read into a buffer of the file's size: the checks cost a fraction of VTK's own parsing.
     std::string   bytes(static_cast<std::size_t>(std::filesystem::file_size(fileName, ec)), '\0');

@@ -1,6 +1,7 @@
 #include "cfMeshFileWriter.h"
 
 #include "cfMacro.h"
+#include "cfStringUtilities.h"
 #include "cfTemporaryOutputPath.h"
 #include "cfVTKErrorCapture.h"
 #include "cfVTKMeshBridge.h"
@@ -25,14 +26,6 @@ namespace cf
 {
 namespace
 {
-std::string
-LowerCaseExtension(const std::string & fileName)
-{
-  std::string ext = std::filesystem::path(fileName).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 // Slicer looks for "SPACE=LPS" anywhere in the header (vtkMRMLModelStorageNode::GetCoordinateSystemFromFileHeader).
 const char * const SlicerHeader = "CranioFace output. SPACE=LPS";
 
@@ -116,7 +109,7 @@ MeshFileWriter::SetFileVersion(int version)
 bool
 MeshFileWriter::CanWriteFile(const std::string & fileName)
 {
-  const std::string ext = LowerCaseExtension(fileName);
+  const std::string ext = ToLower(std::filesystem::path(fileName).extension().string());
   return ext == ".vtk" || ext == ".vtp" || ext == ".stl" || ext == ".ply" || ext == ".obj";
 }
 
@@ -150,14 +143,15 @@ MeshFileWriter::GenerateData()
   }
   if (!CanWriteFile(m_FileName))
   {
-    cfThrowMacro(m_FileName << ": unknown mesh format '" << LowerCaseExtension(m_FileName)
+    cfThrowMacro(m_FileName << ": unknown mesh format '"
+                            << ToLower(std::filesystem::path(m_FileName).extension().string())
                             << "' (writable: .vtk .vtp .stl .ply .obj)");
   }
   mesh->Validate("mesh to write to " + m_FileName);
 
   TemporaryOutputPath output(m_FileName);
   const std::string & path = output.GetPath();
-  const std::string   ext = LowerCaseExtension(m_FileName);
+  const std::string   ext = ToLower(std::filesystem::path(m_FileName).extension().string());
   if (ext == ".obj")
   {
     WriteOBJ(*mesh, path, m_FileName);

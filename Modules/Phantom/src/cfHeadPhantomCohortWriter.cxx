@@ -1,6 +1,7 @@
 #include "cfHeadPhantomCohortWriter.h"
 
 #include "cfHeadAnatomy.h"
+#include "cfStringUtilities.h"
 
 #include "cfHeadPhantomImageSource.h"
 #include "cfImageIO.h"
@@ -207,8 +208,7 @@ HeadPhantomCohortWriter::CheckParameters() const
 bool
 HeadPhantomCohortWriter::MeshFileWriterExtensionIsKnown(const std::string & ext)
 {
-  std::string e = ext;
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string e = ToLower(ext);
   return e == ".vtk" || e == ".vtp" || e == ".stl" || e == ".ply" || e == ".obj";
 }
 

@@ -5,6 +5,8 @@
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
+#include "cfStringUtilities.h"
+#include "cfTemporaryOutputPath.h"
 
 #include "itkMultiThreaderBase.h"
 
@@ -34,18 +36,11 @@ SecondsSince(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-bool
-EndsWith(const std::string & s, const std::string & suffix)
-{
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 /** The stem of a CT file name without its volume extension, or "" when the name is not a volume's. */
 std::string
 VolumeStem(const std::string & fileName)
 {
-  std::string lower = fileName;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string lower = ToLower(fileName);
   for (const char * ext : { ".nii.gz", ".nrrd", ".nhdr", ".mha", ".mhd", ".nii" })
   {
     if (EndsWith(lower, ext) && lower.size() > std::string(ext).size())
@@ -207,16 +202,16 @@ CorrespondenceError(const TriangleMesh & fit, const std::string & truthFile)
 void
 WriteTextFile(const fs::path & file, const std::string & text)
 {
-  const fs::path tmp = file.parent_path() / ("." + file.filename().string() + ".tmp");
+  TemporaryOutputPath output(file.string());
   {
-    std::ofstream out(tmp);
+    std::ofstream out(output.GetPath());
     out << text;
     if (!out)
     {
-      cfThrowMacro(tmp.string() << ": cannot write");
+      cfThrowMacro(file.string() << ": cannot write");
     }
   }
-  fs::rename(tmp, file);
+  output.Commit();
 }
 
 bool

@@ -1,0 +1,38 @@
+#ifndef cfStringUtilities_h
+#define cfStringUtilities_h
+
+#include <algorithm>
+#include <cctype>
+#include <string>
+
+namespace cf
+{
+/** ASCII lower case (file extensions, keywords, option values). \ingroup CranioFaceCore */
+inline std::string
+ToLower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+/** Whether `s` ends with `suffix` (case-sensitive: lower both for file extensions). \ingroup CranioFaceCore */
+inline bool
+EndsWith(const std::string & s, const std::string & suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/** `s` without leading and trailing spaces, tabs, carriage returns and newlines. \ingroup CranioFaceCore */
+inline std::string
+Trim(const std::string & s)
+{
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos)
+  {
+    return "";
+  }
+  return s.substr(first, s.find_last_not_of(" \t\r\n") - first + 1);
+}
+} // namespace cf
+
+#endif
