@@ -60,7 +60,7 @@ main(int argc, char * argv[])
     cf::LandmarkList templateLandmarks, subjectLandmarks;
     for (const cf::HeadPhantomLandmark & l : truth.Landmarks)
     {
-      if (l.Part != cf::HeadPhantomPart::Skin)
+      if (l.Part != cf::CraniofacialPart::Face)
       {
         continue;
       }

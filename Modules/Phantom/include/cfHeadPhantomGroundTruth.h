@@ -5,20 +5,14 @@
 #include "cfHeadPhantomSubject.h"
 #include "cfTriangleMesh.h"
 
+#include "cfCraniofacialPart.h"
+
 #include <map>
 #include <string>
 #include <vector>
 
 namespace cf
 {
-/** Which ground-truth surface a landmark lies on. \ingroup CranioFacePhantom */
-enum class HeadPhantomPart
-{
-  Cranium,
-  Mandible,
-  Skin
-};
-
 /** Face regions stored per vertex (point data array "region") on the face and skin meshes.
  * \ingroup CranioFacePhantom */
 enum HeadPhantomFaceRegion : int
@@ -43,7 +37,7 @@ struct HeadPhantomLandmark
 {
   std::string             Name;
   std::string             Description;
-  HeadPhantomPart         Part{ HeadPhantomPart::Cranium };
+  CraniofacialPart        Part{ CraniofacialPart::Cranium }; ///< the mesh it lies on; Face: the skin
   TriangleMesh::IndexType Vertex{ -1 };         ///< in the full-resolution mesh of Part (skin for soft tissue)
   TriangleMesh::IndexType TemplateVertex{ -1 }; ///< in the template mesh of Part (face template for skin)
   Eigen::Vector3d         Position{ 0.0, 0.0, 0.0 };

@@ -54,9 +54,9 @@ DerivedUID(std::uint64_t a, std::uint64_t b, std::uint64_t kind)
 }
 
 const char *
-PartName(HeadPhantomPart part)
+SurfaceName(CraniofacialPart part)
 {
-  return part == HeadPhantomPart::Cranium ? "cranium" : (part == HeadPhantomPart::Mandible ? "mandible" : "skin");
+  return part == CraniofacialPart::Face ? "skin" : CraniofacialPartName(part);
 }
 
 /** Writes a copy without the internal search directions (meaningless outside the phantom). */
@@ -368,8 +368,8 @@ HeadPhantomCohortWriter::WriteLandmarks(const HeadPhantomGroundTruth & truth, co
   for (const auto & l : truth.Landmarks)
   {
     std::ostringstream d;
-    d << l.Description << " (" << PartName(l.Part) << " vertex " << l.Vertex << ", template vertex " << l.TemplateVertex
-      << ")";
+    d << l.Description << " (" << SurfaceName(l.Part) << " vertex " << l.Vertex << ", template vertex "
+      << l.TemplateVertex << ")";
     set.Add(l.Name, { { l.Position.x(), l.Position.y(), l.Position.z() } }, d.str());
   }
   cf::WriteLandmarks(set, path, CoordinateSystem::LPS);
@@ -762,7 +762,7 @@ HeadPhantomCohortWriter::WriteTemplates(const std::string & folder, const std::s
   nlohmann::json landmarks = nlohmann::json::array();
   for (const auto & l : truth.Landmarks)
   {
-    const char * mesh = l.Part == HeadPhantomPart::Skin ? "face" : PartName(l.Part);
+    const char * mesh = CraniofacialPartName(l.Part);
     landmarks.push_back({ { "name", l.Name },
                           { "description", l.Description },
                           { "mesh", mesh },

@@ -527,19 +527,19 @@ NearestVertex(const TriangleMesh & mesh, const Vec3 & x)
 
 struct LandmarkRule
 {
-  const char *    Name;
-  const char *    Description;
-  HeadPhantomPart Part;
-  bool            Ray; // true: first crossing along Direction from Origin; false: extremal vertex in a box
-  Vec3            Direction;
-  Vec3            Origin; // ray start, or box low corner
-  Vec3            High;   // box high corner
+  const char *     Name;
+  const char *     Description;
+  CraniofacialPart Part;
+  bool             Ray; // true: first crossing along Direction from Origin; false: extremal vertex in a box
+  Vec3             Direction;
+  Vec3             Origin; // ray start, or box low corner
+  Vec3             High;   // box high corner
 };
 
 std::vector<LandmarkRule>
 Rules()
 {
-  using P = HeadPhantomPart;
+  using P = CraniofacialPart;
   std::vector<LandmarkRule> r = {
     { "glabella",
       "most anterior point of the frontal bone between the brows",
@@ -647,64 +647,64 @@ Rules()
       { -20, 20, -60 } },
     { "condylion_L", "top of the left condyle", P::Mandible, false, { 0, 0, 1 }, { 35, -15, -30 }, { 70, 15, 0 } },
     { "condylion_R", "top of the right condyle", P::Mandible, false, { 0, 0, 1 }, { -70, -15, -30 }, { -35, 15, 0 } },
-    { "glabella_soft", "soft-tissue glabella", P::Skin, false, { 0, -1, 0 }, { -3, -150, 25 }, { 3, -80, 50 } },
-    { "nasion_soft", "soft-tissue nasion", P::Skin, false, { 0, 1, 0 }, { -2, -150, 5 }, { 2, -85, 30 } },
-    { "pronasale", "tip of the nose", P::Skin, false, { 0, -1, 0 }, { -3, -160, -40 }, { 3, -90, 10 } },
+    { "glabella_soft", "soft-tissue glabella", P::Face, false, { 0, -1, 0 }, { -3, -150, 25 }, { 3, -80, 50 } },
+    { "nasion_soft", "soft-tissue nasion", P::Face, false, { 0, 1, 0 }, { -2, -150, 5 }, { 2, -85, 30 } },
+    { "pronasale", "tip of the nose", P::Face, false, { 0, -1, 0 }, { -3, -160, -40 }, { 3, -90, 10 } },
     { "subnasale",
       "junction of columella and upper lip",
-      P::Skin,
+      P::Face,
       false,
       { 0, 1, 0 },
       { -1.5, -150, -42 },
       { 1.5, -90, -35 } },
     { "alare_L",
       "most lateral point of the left nasal ala",
-      P::Skin,
+      P::Face,
       false,
       { 1, 0, 0 },
       { 0, -150, -40 },
       { 35, -92, -22 } },
     { "alare_R",
       "most lateral point of the right nasal ala",
-      P::Skin,
+      P::Face,
       false,
       { -1, 0, 0 },
       { -35, -150, -40 },
       { 0, -92, -22 } },
-    { "midphiltrum_soft", "middle of the philtrum", P::Skin, false, { 0, -1, 0 }, { -2, -150, -47 }, { 2, -85, -43 } },
+    { "midphiltrum_soft", "middle of the philtrum", P::Face, false, { 0, -1, 0 }, { -2, -150, -47 }, { 2, -85, -43 } },
     { "labrale_superius",
       "most anterior point of the upper lip",
-      P::Skin,
+      P::Face,
       false,
       { 0, -1, 0 },
       { -3, -150, -62 },
       { 3, -85, -50 } },
-    { "stomion", "midpoint of the mouth line", P::Skin, false, { 0, 1, 0 }, { -2, -150, -68 }, { 2, -90, -62 } },
+    { "stomion", "midpoint of the mouth line", P::Face, false, { 0, 1, 0 }, { -2, -150, -68 }, { 2, -90, -62 } },
     { "labrale_inferius",
       "most anterior point of the lower lip",
-      P::Skin,
+      P::Face,
       false,
       { 0, -1, 0 },
       { -3, -150, -80 },
       { 3, -85, -67 } },
-    { "pogonion_soft", "soft-tissue pogonion", P::Skin, false, { 0, -1, 0 }, { -3, -150, -108 }, { 3, -85, -85 } },
+    { "pogonion_soft", "soft-tissue pogonion", P::Face, false, { 0, -1, 0 }, { -3, -150, -108 }, { 3, -85, -85 } },
     { "gnathion_soft",
       "soft-tissue gnathion",
-      P::Skin,
+      P::Face,
       false,
       { 0, -0.70710678, -0.70710678 },
       { -3, -150, -140 },
       { 3, -60, -90 } },
     { "zygion_soft_L",
       "soft tissue over the left zygion",
-      P::Skin,
+      P::Face,
       false,
       { 1, 0, 0 },
       { 0, -60, -15 },
       { 130, -10, 8 } },
     { "zygion_soft_R",
       "soft tissue over the right zygion",
-      P::Skin,
+      P::Face,
       false,
       { -1, 0, 0 },
       { -130, -60, -15 },
@@ -1036,10 +1036,10 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
     l.Description = r.Description;
     l.Part = r.Part;
     const TriangleMesh & full =
-      r.Part == HeadPhantomPart::Cranium ? *Cranium : (r.Part == HeadPhantomPart::Mandible ? *Mandible : *Skin);
-    const TriangleMesh & tmpl = r.Part == HeadPhantomPart::Cranium
+      r.Part == CraniofacialPart::Cranium ? *Cranium : (r.Part == CraniofacialPart::Mandible ? *Mandible : *Skin);
+    const TriangleMesh & tmpl = r.Part == CraniofacialPart::Cranium
                                   ? *CraniumTemplate
-                                  : (r.Part == HeadPhantomPart::Mandible ? *MandibleTemplate : *FaceTemplate);
+                                  : (r.Part == CraniofacialPart::Mandible ? *MandibleTemplate : *FaceTemplate);
     // On the real head the data places the landmark (HeadAnatomy::ApproximateLandmark: the bone landmarks by their
     // definitions on the real bone, the face's from headsq's hand landmarks): its nearest vertex. The rules' boxes
     // and rays are the schematic head's: on real anatomy a box's extreme runs to the box's edge (a nasion 10 mm
@@ -1054,7 +1054,7 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
       // A soft-tissue rule moves with the bone landmark beneath it.
       const Vec3    shift = a.LandmarkOffset(UnderlyingBoneLandmark(r.Name));
       const Field & f =
-        r.Part == HeadPhantomPart::Cranium ? cranium : (r.Part == HeadPhantomPart::Mandible ? mandible : skin);
+        r.Part == CraniofacialPart::Cranium ? cranium : (r.Part == CraniofacialPart::Mandible ? mandible : skin);
       l.Vertex = NearestVertex(full, RayCrossing(f, r.Origin + shift, r.Direction.normalized()));
     }
     else
@@ -1215,9 +1215,9 @@ HeadPhantomGroundTruth::Compute(const HeadPhantomSubject & subject, bool fullRes
   const auto & skinDirections = c.Skin->GetPointData(HeadPhantomCanonicalMeshes::SearchDirectionName);
   for (auto l : c.Landmarks)
   {
-    l.Position = l.Part == HeadPhantomPart::Cranium
+    l.Position = l.Part == CraniofacialPart::Cranium
                    ? subject.Map(l.Position)
-                   : (l.Part == HeadPhantomPart::Mandible
+                   : (l.Part == CraniofacialPart::Mandible
                         ? subject.MapMandible(l.Position)
                         : subject.MapSkin(l.Position, Vec3(skinDirections.row(l.Vertex).transpose())));
     gt.Landmarks.push_back(l);

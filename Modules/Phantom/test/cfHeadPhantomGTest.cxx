@@ -135,13 +135,13 @@ TEST(HeadPhantom, GroundTruthMatchesRenderedIsoSurfaces)
   int    within = 0;
   for (const auto & l : gt.Landmarks)
   {
-    const double f =
-      l.Part == cf::HeadPhantomPart::Cranium
-        ? subject.CraniumField(l.Position)
-        : (l.Part == cf::HeadPhantomPart::Mandible ? subject.MandibleField(l.Position) : subject.SkinField(l.Position));
+    const double f = l.Part == cf::CraniofacialPart::Cranium
+                       ? subject.CraniumField(l.Position)
+                       : (l.Part == cf::CraniofacialPart::Mandible ? subject.MandibleField(l.Position)
+                                                                   : subject.SkinField(l.Position));
     worstField = std::max(worstField, std::abs(f));
     EXPECT_LE(std::abs(f), 0.1) << l.Name;
-    const double d = LandmarkDistance(l.Position, l.Part == cf::HeadPhantomPart::Skin ? skin : bone);
+    const double d = LandmarkDistance(l.Position, l.Part == cf::CraniofacialPart::Face ? skin : bone);
     worst = std::max(worst, d);
     within += d <= 0.5;
     EXPECT_LE(d, spacing) << l.Name;
@@ -406,9 +406,9 @@ TEST(HeadPhantom, DenseCorrespondenceAcrossSubjects)
     const auto & lb = b.Landmarks[k];
     EXPECT_EQ(la.Vertex, lb.Vertex);
     EXPECT_EQ(la.TemplateVertex, lb.TemplateVertex);
-    const cf::TriangleMesh & m = la.Part == cf::HeadPhantomPart::Cranium
+    const cf::TriangleMesh & m = la.Part == cf::CraniofacialPart::Cranium
                                    ? *a.Cranium
-                                   : (la.Part == cf::HeadPhantomPart::Mandible ? *a.Mandible : *a.Skin);
+                                   : (la.Part == cf::CraniofacialPart::Mandible ? *a.Mandible : *a.Skin);
     EXPECT_LT((m.GetPoints().row(la.Vertex).transpose() - la.Position).norm(), 1e-9) << la.Name;
   }
   EXPECT_GE(a.Landmarks.size(), 30u);

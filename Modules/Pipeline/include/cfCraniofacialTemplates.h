@@ -4,6 +4,7 @@
 // cfTriangleMesh.h first: it includes the system Eigen before any ITK header (Documentation/Architecture.md).
 #include "cfTriangleMesh.h"
 
+#include "cfCraniofacialPart.h"
 #include "cfMeshToMeshRegistrationFilter.h"
 
 #include <array>
@@ -14,19 +15,6 @@
 
 namespace cf
 {
-/** The three parts a subject is described by, in the order of every CranioFace cohort and model. */
-enum class CraniofacialPart : unsigned int
-{
-  Cranium = 0,
-  Mandible = 1,
-  Face = 2
-};
-constexpr unsigned int NumberOfCraniofacialParts = 3;
-
-/** "cranium", "mandible", "face". */
-const char *
-CraniofacialPartName(CraniofacialPart part);
-
 /** \class CraniofacialTemplates
  * \brief The generic template meshes (cranium, mandible, face) and the landmarks placed on each.
  *

@@ -1,5 +1,7 @@
 #include "cfCraniofacialCohortReader.h"
 
+#include "cfCraniofacialPart.h"
+
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 #include "cfShapeRepresenter.h"
@@ -59,9 +61,13 @@ ReadCraniofacialCohort(const std::vector<std::string> & subjectFolders, bool gro
                  << ": " << subjects.size() << " subject(s), a model needs at least 3");
   }
 
-  const std::vector<std::string> segments{ "cranium", "mandible", "face" };
-  ShapeSampleSet::Pointer        samples = ShapeSampleSet::New();
-  ShapeRepresenter::Pointer      representer;
+  std::vector<std::string> segments; // every part, in the order of CraniofacialPart
+  for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
+  {
+    segments.emplace_back(CraniofacialPartName(CraniofacialPart(p)));
+  }
+  ShapeSampleSet::Pointer   samples = ShapeSampleSet::New();
+  ShapeRepresenter::Pointer representer;
   for (size_t i = 0; i < subjects.size(); ++i)
   {
     std::vector<TriangleMesh::Pointer> meshes;

@@ -17,21 +17,6 @@
 
 namespace cf
 {
-const char *
-CraniofacialPartName(CraniofacialPart part)
-{
-  switch (part)
-  {
-    case CraniofacialPart::Cranium:
-      return "cranium";
-    case CraniofacialPart::Mandible:
-      return "mandible";
-    case CraniofacialPart::Face:
-      return "face";
-  }
-  return "?";
-}
-
 void
 CraniofacialTemplates::RequireNumberOfPoints(CraniofacialPart part, TriangleMesh::IndexType count,
                                              const std::string & what) const

@@ -3,6 +3,7 @@
 
 #include "cfCTDefaultThresholds.h"
 #include "cfCTThresholdsCalculator.h"
+#include "cfCraniofacialPart.h"
 #include "cfDecimateMeshFilter.h"
 #include "cfIsoSurfaceMeshFilter.h"
 #include "cfLabelIsoSurfaceMeshFilter.h"
@@ -64,13 +65,13 @@ public:
   using VectorType = itk::Vector<double, 3>;
   using PointListType = std::vector<PointType>;
 
-  /** Output indices. */
+  /** Output indices: the surface of each CraniofacialPart (the face's is the whole skin), then the other bone. */
   enum : unsigned int
   {
-    Cranium = 0,
-    Mandible = 1,
-    Skin = 2,
-    OtherBone = 3
+    Cranium = static_cast<unsigned int>(CraniofacialPart::Cranium),
+    Mandible = static_cast<unsigned int>(CraniofacialPart::Mandible),
+    Skin = static_cast<unsigned int>(CraniofacialPart::Face),
+    OtherBone = NumberOfCraniofacialParts
   };
 
   /** Name of the input in error messages (the CLI passes the file name); "CT image" by default. */
