@@ -25,8 +25,8 @@ namespace cf
  * physical LPS millimetres, triangles as an F×3 row-major matrix of 64-bit point indices (the same
  * layout as VTK's connectivity array, so bridging to vtkPolyData is a copy, not a loop over cells),
  * and named per-vertex data arrays (N×components). Hot loops read GetPoints()/GetTriangles()
- * directly. Why not itk::Mesh: one TriangleCell object per triangle costs 0.12 s on a 558k-triangle
- * surface against 0.011 s for contiguous arrays (see Documentation/Architecture.md).
+ * directly. Why not itk::Mesh: one TriangleCell object per triangle costs far more than the contiguous copy (see
+ * Documentation/Architecture.md, "The mesh type").
  *
  * After changing the arrays through the non-const accessors, call Modified().
  * \ingroup CranioFaceCore

@@ -250,7 +250,7 @@ MeshFileReader::GenerateData()
     cfThrowMacro(fileName << ": " << e.GetDescription());
   }
   mesh->Validate(fileName);
-  // Move the arrays into the output instead of Graft()'s deep copy (8% of a 400k-triangle read).
+  // Move the arrays into the output: no copy (the converted mesh is dropped here).
   TriangleMesh * output = this->GetOutput();
   output->Initialize();
   output->SetPoints(std::move(mesh->GetPoints()));

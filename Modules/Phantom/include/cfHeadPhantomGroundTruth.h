@@ -58,7 +58,8 @@ struct HeadPhantomLandmark
  * quadric decimations (cranium 3500, mandible 1100, face 5800 vertices), projected again. The face is the
  * anterior part of the skin (y < -25 mm, -118 < z < 75 mm) with per-vertex region labels.
  *
- * Built on first use (a few seconds, thread-safe). Get() returns the process-wide instance.
+ * Built on first use, or read from the on-disk cache (README.md, "Design choices", "Ground truth"); thread-safe.
+ * Get() returns the process-wide instance.
  * \ingroup CranioFacePhantom
  */
 class HeadPhantomCanonicalMeshes

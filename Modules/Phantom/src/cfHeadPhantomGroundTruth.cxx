@@ -130,9 +130,9 @@ ProjectMesh(TriangleMesh & mesh, const Field & f)
 
 // Projects a decimated mesh onto the field's surface. On a curved, thin surface (the real skull's arches, orbital
 // rims and temporal lines) the projection can fold a triangle over its neighbours: it then faces inward and pairs
-// with the inner surfaces of a CT under the registration's normal rule (the real cranium template had 9 such folds,
-// one on the vault). The vertices of each fold are moved half-way to their neighbours' centroid and projected again,
-// up to 20 times; the mesh with the fewest folds is kept.
+// with the inner surfaces of a CT under the registration's normal rule (the real cranium template had some, one on
+// the vault: Documentation/RealHead.md). The vertices of each fold are moved half-way to their neighbours' centroid
+// and projected again, up to 20 times; the mesh with the fewest folds is kept.
 void
 ProjectAndUnfold(TriangleMesh & mesh, const Field & f)
 {
@@ -927,9 +927,9 @@ ReadCached(const std::string & file)
   return PolyDataToTriangleMesh(r->GetOutput());
 }
 
-// Building the canonical meshes takes 45-100 s on 2 cores, loading them 1.5 s, so they are cached:
-// in $CRANIOFACE_PHANTOM_CACHE_DIR when set (an empty value disables the cache), otherwise in the user's
-// cache folder ($XDG_CACHE_HOME or ~/.cache, then cranioface/phantom).
+// Building the canonical meshes takes far longer than loading them (README.md, "Design choices", "Ground truth"), so
+// they are cached: in $CRANIOFACE_PHANTOM_CACHE_DIR when set (an empty value disables the cache), otherwise in the
+// user's cache folder ($XDG_CACHE_HOME or ~/.cache, then cranioface/phantom).
 std::string
 CacheDirectory()
 {

@@ -21,8 +21,8 @@ struct CraniofacialModelOptions
   /** Generalised Procrustes alignment on the skull (cranium and mandible): "similarity", "rigid" or "none". */
   std::string Alignment{ "similarity" };
   /** Fraction of the variance kept (when NumberOfModes is 0). All modes by default: the low-variance modes carry
-   * much of the skull–face coupling, and the calibrated posterior keeps them from overfitting (phantom, n = 100
-   * leave-one-out: 1.53 mm at 0.95, 1.40 mm with all modes; least squares 3.21 → 1.79 mm). */
+   * much of the skull–face coupling, and the calibrated posterior keeps them from overfitting (README.md,
+   * "Choices"). */
   double   RetainedVariance{ 1.0 };
   unsigned NumberOfModes{ 0 }; ///< fixed number of modes; 0 = by RetainedVariance
   bool     PPCA{ false };      ///< partial subjects by probabilistic PCA (else minimal fitting volume)

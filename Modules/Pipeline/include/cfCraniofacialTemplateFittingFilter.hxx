@@ -111,7 +111,7 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
                                << " template (SetTemplates)");
     }
   }
-  // Weights: the share of each stage's time on a phantom head at 1 mm (surfaces ~25 %, cranium fit ~35 %).
+  // Weights: roughly each stage's share of the time on a phantom head at 1 mm (Documentation/Results.md, "Speed").
   auto progress = itk::ProgressAccumulator::New();
   progress->SetMiniPipelineFilter(this);
   progress->RegisterInternalFilter(m_Surfaces, 0.25f);

@@ -22,7 +22,7 @@ namespace cf
  *  - Automatic: the given values read as Hounsfield units (defaults: bone 300 HU, skin −500 HU). For
  *    uncalibrated data they are mapped through the linear calibration that sends the air peak to −1000 HU
  *    and the soft-tissue peak to 0 HU: value = air + (HU + 1000) / 1000 · (soft − air). On headsq (air peak
- *    ≈ 100, soft tissue ≈ 1075) this gives skin ≈ 590 and bone ≈ 1370.
+ *    ≈ 100, soft tissue ≈ 1075) this gives skin ≈ 590 and bone ≈ 1370 (held by cfHeadsqSurfacesGTest).
  *  - Otsu: Otsu's two thresholds themselves (skin = air|tissue, bone = tissue|bone).
  *
  * The analysis depends on the image only, so changing a user threshold never re-runs this step.

@@ -18,8 +18,8 @@ namespace cf
  * index-to-physical matrix (spacing and direction cosines) once per output point. Triangles are ordered so
  * that their right-hand normals point toward values below the iso-value (outward for bone and skin), also
  * when det(indexToPhysical) < 0. Flying edges already merges the vertices shared by neighbouring cubes.
- * The result replaces the geometry of `output` (moved in, not copied: on 512×512×300 voxels the mesh is
- * ~60 MB). `progress`, when set, receives fractions in [0, 1].
+ * The result replaces the geometry of `output` (moved in, not copied: a head CT's mesh is tens of MB).
+ * `progress`, when set, receives fractions in [0, 1].
  * \ingroup CranioFaceSurface */
 void
 ExtractIsoSurface(vtkImageData * indexSpaceImage, double isoValue, const Eigen::Matrix3d & indexToPhysical,

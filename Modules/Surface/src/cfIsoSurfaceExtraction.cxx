@@ -35,8 +35,8 @@ ForwardProgress(vtkObject * caller, unsigned long, void * clientData, void *)
 }
 
 // The output arrays (tens of MB) are written once, right after allocation: their first-touch page faults
-// cost more than the copy itself (0.13 s points + 0.22 s triangles against 1.2 s of flying edges, measured on
-// 512×512×300). Where transparent huge pages are opt-in, ask for them: 512 times fewer faults.
+// cost more than the copy itself (Documentation/CraniofacialSurfaces.md, "Memory and speed"). Where transparent
+// huge pages are opt-in, ask for them: 512 times fewer faults.
 void
 AdviseHugePages(void * data, size_t bytes)
 {
