@@ -40,12 +40,13 @@ endif()
 
 # Modules in dependency order; each defines the library CranioFace<Name>.
 # CRANIOFACE_MODULES may be narrowed on the command line (-DCRANIOFACE_MODULES="Core;IO") to build a part.
-set(_cf_all_modules "Core;IO;Registration;Surface;Phantom;ShapeModel;Pipeline")
+set(_cf_all_modules "Core;IO;Registration;Surface;Phantom;ShapeModel;Prediction;Pipeline")
 set(CRANIOFACE_MODULES "${_cf_all_modules}" CACHE STRING "Modules to build, in dependency order")
-# A build tree configured with an older full list (before the Pipeline module, or before Surface used Registration)
-# keeps it: bring it up to date.
+# A build tree configured with an older full list (before the Pipeline module, before Surface used Registration, or
+# before face prediction left ShapeModel for the Prediction module) keeps it: bring it up to date.
 if(CRANIOFACE_MODULES STREQUAL "Core;IO;Surface;Phantom;Registration;ShapeModel"
-   OR CRANIOFACE_MODULES STREQUAL "Core;IO;Surface;Phantom;Registration;ShapeModel;Pipeline")
+   OR CRANIOFACE_MODULES STREQUAL "Core;IO;Surface;Phantom;Registration;ShapeModel;Pipeline"
+   OR CRANIOFACE_MODULES STREQUAL "Core;IO;Registration;Surface;Phantom;ShapeModel;Pipeline")
   set(CRANIOFACE_MODULES "${_cf_all_modules}" CACHE STRING "Modules to build, in dependency order" FORCE)
 endif()
 foreach(_m IN LISTS CRANIOFACE_MODULES)

@@ -67,7 +67,7 @@ cf_add_example(cfExampleTemplateFitting
 
 # c. Cohort -> Procrustes -> PCA -> face prediction, then a lazy re-update after one parameter change.
 cf_add_example(cfExamplePipelineLazyUpdate
-  LIBRARIES CranioFaceShapeModel CranioFacePhantom
+  LIBRARIES CranioFacePrediction CranioFacePhantom
   EXPECT "predicted face of subject 12: mean error [0-9.]+ mm"
     "executions after the first Update: Procrustes 1, estimator 1, reconstructor 1"
     "executions after a second Update: Procrustes 1, estimator 1, reconstructor 1"

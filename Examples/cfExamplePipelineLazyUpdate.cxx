@@ -18,9 +18,9 @@
 //
 // Needs the phantom's canonical meshes: set CRANIOFACE_PHANTOM_CACHE_DIR to build them once (≈15 s) and load
 // them in ≈1.5 s afterwards.
-#include "cfFaceFromSkullReconstructor.h" // ShapeModel
-#include "cfGeneralizedProcrustesFilter.h"
-#include "cfHeadPhantomGroundTruth.h" // Phantom
+#include "cfFaceFromSkullReconstructor.h"  // Prediction
+#include "cfGeneralizedProcrustesFilter.h" // ShapeModel
+#include "cfHeadPhantomGroundTruth.h"      // Phantom
 #include "cfPCAShapeModelEstimator.h"
 #include "cfShapeSampleSet.h"
 

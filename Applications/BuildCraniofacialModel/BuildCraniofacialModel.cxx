@@ -3,8 +3,8 @@
 #include "cfCLIModule.h"
 #include "cfCraniofacialCohortReader.h"
 #include "cfCraniofacialModelBuilder.h"
+#include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfMacro.h"
-#include "cfShapeModelHDF5IO.h"
 
 int
 main(int argc, char * argv[])
@@ -85,13 +85,13 @@ main(int argc, char * argv[])
       cfThrowMacro("calibrationFolds: " << folds << " (0 = none, or at least 2 folds)");
     }
     options.CalibrationFolds = static_cast<unsigned>(folds);
-    options.SkullWarp = !ctx.GetBoolean("noSkullWarp");
+    options.SkullWarp.Enabled = !ctx.GetBoolean("noSkullWarp");
     const cf::CraniofacialModelResult result = cf::BuildCraniofacialShapeModel(
       samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
     cf::ShapeModel * model = result.Model;
 
     ctx.StartStage("Write model");
-    cf::ShapeModelHDF5IO::Write(model, ctx.OutputPath("outputModel"));
+    cf::FacePredictionCalibrationHDF5IO::Write(model, result.Calibration, ctx.OutputPath("outputModel"));
     ctx.EndStage();
 
     const double retained = result.RetainedVarianceFraction;
@@ -100,9 +100,9 @@ main(int argc, char * argv[])
     ctx.SetReturn("retainedVarianceFraction", retained);
     std::cout << "BuildCraniofacialModel: " << samples->GetNumberOfSubjects() << " subjects, "
               << model->GetNumberOfModes() << " modes, " << retained * 100.0 << " % of the variance" << std::endl;
-    if (result.Calibrated)
+    if (result.Calibration)
     {
-      const auto & c = model->GetPredictionCalibration();
+      const auto & c = *result.Calibration;
       ctx.SetReturn("predictionNoiseVariance", c.NoiseVariance);
       ctx.SetReturn("crossValidatedFaceError", c.MeanError);
       std::cout << "  face prediction, " << c.NumberOfFolds << "-fold cross-validated: mean error " << c.MeanError

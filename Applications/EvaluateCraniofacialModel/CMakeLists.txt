@@ -3,4 +3,5 @@
 if(NOT TARGET CranioFacePipeline)
   return()
 endif()
-cf_add_cli(EvaluateCraniofacialModel SOURCES EvaluateCraniofacialModel.cxx LIBRARIES CranioFacePipeline)
+cf_add_cli(EvaluateCraniofacialModel SOURCES EvaluateCraniofacialModel.cxx
+  LIBRARIES CranioFacePipeline CranioFacePrediction)

@@ -5,8 +5,8 @@
 #include "cfCraniofacialCohortFitter.h"
 #include "cfCraniofacialCohortReader.h"
 #include "cfCraniofacialModelBuilder.h"
+#include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfMacro.h"
-#include "cfShapeModelHDF5IO.h"
 
 #include <cstring>
 #include <filesystem>
@@ -177,19 +177,19 @@ main(int argc, char * argv[])
       const cf::CraniofacialModelResult model = cf::BuildCraniofacialShapeModel(
         samples, cf::CraniofacialModelOptions(), [&ctx](itk::Object * o, const std::string & s) { ctx.Observe(o, s); });
       ctx.StartStage("Write model");
-      cf::ShapeModelHDF5IO::Write(model.Model, ctx.OutputPath("outputModel"));
+      cf::FacePredictionCalibrationHDF5IO::Write(model.Model, model.Calibration, ctx.OutputPath("outputModel"));
       ctx.EndStage();
       if (!quiet)
       {
         std::cout << "FitCraniofacialCohort: model of " << model.NumberOfSubjects << " subjects, "
                   << model.Model->GetNumberOfModes() << " modes";
-        if (model.Calibrated)
+        if (model.Calibration)
         {
-          std::cout << ", cross-validated face error " << model.Model->GetPredictionCalibration().MeanError << " mm";
+          std::cout << ", cross-validated face error " << model.Calibration->MeanError << " mm";
         }
         std::cout << std::endl;
       }
-      if (!model.Calibrated && !model.CalibrationNote.empty())
+      if (!model.Calibration && !model.CalibrationNote.empty())
       {
         std::cerr << "FitCraniofacialCohort: warning: " << model.CalibrationNote << std::endl;
       }

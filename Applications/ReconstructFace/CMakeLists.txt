@@ -3,4 +3,4 @@
 if(NOT TARGET CranioFacePipeline)
   return()
 endif()
-cf_add_cli(ReconstructFace SOURCES ReconstructFace.cxx LIBRARIES CranioFacePipeline)
+cf_add_cli(ReconstructFace SOURCES ReconstructFace.cxx LIBRARIES CranioFacePipeline CranioFacePrediction)

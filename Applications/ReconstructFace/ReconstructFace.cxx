@@ -3,11 +3,11 @@
 #include "cfCLIModule.h"
 #include "cfCraniofacialTemplateFittingFilter.h"
 #include "cfFaceFromSkullReconstructor.h"
+#include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfImageIO.h"
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
-#include "cfShapeModelHDF5IO.h"
 
 #include <iostream>
 #include <map>
@@ -100,8 +100,9 @@ main(int argc, char * argv[])
     // The reconstructor's own warning is multi-line ITK text; this CLI prints one line instead.
     itk::Object::GlobalWarningDisplayOff();
     ctx.StartStage("Read inputs");
-    const std::string            modelFile = ctx.GetString("inputModel");
-    cf::ShapeModel::Pointer      model = cf::ShapeModelHDF5IO::Read(modelFile);
+    const std::string                            modelFile = ctx.GetString("inputModel");
+    std::optional<cf::FacePredictionCalibration> calibration;
+    cf::ShapeModel::Pointer      model = cf::FacePredictionCalibrationHDF5IO::Read(modelFile, calibration);
     const cf::ShapeRepresenter * representer = model->GetRepresenter();
     for (const char * segment : { "cranium", "face" })
     {
@@ -112,6 +113,7 @@ main(int argc, char * argv[])
     }
     auto reconstructor = cf::FaceFromSkullReconstructor::New();
     reconstructor->SetModel(model);
+    reconstructor->SetCalibration(calibration);
     if (ctx.IsSet("craniumMesh") == ctx.IsSet("inputVolume"))
     {
       cfThrowMacro("give the skull as exactly one of --cranium (with optional --mandible) and --inputVolume");
@@ -274,7 +276,7 @@ main(int argc, char * argv[])
         !reconstructor->GetUsedModelCalibration())
     {
       std::cerr << "ReconstructFace: warning: " << modelFile << ": "
-                << (model->HasPredictionCalibration()
+                << (calibration
                       ? std::string("its prediction calibration was made for other settings (segments, modes or "
                                     "--noSkullWarp)")
                       : std::string("no prediction calibration (BuildCraniofacialModel --calibrationFolds)"))

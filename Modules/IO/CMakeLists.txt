@@ -8,6 +8,7 @@ cf_add_module(IO
     src/cfImageIO.cxx
     src/cfLandmarkSet.cxx
     src/cfLandmarkIO.cxx
+    src/cfCSVTable.cxx
   DEPENDS Core
   LIBRARIES ${ITK_LIBRARIES} ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
 

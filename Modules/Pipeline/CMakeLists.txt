@@ -9,7 +9,7 @@ cf_add_module(Pipeline
     src/cfCraniofacialCohortFitter.cxx
     src/cfCraniofacialTemplateBuilder.cxx
     src/cfTemplateBoneSplitFilter.cxx
-  DEPENDS Core IO Surface Registration ShapeModel
+  DEPENDS Core IO Surface Registration ShapeModel Prediction
   LIBRARIES nlohmann_json::nlohmann_json)
 
 # The tests take their subjects and templates from the phantom.

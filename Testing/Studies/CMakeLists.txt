@@ -1,10 +1,10 @@
 # Studies: programs that measure the method against the phantom's ground truth and write the tables of
 # Documentation/Results.md. Not part of ctest (a full study takes tens of minutes); the demo runs a small one.
-if(NOT TARGET CranioFacePipeline OR NOT TARGET CranioFacePhantom OR NOT TARGET CranioFaceShapeModel)
+if(NOT TARGET CranioFacePipeline OR NOT TARGET CranioFacePhantom OR NOT TARGET CranioFacePrediction)
   return()
 endif()
 add_executable(cfPhantomStudy cfPhantomStudy.cxx)
-target_link_libraries(cfPhantomStudy PRIVATE CranioFacePipeline CranioFacePhantom CranioFaceShapeModel)
+target_link_libraries(cfPhantomStudy PRIVATE CranioFacePipeline CranioFacePhantom CranioFacePrediction)
 target_include_directories(cfPhantomStudy PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
 
 find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation

@@ -28,6 +28,7 @@
 #include "cfSampleStatistics.h"
 #include "cfSVGPlot.h"
 #include "cfShapeModelEvaluation.h"
+#include "cfSkullWarpSettings.h"
 
 #include "itkMultiThreaderBase.h"
 
@@ -64,10 +65,10 @@ struct Options
   bool                  CompareLandmarks{ true }; ///< also fit without landmarks (Table 1's second column)
   double                NoiseVariance{ -1.0 };    ///< --noiseVariance: a fixed σ² for the posterior (< 0: calibrated)
   unsigned              Modes{ 0 };               ///< --modes: models with this many modes (0: all)
-  bool     GroundTruthTraining{ false };  ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
-  unsigned SkullWarpControlPoints{ 200 }; ///< --skullWarpPoints: the posterior's skull warp (0: without it)
-  double   SkullWarpSmoothing{ 0.0 };     ///< --skullWarpSmoothing (mm)
-  bool     CompareWithoutWarp{ true };    ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
+  bool GroundTruthTraining{ false }; ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
+  /** The posterior's skull warp: --skullWarpPoints (ControlPoints; 0: without it), --skullWarpSmoothing (mm). */
+  cf::SkullWarpSettings SkullWarp;
+  bool CompareWithoutWarp{ true }; ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
   bool
   Stage(const std::string & s) const
   {
@@ -563,10 +564,19 @@ struct Predictor
   bool                                       SkullWarp;
 };
 
+/** The skull warp of a predictor's predictions: the study's settings, on when the predictor and the settings use it. */
+cf::SkullWarpSettings
+SkullWarpOf(const Options & o, bool predictorWarp)
+{
+  cf::SkullWarpSettings warp = o.SkullWarp;
+  warp.Enabled = predictorWarp && o.SkullWarp.ControlPoints > 0;
+  return warp;
+}
+
 /** A model (Procrustes on the skull, PCA) from the subjects for which `use` is true, as BuildCraniofacialModel
  * builds it; `calibrate`: with its cross-validated face-prediction calibration (σ² of the posterior and the
  * uncertainty scale, FacePredictionCalibrator, for predictions with or without the skull warp). */
-cf::ShapeModel::Pointer
+cf::CraniofacialModelResult
 TrainModel(const Options & o, const std::vector<Subject> & subjects, const std::vector<char> & use,
            const cf::ShapeRepresenter * representer, cf::PCAShapeModelEstimator::MissingDataMethodType missing,
            bool calibrate, bool skullWarp)
@@ -585,27 +595,25 @@ TrainModel(const Options & o, const std::vector<Subject> & subjects, const std::
   options.PPCA = missing == cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA;
   options.NumberOfModes = o.Modes;
   options.CalibrationFolds = calibrate ? 5 : 0;
-  options.SkullWarp = skullWarp && o.SkullWarpControlPoints > 0;
-  options.SkullWarpControlPoints = o.SkullWarpControlPoints;
-  options.SkullWarpSmoothing = o.SkullWarpSmoothing;
-  return cf::BuildCraniofacialShapeModel(samples, options).Model;
+  options.SkullWarp = SkullWarpOf(o, skullWarp);
+  return cf::BuildCraniofacialShapeModel(samples, options);
 }
 
 /** The face of `subject` predicted from its fitted skull, in its frame. σ² < 0: the reconstructor's default (the
  * model's calibration). */
 cf::TriangleMesh::Pointer
-PredictFace(const Options & o, const cf::ShapeModel * model, const Subject & subject, const Predictor & predictor)
+PredictFace(const Options & o, const cf::CraniofacialModelResult & model, const Subject & subject,
+            const Predictor & predictor)
 {
   auto reconstructor = cf::FaceFromSkullReconstructor::New();
-  reconstructor->SetModel(model);
+  reconstructor->SetModel(model.Model);
+  reconstructor->SetCalibration(model.Calibration);
   reconstructor->SetSegmentInput("cranium", subject.Fit[0]);
   reconstructor->SetSegmentInput("mandible", subject.Fit[1]);
   reconstructor->SetKnownSegments({ "cranium", "mandible" });
   reconstructor->SetTargetSegment("face");
   reconstructor->SetMethod(predictor.Method);
-  reconstructor->SetSkullWarp(predictor.SkullWarp && o.SkullWarpControlPoints > 0);
-  reconstructor->SetSkullWarpControlPoints(o.SkullWarpControlPoints);
-  reconstructor->SetSkullWarpSmoothing(o.SkullWarpSmoothing);
+  reconstructor->SetSkullWarp(SkullWarpOf(o, predictor.SkullWarp));
   if (o.NoiseVariance >= 0)
   {
     reconstructor->SetNoiseVarianceSelection(cf::FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
@@ -627,8 +635,9 @@ PredictLeftOut(const Options & o, const std::vector<Subject> & subjects, size_t 
   use[left] = 0;
   const bool calibrate =
     predictor.Method == cf::FaceFromSkullReconstructor::MethodType::Posterior && o.NoiseVariance < 0;
-  const auto               model = TrainModel(o, subjects, use, representer, missing, calibrate, predictor.SkullWarp);
-  const auto               reconstructed = PredictFace(o, model, subjects[left], predictor);
+  const auto               trained = TrainModel(o, subjects, use, representer, missing, calibrate, predictor.SkullWarp);
+  const cf::ShapeModel *   model = trained.Model;
+  const auto               reconstructed = PredictFace(o, trained, subjects[left], predictor);
   const cf::TriangleMesh * face = reconstructed;
   // A minimal-fitting-volume model keeps only the face vertices valid in every training subject: the predicted
   // face then has fewer vertices, point k being template vertex ids[k].
@@ -890,7 +899,7 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
   // The paper's least squares, the posterior without the skull warp, and the posterior (with it: the default).
   using Method = cf::FaceFromSkullReconstructor::MethodType;
   std::vector<Predictor> predictors{ { "least squares", Method::LeastSquares, false } };
-  const bool             warp = o.SkullWarpControlPoints > 0;
+  const bool             warp = o.SkullWarp.ControlPoints > 0;
   if (o.CompareWithoutWarp || !warp)
   {
     // No comma in a name: it is a field of prediction_table.csv.
@@ -1080,9 +1089,9 @@ main(int argc, char * argv[])
     else if (k == "--groundTruthTraining")
       o.GroundTruthTraining = v != "0";
     else if (k == "--skullWarpPoints")
-      o.SkullWarpControlPoints = static_cast<unsigned>(std::stoul(v));
+      o.SkullWarp.ControlPoints = static_cast<unsigned>(std::stoul(v));
     else if (k == "--skullWarpSmoothing")
-      o.SkullWarpSmoothing = std::stod(v);
+      o.SkullWarp.Smoothing = std::stod(v);
     else if (k == "--compareWithoutWarp")
       o.CompareWithoutWarp = v != "0";
     else if (k == "--compareLandmarks")

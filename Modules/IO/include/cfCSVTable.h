@@ -11,7 +11,7 @@ namespace cf
  *
  * Numbers are written with 6 significant digits by default (enough for mm errors); text cells that hold a
  * comma or a quote are quoted. Write() goes through a temporary file renamed when complete.
- * \ingroup CranioFaceShapeModel
+ * \ingroup CranioFaceIO
  */
 class CSVTable
 {

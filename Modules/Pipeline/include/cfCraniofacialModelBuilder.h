@@ -1,10 +1,13 @@
 #ifndef cfCraniofacialModelBuilder_h
 #define cfCraniofacialModelBuilder_h
 
+#include "cfFacePredictionCalibration.h"
 #include "cfShapeModel.h"
 #include "cfShapeSampleSet.h"
+#include "cfSkullWarpSettings.h"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,31 +30,31 @@ struct CraniofacialModelOptions
   unsigned NumberOfModes{ 0 }; ///< fixed number of modes; 0 = by RetainedVariance
   bool     PPCA{ false };      ///< partial subjects by probabilistic PCA (else minimal fitting volume)
   /** Folds of the cross-validation that calibrates the face prediction (FacePredictionCalibrator: σ² of the
-   * posterior and its uncertainty scale, stored in the model); 0 = none. A cohort with fewer subjects than folds gets
-   * leave-one-out; one too small for that (fewer than 4 subjects) is left uncalibrated, with a note in the result. */
+   * posterior and its uncertainty scale, stored with the model); 0 = none. A cohort with fewer subjects than folds
+   * gets leave-one-out; one too small for that (fewer than 4 subjects) is left uncalibrated, with a note in the
+   * result. */
   unsigned CalibrationFolds{ 5 };
-  /** The calibrated predictions use the posterior's skull warp (FaceFromSkullReconstructor::SkullWarp); a
-   * reconstructor uses the stored calibration only with the same setting. */
-  bool     SkullWarp{ true };
-  unsigned SkullWarpControlPoints{ 200 }; ///< its control points and smoothing (FaceFromSkullReconstructor's)
-  double   SkullWarpSmoothing{ 0.0 };
+  /** The skull warp of the calibrated predictions; a reconstructor uses the stored calibration only with the same
+   * settings. */
+  SkullWarpSettings SkullWarp;
 };
 
 /** The model and the figures BuildCraniofacialModel reports. \ingroup CranioFacePipeline */
 struct CraniofacialModelResult
 {
-  ShapeModel::Pointer Model;
-  unsigned            NumberOfSubjects{ 0 };
-  double              RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the model's modes
-  bool                Calibrated{ false };             ///< the model holds a PredictionCalibration
-  std::string         CalibrationNote;                 ///< why it was skipped, when it was
-  std::vector<double> CalibrationCandidates;           ///< σ² tried (mm²)
-  std::vector<double> CalibrationMeanErrors;           ///< cross-validated mean face error of each (mm)
+  ShapeModel::Pointer                      Model;
+  std::optional<FacePredictionCalibration> Calibration; ///< the model's, for FacePredictionCalibrationHDF5IO::Write
+  unsigned                                 NumberOfSubjects{ 0 };
+  double                                   RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the modes
+  std::string                              CalibrationNote;       ///< why there is no calibration, when there is none
+  std::vector<double>                      CalibrationCandidates; ///< σ² tried (mm²)
+  std::vector<double>                      CalibrationMeanErrors; ///< cross-validated mean face error of each (mm)
 };
 
 /** Builds the statistical skull-face model of a cohort (ReadCraniofacialCohort): Procrustes alignment on the
  * skull, then PCA, then (CalibrationFolds > 0) the cross-validated calibration of face-from-skull prediction, each
- * fold's model built by this same function. The one code path of BuildCraniofacialModel and FitCraniofacialCohort
+ * fold's model built by this same function. Write the model with its calibration by
+ * FacePredictionCalibrationHDF5IO::Write. The one code path of BuildCraniofacialModel and FitCraniofacialCohort
  * --outputModel. `observe` (may be empty) is called with each process object before it runs (Procrustes, PCA) and a
  * stage name, for progress reporting. Throws when NumberOfModes needs more subjects than the cohort has. \ingroup
  * CranioFacePipeline */

@@ -93,15 +93,12 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
     });
     calibrator->SetNumberOfFolds(folds);
     calibrator->SetSkullWarp(options.SkullWarp);
-    calibrator->SetSkullWarpControlPoints(options.SkullWarpControlPoints);
-    calibrator->SetSkullWarpSmoothing(options.SkullWarpSmoothing);
     if (observe)
     {
       observe(calibrator, "Calibrate face prediction");
     }
     calibrator->Compute();
-    calibrator->ApplyTo(result.Model);
-    result.Calibrated = true;
+    result.Calibration = calibrator->GetCalibrationFor(result.Model);
     result.CalibrationCandidates = calibrator->GetCandidates();
     result.CalibrationMeanErrors = calibrator->GetCandidateMeanErrors();
   }

@@ -1,13 +1,16 @@
 #ifndef cfFaceFromSkullReconstructor_h
 #define cfFaceFromSkullReconstructor_h
 
+#include "cfFacePredictionCalibration.h"
 #include "cfShapeModel.h"
+#include "cfSkullWarpSettings.h"
 
 #include "itkProcessObject.h"
 
 #include <Eigen/LU>
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,22 +23,22 @@ namespace cf
  * With B = U·D (k modes), Q = B_g its rows on the valid known points g, r = s_g − μ_g:
  * - LeastSquares (the paper): ᾱ = (QᵀQ)⁺Qᵀr, face = μ_f + B_f ᾱ.
  * - Posterior (Gaussian conditioning of the PPCA model): M = QᵀQ + σ²I, ᾱ = M⁻¹Qᵀr, coefficient covariance
- *   σ²M⁻¹. σ² comes by default from the model's PredictionCalibration (a k-fold cross-validation on the training
- *   meshes, FacePredictionCalibrator, run by BuildCraniofacialModel; 0, i.e. least squares, is a candidate, so the
- *   choice is never worse than least squares on that criterion), else from an inner leave-one-out on the training
- *   scores, or is fixed. Each face vertex v gets the predictive covariance Σ_v = c·B_v σ²M⁻¹ B_vᵀ + τ²I (τ² the model's
- *   noise variance, c a calibration factor from the same leave-one-out: observed / predicted squared face error),
- *   written as point data "PredictedStd" (mm, along the vertex normal: the error a surface distance measures)
- *   and "PredictedStd3D" (mm, √tr Σ_v).
- * - SkullWarp (Posterior, on by default): the coefficients ᾱ explain only part of a new skull's deviation from the
- *   mean (the rest lies outside the modes or is shrunk away by σ²). The face follows that residual too, as soft
- *   tissue follows bone: a thin-plate spline on the model mean (3-D kernel |r| plus the affine part; control
- *   points c: SkullWarpControlPoints (≥ 10) farthest-point samples of the valid skull points; smoothing λ =
- *   SkullWarpSmoothing mm, −λ on the diagonal as |r| is conditionally negative definite) carries the residual at c
- *   onto the face vertices: face = μ_f + B_f ᾱ + W·(s_c − μ_c − B_c ᾱ). This is the same Gaussian conditioning
- *   written for the face's offset from the warped mean face (f − W·s): regression coefficients shrunk towards the
- *   warp instead of towards zero. The uncertainty uses B_f − W·B_c in place of B_f. Phantom, leave-one-out: 2.24 →
- *   1.31 mm at n = 9, 1.40 → 1.21 mm at n = 100 (Documentation/Results.md).
+ *   σ²M⁻¹. σ² comes by default from the model's FacePredictionCalibration (SetCalibration: a k-fold
+ *   cross-validation on the training meshes, FacePredictionCalibrator, run by BuildCraniofacialModel and stored in
+ *   the model file; 0, i.e. least squares, is a candidate, so the choice is never worse than least squares on that
+ *   criterion), else from an inner leave-one-out on the training scores, or is fixed. Each face vertex v gets the
+ *   predictive covariance Σ_v = c·B_v σ²M⁻¹ B_vᵀ + τ²I (τ² the model's noise variance, c a calibration factor
+ *   from the same leave-one-out: observed / predicted squared face error), written as point data "PredictedStd"
+ *   (mm, along the vertex normal: the error a surface distance measures) and "PredictedStd3D" (mm, √tr Σ_v).
+ * - SkullWarp (Posterior, on by default, SkullWarpSettings): the coefficients ᾱ explain only part of a new skull's
+ *   deviation from the mean (the rest lies outside the modes or is shrunk away by σ²). The face follows that
+ *   residual too, as soft tissue follows bone: a thin-plate spline on the model mean (3-D kernel |r| plus the affine
+ *   part; control points c: ControlPoints (≥ 10) farthest-point samples of the valid skull points; smoothing λ =
+ *   Smoothing mm, −λ on the diagonal as |r| is conditionally negative definite) carries the residual at c onto the
+ *   face vertices: face = μ_f + B_f ᾱ + W·(s_c − μ_c − B_c ᾱ). This is the same Gaussian conditioning written for
+ *   the face's offset from the warped mean face (f − W·s): regression coefficients shrunk towards the warp instead
+ *   of towards zero. The uncertainty uses B_f − W·B_c in place of B_f. Its effect on the phantom is in
+ *   Modules/Prediction/README.md.
  * - PartialLeastSquares: kernel PLS2 from skull to face coordinates on the model's training shapes, the number
  *   of components by 10-fold cross-validation unless set.
  *
@@ -48,7 +51,7 @@ namespace cf
  * outside the model (GetOutsideModel() is true and a warning is issued) when the residual exceeds twice the
  * skull's typical deviation from the mean under the model, or when ‖ᾱ‖² exceeds the 99.9 % quantile of χ²_k
  * inflated by (n² − 1)/(n(n − k)) (Hotelling's T² for a new subject; used when n − k ≥ 5).
- * \ingroup CranioFaceShapeModel
+ * \ingroup CranioFacePrediction
  */
 class FaceFromSkullReconstructor : public itk::ProcessObject
 {
@@ -69,10 +72,10 @@ public:
     Posterior,
     PartialLeastSquares
   };
-  /** How the posterior's σ² (and the uncertainty calibration) is chosen. Automatic: the model's
-   * PredictionCalibration (cross-validated on the training meshes when the model was built) when it matches this
-   * prediction's segments and modes, else LeaveOneOut with a warning. LeaveOneOut: the inner leave-one-out on the
-   * training scores (in-sample: it favours small σ² and under-states the uncertainty; kept for models without a
+  /** How the posterior's σ² (and the uncertainty calibration) is chosen. Automatic: the model's calibration
+   * (SetCalibration; cross-validated on the training meshes when the model was built) when it is for this
+   * prediction's segments, modes and skull warp, else LeaveOneOut with a warning. LeaveOneOut: the inner leave-one-out
+   * on the training scores (in-sample: it favours small σ² and under-states the uncertainty; kept for models without a
    * calibration). Fixed: NoiseVariance, uncalibrated unless the model's calibration scale is applied by hand. */
   enum class NoiseVarianceSelectionType
   {
@@ -145,16 +148,22 @@ public:
   itkSetMacro(AlignmentScaling, bool);
   itkGetConstMacro(AlignmentScaling, bool);
   itkBooleanMacro(AlignmentScaling);
-  /** The skull warp of the Posterior (see the class comment). Default on, 200 control points, smoothing 0 (the spline
-   * interpolates). Phantom, n = 30 leave-one-out: 100 / 200 / 400 / 800 points gave 1.23 / 1.20 / 1.21 / 1.20 mm,
-   * smoothing 10 / 100 gave 1.22 / 1.29 mm. LeastSquares stays the paper's method, without it. */
-  itkSetMacro(SkullWarp, bool);
-  itkGetConstMacro(SkullWarp, bool);
+  /** The skull warp of the Posterior (see the class comment; SkullWarpSettings holds the defaults). */
+  itkSetMacro(SkullWarp, SkullWarpSettings);
+  itkGetConstReferenceMacro(SkullWarp, SkullWarpSettings);
+  /** Switches the warp on or off, keeping its other settings (the CLIs' --noSkullWarp). */
+  void
+  SetSkullWarp(bool enabled);
   itkBooleanMacro(SkullWarp);
-  itkSetMacro(SkullWarpControlPoints, unsigned);
-  itkGetConstMacro(SkullWarpControlPoints, unsigned);
-  itkSetMacro(SkullWarpSmoothing, double);
-  itkGetConstMacro(SkullWarpSmoothing, double);
+  /** The model's calibration (FacePredictionCalibrator, or FacePredictionCalibrationHDF5IO::Read from the model
+   * file), used by NoiseVarianceSelection Automatic when it is for this prediction; std::nullopt: none. */
+  void
+  SetCalibration(const std::optional<FacePredictionCalibration> & calibration);
+  const std::optional<FacePredictionCalibration> &
+  GetCalibration() const
+  {
+    return m_Calibration;
+  }
   /** PLS components (0 = chosen by 10-fold cross-validation, at most 20). */
   itkSetMacro(NumberOfPLSComponents, unsigned);
   itkGetConstMacro(NumberOfPLSComponents, unsigned);
@@ -162,11 +171,11 @@ public:
   /** After a prediction. */
   itkGetConstMacro(SelectedNoiseVariance, double);
   itkGetConstMacro(UncertaintyScale, double);
-  /** True when σ² and the uncertainty scale came from the model's PredictionCalibration. */
+  /** True when σ² and the uncertainty scale came from the calibration (SetCalibration). */
   itkGetConstMacro(UsedModelCalibration, bool);
   itkGetConstMacro(SelectedNumberOfPLSComponents, unsigned);
   /** Cross-validated face error at the selected σ² or PLS size (mm per vertex): the inner leave-one-out RMS, or the
-   * mean error of the model's PredictionCalibration when that was used; 0 when not run. */
+   * mean error of the calibration when that was used; 0 when not run. */
   itkGetConstMacro(LeaveOneOutRMS, double);
   itkGetConstMacro(MahalanobisDistance, double);
   itkGetConstMacro(SkullResidualRMS, double);
@@ -212,20 +221,19 @@ private:
   void
   PrepareSkullWarp();
 
-  std::vector<std::string>   m_KnownSegments;
-  std::string                m_TargetSegment{ "face" };
-  MethodType                 m_Method{ MethodType::Posterior };
-  unsigned                   m_NumberOfModes{ 0 };
-  NoiseVarianceSelectionType m_NoiseVarianceSelection{ NoiseVarianceSelectionType::Automatic };
-  double                     m_NoiseVariance{ 1.0 };
-  bool                       m_CalibrateUncertainty{ true };
-  bool                       m_ComputeUncertainty{ true };
-  unsigned                   m_NumberOfPLSComponents{ 0 };
-  bool                       m_AlignToModel{ true };
-  bool                       m_AlignmentScaling{ true };
-  bool                       m_SkullWarp{ true };
-  unsigned                   m_SkullWarpControlPoints{ 200 };
-  double                     m_SkullWarpSmoothing{ 0.0 };
+  std::vector<std::string>                 m_KnownSegments;
+  std::string                              m_TargetSegment{ "face" };
+  MethodType                               m_Method{ MethodType::Posterior };
+  unsigned                                 m_NumberOfModes{ 0 };
+  NoiseVarianceSelectionType               m_NoiseVarianceSelection{ NoiseVarianceSelectionType::Automatic };
+  double                                   m_NoiseVariance{ 1.0 };
+  bool                                     m_CalibrateUncertainty{ true };
+  bool                                     m_ComputeUncertainty{ true };
+  unsigned                                 m_NumberOfPLSComponents{ 0 };
+  bool                                     m_AlignToModel{ true };
+  bool                                     m_AlignmentScaling{ true };
+  SkullWarpSettings                        m_SkullWarp;
+  std::optional<FacePredictionCalibration> m_Calibration;
 
   double   m_SelectedNoiseVariance{ 0.0 };
   double   m_UncertaintyScale{ 1.0 };

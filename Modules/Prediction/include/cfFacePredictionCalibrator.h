@@ -1,8 +1,10 @@
 #ifndef cfFacePredictionCalibrator_h
 #define cfFacePredictionCalibrator_h
 
+#include "cfFacePredictionCalibration.h"
 #include "cfShapeModel.h"
 #include "cfShapeSampleSet.h"
+#include "cfSkullWarpSettings.h"
 
 #include "itkProcessObject.h"
 
@@ -14,12 +16,12 @@ namespace cf
 {
 /** \class FacePredictionCalibrator
  * \brief Chooses the posterior's noise variance σ² and the uncertainty calibration of face prediction by k-fold
- * cross-validation on the training meshes, for storing in the model (ShapeModel::PredictionCalibration).
+ * cross-validation on the training meshes, for storing with the model (FacePredictionCalibration).
  *
  * Why not on the model's own training scores (FaceFromSkullReconstructor's LeaveOneOut): in the model's span a
  * training subject's skull is represented without the variation the modes do not hold, so least squares looks
- * exact there; on the phantom it chose σ² ≈ 0 (the posterior equalled least squares, 3.20 mm against 1.50 mm with
- * this calibration at n = 100) and 25–43 % of face vertices fell within 2σ instead of ≈ 95 %.
+ * exact there; on the phantom it chose σ² ≈ 0, so the posterior equalled least squares, and far fewer face vertices
+ * than 95 % fell within 2σ (the figures are in Modules/Prediction/README.md).
  *
  * For each fold (subject i is in fold i mod k), a model is built from the other subjects with the ModelBuilder (the
  * same one as the final model: Procrustes, PCA, missing-data method), and each held-out subject's face is predicted
@@ -32,7 +34,7 @@ namespace cf
  * Cost: k model builds plus n × candidates predictions that reuse the fold's factorisation (one pass over the skull
  * rows each). Compute() invokes StartEvent, ProgressEvent after each fold (GetProgress) and EndEvent, as a filter's
  * Update does (it has no data output: the result is GetCalibration). Deterministic. Compute() throws when there are
- * fewer than 2 folds' worth of subjects (k ≥ 2 and every training fold ≥ 3 subjects). \ingroup CranioFaceShapeModel
+ * fewer than 2 folds' worth of subjects (k ≥ 2 and every training fold ≥ 3 subjects). \ingroup CranioFacePrediction
  */
 class FacePredictionCalibrator : public itk::ProcessObject
 {
@@ -65,15 +67,10 @@ public:
   /** Empty = every segment but the target. */
   void
   SetKnownSegments(const std::vector<std::string> & segments);
-  /** The predictions' skull warp (FaceFromSkullReconstructor::SkullWarp, on by default) and its parameters; the
-   * calibration records them, and a reconstructor uses the calibration only with the same settings. */
-  itkSetMacro(SkullWarp, bool);
-  itkGetConstMacro(SkullWarp, bool);
-  itkBooleanMacro(SkullWarp);
-  itkSetMacro(SkullWarpControlPoints, unsigned);
-  itkGetConstMacro(SkullWarpControlPoints, unsigned);
-  itkSetMacro(SkullWarpSmoothing, double);
-  itkGetConstMacro(SkullWarpSmoothing, double);
+  /** The predictions' skull warp (FaceFromSkullReconstructor::SetSkullWarp; SkullWarpSettings holds the defaults);
+   * the calibration records it, and a reconstructor uses the calibration only with the same settings. */
+  itkSetMacro(SkullWarp, SkullWarpSettings);
+  itkGetConstReferenceMacro(SkullWarp, SkullWarpSettings);
   /** Candidate σ² (mm²); the default is 0 and 10^(e/2) for e = −4 … 7 (0.01 … 3162 mm², half a decade apart:
    * the error is flat near its minimum). */
   void
@@ -89,11 +86,11 @@ public:
   static unsigned
   FeasibleNumberOfFolds(unsigned requested, unsigned subjects);
 
-  /** Runs the cross-validation; GetCalibration() is then ready for a model with `finalNumberOfModes` modes. */
+  /** Runs the cross-validation; GetCalibrationFor() then gives the calibration of the final model. */
   void
   Compute();
-  /** The result, for ShapeModel::SetPredictionCalibration (NumberOfModes to be set for the final model). */
-  const ShapeModel::PredictionCalibration &
+  /** The result without its NumberOfModes, which belongs to the final model (GetCalibrationFor). */
+  const FacePredictionCalibration &
   GetCalibration() const
   {
     return m_Calibration;
@@ -104,9 +101,10 @@ public:
   {
     return m_CandidateMeanErrors;
   }
-  /** Records the calibration in `model` (its modes, or NumberOfModes when set). */
-  void
-  ApplyTo(ShapeModel * model) const;
+  /** The calibration of the final `model` (its modes, or NumberOfModes when set), checked against it, for
+   * FaceFromSkullReconstructor::SetCalibration and FacePredictionCalibrationHDF5IO::Write. Throws before Compute(). */
+  FacePredictionCalibration
+  GetCalibrationFor(const ShapeModel * model) const;
 
 protected:
   FacePredictionCalibrator();
@@ -115,19 +113,17 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  ShapeSampleSet::ConstPointer      m_Samples;
-  ModelBuilderType                  m_ModelBuilder;
-  unsigned                          m_NumberOfFolds{ 5 };
-  unsigned                          m_NumberOfModes{ 0 };
-  std::string                       m_TargetSegment{ "face" };
-  std::vector<std::string>          m_KnownSegments;
-  std::vector<double>               m_Candidates;
-  bool                              m_SkullWarp{ true };
-  unsigned                          m_SkullWarpControlPoints{ 200 };
-  double                            m_SkullWarpSmoothing{ 0.0 };
-  ShapeModel::PredictionCalibration m_Calibration;
-  std::vector<double>               m_CandidateMeanErrors;
-  bool                              m_Computed{ false };
+  ShapeSampleSet::ConstPointer m_Samples;
+  ModelBuilderType             m_ModelBuilder;
+  unsigned                     m_NumberOfFolds{ 5 };
+  unsigned                     m_NumberOfModes{ 0 };
+  std::string                  m_TargetSegment{ "face" };
+  std::vector<std::string>     m_KnownSegments;
+  std::vector<double>          m_Candidates;
+  SkullWarpSettings            m_SkullWarp;
+  FacePredictionCalibration    m_Calibration;
+  std::vector<double>          m_CandidateMeanErrors;
+  bool                         m_Computed{ false };
 };
 } // namespace cf
 

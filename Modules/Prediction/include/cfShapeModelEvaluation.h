@@ -17,7 +17,7 @@ namespace cf
  * error against the number of modes (Fig. 6) and leave-one-out face prediction per subject and region
  * (Fig. 7) with the per-vertex mean error (Fig. 8). Distances are Euclidean per vertex in mm, averaged over the
  * vertices that are valid (and modelled); every function returns a CSVTable.
- * \ingroup CranioFaceShapeModel
+ * \ingroup CranioFacePrediction
  */
 
 /** Re-expresses samples on another representer with the same segment names (e.g. a minimal-fitting-volume
@@ -71,7 +71,8 @@ struct FacePredictionEvaluation
 };
 
 /** Predicts the target segment of every subject with `model` (the subjects may be the training ones: the error on
- * training subjects). `reconstructor` carries the method and settings. \ingroup CranioFaceShapeModelEvaluation */
+ * training subjects). `reconstructor` carries the method and settings, and the model's calibration when it has one
+ * (FaceFromSkullReconstructor::SetCalibration). \ingroup CranioFaceShapeModelEvaluation */
 FacePredictionEvaluation
 EvaluateFacePrediction(const ShapeModel & model, const ShapeSampleSet & samples,
                        FaceFromSkullReconstructor * reconstructor);
@@ -80,7 +81,8 @@ EvaluateFacePrediction(const ShapeModel & model, const ShapeSampleSet & samples,
  * the prediction of its target segment from its known segments (`reconstructor`). The subjects must already be
  * aligned (GeneralizedProcrustesFilter on the whole cohort, as in the paper). `calibrationFolds` > 0: each
  * left-out model is calibrated as BuildCraniofacialModel calibrates a model (FacePredictionCalibrator on the other
- * subjects, that many folds), so that a posterior with the default σ² selection is evaluated as it is used.
+ * subjects, that many folds), so that a posterior with the default σ² selection is evaluated as it is used; with 0,
+ * the left-out models have no calibration. `reconstructor` is left with the last left-out model and its calibration.
  * \ingroup CranioFaceShapeModelEvaluation */
 FacePredictionEvaluation
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,

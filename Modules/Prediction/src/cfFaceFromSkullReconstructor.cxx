@@ -2,7 +2,8 @@
 
 #include "cfMacro.h"
 #include "cfMeshMeasures.h"
-#include "cfShapeModelLinearAlgebra.h"
+
+#include "itkMultiThreaderBase.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -172,6 +173,21 @@ FaceFromSkullReconstructor::SetTargetSegment(const std::string & segment)
 }
 
 void
+FaceFromSkullReconstructor::SetSkullWarp(bool enabled)
+{
+  SkullWarpSettings settings = m_SkullWarp;
+  settings.Enabled = enabled;
+  this->SetSkullWarp(settings);
+}
+
+void
+FaceFromSkullReconstructor::SetCalibration(const std::optional<FacePredictionCalibration> & calibration)
+{
+  m_Calibration = calibration;
+  this->Modified();
+}
+
+void
 FaceFromSkullReconstructor::GenerateData()
 {
   const ShapeModel * model = this->GetModel();
@@ -264,7 +280,7 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   // it (SelectNoiseVariance) and the uncertainty factor only when asked (UpdateStdFactor), so that a sweep over σ²
   // (FacePredictionCalibrator) costs one pass over the skull rows per prediction.
   key << m_Method << ' ' << m_NumberOfModes << ' ' << m_NumberOfPLSComponents << ' ' << m_TargetSegment << ' '
-      << m_SkullWarp << ' ' << m_SkullWarpControlPoints << ' ' << m_SkullWarpSmoothing;
+      << m_SkullWarp.Enabled << ' ' << m_SkullWarp.ControlPoints << ' ' << m_SkullWarp.Smoothing;
   for (const auto & s : m_KnownSegments)
   {
     key << ' ' << s;
@@ -328,7 +344,7 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   {
     this->PreparePLS();
   }
-  else if (m_SkullWarp && m_Method == MethodType::Posterior)
+  else if (m_SkullWarp.Enabled && m_Method == MethodType::Posterior)
   {
     this->PrepareSkullWarp();
   }
@@ -363,15 +379,14 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
   }
   if (m_NoiseVarianceSelection == NoiseVarianceSelectionType::Automatic)
   {
-    if (model->HasPredictionCalibration())
+    if (m_Calibration)
     {
-      const auto &                   c = model->GetPredictionCalibration();
-      const std::vector<std::string> known =
+      const FacePredictionCalibration & c = *m_Calibration;
+      const std::vector<std::string>    known =
         model->GetRepresenter()->GetKnownSegmentNames(m_KnownSegments, m_TargetSegment);
-      const bool sameWarp = c.SkullWarpControlPoints == (m_SkullWarp ? m_SkullWarpControlPoints : 0u) &&
-                            (!m_SkullWarp || c.SkullWarpSmoothing == m_SkullWarpSmoothing);
-      if (c.TargetSegment == m_TargetSegment && c.KnownSegments == known && c.NumberOfModes == m_Cache.K && sameWarp)
+      if (c.IsFor(m_TargetSegment, known, m_Cache.K, m_SkullWarp))
       {
+        c.Validate(*model);
         m_SelectedNoiseVariance = c.NoiseVariance;
         m_UncertaintyScale = c.UncertaintyScale;
         m_LeaveOneOutRMS = c.MeanError;
@@ -382,7 +397,7 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
       {
         itkWarningMacro(<< "the model's prediction calibration is for " << c.TargetSegment << " from "
                         << c.KnownSegments.size() << " segment(s) with " << c.NumberOfModes << " modes, skull warp "
-                        << (c.SkullWarpControlPoints > 0 ? "on" : "off")
+                        << (c.SkullWarp.Enabled && c.SkullWarp.ControlPoints > 0 ? "on" : "off")
                         << ", not this prediction: σ² from the in-sample leave-one-out");
         m_Cache.WarnedAboutCalibration = true;
       }
@@ -496,40 +511,46 @@ FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
   }
   std::vector<std::vector<double>> sse(folds.size(), std::vector<double>(nGrid, 0.0));
   std::vector<std::vector<double>> pred(folds.size(), std::vector<double>(nGrid, 0.0));
-  detail::ParallelFor(static_cast<Eigen::Index>(folds.size()), [&](Eigen::Index f) {
-    const Eigen::Index i = folds[static_cast<size_t>(f)];
-    Eigen::MatrixXd    Yi(m, n - 1);
-    Yi << Y.leftCols(i), Y.rightCols(n - 1 - i);
-    const Eigen::VectorXd c = Yi.rowwise().mean();
-    Yi.colwise() -= c;
-    Eigen::VectorXd s2;
-    Eigen::MatrixXd Ub;
-    SortedEigen(Yi * Yi.transpose() / static_cast<double>(n - 2), s2, Ub);
-    Eigen::Index kf = 0;
-    while (kf < std::min<Eigen::Index>(k, n - 2) && s2[kf] > 1e-12 * s2[0])
-    {
-      ++kf;
-    }
-    const Eigen::MatrixXd Bf = Ub.leftCols(kf) * s2.head(kf).cwiseSqrt().asDiagonal();
-    const Eigen::MatrixXd CgB = Cg * Bf;
-    Eigen::VectorXd       lam;
-    Eigen::MatrixXd       E;
-    SortedEigen(Bf.transpose() * CgB, lam, E);
-    const Eigen::VectorXd r = Y.col(i) - c;
-    const Eigen::VectorXd h = E.transpose() * (CgB.transpose() * r);
-    const Eigen::MatrixXd BE = Bf * E;
-    const Eigen::VectorXd hd = (BE.transpose() * Cf * BE).diagonal();
-    for (size_t g = 0; g < nGrid; ++g)
-    {
-      const Eigen::VectorXd inv = InverseShifted(lam, grid[g]);
-      const Eigen::VectorXd e = BE * inv.cwiseProduct(h) - r;
-      // The coordinates hold the skull's projection only: its noise outside the span (τ² per coordinate)
-      // enters the coefficients too, adding τ²·Σ_j hd_j λ_j inv_j² to the expected face error.
-      const double noiseTerm = tau2 * (hd.array() * lam.array() * inv.array().square()).sum();
-      sse[static_cast<size_t>(f)][g] = e.dot(Cf * e) + noiseTerm;
-      pred[static_cast<size_t>(f)][g] = grid[g] * inv.dot(hd);
-    }
-  });
+  // One task per fold, each writing its own row: the result does not depend on the thread count.
+  auto threader = itk::MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0,
+    static_cast<itk::SizeValueType>(folds.size()),
+    [&](itk::SizeValueType f) {
+      const Eigen::Index i = folds[static_cast<size_t>(f)];
+      Eigen::MatrixXd    Yi(m, n - 1);
+      Yi << Y.leftCols(i), Y.rightCols(n - 1 - i);
+      const Eigen::VectorXd c = Yi.rowwise().mean();
+      Yi.colwise() -= c;
+      Eigen::VectorXd s2;
+      Eigen::MatrixXd Ub;
+      SortedEigen(Yi * Yi.transpose() / static_cast<double>(n - 2), s2, Ub);
+      Eigen::Index kf = 0;
+      while (kf < std::min<Eigen::Index>(k, n - 2) && s2[kf] > 1e-12 * s2[0])
+      {
+        ++kf;
+      }
+      const Eigen::MatrixXd Bf = Ub.leftCols(kf) * s2.head(kf).cwiseSqrt().asDiagonal();
+      const Eigen::MatrixXd CgB = Cg * Bf;
+      Eigen::VectorXd       lam;
+      Eigen::MatrixXd       E;
+      SortedEigen(Bf.transpose() * CgB, lam, E);
+      const Eigen::VectorXd r = Y.col(i) - c;
+      const Eigen::VectorXd h = E.transpose() * (CgB.transpose() * r);
+      const Eigen::MatrixXd BE = Bf * E;
+      const Eigen::VectorXd hd = (BE.transpose() * Cf * BE).diagonal();
+      for (size_t g = 0; g < nGrid; ++g)
+      {
+        const Eigen::VectorXd inv = InverseShifted(lam, grid[g]);
+        const Eigen::VectorXd e = BE * inv.cwiseProduct(h) - r;
+        // The coordinates hold the skull's projection only: its noise outside the span (τ² per coordinate)
+        // enters the coefficients too, adding τ²·Σ_j hd_j λ_j inv_j² to the expected face error.
+        const double noiseTerm = tau2 * (hd.array() * lam.array() * inv.array().square()).sum();
+        sse[static_cast<size_t>(f)][g] = e.dot(Cf * e) + noiseTerm;
+        pred[static_cast<size_t>(f)][g] = grid[g] * inv.dot(hd);
+      }
+    },
+    nullptr);
   size_t              best = 0;
   double              bestSSE = std::numeric_limits<double>::infinity();
   std::vector<double> total(nGrid, 0.0), totalPred(nGrid, 0.0);
@@ -644,7 +665,7 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
       observed.push_back(i);
     }
   }
-  const size_t        nc = std::min<size_t>(std::max(10u, m_SkullWarpControlPoints), observed.size());
+  const size_t        nc = std::min<size_t>(std::max(10u, m_SkullWarp.ControlPoints), observed.size());
   std::vector<double> distance(observed.size(), std::numeric_limits<double>::infinity());
   auto &              ctrl = m_Cache.WarpControlPoints;
   ctrl.clear();
@@ -679,7 +700,7 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
     {
       L(i, j) = L(j, i) = (pi - mu.segment<3>(3 * ctrl[static_cast<size_t>(j)])).norm();
     }
-    L(i, i) = -m_SkullWarpSmoothing; // the kernel |r| is conditionally negative definite: smoothing subtracts
+    L(i, i) = -m_SkullWarp.Smoothing; // the kernel |r| is conditionally negative definite: smoothing subtracts
     L(i, n) = L(n, i) = 1.0;
     for (int c = 0; c < 3; ++c)
     {
@@ -872,8 +893,16 @@ FaceFromSkullReconstructor::PrintSelf(std::ostream & os, itk::Indent indent) con
   os << indent << "ComputeUncertainty: " << (m_ComputeUncertainty ? "on" : "off") << '\n';
   os << indent << "UsedModelCalibration: " << (m_UsedModelCalibration ? "yes" : "no") << '\n';
   os << indent << "NumberOfPLSComponents: " << m_NumberOfPLSComponents << '\n';
-  os << indent << "SkullWarp: " << (m_SkullWarp ? "on" : "off") << " (" << m_SkullWarpControlPoints
-     << " control points, smoothing " << m_SkullWarpSmoothing << ")\n";
+  os << indent << "SkullWarp: " << m_SkullWarp << '\n';
+  os << indent << "Calibration: ";
+  if (m_Calibration)
+  {
+    os << *m_Calibration << '\n';
+  }
+  else
+  {
+    os << "none\n";
+  }
   os << indent << "AlignToModel: " << (m_AlignToModel ? "on" : "off") << '\n';
   os << indent << "AlignmentScaling: " << (m_AlignmentScaling ? "similarity" : "rigid") << '\n';
   os << indent << "SelectedNoiseVariance: " << m_SelectedNoiseVariance << '\n';

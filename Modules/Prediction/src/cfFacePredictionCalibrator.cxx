@@ -132,8 +132,6 @@ FacePredictionCalibrator::Compute()
   reconstructor->SetCalibrateUncertainty(false);
   reconstructor->SetNumberOfModes(m_NumberOfModes);
   reconstructor->SetSkullWarp(m_SkullWarp);
-  reconstructor->SetSkullWarpControlPoints(m_SkullWarpControlPoints);
-  reconstructor->SetSkullWarpSmoothing(m_SkullWarpSmoothing);
 
   auto setSubject = [&](const std::vector<TriangleMesh::Pointer> & meshes) {
     for (const auto & s : known)
@@ -259,14 +257,13 @@ FacePredictionCalibrator::Compute()
   {
     m_CandidateMeanErrors[c] = sumError[c] / count;
   }
-  m_Calibration = ShapeModel::PredictionCalibration();
+  m_Calibration = FacePredictionCalibration();
   m_Calibration.TargetSegment = m_TargetSegment;
   m_Calibration.KnownSegments = known;
   m_Calibration.NoiseVariance = m_Candidates[best];
   m_Calibration.UncertaintyScale = scale > 0.0 && std::isfinite(scale) ? scale : 1.0;
   m_Calibration.NumberOfFolds = k;
-  m_Calibration.SkullWarpControlPoints = m_SkullWarp ? m_SkullWarpControlPoints : 0;
-  m_Calibration.SkullWarpSmoothing = m_SkullWarp ? m_SkullWarpSmoothing : 0.0;
+  m_Calibration.SkullWarp = m_SkullWarp.Enabled ? m_SkullWarp : SkullWarpSettings::Disabled();
   m_Calibration.MeanError = m_CandidateMeanErrors[best];
   double leastSquares = std::numeric_limits<double>::quiet_NaN();
   for (size_t c = 0; c < nc; ++c)
@@ -283,8 +280,8 @@ FacePredictionCalibrator::Compute()
   this->InvokeEvent(itk::EndEvent());
 }
 
-void
-FacePredictionCalibrator::ApplyTo(ShapeModel * model) const
+FacePredictionCalibration
+FacePredictionCalibrator::GetCalibrationFor(const ShapeModel * model) const
 {
   if (!m_Computed)
   {
@@ -294,10 +291,11 @@ FacePredictionCalibrator::ApplyTo(ShapeModel * model) const
   {
     cfThrowMacro("prediction calibration: no model");
   }
-  ShapeModel::PredictionCalibration c = m_Calibration;
-  const auto                        m = model->GetNumberOfModes();
+  FacePredictionCalibration c = m_Calibration;
+  const auto                m = model->GetNumberOfModes();
   c.NumberOfModes = (m_NumberOfModes == 0 || m_NumberOfModes > m) ? m : m_NumberOfModes;
-  model->SetPredictionCalibration(c);
+  c.Validate(*model);
+  return c;
 }
 
 void
@@ -308,8 +306,7 @@ FacePredictionCalibrator::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "NumberOfModes: " << m_NumberOfModes << '\n';
   os << indent << "TargetSegment: " << m_TargetSegment << '\n';
   os << indent << "Candidates: " << m_Candidates.size() << '\n';
-  os << indent << "SkullWarp: " << (m_SkullWarp ? "on" : "off") << " (" << m_SkullWarpControlPoints
-     << " control points, smoothing " << m_SkullWarpSmoothing << ")\n";
+  os << indent << "SkullWarp: " << m_SkullWarp << '\n';
   if (m_Computed)
   {
     os << indent << "NoiseVariance: " << m_Calibration.NoiseVariance << '\n';

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -497,8 +498,9 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelE
   }
   for (IndexType i = 0; i < n; ++i)
   {
-    const auto others = samples.CreateLeaveOneOut(i);
-    const auto model = estimator->Estimate(*others);
+    const auto                               others = samples.CreateLeaveOneOut(i);
+    const auto                               model = estimator->Estimate(*others);
+    std::optional<FacePredictionCalibration> calibration;
     if (calibrationFolds > 0)
     {
       auto calibrator = FacePredictionCalibrator::New();
@@ -509,11 +511,10 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelE
       calibrator->SetTargetSegment(reconstructor->GetTargetSegment());
       calibrator->SetNumberOfModes(reconstructor->GetNumberOfModes());
       calibrator->SetSkullWarp(reconstructor->GetSkullWarp());
-      calibrator->SetSkullWarpControlPoints(reconstructor->GetSkullWarpControlPoints());
-      calibrator->SetSkullWarpSmoothing(reconstructor->GetSkullWarpSmoothing());
       calibrator->Compute();
-      calibrator->ApplyTo(model);
+      calibration = calibrator->GetCalibrationFor(model);
     }
+    reconstructor->SetCalibration(calibration);
     EvaluateInto(*model, *samples.CreateSubset({ i }), reconstructor, acc, table);
   }
   return Finish(*full, reconstructor->GetTargetSegment(), acc, std::move(table));

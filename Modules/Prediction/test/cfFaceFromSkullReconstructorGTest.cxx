@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include "cfMeshMeasures.h"
 #include "cfPCAShapeModelEstimator.h"
+#include "cfFacePredictionTestData.h"
 #include "cfShapeModelTestData.h"
 
 #include <gtest/gtest.h>

@@ -1,14 +1,16 @@
 #include "cfFacePredictionCalibrator.h"
 
+#include "cfFacePredictionCalibrationHDF5IO.h"
+#include "cfFacePredictionTestData.h"
 #include "cfFaceFromSkullReconstructor.h"
 #include "cfMeshMeasures.h"
-#include "cfShapeModelHDF5IO.h"
 #include "cfShapeModelTestData.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 using namespace cf;
 using Method = FaceFromSkullReconstructor::MethodType;
@@ -65,9 +67,7 @@ TEST(FacePredictionCalibrator, CrossValidatedNoiseVarianceBeatsLeastSquaresOnNew
 
   auto calibrator = MakeCalibrator(train);
   calibrator->Compute();
-  calibrator->ApplyTo(model);
-  ASSERT_TRUE(model->HasPredictionCalibration());
-  const auto & c = model->GetPredictionCalibration();
+  const FacePredictionCalibration c = calibrator->GetCalibrationFor(model);
   std::cout << "calibration: sigma2 " << c.NoiseVariance << ", scale " << c.UncertaintyScale << ", CV error "
             << c.MeanError << " (least squares " << c.LeastSquaresMeanError << "), within 2 sd " << c.FractionWithin2Sd
             << '\n';
@@ -80,6 +80,7 @@ TEST(FacePredictionCalibrator, CrossValidatedNoiseVarianceBeatsLeastSquaresOnNew
 
   auto r = FaceFromSkullReconstructor::New();
   r->SetModel(model);
+  r->SetCalibration(c);
   r->SetKnownSegments({ "cranium", "mandible" });
   r->SetMethod(Method::LeastSquares);
   const double ls = test::MeanFaceError(r, *test);
@@ -87,7 +88,7 @@ TEST(FacePredictionCalibrator, CrossValidatedNoiseVarianceBeatsLeastSquaresOnNew
   r->SetNoiseVarianceSelection(Selection::LeaveOneOut);
   const double inSample = test::MeanFaceError(r, *test);
   const double inSampleWithin = FractionWithin2Sd(r, *test);
-  r->SetNoiseVarianceSelection(Selection::Automatic); // the default: the model's calibration
+  r->SetNoiseVarianceSelection(Selection::Automatic); // the default: the calibration
   const double calibrated = test::MeanFaceError(r, *test);
   EXPECT_TRUE(r->GetUsedModelCalibration());
   EXPECT_EQ(r->GetSelectedNoiseVariance(), c.NoiseVariance);
@@ -102,7 +103,8 @@ TEST(FacePredictionCalibrator, CrossValidatedNoiseVarianceBeatsLeastSquaresOnNew
   EXPECT_LE(within, 0.995);
 
   // Calibrated with the skull warp (the default): a reconstructor without it does not use the calibration.
-  EXPECT_EQ(c.SkullWarpControlPoints, calibrator->GetSkullWarpControlPoints());
+  EXPECT_EQ(c.SkullWarp, calibrator->GetSkullWarp());
+  EXPECT_EQ(c.SkullWarp, SkullWarpSettings());
   r->SetSkullWarp(false);
   test::MeanFaceError(r, *test);
   EXPECT_FALSE(r->GetUsedModelCalibration());
@@ -125,16 +127,16 @@ TEST(FacePredictionCalibrator, IsStoredInTheModelFileAndRejectsImpossibleValues)
   calibrator->SetNumberOfFolds(3);
   calibrator->Compute();
   ASSERT_EQ(calibrator->GetCandidateMeanErrors().size(), calibrator->GetCandidates().size());
-  calibrator->ApplyTo(model);
+  const FacePredictionCalibration a = calibrator->GetCalibrationFor(model);
 
   const std::string path =
     (std::filesystem::temp_directory_path() / ("cfCalibration_" + std::to_string(::getpid()) + ".h5")).string();
-  ShapeModelHDF5IO::Write(model, path);
-  auto back = ShapeModelHDF5IO::Read(path);
-  std::remove(path.c_str());
-  ASSERT_TRUE(back->HasPredictionCalibration());
-  const auto & a = model->GetPredictionCalibration();
-  const auto & b = back->GetPredictionCalibration();
+  FacePredictionCalibrationHDF5IO::Write(model, a, path);
+  std::optional<FacePredictionCalibration> read;
+  auto                                     back = FacePredictionCalibrationHDF5IO::Read(path, read);
+  EXPECT_EQ(back->GetNumberOfModes(), model->GetNumberOfModes());
+  ASSERT_TRUE(read);
+  const FacePredictionCalibration b = *read;
   EXPECT_EQ(b.TargetSegment, "face");
   EXPECT_EQ(b.KnownSegments, a.KnownSegments);
   EXPECT_EQ(b.NumberOfModes, a.NumberOfModes);
@@ -144,27 +146,40 @@ TEST(FacePredictionCalibrator, IsStoredInTheModelFileAndRejectsImpossibleValues)
   EXPECT_EQ(b.MeanError, a.MeanError);
   EXPECT_EQ(b.LeastSquaresMeanError, a.LeastSquaresMeanError);
   EXPECT_EQ(b.FractionWithin2Sd, a.FractionWithin2Sd);
-  EXPECT_EQ(b.SkullWarpControlPoints, a.SkullWarpControlPoints);
-  EXPECT_GT(b.SkullWarpControlPoints, 0u);
-  EXPECT_EQ(b.SkullWarpSmoothing, a.SkullWarpSmoothing);
-  // A truncated copy with fewer modes than the calibration used drops it.
-  EXPECT_FALSE(model->CreateTruncated(1)->HasPredictionCalibration());
+  EXPECT_EQ(b.SkullWarp, a.SkullWarp);
+  EXPECT_GT(b.SkullWarp.ControlPoints, 0u);
+  // Without a calibration the file has no /cranioface/prediction, and reads back without one.
+  FacePredictionCalibrationHDF5IO::Write(model, std::nullopt, path);
+  FacePredictionCalibrationHDF5IO::Read(path, read);
+  EXPECT_FALSE(read);
+  // Without the warp it is recorded as such (skullWarpControlPoints 0).
+  FacePredictionCalibration noWarp = a;
+  noWarp.SkullWarp = SkullWarpSettings::Disabled();
+  FacePredictionCalibrationHDF5IO::Write(model, noWarp, path);
+  FacePredictionCalibrationHDF5IO::Read(path, read);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->SkullWarp, SkullWarpSettings::Disabled());
+  std::remove(path.c_str());
 
-  ShapeModel::PredictionCalibration bad = a;
+  FacePredictionCalibration bad = a;
   bad.NoiseVariance = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(model->SetPredictionCalibration(bad), itk::ExceptionObject);
+  EXPECT_THROW(bad.Validate(*model), itk::ExceptionObject);
   bad = a;
   bad.TargetSegment = "ear";
-  EXPECT_THROW(model->SetPredictionCalibration(bad), itk::ExceptionObject);
+  EXPECT_THROW(bad.Validate(*model), itk::ExceptionObject);
   bad = a;
   bad.UncertaintyScale = 0.0;
-  EXPECT_THROW(model->SetPredictionCalibration(bad), itk::ExceptionObject);
+  EXPECT_THROW(bad.Validate(*model), itk::ExceptionObject);
   bad = a;
-  bad.SkullWarpSmoothing = -1.0;
-  EXPECT_THROW(model->SetPredictionCalibration(bad), itk::ExceptionObject);
+  bad.SkullWarp.Smoothing = -1.0;
+  EXPECT_THROW(bad.Validate(*model), itk::ExceptionObject);
   bad = a;
   bad.NumberOfModes = model->GetNumberOfModes() + 1;
-  EXPECT_THROW(model->SetPredictionCalibration(bad), itk::ExceptionObject);
+  EXPECT_THROW(bad.Validate(*model), itk::ExceptionObject);
+  EXPECT_THROW(FacePredictionCalibrationHDF5IO::Write(model, bad, path), itk::ExceptionObject);
+  EXPECT_FALSE(std::filesystem::exists(path));
+  // A calibration for fewer modes does not fit a model truncated below them.
+  EXPECT_THROW(a.Validate(*model->CreateTruncated(1)), itk::ExceptionObject);
 }
 
 TEST(FacePredictionCalibrator, RejectsTooFewSubjectsAndMissingBuilder)
@@ -190,7 +205,7 @@ TEST(FacePredictionCalibrator, RejectsTooFewSubjectsAndMissingBuilder)
   none->SetSamples(few);
   EXPECT_THROW(none->Compute(), itk::ExceptionObject);
   EXPECT_THROW(c->SetCandidates({ -1.0 }), itk::ExceptionObject);
-  EXPECT_THROW(none->ApplyTo(test::BuildModel(few)), itk::ExceptionObject);
+  EXPECT_THROW(none->GetCalibrationFor(test::BuildModel(few)), itk::ExceptionObject);
 
   // The callers' rule: at most one fold per subject, none when a fold would keep fewer than 3 training subjects.
   EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(5, 100), 5u);

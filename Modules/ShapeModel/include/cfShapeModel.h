@@ -163,39 +163,6 @@ public:
   double
   ComputeMahalanobisDistance(const VectorType & x) const;
 
-  /** How well the posterior face prediction of this model generalises, measured by cross-validation on the
-   * training meshes when the model was built (FacePredictionCalibrator): the noise variance σ² the
-   * FaceFromSkullReconstructor uses by default and the factor of its predicted covariance. Valid for the segments
-   * and number of modes it names. Stored in the model file (/cranioface/prediction). */
-  struct PredictionCalibration
-  {
-    std::string              TargetSegment;
-    std::vector<std::string> KnownSegments;
-    IndexType                NumberOfModes{ 0 };      ///< modes the predictions used
-    double                   NoiseVariance{ 0.0 };    ///< σ² (mm², in the model's frame)
-    double                   UncertaintyScale{ 1.0 }; ///< observed / predicted squared error along the normals
-    unsigned                 NumberOfFolds{ 0 };
-    double                   MeanError{ 0.0 }; ///< cross-validated mean face vertex error (mm)
-    double   LeastSquaresMeanError{ 0.0 };     ///< the same for σ² = 0 (least squares; with the warp if used)
-    double   FractionWithin2Sd{ 0.0 };         ///< cross-validated, after calibration, along the normals
-    unsigned SkullWarpControlPoints{ 0 };      ///< the predictions' skull warp (0: without it)
-    double   SkullWarpSmoothing{ 0.0 };        ///< its smoothing (mm)
-  };
-  void
-  SetPredictionCalibration(const PredictionCalibration & calibration);
-  void
-  ClearPredictionCalibration();
-  bool
-  HasPredictionCalibration() const
-  {
-    return m_HasPredictionCalibration;
-  }
-  const PredictionCalibration &
-  GetPredictionCalibration() const
-  {
-    return m_PredictionCalibration;
-  }
-
   /** Meshes of a shape vector, one per segment. */
   std::vector<TriangleMesh::Pointer>
   VectorToMeshes(const VectorType & x) const;
@@ -231,8 +198,6 @@ private:
   std::vector<std::string>           m_SubjectNames;
   std::vector<Landmark>              m_Landmarks;
   std::string                        m_BuilderName;
-  PredictionCalibration              m_PredictionCalibration;
-  bool                               m_HasPredictionCalibration{ false };
   std::map<std::string, std::string> m_BuilderParameters;
   std::string                        m_BuildTime;
 };

@@ -3,7 +3,9 @@
 
 #include "cfShapeModel.h"
 
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace cf
 {
@@ -23,16 +25,65 @@ namespace cf
  * polygon meshes, and datasets whose shapes disagree, hold non-finite values, negative variances, triangle
  * indices out of range or a basis that is not orthonormal. Files from statismo without /cranioface load as one
  * segment named "shape". Writing goes to a temporary name renamed when complete.
+ *
+ * A module that keeps its own data in the model file (the Prediction module's /cranioface/prediction) passes
+ * Write and Read a function that writes or reads its groups through GroupWriter / GroupReader while the file is
+ * open: those groups go into the same temporary file before the rename, so they and the model appear together or
+ * not at all, and this class needs to know nothing of them.
  * \ingroup CranioFaceShapeModel
  */
 class ShapeModelHDF5IO
 {
 public:
+  /** Writes datasets into the model file being written, in the encodings of the model's own datasets (32-bit
+   * integers, doubles, fixed-length strings; a list of strings as one newline-separated string). Throws naming the
+   * file and the path on failure. */
+  class GroupWriter
+  {
+  public:
+    virtual ~GroupWriter() = default;
+    virtual void
+    Group(const std::string & path) = 0;
+    virtual void
+    Int(const std::string & path, int value) = 0;
+    virtual void
+    Double(const std::string & path, double value) = 0;
+    virtual void
+    String(const std::string & path, const std::string & value) = 0;
+    virtual void
+    Lines(const std::string & path, const std::vector<std::string> & lines) = 0;
+  };
+  /** Reads datasets of the model file being read; throws one line naming the file and the path when a dataset is
+   * missing or of the wrong kind. */
+  class GroupReader
+  {
+  public:
+    virtual ~GroupReader() = default;
+    /** True when every component of the path exists. */
+    virtual bool
+    Exists(const std::string & path) const = 0;
+    /** A numeric dataset holding one value. */
+    virtual double
+    Scalar(const std::string & path) const = 0;
+    virtual std::string
+    String(const std::string & path) const = 0;
+    /** A list written by GroupWriter::Lines (empty for an empty string). */
+    virtual std::vector<std::string>
+    Lines(const std::string & path) const = 0;
+    virtual const std::string &
+    GetFileName() const = 0;
+  };
+  /** Writes the caller's groups after the model's, before the file is closed and renamed into place. */
+  using ExtraGroupsWriter = std::function<void(GroupWriter &)>;
+  /** Reads the caller's groups once the model's statistics, representer, scores and landmarks are read. */
+  using ExtraGroupsReader = std::function<void(const GroupReader &, const ShapeModel &)>;
+
   /** Throws naming the file on failure; never leaves a partial file at `fileName`. */
   static void
-  Write(const ShapeModel * model, const std::string & fileName);
+  Write(const ShapeModel * model, const std::string & fileName,
+        const ExtraGroupsWriter & extraGroups = ExtraGroupsWriter());
   static ShapeModel::Pointer
-  Read(const std::string & fileName);
+  Read(const std::string & fileName, const ExtraGroupsReader & extraGroups = ExtraGroupsReader());
 
   ShapeModelHDF5IO() = delete;
 };

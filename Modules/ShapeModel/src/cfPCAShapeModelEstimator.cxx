@@ -37,6 +37,36 @@ SortedEigen(const Eigen::MatrixXd & S, Eigen::VectorXd & values, Eigen::MatrixXd
   vectors = eig.eigenvectors().rowwise().reverse();
   values = values.cwiseMax(0.0);
 }
+
+/** The PPCA E-step of one subject: the posterior of its latent coordinates given its observed rows (all but
+ * `missingRows`), M = W_oᵀW_o + σ²I (W_oᵀW_o = WᵀW − W_mᵀW_m), E[z] = M⁻¹W_oᵀ(x_o − μ_o). Shared by the EM
+ * iterations and the final scores. */
+struct LatentPosterior
+{
+  Eigen::MatrixXd              MissingRows; // W_m
+  Eigen::LDLT<Eigen::MatrixXd> M;
+  Eigen::VectorXd              Mean; // E[z]
+};
+
+LatentPosterior
+ComputeLatentPosterior(const Eigen::MatrixXd & W, const Eigen::MatrixXd & WtW,
+                       const Eigen::Ref<const Eigen::VectorXd> & x, const Eigen::VectorXd & mu,
+                       const std::vector<ShapeRepresenter::IndexType> & missingRows, double sigma2)
+{
+  LatentPosterior p;
+  Eigen::VectorXd r = x - mu;
+  p.MissingRows.resize(static_cast<Eigen::Index>(missingRows.size()), W.cols());
+  for (size_t k = 0; k < missingRows.size(); ++k)
+  {
+    r[missingRows[k]] = 0.0;
+    p.MissingRows.row(static_cast<Eigen::Index>(k)) = W.row(missingRows[k]);
+  }
+  Eigen::MatrixXd M = WtW - p.MissingRows.transpose() * p.MissingRows;
+  M.diagonal().array() += sigma2;
+  p.M.compute(M);
+  p.Mean = p.M.solve(W.transpose() * r);
+  return p;
+}
 } // namespace
 
 PCAShapeModelEstimator::PCAShapeModelEstimator()
@@ -366,19 +396,11 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     std::vector<Eigen::MatrixXd> WmSigma(static_cast<size_t>(n));
     // E-step, one subject per task (independent, so the result does not depend on the thread count).
     detail::ParallelFor(n, [&](Eigen::Index j) {
-      const auto &    rows = missingRows[static_cast<size_t>(j)];
-      Eigen::VectorXd r = Xc.col(j) - mu;
-      Eigen::MatrixXd Wm(static_cast<Eigen::Index>(rows.size()), q);
-      for (size_t k = 0; k < rows.size(); ++k)
-      {
-        r[rows[k]] = 0.0;
-        Wm.row(static_cast<Eigen::Index>(k)) = W.row(rows[k]);
-      }
-      Eigen::MatrixXd M = WtW - Wm.transpose() * Wm;
-      M.diagonal().array() += sigma2;
-      Eigen::LDLT<Eigen::MatrixXd> ldlt(M);
-      const Eigen::VectorXd        z = ldlt.solve(W.transpose() * r);
-      Sigma[static_cast<size_t>(j)] = sigma2 * ldlt.solve(Eigen::MatrixXd::Identity(q, q));
+      const auto &            rows = missingRows[static_cast<size_t>(j)];
+      const LatentPosterior   posterior = ComputeLatentPosterior(W, WtW, Xc.col(j), mu, rows, sigma2);
+      const Eigen::MatrixXd & Wm = posterior.MissingRows;
+      const Eigen::VectorXd & z = posterior.Mean;
+      Sigma[static_cast<size_t>(j)] = sigma2 * posterior.M.solve(Eigen::MatrixXd::Identity(q, q));
       Z.col(j) = z;
       Xhat.col(j) = Xc.col(j);
       if (!rows.empty())
@@ -462,17 +484,8 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
   {
     const Eigen::MatrixXd WtW = W.transpose() * W;
     detail::ParallelFor(n, [&](Eigen::Index j) {
-      const auto &    rows = missingRows[static_cast<size_t>(j)];
-      Eigen::VectorXd r = Xc.col(j) - mu;
-      Eigen::MatrixXd Wm(static_cast<Eigen::Index>(rows.size()), q);
-      for (size_t k = 0; k < rows.size(); ++k)
-      {
-        r[rows[k]] = 0.0;
-        Wm.row(static_cast<Eigen::Index>(k)) = W.row(rows[k]);
-      }
-      Eigen::MatrixXd M = WtW - Wm.transpose() * Wm;
-      M.diagonal().array() += sigma2;
-      scores.col(j) = R.transpose() * M.ldlt().solve(W.transpose() * r);
+      scores.col(j) =
+        R.transpose() * ComputeLatentPosterior(W, WtW, Xc.col(j), mu, missingRows[static_cast<size_t>(j)], sigma2).Mean;
     });
   }
   double noise = sigma2;

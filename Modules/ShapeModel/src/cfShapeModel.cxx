@@ -262,11 +262,6 @@ ShapeModel::CreateTruncated(IndexType numberOfModes) const
   out->m_BuilderParameters = m_BuilderParameters;
   out->m_BuilderParameters["truncatedToModes"] = std::to_string(k);
   out->m_BuildTime = m_BuildTime;
-  if (m_HasPredictionCalibration && m_PredictionCalibration.NumberOfModes <= k)
-  {
-    out->m_PredictionCalibration = m_PredictionCalibration;
-    out->m_HasPredictionCalibration = true;
-  }
   return out;
 }
 
@@ -288,48 +283,6 @@ ShapeModel::DeepCopy(const ShapeModel * other)
   m_BuilderName = other->m_BuilderName;
   m_BuilderParameters = other->m_BuilderParameters;
   m_BuildTime = other->m_BuildTime;
-  m_PredictionCalibration = other->m_PredictionCalibration;
-  m_HasPredictionCalibration = other->m_HasPredictionCalibration;
-  this->Modified();
-}
-
-void
-ShapeModel::SetPredictionCalibration(const PredictionCalibration & c)
-{
-  if (m_Representer.IsNull())
-  {
-    cfThrowMacro("prediction calibration: set the model's parameters first");
-  }
-  m_Representer->RequireSegment(c.TargetSegment);
-  for (const auto & s : c.KnownSegments)
-  {
-    if (s == c.TargetSegment)
-    {
-      cfThrowMacro("prediction calibration: segment '" << s << "' is both known and the target");
-    }
-    m_Representer->RequireSegment(s);
-  }
-  if (!(std::isfinite(c.NoiseVariance) && c.NoiseVariance >= 0.0) ||
-      !(std::isfinite(c.UncertaintyScale) && c.UncertaintyScale > 0.0) || !std::isfinite(c.MeanError) ||
-      !(std::isfinite(c.SkullWarpSmoothing) && c.SkullWarpSmoothing >= 0.0) || c.NumberOfModes < 1 ||
-      c.NumberOfModes > m_Basis.cols())
-  {
-    cfThrowMacro("prediction calibration: σ² " << c.NoiseVariance << ", uncertainty scale " << c.UncertaintyScale
-                                               << ", modes " << c.NumberOfModes << " of " << m_Basis.cols()
-                                               << ", skull warp smoothing " << c.SkullWarpSmoothing
-                                               << ": σ² ≥ 0, scale > 0, smoothing ≥ 0 and 1 ≤ modes ≤ the model's "
-                                                  "are required");
-  }
-  m_PredictionCalibration = c;
-  m_HasPredictionCalibration = true;
-  this->Modified();
-}
-
-void
-ShapeModel::ClearPredictionCalibration()
-{
-  m_PredictionCalibration = PredictionCalibration();
-  m_HasPredictionCalibration = false;
   this->Modified();
 }
 
@@ -365,13 +318,6 @@ ShapeModel::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "NumberOfTrainingSubjects: " << m_Scores.cols() << '\n';
   os << indent << "NumberOfLandmarks: " << m_Landmarks.size() << '\n';
   os << indent << "Builder: " << m_BuilderName << '\n';
-  if (m_HasPredictionCalibration)
-  {
-    const auto & c = m_PredictionCalibration;
-    os << indent << "PredictionCalibration: " << c.TargetSegment << " from " << c.KnownSegments.size()
-       << " segment(s), σ² " << c.NoiseVariance << ", uncertainty scale " << c.UncertaintyScale << ", "
-       << c.NumberOfFolds << " folds, mean error " << c.MeanError << " mm\n";
-  }
   for (const auto & kv : m_BuilderParameters)
   {
     os << indent << "  " << kv.first << ": " << kv.second << '\n';

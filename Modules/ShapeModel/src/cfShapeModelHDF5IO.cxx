@@ -71,8 +71,40 @@ private:
   herr_t (*m_Close)(hid_t);
 };
 
+std::string
+JoinLines(const std::vector<std::string> & v)
+{
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i)
+  {
+    s += (i ? "\n" : "") + v[i];
+  }
+  return s;
+}
+
+std::vector<std::string>
+SplitLines(const std::string & s, size_t expected)
+{
+  std::vector<std::string> out;
+  if (expected == 0)
+  {
+    return out;
+  }
+  std::istringstream is(s);
+  std::string        line;
+  while (std::getline(is, line))
+  {
+    out.push_back(line);
+  }
+  while (out.size() < expected)
+  {
+    out.emplace_back();
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------------------------------------- writing
-class Writer
+class Writer final : public ShapeModelHDF5IO::GroupWriter
 {
 public:
   Writer(hid_t file, std::string fileName)
@@ -81,7 +113,7 @@ public:
   {}
 
   void
-  Group(const std::string & path)
+  Group(const std::string & path) override
   {
     Handle g(H5Gcreate2(m_File, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     this->Check(g.ok(), path);
@@ -108,12 +140,12 @@ public:
   }
 
   void
-  Int(const std::string & path, int value)
+  Int(const std::string & path, int value) override
   {
     this->Dataset(path, H5T_STD_I32LE, H5T_NATIVE_INT, {}, &value);
   }
   void
-  Double(const std::string & path, double value)
+  Double(const std::string & path, double value) override
   {
     this->Dataset(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
   }
@@ -147,13 +179,18 @@ public:
     this->Dataset(path, H5T_STD_I64LE, H5T_NATIVE_INT64, { static_cast<hsize_t>(v.size()) }, v.data());
   }
   void
-  String(const std::string & path, const std::string & value)
+  String(const std::string & path, const std::string & value) override
   {
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(type.get(), std::max<size_t>(1, value.size()));
     H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
     const std::string padded = value.empty() ? std::string(1, '\0') : value;
     this->Dataset(path, type.get(), type.get(), {}, padded.data());
+  }
+  void
+  Lines(const std::string & path, const std::vector<std::string> & lines) override
+  {
+    this->String(path, JoinLines(lines));
   }
   void
   StringAttribute(const std::string & object, const std::string & name, const std::string & value)
@@ -183,40 +220,8 @@ private:
   std::string m_FileName;
 };
 
-std::string
-JoinLines(const std::vector<std::string> & v)
-{
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i)
-  {
-    s += (i ? "\n" : "") + v[i];
-  }
-  return s;
-}
-
-std::vector<std::string>
-SplitLines(const std::string & s, size_t expected)
-{
-  std::vector<std::string> out;
-  if (expected == 0)
-  {
-    return out;
-  }
-  std::istringstream is(s);
-  std::string        line;
-  while (std::getline(is, line))
-  {
-    out.push_back(line);
-  }
-  while (out.size() < expected)
-  {
-    out.emplace_back();
-  }
-  return out;
-}
-
 // ---------------------------------------------------------------------------------------------- reading
-class Reader
+class Reader final : public ShapeModelHDF5IO::GroupReader
 {
 public:
   Reader(hid_t file, std::string fileName)
@@ -226,7 +231,7 @@ public:
 
   /** True when every component of the path exists. */
   bool
-  Exists(const std::string & path) const
+  Exists(const std::string & path) const override
   {
     std::string partial;
     size_t      start = 1;
@@ -311,7 +316,7 @@ public:
   }
 
   double
-  Scalar(const std::string & path) const
+  Scalar(const std::string & path) const override
   {
     std::vector<hsize_t> dims;
     const auto           v = this->Doubles(path, dims);
@@ -323,7 +328,7 @@ public:
   }
 
   std::string
-  String(const std::string & path) const
+  String(const std::string & path) const override
   {
     Handle d(this->Open(path), H5Dclose);
     Handle type(H5Dget_type(d.get()), H5Tclose);
@@ -351,8 +356,19 @@ public:
     cfThrowMacro(m_FileName << ": " << path << ": " << problem);
   }
 
+  std::vector<std::string>
+  Lines(const std::string & path) const override
+  {
+    const std::string s = this->String(path);
+    if (s.empty())
+    {
+      return {};
+    }
+    return SplitLines(s, static_cast<size_t>(std::count(s.begin(), s.end(), '\n') + 1));
+  }
+
   const std::string &
-  FileName() const
+  GetFileName() const override
   {
     return m_FileName;
   }
@@ -413,7 +429,7 @@ private:
 } // namespace
 
 void
-ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName)
+ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName, const ExtraGroupsWriter & extraGroups)
 {
   if (model == nullptr || model->GetRepresenter() == nullptr || model->GetDimension() == 0)
   {
@@ -510,25 +526,13 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName)
         ids.push_back(l.PointId);
       }
       w.Int("/cranioface/numberOfLandmarks", static_cast<int>(ids.size()));
-      w.String("/cranioface/landmarkNames", JoinLines(names));
-      w.String("/cranioface/landmarkSegments", JoinLines(segments));
+      w.Lines("/cranioface/landmarkNames", names);
+      w.Lines("/cranioface/landmarkSegments", segments);
       w.IndexVector("/cranioface/landmarkPointIds", ids);
-      w.String("/cranioface/subjectNames", JoinLines(model->GetSubjectNames()));
-      if (model->HasPredictionCalibration())
+      w.Lines("/cranioface/subjectNames", model->GetSubjectNames());
+      if (extraGroups)
       {
-        const auto & c = model->GetPredictionCalibration();
-        w.Group("/cranioface/prediction");
-        w.String("/cranioface/prediction/targetSegment", c.TargetSegment);
-        w.String("/cranioface/prediction/knownSegments", JoinLines(c.KnownSegments));
-        w.Int("/cranioface/prediction/numberOfModes", static_cast<int>(c.NumberOfModes));
-        w.Double("/cranioface/prediction/noiseVariance", c.NoiseVariance);
-        w.Double("/cranioface/prediction/uncertaintyScale", c.UncertaintyScale);
-        w.Int("/cranioface/prediction/numberOfFolds", static_cast<int>(c.NumberOfFolds));
-        w.Double("/cranioface/prediction/meanError", c.MeanError);
-        w.Double("/cranioface/prediction/leastSquaresMeanError", c.LeastSquaresMeanError);
-        w.Double("/cranioface/prediction/fractionWithin2Sd", c.FractionWithin2Sd);
-        w.Int("/cranioface/prediction/skullWarpControlPoints", static_cast<int>(c.SkullWarpControlPoints));
-        w.Double("/cranioface/prediction/skullWarpSmoothing", c.SkullWarpSmoothing);
+        extraGroups(w);
       }
     }
     catch (...)
@@ -550,7 +554,7 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName)
 }
 
 ShapeModel::Pointer
-ShapeModelHDF5IO::Read(const std::string & fileName)
+ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & extraGroups)
 {
   {
     std::ifstream probe(fileName, std::ios::binary);
@@ -803,41 +807,9 @@ ShapeModelHDF5IO::Read(const std::string & fileName)
       cfThrowMacro(fileName << ": " << e.GetDescription());
     }
   }
-  if (r.Exists("/cranioface/prediction"))
+  if (extraGroups)
   {
-    const std::string                 g = "/cranioface/prediction/";
-    ShapeModel::PredictionCalibration c;
-    c.TargetSegment = r.String(g + "targetSegment");
-    const std::string known = r.String(g + "knownSegments");
-    if (!known.empty())
-    {
-      c.KnownSegments = SplitLines(known, static_cast<size_t>(std::count(known.begin(), known.end(), '\n') + 1));
-    }
-    c.NumberOfModes = static_cast<ShapeModel::IndexType>(r.Scalar(g + "numberOfModes"));
-    c.NoiseVariance = r.Scalar(g + "noiseVariance");
-    c.UncertaintyScale = r.Scalar(g + "uncertaintyScale");
-    c.NumberOfFolds = static_cast<unsigned>(r.Scalar(g + "numberOfFolds"));
-    c.MeanError = r.Scalar(g + "meanError");
-    c.LeastSquaresMeanError = r.Scalar(g + "leastSquaresMeanError");
-    c.FractionWithin2Sd = r.Scalar(g + "fractionWithin2Sd");
-    if (r.Exists(g + "skullWarpControlPoints")) // absent in files written before the skull warp
-    {
-      const double points = r.Scalar(g + "skullWarpControlPoints");
-      if (!(points >= 0.0 && points <= 1e9))
-      {
-        cfThrowMacro(fileName << ": " << g << "skullWarpControlPoints is " << points << " (a count ≥ 0 was expected)");
-      }
-      c.SkullWarpControlPoints = static_cast<unsigned>(points);
-      c.SkullWarpSmoothing = r.Scalar(g + "skullWarpSmoothing");
-    }
-    try
-    {
-      model->SetPredictionCalibration(c);
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      cfThrowMacro(fileName << ": /cranioface/prediction: " << e.GetDescription());
-    }
+    extraGroups(r, *model);
   }
   std::string                        builderName, buildTime;
   std::map<std::string, std::string> parameters;

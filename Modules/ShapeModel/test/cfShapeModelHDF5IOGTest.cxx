@@ -7,6 +7,9 @@
 
 #include <cstdio>
 #include <fstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
 
 using namespace cf;
 
@@ -175,4 +178,46 @@ TEST(ShapeModelHDF5IO, RejectsMalformedFiles)
   EXPECT_NE(ReadError(skew).find("orthonormal"), std::string::npos) << ReadError(skew);
   // writing into a missing folder fails cleanly and leaves nothing
   EXPECT_THROW(ShapeModelHDF5IO::Write(model, Output("no-such-folder/model.h5")), itk::ExceptionObject);
+}
+
+// Another module's groups (the Prediction module's calibration) go into the same file through the hooks, and a
+// failure while writing them leaves nothing behind, as a failure while writing the model does.
+TEST(ShapeModelHDF5IO, ExtraGroupsShareTheModelsAtomicWrite)
+{
+  auto              model = MakeModel();
+  const std::string file = Output("cfShapeModelExtraGroups.h5");
+  ShapeModelHDF5IO::Write(model, file, [](ShapeModelHDF5IO::GroupWriter & w) {
+    w.Group("/extra");
+    w.Int("/extra/count", 3);
+    w.Double("/extra/value", 0.25);
+    w.String("/extra/name", "face");
+    w.Lines("/extra/list", { "cranium", "mandible" });
+    w.Lines("/extra/none", {});
+  });
+  bool read = false;
+  auto back = ShapeModelHDF5IO::Read(file, [&](const ShapeModelHDF5IO::GroupReader & r, const ShapeModel & m) {
+    read = true;
+    EXPECT_EQ(m.GetNumberOfModes(), model->GetNumberOfModes());
+    EXPECT_EQ(m.GetLandmarks().size(), 2u);
+    EXPECT_EQ(r.GetFileName(), file);
+    EXPECT_TRUE(r.Exists("/extra/count"));
+    EXPECT_FALSE(r.Exists("/extra/missing"));
+    EXPECT_FALSE(r.Exists("/missing/count"));
+    EXPECT_EQ(r.Scalar("/extra/count"), 3.0);
+    EXPECT_EQ(r.Scalar("/extra/value"), 0.25);
+    EXPECT_EQ(r.String("/extra/name"), "face");
+    EXPECT_EQ(r.Lines("/extra/list"), std::vector<std::string>({ "cranium", "mandible" }));
+    EXPECT_TRUE(r.Lines("/extra/none").empty());
+    EXPECT_THROW(r.Scalar("/extra/missing"), itk::ExceptionObject);
+  });
+  EXPECT_TRUE(read);
+  EXPECT_EQ((back->GetMean() - model->GetMean()).cwiseAbs().maxCoeff(), 0.0);
+
+  const std::string failed = Output("cfShapeModelExtraGroupsFailed.h5");
+  std::remove(failed.c_str());
+  EXPECT_THROW(
+    ShapeModelHDF5IO::Write(model, failed, [](ShapeModelHDF5IO::GroupWriter & w) { w.Int("/no/such/group/value", 1); }),
+    itk::ExceptionObject);
+  EXPECT_FALSE(std::ifstream(failed).good());
+  EXPECT_FALSE(std::ifstream(failed + ".tmp" + std::to_string(static_cast<long>(::getpid()))).good());
 }

@@ -1,9 +1,9 @@
 #ifndef cfShapeModelTestData_h
 #define cfShapeModelTestData_h
 
-// Synthetic cohorts for the ShapeModel tests: template meshes (latitude–longitude patches of spheres) for
-// "cranium", "mandible" and "face", and subjects drawn from a known linear Gaussian model, so that every
-// statistic has a known truth.
+// Synthetic cohorts for the ShapeModel and Prediction tests and the CLI regression cohort (the library
+// cfShapeModelTestData): template meshes (latitude–longitude patches of spheres) for "cranium", "mandible" and
+// "face", and subjects drawn from a known linear Gaussian model, so that every statistic has a known truth.
 
 #include "cfShapeModel.h"
 #include "cfShapeSampleSet.h"
@@ -14,7 +14,6 @@
 
 namespace cf
 {
-class FaceFromSkullReconstructor;
 namespace test
 {
 /** A patch of a sphere: nu × nv grid between the given latitudes (radians), "Region" = latitude band (0..2). */
@@ -53,10 +52,6 @@ MakeSkullFaceModel(const ShapeRepresenter * rep, int shared, int skullOnly, int 
 /** PCA of `samples` (no alignment): `modes` modes, or every mode with non-zero variance when 0. */
 ShapeModel::Pointer
 BuildModel(const ShapeSampleSet * samples, unsigned modes = 0);
-
-/** Mean face vertex error (mm) of r's predictions (Predict, the model's frame) for the subjects of `test`. */
-double
-MeanFaceError(FaceFromSkullReconstructor * r, const ShapeSampleSet & test);
 
 /** Marks the points of `segment` above height z (the "vault") invalid in every second subject. */
 void

@@ -1,3 +1,3 @@
-if(TARGET CranioFaceShapeModel)
-  cf_add_benchmark(cfShapeModelBenchmark SOURCES cfShapeModelBenchmark.cxx LIBRARIES CranioFaceShapeModel)
+if(TARGET CranioFacePrediction)
+  cf_add_benchmark(cfShapeModelBenchmark SOURCES cfShapeModelBenchmark.cxx LIBRARIES CranioFacePrediction)
 endif()

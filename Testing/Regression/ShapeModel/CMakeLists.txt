@@ -1,13 +1,11 @@
 # Regression tests of the ShapeModel CLIs (BuildCraniofacialModel, ReconstructFace, EvaluateCraniofacialModel)
 # on a small synthetic cohort (cfMakeSyntheticCraniofacialCohort: 8 subjects drawn from a known linear model),
 # run the way 3D Slicer runs them, plus bad inputs.
-if(NOT TARGET CranioFaceShapeModel OR NOT TARGET BuildCraniofacialModel)
+if(NOT TARGET CranioFacePrediction OR NOT TARGET BuildCraniofacialModel)
   return()
 endif()
-add_executable(cfMakeSyntheticCraniofacialCohort cfMakeSyntheticCraniofacialCohort.cxx
-  ${PROJECT_SOURCE_DIR}/Modules/ShapeModel/test/cfShapeModelTestData.cxx)
-target_include_directories(cfMakeSyntheticCraniofacialCohort PRIVATE ${PROJECT_SOURCE_DIR}/Modules/ShapeModel/test)
-target_link_libraries(cfMakeSyntheticCraniofacialCohort PRIVATE CranioFaceShapeModel CranioFaceIO)
+add_executable(cfMakeSyntheticCraniofacialCohort cfMakeSyntheticCraniofacialCohort.cxx)
+target_link_libraries(cfMakeSyntheticCraniofacialCohort PRIVATE cfShapeModelTestData CranioFaceIO)
 
 set(_tmp ${PROJECT_BINARY_DIR}/Testing/Temporary/ShapeModelCLI)
 set(_gen $<TARGET_FILE:cfMakeSyntheticCraniofacialCohort>)
@@ -54,7 +52,7 @@ endif()
 # End to end with assertions on the results (model file, face accuracy, LOO error below the mean face's).
 if(TARGET ReconstructFace AND TARGET EvaluateCraniofacialModel)
   cf_add_gtest(ShapeModel cfShapeModelCLIRegressionGTests SOURCES cfShapeModelCLIRegressionGTest.cxx
-    LIBRARIES CranioFaceIO)
+    LIBRARIES CranioFacePrediction CranioFaceIO)
   target_compile_definitions(cfShapeModelCLIRegressionGTests PRIVATE
     CF_COHORT_GENERATOR="$<TARGET_FILE:cfMakeSyntheticCraniofacialCohort>"
     CF_BUILD_CLI="$<TARGET_FILE:BuildCraniofacialModel>"

@@ -1,5 +1,6 @@
 // The ShapeModel CLIs end to end on a synthetic cohort (cfMakeSyntheticCraniofacialCohort, 8 subjects from a
 // known linear model): build a model, predict a face, evaluate; assertions on the results a user reads.
+#include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfMeshIO.h"
 #include "cfShapeModelHDF5IO.h"
 
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -53,6 +55,15 @@ RunCLI(const std::string & exe, const std::string & args)
   ss << e.rdbuf();
   r.err = ss.str();
   return r;
+}
+
+/** The face-prediction calibration a model file holds, if any. */
+std::optional<cf::FacePredictionCalibration>
+ReadCalibration(const fs::path & modelFile)
+{
+  std::optional<cf::FacePredictionCalibration> calibration;
+  cf::FacePredictionCalibrationHDF5IO::Read(modelFile.string(), calibration);
+  return calibration;
 }
 
 double
@@ -99,22 +110,24 @@ TEST_F(ShapeModelCLI, BuildModelReportsSubjectsModesVariance)
   EXPECT_EQ(static_cast<double>(m->GetNumberOfModes()), modes);
   EXPECT_EQ(m->GetRepresenter()->GetNumberOfSegments(), 3u);
   // The face prediction is calibrated by 5-fold cross-validation (the default) and the result kept in the file.
-  ASSERT_TRUE(m->HasPredictionCalibration());
-  const auto & c = m->GetPredictionCalibration();
+  const auto calibration = ReadCalibration(model);
+  ASSERT_TRUE(calibration);
+  const auto & c = *calibration;
   EXPECT_EQ(c.NumberOfFolds, 5u);
   EXPECT_EQ(c.TargetSegment, "face");
   EXPECT_EQ(Number(r, "predictionNoiseVariance"), c.NoiseVariance);
   EXPECT_EQ(Number(r, "crossValidatedFaceError"), c.MeanError);
   EXPECT_GT(c.MeanError, 0.0);
   EXPECT_LE(c.MeanError, c.LeastSquaresMeanError) << "σ² = 0 (least squares) is a candidate";
-  EXPECT_GT(c.SkullWarpControlPoints, 0u) << "calibrated for the posterior with the skull warp (the default)";
+  EXPECT_TRUE(c.SkullWarp.Enabled) << "calibrated for the posterior with the skull warp (the default)";
+  EXPECT_GT(c.SkullWarp.ControlPoints, 0u);
 
   // Without calibration; an impossible number of folds is an error that writes nothing.
   r = RunCLI(CF_BUILD_CLI,
              (Work / "cohort").string() + " " + (Work / "uncalibrated.h5").string() + " --calibrationFolds 0");
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(Number(r, "crossValidatedFaceError"), -1.0);
-  EXPECT_FALSE(cf::ShapeModelHDF5IO::Read((Work / "uncalibrated.h5").string())->HasPredictionCalibration());
+  EXPECT_FALSE(ReadCalibration(Work / "uncalibrated.h5"));
   r = RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + (Work / "bad.h5").string() + " --calibrationFolds 1");
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.err.find("calibrationFolds"), std::string::npos) << r.err;
@@ -123,7 +136,9 @@ TEST_F(ShapeModelCLI, BuildModelReportsSubjectsModesVariance)
   // More folds than subjects: leave-one-out.
   r = RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + (Work / "loo.h5").string() + " --calibrationFolds 9");
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_EQ(cf::ShapeModelHDF5IO::Read((Work / "loo.h5").string())->GetPredictionCalibration().NumberOfFolds, 8u);
+  const auto loo = ReadCalibration(Work / "loo.h5");
+  ASSERT_TRUE(loo);
+  EXPECT_EQ(loo->NumberOfFolds, 8u);
   // Too few subjects to calibrate at all: the model is written, uncalibrated, with a one-line warning.
   MakeCohort(Work / "three", 3);
   r = RunCLI(CF_BUILD_CLI, (Work / "three").string() + " " + (Work / "three.h5").string());
@@ -178,7 +193,9 @@ TEST_F(ShapeModelCLI, ReconstructFaceFromTrainingSkull)
   ASSERT_EQ(
     RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + noWarp.string() + " --numberOfModes 6 --noSkullWarp").rc,
     0);
-  EXPECT_EQ(cf::ShapeModelHDF5IO::Read(noWarp.string())->GetPredictionCalibration().SkullWarpControlPoints, 0u);
+  const auto noWarpCalibration = ReadCalibration(noWarp);
+  ASSERT_TRUE(noWarpCalibration);
+  EXPECT_FALSE(noWarpCalibration->SkullWarp.Enabled);
   const std::string skull =
     " --cranium " + (subject / "cranium.vtk").string() + " --mandible " + (subject / "mandible.vtk").string();
   r = RunCLI(CF_RECONSTRUCT_CLI, noWarp.string() + " " + (Work / "face3.vtk").string() + skull);

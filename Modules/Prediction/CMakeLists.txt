@@ -1,0 +1,20 @@
+# Face prediction from the skull on the generic shape model: the reconstructor (least squares, posterior with the
+# skull warp, PLS), its cross-validated calibration and the calibration's group in the model file, and the
+# evaluation of skull-face models (CSV tables through the IO module's CSVTable).
+cf_add_module(Prediction
+  SOURCES
+    src/cfSkullWarpSettings.cxx
+    src/cfFacePredictionCalibration.cxx
+    src/cfFacePredictionCalibrationHDF5IO.cxx
+    src/cfFaceFromSkullReconstructor.cxx
+    src/cfFacePredictionCalibrator.cxx
+    src/cfShapeModelEvaluation.cxx
+  DEPENDS Core IO ShapeModel)
+
+cf_add_gtest(Prediction cfPredictionGTests
+  SOURCES
+    test/cfFacePredictionTestData.cxx
+    test/cfFaceFromSkullReconstructorGTest.cxx
+    test/cfFacePredictionCalibratorGTest.cxx
+    test/cfShapeModelEvaluationGTest.cxx
+  LIBRARIES cfShapeModelTestData)
