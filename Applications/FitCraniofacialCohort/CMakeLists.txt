@@ -3,4 +3,5 @@
 if(NOT TARGET CranioFacePipeline)
   return()
 endif()
-cf_add_cli(FitCraniofacialCohort SOURCES FitCraniofacialCohort.cxx LIBRARIES CranioFaceCLIOptions CranioFacePipeline)
+cf_add_cli(FitCraniofacialCohort SOURCES FitCraniofacialCohort.cxx LIBRARIES CranioFaceCLIOptions CranioFacePipeline
+  CranioFacePrediction)

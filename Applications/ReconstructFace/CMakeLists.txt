@@ -3,4 +3,5 @@
 if(NOT TARGET CranioFacePipeline)
   return()
 endif()
-cf_add_cli(ReconstructFace SOURCES ReconstructFace.cxx LIBRARIES CranioFaceCLIOptions CranioFacePipeline)
+cf_add_cli(ReconstructFace SOURCES ReconstructFace.cxx LIBRARIES CranioFaceCLIOptions CranioFacePipeline
+  CranioFacePrediction)
