@@ -2,7 +2,7 @@
 # Slicer CLI module. A CLI whose modules are not part of this build (see CRANIOFACE_MODULES) is skipped.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/CLI/CMakeLists.txt AND TARGET CranioFaceIO)
   add_subdirectory(CLI)
-  if(TARGET CranioFaceRegistration AND TARGET CranioFaceSurface)
+  if(TARGET CranioFacePipeline AND TARGET CranioFacePrediction)
     add_subdirectory(Options)
   endif()
 endif()

@@ -1,6 +1,7 @@
 // BuildCraniofacialModel: a cohort folder of fitted cranium / mandible / face meshes -> statismo .h5 skull-face
 // model (3D Slicer CLI module).
 #include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
 #include "cfCraniofacialCohortReader.h"
 #include "cfCraniofacialModelBuilder.h"
 #include "cfFacePredictionCalibrationHDF5IO.h"
@@ -29,30 +30,12 @@ main(int argc, char * argv[])
     .LongFlag("groundTruth")
     .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
 
-  m.Group("Model", "Alignment and modes");
-  m.AddStringEnumeration("alignment", "Alignment", { "similarity", "rigid", "none" })
-    .LongFlag("alignment")
-    .Description(
-      "Generalised Procrustes alignment on the skull (cranium and mandible): similarity (with scale), rigid, or none");
-  m.AddDouble("retainedVariance", "Retained variance")
-    .LongFlag("retainedVariance")
-    .Default(1.0)
-    .Constraints(0.01, 1.0, 0.01)
-    .Description("Fraction of the variance the modes keep (ignored when numberOfModes > 0)");
-  m.AddInteger("numberOfModes", "Number of modes")
-    .LongFlag("numberOfModes")
-    .Default(0)
-    .Constraints(0, 10000, 1)
-    .Description("Fixed number of modes; 0 = by retained variance");
-  m.AddStringEnumeration("missingData", "Missing data", { "minimalFittingVolume", "ppca" })
-    .LongFlag("missingData")
-    .Description("Partial subjects (Valid point array): keep the points valid in all (minimalFittingVolume) or "
-                 "probabilistic PCA by EM (ppca)");
+  cf::cli::AddModelOptions(m);
 
   m.Group("Prediction", "Calibration of face prediction");
   m.AddInteger("calibrationFolds", "Calibration folds")
     .LongFlag("calibrationFolds")
-    .Default(5)
+    .Default(cf::cli::DefaultCalibrationFolds())
     .Constraints(0, 100, 1)
     .Description("k-fold cross-validation on the cohort's meshes that chooses the posterior's noise variance and "
                  "scales its predicted uncertainty (stored in the model, used by ReconstructFace); 0 = none");
@@ -74,19 +57,8 @@ main(int argc, char * argv[])
       ctx.GetString("cohortDirectory"), ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
     ctx.EndStage();
 
-    cf::CraniofacialModelOptions options;
-    options.Alignment = ctx.GetString("alignment");
-    options.RetainedVariance = ctx.GetDouble("retainedVariance");
-    options.NumberOfModes = static_cast<unsigned>(ctx.GetInteger("numberOfModes"));
-    options.PPCA = ctx.GetString("missingData") == "ppca";
-    const long long folds = ctx.GetInteger("calibrationFolds");
-    if (folds == 1 || folds < 0)
-    {
-      cfThrowMacro("calibrationFolds: " << folds << " (0 = none, or at least 2 folds)");
-    }
-    options.CalibrationFolds = static_cast<unsigned>(folds);
-    options.SkullWarp.Enabled = !ctx.GetBoolean("noSkullWarp");
-    const cf::CraniofacialModelResult result = cf::BuildCraniofacialShapeModel(
+    const cf::CraniofacialModelOptions options = cf::cli::GetModelOptions(ctx);
+    const cf::CraniofacialModelResult  result = cf::BuildCraniofacialShapeModel(
       samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
     cf::ShapeModel * model = result.Model;
 

@@ -3,4 +3,4 @@
 if(NOT TARGET CranioFacePipeline)
   return()
 endif()
-cf_add_cli(BuildCraniofacialModel SOURCES BuildCraniofacialModel.cxx LIBRARIES CranioFacePipeline CranioFacePrediction)
+cf_add_cli(BuildCraniofacialModel SOURCES BuildCraniofacialModel.cxx LIBRARIES CranioFaceCLIOptions CranioFacePipeline CranioFacePrediction)

@@ -4,4 +4,4 @@ if(NOT TARGET CranioFacePipeline)
   return()
 endif()
 cf_add_cli(EvaluateCraniofacialModel SOURCES EvaluateCraniofacialModel.cxx
-  LIBRARIES CranioFacePipeline CranioFacePrediction)
+  LIBRARIES CranioFaceCLIOptions CranioFacePipeline CranioFacePrediction)

@@ -2,9 +2,10 @@
 // error vs modes, leave-one-out face prediction per subject and region, compactness, generalisation,
 // specificity) and the per-vertex mean leave-one-out error mesh (3D Slicer CLI module).
 #include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
 #include "cfCraniofacialCohortReader.h"
 #include "cfFacePredictionCalibrator.h"
-#include "cfGeneralizedProcrustesFilter.h"
+#include "cfCraniofacialModelBuilder.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 #include "cfShapeModelEvaluation.h"
@@ -78,30 +79,20 @@ main(int argc, char * argv[])
     .LongFlag("groundTruth")
     .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
 
-  m.Group("Model", "As in BuildCraniofacialModel");
-  m.AddStringEnumeration("alignment", "Alignment", { "similarity", "rigid", "none" }).LongFlag("alignment");
-  m.AddDouble("retainedVariance", "Retained variance")
-    .LongFlag("retainedVariance")
-    .Default(1.0)
-    .Constraints(0.01, 1.0, 0.01);
-  m.AddInteger("numberOfModes", "Number of modes")
-    .LongFlag("numberOfModes")
-    .Default(0)
-    .Constraints(0, 10000, 1)
-    .Description("Fixed number of modes of each leave-one-out model; 0 = by retained variance");
-  m.AddStringEnumeration("missingData", "Missing data", { "minimalFittingVolume", "ppca" }).LongFlag("missingData");
-  m.AddStringEnumeration("method", "Prediction method", { "posterior", "leastSquares", "pls" }).LongFlag("method");
+  cf::cli::AddModelOptions(m);
+  m.Group("Prediction", "Leave-one-out face prediction, as ReconstructFace predicts");
+  cf::cli::AddPredictionMethodOption(m);
   m.AddBoolean("noSkullWarp", "Without skull warp")
     .LongFlag("noSkullWarp")
     .Description("posterior: predict without the skull warp (the thin-plate spline carrying the skull's residual "
                  "onto the face)");
   m.AddInteger("specificitySamples", "Specificity samples")
     .LongFlag("specificitySamples")
-    .Default(100)
+    .Default(static_cast<long long>(cf::DefaultSpecificitySamples))
     .Constraints(1, 100000, 1);
   m.AddInteger("calibrationFolds", "Calibration folds")
     .LongFlag("calibrationFolds")
-    .Default(5)
+    .Default(cf::cli::DefaultCalibrationFolds())
     .Constraints(0, 100, 1)
     .Description("posterior: each left-out model calibrated by this many folds of cross-validation on the other "
                  "subjects, as BuildCraniofacialModel does (0 = the reconstructor's in-sample fallback); "
@@ -119,46 +110,21 @@ main(int argc, char * argv[])
       ctx.GetString("cohortDirectory"), ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
     ctx.EndStage();
 
-    // Aligned once on the whole cohort, as in the paper.
-    cf::ShapeSampleSet::ConstPointer aligned = samples.GetPointer();
-    const std::string                alignment = ctx.GetString("alignment");
-    auto                             procrustes = cf::GeneralizedProcrustesFilter::New();
-    if (alignment != "none")
-    {
-      procrustes->SetInput(samples);
-      // The whole skull, as ReconstructFace aligns a new skull to the model: the same frame for both.
-      procrustes->SetAlignmentSegments({ "cranium", "mandible" });
-      procrustes->SetScaling(alignment == "similarity");
-      ctx.Observe(procrustes, "Procrustes alignment");
-      procrustes->Update();
-      aligned = procrustes->GetOutput();
-    }
+    // Aligned once on the whole cohort, as in the paper; each left-out model is calibrated on its own below.
+    cf::CraniofacialModelOptions options = cf::cli::GetModelOptions(ctx);
+    options.CalibrationFolds = 0;
     const long long n = static_cast<long long>(samples->GetNumberOfSubjects());
-    auto            estimator = cf::PCAShapeModelEstimator::New();
-    const long long modes = ctx.GetInteger("numberOfModes");
-    if (modes > 0)
+    if (options.NumberOfModes > 0 && options.NumberOfModes > n - 2)
     {
-      if (modes > n - 2)
-      {
-        cfThrowMacro("numberOfModes: " << modes << " modes need " << modes + 2
-                                       << " subjects for leave-one-out models, the cohort has " << n);
-      }
-      estimator->SetModeSelection(cf::PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
-      estimator->SetNumberOfModes(static_cast<unsigned>(modes));
+      cfThrowMacro("numberOfModes: " << options.NumberOfModes << " modes need " << options.NumberOfModes + 2
+                                     << " subjects for leave-one-out models, the cohort has " << n);
     }
-    else
-    {
-      estimator->SetRetainedVariance(ctx.GetDouble("retainedVariance"));
-    }
-    estimator->SetMissingDataMethod(ctx.GetString("missingData") == "ppca"
-                                      ? cf::PCAShapeModelEstimator::MissingDataMethodType::PPCA
-                                      : cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume);
-    estimator->SetInput(aligned);
-    ctx.Observe(estimator, "PCA");
-    estimator->Update();
-    cf::ShapeModel::Pointer model = estimator->GetOutput();
+    const cf::CraniofacialModelResult built = cf::BuildCraniofacialShapeModel(
+      samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
+    const cf::ShapeSampleSet &    aligned = *built.AlignedSamples;
+    const cf::ShapeModel::Pointer model = built.Model;
     // Evaluation needs the samples on the model's representer (a subset under minimal fitting volume).
-    cf::ShapeSampleSet::Pointer onModel = cf::MapSamplesToRepresenter(*aligned, model->GetRepresenter());
+    cf::ShapeSampleSet::Pointer onModel = cf::MapSamplesToRepresenter(aligned, model->GetRepresenter());
 
     const std::filesystem::path out = ctx.OutputPath("outputDirectory");
     ctx.StartStage("Reconstruction error vs modes");
@@ -169,13 +135,9 @@ main(int argc, char * argv[])
     cf::ComputeCompactness(*model).Write((out / "compactness.csv").string());
     ctx.EndStage();
 
-    auto looEstimator = cf::PCAShapeModelEstimator::New();
-    looEstimator->SetModeSelection(estimator->GetModeSelection());
-    looEstimator->SetNumberOfModes(estimator->GetNumberOfModes());
-    looEstimator->SetRetainedVariance(estimator->GetRetainedVariance());
-    looEstimator->SetMissingDataMethod(estimator->GetMissingDataMethod());
+    auto looEstimator = cf::NewCraniofacialPCAEstimator(options);
     ctx.StartStage("Generalisation");
-    cf::ComputeGeneralization(*aligned, looEstimator, "face").Write((out / "generalization.csv").string());
+    cf::ComputeGeneralization(aligned, looEstimator, "face").Write((out / "generalization.csv").string());
     ctx.EndStage();
     ctx.StartStage("Specificity");
     cf::ComputeSpecificity(*model, *onModel, "face", 0, static_cast<unsigned>(ctx.GetInteger("specificitySamples")))
@@ -184,9 +146,7 @@ main(int argc, char * argv[])
 
     auto              reconstructor = cf::FaceFromSkullReconstructor::New();
     const std::string method = ctx.GetString("method");
-    reconstructor->SetMethod(method == "leastSquares" ? cf::FaceFromSkullReconstructor::MethodType::LeastSquares
-                             : method == "pls"        ? cf::FaceFromSkullReconstructor::MethodType::PartialLeastSquares
-                                                      : cf::FaceFromSkullReconstructor::MethodType::Posterior);
+    reconstructor->SetMethod(cf::FacePredictionMethodFromName(method));
     reconstructor->SetSkullWarp(!ctx.GetBoolean("noSkullWarp"));
     const long long requested = method == "posterior" ? ctx.GetInteger("calibrationFolds") : 0;
     if (requested == 1)
@@ -204,14 +164,14 @@ main(int argc, char * argv[])
     }
     ctx.StartStage("Leave-one-out face prediction");
     cf::FacePredictionEvaluation loo =
-      cf::EvaluateLeaveOneOutFacePrediction(*aligned, looEstimator, reconstructor, folds);
+      cf::EvaluateLeaveOneOutFacePrediction(aligned, looEstimator, reconstructor, folds);
     ctx.EndStage();
     loo.PerSubject.Write((out / "loo_per_subject.csv").string());
     loo.Summary.Write((out / "loo_summary.csv").string());
     cf::WriteMesh(loo.ErrorMesh, (out / "mean_loo_error.vtk").string());
 
     const double looError = loo.Summary.GetNumber(0, "mean_error_mm");
-    const double meanFaceError = LeaveOneOutMeanFaceError(*aligned);
+    const double meanFaceError = LeaveOneOutMeanFaceError(aligned);
     ctx.SetReturn("numberOfSubjects", n);
     ctx.SetReturn("looMeanError", looError);
     ctx.SetReturn("meanFaceLooError", meanFaceError);

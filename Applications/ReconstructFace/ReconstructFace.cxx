@@ -71,13 +71,10 @@ main(int argc, char * argv[])
   cf::cli::AddCTThresholdOptions(m);
 
   m.Group("Prediction", "Method");
-  m.AddStringEnumeration("method", "Method", { "posterior", "leastSquares", "pls" })
-    .LongFlag("method")
-    .Description("posterior (Gaussian conditioning, with PredictedStd), leastSquares (the paper), or pls "
-                 "(partial least squares)");
+  cf::cli::AddPredictionMethodOption(m);
   m.AddInteger("numberOfModes", "Number of modes")
     .LongFlag("numberOfModes")
-    .Default(0)
+    .Default(static_cast<long long>(cf::FaceFromSkullReconstructor::New()->GetNumberOfModes()))
     .Constraints(0, 10000, 1)
     .Description("Modes used; 0 = all of the model's");
   m.AddBoolean("noSkullWarp", "Without skull warp")
@@ -211,9 +208,7 @@ main(int argc, char * argv[])
     reconstructor->SetKnownSegments(known);
 
     const std::string method = ctx.GetString("method");
-    reconstructor->SetMethod(method == "leastSquares" ? cf::FaceFromSkullReconstructor::MethodType::LeastSquares
-                             : method == "pls"        ? cf::FaceFromSkullReconstructor::MethodType::PartialLeastSquares
-                                                      : cf::FaceFromSkullReconstructor::MethodType::Posterior);
+    reconstructor->SetMethod(cf::FacePredictionMethodFromName(method));
     reconstructor->SetNumberOfModes(static_cast<unsigned>(ctx.GetInteger("numberOfModes")));
     reconstructor->SetSkullWarp(!ctx.GetBoolean("noSkullWarp"));
     const std::string alignment = ctx.GetString("alignment");

@@ -6,6 +6,8 @@
 
 #include "cfCLIContext.h"
 #include "cfCLIModuleDescription.h"
+#include "cfCraniofacialModelBuilder.h"
+#include "cfFaceFromSkullReconstructor.h"
 #include "cfMeshToMeshRegistrationFilter.h"
 
 #include "itkPoint.h"
@@ -50,6 +52,21 @@ void
 AddRegistrationReturnParameters(ModuleDescription & m);
 void
 SetRegistrationReturnParameters(Context & ctx, const RegistrationSummary & summary);
+
+/** The skull-face model's options, group "Model" (alignment, retainedVariance, numberOfModes, missingData), with
+ * CraniofacialModelOptions' defaults. The CLI declares calibrationFolds and noSkullWarp itself (what they calibrate
+ * differs), with DefaultCalibrationFolds(). */
+void
+AddModelOptions(ModuleDescription & m);
+long long
+DefaultCalibrationFolds();
+/** The options AddModelOptions declared, with calibrationFolds (0 or at least 2) and noSkullWarp. */
+CraniofacialModelOptions
+GetModelOptions(const Context & ctx);
+
+/** --method: the face prediction method (posterior, leastSquares, pls), with the reconstructor's default. */
+void
+AddPredictionMethodOption(ModuleDescription & m);
 
 /** A point parameter as an ITK point (LPS mm). */
 itk::Point<double, 3>

@@ -213,6 +213,67 @@ SetRegistrationReturnParameters(Context & ctx, const RegistrationSummary & s)
   ctx.SetReturn("poseSearchSeconds", s.PoseSearchSeconds);
 }
 
+void
+AddModelOptions(ModuleDescription & m)
+{
+  const CraniofacialModelOptions defaults;
+  m.Group("Model", "Alignment and modes");
+  m.AddStringEnumeration("alignment", "Alignment", { "similarity", "rigid", "none" })
+    .LongFlag("alignment")
+    .Default(defaults.Alignment)
+    .Description(
+      "Generalised Procrustes alignment on the skull (cranium and mandible): similarity (with scale), rigid, or none");
+  m.AddDouble("retainedVariance", "Retained variance")
+    .LongFlag("retainedVariance")
+    .Default(defaults.RetainedVariance)
+    .Constraints(0.01, 1.0, 0.01)
+    .Description("Fraction of the variance the modes keep (ignored when numberOfModes > 0)");
+  m.AddInteger("numberOfModes", "Number of modes")
+    .LongFlag("numberOfModes")
+    .Default(static_cast<long long>(defaults.NumberOfModes))
+    .Constraints(0, 10000, 1)
+    .Description("Fixed number of modes; 0 = by retained variance");
+  m.AddStringEnumeration("missingData", "Missing data", { "minimalFittingVolume", "ppca" })
+    .LongFlag("missingData")
+    .Default(defaults.PPCA ? "ppca" : "minimalFittingVolume")
+    .Description("Partial subjects (Valid point array): keep the points valid in all (minimalFittingVolume) or "
+                 "probabilistic PCA by EM (ppca)");
+}
+
+long long
+DefaultCalibrationFolds()
+{
+  return static_cast<long long>(CraniofacialModelOptions().CalibrationFolds);
+}
+
+CraniofacialModelOptions
+GetModelOptions(const Context & ctx)
+{
+  CraniofacialModelOptions options;
+  options.Alignment = ctx.GetString("alignment");
+  options.RetainedVariance = ctx.GetDouble("retainedVariance");
+  options.NumberOfModes = static_cast<unsigned>(ctx.GetInteger("numberOfModes"));
+  options.PPCA = ctx.GetString("missingData") == "ppca";
+  const long long folds = ctx.GetInteger("calibrationFolds");
+  if (folds == 1 || folds < 0)
+  {
+    cfThrowMacro("calibrationFolds: " << folds << " (0 = none, or at least 2 folds)");
+  }
+  options.CalibrationFolds = static_cast<unsigned>(folds);
+  options.SkullWarp.Enabled = !ctx.GetBoolean("noSkullWarp");
+  return options;
+}
+
+void
+AddPredictionMethodOption(ModuleDescription & m)
+{
+  m.AddStringEnumeration("method", "Method", { "posterior", "leastSquares", "pls" })
+    .LongFlag("method")
+    .Default(FacePredictionMethodName(FaceFromSkullReconstructor::New()->GetMethod()))
+    .Description("posterior (Gaussian conditioning, with PredictedStd), leastSquares (the paper), or pls "
+                 "(partial least squares)");
+}
+
 itk::Point<double, 3>
 GetItkPoint(const Context & ctx, const std::string & name)
 {

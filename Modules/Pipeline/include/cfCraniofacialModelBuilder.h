@@ -2,6 +2,7 @@
 #define cfCraniofacialModelBuilder_h
 
 #include "cfFacePredictionCalibration.h"
+#include "cfPCAShapeModelEstimator.h"
 #include "cfShapeModel.h"
 #include "cfShapeSampleSet.h"
 #include "cfSkullWarpSettings.h"
@@ -43,13 +44,19 @@ struct CraniofacialModelOptions
 struct CraniofacialModelResult
 {
   ShapeModel::Pointer                      Model;
-  std::optional<FacePredictionCalibration> Calibration; ///< the model's, for FacePredictionCalibrationHDF5IO::Write
+  ShapeSampleSet::ConstPointer             AlignedSamples; ///< the cohort as the model saw it (after Procrustes)
+  std::optional<FacePredictionCalibration> Calibration;    ///< the model's, for FacePredictionCalibrationHDF5IO::Write
   unsigned                                 NumberOfSubjects{ 0 };
   double                                   RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the modes
   std::string                              CalibrationNote;       ///< why there is no calibration, when there is none
   std::vector<double>                      CalibrationCandidates; ///< σ² tried (mm²)
   std::vector<double>                      CalibrationMeanErrors; ///< cross-validated mean face error of each (mm)
 };
+
+/** A PCA estimator set up as BuildCraniofacialShapeModel sets up its own (modes, missing data), without input: for
+ * models built on parts of the cohort, e.g. leave-one-out. */
+PCAShapeModelEstimator::Pointer
+NewCraniofacialPCAEstimator(const CraniofacialModelOptions & options);
 
 /** Builds the statistical skull-face model of a cohort (ReadCraniofacialCohort): Procrustes alignment on the
  * skull, then PCA, then (CalibrationFolds > 0) the cross-validated calibration of face-from-skull prediction, each

@@ -10,6 +10,25 @@
 
 namespace cf
 {
+PCAShapeModelEstimator::Pointer
+NewCraniofacialPCAEstimator(const CraniofacialModelOptions & options)
+{
+  auto estimator = PCAShapeModelEstimator::New();
+  if (options.NumberOfModes > 0)
+  {
+    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
+    estimator->SetNumberOfModes(options.NumberOfModes);
+  }
+  else
+  {
+    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::RetainedVariance);
+    estimator->SetRetainedVariance(options.RetainedVariance);
+  }
+  estimator->SetMissingDataMethod(options.PPCA ? PCAShapeModelEstimator::MissingDataMethodType::PPCA
+                                               : PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume);
+  return estimator;
+}
+
 CraniofacialModelResult
 BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialModelOptions & options,
                             const std::function<void(itk::Object *, const std::string &)> & observe)
@@ -18,7 +37,7 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
   {
     cfThrowMacro("alignment: '" << options.Alignment << "' is not one of similarity, rigid, none");
   }
-  auto                                 estimator = PCAShapeModelEstimator::New();
+  auto                                 estimator = NewCraniofacialPCAEstimator(options);
   GeneralizedProcrustesFilter::Pointer procrustes;
   if (options.Alignment == "none")
   {
@@ -38,23 +57,11 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
     estimator->SetInput(procrustes->GetOutput());
   }
   const auto subjects = static_cast<unsigned>(samples->GetNumberOfSubjects());
-  if (options.NumberOfModes > 0)
+  if (options.NumberOfModes > 0 && options.NumberOfModes + 1 > subjects)
   {
-    if (options.NumberOfModes + 1 > subjects)
-    {
-      cfThrowMacro("numberOfModes: " << options.NumberOfModes << " modes need at least " << options.NumberOfModes + 1
-                                     << " subjects, the cohort has " << subjects);
-    }
-    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::NumberOfModes);
-    estimator->SetNumberOfModes(options.NumberOfModes);
+    cfThrowMacro("numberOfModes: " << options.NumberOfModes << " modes need at least " << options.NumberOfModes + 1
+                                   << " subjects, the cohort has " << subjects);
   }
-  else
-  {
-    estimator->SetModeSelection(PCAShapeModelEstimator::ModeSelectionType::RetainedVariance);
-    estimator->SetRetainedVariance(options.RetainedVariance);
-  }
-  estimator->SetMissingDataMethod(options.PPCA ? PCAShapeModelEstimator::MissingDataMethodType::PPCA
-                                               : PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume);
   if (observe)
   {
     observe(estimator, "PCA");
@@ -63,6 +70,8 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
 
   CraniofacialModelResult result;
   result.Model = estimator->GetOutput();
+  result.AlignedSamples =
+    procrustes ? ShapeSampleSet::ConstPointer(procrustes->GetOutput()) : ShapeSampleSet::ConstPointer(samples);
   result.NumberOfSubjects = subjects;
   const Eigen::VectorXd & lambda = estimator->GetSampleEigenvalues();
   const double            total = lambda.sum();

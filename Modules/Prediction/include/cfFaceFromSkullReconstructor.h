@@ -281,6 +281,12 @@ private:
 
 std::ostream &
 operator<<(std::ostream & os, FaceFromSkullReconstructor::MethodType v);
+/** "posterior", "leastSquares", "pls": the names the CLIs take. \ingroup CranioFacePrediction */
+const char *
+FacePredictionMethodName(FaceFromSkullReconstructor::MethodType method);
+/** The method named `name`; throws naming the valid names otherwise. */
+FaceFromSkullReconstructor::MethodType
+FacePredictionMethodFromName(const std::string & name);
 std::ostream &
 operator<<(std::ostream & os, FaceFromSkullReconstructor::NoiseVarianceSelectionType v);
 } // namespace cf

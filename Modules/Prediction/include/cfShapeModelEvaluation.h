@@ -49,12 +49,15 @@ ComputeGeneralization(const ShapeSampleSet & samples, PCAShapeModelEstimator * e
                       const std::string & segment = "", unsigned maximumModes = 0,
                       const ShapeRepresenter::ValidityType & evaluationMask = ShapeRepresenter::ValidityType());
 
+/** The random model shapes ComputeSpecificity draws by default. */
+constexpr unsigned DefaultSpecificitySamples = 100;
+
 /** Specificity: mean distance of `numberOfSamples` random model shapes (k modes) to the closest training shape,
  * on `segment`, for k = 1..K. Columns modes, mean_error_mm, sd_error_mm. Deterministic for a seed.
  * \ingroup CranioFaceShapeModelEvaluation */
 CSVTable
 ComputeSpecificity(const ShapeModel & model, const ShapeSampleSet & samples, const std::string & segment = "",
-                   unsigned maximumModes = 0, unsigned numberOfSamples = 100, unsigned seed = 1);
+                   unsigned maximumModes = 0, unsigned numberOfSamples = DefaultSpecificitySamples, unsigned seed = 1);
 
 /** Face prediction results: one row per subject and a per-vertex summary. */
 struct FacePredictionEvaluation

@@ -928,6 +928,35 @@ operator<<(std::ostream & os, FaceFromSkullReconstructor::MethodType v)
       return os << "PartialLeastSquares";
   }
 }
+const char *
+FacePredictionMethodName(FaceFromSkullReconstructor::MethodType method)
+{
+  switch (method)
+  {
+    case FaceFromSkullReconstructor::MethodType::LeastSquares:
+      return "leastSquares";
+    case FaceFromSkullReconstructor::MethodType::Posterior:
+      return "posterior";
+    default:
+      return "pls";
+  }
+}
+
+FaceFromSkullReconstructor::MethodType
+FacePredictionMethodFromName(const std::string & name)
+{
+  for (auto m : { FaceFromSkullReconstructor::MethodType::Posterior,
+                  FaceFromSkullReconstructor::MethodType::LeastSquares,
+                  FaceFromSkullReconstructor::MethodType::PartialLeastSquares })
+  {
+    if (name == FacePredictionMethodName(m))
+    {
+      return m;
+    }
+  }
+  cfThrowMacro("'" << name << "' is not a face prediction method (posterior, leastSquares or pls)");
+}
+
 std::ostream &
 operator<<(std::ostream & os, FaceFromSkullReconstructor::NoiseVarianceSelectionType v)
 {
