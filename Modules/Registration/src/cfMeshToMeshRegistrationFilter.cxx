@@ -27,11 +27,14 @@ namespace cf
 namespace
 {
 using PointArrayType = TriangleMesh::PointArrayType;
+using TriangleArrayType = TriangleMesh::TriangleArrayType;
 using LocatorType = TriangleMeshPointLocator;
 using ResultType = LocatorType::Result;
 using SparseMatrixType = SparseLevenbergMarquardtOptimizer::SparseMatrixType;
 using VectorType = SparseLevenbergMarquardtOptimizer::VectorType;
 using Triplet = Eigen::Triplet<double>;
+using TransformType = MeshToMeshRegistrationFilter::TransformType;
+using Clock = std::chrono::steady_clock;
 
 /** Runs f(begin, end) over [0, n) in chunks on ITK's pool; every index is handled by exactly one call, so results
  * written per index do not depend on the thread count. */
@@ -104,6 +107,42 @@ WeightedSimilarity(const std::vector<Eigen::Vector3d> & src, const std::vector<E
   t = my - A * mx;
 }
 
+/** Point pairs for a weighted similarity fit, added in groups that share a total weight evenly: the similarity ICP
+ * weighs its template→subject pairs, its subject→template pairs and the landmarks as the levels' cost does. */
+class WeightedPointPairs
+{
+public:
+  void
+  Add(const Eigen::Vector3d & from, const Eigen::Vector3d & to)
+  {
+    m_From.push_back(from);
+    m_To.push_back(to);
+  }
+  /** The pairs added since the last group share `weight`; returns how many they are. */
+  size_t
+  CloseGroup(double weight)
+  {
+    const size_t count = m_From.size() - m_Weights.size();
+    m_Weights.resize(m_From.size(), weight / static_cast<double>(std::max<size_t>(1, count)));
+    return count;
+  }
+  size_t
+  Size() const
+  {
+    return m_From.size();
+  }
+  /** dst ≈ A·src + t over the pairs (WeightedSimilarity). */
+  void
+  FitSimilarity(bool scale, Eigen::Matrix3d & A, Eigen::Vector3d & t) const
+  {
+    WeightedSimilarity(m_From, m_To, m_Weights, scale, A, t);
+  }
+
+private:
+  std::vector<Eigen::Vector3d> m_From, m_To;
+  std::vector<double>          m_Weights;
+};
+
 /** At most `count` indices spread evenly over [0, n). */
 std::vector<Eigen::Index>
 StridedSubset(Eigen::Index n, Eigen::Index count)
@@ -123,7 +162,7 @@ StridedSubset(Eigen::Index n, Eigen::Index count)
  * of zero thickness (the phantom's cranium template has such walls, with coincident vertices) tens to 180. Serial: a
  * few thousand triangles per call, and the sums stay in a fixed order. */
 void
-NormalCones(const PointArrayType & P, const TriangleMesh::TriangleArrayType & tri, PointArrayType & n,
+NormalCones(const PointArrayType & P, const TriangleArrayType & tri, PointArrayType & n,
             std::vector<double> & vertexSpread, std::vector<double> & triangleSpread,
             const std::vector<char> * twoSided = nullptr)
 {
@@ -198,142 +237,247 @@ ToPoint(const double * x)
   p[2] = x[2];
   return p;
 }
-} // namespace
 
-/** State of one GenerateData() run. */
-class MeshToMeshRegistrationFilter::Implementation
+/** The normal of triangle f scaled by twice its area (not normalised). */
+inline Eigen::Vector3d
+TriangleNormal(const PointArrayType & points, const TriangleArrayType & triangles, Eigen::Index f)
+{
+  return (Row(points, triangles(f, 1)) - Row(points, triangles(f, 0)))
+    .cross(Row(points, triangles(f, 2)) - Row(points, triangles(f, 0)));
+}
+
+inline Eigen::Vector3d
+ClosestPointOf(const ResultType & q)
+{
+  return Eigen::Vector3d(q.Point[0], q.Point[1], q.Point[2]);
+}
+
+/** The diagonal of bounds {xmin, xmax, ymin, ymax, zmin, zmax}. */
+double
+BoundsDiagonal(const std::array<double, 6> & b)
+{
+  return std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+}
+
+/** Mean, 95th and 99th percentiles and maximum of distances (zeros when there are none). */
+void
+DistanceFigures(const std::vector<double> & d, double & mean, double & p95, double & p99, double & maximum)
+{
+  mean = d.empty() ? 0.0 : std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
+  p95 = Quantile(d, 0.95);
+  p99 = Quantile(d, 0.99);
+  maximum = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
+}
+
+/** Seconds spent per stage of a fit, printed with DebugOn() (how the time of a fit was found, see README.md). */
+class StageTimes
 {
 public:
-  const MeshToMeshRegistrationFilter & F;
-  const TriangleMesh &                 Template;
-  const TriangleMesh &                 Subject;
-  TransformType *                      T;
-  unsigned int                         Threads;
-
-  PointArrayType X;             // template vertices
-  PointArrayType S;             // subject samples (symmetric term)
-  PointArrayType SampleNormals; // subject vertex normals at the samples
-  PointArrayType SubjectVertexNormals;
-  PointArrayType SubjectNormals; // per subject triangle
-  // Orientation compatibility (MaximumNormalAngle): pairs only between points whose normals agree.
-  bool                         NormalRule{ false };
-  double                       MaximumAngle{ 0.0 }; // radians
-  LocatorType::Pointer         SubjectLocator;
-  std::vector<Eigen::Vector3d> LandmarkX, LandmarkS;
-  std::string                  Warning; // for the filter to issue (itkWarningMacro needs the filter)
-  bool                         ClosedTemplate{ false };
-
-  // Pair selection, refreshed after each accepted step.
-  std::vector<char>            ForwardMask, SymmetricMask;
-  std::vector<double>          ForwardDistance, SymmetricDistance;
-  std::vector<Eigen::Vector3d> SymmetricTemplatePoint; // template-space position of each sample's counterpart
-  std::vector<Eigen::Vector3d> ForwardPoint;           // closest subject point of each template vertex
-  double TauForward{ std::numeric_limits<double>::infinity() }, TauSymmetric{ std::numeric_limits<double>::infinity() };
-  double SymmetricRejection{ std::numeric_limits<double>::infinity() };
-
-  // Current level.
-  unsigned int                                       Level{ 0 };
-  std::int64_t                                       Offset{ 0 };
-  Eigen::Index                                       NumberOfUnknowns{ 0 };
-  std::vector<std::pair<std::int64_t, std::int64_t>> Edges; // local node ranks; second -1 = fixed (inactive) node
-  PointArrayType                                     SimilarityNormals; // template triangle normals under S only
-  double                                             LandmarkWeight{ 0 }, RegularizationWeight{ 0 };
-  unsigned int                                       Evaluations{ 0 }, Iterations{ 0 }, SimilarityIterationsDone{ 0 };
-  std::string                                        StartName;
-  double PoseSearchScore{ 0 }, PoseSearchRotation{ 0 }, PoseSearchSeconds{ 0 };
-  // Seconds spent per stage, printed with DebugOn() (how the time of a fit was found, see README.md).
-  std::map<std::string, double> Seconds;
-  using Clock = std::chrono::steady_clock;
+  /** Adds the time since `since` to `stage` and restarts `since`. */
   void
   Charge(const char * stage, Clock::time_point & since)
   {
     const auto now = Clock::now();
-    Seconds[stage] += std::chrono::duration<double>(now - since).count();
+    m_Seconds[stage] += std::chrono::duration<double>(now - since).count();
     since = now;
   }
-  std::vector<Triplet>    ForwardTriplets, SymmetricTriplets, AllTriplets;
-  std::vector<int>        ForwardCount, SymmetricCount;
-  std::vector<ResultType> LastForward, LastSymmetric; // closest points of the last evaluation
-
-  Implementation(const MeshToMeshRegistrationFilter & f, const TriangleMesh & t, const TriangleMesh & s,
-                 TransformType * transform)
-    : F(f)
-    , Template(t)
-    , Subject(s)
-    , T(transform)
-    , Threads(f.GetNumberOfThreads())
+  void
+  Print(std::ostream & os) const
   {
-    X = Template.GetPoints();
+    for (const auto & kv : m_Seconds)
+    {
+      os << "  " << kv.first << ": " << kv.second << " s\n";
+    }
   }
 
+private:
+  std::map<std::string, double> m_Seconds;
+};
+
+/** What every part of one fit reads: the filter's settings, the two meshes, the paired landmarks and the transform
+ * being fitted (template space → subject space). */
+struct RegistrationProblem
+{
+  RegistrationProblem(const MeshToMeshRegistrationFilter & filter, const TriangleMesh & templateMesh,
+                      const TriangleMesh & subject, TransformType * transform)
+    : Filter(filter)
+    , Template(templateMesh)
+    , Subject(subject)
+    , Transform(transform)
+    , Threads(filter.GetNumberOfThreads())
+    , TemplatePoints(templateMesh.GetPoints())
+  {}
+
+  /** The template's vertices under the current transform. */
   void
-  Deform(PointArrayType & Y) const
+  DeformTemplate(PointArrayType & deformed) const
   {
-    Y.resize(X.rows(), 3);
-    ParallelFor(X.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
+    deformed.resize(TemplatePoints.rows(), 3);
+    ParallelFor(TemplatePoints.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
       for (Eigen::Index i = b; i < e; ++i)
       {
-        const auto y = T->TransformPoint(ToPoint(X.data() + 3 * i));
-        Y(i, 0) = y[0];
-        Y(i, 1) = y[1];
-        Y(i, 2) = y[2];
+        const auto y = Transform->TransformPoint(ToPoint(TemplatePoints.data() + 3 * i));
+        deformed(i, 0) = y[0];
+        deformed(i, 1) = y[1];
+        deformed(i, 2) = y[2];
       }
     });
   }
 
-  /** The deformed template's locator: built once, then refitted to the new vertex positions. */
-  LocatorType *
-  TemplateLocator(const PointArrayType & Y)
+  /** Pairs the filter's template and subject landmarks by label (TemplateLandmarks[k] ↔ SubjectLandmarks[k]). Throws
+   * on a non-finite coordinate, a label given twice, or landmarks without any pair; returns the labels left without a
+   * partner, comma-separated. */
+  std::string
+  PairLandmarks()
   {
-    if (!DeformedTemplateLocator)
+    const auto & templateLandmarks = Filter.GetMovingLandmarks();
+    const auto & subjectLandmarks = Filter.GetFixedLandmarks();
+    if (templateLandmarks.empty() && subjectLandmarks.empty())
     {
-      DeformedTemplateLocator = LocatorType::New();
-      DeformedTemplateLocator->SetNumberOfThreads(Threads);
-      DeformedTemplateLocator->Build(Y, Template.GetTriangles(), true);
+      return {};
     }
-    else
+    const std::string &                          templateName = Filter.GetMovingLandmarksName();
+    const std::string &                          subjectName = Filter.GetFixedLandmarksName();
+    std::map<std::string, std::array<double, 3>> subject;
+    for (const auto & l : subjectLandmarks)
     {
-      DeformedTemplateLocator->UpdatePoints(Y);
+      if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
+      {
+        cfThrowMacro(subjectName << ": '" << l.Label << "' has a non-finite coordinate");
+      }
+      if (!subject.emplace(l.Label, l.Point).second)
+      {
+        cfThrowMacro(subjectName << ": label '" << l.Label << "' appears twice");
+      }
     }
+    std::set<std::string> seen;
+    std::string           unmatched;
+    for (const auto & l : templateLandmarks)
+    {
+      if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
+      {
+        cfThrowMacro(templateName << ": '" << l.Label << "' has a non-finite coordinate");
+      }
+      if (!seen.insert(l.Label).second)
+      {
+        cfThrowMacro(templateName << ": label '" << l.Label << "' appears twice");
+      }
+      const auto it = subject.find(l.Label);
+      if (it == subject.end())
+      {
+        unmatched += (unmatched.empty() ? "" : ", ") + l.Label;
+        continue;
+      }
+      TemplateLandmarks.emplace_back(l.Point[0], l.Point[1], l.Point[2]);
+      SubjectLandmarks.emplace_back(it->second[0], it->second[1], it->second[2]);
+    }
+    for (const auto & kv : subject)
+    {
+      if (!seen.count(kv.first))
+      {
+        unmatched += (unmatched.empty() ? "" : ", ") + kv.first;
+      }
+    }
+    if (TemplateLandmarks.empty())
+    {
+      cfThrowMacro(subjectName << ": no label matches a label of " << templateName);
+    }
+    return unmatched;
+  }
+
+  const MeshToMeshRegistrationFilter & Filter;
+  const TriangleMesh &                 Template;
+  const TriangleMesh &                 Subject;
+  TransformType *                      Transform;
+  const unsigned int                   Threads;
+  const PointArrayType                 TemplatePoints; // in template space, as given
+  std::vector<Eigen::Vector3d>         TemplateLandmarks, SubjectLandmarks;
+};
+
+/** Closest points between the deformed template and the subject, both ways: the subject's locator, normals and
+ * samples, the deformed template's locator, the normal rule (MaximumNormalAngle: pairs only between points whose
+ * normals agree) and the test that leaves out subject samples seen through the subject (RejectOccludedSubjectPoints).
+ */
+class CorrespondenceSearch
+{
+public:
+  explicit CorrespondenceSearch(const RegistrationProblem & problem)
+    : NormalRule(problem.Filter.GetMaximumNormalAngle() < 180.0)
+    , MaximumAngle(problem.Filter.GetMaximumNormalAngle() * 3.14159265358979323846 / 180.0)
+    , m_Problem(problem)
+  {}
+
+  /** The subject's locator (with its open boundary), its triangle normals (and under the normal rule its vertex
+   * normals and the orientation the rule tests its triangles by), and an evenly strided subsample of its surface
+   * points for the symmetric term. */
+  void
+  PrepareSubject(StageTimes & times)
+  {
+    auto clock = Clock::now();
+    SubjectLocator = TriangleMeshPointLocator::New();
+    SubjectLocator->SetNumberOfThreads(m_Problem.Threads);
+    SubjectLocator->Build(m_Problem.Subject, true);
+    times.Charge("setup: subject locator", clock);
+    this->ComputeSubjectTriangleNormals();
     if (NormalRule)
     {
-      PointArrayType      n;
-      std::vector<double> vertexSpread;
-      NormalCones(Y, Template.GetTriangles(), n, vertexSpread, TemplateTriangleSpread, &TwoSided);
-      DeformedTemplateLocator->SetOrientationTolerances(TemplateTriangleSpread);
+      this->SetSubjectOrientationNormals();
     }
-    return DeformedTemplateLocator;
+    this->SampleSubject();
+    times.Charge("setup: subject locator, normals, samples", clock);
   }
-  LocatorType::Pointer DeformedTemplateLocator;
-  std::vector<double>  TemplateTriangleSpread;
+
   // Template vertices on a wall thinner than ThinWall (the template's own opposite-facing surface that close): a CT
   // does not resolve the wall's two sides, and a wall of zero thickness (coincident vertices, as in the phantom's
   // cranium template) cannot lie on both, so the normal rule is not applied there.
-  std::vector<char>       TwoSided;
-  static constexpr double ThinWall = 1.0;
-
   void
   FindTwoSidedVertices()
   {
-    TwoSided.assign(static_cast<size_t>(X.rows()), 0);
+    const PointArrayType & X = m_Problem.TemplatePoints;
+    m_TwoSidedVertices.assign(static_cast<size_t>(X.rows()), 0);
     if (!NormalRule)
     {
       return;
     }
     auto locator = LocatorType::New();
-    locator->SetNumberOfThreads(Threads);
-    locator->Build(X, Template.GetTriangles());
+    locator->SetNumberOfThreads(m_Problem.Threads);
+    locator->Build(X, m_Problem.Template.GetTriangles());
     PointArrayType      n;
     std::vector<double> vertexSpread, triangleSpread;
-    NormalCones(X, Template.GetTriangles(), n, vertexSpread, triangleSpread);
+    NormalCones(X, m_Problem.Template.GetTriangles(), n, vertexSpread, triangleSpread);
     const PointArrayType    reversed = -n;
     std::vector<ResultType> res;
     locator->FindClosestCompatiblePoints(
       X, reversed, std::vector<double>(static_cast<size_t>(X.rows()), MaximumAngle), res, ThinWall);
     for (size_t i = 0; i < res.size(); ++i)
     {
-      TwoSided[i] = res[i].Found();
+      m_TwoSidedVertices[i] = res[i].Found();
     }
+  }
+
+  /** The deformed template's locator: built once, then refitted to the new vertex positions. */
+  LocatorType *
+  UpdateTemplateLocator(const PointArrayType & deformed)
+  {
+    if (!m_DeformedTemplateLocator)
+    {
+      m_DeformedTemplateLocator = LocatorType::New();
+      m_DeformedTemplateLocator->SetNumberOfThreads(m_Problem.Threads);
+      m_DeformedTemplateLocator->Build(deformed, m_Problem.Template.GetTriangles(), true);
+    }
+    else
+    {
+      m_DeformedTemplateLocator->UpdatePoints(deformed);
+    }
+    if (NormalRule)
+    {
+      PointArrayType      n;
+      std::vector<double> vertexSpread;
+      NormalCones(
+        deformed, m_Problem.Template.GetTriangles(), n, vertexSpread, m_TemplateTriangleSpread, &m_TwoSidedVertices);
+      m_DeformedTemplateLocator->SetOrientationTolerances(m_TemplateTriangleSpread);
+    }
+    return m_DeformedTemplateLocator;
   }
 
   /** Closest (compatible, with the normal rule) subject points of the rows `ids` of the deformed template Y (all
@@ -359,7 +503,7 @@ public:
     }
     PointArrayType      n;
     std::vector<double> spread, triangleSpread;
-    NormalCones(Y, Template.GetTriangles(), n, spread, triangleSpread, &TwoSided);
+    NormalCones(Y, m_Problem.Template.GetTriangles(), n, spread, triangleSpread, &m_TwoSidedVertices);
     const size_t        count = ids ? ids->size() : static_cast<size_t>(Y.rows());
     PointArrayType      m(static_cast<Eigen::Index>(count), 3);
     std::vector<double> angle(count);
@@ -372,11 +516,12 @@ public:
     SubjectLocator->FindClosestCompatiblePoints(queries, m, angle, res, limit);
   }
 
-  /** Closest (compatible) points on the deformed template (its locator must be up to date) of subject samples. */
+  /** Closest (compatible) points of subject samples on the deformed template Y (its locator updated to Y first). */
   void
-  QueryTemplate(LocatorType * locator, const PointArrayType & samples, const PointArrayType & normals,
-                std::vector<ResultType> & res, double limit) const
+  QueryTemplate(const PointArrayType & Y, const PointArrayType & samples, const PointArrayType & normals,
+                std::vector<ResultType> & res, double limit)
   {
+    LocatorType * locator = this->UpdateTemplateLocator(Y);
     if (NormalRule)
     {
       locator->FindClosestCompatiblePoints(
@@ -386,6 +531,20 @@ public:
     {
       locator->FindClosestPoints(samples, res, limit);
     }
+  }
+
+  /** Where a closest point found on the deformed template lies on the template as given (its barycentric weights
+   * applied to the template's own vertices). */
+  Eigen::Vector3d
+  TemplatePointOf(const ResultType & q) const
+  {
+    const auto &    tri = m_Problem.Template.GetTriangles();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k)
+    {
+      p += q.Barycentric[k] * Row(m_Problem.TemplatePoints, tri(q.Triangle, k));
+    }
+    return p;
   }
 
   /** Leaves out (clears `usable[j]`) the subject samples that lie behind another part of the subject as seen from
@@ -403,14 +562,101 @@ public:
   RejectOccludedSamples(const PointArrayType & Y, const PointArrayType & samples, const std::vector<ResultType> & res,
                         std::vector<char> & usable) const
   {
-    if (!F.GetRejectOccludedSubjectPoints())
+    if (!m_Problem.Filter.GetRejectOccludedSubjectPoints())
     {
       return;
     }
-    const auto &              tri = Template.GetTriangles();
-    const double              margin = F.GetMinimumRejectionDistance();
-    constexpr double          sampleEnd = 0.5; // the sample's own triangles touch the line of sight at its end
+    const double              margin = m_Problem.Filter.GetMinimumRejectionDistance();
     std::vector<Eigen::Index> sighted;
+    this->RejectSamplesOutOfSight(samples, res, margin, sighted, usable);
+    if (sighted.empty())
+    {
+      return;
+    }
+    const std::vector<char> inside = this->SamplesInsideTheTemplate(Y, samples, res, sighted);
+    this->RejectSamplesBehindANearerSubjectSurface(Y, res, margin, sighted, inside, usable);
+  }
+
+  const bool   NormalRule;
+  const double MaximumAngle; // radians
+  bool         ClosedTemplate{ false };
+
+  LocatorType::Pointer SubjectLocator;
+  PointArrayType       SubjectTriangleNormals;
+  PointArrayType       SubjectVertexNormals; // under the normal rule
+  PointArrayType       Samples;              // subject points of the symmetric term
+  PointArrayType       SampleNormals;        // their vertex normals (zero without the normal rule)
+
+  static constexpr double ThinWall = 1.0;
+
+private:
+  void
+  ComputeSubjectTriangleNormals()
+  {
+    const auto & sp = m_Problem.Subject.GetPoints();
+    const auto & st = m_Problem.Subject.GetTriangles();
+    SubjectTriangleNormals.resize(st.rows(), 3);
+    for (Eigen::Index f = 0; f < st.rows(); ++f)
+    {
+      const Eigen::Vector3d n = TriangleNormal(sp, st, f);
+      const double          len = n.norm();
+      SubjectTriangleNormals.row(f) = len > 0 ? Eigen::RowVector3d(n.transpose() / len) : Eigen::RowVector3d::Zero();
+    }
+  }
+
+  void
+  SetSubjectOrientationNormals()
+  {
+    const auto & st = m_Problem.Subject.GetTriangles();
+    SubjectVertexNormals = ComputeVertexNormals(m_Problem.Subject);
+    // The rule tests each subject triangle by the mean of its vertices' normals, not by its own facet normal: a CT
+    // iso-surface's facets scatter around the surface's orientation, and a stray facet must not punch a hole in the
+    // compatible surface.
+    PointArrayType orientation(st.rows(), 3);
+    for (Eigen::Index f = 0; f < st.rows(); ++f)
+    {
+      const Eigen::RowVector3d n =
+        SubjectVertexNormals.row(st(f, 0)) + SubjectVertexNormals.row(st(f, 1)) + SubjectVertexNormals.row(st(f, 2));
+      const double len = n.norm();
+      orientation.row(f) = len > 0 ? Eigen::RowVector3d(n / len) : Eigen::RowVector3d::Zero();
+    }
+    SubjectLocator->SetOrientationNormals(orientation);
+  }
+
+  void
+  SampleSubject()
+  {
+    const auto & sp = m_Problem.Subject.GetPoints();
+    const auto & st = m_Problem.Subject.GetTriangles();
+    // Only points used by a triangle: isolated points are not on the surface.
+    std::vector<char> used(static_cast<size_t>(sp.rows()), 0);
+    for (Eigen::Index f = 0; f < st.rows(); ++f)
+      for (int k = 0; k < 3; ++k)
+        used[static_cast<size_t>(st(f, k))] = 1;
+    std::vector<Eigen::Index> ids;
+    for (Eigen::Index i = 0; i < sp.rows(); ++i)
+      if (used[static_cast<size_t>(i)])
+        ids.push_back(i);
+    const unsigned int maximum = m_Problem.Filter.GetMaximumNumberOfSubjectPoints();
+    const size_t       m = (maximum == 0) ? ids.size() : std::min<size_t>(ids.size(), maximum);
+    Samples.resize(static_cast<Eigen::Index>(m), 3);
+    SampleNormals.resize(static_cast<Eigen::Index>(m), 3);
+    for (size_t j = 0; j < m; ++j)
+    {
+      Samples.row(static_cast<Eigen::Index>(j)) = sp.row(ids[j * ids.size() / m]);
+      SampleNormals.row(static_cast<Eigen::Index>(j)) =
+        NormalRule ? Eigen::RowVector3d(SubjectVertexNormals.row(ids[j * ids.size() / m])) : Eigen::RowVector3d::Zero();
+    }
+  }
+
+  /** Test (2) of RejectOccludedSamples on the usable samples farther than the margin (and the sample's own end of the
+   * line) from their counterparts; `sighted` receives those the line of sight reaches. */
+  void
+  RejectSamplesOutOfSight(const PointArrayType & samples, const std::vector<ResultType> & res, double margin,
+                          std::vector<Eigen::Index> & sighted, std::vector<char> & usable) const
+  {
+    constexpr double          sampleEnd = 0.5; // the sample's own triangles touch the line of sight at its end
+    std::vector<Eigen::Index> candidates;
     PointArrayType            from(static_cast<Eigen::Index>(res.size()), 3), to(from.rows(), 3);
     for (size_t j = 0; j < res.size(); ++j)
     {
@@ -419,29 +665,47 @@ public:
       {
         continue;
       }
-      const Eigen::Vector3d c(res[j].Point[0], res[j].Point[1], res[j].Point[2]);
+      const Eigen::Vector3d c = ClosestPointOf(res[j]);
       const Eigen::Vector3d x = Row(samples, static_cast<Eigen::Index>(j));
       const Eigen::Vector3d u = (x - c) / d;
-      const auto            k = static_cast<Eigen::Index>(sighted.size());
+      const auto            k = static_cast<Eigen::Index>(candidates.size());
       from.row(k) = (c + margin * u).transpose();
       to.row(k) = (x - sampleEnd * u).transpose();
-      sighted.push_back(static_cast<Eigen::Index>(j));
+      candidates.push_back(static_cast<Eigen::Index>(j));
     }
-    if (sighted.empty())
+    if (candidates.empty())
     {
       return;
     }
-    from.conservativeResize(static_cast<Eigen::Index>(sighted.size()), 3);
+    from.conservativeResize(static_cast<Eigen::Index>(candidates.size()), 3);
     to.conservativeResize(from.rows(), 3);
     std::vector<char> crossed;
     SubjectLocator->IntersectSegments(from, to, crossed);
+    for (size_t k = 0; k < candidates.size(); ++k)
+    {
+      if (crossed[k])
+      {
+        usable[static_cast<size_t>(candidates[k])] = 0;
+      }
+      else
+      {
+        sighted.push_back(candidates[k]);
+      }
+    }
+  }
 
-    // Inside the template: the parity of a ray to beyond the deformed template's box (a direction off the axes and
-    // the diagonals, so that it rarely runs through an edge).
+  /** Whether each sighted sample lies inside the deformed template Y: for a closed template the parity of a ray to
+   * beyond the deformed template's box (a direction off the axes and the diagonals, so that it rarely runs through an
+   * edge), for an open one behind its counterpart's face. */
+  std::vector<char>
+  SamplesInsideTheTemplate(const PointArrayType & Y, const PointArrayType & samples,
+                           const std::vector<ResultType> & res, const std::vector<Eigen::Index> & sighted) const
+  {
+    const auto &          tri = m_Problem.Template.GetTriangles();
     std::vector<char>     inside(sighted.size(), 0);
     const double          reach = 2.0 * (Y.colwise().maxCoeff() - Y.colwise().minCoeff()).norm();
     const Eigen::Vector3d ray = Eigen::Vector3d(0.5406, 0.6014, 0.5882).normalized() * reach;
-    ParallelFor(static_cast<Eigen::Index>(sighted.size()), Threads, [&](Eigen::Index b, Eigen::Index e) {
+    ParallelFor(static_cast<Eigen::Index>(sighted.size()), m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
       for (Eigen::Index k = b; k < e; ++k)
       {
         const Eigen::Index j = sighted[static_cast<size_t>(k)];
@@ -450,37 +714,38 @@ public:
         if (ClosedTemplate)
         {
           const double far[3] = { x[0] + ray[0], x[1] + ray[1], x[2] + ray[2] };
-          inside[static_cast<size_t>(k)] = DeformedTemplateLocator->CountSegmentCrossings(x, far) % 2 == 1;
+          inside[static_cast<size_t>(k)] = m_DeformedTemplateLocator->CountSegmentCrossings(x, far) % 2 == 1;
         }
         else
         {
-          const Eigen::Index    f = q.Triangle;
-          const Eigen::Vector3d n =
-            (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
-          inside[static_cast<size_t>(k)] =
-            (Row(samples, j) - Eigen::Vector3d(q.Point[0], q.Point[1], q.Point[2])).dot(n) < 0;
+          const Eigen::Vector3d n = TriangleNormal(Y, tri, q.Triangle);
+          inside[static_cast<size_t>(k)] = (Row(samples, j) - ClosestPointOf(q)).dot(n) < 0;
         }
       }
     });
+    return inside;
+  }
+
+  /** Test (1) of RejectOccludedSamples on the sighted samples inside the template. */
+  void
+  RejectSamplesBehindANearerSubjectSurface(const PointArrayType & Y, const std::vector<ResultType> & res, double margin,
+                                           const std::vector<Eigen::Index> & sighted, const std::vector<char> & inside,
+                                           std::vector<char> & usable) const
+  {
+    const auto &              tri = m_Problem.Template.GetTriangles();
     std::vector<Eigen::Index> behind;
     std::vector<double>       within;
     PointArrayType            Q(static_cast<Eigen::Index>(sighted.size()), 3), Nq(Q.rows(), 3);
     double                    limit = 0;
     for (size_t k = 0; k < sighted.size(); ++k)
     {
-      const Eigen::Index j = sighted[k];
-      if (crossed[k])
-      {
-        usable[static_cast<size_t>(j)] = 0;
-        continue;
-      }
       if (!inside[k])
       {
         continue;
       }
+      const Eigen::Index    j = sighted[k];
       const ResultType &    q = res[static_cast<size_t>(j)];
-      const Eigen::Index    f = q.Triangle;
-      const Eigen::Vector3d n = (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
+      const Eigen::Vector3d n = TriangleNormal(Y, tri, q.Triangle);
       const auto            h = static_cast<Eigen::Index>(behind.size());
       Q.row(h) << q.Point[0], q.Point[1], q.Point[2];
       Nq.row(h) = n.norm() > 0 ? Eigen::RowVector3d(n.normalized().transpose()) : Eigen::RowVector3d::Zero();
@@ -513,8 +778,40 @@ public:
     }
   }
 
+  const RegistrationProblem & m_Problem;
+  LocatorType::Pointer        m_DeformedTemplateLocator;
+  std::vector<double>         m_TemplateTriangleSpread;
+  std::vector<char>           m_TwoSidedVertices;
+};
+
+/** The closest points of one cost evaluation: of every template vertex on the subject, of every subject sample on
+ * the deformed template. */
+struct ClosestPoints
+{
+  std::vector<ResultType> OfVertices, OfSamples;
+};
+
+/** The pairs that take part in the cost and their thresholds, selected again after every accepted step. A template
+ * vertex takes part when its closest subject point is usable (found; not on the subject's open boundary, a scan's cut,
+ * with RejectSubjectBoundary) and within a robust threshold; a subject sample when its counterpart is off the
+ * template's open boundary, in sight (RejectOccludedSubjectPoints) and within the symmetric rejection distance. */
+class PairSelection
+{
+public:
+  PairSelection(const RegistrationProblem & problem, CorrespondenceSearch & search)
+    : m_Problem(problem)
+    , m_Search(search)
+  {}
+
+  bool
+  IsUsableVertexPair(const ResultType & q) const
+  {
+    return q.Found() && !(m_Problem.Filter.GetRejectSubjectBoundary() && q.OnBoundary);
+  }
+
+  /** max(MinimumRejectionDistance, RejectionFactor × median of the usable distances). */
   double
-  Tau(const std::vector<double> & d, const std::vector<char> & usable) const
+  RobustThreshold(const std::vector<double> & d, const std::vector<char> & usable) const
   {
     std::vector<double> v;
     for (size_t i = 0; i < d.size(); ++i)
@@ -524,365 +821,629 @@ public:
         v.push_back(d[i]);
       }
     }
-    return std::max(F.GetMinimumRejectionDistance(), F.GetRejectionFactor() * Quantile(v, 0.5));
+    return std::max(m_Problem.Filter.GetMinimumRejectionDistance(),
+                    m_Problem.Filter.GetRejectionFactor() * Quantile(v, 0.5));
   }
 
-  /** Closest points at the current transform: distances, thresholds and the pairs that take part. With
-   * `reuseLastEvaluation`, the closest points found by the last cost evaluation (at the current transform, searched
-   * up to the thresholds) are used instead of new queries: it halves the queries of a level. */
+  /** Selects the pairs at the current transform. With `lastEvaluation` (made at the current transform, searched up to
+   * the thresholds) its closest points are used instead of new queries: it halves the queries of a level. */
   void
-  RefreshPairs(bool reuseLastEvaluation = false)
+  Refresh(const ClosestPoints * lastEvaluation = nullptr)
   {
     PointArrayType          Y;
     std::vector<ResultType> res;
-    const double            limitF =
-      reuseLastEvaluation ? TauForward : (std::isfinite(TauForward) ? 4.0 * TauForward : TauForward);
-    // The symmetric threshold is a constant (below), so searching beyond it finds only pairs that are dropped.
-    const double limitS = SymmetricRejection;
-    if (reuseLastEvaluation)
+    const double            vertexLimit =
+      lastEvaluation ? VertexThreshold : (std::isfinite(VertexThreshold) ? 4.0 * VertexThreshold : VertexThreshold);
+    if (lastEvaluation)
     {
-      res = LastForward;
+      res = lastEvaluation->OfVertices;
     }
     else
     {
-      this->Deform(Y);
+      m_Problem.DeformTemplate(Y);
       // Searching only up to a few thresholds keeps queries cheap; points beyond are rejected anyway.
-      this->QuerySubject(Y, nullptr, res, limitF);
+      m_Search.QuerySubject(Y, nullptr, res, vertexLimit);
     }
-    const auto n = static_cast<size_t>(X.rows());
-    ForwardDistance.resize(n);
-    ForwardPoint.resize(n);
-    std::vector<char> usable(n);
-    for (size_t i = 0; i < n; ++i)
-    {
-      ForwardDistance[i] = res[i].Found() ? std::sqrt(res[i].SquaredDistance) : limitF;
-      ForwardPoint[i] = Eigen::Vector3d(res[i].Point[0], res[i].Point[1], res[i].Point[2]);
-      usable[i] = res[i].Found() && !(F.GetRejectSubjectBoundary() && res[i].OnBoundary);
-    }
-    TauForward = this->Tau(ForwardDistance, usable);
-    ForwardMask.resize(n);
-    for (size_t i = 0; i < n; ++i)
-    {
-      ForwardMask[i] = usable[i] && ForwardDistance[i] <= TauForward;
-    }
-    if (!F.GetSymmetric())
+    this->SelectVertexPairs(res, vertexLimit);
+    if (!m_Problem.Filter.GetSymmetric())
     {
       return;
     }
-    if (reuseLastEvaluation)
+    // The symmetric threshold is a constant (below), so searching beyond it finds only pairs that are dropped.
+    if (lastEvaluation)
     {
-      res = LastSymmetric;
+      res = lastEvaluation->OfSamples;
+      m_Problem.DeformTemplate(Y);
     }
     else
     {
-      this->QueryTemplate(this->TemplateLocator(Y), S, SampleNormals, res, limitS);
+      m_Search.QueryTemplate(Y, m_Search.Samples, m_Search.SampleNormals, res, SampleRejectionDistance);
     }
-    const auto m = static_cast<size_t>(S.rows());
-    SymmetricDistance.resize(m);
-    SymmetricTemplatePoint.resize(m);
-    usable.resize(m);
-    const auto & tri = Template.GetTriangles();
+    this->SelectSamplePairs(Y, res);
+  }
+
+  // Template vertex → subject.
+  std::vector<char>   VertexUsed;
+  std::vector<double> VertexDistance;
+  double              VertexThreshold{ std::numeric_limits<double>::infinity() };
+  // Subject sample → deformed template.
+  std::vector<char>            SampleUsed;
+  std::vector<double>          SampleDistance;
+  std::vector<Eigen::Vector3d> SampleCounterpart; // template-space position of each sample's counterpart
+  double                       SampleThreshold{ std::numeric_limits<double>::infinity() };
+  double                       SampleRejectionDistance{ std::numeric_limits<double>::infinity() };
+
+private:
+  void
+  SelectVertexPairs(const std::vector<ResultType> & res, double limit)
+  {
+    const auto n = static_cast<size_t>(m_Problem.TemplatePoints.rows());
+    VertexDistance.resize(n);
+    std::vector<char> usable(n);
+    for (size_t i = 0; i < n; ++i)
+    {
+      VertexDistance[i] = res[i].Found() ? std::sqrt(res[i].SquaredDistance) : limit;
+      usable[i] = this->IsUsableVertexPair(res[i]);
+    }
+    VertexThreshold = this->RobustThreshold(VertexDistance, usable);
+    VertexUsed.resize(n);
+    for (size_t i = 0; i < n; ++i)
+    {
+      VertexUsed[i] = usable[i] && VertexDistance[i] <= VertexThreshold;
+    }
+  }
+
+  void
+  SelectSamplePairs(const PointArrayType & Y, const std::vector<ResultType> & res)
+  {
+    const auto m = static_cast<size_t>(m_Search.Samples.rows());
+    SampleDistance.resize(m);
+    SampleCounterpart.resize(m);
+    std::vector<char> usable(m);
     for (size_t j = 0; j < m; ++j)
     {
-      SymmetricDistance[j] = res[j].Found() ? std::sqrt(res[j].SquaredDistance) : limitS;
+      SampleDistance[j] = res[j].Found() ? std::sqrt(res[j].SquaredDistance) : SampleRejectionDistance;
       usable[j] = res[j].Found() && !res[j].OnBoundary;
-      if (!usable[j])
+      if (usable[j])
       {
-        SymmetricTemplatePoint[j].setZero();
-        continue;
+        SampleCounterpart[j] = m_Search.TemplatePointOf(res[j]);
       }
-      Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k)
+      else
       {
-        p += res[j].Barycentric[k] * Row(X, tri(res[j].Triangle, k));
+        SampleCounterpart[j].setZero();
       }
-      SymmetricTemplatePoint[j] = p;
     }
-    if (reuseLastEvaluation)
-    {
-      this->Deform(Y);
-    }
-    this->RejectOccludedSamples(Y, S, res, usable);
+    m_Search.RejectOccludedSamples(Y, m_Search.Samples, res, usable);
     // The symmetric term exists to pull the template over the parts of the subject it does not cover yet, which
     // are far by definition: a median-based threshold would discard exactly them (cone-on-sphere test). So only
     // the open boundary and an absolute distance reject subject points here.
-    TauSymmetric = SymmetricRejection;
-    SymmetricMask.resize(m);
+    SampleThreshold = SampleRejectionDistance;
+    SampleUsed.resize(m);
     for (size_t j = 0; j < m; ++j)
     {
-      SymmetricMask[j] = usable[j] && SymmetricDistance[j] <= TauSymmetric;
+      SampleUsed[j] = usable[j] && SampleDistance[j] <= SampleThreshold;
     }
   }
 
-  void
-  SetSimilarity(const Eigen::Matrix3d & A, const Eigen::Vector3d & t)
+  const RegistrationProblem & m_Problem;
+  CorrespondenceSearch &      m_Search;
+};
+
+/** Sets the transform's similarity part to x ↦ A·x + t (A = scale × rotation). */
+void
+SetSimilarity(TransformType & transform, const Eigen::Matrix3d & A, const Eigen::Vector3d & t)
+{
+  const double              s = std::cbrt(A.determinant());
+  const Eigen::Matrix3d     R = A / s;
+  itk::Matrix<double, 3, 3> m;
+  for (int r = 0; r < 3; ++r)
   {
-    const double              s = std::cbrt(A.determinant());
-    const Eigen::Matrix3d     R = A / s;
-    itk::Matrix<double, 3, 3> m;
-    for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
     {
-      for (int c = 0; c < 3; ++c)
-      {
-        m(r, c) = R(r, c);
-      }
+      m(r, c) = R(r, c);
     }
-    itk::Versor<double> versor;
-    versor.Set(m);
-    double q[3] = { versor.GetX(), versor.GetY(), versor.GetZ() };
-    if (versor.GetW() < 0)
-    {
-      q[0] = -q[0];
-      q[1] = -q[1];
-      q[2] = -q[2];
-    }
-    const auto                                             c = T->GetCenter();
-    Eigen::Vector3d                                        ce(c[0], c[1], c[2]);
-    const Eigen::Vector3d                                  translation = A * ce + t - ce;
-    TransformType::SimilarityTransformType::ParametersType p(7);
-    p[0] = q[0];
-    p[1] = q[1];
-    p[2] = q[2];
-    p[3] = translation[0];
-    p[4] = translation[1];
-    p[5] = translation[2];
-    p[6] = s;
-    T->SetSimilarityParameters(p);
   }
+  itk::Versor<double> versor;
+  versor.Set(m);
+  double q[3] = { versor.GetX(), versor.GetY(), versor.GetZ() };
+  if (versor.GetW() < 0)
+  {
+    q[0] = -q[0];
+    q[1] = -q[1];
+    q[2] = -q[2];
+  }
+  const auto                                             c = transform.GetCenter();
+  Eigen::Vector3d                                        ce(c[0], c[1], c[2]);
+  const Eigen::Vector3d                                  translation = A * ce + t - ce;
+  TransformType::SimilarityTransformType::ParametersType p(7);
+  p[0] = q[0];
+  p[1] = q[1];
+  p[2] = q[2];
+  p[3] = translation[0];
+  p[4] = translation[1];
+  p[5] = translation[2];
+  p[6] = s;
+  transform.SetSimilarityParameters(p);
+}
+
+/** The similarity the levels start from: a start pose (paired landmarks, the initial pose, or the Start mode), the
+ * check that the template then overlaps the subject, and a similarity ICP on the levels' cost (both terms and the
+ * landmarks), after which the pairs are selected for level 0. */
+class SimilarityStart
+{
+public:
+  SimilarityStart(const RegistrationProblem & problem, CorrespondenceSearch & search, PairSelection & pairs)
+    : m_Problem(problem)
+    , m_Search(search)
+    , m_Pairs(pairs)
+  {}
 
   void
-  Similarity()
+  Run()
   {
-    // Start: landmarks when three or more are paired, else the initial pose, else the Start mode.
     Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
     Eigen::Vector3d t = Eigen::Vector3d::Zero();
-    if (LandmarkX.size() >= 3)
+    this->ChooseStartPose(A, t);
+    SetSimilarity(*m_Problem.Transform, A, t);
+    this->CheckOverlap();
+    this->IterateClosestPoints();
+  }
+
+  std::string  Name; // what the fit started from (RegistrationSummary::Start)
+  double       PoseSearchScore{ 0 }, PoseSearchRotation{ 0 }, PoseSearchSeconds{ 0 };
+  std::string  Warning; // for the filter to issue (itkWarningMacro needs the filter)
+  unsigned int Iterations{ 0 };
+
+private:
+  /** Landmarks when three or more are paired, else the initial pose, else the Start mode. */
+  void
+  ChooseStartPose(Eigen::Matrix3d & A, Eigen::Vector3d & t)
+  {
+    const auto & filter = m_Problem.Filter;
+    if (m_Problem.TemplateLandmarks.size() >= 3)
     {
-      WeightedSimilarity(LandmarkX, LandmarkS, std::vector<double>(LandmarkX.size(), 1.0), F.GetEstimateScale(), A, t);
-      StartName = "landmarks";
+      WeightedSimilarity(m_Problem.TemplateLandmarks,
+                         m_Problem.SubjectLandmarks,
+                         std::vector<double>(m_Problem.TemplateLandmarks.size(), 1.0),
+                         filter.GetEstimateScale(),
+                         A,
+                         t);
+      Name = "landmarks";
     }
-    else if (F.HasInitialPose())
+    else if (filter.HasInitialPose())
     {
-      A = F.GetInitialMatrix();
-      t = F.GetInitialOffset();
-      StartName = "initial pose";
+      A = filter.GetInitialMatrix();
+      t = filter.GetInitialOffset();
+      Name = "initial pose";
     }
-    else if (F.GetStart() == RegistrationStart::Centroids)
+    else if (filter.GetStart() == RegistrationStart::Centroids)
     {
-      t = Eigen::Vector3d(Subject.GetPoints().colwise().mean().transpose()) -
-          Eigen::Vector3d(X.colwise().mean().transpose());
-      StartName = "centroids";
+      t = Eigen::Vector3d(m_Problem.Subject.GetPoints().colwise().mean().transpose()) -
+          Eigen::Vector3d(m_Problem.TemplatePoints.colwise().mean().transpose());
+      Name = "centroids";
     }
-    else if (F.GetStart() == RegistrationStart::PoseSearch)
+    else if (filter.GetStart() == RegistrationStart::PoseSearch)
     {
-      auto search = TemplatePoseSearch::New();
-      search->SetTemplate(&Template);
-      search->SetSubject(&Subject);
-      search->SetSubjectLocator(SubjectLocator);
-      search->SetEstimateScale(F.GetEstimateScale());
-      search->SetNumberOfThreads(F.GetNumberOfThreads());
-      search->SetSubjectName(F.GetFixedMeshName());
-      if (F.HasSubjectFieldOfView())
-      {
-        search->SetFieldOfView(F.GetSubjectFieldOfView());
-      }
-      const auto searchStart = std::chrono::steady_clock::now();
-      search->Compute();
-      PoseSearchSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - searchStart).count();
-      A = search->GetPose().Matrix;
-      t = search->GetPose().Offset;
-      PoseSearchScore = search->GetPose().Score;
-      PoseSearchRotation = search->GetPose().RotationAngle;
-      StartName = "pose search";
+      this->SearchPose(A, t);
+      Name = "pose search";
     }
     else
     {
-      StartName = "identity";
+      Name = "identity";
     }
-    this->SetSimilarity(A, t);
+  }
 
-    // No overlap after the start: the fit would be meaningless, so say so rather than return something.
+  void
+  SearchPose(Eigen::Matrix3d & A, Eigen::Vector3d & t)
+  {
+    const auto & filter = m_Problem.Filter;
+    auto         search = TemplatePoseSearch::New();
+    search->SetTemplate(&m_Problem.Template);
+    search->SetSubject(&m_Problem.Subject);
+    search->SetSubjectLocator(m_Search.SubjectLocator);
+    search->SetEstimateScale(filter.GetEstimateScale());
+    search->SetNumberOfThreads(filter.GetNumberOfThreads());
+    search->SetSubjectName(filter.GetFixedMeshName());
+    if (filter.HasSubjectFieldOfView())
     {
-      const auto   b = Template.GetBounds();
-      const double diagonal =
-        std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-      PointArrayType Y;
-      this->Deform(Y);
-      std::vector<ResultType> res;
-      SubjectLocator->FindClosestPoints(Y, res, 0.1 * diagonal);
-      const auto near = std::count_if(res.begin(), res.end(), [](const ResultType & r) { return r.Found(); });
-      if (near < F.GetMinimumOverlapFraction() * static_cast<double>(res.size()))
-      {
-        cfThrowMacro(F.GetFixedMeshName()
-                     << ": no overlap with the template after the " << StartName << " start (" << near << " of "
-                     << res.size() << " template vertices within " << 0.1 * diagonal << " mm of the subject)");
-      }
-      if (NormalRule)
-      {
-        // Meshes oriented oppositely (an STL with inward normals) would leave the rule almost nothing to pair. Not an
-        // error: a template started inside a CT's skull is also nearest to the inner table, and the compatible search
-        // finds the outer one.
-        PointArrayType      n;
-        std::vector<double> vertexSpread, triangleSpread;
-        NormalCones(Y, Template.GetTriangles(), n, vertexSpread, triangleSpread);
-        std::int64_t opposed = 0;
-        for (Eigen::Index i = 0; i < Y.rows(); ++i)
-        {
-          const auto & q = res[static_cast<size_t>(i)];
-          opposed += q.Found() && n.row(i).dot(SubjectNormals.row(q.Triangle)) < 0;
-        }
-        if (opposed > 0.75 * static_cast<double>(near))
-        {
-          std::ostringstream os;
-          os << F.GetFixedMeshName() << ": " << opposed << " of " << near
-             << " template vertices near the subject face away from their closest subject triangle; both meshes need "
-                "outward normals for the normal rule (MaximumNormalAngle 180 turns it off)";
-          Warning = os.str();
-        }
-      }
+      search->SetFieldOfView(filter.GetSubjectFieldOfView());
     }
+    const auto searchStart = Clock::now();
+    search->Compute();
+    PoseSearchSeconds = std::chrono::duration<double>(Clock::now() - searchStart).count();
+    A = search->GetPose().Matrix;
+    t = search->GetPose().Offset;
+    PoseSearchScore = search->GetPose().Score;
+    PoseSearchRotation = search->GetPose().RotationAngle;
+  }
 
-    // ICP on evenly strided subsets: 7 parameters need far fewer pairs than the deformation levels, and the full sets
-    // made the similarity start 0.69 s of a 2.0 s face fit (5.7k + 10k closest points per iteration); with 2000 + 2000
-    // the fitted similarity differs by well under the fit's own error (README.md, "Measured").
-    const auto &   tri = Template.GetTriangles();
-    const auto     forwardIds = StridedSubset(X.rows(), SimilaritySamples);
-    const auto     symmetricIds = StridedSubset(F.GetSymmetric() ? S.rows() : 0, SimilaritySamples);
-    PointArrayType Ss(static_cast<Eigen::Index>(symmetricIds.size()), 3), Ns(Ss.rows(), 3);
-    for (size_t j = 0; j < symmetricIds.size(); ++j)
-    {
-      Ss.row(static_cast<Eigen::Index>(j)) = S.row(symmetricIds[j]);
-      Ns.row(static_cast<Eigen::Index>(j)) = SampleNormals.row(symmetricIds[j]);
-    }
-    double                  tau = std::numeric_limits<double>::infinity();
-    double                  previous = std::numeric_limits<double>::infinity();
-    PointArrayType          Y;
+  /** No overlap after the start: the fit would be meaningless, so say so rather than return something. */
+  void
+  CheckOverlap()
+  {
+    const auto &   filter = m_Problem.Filter;
+    const double   diagonal = BoundsDiagonal(m_Problem.Template.GetBounds());
+    PointArrayType Y;
+    m_Problem.DeformTemplate(Y);
     std::vector<ResultType> res;
-    for (unsigned int it = 0; it < F.GetSimilarityIterations(); ++it)
+    m_Search.SubjectLocator->FindClosestPoints(Y, res, 0.1 * diagonal);
+    const auto near = std::count_if(res.begin(), res.end(), [](const ResultType & r) { return r.Found(); });
+    if (near < filter.GetMinimumOverlapFraction() * static_cast<double>(res.size()))
     {
-      this->Deform(Y);
-      // Searching only up to a few thresholds keeps queries cheap; points beyond are rejected anyway.
-      this->QuerySubject(Y, &forwardIds, res, std::isfinite(tau) ? 4.0 * tau : tau);
-      std::vector<double> d(res.size());
-      std::vector<char>   usable(res.size());
-      for (size_t k = 0; k < res.size(); ++k)
+      cfThrowMacro(filter.GetFixedMeshName()
+                   << ": no overlap with the template after the " << Name << " start (" << near << " of " << res.size()
+                   << " template vertices within " << 0.1 * diagonal << " mm of the subject)");
+    }
+    if (m_Search.NormalRule)
+    {
+      this->WarnWhenOrientedOppositely(Y, res, near);
+    }
+  }
+
+  /** Meshes oriented oppositely (an STL with inward normals) would leave the normal rule almost nothing to pair. Not an
+   * error: a template started inside a CT's skull is also nearest to the inner table, and the compatible search finds
+   * the outer one. */
+  void
+  WarnWhenOrientedOppositely(const PointArrayType & Y, const std::vector<ResultType> & res, std::int64_t near)
+  {
+    PointArrayType      n;
+    std::vector<double> vertexSpread, triangleSpread;
+    NormalCones(Y, m_Problem.Template.GetTriangles(), n, vertexSpread, triangleSpread);
+    std::int64_t opposed = 0;
+    for (Eigen::Index i = 0; i < Y.rows(); ++i)
+    {
+      const auto & q = res[static_cast<size_t>(i)];
+      opposed += q.Found() && n.row(i).dot(m_Search.SubjectTriangleNormals.row(q.Triangle)) < 0;
+    }
+    if (opposed > 0.75 * static_cast<double>(near))
+    {
+      std::ostringstream os;
+      os << m_Problem.Filter.GetFixedMeshName() << ": " << opposed << " of " << near
+         << " template vertices near the subject face away from their closest subject triangle; both meshes need "
+            "outward normals for the normal rule (MaximumNormalAngle 180 turns it off)";
+      Warning = os.str();
+    }
+  }
+
+  /** ICP on evenly strided subsets: 7 parameters need far fewer pairs than the deformation levels, and the full sets
+   * made the similarity start 0.69 s of a 2.0 s face fit (5.7k + 10k closest points per iteration); with 2000 + 2000
+   * the fitted similarity differs by well under the fit's own error (README.md, "Measured"). */
+  void
+  IterateClosestPoints()
+  {
+    const auto &   filter = m_Problem.Filter;
+    const auto     vertexIds = StridedSubset(m_Problem.TemplatePoints.rows(), SimilaritySamples);
+    const auto     sampleIds = StridedSubset(filter.GetSymmetric() ? m_Search.Samples.rows() : 0, SimilaritySamples);
+    PointArrayType samples(static_cast<Eigen::Index>(sampleIds.size()), 3), sampleNormals(samples.rows(), 3);
+    for (size_t j = 0; j < sampleIds.size(); ++j)
+    {
+      samples.row(static_cast<Eigen::Index>(j)) = m_Search.Samples.row(sampleIds[j]);
+      sampleNormals.row(static_cast<Eigen::Index>(j)) = m_Search.SampleNormals.row(sampleIds[j]);
+    }
+    double          threshold = std::numeric_limits<double>::infinity();
+    double          previous = std::numeric_limits<double>::infinity();
+    PointArrayType  Y;
+    Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    for (unsigned int it = 0; it < filter.GetSimilarityIterations(); ++it)
+    {
+      m_Problem.DeformTemplate(Y);
+      WeightedPointPairs pairs;
+      double             cost = 0;
+      const size_t       vertexPairs = this->AddVertexPairs(Y, vertexIds, threshold, pairs, cost);
+      if (samples.rows() > 0)
       {
-        usable[k] = res[k].Found() && !(F.GetRejectSubjectBoundary() && res[k].OnBoundary);
-        d[k] = res[k].Found() ? std::sqrt(res[k].SquaredDistance) : 0.0;
+        this->AddSamplePairs(Y, samples, sampleNormals, pairs);
       }
-      tau = this->Tau(d, usable);
-      std::vector<Eigen::Vector3d> src, dst;
-      std::vector<double>          w;
-      double                       cost = 0;
-      for (size_t k = 0; k < res.size(); ++k)
+      for (size_t k = 0; k < m_Problem.TemplateLandmarks.size(); ++k)
       {
-        if (usable[k] && d[k] <= tau)
-        {
-          src.push_back(Row(X, forwardIds[k]));
-          dst.emplace_back(res[k].Point[0], res[k].Point[1], res[k].Point[2]);
-          cost += d[k] * d[k];
-        }
+        pairs.Add(m_Problem.TemplateLandmarks[k], m_Problem.SubjectLandmarks[k]);
       }
-      const size_t nf = src.size();
-      w.assign(nf, 1.0 / static_cast<double>(std::max<size_t>(1, nf)));
-      cost /= static_cast<double>(std::max<size_t>(1, nf));
-      if (Ss.rows() > 0)
+      pairs.CloseGroup(filter.GetLandmarkWeight());
+      if (pairs.Size() < 4 || vertexPairs == 0)
       {
-        this->QueryTemplate(this->TemplateLocator(Y), Ss, Ns, res, SymmetricRejection);
-        std::vector<char> usableSample(res.size());
-        for (size_t j = 0; j < res.size(); ++j)
-        {
-          usableSample[j] = res[j].Found() && !res[j].OnBoundary;
-        }
-        this->RejectOccludedSamples(Y, Ss, res, usableSample);
-        const size_t first = src.size();
-        for (size_t j = 0; j < res.size(); ++j)
-        {
-          if (usableSample[j])
-          {
-            Eigen::Vector3d p = Eigen::Vector3d::Zero();
-            for (int k = 0; k < 3; ++k)
-            {
-              p += res[j].Barycentric[k] * Row(X, tri(res[j].Triangle, k));
-            }
-            src.push_back(p);
-            dst.push_back(Row(Ss, static_cast<Eigen::Index>(j)));
-          }
-        }
-        const size_t ns = src.size() - first;
-        w.resize(src.size(), F.GetSymmetricWeight() / static_cast<double>(std::max<size_t>(1, ns)));
+        cfThrowMacro(filter.GetFixedMeshName() << ": fewer than 4 template points found a counterpart on the subject");
       }
-      for (size_t k = 0; k < LandmarkX.size(); ++k)
-      {
-        src.push_back(LandmarkX[k]);
-        dst.push_back(LandmarkS[k]);
-        w.push_back(F.GetLandmarkWeight() / static_cast<double>(LandmarkX.size()));
-      }
-      if (src.size() < 4 || nf == 0)
-      {
-        cfThrowMacro(F.GetFixedMeshName() << ": fewer than 4 template points found a counterpart on the subject");
-      }
-      WeightedSimilarity(src, dst, w, F.GetEstimateScale(), A, t);
-      this->SetSimilarity(A, t);
-      ++SimilarityIterationsDone;
+      pairs.FitSimilarity(filter.GetEstimateScale(), A, t);
+      SetSimilarity(*m_Problem.Transform, A, t);
+      ++Iterations;
       if (std::abs(previous - cost) <= 1e-3 * cost)
       {
         break;
       }
       previous = cost;
     }
-    TauForward = tau;
-    this->RefreshPairs();
+    m_Pairs.VertexThreshold = threshold;
+    m_Pairs.Refresh();
   }
 
-  /** Cubes of `level` to refine: those holding template vertices or subject counterparts farther than the
-   * refinement distance, dilated by one cube so the deformation fades out smoothly. */
-  std::vector<TransformType::LinearNodeIndex>
-  CellsToRefine(unsigned int level) const
+  /** Template→subject pairs of one ICP step: the subset's vertices whose closest subject point is usable and within the
+   * robust threshold (updated from this step's distances). `cost` receives their mean squared distance. */
+  size_t
+  AddVertexPairs(const PointArrayType & Y, const std::vector<Eigen::Index> & ids, double & threshold,
+                 WeightedPointPairs & pairs, double & cost) const
   {
-    const auto                               c = static_cast<std::int64_t>(1) << level;
-    std::set<TransformType::LinearNodeIndex> seeds;
-    for (size_t i = 0; i < ForwardMask.size(); ++i)
+    std::vector<ResultType> res;
+    // Searching only up to a few thresholds keeps queries cheap; points beyond are rejected anyway.
+    m_Search.QuerySubject(Y, &ids, res, std::isfinite(threshold) ? 4.0 * threshold : threshold);
+    std::vector<double> d(res.size());
+    std::vector<char>   usable(res.size());
+    for (size_t k = 0; k < res.size(); ++k)
     {
-      if (ForwardMask[i] && ForwardDistance[i] > F.GetRefinementDistance())
+      usable[k] = m_Pairs.IsUsableVertexPair(res[k]);
+      d[k] = res[k].Found() ? std::sqrt(res[k].SquaredDistance) : 0.0;
+    }
+    threshold = m_Pairs.RobustThreshold(d, usable);
+    cost = 0;
+    for (size_t k = 0; k < res.size(); ++k)
+    {
+      if (usable[k] && d[k] <= threshold)
       {
-        seeds.insert(T->GetCellIndex(level, ToPoint(X.data() + 3 * i)));
+        pairs.Add(Row(m_Problem.TemplatePoints, ids[k]), ClosestPointOf(res[k]));
+        cost += d[k] * d[k];
       }
     }
-    for (size_t j = 0; j < SymmetricMask.size(); ++j)
-    {
-      if (SymmetricMask[j] && SymmetricDistance[j] > F.GetRefinementDistance())
-      {
-        seeds.insert(T->GetCellIndex(level, ToPoint(SymmetricTemplatePoint[j].data())));
-      }
-    }
-    std::set<TransformType::LinearNodeIndex> cells;
-    for (const auto s : seeds)
-    {
-      const std::int64_t i = s % c, j = (s / c) % c, k = s / (c * c);
-      for (std::int64_t dk = -1; dk <= 1; ++dk)
-        for (std::int64_t dj = -1; dj <= 1; ++dj)
-          for (std::int64_t di = -1; di <= 1; ++di)
-          {
-            const std::int64_t a = i + di, b = j + dj, d = k + dk;
-            if (a >= 0 && b >= 0 && d >= 0 && a < c && b < c && d < c)
-            {
-              cells.insert(a + c * (b + c * d));
-            }
-          }
-    }
-    return { cells.begin(), cells.end() };
+    const size_t count = pairs.CloseGroup(1.0);
+    cost /= static_cast<double>(std::max<size_t>(1, count));
+    return count;
   }
 
+  /** Subject→template pairs of one ICP step: the samples whose counterpart on the deformed template is off its open
+   * boundary and in sight, paired with where that counterpart lies on the template as given. */
+  void
+  AddSamplePairs(const PointArrayType & Y, const PointArrayType & samples, const PointArrayType & normals,
+                 WeightedPointPairs & pairs)
+  {
+    std::vector<ResultType> res;
+    m_Search.QueryTemplate(Y, samples, normals, res, m_Pairs.SampleRejectionDistance);
+    std::vector<char> usable(res.size());
+    for (size_t j = 0; j < res.size(); ++j)
+    {
+      usable[j] = res[j].Found() && !res[j].OnBoundary;
+    }
+    m_Search.RejectOccludedSamples(Y, samples, res, usable);
+    for (size_t j = 0; j < res.size(); ++j)
+    {
+      if (usable[j])
+      {
+        pairs.Add(m_Search.TemplatePointOf(res[j]), Row(samples, static_cast<Eigen::Index>(j)));
+      }
+    }
+    pairs.CloseGroup(m_Problem.Filter.GetSymmetricWeight());
+  }
+
+  const RegistrationProblem & m_Problem;
+  CorrespondenceSearch &      m_Search;
+  PairSelection &             m_Pairs;
+};
+
+/** The cost of one octree level as Levenberg–Marquardt sees it, in the level's node displacements (the similarity and
+ * the coarser levels frozen). Residual rows, in this order: template vertex → subject (point-to-plane), subject
+ * sample → deformed template, landmarks (3 each), membrane regulariser (3 per grid edge). A trial that folds the
+ * template is infeasible. */
+class LevelCost
+{
+public:
+  LevelCost(const RegistrationProblem & problem, CorrespondenceSearch & search, const PairSelection & pairs,
+            StageTimes & times)
+    : m_Problem(problem)
+    , m_Search(search)
+    , m_Pairs(pairs)
+    , m_Times(times)
+  {}
+
+  /** Where folds are checked (template vertices and triangle centroids) and the template's triangle normals under the
+   * similarity alone, against which a flipped triangle is recognised. Called once, after the similarity start. */
+  void
+  PrepareFoldCheck()
+  {
+    const PointArrayType & X = m_Problem.TemplatePoints;
+    const auto &           tri = m_Problem.Template.GetTriangles();
+    m_CheckPoints.resize(X.rows() + tri.rows(), 3);
+    m_CheckPoints.topRows(X.rows()) = X;
+    for (Eigen::Index f = 0; f < tri.rows(); ++f)
+    {
+      m_CheckPoints.row(X.rows() + f) = (X.row(tri(f, 0)) + X.row(tri(f, 1)) + X.row(tri(f, 2))) / 3.0;
+    }
+    const auto *   sim = m_Problem.Transform->GetSimilarityTransform();
+    PointArrayType Y(X.rows(), 3);
+    for (Eigen::Index i = 0; i < X.rows(); ++i)
+    {
+      const auto y = sim->TransformPoint(ToPoint(X.data() + 3 * i));
+      Y.row(i) << y[0], y[1], y[2];
+    }
+    m_SimilarityTriangleNormals.resize(tri.rows(), 3);
+    for (Eigen::Index f = 0; f < tri.rows(); ++f)
+    {
+      m_SimilarityTriangleNormals.row(f) = TriangleNormal(Y, tri, f).transpose();
+    }
+  }
+
+  /** The unknowns of `level` (its active nodes, activated before), its membrane edges, the frozen coarser levels'
+   * gradient at the check points, and the level's landmark and regulariser weights. */
   void
   PrepareLevel(unsigned int level)
   {
-    Level = level;
-    Offset = T->GetLevelParameterOffset(level);
-    const auto & nodes = T->GetActiveNodes(level);
-    NumberOfUnknowns = 3 * static_cast<Eigen::Index>(nodes.size());
-    const std::int64_t n = T->GetNodesPerAxis(level);
-    Edges.clear();
+    const auto & filter = m_Problem.Filter;
+    m_Level = level;
+    m_ParameterOffset = m_Problem.Transform->GetLevelParameterOffset(level);
+    NumberOfUnknowns = 3 * static_cast<Eigen::Index>(m_Problem.Transform->GetActiveNodes(level).size());
+    this->FindMembraneEdges();
+    this->FreezeCoarserLevels();
+    m_LandmarkWeight = filter.GetLandmarkWeight() * std::pow(filter.GetLandmarkWeightDecay(), level);
+    m_RegularizationWeight = filter.GetRegularizationWeight() * std::pow(filter.GetLevelRegularizationFactor(), level) /
+                             static_cast<double>(m_Problem.TemplatePoints.rows());
+  }
+
+  void
+  SetLevelValues(const VectorType & v)
+  {
+    auto p = m_Problem.Transform->GetParameters();
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+    {
+      p[static_cast<unsigned int>(m_ParameterOffset + i)] = v[i];
+    }
+    m_Problem.Transform->SetParameters(p);
+  }
+
+  VectorType
+  GetLevelValues() const
+  {
+    VectorType v(NumberOfUnknowns);
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+    {
+      v[i] = m_Problem.Transform->GetParameters()[static_cast<unsigned int>(m_ParameterOffset + i)];
+    }
+    return v;
+  }
+
+  /** Minimum det(I + ∇D) over template vertices and triangle centroids, and the number of flipped triangles. */
+  void
+  FoldCheck(const PointArrayType & Y, double & minDet, std::int64_t & flipped) const
+  {
+    // Checked where the template lives (vertices and triangle centroids): cell centres of a freshly refined level
+    // can sit in empty space compressed by coarser levels, and rejecting every step for them would stall the fit.
+    const PointArrayType & P = m_CheckPoints;
+    std::vector<double>    det(static_cast<size_t>(P.rows()));
+    // The coarser levels are frozen while a level is optimised: their gradient is kept per point (PrepareLevel) and
+    // only the current level is evaluated (the full sum cost 17 % of a face fit).
+    const bool         frozen = m_FrozenGradient.rows() == P.rows();
+    const unsigned int first = frozen ? m_Level : 0;
+    const unsigned int last = frozen ? m_Level : TransformType::MaximumNumberOfLevels;
+    ParallelFor(P.rows(), m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+      for (Eigen::Index i = b; i < e; ++i)
+      {
+        double d[3], g[9];
+        m_Problem.Transform->ComputeDeformationAndGradient(P.data() + 3 * i, d, g, first, last);
+        if (frozen)
+        {
+          for (int k = 0; k < 9; ++k)
+          {
+            g[k] += m_FrozenGradient(i, k);
+          }
+        }
+        const Eigen::Matrix3d G =
+          Eigen::Matrix3d::Identity() + Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g);
+        det[static_cast<size_t>(i)] = G.determinant();
+      }
+    });
+    minDet = *std::min_element(det.begin(), det.end());
+    flipped = 0;
+    const auto & tri = m_Problem.Template.GetTriangles();
+    for (Eigen::Index f = 0; f < tri.rows(); ++f)
+    {
+      const Eigen::Vector3d n = TriangleNormal(Y, tri, f);
+      if (m_SimilarityTriangleNormals.row(f).squaredNorm() > 0 && n.dot(Row(m_SimilarityTriangleNormals, f)) <= 0)
+      {
+        ++flipped;
+      }
+    }
+  }
+
+  /** Residuals (and Jacobian) of the level's cost at level values v; false when the trial folds the template. */
+  bool
+  Evaluate(const VectorType & v, VectorType & r, SparseMatrixType * J)
+  {
+    ++Evaluations;
+    auto clock = Clock::now();
+    // After an accepted step the optimizer evaluates the same point again with the re-selected pairs: the deformed
+    // template and its closest points are those of the trial (the pairs kept were found within the old thresholds,
+    // see PairSelection::Refresh), so only residuals and Jacobian are rebuilt. Half of a level's evaluations are such
+    // repeats.
+    const bool repeat =
+      m_CacheValid && m_CachedLevel == m_Level && m_CachedValues.size() == v.size() && m_CachedValues == v;
+    m_CacheValid = false;
+    this->SetLevelValues(v);
+    PointArrayType & Y = m_CachedDeformed;
+    if (!repeat && !this->DeformWithoutFolds(Y, clock))
+    {
+      return false;
+    }
+    const Rows rows{ m_Problem.TemplatePoints.rows(),
+                     m_Problem.Filter.GetSymmetric() ? m_Search.Samples.rows() : 0,
+                     static_cast<Eigen::Index>(m_Problem.TemplateLandmarks.size()),
+                     static_cast<Eigen::Index>(m_Edges.size()) };
+    r.setZero(rows.Total());
+    const auto &    matrix = m_Problem.Transform->GetSimilarityTransform()->GetMatrix();
+    Eigen::Matrix3d similarity;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        similarity(a, b) = matrix(a, b);
+    if (J)
+    {
+      // Buffers kept between evaluations: zero-filling 25 MB of triplets each time cost ~10 % in page faults.
+      m_VertexTriplets.resize(static_cast<size_t>(rows.Vertices * VertexTripletCapacity));
+      m_VertexTripletCount.assign(static_cast<size_t>(rows.Vertices), 0);
+      m_SampleTriplets.resize(static_cast<size_t>(rows.Samples * SampleTripletCapacity));
+      m_SampleTripletCount.assign(static_cast<size_t>(rows.Samples), 0);
+    }
+    this->AddTemplateToSubjectResiduals(Y, repeat, similarity, r, J != nullptr);
+    m_Times.Charge("evaluate: template->subject", clock);
+    if (rows.Samples > 0)
+    {
+      this->AddSubjectToTemplateResiduals(Y, repeat, similarity, r, J != nullptr);
+    }
+    m_Times.Charge("evaluate: subject->template", clock);
+    if (m_Problem.Filter.GetDebug())
+    {
+      this->TraceTerms(r, rows);
+    }
+    m_Triplets.clear();
+    if (J)
+    {
+      this->CollectTermTriplets(rows);
+    }
+    if (rows.Landmarks > 0)
+    {
+      this->AddLandmarkResiduals(rows, similarity, r, J != nullptr);
+    }
+    this->AddMembraneResiduals(rows, v, r, J != nullptr);
+    if (J)
+    {
+      J->resize(rows.Total(), NumberOfUnknowns);
+      J->setFromTriplets(m_Triplets.begin(), m_Triplets.end());
+    }
+    m_Times.Charge("evaluate: assembly", clock);
+    m_CacheValid = true;
+    m_CachedLevel = m_Level;
+    m_CachedValues = v;
+    return true;
+  }
+
+  Eigen::Index  NumberOfUnknowns{ 0 };
+  unsigned int  Evaluations{ 0 };
+  ClosestPoints LastEvaluation; // of the last feasible evaluation, at the values it was made at
+
+private:
+  /** The residual rows: one per template vertex, one per subject sample, three per landmark and per membrane edge. */
+  struct Rows
+  {
+    Eigen::Index Vertices, Samples, Landmarks, Edges;
+    Eigen::Index
+    FirstLandmark() const
+    {
+      return Vertices + Samples;
+    }
+    Eigen::Index
+    FirstEdge() const
+    {
+      return Vertices + Samples + 3 * Landmarks;
+    }
+    Eigen::Index
+    Total() const
+    {
+      return Vertices + Samples + 3 * Landmarks + 3 * Edges;
+    }
+  };
+  static constexpr int VertexTripletCapacity = 24, SampleTripletCapacity = 72;
+
+  /** Grid neighbours of the level's active nodes, by local rank; an inactive neighbour (fixed at zero) is -1. */
+  void
+  FindMembraneEdges()
+  {
+    const auto &       nodes = m_Problem.Transform->GetActiveNodes(m_Level);
+    const std::int64_t n = m_Problem.Transform->GetNodesPerAxis(m_Level);
+    m_Edges.clear();
     auto rankOf = [&nodes](std::int64_t node) -> std::int64_t {
       const auto it = std::lower_bound(nodes.begin(), nodes.end(), node);
       return (it != nodes.end() && *it == node) ? static_cast<std::int64_t>(it - nodes.begin()) : -1;
@@ -905,451 +1466,741 @@ public:
           const std::int64_t rank = rankOf(neighbour);
           if (rank < 0)
           {
-            Edges.emplace_back(static_cast<std::int64_t>(r), -1);
+            m_Edges.emplace_back(static_cast<std::int64_t>(r), -1);
           }
           else if (rank > static_cast<std::int64_t>(r))
           {
-            Edges.emplace_back(static_cast<std::int64_t>(r), rank);
+            m_Edges.emplace_back(static_cast<std::int64_t>(r), rank);
           }
         }
       }
     }
-    FrozenGradient.setZero(CheckPoints.rows(), 9);
-    if (level > 0)
+  }
+
+  /** ∇D of the levels coarser than the current one at each check point, for FoldCheck. */
+  void
+  FreezeCoarserLevels()
+  {
+    m_FrozenGradient.setZero(m_CheckPoints.rows(), 9);
+    if (m_Level > 0)
     {
-      ParallelFor(CheckPoints.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
+      ParallelFor(m_CheckPoints.rows(), m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
         for (Eigen::Index i = b; i < e; ++i)
         {
           double d[3];
-          T->ComputeDeformationAndGradient(CheckPoints.data() + 3 * i, d, FrozenGradient.data() + 9 * i, 0, level - 1);
+          m_Problem.Transform->ComputeDeformationAndGradient(
+            m_CheckPoints.data() + 3 * i, d, m_FrozenGradient.data() + 9 * i, 0, m_Level - 1);
         }
       });
     }
-    LandmarkWeight = F.GetLandmarkWeight() * std::pow(F.GetLandmarkWeightDecay(), level);
-    RegularizationWeight =
-      F.GetRegularizationWeight() * std::pow(F.GetLevelRegularizationFactor(), level) / static_cast<double>(X.rows());
   }
 
-  void
-  SetLevelValues(const VectorType & v)
-  {
-    auto p = T->GetParameters();
-    for (Eigen::Index i = 0; i < v.size(); ++i)
-    {
-      p[static_cast<unsigned int>(Offset + i)] = v[i];
-    }
-    T->SetParameters(p);
-  }
-
-  VectorType
-  GetLevelValues() const
-  {
-    VectorType v(NumberOfUnknowns);
-    for (Eigen::Index i = 0; i < v.size(); ++i)
-    {
-      v[i] = T->GetParameters()[static_cast<unsigned int>(Offset + i)];
-    }
-    return v;
-  }
-
-  /** Minimum det(I + ∇D) over template vertices and triangle centroids, and the number of flipped triangles. */
-  void
-  FoldCheck(const PointArrayType & Y, double & minDet, std::int64_t & flipped) const
-  {
-    // Checked where the template lives (vertices and triangle centroids): cell centres of a freshly refined level
-    // can sit in empty space compressed by coarser levels, and rejecting every step for them would stall the fit.
-    const PointArrayType & P = CheckPoints;
-    std::vector<double>    det(static_cast<size_t>(P.rows()));
-    // The coarser levels are frozen while a level is optimised: their gradient is kept per point (PrepareLevel) and
-    // only the current level is evaluated (the full sum cost 17 % of a face fit).
-    const bool         frozen = FrozenGradient.rows() == P.rows();
-    const unsigned int first = frozen ? Level : 0;
-    const unsigned int last = frozen ? Level : TransformType::MaximumNumberOfLevels;
-    ParallelFor(P.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
-      for (Eigen::Index i = b; i < e; ++i)
-      {
-        double d[3], g[9];
-        T->ComputeDeformationAndGradient(P.data() + 3 * i, d, g, first, last);
-        if (frozen)
-        {
-          for (int k = 0; k < 9; ++k)
-          {
-            g[k] += FrozenGradient(i, k);
-          }
-        }
-        const Eigen::Matrix3d G =
-          Eigen::Matrix3d::Identity() + Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g);
-        det[static_cast<size_t>(i)] = G.determinant();
-      }
-    });
-    minDet = *std::min_element(det.begin(), det.end());
-    flipped = 0;
-    const auto & tri = Template.GetTriangles();
-    for (Eigen::Index f = 0; f < tri.rows(); ++f)
-    {
-      const Eigen::Vector3d n = (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
-      if (SimilarityNormals.row(f).squaredNorm() > 0 && n.dot(Row(SimilarityNormals, f)) <= 0)
-      {
-        ++flipped;
-      }
-    }
-  }
-
-  PointArrayType CheckPoints;
-  // ∇D of the levels coarser than Level at each check point (row-major 3×3 per row).
-  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> FrozenGradient;
-
-  // The last feasible evaluation: its level values and deformed template (closest points in LastForward/Symmetric).
-  bool           CacheValid{ false };
-  unsigned int   CachedLevel{ 0 };
-  VectorType     CachedValues;
-  PointArrayType CachedY;
-
-  void
-  ComputeSimilarityNormals()
-  {
-    const auto & t = Template.GetTriangles();
-    CheckPoints.resize(X.rows() + t.rows(), 3);
-    CheckPoints.topRows(X.rows()) = X;
-    for (Eigen::Index f = 0; f < t.rows(); ++f)
-    {
-      CheckPoints.row(X.rows() + f) = (X.row(t(f, 0)) + X.row(t(f, 1)) + X.row(t(f, 2))) / 3.0;
-    }
-    const auto *   sim = T->GetSimilarityTransform();
-    PointArrayType Y(X.rows(), 3);
-    for (Eigen::Index i = 0; i < X.rows(); ++i)
-    {
-      const auto y = sim->TransformPoint(ToPoint(X.data() + 3 * i));
-      Y.row(i) << y[0], y[1], y[2];
-    }
-    const auto & tri = Template.GetTriangles();
-    SimilarityNormals.resize(tri.rows(), 3);
-    for (Eigen::Index f = 0; f < tri.rows(); ++f)
-    {
-      SimilarityNormals.row(f) =
-        (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0))).transpose();
-    }
-  }
-
-  /** Residuals (and Jacobian) of the level's cost at level values v. */
+  /** Deforms the template at the trial values; false when the trial folds it. */
   bool
-  Evaluate(const VectorType & v, VectorType & r, SparseMatrixType * J)
+  DeformWithoutFolds(PointArrayType & Y, Clock::time_point & clock)
   {
-    ++Evaluations;
-    auto clock = Clock::now();
-    // After an accepted step the optimizer evaluates the same point again with the re-selected pairs: the deformed
-    // template and its closest points are those of the trial (the pairs kept were found within the old thresholds,
-    // see RefreshPairs), so only residuals and Jacobian are rebuilt. Half of a level's evaluations are such repeats.
-    const bool repeat = CacheValid && CachedLevel == Level && CachedValues.size() == v.size() && CachedValues == v;
-    CacheValid = false;
-    this->SetLevelValues(v);
-    PointArrayType & Y = CachedY;
-    if (!repeat)
+    m_Problem.DeformTemplate(Y);
+    m_Times.Charge("evaluate: deform", clock);
+    double       minDet;
+    std::int64_t flipped;
+    this->FoldCheck(Y, minDet, flipped);
+    m_Times.Charge("evaluate: fold check", clock);
+    if (minDet < m_Problem.Filter.GetMinimumJacobianDeterminant() || flipped > 0)
     {
-      this->Deform(Y);
-      this->Charge("evaluate: deform", clock);
-      double       minDet;
-      std::int64_t flipped;
-      this->FoldCheck(Y, minDet, flipped);
-      this->Charge("evaluate: fold check", clock);
-      if (minDet < F.GetMinimumJacobianDeterminant() || flipped > 0)
-      {
-        if (F.GetDebug())
-          std::cerr << "infeasible: min det " << minDet << ", flipped " << flipped << "\n";
-        return false;
-      }
+      if (m_Problem.Filter.GetDebug())
+        std::cerr << "infeasible: min det " << minDet << ", flipped " << flipped << "\n";
+      return false;
     }
-    const Eigen::Index N = X.rows(), M = F.GetSymmetric() ? S.rows() : 0;
-    const auto         K = static_cast<Eigen::Index>(LandmarkX.size());
-    const auto         E = static_cast<Eigen::Index>(Edges.size());
-    const Eigen::Index rows = N + M + 3 * K + 3 * E;
-    r.setZero(rows);
-    const auto &    Mat = T->GetSimilarityTransform()->GetMatrix();
-    Eigen::Matrix3d Ms;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b)
-        Ms(a, b) = Mat(a, b);
-
-    constexpr int ForwardCapacity = 24, SymmetricCapacity = 72;
-    // Buffers kept between evaluations: zero-filling 25 MB of triplets each time cost ~10 % in page faults.
-    auto & forward = ForwardTriplets;
-    auto & symmetric = SymmetricTriplets;
-    auto & forwardCount = ForwardCount;
-    auto & symmetricCount = SymmetricCount;
-    if (J)
-    {
-      forward.resize(static_cast<size_t>(N * ForwardCapacity));
-      forwardCount.assign(static_cast<size_t>(N), 0);
-      symmetric.resize(static_cast<size_t>(M * SymmetricCapacity));
-      symmetricCount.assign(static_cast<size_t>(M), 0);
-    }
-
-    // Template → subject, point-to-plane (exact distance gradient off the faces).
-    {
-      const double wf = std::sqrt(1.0 / static_cast<double>(std::max<Eigen::Index>(1, N)));
-      auto &       res = LastForward;
-      if (!repeat)
-      {
-        this->QuerySubject(Y, nullptr, res, TauForward);
-      }
-      const auto & stri = Subject.GetTriangles();
-      (void)stri;
-      ParallelFor(N, Threads, [&](Eigen::Index b, Eigen::Index e) {
-        TransformType::NodeWeights nw;
-        for (Eigen::Index i = b; i < e; ++i)
-        {
-          if (!ForwardMask[static_cast<size_t>(i)])
-          {
-            continue;
-          }
-          const ResultType & q = res[static_cast<size_t>(i)];
-          // A pair that left the surface during a trial (beyond the threshold, or onto the subject's open boundary)
-          // keeps its true distance, capped at the threshold, with no gradient. A constant at the threshold instead
-          // makes the cost jump by Tau² for every pair that crosses, and the optimizer rejected 3 of 4 trials for it.
-          if (!q.Found())
-          {
-            r[i] = wf * TauForward;
-            continue;
-          }
-          if (F.GetRejectSubjectBoundary() && q.OnBoundary)
-          {
-            r[i] = wf * std::min(std::sqrt(q.SquaredDistance), TauForward);
-            continue;
-          }
-          const Eigen::Vector3d y = Row(Y, i), c(q.Point[0], q.Point[1], q.Point[2]);
-          Eigen::Vector3d       n;
-          const bool            interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
-          if (!interior && (y - c).norm() > 1e-9)
-          {
-            n = (y - c).normalized();
-          }
-          else
-          {
-            n = Row(SubjectNormals, q.Triangle);
-          }
-          r[i] = wf * n.dot(y - c);
-          if (J)
-          {
-            const Eigen::Vector3d g = wf * (Ms.transpose() * n);
-            T->ComputeNodeWeights(ToPoint(X.data() + 3 * i), nw, Level, Level);
-            Triplet * out = forward.data() + i * ForwardCapacity;
-            int       cnt = 0;
-            for (unsigned int k = 0; k < nw.Count; ++k)
-            {
-              const auto col = nw.Parameter[k] - Offset;
-              for (int a = 0; a < 3; ++a)
-              {
-                out[cnt++] = Triplet(static_cast<int>(i), static_cast<int>(col + a), nw.Weight[k] * g[a]);
-              }
-            }
-            forwardCount[static_cast<size_t>(i)] = cnt;
-          }
-        }
-      });
-    }
-
-    this->Charge("evaluate: template->subject", clock);
-    // Subject → deformed template: the residual spreads over the closest triangle's 3 vertices.
-    if (M > 0)
-    {
-      const double ws = std::sqrt(F.GetSymmetricWeight() / static_cast<double>(M));
-      auto &       res = LastSymmetric;
-      if (!repeat)
-      {
-        this->QueryTemplate(this->TemplateLocator(Y), S, SampleNormals, res, TauSymmetric);
-      }
-      const auto & tri = Template.GetTriangles();
-      ParallelFor(M, Threads, [&](Eigen::Index b, Eigen::Index e) {
-        TransformType::NodeWeights nw;
-        for (Eigen::Index j = b; j < e; ++j)
-        {
-          if (!SymmetricMask[static_cast<size_t>(j)])
-          {
-            continue;
-          }
-          const ResultType & q = res[static_cast<size_t>(j)];
-          const Eigen::Index row = N + j;
-          if (!q.Found())
-          {
-            r[row] = ws * TauSymmetric;
-            continue;
-          }
-          if (q.OnBoundary) // as above: continuous, no gradient (it must not pull the template's border outward)
-          {
-            r[row] = ws * std::min(std::sqrt(q.SquaredDistance), TauSymmetric);
-            continue;
-          }
-          const Eigen::Vector3d s = Row(S, j), c(q.Point[0], q.Point[1], q.Point[2]);
-          Eigen::Vector3d       n;
-          const bool            interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
-          if (!interior && (c - s).norm() > 1e-9)
-          {
-            n = (c - s).normalized();
-          }
-          else
-          {
-            const auto f = q.Triangle;
-            n = (Row(Y, tri(f, 1)) - Row(Y, tri(f, 0))).cross(Row(Y, tri(f, 2)) - Row(Y, tri(f, 0)));
-            const double len = n.norm();
-            n = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
-          }
-          r[row] = ws * n.dot(c - s);
-          if (J)
-          {
-            const Eigen::Vector3d g = ws * (Ms.transpose() * n);
-            // Merge the node weights of the three vertices (usually the same cube: 8 distinct nodes).
-            std::array<std::int64_t, 24> col;
-            std::array<double, 24>       wt;
-            int                          distinct = 0;
-            for (int k = 0; k < 3; ++k)
-            {
-              if (q.Barycentric[k] == 0.0)
-              {
-                continue;
-              }
-              T->ComputeNodeWeights(ToPoint(X.data() + 3 * tri(q.Triangle, k)), nw, Level, Level);
-              for (unsigned int m = 0; m < nw.Count; ++m)
-              {
-                const auto c0 = nw.Parameter[m] - Offset;
-                int        slot = 0;
-                while (slot < distinct && col[slot] != c0)
-                {
-                  ++slot;
-                }
-                if (slot == distinct)
-                {
-                  col[distinct] = c0;
-                  wt[distinct] = 0;
-                  ++distinct;
-                }
-                wt[slot] += q.Barycentric[k] * nw.Weight[m];
-              }
-            }
-            Triplet * out = symmetric.data() + j * SymmetricCapacity;
-            int       cnt = 0;
-            for (int m = 0; m < distinct; ++m)
-            {
-              for (int a = 0; a < 3; ++a)
-              {
-                out[cnt++] = Triplet(static_cast<int>(row), static_cast<int>(col[m] + a), wt[m] * g[a]);
-              }
-            }
-            symmetricCount[static_cast<size_t>(j)] = cnt;
-          }
-        }
-      });
-    }
-
-    this->Charge("evaluate: subject->template", clock);
-    if (F.GetDebug())
-    {
-      double       fc = 0, sc = 0, ft = 0, st = 0;
-      std::int64_t fn = 0, sn = 0;
-      for (Eigen::Index i = 0; i < N; ++i)
-      {
-        fc += 0.5 * r[i] * r[i];
-        if (ForwardMask[static_cast<size_t>(i)] &&
-            !(LastForward[static_cast<size_t>(i)].Found() &&
-              !(F.GetRejectSubjectBoundary() && LastForward[static_cast<size_t>(i)].OnBoundary)))
-        {
-          ++fn;
-          ft += 0.5 * r[i] * r[i];
-        }
-      }
-      for (Eigen::Index j = 0; j < M; ++j)
-      {
-        sc += 0.5 * r[N + j] * r[N + j];
-        if (SymmetricMask[static_cast<size_t>(j)] &&
-            !(LastSymmetric[static_cast<size_t>(j)].Found() && !LastSymmetric[static_cast<size_t>(j)].OnBoundary))
-        {
-          ++sn;
-          st += 0.5 * r[N + j] * r[N + j];
-        }
-      }
-      std::cerr << "  eval: forward " << fc << " (" << fn << " truncated: " << ft << "), symmetric " << sc << " (" << sn
-                << " truncated: " << st << ")\n";
-    }
-    auto & triplets = AllTriplets;
-    triplets.clear();
-    if (J)
-    {
-      size_t total = 0;
-      for (int c : forwardCount)
-        total += static_cast<size_t>(c);
-      for (int c : symmetricCount)
-        total += static_cast<size_t>(c);
-      triplets.reserve(total + static_cast<size_t>(24 * 3 * K + 6 * E));
-      for (Eigen::Index i = 0; i < N; ++i)
-        triplets.insert(triplets.end(),
-                        forward.begin() + i * ForwardCapacity,
-                        forward.begin() + i * ForwardCapacity + forwardCount[static_cast<size_t>(i)]);
-      for (Eigen::Index j = 0; j < M; ++j)
-        triplets.insert(triplets.end(),
-                        symmetric.begin() + j * SymmetricCapacity,
-                        symmetric.begin() + j * SymmetricCapacity + symmetricCount[static_cast<size_t>(j)]);
-    }
-
-    // Landmarks.
-    if (K > 0)
-    {
-      const double               wl = std::sqrt(LandmarkWeight / static_cast<double>(K));
-      TransformType::NodeWeights nw;
-      for (Eigen::Index k = 0; k < K; ++k)
-      {
-        const auto         y = T->TransformPoint(ToPoint(LandmarkX[static_cast<size_t>(k)].data()));
-        const Eigen::Index row = N + M + 3 * k;
-        for (int a = 0; a < 3; ++a)
-        {
-          r[row + a] = wl * (y[a] - LandmarkS[static_cast<size_t>(k)][a]);
-        }
-        if (J)
-        {
-          T->ComputeNodeWeights(ToPoint(LandmarkX[static_cast<size_t>(k)].data()), nw, Level, Level);
-          for (unsigned int m = 0; m < nw.Count; ++m)
-          {
-            for (int out = 0; out < 3; ++out)
-              for (int a = 0; a < 3; ++a)
-                triplets.emplace_back(static_cast<int>(row + out),
-                                      static_cast<int>(nw.Parameter[m] - Offset + a),
-                                      wl * nw.Weight[m] * Ms(out, a));
-          }
-        }
-      }
-    }
-
-    // Membrane regulariser on the level's nodes (inactive neighbours are fixed at zero).
-    {
-      const double wr = std::sqrt(RegularizationWeight);
-      for (Eigen::Index e = 0; e < E; ++e)
-      {
-        const auto [a, b] = Edges[static_cast<size_t>(e)];
-        const Eigen::Index row = N + M + 3 * K + 3 * e;
-        for (int c = 0; c < 3; ++c)
-        {
-          r[row + c] = wr * (v[3 * a + c] - (b >= 0 ? v[3 * b + c] : 0.0));
-          if (J)
-          {
-            triplets.emplace_back(static_cast<int>(row + c), static_cast<int>(3 * a + c), wr);
-            if (b >= 0)
-            {
-              triplets.emplace_back(static_cast<int>(row + c), static_cast<int>(3 * b + c), -wr);
-            }
-          }
-        }
-      }
-    }
-    if (J)
-    {
-      J->resize(rows, NumberOfUnknowns);
-      J->setFromTriplets(triplets.begin(), triplets.end());
-    }
-    this->Charge("evaluate: assembly", clock);
-    CacheValid = true;
-    CachedLevel = Level;
-    CachedValues = v;
     return true;
   }
+
+  /** Template → subject, point-to-plane (exact distance gradient off the faces). */
+  void
+  AddTemplateToSubjectResiduals(const PointArrayType & Y, bool repeat, const Eigen::Matrix3d & similarity,
+                                VectorType & r, bool jacobian)
+  {
+    const PointArrayType & X = m_Problem.TemplatePoints;
+    const Eigen::Index     N = X.rows();
+    const double           wf = std::sqrt(1.0 / static_cast<double>(std::max<Eigen::Index>(1, N)));
+    const double           tau = m_Pairs.VertexThreshold;
+    auto &                 res = LastEvaluation.OfVertices;
+    if (!repeat)
+    {
+      m_Search.QuerySubject(Y, nullptr, res, tau);
+    }
+    ParallelFor(N, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+      TransformType::NodeWeights nw;
+      for (Eigen::Index i = b; i < e; ++i)
+      {
+        if (!m_Pairs.VertexUsed[static_cast<size_t>(i)])
+        {
+          continue;
+        }
+        const ResultType & q = res[static_cast<size_t>(i)];
+        // A pair that left the surface during a trial (beyond the threshold, or onto the subject's open boundary)
+        // keeps its true distance, capped at the threshold, with no gradient. A constant at the threshold instead
+        // makes the cost jump by Tau² for every pair that crosses, and the optimizer rejected 3 of 4 trials for it.
+        if (!q.Found())
+        {
+          r[i] = wf * tau;
+          continue;
+        }
+        if (m_Problem.Filter.GetRejectSubjectBoundary() && q.OnBoundary)
+        {
+          r[i] = wf * std::min(std::sqrt(q.SquaredDistance), tau);
+          continue;
+        }
+        const Eigen::Vector3d y = Row(Y, i), c = ClosestPointOf(q);
+        Eigen::Vector3d       n;
+        const bool            interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
+        if (!interior && (y - c).norm() > 1e-9)
+        {
+          n = (y - c).normalized();
+        }
+        else
+        {
+          n = Row(m_Search.SubjectTriangleNormals, q.Triangle);
+        }
+        r[i] = wf * n.dot(y - c);
+        if (jacobian)
+        {
+          const Eigen::Vector3d g = wf * (similarity.transpose() * n);
+          m_Problem.Transform->ComputeNodeWeights(ToPoint(X.data() + 3 * i), nw, m_Level, m_Level);
+          Triplet * out = m_VertexTriplets.data() + i * VertexTripletCapacity;
+          int       cnt = 0;
+          for (unsigned int k = 0; k < nw.Count; ++k)
+          {
+            const auto col = nw.Parameter[k] - m_ParameterOffset;
+            for (int a = 0; a < 3; ++a)
+            {
+              out[cnt++] = Triplet(static_cast<int>(i), static_cast<int>(col + a), nw.Weight[k] * g[a]);
+            }
+          }
+          m_VertexTripletCount[static_cast<size_t>(i)] = cnt;
+        }
+      }
+    });
+  }
+
+  /** Subject → deformed template: the residual spreads over the closest triangle's 3 vertices. */
+  void
+  AddSubjectToTemplateResiduals(const PointArrayType & Y, bool repeat, const Eigen::Matrix3d & similarity,
+                                VectorType & r, bool jacobian)
+  {
+    const PointArrayType & X = m_Problem.TemplatePoints;
+    const PointArrayType & S = m_Search.Samples;
+    const Eigen::Index     N = X.rows(), M = S.rows();
+    const double           ws = std::sqrt(m_Problem.Filter.GetSymmetricWeight() / static_cast<double>(M));
+    const double           tau = m_Pairs.SampleThreshold;
+    auto &                 res = LastEvaluation.OfSamples;
+    if (!repeat)
+    {
+      m_Search.QueryTemplate(Y, S, m_Search.SampleNormals, res, tau);
+    }
+    const auto & tri = m_Problem.Template.GetTriangles();
+    ParallelFor(M, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+      TransformType::NodeWeights nw;
+      for (Eigen::Index j = b; j < e; ++j)
+      {
+        if (!m_Pairs.SampleUsed[static_cast<size_t>(j)])
+        {
+          continue;
+        }
+        const ResultType & q = res[static_cast<size_t>(j)];
+        const Eigen::Index row = N + j;
+        if (!q.Found())
+        {
+          r[row] = ws * tau;
+          continue;
+        }
+        if (q.OnBoundary) // as above: continuous, no gradient (it must not pull the template's border outward)
+        {
+          r[row] = ws * std::min(std::sqrt(q.SquaredDistance), tau);
+          continue;
+        }
+        const Eigen::Vector3d s = Row(S, j), c = ClosestPointOf(q);
+        Eigen::Vector3d       n;
+        const bool            interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
+        if (!interior && (c - s).norm() > 1e-9)
+        {
+          n = (c - s).normalized();
+        }
+        else
+        {
+          n = TriangleNormal(Y, tri, q.Triangle);
+          const double len = n.norm();
+          n = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+        }
+        r[row] = ws * n.dot(c - s);
+        if (jacobian)
+        {
+          const Eigen::Vector3d g = ws * (similarity.transpose() * n);
+          // Merge the node weights of the three vertices (usually the same cube: 8 distinct nodes).
+          std::array<std::int64_t, 24> col;
+          std::array<double, 24>       wt;
+          int                          distinct = 0;
+          for (int k = 0; k < 3; ++k)
+          {
+            if (q.Barycentric[k] == 0.0)
+            {
+              continue;
+            }
+            m_Problem.Transform->ComputeNodeWeights(ToPoint(X.data() + 3 * tri(q.Triangle, k)), nw, m_Level, m_Level);
+            for (unsigned int m = 0; m < nw.Count; ++m)
+            {
+              const auto c0 = nw.Parameter[m] - m_ParameterOffset;
+              int        slot = 0;
+              while (slot < distinct && col[slot] != c0)
+              {
+                ++slot;
+              }
+              if (slot == distinct)
+              {
+                col[distinct] = c0;
+                wt[distinct] = 0;
+                ++distinct;
+              }
+              wt[slot] += q.Barycentric[k] * nw.Weight[m];
+            }
+          }
+          Triplet * out = m_SampleTriplets.data() + j * SampleTripletCapacity;
+          int       cnt = 0;
+          for (int m = 0; m < distinct; ++m)
+          {
+            for (int a = 0; a < 3; ++a)
+            {
+              out[cnt++] = Triplet(static_cast<int>(row), static_cast<int>(col[m] + a), wt[m] * g[a]);
+            }
+          }
+          m_SampleTripletCount[static_cast<size_t>(j)] = cnt;
+        }
+      }
+    });
+  }
+
+  /** DebugOn(): each term's half squared sum, and the part of it from pairs that left their surface (truncated). */
+  void
+  TraceTerms(const VectorType & r, const Rows & rows) const
+  {
+    const Eigen::Index N = rows.Vertices, M = rows.Samples;
+    const auto &       forward = LastEvaluation.OfVertices;
+    const auto &       symmetric = LastEvaluation.OfSamples;
+    double             fc = 0, sc = 0, ft = 0, st = 0;
+    std::int64_t       fn = 0, sn = 0;
+    for (Eigen::Index i = 0; i < N; ++i)
+    {
+      fc += 0.5 * r[i] * r[i];
+      if (m_Pairs.VertexUsed[static_cast<size_t>(i)] && !m_Pairs.IsUsableVertexPair(forward[static_cast<size_t>(i)]))
+      {
+        ++fn;
+        ft += 0.5 * r[i] * r[i];
+      }
+    }
+    for (Eigen::Index j = 0; j < M; ++j)
+    {
+      sc += 0.5 * r[N + j] * r[N + j];
+      if (m_Pairs.SampleUsed[static_cast<size_t>(j)] &&
+          !(symmetric[static_cast<size_t>(j)].Found() && !symmetric[static_cast<size_t>(j)].OnBoundary))
+      {
+        ++sn;
+        st += 0.5 * r[N + j] * r[N + j];
+      }
+    }
+    std::cerr << "  eval: forward " << fc << " (" << fn << " truncated: " << ft << "), symmetric " << sc << " (" << sn
+              << " truncated: " << st << ")\n";
+  }
+
+  /** The Jacobian entries of both distance terms, row by row, ahead of the landmarks' and the membrane's. */
+  void
+  CollectTermTriplets(const Rows & rows)
+  {
+    size_t total = 0;
+    for (int c : m_VertexTripletCount)
+      total += static_cast<size_t>(c);
+    for (int c : m_SampleTripletCount)
+      total += static_cast<size_t>(c);
+    m_Triplets.reserve(total + static_cast<size_t>(24 * 3 * rows.Landmarks + 6 * rows.Edges));
+    for (Eigen::Index i = 0; i < rows.Vertices; ++i)
+      m_Triplets.insert(m_Triplets.end(),
+                        m_VertexTriplets.begin() + i * VertexTripletCapacity,
+                        m_VertexTriplets.begin() + i * VertexTripletCapacity +
+                          m_VertexTripletCount[static_cast<size_t>(i)]);
+    for (Eigen::Index j = 0; j < rows.Samples; ++j)
+      m_Triplets.insert(m_Triplets.end(),
+                        m_SampleTriplets.begin() + j * SampleTripletCapacity,
+                        m_SampleTriplets.begin() + j * SampleTripletCapacity +
+                          m_SampleTripletCount[static_cast<size_t>(j)]);
+  }
+
+  void
+  AddLandmarkResiduals(const Rows & rows, const Eigen::Matrix3d & similarity, VectorType & r, bool jacobian)
+  {
+    const auto &               from = m_Problem.TemplateLandmarks;
+    const auto &               to = m_Problem.SubjectLandmarks;
+    const Eigen::Index         K = rows.Landmarks;
+    const double               wl = std::sqrt(m_LandmarkWeight / static_cast<double>(K));
+    TransformType::NodeWeights nw;
+    for (Eigen::Index k = 0; k < K; ++k)
+    {
+      const auto         y = m_Problem.Transform->TransformPoint(ToPoint(from[static_cast<size_t>(k)].data()));
+      const Eigen::Index row = rows.FirstLandmark() + 3 * k;
+      for (int a = 0; a < 3; ++a)
+      {
+        r[row + a] = wl * (y[a] - to[static_cast<size_t>(k)][a]);
+      }
+      if (jacobian)
+      {
+        m_Problem.Transform->ComputeNodeWeights(ToPoint(from[static_cast<size_t>(k)].data()), nw, m_Level, m_Level);
+        for (unsigned int m = 0; m < nw.Count; ++m)
+        {
+          for (int out = 0; out < 3; ++out)
+            for (int a = 0; a < 3; ++a)
+              m_Triplets.emplace_back(static_cast<int>(row + out),
+                                      static_cast<int>(nw.Parameter[m] - m_ParameterOffset + a),
+                                      wl * nw.Weight[m] * similarity(out, a));
+        }
+      }
+    }
+  }
+
+  /** Membrane regulariser on the level's nodes (inactive neighbours are fixed at zero). */
+  void
+  AddMembraneResiduals(const Rows & rows, const VectorType & v, VectorType & r, bool jacobian)
+  {
+    const double wr = std::sqrt(m_RegularizationWeight);
+    for (Eigen::Index e = 0; e < rows.Edges; ++e)
+    {
+      const auto [a, b] = m_Edges[static_cast<size_t>(e)];
+      const Eigen::Index row = rows.FirstEdge() + 3 * e;
+      for (int c = 0; c < 3; ++c)
+      {
+        r[row + c] = wr * (v[3 * a + c] - (b >= 0 ? v[3 * b + c] : 0.0));
+        if (jacobian)
+        {
+          m_Triplets.emplace_back(static_cast<int>(row + c), static_cast<int>(3 * a + c), wr);
+          if (b >= 0)
+          {
+            m_Triplets.emplace_back(static_cast<int>(row + c), static_cast<int>(3 * b + c), -wr);
+          }
+        }
+      }
+    }
+  }
+
+  const RegistrationProblem & m_Problem;
+  CorrespondenceSearch &      m_Search;
+  const PairSelection &       m_Pairs;
+  StageTimes &                m_Times;
+
+  // The level being optimised.
+  unsigned int                                       m_Level{ 0 };
+  std::int64_t                                       m_ParameterOffset{ 0 };
+  std::vector<std::pair<std::int64_t, std::int64_t>> m_Edges; // local node ranks; second -1 = fixed (inactive) node
+  double                                             m_LandmarkWeight{ 0 }, m_RegularizationWeight{ 0 };
+
+  // Fold check: template vertices and triangle centroids, the coarser levels' ∇D there (row-major 3×3 per row), and
+  // the template's triangle normals under the similarity only.
+  PointArrayType                                            m_CheckPoints;
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> m_FrozenGradient;
+  PointArrayType                                            m_SimilarityTriangleNormals;
+
+  // Jacobian entries: fixed slots per vertex and per sample (filled in parallel), then all in row order.
+  std::vector<Triplet> m_VertexTriplets, m_SampleTriplets, m_Triplets;
+  std::vector<int>     m_VertexTripletCount, m_SampleTripletCount;
+
+  // The last feasible evaluation: its level values and deformed template (closest points in LastEvaluation).
+  bool           m_CacheValid{ false };
+  unsigned int   m_CachedLevel{ 0 };
+  VectorType     m_CachedValues;
+  PointArrayType m_CachedDeformed;
 };
+} // namespace
+
+/** One GenerateData() run: the parts above put together, the level schedule (coarse to fine, each level one
+ * Levenberg–Marquardt run) and the figures of the fit. */
+class MeshToMeshRegistrationFilter::Implementation
+{
+public:
+  Implementation(MeshToMeshRegistrationFilter & filter, const TriangleMesh & templateMesh, const TriangleMesh & subject,
+                 TransformType * transform)
+    : Problem(filter, templateMesh, subject, transform)
+    , Search(Problem)
+    , Pairs(Problem, Search)
+    , Start(Problem, Search, Pairs)
+    , Cost(Problem, Search, Pairs, Times)
+    , m_Filter(filter)
+    , m_Begin(Clock::now())
+    , m_Trace(filter.GetDebug())
+  {}
+
+  /** The octree's root box around the template, the similarity's centre (the box's), and the symmetric rejection
+   * distance, which depends on whether the template is closed. */
+  void
+  PlaceOctree()
+  {
+    const auto & filter = Problem.Filter;
+    const auto   b = Problem.Template.GetBounds();
+    Problem.Transform->SetGridFromBounds(b, filter.GetGridMargin(), std::max(1u, filter.GetNumberOfLevels()));
+    OctreeTrilinearTransform::InputPointType centre;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      centre[a] = 0.5 * (b[2 * a] + b[2 * a + 1]);
+    }
+    Problem.Transform->SetCenter(centre);
+    // An open template (a face patch) fitted onto a whole-head skin: subject points of the scalp, ears and neck
+    // that do not land on the patch's border still lie a few mm to cm away, and at 10 % of the diagonal (~25 mm)
+    // they pulled the patch off the face (phantom subject 0: 1526 of 5862 vertices invalid, correspondence error
+    // 4.9 mm); at 2 % (~5 mm) 29 invalid, 0.99 mm. A closed template covers its whole subject, so the wide default
+    // stays: it is what lets the symmetric term pull a sparse template over parts it does not cover yet.
+    const double diagonal = BoundsDiagonal(b);
+    const bool   openTemplate = ComputeEdgeTopology(Problem.Template).BoundaryEdges > 0;
+    Search.ClosedTemplate = !openTemplate;
+    Pairs.SampleRejectionDistance = filter.GetSymmetricRejectionDistance() > 0 ? filter.GetSymmetricRejectionDistance()
+                                                                               : (openTemplate ? 0.02 : 0.1) * diagonal;
+  }
+
+  /** The similarity start (SimilarityStart), then the fold check's reference. */
+  void
+  StartFromASimilarity()
+  {
+    auto clock = Clock::now();
+    Search.FindTwoSidedVertices();
+    Start.Run();
+    Times.Charge("similarity", clock);
+    Cost.PrepareFoldCheck();
+    this->Lap("similarity");
+    if (m_Trace)
+      std::cerr << "similarity ICP iterations " << Start.Iterations << "\n";
+  }
+
+  /** Coarse to fine: level 0 is one cube over the template's box; a finer level refines only the cubes that still
+   * hold far points, and the fit stops early when none does. */
+  void
+  FitLevels()
+  {
+    const unsigned int levels = Problem.Filter.GetNumberOfLevels();
+    for (unsigned int level = 0; level < levels; ++level)
+    {
+      if (!this->ActivateLevel(level))
+      {
+        break; // every point is already within the refinement distance
+      }
+      Cost.PrepareLevel(level);
+      this->OptimizeLevel(level);
+    }
+    this->Lap("levels");
+  }
+
+  /** The deformed template with its Distance and Valid arrays into `output`, and the figures of the fit. */
+  RegistrationSummary
+  Summarize(TriangleMesh & output)
+  {
+    auto           clock = Clock::now();
+    PointArrayType Y;
+    Problem.DeformTemplate(Y);
+    output.DeepCopy(&Problem.Template);
+    output.SetPoints(Y);
+    RegistrationSummary summary;
+    this->SetDistanceArraysAndTemplateToSubjectFigures(Y, output, summary);
+    this->SubjectToTemplateFigures(Y, summary);
+    this->LandmarkFigures(summary);
+    Cost.FoldCheck(Y, summary.MinimumJacobianDeterminant, summary.FlippedTriangles);
+    summary.MinimumJacobianDeterminant *= std::pow(Problem.Transform->GetSimilarityTransform()->GetScale(), 3);
+    summary.Iterations = m_Iterations;
+    summary.Evaluations = Cost.Evaluations;
+    summary.Start = Start.Name;
+    summary.PoseSearchScore = Start.PoseSearchScore;
+    summary.PoseSearchRotation = Start.PoseSearchRotation;
+    summary.PoseSearchSeconds = Start.PoseSearchSeconds;
+    summary.NumberOfParameters = Problem.Transform->GetNumberOfParameters();
+    summary.Seconds = std::chrono::duration<double>(Clock::now() - m_Begin).count();
+    Times.Charge("outputs and summary", clock);
+    if (m_Trace)
+    {
+      Times.Print(std::cerr);
+    }
+    return summary;
+  }
+
+  RegistrationProblem  Problem;
+  StageTimes           Times;
+  CorrespondenceSearch Search;
+  PairSelection        Pairs;
+  SimilarityStart      Start;
+  LevelCost            Cost;
+
+private:
+  /** DebugOn(): the time since the start of the run and the evaluations so far. */
+  void
+  Lap(const char * what) const
+  {
+    if (m_Trace)
+      std::cerr << what << " at " << std::chrono::duration<double>(Clock::now() - m_Begin).count() << " s, evaluations "
+                << Cost.Evaluations << "\n";
+  }
+
+  /** Activates level 0's one cube, or the cubes of a finer level to refine; false when there are none. */
+  bool
+  ActivateLevel(unsigned int level)
+  {
+    if (level == 0)
+    {
+      Problem.Transform->ActivateCells(0, { 0 });
+      return true;
+    }
+    const auto cells = this->CellsToRefine(level);
+    if (cells.empty())
+    {
+      return false;
+    }
+    Problem.Transform->ActivateCells(level, cells);
+    return true;
+  }
+
+  /** Cubes of `level` to refine: those holding template vertices or subject counterparts farther than the
+   * refinement distance, dilated by one cube so the deformation fades out smoothly. */
+  std::vector<TransformType::LinearNodeIndex>
+  CellsToRefine(unsigned int level) const
+  {
+    const auto                               c = static_cast<std::int64_t>(1) << level;
+    const double                             refinement = Problem.Filter.GetRefinementDistance();
+    std::set<TransformType::LinearNodeIndex> seeds;
+    for (size_t i = 0; i < Pairs.VertexUsed.size(); ++i)
+    {
+      if (Pairs.VertexUsed[i] && Pairs.VertexDistance[i] > refinement)
+      {
+        seeds.insert(Problem.Transform->GetCellIndex(level, ToPoint(Problem.TemplatePoints.data() + 3 * i)));
+      }
+    }
+    for (size_t j = 0; j < Pairs.SampleUsed.size(); ++j)
+    {
+      if (Pairs.SampleUsed[j] && Pairs.SampleDistance[j] > refinement)
+      {
+        seeds.insert(Problem.Transform->GetCellIndex(level, ToPoint(Pairs.SampleCounterpart[j].data())));
+      }
+    }
+    std::set<TransformType::LinearNodeIndex> cells;
+    for (const auto s : seeds)
+    {
+      const std::int64_t i = s % c, j = (s / c) % c, k = s / (c * c);
+      for (std::int64_t dk = -1; dk <= 1; ++dk)
+        for (std::int64_t dj = -1; dj <= 1; ++dj)
+          for (std::int64_t di = -1; di <= 1; ++di)
+          {
+            const std::int64_t a = i + di, b = j + dj, d = k + dk;
+            if (a >= 0 && b >= 0 && d >= 0 && a < c && b < c && d < c)
+            {
+              cells.insert(a + c * (b + c * d));
+            }
+          }
+    }
+    return { cells.begin(), cells.end() };
+  }
+
+  /** Levenberg–Marquardt on the level's unknowns, the pairs re-selected after every accepted step. */
+  void
+  OptimizeLevel(unsigned int level)
+  {
+    const auto &       filter = Problem.Filter;
+    const unsigned int iterationsPerLevel = filter.GetMaximumIterationsPerLevel();
+    const float        levelsTotal = static_cast<float>(filter.GetNumberOfLevels() + 1);
+    auto               optimizer = SparseLevenbergMarquardtOptimizer::New();
+    optimizer->SetMaximumNumberOfIterations(iterationsPerLevel);
+    optimizer->SetDebug(filter.GetDebug());
+    optimizer->SetNumberOfThreads(filter.GetNumberOfThreads());
+    optimizer->SetFunctionTolerance(1e-3);
+    // Above ~1000 nodes the fill-in of LDLT on a 3D grid dominates (44 % of a phantom face fit in SimplicialLDLT's
+    // factorisation at 3177 / 4410 unknowns); CG on the damped system is far cheaper and as good for an LM step.
+    // Measured (idle 2 cores, phantom subject 7's 208k-vertex skin, cfRegistrationTiming files): limit 6000 → 3000
+    // unknowns, face fit 2.93 → 1.45 s wall, same fit; phantom subjects 0–3: every distance and correspondence figure
+    // of the study identical to 4 decimals.
+    optimizer->SetDirectSolverLimit(3000);
+    optimizer->SetCostFunction(
+      [this](const VectorType & x, VectorType & r, SparseMatrixType * J) { return Cost.Evaluate(x, r, J); });
+    optimizer->SetIterationCallback([&](const SparseLevenbergMarquardtOptimizer::IterationReport & report) {
+      m_Filter.UpdateProgress((1.0f + level + static_cast<float>(report.Iteration) / iterationsPerLevel) / levelsTotal);
+      auto refreshClock = Clock::now();
+      Pairs.Refresh(&Cost.LastEvaluation);
+      Times.Charge("refresh pairs", refreshClock);
+      return SparseLevenbergMarquardtOptimizer::CallbackAction::ProblemChanged;
+    });
+    VectorType x = Cost.GetLevelValues();
+    auto       clock = Clock::now();
+    optimizer->Optimize(x);
+    Times.Charge("levels: optimizer (all)", clock);
+    // The optimizer's last evaluation may have been a rejected trial: restore the accepted values.
+    Cost.SetLevelValues(x);
+    m_Iterations += optimizer->GetNumberOfIterations();
+    Pairs.Refresh();
+    if (m_Trace)
+      std::cerr << "level " << level << ": " << Cost.NumberOfUnknowns << " unknowns, "
+                << optimizer->GetNumberOfIterations() << " its, stop: "
+                << SparseLevenbergMarquardtOptimizer::StopConditionToString(optimizer->GetStopCondition()) << ", tau "
+                << Pairs.VertexThreshold << "/" << Pairs.SampleThreshold << "; ";
+    this->Lap("level");
+  }
+
+  /** Per vertex the distance to the subject surface and whether it has a real counterpart (its pair takes part), and
+   * the template→subject figures over the valid vertices. */
+  void
+  SetDistanceArraysAndTemplateToSubjectFigures(const PointArrayType & Y, TriangleMesh & output,
+                                               RegistrationSummary & summary) const
+  {
+    std::vector<ResultType> res;
+    // With the normal rule the distance is to the counterpart the fit used (the closest compatible point); a vertex
+    // with no compatible triangle at all keeps its plain distance.
+    Search.QuerySubject(Y, nullptr, res, std::numeric_limits<double>::infinity());
+    if (Search.NormalRule)
+    {
+      for (Eigen::Index i = 0; i < Y.rows(); ++i)
+      {
+        if (!res[static_cast<size_t>(i)].Found())
+        {
+          Search.SubjectLocator->FindClosestPoint(Y.data() + 3 * i, res[static_cast<size_t>(i)]);
+        }
+      }
+    }
+    TriangleMesh::DataArrayType distance(Y.rows(), 1), valid(Y.rows(), 1);
+    std::vector<double>         forward;
+    for (Eigen::Index i = 0; i < Y.rows(); ++i)
+    {
+      distance(i, 0) = std::sqrt(res[static_cast<size_t>(i)].SquaredDistance);
+      const bool ok = Pairs.VertexUsed[static_cast<size_t>(i)] != 0;
+      valid(i, 0) = ok ? 1.0 : 0.0;
+      if (ok)
+      {
+        forward.push_back(distance(i, 0));
+      }
+    }
+    output.SetPointData("Distance", std::move(distance));
+    output.SetPointData("Valid", std::move(valid), true);
+    DistanceFigures(forward,
+                    summary.TemplateToSubjectMean,
+                    summary.TemplateToSubjectP95,
+                    summary.TemplateToSubjectP99,
+                    summary.TemplateToSubjectMax);
+    summary.ValidVertices = static_cast<std::int64_t>(forward.size());
+  }
+
+  /** Distances from the subject's points to the deformed template Y, leaving out what the fit leaves out. */
+  void
+  SubjectToTemplateFigures(const PointArrayType & Y, RegistrationSummary & summary)
+  {
+    const auto &            sp = Problem.Subject.GetPoints();
+    auto                    locator = Search.UpdateTemplateLocator(Y);
+    std::vector<ResultType> res;
+    locator->FindClosestPoints(sp, res);
+    if (Search.NormalRule)
+    {
+      // A subject point near the template only on its back side (the inner table under an outer-surface template) is
+      // a surface the template does not model: left out, as in the fit. A point far from the template in every
+      // orientation is a part it does not cover yet and still counts, at its distance to the closest compatible
+      // point. Whether a point lies beyond the template's open border is decided by the plain closest point, as
+      // without the rule: the back of the head has compatible points far away on a face template, and they swamped
+      // the figures.
+      const double reach = Pairs.SampleRejectionDistance;
+      ParallelFor(sp.rows(), Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+        for (Eigen::Index j = b; j < e; ++j)
+        {
+          auto & q = res[static_cast<size_t>(j)];
+          if (q.OnBoundary)
+          {
+            continue;
+          }
+          const bool   near = q.SquaredDistance <= reach * reach;
+          const double x[3] = { sp(j, 0), sp(j, 1), sp(j, 2) };
+          const double n[3] = { Search.SubjectVertexNormals(j, 0),
+                                Search.SubjectVertexNormals(j, 1),
+                                Search.SubjectVertexNormals(j, 2) };
+          locator->FindClosestCompatiblePoint(
+            x, n, Search.MaximumAngle, q, near ? reach : std::numeric_limits<double>::infinity());
+        }
+      });
+    }
+    // Points seen through the subject (a CT's sinus walls and endocranial base inside an outer-surface template) are
+    // left out as in the fit: counted, they buried a close fit's figures under the walls' depth (README.md,
+    // "Occluded subject points").
+    std::vector<char> counted(res.size());
+    for (size_t j = 0; j < res.size(); ++j)
+    {
+      counted[j] = res[j].Found() && !res[j].OnBoundary;
+    }
+    Search.RejectOccludedSamples(Y, sp, res, counted);
+    std::vector<double> backward;
+    for (size_t j = 0; j < res.size(); ++j)
+    {
+      if (counted[j])
+      {
+        backward.push_back(std::sqrt(res[j].SquaredDistance));
+      }
+    }
+    DistanceFigures(backward,
+                    summary.SubjectToTemplateMean,
+                    summary.SubjectToTemplateP95,
+                    summary.SubjectToTemplateP99,
+                    summary.SubjectToTemplateMax);
+    summary.SubjectPointsUsed = static_cast<std::int64_t>(backward.size());
+  }
+
+  /** RMS distance of the paired landmarks after the fit. */
+  void
+  LandmarkFigures(RegistrationSummary & summary) const
+  {
+    const auto & from = Problem.TemplateLandmarks;
+    if (from.empty())
+    {
+      return;
+    }
+    double sum = 0;
+    for (size_t k = 0; k < from.size(); ++k)
+    {
+      const auto y = Problem.Transform->TransformPoint(ToPoint(from[k].data()));
+      sum += (Eigen::Vector3d(y[0], y[1], y[2]) - Problem.SubjectLandmarks[k]).squaredNorm();
+    }
+    summary.LandmarkRMS = std::sqrt(sum / static_cast<double>(from.size()));
+    summary.MatchedLandmarks = static_cast<unsigned int>(from.size());
+  }
+
+  MeshToMeshRegistrationFilter & m_Filter; // for progress
+  const Clock::time_point        m_Begin;
+  const bool                     m_Trace; // DebugOn(): per-level timings on stderr
+  unsigned int                   m_Iterations{ 0 };
+};
+
+namespace
+{
+/** The inputs and the settings that make no fit; throws naming the input. */
+void
+CheckRegistrationInputs(const MeshToMeshRegistrationFilter & filter, const TriangleMesh * moving,
+                        const TriangleMesh * fixed)
+{
+  if (moving == nullptr)
+  {
+    cfThrowMacro(filter.GetMovingMeshName() << ": not set");
+  }
+  if (fixed == nullptr)
+  {
+    cfThrowMacro(filter.GetFixedMeshName() << ": not set");
+  }
+  moving->Validate(filter.GetMovingMeshName());
+  fixed->Validate(filter.GetFixedMeshName());
+  if (filter.GetNumberOfLevels() > MeshToMeshRegistrationFilter::TransformType::MaximumNumberOfLevels)
+  {
+    cfThrowMacro("registration: NumberOfLevels " << filter.GetNumberOfLevels() << " exceeds "
+                                                 << MeshToMeshRegistrationFilter::TransformType::MaximumNumberOfLevels);
+  }
+  if (!(filter.GetSymmetricWeight() >= 0) || !(filter.GetLandmarkWeight() >= 0) ||
+      !(filter.GetRegularizationWeight() >= 0) || !(filter.GetRejectionFactor() > 0) ||
+      !(filter.GetMinimumRejectionDistance() > 0))
+  {
+    cfThrowMacro("registration: weights must be non-negative and rejection thresholds positive");
+  }
+  if (!(filter.GetMaximumNormalAngle() > 0))
+  {
+    cfThrowMacro("registration: MaximumNormalAngle must be positive (degrees; 180 turns the normal rule off)");
+  }
+}
+} // namespace
 
 MeshToMeshRegistrationFilter::MeshToMeshRegistrationFilter()
 {
@@ -1466,379 +2317,29 @@ MeshToMeshRegistrationFilter::GetFittedSimilarity(Eigen::Matrix3d & matrix, Eige
 void
 MeshToMeshRegistrationFilter::GenerateData()
 {
-  const auto   start = std::chrono::steady_clock::now();
   const auto * moving = this->GetInput();
   const auto * fixed = this->GetFixedMesh();
-  if (moving == nullptr)
-  {
-    cfThrowMacro(m_MovingMeshName << ": not set");
-  }
-  if (fixed == nullptr)
-  {
-    cfThrowMacro(m_FixedMeshName << ": not set");
-  }
-  moving->Validate(m_MovingMeshName);
-  fixed->Validate(m_FixedMeshName);
-  if (m_NumberOfLevels > TransformType::MaximumNumberOfLevels)
-  {
-    cfThrowMacro("registration: NumberOfLevels " << m_NumberOfLevels << " exceeds "
-                                                 << TransformType::MaximumNumberOfLevels);
-  }
-  if (!(m_SymmetricWeight >= 0) || !(m_LandmarkWeight >= 0) || !(m_RegularizationWeight >= 0) ||
-      !(m_RejectionFactor > 0) || !(m_MinimumRejectionDistance > 0))
-  {
-    cfThrowMacro("registration: weights must be non-negative and rejection thresholds positive");
-  }
-  if (!(m_MaximumNormalAngle > 0))
-  {
-    cfThrowMacro("registration: MaximumNormalAngle must be positive (degrees; 180 turns the normal rule off)");
-  }
-
+  CheckRegistrationInputs(*this, moving, fixed);
   // A new transform per run: a caller holding the previous one keeps it unchanged.
-  auto           transform = TransformType::New();
-  Implementation impl(*this, *moving, *fixed, transform);
-  impl.NormalRule = m_MaximumNormalAngle < 180.0;
-  impl.MaximumAngle = m_MaximumNormalAngle * 3.14159265358979323846 / 180.0;
-
-  // Landmarks, paired by label.
-  if (!m_MovingLandmarks.empty() || !m_FixedLandmarks.empty())
+  auto              transform = TransformType::New();
+  Implementation    fit(*this, *moving, *fixed, transform);
+  const std::string unpaired = fit.Problem.PairLandmarks();
+  if (!unpaired.empty())
   {
-    std::map<std::string, std::array<double, 3>> subject;
-    for (const auto & l : m_FixedLandmarks)
-    {
-      if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
-      {
-        cfThrowMacro(m_FixedLandmarksName << ": '" << l.Label << "' has a non-finite coordinate");
-      }
-      if (!subject.emplace(l.Label, l.Point).second)
-      {
-        cfThrowMacro(m_FixedLandmarksName << ": label '" << l.Label << "' appears twice");
-      }
-    }
-    std::set<std::string> seen;
-    std::string           unmatched;
-    for (const auto & l : m_MovingLandmarks)
-    {
-      if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
-      {
-        cfThrowMacro(m_MovingLandmarksName << ": '" << l.Label << "' has a non-finite coordinate");
-      }
-      if (!seen.insert(l.Label).second)
-      {
-        cfThrowMacro(m_MovingLandmarksName << ": label '" << l.Label << "' appears twice");
-      }
-      const auto it = subject.find(l.Label);
-      if (it == subject.end())
-      {
-        unmatched += (unmatched.empty() ? "" : ", ") + l.Label;
-        continue;
-      }
-      impl.LandmarkX.emplace_back(l.Point[0], l.Point[1], l.Point[2]);
-      impl.LandmarkS.emplace_back(it->second[0], it->second[1], it->second[2]);
-    }
-    for (const auto & kv : subject)
-    {
-      if (!seen.count(kv.first))
-      {
-        unmatched += (unmatched.empty() ? "" : ", ") + kv.first;
-      }
-    }
-    if (impl.LandmarkX.empty())
-    {
-      cfThrowMacro(m_FixedLandmarksName << ": no label matches a label of " << m_MovingLandmarksName);
-    }
-    if (!unmatched.empty())
-    {
-      itkWarningMacro("landmarks without a partner, ignored: " << unmatched);
-    }
+    itkWarningMacro("landmarks without a partner, ignored: " << unpaired);
   }
-
-  // Subject: locator (with its open boundary) and an evenly strided subsample for the symmetric term.
-  auto setupClock = Implementation::Clock::now();
-  impl.SubjectLocator = TriangleMeshPointLocator::New();
-  impl.SubjectLocator->SetNumberOfThreads(m_NumberOfThreads);
-  impl.SubjectLocator->Build(*fixed, true);
-  impl.Charge("setup: subject locator", setupClock);
-  {
-    const auto & sp = fixed->GetPoints();
-    const auto & st = fixed->GetTriangles();
-    impl.SubjectNormals.resize(st.rows(), 3);
-    for (Eigen::Index f = 0; f < st.rows(); ++f)
-    {
-      const Eigen::Vector3d n = (Row(sp, st(f, 1)) - Row(sp, st(f, 0))).cross(Row(sp, st(f, 2)) - Row(sp, st(f, 0)));
-      const double          len = n.norm();
-      impl.SubjectNormals.row(f) = len > 0 ? Eigen::RowVector3d(n.transpose() / len) : Eigen::RowVector3d::Zero();
-    }
-    // Only points used by a triangle: isolated points are not on the surface.
-    std::vector<char> used(static_cast<size_t>(sp.rows()), 0);
-    for (Eigen::Index f = 0; f < st.rows(); ++f)
-      for (int k = 0; k < 3; ++k)
-        used[static_cast<size_t>(st(f, k))] = 1;
-    std::vector<Eigen::Index> ids;
-    for (Eigen::Index i = 0; i < sp.rows(); ++i)
-      if (used[static_cast<size_t>(i)])
-        ids.push_back(i);
-    const size_t m =
-      (m_MaximumNumberOfSubjectPoints == 0) ? ids.size() : std::min<size_t>(ids.size(), m_MaximumNumberOfSubjectPoints);
-    impl.S.resize(static_cast<Eigen::Index>(m), 3);
-    impl.SampleNormals.resize(static_cast<Eigen::Index>(m), 3);
-    if (impl.NormalRule)
-    {
-      impl.SubjectVertexNormals = ComputeVertexNormals(*fixed);
-      // The rule tests each subject triangle by the mean of its vertices' normals, not by its own facet normal: a CT
-      // iso-surface's facets scatter around the surface's orientation, and a stray facet must not punch a hole in the
-      // compatible surface.
-      PointArrayType orientation(st.rows(), 3);
-      for (Eigen::Index f = 0; f < st.rows(); ++f)
-      {
-        const Eigen::RowVector3d n = impl.SubjectVertexNormals.row(st(f, 0)) + impl.SubjectVertexNormals.row(st(f, 1)) +
-                                     impl.SubjectVertexNormals.row(st(f, 2));
-        const double len = n.norm();
-        orientation.row(f) = len > 0 ? Eigen::RowVector3d(n / len) : Eigen::RowVector3d::Zero();
-      }
-      impl.SubjectLocator->SetOrientationNormals(orientation);
-    }
-    for (size_t j = 0; j < m; ++j)
-    {
-      impl.S.row(static_cast<Eigen::Index>(j)) = sp.row(ids[j * ids.size() / m]);
-      impl.SampleNormals.row(static_cast<Eigen::Index>(j)) =
-        impl.NormalRule ? Eigen::RowVector3d(impl.SubjectVertexNormals.row(ids[j * ids.size() / m]))
-                        : Eigen::RowVector3d::Zero();
-    }
-  }
-
-  impl.Charge("setup: subject locator, normals, samples", setupClock);
-  // Similarity start.
-  const auto b = moving->GetBounds();
-  transform->SetGridFromBounds(b, m_GridMargin, std::max(1u, m_NumberOfLevels));
-  OctreeTrilinearTransform::InputPointType centre;
-  for (unsigned int a = 0; a < 3; ++a)
-  {
-    centre[a] = 0.5 * (b[2 * a] + b[2 * a + 1]);
-  }
-  transform->SetCenter(centre);
-  // An open template (a face patch) fitted onto a whole-head skin: subject points of the scalp, ears and neck
-  // that do not land on the patch's border still lie a few mm to cm away, and at 10 % of the diagonal (~25 mm)
-  // they pulled the patch off the face (phantom subject 0: 1526 of 5862 vertices invalid, correspondence error
-  // 4.9 mm); at 2 % (~5 mm) 29 invalid, 0.99 mm. A closed template covers its whole subject, so the wide default
-  // stays: it is what lets the symmetric term pull a sparse template over parts it does not cover yet.
-  const double diagonal =
-    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-  const bool openTemplate = ComputeEdgeTopology(*moving).BoundaryEdges > 0;
-  impl.ClosedTemplate = !openTemplate;
-  impl.SymmetricRejection =
-    m_SymmetricRejectionDistance > 0 ? m_SymmetricRejectionDistance : (openTemplate ? 0.02 : 0.1) * diagonal;
+  fit.Search.PrepareSubject(fit.Times);
+  fit.PlaceOctree();
   this->UpdateProgress(0.0f);
-  auto stageClock = Implementation::Clock::now();
-  impl.FindTwoSidedVertices();
-  impl.Similarity();
-  if (!impl.Warning.empty())
+  fit.StartFromASimilarity();
+  if (!fit.Start.Warning.empty())
   {
-    itkWarningMacro(<< impl.Warning);
+    itkWarningMacro(<< fit.Start.Warning);
   }
-  impl.Charge("similarity", stageClock);
-  impl.ComputeSimilarityNormals();
-  const bool trace = this->GetDebug(); // DebugOn(): per-level timings on stderr
-  auto       lap = [&](const char * what) {
-    if (trace)
-      std::cerr << what << " at " << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
-                << " s, evaluations " << impl.Evaluations << "\n";
-  };
-  lap("similarity");
-  if (trace)
-    std::cerr << "similarity ICP iterations " << impl.SimilarityIterationsDone << "\n";
-  const float levelsTotal = static_cast<float>(m_NumberOfLevels + 1);
-  this->UpdateProgress(1.0f / levelsTotal);
-
-  // Coarse to fine.
-  for (unsigned int level = 0; level < m_NumberOfLevels; ++level)
-  {
-    if (level == 0)
-    {
-      transform->ActivateCells(0, { 0 });
-    }
-    else
-    {
-      const auto cells = impl.CellsToRefine(level);
-      if (cells.empty())
-      {
-        break; // every point is already within the refinement distance
-      }
-      transform->ActivateCells(level, cells);
-    }
-    impl.PrepareLevel(level);
-    auto optimizer = SparseLevenbergMarquardtOptimizer::New();
-    optimizer->SetMaximumNumberOfIterations(m_MaximumIterationsPerLevel);
-    optimizer->SetDebug(this->GetDebug());
-    optimizer->SetNumberOfThreads(m_NumberOfThreads);
-    optimizer->SetFunctionTolerance(1e-3);
-    // Above ~1000 nodes the fill-in of LDLT on a 3D grid dominates (44 % of a phantom face fit in SimplicialLDLT's
-    // factorisation at 3177 / 4410 unknowns); CG on the damped system is far cheaper and as good for an LM step.
-    // Measured (idle 2 cores, phantom subject 7's 208k-vertex skin, cfRegistrationTiming files): limit 6000 → 3000
-    // unknowns, face fit 2.93 → 1.45 s wall, same fit; phantom subjects 0–3: every distance and correspondence figure
-    // of the study identical to 4 decimals.
-    optimizer->SetDirectSolverLimit(3000);
-    optimizer->SetCostFunction(
-      [&impl](const VectorType & x, VectorType & r, SparseMatrixType * J) { return impl.Evaluate(x, r, J); });
-    optimizer->SetIterationCallback([&](const SparseLevenbergMarquardtOptimizer::IterationReport & report) {
-      this->UpdateProgress((1.0f + level + static_cast<float>(report.Iteration) / m_MaximumIterationsPerLevel) /
-                           levelsTotal);
-      auto refreshClock = Implementation::Clock::now();
-      impl.RefreshPairs(true);
-      impl.Charge("refresh pairs", refreshClock);
-      return SparseLevenbergMarquardtOptimizer::CallbackAction::ProblemChanged;
-    });
-    VectorType x = impl.GetLevelValues();
-    stageClock = Implementation::Clock::now();
-    optimizer->Optimize(x);
-    impl.Charge("levels: optimizer (all)", stageClock);
-    // The optimizer's last evaluation may have been a rejected trial: restore the accepted values.
-    impl.SetLevelValues(x);
-    impl.Iterations += optimizer->GetNumberOfIterations();
-    impl.RefreshPairs();
-    if (trace)
-      std::cerr << "level " << level << ": " << impl.NumberOfUnknowns << " unknowns, "
-                << optimizer->GetNumberOfIterations() << " its, stop: "
-                << SparseLevenbergMarquardtOptimizer::StopConditionToString(optimizer->GetStopCondition()) << ", tau "
-                << impl.TauForward << "/" << impl.TauSymmetric << "; ";
-    lap("level");
-  }
-
-  // Outputs.
-  lap("levels");
-  stageClock = Implementation::Clock::now();
-  PointArrayType Y;
-  impl.Deform(Y);
-  auto * output = this->GetOutput();
-  output->DeepCopy(moving);
-  output->SetPoints(Y);
-
-  RegistrationSummary     summary;
-  std::vector<ResultType> res;
-  // With the normal rule the distance is to the counterpart the fit used (the closest compatible point); a vertex with
-  // no compatible triangle at all keeps its plain distance.
-  impl.QuerySubject(Y, nullptr, res, std::numeric_limits<double>::infinity());
-  if (impl.NormalRule)
-  {
-    for (Eigen::Index i = 0; i < Y.rows(); ++i)
-    {
-      if (!res[static_cast<size_t>(i)].Found())
-      {
-        impl.SubjectLocator->FindClosestPoint(Y.data() + 3 * i, res[static_cast<size_t>(i)]);
-      }
-    }
-  }
-  TriangleMesh::DataArrayType distance(Y.rows(), 1), valid(Y.rows(), 1);
-  std::vector<double>         forward;
-  for (Eigen::Index i = 0; i < Y.rows(); ++i)
-  {
-    distance(i, 0) = std::sqrt(res[static_cast<size_t>(i)].SquaredDistance);
-    const bool ok = impl.ForwardMask[static_cast<size_t>(i)] != 0;
-    valid(i, 0) = ok ? 1.0 : 0.0;
-    if (ok)
-    {
-      forward.push_back(distance(i, 0));
-    }
-  }
-  output->SetPointData("Distance", std::move(distance));
-  output->SetPointData("Valid", std::move(valid), true);
-  auto fill = [](const std::vector<double> & d, double & mean, double & p95, double & p99, double & mx) {
-    mean = d.empty() ? 0.0 : std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
-    p95 = Quantile(d, 0.95);
-    p99 = Quantile(d, 0.99);
-    mx = d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
-  };
-  fill(forward,
-       summary.TemplateToSubjectMean,
-       summary.TemplateToSubjectP95,
-       summary.TemplateToSubjectP99,
-       summary.TemplateToSubjectMax);
-  summary.ValidVertices = static_cast<std::int64_t>(forward.size());
-  {
-    auto locator = impl.TemplateLocator(Y);
-    locator->FindClosestPoints(fixed->GetPoints(), res);
-    if (impl.NormalRule)
-    {
-      // A subject point near the template only on its back side (the inner table under an outer-surface template) is a
-      // surface the template does not model: left out, as in the fit. A point far from the template in every
-      // orientation is a part it does not cover yet and still counts, at its distance to the closest compatible point.
-      // Whether a point lies beyond the template's open border is decided by the plain closest point, as without the
-      // rule: the back of the head has compatible points far away on a face template, and they swamped the figures.
-      const auto & sp = fixed->GetPoints();
-      const double reach = impl.SymmetricRejection;
-      ParallelFor(sp.rows(), m_NumberOfThreads, [&](Eigen::Index b, Eigen::Index e) {
-        for (Eigen::Index j = b; j < e; ++j)
-        {
-          auto & q = res[static_cast<size_t>(j)];
-          if (q.OnBoundary)
-          {
-            continue;
-          }
-          const bool   near = q.SquaredDistance <= reach * reach;
-          const double x[3] = { sp(j, 0), sp(j, 1), sp(j, 2) };
-          const double n[3] = { impl.SubjectVertexNormals(j, 0),
-                                impl.SubjectVertexNormals(j, 1),
-                                impl.SubjectVertexNormals(j, 2) };
-          locator->FindClosestCompatiblePoint(
-            x, n, impl.MaximumAngle, q, near ? reach : std::numeric_limits<double>::infinity());
-        }
-      });
-    }
-    // Points seen through the subject (a CT's sinus walls and endocranial base inside an outer-surface template) are
-    // left out as in the fit: counted, they buried a close fit's figures under the walls' depth (README.md,
-    // "Occluded subject points").
-    std::vector<char> counted(res.size());
-    for (size_t j = 0; j < res.size(); ++j)
-    {
-      counted[j] = res[j].Found() && !res[j].OnBoundary;
-    }
-    impl.RejectOccludedSamples(Y, fixed->GetPoints(), res, counted);
-    std::vector<double> backward;
-    for (size_t j = 0; j < res.size(); ++j)
-    {
-      if (counted[j])
-      {
-        backward.push_back(std::sqrt(res[j].SquaredDistance));
-      }
-    }
-    fill(backward,
-         summary.SubjectToTemplateMean,
-         summary.SubjectToTemplateP95,
-         summary.SubjectToTemplateP99,
-         summary.SubjectToTemplateMax);
-    summary.SubjectPointsUsed = static_cast<std::int64_t>(backward.size());
-  }
-  if (!impl.LandmarkX.empty())
-  {
-    double sum = 0;
-    for (size_t k = 0; k < impl.LandmarkX.size(); ++k)
-    {
-      const auto y = transform->TransformPoint(ToPoint(impl.LandmarkX[k].data()));
-      sum += (Eigen::Vector3d(y[0], y[1], y[2]) - impl.LandmarkS[k]).squaredNorm();
-    }
-    summary.LandmarkRMS = std::sqrt(sum / static_cast<double>(impl.LandmarkX.size()));
-    summary.MatchedLandmarks = static_cast<unsigned int>(impl.LandmarkX.size());
-  }
-  impl.FoldCheck(Y, summary.MinimumJacobianDeterminant, summary.FlippedTriangles);
-  summary.MinimumJacobianDeterminant *= std::pow(transform->GetSimilarityTransform()->GetScale(), 3);
-  summary.Iterations = impl.Iterations;
-  summary.Evaluations = impl.Evaluations;
-  summary.Start = impl.StartName;
-  summary.PoseSearchScore = impl.PoseSearchScore;
-  summary.PoseSearchRotation = impl.PoseSearchRotation;
-  summary.PoseSearchSeconds = impl.PoseSearchSeconds;
-  summary.NumberOfParameters = transform->GetNumberOfParameters();
-  summary.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  m_Summary = summary;
+  this->UpdateProgress(1.0f / static_cast<float>(m_NumberOfLevels + 1));
+  fit.FitLevels();
+  m_Summary = fit.Summarize(*this->GetOutput());
   m_Transform = transform;
-  impl.Charge("outputs and summary", stageClock);
-  if (trace)
-  {
-    for (const auto & kv : impl.Seconds)
-    {
-      std::cerr << "  " << kv.first << ": " << kv.second << " s\n";
-    }
-  }
   this->UpdateProgress(1.0f);
 }
 

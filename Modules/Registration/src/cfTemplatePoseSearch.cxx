@@ -350,98 +350,268 @@ private:
   std::vector<size_t>        m_Touched;
 };
 
-/** Trimmed similarity ICP from a pose, then its score. */
-TemplatePose
-Refine(const Locator & subject, const FieldOfView & field, const Samples & check, Eigen::Matrix3d A, Eigen::Vector3d t,
-       unsigned iterations, double startDistance, double inlierDistance, bool estimateScale)
+/** The surface samples a search works on. */
+struct SearchSamples
 {
-  const auto                   m = static_cast<Eigen::Index>(check.Points.size());
-  PointArrayType               Y(m, 3), N(m, 3);
-  std::vector<double>          angles(static_cast<size_t>(m), RefinementAngle);
-  std::vector<Locator::Result> res;
-  auto                         query = [&](double maximumDistance) {
-    const Eigen::Matrix3d R = A / std::cbrt(A.determinant());
-    for (Eigen::Index i = 0; i < m; ++i)
-    {
-      Y.row(i) = (A * check.Points[static_cast<size_t>(i)] + t).transpose();
-      N.row(i) = (R * check.Normals[static_cast<size_t>(i)]).transpose();
-    }
-    subject.FindClosestCompatiblePoints(Y, N, angles, res, maximumDistance);
-  };
-  // The threshold shrinks from startDistance to inlierDistance over the iterations.
-  const double decay = iterations > 1 ? std::pow(inlierDistance / startDistance, 1.0 / (iterations - 1)) : 1.0;
-  for (unsigned it = 0; it < iterations; ++it)
+  Samples Voters;                 // template samples, about the centre of the template's box
+  Samples Subject;                // subject samples, at most MaximumVotingSubjectSamples
+  Samples CoarseCheck, FineCheck; // template samples that judge a pose, in the coarse and the fine refinement
+  double  VoterRadius{ 0 };       // the farthest voter from the centre
+};
+
+SearchSamples
+SampleSurfaces(const TriangleMesh & templateMesh, const TriangleMesh & subject, double cell,
+               const Eigen::Vector3d & centre, const std::string & subjectName)
+{
+  const auto &  X = templateMesh.GetPoints();
+  const auto    templateNormals = ComputeVertexNormals(templateMesh);
+  const auto    subjectNormals = ComputeVertexNormals(subject);
+  SearchSamples s;
+  s.Voters = Strided(GridSamples(X, templateNormals, cell), MaximumVotingTemplateSamples);
+  for (double c = cell;; c *= 1.25)
   {
-    const double tau = std::max(inlierDistance, startDistance * std::pow(decay, it));
-    query(tau);
-    // Point-to-plane step (a small similarity about the pairs' centroid): it slides along smooth surfaces in a few
-    // iterations where point-to-point ICP needs dozens.
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    Eigen::Index    k = 0;
-    for (Eigen::Index i = 0; i < m; ++i)
+    s.Subject = GridSamples(subject.GetPoints(), subjectNormals, c);
+    if (s.Subject.Points.size() <= MaximumVotingSubjectSamples)
+      break;
+  }
+  const Samples fine = GridSamples(X, templateNormals, 0.5 * cell);
+  s.CoarseCheck = Strided(fine, CoarseCheckSamples);
+  s.FineCheck = Strided(fine, FineCheckSamples);
+  if (s.Voters.Points.size() < 4 || s.Subject.Points.size() < 4)
+  {
+    cfThrowMacro(subjectName << ": too few surface samples for the pose search");
+  }
+  for (auto & p : s.Voters.Points)
+  {
+    p -= centre;
+  }
+  for (const auto & p : s.Voters.Points)
+  {
+    s.VoterRadius = std::max(s.VoterRadius, p.norm());
+  }
+  return s;
+}
+
+/** Every pair of a voter turned by R and a subject sample whose normals agree votes for the translation that puts one
+ * on the other. */
+void
+VoteForTranslations(Accumulator & acc, const Eigen::Matrix3d & R, const Samples & voters, const Samples & subject,
+                    const NormalBins & bins)
+{
+  for (size_t i = 0; i < voters.Points.size(); ++i)
+  {
+    const Eigen::Vector3d q = R * voters.Points[i];
+    const Eigen::Vector3d m = R * voters.Normals[i];
+    for (size_t b = 0; b < bins.Centres.size(); ++b)
     {
-      if (res[static_cast<size_t>(i)].Found())
+      if (bins.Members[b].empty() || bins.Centres[b].dot(m) < std::cos(std::min(Pi, 0.25 * Pi + bins.Radius[b])))
+        continue;
+      for (const size_t j : bins.Members[b])
       {
-        centroid += Y.row(i).transpose();
-        ++k;
+        if (subject.Normals[j].dot(m) >= VoteCosine)
+        {
+          acc.Vote(subject.Points[j] - q);
+        }
       }
     }
-    if (k < 10)
-    {
-      break;
-    }
-    centroid /= static_cast<double>(k);
-    const int                   dof = estimateScale ? 7 : 6;
-    Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
-    Eigen::Matrix<double, 7, 1> g = Eigen::Matrix<double, 7, 1>::Zero();
-    for (Eigen::Index i = 0; i < m; ++i)
-    {
-      const auto & r = res[static_cast<size_t>(i)];
-      if (!r.Found())
-        continue;
-      double n[3];
-      subject.GetTriangleNormal(r.Triangle, n);
-      const Eigen::Vector3d       nv(n[0], n[1], n[2]);
-      const Eigen::Vector3d       y = Y.row(i).transpose(), d = y - centroid;
-      Eigen::Matrix<double, 7, 1> J;
-      J << d.cross(nv), nv, d.dot(nv);
-      const double residual = (Eigen::Vector3d(r.Point[0], r.Point[1], r.Point[2]) - y).dot(nv);
-      H += J * J.transpose();
-      g += J * residual;
-    }
-    const Eigen::MatrixXd Hs = H.topLeftCorner(dof, dof) + 1e-9 * H.trace() * Eigen::MatrixXd::Identity(dof, dof);
-    const Eigen::VectorXd x = Hs.ldlt().solve(g.head(dof));
-    if (!x.allFinite())
-    {
-      break;
-    }
-    const Eigen::Vector3d omega = x.head<3>();
-    const double          sigma = estimateScale ? x[6] : 0.0;
-    const Eigen::Matrix3d dR = omega.norm() > 0 ? Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix()
-                                                : Eigen::Matrix3d::Identity();
-    Eigen::Matrix3d       nextA = (1.0 + sigma) * dR * A;
-    const double          scale = std::cbrt(nextA.determinant());
-    if (scale < 0.6 || scale > 1.6)
-    {
-      nextA /= (1.0 + sigma);
-    }
-    const double applied = std::cbrt(nextA.determinant() / A.determinant());
-    t = applied * dR * (t - centroid) + centroid + Eigen::Vector3d(x.segment<3>(3));
-    A = nextA;
   }
-  query(inlierDistance);
-  TemplatePose pose;
+}
+
+/** The rotation's best peak: its worth is how many voters it puts near a compatible subject sample, each counted once
+ * (unlike its votes, which a large flat surface such as a head-rest collects from every sample at its depth). */
+Peak
+BestPeak(const std::vector<Eigen::Vector3d> & translations, const Eigen::Matrix3d & R, const Samples & voters,
+         const SampleGrid & grid, double cell)
+{
+  Peak best;
+  for (const Eigen::Vector3d & T : translations)
+  {
+    double matched = 0;
+    for (size_t i = 0; i < voters.Points.size(); ++i)
+    {
+      const Eigen::Vector3d q = R * voters.Points[i];
+      matched += grid.HasMatch(q + T, R * voters.Normals[i], cell * (0.75 + 0.002 * q.norm()));
+    }
+    if (matched > best.Votes)
+    {
+      best.Votes = matched;
+      best.Translation = T;
+    }
+  }
+  return best;
+}
+
+/** Steps 1 and 2, rotation by rotation (each on its own, so the result does not depend on the threads): the votes,
+ * and the translation of the best of the largest accumulator cells. */
+std::vector<Peak>
+VoteForEachRotation(const std::vector<Eigen::Matrix3d> & rotations, const SearchSamples & samples,
+                    const PointArrayType & subjectPoints, double cell, unsigned int threads)
+{
+  const NormalBins      bins(samples.Subject, 48);
+  const SampleGrid      grid(samples.Subject, cell);
+  const Eigen::Vector3d slo = subjectPoints.colwise().minCoeff().transpose();
+  const Eigen::Vector3d shi = subjectPoints.colwise().maxCoeff().transpose();
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(samples.VoterRadius + 2 * cell);
+  std::vector<Peak>     peaks(rotations.size());
+  auto                  threader = itk::MultiThreaderBase::New();
+  if (threads > 0)
+  {
+    threader->SetMaximumNumberOfThreads(threads);
+    threader->SetNumberOfWorkUnits(threads);
+  }
+  const unsigned int units = std::max(1u, threader->GetNumberOfWorkUnits());
+  threader->ParallelizeArray(
+    0,
+    units,
+    [&](itk::SizeValueType unit) {
+      Accumulator acc(slo - margin, shi + margin, cell);
+      for (size_t r = unit; r < rotations.size(); r += units)
+      {
+        VoteForTranslations(acc, rotations[r], samples.Voters, samples.Subject, bins);
+        peaks[r] = BestPeak(acc.TakePeaks(PeaksPerRotation), rotations[r], samples.Voters, grid, cell);
+      }
+    },
+    nullptr);
+  return peaks;
+}
+
+/** The `count` best rotations by their peak's worth, leaving out any within 25° and 3 cells of one already chosen. */
+std::vector<size_t>
+DistinctBestPeaks(const std::vector<Eigen::Matrix3d> & rotations, const std::vector<Peak> & peaks, size_t count,
+                  double cell)
+{
+  std::vector<size_t> order(rotations.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return peaks[a].Votes > peaks[b].Votes; });
+  std::vector<size_t> chosen;
+  for (const size_t r : order)
+  {
+    if (chosen.size() >= count || peaks[r].Votes <= 0)
+      break;
+    const bool near = std::any_of(chosen.begin(), chosen.end(), [&](size_t c) {
+      return RotationAngle(rotations[c].transpose() * rotations[r]) < 25.0 * Pi / 180.0 &&
+             (peaks[c].Translation - peaks[r].Translation).norm() < 3 * cell;
+    });
+    if (!near)
+      chosen.push_back(r);
+  }
+  return chosen;
+}
+
+/** The check samples under a pose (x ↦ A·x + t) and their closest compatible subject points. */
+class PosedSamples
+{
+public:
+  explicit PosedSamples(const Samples & check)
+    : Points(static_cast<Eigen::Index>(check.Points.size()), 3)
+    , Normals(Points.rows(), 3)
+    , m_Check(check)
+    , m_Angles(check.Points.size(), RefinementAngle)
+  {}
+
+  void
+  Query(const Locator & subject, const Eigen::Matrix3d & A, const Eigen::Vector3d & t, double maximumDistance)
+  {
+    const Eigen::Matrix3d R = A / std::cbrt(A.determinant());
+    for (Eigen::Index i = 0; i < Points.rows(); ++i)
+    {
+      Points.row(i) = (A * m_Check.Points[static_cast<size_t>(i)] + t).transpose();
+      Normals.row(i) = (R * m_Check.Normals[static_cast<size_t>(i)]).transpose();
+    }
+    subject.FindClosestCompatiblePoints(Points, Normals, m_Angles, Closest, maximumDistance);
+  }
+
+  PointArrayType               Points, Normals;
+  std::vector<Locator::Result> Closest;
+
+private:
+  const Samples &     m_Check;
+  std::vector<double> m_Angles;
+};
+
+/** One point-to-plane similarity step on the found pairs (a small similarity about their centroid): it slides along
+ * smooth surfaces in a few iterations where point-to-point ICP needs dozens. False, and A and t unchanged, when fewer
+ * than 10 pairs were found or the system is singular. */
+bool
+PointToPlaneStep(const Locator & subject, const PosedSamples & posed, bool estimateScale, Eigen::Matrix3d & A,
+                 Eigen::Vector3d & t)
+{
+  const PointArrayType & Y = posed.Points;
+  const auto &           res = posed.Closest;
+  const Eigen::Index     m = Y.rows();
+  Eigen::Vector3d        centroid = Eigen::Vector3d::Zero();
+  Eigen::Index           k = 0;
+  for (Eigen::Index i = 0; i < m; ++i)
+  {
+    if (res[static_cast<size_t>(i)].Found())
+    {
+      centroid += Y.row(i).transpose();
+      ++k;
+    }
+  }
+  if (k < 10)
+  {
+    return false;
+  }
+  centroid /= static_cast<double>(k);
+  const int                   dof = estimateScale ? 7 : 6;
+  Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
+  Eigen::Matrix<double, 7, 1> g = Eigen::Matrix<double, 7, 1>::Zero();
+  for (Eigen::Index i = 0; i < m; ++i)
+  {
+    const auto & r = res[static_cast<size_t>(i)];
+    if (!r.Found())
+      continue;
+    double n[3];
+    subject.GetTriangleNormal(r.Triangle, n);
+    const Eigen::Vector3d       nv(n[0], n[1], n[2]);
+    const Eigen::Vector3d       y = Y.row(i).transpose(), d = y - centroid;
+    Eigen::Matrix<double, 7, 1> J;
+    J << d.cross(nv), nv, d.dot(nv);
+    const double residual = (Eigen::Vector3d(r.Point[0], r.Point[1], r.Point[2]) - y).dot(nv);
+    H += J * J.transpose();
+    g += J * residual;
+  }
+  const Eigen::MatrixXd Hs = H.topLeftCorner(dof, dof) + 1e-9 * H.trace() * Eigen::MatrixXd::Identity(dof, dof);
+  const Eigen::VectorXd x = Hs.ldlt().solve(g.head(dof));
+  if (!x.allFinite())
+  {
+    return false;
+  }
+  const Eigen::Vector3d omega = x.head<3>();
+  const double          sigma = estimateScale ? x[6] : 0.0;
+  const Eigen::Matrix3d dR = omega.norm() > 0 ? Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix()
+                                              : Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d       nextA = (1.0 + sigma) * dR * A;
+  const double          scale = std::cbrt(nextA.determinant());
+  if (scale < 0.6 || scale > 1.6)
+  {
+    nextA /= (1.0 + sigma);
+  }
+  const double applied = std::cbrt(nextA.determinant() / A.determinant());
+  t = applied * dR * (t - centroid) + centroid + Eigen::Vector3d(x.segment<3>(3));
+  A = nextA;
+  return true;
+}
+
+/** The pose with its score: the fraction of check samples with a compatible subject point within the inlier distance.
+ * Samples outside the field of view are not judged: the scan did not see there (a vault above a CT's field of view).
+ * At least half the samples are, so that a pose cannot win by leaving the subject. */
+TemplatePose
+ScorePose(const FieldOfView & field, const PosedSamples & posed, const Eigen::Matrix3d & A, const Eigen::Vector3d & t,
+          double inlierDistance)
+{
+  const Eigen::Index m = posed.Points.rows();
+  TemplatePose       pose;
   pose.Matrix = A;
   pose.Offset = t;
   pose.InlierDistance = inlierDistance;
-  // Samples outside the field of view are not judged: the scan did not see there (a vault above a CT's field of
-  // view). At least half the samples are, so that a pose cannot win by leaving the subject.
   double       sum = 0;
   std::int64_t inliers = 0, seen = 0;
   for (Eigen::Index i = 0; i < m; ++i)
   {
-    const auto & r = res[static_cast<size_t>(i)];
-    seen += field.Contains(Y.row(i).transpose(), inlierDistance);
+    const auto & r = posed.Closest[static_cast<size_t>(i)];
+    seen += field.Contains(posed.Points.row(i).transpose(), inlierDistance);
     if (r.Found())
     {
       sum += std::sqrt(r.SquaredDistance);
@@ -453,6 +623,78 @@ Refine(const Locator & subject, const FieldOfView & field, const Samples & check
   pose.InlierMean = inliers > 0 ? sum / static_cast<double>(inliers) : 0.0;
   pose.RotationAngle = RotationAngle(A / std::cbrt(A.determinant())) * 180.0 / Pi;
   return pose;
+}
+
+/** Trimmed similarity ICP from a pose, the threshold shrinking from startDistance to inlierDistance, then its score. */
+TemplatePose
+Refine(const Locator & subject, const FieldOfView & field, const Samples & check, Eigen::Matrix3d A, Eigen::Vector3d t,
+       unsigned iterations, double startDistance, double inlierDistance, bool estimateScale)
+{
+  PosedSamples posed(check);
+  const double decay = iterations > 1 ? std::pow(inlierDistance / startDistance, 1.0 / (iterations - 1)) : 1.0;
+  for (unsigned it = 0; it < iterations; ++it)
+  {
+    posed.Query(subject, A, t, std::max(inlierDistance, startDistance * std::pow(decay, it)));
+    if (!PointToPlaneStep(subject, posed, estimateScale, A, t))
+    {
+      break;
+    }
+  }
+  posed.Query(subject, A, t, inlierDistance);
+  return ScorePose(field, posed, A, t, inlierDistance);
+}
+
+/** Step 3: the pose as given and each chosen peak refined coarsely, the best few again finely (from where the coarse
+ * pass left them); best first. */
+std::vector<TemplatePose>
+RefineCandidates(const Locator & subject, const FieldOfView & field, const SearchSamples & samples,
+                 const std::vector<Eigen::Matrix3d> & rotations, const std::vector<Peak> & peaks,
+                 const std::vector<size_t> & chosen, const Eigen::Vector3d & centre, double cell, double inlierDistance,
+                 bool estimateScale)
+{
+  auto better = [](const TemplatePose & a, const TemplatePose & b) {
+    return a.Score > b.Score || (a.Score == b.Score && a.InlierMean < b.InlierMean);
+  };
+  const double              start = 2.5 * cell;
+  std::vector<TemplatePose> candidates;
+  candidates.push_back(Refine(subject,
+                              field,
+                              samples.CoarseCheck,
+                              Eigen::Matrix3d::Identity(),
+                              Eigen::Vector3d::Zero(),
+                              CoarseIterations,
+                              start,
+                              inlierDistance,
+                              estimateScale));
+  for (const size_t r : chosen)
+  {
+    const Eigen::Matrix3d & R = rotations[r];
+    candidates.push_back(Refine(subject,
+                                field,
+                                samples.CoarseCheck,
+                                R,
+                                peaks[r].Translation - R * centre,
+                                CoarseIterations,
+                                start,
+                                inlierDistance,
+                                estimateScale));
+  }
+  std::stable_sort(candidates.begin(), candidates.end(), better);
+  const size_t fine = std::min(FineCandidates, candidates.size());
+  for (size_t c = 0; c < fine; ++c)
+  {
+    candidates[c] = Refine(subject,
+                           field,
+                           samples.FineCheck,
+                           candidates[c].Matrix,
+                           candidates[c].Offset,
+                           FineIterations,
+                           4 * inlierDistance,
+                           inlierDistance,
+                           estimateScale);
+  }
+  std::stable_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(fine), better);
+  return candidates;
 }
 } // namespace
 
@@ -482,158 +724,18 @@ TemplatePoseSearch::Compute()
     l->Build(*m_Subject);
     subject = l;
   }
+  const SearchSamples samples = SampleSurfaces(*m_Template, *m_Subject, cell, centre, m_SubjectName);
+  const FieldOfView   field = m_HasFieldOfView ? m_FieldOfView : FieldOfView::OfPoints(m_Subject->GetPoints());
 
-  const auto templateNormals = ComputeVertexNormals(*m_Template);
-  const auto subjectNormals = ComputeVertexNormals(*m_Subject);
-  Samples    voters = Strided(GridSamples(X, templateNormals, cell), MaximumVotingTemplateSamples);
-  Samples    subjectSamples;
-  for (double c = cell;; c *= 1.25)
-  {
-    subjectSamples = GridSamples(m_Subject->GetPoints(), subjectNormals, c);
-    if (subjectSamples.Points.size() <= MaximumVotingSubjectSamples)
-      break;
-  }
-  const Samples fine = GridSamples(X, templateNormals, 0.5 * cell);
-  const Samples coarseCheck = Strided(fine, CoarseCheckSamples), fineCheck = Strided(fine, FineCheckSamples);
-  if (voters.Points.size() < 4 || subjectSamples.Points.size() < 4)
-  {
-    cfThrowMacro(m_SubjectName << ": too few surface samples for the pose search");
-  }
-  for (auto & p : voters.Points)
-  {
-    p -= centre;
-  }
-  double radius = 0;
-  for (const auto & p : voters.Points)
-  {
-    radius = std::max(radius, p.norm());
-  }
-  const NormalBins      bins(subjectSamples, 48);
-  const SampleGrid      grid(subjectSamples, cell);
-  const auto &          S = m_Subject->GetPoints();
-  const Eigen::Vector3d slo = S.colwise().minCoeff().transpose(), shi = S.colwise().maxCoeff().transpose();
-  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(radius + 2 * cell);
-  const FieldOfView     field = m_HasFieldOfView ? m_FieldOfView : FieldOfView::OfPoints(S);
-
-  // 1. Votes, rotation by rotation.
-  const auto        rotations = RotationSet(m_NumberOfRotations);
-  std::vector<Peak> peaks(rotations.size());
-  auto              threader = itk::MultiThreaderBase::New();
-  if (m_NumberOfThreads > 0)
-  {
-    threader->SetMaximumNumberOfThreads(m_NumberOfThreads);
-    threader->SetNumberOfWorkUnits(m_NumberOfThreads);
-  }
-  const unsigned int units = std::max(1u, threader->GetNumberOfWorkUnits());
-  threader->ParallelizeArray(
-    0,
-    units,
-    [&](itk::SizeValueType unit) {
-      Accumulator acc(slo - margin, shi + margin, cell);
-      for (size_t r = unit; r < rotations.size(); r += units)
-      {
-        const Eigen::Matrix3d & R = rotations[r];
-        for (size_t i = 0; i < voters.Points.size(); ++i)
-        {
-          const Eigen::Vector3d q = R * voters.Points[i];
-          const Eigen::Vector3d m = R * voters.Normals[i];
-          for (size_t b = 0; b < bins.Centres.size(); ++b)
-          {
-            if (bins.Members[b].empty() || bins.Centres[b].dot(m) < std::cos(std::min(Pi, 0.25 * Pi + bins.Radius[b])))
-              continue;
-            for (const size_t j : bins.Members[b])
-            {
-              if (subjectSamples.Normals[j].dot(m) >= VoteCosine)
-              {
-                acc.Vote(subjectSamples.Points[j] - q);
-              }
-            }
-          }
-        }
-        // A peak's worth: how many template samples it puts near a compatible subject sample (each counted once,
-        // unlike its votes, which a large flat surface such as a head-rest collects from every sample at its depth).
-        for (const Eigen::Vector3d & T : acc.TakePeaks(PeaksPerRotation))
-        {
-          double matched = 0;
-          for (size_t i = 0; i < voters.Points.size(); ++i)
-          {
-            const Eigen::Vector3d q = R * voters.Points[i];
-            matched += grid.HasMatch(q + T, R * voters.Normals[i], cell * (0.75 + 0.002 * q.norm()));
-          }
-          if (matched > peaks[r].Votes)
-          {
-            peaks[r].Votes = matched;
-            peaks[r].Translation = T;
-          }
-        }
-      }
-    },
-    nullptr);
-
-  // 2. The best distinct peaks, and the given pose.
-  std::vector<size_t> order(rotations.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return peaks[a].Votes > peaks[b].Votes; });
-  std::vector<size_t> chosen;
-  for (const size_t r : order)
-  {
-    if (chosen.size() >= m_NumberOfCandidates || peaks[r].Votes <= 0)
-      break;
-    const bool near = std::any_of(chosen.begin(), chosen.end(), [&](size_t c) {
-      return RotationAngle(rotations[c].transpose() * rotations[r]) < 25.0 * Pi / 180.0 &&
-             (peaks[c].Translation - peaks[r].Translation).norm() < 3 * cell;
-    });
-    if (!near)
-      chosen.push_back(r);
-  }
+  const auto rotations = RotationSet(m_NumberOfRotations);
+  const auto peaks = VoteForEachRotation(rotations, samples, m_Subject->GetPoints(), cell, m_NumberOfThreads);
+  const auto chosen = DistinctBestPeaks(rotations, peaks, m_NumberOfCandidates, cell);
   if (chosen.empty())
   {
     cfThrowMacro(m_SubjectName << ": no orientation of the template overlaps the subject (pose search)");
   }
-
-  // 3. Refine each coarsely, the best few finely (from where the coarse pass left them), keep the best.
-  auto better = [](const TemplatePose & a, const TemplatePose & b) {
-    return a.Score > b.Score || (a.Score == b.Score && a.InlierMean < b.InlierMean);
-  };
-  const double start = 2.5 * cell;
-  m_Candidates.clear();
-  m_Candidates.push_back(Refine(*subject,
-                                field,
-                                coarseCheck,
-                                Eigen::Matrix3d::Identity(),
-                                Eigen::Vector3d::Zero(),
-                                CoarseIterations,
-                                start,
-                                inlierDistance,
-                                m_EstimateScale));
-  for (const size_t r : chosen)
-  {
-    const Eigen::Matrix3d & R = rotations[r];
-    m_Candidates.push_back(Refine(*subject,
-                                  field,
-                                  coarseCheck,
-                                  R,
-                                  peaks[r].Translation - R * centre,
-                                  CoarseIterations,
-                                  start,
-                                  inlierDistance,
-                                  m_EstimateScale));
-  }
-  std::stable_sort(m_Candidates.begin(), m_Candidates.end(), better);
-  for (size_t c = 0; c < std::min(FineCandidates, m_Candidates.size()); ++c)
-  {
-    m_Candidates[c] = Refine(*subject,
-                             field,
-                             fineCheck,
-                             m_Candidates[c].Matrix,
-                             m_Candidates[c].Offset,
-                             FineIterations,
-                             4 * inlierDistance,
-                             inlierDistance,
-                             m_EstimateScale);
-  }
-  std::stable_sort(m_Candidates.begin(), m_Candidates.begin() + std::min(FineCandidates, m_Candidates.size()), better);
-
+  m_Candidates =
+    RefineCandidates(*subject, field, samples, rotations, peaks, chosen, centre, cell, inlierDistance, m_EstimateScale);
   m_Pose = m_Candidates.front();
 }
 
