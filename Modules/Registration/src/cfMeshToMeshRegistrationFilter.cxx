@@ -252,6 +252,29 @@ ClosestPointOf(const ResultType & q)
   return Eigen::Vector3d(q.Point[0], q.Point[1], q.Point[2]);
 }
 
+/** The residual of a pair that left its surface during a trial (not found within the threshold, or on an open
+ * boundary): its true distance, capped at the threshold, with no gradient. A constant at the threshold instead made the
+ * cost jump by Tau² for every pair that crossed, and the optimizer rejected 3 of 4 trials for it. */
+inline double
+TruncatedDistance(const ResultType & q, double threshold)
+{
+  return q.Found() ? std::min(std::sqrt(q.SquaredDistance), threshold) : threshold;
+}
+
+/** The unit gradient direction of a point-to-surface distance: along the pair (`along`, from the surface point to the
+ * query or back) when the closest point is on an edge or a vertex, the triangle's normal (`faceNormal()`) inside it. */
+template <typename FaceNormal>
+inline Eigen::Vector3d
+DistanceDirection(const ResultType & q, const Eigen::Vector3d & along, FaceNormal && faceNormal)
+{
+  const bool interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
+  if (!interior && along.norm() > 1e-9)
+  {
+    return along.normalized();
+  }
+  return faceNormal();
+}
+
 /** The diagonal of bounds {xmin, xmax, ymin, ymax, zmin, zmax}. */
 double
 BoundsDiagonal(const std::array<double, 6> & b)
@@ -1537,30 +1560,14 @@ private:
           continue;
         }
         const ResultType & q = res[static_cast<size_t>(i)];
-        // A pair that left the surface during a trial (beyond the threshold, or onto the subject's open boundary)
-        // keeps its true distance, capped at the threshold, with no gradient. A constant at the threshold instead
-        // makes the cost jump by Tau² for every pair that crosses, and the optimizer rejected 3 of 4 trials for it.
-        if (!q.Found())
+        if (!q.Found() || (m_Problem.Filter.GetRejectSubjectBoundary() && q.OnBoundary))
         {
-          r[i] = wf * tau;
-          continue;
-        }
-        if (m_Problem.Filter.GetRejectSubjectBoundary() && q.OnBoundary)
-        {
-          r[i] = wf * std::min(std::sqrt(q.SquaredDistance), tau);
+          r[i] = wf * TruncatedDistance(q, tau);
           continue;
         }
         const Eigen::Vector3d y = Row(Y, i), c = ClosestPointOf(q);
-        Eigen::Vector3d       n;
-        const bool            interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
-        if (!interior && (y - c).norm() > 1e-9)
-        {
-          n = (y - c).normalized();
-        }
-        else
-        {
-          n = Row(m_Search.SubjectTriangleNormals, q.Triangle);
-        }
+        const Eigen::Vector3d n =
+          DistanceDirection(q, y - c, [&] { return Row(m_Search.SubjectTriangleNormals, q.Triangle); });
         r[i] = wf * n.dot(y - c);
         if (jacobian)
         {
@@ -1608,29 +1615,17 @@ private:
         }
         const ResultType & q = res[static_cast<size_t>(j)];
         const Eigen::Index row = N + j;
-        if (!q.Found())
+        if (!q.Found() || q.OnBoundary) // on the template's border: it must not pull the border outward
         {
-          r[row] = ws * tau;
-          continue;
-        }
-        if (q.OnBoundary) // as above: continuous, no gradient (it must not pull the template's border outward)
-        {
-          r[row] = ws * std::min(std::sqrt(q.SquaredDistance), tau);
+          r[row] = ws * TruncatedDistance(q, tau);
           continue;
         }
         const Eigen::Vector3d s = Row(S, j), c = ClosestPointOf(q);
-        Eigen::Vector3d       n;
-        const bool            interior = q.Barycentric[0] > 0 && q.Barycentric[1] > 0 && q.Barycentric[2] > 0;
-        if (!interior && (c - s).norm() > 1e-9)
-        {
-          n = (c - s).normalized();
-        }
-        else
-        {
-          n = TriangleNormal(Y, tri, q.Triangle);
-          const double len = n.norm();
-          n = len > 0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
-        }
+        const Eigen::Vector3d n = DistanceDirection(q, c - s, [&] {
+          const Eigen::Vector3d face = TriangleNormal(Y, tri, q.Triangle);
+          const double          len = face.norm();
+          return len > 0 ? Eigen::Vector3d(face / len) : Eigen::Vector3d::Zero();
+        });
         r[row] = ws * n.dot(c - s);
         if (jacobian)
         {
