@@ -8,7 +8,6 @@
 #include "cfMacro.h"
 #include "cfShapeModelHDF5IO.h"
 
-#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -17,11 +16,6 @@
 int
 main(int argc, char * argv[])
 {
-  bool quiet = false;
-  for (int i = 1; i < argc; ++i)
-  {
-    quiet = quiet || std::strcmp(argv[i], "--quiet") == 0;
-  }
   cf::cli::ModuleDescription m("FitCraniofacialCohort");
   m.Title("Fit Craniofacial Cohort")
     .Category("CranioFace")
@@ -80,7 +74,7 @@ main(int argc, char * argv[])
   m.AddReturnInteger("numberOfSubjectsReused", "Subjects reused from an earlier run");
   m.AddReturnInteger("numberOfSubjectsFailed", "Subjects that failed (see failures.csv)");
 
-  return cf::cli::Run(argc, argv, m, [quiet](cf::cli::Context & ctx) {
+  return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
     if (!ctx.IsSet("templateDirectory"))
     {
       cfThrowMacro("--templates: the templates folder is required (HeadPhantom --template <folder> writes one)");
@@ -112,9 +106,9 @@ main(int argc, char * argv[])
     fitter->SetNumberOfWorkers(static_cast<unsigned>(ctx.GetInteger("threads")));
     fitter->SetBoneThreshold(ctx.GetDouble("boneThreshold"));
     fitter->SetSkinThreshold(ctx.GetDouble("skinThreshold"));
-    fitter->SetProgressCallback([&ctx, quiet](const cf::CraniofacialCohortProgress & p) {
+    fitter->SetProgressCallback([&ctx](const cf::CraniofacialCohortProgress & p) {
       ctx.Progress(double(p.Done) / double(p.Total));
-      if (quiet)
+      if (ctx.IsQuiet())
       {
         return;
       }
@@ -153,7 +147,7 @@ main(int argc, char * argv[])
     {
       cfThrowMacro(input << ": no subject could be fitted (" << failed << " failed, see " << out << "/failures.csv)");
     }
-    if (!quiet)
+    if (!ctx.IsQuiet())
     {
       std::cout << "FitCraniofacialCohort: " << fitted << " fitted, " << reused << " reused, " << failed << " failed"
                 << (failed ? " (see " + out + "/failures.csv)" : std::string()) << std::endl;
@@ -179,7 +173,7 @@ main(int argc, char * argv[])
       ctx.StartStage("Write model");
       cf::ShapeModelHDF5IO::Write(model.Model, ctx.OutputPath("outputModel"));
       ctx.EndStage();
-      if (!quiet)
+      if (!ctx.IsQuiet())
       {
         std::cout << "FitCraniofacialCohort: model of " << model.NumberOfSubjects << " subjects, "
                   << model.Model->GetNumberOfModes() << " modes";

@@ -39,7 +39,7 @@ class ProgressPrinter;
  *
  * Progress: Observe(filter, "Bone surface") prints Slicer's tags on stdout for the filter's StartEvent,
  * ProgressEvent (at most ~100 lines per stage) and EndEvent; StartStage/Progress/EndStage do the same for
- * work that is not an ITK process object.
+ * work that is not an ITK process object. With --quiet there are none, and IsQuiet() says so to the body.
  * \ingroup CranioFaceCLI
  */
 class Context
@@ -55,6 +55,13 @@ public:
   GetModuleDescription() const
   {
     return m_Description;
+  }
+
+  /** True with --quiet: no progress tags, and a body that prints progress lines of its own leaves them out too. */
+  bool
+  IsQuiet() const
+  {
+    return m_Quiet;
   }
 
   /** True when the value is not empty: given on the command line or declared with a default. */
@@ -178,6 +185,7 @@ private:
   SetReturnText(const std::string & name, const std::string & text);
 
   const ModuleDescription &                         m_Description;
+  bool                                              m_Quiet;
   std::map<std::string, Value>                      m_Values;
   std::map<std::string, std::string>                m_ReturnValues;
   std::map<std::string, std::string>                m_TemporaryOutputs;

@@ -102,7 +102,8 @@ public:
   ParameterDescription &
   Output();
 
-  /** Accepted extensions, e.g. ".vtk,.vtp,.stl"; the first is what Slicer uses for its temporary files. */
+  /** Accepted extensions, e.g. ".vtk,.vtp,.stl"; the first is what Slicer uses for its temporary files. Run() rejects
+   * a file path (input or output) that ends in none of them, case aside, before the body runs. */
   ParameterDescription &
   FileExtensions(const std::string & extensions);
   /** The `type` attribute: image "scalar|label|tensor|diffusion-weighted|vector|any" (default scalar),

@@ -26,11 +26,12 @@ using ModuleBody = std::function<int(Context &)>;
  * - Slicer's flags: `--returnparameterfile FILE` (return parameters written there as `name = value`
  *   lines, only after a successful run), `--processinformationaddress ADDR` (accepted and ignored: it is
  *   the address of a struct in Slicer's own process, used only by modules loaded as shared libraries),
- *   `--echo` (print the parsed values, then run), `--quiet` (no progress tags).
+ *   `--echo` (print the parsed values, then run), `--quiet` (no progress tags; Context::IsQuiet()).
  * - `--longflag value`, `--longflag=value`, `-f value`, bare boolean flags, then positional arguments.
  * - Before the body runs: values converted and checked (numbers, enumerations, constraints), input paths
- *   checked to exist ("<path>: no such file"), output folders checked to exist and be writable, so a bad
- *   command line fails fast and writes nothing.
+ *   checked to exist ("<path>: no such file"), output folders checked to exist and be writable, file paths
+ *   checked to end in one of their parameter's FileExtensions, so a bad command line fails fast and writes
+ *   nothing.
  * - After the body: temporary outputs renamed onto their final names; on any failure they are removed,
  *   the message goes to stderr as one line "<executable>: <message>", and the exit code is 1 (2 for a
  *   command-line error).

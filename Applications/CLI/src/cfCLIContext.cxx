@@ -156,6 +156,7 @@ protected:
 // ---------------------------------------------------------------------------------------------------------
 Context::Context(const ModuleDescription & description, std::ostream & out, bool quiet)
   : m_Description(description)
+  , m_Quiet(quiet)
   , m_Progress(std::make_shared<ProgressPrinter>(out, quiet))
 {}
 

@@ -425,3 +425,104 @@ TEST_F(CLIRun, ProgrammingMistakesInTheBodyAreReported)
   EXPECT_NE(err.str().find("invalid module description"), std::string::npos);
   EXPECT_TRUE(out.str().empty());
 }
+
+TEST_F(CLIRun, FilePathsMustEndInADeclaredExtension)
+{
+  cf::cli::ModuleDescription m("ExtensionTool");
+  m.Title("Extension Tool").Category("CranioFace.Testing");
+  m.Group("IO");
+  m.AddGeometry("inputMesh", "Input").Index(0).FileExtensions(".vtk,.vtp");
+  m.AddGeometry("outputMesh", "Output").Index(1).Output().FileExtensions(".vtk, .vtp");
+  m.AddPointFile("landmarks", "Landmarks").LongFlag("landmarks").FileExtensions(".mrk.json,.fcsv");
+  m.AddImage("volume", "Volume").LongFlag("volume").FileExtensions(".nii.gz,.nrrd");
+  m.AddFile("notes", "Notes").LongFlag("notes"); // no declared list: any name
+  auto run = [&](const std::vector<std::string> & args) {
+    Result             r;
+    std::ostringstream out, err;
+    r.Code = cf::cli::Run(
+      args,
+      m,
+      [&](cf::cli::Context & ctx) {
+        r.BodyRan = true;
+        std::ofstream(ctx.OutputPath("outputMesh")) << "x";
+        return 0;
+      },
+      out,
+      err);
+    r.Err = err.str();
+    return r;
+  };
+  for (const std::string name : { "IN.VTK",
+                                  "in.vtp",
+                                  "in.nii.gz",
+                                  "in.mrk.json",
+                                  "in.json",
+                                  "in.fcsv",
+                                  "in.gz",
+                                  "notes.whatever",
+                                  "XYZAB_vtkMRMLModelNodeB.vtk" })
+  {
+    std::ofstream(P(name)) << "not read by these tests\n";
+  }
+  fs::create_directories(m_Folder / "dicom");
+
+  // Case aside, double extensions compared whole, Slicer's temporary names (the first extension), a DICOM folder
+  // for an image, and any name where no list is declared.
+  for (const std::vector<std::string> & good : std::vector<std::vector<std::string>>{
+         { P("IN.VTK"), P("out.vtk") },
+         { P("in.vtp"), P("OUT.VTP") },
+         { P("XYZAB_vtkMRMLModelNodeB.vtk"), P("ABCDE_vtkMRMLModelNodeC.vtk") },
+         { "--landmarks", P("in.mrk.json"), "--volume", P("in.nii.gz"), P("in.vtp"), P("a.vtk") },
+         { "--landmarks",
+           P("in.fcsv"),
+           "--volume",
+           P("dicom"),
+           "--notes",
+           P("notes.whatever"),
+           P("in.vtp"),
+           P("b.vtk") } })
+  {
+    const Result r = run(good);
+    EXPECT_EQ(r.Code, 0) << r.Err;
+    EXPECT_TRUE(r.BodyRan) << good[0];
+  }
+
+  // A wrong extension: one line naming the path, the option and the accepted extensions; no work, nothing written.
+  const auto before = Listing();
+  Result     r = run({ P("in.gz"), P("out.vtk") });
+  EXPECT_EQ(r.Code, 1);
+  EXPECT_FALSE(r.BodyRan);
+  EXPECT_EQ(r.Err, "ExtensionTool: " + P("in.gz") + ": inputMesh must end in one of .vtk,.vtp\n");
+  r = run({ "--landmarks", P("in.json"), P("in.vtp"), P("out.vtk") }); // ".json" is not ".mrk.json"
+  EXPECT_FALSE(r.BodyRan);
+  EXPECT_EQ(r.Err, "ExtensionTool: " + P("in.json") + ": --landmarks must end in one of .mrk.json,.fcsv\n");
+  r = run({ "--volume", P("in.gz"), P("in.vtp"), P("out.vtk") }); // ".gz" is not ".nii.gz"
+  EXPECT_NE(r.Err.find("--volume must end in one of .nii.gz,.nrrd"), std::string::npos) << r.Err;
+  r = run({ P("in.vtp"), P("out.stl") });
+  EXPECT_EQ(r.Code, 1);
+  EXPECT_FALSE(r.BodyRan);
+  EXPECT_EQ(r.Err, "ExtensionTool: " + P("out.stl") + ": outputMesh must end in one of .vtk,.vtp\n");
+  r = run({ P("in.vtp"), P("out.vtk.tmp") });
+  EXPECT_FALSE(r.BodyRan);
+  EXPECT_EQ(Listing(), before);
+}
+
+TEST_F(CLIRun, TheBodyKnowsWhetherItIsQuiet)
+{
+  for (const bool quiet : { false, true })
+  {
+    bool                     seen = !quiet;
+    std::vector<std::string> args{ P("in.vtk"), P("out.vtk") };
+    if (quiet)
+    {
+      args.insert(args.begin(), "--quiet");
+    }
+    const Result r = RunTool(args, [&](cf::cli::Context & ctx) {
+      seen = ctx.IsQuiet();
+      std::ofstream(ctx.OutputPath("outputMesh")) << "x";
+      return 0;
+    });
+    EXPECT_EQ(r.Code, 0) << r.Err;
+    EXPECT_EQ(seen, quiet);
+  }
+}
