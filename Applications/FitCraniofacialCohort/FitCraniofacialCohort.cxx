@@ -9,7 +9,6 @@
 #include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfMacro.h"
 
-#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -18,11 +17,6 @@
 int
 main(int argc, char * argv[])
 {
-  bool quiet = false;
-  for (int i = 1; i < argc; ++i)
-  {
-    quiet = quiet || std::strcmp(argv[i], "--quiet") == 0;
-  }
   cf::cli::ModuleDescription m("FitCraniofacialCohort");
   m.Title("Fit Craniofacial Cohort")
     .Category("CranioFace")
@@ -77,7 +71,7 @@ main(int argc, char * argv[])
   m.AddReturnInteger("numberOfSubjectsReused", "Subjects reused from an earlier run");
   m.AddReturnInteger("numberOfSubjectsFailed", "Subjects that failed (see failures.csv)");
 
-  return cf::cli::Run(argc, argv, m, [quiet](cf::cli::Context & ctx) {
+  return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
     if (!ctx.IsSet("templateDirectory"))
     {
       cfThrowMacro("--templates: the templates folder is required (HeadPhantom --template <folder> writes one)");
@@ -108,9 +102,9 @@ main(int argc, char * argv[])
     fitter->SetOutputDirectory(out);
     fitter->SetNumberOfWorkers(static_cast<unsigned>(ctx.GetInteger("threads")));
     cf::cli::ApplyCTThresholdOptions(ctx, *fitter);
-    fitter->SetProgressCallback([&ctx, quiet](const cf::CraniofacialCohortProgress & p) {
+    fitter->SetProgressCallback([&ctx](const cf::CraniofacialCohortProgress & p) {
       ctx.Progress(double(p.Done) / double(p.Total));
-      if (quiet)
+      if (ctx.IsQuiet())
       {
         return;
       }
@@ -149,7 +143,7 @@ main(int argc, char * argv[])
     {
       cfThrowMacro(input << ": no subject could be fitted (" << failed << " failed, see " << out << "/failures.csv)");
     }
-    if (!quiet)
+    if (!ctx.IsQuiet())
     {
       std::cout << "FitCraniofacialCohort: " << fitted << " fitted, " << reused << " reused, " << failed << " failed"
                 << (failed ? " (see " + out + "/failures.csv)" : std::string()) << std::endl;
@@ -175,7 +169,7 @@ main(int argc, char * argv[])
       ctx.StartStage("Write model");
       cf::FacePredictionCalibrationHDF5IO::Write(model.Model, model.Calibration, ctx.OutputPath("outputModel"));
       ctx.EndStage();
-      if (!quiet)
+      if (!ctx.IsQuiet())
       {
         std::cout << "FitCraniofacialCohort: model of " << model.NumberOfSubjects << " subjects, "
                   << model.Model->GetNumberOfModes() << " modes";
