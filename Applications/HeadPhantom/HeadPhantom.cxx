@@ -93,7 +93,7 @@ Describe()
   m.AddPointFile("landmarks", "Landmarks")
     .LongFlag("landmarks")
     .Output()
-    .FileExtensions(".mrk.json,.fcsv")
+    .FileExtensions(".mrk.json,.fcsv,.json")
     .Description("The 36 ground-truth landmarks (Slicer markups, LPS)");
   m.AddFile("subjectDescription", "Subject description")
     .LongFlag("subjectDescription")

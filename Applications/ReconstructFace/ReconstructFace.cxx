@@ -54,7 +54,7 @@ main(int argc, char * argv[])
                  "raw skull surfaces");
   m.AddPointFile("landmarks", "Subject landmarks")
     .LongFlag("landmarks")
-    .FileExtensions(".mrk.json,.fcsv")
+    .FileExtensions(".mrk.json,.fcsv,.json")
     .Description("Optional: the subject's landmarks (LPS or RAS file), guiding the template fits");
   m.AddGeometry("outputCranium", "Fitted cranium")
     .LongFlag("outputCranium")

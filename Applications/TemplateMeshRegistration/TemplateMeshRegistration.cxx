@@ -8,6 +8,7 @@
 #include "cfMeshIO.h"
 #include "cfMeshToMeshRegistrationFilter.h"
 #include "cfOctreeTrilinearTransform.h"
+#include "cfStringUtilities.h"
 
 #include "itkImageFileWriter.h"
 #include "itkTransformFileWriter.h"
@@ -93,43 +94,6 @@ Describe()
   return m;
 }
 
-std::string
-Lower(std::string s)
-{
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-bool
-EndsWith(const std::string & s, const std::string & suffix)
-{
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-/** The extension of `path` among `allowed` (comma-separated), or a one-line error naming the option. */
-std::string
-CheckExtension(const std::string & path, const std::string & option, const std::string & allowed)
-{
-  const std::string lower = Lower(path);
-  std::string       best;
-  size_t            start = 0;
-  while (start <= allowed.size())
-  {
-    const size_t      end = std::min(allowed.find(',', start), allowed.size());
-    const std::string e = allowed.substr(start, end - start);
-    if (EndsWith(lower, e) && e.size() > best.size())
-    {
-      best = e;
-    }
-    start = end + 1;
-  }
-  if (best.empty())
-  {
-    cfThrowMacro(path << ": --" << option << " must end in one of " << allowed);
-  }
-  return best;
-}
-
 cf::LandmarkList
 ToLandmarkList(const cf::LandmarkSet & set)
 {
@@ -188,20 +152,8 @@ Fit(cf::cli::Context & ctx)
     cfThrowMacro((ctx.IsSet("templateLandmarks") ? "--templateLandmarks needs --subjectLandmarks (paired by label)"
                                                  : "--subjectLandmarks needs --templateLandmarks (paired by label)"));
   }
-  if (ctx.IsSet("fittedMesh"))
-  {
-    CheckExtension(ctx.GetString("fittedMesh"), "fittedMesh", MeshExtensions);
-  }
-  if (ctx.IsSet("outputTransform"))
-  {
-    CheckExtension(ctx.GetString("outputTransform"), "outputTransform", TransformExtensions);
-  }
-  std::string fieldExtension;
-  if (ctx.IsSet("displacementField"))
-  {
-    fieldExtension = CheckExtension(ctx.GetString("displacementField"), "displacementField", FieldExtensions);
-  }
-
+  // The CLI library has checked each path's extension against its declared list.
+  const std::string fieldExtension = cf::EndsWith(cf::ToLower(ctx.GetString("displacementField")), ".h5") ? ".h5" : "";
   const std::string templatePath = ctx.GetString("templateMesh");
   const std::string subjectPath = ctx.GetString("subjectMesh");
   ctx.StartStage("Reading", "template and subject meshes");
