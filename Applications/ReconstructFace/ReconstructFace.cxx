@@ -126,14 +126,8 @@ main(int argc, char * argv[])
     {
       templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
     }
-    cf::LandmarkList landmarks;
-    if (ctx.IsSet("landmarks"))
-    {
-      for (const auto & l : cf::ReadLandmarks(ctx.GetString("landmarks")))
-      {
-        landmarks.push_back(cf::LabeledPoint{ l.Label, l.Position });
-      }
-    }
+    const cf::LandmarkList landmarks =
+      ctx.IsSet("landmarks") ? cf::ReadLandmarks(ctx.GetString("landmarks")).GetLandmarks() : cf::LandmarkList();
     std::vector<std::string>                         known{ "cranium" };
     std::map<std::string, cf::TriangleMesh::Pointer> skull;
     ctx.EndStage();

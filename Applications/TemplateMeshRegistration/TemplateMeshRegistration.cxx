@@ -13,11 +13,8 @@
 #include "itkImageFileWriter.h"
 #include "itkTransformFileWriter.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <iostream>
-#include <set>
 #include <string>
 
 namespace
@@ -94,17 +91,6 @@ Describe()
   return m;
 }
 
-cf::LandmarkList
-ToLandmarkList(const cf::LandmarkSet & set)
-{
-  cf::LandmarkList list;
-  for (const auto & l : set)
-  {
-    list.push_back({ l.Label, l.Position });
-  }
-  return list;
-}
-
 /** Writes the inverse of the fit sampled in subject space over the fitted template's box. */
 void
 WriteDisplacementField(cf::cli::Context & ctx, const cf::OctreeTrilinearTransform & transform,
@@ -164,8 +150,8 @@ Fit(cf::cli::Context & ctx)
   const std::string subjectLandmarksPath = ctx.GetString("subjectLandmarks");
   if (ctx.IsSet("templateLandmarks"))
   {
-    movingLandmarks = ToLandmarkList(cf::ReadLandmarks(templateLandmarksPath));
-    fixedLandmarks = ToLandmarkList(cf::ReadLandmarks(subjectLandmarksPath));
+    movingLandmarks = cf::ReadLandmarks(templateLandmarksPath).GetLandmarks();
+    fixedLandmarks = cf::ReadLandmarks(subjectLandmarksPath).GetLandmarks();
     if (movingLandmarks.empty())
     {
       cfThrowMacro(templateLandmarksPath << ": no landmarks");
@@ -173,32 +159,6 @@ Fit(cf::cli::Context & ctx)
     if (fixedLandmarks.empty())
     {
       cfThrowMacro(subjectLandmarksPath << ": no landmarks");
-    }
-    // Landmarks without a partner are left out with one line of warning (the filter's own warning is ITK's
-    // multi-line format); no pair at all is an error, raised by the filter with both file names.
-    std::set<std::string> movingLabels, fixedLabels, unpaired;
-    for (const auto & l : movingLandmarks)
-      movingLabels.insert(l.Label);
-    for (const auto & l : fixedLandmarks)
-      fixedLabels.insert(l.Label);
-    for (const auto & l : movingLabels)
-      if (!fixedLabels.count(l))
-        unpaired.insert(l);
-    for (const auto & l : fixedLabels)
-      if (!movingLabels.count(l))
-        unpaired.insert(l);
-    if (!unpaired.empty() && unpaired.size() < movingLabels.size() + fixedLabels.size())
-    {
-      std::string list;
-      for (const auto & l : unpaired)
-        list += (list.empty() ? "" : ", ") + l;
-      std::cerr << "TemplateMeshRegistration: warning: landmarks without a partner, ignored: " << list << "\n";
-      auto drop = [&unpaired](cf::LandmarkList & v) {
-        v.erase(std::remove_if(v.begin(), v.end(), [&](const cf::LabeledPoint & p) { return unpaired.count(p.Label); }),
-                v.end());
-      };
-      drop(movingLandmarks);
-      drop(fixedLandmarks);
     }
   }
   ctx.EndStage();
@@ -216,6 +176,15 @@ Fit(cf::cli::Context & ctx)
   cf::cli::ApplyRegistrationOptions(ctx, *filter);
   ctx.Observe(filter, "Template fitting", "similarity start and octree levels");
   filter->Update();
+  if (!filter->GetUnpairedLandmarkLabels().empty())
+  {
+    std::string list;
+    for (const auto & label : filter->GetUnpairedLandmarkLabels())
+    {
+      list += (list.empty() ? "" : ", ") + label;
+    }
+    std::cerr << "TemplateMeshRegistration: warning: landmarks without a partner, ignored: " << list << "\n";
+  }
 
   const auto * fitted = filter->GetOutput();
   const auto * transform = filter->GetTransform();

@@ -1,6 +1,8 @@
 #ifndef cfLandmarkSet_h
 #define cfLandmarkSet_h
 
+#include "cfLandmark.h"
+
 #include <array>
 #include <cstddef>
 #include <string>
@@ -8,13 +10,6 @@
 
 namespace cf
 {
-/** A named point in physical LPS millimetres. \ingroup CranioFaceIO */
-struct Landmark
-{
-  std::string           Label;
-  std::array<double, 3> Position{ { 0.0, 0.0, 0.0 } };
-  std::string           Description;
-};
 
 /** \class LandmarkSet
  * \brief An ordered list of landmarks (a Slicer point list), found by label.

@@ -59,12 +59,14 @@ CraniofacialTemplateFittingFilter<TInputImage>::SetSubjectLandmarks(const Landma
   m_SubjectLandmarks = landmarks;
   for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
   {
-    // Pairs only: the subject's landmarks of this part, and the template's that have a partner.
-    const LandmarkList subject = SelectLandmarksByLabel(landmarks, m_Templates.Landmarks[p]);
-    const LandmarkList moving = SelectLandmarksByLabel(m_Templates.Landmarks[p], subject);
-    auto               same = [](const LandmarkList & a, const LandmarkList & b) {
-      return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const LabeledPoint & x, const LabeledPoint & y) {
-        return x.Label == y.Label && x.Point == y.Point;
+    // Pairs only: the template's landmarks of this part that the subject has, and the subject's partners.
+    const LandmarkPairs pairs =
+      PairLandmarksByLabel(m_Templates.Landmarks[p], landmarks, m_Templates.Folder, m_InputName + " landmarks");
+    const LandmarkList & moving = pairs.First;
+    const LandmarkList & subject = pairs.Second;
+    auto                 same = [](const LandmarkList & a, const LandmarkList & b) {
+      return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Landmark & x, const Landmark & y) {
+        return x.Label == y.Label && x.Position == y.Position;
       });
     };
     // Setting the same pairs again must not re-run the fit (lazy update).

@@ -83,10 +83,6 @@ GetFittedPartSimilarity(const MeshToMeshRegistrationFilter & fit, TriangleMesh::
 void
 StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshRegistrationFilter & part,
                      TriangleMesh::IndexType first = 0, TriangleMesh::IndexType count = -1);
-
-/** The landmarks of `subject` whose labels are among `templateLandmarks`' (same order as the subject's). */
-LandmarkList
-SelectLandmarksByLabel(const LandmarkList & subject, const LandmarkList & templateLandmarks);
 } // namespace cf
 
 #endif

@@ -259,14 +259,8 @@ FitSubject(const CraniofacialCohortSubject & subject, const CraniofacialTemplate
   const auto         start = Clock::now();
   nlohmann::json     seconds;
   ImageType::Pointer image = ReadImage<ImageType>(subject.ImagePath);
-  LandmarkList       landmarks;
-  if (!subject.LandmarksPath.empty())
-  {
-    for (const auto & l : ReadLandmarks(subject.LandmarksPath))
-    {
-      landmarks.push_back(LabeledPoint{ l.Label, l.Position });
-    }
-  }
+  const LandmarkList landmarks =
+    subject.LandmarksPath.empty() ? LandmarkList() : ReadLandmarks(subject.LandmarksPath).GetLandmarks();
   seconds["read"] = SecondsSince(start);
 
   using FilterType = CraniofacialTemplateFittingFilter<ImageType>;

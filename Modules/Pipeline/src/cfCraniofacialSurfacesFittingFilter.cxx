@@ -45,10 +45,11 @@ CraniofacialSurfacesFittingFilter::SetSubjectLandmarks(const LandmarkList & land
   m_SubjectLandmarks = landmarks;
   for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
   {
-    // Pairs only: the subject's landmarks of this part, and the template's that have a partner.
-    const LandmarkList subject = SelectLandmarksByLabel(landmarks, m_Templates.Landmarks[p]);
-    m_Registration[p]->SetMovingLandmarks(SelectLandmarksByLabel(m_Templates.Landmarks[p], subject));
-    m_Registration[p]->SetFixedLandmarks(subject);
+    // Pairs only: the template's landmarks of this part that the subject has, and the subject's partners.
+    const LandmarkPairs pairs =
+      PairLandmarksByLabel(m_Templates.Landmarks[p], landmarks, m_Templates.Folder, "subject landmarks");
+    m_Registration[p]->SetMovingLandmarks(pairs.First);
+    m_Registration[p]->SetFixedLandmarks(pairs.Second);
   }
 }
 

@@ -413,11 +413,12 @@ CraniofacialTemplateBuilder::FitGenericTemplates(
     const auto part = static_cast<CraniofacialPart>(p);
     auto &     r = m_Registration[p];
     subject[p] = this->GetInputMesh(part);
-    const LandmarkList fixed = SelectLandmarksByLabel(m_SubjectLandmarks, m_GenericTemplates.Landmarks[p]);
+    const LandmarkPairs pairs = PairLandmarksByLabel(
+      m_GenericTemplates.Landmarks[p], m_SubjectLandmarks, m_GenericTemplates.Folder, "subject landmarks");
     r->SetMovingMesh(m_GenericTemplates.Meshes[p]);
     r->SetFixedMesh(subject[p]);
-    r->SetMovingLandmarks(SelectLandmarksByLabel(m_GenericTemplates.Landmarks[p], fixed));
-    r->SetFixedLandmarks(fixed);
+    r->SetMovingLandmarks(pairs.First);
+    r->SetFixedLandmarks(pairs.Second);
     r->SetStart(m_Start);
     if (p != static_cast<unsigned int>(CraniofacialPart::Cranium))
     {
@@ -520,17 +521,16 @@ CraniofacialTemplateBuilder::GenerateData()
     for (const auto & l : m_GenericTemplates.Landmarks[p])
     {
       std::array<double, 3> x{ { 0, 0, 0 } };
-      const auto own = std::find_if(m_SubjectLandmarks.begin(), m_SubjectLandmarks.end(), [&l](const LabeledPoint & s) {
-        return s.Label == l.Label;
-      });
+      const auto            own = std::find_if(
+        m_SubjectLandmarks.begin(), m_SubjectLandmarks.end(), [&l](const Landmark & s) { return s.Label == l.Label; });
       if (own != m_SubjectLandmarks.end())
       {
-        x = own->Point;
+        x = own->Position;
       }
       else
       {
         TriangleMeshPointLocator::Result r;
-        locator->FindClosestPoint(l.Point.data(), r);
+        locator->FindClosestPoint(l.Position.data(), r);
         x = PointOnTriangle(*m_Fitted[p], r);
       }
       const Eigen::RowVector3d q(x[0], x[1], x[2]);
@@ -547,7 +547,7 @@ CraniofacialTemplateBuilder::GenerateData()
       }
       m_LandmarkSnapDistances.push_back(moved ? 0.0 : std::sqrt(d2));
       const auto row = remeshed[p]->GetPoints().row(v);
-      m_Templates.Landmarks[p].push_back(LabeledPoint{ l.Label, { { row(0), row(1), row(2) } } });
+      m_Templates.Landmarks[p].push_back(Landmark{ l.Label, { { row(0), row(1), row(2) } } });
     }
   }
   for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)

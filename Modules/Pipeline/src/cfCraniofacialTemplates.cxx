@@ -118,7 +118,7 @@ CraniofacialTemplates::Read(const std::string & folder)
       const auto it = partOfLabel.find(l.Label);
       if (it != partOfLabel.end())
       {
-        t.Landmarks[it->second].push_back(LabeledPoint{ l.Label, l.Position });
+        t.Landmarks[it->second].push_back(Landmark{ l.Label, l.Position });
       }
     }
   }
@@ -180,12 +180,12 @@ CraniofacialTemplates::Write(const std::string & folder, const std::string & mes
     {
       const auto        d = LandmarkDescriptions.find(l.Label);
       const std::string text = d == LandmarkDescriptions.end() ? std::string() : d->second;
-      set.Add(l.Label, l.Point, text);
+      set.Add(l.Label, l.Position, text);
       landmarks.push_back({ { "name", l.Label },
                             { "description", text },
                             { "mesh", name },
-                            { "templateVertex", ClosestVertex(*Meshes[p], l.Point) },
-                            { "position", { l.Point[0], l.Point[1], l.Point[2] } } });
+                            { "templateVertex", ClosestVertex(*Meshes[p], l.Position) },
+                            { "position", { l.Position[0], l.Position[1], l.Position[2] } } });
     }
   }
   WriteLandmarks(set, (dir / "landmarks.mrk.json").string(), CoordinateSystem::LPS);
@@ -205,25 +205,6 @@ CraniofacialTemplates::Write(const std::string & folder, const std::string & mes
     cfThrowMacro(folder << "/template.json: cannot write");
   }
   tmp.Commit();
-}
-
-LandmarkList
-SelectLandmarksByLabel(const LandmarkList & subject, const LandmarkList & templateLandmarks)
-{
-  std::set<std::string> labels;
-  for (const auto & l : templateLandmarks)
-  {
-    labels.insert(l.Label);
-  }
-  LandmarkList selected;
-  for (const auto & l : subject)
-  {
-    if (labels.count(l.Label))
-    {
-      selected.push_back(l);
-    }
-  }
-  return selected;
 }
 void
 GetFittedPartSimilarity(const MeshToMeshRegistrationFilter & fit, TriangleMesh::IndexType first,

@@ -151,7 +151,7 @@ TEST(CraniofacialTemplateBuilder, BuildsTemplatesFromAPhantomSubjectsSurfaces)
     for (const auto & l : t.Landmarks[p])
     {
       const auto & truePosition = truth.GetLandmark(l.Label).Position;
-      errors.push_back((Eigen::Vector3d(l.Point[0], l.Point[1], l.Point[2]) - truePosition).norm());
+      errors.push_back((Eigen::Vector3d(l.Position[0], l.Position[1], l.Position[2]) - truePosition).norm());
       if (errors.back() > worstError)
       {
         worstError = errors.back();
@@ -214,7 +214,7 @@ TEST(CraniofacialTemplateBuilder, WritesAFolderThatReadsBackAndRefusesANonEmptyO
       EXPECT_EQ(back.Landmarks[p][i].Label, t.Landmarks[p][i].Label);
       for (int c = 0; c < 3; ++c)
       {
-        EXPECT_NEAR(back.Landmarks[p][i].Point[c], t.Landmarks[p][i].Point[c], 1e-3);
+        EXPECT_NEAR(back.Landmarks[p][i].Position[c], t.Landmarks[p][i].Position[c], 1e-3);
       }
     }
   }

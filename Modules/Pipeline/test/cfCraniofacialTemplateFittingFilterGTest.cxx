@@ -55,7 +55,7 @@ TrueLandmarks(const cf::HeadPhantomGroundTruth & truth)
   cf::LandmarkList l;
   for (const auto & m : truth.Landmarks)
   {
-    l.push_back(cf::LabeledPoint{ m.Name, { m.Position[0], m.Position[1], m.Position[2] } });
+    l.push_back(cf::Landmark{ m.Name, { m.Position[0], m.Position[1], m.Position[2] } });
   }
   return l;
 }

@@ -12,21 +12,14 @@
 
 #include "itkMeshToMeshFilter.h"
 
+#include "cfLandmark.h"
+
 #include <array>
 #include <string>
 #include <vector>
 
 namespace cf
 {
-/** A named point (Slicer markup control point, LPS mm); template and subject landmarks are paired by label.
- * Not called Landmark: CranioFaceIO's cf::Landmark (cfLandmarkSet.h) is the file-level type, and a CLI includes
- * both. \ingroup CranioFaceRegistration */
-struct LabeledPoint
-{
-  std::string           Label;
-  std::array<double, 3> Point{ { 0, 0, 0 } };
-};
-using LandmarkList = std::vector<LabeledPoint>;
 
 /** How a fit starts when fewer than three landmarks pair and no initial pose is set: a search for the template's pose
  * on the subject from any position and orientation (cf::TemplatePoseSearch; the default), the template's centroid
@@ -126,7 +119,8 @@ public:
   const TriangleMesh *
   GetFixedMesh() const;
 
-  /** Landmarks on the template and on the subject, paired by label. */
+  /** Landmarks on the template and on the subject, paired by label (cf::PairLandmarksByLabel); a label without a
+   * partner is left out and reported by GetUnpairedLandmarkLabels(), landmarks without any pair are an error. */
   void
   SetMovingLandmarks(const LandmarkList & landmarks)
   {
@@ -292,6 +286,12 @@ public:
   {
     return m_Summary;
   }
+  /** The landmark labels the last Update() left out, having no partner on the other side. */
+  const std::vector<std::string> &
+  GetUnpairedLandmarkLabels() const
+  {
+    return m_UnpairedLandmarkLabels;
+  }
 
 protected:
   MeshToMeshRegistrationFilter();
@@ -304,40 +304,41 @@ protected:
 private:
   class Implementation;
 
-  LandmarkList      m_MovingLandmarks;
-  LandmarkList      m_FixedLandmarks;
-  unsigned int      m_NumberOfLevels{ 6 };
-  unsigned int      m_MaximumIterationsPerLevel{ 12 };
-  unsigned int      m_SimilarityIterations{ 10 };
-  bool              m_EstimateScale{ true };
-  RegistrationStart m_Start{ RegistrationStart::PoseSearch };
-  bool              m_HasInitialPose{ false };
-  Eigen::Matrix3d   m_InitialMatrix{ Eigen::Matrix3d::Identity() };
-  Eigen::Vector3d   m_InitialOffset{ Eigen::Vector3d::Zero() };
-  bool              m_HasSubjectFieldOfView{ false };
-  FieldOfView       m_SubjectFieldOfView;
-  bool              m_Symmetric{ true };
-  double            m_SymmetricWeight{ 1.0 };
-  double            m_LandmarkWeight{ 10.0 };
-  double            m_LandmarkWeightDecay{ 0.5 };
-  double            m_RegularizationWeight{ 1.0 };
-  double            m_LevelRegularizationFactor{ 0.5 };
-  unsigned int      m_MaximumNumberOfSubjectPoints{ 5000 };
-  double            m_RejectionFactor{ 3.0 };
-  double            m_MinimumRejectionDistance{ 2.0 };
-  double            m_SymmetricRejectionDistance{ 0.0 };
-  double            m_MaximumNormalAngle{ 90.0 };
-  double            m_RefinementDistance{ 0.2 };
-  double            m_MinimumJacobianDeterminant{ 0.1 };
-  double            m_GridMargin{ 0.1 };
-  bool              m_RejectSubjectBoundary{ true };
-  bool              m_RejectOccludedSubjectPoints{ true };
-  double            m_MinimumOverlapFraction{ 0.1 };
-  unsigned int      m_NumberOfThreads{ 0 };
-  std::string       m_MovingMeshName{ "template mesh" };
-  std::string       m_FixedMeshName{ "subject mesh" };
-  std::string       m_MovingLandmarksName{ "template landmarks" };
-  std::string       m_FixedLandmarksName{ "subject landmarks" };
+  LandmarkList             m_MovingLandmarks;
+  std::vector<std::string> m_UnpairedLandmarkLabels;
+  LandmarkList             m_FixedLandmarks;
+  unsigned int             m_NumberOfLevels{ 6 };
+  unsigned int             m_MaximumIterationsPerLevel{ 12 };
+  unsigned int             m_SimilarityIterations{ 10 };
+  bool                     m_EstimateScale{ true };
+  RegistrationStart        m_Start{ RegistrationStart::PoseSearch };
+  bool                     m_HasInitialPose{ false };
+  Eigen::Matrix3d          m_InitialMatrix{ Eigen::Matrix3d::Identity() };
+  Eigen::Vector3d          m_InitialOffset{ Eigen::Vector3d::Zero() };
+  bool                     m_HasSubjectFieldOfView{ false };
+  FieldOfView              m_SubjectFieldOfView;
+  bool                     m_Symmetric{ true };
+  double                   m_SymmetricWeight{ 1.0 };
+  double                   m_LandmarkWeight{ 10.0 };
+  double                   m_LandmarkWeightDecay{ 0.5 };
+  double                   m_RegularizationWeight{ 1.0 };
+  double                   m_LevelRegularizationFactor{ 0.5 };
+  unsigned int             m_MaximumNumberOfSubjectPoints{ 5000 };
+  double                   m_RejectionFactor{ 3.0 };
+  double                   m_MinimumRejectionDistance{ 2.0 };
+  double                   m_SymmetricRejectionDistance{ 0.0 };
+  double                   m_MaximumNormalAngle{ 90.0 };
+  double                   m_RefinementDistance{ 0.2 };
+  double                   m_MinimumJacobianDeterminant{ 0.1 };
+  double                   m_GridMargin{ 0.1 };
+  bool                     m_RejectSubjectBoundary{ true };
+  bool                     m_RejectOccludedSubjectPoints{ true };
+  double                   m_MinimumOverlapFraction{ 0.1 };
+  unsigned int             m_NumberOfThreads{ 0 };
+  std::string              m_MovingMeshName{ "template mesh" };
+  std::string              m_FixedMeshName{ "subject mesh" };
+  std::string              m_MovingLandmarksName{ "template landmarks" };
+  std::string              m_FixedLandmarksName{ "subject landmarks" };
 
   TransformType::Pointer m_Transform;
   RegistrationSummary    m_Summary;

@@ -347,10 +347,10 @@ struct RegistrationProblem
     });
   }
 
-  /** Pairs the filter's template and subject landmarks by label (TemplateLandmarks[k] ↔ SubjectLandmarks[k]). Throws
-   * on a non-finite coordinate, a label given twice, or landmarks without any pair; returns the labels left without a
-   * partner, comma-separated. */
-  std::string
+  /** Pairs the filter's template and subject landmarks by label (TemplateLandmarks[k] ↔ SubjectLandmarks[k], in the
+   * template's order). Throws on a non-finite coordinate, a label given twice, or landmarks without any pair; returns
+   * the labels left without a partner. */
+  std::vector<std::string>
   PairLandmarks()
   {
     const auto & templateLandmarks = Filter.GetMovingLandmarks();
@@ -359,53 +359,32 @@ struct RegistrationProblem
     {
       return {};
     }
-    const std::string &                          templateName = Filter.GetMovingLandmarksName();
-    const std::string &                          subjectName = Filter.GetFixedLandmarksName();
-    std::map<std::string, std::array<double, 3>> subject;
-    for (const auto & l : subjectLandmarks)
+    const std::string & templateName = Filter.GetMovingLandmarksName();
+    const std::string & subjectName = Filter.GetFixedLandmarksName();
+    for (const auto & [list, name] :
+         { std::pair{ &subjectLandmarks, &subjectName }, std::pair{ &templateLandmarks, &templateName } })
     {
-      if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
+      for (const auto & l : *list)
       {
-        cfThrowMacro(subjectName << ": '" << l.Label << "' has a non-finite coordinate");
-      }
-      if (!subject.emplace(l.Label, l.Point).second)
-      {
-        cfThrowMacro(subjectName << ": label '" << l.Label << "' appears twice");
+        if (!std::isfinite(l.Position[0]) || !std::isfinite(l.Position[1]) || !std::isfinite(l.Position[2]))
+        {
+          cfThrowMacro(*name << ": '" << l.Label << "' has a non-finite coordinate");
+        }
       }
     }
-    std::set<std::string> seen;
-    std::string           unmatched;
-    for (const auto & l : templateLandmarks)
-    {
-      if (!std::isfinite(l.Point[0]) || !std::isfinite(l.Point[1]) || !std::isfinite(l.Point[2]))
-      {
-        cfThrowMacro(templateName << ": '" << l.Label << "' has a non-finite coordinate");
-      }
-      if (!seen.insert(l.Label).second)
-      {
-        cfThrowMacro(templateName << ": label '" << l.Label << "' appears twice");
-      }
-      const auto it = subject.find(l.Label);
-      if (it == subject.end())
-      {
-        unmatched += (unmatched.empty() ? "" : ", ") + l.Label;
-        continue;
-      }
-      TemplateLandmarks.emplace_back(l.Point[0], l.Point[1], l.Point[2]);
-      SubjectLandmarks.emplace_back(it->second[0], it->second[1], it->second[2]);
-    }
-    for (const auto & kv : subject)
-    {
-      if (!seen.count(kv.first))
-      {
-        unmatched += (unmatched.empty() ? "" : ", ") + kv.first;
-      }
-    }
-    if (TemplateLandmarks.empty())
+    const LandmarkPairs pairs = PairLandmarksByLabel(templateLandmarks, subjectLandmarks, templateName, subjectName);
+    if (pairs.First.empty())
     {
       cfThrowMacro(subjectName << ": no label matches a label of " << templateName);
     }
-    return unmatched;
+    for (size_t k = 0; k < pairs.First.size(); ++k)
+    {
+      const auto & t = pairs.First[k].Position;
+      const auto & q = pairs.Second[k].Position;
+      TemplateLandmarks.emplace_back(t[0], t[1], t[2]);
+      SubjectLandmarks.emplace_back(q[0], q[1], q[2]);
+    }
+    return pairs.Unpaired;
   }
 
   const MeshToMeshRegistrationFilter & Filter;
@@ -2316,13 +2295,9 @@ MeshToMeshRegistrationFilter::GenerateData()
   const auto * fixed = this->GetFixedMesh();
   CheckRegistrationInputs(*this, moving, fixed);
   // A new transform per run: a caller holding the previous one keeps it unchanged.
-  auto              transform = TransformType::New();
-  Implementation    fit(*this, *moving, *fixed, transform);
-  const std::string unpaired = fit.Problem.PairLandmarks();
-  if (!unpaired.empty())
-  {
-    itkWarningMacro("landmarks without a partner, ignored: " << unpaired);
-  }
+  auto           transform = TransformType::New();
+  Implementation fit(*this, *moving, *fixed, transform);
+  m_UnpairedLandmarkLabels = fit.Problem.PairLandmarks();
   fit.Search.PrepareSubject(fit.Times);
   fit.PlaceOctree();
   this->UpdateProgress(0.0f);

@@ -70,7 +70,7 @@ struct HeadsqFace
 cf::LandmarkList
 PairedTemplateLandmarks(const HeadsqFace & d)
 {
-  return cf::SelectLandmarksByLabel(d.Templates.GetLandmarks(cf::CraniofacialPart::Face), d.Landmarks);
+  return cf::PairLandmarksByLabel(d.Templates.GetLandmarks(cf::CraniofacialPart::Face), d.Landmarks).First;
 }
 
 cf::MeshToMeshRegistrationFilter::Pointer
@@ -142,7 +142,7 @@ TEST(HeadsqFaceFit, LandmarksLieOnTheSkinAndPairWithTheTemplate)
   for (const auto & l : d.Landmarks)
   {
     cf::TriangleMeshPointLocator::Result r;
-    locator->FindClosestPoint(l.Point.data(), r);
+    locator->FindClosestPoint(l.Position.data(), r);
     EXPECT_LT(std::sqrt(r.SquaredDistance), 0.5) << l.Label << " is not on the skin";
   }
 }
@@ -182,12 +182,12 @@ TEST(HeadsqFaceFit, FitsTheLowerFaceAndFlagsTheForehead)
   std::map<std::string, std::array<double, 3>> placed;
   for (const auto & l : d.Landmarks)
   {
-    placed[l.Label] = l.Point;
+    placed[l.Label] = l.Position;
   }
   for (const auto & l : PairedTemplateLandmarks(d))
   {
     cf::MeshToMeshRegistrationFilter::TransformType::InputPointType x;
-    std::copy(l.Point.begin(), l.Point.end(), x.Begin());
+    std::copy(l.Position.begin(), l.Position.end(), x.Begin());
     const auto   y = fit->GetTransform()->TransformPoint(x);
     const auto & q = placed[l.Label];
     std::cout << "  " << l.Label << ": fitted template landmark " << std::hypot(y[0] - q[0], y[1] - q[1], y[2] - q[2])

@@ -353,7 +353,7 @@ TEST(RealHead, FaceTemplateFitsHeadsqSkin)
   auto         fit = cf::MeshToMeshRegistrationFilter::New();
   fit->SetMovingMesh(templates.GetMesh(cf::CraniofacialPart::Face));
   fit->SetFixedMesh(skin);
-  fit->SetMovingLandmarks(cf::SelectLandmarksByLabel(templates.GetLandmarks(cf::CraniofacialPart::Face), placed));
+  fit->SetMovingLandmarks(cf::PairLandmarksByLabel(templates.GetLandmarks(cf::CraniofacialPart::Face), placed).First);
   fit->SetFixedLandmarks(placed);
   fit->Update();
   const auto & s = fit->GetSummary();

@@ -214,7 +214,7 @@ TEST(BuildCraniofacialTemplatesCLI, TemplatesFromAPhantomSubjectsMeshes)
         if (t.Label == l.Label)
         {
           errors.push_back(
-            std::hypot(l.Point[0] - t.Position[0], l.Point[1] - t.Position[1], l.Point[2] - t.Position[2]));
+            std::hypot(l.Position[0] - t.Position[0], l.Position[1] - t.Position[1], l.Position[2] - t.Position[2]));
         }
       }
     }

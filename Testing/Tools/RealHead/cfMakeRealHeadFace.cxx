@@ -74,7 +74,7 @@ Landmarks(const cf::LandmarkList & l)
   std::map<std::string, Vec3> m;
   for (const auto & p : l)
   {
-    m[p.Label] = Vec3(p.Point[0], p.Point[1], p.Point[2]);
+    m[p.Label] = Vec3(p.Position[0], p.Position[1], p.Position[2]);
   }
   return m;
 }
@@ -274,7 +274,7 @@ main(int argc, char * argv[])
       {
         for (const auto & l : t.GetLandmarks(part))
         {
-          schematic[l.Label] = Vec3(l.Point[0], l.Point[1], l.Point[2]);
+          schematic[l.Label] = Vec3(l.Position[0], l.Position[1], l.Position[2]);
         }
       }
     }
@@ -293,9 +293,9 @@ main(int argc, char * argv[])
         {
           continue;
         }
-        const Vec3                           x(l.Point[0], l.Point[1], l.Point[2]);
+        const Vec3                           x(l.Position[0], l.Position[1], l.Position[2]);
         cf::TriangleMeshPointLocator::Result r;
-        locator->FindClosestPoint(l.Point.data(), r);
+        locator->FindClosestPoint(l.Position.data(), r);
         const Vec3 n = normals.row(mesh.GetTriangles()(r.Triangle, 0)).transpose().normalized();
         paired.push_back(soft->second);
         std::cerr << "  " << l.Label << " normal " << n.transpose() << " depth "
@@ -358,7 +358,7 @@ main(int argc, char * argv[])
     std::map<std::string, Vec3> bone;
     for (const auto & l : templates.GetLandmarks(cf::CraniofacialPart::Cranium))
     {
-      bone[l.Label] = Vec3(l.Point[0], l.Point[1], l.Point[2]);
+      bone[l.Label] = Vec3(l.Position[0], l.Position[1], l.Position[2]);
     }
     const double back = 0.5 * (bone.at("porion_L").y() + bone.at("porion_R").y()) + 10.0; // in front of the ear canals
     auto         warped = cf::TriangleMesh::New();

@@ -61,7 +61,7 @@ ToMap(const cf::LandmarkList & l)
   std::map<std::string, Vec3> m;
   for (const auto & p : l)
   {
-    m[p.Label] = Vec3(p.Point[0], p.Point[1], p.Point[2]);
+    m[p.Label] = Vec3(p.Position[0], p.Position[1], p.Position[2]);
   }
   return m;
 }
@@ -96,7 +96,7 @@ FitTemplate(const TriangleMesh * templ, const cf::LandmarkList & landmarks, cons
     cf::MeshToMeshRegistrationFilter::TransformType::InputPointType x;
     for (int k = 0; k < 3; ++k)
     {
-      x[k] = l.Point[k];
+      x[k] = l.Position[k];
     }
     const auto y = reg->GetTransform()->TransformPoint(x);
     f.Landmarks[l.Label] = Vec3(y[0], y[1], y[2]);
