@@ -53,6 +53,11 @@ foreach(_m IN LISTS CRANIOFACE_MODULES)
     add_subdirectory(Modules/${_m})
   endif()
 endforeach()
+# The test-support libraries (Modules/TestSupport: shared fixtures and synthetic meshes), after the modules since one
+# of them needs Pipeline; the module tests link them by name. Not a module of the package: never installed.
+if(BUILD_TESTING OR CRANIOFACE_BUILD_BENCHMARKS)
+  add_subdirectory(Modules/TestSupport)
+endif()
 
 add_subdirectory(Applications)
 if(CRANIOFACE_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/Examples/CMakeLists.txt)

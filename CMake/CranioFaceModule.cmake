@@ -1,20 +1,26 @@
-# cf_add_module(<Name> [SOURCES src...] [DEPENDS <OtherModule>...] [LIBRARIES <target>...])
+# cf_add_module(<Name> [TEST_SUPPORT] [SOURCES src...] [DEPENDS <OtherModule>...] [LIBRARIES <target>...])
 #   Defines the library CranioFace<Name> from Modules/<Name>/{include,src}, exports it and installs its
 #   headers (.h and .hxx) under include/CranioFace. A module without sources is an INTERFACE library.
+#   TEST_SUPPORT: a static library for the tests and benchmarks of this build tree (Modules/TestSupport), neither
+#   installed nor exported in the CMake package.
 function(cf_add_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;DEPENDS;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(M "TEST_SUPPORT" "" "SOURCES;DEPENDS;LIBRARIES" ${ARGN})
   set(target CranioFace${name})
   set(deps "")
   foreach(d IN LISTS M_DEPENDS)
     list(APPEND deps CranioFace${d})
   endforeach()
   if(M_SOURCES)
-    add_library(${target} ${M_SOURCES})
+    if(M_TEST_SUPPORT)
+      add_library(${target} STATIC ${M_SOURCES})
+    else()
+      add_library(${target} ${M_SOURCES})
+      set_target_properties(${target} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+    endif()
     target_include_directories(${target} PUBLIC
       $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/CranioFace>)
     target_link_libraries(${target} PUBLIC ${deps} ${M_LIBRARIES})
-    set_target_properties(${target} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
   else()
     add_library(${target} INTERFACE)
     target_include_directories(${target} INTERFACE
@@ -23,6 +29,9 @@ function(cf_add_module name)
     target_link_libraries(${target} INTERFACE ${deps} ${M_LIBRARIES})
   endif()
   add_library(CranioFace::${name} ALIAS ${target})
+  if(M_TEST_SUPPORT)
+    return()
+  endif()
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
   install(TARGETS ${target} EXPORT CranioFaceTargets
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

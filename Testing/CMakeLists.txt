@@ -1,6 +1,20 @@
 # Cross-module regression tests (Testing/Regression/<Area>/) and Google Benchmark programs
 # (Testing/Benchmarks/<Area>/). Each area folder is added when it exists; an area whose module is not part of
 # this build guards itself with if(TARGET ...).
+
+# cf_add_picture_program(<name> SOURCES src... [LIBRARIES lib...]): a program in build/bin that draws pictures off
+# screen with Regression/Common/cfOffscreenRendering.h (not a test). The caller has found VTK's RenderingOpenGL2,
+# RenderingFreeType, InteractionStyle and IOImage.
+function(cf_add_picture_program name)
+  cmake_parse_arguments(P "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${P_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+  target_link_libraries(${name} PRIVATE ${P_LIBRARIES} VTK::RenderingCore VTK::RenderingOpenGL2
+    VTK::RenderingFreeType VTK::InteractionStyle VTK::IOImage)
+  vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endfunction()
+
 if(BUILD_TESTING)
   file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
   file(GLOB _cf_regression_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/Regression/*)

@@ -25,10 +25,26 @@ if(TARGET CranioFaceIO)
   target_compile_definitions(CranioFacePhantom PRIVATE CRANIOFACE_PHANTOM_WITH_IO=1)
 endif()
 
-file(GLOB _cf_phantom_tests ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cxx)
+# The fixture PhantomTemplates: the generic templates in the build tree (build/share/CranioFace/templates), written
+# once (the same files as `HeadPhantom --template`) and kept, for the tests of later steps (Pipeline CLIs, Surface,
+# Examples); writing them also fills the canonical-mesh cache that every phantom test shares.
+if(BUILD_TESTING AND TARGET CranioFaceIO)
+  add_executable(cfWritePhantomTemplates test/cfWritePhantomTemplates.cxx)
+  target_link_libraries(cfWritePhantomTemplates PRIVATE CranioFacePhantom)
+  set_target_properties(cfWritePhantomTemplates PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  add_test(NAME Phantom.Templates
+    COMMAND cfWritePhantomTemplates ${PROJECT_BINARY_DIR}/share/CranioFace/templates
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
+  set_tests_properties(Phantom.Templates PROPERTIES
+    FIXTURES_SETUP PhantomTemplates
+    ENVIRONMENT "CRANIOFACE_PHANTOM_CACHE_DIR=${PROJECT_BINARY_DIR}/Testing/Temporary/phantom-cache"
+    TIMEOUT 300)
+endif()
+
+file(GLOB _cf_phantom_tests ${CMAKE_CURRENT_SOURCE_DIR}/test/*GTest.cxx)
 if(_cf_phantom_tests)
-  # After Phantom.Templates (Testing/Regression/Phantom), which fills the canonical-mesh cache once, instead
-  # of every test process building the meshes (about a minute each) at the same time.
+  # After Phantom.Templates (above), which fills the canonical-mesh cache once, instead of every test process
+  # building the meshes (about a minute each) at the same time.
   cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests} PROPERTIES FIXTURES_REQUIRED PhantomTemplates)
 endif()
 

@@ -12,14 +12,11 @@ cf_add_module(Pipeline
   DEPENDS Core IO Surface Registration ShapeModel
   LIBRARIES nlohmann_json::nlohmann_json)
 
-# The tests take their subjects and templates from the phantom.
+# The tests take their subjects and templates from the phantom (CranioFacePipelineTestSupport: the generic templates,
+# images and meshes that are not a head).
 if(TARGET CranioFacePhantom)
   cf_add_gtest(Pipeline cfPipelineGTests
     SOURCES test/cfCraniofacialTemplateFittingFilterGTest.cxx test/cfCraniofacialCohortFitterGTest.cxx
       test/cfCraniofacialTemplateBuilderGTest.cxx test/cfTemplateBoneSplitFilterGTest.cxx
-    LIBRARIES CranioFacePhantom)
-  if(TARGET cfPipelineGTests)
-    target_include_directories(cfPipelineGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common
-      ${PROJECT_SOURCE_DIR}/Testing/Regression/Templates)
-  endif()
+    LIBRARIES CranioFacePhantom CranioFacePipelineTestSupport)
 endif()

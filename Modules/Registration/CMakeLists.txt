@@ -9,6 +9,8 @@ cf_add_module(Registration
 
 cf_add_gtest(Registration cfRegistrationTransformGTests
   SOURCES test/cfOctreeTrilinearTransformGTest.cxx test/cfTriangleMeshPointLocatorGTest.cxx
-          test/cfSparseLevenbergMarquardtOptimizerGTest.cxx)
+          test/cfSparseLevenbergMarquardtOptimizerGTest.cxx
+  LIBRARIES CranioFaceTestSupport)
 cf_add_gtest(Registration cfRegistrationFilterGTests
-  SOURCES test/cfMeshToMeshRegistrationFilterGTest.cxx test/cfTemplatePoseSearchGTest.cxx)
+  SOURCES test/cfMeshToMeshRegistrationFilterGTest.cxx test/cfTemplatePoseSearchGTest.cxx
+  LIBRARIES CranioFaceTestSupport)

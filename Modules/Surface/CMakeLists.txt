@@ -30,4 +30,5 @@ cf_add_gtest(Surface cfSurfaceGTests
     test/cfMeshCleanupFiltersGTest.cxx
     test/cfCraniofacialSurfacesFilterGTest.cxx
     test/cfHeadsqSurfacesGTest.cxx
-    test/cfTemplateResolutionRemeshFilterGTest.cxx)
+    test/cfTemplateResolutionRemeshFilterGTest.cxx
+  LIBRARIES CranioFaceTestSupport)

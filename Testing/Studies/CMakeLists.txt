@@ -4,21 +4,17 @@ if(NOT TARGET CranioFacePipeline OR NOT TARGET CranioFacePhantom OR NOT TARGET C
   return()
 endif()
 add_executable(cfPhantomStudy cfPhantomStudy.cxx)
-target_link_libraries(cfPhantomStudy PRIVATE CranioFacePipeline CranioFacePhantom CranioFaceShapeModel)
-target_include_directories(cfPhantomStudy PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+target_link_libraries(cfPhantomStudy PRIVATE CranioFacePipeline CranioFacePhantom CranioFaceShapeModel
+  CranioFaceTestSupport)
 
 find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   InteractionStyle IOImage)
 if(TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType AND TARGET VTK::RenderingAnnotation)
-  add_executable(cfRenderStudyPictures cfRenderStudyPictures.cxx)
-  target_include_directories(cfRenderStudyPictures PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
-  target_link_libraries(cfRenderStudyPictures PRIVATE CranioFaceIO VTK::RenderingCore VTK::RenderingOpenGL2
-    VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle VTK::IOImage)
-  vtk_module_autoinit(TARGETS cfRenderStudyPictures
-    MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
+  cf_add_picture_program(cfRenderStudyPictures SOURCES cfRenderStudyPictures.cxx
+    LIBRARIES CranioFaceIO VTK::RenderingAnnotation)
 endif()
 
 # A HeadPhantom cohort's surfaces against the truth: the mandible split and the skin (issue 13's targets).
 add_executable(cfEvaluateCohortSurfaces cfEvaluateCohortSurfaces.cxx)
-target_link_libraries(cfEvaluateCohortSurfaces PRIVATE CranioFacePipeline nlohmann_json::nlohmann_json)
-target_include_directories(cfEvaluateCohortSurfaces PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
+target_link_libraries(cfEvaluateCohortSurfaces PRIVATE CranioFacePipeline nlohmann_json::nlohmann_json
+  CranioFaceTestSupport)

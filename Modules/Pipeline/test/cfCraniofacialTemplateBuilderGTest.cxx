@@ -7,7 +7,7 @@
 #include "cfMeshMeasures.h"
 #include "cfPhantomTemplates.h"
 #include "cfTriangleMeshPointLocator.h"
-#include "cfTemplateTestMeshes.h"
+#include "cfSyntheticMeshes.h"
 
 #include "itkCommand.h"
 

@@ -1,5 +1,6 @@
 #include "cfMeshToMeshRegistrationFilter.h"
 #include "cfMeshMeasures.h"
+#include "cfSyntheticMeshes.h"
 #include "cfTriangleMeshPointLocator.h"
 #include "cfVTKMeshBridge.h"
 
@@ -7,7 +8,6 @@
 
 #include <vtkConeSource.h>
 #include <vtkPolyData.h>
-#include <vtkSphereSource.h>
 #include <vtkTriangleFilter.h>
 #include <vtkLinearSubdivisionFilter.h>
 
@@ -20,34 +20,8 @@ namespace
 {
 using Filter = cf::MeshToMeshRegistrationFilter;
 
-cf::TriangleMesh::Pointer
-Sphere(double radius, int resolution)
-{
-  auto sphere = vtkSmartPointer<vtkSphereSource>::New();
-  sphere->SetRadius(radius);
-  sphere->SetThetaResolution(resolution);
-  sphere->SetPhiResolution(resolution);
-  sphere->Update();
-  return cf::PolyDataToTriangleMesh(sphere->GetOutput());
-}
-
-/** A bumpy ellipsoid: the sphere's points moved radially by a smooth field. */
-cf::TriangleMesh::Pointer
-BumpyEllipsoid(int resolution)
-{
-  auto   mesh = Sphere(1.0, resolution);
-  auto & p = mesh->GetPoints();
-  for (Eigen::Index i = 0; i < p.rows(); ++i)
-  {
-    const double x = p(i, 0), y = p(i, 1), z = p(i, 2);
-    const double bump = 1.0 + 0.06 * std::sin(3 * x + 1) * std::cos(2 * y) + 0.04 * std::sin(4 * z);
-    p(i, 0) = 46 * x * bump + 2;
-    p(i, 1) = 40 * y * bump - 1;
-    p(i, 2) = 34 * z * bump + 3;
-  }
-  mesh->Modified();
-  return mesh;
-}
+using cf::test::BumpyEllipsoid;
+using cf::test::Sphere;
 
 double
 MeanDistance(const cf::TriangleMesh & from, const cf::TriangleMesh & to)

@@ -1,10 +1,10 @@
 #include "cfTemplatePoseSearch.h"
 #include "cfMeshMeasures.h"
+#include "cfSyntheticMeshes.h"
 #include "cfVTKMeshBridge.h"
 
 #include <vtkAppendPolyData.h>
 #include <vtkCubeSource.h>
-#include <vtkSphereSource.h>
 #include <vtkTriangleFilter.h>
 
 #include <gtest/gtest.h>
@@ -20,11 +20,7 @@ constexpr double Pi = 3.14159265358979323846;
 cf::TriangleMesh::Pointer
 Potato(int resolution)
 {
-  auto sphere = vtkSmartPointer<vtkSphereSource>::New();
-  sphere->SetThetaResolution(resolution);
-  sphere->SetPhiResolution(resolution);
-  sphere->Update();
-  auto   mesh = cf::PolyDataToTriangleMesh(sphere->GetOutput());
+  auto   mesh = cf::test::Sphere(0.5, resolution); // vtkSphereSource's default radius; only the directions are used
   auto & p = mesh->GetPoints();
   for (Eigen::Index i = 0; i < p.rows(); ++i)
   {

@@ -1,9 +1,9 @@
 #include "cfMeshMeasures.h"
+#include "cfSyntheticMeshes.h"
 #include "cfTriangleMeshPointLocator.h"
 #include "cfVTKMeshBridge.h"
 
 #include <vtkPlaneSource.h>
-#include <vtkSphereSource.h>
 #include <vtkStaticCellLocator.h>
 #include <vtkGenericCell.h>
 #include <vtkPolyData.h>
@@ -14,22 +14,11 @@
 
 namespace
 {
+/** A 40 mm sphere with bumps of up to 10 %. */
 cf::TriangleMesh::Pointer
 BumpySphere(int resolution)
 {
-  auto sphere = vtkSmartPointer<vtkSphereSource>::New();
-  sphere->SetRadius(40.0);
-  sphere->SetThetaResolution(resolution);
-  sphere->SetPhiResolution(resolution);
-  sphere->Update();
-  auto   mesh = cf::PolyDataToTriangleMesh(sphere->GetOutput());
-  auto & p = mesh->GetPoints();
-  for (Eigen::Index i = 0; i < p.rows(); ++i)
-  {
-    const double bump = 1.0 + 0.1 * std::sin(3 * p(i, 0) / 40.0) * std::cos(2 * p(i, 1) / 40.0);
-    p.row(i) *= bump;
-  }
-  return mesh;
+  return cf::test::BumpySphere(40.0, resolution, 0.1, 3, 2);
 }
 
 cf::TriangleMesh::PointArrayType

@@ -1,5 +1,4 @@
 #include "cfDecimateMeshFilter.h"
-#include "cfIsoSurfaceMeshFilter.h"
 #include "cfMeshConnectivityFilter.h"
 #include "cfMeshMeasures.h"
 #include "cfPlaneClipMeshFilter.h"
@@ -20,30 +19,18 @@ constexpr double Pi = 3.14159265358979323846;
 cf::TriangleMesh::Pointer
 TwoBalls(double noise = 0.0, double spacing = 1.0)
 {
-  const auto              n = static_cast<itk::SizeValueType>(std::lround(70.0 / spacing));
-  FloatImage::SizeType    size = { { n,
-                                     static_cast<itk::SizeValueType>(std::lround(40.0 / spacing)),
-                                     static_cast<itk::SizeValueType>(std::lround(40.0 / spacing)) } };
-  FloatImage::SpacingType sp;
-  sp.Fill(spacing);
-  FloatImage::PointType origin;
-  origin[0] = -35.0;
-  origin[1] = -20.0;
-  origin[2] = -20.0;
-  FloatImage::DirectionType d;
-  d.SetIdentity();
+  const auto                       n = static_cast<itk::SizeValueType>(std::lround(70.0 / spacing));
+  FloatImage::SizeType             size = { { n,
+                                              static_cast<itk::SizeValueType>(std::lround(40.0 / spacing)),
+                                              static_cast<itk::SizeValueType>(std::lround(40.0 / spacing)) } };
   std::mt19937                     rng(7);
   std::normal_distribution<double> gauss(0.0, noise);
-  auto image = cf::test::SampleField<FloatImage>(size, sp, origin, d, [&](const FloatImage::PointType & p) {
-    const double a = 12.0 - std::sqrt((p[0] + 15) * (p[0] + 15) + p[1] * p[1] + p[2] * p[2]);
-    const double b = 5.0 - std::sqrt((p[0] - 15) * (p[0] - 15) + p[1] * p[1] + p[2] * p[2]);
-    return std::max(a, b) + (noise > 0 ? gauss(rng) : 0.0);
-  });
-  auto iso = cf::IsoSurfaceMeshFilter<FloatImage>::New();
-  iso->SetInput(image);
-  iso->SetIsoValue(0.0);
-  iso->Update();
-  return iso->GetOutput();
+  return cf::test::ZeroIsoSurfaceOfField<FloatImage>(
+    size, spacing, { -35.0, -20.0, -20.0 }, [&](const FloatImage::PointType & p) {
+      const double a = 12.0 - std::sqrt((p[0] + 15) * (p[0] + 15) + p[1] * p[1] + p[2] * p[2]);
+      const double b = 5.0 - std::sqrt((p[0] - 15) * (p[0] - 15) + p[1] * p[1] + p[2] * p[2]);
+      return std::max(a, b) + (noise > 0 ? gauss(rng) : 0.0);
+    });
 }
 
 cf::TriangleMesh::Pointer

@@ -3,6 +3,7 @@
 
 // Helpers shared by the Surface module's tests: analytic volumes and mesh-to-mesh distances.
 
+#include "cfIsoSurfaceMeshFilter.h"
 #include "cfTriangleMesh.h"
 #include "cfVTKMeshBridge.h"
 
@@ -17,6 +18,7 @@
 #include <vtkStaticCellLocator.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 
@@ -79,6 +81,29 @@ SampleField(const typename TImage::SizeType & size, const typename TImage::Spaci
     it.Set(static_cast<typename TImage::PixelType>(field(p)));
   }
   return image;
+}
+
+/** The zero iso-surface of field(physical point) sampled on an axis-aligned grid of `size` voxels, `spacing` mm apart
+ * in every direction, the first at `origin`. */
+template <typename TImage>
+TriangleMesh::Pointer
+ZeroIsoSurfaceOfField(const typename TImage::SizeType & size, double spacing, const std::array<double, 3> & origin,
+                      const std::function<double(const typename TImage::PointType &)> & field)
+{
+  typename TImage::SpacingType sp;
+  sp.Fill(spacing);
+  typename TImage::PointType o;
+  for (unsigned d = 0; d < 3; ++d)
+  {
+    o[d] = origin[d];
+  }
+  typename TImage::DirectionType d;
+  d.SetIdentity();
+  auto iso = IsoSurfaceMeshFilter<TImage>::New();
+  iso->SetInput(SampleField<TImage>(size, sp, o, d, field));
+  iso->SetIsoValue(0.0);
+  iso->Update();
+  return iso->GetOutput();
 }
 
 /** Largest distance from a vertex of `from` to the surface of `to` (one-sided Hausdorff distance, mm). */

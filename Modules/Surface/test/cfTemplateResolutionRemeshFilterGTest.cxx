@@ -1,9 +1,9 @@
 // TemplateResolutionRemeshFilter on the kind of surface it is for: a staircase iso-surface of a binary volume (a
 // bumpy head-sized ellipsoid, 200k+ vertices) down to a template's resolution.
 #include "cfDecimateMeshFilter.h"
-#include "cfIsoSurfaceMeshFilter.h"
 #include "cfMeshMeasures.h"
 #include "cfPlaneClipMeshFilter.h"
+#include "cfSampleStatistics.h"
 #include "cfSurfaceTestUtilities.h"
 #include "cfTemplateResolutionRemeshFilter.h"
 
@@ -16,6 +16,7 @@
 namespace
 {
 using FloatImage = itk::Image<float, 3>;
+using cf::test::SortedQuantile;
 
 /** Inside of a bumpy ellipsoid (semi-axes 62, 48, 55 mm, bumps of ±5 %): the radius varies with direction. */
 bool
@@ -33,22 +34,11 @@ StaircaseSurface(const std::function<bool(double, double, double)> & inside)
 {
   const double spacing = 0.45;
   const auto   n = [spacing](double extent) { return static_cast<itk::SizeValueType>(std::ceil(extent / spacing)); };
-  FloatImage::SizeType    size = { { n(140.0), n(110.0), n(124.0) } };
-  FloatImage::SpacingType sp;
-  sp.Fill(spacing);
-  FloatImage::PointType origin;
-  origin[0] = -70.0;
-  origin[1] = -55.0;
-  origin[2] = -62.0;
-  FloatImage::DirectionType d;
-  d.SetIdentity();
-  auto image = cf::test::SampleField<FloatImage>(
-    size, sp, origin, d, [&inside](const FloatImage::PointType & p) { return inside(p[0], p[1], p[2]) ? 1.0 : -1.0; });
-  auto iso = cf::IsoSurfaceMeshFilter<FloatImage>::New();
-  iso->SetInput(image);
-  iso->SetIsoValue(0.0);
-  iso->Update();
-  return iso->GetOutput();
+  FloatImage::SizeType size = { { n(140.0), n(110.0), n(124.0) } };
+  return cf::test::ZeroIsoSurfaceOfField<FloatImage>(
+    size, spacing, { -70.0, -55.0, -62.0 }, [&inside](const FloatImage::PointType & p) {
+      return inside(p[0], p[1], p[2]) ? 1.0 : -1.0;
+    });
 }
 
 /** The bumpy ellipsoid, 200k+ vertices. */
@@ -93,12 +83,6 @@ SortedMinimumAngles(const cf::TriangleMesh & mesh)
   }
   std::sort(angles.begin(), angles.end());
   return angles;
-}
-
-double
-Percentile(const std::vector<double> & sorted, double q)
-{
-  return sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))];
 }
 
 /** Edges whose two triangles face opposite ways (a fold or a turned-over sliver). */
@@ -183,18 +167,18 @@ TEST(TemplateResolutionRemeshFilter, RemeshesAStaircaseIsoSurfaceToTemplateResol
   decimate->Update();
   const auto decimated = SortedMinimumAngles(*decimate->GetOutput());
   std::cout << "remeshed " << out.GetNumberOfPoints() << " vertices; to input " << toInput << " mm, input to it "
-            << fromInput << " mm; min angle p1 / p5 / p50 " << Percentile(angles, 0.01) << " / "
-            << Percentile(angles, 0.05) << " / " << Percentile(angles, 0.5) << " deg (quadric only "
-            << Percentile(decimated, 0.01) << " / " << Percentile(decimated, 0.05) << " / "
-            << Percentile(decimated, 0.5) << "); median edge ratio " << MedianEdgeRatio(out) << " (quadric only "
+            << fromInput << " mm; min angle p1 / p5 / p50 " << SortedQuantile(angles, 0.01) << " / "
+            << SortedQuantile(angles, 0.05) << " / " << SortedQuantile(angles, 0.5) << " deg (quadric only "
+            << SortedQuantile(decimated, 0.01) << " / " << SortedQuantile(decimated, 0.05) << " / "
+            << SortedQuantile(decimated, 0.5) << "); median edge ratio " << MedianEdgeRatio(out) << " (quadric only "
             << MedianEdgeRatio(*decimate->GetOutput()) << ")\n";
-  EXPECT_GT(Percentile(angles, 0.01), 20.0);
-  EXPECT_GT(Percentile(angles, 0.05), 30.0);
-  EXPECT_GT(Percentile(angles, 0.5), 45.0);
+  EXPECT_GT(SortedQuantile(angles, 0.01), 20.0);
+  EXPECT_GT(SortedQuantile(angles, 0.05), 30.0);
+  EXPECT_GT(SortedQuantile(angles, 0.5), 45.0);
   EXPECT_GT(angles.front(), 10.0);
   EXPECT_EQ(FoldedEdges(out), 0);
   EXPECT_LT(MedianEdgeRatio(out), 1.4);
-  EXPECT_GT(Percentile(angles, 0.05), Percentile(decimated, 0.05) + 5.0);
+  EXPECT_GT(SortedQuantile(angles, 0.05), SortedQuantile(decimated, 0.05) + 5.0);
 
   remesh->Update(); // nothing changed: no second run
   EXPECT_EQ(starts->Count, 1);
@@ -230,7 +214,7 @@ TEST(TemplateResolutionRemeshFilter, KeepsAnOpenSurfaceOpenAndItsBorderInPlace)
   // The border stays where the patch was cut: every patch vertex lies within a template edge of the output.
   EXPECT_LT(cf::test::MaxDistanceToSurface(*patch, out), 2.0);
   const auto angles = SortedMinimumAngles(out);
-  EXPECT_GT(Percentile(angles, 0.05), 25.0);
+  EXPECT_GT(SortedQuantile(angles, 0.05), 25.0);
   EXPECT_EQ(FoldedEdges(out), 0);
 }
 
@@ -249,9 +233,10 @@ TEST(TemplateResolutionRemeshFilter, KeepsAThinShellManifold)
     << topology.NonManifoldEdges << " non-manifold, " << topology.BoundaryEdges << " boundary edges";
   EXPECT_LT(cf::test::MaxDistanceToSurface(out, *input), 0.5);
   const auto angles = SortedMinimumAngles(out);
-  std::cout << "thin shell: min angle p1 / p5 / p50 " << Percentile(angles, 0.01) << " / " << Percentile(angles, 0.05)
-            << " / " << Percentile(angles, 0.5) << " deg, " << FoldedEdges(out) << " folded edges\n";
-  EXPECT_GT(Percentile(angles, 0.05), 25.0);
+  std::cout << "thin shell: min angle p1 / p5 / p50 " << SortedQuantile(angles, 0.01) << " / "
+            << SortedQuantile(angles, 0.05) << " / " << SortedQuantile(angles, 0.5) << " deg, " << FoldedEdges(out)
+            << " folded edges\n";
+  EXPECT_GT(SortedQuantile(angles, 0.05), 25.0);
 }
 
 TEST(TemplateResolutionRemeshFilter, RefinesACoarseSurfaceUpToTheTarget)

@@ -3,12 +3,12 @@
 #include "cfTriangleMeshPointLocator.h"
 #include "cfVTKMeshBridge.h"
 #include "cfMeshMeasures.h"
+#include "cfSyntheticMeshes.h"
 
 #include <vtkGenericCell.h>
 #include <vtkPolyData.h>
 #include <vtkSMPThreadLocalObject.h>
 #include <vtkSMPTools.h>
-#include <vtkSphereSource.h>
 #include <vtkStaticCellLocator.h>
 
 #include <benchmark/benchmark.h>
@@ -30,17 +30,8 @@ GetScene()
 {
   static Scene scene = [] {
     Scene s;
-    auto  sphere = vtkSmartPointer<vtkSphereSource>::New();
-    sphere->SetRadius(90.0);
-    sphere->SetThetaResolution(450);
-    sphere->SetPhiResolution(450);
-    sphere->Update();
-    s.Mesh = cf::PolyDataToTriangleMesh(sphere->GetOutput());
-    auto & p = s.Mesh->GetPoints();
-    for (Eigen::Index i = 0; i < p.rows(); ++i)
-    {
-      p.row(i) *= 1.0 + 0.08 * std::sin(5 * p(i, 0) / 90.0) * std::cos(4 * p(i, 1) / 90.0);
-    }
+    s.Mesh = cf::test::BumpySphere(90.0, 450, 0.08, 5, 4);
+    const auto & p = s.Mesh->GetPoints();
     s.Poly = cf::TriangleMeshToPolyData(*s.Mesh);
     const auto                       normals = cf::ComputeVertexNormals(*s.Mesh);
     std::mt19937                     rng(1);

@@ -5,7 +5,8 @@
 //   face-like:    open 5.8k-vertex template (front half) onto a ≈60k-vertex bumpy ellipsoid (the whole "head").
 // Accuracy is always measured the same way: exact mean/max distance of the fitted template vertices to the subject
 // surface (cf::TriangleMeshPointLocator), over vertices flagged valid by our filter for the open template.
-#include "cfMeshMeasures.h"
+#include "cfSyntheticRegistrationPairs.h"
+
 #include "cfMeshToMeshRegistrationFilter.h"
 #include "cfTriangleMeshPointLocator.h"
 #include "cfVTKMeshBridge.h"
@@ -18,9 +19,6 @@
 #include "itkPointSetToPointSetRegistrationMethod.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
 
-#include <vtkPolyData.h>
-#include <vtkSphereSource.h>
-
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -28,59 +26,11 @@
 
 namespace
 {
-cf::TriangleMesh::Pointer
-Sphere(double radius, int resolution)
-{
-  auto sphere = vtkSmartPointer<vtkSphereSource>::New();
-  sphere->SetRadius(radius);
-  sphere->SetThetaResolution(resolution);
-  sphere->SetPhiResolution(resolution);
-  sphere->Update();
-  return cf::PolyDataToTriangleMesh(sphere->GetOutput());
-}
-
-cf::TriangleMesh::Pointer
-BumpyEllipsoid(int resolution)
-{
-  auto   mesh = Sphere(1.0, resolution);
-  auto & p = mesh->GetPoints();
-  for (Eigen::Index i = 0; i < p.rows(); ++i)
-  {
-    const double x = p(i, 0), y = p(i, 1), z = p(i, 2);
-    const double bump = 1.0 + 0.06 * std::sin(3 * x + 1) * std::cos(2 * y) + 0.04 * std::sin(4 * z);
-    p(i, 0) = 46 * x * bump + 2;
-    p(i, 1) = 40 * y * bump - 1;
-    p(i, 2) = 34 * z * bump + 3;
-  }
-  return mesh;
-}
-
-cf::TriangleMesh::Pointer
-FrontHalf(const cf::TriangleMesh & mesh)
-{
-  std::vector<cf::TriangleMesh::IndexType> kept;
-  const auto &                             P = mesh.GetPoints();
-  const auto &                             T = mesh.GetTriangles();
-  for (Eigen::Index f = 0; f < T.rows(); ++f)
-  {
-    if (P(T(f, 0), 0) > 0 && P(T(f, 1), 0) > 0 && P(T(f, 2), 0) > 0)
-    {
-      kept.push_back(f);
-    }
-  }
-  return cf::ExtractTriangles(mesh, kept);
-}
-
-struct Pair
-{
-  cf::TriangleMesh::Pointer Template, Subject;
-};
-
-const Pair &
+const cf::bench::RegistrationPair &
 GetPair(int which)
 {
-  static Pair cranium{ Sphere(40.0, 60), BumpyEllipsoid(426) };
-  static Pair face{ FrontHalf(*Sphere(40.0, 108)), BumpyEllipsoid(246) };
+  static const cf::bench::RegistrationPair cranium = cf::bench::MakeRegistrationPair(0);
+  static const cf::bench::RegistrationPair face = cf::bench::MakeRegistrationPair(1);
   return which == 0 ? cranium : face;
 }
 
@@ -117,7 +67,7 @@ Seconds(std::chrono::steady_clock::time_point t0)
 void
 BM_OctreeRegistration(benchmark::State & state)
 {
-  const Pair &                              pair = GetPair(static_cast<int>(state.range(0)));
+  const cf::bench::RegistrationPair &       pair = GetPair(static_cast<int>(state.range(0)));
   double                                    mean = 0, mx = 0, cpu = 0;
   cf::MeshToMeshRegistrationFilter::Pointer filter;
   for (auto _ : state)
@@ -152,8 +102,8 @@ BM_OctreeRegistration(benchmark::State & state)
 void
 BM_ITKPointSetBSplineLM(benchmark::State & state)
 {
-  const Pair & pair = GetPair(static_cast<int>(state.range(0)));
-  const int    meshSize = static_cast<int>(state.range(1));
+  const cf::bench::RegistrationPair & pair = GetPair(static_cast<int>(state.range(0)));
+  const int                           meshSize = static_cast<int>(state.range(1));
   using PointSetType = itk::PointSet<float, 3>;
   using ImageType = itk::Image<float, 3>;
   using TransformType = itk::BSplineTransform<double, 3, 3>;

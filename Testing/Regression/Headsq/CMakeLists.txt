@@ -4,9 +4,8 @@
 if(TARGET CranioFacePipeline AND TARGET CranioFacePhantom)
   cf_add_gtest(Registration cfHeadsqFaceFitGTests
     SOURCES cfHeadsqFaceFitGTest.cxx
-    LIBRARIES CranioFacePipeline CranioFacePhantom CranioFaceSurface CranioFaceIO)
+    LIBRARIES CranioFacePipeline CranioFacePhantom CranioFaceSurface CranioFaceIO CranioFacePipelineTestSupport)
   if(TARGET cfHeadsqFaceFitGTests)
-    target_include_directories(cfHeadsqFaceFitGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
     target_compile_definitions(cfHeadsqFaceFitGTests PRIVATE
       CRANIOFACE_HEADSQ_LANDMARKS="${PROJECT_SOURCE_DIR}/Testing/Data/headsq/headsq-face.mrk.json")
   endif()
@@ -17,26 +16,15 @@ find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFr
   InteractionStyle IOImage)
 if(TARGET CranioFaceIO AND TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType
    AND TARGET VTK::RenderingAnnotation AND TARGET VTK::IOImage)
-  add_executable(cfHeadsqFaceFitPicture cfHeadsqFaceFitPicture.cxx)
-  target_include_directories(cfHeadsqFaceFitPicture PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
-  target_link_libraries(cfHeadsqFaceFitPicture PRIVATE CranioFaceIO VTK::RenderingCore VTK::RenderingOpenGL2
-    VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle VTK::IOImage)
-  vtk_module_autoinit(TARGETS cfHeadsqFaceFitPicture
-    MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
-  set_target_properties(cfHeadsqFaceFitPicture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  cf_add_picture_program(cfHeadsqFaceFitPicture SOURCES cfHeadsqFaceFitPicture.cxx
+    LIBRARIES CranioFaceIO VTK::RenderingAnnotation)
 endif()
 
 # The pictures of a real CT's path to a predicted face (Documentation/YourOwnCT.md, the demo's report; not a test).
 if(TARGET CranioFacePipeline AND TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType
    AND TARGET VTK::RenderingAnnotation AND TARGET VTK::IOImage)
-  add_executable(cfRealCTPictures cfRealCTPictures.cxx)
-  target_include_directories(cfRealCTPictures PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
-  target_link_libraries(cfRealCTPictures PRIVATE CranioFacePipeline CranioFaceRegistration CranioFaceIO
-    VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle
-    VTK::IOImage)
-  vtk_module_autoinit(TARGETS cfRealCTPictures
-    MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
-  set_target_properties(cfRealCTPictures PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  cf_add_picture_program(cfRealCTPictures SOURCES cfRealCTPictures.cxx
+    LIBRARIES CranioFacePipeline CranioFaceRegistration CranioFaceIO CranioFaceTestSupport VTK::RenderingAnnotation)
 endif()
 
 # The demo's real-CT step (Testing/Scripts/real_ct.sh) on headsq; skipped without the data.

@@ -8,7 +8,8 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/Modules/Phantom/include/cfHeadPhantomGroundTruth
   target_compile_definitions(cfPhantomPictures PRIVATE CF_PICTURES_WITH_GT=1)
 endif()
 
-# The HeadPhantom CLI: cohort, one subject, templates, bad input.
+# The HeadPhantom CLI: cohort, one subject, templates, bad input. The fixture PhantomTemplates (the generic templates
+# in the build tree and the canonical-mesh cache) is set up by the Phantom module's Phantom.Templates.
 if(TARGET HeadPhantom)
   cf_add_gtest(Phantom cfHeadPhantomCLIRegressionGTests
     SOURCES cfHeadPhantomCLIRegressionGTest.cxx cfHeadPhantomCohortWriterGTest.cxx
@@ -17,21 +18,6 @@ if(TARGET HeadPhantom)
   target_compile_definitions(cfHeadPhantomCLIRegressionGTests PRIVATE
     CRANIOFACE_HEADPHANTOM_CLI="$<TARGET_FILE:HeadPhantom>")
   add_dependencies(cfHeadPhantomCLIRegressionGTests HeadPhantom)
-
-  # The generic templates in the build tree (build/share/CranioFace/templates), made once with
-  # `HeadPhantom --template` and kept; later steps' tests can require the fixture PhantomTemplates. It also
-  # fills the canonical-mesh cache that the other phantom CLI tests share.
-  if(BUILD_TESTING)
-    add_test(NAME Phantom.Templates
-      COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:HeadPhantom>
-        -DOUTPUT=${PROJECT_BINARY_DIR}/share/CranioFace/templates
-        -P ${CMAKE_CURRENT_SOURCE_DIR}/MakeTemplates.cmake
-      WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
-    set_tests_properties(Phantom.Templates PROPERTIES
-      FIXTURES_SETUP PhantomTemplates
-      ENVIRONMENT "CRANIOFACE_PHANTOM_CACHE_DIR=${PROJECT_BINARY_DIR}/Testing/Temporary/phantom-cache"
-      TIMEOUT 300)
-  endif()
 endif()
 
 # Not a test: the 3D pictures of Documentation/Scripts/phantom/make_pictures.sh (VTK rendering, which the
@@ -51,11 +37,5 @@ foreach(_t X11::X11 GLEW::GLEW OpenGL::GL OpenGL::OpenGL OpenGL::GLX Freetype::F
 endforeach()
 find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle IOImage)
 if(TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType AND TARGET VTK::IOImage)
-  add_executable(cfPhantomRender3D cfPhantomRender3D.cxx)
-  target_include_directories(cfPhantomRender3D PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
-  target_link_libraries(cfPhantomRender3D PRIVATE CranioFacePhantom VTK::RenderingCore VTK::RenderingOpenGL2
-    VTK::RenderingFreeType VTK::InteractionStyle VTK::IOImage)
-  vtk_module_autoinit(TARGETS cfPhantomRender3D
-    MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
-  set_target_properties(cfPhantomRender3D PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  cf_add_picture_program(cfPhantomRender3D SOURCES cfPhantomRender3D.cxx LIBRARIES CranioFacePhantom)
 endif()

@@ -24,10 +24,10 @@ set(_defs CF_PIPELINE_DATA="${_tmp}" CF_TEMPLATES="${_templates}"
   CF_FIT_COHORT_CLI="$<TARGET_FILE:FitCraniofacialCohort>" CF_RECONSTRUCT_CLI="$<TARGET_FILE:ReconstructFace>")
 # The fitting tests also set up the fixture PipelineFittedCohort: their model of the fitted cohort.
 cf_add_gtest(Pipeline cfFitCraniofacialCohortCLIGTests SOURCES cfFitCraniofacialCohortCLIGTest.cxx
-  LIBRARIES nlohmann_json::nlohmann_json
+  LIBRARIES nlohmann_json::nlohmann_json CranioFaceTestSupport
   PROPERTIES FIXTURES_REQUIRED PipelineCohort FIXTURES_SETUP PipelineFittedCohort LABELS CLI)
 cf_add_gtest(Pipeline cfReconstructFaceCLIGTests SOURCES cfReconstructFaceCLIGTest.cxx
-  LIBRARIES nlohmann_json::nlohmann_json
+  LIBRARIES nlohmann_json::nlohmann_json CranioFaceTestSupport
   PROPERTIES FIXTURES_REQUIRED PipelineFittedCohort LABELS CLI)
 foreach(_t cfFitCraniofacialCohortCLIGTests cfReconstructFaceCLIGTests)
   target_compile_definitions(${_t} PRIVATE ${_defs})

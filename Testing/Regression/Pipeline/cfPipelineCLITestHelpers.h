@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "../Common/cfCLITestRunner.h"
-#include "../Common/cfNotAHeadImages.h"
+#include "cfNotAHeadImages.h"
 
 namespace cfPipelineTest
 {

@@ -5,9 +5,9 @@
 if(TARGET CranioFacePipeline AND TARGET CranioFacePhantom)
   cf_add_gtest(Phantom cfRealHeadGTests
     SOURCES cfRealHeadGTest.cxx
-    LIBRARIES CranioFacePipeline CranioFacePhantom CranioFaceSurface CranioFaceIO nlohmann_json::nlohmann_json)
+    LIBRARIES CranioFacePipeline CranioFacePhantom CranioFaceSurface CranioFaceIO nlohmann_json::nlohmann_json
+      CranioFacePipelineTestSupport)
   if(TARGET cfRealHeadGTests)
-    target_include_directories(cfRealHeadGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
     target_compile_definitions(cfRealHeadGTests PRIVATE
       CRANIOFACE_REAL_HEAD_DATA="${PROJECT_SOURCE_DIR}/Modules/Phantom/data/RealHead"
       CRANIOFACE_HEADSQ_LANDMARKS="${PROJECT_SOURCE_DIR}/Testing/Data/headsq/headsq-face.mrk.json")

@@ -14,6 +14,7 @@
 #include "cfMeshIO.h"
 #include "cfMeshMeasures.h"
 #include "cfPhantomTemplates.h"
+#include "cfSampleStatistics.h"
 
 #include <nlohmann/json.hpp>
 
@@ -94,11 +95,7 @@ DistancesTo(const cf::TriangleMesh & points, const cf::TriangleMesh & surface)
   return d;
 }
 
-double
-Quantile(const std::vector<double> & sorted, double q)
-{
-  return sorted.empty() ? 0.0 : sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))];
-}
+using cf::test::SortedQuantile;
 } // namespace
 
 TEST(RealHead, AnatomyIsTheRealHead)
@@ -316,15 +313,15 @@ TEST(RealHead, BoneTemplatesFitTheRealSkull)
     mean += x / static_cast<double>(std::max<size_t>(1, d.size()));
   }
   std::cout << "cranium template -> real skull: valid " << d.size() << " / " << nc << ", mean " << mean << ", p99 "
-            << Quantile(d, 0.99) << ", max " << (d.empty() ? 0.0 : d.back()) << " mm\n";
+            << SortedQuantile(d, 0.99) << ", max " << (d.empty() ? 0.0 : d.back()) << " mm\n";
   EXPECT_GE(static_cast<double>(d.size()), 0.98 * static_cast<double>(nc));
   EXPECT_LE(mean, 0.5);
-  EXPECT_LE(Quantile(d, 0.99), 2.0);
+  EXPECT_LE(SortedQuantile(d, 0.99), 2.0);
   EXPECT_LE(d.empty() ? 1e9 : d.back(), 4.0);
   const auto back = DistancesTo(*skull, fitted);
-  std::cout << "real skull -> fitted templates: median " << Quantile(back, 0.5) << ", p95 " << Quantile(back, 0.95)
-            << " mm\n";
-  EXPECT_LE(Quantile(back, 0.5), 1.0);
+  std::cout << "real skull -> fitted templates: median " << SortedQuantile(back, 0.5) << ", p95 "
+            << SortedQuantile(back, 0.95) << " mm\n";
+  EXPECT_LE(SortedQuantile(back, 0.5), 1.0);
 }
 
 // The real head's face template fitted onto headsq's skin with the hand landmarks (the command of RealHead.md,

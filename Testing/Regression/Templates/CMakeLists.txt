@@ -11,13 +11,12 @@ set(_templates ${PROJECT_BINARY_DIR}/share/CranioFace/templates)
 set(_slicer ${PROJECT_BINARY_DIR}/Testing/Temporary/TemplatesSlicerRun)
 
 cf_add_gtest(Pipeline cfBuildCraniofacialTemplatesCLIGTests SOURCES cfBuildCraniofacialTemplatesCLIGTest.cxx
-  LIBRARIES nlohmann_json::nlohmann_json
+  LIBRARIES nlohmann_json::nlohmann_json CranioFaceTestSupport
   PROPERTIES FIXTURES_REQUIRED PipelineCohort LABELS CLI TIMEOUT 600)
 target_compile_definitions(cfBuildCraniofacialTemplatesCLIGTests PRIVATE CF_PIPELINE_DATA="${_data}"
   CF_TEMPLATES="${_templates}" CF_BUILD_TEMPLATES_CLI="$<TARGET_FILE:BuildCraniofacialTemplates>"
   CF_FIT_COHORT_CLI="$<TARGET_FILE:FitCraniofacialCohort>")
-target_include_directories(cfBuildCraniofacialTemplatesCLIGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression
-  ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(cfBuildCraniofacialTemplatesCLIGTests PRIVATE ${PROJECT_SOURCE_DIR}/Testing/Regression)
 add_dependencies(cfBuildCraniofacialTemplatesCLIGTests BuildCraniofacialTemplates FitCraniofacialCohort HeadPhantom)
 
 # As Slicer runs it, into a folder emptied first (the output folder must be new or empty).

@@ -6,7 +6,7 @@
 #include "cfLandmarkIO.h"
 #include "cfMeshMeasures.h"
 #include "cfTriangleMeshPointLocator.h"
-#include "cfTemplateTestMeshes.h"
+#include "cfSyntheticMeshes.h"
 
 #include "Pipeline/cfPipelineCLITestHelpers.h"
 

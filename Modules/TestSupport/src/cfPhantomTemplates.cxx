@@ -1,9 +1,4 @@
-#ifndef cfPhantomTemplates_h
-#define cfPhantomTemplates_h
-
-// The generic phantom templates (HeadPhantomCohortWriter::WriteTemplates) read back as CraniofacialTemplates, made
-// once per process in a temporary folder that is removed again: for tests and benchmarks that fit templates.
-#include "cfCraniofacialTemplates.h"
+#include "cfPhantomTemplates.h"
 #include "cfHeadPhantomCohortWriter.h"
 
 #include <filesystem>
@@ -14,7 +9,7 @@ namespace cf
 {
 namespace test
 {
-inline const CraniofacialTemplates &
+const CraniofacialTemplates &
 PhantomTemplates()
 {
   static const CraniofacialTemplates templates = [] {
@@ -30,5 +25,3 @@ PhantomTemplates()
 }
 } // namespace test
 } // namespace cf
-
-#endif

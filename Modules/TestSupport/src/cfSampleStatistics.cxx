@@ -1,15 +1,13 @@
-#ifndef cfSampleStatistics_h
-#define cfSampleStatistics_h
-// The mean and quantiles of a sample of distances, as the study and evaluation programs report them (tests only).
+#include "cfSampleStatistics.h"
+
 #include <algorithm>
-#include <vector>
+#include <cstddef>
 
 namespace cf
 {
 namespace test
 {
-/** The q-quantile (0 ≤ q ≤ 1) of `v`: the element at rank floor(q · n) of the sorted values; 0 for no values. */
-inline double
+double
 Quantile(std::vector<double> v, double q)
 {
   if (v.empty())
@@ -20,8 +18,13 @@ Quantile(std::vector<double> v, double q)
   return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
 }
 
-/** The mean of `v`; 0 for no values. */
-inline double
+double
+SortedQuantile(const std::vector<double> & sorted, double q)
+{
+  return sorted.empty() ? 0.0 : sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))];
+}
+
+double
 Mean(const std::vector<double> & v)
 {
   double s = 0.0;
@@ -33,5 +36,3 @@ Mean(const std::vector<double> & v)
 }
 } // namespace test
 } // namespace cf
-
-#endif

@@ -1,8 +1,5 @@
-#ifndef cfNotAHeadImages_h
-#define cfNotAHeadImages_h
-// Images that are not a head CT, for the tests of what the pipeline says about them: a chest CT (bone and skin, no
-// skull) and a head CT's intensities remapped as a T1 MR image shows the tissues.
-#include "itkImage.h"
+#include "cfNotAHeadImages.h"
+
 #include "itkImageRegionIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
 
@@ -10,11 +7,10 @@ namespace cf
 {
 namespace test
 {
-/** A chest CT at 2 mm (HU): an elliptic body 320 × 220 mm, two lungs, a vertebra and a ring of ribs, 160 mm long. */
-inline itk::Image<short, 3>::Pointer
+CTImageType::Pointer
 MakeChestCT()
 {
-  using ImageType = itk::Image<short, 3>;
+  using ImageType = CTImageType;
   auto                   chest = ImageType::New();
   ImageType::SizeType    size{ { 180, 130, 80 } };
   ImageType::SpacingType spacing;
@@ -50,18 +46,15 @@ MakeChestCT()
   return chest;
 }
 
-/** The head CT `ct` (HU) as a T1 MR image shows it, in arbitrary units: air dark (20), fat bright (900), soft tissue
- * and brain grey (500), cortical bone dark (80), marrow bright (650). */
-template <typename TImage>
-typename TImage::Pointer
-HeadCTAsMR(const TImage * ct)
+CTImageType::Pointer
+HeadCTAsMR(const CTImageType * ct)
 {
-  auto mr = TImage::New();
+  auto mr = CTImageType::New();
   mr->CopyInformation(ct);
   mr->SetRegions(ct->GetBufferedRegion());
   mr->Allocate();
-  itk::ImageRegionConstIterator<TImage> in(ct, ct->GetBufferedRegion());
-  itk::ImageRegionIterator<TImage>      out(mr, mr->GetBufferedRegion());
+  itk::ImageRegionConstIterator<CTImageType> in(ct, ct->GetBufferedRegion());
+  itk::ImageRegionIterator<CTImageType>      out(mr, mr->GetBufferedRegion());
   for (; !in.IsAtEnd(); ++in, ++out)
   {
     const double v = in.Get();
@@ -71,5 +64,3 @@ HeadCTAsMR(const TImage * ct)
 }
 } // namespace test
 } // namespace cf
-
-#endif
