@@ -1,3 +1,6 @@
+# The build-tree folder the tests run in and write to (CRANIOFACE_TEST_OUTPUT_DIR in the test programs).
+set(CRANIOFACE_TEST_OUTPUT_DIR ${PROJECT_BINARY_DIR}/Testing/Temporary)
+
 # cf_add_module(<Name> [TEST_SUPPORT] [SOURCES src...] [DEPENDS <OtherModule>...] [LIBRARIES <target>...])
 #   Defines the library CranioFace<Name> from Modules/<Name>/{include,src}, exports it and installs its
 #   headers (.h and .hxx) under include/CranioFace. A module without sources is an INTERFACE library.
@@ -55,9 +58,9 @@ function(cf_add_gtest module name)
   target_link_libraries(${name} PRIVATE CranioFace${module} ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CRANIOFACE_DATA_DIR="${CRANIOFACE_DATA_DIR}"
-    CRANIOFACE_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/Testing/Temporary")
+    CRANIOFACE_TEST_OUTPUT_DIR="${CRANIOFACE_TEST_OUTPUT_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   gtest_discover_tests(${name} TEST_PREFIX "${module}." DISCOVERY_MODE PRE_TEST
-    WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary
+    WORKING_DIRECTORY ${CRANIOFACE_TEST_OUTPUT_DIR}
     PROPERTIES ENVIRONMENT "CRANIOFACE_BIN_DIR=${PROJECT_BINARY_DIR}/bin" ${T_PROPERTIES})
 endfunction()

@@ -2,6 +2,16 @@
 # (Testing/Benchmarks/<Area>/). Each area folder is added when it exists; an area whose module is not part of
 # this build guards itself with if(TARGET ...).
 
+# cf_add_folders_below(<folder>): adds every folder below <folder> that has a CMakeLists.txt.
+function(cf_add_folders_below folder)
+  file(GLOB _dirs LIST_DIRECTORIES true ${folder}/*)
+  foreach(_d IN LISTS _dirs)
+    if(IS_DIRECTORY ${_d} AND EXISTS ${_d}/CMakeLists.txt)
+      add_subdirectory(${_d})
+    endif()
+  endforeach()
+endfunction()
+
 # cf_add_picture_program(<name> SOURCES src... [LIBRARIES lib...]): a program in build/bin that draws pictures off
 # screen with Regression/Common/cfOffscreenRendering.h (not a test). The caller has found VTK's RenderingOpenGL2,
 # RenderingFreeType, InteractionStyle and IOImage.
@@ -16,13 +26,8 @@ function(cf_add_picture_program name)
 endfunction()
 
 if(BUILD_TESTING)
-  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
-  file(GLOB _cf_regression_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/Regression/*)
-  foreach(_d IN LISTS _cf_regression_areas)
-    if(IS_DIRECTORY ${_d} AND EXISTS ${_d}/CMakeLists.txt)
-      add_subdirectory(${_d})
-    endif()
-  endforeach()
+  file(MAKE_DIRECTORY ${CRANIOFACE_TEST_OUTPUT_DIR})
+  cf_add_folders_below(${CMAKE_CURRENT_SOURCE_DIR}/Regression)
 endif()
 
 add_subdirectory(Studies)
@@ -40,12 +45,7 @@ if(CRANIOFACE_BUILD_BENCHMARKS)
       target_compile_definitions(${name} PRIVATE CRANIOFACE_DATA_DIR="${CRANIOFACE_DATA_DIR}")
       set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
     endfunction()
-    file(GLOB _cf_bench_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/*)
-    foreach(_d IN LISTS _cf_bench_areas)
-      if(IS_DIRECTORY ${_d} AND EXISTS ${_d}/CMakeLists.txt)
-        add_subdirectory(${_d})
-      endif()
-    endforeach()
+    cf_add_folders_below(${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks)
   else()
     message(STATUS "Google Benchmark not found: benchmarks are not built (./cranioface setup installs it)")
   endif()

@@ -34,10 +34,10 @@ if(BUILD_TESTING AND TARGET CranioFaceIO)
   set_target_properties(cfWritePhantomTemplates PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   add_test(NAME Phantom.Templates
     COMMAND cfWritePhantomTemplates ${PROJECT_BINARY_DIR}/share/CranioFace/templates
-    WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
+    WORKING_DIRECTORY ${CRANIOFACE_TEST_OUTPUT_DIR})
   set_tests_properties(Phantom.Templates PROPERTIES
     FIXTURES_SETUP PhantomTemplates
-    ENVIRONMENT "CRANIOFACE_PHANTOM_CACHE_DIR=${PROJECT_BINARY_DIR}/Testing/Temporary/phantom-cache"
+    ENVIRONMENT "CRANIOFACE_PHANTOM_CACHE_DIR=${CRANIOFACE_TEST_OUTPUT_DIR}/phantom-cache"
     TIMEOUT 300)
 endif()
 
