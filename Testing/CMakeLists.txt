@@ -12,6 +12,20 @@ function(cf_add_folders_below folder)
   endforeach()
 endfunction()
 
+# VTK's rendering is for the picture programs only (below). Its imported targets were defined at the top level, where
+# their link interface (X11::X11, GLEW::GLEW, ...) is looked up: find those once here and make them global.
+foreach(_pkg X11 GLEW OpenGL Freetype)
+  find_package(${_pkg} QUIET)
+endforeach()
+foreach(_t X11::X11 GLEW::GLEW OpenGL::GL OpenGL::OpenGL OpenGL::GLX Freetype::Freetype)
+  if(TARGET ${_t})
+    get_target_property(_global ${_t} IMPORTED_GLOBAL)
+    if(NOT _global)
+      set_target_properties(${_t} PROPERTIES IMPORTED_GLOBAL TRUE)
+    endif()
+  endif()
+endforeach()
+
 # cf_add_picture_program(<name> SOURCES src... [LIBRARIES lib...]): a program in build/bin that draws pictures off
 # screen with Regression/Common/cfOffscreenRendering.h (not a test). The caller has found VTK's RenderingOpenGL2,
 # RenderingFreeType, InteractionStyle and IOImage.

@@ -22,19 +22,6 @@ endif()
 
 # Not a test: the 3D pictures of Documentation/Scripts/phantom/make_pictures.sh (VTK rendering, which the
 # libraries do not need, so it is found here only).
-# VTK's imported rendering targets were defined at the top level, where their link interface (X11::X11,
-# GLEW::GLEW, ...) is looked up: find those here and make them global.
-foreach(_pkg X11 GLEW OpenGL Freetype)
-  find_package(${_pkg} QUIET)
-endforeach()
-foreach(_t X11::X11 GLEW::GLEW OpenGL::GL OpenGL::OpenGL OpenGL::GLX Freetype::Freetype)
-  if(TARGET ${_t})
-    get_target_property(_global ${_t} IMPORTED_GLOBAL)
-    if(NOT _global)
-      set_target_properties(${_t} PROPERTIES IMPORTED_GLOBAL TRUE)
-    endif()
-  endif()
-endforeach()
 find_package(VTK 9.1 QUIET COMPONENTS RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle IOImage)
 if(TARGET VTK::RenderingOpenGL2 AND TARGET VTK::RenderingFreeType AND TARGET VTK::IOImage)
   cf_add_picture_program(cfPhantomRender3D SOURCES cfPhantomRender3D.cxx LIBRARIES CranioFacePhantom)
