@@ -1108,8 +1108,8 @@ private:
   }
 
   /** ICP on evenly strided subsets: 7 parameters need far fewer pairs than the deformation levels, and the full sets
-   * made the similarity start 0.69 s of a 2.0 s face fit (5.7k + 10k closest points per iteration); with 2000 + 2000
-   * the fitted similarity differs by well under the fit's own error (README.md, "Measured"). */
+   * made the similarity start a third of a face fit; with 2000 + 2000 the fitted similarity differs by well under
+   * the fit's own error (README.md, "Measured"). */
   void
   IterateClosestPoints()
   {
@@ -1308,7 +1308,7 @@ public:
     const PointArrayType & P = m_CheckPoints;
     std::vector<double>    det(static_cast<size_t>(P.rows()));
     // The coarser levels are frozen while a level is optimised: their gradient is kept per point (PrepareLevel) and
-    // only the current level is evaluated (the full sum cost 17 % of a face fit).
+    // only the current level is evaluated (the full sum was a noticeable share of a face fit).
     const bool         frozen = m_FrozenGradient.rows() == P.rows();
     const unsigned int first = frozen ? m_Level : 0;
     const unsigned int last = frozen ? m_Level : TransformType::MaximumNumberOfLevels;
@@ -1822,9 +1822,9 @@ public:
     }
     Problem.Transform->SetCenter(centre);
     // An open template (a face patch) fitted onto a whole-head skin: subject points of the scalp, ears and neck
-    // that do not land on the patch's border still lie a few mm to cm away, and at 10 % of the diagonal (~25 mm)
-    // they pulled the patch off the face (phantom subject 0: 1526 of 5862 vertices invalid, correspondence error
-    // 4.9 mm); at 2 % (~5 mm) 29 invalid, 0.99 mm. A closed template covers its whole subject, so the wide default
+    // that do not land on the patch's border still lie a few mm to cm away, and at 10 % of the diagonal they pulled
+    // the patch off the face (a quarter of its vertices invalid); at 2 % almost none (Pipeline's README.md,
+    // "Choices", has the figures). A closed template covers its whole subject, so the wide default
     // stays: it is what lets the symmetric term pull a sparse template over parts it does not cover yet.
     const double diagonal = BoundsDiagonal(b);
     const bool   openTemplate = ComputeEdgeTopology(Problem.Template).BoundaryEdges > 0;
@@ -1983,11 +1983,8 @@ private:
     optimizer->SetDebug(filter.GetDebug());
     optimizer->SetNumberOfThreads(filter.GetNumberOfThreads());
     optimizer->SetFunctionTolerance(1e-3);
-    // Above ~1000 nodes the fill-in of LDLT on a 3D grid dominates (44 % of a phantom face fit in SimplicialLDLT's
-    // factorisation at 3177 / 4410 unknowns); CG on the damped system is far cheaper and as good for an LM step.
-    // Measured (idle 2 cores, phantom subject 7's 208k-vertex skin, cfRegistrationTiming files): limit 6000 → 3000
-    // unknowns, face fit 2.93 → 1.45 s wall, same fit; phantom subjects 0–3: every distance and correspondence figure
-    // of the study identical to 4 decimals.
+    // Above ~1000 nodes the fill-in of LDLT on a 3D grid dominates a face fit; CG on the damped system is far cheaper
+    // and as good for an LM step. The limit's timings and its effect on the fits: README.md, "Measured".
     optimizer->SetDirectSolverLimit(3000);
     optimizer->SetCostFunction(
       [this](const VectorType & x, VectorType & r, SparseMatrixType * J) { return Cost.Evaluate(x, r, J); });

@@ -192,7 +192,7 @@ TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArr
       }
     }
   }
-  // Half of the tree each on two threads above 20k triangles (a 360k-triangle subject's build took 0.2 s serially).
+  // Half of the tree each on two threads above 20k triangles (a whole-head subject's build is worth splitting).
   this->BuildNode(0, nt, centroids, 0, m_Nodes, 0, nt > 20000);
 
   // Re-lay triangle coordinates and indices in tree order for cache-friendly leaves.
@@ -220,7 +220,7 @@ TriangleMeshPointLocator::Build(const PointArrayType & points, const TriangleArr
   if (detectBoundary)
   {
     // Edges bucketed by their smaller vertex (counting sort), then matched within each bucket (a handful of
-    // entries): linear time, where sorting all 3F edges took 7 % of a face fit (callgrind, 120k triangles).
+    // entries): linear time, where sorting all 3F edges was a visible share of a face fit (README.md, "Measured").
     const auto                nv = static_cast<size_t>(points.rows());
     std::vector<std::int64_t> start(nv + 1, 0);
     for (std::int32_t r = 0; r < nt; ++r)

@@ -447,7 +447,7 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     const double sigmaChange = std::abs(newSigma2 - sigma2) / sigma2;
     // Parameter expansion (PX-EM, Liu, Rubin & Wu 1998): the M-step is also taken over the latent mean m and
     // covariance S, then folded back (μ += W·m, W ← W·chol(S)). Plain EM crawls along exactly those directions
-    // when data are missing (measured: no convergence in 500 iterations on the partial-vault test cohort).
+    // when data are missing (on the partial-vault test cohort it did not converge at all).
     const Eigen::VectorXd       m = Z.rowwise().mean();
     Eigen::MatrixXd             S = Bt.topLeftCorner(q, q) / static_cast<double>(n) - m * m.transpose();
     Eigen::LLT<Eigen::MatrixXd> llt(S);
