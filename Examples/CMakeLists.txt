@@ -8,7 +8,7 @@
 #     output matches every EXPECT regular expression.
 
 # The canonical phantom meshes are cached where the Phantom.Templates test (fixture PhantomTemplates,
-# Testing/Regression/Phantom) builds them, so the examples load them in about a second.
+# Modules/Phantom/CMakeLists.txt) builds them, so the examples load them from the cache.
 set(_cf_example_cache ${PROJECT_BINARY_DIR}/Testing/Temporary/phantom-cache)
 
 function(cf_add_example name)

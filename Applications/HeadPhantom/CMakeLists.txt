@@ -2,7 +2,7 @@
 cf_add_cli(HeadPhantom SOURCES HeadPhantom.cxx LIBRARIES CranioFaceCLIOptions CranioFacePhantom CranioFaceIO)
 if(TARGET HeadPhantom)
   # Slicer-style run of one small subject. The canonical meshes come from the test cache (built by the
-  # Phantom.Templates fixture, Testing/Regression/Phantom), so the run takes seconds, not a minute.
+  # Phantom.Templates fixture, Modules/Phantom/CMakeLists.txt), so the run does not build them again.
   cf_add_slicer_cli_invocation_test(HeadPhantom SlicerRun
     ARGS seed=7 index=2 spacing=3 noiseSigma=20 outputVolume=HeadPhantomSlicerRun.nrrd
       faceTemplateMesh=HeadPhantomSlicerRunFace.vtk landmarks=HeadPhantomSlicerRun.mrk.json)
