@@ -14,7 +14,7 @@
 
 namespace
 {
-const char * const MeshExtensions = ".vtk,.vtp,.stl,.ply,.obj";
+const char * const MeshExtensions = cf::MeshFileExtensions;
 }
 
 int

@@ -31,7 +31,7 @@ Describe()
     .Contributor("CranioFace developers")
     .License("Apache-2.0");
 
-  const std::string meshExtensions = ".vtk,.vtp,.stl,.ply,.obj";
+  const std::string meshExtensions = cf::MeshFileExtensions;
   m.Group("Input/Output", "The CT volume and the meshes to write");
   m.AddImage("inputVolume", "Input CT volume")
     .Index(0)

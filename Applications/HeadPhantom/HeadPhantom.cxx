@@ -5,6 +5,7 @@
 #include "cfHeadAnatomy.h"
 #include "cfHeadPhantomCohortWriter.h"
 #include "cfMacro.h"
+#include "cfMeshIO.h"
 
 #include <cmath>
 #include <iomanip>
@@ -71,7 +72,7 @@ Describe()
     .Constraints(1, 1000000, 1)
     .Description("Cohort mode (with --outputDirectory): subjects index .. index + count - 1");
 
-  const std::string meshExtensions = ".vtk,.vtp,.stl,.ply,.obj";
+  const std::string meshExtensions = cf::MeshFileExtensions;
   m.Group("One subject", "Outputs of one subject; give any of them");
   m.AddImage("outputVolume", "CT volume")
     .LongFlag("outputVolume")

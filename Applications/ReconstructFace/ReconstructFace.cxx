@@ -33,15 +33,15 @@ main(int argc, char * argv[])
 
   m.Group("Input/Output", "Model, skull and face");
   m.AddFile("inputModel", "Model (.h5)").Index(0).FileExtensions(".h5");
-  m.AddGeometry("outputFace", "Predicted face").Index(1).Output().FileExtensions(".vtk,.vtp,.stl,.ply,.obj");
+  m.AddGeometry("outputFace", "Predicted face").Index(1).Output().FileExtensions(cf::MeshFileExtensions);
   m.AddGeometry("craniumMesh", "Cranium")
     .LongFlag("cranium")
-    .FileExtensions(".vtk,.vtp,.stl,.ply,.obj")
+    .FileExtensions(cf::MeshFileExtensions)
     .Description("The subject's cranium: fitted (the model's vertex count) or a raw surface (with "
                  "templateDirectory); or give inputVolume instead");
   m.AddGeometry("mandibleMesh", "Mandible")
     .LongFlag("mandible")
-    .FileExtensions(".vtk,.vtp,.stl,.ply,.obj")
+    .FileExtensions(cf::MeshFileExtensions)
     .Description("Optional, with craniumMesh: fitted or raw; without it the face is predicted from the cranium "
                  "alone");
   m.AddImage("inputVolume", "CT volume")
@@ -59,12 +59,12 @@ main(int argc, char * argv[])
   m.AddGeometry("outputCranium", "Fitted cranium")
     .LongFlag("outputCranium")
     .Output()
-    .FileExtensions(".vtk,.vtp,.stl,.ply,.obj")
+    .FileExtensions(cf::MeshFileExtensions)
     .Description("Optional: the cranium the prediction used (fitted template)");
   m.AddGeometry("outputMandible", "Fitted mandible")
     .LongFlag("outputMandible")
     .Output()
-    .FileExtensions(".vtk,.vtp,.stl,.ply,.obj")
+    .FileExtensions(cf::MeshFileExtensions)
     .Description("Optional: the mandible the prediction used (fitted template)");
 
   m.Group("Surfaces", "CT iso-values (Hounsfield units), for inputVolume", true);

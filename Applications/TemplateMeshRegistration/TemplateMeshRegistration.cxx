@@ -19,7 +19,7 @@
 
 namespace
 {
-const char * const MeshExtensions = ".vtk,.vtp,.stl,.ply,.obj";
+const char * const MeshExtensions = cf::MeshFileExtensions;
 const char * const TransformExtensions = ".h5,.tfm";
 const char * const FieldExtensions = ".nrrd,.nhdr,.nii.gz,.nii,.mha,.mhd,.h5";
 

@@ -7,6 +7,10 @@
 
 namespace cf
 {
+/** The mesh file extensions cf::MeshFileReader and cf::MeshFileWriter handle, comma-separated: the list a CLI declares
+ * for a mesh parameter (the first is what 3D Slicer uses for its temporary files). \ingroup CranioFaceIO */
+constexpr const char * MeshFileExtensions = ".vtk,.vtp,.stl,.ply,.obj";
+
 /** Reads a mesh in LPS with cf::MeshFileReader (unmarked files taken as LPS). \ingroup CranioFaceIO */
 TriangleMesh::Pointer
 ReadMesh(const std::string & path);
