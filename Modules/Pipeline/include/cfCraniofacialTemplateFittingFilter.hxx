@@ -113,7 +113,7 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
                                << " template (SetTemplates)");
     }
   }
-  // Weights: roughly each stage's share of the time on a phantom head at 1 mm (Documentation/Results.md, "Speed").
+  // Weights: roughly each stage's share of the time on a phantom head (timings: Documentation/Results.md, "Speed").
   auto progress = itk::ProgressAccumulator::New();
   progress->SetMiniPipelineFilter(this);
   progress->RegisterInternalFilter(m_Surfaces, 0.25f);
