@@ -4,7 +4,7 @@
 //
 // Everything comes from the phantom module, in memory:
 //  - the generic templates are the template-resolution ground truth of the mean phantom subject (what
-//    `HeadPhantom --template` writes): the face template (≈5.9k vertices) and its soft-tissue landmarks, each a
+//    `HeadPhantom --templates` writes): the face template (≈5.9k vertices) and its soft-tissue landmarks, each a
 //    fixed template vertex (HeadPhantomLandmark::TemplateVertex);
 //  - the subject (default: subject 3 of cohort 2024) gives its full-resolution skin (≈214k vertices) and the same
 //    landmarks on it (HeadPhantomLandmark::Position).

@@ -63,7 +63,7 @@ main(int argc, char * argv[])
   m.AddDirectory("templateDirectory", "Generic templates folder")
     .LongFlag("templates")
     .Description("Required: the generic templates whose landmarks, regions and vertex counts are carried over "
-                 "(HeadPhantom --template writes one)");
+                 "(HeadPhantom --templates writes one)");
   m.AddPointFile("subjectLandmarks", "Subject landmarks")
     .LongFlag("subjectLandmarks")
     .FileExtensions(".mrk.json,.fcsv,.json")
@@ -140,7 +140,7 @@ main(int argc, char * argv[])
     // Everything that can be checked without reading the inputs is checked first.
     if (!ctx.IsSet("templateDirectory"))
     {
-      cfThrowMacro("--templates: the generic templates folder is required (HeadPhantom --template <folder> writes "
+      cfThrowMacro("--templates: the generic templates folder is required (HeadPhantom --templates <folder> writes "
                    "one)");
     }
     const char * meshes[] = { "craniumMesh", "mandibleMesh", "skinMesh" };

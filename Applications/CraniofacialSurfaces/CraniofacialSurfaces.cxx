@@ -87,7 +87,7 @@ Describe()
     .Description("Normal of the cutting plane, pointing toward the mandible (LPS)");
   m.AddDirectory("templateDirectory", "Templates folder")
     .LongFlag("templates")
-    .Description("Generic templates (HeadPhantom --template): when the image shows no gap between the jaws (teeth in "
+    .Description("Generic templates (HeadPhantom --templates): when the image shows no gap between the jaws (teeth in "
                  "occlusion, condyles in their fossae), the cranium and mandible templates are fitted onto the skull "
                  "together and split it");
 

@@ -46,7 +46,7 @@ main(int argc, char * argv[])
                  "list's folder; # comments)");
   m.AddDirectory("templateDirectory", "Templates folder")
     .LongFlag("templates")
-    .Description("Required: the generic templates (HeadPhantom --template)");
+    .Description("Required: the generic templates (HeadPhantom --templates)");
   m.AddFile("outputModel", "Model (.h5)")
     .LongFlag("outputModel")
     .Output()
@@ -74,7 +74,7 @@ main(int argc, char * argv[])
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
     if (!ctx.IsSet("templateDirectory"))
     {
-      cfThrowMacro("--templates: the templates folder is required (HeadPhantom --template <folder> writes one)");
+      cfThrowMacro("--templates: the templates folder is required (HeadPhantom --templates <folder> writes one)");
     }
     if (ctx.IsSet("inputDirectory") == ctx.IsSet("inputList"))
     {

@@ -120,7 +120,7 @@ Describe()
     .Default(false)
     .Description("Cohort: leave out the full-resolution meshes (about 10 MB per subject)");
   m.AddDirectory("templateDirectory", "Generic templates")
-    .LongFlag("template")
+    .LongFlag("templates")
     .Output()
     .Description("Writes the generic templates (mean subject's template meshes, landmarks, regions) into this "
                  "new or empty folder");
@@ -308,7 +308,7 @@ main(int argc, char * argv[])
     {
       cfThrowMacro((oneSubject || cohort || templates ? "choose one mode: " : "no output requested: give ")
                    << "one-subject outputs (--outputVolume, --faceTemplate, ...), --outputDirectory (cohort) or "
-                      "--template (generic templates)");
+                      "--templates (generic templates)");
     }
     cf::HeadAnatomy::SetDefaultKind(cf::HeadAnatomyKindFromName(ctx.GetString("anatomy")));
     const std::string meshExtension = "." + ctx.GetString("meshFormat");

@@ -50,7 +50,7 @@ main(int argc, char * argv[])
                  "are segmented and the templates fitted onto them (needs templateDirectory)");
   m.AddDirectory("templateDirectory", "Templates folder")
     .LongFlag("templates")
-    .Description("The generic templates the model was built with (HeadPhantom --template); needed for a CT or "
+    .Description("The generic templates the model was built with (HeadPhantom --templates); needed for a CT or "
                  "raw skull surfaces");
   m.AddPointFile("landmarks", "Subject landmarks")
     .LongFlag("landmarks")

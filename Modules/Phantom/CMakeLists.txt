@@ -26,7 +26,7 @@ if(TARGET CranioFaceIO)
 endif()
 
 # The fixture PhantomTemplates: the generic templates in the build tree (build/share/CranioFace/templates), written
-# once (the same files as `HeadPhantom --template`) and kept, for the tests of later steps (Pipeline CLIs, Surface,
+# once (the same files as `HeadPhantom --templates`) and kept, for the tests of later steps (Pipeline CLIs, Surface,
 # Examples); writing them also fills the canonical-mesh cache that every phantom test shares.
 if(BUILD_TESTING AND TARGET CranioFaceIO)
   add_executable(cfWritePhantomTemplates test/cfWritePhantomTemplates.cxx)

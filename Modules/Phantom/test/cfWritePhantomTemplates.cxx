@@ -1,7 +1,7 @@
 // cfWritePhantomTemplates <folder>: writes the generic phantom templates into <folder> unless a complete set is
 // there already (WriteTemplates writes the folder atomically, so template.json present means complete). The setup
 // of the ctest fixture PhantomTemplates (Modules/Phantom/CMakeLists.txt); the same files as
-// `HeadPhantom --template <folder>`.
+// `HeadPhantom --templates <folder>`.
 #include "cfHeadPhantomCohortWriter.h"
 
 #include "itkMacro.h"

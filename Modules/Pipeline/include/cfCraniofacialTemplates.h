@@ -18,7 +18,7 @@ namespace cf
 /** \class CraniofacialTemplates
  * \brief The generic template meshes (cranium, mandible, face) and the landmarks placed on each.
  *
- * Read from a templates folder as `HeadPhantom --template` and `BuildCraniofacialTemplates` write it
+ * Read from a templates folder as `HeadPhantom --templates` and `BuildCraniofacialTemplates` write it
  * (cranium_template.vtk, mandible_template.vtk, face_template.vtk, landmarks.mrk.json and template.json, which says
  * on which mesh each landmark lies and names the face regions). Landmarks pair with a subject's by label, one part at
  * a time: a soft-tissue landmark guides only the face fit.

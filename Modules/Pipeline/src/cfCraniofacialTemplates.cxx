@@ -39,7 +39,7 @@ CraniofacialTemplates::Read(const std::string & folder)
   std::ifstream     in(descriptionPath);
   if (!in)
   {
-    cfThrowMacro(descriptionPath << ": cannot open (a templates folder is written by HeadPhantom --template)");
+    cfThrowMacro(descriptionPath << ": cannot open (a templates folder is written by HeadPhantom --templates)");
   }
   nlohmann::json description;
   try

@@ -56,7 +56,7 @@ TEST(HeadsqPose, ReconstructFaceRunsInAnyScannerFrame)
     GTEST_SKIP() << "headsq not available (CRANIOFACE_DATA_DIR='" << CRANIOFACE_DATA_DIR << "')";
   }
   const fs::path dir = cf::regression::FreshTestFolder("Headsq", "pose");
-  ASSERT_NO_FATAL_FAILURE(RunOrFail("HeadPhantom", "--quiet --template " + Q(dir / "templates"), dir));
+  ASSERT_NO_FATAL_FAILURE(RunOrFail("HeadPhantom", "--quiet --templates " + Q(dir / "templates"), dir));
   fs::create_directories(dir / "cohort");
   ASSERT_NO_FATAL_FAILURE(
     RunOrFail("HeadPhantom", "--quiet --count 6 --templateResolutionOnly --outputDirectory " + Q(dir / "cohort"), dir));

@@ -265,7 +265,7 @@ TEST(HeadPhantomCLI, TemplatesHaveLandmarksOnTheirVertices)
 {
   const fs::path  dir = WorkDir("Templates");
   const fs::path  t = dir / "templates";
-  const RunResult r = RunCLI("--template \"" + t.string() + "\"", dir);
+  const RunResult r = RunCLI("--templates \"" + t.string() + "\"", dir);
   ASSERT_EQ(r.ExitCode, 0) << (r.StderrLines.empty() ? "" : r.StderrLines[0]);
   EXPECT_EQ(
     Entries(t),
@@ -317,7 +317,7 @@ TEST(HeadPhantomCLI, BadInputGivesOneLineNonZeroExitAndNoOutput)
     { "--outputDirectory \"" + (dir / "missing" / "deeper").string() + "\"", "missing" },
     { "--outputDirectory \"" + aFile.string() + "\"", "not-a-folder" },
     { "--outputVolume \"" + (dir / "missing" / "ct.nrrd").string() + "\"", "missing" },
-    { "--template \"" + cohort.parent_path().string() + "\"", "not empty" },
+    { "--templates \"" + cohort.parent_path().string() + "\"", "not empty" },
   };
   for (const auto & c : cases)
   {

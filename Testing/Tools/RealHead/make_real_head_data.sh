@@ -18,12 +18,12 @@ cmake --build "$BUILD" --target HeadPhantom cfMakeRealHeadData cfMakeRealHeadFac
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 # The schematic mean's templates carry the landmarks onto the real skull (step 2 of the generator).
-"$BUILD/bin/HeadPhantom" --quiet --anatomy schematic --template "$WORK/schematic-templates"
+"$BUILD/bin/HeadPhantom" --quiet --anatomy schematic --templates "$WORK/schematic-templates"
 mkdir -p "$WORK/work"
 "$BUILD/tools/cfMakeRealHeadData" "$SKULL" "$WORK/schematic-templates" "$OUT" "$WORK/work"
 # The face: headsq's skin carried onto the real skull (it needs the real head's bone templates, made from the grids
 # just written; the phantom's canonical-mesh cache is keyed by the data, so they are rebuilt).
-"$BUILD/bin/HeadPhantom" --quiet --anatomy real --template "$WORK/real-templates"
+"$BUILD/bin/HeadPhantom" --quiet --anatomy real --templates "$WORK/real-templates"
 "$BUILD/tools/cfMakeRealHeadFace" "$HEADSQ" "$ROOT/Testing/Data/headsq/headsq-face.mrk.json" \
   "$WORK/schematic-templates" "$WORK/real-templates" "$OUT" "$WORK/work"
 ls -l "$OUT"
