@@ -16,7 +16,7 @@ main(int argc, char * argv[])
     .Version("0.1.0")
     .Description("Statistical skull-face model (PCA, statismo .h5) from a cohort folder with one sub-folder per "
                  "subject holding its fitted cranium.vtk, mandible.vtk and face.vtk in dense correspondence (with "
-                 "groundTruth: a HeadPhantom cohort's cranium_template.vtk, mandible_template.vtk, "
+                 "--groundTruth: a HeadPhantom cohort's cranium_template.vtk, mandible_template.vtk, "
                  "face_template.vtk).")
     .Contributor("CranioFace developers")
     .License("Apache 2.0");

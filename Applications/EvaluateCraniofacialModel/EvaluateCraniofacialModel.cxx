@@ -116,8 +116,8 @@ main(int argc, char * argv[])
     const long long n = static_cast<long long>(samples->GetNumberOfSubjects());
     if (options.NumberOfModes > 0 && options.NumberOfModes > n - 2)
     {
-      cfThrowMacro("numberOfModes: " << options.NumberOfModes << " modes need " << options.NumberOfModes + 2
-                                     << " subjects for leave-one-out models, the cohort has " << n);
+      cfThrowMacro("--numberOfModes: " << options.NumberOfModes << " modes need " << options.NumberOfModes + 2
+                                       << " subjects for leave-one-out models, the cohort has " << n);
     }
     const cf::CraniofacialModelResult built = cf::BuildCraniofacialShapeModel(
       samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
@@ -151,7 +151,7 @@ main(int argc, char * argv[])
     const long long requested = method == "posterior" ? ctx.GetInteger("calibrationFolds") : 0;
     if (requested == 1)
     {
-      cfThrowMacro("calibrationFolds: 1 (0 = none, or at least 2 folds)");
+      cfThrowMacro("--calibrationFolds: 1 (0 = none, or at least 2 folds)");
     }
     // Each left-out model is calibrated on the n − 1 others (leave-one-out when they are fewer than the folds).
     const unsigned folds = cf::FacePredictionCalibrator::FeasibleNumberOfFolds(static_cast<unsigned>(requested),

@@ -42,7 +42,7 @@ main(int argc, char * argv[])
                  "subject folders (ct.nrrd or ct_dicom/); hidden entries and other files are ignored");
   m.AddFile("inputList", "Cohort list")
     .LongFlag("inputList")
-    .Description("Instead of inputDirectory: a text file with one CT file or folder per line (relative to the "
+    .Description("Instead of --inputDirectory: a text file with one CT file or folder per line (relative to the "
                  "list's folder; # comments)");
   m.AddDirectory("templateDirectory", "Templates folder")
     .LongFlag("templates")

@@ -24,8 +24,8 @@ main(int argc, char * argv[])
     .Description("Predicts the face of a subject from its skull with a skull-face model (BuildCraniofacialModel). "
                  "The skull is given as fitted meshes in dense correspondence with the model's templates "
                  "(FitCraniofacialCohort, TemplateMeshRegistration), as raw skull surfaces (another vertex count: "
-                 "the templates are fitted onto them first, needs templateDirectory), or as the CT (surfaces and "
-                 "template fits first, needs templateDirectory). The skull is aligned to the model and the face "
+                 "the templates are fitted onto them first, needs --templates), or as the CT (surfaces and "
+                 "template fits first, needs --templates). The skull is aligned to the model and the face "
                  "comes out in the subject's frame, with point data PredictedStd (mm along the normal) for "
                  "posterior.")
     .Contributor("CranioFace developers")
@@ -38,16 +38,16 @@ main(int argc, char * argv[])
     .LongFlag("cranium")
     .FileExtensions(cf::MeshFileExtensions)
     .Description("The subject's cranium: fitted (the model's vertex count) or a raw surface (with "
-                 "templateDirectory); or give inputVolume instead");
+                 "--templates); or give --inputVolume instead");
   m.AddGeometry("mandibleMesh", "Mandible")
     .LongFlag("mandible")
     .FileExtensions(cf::MeshFileExtensions)
-    .Description("Optional, with craniumMesh: fitted or raw; without it the face is predicted from the cranium "
+    .Description("Optional, with --cranium: fitted or raw; without it the face is predicted from the cranium "
                  "alone");
   m.AddImage("inputVolume", "CT volume")
     .LongFlag("inputVolume")
     .Description("Instead of the meshes: the subject's head CT (a file or a DICOM folder); its cranium and mandible "
-                 "are segmented and the templates fitted onto them (needs templateDirectory)");
+                 "are segmented and the templates fitted onto them (needs --templates)");
   m.AddDirectory("templateDirectory", "Templates folder")
     .LongFlag("templates")
     .Description("The generic templates the model was built with (HeadPhantom --templates); needed for a CT or "
@@ -67,7 +67,7 @@ main(int argc, char * argv[])
     .FileExtensions(cf::MeshFileExtensions)
     .Description("Optional: the mandible the prediction used (fitted template)");
 
-  m.Group("Surfaces", "CT iso-values (Hounsfield units), for inputVolume", true);
+  m.Group("Surfaces", "CT iso-values (Hounsfield units), for --inputVolume", true);
   cf::cli::AddCTThresholdOptions(m);
 
   m.Group("Prediction", "Method");

@@ -227,7 +227,7 @@ AddModelOptions(ModuleDescription & m)
     .LongFlag("retainedVariance")
     .Default(defaults.RetainedVariance)
     .Constraints(0.01, 1.0, 0.01)
-    .Description("Fraction of the variance the modes keep (ignored when numberOfModes > 0)");
+    .Description("Fraction of the variance the modes keep (ignored when --numberOfModes > 0)");
   m.AddInteger("numberOfModes", "Number of modes")
     .LongFlag("numberOfModes")
     .Default(static_cast<long long>(defaults.NumberOfModes))
@@ -257,7 +257,7 @@ GetModelOptions(const Context & ctx)
   const long long folds = ctx.GetInteger("calibrationFolds");
   if (folds == 1 || folds < 0)
   {
-    cfThrowMacro("calibrationFolds: " << folds << " (0 = none, or at least 2 folds)");
+    cfThrowMacro("--calibrationFolds: " << folds << " (0 = none, or at least 2 folds)");
   }
   options.CalibrationFolds = static_cast<unsigned>(folds);
   options.SkullWarp.Enabled = !ctx.GetBoolean("noSkullWarp");
