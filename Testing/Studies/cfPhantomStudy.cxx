@@ -16,6 +16,7 @@
 
 #include "cfCraniofacialModelBuilder.h"
 #include "cfCraniofacialTemplateFittingFilter.h"
+#include "cfParallelFor.h"
 #include "cfFaceFromSkullReconstructor.h"
 #include "cfGeneralizedProcrustesFilter.h"
 #include "cfHeadPhantomCohortWriter.h"
@@ -119,46 +120,6 @@ TruthMesh(const cf::HeadPhantomGroundTruth & t, unsigned p)
                   : t.FaceTemplate.GetPointer();
 }
 
-
-/** Runs fn(0..n-1) on `threads` threads; the first exception thrown stops the others and is rethrown. */
-template <typename F>
-void
-ParallelFor(size_t n, unsigned threads, F fn)
-{
-  std::atomic<size_t>      next{ 0 };
-  std::exception_ptr       error;
-  std::mutex               lock;
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < std::max(1u, threads); ++t)
-  {
-    pool.emplace_back([&] {
-      for (size_t k = next++; k < n; k = next++)
-      {
-        try
-        {
-          fn(k);
-        }
-        catch (...)
-        {
-          std::lock_guard<std::mutex> guard(lock);
-          if (!error)
-          {
-            error = std::current_exception();
-          }
-          next = n;
-        }
-      }
-    });
-  }
-  for (auto & t : pool)
-  {
-    t.join();
-  }
-  if (error)
-  {
-    std::rethrow_exception(error);
-  }
-}
 
 // ---------------------------------------------------------------------------------------------------------------
 // Stage "fit"
@@ -339,7 +300,7 @@ FitCohort(const Options & o, Variant v, unsigned n, const cf::CraniofacialTempla
   unsigned                         done = 0, reused = 0; // under `print`
   std::mutex                       print;
   const auto                       t0 = Clock::now();
-  ParallelFor(n, o.Threads, [&](size_t i) {
+  cf::RunJobsOnWorkerThreads(n, o.Threads, [&](size_t i) {
     const auto     index = static_cast<unsigned>(i);
     const fs::path folder = dir / SubjectName(index);
     const bool     reuse = fs::exists(folder / "metrics.csv");
@@ -498,7 +459,7 @@ std::vector<Subject>
 LoadSubjects(const Options & o, const std::vector<std::pair<Variant, unsigned>> & which)
 {
   std::vector<Subject> s(which.size());
-  ParallelFor(which.size(), o.Threads, [&](size_t k) {
+  cf::RunJobsOnWorkerThreads(which.size(), o.Threads, [&](size_t k) {
     const fs::path folder = o.Out / (std::string("fits-") + VariantName(which[k].first)) / SubjectName(which[k].second);
     for (unsigned p = 0; p < P; ++p)
     {
@@ -709,7 +670,7 @@ LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::
 {
   std::vector<FoldResult> folds(subjects.size());
   const auto              t0 = Clock::now();
-  ParallelFor(subjects.size(), o.Threads, [&](size_t k) {
+  cf::RunJobsOnWorkerThreads(subjects.size(), o.Threads, [&](size_t k) {
     folds[k] = PredictLeftOut(o, subjects, k, representer, predictor, missing);
   });
   LOOSummary                                  s;

@@ -1,6 +1,7 @@
 #include "cfHeadPhantomGroundTruth.h"
 
 #include "cfMacro.h"
+#include "cfParallelFor.h"
 #include "cfMeshMeasures.h"
 #include "cfPhantomMath.h"
 #include "cfVTKMeshBridge.h"
@@ -46,30 +47,6 @@ HeadPhantomFaceRegionName(int region)
 
 namespace
 {
-template <typename F>
-void
-ParallelFor(IndexType n, F && f)
-{
-  if (n <= 0)
-  {
-    return;
-  }
-  // Chunks of independent items: the result does not depend on the number of threads.
-  const IndexType chunk = 256;
-  const IndexType chunks = (n + chunk - 1) / chunk;
-  itk::MultiThreaderBase::New()->ParallelizeArray(
-    0,
-    static_cast<itk::SizeValueType>(chunks),
-    [&](itk::SizeValueType c) {
-      const IndexType b = static_cast<IndexType>(c) * chunk, e = std::min(n, b + chunk);
-      for (IndexType i = b; i < e; ++i)
-      {
-        f(i);
-      }
-    },
-    nullptr);
-}
-
 Vec3
 Gradient(const Field & f, const Vec3 & x, double e = 0.02)
 {
@@ -121,10 +98,13 @@ void
 ProjectMesh(TriangleMesh & mesh, const Field & f)
 {
   auto & p = mesh.GetPoints();
-  ParallelFor(p.rows(), [&](IndexType i) {
-    const Vec3 x = ProjectOnto(f, Vec3(p.row(i).transpose()));
-    p.row(i) = x.transpose();
-  });
+  cf::ParallelFor(
+    p.rows(),
+    [&](IndexType i) {
+      const Vec3 x = ProjectOnto(f, Vec3(p.row(i).transpose()));
+      p.row(i) = x.transpose();
+    },
+    256);
   mesh.Modified();
 }
 
@@ -848,16 +828,19 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
   const HeadAnatomy::SoftTissueParameters mean;
   const auto &                            p = mesh.GetPoints();
   TriangleMesh::DataArrayType             labels(p.rows(), 1);
-  ParallelFor(p.rows(), [&](IndexType i) {
-    const Vec3 x = p.row(i).transpose();
-    if (!InFace(x))
-    {
-      labels(i, 0) = RegionOther;
-      return;
-    }
-    const double noseHeight = anatomy.Skin(x, mean, false);
-    labels(i, 0) = FaceRegion(x, noseHeight);
-  });
+  cf::ParallelFor(
+    p.rows(),
+    [&](IndexType i) {
+      const Vec3 x = p.row(i).transpose();
+      if (!InFace(x))
+      {
+        labels(i, 0) = RegionOther;
+        return;
+      }
+      const double noseHeight = anatomy.Skin(x, mean, false);
+      labels(i, 0) = FaceRegion(x, noseHeight);
+    },
+    256);
   if (isFace)
   {
     // Boundary band: within 10 mm of the face's border.
@@ -883,17 +866,20 @@ LabelRegions(TriangleMesh & mesh, bool isFace)
         border.push_back(p.row(e.first.first).transpose());
       }
     }
-    ParallelFor(p.rows(), [&](IndexType i) {
-      const Vec3 x = p.row(i).transpose();
-      for (const auto & b : border)
-      {
-        if ((b - x).squaredNorm() < 100.0)
+    cf::ParallelFor(
+      p.rows(),
+      [&](IndexType i) {
+        const Vec3 x = p.row(i).transpose();
+        for (const auto & b : border)
         {
-          labels(i, 0) = RegionBoundary;
-          return;
+          if ((b - x).squaredNorm() < 100.0)
+          {
+            labels(i, 0) = RegionBoundary;
+            return;
+          }
         }
-      }
-    });
+      },
+      256);
   }
   mesh.SetPointData("region", std::move(labels), true);
 }
@@ -1098,7 +1084,8 @@ MapMesh(const TriangleMesh & canonical, const std::function<Vec3(const Vec3 &)> 
   auto out = TriangleMesh::New();
   out->DeepCopy(&canonical);
   auto & p = out->GetPoints();
-  ParallelFor(p.rows(), [&](IndexType i) { p.row(i) = map(Vec3(p.row(i).transpose())).transpose(); });
+  cf::ParallelFor(
+    p.rows(), [&](IndexType i) { p.row(i) = map(Vec3(p.row(i).transpose())).transpose(); }, 256);
   out->Modified();
   return out;
 }
@@ -1110,9 +1097,12 @@ MapSkinMesh(const TriangleMesh & canonical, const HeadPhantomSubject & subject)
   out->DeepCopy(&canonical);
   auto &       p = out->GetPoints();
   const auto & n = canonical.GetPointData(HeadPhantomCanonicalMeshes::SearchDirectionName);
-  ParallelFor(p.rows(), [&](IndexType i) {
-    p.row(i) = subject.MapSkin(Vec3(p.row(i).transpose()), Vec3(n.row(i).transpose())).transpose();
-  });
+  cf::ParallelFor(
+    p.rows(),
+    [&](IndexType i) {
+      p.row(i) = subject.MapSkin(Vec3(p.row(i).transpose()), Vec3(n.row(i).transpose())).transpose();
+    },
+    256);
   out->Modified();
   return out;
 }

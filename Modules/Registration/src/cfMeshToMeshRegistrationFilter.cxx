@@ -2,6 +2,7 @@
 #include "cfTemplatePoseSearch.h"
 
 #include "cfMacro.h"
+#include "cfParallelFor.h"
 #include "cfMeshMeasures.h"
 #include "cfSparseLevenbergMarquardtOptimizer.h"
 #include "cfTriangleMeshPointLocator.h"
@@ -36,32 +37,8 @@ using Triplet = Eigen::Triplet<double>;
 using TransformType = MeshToMeshRegistrationFilter::TransformType;
 using Clock = std::chrono::steady_clock;
 
-/** Runs f(begin, end) over [0, n) in chunks on ITK's pool; every index is handled by exactly one call, so results
- * written per index do not depend on the thread count. */
-template <typename F>
-void
-ParallelFor(Eigen::Index n, unsigned int threads, F && f)
-{
-  if (n <= 0)
-  {
-    return;
-  }
-  auto threader = itk::MultiThreaderBase::New();
-  if (threads > 0)
-  {
-    threader->SetMaximumNumberOfThreads(threads);
-    threader->SetNumberOfWorkUnits(threads);
-  }
-  const Eigen::Index chunk = 128;
-  threader->ParallelizeArray(
-    0,
-    static_cast<itk::SizeValueType>((n + chunk - 1) / chunk),
-    [&](itk::SizeValueType c) {
-      const Eigen::Index begin = static_cast<Eigen::Index>(c) * chunk;
-      f(begin, std::min(n, begin + chunk));
-    },
-    nullptr);
-}
+/** Points per task of the parallel loops: enough work per task to amortise the pool, small enough to balance. */
+constexpr std::size_t PointsPerTask = 128;
 
 double
 Quantile(std::vector<double> v, double q)
@@ -336,7 +313,7 @@ struct RegistrationProblem
   DeformTemplate(PointArrayType & deformed) const
   {
     deformed.resize(TemplatePoints.rows(), 3);
-    ParallelFor(TemplatePoints.rows(), Threads, [&](Eigen::Index b, Eigen::Index e) {
+    cf::ParallelForChunks(TemplatePoints.rows(), PointsPerTask, Threads, [&](Eigen::Index b, Eigen::Index e) {
       for (Eigen::Index i = b; i < e; ++i)
       {
         const auto y = Transform->TransformPoint(ToPoint(TemplatePoints.data() + 3 * i));
@@ -707,24 +684,25 @@ private:
     std::vector<char>     inside(sighted.size(), 0);
     const double          reach = 2.0 * (Y.colwise().maxCoeff() - Y.colwise().minCoeff()).norm();
     const Eigen::Vector3d ray = Eigen::Vector3d(0.5406, 0.6014, 0.5882).normalized() * reach;
-    ParallelFor(static_cast<Eigen::Index>(sighted.size()), m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
-      for (Eigen::Index k = b; k < e; ++k)
-      {
-        const Eigen::Index j = sighted[static_cast<size_t>(k)];
-        const ResultType & q = res[static_cast<size_t>(j)];
-        const double       x[3] = { samples(j, 0), samples(j, 1), samples(j, 2) };
-        if (ClosedTemplate)
+    cf::ParallelForChunks(
+      static_cast<Eigen::Index>(sighted.size()), PointsPerTask, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+        for (Eigen::Index k = b; k < e; ++k)
         {
-          const double far[3] = { x[0] + ray[0], x[1] + ray[1], x[2] + ray[2] };
-          inside[static_cast<size_t>(k)] = m_DeformedTemplateLocator->CountSegmentCrossings(x, far) % 2 == 1;
+          const Eigen::Index j = sighted[static_cast<size_t>(k)];
+          const ResultType & q = res[static_cast<size_t>(j)];
+          const double       x[3] = { samples(j, 0), samples(j, 1), samples(j, 2) };
+          if (ClosedTemplate)
+          {
+            const double far[3] = { x[0] + ray[0], x[1] + ray[1], x[2] + ray[2] };
+            inside[static_cast<size_t>(k)] = m_DeformedTemplateLocator->CountSegmentCrossings(x, far) % 2 == 1;
+          }
+          else
+          {
+            const Eigen::Vector3d n = TriangleNormal(Y, tri, q.Triangle);
+            inside[static_cast<size_t>(k)] = (Row(samples, j) - ClosestPointOf(q)).dot(n) < 0;
+          }
         }
-        else
-        {
-          const Eigen::Vector3d n = TriangleNormal(Y, tri, q.Triangle);
-          inside[static_cast<size_t>(k)] = (Row(samples, j) - ClosestPointOf(q)).dot(n) < 0;
-        }
-      }
-    });
+      });
     return inside;
   }
 
@@ -1312,7 +1290,7 @@ public:
     const bool         frozen = m_FrozenGradient.rows() == P.rows();
     const unsigned int first = frozen ? m_Level : 0;
     const unsigned int last = frozen ? m_Level : TransformType::MaximumNumberOfLevels;
-    ParallelFor(P.rows(), m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+    cf::ParallelForChunks(P.rows(), PointsPerTask, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
       for (Eigen::Index i = b; i < e; ++i)
       {
         double d[3], g[9];
@@ -1486,14 +1464,15 @@ private:
     m_FrozenGradient.setZero(m_CheckPoints.rows(), 9);
     if (m_Level > 0)
     {
-      ParallelFor(m_CheckPoints.rows(), m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
-        for (Eigen::Index i = b; i < e; ++i)
-        {
-          double d[3];
-          m_Problem.Transform->ComputeDeformationAndGradient(
-            m_CheckPoints.data() + 3 * i, d, m_FrozenGradient.data() + 9 * i, 0, m_Level - 1);
-        }
-      });
+      cf::ParallelForChunks(
+        m_CheckPoints.rows(), PointsPerTask, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+          for (Eigen::Index i = b; i < e; ++i)
+          {
+            double d[3];
+            m_Problem.Transform->ComputeDeformationAndGradient(
+              m_CheckPoints.data() + 3 * i, d, m_FrozenGradient.data() + 9 * i, 0, m_Level - 1);
+          }
+        });
     }
   }
 
@@ -1530,7 +1509,7 @@ private:
     {
       m_Search.QuerySubject(Y, nullptr, res, tau);
     }
-    ParallelFor(N, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+    cf::ParallelForChunks(N, PointsPerTask, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
       TransformType::NodeWeights nw;
       for (Eigen::Index i = b; i < e; ++i)
       {
@@ -1584,7 +1563,7 @@ private:
       m_Search.QueryTemplate(Y, S, m_Search.SampleNormals, res, tau);
     }
     const auto & tri = m_Problem.Template.GetTriangles();
-    ParallelFor(M, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+    cf::ParallelForChunks(M, PointsPerTask, m_Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
       TransformType::NodeWeights nw;
       for (Eigen::Index j = b; j < e; ++j)
       {
@@ -2070,7 +2049,7 @@ private:
       // without the rule: the back of the head has compatible points far away on a face template, and they swamped
       // the figures.
       const double reach = Pairs.SampleRejectionDistance;
-      ParallelFor(sp.rows(), Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
+      cf::ParallelForChunks(sp.rows(), PointsPerTask, Problem.Threads, [&](Eigen::Index b, Eigen::Index e) {
         for (Eigen::Index j = b; j < e; ++j)
         {
           auto & q = res[static_cast<size_t>(j)];

@@ -1,6 +1,7 @@
 #include "cfGeneralizedProcrustesFilter.h"
 
 #include "cfMacro.h"
+#include "cfParallelFor.h"
 #include "cfShapeModelLinearAlgebra.h"
 
 #include <Eigen/Geometry>
@@ -123,7 +124,7 @@ GeneralizedProcrustesFilter::GenerateData()
   for (unsigned it = 0; it < m_MaximumNumberOfIterations; ++it)
   {
     ++m_NumberOfIterations;
-    detail::ParallelFor(n, [&](Eigen::Index j) {
+    cf::ParallelFor(n, [&](Eigen::Index j) {
       const ShapeRepresenter::ValidityType use = V.col(j) && meanDefined;
       const Eigen::Index                   k = use.count();
       if (k < 3)
@@ -232,7 +233,7 @@ GeneralizedProcrustesFilter::GenerateData()
   m_Transforms.assign(static_cast<size_t>(n), SimilarityTransform());
   double       residual2 = 0.0;
   Eigen::Index residualCount = 0;
-  detail::ParallelFor(n, [&](Eigen::Index j) {
+  cf::ParallelFor(n, [&](Eigen::Index j) {
     const ShapeRepresenter::ValidityType use = V.col(j) && meanDefined;
     Points3                              src(3, use.count()), dst(3, use.count());
     const auto                           P = pointsOf(j);

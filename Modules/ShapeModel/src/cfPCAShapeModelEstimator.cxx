@@ -1,6 +1,7 @@
 #include "cfPCAShapeModelEstimator.h"
 
 #include "cfMacro.h"
+#include "cfParallelFor.h"
 #include "cfShapeModelLinearAlgebra.h"
 
 #include <Eigen/Cholesky>
@@ -395,7 +396,7 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     Eigen::VectorXd              extraSquares = Eigen::VectorXd::Zero(n);
     std::vector<Eigen::MatrixXd> WmSigma(static_cast<size_t>(n));
     // E-step, one subject per task (independent, so the result does not depend on the thread count).
-    detail::ParallelFor(n, [&](Eigen::Index j) {
+    cf::ParallelFor(n, [&](Eigen::Index j) {
       const auto &            rows = missingRows[static_cast<size_t>(j)];
       const LatentPosterior   posterior = ComputeLatentPosterior(W, WtW, Xc.col(j), mu, rows, sigma2);
       const Eigen::MatrixXd & Wm = posterior.MissingRows;
@@ -483,7 +484,7 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
   Eigen::MatrixXd scores(q, n);
   {
     const Eigen::MatrixXd WtW = W.transpose() * W;
-    detail::ParallelFor(n, [&](Eigen::Index j) {
+    cf::ParallelFor(n, [&](Eigen::Index j) {
       scores.col(j) =
         R.transpose() * ComputeLatentPosterior(W, WtW, Xc.col(j), mu, missingRows[static_cast<size_t>(j)], sigma2).Mean;
     });

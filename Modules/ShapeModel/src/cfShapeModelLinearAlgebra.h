@@ -98,19 +98,6 @@ CenterColumns(const Eigen::Ref<const Eigen::MatrixXd> & X, Eigen::VectorXd & mea
     nullptr);
 }
 
-/** Applies f(i) for i in [0, n) on ITK's thread pool. */
-template <typename F>
-void
-ParallelFor(Eigen::Index n, F && f)
-{
-  if (n <= 0)
-  {
-    return;
-  }
-  auto threader = itk::MultiThreaderBase::New();
-  threader->ParallelizeArray(
-    0, static_cast<itk::SizeValueType>(n), [&](itk::SizeValueType i) { f(static_cast<Eigen::Index>(i)); }, nullptr);
-}
 } // namespace detail
 } // namespace cf
 
