@@ -10,7 +10,6 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 option(BUILD_SHARED_LIBS "Build the CranioFace module libraries as shared libraries" ON)
-option(BUILD_TESTING "Build the tests" ON)
 option(CRANIOFACE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CRANIOFACE_BUILD_EXAMPLES "Build the example programs" ON)
 
@@ -32,8 +31,10 @@ set(CRANIOFACE_DATA_DIR "${_cf_default_shared}" CACHE PATH
 include(CMake/CranioFaceDependencies.cmake)
 include(CMake/CranioFaceModule.cmake)
 
+# BUILD_TESTING (default ON) and enable_testing(), without CDash's dashboard targets (Nightly, Experimental, ...).
+set_property(GLOBAL PROPERTY CTEST_TARGETS_ADDED 1)
+include(CTest)
 if(BUILD_TESTING)
-  enable_testing()
   include(GoogleTest)
   find_package(GTest REQUIRED)
 endif()
@@ -54,6 +55,10 @@ foreach(_m IN LISTS CRANIOFACE_MODULES)
     add_subdirectory(Modules/${_m})
   endif()
 endforeach()
+# The programs, tests and test-support libraries below are not part of the package: they link ITK and VTK as a
+# whole (every component this build found), as ITK_USE_FILE's register manager, compiled into them, expects.
+link_libraries(${ITK_LIBRARIES} ${VTK_LIBRARIES})
+
 # The test-support libraries (Modules/TestSupport: shared fixtures and synthetic meshes), after the modules since one
 # of them needs Pipeline; the module tests link them by name. Not a module of the package: never installed.
 if(BUILD_TESTING OR CRANIOFACE_BUILD_BENCHMARKS)

@@ -8,7 +8,8 @@ cf_add_module(CLI
     src/cfCLIRun.cxx
     src/cfCLIUtilities.cxx
     src/cfCLITemporaryRegistry.cxx
-  DEPENDS Core IO)
+  PRIVATE_DEPENDS Core IO
+  PRIVATE_ITK ITKCommon)
 # TCLAP is header-only and used only inside the library, so CLIs do not need its include path.
 target_include_directories(CranioFaceCLI PRIVATE ${TCLAP_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 

@@ -10,7 +10,10 @@ cf_add_module(IO
     src/cfLandmarkIO.cxx
     src/cfCSVTable.cxx
   DEPENDS Core
-  LIBRARIES ${ITK_LIBRARIES} ${VTK_LIBRARIES} nlohmann_json::nlohmann_json)
+  ITK ITKCommon ITKMesh
+  PRIVATE_ITK ITKIOImageBase ITKIOGDCM ${CRANIOFACE_ITK_IO_MODULES}
+  PRIVATE_VTK CommonExecutionModel CommonTransforms FiltersGeneral IOGeometry IOLegacy IOPLY IOXML
+  BUILD_ONLY nlohmann_json::nlohmann_json)
 
 cf_add_gtest(IO cfIOGTests
   SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx

@@ -12,15 +12,19 @@ foreach(_f cfHeadPhantomGroundTruth cfHeadPhantomOracle cfHeadPhantomAnthropomet
 endforeach()
 
 # The cohort writer (files, Slicer markups, DICOM) needs IO; without IO the phantom itself still builds.
-set(_cf_phantom_depends Core)
+set(_cf_phantom_private_depends "")
 if(TARGET CranioFaceIO)
-  list(APPEND _cf_phantom_depends IO)
+  list(APPEND _cf_phantom_private_depends IO)
   list(APPEND _cf_phantom_sources src/cfHeadPhantomCohortWriter.cxx)
 endif()
 cf_add_module(Phantom
   SOURCES ${_cf_phantom_sources}
-  DEPENDS ${_cf_phantom_depends}
-  LIBRARIES nlohmann_json::nlohmann_json)
+  DEPENDS Core
+  PRIVATE_DEPENDS ${_cf_phantom_private_depends}
+  ITK ITKCommon
+  PRIVATE_ITK ITKSmoothing ITKIOImageBase ITKIONRRD ${CRANIOFACE_ITK_IO_MODULES}
+  PRIVATE_VTK FiltersCore IOXML
+  BUILD_ONLY nlohmann_json::nlohmann_json)
 if(TARGET CranioFaceIO)
   target_compile_definitions(CranioFacePhantom PRIVATE CRANIOFACE_PHANTOM_WITH_IO=1)
 endif()

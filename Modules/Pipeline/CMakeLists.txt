@@ -11,8 +11,10 @@ cf_add_module(Pipeline
     src/cfCraniofacialCohortFitter.cxx
     src/cfCraniofacialTemplateBuilder.cxx
     src/cfTemplateBoneSplitFilter.cxx
-  DEPENDS Core IO Surface Registration ShapeModel Prediction
-  LIBRARIES nlohmann_json::nlohmann_json)
+  DEPENDS Core Surface Registration ShapeModel Prediction
+  PRIVATE_DEPENDS IO
+  ITK ITKMesh
+  BUILD_ONLY nlohmann_json::nlohmann_json)
 
 # The tests take their subjects and templates from the phantom (CranioFacePipelineTestSupport: the generic templates,
 # images and meshes that are not a head).

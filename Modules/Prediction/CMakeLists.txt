@@ -9,7 +9,8 @@ cf_add_module(Prediction
     src/cfFaceFromSkullReconstructor.cxx
     src/cfFacePredictionCalibrator.cxx
     src/cfShapeModelEvaluation.cxx
-  DEPENDS Core IO ShapeModel)
+  DEPENDS Core IO ShapeModel
+  ITK ITKCommon)
 
 cf_add_gtest(Prediction cfPredictionGTests
   SOURCES

@@ -5,7 +5,9 @@ cf_add_module(Registration
     src/cfSparseLevenbergMarquardtOptimizer.cxx
     src/cfMeshToMeshRegistrationFilter.cxx
     src/cfTemplatePoseSearch.cxx
-  DEPENDS Core)
+  DEPENDS Core
+  ITK ITKTransform ITKMesh ITKDisplacementField
+  PRIVATE_ITK ITKTransformFactory)
 
 cf_add_gtest(Registration cfRegistrationTransformGTests
   SOURCES test/cfOctreeTrilinearTransformGTest.cxx test/cfTriangleMeshPointLocatorGTest.cxx

@@ -11,10 +11,9 @@ cf_add_module(ShapeModel
     src/cfPCAShapeModelEstimator.cxx
     src/cfGeneralizedProcrustesFilter.cxx
     src/cfShapeModelHDF5IO.cxx
-  DEPENDS Core)
-target_include_directories(CranioFaceShapeModel PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(CranioFaceShapeModel PRIVATE ${HDF5_C_LIBRARIES})
-target_compile_definitions(CranioFaceShapeModel PRIVATE ${HDF5_DEFINITIONS})
+  DEPENDS Core
+  ITK ITKCommon
+  PRIVATE_LIBRARIES HDF5::HDF5)
 
 if(BUILD_TESTING)
   # Synthetic cohorts with a known truth, one library for the ShapeModel and Prediction tests and the CLI

@@ -22,7 +22,10 @@ cf_add_module(Surface
     src/cfCTThresholdsCalculator.cxx
     src/cfCraniofacialSurfacesFilter.cxx
     src/cfSoftTissueDepth.cxx
-  DEPENDS Core Registration)
+  DEPENDS Core
+  PRIVATE_DEPENDS Registration
+  ITK ITKMesh ITKDistanceMap ITKThresholding ITKStatistics ITKMathematicalMorphology ITKBinaryMathematicalMorphology
+  PRIVATE_VTK FiltersCore FiltersModeling)
 
 cf_add_gtest(Surface cfSurfaceGTests
   SOURCES
