@@ -18,7 +18,8 @@ set(_cf_package_of_HDF5::HDF5 "HDF5;COMPONENTS;C")
 #   its sources include (linked PRIVATE: a static library's export keeps them as $<LINK_ONLY:...>, and the package
 #   then finds them). ITK takes ITK module names (ITKCommon, ITKMesh, ...), VTK VTK module names without the VTK::
 #   prefix (CommonCore, ...), LIBRARIES other package targets (Eigen3::Eigen, HDF5::HDF5). BUILD_ONLY: header-only
-#   libraries the sources compile against (nlohmann_json), never asked of the package's users.
+#   libraries the sources compile against (nlohmann_json): their include folders and definitions, never a link, so
+#   they are not asked of the package's users.
 #   TEST_SUPPORT: a static library for the tests and benchmarks of this build tree (Modules/TestSupport), neither
 #   installed nor exported in the CMake package.
 function(cf_add_module name)
@@ -42,9 +43,6 @@ function(cf_add_module name)
       list(APPEND _libs_${scope} VTK::${v})
     endforeach()
   endforeach()
-  foreach(b IN LISTS M_BUILD_ONLY)
-    list(APPEND _libs_PRIVATE $<BUILD_INTERFACE:${b}>)
-  endforeach()
 
   if(M_SOURCES)
     if(M_TEST_SUPPORT)
@@ -57,6 +55,12 @@ function(cf_add_module name)
       $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/CranioFace>)
     target_link_libraries(${target} PUBLIC ${_libs_PUBLIC} PRIVATE ${_libs_PRIVATE})
+    # Only the usage requirements, not a link: even a static library's export (install or build tree) then has no
+    # trace of them.
+    foreach(b IN LISTS M_BUILD_ONLY)
+      target_include_directories(${target} PRIVATE $<TARGET_PROPERTY:${b},INTERFACE_INCLUDE_DIRECTORIES>)
+      target_compile_definitions(${target} PRIVATE $<TARGET_PROPERTY:${b},INTERFACE_COMPILE_DEFINITIONS>)
+    endforeach()
     get_target_property(_type ${target} TYPE)
     if(_type STREQUAL "SHARED_LIBRARY" AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
       # A shared module must resolve every symbol through what it declares: what a static build of it would export

@@ -1,10 +1,13 @@
-# Installs this build into a scratch prefix and builds a tiny downstream project against it with
-# find_package(CranioFace): proves the exported package is complete and relocatable.
+# The CMake package from a downstream project's side (RunDownstream.cmake): find_package(CranioFace COMPONENTS
+# Surface ShapeModel) against the install tree (installed into a scratch prefix) and the build tree, without TCLAP or
+# nlohmann_json, loading only those components and their dependencies; an unknown component fails.
 add_test(NAME Package.FindPackageDownstream
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
-    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/Downstream
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
     -DWORK_DIR=${PROJECT_BINARY_DIR}/Testing/Package
+    -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
     -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunDownstream.cmake)
 set_tests_properties(Package.FindPackageDownstream PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
