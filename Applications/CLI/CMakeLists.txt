@@ -1,5 +1,6 @@
 # CranioFaceCLI: the library every CranioFace CLI is built on (one declaration -> TCLAP parser and Slicer XML,
-# Slicer flags, progress tags, return parameters, all-or-nothing outputs). See README.md.
+# Slicer flags, progress tags, return parameters, all-or-nothing outputs). See README.md. Core and IO are public
+# though its headers include neither: every program built on it reads and writes its files through them.
 cf_add_module(CLI
   SOURCES
     src/cfCLIParameterDescription.cxx
@@ -8,7 +9,7 @@ cf_add_module(CLI
     src/cfCLIRun.cxx
     src/cfCLIUtilities.cxx
     src/cfCLITemporaryRegistry.cxx
-  PRIVATE_DEPENDS Core IO
+  DEPENDS Core IO
   PRIVATE_ITK ITKCommon)
 # TCLAP is header-only and used only inside the library, so CLIs do not need its include path.
 target_include_directories(CranioFaceCLI PRIVATE ${TCLAP_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)

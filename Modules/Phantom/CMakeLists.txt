@@ -49,7 +49,8 @@ file(GLOB _cf_phantom_tests ${CMAKE_CURRENT_SOURCE_DIR}/test/*GTest.cxx)
 if(_cf_phantom_tests)
   # After Phantom.Templates (above), which fills the canonical-mesh cache once, instead of every test process
   # building the meshes (about a minute each) at the same time.
-  cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests} PROPERTIES FIXTURES_REQUIRED PhantomTemplates)
+  cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests} LIBRARIES $<TARGET_NAME_IF_EXISTS:CranioFaceIO>
+    PROPERTIES FIXTURES_REQUIRED PhantomTemplates)
 endif()
 
 # The real head's data (the real skull's bone as distance grids, Modules/Phantom/data/RealHead, CC BY 3.0) is

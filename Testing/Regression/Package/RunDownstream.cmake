@@ -3,6 +3,7 @@
 # The downstream project (Downstream/) against the install tree and the build tree, with TCLAP and nlohmann_json
 # made unfindable; in the install tree, the components it does not need are deleted first. Then a project asking
 # for an unknown component must fail to configure.
+cmake_minimum_required(VERSION 3.18) # IN_LIST
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/install)
 # Surface links Registration (privately), and both link Core.
@@ -57,5 +58,5 @@ execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/UnknownComponent -B ${
 if(rc EQUAL 0 OR NOT err MATCHES "CranioFace_FOUND to FALSE" OR NOT err MATCHES "unknown component\\(s\\): NoSuchModule")
   message(FATAL_ERROR "an unknown component did not fail as expected (${rc}):\n${out}\n${err}")
 endif()
-string(REGEX MATCH "Reason given by package:[^\n]*\n[^\n]*" reason "${err}")
+string(REGEX MATCH "unknown component\\(s\\): [^\n]*" reason "${err}")
 message(STATUS "unknown component: ${reason}")
