@@ -12,15 +12,19 @@ foreach(_f cfHeadPhantomGroundTruth cfHeadPhantomOracle cfHeadPhantomAnthropomet
 endforeach()
 
 # The cohort writer (files, Slicer markups, DICOM) needs IO; without IO the phantom itself still builds.
-set(_cf_phantom_depends Core)
+set(_cf_phantom_private_depends "")
 if(TARGET CranioFaceIO)
-  list(APPEND _cf_phantom_depends IO)
+  list(APPEND _cf_phantom_private_depends IO)
   list(APPEND _cf_phantom_sources src/cfHeadPhantomCohortWriter.cxx)
 endif()
 cf_add_module(Phantom
   SOURCES ${_cf_phantom_sources}
-  DEPENDS ${_cf_phantom_depends}
-  LIBRARIES nlohmann_json::nlohmann_json)
+  DEPENDS Core
+  PRIVATE_DEPENDS ${_cf_phantom_private_depends}
+  ITK ITKCommon
+  PRIVATE_ITK ITKSmoothing ITKIOImageBase ITKIONRRD ${CRANIOFACE_ITK_IO_MODULES}
+  PRIVATE_VTK FiltersCore IOXML
+  BUILD_ONLY nlohmann_json::nlohmann_json)
 if(TARGET CranioFaceIO)
   target_compile_definitions(CranioFacePhantom PRIVATE CRANIOFACE_PHANTOM_WITH_IO=1)
 endif()
@@ -45,7 +49,8 @@ file(GLOB _cf_phantom_tests ${CMAKE_CURRENT_SOURCE_DIR}/test/*GTest.cxx)
 if(_cf_phantom_tests)
   # After Phantom.Templates (above), which fills the canonical-mesh cache once, instead of every test process
   # building the meshes (about a minute each) at the same time.
-  cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests} PROPERTIES FIXTURES_REQUIRED PhantomTemplates)
+  cf_add_gtest(Phantom cfPhantomGTests SOURCES ${_cf_phantom_tests} LIBRARIES $<TARGET_NAME_IF_EXISTS:CranioFaceIO>
+    PROPERTIES FIXTURES_REQUIRED PhantomTemplates)
 endif()
 
 # The real head's data (the real skull's bone as distance grids, Modules/Phantom/data/RealHead, CC BY 3.0) is
