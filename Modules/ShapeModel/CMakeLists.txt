@@ -33,4 +33,6 @@ cf_add_gtest(ShapeModel cfShapeModelGTests
   LIBRARIES cfShapeModelTestData ${HDF5_C_LIBRARIES})
 if(TARGET cfShapeModelGTests)
   target_include_directories(cfShapeModelGTests PRIVATE ${HDF5_INCLUDE_DIRS})
+  # Model files kept in the repository (Testing/Data/ShapeModel/README.md).
+  target_compile_definitions(cfShapeModelGTests PRIVATE CRANIOFACE_TESTING_DATA_DIR="${PROJECT_SOURCE_DIR}/Testing/Data")
 endif()

@@ -37,6 +37,10 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
   {
     cfThrowMacro("alignment: '" << options.Alignment << "' is not one of similarity, rigid, none");
   }
+  if (samples != nullptr && samples->GetRepresenter() != nullptr)
+  {
+    samples->GetRepresenter()->RequireTriangleCells("skull–face model: the cohort");
+  }
   auto                                 estimator = NewCraniofacialPCAEstimator(options);
   GeneralizedProcrustesFilter::Pointer procrustes;
   if (options.Alignment == "none")

@@ -28,8 +28,9 @@ public:
   static void
   Write(const ShapeModel * model, const std::optional<FacePredictionCalibration> & calibration,
         const std::string & fileName);
-  /** Reads a model file; `calibration` receives its calibration, or std::nullopt when the file has none. Throws one
-   * line naming the file when the model or the calibration is malformed or does not fit the model. */
+  /** Reads a skull–face model file; `calibration` receives its calibration, or std::nullopt when the file has none.
+   * Throws one line naming the file when the model or the calibration is malformed or does not fit the model, or
+   * when the model is of line meshes (a statismo contour model; ShapeModelHDF5IO::Read reads those). */
   static ShapeModel::Pointer
   Read(const std::string & fileName, std::optional<FacePredictionCalibration> & calibration);
 

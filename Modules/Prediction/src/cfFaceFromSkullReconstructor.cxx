@@ -195,6 +195,7 @@ FaceFromSkullReconstructor::GenerateData()
   {
     cfThrowMacro("face reconstruction: no model");
   }
+  model->GetRepresenter()->RequireTriangleCells("face reconstruction: the model");
   const ShapeRepresenter * rep = model->GetRepresenter();
   const unsigned           target = rep->RequireSegment(m_TargetSegment);
   VectorType               x = VectorType::Zero(rep->GetDimension());

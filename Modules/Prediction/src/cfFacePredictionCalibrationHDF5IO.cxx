@@ -85,6 +85,7 @@ FacePredictionCalibrationHDF5IO::Read(const std::string &                       
     }
     read = c;
   });
+  model->GetRepresenter()->RequireTriangleCells(fileName);
   calibration = read;
   return model;
 }

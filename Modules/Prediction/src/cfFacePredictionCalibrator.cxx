@@ -89,6 +89,7 @@ FacePredictionCalibrator::Compute()
   {
     cfThrowMacro("prediction calibration: no model builder");
   }
+  m_Samples->GetRepresenter()->RequireTriangleCells("prediction calibration: the cohort");
   this->InvokeEvent(itk::StartEvent());
   this->UpdateProgress(0.0f);
   const ShapeSampleSet &   samples = *m_Samples;

@@ -101,6 +101,7 @@ void
 EvaluateInto(const ShapeModel & model, const ShapeSampleSet & samplesIn, FaceFromSkullReconstructor * reconstructor,
              FaceAccumulator & acc, CSVTable & table)
 {
+  model.GetRepresenter()->RequireTriangleCells("model evaluation: the model");
   const ShapeRepresenter * rep = model.GetRepresenter();
   const std::string &      targetName = reconstructor->GetTargetSegment();
   const unsigned           target = rep->RequireSegment(targetName);

@@ -215,3 +215,52 @@ TEST(FacePredictionCalibrator, RejectsTooFewSubjectsAndMissingBuilder)
   EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(1, 10), 0u);
   EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(0, 10), 0u);
 }
+
+// A statismo model of contours (line mesh, as statismo's hand example) is not a skull–face model: the skull–face
+// model reader and the reconstructor refuse it in one line, the reader naming the file.
+TEST(FacePredictionCalibrator, SkullFaceUsesRefuseLineMeshModels)
+{
+  const int                       n = 20;
+  TriangleMesh::PointArrayType    P(n, 3);
+  ShapeRepresenter::LineArrayType L(n, 2);
+  for (int i = 0; i < n; ++i)
+  {
+    P.row(i) << std::cos(0.3 * i), std::sin(0.3 * i), 0.1 * i;
+    L.row(i) << i, (i + 1) % n;
+  }
+  auto contour = TriangleMesh::New();
+  contour->SetPoints(P);
+  auto rep = ShapeRepresenter::New();
+  rep->AddLineSegment("face", contour, L);
+  Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(3 * n, 1);
+  basis(0, 0) = 1.0;
+  auto model = ShapeModel::New();
+  model->SetParameters(rep, Eigen::Map<const Eigen::VectorXd>(P.data(), 3 * n), basis, Eigen::VectorXd::Ones(1), 0.0);
+  const std::string path = (std::filesystem::path(CRANIOFACE_TEST_OUTPUT_DIR) / "cfLineMeshModel.h5").string();
+  FacePredictionCalibrationHDF5IO::Write(model, std::nullopt, path);
+  std::optional<FacePredictionCalibration> calibration;
+  try
+  {
+    FacePredictionCalibrationHDF5IO::Read(path, calibration);
+    ADD_FAILURE() << "a line-mesh model was read as a skull–face model";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_EQ(std::string(e.GetDescription()),
+              path + " is a line-mesh model (2-point cells); a skull–face model of triangle meshes is needed");
+  }
+  auto reconstructor = FaceFromSkullReconstructor::New();
+  reconstructor->SetModel(model);
+  try
+  {
+    reconstructor->Update();
+    ADD_FAILURE() << "the reconstructor accepted a line-mesh model";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("face reconstruction: the model is a line-mesh model"),
+              std::string::npos)
+      << e.GetDescription();
+  }
+  std::remove(path.c_str());
+}

@@ -122,7 +122,7 @@ public:
     return m_Landmarks;
   }
 
-  /** Free-form record of how the model was built (statismo's builderInfo). */
+  /** Free-form record of how the model was built (statismo's /modelinfo/modelBuilder-0). */
   void
   SetBuilderInfo(const std::string & builderName, std::map<std::string, std::string> parameters,
                  const std::string & buildTime = "");

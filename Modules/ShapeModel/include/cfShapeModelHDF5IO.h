@@ -10,21 +10,30 @@
 namespace cf
 {
 /** \class ShapeModelHDF5IO
- * \brief Reads and writes ShapeModel files in statismo's v0.9 HDF5 layout, so statismo and scalismo open them.
+ * \brief Reads and writes ShapeModel files in statismo's v0.9 HDF5 layout, exactly as statismo 0.12 writes it, so
+ * statismo and scalismo load them.
  *
- * Written: /version/{majorVersion=0, minorVersion=9}; /representer (attributes name, version,
- * datasetType="POLYGON_MESH"; datasets points 3×N, cells 3×F) holding all segments side by side;
- * /model/{mean (3N), pcaBasis (3N×m, orthonormal columns), pcaVariance (m), noiseVariance (scalar)};
- * /modelinfo/{scores (m×n), build-time, builderInfo/builder_0/{builderName, buildTime, parameters/...}}.
- * CranioFace's extra information lives in /cranioface (segment table, template ids and triangles, per-vertex
- * arrays such as "Region", landmarks, subject names), which other tools ignore. Values are stored as
- * doubles, so a round trip is exact; HDF5 converts them for readers asking for floats.
+ * Written (the layout of ../shared/data/statismo/phantom-model-saved-by-statismo.h5, which statismo saved):
+ * /version/{majorVersion=0, minorVersion=9} (int32); /representer with string attributes name
+ * ("vtkStandardMeshRepresenter"), version ("1.0"), datasetType ("POLYGON_MESH") and points (float32 3×N), cells
+ * (uint32 3×F, or 2×L for a line mesh) and empty pointData/ and cellData/ groups, all segments side by side;
+ * /model/{mean (3N), pcaBasis (3N×m, orthonormal columns), pcaVariance (m), noiseVariance (scalar)}, float32;
+ * /modelinfo/{scores (float32 m×n), build-time, modelBuilder-0/{builderName, buildTime, parameters/...,
+ * dataInfo/URI_i}}. Strings are fixed-length and NUL-terminated, as statismo's. No name under /modelinfo may contain
+ * "builderInfo" or "dataInfo" at another level: statismo would take the file for the 0.8 layout and fail.
+ * CranioFace's extra information lives in /cranioface (segment table, template ids and cells, per-vertex arrays
+ * such as "Region", landmarks, subject names; float64 where real), which other tools ignore. The float32 datasets
+ * round the model's statistics to single precision.
+ *
+ * Read: these files; statismo's own (one segment named "shape" without /cranioface, subject names from dataInfo);
+ * CranioFace's first layout (float64, /modelinfo/builderInfo/builder_0); version 0.8 (scaled basis). Line meshes
+ * (2×L cells, e.g. statismo's hand contours) are read into a line-mesh representer (ShapeRepresenter::GetCellSize()
+ * = 2), which generic uses can show; uses that need triangles refuse it (ShapeRepresenter::RequireTriangleCells).
  *
  * The reader rejects, with a one-line message naming the file: files that are not HDF5 or are truncated,
  * HDF5 files of another kind (no statismo groups), versions other than 0.8/0.9, representers that are not
- * polygon meshes, and datasets whose shapes disagree, hold non-finite values, negative variances, triangle
- * indices out of range or a basis that is not orthonormal. Files from statismo without /cranioface load as one
- * segment named "shape". Writing goes to a temporary name renamed when complete.
+ * polygon or line meshes, and datasets whose shapes disagree, hold non-finite values, negative variances, cell
+ * indices out of range or a basis that is not orthonormal. Writing goes to a temporary name renamed when complete.
  *
  * A module that keeps its own data in the model file (the Prediction module's /cranioface/prediction) passes
  * Write and Read a function that writes or reads its groups through GroupWriter / GroupReader while the file is

@@ -29,6 +29,12 @@ namespace cf
  *
  * Per-vertex validity (partial scans) travels beside the vector: a point is valid when the mesh has no
  * "Valid" point data array or its value is non-zero. Invalid points are stored as 0 and never used.
+ *
+ * Cells: every skull–face representer is made of triangle meshes (GetCellSize() = 3). A representer may instead
+ * hold line meshes (2-point cells, GetCellSize() = 2), because statismo models of contours (statismo's own hand
+ * example) store them: the vectors, the model and the mesh points work the same, the lines are given back by
+ * GetSegmentLines / CreateUnionCells, and every use that needs triangles calls RequireTriangleCells, which refuses
+ * such a representer in one line. One representer never mixes the two.
  * \ingroup CranioFaceShapeModel
  */
 class ShapeRepresenter : public itk::Object
@@ -48,6 +54,10 @@ public:
   using VectorType = Eigen::VectorXd;
   /** One flag per point (not per coordinate). */
   using ValidityType = Eigen::Array<bool, Eigen::Dynamic, 1>;
+  /** 2-point cells of a line mesh, one row per line. */
+  using LineArrayType = Eigen::Matrix<IndexType, Eigen::Dynamic, 2, Eigen::RowMajor>;
+  /** Cells of any size, one row per cell (GetCellSize() columns). */
+  using CellArrayType = Eigen::Matrix<IndexType, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   /** Point data array names shared with the rest of the pipeline. */
   static constexpr const char * ValidityArrayName = "Valid";
@@ -60,10 +70,27 @@ public:
 
   /** Appends a segment that models only `templatePointIds` of a template with `templateNumberOfPoints` points
    * and triangles `templateTriangles`; `modelMesh` holds the kept points, in the order of the ids. Used by
-   * CreateSubset and by the model reader. */
+   * CreateSubset and by the model reader. A line-mesh segment passes its lines (indices of the kept points) in
+   * `lines`, and a mesh and template without triangles. */
   void
   AddSegmentSubset(const std::string & name, const TriangleMesh * modelMesh, std::vector<IndexType> templatePointIds,
-                   IndexType templateNumberOfPoints, const TriangleMesh::TriangleArrayType & templateTriangles);
+                   IndexType templateNumberOfPoints, const TriangleMesh::TriangleArrayType & templateTriangles,
+                   LineArrayType lines = LineArrayType());
+  /** Appends a line-mesh segment: `mesh` holds the points (and point data) and no triangles, `lines` its 2-point
+   * cells. Throws when a line is out of range or the representer already holds triangles. */
+  void
+  AddLineSegment(const std::string & name, const TriangleMesh * mesh, LineArrayType lines);
+
+  /** Points per cell: 3 for triangle meshes (also when there is no cell at all), 2 for line meshes. */
+  unsigned
+  GetCellSize() const
+  {
+    return m_CellSize;
+  }
+  /** Throws "<what> is a line-mesh model (2-point cells); a skull–face model of triangle meshes is needed" when the
+   * representer holds line meshes: the check of every use that needs triangles (`what` names the file or input). */
+  void
+  RequireTriangleCells(const std::string & what) const;
 
   unsigned
   GetNumberOfSegments() const
@@ -98,6 +125,9 @@ public:
   GetSegmentTemplateNumberOfPoints(unsigned segment) const;
   const TriangleMesh::TriangleArrayType &
   GetSegmentTemplateTriangles(unsigned segment) const;
+  /** The 2-point cells of a line-mesh segment (indices into its mesh's points); empty for triangle segments. */
+  const LineArrayType &
+  GetSegmentLines(unsigned segment) const;
 
   /** Total number of points and vector dimension (3 × points). */
   IndexType
@@ -141,13 +171,16 @@ public:
   static std::vector<IndexType>
   SubsetPointIds(const ValidityType & keep);
 
-  /** True when both representers have the same segments, point counts and triangles. */
+  /** True when both representers have the same segments, point counts and cells. */
   bool
   IsEquivalentTo(const ShapeRepresenter & other) const;
 
   /** The mesh formed by all segments side by side (statismo's single representer mesh). */
   TriangleMesh::Pointer
   CreateUnionMesh() const;
+  /** The cells of all segments side by side (F×GetCellSize(), indices into the union mesh's points). */
+  CellArrayType
+  CreateUnionCells() const;
 
 protected:
   ShapeRepresenter() = default;
@@ -163,6 +196,7 @@ private:
     std::vector<IndexType>          TemplatePointIds;
     IndexType                       TemplateNumberOfPoints{ 0 };
     TriangleMesh::TriangleArrayType TemplateTriangles;
+    LineArrayType                   Lines;
     IndexType                       PointOffset{ 0 };
   };
   const Segment &
@@ -170,6 +204,7 @@ private:
 
   std::vector<Segment> m_Segments;
   IndexType            m_NumberOfPoints{ 0 };
+  unsigned             m_CellSize{ 3 };
 };
 } // namespace cf
 

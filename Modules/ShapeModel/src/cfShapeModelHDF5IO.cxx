@@ -18,6 +18,10 @@ namespace
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using RowMajorIndexMatrix = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+/** The builder record as statismo writes it, and where CranioFace's first layout put it (still read). */
+constexpr const char * StatismoBuilderGroup = "/modelinfo/modelBuilder-0";
+constexpr const char * FirstLayoutBuilderGroup = "/modelinfo/builderInfo/builder_0";
+
 /** HDF5's automatic error printing is switched off while we work: we report our own one-line errors. */
 class ErrorSilencer
 {
@@ -149,20 +153,23 @@ public:
   {
     this->Dataset(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
   }
+  /** statismo's own datasets, as statismo writes them (scalismo casts them to floats). */
   void
-  Vector(const std::string & path, const Eigen::VectorXd & v)
+  Float(const std::string & path, double value)
   {
-    this->Dataset(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, { static_cast<hsize_t>(v.size()) }, v.data());
+    this->Dataset(path, H5T_IEEE_F32LE, H5T_NATIVE_DOUBLE, {}, &value);
   }
   void
-  Matrix(const std::string & path, const Eigen::Ref<const RowMajorMatrix> & m)
+  Vector(const std::string & path, const Eigen::VectorXd & v, hid_t fileType = H5T_IEEE_F64LE)
+  {
+    this->Dataset(path, fileType, H5T_NATIVE_DOUBLE, { static_cast<hsize_t>(v.size()) }, v.data());
+  }
+  void
+  Matrix(const std::string & path, const Eigen::Ref<const RowMajorMatrix> & m, hid_t fileType = H5T_IEEE_F64LE)
   {
     const RowMajorMatrix c = m;
-    this->Dataset(path,
-                  H5T_IEEE_F64LE,
-                  H5T_NATIVE_DOUBLE,
-                  { static_cast<hsize_t>(c.rows()), static_cast<hsize_t>(c.cols()) },
-                  c.data());
+    this->Dataset(
+      path, fileType, H5T_NATIVE_DOUBLE, { static_cast<hsize_t>(c.rows()), static_cast<hsize_t>(c.cols()) }, c.data());
   }
   void
   IndexMatrix(const std::string & path, const RowMajorIndexMatrix & m)
@@ -181,11 +188,8 @@ public:
   void
   String(const std::string & path, const std::string & value) override
   {
-    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), std::max<size_t>(1, value.size()));
-    H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
-    const std::string padded = value.empty() ? std::string(1, '\0') : value;
-    this->Dataset(path, type.get(), type.get(), {}, padded.data());
+    Handle type(StringType(value), H5Tclose);
+    this->Dataset(path, type.get(), type.get(), {}, value.c_str());
   }
   void
   Lines(const std::string & path, const std::vector<std::string> & lines) override
@@ -197,17 +201,23 @@ public:
   {
     Handle o(H5Oopen(m_File, object.c_str(), H5P_DEFAULT), H5Oclose);
     this->Check(o.ok(), object);
-    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), std::max<size_t>(1, value.size()));
-    H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+    Handle type(StringType(value), H5Tclose);
     Handle space(H5Screate(H5S_SCALAR), H5Sclose);
     Handle a(H5Acreate2(o.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     this->Check(a.ok(), object + "@" + name);
-    const std::string padded = value.empty() ? std::string(1, '\0') : value;
-    this->Check(H5Awrite(a.get(), type.get(), padded.data()) >= 0, object + "@" + name);
+    this->Check(H5Awrite(a.get(), type.get(), value.c_str()) >= 0, object + "@" + name);
   }
 
 private:
+  /** statismo's string encoding: fixed length, NUL-terminated, the terminator counted in the size. */
+  static hid_t
+  StringType(const std::string & value)
+  {
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, value.size() + 1);
+    H5Tset_strpad(type, H5T_STR_NULLTERM);
+    return type;
+  }
   void
   Check(bool ok, const std::string & path) const
   {
@@ -451,47 +461,52 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName, 
       w.Int("/version/majorVersion", 0);
       w.Int("/version/minorVersion", 9);
 
+      // What statismo 0.12's vtkStandardMeshRepresenter writes (../shared/data/statismo/*.layout.txt), line meshes
+      // included (statismo's hand model): the same attributes, 2×L cells.
       const auto union_ = rep->CreateUnionMesh();
       w.Group("/representer");
-      w.StringAttribute("/representer", "name", "itkStandardMeshRepresenter");
+      w.StringAttribute("/representer", "name", "vtkStandardMeshRepresenter");
       w.StringAttribute("/representer", "version", "1.0");
       w.StringAttribute("/representer", "datasetType", "POLYGON_MESH");
-      w.Matrix("/representer/points", Eigen::MatrixXd(union_->GetPoints().transpose()));
+      w.Matrix("/representer/points", Eigen::MatrixXd(union_->GetPoints().transpose()), H5T_IEEE_F32LE);
       {
         Eigen::Matrix<std::uint32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> cells =
-          union_->GetTriangles().transpose().cast<std::uint32_t>();
+          rep->CreateUnionCells().transpose().cast<std::uint32_t>();
         w.Dataset("/representer/cells",
                   H5T_STD_U32LE,
                   H5T_NATIVE_UINT32,
                   { static_cast<hsize_t>(cells.rows()), static_cast<hsize_t>(cells.cols()) },
                   cells.data());
       }
+      w.Group("/representer/pointData");
+      w.Group("/representer/cellData");
 
       w.Group("/model");
-      w.Vector("/model/mean", model->GetMean());
-      w.Matrix("/model/pcaBasis", model->GetBasis());
-      w.Vector("/model/pcaVariance", model->GetVariance());
-      w.Double("/model/noiseVariance", model->GetNoiseVariance());
+      w.Vector("/model/mean", model->GetMean(), H5T_IEEE_F32LE);
+      w.Matrix("/model/pcaBasis", model->GetBasis(), H5T_IEEE_F32LE);
+      w.Vector("/model/pcaVariance", model->GetVariance(), H5T_IEEE_F32LE);
+      w.Float("/model/noiseVariance", model->GetNoiseVariance());
 
+      // statismo's ModelInfo::Load takes any name under /modelinfo containing "builderInfo" or "dataInfo" for the
+      // 0.8 layout, and it reads the scores unconditionally (m×0 when the model has none).
       w.Group("/modelinfo");
-      if (model->GetScores().size() > 0)
-      {
-        w.Matrix("/modelinfo/scores", model->GetScores());
-      }
+      w.Matrix("/modelinfo/scores",
+               model->GetScores().size() > 0 ? model->GetScores() : Eigen::MatrixXd(model->GetNumberOfModes(), 0),
+               H5T_IEEE_F32LE);
       w.String("/modelinfo/build-time", model->GetBuildTime());
-      w.Group("/modelinfo/builderInfo");
-      w.Group("/modelinfo/builderInfo/builder_0");
-      w.String("/modelinfo/builderInfo/builder_0/builderName", model->GetBuilderName());
-      w.String("/modelinfo/builderInfo/builder_0/buildTime", model->GetBuildTime());
-      w.Group("/modelinfo/builderInfo/builder_0/parameters");
+      const std::string b0 = std::string(StatismoBuilderGroup) + "/";
+      w.Group(StatismoBuilderGroup);
+      w.String(b0 + "builderName", model->GetBuilderName());
+      w.String(b0 + "buildTime", model->GetBuildTime());
+      w.Group(b0 + "parameters");
       for (const auto & kv : model->GetBuilderParameters())
       {
-        w.String("/modelinfo/builderInfo/builder_0/parameters/" + kv.first, kv.second);
+        w.String(b0 + "parameters/" + kv.first, kv.second);
       }
-      w.Group("/modelinfo/builderInfo/builder_0/dataInfo");
+      w.Group(b0 + "dataInfo");
       for (size_t i = 0; i < model->GetSubjectNames().size(); ++i)
       {
-        w.String("/modelinfo/builderInfo/builder_0/dataInfo/URI_" + std::to_string(i), model->GetSubjectNames()[i]);
+        w.String(b0 + "dataInfo/URI_" + std::to_string(i), model->GetSubjectNames()[i]);
       }
 
       w.Group("/cranioface");
@@ -509,6 +524,10 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName, 
         w.IndexVector(g + "/templatePointIds", rep->GetSegmentTemplatePointIds(s));
         w.IndexMatrix(g + "/cells", mesh->GetTriangles());
         w.IndexMatrix(g + "/templateCells", rep->GetSegmentTemplateTriangles(s));
+        if (rep->GetSegmentLines(s).rows() > 0)
+        {
+          w.IndexMatrix(g + "/lines", rep->GetSegmentLines(s));
+        }
         w.Group(g + "/pointData");
         for (const auto & kv : mesh->GetPointDataArrays())
         {
@@ -589,9 +608,10 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
     cfThrowMacro(fileName << ": statismo format version " << major << "." << minor << " (0.8 or 0.9 expected)");
   }
   const std::string datasetType = r.StringAttribute("/representer", "datasetType");
-  if (datasetType != "POLYGON_MESH")
+  // statismo writes line meshes as POLYGON_MESH too; scalismo calls them LINE_MESH.
+  if (datasetType != "POLYGON_MESH" && datasetType != "LINE_MESH")
   {
-    cfThrowMacro(fileName << ": the model describes '" << datasetType << "' data, not a polygon mesh");
+    cfThrowMacro(fileName << ": the model describes '" << datasetType << "' data, not a polygon or line mesh");
   }
 
   // Representer mesh.
@@ -604,15 +624,17 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   const Eigen::Index           N = static_cast<Eigen::Index>(dims[1]);
   TriangleMesh::PointArrayType points = Eigen::Map<const RowMajorMatrix>(pts.data(), 3, N).transpose();
   const auto                   cellsRaw = r.Int64s("/representer/cells", dims);
-  if (dims.size() != 2 || dims[0] != 3)
+  if (dims.size() != 2 || (dims[0] != 3 && dims[0] != 2))
   {
-    r.Fail("/representer/cells", "a 3×F array was expected");
+    r.Fail("/representer/cells", "a 3×F (triangles) or 2×L (lines) array was expected");
   }
-  TriangleMesh::TriangleArrayType cells =
-    Eigen::Map<const RowMajorIndexMatrix>(cellsRaw.data(), 3, static_cast<Eigen::Index>(dims[1])).transpose();
+  const RowMajorIndexMatrix cells = Eigen::Map<const RowMajorIndexMatrix>(cellsRaw.data(),
+                                                                          static_cast<Eigen::Index>(dims[0]),
+                                                                          static_cast<Eigen::Index>(dims[1]))
+                                      .transpose();
   if (cells.size() > 0 && (cells.minCoeff() < 0 || cells.maxCoeff() >= N))
   {
-    r.Fail("/representer/cells", "a triangle refers to a point outside [0, " + std::to_string(N) + ")");
+    r.Fail("/representer/cells", "a cell refers to a point outside [0, " + std::to_string(N) + ")");
   }
   if (!points.allFinite())
   {
@@ -717,6 +739,20 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
       {
         r.Fail(g + "/templateCells", "a triangle refers to a point outside the template");
       }
+      ShapeRepresenter::LineArrayType lines;
+      if (r.Exists(g + "/lines"))
+      {
+        const auto linesRaw = r.Int64s(g + "/lines", dims);
+        if (dims.size() != 2 || dims[1] != 2)
+        {
+          r.Fail(g + "/lines", "an L×2 array was expected");
+        }
+        lines = Eigen::Map<const RowMajorIndexMatrix>(linesRaw.data(), static_cast<Eigen::Index>(dims[0]), 2);
+        if (lines.size() > 0 && (lines.minCoeff() < 0 || lines.maxCoeff() >= np))
+        {
+          r.Fail(g + "/lines", "a line refers to a point outside the segment");
+        }
+      }
       const auto                idsRaw = r.Int64s(g + "/templatePointIds", dims);
       std::vector<std::int64_t> ids(idsRaw.begin(), idsRaw.end());
       auto                      mesh = TriangleMesh::New();
@@ -747,7 +783,7 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
       {
         r.Fail(g, "point count differs from the template's without template point ids");
       }
-      representer->AddSegmentSubset(name, mesh, ids, ntp, templateTri);
+      representer->AddSegmentSubset(name, mesh, ids, ntp, templateTri, std::move(lines));
     }
     if (offset != N)
     {
@@ -758,13 +794,21 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   {
     auto mesh = TriangleMesh::New();
     mesh->SetPoints(points);
-    mesh->SetTriangles(cells);
-    representer->AddSegmentSubset("shape", mesh, {}, N, cells);
+    if (cells.cols() == 2)
+    {
+      representer->AddLineSegment("shape", mesh, cells);
+    }
+    else
+    {
+      mesh->SetTriangles(cells);
+      representer->AddSegmentSubset("shape", mesh, {}, N, mesh->GetTriangles());
+    }
   }
 
   auto model = ShapeModel::New();
   model->SetParameters(representer, std::move(mean), std::move(basis), std::move(variance), noise);
 
+  const std::string        builder = r.Exists(StatismoBuilderGroup) ? StatismoBuilderGroup : FirstLayoutBuilderGroup;
   std::vector<std::string> subjectNames;
   if (r.Exists("/modelinfo/scores"))
   {
@@ -782,7 +826,22 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
         r.Fail("/cranioface/subjectNames", "one name per score column was expected");
       }
     }
-    model->SetScores(Eigen::Map<const RowMajorMatrix>(scoresRaw.data(), m, n), subjectNames);
+    else
+    {
+      // statismo's record of the samples, one URI per score column.
+      for (Eigen::Index i = 0; i < n && r.Exists(builder + "/dataInfo/URI_" + std::to_string(i)); ++i)
+      {
+        subjectNames.push_back(r.String(builder + "/dataInfo/URI_" + std::to_string(i)));
+      }
+      if (static_cast<Eigen::Index>(subjectNames.size()) != n)
+      {
+        subjectNames.clear();
+      }
+    }
+    if (n > 0) // m×0: a model without scores
+    {
+      model->SetScores(Eigen::Map<const RowMajorMatrix>(scoresRaw.data(), m, n), subjectNames);
+    }
   }
   if (r.Exists("/cranioface/landmarkPointIds"))
   {
@@ -817,14 +876,13 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   {
     buildTime = r.String("/modelinfo/build-time");
   }
-  const std::string b0 = "/modelinfo/builderInfo/builder_0";
-  if (r.Exists(b0 + "/builderName"))
+  if (r.Exists(builder + "/builderName"))
   {
-    builderName = r.String(b0 + "/builderName");
+    builderName = r.String(builder + "/builderName");
   }
-  if (r.Exists(b0 + "/parameters"))
+  if (r.Exists(builder + "/parameters"))
   {
-    Handle     group(H5Gopen2(file.get(), (b0 + "/parameters").c_str(), H5P_DEFAULT), H5Gclose);
+    Handle     group(H5Gopen2(file.get(), (builder + "/parameters").c_str(), H5P_DEFAULT), H5Gclose);
     H5G_info_t info;
     H5Gget_info(group.get(), &info);
     for (hsize_t k = 0; k < info.nlinks; ++k)
@@ -833,7 +891,7 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
       H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, linkName, sizeof(linkName), H5P_DEFAULT);
       try
       {
-        parameters[linkName] = r.String(b0 + "/parameters/" + linkName);
+        parameters[linkName] = r.String(builder + "/parameters/" + linkName);
       }
       catch (const itk::ExceptionObject &)
       {

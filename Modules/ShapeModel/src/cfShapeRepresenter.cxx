@@ -6,6 +6,30 @@
 
 namespace cf
 {
+namespace
+{
+/** The cells whose points are all kept, re-indexed by `newIndex` (-1 = dropped). */
+template <typename TCells>
+TCells
+KeptCells(const TCells & cells, const std::vector<TriangleMesh::IndexType> & newIndex)
+{
+  TCells       out(cells.rows(), cells.cols());
+  Eigen::Index kept = 0;
+  for (Eigen::Index f = 0; f < cells.rows(); ++f)
+  {
+    bool all = true;
+    for (Eigen::Index c = 0; c < cells.cols(); ++c)
+    {
+      out(kept, c) = newIndex[static_cast<size_t>(cells(f, c))];
+      all = all && out(kept, c) >= 0;
+    }
+    kept += all ? 1 : 0;
+  }
+  out.conservativeResize(kept, cells.cols());
+  return out;
+}
+} // namespace
+
 void
 ShapeRepresenter::AddSegment(const std::string & name, const TriangleMesh * reference)
 {
@@ -18,9 +42,19 @@ ShapeRepresenter::AddSegment(const std::string & name, const TriangleMesh * refe
 }
 
 void
+ShapeRepresenter::AddLineSegment(const std::string & name, const TriangleMesh * mesh, LineArrayType lines)
+{
+  if (mesh == nullptr)
+  {
+    cfThrowMacro("segment '" << name << "': no mesh");
+  }
+  this->AddSegmentSubset(name, mesh, {}, mesh->GetNumberOfPoints(), {}, std::move(lines));
+}
+
+void
 ShapeRepresenter::AddSegmentSubset(const std::string & name, const TriangleMesh * modelMesh,
                                    std::vector<IndexType> templatePointIds, IndexType templateNumberOfPoints,
-                                   const TriangleMesh::TriangleArrayType & templateTriangles)
+                                   const TriangleMesh::TriangleArrayType & templateTriangles, LineArrayType lines)
 {
   if (name.empty())
   {
@@ -55,8 +89,31 @@ ShapeRepresenter::AddSegmentSubset(const std::string & name, const TriangleMesh 
     cfThrowMacro("segment '" << name << "': " << modelMesh->GetNumberOfPoints() << " points but the template has "
                              << templateNumberOfPoints);
   }
+  if (lines.rows() > 0)
+  {
+    if (modelMesh->GetNumberOfTriangles() > 0 || templateTriangles.rows() > 0)
+    {
+      cfThrowMacro("segment '" << name << "': both triangles and lines (a segment's cells are of one kind)");
+    }
+    if (lines.minCoeff() < 0 || lines.maxCoeff() >= modelMesh->GetNumberOfPoints())
+    {
+      cfThrowMacro("segment '" << name << "': a line refers to a point outside [0, " << modelMesh->GetNumberOfPoints()
+                               << ")");
+    }
+  }
+  const bool hasTriangles = modelMesh->GetNumberOfTriangles() > 0 || templateTriangles.rows() > 0;
+  for (const auto & other : m_Segments)
+  {
+    const bool otherHasTriangles = other.Mesh->GetNumberOfTriangles() > 0 || other.TemplateTriangles.rows() > 0;
+    if ((lines.rows() > 0 && otherHasTriangles) || (hasTriangles && other.Lines.rows() > 0))
+    {
+      cfThrowMacro("segment '" << name << "': a representer holds triangle meshes or line meshes, not both (segment '"
+                               << other.Name << "' differs)");
+    }
+  }
   Segment s;
   s.Name = name;
+  s.Lines = std::move(lines);
   s.Mesh = TriangleMesh::New();
   s.Mesh->DeepCopy(modelMesh);
   // The validity of the template itself is not part of the shape description.
@@ -65,9 +122,23 @@ ShapeRepresenter::AddSegmentSubset(const std::string & name, const TriangleMesh 
   s.TemplateNumberOfPoints = templateNumberOfPoints;
   s.TemplateTriangles = templateTriangles;
   s.PointOffset = m_NumberOfPoints;
+  if (s.Lines.rows() > 0)
+  {
+    m_CellSize = 2;
+  }
   m_NumberOfPoints += modelMesh->GetNumberOfPoints();
   m_Segments.push_back(std::move(s));
   this->Modified();
+}
+
+void
+ShapeRepresenter::RequireTriangleCells(const std::string & what) const
+{
+  if (m_CellSize != 3)
+  {
+    cfThrowMacro(what << " is a line-mesh model (" << m_CellSize
+                      << "-point cells); a skull–face model of triangle meshes is needed");
+  }
 }
 
 const ShapeRepresenter::Segment &
@@ -178,6 +249,12 @@ const TriangleMesh::TriangleArrayType &
 ShapeRepresenter::GetSegmentTemplateTriangles(unsigned segment) const
 {
   return this->GetSegment(segment).TemplateTriangles;
+}
+
+const ShapeRepresenter::LineArrayType &
+ShapeRepresenter::GetSegmentLines(unsigned segment) const
+{
+  return this->GetSegment(segment).Lines;
 }
 
 ShapeRepresenter::ValidityType
@@ -334,24 +411,8 @@ ShapeRepresenter::CreateSubset(const ValidityType & keep) const
         kept.push_back(i);
       }
     }
-    std::vector<std::array<IndexType, 3>> tris;
-    const auto &                          T = s.Mesh->GetTriangles();
-    for (Eigen::Index f = 0; f < T.rows(); ++f)
-    {
-      const IndexType a = newIndex[static_cast<size_t>(T(f, 0))], b = newIndex[static_cast<size_t>(T(f, 1))],
-                      c = newIndex[static_cast<size_t>(T(f, 2))];
-      if (a >= 0 && b >= 0 && c >= 0)
-      {
-        tris.push_back({ a, b, c });
-      }
-    }
-    TriangleMesh::TriangleArrayType TT(static_cast<Eigen::Index>(tris.size()), 3);
-    for (size_t f = 0; f < tris.size(); ++f)
-    {
-      TT.row(static_cast<Eigen::Index>(f)) << tris[f][0], tris[f][1], tris[f][2];
-    }
     mesh->SetPoints(P);
-    mesh->SetTriangles(TT);
+    mesh->SetTriangles(KeptCells(s.Mesh->GetTriangles(), newIndex));
     for (const auto & kv : s.Mesh->GetPointDataArrays())
     {
       TriangleMesh::DataArrayType v(static_cast<Eigen::Index>(kept.size()), kv.second.Values.cols());
@@ -361,7 +422,8 @@ ShapeRepresenter::CreateSubset(const ValidityType & keep) const
       }
       mesh->SetPointData(kv.first, v, kv.second.Integral);
     }
-    out->AddSegmentSubset(s.Name, mesh, templateIds, s.TemplateNumberOfPoints, s.TemplateTriangles);
+    out->AddSegmentSubset(
+      s.Name, mesh, templateIds, s.TemplateNumberOfPoints, s.TemplateTriangles, KeptCells(s.Lines, newIndex));
   }
   return out;
 }
@@ -380,7 +442,7 @@ ShapeRepresenter::IsEquivalentTo(const ShapeRepresenter & other) const
     if (a.Name != b.Name || a.Mesh->GetNumberOfPoints() != b.Mesh->GetNumberOfPoints() ||
         a.TemplatePointIds != b.TemplatePointIds || a.TemplateNumberOfPoints != b.TemplateNumberOfPoints ||
         a.Mesh->GetTriangles().rows() != b.Mesh->GetTriangles().rows() ||
-        a.Mesh->GetTriangles() != b.Mesh->GetTriangles())
+        a.Mesh->GetTriangles() != b.Mesh->GetTriangles() || a.Lines.rows() != b.Lines.rows() || a.Lines != b.Lines)
     {
       return false;
     }
@@ -411,15 +473,43 @@ ShapeRepresenter::CreateUnionMesh() const
   return mesh;
 }
 
+ShapeRepresenter::CellArrayType
+ShapeRepresenter::CreateUnionCells() const
+{
+  IndexType count = 0;
+  for (const auto & s : m_Segments)
+  {
+    count += m_CellSize == 2 ? s.Lines.rows() : s.Mesh->GetNumberOfTriangles();
+  }
+  CellArrayType cells(count, m_CellSize);
+  IndexType     f = 0;
+  for (const auto & s : m_Segments)
+  {
+    const IndexType n = m_CellSize == 2 ? s.Lines.rows() : s.Mesh->GetNumberOfTriangles();
+    if (m_CellSize == 2)
+    {
+      cells.middleRows(f, n) = s.Lines.array() + s.PointOffset;
+    }
+    else
+    {
+      cells.middleRows(f, n) = s.Mesh->GetTriangles().array() + s.PointOffset;
+    }
+    f += n;
+  }
+  return cells;
+}
+
 void
 ShapeRepresenter::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfPoints: " << m_NumberOfPoints << '\n';
+  os << indent << "CellSize: " << m_CellSize << '\n';
   for (const auto & s : m_Segments)
   {
     os << indent << "Segment " << s.Name << ": offset " << s.PointOffset << ", " << s.Mesh->GetNumberOfPoints()
-       << " points of " << s.TemplateNumberOfPoints << ", " << s.Mesh->GetNumberOfTriangles() << " triangles\n";
+       << " points of " << s.TemplateNumberOfPoints << ", " << s.Mesh->GetNumberOfTriangles() << " triangles, "
+       << s.Lines.rows() << " lines\n";
   }
 }
 } // namespace cf

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 using namespace cf;
@@ -121,4 +122,57 @@ TEST(ShapeSampleSet, RejectsBadSubjects)
   const std::string e2 = ErrorOf([&] { samples->AddSubjectVector("eve", Eigen::VectorXd::Zero(9)); });
   EXPECT_NE(e2.find("eve"), std::string::npos) << e2;
   EXPECT_EQ(samples->GetNumberOfSubjects(), 0);
+}
+
+// statismo models of contours (its hand example) are line meshes: the representer holds their 2-point cells and
+// gives them back, and whatever needs triangles refuses it in one line.
+TEST(ShapeRepresenter, HoldsLineMeshesAndRefusesThemWhereTrianglesAreNeeded)
+{
+  const int                       n = 12;
+  TriangleMesh::PointArrayType    P(n, 3);
+  ShapeRepresenter::LineArrayType L(n, 2);
+  for (int i = 0; i < n; ++i)
+  {
+    P.row(i) << std::cos(0.5 * i), std::sin(0.5 * i), 0.0;
+    L.row(i) << i, (i + 1) % n; // a closed contour
+  }
+  auto contour = TriangleMesh::New();
+  contour->SetPoints(P);
+  auto rep = ShapeRepresenter::New();
+  rep->AddLineSegment("outline", contour, L);
+  EXPECT_EQ(rep->GetCellSize(), 2u);
+  EXPECT_TRUE(rep->GetSegmentLines(0) == L);
+  const auto cells = rep->CreateUnionCells();
+  ASSERT_EQ(cells.cols(), 2);
+  EXPECT_TRUE(cells == ShapeRepresenter::CellArrayType(L));
+  const std::string e = ErrorOf([&] { rep->RequireTriangleCells("hand.h5"); });
+  EXPECT_EQ(e, "hand.h5 is a line-mesh model (2-point cells); a skull–face model of triangle meshes is needed");
+
+  // the vectors work as for triangles
+  ShapeRepresenter::VectorType   x;
+  ShapeRepresenter::ValidityType valid;
+  rep->MeshesToVector({ contour.GetPointer() }, "contour", x, valid);
+  EXPECT_EQ((rep->VectorToMesh(x, 0)->GetPoints() - P).cwiseAbs().maxCoeff(), 0.0);
+
+  // a subset keeps the lines between kept points, re-indexed
+  ShapeRepresenter::ValidityType keep = ShapeRepresenter::ValidityType::Constant(n, true);
+  keep[3] = false;
+  const auto sub = rep->CreateSubset(keep);
+  EXPECT_EQ(sub->GetCellSize(), 2u);
+  ASSERT_EQ(sub->GetSegmentLines(0).rows(), n - 2);
+  EXPECT_EQ(sub->GetSegmentLines(0)(2, 0), 3); // old 4 → 5, the first line after the dropped point
+  EXPECT_EQ(sub->GetSegmentLines(0)(2, 1), 4);
+  EXPECT_FALSE(sub->IsEquivalentTo(*rep));
+
+  // a triangle representer is unchanged and passes; the two kinds do not mix
+  auto tri = test::MakeCraniofacialRepresenter(6);
+  EXPECT_EQ(tri->GetCellSize(), 3u);
+  EXPECT_EQ(tri->CreateUnionCells().cols(), 3);
+  EXPECT_EQ(ErrorOf([&] { tri->RequireTriangleCells("model.h5"); }), "");
+  EXPECT_NE(ErrorOf([&] { rep->AddSegment("face", tri->GetSegmentMesh(2)); }).find("not both"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { tri->AddLineSegment("outline", contour, L); }).find("not both"), std::string::npos);
+  ShapeRepresenter::LineArrayType outside = L;
+  outside(0, 1) = n;
+  EXPECT_NE(ErrorOf([&] { ShapeRepresenter::New()->AddLineSegment("outline", contour, outside); }).find("outside"),
+            std::string::npos);
 }
