@@ -220,22 +220,7 @@ TEST(FacePredictionCalibrator, RejectsTooFewSubjectsAndMissingBuilder)
 // model reader and the reconstructor refuse it in one line, the reader naming the file.
 TEST(FacePredictionCalibrator, SkullFaceUsesRefuseLineMeshModels)
 {
-  const int                       n = 20;
-  TriangleMesh::PointArrayType    P(n, 3);
-  ShapeRepresenter::LineArrayType L(n, 2);
-  for (int i = 0; i < n; ++i)
-  {
-    P.row(i) << std::cos(0.3 * i), std::sin(0.3 * i), 0.1 * i;
-    L.row(i) << i, (i + 1) % n;
-  }
-  auto contour = TriangleMesh::New();
-  contour->SetPoints(P);
-  auto rep = ShapeRepresenter::New();
-  rep->AddLineSegment("face", contour, L);
-  Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(3 * n, 1);
-  basis(0, 0) = 1.0;
-  auto model = ShapeModel::New();
-  model->SetParameters(rep, Eigen::Map<const Eigen::VectorXd>(P.data(), 3 * n), basis, Eigen::VectorXd::Ones(1), 0.0);
+  const auto        model = test::MakeContourModel();
   const std::string path = (std::filesystem::path(CRANIOFACE_TEST_OUTPUT_DIR) / "cfLineMeshModel.h5").string();
   FacePredictionCalibrationHDF5IO::Write(model, std::nullopt, path);
   std::optional<FacePredictionCalibration> calibration;

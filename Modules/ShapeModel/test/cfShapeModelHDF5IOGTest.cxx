@@ -406,31 +406,6 @@ const std::set<std::string> StatismoLayout = {
   "dataset /version/minorVersion int32 rank 0",
 };
 
-/** A closed contour model (what statismo's hand example is): 2-point cells, one segment. */
-ShapeModel::Pointer
-MakeLineModel()
-{
-  const int                       n = 40;
-  TriangleMesh::PointArrayType    P(n, 3);
-  ShapeRepresenter::LineArrayType L(n, 2);
-  for (int i = 0; i < n; ++i)
-  {
-    const double t = 6.283185307179586 * i / n;
-    P.row(i) << 30.0 * std::cos(t), 20.0 * std::sin(t), 0.0;
-    L.row(i) << i, (i + 1) % n;
-  }
-  auto contour = TriangleMesh::New();
-  contour->SetPoints(P);
-  auto rep = ShapeRepresenter::New();
-  rep->AddLineSegment("shape", contour, L);
-  const Eigen::VectorXd mean = Eigen::Map<const Eigen::VectorXd>(P.data(), 3 * n);
-  Eigen::MatrixXd       basis = Eigen::MatrixXd::Zero(3 * n, 2);
-  basis(0, 0) = 1.0;
-  basis(4, 1) = 1.0;
-  auto model = ShapeModel::New();
-  model->SetParameters(rep, mean, basis, Eigen::Vector2d(4.0, 1.0), 0.01);
-  return model;
-}
 } // namespace
 
 TEST(ShapeModelHDF5IO, WritesExactlyStatismosLayout)
@@ -524,7 +499,7 @@ TEST(ShapeModelHDF5IO, ReadsStatismosLineModel)
 // Line models we write keep their lines (in /representer/cells as statismo writes them, and in our segment table).
 TEST(ShapeModelHDF5IO, LineModelRoundTrip)
 {
-  auto              model = MakeLineModel();
+  auto              model = test::MakeContourModel(40);
   const std::string file = Output("cfShapeModelLines.h5");
   ShapeModelHDF5IO::Write(model, file);
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);

@@ -162,6 +162,30 @@ RelativeDifference(const Eigen::MatrixXd & a, const Eigen::MatrixXd & b)
 }
 
 ShapeModel::Pointer
+MakeContourModel(int points)
+{
+  TriangleMesh::PointArrayType    P(points, 3);
+  ShapeRepresenter::LineArrayType L(points, 2);
+  for (int i = 0; i < points; ++i)
+  {
+    const double t = 6.283185307179586 * i / points;
+    P.row(i) << 30.0 * std::cos(t), 20.0 * std::sin(t), 0.0;
+    L.row(i) << i, (i + 1) % points;
+  }
+  auto contour = TriangleMesh::New();
+  contour->SetPoints(P);
+  auto rep = ShapeRepresenter::New();
+  rep->AddLineSegment("shape", contour, L);
+  Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(3 * points, 2);
+  basis(0, 0) = 1.0;
+  basis(4, 1) = 1.0;
+  auto model = ShapeModel::New();
+  model->SetParameters(
+    rep, Eigen::Map<const Eigen::VectorXd>(P.data(), 3 * points), basis, Eigen::Vector2d(4.0, 1.0), 0.01);
+  return model;
+}
+
+ShapeModel::Pointer
 BuildModel(const ShapeSampleSet * samples, unsigned modes)
 {
   auto estimator = PCAShapeModelEstimator::New();

@@ -49,6 +49,12 @@ MakeGaussianShapeModel(const ShapeRepresenter * representer, int q, double noise
 GaussianShapeModel
 MakeSkullFaceModel(const ShapeRepresenter * rep, int shared, int skullOnly, int faceOnly, double noise, unsigned seed);
 
+/** A line-mesh model like statismo's hand example: one segment "shape", a closed ellipse of `points` points
+ * (2-point cells i → i+1, the last back to 0), two modes (x of point 0 with variance 4, y of point 1 with 1), σ² 0.01.
+ */
+ShapeModel::Pointer
+MakeContourModel(int points = 40);
+
 /** PCA of `samples` (no alignment): `modes` modes, or every mode with non-zero variance when 0. */
 ShapeModel::Pointer
 BuildModel(const ShapeSampleSet * samples, unsigned modes = 0);
