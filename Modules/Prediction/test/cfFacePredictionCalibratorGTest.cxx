@@ -215,3 +215,37 @@ TEST(FacePredictionCalibrator, RejectsTooFewSubjectsAndMissingBuilder)
   EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(1, 10), 0u);
   EXPECT_EQ(FacePredictionCalibrator::FeasibleNumberOfFolds(0, 10), 0u);
 }
+
+// A statismo model of contours (line mesh, as statismo's hand example) is not a skull–face model: the skull–face
+// model reader and the reconstructor refuse it in one line, the reader naming the file.
+TEST(FacePredictionCalibrator, SkullFaceUsesRefuseLineMeshModels)
+{
+  const auto        model = test::MakeContourModel();
+  const std::string path = (std::filesystem::path(CRANIOFACE_TEST_OUTPUT_DIR) / "cfLineMeshModel.h5").string();
+  FacePredictionCalibrationHDF5IO::Write(model, std::nullopt, path);
+  std::optional<FacePredictionCalibration> calibration;
+  try
+  {
+    FacePredictionCalibrationHDF5IO::Read(path, calibration);
+    ADD_FAILURE() << "a line-mesh model was read as a skull–face model";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_EQ(std::string(e.GetDescription()),
+              path + " is a line-mesh model (2-point cells); a skull–face model of triangle meshes is needed");
+  }
+  auto reconstructor = FaceFromSkullReconstructor::New();
+  reconstructor->SetModel(model);
+  try
+  {
+    reconstructor->Update();
+    ADD_FAILURE() << "the reconstructor accepted a line-mesh model";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("face reconstruction: the model is a line-mesh model"),
+              std::string::npos)
+      << e.GetDescription();
+  }
+  std::remove(path.c_str());
+}
