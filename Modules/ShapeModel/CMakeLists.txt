@@ -11,6 +11,7 @@ cf_add_module(ShapeModel
     src/cfPCAShapeModelEstimator.cxx
     src/cfGeneralizedProcrustesFilter.cxx
     src/cfShapeModelHDF5IO.cxx
+    src/cfShapeModelModes.cxx
   DEPENDS Core)
 target_include_directories(CranioFaceShapeModel PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(CranioFaceShapeModel PRIVATE ${HDF5_C_LIBRARIES})
@@ -30,6 +31,7 @@ cf_add_gtest(ShapeModel cfShapeModelGTests
     test/cfPCAShapeModelEstimatorGTest.cxx
     test/cfGeneralizedProcrustesFilterGTest.cxx
     test/cfShapeModelHDF5IOGTest.cxx
+    test/cfShapeModelModesGTest.cxx
   LIBRARIES cfShapeModelTestData ${HDF5_C_LIBRARIES})
 if(TARGET cfShapeModelGTests)
   target_include_directories(cfShapeModelGTests PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -1,18 +1,23 @@
 #ifndef cfSVGPlot_h
 #define cfSVGPlot_h
-// A minimal SVG chart writer for the study's figures (line series and bars with axes, ticks and a legend), so the
-// report needs no plotting package.
+// A minimal SVG chart writer (line series and bars with axes, ticks and a legend) for figures and plots a program
+// writes itself, so neither a report nor a CLI needs a plotting package or an X server: the phantom study's figures,
+// ExploreShapeModel's explained-variance plot.
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace cf
 {
+/** \class SVGPlot
+ * \brief An SVG chart of line and bar series. \ingroup CranioFaceIO */
 class SVGPlot
 {
 public:
