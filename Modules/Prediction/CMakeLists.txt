@@ -9,6 +9,7 @@ cf_add_module(Prediction
     src/cfFaceFromSkullReconstructor.cxx
     src/cfFacePredictionCalibrator.cxx
     src/cfShapeModelEvaluation.cxx
+    src/cfSkullFaceModes.cxx
   DEPENDS Core IO ShapeModel)
 
 cf_add_gtest(Prediction cfPredictionGTests
@@ -17,4 +18,5 @@ cf_add_gtest(Prediction cfPredictionGTests
     test/cfFaceFromSkullReconstructorGTest.cxx
     test/cfFacePredictionCalibratorGTest.cxx
     test/cfShapeModelEvaluationGTest.cxx
+    test/cfSkullFaceModesGTest.cxx
   LIBRARIES cfShapeModelTestData)
