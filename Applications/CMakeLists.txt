@@ -7,7 +7,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/CLI/CMakeLists.txt AND TARGET CranioFaceIO
   endif()
 endif()
 foreach(_app HeadPhantom CraniofacialSurfaces TemplateMeshRegistration BuildCraniofacialModel ReconstructFace
-    EvaluateCraniofacialModel FitCraniofacialCohort BuildCraniofacialTemplates)
+    EvaluateCraniofacialModel FitCraniofacialCohort BuildCraniofacialTemplates ExploreShapeModel)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_app}/CMakeLists.txt AND TARGET CranioFaceCLI)
     add_subdirectory(${_app})
   endif()

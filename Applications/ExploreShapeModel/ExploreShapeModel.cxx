@@ -1,0 +1,314 @@
+// ExploreShapeModel: any statistical shape model file (ours or statismo's) -> its mean and mean ± k·σ of chosen
+// modes as meshes, the explained variance per mode as a table and a plot, and for a skull-face model the face that
+// goes with each skull mode (3D Slicer CLI module).
+#include "cfCLIModule.h"
+#include "cfCLIOptionGroups.h"
+#include "cfCSVTable.h"
+#include "cfFacePredictionCalibrationHDF5IO.h"
+#include "cfMeshIO.h"
+#include "cfSVGPlot.h"
+#include "cfShapeModelModes.h"
+#include "cfSkullFaceModes.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace
+{
+cf::CSVTable
+VarianceTable(const std::vector<cf::ModeVariance> & rows)
+{
+  cf::CSVTable table({ "mode", "variance", "standard_deviation", "explained_fraction", "cumulative_fraction" });
+  for (const auto & r : rows)
+  {
+    table.AddRow({ cf::CSVTable::Format(static_cast<long long>(r.Mode)),
+                   cf::CSVTable::Format(r.Variance),
+                   cf::CSVTable::Format(r.StandardDeviation),
+                   cf::CSVTable::Format(r.ExplainedFraction),
+                   cf::CSVTable::Format(r.CumulativeFraction) });
+  }
+  return table;
+}
+
+/** A scree plot: each mode's explained fraction as bars, the cumulative fraction as a line. */
+void
+WriteVariancePlot(const std::vector<cf::ModeVariance> & rows, const std::string & title, const std::string & path)
+{
+  cf::SVGPlot::Series bars{ "explained fraction", {}, {}, "#1f77b4", true };
+  cf::SVGPlot::Series cumulative{ "cumulative fraction", {}, {}, "#d62728" };
+  for (const auto & r : rows)
+  {
+    bars.X.push_back(r.Mode);
+    bars.Y.push_back(r.ExplainedFraction);
+    cumulative.X.push_back(r.Mode);
+    cumulative.Y.push_back(r.CumulativeFraction);
+  }
+  cf::SVGPlot plot(title, "mode", "fraction of the model's variance");
+  plot.Add(bars);
+  plot.Add(cumulative);
+  plot.Write(path);
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  auto                       modes = cf::ShapeModelModes::New(); // the defaults
+  cf::cli::ModuleDescription m("ExploreShapeModel");
+  m.Title("Explore Shape Model")
+    .Category("CranioFace")
+    .Version("0.1.0")
+    .Description("Looks inside a statistical shape model file (BuildCraniofacialModel's, or any statismo model): the "
+                 "mean, and the mean minus and plus k standard deviations along a mode, as meshes; the variance each "
+                 "mode explains as a table and a plot; a folder with the mean and both sides of the first modes. For "
+                 "a skull-face model, the modes of the skull alone and the face predicted for the skull at mean ± k "
+                 "standard deviations. Modes are numbered from 1 (mode 1 has the largest variance). A model of "
+                 "several segments gives one mesh with all of them and the point array Segment (--segments to choose).")
+    .Contributor("CranioFace developers")
+    .License("Apache 2.0");
+
+  m.Group("Input/Output", "Model and what to write");
+  m.AddFile("inputModel", "Model (.h5)").Index(0).FileExtensions(".h5");
+  m.AddGeometry("outputMean", "Mean")
+    .LongFlag("mean")
+    .Output()
+    .FileExtensions(cf::MeshFileExtensions)
+    .Description("The model's mean shape");
+  m.AddGeometry("outputMinus", "Mean - k sd")
+    .LongFlag("modeMinus")
+    .Output()
+    .FileExtensions(cf::MeshFileExtensions)
+    .Description("The mean minus k standard deviations along --mode");
+  m.AddGeometry("outputPlus", "Mean + k sd")
+    .LongFlag("modePlus")
+    .Output()
+    .FileExtensions(cf::MeshFileExtensions)
+    .Description("The mean plus k standard deviations along --mode");
+  m.AddTable("varianceTable", "Explained variance")
+    .LongFlag("varianceTable")
+    .Output()
+    .FileExtensions(".csv")
+    .Description("CSV: mode, variance (mm²), standard deviation (mm), explained fraction, cumulative fraction");
+  m.AddFile("variancePlot", "Explained variance plot")
+    .LongFlag("variancePlot")
+    .Output()
+    .FileExtensions(".svg")
+    .Description("SVG: each mode's explained fraction (bars) and the cumulative fraction (line)");
+  m.AddDirectory("outputDirectory", "Modes folder")
+    .LongFlag("outputDirectory")
+    .Output()
+    .Description("For batch use: mean, mode_NN_minusKsd and mode_NN_plusKsd of the first --numberOfModes modes (or "
+                 "--modes), variance.csv and variance.svg; for a skull-face model also skullmode_NN_{minus,plus}Ksd_"
+                 "{skull,face} and skull_variance.csv. Names sort in reading order");
+
+  m.Group("Modes", "Which modes and how far");
+  m.AddInteger("mode", "Mode")
+    .LongFlag("mode")
+    .Default(static_cast<long long>(modes->GetMode()))
+    .Constraints(1, 10000, 1)
+    .Description("The mode of --modeMinus/--modePlus and, for the skull outputs, the skull mode (from 1)");
+  m.AddDouble("standardDeviations", "k (standard deviations)")
+    .LongFlag("standardDeviations")
+    .Default(modes->GetStandardDeviations())
+    .Description("How far either side of the mean, in standard deviations of the mode (> 0)");
+  m.AddInteger("numberOfModes", "Modes in the folder")
+    .LongFlag("numberOfModes")
+    .Default(static_cast<long long>(modes->GetNumberOfModes()))
+    .Constraints(1, 10000, 1)
+    .Description("--outputDirectory: the first modes written (fewer when the model has fewer)");
+  m.AddIntegerVector("modes", "Mode list")
+    .LongFlag("modes")
+    .Description("--outputDirectory: these modes instead of the first --numberOfModes (e.g. 1,2,5)");
+  m.AddStringVector("segments", "Segments")
+    .LongFlag("segments")
+    .Description("Only these segments in the model meshes (e.g. face); default all, side by side in one mesh");
+  m.AddStringEnumeration("meshFormat", "Folder mesh format", { "vtk", "vtp", "stl", "ply", "obj" })
+    .LongFlag("meshFormat")
+    .Description("--outputDirectory: the meshes' file format");
+
+  m.Group("Skull and face", "For a skull-face model: the skull's own modes and the face predicted for them");
+  m.AddGeometry("outputSkullMinus", "Skull - k sd")
+    .LongFlag("skullMinus")
+    .Output()
+    .FileExtensions(cf::MeshFileExtensions)
+    .Description("The mean skull minus k standard deviations along skull mode --mode (all bone segments)");
+  m.AddGeometry("outputSkullPlus", "Skull + k sd")
+    .LongFlag("skullPlus")
+    .Output()
+    .FileExtensions(cf::MeshFileExtensions)
+    .Description("The mean skull plus k standard deviations along skull mode --mode");
+  m.AddGeometry("outputFaceMinus", "Face of skull - k sd")
+    .LongFlag("faceMinus")
+    .Output()
+    .FileExtensions(cf::MeshFileExtensions)
+    .Description("The face predicted for --skullMinus (with PredictedStd for posterior)");
+  m.AddGeometry("outputFacePlus", "Face of skull + k sd")
+    .LongFlag("facePlus")
+    .Output()
+    .FileExtensions(cf::MeshFileExtensions)
+    .Description("The face predicted for --skullPlus");
+  m.AddTable("skullVarianceTable", "Skull explained variance")
+    .LongFlag("skullVarianceTable")
+    .Output()
+    .FileExtensions(".csv")
+    .Description("CSV like --varianceTable for the skull's modes");
+  cf::cli::AddPredictionMethodOption(m);
+
+  m.Group("Results", "Figures of the model");
+  m.AddReturnInteger("modelModes", "Modes of the model");
+  m.AddReturnDouble("totalVariance", "Total variance (mm²)");
+  m.AddReturnDouble("modeStandardDeviation", "Standard deviation of --mode (mm)");
+  m.AddReturnDouble("modeExplainedFraction", "Explained fraction of --mode");
+
+  return cf::cli::Run(argc, argv, m, [&modes](cf::cli::Context & ctx) {
+    // The reconstructor's warnings are multi-line ITK text, and the viewer's faces are illustrations.
+    itk::Object::GlobalWarningDisplayOff();
+    ctx.StartStage("Read model");
+    const std::string                            modelFile = ctx.GetString("inputModel");
+    std::optional<cf::FacePredictionCalibration> calibration;
+    cf::ShapeModel::Pointer model = cf::FacePredictionCalibrationHDF5IO::Read(modelFile, calibration);
+    modes->SetModel(model, modelFile);
+    modes->SetStandardDeviations(ctx.GetDouble("standardDeviations"));
+    modes->SetMode(static_cast<unsigned>(ctx.GetInteger("mode")));
+    modes->SetNumberOfModes(static_cast<unsigned>(ctx.GetInteger("numberOfModes")));
+    if (ctx.IsSet("segments"))
+    {
+      modes->SetSegments(ctx.GetStringVector("segments"));
+    }
+    std::vector<unsigned> list;
+    if (ctx.IsSet("modes"))
+    {
+      for (const long long j : ctx.GetIntegerVector("modes"))
+      {
+        list.push_back(j < 1 ? 0u : static_cast<unsigned>(j));
+      }
+    }
+    const unsigned mode = modes->GetMode();
+    const double   k = modes->GetStandardDeviations();
+    modes->RequireMode(mode);
+    const std::vector<unsigned> batch = modes->GetBatchModes(list);
+    const auto                  variances = modes->GetModeVariances();
+
+    // Skull modes: asked for explicitly (a one-segment model is an error), or in the folder of a skull-face model.
+    bool skullAsked = false;
+    for (const char * p :
+         { "outputSkullMinus", "outputSkullPlus", "outputFaceMinus", "outputFacePlus", "skullVarianceTable" })
+    {
+      skullAsked = skullAsked || ctx.IsSet(p);
+    }
+    cf::SkullFaceModes::Pointer skull;
+    if (skullAsked || ctx.IsSet("outputDirectory"))
+    {
+      try
+      {
+        skull = cf::SkullFaceModes::New();
+        skull->SetModel(model, modelFile, calibration);
+        skull->GetReconstructor()->SetMethod(cf::FacePredictionMethodFromName(ctx.GetString("method")));
+        if (skullAsked)
+        {
+          skull->RequireSkullMode(mode);
+        }
+      }
+      catch (const itk::ExceptionObject &)
+      {
+        if (skullAsked)
+        {
+          throw;
+        }
+        skull = nullptr; // a folder of a model without a skull holds the model's modes only
+      }
+    }
+    ctx.EndStage();
+
+    ctx.StartStage("Write meshes");
+    const auto write = [](const cf::TriangleMesh * mesh, const std::string & path) { cf::WriteMesh(mesh, path); };
+    if (ctx.IsSet("outputMean"))
+    {
+      write(modes->MakeMesh(model->GetMean()), ctx.OutputPath("outputMean"));
+    }
+    if (ctx.IsSet("outputMinus"))
+    {
+      write(modes->MakeMesh(modes->GetModeShape(mode, -k)), ctx.OutputPath("outputMinus"));
+    }
+    if (ctx.IsSet("outputPlus"))
+    {
+      write(modes->MakeMesh(modes->GetModeShape(mode, k)), ctx.OutputPath("outputPlus"));
+    }
+    if (ctx.IsSet("varianceTable"))
+    {
+      VarianceTable(variances).Write(ctx.OutputPath("varianceTable"));
+    }
+    if (ctx.IsSet("variancePlot"))
+    {
+      WriteVariancePlot(variances,
+                        std::filesystem::path(modelFile).filename().string() + ": explained variance",
+                        ctx.OutputPath("variancePlot"));
+    }
+    // The skull at mean ± kσ of one skull mode, as one mesh of its bone segments, and the face predicted for it.
+    const auto writeSkullMode =
+      [&](unsigned j, double kj, const std::string & skullPath, const std::string & facePath) {
+        const cf::ShapeModel::VectorType x = skull->GetSkullModeShape(j, kj);
+        if (!skullPath.empty())
+        {
+          write(modes->MakeMesh(x, skull->GetKnownSegments()), skullPath);
+        }
+        if (!facePath.empty())
+        {
+          write(skull->MakeFaceMesh(skull->PredictFace(x)), facePath);
+        }
+      };
+    const auto pathIfSet = [&ctx](const char * name) { return ctx.IsSet(name) ? ctx.OutputPath(name) : std::string(); };
+    if (skullAsked)
+    {
+      writeSkullMode(mode, -k, pathIfSet("outputSkullMinus"), pathIfSet("outputFaceMinus"));
+      writeSkullMode(mode, k, pathIfSet("outputSkullPlus"), pathIfSet("outputFacePlus"));
+      if (ctx.IsSet("skullVarianceTable"))
+      {
+        VarianceTable(cf::ComputeModeVariances(skull->GetSkullVariance())).Write(ctx.OutputPath("skullVarianceTable"));
+      }
+    }
+    if (ctx.IsSet("outputDirectory"))
+    {
+      const std::filesystem::path folder = ctx.OutputPath("outputDirectory");
+      const std::string           ext = "." + ctx.GetString("meshFormat");
+      write(modes->MakeMesh(model->GetMean()), (folder / ("mean" + ext)).string());
+      for (const unsigned j : batch)
+      {
+        for (const double kj : { -k, k })
+        {
+          write(modes->MakeMesh(modes->GetModeShape(j, kj)), (folder / (modes->MakeShapeName(j, kj) + ext)).string());
+        }
+      }
+      VarianceTable(variances).Write((folder / "variance.csv").string());
+      WriteVariancePlot(variances,
+                        std::filesystem::path(modelFile).filename().string() + ": explained variance",
+                        (folder / "variance.svg").string());
+      if (skull)
+      {
+        for (const unsigned j : batch)
+        {
+          if (j > skull->GetNumberOfSkullModes())
+          {
+            break;
+          }
+          for (const double kj : { -k, k })
+          {
+            const std::string name = modes->MakeShapeName(j, kj, "skullmode");
+            writeSkullMode(
+              j, kj, (folder / (name + "_skull" + ext)).string(), (folder / (name + "_face" + ext)).string());
+          }
+        }
+        VarianceTable(cf::ComputeModeVariances(skull->GetSkullVariance()))
+          .Write((folder / "skull_variance.csv").string());
+      }
+    }
+    ctx.EndStage();
+
+    ctx.SetReturn("modelModes", static_cast<long long>(model->GetNumberOfModes()));
+    ctx.SetReturn("totalVariance", model->GetVariance().sum());
+    ctx.SetReturn("modeStandardDeviation", variances[mode - 1].StandardDeviation);
+    ctx.SetReturn("modeExplainedFraction", variances[mode - 1].ExplainedFraction);
+    return 0;
+  });
+}
