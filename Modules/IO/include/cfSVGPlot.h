@@ -73,7 +73,8 @@ public:
     o << std::fixed << std::setprecision(1);
     o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
       << "\" font-family=\"sans-serif\" font-size=\"13\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    o << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << m_Title << "</text>\n";
+    o << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << Escape(m_Title)
+      << "</text>\n";
     for (double y = 0; y <= y1 + 1e-9; y += ystep)
     {
       o << "<line x1=\"" << L << "\" x2=\"" << W - R << "\" y1=\"" << py(y) << "\" y2=\"" << py(y)
@@ -88,9 +89,9 @@ public:
     o << "<line x1=\"" << L << "\" x2=\"" << W - R << "\" y1=\"" << H - B << "\" y2=\"" << H - B
       << "\" stroke=\"black\"/>\n<line x1=\"" << L << "\" x2=\"" << L << "\" y1=\"" << T << "\" y2=\"" << H - B
       << "\" stroke=\"black\"/>\n";
-    o << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">" << m_XLabel
+    o << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">" << Escape(m_XLabel)
       << "</text>\n<text transform=\"translate(18," << (T + H - B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-      << m_YLabel << "</text>\n";
+      << Escape(m_YLabel) << "</text>\n";
     const size_t bars =
       static_cast<size_t>(std::count_if(m_Series.begin(), m_Series.end(), [](const Series & s) { return s.Bars; }));
     size_t bar = 0;
@@ -120,7 +121,7 @@ public:
       }
       const double ly = T + 8 + 18.0 * static_cast<double>(k);
       o << "<rect x=\"" << W - R - 200 << "\" y=\"" << ly - 9 << "\" width=\"14\" height=\"10\" fill=\"" << s.Colour
-        << "\"/><text x=\"" << W - R - 180 << "\" y=\"" << ly << "\">" << s.Name << "</text>\n";
+        << "\"/><text x=\"" << W - R - 180 << "\" y=\"" << ly << "\">" << Escape(s.Name) << "</text>\n";
     }
     o << "</svg>\n";
     const std::string tmp = path + ".partial";
@@ -139,6 +140,20 @@ public:
   }
 
 private:
+  /** Text as SVG character data (a file name may hold '&' or '<'). */
+  static std::string
+  Escape(const std::string & text)
+  {
+    std::string out;
+    for (const char c : text)
+    {
+      out += c == '&'   ? std::string("&amp;")
+             : c == '<' ? std::string("&lt;")
+             : c == '>' ? std::string("&gt;")
+                        : std::string(1, c);
+    }
+    return out;
+  }
   static double
   NiceStep(double raw)
   {
