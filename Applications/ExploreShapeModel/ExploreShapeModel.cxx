@@ -222,6 +222,8 @@ main(int argc, char * argv[])
     ctx.EndStage();
 
     ctx.StartStage("Write meshes");
+    // Every mesh goes out here, so line-mesh models (statismo's hand, once the representer holds 2-point cells) need
+    // their lines written in this one place and in ShapeModelModes::MakeMesh.
     const auto write = [](const cf::TriangleMesh * mesh, const std::string & path) { cf::WriteMesh(mesh, path); };
     if (ctx.IsSet("outputMean"))
     {
