@@ -69,7 +69,10 @@ main(int argc, char * argv[])
     .License("Apache 2.0");
 
   m.Group("Input/Output", "Model and what to write");
-  m.AddFile("inputModel", "Model (.h5)").Index(0).FileExtensions(".h5");
+  m.AddFile("inputModel", "Model (.h5)")
+    .Index(0)
+    .FileExtensions(".h5")
+    .Description("A statismo model file: BuildCraniofacialModel's, FitCraniofacialCohort's, statismo's or scalismo's");
   m.AddGeometry("outputMean", "Mean")
     .LongFlag("mean")
     .Output()

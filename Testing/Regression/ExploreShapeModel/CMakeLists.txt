@@ -22,7 +22,7 @@ cf_add_slicer_cli_invocation_test(ExploreShapeModel SlicerRun
 set_tests_properties(ExploreShapeModel.SlicerRun PROPERTIES FIXTURES_REQUIRED ExploreShapeModelModel)
 
 cf_add_gtest(ShapeModel cfExploreShapeModelCLIRegressionGTests SOURCES cfExploreShapeModelCLIRegressionGTest.cxx
-  LIBRARIES CranioFacePrediction CranioFaceIO
+  LIBRARIES CranioFacePrediction CranioFaceIO VTK::IOLegacy
   PROPERTIES FIXTURES_REQUIRED ExploreShapeModelModel LABELS CLI)
 target_include_directories(cfExploreShapeModelCLIRegressionGTests PRIVATE
   ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)

@@ -5,6 +5,10 @@
 #include "cfMeshIO.h"
 #include "cfShapeModelHDF5IO.h"
 
+#include <vtkPolyData.h>
+#include <vtkPolyDataReader.h>
+#include <vtkSmartPointer.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -204,4 +208,38 @@ TEST(ExploreShapeModelCLI, BadInputsAreRefusedInOneLineWithNothingWritten)
   const auto ok = RunCLI(CF_EXPLORE_CLI, (dir / "single.h5").string() + " --modePlus " + out + " --quiet", dir);
   EXPECT_EQ(ok.ExitCode, 0);
   EXPECT_TRUE(fs::exists(out));
+}
+
+// statismo's own example model, a line mesh (2-D hand contours, cells 2×1590): the mean and modes must come out as
+// lines. Skipped while the model reader refuses line cells (issue 15, part 1 teaches the representer to hold them).
+TEST(ExploreShapeModelCLI, StatismoHandModelIsWrittenAsLines)
+{
+  const fs::path hand = fs::path(CRANIOFACE_DATA_DIR) / "statismo" / "statismo-hand-model.h5";
+  if (!fs::exists(hand))
+  {
+    GTEST_SKIP() << hand << " is absent (../shared/data)";
+  }
+  try
+  {
+    cf::ShapeModelHDF5IO::Read(hand.string());
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    GTEST_SKIP() << "the model reader does not read line meshes yet: " << e.GetDescription();
+  }
+  const fs::path dir = cf::regression::FreshTestFolder("ExploreShapeModelCLI", "Hand");
+  const auto     r = RunCLI(CF_EXPLORE_CLI,
+                        hand.string() + " --mean " + (dir / "mean.vtk").string() + " --outputDirectory " +
+                          (dir / "modes").string() + " --quiet",
+                        dir);
+  ASSERT_EQ(r.ExitCode, 0) << (r.StderrLines.empty() ? "" : r.StderrLines.front());
+  for (const fs::path file : { dir / "mean.vtk", dir / "modes" / "mode_03_plus3sd.vtk" })
+  {
+    auto reader = vtkSmartPointer<vtkPolyDataReader>::New();
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    EXPECT_EQ(reader->GetOutput()->GetNumberOfPoints(), 1590) << file;
+    EXPECT_EQ(reader->GetOutput()->GetNumberOfLines(), 1590) << file;
+    EXPECT_EQ(reader->GetOutput()->GetNumberOfPolys(), 0) << file;
+  }
 }
