@@ -38,18 +38,21 @@ MakeKnownModel(const ShapeRepresenter * rep)
   return model;
 }
 
-std::string
-Error(const std::function<void()> & f)
+/** Runs `f`, which must throw one line containing `expected`. */
+void
+ExpectError(const std::function<void()> & f, const std::string & expected)
 {
   try
   {
     f();
+    ADD_FAILURE() << "no error, expected '" << expected << "'";
   }
   catch (const itk::ExceptionObject & e)
   {
-    return e.GetDescription();
+    const std::string what = e.GetDescription();
+    EXPECT_NE(what.find(expected), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
-  return "";
 }
 } // namespace
 
@@ -103,7 +106,7 @@ TEST(ShapeModelModes, OneMeshHoldsEverySegmentWithItsLabelOrTheChosenOnes)
   EXPECT_EQ(face->GetNumberOfPoints(), rep->GetSegmentNumberOfPoints(f));
   EXPECT_EQ(face->GetPointData(ShapeModelModes::SegmentArrayName)(0, 0), f);
   EXPECT_EQ(face->GetPoints().row(0).transpose(), y.segment<3>(3 * rep->GetSegmentPointOffset(f)));
-  EXPECT_NE(Error([&] { modes->SetSegments({ "skull" }); }).find("no segment 'skull'"), std::string::npos);
+  ExpectError([&] { modes->SetSegments({ "skull" }); }, "no segment 'skull'");
 }
 
 TEST(ShapeModelModes, ExplainedFractionsSumToOne)
@@ -125,7 +128,7 @@ TEST(ShapeModelModes, ExplainedFractionsSumToOne)
   EXPECT_EQ(rows[0].Mode, 1u);
   EXPECT_NEAR(rows[0].ExplainedFraction, 9.0 / 14.0, 1e-15);
   EXPECT_EQ(rows[2].CumulativeFraction, 1.0);
-  EXPECT_NE(Error([] { ComputeModeVariances(Eigen::Vector2d(0.0, 0.0)); }).find("no variance"), std::string::npos);
+  ExpectError([] { ComputeModeVariances(Eigen::Vector2d(0.0, 0.0)); }, "no variance");
 }
 
 TEST(ShapeModelModes, BadModesAndStandardDeviationsAreRefusedInOneLine)
@@ -134,16 +137,13 @@ TEST(ShapeModelModes, BadModesAndStandardDeviationsAreRefusedInOneLine)
   auto model = MakeKnownModel(rep);
   auto modes = ShapeModelModes::New();
   modes->SetModel(model, "known.h5");
-  const std::string beyond = Error([&] { modes->RequireMode(4); });
-  EXPECT_NE(beyond.find("known.h5: no mode 4 (the model has 3 modes"), std::string::npos) << beyond;
-  EXPECT_NE(Error([&] { modes->GetModeShape(0, 1.0); }).find("no mode 0"), std::string::npos);
-  EXPECT_NE(Error([&] { modes->GetBatchModes({ 1, 7 }); }).find("no mode 7"), std::string::npos);
+  ExpectError([&] { modes->RequireMode(4); }, "known.h5: no mode 4 (the model has 3 modes");
+  ExpectError([&] { modes->GetModeShape(0, 1.0); }, "no mode 0");
+  ExpectError([&] { modes->GetBatchModes({ 1, 7 }); }, "no mode 7");
   for (const double k :
        { 0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity() })
   {
-    const std::string e = Error([&] { modes->SetStandardDeviations(k); });
-    EXPECT_NE(e.find("standardDeviations"), std::string::npos) << k;
-    EXPECT_EQ(e.find('\n'), std::string::npos);
+    ExpectError([&] { modes->SetStandardDeviations(k); }, "standardDeviations");
   }
   EXPECT_EQ(modes->GetStandardDeviations(), 3.0);
 }
