@@ -11,6 +11,7 @@ cf_add_module(ShapeModel
     src/cfPCAShapeModelEstimator.cxx
     src/cfGeneralizedProcrustesFilter.cxx
     src/cfShapeModelHDF5IO.cxx
+    src/cfShapeModelModes.cxx
   DEPENDS Core
   ITK ITKCommon
   PRIVATE_LIBRARIES HDF5::HDF5)
@@ -29,6 +30,7 @@ cf_add_gtest(ShapeModel cfShapeModelGTests
     test/cfPCAShapeModelEstimatorGTest.cxx
     test/cfGeneralizedProcrustesFilterGTest.cxx
     test/cfShapeModelHDF5IOGTest.cxx
+    test/cfShapeModelModesGTest.cxx
   LIBRARIES cfShapeModelTestData ${HDF5_C_LIBRARIES})
 if(TARGET cfShapeModelGTests)
   target_include_directories(cfShapeModelGTests PRIVATE ${HDF5_INCLUDE_DIRS})
