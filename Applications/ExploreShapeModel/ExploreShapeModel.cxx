@@ -170,7 +170,7 @@ main(int argc, char * argv[])
     ctx.StartStage("Read model");
     const std::string                            modelFile = ctx.GetString("inputModel");
     std::optional<cf::FacePredictionCalibration> calibration;
-    cf::ShapeModel::Pointer model = cf::FacePredictionCalibrationHDF5IO::Read(modelFile, calibration);
+    cf::ShapeModel::Pointer model = cf::FacePredictionCalibrationHDF5IO::ReadAnyModel(modelFile, calibration);
     modes->SetModel(model, modelFile);
     modes->SetStandardDeviations(ctx.GetDouble("standardDeviations"));
     modes->SetMode(static_cast<unsigned>(ctx.GetInteger("mode")));
@@ -225,9 +225,18 @@ main(int argc, char * argv[])
     ctx.EndStage();
 
     ctx.StartStage("Write meshes");
-    // Every mesh goes out here, so line-mesh models (statismo's hand, once the representer holds 2-point cells) need
-    // their lines written in this one place and in ShapeModelModes::MakeMesh.
-    const auto write = [](const cf::TriangleMesh * mesh, const std::string & path) { cf::WriteMesh(mesh, path); };
+    // Every mesh goes out here: a line-mesh model's shapes (statismo's contour models) get the model's lines as cells.
+    const auto lines = modes->MakeLines(modes->GetSegments());
+    const auto write = [&lines](const cf::TriangleMesh * mesh, const std::string & path) {
+      if (lines.rows() > 0)
+      {
+        cf::WriteLineMesh(mesh, lines, path);
+      }
+      else
+      {
+        cf::WriteMesh(mesh, path);
+      }
+    };
     if (ctx.IsSet("outputMean"))
     {
       write(modes->MakeMesh(model->GetMean()), ctx.OutputPath("outputMean"));

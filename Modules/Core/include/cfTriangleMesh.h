@@ -123,6 +123,10 @@ public:
    * triangle indices out of range. The check every reader and filter runs on its input. */
   void
   Validate(const std::string & what) const;
+  /** The point part of Validate: at least one point, all coordinates finite (for a mesh whose cells are kept
+   * elsewhere, such as a line mesh's). */
+  void
+  ValidatePoints(const std::string & what) const;
 
   // itk::DataObject
   void

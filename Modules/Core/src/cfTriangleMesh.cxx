@@ -99,6 +99,20 @@ TriangleMesh::Validate(const std::string & what) const
     cfThrowMacro(what << ": empty mesh (" << m_Storage->Points.rows() << " points, " << m_Storage->Triangles.rows()
                       << " triangles)");
   }
+  this->ValidatePoints(what);
+  if (m_Storage->Triangles.minCoeff() < 0 || m_Storage->Triangles.maxCoeff() >= m_Storage->Points.rows())
+  {
+    cfThrowMacro(what << ": a triangle refers to a point index outside [0, " << m_Storage->Points.rows() << ")");
+  }
+}
+
+void
+TriangleMesh::ValidatePoints(const std::string & what) const
+{
+  if (m_Storage->Points.rows() == 0)
+  {
+    cfThrowMacro(what << ": no points");
+  }
   if (!m_Storage->Points.allFinite())
   {
     IndexType bad = 0;
@@ -107,10 +121,6 @@ TriangleMesh::Validate(const std::string & what) const
       ++bad;
     }
     cfThrowMacro(what << ": point " << bad << " has a non-finite coordinate (NaN or infinity)");
-  }
-  if (m_Storage->Triangles.minCoeff() < 0 || m_Storage->Triangles.maxCoeff() >= m_Storage->Points.rows())
-  {
-    cfThrowMacro(what << ": a triangle refers to a point index outside [0, " << m_Storage->Points.rows() << ")");
   }
 }
 

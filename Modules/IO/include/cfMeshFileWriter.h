@@ -59,6 +59,17 @@ public:
   itkGetConstMacro(Binary, bool);
   itkBooleanMacro(Binary);
 
+  /** 2-point cells (rows of point indices) written as lines instead of the mesh's triangles: the mean and modes of
+   * a contour model (statismo's line-mesh models). Legacy .vtk and .vtp only; empty (the default) = triangles. */
+  using LineArrayType = Eigen::Matrix<TriangleMesh::IndexType, Eigen::Dynamic, 2, Eigen::RowMajor>;
+  void
+  SetLines(const LineArrayType & lines);
+  const LineArrayType &
+  GetLines() const
+  {
+    return m_Lines;
+  }
+
   /** True when the writer knows the extension of `fileName`. */
   static bool
   CanWriteFile(const std::string & fileName);
@@ -81,9 +92,10 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  std::string m_FileName;
-  int         m_FileVersion{ 42 };
-  bool        m_Binary{ true };
+  std::string   m_FileName;
+  int           m_FileVersion{ 42 };
+  bool          m_Binary{ true };
+  LineArrayType m_Lines;
 };
 } // namespace cf
 

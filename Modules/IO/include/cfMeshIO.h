@@ -23,6 +23,12 @@ ReadTemplateMesh(const std::string & path);
 /** Writes a mesh with cf::MeshFileWriter (binary, legacy .vtk in the 4.2 layout). \ingroup CranioFaceIO */
 void
 WriteMesh(const TriangleMesh * mesh, const std::string & path, bool binary = true);
+/** Writes the points (and point data) of `points` with `lines` as its cells, 2-point rows of point indices: the shapes
+ * of a contour model. .vtk or .vtp. \ingroup CranioFaceIO */
+void
+WriteLineMesh(const TriangleMesh *                                                               points,
+              const Eigen::Matrix<TriangleMesh::IndexType, Eigen::Dynamic, 2, Eigen::RowMajor> & lines,
+              const std::string &                                                                path);
 } // namespace cf
 
 #endif

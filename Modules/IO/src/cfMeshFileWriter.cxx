@@ -9,6 +9,7 @@
 #include <vtkFieldData.h>
 #include <vtkPLYWriter.h>
 #include <vtkPointData.h>
+#include <vtkCellArray.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataWriter.h>
 #include <vtkSTLWriter.h>
@@ -130,6 +131,13 @@ MeshFileWriter::Write()
 }
 
 void
+MeshFileWriter::SetLines(const LineArrayType & lines)
+{
+  m_Lines = lines;
+  this->Modified();
+}
+
+void
 MeshFileWriter::GenerateData()
 {
   const TriangleMesh * mesh = this->GetInput();
@@ -147,11 +155,27 @@ MeshFileWriter::GenerateData()
                             << ToLower(std::filesystem::path(m_FileName).extension().string())
                             << "' (writable: .vtk .vtp .stl .ply .obj)");
   }
-  mesh->Validate("mesh to write to " + m_FileName);
+  const std::string ext = ToLower(std::filesystem::path(m_FileName).extension().string());
+  const bool        lines = m_Lines.rows() > 0;
+  if (!lines)
+  {
+    mesh->Validate("mesh to write to " + m_FileName);
+  }
+  else
+  {
+    mesh->ValidatePoints("line mesh to write to " + m_FileName);
+    if (ext != ".vtk" && ext != ".vtp")
+    {
+      cfThrowMacro(m_FileName << ": a line mesh (2-point cells) can be written as .vtk or .vtp only");
+    }
+    if (m_Lines.minCoeff() < 0 || m_Lines.maxCoeff() >= mesh->GetNumberOfPoints())
+    {
+      cfThrowMacro(m_FileName << ": line point index out of range [0, " << mesh->GetNumberOfPoints() << ")");
+    }
+  }
 
   TemporaryOutputPath output(m_FileName);
   const std::string & path = output.GetPath();
-  const std::string   ext = ToLower(std::filesystem::path(m_FileName).extension().string());
   if (ext == ".obj")
   {
     WriteOBJ(*mesh, path, m_FileName);
@@ -159,6 +183,17 @@ MeshFileWriter::GenerateData()
   else
   {
     vtkSmartPointer<vtkPolyData> polyData = TriangleMeshToPolyData(*mesh);
+    if (lines)
+    {
+      auto cells = vtkSmartPointer<vtkCellArray>::New();
+      for (Eigen::Index i = 0; i < m_Lines.rows(); ++i)
+      {
+        const vtkIdType ids[2] = { m_Lines(i, 0), m_Lines(i, 1) };
+        cells->InsertNextCell(2, ids);
+      }
+      polyData->SetPolys(vtkSmartPointer<vtkCellArray>::New());
+      polyData->SetLines(cells);
+    }
     // Marked as the normals attribute, "Normals" shades the model in Slicer and turns with RAS/LPS changes.
     if (vtkDataArray * normals = polyData->GetPointData()->GetArray("Normals"))
     {
@@ -228,5 +263,6 @@ MeshFileWriter::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "FileName: " << m_FileName << '\n';
   os << indent << "FileVersion: " << m_FileVersion << '\n';
   os << indent << "Binary: " << (m_Binary ? "true" : "false") << '\n';
+  os << indent << "Lines: " << m_Lines.rows() << '\n';
 }
 } // namespace cf

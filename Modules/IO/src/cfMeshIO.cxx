@@ -43,4 +43,20 @@ WriteMesh(const TriangleMesh * mesh, const std::string & path, bool binary)
   writer->SetBinary(binary);
   writer->Write();
 }
+
+void
+WriteLineMesh(const TriangleMesh *                                                               points,
+              const Eigen::Matrix<TriangleMesh::IndexType, Eigen::Dynamic, 2, Eigen::RowMajor> & lines,
+              const std::string &                                                                path)
+{
+  if (lines.rows() == 0)
+  {
+    cfThrowMacro(path << ": a line mesh without lines");
+  }
+  auto writer = MeshFileWriter::New();
+  writer->SetInput(points);
+  writer->SetLines(lines);
+  writer->SetFileName(path);
+  writer->Write();
+}
 } // namespace cf

@@ -33,6 +33,10 @@ public:
    * when the model is of line meshes (a statismo contour model; ShapeModelHDF5IO::Read reads those). */
   static ShapeModel::Pointer
   Read(const std::string & fileName, std::optional<FacePredictionCalibration> & calibration);
+  /** Like Read, for a generic use of any model (a viewer): line-mesh models are read too (without calibration: the
+   * prediction is never calibrated on them). */
+  static ShapeModel::Pointer
+  ReadAnyModel(const std::string & fileName, std::optional<FacePredictionCalibration> & calibration);
 
   FacePredictionCalibrationHDF5IO() = delete;
 };

@@ -46,6 +46,15 @@ ShapeModel::Pointer
 FacePredictionCalibrationHDF5IO::Read(const std::string &                        fileName,
                                       std::optional<FacePredictionCalibration> & calibration)
 {
+  auto model = ReadAnyModel(fileName, calibration);
+  model->GetRepresenter()->RequireTriangleCells(fileName);
+  return model;
+}
+
+ShapeModel::Pointer
+FacePredictionCalibrationHDF5IO::ReadAnyModel(const std::string &                        fileName,
+                                              std::optional<FacePredictionCalibration> & calibration)
+{
   std::optional<FacePredictionCalibration> read;
   auto model = ShapeModelHDF5IO::Read(fileName, [&read](const ShapeModelHDF5IO::GroupReader & r, const ShapeModel & m) {
     if (!r.Exists(Group))
@@ -85,7 +94,6 @@ FacePredictionCalibrationHDF5IO::Read(const std::string &                       
     }
     read = c;
   });
-  model->GetRepresenter()->RequireTriangleCells(fileName);
   calibration = read;
   return model;
 }

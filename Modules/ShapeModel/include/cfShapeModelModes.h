@@ -103,6 +103,11 @@ public:
   /** The same for an explicit list of segments (empty: all). */
   TriangleMesh::Pointer
   MakeMesh(const VectorType & x, const std::vector<std::string> & segments) const;
+  /** For a line-mesh model (ShapeRepresenter::GetCellSize() = 2): the 2-point cells of MakeMesh's mesh for the same
+   * segments (empty: all), as indices into its points; the mesh itself then carries no triangles. Empty for a
+   * triangle model. */
+  ShapeRepresenter::LineArrayType
+  MakeLines(const std::vector<std::string> & segments) const;
 
   /** "mode_01_plus3sd"-like names that sort: mean, then each mode's minus and plus side; `prefix` replaces "mode". */
   std::string

@@ -210,6 +210,34 @@ ShapeModelModes::MakeMesh(const VectorType & x, const std::vector<std::string> &
   return mesh;
 }
 
+ShapeRepresenter::LineArrayType
+ShapeModelModes::MakeLines(const std::vector<std::string> & segments) const
+{
+  const ShapeRepresenter * rep = this->RequireModel().GetRepresenter();
+  if (rep->GetCellSize() != 2)
+  {
+    return {};
+  }
+  // The segments in MakeMesh's order, their points side by side.
+  std::vector<ShapeRepresenter::LineArrayType> parts;
+  TriangleMesh::IndexType                      offset = 0, count = 0;
+  for (const auto & name : segments.empty() ? rep->GetSegmentNames() : segments)
+  {
+    const unsigned s = rep->RequireSegment(name);
+    parts.push_back(rep->GetSegmentLines(s).array() + offset);
+    offset += rep->GetSegmentMesh(s)->GetNumberOfPoints();
+    count += parts.back().rows();
+  }
+  ShapeRepresenter::LineArrayType lines(count, 2);
+  TriangleMesh::IndexType         row = 0;
+  for (const auto & part : parts)
+  {
+    lines.middleRows(row, part.rows()) = part;
+    row += part.rows();
+  }
+  return lines;
+}
+
 std::string
 ShapeModelModes::MakeShapeName(unsigned mode, double k, const std::string & prefix) const
 {
