@@ -5,6 +5,7 @@ cf_add_module(CLI
     src/cfCLIParameterDescription.cxx
     src/cfCLIModuleDescription.cxx
     src/cfCLIContext.cxx
+    src/cfCLIProgressPrinter.cxx
     src/cfCLIRun.cxx
     src/cfCLIUtilities.cxx
     src/cfCLITemporaryRegistry.cxx

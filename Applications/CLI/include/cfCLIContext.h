@@ -24,6 +24,13 @@ namespace cli
 {
 class ProgressPrinter;
 
+/** A stage of a run and its share of the run's time, for Context::PlanStages(). */
+struct StageWeight
+{
+  std::string Name;
+  double      Weight{ 1.0 };
+};
+
 /** \class Context
  * \brief What a CLI's body sees: the parsed, checked parameter values, temporary output paths, progress
  * reporting and return parameters.
@@ -37,15 +44,21 @@ class ProgressPrinter;
  * folder, created. Run() moves every output into place after the body returned 0, and removes them all
  * otherwise, so a failed run leaves no partial output.
  *
- * Progress: Observe(filter, "Bone surface") prints Slicer's tags on stdout for the filter's StartEvent,
- * ProgressEvent (at most ~100 lines per stage) and EndEvent; StartStage/Progress/EndStage do the same for
- * work that is not an ITK process object. With --quiet there are none, and IsQuiet() says so to the body.
+ * Progress: one bar for the whole run. PlanStages() names the run's stages and their relative weights; each
+ * stage's own [0, 1] is mapped into its share, a stage opened inside another shares its parent's, and the
+ * run's fraction never goes back. Observe(filter, "Bone surface") reports a filter's StartEvent,
+ * ProgressEvent and EndEvent; StartStage/Progress/EndStage do the same for work that is not an ITK process
+ * object. Under a pipe (Slicer) that is Slicer's tags on stdout (`<filter-progress>` is the run's fraction);
+ * on a terminal one line rewritten in place (stage, percent, elapsed time, ETA); with --quiet nothing, and
+ * IsQuiet() says so to the body.
  * \ingroup CranioFaceCLI
  */
 class Context
 {
 public:
-  Context(const ModuleDescription & description, std::ostream & out, bool quiet);
+  /** `terminal`: progress as one line rewritten in place instead of Slicer's tags (Run() sets it when stdout is
+   * a terminal). */
+  Context(const ModuleDescription & description, std::ostream & out, bool quiet, bool terminal = false);
   ~Context();
   Context(const Context &) = delete;
   Context &
@@ -106,6 +119,12 @@ public:
   void
   Observe(itk::Object * object, const std::string & stageName, const std::string & comment = "");
 
+  /** The stages of this run in the order they run, each with its relative weight (its rough share of the run's
+   * time), matched by name with the stages Observe() and StartStage() open, nested ones included. A planned stage
+   * that does not run is skipped over; a stage not in the plan moves the bar only inside a planned parent. */
+  void
+  PlanStages(const std::vector<StageWeight> & stages);
+
   /** Progress of work that is not an ITK process object. */
   void
   StartStage(const std::string & stageName, const std::string & comment = "");
@@ -113,6 +132,13 @@ public:
   Progress(double fraction);
   void
   EndStage();
+  /** The run's progress so far, in [0, 1]. */
+  double
+  GetRunProgress() const;
+
+  /** Used by Run(): closes the open stages; on success the bar reaches 1; on a terminal, ends the line. */
+  void
+  FinishProgress(bool completed);
 
   /** Return parameter values, written as `name = value` lines to --returnparameterfile. Integers of any
    * width (e.g. TriangleMesh::IndexType), floating-point values, booleans, strings, double vectors. */

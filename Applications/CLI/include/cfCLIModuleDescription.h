@@ -105,7 +105,9 @@ public:
   ParameterDescription &
   AddTable(const std::string & name, const std::string & label);
 
-  /** Return parameters: outputs without flag or index, written to --returnparameterfile. */
+  /** Return parameters: outputs without flag or index, written to --returnparameterfile. They all go into one
+   * visible group "Results", written last, whatever group is open: Slicer shows a return value only in its
+   * panel, and a collapsed advanced group hides it. The open group stays the one parameters go to. */
   ParameterDescription &
   AddReturnInteger(const std::string & name, const std::string & label);
   ParameterDescription &
@@ -200,6 +202,8 @@ public:
 private:
   ParameterDescription &
   Add(ParameterKind kind, const std::string & name, const std::string & label);
+  ParameterDescription &
+  AddReturn(ParameterKind kind, const std::string & name, const std::string & label);
 
   std::string                      m_Executable;
   std::string                      m_Title;
@@ -212,6 +216,8 @@ private:
   std::string                      m_Acknowledgements;
   std::vector<GroupInfo>           m_Groups;
   std::deque<ParameterDescription> m_Parameters;
+  int                              m_OpenGroup{ -1 };
+  int                              m_ResultsGroup{ -1 };
 };
 } // namespace cli
 } // namespace cf

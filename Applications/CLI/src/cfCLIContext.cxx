@@ -21,89 +21,6 @@ namespace cf
 namespace cli
 {
 // ---------------------------------------------------------------------------------------------------------
-void
-ProgressPrinter::Start(const std::string & name, const std::string & comment)
-{
-  std::lock_guard<std::mutex> lock(m_Mutex);
-  m_Stages.push_back(Stage{ name, std::chrono::steady_clock::now(), -1.0 });
-  if (!m_Quiet)
-  {
-    m_Out << "<filter-start><filter-name>" << XMLEscape(name) << "</filter-name><filter-comment>"
-          << XMLEscape(comment.empty() ? name : comment) << "</filter-comment></filter-start>" << std::endl;
-  }
-}
-
-void
-ProgressPrinter::Progress(double fraction)
-{
-  std::lock_guard<std::mutex> lock(m_Mutex);
-  if (!std::isfinite(fraction))
-  {
-    return;
-  }
-  fraction = std::min(1.0, std::max(0.0, fraction));
-  double * last = m_Stages.empty() ? nullptr : &m_Stages.back().LastPrinted;
-  // At most one line per percent: Slicer's bar cannot show more, and a terminal stays readable.
-  if (last && *last >= 0 && fraction < *last + 0.01 && !(fraction == 1.0 && *last < 1.0))
-  {
-    return;
-  }
-  if (last)
-  {
-    *last = fraction;
-  }
-  ++m_ProgressLines;
-  if (!m_Quiet)
-  {
-    char buffer[32];
-    std::snprintf(buffer, sizeof(buffer), "%.4g", fraction);
-    m_Out << "<filter-progress>" << buffer << "</filter-progress>" << std::endl;
-  }
-}
-
-void
-ProgressPrinter::EndTop()
-{
-  const Stage  stage = m_Stages.back();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage.Start).count();
-  m_Stages.pop_back();
-  if (!m_Quiet)
-  {
-    char buffer[32];
-    std::snprintf(buffer, sizeof(buffer), "%.3f", seconds);
-    m_Out << "<filter-end><filter-name>" << XMLEscape(stage.Name) << "</filter-name><filter-time>" << buffer
-          << "</filter-time></filter-end>" << std::endl;
-  }
-}
-
-void
-ProgressPrinter::End()
-{
-  std::lock_guard<std::mutex> lock(m_Mutex);
-  if (!m_Stages.empty())
-  {
-    EndTop();
-  }
-}
-
-void
-ProgressPrinter::End(const std::string & name)
-{
-  std::lock_guard<std::mutex> lock(m_Mutex);
-  const auto open = std::find_if(m_Stages.rbegin(), m_Stages.rend(), [&](const Stage & s) { return s.Name == name; });
-  if (open == m_Stages.rend())
-  {
-    return;
-  }
-  // Close what was opened inside it too, so the tags stay properly nested.
-  const std::size_t keep = static_cast<std::size_t>(m_Stages.rend() - open) - 1;
-  while (m_Stages.size() > keep)
-  {
-    EndTop();
-  }
-}
-
-// ---------------------------------------------------------------------------------------------------------
 namespace
 {
 /** Forwards an ITK object's Start/Progress/EndEvent to the printer. Holds the printer by shared_ptr so that
@@ -154,10 +71,12 @@ protected:
 } // namespace
 
 // ---------------------------------------------------------------------------------------------------------
-Context::Context(const ModuleDescription & description, std::ostream & out, bool quiet)
+Context::Context(const ModuleDescription & description, std::ostream & out, bool quiet, bool terminal)
   : m_Description(description)
   , m_Quiet(quiet)
-  , m_Progress(std::make_shared<ProgressPrinter>(out, quiet))
+  , m_Progress(std::make_shared<ProgressPrinter>(
+      out, quiet ? ProgressStyle::Quiet : (terminal ? ProgressStyle::Terminal : ProgressStyle::SlicerTags),
+      description.GetExecutable()))
 {}
 
 Context::~Context() = default;
@@ -439,6 +358,24 @@ void
 Context::EndStage()
 {
   m_Progress->End();
+}
+
+void
+Context::PlanStages(const std::vector<StageWeight> & stages)
+{
+  m_Progress->Plan(stages);
+}
+
+double
+Context::GetRunProgress() const
+{
+  return m_Progress->GetRunFraction();
+}
+
+void
+Context::FinishProgress(bool completed)
+{
+  m_Progress->Finish(completed);
 }
 
 void

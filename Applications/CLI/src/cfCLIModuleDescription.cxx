@@ -149,6 +149,7 @@ ModuleDescription::Group(const std::string & label, const std::string & descript
     cfThrowMacro("parameter group " << m_Groups.size() << ": empty label");
   }
   m_Groups.push_back(GroupInfo{ label, description, advanced });
+  m_OpenGroup = static_cast<int>(m_Groups.size()) - 1;
   return *this;
 }
 
@@ -159,13 +160,26 @@ ModuleDescription::Add(ParameterKind kind, const std::string & name, const std::
   {
     cfThrowMacro("parameter '" << name << "': declared twice");
   }
-  if (m_Groups.empty())
+  if (m_OpenGroup < 0)
   {
     Group("Parameters");
   }
   m_Parameters.emplace_back(kind, name, label);
-  m_Parameters.back().SetGroup(static_cast<int>(m_Groups.size()) - 1);
+  m_Parameters.back().SetGroup(m_OpenGroup);
   return m_Parameters.back();
+}
+
+ParameterDescription &
+ModuleDescription::AddReturn(ParameterKind kind, const std::string & name, const std::string & label)
+{
+  ParameterDescription & p = Add(kind, name, label).Output();
+  if (m_ResultsGroup < 0)
+  {
+    m_Groups.push_back(GroupInfo{ "Results", "Values the run returns, shown here when it ends", false });
+    m_ResultsGroup = static_cast<int>(m_Groups.size()) - 1;
+  }
+  p.SetGroup(m_ResultsGroup);
+  return p;
 }
 
 ParameterDescription &
@@ -296,27 +310,27 @@ ModuleDescription::AddTable(const std::string & name, const std::string & label)
 ParameterDescription &
 ModuleDescription::AddReturnInteger(const std::string & name, const std::string & label)
 {
-  return Add(ParameterKind::Integer, name, label).Output();
+  return AddReturn(ParameterKind::Integer, name, label);
 }
 ParameterDescription &
 ModuleDescription::AddReturnDouble(const std::string & name, const std::string & label)
 {
-  return Add(ParameterKind::Double, name, label).Output();
+  return AddReturn(ParameterKind::Double, name, label);
 }
 ParameterDescription &
 ModuleDescription::AddReturnBoolean(const std::string & name, const std::string & label)
 {
-  return Add(ParameterKind::Boolean, name, label).Output();
+  return AddReturn(ParameterKind::Boolean, name, label);
 }
 ParameterDescription &
 ModuleDescription::AddReturnString(const std::string & name, const std::string & label)
 {
-  return Add(ParameterKind::String, name, label).Output();
+  return AddReturn(ParameterKind::String, name, label);
 }
 ParameterDescription &
 ModuleDescription::AddReturnDoubleVector(const std::string & name, const std::string & label)
 {
-  return Add(ParameterKind::DoubleVector, name, label).Output();
+  return AddReturn(ParameterKind::DoubleVector, name, label);
 }
 
 const ParameterDescription *
@@ -420,6 +434,10 @@ ModuleDescription::Validate() const
                                    << " output needs a flag or index (return parameters are values, not files)");
       }
     }
+    if (p.IsReturnParameter() && m_Groups[p.GetGroup()].Advanced)
+    {
+      cfThrowMacro("parameter '" << n << "': a return value in an advanced group stays hidden in Slicer's panel");
+    }
     if (p.IsOutput() && p.IsMultiple())
     {
       cfThrowMacro("parameter '" << n << "': an output cannot be multiple");
@@ -504,7 +522,22 @@ ModuleDescription::ToXML() const
   {
     element("  ", "acknowledgements", m_Acknowledgements);
   }
+  std::vector<std::size_t> order;
   for (std::size_t g = 0; g < m_Groups.size(); ++g)
+  {
+    const bool used = std::any_of(m_Parameters.begin(), m_Parameters.end(), [g](const ParameterDescription & p) {
+      return p.GetGroup() == static_cast<int>(g);
+    });
+    if (used && static_cast<int>(g) != m_ResultsGroup)
+    {
+      order.push_back(g);
+    }
+  }
+  if (m_ResultsGroup >= 0)
+  {
+    order.push_back(static_cast<std::size_t>(m_ResultsGroup));
+  }
+  for (const std::size_t g : order)
   {
     // Slicer reads `advanced` only when it is the group's sole attribute, so nothing else goes there.
     x << "  <parameters" << (m_Groups[g].Advanced ? " advanced=\"true\"" : "") << ">\n";

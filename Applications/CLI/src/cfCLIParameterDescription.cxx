@@ -4,6 +4,7 @@
 #include "cfMacro.h"
 
 #include <algorithm>
+#include <cmath>
 
 // Declaration mistakes name the parameter; ModuleDescription prefixes the executable.
 #define cfParameterFailMacro(x) cfThrowMacro("parameter '" << m_Name << "': " << x)
@@ -275,6 +276,17 @@ ParameterDescription::Constraints(double minimum, double maximum, double step)
   if (!(step > 0))
   {
     cfParameterFailMacro("constraints step " << FormatNumber(step) << " is not positive");
+  }
+  if (m_Kind == ParameterKind::Integer || m_Kind == ParameterKind::IntegerVector)
+  {
+    // Slicer reads an integer's constraints with QString::toInt: a fraction would become 0.
+    for (const double v : { minimum, maximum, step })
+    {
+      if (v != std::trunc(v))
+      {
+        cfParameterFailMacro("constraint " << FormatNumber(v) << " of an integer is not a whole number");
+      }
+    }
   }
   m_HasConstraints = true;
   m_Minimum = minimum;

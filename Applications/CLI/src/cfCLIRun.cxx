@@ -740,7 +740,8 @@ Run(const std::vector<std::string> & arguments, const ModuleDescription & descri
   }
 
   // Values and paths, checked before any work.
-  Context ctx(description, out, commandLine.IsQuiet());
+  // A person at a terminal gets a readable progress line; Slicer (a pipe) gets its tags.
+  Context ctx(description, out, commandLine.IsQuiet(), &out == &std::cout && isatty(STDOUT_FILENO));
   try
   {
     SetCheckedValues(description, commandLine, ctx);
@@ -775,6 +776,7 @@ Run(const std::vector<std::string> & arguments, const ModuleDescription & descri
   {
     code = CommitResults(description, ctx, returnFile, failure);
   }
+  ctx.FinishProgress(code == 0);
   if (code != 0)
   {
     ctx.DiscardOutputs();

@@ -11,6 +11,12 @@ namespace cli
 std::string
 FormatNumber(double value)
 {
+  // Whole numbers as plain digits: the shortest form of 100000 is "1e+05", which Slicer's panel reads as the
+  // integer 0 (QString::toInt).
+  if (std::isfinite(value) && value == std::trunc(value) && std::fabs(value) < 1e15)
+  {
+    return std::to_string(static_cast<long long>(value));
+  }
   char       buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
   return std::string(buffer, result.ptr);

@@ -9,7 +9,8 @@ namespace cf
 {
 namespace cli
 {
-/** Shortest text that reads back to the same double ("300", "0.1", "1e-05"). */
+/** Shortest text that reads back to the same double ("300", "0.1", "1e-05"); whole numbers always as plain
+ * digits ("100000", never "1e+05"), so integer parameters read as integers. */
 std::string
 FormatNumber(double value);
 

@@ -223,7 +223,7 @@ TEST(CLIModuleDescription, ValidateCatchesWholeModuleMistakes)
 TEST(CLIModuleDescription, ParametersKeepDeclarationOrderAndGroups)
 {
   const cf::cli::ModuleDescription m = Example();
-  ASSERT_EQ(m.GetGroups().size(), 2u);
+  ASSERT_EQ(m.GetGroups().size(), 3u); // Input/Output, Thresholds, Results
   EXPECT_TRUE(m.GetGroups()[1].Advanced);
   EXPECT_EQ(m.GetParameters().front().GetName(), "inputVolume");
   EXPECT_EQ(m.FindParameter("boneThreshold")->GetGroup(), 1);
@@ -234,4 +234,53 @@ TEST(CLIModuleDescription, ParametersKeepDeclarationOrderAndGroups)
   bare.AddDouble("x", "X").LongFlag("x");
   EXPECT_EQ(bare.GetGroups().size(), 1u);
   EXPECT_EQ(bare.GetGroups()[0].Label, "Parameters");
+}
+
+TEST(CLIModuleDescription, ReturnValuesGoToAVisibleResultsGroupWrittenLast)
+{
+  // Declared inside an advanced group, as Example() does: Slicer would hide them in a collapsed group.
+  const cf::cli::ModuleDescription m = Example();
+  const auto &                     results = m.GetGroups()[m.FindParameter("converged")->GetGroup()];
+  EXPECT_EQ(results.Label, "Results");
+  EXPECT_FALSE(results.Advanced);
+  // The open group is still the advanced one: a parameter declared after a return value stays there.
+  cf::cli::ModuleDescription later = Example();
+  later.AddDouble("afterReturns", "After").LongFlag("afterReturns");
+  EXPECT_EQ(later.FindParameter("afterReturns")->GetGroup(), 1);
+
+  cf::slicer::ModuleXML module;
+  const auto            problems = cf::slicer::CheckModuleDescription(later.ToXML(), &module);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  ASSERT_FALSE(module.Groups.empty());
+  EXPECT_EQ(module.Groups.back().Label, "Results");
+  for (const auto & p : module.Parameters)
+  {
+    EXPECT_EQ(p.IsReturnParameter(), module.Groups[p.Group].Label == "Results") << p.Name;
+  }
+}
+
+TEST(CLIModuleDescription, IntegersAreWrittenAsIntegers)
+{
+  cf::cli::ModuleDescription m("Tool");
+  m.Title("Tool").Category("CranioFace");
+  // Large whole numbers: their shortest form is exponent notation, which Slicer's QString::toInt reads as 0.
+  m.AddInteger("count", "Count").LongFlag("count").Default(100000.0).Constraints(0, 10000000, 1000);
+  m.AddDouble("big", "Big").LongFlag("big").Default(1e6).Constraints(0, 1e7, 1e5);
+  m.AddIntegerVector("sizes", "Sizes").LongFlag("sizes").Default(std::vector<int>{ 1000000, 2 });
+  const std::string xml = m.ToXML();
+  EXPECT_EQ(xml.find("e+"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<maximum>10000000</maximum>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<default>100000</default>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<default>1000000,2</default>"), std::string::npos) << xml;
+  EXPECT_TRUE(cf::slicer::CheckModuleDescription(xml).empty());
+  // A fraction cannot be an integer's bound.
+  EXPECT_THROW(m.AddInteger("half", "Half").LongFlag("half").Constraints(0, 10, 0.5), itk::ExceptionObject);
+  // The checker refuses what Slicer would misread.
+  const std::string bad = "<?xml version=\"1.0\"?><executable><category>C</category><title>T</title><parameters>"
+                          "<label>P</label><integer><name>n</name><longflag>n</longflag><label>N</label>"
+                          "<default>1</default><constraints><minimum>0</minimum><maximum>1e+05</maximum>"
+                          "<step>1</step></constraints></integer></parameters></executable>";
+  const auto        problems = cf::slicer::CheckModuleDescription(bad);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("not written as an integer"), std::string::npos) << problems[0];
 }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -525,4 +526,95 @@ TEST_F(CLIRun, TheBodyKnowsWhetherItIsQuiet)
     EXPECT_EQ(r.Code, 0) << r.Err;
     EXPECT_EQ(seen, quiet);
   }
+}
+
+namespace
+{
+/** A run of four stages: planned, an ITK object, a planned stage with a nested unplanned one, an unplanned one. */
+void
+RunStages(cf::cli::Context & ctx, std::vector<double> * runProgressAfterEachStage)
+{
+  ctx.PlanStages({ { "Read", 1 }, { "Chatty", 2 }, { "Write", 1 } });
+  ctx.StartStage("Read");
+  ctx.Progress(0.5);
+  ctx.EndStage();
+  runProgressAfterEachStage->push_back(ctx.GetRunProgress());
+  auto process = ChattyProcess::New();
+  ctx.Observe(process, "Chatty", "1000 updates");
+  process->Run();
+  runProgressAfterEachStage->push_back(ctx.GetRunProgress());
+  ctx.StartStage("Unplanned");
+  ctx.Progress(0.9);
+  ctx.EndStage();
+  runProgressAfterEachStage->push_back(ctx.GetRunProgress());
+  ctx.StartStage("Write");
+  ctx.StartStage("Inner");
+  ctx.Progress(0.5);
+  ctx.EndStage();
+  ctx.Progress(0.2); // behind what the inner stage reached: the bar must not go back
+  ctx.EndStage();
+  runProgressAfterEachStage->push_back(ctx.GetRunProgress());
+  ctx.FinishProgress(true);
+}
+
+std::vector<double>
+ProgressValues(const std::string & out)
+{
+  std::vector<double> values;
+  const std::string   open = "<filter-progress>";
+  for (auto i = out.find(open); i != std::string::npos; i = out.find(open, i + 1))
+  {
+    values.push_back(std::stod(out.substr(i + open.size())));
+  }
+  return values;
+}
+} // namespace
+
+TEST(CLIProgress, OneBarForTheWholeRunNeverGoingBack)
+{
+  const cf::cli::ModuleDescription m = Declaration();
+  std::ostringstream               out;
+  std::vector<double>              after;
+  {
+    cf::cli::Context ctx(m, out, false);
+    RunStages(ctx, &after);
+  }
+  // Weights 1:2:1 → Read ends at 1/4, Chatty at 3/4; the unplanned stage waits; Write ends the run.
+  ASSERT_EQ(after.size(), 4u);
+  EXPECT_DOUBLE_EQ(after[0], 0.25);
+  EXPECT_DOUBLE_EQ(after[1], 0.75);
+  EXPECT_DOUBLE_EQ(after[2], 0.75);
+  EXPECT_DOUBLE_EQ(after[3], 1.0);
+  const std::vector<double> values = ProgressValues(out.str());
+  ASSERT_GE(values.size(), 50u);
+  EXPECT_LE(values.size(), 103u);
+  EXPECT_TRUE(std::is_sorted(values.begin(), values.end())) << out.str();
+  EXPECT_DOUBLE_EQ(values.front(), 0.125);
+  EXPECT_DOUBLE_EQ(values.back(), 1.0);
+  int        stages = 0;
+  const auto problems = cf::slicer::CheckProgressTags(out.str(), &stages);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  EXPECT_EQ(stages, 5);
+}
+
+TEST(CLIProgress, TerminalGetsOneLineRewrittenInPlace)
+{
+  const cf::cli::ModuleDescription m = Declaration();
+  std::ostringstream               out;
+  std::vector<double>              after;
+  {
+    cf::cli::Context ctx(m, out, false, /*terminal=*/true);
+    RunStages(ctx, &after);
+  }
+  const std::string text = out.str();
+  EXPECT_EQ(text.find("<filter-"), std::string::npos) << text;
+  EXPECT_EQ(Count(text, "\n"), 1u) << text; // the final newline only
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_GE(Count(text, "\r"), 5u);
+  EXPECT_NE(text.find("TestTool: Chatty"), std::string::npos) << text;
+  EXPECT_NE(text.find("elapsed 0:00"), std::string::npos) << text;
+  EXPECT_NE(text.find("ETA"), std::string::npos) << text;
+  // The last line drawn is the whole run done.
+  const std::string last = text.substr(text.rfind('\r') + 1);
+  EXPECT_NE(last.find("100%"), std::string::npos) << last;
 }

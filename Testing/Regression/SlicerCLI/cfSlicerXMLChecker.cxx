@@ -231,6 +231,7 @@ StartElement(void * data, const XML_Char * element, const XML_Char ** attributes
       s.Violation("<parameters> inside <" + parent + ">, not directly inside <executable>");
     }
     ++s.Groups;
+    s.Module.Groups.push_back(ModuleGroup{ "", "", attrs.count("advanced") && attrs["advanced"] == "true" });
     s.GroupHasLabel = false;
     s.GroupLine = s.Line();
     for (const auto & a : attrs)
@@ -255,6 +256,7 @@ StartElement(void * data, const XML_Char * element, const XML_Char ** attributes
     s.Current = Parameter();
     s.Current.P.Tag = name;
     s.Current.P.Line = s.Line();
+    s.Current.P.Group = s.Groups - 1;
     const auto & allowed = AllowedAttributes().at(name);
     for (const auto & a : attrs)
     {
@@ -279,6 +281,7 @@ StartElement(void * data, const XML_Char * element, const XML_Char ** attributes
       if (a.first == "type")
       {
         s.Current.Type = a.second;
+        s.Current.P.Type = a.second;
         const auto types = AllowedTypes().find(name);
         if (types != AllowedTypes().end() && !types->second.count(a.second))
         {
@@ -287,6 +290,7 @@ StartElement(void * data, const XML_Char * element, const XML_Char ** attributes
       }
       if (a.first == "fileExtensions")
       {
+        s.Current.P.FileExtensions = a.second;
         for (const std::string & e : SplitComma(a.second))
         {
           if (e.size() < 2 || e[0] != '.')
@@ -455,6 +459,14 @@ CheckParameter(State & s, const Parameter & c)
     }
     double     lo = 0, hi = 0, step = 0;
     const bool hasLo = !c.Minimum.empty(), hasHi = !c.Maximum.empty();
+    for (const std::string * bound : { &c.Minimum, &c.Maximum, &c.Step })
+    {
+      double ignored = 0;
+      if (integral && !bound->empty() && !ParseNumber(*bound, true, ignored))
+      {
+        s.Violation(line, who + ": constraint '" + *bound + "' of an integer is not written as an integer");
+      }
+    }
     if (hasLo && !ParseNumber(c.Minimum, false, lo))
     {
       s.Violation(line, who + ": minimum '" + c.Minimum + "' is not a number");
@@ -496,6 +508,15 @@ EndElement(void * data, const XML_Char * element)
   if (ParameterTags().count(name))
   {
     CheckParameter(s, s.Current);
+    s.Current.P.Minimum = s.Current.Minimum;
+    s.Current.P.Maximum = s.Current.Maximum;
+    s.Current.P.Step = s.Current.Step;
+    s.Current.P.Elements = s.Current.Elements;
+    if (s.Current.P.IsReturnParameter() && s.Current.P.Group >= 0 && s.Module.Groups[s.Current.P.Group].Advanced)
+    {
+      s.Violation(s.Current.P.Line,
+                  "'" + s.Current.P.Name + "': a return parameter in an advanced group (collapsed in Slicer's panel)");
+    }
     if (s.Current.P.Name.empty())
     {
       s.Current.P.Name = s.Current.P.LongFlag; // what Slicer does
@@ -524,11 +545,21 @@ EndElement(void * data, const XML_Char * element)
       s.HasCategory = !text.empty();
       s.Module.Category = text;
     }
+    if (name == "description")
+    {
+      s.Module.Description = text;
+    }
     return;
   }
   if (parent == "parameters" && name == "label")
   {
     s.GroupHasLabel = !text.empty();
+    s.Module.Groups.back().Label = text;
+    return;
+  }
+  if (parent == "parameters" && name == "description")
+  {
+    s.Module.Groups.back().Description = text;
     return;
   }
   if (!s.InParameter)
@@ -559,6 +590,14 @@ EndElement(void * data, const XML_Char * element)
   else if (name == "default")
   {
     p.Default = text;
+  }
+  else if (name == "label")
+  {
+    p.Label = text;
+  }
+  else if (name == "description")
+  {
+    p.Description = text;
   }
   else if (name == "element")
   {
@@ -756,6 +795,7 @@ CheckProgressTags(const std::string & output, int * stages)
                                "<filter-progress>([\\s\\S]*?)</filter-progress>|"
                                "<filter-stage-progress>([\\s\\S]*?)</filter-stage-progress>");
   const std::regex         nameTag("<filter-name>([\\s\\S]*?)</filter-name>");
+  double                   lastRunFraction = -1;
   const std::regex         timeTag("<filter-time>([\\s\\S]*?)</filter-time>");
   std::size_t              matched = 0;
   for (auto it = std::sregex_iterator(output.begin(), output.end(), tag); it != std::sregex_iterator(); ++it)
@@ -802,6 +842,14 @@ CheckProgressTags(const std::string & output, int * stages)
       if (!ParseNumber(text, false, v) || v < 0 || v > 1)
       {
         problems.push_back("progress '" + text + "' is not a fraction in [0, 1]");
+      }
+      else if (m[3].matched)
+      {
+        if (v < lastRunFraction)
+        {
+          problems.push_back("<filter-progress> goes back from " + std::to_string(lastRunFraction) + " to " + text);
+        }
+        lastRunFraction = std::max(lastRunFraction, v);
       }
     }
   }

@@ -11,15 +11,22 @@ namespace slicer
 /** One parameter of a module description as Slicer's parser sees it. */
 struct ModuleParameter
 {
-  std::string Tag; ///< "integer", "geometry", ...
-  std::string Name;
-  std::string Flag;
-  std::string LongFlag;
-  std::string Index;
-  std::string Channel;
-  std::string Default;
-  bool        Multiple{ false };
-  int         Line{ 0 };
+  std::string              Tag; ///< "integer", "geometry", ...
+  std::string              Name;
+  std::string              Flag;
+  std::string              LongFlag;
+  std::string              Index;
+  std::string              Channel;
+  std::string              Default;
+  std::string              Label;
+  std::string              Description;
+  std::string              Type;
+  std::string              FileExtensions;
+  std::string              Minimum, Maximum, Step; ///< constraints, empty when none
+  std::vector<std::string> Elements;
+  bool                     Multiple{ false };
+  int                      Group{ -1 }; ///< index into ModuleXML::Groups
+  int                      Line{ 0 };
 
   bool
   IsReturnParameter() const
@@ -28,10 +35,19 @@ struct ModuleParameter
   }
 };
 
+struct ModuleGroup
+{
+  std::string Label;
+  std::string Description;
+  bool        Advanced{ false };
+};
+
 struct ModuleXML
 {
   std::string                  Title;
   std::string                  Category;
+  std::string                  Description;
+  std::vector<ModuleGroup>     Groups;
   std::vector<ModuleParameter> Parameters;
 };
 
@@ -47,7 +63,9 @@ struct ModuleXML
  * type; an enumeration without elements or with a default not among them; a numeric default that is not a
  * number or lies outside its constraints (or minimum > maximum); duplicate names, flags or long flags; indices
  * not 0..n-1; an input without flag or index; a file-like output without flag or index (return parameters are
- * outputs without flag and index, and must be values).
+ * outputs without flag and index, and must be values); an integer default, minimum, maximum or step that is not
+ * written as an integer (Slicer's panel reads integer constraints with QString::toInt: "1e+05" gives 0); a
+ * return parameter in an advanced group (collapsed in Slicer's panel, so the result is hidden).
  * When `module` is given it receives the parameters, for building a Slicer-style command line.
  * \ingroup CranioFaceTesting */
 std::vector<std::string>
