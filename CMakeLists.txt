@@ -14,7 +14,9 @@ option(BUILD_TESTING "Build the tests" ON)
 option(CRANIOFACE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CRANIOFACE_BUILD_EXAMPLES "Build the example programs" ON)
 
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# build/bin holds the 3D Slicer modules only (cf_add_cli puts them there): Slicer runs every program of a module
+# path with --xml. Any other program lands in build/tools unless its folder says otherwise.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 

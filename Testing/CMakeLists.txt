@@ -26,8 +26,9 @@ foreach(_t X11::X11 GLEW::GLEW OpenGL::GL OpenGL::OpenGL OpenGL::GLX Freetype::F
   endif()
 endforeach()
 
-# cf_add_picture_program(<name> SOURCES src... [LIBRARIES lib...]): a program in build/bin that draws pictures off
-# screen with Regression/Common/cfOffscreenRendering.h (not a test). The caller has found VTK's RenderingOpenGL2,
+# cf_add_picture_program(<name> SOURCES src... [LIBRARIES lib...]): a program that draws pictures off screen with
+# Regression/Common/cfOffscreenRendering.h (not a test), in its folder's CMAKE_RUNTIME_OUTPUT_DIRECTORY (build/tools,
+# build/studies for the studies; never build/bin, which holds the Slicer modules only). The caller has found VTK's RenderingOpenGL2,
 # RenderingFreeType, InteractionStyle and IOImage.
 function(cf_add_picture_program name)
   cmake_parse_arguments(P "" "" "SOURCES;LIBRARIES" ${ARGN})
@@ -36,7 +37,6 @@ function(cf_add_picture_program name)
   target_link_libraries(${name} PRIVATE ${P_LIBRARIES} VTK::RenderingCore VTK::RenderingOpenGL2
     VTK::RenderingFreeType VTK::InteractionStyle VTK::IOImage)
   vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
-  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endfunction()
 
 if(BUILD_TESTING)

@@ -52,6 +52,13 @@ main(int argc, char * argv[])
   m.AddReturnDouble("crossValidatedFaceError", "Cross-validated mean face error (mm; -1 = not calibrated)");
 
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
+    // Rough shares of a run's time (the calibration's cross-validation dominates); stage names as the builder
+    // reports them.
+    ctx.PlanStages({ { "Read cohort", 2 },
+                     { "Procrustes alignment", 1 },
+                     { "PCA", 1 },
+                     { "Calibrate face prediction", 10 },
+                     { "Write model", 1 } });
     ctx.StartStage("Read cohort", "Subject meshes");
     cf::ShapeSampleSet::Pointer samples = cf::ReadCraniofacialCohort(
       ctx.GetString("cohortDirectory"), ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });

@@ -48,6 +48,7 @@ main(int argc, char * argv[])
   m.AddImage("inputVolume", "Reference CT")
     .LongFlag("inputVolume")
     .Description("The reference subject's head CT (Hounsfield units); alternatively give the three meshes");
+  cf::cli::AddDICOMSeriesOption(m);
   m.AddGeometry("craniumMesh", "Cranium mesh")
     .LongFlag("cranium")
     .FileExtensions(MeshExtensions)
@@ -158,6 +159,8 @@ main(int argc, char * argv[])
       }
     }
 
+    // Rough shares of a run's time (reading includes a CT's surfaces); fitting the generic templates dominates.
+    ctx.PlanStages({ { "Reading", 3 }, { "Build templates", 20 }, { "Writing", 1 } });
     ctx.StartStage("Reading", "generic templates and the reference subject");
     builder->SetGenericTemplates(cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory")));
     if (ctx.IsSet("subjectLandmarks"))
@@ -173,7 +176,8 @@ main(int argc, char * argv[])
     if (ctx.IsSet("inputVolume"))
     {
       source = ctx.GetString("inputVolume");
-      builder->SetInputVolume(cf::ReadImage<cf::CraniofacialTemplateBuilder::ImageType>(source));
+      builder->SetInputVolume(
+        cf::ReadImage<cf::CraniofacialTemplateBuilder::ImageType>(source, ctx.GetString("seriesUID")));
       builder->SetInputVolumeName(source);
       cf::cli::ApplyCTThresholdOptions(ctx, *surfaces);
     }

@@ -4,7 +4,7 @@
 #   cf_add_cli(<Name> SOURCES src... [LIBRARIES lib...] [NO_INSTALL])
 #     The executable <Name> in build/bin, linked to CranioFaceCLI and the given libraries, installed to bin/
 #     and to lib/CranioFace/cli-modules/ (the folder to add to Slicer's module paths), with the tests of
-#     cf_add_slicer_cli_tests(<Name>). Skipped (with a status message) when a CranioFace<Module> library it
+#     cf_add_slicer_cli_tests(<Name>); listed in the global property CRANIOFACE_SLICER_MODULES. Skipped (with a status message) when a CranioFace<Module> library it
 #     names is not part of this build.
 #
 #   cf_add_slicer_cli_tests(<target>)
@@ -17,7 +17,12 @@
 #     order of the XML, booleans as the bare flag when true, then positional values in index order, plus
 #     `--returnparameterfile FILE` when the module has return parameters) and checks: exit 0, progress tags
 #     well formed (every filter-start ended, fractions in [0, 1]), every line of the return parameter file
-#     `name = value` for a declared return parameter, every declared return parameter present.
+#     `name = value` for a declared return parameter, every declared return parameter present;
+#     <filter-progress> never going back (one bar for the whole run).
+#
+#   cf_add_slicer_cli_terminal_test(<target> <TestName> [WORKING_DIRECTORY dir] [ARGS name=value...])
+#     The same command line run on a pseudo-terminal: progress must come as one line rewritten in place ('\r',
+#     percents never going back, reaching 100 %, a final newline) and no Slicer tags.
 
 set(CRANIOFACE_CLI_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/CranioFace/cli-modules CACHE INTERNAL
   "Install folder of the Slicer CLI modules, relative to the prefix")
@@ -49,6 +54,20 @@ function(cf_add_slicer_cli_invocation_test target test_name)
   set_tests_properties(${target}.${test_name} PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 600)
 endfunction()
 
+function(cf_add_slicer_cli_terminal_test target test_name)
+  if(NOT BUILD_TESTING OR NOT TARGET ${target})
+    return()
+  endif()
+  cmake_parse_arguments(I "" "WORKING_DIRECTORY" "ARGS" ${ARGN})
+  if(NOT I_WORKING_DIRECTORY)
+    set(I_WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
+  endif()
+  add_test(NAME ${target}.${test_name}
+    COMMAND cfSlicerXMLCheck --terminal-progress $<TARGET_FILE:${target}> ${I_ARGS}
+    WORKING_DIRECTORY ${I_WORKING_DIRECTORY})
+  set_tests_properties(${target}.${test_name} PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 600)
+endfunction()
+
 function(cf_add_cli name)
   cmake_parse_arguments(C "NO_INSTALL" "" "SOURCES;LIBRARIES" ${ARGN})
   # A CLI whose CranioFace modules are not in this build (CRANIOFACE_MODULES) is skipped, not broken: the
@@ -69,6 +88,8 @@ function(cf_add_cli name)
     # One RPATH serves both install places: bin/ -> ../lib, lib/CranioFace/cli-modules/ -> ../..
     INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
   if(NOT C_NO_INSTALL)
+    # The Slicer modules the project declares: the test CLI.ModulesFolder checks build/bin holds these and no other.
+    set_property(GLOBAL APPEND PROPERTY CRANIOFACE_SLICER_MODULES ${name})
     install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     install(TARGETS ${name} RUNTIME DESTINATION ${CRANIOFACE_CLI_MODULE_DIR})
   endif()

@@ -36,6 +36,7 @@ Describe()
   m.AddImage("inputVolume", "Input CT volume")
     .Index(0)
     .Description("Head CT (NRRD, MetaImage, NIfTI or a DICOM folder), one scalar component, 3D");
+  cf::cli::AddDICOMSeriesOption(m);
   m.AddGeometry("craniumMesh", "Cranium")
     .LongFlag("cranium")
     .Output()
@@ -148,8 +149,9 @@ Extract(cf::cli::Context & ctx)
 {
   using FilterType = cf::CraniofacialSurfacesFilter<TImage>;
   const std::string input = ctx.GetString("inputVolume");
+  ctx.PlanStages({ { "Reading", 1 }, { "Craniofacial surfaces", 6 }, { "Split by the templates", 6 } }); // rough shares
   ctx.StartStage("Reading", input);
-  auto image = cf::ReadImage<TImage>(input);
+  auto image = cf::ReadImage<TImage>(input, ctx.GetString("seriesUID"));
   ctx.EndStage();
 
   auto f = FilterType::New();
@@ -275,7 +277,7 @@ main(int argc, char * argv[])
       cfThrowMacro("no output requested: give --cranium, --mandible and/or --skin");
     }
     // The pixel type follows the file so a 512×512×300 int16 CT costs 157 MB, not 315 MB as float.
-    const auto   info = cf::ReadImageInformation(ctx.GetString("inputVolume"));
+    const auto   info = cf::ReadImageInformation(ctx.GetString("inputVolume"), ctx.GetString("seriesUID"));
     const auto & c = info.ComponentType;
     if (c == "unsigned_short")
     {

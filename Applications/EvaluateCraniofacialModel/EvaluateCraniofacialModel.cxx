@@ -55,6 +55,22 @@ LeaveOneOutMeanFaceError(const cf::ShapeSampleSet & samples)
   }
   return count > 0 ? total / double(count) : 0.0;
 }
+
+// The summary's mean_error_<region> columns as rows (region, mean_error_mm): a table Slicer shows and plots.
+cf::CSVTable
+PerRegionTable(const cf::CSVTable & summary)
+{
+  const std::string prefix = "mean_error_";
+  cf::CSVTable      regions({ "region", "mean_error_mm" });
+  for (const std::string & column : summary.GetColumns())
+  {
+    if (column.rfind(prefix, 0) == 0 && column != "mean_error_mm" && summary.GetNumberOfRows() > 0)
+    {
+      regions.AddRow({ column.substr(prefix.size()), summary.Get(0, column) });
+    }
+  }
+  return regions;
+}
 } // namespace
 
 int
@@ -68,13 +84,34 @@ main(int argc, char * argv[])
                  "Writes into the output folder: reconstruction_error_vs_modes.csv, loo_per_subject.csv (with one "
                  "mean_error_<region> column per face Region label), loo_summary.csv, compactness.csv, "
                  "generalization.csv, specificity.csv and mean_loo_error.vtk (point data MeanError, "
-                 "MeanPredictedStd). The folder appears complete or not at all.")
+                 "MeanPredictedStd). The folder appears complete or not at all. For 3D Slicer, the per-subject and "
+                 "per-region leave-one-out tables and the error mesh are outputs of their own (give at least one "
+                 "output).")
     .Contributor("CranioFace developers")
     .License("Apache 2.0");
 
   m.Group("Input/Output", "Cohort and results");
   m.AddDirectory("cohortDirectory", "Cohort folder").Index(0);
-  m.AddDirectory("outputDirectory", "Results folder").Index(1).Output();
+  m.AddDirectory("outputDirectory", "Results folder")
+    .LongFlag("outputDirectory")
+    .Output()
+    .Description("Every table and the error mesh, as files of one folder (for batch use)");
+  m.AddTable("perSubjectTable", "Leave-one-out per subject")
+    .LongFlag("perSubjectTable")
+    .Output()
+    .FileExtensions(".csv")
+    .Description("loo_per_subject.csv: one row per subject (mean and maximum face error, one mean_error_<region> "
+                 "column per face region, within_2sd, predicted std, Mahalanobis distance)");
+  m.AddTable("perRegionTable", "Leave-one-out per region")
+    .LongFlag("perRegionTable")
+    .Output()
+    .FileExtensions(".csv")
+    .Description("One row per face region: region, mean_error_mm (mean over the left-out subjects)");
+  m.AddGeometry("meanErrorMesh", "Mean leave-one-out error mesh")
+    .LongFlag("meanErrorMesh")
+    .Output()
+    .FileExtensions(cf::MeshFileExtensions)
+    .Description("The face template with point data MeanError (mm) and MeanPredictedStd (mm)");
   m.AddBoolean("groundTruth", "Ground-truth meshes")
     .LongFlag("groundTruth")
     .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
@@ -105,6 +142,20 @@ main(int argc, char * argv[])
 
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
     itk::Object::GlobalWarningDisplayOff();
+    if (!ctx.IsSet("outputDirectory") && !ctx.IsSet("perSubjectTable") && !ctx.IsSet("perRegionTable") &&
+        !ctx.IsSet("meanErrorMesh"))
+    {
+      cfThrowMacro("no output: give --outputDirectory, --perSubjectTable, --perRegionTable or --meanErrorMesh");
+    }
+    // Rough shares of a run's time; the leave-one-out models dominate.
+    ctx.PlanStages({ { "Read cohort", 2 },
+                     { "Procrustes alignment", 1 },
+                     { "PCA", 1 },
+                     { "Reconstruction error vs modes", 1 },
+                     { "Compactness", 0.1 },
+                     { "Generalisation", 5 },
+                     { "Specificity", 3 },
+                     { "Leave-one-out face prediction", 20 } });
     ctx.StartStage("Read cohort", "Subject meshes");
     cf::ShapeSampleSet::Pointer samples = cf::ReadCraniofacialCohort(
       ctx.GetString("cohortDirectory"), ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
@@ -126,23 +177,27 @@ main(int argc, char * argv[])
     // Evaluation needs the samples on the model's representer (a subset under minimal fitting volume).
     cf::ShapeSampleSet::Pointer onModel = cf::MapSamplesToRepresenter(aligned, model->GetRepresenter());
 
-    const std::filesystem::path out = ctx.OutputPath("outputDirectory");
-    ctx.StartStage("Reconstruction error vs modes");
-    cf::ComputeReconstructionErrorVersusModes(*model, *onModel, "face")
-      .Write((out / "reconstruction_error_vs_modes.csv").string());
-    ctx.EndStage();
-    ctx.StartStage("Compactness");
-    cf::ComputeCompactness(*model).Write((out / "compactness.csv").string());
-    ctx.EndStage();
-
-    auto looEstimator = cf::NewCraniofacialPCAEstimator(options);
-    ctx.StartStage("Generalisation");
-    cf::ComputeGeneralization(aligned, looEstimator, "face").Write((out / "generalization.csv").string());
-    ctx.EndStage();
-    ctx.StartStage("Specificity");
-    cf::ComputeSpecificity(*model, *onModel, "face", 0, static_cast<unsigned>(ctx.GetInteger("specificitySamples")))
-      .Write((out / "specificity.csv").string());
-    ctx.EndStage();
+    // The folder's tables are computed only for the folder (the Slicer outputs need the leave-one-out alone).
+    const bool                  folder = ctx.IsSet("outputDirectory");
+    const std::filesystem::path out = folder ? ctx.OutputPath("outputDirectory") : std::string();
+    auto                        looEstimator = cf::NewCraniofacialPCAEstimator(options);
+    if (folder)
+    {
+      ctx.StartStage("Reconstruction error vs modes");
+      cf::ComputeReconstructionErrorVersusModes(*model, *onModel, "face")
+        .Write((out / "reconstruction_error_vs_modes.csv").string());
+      ctx.EndStage();
+      ctx.StartStage("Compactness");
+      cf::ComputeCompactness(*model).Write((out / "compactness.csv").string());
+      ctx.EndStage();
+      ctx.StartStage("Generalisation");
+      cf::ComputeGeneralization(aligned, looEstimator, "face").Write((out / "generalization.csv").string());
+      ctx.EndStage();
+      ctx.StartStage("Specificity");
+      cf::ComputeSpecificity(*model, *onModel, "face", 0, static_cast<unsigned>(ctx.GetInteger("specificitySamples")))
+        .Write((out / "specificity.csv").string());
+      ctx.EndStage();
+    }
 
     auto              reconstructor = cf::FaceFromSkullReconstructor::New();
     const std::string method = ctx.GetString("method");
@@ -166,9 +221,24 @@ main(int argc, char * argv[])
     cf::FacePredictionEvaluation loo =
       cf::EvaluateLeaveOneOutFacePrediction(aligned, looEstimator, reconstructor, folds);
     ctx.EndStage();
-    loo.PerSubject.Write((out / "loo_per_subject.csv").string());
-    loo.Summary.Write((out / "loo_summary.csv").string());
-    cf::WriteMesh(loo.ErrorMesh, (out / "mean_loo_error.vtk").string());
+    if (folder)
+    {
+      loo.PerSubject.Write((out / "loo_per_subject.csv").string());
+      loo.Summary.Write((out / "loo_summary.csv").string());
+      cf::WriteMesh(loo.ErrorMesh, (out / "mean_loo_error.vtk").string());
+    }
+    if (ctx.IsSet("perSubjectTable"))
+    {
+      loo.PerSubject.Write(ctx.OutputPath("perSubjectTable"));
+    }
+    if (ctx.IsSet("perRegionTable"))
+    {
+      PerRegionTable(loo.Summary).Write(ctx.OutputPath("perRegionTable"));
+    }
+    if (ctx.IsSet("meanErrorMesh"))
+    {
+      cf::WriteMesh(loo.ErrorMesh, ctx.OutputPath("meanErrorMesh"));
+    }
 
     const double looError = loo.Summary.GetNumber(0, "mean_error_mm");
     const double meanFaceError = LeaveOneOutMeanFaceError(aligned);

@@ -128,6 +128,18 @@ main(int argc, char * argv[])
       }
       std::cout << line.str() << std::endl;
     });
+    // Rough shares of a run's time: fitting the subjects dominates.
+    std::vector<cf::cli::StageWeight> plan{ { "Fit subjects", 100 } };
+    if (ctx.IsSet("outputModel"))
+    {
+      plan.insert(plan.end(),
+                  { { "Read fitted cohort", 1 },
+                    { "Procrustes alignment", 0.5 },
+                    { "PCA", 0.5 },
+                    { "Calibrate face prediction", 5 },
+                    { "Write model", 0.2 } });
+    }
+    ctx.PlanStages(plan);
     ctx.StartStage("Fit subjects", "Surfaces and template fits, per subject");
     fitter->Run();
     ctx.EndStage();

@@ -48,6 +48,7 @@ main(int argc, char * argv[])
     .LongFlag("inputVolume")
     .Description("Instead of the meshes: the subject's head CT (a file or a DICOM folder); its cranium and mandible "
                  "are segmented and the templates fitted onto them (needs templateDirectory)");
+  cf::cli::AddDICOMSeriesOption(m);
   m.AddDirectory("templateDirectory", "Templates folder")
     .LongFlag("templates")
     .Description("The generic templates the model was built with (HeadPhantom --template); needed for a CT or "
@@ -93,6 +94,19 @@ main(int argc, char * argv[])
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
     // The reconstructor's own warning is multi-line ITK text; this CLI prints one line instead.
     itk::Object::GlobalWarningDisplayOff();
+    // Rough shares of a run's time: from a CT, its surfaces and the three template fits dominate.
+    if (ctx.IsSet("inputVolume"))
+    {
+      ctx.PlanStages({ { "Read inputs", 1 },
+                       { "Read CT", 2 },
+                       { "Template fitting", 30 },
+                       { "Face prediction", 3 },
+                       { "Write face", 1 } });
+    }
+    else
+    {
+      ctx.PlanStages({ { "Read inputs", 1 }, { "Skull", 15 }, { "Face prediction", 3 }, { "Write face", 1 } });
+    }
     ctx.StartStage("Read inputs");
     const std::string                            modelFile = ctx.GetString("inputModel");
     std::optional<cf::FacePredictionCalibration> calibration;
@@ -150,7 +164,7 @@ main(int argc, char * argv[])
       using ImageType = itk::Image<short, 3>;
       auto fitter = cf::CraniofacialTemplateFittingFilter<ImageType>::New();
       ctx.StartStage("Read CT");
-      fitter->SetInput(cf::ReadImage<ImageType>(volume));
+      fitter->SetInput(cf::ReadImage<ImageType>(volume, ctx.GetString("seriesUID")));
       ctx.EndStage();
       fitter->SetInputName(volume);
       fitter->SetTemplates(templates);

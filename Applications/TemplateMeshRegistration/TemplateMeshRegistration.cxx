@@ -142,6 +142,8 @@ Fit(cf::cli::Context & ctx)
   const std::string fieldExtension = cf::EndsWith(cf::ToLower(ctx.GetString("displacementField")), ".h5") ? ".h5" : "";
   const std::string templatePath = ctx.GetString("templateMesh");
   const std::string subjectPath = ctx.GetString("subjectMesh");
+  // Rough shares of a run's time: the octree levels dominate.
+  ctx.PlanStages({ { "Reading", 1 }, { "Template fitting", 20 }, { "Writing", 2 } });
   ctx.StartStage("Reading", "template and subject meshes");
   const auto        templ = cf::ReadTemplateMesh(templatePath); // throws "<file>: <problem>" naming what is wrong
   const auto        subject = cf::ReadMesh(subjectPath);

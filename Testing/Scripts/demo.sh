@@ -44,7 +44,7 @@ T0=$(now)
 STUDY="$OUT/study"
 [ "$KEEP" = 1 ] || rm -rf "$STUDY"
 echo "[demo] 1/3 fitting the templates onto $SUBJECTS phantom CTs (1 mm, 20 HU noise), $(nproc) at a time"
-"$BIN/cfPhantomStudy" "$STUDY" --subjects "$SUBJECTS" --sizes "$SUBJECTS" --threads "$(nproc)" \
+"$BUILD/studies/cfPhantomStudy" "$STUDY" --subjects "$SUBJECTS" --sizes "$SUBJECTS" --threads "$(nproc)" \
   --stages fit,predict --compareLandmarks 0 > "$OUT/study.log" 2> "$OUT/study.err" &
 STUDY_PID=$!
 # Progress: the study prints one line per subject (count, elapsed, ETA) and one per prediction run.
@@ -68,13 +68,13 @@ echo "[demo]     study done in $(elapsed "$T0") s"
 
 echo "[demo] 2/3 pictures"
 PICTURES="$OUT/pictures"
-render() { "$BIN/cfRenderStudyPictures" "$STUDY" "$PICTURES" 3; }
-if [ ! -x "$BIN/cfRenderStudyPictures" ]; then
+render() { "$BUILD/studies/cfRenderStudyPictures" "$STUDY" "$PICTURES" 3; }
+if [ ! -x "$BUILD/studies/cfRenderStudyPictures" ]; then
   echo "[demo]     cfRenderStudyPictures is not built (VTK rendering missing): no pictures"
 elif [ -n "${DISPLAY:-}" ]; then
   render > "$OUT/pictures.log" 2>&1 || echo "[demo]     rendering failed (see $OUT/pictures.log)"
 elif command -v xvfb-run > /dev/null; then
-  xvfb-run -a -s "-screen 0 1920x1080x24" "$BIN/cfRenderStudyPictures" "$STUDY" "$PICTURES" 3 \
+  xvfb-run -a -s "-screen 0 1920x1080x24" "$BUILD/studies/cfRenderStudyPictures" "$STUDY" "$PICTURES" 3 \
     > "$OUT/pictures.log" 2>&1 || echo "[demo]     rendering failed (see $OUT/pictures.log)"
 else
   echo "[demo]     no display and no xvfb-run (Debian package xvfb; ./cranioface setup installs it): no pictures"

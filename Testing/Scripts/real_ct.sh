@@ -68,8 +68,8 @@ step ReconstructFace "$OUT/reconstruct.log" "$BIN/ReconstructFace" "$MODEL" "$OU
   grep -i "warning" "$OUT/reconstruct.log" | sed 's/^/reconstructWarning = /' || true
 } >> "$SUMMARY"
 
-render=("$BIN/cfRealCTPictures" "$T" "$OUT" "$OUT/pictures")
-if [ ! -x "$BIN/cfRealCTPictures" ]; then
+render=("$BUILD/tools/cfRealCTPictures" "$T" "$OUT" "$OUT/pictures")
+if [ ! -x "$BUILD/tools/cfRealCTPictures" ]; then
   echo "pictures = not built (VTK rendering missing)" >> "$SUMMARY"
 elif [ -n "${DISPLAY:-}" ] || ! command -v xvfb-run > /dev/null; then
   "${render[@]}" > "$OUT/pictures.log" 2>&1 || echo "pictures = failed (see $OUT/pictures.log)" >> "$SUMMARY"

@@ -3,6 +3,8 @@
 if(NOT TARGET CranioFacePipeline OR NOT TARGET CranioFacePhantom OR NOT TARGET CranioFacePrediction)
   return()
 endif()
+# In build/studies: not Slicer modules, so not in build/bin.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/studies)
 add_executable(cfPhantomStudy cfPhantomStudy.cxx)
 target_link_libraries(cfPhantomStudy PRIVATE CranioFacePipeline CranioFacePhantom CranioFacePrediction
   CranioFaceTestSupport)

@@ -1069,42 +1069,63 @@ main(int argc, char * argv[])
   {
     return Usage();
   }
+  // One line for a mistake: Slicer runs every program of a module path with --xml, which must not start a study.
+  const auto refuse = [](const std::string & problem) {
+    std::cerr << "cfPhantomStudy: " << problem << " (usage: cfPhantomStudy <output folder> [--option value]...)\n";
+    return 2;
+  };
+  if (argv[1][0] == '-')
+  {
+    return refuse(std::string(argv[1]) + ": not an output folder (the folder comes first)");
+  }
   Options o;
   o.Out = argv[1];
-  for (int a = 2; a + 1 < argc; a += 2)
+  for (int a = 2; a < argc; a += 2)
   {
-    const std::string k = argv[a], v = argv[a + 1];
-    if (k == "--subjects")
-      o.Subjects = static_cast<unsigned>(std::stoul(v));
-    else if (k == "--seed")
-      o.Seed = std::stoull(v);
-    else if (k == "--threads")
-      o.Threads = static_cast<unsigned>(std::stoul(v));
-    else if (k == "--stages")
-      o.Stages = v;
-    else if (k == "--noiseVariance")
-      o.NoiseVariance = std::stod(v);
-    else if (k == "--modes")
-      o.Modes = static_cast<unsigned>(std::stoul(v));
-    else if (k == "--groundTruthTraining")
-      o.GroundTruthTraining = v != "0";
-    else if (k == "--skullWarpPoints")
-      o.SkullWarp.ControlPoints = static_cast<unsigned>(std::stoul(v));
-    else if (k == "--skullWarpSmoothing")
-      o.SkullWarp.Smoothing = std::stod(v);
-    else if (k == "--compareWithoutWarp")
-      o.CompareWithoutWarp = v != "0";
-    else if (k == "--compareLandmarks")
-      o.CompareLandmarks = v != "0";
-    else if (k == "--sizes")
+    const std::string k = argv[a];
+    if (a + 1 >= argc)
     {
-      o.Sizes.clear();
-      std::stringstream ss(v);
-      for (std::string c; std::getline(ss, c, ',');)
-        o.Sizes.push_back(static_cast<unsigned>(std::stoul(c)));
+      return refuse(k + ": no value");
     }
-    else
-      return Usage();
+    const std::string v = argv[a + 1];
+    try
+    {
+      if (k == "--subjects")
+        o.Subjects = static_cast<unsigned>(std::stoul(v));
+      else if (k == "--seed")
+        o.Seed = std::stoull(v);
+      else if (k == "--threads")
+        o.Threads = static_cast<unsigned>(std::stoul(v));
+      else if (k == "--stages")
+        o.Stages = v;
+      else if (k == "--noiseVariance")
+        o.NoiseVariance = std::stod(v);
+      else if (k == "--modes")
+        o.Modes = static_cast<unsigned>(std::stoul(v));
+      else if (k == "--groundTruthTraining")
+        o.GroundTruthTraining = v != "0";
+      else if (k == "--skullWarpPoints")
+        o.SkullWarp.ControlPoints = static_cast<unsigned>(std::stoul(v));
+      else if (k == "--skullWarpSmoothing")
+        o.SkullWarp.Smoothing = std::stod(v);
+      else if (k == "--compareWithoutWarp")
+        o.CompareWithoutWarp = v != "0";
+      else if (k == "--compareLandmarks")
+        o.CompareLandmarks = v != "0";
+      else if (k == "--sizes")
+      {
+        o.Sizes.clear();
+        std::stringstream ss(v);
+        for (std::string c; std::getline(ss, c, ',');)
+          o.Sizes.push_back(static_cast<unsigned>(std::stoul(c)));
+      }
+      else
+        return refuse("unknown option " + k);
+    }
+    catch (const std::logic_error &) // std::stoul and std::stod: not a number, or out of range
+    {
+      return refuse(k + ": '" + v + "' is not a valid number");
+    }
   }
   try
   {

@@ -64,6 +64,12 @@ DefaultCalibrationFolds();
 CraniofacialModelOptions
 GetModelOptions(const Context & ctx);
 
+/** --seriesUID in the current group (after the CT parameter): the SeriesInstanceUID of the DICOM series to read
+ * when the CT is a folder of several; without it the largest, when it is clearly the largest
+ * (cf::DICOMLargestSeriesFactor), else the run fails listing the series. Read it with ctx.GetString("seriesUID"). */
+void
+AddDICOMSeriesOption(ModuleDescription & m);
+
 /** --method: the face prediction method (posterior, leastSquares, pls), with the reconstructor's default. */
 void
 AddPredictionMethodOption(ModuleDescription & m);

@@ -1,6 +1,7 @@
 #include "cfCLIOptionGroups.h"
 
 #include "cfCraniofacialSurfacesFilter.h"
+#include "cfImageIO.h"
 #include "cfMacro.h"
 #include "cfOctreeTrilinearTransform.h"
 
@@ -10,6 +11,18 @@ namespace cf
 {
 namespace cli
 {
+void
+AddDICOMSeriesOption(ModuleDescription & m)
+{
+  m.AddString("seriesUID", "DICOM series UID")
+    .LongFlag("seriesUID")
+    .Description("When the CT is a DICOM folder holding several series: the SeriesInstanceUID of the one to read. "
+                 "Without it the largest series is read when it has at least " +
+                 std::to_string(static_cast<int>(cf::DICOMLargestSeriesFactor)) +
+                 " times the files of the next; otherwise the run fails and lists the series (UID, files, "
+                 "description)");
+}
+
 void
 AddCTThresholdOptions(ModuleDescription & m)
 {

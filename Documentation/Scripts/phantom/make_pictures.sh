@@ -15,13 +15,13 @@ mkdir -p "$OUT"
 # The canonical meshes are built once (~20 s) and cached.
 export CRANIOFACE_PHANTOM_CACHE_DIR="${CRANIOFACE_PHANTOM_CACHE_DIR:-$BUILD/Testing/Temporary/phantom-cache}"
 cmake --build "$BUILD" --target cfPhantomPictures cfPhantomRender3D
-"$BUILD/bin/cfPhantomPictures" "$OUT" "$SEED"
+"$BUILD/tools/cfPhantomPictures" "$OUT" "$SEED"
 # The 3D subjects on both heads (phantom-3d-subjects.png, phantom-3d-subjects-real.png).
 render3d() {
   if [[ -n "${DISPLAY:-}" ]]; then
-    "$BUILD/bin/cfPhantomRender3D" "$OUT" "$SEED" "$SUBJECTS"
+    "$BUILD/tools/cfPhantomRender3D" "$OUT" "$SEED" "$SUBJECTS"
   else
-    xvfb-run -a -s "-screen 0 1920x1080x24" "$BUILD/bin/cfPhantomRender3D" "$OUT" "$SEED" "$SUBJECTS"
+    xvfb-run -a -s "-screen 0 1920x1080x24" "$BUILD/tools/cfPhantomRender3D" "$OUT" "$SEED" "$SUBJECTS"
   fi
 }
 if [[ -n "${DISPLAY:-}" ]] || command -v xvfb-run > /dev/null; then

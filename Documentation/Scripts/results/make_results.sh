@@ -13,13 +13,13 @@ STUDY="${2:-$BUILD/results-study}"
 IMAGES="$ROOT/Documentation/Images/results"
 cmake --build "$BUILD" --target cfPhantomStudy cfRenderStudyPictures
 if [ "${3:-}" != "--tables-done" ] || [ ! -f "$STUDY/results.md" ]; then
-  "$BUILD/bin/cfPhantomStudy" "$STUDY" --subjects 20 --sizes 9,30,100 --threads "$(nproc)"
+  "$BUILD/studies/cfPhantomStudy" "$STUDY" --subjects 20 --sizes 9,30,100 --threads "$(nproc)"
 fi
 mkdir -p "$IMAGES"
 if [ -n "${DISPLAY:-}" ]; then
-  "$BUILD/bin/cfRenderStudyPictures" "$STUDY" "$IMAGES" 3
+  "$BUILD/studies/cfRenderStudyPictures" "$STUDY" "$IMAGES" 3
 else
-  xvfb-run -a -s "-screen 0 1920x1080x24" "$BUILD/bin/cfRenderStudyPictures" "$STUDY" "$IMAGES" 3
+  xvfb-run -a -s "-screen 0 1920x1080x24" "$BUILD/studies/cfRenderStudyPictures" "$STUDY" "$IMAGES" 3
 fi
 cp "$STUDY"/*.svg "$IMAGES/"
 {

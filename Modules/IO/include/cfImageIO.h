@@ -24,20 +24,25 @@ struct ImageInformation
   std::vector<std::string>         FileNames; ///< the files read, in slice order (DICOM folders)
 };
 
+/** A DICOM folder holding several series, read without a series UID: the series with the most files is taken
+ * only when it has at least this many times the files of the next (a head CT beside a localizer or a dose
+ * report); otherwise the read fails with one line listing the series (UID, files, description), as a folder with
+ * two reconstructions of the same scan is ambiguous. \ingroup CranioFaceIO */
+constexpr double DICOMLargestSeriesFactor = 2.0;
+
 /** Reads the header of an image file (any format ITK's ImageIOFactory reads: NRRD, MetaImage, NIfTI, ...)
- * or of a DICOM series in a folder (`seriesUID` chooses the series; by default the one with the most
- * files). Throws itk::ExceptionObject with a one-line message naming the path when the path is missing,
- * is not an image, or its header cannot be read. \ingroup CranioFaceIO */
+ * or of a DICOM series in a folder (`seriesUID` chooses the series; by default the largest, under the rule of
+ * DICOMLargestSeriesFactor). Throws itk::ExceptionObject with a one-line message naming the path when the path is
+ * missing, is not an image, or its header cannot be read. \ingroup CranioFaceIO */
 ImageInformation
 ReadImageInformation(const std::string & path, const std::string & seriesUID = "");
 
 /** Reads a 3D scalar image from a file or a DICOM series folder (GDCM; slices sorted by position along the
- * slice normal; the series `seriesUID` — a SeriesInstanceUID — or, by default, the series with the most
- * files). Voxel values are converted to TImage's pixel type. Rejects, with a one-line message naming the
- * path: a missing path, a file that is not an image, truncated or corrupt data, images that are not 3D
- * (2D, or 4D with more than one volume) and multi-component (RGB, vector) images.
- * Instantiated for itk::Image<T, 3> with T = short, unsigned short, unsigned char, float.
- * \ingroup CranioFaceIO */
+ * slice normal; the series `seriesUID` — a SeriesInstanceUID — or, by default, the largest series under the
+ * rule of DICOMLargestSeriesFactor). Voxel values are converted to TImage's pixel type. Rejects, with a one-line
+ * message naming the path: a missing path, a file that is not an image, truncated or corrupt data, images that are not
+ * 3D (2D, or 4D with more than one volume) and multi-component (RGB, vector) images. Instantiated for itk::Image<T, 3>
+ * with T = short, unsigned short, unsigned char, float. \ingroup CranioFaceIO */
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const std::string & path, const std::string & seriesUID = "");

@@ -85,6 +85,45 @@ ScanDICOMFolder(const std::string & folder)
   return series;
 }
 
+/** "UID (N files, "description"); ..." for an error message, largest first. */
+std::string
+DescribeSeries(std::vector<std::pair<std::string, std::vector<std::string>>> series)
+{
+  std::sort(
+    series.begin(), series.end(), [](const auto & a, const auto & b) { return a.second.size() > b.second.size(); });
+  std::ostringstream text;
+  for (std::size_t i = 0; i < series.size(); ++i)
+  {
+    text << (i ? "; " : "") << series[i].first << " (" << series[i].second.size() << " files";
+    if (!series[i].second.empty())
+    {
+      auto        io = itk::GDCMImageIO::New();
+      std::string description;
+      try
+      {
+        io->SetFileName(series[i].second.front());
+        io->ReadImageInformation();
+        io->GetValueFromTag("0008|103e", description);
+      }
+      catch (const itk::ExceptionObject &)
+      {
+        description.clear(); // the description only helps to choose; a file GDCM cannot parse has none
+      }
+      while (!description.empty() && (description.back() == ' ' || description.back() == '\0'))
+      {
+        description.pop_back();
+      }
+      std::replace(description.begin(), description.end(), '\n', ' ');
+      if (!description.empty())
+      {
+        text << ", \"" << description << '"';
+      }
+    }
+    text << ")";
+  }
+  return text.str();
+}
+
 std::pair<std::string, std::vector<std::string>>
 ChooseDICOMSeries(const std::string & folder, const std::string & seriesUID)
 {
@@ -107,8 +146,20 @@ ChooseDICOMSeries(const std::string & folder, const std::string & seriesUID)
   }
   if (best == nullptr)
   {
-    cfThrowMacro(folder << ": no DICOM series with UID " << seriesUID << " (" << series.size()
-                        << " series in the folder)");
+    cfThrowMacro(folder << ": no DICOM series with UID " << seriesUID << " (" << DescribeSeries(series) << ")");
+  }
+  if (seriesUID.empty() && series.size() > 1)
+  {
+    std::size_t next = 0;
+    for (const auto & s : series)
+    {
+      next = &s == best ? next : std::max(next, s.second.size());
+    }
+    if (static_cast<double>(best->second.size()) < DICOMLargestSeriesFactor * static_cast<double>(next))
+    {
+      cfThrowMacro(folder << ": " << series.size() << " DICOM series and none clearly the largest; choose one by its "
+                          << "UID (CLIs: --seriesUID): " << DescribeSeries(series));
+    }
   }
   if (best->second.empty())
   {

@@ -163,24 +163,34 @@ TEST(ImageIO, DICOMSeriesWrittenAndReadBackWithSameGeometryAndValues)
   ExpectThrowNaming([&] { cf::WriteDICOMSeries(image.GetPointer(), folder); }, folder);
 }
 
-TEST(ImageIO, DICOMFolderWithTwoSeriesChoosesTheLargestOrTheOneAsked)
+namespace
 {
-  const std::string folder = OutputPath("dicom-two-series");
-  const std::string a = OutputPath("dicom-a");
-  const std::string b = OutputPath("dicom-b");
+ShortImage::Pointer
+FilledImage(unsigned slices, short value)
+{
+  auto image = ShortImage::New();
+  image->SetRegions(ShortImage::SizeType{ { 8, 8, slices } });
+  image->Allocate();
+  image->FillBuffer(value);
+  return image;
+}
+
+/** A folder holding the two images as two DICOM series written by ITK's GDCMImageIO; returns their UIDs. */
+std::pair<std::string, std::string>
+TwoSeriesFolder(const std::string & name, const ShortImage * first, const ShortImage * second)
+{
+  const std::string folder = OutputPath(name);
+  const std::string a = OutputPath(name + "-a");
+  const std::string b = OutputPath(name + "-b");
   for (const auto & f : { folder, a, b })
   {
     fs::remove_all(f);
   }
-  auto large = MakeObliqueImage();
-  auto small = ShortImage::New();
-  small->SetRegions(ShortImage::SizeType{ { 8, 8, 3 } });
-  small->Allocate();
-  small->FillBuffer(5);
-  const std::string      largeUID = cf::WriteDICOMSeries(large.GetPointer(), a);
+  const std::string      firstUID = cf::WriteDICOMSeries(first, a);
   cf::DICOMSeriesOptions options;
   options.SeriesNumber = 2;
-  const std::string smallUID = cf::WriteDICOMSeries(small.GetPointer(), b, options);
+  options.SeriesDescription = "Second reconstruction";
+  const std::string secondUID = cf::WriteDICOMSeries(second, b, options);
   fs::create_directory(folder);
   for (const auto & f : { a, b })
   {
@@ -189,12 +199,46 @@ TEST(ImageIO, DICOMFolderWithTwoSeriesChoosesTheLargestOrTheOneAsked)
       fs::copy(entry.path(), fs::path(folder) / (fs::path(f).filename().string() + entry.path().filename().string()));
     }
   }
+  return { firstUID, secondUID };
+}
+} // namespace
+
+TEST(ImageIO, DICOMFolderWithTwoSeriesChoosesTheLargestOrTheOneAsked)
+{
+  auto large = MakeObliqueImage();
+  auto small = FilledImage(3, 5);
+  // 7 slices beside 3: more than twice as many, so the largest is taken by default.
+  const auto [largeUID, smallUID] = TwoSeriesFolder("dicom-two-series", large.GetPointer(), small.GetPointer());
+  const std::string folder = OutputPath("dicom-two-series");
   EXPECT_EQ(cf::GetDICOMSeries(folder).size(), 2u);
   EXPECT_EQ(cf::ReadImage<ShortImage>(folder)->GetLargestPossibleRegion().GetSize()[2], 7u);
   auto chosen = cf::ReadImage<ShortImage>(folder, smallUID);
   EXPECT_EQ(chosen->GetLargestPossibleRegion().GetSize()[2], 3u);
   EXPECT_EQ(chosen->GetBufferPointer()[0], 5);
   EXPECT_NE(largeUID, smallUID);
+}
+
+TEST(ImageIO, DICOMFolderWithoutAClearlyLargestSeriesNeedsAUIDAndListsTheSeries)
+{
+  // 6 and 5 slices: neither is clearly the head, so without a UID the read fails in one line listing both.
+  auto six = FilledImage(6, 1);
+  auto five = FilledImage(5, 2);
+  const auto [sixUID, fiveUID] = TwoSeriesFolder("dicom-ambiguous", six.GetPointer(), five.GetPointer());
+  const std::string folder = OutputPath("dicom-ambiguous");
+  const std::string message = ExpectThrowNaming([&] { cf::ReadImage<ShortImage>(folder); }, folder);
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_NE(message.find("--seriesUID"), std::string::npos) << message;
+  EXPECT_NE(message.find(sixUID), std::string::npos) << message;
+  EXPECT_NE(message.find(fiveUID), std::string::npos) << message;
+  EXPECT_NE(message.find("6 files"), std::string::npos) << message;
+  EXPECT_NE(message.find("5 files"), std::string::npos) << message;
+  EXPECT_NE(message.find("\"Second reconstruction\""), std::string::npos) << message;
+  EXPECT_THROW(cf::ReadImageInformation(folder), itk::ExceptionObject);
+  // Each is read by its UID.
+  EXPECT_EQ(cf::ReadImage<ShortImage>(folder, sixUID)->GetBufferPointer()[0], 1);
+  EXPECT_EQ(cf::ReadImage<ShortImage>(folder, fiveUID)->GetBufferPointer()[0], 2);
+  const std::string unknown = ExpectThrowNaming([&] { cf::ReadImage<ShortImage>(folder, "1.2.3"); }, folder);
+  EXPECT_NE(unknown.find(sixUID), std::string::npos) << unknown;
 }
 
 TEST(ImageIO, RejectsWhatIsNotASingleScalarVolume)

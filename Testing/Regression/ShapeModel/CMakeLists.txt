@@ -21,6 +21,10 @@ cf_add_slicer_cli_invocation_test(BuildCraniofacialModel SlicerRun
   ARGS cohortDirectory=${_tmp}/cohort outputModel=${_tmp}/model.h5 numberOfModes=5)
 set_tests_properties(BuildCraniofacialModel.SlicerRun PROPERTIES FIXTURES_REQUIRED ShapeModelCohort
   FIXTURES_SETUP ShapeModelModel)
+# The same multi-stage run (read, align, PCA, calibrate, write) at a terminal: one progress line, no tags.
+cf_add_slicer_cli_terminal_test(BuildCraniofacialModel TerminalProgress
+  ARGS cohortDirectory=${_tmp}/cohort outputModel=${_tmp}/model-terminal.h5 numberOfModes=5)
+set_tests_properties(BuildCraniofacialModel.TerminalProgress PROPERTIES FIXTURES_REQUIRED ShapeModelCohort)
 
 set(_build $<TARGET_FILE:BuildCraniofacialModel>)
 foreach(_case nan mismatch missing)
@@ -45,7 +49,8 @@ if(TARGET ReconstructFace)
 endif()
 if(TARGET EvaluateCraniofacialModel)
   cf_add_slicer_cli_invocation_test(EvaluateCraniofacialModel SlicerRun
-    ARGS cohortDirectory=${_tmp}/cohort outputDirectory=${_tmp}/evaluation specificitySamples=20)
+    ARGS cohortDirectory=${_tmp}/cohort outputDirectory=${_tmp}/evaluation perRegionTable=${_tmp}/loo_regions.csv
+      meanErrorMesh=${_tmp}/loo_error.vtp specificitySamples=20)
   set_tests_properties(EvaluateCraniofacialModel.SlicerRun PROPERTIES FIXTURES_REQUIRED ShapeModelCohort)
 endif()
 

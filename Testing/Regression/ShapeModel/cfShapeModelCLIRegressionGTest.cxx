@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -255,7 +256,13 @@ TEST_F(ShapeModelCLI, ReconstructFaceBadInputs)
 TEST_F(ShapeModelCLI, EvaluateWritesTablesAndBeatsMeanFace)
 {
   const fs::path out = Work / "evaluation";
-  Result r = RunCLI(CF_EVALUATE_CLI, (Work / "cohort").string() + " " + out.string() + " --specificitySamples 20");
+  // The folder for batch use and the outputs Slicer loads (two tables and a mesh), in one run.
+  const fs::path subjects = Work / "loo_subjects.csv", regions = Work / "loo_regions.csv",
+                 errorMesh = Work / "loo_error.vtp";
+  Result r = RunCLI(CF_EVALUATE_CLI,
+                    (Work / "cohort").string() + " --outputDirectory " + out.string() + " --perSubjectTable " +
+                      subjects.string() + " --perRegionTable " + regions.string() + " --meanErrorMesh " +
+                      errorMesh.string() + " --specificitySamples 20");
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(Number(r, "numberOfSubjects"), 8);
   const double loo = Number(r, "looMeanError");
@@ -286,6 +293,30 @@ TEST_F(ShapeModelCLI, EvaluateWritesTablesAndBeatsMeanFace)
   auto mesh = cf::ReadMesh((out / "mean_loo_error.vtk").string());
   ASSERT_TRUE(mesh->HasPointData("MeanError"));
   EXPECT_NEAR(mesh->GetPointData("MeanError").mean(), loo, 0.05 * loo + 1e-9);
+  // The Slicer outputs hold the same results as the folder.
+  auto slicerMesh = cf::ReadMesh(errorMesh.string());
+  ASSERT_TRUE(slicerMesh->HasPointData("MeanError"));
+  EXPECT_NEAR(slicerMesh->GetPointData("MeanError").mean(), loo, 0.05 * loo + 1e-9);
+  std::ifstream perSubject(subjects), inFolder(out / "loo_per_subject.csv");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(perSubject), {}),
+            std::string(std::istreambuf_iterator<char>(inFolder), {}));
+  std::ifstream regionTable(regions);
+  std::string   regionHeader;
+  std::getline(regionTable, regionHeader);
+  EXPECT_EQ(regionHeader, "region,mean_error_mm");
+  int regionRows = 0;
+  for (std::string line; std::getline(regionTable, line);)
+  {
+    regionRows += !line.empty();
+  }
+  // One row per mean_error_<region> column of the per-subject table.
+  int regionColumns = 0;
+  for (std::size_t at = header.find("mean_error_"); at != std::string::npos; at = header.find("mean_error_", at + 1))
+  {
+    regionColumns += header.compare(at, 13, "mean_error_mm") != 0;
+  }
+  EXPECT_GE(regionColumns, 1) << header;
+  EXPECT_EQ(regionRows, regionColumns) << header;
   // No stray temporary folder beside the results.
   for (const auto & e : fs::directory_iterator(Work))
   {
