@@ -258,7 +258,10 @@ ProgressPrinter::Finish(bool completed)
   if (m_Style == ProgressStyle::Terminal && anyStage)
   {
     DrawLine(true);
-    m_Out << '\n' << std::flush;
+    // Past the filter on std::cout, which would wait for the lock held here.
+    std::streambuf * target = m_OldCout ? m_OldCout : m_Out.rdbuf();
+    target->sputc('\n');
+    target->pubsync();
     m_ShownLength = 0;
   }
   m_Finished = true;

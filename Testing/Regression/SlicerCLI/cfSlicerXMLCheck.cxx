@@ -275,8 +275,12 @@ CheckTerminalProgress(const std::string & out)
     {
       continue; // the terminal's own end of line
     }
-    ++rewrites;
     const std::string line = out.substr(i + 1, out.find_first_of("\r\n", i + 1) - i - 1);
+    if (line.find("  elapsed ") == std::string::npos)
+    {
+      continue; // the program's own text, or the blanks that clear the line before it
+    }
+    ++rewrites;
     const std::size_t sign = line.find('%');
     if (sign != std::string::npos && sign >= 3)
     {
