@@ -40,7 +40,8 @@ function(cf_add_slicer_cli_tests target)
   set_tests_properties(${target}.SlicerXML ${target}.Help PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 30)
 endfunction()
 
-function(cf_add_slicer_cli_invocation_test target test_name)
+# A test running cfSlicerXMLCheck <mode> on the target with the Slicer command line built from name=value ARGS.
+function(_cf_add_slicer_cli_run_test mode target test_name)
   if(NOT BUILD_TESTING OR NOT TARGET ${target}) # no target: cf_add_cli skipped it
     return()
   endif()
@@ -49,23 +50,17 @@ function(cf_add_slicer_cli_invocation_test target test_name)
     set(I_WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
   endif()
   add_test(NAME ${target}.${test_name}
-    COMMAND cfSlicerXMLCheck --invoke $<TARGET_FILE:${target}> ${I_ARGS}
+    COMMAND cfSlicerXMLCheck ${mode} $<TARGET_FILE:${target}> ${I_ARGS}
     WORKING_DIRECTORY ${I_WORKING_DIRECTORY})
   set_tests_properties(${target}.${test_name} PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 600)
 endfunction()
 
+function(cf_add_slicer_cli_invocation_test target test_name)
+  _cf_add_slicer_cli_run_test(--invoke ${target} ${test_name} ${ARGN})
+endfunction()
+
 function(cf_add_slicer_cli_terminal_test target test_name)
-  if(NOT BUILD_TESTING OR NOT TARGET ${target})
-    return()
-  endif()
-  cmake_parse_arguments(I "" "WORKING_DIRECTORY" "ARGS" ${ARGN})
-  if(NOT I_WORKING_DIRECTORY)
-    set(I_WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
-  endif()
-  add_test(NAME ${target}.${test_name}
-    COMMAND cfSlicerXMLCheck --terminal-progress $<TARGET_FILE:${target}> ${I_ARGS}
-    WORKING_DIRECTORY ${I_WORKING_DIRECTORY})
-  set_tests_properties(${target}.${test_name} PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 600)
+  _cf_add_slicer_cli_run_test(--terminal-progress ${target} ${test_name} ${ARGN})
 endfunction()
 
 function(cf_add_cli name)

@@ -57,6 +57,22 @@ struct ProcessResult
   double      Seconds{ 0 };
 };
 
+/** In a forked child: replaces it with `program args...`, or exits 127 saying why not. */
+[[noreturn]] void
+Exec(const std::string & program, const std::vector<std::string> & args)
+{
+  std::vector<char *> argv;
+  argv.push_back(const_cast<char *>(program.c_str()));
+  for (const std::string & a : args)
+  {
+    argv.push_back(const_cast<char *>(a.c_str()));
+  }
+  argv.push_back(nullptr);
+  execv(program.c_str(), argv.data());
+  std::fprintf(stderr, "cannot run %s: %s\n", program.c_str(), std::strerror(errno));
+  _exit(127);
+}
+
 /** Runs `program args...` with stdout and stderr captured separately; kills it after `timeout` seconds. */
 ProcessResult
 RunProcess(const std::string & program, const std::vector<std::string> & args, double timeout)
@@ -80,16 +96,7 @@ RunProcess(const std::string & program, const std::vector<std::string> & args, d
     close(errPipe[0]);
     close(outPipe[1]);
     close(errPipe[1]);
-    std::vector<char *> argv;
-    argv.push_back(const_cast<char *>(program.c_str()));
-    for (const std::string & a : args)
-    {
-      argv.push_back(const_cast<char *>(a.c_str()));
-    }
-    argv.push_back(nullptr);
-    execv(program.c_str(), argv.data());
-    std::fprintf(stderr, "cannot run %s: %s\n", program.c_str(), std::strerror(errno));
-    _exit(127);
+    Exec(program, args);
   }
   close(outPipe[1]);
   close(errPipe[1]);
@@ -212,16 +219,7 @@ RunOnTerminal(const std::string & program, const std::vector<std::string> & args
   }
   if (pid == 0)
   {
-    std::vector<char *> argv;
-    argv.push_back(const_cast<char *>(program.c_str()));
-    for (const std::string & a : args)
-    {
-      argv.push_back(const_cast<char *>(a.c_str()));
-    }
-    argv.push_back(nullptr);
-    execv(program.c_str(), argv.data());
-    std::fprintf(stderr, "cannot run %s: %s\n", program.c_str(), std::strerror(errno));
-    _exit(127);
+    Exec(program, args);
   }
   ProcessResult result;
   pollfd        fd{ master, POLLIN, 0 };
