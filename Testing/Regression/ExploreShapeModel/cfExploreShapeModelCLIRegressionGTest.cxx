@@ -211,21 +211,13 @@ TEST(ExploreShapeModelCLI, BadInputsAreRefusedInOneLineWithNothingWritten)
 }
 
 // statismo's own example model, a line mesh (2-D hand contours, cells 2×1590): the mean and modes must come out as
-// lines. Skipped while the model reader refuses line cells (issue 15, part 1 teaches the representer to hold them).
+// lines (and a .stl output is refused: STL cannot hold lines).
 TEST(ExploreShapeModelCLI, StatismoHandModelIsWrittenAsLines)
 {
   const fs::path hand = fs::path(CRANIOFACE_DATA_DIR) / "statismo" / "statismo-hand-model.h5";
   if (!fs::exists(hand))
   {
     GTEST_SKIP() << hand << " is absent (../shared/data)";
-  }
-  try
-  {
-    cf::ShapeModelHDF5IO::Read(hand.string());
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    GTEST_SKIP() << "the model reader does not read line meshes yet: " << e.GetDescription();
   }
   const fs::path dir = cf::regression::FreshTestFolder("ExploreShapeModelCLI", "Hand");
   const auto     r = RunCLI(CF_EXPLORE_CLI,
@@ -242,4 +234,9 @@ TEST(ExploreShapeModelCLI, StatismoHandModelIsWrittenAsLines)
     EXPECT_EQ(reader->GetOutput()->GetNumberOfLines(), 1590) << file;
     EXPECT_EQ(reader->GetOutput()->GetNumberOfPolys(), 0) << file;
   }
+  const auto stl = RunCLI(CF_EXPLORE_CLI, hand.string() + " --mean " + (dir / "mean.stl").string() + " --quiet", dir);
+  EXPECT_NE(stl.ExitCode, 0);
+  ASSERT_EQ(stl.StderrLines.size(), 1u);
+  EXPECT_NE(stl.StderrLines.front().find(".vtk or .vtp only"), std::string::npos) << stl.StderrLines.front();
+  EXPECT_FALSE(fs::exists(dir / "mean.stl"));
 }

@@ -1,8 +1,9 @@
 // Pictures of a model's first three modes for Documentation/ExploreShapeModel.md (run by make_mode_pictures.sh): one
 // row per mode, mean − kσ, mean, mean + kσ, from the front and the side. For a skull-face model the bone is drawn
 // opaque and the face translucent over it, and a second picture shows the skull's own modes with the face predicted
-// for each (SkullFaceModes). Shapes come from the same library calls as ExploreShapeModel's outputs. The camera is
-// placed from the mean's bounds, so any model's frame works. VTK renders through GLX on Debian: run under
+// for each (SkullFaceModes). A line-mesh model (statismo's hand contours) is drawn as its lines, seen along its
+// flattest axis. Shapes come from the same library calls as ExploreShapeModel's outputs. The camera is placed from the
+// mean's bounds, so any model's frame works. VTK renders through GLX on Debian: run under
 // `xvfb-run -a` without a display.
 //   cfShapeModelModesPictures <model.h5> <output.png> [<skull-modes output.png>] [k]
 #include "cfFacePredictionCalibrationHDF5IO.h"
@@ -11,6 +12,7 @@
 #include "cfSkullFaceModes.h"
 
 #include <vtkCamera.h>
+#include <vtkCellArray.h>
 
 #include <functional>
 #include <iostream>
@@ -21,19 +23,56 @@ using namespace cf::rendering;
 
 namespace
 {
-/** Frontal (LPS: the camera at −y) or lateral (from the subject's left, +x) view of the box `bounds`. */
+/** Frontal (LPS: the camera at −y) or lateral (from the subject's left, +x) view of the box `bounds`; a flat box
+ * (a 2-D contour model) is seen along its thin axis in both. */
 void
 PlaceCameraOnBounds(vtkRenderer * renderer, const std::array<double, 6> & bounds, bool lateral)
 {
   const double c[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5]) };
-  const double size = std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
-  auto *       camera = renderer->GetActiveCamera();
+  const double extent[3] = { bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] };
+  const double size = std::max({ extent[0], extent[1], extent[2] });
+  const int    thin = static_cast<int>(std::min_element(extent, extent + 3) - extent);
+  const bool   flat = extent[thin] < 1e-3 * size;
+  double       direction[3] = { lateral ? 1.0 : 0.0, lateral ? 0.0 : -1.0, 0.0 }, up[3] = { 0.0, 0.0, 1.0 };
+  if (flat)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      direction[a] = a == thin ? 1.0 : 0.0;
+      up[a] = a == (thin + 2) % 3 ? 1.0 : 0.0;
+    }
+  }
+  auto * camera = renderer->GetActiveCamera();
   camera->SetFocalPoint(c);
-  camera->SetPosition(c[0] + (lateral ? 4.0 * size : 0.0), c[1] - (lateral ? 0.0 : 4.0 * size), c[2]);
-  camera->SetViewUp(0.0, 0.0, 1.0);
+  camera->SetPosition(
+    c[0] + 4.0 * size * direction[0], c[1] + 4.0 * size * direction[1], c[2] + 4.0 * size * direction[2]);
+  camera->SetViewUp(up);
   camera->SetParallelProjection(true);
   camera->SetParallelScale(0.62 * size);
   renderer->ResetCameraClippingRange();
+}
+
+/** A line-mesh model's shape: its points with the model's 2-point cells. */
+vtkSmartPointer<vtkActor>
+MakeLineActor(const cf::TriangleMesh & points, const cf::ShapeRepresenter::LineArrayType & lines)
+{
+  vtkSmartPointer<vtkPolyData> poly = cf::TriangleMeshToPolyData(points);
+  auto                         cells = Ptr<vtkCellArray>::New();
+  for (Eigen::Index i = 0; i < lines.rows(); ++i)
+  {
+    const vtkIdType ids[2] = { lines(i, 0), lines(i, 1) };
+    cells->InsertNextCell(2, ids);
+  }
+  poly->SetPolys(Ptr<vtkCellArray>::New());
+  poly->SetLines(cells);
+  auto mapper = Ptr<vtkPolyDataMapper>::New();
+  mapper->SetInputData(poly);
+  mapper->ScalarVisibilityOff();
+  auto actor = Ptr<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(0.15, 0.25, 0.55);
+  actor->GetProperty()->SetLineWidth(2.0);
+  return actor;
 }
 
 std::string
@@ -93,7 +132,7 @@ main(int argc, char * argv[])
   {
     const std::string                            modelFile = argv[1];
     std::optional<cf::FacePredictionCalibration> calibration;
-    auto         model = cf::FacePredictionCalibrationHDF5IO::Read(modelFile, calibration);
+    auto         model = cf::FacePredictionCalibrationHDF5IO::ReadAnyModel(modelFile, calibration);
     auto         modes = cf::ShapeModelModes::New();
     const double k = argc > 4 ? std::stod(argv[4]) : modes->GetStandardDeviations();
     modes->SetModel(model, modelFile);
@@ -124,7 +163,11 @@ main(int argc, char * argv[])
       "mode",
       [&](vtkRenderer * renderer, unsigned mode, double side) {
         const auto x = modes->GetModeShape(mode, side);
-        if (skullFace)
+        if (rep->GetCellSize() == 2)
+        {
+          renderer->AddActor(MakeLineActor(*modes->MakeMesh(x), modes->MakeLines({})));
+        }
+        else if (skullFace)
         {
           addSkull(renderer, *modes->MakeMesh(x, bones));
           addFace(renderer, *modes->MakeMesh(x, { "face" }));
