@@ -15,6 +15,14 @@ namespace cf
 vtkSmartPointer<vtkPolyData>
 TriangleMeshToPolyData(const TriangleMesh & mesh);
 
+/** Rows of two point indices: the cells of a line mesh (a contour model's shapes). \ingroup CranioFaceCore */
+using LineCellArray = Eigen::Matrix<TriangleMesh::IndexType, Eigen::Dynamic, 2, Eigen::RowMajor>;
+
+/** \brief The points and point data of `points` (its triangles left out) with `lines` as line cells; throws naming
+ * the index when a line refers to a point outside the mesh. \ingroup CranioFaceCore */
+vtkSmartPointer<vtkPolyData>
+LineMeshToPolyData(const TriangleMesh & points, const LineCellArray & lines);
+
 /** \brief Converts vtkPolyData into a TriangleMesh, keeping every numeric point data array.
  *
  * Polygons other than triangles and triangle strips are triangulated when `triangulate` is true and rejected

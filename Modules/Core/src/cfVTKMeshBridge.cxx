@@ -76,6 +76,25 @@ TriangleMeshToPolyData(const TriangleMesh & mesh)
   return pd;
 }
 
+vtkSmartPointer<vtkPolyData>
+LineMeshToPolyData(const TriangleMesh & points, const LineCellArray & lines)
+{
+  if (lines.rows() > 0 && (lines.minCoeff() < 0 || lines.maxCoeff() >= points.GetNumberOfPoints()))
+  {
+    cfThrowMacro("line mesh: a line refers to a point index outside [0, " << points.GetNumberOfPoints() << ")");
+  }
+  vtkSmartPointer<vtkPolyData> pd = TriangleMeshToPolyData(points);
+  auto                         cells = vtkSmartPointer<vtkCellArray>::New();
+  for (Eigen::Index i = 0; i < lines.rows(); ++i)
+  {
+    const vtkIdType ids[2] = { lines(i, 0), lines(i, 1) };
+    cells->InsertNextCell(2, ids);
+  }
+  pd->SetPolys(vtkSmartPointer<vtkCellArray>::New());
+  pd->SetLines(cells);
+  return pd;
+}
+
 TriangleMesh::Pointer
 PolyDataToTriangleMesh(vtkPolyData * input, bool triangulate)
 {

@@ -2,6 +2,7 @@
 #define cfMeshFileWriter_h
 
 #include "cfTriangleMesh.h"
+#include "cfVTKMeshBridge.h"
 
 #include "itkProcessObject.h"
 
@@ -61,7 +62,7 @@ public:
 
   /** 2-point cells (rows of point indices) written as lines instead of the mesh's triangles: the mean and modes of
    * a contour model (statismo's line-mesh models). Legacy .vtk and .vtp only; empty (the default) = triangles. */
-  using LineArrayType = Eigen::Matrix<TriangleMesh::IndexType, Eigen::Dynamic, 2, Eigen::RowMajor>;
+  using LineArrayType = LineCellArray;
   void
   SetLines(const LineArrayType & lines);
   const LineArrayType &

@@ -2,6 +2,7 @@
 #define cfMeshIO_h
 
 #include "cfTriangleMesh.h"
+#include "cfVTKMeshBridge.h"
 
 #include <string>
 

@@ -9,7 +9,6 @@
 #include <vtkFieldData.h>
 #include <vtkPLYWriter.h>
 #include <vtkPointData.h>
-#include <vtkCellArray.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataWriter.h>
 #include <vtkSTLWriter.h>
@@ -170,7 +169,7 @@ MeshFileWriter::GenerateData()
     }
     if (m_Lines.minCoeff() < 0 || m_Lines.maxCoeff() >= mesh->GetNumberOfPoints())
     {
-      cfThrowMacro(m_FileName << ": line point index out of range [0, " << mesh->GetNumberOfPoints() << ")");
+      cfThrowMacro(m_FileName << ": a line refers to a point index outside [0, " << mesh->GetNumberOfPoints() << ")");
     }
   }
 
@@ -182,18 +181,7 @@ MeshFileWriter::GenerateData()
   }
   else
   {
-    vtkSmartPointer<vtkPolyData> polyData = TriangleMeshToPolyData(*mesh);
-    if (lines)
-    {
-      auto cells = vtkSmartPointer<vtkCellArray>::New();
-      for (Eigen::Index i = 0; i < m_Lines.rows(); ++i)
-      {
-        const vtkIdType ids[2] = { m_Lines(i, 0), m_Lines(i, 1) };
-        cells->InsertNextCell(2, ids);
-      }
-      polyData->SetPolys(vtkSmartPointer<vtkCellArray>::New());
-      polyData->SetLines(cells);
-    }
+    vtkSmartPointer<vtkPolyData> polyData = lines ? LineMeshToPolyData(*mesh, m_Lines) : TriangleMeshToPolyData(*mesh);
     // Marked as the normals attribute, "Normals" shades the model in Slicer and turns with RAS/LPS changes.
     if (vtkDataArray * normals = polyData->GetPointData()->GetArray("Normals"))
     {

@@ -45,9 +45,7 @@ WriteMesh(const TriangleMesh * mesh, const std::string & path, bool binary)
 }
 
 void
-WriteLineMesh(const TriangleMesh *                                                               points,
-              const Eigen::Matrix<TriangleMesh::IndexType, Eigen::Dynamic, 2, Eigen::RowMajor> & lines,
-              const std::string &                                                                path)
+WriteLineMesh(const TriangleMesh * points, const LineCellArray & lines, const std::string & path)
 {
   if (lines.rows() == 0)
   {

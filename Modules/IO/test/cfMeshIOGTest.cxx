@@ -12,6 +12,7 @@
 #include <vtkPLYWriter.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkPolyDataReader.h>
 #include <vtkPolyDataWriter.h>
 #include <vtkSTLWriter.h>
 #include <vtkSphereSource.h>
@@ -213,6 +214,39 @@ TEST(MeshFileWriter, LegacyVtkIs42ByDefaultAnd51OnRequestBothMarkedLPS)
   EXPECT_THROW(writer->SetFileVersion(30), itk::ExceptionObject);
   auto back = cf::ReadMesh(path51);
   EXPECT_LE((back->GetPoints() - mesh->GetPoints()).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(MeshFileWriter, WritesLineMeshesAsLinesInVtkAndVtpAndRefusesOtherFormats)
+{
+  // A closed polygon through the sphere's first points: a contour model's shape.
+  auto              mesh = MakeMesh();
+  const auto        n = std::min<cf::TriangleMesh::IndexType>(mesh->GetNumberOfPoints(), 12);
+  cf::LineCellArray lines(n, 2);
+  for (cf::TriangleMesh::IndexType i = 0; i < n; ++i)
+  {
+    lines.row(i) << i, (i + 1) % n;
+  }
+  for (const char * name : { "lines.vtk", "lines.vtp" })
+  {
+    cf::WriteLineMesh(mesh, lines, OutputPath(name));
+    EXPECT_TRUE(fs::exists(OutputPath(name))) << name;
+  }
+  auto legacy = vtkSmartPointer<vtkPolyDataReader>::New();
+  legacy->SetFileName(OutputPath("lines.vtk").c_str());
+  legacy->Update();
+  EXPECT_EQ(legacy->GetOutput()->GetNumberOfPoints(), mesh->GetNumberOfPoints());
+  EXPECT_EQ(legacy->GetOutput()->GetNumberOfLines(), n);
+  EXPECT_EQ(legacy->GetOutput()->GetNumberOfPolys(), 0);
+
+  for (const char * name : { "lines.stl", "lines.ply", "lines.obj" })
+  {
+    EXPECT_THROW(cf::WriteLineMesh(mesh, lines, OutputPath(name)), itk::ExceptionObject) << name;
+    EXPECT_FALSE(fs::exists(OutputPath(name))) << name;
+  }
+  cf::LineCellArray outside = lines;
+  outside(0, 1) = mesh->GetNumberOfPoints();
+  EXPECT_THROW(cf::WriteLineMesh(mesh, outside, OutputPath("outside.vtk")), itk::ExceptionObject);
+  EXPECT_FALSE(fs::exists(OutputPath("outside.vtk")));
 }
 
 TEST(MeshFileReader, ReadsVTK9DefaultLayoutBinaryAndAscii)

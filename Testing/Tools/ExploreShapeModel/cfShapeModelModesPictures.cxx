@@ -12,7 +12,6 @@
 #include "cfSkullFaceModes.h"
 
 #include <vtkCamera.h>
-#include <vtkCellArray.h>
 
 #include <functional>
 #include <iostream>
@@ -54,18 +53,10 @@ PlaceCameraOnBounds(vtkRenderer * renderer, const std::array<double, 6> & bounds
 
 /** A line-mesh model's shape: its points with the model's 2-point cells. */
 vtkSmartPointer<vtkActor>
-MakeLineActor(const cf::TriangleMesh & points, const cf::ShapeRepresenter::LineArrayType & lines)
+MakeLineActor(const cf::TriangleMesh & points, const cf::LineCellArray & lines)
 {
-  vtkSmartPointer<vtkPolyData> poly = cf::TriangleMeshToPolyData(points);
-  auto                         cells = Ptr<vtkCellArray>::New();
-  for (Eigen::Index i = 0; i < lines.rows(); ++i)
-  {
-    const vtkIdType ids[2] = { lines(i, 0), lines(i, 1) };
-    cells->InsertNextCell(2, ids);
-  }
-  poly->SetPolys(Ptr<vtkCellArray>::New());
-  poly->SetLines(cells);
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
+  vtkSmartPointer<vtkPolyData> poly = cf::LineMeshToPolyData(points, lines);
+  auto                         mapper = Ptr<vtkPolyDataMapper>::New();
   mapper->SetInputData(poly);
   mapper->ScalarVisibilityOff();
   auto actor = Ptr<vtkActor>::New();
