@@ -8,6 +8,7 @@ cf_add_module(CLI
     src/cfCLIContext.cxx
     src/cfCLIProgressPrinter.cxx
     src/cfCLIRun.cxx
+    src/cfCLIOutputWindow.cxx
     src/cfCLIUtilities.cxx
     src/cfCLITemporaryRegistry.cxx
   DEPENDS Core IO

@@ -1,5 +1,6 @@
 #include "cfCLIRun.h"
 
+#include "cfCLIOutputWindow.h"
 #include "cfCLITemporaryRegistry.h"
 #include "cfCLIUtilities.h"
 #include "cfMacro.h"
@@ -727,8 +728,10 @@ Run(const std::vector<std::string> & arguments, const ModuleDescription & descri
     return 0;
   }
 
-  CommandLine              commandLine(description);
-  std::vector<std::string> args = SplitFlagValues(arguments, description);
+  // ITK's warnings (from any filter the body runs) as one line each on the error stream.
+  const ScopedOneLineOutputWindow outputWindow(description.GetExecutable(), err);
+  CommandLine                     commandLine(description);
+  std::vector<std::string>        args = SplitFlagValues(arguments, description);
   if (const std::optional<int> exitCode = commandLine.Parse(args, out, report))
   {
     return *exitCode;

@@ -3,6 +3,7 @@
 #include "cfCLIRun.h"
 #include "cfSlicerXMLChecker.h"
 
+#include "itkOutputWindow.h"
 #include "itkProcessObject.h"
 
 #include <gtest/gtest.h>
@@ -617,4 +618,23 @@ TEST(CLIProgress, TerminalGetsOneLineRewrittenInPlace)
   // The last line drawn is the whole run done.
   const std::string last = text.substr(text.rfind('\r') + 1);
   EXPECT_NE(last.find("100%"), std::string::npos) << last;
+}
+
+TEST_F(CLIRun, ITKWarningsAreOneLineNamingTheProgram)
+{
+  const auto         r = RunTool({ P("in.vtk"), P("out.vtk") }, [](cf::cli::Context &) {
+    // What itkWarningMacro prints: a header line with the source file, the class and its address, the message.
+    itk::OutputWindowDisplayWarningText("WARNING: In /src/cfThing.cxx, line 42\nProcessObject (0x55d0c0ffee): the "
+                                                "skull lies\nfar outside the model\n\n");
+    itk::OutputWindowDisplayText("a plain\nmessage");
+    return 1; // no outputs to commit
+  });
+  std::istringstream lines(r.Err);
+  std::string        first, second;
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_EQ(first, "TestTool: warning: ProcessObject: the skull lies far outside the model");
+  EXPECT_EQ(second, "TestTool: a plain message");
+  // The program's own window is gone after the run: ITK's default is back.
+  EXPECT_STRNE(itk::OutputWindow::GetInstance()->GetNameOfClass(), "OneLineOutputWindow");
 }
