@@ -141,6 +141,7 @@ main(int argc, char * argv[])
   m.AddReturnDouble("looWithin2Sd", "Fraction of face vertices within 2 predicted std");
 
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
+    // Leave-one-out runs a reconstructor per subject: its calibration warnings would repeat for each.
     itk::Object::GlobalWarningDisplayOff();
     if (!ctx.IsSet("outputDirectory") && !ctx.IsSet("perSubjectTable") && !ctx.IsSet("perRegionTable") &&
         !ctx.IsSet("meanErrorMesh"))

@@ -165,7 +165,7 @@ main(int argc, char * argv[])
   m.AddReturnDouble("modeExplainedFraction", "Explained fraction of --mode");
 
   return cf::cli::Run(argc, argv, m, [&modes](cf::cli::Context & ctx) {
-    // The reconstructor's warnings are multi-line ITK text, and the viewer's faces are illustrations.
+    // The viewer's faces are illustrations: the reconstructor's calibration warnings would repeat for every face.
     itk::Object::GlobalWarningDisplayOff();
     ctx.StartStage("Read model");
     const std::string                            modelFile = ctx.GetString("inputModel");

@@ -92,7 +92,7 @@ main(int argc, char * argv[])
   m.AddReturnBoolean("outsideModel", "Skull outside the model");
 
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
-    // The reconstructor's own warning is multi-line ITK text; this CLI prints one line instead.
+    // This CLI prints the reconstructor's warnings itself, in one line naming the input files (see the end).
     itk::Object::GlobalWarningDisplayOff();
     // Rough shares of a run's time: from a CT, its surfaces and the three template fits dominate.
     if (ctx.IsSet("inputVolume"))
