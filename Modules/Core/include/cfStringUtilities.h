@@ -33,6 +33,37 @@ Trim(const std::string & s)
   }
   return s.substr(first, s.find_last_not_of(" \t\r\n") - first + 1);
 }
+
+/** Bytes taken from an input file, made safe to put in a one-line message: printable ASCII kept, every
+ * other byte (newlines, NUL, control and non-ASCII bytes) written as \xHH, and the result cut to
+ * `maximumLength` characters with "..." so that a damaged file cannot flood the terminal.
+ * \ingroup CranioFaceCore */
+inline std::string
+QuoteInputBytes(const std::string & bytes, size_t maximumLength = 40)
+{
+  static const char hex[] = "0123456789abcdef";
+  std::string       quoted;
+  for (const char c : bytes)
+  {
+    const auto u = static_cast<unsigned char>(c);
+    if (quoted.size() >= maximumLength)
+    {
+      quoted += "...";
+      break;
+    }
+    if (u >= 0x20 && u < 0x7f)
+    {
+      quoted += c;
+    }
+    else
+    {
+      quoted += "\\x";
+      quoted += hex[u >> 4];
+      quoted += hex[u & 15];
+    }
+  }
+  return quoted;
+}
 } // namespace cf
 
 #endif
