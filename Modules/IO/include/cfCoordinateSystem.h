@@ -15,6 +15,11 @@ enum class CoordinateSystem
   RAS
 };
 
+/** The largest coordinate magnitude (mm) the mesh and landmark readers accept: 1 km. No scanner or 3D Slicer
+ * frame puts a head there; larger values are damaged numbers, which would overflow the squared distances of
+ * registration and measurement to infinity. \ingroup CranioFaceIO */
+constexpr double MaximumCoordinateMagnitude = 1.0e6;
+
 inline const char *
 CoordinateSystemToString(CoordinateSystem system)
 {

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace cf
 {
@@ -27,7 +28,10 @@ namespace cf
  * for those). After Update(), GetFileCoordinateSystem() tells what was used.
  *
  * Missing, unreadable, malformed or truncated files and files without triangles throw itk::ExceptionObject
- * with a one-line description naming the file; VTK's own error output is captured, not printed.
+ * with a one-line description naming the file; VTK's own error output is captured, not printed. So do
+ * coordinates that are NaN, infinite or beyond MaximumCoordinateMagnitude, meshes whose points coincide or
+ * whose area is zero, and meshes larger than the memory limit (cf::ResourceLimits). Degenerate and duplicate
+ * triangles are removed with a warning (GetWarnings()); see the IO README for the whole table.
  * \ingroup CranioFaceIO
  */
 class MeshFileReader : public itk::MeshSource<TriangleMesh>
@@ -57,6 +61,19 @@ public:
   /** Polygon and strip cells of the last file read that were not triangles (the output holds their triangulation). */
   itkGetConstMacro(NumberOfNonTriangleCells, std::int64_t);
 
+  /** A mesh wider than this along an axis (mm) is larger than any head and shoulders: the reader warns (a file
+   * in micrometres, or a scene with other objects) but reads it. */
+  itkSetMacro(MaximumPlausibleExtent, double);
+  itkGetConstMacro(MaximumPlausibleExtent, double);
+
+  /** What the last read repaired or found odd, one line each (also issued as ITK warnings): degenerate and
+   * duplicate triangles removed, a mesh larger than MaximumPlausibleExtent. */
+  const std::vector<std::string> &
+  GetWarnings() const
+  {
+    return m_Warnings;
+  }
+
   /** True when the reader knows the extension of `fileName` (.vtk .vtp .stl .ply .obj, any case). */
   static bool
   CanReadFile(const std::string & fileName);
@@ -70,11 +87,20 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  std::string      m_FileName;
-  CoordinateSystem m_DefaultCoordinateSystem{ CoordinateSystem::LPS };
-  CoordinateSystem m_FileCoordinateSystem{ CoordinateSystem::LPS };
-  bool             m_FileHasCoordinateSystem{ false };
-  std::int64_t     m_NumberOfNonTriangleCells{ 0 };
+  /** Refuses coordinates beyond MaximumCoordinateMagnitude, a mesh whose points all coincide or whose area is
+   * zero; removes degenerate and duplicate triangles with a warning; warns about an implausible size. */
+  void
+  CheckAndRepair(TriangleMesh & mesh);
+  void
+  Warn(const std::string & warning);
+
+  std::string              m_FileName;
+  CoordinateSystem         m_DefaultCoordinateSystem{ CoordinateSystem::LPS };
+  CoordinateSystem         m_FileCoordinateSystem{ CoordinateSystem::LPS };
+  bool                     m_FileHasCoordinateSystem{ false };
+  std::int64_t             m_NumberOfNonTriangleCells{ 0 };
+  double                   m_MaximumPlausibleExtent{ 2500.0 };
+  std::vector<std::string> m_Warnings;
 };
 } // namespace cf
 

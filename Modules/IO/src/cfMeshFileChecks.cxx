@@ -1,10 +1,14 @@
 #include "cfMeshFileChecks.h"
 
+#include "cfResourceLimits.h"
+#include "cfStringUtilities.h"
+
 #include <algorithm>
 #include <cstring>
 #include <vector>
 #include <cctype>
 #include <cstdint>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
@@ -258,7 +262,7 @@ public:
         m_Opaque = true; // strings, variants: VTK reads them; we stop checking here
         return "";
       }
-      return what + ": unknown data type '" + type.substr(0, 40) + "'";
+      return what + ": unknown data type '" + QuoteInputBytes(type, 40) + "'";
     }
     bool ok = true;
     if (m_Binary)
@@ -349,7 +353,7 @@ public:
       const int         size = TypeSize(type);
       if (size != 4 && size != 8)
       {
-        return what + ": unexpected cell array type '" + type.substr(0, 40) + "'";
+        return what + ": unexpected cell array type '" + QuoteInputBytes(type, 40) + "'";
       }
       if (m_Binary)
       {
@@ -534,7 +538,7 @@ public:
       }
       else
       {
-        return what + ": unrecognized keyword '" + key.substr(0, 40) + "'";
+        return what + ": unrecognized keyword '" + QuoteInputBytes(key, 40) + "'";
       }
       if (!error.empty())
       {
@@ -558,7 +562,7 @@ private:
 } // namespace
 
 std::string
-CheckLegacyVTKFile(const std::string & bytes)
+CheckLegacyVTKFile(const std::string & bytes, MeshFileCounts * counts)
 {
   // The three header lines.
   std::istringstream head(bytes.substr(0, 1024));
@@ -649,7 +653,7 @@ CheckLegacyVTKFile(const std::string & bytes)
     }
     else
     {
-      return "unrecognized keyword '" + key.substr(0, 40) + "'";
+      return "unrecognized keyword '" + QuoteInputBytes(key, 40) + "'";
     }
     if (!error.empty())
     {
@@ -659,6 +663,11 @@ CheckLegacyVTKFile(const std::string & bytes)
   if (!sawPoints)
   {
     return "no POINTS section";
+  }
+  if (counts != nullptr)
+  {
+    counts->Points = static_cast<std::uint64_t>(numberOfPoints);
+    counts->Cells = static_cast<std::uint64_t>(numberOfCells);
   }
   return "";
 }
@@ -717,6 +726,26 @@ struct PLYElement
   std::vector<PLYProperty> Properties;
 };
 
+/** vtkPLY's line buffer (get_words). */
+constexpr std::size_t kPLYLineBuffer = 4096;
+
+/** The first byte of `text` that vtkPLY's splitter treats unlike std::istream (NUL ends its line; vertical tab
+ * and form feed are no spaces to it) or that has no place in text: any control byte but tab, CR and LF,
+ * quoted with its offset; "" when there is none. */
+std::string
+FirstControlByte(const std::string & text)
+{
+  for (std::size_t i = 0; i < text.size(); ++i)
+  {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\r' && c != '\n') || c == 0x7f)
+    {
+      return QuoteInputBytes(text.substr(i, 1)) + " at byte " + std::to_string(i);
+    }
+  }
+  return "";
+}
+
 /** Reads an unsigned list count of `size` bytes; negative signed counts come back as huge and fail later. */
 std::uint64_t
 ReadCount(const unsigned char * p, int size, bool bigEndian, bool isSigned)
@@ -736,12 +765,17 @@ ReadCount(const unsigned char * p, int size, bool bigEndian, bool isSigned)
 } // namespace
 
 std::string
-CheckPLYFile(const std::string & bytes)
+CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
 {
   const std::size_t headerEnd = bytes.find("end_header");
   if (bytes.compare(0, 3, "ply") != 0 || headerEnd == std::string::npos || headerEnd > (1u << 20))
   {
     return "no PLY header (missing 'ply' or 'end_header')";
+  }
+  const std::string headerControl = FirstControlByte(bytes.substr(0, headerEnd));
+  if (!headerControl.empty())
+  {
+    return "control byte " + headerControl + " in the header";
   }
   std::istringstream      header(bytes.substr(0, headerEnd));
   std::string             line;
@@ -763,7 +797,7 @@ CheckPLYFile(const std::string & bytes)
       words >> element.Name >> count;
       if (count.empty() || count.size() > 18 || !std::all_of(count.begin(), count.end(), ::isdigit))
       {
-        return "bad element count for '" + element.Name.substr(0, 40) + "'";
+        return "bad element count for '" + QuoteInputBytes(element.Name, 40) + "'";
       }
       element.Count = std::strtoull(count.c_str(), nullptr, 10);
       elements.push_back(element);
@@ -800,7 +834,7 @@ CheckPLYFile(const std::string & bytes)
         property.Size = PLYTypeSize(type);
         if (property.Size == 0)
         {
-          return "unknown property type '" + type.substr(0, 40) + "'";
+          return "unknown property type '" + QuoteInputBytes(type, 40) + "'";
         }
       }
       if (!property.IsList)
@@ -811,7 +845,7 @@ CheckPLYFile(const std::string & bytes)
     }
     else if (!keyword.empty() && keyword != "ply" && keyword != "comment" && keyword != "obj_info")
     {
-      return "unknown header line '" + line.substr(0, 40) + "'";
+      return "unknown header line '" + QuoteInputBytes(line, 40) + "'";
     }
   }
   // vtkPLYReader assumes what it looks for is there (a face element without vertex indices crashes it).
@@ -845,26 +879,43 @@ CheckPLYFile(const std::string & bytes)
     {
       numberOfVertices = element.Count;
     }
+    if (counts != nullptr && (element.Name == "vertex" || element.Name == "face"))
+    {
+      (element.Name == "vertex" ? counts->Points : counts->Cells) = element.Count;
+    }
   }
   if (format == "ascii")
   {
-    std::istringstream body(bytes.substr(position));
+    std::uint64_t rowNumber = 0;
     for (const auto & element : elements)
     {
       if (element.Count > size)
       {
-        return "element '" + element.Name.substr(0, 40) + "' count exceeds the file size";
+        return "element '" + QuoteInputBytes(element.Name, 40) + "' count exceeds the file size";
       }
       for (std::uint64_t item = 0; item < element.Count; ++item)
       {
-        std::string row;
-        do
+        ++rowNumber;
+        const std::string where = "element '" + QuoteInputBytes(element.Name, 40) + "' row " + std::to_string(item);
+        if (position >= size)
         {
-          if (!std::getline(body, row))
-          {
-            return "file ends inside element '" + element.Name.substr(0, 40) + "' (truncated)";
-          }
-        } while (row.find_first_not_of(" \t\r") == std::string::npos);
+          return "file ends inside element '" + QuoteInputBytes(element.Name, 40) + "' (truncated)";
+        }
+        std::size_t end = bytes.find('\n', position);
+        end = end == std::string::npos ? size : end;
+        std::string row = bytes.substr(position, end - position);
+        position = end + 1;
+        // vtkPLY reads rows into a 4096-byte buffer and cuts words at NUL; it skips no blank line.
+        if (row.size() >= kPLYLineBuffer)
+        {
+          return where + ": longer than " + std::to_string(kPLYLineBuffer) + " bytes";
+        }
+        const std::string control = FirstControlByte(row);
+        if (!control.empty())
+        {
+          return where + ": control byte " + control;
+        }
+        std::replace(row.begin(), row.end(), '\r', ' ');
         std::istringstream values(row);
         std::string        value;
         for (const auto & property : element.Properties)
@@ -875,7 +926,7 @@ CheckPLYFile(const std::string & bytes)
             if (!(values >> value) || value.empty() || !std::all_of(value.begin(), value.end(), ::isdigit) ||
                 value.size() > 9)
             {
-              return "bad list count in element '" + element.Name.substr(0, 40) + "'";
+              return where + ": bad list count";
             }
             count = std::strtoull(value.c_str(), nullptr, 10);
           }
@@ -883,16 +934,19 @@ CheckPLYFile(const std::string & bytes)
           {
             if (!(values >> value))
             {
-              return "short row in element '" + element.Name.substr(0, 40) + "' (truncated)";
+              return where + ": short row (truncated)";
             }
-            if (property.IsVertexIndexList())
+            char *       end = nullptr;
+            const double number = std::strtod(value.c_str(), &end);
+            if (end == value.c_str() || *end != '\0')
             {
-              char *          end = nullptr;
-              const long long id = std::strtoll(value.c_str(), &end, 10);
-              if (*end != '\0' || id < 0 || static_cast<std::uint64_t>(id) >= numberOfVertices)
-              {
-                return "face refers to vertex '" + value.substr(0, 20) + "' of " + std::to_string(numberOfVertices);
-              }
+              return where + ": '" + QuoteInputBytes(value, 20) + "' is not a number";
+            }
+            if (property.IsVertexIndexList() &&
+                (number < 0 || number >= static_cast<double>(numberOfVertices) || number != std::floor(number)))
+            {
+              return "face refers to vertex '" + QuoteInputBytes(value, 20) + "' of " +
+                     std::to_string(numberOfVertices);
             }
           }
         }
@@ -903,7 +957,7 @@ CheckPLYFile(const std::string & bytes)
   const bool bigEndian = format == "binary_big_endian";
   if (!bigEndian && format != "binary_little_endian")
   {
-    return "unknown PLY format '" + format.substr(0, 40) + "'";
+    return "unknown PLY format '" + QuoteInputBytes(format, 40) + "'";
   }
   const auto * data = reinterpret_cast<const unsigned char *>(bytes.data());
   for (const auto & element : elements)
@@ -919,14 +973,14 @@ CheckPLYFile(const std::string & bytes)
       }
       if (row > 0 && element.Count > (size - position) / row)
       {
-        return "file ends inside element '" + element.Name.substr(0, 40) + "' (truncated)";
+        return "file ends inside element '" + QuoteInputBytes(element.Name, 40) + "' (truncated)";
       }
       position += static_cast<std::size_t>(row * element.Count);
       continue;
     }
     if (element.Count > size - position)
     {
-      return "element '" + element.Name.substr(0, 40) + "' count exceeds the file size";
+      return "element '" + QuoteInputBytes(element.Name, 40) + "' count exceeds the file size";
     }
     for (std::uint64_t item = 0; item < element.Count; ++item)
     {
@@ -937,19 +991,19 @@ CheckPLYFile(const std::string & bytes)
         {
           if (static_cast<std::uint64_t>(property.CountSize) > size - position)
           {
-            return "file ends inside element '" + element.Name.substr(0, 40) + "' (truncated)";
+            return "file ends inside element '" + QuoteInputBytes(element.Name, 40) + "' (truncated)";
           }
           const std::uint64_t count = ReadCount(data + position, property.CountSize, bigEndian, property.CountSigned);
           position += static_cast<std::size_t>(property.CountSize);
           if (count > size)
           {
-            return "impossible list length in element '" + element.Name.substr(0, 40) + "'";
+            return "impossible list length in element '" + QuoteInputBytes(element.Name, 40) + "'";
           }
           bytesNeeded = count * static_cast<std::uint64_t>(property.Size);
         }
         if (bytesNeeded > size - position)
         {
-          return "file ends inside element '" + element.Name.substr(0, 40) + "' (truncated)";
+          return "file ends inside element '" + QuoteInputBytes(element.Name, 40) + "' (truncated)";
         }
         if (property.IsVertexIndexList() && property.ItemIntegral)
         {
@@ -970,7 +1024,7 @@ CheckPLYFile(const std::string & bytes)
 }
 
 std::string
-CheckSTLFile(const std::string & bytes)
+CheckSTLFile(const std::string & bytes, MeshFileCounts * counts)
 {
   if (bytes.size() >= 84)
   {
@@ -979,6 +1033,11 @@ CheckSTLFile(const std::string & bytes)
     const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
     if (expected == bytes.size())
     {
+      if (counts != nullptr)
+      {
+        counts->Points = 3 * static_cast<std::uint64_t>(count); // STL shares no points
+        counts->Cells = count;
+      }
       return "";
     }
     const bool looksAscii = bytes.compare(0, 5, "solid") == 0 && bytes.find("facet") != std::string::npos;
@@ -998,7 +1057,7 @@ CheckSTLFile(const std::string & bytes)
 }
 
 std::string
-CheckOBJFile(const std::string & bytes)
+CheckOBJFile(const std::string & bytes, MeshFileCounts * counts)
 {
   struct Reference
   {
@@ -1051,7 +1110,7 @@ CheckOBJFile(const std::string & bytes)
       {
         if (!isNumber(word))
         {
-          return where + ": '" + word.substr(0, 30) + "' is not a number";
+          return where + ": '" + QuoteInputBytes(word, 30) + "' is not a number";
         }
         ++count;
       }
@@ -1075,7 +1134,7 @@ CheckOBJFile(const std::string & bytes)
         const std::string c = slash2 == std::string::npos ? "" : word.substr(slash2 + 1);
         if (!parseIndex(a, r.Vertex) || r.Vertex == 0 || !parseIndex(b, r.Texture) || !parseIndex(c, r.Normal))
         {
-          return where + ": bad index '" + word.substr(0, 30) + "' (positive indices expected)";
+          return where + ": bad index '" + QuoteInputBytes(word, 30) + "' (positive indices expected)";
         }
         references.push_back(r);
         ++count;
@@ -1093,52 +1152,462 @@ CheckOBJFile(const std::string & bytes)
       return "line " + std::to_string(r.Line) + ": refers to a vertex, texture coordinate or normal that is not there";
     }
   }
+  if (counts != nullptr)
+  {
+    counts->Points = static_cast<std::uint64_t>(vertices);
+    counts->Cells = references.size(); // corners: a bound on the triangles of the triangulated polygons
+  }
   return "";
 }
 
-std::string
-CheckVTPFile(const std::string & bytes)
+namespace
 {
-  static const char * const types[] = { "Int8",  "UInt8",  "Int16",   "UInt16",  "Int32",  "UInt32",
-                                        "Int64", "UInt64", "Float32", "Float64", "String", "Bit" };
-  const std::size_t         appended = bytes.find("<AppendedData");
-  const std::string         text = bytes.substr(0, appended);
-  if (text.find("<VTKFile") == std::string::npos)
+/** An XML attribute of a tag ("" when absent); `found` tells whether it is there. */
+std::string
+XMLAttribute(const std::string & tag, const std::string & name, bool * found = nullptr)
+{
+  for (std::size_t at = tag.find(name + "=\""); at != std::string::npos; at = tag.find(name + "=\"", at + 1))
   {
-    return "no <VTKFile> element";
+    if (at == 0 || !std::isspace(static_cast<unsigned char>(tag[at - 1])))
+    {
+      continue; // "offset" inside "RangeOffset"
+    }
+    const std::size_t begin = at + name.size() + 2;
+    const std::size_t end = tag.find('"', begin);
+    if (found != nullptr)
+    {
+      *found = true;
+    }
+    return end == std::string::npos ? tag.substr(begin) : tag.substr(begin, end - begin);
   }
-  auto attribute = [](const std::string & tag, const std::string & name, std::string & value) {
-    const std::size_t at = tag.find(" " + name + "=\"");
-    if (at == std::string::npos)
+  if (found != nullptr)
+  {
+    *found = false;
+  }
+  return "";
+}
+
+/** A count attribute: absent is `absent`; present it must be a plain non-negative integer (VTK parses "-1",
+ * "-1e308" or "4294967295" into values that crash or hang it). Returns false on a bad value. */
+bool
+XMLCount(const std::string & tag, const std::string & name, std::uint64_t absent, std::uint64_t & value)
+{
+  bool              found = false;
+  const std::string text = XMLAttribute(tag, name, &found);
+  if (!found)
+  {
+    value = absent;
+    return true;
+  }
+  if (text.empty() || text.size() > 15 || !std::all_of(text.begin(), text.end(), ::isdigit))
+  {
+    return false;
+  }
+  value = std::strtoull(text.c_str(), nullptr, 10);
+  return true;
+}
+
+int
+VTPTypeSize(const std::string & type)
+{
+  if (type == "Int8" || type == "UInt8" || type == "Bit")
+  {
+    return 1;
+  }
+  if (type == "Int16" || type == "UInt16")
+  {
+    return 2;
+  }
+  if (type == "Int32" || type == "UInt32" || type == "Float32")
+  {
+    return 4;
+  }
+  if (type == "Int64" || type == "UInt64" || type == "Float64")
+  {
+    return 8;
+  }
+  return 0; // String
+}
+
+int
+Base64Value(unsigned char c)
+{
+  if (c >= 'A' && c <= 'Z')
+    return c - 'A';
+  if (c >= 'a' && c <= 'z')
+    return c - 'a' + 26;
+  if (c >= '0' && c <= '9')
+    return c - '0' + 52;
+  if (c == '+')
+    return 62;
+  if (c == '/')
+    return 63;
+  return -1;
+}
+
+/** The binary data of one array: raw bytes or base64 text in [begin, end) of the file. */
+class VTPData
+{
+public:
+  VTPData(const std::string & bytes, std::size_t begin, std::size_t end, bool base64, int headerSize, bool bigEndian)
+    : m_Bytes(bytes)
+    , m_Begin(begin)
+    , m_End(std::min(end, bytes.size()))
+    , m_Base64(base64)
+    , m_HeaderSize(headerSize)
+    , m_BigEndian(bigEndian)
+  {
+    if (m_Base64)
+    {
+      while (m_Begin < m_End && std::isspace(static_cast<unsigned char>(m_Bytes[m_Begin])))
+      {
+        ++m_Begin;
+      }
+    }
+  }
+
+  /** The most bytes the data can hold (base64: 3 per 4 characters). */
+  std::uint64_t
+  Capacity() const
+  {
+    const std::uint64_t length = m_End > m_Begin ? m_End - m_Begin : 0;
+    return m_Base64 ? length / 4 * 3 + 3 : length;
+  }
+
+  /** Header word `index` (0: the block count or byte count). VTK encodes the header as its own base64 run, so
+   * its bytes are the first ones decoded either way. */
+  bool
+  HeaderWord(std::uint64_t index, std::uint64_t & value) const
+  {
+    const std::uint64_t first = index * static_cast<std::uint64_t>(m_HeaderSize);
+    unsigned char       word[8] = {};
+    for (int k = 0; k < m_HeaderSize; ++k)
+    {
+      if (!this->Byte(first + static_cast<std::uint64_t>(k), word[k]))
+      {
+        return false;
+      }
+    }
+    value = 0;
+    for (int k = 0; k < m_HeaderSize; ++k)
+    {
+      value = (value << 8) | word[m_BigEndian ? k : m_HeaderSize - 1 - k];
+    }
+    return true;
+  }
+
+private:
+  bool
+  Byte(std::uint64_t index, unsigned char & value) const
+  {
+    if (!m_Base64)
+    {
+      if (index >= m_End - std::min(m_End, m_Begin))
+      {
+        return false;
+      }
+      value = static_cast<unsigned char>(m_Bytes[m_Begin + index]);
+      return true;
+    }
+    // Header bytes come before any padding, so plain positions work: 4 characters per 3 bytes.
+    const std::uint64_t group = m_Begin + index / 3 * 4;
+    if (group + 4 > m_End)
     {
       return false;
     }
-    const std::size_t begin = at + name.size() + 3;
-    const std::size_t end = tag.find('"', begin);
-    value = end == std::string::npos ? tag.substr(begin) : tag.substr(begin, end - begin);
-    return true;
-  };
-  for (const char * element : { "<DataArray", "<Array" })
-  {
-    for (std::size_t at = text.find(element); at != std::string::npos; at = text.find(element, at + 1))
+    int v[4];
+    for (int k = 0; k < 4; ++k)
     {
-      const std::size_t close = text.find('>', at);
-      const std::string tag = text.substr(at, close == std::string::npos ? std::string::npos : close - at);
-      std::string       value;
-      if (!attribute(tag, "type", value) ||
-          std::none_of(std::begin(types), std::end(types), [&](const char * t) { return value == t; }))
-      {
-        return "array element with unknown type '" + value.substr(0, 30) + "'";
-      }
-      for (const char * name : { "NumberOfComponents", "NumberOfTuples", "offset" })
-      {
-        if (attribute(tag, name, value) &&
-            (value.empty() || value.size() > 18 || !std::all_of(value.begin(), value.end(), ::isdigit)))
-        {
-          return std::string("bad ") + name + " '" + value.substr(0, 30) + "'";
-        }
-      }
+      v[k] = Base64Value(static_cast<unsigned char>(m_Bytes[group + k]));
     }
+    if (v[0] < 0 || v[1] < 0)
+    {
+      return false;
+    }
+    const std::uint32_t bits = (static_cast<std::uint32_t>(v[0]) << 18) | (static_cast<std::uint32_t>(v[1]) << 12) |
+                               (static_cast<std::uint32_t>(std::max(v[2], 0)) << 6) |
+                               static_cast<std::uint32_t>(std::max(v[3], 0));
+    value = static_cast<unsigned char>(bits >> (16 - 8 * (index % 3)));
+    return true;
+  }
+
+  const std::string & m_Bytes;
+  std::size_t         m_Begin;
+  std::size_t         m_End;
+  bool                m_Base64;
+  int                 m_HeaderSize;
+  bool                m_BigEndian;
+};
+
+/** Checks the header of one binary array and returns the bytes it holds once decoded (uncompressed size), or
+ * an error. Compressed data: at most kMaximumCompressionRatio times its compressed size (zlib's bound). */
+std::string
+VTPBinarySize(const VTPData & data, bool compressed, int headerSize, std::uint64_t & size)
+{
+  constexpr std::uint64_t kMaximumCompressionRatio = 1100;
+  const std::uint64_t     capacity = data.Capacity();
+  std::uint64_t           first = 0;
+  if (!data.HeaderWord(0, first))
+  {
+    return "data ends inside its header";
+  }
+  if (!compressed)
+  {
+    if (first > capacity - std::min<std::uint64_t>(capacity, headerSize))
+    {
+      return "header declares " + std::to_string(first) + " bytes, the data holds at most " + std::to_string(capacity);
+    }
+    size = first;
+    return "";
+  }
+  // Compressed: [blocks][block size][last block size][compressed size of each block].
+  const std::uint64_t blocks = first;
+  if (blocks > capacity / static_cast<std::uint64_t>(headerSize))
+  {
+    return "header declares " + std::to_string(blocks) + " compressed blocks, more than the data can hold";
+  }
+  std::uint64_t blockSize = 0;
+  std::uint64_t lastSize = 0;
+  if (!data.HeaderWord(1, blockSize) || !data.HeaderWord(2, lastSize))
+  {
+    return "data ends inside its header";
+  }
+  std::uint64_t compressedTotal = 0;
+  size = 0;
+  for (std::uint64_t b = 0; b < blocks; ++b)
+  {
+    std::uint64_t compressedSize = 0;
+    if (!data.HeaderWord(3 + b, compressedSize))
+    {
+      return "data ends inside its header";
+    }
+    const std::uint64_t uncompressed = (b + 1 == blocks && lastSize != 0) ? lastSize : blockSize;
+    if (compressedSize > capacity || uncompressed > kMaximumCompressionRatio * (compressedSize + 64))
+    {
+      return "compressed block " + std::to_string(b) + " declares " + std::to_string(uncompressed) + " bytes from " +
+             std::to_string(compressedSize) + ", more than compression allows";
+    }
+    compressedTotal += compressedSize;
+    size += uncompressed;
+  }
+  if (compressedTotal + (3 + blocks) * static_cast<std::uint64_t>(headerSize) > capacity)
+  {
+    return "compressed blocks need " + std::to_string(compressedTotal) + " bytes, the data holds at most " +
+           std::to_string(capacity);
+  }
+  return "";
+}
+
+/** ASCII values in [begin, end), counted up to `needed` (then stop: only the bound matters). */
+std::uint64_t
+CountWords(const std::string & bytes, std::size_t begin, std::size_t end, std::uint64_t needed)
+{
+  std::uint64_t count = 0;
+  bool          inWord = false;
+  for (std::size_t i = begin; i < end && count < needed; ++i)
+  {
+    const bool space = std::isspace(static_cast<unsigned char>(bytes[i])) != 0;
+    count += !space && !inWord;
+    inWord = !space;
+  }
+  return count;
+}
+} // namespace
+
+std::string
+CheckVTPFile(const std::string & bytes, MeshFileCounts * counts)
+{
+  static const char * const types[] = { "Int8",  "UInt8",  "Int16",   "UInt16",  "Int32",  "UInt32",
+                                        "Int64", "UInt64", "Float32", "Float64", "String", "Bit" };
+  // VTK accepts at most this many components per array; more makes vtkXMLReader::CreateArray loop for minutes.
+  constexpr std::uint64_t kMaximumComponents = 4096;
+  const std::size_t       appended = bytes.find("<AppendedData");
+  const std::string       text = bytes.substr(0, appended);
+  const std::size_t       fileStart = text.find("<VTKFile");
+  if (fileStart == std::string::npos)
+  {
+    return "no <VTKFile> element";
+  }
+  const std::string fileTag = text.substr(fileStart, text.find('>', fileStart) - fileStart);
+  const int         headerSize = XMLAttribute(fileTag, "header_type") == "UInt64" ? 8 : 4;
+  const bool        compressed = !XMLAttribute(fileTag, "compressor").empty();
+  const bool        bigEndian = XMLAttribute(fileTag, "byte_order") == "BigEndian";
+  // Appended data: after the '_' that follows the tag, up to </AppendedData> (searched from the end: raw data
+  // may hold any byte).
+  std::size_t appendedBegin = bytes.size();
+  std::size_t appendedEnd = bytes.size();
+  bool        appendedBase64 = false;
+  if (appended != std::string::npos)
+  {
+    const std::size_t close = bytes.find('>', appended);
+    const std::size_t underscore = close == std::string::npos ? std::string::npos : bytes.find('_', close);
+    if (underscore == std::string::npos)
+    {
+      return "<AppendedData> without data";
+    }
+    appendedBase64 = XMLAttribute(bytes.substr(appended, close - appended), "encoding") != "raw";
+    appendedBegin = underscore + 1;
+    const std::size_t last = bytes.rfind("</AppendedData>");
+    appendedEnd = last == std::string::npos || last < appendedBegin ? bytes.size() : last;
+  }
+
+  std::uint64_t             points = 0;
+  std::uint64_t             cells[4] = {}; // Verts, Lines, Strips, Polys of the current piece
+  std::uint64_t             totalPoints = 0;
+  std::uint64_t             totalCells = 0;
+  std::string               section;
+  bool                      pointsChecked = true; // VTK allocates the Piece's points whether or not an array follows
+  static const char * const cellSections[] = { "Verts", "Lines", "Strips", "Polys" };
+  for (std::size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1))
+  {
+    const std::size_t close = text.find('>', at);
+    const std::string tag = text.substr(at, close == std::string::npos ? std::string::npos : close - at);
+    std::string       name = tag.substr(1, tag.find_first_of(" \t\r\n/>", 1) - 1);
+    if (tag.compare(0, 2, "</") == 0)
+    {
+      if (tag.compare(2, section.size(), section) == 0)
+      {
+        section.clear();
+      }
+      continue;
+    }
+    if (name == "Piece")
+    {
+      if (!pointsChecked)
+      {
+        return "a Piece declares " + std::to_string(points) + " points and has no Points array";
+      }
+      static const char * const cellNames[] = { "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys" };
+      if (!XMLCount(tag, "NumberOfPoints", 0, points))
+      {
+        return "bad NumberOfPoints '" + QuoteInputBytes(XMLAttribute(tag, "NumberOfPoints"), 30) + "'";
+      }
+      for (int c = 0; c < 4; ++c)
+      {
+        if (!XMLCount(tag, cellNames[c], 0, cells[c]))
+        {
+          return std::string("bad ") + cellNames[c] + " '" + QuoteInputBytes(XMLAttribute(tag, cellNames[c]), 30) + "'";
+        }
+        totalCells += cells[c];
+      }
+      totalPoints += points;
+      pointsChecked = points == 0;
+      continue;
+    }
+    if (name == "Points" || name == "PointData" || name == "CellData" || name == "FieldData" ||
+        std::any_of(std::begin(cellSections), std::end(cellSections), [&](const char * s) { return name == s; }))
+    {
+      section = name;
+      continue;
+    }
+    if (name != "DataArray" && name != "Array")
+    {
+      continue;
+    }
+    const std::string type = XMLAttribute(tag, "type");
+    const std::string arrayName = QuoteInputBytes(XMLAttribute(tag, "Name"), 30);
+    if (std::none_of(std::begin(types), std::end(types), [&](const char * t) { return type == t; }))
+    {
+      return "array element with unknown type '" + QuoteInputBytes(type, 30) + "'";
+    }
+    std::uint64_t components = 1;
+    std::uint64_t tuples = 0;
+    std::uint64_t offset = 0;
+    bool          hasTuples = false;
+    XMLAttribute(tag, "NumberOfTuples", &hasTuples);
+    if (!XMLCount(tag, "NumberOfComponents", 1, components) || components == 0 || components > kMaximumComponents)
+    {
+      return "array '" + arrayName + "': bad NumberOfComponents '" +
+             QuoteInputBytes(XMLAttribute(tag, "NumberOfComponents"), 30) + "' (1 to " +
+             std::to_string(kMaximumComponents) + ")";
+    }
+    if (!XMLCount(tag, "NumberOfTuples", 0, tuples) || !XMLCount(tag, "offset", 0, offset))
+    {
+      return "array '" + arrayName + "': bad NumberOfTuples or offset";
+    }
+    // The values VTK allocates for the array before reading it.
+    bool known = true;
+    if (section == "Points" || section == "PointData")
+    {
+      tuples = points;
+    }
+    else if (section == "CellData")
+    {
+      tuples = cells[0] + cells[1] + cells[2] + cells[3];
+    }
+    else if (section == "FieldData")
+    {
+      known = hasTuples;
+    }
+    else
+    {
+      const auto * s =
+        std::find_if(std::begin(cellSections), std::end(cellSections), [&](const char * c) { return section == c; });
+      // Cell offsets: one per cell; connectivity: as many as the offsets say (its header still bounds it).
+      known = s != std::end(cellSections) && XMLAttribute(tag, "Name") == "offsets";
+      tuples = known ? cells[s - std::begin(cellSections)] : 0;
+    }
+    const std::uint64_t values = ResourceLimits::SaturatingBytes({ tuples }, components);
+    const int           typeSize = VTPTypeSize(type);
+    if (typeSize == 0)
+    {
+      continue; // strings: VTK reads them as they come
+    }
+    const std::uint64_t needed = type == "Bit" ? values / 8 + 1 : ResourceLimits::SaturatingBytes({ values }, typeSize);
+    const std::string   format = XMLAttribute(tag, "format");
+    std::uint64_t       holds = 0;
+    if (format == "ascii")
+    {
+      const std::size_t   begin = close == std::string::npos ? text.size() : close + 1;
+      const std::size_t   end = std::min(text.find('<', begin), text.size());
+      const std::uint64_t words = CountWords(text, begin, end, values);
+      if (known && words < values)
+      {
+        return "array '" + arrayName + "' declares " + std::to_string(values) + " values, holds " +
+               std::to_string(words);
+      }
+      pointsChecked = pointsChecked || section == "Points";
+      continue;
+    }
+    std::string problem;
+    if (format == "appended")
+    {
+      if (appended == std::string::npos || offset > appendedEnd - appendedBegin)
+      {
+        return "array '" + arrayName + "': offset " + std::to_string(offset) + " beyond the appended data";
+      }
+      const VTPData data(bytes, appendedBegin + offset, appendedEnd, appendedBase64, headerSize, bigEndian);
+      problem = VTPBinarySize(data, compressed, headerSize, holds);
+    }
+    else if (format == "binary")
+    {
+      const std::size_t begin = close == std::string::npos ? text.size() : close + 1;
+      const VTPData     data(bytes, begin, std::min(text.find('<', begin), text.size()), true, headerSize, bigEndian);
+      problem = VTPBinarySize(data, compressed, headerSize, holds);
+    }
+    else
+    {
+      return "array '" + arrayName + "': unknown format '" + QuoteInputBytes(format, 30) + "'";
+    }
+    if (!problem.empty())
+    {
+      return "array '" + arrayName + "': " + problem;
+    }
+    pointsChecked = pointsChecked || section == "Points";
+    if (known && holds < needed)
+    {
+      return "array '" + arrayName + "' declares " + std::to_string(values) + " values (" + std::to_string(needed) +
+             " bytes), its data holds " + std::to_string(holds);
+    }
+  }
+  if (!pointsChecked)
+  {
+    return "a Piece declares " + std::to_string(points) + " points and has no Points array";
+  }
+  if (counts != nullptr)
+  {
+    counts->Points = totalPoints;
+    counts->Cells = totalCells;
   }
   return "";
 }

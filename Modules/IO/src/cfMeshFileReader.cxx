@@ -2,6 +2,8 @@
 
 #include "cfMacro.h"
 #include "cfMeshFileChecks.h"
+#include "cfMeshMeasures.h"
+#include "cfResourceLimits.h"
 #include "cfStringUtilities.h"
 #include "cfVTKErrorCapture.h"
 #include "cfVTKMeshBridge.h"
@@ -20,10 +22,14 @@
 #include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <new>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace cf
 {
@@ -56,11 +62,77 @@ RunReader(vtkAlgorithm * reader, const std::string & fileName, MeshFileReader * 
   auto capture = vtkSmartPointer<detail::VTKErrorCapture>::New();
   capture->Watch(reader);
   capture->Progress = [owner](double p) { owner->UpdateProgress(static_cast<float>(0.8 * p)); };
-  reader->Update();
-  if (capture->HasError() || reader->GetErrorCode() != 0)
+  detail::VTKOutputCapture output;
+  try
   {
-    cfThrowMacro(fileName << ": cannot read mesh (" << (capture->HasError() ? capture->Errors : "read error") << ")");
+    reader->Update();
   }
+  catch (const std::bad_alloc &)
+  {
+    cfThrowMacro(fileName << ": cannot read mesh (out of memory while VTK built it"
+                          << (output.Errors.empty() ? std::string() : ": " + output.Errors) << ")");
+  }
+  if (capture->HasError() || !output.Errors.empty() || reader->GetErrorCode() != 0)
+  {
+    cfThrowMacro(fileName << ": cannot read mesh ("
+                          << (capture->HasError() ? capture->Errors
+                                                  : (output.Errors.empty() ? std::string("read error") : output.Errors))
+                          << ")");
+  }
+}
+
+/** Per-vertex memory of the read: VTK's points (double) and cells (offsets and 64-bit ids), then the
+ * TriangleMesh copy of both. */
+constexpr std::uint64_t BytesPerPoint = 2 * 3 * sizeof(double);
+constexpr std::uint64_t BytesPerCell = (1 + 4) * sizeof(std::int64_t) + 3 * sizeof(std::int64_t);
+
+/** Removes triangles with a repeated vertex (marching cubes makes them) and repeats of a triangle (any order
+ * of its corners); points stay, so point indices and point data are unchanged. Returns the warning, "" when
+ * nothing was removed. */
+std::string
+RemoveDegenerateTriangles(TriangleMesh & mesh)
+{
+  const auto &                                     triangles = mesh.GetTriangles();
+  const Eigen::Index                               total = triangles.rows();
+  TriangleMesh::TriangleArrayType                  kept(total, 3);
+  std::set<std::array<TriangleMesh::IndexType, 3>> seen;
+  Eigen::Index                                     n = 0;
+  Eigen::Index                                     degenerate = 0;
+  Eigen::Index                                     duplicate = 0;
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    std::array<TriangleMesh::IndexType, 3> corners{ triangles(t, 0), triangles(t, 1), triangles(t, 2) };
+    if (corners[0] == corners[1] || corners[1] == corners[2] || corners[0] == corners[2])
+    {
+      ++degenerate;
+      continue;
+    }
+    std::sort(corners.begin(), corners.end());
+    if (!seen.insert(corners).second)
+    {
+      ++duplicate;
+      continue;
+    }
+    kept.row(n++) = triangles.row(t);
+  }
+  if (degenerate == 0 && duplicate == 0)
+  {
+    return "";
+  }
+  kept.conservativeResize(n, 3);
+  mesh.SetTriangles(std::move(kept));
+  std::ostringstream warning;
+  warning << "removed";
+  if (degenerate > 0)
+  {
+    warning << " " << degenerate << " degenerate triangle(s) (a repeated vertex)";
+  }
+  if (duplicate > 0)
+  {
+    warning << (degenerate > 0 ? " and" : "") << " " << duplicate << " duplicate triangle(s)";
+  }
+  warning << " of " << total << "; points are unchanged";
+  return warning.str();
 }
 } // namespace
 
@@ -104,23 +176,42 @@ MeshFileReader::GenerateData()
   this->UpdateProgress(0.0f);
 
   const std::string ext = ToLower(std::filesystem::path(fileName).extension().string());
+  m_Warnings.clear();
+  try
   {
+    const std::uint64_t fileSize = std::filesystem::file_size(fileName, ec);
+    ResourceLimits::CheckAllocation(fileSize,
+                                    "'" + fileName + "': reading a file of " + ResourceLimits::FormatBytes(fileSize));
     // One read into a buffer of the file's size: the checks cost a fraction of VTK's own parsing.
-    std::string   bytes(static_cast<std::size_t>(std::filesystem::file_size(fileName, ec)), '\0');
+    std::string   bytes(static_cast<std::size_t>(fileSize), '\0');
     std::ifstream in(fileName, std::ios::binary);
     if (!in.read(&bytes[0], static_cast<std::streamsize>(bytes.size())))
     {
       cfThrowMacro(fileName << ": cannot read file");
     }
-    const std::string problem = ext == ".vtk"   ? detail::CheckLegacyVTKFile(bytes)
-                                : ext == ".ply" ? detail::CheckPLYFile(bytes)
-                                : ext == ".stl" ? detail::CheckSTLFile(bytes)
-                                : ext == ".vtp" ? detail::CheckVTPFile(bytes)
-                                                : detail::CheckOBJFile(bytes);
+    detail::MeshFileCounts counts;
+    const std::string      problem = ext == ".vtk"   ? detail::CheckLegacyVTKFile(bytes, &counts)
+                                     : ext == ".ply" ? detail::CheckPLYFile(bytes, &counts)
+                                     : ext == ".stl" ? detail::CheckSTLFile(bytes, &counts)
+                                     : ext == ".vtp" ? detail::CheckVTPFile(bytes, &counts)
+                                                     : detail::CheckOBJFile(bytes, &counts);
     if (!problem.empty())
     {
       cfThrowMacro(fileName << ": malformed or truncated " << ext.substr(1) << " file (" << problem << ")");
     }
+    // What VTK and the conversion will hold at once, the file's bytes included (freed only after the read).
+    ResourceLimits::CheckAllocation(fileSize + ResourceLimits::SaturatingBytes({ counts.Points }, BytesPerPoint) +
+                                      ResourceLimits::SaturatingBytes({ counts.Cells }, BytesPerCell),
+                                    "'" + fileName + "': a mesh of " + std::to_string(counts.Points) + " points and " +
+                                      std::to_string(counts.Cells) + " cells");
+  }
+  catch (const std::length_error & e)
+  {
+    cfThrowMacro(e.what());
+  }
+  catch (const std::bad_alloc &)
+  {
+    cfThrowMacro(fileName << ": out of memory reading the file");
   }
   vtkSmartPointer<vtkPolyData> polyData;
   int                          marking = -1;
@@ -250,6 +341,7 @@ MeshFileReader::GenerateData()
     cfThrowMacro(fileName << ": " << e.GetDescription());
   }
   mesh->Validate(fileName);
+  this->CheckAndRepair(*mesh);
   // Move the arrays into the output: no copy (the converted mesh is dropped here).
   TriangleMesh * output = this->GetOutput();
   output->Initialize();
@@ -260,6 +352,53 @@ MeshFileReader::GenerateData()
     output->SetPointData(array.first, array.second.Values, array.second.Integral);
   }
   this->UpdateProgress(1.0f);
+}
+
+void
+MeshFileReader::CheckAndRepair(TriangleMesh & mesh)
+{
+  const auto & points = mesh.GetPoints();
+  for (Eigen::Index p = 0; p < points.rows(); ++p)
+  {
+    if (points.row(p).cwiseAbs().maxCoeff() > MaximumCoordinateMagnitude)
+    {
+      cfThrowMacro(m_FileName << ": point " << p << " (" << points(p, 0) << ", " << points(p, 1) << ", " << points(p, 2)
+                              << ") lies beyond +-" << MaximumCoordinateMagnitude << " mm: damaged coordinates");
+    }
+  }
+  const Eigen::Index triangles = mesh.GetNumberOfTriangles();
+  const std::string  repaired = RemoveDegenerateTriangles(mesh);
+  if (mesh.GetNumberOfTriangles() == 0)
+  {
+    cfThrowMacro(m_FileName << ": all " << triangles << " triangles are degenerate (a repeated vertex) or repeats");
+  }
+  if (!repaired.empty())
+  {
+    this->Warn(m_FileName + ": " + repaired);
+  }
+  const Eigen::RowVector3d extent = points.colwise().maxCoeff() - points.colwise().minCoeff();
+  if (extent.maxCoeff() == 0.0)
+  {
+    cfThrowMacro(m_FileName << ": all " << points.rows() << " points are at the same position");
+  }
+  if (ComputeSurfaceArea(mesh) == 0.0)
+  {
+    cfThrowMacro(m_FileName << ": the mesh has zero area (every triangle has collinear corners)");
+  }
+  if (extent.maxCoeff() > m_MaximumPlausibleExtent)
+  {
+    std::ostringstream warning;
+    warning << m_FileName << ": the mesh is " << extent.maxCoeff() << " mm across, larger than any head ("
+            << m_MaximumPlausibleExtent << " mm): are its units millimetres?";
+    this->Warn(warning.str());
+  }
+}
+
+void
+MeshFileReader::Warn(const std::string & warning)
+{
+  m_Warnings.push_back(warning);
+  itkWarningMacro(<< warning);
 }
 
 void

@@ -6,9 +6,11 @@
 #include <vtkAlgorithm.h>
 #include <vtkCommand.h>
 #include <vtkExecutive.h>
+#include <vtkOutputWindow.h>
 #include <vtkSmartPointer.h>
 
 #include <functional>
+#include <mutex>
 #include <string>
 
 namespace cf
@@ -95,6 +97,129 @@ public:
   std::string                 Errors;
   std::string                 Warnings;
   std::function<void(double)> Progress;
+};
+/** VTK's internal objects (the XML reader's compressor and data arrays, the legacy reader's arrays) report
+ * through vtkOutputWindow, which no observer of the reader sees: "Unable to allocate", zlib errors, "Error
+ * reading ascii data". While one of these lives, VTK's output window is replaced by one that hands messages
+ * from this thread to it (the first error is kept for the exception); messages from other threads go to the
+ * previous window. Nestable, and safe with reads in several threads. */
+class VTKOutputCapture
+{
+public:
+  VTKOutputCapture()
+    : m_Outer(Current())
+  {
+    std::lock_guard<std::mutex> lock(Mutex());
+    if (Users()++ == 0)
+    {
+      Previous() = vtkOutputWindow::GetInstance();
+      vtkOutputWindow::SetInstance(Window::Instance());
+    }
+    Current() = this;
+  }
+  ~VTKOutputCapture()
+  {
+    Current() = m_Outer;
+    std::lock_guard<std::mutex> lock(Mutex());
+    if (--Users() == 0)
+    {
+      vtkOutputWindow::SetInstance(Previous());
+      Previous() = nullptr;
+    }
+  }
+  VTKOutputCapture(const VTKOutputCapture &) = delete;
+  VTKOutputCapture &
+  operator=(const VTKOutputCapture &) = delete;
+
+  /** The first error VTK reported, one line without VTK's file and line prefix; "" when none. */
+  std::string Errors;
+
+private:
+  class Window : public vtkOutputWindow
+  {
+  public:
+    vtkTypeMacro(Window, vtkOutputWindow);
+    static Window *
+    Instance()
+    {
+      static vtkSmartPointer<Window> window = vtkSmartPointer<Window>::Take(new Window);
+      return window;
+    }
+    void
+    DisplayText(const char * text) override
+    {
+      this->Route(text, false);
+    }
+    void
+    DisplayErrorText(const char * text) override
+    {
+      this->Route(text, true);
+    }
+    void
+    DisplayWarningText(const char * text) override
+    {
+      this->Route(text, false);
+    }
+    void
+    DisplayGenericWarningText(const char * text) override
+    {
+      this->Route(text, false);
+    }
+    void
+    DisplayDebugText(const char * text) override
+    {
+      this->Route(text, false);
+    }
+
+  private:
+    void
+    Route(const char * text, bool error)
+    {
+      VTKOutputCapture * target = Current();
+      if (target == nullptr)
+      {
+        std::lock_guard<std::mutex> lock(Mutex());
+        if (Previous() != nullptr)
+        {
+          error ? Previous()->DisplayErrorText(text) : Previous()->DisplayText(text);
+        }
+        return;
+      }
+      if (error && target->Errors.empty())
+      {
+        auto capture = vtkSmartPointer<VTKErrorCapture>::New();
+        capture->Execute(nullptr, vtkCommand::ErrorEvent, const_cast<char *>(text));
+        target->Errors = capture->Errors;
+      }
+    }
+  };
+
+  static VTKOutputCapture *&
+  Current()
+  {
+    thread_local VTKOutputCapture * current = nullptr;
+    return current;
+  }
+  static std::mutex &
+  Mutex()
+  {
+    static std::mutex mutex;
+    return mutex;
+  }
+  static int &
+  Users()
+  {
+    static int users = 0;
+    return users;
+  }
+  static vtkSmartPointer<vtkOutputWindow> &
+  Previous()
+  {
+    static vtkSmartPointer<vtkOutputWindow> previous;
+    return previous;
+  }
+
+  VTKOutputCapture * m_Outer;
 };
 } // namespace detail
 } // namespace cf
