@@ -17,7 +17,7 @@ cf_add_module(IO
 
 cf_add_gtest(IO cfIOGTests
   SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx
-    test/cfReadTemplateMeshGTest.cxx)
+    test/cfReadTemplateMeshGTest.cxx test/cfDamagedMeshFilesGTest.cxx)
 # The markups schema test reads shared/reference beside the source tree.
 if(TARGET cfIOGTests)
   target_compile_definitions(cfIOGTests PRIVATE CRANIOFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -91,8 +91,8 @@ ReadMarkupsJson(const std::string & path)
     // what() starts with "[json.exception.parse_error.101] ": keep only the readable part.
     std::string what = e.what();
     const auto  bracket = what.find("] ");
-    cfThrowMacro(path << ": malformed JSON (" << (bracket == std::string::npos ? what : what.substr(bracket + 2))
-                      << ")");
+    cfThrowMacro(path << ": malformed JSON ("
+                      << QuoteInputBytes(bracket == std::string::npos ? what : what.substr(bracket + 2), 160) << ")");
   }
   if (!doc.is_object() || !doc.contains("markups") || !doc["markups"].is_array())
   {
@@ -134,7 +134,7 @@ ReadMarkupsJson(const std::string & path)
       }
       else if (cs != "LPS")
       {
-        cfThrowMacro(path << ": unknown coordinateSystem \"" << cs << "\" (LPS or RAS expected)");
+        cfThrowMacro(path << ": unknown coordinateSystem \"" << QuoteInputBytes(cs) << "\" (LPS or RAS expected)");
       }
     }
     double scale = 1.0;
@@ -150,7 +150,7 @@ ReadMarkupsJson(const std::string & path)
       }
       else if (unit != "mm")
       {
-        cfThrowMacro(path << ": unsupported coordinateUnits \"" << unit << "\" (mm or um expected)");
+        cfThrowMacro(path << ": unsupported coordinateUnits \"" << QuoteInputBytes(unit) << "\" (mm or um expected)");
       }
     }
     LandmarkSet set;
@@ -194,7 +194,7 @@ ReadMarkupsJson(const std::string & path)
     std::string what = e.what();
     const auto  bracket = what.find("] ");
     cfThrowMacro(path << ": unexpected markups content ("
-                      << (bracket == std::string::npos ? what : what.substr(bracket + 2)) << ")");
+                      << QuoteInputBytes(bracket == std::string::npos ? what : what.substr(bracket + 2), 160) << ")");
   }
 }
 
@@ -319,7 +319,7 @@ ParseNumber(const std::string & text, const std::string & path, std::size_t line
   in >> value;
   if (text.empty() || in.fail() || !(in >> std::ws).eof() || !std::isfinite(value))
   {
-    cfThrowMacro(path << ":" << lineNumber << ": " << what << " is not a number ('" << text << "')");
+    cfThrowMacro(path << ":" << lineNumber << ": " << what << " is not a number ('" << QuoteInputBytes(text) << "')");
   }
   return value;
 }
@@ -374,7 +374,7 @@ ReadFcsv(const std::string & path)
         }
         else
         {
-          cfThrowMacro(path << ":" << lineNumber << ": unsupported CoordinateSystem '" << value
+          cfThrowMacro(path << ":" << lineNumber << ": unsupported CoordinateSystem '" << QuoteInputBytes(value)
                             << "' (LPS, RAS, 0 or 1 expected)");
         }
       }
@@ -453,15 +453,32 @@ WriteFcsv(const LandmarkSet & set, std::ostream & out, CoordinateSystem system)
 LandmarkSet
 ReadLandmarks(const std::string & path)
 {
+  LandmarkSet set;
   switch (FormatOf(path))
   {
     case LandmarkFormat::Json:
-      return ReadMarkupsJson(path);
+      set = ReadMarkupsJson(path);
+      break;
     case LandmarkFormat::Fcsv:
-      return ReadFcsv(path);
+      set = ReadFcsv(path);
+      break;
     default:
       cfThrowMacro(path << ": unknown landmark format (readable: .mrk.json, .json, .fcsv)");
   }
+  std::size_t index = 0;
+  for (const auto & landmark : set)
+  {
+    ++index;
+    for (const double x : landmark.Position)
+    {
+      if (std::abs(x) > MaximumCoordinateMagnitude)
+      {
+        cfThrowMacro(path << ": landmark " << index << " ('" << QuoteInputBytes(landmark.Label) << "') has coordinate "
+                          << x << ", beyond +-" << MaximumCoordinateMagnitude << " mm: damaged coordinates");
+      }
+    }
+  }
+  return set;
 }
 
 void

@@ -113,10 +113,23 @@ public:
       std::int64_t value = 0;
       if (integral ? !this->Integer(value) : !this->Real())
       {
+        m_BadValue = i;
         return false;
       }
     }
     return true;
+  }
+
+  /** After SkipNumbers failed: the index of the value that is missing or not a number, and the word. */
+  std::int64_t
+  BadValue() const
+  {
+    return m_BadValue;
+  }
+  const std::string &
+  LastWord() const
+  {
+    return m_LastWord;
   }
 
   bool
@@ -138,17 +151,18 @@ public:
     return end != nullptr && *end == '\0';
   }
 
+  /** A number vtkDataReader reads: NaN and infinity, which strtod takes, it does not. */
   bool
   Real()
   {
-    const std::string word = this->Word();
-    if (word.empty() || word.size() > 64)
+    m_LastWord = this->Word();
+    if (m_LastWord.empty() || m_LastWord.size() > 64)
     {
       return false;
     }
-    char * end = nullptr;
-    std::strtod(word.c_str(), &end);
-    return end != nullptr && *end == '\0';
+    char *       end = nullptr;
+    const double value = std::strtod(m_LastWord.c_str(), &end);
+    return end != nullptr && *end == '\0' && std::isfinite(value);
   }
 
   /** Reads one big-endian signed integer of `size` bytes (4 or 8) from binary data. */
@@ -187,6 +201,8 @@ private:
 
   const std::string & m_Bytes;
   std::size_t         m_Position{ 0 };
+  std::int64_t        m_BadValue{ 0 };
+  std::string         m_LastWord;
 };
 
 bool
@@ -273,6 +289,13 @@ public:
     else
     {
       ok = m_Scanner.SkipNumbers(count, IsIntegralType(type));
+    }
+    if (!ok && !m_Binary && !m_Scanner.LastWord().empty())
+    {
+      const std::int64_t bad = m_Scanner.BadValue();
+      return what + ": value " + std::to_string(bad) +
+             (what == "POINTS" ? " (point " + std::to_string(bad / 3) + ")" : "") + " is '" +
+             QuoteInputBytes(m_Scanner.LastWord(), 30) + "', not a finite number";
     }
     if (!ok)
     {

@@ -6,6 +6,7 @@
 #include <vtkAlgorithm.h>
 #include <vtkCommand.h>
 #include <vtkExecutive.h>
+#include <vtkLogger.h>
 #include <vtkOutputWindow.h>
 #include <vtkSmartPointer.h>
 
@@ -102,7 +103,9 @@ public:
  * through vtkOutputWindow, which no observer of the reader sees: "Unable to allocate", zlib errors, "Error
  * reading ascii data". While one of these lives, VTK's output window is replaced by one that hands messages
  * from this thread to it (the first error is kept for the exception); messages from other threads go to the
- * previous window. Nestable, and safe with reads in several threads. */
+ * previous window. VTK 9 also logs some of them through vtkLogger straight to stderr ("Error reading ascii
+ * data"); its stderr output is off while any capture lives. Nestable, and safe with reads in several
+ * threads. */
 class VTKOutputCapture
 {
 public:
@@ -114,6 +117,8 @@ public:
     {
       Previous() = vtkOutputWindow::GetInstance();
       vtkOutputWindow::SetInstance(Window::Instance());
+      LoggerVerbosity() = vtkLogger::GetCurrentVerbosityCutoff();
+      vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
     }
     Current() = this;
   }
@@ -125,6 +130,7 @@ public:
     {
       vtkOutputWindow::SetInstance(Previous());
       Previous() = nullptr;
+      vtkLogger::SetStderrVerbosity(LoggerVerbosity());
     }
   }
   VTKOutputCapture(const VTKOutputCapture &) = delete;
@@ -211,6 +217,12 @@ private:
   {
     static int users = 0;
     return users;
+  }
+  static vtkLogger::Verbosity &
+  LoggerVerbosity()
+  {
+    static vtkLogger::Verbosity verbosity = vtkLogger::VERBOSITY_WARNING;
+    return verbosity;
   }
   static vtkSmartPointer<vtkOutputWindow> &
   Previous()
