@@ -263,6 +263,40 @@ TEST(TemplateMeshRegistrationCLI, NaNCoordinateFailsCleanly)
   ExpectCleanFailure(r, dir, { "nan.vtk", "non-finite" });
 }
 
+// The crashes fuzzing found (issue 16), as the same mutations of the test subject: one line, no output.
+TEST(TemplateMeshRegistrationCLI, DamagedSubjectFilesFailCleanly)
+{
+  const auto dir = WorkDir("damaged");
+  auto       subject = cf::ReadMesh((Data() / "subject.vtp").string());
+  const auto slurp = [](const fs::path & path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  cf::WriteMesh(subject, (dir / "ascii.ply").string(), false);
+  cf::WriteMesh(subject, (dir / "ascii.vtp").string(), false);
+  std::string ply = slurp(dir / "ascii.ply");
+  ply[ply.find('\n', ply.find("end_header")) + 3] = '\0'; // a NUL in the first vertex row
+  std::string       vtp = slurp(dir / "ascii.vtp");
+  const std::string points = "NumberOfPoints=\"" + std::to_string(subject->GetNumberOfPoints()) + "\"";
+  const std::pair<std::string, std::string> cases[] = {
+    { "nul.ply", ply },
+    { "negative-points.vtp", std::string(vtp).replace(vtp.find(points), points.size(), "NumberOfPoints=\"-1\"") },
+    { "huge-components.vtp",
+      std::string(vtp).replace(vtp.find("NumberOfComponents=\"3\""), 22, "NumberOfComponents=\"4294967295\"") },
+  };
+  fs::remove(dir / "ascii.ply");
+  fs::remove(dir / "ascii.vtp");
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.first);
+    std::ofstream(dir / c.first, std::ios::binary) << c.second;
+    const auto r =
+      RunCLI(Q(Data() / "template.vtk") + " " + Q(dir / c.first) + " --fittedMesh " + Q(dir / "out.vtk"), dir);
+    ExpectCleanFailure(r, dir, { c.first });
+    EXPECT_FALSE(fs::exists(dir / "out.vtk"));
+  }
+}
+
 TEST(TemplateMeshRegistrationCLI, UnmatchedLandmarkLabelsFailCleanly)
 {
   const auto dir = WorkDir("labels");
