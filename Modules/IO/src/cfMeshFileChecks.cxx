@@ -939,6 +939,10 @@ CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
           return where + ": control byte " + control;
         }
         std::replace(row.begin(), row.end(), '\r', ' ');
+        if (row.find_first_not_of(" \t") == std::string::npos)
+        {
+          return where + ": blank (vtkPLY reads no blank line inside an element)";
+        }
         std::istringstream values(row);
         std::string        value;
         for (const auto & property : element.Properties)

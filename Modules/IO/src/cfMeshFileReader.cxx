@@ -27,9 +27,9 @@
 #include <filesystem>
 #include <fstream>
 #include <new>
-#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace cf
 {
@@ -92,34 +92,46 @@ constexpr std::uint64_t BytesPerCell = (1 + 4) * sizeof(std::int64_t) + 3 * size
 std::string
 RemoveDegenerateTriangles(TriangleMesh & mesh)
 {
-  const auto &                                     triangles = mesh.GetTriangles();
-  const Eigen::Index                               total = triangles.rows();
-  TriangleMesh::TriangleArrayType                  kept(total, 3);
-  std::set<std::array<TriangleMesh::IndexType, 3>> seen;
-  Eigen::Index                                     n = 0;
-  Eigen::Index                                     degenerate = 0;
-  Eigen::Index                                     duplicate = 0;
-  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  using Key = std::array<TriangleMesh::IndexType, 4>; // sorted corners, then the row
+  const auto &       triangles = mesh.GetTriangles();
+  const Eigen::Index total = triangles.rows();
+  std::vector<Key>   keys;
+  keys.reserve(static_cast<std::size_t>(total));
+  Eigen::Index degenerate = 0;
+  for (Eigen::Index t = 0; t < total; ++t)
   {
-    std::array<TriangleMesh::IndexType, 3> corners{ triangles(t, 0), triangles(t, 1), triangles(t, 2) };
-    if (corners[0] == corners[1] || corners[1] == corners[2] || corners[0] == corners[2])
+    Key key{ triangles(t, 0), triangles(t, 1), triangles(t, 2), t };
+    std::sort(key.begin(), key.begin() + 3);
+    if (key[0] == key[1] || key[1] == key[2])
     {
       ++degenerate;
       continue;
     }
-    std::sort(corners.begin(), corners.end());
-    if (!seen.insert(corners).second)
-    {
-      ++duplicate;
-      continue;
-    }
-    kept.row(n++) = triangles.row(t);
+    keys.push_back(key);
+  }
+  // Sorting puts repeats next to each other, the first in the file first: keep that one.
+  std::sort(keys.begin(), keys.end());
+  std::vector<bool> keep(static_cast<std::size_t>(total), false);
+  Eigen::Index      duplicate = 0;
+  for (std::size_t k = 0; k < keys.size(); ++k)
+  {
+    const bool repeat = k > 0 && std::equal(keys[k].begin(), keys[k].begin() + 3, keys[k - 1].begin());
+    duplicate += repeat;
+    keep[static_cast<std::size_t>(keys[k][3])] = !repeat;
   }
   if (degenerate == 0 && duplicate == 0)
   {
     return "";
   }
-  kept.conservativeResize(n, 3);
+  TriangleMesh::TriangleArrayType kept(total - degenerate - duplicate, 3);
+  Eigen::Index                    n = 0;
+  for (Eigen::Index t = 0; t < total; ++t)
+  {
+    if (keep[static_cast<std::size_t>(t)])
+    {
+      kept.row(n++) = triangles.row(t);
+    }
+  }
   mesh.SetTriangles(std::move(kept));
   std::ostringstream warning;
   warning << "removed";

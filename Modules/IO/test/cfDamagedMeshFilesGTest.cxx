@@ -164,7 +164,7 @@ TEST(DamagedMeshFiles, NulOrControlByteInAnASCIIPLYRowIsAnError)
   Spit(path, Replace(bytes, "end_header\n", "end_header\n" + std::string(5000, ' ') + "\n"));
   ExpectCleanError(path, { "longer than 4096" });
   Spit(path, Replace(bytes, "end_header\n", "end_header\n\n"));
-  ExpectCleanError(path, { "row 0" });
+  ExpectCleanError(path, { "row 0: blank" });
 }
 
 TEST(DamagedMeshFiles, VTPPieceCountsMustBePlainIntegers)
@@ -287,8 +287,11 @@ TEST(DamagedMeshFiles, DeclaredCountsBeyondTheFileAreErrors)
   ExpectCleanError(path + ".vtk", { "unrecognized keyword" });
 
   cf::WriteMesh(mesh, path + ".ply", true);
-  Spit(path + ".ply", Replace(Slurp(path + ".ply"), "element face", "element face 999999999999\nelement x"));
-  ExpectCleanError(path + ".ply", {});
+  Spit(path + ".ply",
+       Replace(Slurp(path + ".ply"),
+               "element face " + std::to_string(mesh->GetNumberOfTriangles()),
+               "element face 999999999999"));
+  ExpectCleanError(path + ".ply", { "element 'face' count exceeds the file size" });
 
   cf::WriteMesh(mesh, path + ".stl", true);
   bytes = Slurp(path + ".stl");
