@@ -29,6 +29,7 @@
 #include <new>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 namespace cf
@@ -92,32 +93,62 @@ constexpr std::uint64_t BytesPerCell = (1 + 4) * sizeof(std::int64_t) + 3 * size
 std::string
 RemoveDegenerateTriangles(TriangleMesh & mesh)
 {
-  using Key = std::array<TriangleMesh::IndexType, 4>; // sorted corners, then the row
-  const auto &       triangles = mesh.GetTriangles();
-  const Eigen::Index total = triangles.rows();
-  std::vector<Key>   keys;
-  keys.reserve(static_cast<std::size_t>(total));
-  Eigen::Index degenerate = 0;
+  using Index = TriangleMesh::IndexType;
+  const auto &                      triangles = mesh.GetTriangles();
+  const Eigen::Index                total = triangles.rows();
+  std::vector<std::array<Index, 3>> sorted(static_cast<std::size_t>(total));
+  std::vector<bool>                 keep(static_cast<std::size_t>(total), true);
+  std::vector<Index>                first(static_cast<std::size_t>(mesh.GetNumberOfPoints()) + 1, 0);
+  Eigen::Index                      degenerate = 0;
   for (Eigen::Index t = 0; t < total; ++t)
   {
-    Key key{ triangles(t, 0), triangles(t, 1), triangles(t, 2), t };
-    std::sort(key.begin(), key.begin() + 3);
-    if (key[0] == key[1] || key[1] == key[2])
+    auto & corners = sorted[static_cast<std::size_t>(t)];
+    corners = { triangles(t, 0), triangles(t, 1), triangles(t, 2) };
+    std::sort(corners.begin(), corners.end());
+    if (corners[0] == corners[1] || corners[1] == corners[2])
     {
+      keep[static_cast<std::size_t>(t)] = false;
       ++degenerate;
       continue;
     }
-    keys.push_back(key);
+    ++first[static_cast<std::size_t>(corners[0]) + 1];
   }
-  // Sorting puts repeats next to each other, the first in the file first: keep that one.
-  std::sort(keys.begin(), keys.end());
-  std::vector<bool> keep(static_cast<std::size_t>(total), false);
-  Eigen::Index      duplicate = 0;
-  for (std::size_t k = 0; k < keys.size(); ++k)
+  // Repeats share their smallest corner: bucket the triangles by it (in file order, a counting sort, linear
+  // time) and compare within each bucket; the first in the file is kept.
+  for (std::size_t p = 1; p < first.size(); ++p)
   {
-    const bool repeat = k > 0 && std::equal(keys[k].begin(), keys[k].begin() + 3, keys[k - 1].begin());
-    duplicate += repeat;
-    keep[static_cast<std::size_t>(keys[k][3])] = !repeat;
+    first[p] += first[p - 1];
+  }
+  std::vector<Index> bucketed(static_cast<std::size_t>(first.back()));
+  std::vector<Index> fill(first.begin(), first.end() - 1);
+  for (Eigen::Index t = 0; t < total; ++t)
+  {
+    if (keep[static_cast<std::size_t>(t)])
+    {
+      bucketed[static_cast<std::size_t>(fill[static_cast<std::size_t>(sorted[static_cast<std::size_t>(t)][0])]++)] = t;
+    }
+  }
+  Eigen::Index duplicate = 0;
+  const auto   rest = [&](Index t) {
+    const auto & c = sorted[static_cast<std::size_t>(t)];
+    return std::make_tuple(c[1], c[2], t);
+  };
+  for (std::size_t p = 0; p + 1 < first.size(); ++p)
+  {
+    const auto begin = bucketed.begin() + first[p];
+    const auto end = bucketed.begin() + first[p + 1];
+    // A vertex of a fan can start thousands of triangles: sort its bucket rather than compare all pairs.
+    std::sort(begin, end, [&](Index a, Index b) { return rest(a) < rest(b); });
+    for (auto it = begin; it != end && it + 1 != end; ++it)
+    {
+      const auto & a = sorted[static_cast<std::size_t>(*it)];
+      const auto & b = sorted[static_cast<std::size_t>(*(it + 1))];
+      if (a[1] == b[1] && a[2] == b[2])
+      {
+        keep[static_cast<std::size_t>(*(it + 1))] = false; // sorted by file order within a run: the first stays
+        ++duplicate;
+      }
+    }
   }
   if (degenerate == 0 && duplicate == 0)
   {
