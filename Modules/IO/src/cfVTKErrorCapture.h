@@ -112,12 +112,13 @@ public:
   VTKOutputCapture()
     : m_Outer(Current())
   {
-    std::lock_guard<std::mutex> lock(Mutex());
-    if (Users()++ == 0)
+    Shared &                    shared = State();
+    std::lock_guard<std::mutex> lock(shared.Mutex);
+    if (shared.Users++ == 0)
     {
-      Previous() = vtkOutputWindow::GetInstance();
+      shared.Previous = vtkOutputWindow::GetInstance();
       vtkOutputWindow::SetInstance(Window::Instance());
-      LoggerVerbosity() = vtkLogger::GetCurrentVerbosityCutoff();
+      shared.LoggerVerbosity = vtkLogger::GetCurrentVerbosityCutoff();
       vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
     }
     Current() = this;
@@ -125,12 +126,13 @@ public:
   ~VTKOutputCapture()
   {
     Current() = m_Outer;
-    std::lock_guard<std::mutex> lock(Mutex());
-    if (--Users() == 0)
+    Shared &                    shared = State();
+    std::lock_guard<std::mutex> lock(shared.Mutex);
+    if (--shared.Users == 0)
     {
-      vtkOutputWindow::SetInstance(Previous());
-      Previous() = nullptr;
-      vtkLogger::SetStderrVerbosity(LoggerVerbosity());
+      vtkOutputWindow::SetInstance(shared.Previous);
+      shared.Previous = nullptr;
+      vtkLogger::SetStderrVerbosity(shared.LoggerVerbosity);
     }
   }
   VTKOutputCapture(const VTKOutputCapture &) = delete;
@@ -151,30 +153,11 @@ private:
       static vtkSmartPointer<Window> window = vtkSmartPointer<Window>::Take(new Window);
       return window;
     }
+    /** VTK's other Display*Text methods set the message type and call this one. */
     void
     DisplayText(const char * text) override
     {
-      this->Route(text, false);
-    }
-    void
-    DisplayErrorText(const char * text) override
-    {
-      this->Route(text, true);
-    }
-    void
-    DisplayWarningText(const char * text) override
-    {
-      this->Route(text, false);
-    }
-    void
-    DisplayGenericWarningText(const char * text) override
-    {
-      this->Route(text, false);
-    }
-    void
-    DisplayDebugText(const char * text) override
-    {
-      this->Route(text, false);
+      this->Route(text, this->GetCurrentMessageType() == MESSAGE_TYPE_ERROR);
     }
 
   private:
@@ -184,10 +167,11 @@ private:
       VTKOutputCapture * target = Current();
       if (target == nullptr)
       {
-        std::lock_guard<std::mutex> lock(Mutex());
-        if (Previous() != nullptr)
+        Shared &                    shared = State();
+        std::lock_guard<std::mutex> lock(shared.Mutex);
+        if (shared.Previous != nullptr)
         {
-          error ? Previous()->DisplayErrorText(text) : Previous()->DisplayText(text);
+          error ? shared.Previous->DisplayErrorText(text) : shared.Previous->DisplayText(text);
         }
         return;
       }
@@ -206,29 +190,19 @@ private:
     thread_local VTKOutputCapture * current = nullptr;
     return current;
   }
-  static std::mutex &
-  Mutex()
+  /** What the captures of all threads share: the window and logger setting to restore after the last. */
+  struct Shared
   {
-    static std::mutex mutex;
-    return mutex;
-  }
-  static int &
-  Users()
+    std::mutex                       Mutex;
+    int                              Users{ 0 };
+    vtkSmartPointer<vtkOutputWindow> Previous;
+    vtkLogger::Verbosity             LoggerVerbosity{ vtkLogger::VERBOSITY_WARNING };
+  };
+  static Shared &
+  State()
   {
-    static int users = 0;
-    return users;
-  }
-  static vtkLogger::Verbosity &
-  LoggerVerbosity()
-  {
-    static vtkLogger::Verbosity verbosity = vtkLogger::VERBOSITY_WARNING;
-    return verbosity;
-  }
-  static vtkSmartPointer<vtkOutputWindow> &
-  Previous()
-  {
-    static vtkSmartPointer<vtkOutputWindow> previous;
-    return previous;
+    static Shared shared;
+    return shared;
   }
 
   VTKOutputCapture * m_Outer;

@@ -251,6 +251,26 @@ TEST(DamagedMeshFiles, VTPBinaryHeadersAreCheckedAgainstTheBytesPresent)
   }
 }
 
+// Damage inside compressed data: zlib's error (reported by VTK's compressor, which no observer of the reader
+// sees) becomes the message; nothing is printed.
+TEST(DamagedMeshFiles, VTPCorruptCompressedDataIsOneLineAndSilent)
+{
+  auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+  writer->SetInputData(cf::TriangleMeshToPolyData(*Sphere()));
+  const std::string source = Path("compressed.vtp");
+  writer->SetFileName(source.c_str());
+  writer->SetDataModeToAppended();
+  writer->SetCompressorTypeToZLib();
+  writer->EncodeAppendedDataOff();
+  writer->Write();
+  std::string       bytes = Slurp(source);
+  const std::size_t points = bytes.find('_', bytes.find("<AppendedData")) + 1; // the first array, at offset 0
+  bytes.replace(points + 16, 40, std::string(40, '\x55'));                     // after its one-block header
+  const std::string path = Path("corrupt.vtp");
+  Spit(path, bytes);
+  ExpectCleanError(path, { "cannot read mesh" });
+}
+
 TEST(DamagedMeshFiles, CrashingFilesFromTheSharedDataFolder)
 {
   const fs::path folder = fs::path(CRANIOFACE_SOURCE_DIR) / ".." / "shared" / "data" / "damaged-files";
