@@ -82,8 +82,8 @@ RunReader(vtkAlgorithm * reader, const std::string & fileName, MeshFileReader * 
   }
 }
 
-/** Per-vertex memory of the read: VTK's points (double) and cells (offsets and 64-bit ids), then the
- * TriangleMesh copy of both. */
+/** Memory per point and per cell while a file is read: VTK's points (double) and cells (an offset and up to
+ * four 64-bit ids), then the TriangleMesh copy of both. */
 constexpr std::uint64_t BytesPerPoint = 2 * 3 * sizeof(double);
 constexpr std::uint64_t BytesPerCell = (1 + 4) * sizeof(std::int64_t) + 3 * sizeof(std::int64_t);
 
@@ -266,6 +266,7 @@ MeshFileReader::GenerateData()
       // IsFilePolyData() opens the file and reads its header, reporting errors of its own.
       auto capture = vtkSmartPointer<detail::VTKErrorCapture>::New();
       capture->Watch(reader);
+      detail::VTKOutputCapture output;
       if (!reader->IsFilePolyData())
       {
         cfThrowMacro(fileName << ": not a VTK legacy file of polygonal data"
@@ -383,6 +384,10 @@ MeshFileReader::GenerateData()
   {
     cfThrowMacro(fileName << ": " << e.GetDescription());
   }
+  catch (const std::bad_alloc &)
+  {
+    cfThrowMacro(fileName << ": out of memory converting the mesh");
+  }
   mesh->Validate(fileName);
   this->CheckAndRepair(*mesh);
   // Move the arrays into the output: no copy (the converted mesh is dropped here).
@@ -453,5 +458,7 @@ MeshFileReader::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "FileCoordinateSystem: " << m_FileCoordinateSystem << '\n';
   os << indent << "FileHasCoordinateSystem: " << (m_FileHasCoordinateSystem ? "true" : "false") << '\n';
   os << indent << "NumberOfNonTriangleCells: " << m_NumberOfNonTriangleCells << '\n';
+  os << indent << "MaximumPlausibleExtent: " << m_MaximumPlausibleExtent << '\n';
+  os << indent << "Warnings: " << m_Warnings.size() << '\n';
 }
 } // namespace cf

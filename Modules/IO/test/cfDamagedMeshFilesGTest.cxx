@@ -200,6 +200,40 @@ TEST(DamagedMeshFiles, VTPComponentCountsAreBounded)
   }
 }
 
+// The size checks must pass every layout VTK (and so 3D Slicer) writes.
+TEST(DamagedMeshFiles, VTPSizeChecksAcceptEveryValidLayout)
+{
+  const auto mesh = Sphere(12);
+  for (const int mode : { vtkXMLWriter::Binary, vtkXMLWriter::Appended, vtkXMLWriter::Ascii })
+  {
+    for (const bool compressed : { false, true })
+    {
+      for (const bool uint64 : { false, true })
+      {
+        for (const bool base64 : { false, true })
+        {
+          SCOPED_TRACE(std::to_string(mode) + (compressed ? " zlib" : "") + (uint64 ? " UInt64" : " UInt32") +
+                       (base64 ? " base64" : " raw"));
+          auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+          writer->SetInputData(cf::TriangleMeshToPolyData(*mesh));
+          const std::string path = Path("layout.vtp");
+          writer->SetFileName(path.c_str());
+          writer->SetDataMode(mode);
+          compressed ? writer->SetCompressorTypeToZLib() : writer->SetCompressorTypeToNone();
+          uint64 ? writer->SetHeaderTypeToUInt64() : writer->SetHeaderTypeToUInt32();
+          writer->SetEncodeAppendedData(base64);
+          writer->SetBlockSize(256); // several compressed blocks per array
+          ASSERT_EQ(writer->Write(), 1);
+          cf::TriangleMesh::Pointer back;
+          ASSERT_NO_THROW(back = cf::ReadMesh(path));
+          EXPECT_EQ(back->GetNumberOfTriangles(), mesh->GetNumberOfTriangles());
+          EXPECT_LT((back->GetPoints() - mesh->GetPoints()).cwiseAbs().maxCoeff(), 1e-5);
+        }
+      }
+    }
+  }
+}
+
 // The 17 GB case: a compressed appended array whose header declares billions of blocks; also the other header
 // words, in base64 and raw appended data.
 TEST(DamagedMeshFiles, VTPBinaryHeadersAreCheckedAgainstTheBytesPresent)
@@ -268,7 +302,7 @@ TEST(DamagedMeshFiles, VTPCorruptCompressedDataIsOneLineAndSilent)
   bytes.replace(points + 16, 40, std::string(40, '\x55'));                     // after its one-block header
   const std::string path = Path("corrupt.vtp");
   Spit(path, bytes);
-  ExpectCleanError(path, { "cannot read mesh" });
+  ExpectCleanError(path, { "cannot read mesh (", "Zlib" });
 }
 
 TEST(DamagedMeshFiles, CrashingFilesFromTheSharedDataFolder)
