@@ -75,10 +75,11 @@ RunReader(vtkAlgorithm * reader, const std::string & fileName, MeshFileReader * 
   }
   if (capture->HasError() || !output.Errors.empty() || reader->GetErrorCode() != 0)
   {
-    cfThrowMacro(fileName << ": cannot read mesh ("
-                          << (capture->HasError() ? capture->Errors
-                                                  : (output.Errors.empty() ? std::string("read error") : output.Errors))
-                          << ")");
+    // An internal object's error (zlib, an allocation) comes first and is the cause of the reader's own.
+    const std::string cause = !output.Errors.empty() ? output.Errors
+                              : capture->HasError()  ? capture->Errors
+                                                     : std::string("read error");
+    cfThrowMacro(fileName << ": cannot read mesh (" << cause << ")");
   }
 }
 
