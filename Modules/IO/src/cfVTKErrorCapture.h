@@ -118,6 +118,7 @@ public:
     {
       shared.Previous = vtkOutputWindow::GetInstance();
       vtkOutputWindow::SetInstance(Window::Instance());
+      // VTK has no getter for the stderr level; the cutoff is it unless a log callback is more verbose.
       shared.LoggerVerbosity = vtkLogger::GetCurrentVerbosityCutoff();
       vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
     }
