@@ -32,6 +32,7 @@ set(CRANIOFACE_DATA_DIR "${_cf_default_shared}" CACHE PATH
 
 include(CMake/CranioFaceDependencies.cmake)
 include(CMake/CranioFaceModule.cmake)
+include(CMake/CranioFaceSanitizers.cmake)
 
 # BUILD_TESTING (default ON) and enable_testing(), without CDash's dashboard targets (Nightly, Experimental, ...).
 set_property(GLOBAL PROPERTY CTEST_TARGETS_ADDED 1)

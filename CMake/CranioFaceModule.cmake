@@ -62,9 +62,10 @@ function(cf_add_module name)
       target_compile_definitions(${target} PRIVATE $<TARGET_PROPERTY:${b},INTERFACE_COMPILE_DEFINITIONS>)
     endforeach()
     get_target_property(_type ${target} TYPE)
-    if(_type STREQUAL "SHARED_LIBRARY" AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    if(_type STREQUAL "SHARED_LIBRARY" AND CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT CRANIOFACE_SANITIZE)
       # A shared module must resolve every symbol through what it declares: what a static build of it would export
-      # as its link-only dependencies is then complete.
+      # as its link-only dependencies is then complete. Not in a sanitizer build: clang links the sanitizer runtime
+      # into programs only, so a shared library leaves its __asan_/__ubsan_ symbols to the program.
       target_link_options(${target} PRIVATE LINKER:--no-undefined)
     endif()
   else()

@@ -44,7 +44,11 @@ if(BUILD_TESTING)
   cf_add_folders_below(${CMAKE_CURRENT_SOURCE_DIR}/Regression)
 endif()
 
-add_subdirectory(Studies)
+# The sanitizer build (./cranioface sanitize) leaves the studies out: they are not tests.
+option(CRANIOFACE_BUILD_STUDIES "Build the study programs of Testing/Studies" ON)
+if(CRANIOFACE_BUILD_STUDIES)
+  add_subdirectory(Studies)
+endif()
 add_subdirectory(Tools)
 
 if(CRANIOFACE_BUILD_BENCHMARKS)
@@ -63,4 +67,10 @@ if(CRANIOFACE_BUILD_BENCHMARKS)
   else()
     message(STATUS "Google Benchmark not found: benchmarks are not built (./cranioface setup installs it)")
   endif()
+endif()
+
+# Fuzz harnesses and their replay tests (Documentation/Fuzzing.md); last, since it labels the tests of the folders
+# above (Testing/Fuzz/LongTests.cmake).
+if(BUILD_TESTING)
+  add_subdirectory(Fuzz)
 endif()

@@ -1,0 +1,40 @@
+# Fuzz harnesses (Documentation/Fuzzing.md): one program cfFuzz_<harness> per reader, all from cfFuzzHarness.cxx.
+# With CRANIOFACE_FUZZ (clang) they are libFuzzer programs (./cranioface fuzz); otherwise each has the replay main of
+# cfFuzzReplay.cxx. Either way ctest runs every harness once over its checked-in regressions (Regressions/<harness>/,
+# minimised inputs that crashed a reader once) and over the seeds cfFuzzSeeds writes.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/LongTests.cmake)
+
+if(NOT TARGET CranioFacePipeline OR NOT TARGET CranioFacePrediction OR NOT TARGET cfShapeModelTestData)
+  return()
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+
+add_library(cfFuzzData STATIC cfFuzzData.cxx)
+target_include_directories(cfFuzzData PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cfFuzzData PUBLIC CranioFacePipeline CranioFacePrediction cfShapeModelTestData
+  CranioFaceTestSupport)
+
+add_executable(cfFuzzSeeds cfFuzzSeeds.cxx)
+target_link_libraries(cfFuzzSeeds PRIVATE cfFuzzData)
+set(_seeds ${PROJECT_BINARY_DIR}/fuzz-seeds)
+add_test(NAME Fuzz.Seeds COMMAND cfFuzzSeeds ${_seeds})
+set_tests_properties(Fuzz.Seeds PROPERTIES FIXTURES_SETUP CfFuzzSeeds)
+
+# The names of cf::fuzz::HarnessNames() (cfFuzzData.cxx).
+set(CRANIOFACE_FUZZ_HARNESSES vtk vtp stl ply obj mrkjson fcsv model calibration transformh5 transformtfm templates
+  cohortlist nrrd mha nii niigz dicom CACHE INTERNAL "The fuzz harnesses")
+foreach(_h IN LISTS CRANIOFACE_FUZZ_HARNESSES)
+  if(CRANIOFACE_FUZZ)
+    add_executable(cfFuzz_${_h} cfFuzzHarness.cxx)
+    target_link_options(cfFuzz_${_h} PRIVATE -fsanitize=fuzzer)
+    # libFuzzer's -runs=0: each input of the folders once, then exit (non-zero on a finding).
+    set(_run -runs=0)
+  else()
+    add_executable(cfFuzz_${_h} cfFuzzHarness.cxx cfFuzzReplay.cxx)
+    set(_run "")
+  endif()
+  target_compile_definitions(cfFuzz_${_h} PRIVATE CF_FUZZ_HARNESS="${_h}")
+  target_link_libraries(cfFuzz_${_h} PRIVATE cfFuzzData)
+  add_test(NAME Fuzz.${_h} COMMAND cfFuzz_${_h} ${_run} ${CMAKE_CURRENT_SOURCE_DIR}/Regressions/${_h} ${_seeds}/${_h})
+  set_tests_properties(Fuzz.${_h} PROPERTIES FIXTURES_REQUIRED CfFuzzSeeds LABELS Fuzz)
+endforeach()
