@@ -1,4 +1,5 @@
-# Fuzz harnesses (Documentation/Fuzzing.md): one program cfFuzz_<harness> per reader, all from cfFuzzHarness.cxx.
+# Fuzz harnesses (Documentation/Fuzzing.md): one program cfFuzz_<harness> per reader, all from cfFuzzHarness.cxx
+# (compiled once) and the harness's name (cfFuzzHarnessName.cxx, compiled with CF_FUZZ_HARNESS).
 # With CRANIOFACE_FUZZ (clang) they are libFuzzer programs (./cranioface fuzz); otherwise each has the replay main of
 # cfFuzzReplay.cxx. Either way ctest runs every harness once over its checked-in regressions (Regressions/<harness>/,
 # minimised inputs that crashed a reader once) and over the seeds cfFuzzSeeds writes.
@@ -14,6 +15,9 @@ target_include_directories(cfFuzzData PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cfFuzzData PUBLIC CranioFacePipeline CranioFacePrediction cfShapeModelTestData
   CranioFaceTestSupport)
 
+add_library(cfFuzzHarness STATIC cfFuzzHarness.cxx)
+target_link_libraries(cfFuzzHarness PUBLIC cfFuzzData HDF5::HDF5)
+
 add_executable(cfFuzzSeeds cfFuzzSeeds.cxx)
 target_link_libraries(cfFuzzSeeds PRIVATE cfFuzzData)
 set(_seeds ${PROJECT_BINARY_DIR}/fuzz-seeds)
@@ -25,16 +29,16 @@ set(CRANIOFACE_FUZZ_HARNESSES vtk vtp stl ply obj mrkjson fcsv model calibration
   cohortlist nrrd mha nii niigz dicom CACHE INTERNAL "The fuzz harnesses")
 foreach(_h IN LISTS CRANIOFACE_FUZZ_HARNESSES)
   if(CRANIOFACE_FUZZ)
-    add_executable(cfFuzz_${_h} cfFuzzHarness.cxx)
+    add_executable(cfFuzz_${_h} cfFuzzHarnessName.cxx)
     target_link_options(cfFuzz_${_h} PRIVATE -fsanitize=fuzzer)
     # libFuzzer's -runs=0: each input of the folders once, then exit (non-zero on a finding).
     set(_run -runs=0)
   else()
-    add_executable(cfFuzz_${_h} cfFuzzHarness.cxx cfFuzzReplay.cxx)
+    add_executable(cfFuzz_${_h} cfFuzzHarnessName.cxx cfFuzzReplay.cxx)
     set(_run "")
   endif()
   target_compile_definitions(cfFuzz_${_h} PRIVATE CF_FUZZ_HARNESS="${_h}")
-  target_link_libraries(cfFuzz_${_h} PRIVATE cfFuzzData)
+  target_link_libraries(cfFuzz_${_h} PRIVATE cfFuzzHarness)
   add_test(NAME Fuzz.${_h} COMMAND cfFuzz_${_h} ${_run} ${CMAKE_CURRENT_SOURCE_DIR}/Regressions/${_h} ${_seeds}/${_h})
   set_tests_properties(Fuzz.${_h} PROPERTIES FIXTURES_REQUIRED CfFuzzSeeds LABELS Fuzz)
 endforeach()

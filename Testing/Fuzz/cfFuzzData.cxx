@@ -97,7 +97,7 @@ void
 WriteTransform(const std::string & path)
 {
   OctreeTrilinearTransform::RegisterWithTransformFactory();
-  auto t = OctreeTrilinearTransform::New();
+  auto                                     t = OctreeTrilinearTransform::New();
   OctreeTrilinearTransform::InputPointType origin;
   origin[0] = -50;
   origin[1] = -40;
@@ -132,10 +132,10 @@ WriteText(const fs::path & path, const std::string & text)
 const std::vector<std::string> &
 HarnessNames()
 {
-  static const std::vector<std::string> names{ "vtk",        "vtp",         "stl",         "ply",       "obj",
-                                               "mrkjson",    "fcsv",        "model",       "calibration",
-                                               "transformh5", "transformtfm", "templates", "cohortlist",
-                                               "nrrd",       "mha",         "nii",         "niigz",     "dicom" };
+  static const std::vector<std::string> names{ "vtk",          "vtp",       "stl",        "ply",         "obj",
+                                               "mrkjson",      "fcsv",      "model",      "calibration", "transformh5",
+                                               "transformtfm", "templates", "cohortlist", "nrrd",        "mha",
+                                               "nii",          "niigz",     "dicom" };
   return names;
 }
 

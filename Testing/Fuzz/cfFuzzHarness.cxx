@@ -1,4 +1,5 @@
-// One libFuzzer harness per reader, chosen by CF_FUZZ_HARNESS (a name of cf::fuzz::HarnessNames()). Each input is
+// One libFuzzer harness per reader, chosen by cfFuzzHarnessName (cfFuzzHarnessName.cxx, compiled per harness with its
+// name): this file is compiled once for all of them. Each input is
 // written to a temporary file with the reader's extension and read through the public entry point a user's file
 // goes through. A finding (abort) is: an exception not derived from std::exception; an error message that is empty,
 // not one line, holds control bytes or does not name the file (or its folder); anything written on stderr during
@@ -28,9 +29,7 @@
 #include <iostream>
 #include <map>
 
-#ifndef CF_FUZZ_HARNESS
-#  error CF_FUZZ_HARNESS names the harness (Testing/Fuzz/CMakeLists.txt)
-#endif
+#include <hdf5.h>
 
 namespace fs = std::filesystem;
 
@@ -38,14 +37,18 @@ namespace fs = std::filesystem;
 extern "C" void
 __sanitizer_set_report_fd(void * fd) __attribute__((weak));
 
+// The harness of this program (a name of cf::fuzz::HarnessNames()).
+extern "C" const char cfFuzzHarnessName[];
+
 namespace
 {
 struct Reader
 {
-  std::string                                     Extension; ///< of the file the input is written to
-  std::function<void(const std::string & path)>   Read;
+  std::string                                   Extension; ///< of the file the input is written to
+  std::function<void(const std::string & path)> Read;
   /** Set up once: the folder the fuzzed file lives in gets the valid files around it; returns the input's path. */
   std::function<std::string(const fs::path & dir)> Prepare;
+  bool                                             ClosesHDF5{ false };
 };
 
 using ImageType = itk::Image<short, 3>;
@@ -61,9 +64,9 @@ ReadTransform(const std::string & path)
 const std::map<std::string, Reader> &
 Readers()
 {
-  const auto mesh = [](const std::string & p) { cf::ReadMesh(p); };
-  const auto landmarks = [](const std::string & p) { cf::ReadLandmarks(p); };
-  const auto image = [](const std::string & p) { cf::ReadImage<ImageType>(p); };
+  const auto                                 mesh = [](const std::string & p) { cf::ReadMesh(p); };
+  const auto                                 landmarks = [](const std::string & p) { cf::ReadLandmarks(p); };
+  const auto                                 image = [](const std::string & p) { cf::ReadImage<ImageType>(p); };
   static const std::map<std::string, Reader> readers{
     { "vtk", { ".vtk", [](const std::string & p) { cf::ReadTemplateMesh(p); }, {} } },
     { "vtp", { ".vtp", mesh, {} } },
@@ -72,24 +75,27 @@ Readers()
     { "obj", { ".obj", mesh, {} } },
     { "mrkjson", { ".mrk.json", landmarks, {} } },
     { "fcsv", { ".fcsv", landmarks, {} } },
-    { "model", { ".h5", [](const std::string & p) { cf::ShapeModelHDF5IO::Read(p); }, {} } },
+    { "model", { ".h5", [](const std::string & p) { cf::ShapeModelHDF5IO::Read(p); }, {}, true } },
     { "calibration",
       { ".h5",
         [](const std::string & p) {
-          std::optional<cf::FacePredictionCalibration> calibration;
+          std::optional<cf::FacePredictionCalibration>calibration;
           cf::FacePredictionCalibrationHDF5IO::Read(p, calibration);
         },
-        {} } },
+        {},
+        true } },
     { "transformh5", { ".h5", ReadTransform, {} } },
     { "transformtfm", { ".tfm", ReadTransform, {} } },
     { "templates",
-      { "", [](const std::string & p) { cf::CraniofacialTemplates::Read(fs::path(p).parent_path().string()); },
+      { "",
+        [](const std::string & p) { cf::CraniofacialTemplates::Read(fs::path(p).parent_path().string()); },
         [](const fs::path & dir) {
           cf::fuzz::WriteTemplatesFolder((dir / "templates").string());
           return (dir / "templates" / "template.json").string();
         } } },
     { "cohortlist",
-      { "", [](const std::string & p) { cf::CraniofacialCohortFitter::FindSubjects(p); },
+      { "",
+        [](const std::string & p) { cf::CraniofacialCohortFitter::FindSubjects(p); },
         [](const fs::path & dir) {
           cf::fuzz::WriteCohortFiles((dir / "cohort").string());
           return (dir / "cohort" / "subjects.txt").string();
@@ -99,7 +105,8 @@ Readers()
     { "nii", { ".nii", image, {} } },
     { "niigz", { ".nii.gz", image, {} } },
     { "dicom",
-      { "", [](const std::string & p) { cf::ReadImage<ImageType>(fs::path(p).parent_path().string()); },
+      { "",
+        [](const std::string & p) { cf::ReadImage<ImageType>(fs::path(p).parent_path().string()); },
         [](const fs::path & dir) { return cf::fuzz::WriteDICOMFolder((dir / "series").string())[1]; } } },
   };
   return readers;
@@ -115,7 +122,7 @@ int            g_CaptureFd = -1;
 void
 Report(const std::string & text)
 {
-  const std::string line = "cfFuzz[" CF_FUZZ_HARNESS "]: " + text + "\n";
+  const std::string line = "cfFuzz[" + std::string(cfFuzzHarnessName) + "]: " + text + "\n";
   if (::write(g_ReportFd, line.data(), line.size()) < 0)
   {
     std::perror("cfFuzz");
@@ -186,16 +193,16 @@ CheckMessage(const std::string & message)
 extern "C" int
 LLVMFuzzerInitialize(int *, char ***)
 {
-  const auto it = Readers().find(CF_FUZZ_HARNESS);
+  const auto it = Readers().find(cfFuzzHarnessName);
   if (it == Readers().end())
   {
-    std::fprintf(stderr, "cfFuzz: no reader for harness '%s'\n", CF_FUZZ_HARNESS);
+    std::fprintf(stderr, "cfFuzz: no reader for harness '%s'\n", cfFuzzHarnessName);
     std::exit(2);
   }
   g_Reader = &it->second;
   cf::OctreeTrilinearTransform::RegisterWithTransformFactory();
   const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
-  g_Dir = base / ("cfFuzz-" CF_FUZZ_HARNESS "-" + std::to_string(::getpid()));
+  g_Dir = base / ("cfFuzz-" + std::string(cfFuzzHarnessName) + "-" + std::to_string(::getpid()));
   fs::remove_all(g_Dir);
   fs::create_directories(g_Dir);
   std::atexit(RemoveDir);
@@ -256,6 +263,15 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
     problem = "an exception not derived from std::exception";
   }
   const std::string captured = TakeCaptured();
+  // HDF5 reports identifiers left open only when the library closes, at exit, long after the read that left them
+  // (HDF5 1.10 cannot count dataspaces or property lists): close it after each read of our models; the next read
+  // opens it again. Not for the transforms: ITK's HDF5 C++ layer keeps identifiers of its own.
+  std::string leftOpen;
+  if (g_Reader->ClosesHDF5)
+  {
+    H5close();
+    leftOpen = TakeCaptured();
+  }
   ::dup2(g_ReportFd, 2);
   if (!captured.empty())
   {
@@ -264,6 +280,10 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
   if (!problem.empty())
   {
     Finding(problem);
+  }
+  if (!leftOpen.empty())
+  {
+    Finding("HDF5 identifiers left open by the read (H5close printed):\n" + leftOpen);
   }
   return 0;
 }
