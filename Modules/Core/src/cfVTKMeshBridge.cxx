@@ -30,7 +30,10 @@ TriangleMeshToPolyData(const TriangleMesh & mesh)
   auto coords = vtkSmartPointer<vtkDoubleArray>::New();
   coords->SetNumberOfComponents(3);
   coords->SetNumberOfTuples(n);
-  std::memcpy(coords->GetPointer(0), mesh.GetPoints().data(), sizeof(double) * 3 * static_cast<size_t>(n));
+  if (n > 0) // memcpy from an empty matrix's null data is undefined, even of 0 bytes
+  {
+    std::memcpy(coords->GetPointer(0), mesh.GetPoints().data(), sizeof(double) * 3 * static_cast<size_t>(n));
+  }
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetData(coords);
 
@@ -42,7 +45,11 @@ TriangleMeshToPolyData(const TriangleMesh & mesh)
   }
   auto connectivity = vtkSmartPointer<vtkIdTypeArray>::New();
   connectivity->SetNumberOfValues(3 * f);
-  std::memcpy(connectivity->GetPointer(0), mesh.GetTriangles().data(), sizeof(vtkIdType) * 3 * static_cast<size_t>(f));
+  if (f > 0) // none in a line mesh: memcpy from null data is undefined, as above
+  {
+    std::memcpy(
+      connectivity->GetPointer(0), mesh.GetTriangles().data(), sizeof(vtkIdType) * 3 * static_cast<size_t>(f));
+  }
   auto polys = vtkSmartPointer<vtkCellArray>::New();
   polys->SetData(offsets, connectivity);
 
