@@ -6,6 +6,7 @@ cf_add_module(IO
     src/cfMeshFileWriter.cxx
     src/cfMeshIO.cxx
     src/cfImageIO.cxx
+    src/cfImageFileChecks.cxx
     src/cfLandmarkSet.cxx
     src/cfLandmarkIO.cxx
     src/cfCSVTable.cxx

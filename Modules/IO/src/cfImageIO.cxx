@@ -1,6 +1,8 @@
 #include "cfImageIO.h"
 
+#include "cfImageFileChecks.h"
 #include "cfMacro.h"
+#include "cfResourceLimits.h"
 #include "cfTemporaryOutputPath.h"
 
 // Including the reader brings in ITK's IO factory register manager (ITK_USE_FILE defines
@@ -14,7 +16,10 @@
 #include "itkImageSeriesWriter.h"
 #include "itkMetaDataObject.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -253,6 +258,101 @@ CheckScalarVolume(const ImageInformation & info, const std::string & path)
   }
 }
 
+/** Below this, max |DᵀD − I| is the round-off of directions stored in single precision (NIfTI's quaternions)
+ * or with six decimals (DICOM's Image Orientation): accepted as is. */
+constexpr double DirectionRoundOff = 1e-5;
+/** Up to this, a direction is a scanner's or converter's rounding of a rotation and is orthonormalized with a
+ * warning; beyond it the axes are sheared or scaled and the volume's geometry cannot be trusted. */
+constexpr double DirectionRepairable = 1e-2;
+
+/** Refuses spacing, origin and direction that would place voxels nowhere (0, negative, NaN, infinite,
+ * singular); orthonormalizes a direction that is a rotation up to rounding. Returns true when it repaired the
+ * direction (in `info`). */
+bool
+CheckInformation(ImageInformation & info, const std::string & path, bool warn)
+{
+  const unsigned n = std::min(info.Dimension, 3u);
+  for (unsigned d = 0; d < n; ++d)
+  {
+    if (!(std::isfinite(info.Spacing[d]) && info.Spacing[d] > 0.0))
+    {
+      cfThrowMacro(path << ": voxel spacing along axis " << d << " is " << info.Spacing[d]
+                        << " (a positive number of mm is needed)");
+    }
+    if (!std::isfinite(info.Origin[d]))
+    {
+      cfThrowMacro(path << ": origin coordinate " << d << " is " << info.Origin[d] << " (a finite number is needed)");
+    }
+  }
+  if (n < 3)
+  {
+    return false; // CheckScalarVolume refuses it with its own message
+  }
+  Eigen::Matrix3d direction;
+  for (unsigned r = 0; r < 3; ++r)
+  {
+    for (unsigned c = 0; c < 3; ++c)
+    {
+      direction(r, c) = info.Direction[r][c];
+    }
+  }
+  if (!direction.allFinite())
+  {
+    cfThrowMacro(path << ": direction matrix holds non-finite numbers");
+  }
+  const double determinant = direction.determinant();
+  const double error = (direction.transpose() * direction - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (std::abs(determinant) < 1e-6)
+  {
+    cfThrowMacro(path << ": direction matrix is singular (determinant " << determinant
+                      << "): two axes are parallel or one is zero");
+  }
+  if (!(error <= DirectionRepairable))
+  {
+    cfThrowMacro(path << ": direction matrix is not orthonormal (max |DᵀD − I| = " << error
+                      << "): sheared or scaled axes are not a scanner's geometry");
+  }
+  if (error <= DirectionRoundOff)
+  {
+    return false;
+  }
+  // The nearest rotation (or reflection): the polar factor U Vᵀ of the SVD.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(direction, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d                   repaired = svd.matrixU() * svd.matrixV().transpose();
+  for (unsigned r = 0; r < 3; ++r)
+  {
+    for (unsigned c = 0; c < 3; ++c)
+    {
+      info.Direction[r][c] = repaired(r, c);
+    }
+  }
+  if (warn)
+  {
+    itkGenericOutputMacro(<< path << ": direction matrix is not orthonormal (max |DᵀD − I| = " << error
+                          << "), orthonormalized to the nearest rotation");
+  }
+  return true;
+}
+
+/** Bytes per voxel component of ITK's component type name. */
+std::uint64_t
+ComponentSize(const std::string & type)
+{
+  if (type == "char" || type == "unsigned_char")
+  {
+    return 1;
+  }
+  if (type == "short" || type == "unsigned_short")
+  {
+    return 2;
+  }
+  if (type == "int" || type == "unsigned_int" || type == "float")
+  {
+    return 4;
+  }
+  return 8;
+}
+
 std::string
 JoinNumbers(std::initializer_list<double> values)
 {
@@ -269,8 +369,12 @@ JoinNumbers(std::initializer_list<double> values)
 }
 } // namespace
 
+namespace
+{
+/** ReadImageInformation, and whether the direction was repaired (see CheckGeometry). `warn` false keeps the
+ * repair's warning for the read of the voxels. */
 ImageInformation
-ReadImageInformation(const std::string & path, const std::string & seriesUID)
+ReadCheckedInformation(const std::string & path, const std::string & seriesUID, bool warn, bool & repaired)
 {
   CheckExists(path);
   ImageInformation info;
@@ -310,6 +414,7 @@ ReadImageInformation(const std::string & path, const std::string & seriesUID)
     info.IsDICOMSeries = true;
     info.SeriesUID = series.first;
     info.FileNames = series.second;
+    repaired = CheckInformation(info, path, warn);
     return info;
   }
   itk::ImageIOBase::Pointer io =
@@ -319,6 +424,9 @@ ReadImageInformation(const std::string & path, const std::string & seriesUID)
     cfThrowMacro(path << ": not an image file ITK can read");
   }
   io->SetFileName(path);
+  // ITK's NRRD, MetaImage and NIfTI readers trust the header's text and counts (an overlong field overflows
+  // NrrdIO's error buffer; damaged sizes make them allocate terabytes): check it first.
+  detail::CheckImageFileHeader(path, io->GetNameOfClass());
   try
   {
     io->ReadImageInformation();
@@ -329,7 +437,16 @@ ReadImageInformation(const std::string & path, const std::string & seriesUID)
   }
   FillGeometry(info, io);
   info.FileNames = { path };
+  repaired = CheckInformation(info, path, warn);
   return info;
+}
+} // namespace
+
+ImageInformation
+ReadImageInformation(const std::string & path, const std::string & seriesUID)
+{
+  bool repaired = false;
+  return ReadCheckedInformation(path, seriesUID, false, repaired);
 }
 
 template <typename TImage>
@@ -337,8 +454,27 @@ typename TImage::Pointer
 ReadImage(const std::string & path, const std::string & seriesUID)
 {
   static_assert(TImage::ImageDimension == 3, "ReadImage reads 3D volumes");
-  const ImageInformation info = ReadImageInformation(path, seriesUID);
+  bool                   repaired = false;
+  const ImageInformation info = ReadCheckedInformation(path, seriesUID, true, repaired);
   CheckScalarVolume(info, path);
+  {
+    // ITK allocates the output and, when the file's type differs, a buffer of the file's voxels as well.
+    const std::uint64_t voxels = ResourceLimits::SaturatingBytes({ info.Size[0], info.Size[1], info.Size[2] }, 1);
+    const std::uint64_t fileBytes = ComponentSize(info.ComponentType);
+    const std::uint64_t perVoxel =
+      sizeof(typename TImage::PixelType) + (fileBytes == sizeof(typename TImage::PixelType) ? 0 : fileBytes);
+    try
+    {
+      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ voxels }, perVoxel),
+                                      "'" + path + "': a volume of " + std::to_string(info.Size[0]) + " x " +
+                                        std::to_string(info.Size[1]) + " x " + std::to_string(info.Size[2]) +
+                                        " voxels");
+    }
+    catch (const std::length_error & e)
+    {
+      cfThrowMacro(e.what());
+    }
+  }
   typename TImage::Pointer image;
   try
   {
@@ -363,6 +499,18 @@ ReadImage(const std::string & path, const std::string & seriesUID)
     cfThrowMacro(path << ": cannot read image data, file truncated or corrupt (" << ShortMessage(e) << ")");
   }
   image->DisconnectPipeline();
+  if (repaired)
+  {
+    typename TImage::DirectionType direction;
+    for (unsigned r = 0; r < 3; ++r)
+    {
+      for (unsigned c = 0; c < 3; ++c)
+      {
+        direction(r, c) = info.Direction[r][c];
+      }
+    }
+    image->SetDirection(direction);
+  }
   return image;
 }
 

@@ -1,12 +1,14 @@
 #include "cfShapeModelHDF5IO.h"
 
 #include "cfMacro.h"
+#include "cfResourceLimits.h"
 
 #include <hdf5.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -22,21 +24,34 @@ using RowMajorIndexMatrix = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::D
 constexpr const char * StatismoBuilderGroup = "/modelinfo/modelBuilder-0";
 constexpr const char * FirstLayoutBuilderGroup = "/modelinfo/builderInfo/builder_0";
 
-/** HDF5's automatic error printing is switched off while we work: we report our own one-line errors. */
+/** HDF5's automatic error printing is switched off while we work: we report our own one-line errors.
+ *
+ * It stays off after a failed read: HDF5 1.10's H5Dopen2 on a damaged object header keeps an internal
+ * reference to the file although every identifier we opened is closed, so the library cannot shut down at exit
+ * and, with printing on, writes "infinite loop closing library" and a list of its interfaces to stderr after our
+ * one-line error (reproduced in the test ShapeModelHDF5IO.DamagedDatasetLeavesNothingOnStderrAtExit). */
 class ErrorSilencer
 {
 public:
   ErrorSilencer()
+    : m_Exceptions(std::uncaught_exceptions())
   {
     H5Eget_auto2(H5E_DEFAULT, &m_Function, &m_Data);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   }
-  ~ErrorSilencer() { H5Eset_auto2(H5E_DEFAULT, m_Function, m_Data); }
+  ~ErrorSilencer()
+  {
+    if (std::uncaught_exceptions() == m_Exceptions)
+    {
+      H5Eset_auto2(H5E_DEFAULT, m_Function, m_Data);
+    }
+  }
   ErrorSilencer(const ErrorSilencer &) = delete;
   ErrorSilencer &
   operator=(const ErrorSilencer &) = delete;
 
 private:
+  int         m_Exceptions;
   H5E_auto2_t m_Function{ nullptr };
   void *      m_Data{ nullptr };
 };
@@ -237,7 +252,10 @@ public:
   Reader(hid_t file, std::string fileName)
     : m_File(file)
     , m_FileName(std::move(fileName))
-  {}
+  {
+    std::ifstream in(m_FileName, std::ios::binary | std::ios::ate);
+    m_FileSize = in ? static_cast<std::uint64_t>(in.tellg()) : 0;
+  }
 
   /** True when every component of the path exists. */
   bool
@@ -289,11 +307,7 @@ public:
       this->Fail(path, "not a numeric dataset");
     }
     dims = this->Dims(path);
-    size_t count = 1;
-    for (const hsize_t n : dims)
-    {
-      count *= static_cast<size_t>(n);
-    }
+    const size_t        count = this->CheckedCount(path, d.get(), type.get(), dims, sizeof(double));
     std::vector<double> values(count);
     if (count > 0 && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     {
@@ -312,11 +326,7 @@ public:
       this->Fail(path, "not an integer dataset");
     }
     dims = this->Dims(path);
-    size_t count = 1;
-    for (const hsize_t n : dims)
-    {
-      count *= static_cast<size_t>(n);
-    }
+    const size_t              count = this->CheckedCount(path, d.get(), type.get(), dims, sizeof(std::int64_t));
     std::vector<std::int64_t> values(count);
     if (count > 0 && H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     {
@@ -384,6 +394,51 @@ public:
   }
 
 private:
+  /** The number of values of a dataset, once its declared dimensions are known to fit in the bytes the file
+   * stores for it (all of them when contiguous; at most zlib's ~1100:1 when chunked and compressed) and the
+   * values to read fit in the memory limit: damaged dimensions must not make us allocate terabytes. */
+  size_t
+  CheckedCount(const std::string & path, hid_t dataset, hid_t fileType, const std::vector<hsize_t> & dims,
+               size_t memorySize) const
+  {
+    std::uint64_t count = 1;
+    for (const hsize_t n : dims)
+    {
+      count = ResourceLimits::SaturatingBytes({ count, static_cast<std::uint64_t>(n) }, 1);
+    }
+    if (count == 0)
+    {
+      return 0;
+    }
+    const std::uint64_t declared = ResourceLimits::SaturatingBytes({ count }, H5Tget_size(fileType));
+    const std::uint64_t stored = H5Dget_storage_size(dataset);
+    Handle              plist(H5Dget_create_plist(dataset), H5Pclose);
+    const bool          chunked = plist.ok() && H5Pget_layout(plist.get()) == H5D_CHUNKED;
+    const std::uint64_t bound = chunked ? ResourceLimits::SaturatingBytes({ stored }, 1100) + 4096 : stored;
+    if (declared > bound || declared > m_FileSize * (chunked ? 1100 : 1) + 4096)
+    {
+      std::ostringstream dimensions;
+      for (size_t i = 0; i < dims.size(); ++i)
+      {
+        dimensions << (i ? " x " : "") << dims[i];
+      }
+      this->Fail(path,
+                 "dimensions " + dimensions.str() + " declare " + ResourceLimits::FormatBytes(declared) +
+                   " but the file stores " + ResourceLimits::FormatBytes(stored) +
+                   " for it (damaged dimensions or truncated file)");
+    }
+    try
+    {
+      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, memorySize),
+                                      "'" + m_FileName + "': " + path);
+    }
+    catch (const std::length_error & e)
+    {
+      cfThrowMacro(e.what());
+    }
+    return static_cast<size_t>(count);
+  }
+
   hid_t
   Open(const std::string & path) const
   {
@@ -433,8 +488,9 @@ private:
     return std::string(buffer.data());
   }
 
-  hid_t       m_File;
-  std::string m_FileName;
+  hid_t         m_File;
+  std::string   m_FileName;
+  std::uint64_t m_FileSize{ 0 };
 };
 } // namespace
 
@@ -686,7 +742,10 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
     }
   }
   {
-    // Files written in single precision hold an orthonormal basis to about 1e-6.
+    // Files written in single precision (scalismo, statismo's float option) hold an orthonormal basis to about
+    // 1e-6: float32 rounds each entry to 6e-8 relative, and a Gram entry sums 3N such products, so even a model
+    // of 10^6 points stays below 1e-4. A basis stored as U·D (statismo 0.8 read as 0.9), or damaged, is off by
+    // far more than 1e-3.
     const Eigen::MatrixXd gram = basis.transpose() * basis;
     const double          error = (gram - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff();
     if (m > 0 && !(error < 1e-3))

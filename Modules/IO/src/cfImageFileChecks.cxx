@@ -1,0 +1,1037 @@
+#include "cfImageFileChecks.h"
+
+#include "cfMacro.h"
+#include "cfResourceLimits.h"
+#include "cfStringUtilities.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace cf
+{
+namespace detail
+{
+namespace
+{
+/** Headers are read from this prefix of the file: a header that does not end within it is damage. */
+constexpr std::size_t HeaderPrefixBytes = 1u << 20;
+/** NrrdIO formats a field's text into its error messages with vsprintf into fixed buffers of about 2 KB;
+ * a field line no longer than this cannot overflow them. MetaIO's field values are bounded likewise. */
+constexpr std::size_t MaximumFieldLineLength = 1024;
+/** zlib's deflate cannot compress better than about 1032:1; bzip2 is similar. */
+constexpr std::uint64_t MaximumCompressionRatio = 1100;
+/** Compressed streams' own headers and trailers. */
+constexpr std::uint64_t CompressionSlackBytes = 4096;
+
+[[noreturn]] void
+Fail(const std::string & path, const std::string & problem)
+{
+  cfThrowMacro(path << ": " << problem);
+}
+
+std::string
+ReadPrefix(const std::string & path, std::size_t bytes)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+  {
+    Fail(path, "cannot open (not readable)");
+  }
+  std::string data(bytes, '\0');
+  in.read(&data[0], static_cast<std::streamsize>(bytes));
+  data.resize(static_cast<std::size_t>(in.gcount()));
+  return data;
+}
+
+std::uint64_t
+FileSize(const std::string & path)
+{
+  std::error_code ec;
+  const auto      size = fs::file_size(path, ec);
+  return ec ? 0 : static_cast<std::uint64_t>(size);
+}
+
+std::vector<std::string>
+Words(const std::string & s)
+{
+  std::istringstream       in(s);
+  std::vector<std::string> words;
+  std::string              w;
+  while (in >> w)
+  {
+    words.push_back(w);
+  }
+  return words;
+}
+
+bool
+ParseDouble(const std::string & text, double & value)
+{
+  if (text.empty())
+  {
+    return false;
+  }
+  errno = 0;
+  char * end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size();
+}
+
+bool
+ParseInteger(const std::string & text, long long & value)
+{
+  if (text.empty())
+  {
+    return false;
+  }
+  errno = 0;
+  char * end = nullptr;
+  value = std::strtoll(text.c_str(), &end, 10);
+  return errno == 0 && end == text.c_str() + text.size();
+}
+
+/** True when every byte is printable ASCII or a tab. */
+bool
+IsText(const std::string & line)
+{
+  return std::all_of(line.begin(), line.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return c == '\t' || (u >= 0x20 && u < 0x7f);
+  });
+}
+
+/** Text that may carry non-ASCII characters (UTF-8 names in key/value pairs and comments), not control bytes. */
+bool
+IsTextOrUTF8(const std::string & line)
+{
+  return std::all_of(line.begin(), line.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return c == '\t' || (u >= 0x20 && u != 0x7f);
+  });
+}
+
+std::string
+DescribeSizes(const std::vector<std::uint64_t> & sizes)
+{
+  std::ostringstream out;
+  for (std::size_t i = 0; i < sizes.size(); ++i)
+  {
+    out << (i ? " x " : "") << sizes[i];
+  }
+  return out.str();
+}
+
+/** The data present (after the header) against what the sizes declare, for raw and compressed encodings. */
+void
+CheckDataBytes(const std::string & path, const std::vector<std::uint64_t> & sizes, std::uint64_t bytesPerVoxel,
+               std::uint64_t available, bool compressed, const std::string & where)
+{
+  std::uint64_t voxels = 1;
+  for (const auto s : sizes)
+  {
+    voxels = ResourceLimits::SaturatingBytes({ voxels, s }, 1);
+  }
+  const std::uint64_t declared = ResourceLimits::SaturatingBytes({ voxels }, bytesPerVoxel);
+  const std::string   what = "sizes " + DescribeSizes(sizes) + " of " + std::to_string(bytesPerVoxel) +
+                           "-byte voxels declare " + ResourceLimits::FormatBytes(declared);
+  if (!compressed && available < declared)
+  {
+    Fail(path,
+         what + " but " + where + " holds " + ResourceLimits::FormatBytes(available) +
+           " (truncated file or damaged sizes)");
+  }
+  if (compressed &&
+      declared > ResourceLimits::SaturatingBytes({ available }, MaximumCompressionRatio) + CompressionSlackBytes)
+  {
+    Fail(path,
+         what + ", more than " + ResourceLimits::FormatBytes(available) + " of compressed data in " + where +
+           " can hold (damaged sizes)");
+  }
+}
+
+/** A data file named in a header, relative to the header's folder. */
+std::string
+DataFilePath(const std::string & header, const std::string & name)
+{
+  const fs::path p(name);
+  return p.is_absolute() ? name : (fs::path(header).parent_path() / p).string();
+}
+
+// ------------------------------------------------------------------------------------------------------ NRRD
+std::uint64_t
+NRRDTypeSize(const std::string & type)
+{
+  static const std::map<std::string, std::uint64_t> sizes = {
+    { "signed char", 1 },
+    { "int8", 1 },
+    { "int8_t", 1 },
+    { "uchar", 1 },
+    { "unsigned char", 1 },
+    { "uint8", 1 },
+    { "uint8_t", 1 },
+    { "short", 2 },
+    { "short int", 2 },
+    { "signed short", 2 },
+    { "signed short int", 2 },
+    { "int16", 2 },
+    { "int16_t", 2 },
+    { "ushort", 2 },
+    { "unsigned short", 2 },
+    { "unsigned short int", 2 },
+    { "uint16", 2 },
+    { "uint16_t", 2 },
+    { "int", 4 },
+    { "signed int", 4 },
+    { "int32", 4 },
+    { "int32_t", 4 },
+    { "uint", 4 },
+    { "unsigned int", 4 },
+    { "uint32", 4 },
+    { "uint32_t", 4 },
+    { "longlong", 8 },
+    { "long long", 8 },
+    { "long long int", 8 },
+    { "signed long long", 8 },
+    { "signed long long int", 8 },
+    { "int64", 8 },
+    { "int64_t", 8 },
+    { "ulonglong", 8 },
+    { "unsigned long long", 8 },
+    { "unsigned long long int", 8 },
+    { "uint64", 8 },
+    { "uint64_t", 8 },
+    { "float", 4 },
+    { "double", 8 },
+  };
+  const auto found = sizes.find(ToLower(type));
+  return found == sizes.end() ? 0 : found->second;
+}
+
+/** "(a,b,c)" → the numbers; false when malformed. */
+bool
+ParseNRRDVector(const std::string & text, std::vector<double> & values)
+{
+  values.clear();
+  if (text.size() < 2 || text.front() != '(' || text.back() != ')')
+  {
+    return false;
+  }
+  std::stringstream parts(text.substr(1, text.size() - 2));
+  std::string       part;
+  while (std::getline(parts, part, ','))
+  {
+    double v = 0.0;
+    if (!ParseDouble(Trim(part), v))
+    {
+      return false;
+    }
+    values.push_back(v);
+  }
+  return !values.empty();
+}
+
+/** Splits "(1,0,0) none (0, 1, 0)" into vectors and "none", spaces inside parentheses allowed. */
+bool
+SplitNRRDVectors(const std::string & text, std::vector<std::string> & items)
+{
+  items.clear();
+  std::size_t i = 0;
+  while (i < text.size())
+  {
+    if (text[i] == ' ' || text[i] == '\t')
+    {
+      ++i;
+      continue;
+    }
+    if (text[i] == '(')
+    {
+      const auto close = text.find(')', i);
+      if (close == std::string::npos)
+      {
+        return false;
+      }
+      items.push_back(text.substr(i, close - i + 1));
+      i = close + 1;
+      continue;
+    }
+    const auto end = text.find_first_of(" \t", i);
+    items.push_back(text.substr(i, end == std::string::npos ? std::string::npos : end - i));
+    i = end == std::string::npos ? text.size() : end;
+  }
+  return true;
+}
+
+int
+NRRDSpaceDimension(const std::string & space)
+{
+  static const std::map<std::string, int> spaces = {
+    { "right-anterior-superior", 3 },
+    { "ras", 3 },
+    { "left-anterior-superior", 3 },
+    { "las", 3 },
+    { "left-posterior-superior", 3 },
+    { "lps", 3 },
+    { "scanner-xyz", 3 },
+    { "3d-right-handed", 3 },
+    { "3d-left-handed", 3 },
+    { "right-anterior-superior-time", 4 },
+    { "rast", 4 },
+    { "left-anterior-superior-time", 4 },
+    { "last", 4 },
+    { "left-posterior-superior-time", 4 },
+    { "lpst", 4 },
+    { "scanner-xyz-time", 4 },
+    { "3d-right-handed-time", 4 },
+    { "3d-left-handed-time", 4 },
+  };
+  const auto found = spaces.find(ToLower(space));
+  return found == spaces.end() ? 0 : found->second;
+}
+
+DeclaredImageData
+CheckNRRD(const std::string & path)
+{
+  static const std::vector<std::string> knownFields = { "content",      "number",
+                                                        "type",         "block size",
+                                                        "blocksize",    "dimension",
+                                                        "space",        "space dimension",
+                                                        "sizes",        "spacings",
+                                                        "thicknesses",  "axis mins",
+                                                        "axismins",     "axis maxs",
+                                                        "axismaxs",     "space directions",
+                                                        "centers",      "centerings",
+                                                        "kinds",        "labels",
+                                                        "units",        "min",
+                                                        "max",          "old min",
+                                                        "oldmin",       "old max",
+                                                        "oldmax",       "endian",
+                                                        "encoding",     "line skip",
+                                                        "lineskip",     "byte skip",
+                                                        "byteskip",     "sample units",
+                                                        "sampleunits",  "space units",
+                                                        "space origin", "measurement frame",
+                                                        "data file",    "datafile" };
+  const std::string                     head = ReadPrefix(path, HeaderPrefixBytes);
+  const auto                            fileSize = FileSize(path);
+  if (head.size() < 8 || head.compare(0, 7, "NRRD000") != 0 || head[7] < '1' || head[7] > '5')
+  {
+    Fail(path, "not a NRRD file (the first line is not NRRD0001 to NRRD0005)");
+  }
+  std::map<std::string, std::string> fields;
+  std::size_t                        position = head.find('\n');
+  bool                               ended = false;
+  int                                lineNumber = 1;
+  while (position != std::string::npos && position + 1 <= head.size())
+  {
+    const std::size_t start = position + 1;
+    const std::size_t newline = head.find('\n', start);
+    if (newline == std::string::npos && fileSize > head.size())
+    {
+      break; // the header runs past the prefix
+    }
+    std::string line = head.substr(start, newline == std::string::npos ? std::string::npos : newline - start);
+    position = newline;
+    ++lineNumber;
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    if (line.empty())
+    {
+      ended = newline != std::string::npos;
+      if (ended)
+      {
+        position = newline + 1;
+      }
+      break;
+    }
+    const std::string where = "header line " + std::to_string(lineNumber) + " ('" + QuoteInputBytes(line) + "')";
+    if (line[0] == '#' || line.find(":=") != std::string::npos)
+    {
+      if (!IsTextOrUTF8(line))
+      {
+        Fail(path, where + " holds binary bytes (is the blank line that ends the header missing?)");
+      }
+      continue;
+    }
+    if (!IsText(line))
+    {
+      Fail(path, where + " holds binary bytes (is the blank line that ends the header missing?)");
+    }
+    if (line.size() > MaximumFieldLineLength)
+    {
+      Fail(path,
+           where + " is " + std::to_string(line.size()) + " characters long (at most " +
+             std::to_string(MaximumFieldLineLength) + " for a NRRD field)");
+    }
+    const auto        colon = line.find(": ");
+    const std::string name = colon == std::string::npos ? "" : ToLower(Trim(line.substr(0, colon)));
+    if (colon == std::string::npos || std::find(knownFields.begin(), knownFields.end(), name) == knownFields.end())
+    {
+      Fail(path, where + " is not a NRRD field ('<field>: <value>' or '<key>:=<value>')");
+    }
+    if (!fields.emplace(name, Trim(line.substr(colon + 2))).second)
+    {
+      Fail(path, where + ": the field '" + name + "' appears twice");
+    }
+  }
+  const auto field = [&fields](const std::string & a, const std::string & b = "") -> const std::string * {
+    auto found = fields.find(a);
+    if (found == fields.end() && !b.empty())
+    {
+      found = fields.find(b);
+    }
+    return found == fields.end() ? nullptr : &found->second;
+  };
+  const std::string * dataFile = field("data file", "datafile");
+  if (!ended && dataFile == nullptr)
+  {
+    Fail(path,
+         fileSize > head.size() ? "the NRRD header does not end within the first " +
+                                    ResourceLimits::FormatBytes(HeaderPrefixBytes) + " (no blank line)"
+                                : std::string("the NRRD header does not end with a blank line before the data"));
+  }
+  for (const char * required : { "type", "dimension", "sizes", "encoding" })
+  {
+    if (field(required) == nullptr)
+    {
+      Fail(path, std::string("the NRRD header has no '") + required + "' field");
+    }
+  }
+  const std::uint64_t typeSize = NRRDTypeSize(*field("type"));
+  if (typeSize == 0)
+  {
+    Fail(path, "NRRD type '" + QuoteInputBytes(*field("type")) + "' is not a scalar type ITK reads");
+  }
+  long long dimension = 0;
+  if (!ParseInteger(*field("dimension"), dimension) || dimension < 1 || dimension > 16)
+  {
+    Fail(path, "NRRD dimension '" + QuoteInputBytes(*field("dimension")) + "' is not a number from 1 to 16");
+  }
+  const auto sizeWords = Words(*field("sizes"));
+  if (static_cast<long long>(sizeWords.size()) != dimension)
+  {
+    Fail(path,
+         "NRRD sizes '" + QuoteInputBytes(*field("sizes")) + "' do not give " + std::to_string(dimension) +
+           " sizes (the dimension)");
+  }
+  std::vector<std::uint64_t> sizes;
+  for (const auto & w : sizeWords)
+  {
+    long long s = 0;
+    if (!ParseInteger(w, s) || s < 1)
+    {
+      Fail(path, "NRRD sizes '" + QuoteInputBytes(*field("sizes")) + "' are not positive integers");
+    }
+    sizes.push_back(static_cast<std::uint64_t>(s));
+  }
+  int spaceDimension = 0;
+  if (const auto * space = field("space"))
+  {
+    spaceDimension = NRRDSpaceDimension(*space);
+    if (spaceDimension == 0)
+    {
+      Fail(path, "NRRD space '" + QuoteInputBytes(*space) + "' is not a space NRRD defines");
+    }
+  }
+  if (const auto * sd = field("space dimension"))
+  {
+    long long n = 0;
+    if (!ParseInteger(*sd, n) || n < 1 || n > 16 || (spaceDimension != 0 && n != spaceDimension))
+    {
+      Fail(path, "NRRD space dimension '" + QuoteInputBytes(*sd) + "' is not a number from 1 to 16 matching the space");
+    }
+    spaceDimension = static_cast<int>(n);
+  }
+  if (const auto * directions = field("space directions"))
+  {
+    std::vector<std::string> items;
+    if (spaceDimension == 0)
+    {
+      Fail(path, "NRRD space directions without a space or space dimension field");
+    }
+    if (!SplitNRRDVectors(*directions, items) || static_cast<long long>(items.size()) != dimension)
+    {
+      Fail(path, "NRRD space directions do not give one vector or 'none' per axis (" + std::to_string(dimension) + ")");
+    }
+    for (std::size_t axis = 0; axis < items.size(); ++axis)
+    {
+      std::vector<double> v;
+      if (ToLower(items[axis]) == "none")
+      {
+        continue;
+      }
+      if (!ParseNRRDVector(items[axis], v) || static_cast<int>(v.size()) != spaceDimension)
+      {
+        Fail(path,
+             "NRRD space direction of axis " + std::to_string(axis) + " '" + QuoteInputBytes(items[axis]) +
+               "' is not a vector of " + std::to_string(spaceDimension) + " numbers");
+      }
+      double length = 0.0;
+      for (const double x : v)
+      {
+        if (!std::isfinite(x))
+        {
+          Fail(path, "NRRD space direction of axis " + std::to_string(axis) + " holds a non-finite number");
+        }
+        length += x * x;
+      }
+      if (!(length > 0.0))
+      {
+        Fail(path, "NRRD space direction of axis " + std::to_string(axis) + " is zero (a voxel spacing of 0)");
+      }
+    }
+  }
+  if (const auto * origin = field("space origin"))
+  {
+    std::vector<double> v;
+    if (!ParseNRRDVector(*origin, v) || (spaceDimension != 0 && static_cast<int>(v.size()) != spaceDimension))
+    {
+      Fail(path,
+           "NRRD space origin '" + QuoteInputBytes(*origin) + "' is not a vector of " + std::to_string(spaceDimension) +
+             " numbers");
+    }
+    if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }))
+    {
+      Fail(path, "NRRD space origin holds a non-finite number");
+    }
+  }
+  for (const char * perAxis : { "spacings", "thicknesses", "kinds", "centers", "centerings" })
+  {
+    if (const auto * value = field(perAxis))
+    {
+      if (static_cast<long long>(Words(*value).size()) != dimension)
+      {
+        Fail(path,
+             std::string("NRRD ") + perAxis + " do not give one value per axis (" + std::to_string(dimension) + ")");
+      }
+    }
+  }
+  long long byteSkip = 0;
+  if (const auto * skip = field("byte skip", "byteskip"))
+  {
+    if (!ParseInteger(*skip, byteSkip) || byteSkip < -1)
+    {
+      Fail(path, "NRRD byte skip '" + QuoteInputBytes(*skip) + "' is not an integer of -1 or more");
+    }
+  }
+  if (const auto * skip = field("line skip", "lineskip"))
+  {
+    long long lines = 0;
+    if (!ParseInteger(*skip, lines) || lines < 0 || lines > 1000000)
+    {
+      Fail(path, "NRRD line skip '" + QuoteInputBytes(*skip) + "' is not an integer from 0 to 10^6");
+    }
+  }
+  const std::string encoding = ToLower(*field("encoding"));
+  const bool        compressed = encoding == "gzip" || encoding == "gz" || encoding == "bzip2" || encoding == "bz2";
+  const bool        raw = encoding == "raw";
+  const bool        text = encoding == "ascii" || encoding == "text" || encoding == "txt";
+  const bool        hex = encoding == "hex";
+  if (!compressed && !raw && !text && !hex)
+  {
+    Fail(path, "NRRD encoding '" + QuoteInputBytes(encoding) + "' is not raw, ascii, hex, gzip or bzip2");
+  }
+  if (byteSkip == -1 && !raw)
+  {
+    Fail(path, "NRRD byte skip -1 is only allowed with raw encoding");
+  }
+  if (const auto * e = field("endian"))
+  {
+    if (ToLower(*e) != "little" && ToLower(*e) != "big")
+    {
+      Fail(path, "NRRD endian '" + QuoteInputBytes(*e) + "' is not little or big");
+    }
+  }
+
+  DeclaredImageData declared;
+  declared.BytesPerVoxel = typeSize;
+  declared.Voxels = 1;
+  for (const auto s : sizes)
+  {
+    declared.Voxels = ResourceLimits::SaturatingBytes({ declared.Voxels, s }, 1);
+  }
+  std::string   dataPath = path;
+  std::uint64_t available = 0;
+  if (dataFile != nullptr)
+  {
+    const auto words = Words(*dataFile);
+    if (words.empty())
+    {
+      Fail(path, "NRRD data file field is empty");
+    }
+    if (words.size() > 1 || words[0] == "LIST")
+    {
+      // Several data files ("<format> <min> <max> <step>" or LIST): NrrdIO loops over the files it is given.
+      if (words[0] != "LIST")
+      {
+        long long first = 0, last = 0, step = 0;
+        if (words.size() < 4 || !ParseInteger(words[1], first) || !ParseInteger(words[2], last) ||
+            !ParseInteger(words[3], step) || step == 0 || (last - first) / step < 0 ||
+            static_cast<std::uint64_t>((last - first) / step + 1) > sizes.back())
+        {
+          Fail(path,
+               "NRRD data file '" + QuoteInputBytes(*dataFile) +
+                 "' is not '<format> <min> <max> <step>' naming at most one file per slice");
+        }
+      }
+      return declared;
+    }
+    dataPath = DataFilePath(path, words[0]);
+    std::error_code ec;
+    if (!fs::is_regular_file(dataPath, ec))
+    {
+      Fail(path, "NRRD data file '" + QuoteInputBytes(words[0], 200) + "' does not exist");
+    }
+    available = FileSize(dataPath);
+  }
+  else
+  {
+    available = fileSize - std::min<std::uint64_t>(fileSize, position);
+  }
+  if (byteSkip > 0)
+  {
+    available -= std::min<std::uint64_t>(available, static_cast<std::uint64_t>(byteSkip));
+  }
+  const std::string where = dataPath == path ? "the file after its header" : "the data file";
+  if (raw || compressed)
+  {
+    CheckDataBytes(path, sizes, typeSize, available, compressed, where);
+  }
+  else if (declared.Voxels > (hex ? available / (2 * typeSize) : available))
+  {
+    Fail(path,
+         "sizes " + DescribeSizes(sizes) + " declare " + std::to_string(declared.Voxels) + " values but " + where +
+           " holds only " + ResourceLimits::FormatBytes(available) + " of text (truncated file or damaged sizes)");
+  }
+  return declared;
+}
+
+// ------------------------------------------------------------------------------------------------- MetaImage
+std::uint64_t
+MetaTypeSize(std::string type)
+{
+  static const std::map<std::string, std::uint64_t> sizes = {
+    { "MET_CHAR", 1 },      { "MET_UCHAR", 1 },      { "MET_SHORT", 2 }, { "MET_USHORT", 2 },
+    { "MET_INT", 4 },       { "MET_UINT", 4 },       { "MET_LONG", 4 },  { "MET_ULONG", 4 },
+    { "MET_LONG_LONG", 8 }, { "MET_ULONG_LONG", 8 }, { "MET_FLOAT", 4 }, { "MET_DOUBLE", 8 },
+  };
+  const auto array = type.find("_ARRAY");
+  if (array != std::string::npos && array + 6 == type.size())
+  {
+    type.resize(array);
+  }
+  const auto found = sizes.find(type);
+  return found == sizes.end() ? 0 : found->second;
+}
+
+DeclaredImageData
+CheckMetaImage(const std::string & path)
+{
+  const std::string                  head = ReadPrefix(path, HeaderPrefixBytes);
+  const auto                         fileSize = FileSize(path);
+  std::map<std::string, std::string> fields;
+  std::size_t                        start = 0;
+  std::size_t                        dataStart = 0;
+  int                                lineNumber = 0;
+  while (start < head.size())
+  {
+    const auto  newline = head.find('\n', start);
+    std::string line = head.substr(start, newline == std::string::npos ? std::string::npos : newline - start);
+    ++lineNumber;
+    start = newline == std::string::npos ? head.size() : newline + 1;
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    const std::string where = "header line " + std::to_string(lineNumber) + " ('" + QuoteInputBytes(line) + "')";
+    if (!IsTextOrUTF8(line))
+    {
+      Fail(path, where + " holds binary bytes before ElementDataFile ends the header");
+    }
+    if (line.size() > MaximumFieldLineLength)
+    {
+      Fail(path,
+           where + " is " + std::to_string(line.size()) + " characters long (at most " +
+             std::to_string(MaximumFieldLineLength) + ")");
+    }
+    if (Trim(line).empty())
+    {
+      continue;
+    }
+    const auto equals = line.find('=');
+    if (equals == std::string::npos)
+    {
+      Fail(path, where + " is not a MetaImage field ('Key = Value')");
+    }
+    const std::string key = Trim(line.substr(0, equals));
+    fields[key] = Trim(line.substr(equals + 1));
+    if (key == "ElementDataFile")
+    {
+      dataStart = start;
+      break;
+    }
+  }
+  if (fields.count("ElementDataFile") == 0)
+  {
+    Fail(path, "the MetaImage header has no ElementDataFile field (truncated or damaged header)");
+  }
+  long long dimensions = 0;
+  if (fields.count("NDims") == 0 || !ParseInteger(fields["NDims"], dimensions) || dimensions < 1 || dimensions > 10)
+  {
+    Fail(path, "MetaImage NDims '" + QuoteInputBytes(fields["NDims"]) + "' is not a number from 1 to 10");
+  }
+  const auto numbers = [&](const std::string & key, std::size_t count, bool integer) {
+    const auto words = Words(fields[key]);
+    if (words.size() != count)
+    {
+      Fail(path,
+           "MetaImage " + key + " '" + QuoteInputBytes(fields[key]) + "' does not give " + std::to_string(count) +
+             " numbers");
+    }
+    std::vector<double> values;
+    for (const auto & w : words)
+    {
+      double    v = 0.0;
+      long long i = 0;
+      if (integer ? !(ParseInteger(w, i) && i >= 1) : !(ParseDouble(w, v) && std::isfinite(v)))
+      {
+        Fail(path,
+             "MetaImage " + key + " '" + QuoteInputBytes(fields[key]) + "' holds " +
+               (integer ? "a value that is not a positive integer" : "a value that is not a finite number"));
+      }
+      values.push_back(integer ? static_cast<double>(i) : v);
+    }
+    return values;
+  };
+  if (fields.count("DimSize") == 0)
+  {
+    Fail(path, "the MetaImage header has no DimSize field");
+  }
+  std::vector<std::uint64_t> sizes;
+  for (const auto & w : Words(fields["DimSize"]))
+  {
+    long long s = 0;
+    if (!ParseInteger(w, s) || s < 1)
+    {
+      Fail(path, "MetaImage DimSize '" + QuoteInputBytes(fields["DimSize"]) + "' are not positive integers");
+    }
+    sizes.push_back(static_cast<std::uint64_t>(s));
+  }
+  if (static_cast<long long>(sizes.size()) != dimensions)
+  {
+    Fail(path,
+         "MetaImage DimSize '" + QuoteInputBytes(fields["DimSize"]) + "' does not give NDims (" +
+           std::to_string(dimensions) + ") sizes");
+  }
+  const auto n = static_cast<std::size_t>(dimensions);
+  for (const char * key : { "ElementSpacing", "ElementSize", "Offset", "Origin", "Position", "CenterOfRotation" })
+  {
+    if (fields.count(key) != 0)
+    {
+      numbers(key, n, false);
+    }
+  }
+  for (const char * key : { "TransformMatrix", "Rotation", "Orientation" })
+  {
+    if (fields.count(key) != 0)
+    {
+      numbers(key, n * n, false);
+    }
+  }
+  const std::uint64_t typeSize = MetaTypeSize(fields["ElementType"]);
+  if (typeSize == 0)
+  {
+    Fail(path, "MetaImage ElementType '" + QuoteInputBytes(fields["ElementType"]) + "' is not a type ITK reads");
+  }
+  std::uint64_t channels = 1;
+  if (fields.count("ElementNumberOfChannels") != 0)
+  {
+    channels = static_cast<std::uint64_t>(numbers("ElementNumberOfChannels", 1, true)[0]);
+    if (channels > 64)
+    {
+      Fail(path, "MetaImage ElementNumberOfChannels " + std::to_string(channels) + " is more than 64");
+    }
+  }
+  const bool compressed = ToLower(fields["CompressedData"]) == "true";
+  long long  headerSize = 0;
+  if (fields.count("HeaderSize") != 0 && (!ParseInteger(fields["HeaderSize"], headerSize) || headerSize < -1))
+  {
+    Fail(path, "MetaImage HeaderSize '" + QuoteInputBytes(fields["HeaderSize"]) + "' is not an integer of -1 or more");
+  }
+  DeclaredImageData declared;
+  declared.BytesPerVoxel = typeSize * channels;
+  declared.Voxels = 1;
+  for (const auto s : sizes)
+  {
+    declared.Voxels = ResourceLimits::SaturatingBytes({ declared.Voxels, s }, 1);
+  }
+  const std::string dataFile = fields["ElementDataFile"];
+  std::uint64_t     available = 0;
+  std::string       where = "the file after its header";
+  if (dataFile == "LOCAL")
+  {
+    available = fileSize - std::min<std::uint64_t>(fileSize, dataStart);
+  }
+  else if (dataFile.rfind("LIST", 0) == 0 || dataFile.find('%') != std::string::npos)
+  {
+    return declared; // one file per slice: each is read, and checked, by MetaIO against its own size
+  }
+  else
+  {
+    const std::string dataPath = DataFilePath(path, dataFile);
+    std::error_code   ec;
+    if (!fs::is_regular_file(dataPath, ec))
+    {
+      Fail(path, "MetaImage ElementDataFile '" + QuoteInputBytes(dataFile, 200) + "' does not exist");
+    }
+    available = FileSize(dataPath);
+    where = "the data file";
+  }
+  if (headerSize > 0)
+  {
+    available -= std::min<std::uint64_t>(available, static_cast<std::uint64_t>(headerSize));
+  }
+  if (compressed && fields.count("CompressedDataSize") != 0)
+  {
+    long long size = 0;
+    if (!ParseInteger(fields["CompressedDataSize"], size) || size < 0 || static_cast<std::uint64_t>(size) > available)
+    {
+      Fail(path,
+           "MetaImage CompressedDataSize '" + QuoteInputBytes(fields["CompressedDataSize"]) +
+             "' is not a size within the data present");
+    }
+    available = static_cast<std::uint64_t>(size);
+  }
+  CheckDataBytes(path, sizes, declared.BytesPerVoxel, available, compressed, where);
+  return declared;
+}
+
+// ----------------------------------------------------------------------------------------------------- NIfTI
+std::uint64_t
+NIfTITypeSize(int datatype)
+{
+  switch (datatype)
+  {
+    case 2:   // uint8
+    case 256: // int8
+      return 1;
+    case 4:   // int16
+    case 512: // uint16
+      return 2;
+    case 128: // rgb24
+      return 3;
+    case 8:    // int32
+    case 16:   // float32
+    case 768:  // uint32
+    case 2304: // rgba32
+      return 4;
+    case 32:   // complex64
+    case 64:   // float64
+    case 1024: // int64
+    case 1280: // uint64
+      return 8;
+    case 1536: // float128
+    case 1792: // complex128
+      return 16;
+    case 2048: // complex256
+      return 32;
+    default:
+      return 0;
+  }
+}
+
+template <typename T>
+T
+ReadValue(const std::string & header, std::size_t offset, bool swap)
+{
+  T value;
+  std::memcpy(&value, header.data() + offset, sizeof(T));
+  if (swap)
+  {
+    auto * bytes = reinterpret_cast<unsigned char *>(&value);
+    std::reverse(bytes, bytes + sizeof(T));
+  }
+  return value;
+}
+
+bool
+IsGzip(const std::string & prefix)
+{
+  return prefix.size() >= 2 && static_cast<unsigned char>(prefix[0]) == 0x1f &&
+         static_cast<unsigned char>(prefix[1]) == 0x8b;
+}
+
+DeclaredImageData
+CheckNIfTI(const std::string & path)
+{
+  constexpr std::size_t Header2Bytes = 540;
+  std::string           header = ReadPrefix(path, Header2Bytes);
+  const bool            gzipped = IsGzip(header);
+  if (gzipped)
+  {
+    gzFile in = gzopen(path.c_str(), "rb");
+    if (in == nullptr)
+    {
+      Fail(path, "cannot open (not readable)");
+    }
+    header.assign(Header2Bytes, '\0');
+    const int got = gzread(in, &header[0], static_cast<unsigned>(Header2Bytes));
+    gzclose(in);
+    header.resize(got > 0 ? static_cast<std::size_t>(got) : 0);
+  }
+  if (header.size() < 348)
+  {
+    Fail(path, "NIfTI header is " + std::to_string(header.size()) + " bytes, 348 or more expected (truncated file)");
+  }
+  const auto sizeofHeader = ReadValue<std::int32_t>(header, 0, false);
+  bool       swap = false;
+  int        version = 0;
+  for (const bool s : { false, true })
+  {
+    const auto value = ReadValue<std::int32_t>(header, 0, s);
+    if (value == 348 || (value == 540 && header.size() >= Header2Bytes))
+    {
+      swap = s;
+      version = value == 348 ? 1 : 2;
+      break;
+    }
+  }
+  if (version == 0)
+  {
+    Fail(path, "not a NIfTI file (header size field is " + std::to_string(sizeofHeader) + ", 348 or 540 expected)");
+  }
+  std::array<std::int64_t, 8> dim{};
+  std::array<double, 8>       pixdim{};
+  int                         datatype = 0;
+  double                      voxOffset = 0.0;
+  if (version == 1)
+  {
+    for (int i = 0; i < 8; ++i)
+    {
+      dim[i] = ReadValue<std::int16_t>(header, 40 + 2 * i, swap);
+      pixdim[i] = ReadValue<float>(header, 76 + 4 * i, swap);
+    }
+    datatype = ReadValue<std::int16_t>(header, 70, swap);
+    voxOffset = ReadValue<float>(header, 108, swap);
+  }
+  else
+  {
+    for (int i = 0; i < 8; ++i)
+    {
+      dim[i] = ReadValue<std::int64_t>(header, 16 + 8 * i, swap);
+      pixdim[i] = ReadValue<double>(header, 104 + 8 * i, swap);
+    }
+    datatype = ReadValue<std::int16_t>(header, 12, swap);
+    voxOffset = static_cast<double>(ReadValue<std::int64_t>(header, 168, swap));
+  }
+  if (dim[0] < 1 || dim[0] > 7)
+  {
+    Fail(path, "NIfTI dim[0] (the number of dimensions) is " + std::to_string(dim[0]) + ", 1 to 7 expected");
+  }
+  std::vector<std::uint64_t> sizes;
+  for (int i = 1; i <= dim[0]; ++i)
+  {
+    if (dim[i] < 1)
+    {
+      Fail(path,
+           "NIfTI dim[" + std::to_string(i) + "] is " + std::to_string(dim[i]) + " (a size of 1 or more expected)");
+    }
+    if (!std::isfinite(pixdim[i]))
+    {
+      Fail(path, "NIfTI pixdim[" + std::to_string(i) + "] (a voxel spacing) is not a finite number");
+    }
+    sizes.push_back(static_cast<std::uint64_t>(dim[i]));
+  }
+  const std::uint64_t typeSize = NIfTITypeSize(datatype);
+  if (typeSize == 0)
+  {
+    Fail(path, "NIfTI datatype " + std::to_string(datatype) + " is not a type NIfTI defines");
+  }
+  if (!std::isfinite(voxOffset) || voxOffset < 0.0 || voxOffset > 1e15)
+  {
+    Fail(path, "NIfTI vox_offset " + std::to_string(voxOffset) + " is not a byte offset");
+  }
+  DeclaredImageData declared;
+  declared.BytesPerVoxel = typeSize;
+  declared.Voxels = 1;
+  for (const auto s : sizes)
+  {
+    declared.Voxels = ResourceLimits::SaturatingBytes({ declared.Voxels, s }, 1);
+  }
+  const std::string magic = version == 1 ? header.substr(344, 3) : header.substr(4, 3);
+  const bool        singleFile = magic == "n+1" || magic == "n+2";
+  std::string       dataPath = path;
+  if (!singleFile)
+  {
+    // A header/image pair (.hdr + .img, or ANALYZE): the data are in the .img beside the header.
+    fs::path img(path);
+    if (img.extension() == ".gz")
+    {
+      img.replace_extension("");
+    }
+    img.replace_extension(".img");
+    std::error_code ec;
+    dataPath = fs::is_regular_file(img, ec) ? img.string() : img.string() + ".gz";
+    if (!fs::is_regular_file(dataPath, ec))
+    {
+      Fail(path, "NIfTI header without its image file " + img.filename().string());
+    }
+  }
+  const std::uint64_t dataSize = FileSize(dataPath);
+  const auto          offset = singleFile ? static_cast<std::uint64_t>(voxOffset) : 0;
+  std::string         prefix = ReadPrefix(dataPath, 2);
+  if (IsGzip(prefix))
+  {
+    CheckDataBytes(path, sizes, typeSize, dataSize, true, dataPath == path ? "the file" : "the image file");
+  }
+  else
+  {
+    if (offset > dataSize)
+    {
+      Fail(path, "NIfTI vox_offset " + std::to_string(offset) + " lies beyond the end of the file");
+    }
+    CheckDataBytes(path,
+                   sizes,
+                   typeSize,
+                   dataSize - offset,
+                   false,
+                   dataPath == path ? "the file after vox_offset" : "the image file");
+  }
+  return declared;
+}
+} // namespace
+
+DeclaredImageData
+CheckImageFileHeader(const std::string & path, const std::string & ioClass)
+{
+  if (ioClass == "NrrdImageIO")
+  {
+    return CheckNRRD(path);
+  }
+  if (ioClass == "MetaImageIO")
+  {
+    return CheckMetaImage(path);
+  }
+  if (ioClass == "NiftiImageIO")
+  {
+    return CheckNIfTI(path);
+  }
+  return {};
+}
+} // namespace detail
+} // namespace cf
