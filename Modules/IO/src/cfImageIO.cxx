@@ -466,7 +466,7 @@ ReadImage(const std::string & path, const std::string & seriesUID)
     try
     {
       ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ voxels }, perVoxel),
-                                      "'" + path + "': a volume of " + std::to_string(info.Size[0]) + " x " +
+                                      path + ": a volume of " + std::to_string(info.Size[0]) + " x " +
                                         std::to_string(info.Size[1]) + " x " + std::to_string(info.Size[2]) +
                                         " voxels");
     }

@@ -3,12 +3,15 @@
 #include "itkEuler3DTransform.h"
 #include "itkImageFileWriter.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkOutputWindow.h"
 #include "itkRGBPixel.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -324,5 +327,313 @@ TEST(ImageIO, ReadsHeadsqWhenAvailable)
   const short * p = image->GetBufferPointer();
   const auto    n = image->GetLargestPossibleRegion().GetNumberOfPixels();
   EXPECT_GT(*std::max_element(p, p + n), 1100);
+}
+
+// ------------------------------------------------------------------------------------------ damaged files
+// Each case is a small valid file the project writes, with the mutation the fuzzer found in a big one; the
+// reader must throw one line naming the file and what is wrong, with nothing on stderr from ITK.
+
+std::string
+FileBytes(const std::string & path)
+{
+  std::ifstream      in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+void
+WriteBytes(const std::string & path, const std::string & bytes)
+{
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+}
+
+/** The bytes of the oblique volume written by the project in a format. */
+std::string
+ValidFile(const std::string & path, bool compress = false)
+{
+  cf::WriteImage(MakeObliqueImage().GetPointer(), path, compress);
+  return FileBytes(path);
+}
+
+std::string
+Replaced(std::string text, const std::string & from, const std::string & to)
+{
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' not in the valid file";
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+/** Reads `path` as a user's CT and returns the error, checking it is one line naming the file, contains
+ * `expected`, and that nothing reached stderr (the fd: ITK and its C libraries write there directly). */
+void
+ExpectDamaged(const std::string & path, const std::string & expected)
+{
+  std::string message;
+  ::testing::internal::CaptureStderr();
+  try
+  {
+    cf::ReadImage<ShortImage>(path);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    message = e.GetDescription();
+  }
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  ASSERT_FALSE(message.empty()) << path << ": read without an error";
+  EXPECT_EQ(message.rfind(path, 0), 0u) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_NE(message.find(expected), std::string::npos) << message;
+  EXPECT_EQ(err, "") << path;
+}
+
+TEST(ImageFileChecks, NRRDWithoutTheBlankLineAfterItsHeaderIsRefusedBeforeITKOverflows)
+{
+  const std::string valid = ValidFile(OutputPath("valid.nrrd"));
+  const auto        end = valid.find("\n\n");
+  ASSERT_NE(end, std::string::npos);
+  // The fuzzer's file: the origin line runs into the voxels (NrrdIO's error text overflowed its buffer).
+  const auto        origin = valid.rfind(")", end);
+  const std::string intoOrigin = OutputPath("origin-into-data.nrrd");
+  WriteBytes(intoOrigin, valid.substr(0, origin) + valid.substr(end + 2));
+  ExpectDamaged(intoOrigin, "blank line");
+  const std::string noBlank = OutputPath("no-blank-line.nrrd");
+  WriteBytes(noBlank, valid.substr(0, end + 1) + valid.substr(end + 2));
+  ExpectDamaged(noBlank, "blank line");
+  // A field line longer than NrrdIO's message buffers, in text.
+  const std::string longLine = OutputPath("long-line.nrrd");
+  WriteBytes(longLine, Replaced(valid, "space origin: (", "space origin: (" + std::string(5000, '1')));
+  ExpectDamaged(longLine, "characters long");
+}
+
+TEST(ImageFileChecks, NRRDSizesLargerThanTheDataAreRefusedBeforeAllocating)
+{
+  const std::string valid = ValidFile(OutputPath("valid.nrrd"));
+  // The fuzzer's 40 TB: one size mutated to 2^32 - 1.
+  const std::string huge = OutputPath("huge-sizes.nrrd");
+  WriteBytes(huge, Replaced(valid, "sizes: 12 10 7", "sizes: 4294967295 10 7"));
+  ExpectDamaged(huge, "truncated file or damaged sizes");
+  const std::string truncated = OutputPath("truncated.nrrd");
+  WriteBytes(truncated, valid.substr(0, valid.size() - 10));
+  ExpectDamaged(truncated, "truncated file");
+  // Compressed: at most zlib's ratio of the bytes present.
+  const std::string gzip = ValidFile(OutputPath("valid-gzip.nrrd"), true);
+  const std::string hugeGzip = OutputPath("huge-sizes-gzip.nrrd");
+  WriteBytes(hugeGzip, Replaced(gzip, "sizes: 12 10 7", "sizes: 12 10 7000000"));
+  ExpectDamaged(hugeGzip, "compressed data");
+  // A detached header whose data file is gone.
+  ValidFile(OutputPath("detached.nhdr"));
+  for (const auto & entry : fs::directory_iterator(TestFolder("Image")))
+  {
+    if (entry.path().filename().string().rfind("detached.", 0) == 0 && entry.path().extension() != ".nhdr")
+    {
+      fs::remove(entry.path());
+    }
+  }
+  ExpectDamaged(OutputPath("detached.nhdr"), "does not exist");
+}
+
+TEST(ImageFileChecks, NRRDFieldsThatAreNotWhatNrrdIOParsesAreRefused)
+{
+  const std::string valid = ValidFile(OutputPath("valid.nrrd"));
+  const struct
+  {
+    const char * name;
+    const char * from;
+    const char * to;
+    const char * expected;
+  } cases[] = {
+    { "unknown-field", "kinds:", "colour:", "not a NRRD field" },
+    { "twice", "kinds:", "sizes: 12 10 7\nkinds:", "appears twice" },
+    { "type", "type: short", "type: block", "not a scalar type" },
+    { "dimension", "dimension: 3", "dimension: 99", "dimension" },
+    { "encoding", "encoding: raw", "encoding: jpeg", "encoding" },
+    { "sizes-count", "sizes: 12 10 7", "sizes: 12 10", "do not give 3 sizes" },
+    { "sizes-negative", "sizes: 12 10 7", "sizes: 12 -10 7", "positive integers" },
+    { "origin-nan", "space origin: (-100.25", "space origin: (nan", "non-finite" },
+    { "direction-zero", "space directions: (", "space directions: (0,0,0) (", "spacing of 0" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    std::string damaged = Replaced(valid, c.from, c.to);
+    if (std::string(c.name) == "direction-zero")
+    {
+      // keep three vectors: drop the first original one
+      const auto at = damaged.find("(0,0,0) (");
+      const auto next = damaged.find(") (", at + 9);
+      damaged.erase(at + 8, next + 2 - (at + 8));
+    }
+    const std::string path = OutputPath(std::string(c.name) + ".nrrd");
+    WriteBytes(path, damaged);
+    ExpectDamaged(path, c.expected);
+  }
+}
+
+TEST(ImageFileChecks, MetaImageHeadersAreCheckedBeforeMetaIOAllocates)
+{
+  const std::string valid = ValidFile(OutputPath("valid.mha"));
+  const struct
+  {
+    const char * name;
+    const char * from;
+    const char * to;
+    const char * expected;
+  } cases[] = {
+    { "dimsize", "DimSize = 12 10 7", "DimSize = 12 10 70000000", "truncated file or damaged sizes" },
+    { "dimsize-count", "DimSize = 12 10 7", "DimSize = 12 10", "does not give NDims" },
+    { "type", "ElementType = MET_SHORT", "ElementType = MET_PIXEL", "ElementType" },
+    { "spacing-nan", "ElementSpacing = ", "ElementSpacing = nan ", "ElementSpacing" },
+    { "ndims", "NDims = 3", "NDims = 300", "NDims" },
+    { "datafile", "ElementDataFile = LOCAL", "ElementDataFile = missing.raw", "does not exist" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    const std::string path = OutputPath(std::string(c.name) + ".mha");
+    WriteBytes(path, Replaced(valid, c.from, c.to));
+    ExpectDamaged(path, c.expected);
+  }
+}
+
+TEST(ImageFileChecks, NIfTIHeadersAreCheckedBeforeNiftilibAllocates)
+{
+  const std::string valid = ValidFile(OutputPath("valid.nii"));
+  ASSERT_GT(valid.size(), 352u);
+  const auto patched = [&valid](std::size_t offset, const std::string & bytes) {
+    std::string damaged = valid;
+    damaged.replace(offset, bytes.size(), bytes);
+    return damaged;
+  };
+  const auto int16 = [](std::int16_t v) { return std::string(reinterpret_cast<const char *>(&v), 2); };
+  const struct
+  {
+    const char * name;
+    std::size_t  offset;
+    std::string  bytes;
+    const char * expected;
+  } cases[] = {
+    { "dim3", 46, int16(30000), "truncated file or damaged sizes" },
+    { "dim0", 40, int16(12), "dim[0]" },
+    { "dim2", 44, int16(-4), "dim[2]" },
+    { "datatype", 70, int16(9999), "datatype" },
+    { "sizeof-hdr", 0, std::string("\x01\x02\x03\x04", 4), "not a NIfTI file" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    const std::string path = OutputPath(std::string(c.name) + ".nii");
+    WriteBytes(path, patched(c.offset, c.bytes));
+    ExpectDamaged(path, c.expected);
+  }
+  const std::string truncated = OutputPath("truncated.nii");
+  WriteBytes(truncated, valid.substr(0, 200));
+  ExpectDamaged(truncated, "not an image file"); // ITK's NIfTI IO does not recognise a short header
+}
+
+/** A MetaImage of 4 x 3 x 2 shorts with the given geometry fields. */
+std::string
+WriteMetaImage(const std::string & name, const std::string & spacing, const std::string & matrix,
+               const std::string & offset = "0 0 0")
+{
+  const std::string path = OutputPath(name + ".mha");
+  std::string       header = "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n"
+                             "CompressedData = False\nTransformMatrix = " +
+                       matrix + "\nOffset = " + offset + "\nElementSpacing = " + spacing +
+                       "\nDimSize = 4 3 2\nElementType = MET_SHORT\nElementDataFile = LOCAL\n";
+  WriteBytes(path, header + std::string(4 * 3 * 2 * 2, '\0'));
+  return path;
+}
+
+TEST(ImageFileChecks, CTGeometryThatPlacesVoxelsNowhereIsRefused)
+{
+  const std::string identity = "1 0 0 0 1 0 0 0 1";
+  EXPECT_NO_THROW(cf::ReadImage<ShortImage>(WriteMetaImage("valid", "1 1 2", identity)));
+  ExpectDamaged(WriteMetaImage("spacing-zero", "1 0 2", identity), "spacing along axis 1 is 0");
+  ExpectDamaged(WriteMetaImage("spacing-negative", "1 1 -2", identity), "spacing along axis 2 is -2");
+  ExpectDamaged(WriteMetaImage("spacing-inf", "1 1 1e999", identity), "ElementSpacing");
+  ExpectDamaged(WriteMetaImage("origin-nan", "1 1 1", identity, "0 nan 0"), "Offset");
+  ExpectDamaged(WriteMetaImage("singular", "1 1 1", "1 0 0 1 0 0 0 0 1"), "singular");
+  ExpectDamaged(WriteMetaImage("sheared", "1 1 1", "1 0 0 0.3 1 0 0 0 1"), "not orthonormal");
+}
+
+/** Keeps what ITK's warnings say (ITK's default window writes them to stdout, a CLI's to stderr). */
+class RecordingOutputWindow : public itk::OutputWindow
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(RecordingOutputWindow);
+  using Self = RecordingOutputWindow;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  void
+  DisplayText(const char * text) override
+  {
+    Text += text;
+  }
+  std::string Text;
+
+protected:
+  RecordingOutputWindow() = default;
+};
+
+TEST(ImageFileChecks, ANearlyOrthonormalDirectionIsOrthonormalizedWithOneWarning)
+{
+  // A scanner's rounding: the second axis off by 1e-3.
+  const std::string path = WriteMetaImage("rounded", "1 1 1", "1 0 0 0.001 1 0 0 0 1");
+  const auto        previous = itk::OutputWindow::GetInstance();
+  const auto        recorder = RecordingOutputWindow::New();
+  itk::OutputWindow::SetInstance(recorder);
+  const auto image = cf::ReadImage<ShortImage>(path);
+  itk::OutputWindow::SetInstance(previous);
+  EXPECT_NE(recorder->Text.find("orthonormalized"), std::string::npos) << recorder->Text;
+  EXPECT_NE(recorder->Text.find(path), std::string::npos) << recorder->Text;
+  EXPECT_EQ(recorder->Text.find("WARNING"), recorder->Text.rfind("WARNING")) << "one warning: " << recorder->Text;
+  const auto d = image->GetDirection().GetVnlMatrix();
+  const auto gram = d.transpose() * d;
+  double     worst = 0.0;
+  for (unsigned r = 0; r < 3; ++r)
+  {
+    for (unsigned c = 0; c < 3; ++c)
+    {
+      worst = std::max(worst, std::abs(gram(r, c) - (r == c ? 1.0 : 0.0)));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_NEAR(std::abs(d(1, 0)), 0.0005, 1e-4) << "the nearest rotation splits the error between the two axes";
+  EXPECT_NEAR(std::abs(d(0, 1)), 0.0005, 1e-4);
+}
+
+TEST(ImageFileChecks, AVolumeBeyondTheMemoryLimitIsRefusedSayingHowToRaiseIt)
+{
+  const std::string path = OutputPath("valid.nrrd");
+  ValidFile(path);
+  ASSERT_EQ(setenv("CRANIOFACE_MEMORY_LIMIT", "1K", 1), 0);
+  std::string message;
+  try
+  {
+    cf::ReadImage<ShortImage>(path);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    message = e.GetDescription();
+  }
+  unsetenv("CRANIOFACE_MEMORY_LIMIT");
+  EXPECT_EQ(message.rfind(path, 0), 0u) << message;
+  EXPECT_NE(message.find("12 x 10 x 7"), std::string::npos) << message;
+  EXPECT_NE(message.find("CRANIOFACE_MEMORY_LIMIT"), std::string::npos) << message;
+  EXPECT_NO_THROW(cf::ReadImage<ShortImage>(path));
+}
+
+TEST(ImageFileChecks, TheFuzzersDamagedVolumesWhenAvailable)
+{
+  const std::string dataDir = CRANIOFACE_DATA_DIR;
+  const fs::path    folder = fs::path(dataDir) / "damaged-files";
+  if (dataDir.empty() || !fs::is_directory(folder))
+  {
+    GTEST_SKIP() << "no shared damaged-files folder (CRANIOFACE_DATA_DIR/damaged-files)";
+  }
+  ExpectDamaged((folder / "nrrd-no-blank-line-after-header.nrrd").string(), "blank line");
+  ExpectDamaged((folder / "nrrd-40-TB-sizes.nrrd").string(), "damaged sizes");
 }
 } // namespace

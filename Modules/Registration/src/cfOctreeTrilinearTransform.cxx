@@ -285,6 +285,15 @@ OctreeTrilinearTransform::SetFixedParameters(const FixedParametersType & fp)
   {
     cfThrowMacro("OctreeTrilinearTransform fixed parameters: " << size << " values, at least 8 expected");
   }
+  // A transform file's values reach here as read: a NaN or a huge count must not be cast to an integer (undefined
+  // behaviour) nor size a vector.
+  for (size_t k = 0; k < size; ++k)
+  {
+    if (!std::isfinite(fp[k]))
+    {
+      cfThrowMacro("OctreeTrilinearTransform fixed parameters: value " << k << " is not finite (" << fp[k] << ")");
+    }
+  }
   InputPointType center, origin;
   for (unsigned int a = 0; a < 3; ++a)
   {
@@ -305,17 +314,24 @@ OctreeTrilinearTransform::SetFixedParameters(const FixedParametersType & fp)
     {
       cfThrowMacro("OctreeTrilinearTransform fixed parameters: truncated node list");
     }
-    const auto count = static_cast<size_t>(fp[i++]);
-    if (i + count > size)
+    const double declared = fp[i++];
+    if (!(declared >= 0.0) || declared != std::floor(declared) || declared > static_cast<double>(size - i))
     {
-      cfThrowMacro("OctreeTrilinearTransform fixed parameters: truncated node list");
+      cfThrowMacro("OctreeTrilinearTransform fixed parameters: node count "
+                   << declared << " of level " << (&L - m_Levels.data()) << " is not a count of the values left");
     }
+    const auto count = static_cast<size_t>(declared);
     L.ActiveNodes.resize(count);
     const LinearNodeIndex n = L.Cells + 1;
     for (size_t r = 0; r < count; ++r)
     {
-      L.ActiveNodes[r] = static_cast<LinearNodeIndex>(fp[i++]);
-      if (L.ActiveNodes[r] < 0 || L.ActiveNodes[r] >= n * n * n || (r > 0 && L.ActiveNodes[r] <= L.ActiveNodes[r - 1]))
+      const double index = fp[i++];
+      if (!(index >= 0.0 && index < static_cast<double>(n * n * n)) || index != std::floor(index))
+      {
+        cfThrowMacro("OctreeTrilinearTransform fixed parameters: node indices must be increasing and in range");
+      }
+      L.ActiveNodes[r] = static_cast<LinearNodeIndex>(index);
+      if (r > 0 && L.ActiveNodes[r] <= L.ActiveNodes[r - 1])
       {
         cfThrowMacro("OctreeTrilinearTransform fixed parameters: node indices must be increasing and in range");
       }
@@ -356,6 +372,13 @@ OctreeTrilinearTransform::SetParameters(const ParametersType & parameters)
     cfThrowMacro("OctreeTrilinearTransform parameters: " << parameters.Size() << " values, "
                                                          << this->m_Parameters.Size()
                                                          << " expected for the current octree");
+  }
+  for (unsigned int k = 0; k < parameters.Size(); ++k)
+  {
+    if (!std::isfinite(parameters[k]))
+    {
+      cfThrowMacro("OctreeTrilinearTransform parameters: value " << k << " is not finite (" << parameters[k] << ")");
+    }
   }
   if (&parameters != &this->m_Parameters)
   {

@@ -430,7 +430,7 @@ private:
     try
     {
       ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, memorySize),
-                                      "'" + m_FileName + "': " + path);
+                                      m_FileName + ": " + path);
     }
     catch (const std::length_error & e)
     {
