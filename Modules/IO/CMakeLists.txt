@@ -16,6 +16,10 @@ cf_add_module(IO
   PRIVATE_VTK CommonExecutionModel CommonTransforms FiltersGeneral IOGeometry IOLegacy IOPLY IOXML
   BUILD_ONLY nlohmann_json::nlohmann_json)
 
+# cfImageIO.cxx checks DICOM slices with GDCM itself (the GDCM that ITK's GDCM IO is built on).
+target_include_directories(CranioFaceIO PRIVATE ${ITKGDCM_INCLUDE_DIRS})
+target_link_libraries(CranioFaceIO PRIVATE ${ITKGDCM_LIBRARIES})
+
 cf_add_gtest(IO cfIOGTests
   SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx
     test/cfReadTemplateMeshGTest.cxx)

@@ -16,6 +16,12 @@
 #include "itkImageSeriesWriter.h"
 #include "itkMetaDataObject.h"
 
+#include <gdcmAttribute.h>
+#include <gdcmFileMetaInformation.h>
+#include <gdcmReader.h>
+#include <gdcmScanner.h>
+#include <gdcmTrace.h>
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -24,6 +30,7 @@
 #include <fstream>
 #include <iomanip>
 #include <random>
+#include <set>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -73,7 +80,11 @@ ScanDICOMFolder(const std::string & folder)
   // Series details split one SeriesInstanceUID into stacks of equal orientation and size (a localizer filed
   // under the same UID would otherwise be read as a slice of the volume).
   names->SetUseSeriesDetails(true);
-  names->SetGlobalWarningDisplay(false);
+  // GDCM's warnings about a folder's other files are not the user's business; the switch is global in ITK, so
+  // it is restored for the warnings that are (ITK's "missing slices", our own).
+  const bool warnings = itk::Object::GetGlobalWarningDisplay();
+  itk::Object::SetGlobalWarningDisplay(false);
+  const auto restore = [warnings] { itk::Object::SetGlobalWarningDisplay(warnings); };
   std::vector<std::pair<std::string, std::vector<std::string>>> series;
   try
   {
@@ -85,8 +96,10 @@ ScanDICOMFolder(const std::string & folder)
   }
   catch (const itk::ExceptionObject & e)
   {
+    restore();
     cfThrowMacro(folder << ": cannot scan DICOM folder (" << ShortMessage(e) << ")");
   }
+  restore();
   return series;
 }
 
@@ -171,6 +184,140 @@ ChooseDICOMSeries(const std::string & folder, const std::string & seriesUID)
     cfThrowMacro(folder << ": DICOM series " << best->first << " has no readable files");
   }
   return *best;
+}
+
+/** GDCM's own warnings and errors off while we read a folder (they go to stderr, and we report one line). */
+class QuietGDCM
+{
+public:
+  QuietGDCM()
+    : m_Warning(gdcm::Trace::GetWarningFlag())
+    , m_Error(gdcm::Trace::GetErrorFlag())
+  {
+    gdcm::Trace::SetWarning(false);
+    gdcm::Trace::SetError(false);
+  }
+  ~QuietGDCM()
+  {
+    gdcm::Trace::SetWarning(m_Warning);
+    gdcm::Trace::SetError(m_Error);
+  }
+  QuietGDCM(const QuietGDCM &) = delete;
+  QuietGDCM &
+  operator=(const QuietGDCM &) = delete;
+
+private:
+  bool m_Warning;
+  bool m_Error;
+};
+
+/** A gap between consecutive slices of at least this many times the usual spacing is a missing slice. */
+constexpr double DICOMMissingSliceGap = 1.5;
+
+/** Refuses a series with a missing slice (a damaged or non-DICOM file among the slices drops out of the series,
+ * and ITK would spread the remaining slices over the gap with a warning only: a head of the wrong height).
+ * `normal` is the slice normal; the files are in slice order. */
+void
+CheckDICOMSliceGaps(const std::string & folder, const std::vector<std::string> & files, const double normal[3])
+{
+  if (files.size() < 3)
+  {
+    return;
+  }
+  gdcm::Scanner   scanner;
+  const gdcm::Tag position(0x0020, 0x0032);
+  scanner.AddTag(position);
+  if (!scanner.Scan(files))
+  {
+    return; // ITK has read these headers already; positions it could not read leave its own spacing
+  }
+  std::vector<double> along;
+  for (const auto & f : files)
+  {
+    const char * value = scanner.GetValue(f.c_str(), position);
+    double       p[3] = { 0, 0, 0 };
+    if (value == nullptr || std::sscanf(value, "%lf\\%lf\\%lf", &p[0], &p[1], &p[2]) != 3)
+    {
+      return;
+    }
+    along.push_back(p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2]);
+  }
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < along.size(); ++i)
+  {
+    gaps.push_back(std::abs(along[i] - along[i - 1]));
+  }
+  std::vector<double> sorted = gaps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double usual = sorted[sorted.size() / 2];
+  for (std::size_t i = 0; i < gaps.size(); ++i)
+  {
+    if (usual > 0.0 && gaps[i] > DICOMMissingSliceGap * usual)
+    {
+      std::set<std::string> inSeries;
+      for (const auto & f : files)
+      {
+        inSeries.insert(fs::path(f).filename().string());
+      }
+      std::string     others;
+      std::error_code ec;
+      for (const auto & entry : fs::directory_iterator(folder, ec))
+      {
+        const std::string name = entry.path().filename().string();
+        if (entry.is_regular_file() && inSeries.count(name) == 0 && others.size() < 120)
+        {
+          others += (others.empty() ? "" : ", ") + name;
+        }
+      }
+      cfThrowMacro(
+        folder << ": a slice is missing between " << fs::path(files[i]).filename().string() << " and "
+               << fs::path(files[i + 1]).filename().string() << " (" << gaps[i] << " mm apart, " << usual
+               << " mm elsewhere)"
+               << (others.empty() ? std::string() : "; files not read as slices of the series (damaged?): " + others));
+    }
+  }
+}
+
+/** Refuses a slice whose file ends before the pixel data its rows, columns and bits allocated need (a truncated
+ * file, which GDCM reads with a warning on stderr, leaving the rest of the slice's voxels undefined). GDCM stops
+ * at the start of the pixel data's value when asked to skip it: the headers only are read. */
+void
+CheckDICOMPixelData(const std::string & folder, const std::vector<std::string> & files)
+{
+  const gdcm::Tag pixelData(0x7fe0, 0x0010);
+  for (const auto & f : files)
+  {
+    const std::string name = fs::path(f).filename().string();
+    gdcm::Reader      reader;
+    reader.SetFileName(f.c_str());
+    if (!reader.ReadUpToTag(pixelData, { pixelData }))
+    {
+      cfThrowMacro(folder << ": slice " << name << " cannot be read as DICOM");
+    }
+    if (reader.GetFile().GetHeader().GetDataSetTransferSyntax().IsEncapsulated())
+    {
+      continue; // compressed pixel data: their decoder checks them
+    }
+    const gdcm::DataSet &           data = reader.GetFile().GetDataSet();
+    gdcm::Attribute<0x0028, 0x0010> rows{ 0 };
+    gdcm::Attribute<0x0028, 0x0011> columns{ 0 };
+    gdcm::Attribute<0x0028, 0x0100> bits{ 0 };
+    gdcm::Attribute<0x0028, 0x0002> samples{ 1 };
+    rows.SetFromDataSet(data);
+    columns.SetFromDataSet(data);
+    bits.SetFromDataSet(data);
+    samples.SetFromDataSet(data);
+    const std::uint64_t needed =
+      ResourceLimits::SaturatingBytes({ rows.GetValue(), columns.GetValue(), samples.GetValue() }, bits.GetValue()) / 8;
+    std::error_code     ec;
+    const std::uint64_t size = fs::file_size(f, ec);
+    const std::uint64_t start = std::min<std::uint64_t>(size, reader.GetStreamCurrentPosition());
+    if (!ec && size - start < needed)
+    {
+      cfThrowMacro(folder << ": slice " << name << " ends " << needed - (size - start)
+                          << " bytes short of its pixel data (truncated file)");
+    }
+  }
 }
 
 /** A DICOM UID under the 2.25 root (ISO/IEC 9834-8: a random 128-bit UUID written as one decimal number). */
@@ -414,6 +561,11 @@ ReadCheckedInformation(const std::string & path, const std::string & seriesUID, 
     info.IsDICOMSeries = true;
     info.SeriesUID = series.first;
     info.FileNames = series.second;
+    {
+      const double    normal[3] = { info.Direction[0][2], info.Direction[1][2], info.Direction[2][2] };
+      const QuietGDCM quiet;
+      CheckDICOMSliceGaps(path, info.FileNames, normal);
+    }
     repaired = CheckInformation(info, path, warn);
     return info;
   }
@@ -474,6 +626,11 @@ ReadImage(const std::string & path, const std::string & seriesUID)
     {
       cfThrowMacro(e.what());
     }
+  }
+  if (info.IsDICOMSeries)
+  {
+    const QuietGDCM quiet;
+    CheckDICOMPixelData(path, info.FileNames);
   }
   typename TImage::Pointer image;
   try

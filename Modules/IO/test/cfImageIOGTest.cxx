@@ -637,3 +637,40 @@ TEST(ImageFileChecks, TheFuzzersDamagedVolumesWhenAvailable)
   ExpectDamaged((folder / "nrrd-40-TB-sizes.nrrd").string(), "damaged sizes");
 }
 } // namespace
+namespace
+{
+/** Decision: a damaged slice fails the read with one line naming it. A file GDCM cannot parse (garbage, empty,
+ * another size) drops out of the series, and ITK would spread the other slices over the gap with only a warning
+ * (a head of the wrong height); a truncated slice reads with undefined voxels. Neither is a CT to measure. */
+TEST(ImageFileChecks, DICOMFolderWithADamagedSliceFailsNamingIt)
+{
+  const struct
+  {
+    const char * damage;
+    const char * expected;
+  } cases[] = {
+    { "truncated", "slice IM00004.dcm ends 50 bytes short of its pixel data" },
+    { "garbage", "a slice is missing between IM00003.dcm and IM00005.dcm" },
+    { "empty", "IM00004.dcm" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.damage);
+    const std::string damage = c.damage;
+    const std::string folder = OutputPath("dicom-" + damage);
+    fs::remove_all(folder);
+    cf::WriteDICOMSeries(MakeObliqueImage().GetPointer(), folder);
+    const std::string slice = folder + "/IM00004.dcm";
+    const std::string bytes = FileBytes(slice);
+    WriteBytes(slice,
+               damage == "truncated" ? bytes.substr(0, bytes.size() - 50)
+               : damage == "garbage" ? std::string(bytes.size(), 'x')
+                                     : std::string());
+    const auto previous = itk::OutputWindow::GetInstance();
+    const auto recorder = RecordingOutputWindow::New();
+    itk::OutputWindow::SetInstance(recorder);
+    ExpectDamaged(folder, c.expected);
+    itk::OutputWindow::SetInstance(previous);
+  }
+}
+} // namespace
