@@ -322,6 +322,86 @@ TEST(ShapeModelHDF5IO, RejectsMalformedFiles)
   EXPECT_THROW(ShapeModelHDF5IO::Write(model, Output("no-such-folder/model.h5")), itk::ExceptionObject);
 }
 
+/** Replaces the dataset `path` of `file` by one of `dims` doubles holding `values` (none written when empty:
+ * a chunked dataset whose declared dimensions the file stores nothing for). */
+void
+ReplaceDataset(const std::string & file, const char * path, const std::vector<hsize_t> & dims,
+               const std::vector<double> & values)
+{
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  H5Ldelete(f, path, H5P_DEFAULT);
+  const hid_t s = dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(int(dims.size()), dims.data(), nullptr);
+  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  if (values.empty())
+  {
+    std::vector<hsize_t> chunk(dims.size(), 1);
+    H5Pset_chunk(plist, int(chunk.size()), chunk.data());
+  }
+  const hid_t d = H5Dcreate2(f, path, H5T_IEEE_F64LE, s, H5P_DEFAULT, plist, H5P_DEFAULT);
+  if (!values.empty())
+  {
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  }
+  H5Dclose(d);
+  H5Pclose(plist);
+  H5Sclose(s);
+  H5Fclose(f);
+}
+
+TEST(ShapeModelHDF5IO, DamagedNumbersAndDimensionsAreOneLineErrorsWithNothingOnStderr)
+{
+  auto                model = MakeModel();
+  const auto          n = static_cast<hsize_t>(model->GetDimension());
+  const auto          m = static_cast<hsize_t>(model->GetNumberOfModes());
+  std::vector<double> mean(model->GetMean().data(), model->GetMean().data() + n);
+  std::vector<double> variance(model->GetVariance().data(), model->GetVariance().data() + m);
+  const struct
+  {
+    const char *         name;
+    const char *         path;
+    std::vector<hsize_t> dims;
+    std::vector<double>  values;
+    const char *         expected;
+  } cases[] = {
+    { "nan-mean",
+      "/model/mean",
+      { n },
+      [&] {
+        auto v = mean;
+        v[5] = std::nan("");
+        return v;
+      }(),
+      "non-finite" },
+    { "negative-variance",
+      "/model/pcaVariance",
+      { m },
+      [&] {
+        auto v = variance;
+        v[1] = -2.0;
+        return v;
+      }(),
+      "negative variance" },
+    { "negative-noise", "/model/noiseVariance", {}, { -0.5 }, "negative variance" },
+    // Declared dimensions of 3N x 10^9 doubles with nothing stored: refused before allocating.
+    { "huge-basis", "/model/pcaBasis", { n, 1000000000 }, {}, "damaged dimensions" },
+    { "huge-mean", "/model/mean", { 4000000000000 }, {}, "damaged dimensions" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    const std::string file = Output(std::string("cfShapeModelDamaged-") + c.name + ".h5");
+    ShapeModelHDF5IO::Write(model, file);
+    ReplaceDataset(file, c.path, c.dims, c.values);
+    ::testing::internal::CaptureStderr();
+    const std::string message = ReadError(file);
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(message.rfind(file, 0), 0u) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_EQ(err, "");
+  }
+}
+
 // Another module's groups (the Prediction module's calibration) go into the same file through the hooks, and a
 // failure while writing them leaves nothing behind, as a failure while writing the model does.
 TEST(ShapeModelHDF5IO, ExtraGroupsShareTheModelsAtomicWrite)

@@ -56,8 +56,11 @@ endif()
 
 # End to end with assertions on the results (model file, face accuracy, LOO error below the mean face's).
 if(TARGET ReconstructFace AND TARGET EvaluateCraniofacialModel)
+  # HDF5 damages a model's dataset the way the fuzzer did.
+  find_package(HDF5 REQUIRED COMPONENTS C)
   cf_add_gtest(ShapeModel cfShapeModelCLIRegressionGTests SOURCES cfShapeModelCLIRegressionGTest.cxx
-    LIBRARIES CranioFacePrediction CranioFaceIO)
+    LIBRARIES CranioFacePrediction CranioFaceIO ${HDF5_C_LIBRARIES})
+  target_include_directories(cfShapeModelCLIRegressionGTests PRIVATE ${HDF5_INCLUDE_DIRS})
   target_compile_definitions(cfShapeModelCLIRegressionGTests PRIVATE
     CF_COHORT_GENERATOR="$<TARGET_FILE:cfMakeSyntheticCraniofacialCohort>"
     CF_BUILD_CLI="$<TARGET_FILE:BuildCraniofacialModel>"

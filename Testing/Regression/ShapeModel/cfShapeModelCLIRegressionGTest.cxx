@@ -5,7 +5,9 @@
 #include "cfShapeModelHDF5IO.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -251,6 +253,56 @@ TEST_F(ShapeModelCLI, ReconstructFaceBadInputs)
   EXPECT_EQ(r.returns["outsideModel"], "true");
   EXPECT_NE(r.err.find("Mahalanobis distance"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+/** ReconstructFace on a damaged model: one line on stderr for the whole run, exit included (HDF5 used to print
+ * "infinite loop closing library" and its open interfaces when the process exited). */
+void
+ExpectOneLineFailure(const fs::path & model, const fs::path & cranium)
+{
+  const fs::path out = Work / "damaged_face.vtk";
+  const Result   r = RunCLI(CF_RECONSTRUCT_CLI, model.string() + " " + out.string() + " --cranium " + cranium.string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(model.string()), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("HDF5"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(ShapeModelCLI, ReconstructFaceDamagedModelDatasetIsOneLineUpToExit)
+{
+  const fs::path model = Work / "model.h5";
+  ASSERT_EQ(RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + model.string()).rc, 0);
+  // The fuzzer's damage, minimised: the size field of a calibration dataset's object header (HDF5's version 1
+  // layout: version, reserved, message count, reference count, then the header size at byte 8).
+  haddr_t address = HADDR_UNDEF;
+  {
+    const hid_t f = H5Fopen(model.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    H5O_info_t info;
+    ASSERT_GE(H5Oget_info_by_name2(f, "/cranioface/prediction/skullWarpSmoothing", &info, H5O_INFO_BASIC, H5P_DEFAULT),
+              0);
+    address = info.addr;
+    H5Fclose(f);
+  }
+  std::string bytes;
+  {
+    std::ifstream in(model, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_LT(address + 8, bytes.size());
+  ASSERT_EQ(bytes[address], 1) << "the object header is not HDF5's version 1 layout";
+  bytes[address + 8] = static_cast<char>(bytes[address + 8] ^ 0xff);
+  const fs::path damaged = Work / "model-damaged.h5";
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  ExpectOneLineFailure(damaged, Work / "cohort/subject_00/cranium.vtk");
+
+  const fs::path shared = fs::path(CRANIOFACE_DATA_DIR) / "damaged-files" / "model-h5-dangling-handles.h5";
+  if (std::string(CRANIOFACE_DATA_DIR).empty() || !fs::is_regular_file(shared))
+  {
+    GTEST_SKIP() << "the shared damaged model is not available (" << shared.string() << ")";
+  }
+  ExpectOneLineFailure(shared, Work / "cohort/subject_00/cranium.vtk");
 }
 
 TEST_F(ShapeModelCLI, EvaluateWritesTablesAndBeatsMeanFace)
