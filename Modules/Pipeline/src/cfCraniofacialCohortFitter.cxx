@@ -378,7 +378,9 @@ CraniofacialCohortFitter::FindSubjects(const std::string & input)
       }
       if (!fs::exists(path, ec))
       {
-        cfThrowMacro(input << ":" << lineNumber << ": " << path.string() << ": no such file or folder");
+        // The line is the file's bytes: a binary file given as the list must not reach the terminal raw.
+        cfThrowMacro(input << ":" << lineNumber << ": " << QuoteInputBytes(path.string(), 200)
+                           << ": no such file or folder");
       }
       CraniofacialCohortSubject s;
       MakeSubject(path, true, s);

@@ -5,6 +5,7 @@
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
+#include "cfStringUtilities.h"
 #include "cfTemporaryOutputPath.h"
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,31 @@
 
 namespace cf
 {
+namespace
+{
+/** nlohmann's messages start with "[json.exception.type_error.302] " and its parse errors quote the input where
+ * they stopped ("last read: '...'"): a user needs what is wrong and where, without the file's raw bytes. */
+std::string
+JSONProblem(const nlohmann::json::exception & e)
+{
+  if (const auto * parse = dynamic_cast<const nlohmann::json::parse_error *>(&e))
+  {
+    return "not valid JSON (syntax error at byte " + std::to_string(parse->byte) + ")";
+  }
+  std::string text = e.what();
+  const auto  bracket = text.find("] ");
+  if (text.rfind("[json.exception", 0) == 0 && bracket != std::string::npos)
+  {
+    text = text.substr(bracket + 2);
+  }
+  return "unexpected content (" + QuoteInputBytes(text, 160) + ")";
+}
+
+/** Read's interpretation of template.json (nlohmann throws on a value of the wrong type: Read names the file). */
+void
+ReadDescription(CraniofacialTemplates & t, const nlohmann::json & description, const std::string & descriptionPath);
+} // namespace
+
 void
 CraniofacialTemplates::RequireNumberOfPoints(CraniofacialPart part, TriangleMesh::IndexType count,
                                              const std::string & what) const
@@ -46,10 +72,31 @@ CraniofacialTemplates::Read(const std::string & folder)
   {
     in >> description;
   }
-  catch (const std::exception & e)
+  catch (const nlohmann::json::exception & e)
   {
-    cfThrowMacro(descriptionPath << ": not valid JSON (" << e.what() << ")");
+    cfThrowMacro(descriptionPath << ": " << JSONProblem(e));
   }
+  if (!description.is_object())
+  {
+    cfThrowMacro(descriptionPath << ": not a JSON object");
+  }
+  try
+  {
+    ReadDescription(t, description, descriptionPath);
+  }
+  catch (const nlohmann::json::exception & e)
+  {
+    cfThrowMacro(descriptionPath << ": " << JSONProblem(e));
+  }
+  return t;
+}
+
+namespace
+{
+void
+ReadDescription(CraniofacialTemplates & t, const nlohmann::json & description, const std::string & descriptionPath)
+{
+  const std::string & folder = t.Folder;
   if (!description.contains("meshes") || !description["meshes"].is_object())
   {
     cfThrowMacro(descriptionPath << ": no \"meshes\" object");
@@ -73,8 +120,16 @@ CraniofacialTemplates::Read(const std::string & folder)
   std::map<std::string, unsigned int> partOfLabel;
   if (description.contains("landmarks"))
   {
+    if (!description["landmarks"].is_array())
+    {
+      cfThrowMacro(descriptionPath << ": \"landmarks\" is not an array");
+    }
     for (const auto & l : description["landmarks"])
     {
+      if (!l.is_object())
+      {
+        cfThrowMacro(descriptionPath << ": a landmark is not an object with \"name\" and \"mesh\"");
+      }
       const std::string mesh = l.value("mesh", "");
       const std::string label = l.value("name", "");
       for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
@@ -103,9 +158,14 @@ CraniofacialTemplates::Read(const std::string & folder)
   {
     for (const auto & r : description["regions"])
     {
-      if (r.contains("label") && r["label"].is_number_integer())
+      if (r.is_object() && r.contains("label") && r["label"].is_number_integer())
       {
-        t.Regions.emplace_back(r["label"].get<int>(), r.value("name", ""));
+        const auto label = r["label"].get<std::int64_t>();
+        if (label < 0 || label > std::numeric_limits<int>::max() || r["label"].is_number_unsigned() != (label >= 0))
+        {
+          cfThrowMacro(descriptionPath << ": region label " << label << " is not a label (0 to 2^31 - 1)");
+        }
+        t.Regions.emplace_back(static_cast<int>(label), r.value("name", ""));
       }
     }
   }
@@ -122,8 +182,8 @@ CraniofacialTemplates::Read(const std::string & folder)
       }
     }
   }
-  return t;
 }
+} // namespace
 
 namespace
 {

@@ -13,7 +13,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 namespace
 {
@@ -308,5 +311,58 @@ TEST(CraniofacialTemplateFittingFilter, SaysSoWhenTheScanHoldsNoSkullOrNoJaw)
   catch (const itk::ExceptionObject & e)
   {
     EXPECT_EQ(std::string(e.GetDescription()).find("the jaw is not in the scan"), std::string::npos);
+  }
+}
+
+// template.json damaged or hand-edited wrongly: one line naming the file, no raw bytes of it, nothing on stderr.
+TEST(CraniofacialTemplates, DamagedTemplateJSONIsOneLineNamingTheFile)
+{
+  const fs::path folder = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "PipelineTemplatesJSON";
+  fs::remove_all(folder);
+  Templates().Write(folder.string(), ".vtk", "test");
+  const std::string json = (folder / "template.json").string();
+  std::string       valid;
+  {
+    std::ifstream in(json);
+    valid.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const struct
+  {
+    const char * name;
+    std::string  content;
+    const char * expected;
+  } cases[] = {
+    { "truncated", valid.substr(0, valid.size() / 2), "not valid JSON (syntax error at byte" },
+    { "binary", std::string("{\"meshes\": \x01\n\x02\xff}", 17), "not valid JSON" },
+    { "array", "[1, 2]", "not a JSON object" },
+    { "meshes", R"({"meshes": 5})", "no \"meshes\" object" },
+    { "mesh-type", R"({"meshes": {"cranium": 3}})", "no \"cranium\" mesh" },
+    { "landmarks-type", valid.substr(0, valid.rfind('}')) + R"(, "landmarks": 7})", "\"landmarks\" is not an array" },
+    { "landmark-name",
+      valid.substr(0, valid.rfind('}')) + R"(, "landmarks": [{"name": 5, "mesh": "cranium"}]})",
+      "unexpected content (type must be string" },
+    { "region-label",
+      valid.substr(0, valid.rfind('}')) + R"(, "regions": [{"label": 99999999999}]})",
+      "region label 99999999999" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    std::ofstream(json, std::ios::binary) << c.content;
+    std::string message;
+    ::testing::internal::CaptureStderr();
+    try
+    {
+      cf::CraniofacialTemplates::Read(folder.string());
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      message = e.GetDescription();
+    }
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+    EXPECT_EQ(message.rfind(json, 0), 0u) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_TRUE(std::all_of(message.begin(), message.end(), [](char ch) { return ch >= 0x20 && ch < 0x7f; }))
+      << message;
   }
 }

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 namespace
 {
@@ -305,6 +307,74 @@ TEST(OctreeTrilinearTransform, SaveLoadRoundTripIsExactInText)
   auto read = WriteAndRead(t, std::string(CRANIOFACE_TEST_OUTPUT_DIR) + "/octree_transform.tfm");
   ASSERT_NE(read, nullptr);
   ExpectSameTransform(t, read);
+}
+
+/** A transform file whose numbers were damaged: ITK's reader must end in one clear exception (no undefined cast of
+ * a NaN or huge count, no allocation the count asks for), with nothing on stderr. */
+TEST(OctreeTrilinearTransform, DamagedTransformFileNumbersAreOneLineErrors)
+{
+  const std::string file = std::string(CRANIOFACE_TEST_OUTPUT_DIR) + "/octree_transform_damaged.tfm";
+  ASSERT_NE(WriteAndRead(MakeDeformedTransform(17), file), nullptr);
+  std::string valid;
+  {
+    std::ifstream in(file);
+    valid.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // FixedParameters: centre (3), grid origin (3), side, levels, then per level a node count and the nodes.
+  const auto replaceFixed = [&valid](std::size_t index, const std::string & value) {
+    const auto               start = valid.find("FixedParameters: ") + 17;
+    const auto               end = valid.find('\n', start);
+    std::istringstream       in(valid.substr(start, end - start));
+    std::vector<std::string> words;
+    for (std::string w; in >> w;)
+    {
+      words.push_back(w);
+    }
+    words.at(index) = value;
+    std::string joined;
+    for (const auto & w : words)
+    {
+      joined += (joined.empty() ? "" : " ") + w;
+    }
+    return valid.substr(0, start) + joined + valid.substr(end);
+  };
+  const struct
+  {
+    const char * name;
+    std::size_t  index;
+    const char * value;
+    const char * expected;
+  } cases[] = {
+    { "huge-count", 8, "1e300", "node count" },   { "fractional-count", 8, "2.5", "node count" },
+    { "negative-node", 9, "-3", "node indices" }, { "huge-node", 9, "1e300", "node indices" },
+    { "levels", 7, "1e9", "number of levels" },   { "side", 6, "0", "side must be positive" },
+  };
+  cf::OctreeTrilinearTransform::RegisterWithTransformFactory();
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    std::ofstream(file) << replaceFixed(c.index, c.value);
+    auto reader = itk::TransformFileReaderTemplate<double>::New();
+    reader->SetFileName(file);
+    std::string message;
+    ::testing::internal::CaptureStderr();
+    try
+    {
+      reader->Update();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      message = e.GetDescription();
+    }
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+  // Parameters that are not numbers are refused when set, not carried into every transformed point.
+  auto t = MakeDeformedTransform(18);
+  auto p = t->GetParameters();
+  p[p.Size() - 1] = std::nan("");
+  EXPECT_THROW(t->SetParameters(p), itk::ExceptionObject);
 }
 
 TEST(OctreeTrilinearTransform, DisplacementFieldReproducesTheTransformAtGridPoints)
