@@ -434,67 +434,59 @@ TEST(ImageFileChecks, NRRDSizesLargerThanTheDataAreRefusedBeforeAllocating)
   ExpectDamaged(OutputPath("detached.nhdr"), "does not exist");
 }
 
-TEST(ImageFileChecks, NRRDFieldsThatAreNotWhatNrrdIOParsesAreRefused)
+/** One header line of a valid file replaced (the line starting with `field`), and the words the error must say. */
+struct LineMutation
 {
-  const std::string valid = ValidFile(OutputPath("valid.nrrd"));
-  const struct
-  {
-    const char * name;
-    const char * from;
-    const char * to;
-    const char * expected;
-  } cases[] = {
-    { "unknown-field", "kinds:", "colour:", "not a NRRD field" },
-    { "twice", "kinds:", "sizes: 12 10 7\nkinds:", "appears twice" },
-    { "type", "type: short", "type: block", "not a scalar type" },
-    { "dimension", "dimension: 3", "dimension: 99", "dimension" },
-    { "encoding", "encoding: raw", "encoding: jpeg", "encoding" },
-    { "sizes-count", "sizes: 12 10 7", "sizes: 12 10", "do not give 3 sizes" },
-    { "sizes-negative", "sizes: 12 10 7", "sizes: 12 -10 7", "positive integers" },
-    { "origin-nan", "space origin: (-100.25", "space origin: (nan", "non-finite" },
-    { "direction-zero", "space directions: (", "space directions: (0,0,0) (", "spacing of 0" },
-  };
+  const char * name;
+  const char * field;
+  const char * line;
+  const char * expected;
+};
+
+void
+ExpectLineMutationsRefused(const std::string & extension, const std::vector<LineMutation> & cases)
+{
+  const std::string valid = ValidFile(OutputPath("valid" + extension));
   for (const auto & c : cases)
   {
     SCOPED_TRACE(c.name);
-    std::string damaged = Replaced(valid, c.from, c.to);
-    if (std::string(c.name) == "direction-zero")
-    {
-      // keep three vectors: drop the first original one
-      const auto at = damaged.find("(0,0,0) (");
-      const auto next = damaged.find(") (", at + 9);
-      damaged.erase(at + 8, next + 2 - (at + 8));
-    }
-    const std::string path = OutputPath(std::string(c.name) + ".nrrd");
-    WriteBytes(path, damaged);
+    const auto start = valid.find(std::string("\n") + c.field);
+    ASSERT_NE(start, std::string::npos) << c.field;
+    const auto        end = valid.find('\n', start + 1);
+    const std::string path = OutputPath(std::string(c.name) + extension);
+    WriteBytes(path, valid.substr(0, start + 1) + c.line + valid.substr(end));
     ExpectDamaged(path, c.expected);
   }
 }
 
+TEST(ImageFileChecks, NRRDFieldsThatAreNotWhatNrrdIOParsesAreRefused)
+{
+  ExpectLineMutationsRefused(
+    ".nrrd",
+    {
+      { "unknown-field", "kinds:", "colour: domain domain domain", "not a NRRD field" },
+      { "twice", "kinds:", "sizes: 12 10 7", "appears twice" },
+      { "type", "type:", "type: block", "not a scalar type" },
+      { "dimension", "dimension:", "dimension: 99", "dimension" },
+      { "encoding", "encoding:", "encoding: jpeg", "encoding" },
+      { "sizes-count", "sizes:", "sizes: 12 10", "do not give 3 sizes" },
+      { "sizes-negative", "sizes:", "sizes: 12 -10 7", "positive integers" },
+      { "origin-nan", "space origin:", "space origin: (nan,42.5,310)", "non-finite" },
+      { "direction-zero", "space directions:", "space directions: (0,0,0) (0,1,0) (0,0,1)", "spacing of 0" },
+    });
+}
+
 TEST(ImageFileChecks, MetaImageHeadersAreCheckedBeforeMetaIOAllocates)
 {
-  const std::string valid = ValidFile(OutputPath("valid.mha"));
-  const struct
-  {
-    const char * name;
-    const char * from;
-    const char * to;
-    const char * expected;
-  } cases[] = {
-    { "dimsize", "DimSize = 12 10 7", "DimSize = 12 10 70000000", "truncated file or damaged sizes" },
-    { "dimsize-count", "DimSize = 12 10 7", "DimSize = 12 10", "does not give NDims" },
-    { "type", "ElementType = MET_SHORT", "ElementType = MET_PIXEL", "ElementType" },
-    { "spacing-nan", "ElementSpacing = ", "ElementSpacing = nan ", "ElementSpacing" },
-    { "ndims", "NDims = 3", "NDims = 300", "NDims" },
-    { "datafile", "ElementDataFile = LOCAL", "ElementDataFile = missing.raw", "does not exist" },
-  };
-  for (const auto & c : cases)
-  {
-    SCOPED_TRACE(c.name);
-    const std::string path = OutputPath(std::string(c.name) + ".mha");
-    WriteBytes(path, Replaced(valid, c.from, c.to));
-    ExpectDamaged(path, c.expected);
-  }
+  ExpectLineMutationsRefused(".mha",
+                             {
+                               { "dimsize", "DimSize", "DimSize = 12 10 70000000", "truncated file or damaged sizes" },
+                               { "dimsize-count", "DimSize", "DimSize = 12 10", "does not give NDims" },
+                               { "type", "ElementType", "ElementType = MET_PIXEL", "ElementType" },
+                               { "spacing-nan", "ElementSpacing", "ElementSpacing = nan 0.9 2.5", "ElementSpacing" },
+                               { "ndims", "NDims", "NDims = 300", "NDims" },
+                               { "datafile", "ElementDataFile", "ElementDataFile = missing.raw", "does not exist" },
+                             });
 }
 
 TEST(ImageFileChecks, NIfTIHeadersAreCheckedBeforeNiftilibAllocates)

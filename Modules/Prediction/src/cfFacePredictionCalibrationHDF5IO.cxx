@@ -65,22 +65,16 @@ FacePredictionCalibrationHDF5IO::ReadAnyModel(const std::string &               
     FacePredictionCalibration c;
     c.TargetSegment = r.String(g + "targetSegment");
     c.KnownSegments = r.Lines(g + "knownSegments");
-    c.NumberOfModes = static_cast<ShapeModel::IndexType>(r.Scalar(g + "numberOfModes"));
+    c.NumberOfModes = static_cast<ShapeModel::IndexType>(r.Count(g + "numberOfModes", 1e9));
     c.NoiseVariance = r.Scalar(g + "noiseVariance");
     c.UncertaintyScale = r.Scalar(g + "uncertaintyScale");
-    c.NumberOfFolds = static_cast<unsigned>(r.Scalar(g + "numberOfFolds"));
+    c.NumberOfFolds = static_cast<unsigned>(r.Count(g + "numberOfFolds", 1e9));
     c.MeanError = r.Scalar(g + "meanError");
     c.LeastSquaresMeanError = r.Scalar(g + "leastSquaresMeanError");
     c.FractionWithin2Sd = r.Scalar(g + "fractionWithin2Sd");
     if (r.Exists(g + "skullWarpControlPoints")) // absent in files written before the skull warp
     {
-      const double points = r.Scalar(g + "skullWarpControlPoints");
-      if (!(points >= 0.0 && points <= 1e9))
-      {
-        cfThrowMacro(r.GetFileName() << ": " << g << "skullWarpControlPoints is " << points
-                                     << " (a count ≥ 0 was expected)");
-      }
-      c.SkullWarp.ControlPoints = static_cast<unsigned>(points);
+      c.SkullWarp.ControlPoints = static_cast<unsigned>(r.Count(g + "skullWarpControlPoints", 1e9));
       c.SkullWarp.Enabled = c.SkullWarp.ControlPoints > 0;
       c.SkullWarp.Smoothing = r.Scalar(g + "skullWarpSmoothing");
     }

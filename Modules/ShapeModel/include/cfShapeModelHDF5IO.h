@@ -3,6 +3,7 @@
 
 #include "cfShapeModel.h"
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -81,6 +82,10 @@ public:
     Lines(const std::string & path) const = 0;
     virtual const std::string &
     GetFileName() const = 0;
+    /** A numeric dataset holding a whole number from 0 to `maximum`; anything else (NaN, 1e300, 2.5, -1) throws
+     * naming the file and the dataset before it is cast to an integer. */
+    std::uint64_t
+    Count(const std::string & path, double maximum) const;
   };
   /** Writes the caller's groups after the model's, before the file is closed and renamed into place. */
   using ExtraGroupsWriter = std::function<void(GroupWriter &)>;

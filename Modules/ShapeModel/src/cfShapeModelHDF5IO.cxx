@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <unistd.h>
 
@@ -429,8 +430,7 @@ private:
     }
     try
     {
-      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, memorySize),
-                                      m_FileName + ": " + path);
+      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, memorySize), m_FileName + ": " + path);
     }
     catch (const std::length_error & e)
     {
@@ -628,6 +628,18 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName, 
   }
 }
 
+std::uint64_t
+ShapeModelHDF5IO::GroupReader::Count(const std::string & path, double maximum) const
+{
+  const double value = this->Scalar(path);
+  if (!(value >= 0.0 && value <= maximum) || value != std::floor(value))
+  {
+    cfThrowMacro(this->GetFileName() << ": " << path << " is " << value << " (a whole number from 0 to " << maximum
+                                     << " was expected)");
+  }
+  return static_cast<std::uint64_t>(value);
+}
+
 ShapeModel::Pointer
 ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & extraGroups)
 {
@@ -656,8 +668,8 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   int major = 0, minor = 8;
   if (r.Exists("/version"))
   {
-    major = static_cast<int>(r.Scalar("/version/majorVersion"));
-    minor = static_cast<int>(r.Scalar("/version/minorVersion"));
+    major = static_cast<int>(r.Count("/version/majorVersion", 1000));
+    minor = static_cast<int>(r.Count("/version/minorVersion", 1000));
   }
   if (!(major == 0 && (minor == 8 || minor == 9)))
   {
@@ -758,7 +770,7 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   auto representer = ShapeRepresenter::New();
   if (r.Exists("/cranioface/numberOfSegments"))
   {
-    const int    ns = static_cast<int>(r.Scalar("/cranioface/numberOfSegments"));
+    const int    ns = static_cast<int>(r.Count("/cranioface/numberOfSegments", 1000));
     Eigen::Index offset = 0;
     if (ns <= 0)
     {
@@ -766,11 +778,13 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
     }
     for (int s = 0; s < ns; ++s)
     {
-      const std::string  g = "/cranioface/segment_" + std::to_string(s);
-      const std::string  name = r.String(g + "/name");
-      const Eigen::Index off = static_cast<Eigen::Index>(r.Scalar(g + "/pointOffset"));
-      const Eigen::Index np = static_cast<Eigen::Index>(r.Scalar(g + "/numberOfPoints"));
-      const Eigen::Index ntp = static_cast<Eigen::Index>(r.Scalar(g + "/templateNumberOfPoints"));
+      const std::string g = "/cranioface/segment_" + std::to_string(s);
+      const std::string name = r.String(g + "/name");
+      // Counts of points are bounded by the representer's (a template has at most 2^31 points).
+      const auto         limit = static_cast<double>(std::numeric_limits<std::int32_t>::max());
+      const Eigen::Index off = static_cast<Eigen::Index>(r.Count(g + "/pointOffset", limit));
+      const Eigen::Index np = static_cast<Eigen::Index>(r.Count(g + "/numberOfPoints", limit));
+      const Eigen::Index ntp = static_cast<Eigen::Index>(r.Count(g + "/templateNumberOfPoints", limit));
       if (off != offset || np <= 0 || off + np > N)
       {
         r.Fail(g, "segment table inconsistent with the representer's " + std::to_string(N) + " points");

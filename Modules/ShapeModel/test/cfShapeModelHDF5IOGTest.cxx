@@ -382,6 +382,9 @@ TEST(ShapeModelHDF5IO, DamagedNumbersAndDimensionsAreOneLineErrorsWithNothingOnS
       }(),
       "negative variance" },
     { "negative-noise", "/model/noiseVariance", {}, { -0.5 }, "negative variance" },
+    // A count that is not a whole number must not reach an integer cast.
+    { "nan-count", "/cranioface/numberOfSegments", {}, { std::nan("") }, "a whole number from 0 to" },
+    { "huge-count", "/cranioface/segment_0/numberOfPoints", {}, { 1e300 }, "a whole number from 0 to" },
     // Declared dimensions of 3N x 10^9 doubles with nothing stored: refused before allocating.
     { "huge-basis", "/model/pcaBasis", { n, 1000000000 }, {}, "damaged dimensions" },
     { "huge-mean", "/model/mean", { 4000000000000 }, {}, "damaged dimensions" },
