@@ -388,6 +388,11 @@ CheckNRRD(const std::string & path)
     {
       Fail(path, where + ": the field '" + name + "' appears twice");
     }
+    if ((name == "data file" || name == "datafile") && fields[name].rfind("LIST", 0) == 0)
+    {
+      ended = true; // the lines that follow name the data files, one per line
+      break;
+    }
   }
   const auto field = [&fields](const std::string & a, const std::string & b = "") -> const std::string * {
     auto found = fields.find(a);

@@ -434,6 +434,33 @@ TEST(ImageFileChecks, NRRDSizesLargerThanTheDataAreRefusedBeforeAllocating)
   ExpectDamaged(OutputPath("detached.nhdr"), "does not exist");
 }
 
+TEST(ImageFileChecks, NRRDWithADataFileListStillReads)
+{
+  // "data file: LIST": the header ends there and the lines after it name one file per slice.
+  const std::string header = ValidFile(OutputPath("list.nhdr"));
+  std::string       raw;
+  for (const auto & entry : fs::directory_iterator(TestFolder("Image")))
+  {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("list.", 0) == 0 && entry.path().extension() != ".nhdr")
+    {
+      raw = FileBytes(entry.path().string());
+      fs::remove(entry.path());
+    }
+  }
+  ASSERT_EQ(raw.size(), 12u * 10u * 7u * 2u);
+  std::string list = header.substr(0, header.find("data file:")) + "data file: LIST\n";
+  for (int k = 0; k < 7; ++k)
+  {
+    const std::string slice = "list-" + std::to_string(k) + ".raw";
+    WriteBytes(OutputPath(slice), raw.substr(k * 240, 240));
+    list += slice + "\n";
+  }
+  WriteBytes(OutputPath("list.nhdr"), list);
+  const auto image = cf::ReadImage<ShortImage>(OutputPath("list.nhdr"));
+  EXPECT_EQ(MaxDifference(MakeObliqueImage().GetPointer(), image.GetPointer()), 0.0);
+}
+
 /** One header line of a valid file replaced (the line starting with `field`), and the words the error must say. */
 struct LineMutation
 {
