@@ -6,6 +6,7 @@ cf_add_module(IO
     src/cfMeshFileWriter.cxx
     src/cfMeshIO.cxx
     src/cfImageIO.cxx
+    src/cfImageFileChecks.cxx
     src/cfLandmarkSet.cxx
     src/cfLandmarkIO.cxx
     src/cfCSVTable.cxx
@@ -14,6 +15,10 @@ cf_add_module(IO
   PRIVATE_ITK ITKIOImageBase ITKIOGDCM ${CRANIOFACE_ITK_IO_MODULES}
   PRIVATE_VTK CommonExecutionModel CommonTransforms FiltersGeneral IOGeometry IOLegacy IOPLY IOXML
   BUILD_ONLY nlohmann_json::nlohmann_json)
+
+# cfImageIO.cxx checks DICOM slices with GDCM itself (the GDCM that ITK's GDCM IO is built on).
+target_include_directories(CranioFaceIO PRIVATE ${ITKGDCM_INCLUDE_DIRS})
+target_link_libraries(CranioFaceIO PRIVATE ${ITKGDCM_LIBRARIES})
 
 cf_add_gtest(IO cfIOGTests
   SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx

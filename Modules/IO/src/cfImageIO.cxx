@@ -1,6 +1,8 @@
 #include "cfImageIO.h"
 
+#include "cfImageFileChecks.h"
 #include "cfMacro.h"
+#include "cfResourceLimits.h"
 #include "cfTemporaryOutputPath.h"
 
 // Including the reader brings in ITK's IO factory register manager (ITK_USE_FILE defines
@@ -14,11 +16,21 @@
 #include "itkImageSeriesWriter.h"
 #include "itkMetaDataObject.h"
 
+#include <gdcmAttribute.h>
+#include <gdcmFileMetaInformation.h>
+#include <gdcmReader.h>
+#include <gdcmScanner.h>
+#include <gdcmTrace.h>
+
+#include <Eigen/Dense>
+
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <random>
+#include <set>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -68,7 +80,11 @@ ScanDICOMFolder(const std::string & folder)
   // Series details split one SeriesInstanceUID into stacks of equal orientation and size (a localizer filed
   // under the same UID would otherwise be read as a slice of the volume).
   names->SetUseSeriesDetails(true);
-  names->SetGlobalWarningDisplay(false);
+  // GDCM's warnings about a folder's other files are not the user's business; the switch is global in ITK, so
+  // it is restored for the warnings that are (ITK's "missing slices", our own).
+  const bool warnings = itk::Object::GetGlobalWarningDisplay();
+  itk::Object::SetGlobalWarningDisplay(false);
+  const auto restore = [warnings] { itk::Object::SetGlobalWarningDisplay(warnings); };
   std::vector<std::pair<std::string, std::vector<std::string>>> series;
   try
   {
@@ -80,8 +96,10 @@ ScanDICOMFolder(const std::string & folder)
   }
   catch (const itk::ExceptionObject & e)
   {
+    restore();
     cfThrowMacro(folder << ": cannot scan DICOM folder (" << ShortMessage(e) << ")");
   }
+  restore();
   return series;
 }
 
@@ -166,6 +184,140 @@ ChooseDICOMSeries(const std::string & folder, const std::string & seriesUID)
     cfThrowMacro(folder << ": DICOM series " << best->first << " has no readable files");
   }
   return *best;
+}
+
+/** GDCM's own warnings and errors off while we read a folder (they go to stderr, and we report one line). */
+class QuietGDCM
+{
+public:
+  QuietGDCM()
+    : m_Warning(gdcm::Trace::GetWarningFlag())
+    , m_Error(gdcm::Trace::GetErrorFlag())
+  {
+    gdcm::Trace::SetWarning(false);
+    gdcm::Trace::SetError(false);
+  }
+  ~QuietGDCM()
+  {
+    gdcm::Trace::SetWarning(m_Warning);
+    gdcm::Trace::SetError(m_Error);
+  }
+  QuietGDCM(const QuietGDCM &) = delete;
+  QuietGDCM &
+  operator=(const QuietGDCM &) = delete;
+
+private:
+  bool m_Warning;
+  bool m_Error;
+};
+
+/** A gap between consecutive slices of at least this many times the usual spacing is a missing slice. */
+constexpr double DICOMMissingSliceGap = 1.5;
+
+/** Refuses a series with a missing slice (a damaged or non-DICOM file among the slices drops out of the series,
+ * and ITK would spread the remaining slices over the gap with a warning only: a head of the wrong height).
+ * `normal` is the slice normal; the files are in slice order. */
+void
+CheckDICOMSliceGaps(const std::string & folder, const std::vector<std::string> & files, const double normal[3])
+{
+  if (files.size() < 3)
+  {
+    return;
+  }
+  gdcm::Scanner   scanner;
+  const gdcm::Tag position(0x0020, 0x0032);
+  scanner.AddTag(position);
+  if (!scanner.Scan(files))
+  {
+    return; // ITK has read these headers already; positions it could not read leave its own spacing
+  }
+  std::vector<double> along;
+  for (const auto & f : files)
+  {
+    const char * value = scanner.GetValue(f.c_str(), position);
+    double       p[3] = { 0, 0, 0 };
+    if (value == nullptr || std::sscanf(value, "%lf\\%lf\\%lf", &p[0], &p[1], &p[2]) != 3)
+    {
+      return;
+    }
+    along.push_back(p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2]);
+  }
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < along.size(); ++i)
+  {
+    gaps.push_back(std::abs(along[i] - along[i - 1]));
+  }
+  std::vector<double> sorted = gaps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double usual = sorted[sorted.size() / 2];
+  for (std::size_t i = 0; i < gaps.size(); ++i)
+  {
+    if (usual > 0.0 && gaps[i] > DICOMMissingSliceGap * usual)
+    {
+      std::set<std::string> inSeries;
+      for (const auto & f : files)
+      {
+        inSeries.insert(fs::path(f).filename().string());
+      }
+      std::string     others;
+      std::error_code ec;
+      for (const auto & entry : fs::directory_iterator(folder, ec))
+      {
+        const std::string name = entry.path().filename().string();
+        if (entry.is_regular_file() && inSeries.count(name) == 0 && others.size() < 120)
+        {
+          others += (others.empty() ? "" : ", ") + name;
+        }
+      }
+      cfThrowMacro(
+        folder << ": a slice is missing between " << fs::path(files[i]).filename().string() << " and "
+               << fs::path(files[i + 1]).filename().string() << " (" << gaps[i] << " mm apart, " << usual
+               << " mm elsewhere)"
+               << (others.empty() ? std::string() : "; files not read as slices of the series (damaged?): " + others));
+    }
+  }
+}
+
+/** Refuses a slice whose file ends before the pixel data its rows, columns and bits allocated need (a truncated
+ * file, which GDCM reads with a warning on stderr, leaving the rest of the slice's voxels undefined). GDCM stops
+ * at the start of the pixel data's value when asked to skip it: the headers only are read. */
+void
+CheckDICOMPixelData(const std::string & folder, const std::vector<std::string> & files)
+{
+  const gdcm::Tag pixelData(0x7fe0, 0x0010);
+  for (const auto & f : files)
+  {
+    const std::string name = fs::path(f).filename().string();
+    gdcm::Reader      reader;
+    reader.SetFileName(f.c_str());
+    if (!reader.ReadUpToTag(pixelData, { pixelData }))
+    {
+      cfThrowMacro(folder << ": slice " << name << " cannot be read as DICOM");
+    }
+    if (reader.GetFile().GetHeader().GetDataSetTransferSyntax().IsEncapsulated())
+    {
+      continue; // compressed pixel data: their decoder checks them
+    }
+    const gdcm::DataSet &           data = reader.GetFile().GetDataSet();
+    gdcm::Attribute<0x0028, 0x0010> rows{ 0 };
+    gdcm::Attribute<0x0028, 0x0011> columns{ 0 };
+    gdcm::Attribute<0x0028, 0x0100> bits{ 0 };
+    gdcm::Attribute<0x0028, 0x0002> samples{ 1 };
+    rows.SetFromDataSet(data);
+    columns.SetFromDataSet(data);
+    bits.SetFromDataSet(data);
+    samples.SetFromDataSet(data);
+    const std::uint64_t needed =
+      ResourceLimits::SaturatingBytes({ rows.GetValue(), columns.GetValue(), samples.GetValue() }, bits.GetValue()) / 8;
+    std::error_code     ec;
+    const std::uint64_t size = fs::file_size(f, ec);
+    const std::uint64_t start = std::min<std::uint64_t>(size, reader.GetStreamCurrentPosition());
+    if (!ec && size - start < needed)
+    {
+      cfThrowMacro(folder << ": slice " << name << " ends " << needed - (size - start)
+                          << " bytes short of its pixel data (truncated file)");
+    }
+  }
 }
 
 /** A DICOM UID under the 2.25 root (ISO/IEC 9834-8: a random 128-bit UUID written as one decimal number). */
@@ -253,6 +405,101 @@ CheckScalarVolume(const ImageInformation & info, const std::string & path)
   }
 }
 
+/** Below this, max |DᵀD − I| is the round-off of directions stored in single precision (NIfTI's quaternions)
+ * or with six decimals (DICOM's Image Orientation): accepted as is. */
+constexpr double DirectionRoundOff = 1e-5;
+/** Up to this, a direction is a scanner's or converter's rounding of a rotation and is orthonormalized with a
+ * warning; beyond it the axes are sheared or scaled and the volume's geometry cannot be trusted. */
+constexpr double DirectionRepairable = 1e-2;
+
+/** Refuses spacing, origin and direction that would place voxels nowhere (0, negative, NaN, infinite,
+ * singular); orthonormalizes a direction that is a rotation up to rounding. Returns true when it repaired the
+ * direction (in `info`). */
+bool
+CheckInformation(ImageInformation & info, const std::string & path, bool warn)
+{
+  const unsigned n = std::min(info.Dimension, 3u);
+  for (unsigned d = 0; d < n; ++d)
+  {
+    if (!(std::isfinite(info.Spacing[d]) && info.Spacing[d] > 0.0))
+    {
+      cfThrowMacro(path << ": voxel spacing along axis " << d << " is " << info.Spacing[d]
+                        << " (a positive number of mm is needed)");
+    }
+    if (!std::isfinite(info.Origin[d]))
+    {
+      cfThrowMacro(path << ": origin coordinate " << d << " is " << info.Origin[d] << " (a finite number is needed)");
+    }
+  }
+  if (n < 3)
+  {
+    return false; // CheckScalarVolume refuses it with its own message
+  }
+  Eigen::Matrix3d direction;
+  for (unsigned r = 0; r < 3; ++r)
+  {
+    for (unsigned c = 0; c < 3; ++c)
+    {
+      direction(r, c) = info.Direction[r][c];
+    }
+  }
+  if (!direction.allFinite())
+  {
+    cfThrowMacro(path << ": direction matrix holds non-finite numbers");
+  }
+  const double determinant = direction.determinant();
+  const double error = (direction.transpose() * direction - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (std::abs(determinant) < 1e-6)
+  {
+    cfThrowMacro(path << ": direction matrix is singular (determinant " << determinant
+                      << "): two axes are parallel or one is zero");
+  }
+  if (!(error <= DirectionRepairable))
+  {
+    cfThrowMacro(path << ": direction matrix is not orthonormal (max |DᵀD − I| = " << error
+                      << "): sheared or scaled axes are not a scanner's geometry");
+  }
+  if (error <= DirectionRoundOff)
+  {
+    return false;
+  }
+  // The nearest rotation (or reflection): the polar factor U Vᵀ of the SVD.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(direction, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d                   repaired = svd.matrixU() * svd.matrixV().transpose();
+  for (unsigned r = 0; r < 3; ++r)
+  {
+    for (unsigned c = 0; c < 3; ++c)
+    {
+      info.Direction[r][c] = repaired(r, c);
+    }
+  }
+  if (warn)
+  {
+    itkGenericOutputMacro(<< path << ": direction matrix is not orthonormal (max |DᵀD − I| = " << error
+                          << "), orthonormalized to the nearest rotation");
+  }
+  return true;
+}
+
+/** Bytes per voxel component of ITK's component type name. */
+std::uint64_t
+ComponentSize(const std::string & type)
+{
+  if (type == "char" || type == "unsigned_char")
+  {
+    return 1;
+  }
+  if (type == "short" || type == "unsigned_short")
+  {
+    return 2;
+  }
+  if (type == "int" || type == "unsigned_int" || type == "float")
+  {
+    return 4;
+  }
+  return 8;
+}
+
 std::string
 JoinNumbers(std::initializer_list<double> values)
 {
@@ -269,8 +516,12 @@ JoinNumbers(std::initializer_list<double> values)
 }
 } // namespace
 
+namespace
+{
+/** ReadImageInformation, and whether the direction was repaired (see CheckGeometry). `warn` false keeps the
+ * repair's warning for the read of the voxels. */
 ImageInformation
-ReadImageInformation(const std::string & path, const std::string & seriesUID)
+ReadCheckedInformation(const std::string & path, const std::string & seriesUID, bool warn, bool & repaired)
 {
   CheckExists(path);
   ImageInformation info;
@@ -310,6 +561,12 @@ ReadImageInformation(const std::string & path, const std::string & seriesUID)
     info.IsDICOMSeries = true;
     info.SeriesUID = series.first;
     info.FileNames = series.second;
+    {
+      const double    normal[3] = { info.Direction[0][2], info.Direction[1][2], info.Direction[2][2] };
+      const QuietGDCM quiet;
+      CheckDICOMSliceGaps(path, info.FileNames, normal);
+    }
+    repaired = CheckInformation(info, path, warn);
     return info;
   }
   itk::ImageIOBase::Pointer io =
@@ -319,6 +576,9 @@ ReadImageInformation(const std::string & path, const std::string & seriesUID)
     cfThrowMacro(path << ": not an image file ITK can read");
   }
   io->SetFileName(path);
+  // ITK's NRRD, MetaImage and NIfTI readers trust the header's text and counts (an overlong field overflows
+  // NrrdIO's error buffer; damaged sizes make them allocate terabytes): check it first.
+  detail::CheckImageFileHeader(path, io->GetNameOfClass());
   try
   {
     io->ReadImageInformation();
@@ -329,7 +589,16 @@ ReadImageInformation(const std::string & path, const std::string & seriesUID)
   }
   FillGeometry(info, io);
   info.FileNames = { path };
+  repaired = CheckInformation(info, path, warn);
   return info;
+}
+} // namespace
+
+ImageInformation
+ReadImageInformation(const std::string & path, const std::string & seriesUID)
+{
+  bool repaired = false;
+  return ReadCheckedInformation(path, seriesUID, false, repaired);
 }
 
 template <typename TImage>
@@ -337,8 +606,32 @@ typename TImage::Pointer
 ReadImage(const std::string & path, const std::string & seriesUID)
 {
   static_assert(TImage::ImageDimension == 3, "ReadImage reads 3D volumes");
-  const ImageInformation info = ReadImageInformation(path, seriesUID);
+  bool                   repaired = false;
+  const ImageInformation info = ReadCheckedInformation(path, seriesUID, true, repaired);
   CheckScalarVolume(info, path);
+  {
+    // ITK allocates the output and, when the file's type differs, a buffer of the file's voxels as well.
+    const std::uint64_t voxels = ResourceLimits::SaturatingBytes({ info.Size[0], info.Size[1], info.Size[2] }, 1);
+    const std::uint64_t fileBytes = ComponentSize(info.ComponentType);
+    const std::uint64_t perVoxel =
+      sizeof(typename TImage::PixelType) + (fileBytes == sizeof(typename TImage::PixelType) ? 0 : fileBytes);
+    try
+    {
+      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ voxels }, perVoxel),
+                                      path + ": a volume of " + std::to_string(info.Size[0]) + " x " +
+                                        std::to_string(info.Size[1]) + " x " + std::to_string(info.Size[2]) +
+                                        " voxels");
+    }
+    catch (const std::length_error & e)
+    {
+      cfThrowMacro(e.what());
+    }
+  }
+  if (info.IsDICOMSeries)
+  {
+    const QuietGDCM quiet;
+    CheckDICOMPixelData(path, info.FileNames);
+  }
   typename TImage::Pointer image;
   try
   {
@@ -363,6 +656,18 @@ ReadImage(const std::string & path, const std::string & seriesUID)
     cfThrowMacro(path << ": cannot read image data, file truncated or corrupt (" << ShortMessage(e) << ")");
   }
   image->DisconnectPipeline();
+  if (repaired)
+  {
+    typename TImage::DirectionType direction;
+    for (unsigned r = 0; r < 3; ++r)
+    {
+      for (unsigned c = 0; c < 3; ++c)
+      {
+        direction(r, c) = info.Direction[r][c];
+      }
+    }
+    image->SetDirection(direction);
+  }
   return image;
 }
 
