@@ -16,11 +16,14 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     file(READ "${_cf_itk_include}/compilers/ITK_COMPILER_INFO_GNU_CXX.h" _cf_info)
     # clang 14 reports itself as gcc 4.2; it has everything gcc 12 has that ITK asks about.
     string(REPLACE "(__GNUC__ * 100 + __GNUC_MINOR__)" "1200" _cf_info "${_cf_info}")
-    file(WRITE ${_cf_dir}/ITK_COMPILER_INFO_Clang_CXX.h "${_cf_info}")
+    # Written only when different: every C++ file includes them, and a new time stamp would rebuild everything.
+    file(WRITE ${_cf_dir}/ITK_COMPILER_INFO_Clang_CXX.h.new "${_cf_info}")
+    file(COPY_FILE ${_cf_dir}/ITK_COMPILER_INFO_Clang_CXX.h.new ${_cf_dir}/ITK_COMPILER_INFO_Clang_CXX.h ONLY_IF_DIFFERENT)
     string(REPLACE "#  if ITK_COMPILER_IS_GNU\n\n#    include \"compilers/ITK_COMPILER_INFO_GNU_CXX.h\""
       "#  if ITK_COMPILER_IS_Clang\n#    include \"${_cf_dir}/ITK_COMPILER_INFO_Clang_CXX.h\"\n#  elif ITK_COMPILER_IS_GNU\n#    include \"${_cf_itk_include}/compilers/ITK_COMPILER_INFO_GNU_CXX.h\""
       _cf_text "${_cf_text}")
-    file(WRITE ${_cf_dir}/itk_compiler_detection.h "${_cf_text}")
+    file(WRITE ${_cf_dir}/itk_compiler_detection.h.new "${_cf_text}")
+    file(COPY_FILE ${_cf_dir}/itk_compiler_detection.h.new ${_cf_dir}/itk_compiler_detection.h ONLY_IF_DIFFERENT)
     add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:SHELL:-include ${_cf_dir}/itk_compiler_detection.h>")
   endif()
 endif()
