@@ -129,21 +129,23 @@ Report(const std::string & text)
   }
 }
 
-[[noreturn]] void
-Finding(const std::string & what)
-{
-  // libFuzzer prints its crash lines and writes the crash file after the signal: on the real stderr.
-  ::dup2(g_ReportFd, 2);
-  Report("FINDING: " + what);
-  std::abort();
-}
-
 void
 RemoveDir()
 {
   std::error_code ec;
   fs::remove_all(g_Dir, ec);
 }
+
+[[noreturn]] void
+Finding(const std::string & what)
+{
+  // libFuzzer prints its crash lines and writes the crash file after the signal: on the real stderr.
+  ::dup2(g_ReportFd, 2);
+  Report("FINDING: " + what);
+  RemoveDir(); // abort() runs no atexit handler
+  std::abort();
+}
+
 
 /** What went to fd 2 since the last call, and empties the capture. */
 std::string
