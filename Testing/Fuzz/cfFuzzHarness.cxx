@@ -15,11 +15,13 @@
 #include "cfOctreeTrilinearTransform.h"
 #include "cfShapeModelHDF5IO.h"
 
+#include "itkOutputWindow.h"
 #include "itkTransformFileReader.h"
 
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -112,6 +114,54 @@ Readers()
   return readers;
 }
 
+/** ITK's output window during the reads: a warning (a repair the reader made) is allowed, the way the CLIs print
+ * it, when its message is one line without control bytes; anything else ITK prints is a finding. */
+class RecordingOutputWindow : public itk::OutputWindow
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(RecordingOutputWindow);
+  using Self = RecordingOutputWindow;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+
+  void
+  DisplayText(const char * text) override
+  {
+    std::string message = text != nullptr ? text : "";
+    // "WARNING: In <file>, line <n>\n<Class> (0x...): <message>\n\n"; the generic macro has no class.
+    if (message.rfind("WARNING: In ", 0) == 0 && message.find('\n') != std::string::npos)
+    {
+      message = message.substr(message.find('\n') + 1);
+      const auto object = message.find(" (0x");
+      const auto colon = message.find("): ");
+      if (object != std::string::npos && colon != std::string::npos && object < colon &&
+          message.find_first_of(" \n") == object)
+      {
+        message = message.substr(colon + 3);
+      }
+      while (!message.empty() && message.back() == '\n')
+      {
+        message.pop_back();
+      }
+      const bool oneLine = !message.empty() && std::none_of(message.begin(), message.end(), [](char c) {
+        return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+      });
+      if (oneLine)
+      {
+        return;
+      }
+    }
+    Problems += "ITK output that is not a one-line warning: " + std::string(text != nullptr ? text : "") + "\n";
+  }
+
+  std::string Problems;
+
+protected:
+  RecordingOutputWindow() = default;
+};
+
+RecordingOutputWindow::Pointer g_ITKWindow;
+
 const Reader * g_Reader = nullptr;
 std::string    g_Input;        // the fuzzed file
 std::string    g_Named;        // what an error must name: the file, or the folder for a folder reader
@@ -203,6 +253,8 @@ LLVMFuzzerInitialize(int *, char ***)
   }
   g_Reader = &it->second;
   cf::OctreeTrilinearTransform::RegisterWithTransformFactory();
+  g_ITKWindow = RecordingOutputWindow::New();
+  itk::OutputWindow::SetInstance(g_ITKWindow);
   const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
   g_Dir = base / ("cfFuzz-" + std::string(cfFuzzHarnessName) + "-" + std::to_string(::getpid()));
   fs::remove_all(g_Dir);
@@ -264,7 +316,9 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
   {
     problem = "an exception not derived from std::exception";
   }
-  const std::string captured = TakeCaptured();
+  std::string captured = TakeCaptured();
+  captured += g_ITKWindow->Problems;
+  g_ITKWindow->Problems.clear();
   // HDF5 reports identifiers left open only when the library closes, at exit, long after the read that left them
   // (HDF5 1.10 cannot count dataspaces or property lists): close it after each read of our models; the next read
   // opens it again. Not for the transforms: ITK's HDF5 C++ layer keeps identifiers of its own.
