@@ -7,7 +7,8 @@ cf_add_module(Registration
     src/cfTemplatePoseSearch.cxx
   DEPENDS Core
   ITK ITKTransform ITKMesh ITKDisplacementField
-  PRIVATE_ITK ITKTransformFactory)
+  PRIVATE_ITK ITKTransformFactory ITKIOTransformBase ITKIOTransformHDF5 ITKIOTransformInsightLegacy
+    ITKIOTransformMatlab)
 
 cf_add_gtest(Registration cfRegistrationTransformGTests
   SOURCES test/cfOctreeTrilinearTransformGTest.cxx test/cfTriangleMeshPointLocatorGTest.cxx

@@ -16,7 +16,6 @@
 #include "cfShapeModelHDF5IO.h"
 
 #include "itkOutputWindow.h"
-#include "itkTransformFileReader.h"
 
 #include <sys/mman.h>
 #include <unistd.h>
@@ -58,9 +57,7 @@ using ImageType = itk::Image<short, 3>;
 void
 ReadTransform(const std::string & path)
 {
-  auto reader = itk::TransformFileReaderTemplate<double>::New();
-  reader->SetFileName(path);
-  reader->Update();
+  cf::OctreeTrilinearTransform::ReadFromFile(path);
 }
 
 const std::map<std::string, Reader> &

@@ -1,5 +1,7 @@
 #include "cfCLIUtilities.h"
 
+#include "cfStringUtilities.h"
+
 #include <charconv>
 #include <cmath>
 #include <system_error>
@@ -135,23 +137,7 @@ XMLEscape(const std::string & s)
 std::string
 OneLine(const std::string & s)
 {
-  std::string out;
-  bool        blank = false;
-  for (const char c : s)
-  {
-    if (c == ' ' || c == '\t' || c == '\n' || c == '\r')
-    {
-      blank = true;
-      continue;
-    }
-    if (blank && !out.empty())
-    {
-      out += ' ';
-    }
-    blank = false;
-    out += c;
-  }
-  return out;
+  return cf::OneLine(s);
 }
 } // namespace cli
 } // namespace cf

@@ -64,6 +64,32 @@ QuoteInputBytes(const std::string & bytes, size_t maximumLength = 40)
   }
   return quoted;
 }
+
+/** A message made one line: every run of spaces, tabs, carriage returns and newlines becomes one space (none at
+ * the ends), and any other control byte is written \\xHH (libraries quote input bytes in their messages).
+ * \ingroup CranioFaceCore */
+inline std::string
+OneLine(const std::string & s)
+{
+  std::string out;
+  bool        blank = false;
+  for (const char c : s)
+  {
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r')
+    {
+      blank = true;
+      continue;
+    }
+    if (blank && !out.empty())
+    {
+      out += ' ';
+    }
+    blank = false;
+    const auto u = static_cast<unsigned char>(c);
+    out += u < 0x20 || u == 0x7f ? QuoteInputBytes(std::string(1, c)) : std::string(1, c);
+  }
+  return out;
+}
 } // namespace cf
 
 #endif

@@ -3,6 +3,8 @@
 
 // Private to CranioFaceIO: turns VTK's error reports into a message we can throw.
 
+#include "cfStringUtilities.h"
+
 #include <vtkAlgorithm.h>
 #include <vtkCommand.h>
 #include <vtkExecutive.h>
@@ -51,17 +53,9 @@ public:
     {
       text = text.substr(paren + 3);
     }
-    while (!text.empty() && (text.back() == '\n' || text.back() == ' ' || text.back() == '\r'))
-    {
-      text.pop_back();
-    }
-    for (auto & c : text)
-    {
-      if (c == '\n' || c == '\r')
-      {
-        c = ' ';
-      }
-    }
+    // VTK quotes the input in some messages ("Expecting 'solid' found ...", "Line longer than ..."): damaged
+    // bytes must not break the one line.
+    text = OneLine(text);
     if (event == vtkCommand::ErrorEvent)
     {
       if (Errors.empty())

@@ -109,18 +109,6 @@ MakeSubject(const fs::path & path, bool fromList, CraniofacialCohortSubject & su
 }
 
 std::string
-OneLine(std::string s)
-{
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  std::replace(s.begin(), s.end(), '\r', ' ');
-  while (!s.empty() && s.back() == ' ')
-  {
-    s.pop_back();
-  }
-  return s;
-}
-
-std::string
 CSVField(const std::string & s)
 {
   if (s.find_first_of(",\"\n") == std::string::npos)

@@ -241,6 +241,12 @@ public:
   static void
   RegisterWithTransformFactory();
 
+  /** Reads a transform file written by itk::TransformFileWriter (.h5, .tfm, .txt, .mat) that holds one
+   * OctreeTrilinearTransform. Throws itk::ExceptionObject with one line naming the file when it is missing,
+   * damaged, holds another transform class or several, or its parameters are impossible. */
+  static Pointer
+  ReadFromFile(const std::string & fileName);
+
 protected:
   OctreeTrilinearTransform();
   ~OctreeTrilinearTransform() override = default;

@@ -1,13 +1,16 @@
 #include "cfOctreeTrilinearTransform.h"
 
 #include "cfMacro.h"
+#include "cfStringUtilities.h"
 
 #include "itkMultiThreaderBase.h"
 #include "itkTransformFactory.h"
+#include "itkTransformFileReader.h"
 #include "vnl/vnl_det.h"
 #include "vnl/vnl_inverse.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -844,6 +847,51 @@ OctreeTrilinearTransform::RegisterWithTransformFactory()
 {
   static std::once_flag once;
   std::call_once(once, [] { itk::TransformFactory<OctreeTrilinearTransform>::RegisterTransform(); });
+}
+
+OctreeTrilinearTransform::Pointer
+OctreeTrilinearTransform::ReadFromFile(const std::string & fileName)
+{
+  RegisterWithTransformFactory();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(fileName, ec))
+  {
+    cfThrowMacro(fileName << ": no such transform file");
+  }
+  auto reader = itk::TransformFileReaderTemplate<double>::New();
+  reader->SetFileName(fileName);
+  try
+  {
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    // ITK's text spans lines ("Could not create Transform IO object ... Tried to create one of the following:")
+    // and the transform's own checks do not know the file.
+    std::string cause = OneLine(e.GetDescription());
+    const auto  prefix = cause.find("): ");
+    if (cause.rfind("ITK ERROR: ", 0) == 0 && prefix != std::string::npos)
+    {
+      cause = cause.substr(prefix + 3);
+    }
+    cfThrowMacro(fileName << ": cannot read the transform (" << cause << ")");
+  }
+  catch (const std::exception & e)
+  {
+    cfThrowMacro(fileName << ": cannot read the transform (" << OneLine(e.what()) << ")");
+  }
+  const auto list = reader->GetTransformList();
+  if (list == nullptr || list->size() != 1)
+  {
+    cfThrowMacro(fileName << ": holds " << (list == nullptr ? 0 : list->size())
+                          << " transforms; one OctreeTrilinearTransform was expected");
+  }
+  Pointer transform = dynamic_cast<Self *>(list->front().GetPointer());
+  if (transform.IsNull())
+  {
+    cfThrowMacro(fileName << ": holds a " << list->front()->GetNameOfClass() << ", not a cf::OctreeTrilinearTransform");
+  }
+  return transform;
 }
 
 void

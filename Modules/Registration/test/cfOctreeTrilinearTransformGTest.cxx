@@ -1,5 +1,6 @@
 #include "cfOctreeTrilinearTransform.h"
 
+#include "itkAffineTransform.h"
 #include "itkTransformFileReader.h"
 #include "itkTransformFileWriter.h"
 
@@ -282,14 +283,7 @@ WriteAndRead(const TransformType * t, const std::string & file)
   writer->SetInput(t);
   writer->SetFileName(file);
   writer->Update();
-  auto reader = itk::TransformFileReaderTemplate<double>::New();
-  reader->SetFileName(file);
-  reader->Update();
-  const auto list = reader->GetTransformList();
-  EXPECT_EQ(list->size(), 1u);
-  auto * read = dynamic_cast<TransformType *>(list->front().GetPointer());
-  EXPECT_NE(read, nullptr) << "read back as " << list->front()->GetNameOfClass();
-  return read;
+  return cf::OctreeTrilinearTransform::ReadFromFile(file);
 }
 } // namespace
 
@@ -354,13 +348,11 @@ TEST(OctreeTrilinearTransform, DamagedTransformFileNumbersAreOneLineErrors)
   {
     SCOPED_TRACE(c.name);
     std::ofstream(file) << replaceFixed(c.index, c.value);
-    auto reader = itk::TransformFileReaderTemplate<double>::New();
-    reader->SetFileName(file);
     std::string message;
     ::testing::internal::CaptureStderr();
     try
     {
-      reader->Update();
+      cf::OctreeTrilinearTransform::ReadFromFile(file);
     }
     catch (const itk::ExceptionObject & e)
     {
@@ -368,6 +360,7 @@ TEST(OctreeTrilinearTransform, DamagedTransformFileNumbersAreOneLineErrors)
     }
     EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
     EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_EQ(message.rfind(file + ": ", 0), 0u) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
   // Parameters that are not numbers are refused when set, not carried into every transformed point.
@@ -375,6 +368,38 @@ TEST(OctreeTrilinearTransform, DamagedTransformFileNumbersAreOneLineErrors)
   auto p = t->GetParameters();
   p[p.Size() - 1] = std::nan("");
   EXPECT_THROW(t->SetParameters(p), itk::ExceptionObject);
+}
+
+TEST(OctreeTrilinearTransform, ReadFromFileRefusesWhatIsNotOneOctreeTransformInOneLine)
+{
+  const std::string dir = CRANIOFACE_TEST_OUTPUT_DIR;
+  const auto        oneLineNaming = [](const std::string & file, const char * expected) {
+    std::string message;
+    ::testing::internal::CaptureStderr();
+    try
+    {
+      cf::OctreeTrilinearTransform::ReadFromFile(file);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      message = e.GetDescription();
+    }
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << file;
+    EXPECT_EQ(message.rfind(file + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+    EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << message;
+  };
+  oneLineNaming(dir + "/no-such-transform.h5", "no such transform file");
+  std::ofstream(dir + "/empty-transform.h5");
+  oneLineNaming(dir + "/empty-transform.h5", "cannot read the transform");
+  std::ofstream(dir + "/garbage-transform.tfm") << "#Insight Transform File V1.0\n\x01\x02\n";
+  oneLineNaming(dir + "/garbage-transform.tfm", "cannot read the transform");
+  auto affine = itk::AffineTransform<double, 3>::New();
+  auto writer = itk::TransformFileWriterTemplate<double>::New();
+  writer->SetInput(affine);
+  writer->SetFileName(dir + "/affine-transform.tfm");
+  writer->Update();
+  oneLineNaming(dir + "/affine-transform.tfm", "not a cf::OctreeTrilinearTransform");
 }
 
 TEST(OctreeTrilinearTransform, DisplacementFieldReproducesTheTransformAtGridPoints)
