@@ -3,6 +3,7 @@
 #include "cfImageFileChecks.h"
 #include "cfMacro.h"
 #include "cfResourceLimits.h"
+#include "cfStringUtilities.h"
 #include "cfTemporaryOutputPath.h"
 
 // Including the reader brings in ITK's IO factory register manager (ITK_USE_FILE defines
@@ -24,11 +25,18 @@
 
 #include <Eigen/Dense>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <iomanip>
+#include <map>
+#include <iostream>
+#include <limits>
 #include <random>
 #include <set>
 #include <sstream>
@@ -71,6 +79,89 @@ ShortMessage(const itk::ExceptionObject & e)
     first = first.substr(0, 157) + "...";
   }
   return first.empty() ? std::string("unknown error") : first;
+}
+
+/** What ITK's image IOs write on stderr during a read, taken from fd 2: MetaIO prints with std::cerr, NIfTI's
+ * library with fprintf(stderr), VNL (the NIfTI IO's SVD of the direction) with std::cerr, none of them through
+ * ITK's output window. A reader reports one line, so the text becomes part of the error when the read fails,
+ * and a one-line warning when it succeeds. fd 2 is process-wide: this is not safe against another thread
+ * printing (or reading an image) at the same time; our programs read images one at a time, never concurrently
+ * within one process. fd 2 is restored on every path (Take, or the destructor during an exception). */
+class CapturedStderr
+{
+public:
+  CapturedStderr()
+  {
+    std::fflush(stderr);
+    std::cerr.flush();
+    m_Capture = ::memfd_create("cfImageIO-stderr", 0);
+    m_Saved = m_Capture >= 0 ? ::dup(2) : -1;
+    if (m_Saved < 0 || ::dup2(m_Capture, 2) < 0)
+    {
+      Close(); // no capture: the read prints as it would without us
+    }
+  }
+  ~CapturedStderr() { Take(); }
+  CapturedStderr(const CapturedStderr &) = delete;
+  CapturedStderr &
+  operator=(const CapturedStderr &) = delete;
+
+  /** Restores fd 2 and returns what was written on it, made one line and safe to print (empty if nothing). */
+  std::string
+  Take()
+  {
+    if (m_Saved < 0)
+    {
+      return "";
+    }
+    std::fflush(stderr);
+    std::cerr.flush();
+    ::dup2(m_Saved, 2);
+    const off_t size = ::lseek(m_Capture, 0, SEEK_END);
+    std::string text(size > 0 ? static_cast<std::size_t>(std::min<off_t>(size, 4096)) : 0, '\0');
+    if (!text.empty() && ::pread(m_Capture, text.data(), text.size(), 0) < 0)
+    {
+      text.clear();
+    }
+    Close();
+    return QuoteInputBytes(OneLine(text), 200);
+  }
+
+private:
+  void
+  Close()
+  {
+    if (m_Saved >= 0)
+    {
+      ::close(m_Saved);
+    }
+    if (m_Capture >= 0)
+    {
+      ::close(m_Capture);
+    }
+    m_Saved = -1;
+    m_Capture = -1;
+  }
+
+  int m_Capture{ -1 };
+  int m_Saved{ -1 };
+};
+
+/** " (the reader printed: ...)" for an error message, or nothing. */
+std::string
+Printed(const std::string & captured)
+{
+  return captured.empty() ? std::string() : "; the reader printed: " + captured;
+}
+
+/** After a read that succeeded, what the reader printed is a one-line warning. */
+void
+WarnPrinted(const std::string & path, const std::string & captured)
+{
+  if (!captured.empty())
+  {
+    itkGenericOutputMacro(<< path << ": the image reader reported: " << captured);
+  }
 }
 
 std::vector<std::pair<std::string, std::vector<std::string>>>
@@ -569,23 +660,33 @@ ReadCheckedInformation(const std::string & path, const std::string & seriesUID, 
     repaired = CheckInformation(info, path, warn);
     return info;
   }
-  itk::ImageIOBase::Pointer io =
-    itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
-  if (io.IsNull())
+  itk::ImageIOBase::Pointer io;
   {
-    cfThrowMacro(path << ": not an image file ITK can read");
+    CapturedStderr capture; // the IOs' CanReadFile parse the header too
+    io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+    const std::string printed = capture.Take();
+    if (io.IsNull())
+    {
+      cfThrowMacro(path << ": not an image file ITK can read" << Printed(printed));
+    }
+    WarnPrinted(path, printed);
   }
   io->SetFileName(path);
   // ITK's NRRD, MetaImage and NIfTI readers trust the header's text and counts (an overlong field overflows
   // NrrdIO's error buffer; damaged sizes make them allocate terabytes): check it first.
   detail::CheckImageFileHeader(path, io->GetNameOfClass());
-  try
   {
-    io->ReadImageInformation();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    cfThrowMacro(path << ": cannot read image header (" << ShortMessage(e) << ")");
+    CapturedStderr capture;
+    try
+    {
+      io->ReadImageInformation();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      const std::string printed = capture.Take();
+      cfThrowMacro(path << ": cannot read image header (" << ShortMessage(e) << Printed(printed) << ")");
+    }
+    WarnPrinted(path, capture.Take());
   }
   FillGeometry(info, io);
   info.FileNames = { path };
@@ -601,6 +702,160 @@ ReadImageInformation(const std::string & path, const std::string & seriesUID)
   return ReadCheckedInformation(path, seriesUID, false, repaired);
 }
 
+namespace
+{
+/** Reads the voxels as TFileImage's pixel type (ITK converts from the file's type when they differ). */
+template <typename TFileImage>
+typename TFileImage::Pointer
+ReadVoxels(const std::string & path, const ImageInformation & info)
+{
+  typename TFileImage::Pointer image;
+  CapturedStderr               capture;
+  try
+  {
+    if (info.IsDICOMSeries)
+    {
+      auto reader = itk::ImageSeriesReader<TFileImage>::New();
+      reader->SetImageIO(itk::GDCMImageIO::New());
+      reader->SetFileNames(info.FileNames);
+      reader->Update();
+      image = reader->GetOutput();
+    }
+    else
+    {
+      auto reader = itk::ImageFileReader<TFileImage>::New();
+      reader->SetFileName(path);
+      reader->Update();
+      image = reader->GetOutput();
+    }
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string printed = capture.Take();
+    cfThrowMacro(path << ": cannot read image data, file truncated or corrupt (" << ShortMessage(e) << Printed(printed)
+                      << ")");
+  }
+  WarnPrinted(path, capture.Take());
+  image->DisconnectPipeline();
+  return image;
+}
+
+/** The range of ITK's component type `type` (name of GetComponentTypeAsString). */
+std::pair<long double, long double>
+ComponentRange(const std::string & type)
+{
+  const auto range = [](auto v) {
+    using T = decltype(v);
+    return std::pair<long double, long double>(std::numeric_limits<T>::lowest(), std::numeric_limits<T>::max());
+  };
+  static const std::map<std::string, std::pair<long double, long double>> ranges{
+    { "unsigned_char", range(std::uint8_t{}) },
+    { "char", range(std::int8_t{}) },
+    { "unsigned_short", range(std::uint16_t{}) },
+    { "short", range(std::int16_t{}) },
+    { "unsigned_int", range(std::uint32_t{}) },
+    { "int", range(std::int32_t{}) },
+    { "unsigned_long", range(static_cast<unsigned long>(0)) },
+    { "long", range(0L) },
+    { "unsigned_long_long", range(0ULL) },
+    { "long_long", range(0LL) },
+    { "float", range(0.0F) },
+    { "double", range(0.0) },
+  };
+  const auto it = ranges.find(type);
+  return it != ranges.end() ? it->second : range(0.0);
+}
+
+/** The voxels of `in` in TImage's type: NaN and infinite voxels refused, values outside the type's range clamped
+ * to it with a one-line warning (a CT stored as float may pad outside its field of view with huge negative
+ * values; HU beyond a short's range are not tissue), the rest cast (truncated toward zero, as ITK's conversion).
+ * No conversion of a value that does not fit (undefined behaviour for a floating-point value). */
+template <typename TImage, typename TFileImage>
+typename TImage::Pointer
+ConvertVoxels(const TFileImage * in, const std::string & path, const std::string & fileType)
+{
+  using PixelType = typename TImage::PixelType;
+  auto out = TImage::New();
+  out->SetRegions(in->GetLargestPossibleRegion());
+  out->SetSpacing(in->GetSpacing());
+  out->SetOrigin(in->GetOrigin());
+  out->SetDirection(in->GetDirection());
+  out->Allocate();
+  const auto *      source = in->GetBufferPointer();
+  auto *            target = out->GetBufferPointer();
+  const std::size_t count = in->GetLargestPossibleRegion().GetNumberOfPixels();
+  const long double lowest = std::numeric_limits<PixelType>::lowest();
+  const long double highest = std::numeric_limits<PixelType>::max();
+  std::uint64_t     clamped = 0;
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    const long double v = static_cast<long double>(source[i]);
+    if (!std::isfinite(v))
+    {
+      const auto index = in->ComputeIndex(static_cast<typename TFileImage::OffsetValueType>(i));
+      cfThrowMacro(path << ": voxel [" << index[0] << ", " << index[1] << ", " << index[2] << "] is "
+                        << (std::isnan(v) ? "NaN" : "infinite") << " (" << fileType
+                        << " file); a CT needs a finite value in every voxel");
+    }
+    if (v < lowest)
+    {
+      target[i] = std::numeric_limits<PixelType>::lowest();
+      ++clamped;
+    }
+    else if (v > highest)
+    {
+      target[i] = std::numeric_limits<PixelType>::max();
+      ++clamped;
+    }
+    else
+    {
+      target[i] = static_cast<PixelType>(source[i]);
+    }
+  }
+  if (clamped > 0)
+  {
+    itkGenericOutputMacro(<< path << ": " << clamped << " of " << count << " voxels of this " << fileType
+                          << " file are outside the range of "
+                          << itk::ImageIOBase::GetComponentTypeAsString(
+                               itk::ImageIOBase::MapPixelType<PixelType>::CType)
+                          << " [" << lowest << ", " << highest << "] and were clamped to it");
+  }
+  return out;
+}
+
+/** The voxels in TImage's type. ITK's own conversion is used only where every value of the file's type fits
+ * (ConvertPixelBuffer static_casts: a float beyond a short's range is undefined behaviour); a float file is
+ * otherwise read as float, any other as double, and converted by ConvertVoxels. */
+template <typename TPixel>
+std::uint64_t
+IntermediateBytes(const std::string & fileType)
+{
+  const auto [fileLowest, fileHighest] = ComponentRange(fileType);
+  const bool fits = static_cast<long double>(std::numeric_limits<TPixel>::lowest()) <= fileLowest &&
+                    fileHighest <= static_cast<long double>(std::numeric_limits<TPixel>::max()) &&
+                    (std::is_floating_point<TPixel>::value || !(fileType == "float" || fileType == "double"));
+  return fits ? 0 : fileType == "float" ? sizeof(float) : sizeof(double);
+}
+
+template <typename TImage>
+typename TImage::Pointer
+ReadVoxelsAs(const std::string & path, const ImageInformation & info)
+{
+  const std::uint64_t intermediate = IntermediateBytes<typename TImage::PixelType>(info.ComponentType);
+  if (intermediate == 0)
+  {
+    return ReadVoxels<TImage>(path, info);
+  }
+  if (intermediate == sizeof(float))
+  {
+    const auto voxels = ReadVoxels<itk::Image<float, 3>>(path, info);
+    return ConvertVoxels<TImage>(voxels.GetPointer(), path, info.ComponentType);
+  }
+  const auto voxels = ReadVoxels<itk::Image<double, 3>>(path, info);
+  return ConvertVoxels<TImage>(voxels.GetPointer(), path, info.ComponentType);
+}
+} // namespace
+
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const std::string & path, const std::string & seriesUID)
@@ -610,11 +865,14 @@ ReadImage(const std::string & path, const std::string & seriesUID)
   const ImageInformation info = ReadCheckedInformation(path, seriesUID, true, repaired);
   CheckScalarVolume(info, path);
   {
-    // ITK allocates the output and, when the file's type differs, a buffer of the file's voxels as well.
+    // ITK allocates the output and, when the file's type differs, a buffer of the file's voxels as well; a
+    // conversion of ours (ReadVoxelsAs) reads into float or double first.
     const std::uint64_t voxels = ResourceLimits::SaturatingBytes({ info.Size[0], info.Size[1], info.Size[2] }, 1);
     const std::uint64_t fileBytes = ComponentSize(info.ComponentType);
-    const std::uint64_t perVoxel =
-      sizeof(typename TImage::PixelType) + (fileBytes == sizeof(typename TImage::PixelType) ? 0 : fileBytes);
+    const std::uint64_t intermediate = IntermediateBytes<typename TImage::PixelType>(info.ComponentType);
+    const std::uint64_t readBytes = intermediate == 0 ? sizeof(typename TImage::PixelType) : intermediate;
+    const std::uint64_t perVoxel = readBytes + (fileBytes == readBytes ? 0 : fileBytes) +
+                                   (intermediate == 0 ? 0 : sizeof(typename TImage::PixelType));
     try
     {
       ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ voxels }, perVoxel),
@@ -632,29 +890,7 @@ ReadImage(const std::string & path, const std::string & seriesUID)
     const QuietGDCM quiet;
     CheckDICOMPixelData(path, info.FileNames);
   }
-  typename TImage::Pointer image;
-  try
-  {
-    if (info.IsDICOMSeries)
-    {
-      auto reader = itk::ImageSeriesReader<TImage>::New();
-      reader->SetImageIO(itk::GDCMImageIO::New());
-      reader->SetFileNames(info.FileNames);
-      reader->Update();
-      image = reader->GetOutput();
-    }
-    else
-    {
-      auto reader = itk::ImageFileReader<TImage>::New();
-      reader->SetFileName(path);
-      reader->Update();
-      image = reader->GetOutput();
-    }
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    cfThrowMacro(path << ": cannot read image data, file truncated or corrupt (" << ShortMessage(e) << ")");
-  }
+  typename TImage::Pointer image = ReadVoxelsAs<TImage>(path, info);
   image->DisconnectPipeline();
   if (repaired)
   {

@@ -9,8 +9,15 @@
 #include "vnl/vnl_det.h"
 #include "vnl/vnl_inverse.h"
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -849,6 +856,123 @@ OctreeTrilinearTransform::RegisterWithTransformFactory()
   std::call_once(once, [] { itk::TransformFactory<OctreeTrilinearTransform>::RegisterTransform(); });
 }
 
+namespace
+{
+/** What ITK's transform IOs write on fd 2 during a read (the HDF5 library prints its error stack with
+ * fprintf(stderr) when ITK's HDF5TransformIO meets a damaged file), captured to become part of the one-line
+ * error. fd 2 is process-wide: not safe against another thread printing at the same time; our programs read
+ * transforms one at a time, never concurrently within one process. fd 2 is restored on every path (Take, or the
+ * destructor during an exception). cfImageIO.cxx has the same capture for the image readers. */
+class CapturedStderr
+{
+public:
+  CapturedStderr()
+  {
+    std::fflush(stderr);
+    std::cerr.flush();
+    m_Capture = ::memfd_create("cfTransformIO-stderr", 0);
+    m_Saved = m_Capture >= 0 ? ::dup(2) : -1;
+    if (m_Saved < 0 || ::dup2(m_Capture, 2) < 0)
+    {
+      Close();
+    }
+  }
+  ~CapturedStderr() { Take(); }
+  CapturedStderr(const CapturedStderr &) = delete;
+  CapturedStderr &
+  operator=(const CapturedStderr &) = delete;
+
+  /** Restores fd 2; what was written on it, one line and safe to print (empty if nothing). */
+  std::string
+  Take()
+  {
+    if (m_Saved < 0)
+    {
+      return "";
+    }
+    std::fflush(stderr);
+    std::cerr.flush();
+    ::dup2(m_Saved, 2);
+    const off_t size = ::lseek(m_Capture, 0, SEEK_END);
+    std::string text(size > 0 ? static_cast<std::size_t>(std::min<off_t>(size, 4096)) : 0, '\0');
+    if (!text.empty() && ::pread(m_Capture, text.data(), text.size(), 0) < 0)
+    {
+      text.clear();
+    }
+    Close();
+    return QuoteInputBytes(OneLine(text), 200);
+  }
+
+private:
+  void
+  Close()
+  {
+    if (m_Saved >= 0)
+    {
+      ::close(m_Saved);
+    }
+    if (m_Capture >= 0)
+    {
+      ::close(m_Capture);
+    }
+    m_Saved = -1;
+    m_Capture = -1;
+  }
+
+  int m_Capture{ -1 };
+  int m_Saved{ -1 };
+};
+
+/** Refuses a text transform file (.tfm, .txt) naming a transform type ITK's TransformFactory does not know.
+ * ITK 5.2's TransformIOBaseTemplate::CreateTransform asks the object factories for any class name and, when
+ * the object they make is not a transform (a name such as "itkTransformIOBaseTemplate" makes a transform IO),
+ * throws without releasing the extra reference CreateInstance gives it: the object leaks. ITK reads the name
+ * up to its first NUL and swaps "_float_" for "_double_" (a double reader); the names it can create are the
+ * factory's. */
+void
+CheckTextTransformTypes(const std::string & fileName)
+{
+  const auto extension = std::filesystem::path(fileName).extension().string();
+  if (extension != ".tfm" && extension != ".txt")
+  {
+    return;
+  }
+  std::set<std::string> known;
+  for (const auto & name : itk::TransformFactoryBase::GetFactory()->GetClassOverrideNames())
+  {
+    known.insert(name);
+  }
+  std::ifstream in(fileName, std::ios::binary);
+  std::string   line;
+  const auto    trim = [](const std::string & text) {
+    const auto first = text.find_first_not_of(" \t\r\n");
+    const auto last = text.find_last_not_of(" \t\r\n");
+    return first == std::string::npos ? std::string() : text.substr(first, last - first + 1);
+  };
+  while (std::getline(in, line))
+  {
+    line = trim(line);
+    const auto colon = line.find(':');
+    if (line.empty() || line[0] == '#' || colon == std::string::npos || trim(line.substr(0, colon)) != "Transform")
+    {
+      continue;
+    }
+    const std::string value = trim(line.substr(colon + 1));
+    const std::string name = value.substr(0, value.find('\0')); // what ITK passes to the factories
+    std::string       asDouble = name;
+    const auto        precision = asDouble.find("_float_");
+    if (precision != std::string::npos)
+    {
+      asDouble.replace(precision, 7, "_double_");
+    }
+    if (name.size() != value.size() || (known.count(name) == 0 && known.count(asDouble) == 0))
+    {
+      cfThrowMacro(fileName << ": transform type \"" << QuoteInputBytes(value) << "\" is not one ITK can create");
+    }
+  }
+}
+} // namespace
+
 OctreeTrilinearTransform::Pointer
 OctreeTrilinearTransform::ReadFromFile(const std::string & fileName)
 {
@@ -858,7 +982,9 @@ OctreeTrilinearTransform::ReadFromFile(const std::string & fileName)
   {
     cfThrowMacro(fileName << ": no such transform file");
   }
-  auto reader = itk::TransformFileReaderTemplate<double>::New();
+  CheckTextTransformTypes(fileName);
+  auto           reader = itk::TransformFileReaderTemplate<double>::New();
+  CapturedStderr capture;
   reader->SetFileName(fileName);
   try
   {
@@ -866,6 +992,7 @@ OctreeTrilinearTransform::ReadFromFile(const std::string & fileName)
   }
   catch (const itk::ExceptionObject & e)
   {
+    const std::string printed = capture.Take();
     // ITK's text spans lines ("Could not create Transform IO object ... Tried to create one of the following:")
     // and the transform's own checks do not know the file.
     std::string cause = OneLine(e.GetDescription());
@@ -874,11 +1001,20 @@ OctreeTrilinearTransform::ReadFromFile(const std::string & fileName)
     {
       cause = cause.substr(prefix + 3);
     }
-    cfThrowMacro(fileName << ": cannot read the transform (" << cause << ")");
+    cfThrowMacro(fileName << ": cannot read the transform (" << cause
+                          << (printed.empty() ? std::string() : "; the reader printed: " + printed) << ")");
   }
   catch (const std::exception & e)
   {
-    cfThrowMacro(fileName << ": cannot read the transform (" << OneLine(e.what()) << ")");
+    const std::string printed = capture.Take();
+    cfThrowMacro(fileName << ": cannot read the transform (" << OneLine(e.what())
+                          << (printed.empty() ? std::string() : "; the reader printed: " + printed) << ")");
+  }
+  const std::string printed = capture.Take();
+  if (!printed.empty())
+  {
+    // The file was read, but HDF5 or ITK complained on the way: do not trust it.
+    cfThrowMacro(fileName << ": the transform reader reported an error (" << printed << ")");
   }
   const auto list = reader->GetTransformList();
   if (list == nullptr || list->size() != 1)
