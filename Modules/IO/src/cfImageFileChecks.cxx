@@ -962,6 +962,44 @@ CheckNIfTI(const std::string & path)
     }
     sizes.push_back(static_cast<std::uint64_t>(dim[i]));
   }
+  {
+    // ITK's NIfTI IO takes the direction from the qform or sform (through an SVD that aborts the program on a
+    // NaN or infinity, VNL's assert_finite): each must be finite, and small enough that NIfTI's float arithmetic
+    // on them stays finite. pixdim[0] is qfac; pixdim[1..3] scale the qform's rotation.
+    constexpr double Largest = 1e12;
+    const auto       check = [&](const std::string & field, double value) {
+      if (!std::isfinite(value) || std::abs(value) > Largest)
+      {
+        Fail(path, "NIfTI " + field + " is " + (std::isfinite(value) ? "beyond 1e12" : "not a finite number"));
+      }
+    };
+    const bool v1 = version == 1;
+    const int  qformCode = v1 ? ReadValue<std::int16_t>(header, 252, swap) : ReadValue<std::int32_t>(header, 344, swap);
+    const int  sformCode = v1 ? ReadValue<std::int16_t>(header, 254, swap) : ReadValue<std::int32_t>(header, 348, swap);
+    const auto value = [&](std::size_t offset1, std::size_t offset2) {
+      return v1 ? static_cast<double>(ReadValue<float>(header, offset1, swap))
+                : ReadValue<double>(header, offset2, swap);
+    };
+    for (int i = 0; i <= 3; ++i)
+    {
+      check("pixdim[" + std::to_string(i) + "]", pixdim[i]);
+    }
+    if (qformCode > 0)
+    {
+      const char * names[6] = { "quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y", "qoffset_z" };
+      for (std::size_t i = 0; i < 6; ++i)
+      {
+        check(names[i], value(256 + 4 * i, 352 + 8 * i));
+      }
+    }
+    if (sformCode > 0)
+    {
+      for (std::size_t i = 0; i < 12; ++i)
+      {
+        check(std::string("srow_") + "xyz"[i / 4] + "[" + std::to_string(i % 4) + "]", value(280 + 4 * i, 400 + 8 * i));
+      }
+    }
+  }
   const std::uint64_t typeSize = NIfTITypeSize(datatype);
   if (typeSize == 0)
   {

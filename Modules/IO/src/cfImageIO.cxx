@@ -29,6 +29,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -670,6 +671,35 @@ ReadCheckedInformation(const std::string & path, const std::string & seriesUID, 
       cfThrowMacro(path << ": not an image file ITK can read" << Printed(printed));
     }
     WarnPrinted(path, printed);
+  }
+  {
+    // ITK picks the IO by the file's contents when the one of its extension cannot read it: a damaged .nii.gz may
+    // be handed to the PNG IO, whose libpng aborts the program on a bad chunk. A file named as one of the volume
+    // formats is read by that format's IO only.
+    std::string name = fs::path(path).filename().string();
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+    const auto endsWith = [&name](const std::string & suffix) {
+      return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    std::string expected;
+    if (endsWith(".nii") || endsWith(".nii.gz") || endsWith(".hdr") || endsWith(".img") || endsWith(".img.gz"))
+    {
+      expected = "NiftiImageIO";
+    }
+    else if (endsWith(".nrrd") || endsWith(".nhdr"))
+    {
+      expected = "NrrdImageIO";
+    }
+    else if (endsWith(".mha") || endsWith(".mhd"))
+    {
+      expected = "MetaImageIO";
+    }
+    if (!expected.empty() && expected != io->GetNameOfClass())
+    {
+      cfThrowMacro(path << ": not a " << expected.substr(0, expected.size() - 7)
+                        << " file its name says it is (damaged header; ITK would read it as " << io->GetNameOfClass()
+                        << ")");
+    }
   }
   io->SetFileName(path);
   // ITK's NRRD, MetaImage and NIfTI readers trust the header's text and counts (an overlong field overflows
