@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -693,3 +695,68 @@ TEST(ImageFileChecks, DICOMFolderWithADamagedSliceFailsNamingIt)
   }
 }
 } // namespace
+
+namespace
+{
+template <typename TPixel>
+std::string
+WriteFourVoxels(const std::string & name, const std::array<TPixel, 4> & values)
+{
+  using ImageType = itk::Image<TPixel, 3>;
+  auto image = ImageType::New();
+  image->SetRegions(typename ImageType::SizeType{ { 4, 1, 1 } });
+  image->Allocate();
+  for (itk::IndexValueType i = 0; i < 4; ++i)
+  {
+    image->SetPixel({ { i, 0, 0 } }, values[i]);
+  }
+  const std::string path = OutputPath(name);
+  auto              writer = itk::ImageFileWriter<ImageType>::New();
+  writer->SetInput(image);
+  writer->SetFileName(path);
+  writer->Update();
+  return path;
+}
+} // namespace
+
+TEST(ImageIO, WiderVoxelTypesAreClampedToShortWithOneWarningAndNonFiniteVoxelsRefused)
+{
+  // A CT stored as float (or double, or 32-bit integers): ITK's own conversion to short is undefined behaviour
+  // beyond a short's range (the fuzzers' -6.6e35); ours clamps, says so once, and refuses NaN and infinity.
+  const std::vector<std::string> paths = {
+    WriteFourVoxels<float>("wide-float.nii", { -6.6e35F, 40000.0F, 123.7F, -1024.0F }),
+    WriteFourVoxels<double>("wide-double.nrrd", { -1e300, 40000.0, 123.7, -1024.0 }),
+    WriteFourVoxels<int>("wide-int.mha", { -2000000000, 40000, 123, -1024 }),
+  };
+  for (const auto & path : paths)
+  {
+    const auto previous = itk::OutputWindow::GetInstance();
+    const auto recorder = RecordingOutputWindow::New();
+    itk::OutputWindow::SetInstance(recorder);
+    const auto image = cf::ReadImage<ShortImage>(path);
+    itk::OutputWindow::SetInstance(previous);
+    EXPECT_EQ(image->GetPixel({ { 0, 0, 0 } }), -32768) << path;
+    EXPECT_EQ(image->GetPixel({ { 1, 0, 0 } }), 32767) << path;
+    EXPECT_EQ(image->GetPixel({ { 2, 0, 0 } }), 123) << path;
+    EXPECT_EQ(image->GetPixel({ { 3, 0, 0 } }), -1024) << path;
+    EXPECT_NE(recorder->Text.find("2 of 4 voxels"), std::string::npos) << recorder->Text;
+    EXPECT_EQ(recorder->Text.find("WARNING"), recorder->Text.rfind("WARNING")) << "one warning: " << recorder->Text;
+  }
+  // A MetaImage keeps the NaN as written (ITK 5.2's NIfTI reader does not hand NaN voxels on: it reads them as
+  // numbers).
+  const std::string nan = WriteFourVoxels<float>("nan-float.mha", { 1.0F, std::nanf(""), 2.0F, 3.0F });
+  try
+  {
+    cf::ReadImage<ShortImage>(nan);
+    FAIL() << "a NaN voxel was read";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string message = e.GetDescription();
+    EXPECT_NE(message.find(nan), std::string::npos) << message;
+    EXPECT_NE(message.find("NaN"), std::string::npos) << message;
+  }
+  // Read as float, a float file is ITK's, unchanged.
+  const auto asFloat = cf::ReadImage<FloatImage>(paths[0]);
+  EXPECT_FLOAT_EQ(asFloat->GetPixel({ { 2, 0, 0 } }), 123.7F);
+}

@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <set>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -923,24 +922,20 @@ private:
   int m_Saved{ -1 };
 };
 
-/** Refuses a text transform file (.tfm, .txt) naming a transform type ITK's TransformFactory does not know.
- * ITK 5.2's TransformIOBaseTemplate::CreateTransform asks the object factories for any class name and, when
- * the object they make is not a transform (a name such as "itkTransformIOBaseTemplate" makes a transform IO),
- * throws without releasing the extra reference CreateInstance gives it: the object leaks. ITK reads the name
- * up to its first NUL and swaps "_float_" for "_double_" (a double reader); the names it can create are the
- * factory's. */
+/** Refuses a text transform file (.tfm, .txt) naming a transform type other than `expected` (ours, which
+ * ReadFromFile would refuse after ITK read it anyway), before ITK parses it. ITK 5.2's
+ * TransformIOBaseTemplate::CreateTransform asks the object factories for any class name and, when the object they
+ * make is not a transform (a name such as "itkTransformIOBaseTemplate" makes a transform IO), throws without
+ * releasing the extra reference CreateInstance gives it: the object leaks. And ITK's own transforms trust the
+ * file's parameter count (QuaternionRigidTransform::SetParameters reads 7 parameters of an empty list). ITK reads
+ * the name up to its first NUL and swaps "_float_" for "_double_" (a double reader). */
 void
-CheckTextTransformTypes(const std::string & fileName)
+CheckTextTransformTypes(const std::string & fileName, const std::string & expected)
 {
   const auto extension = std::filesystem::path(fileName).extension().string();
   if (extension != ".tfm" && extension != ".txt")
   {
     return;
-  }
-  std::set<std::string> known;
-  for (const auto & name : itk::TransformFactoryBase::GetFactory()->GetClassOverrideNames())
-  {
-    known.insert(name);
   }
   std::ifstream in(fileName, std::ios::binary);
   std::string   line;
@@ -965,9 +960,10 @@ CheckTextTransformTypes(const std::string & fileName)
     {
       asDouble.replace(precision, 7, "_double_");
     }
-    if (name.size() != value.size() || (known.count(name) == 0 && known.count(asDouble) == 0))
+    if (name.size() != value.size() || asDouble != expected)
     {
-      cfThrowMacro(fileName << ": transform type \"" << QuoteInputBytes(value) << "\" is not one ITK can create");
+      cfThrowMacro(fileName << ": holds a \"" << QuoteInputBytes(value)
+                            << "\" transform, not a cf::OctreeTrilinearTransform (" << expected << ")");
     }
   }
 }
@@ -982,7 +978,7 @@ OctreeTrilinearTransform::ReadFromFile(const std::string & fileName)
   {
     cfThrowMacro(fileName << ": no such transform file");
   }
-  CheckTextTransformTypes(fileName);
+  CheckTextTransformTypes(fileName, Self::New()->GetTransformTypeAsString());
   auto           reader = itk::TransformFileReaderTemplate<double>::New();
   CapturedStderr capture;
   reader->SetFileName(fileName);
