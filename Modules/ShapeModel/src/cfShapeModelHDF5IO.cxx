@@ -1,5 +1,6 @@
 #include "cfShapeModelHDF5IO.h"
 
+#include "cfHDF5FileChecks.h"
 #include "cfMacro.h"
 #include "cfResourceLimits.h"
 
@@ -654,6 +655,12 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   if (H5Fis_hdf5(fileName.c_str()) <= 0)
   {
     cfThrowMacro(fileName << ": not an HDF5 file");
+  }
+  // HDF5 1.10 trusts its old-format metadata (no checksums): damage there crashes the library, so it is walked first.
+  const std::string damage = detail::CheckHDF5File(fileName);
+  if (!damage.empty())
+  {
+    cfThrowMacro(fileName << ": damaged HDF5 file (" << damage << ")");
   }
   Handle file(H5Fopen(fileName.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok())
