@@ -1,6 +1,7 @@
 #include "cfHDF5FileChecks.h"
 
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -36,7 +37,7 @@ Lookup3(const std::uint8_t * k, std::size_t length)
   const auto    rot = [](std::uint32_t x, int n) { return (x << n) ^ (x >> (32 - n)); };
   std::uint32_t a = 0xdeadbeef + static_cast<std::uint32_t>(length);
   std::uint32_t b = a, c = a;
-  const auto    word = [k](std::size_t i) {
+  const auto    word = [&k](std::size_t i) {
     return std::uint32_t{ k[i] } | std::uint32_t{ k[i + 1] } << 8 | std::uint32_t{ k[i + 2] } << 16 |
            std::uint32_t{ k[i + 3] } << 24;
   };
@@ -321,7 +322,8 @@ private:
     }
     const std::string what = "object header";
     this->Inside(address, 16, what);
-    const Bytes  prefix = this->Read(address, 16, what);
+    // The longest v2 prefix: signature, version, flags, times, attribute limits, an 8-byte chunk size.
+    const Bytes  prefix = this->Read(address, std::min<std::uint64_t>(34, m_End - address), what);
     const Cursor c(prefix, "an object header");
     // Continuation blocks still to parse: address, length.
     std::vector<std::pair<std::uint64_t, std::uint64_t>> blocks;

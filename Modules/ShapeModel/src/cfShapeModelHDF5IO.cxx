@@ -506,7 +506,11 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName, 
   const std::string        temporary = fileName + ".tmp" + std::to_string(static_cast<long>(::getpid()));
   ErrorSilencer            silence;
   {
-    Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    // The 1.8 format: checksummed metadata, so HDF5 itself refuses damage to our files' structures; HDF5 1.8 and
+    // later (statismo, scalismo) read it.
+    Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+    Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose);
     if (!file.ok())
     {
       cfThrowMacro(fileName << ": cannot create the file (folder missing or not writable?)");
