@@ -26,6 +26,9 @@ using RowMajorIndexMatrix = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::D
 constexpr const char * StatismoBuilderGroup = "/modelinfo/modelBuilder-0";
 constexpr const char * FirstLayoutBuilderGroup = "/modelinfo/builderInfo/builder_0";
 
+/** H5Pset_link_phase_change's largest number of links a group keeps in its object header. */
+constexpr unsigned MaximumCompactLinks = 65535;
+
 /** HDF5's automatic error printing is switched off while we work: we report our own one-line errors.
  *
  * It stays off after a failed read: HDF5 1.10's H5Dopen2 on a damaged object header keeps an internal
@@ -136,7 +139,12 @@ public:
   void
   Group(const std::string & path) override
   {
-    Handle g(H5Gcreate2(m_File, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    // Compact groups (links in the group's object header) up to HDF5's limit, never the dense storage (fractal heap)
+    // HDF5 1.8 switches to past 8 links: the read's pre-check follows link messages and verifies every object
+    // header's checksum, while HDF5 1.10 leaks memory on a damaged object header found through dense storage.
+    Handle create(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+    H5Pset_link_phase_change(create.get(), MaximumCompactLinks, MaximumCompactLinks);
+    Handle g(H5Gcreate2(m_File, path.c_str(), H5P_DEFAULT, create.get(), H5P_DEFAULT), H5Gclose);
     this->Check(g.ok(), path);
   }
 
