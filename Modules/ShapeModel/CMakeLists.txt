@@ -31,6 +31,7 @@ cf_add_gtest(ShapeModel cfShapeModelGTests
     test/cfPCAShapeModelEstimatorGTest.cxx
     test/cfGeneralizedProcrustesFilterGTest.cxx
     test/cfShapeModelHDF5IOGTest.cxx
+    test/cfShapeModelHDF5IOFileChecksGTest.cxx
     test/cfShapeModelModesGTest.cxx
   LIBRARIES cfShapeModelTestData ${HDF5_C_LIBRARIES})
 if(TARGET cfShapeModelGTests)
