@@ -34,7 +34,10 @@ namespace cf
  * The reader rejects, with a one-line message naming the file: files that are not HDF5 or are truncated,
  * HDF5 files of another kind (no statismo groups), versions other than 0.8/0.9, representers that are not
  * polygon or line meshes, and datasets whose shapes disagree, hold non-finite values, negative variances, cell
- * indices out of range or a basis that is not orthonormal. Writing goes to a temporary name renamed when complete.
+ * indices out of range or a basis that is not orthonormal; and, before HDF5 opens the file, damaged HDF5 metadata
+ * that HDF5 1.10 would trust blindly (a structural walk of superblock, object headers and old-style groups:
+ * Modules/ShapeModel/README.md). Written in the HDF5 1.8 format (checksummed metadata, compact groups), which
+ * statismo and scalismo read. Writing goes to a temporary name renamed when complete.
  *
  * A module that keeps its own data in the model file (the Prediction module's /cranioface/prediction) passes
  * Write and Read a function that writes or reads its groups through GroupWriter / GroupReader while the file is
