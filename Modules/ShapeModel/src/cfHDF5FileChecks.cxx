@@ -35,65 +35,44 @@ std::uint32_t
 Lookup3(const std::uint8_t * k, std::size_t length)
 {
   const auto    rot = [](std::uint32_t x, int n) { return (x << n) ^ (x >> (32 - n)); };
-  std::uint32_t a = 0xdeadbeef + static_cast<std::uint32_t>(length);
-  std::uint32_t b = a, c = a;
-  const auto    word = [&k](std::size_t i) {
-    return std::uint32_t{ k[i] } | std::uint32_t{ k[i + 1] } << 8 | std::uint32_t{ k[i + 2] } << 16 |
-           std::uint32_t{ k[i + 3] } << 24;
+  std::uint32_t v[3];
+  v[0] = v[1] = v[2] = 0xdeadbeef + static_cast<std::uint32_t>(length);
+  // Adds up to 12 bytes to a, b, c as three little-endian words.
+  const auto add = [&v](const std::uint8_t * bytes, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      v[i / 4] += std::uint32_t{ bytes[i] } << (8 * (i % 4));
+    }
   };
   while (length > 12)
   {
-    a += word(0);
-    b += word(4);
-    c += word(8);
-    a -= c;
-    a ^= rot(c, 4);
-    c += b;
-    b -= a;
-    b ^= rot(a, 6);
-    a += c;
-    c -= b;
-    c ^= rot(b, 8);
-    b += a;
-    a -= c;
-    a ^= rot(c, 16);
-    c += b;
-    b -= a;
-    b ^= rot(a, 19);
-    a += c;
-    c -= b;
-    c ^= rot(b, 4);
-    b += a;
+    add(k, 12);
+    // mix(a, b, c): x -= z; x ^= rot(z, r); z += y, the roles turning a, b, c.
+    static constexpr int mix[6] = { 4, 6, 8, 16, 19, 4 };
+    for (int i = 0; i < 6; ++i)
+    {
+      std::uint32_t &x = v[i % 3], &y = v[(i + 1) % 3], &z = v[(i + 2) % 3];
+      x -= z;
+      x ^= rot(z, mix[i]);
+      z += y;
+    }
     length -= 12;
     k += 12;
   }
   if (length == 0)
   {
-    return c;
+    return v[2];
   }
-  std::uint32_t tail[3] = { 0, 0, 0 };
-  for (std::size_t i = 0; i < length; ++i)
+  add(k, length);
+  // final(a, b, c): x ^= y; x -= rot(y, r) for (c, b), (a, c), (b, a), ...
+  static constexpr int last[7] = { 14, 11, 25, 16, 4, 14, 24 };
+  for (int i = 0; i < 7; ++i)
   {
-    tail[i / 4] += std::uint32_t{ k[i] } << (8 * (i % 4));
+    std::uint32_t &x = v[(i + 2) % 3], &y = v[(i + 1) % 3];
+    x ^= y;
+    x -= rot(y, last[i]);
   }
-  a += tail[0];
-  b += tail[1];
-  c += tail[2];
-  c ^= b;
-  c -= rot(b, 14);
-  a ^= c;
-  a -= rot(c, 11);
-  b ^= a;
-  b -= rot(a, 25);
-  c ^= b;
-  c -= rot(b, 16);
-  a ^= c;
-  a -= rot(c, 4);
-  b ^= a;
-  b -= rot(a, 14);
-  c ^= b;
-  c -= rot(b, 24);
-  return c;
+  return v[2];
 }
 
 /** Little-endian fields of one structure read from the file; reading past its end is damage. */
@@ -164,6 +143,7 @@ public:
     }
     m_Base = super;
     m_End = m_FileSize - m_Base;
+    this->Claim(0, 'S');
     const Bytes head = this->ReadAbsolute(super, std::min<std::uint64_t>(m_FileSize - super, 256), "the superblock");
     Cursor      c(head, "the superblock");
     const auto  version = c.Get(8, 1);
@@ -279,6 +259,7 @@ private:
     this->EndOfFile(eof);
     if (!this->Undefined(driver))
     {
+      this->Claim(driver, 'I');
       const Bytes  d = this->Read(driver, 16, "driver information block");
       const Cursor dc(d, "the driver information block");
       this->Inside(driver, 16 + dc.Get(4, 4), "driver information block");
@@ -309,6 +290,20 @@ private:
   }
 
   // ---------------------------------------------------------------------------------------- object headers
+  /** HDF5's metadata cache holds one structure per address: a second kind at an address fails in H5C_protect. */
+  bool
+  Claim(std::uint64_t address, char kind)
+  {
+    const auto [at, added] = m_Kinds.emplace(address, kind);
+    if (!added && at->second != kind)
+    {
+      Fail("two different structures at address " + std::to_string(address));
+    }
+    return added;
+  }
+
+  /** What H5O_protect needs to load every chunk of an object header: HDF5 1.10.8 leaks the chunk's memory when it
+   * fails there, so its checks are repeated (H5O__prefix_deserialize, H5O__chunk_deserialize). */
   void
   ObjectHeader(std::uint64_t address, unsigned depth)
   {
@@ -316,7 +311,7 @@ private:
     {
       Fail("groups nested more than " + std::to_string(MaximumDepth) + " deep");
     }
-    if (!m_Headers.insert(address).second)
+    if (!this->Claim(address, 'O'))
     {
       return; // a hard link to an object already checked (links may form cycles in valid files)
     }
@@ -325,62 +320,60 @@ private:
     // The longest v2 prefix: signature, version, flags, times, attribute limits, an 8-byte chunk size.
     const Bytes  prefix = this->Read(address, std::min<std::uint64_t>(34, m_End - address), what);
     const Cursor c(prefix, "an object header");
+    const bool   v2 = std::memcmp(prefix.data(), "OHDR", 4) == 0;
     // Continuation blocks still to parse: address, length.
     std::vector<std::pair<std::uint64_t, std::uint64_t>> blocks;
-    std::set<std::uint64_t>                              seen{ address };
-    if (std::memcmp(prefix.data(), "OHDR", 4) == 0)
+    std::uint64_t                                        flags = 0;
+    if (v2)
     {
-      if (c.Get(4, 1) != 2)
+      flags = c.Get(5, 1);
+      if (c.Get(4, 1) != 2 || (flags & ~std::uint64_t{ 0x3f }) != 0)
       {
-        Fail("object header at address " + std::to_string(address) + " has version " + std::to_string(c.Get(4, 1)));
+        Fail("object header at address " + std::to_string(address) + " has an unknown version or flags");
       }
-      const auto     flags = c.Get(5, 1);
       std::size_t    p = 6 + ((flags & 0x20) ? 16 : 0) + ((flags & 0x10) ? 4 : 0);
       const unsigned sizeBytes = 1u << (flags & 3);
       const auto     chunk = c.Get(p, sizeBytes);
       p += sizeBytes;
-      if (chunk > m_End)
-      {
-        this->Inside(address, chunk, what);
-      }
+      this->Inside(address, chunk, what);
       const Bytes h = this->Read(address, p + chunk + 4, what);
       this->Checksum(h, address, what);
       this->Messages(h, p, p + static_cast<std::size_t>(chunk), true, flags, blocks, depth);
-      for (std::size_t i = 0; i < blocks.size(); ++i)
-      {
-        const auto [at, length] = blocks[i];
-        if (!seen.insert(at).second)
-        {
-          Fail("object header continuation blocks form a cycle");
-        }
-        const Bytes b = this->Read(at, length, "object header continuation block");
-        if (length < 8 || std::memcmp(b.data(), "OCHK", 4) != 0)
-        {
-          Fail("object header continuation block at address " + std::to_string(at) + " has no OCHK signature");
-        }
-        this->Checksum(b, at, "object header continuation block");
-        this->Messages(b, 4, b.size() - 4, true, flags, blocks, depth);
-      }
-      return;
     }
-    if (c.Get(0, 1) != 1)
+    else
     {
-      Fail("no object header at address " + std::to_string(address) + " (unknown version " +
-           std::to_string(c.Get(0, 1)) + ")");
+      if (c.Get(0, 1) != 1)
+      {
+        Fail("no object header at address " + std::to_string(address) + " (unknown version " +
+             std::to_string(c.Get(0, 1)) + ")");
+      }
+      const auto messages = c.Get(2, 2), size = c.Get(8, 4);
+      if ((messages > 0 && size < 8) || (messages == 0 && size > 0))
+      {
+        Fail("object header at address " + std::to_string(address) + " has a bad chunk size");
+      }
+      this->Inside(address, 16 + size, what);
+      const Bytes h = this->Read(address + 16, size, what);
+      this->Messages(h, 0, h.size(), false, 0, blocks, depth);
     }
-    const auto size = c.Get(8, 4);
-    this->Inside(address, 16 + size, what);
-    const Bytes h = this->Read(address + 16, size, what);
-    this->Messages(h, 0, h.size(), false, 0, blocks, depth);
     for (std::size_t i = 0; i < blocks.size(); ++i)
     {
       const auto [at, length] = blocks[i];
-      if (!seen.insert(at).second)
+      const std::string block = "object header continuation block";
+      if (!this->Claim(at, 'C'))
       {
-        Fail("object header continuation blocks form a cycle");
+        Fail(block + "s form a cycle (address " + std::to_string(at) + " reached twice)");
       }
-      const Bytes b = this->Read(at, length, "object header continuation block");
-      this->Messages(b, 0, b.size(), false, 0, blocks, depth);
+      const Bytes b = this->Read(at, length, block);
+      if (length < 8 || (v2 && std::memcmp(b.data(), "OCHK", 4) != 0))
+      {
+        Fail(block + " at address " + std::to_string(at) + " is too short or has no OCHK signature");
+      }
+      if (v2)
+      {
+        this->Checksum(b, at, block);
+      }
+      this->Messages(b, v2 ? 4 : 0, v2 ? b.size() - 4 : b.size(), v2, flags, blocks, depth);
     }
   }
 
@@ -395,21 +388,38 @@ private:
     }
   }
 
+  /** The message flags H5O__chunk_deserialize refuses (read-only): shared with don't-share, "was unknown" with
+   * "fail if unknown and open for write" or without "mark if unknown", shareable on a class that is not, an
+   * unknown type marked "fail if unknown always"; a reference count outside a v2 header or of another version. */
+  static bool
+  BadMessage(std::uint64_t type, std::uint64_t flags, bool v2, const Cursor & c, std::size_t p)
+  {
+    const bool known = type < 0x19 && type != 0x09; // 0x09 (bogus) exists only in HDF5's debug builds
+    const bool shareable = type == 0x01 || type == 0x03 || type == 0x04 || type == 0x05 || type == 0x0B || type == 0x0C;
+    return ((flags & 0x02) && (flags & 0x04)) || ((flags & 0x20) && (flags & 0x08)) ||
+           ((flags & 0x20) && !(flags & 0x10)) || ((flags & 0x40) && known && !shareable) ||
+           (!known && (flags & 0x80)) || (type == 0x16 && (!v2 || c.Get(p, 1) != 0));
+  }
+
   void
   Messages(const Bytes & b, std::size_t p, std::size_t end, bool v2, std::uint64_t flags,
            std::vector<std::pair<std::uint64_t, std::uint64_t>> & blocks, unsigned depth)
   {
     const Cursor      c(b, "an object header");
     const std::size_t headerSize = v2 ? ((flags & 0x04) ? 6 : 4) : 8;
-    while (end - p >= headerSize) // a shorter remainder is a gap (v2) or padding
+    while (end - p >= headerSize) // a shorter remainder is a gap (v2)
     {
       const auto type = v2 ? c.Get(p, 1) : c.Get(p, 2);
       const auto size = v2 ? c.Get(p + 1, 2) : c.Get(p + 2, 2);
       const auto mflags = v2 ? c.Get(p + 3, 1) : c.Get(p + 4, 1);
       p += headerSize;
-      if (size > end - p)
+      if (size > end - p || (!v2 && size % 8 != 0))
       {
         Fail("object header message of " + std::to_string(size) + " bytes runs past the end of its header");
+      }
+      if (BadMessage(type, mflags, v2, c, p))
+      {
+        Fail("object header message of type " + std::to_string(type) + " with bad flags or version");
       }
       const Bytes data(b.begin() + static_cast<std::ptrdiff_t>(p), b.begin() + static_cast<std::ptrdiff_t>(p + size));
       p += static_cast<std::size_t>(size);
@@ -418,6 +428,10 @@ private:
         continue; // a shared message: a reference, decoded by HDF5 against its own checks
       }
       this->Message(type, data, blocks, depth);
+    }
+    if (!v2 && p != end)
+    {
+      Fail("object header chunk not filled by its messages");
     }
   }
 
@@ -437,6 +451,7 @@ private:
           if (!this->Undefined(a))
           {
             this->Inside(a, 4, "dense link storage");
+            this->Claim(a, i == 0 ? 'F' : 'B');
           }
         }
         break;
@@ -645,6 +660,8 @@ private:
       Fail("local heap at address " + std::to_string(address) + " declares a data segment of " + std::to_string(size) +
            " bytes beyond the end of the file");
     }
+    this->Claim(address, 'H');
+    this->Claim(data, 'D');
     LocalHeap & heap = m_Heaps[address];
     heap.Data = this->Read(data, size, what);
     // The free list, which HDF5 follows without a bound: each block inside the segment, no cycle.
@@ -677,7 +694,7 @@ private:
   void
   GroupNode(std::uint64_t address, int level, const LocalHeap & heap, unsigned depth)
   {
-    if (!m_Nodes.insert(address).second)
+    if (!this->Claim(address, 'T'))
     {
       Fail("group B-tree nodes form a cycle (node at address " + std::to_string(address) + " reached twice)");
     }
@@ -733,7 +750,7 @@ private:
   void
   SymbolNode(std::uint64_t address, const LocalHeap & heap, unsigned depth)
   {
-    if (!m_Nodes.insert(address).second)
+    if (!this->Claim(address, 'N'))
     {
       Fail("symbol table nodes form a cycle (node at address " + std::to_string(address) + " reached twice)");
     }
@@ -765,8 +782,7 @@ private:
   unsigned                           m_L{ 8 };
   unsigned                           m_LeafK{ 4 };
   unsigned                           m_NodeK{ 16 };
-  std::set<std::uint64_t>            m_Headers;
-  std::set<std::uint64_t>            m_Nodes;
+  std::map<std::uint64_t, char>      m_Kinds;
   std::map<std::uint64_t, LocalHeap> m_Heaps;
 };
 } // namespace

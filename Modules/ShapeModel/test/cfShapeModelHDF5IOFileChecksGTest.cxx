@@ -113,8 +113,8 @@ DamagedReadError(const std::string & bytes, const std::string & name, const std:
 } // namespace
 
 /** Each structure HDF5 1.10 reads without a checksum, damaged as the fuzz harness found it (a local heap's size, a
- * name without its NUL, a B-tree's entry count, an address past the end, a cycle), is refused by the pre-check in
- * one line before HDF5 sees the file. */
+ * name without its NUL, a B-tree's entry count, a B-tree node its own child, an address past the end), is refused by
+ * the pre-check in one line before HDF5 sees the file. */
 TEST(ShapeModelHDF5IOFileChecks, RefusesDamagedOldFormatStructuresInOneLine)
 {
   const std::string good = Load(OldFormatFile());
@@ -150,7 +150,8 @@ TEST(ShapeModelHDF5IOFileChecks, RefusesDamagedOldFormatStructuresInOneLine)
                              })
               .find("not NUL-terminated"),
             std::string::npos);
-  // Group B-tree node: signature, type, level, entries used (at most 2K), siblings, keys and children.
+  // Group B-tree node: signature, type, level, entries used (at most 2K), siblings, keys and children; a child
+  // that is the node itself (a cycle HDF5's cache refuses, leaking memory).
   EXPECT_NE(DamagedReadError(good,
                              "cfHDF5FileChecksTreeEntries.h5",
                              "TREE",
@@ -160,7 +161,7 @@ TEST(ShapeModelHDF5IOFileChecks, RefusesDamagedOldFormatStructuresInOneLine)
   EXPECT_NE(
     DamagedReadError(
       good, "cfHDF5FileChecksTreeCycle.h5", "TREE", [](std::string & b, std::size_t at) { Put(b, at + 32, at, 8); })
-      .find("cycle"),
+      .find("two different structures at address " + std::to_string(good.find("TREE"))),
     std::string::npos);
   // Symbol-table node: its first entry's object header address (after the name offset) past the end.
   EXPECT_NE(DamagedReadError(good,
