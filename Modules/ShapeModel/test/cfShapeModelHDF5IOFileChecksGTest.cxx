@@ -170,6 +170,14 @@ TEST(ShapeModelHDF5IOFileChecks, RefusesDamagedOldFormatStructuresInOneLine)
                              [](std::string & b, std::size_t at) { Put(b, at + 16, 0x10000000, 8); })
               .find("beyond the end of the file"),
             std::string::npos);
+  // The root's object header (v1, after the superblock), its first message's flags: "was unknown" without "mark if
+  // unknown", which H5O_protect refuses after allocating the chunk it then leaks.
+  EXPECT_NE(DamagedReadError(good,
+                             "cfHDF5FileChecksMessageFlags.h5",
+                             "\x89HDF",
+                             [](std::string & b, std::size_t at) { b[at + 96 + 16 + 4] = 0x20; })
+              .find("bad flags"),
+            std::string::npos);
   // Superblock 0: the end-of-file address (after the base and free-space addresses) beyond the file's size.
   EXPECT_NE(DamagedReadError(good,
                              "cfHDF5FileChecksTruncated.h5",
