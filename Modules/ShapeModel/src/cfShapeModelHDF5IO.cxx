@@ -3,6 +3,7 @@
 #include "cfHDF5FileChecks.h"
 #include "cfMacro.h"
 #include "cfResourceLimits.h"
+#include "cfStringUtilities.h"
 
 #include <hdf5.h>
 
@@ -25,6 +26,9 @@ using RowMajorIndexMatrix = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::D
 /** The builder record as statismo writes it, and where CranioFace's first layout put it (still read). */
 constexpr const char * StatismoBuilderGroup = "/modelinfo/modelBuilder-0";
 constexpr const char * FirstLayoutBuilderGroup = "/modelinfo/builderInfo/builder_0";
+
+/** Long enough for the model's own paths; link names from a damaged file are cut there. */
+constexpr size_t MaximumQuotedPath = 200;
 
 /** H5Pset_link_phase_change's largest number of links a group keeps in its object header. */
 constexpr unsigned MaximumCompactLinks = 65535;
@@ -383,7 +387,8 @@ public:
   [[noreturn]] void
   Fail(const std::string & path, const std::string & problem) const
   {
-    cfThrowMacro(m_FileName << ": " << path << ": " << problem);
+    // Paths hold link names read from the file.
+    cfThrowMacro(m_FileName << ": " << QuoteInputBytes(path, MaximumQuotedPath) << ": " << problem);
   }
 
   std::vector<std::string>
@@ -439,7 +444,8 @@ private:
     }
     try
     {
-      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, memorySize), m_FileName + ": " + path);
+      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, memorySize),
+                                      m_FileName + ": " + QuoteInputBytes(path, MaximumQuotedPath));
     }
     catch (const std::length_error & e)
     {
@@ -698,7 +704,8 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   // statismo writes line meshes as POLYGON_MESH too; scalismo calls them LINE_MESH.
   if (datasetType != "POLYGON_MESH" && datasetType != "LINE_MESH")
   {
-    cfThrowMacro(fileName << ": the model describes '" << datasetType << "' data, not a polygon or line mesh");
+    cfThrowMacro(fileName << ": the model describes '" << QuoteInputBytes(datasetType)
+                          << "' data, not a polygon or line mesh");
   }
 
   // Representer mesh.
@@ -955,7 +962,7 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
     }
     catch (const itk::ExceptionObject & e)
     {
-      cfThrowMacro(fileName << ": " << e.GetDescription());
+      cfThrowMacro(fileName << ": " << QuoteInputBytes(e.GetDescription(), MaximumQuotedPath)); // names from the file
     }
   }
   if (extraGroups)
