@@ -490,7 +490,14 @@ private:
       H5free_memory(s);
       return out;
     }
-    const size_t      size = H5Tget_size(fileType);
+    const size_t size = H5Tget_size(fileType);
+    // A damaged datatype may declare any length; the file holds the string's bytes (never compressed).
+    if (size > m_FileSize)
+    {
+      this->Fail(path,
+                 "a string of " + ResourceLimits::FormatBytes(size) + " in a file of " +
+                   ResourceLimits::FormatBytes(m_FileSize) + " (damaged datatype)");
+    }
     std::vector<char> buffer(size + 1, '\0');
     Handle            mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), size);
