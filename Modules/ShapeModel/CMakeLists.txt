@@ -11,6 +11,7 @@ cf_add_module(ShapeModel
     src/cfPCAShapeModelEstimator.cxx
     src/cfGeneralizedProcrustesFilter.cxx
     src/cfShapeModelHDF5IO.cxx
+    src/cfHDF5FileChecks.cxx
     src/cfShapeModelModes.cxx
   DEPENDS Core
   ITK ITKCommon
@@ -30,6 +31,7 @@ cf_add_gtest(ShapeModel cfShapeModelGTests
     test/cfPCAShapeModelEstimatorGTest.cxx
     test/cfGeneralizedProcrustesFilterGTest.cxx
     test/cfShapeModelHDF5IOGTest.cxx
+    test/cfShapeModelHDF5IOFileChecksGTest.cxx
     test/cfShapeModelModesGTest.cxx
   LIBRARIES cfShapeModelTestData ${HDF5_C_LIBRARIES})
 if(TARGET cfShapeModelGTests)

@@ -1,7 +1,9 @@
 #include "cfShapeModelHDF5IO.h"
 
+#include "cfHDF5FileChecks.h"
 #include "cfMacro.h"
 #include "cfResourceLimits.h"
+#include "cfStringUtilities.h"
 
 #include <hdf5.h>
 
@@ -24,6 +26,12 @@ using RowMajorIndexMatrix = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::D
 /** The builder record as statismo writes it, and where CranioFace's first layout put it (still read). */
 constexpr const char * StatismoBuilderGroup = "/modelinfo/modelBuilder-0";
 constexpr const char * FirstLayoutBuilderGroup = "/modelinfo/builderInfo/builder_0";
+
+/** Long enough for the model's own paths; link names from a damaged file are cut there. */
+constexpr size_t MaximumQuotedPath = 200;
+
+/** H5Pset_link_phase_change's largest number of links a group keeps in its object header. */
+constexpr unsigned MaximumCompactLinks = 65535;
 
 /** HDF5's automatic error printing is switched off while we work: we report our own one-line errors.
  *
@@ -135,7 +143,12 @@ public:
   void
   Group(const std::string & path) override
   {
-    Handle g(H5Gcreate2(m_File, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    // Compact groups (links in the group's object header) up to HDF5's limit, never the dense storage (fractal heap)
+    // HDF5 1.8 switches to past 8 links: the read's pre-check follows link messages and verifies every object
+    // header's checksum, while HDF5 1.10 leaks memory on a damaged object header found through dense storage.
+    Handle create(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+    H5Pset_link_phase_change(create.get(), MaximumCompactLinks, MaximumCompactLinks);
+    Handle g(H5Gcreate2(m_File, path.c_str(), H5P_DEFAULT, create.get(), H5P_DEFAULT), H5Gclose);
     this->Check(g.ok(), path);
   }
 
@@ -374,7 +387,8 @@ public:
   [[noreturn]] void
   Fail(const std::string & path, const std::string & problem) const
   {
-    cfThrowMacro(m_FileName << ": " << path << ": " << problem);
+    // Paths hold link names read from the file.
+    cfThrowMacro(m_FileName << ": " << QuoteInputBytes(path, MaximumQuotedPath) << ": " << problem);
   }
 
   std::vector<std::string>
@@ -430,7 +444,8 @@ private:
     }
     try
     {
-      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, memorySize), m_FileName + ": " + path);
+      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, memorySize),
+                                      m_FileName + ": " + QuoteInputBytes(path, MaximumQuotedPath));
     }
     catch (const std::length_error & e)
     {
@@ -475,7 +490,14 @@ private:
       H5free_memory(s);
       return out;
     }
-    const size_t      size = H5Tget_size(fileType);
+    const size_t size = H5Tget_size(fileType);
+    // A damaged datatype may declare any length; the file holds the string's bytes (never compressed).
+    if (size > m_FileSize)
+    {
+      this->Fail(path,
+                 "a string of " + ResourceLimits::FormatBytes(size) + " in a file of " +
+                   ResourceLimits::FormatBytes(m_FileSize) + " (damaged datatype)");
+    }
     std::vector<char> buffer(size + 1, '\0');
     Handle            mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), size);
@@ -505,7 +527,11 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName, 
   const std::string        temporary = fileName + ".tmp" + std::to_string(static_cast<long>(::getpid()));
   ErrorSilencer            silence;
   {
-    Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    // The 1.8 format: checksummed metadata, so HDF5 itself refuses damage to our files' structures; HDF5 1.8 and
+    // later (statismo, scalismo) read it.
+    Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+    Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose);
     if (!file.ok())
     {
       cfThrowMacro(fileName << ": cannot create the file (folder missing or not writable?)");
@@ -655,6 +681,12 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   {
     cfThrowMacro(fileName << ": not an HDF5 file");
   }
+  // HDF5 1.10 trusts its old-format metadata (no checksums): damage there crashes the library, so it is walked first.
+  const std::string damage = detail::CheckHDF5File(fileName);
+  if (!damage.empty())
+  {
+    cfThrowMacro(fileName << ": damaged HDF5 file (" << damage << ")");
+  }
   Handle file(H5Fopen(fileName.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok())
   {
@@ -679,7 +711,8 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
   // statismo writes line meshes as POLYGON_MESH too; scalismo calls them LINE_MESH.
   if (datasetType != "POLYGON_MESH" && datasetType != "LINE_MESH")
   {
-    cfThrowMacro(fileName << ": the model describes '" << datasetType << "' data, not a polygon or line mesh");
+    cfThrowMacro(fileName << ": the model describes '" << QuoteInputBytes(datasetType)
+                          << "' data, not a polygon or line mesh");
   }
 
   // Representer mesh.
@@ -936,7 +969,7 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
     }
     catch (const itk::ExceptionObject & e)
     {
-      cfThrowMacro(fileName << ": " << e.GetDescription());
+      cfThrowMacro(fileName << ": " << QuoteInputBytes(e.GetDescription(), MaximumQuotedPath)); // names from the file
     }
   }
   if (extraGroups)
