@@ -86,9 +86,10 @@ ReadMarkupsJson(const std::string & path)
   {
     doc = nlohmann::json::parse(text);
   }
-  catch (const nlohmann::json::parse_error & e)
+  catch (const nlohmann::json::exception & e)
   {
-    // what() starts with "[json.exception.parse_error.101] ": keep only the readable part.
+    // Every nlohmann exception type (parse_error, out_of_range.406 "number overflow", ...) becomes one line naming
+    // the file. what() starts with "[json.exception.parse_error.101] ": keep only the readable part.
     std::string what = e.what();
     const auto  bracket = what.find("] ");
     cfThrowMacro(path << ": malformed JSON ("
@@ -98,32 +99,32 @@ ReadMarkupsJson(const std::string & path)
   {
     cfThrowMacro(path << ": not a Slicer markups file (no \"markups\" array)");
   }
-  const nlohmann::json * markup = nullptr;
-  for (const auto & m : doc["markups"])
+  try
   {
-    if (m.is_object() && m.value("type", std::string()) == "Fiducial")
-    {
-      markup = &m;
-      break;
-    }
-  }
-  if (markup == nullptr)
-  {
+    const nlohmann::json * markup = nullptr;
     for (const auto & m : doc["markups"])
     {
-      if (m.is_object() && m.contains("controlPoints"))
+      if (m.is_object() && m.value("type", std::string()) == "Fiducial")
       {
         markup = &m;
         break;
       }
     }
-  }
-  if (markup == nullptr)
-  {
-    cfThrowMacro(path << ": the markups file holds no point list");
-  }
-  try
-  {
+    if (markup == nullptr)
+    {
+      for (const auto & m : doc["markups"])
+      {
+        if (m.is_object() && m.contains("controlPoints"))
+        {
+          markup = &m;
+          break;
+        }
+      }
+    }
+    if (markup == nullptr)
+    {
+      cfThrowMacro(path << ": the markups file holds no point list");
+    }
     CoordinateSystem system = CoordinateSystem::LPS; // the schema's default
     if (markup->contains("coordinateSystem"))
     {

@@ -1050,35 +1050,66 @@ CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
   return "";
 }
 
+namespace
+{
+/* vtkSTLReader 9.1 (RequestData -> GetSTLFileType) decides ASCII vs binary with nothing but
+ * vtksys::SystemTools::DetectFileType(name) at its defaults (length 256, percent_bin 0.05): of the first 256 bytes,
+ * those outside 0x20..0x7F other than \n \r \t are "binary"; a share >= 5 % means binary, an empty file is
+ * "unknown" and read as binary (with a warning). A leading "solid" plays no part: an ASCII-looking file with a few
+ * control bytes is read as binary, its count at byte 80 trusted for the allocation. Mirrored exactly here. */
+bool
+VTKReadsSTLAsBinary(const std::string & bytes)
+{
+  const std::size_t length = std::min<std::size_t>(bytes.size(), 256);
+  if (length == 0)
+  {
+    return true; // FileTypeUnknown: "attempting binary"
+  }
+  std::size_t text = 0;
+  for (std::size_t i = 0; i < length; ++i)
+  {
+    const auto c = static_cast<unsigned char>(bytes[i]);
+    if ((c >= 0x20 && c <= 0x7F) || c == '\n' || c == '\r' || c == '\t')
+    {
+      ++text;
+    }
+  }
+  return static_cast<double>(length - text) / static_cast<double>(length) >= 0.05;
+}
+} // namespace
+
 std::string
 CheckSTLFile(const std::string & bytes, MeshFileCounts * counts)
 {
-  if (bytes.size() >= 84)
+  if (!VTKReadsSTLAsBinary(bytes))
   {
-    std::uint32_t count = 0;
-    std::memcpy(&count, bytes.data() + 80, 4); // little endian by the format, as on every platform we build
-    const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
-    if (expected == bytes.size())
+    // vtkSTLReader::ReadASCIISTL: a line parser that grows its arrays with what it reads.
+    const std::size_t first = bytes.find_first_not_of(" \t\n\v\f\r"); // ReadASCIISTL skips leading isspace
+    if (first == std::string::npos || bytes.compare(first, 5, "solid") != 0)
     {
-      if (counts != nullptr)
-      {
-        counts->Points = 3 * static_cast<std::uint64_t>(count); // STL shares no points
-        counts->Cells = count;
-      }
-      return "";
-    }
-    const bool looksAscii = bytes.compare(0, 5, "solid") == 0 && bytes.find("facet") != std::string::npos;
-    if (!looksAscii)
-    {
-      return expected > bytes.size()
-               ? "binary STL shorter than its " + std::to_string(count) + " triangles need (truncated)"
-               : std::string("neither binary STL (size does not match) nor ASCII STL");
+      return "not an ASCII STL (no \"solid\")";
     }
     return "";
   }
-  if (bytes.compare(0, 5, "solid") != 0)
+  // vtkSTLReader::ReadBinarySTL allocates max(int(count), (size - 84) / 50) triangles before reading (size - 84 in
+  // unsigned arithmetic, so a file under 84 bytes wraps): the count at byte 80 must be what the bytes hold.
+  if (bytes.size() < 84)
   {
-    return "too short for a binary STL and not an ASCII STL";
+    return "too short for a binary STL (" + std::to_string(bytes.size()) + " bytes, 84 at least)";
+  }
+  std::uint32_t count = 0;
+  std::memcpy(&count, bytes.data() + 80, 4); // little endian by the format, as on every platform we build
+  const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
+  if (expected != bytes.size())
+  {
+    return expected > bytes.size()
+             ? "binary STL shorter than its " + std::to_string(count) + " triangles need (truncated)"
+             : "binary STL longer than its " + std::to_string(count) + " triangles need (size does not match)";
+  }
+  if (counts != nullptr)
+  {
+    counts->Points = 3 * static_cast<std::uint64_t>(count); // STL shares no points
+    counts->Cells = count;
   }
   return "";
 }
