@@ -148,7 +148,7 @@ public:
     }
     char * end = nullptr;
     value = std::strtoll(word.c_str(), &end, 10);
-    return end != nullptr && *end == '\0';
+    return end == word.c_str() + word.size(); // all of it: a NUL inside the word is no end ("\0\0014" is not 0)
   }
 
   /** A number vtkDataReader reads: NaN and infinity, which strtod takes, it does not. */
@@ -162,7 +162,7 @@ public:
     }
     char *       end = nullptr;
     const double value = std::strtod(m_LastWord.c_str(), &end);
-    return end != nullptr && *end == '\0' && std::isfinite(value);
+    return end == m_LastWord.c_str() + m_LastWord.size() && std::isfinite(value); // embedded NUL: not a number
   }
 
   /** Reads one big-endian signed integer of `size` bytes (4 or 8) from binary data. */
@@ -965,7 +965,7 @@ CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
             }
             char *       end = nullptr;
             const double number = std::strtod(value.c_str(), &end);
-            if (end == value.c_str() || *end != '\0')
+            if (value.empty() || end != value.c_str() + value.size())
             {
               return where + ": '" + QuoteInputBytes(value, 20) + "' is not a number";
             }
@@ -1131,7 +1131,7 @@ CheckOBJFile(const std::string & bytes, MeshFileCounts * counts)
   auto                   isNumber = [](const std::string & word) {
     char * end = nullptr;
     std::strtod(word.c_str(), &end);
-    return !word.empty() && end != nullptr && *end == '\0';
+    return !word.empty() && end == word.c_str() + word.size();
   };
   auto parseIndex = [](const std::string & text, std::int64_t & value) {
     if (text.empty())
