@@ -8,6 +8,7 @@
 #include <vector>
 #include <cctype>
 #include <cstdint>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -599,7 +600,16 @@ CheckLegacyVTKFile(const std::string & bytes, MeshFileCounts * counts)
   {
     return "not a legacy VTK file (first line)";
   }
-  const bool fileVersion5 = version.find("Version 5") != std::string::npos;
+  // vtkDataReader::ReadHeader: sscanf(line, "# vtk DataFile Version %d.%d") must yield both numbers, else it warns
+  // and reads on as version 0.0, i.e. with the pre-5 cell layout whatever the file holds ("Version 5&1" with 5.1
+  // OFFSETS/CONNECTIVITY data then crashed vtkCellArray::AppendLegacyFormat). Major >= 5 selects the 5.1 layout.
+  int major = 0;
+  int minor = 0;
+  if (std::sscanf(version.c_str(), "# vtk DataFile Version %d.%d", &major, &minor) != 2)
+  {
+    return "unreadable file version '" + QuoteInputBytes(version, 60) + "'";
+  }
+  const bool fileVersion5 = major >= 5;
   std::transform(encoding.begin(), encoding.end(), encoding.begin(), ::tolower);
   const bool binary = encoding.rfind("binary", 0) == 0;
   if (!binary && encoding.rfind("ascii", 0) != 0)
