@@ -800,7 +800,27 @@ ReadCount(const unsigned char * p, int size, bool bigEndian, bool isSigned)
 std::string
 CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
 {
-  const std::size_t headerEnd = bytes.find("end_header");
+  // vtkPLY::ply_read ends the header at the first line whose first word is exactly "end_header" (get_words splits
+  // at spaces and tabs): "end_header" inside another line (an obj_info text) or glued to more ("end_header40")
+  // does not end it. Finding it as a substring let through files whose header VTK read on past it (then freeing
+  // garbage in ply_close).
+  std::size_t headerEnd = std::string::npos;
+  for (std::size_t lineStart = 0; lineStart < bytes.size() && lineStart <= (1u << 20);)
+  {
+    const std::size_t first = bytes.find_first_not_of(" \t", lineStart);
+    if (first != std::string::npos && bytes.compare(first, 10, "end_header") == 0 &&
+        (first + 10 == bytes.size() || std::strchr(" \t\r\n", bytes[first + 10]) != nullptr))
+    {
+      headerEnd = lineStart;
+      break;
+    }
+    const std::size_t newline = bytes.find('\n', lineStart);
+    if (newline == std::string::npos)
+    {
+      break;
+    }
+    lineStart = newline + 1;
+  }
   if (bytes.compare(0, 3, "ply") != 0 || headerEnd == std::string::npos || headerEnd > (1u << 20))
   {
     return "no PLY header (missing 'ply' or 'end_header')";
