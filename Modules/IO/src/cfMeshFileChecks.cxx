@@ -901,7 +901,12 @@ CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
       return "unknown header line '" + QuoteInputBytes(line, 40) + "'";
     }
   }
-  // vtkPLYReader assumes what it looks for is there (a face element without vertex indices crashes it).
+  // vtkPLYReader assumes what it looks for is there (a face element without vertex indices crashes it, and so does
+  // a file without a "vertex" element: find_element's result is used unchecked).
+  if (std::none_of(elements.begin(), elements.end(), [](const PLYElement & e) { return e.Name == "vertex"; }))
+  {
+    return "no vertex element";
+  }
   for (const auto & element : elements)
   {
     auto has = [&element](const char * name, bool list) {
@@ -1220,7 +1225,10 @@ CheckOBJFile(const std::string & bytes, MeshFileCounts * counts)
         const std::string a = word.substr(0, slash1);
         const std::string b = slash1 == std::string::npos ? "" : word.substr(slash1 + 1, slash2 - slash1 - 1);
         const std::string c = slash2 == std::string::npos ? "" : word.substr(slash2 + 1);
-        if (!parseIndex(a, r.Vertex) || r.Vertex == 0 || !parseIndex(b, r.Texture) || !parseIndex(c, r.Normal))
+        // A reference ending in '/' ("12/", "12//") crashes vtkOBJReader 9.1 (it then expects the index the slash
+        // announces); only "v//vn" may leave the texture index out.
+        if (word.back() == '/' || !parseIndex(a, r.Vertex) || r.Vertex == 0 || !parseIndex(b, r.Texture) ||
+            !parseIndex(c, r.Normal))
         {
           return where + ": bad index '" + QuoteInputBytes(word, 30) + "' (positive indices expected)";
         }
