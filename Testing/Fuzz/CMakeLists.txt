@@ -46,5 +46,8 @@ foreach(_h IN LISTS CRANIOFACE_FUZZ_HARNESSES)
     list(PREPEND _inputs ${CMAKE_CURRENT_SOURCE_DIR}/Regressions/${_h})
   endif()
   add_test(NAME Fuzz.${_h} COMMAND cfFuzz_${_h} ${_run} ${_inputs})
-  set_tests_properties(Fuzz.${_h} PROPERTIES FIXTURES_REQUIRED CfFuzzSeeds LABELS Fuzz)
+  # The suppressions of the libraries' own leaks (Testing/Sanitizers/lsan.supp) also when ctest runs without the
+  # cranioface script's environment; harmless in a build without sanitizers.
+  set_tests_properties(Fuzz.${_h} PROPERTIES FIXTURES_REQUIRED CfFuzzSeeds LABELS Fuzz
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/Testing/Sanitizers/lsan.supp:print_suppressions=0")
 endforeach()

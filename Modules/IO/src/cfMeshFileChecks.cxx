@@ -8,6 +8,7 @@
 #include <vector>
 #include <cctype>
 #include <cstdint>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -148,7 +149,7 @@ public:
     }
     char * end = nullptr;
     value = std::strtoll(word.c_str(), &end, 10);
-    return end != nullptr && *end == '\0';
+    return end == word.c_str() + word.size(); // all of it: a NUL inside the word is no end ("\0\0014" is not 0)
   }
 
   /** A number vtkDataReader reads: NaN and infinity, which strtod takes, it does not. */
@@ -162,7 +163,7 @@ public:
     }
     char *       end = nullptr;
     const double value = std::strtod(m_LastWord.c_str(), &end);
-    return end != nullptr && *end == '\0' && std::isfinite(value);
+    return end == m_LastWord.c_str() + m_LastWord.size() && std::isfinite(value); // embedded NUL: not a number
   }
 
   /** Reads one big-endian signed integer of `size` bytes (4 or 8) from binary data. */
@@ -599,7 +600,16 @@ CheckLegacyVTKFile(const std::string & bytes, MeshFileCounts * counts)
   {
     return "not a legacy VTK file (first line)";
   }
-  const bool fileVersion5 = version.find("Version 5") != std::string::npos;
+  // vtkDataReader::ReadHeader: sscanf(line, "# vtk DataFile Version %d.%d") must yield both numbers, else it warns
+  // and reads on as version 0.0, i.e. with the pre-5 cell layout whatever the file holds ("Version 5&1" with 5.1
+  // OFFSETS/CONNECTIVITY data then crashed vtkCellArray::AppendLegacyFormat). Major >= 5 selects the 5.1 layout.
+  int major = 0;
+  int minor = 0;
+  if (std::sscanf(version.c_str(), "# vtk DataFile Version %d.%d", &major, &minor) != 2)
+  {
+    return "unreadable file version '" + QuoteInputBytes(version, 60) + "'";
+  }
+  const bool fileVersion5 = major >= 5;
   std::transform(encoding.begin(), encoding.end(), encoding.begin(), ::tolower);
   const bool binary = encoding.rfind("binary", 0) == 0;
   if (!binary && encoding.rfind("ascii", 0) != 0)
@@ -790,7 +800,27 @@ ReadCount(const unsigned char * p, int size, bool bigEndian, bool isSigned)
 std::string
 CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
 {
-  const std::size_t headerEnd = bytes.find("end_header");
+  // vtkPLY::ply_read ends the header at the first line whose first word is exactly "end_header" (get_words splits
+  // at spaces and tabs): "end_header" inside another line (an obj_info text) or glued to more ("end_header40")
+  // does not end it. Finding it as a substring let through files whose header VTK read on past it (then freeing
+  // garbage in ply_close).
+  std::size_t headerEnd = std::string::npos;
+  for (std::size_t lineStart = 0; lineStart < bytes.size() && lineStart <= (1u << 20);)
+  {
+    const std::size_t first = bytes.find_first_not_of(" \t", lineStart);
+    if (first != std::string::npos && bytes.compare(first, 10, "end_header") == 0 &&
+        (first + 10 == bytes.size() || std::strchr(" \t\r\n", bytes[first + 10]) != nullptr))
+    {
+      headerEnd = lineStart;
+      break;
+    }
+    const std::size_t newline = bytes.find('\n', lineStart);
+    if (newline == std::string::npos)
+    {
+      break;
+    }
+    lineStart = newline + 1;
+  }
   if (bytes.compare(0, 3, "ply") != 0 || headerEnd == std::string::npos || headerEnd > (1u << 20))
   {
     return "no PLY header (missing 'ply' or 'end_header')";
@@ -871,7 +901,12 @@ CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
       return "unknown header line '" + QuoteInputBytes(line, 40) + "'";
     }
   }
-  // vtkPLYReader assumes what it looks for is there (a face element without vertex indices crashes it).
+  // vtkPLYReader assumes what it looks for is there (a face element without vertex indices crashes it, and so does
+  // a file without a "vertex" element: find_element's result is used unchecked).
+  if (std::none_of(elements.begin(), elements.end(), [](const PLYElement & e) { return e.Name == "vertex"; }))
+  {
+    return "no vertex element";
+  }
   for (const auto & element : elements)
   {
     auto has = [&element](const char * name, bool list) {
@@ -965,7 +1000,7 @@ CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
             }
             char *       end = nullptr;
             const double number = std::strtod(value.c_str(), &end);
-            if (end == value.c_str() || *end != '\0')
+            if (value.empty() || end != value.c_str() + value.size())
             {
               return where + ": '" + QuoteInputBytes(value, 20) + "' is not a number";
             }
@@ -1050,35 +1085,66 @@ CheckPLYFile(const std::string & bytes, MeshFileCounts * counts)
   return "";
 }
 
+namespace
+{
+/* vtkSTLReader 9.1 (RequestData -> GetSTLFileType) decides ASCII vs binary with nothing but
+ * vtksys::SystemTools::DetectFileType(name) at its defaults (length 256, percent_bin 0.05): of the first 256 bytes,
+ * those outside 0x20..0x7F other than \n \r \t are "binary"; a share >= 5 % means binary, an empty file is
+ * "unknown" and read as binary (with a warning). A leading "solid" plays no part: an ASCII-looking file with a few
+ * control bytes is read as binary, its count at byte 80 trusted for the allocation. Mirrored exactly here. */
+bool
+VTKReadsSTLAsBinary(const std::string & bytes)
+{
+  const std::size_t length = std::min<std::size_t>(bytes.size(), 256);
+  if (length == 0)
+  {
+    return true; // FileTypeUnknown: "attempting binary"
+  }
+  std::size_t text = 0;
+  for (std::size_t i = 0; i < length; ++i)
+  {
+    const auto c = static_cast<unsigned char>(bytes[i]);
+    if ((c >= 0x20 && c <= 0x7F) || c == '\n' || c == '\r' || c == '\t')
+    {
+      ++text;
+    }
+  }
+  return static_cast<double>(length - text) / static_cast<double>(length) >= 0.05;
+}
+} // namespace
+
 std::string
 CheckSTLFile(const std::string & bytes, MeshFileCounts * counts)
 {
-  if (bytes.size() >= 84)
+  if (!VTKReadsSTLAsBinary(bytes))
   {
-    std::uint32_t count = 0;
-    std::memcpy(&count, bytes.data() + 80, 4); // little endian by the format, as on every platform we build
-    const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
-    if (expected == bytes.size())
+    // vtkSTLReader::ReadASCIISTL: a line parser that grows its arrays with what it reads.
+    const std::size_t first = bytes.find_first_not_of(" \t\n\v\f\r"); // ReadASCIISTL skips leading isspace
+    if (first == std::string::npos || bytes.compare(first, 5, "solid") != 0)
     {
-      if (counts != nullptr)
-      {
-        counts->Points = 3 * static_cast<std::uint64_t>(count); // STL shares no points
-        counts->Cells = count;
-      }
-      return "";
-    }
-    const bool looksAscii = bytes.compare(0, 5, "solid") == 0 && bytes.find("facet") != std::string::npos;
-    if (!looksAscii)
-    {
-      return expected > bytes.size()
-               ? "binary STL shorter than its " + std::to_string(count) + " triangles need (truncated)"
-               : std::string("neither binary STL (size does not match) nor ASCII STL");
+      return "not an ASCII STL (no \"solid\")";
     }
     return "";
   }
-  if (bytes.compare(0, 5, "solid") != 0)
+  // vtkSTLReader::ReadBinarySTL allocates max(int(count), (size - 84) / 50) triangles before reading (size - 84 in
+  // unsigned arithmetic, so a file under 84 bytes wraps): the count at byte 80 must be what the bytes hold.
+  if (bytes.size() < 84)
   {
-    return "too short for a binary STL and not an ASCII STL";
+    return "too short for a binary STL (" + std::to_string(bytes.size()) + " bytes, 84 at least)";
+  }
+  std::uint32_t count = 0;
+  std::memcpy(&count, bytes.data() + 80, 4); // little endian by the format, as on every platform we build
+  const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
+  if (expected != bytes.size())
+  {
+    return expected > bytes.size()
+             ? "binary STL shorter than its " + std::to_string(count) + " triangles need (truncated)"
+             : "binary STL longer than its " + std::to_string(count) + " triangles need (size does not match)";
+  }
+  if (counts != nullptr)
+  {
+    counts->Points = 3 * static_cast<std::uint64_t>(count); // STL shares no points
+    counts->Cells = count;
   }
   return "";
 }
@@ -1100,7 +1166,7 @@ CheckOBJFile(const std::string & bytes, MeshFileCounts * counts)
   auto                   isNumber = [](const std::string & word) {
     char * end = nullptr;
     std::strtod(word.c_str(), &end);
-    return !word.empty() && end != nullptr && *end == '\0';
+    return !word.empty() && end == word.c_str() + word.size();
   };
   auto parseIndex = [](const std::string & text, std::int64_t & value) {
     if (text.empty())
@@ -1159,7 +1225,10 @@ CheckOBJFile(const std::string & bytes, MeshFileCounts * counts)
         const std::string a = word.substr(0, slash1);
         const std::string b = slash1 == std::string::npos ? "" : word.substr(slash1 + 1, slash2 - slash1 - 1);
         const std::string c = slash2 == std::string::npos ? "" : word.substr(slash2 + 1);
-        if (!parseIndex(a, r.Vertex) || r.Vertex == 0 || !parseIndex(b, r.Texture) || !parseIndex(c, r.Normal))
+        // A reference ending in '/' ("12/", "12//") crashes vtkOBJReader 9.1 (it then expects the index the slash
+        // announces); only "v//vn" may leave the texture index out.
+        if (word.back() == '/' || !parseIndex(a, r.Vertex) || r.Vertex == 0 || !parseIndex(b, r.Texture) ||
+            !parseIndex(c, r.Normal))
         {
           return where + ": bad index '" + QuoteInputBytes(word, 30) + "' (positive indices expected)";
         }
