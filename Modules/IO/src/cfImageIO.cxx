@@ -619,7 +619,9 @@ ReadCheckedInformation(const std::string & path, const std::string & seriesUID, 
   ImageInformation info;
   if (IsFolder(path))
   {
-    const auto series = ChooseDICOMSeries(path, seriesUID);
+    // GDCM prints its own errors ("Serious bug" for some damaged slices) on stderr, outside ITK's output window.
+    CapturedStderr capture;
+    const auto     series = ChooseDICOMSeries(path, seriesUID);
     using SeriesReaderType = itk::ImageSeriesReader<itk::Image<float, 3>>;
     auto io = itk::GDCMImageIO::New();
     auto reader = SeriesReaderType::New();
@@ -658,6 +660,7 @@ ReadCheckedInformation(const std::string & path, const std::string & seriesUID, 
       const QuietGDCM quiet;
       CheckDICOMSliceGaps(path, info.FileNames, normal);
     }
+    WarnPrinted(path, capture.Take());
     repaired = CheckInformation(info, path, warn);
     return info;
   }
