@@ -265,7 +265,9 @@ ExpectOneLineFailure(const fs::path & model, const fs::path & cranium)
   EXPECT_NE(r.rc, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find(model.string()), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("HDF5"), std::string::npos) << r.err;
+  // HDF5's own printing (its error stack, or its exit-time list of open objects), not our "damaged HDF5 file".
+  EXPECT_EQ(r.err.find("HDF5-DIAG"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("infinite loop"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -273,8 +275,9 @@ TEST_F(ShapeModelCLI, ReconstructFaceDamagedModelDatasetIsOneLineUpToExit)
 {
   const fs::path model = Work / "model.h5";
   ASSERT_EQ(RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + model.string()).rc, 0);
-  // The fuzzer's damage, minimised: the size field of a calibration dataset's object header (HDF5's version 1
-  // layout: version, reserved, message count, reference count, then the header size at byte 8).
+  // The fuzzer's damage, minimised: a byte of a calibration dataset's object header. Our files are written in
+  // HDF5's 1.8 format, whose object headers ('OHDR', version 2) carry a checksum: one byte after the signature.
+  // An old-format (version 1) header has no checksum: its size field (byte 8) is damaged instead.
   haddr_t address = HADDR_UNDEF;
   {
     const hid_t f = H5Fopen(model.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -291,8 +294,15 @@ TEST_F(ShapeModelCLI, ReconstructFaceDamagedModelDatasetIsOneLineUpToExit)
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   ASSERT_LT(address + 8, bytes.size());
-  ASSERT_EQ(bytes[address], 1) << "the object header is not HDF5's version 1 layout";
-  bytes[address + 8] = static_cast<char>(bytes[address + 8] ^ 0xff);
+  if (bytes.compare(address, 4, "OHDR") == 0)
+  {
+    bytes[address + 6] = static_cast<char>(bytes[address + 6] ^ 0xff);
+  }
+  else
+  {
+    ASSERT_EQ(bytes[address], 1) << "the object header is neither HDF5's version 1 nor version 2 layout";
+    bytes[address + 8] = static_cast<char>(bytes[address + 8] ^ 0xff);
+  }
   const fs::path damaged = Work / "model-damaged.h5";
   std::ofstream(damaged, std::ios::binary) << bytes;
   ExpectOneLineFailure(damaged, Work / "cohort/subject_00/cranium.vtk");
