@@ -1,5 +1,7 @@
 #include "cfImageIO.h"
 
+#include "cfCapturedStderr.h"
+
 #include "cfImageFileChecks.h"
 #include "cfMacro.h"
 #include "cfResourceLimits.h"
@@ -81,72 +83,6 @@ ShortMessage(const itk::ExceptionObject & e)
   }
   return first.empty() ? std::string("unknown error") : first;
 }
-
-/** What ITK's image IOs write on stderr during a read, taken from fd 2: MetaIO prints with std::cerr, NIfTI's
- * library with fprintf(stderr), VNL (the NIfTI IO's SVD of the direction) with std::cerr, none of them through
- * ITK's output window. A reader reports one line, so the text becomes part of the error when the read fails,
- * and a one-line warning when it succeeds. fd 2 is process-wide: this is not safe against another thread
- * printing (or reading an image) at the same time; our programs read images one at a time, never concurrently
- * within one process. fd 2 is restored on every path (Take, or the destructor during an exception). */
-class CapturedStderr
-{
-public:
-  CapturedStderr()
-  {
-    std::fflush(stderr);
-    std::cerr.flush();
-    m_Capture = ::memfd_create("cfImageIO-stderr", 0);
-    m_Saved = m_Capture >= 0 ? ::dup(2) : -1;
-    if (m_Saved < 0 || ::dup2(m_Capture, 2) < 0)
-    {
-      Close(); // no capture: the read prints as it would without us
-    }
-  }
-  ~CapturedStderr() { Take(); }
-  CapturedStderr(const CapturedStderr &) = delete;
-  CapturedStderr &
-  operator=(const CapturedStderr &) = delete;
-
-  /** Restores fd 2 and returns what was written on it, made one line and safe to print (empty if nothing). */
-  std::string
-  Take()
-  {
-    if (m_Saved < 0)
-    {
-      return "";
-    }
-    std::fflush(stderr);
-    std::cerr.flush();
-    ::dup2(m_Saved, 2);
-    const off_t size = ::lseek(m_Capture, 0, SEEK_END);
-    std::string text(size > 0 ? static_cast<std::size_t>(std::min<off_t>(size, 4096)) : 0, '\0');
-    if (!text.empty() && ::pread(m_Capture, text.data(), text.size(), 0) < 0)
-    {
-      text.clear();
-    }
-    Close();
-    return QuoteInputBytes(OneLine(text), 200);
-  }
-
-private:
-  void
-  Close()
-  {
-    if (m_Saved >= 0)
-    {
-      ::close(m_Saved);
-    }
-    if (m_Capture >= 0)
-    {
-      ::close(m_Capture);
-    }
-    m_Saved = -1;
-    m_Capture = -1;
-  }
-
-  int m_Capture{ -1 };
-  int m_Saved{ -1 };
-};
 
 /** " (the reader printed: ...)" for an error message, or nothing. */
 std::string

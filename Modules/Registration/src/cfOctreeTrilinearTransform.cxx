@@ -1,5 +1,6 @@
 #include "cfOctreeTrilinearTransform.h"
 
+#include "cfCapturedStderr.h"
 #include "cfMacro.h"
 #include "cfStringUtilities.h"
 
@@ -857,71 +858,6 @@ OctreeTrilinearTransform::RegisterWithTransformFactory()
 
 namespace
 {
-/** What ITK's transform IOs write on fd 2 during a read (the HDF5 library prints its error stack with
- * fprintf(stderr) when ITK's HDF5TransformIO meets a damaged file), captured to become part of the one-line
- * error. fd 2 is process-wide: not safe against another thread printing at the same time; our programs read
- * transforms one at a time, never concurrently within one process. fd 2 is restored on every path (Take, or the
- * destructor during an exception). cfImageIO.cxx has the same capture for the image readers. */
-class CapturedStderr
-{
-public:
-  CapturedStderr()
-  {
-    std::fflush(stderr);
-    std::cerr.flush();
-    m_Capture = ::memfd_create("cfTransformIO-stderr", 0);
-    m_Saved = m_Capture >= 0 ? ::dup(2) : -1;
-    if (m_Saved < 0 || ::dup2(m_Capture, 2) < 0)
-    {
-      Close();
-    }
-  }
-  ~CapturedStderr() { Take(); }
-  CapturedStderr(const CapturedStderr &) = delete;
-  CapturedStderr &
-  operator=(const CapturedStderr &) = delete;
-
-  /** Restores fd 2; what was written on it, one line and safe to print (empty if nothing). */
-  std::string
-  Take()
-  {
-    if (m_Saved < 0)
-    {
-      return "";
-    }
-    std::fflush(stderr);
-    std::cerr.flush();
-    ::dup2(m_Saved, 2);
-    const off_t size = ::lseek(m_Capture, 0, SEEK_END);
-    std::string text(size > 0 ? static_cast<std::size_t>(std::min<off_t>(size, 4096)) : 0, '\0');
-    if (!text.empty() && ::pread(m_Capture, text.data(), text.size(), 0) < 0)
-    {
-      text.clear();
-    }
-    Close();
-    return QuoteInputBytes(OneLine(text), 200);
-  }
-
-private:
-  void
-  Close()
-  {
-    if (m_Saved >= 0)
-    {
-      ::close(m_Saved);
-    }
-    if (m_Capture >= 0)
-    {
-      ::close(m_Capture);
-    }
-    m_Saved = -1;
-    m_Capture = -1;
-  }
-
-  int m_Capture{ -1 };
-  int m_Saved{ -1 };
-};
-
 /** Refuses a text transform file (.tfm, .txt) naming a transform type other than `expected` (ours, which
  * ReadFromFile would refuse after ITK read it anyway), before ITK parses it. ITK 5.2's
  * TransformIOBaseTemplate::CreateTransform asks the object factories for any class name and, when the object they
