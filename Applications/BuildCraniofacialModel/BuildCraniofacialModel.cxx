@@ -29,6 +29,7 @@ main(int argc, char * argv[])
   m.AddBoolean("groundTruth", "Ground-truth meshes")
     .LongFlag("groundTruth")
     .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
+  cf::cli::AddCohortCovariatesOption(m);
 
   cf::cli::AddModelOptions(m);
 
@@ -60,17 +61,22 @@ main(int argc, char * argv[])
                      { "Calibrate face prediction", 10 },
                      { "Write model", 1 } });
     ctx.StartStage("Read cohort", "Subject meshes");
-    cf::ShapeSampleSet::Pointer samples = cf::ReadCraniofacialCohort(
-      ctx.GetString("cohortDirectory"), ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
+    const std::string           cohort = ctx.GetString("cohortDirectory");
+    cf::ShapeSampleSet::Pointer samples =
+      cf::ReadCraniofacialCohort(cohort, ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
+    const cf::CohortCovariates covariates =
+      cf::cli::ReadCohortCovariates(ctx, cf::ListCraniofacialCohortSubjects(cohort));
     ctx.EndStage();
 
     const cf::CraniofacialModelOptions options = cf::cli::GetModelOptions(ctx);
     const cf::CraniofacialModelResult  result = cf::BuildCraniofacialShapeModel(
-      samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
+      samples, covariates.Values, options, [&ctx](itk::Object * o, const std::string & stage) {
+        ctx.Observe(o, stage);
+      });
     cf::ShapeModel * model = result.Model;
 
     ctx.StartStage("Write model");
-    cf::FacePredictionCalibrationHDF5IO::Write(model, result.Calibration, ctx.OutputPath("outputModel"));
+    cf::FacePredictionCalibrationHDF5IO::Write(model, result.GetFileContents(), ctx.OutputPath("outputModel"));
     ctx.EndStage();
 
     const double retained = result.RetainedVarianceFraction;
@@ -79,6 +85,15 @@ main(int argc, char * argv[])
     ctx.SetReturn("retainedVarianceFraction", retained);
     std::cout << "BuildCraniofacialModel: " << samples->GetNumberOfSubjects() << " subjects, "
               << model->GetNumberOfModes() << " modes, " << retained * 100.0 << " % of the variance" << std::endl;
+    if (result.Covariates)
+    {
+      std::cout << "  covariates from " << covariates.Source << ": " << *result.Covariates << std::endl;
+    }
+    if (!result.CovariateNote.empty())
+    {
+      std::cerr << "BuildCraniofacialModel: warning: " << covariates.Source << ": " << result.CovariateNote
+                << std::endl;
+    }
     if (result.Calibration)
     {
       const auto & c = *result.Calibration;
@@ -88,6 +103,18 @@ main(int argc, char * argv[])
                 << " mm (least squares " << c.LeastSquaresMeanError << " mm), noise variance " << c.NoiseVariance
                 << " mm², uncertainty scale " << c.UncertaintyScale << ", " << c.FractionWithin2Sd * 100.0
                 << " % of vertices within 2 sd" << std::endl;
+      for (size_t i = 1; i < result.Calibrations.size(); ++i)
+      {
+        const auto & g = result.Calibrations[i];
+        std::cout << "    given";
+        for (const auto & name : g.KnownCovariates)
+        {
+          std::cout << ' ' << name;
+        }
+        std::cout << ": mean error " << g.MeanError << " mm, noise variance " << g.NoiseVariance
+                  << " mm², uncertainty scale " << g.UncertaintyScale << ", " << g.FractionWithin2Sd * 100.0
+                  << " % within 2 sd" << std::endl;
+      }
     }
     else
     {

@@ -84,7 +84,9 @@ main(int argc, char * argv[])
                  "Writes into the output folder: reconstruction_error_vs_modes.csv, loo_per_subject.csv (with one "
                  "mean_error_<region> column per face Region label), loo_summary.csv, compactness.csv, "
                  "generalization.csv, specificity.csv and mean_loo_error.vtk (point data MeanError, "
-                 "MeanPredictedStd). The folder appears complete or not at all. For 3D Slicer, the per-subject and "
+                 "MeanPredictedStd); with covariates (sex, age, BMI: --covariates or the cohort's own) also "
+                 "loo_covariates.csv, the leave-one-out error given each alone and all together. The folder appears "
+                 "complete or not at all. For 3D Slicer, the per-subject and "
                  "per-region leave-one-out tables and the error mesh are outputs of their own (give at least one "
                  "output).")
     .Contributor("CranioFace developers")
@@ -115,6 +117,7 @@ main(int argc, char * argv[])
   m.AddBoolean("groundTruth", "Ground-truth meshes")
     .LongFlag("groundTruth")
     .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
+  cf::cli::AddCohortCovariatesOption(m);
 
   cf::cli::AddModelOptions(m);
   m.Group("Prediction", "Leave-one-out face prediction, as ReconstructFace predicts");
@@ -139,6 +142,8 @@ main(int argc, char * argv[])
   m.AddReturnDouble("looMeanError", "Leave-one-out face error (mm)");
   m.AddReturnDouble("meanFaceLooError", "Leave-one-out error of the mean face (mm)");
   m.AddReturnDouble("looWithin2Sd", "Fraction of face vertices within 2 predicted std");
+  m.AddReturnDouble("looMeanErrorGivenCovariates",
+                    "Leave-one-out face error given all the covariates (mm; -1 = the cohort has none)");
 
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
     // Leave-one-out runs a reconstructor per subject: its calibration warnings would repeat for each.
@@ -158,8 +163,11 @@ main(int argc, char * argv[])
                      { "Specificity", 3 },
                      { "Leave-one-out face prediction", 20 } });
     ctx.StartStage("Read cohort", "Subject meshes");
-    cf::ShapeSampleSet::Pointer samples = cf::ReadCraniofacialCohort(
-      ctx.GetString("cohortDirectory"), ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
+    const std::string           cohort = ctx.GetString("cohortDirectory");
+    cf::ShapeSampleSet::Pointer samples =
+      cf::ReadCraniofacialCohort(cohort, ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
+    const cf::CohortCovariates covariates =
+      cf::cli::ReadCohortCovariates(ctx, cf::ListCraniofacialCohortSubjects(cohort));
     ctx.EndStage();
 
     // Aligned once on the whole cohort, as in the paper; each left-out model is calibrated on its own below.
@@ -172,7 +180,9 @@ main(int argc, char * argv[])
                                        << " subjects for leave-one-out models, the cohort has " << n);
     }
     const cf::CraniofacialModelResult built = cf::BuildCraniofacialShapeModel(
-      samples, options, [&ctx](itk::Object * o, const std::string & stage) { ctx.Observe(o, stage); });
+      samples, covariates.Values, options, [&ctx](itk::Object * o, const std::string & stage) {
+        ctx.Observe(o, stage);
+      });
     const cf::ShapeSampleSet &    aligned = *built.AlignedSamples;
     const cf::ShapeModel::Pointer model = built.Model;
     // Evaluation needs the samples on the model's representer (a subset under minimal fitting volume).
@@ -218,10 +228,20 @@ main(int argc, char * argv[])
                 << " subjects are too few to calibrate each left-out model; using the reconstructor's in-sample "
                    "choice\n";
     }
+    // With covariates: the skull alone, each covariate alone and all together, from the same left-out models.
+    const auto sets = built.Covariates && method == "posterior" ? cf::EvaluatedCovariateSets(built.Covariates->Names)
+                                                                : std::vector<std::vector<std::string>>{ {} };
     ctx.StartStage("Leave-one-out face prediction");
-    cf::FacePredictionEvaluation loo =
-      cf::EvaluateLeaveOneOutFacePrediction(aligned, looEstimator, reconstructor, folds);
+    const auto evaluations = cf::EvaluateLeaveOneOutFacePrediction(
+      aligned, covariates.Values, sets, looEstimator, reconstructor, folds, options.CovariateNoiseVariance);
+    const cf::FacePredictionEvaluation & loo = evaluations.front();
     ctx.EndStage();
+    ctx.SetReturn("looMeanErrorGivenCovariates",
+                  sets.size() > 1 ? evaluations.back().Summary.GetNumber(0, "mean_error_mm") : -1.0);
+    if (folder && sets.size() > 1)
+    {
+      cf::CovariateEvaluationTable(sets, evaluations).Write((out / "loo_covariates.csv").string());
+    }
     if (folder)
     {
       loo.PerSubject.Write((out / "loo_per_subject.csv").string());
@@ -255,7 +275,13 @@ main(int argc, char * argv[])
     }
     ctx.SetReturn("looWithin2Sd", within);
     std::cout << "EvaluateCraniofacialModel: " << n << " subjects, leave-one-out face error " << looError
-              << " mm (mean face " << meanFaceError << " mm)" << std::endl;
+              << " mm (mean face " << meanFaceError << " mm)";
+    if (sets.size() > 1)
+    {
+      std::cout << ", given " << (sets.size() > 2 ? "all the covariates" : sets.back().front()) << " "
+                << evaluations.back().Summary.GetNumber(0, "mean_error_mm") << " mm";
+    }
+    std::cout << std::endl;
     return 0;
   });
 }

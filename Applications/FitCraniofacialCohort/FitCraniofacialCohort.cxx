@@ -9,6 +9,7 @@
 #include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfMacro.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -52,6 +53,7 @@ main(int argc, char * argv[])
     .Output()
     .FileExtensions(".h5")
     .Description("Optional: the skull-face model (BuildCraniofacialModel's defaults) of the subjects fitted");
+  cf::cli::AddCohortCovariatesOption(m);
   m.AddBoolean("useLandmarks", "Use subject landmarks")
     .LongFlag("useLandmarks")
     .Description("Guide the fits with each subject's landmarks.mrk.json (or <name>.mrk.json beside a CT file) when "
@@ -161,6 +163,27 @@ main(int argc, char * argv[])
                 << (failed ? " (see " + out + "/failures.csv)" : std::string()) << std::endl;
     }
 
+    // The subjects' covariates (--covariates, or HeadPhantom's subject.json) go beside the fits, where
+    // BuildCraniofacialModel finds them.
+    std::vector<std::string> sources, names;
+    for (const auto & o : fitter->GetOutcomes())
+    {
+      if (o.Status != Status::Failed)
+      {
+        const auto it = std::find_if(
+          subjects.begin(), subjects.end(), [&o](const cf::CraniofacialCohortSubject & s) { return s.Name == o.Name; });
+        sources.push_back(it != subjects.end() && !it->GroundTruthFolder.empty() ? it->GroundTruthFolder
+                                                                                 : out + "/" + o.Name);
+        names.push_back(o.Name);
+      }
+    }
+    // Not the output folder's own table of an earlier run: it need not cover this run's subjects.
+    const cf::CohortCovariates covariates = cf::cli::ReadCohortCovariates(ctx, sources, false);
+    if (!covariates.Values.empty())
+    {
+      cf::WriteFaceCovariateTable(out + "/" + cf::CohortCovariatesFileName, names, covariates.Values);
+    }
+
     if (ctx.IsSet("outputModel"))
     {
       ctx.StartStage("Read fitted cohort", "Subject meshes");
@@ -177,9 +200,11 @@ main(int argc, char * argv[])
         cf::ReadCraniofacialCohort(folders, false, [&ctx](double f) { ctx.Progress(f); });
       ctx.EndStage();
       const cf::CraniofacialModelResult model = cf::BuildCraniofacialShapeModel(
-        samples, cf::CraniofacialModelOptions(), [&ctx](itk::Object * o, const std::string & s) { ctx.Observe(o, s); });
+        samples, covariates.Values, cf::CraniofacialModelOptions(), [&ctx](itk::Object * o, const std::string & s) {
+          ctx.Observe(o, s);
+        });
       ctx.StartStage("Write model");
-      cf::FacePredictionCalibrationHDF5IO::Write(model.Model, model.Calibration, ctx.OutputPath("outputModel"));
+      cf::FacePredictionCalibrationHDF5IO::Write(model.Model, model.GetFileContents(), ctx.OutputPath("outputModel"));
       ctx.EndStage();
       if (!ctx.IsQuiet())
       {

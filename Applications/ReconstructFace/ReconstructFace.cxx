@@ -11,6 +11,7 @@
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -86,6 +87,10 @@ main(int argc, char * argv[])
     .LongFlag("alignment")
     .Description("How the skull is aligned to the model's mean skull before the prediction");
 
+  m.Group("Covariates", "What is known of the subject besides the skull");
+  cf::cli::AddCovariateOptions(m);
+  cf::cli::AddPosteriorSampleOptions(m);
+
   m.AddReturnDouble("meanPredictedStd", "Mean predicted std (mm)");
   m.AddReturnDouble("mahalanobisDistance", "Mahalanobis distance of the skull");
   m.AddReturnDouble("skullResidualRMS", "Skull RMS residual (mm)");
@@ -108,9 +113,9 @@ main(int argc, char * argv[])
       ctx.PlanStages({ { "Read inputs", 1 }, { "Skull", 15 }, { "Face prediction", 3 }, { "Write face", 1 } });
     }
     ctx.StartStage("Read inputs");
-    const std::string                            modelFile = ctx.GetString("inputModel");
-    std::optional<cf::FacePredictionCalibration> calibration;
-    cf::ShapeModel::Pointer      model = cf::FacePredictionCalibrationHDF5IO::Read(modelFile, calibration);
+    const std::string                             modelFile = ctx.GetString("inputModel");
+    cf::FacePredictionCalibrationHDF5IO::Contents contents;
+    cf::ShapeModel::Pointer      model = cf::FacePredictionCalibrationHDF5IO::Read(modelFile, contents);
     const cf::ShapeRepresenter * representer = model->GetRepresenter();
     for (const char * segment : { "cranium", "face" })
     {
@@ -121,7 +126,18 @@ main(int argc, char * argv[])
     }
     auto reconstructor = cf::FaceFromSkullReconstructor::New();
     reconstructor->SetModel(model);
-    reconstructor->SetCalibration(calibration);
+    reconstructor->SetCalibrations(contents.Calibrations);
+    reconstructor->SetCovariateModel(contents.Covariates);
+    const cf::FaceCovariateValues covariates = cf::cli::GetCovariates(ctx);
+    try // before the skull's fits: a covariate the model lacks is known now
+    {
+      (contents.Covariates ? *contents.Covariates : cf::FaceCovariateModel()).RequireCovariates(covariates);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      cfThrowMacro(modelFile << ": " << e.GetDescription());
+    }
+    reconstructor->SetCovariates(covariates);
     if (ctx.IsSet("craniumMesh") == ctx.IsSet("inputVolume"))
     {
       cfThrowMacro("give the skull as exactly one of --cranium (with optional --mandible) and --inputVolume");
@@ -222,11 +238,14 @@ main(int argc, char * argv[])
     const std::string alignment = ctx.GetString("alignment");
     reconstructor->SetAlignToModel(alignment != "none");
     reconstructor->SetAlignmentScaling(alignment == "similarity");
+    cf::cli::ApplyPosteriorSampleOptions(ctx, *reconstructor);
     ctx.Observe(reconstructor, "Face prediction");
     reconstructor->Update();
 
     ctx.StartStage("Write face");
     cf::WriteMesh(reconstructor->GetOutput(), ctx.OutputPath("outputFace"));
+    cf::cli::WritePosteriorSamples(
+      ctx, *reconstructor, std::filesystem::path(ctx.GetString("outputFace")).extension().string());
     for (const auto & [segment, parameter] : std::vector<std::pair<std::string, std::string>>{
            { "cranium", "outputCranium" }, { "mandible", "outputMandible" } })
     {
@@ -249,11 +268,15 @@ main(int argc, char * argv[])
         !reconstructor->GetUsedModelCalibration())
     {
       std::cerr << "ReconstructFace: warning: " << modelFile << ": "
-                << (calibration
-                      ? std::string("its prediction calibration was made for other settings (segments, modes or "
-                                    "--noSkullWarp)")
+                << (!contents.Calibrations.empty()
+                      ? std::string("its prediction calibration was made for other settings (segments, modes, "
+                                    "--noSkullWarp or covariates)")
                       : std::string("no prediction calibration (BuildCraniofacialModel --calibrationFolds)"))
                 << "; noise variance from the in-sample leave-one-out, the predicted std is too small" << std::endl;
+    }
+    for (const auto & warning : reconstructor->GetCovariateWarnings())
+    {
+      std::cerr << "ReconstructFace: warning: " << modelFile << ": " << warning << std::endl;
     }
     if (reconstructor->GetOutsideModel())
     {

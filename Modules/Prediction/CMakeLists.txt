@@ -4,6 +4,8 @@
 cf_add_module(Prediction
   SOURCES
     src/cfSkullWarpSettings.cxx
+    src/cfFaceCovariates.cxx
+    src/cfFaceCovariateModel.cxx
     src/cfFacePredictionCalibration.cxx
     src/cfFacePredictionCalibrationHDF5IO.cxx
     src/cfFaceFromSkullReconstructor.cxx
@@ -20,4 +22,5 @@ cf_add_gtest(Prediction cfPredictionGTests
     test/cfFacePredictionCalibratorGTest.cxx
     test/cfShapeModelEvaluationGTest.cxx
     test/cfSkullFaceModesGTest.cxx
+    test/cfFaceCovariateModelGTest.cxx
   LIBRARIES cfShapeModelTestData)

@@ -115,6 +115,9 @@ post=$(csv "$P" mean_error_mm ',posterior,')
 ls_err=$(csv "$P" mean_error_mm ',least squares,')
 oracle=$(csv "$P" oracle_mm ',posterior,')
 within=$(csv "$P" within_2sd ',posterior,')
+C="$STUDY/covariate_table.csv"
+given=""
+[ -f "$C" ] && given=$(csv "$C" mean_error_mm ',sex age and BMI,')
 TOTAL=$(elapsed "$T0")
 REPORT="$OUT/report.md"
 {
@@ -130,6 +133,7 @@ REPORT="$OUT/report.md"
   echo "| correspondence error (fitted vertex → true anatomical point): cranium / mandible / face | $cranium_corr / $mandible_corr / $face_corr mm | not measurable on real data |"
   echo "| leave-one-out face prediction, posterior | $post mm | — |"
   echo "| leave-one-out face prediction, least squares (the paper's method) | $ls_err mm | ≈ 7 mm (9 subjects) |"
+  [ -n "$given" ] && echo "| leave-one-out face prediction, posterior given sex, age and BMI | $given mm | — |"
   echo "| oracle: the best any skull-based prediction can do on this cohort | $oracle mm | — |"
   echo "| face vertices within 2 predicted σ | $within | — |"
   echo
@@ -174,5 +178,6 @@ echo
 echo "[demo] done in $TOTAL s"
 echo "[demo]   correspondence error cranium / mandible / face: $cranium_corr / $mandible_corr / $face_corr mm"
 echo "[demo]   face from skull, leave-one-out: posterior $post mm, least squares $ls_err mm (paper ≈ 7 mm), oracle $oracle mm"
+[ -n "$given" ] && echo "[demo]   face from skull given sex, age and BMI, leave-one-out: $given mm"
 [ "$HEADSQ_OK" = 1 ] && echo "[demo]   headsq (real CT): face predicted from its skull $(ret "$H/summary.txt" predictedToSkinMean) mm mean from its skin"
 echo "[demo]   report: $REPORT"

@@ -69,7 +69,9 @@ struct Options
   bool GroundTruthTraining{ false }; ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
   /** The posterior's skull warp: --skullWarpPoints (ControlPoints; 0: without it), --skullWarpSmoothing (mm). */
   cf::SkullWarpSettings SkullWarp;
-  bool CompareWithoutWarp{ true }; ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
+  bool   CompareWithoutWarp{ true };  ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
+  bool   Covariates{ true };          ///< --covariates 0|1: the posterior given sex, age and BMI (the covariate table)
+  double CovariateNoiseVariance{ 0 }; ///< --covariateNoiseVariance: ν of the covariate models
   bool
   Stage(const std::string & s) const
   {
@@ -453,6 +455,7 @@ struct Subject
   cf::TriangleMesh::Pointer                TrueFace;
   cf::HeadPhantomOracle::Result            Oracle;
   double                                   OracleGivenCovariates{ 0 }; ///< E[face | skull, sex, age, BMI], mean error
+  cf::FaceCovariateValues                  Covariates;                 ///< sex (as recorded: male / female), age, BMI
 };
 
 std::vector<Subject>
@@ -474,6 +477,9 @@ LoadSubjects(const Options & o, const std::vector<std::pair<Variant, unsigned>> 
       s[k].Fit = { truth.CraniumTemplate, truth.MandibleTemplate, truth.FaceTemplate };
     }
     s[k].Oracle = cf::HeadPhantomOracle::Estimate(subject);
+    s[k].Covariates.Set(cf::FaceCovariate::Sex, subject.IsMale() ? 1.0 : -1.0, SubjectName(which[k].second));
+    s[k].Covariates.Set(cf::FaceCovariate::Age, subject.GetAge(), SubjectName(which[k].second));
+    s[k].Covariates.Set(cf::FaceCovariate::BodyMassIndex, subject.GetBodyMassIndex(), SubjectName(which[k].second));
     s[k].OracleGivenCovariates =
       cf::HeadPhantomOracle::Estimate(subject, 32, 0, cf::HeadPhantomOracle::Conditioning::SkullSexAgeBodyMassIndex)
         .MeanError;
@@ -523,6 +529,7 @@ struct Predictor
   std::string                                Name;
   cf::FaceFromSkullReconstructor::MethodType Method;
   bool                                       SkullWarp;
+  std::vector<std::string>                   Covariates{}; ///< what the prediction is given besides the skull
 };
 
 /** The skull warp of a predictor's predictions: the study's settings, on when the predictor and the settings use it. */
@@ -540,16 +547,18 @@ SkullWarpOf(const Options & o, bool predictorWarp)
 cf::CraniofacialModelResult
 TrainModel(const Options & o, const std::vector<Subject> & subjects, const std::vector<char> & use,
            const cf::ShapeRepresenter * representer, cf::PCAShapeModelEstimator::MissingDataMethodType missing,
-           bool calibrate, bool skullWarp)
+           bool calibrate, bool skullWarp, const std::vector<std::string> & covariates = {})
 {
   auto samples = cf::ShapeSampleSet::New();
   samples->SetRepresenter(representer);
+  std::vector<cf::FaceCovariateValues> values;
   for (size_t k = 0; k < subjects.size(); ++k)
   {
     if (use[k])
     {
       samples->AddSubject(SubjectName(static_cast<unsigned>(k)),
                           { subjects[k].Fit[0], subjects[k].Fit[1], subjects[k].Fit[2] });
+      values.push_back(subjects[k].Covariates.Restricted(covariates));
     }
   }
   cf::CraniofacialModelOptions options;
@@ -557,7 +566,9 @@ TrainModel(const Options & o, const std::vector<Subject> & subjects, const std::
   options.NumberOfModes = o.Modes;
   options.CalibrationFolds = calibrate ? 5 : 0;
   options.SkullWarp = SkullWarpOf(o, skullWarp);
-  return cf::BuildCraniofacialShapeModel(samples, options);
+  options.CovariateNoiseVariance = o.CovariateNoiseVariance;
+  return cf::BuildCraniofacialShapeModel(
+    samples, covariates.empty() ? std::vector<cf::FaceCovariateValues>() : values, options);
 }
 
 /** The face of `subject` predicted from its fitted skull, in its frame. σ² < 0: the reconstructor's default (the
@@ -568,7 +579,9 @@ PredictFace(const Options & o, const cf::CraniofacialModelResult & model, const 
 {
   auto reconstructor = cf::FaceFromSkullReconstructor::New();
   reconstructor->SetModel(model.Model);
-  reconstructor->SetCalibration(model.Calibration);
+  reconstructor->SetCalibrations(model.Calibrations);
+  reconstructor->SetCovariateModel(model.Covariates);
+  reconstructor->SetCovariates(subject.Covariates.Restricted(predictor.Covariates));
   reconstructor->SetSegmentInput("cranium", subject.Fit[0]);
   reconstructor->SetSegmentInput("mandible", subject.Fit[1]);
   reconstructor->SetKnownSegments({ "cranium", "mandible" });
@@ -596,7 +609,8 @@ PredictLeftOut(const Options & o, const std::vector<Subject> & subjects, size_t 
   use[left] = 0;
   const bool calibrate =
     predictor.Method == cf::FaceFromSkullReconstructor::MethodType::Posterior && o.NoiseVariance < 0;
-  const auto               trained = TrainModel(o, subjects, use, representer, missing, calibrate, predictor.SkullWarp);
+  const auto trained =
+    TrainModel(o, subjects, use, representer, missing, calibrate, predictor.SkullWarp, predictor.Covariates);
   const cf::ShapeModel *   model = trained.Model;
   const auto               reconstructed = PredictFace(o, trained, subjects[left], predictor);
   const cf::TriangleMesh * face = reconstructed;
@@ -815,6 +829,118 @@ WritePredictionFigures(const Options & o, std::ostream & md, const std::vector<S
         "`predictions/`.\n\n";
 }
 
+/** The posterior given what the investigator knows besides the skull (issue 17): each of sex, age and BMI alone
+ * and all three, against the skull alone and the oracle with the same knowledge. */
+void
+WriteCovariateTable(const Options & o, std::ostream & md, const std::vector<Subject> & all,
+                    const cf::ShapeRepresenter * representer, const std::vector<LOOSummary> & skullOnly)
+{
+  using Method = cf::FaceFromSkullReconstructor::MethodType;
+  const std::vector<Predictor> predictors{ { "sex", Method::Posterior, true, { "sex" } },
+                                           { "age", Method::Posterior, true, { "age" } },
+                                           { "BMI", Method::Posterior, true, { "bmi" } },
+                                           { "sex age and BMI", Method::Posterior, true, { "sex", "age", "bmi" } } };
+  std::ofstream                csv(o.Out / "covariate_table.csv");
+  csv << "subjects,given,mean_error_mm,change_vs_skull_only,oracle_same_knowledge_mm,ratio_to_oracle,within_2sd,"
+         "mean_predicted_std_mm";
+  for (int g : kRegions)
+  {
+    csv << ",error_" << cf::HeadPhantomFaceRegionName(g);
+  }
+  csv << "\n";
+  md << "## Face prediction given sex, age and BMI\n\n"
+     << "The posterior (skull warp, calibrated) given what the investigator knows besides the skull, leave-one-out "
+        "as above: each left-out model is built with the other subjects' sex (as recorded, male / female), age and "
+        "BMI (FaceCovariateModel, ν = "
+     << o.CovariateNoiseVariance
+     << ") and calibrated for the same knowledge; the error is against the true face. Oracle: E[face | skull] for "
+        "the skull alone and for one covariate (the phantom's oracle has no single-covariate form), E[face | skull, "
+        "sex, age, BMI] for all three.\n\n"
+     << "| n | given | error (mm) | vs skull only | oracle, same knowledge | ratio | within 2σ | mean σ |";
+  for (int g : kRegions)
+  {
+    md << " " << cf::HeadPhantomFaceRegionName(g) << " |";
+  }
+  md << "\n|---|---|---|---|---|---|---|---|";
+  for (size_t g = 0; g < std::size(kRegions); ++g)
+  {
+    md << "---|";
+  }
+  md << "\n" << std::fixed << std::setprecision(2);
+  for (size_t size = 0; size < o.Sizes.size(); ++size)
+  {
+    const unsigned             n = o.Sizes[size];
+    const std::vector<Subject> subjects(all.begin(), all.begin() + n);
+    const LOOSummary &         base = skullOnly[size];
+    auto                       row = [&](const std::string & given, const LOOSummary & s, double oracle) {
+      const double change = s.Mean / base.Mean - 1.0;
+      csv << n << "," << given << "," << s.Mean << "," << change << "," << oracle << "," << s.Mean / oracle << ","
+          << s.Within2Sd << "," << s.MeanStd;
+      md << "| " << n << " | " << given << " | " << s.Mean << " | " << std::showpos << std::setprecision(1)
+         << 100.0 * change << " %" << std::noshowpos << std::setprecision(2) << " | " << oracle << " | "
+         << s.Mean / oracle << " | " << std::to_string(s.Within2Sd).substr(0, 5) << " | "
+         << std::to_string(s.MeanStd).substr(0, 4) << " |";
+      for (int g : kRegions)
+      {
+        csv << "," << s.Region[g];
+        md << " " << s.Region[g] << " |";
+      }
+      csv << "\n";
+      md << "\n";
+    };
+    row("skull only", base, base.Oracle);
+    for (const auto & predictor : predictors)
+    {
+      const auto s = LeaveOneOut(o,
+                                 subjects,
+                                 representer,
+                                 predictor,
+                                 cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
+                                 "n=" + std::to_string(n) + " posterior given " + predictor.Name);
+      row(predictor.Name, s, predictor.Covariates.size() == 3 ? s.OracleGivenCovariates : s.Oracle);
+    }
+  }
+  md << "\n" << std::defaultfloat;
+  // Posterior samples: do 100 drawn faces spread as the predicted σ says? Subject 0 left out of the largest cohort.
+  const unsigned    n = o.Sizes.back();
+  std::vector<char> use(n, 1);
+  use[0] = 0;
+  const std::vector<Subject> subjects(all.begin(), all.begin() + n);
+  const auto                 trained = TrainModel(o,
+                                  subjects,
+                                  use,
+                                  representer,
+                                  cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
+                                  true,
+                                  true,
+                                  predictors.back().Covariates);
+  md << "Posterior samples (subject 0 left out of the " << n
+     << " subjects, 100 faces, seed 1): median over the face vertices of the samples' standard deviation along the "
+        "normal over the predicted σ:";
+  for (const bool given : { false, true })
+  {
+    auto r = cf::FaceFromSkullReconstructor::New();
+    r->SetModel(trained.Model);
+    r->SetCalibrations(trained.Calibrations);
+    r->SetCovariateModel(trained.Covariates);
+    r->SetCovariates(given ? all[0].Covariates : cf::FaceCovariateValues());
+    r->SetSegmentInput("cranium", all[0].Fit[0]);
+    r->SetSegmentInput("mandible", all[0].Fit[1]);
+    r->SetKnownSegments({ "cranium", "mandible" });
+    r->SetNumberOfSamples(100);
+    r->Update();
+    const auto &        sd = r->GetOutput()->GetPointData(cf::FaceFromSkullReconstructor::PredictedStdArrayName);
+    const auto &        spread = r->GetOutput()->GetPointData(cf::FaceFromSkullReconstructor::SampleStdArrayName);
+    std::vector<double> ratio;
+    for (Eigen::Index v = 0; v < sd.rows(); ++v)
+    {
+      ratio.push_back(spread(v, 0) / sd(v, 0));
+    }
+    md << (given ? "; given sex, age and BMI " : " skull only ") << std::setprecision(3) << Quantile(ratio, 0.5);
+  }
+  md << ".\n\n" << std::defaultfloat;
+}
+
 void
 WritePredictionTable(const Options & o, std::ostream & md, const cf::CraniofacialTemplates & templates)
 {
@@ -873,6 +999,7 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
   std::vector<double>              sizes, oracleError;
   std::vector<std::vector<double>> errors(predictors.size());
   LOOSummary                       last;
+  std::vector<LOOSummary>          skullOnly; // the posterior at each size
   for (unsigned n : o.Sizes)
   {
     const std::vector<Subject> subjects(all.begin(), all.begin() + n);
@@ -904,11 +1031,16 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
       {
         oracleError.push_back(s.Oracle);
         last = s;
+        skullOnly.push_back(s);
       }
     }
   }
   md << "\nRegion columns: error (oracle). Paper, n = 9: ≈7 mm.\n\n" << std::defaultfloat;
   WritePredictionFigures(o, md, all, representer, sizes, predictors, errors, oracleError, last);
+  if (o.Covariates && warp)
+  {
+    WriteCovariateTable(o, md, all, representer, skullOnly);
+  }
 }
 
 void
@@ -1016,7 +1148,8 @@ int
 Usage()
 {
   std::cerr << "usage: cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] "
-               "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--noiseVariance mm2] [--modes k] "
+               "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--covariates 0|1] [--covariateNoiseVariance "
+               "nu] [--noiseVariance mm2] [--modes k] "
                "[--groundTruthTraining 0|1] [--skullWarpPoints n (0: none)] [--skullWarpSmoothing mm] "
                "[--compareWithoutWarp 0|1]\n";
   return 2;
@@ -1057,6 +1190,14 @@ main(int argc, char * argv[])
         o.Seed = std::stoull(v);
       else if (k == "--threads")
         o.Threads = static_cast<unsigned>(std::stoul(v));
+      else if (k == "--covariates")
+      {
+        o.Covariates = std::stoi(v) != 0;
+      }
+      else if (k == "--covariateNoiseVariance")
+      {
+        o.CovariateNoiseVariance = std::stod(v);
+      }
       else if (k == "--stages")
         o.Stages = v;
       else if (k == "--noiseVariance")

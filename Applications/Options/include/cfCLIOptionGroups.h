@@ -6,6 +6,7 @@
 
 #include "cfCLIContext.h"
 #include "cfCLIModuleDescription.h"
+#include "cfCraniofacialCohortReader.h"
 #include "cfCraniofacialModelBuilder.h"
 #include "cfFaceFromSkullReconstructor.h"
 #include "cfMeshToMeshRegistrationFilter.h"
@@ -64,6 +65,14 @@ DefaultCalibrationFolds();
 CraniofacialModelOptions
 GetModelOptions(const Context & ctx);
 
+/** --covariates in the current group: the cohort's covariate table (ReadCohortCovariates). */
+void
+AddCohortCovariatesOption(ModuleDescription & m);
+/** The covariates of the subjects (ReadCraniofacialCohortCovariates with --covariates, or the cohort's own); its
+ * warnings printed on stderr. */
+CohortCovariates
+ReadCohortCovariates(const Context & ctx, const std::vector<std::string> & subjectFolders, bool findTable = true);
+
 /** --seriesUID in the current group (after the CT parameter): the SeriesInstanceUID of the DICOM series to read
  * when the CT is a folder of several; without it the largest, when it is clearly the largest
  * (cf::DICOMLargestSeriesFactor), else the run fails listing the series. Read it with ctx.GetString("seriesUID"). */
@@ -73,6 +82,25 @@ AddDICOMSeriesOption(ModuleDescription & m);
 /** --method: the face prediction method (posterior, leastSquares, pls), with the reconstructor's default. */
 void
 AddPredictionMethodOption(ModuleDescription & m);
+
+/** --sex, --age, --bmi in the current group: what is known of the subject besides the skull (each optional). */
+void
+AddCovariateOptions(ModuleDescription & m);
+/** The covariates given (ParseSex for --sex; ages and BMIs checked by ValidateFaceCovariate): one-line errors naming
+ * the flag. */
+FaceCovariateValues
+GetCovariates(const Context & ctx);
+
+/** --samples, --sampleSeed and the output folder --outputSamples: faces drawn from the posterior. */
+void
+AddPosteriorSampleOptions(ModuleDescription & m);
+/** Sets the reconstructor's samples from the options; throws when --samples and --outputSamples do not come
+ * together or the method is not the posterior. */
+void
+ApplyPosteriorSampleOptions(const Context & ctx, FaceFromSkullReconstructor & reconstructor);
+/** Writes the reconstructor's samples into --outputSamples as face_000<extension>, face_001…, when asked. */
+void
+WritePosteriorSamples(Context & ctx, const FaceFromSkullReconstructor & reconstructor, const std::string & extension);
 
 /** A point parameter as an ITK point (LPS mm). */
 itk::Point<double, 3>

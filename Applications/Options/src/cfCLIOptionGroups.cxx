@@ -3,9 +3,16 @@
 #include "cfCraniofacialSurfacesFilter.h"
 #include "cfImageIO.h"
 #include "cfMacro.h"
+#include "cfMeshIO.h"
 #include "cfOctreeTrilinearTransform.h"
 
 #include "itkImage.h"
+
+#include <cmath>
+#include <iostream>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
 
 namespace cf
 {
@@ -251,6 +258,34 @@ AddModelOptions(ModuleDescription & m)
     .Default(defaults.PPCA ? "ppca" : "minimalFittingVolume")
     .Description("Partial subjects (Valid point array): keep the points valid in all (minimalFittingVolume) or "
                  "probabilistic PCA by EM (ppca)");
+  m.AddDouble("covariateNoiseVariance", "Covariate noise variance")
+    .LongFlag("covariateNoiseVariance")
+    .Default(defaults.CovariateNoiseVariance)
+    .Constraints(0.0, 100.0, 0.01)
+    .Description("With covariates: how loosely a prediction conditions on the subject's sex, age and BMI (variance "
+                 "in units of each covariate's standard deviation squared); 0 = exactly");
+}
+
+void
+AddCohortCovariatesOption(ModuleDescription & m)
+{
+  m.AddFile("covariates", "Covariates table")
+    .LongFlag("covariates")
+    .FileExtensions(".csv")
+    .Description("Each subject's sex, age and BMI: a CSV with columns subject (the subject folder's name), sex "
+                 "(male / female), age, bmi; empty cells for unknown values. Without it the cohort's own "
+                 "covariates.csv or its subjects' subject.json (HeadPhantom) are used when present");
+}
+
+CohortCovariates
+ReadCohortCovariates(const Context & ctx, const std::vector<std::string> & subjectFolders, bool findTable)
+{
+  CohortCovariates c = ReadCraniofacialCohortCovariates(subjectFolders, ctx.GetString("covariates"), findTable);
+  for (const auto & warning : c.Warnings)
+  {
+    std::cerr << ctx.GetModuleDescription().GetExecutable() << ": warning: " << warning << std::endl;
+  }
+  return c;
 }
 
 long long
@@ -267,6 +302,7 @@ GetModelOptions(const Context & ctx)
   options.RetainedVariance = ctx.GetDouble("retainedVariance");
   options.NumberOfModes = static_cast<unsigned>(ctx.GetInteger("numberOfModes"));
   options.PPCA = ctx.GetString("missingData") == "ppca";
+  options.CovariateNoiseVariance = ctx.GetDouble("covariateNoiseVariance");
   const long long folds = ctx.GetInteger("calibrationFolds");
   if (folds == 1 || folds < 0)
   {
@@ -285,6 +321,99 @@ AddPredictionMethodOption(ModuleDescription & m)
     .Default(FacePredictionMethodName(FaceFromSkullReconstructor::New()->GetMethod()))
     .Description("posterior (Gaussian conditioning, with PredictedStd), leastSquares (the paper), or pls "
                  "(partial least squares)");
+}
+
+void
+AddCovariateOptions(ModuleDescription & m)
+{
+  m.AddString("sex", "Sex")
+    .LongFlag("sex")
+    .Description("The subject's sex, if known: male (m, +1) or female (f, -1), or a number in between for an "
+                 "uncertain estimate; the model must have been built with covariates");
+  m.AddDouble("age", "Age (years)")
+    .LongFlag("age")
+    .Description("The subject's age in years, if known (e.g. the anthropologist's estimate)");
+  m.AddDouble("bmi", "Body-mass index (kg/m²)")
+    .LongFlag("bmi")
+    .Description("The subject's body-mass index, if known; what is not given is marginalised");
+}
+
+FaceCovariateValues
+GetCovariates(const Context & ctx)
+{
+  FaceCovariateValues v;
+  if (ctx.IsSet("sex"))
+  {
+    const double sex = ParseSex(ctx.GetString("sex"), "--sex");
+    if (std::isfinite(sex))
+    {
+      v.Set(FaceCovariate::Sex, sex, "--sex");
+    }
+  }
+  if (ctx.IsSet("age"))
+  {
+    v.Set(FaceCovariate::Age, ctx.GetDouble("age"), "--age");
+  }
+  if (ctx.IsSet("bmi"))
+  {
+    v.Set(FaceCovariate::BodyMassIndex, ctx.GetDouble("bmi"), "--bmi");
+  }
+  return v;
+}
+
+void
+AddPosteriorSampleOptions(ModuleDescription & m)
+{
+  const auto r = FaceFromSkullReconstructor::New();
+  m.AddInteger("samples", "Number of sampled faces")
+    .LongFlag("samples")
+    .Default(static_cast<long long>(r->GetNumberOfSamples()))
+    .Constraints(0, 10000, 1)
+    .Description("posterior: draw this many plausible faces from the posterior into --outputSamples (their spread "
+                 "along the normals is written on the predicted face as point data SampleStd)");
+  m.AddInteger("sampleSeed", "Sampling seed")
+    .LongFlag("sampleSeed")
+    .Default(static_cast<long long>(r->GetSampleSeed()))
+    .Constraints(0, 4294967295LL, 1)
+    .Description("The same seed draws the same faces");
+  m.AddDirectory("outputSamples", "Sampled faces folder")
+    .LongFlag("outputSamples")
+    .Output()
+    .Description("With --samples: the drawn faces, face_000, face_001, ... in the predicted face's format");
+}
+
+void
+ApplyPosteriorSampleOptions(const Context & ctx, FaceFromSkullReconstructor & reconstructor)
+{
+  const long long samples = ctx.GetInteger("samples");
+  if ((samples > 0) != ctx.IsSet("outputSamples"))
+  {
+    cfThrowMacro((samples > 0 ? "--samples: needs --outputSamples, the folder to write the faces to"
+                              : "--outputSamples: needs --samples, how many faces to draw"));
+  }
+  if (samples > 0 && reconstructor.GetMethod() != FaceFromSkullReconstructor::MethodType::Posterior)
+  {
+    cfThrowMacro("--samples: faces are drawn from the posterior (--method posterior)");
+  }
+  reconstructor.SetNumberOfSamples(static_cast<unsigned>(samples));
+  reconstructor.SetSampleSeed(static_cast<unsigned>(ctx.GetInteger("sampleSeed")));
+}
+
+void
+WritePosteriorSamples(Context & ctx, const FaceFromSkullReconstructor & reconstructor, const std::string & extension)
+{
+  if (!ctx.IsSet("outputSamples"))
+  {
+    return;
+  }
+  const std::filesystem::path folder = ctx.OutputPath("outputSamples");
+  const auto &                samples = reconstructor.GetSamples();
+  for (size_t i = 0; i < samples.size(); ++i)
+  {
+    std::ostringstream name;
+    name << "face_" << std::setw(samples.size() > 1000 ? 4 : 3) << std::setfill('0') << i << extension;
+    WriteMesh(samples[i], (folder / name.str()).string());
+  }
 }
 
 itk::Point<double, 3>

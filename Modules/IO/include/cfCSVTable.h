@@ -52,6 +52,13 @@ public:
   ToString() const;
   void
   Write(const std::string & fileName) const;
+  /** Reads a table Write() (or a spreadsheet) writes: the first non-empty line names the columns, cells are
+   * separated by commas, a quoted cell may hold commas, doubled quotes and line breaks, cells are trimmed, a UTF-8
+   * byte-order mark and CRLF line ends are accepted, empty lines skipped. Throws one line naming the file (and the
+   * line) when it cannot be read, is not text, has no header, an empty or repeated column name, a row with another
+   * number of cells than the header, an unterminated quote, or is larger than `maximumBytes`. */
+  static CSVTable
+  Read(const std::string & fileName, size_t maximumBytes = 64u << 20);
 
 private:
   std::vector<std::string>              m_Columns;

@@ -1,7 +1,9 @@
 #ifndef cfCraniofacialModelBuilder_h
 #define cfCraniofacialModelBuilder_h
 
+#include "cfFaceCovariateModel.h"
 #include "cfFacePredictionCalibration.h"
+#include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfPCAShapeModelEstimator.h"
 #include "cfShapeModel.h"
 #include "cfShapeSampleSet.h"
@@ -38,6 +40,8 @@ struct CraniofacialModelOptions
   /** The skull warp of the calibrated predictions; a reconstructor uses the stored calibration only with the same
    * settings. */
   SkullWarpSettings SkullWarp;
+  /** ν of the covariate model (FaceCovariateModel::NoiseVariance): 0 conditions on known covariates exactly. */
+  double CovariateNoiseVariance{ 0.0 };
 };
 
 /** The model and the figures BuildCraniofacialModel reports. \ingroup CranioFacePipeline */
@@ -45,12 +49,23 @@ struct CraniofacialModelResult
 {
   ShapeModel::Pointer                      Model;
   ShapeSampleSet::ConstPointer             AlignedSamples; ///< the cohort as the model saw it (after Procrustes)
-  std::optional<FacePredictionCalibration> Calibration;    ///< the model's, for FacePredictionCalibrationHDF5IO::Write
-  unsigned                                 NumberOfSubjects{ 0 };
-  double                                   RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the modes
-  std::string                              CalibrationNote;       ///< why there is no calibration, when there is none
-  std::vector<double>                      CalibrationCandidates; ///< σ² tried (mm²)
-  std::vector<double>                      CalibrationMeanErrors; ///< cross-validated mean face error of each (mm)
+  std::optional<FacePredictionCalibration> Calibration;    ///< the model's, skull only
+  /** Every calibration: the skull-only one first, then one per set of the model's covariates. */
+  std::vector<FacePredictionCalibration> Calibrations;
+  std::optional<FaceCovariateModel>      Covariates;    ///< when the cohort came with covariates
+  std::string                            CovariateNote; ///< covariates left out of the model and why
+  unsigned                               NumberOfSubjects{ 0 };
+  double                                 RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the modes
+  std::string                            CalibrationNote;       ///< why there is no calibration, when there is none
+  std::vector<double>                    CalibrationCandidates; ///< σ² tried (mm²)
+  std::vector<double>                    CalibrationMeanErrors; ///< cross-validated mean face error of each (mm)
+
+  /** What FacePredictionCalibrationHDF5IO::Write stores beside the model. */
+  FacePredictionCalibrationHDF5IO::Contents
+  GetFileContents() const
+  {
+    return { Calibrations, Covariates };
+  }
 };
 
 /** A PCA estimator set up as BuildCraniofacialShapeModel sets up its own (modes, missing data), without input: for
@@ -67,6 +82,14 @@ NewCraniofacialPCAEstimator(const CraniofacialModelOptions & options);
  * CranioFacePipeline */
 CraniofacialModelResult
 BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialModelOptions & options,
+                            const std::function<void(itk::Object *, const std::string &)> & observe =
+                              std::function<void(itk::Object *, const std::string &)>());
+/** The same with each subject's covariates (in the samples' order; empty: none): the model gets its
+ * FaceCovariateModel, and the calibration covers every set of the covariates it has (2^q sets, all from the same
+ * folds). Throws when the counts differ. \ingroup CranioFacePipeline */
+CraniofacialModelResult
+BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const std::vector<FaceCovariateValues> & covariates,
+                            const CraniofacialModelOptions &                                options,
                             const std::function<void(itk::Object *, const std::string &)> & observe =
                               std::function<void(itk::Object *, const std::string &)>());
 } // namespace cf

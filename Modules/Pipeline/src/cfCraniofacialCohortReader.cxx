@@ -2,12 +2,15 @@
 
 #include "cfCraniofacialPart.h"
 
+#include "cfJSONProblem.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 #include "cfShapeRepresenter.h"
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <set>
 
 namespace cf
 {
@@ -21,6 +24,17 @@ CraniofacialSegmentFileName(const std::string & segment, bool groundTruth)
 
 ShapeSampleSet::Pointer
 ReadCraniofacialCohort(const std::string & folder, bool groundTruth, const std::function<void(double)> & progress)
+{
+  const std::vector<std::string> subjects = ListCraniofacialCohortSubjects(folder);
+  if (subjects.size() < 3)
+  {
+    cfThrowMacro(folder << ": " << subjects.size() << " subject folder(s), a model needs at least 3");
+  }
+  return ReadCraniofacialCohort(subjects, groundTruth, progress);
+}
+
+std::vector<std::string>
+ListCraniofacialCohortSubjects(const std::string & folder)
 {
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
@@ -37,16 +51,122 @@ ReadCraniofacialCohort(const std::string & folder, bool groundTruth, const std::
     }
   }
   std::sort(subjects.begin(), subjects.end());
-  if (subjects.size() < 3)
+  return std::vector<std::string>(subjects.begin(), subjects.end());
+}
+
+namespace
+{
+FaceCovariateValues
+ReadSubjectDescriptionCovariates(const fs::path & file)
+{
+  const std::string   name = file.string();
+  FaceCovariateValues v;
+  try
   {
-    cfThrowMacro(folder << ": " << subjects.size() << " subject folder(s), a model needs at least 3");
+    std::ifstream  in(file, std::ios::binary);
+    nlohmann::json j = nlohmann::json::parse(in);
+    if (!j.is_object())
+    {
+      cfThrowMacro(name << ": not a JSON object");
+    }
+    if (j.contains("sex") && !j["sex"].is_null())
+    {
+      const double sex = j["sex"].is_string() ? ParseSex(j["sex"].get<std::string>(), name) : j["sex"].get<double>();
+      if (std::isfinite(sex))
+      {
+        v.Set(FaceCovariate::Sex, sex, name);
+      }
+    }
+    if (j.contains("age") && !j["age"].is_null())
+    {
+      v.Set(FaceCovariate::Age, j["age"].get<double>(), name);
+    }
+    if (j.contains("bmi") && !j["bmi"].is_null())
+    {
+      v.Set(FaceCovariate::BodyMassIndex, j["bmi"].get<double>(), name);
+    }
   }
-  std::vector<std::string> names;
-  for (const auto & s : subjects)
+  catch (const nlohmann::json::exception & e)
   {
-    names.push_back(s.string());
+    cfThrowMacro(name << ": " << JSONProblem(e));
   }
-  return ReadCraniofacialCohort(names, groundTruth, progress);
+  return v;
+}
+} // namespace
+
+CohortCovariates
+ReadCraniofacialCohortCovariates(const std::vector<std::string> & subjectFolders, const std::string & table,
+                                 bool findTable)
+{
+  CohortCovariates out;
+  if (subjectFolders.empty())
+  {
+    return out;
+  }
+  std::error_code ec;
+  std::string     tableFile = table;
+  if (tableFile.empty() && findTable)
+  {
+    const fs::path candidate = fs::path(subjectFolders.front()).parent_path() / CohortCovariatesFileName;
+    if (fs::is_regular_file(candidate, ec))
+    {
+      tableFile = candidate.string();
+    }
+  }
+  if (!tableFile.empty())
+  {
+    auto                  rows = ReadFaceCovariateTable(tableFile);
+    std::set<std::string> used;
+    for (const auto & folder : subjectFolders)
+    {
+      const std::string subject = fs::path(folder).filename().string();
+      const auto        it = rows.find(subject);
+      if (it == rows.end())
+      {
+        cfThrowMacro(tableFile << ": no row for subject " << QuoteInputBytes(subject, 80)
+                               << " (add one, with empty cells for unknown values)");
+      }
+      out.Values.push_back(it->second);
+      used.insert(subject);
+    }
+    std::vector<std::string> extra;
+    for (const auto & row : rows)
+    {
+      if (used.count(row.first) == 0)
+      {
+        extra.push_back(row.first);
+      }
+    }
+    if (!extra.empty())
+    {
+      out.Warnings.push_back(
+        tableFile + ": " + std::to_string(extra.size()) +
+        " row(s) for subjects not in the cohort, ignored (first: " + QuoteInputBytes(extra.front(), 80) + ")");
+    }
+    out.Source = tableFile;
+    return out;
+  }
+  size_t described = 0;
+  for (const auto & folder : subjectFolders)
+  {
+    described += fs::is_regular_file(fs::path(folder) / "subject.json", ec) ? 1 : 0;
+  }
+  if (described == 0)
+  {
+    return out;
+  }
+  for (const auto & folder : subjectFolders)
+  {
+    const fs::path file = fs::path(folder) / "subject.json";
+    if (!fs::is_regular_file(file, ec))
+    {
+      cfThrowMacro(file.string() << ": missing (" << described << " of the " << subjectFolders.size()
+                                 << " subjects have one; give the covariates as a table instead)");
+    }
+    out.Values.push_back(ReadSubjectDescriptionCovariates(file));
+  }
+  out.Source = "subject.json";
+  return out;
 }
 
 ShapeSampleSet::Pointer

@@ -33,6 +33,14 @@ CraniofacialModelResult
 BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialModelOptions & options,
                             const std::function<void(itk::Object *, const std::string &)> & observe)
 {
+  return BuildCraniofacialShapeModel(samples, std::vector<FaceCovariateValues>(), options, observe);
+}
+
+CraniofacialModelResult
+BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const std::vector<FaceCovariateValues> & covariates,
+                            const CraniofacialModelOptions &                                options,
+                            const std::function<void(itk::Object *, const std::string &)> & observe)
+{
   if (options.Alignment != "similarity" && options.Alignment != "rigid" && options.Alignment != "none")
   {
     cfThrowMacro("alignment: '" << options.Alignment << "' is not one of similarity, rigid, none");
@@ -61,6 +69,10 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
     estimator->SetInput(procrustes->GetOutput());
   }
   const auto subjects = static_cast<unsigned>(samples->GetNumberOfSubjects());
+  if (!covariates.empty() && covariates.size() != subjects)
+  {
+    cfThrowMacro("covariates: " << covariates.size() << " subjects' covariates for a cohort of " << subjects);
+  }
   if (options.NumberOfModes > 0 && options.NumberOfModes + 1 > subjects)
   {
     cfThrowMacro("numberOfModes: " << options.NumberOfModes << " modes need at least " << options.NumberOfModes + 1
@@ -81,6 +93,25 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
   const double            total = lambda.sum();
   const auto              m = static_cast<Eigen::Index>(result.Model->GetNumberOfModes());
   result.RetainedVarianceFraction = total > 0.0 ? lambda.head(std::min(m, lambda.size())).sum() / total : 1.0;
+  std::vector<std::vector<std::string>> subsets{ {} };
+  if (!covariates.empty())
+  {
+    FaceCovariateModel covariateModel = FaceCovariateModel::Estimate(*result.Model, covariates);
+    covariateModel.NoiseVariance = options.CovariateNoiseVariance;
+    result.CovariateNote = covariateModel.GetNote();
+    if (!covariateModel.Empty())
+    {
+      subsets.clear();
+      for (const auto & subset : AllFaceCovariateSubsets())
+      {
+        if (std::all_of(subset.begin(), subset.end(), [&](const auto & c) { return covariateModel.Has(c); }))
+        {
+          subsets.push_back(subset);
+        }
+      }
+      result.Covariates = covariateModel;
+    }
+  }
 
   if (options.CalibrationFolds > 0)
   {
@@ -105,6 +136,12 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
       return BuildCraniofacialShapeModel(fold, o).Model;
     });
     calibrator->SetNumberOfFolds(folds);
+    if (result.Covariates)
+    {
+      calibrator->SetSubjectCovariates(covariates);
+      calibrator->SetCovariateSubsets(subsets);
+      calibrator->SetCovariateNoiseVariance(options.CovariateNoiseVariance);
+    }
     calibrator->SetSkullWarp(options.SkullWarp);
     if (observe)
     {
@@ -112,6 +149,7 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const CraniofacialMo
     }
     calibrator->Compute();
     result.Calibration = calibrator->GetCalibrationFor(result.Model);
+    result.Calibrations = calibrator->GetCalibrationsFor(result.Model);
     result.CalibrationCandidates = calibrator->GetCandidates();
     result.CalibrationMeanErrors = calibrator->GetCandidateMeanErrors();
   }

@@ -8,6 +8,8 @@
 #include "cfStringUtilities.h"
 #include "cfTemporaryOutputPath.h"
 
+#include "cfJSONProblem.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -20,24 +22,6 @@ namespace cf
 {
 namespace
 {
-/** nlohmann's messages start with "[json.exception.type_error.302] " and its parse errors quote the input where
- * they stopped ("last read: '...'"): a user needs what is wrong and where, without the file's raw bytes. */
-std::string
-JSONProblem(const nlohmann::json::exception & e)
-{
-  if (const auto * parse = dynamic_cast<const nlohmann::json::parse_error *>(&e))
-  {
-    return "not valid JSON (syntax error at byte " + std::to_string(parse->byte) + ")";
-  }
-  std::string text = e.what();
-  const auto  bracket = text.find("] ");
-  if (text.rfind("[json.exception", 0) == 0 && bracket != std::string::npos)
-  {
-    text = text.substr(bracket + 2);
-  }
-  return "unexpected content (" + QuoteInputBytes(text, 160) + ")";
-}
-
 /** Read's interpretation of template.json (nlohmann throws on a value of the wrong type: Read names the file). */
 void
 ReadDescription(CraniofacialTemplates & t, const nlohmann::json & description, const std::string & descriptionPath);

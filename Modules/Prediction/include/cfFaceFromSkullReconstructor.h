@@ -1,6 +1,7 @@
 #ifndef cfFaceFromSkullReconstructor_h
 #define cfFaceFromSkullReconstructor_h
 
+#include "cfFaceCovariateModel.h"
 #include "cfFacePredictionCalibration.h"
 #include "cfShapeModel.h"
 #include "cfSkullWarpSettings.h"
@@ -47,6 +48,13 @@ namespace cf
  * scores falls back to σ² = the model's noise variance. Results are cached per model, parameters and validity
  * mask: a prediction for a new skull with the same mask costs two products with the basis (see the benchmark).
  *
+ * Covariates (SetCovariateModel, SetCovariates: the subject's sex, age and BMI, any of them): the prediction runs on
+ * the model conditioned on the known ones (FaceCovariateModel::Condition: the same Gaussian framework, the unknown
+ * ones marginalised), with the model's calibration for that set of covariates. Samples (SetNumberOfSamples): faces
+ * drawn from the posterior predictive, face = predicted + G·ξ + τ·ε (G the face factor of the predicted covariance
+ * above, calibrated, ξ ~ N(0, I_k), ε ~ N(0, I) per coordinate), seeded (SetSampleSeed) and reproducible; their
+ * spread along the normals is written on the output as "SampleStd".
+ *
  * The skull's Mahalanobis distance ‖ᾱ‖ and its RMS residual after fitting are reported. The skull lies far
  * outside the model (GetOutsideModel() is true and a warning is issued) when the residual exceeds twice the
  * skull's typical deviation from the mean under the model, or when ‖ᾱ‖² exceeds the 99.9 % quantile of χ²_k
@@ -91,6 +99,7 @@ public:
   /** Point data arrays written on the output face. */
   static constexpr const char * PredictedStdArrayName = "PredictedStd";
   static constexpr const char * PredictedStd3DArrayName = "PredictedStd3D";
+  static constexpr const char * SampleStdArrayName = "SampleStd";
 
   void
   SetModel(const ShapeModel * model);
@@ -159,11 +168,54 @@ public:
    * file), used by NoiseVarianceSelection Automatic when it is for this prediction; std::nullopt: none. */
   void
   SetCalibration(const std::optional<FacePredictionCalibration> & calibration);
-  const std::optional<FacePredictionCalibration> &
-  GetCalibration() const
+  /** All the model's calibrations (FacePredictionCalibrationHDF5IO::Contents): the one for this prediction's
+   * segments, modes, warp and known covariates is used. */
+  void
+  SetCalibrations(const std::vector<FacePredictionCalibration> & calibrations);
+  const std::vector<FacePredictionCalibration> &
+  GetCalibrations() const
   {
-    return m_Calibration;
+    return m_Calibrations;
   }
+  /** The model's covariate model (from the model file); std::nullopt: the model has none. */
+  void
+  SetCovariateModel(const std::optional<FaceCovariateModel> & covariateModel);
+  const std::optional<FaceCovariateModel> &
+  GetCovariateModel() const
+  {
+    return m_CovariateModel;
+  }
+  /** The subject's known covariates (default: none known). Known covariates the covariate model lacks (or a model
+   * without one) make the prediction throw one line; values outside the training range are used
+   * (GetCovariateWarnings). */
+  void
+  SetCovariates(const FaceCovariateValues & covariates);
+  const FaceCovariateValues &
+  GetCovariates() const
+  {
+    return m_Covariates;
+  }
+  /** Faces drawn from the posterior (Posterior only; 0 = none, the default). */
+  itkSetMacro(NumberOfSamples, unsigned);
+  itkGetConstMacro(NumberOfSamples, unsigned);
+  itkSetMacro(SampleSeed, unsigned);
+  itkGetConstMacro(SampleSeed, unsigned);
+  /** After Update(): the drawn faces, in the subject's frame like the output. */
+  const std::vector<TriangleMesh::Pointer> &
+  GetSamples() const
+  {
+    return m_Samples;
+  }
+  /** Known covariates outside the model's training range, one line each, for the caller to report (a calibration
+   * or an evaluation predicts many subjects and would repeat them). */
+  const std::vector<std::string> &
+  GetCovariateWarnings() const
+  {
+    return m_CovariateWarnings;
+  }
+  /** The model the last prediction used: the model, or the model conditioned on the known covariates. */
+  const ShapeModel *
+  GetPredictionModel() const;
   /** PLS components (0 = chosen by 10-fold cross-validation, at most 20). */
   itkSetMacro(NumberOfPLSComponents, unsigned);
   itkGetConstMacro(NumberOfPLSComponents, unsigned);
@@ -192,10 +244,15 @@ public:
     double     SkullResidualRMS{ 0.0 };
     bool       OutsideModel{ false };
   };
-  /** Predicts from a shape vector of the model's representer; only the valid points of the known segments are
-   * read. Throws when fewer than 3 such points are valid or a value is not finite. */
+  /** Predicts from a shape vector of the model's representer (in the frame of GetPredictionModel(): the model's,
+   * conditioned on the known covariates); only the valid points of the known segments are read. Throws when fewer
+   * than 3 such points are valid or a value is not finite. */
   Prediction
   Predict(const VectorType & x, const ValidityType & valid);
+  /** `count` target-segment vectors drawn from the posterior of the last Predict (`p`), in the model's frame, with
+   * a generator seeded by `seed`. Throws unless the method is Posterior. */
+  std::vector<VectorType>
+  DrawPosteriorSamples(const Prediction & p, unsigned count, unsigned seed);
 
 protected:
   FaceFromSkullReconstructor();
@@ -220,20 +277,42 @@ private:
   PreparePLS();
   void
   PrepareSkullWarp();
+  /** Offsets from the predicted target segment drawn from the last prediction's posterior (model frame). */
+  std::vector<VectorType>
+  DrawPosteriorOffsets(unsigned count, unsigned seed);
+  /** Builds (or reuses) the conditional model for the known covariates. */
+  void
+  UpdatePredictionModel();
+  /** The modes a prediction uses on the given model: all of a conditional model's (it is built from the requested
+   * modes), NumberOfModes of the model's. */
+  IndexType
+  RequestedNumberOfModes(const ShapeModel * model) const;
 
-  std::vector<std::string>                 m_KnownSegments;
-  std::string                              m_TargetSegment{ "face" };
-  MethodType                               m_Method{ MethodType::Posterior };
-  unsigned                                 m_NumberOfModes{ 0 };
-  NoiseVarianceSelectionType               m_NoiseVarianceSelection{ NoiseVarianceSelectionType::Automatic };
-  double                                   m_NoiseVariance{ 1.0 };
-  bool                                     m_CalibrateUncertainty{ true };
-  bool                                     m_ComputeUncertainty{ true };
-  unsigned                                 m_NumberOfPLSComponents{ 0 };
-  bool                                     m_AlignToModel{ true };
-  bool                                     m_AlignmentScaling{ true };
-  SkullWarpSettings                        m_SkullWarp;
-  std::optional<FacePredictionCalibration> m_Calibration;
+  std::vector<std::string>               m_KnownSegments;
+  std::string                            m_TargetSegment{ "face" };
+  MethodType                             m_Method{ MethodType::Posterior };
+  unsigned                               m_NumberOfModes{ 0 };
+  NoiseVarianceSelectionType             m_NoiseVarianceSelection{ NoiseVarianceSelectionType::Automatic };
+  double                                 m_NoiseVariance{ 1.0 };
+  bool                                   m_CalibrateUncertainty{ true };
+  bool                                   m_ComputeUncertainty{ true };
+  unsigned                               m_NumberOfPLSComponents{ 0 };
+  bool                                   m_AlignToModel{ true };
+  bool                                   m_AlignmentScaling{ true };
+  SkullWarpSettings                      m_SkullWarp;
+  std::vector<FacePredictionCalibration> m_Calibrations;
+  std::optional<FaceCovariateModel>      m_CovariateModel;
+  FaceCovariateValues                    m_Covariates;
+  unsigned                               m_NumberOfSamples{ 0 };
+  unsigned                               m_SampleSeed{ 1 };
+  std::vector<TriangleMesh::Pointer>     m_Samples;
+  ShapeModel::Pointer                    m_ConditionalModel; // the model given the known covariates, or null
+  itk::ModifiedTimeType                  m_ConditionalModelKeyTime{ 0 };
+  const ShapeModel *                     m_ConditionalModelBase{ nullptr };
+  std::vector<double>                    m_ConditionalModelKey; // which covariates are known, and the modes
+  FaceCovariateValues                    m_ConditionalModelValues;
+  unsigned long                          m_ConditionalModesVersion{ 0 }; // counts conditional models built
+  std::vector<std::string>               m_CovariateWarnings;
 
   double   m_SelectedNoiseVariance{ 0.0 };
   double   m_UncertaintyScale{ 1.0 };
@@ -251,6 +330,7 @@ private:
     const ShapeModel *                   Model{ nullptr };
     itk::ModifiedTimeType                ModelTime{ 0 };
     itk::ModifiedTimeType                ParametersTime{ 0 };
+    unsigned long                        ConditionalModesVersion{ 0 }; // of the conditional model prepared (0: none)
     ValidityType                         Observed;
     bool                                 Valid{ false };
     IndexType                            K{ 0 };

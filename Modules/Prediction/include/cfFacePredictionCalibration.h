@@ -15,9 +15,9 @@ namespace cf
  * model's training meshes when it was built (FacePredictionCalibrator): the noise variance σ² the
  * FaceFromSkullReconstructor uses by default and the factor of its predicted covariance.
  *
- * Valid for the target, known segments, number of modes and skull warp it names (IsFor). Stored beside the model in
- * the model file, group /cranioface/prediction (FacePredictionCalibrationHDF5IO).
- * \ingroup CranioFacePrediction
+ * Valid for the target, known segments, number of modes, skull warp and known covariates it names (IsFor). Stored
+ * beside the model in the model file, group /cranioface/prediction (FacePredictionCalibrationHDF5IO). \ingroup
+ * CranioFacePrediction
  */
 struct FacePredictionCalibration
 {
@@ -33,6 +33,9 @@ struct FacePredictionCalibration
   double            LeastSquaresMeanError{ 0.0 }; ///< the same for σ² = 0 (least squares; with the warp if used)
   double            FractionWithin2Sd{ 0.0 };     ///< cross-validated, after calibration, along the normals
   SkullWarpSettings SkullWarp{ SkullWarpSettings::Disabled() }; ///< the warp the predictions used
+  /** The covariates the predictions were given (FaceCovariateName, in FaceCovariate order; empty = the skull alone).
+   * A held-out subject without one of them was predicted without it, as a user who does not know it would be. */
+  std::vector<std::string> KnownCovariates;
 
   /** Throws one line when the calibration cannot belong to `model`: a segment it does not have, the target among the
    * known segments, σ² < 0, a scale ≤ 0, a negative smoothing, non-finite values, or modes outside 1 … the model's. */
@@ -41,10 +44,10 @@ struct FacePredictionCalibration
 
   /** True when a prediction of `target` from `known` (the resolved list, ShapeRepresenter::GetKnownSegmentNames) with
    * `numberOfModes` modes and `skullWarp` may use this calibration: the same segments and modes, and the same warp
-   * (both without it, or both with the same control points and smoothing). */
+   * (both without it, or both with the same control points and smoothing), and the same known covariates. */
   bool
   IsFor(const std::string & target, const std::vector<std::string> & known, IndexType numberOfModes,
-        const SkullWarpSettings & skullWarp) const;
+        const SkullWarpSettings & skullWarp, const std::vector<std::string> & knownCovariates = {}) const;
 };
 
 /** One line: target, segments, σ², scale, folds, mean error. */

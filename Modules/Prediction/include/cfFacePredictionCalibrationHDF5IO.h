@@ -1,6 +1,7 @@
 #ifndef cfFacePredictionCalibrationHDF5IO_h
 #define cfFacePredictionCalibrationHDF5IO_h
 
+#include "cfFaceCovariateModel.h"
 #include "cfFacePredictionCalibration.h"
 
 #include <optional>
@@ -18,11 +19,34 @@ namespace cf
  * (double). Files written before the skull warp lack the last two and load as calibrated without it. The group is
  * written into ShapeModelHDF5IO's temporary file before its rename, so the model and its calibration appear
  * together or not at all.
+ *
+ * A model built with covariates also holds the calibrations of predictions given them, one subgroup each of
+ * /cranioface/prediction/givenCovariates named by the covariates joined by '+' ("sex+bmi"), with the same datasets
+ * plus knownCovariates (newline-separated), and its FaceCovariateModel in the group /cranioface/covariates: names
+ * (newline-separated), mean, scale, minimum, maximum (q), covariance (q×q), shapeCovariance (modes×q), subjectValues
+ * (q×subjects, NaN where unknown), noiseVariance.
  * \ingroup CranioFacePrediction
  */
 class FacePredictionCalibrationHDF5IO
 {
 public:
+  /** Everything face prediction keeps beside the model. */
+  struct Contents
+  {
+    /** The skull-only calibration first (when there is any), then those given covariates. */
+    std::vector<FacePredictionCalibration> Calibrations;
+    std::optional<FaceCovariateModel>      Covariates;
+  };
+  /** Writes `model` with `contents` (each checked against the model first). Throws naming the file on failure (or
+   * when calibrations given covariates come without the skull-only one first); never leaves a partial file. */
+  static void
+  Write(const ShapeModel * model, const Contents & contents, const std::string & fileName);
+  /** Reads a skull–face model file with its calibrations and covariate model; throws as Read below. */
+  static ShapeModel::Pointer
+  Read(const std::string & fileName, Contents & contents);
+  static ShapeModel::Pointer
+  ReadAnyModel(const std::string & fileName, Contents & contents);
+
   /** Writes `model` and, when given, its calibration (checked against the model first). Throws naming the file on
    * failure; never leaves a partial file at `fileName`. */
   static void

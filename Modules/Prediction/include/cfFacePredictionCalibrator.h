@@ -1,6 +1,7 @@
 #ifndef cfFacePredictionCalibrator_h
 #define cfFacePredictionCalibrator_h
 
+#include "cfFaceCovariates.h"
 #include "cfFacePredictionCalibration.h"
 #include "cfShapeModel.h"
 #include "cfShapeSampleSet.h"
@@ -30,6 +31,11 @@ namespace cf
  * held-out subjects' own faces over their valid vertices; ties keep the smaller σ². At the chosen σ² the uncertainty
  * scale c = Σ e_n² / Σ sd_n² (errors along the held-out face's normals against the predicted standard deviations)
  * makes the predicted covariance match the observed error.
+ *
+ * With subject covariates (SetSubjectCovariates) each fold also gets the FaceCovariateModel of its training subjects,
+ * and the cross-validation is run for every covariate set asked for (SetCovariateSubsets; default: the skull alone):
+ * each held-out subject's face is predicted given those of the set it has, so that every set gets its own σ² and
+ * uncertainty scale (GetCalibrations), all from the same k model builds.
  *
  * Cost: k model builds plus n × candidates predictions that reuse the fold's factorisation (one pass over the skull
  * rows each). Compute() invokes StartEvent, ProgressEvent after each fold (GetProgress) and EndEvent, as a filter's
@@ -80,6 +86,16 @@ public:
   {
     return m_Candidates;
   }
+  /** The subjects' covariates, in the samples' order (empty: none). */
+  void
+  SetSubjectCovariates(const std::vector<FaceCovariateValues> & covariates);
+  /** The covariate sets to calibrate, each a list of FaceCovariateName (e.g. AllFaceCovariateSubsets()); the
+   * default is one empty set (the skull alone). Sets other than the empty one need SetSubjectCovariates. */
+  void
+  SetCovariateSubsets(const std::vector<std::vector<std::string>> & subsets);
+  /** ν of the fold covariate models (FaceCovariateModel::NoiseVariance). */
+  itkSetMacro(CovariateNoiseVariance, double);
+  itkGetConstMacro(CovariateNoiseVariance, double);
   /** The folds a calibration of `subjects` subjects can use when `requested` are asked for: at most one per subject
    * (leave-one-out), and 0 when `requested` < 2 or even that leaves fewer than 3 training subjects per fold. The one
    * rule of BuildCraniofacialModel, EvaluateCraniofacialModel and Compute(). */
@@ -102,9 +118,19 @@ public:
     return m_CandidateMeanErrors;
   }
   /** The calibration of the final `model` (its modes, or NumberOfModes when set), checked against it, for
-   * FaceFromSkullReconstructor::SetCalibration and FacePredictionCalibrationHDF5IO::Write. Throws before Compute(). */
+   * FaceFromSkullReconstructor::SetCalibration and FacePredictionCalibrationHDF5IO::Write: the first covariate set's
+   * (the skull alone by default). Throws before Compute(). */
   FacePredictionCalibration
   GetCalibrationFor(const ShapeModel * model) const;
+  /** One calibration per covariate set, in SetCovariateSubsets' order, for the final `model`. */
+  std::vector<FacePredictionCalibration>
+  GetCalibrationsFor(const ShapeModel * model) const;
+  /** Cross-validated mean face error (mm) of each candidate σ², per covariate set. */
+  const std::vector<std::vector<double>> &
+  GetCandidateMeanErrorsPerSubset() const
+  {
+    return m_SubsetCandidateMeanErrors;
+  }
 
 protected:
   FacePredictionCalibrator();
@@ -113,17 +139,22 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  ShapeSampleSet::ConstPointer m_Samples;
-  ModelBuilderType             m_ModelBuilder;
-  unsigned                     m_NumberOfFolds{ 5 };
-  unsigned                     m_NumberOfModes{ 0 };
-  std::string                  m_TargetSegment{ "face" };
-  std::vector<std::string>     m_KnownSegments;
-  std::vector<double>          m_Candidates;
-  SkullWarpSettings            m_SkullWarp;
-  FacePredictionCalibration    m_Calibration;
-  std::vector<double>          m_CandidateMeanErrors;
-  bool                         m_Computed{ false };
+  ShapeSampleSet::ConstPointer           m_Samples;
+  ModelBuilderType                       m_ModelBuilder;
+  unsigned                               m_NumberOfFolds{ 5 };
+  unsigned                               m_NumberOfModes{ 0 };
+  std::string                            m_TargetSegment{ "face" };
+  std::vector<std::string>               m_KnownSegments;
+  std::vector<double>                    m_Candidates;
+  SkullWarpSettings                      m_SkullWarp;
+  FacePredictionCalibration              m_Calibration;
+  std::vector<double>                    m_CandidateMeanErrors;
+  std::vector<FaceCovariateValues>       m_SubjectCovariates;
+  std::vector<std::vector<std::string>>  m_CovariateSubsets{ {} };
+  double                                 m_CovariateNoiseVariance{ 0.0 };
+  std::vector<FacePredictionCalibration> m_Calibrations;
+  std::vector<std::vector<double>>       m_SubsetCandidateMeanErrors;
+  bool                                   m_Computed{ false };
 };
 } // namespace cf
 

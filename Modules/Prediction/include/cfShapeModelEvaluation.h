@@ -90,6 +90,26 @@ EvaluateFacePrediction(const ShapeModel & model, const ShapeSampleSet & samples,
 FacePredictionEvaluation
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,
                                   FaceFromSkullReconstructor * reconstructor, unsigned calibrationFolds = 0);
+/** The same with the subjects' covariates (in the samples' order): each left-out model gets the FaceCovariateModel
+ * of the others (ν = `covariateNoiseVariance`) and, with `calibrationFolds` > 0, a calibration for every set in
+ * `covariateSets` (from the same folds); each subject's face is then predicted once per set, given the covariates
+ * of the set it has: one evaluation per set, in that order (an empty set: the skull alone). \ingroup
+ * CranioFaceShapeModelEvaluation */
+std::vector<FacePredictionEvaluation>
+EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, const std::vector<FaceCovariateValues> & covariates,
+                                  const std::vector<std::vector<std::string>> & covariateSets,
+                                  PCAShapeModelEstimator * estimator, FaceFromSkullReconstructor * reconstructor,
+                                  unsigned calibrationFolds = 0, double covariateNoiseVariance = 0.0);
+/** The covariate sets a leave-one-out evaluation reports: the skull alone, each covariate of `available` alone and,
+ * when there are several, all of them together (FaceCovariateName order). \ingroup CranioFaceShapeModelEvaluation */
+std::vector<std::vector<std::string>>
+EvaluatedCovariateSets(const std::vector<std::string> & available);
+/** One row per covariate set (given: the names joined by '+', "skull only" for the empty set): the columns of the
+ * evaluations' summaries, with change_vs_skull_only (relative change of mean_error_mm against the first set, which
+ * must be the empty one). \ingroup CranioFaceShapeModelEvaluation */
+CSVTable
+CovariateEvaluationTable(const std::vector<std::vector<std::string>> & sets,
+                         const std::vector<FacePredictionEvaluation> & evaluations);
 } // namespace cf
 
 #endif

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <random>
 #include <limits>
 #include <sstream>
 
@@ -183,18 +184,110 @@ FaceFromSkullReconstructor::SetSkullWarp(bool enabled)
 void
 FaceFromSkullReconstructor::SetCalibration(const std::optional<FacePredictionCalibration> & calibration)
 {
-  m_Calibration = calibration;
+  this->SetCalibrations(calibration ? std::vector<FacePredictionCalibration>{ *calibration }
+                                    : std::vector<FacePredictionCalibration>());
+}
+
+void
+FaceFromSkullReconstructor::SetCalibrations(const std::vector<FacePredictionCalibration> & calibrations)
+{
+  m_Calibrations = calibrations;
   this->Modified();
+}
+
+void
+FaceFromSkullReconstructor::SetCovariateModel(const std::optional<FaceCovariateModel> & covariateModel)
+{
+  m_CovariateModel = covariateModel;
+  m_ConditionalModelKey.clear(); // the conditional model is rebuilt
+  this->Modified();
+}
+
+void
+FaceFromSkullReconstructor::SetCovariates(const FaceCovariateValues & covariates)
+{
+  for (unsigned c = 0; c < NumberOfFaceCovariates; ++c)
+  {
+    const double v = covariates.Values[c];
+    if (!(std::isnan(v) && std::isnan(m_Covariates.Values[c])) && v != m_Covariates.Values[c])
+    {
+      m_Covariates = covariates;
+      this->Modified();
+      return;
+    }
+  }
+}
+
+const ShapeModel *
+FaceFromSkullReconstructor::GetPredictionModel() const
+{
+  return m_ConditionalModel ? m_ConditionalModel.GetPointer() : this->GetModel();
+}
+
+FaceFromSkullReconstructor::IndexType
+FaceFromSkullReconstructor::RequestedNumberOfModes(const ShapeModel * model) const
+{
+  const IndexType m = model->GetNumberOfModes();
+  if (model == m_ConditionalModel.GetPointer())
+  {
+    return m;
+  }
+  return (m_NumberOfModes == 0 || m_NumberOfModes > m) ? m : m_NumberOfModes;
+}
+
+void
+FaceFromSkullReconstructor::UpdatePredictionModel()
+{
+  const ShapeModel * model = this->GetModel();
+  if (m_Covariates.Empty() || model == nullptr || model->GetRepresenter() == nullptr)
+  {
+    m_CovariateWarnings.clear();
+    m_ConditionalModel = nullptr;
+    m_ConditionalModelKey.clear();
+    return;
+  }
+  if (!m_CovariateModel)
+  {
+    FaceCovariateModel().RequireCovariates(m_Covariates); // throws: the model has no covariates
+  }
+  // The conditional modes depend on which covariates are known, not on their values: for new values of the same
+  // ones only the mean moves, and Prepare's factorisations are kept (a calibration predicts every subject so).
+  const IndexType     k = this->RequestedNumberOfModes(model);
+  std::vector<double> key;
+  for (const double v : m_Covariates.Values)
+  {
+    key.push_back(std::isfinite(v) ? 1.0 : 0.0);
+  }
+  key.push_back(static_cast<double>(k));
+  const bool sameModes = m_ConditionalModel && m_ConditionalModelBase == model &&
+                         m_ConditionalModelKeyTime == model->GetMTime() && key == m_ConditionalModelKey;
+  if (!sameModes)
+  {
+    m_CovariateModel->Validate(*model);
+    m_ConditionalModel = m_CovariateModel->Condition(*model, m_Covariates, k);
+    m_ConditionalModelBase = model;
+    m_ConditionalModelKeyTime = model->GetMTime();
+    m_ConditionalModelKey = key;
+    m_ConditionalModelValues = m_Covariates;
+    ++m_ConditionalModesVersion;
+  }
+  else if (m_ConditionalModelValues.Values != m_Covariates.Values)
+  {
+    m_ConditionalModel->SetMean(m_CovariateModel->ConditionalMean(*model, m_Covariates, k));
+    m_ConditionalModelValues = m_Covariates;
+  }
+  m_CovariateWarnings = m_CovariateModel->RangeWarnings(m_Covariates);
 }
 
 void
 FaceFromSkullReconstructor::GenerateData()
 {
-  const ShapeModel * model = this->GetModel();
-  if (model == nullptr || model->GetRepresenter() == nullptr)
+  if (this->GetModel() == nullptr || this->GetModel()->GetRepresenter() == nullptr)
   {
     cfThrowMacro("face reconstruction: no model");
   }
+  this->UpdatePredictionModel();
+  const ShapeModel * model = this->GetPredictionModel();
   model->GetRepresenter()->RequireTriangleCells("face reconstruction: the model");
   const ShapeRepresenter * rep = model->GetRepresenter();
   const unsigned           target = rep->RequireSegment(m_TargetSegment);
@@ -268,6 +361,41 @@ FaceFromSkullReconstructor::GenerateData()
     face->SetPointData(PredictedStdArrayName, p.PredictedStd);
     face->SetPointData(PredictedStd3DArrayName, p.PredictedStd3D);
   }
+  m_Samples.clear();
+  if (m_NumberOfSamples > 0)
+  {
+    // Drawn in the model's frame (p was mapped back above: the draws are offsets, mapped by the linear part).
+    const Eigen::Matrix3d back = toModel.inverse().topLeftCorner<3, 3>();
+    const IndexType       t0 = rep->GetSegmentPointOffset(target);
+    const auto            normals = ComputeVertexNormals(*face);
+    const Eigen::Index    nt = face->GetNumberOfPoints();
+    VectorType            sum = VectorType::Zero(nt), sumSquares = VectorType::Zero(nt);
+    const VectorType      predicted = p.Shape.segment(3 * t0, 3 * nt);
+    for (const VectorType & offset : this->DrawPosteriorOffsets(m_NumberOfSamples, m_SampleSeed))
+    {
+      VectorType sample = predicted;
+      for (Eigen::Index v = 0; v < nt; ++v)
+      {
+        const Eigen::Vector3d d = back * offset.segment<3>(3 * v);
+        sample.segment<3>(3 * v) += d;
+        const double along = normals.row(v).dot(d);
+        sum[v] += along;
+        sumSquares[v] += along * along;
+      }
+      auto mesh = TriangleMesh::New();
+      mesh->DeepCopy(face);
+      mesh->GetPoints() = Eigen::Map<const TriangleMesh::PointArrayType>(sample.data(), nt, 3);
+      mesh->Modified();
+      m_Samples.push_back(mesh);
+    }
+    const double n = static_cast<double>(m_NumberOfSamples);
+    VectorType   spread = VectorType::Zero(nt);
+    if (m_NumberOfSamples > 1)
+    {
+      spread = ((sumSquares - sum.cwiseProduct(sum) / n) / (n - 1.0)).cwiseMax(0.0).cwiseSqrt();
+    }
+    face->SetPointData(SampleStdArrayName, spread);
+  }
   this->GetOutput()->Graft(face);
   this->UpdateProgress(1.0f);
 }
@@ -275,7 +403,7 @@ FaceFromSkullReconstructor::GenerateData()
 void
 FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
 {
-  const ShapeModel * model = this->GetModel();
+  const ShapeModel * model = this->GetPredictionModel();
   std::ostringstream key;
   // What the σ²-independent part depends on; σ², its selection and the uncertainty calibration are chosen after
   // it (SelectNoiseVariance) and the uncertainty factor only when asked (UpdateStdFactor), so that a sweep over σ²
@@ -291,8 +419,12 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   {
     parameters.push_back(c);
   }
-  if (m_Cache.Valid && m_Cache.Model == model && m_Cache.ModelTime == model->GetMTime() &&
-      parameters == m_LastParameters && m_Cache.Observed.size() == observed.size() &&
+  // The same model, or the conditional model with the same modes (only its mean moved: nothing here depends on it).
+  const bool sameModel =
+    m_Cache.Model == model &&
+    (m_Cache.ModelTime == model->GetMTime() ||
+     (model == m_ConditionalModel.GetPointer() && m_Cache.ConditionalModesVersion == m_ConditionalModesVersion));
+  if (m_Cache.Valid && sameModel && parameters == m_LastParameters && m_Cache.Observed.size() == observed.size() &&
       (m_Cache.Observed == observed).all())
   {
     this->SelectNoiseVariance();
@@ -302,6 +434,7 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   m_Cache = Cache();
   m_Cache.Model = model;
   m_Cache.ModelTime = model->GetMTime();
+  m_Cache.ConditionalModesVersion = model == m_ConditionalModel.GetPointer() ? m_ConditionalModesVersion : 0;
   m_Cache.Observed = observed;
 
   const ShapeRepresenter * rep = model->GetRepresenter();
@@ -310,7 +443,7 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   {
     cfThrowMacro("face reconstruction: the model has no modes");
   }
-  m_Cache.K = (m_NumberOfModes == 0 || m_NumberOfModes > m) ? m : m_NumberOfModes;
+  m_Cache.K = this->RequestedNumberOfModes(model);
   const unsigned  target = rep->RequireSegment(m_TargetSegment);
   const IndexType t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
   for (IndexType i = 0; i < observed.size(); ++i)
@@ -356,7 +489,7 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
 void
 FaceFromSkullReconstructor::SelectNoiseVariance()
 {
-  const ShapeModel * model = this->GetModel();
+  const ShapeModel * model = this->GetPredictionModel();
   m_UsedModelCalibration = false;
   if (m_Method == MethodType::PartialLeastSquares)
   {
@@ -380,25 +513,32 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
   }
   if (m_NoiseVarianceSelection == NoiseVarianceSelectionType::Automatic)
   {
-    if (m_Calibration)
+    if (!m_Calibrations.empty())
     {
-      const FacePredictionCalibration & c = *m_Calibration;
-      const std::vector<std::string>    known =
+      // The calibration is the base model's (its modes), made with the covariates this prediction is given.
+      const ShapeModel *             base = this->GetModel();
+      const std::vector<std::string> known =
         model->GetRepresenter()->GetKnownSegmentNames(m_KnownSegments, m_TargetSegment);
-      if (c.IsFor(m_TargetSegment, known, m_Cache.K, m_SkullWarp))
+      const std::vector<std::string> covariates = m_Covariates.KnownNames();
+      for (const auto & c : m_Calibrations)
       {
-        c.Validate(*model);
-        m_SelectedNoiseVariance = c.NoiseVariance;
-        m_UncertaintyScale = c.UncertaintyScale;
-        m_LeaveOneOutRMS = c.MeanError;
-        m_UsedModelCalibration = true;
-        return;
+        if (c.IsFor(m_TargetSegment, known, this->RequestedNumberOfModes(base), m_SkullWarp, covariates))
+        {
+          c.Validate(*base);
+          m_SelectedNoiseVariance = c.NoiseVariance;
+          m_UncertaintyScale = c.UncertaintyScale;
+          m_LeaveOneOutRMS = c.MeanError;
+          m_UsedModelCalibration = true;
+          return;
+        }
       }
       if (!m_Cache.WarnedAboutCalibration)
       {
+        const FacePredictionCalibration & c = m_Calibrations.front();
         itkWarningMacro(<< "the model's prediction calibration is for " << c.TargetSegment << " from "
                         << c.KnownSegments.size() << " segment(s) with " << c.NumberOfModes << " modes, skull warp "
                         << (c.SkullWarp.Enabled && c.SkullWarp.ControlPoints > 0 ? "on" : "off")
+                        << (m_Calibrations.size() > 1 ? " and the covariate sets it was built with" : "")
                         << ", not this prediction: σ² from the in-sample leave-one-out");
         m_Cache.WarnedAboutCalibration = true;
       }
@@ -439,7 +579,7 @@ FaceFromSkullReconstructor::UpdateStdFactor()
   {
     return;
   }
-  const ShapeModel *       model = this->GetModel();
+  const ShapeModel *       model = this->GetPredictionModel();
   const ShapeRepresenter * rep = model->GetRepresenter();
   const unsigned           target = rep->RequireSegment(m_TargetSegment);
   const IndexType          t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
@@ -484,7 +624,7 @@ FaceFromSkullReconstructor::UpdateStdFactor()
 void
 FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
 {
-  const ShapeModel *      model = this->GetModel();
+  const ShapeModel *      model = this->GetPredictionModel();
   const Eigen::MatrixXd   Y = model->GetTrainingCoordinates(); // m×n
   const Eigen::Index      m = Y.rows(), n = Y.cols();
   const Eigen::Index      k = m_Cache.K;
@@ -578,7 +718,7 @@ FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
 void
 FaceFromSkullReconstructor::PreparePLS()
 {
-  const ShapeModel *    model = this->GetModel();
+  const ShapeModel *    model = this->GetPredictionModel();
   const Eigen::MatrixXd Y0 = model->GetTrainingCoordinates();
   const Eigen::Index    n = Y0.cols();
   if (n < 4)
@@ -655,6 +795,8 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
   // first observed point). The spline (3-D kernel |r| plus the affine part) interpolates a displacement given at
   // them; ITK's ThinPlateSplineKernelTransform computes one warp, the prediction needs the linear operator (applied
   // to every skull and entering the uncertainty), hence the system is assembled here.
+  // The spline's geometry is the model's mean (without covariates): a conditional model's mean moves with the
+  // covariates' values, the warp operator stays that of the population's mean shape.
   const ShapeModel *       model = this->GetModel();
   const ShapeRepresenter * rep = model->GetRepresenter();
   const VectorType &       mu = model->GetMean();
@@ -736,11 +878,12 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
 FaceFromSkullReconstructor::Prediction
 FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & valid)
 {
-  const ShapeModel * model = this->GetModel();
-  if (model == nullptr || model->GetRepresenter() == nullptr)
+  if (this->GetModel() == nullptr || this->GetModel()->GetRepresenter() == nullptr)
   {
     cfThrowMacro("face reconstruction: no model");
   }
+  this->UpdatePredictionModel();
+  const ShapeModel *       model = this->GetPredictionModel();
   const ShapeRepresenter * rep = model->GetRepresenter();
   if (x.size() != rep->GetDimension() || valid.size() != rep->GetNumberOfPoints())
   {
@@ -875,6 +1018,65 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
   return p;
 }
 
+std::vector<FaceFromSkullReconstructor::VectorType>
+FaceFromSkullReconstructor::DrawPosteriorSamples(const Prediction & p, unsigned count, unsigned seed)
+{
+  auto                     samples = this->DrawPosteriorOffsets(count, seed);
+  const ShapeRepresenter * rep = this->GetPredictionModel()->GetRepresenter();
+  const unsigned           target = rep->RequireSegment(m_TargetSegment);
+  const IndexType          t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
+  if (p.Shape.size() != rep->GetDimension())
+  {
+    cfThrowMacro("face reconstruction: a prediction of dimension " << p.Shape.size() << " for a model of "
+                                                                   << rep->GetDimension());
+  }
+  for (auto & s : samples)
+  {
+    s += p.Shape.segment(3 * t0, 3 * nt);
+  }
+  return samples;
+}
+
+std::vector<FaceFromSkullReconstructor::VectorType>
+FaceFromSkullReconstructor::DrawPosteriorOffsets(unsigned count, unsigned seed)
+{
+  if (m_Method != MethodType::Posterior)
+  {
+    cfThrowMacro("face reconstruction: samples are drawn from the posterior (method " << m_Method << ")");
+  }
+  if (!m_Cache.Valid)
+  {
+    cfThrowMacro("face reconstruction: no prediction to draw samples from (Predict first)");
+  }
+  this->UpdateStdFactor();
+  const auto &                     G = m_Cache.StdFactor; // 3·n_f × k, calibrated
+  const double                     tau = std::sqrt(std::max(0.0, this->GetPredictionModel()->GetNoiseVariance()));
+  std::mt19937_64                  generator(seed);
+  std::normal_distribution<double> normal;
+  // Drawn sample after sample (its coefficients, then its noise), so the first samples of a larger draw are those
+  // of a smaller one with the same seed; the products with G in one go.
+  Eigen::MatrixXd Xi(G.cols(), count), Noise(G.rows(), count);
+  for (unsigned s = 0; s < count; ++s)
+  {
+    for (Eigen::Index j = 0; j < Xi.rows(); ++j)
+    {
+      Xi(j, s) = normal(generator);
+    }
+    for (Eigen::Index r = 0; r < Noise.rows(); ++r)
+    {
+      Noise(r, s) = tau * normal(generator);
+    }
+  }
+  const Eigen::MatrixXd   offsets = G * Xi + Noise;
+  std::vector<VectorType> samples;
+  samples.reserve(count);
+  for (unsigned s = 0; s < count; ++s)
+  {
+    samples.emplace_back(offsets.col(s));
+  }
+  return samples;
+}
+
 void
 FaceFromSkullReconstructor::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
@@ -895,15 +1097,22 @@ FaceFromSkullReconstructor::PrintSelf(std::ostream & os, itk::Indent indent) con
   os << indent << "UsedModelCalibration: " << (m_UsedModelCalibration ? "yes" : "no") << '\n';
   os << indent << "NumberOfPLSComponents: " << m_NumberOfPLSComponents << '\n';
   os << indent << "SkullWarp: " << m_SkullWarp << '\n';
-  os << indent << "Calibration: ";
-  if (m_Calibration)
+  os << indent << "Calibrations: " << m_Calibrations.size() << '\n';
+  for (const auto & c : m_Calibrations)
   {
-    os << *m_Calibration << '\n';
+    os << indent.GetNextIndent() << c << '\n';
+  }
+  os << indent << "CovariateModel: ";
+  if (m_CovariateModel)
+  {
+    os << *m_CovariateModel << '\n';
   }
   else
   {
     os << "none\n";
   }
+  os << indent << "KnownCovariates: " << m_Covariates.KnownNames().size() << '\n';
+  os << indent << "NumberOfSamples: " << m_NumberOfSamples << " (seed " << m_SampleSeed << ")\n";
   os << indent << "AlignToModel: " << (m_AlignToModel ? "on" : "off") << '\n';
   os << indent << "AlignmentScaling: " << (m_AlignmentScaling ? "similarity" : "rigid") << '\n';
   os << indent << "SelectedNoiseVariance: " << m_SelectedNoiseVariance << '\n';

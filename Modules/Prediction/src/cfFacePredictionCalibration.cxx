@@ -1,5 +1,6 @@
 #include "cfFacePredictionCalibration.h"
 
+#include "cfFaceCovariates.h"
 #include "cfMacro.h"
 
 #include <cmath>
@@ -24,6 +25,10 @@ FacePredictionCalibration::Validate(const ShapeModel & model) const
     }
     representer->RequireSegment(s);
   }
+  for (const auto & c : KnownCovariates)
+  {
+    FaceCovariateFromName(c);
+  }
   if (!(std::isfinite(NoiseVariance) && NoiseVariance >= 0.0) ||
       !(std::isfinite(UncertaintyScale) && UncertaintyScale > 0.0) || !std::isfinite(MeanError) ||
       !(std::isfinite(SkullWarp.Smoothing) && SkullWarp.Smoothing >= 0.0) || NumberOfModes < 1 ||
@@ -39,20 +44,26 @@ FacePredictionCalibration::Validate(const ShapeModel & model) const
 
 bool
 FacePredictionCalibration::IsFor(const std::string & target, const std::vector<std::string> & known,
-                                 IndexType numberOfModes, const SkullWarpSettings & skullWarp) const
+                                 IndexType numberOfModes, const SkullWarpSettings & skullWarp,
+                                 const std::vector<std::string> & knownCovariates) const
 {
   // The control points a prediction records are 0 without the warp; the smoothing matters only with it.
   const unsigned recorded = SkullWarp.Enabled ? SkullWarp.ControlPoints : 0u;
   const bool     sameWarp = recorded == (skullWarp.Enabled ? skullWarp.ControlPoints : 0u) &&
                         (!skullWarp.Enabled || SkullWarp.Smoothing == skullWarp.Smoothing);
-  return TargetSegment == target && KnownSegments == known && NumberOfModes == numberOfModes && sameWarp;
+  return TargetSegment == target && KnownSegments == known && NumberOfModes == numberOfModes && sameWarp &&
+         KnownCovariates == knownCovariates;
 }
 
 std::ostream &
 operator<<(std::ostream & os, const FacePredictionCalibration & c)
 {
-  return os << c.TargetSegment << " from " << c.KnownSegments.size() << " segment(s), σ² " << c.NoiseVariance
-            << ", uncertainty scale " << c.UncertaintyScale << ", " << c.NumberOfFolds << " folds, mean error "
-            << c.MeanError << " mm, skull warp " << c.SkullWarp;
+  os << c.TargetSegment << " from " << c.KnownSegments.size() << " segment(s)";
+  for (size_t i = 0; i < c.KnownCovariates.size(); ++i)
+  {
+    os << (i ? ", " : " and ") << c.KnownCovariates[i];
+  }
+  return os << ", σ² " << c.NoiseVariance << ", uncertainty scale " << c.UncertaintyScale << ", " << c.NumberOfFolds
+            << " folds, mean error " << c.MeanError << " mm, skull warp " << c.SkullWarp;
 }
 } // namespace cf

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 
 namespace cf
@@ -79,6 +80,33 @@ FacePredictionCalibrator::FeasibleNumberOfFolds(unsigned requested, unsigned sub
 }
 
 void
+FacePredictionCalibrator::SetSubjectCovariates(const std::vector<FaceCovariateValues> & covariates)
+{
+  m_SubjectCovariates = covariates;
+  m_Computed = false;
+  this->Modified();
+}
+
+void
+FacePredictionCalibrator::SetCovariateSubsets(const std::vector<std::vector<std::string>> & subsets)
+{
+  if (subsets.empty())
+  {
+    cfThrowMacro("prediction calibration: no covariate set (the skull alone is the empty set)");
+  }
+  for (const auto & subset : subsets)
+  {
+    for (const auto & name : subset)
+    {
+      FaceCovariateFromName(name);
+    }
+  }
+  m_CovariateSubsets = subsets;
+  m_Computed = false;
+  this->Modified();
+}
+
+void
 FacePredictionCalibrator::Compute()
 {
   if (m_Samples.IsNull() || m_Samples->GetRepresenter() == nullptr)
@@ -101,6 +129,13 @@ FacePredictionCalibrator::Compute()
     cfThrowMacro("prediction calibration: " << k << "-fold cross-validation of " << n
                                             << " subjects needs k ≥ 2 and at least 3 training subjects per fold");
   }
+  const bool withCovariates =
+    std::any_of(m_CovariateSubsets.begin(), m_CovariateSubsets.end(), [](const auto & s) { return !s.empty(); });
+  if (withCovariates && m_SubjectCovariates.size() != n)
+  {
+    cfThrowMacro("prediction calibration: covariates of " << m_SubjectCovariates.size() << " subjects for " << n
+                                                          << " subjects");
+  }
   const unsigned                 target = rep->RequireSegment(m_TargetSegment);
   const std::vector<std::string> known = rep->GetKnownSegmentNames(m_KnownSegments, m_TargetSegment);
   // Template point id → point of the samples' target segment.
@@ -114,18 +149,20 @@ FacePredictionCalibrator::Compute()
   const auto data = samples.GetData();
   const auto validity = samples.GetValidity();
 
-  const size_t        nc = m_Candidates.size();
-  std::vector<double> sumError(nc, 0.0);
-  double              count = 0.0, sumSquaredNormal = 0.0, sumPredictedVariance = 0.0;
+  const size_t                     nc = m_Candidates.size();
+  const size_t                     ns = m_CovariateSubsets.size();
+  std::vector<std::vector<double>> sumError(ns, std::vector<double>(nc, 0.0));
+  double                           count = 0.0;
   struct HeldOut
   {
     unsigned                     Subject;
     std::vector<Eigen::Index>    ModelPoint, SamplePoint; // pairs of the fold model's face and the sample's
     TriangleMesh::PointArrayType Normals;
   };
-  std::vector<ShapeModel::Pointer>  models(k);
-  std::vector<std::vector<HeldOut>> heldOut(k);
-  auto                              reconstructor = FaceFromSkullReconstructor::New();
+  std::vector<ShapeModel::Pointer>               models(k);
+  std::vector<std::optional<FaceCovariateModel>> covariateModels(k);
+  std::vector<std::vector<HeldOut>>              heldOut(k);
+  auto                                           reconstructor = FaceFromSkullReconstructor::New();
   reconstructor->SetKnownSegments(known);
   reconstructor->SetTargetSegment(m_TargetSegment);
   reconstructor->SetMethod(FaceFromSkullReconstructor::MethodType::Posterior);
@@ -134,24 +171,46 @@ FacePredictionCalibrator::Compute()
   reconstructor->SetNumberOfModes(m_NumberOfModes);
   reconstructor->SetSkullWarp(m_SkullWarp);
 
-  auto setSubject = [&](const std::vector<TriangleMesh::Pointer> & meshes) {
+  // A held-out subject is given the covariates of the set that it has and that its fold's model has (a fold's
+  // training subjects may be too few for one).
+  auto setSubject = [&](unsigned fold, unsigned subject, size_t subset) {
+    const auto meshes = samples.GetSubjectMeshes(subject);
     for (const auto & s : known)
     {
       reconstructor->SetSegmentInput(s, meshes[rep->RequireSegment(s)]);
     }
+    std::vector<std::string> given;
+    for (const auto & name : m_CovariateSubsets[subset])
+    {
+      if (covariateModels[fold] && covariateModels[fold]->Has(name))
+      {
+        given.push_back(name);
+      }
+    }
+    reconstructor->SetCovariates(given.empty() ? FaceCovariateValues()
+                                               : m_SubjectCovariates[subject].Restricted(given));
   };
   auto truthPoint = [&](const HeldOut & h, Eigen::Index j) -> Eigen::Vector3d {
     return data.col(h.Subject).segment<3>(3 * (t0 + j));
+  };
+  auto setFold = [&](unsigned f) {
+    reconstructor->SetModel(models[f]);
+    reconstructor->SetCovariateModel(covariateModels[f]);
   };
 
   for (unsigned f = 0; f < k; ++f)
   {
     std::vector<ShapeSampleSet::IndexType> train;
+    std::vector<FaceCovariateValues>       trainCovariates;
     for (unsigned i = 0; i < n; ++i)
     {
       if (i % k != f)
       {
         train.push_back(i);
+        if (withCovariates)
+        {
+          trainCovariates.push_back(m_SubjectCovariates[i]);
+        }
       }
     }
     models[f] = m_ModelBuilder(samples.CreateSubset(train));
@@ -159,16 +218,20 @@ FacePredictionCalibrator::Compute()
     {
       cfThrowMacro("prediction calibration: the model builder gave no model for fold " << f);
     }
+    if (withCovariates)
+    {
+      covariateModels[f] = FaceCovariateModel::Estimate(*models[f], trainCovariates);
+      covariateModels[f]->NoiseVariance = m_CovariateNoiseVariance;
+    }
     const ShapeRepresenter * foldRep = models[f]->GetRepresenter();
     const auto &             foldIds = foldRep->GetSegmentTemplatePointIds(foldRep->RequireSegment(m_TargetSegment));
     const Eigen::Index       nf = foldRep->GetSegmentNumberOfPoints(foldRep->RequireSegment(m_TargetSegment));
-    reconstructor->SetModel(models[f]);
+    setFold(f);
     for (unsigned i = f; i < n; i += k)
     {
-      HeldOut    h;
-      const auto meshes = samples.GetSubjectMeshes(i);
+      HeldOut h;
       h.Subject = i;
-      h.Normals = ComputeVertexNormals(*meshes[target]);
+      h.Normals = ComputeVertexNormals(*samples.GetSubjectMeshes(i)[target]);
       for (Eigen::Index p = 0; p < nf; ++p)
       {
         const ShapeRepresenter::IndexType tid = foldIds.empty() ? p : foldIds[static_cast<size_t>(p)];
@@ -189,20 +252,28 @@ FacePredictionCalibrator::Compute()
         h.ModelPoint.push_back(p);
         h.SamplePoint.push_back(j);
       }
-      setSubject(meshes);
-      reconstructor->SetComputeUncertainty(false);
-      for (size_t c = 0; c < nc; ++c)
-      {
-        reconstructor->SetNoiseVariance(m_Candidates[c]);
-        reconstructor->Update();
-        const auto & out = reconstructor->GetOutput()->GetPoints();
-        for (size_t q = 0; q < h.ModelPoint.size(); ++q)
-        {
-          sumError[c] += (out.row(h.ModelPoint[q]).transpose() - truthPoint(h, h.SamplePoint[q])).norm();
-        }
-      }
       count += static_cast<double>(h.ModelPoint.size());
       heldOut[f].push_back(std::move(h));
+    }
+    // Set by set: the subjects of one set share the conditional model's modes and so the reconstructor's
+    // factorisations.
+    reconstructor->SetComputeUncertainty(false);
+    for (size_t subset = 0; subset < ns; ++subset)
+    {
+      for (const auto & h : heldOut[f])
+      {
+        setSubject(f, h.Subject, subset);
+        for (size_t c = 0; c < nc; ++c)
+        {
+          reconstructor->SetNoiseVariance(m_Candidates[c]);
+          reconstructor->Update();
+          const auto & out = reconstructor->GetOutput()->GetPoints();
+          for (size_t q = 0; q < h.ModelPoint.size(); ++q)
+          {
+            sumError[subset][c] += (out.row(h.ModelPoint[q]).transpose() - truthPoint(h, h.SamplePoint[q])).norm();
+          }
+        }
+      }
     }
     this->UpdateProgress(static_cast<float>(0.8 * (f + 1) / k));
   }
@@ -210,75 +281,105 @@ FacePredictionCalibrator::Compute()
   {
     cfThrowMacro("prediction calibration: no valid " << m_TargetSegment << " point in any held-out subject");
   }
-  size_t best = 0;
-  for (size_t c = 1; c < nc; ++c)
+  std::vector<size_t> best(ns, 0);
+  for (size_t subset = 0; subset < ns; ++subset)
   {
-    if (sumError[c] < sumError[best] * (1.0 - 1e-12))
+    for (size_t c = 1; c < nc; ++c)
     {
-      best = c;
+      if (sumError[subset][c] < sumError[subset][best[subset]] * (1.0 - 1e-12))
+      {
+        best[subset] = c;
+      }
     }
   }
   // The uncertainty scale at the chosen σ², along the held-out faces' normals.
-  std::vector<double> normalError, predictedStd;
+  std::vector<std::vector<double>> normalError(ns), predictedStd(ns);
   for (unsigned f = 0; f < k; ++f)
   {
-    reconstructor->SetModel(models[f]);
-    reconstructor->SetNoiseVariance(m_Candidates[best]);
+    setFold(f);
     reconstructor->SetComputeUncertainty(true);
-    for (const auto & h : heldOut[f])
+    for (size_t subset = 0; subset < ns; ++subset)
     {
-      setSubject(samples.GetSubjectMeshes(h.Subject));
-      reconstructor->Update();
-      const TriangleMesh * out = reconstructor->GetOutput();
-      const auto &         sd = out->GetPointData(FaceFromSkullReconstructor::PredictedStdArrayName);
-      for (size_t q = 0; q < h.ModelPoint.size(); ++q)
+      for (const auto & h : heldOut[f])
       {
-        const Eigen::Vector3d nv = h.Normals.row(h.SamplePoint[q]).transpose().normalized();
-        const Eigen::Vector3d e = out->GetPoints().row(h.ModelPoint[q]).transpose() - truthPoint(h, h.SamplePoint[q]);
-        normalError.push_back(e.dot(nv));
-        predictedStd.push_back(sd(h.ModelPoint[q], 0));
+        setSubject(f, h.Subject, subset);
+        reconstructor->SetNoiseVariance(m_Candidates[best[subset]]);
+        reconstructor->Update();
+        const TriangleMesh * out = reconstructor->GetOutput();
+        const auto &         sd = out->GetPointData(FaceFromSkullReconstructor::PredictedStdArrayName);
+        for (size_t q = 0; q < h.ModelPoint.size(); ++q)
+        {
+          const Eigen::Vector3d nv = h.Normals.row(h.SamplePoint[q]).transpose().normalized();
+          const Eigen::Vector3d e = out->GetPoints().row(h.ModelPoint[q]).transpose() - truthPoint(h, h.SamplePoint[q]);
+          normalError[subset].push_back(e.dot(nv));
+          predictedStd[subset].push_back(sd(h.ModelPoint[q], 0));
+        }
       }
     }
     models[f] = nullptr;
   }
-  for (size_t q = 0; q < normalError.size(); ++q)
+  m_Calibrations.clear();
+  m_SubsetCandidateMeanErrors.assign(ns, std::vector<double>(nc, 0.0));
+  for (size_t subset = 0; subset < ns; ++subset)
   {
-    sumSquaredNormal += normalError[q] * normalError[q];
-    sumPredictedVariance += predictedStd[q] * predictedStd[q];
-  }
-  const double scale = sumPredictedVariance > 0.0 ? sumSquaredNormal / sumPredictedVariance : 1.0;
-  double       within = 0.0;
-  for (size_t q = 0; q < normalError.size(); ++q)
-  {
-    within += std::abs(normalError[q]) <= 2.0 * std::sqrt(scale) * predictedStd[q] ? 1.0 : 0.0;
-  }
-
-  m_CandidateMeanErrors.resize(nc);
-  for (size_t c = 0; c < nc; ++c)
-  {
-    m_CandidateMeanErrors[c] = sumError[c] / count;
-  }
-  m_Calibration = FacePredictionCalibration();
-  m_Calibration.TargetSegment = m_TargetSegment;
-  m_Calibration.KnownSegments = known;
-  m_Calibration.NoiseVariance = m_Candidates[best];
-  m_Calibration.UncertaintyScale = scale > 0.0 && std::isfinite(scale) ? scale : 1.0;
-  m_Calibration.NumberOfFolds = k;
-  m_Calibration.SkullWarp = m_SkullWarp.Enabled ? m_SkullWarp : SkullWarpSettings::Disabled();
-  m_Calibration.MeanError = m_CandidateMeanErrors[best];
-  double leastSquares = std::numeric_limits<double>::quiet_NaN();
-  for (size_t c = 0; c < nc; ++c)
-  {
-    if (m_Candidates[c] == 0.0)
+    double sumSquaredNormal = 0.0, sumPredictedVariance = 0.0;
+    for (size_t q = 0; q < normalError[subset].size(); ++q)
     {
-      leastSquares = m_CandidateMeanErrors[c];
+      sumSquaredNormal += normalError[subset][q] * normalError[subset][q];
+      sumPredictedVariance += predictedStd[subset][q] * predictedStd[subset][q];
     }
+    const double scale = sumPredictedVariance > 0.0 ? sumSquaredNormal / sumPredictedVariance : 1.0;
+    double       within = 0.0;
+    for (size_t q = 0; q < normalError[subset].size(); ++q)
+    {
+      within += std::abs(normalError[subset][q]) <= 2.0 * std::sqrt(scale) * predictedStd[subset][q] ? 1.0 : 0.0;
+    }
+    auto & errors = m_SubsetCandidateMeanErrors[subset];
+    for (size_t c = 0; c < nc; ++c)
+    {
+      errors[c] = sumError[subset][c] / count;
+    }
+    FacePredictionCalibration calibration;
+    calibration.TargetSegment = m_TargetSegment;
+    calibration.KnownSegments = known;
+    calibration.KnownCovariates = m_CovariateSubsets[subset];
+    calibration.NoiseVariance = m_Candidates[best[subset]];
+    calibration.UncertaintyScale = scale > 0.0 && std::isfinite(scale) ? scale : 1.0;
+    calibration.NumberOfFolds = k;
+    calibration.SkullWarp = m_SkullWarp.Enabled ? m_SkullWarp : SkullWarpSettings::Disabled();
+    calibration.MeanError = errors[best[subset]];
+    double leastSquares = std::numeric_limits<double>::quiet_NaN();
+    for (size_t c = 0; c < nc; ++c)
+    {
+      if (m_Candidates[c] == 0.0)
+      {
+        leastSquares = errors[c];
+      }
+    }
+    calibration.LeastSquaresMeanError = std::isfinite(leastSquares) ? leastSquares : 0.0;
+    calibration.FractionWithin2Sd =
+      normalError[subset].empty() ? 0.0 : within / static_cast<double>(normalError[subset].size());
+    m_Calibrations.push_back(calibration);
   }
-  m_Calibration.LeastSquaresMeanError = std::isfinite(leastSquares) ? leastSquares : 0.0;
-  m_Calibration.FractionWithin2Sd = normalError.empty() ? 0.0 : within / static_cast<double>(normalError.size());
+  m_Calibration = m_Calibrations.front();
+  m_CandidateMeanErrors = m_SubsetCandidateMeanErrors.front();
   m_Computed = true;
   this->UpdateProgress(1.0f);
   this->InvokeEvent(itk::EndEvent());
+}
+
+std::vector<FacePredictionCalibration>
+FacePredictionCalibrator::GetCalibrationsFor(const ShapeModel * model) const
+{
+  std::vector<FacePredictionCalibration> out;
+  const FacePredictionCalibration        first = this->GetCalibrationFor(model);
+  for (auto c : m_Calibrations)
+  {
+    c.NumberOfModes = first.NumberOfModes;
+    c.Validate(*model);
+    out.push_back(c);
+  }
+  return out;
 }
 
 FacePredictionCalibration

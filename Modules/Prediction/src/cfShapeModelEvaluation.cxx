@@ -480,6 +480,15 @@ FacePredictionEvaluation
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,
                                   FaceFromSkullReconstructor * reconstructor, unsigned calibrationFolds)
 {
+  return EvaluateLeaveOneOutFacePrediction(samples, {}, { {} }, estimator, reconstructor, calibrationFolds).front();
+}
+
+std::vector<FacePredictionEvaluation>
+EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, const std::vector<FaceCovariateValues> & covariates,
+                                  const std::vector<std::vector<std::string>> & covariateSets,
+                                  PCAShapeModelEstimator * estimator, FaceFromSkullReconstructor * reconstructor,
+                                  unsigned calibrationFolds, double covariateNoiseVariance)
+{
   if (reconstructor == nullptr || estimator == nullptr)
   {
     cfThrowMacro("face prediction evaluation: no estimator or reconstructor");
@@ -489,19 +498,41 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelE
   {
     cfThrowMacro("leave-one-out face prediction: " << n << " subjects; at least 4 are needed");
   }
-  FaceAccumulator          acc;
-  CSVTable                 table;
-  const ShapeRepresenter * full = samples.GetRepresenter();
-  const unsigned           target = full->RequireSegment(reconstructor->GetTargetSegment());
+  const bool withCovariates =
+    std::any_of(covariateSets.begin(), covariateSets.end(), [](const auto & set) { return !set.empty(); });
+  if (covariateSets.empty() || (withCovariates && static_cast<IndexType>(covariates.size()) != n))
+  {
+    cfThrowMacro("leave-one-out face prediction: " << covariates.size() << " subjects' covariates for " << n
+                                                   << " subjects, " << covariateSets.size() << " covariate sets");
+  }
+  const size_t                 ns = covariateSets.size();
+  std::vector<FaceAccumulator> acc(ns);
+  std::vector<CSVTable>        table(ns);
+  const ShapeRepresenter *     full = samples.GetRepresenter();
+  const unsigned               target = full->RequireSegment(reconstructor->GetTargetSegment());
   if (!full->GetSegmentTemplatePointIds(target).empty())
   {
     cfThrowMacro("leave-one-out face prediction: the samples' target segment must be at template resolution");
   }
   for (IndexType i = 0; i < n; ++i)
   {
-    const auto                               others = samples.CreateLeaveOneOut(i);
-    const auto                               model = estimator->Estimate(*others);
-    std::optional<FacePredictionCalibration> calibration;
+    const auto                        others = samples.CreateLeaveOneOut(i);
+    const auto                        model = estimator->Estimate(*others);
+    std::vector<FaceCovariateValues>  othersCovariates;
+    std::optional<FaceCovariateModel> covariateModel;
+    if (withCovariates)
+    {
+      for (IndexType j = 0; j < n; ++j)
+      {
+        if (j != i)
+        {
+          othersCovariates.push_back(covariates[static_cast<size_t>(j)]);
+        }
+      }
+      covariateModel = FaceCovariateModel::Estimate(*model, othersCovariates);
+      covariateModel->NoiseVariance = covariateNoiseVariance;
+    }
+    std::vector<FacePredictionCalibration> calibrations;
     if (calibrationFolds > 0)
     {
       auto calibrator = FacePredictionCalibrator::New();
@@ -512,12 +543,91 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelE
       calibrator->SetTargetSegment(reconstructor->GetTargetSegment());
       calibrator->SetNumberOfModes(reconstructor->GetNumberOfModes());
       calibrator->SetSkullWarp(reconstructor->GetSkullWarp());
+      if (withCovariates)
+      {
+        calibrator->SetSubjectCovariates(othersCovariates);
+        calibrator->SetCovariateSubsets(covariateSets);
+        calibrator->SetCovariateNoiseVariance(covariateNoiseVariance);
+      }
       calibrator->Compute();
-      calibration = calibrator->GetCalibrationFor(model);
+      calibrations = calibrator->GetCalibrationsFor(model);
     }
-    reconstructor->SetCalibration(calibration);
-    EvaluateInto(*model, *samples.CreateSubset({ i }), reconstructor, acc, table);
+    reconstructor->SetCalibrations(calibrations);
+    reconstructor->SetCovariateModel(covariateModel);
+    for (size_t set = 0; set < ns; ++set)
+    {
+      // The subject's covariates of the set that the left-out model has (as a user would give them).
+      std::vector<std::string> given;
+      for (const auto & name : covariateSets[set])
+      {
+        if (covariateModel && covariateModel->Has(name))
+        {
+          given.push_back(name);
+        }
+      }
+      reconstructor->SetCovariates(given.empty() ? FaceCovariateValues()
+                                                 : covariates[static_cast<size_t>(i)].Restricted(given));
+      EvaluateInto(*model, *samples.CreateSubset({ i }), reconstructor, acc[set], table[set]);
+    }
   }
-  return Finish(*full, reconstructor->GetTargetSegment(), acc, std::move(table));
+  reconstructor->SetCovariates(FaceCovariateValues());
+  std::vector<FacePredictionEvaluation> out;
+  for (size_t set = 0; set < ns; ++set)
+  {
+    out.push_back(Finish(*full, reconstructor->GetTargetSegment(), acc[set], std::move(table[set])));
+  }
+  return out;
+}
+
+std::vector<std::vector<std::string>>
+EvaluatedCovariateSets(const std::vector<std::string> & available)
+{
+  std::vector<std::vector<std::string>> sets{ {} };
+  std::vector<std::string>              ordered;
+  for (unsigned c = 0; c < NumberOfFaceCovariates; ++c)
+  {
+    const std::string name = FaceCovariateName(static_cast<FaceCovariate>(c));
+    if (std::find(available.begin(), available.end(), name) != available.end())
+    {
+      ordered.push_back(name);
+      sets.push_back({ name });
+    }
+  }
+  if (ordered.size() > 1)
+  {
+    sets.push_back(ordered);
+  }
+  return sets;
+}
+
+CSVTable
+CovariateEvaluationTable(const std::vector<std::vector<std::string>> & sets,
+                         const std::vector<FacePredictionEvaluation> & evaluations)
+{
+  if (sets.empty() || sets.size() != evaluations.size() || !sets.front().empty())
+  {
+    cfThrowMacro("covariate evaluation table: " << sets.size() << " sets for " << evaluations.size()
+                                                << " evaluations (the first set must be the skull alone)");
+  }
+  const CSVTable &         first = evaluations.front().Summary;
+  std::vector<std::string> columns{ "given" };
+  columns.insert(columns.end(), first.GetColumns().begin(), first.GetColumns().end());
+  columns.insert(columns.begin() + 3, "change_vs_skull_only");
+  CSVTable     table(columns);
+  const double base = first.GetNumber(0, "mean_error_mm");
+  for (size_t i = 0; i < sets.size(); ++i)
+  {
+    std::string given;
+    for (const auto & name : sets[i])
+    {
+      given += (given.empty() ? "" : "+") + name;
+    }
+    const CSVTable &         summary = evaluations[i].Summary;
+    std::vector<std::string> row{ given.empty() ? "skull only" : given };
+    row.insert(row.end(), summary.GetRow(0).begin(), summary.GetRow(0).end());
+    row.insert(row.begin() + 3, CSVTable::Format(summary.GetNumber(0, "mean_error_mm") / base - 1.0));
+    table.AddRow(row);
+  }
+  return table;
 }
 } // namespace cf

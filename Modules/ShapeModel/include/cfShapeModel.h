@@ -66,6 +66,10 @@ public:
   {
     return m_Mean;
   }
+  /** Moves the model (a new mean of the same dimension, the modes unchanged), e.g. a model conditioned on other
+   * values of the same variables; throws when the length differs or a value is not finite. */
+  void
+  SetMean(VectorType mean);
   /** Orthonormal columns (statismo v0.9's /model/pcaBasis). */
   const MatrixType &
   GetBasis() const

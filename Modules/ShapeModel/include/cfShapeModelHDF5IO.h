@@ -65,6 +65,9 @@ public:
     String(const std::string & path, const std::string & value) = 0;
     virtual void
     Lines(const std::string & path, const std::vector<std::string> & lines) = 0;
+    /** A matrix of doubles (rows × columns, row-major; a vector is one column). */
+    virtual void
+    DoubleMatrix(const std::string & path, const Eigen::MatrixXd & matrix) = 0;
   };
   /** Reads datasets of the model file being read; throws one line naming the file and the path when a dataset is
    * missing or of the wrong kind. */
@@ -85,6 +88,11 @@ public:
     Lines(const std::string & path) const = 0;
     virtual const std::string &
     GetFileName() const = 0;
+    /** A numeric dataset of rank 2 (or rank 1, as one column) with exactly `rows` × `columns` values; throws naming
+     * the file and the dataset when its shape differs or a value is infinite, or NaN unless `allowNaN` (a value
+     * written as unknown). */
+    virtual Eigen::MatrixXd
+    DoubleMatrix(const std::string & path, Eigen::Index rows, Eigen::Index columns, bool allowNaN = false) const = 0;
     /** A numeric dataset holding a whole number from 0 to `maximum`; anything else (NaN, 1e300, 2.5, -1) throws
      * naming the file and the dataset before it is cast to an integer. */
     std::uint64_t

@@ -82,6 +82,21 @@ ShapeModel::SetScores(MatrixType scores, std::vector<std::string> subjectNames)
   this->Modified();
 }
 
+void
+ShapeModel::SetMean(VectorType mean)
+{
+  if (mean.size() != m_Mean.size())
+  {
+    cfThrowMacro("shape model: mean of length " << mean.size() << " for a model of dimension " << m_Mean.size());
+  }
+  if (!mean.allFinite())
+  {
+    cfThrowMacro("shape model: non-finite value (NaN or infinity) in the mean");
+  }
+  m_Mean = std::move(mean);
+  this->Modified();
+}
+
 ShapeModel::MatrixType
 ShapeModel::GetTrainingCoordinates() const
 {

@@ -226,6 +226,11 @@ public:
     this->String(path, JoinLines(lines));
   }
   void
+  DoubleMatrix(const std::string & path, const Eigen::MatrixXd & matrix) override
+  {
+    this->Matrix(path, matrix);
+  }
+  void
   StringAttribute(const std::string & object, const std::string & name, const std::string & value)
   {
     Handle o(H5Oopen(m_File, object.c_str(), H5P_DEFAULT), H5Oclose);
@@ -406,6 +411,26 @@ public:
   GetFileName() const override
   {
     return m_FileName;
+  }
+
+  Eigen::MatrixXd
+  DoubleMatrix(const std::string & path, Eigen::Index rows, Eigen::Index columns, bool allowNaN) const override
+  {
+    std::vector<hsize_t> dims;
+    const auto           v = this->Doubles(path, dims);
+    const bool           shaped =
+      (dims.size() == 2 && dims[0] == static_cast<hsize_t>(rows) && dims[1] == static_cast<hsize_t>(columns)) ||
+      (dims.size() == 1 && columns == 1 && dims[0] == static_cast<hsize_t>(rows));
+    if (!shaped)
+    {
+      this->Fail(path, "a " + std::to_string(rows) + " x " + std::to_string(columns) + " matrix was expected");
+    }
+    Eigen::MatrixXd m = Eigen::Map<const RowMajorMatrix>(v.data(), rows, columns);
+    if ((allowNaN ? m.array().isInf().any() : !m.allFinite()))
+    {
+      this->Fail(path, "holds a value that is not finite");
+    }
+    return m;
   }
 
 private:

@@ -2,9 +2,13 @@
 // - building a PCA model of 1000 subjects × 10k vertices (Gram matrix, no d×d matrix), with peak memory, beside
 //   an Eigen BDCSVD of the same centred data matrix (the peer);
 // - one face prediction from a fitted skull with a 100-subject model of template size (3.5k cranium, 1.1k
-//   mandible, 5.8k face vertices), beside statismo's route (form Q, QᵀQ + σ²I and solve per skull).
+//   mandible, 5.8k face vertices), beside statismo's route (form Q, QᵀQ + σ²I and solve per skull);
+// - the same prediction given the subject's sex, age and BMI (the model conditioned on them, rebuilt for every new
+//   subject's values) with 100 faces drawn from the posterior, through the mesh route ReconstructFace uses, beside
+//   the skull-only mesh-route prediction without samples (the ratio is what covariates and sampling cost).
 // Run: build/benchmarks/cfShapeModelBenchmark (the data are synthetic: low-rank shapes plus noise).
 
+#include "cfFaceCovariateModel.h"
 #include "cfFaceFromSkullReconstructor.h"
 #include "cfPCAShapeModelEstimator.h"
 
@@ -12,6 +16,7 @@
 #include <Eigen/SVD>
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -262,6 +267,93 @@ BM_Peer_StatismoStylePosterior(benchmark::State & state)
                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Peer_StatismoStylePosterior)->Unit(benchmark::kMillisecond);
+
+/** The prediction model with covariates: each training subject's sex, age and BMI depend on the shape factors. */
+struct CovariateFixture
+{
+  FaceCovariateModel                              Covariates;
+  std::vector<FaceCovariateValues>                SubjectCovariates; // of the test subjects
+  std::vector<std::vector<TriangleMesh::Pointer>> SubjectMeshes;
+  CovariateFixture()
+  {
+    auto &                           f = Prediction();
+    const Eigen::MatrixXd            Y = f.Model->GetTrainingCoordinates();
+    std::mt19937_64                  g(4);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    auto                             draw = [&](double a, double b, double c) {
+      FaceCovariateValues v;
+      v.Set(FaceCovariate::Sex, a >= 0.0 ? 1.0 : -1.0, "benchmark");
+      v.Set(FaceCovariate::Age, std::clamp(45.0 + 10.0 * b + 5.0 * normal(g), 18.0, 90.0), "benchmark");
+      v.Set(FaceCovariate::BodyMassIndex, std::clamp(25.0 + 3.0 * c + 2.0 * normal(g), 15.0, 45.0), "benchmark");
+      return v;
+    };
+    std::vector<FaceCovariateValues> training;
+    for (Eigen::Index i = 0; i < Y.cols(); ++i)
+    {
+      training.push_back(
+        draw(Y(0, i), Y(1, i) / std::sqrt(f.Model->GetVariance()[1]), Y(2, i) / std::sqrt(f.Model->GetVariance()[2])));
+    }
+    Covariates = FaceCovariateModel::Estimate(*f.Model, training);
+    for (Eigen::Index j = 0; j < f.Subjects.cols(); ++j)
+    {
+      SubjectCovariates.push_back(draw(normal(g), normal(g), normal(g)));
+      SubjectMeshes.push_back(f.Model->GetRepresenter()->VectorToMeshes(f.Subjects.col(j)));
+    }
+  }
+};
+
+/** Through Update() as ReconstructFace: a new subject each iteration; `samples` faces drawn; with or without its
+ * covariates. */
+void
+MeshRoutePrediction(benchmark::State & state, bool covariates, unsigned samples)
+{
+  auto &                  f = Prediction();
+  static CovariateFixture c;
+  auto                    r = FaceFromSkullReconstructor::New();
+  r->SetModel(f.Model);
+  r->SetCovariateModel(c.Covariates);
+  r->SetNumberOfSamples(samples);
+  r->SetNoiseVarianceSelection(FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
+  r->SetNoiseVariance(f.Reconstructor->GetSelectedNoiseVariance());
+  size_t j = 0;
+  for (auto _ : state)
+  {
+    const size_t k = j++ % c.SubjectMeshes.size();
+    r->SetSegmentInput("cranium", c.SubjectMeshes[k][0]);
+    r->SetSegmentInput("mandible", c.SubjectMeshes[k][1]);
+    r->SetCovariates(covariates ? c.SubjectCovariates[k] : FaceCovariateValues());
+    r->Update();
+    benchmark::DoNotOptimize(r->GetOutput()->GetPoints().data());
+  }
+  state.counters["per_prediction_ms"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1e-3,
+                                                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+double g_SkullOnlyMeshRouteSeconds = 0.0;
+
+void
+BM_FacePrediction_MeshRoute_SkullOnly(benchmark::State & state)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  MeshRoutePrediction(state, false, 0);
+  g_SkullOnlyMeshRouteSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                                static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FacePrediction_MeshRoute_SkullOnly)->Unit(benchmark::kMillisecond);
+
+void
+BM_FacePrediction_MeshRoute_Covariates_100Samples(benchmark::State & state)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  MeshRoutePrediction(state, true, 100);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                         static_cast<double>(state.iterations());
+  if (g_SkullOnlyMeshRouteSeconds > 0.0)
+  {
+    state.counters["ratio_to_skull_only"] = seconds / g_SkullOnlyMeshRouteSeconds;
+  }
+}
+BENCHMARK(BM_FacePrediction_MeshRoute_Covariates_100Samples)->Unit(benchmark::kMillisecond);
 } // namespace
 
 BENCHMARK_MAIN();

@@ -221,6 +221,101 @@ TEST_F(ShapeModelCLI, ReconstructFaceFromTrainingSkull)
   }
 }
 
+std::string
+FileBytes(const fs::path & file)
+{
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/** Issue 17 end to end: a covariate table into the model, a prediction given some covariates, posterior samples. */
+TEST_F(ShapeModelCLI, CovariatesAndPosteriorSamples)
+{
+  {
+    std::ofstream table(Work / "covariates.csv");
+    table << "subject,sex,age,bmi\n";
+    for (int i = 0; i < 8; ++i)
+    {
+      table << "subject_0" << i << "," << (i % 2 ? "male" : "F") << "," << 30 + 5 * i << ","
+            << (i == 3 ? "" : std::to_string(20 + i)) << "\n";
+    }
+    table << "not_in_the_cohort,male,50,25\n";
+  }
+  const fs::path model = Work / "model_covariates.h5";
+  Result         r =
+    RunCLI(CF_BUILD_CLI,
+           (Work / "cohort").string() + " " + model.string() + " --covariates " + (Work / "covariates.csv").string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("1 row(s) for subjects not in the cohort"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  cf::FacePredictionCalibrationHDF5IO::Contents contents;
+  cf::FacePredictionCalibrationHDF5IO::Read(model.string(), contents);
+  ASSERT_TRUE(contents.Covariates);
+  EXPECT_EQ(contents.Covariates->Names, (std::vector<std::string>{ "sex", "age", "bmi" }));
+  ASSERT_EQ(contents.Calibrations.size(), 8u) << "the skull alone and the 7 sets of covariates";
+  EXPECT_EQ(contents.Calibrations.back().KnownCovariates, (std::vector<std::string>{ "sex", "age", "bmi" }));
+
+  const fs::path    subject = Work / "cohort" / "subject_02";
+  const std::string skull =
+    " --cranium " + (subject / "cranium.vtk").string() + " --mandible " + (subject / "mandible.vtk").string();
+  const fs::path face = Work / "face.vtk";
+  r = RunCLI(CF_RECONSTRUCT_CLI, model.string() + " " + face.string() + skull + " --sex female --age 40 --bmi 22");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // Outside the training range: used, with one warning naming the range.
+  r = RunCLI(CF_RECONSTRUCT_CLI, model.string() + " " + face.string() + skull + " --bmi 45");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("bmi 45 is outside the model's training range 20 to 27"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+
+  // Samples: the files, their spread on the face, the same seed → the same files.
+  const fs::path    samples = Work / "samples";
+  const std::string sampling = " --age 40 --samples 3 --sampleSeed 5 --outputSamples " + samples.string();
+  r = RunCLI(CF_RECONSTRUCT_CLI, model.string() + " " + face.string() + skull + sampling);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  ASSERT_TRUE(fs::exists(samples / "face_002.vtk"));
+  EXPECT_FALSE(fs::exists(samples / "face_003.vtk"));
+  EXPECT_TRUE(cf::ReadMesh(face.string())->HasPointData("SampleStd"));
+  const std::string first = FileBytes(samples / "face_001.vtk");
+  EXPECT_NE(first, FileBytes(samples / "face_002.vtk"));
+  fs::remove_all(samples);
+  ASSERT_EQ(RunCLI(CF_RECONSTRUCT_CLI, model.string() + " " + face.string() + skull + sampling).rc, 0);
+  EXPECT_EQ(FileBytes(samples / "face_001.vtk"), first);
+
+  // Bad input: one line, exit 1, nothing written.
+  const fs::path out = Work / "bad_face.vtk";
+  for (const std::string & bad : { std::string(" --sex x"),
+                                   std::string(" --age 200"),
+                                   std::string(" --samples 2"),
+                                   " --method leastSquares --samples 2 --outputSamples " + (Work / "s2").string() })
+  {
+    r = RunCLI(CF_RECONSTRUCT_CLI, model.string() + " " + out.string() + skull + bad);
+    EXPECT_NE(r.rc, 0) << bad;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+    EXPECT_FALSE(fs::exists(Work / "s2")) << bad;
+  }
+  const fs::path plain = Work / "model_plain.h5";
+  ASSERT_EQ(RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + plain.string()).rc, 0);
+  r = RunCLI(CF_RECONSTRUCT_CLI, plain.string() + " " + out.string() + skull + " --age 40");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("the model has no covariates"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // A subject without a row: the build fails naming it, no model.
+  {
+    std::ofstream table(Work / "short.csv");
+    table << "subject,age\nsubject_00,30\n";
+  }
+  const fs::path none = Work / "model_none.h5";
+  r = RunCLI(CF_BUILD_CLI,
+             (Work / "cohort").string() + " " + none.string() + " --covariates " + (Work / "short.csv").string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("no row for subject subject_01"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(none));
+}
+
 TEST_F(ShapeModelCLI, ReconstructFaceBadInputs)
 {
   const fs::path model = Work / "model_bad.h5";

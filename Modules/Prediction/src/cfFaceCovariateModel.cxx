@@ -1,0 +1,415 @@
+#include "cfFaceCovariateModel.h"
+
+#include "cfMacro.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <ostream>
+#include <set>
+#include <sstream>
+
+namespace cf
+{
+FaceCovariateModel
+FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCovariateValues> & subjects)
+{
+  const Eigen::MatrixXd Y = model.GetTrainingCoordinates(); // m×n
+  const Eigen::Index    n = Y.cols();
+  if (n == 0)
+  {
+    cfThrowMacro("covariate model: the shape model has no training scores");
+  }
+  if (static_cast<Eigen::Index>(subjects.size()) != n)
+  {
+    cfThrowMacro("covariate model: covariates of " << subjects.size() << " subjects for a model of " << n);
+  }
+  FaceCovariateModel    out;
+  std::ostringstream    note;
+  std::vector<double>   mean, scale, low, high;
+  std::vector<unsigned> index;
+  for (unsigned c = 0; c < NumberOfFaceCovariates; ++c)
+  {
+    const auto          covariate = static_cast<FaceCovariate>(c);
+    std::vector<double> v;
+    for (const auto & s : subjects)
+    {
+      if (s.IsKnown(covariate))
+      {
+        v.push_back(s.Get(covariate));
+      }
+    }
+    if (v.empty())
+    {
+      continue;
+    }
+    const Eigen::Map<const Eigen::VectorXd> values(v.data(), static_cast<Eigen::Index>(v.size()));
+    const double                            mu = values.mean();
+    const double sd = v.size() > 1 ? std::sqrt((values.array() - mu).square().sum() / (v.size() - 1.0)) : 0.0;
+    if (v.size() < MinimumNumberOfSubjects || !(sd > 1e-9 * std::max(1.0, std::abs(mu))))
+    {
+      note << (note.tellp() > 0 ? "; " : "") << FaceCovariateName(covariate) << " left out ("
+           << (v.size() < MinimumNumberOfSubjects ? std::to_string(v.size()) + " subject(s) with a value, at least " +
+                                                      std::to_string(MinimumNumberOfSubjects) + " needed"
+                                                  : std::string("the same value for every subject"))
+           << ")";
+      continue;
+    }
+    out.Names.emplace_back(FaceCovariateName(covariate));
+    index.push_back(c);
+    mean.push_back(mu);
+    scale.push_back(sd);
+    low.push_back(values.minCoeff());
+    high.push_back(values.maxCoeff());
+  }
+  out.m_Note = note.str();
+  const Eigen::Index q = static_cast<Eigen::Index>(index.size());
+  const auto         vec = [](const std::vector<double> & v) {
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  };
+  out.Mean = vec(mean);
+  out.Scale = vec(scale);
+  out.Minimum = vec(low);
+  out.Maximum = vec(high);
+  out.SubjectValues = Eigen::MatrixXd::Constant(q, n, std::numeric_limits<double>::quiet_NaN());
+  for (Eigen::Index j = 0; j < q; ++j)
+  {
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      const double v = subjects[static_cast<size_t>(i)].Get(static_cast<FaceCovariate>(index[static_cast<size_t>(j)]));
+      if (std::isfinite(v))
+      {
+        out.SubjectValues(j, i) = out.Standardise(j, v);
+      }
+    }
+  }
+  // Pairwise-complete moments: each covariance from the subjects that have both values, centred on them.
+  const Eigen::MatrixXd & Z = out.SubjectValues;
+  out.Covariance = Eigen::MatrixXd::Identity(q, q);
+  for (Eigen::Index a = 0; a < q; ++a)
+  {
+    for (Eigen::Index b = 0; b < a; ++b)
+    {
+      std::vector<Eigen::Index> both;
+      for (Eigen::Index i = 0; i < n; ++i)
+      {
+        if (std::isfinite(Z(a, i)) && std::isfinite(Z(b, i)))
+        {
+          both.push_back(i);
+        }
+      }
+      double r = 0.0;
+      if (both.size() >= 3)
+      {
+        double ma = 0, mb = 0;
+        for (const auto i : both)
+        {
+          ma += Z(a, i) / both.size();
+          mb += Z(b, i) / both.size();
+        }
+        double sab = 0, saa = 0, sbb = 0;
+        for (const auto i : both)
+        {
+          sab += (Z(a, i) - ma) * (Z(b, i) - mb);
+          saa += (Z(a, i) - ma) * (Z(a, i) - ma);
+          sbb += (Z(b, i) - mb) * (Z(b, i) - mb);
+        }
+        r = saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0; // a correlation: Σ_z stays a correlation matrix
+      }
+      out.Covariance(a, b) = out.Covariance(b, a) = r;
+    }
+  }
+  out.ShapeCovariance = Eigen::MatrixXd::Zero(Y.rows(), q);
+  for (Eigen::Index j = 0; j < q; ++j)
+  {
+    std::vector<Eigen::Index> known;
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      if (std::isfinite(Z(j, i)))
+      {
+        known.push_back(i);
+      }
+    }
+    Eigen::VectorXd ym = Eigen::VectorXd::Zero(Y.rows());
+    double          zm = 0.0;
+    for (const auto i : known)
+    {
+      ym += Y.col(i) / static_cast<double>(known.size());
+      zm += Z(j, i) / static_cast<double>(known.size());
+    }
+    for (const auto i : known)
+    {
+      out.ShapeCovariance.col(j) += (Y.col(i) - ym) * (Z(j, i) - zm) / (known.size() - 1.0);
+    }
+  }
+  return out;
+}
+
+bool
+FaceCovariateModel::Has(const std::string & name) const
+{
+  return std::find(Names.begin(), Names.end(), name) != Names.end();
+}
+
+void
+FaceCovariateModel::Validate(const ShapeModel & model) const
+{
+  const Eigen::Index    q = static_cast<Eigen::Index>(Names.size());
+  std::set<std::string> seen;
+  for (const auto & name : Names)
+  {
+    FaceCovariateFromName(name);
+    if (!seen.insert(name).second)
+    {
+      cfThrowMacro("covariate model: covariate " << name << " named twice");
+    }
+  }
+  if (Mean.size() != q || Scale.size() != q || Minimum.size() != q || Maximum.size() != q || Covariance.rows() != q ||
+      Covariance.cols() != q || ShapeCovariance.cols() != q || ShapeCovariance.rows() != model.GetNumberOfModes() ||
+      SubjectValues.rows() != q || SubjectValues.cols() != model.GetScores().cols())
+  {
+    cfThrowMacro("covariate model: sizes do not match "
+                 << q << " covariate(s), " << model.GetNumberOfModes() << " modes and " << model.GetScores().cols()
+                 << " subjects (shape covariance " << ShapeCovariance.rows() << " x " << ShapeCovariance.cols()
+                 << ", subject values " << SubjectValues.rows() << " x " << SubjectValues.cols() << ")");
+  }
+  if (!Mean.allFinite() || !Scale.allFinite() || !Minimum.allFinite() || !Maximum.allFinite() ||
+      !Covariance.allFinite() || !ShapeCovariance.allFinite() || !std::isfinite(NoiseVariance) || NoiseVariance < 0.0 ||
+      (q > 0 && !(Scale.minCoeff() > 0.0)))
+  {
+    cfThrowMacro("covariate model: a value is not finite, a scale not positive or the noise variance negative");
+  }
+  if (q > 0 &&
+      ((Covariance - Covariance.transpose()).cwiseAbs().maxCoeff() > 1e-9 ||
+       (Covariance.diagonal().array() - 1.0).abs().maxCoeff() > 1e-9 || Covariance.cwiseAbs().maxCoeff() > 1.0 + 1e-9))
+  {
+    cfThrowMacro("covariate model: the covariates' covariance is not a correlation matrix");
+  }
+}
+
+void
+FaceCovariateModel::RequireCovariates(const FaceCovariateValues & known) const
+{
+  std::vector<std::string> missing;
+  for (const auto & name : known.KnownNames())
+  {
+    if (!this->Has(name))
+    {
+      missing.push_back(name);
+    }
+  }
+  if (missing.empty())
+  {
+    return;
+  }
+  std::ostringstream os;
+  for (size_t i = 0; i < missing.size(); ++i)
+  {
+    os << (i ? ", " : "") << missing[i];
+  }
+  if (Names.empty())
+  {
+    cfThrowMacro("the model has no covariates (it was built without them: BuildCraniofacialModel --covariates); "
+                 "cannot use "
+                 << os.str());
+  }
+  std::ostringstream has;
+  for (size_t i = 0; i < Names.size(); ++i)
+  {
+    has << (i ? ", " : "") << Names[i];
+  }
+  cfThrowMacro("the model was built without " << os.str() << " (it has " << has.str() << ")");
+}
+
+std::vector<std::string>
+FaceCovariateModel::RangeWarnings(const FaceCovariateValues & known) const
+{
+  std::vector<std::string> warnings;
+  for (size_t j = 0; j < Names.size(); ++j)
+  {
+    const double v = known.Get(FaceCovariateFromName(Names[j]));
+    const auto   e = static_cast<Eigen::Index>(j);
+    if (std::isfinite(v) && (v < Minimum[e] || v > Maximum[e]))
+    {
+      std::ostringstream os;
+      os << Names[j] << ' ' << v << " is outside the model's training range " << Minimum[e] << " to " << Maximum[e]
+         << ": the prediction extrapolates the linear relation";
+      warnings.push_back(os.str());
+    }
+  }
+  return warnings;
+}
+
+namespace
+{
+/** E[y | z_S] = C_S A⁻¹ z_S and the matrix C_S A⁻¹ C_Sᵀ it removes from the covariance, for the rows `rows` of y. */
+void
+ConditionalMoments(const FaceCovariateModel & cm, const std::vector<Eigen::Index> & known, const Eigen::VectorXd & zS,
+                   Eigen::Index modes, Eigen::VectorXd * mean, Eigen::MatrixXd * removed)
+{
+  const Eigen::Index s = static_cast<Eigen::Index>(known.size());
+  Eigen::MatrixXd    A(s, s), CS(modes, s);
+  for (Eigen::Index a = 0; a < s; ++a)
+  {
+    CS.col(a) = cm.ShapeCovariance.col(known[a]).head(modes);
+    for (Eigen::Index b = 0; b < s; ++b)
+    {
+      A(a, b) = cm.Covariance(known[a], known[b]) + (a == b ? cm.NoiseVariance : 0.0);
+    }
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  if (mean != nullptr)
+  {
+    *mean = CS * ldlt.solve(zS);
+  }
+  if (removed != nullptr)
+  {
+    *removed = CS * ldlt.solve(CS.transpose());
+  }
+}
+} // namespace
+
+Eigen::VectorXd
+FaceCovariateModel::ConditionalMean(const ShapeModel & model, const FaceCovariateValues & known,
+                                    IndexType numberOfModes) const
+{
+  this->RequireCovariates(known);
+  const IndexType           m = model.GetNumberOfModes();
+  const IndexType           k = (numberOfModes <= 0 || numberOfModes > m) ? m : numberOfModes;
+  std::vector<Eigen::Index> S;
+  std::vector<double>       zs;
+  for (size_t j = 0; j < Names.size(); ++j)
+  {
+    const double v = known.Get(FaceCovariateFromName(Names[j]));
+    if (std::isfinite(v))
+    {
+      S.push_back(static_cast<Eigen::Index>(j));
+      zs.push_back(this->Standardise(static_cast<Eigen::Index>(j), v));
+    }
+  }
+  if (S.empty())
+  {
+    return model.GetMean();
+  }
+  Eigen::VectorXd shift;
+  ConditionalMoments(
+    *this, S, Eigen::Map<const Eigen::VectorXd>(zs.data(), static_cast<Eigen::Index>(zs.size())), k, &shift, nullptr);
+  return model.GetMean() + model.GetBasis().leftCols(k) * shift;
+}
+
+ShapeModel::Pointer
+FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValues & known,
+                              IndexType numberOfModes) const
+{
+  this->RequireCovariates(known);
+  const IndexType           m = model.GetNumberOfModes();
+  const IndexType           k = (numberOfModes <= 0 || numberOfModes > m) ? m : numberOfModes;
+  std::vector<Eigen::Index> S;
+  std::vector<double>       zs;
+  for (size_t j = 0; j < Names.size(); ++j)
+  {
+    const double v = known.Get(FaceCovariateFromName(Names[j]));
+    if (std::isfinite(v))
+    {
+      S.push_back(static_cast<Eigen::Index>(j));
+      zs.push_back(this->Standardise(static_cast<Eigen::Index>(j), v));
+    }
+  }
+  if (S.empty())
+  {
+    return model.CreateTruncated(k);
+  }
+  const Eigen::VectorXd zS = Eigen::Map<const Eigen::VectorXd>(zs.data(), static_cast<Eigen::Index>(zs.size()));
+  Eigen::VectorXd       shift;
+  Eigen::MatrixXd       removed;
+  ConditionalMoments(*this, S, zS, k, &shift, &removed);
+  const Eigen::VectorXd                                d2 = model.GetVariance().head(k);
+  const Eigen::MatrixXd                                cov = Eigen::MatrixXd(d2.asDiagonal()) - removed;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (cov + cov.transpose()));
+  // Decreasing variances; directions the covariates determine (no variance left) are not modes.
+  const double              floor = 1e-10 * std::max(d2.maxCoeff(), 0.0);
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index j = k - 1; j >= 0; --j)
+  {
+    if (eig.eigenvalues()[j] > floor)
+    {
+      keep.push_back(j);
+    }
+  }
+  const Eigen::Index kept = static_cast<Eigen::Index>(keep.size());
+  Eigen::MatrixXd    V(k, kept);
+  Eigen::VectorXd    variance(kept);
+  for (Eigen::Index j = 0; j < kept; ++j)
+  {
+    V.col(j) = eig.eigenvectors().col(keep[j]);
+    variance[j] = eig.eigenvalues()[keep[j]];
+  }
+  const Eigen::MatrixXd Uk = model.GetBasis().leftCols(k);
+  auto                  out = ShapeModel::New();
+  out->SetParameters(model.GetRepresenter(), model.GetMean() + Uk * shift, Uk * V, variance, model.GetNoiseVariance());
+  if (model.GetScores().cols() > 0)
+  {
+    // Each training subject's coordinates relative to its own conditional mean (given those of S it has), in
+    // statismo's score convention α = d/(d² + σ²)·y.
+    const Eigen::MatrixXd Y = model.GetTrainingCoordinates().topRows(k);
+    Eigen::MatrixXd       scores(kept, Y.cols());
+    for (Eigen::Index i = 0; i < Y.cols(); ++i)
+    {
+      std::vector<Eigen::Index> own;
+      std::vector<double>       z;
+      for (const auto j : S)
+      {
+        if (std::isfinite(SubjectValues(j, i)))
+        {
+          own.push_back(j);
+          z.push_back(SubjectValues(j, i));
+        }
+      }
+      Eigen::VectorXd mean = Eigen::VectorXd::Zero(k);
+      if (!own.empty())
+      {
+        ConditionalMoments(*this,
+                           own,
+                           Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size())),
+                           k,
+                           &mean,
+                           nullptr);
+      }
+      const Eigen::VectorXd w = V.transpose() * (Y.col(i) - mean);
+      for (Eigen::Index j = 0; j < kept; ++j)
+      {
+        const double dj = std::sqrt(variance[j]);
+        scores(j, i) = w[j] * dj / (variance[j] + model.GetNoiseVariance());
+      }
+    }
+    out->SetScores(scores, model.GetSubjectNames());
+  }
+  out->SetLandmarks(model.GetLandmarks());
+  auto               parameters = model.GetBuilderParameters();
+  std::ostringstream given;
+  for (size_t j = 0; j < S.size(); ++j)
+  {
+    const auto idx = static_cast<size_t>(S[j]);
+    given << (j ? "," : "") << Names[idx] << '=' << known.Get(FaceCovariateFromName(Names[idx]));
+  }
+  parameters["conditionedOnCovariates"] = given.str();
+  out->SetBuilderInfo(model.GetBuilderName(), parameters, model.GetBuildTime());
+  return out;
+}
+
+std::ostream &
+operator<<(std::ostream & os, const FaceCovariateModel & model)
+{
+  if (model.Names.empty())
+  {
+    return os << "no covariates";
+  }
+  for (size_t j = 0; j < model.Names.size(); ++j)
+  {
+    const auto e = static_cast<Eigen::Index>(j);
+    os << (j ? ", " : "") << model.Names[j] << " mean " << model.Mean[e] << " sd " << model.Scale[e] << " range "
+       << model.Minimum[e] << "-" << model.Maximum[e];
+  }
+  return os << "; noise variance " << model.NoiseVariance;
+}
+} // namespace cf

@@ -1,0 +1,335 @@
+#include "cfFaceCovariateModel.h"
+
+#include "cfFaceFromSkullReconstructor.h"
+#include "cfFacePredictionCalibrationHDF5IO.h"
+#include "cfFacePredictionCalibrator.h"
+#include "cfMeshMeasures.h"
+#include "cfShapeModelTestData.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+using namespace cf;
+using Selection = FaceFromSkullReconstructor::NoiseVarianceSelectionType;
+
+namespace
+{
+/** A cohort of the synthetic skull–face model whose covariates are latent factors: sex the sign of a shared factor
+ * (the skull shows it), age and BMI two face-only factors (nothing on the skull predicts them), as on real heads. */
+struct CovariateCohort
+{
+  ShapeSampleSet::Pointer          Samples;
+  std::vector<FaceCovariateValues> Covariates;
+};
+
+constexpr int Shared = 3, SkullOnly = 5, FaceOnly = 3;
+
+CovariateCohort
+DrawCohort(const test::GaussianShapeModel & truth, int n, std::mt19937_64 & g, const std::string & prefix)
+{
+  CovariateCohort c;
+  c.Samples = ShapeSampleSet::New();
+  c.Samples->SetRepresenter(truth.Representer);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int i = 0; i < n; ++i)
+  {
+    Eigen::VectorXd z(truth.W.cols());
+    for (Eigen::Index j = 0; j < z.size(); ++j)
+    {
+      z[j] = normal(g);
+    }
+    Eigen::VectorXd x = truth.Mean + truth.W * z;
+    for (Eigen::Index r = 0; r < x.size(); ++r)
+    {
+      x[r] += truth.NoiseSD * normal(g);
+    }
+    c.Samples->AddSubjectVector(prefix + std::to_string(i), x);
+    FaceCovariateValues v;
+    v.Set(FaceCovariate::Sex, z[0] >= 0.0 ? 1.0 : -1.0, "test");
+    v.Set(FaceCovariate::Age, std::clamp(45.0 + 12.0 * z[Shared + SkullOnly], 1.0, 120.0), "test");
+    v.Set(FaceCovariate::BodyMassIndex, std::clamp(25.0 + 4.0 * z[Shared + SkullOnly + 1], 11.0, 90.0), "test");
+    c.Covariates.push_back(v);
+  }
+  return c;
+}
+
+/** Mean face vertex error (mm) of the predictions of `test` given the covariates named in `given`. */
+double
+MeanFaceError(FaceFromSkullReconstructor * r, const CovariateCohort & test, const std::vector<std::string> & given)
+{
+  const auto * rep = test.Samples->GetRepresenter();
+  const auto   f = rep->RequireSegment("face");
+  const auto   o = rep->GetSegmentPointOffset(f), nf = rep->GetSegmentNumberOfPoints(f);
+  double       sum = 0.0;
+  for (Eigen::Index j = 0; j < test.Samples->GetNumberOfSubjects(); ++j)
+  {
+    r->SetCovariates(test.Covariates[static_cast<size_t>(j)].Restricted(given));
+    const Eigen::VectorXd x = test.Samples->GetData().col(j);
+    const auto            p = r->Predict(x, test.Samples->GetValidity().col(j));
+    for (Eigen::Index v = 0; v < nf; ++v)
+    {
+      sum += (x.segment<3>(3 * (o + v)) - p.Shape.segment<3>(3 * (o + v))).norm();
+    }
+  }
+  return sum / static_cast<double>(nf * test.Samples->GetNumberOfSubjects());
+}
+
+struct Fixture
+{
+  ShapeRepresenter::Pointer Representer = test::MakeCraniofacialRepresenter(8);
+  test::GaussianShapeModel  Truth = test::MakeSkullFaceModel(Representer, Shared, SkullOnly, FaceOnly, 0.2, 17);
+  std::mt19937_64           Generator{ 3 };
+  CovariateCohort           Train = DrawCohort(Truth, 40, Generator, "train");
+  CovariateCohort           Test = DrawCohort(Truth, 30, Generator, "test");
+  ShapeModel::Pointer       Model = test::BuildModel(Train.Samples);
+  FaceCovariateModel        Covariates = FaceCovariateModel::Estimate(*Model, Train.Covariates);
+};
+} // namespace
+
+// The conditional model is the Gaussian conditioning of the joint model: with every subject's value known it is
+// the least-squares regression of the training shapes on the covariate (the mean) and, knowing nothing, the model.
+TEST(FaceCovariateModel, ConditioningIsTheRegressionOnTheCovariates)
+{
+  Fixture f;
+  ASSERT_EQ(f.Covariates.Names, (std::vector<std::string>{ "sex", "age", "bmi" }));
+  EXPECT_TRUE(f.Covariates.GetNote().empty());
+  f.Covariates.Validate(*f.Model);
+
+  const auto same = f.Covariates.Condition(*f.Model, FaceCovariateValues());
+  EXPECT_LT(test::RelativeDifference(same->GetMean(), f.Model->GetMean()), 1e-12);
+  EXPECT_LT(test::RelativeDifference(same->GetBasis(), f.Model->GetBasis()), 1e-12);
+
+  // Regression of the training shapes on age: x = x̄ + Γ (age − mean age).
+  const Eigen::MatrixXd X = f.Train.Samples->GetData();
+  const Eigen::VectorXd mean = X.rowwise().mean();
+  Eigen::VectorXd       age(X.cols());
+  for (Eigen::Index i = 0; i < X.cols(); ++i)
+  {
+    age[i] = f.Train.Covariates[static_cast<size_t>(i)].Get(FaceCovariate::Age);
+  }
+  const Eigen::VectorXd centred = age.array() - age.mean();
+  const Eigen::VectorXd gamma = (X.colwise() - mean) * centred / centred.squaredNorm();
+  FaceCovariateValues   known;
+  known.Set(FaceCovariate::Age, 70.0, "test");
+  const auto conditional = f.Covariates.Condition(*f.Model, known);
+  EXPECT_LT(test::RelativeDifference(conditional->GetMean(), mean + gamma * (70.0 - age.mean())), 1e-6);
+  // The direction age explains has no variance left in the training span: one mode fewer.
+  EXPECT_EQ(conditional->GetNumberOfModes(), f.Model->GetNumberOfModes() - 1);
+  EXPECT_LT(conditional->GetVariance().sum(), f.Model->GetVariance().sum());
+  // Orthonormal modes, statismo's invariant.
+  const Eigen::MatrixXd UtU = conditional->GetBasis().transpose() * conditional->GetBasis();
+  EXPECT_LT((UtU - Eigen::MatrixXd::Identity(UtU.rows(), UtU.cols())).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// What the issue asks of the model: knowing age and BMI (face factors the skull cannot show) predicts new subjects'
+// faces much better than the skull alone, each alone helps, knowing sex (shown by the skull) does not hurt, and the
+// cross-validated calibration of each covariate set keeps the uncertainty calibrated.
+TEST(FaceCovariateModel, KnownCovariatesPredictNewFacesBetterThanTheSkullAlone)
+{
+  Fixture f;
+  auto    calibrator = FacePredictionCalibrator::New();
+  calibrator->SetSamples(f.Train.Samples);
+  calibrator->SetModelBuilder([](const ShapeSampleSet * s) { return test::BuildModel(s); });
+  calibrator->SetKnownSegments({ "cranium", "mandible" });
+  calibrator->SetTargetSegment("face");
+  calibrator->SetSubjectCovariates(f.Train.Covariates);
+  calibrator->SetCovariateSubsets(AllFaceCovariateSubsets());
+  calibrator->Compute();
+  const auto calibrations = calibrator->GetCalibrationsFor(f.Model);
+  ASSERT_EQ(calibrations.size(), 8u);
+  EXPECT_TRUE(calibrations.front().KnownCovariates.empty());
+
+  auto r = FaceFromSkullReconstructor::New();
+  r->SetModel(f.Model);
+  r->SetKnownSegments({ "cranium", "mandible" });
+  r->SetCalibrations(calibrations);
+  r->SetCovariateModel(f.Covariates);
+  std::map<std::string, double> error;
+  for (const auto & subset : AllFaceCovariateSubsets())
+  {
+    std::string name;
+    for (const auto & c : subset)
+    {
+      name += (name.empty() ? "" : "+") + c;
+    }
+    error[name] = MeanFaceError(r, f.Test, subset);
+    EXPECT_TRUE(r->GetUsedModelCalibration()) << name;
+    std::cout << (name.empty() ? "skull only" : name) << ": " << error[name] << " mm\n";
+  }
+  const double skull = error[""];
+  EXPECT_LT(error["sex+age+bmi"], 0.9 * skull);
+  EXPECT_LT(error["age"], skull);
+  EXPECT_LT(error["bmi"], skull);
+  EXPECT_LT(error["age+bmi"], std::min(error["age"], error["bmi"]));
+  EXPECT_LT(error["sex"], 1.02 * skull);
+  EXPECT_LT(error["sex+age+bmi"], 1.02 * error["age+bmi"]);
+  for (const auto & c : calibrations)
+  {
+    EXPECT_GT(c.FractionWithin2Sd, 0.88) << c;
+    EXPECT_LT(c.FractionWithin2Sd, 0.995) << c;
+  }
+}
+
+// Faces drawn from the posterior: their spread along the normals is the predicted σ, and a seed reproduces them.
+TEST(FaceCovariateModel, PosteriorSamplesSpreadAsThePredictedStd)
+{
+  Fixture f;
+  auto    r = FaceFromSkullReconstructor::New();
+  r->SetModel(f.Model);
+  r->SetCovariateModel(f.Covariates);
+  r->SetNoiseVarianceSelection(Selection::Fixed);
+  r->SetNoiseVariance(1.0);
+  const auto meshes = f.Test.Samples->GetSubjectMeshes(0);
+  r->SetSegmentInput("cranium", meshes[0]);
+  r->SetSegmentInput("mandible", meshes[1]);
+  FaceCovariateValues known = f.Test.Covariates[0];
+  known.Forget(FaceCovariate::Sex);
+  r->SetCovariates(known);
+  // 400 draws: the spread of 100 is itself uncertain by ~7 % along the few modes that dominate a vertex.
+  r->SetNumberOfSamples(400);
+  r->SetSampleSeed(7);
+  r->Update();
+  ASSERT_EQ(r->GetSamples().size(), 400u);
+  const auto &        predicted = r->GetOutput()->GetPointData(FaceFromSkullReconstructor::PredictedStdArrayName);
+  const auto &        spread = r->GetOutput()->GetPointData(FaceFromSkullReconstructor::SampleStdArrayName);
+  std::vector<double> ratio;
+  for (Eigen::Index v = 0; v < predicted.rows(); ++v)
+  {
+    ratio.push_back(spread(v, 0) / predicted(v, 0));
+  }
+  std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
+  const double median = ratio[ratio.size() / 2];
+  std::cout << "median sample sd / predicted sd: " << median << '\n';
+  EXPECT_GT(median, 0.9);
+  EXPECT_LT(median, 1.1);
+
+  const TriangleMesh::PointArrayType first = r->GetSamples()[3]->GetPoints();
+  r->SetNumberOfSamples(5);
+  r->Modified();
+  r->Update();
+  EXPECT_EQ((r->GetSamples()[3]->GetPoints() - first).cwiseAbs().maxCoeff(), 0.0) << "same seed, same faces";
+  r->SetSampleSeed(8);
+  r->Update();
+  EXPECT_GT((r->GetSamples()[3]->GetPoints() - first).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(FaceCovariateModel, IsStoredInTheModelFile)
+{
+  Fixture           f;
+  const std::string file = (std::filesystem::temp_directory_path() / "cf_covariates.h5").string();
+  FacePredictionCalibrationHDF5IO::Contents contents;
+  contents.Covariates = f.Covariates;
+  contents.Covariates->NoiseVariance = 0.25;
+  FacePredictionCalibrationHDF5IO::Write(f.Model, contents, file);
+  FacePredictionCalibrationHDF5IO::Contents read;
+  auto                                      model = FacePredictionCalibrationHDF5IO::Read(file, read);
+  std::filesystem::remove(file);
+  ASSERT_TRUE(read.Covariates);
+  EXPECT_EQ(read.Covariates->Names, f.Covariates.Names);
+  EXPECT_EQ(read.Covariates->NoiseVariance, 0.25);
+  EXPECT_LT(test::RelativeDifference(read.Covariates->ShapeCovariance, f.Covariates.ShapeCovariance), 1e-12);
+  EXPECT_LT(test::RelativeDifference(read.Covariates->Covariance, f.Covariates.Covariance), 1e-12);
+  EXPECT_EQ(read.Covariates->Mean, f.Covariates.Mean);
+  EXPECT_TRUE(read.Calibrations.empty());
+}
+
+TEST(FaceCovariateModel, ModelWithoutCovariatesRefusesThemInOneLine)
+{
+  Fixture f;
+  auto    r = FaceFromSkullReconstructor::New();
+  r->SetModel(f.Model);
+  FaceCovariateValues known;
+  known.Set(FaceCovariate::BodyMassIndex, 30.0, "test");
+  r->SetCovariates(known);
+  const auto meshes = f.Test.Samples->GetSubjectMeshes(0);
+  r->SetSegmentInput("cranium", meshes[0]);
+  r->SetSegmentInput("mandible", meshes[1]);
+  try
+  {
+    r->Update();
+    FAIL() << "covariates accepted by a model without them";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string message = e.GetDescription();
+    EXPECT_NE(message.find("the model has no covariates"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+  // A covariate the model lacks: left out when too few subjects have it.
+  std::vector<FaceCovariateValues> partial = f.Train.Covariates;
+  for (size_t i = 3; i < partial.size(); ++i)
+  {
+    partial[i].Forget(FaceCovariate::BodyMassIndex);
+  }
+  const auto cm = FaceCovariateModel::Estimate(*f.Model, partial);
+  EXPECT_FALSE(cm.Has("bmi"));
+  EXPECT_NE(cm.GetNote().find("bmi left out (3 subject(s) with a value"), std::string::npos) << cm.GetNote();
+  EXPECT_THROW(cm.RequireCovariates(known), itk::ExceptionObject);
+}
+
+namespace
+{
+std::string
+WriteText(const std::string & name, const std::string & text)
+{
+  const std::string file = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(file, std::ios::binary) << text;
+  return file;
+}
+
+std::string
+TableError(const std::string & text)
+{
+  const std::string file = WriteText("cf_covariates_bad.csv", text);
+  try
+  {
+    ReadFaceCovariateTable(file);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    std::filesystem::remove(file);
+    const std::string message = e.GetDescription();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_NE(message.find(file), std::string::npos) << message;
+    return message;
+  }
+  std::filesystem::remove(file);
+  return "";
+}
+} // namespace
+
+TEST(FaceCovariateTable, ReadsSpreadsheetExportsWithMissingValues)
+{
+  const std::string file = WriteText("cf_covariates.csv",
+                                     "\xEF\xBB\xBFSubject,Sex,Age,BMI,notes\r\n"
+                                     "s1,M,34.5,22.1,\"quoted, with comma\"\r\n"
+                                     "s2,female,,NA,\r\n"
+                                     "\r\n"
+                                     "\"s 3\",,61,31,x\r\n");
+  const auto        table = ReadFaceCovariateTable(file);
+  std::filesystem::remove(file);
+  ASSERT_EQ(table.size(), 3u);
+  EXPECT_EQ(table.at("s1").Get(FaceCovariate::Sex), 1.0);
+  EXPECT_EQ(table.at("s1").Get(FaceCovariate::Age), 34.5);
+  EXPECT_EQ(table.at("s1").Get(FaceCovariate::BodyMassIndex), 22.1);
+  EXPECT_EQ(table.at("s2").Get(FaceCovariate::Sex), -1.0);
+  EXPECT_EQ(table.at("s2").KnownNames(), (std::vector<std::string>{ "sex" }));
+  EXPECT_EQ(table.at("s 3").KnownNames(), (std::vector<std::string>{ "age", "bmi" }));
+}
+
+TEST(FaceCovariateTable, RefusesWhatIsNotACovariateInOneLine)
+{
+  EXPECT_NE(TableError("subject,sex\ns1,x\n").find("sex \"x\" is not one of"), std::string::npos);
+  EXPECT_NE(TableError("subject,age\ns1,forty\n").find("age \"forty\" is not a number"), std::string::npos);
+  EXPECT_NE(TableError("subject,age\ns1,200\n").find("age 200 is not a plausible value"), std::string::npos);
+  EXPECT_NE(TableError("subject,bmi\ns1,3\n").find("bmi 3 is not a plausible value"), std::string::npos);
+  EXPECT_NE(TableError("subject,age\ns1,30\ns1,31\n").find("has a second row"), std::string::npos);
+  EXPECT_NE(TableError("name,age\ns1,30\n").find("no column \"subject\""), std::string::npos);
+  EXPECT_NE(TableError("subject,height\ns1,170\n").find("none of the columns sex, age, bmi"), std::string::npos);
+  EXPECT_NE(TableError("subject,age\ns1,30,4\n").find("line 2: 3 cells for 2 columns"), std::string::npos);
+  EXPECT_NE(TableError("subject,age\n\"s1,30\n").find("a quote that does not end"), std::string::npos);
+  EXPECT_NE(TableError("").find("empty table"), std::string::npos);
+}
