@@ -1,3 +1,6 @@
+# HDF5 (linked privately): ReadFromFile checks an .h5 transform file through HDF5's C API before ITK reads it.
+find_package(HDF5 REQUIRED COMPONENTS C)
+
 cf_add_module(Registration
   SOURCES
     src/cfOctreeTrilinearTransform.cxx
@@ -8,7 +11,8 @@ cf_add_module(Registration
   DEPENDS Core
   ITK ITKTransform ITKMesh ITKDisplacementField
   PRIVATE_ITK ITKTransformFactory ITKIOTransformBase ITKIOTransformHDF5 ITKIOTransformInsightLegacy
-    ITKIOTransformMatlab)
+    ITKIOTransformMatlab
+  PRIVATE_LIBRARIES HDF5::HDF5)
 
 cf_add_gtest(Registration cfRegistrationTransformGTests
   SOURCES test/cfOctreeTrilinearTransformGTest.cxx test/cfTriangleMeshPointLocatorGTest.cxx

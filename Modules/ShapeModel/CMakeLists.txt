@@ -11,7 +11,6 @@ cf_add_module(ShapeModel
     src/cfPCAShapeModelEstimator.cxx
     src/cfGeneralizedProcrustesFilter.cxx
     src/cfShapeModelHDF5IO.cxx
-    src/cfHDF5FileChecks.cxx
     src/cfShapeModelModes.cxx
   DEPENDS Core
   ITK ITKCommon

@@ -1,7 +1,9 @@
 #include "cfOctreeTrilinearTransform.h"
 
 #include "cfCapturedStderr.h"
+#include "cfHDF5FileChecks.h"
 #include "cfMacro.h"
+#include "cfResourceLimits.h"
 #include "cfStringUtilities.h"
 
 #include "itkMultiThreaderBase.h"
@@ -10,6 +12,7 @@
 #include "vnl/vnl_det.h"
 #include "vnl/vnl_inverse.h"
 
+#include <hdf5.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -858,13 +861,40 @@ OctreeTrilinearTransform::RegisterWithTransformFactory()
 
 namespace
 {
+/** Whether `name` (as a transform file stores it) is `expected` for ITK's double reader, which swaps "_float_"
+ * for "_double_". */
+bool
+IsTransformType(const std::string & name, const std::string & expected)
+{
+  std::string asDouble = name;
+  const auto  precision = asDouble.find("_float_");
+  if (precision != std::string::npos)
+  {
+    asDouble.replace(precision, 7, "_double_");
+  }
+  return asDouble == expected;
+}
+
+[[noreturn]] void
+ThrowNotOurTransform(const std::string & fileName, const std::string & stored, const std::string & expected)
+{
+  cfThrowMacro(fileName << ": holds a \"" << QuoteInputBytes(stored)
+                        << "\" transform, not a cf::OctreeTrilinearTransform (" << expected << ")");
+}
+
+[[noreturn]] void
+ThrowTransformCount(const std::string & fileName, std::uint64_t count)
+{
+  cfThrowMacro(fileName << ": holds " << count << " transforms; one OctreeTrilinearTransform was expected");
+}
+
 /** Refuses a text transform file (.tfm, .txt) naming a transform type other than `expected` (ours, which
  * ReadFromFile would refuse after ITK read it anyway), before ITK parses it. ITK 5.2's
  * TransformIOBaseTemplate::CreateTransform asks the object factories for any class name and, when the object they
  * make is not a transform (a name such as "itkTransformIOBaseTemplate" makes a transform IO), throws without
  * releasing the extra reference CreateInstance gives it: the object leaks. And ITK's own transforms trust the
  * file's parameter count (QuaternionRigidTransform::SetParameters reads 7 parameters of an empty list). ITK reads
- * the name up to its first NUL and swaps "_float_" for "_double_" (a double reader). */
+ * the name up to its first NUL. */
 void
 CheckTextTransformTypes(const std::string & fileName, const std::string & expected)
 {
@@ -890,18 +920,202 @@ CheckTextTransformTypes(const std::string & fileName, const std::string & expect
     }
     const std::string value = trim(line.substr(colon + 1));
     const std::string name = value.substr(0, value.find('\0')); // what ITK passes to the factories
-    std::string       asDouble = name;
-    const auto        precision = asDouble.find("_float_");
-    if (precision != std::string::npos)
+    if (name.size() != value.size() || !IsTransformType(name, expected))
     {
-      asDouble.replace(precision, 7, "_double_");
-    }
-    if (name.size() != value.size() || asDouble != expected)
-    {
-      cfThrowMacro(fileName << ": holds a \"" << QuoteInputBytes(value)
-                            << "\" transform, not a cf::OctreeTrilinearTransform (" << expected << ")");
+      ThrowNotOurTransform(fileName, value, expected);
     }
   }
+}
+
+/** What ITK 5.2's HDF5TransformIO reads, checked through HDF5's C API before ITK opens the file: ITK's HDF5 C++
+ * layer trusts it. It reads /TransformGroup/<i>/TransformType for each of the group's links as a variable-length
+ * string and passes what HDF5 returns to strlen: NULL for a damaged global heap entry (SEGV); it sizes `new
+ * double[n]` by a parameter dataset's declared dimension. Each failure throws one line naming the file. */
+class HDF5TransformFileCheck
+{
+public:
+  HDF5TransformFileCheck(const std::string & fileName, const std::string & expected)
+    : m_FileName(fileName)
+    , m_File(H5Fopen(fileName.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose)
+  {
+    if (!m_File.ok())
+    {
+      cfThrowMacro(fileName << ": cannot be read as HDF5 (truncated or corrupt file)");
+    }
+    std::error_code ec;
+    m_FileSize = std::filesystem::file_size(fileName, ec);
+    const std::string group = "/TransformGroup";
+    if (H5Lexists(m_File.get(), group.c_str(), H5P_DEFAULT) <= 0)
+    {
+      cfThrowMacro(fileName << ": not an ITK transform file (no " << group << " group)");
+    }
+    HDF5Handle g(H5Gopen2(m_File.get(), group.c_str(), H5P_DEFAULT), H5Gclose);
+    H5G_info_t info;
+    if (!g.ok() || H5Gget_info(g.get(), &info) < 0)
+    {
+      this->Fail(group, "not a readable group");
+    }
+    if (info.nlinks != 1)
+    {
+      ThrowTransformCount(fileName, info.nlinks);
+    }
+    const std::string transform = group + "/0";
+    const std::string type = this->TransformType(transform + "/TransformType");
+    if (!IsTransformType(type, expected))
+    {
+      ThrowNotOurTransform(fileName, type, expected);
+    }
+    const auto fixed = this->Parameters(transform + "/TransformFixedParameters");
+    const auto parameters = this->Parameters(transform + "/TransformParameters");
+    // The counts the fixed parameters imply (the grid and its active nodes), before ITK allocates for them.
+    auto check = OctreeTrilinearTransform::New();
+    try
+    {
+      check->SetFixedParameters(this->Read(transform + "/TransformFixedParameters", fixed));
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      this->Fail(transform + "/TransformFixedParameters", e.GetDescription());
+    }
+    if (parameters != check->GetNumberOfParameters())
+    {
+      this->Fail(transform + "/TransformParameters",
+                 std::to_string(parameters) + " values, " + std::to_string(check->GetNumberOfParameters()) +
+                   " expected by the transform's fixed parameters");
+    }
+  }
+
+private:
+  [[noreturn]] void
+  Fail(const std::string & path, const std::string & problem) const
+  {
+    cfThrowMacro(m_FileName << ": " << path << ": " << problem);
+  }
+
+  HDF5Id
+  Open(const std::string & path) const
+  {
+    if (H5Lexists(m_File.get(), path.c_str(), H5P_DEFAULT) <= 0)
+    {
+      this->Fail(path, "missing");
+    }
+    const HDF5Id d = H5Dopen2(m_File.get(), path.c_str(), H5P_DEFAULT);
+    if (d < 0)
+    {
+      this->Fail(path, "not a dataset");
+    }
+    return d;
+  }
+
+  std::uint64_t
+  Count(const std::string & path, HDF5Id dataset) const
+  {
+    try
+    {
+      return CheckedHDF5ValueCount(dataset, m_FileSize);
+    }
+    catch (const std::runtime_error & e)
+    {
+      this->Fail(path, e.what());
+    }
+  }
+
+  std::string
+  TransformType(const std::string & path) const
+  {
+    HDF5Handle d(this->Open(path), H5Dclose);
+    HDF5Handle type(H5Dget_type(d.get()), H5Tclose);
+    // ITK reads one string: the whole dataset into one element.
+    const std::uint64_t count = this->Count(path, d.get());
+    if (count != 1)
+    {
+      this->Fail(path, std::to_string(count) + " values, one string expected");
+    }
+    HDF5String value;
+    try
+    {
+      value = ReadHDF5String(type.get(), m_FileSize, [&](HDF5Id mem, void * buffer) {
+        return H5Dread(d.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+      });
+    }
+    catch (const std::runtime_error & e)
+    {
+      this->Fail(path, e.what());
+    }
+    if (value.Null)
+    {
+      this->Fail(path, "a variable-length string stored as null (damaged file)");
+    }
+    return value.Value;
+  }
+
+  /** The number of values of a parameter dataset: floating point, one dimension, backed by the file's bytes. */
+  std::uint64_t
+  Parameters(const std::string & path) const
+  {
+    HDF5Handle d(this->Open(path), H5Dclose);
+    HDF5Handle type(H5Dget_type(d.get()), H5Tclose);
+    HDF5Handle space(H5Dget_space(d.get()), H5Sclose);
+    if (H5Tget_class(type.get()) != H5T_FLOAT)
+    {
+      this->Fail(path, "not a floating-point dataset");
+    }
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank != 1)
+    {
+      this->Fail(path, std::to_string(rank) + " dimensions, one expected");
+    }
+    const std::uint64_t count = this->Count(path, d.get());
+    try
+    {
+      ResourceLimits::CheckAllocation(ResourceLimits::SaturatingBytes({ count }, sizeof(double)),
+                                      m_FileName + ": " + path);
+    }
+    catch (const std::length_error & e)
+    {
+      cfThrowMacro(e.what());
+    }
+    return count;
+  }
+
+  OctreeTrilinearTransform::FixedParametersType
+  Read(const std::string & path, std::uint64_t count) const
+  {
+    HDF5Handle                                    d(this->Open(path), H5Dclose);
+    OctreeTrilinearTransform::FixedParametersType values(static_cast<unsigned int>(count));
+    if (count > 0 && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data_block()) < 0)
+    {
+      this->Fail(path, "cannot be read (truncated or corrupt file)");
+    }
+    return values;
+  }
+
+  std::string   m_FileName;
+  HDF5Handle    m_File;
+  std::uint64_t m_FileSize{ 0 };
+};
+
+/** The HDF5 structure (CheckHDF5File), then what ITK will read (HDF5TransformFileCheck), for a file HDF5 reads: a
+ * .h5 or .hdf5 name, or HDF5's signature under any name (ITK's HDF5 transform IO takes a file by its content). */
+void
+CheckHDF5TransformFile(const std::string & fileName, const std::string & expected)
+{
+  const auto extension = std::filesystem::path(fileName).extension().string();
+  const bool hdf5 = H5Fis_hdf5(fileName.c_str()) > 0;
+  if (!hdf5 && extension != ".h5" && extension != ".hdf5")
+  {
+    return;
+  }
+  if (!hdf5)
+  {
+    cfThrowMacro(fileName << ": not an HDF5 file");
+  }
+  const std::string damage = CheckHDF5File(fileName);
+  if (!damage.empty())
+  {
+    cfThrowMacro(fileName << ": damaged HDF5 file (" << damage << ")");
+  }
+  const HDF5TransformFileCheck check(fileName, expected);
 }
 } // namespace
 
@@ -914,7 +1128,11 @@ OctreeTrilinearTransform::ReadFromFile(const std::string & fileName)
   {
     cfThrowMacro(fileName << ": no such transform file");
   }
-  CheckTextTransformTypes(fileName, Self::New()->GetTransformTypeAsString());
+  const std::string expected = Self::New()->GetTransformTypeAsString();
+  CheckTextTransformTypes(fileName, expected);
+  // Off for ITK's read too: its HDF5 C++ layer would print HDF5's error stack before throwing.
+  HDF5ErrorSilencer silence;
+  CheckHDF5TransformFile(fileName, expected);
   auto           reader = itk::TransformFileReaderTemplate<double>::New();
   CapturedStderr capture;
   reader->SetFileName(fileName);

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <unistd.h>
 
 namespace cf
@@ -33,71 +34,8 @@ constexpr size_t MaximumQuotedPath = 200;
 /** H5Pset_link_phase_change's largest number of links a group keeps in its object header. */
 constexpr unsigned MaximumCompactLinks = 65535;
 
-/** HDF5's automatic error printing is switched off while we work: we report our own one-line errors.
- *
- * It stays off after a failed read: HDF5 1.10's H5Dopen2 on a damaged object header keeps an internal
- * reference to the file although every identifier we opened is closed, so the library cannot shut down at exit
- * and, with printing on, writes "infinite loop closing library" and a list of its interfaces to stderr after our
- * one-line error (reproduced in the test ShapeModelHDF5IO.DamagedDatasetLeavesNothingOnStderrAtExit). */
-class ErrorSilencer
-{
-public:
-  ErrorSilencer()
-    : m_Exceptions(std::uncaught_exceptions())
-  {
-    H5Eget_auto2(H5E_DEFAULT, &m_Function, &m_Data);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~ErrorSilencer()
-  {
-    if (std::uncaught_exceptions() == m_Exceptions)
-    {
-      H5Eset_auto2(H5E_DEFAULT, m_Function, m_Data);
-    }
-  }
-  ErrorSilencer(const ErrorSilencer &) = delete;
-  ErrorSilencer &
-  operator=(const ErrorSilencer &) = delete;
-
-private:
-  int         m_Exceptions;
-  H5E_auto2_t m_Function{ nullptr };
-  void *      m_Data{ nullptr };
-};
-
-/** Closes an HDF5 identifier on scope exit. */
-class Handle
-{
-public:
-  Handle(hid_t id, herr_t (*close)(hid_t))
-    : m_Id(id)
-    , m_Close(close)
-  {}
-  ~Handle()
-  {
-    if (m_Id >= 0)
-    {
-      m_Close(m_Id);
-    }
-  }
-  Handle(const Handle &) = delete;
-  Handle &
-  operator=(const Handle &) = delete;
-  hid_t
-  get() const
-  {
-    return m_Id;
-  }
-  bool
-  ok() const
-  {
-    return m_Id >= 0;
-  }
-
-private:
-  hid_t m_Id;
-  herr_t (*m_Close)(hid_t);
-};
+using ErrorSilencer = HDF5ErrorSilencer;
+using Handle = HDF5Handle;
 
 std::string
 JoinLines(const std::vector<std::string> & v)
@@ -321,7 +259,7 @@ public:
       this->Fail(path, "not a numeric dataset");
     }
     dims = this->Dims(path);
-    const size_t        count = this->CheckedCount(path, d.get(), type.get(), dims, sizeof(double));
+    const size_t        count = this->CheckedCount(path, d.get(), sizeof(double));
     std::vector<double> values(count);
     if (count > 0 && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     {
@@ -340,7 +278,7 @@ public:
       this->Fail(path, "not an integer dataset");
     }
     dims = this->Dims(path);
-    const size_t              count = this->CheckedCount(path, d.get(), type.get(), dims, sizeof(std::int64_t));
+    const size_t              count = this->CheckedCount(path, d.get(), sizeof(std::int64_t));
     std::vector<std::int64_t> values(count);
     if (count > 0 && H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     {
@@ -413,34 +351,20 @@ private:
    * stores for it (all of them when contiguous; at most zlib's ~1100:1 when chunked and compressed) and the
    * values to read fit in the memory limit: damaged dimensions must not make us allocate terabytes. */
   size_t
-  CheckedCount(const std::string & path, hid_t dataset, hid_t fileType, const std::vector<hsize_t> & dims,
-               size_t memorySize) const
+  CheckedCount(const std::string & path, hid_t dataset, size_t memorySize) const
   {
-    std::uint64_t count = 1;
-    for (const hsize_t n : dims)
+    std::uint64_t count = 0;
+    try
     {
-      count = ResourceLimits::SaturatingBytes({ count, static_cast<std::uint64_t>(n) }, 1);
+      count = CheckedHDF5ValueCount(dataset, m_FileSize);
+    }
+    catch (const std::runtime_error & e)
+    {
+      this->Fail(path, e.what());
     }
     if (count == 0)
     {
       return 0;
-    }
-    const std::uint64_t declared = ResourceLimits::SaturatingBytes({ count }, H5Tget_size(fileType));
-    const std::uint64_t stored = H5Dget_storage_size(dataset);
-    Handle              plist(H5Dget_create_plist(dataset), H5Pclose);
-    const bool          chunked = plist.ok() && H5Pget_layout(plist.get()) == H5D_CHUNKED;
-    const std::uint64_t bound = chunked ? ResourceLimits::SaturatingBytes({ stored }, 1100) + 4096 : stored;
-    if (declared > bound || declared > m_FileSize * (chunked ? 1100 : 1) + 4096)
-    {
-      std::ostringstream dimensions;
-      for (size_t i = 0; i < dims.size(); ++i)
-      {
-        dimensions << (i ? " x " : "") << dims[i];
-      }
-      this->Fail(path,
-                 "dimensions " + dimensions.str() + " declare " + ResourceLimits::FormatBytes(declared) +
-                   " but the file stores " + ResourceLimits::FormatBytes(stored) +
-                   " for it (damaged dimensions or truncated file)");
     }
     try
     {
@@ -473,41 +397,14 @@ private:
   std::string
   ReadString(const std::string & path, hid_t fileType, F && read) const
   {
-    if (H5Tget_class(fileType) != H5T_STRING)
+    try
     {
-      this->Fail(path, "not a string");
+      return ReadHDF5String(fileType, m_FileSize, read).Value;
     }
-    if (H5Tis_variable_str(fileType) > 0)
+    catch (const std::runtime_error & e)
     {
-      Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(mem.get(), H5T_VARIABLE);
-      char * s = nullptr;
-      if (read(mem.get(), &s) < 0)
-      {
-        this->Fail(path, "cannot be read");
-      }
-      std::string out = s ? s : "";
-      H5free_memory(s);
-      return out;
+      this->Fail(path, e.what());
     }
-    const size_t size = H5Tget_size(fileType);
-    // A damaged datatype may declare any length; the file holds the string's bytes (never compressed).
-    if (size > m_FileSize)
-    {
-      this->Fail(path,
-                 "a string of " + ResourceLimits::FormatBytes(size) + " in a file of " +
-                   ResourceLimits::FormatBytes(m_FileSize) + " (damaged datatype)");
-    }
-    std::vector<char> buffer(size + 1, '\0');
-    Handle            mem(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mem.get(), size);
-    // NULLPAD keeps every byte; the buffer's extra zero terminates the string.
-    H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);
-    if (read(mem.get(), buffer.data()) < 0)
-    {
-      this->Fail(path, "cannot be read");
-    }
-    return std::string(buffer.data());
   }
 
   hid_t         m_File;
@@ -682,7 +579,7 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
     cfThrowMacro(fileName << ": not an HDF5 file");
   }
   // HDF5 1.10 trusts its old-format metadata (no checksums): damage there crashes the library, so it is walked first.
-  const std::string damage = detail::CheckHDF5File(fileName);
+  const std::string damage = CheckHDF5File(fileName);
   if (!damage.empty())
   {
     cfThrowMacro(fileName << ": damaged HDF5 file (" << damage << ")");

@@ -1,17 +1,28 @@
 #include "cfHDF5FileChecks.h"
 
+#include "cfResourceLimits.h"
+
+#include <hdf5.h>
+
 #include <cstdint>
 #include <algorithm>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+// The header spells HDF5's types without including hdf5.h.
+static_assert(std::is_same<hid_t, cf::HDF5Id>::value, "hid_t is int64_t since HDF5 1.10");
+static_assert(std::is_same<herr_t, int>::value, "herr_t is int");
+static_assert(std::is_same<H5E_auto2_t, int (*)(cf::HDF5Id, void *)>::value, "H5E_auto2_t");
+
 namespace cf
-{
-namespace detail
 {
 namespace
 {
@@ -801,5 +812,101 @@ CheckHDF5File(const std::string & fileName)
     return d.What;
   }
 }
-} // namespace detail
+
+HDF5ErrorSilencer::HDF5ErrorSilencer()
+  : m_Exceptions(std::uncaught_exceptions())
+{
+  H5Eget_auto2(H5E_DEFAULT, &m_Function, &m_Data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+HDF5ErrorSilencer::~HDF5ErrorSilencer()
+{
+  if (std::uncaught_exceptions() == m_Exceptions)
+  {
+    H5Eset_auto2(H5E_DEFAULT, m_Function, m_Data);
+  }
+}
+
+HDF5String
+ReadHDF5String(HDF5Id fileType, std::uint64_t fileSize, const std::function<int(HDF5Id, void *)> & read)
+{
+  if (H5Tget_class(fileType) != H5T_STRING)
+  {
+    throw std::runtime_error("not a string");
+  }
+  HDF5String out;
+  if (H5Tis_variable_str(fileType) > 0)
+  {
+    HDF5Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    char * s = nullptr;
+    if (read(mem.get(), &s) < 0)
+    {
+      throw std::runtime_error("cannot be read");
+    }
+    out.Null = s == nullptr;
+    out.Value = s ? s : "";
+    H5free_memory(s);
+    return out;
+  }
+  const size_t size = H5Tget_size(fileType);
+  // A damaged datatype may declare any length; the file holds the string's bytes (never compressed).
+  if (size > fileSize)
+  {
+    throw std::runtime_error("a string of " + ResourceLimits::FormatBytes(size) + " in a file of " +
+                             ResourceLimits::FormatBytes(fileSize) + " (damaged datatype)");
+  }
+  std::vector<char> buffer(size + 1, '\0');
+  HDF5Handle        mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mem.get(), size);
+  // NULLPAD keeps every byte; the buffer's extra zero terminates the string.
+  H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);
+  if (read(mem.get(), buffer.data()) < 0)
+  {
+    throw std::runtime_error("cannot be read");
+  }
+  out.Value = buffer.data();
+  return out;
+}
+
+std::uint64_t
+CheckedHDF5ValueCount(HDF5Id dataset, std::uint64_t fileSize)
+{
+  HDF5Handle space(H5Dget_space(dataset), H5Sclose);
+  HDF5Handle type(H5Dget_type(dataset), H5Tclose);
+  const int  rank = space.ok() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if (rank < 0 || !type.ok())
+  {
+    throw std::runtime_error("unreadable dataspace or datatype");
+  }
+  std::vector<hsize_t> dims(static_cast<size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  std::uint64_t count = 1;
+  for (const hsize_t n : dims)
+  {
+    count = ResourceLimits::SaturatingBytes({ count, static_cast<std::uint64_t>(n) }, 1);
+  }
+  if (count == 0)
+  {
+    return 0;
+  }
+  const std::uint64_t declared = ResourceLimits::SaturatingBytes({ count }, H5Tget_size(type.get()));
+  const std::uint64_t stored = H5Dget_storage_size(dataset);
+  HDF5Handle          plist(H5Dget_create_plist(dataset), H5Pclose);
+  const bool          chunked = plist.ok() && H5Pget_layout(plist.get()) == H5D_CHUNKED;
+  const std::uint64_t bound = chunked ? ResourceLimits::SaturatingBytes({ stored }, 1100) + 4096 : stored;
+  if (declared > bound || declared > ResourceLimits::SaturatingBytes({ fileSize }, chunked ? 1100 : 1) + 4096)
+  {
+    std::ostringstream dimensions;
+    for (size_t i = 0; i < dims.size(); ++i)
+    {
+      dimensions << (i ? " x " : "") << dims[i];
+    }
+    throw std::runtime_error("dimensions " + dimensions.str() + " declare " + ResourceLimits::FormatBytes(declared) +
+                             " but the file stores " + ResourceLimits::FormatBytes(stored) +
+                             " for it (damaged dimensions or truncated file)");
+  }
+  return count;
+}
 } // namespace cf
