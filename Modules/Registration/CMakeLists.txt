@@ -17,7 +17,7 @@ cf_add_module(Registration
 cf_add_gtest(Registration cfRegistrationTransformGTests
   SOURCES test/cfOctreeTrilinearTransformGTest.cxx test/cfTriangleMeshPointLocatorGTest.cxx
           test/cfSparseLevenbergMarquardtOptimizerGTest.cxx
-  LIBRARIES CranioFaceTestSupport)
+  LIBRARIES CranioFaceTestSupport HDF5::HDF5)
 cf_add_gtest(Registration cfRegistrationFilterGTests
   SOURCES test/cfMeshToMeshRegistrationFilterGTest.cxx test/cfTemplatePoseSearchGTest.cxx
   LIBRARIES CranioFaceTestSupport)

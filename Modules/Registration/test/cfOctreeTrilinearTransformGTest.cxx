@@ -5,6 +5,7 @@
 #include "itkTransformFileWriter.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cmath>
 #include <fstream>
@@ -391,7 +392,7 @@ TEST(OctreeTrilinearTransform, ReadFromFileRefusesWhatIsNotOneOctreeTransformInO
   };
   oneLineNaming(dir + "/no-such-transform.h5", "no such transform file");
   std::ofstream(dir + "/empty-transform.h5");
-  oneLineNaming(dir + "/empty-transform.h5", "cannot read the transform");
+  oneLineNaming(dir + "/empty-transform.h5", "not an HDF5 file");
   std::ofstream(dir + "/garbage-transform.tfm") << "#Insight Transform File V1.0\n\x01\x02\n";
   oneLineNaming(dir + "/garbage-transform.tfm", "cannot read the transform");
   auto affine = itk::AffineTransform<double, 3>::New();
@@ -400,6 +401,140 @@ TEST(OctreeTrilinearTransform, ReadFromFileRefusesWhatIsNotOneOctreeTransformInO
   writer->SetFileName(dir + "/affine-transform.tfm");
   writer->Update();
   oneLineNaming(dir + "/affine-transform.tfm", "not a cf::OctreeTrilinearTransform");
+}
+
+namespace
+{
+/** Replaces the dataset at `path` of an HDF5 file by one of `type` and `dims` holding `data` (none written when
+ * null: the file then stores no bytes for it), through HDF5's C API. */
+void
+ReplaceDataset(const std::string & file, const std::string & path, hid_t type, const std::vector<hsize_t> & dims,
+               const void * data)
+{
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  if (H5Lexists(f, path.c_str(), H5P_DEFAULT) > 0)
+  {
+    H5Ldelete(f, path.c_str(), H5P_DEFAULT);
+  }
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t d = H5Dcreate2(f, path.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  EXPECT_GE(d, 0);
+  if (data != nullptr)
+  {
+    EXPECT_GE(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), 0);
+  }
+  H5Dclose(d);
+  H5Sclose(space);
+  H5Fclose(f);
+}
+} // namespace
+
+/** An .h5 transform whose datasets are not what ITK's HDF5TransformIO trusts them to be: each is refused in one
+ * line naming the file and the dataset, before ITK reads it (a variable-length TransformType stored as null made
+ * ITK pass NULL to strlen: SEGV), with nothing on stderr. */
+TEST(OctreeTrilinearTransform, DamagedHDF5TransformDatasetsAreOneLineErrors)
+{
+  const std::string         dir = CRANIOFACE_TEST_OUTPUT_DIR;
+  const std::string         group = "/TransformGroup/0";
+  const auto                t = MakeDeformedTransform(19);
+  const auto                parameters = t->GetParameters();
+  const std::vector<double> fewer(parameters.begin(), parameters.end() - 1);
+  const double              values[4] = { 1, 2, 3, 4 };
+  const int                 integers[3] = { 1, 2, 3 };
+  const char *              null[2] = { nullptr, nullptr };
+  const hid_t               vlen = H5Tcopy(H5T_C_S1);
+  H5Tset_size(vlen, H5T_VARIABLE);
+  const struct
+  {
+    const char *         name;
+    std::string          path;
+    hid_t                type;
+    std::vector<hsize_t> dims;
+    const void *         data;
+    std::string          expected;
+  } cases[] = {
+    { "null-type",
+      group + "/TransformType",
+      vlen,
+      { 1 },
+      null,
+      "TransformType: a variable-length string stored as null" },
+    { "type-not-string", group + "/TransformType", H5T_NATIVE_DOUBLE, { 1 }, values, "TransformType: not a string" },
+    { "two-types", group + "/TransformType", vlen, { 2 }, null, "TransformType: 2 values, one string expected" },
+    { "parameter-count",
+      group + "/TransformParameters",
+      H5T_NATIVE_DOUBLE,
+      { fewer.size() },
+      fewer.data(),
+      "TransformParameters: " + std::to_string(fewer.size()) + " values, " + std::to_string(parameters.size()) +
+        " expected" },
+    { "integer-parameters",
+      group + "/TransformParameters",
+      H5T_NATIVE_INT,
+      { 3 },
+      integers,
+      "TransformParameters: not a floating-point dataset" },
+    { "matrix-parameters",
+      group + "/TransformParameters",
+      H5T_NATIVE_DOUBLE,
+      { 2, 2 },
+      values,
+      "TransformParameters: 2 dimensions, one expected" },
+    { "huge-parameters",
+      group + "/TransformParameters",
+      H5T_NATIVE_DOUBLE,
+      { hsize_t{ 1 } << 40 },
+      nullptr,
+      "declare 8.8 TB but the file stores 0 bytes for it" },
+    { "fixed-parameters",
+      group + "/TransformFixedParameters",
+      H5T_NATIVE_DOUBLE,
+      { 4 },
+      values,
+      "TransformFixedParameters: OctreeTrilinearTransform fixed parameters: 4 values, at least 8 expected" },
+    { "missing-fixed", group + "/TransformFixedParameters", -1, {}, nullptr, "TransformFixedParameters: missing" },
+    { "two-transforms", "/TransformGroup/1", -1, {}, nullptr, "holds 2 transforms" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    const std::string file = dir + "/octree_transform_damaged_" + c.name + ".h5";
+    ASSERT_NE(WriteAndRead(t, file), nullptr);
+    if (c.type >= 0)
+    {
+      ReplaceDataset(file, c.path, c.type, c.dims, c.data);
+    }
+    else
+    {
+      const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      ASSERT_GE(f, 0);
+      if (H5Lexists(f, c.path.c_str(), H5P_DEFAULT) > 0)
+      {
+        H5Ldelete(f, c.path.c_str(), H5P_DEFAULT);
+      }
+      else
+      {
+        H5Gclose(H5Gcreate2(f, c.path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+      }
+      H5Fclose(f);
+    }
+    std::string message;
+    ::testing::internal::CaptureStderr();
+    try
+    {
+      cf::OctreeTrilinearTransform::ReadFromFile(file);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      message = e.GetDescription();
+    }
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+    EXPECT_EQ(message.rfind(file + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << message;
+  }
+  H5Tclose(vlen);
 }
 
 TEST(OctreeTrilinearTransform, DisplacementFieldReproducesTheTransformAtGridPoints)
