@@ -26,10 +26,20 @@ namespace cf
  * heap, every link name inside its heap and NUL-terminated, keys, siblings and children inside the file, no cycle,
  * bounded depth. Each structure is read once, so the walk is linear in the file. Not walked (HDF5 verifies their
  * checksums): new-style dense groups (fractal heap, v2 B-trees) and what lies beneath them, chunked datasets'
- * index, shared-message tables. Not walked either: the global heap that holds variable-length strings (read
- * them with ReadHDF5String, which refuses what HDF5 returns for a damaged one). */
+ * index, shared-message tables, and the global heap that holds variable-length data (which a reader checks with
+ * CheckHDF5VariableLengthData before it reads such data). */
 std::string
 CheckHDF5File(const std::string & fileName);
+
+/** CheckHDF5File, then the `count` variable-length elements of `baseSize`-byte values (1 for strings) stored at
+ * `address` (a contiguous dataset's H5Dget_offset) and the global heap collections they point to, as HDF5 1.10.8
+ * parses them when it reads the data: "" when reading them through HDF5 is safe, else what is wrong. Why: HDF5 1.10.8
+ * trusts the collections (no checksum): a damaged object size loops forever in H5HG__cache_heap_deserialize, a
+ * damaged object index is an unchecked array index in H5HG_read, and an object larger than the element's declared
+ * length overflows the buffer it is copied into. */
+std::string
+CheckHDF5VariableLengthData(const std::string & fileName, std::uint64_t address, std::uint64_t count,
+                            std::uint64_t baseSize = 1);
 
 /** An HDF5 identifier: hid_t (int64_t since HDF5 1.10). */
 using HDF5Id = std::int64_t;
@@ -101,7 +111,7 @@ struct HDF5String
  * which calls H5Dread or H5Aread with the memory type and buffer it is given, fixed-length or variable-length.
  * Throws std::runtime_error saying what is wrong (no file name, no raw bytes) when the type is not a string, a
  * fixed length exceeds `fileSize` (a damaged datatype), or the read fails. A variable-length string stored as NULL
- * (or one whose global heap entry is damaged: HDF5 returns NULL for both) comes back empty with Null set. */
+ * comes back empty with Null set. Check variable-length data with CheckHDF5VariableLengthData first. */
 HDF5String
 ReadHDF5String(HDF5Id fileType, std::uint64_t fileSize, const std::function<int(HDF5Id, void *)> & read);
 

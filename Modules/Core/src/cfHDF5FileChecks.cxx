@@ -172,8 +172,106 @@ public:
     }
   }
 
+  /** `count` variable-length elements at `address` (absolute, as H5Dget_offset gives it) of `baseSize`-byte
+   * values, and the global heap collections they point to, as HDF5 1.10.8 would parse them: H5HG_load trusts the
+   * collection's size and objects (an object of size 0 loops forever in H5HG__cache_heap_deserialize), H5HG_read
+   * trusts the element's object index (an unchecked array index) and copies the object's size into a buffer of the
+   * element's declared length. Each collection is parsed once. */
+  void
+  VariableLengthData(std::uint64_t address, std::uint64_t count, std::uint64_t baseSize)
+  {
+    if (address < m_Base)
+    {
+      Fail("variable-length data before the superblock");
+    }
+    const std::uint64_t element = 4 + m_O + 4; // length, collection address, object index
+    if (count > m_End / element)
+    {
+      Fail("more variable-length elements than the file holds");
+    }
+    const Bytes  raw = this->Read(address - m_Base, count * element, "variable-length data");
+    const Cursor c(raw, "variable-length data");
+    for (std::uint64_t i = 0; i < count; ++i)
+    {
+      const std::size_t   at = static_cast<std::size_t>(i * element);
+      const std::uint64_t length = c.Get(at, 4);
+      const std::uint64_t collection = c.Get(at + 4, m_O);
+      const std::uint64_t index = c.Get(at + 4 + m_O, 4);
+      if (collection == 0)
+      {
+        continue; // a null element: HDF5 reads no heap
+      }
+      const auto & objects = this->GlobalHeap(collection);
+      const auto   object = objects.find(index);
+      const auto   where = " of the global heap collection at address " + std::to_string(collection);
+      if (index == 0 || object == objects.end())
+      {
+        Fail("variable-length element " + std::to_string(i) + " refers to object " + std::to_string(index) + ", not" +
+             where);
+      }
+      if (object->second != length * baseSize)
+      {
+        Fail("variable-length element " + std::to_string(i) + " declares " + std::to_string(length * baseSize) +
+             " bytes, object " + std::to_string(index) + where + " holds " + std::to_string(object->second));
+      }
+    }
+  }
+
 private:
   static constexpr unsigned MaximumDepth = 64;
+
+  /** The objects (index -> size) of the global heap collection at `address`, checked as H5HG__cache_heap_deserialize
+   * walks it: the signature and version, a size of at least HDF5's 4096-byte minimum inside the file, and every
+   * object inside the collection with a size that moves the walk forward. */
+  const std::map<std::uint64_t, std::uint64_t> &
+  GlobalHeap(std::uint64_t address)
+  {
+    const auto known = m_GlobalHeaps.find(address);
+    if (known != m_GlobalHeaps.end())
+    {
+      return known->second;
+    }
+    const std::string what = "the global heap collection at address " + std::to_string(address);
+    const unsigned    header = 8 + m_L; // also an object's header: index, references, reserved, size
+    const Bytes       head = this->Read(address, header, what);
+    const Cursor      h(head, "a global heap collection");
+    if (std::memcmp(head.data(), "GCOL", 4) != 0 || h.Get(4, 1) != 1)
+    {
+      Fail("no global heap collection at address " + std::to_string(address));
+    }
+    const std::uint64_t size = h.Get(8, m_L);
+    if (size < 4096)
+    {
+      Fail(what + " declares " + std::to_string(size) + " bytes (HDF5 writes at least 4096)");
+    }
+    this->Claim(address, 'G');
+    const Bytes                            b = this->Read(address, size, what);
+    const Cursor                           c(b, "a global heap collection");
+    std::map<std::uint64_t, std::uint64_t> objects;
+    std::uint64_t                          p = header;
+    while (p < size)
+    {
+      if (size - p < header)
+      {
+        break; // too small for an object: free space
+      }
+      const std::uint64_t index = c.Get(static_cast<std::size_t>(p), 2);
+      const std::uint64_t bytes = c.Get(static_cast<std::size_t>(p + 8), m_L);
+      // Object 0 is the free space, whose size counts its header; the others are padded to 8 bytes.
+      const std::uint64_t need = index == 0 ? bytes : (bytes > size ? size : header + (bytes + 7) / 8 * 8);
+      if (need < header || need > size - p)
+      {
+        Fail("object " + std::to_string(index) + " of " + what + " has a size of " + std::to_string(bytes) +
+             " bytes (outside its collection)");
+      }
+      if (index != 0)
+      {
+        objects[index] = bytes;
+      }
+      p += need;
+    }
+    return m_GlobalHeaps.emplace(address, std::move(objects)).first->second;
+  }
 
   // ---------------------------------------------------------------------------------------- file access
   Bytes
@@ -784,17 +882,18 @@ private:
     }
   }
 
-  std::ifstream                      m_In;
-  std::uint64_t                      m_FileSize{ 0 };
-  std::uint64_t                      m_Budget{ 0 };
-  std::uint64_t                      m_Base{ 0 };
-  std::uint64_t                      m_End{ 0 };
-  unsigned                           m_O{ 8 };
-  unsigned                           m_L{ 8 };
-  unsigned                           m_LeafK{ 4 };
-  unsigned                           m_NodeK{ 16 };
-  std::map<std::uint64_t, char>      m_Kinds;
-  std::map<std::uint64_t, LocalHeap> m_Heaps;
+  std::ifstream                                                   m_In;
+  std::uint64_t                                                   m_FileSize{ 0 };
+  std::uint64_t                                                   m_Budget{ 0 };
+  std::uint64_t                                                   m_Base{ 0 };
+  std::uint64_t                                                   m_End{ 0 };
+  unsigned                                                        m_O{ 8 };
+  unsigned                                                        m_L{ 8 };
+  unsigned                                                        m_LeafK{ 4 };
+  unsigned                                                        m_NodeK{ 16 };
+  std::map<std::uint64_t, char>                                   m_Kinds;
+  std::map<std::uint64_t, LocalHeap>                              m_Heaps;
+  std::map<std::uint64_t, std::map<std::uint64_t, std::uint64_t>> m_GlobalHeaps;
 };
 } // namespace
 
@@ -805,6 +904,23 @@ CheckHDF5File(const std::string & fileName)
   {
     Walker w(fileName);
     w.Run();
+    return "";
+  }
+  catch (const Damage & d)
+  {
+    return d.What;
+  }
+}
+
+std::string
+CheckHDF5VariableLengthData(const std::string & fileName, std::uint64_t address, std::uint64_t count,
+                            std::uint64_t baseSize)
+{
+  try
+  {
+    Walker w(fileName);
+    w.Run();
+    w.VariableLengthData(address, count, baseSize);
     return "";
   }
   catch (const Damage & d)

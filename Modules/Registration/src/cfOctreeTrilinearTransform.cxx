@@ -1031,6 +1031,20 @@ private:
     {
       this->Fail(path, std::to_string(count) + " values, one string expected");
     }
+    if (H5Tis_variable_str(type.get()) > 0)
+    {
+      // The string lies in HDF5's global heap, which HDF5 trusts: checked before HDF5 (ours, then ITK's) reads it.
+      const haddr_t offset = H5Dget_offset(d.get());
+      if (offset == HADDR_UNDEF)
+      {
+        this->Fail(path, "a variable-length string without contiguous storage (ITK writes one)");
+      }
+      const std::string damage = CheckHDF5VariableLengthData(m_FileName, offset, count);
+      if (!damage.empty())
+      {
+        cfThrowMacro(m_FileName << ": damaged HDF5 file (" << path << ": " << damage << ")");
+      }
+    }
     HDF5String value;
     try
     {

@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <random>
 #include <sstream>
 
@@ -535,6 +537,73 @@ TEST(OctreeTrilinearTransform, DamagedHDF5TransformDatasetsAreOneLineErrors)
     EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << message;
   }
   H5Tclose(vlen);
+}
+
+/** The TransformType string's entry in HDF5's global heap damaged (HDF5 1.10.8 trusts the heap: a free-space object
+ * of size 0 loops forever, an object index or size that does not match is an unchecked index or an overflowing copy):
+ * refused in one line before HDF5 reads the string, nothing on stderr. */
+TEST(OctreeTrilinearTransform, DamagedHDF5GlobalHeapIsAOneLineError)
+{
+  const std::string dir = CRANIOFACE_TEST_OUTPUT_DIR;
+  const auto        t = MakeDeformedTransform(20);
+  const std::string good = dir + "/octree_transform_heap.h5";
+  ASSERT_NE(WriteAndRead(t, good), nullptr);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // An object of the collection: index (2 bytes), references (2), reserved (4), size (8), then the bytes.
+  const std::size_t type = bytes.find(t->GetTransformTypeAsString());
+  ASSERT_NE(bytes.find("GCOL"), std::string::npos);
+  ASSERT_NE(type, std::string::npos);
+  const std::size_t object = type - 16;
+  const auto        put = [](std::string & b, std::size_t at, std::uint64_t value, int size) {
+    for (int i = 0; i < size; ++i)
+    {
+      b[at + i] = static_cast<char>((value >> (8 * i)) & 0xff);
+    }
+  };
+  const struct
+  {
+    const char *                       name;
+    std::function<void(std::string &)> damage;
+    const char *                       expected;
+  } cases[] = {
+    { "free-space-size-zero",
+      [&](std::string & b) {
+        put(b, object, 0, 2);
+        put(b, object + 8, 0, 8);
+      },
+      "has a size of 0 bytes" },
+    { "object-index", [&](std::string & b) { put(b, object, 999, 2); }, "not of the global heap collection" },
+    { "object-size",
+      [&](std::string & b) { put(b, object + 8, t->GetTransformTypeAsString().size() - 1, 8); },
+      "bytes, object" },
+    { "collection-size", [&](std::string & b) { put(b, bytes.find("GCOL") + 8, 16, 8); }, "HDF5 writes at least 4096" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    std::string damaged = bytes;
+    c.damage(damaged);
+    const std::string file = dir + "/octree_transform_heap_" + c.name + ".h5";
+    std::ofstream(file, std::ios::binary) << damaged;
+    std::string message;
+    ::testing::internal::CaptureStderr();
+    try
+    {
+      cf::OctreeTrilinearTransform::ReadFromFile(file);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      message = e.GetDescription();
+    }
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+    EXPECT_EQ(message.rfind(file + ": damaged HDF5 file (/TransformGroup/0/TransformType: ", 0), 0u) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << message;
+  }
 }
 
 TEST(OctreeTrilinearTransform, DisplacementFieldReproducesTheTransformAtGridPoints)
