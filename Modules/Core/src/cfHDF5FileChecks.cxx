@@ -219,11 +219,12 @@ public:
 
 private:
   static constexpr unsigned MaximumDepth = 64;
+  using Objects = std::map<std::uint64_t, std::uint64_t>; // a global heap collection's: index -> size
 
   /** The objects (index -> size) of the global heap collection at `address`, checked as H5HG__cache_heap_deserialize
    * walks it: the signature and version, a size of at least HDF5's 4096-byte minimum inside the file, and every
    * object inside the collection with a size that moves the walk forward. */
-  const std::map<std::uint64_t, std::uint64_t> &
+  const Objects &
   GlobalHeap(std::uint64_t address)
   {
     const auto known = m_GlobalHeaps.find(address);
@@ -245,10 +246,10 @@ private:
       Fail(what + " declares " + std::to_string(size) + " bytes (HDF5 writes at least 4096)");
     }
     this->Claim(address, 'G');
-    const Bytes                            b = this->Read(address, size, what);
-    const Cursor                           c(b, "a global heap collection");
-    std::map<std::uint64_t, std::uint64_t> objects;
-    std::uint64_t                          p = header;
+    const Bytes   b = this->Read(address, size, what);
+    const Cursor  c(b, "a global heap collection");
+    Objects       objects;
+    std::uint64_t p = header;
     while (p < size)
     {
       if (size - p < header)
@@ -882,18 +883,18 @@ private:
     }
   }
 
-  std::ifstream                                                   m_In;
-  std::uint64_t                                                   m_FileSize{ 0 };
-  std::uint64_t                                                   m_Budget{ 0 };
-  std::uint64_t                                                   m_Base{ 0 };
-  std::uint64_t                                                   m_End{ 0 };
-  unsigned                                                        m_O{ 8 };
-  unsigned                                                        m_L{ 8 };
-  unsigned                                                        m_LeafK{ 4 };
-  unsigned                                                        m_NodeK{ 16 };
-  std::map<std::uint64_t, char>                                   m_Kinds;
-  std::map<std::uint64_t, LocalHeap>                              m_Heaps;
-  std::map<std::uint64_t, std::map<std::uint64_t, std::uint64_t>> m_GlobalHeaps;
+  std::ifstream                      m_In;
+  std::uint64_t                      m_FileSize{ 0 };
+  std::uint64_t                      m_Budget{ 0 };
+  std::uint64_t                      m_Base{ 0 };
+  std::uint64_t                      m_End{ 0 };
+  unsigned                           m_O{ 8 };
+  unsigned                           m_L{ 8 };
+  unsigned                           m_LeafK{ 4 };
+  unsigned                           m_NodeK{ 16 };
+  std::map<std::uint64_t, char>      m_Kinds;
+  std::map<std::uint64_t, LocalHeap> m_Heaps;
+  std::map<std::uint64_t, Objects>   m_GlobalHeaps;
 };
 } // namespace
 

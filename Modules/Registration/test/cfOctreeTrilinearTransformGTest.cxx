@@ -82,6 +82,27 @@ RandomPoints(unsigned int count, unsigned int seed)
   }
   return pts;
 }
+
+/** Reads `file` expecting the one error a user sees: one line starting with `start` (the file's name by default)
+ * and containing `expected`, nothing on stderr. */
+void
+ExpectOneLineReadError(const std::string & file, const std::string & expected, const std::string & start = "")
+{
+  std::string message;
+  ::testing::internal::CaptureStderr();
+  try
+  {
+    cf::OctreeTrilinearTransform::ReadFromFile(file);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    message = e.GetDescription();
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << file;
+  EXPECT_EQ(message.rfind(start.empty() ? file + ": " : start, 0), 0u) << message;
+  EXPECT_NE(message.find(expected), std::string::npos) << message;
+  EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << message;
+}
 } // namespace
 
 TEST(OctreeTrilinearTransform, IdentityByDefaultAndParameterLayout)
@@ -351,20 +372,7 @@ TEST(OctreeTrilinearTransform, DamagedTransformFileNumbersAreOneLineErrors)
   {
     SCOPED_TRACE(c.name);
     std::ofstream(file) << replaceFixed(c.index, c.value);
-    std::string message;
-    ::testing::internal::CaptureStderr();
-    try
-    {
-      cf::OctreeTrilinearTransform::ReadFromFile(file);
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      message = e.GetDescription();
-    }
-    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
-    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
-    EXPECT_EQ(message.rfind(file + ": ", 0), 0u) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    ExpectOneLineReadError(file, c.expected);
   }
   // Parameters that are not numbers are refused when set, not carried into every transformed point.
   auto t = MakeDeformedTransform(18);
@@ -377,20 +385,7 @@ TEST(OctreeTrilinearTransform, ReadFromFileRefusesWhatIsNotOneOctreeTransformInO
 {
   const std::string dir = CRANIOFACE_TEST_OUTPUT_DIR;
   const auto        oneLineNaming = [](const std::string & file, const char * expected) {
-    std::string message;
-    ::testing::internal::CaptureStderr();
-    try
-    {
-      cf::OctreeTrilinearTransform::ReadFromFile(file);
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      message = e.GetDescription();
-    }
-    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << file;
-    EXPECT_EQ(message.rfind(file + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find(expected), std::string::npos) << message;
-    EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << message;
+    ExpectOneLineReadError(file, expected);
   };
   oneLineNaming(dir + "/no-such-transform.h5", "no such transform file");
   std::ofstream(dir + "/empty-transform.h5");
@@ -521,20 +516,7 @@ TEST(OctreeTrilinearTransform, DamagedHDF5TransformDatasetsAreOneLineErrors)
       }
       H5Fclose(f);
     }
-    std::string message;
-    ::testing::internal::CaptureStderr();
-    try
-    {
-      cf::OctreeTrilinearTransform::ReadFromFile(file);
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      message = e.GetDescription();
-    }
-    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
-    EXPECT_EQ(message.rfind(file + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
-    EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << message;
+    ExpectOneLineReadError(file, c.expected);
   }
   H5Tclose(vlen);
 }
@@ -589,20 +571,7 @@ TEST(OctreeTrilinearTransform, DamagedHDF5GlobalHeapIsAOneLineError)
     c.damage(damaged);
     const std::string file = dir + "/octree_transform_heap_" + c.name + ".h5";
     std::ofstream(file, std::ios::binary) << damaged;
-    std::string message;
-    ::testing::internal::CaptureStderr();
-    try
-    {
-      cf::OctreeTrilinearTransform::ReadFromFile(file);
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      message = e.GetDescription();
-    }
-    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
-    EXPECT_EQ(message.rfind(file + ": damaged HDF5 file (/TransformGroup/0/TransformType: ", 0), 0u) << message;
-    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
-    EXPECT_EQ(message.find_first_of("\n\r"), std::string::npos) << message;
+    ExpectOneLineReadError(file, c.expected, file + ": damaged HDF5 file (/TransformGroup/0/TransformType: ");
   }
 }
 
