@@ -1,17 +1,28 @@
 #include "cfHDF5FileChecks.h"
 
+#include "cfResourceLimits.h"
+
+#include <hdf5.h>
+
 #include <cstdint>
 #include <algorithm>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+// The header spells HDF5's types without including hdf5.h.
+static_assert(std::is_same<hid_t, cf::HDF5Id>::value, "hid_t is int64_t since HDF5 1.10");
+static_assert(std::is_same<herr_t, int>::value, "herr_t is int");
+static_assert(std::is_same<H5E_auto2_t, int (*)(cf::HDF5Id, void *)>::value, "H5E_auto2_t");
+
 namespace cf
-{
-namespace detail
 {
 namespace
 {
@@ -161,8 +172,107 @@ public:
     }
   }
 
+  /** `count` variable-length elements at `address` (absolute, as H5Dget_offset gives it) of `baseSize`-byte
+   * values, and the global heap collections they point to, as HDF5 1.10.8 would parse them: H5HG_load trusts the
+   * collection's size and objects (an object of size 0 loops forever in H5HG__cache_heap_deserialize), H5HG_read
+   * trusts the element's object index (an unchecked array index) and copies the object's size into a buffer of the
+   * element's declared length. Each collection is parsed once. */
+  void
+  VariableLengthData(std::uint64_t address, std::uint64_t count, std::uint64_t baseSize)
+  {
+    if (address < m_Base)
+    {
+      Fail("variable-length data before the superblock");
+    }
+    const std::uint64_t element = 4 + m_O + 4; // length, collection address, object index
+    if (count > m_End / element)
+    {
+      Fail("more variable-length elements than the file holds");
+    }
+    const Bytes  raw = this->Read(address - m_Base, count * element, "variable-length data");
+    const Cursor c(raw, "variable-length data");
+    for (std::uint64_t i = 0; i < count; ++i)
+    {
+      const std::size_t   at = static_cast<std::size_t>(i * element);
+      const std::uint64_t length = c.Get(at, 4);
+      const std::uint64_t collection = c.Get(at + 4, m_O);
+      const std::uint64_t index = c.Get(at + 4 + m_O, 4);
+      if (collection == 0)
+      {
+        continue; // a null element: HDF5 reads no heap
+      }
+      const auto & objects = this->GlobalHeap(collection);
+      const auto   object = objects.find(index);
+      const auto   where = " of the global heap collection at address " + std::to_string(collection);
+      if (index == 0 || object == objects.end())
+      {
+        Fail("variable-length element " + std::to_string(i) + " refers to object " + std::to_string(index) + ", not" +
+             where);
+      }
+      if (object->second != length * baseSize)
+      {
+        Fail("variable-length element " + std::to_string(i) + " declares " + std::to_string(length * baseSize) +
+             " bytes, object " + std::to_string(index) + where + " holds " + std::to_string(object->second));
+      }
+    }
+  }
+
 private:
   static constexpr unsigned MaximumDepth = 64;
+  using Objects = std::map<std::uint64_t, std::uint64_t>; // a global heap collection's: index -> size
+
+  /** The objects (index -> size) of the global heap collection at `address`, checked as H5HG__cache_heap_deserialize
+   * walks it: the signature and version, a size of at least HDF5's 4096-byte minimum inside the file, and every
+   * object inside the collection with a size that moves the walk forward. */
+  const Objects &
+  GlobalHeap(std::uint64_t address)
+  {
+    const auto known = m_GlobalHeaps.find(address);
+    if (known != m_GlobalHeaps.end())
+    {
+      return known->second;
+    }
+    const std::string what = "the global heap collection at address " + std::to_string(address);
+    const unsigned    header = 8 + m_L; // also an object's header: index, references, reserved, size
+    const Bytes       head = this->Read(address, header, what);
+    const Cursor      h(head, "a global heap collection");
+    if (std::memcmp(head.data(), "GCOL", 4) != 0 || h.Get(4, 1) != 1)
+    {
+      Fail("no global heap collection at address " + std::to_string(address));
+    }
+    const std::uint64_t size = h.Get(8, m_L);
+    if (size < 4096)
+    {
+      Fail(what + " declares " + std::to_string(size) + " bytes (HDF5 writes at least 4096)");
+    }
+    this->Claim(address, 'G');
+    const Bytes   b = this->Read(address, size, what);
+    const Cursor  c(b, "a global heap collection");
+    Objects       objects;
+    std::uint64_t p = header;
+    while (p < size)
+    {
+      if (size - p < header)
+      {
+        break; // too small for an object: free space
+      }
+      const std::uint64_t index = c.Get(static_cast<std::size_t>(p), 2);
+      const std::uint64_t bytes = c.Get(static_cast<std::size_t>(p + 8), m_L);
+      // Object 0 is the free space, whose size counts its header; the others are padded to 8 bytes.
+      const std::uint64_t need = index == 0 ? bytes : (bytes > size ? size : header + (bytes + 7) / 8 * 8);
+      if (need < header || need > size - p)
+      {
+        Fail("object " + std::to_string(index) + " of " + what + " has a size of " + std::to_string(bytes) +
+             " bytes (outside its collection)");
+      }
+      if (index != 0)
+      {
+        objects[index] = bytes;
+      }
+      p += need;
+    }
+    return m_GlobalHeaps.emplace(address, std::move(objects)).first->second;
+  }
 
   // ---------------------------------------------------------------------------------------- file access
   Bytes
@@ -784,6 +894,7 @@ private:
   unsigned                           m_NodeK{ 16 };
   std::map<std::uint64_t, char>      m_Kinds;
   std::map<std::uint64_t, LocalHeap> m_Heaps;
+  std::map<std::uint64_t, Objects>   m_GlobalHeaps;
 };
 } // namespace
 
@@ -801,5 +912,118 @@ CheckHDF5File(const std::string & fileName)
     return d.What;
   }
 }
-} // namespace detail
+
+std::string
+CheckHDF5VariableLengthData(const std::string & fileName, std::uint64_t address, std::uint64_t count,
+                            std::uint64_t baseSize)
+{
+  try
+  {
+    Walker w(fileName);
+    w.Run();
+    w.VariableLengthData(address, count, baseSize);
+    return "";
+  }
+  catch (const Damage & d)
+  {
+    return d.What;
+  }
+}
+
+HDF5ErrorSilencer::HDF5ErrorSilencer()
+  : m_Exceptions(std::uncaught_exceptions())
+{
+  H5Eget_auto2(H5E_DEFAULT, &m_Function, &m_Data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+HDF5ErrorSilencer::~HDF5ErrorSilencer()
+{
+  if (std::uncaught_exceptions() == m_Exceptions)
+  {
+    H5Eset_auto2(H5E_DEFAULT, m_Function, m_Data);
+  }
+}
+
+HDF5String
+ReadHDF5String(HDF5Id fileType, std::uint64_t fileSize, const std::function<int(HDF5Id, void *)> & read)
+{
+  if (H5Tget_class(fileType) != H5T_STRING)
+  {
+    throw std::runtime_error("not a string");
+  }
+  HDF5String out;
+  if (H5Tis_variable_str(fileType) > 0)
+  {
+    HDF5Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    char * s = nullptr;
+    if (read(mem.get(), &s) < 0)
+    {
+      throw std::runtime_error("cannot be read");
+    }
+    out.Null = s == nullptr;
+    out.Value = s ? s : "";
+    H5free_memory(s);
+    return out;
+  }
+  const size_t size = H5Tget_size(fileType);
+  // A damaged datatype may declare any length; the file holds the string's bytes (never compressed).
+  if (size > fileSize)
+  {
+    throw std::runtime_error("a string of " + ResourceLimits::FormatBytes(size) + " in a file of " +
+                             ResourceLimits::FormatBytes(fileSize) + " (damaged datatype)");
+  }
+  std::vector<char> buffer(size + 1, '\0');
+  HDF5Handle        mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mem.get(), size);
+  // NULLPAD keeps every byte; the buffer's extra zero terminates the string.
+  H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);
+  if (read(mem.get(), buffer.data()) < 0)
+  {
+    throw std::runtime_error("cannot be read");
+  }
+  out.Value = buffer.data();
+  return out;
+}
+
+std::uint64_t
+CheckedHDF5ValueCount(HDF5Id dataset, std::uint64_t fileSize)
+{
+  HDF5Handle space(H5Dget_space(dataset), H5Sclose);
+  HDF5Handle type(H5Dget_type(dataset), H5Tclose);
+  const int  rank = space.ok() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if (rank < 0 || !type.ok())
+  {
+    throw std::runtime_error("unreadable dataspace or datatype");
+  }
+  std::vector<hsize_t> dims(static_cast<size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  std::uint64_t count = 1;
+  for (const hsize_t n : dims)
+  {
+    count = ResourceLimits::SaturatingBytes({ count, static_cast<std::uint64_t>(n) }, 1);
+  }
+  if (count == 0)
+  {
+    return 0;
+  }
+  const std::uint64_t declared = ResourceLimits::SaturatingBytes({ count }, H5Tget_size(type.get()));
+  const std::uint64_t stored = H5Dget_storage_size(dataset);
+  HDF5Handle          plist(H5Dget_create_plist(dataset), H5Pclose);
+  const bool          chunked = plist.ok() && H5Pget_layout(plist.get()) == H5D_CHUNKED;
+  const std::uint64_t bound = chunked ? ResourceLimits::SaturatingBytes({ stored }, 1100) + 4096 : stored;
+  if (declared > bound || declared > ResourceLimits::SaturatingBytes({ fileSize }, chunked ? 1100 : 1) + 4096)
+  {
+    std::ostringstream dimensions;
+    for (size_t i = 0; i < dims.size(); ++i)
+    {
+      dimensions << (i ? " x " : "") << dims[i];
+    }
+    throw std::runtime_error("dimensions " + dimensions.str() + " declare " + ResourceLimits::FormatBytes(declared) +
+                             " but the file stores " + ResourceLimits::FormatBytes(stored) +
+                             " for it (damaged dimensions or truncated file)");
+  }
+  return count;
+}
 } // namespace cf
