@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -1057,7 +1058,206 @@ CheckNIfTI(const std::string & path)
   }
   return declared;
 }
+// ----------------------------------------------------------------------------------------------------- DICOM
+/** The DICOM VRs (PS 3.5 6.2) and whether their explicit length is 32-bit (after two reserved bytes). GDCM takes
+ * any other printable pair for UN, which no valid file meta information holds. */
+bool
+DICOMVR(const std::string & vr, bool & longLength)
+{
+  static const std::map<std::string, bool> vrs = {
+    { "AE", false }, { "AS", false }, { "AT", false }, { "CS", false }, { "DA", false }, { "DS", false },
+    { "DT", false }, { "FD", false }, { "FL", false }, { "IS", false }, { "LO", false }, { "LT", false },
+    { "PN", false }, { "SH", false }, { "SL", false }, { "SS", false }, { "ST", false }, { "TM", false },
+    { "UI", false }, { "UL", false }, { "US", false }, { "OB", true },  { "OD", true },  { "OF", true },
+    { "OL", true },  { "OV", true },  { "OW", true },  { "SQ", true },  { "SV", true },  { "UC", true },
+    { "UN", true },  { "UR", true },  { "UT", true },  { "UV", true },
+  };
+  const auto found = vrs.find(vr);
+  longLength = found != vrs.end() && found->second;
+  return found != vrs.end();
+}
+
+/** Little-endian reads from a file at absolute offsets; false past its end. */
+class DICOMBytes
+{
+public:
+  explicit DICOMBytes(const std::string & path)
+    : m_In(path, std::ios::binary)
+    , m_Size(FileSize(path))
+  {}
+  bool
+  Open() const
+  {
+    return static_cast<bool>(m_In);
+  }
+  std::uint64_t
+  Size() const
+  {
+    return m_Size;
+  }
+  bool
+  Read(std::uint64_t offset, std::size_t count, std::string & bytes)
+  {
+    if (offset > m_Size || m_Size - offset < count)
+    {
+      return false;
+    }
+    bytes.assign(count, '\0');
+    m_In.clear();
+    m_In.seekg(static_cast<std::streamoff>(offset));
+    m_In.read(&bytes[0], static_cast<std::streamsize>(count));
+    return m_In.gcount() == static_cast<std::streamsize>(count);
+  }
+  bool
+  Integer(std::uint64_t offset, std::size_t count, std::uint32_t & value)
+  {
+    std::string bytes;
+    if (!Read(offset, count, bytes))
+    {
+      return false;
+    }
+    value = 0;
+    for (std::size_t i = count; i-- > 0;)
+    {
+      value = (value << 8) | static_cast<unsigned char>(bytes[i]);
+    }
+    return true;
+  }
+
+private:
+  std::ifstream m_In;
+  std::uint64_t m_Size;
+};
+
+std::string
+DICOMTag(std::uint32_t group, std::uint32_t element)
+{
+  std::ostringstream out;
+  out << '(' << std::hex << std::setfill('0') << std::setw(4) << group << ',' << std::setw(4) << element << ')';
+  return out.str();
+}
 } // namespace
+
+std::string
+DICOMFileMetaProblem(const std::string & path)
+{
+  DICOMBytes    file(path);
+  std::string   magic;
+  std::uint32_t group = 0;
+  if (!file.Open())
+  {
+    return "";
+  }
+  const bool          preamble = file.Read(128, 4, magic) && magic == "DICM";
+  const std::uint64_t start = preamble ? 132 : 0;
+  if (!file.Integer(start, 2, group))
+  {
+    // GDCM reads the tag after "DICM" and then asserts on its stream's state.
+    return preamble ? "the file ends after its DICM prefix (no file meta information)" : "";
+  }
+  if (group != 0x0002)
+  {
+    return ""; // no file meta information: GDCM guesses the data set's encoding
+  }
+  std::string   firstVR;
+  bool          longLength = false;
+  const bool    isExplicit = file.Read(start + 4, 2, firstVR) && DICOMVR(firstVR, longLength);
+  std::uint64_t groupEnd = file.Size(); // (0002,0000), when present, bounds the group
+  bool          groupLength = false;
+  bool          transferSyntax = false;
+  std::uint64_t offset = start;
+  for (int index = 1;; ++index)
+  {
+    std::uint32_t element = 0;
+    if (!file.Integer(offset, 2, group) || !file.Integer(offset + 2, 2, element))
+    {
+      return offset == file.Size()
+               ? "the file ends with its file meta information (no data set)"
+               : "the file ends inside the tag of file meta information element " + std::to_string(index);
+    }
+    if (group != 0x0002)
+    {
+      break;
+    }
+    const std::string where = "file meta information element " + std::to_string(index) + " " + DICOMTag(group, element);
+    if (groupLength && offset >= groupEnd)
+    {
+      return where + " lies past the end its group length (0002,0000) declares";
+    }
+    std::uint32_t length = 0;
+    std::uint64_t value = 0;
+    std::string   vr;
+    if (isExplicit)
+    {
+      if (!file.Read(offset + 4, 2, vr))
+      {
+        return "the file ends inside the VR of " + where;
+      }
+      if (!DICOMVR(vr, longLength))
+      {
+        return where + " has VR '" + QuoteInputBytes(vr) + "', not a DICOM VR";
+      }
+      if (vr == "SQ")
+      {
+        return where + " is a sequence (SQ), which the file meta information cannot hold";
+      }
+      value = offset + (longLength ? 12 : 8);
+      if (!file.Integer(offset + (longLength ? 8 : 6), longLength ? 4 : 2, length))
+      {
+        return "the file ends inside the length of " + where;
+      }
+    }
+    else
+    {
+      value = offset + 8;
+      if (!file.Integer(offset + 4, 4, length))
+      {
+        return "the file ends inside the length of " + where;
+      }
+    }
+    if (length == 0xffffffffu)
+    {
+      return where + " has an undefined length, which the file meta information cannot hold";
+    }
+    if (value + length > file.Size())
+    {
+      return where + " declares " + std::to_string(length) + " bytes, past the end of the file (truncated file or " +
+             "damaged length)";
+    }
+    if (groupLength && value + length > groupEnd)
+    {
+      return where + " declares " + std::to_string(length) + " bytes, past the end of the group length (0002,0000)";
+    }
+    if (element == 0x0000 && index == 1 && length == 4 && (!isExplicit || vr == "UL"))
+    {
+      std::uint32_t declared = 0;
+      file.Integer(value, 4, declared);
+      groupLength = true;
+      groupEnd = value + 4 + declared;
+    }
+    if (element == 0x0010)
+    {
+      std::string uid;
+      file.Read(value, length, uid);
+      while (!uid.empty() && (uid.back() == '\0' || uid.back() == ' '))
+      {
+        uid.pop_back();
+      }
+      if (uid.empty() || uid.size() > 64 ||
+          !std::all_of(uid.begin(), uid.end(), [](char c) { return c == '.' || (c >= '0' && c <= '9'); }))
+      {
+        return "the transfer syntax UID (0002,0010) '" + QuoteInputBytes(uid) + "' is not a UID";
+      }
+      transferSyntax = true;
+    }
+    offset = value + length;
+  }
+  if (!transferSyntax)
+  {
+    return "the file meta information has no transfer syntax UID (0002,0010)";
+  }
+  return "";
+}
 
 DeclaredImageData
 CheckImageFileHeader(const std::string & path, const std::string & ioClass)

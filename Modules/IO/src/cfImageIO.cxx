@@ -114,6 +114,27 @@ ScanDICOMFolder(const std::string & folder)
   itk::Object::SetGlobalWarningDisplay(false);
   const auto restore = [warnings] { itk::Object::SetGlobalWarningDisplay(warnings); };
   std::vector<std::pair<std::string, std::vector<std::string>>> series;
+  // GDCM parses every file of the folder, and a damaged file meta information makes it assert (abort): each file
+  // is walked first, and a damaged one fails the read naming it, as a damaged slice does.
+  std::vector<fs::path> files;
+  std::error_code       ec;
+  for (const auto & entry : fs::directory_iterator(folder, ec))
+  {
+    if (entry.is_regular_file(ec))
+    {
+      files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto & file : files)
+  {
+    const std::string problem = detail::DICOMFileMetaProblem(file.string());
+    if (!problem.empty())
+    {
+      restore();
+      cfThrowMacro(folder << ": slice " << file.filename().string() << " is damaged: " << problem);
+    }
+  }
   try
   {
     names->SetDirectory(folder);
@@ -601,6 +622,14 @@ ReadCheckedInformation(const std::string & path, const std::string & seriesUID, 
     return info;
   }
   itk::ImageIOBase::Pointer io;
+  {
+    // GDCM's CanReadFile parses a DICOM file's meta information, asserting (aborting) on damage.
+    const std::string problem = detail::DICOMFileMetaProblem(path);
+    if (!problem.empty())
+    {
+      cfThrowMacro(path << ": damaged DICOM file: " << problem);
+    }
+  }
   {
     CapturedStderr capture; // the IOs' CanReadFile parse the header too
     io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
