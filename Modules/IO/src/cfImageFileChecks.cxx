@@ -1136,10 +1136,216 @@ DICOMTag(std::uint32_t group, std::uint32_t element)
   out << '(' << std::hex << std::setfill('0') << std::setw(4) << group << ',' << std::setw(4) << element << ')';
   return out.str();
 }
+
+/** Sequences nested deeper than this are damage (GDCM reads them recursively). */
+constexpr int MaximumDICOMNesting = 32;
+
+/** Walks the data elements of a DICOM data set (little endian) from `offset` to `end` or, inside an item of
+ * undefined length, to its delimiter. Each defined length must fit in the file: GDCM allocates (and zero-fills) a
+ * value's declared length before it reads it. Returns false with `problem` set on damage; true with `stop` set on
+ * a structure it does not follow (GDCM's own recovery takes it from there: nothing is refused that is not damage). */
+class DICOMDataSetWalk
+{
+public:
+  DICOMDataSetWalk(DICOMBytes & file, bool explicitVR)
+    : m_File(file)
+    , m_Explicit(explicitVR)
+  {}
+
+  bool
+  Elements(std::uint64_t & offset, std::uint64_t end, int depth, std::string & problem)
+  {
+    if (depth > MaximumDICOMNesting)
+    {
+      problem = "sequences nested more than " + std::to_string(MaximumDICOMNesting) + " deep";
+      return false;
+    }
+    while (!m_Stop && offset < end && end - offset >= 8)
+    {
+      std::uint32_t group = 0;
+      std::uint32_t element = 0;
+      std::uint32_t length = 0;
+      m_File.Integer(offset, 2, group);
+      m_File.Integer(offset + 2, 2, element);
+      const std::string tag = "element " + DICOMTag(group, element);
+      if (group == 0xfffe)
+      {
+        m_File.Integer(offset + 4, 4, length);
+        offset += 8;
+        if (element != 0xe00d || depth == 0)
+        {
+          m_Stop = true; // an item or a sequence delimiter out of place: GDCM's recovery
+        }
+        return true; // the delimiter of an item of undefined length
+      }
+      std::string vr;
+      bool        longLength = true;
+      if (m_Explicit)
+      {
+        m_File.Read(offset + 4, 2, vr);
+        if (!DICOMVR(vr, longLength))
+        {
+          m_Stop = true; // GDCM tries other encodings
+          return true;
+        }
+        if (!m_File.Integer(offset + (longLength ? 8 : 6), longLength ? 4 : 2, length))
+        {
+          return true; // ends inside the header: GDCM stops at the end of the file
+        }
+        offset += longLength ? 12 : 8;
+      }
+      else
+      {
+        m_File.Integer(offset + 4, 4, length);
+        offset += 8;
+      }
+      const bool pixelData = group == 0x7fe0 && element == 0x0010;
+      if (length == 0xffffffffu)
+      {
+        // GDCM asserts on an undefined length it has no reading for (explicit VR: only SQ, UN, and OB/OW pixel
+        // data fragments).
+        if (m_Explicit && pixelData && vr != "OB" && vr != "OW" && vr != "UN")
+        {
+          problem = "the pixel data (7fe0,0010) of undefined length have VR " + vr + ", not OB or OW";
+          return false;
+        }
+        if (m_Explicit && !pixelData && vr != "SQ" && vr != "UN")
+        {
+          problem = tag + " of VR " + vr + " has an undefined length (only a sequence can)";
+          return false;
+        }
+        if (m_Explicit && vr == "UN")
+        {
+          m_Stop = true; // CP-246: GDCM reads its items as implicit VR
+          return true;
+        }
+        if (!Items(offset, depth, tag, problem))
+        {
+          return false;
+        }
+        continue;
+      }
+      if (length > m_File.Size() - std::min(m_File.Size(), offset))
+      {
+        problem = (pixelData ? std::string("the pixel data (7fe0,0010)") : tag) + " declares " +
+                  std::to_string(length) + " bytes, " +
+                  std::to_string(length - (m_File.Size() - std::min(m_File.Size(), offset))) +
+                  " more than the file holds (truncated file or damaged length)";
+        return false;
+      }
+      if (m_Explicit && vr == "SQ")
+      {
+        std::uint64_t items = offset;
+        if (!DefinedItems(items, offset + length, depth, tag, problem))
+        {
+          return false;
+        }
+      }
+      offset += length;
+    }
+    return true;
+  }
+
+private:
+  /** The items of a sequence (or the fragments of pixel data) of undefined length, up to its delimiter. */
+  bool
+  Items(std::uint64_t & offset, int depth, const std::string & tag, std::string & problem)
+  {
+    while (!m_Stop)
+    {
+      std::uint32_t group = 0;
+      std::uint32_t element = 0;
+      std::uint32_t length = 0;
+      if (!m_File.Integer(offset, 2, group) || !m_File.Integer(offset + 2, 2, element) ||
+          !m_File.Integer(offset + 4, 4, length))
+      {
+        m_Stop = true; // ends inside the sequence: GDCM stops at the end of the file
+        return true;
+      }
+      offset += 8;
+      if (group != 0xfffe || (element != 0xe000 && element != 0xe0dd))
+      {
+        m_Stop = true;
+        return true;
+      }
+      if (element == 0xe0dd)
+      {
+        return true;
+      }
+      if (length == 0xffffffffu)
+      {
+        if (!Elements(offset, m_File.Size(), depth + 1, problem))
+        {
+          return false;
+        }
+        continue;
+      }
+      if (length > m_File.Size() - std::min(m_File.Size(), offset))
+      {
+        problem = "an item of " + tag + " declares " + std::to_string(length) +
+                  " bytes, past the end of the file (truncated file or damaged length)";
+        return false;
+      }
+      std::uint64_t nested = offset;
+      if (!Elements(nested, offset + length, depth + 1, problem))
+      {
+        return false;
+      }
+      offset += length;
+    }
+    return true;
+  }
+
+  /** The items of an explicit-VR sequence of defined length, within [offset, end). */
+  bool
+  DefinedItems(std::uint64_t & offset, std::uint64_t end, int depth, const std::string & tag, std::string & problem)
+  {
+    while (!m_Stop && offset < end && end - offset >= 8)
+    {
+      std::uint32_t group = 0;
+      std::uint32_t element = 0;
+      std::uint32_t length = 0;
+      m_File.Integer(offset, 2, group);
+      m_File.Integer(offset + 2, 2, element);
+      m_File.Integer(offset + 4, 4, length);
+      offset += 8;
+      if (group != 0xfffe || element != 0xe000)
+      {
+        m_Stop = true;
+        return true;
+      }
+      if (length == 0xffffffffu)
+      {
+        if (!Elements(offset, m_File.Size(), depth + 1, problem))
+        {
+          return false;
+        }
+        continue;
+      }
+      if (length > m_File.Size() - std::min(m_File.Size(), offset))
+      {
+        problem = "an item of " + tag + " declares " + std::to_string(length) +
+                  " bytes, past the end of the file (truncated file or damaged length)";
+        return false;
+      }
+      std::uint64_t nested = offset;
+      if (!Elements(nested, offset + length, depth + 1, problem))
+      {
+        return false;
+      }
+      offset += length;
+    }
+    return true;
+  }
+
+  DICOMBytes & m_File;
+  bool         m_Explicit;
+  bool         m_Stop{ false };
+};
 } // namespace
 
 std::string
-DICOMFileMetaProblem(const std::string & path)
+DICOMFileProblem(const std::string & path)
 {
   DICOMBytes    file(path);
   std::string   magic;
@@ -1157,14 +1363,29 @@ DICOMFileMetaProblem(const std::string & path)
   }
   if (group != 0x0002)
   {
-    return ""; // no file meta information: GDCM guesses the data set's encoding
+    // No file meta information: the data set's encoding as GDCM guesses it from the first element (little endian
+    // only; GDCM refuses what it cannot guess).
+    std::uint32_t element = 0;
+    std::string   vr;
+    bool          longLength = false;
+    file.Integer(start + 2, 2, element);
+    const bool hasVR = file.Read(start + 4, 2, vr) && DICOMVR(vr, longLength);
+    if (group == 0x0800 || (group != 0x0008 && element != 0x0010 && (!hasVR || group > 0xff || element > 0xff)))
+    {
+      return "";
+    }
+    std::uint64_t    offset = start;
+    DICOMDataSetWalk walk(file, group == 0x0008 ? hasVR : element != 0x0010);
+    std::string      problem;
+    walk.Elements(offset, file.Size(), 0, problem);
+    return problem;
   }
   std::string   firstVR;
   bool          longLength = false;
   const bool    isExplicit = file.Read(start + 4, 2, firstVR) && DICOMVR(firstVR, longLength);
   std::uint64_t groupEnd = file.Size(); // (0002,0000), when present, bounds the group
   bool          groupLength = false;
-  bool          transferSyntax = false;
+  std::string   transferSyntax;
   std::uint64_t offset = start;
   for (int index = 1;; ++index)
   {
@@ -1248,15 +1469,24 @@ DICOMFileMetaProblem(const std::string & path)
       {
         return "the transfer syntax UID (0002,0010) '" + QuoteInputBytes(uid) + "' is not a UID";
       }
-      transferSyntax = true;
+      transferSyntax = uid;
     }
     offset = value + length;
   }
-  if (!transferSyntax)
+  if (transferSyntax.empty())
   {
     return "the file meta information has no transfer syntax UID (0002,0010)";
   }
-  return "";
+  // The data set, in the little-endian encodings GDCM reads without inflating (big endian and deflate are not
+  // walked): implicit VR, explicit VR, and the encapsulated (compressed) syntaxes, explicit VR too.
+  if (transferSyntax == "1.2.840.10008.1.2.2" || transferSyntax == "1.2.840.10008.1.2.1.99")
+  {
+    return "";
+  }
+  DICOMDataSetWalk walk(file, transferSyntax != "1.2.840.10008.1.2");
+  std::string      problem;
+  walk.Elements(offset, file.Size(), 0, problem);
+  return problem;
 }
 
 DeclaredImageData

@@ -27,16 +27,19 @@ struct DeclaredImageData
 DeclaredImageData
 CheckImageFileHeader(const std::string & path, const std::string & ioClass);
 
-/** What in the DICOM file meta information (group 0002) of `path` would make GDCM 3.0's reader assert (abort the
- * program) or read past the end of the file, as one line without `path`; empty when there is nothing of the kind,
- * which includes files that are not DICOM at all (GDCM refuses those cleanly). Walks the group as GDCM does:
- * after the preamble ("DICM" at 128) or from the start of a file without one, explicit VR little endian (implicit
- * when the first element has no VR, as GDCM guesses), and refuses an element whose tag, VR, length or value runs
- * past the end of the file or its group length (0002,0000), an unknown VR code, a sequence (SQ) or undefined
- * length, a group that ends the file (GDCM reads the next tag without checking), and a missing or unreadable
- * transfer syntax UID (0002,0010). */
+/** What in DICOM file `path` would make GDCM 3.0's reader assert (abort the program), allocate more than the file
+ * holds or read past its end, as one line without `path`; empty when there is nothing of the kind, which includes
+ * files that are not DICOM at all (GDCM refuses those cleanly). Walks the file as GDCM does. The file meta
+ * information (group 0002), after the preamble ("DICM" at 128) or from the start of a file without one: explicit
+ * VR little endian (implicit when the first element has no VR, as GDCM guesses); refused are an element whose tag,
+ * VR, length or value runs past the end of the file or its group length (0002,0000), an unknown VR code, a
+ * sequence (SQ) or undefined length, a group that ends the file (GDCM reads the next tag unchecked), and a missing
+ * or unreadable transfer syntax UID (0002,0010). The data set (little-endian syntaxes; big endian and deflate are
+ * not walked): a defined length longer than the rest of the file, an undefined length on an explicit VR that
+ * cannot have one, sequences nested deeper than 32; a structure the walk does not follow (GDCM's recoveries for
+ * non-conforming writers) ends the walk without a refusal. */
 std::string
-DICOMFileMetaProblem(const std::string & path);
+DICOMFileProblem(const std::string & path);
 } // namespace detail
 } // namespace cf
 

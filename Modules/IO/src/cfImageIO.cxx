@@ -114,8 +114,8 @@ ScanDICOMFolder(const std::string & folder)
   itk::Object::SetGlobalWarningDisplay(false);
   const auto restore = [warnings] { itk::Object::SetGlobalWarningDisplay(warnings); };
   std::vector<std::pair<std::string, std::vector<std::string>>> series;
-  // GDCM parses every file of the folder, and a damaged file meta information makes it assert (abort): each file
-  // is walked first, and a damaged one fails the read naming it, as a damaged slice does.
+  // GDCM parses every file of the folder, and damaged element lengths make it assert (abort) or allocate what the
+  // file cannot hold: each file is walked first, and a damaged one fails the read naming it, as a damaged slice does.
   std::vector<fs::path> files;
   std::error_code       ec;
   for (const auto & entry : fs::directory_iterator(folder, ec))
@@ -128,7 +128,7 @@ ScanDICOMFolder(const std::string & folder)
   std::sort(files.begin(), files.end());
   for (const auto & file : files)
   {
-    const std::string problem = detail::DICOMFileMetaProblem(file.string());
+    const std::string problem = detail::DICOMFileProblem(file.string());
     if (!problem.empty())
     {
       restore();
@@ -623,8 +623,8 @@ ReadCheckedInformation(const std::string & path, const std::string & seriesUID, 
   }
   itk::ImageIOBase::Pointer io;
   {
-    // GDCM's CanReadFile parses a DICOM file's meta information, asserting (aborting) on damage.
-    const std::string problem = detail::DICOMFileMetaProblem(path);
+    // GDCM's CanReadFile parses a DICOM file, asserting (aborting) on some damage.
+    const std::string problem = detail::DICOMFileProblem(path);
     if (!problem.empty())
     {
       cfThrowMacro(path << ": damaged DICOM file: " << problem);
