@@ -1140,207 +1140,171 @@ DICOMTag(std::uint32_t group, std::uint32_t element)
 /** Sequences nested deeper than this are damage (GDCM reads them recursively). */
 constexpr int MaximumDICOMNesting = 32;
 
-/** Walks the data elements of a DICOM data set (little endian) from `offset` to `end` or, inside an item of
- * undefined length, to its delimiter. Each defined length must fit in the file: GDCM allocates (and zero-fills) a
- * value's declared length before it reads it. Returns false with `problem` set on damage; true with `stop` set on
- * a structure it does not follow (GDCM's own recovery takes it from there: nothing is refused that is not damage). */
+/** Walks the data elements of a DICOM data set. Each defined length must fit in the file (GDCM allocates and
+ * zero-fills a value's declared length before it reads it), and the structure must be one GDCM reads without its
+ * recoveries for non-conforming writers (re-reads with other encodings, which assert on damage): known VRs,
+ * undefined lengths on sequences (and on OB/OW pixel data, as fragments), items inside sequences only. */
 class DICOMDataSetWalk
 {
 public:
-  DICOMDataSetWalk(DICOMBytes & file, bool explicitVR)
+  DICOMDataSetWalk(DICOMBytes & file, bool explicitVR, bool bigEndian)
     : m_File(file)
     , m_Explicit(explicitVR)
+    , m_BigEndian(bigEndian)
   {}
 
-  bool
-  Elements(std::uint64_t & offset, std::uint64_t end, int depth, std::string & problem)
+  /** The elements from `offset` up to `end` or, inside an item of undefined length (`delimited`), up to its
+   * delimiter; `offset` is left after them. Returns the problem, or empty. */
+  std::string
+  Elements(std::uint64_t & offset, std::uint64_t end, int depth, bool delimited)
   {
     if (depth > MaximumDICOMNesting)
     {
-      problem = "sequences nested more than " + std::to_string(MaximumDICOMNesting) + " deep";
-      return false;
+      return "sequences nested more than " + std::to_string(MaximumDICOMNesting) + " deep";
     }
-    while (!m_Stop && offset < end && end - offset >= 8)
+    while (offset < end && end - offset >= 8)
     {
-      std::uint32_t group = 0;
-      std::uint32_t element = 0;
-      std::uint32_t length = 0;
-      m_File.Integer(offset, 2, group);
-      m_File.Integer(offset + 2, 2, element);
-      const std::string tag = "element " + DICOMTag(group, element);
+      const std::uint32_t group = Integer(offset, 2);
+      const std::uint32_t element = Integer(offset + 2, 2);
+      const std::string   tag = "element " + DICOMTag(group, element);
       if (group == 0xfffe)
       {
-        m_File.Integer(offset + 4, 4, length);
         offset += 8;
-        if (element != 0xe00d || depth == 0)
+        if (element == 0xe00d && delimited)
         {
-          m_Stop = true; // an item or a sequence delimiter out of place: GDCM's recovery
+          return "";
         }
-        return true; // the delimiter of an item of undefined length
+        return "an item tag " + DICOMTag(group, element) + " outside a sequence";
       }
-      std::string vr;
-      bool        longLength = true;
+      std::string   vr;
+      bool          longLength = true;
+      std::uint32_t length = 0;
       if (m_Explicit)
       {
         m_File.Read(offset + 4, 2, vr);
         if (!DICOMVR(vr, longLength))
         {
-          m_Stop = true; // GDCM tries other encodings
-          return true;
+          return tag + " has VR '" + QuoteInputBytes(vr) + "', not a DICOM VR";
         }
-        if (!m_File.Integer(offset + (longLength ? 8 : 6), longLength ? 4 : 2, length))
+        if (longLength && offset + 12 > m_File.Size())
         {
-          return true; // ends inside the header: GDCM stops at the end of the file
+          return ""; // the file ends inside the element's header: GDCM stops there
         }
+        length = Integer(offset + (longLength ? 8 : 6), longLength ? 4 : 2);
         offset += longLength ? 12 : 8;
       }
       else
       {
-        m_File.Integer(offset + 4, 4, length);
+        length = Integer(offset + 4, 4);
         offset += 8;
       }
       const bool pixelData = group == 0x7fe0 && element == 0x0010;
       if (length == 0xffffffffu)
       {
-        // GDCM asserts on an undefined length it has no reading for (explicit VR: only SQ, UN, and OB/OW pixel
-        // data fragments).
-        if (m_Explicit && pixelData && vr != "OB" && vr != "OW" && vr != "UN")
+        // Explicit VR: GDCM asserts on an undefined length other than a sequence's, UN's (CP-246: implicit VR
+        // inside) or OB/OW pixel data's (fragments).
+        if (m_Explicit && (pixelData ? vr != "OB" && vr != "OW" && vr != "UN" : vr != "SQ" && vr != "UN"))
         {
-          problem = "the pixel data (7fe0,0010) of undefined length have VR " + vr + ", not OB or OW";
-          return false;
+          return tag + " of VR " + vr + " has an undefined length";
         }
-        if (m_Explicit && !pixelData && vr != "SQ" && vr != "UN")
+        const bool explicitVR = m_Explicit;
+        m_Explicit = m_Explicit && vr != "UN";
+        const std::string problem = Items(offset, m_File.Size(), true, depth, tag);
+        m_Explicit = explicitVR;
+        if (!problem.empty())
         {
-          problem = tag + " of VR " + vr + " has an undefined length (only a sequence can)";
-          return false;
-        }
-        if (m_Explicit && vr == "UN")
-        {
-          m_Stop = true; // CP-246: GDCM reads its items as implicit VR
-          return true;
-        }
-        if (!Items(offset, depth, tag, problem))
-        {
-          return false;
+          return problem;
         }
         continue;
       }
-      if (length > m_File.Size() - std::min(m_File.Size(), offset))
+      const std::uint64_t left = m_File.Size() - std::min(m_File.Size(), offset);
+      if (length > left)
       {
-        problem = (pixelData ? std::string("the pixel data (7fe0,0010)") : tag) + " declares " +
-                  std::to_string(length) + " bytes, " +
-                  std::to_string(length - (m_File.Size() - std::min(m_File.Size(), offset))) +
-                  " more than the file holds (truncated file or damaged length)";
-        return false;
+        return (pixelData ? std::string("the pixel data (7fe0,0010)") : tag) + " declares " + std::to_string(length) +
+               " bytes, " + std::to_string(length - left) +
+               " more than the file holds (truncated file or damaged length)";
       }
       if (m_Explicit && vr == "SQ")
       {
-        std::uint64_t items = offset;
-        if (!DefinedItems(items, offset + length, depth, tag, problem))
+        std::uint64_t     items = offset;
+        const std::string problem = Items(items, offset + length, false, depth, tag);
+        if (!problem.empty())
         {
-          return false;
+          return problem;
         }
       }
       offset += length;
     }
-    return true;
+    if (delimited)
+    {
+      return "the file ends inside an item of " + std::string("undefined length (truncated file)");
+    }
+    return "";
   }
 
 private:
-  /** The items of a sequence (or the fragments of pixel data) of undefined length, up to its delimiter. */
-  bool
-  Items(std::uint64_t & offset, int depth, const std::string & tag, std::string & problem)
+  std::uint32_t
+  Integer(std::uint64_t offset, std::size_t count)
   {
-    while (!m_Stop)
+    std::uint32_t value = 0;
+    std::string   bytes;
+    if (m_File.Read(offset, count, bytes))
     {
-      std::uint32_t group = 0;
-      std::uint32_t element = 0;
-      std::uint32_t length = 0;
-      if (!m_File.Integer(offset, 2, group) || !m_File.Integer(offset + 2, 2, element) ||
-          !m_File.Integer(offset + 4, 4, length))
+      for (std::size_t i = 0; i < count; ++i)
       {
-        m_Stop = true; // ends inside the sequence: GDCM stops at the end of the file
-        return true;
+        const auto b = static_cast<unsigned char>(bytes[m_BigEndian ? i : count - 1 - i]);
+        value = (value << 8) | b;
       }
-      offset += 8;
-      if (group != 0xfffe || (element != 0xe000 && element != 0xe0dd))
-      {
-        m_Stop = true;
-        return true;
-      }
-      if (element == 0xe0dd)
-      {
-        return true;
-      }
-      if (length == 0xffffffffu)
-      {
-        if (!Elements(offset, m_File.Size(), depth + 1, problem))
-        {
-          return false;
-        }
-        continue;
-      }
-      if (length > m_File.Size() - std::min(m_File.Size(), offset))
-      {
-        problem = "an item of " + tag + " declares " + std::to_string(length) +
-                  " bytes, past the end of the file (truncated file or damaged length)";
-        return false;
-      }
-      std::uint64_t nested = offset;
-      if (!Elements(nested, offset + length, depth + 1, problem))
-      {
-        return false;
-      }
-      offset += length;
     }
-    return true;
+    return value;
   }
 
-  /** The items of an explicit-VR sequence of defined length, within [offset, end). */
-  bool
-  DefinedItems(std::uint64_t & offset, std::uint64_t end, int depth, const std::string & tag, std::string & problem)
+  /** The items of `tag`, a sequence (or pixel data fragments), up to `end` or (`delimited`) its delimiter. */
+  std::string
+  Items(std::uint64_t & offset, std::uint64_t end, bool delimited, int depth, const std::string & tag)
   {
-    while (!m_Stop && offset < end && end - offset >= 8)
+    while (offset < end && end - offset >= 8)
     {
-      std::uint32_t group = 0;
-      std::uint32_t element = 0;
-      std::uint32_t length = 0;
-      m_File.Integer(offset, 2, group);
-      m_File.Integer(offset + 2, 2, element);
-      m_File.Integer(offset + 4, 4, length);
+      const std::uint32_t group = Integer(offset, 2);
+      const std::uint32_t element = Integer(offset + 2, 2);
+      const std::uint32_t length = Integer(offset + 4, 4);
       offset += 8;
+      if (delimited && group == 0xfffe && element == 0xe0dd)
+      {
+        return "";
+      }
       if (group != 0xfffe || element != 0xe000)
       {
-        m_Stop = true;
-        return true;
+        return tag + " holds " + DICOMTag(group, element) + " where an item is expected";
       }
       if (length == 0xffffffffu)
       {
-        if (!Elements(offset, m_File.Size(), depth + 1, problem))
+        const std::string problem = Elements(offset, m_File.Size(), depth + 1, true);
+        if (!problem.empty())
         {
-          return false;
+          return problem;
         }
         continue;
       }
       if (length > m_File.Size() - std::min(m_File.Size(), offset))
       {
-        problem = "an item of " + tag + " declares " + std::to_string(length) +
-                  " bytes, past the end of the file (truncated file or damaged length)";
-        return false;
+        return "an item of " + tag + " declares " + std::to_string(length) +
+               " bytes, past the end of the file (truncated file or damaged length)";
       }
-      std::uint64_t nested = offset;
-      if (!Elements(nested, offset + length, depth + 1, problem))
+      std::uint64_t     nested = offset;
+      const std::string problem = Elements(nested, offset + length, depth + 1, false);
+      if (!problem.empty())
       {
-        return false;
+        return problem;
       }
       offset += length;
     }
-    return true;
+    return delimited ? "the file ends inside " + tag + " (truncated file)" : "";
   }
 
   DICOMBytes & m_File;
   bool         m_Explicit;
-  bool         m_Stop{ false };
+  bool         m_BigEndian;
 };
 } // namespace
 
@@ -1370,15 +1334,27 @@ DICOMFileProblem(const std::string & path)
     bool          longLength = false;
     file.Integer(start + 2, 2, element);
     const bool hasVR = file.Read(start + 4, 2, vr) && DICOMVR(vr, longLength);
-    if (group == 0x0800 || (group != 0x0008 && element != 0x0010 && (!hasVR || group > 0xff || element > 0xff)))
+    bool       explicitVR = hasVR;
+    bool       bigEndian = false;
+    if (group == 0x0800)
+    {
+      bigEndian = true; // ACR-NEMA big endian; GDCM refuses it without VRs
+    }
+    else if (group != 0x0008 && element == 0x0010)
+    {
+      explicitVR = false; // a private creator first
+    }
+    else if (group != 0x0008 && hasVR)
+    {
+      bigEndian = group > 0xff || element > 0xff;
+    }
+    if ((group == 0x0800 || (group != 0x0008 && element != 0x0010)) && !hasVR)
     {
       return "";
     }
     std::uint64_t    offset = start;
-    DICOMDataSetWalk walk(file, group == 0x0008 ? hasVR : element != 0x0010);
-    std::string      problem;
-    walk.Elements(offset, file.Size(), 0, problem);
-    return problem;
+    DICOMDataSetWalk walk(file, explicitVR, bigEndian);
+    return walk.Elements(offset, file.Size(), 0, false);
   }
   std::string   firstVR;
   bool          longLength = false;
@@ -1477,16 +1453,13 @@ DICOMFileProblem(const std::string & path)
   {
     return "the file meta information has no transfer syntax UID (0002,0010)";
   }
-  // The data set, in the little-endian encodings GDCM reads without inflating (big endian and deflate are not
-  // walked): implicit VR, explicit VR, and the encapsulated (compressed) syntaxes, explicit VR too.
-  if (transferSyntax == "1.2.840.10008.1.2.2" || transferSyntax == "1.2.840.10008.1.2.1.99")
+  // The data set (deflated data sets are not walked: GDCM inflates them as it reads).
+  if (transferSyntax == "1.2.840.10008.1.2.1.99")
   {
     return "";
   }
-  DICOMDataSetWalk walk(file, transferSyntax != "1.2.840.10008.1.2");
-  std::string      problem;
-  walk.Elements(offset, file.Size(), 0, problem);
-  return problem;
+  DICOMDataSetWalk walk(file, transferSyntax != "1.2.840.10008.1.2", transferSyntax == "1.2.840.10008.1.2.2");
+  return walk.Elements(offset, file.Size(), 0, false);
 }
 
 DeclaredImageData
