@@ -1162,11 +1162,17 @@ public:
     {
       return "sequences nested more than " + std::to_string(MaximumDICOMNesting) + " deep";
     }
-    while (offset < end && end - offset >= 8)
+    // Fewer than 4 bytes: GDCM stops at the end of the file; from a tag on it reads a whole header (and asserts
+    // when the file ends inside it).
+    while (offset < end && end - offset >= 4)
     {
       const std::uint32_t group = Integer(offset, 2);
       const std::uint32_t element = Integer(offset + 2, 2);
       const std::string   tag = "element " + DICOMTag(group, element);
+      if (end - offset < 8)
+      {
+        return "the file ends inside the header of " + tag + " (truncated file)";
+      }
       if (group == 0xfffe)
       {
         offset += 8;
@@ -1186,9 +1192,9 @@ public:
         {
           return tag + " has VR '" + QuoteInputBytes(vr) + "', not a DICOM VR";
         }
-        if (longLength && offset + 12 > m_File.Size())
+        if (longLength && end - offset < 12)
         {
-          return ""; // the file ends inside the element's header: GDCM stops there
+          return "the file ends inside the header of " + tag + " (truncated file)";
         }
         length = Integer(offset + (longLength ? 8 : 6), longLength ? 4 : 2);
         offset += longLength ? 12 : 8;
@@ -1263,8 +1269,12 @@ private:
   std::string
   Items(std::uint64_t & offset, std::uint64_t end, bool delimited, int depth, const std::string & tag)
   {
-    while (offset < end && end - offset >= 8)
+    while (offset < end)
     {
+      if (end - offset < 8)
+      {
+        return "the file ends inside an item header of " + tag + " (truncated file)";
+      }
       const std::uint32_t group = Integer(offset, 2);
       const std::uint32_t element = Integer(offset + 2, 2);
       const std::uint32_t length = Integer(offset + 4, 4);
