@@ -4,6 +4,10 @@
 #include "cfResourceLimits.h"
 #include "cfStringUtilities.h"
 
+#include <gdcmDicts.h>
+#include <gdcmGlobal.h>
+#include <gdcmVR.h>
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -1230,6 +1234,14 @@ public:
                " bytes, " + std::to_string(length - left) +
                " more than the file holds (truncated file or damaged length)";
       }
+      if (depth == 0)
+      {
+        const std::string problem = Attribute(group, element, vr, offset, length);
+        if (!problem.empty())
+        {
+          return problem;
+        }
+      }
       if (m_Explicit && vr == "SQ")
       {
         std::uint64_t     items = offset;
@@ -1245,10 +1257,69 @@ public:
     {
       return "the file ends inside an item of " + std::string("undefined length (truncated file)");
     }
-    return "";
+    return depth == 0 ? ImageAttributesProblem() : "";
   }
 
 private:
+  /** A top-level attribute of the image modules, which GDCM's image reader takes with gdcm::Attribute: it asserts
+   * that an explicit VR is the dictionary's (or UN). Keeps the values the image reader asserts on. */
+  std::string
+  Attribute(std::uint32_t group, std::uint32_t element, const std::string & vr, std::uint64_t offset,
+            std::uint32_t length)
+  {
+    if (group != 0x0008 && group != 0x0018 && group != 0x0020 && group != 0x0028)
+    {
+      return "";
+    }
+    const gdcm::Tag tag(static_cast<std::uint16_t>(group), static_cast<std::uint16_t>(element));
+    if (m_Explicit && vr != "UN")
+    {
+      const gdcm::VR expected = gdcm::Global::GetInstance().GetDicts().GetDictEntry(tag).GetVR();
+      if (expected != gdcm::VR::INVALID && !expected.Compatible(gdcm::VR(gdcm::VR::GetVRType(vr.c_str()))))
+      {
+        return "element " + DICOMTag(group, element) + " has VR " + vr + ", not the " +
+               gdcm::VR::GetVRString(expected) + " of the DICOM dictionary";
+      }
+    }
+    if (tag == gdcm::Tag(0x0008, 0x0010) || tag == gdcm::Tag(0x0028, 0x0002) || tag == gdcm::Tag(0x0028, 0x0004))
+    {
+      std::string value;
+      m_File.Read(offset, std::min<std::uint32_t>(length, 64), value);
+      m_Values[group << 16 | element] = value;
+    }
+    return "";
+  }
+
+  /** What GDCM's image reader asserts on: a recognition code other than ACR-NEMA's, samples per pixel other than
+   * 1, 3 or 4; palette color (its lookup tables) is not a CT and is refused whole. */
+  std::string
+  ImageAttributesProblem()
+  {
+    const auto recognition = m_Values.find(0x00080010);
+    if (recognition != m_Values.end() && !recognition->second.empty() &&
+        recognition->second.rfind("ACR-NEMA", 0) != 0 && recognition->second.rfind("ACRNEMA", 0) != 0)
+    {
+      return "the recognition code (0008,0010) '" + QuoteInputBytes(recognition->second) + "' is not ACR-NEMA's";
+    }
+    const auto samples = m_Values.find(0x00280002);
+    if (samples != m_Values.end() && samples->second.size() >= 2)
+    {
+      const auto & b = samples->second;
+      const int    value = m_BigEndian ? static_cast<unsigned char>(b[0]) << 8 | static_cast<unsigned char>(b[1])
+                                       : static_cast<unsigned char>(b[1]) << 8 | static_cast<unsigned char>(b[0]);
+      if (value != 1 && value != 3 && value != 4)
+      {
+        return "samples per pixel (0028,0002) is " + std::to_string(value) + ", not 1, 3 or 4";
+      }
+    }
+    const auto photometric = m_Values.find(0x00280004);
+    if (photometric != m_Values.end() && Trim(photometric->second).rfind("PALETTE", 0) == 0)
+    {
+      return "a palette color image (0028,0004), not a CT";
+    }
+    return "";
+  }
+
   std::uint32_t
   Integer(std::uint64_t offset, std::size_t count)
   {
@@ -1312,9 +1383,10 @@ private:
     return delimited ? "the file ends inside " + tag + " (truncated file)" : "";
   }
 
-  DICOMBytes & m_File;
-  bool         m_Explicit;
-  bool         m_BigEndian;
+  DICOMBytes &                         m_File;
+  bool                                 m_Explicit;
+  bool                                 m_BigEndian;
+  std::map<std::uint32_t, std::string> m_Values;
 };
 } // namespace
 
