@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -670,7 +671,7 @@ TEST(ImageFileChecks, DICOMFolderWithADamagedSliceFailsNamingIt)
     const char * damage;
     const char * expected;
   } cases[] = {
-    { "truncated", "slice IM00004.dcm ends 50 bytes short of its pixel data" },
+    { "truncated", "slice IM00004.dcm is damaged: the pixel data (7fe0,0010) declares 240 bytes, 50 more than" },
     { "garbage", "a slice is missing between IM00003.dcm and IM00005.dcm" },
     { "empty", "IM00004.dcm" },
   };
@@ -693,6 +694,100 @@ TEST(ImageFileChecks, DICOMFolderWithADamagedSliceFailsNamingIt)
     ExpectDamaged(folder, c.expected);
     itk::OutputWindow::SetInstance(previous);
   }
+}
+} // namespace
+
+namespace
+{
+/** A 7-slice series written by the project with slice IM00004.dcm's bytes changed by `damage`. */
+std::string
+DICOMFolderWithDamagedSlice(const std::string & name, const std::function<std::string(std::string)> & damage)
+{
+  const std::string folder = OutputPath("dicom-" + name);
+  fs::remove_all(folder);
+  cf::WriteDICOMSeries(MakeObliqueImage().GetPointer(), folder);
+  const std::string slice = folder + "/IM00004.dcm";
+  WriteBytes(slice, damage(FileBytes(slice)));
+  return folder;
+}
+
+/** Decision: a slice whose element structure GDCM 3.0 would abort on (its asserts), or whose declared lengths
+ * exceed the file (GDCM allocates them first), fails the read before GDCM parses the folder, in one line naming
+ * the slice. The first case is the fuzzer's (Testing/Fuzz/Regressions/dicom): the transfer syntax's VR damaged. */
+TEST(ImageFileChecks, DICOMSliceWhoseElementsWouldAbortGDCMFailsNamingIt)
+{
+  const auto le32 = [](std::uint32_t v) {
+    return std::string{ static_cast<char>(v & 0xff),
+                        static_cast<char>((v >> 8) & 0xff),
+                        static_cast<char>((v >> 16) & 0xff),
+                        static_cast<char>(v >> 24) };
+  };
+  const std::string transferSyntax("\x02\x00\x10\x00UI", 6);
+  const std::string version("\x02\x00\x01\x00OB\x00\x00\x02\x00\x00\x00", 12);
+  const std::string groupLength("\x02\x00\x00\x00UL\x04\x00", 8);
+  const std::string modality("\x08\x00\x60\x00\x02\x00\x00\x00", 8); // implicit VR: tag, 32-bit length
+  const std::string samples("\x28\x00\x02\x00\x02\x00\x00\x00\x01\x00", 10);
+  const struct
+  {
+    const char *                            name;
+    std::function<std::string(std::string)> damage;
+    const char *                            expected;
+  } cases[] = {
+    { "meta-vr",
+      [&](std::string b) { return Replaced(b, transferSyntax, transferSyntax.substr(0, 4) + ".4"); },
+      "(0002,0010) has VR '.4', not a DICOM VR" },
+    { "meta-undefined-length",
+      [&](std::string b) { return Replaced(b, version, version.substr(0, 8) + le32(0xffffffffu)); },
+      "(0002,0001) has an undefined length" },
+    { "meta-sequence",
+      [&](std::string b) { return Replaced(b, version, version.substr(0, 4) + "SQ" + version.substr(6)); },
+      "(0002,0001) is a sequence (SQ)" },
+    { "meta-past-group-length",
+      [&](std::string b) { return b.replace(b.find(groupLength) + 8, 4, le32(20)); },
+      "past the end of the group length (0002,0000)" },
+    { "meta-only",
+      [&](std::string b) {
+        const auto at = b.find(groupLength) + 8;
+        const auto length = static_cast<unsigned char>(b[at]) | static_cast<unsigned char>(b[at + 1]) << 8;
+        return b.substr(0, at + 4 + length); // the file ends where the data set would begin
+      },
+      "ends with its file meta information" },
+    { "dicm-only", [](std::string b) { return b.substr(0, 132); }, "ends after its DICM prefix" },
+    { "element-length",
+      [&](std::string b) { return Replaced(b, modality, modality.substr(0, 4) + le32(0x7fffffffu)); },
+      "element (0008,0060) declares 2147483647 bytes" },
+    { "samples-per-pixel",
+      [&](std::string b) { return Replaced(b, samples, samples.substr(0, 8) + std::string("\x02\x00", 2)); },
+      "samples per pixel (0028,0002) is 2, not 1, 3 or 4" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    const std::string folder = DICOMFolderWithDamagedSlice(c.name, c.damage);
+    ExpectDamaged(folder, std::string("slice IM00004.dcm is damaged: "));
+    ExpectDamaged(folder, c.expected);
+  }
+  // A single file is read through GDCM's CanReadFile, which parses it: the same check first.
+  const std::string single = DICOMFolderWithDamagedSlice("single", cases[0].damage) + "/IM00004.dcm";
+  ExpectDamaged(single, "damaged DICOM file: file meta information element 5 (0002,0010) has VR '.4'");
+}
+
+/** GDCM reads a file without the 128-byte preamble and "DICM" from its file meta information: it still reads. */
+TEST(ImageFileChecks, DICOMSlicesWithoutPreambleStillRead)
+{
+  const std::string folder = OutputPath("dicom-no-preamble");
+  fs::remove_all(folder);
+  const auto image = MakeObliqueImage();
+  cf::WriteDICOMSeries(image.GetPointer(), folder);
+  for (const auto & entry : fs::directory_iterator(folder))
+  {
+    const std::string bytes = FileBytes(entry.path().string());
+    ASSERT_EQ(bytes.substr(128, 4), "DICM");
+    WriteBytes(entry.path().string(), bytes.substr(132));
+  }
+  const auto read = cf::ReadImage<ShortImage>(folder);
+  EXPECT_EQ(read->GetLargestPossibleRegion().GetSize(), image->GetLargestPossibleRegion().GetSize());
+  EXPECT_EQ(read->GetPixel({ { 5, 4, 3 } }), image->GetPixel({ { 5, 4, 3 } }));
 }
 } // namespace
 
