@@ -1081,7 +1081,8 @@ DICOMVR(const std::string & vr, bool & longLength)
   return found != vrs.end();
 }
 
-/** Little-endian reads from a file at absolute offsets; false past its end. */
+/** Little-endian reads from a file at absolute offsets, through a window of it (the walk reads a few bytes per
+ * element, forward); false past its end. */
 class DICOMBytes
 {
 public:
@@ -1106,11 +1107,22 @@ public:
     {
       return false;
     }
-    bytes.assign(count, '\0');
-    m_In.clear();
-    m_In.seekg(static_cast<std::streamoff>(offset));
-    m_In.read(&bytes[0], static_cast<std::streamsize>(count));
-    return m_In.gcount() == static_cast<std::streamsize>(count);
+    if (offset < m_WindowStart || offset + count > m_WindowStart + m_Window.size())
+    {
+      m_WindowStart = offset;
+      m_Window.assign(static_cast<std::size_t>(std::min<std::uint64_t>(std::max(count, WindowBytes), m_Size - offset)),
+                      '\0');
+      m_In.clear();
+      m_In.seekg(static_cast<std::streamoff>(offset));
+      m_In.read(&m_Window[0], static_cast<std::streamsize>(m_Window.size()));
+      if (m_In.gcount() != static_cast<std::streamsize>(m_Window.size()))
+      {
+        m_Window.clear();
+        return false;
+      }
+    }
+    bytes.assign(m_Window, static_cast<std::size_t>(offset - m_WindowStart), count);
+    return true;
   }
   bool
   Integer(std::uint64_t offset, std::size_t count, std::uint32_t & value)
@@ -1129,8 +1141,11 @@ public:
   }
 
 private:
-  std::ifstream m_In;
-  std::uint64_t m_Size;
+  static constexpr std::size_t WindowBytes = 64 * 1024;
+  std::ifstream                m_In;
+  std::uint64_t                m_Size;
+  std::uint64_t                m_WindowStart{ 0 };
+  std::string                  m_Window;
 };
 
 std::string
