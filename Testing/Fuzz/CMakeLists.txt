@@ -14,6 +14,9 @@ add_library(cfFuzzData STATIC cfFuzzData.cxx)
 target_include_directories(cfFuzzData PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cfFuzzData PUBLIC CranioFacePipeline CranioFacePrediction cfShapeModelTestData
   CranioFaceTestSupport)
+# The dicom seeds convert a slice to explicit VR with GDCM itself (the GDCM of ITK's GDCM IO).
+target_include_directories(cfFuzzData PRIVATE ${ITKGDCM_INCLUDE_DIRS})
+target_link_libraries(cfFuzzData PRIVATE ${ITKGDCM_LIBRARIES})
 
 add_library(cfFuzzHarness STATIC cfFuzzHarness.cxx)
 target_link_libraries(cfFuzzHarness PUBLIC cfFuzzData HDF5::HDF5)

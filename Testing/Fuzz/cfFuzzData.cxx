@@ -16,6 +16,10 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkTransformFileWriter.h"
 
+#include <gdcmImageChangeTransferSyntax.h>
+#include <gdcmImageReader.h>
+#include <gdcmImageWriter.h>
+
 #include <algorithm>
 
 #include <filesystem>
@@ -251,6 +255,24 @@ WriteSeeds(const std::string & harness, const std::string & folder)
     fs::remove_all(tmp);
     const auto slices = WriteDICOMFolder(tmp.string());
     fs::copy_file(slices[1], dir / "slice.dcm", fs::copy_options::overwrite_existing);
+    // ITK's GDCM IO writes implicit VR; the same slice in explicit VR little endian (GDCM's own conversion, as
+    // gdcmconv does) reaches the explicit-VR reading, where GDCM has most of its asserts.
+    gdcm::ImageReader reader;
+    reader.SetFileName(slices[1].c_str());
+    gdcm::ImageChangeTransferSyntax change;
+    change.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+    gdcm::ImageWriter writer;
+    if (!reader.Read() || (change.SetInput(reader.GetImage()), !change.Change()))
+    {
+      cfThrowMacro(slices[1] << ": cannot convert to explicit VR for the dicom seeds");
+    }
+    writer.SetFile(reader.GetFile());
+    writer.SetImage(change.GetOutput());
+    writer.SetFileName((dir / "slice-explicit.dcm").string().c_str());
+    if (!writer.Write())
+    {
+      cfThrowMacro(dir.string() << ": cannot write slice-explicit.dcm for the dicom seeds");
+    }
     fs::remove_all(tmp);
   }
   else
