@@ -26,5 +26,8 @@ cf_add_gtest(IO cfIOGTests
 # The markups schema test reads shared/reference beside the source tree.
 if(TARGET cfIOGTests)
   target_compile_definitions(cfIOGTests PRIVATE CRANIOFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The DICOM tests re-encode written slices (explicit VR, JPEG lossless) with GDCM.
+  target_include_directories(cfIOGTests PRIVATE ${ITKGDCM_INCLUDE_DIRS})
+  target_link_libraries(cfIOGTests PRIVATE ${ITKGDCM_LIBRARIES})
 endif()
 cf_add_gtest(IO cfIOFactoryGTests SOURCES test/cfIOFactoryGTest.cxx)

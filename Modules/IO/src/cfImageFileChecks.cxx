@@ -1234,7 +1234,7 @@ public:
         }
         const bool explicitVR = m_Explicit;
         m_Explicit = m_Explicit && vr != "UN";
-        const std::string problem = Items(offset, m_File.Size(), true, depth, tag);
+        const std::string problem = Items(offset, m_File.Size(), true, pixelData, depth, tag);
         m_Explicit = explicitVR;
         if (!problem.empty())
         {
@@ -1257,10 +1257,14 @@ public:
           return problem;
         }
       }
+      if (m_Explicit && vr == "SQ" && pixelData && length > 0)
+      {
+        return "the pixel data (7fe0,0010) have VR SQ"; // GDCM asserts
+      }
       if (m_Explicit && vr == "SQ")
       {
         std::uint64_t     items = offset;
-        const std::string problem = Items(items, offset + length, false, depth, tag);
+        const std::string problem = Items(items, offset + length, false, false, depth, tag);
         if (!problem.empty())
         {
           return problem;
@@ -1351,9 +1355,10 @@ private:
     return value;
   }
 
-  /** The items of `tag`, a sequence (or pixel data fragments), up to `end` or (`delimited`) its delimiter. */
+  /** The items of `tag`, a sequence or pixel data's `fragments` (raw bytes of defined length each), up to `end` or
+   * (`delimited`) its delimiter. */
   std::string
-  Items(std::uint64_t & offset, std::uint64_t end, bool delimited, int depth, const std::string & tag)
+  Items(std::uint64_t & offset, std::uint64_t end, bool delimited, bool fragments, int depth, const std::string & tag)
   {
     while (offset < end)
     {
@@ -1373,6 +1378,10 @@ private:
       {
         return tag + " holds " + DICOMTag(group, element) + " where an item is expected";
       }
+      if (length == 0xffffffffu && fragments)
+      {
+        return "a fragment of the pixel data (7fe0,0010) has an undefined length";
+      }
       if (length == 0xffffffffu)
       {
         const std::string problem = Elements(offset, m_File.Size(), depth + 1, true);
@@ -1388,7 +1397,7 @@ private:
                " bytes, past the end of the file (truncated file or damaged length)";
       }
       std::uint64_t     nested = offset;
-      const std::string problem = Elements(nested, offset + length, depth + 1, false);
+      const std::string problem = fragments ? "" : Elements(nested, offset + length, depth + 1, false);
       if (!problem.empty())
       {
         return problem;

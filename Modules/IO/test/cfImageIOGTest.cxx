@@ -6,6 +6,10 @@
 #include "itkOutputWindow.h"
 #include "itkRGBPixel.h"
 
+#include <gdcmImageChangeTransferSyntax.h>
+#include <gdcmImageReader.h>
+#include <gdcmImageWriter.h>
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -770,6 +774,106 @@ TEST(ImageFileChecks, DICOMSliceWhoseElementsWouldAbortGDCMFailsNamingIt)
   // A single file is read through GDCM's CanReadFile, which parses it: the same check first.
   const std::string single = DICOMFolderWithDamagedSlice("single", cases[0].damage) + "/IM00004.dcm";
   ExpectDamaged(single, "damaged DICOM file: file meta information element 5 (0002,0010) has VR '.4'");
+}
+
+/** Explicit VR little endian files made byte by byte beside a valid series: preamble, "DICM", a file meta
+ * information of the transfer syntax only, then `dataSet`. */
+std::string
+ExplicitDICOMFile(const std::string & dataSet)
+{
+  const std::string uid("1.2.840.10008.1.2.1\0", 20);
+  return std::string(128, '\0') + "DICM" + std::string("\x02\x00\x10\x00UI\x14\x00", 8) + uid + dataSet;
+}
+
+/** The explicit-VR structures GDCM asserts on, or reads only through its recoveries, fail the folder's read naming
+ * the file (GDCM parses every file of the folder). */
+TEST(ImageFileChecks, DICOMExplicitVRStructuresGDCMWouldAbortOnFailNamingTheFile)
+{
+  const std::string undefined("\xff\xff\xff\xff", 4);
+  const struct
+  {
+    const char * name;
+    std::string  dataSet;
+    const char * expected;
+  } cases[] = {
+    { "vr-not-the-dictionarys",
+      std::string("\x28\x00\x02\x00"
+                  "DS\x02\x00"
+                  "1 ",
+                  10),
+      "element (0028,0002) has VR DS, not the US of the DICOM dictionary" },
+    { "undefined-length-text",
+      std::string("\x08\x00\x60\x00"
+                  "UT\x00\x00",
+                  8) +
+        undefined,
+      "element (0008,0060) of VR UT has an undefined length" },
+    { "item-outside-sequence",
+      std::string("\xfe\xff\x00\xe0", 4) + std::string(4, '\0'),
+      "an item tag (fffe,e000) outside a sequence" },
+    { "nested-length",
+      std::string("\x08\x00\x15\x11"
+                  "SQ\x00\x00\x10\x00\x00\x00",
+                  12) +
+        std::string("\xfe\xff\x00\xe0\x08\x00\x00\x00", 8) +
+        std::string("\x08\x00\x50\x11"
+                    "UI\xff\x7f",
+                    8),
+      "element (0008,1150) declares 32767 bytes" },
+    { "unknown-vr",
+      std::string("\x08\x00\x60\x00"
+                  "ZZ\x02\x00"
+                  "CT",
+                  10),
+      "element (0008,0060) has VR 'ZZ', not a DICOM VR" },
+  };
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    const std::string folder = OutputPath(std::string("dicom-explicit-") + c.name);
+    fs::remove_all(folder);
+    cf::WriteDICOMSeries(MakeObliqueImage().GetPointer(), folder);
+    WriteBytes(folder + "/extra.dcm", ExplicitDICOMFile(c.dataSet));
+    ExpectDamaged(folder, std::string("slice extra.dcm is damaged: ") + c.expected);
+  }
+}
+
+/** The walk before GDCM refuses no valid encoding: the series re-encoded by GDCM in explicit VR little endian and
+ * in JPEG lossless (encapsulated pixel data: fragments) reads with the same voxels. */
+TEST(ImageFileChecks, DICOMSeriesInExplicitVRAndJPEGLosslessStillRead)
+{
+  const auto image = MakeObliqueImage();
+  for (const auto & syntax :
+       { gdcm::TransferSyntax::ExplicitVRLittleEndian, gdcm::TransferSyntax::JPEGLosslessProcess14_1 })
+  {
+    const std::string name = gdcm::TransferSyntax::GetTSString(syntax);
+    SCOPED_TRACE(name);
+    const std::string folder = OutputPath("dicom-" + name);
+    fs::remove_all(folder);
+    cf::WriteDICOMSeries(image.GetPointer(), folder);
+    for (const auto & entry : fs::directory_iterator(folder))
+    {
+      gdcm::ImageReader reader;
+      reader.SetFileName(entry.path().string().c_str());
+      ASSERT_TRUE(reader.Read());
+      gdcm::ImageChangeTransferSyntax change;
+      change.SetTransferSyntax(syntax);
+      change.SetInput(reader.GetImage());
+      ASSERT_TRUE(change.Change());
+      gdcm::ImageWriter writer;
+      writer.SetFile(reader.GetFile());
+      writer.SetImage(change.GetOutput());
+      writer.SetFileName(entry.path().string().c_str());
+      ASSERT_TRUE(writer.Write());
+    }
+    ASSERT_NE(FileBytes(folder + "/IM00004.dcm").find(name), std::string::npos);
+    const auto read = cf::ReadImage<ShortImage>(folder);
+    ASSERT_EQ(read->GetLargestPossibleRegion().GetSize(), image->GetLargestPossibleRegion().GetSize());
+    for (const itk::IndexValueType k : { 0, 3, 6 })
+    {
+      EXPECT_EQ(read->GetPixel({ { 5, 4, k } }), image->GetPixel({ { 5, 4, k } }));
+    }
+  }
 }
 
 /** GDCM reads a file without the 128-byte preamble and "DICM" from its file meta information: it still reads. */
