@@ -4,6 +4,10 @@
 #include "cfResourceLimits.h"
 #include "cfStringUtilities.h"
 
+#include <gdcmDicts.h>
+#include <gdcmGlobal.h>
+#include <gdcmVR.h>
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -15,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -1057,7 +1062,511 @@ CheckNIfTI(const std::string & path)
   }
   return declared;
 }
+// ----------------------------------------------------------------------------------------------------- DICOM
+/** The DICOM VRs (PS 3.5 6.2) and whether their explicit length is 32-bit (after two reserved bytes). GDCM takes
+ * any other printable pair for UN, which no valid file meta information holds. */
+bool
+DICOMVR(const std::string & vr, bool & longLength)
+{
+  static const std::map<std::string, bool> vrs = {
+    { "AE", false }, { "AS", false }, { "AT", false }, { "CS", false }, { "DA", false }, { "DS", false },
+    { "DT", false }, { "FD", false }, { "FL", false }, { "IS", false }, { "LO", false }, { "LT", false },
+    { "PN", false }, { "SH", false }, { "SL", false }, { "SS", false }, { "ST", false }, { "TM", false },
+    { "UI", false }, { "UL", false }, { "US", false }, { "OB", true },  { "OD", true },  { "OF", true },
+    { "OL", true },  { "OV", true },  { "OW", true },  { "SQ", true },  { "SV", true },  { "UC", true },
+    { "UN", true },  { "UR", true },  { "UT", true },  { "UV", true },
+  };
+  const auto found = vrs.find(vr);
+  longLength = found != vrs.end() && found->second;
+  return found != vrs.end();
+}
+
+/** Little-endian reads from a file at absolute offsets, through a window of it (the walk reads a few bytes per
+ * element, forward); false past its end. */
+class DICOMBytes
+{
+public:
+  explicit DICOMBytes(const std::string & path)
+    : m_In(path, std::ios::binary)
+    , m_Size(FileSize(path))
+  {}
+  bool
+  Open() const
+  {
+    return static_cast<bool>(m_In);
+  }
+  std::uint64_t
+  Size() const
+  {
+    return m_Size;
+  }
+  bool
+  Read(std::uint64_t offset, std::size_t count, std::string & bytes)
+  {
+    if (offset > m_Size || m_Size - offset < count)
+    {
+      return false;
+    }
+    if (offset < m_WindowStart || offset + count > m_WindowStart + m_Window.size())
+    {
+      m_WindowStart = offset;
+      m_Window.assign(static_cast<std::size_t>(std::min<std::uint64_t>(std::max(count, WindowBytes), m_Size - offset)),
+                      '\0');
+      m_In.clear();
+      m_In.seekg(static_cast<std::streamoff>(offset));
+      m_In.read(&m_Window[0], static_cast<std::streamsize>(m_Window.size()));
+      if (m_In.gcount() != static_cast<std::streamsize>(m_Window.size()))
+      {
+        m_Window.clear();
+        return false;
+      }
+    }
+    bytes.assign(m_Window, static_cast<std::size_t>(offset - m_WindowStart), count);
+    return true;
+  }
+  bool
+  Integer(std::uint64_t offset, std::size_t count, std::uint32_t & value)
+  {
+    std::string bytes;
+    if (!Read(offset, count, bytes))
+    {
+      return false;
+    }
+    value = 0;
+    for (std::size_t i = count; i-- > 0;)
+    {
+      value = (value << 8) | static_cast<unsigned char>(bytes[i]);
+    }
+    return true;
+  }
+
+private:
+  static constexpr std::size_t WindowBytes = 64 * 1024;
+  std::ifstream                m_In;
+  std::uint64_t                m_Size;
+  std::uint64_t                m_WindowStart{ 0 };
+  std::string                  m_Window;
+};
+
+std::string
+DICOMTag(std::uint32_t group, std::uint32_t element)
+{
+  std::ostringstream out;
+  out << '(' << std::hex << std::setfill('0') << std::setw(4) << group << ',' << std::setw(4) << element << ')';
+  return out.str();
+}
+
+/** Sequences nested deeper than this are damage (GDCM reads them recursively). */
+constexpr int MaximumDICOMNesting = 32;
+
+/** Walks the data elements of a DICOM data set. Each defined length must fit in the file (GDCM allocates and
+ * zero-fills a value's declared length before it reads it), and the structure must be one GDCM reads without its
+ * recoveries for non-conforming writers (re-reads with other encodings, which assert on damage): known VRs,
+ * undefined lengths on sequences (and on OB/OW pixel data, as fragments), items inside sequences only. */
+class DICOMDataSetWalk
+{
+public:
+  DICOMDataSetWalk(DICOMBytes & file, bool explicitVR, bool bigEndian)
+    : m_File(file)
+    , m_Explicit(explicitVR)
+    , m_BigEndian(bigEndian)
+  {}
+
+  /** The elements from `offset` up to `end` or, inside an item of undefined length (`delimited`), up to its
+   * delimiter; `offset` is left after them. Returns the problem, or empty. */
+  std::string
+  Elements(std::uint64_t & offset, std::uint64_t end, int depth, bool delimited)
+  {
+    if (depth > MaximumDICOMNesting)
+    {
+      return "sequences nested more than " + std::to_string(MaximumDICOMNesting) + " deep";
+    }
+    // Fewer than 4 bytes: GDCM stops at the end of the file; from a tag on it reads a whole header (and asserts
+    // when the file ends inside it).
+    while (offset < end && end - offset >= 4)
+    {
+      const std::uint32_t group = Integer(offset, 2);
+      const std::uint32_t element = Integer(offset + 2, 2);
+      const std::string   tag = "element " + DICOMTag(group, element);
+      if (end - offset < 8)
+      {
+        return "the file ends inside the header of " + tag + " (truncated file)";
+      }
+      if (group == 0xfffe)
+      {
+        offset += 8;
+        if (element == 0xe00d && delimited)
+        {
+          return "";
+        }
+        return "an item tag " + DICOMTag(group, element) + " outside a sequence";
+      }
+      std::string   vr;
+      bool          longLength = true;
+      std::uint32_t length = 0;
+      if (m_Explicit)
+      {
+        m_File.Read(offset + 4, 2, vr);
+        if (!DICOMVR(vr, longLength))
+        {
+          return tag + " has VR '" + QuoteInputBytes(vr) + "', not a DICOM VR";
+        }
+        if (longLength && end - offset < 12)
+        {
+          return "the file ends inside the header of " + tag + " (truncated file)";
+        }
+        length = Integer(offset + (longLength ? 8 : 6), longLength ? 4 : 2);
+        offset += longLength ? 12 : 8;
+      }
+      else
+      {
+        length = Integer(offset + 4, 4);
+        offset += 8;
+      }
+      const bool pixelData = group == 0x7fe0 && element == 0x0010;
+      if (length == 0xffffffffu)
+      {
+        // Explicit VR: GDCM asserts on an undefined length other than a sequence's, UN's (CP-246: implicit VR
+        // inside) or OB/OW pixel data's (fragments).
+        if (m_Explicit && (pixelData ? vr != "OB" && vr != "OW" && vr != "UN" : vr != "SQ" && vr != "UN"))
+        {
+          return tag + " of VR " + vr + " has an undefined length";
+        }
+        const bool explicitVR = m_Explicit;
+        m_Explicit = m_Explicit && vr != "UN";
+        const std::string problem = Items(offset, m_File.Size(), true, pixelData, depth, tag);
+        m_Explicit = explicitVR;
+        if (!problem.empty())
+        {
+          return problem;
+        }
+        continue;
+      }
+      const std::uint64_t left = m_File.Size() - std::min(m_File.Size(), offset);
+      if (length > left)
+      {
+        return (pixelData ? std::string("the pixel data (7fe0,0010)") : tag) + " declares " + std::to_string(length) +
+               " bytes, " + std::to_string(length - left) +
+               " more than the file holds (truncated file or damaged length)";
+      }
+      if (depth == 0)
+      {
+        const std::string problem = Attribute(group, element, vr, offset, length);
+        if (!problem.empty())
+        {
+          return problem;
+        }
+      }
+      if (m_Explicit && vr == "SQ" && pixelData && length > 0)
+      {
+        return "the pixel data (7fe0,0010) have VR SQ"; // GDCM asserts
+      }
+      if (m_Explicit && vr == "SQ")
+      {
+        std::uint64_t     items = offset;
+        const std::string problem = Items(items, offset + length, false, false, depth, tag);
+        if (!problem.empty())
+        {
+          return problem;
+        }
+      }
+      offset += length;
+    }
+    if (delimited)
+    {
+      return "the file ends inside an item of " + std::string("undefined length (truncated file)");
+    }
+    return depth == 0 ? ImageAttributesProblem() : "";
+  }
+
+private:
+  /** A top-level attribute of the image modules, which GDCM's image reader takes with gdcm::Attribute: it asserts
+   * that an explicit VR is the dictionary's (or UN). Keeps the values the image reader asserts on. */
+  std::string
+  Attribute(std::uint32_t group, std::uint32_t element, const std::string & vr, std::uint64_t offset,
+            std::uint32_t length)
+  {
+    if (group != 0x0008 && group != 0x0018 && group != 0x0020 && group != 0x0028)
+    {
+      return "";
+    }
+    const gdcm::Tag tag(static_cast<std::uint16_t>(group), static_cast<std::uint16_t>(element));
+    if (m_Explicit && vr != "UN")
+    {
+      const gdcm::VR expected = gdcm::Global::GetInstance().GetDicts().GetDictEntry(tag).GetVR();
+      if (expected != gdcm::VR::INVALID && !expected.Compatible(gdcm::VR(gdcm::VR::GetVRType(vr.c_str()))))
+      {
+        return "element " + DICOMTag(group, element) + " has VR " + vr + ", not the " +
+               gdcm::VR::GetVRString(expected) + " of the DICOM dictionary";
+      }
+    }
+    if (tag == gdcm::Tag(0x0008, 0x0010) || tag == gdcm::Tag(0x0028, 0x0002) || tag == gdcm::Tag(0x0028, 0x0004))
+    {
+      std::string value;
+      m_File.Read(offset, std::min<std::uint32_t>(length, 64), value);
+      m_Values[group << 16 | element] = value;
+    }
+    return "";
+  }
+
+  /** What GDCM's image reader asserts on: a recognition code other than ACR-NEMA's, samples per pixel other than
+   * 1, 3 or 4; palette color (its lookup tables) is not a CT and is refused whole. */
+  std::string
+  ImageAttributesProblem()
+  {
+    const auto recognition = m_Values.find(0x00080010);
+    if (recognition != m_Values.end() && !recognition->second.empty() &&
+        recognition->second.rfind("ACR-NEMA", 0) != 0 && recognition->second.rfind("ACRNEMA", 0) != 0)
+    {
+      return "the recognition code (0008,0010) '" + QuoteInputBytes(recognition->second) + "' is not ACR-NEMA's";
+    }
+    const auto samples = m_Values.find(0x00280002);
+    if (samples != m_Values.end() && samples->second.size() >= 2)
+    {
+      const auto & b = samples->second;
+      const int    value = m_BigEndian ? static_cast<unsigned char>(b[0]) << 8 | static_cast<unsigned char>(b[1])
+                                       : static_cast<unsigned char>(b[1]) << 8 | static_cast<unsigned char>(b[0]);
+      if (value != 1 && value != 3 && value != 4)
+      {
+        return "samples per pixel (0028,0002) is " + std::to_string(value) + ", not 1, 3 or 4";
+      }
+    }
+    const auto photometric = m_Values.find(0x00280004);
+    if (photometric != m_Values.end() && Trim(photometric->second).rfind("PALETTE", 0) == 0)
+    {
+      return "a palette color image (0028,0004), not a CT";
+    }
+    return "";
+  }
+
+  std::uint32_t
+  Integer(std::uint64_t offset, std::size_t count)
+  {
+    std::uint32_t value = 0;
+    std::string   bytes;
+    if (m_File.Read(offset, count, bytes))
+    {
+      for (std::size_t i = 0; i < count; ++i)
+      {
+        const auto b = static_cast<unsigned char>(bytes[m_BigEndian ? i : count - 1 - i]);
+        value = (value << 8) | b;
+      }
+    }
+    return value;
+  }
+
+  /** The items of `tag`, a sequence or pixel data's `fragments` (raw bytes of defined length each), up to `end` or
+   * (`delimited`) its delimiter. */
+  std::string
+  Items(std::uint64_t & offset, std::uint64_t end, bool delimited, bool fragments, int depth, const std::string & tag)
+  {
+    while (offset < end)
+    {
+      if (end - offset < 8)
+      {
+        return "the file ends inside an item header of " + tag + " (truncated file)";
+      }
+      const std::uint32_t group = Integer(offset, 2);
+      const std::uint32_t element = Integer(offset + 2, 2);
+      const std::uint32_t length = Integer(offset + 4, 4);
+      offset += 8;
+      if (delimited && group == 0xfffe && element == 0xe0dd)
+      {
+        return "";
+      }
+      if (group != 0xfffe || element != 0xe000)
+      {
+        return tag + " holds " + DICOMTag(group, element) + " where an item is expected";
+      }
+      if (length == 0xffffffffu && fragments)
+      {
+        return "a fragment of the pixel data (7fe0,0010) has an undefined length";
+      }
+      if (length == 0xffffffffu)
+      {
+        const std::string problem = Elements(offset, m_File.Size(), depth + 1, true);
+        if (!problem.empty())
+        {
+          return problem;
+        }
+        continue;
+      }
+      if (length > m_File.Size() - std::min(m_File.Size(), offset))
+      {
+        return "an item of " + tag + " declares " + std::to_string(length) +
+               " bytes, past the end of the file (truncated file or damaged length)";
+      }
+      std::uint64_t     nested = offset;
+      const std::string problem = fragments ? "" : Elements(nested, offset + length, depth + 1, false);
+      if (!problem.empty())
+      {
+        return problem;
+      }
+      offset += length;
+    }
+    return delimited ? "the file ends inside " + tag + " (truncated file)" : "";
+  }
+
+  DICOMBytes &                         m_File;
+  bool                                 m_Explicit;
+  bool                                 m_BigEndian;
+  std::map<std::uint32_t, std::string> m_Values;
+};
 } // namespace
+
+std::string
+DICOMFileProblem(const std::string & path)
+{
+  DICOMBytes    file(path);
+  std::string   magic;
+  std::uint32_t group = 0;
+  if (!file.Open())
+  {
+    return "";
+  }
+  const bool          preamble = file.Read(128, 4, magic) && magic == "DICM";
+  const std::uint64_t start = preamble ? 132 : 0;
+  if (!file.Integer(start, 2, group))
+  {
+    // GDCM reads the tag after "DICM" and then asserts on its stream's state.
+    return preamble ? "the file ends after its DICM prefix (no file meta information)" : "";
+  }
+  if (group != 0x0002)
+  {
+    // No file meta information: the data set's encoding as GDCM guesses it from the first element (little endian
+    // only; GDCM refuses what it cannot guess).
+    std::uint32_t element = 0;
+    std::string   vr;
+    bool          longLength = false;
+    file.Integer(start + 2, 2, element);
+    const bool hasVR = file.Read(start + 4, 2, vr) && DICOMVR(vr, longLength);
+    bool       explicitVR = hasVR;
+    bool       bigEndian = false;
+    if (group == 0x0800)
+    {
+      bigEndian = true; // ACR-NEMA big endian; GDCM refuses it without VRs
+    }
+    else if (group != 0x0008 && element == 0x0010)
+    {
+      explicitVR = false; // a private creator first
+    }
+    else if (group != 0x0008 && hasVR)
+    {
+      bigEndian = group > 0xff || element > 0xff;
+    }
+    if ((group == 0x0800 || (group != 0x0008 && element != 0x0010)) && !hasVR)
+    {
+      return "";
+    }
+    std::uint64_t    offset = start;
+    DICOMDataSetWalk walk(file, explicitVR, bigEndian);
+    return walk.Elements(offset, file.Size(), 0, false);
+  }
+  std::string   firstVR;
+  bool          longLength = false;
+  const bool    isExplicit = file.Read(start + 4, 2, firstVR) && DICOMVR(firstVR, longLength);
+  std::uint64_t groupEnd = file.Size(); // (0002,0000), when present, bounds the group
+  bool          groupLength = false;
+  std::string   transferSyntax;
+  std::uint64_t offset = start;
+  for (int index = 1;; ++index)
+  {
+    std::uint32_t element = 0;
+    if (!file.Integer(offset, 2, group) || !file.Integer(offset + 2, 2, element))
+    {
+      return offset == file.Size()
+               ? "the file ends with its file meta information (no data set)"
+               : "the file ends inside the tag of file meta information element " + std::to_string(index);
+    }
+    if (group != 0x0002)
+    {
+      break;
+    }
+    const std::string where = "file meta information element " + std::to_string(index) + " " + DICOMTag(group, element);
+    if (groupLength && offset >= groupEnd)
+    {
+      return where + " lies past the end its group length (0002,0000) declares";
+    }
+    std::uint32_t length = 0;
+    std::uint64_t value = 0;
+    std::string   vr;
+    if (isExplicit)
+    {
+      if (!file.Read(offset + 4, 2, vr))
+      {
+        return "the file ends inside the VR of " + where;
+      }
+      if (!DICOMVR(vr, longLength))
+      {
+        return where + " has VR '" + QuoteInputBytes(vr) + "', not a DICOM VR";
+      }
+      if (vr == "SQ")
+      {
+        return where + " is a sequence (SQ), which the file meta information cannot hold";
+      }
+      value = offset + (longLength ? 12 : 8);
+      if (!file.Integer(offset + (longLength ? 8 : 6), longLength ? 4 : 2, length))
+      {
+        return "the file ends inside the length of " + where;
+      }
+    }
+    else
+    {
+      value = offset + 8;
+      if (!file.Integer(offset + 4, 4, length))
+      {
+        return "the file ends inside the length of " + where;
+      }
+    }
+    if (length == 0xffffffffu)
+    {
+      return where + " has an undefined length, which the file meta information cannot hold";
+    }
+    if (value + length > file.Size())
+    {
+      return where + " declares " + std::to_string(length) + " bytes, past the end of the file (truncated file or " +
+             "damaged length)";
+    }
+    if (groupLength && value + length > groupEnd)
+    {
+      return where + " declares " + std::to_string(length) + " bytes, past the end of the group length (0002,0000)";
+    }
+    if (element == 0x0000 && index == 1 && length == 4 && (!isExplicit || vr == "UL"))
+    {
+      std::uint32_t declared = 0;
+      file.Integer(value, 4, declared);
+      groupLength = true;
+      groupEnd = value + 4 + declared;
+    }
+    if (element == 0x0010)
+    {
+      std::string uid;
+      file.Read(value, length, uid);
+      while (!uid.empty() && (uid.back() == '\0' || uid.back() == ' '))
+      {
+        uid.pop_back();
+      }
+      if (uid.empty() || uid.size() > 64 ||
+          !std::all_of(uid.begin(), uid.end(), [](char c) { return c == '.' || (c >= '0' && c <= '9'); }))
+      {
+        return "the transfer syntax UID (0002,0010) '" + QuoteInputBytes(uid) + "' is not a UID";
+      }
+      transferSyntax = uid;
+    }
+    offset = value + length;
+  }
+  if (transferSyntax.empty())
+  {
+    return "the file meta information has no transfer syntax UID (0002,0010)";
+  }
+  // The data set (deflated data sets are not walked: GDCM inflates them as it reads).
+  if (transferSyntax == "1.2.840.10008.1.2.1.99")
+  {
+    return "";
+  }
+  DICOMDataSetWalk walk(file, transferSyntax != "1.2.840.10008.1.2", transferSyntax == "1.2.840.10008.1.2.2");
+  return walk.Elements(offset, file.Size(), 0, false);
+}
 
 DeclaredImageData
 CheckImageFileHeader(const std::string & path, const std::string & ioClass)
