@@ -28,8 +28,8 @@ add_test(NAME Fuzz.Seeds COMMAND cfFuzzSeeds ${_seeds})
 set_tests_properties(Fuzz.Seeds PROPERTIES FIXTURES_SETUP CfFuzzSeeds)
 
 # The names of cf::fuzz::HarnessNames() (cfFuzzData.cxx).
-set(CRANIOFACE_FUZZ_HARNESSES vtk vtp stl ply obj mrkjson fcsv model calibration transformh5 transformtfm templates
-  cohortlist nrrd mha nii niigz dicom CACHE INTERNAL "The fuzz harnesses")
+set(CRANIOFACE_FUZZ_HARNESSES vtk vtp stl ply obj mrkjson fcsv model calibration covariates transformh5 transformtfm
+  templates cohortlist nrrd mha nii niigz dicom CACHE INTERNAL "The fuzz harnesses")
 # Regressions/<harness>/ exists once it holds a finding: a new folder re-runs the configuration (CONFIGURE_DEPENDS).
 file(GLOB _regressions LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/Regressions/*)
 foreach(_h IN LISTS CRANIOFACE_FUZZ_HARNESSES)

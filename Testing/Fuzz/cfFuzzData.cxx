@@ -2,6 +2,7 @@
 
 #include "cfCraniofacialCohortFitter.h"
 #include "cfCraniofacialTemplates.h"
+#include "cfFaceCovariateModel.h"
 #include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfFacePredictionCalibrator.h"
 #include "cfImageIO.h"
@@ -97,6 +98,23 @@ SmallModel(ShapeSampleSet::Pointer & samples)
   return model;
 }
 
+/** Sex, age and BMI of SmallModel's six subjects (one unknown BMI). */
+std::vector<FaceCovariateValues>
+SmallCovariates()
+{
+  std::vector<FaceCovariateValues> v(6);
+  for (size_t i = 0; i < v.size(); ++i)
+  {
+    v[i].Set(FaceCovariate::Sex, i % 2 ? 1.0 : -1.0, "seed");
+    v[i].Set(FaceCovariate::Age, 30.0 + 5.0 * static_cast<double>(i), "seed");
+    if (i != 2)
+    {
+      v[i].Set(FaceCovariate::BodyMassIndex, 20.0 + static_cast<double>(i), "seed");
+    }
+  }
+  return v;
+}
+
 void
 WriteTransform(const std::string & path)
 {
@@ -136,10 +154,10 @@ WriteText(const fs::path & path, const std::string & text)
 const std::vector<std::string> &
 HarnessNames()
 {
-  static const std::vector<std::string> names{ "vtk",          "vtp",       "stl",        "ply",         "obj",
-                                               "mrkjson",      "fcsv",      "model",      "calibration", "transformh5",
-                                               "transformtfm", "templates", "cohortlist", "nrrd",        "mha",
-                                               "nii",          "niigz",     "dicom" };
+  static const std::vector<std::string> names{ "vtk",         "vtp",          "stl",       "ply",         "obj",
+                                               "mrkjson",     "fcsv",         "model",     "calibration", "covariates",
+                                               "transformh5", "transformtfm", "templates", "cohortlist",  "nrrd",
+                                               "mha",         "nii",          "niigz",     "dicom" };
   return names;
 }
 
@@ -222,6 +240,23 @@ WriteSeeds(const std::string & harness, const std::string & folder)
     calibrator->Compute();
     FacePredictionCalibrationHDF5IO::Write(model, calibrator->GetCalibrationFor(model), file("calibrated.h5"));
     FacePredictionCalibrationHDF5IO::Write(model, std::nullopt, file("uncalibrated.h5"));
+    // With covariates: their model's group and a calibration given them.
+    FacePredictionCalibrationHDF5IO::Contents contents;
+    contents.Calibrations = { calibrator->GetCalibrationFor(model), calibrator->GetCalibrationFor(model) };
+    contents.Calibrations[1].KnownCovariates = { "sex", "age", "bmi" };
+    contents.Covariates = FaceCovariateModel::Estimate(*model, SmallCovariates());
+    FacePredictionCalibrationHDF5IO::Write(model, contents, file("covariates.h5"));
+  }
+  else if (harness == "covariates")
+  {
+    std::vector<std::string> subjects;
+    for (size_t i = 0; i < SmallCovariates().size(); ++i)
+    {
+      subjects.push_back("subject_" + std::to_string(i));
+    }
+    WriteFaceCovariateTable(file("covariates.csv"), subjects, SmallCovariates());
+    WriteText(dir / "spreadsheet.csv",
+              "\xEF\xBB\xBFSubject,Sex,Age,BMI,Notes\r\ns1,M,34.5,22.1,\"a, b\"\r\ns2,f,,NA,\r\n\"s 3\",,61,31,x\r\n");
   }
   else if (harness == "transformh5" || harness == "transformtfm")
   {

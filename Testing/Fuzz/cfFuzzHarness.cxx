@@ -8,6 +8,7 @@
 
 #include "cfCraniofacialCohortFitter.h"
 #include "cfCraniofacialTemplates.h"
+#include "cfFaceCovariates.h"
 #include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfImageIO.h"
 #include "cfLandmarkIO.h"
@@ -78,11 +79,12 @@ Readers()
     { "calibration",
       { ".h5",
         [](const std::string & p) {
-          std::optional<cf::FacePredictionCalibration>calibration;
-          cf::FacePredictionCalibrationHDF5IO::Read(p, calibration);
+          cf::FacePredictionCalibrationHDF5IO::Contentscontents; // calibrations and the covariate model
+          cf::FacePredictionCalibrationHDF5IO::Read(p, contents);
         },
         {},
         true } },
+    { "covariates", { ".csv", [](const std::string & p) { cf::ReadFaceCovariateTable(p); }, {} } },
     { "transformh5", { ".h5", ReadTransform, {} } },
     { "transformtfm", { ".tfm", ReadTransform, {} } },
     { "templates",

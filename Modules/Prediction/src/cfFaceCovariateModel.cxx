@@ -257,14 +257,25 @@ ConditionalMoments(const FaceCovariateModel & cm, const std::vector<Eigen::Index
       A(a, b) = cm.Covariance(known[a], known[b]) + (a == b ? cm.NoiseVariance : 0.0);
     }
   }
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  // A pseudo-inverse: covariates that the training subjects make (nearly) a linear function of each other (e.g. age
+  // and BMI rising together in a small cohort) carry one piece of information, not two whose difference the
+  // inverse would amplify without bound.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);
+  const double                                         largest = eig.eigenvalues().maxCoeff();
+  Eigen::VectorXd                                      inverse = Eigen::VectorXd::Zero(s);
+  for (Eigen::Index j = 0; j < s; ++j)
+  {
+    const double l = eig.eigenvalues()[j];
+    inverse[j] = l > 1e-3 * largest && l > 0.0 ? 1.0 / l : 0.0;
+  }
+  const Eigen::MatrixXd Ainv = eig.eigenvectors() * inverse.asDiagonal() * eig.eigenvectors().transpose();
   if (mean != nullptr)
   {
-    *mean = CS * ldlt.solve(zS);
+    *mean = CS * (Ainv * zS);
   }
   if (removed != nullptr)
   {
-    *removed = CS * ldlt.solve(CS.transpose());
+    *removed = CS * Ainv * CS.transpose();
   }
 }
 } // namespace

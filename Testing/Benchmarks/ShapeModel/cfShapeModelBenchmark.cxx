@@ -297,7 +297,7 @@ struct CovariateFixture
     for (Eigen::Index j = 0; j < f.Subjects.cols(); ++j)
     {
       SubjectCovariates.push_back(draw(normal(g), normal(g), normal(g)));
-      SubjectMeshes.push_back(f.Model->GetRepresenter()->VectorToMeshes(f.Subjects.col(j)));
+      SubjectMeshes.push_back(f.Model->VectorToMeshes(f.Subjects.col(j)));
     }
   }
 };

@@ -270,17 +270,18 @@ TEST_F(ShapeModelCLI, CovariatesAndPosteriorSamples)
 
   // Samples: the files, their spread on the face, the same seed → the same files.
   const fs::path    samples = Work / "samples";
-  const std::string sampling = " --age 40 --samples 3 --sampleSeed 5 --outputSamples " + samples.string();
+  const std::string sampling = " --samples 3 --sampleSeed 5 --outputSamples " + samples.string();
   r = RunCLI(CF_RECONSTRUCT_CLI, model.string() + " " + face.string() + skull + sampling);
   ASSERT_EQ(r.rc, 0) << r.err;
+  ASSERT_GT(Number(r, "meanPredictedStd"), 0.0);
   ASSERT_TRUE(fs::exists(samples / "face_002.vtk"));
   EXPECT_FALSE(fs::exists(samples / "face_003.vtk"));
   EXPECT_TRUE(cf::ReadMesh(face.string())->HasPointData("SampleStd"));
   const std::string first = FileBytes(samples / "face_001.vtk");
-  EXPECT_NE(first, FileBytes(samples / "face_002.vtk"));
+  EXPECT_TRUE(first != FileBytes(samples / "face_002.vtk")) << "two draws, two faces";
   fs::remove_all(samples);
   ASSERT_EQ(RunCLI(CF_RECONSTRUCT_CLI, model.string() + " " + face.string() + skull + sampling).rc, 0);
-  EXPECT_EQ(FileBytes(samples / "face_001.vtk"), first);
+  EXPECT_TRUE(FileBytes(samples / "face_001.vtk") == first) << "the same seed, the same file";
 
   // Bad input: one line, exit 1, nothing written.
   const fs::path out = Work / "bad_face.vtk";
