@@ -355,8 +355,8 @@ FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValue
     V.col(j) = eig.eigenvectors().col(keep[j]);
     variance[j] = eig.eigenvalues()[keep[j]];
   }
-  const Eigen::MatrixXd Uk = model.GetBasis().leftCols(k);
-  auto                  out = ShapeModel::New();
+  const auto Uk = model.GetBasis().leftCols(k);
+  auto       out = ShapeModel::New();
   out->SetParameters(model.GetRepresenter(), model.GetMean() + Uk * shift, Uk * V, variance, model.GetNoiseVariance());
   if (model.GetScores().cols() > 0)
   {

@@ -382,10 +382,9 @@ FaceFromSkullReconstructor::GenerateData()
         sum[v] += along;
         sumSquares[v] += along * along;
       }
-      auto mesh = TriangleMesh::New();
-      mesh->DeepCopy(face);
-      mesh->GetPoints() = Eigen::Map<const TriangleMesh::PointArrayType>(sample.data(), nt, 3);
-      mesh->Modified();
+      auto mesh = TriangleMesh::New(); // the face's vertices and triangles; its uncertainty arrays are the output's
+      mesh->SetPoints(Eigen::Map<const TriangleMesh::PointArrayType>(sample.data(), nt, 3));
+      mesh->SetTriangles(face->GetTriangles());
       m_Samples.push_back(mesh);
     }
     const double n = static_cast<double>(m_NumberOfSamples);

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <random>
 #include <sys/resource.h>
 
@@ -302,22 +303,31 @@ struct CovariateFixture
   }
 };
 
-/** Through Update() as ReconstructFace: a new subject each iteration; `samples` faces drawn; with or without its
- * covariates. */
+/** Through Update() as ReconstructFace: a new subject each iteration, with or without its covariates, `samples`
+ * faces drawn. `cold`: a new reconstructor each time, as one ReconstructFace run (the model's factorisations, and
+ * with covariates the conditional model, are made for it); else one reconstructor that keeps them. */
 void
-MeshRoutePrediction(benchmark::State & state, bool covariates, unsigned samples)
+MeshRoutePrediction(benchmark::State & state, bool covariates, unsigned samples, bool cold)
 {
-  auto &                  f = Prediction();
-  static CovariateFixture c;
-  auto                    r = FaceFromSkullReconstructor::New();
-  r->SetModel(f.Model);
-  r->SetCovariateModel(c.Covariates);
-  r->SetNumberOfSamples(samples);
-  r->SetNoiseVarianceSelection(FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
-  r->SetNoiseVariance(f.Reconstructor->GetSelectedNoiseVariance());
+  auto &                              f = Prediction();
+  static CovariateFixture             c;
+  FaceFromSkullReconstructor::Pointer r;
+  const auto                          make = [&]() {
+    r = FaceFromSkullReconstructor::New();
+    r->SetModel(f.Model);
+    r->SetCovariateModel(c.Covariates);
+    r->SetNumberOfSamples(samples);
+    r->SetNoiseVarianceSelection(FaceFromSkullReconstructor::NoiseVarianceSelectionType::Fixed);
+    r->SetNoiseVariance(f.Reconstructor->GetSelectedNoiseVariance());
+  };
+  make();
   size_t j = 0;
   for (auto _ : state)
   {
+    if (cold)
+    {
+      make();
+    }
     const size_t k = j++ % c.SubjectMeshes.size();
     r->SetSegmentInput("cranium", c.SubjectMeshes[k][0]);
     r->SetSegmentInput("mandible", c.SubjectMeshes[k][1]);
@@ -329,31 +339,40 @@ MeshRoutePrediction(benchmark::State & state, bool covariates, unsigned samples)
                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-double g_SkullOnlyMeshRouteSeconds = 0.0;
+/** The skull-only prediction's CPU time per iteration, cold (0) and warm (1), for the ratios below. */
+double g_SkullOnlySeconds[2] = { 0.0, 0.0 };
 
+double
+CPUSeconds()
+{
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
+/** state.range(0): 1 = cold (a new reconstructor per prediction, as a ReconstructFace run), 0 = warm. */
 void
 BM_FacePrediction_MeshRoute_SkullOnly(benchmark::State & state)
 {
-  const auto t0 = std::chrono::steady_clock::now();
-  MeshRoutePrediction(state, false, 0);
-  g_SkullOnlyMeshRouteSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
-                                static_cast<double>(state.iterations());
+  const double t0 = CPUSeconds();
+  MeshRoutePrediction(state, false, 0, state.range(0) != 0);
+  g_SkullOnlySeconds[state.range(0) != 0 ? 0 : 1] = (CPUSeconds() - t0) / static_cast<double>(state.iterations());
+  state.SetLabel(state.range(0) != 0 ? "cold" : "warm");
 }
-BENCHMARK(BM_FacePrediction_MeshRoute_SkullOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FacePrediction_MeshRoute_SkullOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void
 BM_FacePrediction_MeshRoute_Covariates_100Samples(benchmark::State & state)
 {
-  const auto t0 = std::chrono::steady_clock::now();
-  MeshRoutePrediction(state, true, 100);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
-                         static_cast<double>(state.iterations());
-  if (g_SkullOnlyMeshRouteSeconds > 0.0)
+  const double t0 = CPUSeconds();
+  MeshRoutePrediction(state, true, 100, state.range(0) != 0);
+  const double seconds = (CPUSeconds() - t0) / static_cast<double>(state.iterations());
+  const double base = g_SkullOnlySeconds[state.range(0) != 0 ? 0 : 1];
+  if (base > 0.0)
   {
-    state.counters["ratio_to_skull_only"] = seconds / g_SkullOnlyMeshRouteSeconds;
+    state.counters["ratio_to_skull_only_cpu"] = seconds / base;
   }
+  state.SetLabel(state.range(0) != 0 ? "cold" : "warm");
 }
-BENCHMARK(BM_FacePrediction_MeshRoute_Covariates_100Samples)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FacePrediction_MeshRoute_Covariates_100Samples)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 } // namespace
 
 BENCHMARK_MAIN();
