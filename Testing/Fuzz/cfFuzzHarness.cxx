@@ -55,6 +55,14 @@ struct Reader
 
 using ImageType = itk::Image<short, 3>;
 
+/** The model with what face prediction keeps beside it: its calibrations and covariate model. */
+void
+ReadPredictionModel(const std::string & path)
+{
+  cf::FacePredictionCalibrationHDF5IO::Contents contents;
+  cf::FacePredictionCalibrationHDF5IO::Read(path, contents);
+}
+
 void
 ReadTransform(const std::string & path)
 {
@@ -76,14 +84,7 @@ Readers()
     { "mrkjson", { ".mrk.json", landmarks, {} } },
     { "fcsv", { ".fcsv", landmarks, {} } },
     { "model", { ".h5", [](const std::string & p) { cf::ShapeModelHDF5IO::Read(p); }, {}, true } },
-    { "calibration",
-      { ".h5",
-        [](const std::string & p) {
-          cf::FacePredictionCalibrationHDF5IO::Contentscontents; // calibrations and the covariate model
-          cf::FacePredictionCalibrationHDF5IO::Read(p, contents);
-        },
-        {},
-        true } },
+    { "calibration", { ".h5", ReadPredictionModel, {}, true } },
     { "covariates", { ".csv", [](const std::string & p) { cf::ReadFaceCovariateTable(p); }, {} } },
     { "transformh5", { ".h5", ReadTransform, {} } },
     { "transformtfm", { ".tfm", ReadTransform, {} } },

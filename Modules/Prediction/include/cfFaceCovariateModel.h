@@ -96,6 +96,10 @@ struct FaceCovariateModel
   }
 
 private:
+  /** The known covariates' standardised values, and their indices into Names; throws for one the model lacks. */
+  Eigen::VectorXd
+  KnownStandardised(const FaceCovariateValues & known, std::vector<Eigen::Index> & indices) const;
+
   std::string m_Note;
 };
 

@@ -278,33 +278,45 @@ ConditionalMoments(const FaceCovariateModel & cm, const std::vector<Eigen::Index
     *removed = CS * Ainv * CS.transpose();
   }
 }
+ShapeModel::IndexType
+ModesUsed(const ShapeModel & model, ShapeModel::IndexType numberOfModes)
+{
+  const auto m = model.GetNumberOfModes();
+  return (numberOfModes <= 0 || numberOfModes > m) ? m : numberOfModes;
+}
 } // namespace
 
 Eigen::VectorXd
-FaceCovariateModel::ConditionalMean(const ShapeModel & model, const FaceCovariateValues & known,
-                                    IndexType numberOfModes) const
+FaceCovariateModel::KnownStandardised(const FaceCovariateValues & known, std::vector<Eigen::Index> & indices) const
 {
   this->RequireCovariates(known);
-  const IndexType           m = model.GetNumberOfModes();
-  const IndexType           k = (numberOfModes <= 0 || numberOfModes > m) ? m : numberOfModes;
-  std::vector<Eigen::Index> S;
-  std::vector<double>       zs;
+  std::vector<double> z;
+  indices.clear();
   for (size_t j = 0; j < Names.size(); ++j)
   {
     const double v = known.Get(FaceCovariateFromName(Names[j]));
     if (std::isfinite(v))
     {
-      S.push_back(static_cast<Eigen::Index>(j));
-      zs.push_back(this->Standardise(static_cast<Eigen::Index>(j), v));
+      indices.push_back(static_cast<Eigen::Index>(j));
+      z.push_back(this->Standardise(static_cast<Eigen::Index>(j), v));
     }
   }
+  return Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
+}
+
+Eigen::VectorXd
+FaceCovariateModel::ConditionalMean(const ShapeModel & model, const FaceCovariateValues & known,
+                                    IndexType numberOfModes) const
+{
+  const IndexType           k = ModesUsed(model, numberOfModes);
+  std::vector<Eigen::Index> S;
+  const Eigen::VectorXd     zS = this->KnownStandardised(known, S);
   if (S.empty())
   {
     return model.GetMean();
   }
   Eigen::VectorXd shift;
-  ConditionalMoments(
-    *this, S, Eigen::Map<const Eigen::VectorXd>(zs.data(), static_cast<Eigen::Index>(zs.size())), k, &shift, nullptr);
+  ConditionalMoments(*this, S, zS, k, &shift, nullptr);
   return model.GetMean() + model.GetBasis().leftCols(k) * shift;
 }
 
@@ -312,27 +324,15 @@ ShapeModel::Pointer
 FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValues & known,
                               IndexType numberOfModes) const
 {
-  this->RequireCovariates(known);
-  const IndexType           m = model.GetNumberOfModes();
-  const IndexType           k = (numberOfModes <= 0 || numberOfModes > m) ? m : numberOfModes;
+  const IndexType           k = ModesUsed(model, numberOfModes);
   std::vector<Eigen::Index> S;
-  std::vector<double>       zs;
-  for (size_t j = 0; j < Names.size(); ++j)
-  {
-    const double v = known.Get(FaceCovariateFromName(Names[j]));
-    if (std::isfinite(v))
-    {
-      S.push_back(static_cast<Eigen::Index>(j));
-      zs.push_back(this->Standardise(static_cast<Eigen::Index>(j), v));
-    }
-  }
+  const Eigen::VectorXd     zS = this->KnownStandardised(known, S);
   if (S.empty())
   {
     return model.CreateTruncated(k);
   }
-  const Eigen::VectorXd zS = Eigen::Map<const Eigen::VectorXd>(zs.data(), static_cast<Eigen::Index>(zs.size()));
-  Eigen::VectorXd       shift;
-  Eigen::MatrixXd       removed;
+  Eigen::VectorXd shift;
+  Eigen::MatrixXd removed;
   ConditionalMoments(*this, S, zS, k, &shift, &removed);
   const Eigen::VectorXd                                d2 = model.GetVariance().head(k);
   const Eigen::MatrixXd                                cov = Eigen::MatrixXd(d2.asDiagonal()) - removed;
