@@ -242,9 +242,11 @@ TEST_F(ShapeModelCLI, CovariatesAndPosteriorSamples)
     table << "not_in_the_cohort,male,50,25\n";
   }
   const fs::path model = Work / "model_covariates.h5";
-  Result         r =
-    RunCLI(CF_BUILD_CLI,
-           (Work / "cohort").string() + " " + model.string() + " --covariates " + (Work / "covariates.csv").string());
+  // 6 modes, as ReconstructFaceFromTrainingSkull: with all 7 the cross-validation of so small a cohort chooses σ² = 0
+  // (no uncertainty to draw samples from) with one compiler's rounding and not with another's.
+  Result r = RunCLI(CF_BUILD_CLI,
+                    (Work / "cohort").string() + " " + model.string() + " --numberOfModes 6 --covariates " +
+                      (Work / "covariates.csv").string());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.err.find("1 row(s) for subjects not in the cohort"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
