@@ -69,9 +69,9 @@ struct Options
   bool GroundTruthTraining{ false }; ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
   /** The posterior's skull warp: --skullWarpPoints (ControlPoints; 0: without it), --skullWarpSmoothing (mm). */
   cf::SkullWarpSettings SkullWarp;
-  bool   CompareWithoutWarp{ true };  ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
-  bool   Covariates{ true };          ///< --covariates 0|1: the posterior given sex, age and BMI (the covariate table)
-  double CovariateNoiseVariance{ 0 }; ///< --covariateNoiseVariance: ν of the covariate models
+  bool   CompareWithoutWarp{ true }; ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
+  bool   Covariates{ true };         ///< --covariates 0|1: the posterior given sex, age and BMI (the covariate table)
+  double CovariateNoiseVariance{ cf::FaceCovariateModel::DefaultNoiseVariance }; ///< --covariateNoiseVariance: ν
   bool
   Stage(const std::string & s) const
   {

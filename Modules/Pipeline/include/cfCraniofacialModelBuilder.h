@@ -41,7 +41,7 @@ struct CraniofacialModelOptions
    * settings. */
   SkullWarpSettings SkullWarp;
   /** ν of the covariate model (FaceCovariateModel::NoiseVariance): 0 conditions on known covariates exactly. */
-  double CovariateNoiseVariance{ 0.0 };
+  double CovariateNoiseVariance{ FaceCovariateModel::DefaultNoiseVariance };
 };
 
 /** The model and the figures BuildCraniofacialModel reports. \ingroup CranioFacePipeline */

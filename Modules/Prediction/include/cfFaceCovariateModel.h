@@ -40,8 +40,12 @@ struct FaceCovariateModel
   /** The training subjects' standardised covariates (q×n, NaN where unknown), in the model's score order: the
    * conditional model's scores are their residuals. */
   Eigen::MatrixXd SubjectValues;
+  /** The default ν: covariates taken as observed with a variance of 0.3 (their standard deviations²), the better of
+   * the two designs on the phantom (Documentation/Covariates.md: at n = 30, 17.5 % below the skull alone against
+   * 12.6 % for exact conditioning). */
+  static constexpr double DefaultNoiseVariance = 0.3;
   /** ν: the variance (standardised units) with which known covariates are taken as observed; 0 = exactly. */
-  double NoiseVariance{ 0.0 };
+  double NoiseVariance{ DefaultNoiseVariance };
 
   /** The smallest number of subjects with a value (and two different values) for a covariate to enter a model. */
   static constexpr unsigned MinimumNumberOfSubjects = 5;

@@ -1,7 +1,7 @@
 #ifndef cfFacePredictionCalibrator_h
 #define cfFacePredictionCalibrator_h
 
-#include "cfFaceCovariates.h"
+#include "cfFaceCovariateModel.h"
 #include "cfFacePredictionCalibration.h"
 #include "cfShapeModel.h"
 #include "cfShapeSampleSet.h"
@@ -151,7 +151,7 @@ private:
   std::vector<double>                    m_CandidateMeanErrors;
   std::vector<FaceCovariateValues>       m_SubjectCovariates;
   std::vector<std::vector<std::string>>  m_CovariateSubsets{ {} };
-  double                                 m_CovariateNoiseVariance{ 0.0 };
+  double                                 m_CovariateNoiseVariance{ FaceCovariateModel::DefaultNoiseVariance };
   std::vector<FacePredictionCalibration> m_Calibrations;
   std::vector<std::vector<double>>       m_SubsetCandidateMeanErrors;
   bool                                   m_Computed{ false };

@@ -99,7 +99,8 @@ std::vector<FacePredictionEvaluation>
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, const std::vector<FaceCovariateValues> & covariates,
                                   const std::vector<std::vector<std::string>> & covariateSets,
                                   PCAShapeModelEstimator * estimator, FaceFromSkullReconstructor * reconstructor,
-                                  unsigned calibrationFolds = 0, double covariateNoiseVariance = 0.0);
+                                  unsigned calibrationFolds = 0,
+                                  double   covariateNoiseVariance = FaceCovariateModel::DefaultNoiseVariance);
 /** The covariate sets a leave-one-out evaluation reports: the skull alone, each covariate of `available` alone and,
  * when there are several, all of them together (FaceCovariateName order). \ingroup CranioFaceShapeModelEvaluation */
 std::vector<std::vector<std::string>>

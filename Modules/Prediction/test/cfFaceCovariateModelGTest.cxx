@@ -89,11 +89,12 @@ struct Fixture
 };
 } // namespace
 
-// The conditional model is the Gaussian conditioning of the joint model: with every subject's value known it is
-// the least-squares regression of the training shapes on the covariate (the mean) and, knowing nothing, the model.
+// The conditional model is the Gaussian conditioning of the joint model: with ν = 0 and every subject's value known it
+// is the least-squares regression of the training shapes on the covariate (the mean) and, knowing nothing, the model.
 TEST(FaceCovariateModel, ConditioningIsTheRegressionOnTheCovariates)
 {
   Fixture f;
+  f.Covariates.NoiseVariance = 0.0; // exact conditioning: the regression design
   ASSERT_EQ(f.Covariates.Names, (std::vector<std::string>{ "sex", "age", "bmi" }));
   EXPECT_TRUE(f.Covariates.GetNote().empty());
   f.Covariates.Validate(*f.Model);
