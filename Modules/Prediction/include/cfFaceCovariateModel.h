@@ -21,11 +21,11 @@ namespace cf
  * (pairwise over the subjects that have each value, so that missing values are allowed). Knowing z_S (any subset S),
  * the shape is again Gaussian: y | z_S ~ N(C_S A⁻¹ z_S, D² − C_S A⁻¹ C_Sᵀ) with A = Σ_SS + ν I, i.e. a ShapeModel
  * with the same representer, mean μ + U·C_S A⁻¹ z_S and the eigenvectors of the conditional covariance as modes
- * (Condition). Any face predictor works on it unchanged; unknown covariates are marginalised. ν = 0 (the default)
- * conditions exactly: the same estimator as regressing the shape on the covariates and modelling the residual by
- * PCA. ν > 0 treats the covariates as observed with noise, as appending them (weighted) to the shape vector of one
- * joint PCA does; Documentation/Covariates.md derives both and compares them. Written to and read from the model
- * file (group /cranioface/covariates) by FacePredictionCalibrationHDF5IO. \ingroup CranioFacePrediction
+ * (Condition). Any face predictor works on it unchanged; unknown covariates are marginalised. ν = 0 conditions
+ * exactly: the same estimator as regressing the shape on the covariates and modelling the residual by PCA. ν > 0
+ * (DefaultNoiseVariance) treats the covariates as observed with noise, as appending them (weighted) to the shape
+ * vector of one joint PCA does; Documentation/Covariates.md derives both and compares them. Written to and read from
+ * the model file (group /cranioface/covariates) by FacePredictionCalibrationHDF5IO. \ingroup CranioFacePrediction
  */
 struct FaceCovariateModel
 {
@@ -40,9 +40,7 @@ struct FaceCovariateModel
   /** The training subjects' standardised covariates (q×n, NaN where unknown), in the model's score order: the
    * conditional model's scores are their residuals. */
   Eigen::MatrixXd SubjectValues;
-  /** The default ν: covariates taken as observed with a variance of 0.3 (their standard deviations²), the better of
-   * the two designs on the phantom (Documentation/Covariates.md: at n = 30, 17.5 % below the skull alone against
-   * 12.6 % for exact conditioning). */
+  /** The default ν, the better of the two designs on the phantom (Documentation/Covariates.md has the comparison). */
   static constexpr double DefaultNoiseVariance = 0.3;
   /** ν: the variance (standardised units) with which known covariates are taken as observed; 0 = exactly. */
   double NoiseVariance{ DefaultNoiseVariance };
