@@ -45,7 +45,8 @@ if(CRANIOFACE_SANITIZE)
   # tables only: a full -g build of ITK/VTK-heavy code is several times larger, and reports need lines only.
   add_compile_options(${_cf_sanitizers} -fno-omit-frame-pointer -O1)
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    add_compile_options(-gline-tables-only)
+    add_compile_options(-gline-tables-only
+      -fsanitize-ignorelist=${CMAKE_CURRENT_LIST_DIR}/../Testing/Sanitizers/ubsan-ignorelist.txt)
   else()
     add_compile_options(-g1)
   endif()
@@ -54,3 +55,18 @@ if(CRANIOFACE_SANITIZE)
     add_compile_options(-fsanitize=fuzzer-no-link)
   endif()
 endif()
+
+# Test time limits (TIMEOUT) scale with the build: under ASan + UBSan at -O1 the suite runs several times slower
+# (Documentation/Fuzzing.md). cf_test_timeout(<variable> <seconds>) sets <variable> to the limit for this build.
+if(CRANIOFACE_SANITIZE)
+  set(CRANIOFACE_TEST_TIMEOUT_SCALE 6)
+  # and the limit of the tests that set none (CTest's default 1500 s), read by include(CTest) after this file
+  math(EXPR _cf_default "1500 * ${CRANIOFACE_TEST_TIMEOUT_SCALE}")
+  set(DART_TESTING_TIMEOUT ${_cf_default} CACHE STRING "Maximum time allowed before CTest will kill the test." FORCE)
+else()
+  set(CRANIOFACE_TEST_TIMEOUT_SCALE 1)
+endif()
+function(cf_test_timeout variable seconds)
+  math(EXPR _cf_t "${seconds} * ${CRANIOFACE_TEST_TIMEOUT_SCALE}")
+  set(${variable} ${_cf_t} PARENT_SCOPE)
+endfunction()

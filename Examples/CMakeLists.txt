@@ -27,11 +27,12 @@ function(cf_add_example name)
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${name}> "-DARGS=${E_ARGS}" "-DEXPECT=${E_EXPECT}"
         -DWORKING_DIRECTORY=${PROJECT_BINARY_DIR}/Testing/Temporary/Examples
         -P ${CMAKE_CURRENT_SOURCE_DIR}/RunExample.cmake)
+    cf_test_timeout(_cf_timeout 120)
     set_tests_properties(Examples.${name} PROPERTIES
       LABELS Examples
       ENVIRONMENT "CRANIOFACE_PHANTOM_CACHE_DIR=${_cf_example_cache}"
       FIXTURES_REQUIRED PhantomTemplates
-      TIMEOUT 120)
+      TIMEOUT ${_cf_timeout})
   endif()
 endfunction()
 
@@ -53,7 +54,8 @@ if(TEST Examples.cfExampleCTToSurfaces)
         "-DEXPECT=cranium: [1-9][0-9]* vertices;skin: [1-9][0-9]* vertices"
         -DWORKING_DIRECTORY=${PROJECT_BINARY_DIR}/Testing/Temporary/Examples
         -P ${CMAKE_CURRENT_SOURCE_DIR}/RunExample.cmake)
-    set_tests_properties(Examples.cfExampleCTToSurfaces.headsq PROPERTIES LABELS Examples TIMEOUT 120)
+    cf_test_timeout(_cf_timeout 120)
+    set_tests_properties(Examples.cfExampleCTToSurfaces.headsq PROPERTIES LABELS Examples TIMEOUT ${_cf_timeout})
   else()
     message(STATUS "Examples.cfExampleCTToSurfaces.headsq skipped: no headsq/headsq.nhdr in CRANIOFACE_DATA_DIR")
   endif()

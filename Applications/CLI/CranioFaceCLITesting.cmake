@@ -37,7 +37,8 @@ function(cf_add_slicer_cli_tests target)
   add_test(NAME ${target}.Help
     COMMAND cfSlicerXMLCheck --help-of $<TARGET_FILE:${target}>
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
-  set_tests_properties(${target}.SlicerXML ${target}.Help PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 30)
+  cf_test_timeout(_cf_timeout 30)
+  set_tests_properties(${target}.SlicerXML ${target}.Help PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT ${_cf_timeout})
 endfunction()
 
 # A test running cfSlicerXMLCheck <mode> on the target with the Slicer command line built from name=value ARGS.
@@ -52,7 +53,8 @@ function(_cf_add_slicer_cli_run_test mode target test_name)
   add_test(NAME ${target}.${test_name}
     COMMAND cfSlicerXMLCheck ${mode} $<TARGET_FILE:${target}> ${I_ARGS}
     WORKING_DIRECTORY ${I_WORKING_DIRECTORY})
-  set_tests_properties(${target}.${test_name} PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 600)
+  cf_test_timeout(_cf_timeout 600)
+  set_tests_properties(${target}.${test_name} PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT ${_cf_timeout})
 endfunction()
 
 function(cf_add_slicer_cli_invocation_test target test_name)

@@ -39,10 +39,11 @@ if(BUILD_TESTING AND TARGET CranioFaceIO)
   add_test(NAME Phantom.Templates
     COMMAND cfWritePhantomTemplates ${PROJECT_BINARY_DIR}/share/CranioFace/templates
     WORKING_DIRECTORY ${CRANIOFACE_TEST_OUTPUT_DIR})
+  cf_test_timeout(_cf_timeout 300)
   set_tests_properties(Phantom.Templates PROPERTIES
     FIXTURES_SETUP PhantomTemplates
     ENVIRONMENT "CRANIOFACE_PHANTOM_CACHE_DIR=${CRANIOFACE_TEST_OUTPUT_DIR}/phantom-cache"
-    TIMEOUT 300)
+    TIMEOUT ${_cf_timeout})
 endif()
 
 file(GLOB _cf_phantom_tests ${CMAKE_CURRENT_SOURCE_DIR}/test/*GTest.cxx)

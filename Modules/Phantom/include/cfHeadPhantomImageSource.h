@@ -45,7 +45,9 @@ namespace cf
  *
  * Each voxel is a pure function of the parameters and its index (noise from a counter-based generator keyed
  * by NoiseSeed and the voxel's index in the largest possible region), so the output is identical at any
- * thread count. Multithreaded with DynamicThreadedGenerateData; reports progress.
+ * thread count. Multithreaded with DynamicThreadedGenerateData; reports progress. It honours a requested region
+ * smaller than the largest possible one, so, as with any ITK source, re-rendering after a change of the field of
+ * view (pose, spacing, subject) needs UpdateLargestPossibleRegion(): a plain Update() keeps the previous request.
  * \ingroup CranioFacePhantom
  */
 class HeadPhantomImageSource : public itk::ImageSource<itk::Image<short, 3>>

@@ -33,9 +33,12 @@ const bool kCacheSet = [] {
 ImageType::Pointer
 Render(cf::HeadPhantomImageSource * source)
 {
-  source->Update();
+  // The tests re-render one source with a new pose or field of view: as with any ITK source, a plain Update() would
+  // keep the previous requested region (and buffer only that part of the new, larger volume).
+  source->UpdateLargestPossibleRegion();
   ImageType::Pointer out = source->GetOutput();
   out->DisconnectPipeline();
+  EXPECT_EQ(out->GetBufferedRegion(), out->GetLargestPossibleRegion());
   return out;
 }
 
@@ -49,7 +52,7 @@ Sample(const ImageType * image, const Vec3 & p, double & value)
   q[1] = p.y();
   q[2] = p.z();
   image->TransformPhysicalPointToContinuousIndex(q, c);
-  const auto & size = image->GetLargestPossibleRegion().GetSize();
+  const auto & size = image->GetBufferedRegion().GetSize();
   long         i0[3];
   double       f[3];
   for (int d = 0; d < 3; ++d)

@@ -12,7 +12,8 @@ add_test(NAME ExploreShapeModelCLI.Model
   COMMAND ${CMAKE_COMMAND} -E env sh -c
     "\"$1\" \"$3/cohort\" 8 && \"$2\" \"$3/cohort\" \"$3/model.h5\" --numberOfModes 5 --quiet"
     sh $<TARGET_FILE:cfMakeSyntheticCraniofacialCohort> $<TARGET_FILE:BuildCraniofacialModel> ${_tmp})
-set_tests_properties(ExploreShapeModelCLI.Model PROPERTIES FIXTURES_SETUP ExploreShapeModelModel TIMEOUT 120)
+cf_test_timeout(_cf_timeout 120)
+set_tests_properties(ExploreShapeModelCLI.Model PROPERTIES FIXTURES_SETUP ExploreShapeModelModel TIMEOUT ${_cf_timeout})
 
 cf_add_slicer_cli_invocation_test(ExploreShapeModel SlicerRun
   ARGS inputModel=${_tmp}/model.h5 outputMean=${_tmp}/slicer_mean.vtp outputMinus=${_tmp}/slicer_minus.vtp

@@ -32,7 +32,8 @@ if(TARGET CranioFacePipeline)
   add_test(NAME RealCT.HeadsqUserPath
     COMMAND bash ${PROJECT_SOURCE_DIR}/Testing/Scripts/test_real_ct.sh ${PROJECT_BINARY_DIR}
       ${PROJECT_BINARY_DIR}/Testing/Temporary/RealCT ${CRANIOFACE_DATA_DIR})
-  set_tests_properties(RealCT.HeadsqUserPath PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  cf_test_timeout(_cf_timeout 600)
+  set_tests_properties(RealCT.HeadsqUserPath PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${_cf_timeout})
 endif()
 
 # headsq and headsq with a turned and moved header through ReconstructFace: both run; the differences are printed.

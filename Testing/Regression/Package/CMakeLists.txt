@@ -10,4 +10,5 @@ add_test(NAME Package.FindPackageDownstream
     -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
     -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunDownstream.cmake)
-set_tests_properties(Package.FindPackageDownstream PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+cf_test_timeout(_cf_timeout 600)
+set_tests_properties(Package.FindPackageDownstream PROPERTIES TIMEOUT ${_cf_timeout} RUN_SERIAL TRUE)

@@ -11,8 +11,9 @@ add_test(NAME PipelineCLI.Cohort
   COMMAND ${CMAKE_COMMAND} -DPHANTOM=$<TARGET_FILE:HeadPhantom> -DOUTPUT=${_tmp}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/MakePipelineCohort.cmake)
 # Fixture chain (cf_add_gtest takes one value per property): PhantomTemplates -> PipelineCohort -> PipelineFittedCohort.
+cf_test_timeout(_cf_timeout 300)
 set_tests_properties(PipelineCLI.Cohort PROPERTIES FIXTURES_SETUP PipelineCohort FIXTURES_REQUIRED PhantomTemplates
-  ENVIRONMENT "CRANIOFACE_PHANTOM_CACHE_DIR=${PROJECT_BINARY_DIR}/Testing/Temporary/phantom-cache" TIMEOUT 300)
+  ENVIRONMENT "CRANIOFACE_PHANTOM_CACHE_DIR=${PROJECT_BINARY_DIR}/Testing/Temporary/phantom-cache" TIMEOUT ${_cf_timeout})
 
 # As Slicer runs it: one listed subject into a kept folder (a repeated ctest run reuses it).
 cf_add_slicer_cli_invocation_test(FitCraniofacialCohort SlicerRun

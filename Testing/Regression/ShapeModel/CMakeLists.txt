@@ -15,7 +15,8 @@ add_test(NAME ShapeModelCLI.Cohort COMMAND ${_gen} ${_tmp}/cohort 8)
 # The CLIs never overwrite a non-empty output folder: clear the last run's evaluation first.
 add_test(NAME ShapeModelCLI.Clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${_tmp}/evaluation)
 set_tests_properties(ShapeModelCLI.Clean PROPERTIES FIXTURES_SETUP ShapeModelCohort)
-set_tests_properties(ShapeModelCLI.Cohort PROPERTIES FIXTURES_SETUP ShapeModelCohort TIMEOUT 60)
+cf_test_timeout(_cf_timeout 60)
+set_tests_properties(ShapeModelCLI.Cohort PROPERTIES FIXTURES_SETUP ShapeModelCohort TIMEOUT ${_cf_timeout})
 
 cf_add_slicer_cli_invocation_test(BuildCraniofacialModel SlicerRun
   ARGS cohortDirectory=${_tmp}/cohort outputModel=${_tmp}/model.h5 numberOfModes=5)
@@ -37,9 +38,10 @@ add_test(NAME BuildCraniofacialModel.Bad_TooFewSubjects
   COMMAND ${CMAKE_COMMAND} "-DSETUP=${_gen};${_tmp}/bad_few;2"
     "-DCOMMAND=${_build};${_tmp}/bad_few;${_tmp}/bad_few.h5" "-DEXPECT=at least 3"
     -DOUTPUT=${_tmp}/bad_few.h5 -P ${CMAKE_CURRENT_SOURCE_DIR}/cfExpectCLIFailure.cmake)
+cf_test_timeout(_cf_timeout 60)
 set_tests_properties(BuildCraniofacialModel.Bad_nan BuildCraniofacialModel.Bad_mismatch
   BuildCraniofacialModel.Bad_missing BuildCraniofacialModel.Bad_TooFewSubjects PROPERTIES
-  LABELS "CLI" TIMEOUT 60)
+  LABELS "CLI" TIMEOUT ${_cf_timeout})
 
 if(TARGET ReconstructFace)
   cf_add_slicer_cli_invocation_test(ReconstructFace SlicerRun

@@ -26,7 +26,8 @@ if(_cf_modules)
   set(_cf_guide ${PROJECT_SOURCE_DIR}/Documentation/SlicerGuide.md)
   add_test(NAME Docs.SlicerGuideTables
     COMMAND cfSlicerXMLCheck --check-guide ${_cf_guide} ${PROJECT_BINARY_DIR}/bin ${_cf_modules})
-  set_tests_properties(CLI.ModulesFolder Docs.SlicerGuideTables PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT 120
+  cf_test_timeout(_cf_timeout 120)
+  set_tests_properties(CLI.ModulesFolder Docs.SlicerGuideTables PROPERTIES LABELS "CLI;SlicerCLI" TIMEOUT ${_cf_timeout}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/Testing/Temporary)
   add_custom_target(update-slicer-guide
     COMMAND cfSlicerXMLCheck --update-guide ${_cf_guide} ${PROJECT_BINARY_DIR}/bin ${_cf_modules}

@@ -10,9 +10,10 @@ set(_data ${PROJECT_BINARY_DIR}/Testing/Temporary/PipelineCLI)
 set(_templates ${PROJECT_BINARY_DIR}/share/CranioFace/templates)
 set(_slicer ${PROJECT_BINARY_DIR}/Testing/Temporary/TemplatesSlicerRun)
 
+cf_test_timeout(_cf_timeout 600)
 cf_add_gtest(Pipeline cfBuildCraniofacialTemplatesCLIGTests SOURCES cfBuildCraniofacialTemplatesCLIGTest.cxx
   LIBRARIES nlohmann_json::nlohmann_json CranioFaceTestSupport
-  PROPERTIES FIXTURES_REQUIRED PipelineCohort LABELS CLI TIMEOUT 600)
+  PROPERTIES FIXTURES_REQUIRED PipelineCohort LABELS CLI TIMEOUT ${_cf_timeout})
 target_compile_definitions(cfBuildCraniofacialTemplatesCLIGTests PRIVATE CF_PIPELINE_DATA="${_data}"
   CF_TEMPLATES="${_templates}" CF_BUILD_TEMPLATES_CLI="$<TARGET_FILE:BuildCraniofacialTemplates>"
   CF_FIT_COHORT_CLI="$<TARGET_FILE:FitCraniofacialCohort>")
