@@ -2,7 +2,7 @@
 // Documentation/Results.md (issue 4's Table 1 and partial scans, issue 5's face-prediction tables).
 //
 //   cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] [--stages
-//   fit,predict,partial]
+//   fit,predict,partial] [--leaveOut L] (the other options: the usage it prints)
 //
 // fit:      N phantom CTs (1 mm, default scanner noise 20 HU) → CraniofacialTemplateFittingFilter, with and without the
 //           subject's landmarks, and (partial) with the vault cut 30 mm above nasion. Each fitted subject is kept in
@@ -72,6 +72,14 @@ struct Options
   bool   CompareWithoutWarp{ true }; ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
   bool   Covariates{ true };         ///< --covariates 0|1: the posterior given sex, age and BMI (the covariate table)
   double CovariateNoiseVariance{ cf::FaceCovariateModel::DefaultNoiseVariance }; ///< --covariateNoiseVariance: ν
+  /** --leaveOut L: the leave-one-out folds of the prediction tables leave out only the first L subjects of each
+   * cohort (each model still from the n − 1 others); 0: all n. An estimate of the full mean at L/n of the cost. */
+  unsigned LeaveOut{ 0 };
+  unsigned
+  FoldsOf(size_t n) const
+  {
+    return LeaveOut > 0 && LeaveOut < n ? LeaveOut : static_cast<unsigned>(n);
+  }
   bool
   Stage(const std::string & s) const
   {
@@ -599,18 +607,31 @@ PredictFace(const Options & o, const cf::CraniofacialModelResult & model, const 
   return face;
 }
 
-/** Leave `left` out of `subjects`, build the model from the others, predict its face from its fitted skull. */
-FoldResult
-PredictLeftOut(const Options & o, const std::vector<Subject> & subjects, size_t left,
-               const cf::ShapeRepresenter * representer, const Predictor & predictor,
-               cf::PCAShapeModelEstimator::MissingDataMethodType missing)
+/** The covariates a group of predictors is given between them (the model of their fold is built with all of them
+ * and calibrated for each one's knowledge, as BuildCraniofacialModel does). */
+std::vector<std::string>
+CovariatesOf(const std::vector<Predictor> & predictors)
 {
-  std::vector<char> use(subjects.size(), 1);
-  use[left] = 0;
-  const bool calibrate =
-    predictor.Method == cf::FaceFromSkullReconstructor::MethodType::Posterior && o.NoiseVariance < 0;
-  const auto trained =
-    TrainModel(o, subjects, use, representer, missing, calibrate, predictor.SkullWarp, predictor.Covariates);
+  std::vector<std::string> all;
+  for (const auto & p : predictors)
+  {
+    for (const auto & c : p.Covariates)
+    {
+      if (std::find(all.begin(), all.end(), c) == all.end())
+      {
+        all.push_back(c);
+      }
+    }
+  }
+  return all;
+}
+
+/** The face of `subjects[left]` predicted by `predictor` with `trained` (built without it), against its truth. */
+FoldResult
+EvaluateLeftOut(const Options & o, const std::vector<Subject> & subjects, size_t left,
+                const cf::ShapeRepresenter * representer, const Predictor & predictor,
+                const cf::CraniofacialModelResult & trained)
+{
   const cf::ShapeModel *   model = trained.Model;
   const auto               reconstructed = PredictFace(o, trained, subjects[left], predictor);
   const cf::TriangleMesh * face = reconstructed;
@@ -678,21 +699,67 @@ struct LOOSummary
 };
 
 LOOSummary
+Summarise(const std::vector<Subject> & subjects, std::vector<FoldResult> folds, const std::string & label,
+          double seconds);
+
+/** Leave-one-out of every predictor of a group that shares the skull warp: per left-out subject (the first
+ * Options::FoldsOf(n)) one model from the others (with the covariates of the whole group, calibrated for each
+ * predictor's knowledge when one of them is a calibrated posterior), then each predictor's face from its fitted skull.
+ * One summary per predictor; the time of the group is printed with each. */
+std::vector<LOOSummary>
+LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::ShapeRepresenter * representer,
+            const std::vector<Predictor> & predictors, cf::PCAShapeModelEstimator::MissingDataMethodType missing,
+            const std::vector<std::string> & labels)
+{
+  const bool skullWarp = predictors.front().SkullWarp;
+  bool       calibrate = false;
+  for (const auto & p : predictors)
+  {
+    if (p.SkullWarp != skullWarp)
+    {
+      throw std::logic_error("LeaveOneOut: the predictors of one group must share the skull warp");
+    }
+    calibrate = calibrate || (p.Method == cf::FaceFromSkullReconstructor::MethodType::Posterior && o.NoiseVariance < 0);
+  }
+  const auto                           covariates = CovariatesOf(predictors);
+  std::vector<std::vector<FoldResult>> folds(predictors.size(), std::vector<FoldResult>(o.FoldsOf(subjects.size())));
+  const auto                           t0 = Clock::now();
+  cf::RunJobsOnWorkerThreads(folds.front().size(), o.Threads, [&](size_t k) {
+    std::vector<char> use(subjects.size(), 1);
+    use[k] = 0;
+    const auto trained = TrainModel(o, subjects, use, representer, missing, calibrate, skullWarp, covariates);
+    for (size_t p = 0; p < predictors.size(); ++p)
+    {
+      folds[p][k] = EvaluateLeftOut(o, subjects, k, representer, predictors[p], trained);
+    }
+  });
+  const double            seconds = Seconds(t0);
+  std::vector<LOOSummary> out;
+  for (size_t p = 0; p < predictors.size(); ++p)
+  {
+    out.push_back(Summarise(subjects, std::move(folds[p]), labels[p], seconds));
+  }
+  return out;
+}
+
+LOOSummary
 LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::ShapeRepresenter * representer,
             const Predictor & predictor, cf::PCAShapeModelEstimator::MissingDataMethodType missing,
             const std::string & label)
 {
-  std::vector<FoldResult> folds(subjects.size());
-  const auto              t0 = Clock::now();
-  cf::RunJobsOnWorkerThreads(subjects.size(), o.Threads, [&](size_t k) {
-    folds[k] = PredictLeftOut(o, subjects, k, representer, predictor, missing);
-  });
+  return LeaveOneOut(o, subjects, representer, std::vector<Predictor>{ predictor }, missing, { label }).front();
+}
+
+LOOSummary
+Summarise(const std::vector<Subject> & subjects, std::vector<FoldResult> folds, const std::string & label,
+          double seconds)
+{
   LOOSummary                                  s;
   std::array<double, cf::NumberOfFaceRegions> regionSum{}, oracleSum{};
   std::array<long, cf::NumberOfFaceRegions>   regionCount{}, oracleCount{};
-  const double                                n = static_cast<double>(subjects.size());
+  const double                                n = static_cast<double>(folds.size()); // the left-out subjects
   bool                                        allHaveStd = true;
-  for (size_t k = 0; k < subjects.size(); ++k)
+  for (size_t k = 0; k < folds.size(); ++k)
   {
     s.Mean += folds[k].MeanError / n;
     s.MeanVsFit += folds[k].MeanErrorVsFit / n;
@@ -715,7 +782,7 @@ LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::
   }
   s.MeanVertexError = Eigen::VectorXd::Zero(subjects[0].TrueFace->GetNumberOfPoints());
   Eigen::VectorXd count = Eigen::VectorXd::Zero(s.MeanVertexError.size());
-  for (size_t k = 0; k < subjects.size(); ++k)
+  for (size_t k = 0; k < folds.size(); ++k)
   {
     s.SubjectError.push_back(folds[k].MeanError);
     s.SubjectOracle.push_back(subjects[k].Oracle.MeanError);
@@ -738,7 +805,7 @@ LeaveOneOut(const Options & o, const std::vector<Subject> & subjects, const cf::
   std::ostringstream line;
   line << "[predict] " << label << ": LOO face error " << std::fixed << std::setprecision(2) << s.Mean << " mm (oracle "
        << s.Oracle << ", given sex, age and BMI " << s.OracleGivenCovariates << ") in " << std::setprecision(1)
-       << Seconds(t0) << " s";
+       << seconds << " s";
   std::cout << line.str() << std::endl;
   return s;
 }
@@ -753,7 +820,8 @@ WritePredictionFigures(const Options & o, std::ostream & md, const std::vector<S
                        const std::vector<Predictor> & predictors, const std::vector<std::vector<double>> & errors,
                        const std::vector<double> & oracle, const LOOSummary & last)
 {
-  const unsigned n = static_cast<unsigned>(last.SubjectError.size());
+  const unsigned n = o.Sizes.back();
+  const unsigned folds = static_cast<unsigned>(last.SubjectError.size()); // the left-out subjects of Fig. 7
   // Fig. 6: reconstruction error of the training faces against the number of modes.
   auto samples = cf::ShapeSampleSet::New();
   samples->SetRepresenter(representer);
@@ -784,12 +852,13 @@ WritePredictionFigures(const Options & o, std::ostream & md, const std::vector<S
   fig6.Add(maximum);
   fig6.Write((o.Out / "fig6_error_vs_modes.svg").string());
   // Fig. 7: leave-one-out error per subject, with the oracle.
-  cf::SVGPlot         fig7("Fig. 7: leave-one-out face error per subject (posterior, n = " + std::to_string(n) + ")",
+  cf::SVGPlot         fig7("Fig. 7: leave-one-out face error per subject (posterior, n = " + std::to_string(n) +
+                     (folds < n ? ", the first " + std::to_string(folds) + " left out" : std::string()) + ")",
                    "subject",
                    "mean error (mm)");
   cf::SVGPlot::Series err{ "prediction", {}, last.SubjectError, "#1f77b4", true },
     orc{ "oracle (limit)", {}, last.SubjectOracle, "#ff7f0e", true };
-  for (unsigned k = 0; k < n; ++k)
+  for (unsigned k = 0; k < folds; ++k)
   {
     err.X.push_back(k);
     orc.X.push_back(k);
@@ -819,7 +888,7 @@ WritePredictionFigures(const Options & o, std::ostream & md, const std::vector<S
   cf::WriteMesh(errorMesh, (o.Out / "mean_loo_error.vtk").string());
   const fs::path predictions = o.Out / "predictions";
   fs::create_directories(predictions);
-  for (unsigned k = 0; k < std::min(n, 3u); ++k)
+  for (unsigned k = 0; k < std::min(folds, 3u); ++k)
   {
     cf::WriteMesh(last.Folds[k].Face, (predictions / (SubjectName(k) + "_predicted_face.vtk")).string());
     cf::WriteMesh(all[k].TrueFace, (predictions / (SubjectName(k) + "_true_face.vtk")).string());
@@ -889,15 +958,23 @@ WriteCovariateTable(const Options & o, std::ostream & md, const std::vector<Subj
       md << "\n";
     };
     row("skull only", base, base.Oracle);
+    // One model per left-out subject for the four rows, as a user's one model file serves every subset.
+    std::vector<std::string> labels;
     for (const auto & predictor : predictors)
     {
-      const auto s = LeaveOneOut(o,
+      labels.push_back("n=" + std::to_string(n) + " posterior given " + predictor.Name);
+    }
+    const auto loo = LeaveOneOut(o,
                                  subjects,
                                  representer,
-                                 predictor,
+                                 predictors,
                                  cf::PCAShapeModelEstimator::MissingDataMethodType::MinimalFittingVolume,
-                                 "n=" + std::to_string(n) + " posterior given " + predictor.Name);
-      row(predictor.Name, s, predictor.Covariates.size() == 3 ? s.OracleGivenCovariates : s.Oracle);
+                                 labels);
+    for (size_t p = 0; p < predictors.size(); ++p)
+    {
+      row(predictors[p].Name,
+          loo[p],
+          predictors[p].Covariates.size() == 3 ? loo[p].OracleGivenCovariates : loo[p].Oracle);
     }
   }
   md << "\n" << std::defaultfloat;
@@ -972,6 +1049,11 @@ WritePredictionTable(const Options & o, std::ostream & md, const cf::Craniofacia
        "BMI (E[face | skull, sex, age, BMI]). Within 2σ: fraction of face vertices whose error along "
        "the normal is within twice the predicted standard deviation. The paper reports ≈7 mm on 9 subjects "
        "(vertex-to-vertex against the fitted face).\n\n"
+    << (o.LeaveOut > 0 ? "Folds: only the first " + std::to_string(o.LeaveOut) +
+                           " subjects of each cohort are left out in turn (each model from the n − 1 others; "
+                           "`--leaveOut`), an estimate of the full leave-one-out mean; the oracle over the same "
+                           "subjects.\n\n"
+                       : std::string())
     << "| n | method | error (mm) | vs fitted face | oracle | oracle + covariates | ratio | within 2σ | mean σ |";
   for (int g : kRegions)
   {
@@ -1151,7 +1233,7 @@ Usage()
                "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--covariates 0|1] [--covariateNoiseVariance "
                "nu] [--noiseVariance mm2] [--modes k] "
                "[--groundTruthTraining 0|1] [--skullWarpPoints n (0: none)] [--skullWarpSmoothing mm] "
-               "[--compareWithoutWarp 0|1]\n";
+               "[--compareWithoutWarp 0|1] [--leaveOut L (0: every subject)]\n";
   return 2;
 }
 } // namespace
@@ -1190,6 +1272,8 @@ main(int argc, char * argv[])
         o.Seed = std::stoull(v);
       else if (k == "--threads")
         o.Threads = static_cast<unsigned>(std::stoul(v));
+      else if (k == "--leaveOut")
+        o.LeaveOut = static_cast<unsigned>(std::stoul(v));
       else if (k == "--covariates")
       {
         o.Covariates = std::stoi(v) != 0;
