@@ -12,11 +12,6 @@
 #include <algorithm>
 #include <string>
 
-namespace
-{
-const char * const MeshExtensions = cf::MeshFileExtensions;
-}
-
 int
 main(int argc, char * argv[])
 {
@@ -49,25 +44,21 @@ main(int argc, char * argv[])
     .LongFlag("inputVolume")
     .Description("The reference subject's head CT (Hounsfield units); alternatively give the three meshes");
   cf::cli::AddDICOMSeriesOption(m);
-  m.AddGeometry("craniumMesh", "Cranium mesh")
+  cf::cli::AddMeshFile(m, "craniumMesh", "Cranium mesh")
     .LongFlag("cranium")
-    .FileExtensions(MeshExtensions)
     .Description("The reference subject's cranium surface in LPS millimetres (e.g. from CraniofacialSurfaces)");
-  m.AddGeometry("mandibleMesh", "Mandible mesh")
+  cf::cli::AddMeshFile(m, "mandibleMesh", "Mandible mesh")
     .LongFlag("mandible")
-    .FileExtensions(MeshExtensions)
     .Description("The reference subject's mandible surface");
-  m.AddGeometry("skinMesh", "Skin mesh")
+  cf::cli::AddMeshFile(m, "skinMesh", "Skin mesh")
     .LongFlag("skin")
-    .FileExtensions(MeshExtensions)
     .Description("The reference subject's skin surface (the whole head, or at least the face)");
   m.AddDirectory("templateDirectory", "Generic templates folder")
     .LongFlag("templates")
     .Description("Required: the generic templates whose landmarks, regions and vertex counts are carried over "
                  "(HeadPhantom --templates writes one)");
-  m.AddPointFile("subjectLandmarks", "Subject landmarks")
+  cf::cli::AddLandmarkFile(m, "subjectLandmarks", "Subject landmarks")
     .LongFlag("subjectLandmarks")
-    .FileExtensions(".mrk.json,.fcsv,.json")
     .Description("Optional: the reference subject's landmarks (Slicer .mrk.json or .fcsv); they guide the fits and "
                  "give the new templates' landmarks for the labels the generic templates have");
   m.AddStringEnumeration("meshFormat", "Mesh format", { ".vtk", ".vtp", ".ply" })

@@ -31,27 +31,20 @@ Describe()
     .Contributor("CranioFace developers")
     .License("Apache-2.0");
 
-  const std::string meshExtensions = cf::MeshFileExtensions;
   m.Group("Input/Output", "The CT volume and the meshes to write");
   m.AddImage("inputVolume", "Input CT volume")
     .Index(0)
     .Description("Head CT (NRRD, MetaImage, NIfTI or a DICOM folder), one scalar component, 3D");
   cf::cli::AddDICOMSeriesOption(m);
-  m.AddGeometry("craniumMesh", "Cranium")
+  cf::cli::AddMeshOutput(m, "craniumMesh", "Cranium")
     .LongFlag("cranium")
-    .Output()
-    .FileExtensions(meshExtensions)
     .Description("Cranium surface (the skull without the mandible), written by extension");
-  m.AddGeometry("mandibleMesh", "Mandible")
+  cf::cli::AddMeshOutput(m, "mandibleMesh", "Mandible")
     .LongFlag("mandible")
-    .Output()
-    .FileExtensions(meshExtensions)
     .Description("Mandible surface; when the mandible cannot be separated the run fails (nothing is written) "
                  "and asks for a cutting plane or seeds");
-  m.AddGeometry("skinMesh", "Skin")
+  cf::cli::AddMeshOutput(m, "skinMesh", "Skin")
     .LongFlag("skin")
-    .Output()
-    .FileExtensions(meshExtensions)
     .Description("Outer skin surface (no airways or internal cavities)");
 
   m.Group("Thresholds", "Iso-values of bone and skin");

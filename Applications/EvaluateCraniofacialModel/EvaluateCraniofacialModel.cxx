@@ -98,21 +98,13 @@ main(int argc, char * argv[])
     .LongFlag("outputDirectory")
     .Output()
     .Description("Every table and the error mesh, as files of one folder (for batch use)");
-  m.AddTable("perSubjectTable", "Leave-one-out per subject")
-    .LongFlag("perSubjectTable")
-    .Output()
-    .FileExtensions(".csv")
+  cf::cli::AddTableOutput(m, "perSubjectTable", "Leave-one-out per subject")
     .Description("loo_per_subject.csv: one row per subject (mean and maximum face error, one mean_error_<region> "
                  "column per face region, within_2sd, predicted std, Mahalanobis distance)");
-  m.AddTable("perRegionTable", "Leave-one-out per region")
-    .LongFlag("perRegionTable")
-    .Output()
-    .FileExtensions(".csv")
+  cf::cli::AddTableOutput(m, "perRegionTable", "Leave-one-out per region")
     .Description("One row per face region: region, mean_error_mm (mean over the left-out subjects)");
-  m.AddGeometry("meanErrorMesh", "Mean leave-one-out error mesh")
+  cf::cli::AddMeshOutput(m, "meanErrorMesh", "Mean leave-one-out error mesh")
     .LongFlag("meanErrorMesh")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("The face template with point data MeanError (mm) and MeanPredictedStd (mm)");
   m.AddBoolean("groundTruth", "Ground-truth meshes")
     .LongFlag("groundTruth")

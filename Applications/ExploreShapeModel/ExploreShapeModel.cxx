@@ -73,25 +73,14 @@ main(int argc, char * argv[])
     .Index(0)
     .FileExtensions(".h5")
     .Description("A statismo model file: BuildCraniofacialModel's, FitCraniofacialCohort's, statismo's or scalismo's");
-  m.AddGeometry("outputMean", "Mean")
-    .LongFlag("mean")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
-    .Description("The model's mean shape");
-  m.AddGeometry("outputMinus", "Mean - k sd")
+  cf::cli::AddMeshOutput(m, "outputMean", "Mean").LongFlag("mean").Description("The model's mean shape");
+  cf::cli::AddMeshOutput(m, "outputMinus", "Mean - k sd")
     .LongFlag("modeMinus")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("The mean minus k standard deviations along --mode");
-  m.AddGeometry("outputPlus", "Mean + k sd")
+  cf::cli::AddMeshOutput(m, "outputPlus", "Mean + k sd")
     .LongFlag("modePlus")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("The mean plus k standard deviations along --mode");
-  m.AddTable("varianceTable", "Explained variance")
-    .LongFlag("varianceTable")
-    .Output()
-    .FileExtensions(".csv")
+  cf::cli::AddTableOutput(m, "varianceTable", "Explained variance")
     .Description("CSV: mode, variance (mm²), standard deviation (mm), explained fraction, cumulative fraction");
   m.AddFile("variancePlot", "Explained variance plot")
     .LongFlag("variancePlot")
@@ -131,30 +120,19 @@ main(int argc, char * argv[])
     .Description("--outputDirectory: the meshes' file format");
 
   m.Group("Skull and face", "For a skull-face model: the skull's own modes and the face predicted for them");
-  m.AddGeometry("outputSkullMinus", "Skull - k sd")
+  cf::cli::AddMeshOutput(m, "outputSkullMinus", "Skull - k sd")
     .LongFlag("skullMinus")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("The mean skull minus k standard deviations along skull mode --mode (all bone segments)");
-  m.AddGeometry("outputSkullPlus", "Skull + k sd")
+  cf::cli::AddMeshOutput(m, "outputSkullPlus", "Skull + k sd")
     .LongFlag("skullPlus")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("The mean skull plus k standard deviations along skull mode --mode");
-  m.AddGeometry("outputFaceMinus", "Face of skull - k sd")
+  cf::cli::AddMeshOutput(m, "outputFaceMinus", "Face of skull - k sd")
     .LongFlag("faceMinus")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("The face predicted for --skullMinus (with PredictedStd for posterior)");
-  m.AddGeometry("outputFacePlus", "Face of skull + k sd")
+  cf::cli::AddMeshOutput(m, "outputFacePlus", "Face of skull + k sd")
     .LongFlag("facePlus")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("The face predicted for --skullPlus");
-  m.AddTable("skullVarianceTable", "Skull explained variance")
-    .LongFlag("skullVarianceTable")
-    .Output()
-    .FileExtensions(".csv")
+  cf::cli::AddTableOutput(m, "skullVarianceTable", "Skull explained variance")
     .Description("CSV like --varianceTable for the skull's modes");
   cf::cli::AddPredictionMethodOption(m);
 

@@ -72,7 +72,6 @@ Describe()
     .Constraints(1, 1000000, 1)
     .Description("Cohort mode (with --outputDirectory): subjects index .. index + count - 1");
 
-  const std::string meshExtensions = cf::MeshFileExtensions;
   m.Group("One subject", "Outputs of one subject; give any of them");
   m.AddImage("outputVolume", "CT volume")
     .LongFlag("outputVolume")
@@ -85,11 +84,7 @@ Describe()
     .Description("The CT as a DICOM series (one file per slice) in a new or empty folder");
   for (const auto & mesh : OneSubjectMeshes)
   {
-    m.AddGeometry(mesh.Name, mesh.Label)
-      .LongFlag(mesh.Flag)
-      .Output()
-      .FileExtensions(meshExtensions)
-      .Description(mesh.Description);
+    cf::cli::AddMeshOutput(m, mesh.Name, mesh.Label).LongFlag(mesh.Flag).Description(mesh.Description);
   }
   m.AddPointFile("landmarks", "Landmarks")
     .LongFlag("landmarks")

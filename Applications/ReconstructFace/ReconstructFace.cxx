@@ -34,15 +34,13 @@ main(int argc, char * argv[])
 
   m.Group("Input/Output", "Model, skull and face");
   m.AddFile("inputModel", "Model (.h5)").Index(0).FileExtensions(".h5");
-  m.AddGeometry("outputFace", "Predicted face").Index(1).Output().FileExtensions(cf::MeshFileExtensions);
-  m.AddGeometry("craniumMesh", "Cranium")
+  cf::cli::AddMeshOutput(m, "outputFace", "Predicted face").Index(1);
+  cf::cli::AddMeshFile(m, "craniumMesh", "Cranium")
     .LongFlag("cranium")
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("The subject's cranium: fitted (the model's vertex count) or a raw surface (with "
                  "--templates); or give --inputVolume instead");
-  m.AddGeometry("mandibleMesh", "Mandible")
+  cf::cli::AddMeshFile(m, "mandibleMesh", "Mandible")
     .LongFlag("mandible")
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("Optional, with --cranium: fitted or raw; without it the face is predicted from the cranium "
                  "alone");
   m.AddImage("inputVolume", "CT volume")
@@ -54,19 +52,14 @@ main(int argc, char * argv[])
     .LongFlag("templates")
     .Description("The generic templates the model was built with (HeadPhantom --templates); needed for a CT or "
                  "raw skull surfaces");
-  m.AddPointFile("landmarks", "Subject landmarks")
+  cf::cli::AddLandmarkFile(m, "landmarks", "Subject landmarks")
     .LongFlag("landmarks")
-    .FileExtensions(".mrk.json,.fcsv,.json")
     .Description("Optional: the subject's landmarks (LPS or RAS file), guiding the template fits");
-  m.AddGeometry("outputCranium", "Fitted cranium")
+  cf::cli::AddMeshOutput(m, "outputCranium", "Fitted cranium")
     .LongFlag("outputCranium")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("Optional: the cranium the prediction used (fitted template)");
-  m.AddGeometry("outputMandible", "Fitted mandible")
+  cf::cli::AddMeshOutput(m, "outputMandible", "Fitted mandible")
     .LongFlag("outputMandible")
-    .Output()
-    .FileExtensions(cf::MeshFileExtensions)
     .Description("Optional: the mandible the prediction used (fitted template)");
 
   m.Group("Surfaces", "CT iso-values (Hounsfield units), for --inputVolume", true);

@@ -19,7 +19,6 @@
 
 namespace
 {
-const char * const MeshExtensions = cf::MeshFileExtensions;
 const char * const TransformExtensions = ".h5,.tfm";
 const char * const FieldExtensions = ".nrrd,.nhdr,.nii.gz,.nii,.mha,.mhd,.h5";
 
@@ -41,26 +40,20 @@ Describe()
     .License("Apache-2.0");
 
   m.Group("Input/Output", "The meshes, landmarks and results");
-  m.AddGeometry("templateMesh", "Template mesh")
+  cf::cli::AddMeshFile(m, "templateMesh", "Template mesh")
     .Index(0)
-    .FileExtensions(MeshExtensions)
     .Description("Generic mesh to deform (triangles only); its vertices and triangles are kept");
-  m.AddGeometry("subjectMesh", "Subject mesh")
+  cf::cli::AddMeshFile(m, "subjectMesh", "Subject mesh")
     .Index(1)
-    .FileExtensions(MeshExtensions)
     .Description("The subject's surface (e.g. from CraniofacialSurfaces); polygons are triangulated");
-  m.AddPointFile("templateLandmarks", "Template landmarks")
+  cf::cli::AddLandmarkFile(m, "templateLandmarks", "Template landmarks")
     .LongFlag("templateLandmarks")
-    .FileExtensions(".mrk.json,.fcsv,.json")
     .Description("Landmarks on the template (Slicer .mrk.json or .fcsv), paired with the subject's by label");
-  m.AddPointFile("subjectLandmarks", "Subject landmarks")
+  cf::cli::AddLandmarkFile(m, "subjectLandmarks", "Subject landmarks")
     .LongFlag("subjectLandmarks")
-    .FileExtensions(".mrk.json,.fcsv,.json")
     .Description("Landmarks on the subject, paired with the template's by label");
-  m.AddGeometry("fittedMesh", "Fitted mesh")
+  cf::cli::AddMeshOutput(m, "fittedMesh", "Fitted mesh")
     .LongFlag("fittedMesh")
-    .Output()
-    .FileExtensions(MeshExtensions)
     .Description("The template deformed onto the subject, with point arrays Distance (mm) and Valid (0/1)");
   m.AddFile("outputTransform", "Octree transform file")
     .LongFlag("outputTransform")

@@ -26,6 +26,19 @@ namespace cli
  * library object it sets (one source of truth), and applied to that object by the matching Apply function.
  * \ingroup CranioFaceCLI */
 
+/** File parameters by what they hold, with the extensions the IO module reads and writes; chain LongFlag, Index,
+ * Description as for ModuleDescription::AddGeometry. A mesh (cf::MeshFileExtensions) read, or written (Output). */
+ParameterDescription &
+AddMeshFile(ModuleDescription & m, const std::string & name, const std::string & label);
+ParameterDescription &
+AddMeshOutput(ModuleDescription & m, const std::string & name, const std::string & label);
+/** A landmark file read: Slicer markups (.mrk.json, .fcsv) or CranioFace's .json. */
+ParameterDescription &
+AddLandmarkFile(ModuleDescription & m, const std::string & name, const std::string & label);
+/** A CSV table written, under --name. */
+ParameterDescription &
+AddTableOutput(ModuleDescription & m, const std::string & name, const std::string & label);
+
 /** --boneThreshold and --skinThreshold (the CT iso-values, Hounsfield units) in the current group, with
  * cf::CraniofacialSurfacesFilter's defaults. */
 void

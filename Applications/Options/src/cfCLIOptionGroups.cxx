@@ -18,6 +18,30 @@ namespace cf
 {
 namespace cli
 {
+ParameterDescription &
+AddMeshFile(ModuleDescription & m, const std::string & name, const std::string & label)
+{
+  return m.AddGeometry(name, label).FileExtensions(MeshFileExtensions);
+}
+
+ParameterDescription &
+AddMeshOutput(ModuleDescription & m, const std::string & name, const std::string & label)
+{
+  return AddMeshFile(m, name, label).Output();
+}
+
+ParameterDescription &
+AddLandmarkFile(ModuleDescription & m, const std::string & name, const std::string & label)
+{
+  return m.AddPointFile(name, label).FileExtensions(".mrk.json,.fcsv,.json");
+}
+
+ParameterDescription &
+AddTableOutput(ModuleDescription & m, const std::string & name, const std::string & label)
+{
+  return m.AddTable(name, label).LongFlag(name).Output().FileExtensions(".csv");
+}
+
 void
 AddDICOMSeriesOption(ModuleDescription & m)
 {
