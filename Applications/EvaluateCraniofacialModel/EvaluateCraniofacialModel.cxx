@@ -6,72 +6,13 @@
 #include "cfCraniofacialCohortReader.h"
 #include "cfFacePredictionCalibrator.h"
 #include "cfCraniofacialModelBuilder.h"
+#include "cfFacePredictionEvaluationSummary.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 #include "cfShapeModelEvaluation.h"
 
 #include <filesystem>
 #include <iostream>
-
-namespace
-{
-// The baseline a prediction must beat: each subject's face guessed as the mean of the other subjects' faces.
-double
-LeaveOneOutMeanFaceError(const cf::ShapeSampleSet & samples)
-{
-  const cf::ShapeRepresenter * representer = samples.GetRepresenter();
-  const unsigned               face = representer->RequireSegment("face");
-  const Eigen::Index           offset = representer->GetSegmentPointOffset(face);
-  const Eigen::Index           points = representer->GetSegmentNumberOfPoints(face);
-  const auto &                 X = samples.GetData();
-  const auto &                 V = samples.GetValidity();
-  const Eigen::Index           n = X.cols();
-  double                       total = 0.0;
-  Eigen::Index                 count = 0;
-  for (Eigen::Index i = 0; i < n; ++i)
-  {
-    for (Eigen::Index p = offset; p < offset + points; ++p)
-    {
-      if (!V(p, i))
-      {
-        continue;
-      }
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      Eigen::Index    others = 0;
-      for (Eigen::Index j = 0; j < n; ++j)
-      {
-        if (j != i && V(p, j))
-        {
-          sum += X.col(j).segment<3>(3 * p);
-          ++others;
-        }
-      }
-      if (others > 0)
-      {
-        total += (X.col(i).segment<3>(3 * p) - sum / double(others)).norm();
-        ++count;
-      }
-    }
-  }
-  return count > 0 ? total / double(count) : 0.0;
-}
-
-// The summary's mean_error_<region> columns as rows (region, mean_error_mm): a table Slicer shows and plots.
-cf::CSVTable
-PerRegionTable(const cf::CSVTable & summary)
-{
-  const std::string prefix = "mean_error_";
-  cf::CSVTable      regions({ "region", "mean_error_mm" });
-  for (const std::string & column : summary.GetColumns())
-  {
-    if (column.rfind(prefix, 0) == 0 && column != "mean_error_mm" && summary.GetNumberOfRows() > 0)
-    {
-      regions.AddRow({ column.substr(prefix.size()), summary.Get(0, column) });
-    }
-  }
-  return regions;
-}
-} // namespace
 
 int
 main(int argc, char * argv[])
@@ -246,7 +187,7 @@ main(int argc, char * argv[])
     }
     if (ctx.IsSet("perRegionTable"))
     {
-      PerRegionTable(loo.Summary).Write(ctx.OutputPath("perRegionTable"));
+      cf::PerRegionErrorTable(loo.Summary).Write(ctx.OutputPath("perRegionTable"));
     }
     if (ctx.IsSet("meanErrorMesh"))
     {
@@ -254,18 +195,11 @@ main(int argc, char * argv[])
     }
 
     const double looError = loo.Summary.GetNumber(0, "mean_error_mm");
-    const double meanFaceError = LeaveOneOutMeanFaceError(aligned);
+    const double meanFaceError = cf::LeaveOneOutMeanShapeError(aligned, "face");
     ctx.SetReturn("numberOfSubjects", n);
     ctx.SetReturn("looMeanError", looError);
     ctx.SetReturn("meanFaceLooError", meanFaceError);
-    double       within = std::numeric_limits<double>::quiet_NaN();
-    const auto & columns = loo.Summary.GetColumns();
-    if (std::find(columns.begin(), columns.end(), "within_2sd") != columns.end() &&
-        !loo.Summary.Get(0, "within_2sd").empty())
-    {
-      within = loo.Summary.GetNumber(0, "within_2sd");
-    }
-    ctx.SetReturn("looWithin2Sd", within);
+    ctx.SetReturn("looWithin2Sd", cf::Within2SdFraction(loo.Summary));
     std::cout << "EvaluateCraniofacialModel: " << n << " subjects, leave-one-out face error " << looError
               << " mm (mean face " << meanFaceError << " mm)";
     if (sets.size() > 1)

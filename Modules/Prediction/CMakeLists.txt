@@ -11,6 +11,7 @@ cf_add_module(Prediction
     src/cfFaceFromSkullReconstructor.cxx
     src/cfFacePredictionCalibrator.cxx
     src/cfShapeModelEvaluation.cxx
+    src/cfFacePredictionEvaluationSummary.cxx
     src/cfSkullFaceModes.cxx
   DEPENDS Core IO ShapeModel
   ITK ITKCommon)
@@ -21,6 +22,7 @@ cf_add_gtest(Prediction cfPredictionGTests
     test/cfFaceFromSkullReconstructorGTest.cxx
     test/cfFacePredictionCalibratorGTest.cxx
     test/cfShapeModelEvaluationGTest.cxx
+    test/cfFacePredictionEvaluationSummaryGTest.cxx
     test/cfSkullFaceModesGTest.cxx
     test/cfFaceCovariateModelGTest.cxx
   LIBRARIES cfShapeModelTestData)
