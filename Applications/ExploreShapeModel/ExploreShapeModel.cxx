@@ -3,53 +3,13 @@
 // goes with each skull mode (3D Slicer CLI module).
 #include "cfCLIModule.h"
 #include "cfCLIOptionGroups.h"
-#include "cfCSVTable.h"
 #include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfMeshIO.h"
-#include "cfSVGPlot.h"
-#include "cfShapeModelModes.h"
-#include "cfSkullFaceModes.h"
+#include "cfShapeModelModesFiles.h"
 
 #include <filesystem>
 #include <string>
 #include <vector>
-
-namespace
-{
-cf::CSVTable
-VarianceTable(const std::vector<cf::ModeVariance> & rows)
-{
-  cf::CSVTable table({ "mode", "variance", "standard_deviation", "explained_fraction", "cumulative_fraction" });
-  for (const auto & r : rows)
-  {
-    table.AddRow({ cf::CSVTable::Format(static_cast<long long>(r.Mode)),
-                   cf::CSVTable::Format(r.Variance),
-                   cf::CSVTable::Format(r.StandardDeviation),
-                   cf::CSVTable::Format(r.ExplainedFraction),
-                   cf::CSVTable::Format(r.CumulativeFraction) });
-  }
-  return table;
-}
-
-/** A scree plot: each mode's explained fraction as bars, the cumulative fraction as a line. */
-void
-WriteVariancePlot(const std::vector<cf::ModeVariance> & rows, const std::string & title, const std::string & path)
-{
-  cf::SVGPlot::Series bars{ "explained fraction", {}, {}, "#1f77b4", true };
-  cf::SVGPlot::Series cumulative{ "cumulative fraction", {}, {}, "#d62728" };
-  for (const auto & r : rows)
-  {
-    bars.X.push_back(r.Mode);
-    bars.Y.push_back(r.ExplainedFraction);
-    cumulative.X.push_back(r.Mode);
-    cumulative.Y.push_back(r.CumulativeFraction);
-  }
-  cf::SVGPlot plot(title, "mode", "fraction of the model's variance");
-  plot.Add(bars);
-  plot.Add(cumulative);
-  plot.Write(path);
-}
-} // namespace
 
 int
 main(int argc, char * argv[])
@@ -203,97 +163,42 @@ main(int argc, char * argv[])
     ctx.EndStage();
 
     ctx.StartStage("Write meshes");
-    // Every mesh goes out here: a line-mesh model's shapes (statismo's contour models) get the model's lines as cells.
-    const auto lines = modes->MakeLines(modes->GetSegments());
-    const auto write = [&lines](const cf::TriangleMesh * mesh, const std::string & path) {
-      if (lines.rows() > 0)
-      {
-        cf::WriteLineMesh(mesh, lines, path);
-      }
-      else
-      {
-        cf::WriteMesh(mesh, path);
-      }
-    };
+    const std::string title = std::filesystem::path(modelFile).filename().string();
     if (ctx.IsSet("outputMean"))
     {
-      write(modes->MakeMesh(model->GetMean()), ctx.OutputPath("outputMean"));
+      cf::WriteModelShape(*modes, modes->MakeMesh(model->GetMean()), ctx.OutputPath("outputMean"));
     }
     if (ctx.IsSet("outputMinus"))
     {
-      write(modes->MakeMesh(modes->GetModeShape(mode, -k)), ctx.OutputPath("outputMinus"));
+      cf::WriteModelShape(*modes, modes->MakeMesh(modes->GetModeShape(mode, -k)), ctx.OutputPath("outputMinus"));
     }
     if (ctx.IsSet("outputPlus"))
     {
-      write(modes->MakeMesh(modes->GetModeShape(mode, k)), ctx.OutputPath("outputPlus"));
+      cf::WriteModelShape(*modes, modes->MakeMesh(modes->GetModeShape(mode, k)), ctx.OutputPath("outputPlus"));
     }
     if (ctx.IsSet("varianceTable"))
     {
-      VarianceTable(variances).Write(ctx.OutputPath("varianceTable"));
+      cf::ModeVarianceTable(variances).Write(ctx.OutputPath("varianceTable"));
     }
     if (ctx.IsSet("variancePlot"))
     {
-      WriteVariancePlot(variances,
-                        std::filesystem::path(modelFile).filename().string() + ": explained variance",
-                        ctx.OutputPath("variancePlot"));
+      cf::WriteModeVariancePlot(variances, title + ": explained variance", ctx.OutputPath("variancePlot"));
     }
-    // The skull at mean ± kσ of one skull mode, as one mesh of its bone segments, and the face predicted for it.
-    const auto writeSkullMode =
-      [&](unsigned j, double kj, const std::string & skullPath, const std::string & facePath) {
-        const cf::ShapeModel::VectorType x = skull->GetSkullModeShape(j, kj);
-        if (!skullPath.empty())
-        {
-          write(modes->MakeMesh(x, skull->GetKnownSegments()), skullPath);
-        }
-        if (!facePath.empty())
-        {
-          write(skull->MakeFaceMesh(skull->PredictFace(x)), facePath);
-        }
-      };
     const auto pathIfSet = [&ctx](const char * name) { return ctx.IsSet(name) ? ctx.OutputPath(name) : std::string(); };
     if (skullAsked)
     {
-      writeSkullMode(mode, -k, pathIfSet("outputSkullMinus"), pathIfSet("outputFaceMinus"));
-      writeSkullMode(mode, k, pathIfSet("outputSkullPlus"), pathIfSet("outputFacePlus"));
+      cf::WriteSkullModeShapes(*modes, *skull, mode, -k, pathIfSet("outputSkullMinus"), pathIfSet("outputFaceMinus"));
+      cf::WriteSkullModeShapes(*modes, *skull, mode, k, pathIfSet("outputSkullPlus"), pathIfSet("outputFacePlus"));
       if (ctx.IsSet("skullVarianceTable"))
       {
-        VarianceTable(cf::ComputeModeVariances(skull->GetSkullVariance())).Write(ctx.OutputPath("skullVarianceTable"));
+        cf::ModeVarianceTable(cf::ComputeModeVariances(skull->GetSkullVariance()))
+          .Write(ctx.OutputPath("skullVarianceTable"));
       }
     }
     if (ctx.IsSet("outputDirectory"))
     {
-      const std::filesystem::path folder = ctx.OutputPath("outputDirectory");
-      const std::string           ext = "." + ctx.GetString("meshFormat");
-      write(modes->MakeMesh(model->GetMean()), (folder / ("mean" + ext)).string());
-      for (const unsigned j : batch)
-      {
-        for (const double kj : { -k, k })
-        {
-          write(modes->MakeMesh(modes->GetModeShape(j, kj)), (folder / (modes->MakeShapeName(j, kj) + ext)).string());
-        }
-      }
-      VarianceTable(variances).Write((folder / "variance.csv").string());
-      WriteVariancePlot(variances,
-                        std::filesystem::path(modelFile).filename().string() + ": explained variance",
-                        (folder / "variance.svg").string());
-      if (skull)
-      {
-        for (const unsigned j : batch)
-        {
-          if (j > skull->GetNumberOfSkullModes())
-          {
-            break;
-          }
-          for (const double kj : { -k, k })
-          {
-            const std::string name = modes->MakeShapeName(j, kj, "skullmode");
-            writeSkullMode(
-              j, kj, (folder / (name + "_skull" + ext)).string(), (folder / (name + "_face" + ext)).string());
-          }
-        }
-        VarianceTable(cf::ComputeModeVariances(skull->GetSkullVariance()))
-          .Write((folder / "skull_variance.csv").string());
-      }
+      cf::WriteModesFolder(
+        *modes, skull, batch, ctx.OutputPath("outputDirectory"), "." + ctx.GetString("meshFormat"), title);
     }
     ctx.EndStage();
 

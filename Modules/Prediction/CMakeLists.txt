@@ -13,6 +13,7 @@ cf_add_module(Prediction
     src/cfShapeModelEvaluation.cxx
     src/cfFacePredictionEvaluationSummary.cxx
     src/cfSkullFaceModes.cxx
+    src/cfShapeModelModesFiles.cxx
   DEPENDS Core IO ShapeModel
   ITK ITKCommon)
 
@@ -24,5 +25,6 @@ cf_add_gtest(Prediction cfPredictionGTests
     test/cfShapeModelEvaluationGTest.cxx
     test/cfFacePredictionEvaluationSummaryGTest.cxx
     test/cfSkullFaceModesGTest.cxx
+    test/cfShapeModelModesFilesGTest.cxx
     test/cfFaceCovariateModelGTest.cxx
   LIBRARIES cfShapeModelTestData)
