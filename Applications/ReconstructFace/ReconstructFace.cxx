@@ -2,14 +2,13 @@
 // the CT) -> the predicted face with its per-vertex uncertainty (3D Slicer CLI module).
 #include "cfCLIModule.h"
 #include "cfCLIOptionGroups.h"
-#include "cfCraniofacialSurfacesFittingFilter.h"
-#include "cfCraniofacialTemplateFittingFilter.h"
 #include "cfFaceFromSkullReconstructor.h"
 #include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfImageIO.h"
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
+#include "cfSkullFaceModelSkull.h"
 
 #include <filesystem>
 #include <iostream>
@@ -110,13 +109,7 @@ main(int argc, char * argv[])
     cf::FacePredictionCalibrationHDF5IO::Contents contents;
     cf::ShapeModel::Pointer      model = cf::FacePredictionCalibrationHDF5IO::Read(modelFile, contents);
     const cf::ShapeRepresenter * representer = model->GetRepresenter();
-    for (const char * segment : { "cranium", "face" })
-    {
-      if (representer->GetSegmentIndex(segment) < 0)
-      {
-        cfThrowMacro(modelFile << ": not a skull-face model (no segment '" << segment << "')");
-      }
-    }
+    cf::RequireSkullFaceModel(*representer, modelFile);
     auto reconstructor = cf::FaceFromSkullReconstructor::New();
     reconstructor->SetModel(model);
     reconstructor->SetCalibrations(contents.Calibrations);
@@ -161,15 +154,7 @@ main(int argc, char * argv[])
       {
         cfThrowMacro(volume << ": a CT needs the templates (--templates)");
       }
-      for (const auto part : { cf::CraniofacialPart::Cranium, cf::CraniofacialPart::Mandible })
-      {
-        const int s = representer->GetSegmentIndex(cf::CraniofacialPartName(part));
-        if (s >= 0)
-        {
-          templates.RequireNumberOfPoints(
-            part, representer->GetSegmentTemplateNumberOfPoints(static_cast<unsigned>(s)), "the model's");
-        }
-      }
+      cf::RequireModelTemplates(templates, *representer);
       using ImageType = itk::Image<short, 3>;
       auto fitter = cf::CraniofacialTemplateFittingFilter<ImageType>::New();
       ctx.StartStage("Read CT");
@@ -181,11 +166,7 @@ main(int argc, char * argv[])
       cf::cli::ApplyCTThresholdOptions(ctx, *fitter->GetSurfacesFilter());
       ctx.Observe(fitter, "Template fitting", "Surfaces, then the cranium, mandible and face templates");
       fitter->Update();
-      skull["cranium"] = fitter->GetOutput(cf::CraniofacialPart::Cranium);
-      if (hasMandible)
-      {
-        skull["mandible"] = fitter->GetOutput(cf::CraniofacialPart::Mandible);
-      }
+      skull = cf::ModelSkullSegments(*fitter, *representer);
     }
     else
     {
@@ -199,20 +180,13 @@ main(int argc, char * argv[])
       {
         if (ctx.IsSet(parameter))
         {
-          const unsigned s = representer->RequireSegment(cf::CraniofacialPartName(part));
-          fitter->SetFittedNumberOfPoints(part, representer->GetSegmentTemplateNumberOfPoints(s));
           fitter->SetSurface(part, cf::ReadMesh(ctx.GetString(parameter)), ctx.GetString(parameter));
         }
       }
+      cf::SetModelFittedNumberOfPoints(*fitter, *representer);
       ctx.Observe(fitter, "Skull", "the templates fitted onto raw skull surfaces");
       fitter->Update();
-      for (const auto part : { cf::CraniofacialPart::Cranium, cf::CraniofacialPart::Mandible })
-      {
-        if (fitter->GetSurface(part))
-        {
-          skull[cf::CraniofacialPartName(part)] = fitter->GetOutput(part);
-        }
-      }
+      skull = cf::ModelSkullSegments(*fitter);
     }
     for (const auto & [segment, mesh] : skull)
     {

@@ -11,6 +11,7 @@ cf_add_module(Pipeline
     src/cfCraniofacialCohortFitter.cxx
     src/cfCraniofacialTemplateBuilder.cxx
     src/cfTemplateBoneSplitFilter.cxx
+    src/cfSkullFaceModelSkull.cxx
   DEPENDS Core Surface Registration ShapeModel Prediction
   PRIVATE_DEPENDS IO
   ITK ITKMesh
@@ -22,6 +23,6 @@ if(TARGET CranioFacePhantom)
   cf_add_gtest(Pipeline cfPipelineGTests
     SOURCES test/cfCraniofacialTemplateFittingFilterGTest.cxx test/cfCraniofacialCohortFitterGTest.cxx
       test/cfCraniofacialTemplateBuilderGTest.cxx test/cfTemplateBoneSplitFilterGTest.cxx
-      test/cfCraniofacialSurfacesFittingFilterGTest.cxx
+      test/cfCraniofacialSurfacesFittingFilterGTest.cxx test/cfSkullFaceModelSkullGTest.cxx
     LIBRARIES CranioFacePhantom CranioFacePipelineTestSupport)
 endif()
