@@ -4,8 +4,7 @@
 #include "cfCLIModule.h"
 #include "cfCLIOptionGroups.h"
 #include "cfCraniofacialSurfacesFilter.h"
-#include "cfCraniofacialTemplates.h"
-#include "cfTemplateBoneSplitFilter.h"
+#include "cfClosedBiteSplit.h"
 #include "cfImageIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
@@ -163,12 +162,7 @@ Extract(cf::cli::Context & ctx)
   f->SetMaximumErosionRadius(static_cast<unsigned int>(ctx.GetInteger("maximumErosionRadius")));
   if (ctx.IsSet("mandibleSeeds"))
   {
-    typename FilterType::PointListType seeds;
-    for (const auto & p : ctx.GetPoints("mandibleSeeds"))
-    {
-      seeds.push_back(typename FilterType::PointType(p.data()));
-    }
-    f->SetMandibleSeeds(seeds);
+    f->SetMandibleSeeds(cf::cli::GetItkPoints(ctx, "mandibleSeeds"));
   }
   if (plane)
   {
@@ -208,26 +202,18 @@ Extract(cf::cli::Context & ctx)
   ctx.Observe(f, "Craniofacial surfaces", "bone, mandible and skin surfaces");
   f->Update();
 
-  const cf::TriangleMesh * cranium = f->GetCraniumOutput();
-  const cf::TriangleMesh * mandible = f->GetMandibleOutput();
-  std::string separation = cf::MandibleSeparationImageFilter<TImage>::SeparationTypeName(f->GetSeparationMethod());
-  auto        split = cf::TemplateBoneSplitFilter::New();
-  if (mandible->GetNumberOfPoints() == 0 && ctx.IsSet("templateDirectory") &&
-      (ctx.IsSet("mandibleMesh") || ctx.IsSet("craniumMesh")))
+  cf::BoneSeparation bone{ f->GetCraniumOutput(),
+                           f->GetMandibleOutput(),
+                           cf::MandibleSeparationImageFilter<TImage>::SeparationTypeName(f->GetSeparationMethod()) };
+  auto               split = cf::TemplateBoneSplitFilter::New();
+  if (bone.Mandible->GetNumberOfPoints() == 0 && ctx.IsSet("templateDirectory") &&
+      ctx.IsAnySet({ "mandibleMesh", "craniumMesh" }))
   {
     const auto templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
-    split->SetInputBone(cranium, mandible, f->GetOtherBoneOutput());
-    split->SetInputName(input + " bone surface");
-    split->GetRegistrationFilter()->SetSubjectFieldOfView(field);
-    split->SetTemplates(templates.GetMesh(cf::CraniofacialPart::Cranium),
-                        templates.GetMesh(cf::CraniofacialPart::Mandible));
     ctx.Observe(split, "Split by the templates", "cranium and mandible templates fitted onto the closed skull");
-    split->Update();
-    cranium = split->GetCraniumOutput();
-    mandible = split->GetMandibleOutput();
-    separation = "templates fitted together (closed bite)";
+    bone = cf::SplitClosedBite(*split, bone, f->GetOtherBoneOutput(), templates, field, input);
   }
-  if (mandible->GetNumberOfPoints() == 0 && ctx.IsSet("mandibleMesh"))
+  if (bone.Mandible->GetNumberOfPoints() == 0 && ctx.IsSet("mandibleMesh"))
   {
     // Writing a cranium that still holds the jaw under the name of a separated cranium, or an empty mandible,
     // would only move the failure downstream; the run fails as a whole (nothing is written) and says how to
@@ -239,22 +225,22 @@ Extract(cf::cli::Context & ctx)
   }
   if (ctx.IsSet("craniumMesh"))
   {
-    cf::WriteMesh(cranium, ctx.OutputPath("craniumMesh"));
+    cf::WriteMesh(bone.Cranium, ctx.OutputPath("craniumMesh"));
   }
   if (ctx.IsSet("mandibleMesh"))
   {
-    cf::WriteMesh(mandible, ctx.OutputPath("mandibleMesh"));
+    cf::WriteMesh(bone.Mandible, ctx.OutputPath("mandibleMesh"));
   }
   if (ctx.IsSet("skinMesh"))
   {
     cf::WriteMesh(f->GetSkinOutput(), ctx.OutputPath("skinMesh"));
   }
-  ctx.SetReturn("craniumVertexCount", cranium->GetNumberOfPoints());
-  ctx.SetReturn("mandibleVertexCount", mandible->GetNumberOfPoints());
+  ctx.SetReturn("craniumVertexCount", bone.Cranium->GetNumberOfPoints());
+  ctx.SetReturn("mandibleVertexCount", bone.Mandible->GetNumberOfPoints());
   ctx.SetReturn("skinVertexCount", f->GetSkinOutput()->GetNumberOfPoints());
   ctx.SetReturn("boneThresholdUsed", f->GetChosenBoneThreshold());
   ctx.SetReturn("skinThresholdUsed", f->GetChosenSkinThreshold());
-  ctx.SetReturn("mandibleSeparation", separation);
+  ctx.SetReturn("mandibleSeparation", bone.Method);
   ctx.SetReturn("softTissueDepth", f->GetSoftTissueDepth());
   return 0;
 }
@@ -265,7 +251,7 @@ main(int argc, char * argv[])
 {
   const auto description = Describe();
   return cf::cli::Run(argc, argv, description, [](cf::cli::Context & ctx) {
-    if (!ctx.IsSet("craniumMesh") && !ctx.IsSet("mandibleMesh") && !ctx.IsSet("skinMesh"))
+    if (!ctx.IsAnySet({ "craniumMesh", "mandibleMesh", "skinMesh" }))
     {
       cfThrowMacro("no output requested: give --cranium, --mandible and/or --skin");
     }

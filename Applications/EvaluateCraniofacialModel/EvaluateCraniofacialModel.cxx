@@ -81,8 +81,7 @@ main(int argc, char * argv[])
   return cf::cli::Run(argc, argv, m, [](cf::cli::Context & ctx) {
     // Leave-one-out runs a reconstructor per subject: its calibration warnings would repeat for each.
     itk::Object::GlobalWarningDisplayOff();
-    if (!ctx.IsSet("outputDirectory") && !ctx.IsSet("perSubjectTable") && !ctx.IsSet("perRegionTable") &&
-        !ctx.IsSet("meanErrorMesh"))
+    if (!ctx.IsAnySet({ "outputDirectory", "perSubjectTable", "perRegionTable", "meanErrorMesh" }))
     {
       cfThrowMacro("no output: give --outputDirectory, --perSubjectTable, --perRegionTable or --meanErrorMesh");
     }

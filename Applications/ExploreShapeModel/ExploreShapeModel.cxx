@@ -132,12 +132,8 @@ main(int argc, char * argv[])
     const auto                  variances = modes->GetModeVariances();
 
     // Skull modes: asked for explicitly (a one-segment model is an error), or in the folder of a skull-face model.
-    bool skullAsked = false;
-    for (const char * p :
-         { "outputSkullMinus", "outputSkullPlus", "outputFaceMinus", "outputFacePlus", "skullVarianceTable" })
-    {
-      skullAsked = skullAsked || ctx.IsSet(p);
-    }
+    const bool skullAsked = ctx.IsAnySet(
+      { "outputSkullMinus", "outputSkullPlus", "outputFaceMinus", "outputFacePlus", "skullVarianceTable" });
     cf::SkullFaceModes::Pointer skull;
     if (skullAsked || ctx.IsSet("outputDirectory"))
     {

@@ -12,6 +12,7 @@ cf_add_module(Pipeline
     src/cfCraniofacialTemplateBuilder.cxx
     src/cfTemplateBoneSplitFilter.cxx
     src/cfSkullFaceModelSkull.cxx
+    src/cfClosedBiteSplit.cxx
   DEPENDS Core Surface Registration ShapeModel Prediction
   PRIVATE_DEPENDS IO
   ITK ITKMesh

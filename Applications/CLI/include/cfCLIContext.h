@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <ostream>
+#include <initializer_list>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -80,6 +81,9 @@ public:
   /** True when the value is not empty: given on the command line or declared with a default. */
   bool
   IsSet(const std::string & name) const;
+  /** True when any of them IsSet (e.g. whether any output was asked for). */
+  bool
+  IsAnySet(std::initializer_list<const char *> names) const;
   /** True when the option appeared on the command line. */
   bool
   WasGiven(const std::string & name) const;

@@ -116,6 +116,12 @@ Context::IsSet(const std::string & name) const
 }
 
 bool
+Context::IsAnySet(std::initializer_list<const char *> names) const
+{
+  return std::any_of(names.begin(), names.end(), [this](const char * name) { return this->IsSet(name); });
+}
+
+bool
 Context::WasGiven(const std::string & name) const
 {
   return LookupValue(name).Given;

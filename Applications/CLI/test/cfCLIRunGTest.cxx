@@ -225,7 +225,8 @@ TEST_F(CLIRun, DefaultsApplyWhenOptionsAreAbsent)
   const Result r = RunTool({ P("in.vtk"), P("out.vtk") }, [&](cf::cli::Context & ctx) {
     ok = ctx.GetDouble("threshold") == 300.0 && ctx.GetInteger("count") == 3 && !ctx.GetBoolean("verbose") &&
          ctx.GetString("mode") == "auto" && ctx.GetPoints("seed").empty() && !ctx.IsSet("extraInput") &&
-         !ctx.WasGiven("threshold") && ctx.IsSet("threshold") && !ctx.IsSet("outputFolder");
+         !ctx.WasGiven("threshold") && ctx.IsSet("threshold") && !ctx.IsSet("outputFolder") &&
+         !ctx.IsAnySet({ "extraInput", "outputFolder" }) && ctx.IsAnySet({ "extraInput", "threshold" });
     std::ofstream(ctx.OutputPath("outputMesh")) << "x";
     return 0;
   });

@@ -118,6 +118,9 @@ WritePosteriorSamples(Context & ctx, const FaceFromSkullReconstructor & reconstr
 /** A point parameter as an ITK point (LPS mm). */
 itk::Point<double, 3>
 GetItkPoint(const Context & ctx, const std::string & name);
+/** A multiple point parameter as ITK points (LPS mm). */
+std::vector<itk::Point<double, 3>>
+GetItkPoints(const Context & ctx, const std::string & name);
 /** A double-vector parameter of three numbers as an ITK vector; throws naming the flag otherwise. */
 itk::Vector<double, 3>
 GetItkVector(const Context & ctx, const std::string & name);

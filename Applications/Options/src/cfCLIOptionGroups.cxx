@@ -452,6 +452,17 @@ GetItkPoint(const Context & ctx, const std::string & name)
   return p;
 }
 
+std::vector<itk::Point<double, 3>>
+GetItkPoints(const Context & ctx, const std::string & name)
+{
+  std::vector<itk::Point<double, 3>> points;
+  for (const auto & a : ctx.GetPoints(name))
+  {
+    points.emplace_back(a.data());
+  }
+  return points;
+}
+
 itk::Vector<double, 3>
 GetItkVector(const Context & ctx, const std::string & name)
 {
