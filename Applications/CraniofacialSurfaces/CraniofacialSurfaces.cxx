@@ -9,7 +9,7 @@
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 
-#include <iostream>
+#include <type_traits>
 
 namespace
 {
@@ -166,10 +166,8 @@ Extract(cf::cli::Context & ctx)
   }
   if (plane)
   {
-    if (!ctx.IsSet("mandiblePlaneOrigin"))
-    {
-      cfThrowMacro("--mandibleMethod plane needs --mandiblePlaneOrigin (a point of the cutting plane)");
-    }
+    ctx.RequireSet("mandiblePlaneOrigin",
+                   "--mandibleMethod plane needs --mandiblePlaneOrigin (a point of the cutting plane)");
     f->SetMandiblePlaneOrigin(cf::cli::GetItkPoint(ctx, "mandiblePlaneOrigin"));
     f->SetMandiblePlaneNormal(cf::cli::GetItkVector(ctx, "mandiblePlaneNormal"));
   }
@@ -177,10 +175,7 @@ Extract(cf::cli::Context & ctx)
   f->SetSkinMaximumDistanceFromBone(ctx.GetDouble("skinReachFromBone"));
   if (ctx.GetBoolean("clipSkin"))
   {
-    if (!ctx.IsSet("skinPlaneOrigin"))
-    {
-      cfThrowMacro("--clipSkin needs --skinPlaneOrigin (a point of the plane)");
-    }
+    ctx.RequireSet("skinPlaneOrigin", "--clipSkin needs --skinPlaneOrigin (a point of the plane)");
     f->SetClipSkin(true);
     f->SetSkinPlaneOrigin(cf::cli::GetItkPoint(ctx, "skinPlaneOrigin"));
     f->SetSkinPlaneNormal(cf::cli::GetItkVector(ctx, "skinPlaneNormal"));
@@ -255,17 +250,8 @@ main(int argc, char * argv[])
     {
       cfThrowMacro("no output requested: give --cranium, --mandible and/or --skin");
     }
-    // The pixel type follows the file so a 512×512×300 int16 CT costs 157 MB, not 315 MB as float.
-    const auto   info = cf::ReadImageInformation(ctx.GetString("inputVolume"), ctx.GetString("seriesUID"));
-    const auto & c = info.ComponentType;
-    if (c == "unsigned_short")
-    {
-      return Extract<itk::Image<unsigned short, 3>>(ctx);
-    }
-    if (c == "short" || c == "char" || c == "unsigned_char")
-    {
-      return Extract<itk::Image<short, 3>>(ctx);
-    }
-    return Extract<itk::Image<float, 3>>(ctx);
+    return cf::VisitCTImageType(ctx.GetString("inputVolume"), ctx.GetString("seriesUID"), [&ctx](auto * image) {
+      return Extract<std::remove_pointer_t<decltype(image)>>(ctx);
+    });
   });
 }

@@ -84,6 +84,9 @@ public:
   /** True when any of them IsSet (e.g. whether any output was asked for). */
   bool
   IsAnySet(std::initializer_list<const char *> names) const;
+  /** Throws `message` (one line, e.g. "--a needs --b (why)") when the value is not set. */
+  void
+  RequireSet(const std::string & name, const std::string & message) const;
   /** True when the option appeared on the command line. */
   bool
   WasGiven(const std::string & name) const;

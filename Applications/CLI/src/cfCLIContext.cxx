@@ -121,6 +121,15 @@ Context::IsAnySet(std::initializer_list<const char *> names) const
   return std::any_of(names.begin(), names.end(), [this](const char * name) { return this->IsSet(name); });
 }
 
+void
+Context::RequireSet(const std::string & name, const std::string & message) const
+{
+  if (!this->IsSet(name))
+  {
+    cfThrowMacro(message);
+  }
+}
+
 bool
 Context::WasGiven(const std::string & name) const
 {

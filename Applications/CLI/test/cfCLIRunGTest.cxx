@@ -227,6 +227,16 @@ TEST_F(CLIRun, DefaultsApplyWhenOptionsAreAbsent)
          ctx.GetString("mode") == "auto" && ctx.GetPoints("seed").empty() && !ctx.IsSet("extraInput") &&
          !ctx.WasGiven("threshold") && ctx.IsSet("threshold") && !ctx.IsSet("outputFolder") &&
          !ctx.IsAnySet({ "extraInput", "outputFolder" }) && ctx.IsAnySet({ "extraInput", "threshold" });
+    ctx.RequireSet("threshold", "has a default");
+    try
+    {
+      ctx.RequireSet("extraInput", "--extraInput needed");
+      ok = false;
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      ok = ok && std::string(e.GetDescription()) == "--extraInput needed";
+    }
     std::ofstream(ctx.OutputPath("outputMesh")) << "x";
     return 0;
   });

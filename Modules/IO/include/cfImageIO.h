@@ -37,6 +37,34 @@ constexpr double DICOMLargestSeriesFactor = 2.0;
 ImageInformation
 ReadImageInformation(const std::string & path, const std::string & seriesUID = "");
 
+/** The pixel type a CT is read in at the least memory that keeps its values: unsigned short for unsigned 16-bit data,
+ * short for signed 16-bit and 8-bit data (half the memory of float), float for anything else. \ingroup CranioFaceIO */
+enum class CTPixelType
+{
+  UnsignedShort,
+  Short,
+  Float
+};
+CTPixelType
+CTPixelTypeOf(const ImageInformation & info);
+
+/** Reads the header of the CT at `path` and calls `read(static_cast<TImage *>(nullptr))` with TImage the
+ * itk::Image<·, 3> of its CTPixelTypeOf; returns what `read` returns. \ingroup CranioFaceIO */
+template <typename TFunction>
+auto
+VisitCTImageType(const std::string & path, const std::string & seriesUID, TFunction && read)
+{
+  switch (CTPixelTypeOf(ReadImageInformation(path, seriesUID)))
+  {
+    case CTPixelType::UnsignedShort:
+      return read(static_cast<itk::Image<unsigned short, 3> *>(nullptr));
+    case CTPixelType::Short:
+      return read(static_cast<itk::Image<short, 3> *>(nullptr));
+    default:
+      return read(static_cast<itk::Image<float, 3> *>(nullptr));
+  }
+}
+
 /** Reads a 3D scalar image from a file or a DICOM series folder (GDCM; slices sorted by position along the
  * slice normal; the series `seriesUID` — a SeriesInstanceUID — or, by default, the largest series under the
  * rule of DICOMLargestSeriesFactor). Voxel values are converted to TImage's pixel type. Rejects, with a one-line

@@ -693,6 +693,21 @@ ReadCheckedInformation(const std::string & path, const std::string & seriesUID, 
 }
 } // namespace
 
+CTPixelType
+CTPixelTypeOf(const ImageInformation & info)
+{
+  const std::string & c = info.ComponentType;
+  if (c == "unsigned_short")
+  {
+    return CTPixelType::UnsignedShort;
+  }
+  if (c == "short" || c == "char" || c == "unsigned_char")
+  {
+    return CTPixelType::Short;
+  }
+  return CTPixelType::Float;
+}
+
 ImageInformation
 ReadImageInformation(const std::string & path, const std::string & seriesUID)
 {

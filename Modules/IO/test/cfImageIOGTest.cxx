@@ -19,6 +19,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <type_traits>
 
 namespace fs = std::filesystem;
 
@@ -108,6 +109,28 @@ ExpectThrowNaming(const std::function<void()> & f, const std::string & path)
     return message;
   }
   return "";
+}
+
+TEST(ImageIO, CTPixelTypeKeepsTheValuesAtTheLeastMemory)
+{
+  const auto of = [](const char * component) {
+    cf::ImageInformation info;
+    info.ComponentType = component;
+    return cf::CTPixelTypeOf(info);
+  };
+  EXPECT_EQ(of("unsigned_short"), cf::CTPixelType::UnsignedShort);
+  EXPECT_EQ(of("short"), cf::CTPixelType::Short);
+  EXPECT_EQ(of("char"), cf::CTPixelType::Short);
+  EXPECT_EQ(of("unsigned_char"), cf::CTPixelType::Short);
+  for (const char * wide : { "int", "unsigned_int", "float", "double" })
+  {
+    EXPECT_EQ(of(wide), cf::CTPixelType::Float) << wide;
+  }
+  // The visitor reads the header and gives the image type.
+  const std::string path = OutputPath("ctPixelType.nrrd");
+  cf::WriteImage(MakeObliqueImage().GetPointer(), path);
+  EXPECT_TRUE(cf::VisitCTImageType(
+    path, "", [](auto * image) { return std::is_same_v<decltype(image), itk::Image<short, 3> *>; }));
 }
 
 class ImageRoundTrip : public ::testing::TestWithParam<std::string>
