@@ -45,8 +45,8 @@ ParameterKindToTag(ParameterKind kind);
  *
  * Created by ModuleDescription::AddXxx(); the setters return *this so that a declaration reads as one
  * statement:
- *   m.AddDouble("boneThreshold", "Bone threshold (HU)").LongFlag("boneThreshold").Default(300.0)
- *     .Constraints(-2000, 5000, 10);
+ *   m.AddDouble("boneThreshold", "Bone threshold (HU)").LongFlag("boneThreshold")
+ *     .Default(filter->GetBoneThreshold()).Constraints(-2000, 5000, 10);
  * Mistakes that Slicer's parser would reject (a flag of two letters, an index on a flagged parameter, ...)
  * throw itk::ExceptionObject at once, so a CLI with a broken declaration fails on its first run (and its
  * --xml test) rather than in Slicer. Checks that need the whole module (unique names and flags, defaults

@@ -17,6 +17,10 @@ namespace fs = std::filesystem;
 
 namespace
 {
+// The tool's defaults, as a library object would hold them: what a run without the options must get.
+constexpr double    DefaultThreshold = 300.0;
+constexpr long long DefaultCount = 3;
+
 cf::cli::ModuleDescription
 Declaration()
 {
@@ -28,8 +32,12 @@ Declaration()
   m.AddFile("extraInput", "Extra input").LongFlag("extra");
   m.AddDirectory("outputFolder", "Output folder").LongFlag("outputFolder").Output();
   m.Group("Parameters");
-  m.AddDouble("threshold", "Threshold").Flag("t").LongFlag("threshold").Default(300.0).Constraints(-1000, 3000, 1);
-  m.AddInteger("count", "Count").LongFlag("count").Default(3);
+  m.AddDouble("threshold", "Threshold")
+    .Flag("t")
+    .LongFlag("threshold")
+    .Default(DefaultThreshold)
+    .Constraints(-1000, 3000, 1);
+  m.AddInteger("count", "Count").LongFlag("count").Default(DefaultCount);
   m.AddBoolean("verbose", "Verbose").Flag("v").LongFlag("verbose");
   m.AddStringEnumeration("mode", "Mode", { "auto", "plane" }).LongFlag("mode");
   m.AddDoubleVector("origin", "Origin").LongFlag("origin");
@@ -223,10 +231,11 @@ TEST_F(CLIRun, DefaultsApplyWhenOptionsAreAbsent)
 {
   bool         ok = false;
   const Result r = RunTool({ P("in.vtk"), P("out.vtk") }, [&](cf::cli::Context & ctx) {
-    ok = ctx.GetDouble("threshold") == 300.0 && ctx.GetInteger("count") == 3 && !ctx.GetBoolean("verbose") &&
-         ctx.GetString("mode") == "auto" && ctx.GetPoints("seed").empty() && !ctx.IsSet("extraInput") &&
-         !ctx.WasGiven("threshold") && ctx.IsSet("threshold") && !ctx.IsSet("outputFolder") &&
-         !ctx.IsAnySet({ "extraInput", "outputFolder" }) && ctx.IsAnySet({ "extraInput", "threshold" });
+    ok = ctx.GetDouble("threshold") == DefaultThreshold && ctx.GetInteger("count") == DefaultCount &&
+         !ctx.GetBoolean("verbose") && ctx.GetString("mode") == "auto" && ctx.GetPoints("seed").empty() &&
+         !ctx.IsSet("extraInput") && !ctx.WasGiven("threshold") && ctx.IsSet("threshold") &&
+         !ctx.IsSet("outputFolder") && !ctx.IsAnySet({ "extraInput", "outputFolder" }) &&
+         ctx.IsAnySet({ "extraInput", "threshold" });
     ctx.RequireSet("threshold", "has a default");
     try
     {
