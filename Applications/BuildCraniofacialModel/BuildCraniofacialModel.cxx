@@ -26,10 +26,7 @@ main(int argc, char * argv[])
     .Index(0)
     .Description("One sub-folder per subject (hidden folders are skipped)");
   m.AddFile("outputModel", "Model (.h5)").Index(1).Output().FileExtensions(".h5");
-  m.AddBoolean("groundTruth", "Ground-truth meshes")
-    .LongFlag("groundTruth")
-    .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
-  cf::cli::AddCohortCovariatesOption(m);
+  cf::cli::AddCohortReadingOptions(m);
 
   cf::cli::AddModelOptions(m);
 
@@ -60,13 +57,7 @@ main(int argc, char * argv[])
                      { "PCA", 1 },
                      { "Calibrate face prediction", 10 },
                      { "Write model", 1 } });
-    ctx.StartStage("Read cohort", "Subject meshes");
-    const std::string           cohort = ctx.GetString("cohortDirectory");
-    cf::ShapeSampleSet::Pointer samples =
-      cf::ReadCraniofacialCohort(cohort, ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
-    const cf::CohortCovariates covariates =
-      cf::cli::ReadCohortCovariates(ctx, cf::ListCraniofacialCohortSubjects(cohort));
-    ctx.EndStage();
+    const auto [samples, covariates] = cf::cli::ReadCohort(ctx);
 
     const cf::CraniofacialModelOptions options = cf::cli::GetModelOptions(ctx);
     const cf::CraniofacialModelResult  result = cf::BuildCraniofacialShapeModel(

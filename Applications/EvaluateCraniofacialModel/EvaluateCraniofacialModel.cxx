@@ -47,10 +47,7 @@ main(int argc, char * argv[])
   cf::cli::AddMeshOutput(m, "meanErrorMesh", "Mean leave-one-out error mesh")
     .LongFlag("meanErrorMesh")
     .Description("The face template with point data MeanError (mm) and MeanPredictedStd (mm)");
-  m.AddBoolean("groundTruth", "Ground-truth meshes")
-    .LongFlag("groundTruth")
-    .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
-  cf::cli::AddCohortCovariatesOption(m);
+  cf::cli::AddCohortReadingOptions(m);
 
   cf::cli::AddModelOptions(m);
   m.Group("Prediction", "Leave-one-out face prediction, as ReconstructFace predicts");
@@ -94,13 +91,7 @@ main(int argc, char * argv[])
                      { "Generalisation", 5 },
                      { "Specificity", 3 },
                      { "Leave-one-out face prediction", 20 } });
-    ctx.StartStage("Read cohort", "Subject meshes");
-    const std::string           cohort = ctx.GetString("cohortDirectory");
-    cf::ShapeSampleSet::Pointer samples =
-      cf::ReadCraniofacialCohort(cohort, ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
-    const cf::CohortCovariates covariates =
-      cf::cli::ReadCohortCovariates(ctx, cf::ListCraniofacialCohortSubjects(cohort));
-    ctx.EndStage();
+    const auto [samples, covariates] = cf::cli::ReadCohort(ctx);
 
     // Aligned once on the whole cohort, as in the paper; each left-out model is calibrated on its own below.
     cf::CraniofacialModelOptions options = cf::cli::GetModelOptions(ctx);

@@ -27,64 +27,12 @@ ReservedLongFlags()
 bool
 ParseValueOfKind(const ParameterDescription & p, const std::string & text, std::vector<double> & numbers)
 {
-  numbers.clear();
-  auto parseOne = [&](const std::string & t) {
-    double    v = 0;
-    long long i = 0;
-    switch (p.GetKind())
-    {
-      case ParameterKind::Integer:
-      case ParameterKind::IntegerVector:
-      case ParameterKind::IntegerEnumeration:
-        if (!ParseInteger(t, i))
-        {
-          return false;
-        }
-        numbers.push_back(static_cast<double>(i));
-        return true;
-      default:
-        if (!ParseDouble(t, v))
-        {
-          return false;
-        }
-        numbers.push_back(v);
-        return true;
-    }
-  };
-  switch (p.GetKind())
+  if (!ParseNumbers(p.GetKind(), NumericPieces(p.GetKind(), text), numbers))
   {
-    case ParameterKind::Integer:
-    case ParameterKind::Float:
-    case ParameterKind::Double:
-    case ParameterKind::IntegerEnumeration:
-    case ParameterKind::FloatEnumeration:
-    case ParameterKind::DoubleEnumeration:
-      return parseOne(text);
-    case ParameterKind::IntegerVector:
-    case ParameterKind::FloatVector:
-    case ParameterKind::DoubleVector:
-    case ParameterKind::Point:
-    case ParameterKind::Region: {
-      for (const std::string & piece : Split(text, ','))
-      {
-        if (!parseOne(piece))
-        {
-          return false;
-        }
-      }
-      if (p.GetKind() == ParameterKind::Point && numbers.size() != 3)
-      {
-        return false;
-      }
-      if (p.GetKind() == ParameterKind::Region && numbers.size() != 6)
-      {
-        return false;
-      }
-      return true;
-    }
-    default:
-      return true;
+    return false;
   }
+  return !(p.GetKind() == ParameterKind::Point && numbers.size() != 3) &&
+         !(p.GetKind() == ParameterKind::Region && numbers.size() != 6);
 }
 } // namespace
 

@@ -93,41 +93,14 @@ TypeText(const ParameterDescription & p)
 void
 CheckValue(const ParameterDescription & p, const std::string & text)
 {
-  const std::string        who = p.GetDisplayName();
-  std::vector<std::string> pieces;
-  switch (p.GetKind())
+  const std::string              who = p.GetDisplayName();
+  const std::vector<std::string> pieces = NumericPieces(p.GetKind(), text);
+  const bool                     integral = IsIntegerKind(p.GetKind());
+  std::vector<double>            numbers;
+  if (!ParseNumbers(p.GetKind(), pieces, numbers))
   {
-    case ParameterKind::IntegerVector:
-    case ParameterKind::FloatVector:
-    case ParameterKind::DoubleVector:
-    case ParameterKind::Point:
-    case ParameterKind::Region:
-      pieces = Split(text, ',');
-      break;
-    case ParameterKind::Integer:
-    case ParameterKind::Float:
-    case ParameterKind::Double:
-    case ParameterKind::IntegerEnumeration:
-    case ParameterKind::FloatEnumeration:
-    case ParameterKind::DoubleEnumeration:
-      pieces = { text };
-      break;
-    default:
-      break;
-  }
-  const bool integral = p.GetKind() == ParameterKind::Integer || p.GetKind() == ParameterKind::IntegerVector ||
-                        p.GetKind() == ParameterKind::IntegerEnumeration;
-  std::vector<double> numbers;
-  for (const std::string & piece : pieces)
-  {
-    long long i = 0;
-    double    d = 0;
-    if (integral ? !ParseInteger(piece, i) : !ParseDouble(piece, d))
-    {
-      throw UsageError{ who + ": '" + text + "' is not " + (integral ? "an integer" : "a number") +
-                        (pieces.size() > 1 ? " list" : "") };
-    }
-    numbers.push_back(integral ? static_cast<double>(i) : d);
+    throw UsageError{ who + ": '" + text + "' is not " + (integral ? "an integer" : "a number") +
+                      (pieces.size() > 1 ? " list" : "") };
   }
   if (p.GetKind() == ParameterKind::Point && numbers.size() != 3)
   {

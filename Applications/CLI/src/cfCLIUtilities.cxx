@@ -74,22 +74,11 @@ Join(const std::vector<std::string> & pieces, const std::string & separator)
   return s;
 }
 
-bool
-ParseInteger(const std::string & text, long long & value)
+namespace
 {
-  const std::string t = Trim(text);
-  const char *      first = t.data();
-  if (!t.empty() && t[0] == '+')
-  {
-    ++first;
-  }
-  const char * last = t.data() + t.size();
-  const auto   result = std::from_chars(first, last, value);
-  return !t.empty() && result.ec == std::errc() && result.ptr == last;
-}
-
+template <typename T>
 bool
-ParseDouble(const std::string & text, double & value)
+ParseWhole(const std::string & text, T & value)
 {
   const std::string t = Trim(text);
   const char *      first = t.data();
@@ -100,7 +89,67 @@ ParseDouble(const std::string & text, double & value)
   const char * last = t.data() + t.size();
   // from_chars, unlike strtod, ignores the locale: "0.5" is 0.5 whatever LC_NUMERIC says.
   const auto result = std::from_chars(first, last, value);
-  return !t.empty() && result.ec == std::errc() && result.ptr == last && std::isfinite(value);
+  return !t.empty() && result.ec == std::errc() && result.ptr == last;
+}
+} // namespace
+
+bool
+ParseInteger(const std::string & text, long long & value)
+{
+  return ParseWhole(text, value);
+}
+
+bool
+ParseDouble(const std::string & text, double & value)
+{
+  return ParseWhole(text, value) && std::isfinite(value);
+}
+
+std::vector<std::string>
+NumericPieces(ParameterKind kind, const std::string & text)
+{
+  switch (kind)
+  {
+    case ParameterKind::IntegerVector:
+    case ParameterKind::FloatVector:
+    case ParameterKind::DoubleVector:
+    case ParameterKind::Point:
+    case ParameterKind::Region:
+      return Split(text, ',');
+    case ParameterKind::Integer:
+    case ParameterKind::Float:
+    case ParameterKind::Double:
+    case ParameterKind::IntegerEnumeration:
+    case ParameterKind::FloatEnumeration:
+    case ParameterKind::DoubleEnumeration:
+      return { text };
+    default:
+      return {};
+  }
+}
+
+bool
+IsIntegerKind(ParameterKind kind)
+{
+  return kind == ParameterKind::Integer || kind == ParameterKind::IntegerVector ||
+         kind == ParameterKind::IntegerEnumeration;
+}
+
+bool
+ParseNumbers(ParameterKind kind, const std::vector<std::string> & pieces, std::vector<double> & numbers)
+{
+  numbers.clear();
+  for (const std::string & piece : pieces)
+  {
+    long long i = 0;
+    double    d = 0;
+    if (IsIntegerKind(kind) ? !ParseInteger(piece, i) : !ParseDouble(piece, d))
+    {
+      return false;
+    }
+    numbers.push_back(IsIntegerKind(kind) ? static_cast<double>(i) : d);
+  }
+  return true;
 }
 
 std::string

@@ -1,6 +1,8 @@
 #ifndef cfCLIUtilities_h
 #define cfCLIUtilities_h
 
+#include "cfCLIParameterDescription.h"
+
 #include <string>
 #include <vector>
 
@@ -29,6 +31,18 @@ bool
 ParseInteger(const std::string & text, long long & value);
 bool
 ParseDouble(const std::string & text, double & value);
+
+/** The pieces a value of a numeric kind is made of: the comma-separated numbers of a vector, point or region, the
+ * text itself for a number or a numeric enumeration; none for other kinds. */
+std::vector<std::string>
+NumericPieces(ParameterKind kind, const std::string & text);
+/** Each piece as a number of the kind (ParseInteger for the integer kinds, else ParseDouble) into `numbers`; false at
+ * the first piece that is not one. */
+bool
+ParseNumbers(ParameterKind kind, const std::vector<std::string> & pieces, std::vector<double> & numbers);
+/** Integer, integer-vector and integer-enumeration. */
+bool
+IsIntegerKind(ParameterKind kind);
 
 /** Escapes &, <, >, " and ' for XML text and attribute values. */
 std::string

@@ -81,6 +81,20 @@ GetModelOptions(const Context & ctx);
 /** --covariates in the current group: the cohort's covariate table (ReadCohortCovariates). */
 void
 AddCohortCovariatesOption(ModuleDescription & m);
+/** --groundTruth (the phantom's ground-truth meshes instead of the fitted ones) and --covariates in the current group:
+ * how ReadCohort reads a cohort folder. */
+void
+AddCohortReadingOptions(ModuleDescription & m);
+/** A cohort folder's subjects and their covariates. */
+struct CohortSamples
+{
+  ShapeSampleSet::Pointer Samples;
+  CohortCovariates        Covariates;
+};
+/** The stage "Read cohort": the subjects of the folder --cohortDirectory (ReadCraniofacialCohort, with
+ * AddCohortReadingOptions' options) and their covariates (ReadCohortCovariates). */
+CohortSamples
+ReadCohort(Context & ctx);
 /** The covariates of the subjects (ReadCraniofacialCohortCovariates with --covariates, or the cohort's own); its
  * warnings printed on stderr. */
 CohortCovariates

@@ -301,6 +301,27 @@ AddCohortCovariatesOption(ModuleDescription & m)
                  "covariates.csv or its subjects' subject.json (HeadPhantom) are used when present");
 }
 
+void
+AddCohortReadingOptions(ModuleDescription & m)
+{
+  m.AddBoolean("groundTruth", "Ground-truth meshes")
+    .LongFlag("groundTruth")
+    .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
+  AddCohortCovariatesOption(m);
+}
+
+CohortSamples
+ReadCohort(Context & ctx)
+{
+  ctx.StartStage("Read cohort", "Subject meshes");
+  const std::string cohort = ctx.GetString("cohortDirectory");
+  CohortSamples     c;
+  c.Samples = ReadCraniofacialCohort(cohort, ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
+  c.Covariates = ReadCohortCovariates(ctx, ListCraniofacialCohortSubjects(cohort));
+  ctx.EndStage();
+  return c;
+}
+
 CohortCovariates
 ReadCohortCovariates(const Context & ctx, const std::vector<std::string> & subjectFolders, bool findTable)
 {

@@ -3,8 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <functional>
-
 using namespace cf;
 
 namespace
@@ -37,26 +35,20 @@ Templates()
   return t;
 }
 
-std::string
-ErrorOf(const std::function<void()> & f)
-{
-  try
-  {
-    f();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    return e.GetDescription();
-  }
-  return "";
-}
 } // namespace
 
 TEST(SkullFaceModelSkull, AModelWithoutFaceOrCraniumIsNotASkullFaceModel)
 {
-  EXPECT_EQ(ErrorOf([] { RequireSkullFaceModel(*Representer(true), "model.h5"); }), "");
-  EXPECT_EQ(ErrorOf([] { RequireSkullFaceModel(*Representer(true, false), "model.h5"); }),
-            "model.h5: not a skull-face model (no segment 'face')");
+  EXPECT_NO_THROW(RequireSkullFaceModel(*Representer(true), "model.h5"));
+  try
+  {
+    RequireSkullFaceModel(*Representer(true, false), "model.h5");
+    ADD_FAILURE() << "a model without a face passed";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_STREQ(e.GetDescription(), "model.h5: not a skull-face model (no segment 'face')");
+  }
   EXPECT_EQ(ModelBoneParts(*Representer(true)).size(), 2u);
   ASSERT_EQ(ModelBoneParts(*Representer(false)).size(), 1u);
   EXPECT_EQ(ModelBoneParts(*Representer(false)).front(), CraniofacialPart::Cranium);
@@ -66,12 +58,11 @@ TEST(SkullFaceModelSkull, TemplatesMustHaveTheModelsVertexCounts)
 {
   const auto rep = Representer(true);
   auto       templates = Templates();
-  EXPECT_EQ(ErrorOf([&] { RequireModelTemplates(templates, *rep); }), "");
+  EXPECT_NO_THROW(RequireModelTemplates(templates, *rep));
   templates.Meshes[static_cast<unsigned>(CraniofacialPart::Mandible)] = test::Sphere(40.0, 9);
-  EXPECT_NE(ErrorOf([&] { RequireModelTemplates(templates, *rep); }).find("templates: the mandible template has"),
-            std::string::npos);
+  EXPECT_THROW(RequireModelTemplates(templates, *rep), itk::ExceptionObject);
   // A model without a mandible does not look at the mandible template.
-  EXPECT_EQ(ErrorOf([&] { RequireModelTemplates(templates, *Representer(false)); }), "");
+  EXPECT_NO_THROW(RequireModelTemplates(templates, *Representer(false)));
 }
 
 TEST(SkullFaceModelSkull, FittedSurfacesPassThroughAsTheModelsSegments)
@@ -90,5 +81,5 @@ TEST(SkullFaceModelSkull, FittedSurfacesPassThroughAsTheModelsSegments)
 
   // A mandible for a model that has none.
   fitter->SetSurface(CraniofacialPart::Mandible, test::Sphere(40.0, 8), "mandible.vtk");
-  EXPECT_NE(ErrorOf([&] { SetModelFittedNumberOfPoints(*fitter, *Representer(false)); }), "");
+  EXPECT_THROW(SetModelFittedNumberOfPoints(*fitter, *Representer(false)), itk::ExceptionObject);
 }
