@@ -251,6 +251,15 @@ const std::pair<const char *, std::string cf::HeadPhantomSubjectFiles::*> OneSub
   { "subjectDescription", &cf::HeadPhantomSubjectFiles::Description }
 };
 
+/** The scanning conditions a flag given on the command line sets over the --clinical preset. */
+const std::pair<const char *, void (cf::HeadPhantomCohortWriter::*)(double)> PresetOverrides[] = {
+  { "sliceSpacing", &cf::HeadPhantomCohortWriter::SetSliceSpacing },
+  { "maxRotation", &cf::HeadPhantomCohortWriter::SetMaximumRotationDegrees },
+  { "maxTranslation", &cf::HeadPhantomCohortWriter::SetMaximumTranslation },
+  { "closedJawFraction", &cf::HeadPhantomCohortWriter::SetClosedJawFraction },
+  { "fillingFraction", &cf::HeadPhantomCohortWriter::SetFillingFraction }
+};
+
 std::string
 SizeText(const std::array<std::size_t, 3> & size)
 {
@@ -342,28 +351,15 @@ main(int argc, char * argv[])
       writer->SetClinicalScanningConditions();
     }
     // A flag given on the command line overrides the preset; without the preset its default is the writer's.
-    if (ctx.WasGiven("sliceSpacing"))
+    for (const auto & [name, set] : PresetOverrides)
     {
-      writer->SetSliceSpacing(ctx.GetDouble("sliceSpacing"));
+      if (ctx.WasGiven(name))
+      {
+        (writer->*set)(ctx.GetDouble(name));
+      }
     }
     writer->SetHeadRotationDegrees(cf::cli::GetItkVector(ctx, "rotation"));
     writer->SetHeadTranslation(cf::cli::GetItkVector(ctx, "translation"));
-    if (ctx.WasGiven("maxRotation"))
-    {
-      writer->SetMaximumRotationDegrees(ctx.GetDouble("maxRotation"));
-    }
-    if (ctx.WasGiven("maxTranslation"))
-    {
-      writer->SetMaximumTranslation(ctx.GetDouble("maxTranslation"));
-    }
-    if (ctx.WasGiven("closedJawFraction"))
-    {
-      writer->SetClosedJawFraction(ctx.GetDouble("closedJawFraction"));
-    }
-    if (ctx.WasGiven("fillingFraction"))
-    {
-      writer->SetFillingFraction(ctx.GetDouble("fillingFraction"));
-    }
     if (ctx.GetBoolean("vertebrae"))
     {
       writer->SetVertebrae(true);
