@@ -4,13 +4,12 @@
 #include "cfCLIModule.h"
 #include "cfCLIOptionGroups.h"
 #include "cfCraniofacialSurfacesFilter.h"
-#include "cfCraniofacialTemplates.h"
-#include "cfTemplateBoneSplitFilter.h"
+#include "cfClosedBiteSplit.h"
 #include "cfImageIO.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 
-#include <iostream>
+#include <type_traits>
 
 namespace
 {
@@ -31,27 +30,20 @@ Describe()
     .Contributor("CranioFace developers")
     .License("Apache-2.0");
 
-  const std::string meshExtensions = cf::MeshFileExtensions;
   m.Group("Input/Output", "The CT volume and the meshes to write");
   m.AddImage("inputVolume", "Input CT volume")
     .Index(0)
     .Description("Head CT (NRRD, MetaImage, NIfTI or a DICOM folder), one scalar component, 3D");
   cf::cli::AddDICOMSeriesOption(m);
-  m.AddGeometry("craniumMesh", "Cranium")
+  cf::cli::AddMeshOutput(m, "craniumMesh", "Cranium")
     .LongFlag("cranium")
-    .Output()
-    .FileExtensions(meshExtensions)
     .Description("Cranium surface (the skull without the mandible), written by extension");
-  m.AddGeometry("mandibleMesh", "Mandible")
+  cf::cli::AddMeshOutput(m, "mandibleMesh", "Mandible")
     .LongFlag("mandible")
-    .Output()
-    .FileExtensions(meshExtensions)
     .Description("Mandible surface; when the mandible cannot be separated the run fails (nothing is written) "
                  "and asks for a cutting plane or seeds");
-  m.AddGeometry("skinMesh", "Skin")
+  cf::cli::AddMeshOutput(m, "skinMesh", "Skin")
     .LongFlag("skin")
-    .Output()
-    .FileExtensions(meshExtensions)
     .Description("Outer skin surface (no airways or internal cavities)");
 
   m.Group("Thresholds", "Iso-values of bone and skin");
@@ -170,19 +162,12 @@ Extract(cf::cli::Context & ctx)
   f->SetMaximumErosionRadius(static_cast<unsigned int>(ctx.GetInteger("maximumErosionRadius")));
   if (ctx.IsSet("mandibleSeeds"))
   {
-    typename FilterType::PointListType seeds;
-    for (const auto & p : ctx.GetPoints("mandibleSeeds"))
-    {
-      seeds.push_back(typename FilterType::PointType(p.data()));
-    }
-    f->SetMandibleSeeds(seeds);
+    f->SetMandibleSeeds(cf::cli::GetItkPoints(ctx, "mandibleSeeds"));
   }
   if (plane)
   {
-    if (!ctx.IsSet("mandiblePlaneOrigin"))
-    {
-      cfThrowMacro("--mandibleMethod plane needs --mandiblePlaneOrigin (a point of the cutting plane)");
-    }
+    ctx.RequireSet("mandiblePlaneOrigin",
+                   "--mandibleMethod plane needs --mandiblePlaneOrigin (a point of the cutting plane)");
     f->SetMandiblePlaneOrigin(cf::cli::GetItkPoint(ctx, "mandiblePlaneOrigin"));
     f->SetMandiblePlaneNormal(cf::cli::GetItkVector(ctx, "mandiblePlaneNormal"));
   }
@@ -190,10 +175,7 @@ Extract(cf::cli::Context & ctx)
   f->SetSkinMaximumDistanceFromBone(ctx.GetDouble("skinReachFromBone"));
   if (ctx.GetBoolean("clipSkin"))
   {
-    if (!ctx.IsSet("skinPlaneOrigin"))
-    {
-      cfThrowMacro("--clipSkin needs --skinPlaneOrigin (a point of the plane)");
-    }
+    ctx.RequireSet("skinPlaneOrigin", "--clipSkin needs --skinPlaneOrigin (a point of the plane)");
     f->SetClipSkin(true);
     f->SetSkinPlaneOrigin(cf::cli::GetItkPoint(ctx, "skinPlaneOrigin"));
     f->SetSkinPlaneNormal(cf::cli::GetItkVector(ctx, "skinPlaneNormal"));
@@ -215,26 +197,18 @@ Extract(cf::cli::Context & ctx)
   ctx.Observe(f, "Craniofacial surfaces", "bone, mandible and skin surfaces");
   f->Update();
 
-  const cf::TriangleMesh * cranium = f->GetCraniumOutput();
-  const cf::TriangleMesh * mandible = f->GetMandibleOutput();
-  std::string separation = cf::MandibleSeparationImageFilter<TImage>::SeparationTypeName(f->GetSeparationMethod());
-  auto        split = cf::TemplateBoneSplitFilter::New();
-  if (mandible->GetNumberOfPoints() == 0 && ctx.IsSet("templateDirectory") &&
-      (ctx.IsSet("mandibleMesh") || ctx.IsSet("craniumMesh")))
+  cf::BoneSeparation bone{ f->GetCraniumOutput(),
+                           f->GetMandibleOutput(),
+                           cf::MandibleSeparationImageFilter<TImage>::SeparationTypeName(f->GetSeparationMethod()) };
+  auto               split = cf::TemplateBoneSplitFilter::New();
+  if (bone.Mandible->GetNumberOfPoints() == 0 && ctx.IsSet("templateDirectory") &&
+      ctx.IsAnySet({ "mandibleMesh", "craniumMesh" }))
   {
     const auto templates = cf::CraniofacialTemplates::Read(ctx.GetString("templateDirectory"));
-    split->SetInputBone(cranium, mandible, f->GetOtherBoneOutput());
-    split->SetInputName(input + " bone surface");
-    split->GetRegistrationFilter()->SetSubjectFieldOfView(field);
-    split->SetTemplates(templates.GetMesh(cf::CraniofacialPart::Cranium),
-                        templates.GetMesh(cf::CraniofacialPart::Mandible));
     ctx.Observe(split, "Split by the templates", "cranium and mandible templates fitted onto the closed skull");
-    split->Update();
-    cranium = split->GetCraniumOutput();
-    mandible = split->GetMandibleOutput();
-    separation = "templates fitted together (closed bite)";
+    bone = cf::SplitClosedBite(*split, bone, f->GetOtherBoneOutput(), templates, field, input);
   }
-  if (mandible->GetNumberOfPoints() == 0 && ctx.IsSet("mandibleMesh"))
+  if (bone.Mandible->GetNumberOfPoints() == 0 && ctx.IsSet("mandibleMesh"))
   {
     // Writing a cranium that still holds the jaw under the name of a separated cranium, or an empty mandible,
     // would only move the failure downstream; the run fails as a whole (nothing is written) and says how to
@@ -246,22 +220,22 @@ Extract(cf::cli::Context & ctx)
   }
   if (ctx.IsSet("craniumMesh"))
   {
-    cf::WriteMesh(cranium, ctx.OutputPath("craniumMesh"));
+    cf::WriteMesh(bone.Cranium, ctx.OutputPath("craniumMesh"));
   }
   if (ctx.IsSet("mandibleMesh"))
   {
-    cf::WriteMesh(mandible, ctx.OutputPath("mandibleMesh"));
+    cf::WriteMesh(bone.Mandible, ctx.OutputPath("mandibleMesh"));
   }
   if (ctx.IsSet("skinMesh"))
   {
     cf::WriteMesh(f->GetSkinOutput(), ctx.OutputPath("skinMesh"));
   }
-  ctx.SetReturn("craniumVertexCount", cranium->GetNumberOfPoints());
-  ctx.SetReturn("mandibleVertexCount", mandible->GetNumberOfPoints());
+  ctx.SetReturn("craniumVertexCount", bone.Cranium->GetNumberOfPoints());
+  ctx.SetReturn("mandibleVertexCount", bone.Mandible->GetNumberOfPoints());
   ctx.SetReturn("skinVertexCount", f->GetSkinOutput()->GetNumberOfPoints());
   ctx.SetReturn("boneThresholdUsed", f->GetChosenBoneThreshold());
   ctx.SetReturn("skinThresholdUsed", f->GetChosenSkinThreshold());
-  ctx.SetReturn("mandibleSeparation", separation);
+  ctx.SetReturn("mandibleSeparation", bone.Method);
   ctx.SetReturn("softTissueDepth", f->GetSoftTissueDepth());
   return 0;
 }
@@ -272,21 +246,12 @@ main(int argc, char * argv[])
 {
   const auto description = Describe();
   return cf::cli::Run(argc, argv, description, [](cf::cli::Context & ctx) {
-    if (!ctx.IsSet("craniumMesh") && !ctx.IsSet("mandibleMesh") && !ctx.IsSet("skinMesh"))
+    if (!ctx.IsAnySet({ "craniumMesh", "mandibleMesh", "skinMesh" }))
     {
       cfThrowMacro("no output requested: give --cranium, --mandible and/or --skin");
     }
-    // The pixel type follows the file so a 512×512×300 int16 CT costs 157 MB, not 315 MB as float.
-    const auto   info = cf::ReadImageInformation(ctx.GetString("inputVolume"), ctx.GetString("seriesUID"));
-    const auto & c = info.ComponentType;
-    if (c == "unsigned_short")
-    {
-      return Extract<itk::Image<unsigned short, 3>>(ctx);
-    }
-    if (c == "short" || c == "char" || c == "unsigned_char")
-    {
-      return Extract<itk::Image<short, 3>>(ctx);
-    }
-    return Extract<itk::Image<float, 3>>(ctx);
+    return cf::VisitCTImageType(ctx.GetString("inputVolume"), ctx.GetString("seriesUID"), [&ctx](auto * image) {
+      return Extract<std::remove_pointer_t<decltype(image)>>(ctx);
+    });
   });
 }

@@ -11,7 +11,9 @@ cf_add_module(Prediction
     src/cfFaceFromSkullReconstructor.cxx
     src/cfFacePredictionCalibrator.cxx
     src/cfShapeModelEvaluation.cxx
+    src/cfFacePredictionEvaluationSummary.cxx
     src/cfSkullFaceModes.cxx
+    src/cfShapeModelModesFiles.cxx
   DEPENDS Core IO ShapeModel
   ITK ITKCommon)
 
@@ -21,6 +23,8 @@ cf_add_gtest(Prediction cfPredictionGTests
     test/cfFaceFromSkullReconstructorGTest.cxx
     test/cfFacePredictionCalibratorGTest.cxx
     test/cfShapeModelEvaluationGTest.cxx
+    test/cfFacePredictionEvaluationSummaryGTest.cxx
     test/cfSkullFaceModesGTest.cxx
+    test/cfShapeModelModesFilesGTest.cxx
     test/cfFaceCovariateModelGTest.cxx
   LIBRARIES cfShapeModelTestData)

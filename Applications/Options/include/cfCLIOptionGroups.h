@@ -26,6 +26,19 @@ namespace cli
  * library object it sets (one source of truth), and applied to that object by the matching Apply function.
  * \ingroup CranioFaceCLI */
 
+/** File parameters by what they hold, with the extensions the IO module reads and writes; chain LongFlag, Index,
+ * Description as for ModuleDescription::AddGeometry. A mesh (cf::MeshFileExtensions) read, or written (Output). */
+ParameterDescription &
+AddMeshFile(ModuleDescription & m, const std::string & name, const std::string & label);
+ParameterDescription &
+AddMeshOutput(ModuleDescription & m, const std::string & name, const std::string & label);
+/** A landmark file read: Slicer markups (.mrk.json, .fcsv) or CranioFace's .json. */
+ParameterDescription &
+AddLandmarkFile(ModuleDescription & m, const std::string & name, const std::string & label);
+/** A CSV table written, under --name. */
+ParameterDescription &
+AddTableOutput(ModuleDescription & m, const std::string & name, const std::string & label);
+
 /** --boneThreshold and --skinThreshold (the CT iso-values, Hounsfield units) in the current group, with
  * cf::CraniofacialSurfacesFilter's defaults. */
 void
@@ -68,6 +81,20 @@ GetModelOptions(const Context & ctx);
 /** --covariates in the current group: the cohort's covariate table (ReadCohortCovariates). */
 void
 AddCohortCovariatesOption(ModuleDescription & m);
+/** --groundTruth (the phantom's ground-truth meshes instead of the fitted ones) and --covariates in the current group:
+ * how ReadCohort reads a cohort folder. */
+void
+AddCohortReadingOptions(ModuleDescription & m);
+/** A cohort folder's subjects and their covariates. */
+struct CohortSamples
+{
+  ShapeSampleSet::Pointer Samples;
+  CohortCovariates        Covariates;
+};
+/** The stage "Read cohort": the subjects of the folder --cohortDirectory (ReadCraniofacialCohort, with
+ * AddCohortReadingOptions' options) and their covariates (ReadCohortCovariates). */
+CohortSamples
+ReadCohort(Context & ctx);
 /** The covariates of the subjects (ReadCraniofacialCohortCovariates with --covariates, or the cohort's own); its
  * warnings printed on stderr. */
 CohortCovariates
@@ -105,6 +132,9 @@ WritePosteriorSamples(Context & ctx, const FaceFromSkullReconstructor & reconstr
 /** A point parameter as an ITK point (LPS mm). */
 itk::Point<double, 3>
 GetItkPoint(const Context & ctx, const std::string & name);
+/** A multiple point parameter as ITK points (LPS mm). */
+std::vector<itk::Point<double, 3>>
+GetItkPoints(const Context & ctx, const std::string & name);
 /** A double-vector parameter of three numbers as an ITK vector; throws naming the flag otherwise. */
 itk::Vector<double, 3>
 GetItkVector(const Context & ctx, const std::string & name);

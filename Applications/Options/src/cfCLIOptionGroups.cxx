@@ -18,6 +18,30 @@ namespace cf
 {
 namespace cli
 {
+ParameterDescription &
+AddMeshFile(ModuleDescription & m, const std::string & name, const std::string & label)
+{
+  return m.AddGeometry(name, label).FileExtensions(MeshFileExtensions);
+}
+
+ParameterDescription &
+AddMeshOutput(ModuleDescription & m, const std::string & name, const std::string & label)
+{
+  return AddMeshFile(m, name, label).Output();
+}
+
+ParameterDescription &
+AddLandmarkFile(ModuleDescription & m, const std::string & name, const std::string & label)
+{
+  return m.AddPointFile(name, label).FileExtensions(".mrk.json,.fcsv,.json");
+}
+
+ParameterDescription &
+AddTableOutput(ModuleDescription & m, const std::string & name, const std::string & label)
+{
+  return m.AddTable(name, label).LongFlag(name).Output().FileExtensions(".csv");
+}
+
 void
 AddDICOMSeriesOption(ModuleDescription & m)
 {
@@ -277,6 +301,27 @@ AddCohortCovariatesOption(ModuleDescription & m)
                  "covariates.csv or its subjects' subject.json (HeadPhantom) are used when present");
 }
 
+void
+AddCohortReadingOptions(ModuleDescription & m)
+{
+  m.AddBoolean("groundTruth", "Ground-truth meshes")
+    .LongFlag("groundTruth")
+    .Description("Read the HeadPhantom ground truth *_template.vtk instead of the fitted meshes");
+  AddCohortCovariatesOption(m);
+}
+
+CohortSamples
+ReadCohort(Context & ctx)
+{
+  ctx.StartStage("Read cohort", "Subject meshes");
+  const std::string cohort = ctx.GetString("cohortDirectory");
+  CohortSamples     c;
+  c.Samples = ReadCraniofacialCohort(cohort, ctx.GetBoolean("groundTruth"), [&ctx](double f) { ctx.Progress(f); });
+  c.Covariates = ReadCohortCovariates(ctx, ListCraniofacialCohortSubjects(cohort));
+  ctx.EndStage();
+  return c;
+}
+
 CohortCovariates
 ReadCohortCovariates(const Context & ctx, const std::vector<std::string> & subjectFolders, bool findTable)
 {
@@ -426,6 +471,17 @@ GetItkPoint(const Context & ctx, const std::string & name)
     p[i] = a[i];
   }
   return p;
+}
+
+std::vector<itk::Point<double, 3>>
+GetItkPoints(const Context & ctx, const std::string & name)
+{
+  std::vector<itk::Point<double, 3>> points;
+  for (const auto & a : ctx.GetPoints(name))
+  {
+    points.emplace_back(a.data());
+  }
+  return points;
 }
 
 itk::Vector<double, 3>
