@@ -35,6 +35,6 @@ cf_add_gtest(ShapeModel cfShapeModelGTests
   LIBRARIES cfShapeModelTestData ${HDF5_C_LIBRARIES})
 if(TARGET cfShapeModelGTests)
   target_include_directories(cfShapeModelGTests PRIVATE ${HDF5_INCLUDE_DIRS})
-  # Model files kept in the repository (Testing/Data/ShapeModel/README.md).
-  target_compile_definitions(cfShapeModelGTests PRIVATE CRANIOFACE_TESTING_DATA_DIR="${PROJECT_SOURCE_DIR}/Testing/Data")
+  # Model files kept beside the tests (test/data/README.md).
+  target_compile_definitions(cfShapeModelGTests PRIVATE CF_SHAPEMODEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 endif()

@@ -596,9 +596,9 @@ TEST(ShapeModelHDF5IO, LineModelRoundTrip)
 
 TEST(ShapeModelHDF5IO, ReadsTheFirstCranioFaceLayout)
 {
-  // Written by BuildCraniofacialModel before the statismo layout (Testing/Data/ShapeModel/README.md): float64,
+  // Written by BuildCraniofacialModel before the statismo layout (Modules/ShapeModel/test/data/README.md): float64,
   // /modelinfo/builderInfo/builder_0.
-  const std::string file = std::string(CRANIOFACE_TESTING_DATA_DIR) + "/ShapeModel/cranioface-layout-1-model.h5";
+  const std::string file = std::string(CF_SHAPEMODEL_TEST_DATA_DIR) + "/cranioface-layout-1-model.h5";
   auto              model = ShapeModelHDF5IO::Read(file);
   EXPECT_EQ(model->GetRepresenter()->GetSegmentNames(), std::vector<std::string>({ "cranium", "mandible", "face" }));
   EXPECT_EQ(model->GetRepresenter()->GetNumberOfPoints(), 224);
