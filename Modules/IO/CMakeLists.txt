@@ -22,7 +22,8 @@ target_link_libraries(CranioFaceIO PRIVATE ${ITKGDCM_LIBRARIES})
 
 cf_add_gtest(IO cfIOGTests
   SOURCES test/cfMeshIOGTest.cxx test/cfLandmarkIOGTest.cxx test/cfImageIOGTest.cxx test/cfTemporaryOutputPathGTest.cxx
-    test/cfReadTemplateMeshGTest.cxx test/cfDamagedMeshFilesGTest.cxx)
+    test/cfReadTemplateMeshGTest.cxx test/cfDamagedMeshFilesGTest.cxx
+  LIBRARIES CranioFaceTestSupport)
 # The markups schema test reads shared/reference beside the source tree.
 if(TARGET cfIOGTests)
   target_compile_definitions(cfIOGTests PRIVATE CRANIOFACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

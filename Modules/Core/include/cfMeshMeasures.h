@@ -63,6 +63,16 @@ AppendMeshes(const TriangleMesh & a, const TriangleMesh & b);
 TriangleMesh::Pointer
 ExtractTriangles(const TriangleMesh & mesh, const std::vector<TriangleMesh::IndexType> & triangleIds);
 
+/** The mesh without the points no triangle uses (the others keep their order; point data follows). */
+TriangleMesh::Pointer
+WithoutUnusedPoints(const TriangleMesh & mesh);
+
+/** The mesh without its "fins", the triangles quadric decimation can leave hanging off an edge of the surface
+ * (that edge then has three triangles; the fin's other two edges are boundary edges): a fin's normal means nothing
+ * and it makes the edge non-manifold. Returns `mesh` itself when it has none. */
+TriangleMesh::Pointer
+WithoutFinTriangles(const TriangleMesh::Pointer & mesh);
+
 /** The triangles of each connected piece (triangles sharing a point are connected), pieces in the order of their
  * first triangle, triangles in mesh order. */
 std::vector<std::vector<TriangleMesh::IndexType>>

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <unordered_map>
 
 namespace cf
 {
@@ -267,6 +268,51 @@ ExtractTriangles(const TriangleMesh & mesh, const std::vector<TriangleMesh::Inde
   }
   return out;
 }
+TriangleMesh::Pointer
+WithoutUnusedPoints(const TriangleMesh & mesh)
+{
+  std::vector<TriangleMesh::IndexType> all(static_cast<size_t>(mesh.GetNumberOfTriangles()));
+  std::iota(all.begin(), all.end(), 0);
+  return ExtractTriangles(mesh, all);
+}
+
+TriangleMesh::Pointer
+WithoutFinTriangles(const TriangleMesh::Pointer & mesh)
+{
+  using IndexType = TriangleMesh::IndexType;
+  const auto & t = mesh->GetTriangles();
+  // An undirected edge as one key (vertex indices fit in 32 bits at any resolution this project meshes).
+  const auto edge = [&t](IndexType f, int k) {
+    const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint64_t>(std::max(a, b));
+  };
+  std::unordered_map<std::uint64_t, int> uses;
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      ++uses[edge(f, k)];
+    }
+  }
+  std::vector<IndexType> keep;
+  keep.reserve(static_cast<size_t>(t.rows()));
+  for (IndexType f = 0; f < t.rows(); ++f)
+  {
+    int open = 0, over = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const int u = uses[edge(f, k)];
+      open += u == 1;
+      over += u > 2;
+    }
+    if (!(open == 2 && over == 1))
+    {
+      keep.push_back(f);
+    }
+  }
+  return static_cast<IndexType>(keep.size()) == t.rows() ? mesh : ExtractTriangles(*mesh, keep);
+}
+
 std::vector<std::vector<TriangleMesh::IndexType>>
 ConnectedPieces(const TriangleMesh & mesh)
 {

@@ -75,6 +75,33 @@ TEST(TriangleMesh, PointDataFollowsPointsAndRejectsWrongSize)
   EXPECT_FALSE(mesh->HasPointData("Region"));
 }
 
+TEST(TriangleMesh, FinsAndUnusedPointsAreRemoved)
+{
+  // The cube with a fin on the edge 0-1 (a third triangle on it, through a new point 8) and an unused point 9.
+  auto                             cube = MakeCube();
+  cf::TriangleMesh::PointArrayType p(10, 3);
+  p.topRows(8) = cube->GetPoints();
+  p.row(8) << 0.5, -0.5, -0.5;
+  p.row(9) << 5.0, 5.0, 5.0;
+  cf::TriangleMesh::TriangleArrayType t(13, 3);
+  t.topRows(12) = cube->GetTriangles();
+  t.row(12) << 0, 1, 8;
+  auto mesh = cf::TriangleMesh::New();
+  mesh->SetPoints(p);
+  mesh->SetTriangles(t);
+  ASSERT_EQ(cf::ComputeEdgeTopology(*mesh).NonManifoldEdges, 1);
+
+  const auto used = cf::WithoutUnusedPoints(*mesh);
+  EXPECT_EQ(used->GetNumberOfPoints(), 9);
+  EXPECT_EQ(used->GetNumberOfTriangles(), 13);
+  const auto finless = cf::WithoutFinTriangles(used);
+  EXPECT_EQ(finless->GetNumberOfTriangles(), 12);
+  EXPECT_TRUE(cf::ComputeEdgeTopology(*finless).IsClosedManifold());
+  EXPECT_DOUBLE_EQ(cf::ComputeEnclosedVolume(*finless), 1.0);
+  // A mesh without fins comes back as it is.
+  EXPECT_EQ(cf::WithoutFinTriangles(cube).GetPointer(), cube.GetPointer());
+}
+
 TEST(TriangleMesh, ValidateNamesTheProblem)
 {
   auto empty = cf::TriangleMesh::New();

@@ -5,12 +5,12 @@
 #include "cfMeshFileReader.h"
 #include "cfMeshIO.h"
 #include "cfResourceLimits.h"
+#include "cfSyntheticMeshes.h"
 #include "cfVTKMeshBridge.h"
 
 #include <gtest/gtest.h>
 
 #include <vtkPolyData.h>
-#include <vtkSphereSource.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <cstdio>
@@ -104,12 +104,7 @@ ExpectCleanError(const std::string & path, const std::vector<std::string> & ment
 cf::TriangleMesh::Pointer
 Sphere(int resolution = 8)
 {
-  auto sphere = vtkSmartPointer<vtkSphereSource>::New();
-  sphere->SetThetaResolution(resolution);
-  sphere->SetPhiResolution(resolution);
-  sphere->SetRadius(25.0);
-  sphere->Update();
-  return cf::PolyDataToTriangleMesh(sphere->GetOutput());
+  return cf::test::Sphere(25.0, resolution);
 }
 
 std::string

@@ -28,7 +28,6 @@
 #include <functional>
 #include <array>
 #include <map>
-#include <numeric>
 #include <limits>
 
 namespace cf
@@ -267,53 +266,10 @@ Extract(const Field & f, const std::array<double, 6> & b, double h)
   auto compact = vtkSmartPointer<vtkPolyData>::New();
   compact->DeepCopy(cc->GetOutput());
   // The connectivity filter keeps unused points; drop them.
-  auto                   mesh = PolyDataToTriangleMesh(compact);
-  std::vector<IndexType> all(static_cast<size_t>(mesh->GetNumberOfTriangles()));
-  std::iota(all.begin(), all.end(), 0);
-  mesh = ExtractTriangles(*mesh, all);
+  auto mesh = WithoutUnusedPoints(*PolyDataToTriangleMesh(compact));
   Orient(*mesh, f);
   ProjectMesh(*mesh, f);
   return mesh;
-}
-
-// Quadric decimation can leave a "fin": a triangle hanging off an edge of the surface (that edge then has
-// three triangles, the fin's other two edges are boundary edges); such triangles are removed.
-TriangleMesh::Pointer
-DropFins(const TriangleMesh & mesh)
-{
-  const auto &                                   t = mesh.GetTriangles();
-  std::map<std::pair<IndexType, IndexType>, int> uses;
-  const auto                                     key = [&t](IndexType f, int k) {
-    const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
-    return std::make_pair(std::min(a, b), std::max(a, b));
-  };
-  for (IndexType f = 0; f < t.rows(); ++f)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      ++uses[key(f, k)];
-    }
-  }
-  std::vector<IndexType> keep;
-  for (IndexType f = 0; f < t.rows(); ++f)
-  {
-    int open = 0, shared = 0;
-    for (int k = 0; k < 3; ++k)
-    {
-      const int u = uses[key(f, k)];
-      open += u == 1;
-      shared += u > 2;
-    }
-    if (!(open == 2 && shared == 1))
-    {
-      keep.push_back(f);
-    }
-  }
-  if (static_cast<IndexType>(keep.size()) == t.rows())
-  {
-    return nullptr;
-  }
-  return ExtractTriangles(mesh, keep);
 }
 
 // Quadric decimation leaves a few slivers (a vertex almost on the opposite edge, e.g. 0.03 mm off a 4 mm
@@ -424,15 +380,7 @@ Decimate(const TriangleMesh & mesh, int targetVertices, const Field & f)
     q->SetTargetReduction(Clamp(reduction, 0.0, 0.999));
     q->VolumePreservationOn();
     q->Update();
-    out = PolyDataToTriangleMesh(q->GetOutput());
-
-    std::vector<IndexType> all(static_cast<size_t>(out->GetNumberOfTriangles()));
-    std::iota(all.begin(), all.end(), 0);
-    out = ExtractTriangles(*out, all);
-    if (auto finless = DropFins(*out))
-    {
-      out = finless;
-    }
+    out = WithoutFinTriangles(WithoutUnusedPoints(*PolyDataToTriangleMesh(q->GetOutput())));
     const double ratio = static_cast<double>(out->GetNumberOfPoints()) / targetVertices;
     const auto   topo = ComputeEdgeTopology(*out);
     // Quadric decimation can pinch thin parts into non-manifold edges; another collapse order (a slightly

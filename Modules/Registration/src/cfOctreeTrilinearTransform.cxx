@@ -56,6 +56,44 @@ AxisCoordinate(double x, double origin, double cellSize, unsigned int cells, uns
   cell = c;
   t = u - c;
 }
+
+using DisplacementFieldType = OctreeTrilinearTransform::DisplacementFieldType;
+
+DisplacementFieldType::Pointer
+NewDisplacementField(const itk::Point<double, 3> & origin, const itk::Vector<double, 3> & spacing,
+                     const itk::Size<3> & size)
+{
+  auto field = DisplacementFieldType::New();
+  field->SetRegions(DisplacementFieldType::RegionType(size));
+  field->SetOrigin(origin);
+  field->SetSpacing(spacing);
+  field->Allocate();
+  return field;
+}
+
+/** Sets each voxel of slice k of `field` to displacement(x), x the voxel's point (the field's direction is the
+ * identity). */
+template <typename TDisplacement>
+void
+FillDisplacementSlice(DisplacementFieldType & field, itk::SizeValueType k, const TDisplacement & displacement)
+{
+  const auto               size = field.GetLargestPossibleRegion().GetSize();
+  const auto &             origin = field.GetOrigin();
+  const auto &             spacing = field.GetSpacing();
+  const itk::SizeValueType nx = size[0], ny = size[1];
+  auto *                   buffer = field.GetBufferPointer();
+  for (itk::SizeValueType j = 0; j < ny; ++j)
+  {
+    for (itk::SizeValueType i = 0; i < nx; ++i)
+    {
+      itk::Point<double, 3> x;
+      x[0] = origin[0] + spacing[0] * i;
+      x[1] = origin[1] + spacing[1] * j;
+      x[2] = origin[2] + spacing[2] * k;
+      buffer[i + nx * (j + ny * k)] = displacement(x);
+    }
+  }
+}
 } // namespace
 
 OctreeTrilinearTransform::OctreeTrilinearTransform()
@@ -765,13 +803,8 @@ OctreeTrilinearTransform::ComputeInverseDisplacementFieldTransform(const InputPo
                                                                    const itk::Size<3> & size, unsigned int threads,
                                                                    std::int64_t * unconverged) const
 {
-  auto field = DisplacementFieldType::New();
-  field->SetRegions(DisplacementFieldType::RegionType(size));
-  field->SetOrigin(origin);
-  field->SetSpacing(spacing);
-  field->Allocate();
-  const itk::SizeValueType nx = size[0], ny = size[1], nz = size[2];
-  auto *                   buffer = field->GetBufferPointer();
+  auto                     field = NewDisplacementField(origin, spacing, size);
+  const itk::SizeValueType nz = size[2];
   // One slice per work item, each voxel written once: the result does not depend on the thread count.
   std::vector<std::int64_t> failures(nz, 0);
   auto                      threader = itk::MultiThreaderBase::New();
@@ -784,27 +817,15 @@ OctreeTrilinearTransform::ComputeInverseDisplacementFieldTransform(const InputPo
     0,
     nz,
     [&](itk::SizeValueType k) {
-      for (itk::SizeValueType j = 0; j < ny; ++j)
-      {
-        for (itk::SizeValueType i = 0; i < nx; ++i)
+      FillDisplacementSlice(*field, k, [&](const OutputPointType & y) {
+        InputPointType x;
+        // 1e-6 mm: far below any voxel; 50 iterations: Newton on a fold-free map converges in a handful.
+        if (!this->TransformPointInverse(y, x, 1e-6, 50))
         {
-          OutputPointType y;
-          y[0] = origin[0] + spacing[0] * i;
-          y[1] = origin[1] + spacing[1] * j;
-          y[2] = origin[2] + spacing[2] * k;
-          InputPointType x;
-          // 1e-6 mm: far below any voxel; 50 iterations: Newton on a fold-free map converges in a handful.
-          if (!this->TransformPointInverse(y, x, 1e-6, 50))
-          {
-            ++failures[k];
-          }
-          auto & v = buffer[i + nx * (j + ny * k)];
-          for (unsigned int a = 0; a < 3; ++a)
-          {
-            v[a] = x[a] - y[a];
-          }
+          ++failures[k];
         }
-      }
+        return x - y;
+      });
     },
     nullptr);
   if (unconverged)
@@ -821,31 +842,10 @@ OctreeTrilinearTransform::ComputeDisplacementFieldTransform(const InputPointType
                                                             const itk::Vector<double, 3> & spacing,
                                                             const itk::Size<3> &           size) const
 {
-  auto field = DisplacementFieldType::New();
-  field->SetRegions(DisplacementFieldType::RegionType(size));
-  field->SetOrigin(origin);
-  field->SetSpacing(spacing);
-  field->Allocate();
-  const itk::SizeValueType nx = size[0], ny = size[1], nz = size[2];
-  auto *                   buffer = field->GetBufferPointer();
-  for (itk::SizeValueType k = 0; k < nz; ++k)
+  auto field = NewDisplacementField(origin, spacing, size);
+  for (itk::SizeValueType k = 0; k < size[2]; ++k)
   {
-    for (itk::SizeValueType j = 0; j < ny; ++j)
-    {
-      for (itk::SizeValueType i = 0; i < nx; ++i)
-      {
-        InputPointType x;
-        x[0] = origin[0] + spacing[0] * i;
-        x[1] = origin[1] + spacing[1] * j;
-        x[2] = origin[2] + spacing[2] * k;
-        const auto y = this->TransformPoint(x);
-        auto &     v = buffer[i + nx * (j + ny * k)];
-        for (unsigned int a = 0; a < 3; ++a)
-        {
-          v[a] = y[a] - x[a];
-        }
-      }
-    }
+    FillDisplacementSlice(*field, k, [this](const InputPointType & x) { return this->TransformPoint(x) - x; });
   }
   auto transform = DisplacementFieldTransformType::New();
   transform->SetDisplacementField(field);

@@ -55,51 +55,6 @@ DirectedEdgeOwners(const TriangleMesh::TriangleArrayType & t)
 }
 
 TriangleMesh::Pointer
-WithoutUnusedPoints(const TriangleMesh & mesh)
-{
-  std::vector<IndexType> all(static_cast<size_t>(mesh.GetNumberOfTriangles()));
-  std::iota(all.begin(), all.end(), 0);
-  return ExtractTriangles(mesh, all);
-}
-
-/** Removes the triangles quadric decimation leaves hanging off an edge used three times (two open edges, one
- * over-used); returns the input when there is none. */
-TriangleMesh::Pointer
-WithoutFins(const TriangleMesh::Pointer & mesh)
-{
-  const auto &                           t = mesh->GetTriangles();
-  std::unordered_map<std::uint64_t, int> uses;
-  const auto                             undirected = [&t](IndexType f, int k) {
-    const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
-    return EdgeKey(std::min(a, b), std::max(a, b));
-  };
-  for (IndexType f = 0; f < t.rows(); ++f)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      ++uses[undirected(f, k)];
-    }
-  }
-  std::vector<IndexType> keep;
-  keep.reserve(static_cast<size_t>(t.rows()));
-  for (IndexType f = 0; f < t.rows(); ++f)
-  {
-    int open = 0, over = 0;
-    for (int k = 0; k < 3; ++k)
-    {
-      const int u = uses[undirected(f, k)];
-      open += u == 1;
-      over += u > 2;
-    }
-    if (!(open == 2 && over == 1))
-    {
-      keep.push_back(f);
-    }
-  }
-  return static_cast<IndexType>(keep.size()) == t.rows() ? mesh : ExtractTriangles(*mesh, keep);
-}
-
-TriangleMesh::Pointer
 QuadricDecimation(vtkPolyData * input, double reduction)
 {
   auto q = vtkSmartPointer<vtkQuadricDecimation>::New();
@@ -107,7 +62,7 @@ QuadricDecimation(vtkPolyData * input, double reduction)
   q->SetTargetReduction(std::clamp(reduction, 0.0, 0.9995));
   q->VolumePreservationOn();
   q->Update();
-  return WithoutFins(WithoutUnusedPoints(*PolyDataToTriangleMesh(q->GetOutput())));
+  return WithoutFinTriangles(WithoutUnusedPoints(*PolyDataToTriangleMesh(q->GetOutput())));
 }
 
 /** Where decimation pinched two sheets of a thin part together (an edge or a vertex shared by both), gives each
