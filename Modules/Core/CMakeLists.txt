@@ -4,7 +4,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 
 cf_add_module(Core
   SOURCES src/cfTriangleMesh.cxx src/cfMeshMeasures.cxx src/cfVTKMeshBridge.cxx src/cfCraniofacialPart.cxx
-    src/cfLandmark.cxx src/cfResourceLimits.cxx src/cfHDF5FileChecks.cxx
+    src/cfLandmark.cxx src/cfResourceLimits.cxx src/cfHDF5FileChecks.cxx src/cfDirectedEdgeMap.cxx
   ITK ITKCommon
   VTK CommonCore CommonDataModel CommonMath
   PRIVATE_VTK FiltersCore

@@ -1,3 +1,4 @@
+#include "cfDirectedEdgeMap.h"
 #include "cfMeshMeasures.h"
 #include "cfTriangleMesh.h"
 
@@ -100,6 +101,42 @@ TEST(TriangleMesh, FinsAndUnusedPointsAreRemoved)
   EXPECT_DOUBLE_EQ(cf::ComputeEnclosedVolume(*finless), 1.0);
   // A mesh without fins comes back as it is.
   EXPECT_EQ(cf::WithoutFinTriangles(cube).GetPointer(), cube.GetPointer());
+}
+
+TEST(DirectedEdgeMap, FindsTheTriangleAcrossAnEdgeAndFlipsOnlyWhereTheSurfaceStaysSimple)
+{
+  // A square 0-1-2-3 in two triangles along the diagonal 0-2.
+  cf::TriangleMesh::TriangleArrayType t(2, 3);
+  t << 0, 1, 2, 0, 2, 3;
+  cf::DirectedEdgeMap edges(t);
+  EXPECT_EQ(edges.Holder(2, 0), 0);
+  EXPECT_EQ(edges.Holder(0, 2), 1);
+  EXPECT_EQ(edges.Holder(1, 0), -1) << "the square's border is open";
+  cf::TriangleMesh::IndexType g = -1, d = -1;
+  EXPECT_FALSE(edges.FlipCandidate(t, 0, 0, g, d)) << "an open edge has nothing across it";
+  ASSERT_TRUE(edges.FlipCandidate(t, 0, 2, g, d)); // edge 2 -> 0 of triangle 0
+  EXPECT_EQ(g, 1);
+  EXPECT_EQ(d, 3);
+  edges.Flip(t, 0, 2, g, d);
+  EXPECT_EQ(t.row(0), (Eigen::Matrix<cf::TriangleMesh::IndexType, 1, 3>(1, 2, 3)));
+  EXPECT_EQ(t.row(1), (Eigen::Matrix<cf::TriangleMesh::IndexType, 1, 3>(1, 3, 0)));
+  EXPECT_FALSE(edges.Contains(0, 2));
+  EXPECT_FALSE(edges.Contains(2, 0));
+  EXPECT_EQ(edges.Holder(3, 1), 0);
+  EXPECT_EQ(edges.Holder(1, 3), 1);
+
+  // On a tetrahedron every flip would make an edge that is there already.
+  cf::TriangleMesh::TriangleArrayType tetra(4, 3);
+  tetra << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  const cf::DirectedEdgeMap tetraEdges(tetra);
+  for (cf::TriangleMesh::IndexType f = 0; f < tetra.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_GE(tetraEdges.Holder(tetra(f, (k + 1) % 3), tetra(f, k)), 0) << "the tetrahedron is closed";
+      EXPECT_FALSE(tetraEdges.FlipCandidate(tetra, f, k, g, d));
+    }
+  }
 }
 
 TEST(TriangleMesh, ValidateNamesTheProblem)

@@ -1,5 +1,6 @@
 #include "cfHeadPhantomGroundTruth.h"
 
+#include "cfDirectedEdgeMap.h"
 #include "cfMacro.h"
 #include "cfParallelFor.h"
 #include "cfMeshMeasures.h"
@@ -128,21 +129,13 @@ ProjectAndUnfold(TriangleMesh & mesh, const Field & f)
   }
   // A fold faces against its edge neighbours (the sum of their normals). The two sides of a zero-thickness wall share
   // no edge.
-  std::map<std::pair<IndexType, IndexType>, IndexType> owner; // directed edge -> triangle
-  for (IndexType i = 0; i < t.rows(); ++i)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      owner[{ t(i, k), t(i, (k + 1) % 3) }] = i;
-    }
-  }
+  const DirectedEdgeMap                 edges(t);
   std::vector<std::array<IndexType, 3>> across(static_cast<size_t>(t.rows()));
   for (IndexType i = 0; i < t.rows(); ++i)
   {
     for (int k = 0; k < 3; ++k)
     {
-      const auto it = owner.find({ t(i, (k + 1) % 3), t(i, k) });
-      across[static_cast<size_t>(i)][static_cast<size_t>(k)] = it == owner.end() ? -1 : it->second;
+      across[static_cast<size_t>(i)][static_cast<size_t>(k)] = edges.Holder(t(i, (k + 1) % 3), t(i, k));
     }
   }
   ProjectMesh(mesh, f);
@@ -290,14 +283,7 @@ FlipSlivers(TriangleMesh & mesh)
     }
     return longest > 0.0 ? n.norm() / (longest * longest) : 0.0; // height over longest edge, halved
   };
-  std::map<std::pair<IndexType, IndexType>, IndexType> owner; // directed edge -> triangle
-  for (IndexType f = 0; f < t.rows(); ++f)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      owner[{ t(f, k), t(f, (k + 1) % 3) }] = f;
-    }
-  }
+  DirectedEdgeMap edges(t);
   for (IndexType f = 0; f < t.rows(); ++f)
   {
     if (height(t(f, 0), t(f, 1), t(f, 2), nullptr) > 0.02)
@@ -317,21 +303,8 @@ FlipSlivers(TriangleMesh & mesh)
       }
     }
     const IndexType a = t(f, k), b = t(f, (k + 1) % 3), c = t(f, (k + 2) % 3);
-    const auto      it = owner.find({ b, a });
-    if (it == owner.end())
-    {
-      continue;
-    }
-    const IndexType g = it->second;
-    IndexType       d = -1;
-    for (int j = 0; j < 3; ++j)
-    {
-      if (t(g, j) != a && t(g, j) != b)
-      {
-        d = t(g, j);
-      }
-    }
-    if (d < 0 || owner.count({ c, d }) || owner.count({ d, c }))
+    IndexType       g = -1, d = -1;
+    if (!edges.FlipCandidate(t, f, k, g, d))
     {
       continue;
     }
@@ -344,24 +317,7 @@ FlipSlivers(TriangleMesh & mesh)
     {
       continue;
     }
-    for (const auto & e : { std::make_pair(a, b),
-                            std::make_pair(b, c),
-                            std::make_pair(c, a),
-                            std::make_pair(b, a),
-                            std::make_pair(a, d),
-                            std::make_pair(d, b) })
-    {
-      owner.erase(e);
-    }
-    t.row(f) << c, a, d;
-    t.row(g) << c, d, b;
-    for (const IndexType h : { f, g })
-    {
-      for (int j = 0; j < 3; ++j)
-      {
-        owner[{ t(h, j), t(h, (j + 1) % 3) }] = h;
-      }
-    }
+    edges.Flip(t, f, k, g, d);
   }
   mesh.Modified();
 }

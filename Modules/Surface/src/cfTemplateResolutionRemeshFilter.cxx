@@ -1,5 +1,6 @@
 #include "cfTemplateResolutionRemeshFilter.h"
 
+#include "cfDirectedEdgeMap.h"
 #include "cfMacro.h"
 #include "cfMeshMeasures.h"
 #include "cfVTKMeshBridge.h"
@@ -35,23 +36,6 @@ inline std::uint64_t
 EdgeKey(IndexType a, IndexType b)
 {
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
-}
-
-using EdgeOwnerMap = std::unordered_map<std::uint64_t, IndexType>;
-
-EdgeOwnerMap
-DirectedEdgeOwners(const TriangleMesh::TriangleArrayType & t)
-{
-  EdgeOwnerMap owner;
-  owner.reserve(static_cast<size_t>(3 * t.rows()));
-  for (IndexType f = 0; f < t.rows(); ++f)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      owner[EdgeKey(t(f, k), t(f, (k + 1) % 3))] = f;
-    }
-  }
-  return owner;
 }
 
 TriangleMesh::Pointer
@@ -167,7 +151,7 @@ TriangleMesh::Pointer
 CloseSmallHoles(const TriangleMesh & mesh)
 {
   const auto &                             t = mesh.GetTriangles();
-  const EdgeOwnerMap                       owner = DirectedEdgeOwners(t);
+  const DirectedEdgeMap                    edges(t);
   std::unordered_map<IndexType, IndexType> next;
   std::unordered_map<IndexType, int>       outgoing;
   for (IndexType f = 0; f < t.rows(); ++f)
@@ -175,7 +159,7 @@ CloseSmallHoles(const TriangleMesh & mesh)
     for (int k = 0; k < 3; ++k)
     {
       const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
-      if (!owner.count(EdgeKey(b, a)))
+      if (!edges.Contains(b, a))
       {
         next[a] = b;
         ++outgoing[a];
@@ -213,7 +197,7 @@ CloseSmallHoles(const TriangleMesh & mesh)
       for (size_t i = 2; i + 1 < n && free; ++i)
       {
         const IndexType a = loop[r], b = loop[(r + i) % n];
-        free = !owner.count(EdgeKey(a, b)) && !owner.count(EdgeKey(b, a));
+        free = !edges.Contains(a, b) && !edges.Contains(b, a);
       }
       if (free)
       {
@@ -268,7 +252,7 @@ FlipEdges(TriangleMesh & mesh)
 {
   auto &                 t = mesh.GetTriangles();
   const auto &           p = mesh.GetPoints();
-  EdgeOwnerMap           owner = DirectedEdgeOwners(t);
+  DirectedEdgeMap        edges(t);
   std::vector<IndexType> valence(static_cast<size_t>(p.rows()), 0);
   for (IndexType f = 0; f < t.rows(); ++f)
   {
@@ -285,21 +269,8 @@ FlipEdges(TriangleMesh & mesh)
     for (int k = 0; k < 3; ++k)
     {
       const IndexType a = t(f, k), b = t(f, (k + 1) % 3), c = t(f, (k + 2) % 3);
-      const auto      it = owner.find(EdgeKey(b, a));
-      if (it == owner.end() || it->second == f)
-      {
-        continue;
-      }
-      const IndexType g = it->second;
-      IndexType       d = -1;
-      for (int j = 0; j < 3; ++j)
-      {
-        if (t(g, j) != a && t(g, j) != b)
-        {
-          d = t(g, j);
-        }
-      }
-      if (d < 0 || d == c || owner.count(EdgeKey(c, d)) || owner.count(EdgeKey(d, c)))
+      IndexType       g = -1, d = -1;
+      if (!edges.FlipCandidate(t, f, k, g, d))
       {
         continue;
       }
@@ -322,22 +293,7 @@ FlipEdges(TriangleMesh & mesh)
       {
         continue;
       }
-      for (const IndexType h : { f, g })
-      {
-        for (int j = 0; j < 3; ++j)
-        {
-          owner.erase(EdgeKey(t(h, j), t(h, (j + 1) % 3)));
-        }
-      }
-      t.row(f) << c, a, d;
-      t.row(g) << c, d, b;
-      for (const IndexType h : { f, g })
-      {
-        for (int j = 0; j < 3; ++j)
-        {
-          owner[EdgeKey(t(h, j), t(h, (j + 1) % 3))] = h;
-        }
-      }
+      edges.Flip(t, f, k, g, d);
       --valence[static_cast<size_t>(a)];
       --valence[static_cast<size_t>(b)];
       ++valence[static_cast<size_t>(c)];
@@ -425,18 +381,18 @@ MeanEdgeLength(const TriangleMesh & mesh)
 void
 RelaxVertices(TriangleMesh & mesh, const ReferenceSurface & reference, double step)
 {
-  const auto &       t = mesh.GetTriangles();
-  auto &             p = mesh.GetPoints();
-  const IndexType    n = p.rows();
-  const EdgeOwnerMap owner = DirectedEdgeOwners(t);
-  std::vector<Row>   interiorSum(static_cast<size_t>(n), Row::Zero()), boundarySum(interiorSum);
-  std::vector<int>   interiorCount(static_cast<size_t>(n), 0), boundaryCount(interiorCount);
+  const auto &          t = mesh.GetTriangles();
+  auto &                p = mesh.GetPoints();
+  const IndexType       n = p.rows();
+  const DirectedEdgeMap edges(t);
+  std::vector<Row>      interiorSum(static_cast<size_t>(n), Row::Zero()), boundarySum(interiorSum);
+  std::vector<int>      interiorCount(static_cast<size_t>(n), 0), boundaryCount(interiorCount);
   for (IndexType f = 0; f < t.rows(); ++f)
   {
     for (int k = 0; k < 3; ++k)
     {
       const IndexType a = t(f, k), b = t(f, (k + 1) % 3);
-      const bool      open = owner.count(EdgeKey(b, a)) == 0;
+      const bool      open = !edges.Contains(b, a);
       // Each interior edge is seen once per direction; a boundary edge once, so it adds both ends here.
       interiorSum[static_cast<size_t>(a)] += p.row(b);
       ++interiorCount[static_cast<size_t>(a)];
