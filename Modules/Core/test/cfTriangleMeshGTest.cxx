@@ -1,3 +1,4 @@
+#include "cfDirectedEdgeMap.h"
 #include "cfMeshMeasures.h"
 #include "cfTriangleMesh.h"
 
@@ -73,6 +74,69 @@ TEST(TriangleMesh, PointDataFollowsPointsAndRejectsWrongSize)
   // New points with another count drop arrays that no longer fit.
   mesh->SetPoints(cf::TriangleMesh::PointArrayType::Zero(3, 3));
   EXPECT_FALSE(mesh->HasPointData("Region"));
+}
+
+TEST(TriangleMesh, FinsAndUnusedPointsAreRemoved)
+{
+  // The cube with a fin on the edge 0-1 (a third triangle on it, through a new point 8) and an unused point 9.
+  auto                             cube = MakeCube();
+  cf::TriangleMesh::PointArrayType p(10, 3);
+  p.topRows(8) = cube->GetPoints();
+  p.row(8) << 0.5, -0.5, -0.5;
+  p.row(9) << 5.0, 5.0, 5.0;
+  cf::TriangleMesh::TriangleArrayType t(13, 3);
+  t.topRows(12) = cube->GetTriangles();
+  t.row(12) << 0, 1, 8;
+  auto mesh = cf::TriangleMesh::New();
+  mesh->SetPoints(p);
+  mesh->SetTriangles(t);
+  ASSERT_EQ(cf::ComputeEdgeTopology(*mesh).NonManifoldEdges, 1);
+
+  const auto used = cf::WithoutUnusedPoints(*mesh);
+  EXPECT_EQ(used->GetNumberOfPoints(), 9);
+  EXPECT_EQ(used->GetNumberOfTriangles(), 13);
+  const auto finless = cf::WithoutFinTriangles(used);
+  EXPECT_EQ(finless->GetNumberOfTriangles(), 12);
+  EXPECT_TRUE(cf::ComputeEdgeTopology(*finless).IsClosedManifold());
+  EXPECT_DOUBLE_EQ(cf::ComputeEnclosedVolume(*finless), 1.0);
+  // A mesh without fins comes back as it is.
+  EXPECT_EQ(cf::WithoutFinTriangles(cube).GetPointer(), cube.GetPointer());
+}
+
+TEST(DirectedEdgeMap, FindsTheTriangleAcrossAnEdgeAndFlipsOnlyWhereTheSurfaceStaysSimple)
+{
+  // A square 0-1-2-3 in two triangles along the diagonal 0-2.
+  cf::TriangleMesh::TriangleArrayType t(2, 3);
+  t << 0, 1, 2, 0, 2, 3;
+  cf::DirectedEdgeMap edges(t);
+  EXPECT_EQ(edges.Holder(2, 0), 0);
+  EXPECT_EQ(edges.Holder(0, 2), 1);
+  EXPECT_EQ(edges.Holder(1, 0), -1) << "the square's border is open";
+  cf::TriangleMesh::IndexType g = -1, d = -1;
+  EXPECT_FALSE(edges.FlipCandidate(t, 0, 0, g, d)) << "an open edge has nothing across it";
+  ASSERT_TRUE(edges.FlipCandidate(t, 0, 2, g, d)); // edge 2 -> 0 of triangle 0
+  EXPECT_EQ(g, 1);
+  EXPECT_EQ(d, 3);
+  edges.Flip(t, 0, 2, g, d);
+  EXPECT_EQ(t.row(0), (Eigen::Matrix<cf::TriangleMesh::IndexType, 1, 3>(1, 2, 3)));
+  EXPECT_EQ(t.row(1), (Eigen::Matrix<cf::TriangleMesh::IndexType, 1, 3>(1, 3, 0)));
+  EXPECT_FALSE(edges.Contains(0, 2));
+  EXPECT_FALSE(edges.Contains(2, 0));
+  EXPECT_EQ(edges.Holder(3, 1), 0);
+  EXPECT_EQ(edges.Holder(1, 3), 1);
+
+  // On a tetrahedron every flip would make an edge that is there already.
+  cf::TriangleMesh::TriangleArrayType tetra(4, 3);
+  tetra << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  const cf::DirectedEdgeMap tetraEdges(tetra);
+  for (cf::TriangleMesh::IndexType f = 0; f < tetra.rows(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_GE(tetraEdges.Holder(tetra(f, (k + 1) % 3), tetra(f, k)), 0) << "the tetrahedron is closed";
+      EXPECT_FALSE(tetraEdges.FlipCandidate(tetra, f, k, g, d));
+    }
+  }
 }
 
 TEST(TriangleMesh, ValidateNamesTheProblem)
