@@ -1,7 +1,7 @@
 # Sanitizer and fuzzing builds (Documentation/Fuzzing.md). Included before the modules, so that every library, test
 # and program of the build is compiled the same way.
 #   CRANIOFACE_SANITIZE  AddressSanitizer + UndefinedBehaviorSanitizer, gcc or clang: the first report stops the
-#                        program (-fno-sanitize-recover), so that a test fails on it.
+#                        program (-fno-sanitize-recover; pointer-overflow through halt_on_error), so a test fails on it.
 #   CRANIOFACE_FUZZ      clang only, implies CRANIOFACE_SANITIZE: the code is also compiled with libFuzzer's coverage
 #                        (-fsanitize=fuzzer-no-link) and Testing/Fuzz links its harnesses with -fsanitize=fuzzer. The
 #                        same build runs the sanitizer suite, so CI configures and compiles once for both.
@@ -40,13 +40,14 @@ if(CRANIOFACE_FUZZ)
 endif()
 
 if(CRANIOFACE_SANITIZE)
-  set(_cf_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all)
+  # pointer-overflow alone is recoverable, so that Testing/Sanitizers/ubsan.supp can suppress it in ITK's headers;
+  # halt_on_error=1 (the driver's UBSAN_OPTIONS) still stops at any report it does not suppress.
+  set(_cf_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize-recover=pointer-overflow)
   # -O1 after the build type's -O3 (compile options come last): the stacks in the reports stay readable. Line
   # tables only: a full -g build of ITK/VTK-heavy code is several times larger, and reports need lines only.
   add_compile_options(${_cf_sanitizers} -fno-omit-frame-pointer -O1)
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    add_compile_options(-gline-tables-only
-      -fsanitize-ignorelist=${CMAKE_CURRENT_LIST_DIR}/../Testing/Sanitizers/ubsan-ignorelist.txt)
+    add_compile_options(-gline-tables-only)
   else()
     add_compile_options(-g1)
   endif()
