@@ -1,5 +1,5 @@
 # HeadPhantom: synthetic head CTs with ground truth (one subject, a cohort, the generic templates).
-cf_add_cli(HeadPhantom SOURCES HeadPhantom.cxx LIBRARIES CranioFaceCLIOptions CranioFacePhantom CranioFaceIO)
+cf_add_cli(HeadPhantom SOURCES HeadPhantom.cxx cfHeadPhantomCLIOptions.cxx LIBRARIES CranioFaceCLIOptions CranioFacePhantom CranioFaceIO)
 if(TARGET HeadPhantom)
   # Slicer-style run of one small subject. The canonical meshes come from the test cache (built by the
   # Phantom.Templates fixture, Modules/Phantom/CMakeLists.txt), so the run does not build them again.

@@ -3,24 +3,14 @@
 #include "cfCLIModule.h"
 #include "cfCLIOptionGroups.h"
 #include "cfHeadAnatomy.h"
+#include "cfHeadPhantomCLIOptions.h"
 #include "cfHeadPhantomCohortWriter.h"
 #include "cfMacro.h"
 #include "cfMeshIO.h"
 
-#include <cmath>
-#include <iomanip>
-#include <sstream>
 
 namespace
 {
-std::string
-Number(double v)
-{
-  std::ostringstream o;
-  o << std::setprecision(3) << v;
-  return o.str();
-}
-
 /** The one-subject meshes: parameter, flag, label, description. */
 struct OneSubjectMesh
 {
@@ -126,98 +116,7 @@ Describe()
     .Description("Mean head the subjects and templates are built on: real (the bone of a real skull, CC BY 3.0, and "
                  "headsq's face carried onto it; Documentation/RealHead.md) or schematic (analytic parts)");
 
-  m.Group("Scanner", "Acquisition of the CT volume");
-  m.AddDouble("spacing", "Spacing (mm)")
-    .LongFlag("spacing")
-    .Default(defaults->GetSpacing())
-    .Constraints(0.2, 10.0, 0.1)
-    .Description("Voxel spacing (in-plane, and along z unless --sliceSpacing); the field of view covers the whole "
-                 "head");
-  m.AddDouble("noiseSigma", "Noise (HU)")
-    .LongFlag("noiseSigma")
-    .Default(defaults->GetNoiseSigma())
-    .Constraints(0.0, 2000.0, 1.0)
-    .Description("Standard deviation of additive Gaussian noise");
-  m.AddDouble("blurSigma", "Blur (mm)")
-    .LongFlag("blurSigma")
-    .Default(defaults->GetBlurSigma())
-    .Constraints(0.0, 20.0, 0.1)
-    .Description("Gaussian point-spread function applied before the noise; 0 = none");
-  m.AddDouble("partialVolumeWidth", "Partial-volume width (mm)")
-    .LongFlag("partialVolumeWidth")
-    .Default(defaults->GetPartialVolumeWidth())
-    .Constraints(0.0, 20.0, 0.1)
-    .Description("Width of the linear ramp across each surface; 0 = the spacing");
-  m.AddDouble("vaultCutHeight", "Vault cut height (mm)")
-    .LongFlag("vaultCutHeight")
-    .Description("Nothing above this height (z, LPS mm; the ear canals are at 0) is scanned; unset = whole head");
-  m.AddDouble("mouthOpening", "Mouth opening (degrees)")
-    .LongFlag("mouthOpening")
-    .Constraints(-10.0, 30.0, 0.5)
-    .Description("Every subject's jaw opening about the condylar axis instead of its own (0 to 6 degrees); 0 puts "
-                 "the teeth in occlusion, a negative angle presses them together (a closed bite with no gap in the "
-                 "CT); unset = each subject's own");
-  m.AddBoolean("metalArtifacts", "Metal streaks")
-    .LongFlag("metalArtifacts")
-    .Default(defaults->GetMetalArtifacts())
-    .Description("Two amalgam fillings with streak artifacts (every subject)");
-
-  m.Group("Scanning conditions",
-          "How the head lies in the scanner and what else the CT shows (Documentation/HeadPhantom.md, \"Scanning "
-          "conditions\"); meshes and landmarks are written in the volume's (scanner) frame");
-  m.AddBoolean("clinical", "Clinical conditions")
-    .LongFlag("clinical")
-    .Default(false)
-    .Description("Preset: rotations up to " + Number(cf::HeadPhantomCohortWriter::ClinicalMaximumRotationDegrees) +
-                 " degrees and translations up to " + Number(cf::HeadPhantomCohortWriter::ClinicalMaximumTranslation) +
-                 " mm per axis, closed jaws in " + Number(cf::HeadPhantomCohortWriter::ClinicalClosedJawFraction) +
-                 " and fillings in " + Number(cf::HeadPhantomCohortWriter::ClinicalFillingFraction) +
-                 " of the subjects, head-rest and couch, vertebrae; the flags below given too override it");
-  m.AddDouble("sliceSpacing", "Slice spacing (mm)")
-    .LongFlag("sliceSpacing")
-    .Default(defaults->GetSliceSpacing())
-    .Constraints(0.0, 10.0, 0.1)
-    .Description("Spacing along z (anisotropic voxels, e.g. --spacing 0.45 --sliceSpacing 2.5); 0 = --spacing");
-  m.AddDoubleVector("rotation", "Head rotation (degrees)")
-    .LongFlag("rotation")
-    .Default(cf::cli::AsDoubleVector(defaults->GetHeadRotationDegrees()))
-    .Description("rx,ry,rz: the head's rotation about x (chin to chest), then y (ear to shoulder), then z (turning "
-                 "the face), about the point between the ear canals; added to each subject's draw");
-  m.AddDoubleVector("translation", "Head translation (mm)")
-    .LongFlag("translation")
-    .Default(cf::cli::AsDoubleVector(defaults->GetHeadTranslation()))
-    .Description("x,y,z: the head's offset in the scanner after the rotation (LPS mm); added to each subject's draw");
-  m.AddDouble("maxRotation", "Maximum rotation (degrees)")
-    .LongFlag("maxRotation")
-    .Default(defaults->GetMaximumRotationDegrees())
-    .Constraints(0.0, 180.0, 1.0)
-    .Description("Per subject, each angle drawn uniform in +-this (from the seed and the index)");
-  m.AddDouble("maxTranslation", "Maximum translation (mm)")
-    .LongFlag("maxTranslation")
-    .Default(defaults->GetMaximumTranslation())
-    .Constraints(0.0, 1000.0, 1.0)
-    .Description("Per subject, each offset drawn uniform in +-this");
-  m.AddDouble("closedJawFraction", "Closed-jaw fraction")
-    .LongFlag("closedJawFraction")
-    .Default(defaults->GetClosedJawFraction())
-    .Constraints(0.0, 1.0, 0.05)
-    .Description("This fraction of the subjects has a closed bite (teeth pressed together, mouth opening " +
-                 Number(cf::HeadPhantomCohortWriter::ClosedBiteMouthOpeningDegrees) + " degrees)");
-  m.AddDouble("fillingFraction", "Filling fraction")
-    .LongFlag("fillingFraction")
-    .Default(defaults->GetFillingFraction())
-    .Constraints(0.0, 1.0, 0.05)
-    .Description("This fraction of the subjects has two amalgam fillings with streaks");
-  m.AddBoolean("vertebrae", "Vertebrae C1-C3")
-    .LongFlag("vertebrae")
-    .Default(defaults->GetVertebrae())
-    .Description("Cervical vertebrae C1-C3 as bone, the atlas touching the occipital condyles (not in the ground "
-                 "truth)");
-  m.AddBoolean("headRest", "Head-rest and couch")
-    .LongFlag("headRest")
-    .Default(defaults->GetHeadRest())
-    .Description("A head-rest trough under the back of the head (the skin pressing into it) on a couch slab, both "
-                 "below the bone threshold");
+  cf::cli::AddHeadPhantomAcquisitionOptions(m);
 
   m.AddReturnInteger("numberOfSubjectsWritten", "Subjects written");
   m.AddReturnInteger("numberOfSubjectsSkipped", "Subjects skipped (complete from an earlier run)");
@@ -249,15 +148,6 @@ const std::pair<const char *, std::string cf::HeadPhantomSubjectFiles::*> OneSub
   { "faceTemplateMesh", &cf::HeadPhantomSubjectFiles::FaceTemplate },
   { "landmarks", &cf::HeadPhantomSubjectFiles::Landmarks },
   { "subjectDescription", &cf::HeadPhantomSubjectFiles::Description }
-};
-
-/** The scanning conditions a flag given on the command line sets over the --clinical preset. */
-const std::pair<const char *, void (cf::HeadPhantomCohortWriter::*)(double)> PresetOverrides[] = {
-  { "sliceSpacing", &cf::HeadPhantomCohortWriter::SetSliceSpacing },
-  { "maxRotation", &cf::HeadPhantomCohortWriter::SetMaximumRotationDegrees },
-  { "maxTranslation", &cf::HeadPhantomCohortWriter::SetMaximumTranslation },
-  { "closedJawFraction", &cf::HeadPhantomCohortWriter::SetClosedJawFraction },
-  { "fillingFraction", &cf::HeadPhantomCohortWriter::SetFillingFraction }
 };
 
 std::string
@@ -333,41 +223,7 @@ main(int argc, char * argv[])
     writer->SetSeed(NonNegative(ctx, "seed"));
     writer->SetFirstIndex(NonNegative(ctx, "index"));
     writer->SetNumberOfSubjects(static_cast<std::uint64_t>(ctx.GetInteger("count")));
-    writer->SetSpacing(ctx.GetDouble("spacing"));
-    writer->SetNoiseSigma(ctx.GetDouble("noiseSigma"));
-    writer->SetBlurSigma(ctx.GetDouble("blurSigma"));
-    writer->SetPartialVolumeWidth(ctx.GetDouble("partialVolumeWidth"));
-    if (ctx.IsSet("vaultCutHeight"))
-    {
-      writer->SetVaultCutHeight(ctx.GetDouble("vaultCutHeight"));
-    }
-    writer->SetMetalArtifacts(ctx.GetBoolean("metalArtifacts"));
-    if (ctx.IsSet("mouthOpening"))
-    {
-      writer->SetMouthOpeningDegrees(ctx.GetDouble("mouthOpening"));
-    }
-    if (ctx.GetBoolean("clinical"))
-    {
-      writer->SetClinicalScanningConditions();
-    }
-    // A flag given on the command line overrides the preset; without the preset its default is the writer's.
-    for (const auto & [name, set] : PresetOverrides)
-    {
-      if (ctx.WasGiven(name))
-      {
-        (writer->*set)(ctx.GetDouble(name));
-      }
-    }
-    writer->SetHeadRotationDegrees(cf::cli::GetItkVector(ctx, "rotation"));
-    writer->SetHeadTranslation(cf::cli::GetItkVector(ctx, "translation"));
-    if (ctx.GetBoolean("vertebrae"))
-    {
-      writer->SetVertebrae(true);
-    }
-    if (ctx.GetBoolean("headRest"))
-    {
-      writer->SetHeadRest(true);
-    }
+    cf::cli::ApplyHeadPhantomAcquisitionOptions(ctx, *writer);
     writer->SetMeshExtension(meshExtension);
     writer->CheckParameters();
     if (oneSubject)

@@ -121,63 +121,84 @@ public:
   itkSetMacro(NumberOfSubjects, std::uint64_t);
   itkGetConstMacro(NumberOfSubjects, std::uint64_t);
 
-  /** Isotropic voxel spacing (mm, > 0; default 1). */
-  itkSetMacro(Spacing, double);
-  itkGetConstMacro(Spacing, double);
-  /** Gaussian noise (HU, >= 0; default 0). */
-  itkSetMacro(NoiseSigma, double);
-  itkGetConstMacro(NoiseSigma, double);
-  /** Standard deviation (mm, >= 0; default 0 = none) of the Gaussian point-spread function. */
-  itkSetMacro(BlurSigma, double);
-  itkGetConstMacro(BlurSigma, double);
-  /** Partial-volume ramp width (mm, >= 0; 0 = the spacing). */
-  itkSetMacro(PartialVolumeWidth, double);
-  itkGetConstMacro(PartialVolumeWidth, double);
-  /** Nothing above this height (z, mm) is scanned; +infinity (default) = whole head. */
-  itkSetMacro(VaultCutHeight, double);
-  itkGetConstMacro(VaultCutHeight, double);
-  itkSetMacro(MetalArtifacts, bool);
-  itkGetConstMacro(MetalArtifacts, bool);
+  /** How every CT of the cohort is acquired: the scanner (HeadPhantomImageSource's parameters plus BlurSigma) and
+   * the scanning conditions (SliceSpacing onwards; all off by default). One struct so that a caller (the HeadPhantom
+   * CLI) declares, defaults and applies them together; the setters below set one field each. */
+  struct AcquisitionSettings
+  {
+    double Spacing{ 1.0 };            ///< isotropic voxel spacing (mm, > 0)
+    double NoiseSigma{ 0.0 };         ///< Gaussian noise (HU, >= 0)
+    double BlurSigma{ 0.0 };          ///< standard deviation (mm, >= 0; 0 = none) of the Gaussian point-spread function
+    double PartialVolumeWidth{ 0.0 }; ///< partial-volume ramp width (mm, >= 0; 0 = the spacing)
+    /** Nothing above this height (z, mm) is scanned; +infinity = whole head. */
+    double VaultCutHeight{ std::numeric_limits<double>::infinity() };
+    /** Every subject's mouth opening in degrees instead of its own (HeadPhantomSubject::SetMouthOpeningDegrees; 0 or
+     * less: a closed bite); NaN keeps each subject's. */
+    double MouthOpeningDegrees{ std::numeric_limits<double>::quiet_NaN() };
+    bool   MetalArtifacts{ false };
+    /** Slice spacing (mm along z; > 0, or 0 for Spacing): anisotropic voxels Spacing x Spacing x SliceSpacing, as
+     * clinical CTs have. */
+    double SliceSpacing{ 0.0 };
+    /** The head pose every subject starts from (degrees about x, y, z, HeadPhantomScannerPose; mm). */
+    VectorType HeadRotationDegrees{ 0.0 };
+    VectorType HeadTranslation{ 0.0 };
+    double     MaximumRotationDegrees{ 0.0 }; ///< per subject, each angle is drawn uniform in +- this (0-180)
+    double     MaximumTranslation{ 0.0 };     ///< per subject, each offset is drawn uniform in +- this (mm, >= 0)
+    /** The fraction of subjects (0-1) rendered with a closed bite, ClosedBiteMouthOpeningDegrees. */
+    double ClosedJawFraction{ 0.0 };
+    /** The fraction of subjects (0-1) with two amalgam fillings and their streaks (all with MetalArtifacts on). */
+    double FillingFraction{ 0.0 };
+    bool   Vertebrae{ false }; ///< cervical vertebrae C1-C3 in every volume
+    bool   HeadRest{ false };  ///< head-rest and couch in every volume
+  };
+  /** All the acquisition settings at once (checked by CheckParameters, as the single setters). */
+  void
+  SetAcquisition(const AcquisitionSettings & settings);
+  const AcquisitionSettings &
+  GetAcquisition() const
+  {
+    return m_Acquisition;
+  }
+
+// One acquisition field: Set (Modified() when it changes) and Get.
+#define cfAcquisitionSetGetMacro(name, type)                                                                           \
+  void Set##name(type value)                                                                                           \
+  {                                                                                                                    \
+    if (!(m_Acquisition.name == value))                                                                                \
+    {                                                                                                                  \
+      m_Acquisition.name = value;                                                                                      \
+      this->Modified();                                                                                                \
+    }                                                                                                                  \
+  }                                                                                                                    \
+  type Get##name() const                                                                                               \
+  {                                                                                                                    \
+    return m_Acquisition.name;                                                                                         \
+  }
+  cfAcquisitionSetGetMacro(Spacing, double);
+  cfAcquisitionSetGetMacro(NoiseSigma, double);
+  cfAcquisitionSetGetMacro(BlurSigma, double);
+  cfAcquisitionSetGetMacro(PartialVolumeWidth, double);
+  cfAcquisitionSetGetMacro(VaultCutHeight, double);
+  cfAcquisitionSetGetMacro(MetalArtifacts, bool);
   itkBooleanMacro(MetalArtifacts);
+  cfAcquisitionSetGetMacro(MouthOpeningDegrees, double);
+  cfAcquisitionSetGetMacro(SliceSpacing, double);
+  cfAcquisitionSetGetMacro(HeadRotationDegrees, VectorType);
+  cfAcquisitionSetGetMacro(HeadTranslation, VectorType);
+  cfAcquisitionSetGetMacro(MaximumRotationDegrees, double);
+  cfAcquisitionSetGetMacro(MaximumTranslation, double);
+  cfAcquisitionSetGetMacro(ClosedJawFraction, double);
+  cfAcquisitionSetGetMacro(FillingFraction, double);
+  cfAcquisitionSetGetMacro(Vertebrae, bool);
+  itkBooleanMacro(Vertebrae);
+  cfAcquisitionSetGetMacro(HeadRest, bool);
+  itkBooleanMacro(HeadRest);
+#undef cfAcquisitionSetGetMacro
+
   /** Subject `index` of the seed as the writer renders it (with the mouth opening override, if any, or its closed
    * bite, and its vertebrae). */
   HeadPhantomSubject
   MakeSubject(std::uint64_t index) const;
-  /** Every subject's mouth opening in degrees instead of its own (HeadPhantomSubject::SetMouthOpeningDegrees; 0 or
-   * less: a closed bite); NaN (default) keeps each subject's. */
-  itkSetMacro(MouthOpeningDegrees, double);
-  itkGetConstMacro(MouthOpeningDegrees, double);
-
-  /** Slice spacing (mm along z; > 0, or 0, the default, for Spacing): anisotropic voxels Spacing x Spacing x
-   * SliceSpacing, as clinical CTs have. */
-  itkSetMacro(SliceSpacing, double);
-  itkGetConstMacro(SliceSpacing, double);
-  /** The head pose every subject starts from (degrees about x, y, z, HeadPhantomScannerPose; mm); zeros by default. */
-  itkSetMacro(HeadRotationDegrees, VectorType);
-  itkGetConstMacro(HeadRotationDegrees, VectorType);
-  itkSetMacro(HeadTranslation, VectorType);
-  itkGetConstMacro(HeadTranslation, VectorType);
-  /** Per subject, each angle is drawn uniform in +- this (degrees, 0-180; default 0). */
-  itkSetMacro(MaximumRotationDegrees, double);
-  itkGetConstMacro(MaximumRotationDegrees, double);
-  /** Per subject, each translation component is drawn uniform in +- this (mm, >= 0; default 0). */
-  itkSetMacro(MaximumTranslation, double);
-  itkGetConstMacro(MaximumTranslation, double);
-  /** The fraction of subjects (0-1; default 0) rendered with a closed bite, ClosedBiteMouthOpeningDegrees. */
-  itkSetMacro(ClosedJawFraction, double);
-  itkGetConstMacro(ClosedJawFraction, double);
-  /** The fraction of subjects (0-1; default 0) with two amalgam fillings and their streaks (all with
-   * MetalArtifacts on). */
-  itkSetMacro(FillingFraction, double);
-  itkGetConstMacro(FillingFraction, double);
-  /** Cervical vertebrae C1-C3 in every volume (default off). */
-  itkSetMacro(Vertebrae, bool);
-  itkGetConstMacro(Vertebrae, bool);
-  itkBooleanMacro(Vertebrae);
-  /** Head-rest and couch in every volume (default off). */
-  itkSetMacro(HeadRest, bool);
-  itkGetConstMacro(HeadRest, bool);
-  itkBooleanMacro(HeadRest);
 
   /** The mouth opening of a closed bite (HeadPhantomSubject::SetMouthOpeningDegrees: teeth pressed together). */
   static constexpr double ClosedBiteMouthOpeningDegrees = -2.0;
@@ -294,22 +315,7 @@ private:
   std::uint64_t              m_Seed{ 0 };
   std::uint64_t              m_FirstIndex{ 0 };
   std::uint64_t              m_NumberOfSubjects{ 1 };
-  double                     m_Spacing{ 1.0 };
-  double                     m_NoiseSigma{ 0.0 };
-  double                     m_BlurSigma{ 0.0 };
-  double                     m_PartialVolumeWidth{ 0.0 };
-  double                     m_VaultCutHeight{ std::numeric_limits<double>::infinity() };
-  double                     m_MouthOpeningDegrees{ std::numeric_limits<double>::quiet_NaN() };
-  bool                       m_MetalArtifacts{ false };
-  double                     m_SliceSpacing{ 0.0 };
-  itk::Vector<double, 3>     m_HeadRotationDegrees{ 0.0 };
-  itk::Vector<double, 3>     m_HeadTranslation{ 0.0 };
-  double                     m_MaximumRotationDegrees{ 0.0 };
-  double                     m_MaximumTranslation{ 0.0 };
-  double                     m_ClosedJawFraction{ 0.0 };
-  double                     m_FillingFraction{ 0.0 };
-  bool                       m_Vertebrae{ false };
-  bool                       m_HeadRest{ false };
+  AcquisitionSettings        m_Acquisition;
   VolumeFormatEnum           m_VolumeFormat{ VolumeFormatEnum::NRRD };
   bool                       m_FullResolutionMeshes{ true };
   std::string                m_MeshExtension{ ".vtk" };

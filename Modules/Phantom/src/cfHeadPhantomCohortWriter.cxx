@@ -136,60 +136,62 @@ HeadPhantomCohortWriter::SubjectFolderName(std::uint64_t index)
 void
 HeadPhantomCohortWriter::CheckParameters() const
 {
-  if (!(m_Spacing > 0.0) || !std::isfinite(m_Spacing))
+  if (!(m_Acquisition.Spacing > 0.0) || !std::isfinite(m_Acquisition.Spacing))
   {
-    cfThrowMacro("spacing: must be a positive number of mm, got " << m_Spacing);
+    cfThrowMacro("spacing: must be a positive number of mm, got " << m_Acquisition.Spacing);
   }
-  if (m_Spacing < 0.2)
+  if (m_Acquisition.Spacing < 0.2)
   {
-    cfThrowMacro("spacing: " << m_Spacing << " mm would need over 2 G voxels for a head; use 0.2 mm or more");
+    cfThrowMacro("spacing: " << m_Acquisition.Spacing
+                             << " mm would need over 2 G voxels for a head; use 0.2 mm or more");
   }
-  if (!(m_NoiseSigma >= 0.0) || !std::isfinite(m_NoiseSigma))
+  if (!(m_Acquisition.NoiseSigma >= 0.0) || !std::isfinite(m_Acquisition.NoiseSigma))
   {
-    cfThrowMacro("noiseSigma: must be zero or positive (HU), got " << m_NoiseSigma);
+    cfThrowMacro("noiseSigma: must be zero or positive (HU), got " << m_Acquisition.NoiseSigma);
   }
-  if (!(m_BlurSigma >= 0.0) || !std::isfinite(m_BlurSigma))
+  if (!(m_Acquisition.BlurSigma >= 0.0) || !std::isfinite(m_Acquisition.BlurSigma))
   {
-    cfThrowMacro("blurSigma: must be zero or positive (mm), got " << m_BlurSigma);
+    cfThrowMacro("blurSigma: must be zero or positive (mm), got " << m_Acquisition.BlurSigma);
   }
-  if (!(m_PartialVolumeWidth >= 0.0) || !std::isfinite(m_PartialVolumeWidth))
+  if (!(m_Acquisition.PartialVolumeWidth >= 0.0) || !std::isfinite(m_Acquisition.PartialVolumeWidth))
   {
-    cfThrowMacro("partialVolumeWidth: must be zero or positive (mm), got " << m_PartialVolumeWidth);
+    cfThrowMacro("partialVolumeWidth: must be zero or positive (mm), got " << m_Acquisition.PartialVolumeWidth);
   }
-  if (std::isnan(m_VaultCutHeight))
+  if (std::isnan(m_Acquisition.VaultCutHeight))
   {
     cfThrowMacro("vaultCutHeight: not a number");
   }
-  if (!(m_SliceSpacing >= 0.0) || !std::isfinite(m_SliceSpacing) || (m_SliceSpacing > 0.0 && m_SliceSpacing < 0.2))
+  if (!(m_Acquisition.SliceSpacing >= 0.0) || !std::isfinite(m_Acquisition.SliceSpacing) ||
+      (m_Acquisition.SliceSpacing > 0.0 && m_Acquisition.SliceSpacing < 0.2))
   {
-    cfThrowMacro("sliceSpacing: must be 0 (the spacing) or at least 0.2 mm, got " << m_SliceSpacing);
+    cfThrowMacro("sliceSpacing: must be 0 (the spacing) or at least 0.2 mm, got " << m_Acquisition.SliceSpacing);
   }
   for (unsigned int i = 0; i < 3; ++i)
   {
-    if (!std::isfinite(m_HeadRotationDegrees[i]))
+    if (!std::isfinite(m_Acquisition.HeadRotationDegrees[i]))
     {
-      cfThrowMacro("rotation: must be three finite angles (degrees), got " << m_HeadRotationDegrees);
+      cfThrowMacro("rotation: must be three finite angles (degrees), got " << m_Acquisition.HeadRotationDegrees);
     }
-    if (!std::isfinite(m_HeadTranslation[i]))
+    if (!std::isfinite(m_Acquisition.HeadTranslation[i]))
     {
-      cfThrowMacro("translation: must be three finite offsets (mm), got " << m_HeadTranslation);
+      cfThrowMacro("translation: must be three finite offsets (mm), got " << m_Acquisition.HeadTranslation);
     }
   }
-  if (!(m_MaximumRotationDegrees >= 0.0 && m_MaximumRotationDegrees <= 180.0))
+  if (!(m_Acquisition.MaximumRotationDegrees >= 0.0 && m_Acquisition.MaximumRotationDegrees <= 180.0))
   {
-    cfThrowMacro("maxRotation: must lie within 0 to 180 degrees, got " << m_MaximumRotationDegrees);
+    cfThrowMacro("maxRotation: must lie within 0 to 180 degrees, got " << m_Acquisition.MaximumRotationDegrees);
   }
-  if (!(m_MaximumTranslation >= 0.0) || !std::isfinite(m_MaximumTranslation))
+  if (!(m_Acquisition.MaximumTranslation >= 0.0) || !std::isfinite(m_Acquisition.MaximumTranslation))
   {
-    cfThrowMacro("maxTranslation: must be zero or positive (mm), got " << m_MaximumTranslation);
+    cfThrowMacro("maxTranslation: must be zero or positive (mm), got " << m_Acquisition.MaximumTranslation);
   }
-  if (!(m_ClosedJawFraction >= 0.0 && m_ClosedJawFraction <= 1.0))
+  if (!(m_Acquisition.ClosedJawFraction >= 0.0 && m_Acquisition.ClosedJawFraction <= 1.0))
   {
-    cfThrowMacro("closedJawFraction: must lie within 0 to 1, got " << m_ClosedJawFraction);
+    cfThrowMacro("closedJawFraction: must lie within 0 to 1, got " << m_Acquisition.ClosedJawFraction);
   }
-  if (!(m_FillingFraction >= 0.0 && m_FillingFraction <= 1.0))
+  if (!(m_Acquisition.FillingFraction >= 0.0 && m_Acquisition.FillingFraction <= 1.0))
   {
-    cfThrowMacro("fillingFraction: must lie within 0 to 1, got " << m_FillingFraction);
+    cfThrowMacro("fillingFraction: must lie within 0 to 1, got " << m_Acquisition.FillingFraction);
   }
   if (m_NumberOfSubjects == 0)
   {
@@ -223,13 +225,21 @@ HeadPhantomCohortWriter::SetClinicalScanningConditions()
   this->SetVertebrae(true);
 }
 
+void
+HeadPhantomCohortWriter::SetAcquisition(const AcquisitionSettings & settings)
+{
+  m_Acquisition = settings;
+  this->Modified();
+}
+
 bool
 HeadPhantomCohortWriter::HasScanningConditions() const
 {
   const itk::Vector<double, 3> zero(0.0);
-  return m_HeadRotationDegrees != zero || m_HeadTranslation != zero || m_MaximumRotationDegrees > 0.0 ||
-         m_MaximumTranslation > 0.0 || m_ClosedJawFraction > 0.0 || m_FillingFraction > 0.0 || m_Vertebrae ||
-         m_HeadRest || m_SliceSpacing > 0.0;
+  return m_Acquisition.HeadRotationDegrees != zero || m_Acquisition.HeadTranslation != zero ||
+         m_Acquisition.MaximumRotationDegrees > 0.0 || m_Acquisition.MaximumTranslation > 0.0 ||
+         m_Acquisition.ClosedJawFraction > 0.0 || m_Acquisition.FillingFraction > 0.0 || m_Acquisition.Vertebrae ||
+         m_Acquisition.HeadRest || m_Acquisition.SliceSpacing > 0.0;
 }
 
 HeadPhantomCohortWriter::ScanningConditions
@@ -243,10 +253,12 @@ HeadPhantomCohortWriter::GetScanningConditions(std::uint64_t index) const
   for (int i = 0; i < 3; ++i)
   {
     c.Pose.RotationDegrees[i] =
-      m_HeadRotationDegrees[i] +
-      (m_MaximumRotationDegrees > 0.0 ? m_MaximumRotationDegrees * (2.0 * uniform(1 + i) - 1.0) : 0.0);
+      m_Acquisition.HeadRotationDegrees[i] + (m_Acquisition.MaximumRotationDegrees > 0.0
+                                                ? m_Acquisition.MaximumRotationDegrees * (2.0 * uniform(1 + i) - 1.0)
+                                                : 0.0);
     c.Pose.Translation[i] =
-      m_HeadTranslation[i] + (m_MaximumTranslation > 0.0 ? m_MaximumTranslation * (2.0 * uniform(4 + i) - 1.0) : 0.0);
+      m_Acquisition.HeadTranslation[i] +
+      (m_Acquisition.MaximumTranslation > 0.0 ? m_Acquisition.MaximumTranslation * (2.0 * uniform(4 + i) - 1.0) : 0.0);
   }
   // Low-discrepancy fractions: frac(u + index * alpha) < fraction, u from the seed, alpha irrational (the golden
   // ratio's and sqrt(2)'s fractional parts, so that the two conditions are not correlated).
@@ -255,10 +267,10 @@ HeadPhantomCohortWriter::GetScanningConditions(std::uint64_t index) const
     const double t = std::fmod(u + std::fmod(static_cast<double>(index) * alpha, 1.0), 1.0);
     return t < fraction;
   };
-  c.ClosedBite = share(11, 0.6180339887498949, index, m_ClosedJawFraction);
-  c.Fillings = m_MetalArtifacts || share(12, 0.4142135623730950, index, m_FillingFraction);
-  c.Vertebrae = m_Vertebrae;
-  c.HeadRest = m_HeadRest;
+  c.ClosedBite = share(11, 0.6180339887498949, index, m_Acquisition.ClosedJawFraction);
+  c.Fillings = m_Acquisition.MetalArtifacts || share(12, 0.4142135623730950, index, m_Acquisition.FillingFraction);
+  c.Vertebrae = m_Acquisition.Vertebrae;
+  c.HeadRest = m_Acquisition.HeadRest;
   return c;
 }
 
@@ -271,9 +283,9 @@ HeadPhantomCohortWriter::MakeSubject(std::uint64_t index) const
   {
     subject.SetMouthOpeningDegrees(ClosedBiteMouthOpeningDegrees);
   }
-  else if (!std::isnan(m_MouthOpeningDegrees))
+  else if (!std::isnan(m_Acquisition.MouthOpeningDegrees))
   {
-    subject.SetMouthOpeningDegrees(m_MouthOpeningDegrees);
+    subject.SetMouthOpeningDegrees(m_Acquisition.MouthOpeningDegrees);
   }
   subject.SetVertebrae(c.Vertebrae);
   return subject;
@@ -296,23 +308,24 @@ HeadPhantomCohortWriter::RenderVolume(std::uint64_t index, float progressStart, 
   source->SetSeed(m_Seed);
   source->SetSubjectIndex(index);
   HeadPhantomImageSource::SpacingType spacing;
-  spacing.Fill(m_Spacing);
-  if (m_SliceSpacing > 0.0)
+  spacing.Fill(m_Acquisition.Spacing);
+  if (m_Acquisition.SliceSpacing > 0.0)
   {
-    spacing[2] = m_SliceSpacing;
+    spacing[2] = m_Acquisition.SliceSpacing;
   }
   source->SetSpacing(spacing);
-  source->SetPartialVolumeWidth(m_PartialVolumeWidth);
-  source->SetVaultCutHeight(m_VaultCutHeight);
+  source->SetPartialVolumeWidth(m_Acquisition.PartialVolumeWidth);
+  source->SetVaultCutHeight(m_Acquisition.VaultCutHeight);
   source->SetMetalArtifacts(conditions.Fillings);
-  source->SetMouthOpeningDegrees(conditions.ClosedBite ? ClosedBiteMouthOpeningDegrees : m_MouthOpeningDegrees);
+  source->SetMouthOpeningDegrees(conditions.ClosedBite ? ClosedBiteMouthOpeningDegrees
+                                                       : m_Acquisition.MouthOpeningDegrees);
   source->SetHeadPose(conditions.Pose);
   source->SetVertebrae(conditions.Vertebrae);
   source->SetHeadRest(conditions.HeadRest);
   // With blur the noise is added after it (own generator), as the detector noise of a real scanner is not
   // blurred by the focal spot.
-  const bool blur = m_BlurSigma > 0.0;
-  source->SetNoiseSigma(blur ? 0.0 : m_NoiseSigma);
+  const bool blur = m_Acquisition.BlurSigma > 0.0;
+  source->SetNoiseSigma(blur ? 0.0 : m_Acquisition.NoiseSigma);
   const float renderEnd = blur ? progressStart + 0.8f * (progressEnd - progressStart) : progressEnd;
   source->AddObserver(itk::ProgressEvent(), [this, &source, progressStart, renderEnd](const itk::EventObject &) {
     this->UpdateProgress(progressStart + (renderEnd - progressStart) * source->GetProgress());
@@ -332,13 +345,13 @@ HeadPhantomCohortWriter::RenderVolume(std::uint64_t index, float progressStart, 
   using BlurType = itk::SmoothingRecursiveGaussianImageFilter<ImageType, ImageType>;
   auto smoother = BlurType::New();
   smoother->SetInput(image);
-  smoother->SetSigma(m_BlurSigma);
+  smoother->SetSigma(m_Acquisition.BlurSigma);
   smoother->Update();
   ImageType::Pointer blurred = smoother->GetOutput();
   blurred->DisconnectPipeline();
   this->UpdateProgress(progressStart + 0.9f * (progressEnd - progressStart));
 
-  if (m_NoiseSigma > 0.0)
+  if (m_Acquisition.NoiseSigma > 0.0)
   {
     // Counter-based (keyed by seed, subject and voxel), so the values do not depend on the thread count.
     const std::uint64_t key = SplitMix64(SplitMix64(m_Seed ^ 0x626c75726e6f6973ULL) ^ index);
@@ -352,7 +365,7 @@ HeadPhantomCohortWriter::RenderVolume(std::uint64_t index, float progressStart, 
       }
       const std::uint64_t h = SplitMix64(key ^ (2 * i));
       const double g = std::sqrt(-2.0 * std::log(Uniform(h))) * std::cos(6.283185307179586 * Uniform(SplitMix64(h)));
-      const double x = std::round(v[i] + m_NoiseSigma * g);
+      const double x = std::round(v[i] + m_Acquisition.NoiseSigma * g);
       v[i] = static_cast<short>(std::clamp(x, -32768.0, 32767.0));
     }
   }
@@ -379,29 +392,33 @@ std::string
 HeadPhantomCohortWriter::ScannerDescription() const
 {
   nlohmann::json s;
-  s["spacing"] = m_Spacing;
-  s["noiseSigma"] = m_NoiseSigma;
-  s["blurSigma"] = m_BlurSigma;
-  s["partialVolumeWidth"] = m_PartialVolumeWidth;
-  s["vaultCutHeight"] = Number(m_VaultCutHeight);
-  s["metalArtifacts"] = m_MetalArtifacts;
-  if (!std::isnan(m_MouthOpeningDegrees))
+  s["spacing"] = m_Acquisition.Spacing;
+  s["noiseSigma"] = m_Acquisition.NoiseSigma;
+  s["blurSigma"] = m_Acquisition.BlurSigma;
+  s["partialVolumeWidth"] = m_Acquisition.PartialVolumeWidth;
+  s["vaultCutHeight"] = Number(m_Acquisition.VaultCutHeight);
+  s["metalArtifacts"] = m_Acquisition.MetalArtifacts;
+  if (!std::isnan(m_Acquisition.MouthOpeningDegrees))
   {
-    s["mouthOpeningDegrees"] = m_MouthOpeningDegrees;
+    s["mouthOpeningDegrees"] = m_Acquisition.MouthOpeningDegrees;
   }
   // The scanning conditions only when asked for, so that a cohort without them has the description it always had.
   if (this->HasScanningConditions())
   {
     nlohmann::json c;
-    c["sliceSpacing"] = m_SliceSpacing;
-    c["headRotationDegrees"] = { m_HeadRotationDegrees[0], m_HeadRotationDegrees[1], m_HeadRotationDegrees[2] };
-    c["headTranslation"] = { m_HeadTranslation[0], m_HeadTranslation[1], m_HeadTranslation[2] };
-    c["maximumRotationDegrees"] = m_MaximumRotationDegrees;
-    c["maximumTranslation"] = m_MaximumTranslation;
-    c["closedJawFraction"] = m_ClosedJawFraction;
-    c["fillingFraction"] = m_FillingFraction;
-    c["vertebrae"] = m_Vertebrae;
-    c["headRest"] = m_HeadRest;
+    c["sliceSpacing"] = m_Acquisition.SliceSpacing;
+    c["headRotationDegrees"] = { m_Acquisition.HeadRotationDegrees[0],
+                                 m_Acquisition.HeadRotationDegrees[1],
+                                 m_Acquisition.HeadRotationDegrees[2] };
+    c["headTranslation"] = { m_Acquisition.HeadTranslation[0],
+                             m_Acquisition.HeadTranslation[1],
+                             m_Acquisition.HeadTranslation[2] };
+    c["maximumRotationDegrees"] = m_Acquisition.MaximumRotationDegrees;
+    c["maximumTranslation"] = m_Acquisition.MaximumTranslation;
+    c["closedJawFraction"] = m_Acquisition.ClosedJawFraction;
+    c["fillingFraction"] = m_Acquisition.FillingFraction;
+    c["vertebrae"] = m_Acquisition.Vertebrae;
+    c["headRest"] = m_Acquisition.HeadRest;
     s["scanningConditions"] = c;
   }
   s["volumeFormat"] = m_VolumeFormat == VolumeFormatEnum::DICOM ? "dicom" : "nrrd";
@@ -782,22 +799,22 @@ HeadPhantomCohortWriter::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "Seed: " << m_Seed << '\n';
   os << indent << "FirstIndex: " << m_FirstIndex << '\n';
   os << indent << "NumberOfSubjects: " << m_NumberOfSubjects << '\n';
-  os << indent << "Spacing: " << m_Spacing << '\n';
-  os << indent << "NoiseSigma: " << m_NoiseSigma << '\n';
-  os << indent << "BlurSigma: " << m_BlurSigma << '\n';
-  os << indent << "PartialVolumeWidth: " << m_PartialVolumeWidth << '\n';
-  os << indent << "VaultCutHeight: " << m_VaultCutHeight << '\n';
-  os << indent << "MetalArtifacts: " << m_MetalArtifacts << '\n';
-  os << indent << "MouthOpeningDegrees: " << m_MouthOpeningDegrees << '\n';
-  os << indent << "SliceSpacing: " << m_SliceSpacing << '\n';
-  os << indent << "HeadRotationDegrees: " << m_HeadRotationDegrees << '\n';
-  os << indent << "HeadTranslation: " << m_HeadTranslation << '\n';
-  os << indent << "MaximumRotationDegrees: " << m_MaximumRotationDegrees << '\n';
-  os << indent << "MaximumTranslation: " << m_MaximumTranslation << '\n';
-  os << indent << "ClosedJawFraction: " << m_ClosedJawFraction << '\n';
-  os << indent << "FillingFraction: " << m_FillingFraction << '\n';
-  os << indent << "Vertebrae: " << m_Vertebrae << '\n';
-  os << indent << "HeadRest: " << m_HeadRest << '\n';
+  os << indent << "Spacing: " << m_Acquisition.Spacing << '\n';
+  os << indent << "NoiseSigma: " << m_Acquisition.NoiseSigma << '\n';
+  os << indent << "BlurSigma: " << m_Acquisition.BlurSigma << '\n';
+  os << indent << "PartialVolumeWidth: " << m_Acquisition.PartialVolumeWidth << '\n';
+  os << indent << "VaultCutHeight: " << m_Acquisition.VaultCutHeight << '\n';
+  os << indent << "MetalArtifacts: " << m_Acquisition.MetalArtifacts << '\n';
+  os << indent << "MouthOpeningDegrees: " << m_Acquisition.MouthOpeningDegrees << '\n';
+  os << indent << "SliceSpacing: " << m_Acquisition.SliceSpacing << '\n';
+  os << indent << "HeadRotationDegrees: " << m_Acquisition.HeadRotationDegrees << '\n';
+  os << indent << "HeadTranslation: " << m_Acquisition.HeadTranslation << '\n';
+  os << indent << "MaximumRotationDegrees: " << m_Acquisition.MaximumRotationDegrees << '\n';
+  os << indent << "MaximumTranslation: " << m_Acquisition.MaximumTranslation << '\n';
+  os << indent << "ClosedJawFraction: " << m_Acquisition.ClosedJawFraction << '\n';
+  os << indent << "FillingFraction: " << m_Acquisition.FillingFraction << '\n';
+  os << indent << "Vertebrae: " << m_Acquisition.Vertebrae << '\n';
+  os << indent << "HeadRest: " << m_Acquisition.HeadRest << '\n';
   os << indent << "VolumeFormat: " << (m_VolumeFormat == VolumeFormatEnum::DICOM ? "DICOM" : "NRRD") << '\n';
   os << indent << "FullResolutionMeshes: " << m_FullResolutionMeshes << '\n';
   os << indent << "MeshExtension: " << m_MeshExtension << '\n';
