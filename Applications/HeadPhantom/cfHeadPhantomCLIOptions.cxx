@@ -17,48 +17,58 @@ namespace
 using Settings = HeadPhantomCohortWriter::AcquisitionSettings;
 using Field = std::variant<double Settings::*, bool Settings::*, HeadPhantomCohortWriter::VectorType Settings::*>;
 
-/** Each flag and the field it sets. */
-const std::pair<const char *, Field> Fields[] = { { "spacing", &Settings::Spacing },
-                                                  { "noiseSigma", &Settings::NoiseSigma },
-                                                  { "blurSigma", &Settings::BlurSigma },
-                                                  { "partialVolumeWidth", &Settings::PartialVolumeWidth },
-                                                  { "vaultCutHeight", &Settings::VaultCutHeight },
-                                                  { "mouthOpening", &Settings::MouthOpeningDegrees },
-                                                  { "metalArtifacts", &Settings::MetalArtifacts },
-                                                  { "sliceSpacing", &Settings::SliceSpacing },
-                                                  { "rotation", &Settings::HeadRotationDegrees },
-                                                  { "translation", &Settings::HeadTranslation },
-                                                  { "maxRotation", &Settings::MaximumRotationDegrees },
-                                                  { "maxTranslation", &Settings::MaximumTranslation },
-                                                  { "closedJawFraction", &Settings::ClosedJawFraction },
-                                                  { "fillingFraction", &Settings::FillingFraction },
-                                                  { "vertebrae", &Settings::Vertebrae },
-                                                  { "headRest", &Settings::HeadRest } };
+/** Each flag, the field it sets and its range (none when Step is 0). */
+struct Flag
+{
+  const char * Name;
+  Field        Member;
+  double       Minimum = 0.0, Maximum = 0.0, Step = 0.0;
+};
+const Flag Flags[] = { { "spacing", &Settings::Spacing, 0.2, 10.0, 0.1 },
+                       { "noiseSigma", &Settings::NoiseSigma, 0.0, 2000.0, 1.0 },
+                       { "blurSigma", &Settings::BlurSigma, 0.0, 20.0, 0.1 },
+                       { "partialVolumeWidth", &Settings::PartialVolumeWidth, 0.0, 20.0, 0.1 },
+                       { "vaultCutHeight", &Settings::VaultCutHeight },
+                       { "mouthOpening", &Settings::MouthOpeningDegrees, -10.0, 30.0, 0.5 },
+                       { "metalArtifacts", &Settings::MetalArtifacts },
+                       { "sliceSpacing", &Settings::SliceSpacing, 0.0, 10.0, 0.1 },
+                       { "rotation", &Settings::HeadRotationDegrees },
+                       { "translation", &Settings::HeadTranslation },
+                       { "maxRotation", &Settings::MaximumRotationDegrees, 0.0, 180.0, 1.0 },
+                       { "maxTranslation", &Settings::MaximumTranslation, 0.0, 1000.0, 1.0 },
+                       { "closedJawFraction", &Settings::ClosedJawFraction, 0.0, 1.0, 0.05 },
+                       { "fillingFraction", &Settings::FillingFraction, 0.0, 1.0, 0.05 },
+                       { "vertebrae", &Settings::Vertebrae },
+                       { "headRest", &Settings::HeadRest } };
 
-/** The flag `name` of its field's kind, its default the field's (none when not finite: "unset"). */
+/** The flag `name` of its field's kind with its range, its default the field's (none when not finite: "unset"). */
 ParameterDescription &
 Add(ModuleDescription & m, const char * name, const char * label)
 {
   const Settings defaults;
-  for (const auto & [flag, field] : Fields)
+  for (const Flag & flag : Flags)
   {
-    if (std::string(flag) != name)
+    if (std::string(flag.Name) != name)
     {
       continue;
     }
-    if (const auto f = std::get_if<double Settings::*>(&field))
+    if (const auto f = std::get_if<bool Settings::*>(&flag.Member))
     {
-      auto & p = m.AddDouble(name, label).LongFlag(name);
-      return std::isfinite(defaults.**f) ? p.Default(defaults.**f) : p;
+      return m.AddBoolean(name, label).LongFlag(name).Default(defaults.*(*f));
     }
-    if (const auto f = std::get_if<bool Settings::*>(&field))
+    if (const auto f = std::get_if<HeadPhantomCohortWriter::VectorType Settings::*>(&flag.Member))
     {
-      return m.AddBoolean(name, label).LongFlag(name).Default(defaults.**f);
+      return m.AddDoubleVector(name, label).LongFlag(name).Default(AsDoubleVector(defaults.*(*f)));
     }
-    const auto f = std::get<HeadPhantomCohortWriter::VectorType Settings::*>(field);
-    return m.AddDoubleVector(name, label).LongFlag(name).Default(AsDoubleVector(defaults.*f));
+    const double value = defaults.*std::get<double Settings::*>(flag.Member);
+    auto &       p = m.AddDouble(name, label).LongFlag(name);
+    if (std::isfinite(value))
+    {
+      p.Default(value);
+    }
+    return flag.Step > 0.0 ? p.Constraints(flag.Minimum, flag.Maximum, flag.Step) : p;
   }
-  cfThrowMacro("HeadPhantom: no acquisition field for --" << name);
+  cfThrowMacro("no acquisition field for --" << name);
 }
 
 std::string
@@ -76,22 +86,15 @@ AddHeadPhantomAcquisitionOptions(ModuleDescription & m)
   using Writer = HeadPhantomCohortWriter;
   m.Group("Scanner", "Acquisition of the CT volume");
   Add(m, "spacing", "Spacing (mm)")
-    .Constraints(0.2, 10.0, 0.1)
     .Description("Voxel spacing (in-plane, and along z unless --sliceSpacing); the field of view covers the whole "
                  "head");
-  Add(m, "noiseSigma", "Noise (HU)")
-    .Constraints(0.0, 2000.0, 1.0)
-    .Description("Standard deviation of additive Gaussian noise");
-  Add(m, "blurSigma", "Blur (mm)")
-    .Constraints(0.0, 20.0, 0.1)
-    .Description("Gaussian point-spread function applied before the noise; 0 = none");
+  Add(m, "noiseSigma", "Noise (HU)").Description("Standard deviation of additive Gaussian noise");
+  Add(m, "blurSigma", "Blur (mm)").Description("Gaussian point-spread function applied before the noise; 0 = none");
   Add(m, "partialVolumeWidth", "Partial-volume width (mm)")
-    .Constraints(0.0, 20.0, 0.1)
     .Description("Width of the linear ramp across each surface; 0 = the spacing");
   Add(m, "vaultCutHeight", "Vault cut height (mm)")
     .Description("Nothing above this height (z, LPS mm; the ear canals are at 0) is scanned; unset = whole head");
   Add(m, "mouthOpening", "Mouth opening (degrees)")
-    .Constraints(-10.0, 30.0, 0.5)
     .Description("Every subject's jaw opening about the condylar axis instead of its own (0 to 6 degrees); 0 puts "
                  "the teeth in occlusion, a negative angle presses them together (a closed bite with no gap in the "
                  "CT); unset = each subject's own");
@@ -109,7 +112,6 @@ AddHeadPhantomAcquisitionOptions(ModuleDescription & m)
                  Number(Writer::ClinicalFillingFraction) +
                  " of the subjects, head-rest and couch, vertebrae; the flags below given too override it");
   Add(m, "sliceSpacing", "Slice spacing (mm)")
-    .Constraints(0.0, 10.0, 0.1)
     .Description("Spacing along z (anisotropic voxels, e.g. --spacing 0.45 --sliceSpacing 2.5); 0 = --spacing");
   Add(m, "rotation", "Head rotation (degrees)")
     .Description("rx,ry,rz: the head's rotation about x (chin to chest), then y (ear to shoulder), then z (turning "
@@ -117,17 +119,12 @@ AddHeadPhantomAcquisitionOptions(ModuleDescription & m)
   Add(m, "translation", "Head translation (mm)")
     .Description("x,y,z: the head's offset in the scanner after the rotation (LPS mm); added to each subject's draw");
   Add(m, "maxRotation", "Maximum rotation (degrees)")
-    .Constraints(0.0, 180.0, 1.0)
     .Description("Per subject, each angle drawn uniform in +-this (from the seed and the index)");
-  Add(m, "maxTranslation", "Maximum translation (mm)")
-    .Constraints(0.0, 1000.0, 1.0)
-    .Description("Per subject, each offset drawn uniform in +-this");
+  Add(m, "maxTranslation", "Maximum translation (mm)").Description("Per subject, each offset drawn uniform in +-this");
   Add(m, "closedJawFraction", "Closed-jaw fraction")
-    .Constraints(0.0, 1.0, 0.05)
     .Description("This fraction of the subjects has a closed bite (teeth pressed together, mouth opening " +
                  Number(Writer::ClosedBiteMouthOpeningDegrees) + " degrees)");
   Add(m, "fillingFraction", "Filling fraction")
-    .Constraints(0.0, 1.0, 0.05)
     .Description("This fraction of the subjects has two amalgam fillings with streaks");
   Add(m, "vertebrae", "Vertebrae C1-C3")
     .Description("Cervical vertebrae C1-C3 as bone, the atlas touching the occipital condyles (not in the ground "
@@ -144,25 +141,26 @@ ApplyHeadPhantomAcquisitionOptions(const Context & ctx, HeadPhantomCohortWriter 
   {
     writer.SetClinicalScanningConditions();
   }
-  Settings settings = writer.GetAcquisition();
-  for (const auto & [name, field] : Fields)
+  Settings       settings = writer.GetAcquisition();
+  const Settings defaults;
+  for (const Flag & flag : Flags)
   {
-    if (const auto f = std::get_if<bool Settings::*>(&field))
+    if (const auto f = std::get_if<bool Settings::*>(&flag.Member))
     {
       // A switch can only turn a condition on.
-      settings.** f = settings.**f || ctx.GetBoolean(name);
+      settings.*(*f) = settings.*(*f) || ctx.GetBoolean(flag.Name);
     }
-    else if (const auto f = std::get_if<double Settings::*>(&field))
+    else if (const auto f = std::get_if<double Settings::*>(&flag.Member))
     {
-      // A flag without a default (unset = off) applies when it has a value.
-      if (std::isfinite(Settings().**f) ? ctx.WasGiven(name) : ctx.IsSet(name))
+      // A flag declared without a default ("unset") applies when it has a value.
+      if (std::isfinite(defaults.*(*f)) ? ctx.WasGiven(flag.Name) : ctx.IsSet(flag.Name))
       {
-        settings.** f = ctx.GetDouble(name);
+        settings.*(*f) = ctx.GetDouble(flag.Name);
       }
     }
-    else if (ctx.WasGiven(name))
+    else if (ctx.WasGiven(flag.Name))
     {
-      settings.*std::get<HeadPhantomCohortWriter::VectorType Settings::*>(field) = GetItkVector(ctx, name);
+      settings.*std::get<HeadPhantomCohortWriter::VectorType Settings::*>(flag.Member) = GetItkVector(ctx, flag.Name);
     }
   }
   writer.SetAcquisition(settings);

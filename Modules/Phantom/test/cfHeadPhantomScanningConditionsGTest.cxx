@@ -564,3 +564,81 @@ TEST(HeadPhantomScanningConditions, CohortConditionsAreBoundedReproducibleAndRec
   EXPECT_FALSE(pj.contains("scanningConditions"));
   EXPECT_FALSE(pj["scanner"].contains("scanningConditions"));
 }
+
+// The acquisition set as one struct (as the CLI does) is the acquisition set field by field: the same subject.json,
+// and an impossible value in the struct is refused by CheckParameters, naming its flag.
+TEST(HeadPhantomScanningConditions, AcquisitionSettingsAreTheSingleSetters)
+{
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(CRANIOFACE_TEST_OUTPUT_DIR) / "phantom-acquisition-settings";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+
+  cf::HeadPhantomCohortWriter::AcquisitionSettings settings;
+  settings.Spacing = 3.0;
+  settings.NoiseSigma = 12.0;
+  settings.BlurSigma = 0.7;
+  settings.PartialVolumeWidth = 1.5;
+  settings.VaultCutHeight = 70.0;
+  settings.MouthOpeningDegrees = 4.0;
+  settings.MetalArtifacts = true;
+  settings.SliceSpacing = 2.5;
+  settings.HeadRotationDegrees[0] = 5.0;
+  settings.HeadTranslation[2] = -8.0;
+  settings.MaximumRotationDegrees = 10.0;
+  settings.MaximumTranslation = 20.0;
+  settings.ClosedJawFraction = 0.25;
+  settings.FillingFraction = 0.75;
+  settings.Vertebrae = true;
+  settings.HeadRest = true;
+
+  auto bySetters = cf::HeadPhantomCohortWriter::New();
+  bySetters->SetSpacing(3.0);
+  bySetters->SetNoiseSigma(12.0);
+  bySetters->SetBlurSigma(0.7);
+  bySetters->SetPartialVolumeWidth(1.5);
+  bySetters->SetVaultCutHeight(70.0);
+  bySetters->SetMouthOpeningDegrees(4.0);
+  bySetters->MetalArtifactsOn();
+  bySetters->SetSliceSpacing(2.5);
+  bySetters->SetHeadRotationDegrees(settings.HeadRotationDegrees);
+  bySetters->SetHeadTranslation(settings.HeadTranslation);
+  bySetters->SetMaximumRotationDegrees(10.0);
+  bySetters->SetMaximumTranslation(20.0);
+  bySetters->SetClosedJawFraction(0.25);
+  bySetters->SetFillingFraction(0.75);
+  bySetters->VertebraeOn();
+  bySetters->HeadRestOn();
+
+  auto       byStruct = cf::HeadPhantomCohortWriter::New();
+  const auto before = byStruct->GetMTime();
+  byStruct->SetAcquisition(settings);
+  EXPECT_GT(byStruct->GetMTime(), before);
+  std::string text[2];
+  int         n = 0;
+  for (auto * w : { bySetters.GetPointer(), byStruct.GetPointer() })
+  {
+    w->SetSeed(11);
+    const auto path = (dir / ("subject_" + std::to_string(n) + ".json")).string();
+    w->WriteSubjectDescription(w->MakeSubject(3), 3, w->ComputeGroundTruth(3, false), nullptr, path);
+    std::ifstream     in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    text[n++] = s.str();
+  }
+  EXPECT_NE(text[0].find("\"noiseSigma\": 12.0"), std::string::npos);
+  EXPECT_NE(text[0].find("scanningConditions"), std::string::npos);
+  EXPECT_EQ(text[0], text[1]);
+
+  settings.MaximumRotationDegrees = 200.0;
+  byStruct->SetAcquisition(settings);
+  try
+  {
+    byStruct->CheckParameters();
+    ADD_FAILURE() << "a maximum rotation of 200 degrees was accepted";
+  }
+  catch (const std::exception & e)
+  {
+    EXPECT_NE(std::string(e.what()).find("maxRotation"), std::string::npos) << e.what();
+  }
+}
