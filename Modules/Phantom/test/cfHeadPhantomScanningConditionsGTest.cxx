@@ -619,7 +619,9 @@ TEST(HeadPhantomScanningConditions, AcquisitionSettingsAreTheSingleSetters)
   for (auto * w : { bySetters.GetPointer(), byStruct.GetPointer() })
   {
     w->SetSeed(11);
-    const auto path = (dir / ("subject_" + std::to_string(n) + ".json")).string();
+    // A folder each: subject.json lists the files beside it.
+    fs::create_directories(dir / std::to_string(n));
+    const auto path = (dir / std::to_string(n) / "subject.json").string();
     w->WriteSubjectDescription(w->MakeSubject(3), 3, w->ComputeGroundTruth(3, false), nullptr, path);
     std::ifstream     in(path);
     std::stringstream s;
