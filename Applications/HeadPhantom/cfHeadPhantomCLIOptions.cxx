@@ -1,3 +1,4 @@
+// HeadPhantom's acquisition flags: one per field of HeadPhantomCohortWriter::AcquisitionSettings.
 #include "cfHeadPhantomCLIOptions.h"
 
 #include "cfCLIOptionGroups.h"
