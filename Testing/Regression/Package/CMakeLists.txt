@@ -1,6 +1,12 @@
 # The CMake package from a downstream project's side (RunDownstream.cmake): find_package(CranioFace COMPONENTS
 # Surface ShapeModel) against the install tree (installed into a scratch prefix) and the build tree, without TCLAP or
 # nlohmann_json, loading only those components and their dependencies; an unknown component fails.
+# Not in a sanitizer build: its libraries need the sanitizer runtimes that a downstream project's own compiler and
+# flags do not link (the package of a release build is what downstream projects use).
+if(CRANIOFACE_SANITIZE)
+  message(STATUS "Package.FindPackageDownstream left out: a sanitizer build's libraries are not a package to consume")
+  return()
+endif()
 add_test(NAME Package.FindPackageDownstream
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
