@@ -273,12 +273,20 @@ private:
   SelectNoiseVarianceByLeaveOneOut();
   void
   UpdateStdFactor();
+  const Eigen::MatrixXd &
+  FaceGram();
+  /** B −= W·S⁻¹·(U_c·right) on the face rows of each coordinate, U_c the rows of U at the spline's control points
+   * (`right` empty: U_c itself). */
+  void
+  SubtractSplineResponse(Eigen::MatrixXd & B, const Eigen::Ref<const Eigen::MatrixXd> & U,
+                         const Eigen::MatrixXd & right = Eigen::MatrixXd()) const;
   void
   PreparePLS();
   void
   PrepareSkullWarp();
-  /** Offsets from the predicted target segment drawn from the last prediction's posterior (model frame). */
-  std::vector<VectorType>
+  /** Offsets from the predicted target segment drawn from the last prediction's posterior (model frame), one
+   * sample per column. */
+  const Eigen::MatrixXd &
   DrawPosteriorOffsets(unsigned count, unsigned seed);
   /** Builds (or reuses) the conditional model for the known covariates. */
   void
@@ -306,6 +314,7 @@ private:
   unsigned                               m_NumberOfSamples{ 0 };
   unsigned                               m_SampleSeed{ 1 };
   std::vector<TriangleMesh::Pointer>     m_Samples;
+  Eigen::MatrixXd                        m_SampleOffsets;    // the last draw (3·n_f × samples), reused as a buffer
   ShapeModel::Pointer                    m_ConditionalModel; // the model given the known covariates, or null
   itk::ModifiedTimeType                  m_ConditionalModelKeyTime{ 0 };
   const ShapeModel *                     m_ConditionalModelBase{ nullptr };
@@ -337,7 +346,7 @@ private:
     std::vector<IndexType>               ObservedRows;
     std::vector<IndexType>               TargetRows;
     Eigen::MatrixXd                      Cg;        // U_gᵀU_g, all m modes
-    Eigen::MatrixXd                      Cf;        // U_fᵀU_f, all m modes
+    Eigen::MatrixXd                      Cf;        // U_fᵀU_f, all m modes; made when first needed (FaceGram)
     Eigen::MatrixXd                      E;         // eigenvectors of P = D_k Cg_k D_k
     Eigen::VectorXd                      Lambda;    // eigenvalues of P
     Eigen::MatrixXd                      StdFactor; // B_f·L with Σα = L·Lᵀ (3·n_f × k), for σ² and c below

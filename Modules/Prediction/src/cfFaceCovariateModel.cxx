@@ -1,6 +1,7 @@
 #include "cfFaceCovariateModel.h"
 
 #include "cfMacro.h"
+#include "cfParallelLinearAlgebra.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -357,7 +358,11 @@ FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValue
   }
   const auto Uk = model.GetBasis().leftCols(k);
   auto       out = ShapeModel::New();
-  out->SetParameters(model.GetRepresenter(), model.GetMean() + Uk * shift, Uk * V, variance, model.GetNoiseVariance());
+  out->SetParameters(model.GetRepresenter(),
+                     model.GetMean() + Uk * shift,
+                     MultiplyByRowBlocks(Uk, V),
+                     variance,
+                     model.GetNoiseVariance());
   if (model.GetScores().cols() > 0)
   {
     // Each training subject's coordinates relative to its own conditional mean (given those of S it has), in

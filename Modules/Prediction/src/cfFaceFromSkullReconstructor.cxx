@@ -2,6 +2,8 @@
 
 #include "cfMacro.h"
 #include "cfMeshMeasures.h"
+#include "cfParallelFor.h"
+#include "cfParallelLinearAlgebra.h"
 
 #include "itkMultiThreaderBase.h"
 
@@ -18,6 +20,40 @@ namespace cf
 {
 namespace
 {
+/** UᵀU over the given rows of U (increasing): by runs of consecutive rows, without copying them, when they are
+ * few (a whole skull is one run per segment); else from a copy of the rows. */
+Eigen::MatrixXd
+GramOfRows(const Eigen::MatrixXd & U, const std::vector<Eigen::Index> & rows)
+{
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> runs; // first row, number of rows
+  for (const Eigen::Index r : rows)
+  {
+    if (!runs.empty() && runs.back().first + runs.back().second == r)
+    {
+      ++runs.back().second;
+    }
+    else
+    {
+      runs.emplace_back(r, 1);
+    }
+  }
+  if (runs.size() > 16)
+  {
+    Eigen::MatrixXd Ur(static_cast<Eigen::Index>(rows.size()), U.cols());
+    for (size_t i = 0; i < rows.size(); ++i)
+    {
+      Ur.row(static_cast<Eigen::Index>(i)) = U.row(rows[i]);
+    }
+    return ComputeGram(Ur);
+  }
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(U.cols(), U.cols());
+  for (const auto & run : runs)
+  {
+    G += ComputeGram(U.middleRows(run.first, run.second));
+  }
+  return G;
+}
+
 /** Wilson–Hilferty approximation of the χ²_k quantile at standard-normal quantile z. */
 double
 ChiSquareQuantile(double k, double z)
@@ -365,33 +401,42 @@ FaceFromSkullReconstructor::GenerateData()
   if (m_NumberOfSamples > 0)
   {
     // Drawn in the model's frame (p was mapped back above: the draws are offsets, mapped by the linear part).
-    const Eigen::Matrix3d back = toModel.inverse().topLeftCorner<3, 3>();
-    const IndexType       t0 = rep->GetSegmentPointOffset(target);
-    const auto            normals = ComputeVertexNormals(*face);
-    const Eigen::Index    nt = face->GetNumberOfPoints();
-    VectorType            sum = VectorType::Zero(nt), sumSquares = VectorType::Zero(nt);
-    const VectorType      predicted = p.Shape.segment(3 * t0, 3 * nt);
-    for (const VectorType & offset : this->DrawPosteriorOffsets(m_NumberOfSamples, m_SampleSeed))
+    const Eigen::Matrix3d                     back = toModel.inverse().topLeftCorner<3, 3>();
+    const IndexType                           t0 = rep->GetSegmentPointOffset(target);
+    const auto                                normals = ComputeVertexNormals(*face);
+    const Eigen::Index                        nt = face->GetNumberOfPoints();
+    const VectorType                          predicted = p.Shape.segment(3 * t0, 3 * nt);
+    const Eigen::MatrixXd &                   offsets = this->DrawPosteriorOffsets(m_NumberOfSamples, m_SampleSeed);
+    const Eigen::Index                        n = offsets.cols();
+    std::vector<TriangleMesh::PointArrayType> points(static_cast<size_t>(n), TriangleMesh::PointArrayType(nt, 3));
+    VectorType                                spread = VectorType::Zero(nt);
+    // Per vertex: each sample's offset mapped back to the subject's frame and added to the prediction, and its
+    // component along the normal summed over the samples in order (so the spread does not depend on the threads).
+    ParallelFor(
+      nt,
+      [&](Eigen::Index v) {
+        double sum = 0.0, sumSquares = 0.0;
+        for (Eigen::Index s = 0; s < n; ++s)
+        {
+          const Eigen::Vector3d d = back * offsets.col(s).segment<3>(3 * v);
+          points[static_cast<size_t>(s)].row(v) = (predicted.segment<3>(3 * v) + d).transpose();
+          const double along = normals.row(v).dot(d);
+          sum += along;
+          sumSquares += along * along;
+        }
+        if (n > 1)
+        {
+          const double dn = static_cast<double>(n);
+          spread[v] = std::sqrt(std::max(0.0, (sumSquares - sum * sum / dn) / (dn - 1.0)));
+        }
+      },
+      256);
+    for (auto & p : points)
     {
-      VectorType sample = predicted;
-      for (Eigen::Index v = 0; v < nt; ++v)
-      {
-        const Eigen::Vector3d d = back * offset.segment<3>(3 * v);
-        sample.segment<3>(3 * v) += d;
-        const double along = normals.row(v).dot(d);
-        sum[v] += along;
-        sumSquares[v] += along * along;
-      }
       auto mesh = TriangleMesh::New(); // the face's vertices and triangles; its uncertainty arrays are the output's
-      mesh->SetPoints(Eigen::Map<const TriangleMesh::PointArrayType>(sample.data(), nt, 3));
+      mesh->SetPoints(std::move(p));
       mesh->SetTriangles(face->GetTriangles());
       m_Samples.push_back(mesh);
-    }
-    const double n = static_cast<double>(m_NumberOfSamples);
-    VectorType   spread = VectorType::Zero(nt);
-    if (m_NumberOfSamples > 1)
-    {
-      spread = ((sumSquares - sum.cwiseProduct(sum) / n) / (n - 1.0)).cwiseMax(0.0).cwiseSqrt();
     }
     face->SetPointData(SampleStdArrayName, spread);
   }
@@ -459,14 +504,7 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   {
     m_Cache.TargetRows.push_back(r);
   }
-  const Eigen::MatrixXd & U = model->GetBasis();
-  Eigen::MatrixXd         Ug(static_cast<Eigen::Index>(m_Cache.ObservedRows.size()), m);
-  for (size_t r = 0; r < m_Cache.ObservedRows.size(); ++r)
-  {
-    Ug.row(static_cast<Eigen::Index>(r)) = U.row(m_Cache.ObservedRows[r]);
-  }
-  m_Cache.Cg = Ug.transpose() * Ug;
-  m_Cache.Cf = U.middleRows(3 * t0, 3 * nt).transpose() * U.middleRows(3 * t0, 3 * nt);
+  m_Cache.Cg = GramOfRows(model->GetBasis(), m_Cache.ObservedRows);
 
   const IndexType       k = m_Cache.K;
   const Eigen::VectorXd d = model->GetVariance().head(k).cwiseSqrt();
@@ -568,6 +606,21 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
   m_LeaveOneOutRMS = m_Cache.LeaveOneOutError;
 }
 
+const Eigen::MatrixXd &
+FaceFromSkullReconstructor::FaceGram()
+{
+  // Only the σ² selection by leave-one-out and PLS need it: a prediction with a given σ² does not pay for it.
+  if (m_Cache.Cf.size() == 0)
+  {
+    const ShapeModel *       model = this->GetPredictionModel();
+    const ShapeRepresenter * rep = model->GetRepresenter();
+    const unsigned           target = rep->RequireSegment(m_TargetSegment);
+    const IndexType          t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
+    m_Cache.Cf = ComputeGram(model->GetBasis().middleRows(3 * t0, 3 * nt));
+  }
+  return m_Cache.Cf;
+}
+
 void
 FaceFromSkullReconstructor::UpdateStdFactor()
 {
@@ -586,38 +639,58 @@ FaceFromSkullReconstructor::UpdateStdFactor()
   const Eigen::VectorXd    d = model->GetVariance().head(k).cwiseSqrt();
   const Eigen::VectorXd    inv = InverseShifted(m_Cache.Lambda, s2);
   const Eigen::VectorXd    l = (c * s2 * inv).cwiseMax(0.0).cwiseSqrt();
-  const Eigen::MatrixXd    L = m_Cache.E * l.asDiagonal();
-  if (m_Cache.WarpSystem.rows() > 0 && m_Cache.WarpedFaceBasis.size() == 0)
+  const Eigen::MatrixXd    DL = d.asDiagonal() * m_Cache.E * l.asDiagonal();
+  const auto               Uf = model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(k);
+  const bool               warp = m_Cache.WarpSystem.rows() > 0;
+  if (warp && m_Cache.WarpedFaceBasis.size() == 0 && m_Cache.StdFactor.size() > 0)
   {
-    // U_f − W·U_c: the face's response to the coefficients once the spline has taken the skull's residual.
-    const Eigen::MatrixXd & U = model->GetBasis();
-    const Eigen::Index      nc = static_cast<Eigen::Index>(m_Cache.WarpControlPoints.size());
-    m_Cache.WarpedFaceBasis = U.middleRows(3 * t0, 3 * nt).leftCols(k);
-    for (int c = 0; c < 3; ++c)
-    {
-      Eigen::MatrixXd Uc = Eigen::MatrixXd::Zero(nc + 4, k);
-      for (Eigen::Index j = 0; j < nc; ++j)
-      {
-        Uc.row(j) = U.row(3 * m_Cache.WarpControlPoints[static_cast<size_t>(j)] + c).head(k);
-      }
-      const Eigen::MatrixXd WUc = m_Cache.WarpEvaluation * m_Cache.WarpSystem.solve(Uc);
-      for (IndexType v = 0; v < nt; ++v)
-      {
-        m_Cache.WarpedFaceBasis.row(3 * v + c) -= WUc.row(v);
-      }
-    }
+    // A second σ² or scale (a calibration's sweep): keep U_f − W·S⁻¹·U_c, the face's response to the coefficients
+    // once the spline has taken the skull's residual, so that each further factor is one product.
+    m_Cache.WarpedFaceBasis = Uf;
+    this->SubtractSplineResponse(m_Cache.WarpedFaceBasis, model->GetBasis().leftCols(k));
   }
-  const Eigen::MatrixXd DL = d.asDiagonal() * L;
   if (m_Cache.WarpedFaceBasis.size() > 0)
   {
-    m_Cache.StdFactor = m_Cache.WarpedFaceBasis * DL;
+    m_Cache.StdFactor = MultiplyByRowBlocks(m_Cache.WarpedFaceBasis, DL);
   }
   else
   {
-    m_Cache.StdFactor = model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(k) * DL;
+    // The first factor directly, (U_f − W·S⁻¹·U_c)·DL = U_f·DL − W·S⁻¹·(U_c·DL): no face-sized basis is kept.
+    m_Cache.StdFactor = MultiplyByRowBlocks(Uf, DL);
+    if (warp)
+    {
+      this->SubtractSplineResponse(m_Cache.StdFactor, model->GetBasis().leftCols(k), DL);
+    }
   }
   m_Cache.StdFactorNoiseVariance = s2;
   m_Cache.StdFactorScale = c;
+}
+
+void
+FaceFromSkullReconstructor::SubtractSplineResponse(Eigen::MatrixXd & B, const Eigen::Ref<const Eigen::MatrixXd> & U,
+                                                   const Eigen::MatrixXd & right) const
+{
+  // For each coordinate c: the rows of U·right at the control points (the affine rows zero), through the spline's
+  // system to the face's vertices, subtracted from B's rows 3v + c; by blocks of vertices, without a face-sized
+  // temporary.
+  const Eigen::Index nc = static_cast<Eigen::Index>(m_Cache.WarpControlPoints.size());
+  const Eigen::Index nt = m_Cache.WarpEvaluation.rows();
+  for (int c = 0; c < 3; ++c)
+  {
+    Eigen::MatrixXd Uc = Eigen::MatrixXd::Zero(nc + 4, U.cols());
+    for (Eigen::Index j = 0; j < nc; ++j)
+    {
+      Uc.row(j) = U.row(3 * m_Cache.WarpControlPoints[static_cast<size_t>(j)] + c);
+    }
+    const Eigen::MatrixXd T = m_Cache.WarpSystem.solve(right.size() > 0 ? Eigen::MatrixXd(Uc * right) : Uc);
+    ParallelForChunks(nt, 1024, 0, [&](Eigen::Index v0, Eigen::Index v1) {
+      const Eigen::MatrixXd response = m_Cache.WarpEvaluation.middleRows(v0, v1 - v0) * T;
+      for (Eigen::Index v = v0; v < v1; ++v)
+      {
+        B.row(3 * v + c) -= response.row(v - v0);
+      }
+    });
+  }
 }
 
 void
@@ -628,7 +701,7 @@ FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
   const Eigen::Index      m = Y.rows(), n = Y.cols();
   const Eigen::Index      k = m_Cache.K;
   const Eigen::MatrixXd & Cg = m_Cache.Cg;
-  const Eigen::MatrixXd & Cf = m_Cache.Cf;
+  const Eigen::MatrixXd & Cf = this->FaceGram();
   const double            tau2 = model->GetNoiseVariance();
 
   // σ² candidates relative to the skull rows' mean variance per coordinate; 0 is least squares.
@@ -726,7 +799,7 @@ FaceFromSkullReconstructor::PreparePLS()
                                                                                                              << ")");
   }
   const Eigen::MatrixXd & Cg = m_Cache.Cg;
-  const Eigen::MatrixXd & Cf = m_Cache.Cf;
+  const Eigen::MatrixXd & Cf = this->FaceGram();
   auto                    fit =
     [&](const Eigen::MatrixXd & Ytr, Eigen::Index A, Eigen::MatrixXd & K, Eigen::MatrixXd & T, Eigen::MatrixXd & U) {
       K = Ytr.transpose() * Cg * Ytr;
@@ -1020,7 +1093,7 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
 std::vector<FaceFromSkullReconstructor::VectorType>
 FaceFromSkullReconstructor::DrawPosteriorSamples(const Prediction & p, unsigned count, unsigned seed)
 {
-  auto                     samples = this->DrawPosteriorOffsets(count, seed);
+  const Eigen::MatrixXd    offsets = this->DrawPosteriorOffsets(count, seed);
   const ShapeRepresenter * rep = this->GetPredictionModel()->GetRepresenter();
   const unsigned           target = rep->RequireSegment(m_TargetSegment);
   const IndexType          t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
@@ -1029,14 +1102,16 @@ FaceFromSkullReconstructor::DrawPosteriorSamples(const Prediction & p, unsigned 
     cfThrowMacro("face reconstruction: a prediction of dimension " << p.Shape.size() << " for a model of "
                                                                    << rep->GetDimension());
   }
-  for (auto & s : samples)
+  std::vector<VectorType> samples;
+  samples.reserve(count);
+  for (unsigned s = 0; s < count; ++s)
   {
-    s += p.Shape.segment(3 * t0, 3 * nt);
+    samples.emplace_back(offsets.col(s) + p.Shape.segment(3 * t0, 3 * nt));
   }
   return samples;
 }
 
-std::vector<FaceFromSkullReconstructor::VectorType>
+const Eigen::MatrixXd &
 FaceFromSkullReconstructor::DrawPosteriorOffsets(unsigned count, unsigned seed)
 {
   if (m_Method != MethodType::Posterior)
@@ -1048,32 +1123,28 @@ FaceFromSkullReconstructor::DrawPosteriorOffsets(unsigned count, unsigned seed)
     cfThrowMacro("face reconstruction: no prediction to draw samples from (Predict first)");
   }
   this->UpdateStdFactor();
-  const auto &                     G = m_Cache.StdFactor; // 3·n_f × k, calibrated
-  const double                     tau = std::sqrt(std::max(0.0, this->GetPredictionModel()->GetNoiseVariance()));
-  std::mt19937_64                  generator(seed);
-  std::normal_distribution<double> normal;
-  // Drawn sample after sample (its coefficients, then its noise), so the first samples of a larger draw are those
-  // of a smaller one with the same seed; the products with G in one go.
-  Eigen::MatrixXd Xi(G.cols(), count), Noise(G.rows(), count);
-  for (unsigned s = 0; s < count; ++s)
-  {
+  const auto & G = m_Cache.StdFactor; // 3·n_f × k, calibrated
+  const double tau = std::sqrt(std::max(0.0, this->GetPredictionModel()->GetNoiseVariance()));
+  // Each sample has its own generator, seeded by (seed, sample number): the samples can be drawn in parallel, the
+  // draws do not depend on the thread count, and the first samples of a larger draw are those of a smaller one.
+  Eigen::MatrixXd   Xi(G.cols(), count);
+  Eigen::MatrixXd & offsets = m_SampleOffsets; // kept: a new prediction of the same size writes over it
+  offsets.resize(G.rows(), count);
+  ParallelFor(static_cast<Eigen::Index>(count), [&](Eigen::Index s) {
+    std::seed_seq                    sequence{ seed, static_cast<unsigned>(s) };
+    std::mt19937_64                  generator(sequence);
+    std::normal_distribution<double> normal;
     for (Eigen::Index j = 0; j < Xi.rows(); ++j)
     {
       Xi(j, s) = normal(generator);
     }
-    for (Eigen::Index r = 0; r < Noise.rows(); ++r)
+    for (Eigen::Index r = 0; r < offsets.rows(); ++r)
     {
-      Noise(r, s) = tau * normal(generator);
+      offsets(r, s) = tau * normal(generator);
     }
-  }
-  const Eigen::MatrixXd   offsets = G * Xi + Noise;
-  std::vector<VectorType> samples;
-  samples.reserve(count);
-  for (unsigned s = 0; s < count; ++s)
-  {
-    samples.emplace_back(offsets.col(s));
-  }
-  return samples;
+  });
+  MultiplyAddByRowBlocks(offsets, G, Xi);
+  return offsets;
 }
 
 void

@@ -2,7 +2,7 @@
 
 #include "cfMacro.h"
 #include "cfParallelFor.h"
-#include "cfShapeModelLinearAlgebra.h"
+#include "cfParallelLinearAlgebra.h"
 
 #include <Eigen/Geometry>
 

@@ -2,7 +2,7 @@
 
 #include "cfMacro.h"
 #include "cfParallelFor.h"
-#include "cfShapeModelLinearAlgebra.h"
+#include "cfParallelLinearAlgebra.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -225,9 +225,9 @@ PCAShapeModelEstimator::EstimateComplete(const Eigen::Ref<const Eigen::MatrixXd>
   const IndexType n = X.cols();
   Eigen::VectorXd mean;
   Eigen::MatrixXd X0;
-  detail::CenterColumns(X, mean, X0);
+  CenterColumns(X, mean, X0);
   this->UpdateProgress(0.1f);
-  Eigen::MatrixXd G = detail::ComputeGram(X0);
+  Eigen::MatrixXd G = ComputeGram(X0);
   G /= static_cast<double>(n - 1);
   this->UpdateProgress(0.5f);
   Eigen::VectorXd lambda;
@@ -258,7 +258,7 @@ PCAShapeModelEstimator::EstimateComplete(const Eigen::Ref<const Eigen::MatrixXd>
     scale[j] = 1.0 / std::sqrt(static_cast<double>(n - 1) * lambda[j]);
   }
   const Eigen::MatrixXd W = V.leftCols(m) * scale.asDiagonal();
-  Eigen::MatrixXd       U = detail::MultiplyByRowBlocks(X0, W);
+  Eigen::MatrixXd       U = MultiplyByRowBlocks(X0, W);
   X0.resize(0, 0);
   this->UpdateProgress(0.9f);
 
@@ -361,7 +361,7 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
   Eigen::VectorXd lambda;
   Eigen::MatrixXd Vg;
   {
-    Eigen::MatrixXd G = detail::ComputeGram(Xc.colwise() - Xc.rowwise().mean());
+    Eigen::MatrixXd G = ComputeGram(Xc.colwise() - Xc.rowwise().mean());
     G /= static_cast<double>(n - 1);
     SortedEigen(G, lambda, Vg);
   }
@@ -381,7 +381,7 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     {
       s[j] = std::sqrt(std::max(lambda[j] - sigma2, floor2)) / std::sqrt(static_cast<double>(n - 1) * lambda[j]);
     }
-    W = detail::MultiplyByRowBlocks(Xc.colwise() - Xc.rowwise().mean(), Vg.leftCols(q) * s.asDiagonal());
+    W = MultiplyByRowBlocks(Xc.colwise() - Xc.rowwise().mean(), Vg.leftCols(q) * s.asDiagonal());
   }
   Eigen::VectorXd mu = Xc.rowwise().mean();
 
@@ -425,7 +425,7 @@ PCAShapeModelEstimator::EstimateWithMissingData(const Eigen::Ref<const Eigen::Ma
     {
       Bt.topLeftCorner(q, q) += Sigma[static_cast<size_t>(j)];
     }
-    Eigen::MatrixXd At = detail::MultiplyByRowBlocks(Xhat, Zt.transpose());
+    Eigen::MatrixXd At = MultiplyByRowBlocks(Xhat, Zt.transpose());
     for (IndexType j = 0; j < n; ++j)
     {
       const auto & rows = missingRows[static_cast<size_t>(j)];

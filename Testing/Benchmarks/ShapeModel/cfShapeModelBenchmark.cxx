@@ -303,6 +303,13 @@ struct CovariateFixture
   }
 };
 
+/** CPU seconds of the whole process (every thread). */
+double
+ProcessCPUSeconds()
+{
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
 /** Through Update() as ReconstructFace: a new subject each iteration, with or without its covariates, `samples`
  * faces drawn. `cold`: a new reconstructor each time, as one ReconstructFace run (the model's factorisations, and
  * with covariates the conditional model, are made for it); else one reconstructor that keeps them. */
@@ -321,7 +328,8 @@ MeshRoutePrediction(benchmark::State & state, bool covariates, unsigned samples,
     r->SetNoiseVariance(f.Reconstructor->GetSelectedNoiseVariance());
   };
   make();
-  size_t j = 0;
+  size_t       j = 0;
+  const double cpu0 = ProcessCPUSeconds();
   for (auto _ : state)
   {
     if (cold)
@@ -335,36 +343,31 @@ MeshRoutePrediction(benchmark::State & state, bool covariates, unsigned samples,
     r->Update();
     benchmark::DoNotOptimize(r->GetOutput()->GetPoints().data());
   }
-  state.counters["per_prediction_ms"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1e-3,
-                                                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // The products run on ITK's thread pool: the process's CPU time (all threads) beside the wall time.
+  state.counters["process_cpu_ms"] = 1e3 * (ProcessCPUSeconds() - cpu0) / static_cast<double>(state.iterations());
 }
 
 /** The skull-only prediction's CPU time per iteration, cold (0) and warm (1), for the ratios below. */
 double g_SkullOnlySeconds[2] = { 0.0, 0.0 };
 
-double
-CPUSeconds()
-{
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
-
 /** state.range(0): 1 = cold (a new reconstructor per prediction, as a ReconstructFace run), 0 = warm. */
 void
 BM_FacePrediction_MeshRoute_SkullOnly(benchmark::State & state)
 {
-  const double t0 = CPUSeconds();
+  const double t0 = ProcessCPUSeconds();
   MeshRoutePrediction(state, false, 0, state.range(0) != 0);
-  g_SkullOnlySeconds[state.range(0) != 0 ? 0 : 1] = (CPUSeconds() - t0) / static_cast<double>(state.iterations());
+  g_SkullOnlySeconds[state.range(0) != 0 ? 0 : 1] =
+    (ProcessCPUSeconds() - t0) / static_cast<double>(state.iterations());
   state.SetLabel(state.range(0) != 0 ? "cold" : "warm");
 }
-BENCHMARK(BM_FacePrediction_MeshRoute_SkullOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FacePrediction_MeshRoute_SkullOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void
 BM_FacePrediction_MeshRoute_Covariates_100Samples(benchmark::State & state)
 {
-  const double t0 = CPUSeconds();
+  const double t0 = ProcessCPUSeconds();
   MeshRoutePrediction(state, true, 100, state.range(0) != 0);
-  const double seconds = (CPUSeconds() - t0) / static_cast<double>(state.iterations());
+  const double seconds = (ProcessCPUSeconds() - t0) / static_cast<double>(state.iterations());
   const double base = g_SkullOnlySeconds[state.range(0) != 0 ? 0 : 1];
   if (base > 0.0)
   {
@@ -372,7 +375,11 @@ BM_FacePrediction_MeshRoute_Covariates_100Samples(benchmark::State & state)
   }
   state.SetLabel(state.range(0) != 0 ? "cold" : "warm");
 }
-BENCHMARK(BM_FacePrediction_MeshRoute_Covariates_100Samples)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FacePrediction_MeshRoute_Covariates_100Samples)
+  ->Arg(1)
+  ->Arg(0)
+  ->Unit(benchmark::kMillisecond)
+  ->UseRealTime();
 } // namespace
 
 BENCHMARK_MAIN();
