@@ -11,15 +11,13 @@ int
 main(int argc, char * argv[])
 {
   cf::cli::ModuleDescription m("BuildCraniofacialModel");
-  m.Title("Build Craniofacial Model")
-    .Category("CranioFace")
-    .Version("0.1.0")
-    .Description("Statistical skull-face model (PCA, statismo .h5) from a cohort folder with one sub-folder per "
-                 "subject holding its fitted cranium.vtk, mandible.vtk and face.vtk in dense correspondence (with "
-                 "--groundTruth: a HeadPhantom cohort's cranium_template.vtk, mandible_template.vtk, "
-                 "face_template.vtk).")
-    .Contributor("CranioFace developers")
-    .License("Apache 2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Build Craniofacial Model",
+    "Statistical skull-face model (PCA, statismo .h5) from a cohort folder with one sub-folder per "
+    "subject holding its fitted cranium.vtk, mandible.vtk and face.vtk in dense correspondence (with "
+    "--groundTruth: a HeadPhantom cohort's cranium_template.vtk, mandible_template.vtk, "
+    "face_template.vtk).");
 
   m.Group("Input/Output", "Cohort and model");
   m.AddDirectory("cohortDirectory", "Cohort folder")

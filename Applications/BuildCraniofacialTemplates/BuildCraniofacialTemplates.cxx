@@ -20,19 +20,16 @@ main(int argc, char * argv[])
   auto surfaces = builder->GetFittingFilter()->GetSurfacesFilter();
 
   cf::cli::ModuleDescription m("BuildCraniofacialTemplates");
-  m.Title("Build Craniofacial Templates")
-    .Category("CranioFace")
-    .Version("0.1.0")
-    .Description(
-      "Builds a templates folder (cranium, mandible and face template meshes, landmarks, face regions) from a "
-      "reference subject of your own: a CT volume, or its cranium, mandible and skin meshes. The generic templates "
-      "are fitted onto the subject; the face is cut out of the skin where the fitted generic face covers it; each "
-      "part is remeshed to template resolution (near-isotropic triangles, vertices on the subject's surface, by "
-      "default the generic templates' vertex counts); landmarks and face regions are carried over from the fitted "
-      "generic templates. The folder is what every --templates option reads (FitCraniofacialCohort, "
-      "ReconstructFace, HeadPhantom's format).")
-    .Contributor("CranioFace developers")
-    .License("Apache 2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Build Craniofacial Templates",
+    "Builds a templates folder (cranium, mandible and face template meshes, landmarks, face regions) from a "
+    "reference subject of your own: a CT volume, or its cranium, mandible and skin meshes. The generic templates "
+    "are fitted onto the subject; the face is cut out of the skin where the fitted generic face covers it; each "
+    "part is remeshed to template resolution (near-isotropic triangles, vertices on the subject's surface, by "
+    "default the generic templates' vertex counts); landmarks and face regions are carried over from the fitted "
+    "generic templates. The folder is what every --templates option reads (FitCraniofacialCohort, "
+    "ReconstructFace, HeadPhantom's format).");
 
   m.Group("Input/Output", "The reference subject, the generic templates and the new templates folder");
   m.AddDirectory("outputDirectory", "Output templates folder")

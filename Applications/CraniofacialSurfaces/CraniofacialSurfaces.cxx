@@ -18,17 +18,15 @@ Describe()
 {
   const auto                 defaults = cf::CraniofacialSurfacesFilter<itk::Image<short, 3>>::New();
   cf::cli::ModuleDescription m("CraniofacialSurfaces");
-  m.Title("Craniofacial Surfaces")
-    .Category("CranioFace")
-    .Description("Extracts the cranium, the mandible and the outer skin of a head CT as triangle meshes "
-                 "(iso-surfaces with sub-voxel accuracy in physical LPS millimetres). Bone and skin thresholds "
-                 "are in Hounsfield units; for uncalibrated data they are mapped through the air and "
-                 "soft-tissue peaks of the histogram. The mandible is separated automatically where it is "
-                 "disconnected from the cranium at the bone threshold or after a small erosion; otherwise "
-                 "give a cutting plane or seed points.")
-    .Version("0.1.0")
-    .Contributor("CranioFace developers")
-    .License("Apache-2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Craniofacial Surfaces",
+    "Extracts the cranium, the mandible and the outer skin of a head CT as triangle meshes "
+    "(iso-surfaces with sub-voxel accuracy in physical LPS millimetres). Bone and skin thresholds "
+    "are in Hounsfield units; for uncalibrated data they are mapped through the air and "
+    "soft-tissue peaks of the histogram. The mandible is separated automatically where it is "
+    "disconnected from the cranium at the bone threshold or after a small erosion; otherwise "
+    "give a cutting plane or seed points.");
 
   m.Group("Input/Output", "The CT volume and the meshes to write");
   m.AddImage("inputVolume", "Input CT volume")

@@ -18,20 +18,18 @@ int
 main(int argc, char * argv[])
 {
   cf::cli::ModuleDescription m("EvaluateCraniofacialModel");
-  m.Title("Evaluate Craniofacial Model")
-    .Category("CranioFace")
-    .Version("0.1.0")
-    .Description("Evaluates the skull-face model of a cohort folder (same layout as BuildCraniofacialModel). "
-                 "Writes into the output folder: reconstruction_error_vs_modes.csv, loo_per_subject.csv (with one "
-                 "mean_error_<region> column per face Region label), loo_summary.csv, compactness.csv, "
-                 "generalization.csv, specificity.csv and mean_loo_error.vtk (point data MeanError, "
-                 "MeanPredictedStd); with covariates (sex, age, BMI: --covariates or the cohort's own) also "
-                 "loo_covariates.csv, the leave-one-out error given each alone and all together. The folder appears "
-                 "complete or not at all. For 3D Slicer, the per-subject and "
-                 "per-region leave-one-out tables and the error mesh are outputs of their own (give at least one "
-                 "output).")
-    .Contributor("CranioFace developers")
-    .License("Apache 2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Evaluate Craniofacial Model",
+    "Evaluates the skull-face model of a cohort folder (same layout as BuildCraniofacialModel). "
+    "Writes into the output folder: reconstruction_error_vs_modes.csv, loo_per_subject.csv (with one "
+    "mean_error_<region> column per face Region label), loo_summary.csv, compactness.csv, "
+    "generalization.csv, specificity.csv and mean_loo_error.vtk (point data MeanError, "
+    "MeanPredictedStd); with covariates (sex, age, BMI: --covariates or the cohort's own) also "
+    "loo_covariates.csv, the leave-one-out error given each alone and all together. The folder appears "
+    "complete or not at all. For 3D Slicer, the per-subject and "
+    "per-region leave-one-out tables and the error mesh are outputs of their own (give at least one "
+    "output).");
 
   m.Group("Input/Output", "Cohort and results");
   m.AddDirectory("cohortDirectory", "Cohort folder").Index(0);

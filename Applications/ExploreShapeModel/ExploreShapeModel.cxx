@@ -16,17 +16,15 @@ main(int argc, char * argv[])
 {
   auto                       modes = cf::ShapeModelModes::New(); // the defaults
   cf::cli::ModuleDescription m("ExploreShapeModel");
-  m.Title("Explore Shape Model")
-    .Category("CranioFace")
-    .Version("0.1.0")
-    .Description("Looks inside a statistical shape model file (BuildCraniofacialModel's, or any statismo model): the "
-                 "mean, and the mean minus and plus k standard deviations along a mode, as meshes; the variance each "
-                 "mode explains as a table and a plot; a folder with the mean and both sides of the first modes. For "
-                 "a skull-face model, the modes of the skull alone and the face predicted for the skull at mean ± k "
-                 "standard deviations. Modes are numbered from 1 (mode 1 has the largest variance). A model of "
-                 "several segments gives one mesh with all of them and the point array Segment (--segments to choose).")
-    .Contributor("CranioFace developers")
-    .License("Apache 2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Explore Shape Model",
+    "Looks inside a statistical shape model file (BuildCraniofacialModel's, or any statismo model): the "
+    "mean, and the mean minus and plus k standard deviations along a mode, as meshes; the variance each "
+    "mode explains as a table and a plot; a folder with the mean and both sides of the first modes. For "
+    "a skull-face model, the modes of the skull alone and the face predicted for the skull at mean ± k "
+    "standard deviations. Modes are numbered from 1 (mode 1 has the largest variance). A model of "
+    "several segments gives one mesh with all of them and the point array Segment (--segments to choose).");
 
   m.Group("Input/Output", "Model and what to write");
   m.AddFile("inputModel", "Model (.h5)")

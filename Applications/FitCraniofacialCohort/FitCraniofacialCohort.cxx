@@ -19,19 +19,16 @@ int
 main(int argc, char * argv[])
 {
   cf::cli::ModuleDescription m("FitCraniofacialCohort");
-  m.Title("Fit Craniofacial Cohort")
-    .Category("CranioFace")
-    .Version("0.1.0")
-    .Description(
-      "Fits the generic cranium, mandible and face templates onto every CT of a cohort (surfaces, then three "
-      "template fits) and writes one folder per subject with cranium.vtk, mandible.vtk, face.vtk and fit.json, "
-      "ready for BuildCraniofacialModel. Input: a folder whose entries are CT files, DICOM series folders or "
-      "HeadPhantom subject folders (ct.nrrd or ct_dicom/), or a text file listing CT paths. Completed subjects "
-      "of an earlier run are reused (an interrupted run resumes); a subject that fails is listed with its reason "
-      "in failures.csv and the others continue. Exits non-zero only when no subject could be fitted "
-      "(or the model cannot be built).")
-    .Contributor("CranioFace developers")
-    .License("Apache 2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Fit Craniofacial Cohort",
+    "Fits the generic cranium, mandible and face templates onto every CT of a cohort (surfaces, then three "
+    "template fits) and writes one folder per subject with cranium.vtk, mandible.vtk, face.vtk and fit.json, "
+    "ready for BuildCraniofacialModel. Input: a folder whose entries are CT files, DICOM series folders or "
+    "HeadPhantom subject folders (ct.nrrd or ct_dicom/), or a text file listing CT paths. Completed subjects "
+    "of an earlier run are reused (an interrupted run resumes); a subject that fails is listed with its reason "
+    "in failures.csv and the others continue. Exits non-zero only when no subject could be fitted "
+    "(or the model cannot be built).");
 
   m.Group("Input/Output", "Cohort, templates and output");
   m.AddDirectory("outputDirectory", "Output folder")

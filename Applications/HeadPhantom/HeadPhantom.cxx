@@ -37,15 +37,13 @@ Describe()
   // Every default is the library's.
   const auto                 defaults = cf::HeadPhantomCohortWriter::New();
   cf::cli::ModuleDescription m("HeadPhantom");
-  m.Title("Head Phantom")
-    .Category("CranioFace")
-    .Description("Synthetic head CT volumes (Hounsfield units) with exact ground truth: cranium, mandible and "
-                 "skin meshes in dense correspondence, 36 landmarks, face regions and anthropometric measures. "
-                 "Writes one subject (outputs chosen one by one), a cohort (one complete folder per subject, "
-                 "resumable) or the generic templates (the mean subject's template meshes).")
-    .Version("0.1.0")
-    .Contributor("CranioFace developers")
-    .License("Apache-2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Head Phantom",
+    "Synthetic head CT volumes (Hounsfield units) with exact ground truth: cranium, mandible and "
+    "skin meshes in dense correspondence, 36 landmarks, face regions and anthropometric measures. "
+    "Writes one subject (outputs chosen one by one), a cohort (one complete folder per subject, "
+    "resumable) or the generic templates (the mean subject's template meshes).");
 
   m.Group("Subject", "Which subjects of which cohort");
   m.AddInteger("seed", "Cohort seed")

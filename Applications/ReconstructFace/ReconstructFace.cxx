@@ -18,18 +18,16 @@ int
 main(int argc, char * argv[])
 {
   cf::cli::ModuleDescription m("ReconstructFace");
-  m.Title("Reconstruct Face")
-    .Category("CranioFace")
-    .Version("0.1.0")
-    .Description("Predicts the face of a subject from its skull with a skull-face model (BuildCraniofacialModel). "
-                 "The skull is given as fitted meshes in dense correspondence with the model's templates "
-                 "(FitCraniofacialCohort, TemplateMeshRegistration), as raw skull surfaces (another vertex count: "
-                 "the templates are fitted onto them first, needs --templates), or as the CT (surfaces and "
-                 "template fits first, needs --templates). The skull is aligned to the model and the face "
-                 "comes out in the subject's frame, with point data PredictedStd (mm along the normal) for "
-                 "posterior.")
-    .Contributor("CranioFace developers")
-    .License("Apache 2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Reconstruct Face",
+    "Predicts the face of a subject from its skull with a skull-face model (BuildCraniofacialModel). "
+    "The skull is given as fitted meshes in dense correspondence with the model's templates "
+    "(FitCraniofacialCohort, TemplateMeshRegistration), as raw skull surfaces (another vertex count: "
+    "the templates are fitted onto them first, needs --templates), or as the CT (surfaces and "
+    "template fits first, needs --templates). The skull is aligned to the model and the face "
+    "comes out in the subject's frame, with point data PredictedStd (mm along the normal) for "
+    "posterior.");
 
   m.Group("Input/Output", "Model, skull and face");
   m.AddFile("inputModel", "Model (.h5)").Index(0).FileExtensions(".h5");

@@ -26,18 +26,15 @@ cf::cli::ModuleDescription
 Describe()
 {
   cf::cli::ModuleDescription m("TemplateMeshRegistration");
-  m.Title("Template Mesh Registration")
-    .Category("CranioFace")
-    .Description(
-      "Fits a generic template mesh (skull, mandible or face) onto a subject's surface, so that afterwards every "
-      "subject is described by the template's vertices and triangles (dense correspondence). A similarity start "
-      "(from paired landmarks when three or more are given) is followed by a hierarchy of trilinear deformations on "
-      "an octree, found by Levenberg-Marquardt on a symmetric point-to-surface cost with an optional landmark term "
-      "and a membrane regulariser. The fitted mesh carries per-vertex 'Distance' (mm to the subject surface) and "
-      "'Valid' (0 where the subject has no surface, e.g. the vault missing from a scan) arrays.")
-    .Version("0.1.0")
-    .Contributor("CranioFace developers")
-    .License("Apache-2.0");
+  cf::cli::DescribeCranioFaceModule(
+    m,
+    "Template Mesh Registration",
+    "Fits a generic template mesh (skull, mandible or face) onto a subject's surface, so that afterwards every "
+    "subject is described by the template's vertices and triangles (dense correspondence). A similarity start "
+    "(from paired landmarks when three or more are given) is followed by a hierarchy of trilinear deformations on "
+    "an octree, found by Levenberg-Marquardt on a symmetric point-to-surface cost with an optional landmark term "
+    "and a membrane regulariser. The fitted mesh carries per-vertex 'Distance' (mm to the subject surface) and "
+    "'Valid' (0 where the subject has no surface, e.g. the vault missing from a scan) arrays.");
 
   m.Group("Input/Output", "The meshes, landmarks and results");
   cf::cli::AddMeshFile(m, "templateMesh", "Template mesh")

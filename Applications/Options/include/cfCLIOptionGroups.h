@@ -26,6 +26,11 @@ namespace cli
  * library object it sets (one source of truth), and applied to that object by the matching Apply function.
  * \ingroup CranioFaceCLI */
 
+/** The title and description of a CranioFace CLI, with what every one of them shares: the category "CranioFace",
+ * the project's version, the contributor and the licence. */
+void
+DescribeCranioFaceModule(ModuleDescription & m, const std::string & title, const std::string & description);
+
 /** File parameters by what they hold, with the extensions the IO module reads and writes; chain LongFlag, Index,
  * Description as for ModuleDescription::AddGeometry. A mesh (cf::MeshFileExtensions) read, or written (Output). */
 ParameterDescription &

@@ -18,6 +18,17 @@ namespace cf
 {
 namespace cli
 {
+void
+DescribeCranioFaceModule(ModuleDescription & m, const std::string & title, const std::string & description)
+{
+  m.Title(title)
+    .Category("CranioFace")
+    .Version(CRANIOFACE_VERSION)
+    .Description(description)
+    .Contributor("CranioFace developers")
+    .License("Apache-2.0");
+}
+
 ParameterDescription &
 AddMeshFile(ModuleDescription & m, const std::string & name, const std::string & label)
 {

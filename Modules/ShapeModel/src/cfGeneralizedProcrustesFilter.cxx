@@ -14,9 +14,22 @@ namespace
 {
 using Points3 = Eigen::Matrix<double, 3, Eigen::Dynamic>;
 
+/** The similarity (`scaling`) or rigid transform taking the points `use` of `from` onto the same points of `to`
+ * (Umeyama's least squares). */
+template <typename TFrom>
 Eigen::Matrix4d
-Umeyama(const Points3 & src, const Points3 & dst, bool scaling)
+AlignPoints(const TFrom & from, const Points3 & to, const ShapeRepresenter::ValidityType & use, bool scaling)
 {
+  Points3 src(3, use.count()), dst(3, use.count());
+  for (Eigen::Index i = 0, c = 0; i < use.size(); ++i)
+  {
+    if (use[i])
+    {
+      src.col(c) = from.col(i);
+      dst.col(c) = to.col(i);
+      ++c;
+    }
+  }
   return Eigen::umeyama(src, dst, scaling);
 }
 
@@ -126,23 +139,11 @@ GeneralizedProcrustesFilter::GenerateData()
     ++m_NumberOfIterations;
     cf::ParallelFor(n, [&](Eigen::Index j) {
       const ShapeRepresenter::ValidityType use = V.col(j) && meanDefined;
-      const Eigen::Index                   k = use.count();
-      if (k < 3)
+      if (use.count() < 3)
       {
         return; // reported below
       }
-      Points3    src(3, k), dst(3, k);
-      const auto P = pointsOf(j);
-      for (Eigen::Index i = 0, c = 0; i < p; ++i)
-      {
-        if (use[i])
-        {
-          src.col(c) = P.col(i);
-          dst.col(c) = mean.col(i);
-          ++c;
-        }
-      }
-      T[static_cast<size_t>(j)] = Umeyama(src, dst, m_Scaling);
+      T[static_cast<size_t>(j)] = AlignPoints(pointsOf(j), mean, use, m_Scaling);
     });
     for (Eigen::Index j = 0; j < n; ++j)
     {
@@ -182,18 +183,7 @@ GeneralizedProcrustesFilter::GenerateData()
     }
     // Fix the frame: rigid to the reference, and the subjects' scales to a geometric mean of 1.
     {
-      const ShapeRepresenter::ValidityType use = newDefined && referenceDefined;
-      Points3                              src(3, use.count()), dst(3, use.count());
-      for (Eigen::Index i = 0, c = 0; i < p; ++i)
-      {
-        if (use[i])
-        {
-          src.col(c) = newMean.col(i);
-          dst.col(c) = reference.col(i);
-          ++c;
-        }
-      }
-      const Eigen::Matrix4d F = Umeyama(src, dst, false);
+      const Eigen::Matrix4d F = AlignPoints(newMean, reference, newDefined && referenceDefined, false);
       newMean = (F.topLeftCorner<3, 3>() * newMean).colwise() + F.topRightCorner<3, 1>();
       if (m_Scaling)
       {
@@ -234,19 +224,8 @@ GeneralizedProcrustesFilter::GenerateData()
   double       residual2 = 0.0;
   Eigen::Index residualCount = 0;
   cf::ParallelFor(n, [&](Eigen::Index j) {
-    const ShapeRepresenter::ValidityType use = V.col(j) && meanDefined;
-    Points3                              src(3, use.count()), dst(3, use.count());
-    const auto                           P = pointsOf(j);
-    for (Eigen::Index i = 0, c = 0; i < p; ++i)
-    {
-      if (use[i])
-      {
-        src.col(c) = P.col(i);
-        dst.col(c) = mean.col(i);
-        ++c;
-      }
-    }
-    T[static_cast<size_t>(j)] = Umeyama(src, dst, m_Scaling);
+    const auto P = pointsOf(j);
+    T[static_cast<size_t>(j)] = AlignPoints(P, mean, V.col(j) && meanDefined, m_Scaling);
     Decompose(T[static_cast<size_t>(j)], m_Transforms[static_cast<size_t>(j)]);
     const Eigen::Matrix4d & Tj = T[static_cast<size_t>(j)];
     Eigen::Map<Points3>     out(aligned.col(j).data(), 3, p);
