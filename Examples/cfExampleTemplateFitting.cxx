@@ -5,9 +5,9 @@
 // Everything comes from the phantom module, in memory:
 //  - the generic templates are the template-resolution ground truth of the mean phantom subject (what
 //    `HeadPhantom --templates` writes): the face template (≈5.9k vertices) and its soft-tissue landmarks, each a
-//    fixed template vertex (HeadPhantomLandmark::TemplateVertex);
+//    fixed template vertex (HeadPhantomGroundTruth::TemplateLandmarks);
 //  - the subject (default: subject 3 of cohort 2024) gives its full-resolution skin (≈214k vertices) and the same
-//    landmarks on it (HeadPhantomLandmark::Position).
+//    landmarks on it (HeadPhantomGroundTruth::Landmarks).
 // cf::MeshToMeshRegistrationFilter deforms the template onto the skin (similarity start from the landmarks, then
 // octree trilinear levels). Because the phantom's meshes are in dense correspondence, the subject's ground-truth
 // face template says where every template vertex *should* land: the correspondence error, which a surface
@@ -57,16 +57,17 @@ main(int argc, char * argv[])
               << " of cohort " << seed << ": skin " << truth.Skin->GetNumberOfPoints() << " vertices" << std::endl;
 
     // 3. Landmark pairs, matched by label: the soft-tissue landmarks (on the skin), template vertex vs subject.
-    cf::LandmarkList templateLandmarks, subjectLandmarks;
-    for (const cf::HeadPhantomLandmark & l : truth.Landmarks)
+    const std::string face = cf::CraniofacialPartName(cf::CraniofacialPart::Face);
+    cf::LandmarkList  templateLandmarks, subjectLandmarks;
+    for (size_t k = 0; k < truth.Landmarks.size(); ++k)
     {
-      if (l.Part != cf::CraniofacialPart::Face)
+      if (truth.Landmarks[k].Segment != face)
       {
         continue;
       }
-      const auto t = faceTemplate.GetPoints().row(l.TemplateVertex);
-      templateLandmarks.push_back({ l.Name, { { t[0], t[1], t[2] } } });
-      subjectLandmarks.push_back({ l.Name, { { l.Position[0], l.Position[1], l.Position[2] } } });
+      const cf::Landmark & t = templates.TemplateLandmarks[k]; // the same landmark, on the generic face template
+      templateLandmarks.push_back({ t.Label, t.Position });
+      subjectLandmarks.push_back({ truth.Landmarks[k].Label, truth.Landmarks[k].Position });
     }
     std::cout << "landmark pairs: " << templateLandmarks.size() << std::endl;
 

@@ -94,7 +94,7 @@ SmallModel(ShapeSampleSet::Pointer & samples)
   std::mt19937_64 g(1);
   samples = truth.DrawSamples(6, g);
   auto model = test::BuildModel(samples, 2);
-  model->SetLandmarks({ { "nasion", "face", 2 }, { "gnathion", "mandible", 1 } });
+  model->SetLandmarks({ { "nasion", {}, "", "face", 2 }, { "gnathion", {}, "", "mandible", 1 } });
   return model;
 }
 

@@ -116,7 +116,7 @@ Landmarks(const cf::HeadPhantomGroundTruth & truth, double maximumHeight)
   {
     if (m.Position[2] < maximumHeight - 2.0) // a user marks only what the scan shows
     {
-      l.push_back(cf::Landmark{ m.Name, { m.Position[0], m.Position[1], m.Position[2] } });
+      l.push_back(cf::Landmark{ m.Label, m.Position });
     }
   }
   return l;

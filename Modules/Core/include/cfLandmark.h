@@ -2,19 +2,29 @@
 #define cfLandmark_h
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace cf
 {
 /** A named point in physical LPS millimetres: a Slicer markup control point, a template's or a subject's
- * landmark. The one landmark type of CranioFace; lists of them pair by label (PairLandmarksByLabel).
+ * landmark, a shape model's landmark, a phantom's ground-truth landmark. The one landmark type of CranioFace; lists
+ * of them pair by label (PairLandmarksByLabel).
+ *
+ * A landmark may be bound to a vertex, so that it is the same anatomical point on every mesh in correspondence:
+ * Segment names the mesh (a part's name, CraniofacialPartName's, or a shape model's segment) and Vertex is the
+ * vertex's index in it. A free point (a markup, a subject's landmark) has an empty Segment and Vertex -1. A shape
+ * model's landmarks are bound only (their position is that of the vertex in whichever shape); the phantom's give the
+ * vertex and its position in the subject.
  * \ingroup CranioFaceCore */
 struct Landmark
 {
   std::string           Label;
   std::array<double, 3> Position{ { 0.0, 0.0, 0.0 } };
   std::string           Description;
+  std::string           Segment;      ///< the mesh or model segment it is a vertex of; empty for a free point
+  std::int64_t          Vertex{ -1 }; ///< its vertex index in Segment; -1 when not bound to a vertex
 };
 using LandmarkList = std::vector<Landmark>;
 

@@ -6,6 +6,7 @@
 #include "cfTriangleMesh.h"
 
 #include "cfCraniofacialPart.h"
+#include "cfLandmark.h"
 
 #include <map>
 #include <string>
@@ -30,18 +31,6 @@ enum HeadPhantomFaceRegion : int
 };
 const char *
 HeadPhantomFaceRegionName(int region);
-
-/** A named landmark: a fixed vertex of a ground-truth mesh, hence the same anatomical point in every
- * subject. \ingroup CranioFacePhantom */
-struct HeadPhantomLandmark
-{
-  std::string             Name;
-  std::string             Description;
-  CraniofacialPart        Part{ CraniofacialPart::Cranium }; ///< the mesh it lies on; Face: the skin
-  TriangleMesh::IndexType Vertex{ -1 };         ///< in the full-resolution mesh of Part (skin for soft tissue)
-  TriangleMesh::IndexType TemplateVertex{ -1 }; ///< in the template mesh of Part (face template for skin)
-  Eigen::Vector3d         Position{ 0.0, 0.0, 0.0 };
-};
 
 /** \class HeadPhantomCanonicalMeshes
  * \brief The canonical (mean-subject) surfaces, extracted once and shared by every subject.
@@ -69,7 +58,11 @@ public:
   static constexpr const char * SearchDirectionName = "searchDirection";
   /** For each face vertex, its index in Skin (the face is a cut of the skin). */
   std::vector<TriangleMesh::IndexType> FaceToSkin;
-  std::vector<HeadPhantomLandmark>     Landmarks;
+  /** The phantom's landmarks, each a fixed vertex and hence the same anatomical point in every subject. Landmarks:
+   * bound to the full-resolution meshes (Segment is the part's name, CraniofacialPartName's; "face" is the Skin, for
+   * the soft-tissue landmarks) at their vertex's position. TemplateLandmarks: the same landmarks in the same order,
+   * bound to the template meshes of their part (FaceTemplate for "face") at their template vertex's position. */
+  LandmarkList Landmarks, TemplateLandmarks;
 
   static constexpr double CraniumSpacing = 1.0;
   static constexpr double SkinSpacing = 1.0;
@@ -96,9 +89,11 @@ public:
   static HeadPhantomGroundTruth
   Compute(const HeadPhantomSubject & subject, bool fullResolution = true);
 
-  TriangleMesh::Pointer            Cranium, Mandible, Skin, Face;
-  TriangleMesh::Pointer            CraniumTemplate, MandibleTemplate, FaceTemplate;
-  std::vector<HeadPhantomLandmark> Landmarks;
+  TriangleMesh::Pointer Cranium, Mandible, Skin, Face;
+  TriangleMesh::Pointer CraniumTemplate, MandibleTemplate, FaceTemplate;
+  /** The canonical landmarks carried to the subject (HeadPhantomCanonicalMeshes::Landmarks, TemplateLandmarks):
+   * the same labels, segments and vertices, at the subject's positions. */
+  LandmarkList Landmarks, TemplateLandmarks;
   /** Anthropometric measures (mm): maximumCranialLength (g-op), maximumCranialBreadth (eu-eu),
    * bizygomaticBreadth (zy-zy), morphologicalFaceHeight (n-gn), bigonialBreadth (go-go), and soft-tissue
    * depths depthGlabella, depthNasion, depthRhinion, depthMidPhiltrum (from subspinale), depthUpperLip (from
@@ -106,7 +101,8 @@ public:
    * bony landmark to the face's skin; bilateral ones averaged). */
   std::map<std::string, double> Measures;
 
-  const HeadPhantomLandmark &
+  /** The landmark labelled `name` in Landmarks; throws when there is none. */
+  const Landmark &
   GetLandmark(const std::string & name) const;
 
   /** Carries meshes (points and the search directions) and landmarks from the anatomical frame into the scanner

@@ -378,12 +378,13 @@ HeadPhantomCohortWriter::WriteLandmarks(const HeadPhantomGroundTruth & truth, co
 {
   LandmarkSet set;
   set.Name = "PhantomLandmarks";
-  for (const auto & l : truth.Landmarks)
+  for (size_t k = 0; k < truth.Landmarks.size(); ++k)
   {
+    const Landmark &   l = truth.Landmarks[k];
     std::ostringstream d;
-    d << l.Description << " (" << SurfaceName(l.Part) << " vertex " << l.Vertex << ", template vertex "
-      << l.TemplateVertex << ")";
-    set.Add(l.Name, { { l.Position.x(), l.Position.y(), l.Position.z() } }, d.str());
+    d << l.Description << " (" << SurfaceName(CraniofacialPartFromName(l.Segment)) << " vertex " << l.Vertex
+      << ", template vertex " << truth.TemplateLandmarks[k].Vertex << ")";
+    set.Add(l.Label, l.Position, d.str());
   }
   cf::WriteLandmarks(set, path, CoordinateSystem::LPS);
 }
@@ -777,14 +778,14 @@ HeadPhantomCohortWriter::WriteTemplates(const std::string & folder, const std::s
   j["regionArray"] = "region";
   j["regions"] = regions;
   nlohmann::json landmarks = nlohmann::json::array();
-  for (const auto & l : truth.Landmarks)
+  for (size_t k = 0; k < truth.Landmarks.size(); ++k)
   {
-    const char * mesh = CraniofacialPartName(l.Part);
-    landmarks.push_back({ { "name", l.Name },
+    const Landmark & l = truth.Landmarks[k];
+    landmarks.push_back({ { "name", l.Label },
                           { "description", l.Description },
-                          { "mesh", mesh },
-                          { "templateVertex", l.TemplateVertex },
-                          { "position", { l.Position.x(), l.Position.y(), l.Position.z() } } });
+                          { "mesh", l.Segment },
+                          { "templateVertex", truth.TemplateLandmarks[k].Vertex },
+                          { "position", { l.Position[0], l.Position[1], l.Position[2] } } });
   }
   j["landmarks"] = landmarks;
   WriteJSON(j, (dir / "template.json").string());

@@ -409,6 +409,27 @@ NearestVertex(const TriangleMesh & mesh, const Vec3 & x)
   return best;
 }
 
+Vec3
+PositionOf(const Landmark & l)
+{
+  return Vec3(l.Position[0], l.Position[1], l.Position[2]);
+}
+
+void
+SetPosition(Landmark & l, const Vec3 & x)
+{
+  l.Position = { { x.x(), x.y(), x.z() } };
+}
+
+/** `l` bound to vertex `vertex` of `mesh`, at that vertex. */
+Landmark
+AtVertex(Landmark l, const TriangleMesh & mesh, IndexType vertex)
+{
+  l.Vertex = vertex;
+  SetPosition(l, mesh.GetPoints().row(vertex).transpose());
+  return l;
+}
+
 struct LandmarkRule
 {
   const char *     Name;
@@ -921,10 +942,10 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
   LabelRegions(*Face, true);
   for (const auto & r : Rules())
   {
-    HeadPhantomLandmark l;
-    l.Name = r.Name;
+    Landmark l;
+    l.Label = r.Name;
     l.Description = r.Description;
-    l.Part = r.Part;
+    l.Segment = CraniofacialPartName(r.Part);
     const TriangleMesh & full =
       r.Part == CraniofacialPart::Cranium ? *Cranium : (r.Part == CraniofacialPart::Mandible ? *Mandible : *Skin);
     const TriangleMesh & tmpl = r.Part == CraniofacialPart::Cranium
@@ -966,9 +987,8 @@ HeadPhantomCanonicalMeshes::HeadPhantomCanonicalMeshes()
         cfThrowMacro("phantom landmark " << r.Name << ": no vertex in its search box");
       }
     }
-    l.Position = full.GetPoints().row(l.Vertex).transpose();
-    l.TemplateVertex = NearestVertex(tmpl, l.Position);
-    Landmarks.push_back(l);
+    Landmarks.push_back(AtVertex(l, full, l.Vertex));
+    TemplateLandmarks.push_back(AtVertex(l, tmpl, NearestVertex(tmpl, PositionOf(Landmarks.back()))));
   }
 }
 
@@ -1069,12 +1089,12 @@ MapFaceTemplate(const HeadPhantomSubject & subject)
   return MapSkinMesh(*c.FaceTemplate, subject)->GetPoints();
 }
 
-const HeadPhantomLandmark &
+const Landmark &
 HeadPhantomGroundTruth::GetLandmark(const std::string & name) const
 {
   for (const auto & l : Landmarks)
   {
-    if (l.Name == name)
+    if (l.Label == name)
     {
       return l;
     }
@@ -1109,19 +1129,30 @@ HeadPhantomGroundTruth::Compute(const HeadPhantomSubject & subject, bool fullRes
   const auto & skinDirections = c.Skin->GetPointData(HeadPhantomCanonicalMeshes::SearchDirectionName);
   for (auto l : c.Landmarks)
   {
-    l.Position = l.Part == CraniofacialPart::Cranium
-                   ? subject.Map(l.Position)
-                   : (l.Part == CraniofacialPart::Mandible
-                        ? subject.MapMandible(l.Position)
-                        : subject.MapSkin(l.Position, Vec3(skinDirections.row(l.Vertex).transpose())));
+    const CraniofacialPart part = CraniofacialPartFromName(l.Segment);
+    const Vec3             x = PositionOf(l);
+    SetPosition(l,
+                part == CraniofacialPart::Cranium
+                  ? subject.Map(x)
+                  : (part == CraniofacialPart::Mandible
+                       ? subject.MapMandible(x)
+                       : subject.MapSkin(x, Vec3(skinDirections.row(l.Vertex).transpose()))));
     gt.Landmarks.push_back(l);
+  }
+  const TriangleMesh * templates[NumberOfCraniofacialParts] = { gt.CraniumTemplate,
+                                                                gt.MandibleTemplate,
+                                                                gt.FaceTemplate };
+  for (const auto & l : c.TemplateLandmarks)
+  {
+    const auto part = static_cast<unsigned int>(CraniofacialPartFromName(l.Segment));
+    gt.TemplateLandmarks.push_back(AtVertex(l, *templates[part], l.Vertex));
   }
 
   // Measures.
   const TriangleMesh & cranium = fullResolution ? *gt.Cranium : *gt.CraniumTemplate;
   const TriangleMesh & skinMesh = fullResolution ? *gt.Face : *gt.FaceTemplate;
   const auto &         cp = cranium.GetPoints();
-  const Vec3           g = gt.GetLandmark("glabella").Position;
+  const Vec3           g = PositionOf(gt.GetLandmark("glabella"));
   const Vec3           s = subject.GetScale();
   double               length = 0.0, xmin = 1e9, xmax = -1e9, zmin = 1e9, zmax = -1e9;
   for (IndexType i = 0; i < cp.rows(); ++i)
@@ -1142,7 +1173,7 @@ HeadPhantomGroundTruth::Compute(const HeadPhantomSubject & subject, bool fullRes
       zmax = std::max(zmax, x.x());
     }
   }
-  auto L = [&gt](const char * n) { return gt.GetLandmark(n).Position; };
+  auto L = [&gt](const char * n) { return PositionOf(gt.GetLandmark(n)); };
   gt.Measures["maximumCranialLength"] = length;
   gt.Measures["maximumCranialBreadth"] = xmax - xmin;
   gt.Measures["bizygomaticBreadth"] = zmax - zmin;
@@ -1200,9 +1231,12 @@ HeadPhantomGroundTruth::ApplyPose(const HeadPhantomScannerPose & pose)
     }
     mesh->Modified();
   }
-  for (auto & l : Landmarks)
+  for (LandmarkList * list : { &Landmarks, &TemplateLandmarks })
   {
-    l.Position = R * l.Position + t;
+    for (auto & l : *list)
+    {
+      SetPosition(l, R * PositionOf(l) + t);
+    }
   }
 }
 } // namespace cf

@@ -135,19 +135,20 @@ TEST(HeadPhantom, GroundTruthMatchesRenderedIsoSurfaces)
   int    within = 0;
   for (const auto & l : gt.Landmarks)
   {
-    const double f = l.Part == cf::CraniofacialPart::Cranium
-                       ? subject.CraniumField(l.Position)
-                       : (l.Part == cf::CraniofacialPart::Mandible ? subject.MandibleField(l.Position)
-                                                                   : subject.SkinField(l.Position));
+    const Eigen::Vector3d      x = Eigen::Vector3d::Map(l.Position.data());
+    const cf::CraniofacialPart part = cf::CraniofacialPartFromName(l.Segment);
+    const double               f = part == cf::CraniofacialPart::Cranium
+                                     ? subject.CraniumField(x)
+                                     : (part == cf::CraniofacialPart::Mandible ? subject.MandibleField(x) : subject.SkinField(x));
     worstField = std::max(worstField, std::abs(f));
-    EXPECT_LE(std::abs(f), 0.1) << l.Name;
-    const double d = LandmarkDistance(l.Position, l.Part == cf::CraniofacialPart::Face ? skin : bone);
+    EXPECT_LE(std::abs(f), 0.1) << l.Label;
+    const double d = LandmarkDistance(x, part == cf::CraniofacialPart::Face ? skin : bone);
     worst = std::max(worst, d);
     within += d <= 0.5;
-    EXPECT_LE(d, spacing) << l.Name;
+    EXPECT_LE(d, spacing) << l.Label;
     if (d > 0.5)
     {
-      std::cout << "  " << l.Name << ": " << d << " mm from the " << spacing << " mm iso-surface\n";
+      std::cout << "  " << l.Label << ": " << d << " mm from the " << spacing << " mm iso-surface\n";
     }
   }
   std::cout << "landmarks: field at most " << worstField << " mm off, " << within << " of " << gt.Landmarks.size()
@@ -398,18 +399,34 @@ TEST(HeadPhantom, DenseCorrespondenceAcrossSubjects)
     EXPECT_EQ(flips, 0);
     EXPECT_LT(worstStretch, 1.6);
   }
-  // Landmarks are fixed vertices.
+  // Landmarks are fixed vertices, on the full-resolution meshes and on the templates.
   ASSERT_EQ(a.Landmarks.size(), b.Landmarks.size());
+  ASSERT_EQ(a.TemplateLandmarks.size(), a.Landmarks.size());
+  ASSERT_EQ(b.TemplateLandmarks.size(), b.Landmarks.size());
+  const auto expectAtVertex = [](const cf::Landmark & l, const cf::TriangleMesh & m) {
+    EXPECT_LT((m.GetPoints().row(l.Vertex).transpose() - Eigen::Vector3d::Map(l.Position.data())).norm(), 1e-9)
+      << l.Label;
+  };
   for (size_t k = 0; k < a.Landmarks.size(); ++k)
   {
     const auto & la = a.Landmarks[k];
     const auto & lb = b.Landmarks[k];
+    const auto & ta = a.TemplateLandmarks[k];
+    EXPECT_EQ(la.Label, lb.Label);
+    EXPECT_EQ(la.Segment, lb.Segment);
     EXPECT_EQ(la.Vertex, lb.Vertex);
-    EXPECT_EQ(la.TemplateVertex, lb.TemplateVertex);
-    const cf::TriangleMesh & m = la.Part == cf::CraniofacialPart::Cranium
-                                   ? *a.Cranium
-                                   : (la.Part == cf::CraniofacialPart::Mandible ? *a.Mandible : *a.Skin);
-    EXPECT_LT((m.GetPoints().row(la.Vertex).transpose() - la.Position).norm(), 1e-9) << la.Name;
+    EXPECT_EQ(ta.Label, la.Label);
+    EXPECT_EQ(ta.Segment, la.Segment);
+    EXPECT_EQ(ta.Vertex, b.TemplateLandmarks[k].Vertex);
+    const cf::CraniofacialPart part = cf::CraniofacialPartFromName(la.Segment);
+    expectAtVertex(la,
+                   part == cf::CraniofacialPart::Cranium
+                     ? *a.Cranium
+                     : (part == cf::CraniofacialPart::Mandible ? *a.Mandible : *a.Skin));
+    expectAtVertex(ta,
+                   part == cf::CraniofacialPart::Cranium
+                     ? *a.CraniumTemplate
+                     : (part == cf::CraniofacialPart::Mandible ? *a.MandibleTemplate : *a.FaceTemplate));
   }
   EXPECT_GE(a.Landmarks.size(), 30u);
 }

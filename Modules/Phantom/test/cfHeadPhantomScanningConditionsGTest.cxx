@@ -178,9 +178,14 @@ TEST(HeadPhantomScanningConditions, PosedVolumeHasThePosedTruthOnItsIsoSurfaces)
   EXPECT_LT(skin, skin0 + 5.0);
   EXPECT_GT(wrongFrame, 300.0);
   // Landmarks moved with the meshes.
-  for (size_t i = 0; i < truth.Landmarks.size(); ++i)
+  for (const auto lists : { std::make_pair(&truth.Landmarks, &anatomical.Landmarks),
+                            std::make_pair(&truth.TemplateLandmarks, &anatomical.TemplateLandmarks) })
   {
-    EXPECT_LT((truth.Landmarks[i].Position - pose.ToScanner(anatomical.Landmarks[i].Position)).norm(), 1e-9);
+    for (size_t i = 0; i < lists.first->size(); ++i)
+    {
+      const Vec3 posed = Vec3::Map((*lists.first)[i].Position.data());
+      EXPECT_LT((posed - pose.ToScanner(Vec3::Map((*lists.second)[i].Position.data()))).norm(), 1e-9);
+    }
   }
 }
 
@@ -524,9 +529,9 @@ TEST(HeadPhantomScanningConditions, CohortConditionsAreBoundedReproducibleAndRec
   ASSERT_EQ(landmarks.Size(), anatomical.Landmarks.size());
   for (size_t i = 0; i < anatomical.Landmarks.size(); ++i)
   {
-    const Vec3 expected = (m * anatomical.Landmarks[i].Position.homogeneous()).head<3>();
-    const Vec3 got(landmarks[i].Position[0], landmarks[i].Position[1], landmarks[i].Position[2]);
-    EXPECT_LT((got - expected).norm(), 1e-3) << anatomical.Landmarks[i].Name;
+    const Vec3 expected = (m * Vec3::Map(anatomical.Landmarks[i].Position.data()).homogeneous()).head<3>();
+    const Vec3 got = Vec3::Map(landmarks[i].Position.data());
+    EXPECT_LT((got - expected).norm(), 1e-3) << anatomical.Landmarks[i].Label;
   }
 
   // Without conditions (or with each set to its default) the volume is the image source's own, bit for bit, and

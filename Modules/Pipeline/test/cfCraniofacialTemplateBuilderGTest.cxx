@@ -151,7 +151,7 @@ TEST(CraniofacialTemplateBuilder, BuildsTemplatesFromAPhantomSubjectsSurfaces)
     for (const auto & l : t.Landmarks[p])
     {
       const auto & truePosition = truth.GetLandmark(l.Label).Position;
-      errors.push_back((Eigen::Vector3d(l.Position[0], l.Position[1], l.Position[2]) - truePosition).norm());
+      errors.push_back((Eigen::Vector3d::Map(l.Position.data()) - Eigen::Vector3d::Map(truePosition.data())).norm());
       if (errors.back() > worstError)
       {
         worstError = errors.back();
@@ -259,8 +259,7 @@ TEST(CraniofacialTemplateBuilder, TemplatesOfOneSubjectFitAnotherInCorrespondenc
     cf::LandmarkList subject;
     for (const auto & l : t.Landmarks[p])
     {
-      const auto & x = b.GetLandmark(l.Label).Position;
-      subject.push_back({ l.Label, { { x[0], x[1], x[2] } } });
+      subject.push_back({ l.Label, b.GetLandmark(l.Label).Position });
     }
     fit->SetMovingLandmarks(t.Landmarks[p]);
     fit->SetFixedLandmarks(subject);

@@ -58,7 +58,7 @@ TrueLandmarks(const cf::HeadPhantomGroundTruth & truth)
   cf::LandmarkList l;
   for (const auto & m : truth.Landmarks)
   {
-    l.push_back(cf::Landmark{ m.Name, { m.Position[0], m.Position[1], m.Position[2] } });
+    l.push_back(cf::Landmark{ m.Label, m.Position });
   }
   return l;
 }

@@ -1,6 +1,7 @@
 #ifndef cfShapeModel_h
 #define cfShapeModel_h
 
+#include "cfLandmark.h"
 #include "cfShapeRepresenter.h"
 
 #include "itkDataObject.h"
@@ -41,14 +42,6 @@ public:
   using VectorType = Eigen::VectorXd;
   using MatrixType = Eigen::MatrixXd;
   using ValidityType = ShapeRepresenter::ValidityType;
-
-  /** A named vertex of a segment (e.g. anthropometric landmarks on the template). */
-  struct Landmark
-  {
-    std::string Name;
-    std::string Segment;
-    IndexType   PointId{ 0 };
-  };
 
   /** Sets the statistics; throws when sizes disagree with each other or with the representer, or when a value
    * is not finite or a variance negative. */
@@ -118,9 +111,12 @@ public:
   MatrixType
   GetTrainingCoordinates() const;
 
+  /** Named vertices of the segments (e.g. anthropometric landmarks on the template): each landmark's Segment names
+   * a segment and its Vertex is a point of that segment; their positions are not used (a shape gives them). Throws
+   * when a segment is unknown or a vertex outside it. */
   void
-  SetLandmarks(std::vector<Landmark> landmarks);
-  const std::vector<Landmark> &
+  SetLandmarks(LandmarkList landmarks);
+  const LandmarkList &
   GetLandmarks() const
   {
     return m_Landmarks;
@@ -200,7 +196,7 @@ private:
   double                             m_NoiseVariance{ 0.0 };
   MatrixType                         m_Scores;
   std::vector<std::string>           m_SubjectNames;
-  std::vector<Landmark>              m_Landmarks;
+  LandmarkList                       m_Landmarks;
   std::string                        m_BuilderName;
   std::map<std::string, std::string> m_BuilderParameters;
   std::string                        m_BuildTime;

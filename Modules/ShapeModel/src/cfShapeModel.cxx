@@ -111,7 +111,7 @@ ShapeModel::GetTrainingCoordinates() const
 }
 
 void
-ShapeModel::SetLandmarks(std::vector<Landmark> landmarks)
+ShapeModel::SetLandmarks(LandmarkList landmarks)
 {
   for (const auto & l : landmarks)
   {
@@ -120,9 +120,9 @@ ShapeModel::SetLandmarks(std::vector<Landmark> landmarks)
       cfThrowMacro("shape model: landmarks need the representer (set the parameters first)");
     }
     const unsigned s = m_Representer->RequireSegment(l.Segment);
-    if (l.PointId < 0 || l.PointId >= m_Representer->GetSegmentNumberOfPoints(s))
+    if (l.Vertex < 0 || l.Vertex >= m_Representer->GetSegmentNumberOfPoints(s))
     {
-      cfThrowMacro("landmark '" << l.Name << "': point " << l.PointId << " outside segment " << l.Segment);
+      cfThrowMacro("landmark '" << l.Label << "': point " << l.Vertex << " outside segment " << l.Segment);
     }
   }
   m_Landmarks = std::move(landmarks);

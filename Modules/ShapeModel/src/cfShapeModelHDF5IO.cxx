@@ -544,9 +544,9 @@ ShapeModelHDF5IO::Write(const ShapeModel * model, const std::string & fileName, 
       std::vector<std::int64_t> ids;
       for (const auto & l : model->GetLandmarks())
       {
-        names.push_back(l.Name);
+        names.push_back(l.Label);
         segments.push_back(l.Segment);
-        ids.push_back(l.PointId);
+        ids.push_back(l.Vertex);
       }
       w.Int("/cranioface/numberOfLandmarks", static_cast<int>(ids.size()));
       w.Lines("/cranioface/landmarkNames", names);
@@ -880,10 +880,12 @@ ShapeModelHDF5IO::Read(const std::string & fileName, const ExtraGroupsReader & e
     {
       r.Fail("/cranioface/landmarkNames", "one name and segment per landmark was expected");
     }
-    std::vector<ShapeModel::Landmark> landmarks;
+    LandmarkList landmarks(ids.size());
     for (size_t i = 0; i < ids.size(); ++i)
     {
-      landmarks.push_back({ names[i], segs[i], ids[i] });
+      landmarks[i].Label = names[i];
+      landmarks[i].Segment = segs[i];
+      landmarks[i].Vertex = ids[i];
     }
     try
     {

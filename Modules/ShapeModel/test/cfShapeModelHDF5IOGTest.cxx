@@ -37,7 +37,7 @@ MakeModel()
   estimator->Update();
   ShapeModel::Pointer model = estimator->GetOutput();
   model->DisconnectPipeline();
-  model->SetLandmarks({ { "nasion", "face", 12 }, { "gnathion", "mandible", 3 } });
+  model->SetLandmarks({ { "nasion", {}, "", "face", 12 }, { "gnathion", {}, "", "mandible", 3 } });
   return model;
 }
 
@@ -228,9 +228,9 @@ TEST(ShapeModelHDF5IO, RoundTripKeepsFloat32PrecisionAndLayoutIsStatismo)
   const auto & regionB = back->GetRepresenter()->GetSegmentMesh(2)->GetPointData("Region");
   EXPECT_EQ((regionA - regionB).cwiseAbs().maxCoeff(), 0.0);
   ASSERT_EQ(back->GetLandmarks().size(), 2u);
-  EXPECT_EQ(back->GetLandmarks()[1].Name, "gnathion");
+  EXPECT_EQ(back->GetLandmarks()[1].Label, "gnathion");
   EXPECT_EQ(back->GetLandmarks()[1].Segment, "mandible");
-  EXPECT_EQ(back->GetLandmarks()[1].PointId, 3);
+  EXPECT_EQ(back->GetLandmarks()[1].Vertex, 3);
   EXPECT_EQ(back->GetBuilderName(), "cf::PCAShapeModelEstimator");
   EXPECT_EQ(back->GetBuilderParameters().at("missingDataMethod"), "MinimalFittingVolume");
 

@@ -49,7 +49,7 @@ BM_SubjectPipeline(benchmark::State & state)
   {
     if (mode != 0)
       break;
-    landmarks.push_back(cf::Landmark{ l.Name, { l.Position[0], l.Position[1], l.Position[2] } });
+    landmarks.push_back(cf::Landmark{ l.Label, l.Position });
   }
   double surfaces = 0, fits[3] = { 0, 0, 0 }, total = 0, search = 0, split = 0;
   for (auto _ : state)
