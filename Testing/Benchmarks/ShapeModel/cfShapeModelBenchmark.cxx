@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <memory>
 #include <random>
 #include <sys/resource.h>
 
@@ -380,6 +381,30 @@ BENCHMARK(BM_FacePrediction_MeshRoute_Covariates_100Samples)
   ->Arg(0)
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
+/** The machine's cost of memory touched for the first time (pages fresh from the system: a 100 MB block is always
+ * mapped anew), one byte per 4 KiB page; state.range(0) = 1: the same block written again instead. What bounds the
+ * cold prediction above (Modules/Prediction/README.md). */
+void
+BM_Machine_Touch100MB(benchmark::State & state)
+{
+  const size_t            bytes = size_t{ 100 } << 20;
+  std::unique_ptr<char[]> kept(state.range(0) != 0 ? new char[bytes] : nullptr);
+  for (auto _ : state)
+  {
+    std::unique_ptr<char[]> fresh(kept ? nullptr : new char[bytes]);
+    char *                  p = kept ? kept.get() : fresh.get();
+    for (size_t i = 0; i < bytes; i += 4096)
+    {
+      p[i] = 1;
+    }
+    benchmark::DoNotOptimize(p);
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(state.range(0) != 0 ? "written again" : "first touch");
+  state.counters["time_per_MB"] = benchmark::Counter(static_cast<double>(state.iterations()) * 100.0,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Machine_Touch100MB)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 } // namespace
 
 BENCHMARK_MAIN();
