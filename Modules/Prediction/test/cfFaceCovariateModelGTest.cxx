@@ -6,6 +6,8 @@
 #include "cfMeshMeasures.h"
 #include "cfShapeModelTestData.h"
 
+#include "itkMultiThreaderBase.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -215,6 +217,38 @@ TEST(FaceCovariateModel, PosteriorSamplesSpreadAsThePredictedStd)
   r->SetSampleSeed(8);
   r->Update();
   EXPECT_GT((r->GetSamples()[3]->GetPoints() - first).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The prediction, its σ and the drawn faces do not depend on the number of threads (the draws and the products are
+// split into pieces of a fixed size, each sample with its own generator).
+TEST(FaceCovariateModel, SameFaceAndSamplesAtAnyThreadCount)
+{
+  Fixture                            f;
+  const auto                         meshes = f.Test.Samples->GetSubjectMeshes(0);
+  const itk::ThreadIdType            saved = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  std::vector<TriangleMesh::Pointer> faces, thirdSamples;
+  for (const itk::ThreadIdType threads : { 1u, 3u })
+  {
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+    auto r = FaceFromSkullReconstructor::New();
+    r->SetModel(f.Model);
+    r->SetCovariateModel(f.Covariates);
+    r->SetSegmentInput("cranium", meshes[0]);
+    r->SetSegmentInput("mandible", meshes[1]);
+    r->SetCovariates(f.Test.Covariates[0]);
+    r->SetNumberOfSamples(20);
+    r->Update();
+    faces.push_back(r->GetOutput());
+    thirdSamples.push_back(r->GetSamples()[2]);
+  }
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(saved);
+  EXPECT_EQ((faces[0]->GetPoints() - faces[1]->GetPoints()).cwiseAbs().maxCoeff(), 0.0);
+  for (const char * name :
+       { FaceFromSkullReconstructor::PredictedStdArrayName, FaceFromSkullReconstructor::SampleStdArrayName })
+  {
+    EXPECT_EQ((faces[0]->GetPointData(name) - faces[1]->GetPointData(name)).cwiseAbs().maxCoeff(), 0.0) << name;
+  }
+  EXPECT_EQ((thirdSamples[0]->GetPoints() - thirdSamples[1]->GetPoints()).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(FaceCovariateModel, IsStoredInTheModelFile)
