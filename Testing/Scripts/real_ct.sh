@@ -68,7 +68,10 @@ step ReconstructFace "$OUT/reconstruct.log" "$BIN/ReconstructFace" "$MODEL" "$OU
   grep -i "warning" "$OUT/reconstruct.log" | sed 's/^/reconstructWarning = /' || true
 } >> "$SUMMARY"
 
-render=("$BUILD/tools/cfRealCTPictures" "$T" "$OUT" "$OUT/pictures")
+# Under ./cranioface sanitize, leak checking is off for this step only. The OpenGL driver that VTK renders with is
+# loaded at run time and unloaded before LeakSanitizer looks at exit, so its allocations are reported from an
+# unknown module that no suppression can name (Documentation/Fuzzing.md). Every CLI above keeps leak checking.
+render=(env "ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0" "$BUILD/tools/cfRealCTPictures" "$T" "$OUT" "$OUT/pictures")
 if [ ! -x "$BUILD/tools/cfRealCTPictures" ]; then
   echo "pictures = not built (VTK rendering missing)" >> "$SUMMARY"
 elif [ -n "${DISPLAY:-}" ] || ! command -v xvfb-run > /dev/null; then
