@@ -154,7 +154,7 @@ main(int argc, char * argv[])
                                                                 : std::vector<std::vector<std::string>>{ {} };
     ctx.StartStage("Leave-one-out face prediction");
     const auto evaluations = cf::EvaluateLeaveOneOutFacePrediction(
-      aligned, covariates.Values, sets, looEstimator, reconstructor, folds, options.CovariateNoiseVariance);
+      aligned, covariates.Values, sets, looEstimator, reconstructor, folds, options.CovariateDesign);
     const cf::FacePredictionEvaluation & loo = evaluations.front();
     ctx.EndStage();
     ctx.SetReturn("looMeanErrorGivenCovariates",

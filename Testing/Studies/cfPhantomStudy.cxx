@@ -69,9 +69,9 @@ struct Options
   bool GroundTruthTraining{ false }; ///< --groundTruthTraining 1: predict from the true meshes (the model's limit)
   /** The posterior's skull warp: --skullWarpPoints (ControlPoints; 0: without it), --skullWarpSmoothing (mm). */
   cf::SkullWarpSettings SkullWarp;
-  bool   CompareWithoutWarp{ true }; ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
-  bool   Covariates{ true };         ///< --covariates 0|1: the posterior given sex, age and BMI (the covariate table)
-  double CovariateNoiseVariance{ cf::FaceCovariateModel::DefaultNoiseVariance }; ///< --covariateNoiseVariance: ν
+  bool CompareWithoutWarp{ true }; ///< --compareWithoutWarp 0|1: also the posterior without the skull warp
+  bool Covariates{ true };         ///< --covariates 0|1: the posterior given sex, age and BMI (the covariate table)
+  cf::FaceCovariateDesign CovariateDesign; ///< --covariateNoiseVariance ν, --covariateDegree
   /** --leaveOut L: the leave-one-out folds of the prediction tables leave out only the first L subjects of each
    * cohort (each model still from the n − 1 others); 0: all n. An estimate of the full mean at L/n of the cost. */
   unsigned LeaveOut{ 0 };
@@ -472,7 +472,7 @@ LoadSubjects(const Options & o, const std::vector<std::pair<Variant, unsigned>> 
   std::vector<Subject> s(which.size());
   cf::RunJobsOnWorkerThreads(which.size(), o.Threads, [&](size_t k) {
     const fs::path folder = o.Out / (std::string("fits-") + VariantName(which[k].first)) / SubjectName(which[k].second);
-    for (unsigned p = 0; p < P; ++p)
+    for (unsigned p = 0; p < P && !o.GroundTruthTraining; ++p)
     {
       s[k].Fit[p] = cf::ReadMesh((folder / (std::string(kPart[p]) + ".vtk")).string());
     }
@@ -574,7 +574,7 @@ TrainModel(const Options & o, const std::vector<Subject> & subjects, const std::
   options.NumberOfModes = o.Modes;
   options.CalibrationFolds = calibrate ? 5 : 0;
   options.SkullWarp = SkullWarpOf(o, skullWarp);
-  options.CovariateNoiseVariance = o.CovariateNoiseVariance;
+  options.CovariateDesign = o.CovariateDesign;
   return cf::BuildCraniofacialShapeModel(
     samples, covariates.empty() ? std::vector<cf::FaceCovariateValues>() : values, options);
 }
@@ -921,7 +921,7 @@ WriteCovariateTable(const Options & o, std::ostream & md, const std::vector<Subj
      << "The posterior (skull warp, calibrated) given what the investigator knows besides the skull, leave-one-out "
         "as above: each left-out model is built with the other subjects' sex (as recorded, male / female), age and "
         "BMI (FaceCovariateModel, ν = "
-     << o.CovariateNoiseVariance
+     << o.CovariateDesign.NoiseVariance << ", degree " << o.CovariateDesign.Degree
      << ") and calibrated for the same knowledge; the error is against the true face. Oracle: E[face | skull] for "
         "the skull alone and for one covariate (the phantom's oracle has no single-covariate form), E[face | skull, "
         "sex, age, BMI] for all three.\n\n"
@@ -1231,7 +1231,7 @@ Usage()
 {
   std::cerr << "usage: cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] "
                "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--covariates 0|1] [--covariateNoiseVariance "
-               "nu] [--noiseVariance mm2] [--modes k] "
+               "nu] [--covariateDegree 1|2] [--noiseVariance mm2] [--modes k] "
                "[--groundTruthTraining 0|1] [--skullWarpPoints n (0: none)] [--skullWarpSmoothing mm] "
                "[--compareWithoutWarp 0|1] [--leaveOut L (0: every subject)]\n";
   return 2;
@@ -1280,7 +1280,11 @@ main(int argc, char * argv[])
       }
       else if (k == "--covariateNoiseVariance")
       {
-        o.CovariateNoiseVariance = std::stod(v);
+        o.CovariateDesign.NoiseVariance = std::stod(v);
+      }
+      else if (k == "--covariateDegree")
+      {
+        o.CovariateDesign.Degree = static_cast<unsigned>(std::stoul(v));
       }
       else if (k == "--stages")
         o.Stages = v;
@@ -1348,7 +1352,10 @@ main(int argc, char * argv[])
     }
     if (o.Stage("predict"))
     {
-      FitCohort(o, Variant::Landmarks, needed, templates);
+      if (!o.GroundTruthTraining) // trained on the true meshes: nothing to fit
+      {
+        FitCohort(o, Variant::Landmarks, needed, templates);
+      }
       WritePredictionTable(o, md, templates);
     }
     if (o.Stage("partial") && o.Stage("predict"))

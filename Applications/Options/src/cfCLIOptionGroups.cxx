@@ -295,10 +295,16 @@ AddModelOptions(ModuleDescription & m)
                  "probabilistic PCA by EM (ppca)");
   m.AddDouble("covariateNoiseVariance", "Covariate noise variance")
     .LongFlag("covariateNoiseVariance")
-    .Default(defaults.CovariateNoiseVariance)
+    .Default(defaults.CovariateDesign.NoiseVariance)
     .Constraints(0.0, 100.0, 0.01)
     .Description("With covariates: how loosely a prediction conditions on the subject's sex, age and BMI (variance "
                  "in units of each covariate's standard deviation squared); 0 = exactly");
+  m.AddInteger("covariateDegree", "Covariate degree")
+    .LongFlag("covariateDegree")
+    .Default(static_cast<long long>(defaults.CovariateDesign.Degree))
+    .Constraints(1, cf::FaceCovariateDesign::MaximumDegree, 1)
+    .Description("With covariates: 1 = the face depends linearly on sex, age and BMI; 2 = also on the square of age "
+                 "and of BMI (the soft tissue changes faster in old age and at high BMI)");
 }
 
 void
@@ -358,7 +364,8 @@ GetModelOptions(const Context & ctx)
   options.RetainedVariance = ctx.GetDouble("retainedVariance");
   options.NumberOfModes = static_cast<unsigned>(ctx.GetInteger("numberOfModes"));
   options.PPCA = ctx.GetString("missingData") == "ppca";
-  options.CovariateNoiseVariance = ctx.GetDouble("covariateNoiseVariance");
+  options.CovariateDesign.NoiseVariance = ctx.GetDouble("covariateNoiseVariance");
+  options.CovariateDesign.Degree = static_cast<unsigned>(ctx.GetInteger("covariateDegree"));
   const long long folds = ctx.GetInteger("calibrationFolds");
   if (folds == 1 || folds < 0)
   {

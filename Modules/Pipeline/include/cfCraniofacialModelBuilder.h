@@ -40,8 +40,8 @@ struct CraniofacialModelOptions
   /** The skull warp of the calibrated predictions; a reconstructor uses the stored calibration only with the same
    * settings. */
   SkullWarpSettings SkullWarp;
-  /** ν of the covariate model (FaceCovariateModel::NoiseVariance): 0 conditions on known covariates exactly. */
-  double CovariateNoiseVariance{ FaceCovariateModel::DefaultNoiseVariance };
+  /** How the covariates enter the model: their terms (degree) and ν (0 conditions on known covariates exactly). */
+  FaceCovariateDesign CovariateDesign;
 };
 
 /** The model and the figures BuildCraniofacialModel reports. \ingroup CranioFacePipeline */

@@ -96,8 +96,8 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const std::vector<Fa
   std::vector<std::vector<std::string>> subsets{ {} };
   if (!covariates.empty())
   {
-    FaceCovariateModel covariateModel = FaceCovariateModel::Estimate(*result.Model, covariates);
-    covariateModel.NoiseVariance = options.CovariateNoiseVariance;
+    FaceCovariateModel covariateModel =
+      FaceCovariateModel::Estimate(*result.Model, covariates, options.CovariateDesign);
     result.CovariateNote = covariateModel.GetNote();
     if (!covariateModel.Empty())
     {
@@ -140,7 +140,7 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const std::vector<Fa
     {
       calibrator->SetSubjectCovariates(covariates);
       calibrator->SetCovariateSubsets(subsets);
-      calibrator->SetCovariateNoiseVariance(options.CovariateNoiseVariance);
+      calibrator->SetCovariateDesign(options.CovariateDesign);
     }
     calibrator->SetSkullWarp(options.SkullWarp);
     if (observe)

@@ -12,47 +12,86 @@
 
 namespace cf
 {
+/** \brief How the covariates enter a FaceCovariateModel: the settings BuildCraniofacialModel, the calibration and the
+ * evaluation pass on together. Documentation/Covariates.md compares the choices on the phantom. */
+struct FaceCovariateDesign
+{
+  /** The default ν (Documentation/Covariates.md has the comparison that chose it). */
+  static constexpr double DefaultNoiseVariance = 0.3;
+  /** 1: every covariate linearly. Degree 2 (the squares of age and BMI as terms of their own) was no better at
+   * n = 100 and worse at n = 30 on the phantom (Documentation/Covariates.md). */
+  static constexpr unsigned DefaultDegree = 1;
+  static constexpr unsigned MaximumDegree = 2;
+  /** ν: the variance (standardised units) with which known covariates are taken as observed; 0 = exactly. */
+  double NoiseVariance{ DefaultNoiseVariance };
+  /** 1: every covariate linearly; 2: the continuous ones (age, BMI) also by their square, when enough subjects have
+   * them (FaceCovariateModel::MinimumNumberOfSubjectsForSquare). */
+  unsigned Degree{ DefaultDegree };
+};
+
 /** \class FaceCovariateModel
  * \brief The joint Gaussian of a ShapeModel's coordinates and the subjects' covariates (sex, age, BMI), and the
  * model conditioned on known covariates.
  *
- * With y = Uᵀ(x − μ) the model's coordinates (Cov y = D²) and z the standardised covariates ((c − mean) / scale), the
- * model holds Σ_z = Cov z (q×q, q ≤ 3 covariates) and C = Cov(y, z) (m×q), estimated from the training subjects
- * (pairwise over the subjects that have each value, so that missing values are allowed). Knowing z_S (any subset S),
- * the shape is again Gaussian: y | z_S ~ N(C_S A⁻¹ z_S, D² − C_S A⁻¹ C_Sᵀ) with A = Σ_SS + ν I, i.e. a ShapeModel
- * with the same representer, mean μ + U·C_S A⁻¹ z_S and the eigenvectors of the conditional covariance as modes
- * (Condition). Any face predictor works on it unchanged; unknown covariates are marginalised. ν = 0 conditions
- * exactly: the same estimator as regressing the shape on the covariates and modelling the residual by PCA. ν > 0
- * (DefaultNoiseVariance) treats the covariates as observed with noise, as appending them (weighted) to the shape
- * vector of one joint PCA does; Documentation/Covariates.md derives both and compares them. Written to and read from
- * the model file (group /cranioface/covariates) by FacePredictionCalibrationHDF5IO. \ingroup CranioFacePrediction
+ * With y = Uᵀ(x − μ) the model's coordinates (Cov y = D²) and t the covariates' terms (each covariate standardised,
+ * z = (c − mean) / scale, and with FaceCovariateDesign::Degree 2 the square of age's and BMI's z standardised again),
+ * the model holds Σ_t = Cov t (p×p, p terms of q ≤ 3 covariates) and C = Cov(y, t) (m×p), estimated from the training
+ * subjects (pairwise over the subjects that have each value, so that missing values are allowed). Knowing the
+ * covariates of a subset S (all their terms t_S), the shape is again Gaussian: y | t_S ~ N(C_S A⁻¹ t_S, D² −
+ * C_S A⁻¹ C_Sᵀ) with A = Σ_SS + ν I, i.e. a ShapeModel with the same representer, mean μ + U·C_S A⁻¹ t_S and the
+ * eigenvectors of the conditional covariance as modes (Condition). Any face predictor works on it unchanged; unknown
+ * covariates are marginalised. ν = 0 conditions exactly: the same estimator as regressing the shape on the terms
+ * (a linear or quadratic regression on the covariates) and modelling the residual by PCA. ν > 0 treats the
+ * covariates as observed with noise, as appending them (weighted) to the shape vector of one joint PCA does;
+ * Documentation/Covariates.md derives both and compares them. Written to and read from the model file (group
+ * /cranioface/covariates) by FacePredictionCalibrationHDF5IO. \ingroup CranioFacePrediction
  */
 struct FaceCovariateModel
 {
   using IndexType = ShapeModel::IndexType;
 
+  /** One term of the model: a covariate's standardised value z (Power 1), or its square standardised again (Power
+   * 2: (z² − Mean) / Scale, continued along its tangent outside the training range so that it extrapolates
+   * linearly). */
+  struct Term
+  {
+    Eigen::Index Covariate{ 0 }; ///< index into Names
+    unsigned     Power{ 1 };
+    double       Mean{ 0.0 }, Scale{ 1.0 }; ///< of z^Power over the training subjects (0 and 1 for Power 1)
+  };
+
   std::vector<std::string> Names;            ///< the covariates the model has (FaceCovariateName), q of them
   Eigen::VectorXd          Mean;             ///< q, raw units
   Eigen::VectorXd          Scale;            ///< q, the training standard deviation, raw units
   Eigen::VectorXd          Minimum, Maximum; ///< q, the training range, raw units
-  Eigen::MatrixXd          Covariance;       ///< Σ_z, q×q (standardised)
-  Eigen::MatrixXd          ShapeCovariance;  ///< C = Cov(y, z), m×q
-  /** The training subjects' standardised covariates (q×n, NaN where unknown), in the model's score order: the
-   * conditional model's scores are their residuals. */
+  std::vector<Term>        Terms;            ///< p ≥ q: the linear terms of the q covariates first, in Names' order
+  Eigen::MatrixXd          Covariance;       ///< Σ_t, p×p (a correlation matrix)
+  Eigen::MatrixXd          ShapeCovariance;  ///< C = Cov(y, t), m×p
+  /** The training subjects' terms (p×n, NaN where unknown), in the model's score order: the conditional model's
+   * scores are their residuals. */
   Eigen::MatrixXd SubjectValues;
-  /** The default ν, the better of the two designs on the phantom (Documentation/Covariates.md has the comparison). */
-  static constexpr double DefaultNoiseVariance = 0.3;
-  /** ν: the variance (standardised units) with which known covariates are taken as observed; 0 = exactly. */
-  double NoiseVariance{ DefaultNoiseVariance };
+  /** ν: the variance (standardised units) with which known covariates' terms are taken as observed; 0 = exactly. */
+  double NoiseVariance{ FaceCovariateDesign::DefaultNoiseVariance };
 
   /** The smallest number of subjects with a value (and two different values) for a covariate to enter a model. */
   static constexpr unsigned MinimumNumberOfSubjects = 5;
+  /** The smallest number of subjects with a value for a covariate's square to enter a model of degree 2: fewer
+   * estimate its curvature with more noise than it removes, and each term takes a direction out of few modes. */
+  static constexpr unsigned MinimumNumberOfSubjectsForSquare = 20;
 
   /** Estimates the model of `model`'s training subjects (its scores, in its subject order) and their covariates
-   * (one entry per subject). Covariates with fewer than MinimumNumberOfSubjects values, or without variation, are
-   * left out (GetNote says which and why). Throws one line when the counts differ or the model has no scores. */
+   * (one entry per subject), with the terms and ν of `design`. Covariates with fewer than MinimumNumberOfSubjects
+   * values, or without variation, are left out (GetNote says which and why). Throws one line when the counts differ,
+   * the model has no scores or the design is impossible. */
   static FaceCovariateModel
-  Estimate(const ShapeModel & model, const std::vector<FaceCovariateValues> & subjects);
+  Estimate(const ShapeModel & model, const std::vector<FaceCovariateValues> & subjects,
+           const FaceCovariateDesign & design = {});
+  /** The polynomial degree of the model's terms (1 or 2). */
+  unsigned
+  GetDegree() const;
+  /** The linear terms of Names, one per covariate: the terms of a model file written before terms were stored. */
+  static std::vector<Term>
+  LinearTerms(Eigen::Index numberOfCovariates);
 
   bool
   Has(const std::string & name) const;
@@ -76,7 +115,7 @@ struct FaceCovariateModel
   void
   RequireCovariates(const FaceCovariateValues & known) const;
   /** One line per known covariate outside the training range (empty when none): the prediction extrapolates the
-   * linear relation. */
+   * relation linearly. */
   std::vector<std::string>
   RangeWarnings(const FaceCovariateValues & known) const;
   /** The model's first `numberOfModes` modes (0 = all) conditioned on the known covariates: mean, modes, variances
@@ -96,11 +135,20 @@ struct FaceCovariateModel
   {
     return (value - Mean[index]) / Scale[index];
   }
+  /** The value of term `term` for covariate value `value` (raw units). */
+  double
+  TermValue(const Term & term, double value) const;
 
 private:
-  /** The known covariates' standardised values, and their indices into Names; throws for one the model lacks. */
+  /** The terms of the known covariates: their values, and their indices into Terms; throws for a covariate the model
+   * lacks. */
   Eigen::VectorXd
-  KnownStandardised(const FaceCovariateValues & known, std::vector<Eigen::Index> & indices) const;
+  KnownTerms(const FaceCovariateValues & known, std::vector<Eigen::Index> & indices) const;
+  /** The shift of the first `modes` coordinates given `known`, C_S A⁻¹ t_S (zero when nothing is known; S: the
+   * known terms), and the covariance it removes, C_S A⁻¹ C_Sᵀ, when `removed` is given. */
+  Eigen::VectorXd
+  ModeShift(const FaceCovariateValues & known, IndexType modes, std::vector<Eigen::Index> & S,
+            Eigen::MatrixXd * removed) const;
 
   std::string m_Note;
 };

@@ -93,9 +93,14 @@ public:
    * default is one empty set (the skull alone). Sets other than the empty one need SetSubjectCovariates. */
   void
   SetCovariateSubsets(const std::vector<std::vector<std::string>> & subsets);
-  /** ν of the fold covariate models (FaceCovariateModel::NoiseVariance). */
-  itkSetMacro(CovariateNoiseVariance, double);
-  itkGetConstMacro(CovariateNoiseVariance, double);
+  /** The design (terms and ν) of the fold covariate models: the one the calibrated model's covariates have. */
+  void
+  SetCovariateDesign(const FaceCovariateDesign & design);
+  const FaceCovariateDesign &
+  GetCovariateDesign() const
+  {
+    return m_CovariateDesign;
+  }
   /** The folds a calibration of `subjects` subjects can use when `requested` are asked for: at most one per subject
    * (leave-one-out), and 0 when `requested` < 2 or even that leaves fewer than 3 training subjects per fold. The one
    * rule of BuildCraniofacialModel, EvaluateCraniofacialModel and Compute(). */
@@ -151,7 +156,7 @@ private:
   std::vector<double>                    m_CandidateMeanErrors;
   std::vector<FaceCovariateValues>       m_SubjectCovariates;
   std::vector<std::vector<std::string>>  m_CovariateSubsets{ {} };
-  double                                 m_CovariateNoiseVariance{ FaceCovariateModel::DefaultNoiseVariance };
+  FaceCovariateDesign                    m_CovariateDesign;
   std::vector<FacePredictionCalibration> m_Calibrations;
   std::vector<std::vector<double>>       m_SubsetCandidateMeanErrors;
   bool                                   m_Computed{ false };

@@ -91,7 +91,7 @@ FacePredictionEvaluation
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, PCAShapeModelEstimator * estimator,
                                   FaceFromSkullReconstructor * reconstructor, unsigned calibrationFolds = 0);
 /** The same with the subjects' covariates (in the samples' order): each left-out model gets the FaceCovariateModel
- * of the others (ν = `covariateNoiseVariance`) and, with `calibrationFolds` > 0, a calibration for every set in
+ * of the others (of `covariateDesign`) and, with `calibrationFolds` > 0, a calibration for every set in
  * `covariateSets` (from the same folds); each subject's face is then predicted once per set, given the covariates
  * of the set it has: one evaluation per set, in that order (an empty set: the skull alone). \ingroup
  * CranioFaceShapeModelEvaluation */
@@ -99,8 +99,7 @@ std::vector<FacePredictionEvaluation>
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, const std::vector<FaceCovariateValues> & covariates,
                                   const std::vector<std::vector<std::string>> & covariateSets,
                                   PCAShapeModelEstimator * estimator, FaceFromSkullReconstructor * reconstructor,
-                                  unsigned calibrationFolds = 0,
-                                  double   covariateNoiseVariance = FaceCovariateModel::DefaultNoiseVariance);
+                                  unsigned calibrationFolds = 0, const FaceCovariateDesign & covariateDesign = {});
 /** The covariate sets a leave-one-out evaluation reports: the skull alone, each covariate of `available` alone and,
  * when there are several, all of them together (FaceCovariateName order). \ingroup CranioFaceShapeModelEvaluation */
 std::vector<std::vector<std::string>>

@@ -6,6 +6,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
+#include <cmath>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -13,7 +15,8 @@
 namespace cf
 {
 FaceCovariateModel
-FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCovariateValues> & subjects)
+FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCovariateValues> & subjects,
+                             const FaceCovariateDesign & design)
 {
   const Eigen::MatrixXd Y = model.GetTrainingCoordinates(); // m×n
   const Eigen::Index    n = Y.cols();
@@ -24,6 +27,12 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
   if (static_cast<Eigen::Index>(subjects.size()) != n)
   {
     cfThrowMacro("covariate model: covariates of " << subjects.size() << " subjects for a model of " << n);
+  }
+  if (design.Degree < 1 || design.Degree > FaceCovariateDesign::MaximumDegree || !std::isfinite(design.NoiseVariance) ||
+      design.NoiseVariance < 0.0)
+  {
+    cfThrowMacro("covariate model: degree " << design.Degree << " (1 to " << FaceCovariateDesign::MaximumDegree
+                                            << ") and noise variance " << design.NoiseVariance << " (at least 0)");
   }
   FaceCovariateModel    out;
   std::ostringstream    note;
@@ -64,6 +73,7 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
     high.push_back(values.maxCoeff());
   }
   out.m_Note = note.str();
+  out.NoiseVariance = design.NoiseVariance;
   const Eigen::Index q = static_cast<Eigen::Index>(index.size());
   const auto         vec = [](const std::vector<double> & v) {
     return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
@@ -72,22 +82,59 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
   out.Scale = vec(scale);
   out.Minimum = vec(low);
   out.Maximum = vec(high);
-  out.SubjectValues = Eigen::MatrixXd::Constant(q, n, std::numeric_limits<double>::quiet_NaN());
-  for (Eigen::Index j = 0; j < q; ++j)
+  const auto value = [&](Eigen::Index i, Eigen::Index covariate) {
+    return subjects[static_cast<size_t>(i)].Get(static_cast<FaceCovariate>(index[static_cast<size_t>(covariate)]));
+  };
+  out.Terms = LinearTerms(q);
+  if (design.Degree >= 2)
+  {
+    // Sex is a dichotomy (its square is constant); age and BMI act on the soft tissue non-linearly (ageing speeds
+    // up after middle age, the tissue thickens faster at high BMI): their squares are terms of their own.
+    for (Eigen::Index c = 0; c < q; ++c)
+    {
+      if (static_cast<FaceCovariate>(index[static_cast<size_t>(c)]) == FaceCovariate::Sex)
+      {
+        continue;
+      }
+      Term                square{ c, 2, 0.0, 1.0 };
+      std::vector<double> v;
+      for (Eigen::Index i = 0; i < n; ++i)
+      {
+        if (std::isfinite(value(i, c)))
+        {
+          v.push_back(out.TermValue(square, value(i, c)));
+        }
+      }
+      if (v.size() < MinimumNumberOfSubjectsForSquare)
+      {
+        continue; // the covariate stays in, linearly
+      }
+      const Eigen::Map<const Eigen::VectorXd> values(v.data(), static_cast<Eigen::Index>(v.size()));
+      square.Mean = values.mean();
+      square.Scale = std::sqrt((values.array() - square.Mean).square().sum() / (v.size() - 1.0));
+      if (square.Scale > 1e-9) // two values of equal count square to a constant
+      {
+        out.Terms.push_back(square);
+      }
+    }
+  }
+  const Eigen::Index p = static_cast<Eigen::Index>(out.Terms.size());
+  out.SubjectValues = Eigen::MatrixXd::Constant(p, n, std::numeric_limits<double>::quiet_NaN());
+  for (Eigen::Index j = 0; j < p; ++j)
   {
     for (Eigen::Index i = 0; i < n; ++i)
     {
-      const double v = subjects[static_cast<size_t>(i)].Get(static_cast<FaceCovariate>(index[static_cast<size_t>(j)]));
+      const double v = value(i, out.Terms[static_cast<size_t>(j)].Covariate);
       if (std::isfinite(v))
       {
-        out.SubjectValues(j, i) = out.Standardise(j, v);
+        out.SubjectValues(j, i) = out.TermValue(out.Terms[static_cast<size_t>(j)], v);
       }
     }
   }
   // Pairwise-complete moments: each covariance from the subjects that have both values, centred on them.
   const Eigen::MatrixXd & Z = out.SubjectValues;
-  out.Covariance = Eigen::MatrixXd::Identity(q, q);
-  for (Eigen::Index a = 0; a < q; ++a)
+  out.Covariance = Eigen::MatrixXd::Identity(p, p);
+  for (Eigen::Index a = 0; a < p; ++a)
   {
     for (Eigen::Index b = 0; b < a; ++b)
     {
@@ -120,8 +167,8 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
       out.Covariance(a, b) = out.Covariance(b, a) = r;
     }
   }
-  out.ShapeCovariance = Eigen::MatrixXd::Zero(Y.rows(), q);
-  for (Eigen::Index j = 0; j < q; ++j)
+  out.ShapeCovariance = Eigen::MatrixXd::Zero(Y.rows(), p);
+  for (Eigen::Index j = 0; j < p; ++j)
   {
     std::vector<Eigen::Index> known;
     for (Eigen::Index i = 0; i < n; ++i)
@@ -152,6 +199,44 @@ FaceCovariateModel::Has(const std::string & name) const
   return std::find(Names.begin(), Names.end(), name) != Names.end();
 }
 
+std::vector<FaceCovariateModel::Term>
+FaceCovariateModel::LinearTerms(Eigen::Index numberOfCovariates)
+{
+  std::vector<Term> terms;
+  for (Eigen::Index c = 0; c < numberOfCovariates; ++c)
+  {
+    terms.push_back({ c, 1, 0.0, 1.0 });
+  }
+  return terms;
+}
+
+unsigned
+FaceCovariateModel::GetDegree() const
+{
+  unsigned degree = 1;
+  for (const auto & t : Terms)
+  {
+    degree = std::max(degree, t.Power);
+  }
+  return degree;
+}
+
+double
+FaceCovariateModel::TermValue(const Term & term, double value) const
+{
+  const double z = this->Standardise(term.Covariate, value);
+  if (term.Power == 1)
+  {
+    return z;
+  }
+  // The square inside the training range, its tangent outside: a quadratic fitted to the training subjects is not
+  // trusted to keep curving beyond them.
+  const double low = this->Standardise(term.Covariate, Minimum[term.Covariate]);
+  const double high = this->Standardise(term.Covariate, Maximum[term.Covariate]);
+  const double edge = std::clamp(z, low, high);
+  return (edge * edge + 2.0 * edge * (z - edge) - term.Mean) / term.Scale;
+}
+
 void
 FaceCovariateModel::Validate(const ShapeModel & model) const
 {
@@ -165,22 +250,39 @@ FaceCovariateModel::Validate(const ShapeModel & model) const
       cfThrowMacro("covariate model: covariate " << name << " named twice");
     }
   }
-  if (Mean.size() != q || Scale.size() != q || Minimum.size() != q || Maximum.size() != q || Covariance.rows() != q ||
-      Covariance.cols() != q || ShapeCovariance.cols() != q || ShapeCovariance.rows() != model.GetNumberOfModes() ||
-      SubjectValues.rows() != q || SubjectValues.cols() != model.GetScores().cols())
+  const Eigen::Index p = static_cast<Eigen::Index>(Terms.size());
+  if (Mean.size() != q || Scale.size() != q || Minimum.size() != q || Maximum.size() != q || Covariance.rows() != p ||
+      Covariance.cols() != p || ShapeCovariance.cols() != p || ShapeCovariance.rows() != model.GetNumberOfModes() ||
+      SubjectValues.rows() != p || SubjectValues.cols() != model.GetScores().cols())
   {
     cfThrowMacro("covariate model: sizes do not match "
-                 << q << " covariate(s), " << model.GetNumberOfModes() << " modes and " << model.GetScores().cols()
-                 << " subjects (shape covariance " << ShapeCovariance.rows() << " x " << ShapeCovariance.cols()
-                 << ", subject values " << SubjectValues.rows() << " x " << SubjectValues.cols() << ")");
+                 << q << " covariate(s), " << p << " terms, " << model.GetNumberOfModes() << " modes and "
+                 << model.GetScores().cols() << " subjects (shape covariance " << ShapeCovariance.rows() << " x "
+                 << ShapeCovariance.cols() << ", subject values " << SubjectValues.rows() << " x "
+                 << SubjectValues.cols() << ")");
   }
   if (!Mean.allFinite() || !Scale.allFinite() || !Minimum.allFinite() || !Maximum.allFinite() ||
       !Covariance.allFinite() || !ShapeCovariance.allFinite() || !std::isfinite(NoiseVariance) || NoiseVariance < 0.0 ||
-      (q > 0 && !(Scale.minCoeff() > 0.0)))
+      (q > 0 && !(Scale.minCoeff() > 0.0)) || (q > 0 && !(Minimum.array() <= Maximum.array()).all()))
   {
-    cfThrowMacro("covariate model: a value is not finite, a scale not positive or the noise variance negative");
+    cfThrowMacro("covariate model: a value is not finite, a scale not positive, a range reversed or the noise "
+                 "variance negative");
   }
-  if (q > 0 &&
+  std::set<std::pair<Eigen::Index, unsigned>> terms;
+  for (Eigen::Index j = 0; j < p; ++j)
+  {
+    const Term & t = Terms[static_cast<size_t>(j)];
+    const bool   linear = j < q ? (t.Covariate == j && t.Power == 1 && t.Mean == 0.0 && t.Scale == 1.0)
+                                : (t.Covariate >= 0 && t.Covariate < q && t.Power == 2);
+    if (!linear || !std::isfinite(t.Mean) || !(t.Scale > 0.0) || !std::isfinite(t.Scale) ||
+        !terms.insert({ t.Covariate, t.Power }).second)
+    {
+      cfThrowMacro("covariate model: term " << j << " (covariate " << t.Covariate << ", power " << t.Power
+                                            << ") is not one of the linear terms of the " << q
+                                            << " covariates in order followed by squares");
+    }
+  }
+  if (p > 0 &&
       ((Covariance - Covariance.transpose()).cwiseAbs().maxCoeff() > 1e-9 ||
        (Covariance.diagonal().array() - 1.0).abs().maxCoeff() > 1e-9 || Covariance.cwiseAbs().maxCoeff() > 1.0 + 1e-9))
   {
@@ -288,21 +390,34 @@ ModesUsed(const ShapeModel & model, ShapeModel::IndexType numberOfModes)
 } // namespace
 
 Eigen::VectorXd
-FaceCovariateModel::KnownStandardised(const FaceCovariateValues & known, std::vector<Eigen::Index> & indices) const
+FaceCovariateModel::KnownTerms(const FaceCovariateValues & known, std::vector<Eigen::Index> & indices) const
 {
   this->RequireCovariates(known);
-  std::vector<double> z;
+  std::vector<double> t;
   indices.clear();
-  for (size_t j = 0; j < Names.size(); ++j)
+  for (size_t j = 0; j < Terms.size(); ++j)
   {
-    const double v = known.Get(FaceCovariateFromName(Names[j]));
+    const double v = known.Get(FaceCovariateFromName(Names[static_cast<size_t>(Terms[j].Covariate)]));
     if (std::isfinite(v))
     {
       indices.push_back(static_cast<Eigen::Index>(j));
-      z.push_back(this->Standardise(static_cast<Eigen::Index>(j), v));
+      t.push_back(this->TermValue(Terms[j], v));
     }
   }
-  return Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size()));
+  return Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size()));
+}
+
+Eigen::VectorXd
+FaceCovariateModel::ModeShift(const FaceCovariateValues & known, IndexType modes, std::vector<Eigen::Index> & S,
+                              Eigen::MatrixXd * removed) const
+{
+  const Eigen::VectorXd tS = this->KnownTerms(known, S);
+  Eigen::VectorXd       shift = Eigen::VectorXd::Zero(modes);
+  if (!S.empty())
+  {
+    ConditionalMoments(*this, S, tS, modes, &shift, removed);
+  }
+  return shift;
 }
 
 Eigen::VectorXd
@@ -311,14 +426,9 @@ FaceCovariateModel::ConditionalMean(const ShapeModel & model, const FaceCovariat
 {
   const IndexType           k = ModesUsed(model, numberOfModes);
   std::vector<Eigen::Index> S;
-  const Eigen::VectorXd     zS = this->KnownStandardised(known, S);
-  if (S.empty())
-  {
-    return model.GetMean();
-  }
-  Eigen::VectorXd shift;
-  ConditionalMoments(*this, S, zS, k, &shift, nullptr);
-  return model.GetMean() + model.GetBasis().leftCols(k) * shift;
+  const Eigen::VectorXd     shift = this->ModeShift(known, k, S, nullptr);
+  return S.empty() ? Eigen::VectorXd(model.GetMean())
+                   : Eigen::VectorXd(model.GetMean() + model.GetBasis().leftCols(k) * shift);
 }
 
 ShapeModel::Pointer
@@ -327,14 +437,12 @@ FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValue
 {
   const IndexType           k = ModesUsed(model, numberOfModes);
   std::vector<Eigen::Index> S;
-  const Eigen::VectorXd     zS = this->KnownStandardised(known, S);
+  Eigen::MatrixXd           removed;
+  const Eigen::VectorXd     shift = this->ModeShift(known, k, S, &removed);
   if (S.empty())
   {
     return model.CreateTruncated(k);
   }
-  Eigen::VectorXd shift;
-  Eigen::MatrixXd removed;
-  ConditionalMoments(*this, S, zS, k, &shift, &removed);
   const Eigen::VectorXd                                d2 = model.GetVariance().head(k);
   const Eigen::MatrixXd                                cov = Eigen::MatrixXd(d2.asDiagonal()) - removed;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (cov + cov.transpose()));
@@ -403,10 +511,14 @@ FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValue
   out->SetLandmarks(model.GetLandmarks());
   auto               parameters = model.GetBuilderParameters();
   std::ostringstream given;
-  for (size_t j = 0; j < S.size(); ++j)
+  for (const auto j : S)
   {
-    const auto idx = static_cast<size_t>(S[j]);
-    given << (j ? "," : "") << Names[idx] << '=' << known.Get(FaceCovariateFromName(Names[idx]));
+    const Term & t = Terms[static_cast<size_t>(j)];
+    if (t.Power == 1)
+    {
+      const auto & name = Names[static_cast<size_t>(t.Covariate)];
+      given << (given.tellp() > 0 ? "," : "") << name << '=' << known.Get(FaceCovariateFromName(name));
+    }
   }
   parameters["conditionedOnCovariates"] = given.str();
   out->SetBuilderInfo(model.GetBuilderName(), parameters, model.GetBuildTime());
@@ -426,6 +538,6 @@ operator<<(std::ostream & os, const FaceCovariateModel & model)
     os << (j ? ", " : "") << model.Names[j] << " mean " << model.Mean[e] << " sd " << model.Scale[e] << " range "
        << model.Minimum[e] << "-" << model.Maximum[e];
   }
-  return os << "; noise variance " << model.NoiseVariance;
+  return os << "; degree " << model.GetDegree() << ", noise variance " << model.NoiseVariance;
 }
 } // namespace cf

@@ -3,6 +3,8 @@
 #include "cfMacro.h"
 #include "cfShapeModelHDF5IO.h"
 
+#include <cmath>
+
 namespace cf
 {
 namespace
@@ -89,6 +91,14 @@ WriteCovariateModel(ShapeModelHDF5IO::GroupWriter & w, const FaceCovariateModel 
   w.DoubleMatrix(g + "scale", cm.Scale);
   w.DoubleMatrix(g + "minimum", cm.Minimum);
   w.DoubleMatrix(g + "maximum", cm.Maximum);
+  Eigen::MatrixXd terms(static_cast<Eigen::Index>(cm.Terms.size()), 4);
+  for (size_t j = 0; j < cm.Terms.size(); ++j)
+  {
+    const auto & t = cm.Terms[j];
+    terms.row(static_cast<Eigen::Index>(j)) << static_cast<double>(t.Covariate), t.Power, t.Mean, t.Scale;
+  }
+  w.Double(g + "numberOfTerms", static_cast<double>(cm.Terms.size()));
+  w.DoubleMatrix(g + "terms", terms);
   w.DoubleMatrix(g + "covariance", cm.Covariance);
   w.DoubleMatrix(g + "shapeCovariance", cm.ShapeCovariance);
   w.DoubleMatrix(g + "subjectValues", cm.SubjectValues);
@@ -111,9 +121,34 @@ ReadCovariateModel(const ShapeModelHDF5IO::GroupReader & r, const ShapeModel & m
   cm.Scale = r.DoubleMatrix(g + "scale", q, 1);
   cm.Minimum = r.DoubleMatrix(g + "minimum", q, 1);
   cm.Maximum = r.DoubleMatrix(g + "maximum", q, 1);
-  cm.Covariance = r.DoubleMatrix(g + "covariance", q, q);
-  cm.ShapeCovariance = r.DoubleMatrix(g + "shapeCovariance", m.GetNumberOfModes(), q);
-  cm.SubjectValues = r.DoubleMatrix(g + "subjectValues", q, m.GetScores().cols(), true);
+  // A file written before the terms were stored has the linear terms.
+  cm.Terms = FaceCovariateModel::LinearTerms(q);
+  if (r.Exists(g + "terms"))
+  {
+    const double count = r.Scalar(g + "numberOfTerms");
+    if (!(count >= q && count <= q * (1.0 + FaceCovariateDesign::MaximumDegree)) || count != std::floor(count))
+    {
+      cfThrowMacro(r.GetFileName() << ": " << CovariateGroup << ": " << count << " terms for " << q << " covariates");
+    }
+    const Eigen::MatrixXd terms = r.DoubleMatrix(g + "terms", static_cast<Eigen::Index>(count), 4);
+    cm.Terms.resize(static_cast<size_t>(count));
+    for (Eigen::Index j = 0; j < terms.rows(); ++j)
+    {
+      if (terms(j, 0) != std::floor(terms(j, 0)) || terms(j, 1) != std::floor(terms(j, 1)) || terms(j, 0) < 0 ||
+          terms(j, 0) >= q || terms(j, 1) < 1 || terms(j, 1) > FaceCovariateDesign::MaximumDegree)
+      {
+        cfThrowMacro(r.GetFileName() << ": " << CovariateGroup << ": term " << j << " names covariate " << terms(j, 0)
+                                     << " to the power " << terms(j, 1));
+      }
+      cm.Terms[static_cast<size_t>(j)] = {
+        static_cast<Eigen::Index>(terms(j, 0)), static_cast<unsigned>(terms(j, 1)), terms(j, 2), terms(j, 3)
+      };
+    }
+  }
+  const auto p = static_cast<Eigen::Index>(cm.Terms.size());
+  cm.Covariance = r.DoubleMatrix(g + "covariance", p, p);
+  cm.ShapeCovariance = r.DoubleMatrix(g + "shapeCovariance", m.GetNumberOfModes(), p);
+  cm.SubjectValues = r.DoubleMatrix(g + "subjectValues", p, m.GetScores().cols(), true);
   cm.NoiseVariance = r.Scalar(g + "noiseVariance");
   try
   {

@@ -88,6 +88,16 @@ FacePredictionCalibrator::SetSubjectCovariates(const std::vector<FaceCovariateVa
 }
 
 void
+FacePredictionCalibrator::SetCovariateDesign(const FaceCovariateDesign & design)
+{
+  if (design.NoiseVariance != m_CovariateDesign.NoiseVariance || design.Degree != m_CovariateDesign.Degree)
+  {
+    m_CovariateDesign = design;
+    this->Modified();
+  }
+}
+
+void
 FacePredictionCalibrator::SetCovariateSubsets(const std::vector<std::vector<std::string>> & subsets)
 {
   if (subsets.empty())
@@ -220,8 +230,7 @@ FacePredictionCalibrator::Compute()
     }
     if (withCovariates)
     {
-      covariateModels[f] = FaceCovariateModel::Estimate(*models[f], trainCovariates);
-      covariateModels[f]->NoiseVariance = m_CovariateNoiseVariance;
+      covariateModels[f] = FaceCovariateModel::Estimate(*models[f], trainCovariates, m_CovariateDesign);
     }
     const ShapeRepresenter * foldRep = models[f]->GetRepresenter();
     const auto &             foldIds = foldRep->GetSegmentTemplatePointIds(foldRep->RequireSegment(m_TargetSegment));

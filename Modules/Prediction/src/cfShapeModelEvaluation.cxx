@@ -487,7 +487,7 @@ std::vector<FacePredictionEvaluation>
 EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, const std::vector<FaceCovariateValues> & covariates,
                                   const std::vector<std::vector<std::string>> & covariateSets,
                                   PCAShapeModelEstimator * estimator, FaceFromSkullReconstructor * reconstructor,
-                                  unsigned calibrationFolds, double covariateNoiseVariance)
+                                  unsigned calibrationFolds, const FaceCovariateDesign & covariateDesign)
 {
   if (reconstructor == nullptr || estimator == nullptr)
   {
@@ -529,8 +529,7 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, const std::vec
           othersCovariates.push_back(covariates[static_cast<size_t>(j)]);
         }
       }
-      covariateModel = FaceCovariateModel::Estimate(*model, othersCovariates);
-      covariateModel->NoiseVariance = covariateNoiseVariance;
+      covariateModel = FaceCovariateModel::Estimate(*model, othersCovariates, covariateDesign);
     }
     std::vector<FacePredictionCalibration> calibrations;
     if (calibrationFolds > 0)
@@ -547,7 +546,7 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, const std::vec
       {
         calibrator->SetSubjectCovariates(othersCovariates);
         calibrator->SetCovariateSubsets(covariateSets);
-        calibrator->SetCovariateNoiseVariance(covariateNoiseVariance);
+        calibrator->SetCovariateDesign(covariateDesign);
       }
       calibrator->Compute();
       calibrations = calibrator->GetCalibrationsFor(model);

@@ -91,40 +91,125 @@ struct Fixture
 };
 } // namespace
 
+namespace
+{
+/** `cohort` with each face moved by `millimetres` · ((age − 45) / 12)² towards −y: a face that changes faster the
+ * further the age is from the middle, as the soft tissue does in old age. */
+CovariateCohort
+WithQuadraticAgeEffect(const CovariateCohort & cohort, double millimetres)
+{
+  CovariateCohort c{ ShapeSampleSet::New(), cohort.Covariates };
+  const auto *    rep = cohort.Samples->GetRepresenter();
+  c.Samples->SetRepresenter(rep);
+  const auto face = rep->RequireSegment("face");
+  const auto o = rep->GetSegmentPointOffset(face), nf = rep->GetSegmentNumberOfPoints(face);
+  for (Eigen::Index j = 0; j < cohort.Samples->GetNumberOfSubjects(); ++j)
+  {
+    Eigen::VectorXd x = cohort.Samples->GetData().col(j);
+    const double    a = (cohort.Covariates[static_cast<size_t>(j)].Get(FaceCovariate::Age) - 45.0) / 12.0;
+    for (Eigen::Index v = 0; v < nf; ++v)
+    {
+      x[3 * (o + v) + 1] -= millimetres * a * a;
+    }
+    c.Samples->AddSubjectVector("q" + std::to_string(j), x);
+  }
+  return c;
+}
+
+/** Least-squares regression of the columns of X on the rows of T (with an intercept), evaluated at t. */
+Eigen::VectorXd
+RegressionAt(const Eigen::MatrixXd & X, const Eigen::MatrixXd & T, const Eigen::VectorXd & t)
+{
+  Eigen::MatrixXd D(X.cols(), T.rows() + 1);
+  D.col(0).setOnes();
+  D.rightCols(T.rows()) = T.transpose();
+  const Eigen::MatrixXd B = D.colPivHouseholderQr().solve(X.transpose()); // (1 + p) × 3N
+  Eigen::VectorXd       d(T.rows() + 1);
+  d << 1.0, t;
+  return B.transpose() * d;
+}
+} // namespace
+
 // The conditional model is the Gaussian conditioning of the joint model: with ν = 0 and every subject's value known it
-// is the least-squares regression of the training shapes on the covariate (the mean) and, knowing nothing, the model.
+// is the least-squares regression of the training shapes on the covariate's terms (the mean) — age alone for degree 1,
+// age and its square for degree 2 — and, knowing nothing, the model.
 TEST(FaceCovariateModel, ConditioningIsTheRegressionOnTheCovariates)
 {
-  Fixture f;
-  f.Covariates.NoiseVariance = 0.0; // exact conditioning: the regression design
-  ASSERT_EQ(f.Covariates.Names, (std::vector<std::string>{ "sex", "age", "bmi" }));
-  EXPECT_TRUE(f.Covariates.GetNote().empty());
-  f.Covariates.Validate(*f.Model);
-
-  const auto same = f.Covariates.Condition(*f.Model, FaceCovariateValues());
-  EXPECT_LT(test::RelativeDifference(same->GetMean(), f.Model->GetMean()), 1e-12);
-  EXPECT_LT(test::RelativeDifference(same->GetBasis(), f.Model->GetBasis()), 1e-12);
-
-  // Regression of the training shapes on age: x = x̄ + Γ (age − mean age).
+  Fixture               f;
   const Eigen::MatrixXd X = f.Train.Samples->GetData();
-  const Eigen::VectorXd mean = X.rowwise().mean();
   Eigen::VectorXd       age(X.cols());
   for (Eigen::Index i = 0; i < X.cols(); ++i)
   {
     age[i] = f.Train.Covariates[static_cast<size_t>(i)].Get(FaceCovariate::Age);
   }
-  const Eigen::VectorXd centred = age.array() - age.mean();
-  const Eigen::VectorXd gamma = (X.colwise() - mean) * centred / centred.squaredNorm();
-  FaceCovariateValues   known;
-  known.Set(FaceCovariate::Age, 70.0, "test");
-  const auto conditional = f.Covariates.Condition(*f.Model, known);
-  EXPECT_LT(test::RelativeDifference(conditional->GetMean(), mean + gamma * (70.0 - age.mean())), 1e-6);
-  // The direction age explains has no variance left in the training span: one mode fewer.
-  EXPECT_EQ(conditional->GetNumberOfModes(), f.Model->GetNumberOfModes() - 1);
-  EXPECT_LT(conditional->GetVariance().sum(), f.Model->GetVariance().sum());
-  // Orthonormal modes, statismo's invariant.
-  const Eigen::MatrixXd UtU = conditional->GetBasis().transpose() * conditional->GetBasis();
-  EXPECT_LT((UtU - Eigen::MatrixXd::Identity(UtU.rows(), UtU.cols())).cwiseAbs().maxCoeff(), 1e-9);
+  const double given = 0.5 * (age.mean() + age.maxCoeff()); // inside the training range: no tangent
+  for (const unsigned degree : { 1u, 2u })
+  {
+    const auto cm = FaceCovariateModel::Estimate(*f.Model, f.Train.Covariates, { 0.0, degree });
+    ASSERT_EQ(cm.Names, (std::vector<std::string>{ "sex", "age", "bmi" }));
+    ASSERT_EQ(cm.Terms.size(), degree == 1 ? 3u : 5u); // sex, age, bmi (, age², bmi²)
+    EXPECT_EQ(cm.GetDegree(), degree);
+    EXPECT_TRUE(cm.GetNote().empty());
+    cm.Validate(*f.Model);
+
+    const auto same = cm.Condition(*f.Model, FaceCovariateValues());
+    EXPECT_LT(test::RelativeDifference(same->GetMean(), f.Model->GetMean()), 1e-12);
+    EXPECT_LT(test::RelativeDifference(same->GetBasis(), f.Model->GetBasis()), 1e-12);
+
+    Eigen::MatrixXd terms(degree, X.cols());
+    terms.row(0) = age.transpose();
+    Eigen::VectorXd at(degree);
+    at[0] = given;
+    if (degree == 2)
+    {
+      terms.row(1) = age.array().square().matrix().transpose();
+      at[1] = given * given;
+    }
+    FaceCovariateValues known;
+    known.Set(FaceCovariate::Age, given, "test");
+    const auto conditional = cm.Condition(*f.Model, known);
+    EXPECT_LT(test::RelativeDifference(conditional->GetMean(), RegressionAt(X, terms, at)), 1e-6) << degree;
+    EXPECT_LT(test::RelativeDifference(cm.ConditionalMean(*f.Model, known), conditional->GetMean()), 1e-12);
+    // The directions age's terms explain have no variance left in the training span: one mode fewer per term.
+    EXPECT_EQ(conditional->GetNumberOfModes(), f.Model->GetNumberOfModes() - static_cast<int>(degree));
+    EXPECT_LT(conditional->GetVariance().sum(), f.Model->GetVariance().sum());
+    // Orthonormal modes, statismo's invariant.
+    const Eigen::MatrixXd UtU = conditional->GetBasis().transpose() * conditional->GetBasis();
+    EXPECT_LT((UtU - Eigen::MatrixXd::Identity(UtU.rows(), UtU.cols())).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+// A face that changes faster in old age (and youth) than in middle age: the square of age follows it, the linear
+// design cannot; beyond the training range the square continues along its tangent, so the prediction moves on
+// linearly instead of curving away.
+TEST(FaceCovariateModel, SquaredAgeFollowsAFaceThatChangesFasterInOldAge)
+{
+  Fixture                    f;
+  const CovariateCohort      train = WithQuadraticAgeEffect(DrawCohort(f.Truth, 60, f.Generator, "train"), 4.0);
+  const CovariateCohort      test = WithQuadraticAgeEffect(f.Test, 4.0);
+  const auto                 model = test::BuildModel(train.Samples);
+  std::map<unsigned, double> error;
+  for (const unsigned degree : { 1u, 2u })
+  {
+    auto r = FaceFromSkullReconstructor::New();
+    r->SetModel(model);
+    r->SetKnownSegments({ "cranium", "mandible" });
+    r->SetCovariateModel(FaceCovariateModel::Estimate(*model, train.Covariates, { 0.0, degree }));
+    error[degree] = MeanFaceError(r, test, { "age" });
+    std::cout << "degree " << degree << ", given age: " << error[degree] << " mm\n";
+  }
+  EXPECT_LT(error[2], 0.8 * error[1]);
+
+  const auto cm = FaceCovariateModel::Estimate(*model, train.Covariates, { 0.0, 2 });
+  const auto at = [&](double a) {
+    FaceCovariateValues known;
+    known.Set(FaceCovariate::Age, a, "test");
+    return cm.ConditionalMean(*model, known);
+  };
+  const double          high = cm.Maximum[1];
+  const Eigen::VectorXd slope = at(high) - at(high - 1.0);
+  EXPECT_LT(test::RelativeDifference(at(high + 10.0) - at(high), 10.0 * slope), 0.1)
+    << "beyond the training range: the tangent";
 }
 
 // What the issue asks of the model: knowing age and BMI (face factors the skull cannot show) predicts new subjects'
@@ -256,18 +341,28 @@ TEST(FaceCovariateModel, IsStoredInTheModelFile)
   Fixture           f;
   const std::string file = (std::filesystem::temp_directory_path() / "cf_covariates.h5").string();
   FacePredictionCalibrationHDF5IO::Contents contents;
-  contents.Covariates = f.Covariates;
-  contents.Covariates->NoiseVariance = 0.25;
+  const auto quadratic = FaceCovariateModel::Estimate(*f.Model, f.Train.Covariates, { 0.25, 2 });
+  contents.Covariates = quadratic;
   FacePredictionCalibrationHDF5IO::Write(f.Model, contents, file);
   FacePredictionCalibrationHDF5IO::Contents read;
   auto                                      model = FacePredictionCalibrationHDF5IO::Read(file, read);
   std::filesystem::remove(file);
   ASSERT_TRUE(read.Covariates);
-  EXPECT_EQ(read.Covariates->Names, f.Covariates.Names);
+  EXPECT_EQ(read.Covariates->Names, quadratic.Names);
   EXPECT_EQ(read.Covariates->NoiseVariance, 0.25);
-  EXPECT_LT(test::RelativeDifference(read.Covariates->ShapeCovariance, f.Covariates.ShapeCovariance), 1e-12);
-  EXPECT_LT(test::RelativeDifference(read.Covariates->Covariance, f.Covariates.Covariance), 1e-12);
-  EXPECT_EQ(read.Covariates->Mean, f.Covariates.Mean);
+  EXPECT_LT(test::RelativeDifference(read.Covariates->ShapeCovariance, quadratic.ShapeCovariance), 1e-12);
+  EXPECT_LT(test::RelativeDifference(read.Covariates->Covariance, quadratic.Covariance), 1e-12);
+  EXPECT_EQ(read.Covariates->Mean, quadratic.Mean);
+  ASSERT_EQ(read.Covariates->Terms.size(), quadratic.Terms.size());
+  for (size_t j = 0; j < quadratic.Terms.size(); ++j)
+  {
+    EXPECT_EQ(read.Covariates->Terms[j].Covariate, quadratic.Terms[j].Covariate);
+    EXPECT_EQ(read.Covariates->Terms[j].Power, quadratic.Terms[j].Power);
+    EXPECT_EQ(read.Covariates->Terms[j].Mean, quadratic.Terms[j].Mean);
+    EXPECT_EQ(read.Covariates->Terms[j].Scale, quadratic.Terms[j].Scale);
+  }
+  EXPECT_EQ(read.Covariates->GetDegree(), 2u);
+  EXPECT_EQ(read.Covariates->Terms.size(), 5u);
   EXPECT_TRUE(read.Calibrations.empty());
 }
 
@@ -299,8 +394,14 @@ TEST(FaceCovariateModel, ModelWithoutCovariatesRefusesThemInOneLine)
   {
     partial[i].Forget(FaceCovariate::BodyMassIndex);
   }
-  const auto cm = FaceCovariateModel::Estimate(*f.Model, partial);
+  for (size_t i = FaceCovariateModel::MinimumNumberOfSubjectsForSquare - 1; i < partial.size(); ++i)
+  {
+    partial[i].Forget(FaceCovariate::Age);
+  }
+  const auto cm = FaceCovariateModel::Estimate(*f.Model, partial, { 0.3, 2 });
   EXPECT_FALSE(cm.Has("bmi"));
+  EXPECT_TRUE(cm.Has("age"));
+  EXPECT_EQ(cm.Terms.size(), 2u) << "too few subjects with an age for its square";
   EXPECT_NE(cm.GetNote().find("bmi left out (3 subject(s) with a value"), std::string::npos) << cm.GetNote();
   EXPECT_THROW(cm.RequireCovariates(known), itk::ExceptionObject);
 }
