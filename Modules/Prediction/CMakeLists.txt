@@ -17,6 +17,7 @@ cf_add_module(Prediction
   DEPENDS Core IO ShapeModel
   ITK ITKCommon)
 
+find_package(HDF5 REQUIRED COMPONENTS C)
 cf_add_gtest(Prediction cfPredictionGTests
   SOURCES
     test/cfFacePredictionTestData.cxx
@@ -27,4 +28,8 @@ cf_add_gtest(Prediction cfPredictionGTests
     test/cfSkullFaceModesGTest.cxx
     test/cfShapeModelModesFilesGTest.cxx
     test/cfFaceCovariateModelGTest.cxx
-  LIBRARIES cfShapeModelTestData)
+  LIBRARIES cfShapeModelTestData ${HDF5_C_LIBRARIES})
+if(TARGET cfPredictionGTests)
+  # The tests edit model files with HDF5 itself (a file of an earlier layout).
+  target_include_directories(cfPredictionGTests PRIVATE ${HDF5_INCLUDE_DIRS})
+endif()

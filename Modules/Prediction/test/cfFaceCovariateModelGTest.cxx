@@ -9,6 +9,7 @@
 #include "itkMultiThreaderBase.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -364,6 +365,33 @@ TEST(FaceCovariateModel, IsStoredInTheModelFile)
   EXPECT_EQ(read.Covariates->GetDegree(), 2u);
   EXPECT_EQ(read.Covariates->Terms.size(), 5u);
   EXPECT_TRUE(read.Calibrations.empty());
+}
+
+// A model file written before the terms were stored (no terms, no numberOfTerms) reads as the linear design.
+TEST(FaceCovariateModel, FileWithoutTermsReadsAsLinear)
+{
+  Fixture           f;
+  const std::string file = (std::filesystem::temp_directory_path() / "cf_covariates_linear.h5").string();
+  FacePredictionCalibrationHDF5IO::Contents contents;
+  contents.Covariates = FaceCovariateModel::Estimate(*f.Model, f.Train.Covariates, { 0.3, 1 });
+  FacePredictionCalibrationHDF5IO::Write(f.Model, contents, file);
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(h5, 0);
+  EXPECT_GE(H5Ldelete(h5, "/cranioface/covariates/terms", H5P_DEFAULT), 0);
+  EXPECT_GE(H5Ldelete(h5, "/cranioface/covariates/numberOfTerms", H5P_DEFAULT), 0);
+  H5Fclose(h5);
+  FacePredictionCalibrationHDF5IO::Contents read;
+  FacePredictionCalibrationHDF5IO::Read(file, read);
+  std::filesystem::remove(file);
+  ASSERT_TRUE(read.Covariates);
+  EXPECT_EQ(read.Covariates->GetDegree(), 1u);
+  ASSERT_EQ(read.Covariates->Terms.size(), 3u);
+  for (Eigen::Index j = 0; j < 3; ++j)
+  {
+    EXPECT_EQ(read.Covariates->Terms[static_cast<size_t>(j)].Covariate, j);
+    EXPECT_EQ(read.Covariates->Terms[static_cast<size_t>(j)].Power, 1u);
+  }
+  EXPECT_LT(test::RelativeDifference(read.Covariates->ShapeCovariance, contents.Covariates->ShapeCovariance), 1e-12);
 }
 
 TEST(FaceCovariateModel, ModelWithoutCovariatesRefusesThemInOneLine)
