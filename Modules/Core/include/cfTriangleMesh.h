@@ -65,7 +65,7 @@ public:
   IndexType
   GetNumberOfTriangles() const
   {
-    return m_Storage->Triangles.rows();
+    return m_Storage->Triangles->rows();
   }
 
   const PointArrayType &
@@ -81,19 +81,21 @@ public:
   const TriangleArrayType &
   GetTriangles() const
   {
-    return m_Storage->Triangles;
+    return *m_Storage->Triangles;
   }
+  /** Writable triangles; a triangle array shared with another mesh (ShareTriangles, DeepCopy) is copied first. */
   TriangleArrayType &
-  GetTriangles()
-  {
-    return m_Storage->Triangles;
-  }
+  GetTriangles();
 
   /** Replace the geometry. Point data whose row count no longer matches is dropped. */
   void
   SetPoints(PointArrayType points);
   void
   SetTriangles(TriangleArrayType triangles);
+  /** The same triangles as `other` without a copy (many meshes of one topology, e.g. posterior samples): copied
+   * only when one of the meshes changes them through GetTriangles(). */
+  void
+  ShareTriangles(const TriangleMesh * other);
 
   /** Per-vertex data. SetPointData throws when the row count differs from the number of points. */
   void
@@ -146,9 +148,9 @@ private:
    * nothing instead of a copy (Surface's CLI peak memory). */
   struct Storage
   {
-    PointArrayType    Points;
-    TriangleArrayType Triangles;
-    PointDataMapType  PointData;
+    PointArrayType                     Points;
+    std::shared_ptr<TriangleArrayType> Triangles{ std::make_shared<TriangleArrayType>() }; // copy-on-write
+    PointDataMapType                   PointData;
   };
   std::shared_ptr<Storage> m_Storage{ std::make_shared<Storage>() };
 };

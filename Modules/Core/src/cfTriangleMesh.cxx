@@ -22,8 +22,29 @@ TriangleMesh::SetPoints(PointArrayType points)
 void
 TriangleMesh::SetTriangles(TriangleArrayType triangles)
 {
-  m_Storage->Triangles = std::move(triangles);
+  m_Storage->Triangles = std::make_shared<TriangleArrayType>(std::move(triangles));
   this->Modified();
+}
+
+void
+TriangleMesh::ShareTriangles(const TriangleMesh * other)
+{
+  if (other == nullptr || other == this)
+  {
+    return;
+  }
+  m_Storage->Triangles = other->m_Storage->Triangles;
+  this->Modified();
+}
+
+TriangleMesh::TriangleArrayType &
+TriangleMesh::GetTriangles()
+{
+  if (m_Storage->Triangles.use_count() > 1)
+  {
+    m_Storage->Triangles = std::make_shared<TriangleArrayType>(*m_Storage->Triangles);
+  }
+  return *m_Storage->Triangles;
 }
 
 void
@@ -94,13 +115,13 @@ TriangleMesh::DeepCopy(const TriangleMesh * other)
 void
 TriangleMesh::Validate(const std::string & what) const
 {
-  if (m_Storage->Points.rows() == 0 || m_Storage->Triangles.rows() == 0)
+  if (m_Storage->Points.rows() == 0 || m_Storage->Triangles->rows() == 0)
   {
-    cfThrowMacro(what << ": empty mesh (" << m_Storage->Points.rows() << " points, " << m_Storage->Triangles.rows()
+    cfThrowMacro(what << ": empty mesh (" << m_Storage->Points.rows() << " points, " << m_Storage->Triangles->rows()
                       << " triangles)");
   }
   this->ValidatePoints(what);
-  if (m_Storage->Triangles.minCoeff() < 0 || m_Storage->Triangles.maxCoeff() >= m_Storage->Points.rows())
+  if (m_Storage->Triangles->minCoeff() < 0 || m_Storage->Triangles->maxCoeff() >= m_Storage->Points.rows())
   {
     cfThrowMacro(what << ": a triangle refers to a point index outside [0, " << m_Storage->Points.rows() << ")");
   }
@@ -153,7 +174,7 @@ TriangleMesh::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfPoints: " << m_Storage->Points.rows() << '\n';
-  os << indent << "NumberOfTriangles: " << m_Storage->Triangles.rows() << '\n';
+  os << indent << "NumberOfTriangles: " << m_Storage->Triangles->rows() << '\n';
   const auto b = this->GetBounds();
   os << indent << "Bounds: [" << b[0] << ", " << b[1] << "] [" << b[2] << ", " << b[3] << "] [" << b[4] << ", " << b[5]
      << "]\n";

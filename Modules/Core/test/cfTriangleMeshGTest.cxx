@@ -178,3 +178,31 @@ TEST(TriangleMesh, GraftSharesArraysAndSurvivesReinitialisation)
   EXPECT_NE(copy->GetPoints().data(), dst->GetPoints().data());
   EXPECT_EQ(copy->GetPoints(), dst->GetPoints());
 }
+
+// Meshes of one topology (posterior samples) share one triangle array; changing it in one copies it first, so the
+// others keep theirs. A deep copy behaves the same way.
+TEST(TriangleMesh, SharedTrianglesAreCopiedWhenOneMeshChangesThem)
+{
+  const auto cube = MakeCube();
+  auto       sample = cf::TriangleMesh::New();
+  sample->SetPoints(cube->GetPoints());
+  sample->ShareTriangles(cube);
+  const cf::TriangleMesh * constSample = sample;
+  const cf::TriangleMesh * constCube = cube;
+  EXPECT_EQ(constSample->GetTriangles().data(), constCube->GetTriangles().data()); // one array
+  sample->GetTriangles()(0, 0) = 7;
+  EXPECT_EQ(constCube->GetTriangles()(0, 0), 0) << "the shared array was changed in place";
+  EXPECT_EQ(constSample->GetTriangles()(0, 0), 7);
+  EXPECT_NE(constSample->GetTriangles().data(), constCube->GetTriangles().data());
+
+  auto copy = cf::TriangleMesh::New();
+  copy->DeepCopy(cube);
+  copy->GetTriangles()(1, 1) = 5;
+  EXPECT_EQ(constCube->GetTriangles()(1, 1), 2);
+  EXPECT_EQ(copy->GetTriangles().rows(), 12);
+  // A mesh grafted from another still shares everything, changes included.
+  auto grafted = cf::TriangleMesh::New();
+  grafted->Graft(cube);
+  grafted->GetTriangles()(2, 0) = 6;
+  EXPECT_EQ(constCube->GetTriangles()(2, 0), 6);
+}

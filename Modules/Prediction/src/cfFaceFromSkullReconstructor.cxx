@@ -435,7 +435,7 @@ FaceFromSkullReconstructor::GenerateData()
     {
       auto mesh = TriangleMesh::New(); // the face's vertices and triangles; its uncertainty arrays are the output's
       mesh->SetPoints(std::move(p));
-      mesh->SetTriangles(face->GetTriangles());
+      mesh->ShareTriangles(face);
       m_Samples.push_back(mesh);
     }
     face->SetPointData(SampleStdArrayName, spread);
