@@ -11,9 +11,23 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace cf
 {
+namespace
+{
+/** The mean and the sample standard deviation (0 for one value) of `v`. */
+std::pair<double, double>
+MeanAndStandardDeviation(const std::vector<double> & v)
+{
+  const Eigen::Map<const Eigen::VectorXd> values(v.data(), static_cast<Eigen::Index>(v.size()));
+  const double                            mean = values.mean();
+  return { mean, v.size() > 1 ? std::sqrt((values.array() - mean).square().sum() / (v.size() - 1.0)) : 0.0 };
+}
+} // namespace
+
 FaceCovariateModel
 FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCovariateValues> & subjects,
                              const FaceCovariateDesign & design)
@@ -53,9 +67,7 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
     {
       continue;
     }
-    const Eigen::Map<const Eigen::VectorXd> values(v.data(), static_cast<Eigen::Index>(v.size()));
-    const double                            mu = values.mean();
-    const double sd = v.size() > 1 ? std::sqrt((values.array() - mu).square().sum() / (v.size() - 1.0)) : 0.0;
+    const auto [mu, sd] = MeanAndStandardDeviation(v);
     if (v.size() < MinimumNumberOfSubjects || !(sd > 1e-9 * std::max(1.0, std::abs(mu))))
     {
       note << (note.tellp() > 0 ? "; " : "") << FaceCovariateName(covariate) << " left out ("
@@ -69,8 +81,8 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
     index.push_back(c);
     mean.push_back(mu);
     scale.push_back(sd);
-    low.push_back(values.minCoeff());
-    high.push_back(values.maxCoeff());
+    low.push_back(*std::min_element(v.begin(), v.end()));
+    high.push_back(*std::max_element(v.begin(), v.end()));
   }
   out.m_Note = note.str();
   out.NoiseVariance = design.NoiseVariance;
@@ -109,9 +121,7 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
       {
         continue; // the covariate stays in, linearly
       }
-      const Eigen::Map<const Eigen::VectorXd> values(v.data(), static_cast<Eigen::Index>(v.size()));
-      square.Mean = values.mean();
-      square.Scale = std::sqrt((values.array() - square.Mean).square().sum() / (v.size() - 1.0));
+      std::tie(square.Mean, square.Scale) = MeanAndStandardDeviation(v);
       if (square.Scale > 1e-9) // two values of equal count square to a constant
       {
         out.Terms.push_back(square);
@@ -272,9 +282,9 @@ FaceCovariateModel::Validate(const ShapeModel & model) const
   for (Eigen::Index j = 0; j < p; ++j)
   {
     const Term & t = Terms[static_cast<size_t>(j)];
-    const bool   linear = j < q ? (t.Covariate == j && t.Power == 1 && t.Mean == 0.0 && t.Scale == 1.0)
-                                : (t.Covariate >= 0 && t.Covariate < q && t.Power == 2);
-    if (!linear || !std::isfinite(t.Mean) || !(t.Scale > 0.0) || !std::isfinite(t.Scale) ||
+    const bool   inPlace = j < q ? (t.Covariate == j && t.Power == 1 && t.Mean == 0.0 && t.Scale == 1.0)
+                                 : (t.Covariate >= 0 && t.Covariate < q && t.Power == 2);
+    if (!inPlace || !std::isfinite(t.Mean) || !(t.Scale > 0.0) || !std::isfinite(t.Scale) ||
         !terms.insert({ t.Covariate, t.Power }).second)
     {
       cfThrowMacro("covariate model: term " << j << " (covariate " << t.Covariate << ", power " << t.Power
