@@ -77,6 +77,12 @@ WithoutFinTriangles(const TriangleMesh::Pointer & mesh);
  * first triangle, triangles in mesh order. */
 std::vector<std::vector<TriangleMesh::IndexType>>
 ConnectedPieces(const TriangleMesh & mesh);
+
+/** `count` (at most all) of the `candidates` (row ids into `points`) spread evenly: the first candidate, then each
+ * time the candidate farthest from those taken. Deterministic; the control points of a spline over a surface. */
+std::vector<TriangleMesh::IndexType>
+FarthestPointSamples(const Eigen::Ref<const TriangleMesh::PointArrayType> & points,
+                     const std::vector<TriangleMesh::IndexType> & candidates, size_t count);
 } // namespace cf
 
 #endif

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 
@@ -356,5 +357,32 @@ ConnectedPieces(const TriangleMesh & mesh)
     pieces[static_cast<size_t>(q)].push_back(f);
   }
   return pieces;
+}
+
+std::vector<TriangleMesh::IndexType>
+FarthestPointSamples(const Eigen::Ref<const TriangleMesh::PointArrayType> & points,
+                     const std::vector<TriangleMesh::IndexType> & candidates, size_t count)
+{
+  const size_t                         n = std::min(count, candidates.size());
+  std::vector<double>                  distance(candidates.size(), std::numeric_limits<double>::infinity());
+  std::vector<TriangleMesh::IndexType> taken;
+  taken.reserve(n);
+  size_t next = 0;
+  while (taken.size() < n)
+  {
+    taken.push_back(candidates[next]);
+    const Eigen::RowVector3d c = points.row(candidates[next]);
+    size_t                   far = 0;
+    for (size_t i = 0; i < candidates.size(); ++i)
+    {
+      distance[i] = std::min(distance[i], (points.row(candidates[i]) - c).norm());
+      if (distance[i] > distance[far])
+      {
+        far = i;
+      }
+    }
+    next = far;
+  }
+  return taken;
 }
 } // namespace cf

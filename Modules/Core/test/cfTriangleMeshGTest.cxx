@@ -206,3 +206,20 @@ TEST(TriangleMesh, SharedTrianglesAreCopiedWhenOneMeshChangesThem)
   grafted->GetTriangles()(2, 0) = 6;
   EXPECT_EQ(constCube->GetTriangles()(2, 0), 6);
 }
+
+// Control points spread over what they sample: on a line, the ends first, then the middle; only the candidates are
+// taken, never more than there are.
+TEST(MeshMeasures, FarthestPointSamplesSpreadFromTheFirstCandidate)
+{
+  cf::TriangleMesh::PointArrayType points(11, 3);
+  for (Eigen::Index i = 0; i < 11; ++i)
+  {
+    points.row(i) << static_cast<double>(i), 0.0, 0.0;
+  }
+  const std::vector<cf::TriangleMesh::IndexType> all{ 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 };
+  EXPECT_EQ(cf::FarthestPointSamples(points, all, 3), (std::vector<cf::TriangleMesh::IndexType>{ 0, 10, 5 }));
+  const std::vector<cf::TriangleMesh::IndexType> some{ 2, 3, 9 };
+  EXPECT_EQ(cf::FarthestPointSamples(points, some, 2), (std::vector<cf::TriangleMesh::IndexType>{ 2, 9 }));
+  EXPECT_EQ(cf::FarthestPointSamples(points, some, 10).size(), 3u);
+  EXPECT_TRUE(cf::FarthestPointSamples(points, {}, 4).empty());
+}

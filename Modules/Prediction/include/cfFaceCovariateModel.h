@@ -118,9 +118,26 @@ struct FaceCovariateModel
    * relation linearly. */
   std::vector<std::string>
   RangeWarnings(const FaceCovariateValues & known) const;
-  /** The model's first `numberOfModes` modes (0 = all) conditioned on the known covariates: mean, modes, variances
-   * (modes without variance left out) and the training subjects' scores in it; noise variance, representer,
-   * landmarks and builder information as `model`'s. With nothing known: the truncated model itself. */
+  /** The modes of the conditional covariance, as combinations of the model's first k modes: the conditional model's
+   * basis is U_k·Rotation, without forming it (a predictor that works in the model's coordinates keeps the model's
+   * basis and applies the k×K rotation). */
+  struct ConditionalModes
+  {
+    Eigen::MatrixXd Rotation; ///< k×K, orthonormal columns: the K modes with variance, by decreasing variance
+    Eigen::VectorXd Variance; ///< K
+    /** K×n: each training subject's coordinates relative to its own conditional mean (given those of the known
+     * covariates it has), in the model's subject order; empty when the model has no scores. */
+    Eigen::MatrixXd TrainingCoordinates;
+    std::string     Given; ///< the known covariates and their values, e.g. "sex=1,age=40"
+  };
+  /** The conditional modes of the model's first `numberOfModes` modes (0 = all) given the known covariates. With
+   * nothing known: the model's own modes (identity rotation). */
+  ConditionalModes
+  ConditionModes(const ShapeModel & model, const FaceCovariateValues & known, IndexType numberOfModes = 0) const;
+  /** The model's first `numberOfModes` modes (0 = all) conditioned on the known covariates, as a ShapeModel: mean
+   * (ConditionalMean), basis U_k·Rotation, variances and the training subjects' scores of ConditionModes; noise
+   * variance, representer, landmarks and builder information as `model`'s. With nothing known: the truncated model
+   * itself. */
   ShapeModel::Pointer
   Condition(const ShapeModel & model, const FaceCovariateValues & known, IndexType numberOfModes = 0) const;
 

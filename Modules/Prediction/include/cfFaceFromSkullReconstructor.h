@@ -213,9 +213,10 @@ public:
   {
     return m_CovariateWarnings;
   }
-  /** The model the last prediction used: the model, or the model conditioned on the known covariates. */
-  const ShapeModel *
-  GetPredictionModel() const;
+  /** The mean of the prior the last prediction used: the model's, or its mean given the known covariates. Update()
+   * aligns the skull to its skull part. */
+  const VectorType &
+  GetPredictionMean() const;
   /** PLS components (0 = chosen by 10-fold cross-validation, at most 20). */
   itkSetMacro(NumberOfPLSComponents, unsigned);
   itkGetConstMacro(NumberOfPLSComponents, unsigned);
@@ -244,7 +245,7 @@ public:
     double     SkullResidualRMS{ 0.0 };
     bool       OutsideModel{ false };
   };
-  /** Predicts from a shape vector of the model's representer (in the frame of GetPredictionModel(): the model's,
+  /** Predicts from a shape vector of the model's representer (in the frame of GetPredictionMean(): the model's,
    * conditioned on the known covariates); only the valid points of the known segments are read. Throws when fewer
    * than 3 such points are valid or a value is not finite. */
   Prediction
@@ -288,13 +289,28 @@ private:
    * sample per column. */
   const Eigen::MatrixXd &
   DrawPosteriorOffsets(unsigned count, unsigned seed);
-  /** Builds (or reuses) the conditional model for the known covariates. */
+  /** Builds (or reuses) the conditional modes and mean for the known covariates. */
   void
-  UpdatePredictionModel();
-  /** The modes a prediction uses on the given model: all of a conditional model's (it is built from the requested
-   * modes), NumberOfModes of the model's. */
+  UpdatePrior();
+  /** NumberOfModes of the model's modes (0 or more than it has: all). */
   IndexType
-  RequestedNumberOfModes(const ShapeModel * model) const;
+  RequestedNumberOfModes() const;
+  /** The prior's modes, its variances and the training subjects' coordinates in them: the model's first
+   * RequestedNumberOfModes (all of them for the coordinates), or the conditional modes, which are combinations of
+   * those (FaceCovariateModel::ConditionModes). */
+  IndexType
+  PriorNumberOfModes() const;
+  Eigen::VectorXd
+  PriorVariance() const;
+  Eigen::MatrixXd
+  PriorTrainingCoordinates() const;
+  /** Coefficients on the prior's modes (one column each) as coefficients on the model's basis columns: the
+   * conditional modes' rotation applied, or the coefficients themselves. */
+  Eigen::MatrixXd
+  ToModelBasis(const Eigen::MatrixXd & coefficients) const;
+  /** The model's basis columns the prior's modes combine: the rotation's rows, or the prior's modes. */
+  IndexType
+  PriorBasisColumns() const;
 
   std::vector<std::string>               m_KnownSegments;
   std::string                            m_TargetSegment{ "face" };
@@ -314,14 +330,17 @@ private:
   unsigned                               m_NumberOfSamples{ 0 };
   unsigned                               m_SampleSeed{ 1 };
   std::vector<TriangleMesh::Pointer>     m_Samples;
-  Eigen::MatrixXd                        m_SampleOffsets;    // the last draw (3·n_f × samples), reused as a buffer
-  ShapeModel::Pointer                    m_ConditionalModel; // the model given the known covariates, or null
-  itk::ModifiedTimeType                  m_ConditionalModelKeyTime{ 0 };
-  const ShapeModel *                     m_ConditionalModelBase{ nullptr };
-  std::vector<double>                    m_ConditionalModelKey; // which covariates are known, and the modes
-  FaceCovariateValues                    m_ConditionalModelValues;
-  unsigned long                          m_ConditionalModesVersion{ 0 }; // counts conditional models built
-  std::vector<std::string>               m_CovariateWarnings;
+  Eigen::MatrixXd                        m_SampleOffsets; // the last draw (3·n_f × samples), reused as a buffer
+  /** The prior given the known covariates (none known: unset): the conditional modes as a rotation of the model's, so
+   * that no basis of the model's size is made for a prediction, and the conditional mean. */
+  std::optional<FaceCovariateModel::ConditionalModes> m_ConditionalModes;
+  VectorType                                          m_ConditionalMean;
+  itk::ModifiedTimeType                               m_ConditionalModelKeyTime{ 0 };
+  const ShapeModel *                                  m_ConditionalModelBase{ nullptr };
+  std::vector<double>      m_ConditionalModelKey; // which covariates are known, and the modes
+  FaceCovariateValues      m_ConditionalModelValues;
+  unsigned long            m_ConditionalModesVersion{ 0 }; // counts conditional models built
+  std::vector<std::string> m_CovariateWarnings;
 
   double   m_SelectedNoiseVariance{ 0.0 };
   double   m_UncertaintyScale{ 1.0 };

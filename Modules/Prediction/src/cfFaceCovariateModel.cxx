@@ -441,19 +441,25 @@ FaceCovariateModel::ConditionalMean(const ShapeModel & model, const FaceCovariat
                    : Eigen::VectorXd(model.GetMean() + model.GetBasis().leftCols(k) * shift);
 }
 
-ShapeModel::Pointer
-FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValues & known,
-                              IndexType numberOfModes) const
+FaceCovariateModel::ConditionalModes
+FaceCovariateModel::ConditionModes(const ShapeModel & model, const FaceCovariateValues & known,
+                                   IndexType numberOfModes) const
 {
   const IndexType           k = ModesUsed(model, numberOfModes);
   std::vector<Eigen::Index> S;
   Eigen::MatrixXd           removed;
-  const Eigen::VectorXd     shift = this->ModeShift(known, k, S, &removed);
+  this->ModeShift(known, k, S, &removed);
+  ConditionalModes      out;
+  const Eigen::VectorXd d2 = model.GetVariance().head(k);
+  const Eigen::MatrixXd Y =
+    model.GetScores().cols() > 0 ? model.GetTrainingCoordinates().topRows(k) : Eigen::MatrixXd();
   if (S.empty())
   {
-    return model.CreateTruncated(k);
+    out.Rotation = Eigen::MatrixXd::Identity(k, k);
+    out.Variance = d2;
+    out.TrainingCoordinates = Y;
+    return out;
   }
-  const Eigen::VectorXd                                d2 = model.GetVariance().head(k);
   const Eigen::MatrixXd                                cov = Eigen::MatrixXd(d2.asDiagonal()) - removed;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (cov + cov.transpose()));
   // Decreasing variances; directions the covariates determine (no variance left) are not modes.
@@ -467,26 +473,16 @@ FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValue
     }
   }
   const Eigen::Index kept = static_cast<Eigen::Index>(keep.size());
-  Eigen::MatrixXd    V(k, kept);
-  Eigen::VectorXd    variance(kept);
+  out.Rotation.resize(k, kept);
+  out.Variance.resize(kept);
   for (Eigen::Index j = 0; j < kept; ++j)
   {
-    V.col(j) = eig.eigenvectors().col(keep[j]);
-    variance[j] = eig.eigenvalues()[keep[j]];
+    out.Rotation.col(j) = eig.eigenvectors().col(keep[j]);
+    out.Variance[j] = eig.eigenvalues()[keep[j]];
   }
-  const auto Uk = model.GetBasis().leftCols(k);
-  auto       out = ShapeModel::New();
-  out->SetParameters(model.GetRepresenter(),
-                     model.GetMean() + Uk * shift,
-                     MultiplyByRowBlocks(Uk, V),
-                     variance,
-                     model.GetNoiseVariance());
-  if (model.GetScores().cols() > 0)
+  if (Y.cols() > 0)
   {
-    // Each training subject's coordinates relative to its own conditional mean (given those of S it has), in
-    // statismo's score convention α = d/(d² + σ²)·y.
-    const Eigen::MatrixXd Y = model.GetTrainingCoordinates().topRows(k);
-    Eigen::MatrixXd       scores(kept, Y.cols());
+    out.TrainingCoordinates.resize(kept, Y.cols());
     for (Eigen::Index i = 0; i < Y.cols(); ++i)
     {
       std::vector<Eigen::Index> own;
@@ -509,17 +505,9 @@ FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValue
                            &mean,
                            nullptr);
       }
-      const Eigen::VectorXd w = V.transpose() * (Y.col(i) - mean);
-      for (Eigen::Index j = 0; j < kept; ++j)
-      {
-        const double dj = std::sqrt(variance[j]);
-        scores(j, i) = w[j] * dj / (variance[j] + model.GetNoiseVariance());
-      }
+      out.TrainingCoordinates.col(i) = out.Rotation.transpose() * (Y.col(i) - mean);
     }
-    out->SetScores(scores, model.GetSubjectNames());
   }
-  out->SetLandmarks(model.GetLandmarks());
-  auto               parameters = model.GetBuilderParameters();
   std::ostringstream given;
   for (const auto j : S)
   {
@@ -530,7 +518,39 @@ FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValue
       given << (given.tellp() > 0 ? "," : "") << name << '=' << known.Get(FaceCovariateFromName(name));
     }
   }
-  parameters["conditionedOnCovariates"] = given.str();
+  out.Given = given.str();
+  return out;
+}
+
+ShapeModel::Pointer
+FaceCovariateModel::Condition(const ShapeModel & model, const FaceCovariateValues & known,
+                              IndexType numberOfModes) const
+{
+  const IndexType k = ModesUsed(model, numberOfModes);
+  if (known.Empty())
+  {
+    return model.CreateTruncated(k);
+  }
+  const ConditionalModes c = this->ConditionModes(model, known, k);
+  auto                   out = ShapeModel::New();
+  out->SetParameters(model.GetRepresenter(),
+                     this->ConditionalMean(model, known, k),
+                     MultiplyByRowBlocks(model.GetBasis().leftCols(k), c.Rotation),
+                     c.Variance,
+                     model.GetNoiseVariance());
+  if (c.TrainingCoordinates.cols() > 0)
+  {
+    // In statismo's score convention α = d/(d² + σ²)·y.
+    Eigen::MatrixXd scores = c.TrainingCoordinates;
+    for (Eigen::Index j = 0; j < scores.rows(); ++j)
+    {
+      scores.row(j) *= std::sqrt(c.Variance[j]) / (c.Variance[j] + model.GetNoiseVariance());
+    }
+    out->SetScores(scores, model.GetSubjectNames());
+  }
+  out->SetLandmarks(model.GetLandmarks());
+  auto parameters = model.GetBuilderParameters();
+  parameters["conditionedOnCovariates"] = c.Given;
   out->SetBuilderInfo(model.GetBuilderName(), parameters, model.GetBuildTime());
   return out;
 }

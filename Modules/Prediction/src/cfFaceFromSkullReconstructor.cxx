@@ -23,7 +23,7 @@ namespace
 /** UᵀU over the given rows of U (increasing): by runs of consecutive rows, without copying them, when they are
  * few (a whole skull is one run per segment); else from a copy of the rows. */
 Eigen::MatrixXd
-GramOfRows(const Eigen::MatrixXd & U, const std::vector<Eigen::Index> & rows)
+GramOfRows(const Eigen::Ref<const Eigen::MatrixXd> & U, const std::vector<Eigen::Index> & rows)
 {
   std::vector<std::pair<Eigen::Index, Eigen::Index>> runs; // first row, number of rows
   for (const Eigen::Index r : rows)
@@ -254,31 +254,66 @@ FaceFromSkullReconstructor::SetCovariates(const FaceCovariateValues & covariates
   }
 }
 
-const ShapeModel *
-FaceFromSkullReconstructor::GetPredictionModel() const
+const FaceFromSkullReconstructor::VectorType &
+FaceFromSkullReconstructor::GetPredictionMean() const
 {
-  return m_ConditionalModel ? m_ConditionalModel.GetPointer() : this->GetModel();
+  if (this->GetModel() == nullptr)
+  {
+    cfThrowMacro("face reconstruction: no model");
+  }
+  return m_ConditionalModes ? m_ConditionalMean : this->GetModel()->GetMean();
 }
 
 FaceFromSkullReconstructor::IndexType
-FaceFromSkullReconstructor::RequestedNumberOfModes(const ShapeModel * model) const
+FaceFromSkullReconstructor::RequestedNumberOfModes() const
 {
-  const IndexType m = model->GetNumberOfModes();
-  if (model == m_ConditionalModel.GetPointer())
-  {
-    return m;
-  }
+  const IndexType m = this->GetModel()->GetNumberOfModes();
   return (m_NumberOfModes == 0 || m_NumberOfModes > m) ? m : m_NumberOfModes;
 }
 
+FaceFromSkullReconstructor::IndexType
+FaceFromSkullReconstructor::PriorNumberOfModes() const
+{
+  return m_ConditionalModes ? m_ConditionalModes->Variance.size() : this->RequestedNumberOfModes();
+}
+
+Eigen::VectorXd
+FaceFromSkullReconstructor::PriorVariance() const
+{
+  return m_ConditionalModes ? m_ConditionalModes->Variance
+                            : Eigen::VectorXd(this->GetModel()->GetVariance().head(this->RequestedNumberOfModes()));
+}
+
+Eigen::MatrixXd
+FaceFromSkullReconstructor::PriorTrainingCoordinates() const
+{
+  return m_ConditionalModes ? m_ConditionalModes->TrainingCoordinates : this->GetModel()->GetTrainingCoordinates();
+}
+
+FaceFromSkullReconstructor::IndexType
+FaceFromSkullReconstructor::PriorBasisColumns() const
+{
+  return m_ConditionalModes ? m_ConditionalModes->Rotation.rows() : this->RequestedNumberOfModes();
+}
+
+Eigen::MatrixXd
+FaceFromSkullReconstructor::ToModelBasis(const Eigen::MatrixXd & coefficients) const
+{
+  if (!m_ConditionalModes)
+  {
+    return coefficients;
+  }
+  return m_ConditionalModes->Rotation.leftCols(coefficients.rows()) * coefficients;
+}
+
 void
-FaceFromSkullReconstructor::UpdatePredictionModel()
+FaceFromSkullReconstructor::UpdatePrior()
 {
   const ShapeModel * model = this->GetModel();
   if (m_Covariates.Empty() || model == nullptr || model->GetRepresenter() == nullptr)
   {
     m_CovariateWarnings.clear();
-    m_ConditionalModel = nullptr;
+    m_ConditionalModes.reset();
     m_ConditionalModelKey.clear();
     return;
   }
@@ -288,19 +323,20 @@ FaceFromSkullReconstructor::UpdatePredictionModel()
   }
   // The conditional modes depend on which covariates are known, not on their values: for new values of the same
   // ones only the mean moves, and Prepare's factorisations are kept (a calibration predicts every subject so).
-  const IndexType     k = this->RequestedNumberOfModes(model);
+  const IndexType     k = this->RequestedNumberOfModes();
   std::vector<double> key;
   for (const double v : m_Covariates.Values)
   {
     key.push_back(std::isfinite(v) ? 1.0 : 0.0);
   }
   key.push_back(static_cast<double>(k));
-  const bool sameModes = m_ConditionalModel && m_ConditionalModelBase == model &&
+  const bool sameModes = m_ConditionalModes && m_ConditionalModelBase == model &&
                          m_ConditionalModelKeyTime == model->GetMTime() && key == m_ConditionalModelKey;
   if (!sameModes)
   {
     m_CovariateModel->Validate(*model);
-    m_ConditionalModel = m_CovariateModel->Condition(*model, m_Covariates, k);
+    m_ConditionalModes = m_CovariateModel->ConditionModes(*model, m_Covariates, k);
+    m_ConditionalMean = m_CovariateModel->ConditionalMean(*model, m_Covariates, k);
     m_ConditionalModelBase = model;
     m_ConditionalModelKeyTime = model->GetMTime();
     m_ConditionalModelKey = key;
@@ -309,7 +345,7 @@ FaceFromSkullReconstructor::UpdatePredictionModel()
   }
   else if (m_ConditionalModelValues.Values != m_Covariates.Values)
   {
-    m_ConditionalModel->SetMean(m_CovariateModel->ConditionalMean(*model, m_Covariates, k));
+    m_ConditionalMean = m_CovariateModel->ConditionalMean(*model, m_Covariates, k);
     m_ConditionalModelValues = m_Covariates;
   }
   m_CovariateWarnings = m_CovariateModel->RangeWarnings(m_Covariates);
@@ -322,14 +358,14 @@ FaceFromSkullReconstructor::GenerateData()
   {
     cfThrowMacro("face reconstruction: no model");
   }
-  this->UpdatePredictionModel();
-  const ShapeModel * model = this->GetPredictionModel();
-  model->GetRepresenter()->RequireTriangleCells("face reconstruction: the model");
-  const ShapeRepresenter * rep = model->GetRepresenter();
-  const unsigned           target = rep->RequireSegment(m_TargetSegment);
-  VectorType               x = VectorType::Zero(rep->GetDimension());
-  ValidityType             valid = ValidityType::Constant(rep->GetNumberOfPoints(), false);
-  unsigned                 given = 0;
+  this->UpdatePrior();
+  const ShapeRepresenter * rep = this->GetModel()->GetRepresenter();
+  rep->RequireTriangleCells("face reconstruction: the model");
+  const VectorType & mean = this->GetPredictionMean();
+  const unsigned     target = rep->RequireSegment(m_TargetSegment);
+  VectorType         x = VectorType::Zero(rep->GetDimension());
+  ValidityType       valid = ValidityType::Constant(rep->GetNumberOfPoints(), false);
+  unsigned           given = 0;
   for (unsigned s = 0; s < rep->GetNumberOfSegments(); ++s)
   {
     if (s == target)
@@ -359,7 +395,7 @@ FaceFromSkullReconstructor::GenerateData()
       if (valid[i])
       {
         src.col(c) = x.segment<3>(3 * i);
-        dst.col(c) = model->GetMean().segment<3>(3 * i);
+        dst.col(c) = mean.segment<3>(3 * i);
         ++c;
       }
     }
@@ -401,15 +437,21 @@ FaceFromSkullReconstructor::GenerateData()
   if (m_NumberOfSamples > 0)
   {
     // Drawn in the model's frame (p was mapped back above: the draws are offsets, mapped by the linear part).
-    const Eigen::Matrix3d                     back = toModel.inverse().topLeftCorner<3, 3>();
-    const IndexType                           t0 = rep->GetSegmentPointOffset(target);
-    const auto                                normals = ComputeVertexNormals(*face);
-    const Eigen::Index                        nt = face->GetNumberOfPoints();
-    const VectorType                          predicted = p.Shape.segment(3 * t0, 3 * nt);
-    const Eigen::MatrixXd &                   offsets = this->DrawPosteriorOffsets(m_NumberOfSamples, m_SampleSeed);
-    const Eigen::Index                        n = offsets.cols();
-    std::vector<TriangleMesh::PointArrayType> points(static_cast<size_t>(n), TriangleMesh::PointArrayType(nt, 3));
-    VectorType                                spread = VectorType::Zero(nt);
+    const Eigen::Matrix3d   back = toModel.inverse().topLeftCorner<3, 3>();
+    const IndexType         t0 = rep->GetSegmentPointOffset(target);
+    const auto              normals = ComputeVertexNormals(*face);
+    const Eigen::Index      nt = face->GetNumberOfPoints();
+    const VectorType        predicted = p.Shape.segment(3 * t0, 3 * nt);
+    const Eigen::MatrixXd & offsets = this->DrawPosteriorOffsets(m_NumberOfSamples, m_SampleSeed);
+    const Eigen::Index      n = offsets.cols();
+    // Allocated here, first written in the parallel loop: the pages are first touched there, on every thread.
+    std::vector<TriangleMesh::PointArrayType> points;
+    points.reserve(static_cast<size_t>(n));
+    for (Eigen::Index s = 0; s < n; ++s)
+    {
+      points.emplace_back(nt, 3);
+    }
+    VectorType spread = VectorType::Zero(nt);
     // Per vertex: each sample's offset mapped back to the subject's frame and added to the prediction, and its
     // component along the normal summed over the samples in order (so the spread does not depend on the threads).
     ParallelFor(
@@ -447,7 +489,7 @@ FaceFromSkullReconstructor::GenerateData()
 void
 FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
 {
-  const ShapeModel * model = this->GetPredictionModel();
+  const ShapeModel * model = this->GetModel();
   std::ostringstream key;
   // What the σ²-independent part depends on; σ², its selection and the uncertainty calibration are chosen after
   // it (SelectNoiseVariance) and the uncertainty factor only when asked (UpdateStdFactor), so that a sweep over σ²
@@ -463,11 +505,10 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   {
     parameters.push_back(c);
   }
-  // The same model, or the conditional model with the same modes (only its mean moved: nothing here depends on it).
-  const bool sameModel =
-    m_Cache.Model == model &&
-    (m_Cache.ModelTime == model->GetMTime() ||
-     (model == m_ConditionalModel.GetPointer() && m_Cache.ConditionalModesVersion == m_ConditionalModesVersion));
+  // The same model and the same conditional modes (a conditional mean that moved changes nothing here).
+  const unsigned long conditionalModes = m_ConditionalModes ? m_ConditionalModesVersion : 0;
+  const bool          sameModel = m_Cache.Model == model && m_Cache.ModelTime == model->GetMTime() &&
+                         m_Cache.ConditionalModesVersion == conditionalModes;
   if (m_Cache.Valid && sameModel && parameters == m_LastParameters && m_Cache.Observed.size() == observed.size() &&
       (m_Cache.Observed == observed).all())
   {
@@ -478,16 +519,15 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   m_Cache = Cache();
   m_Cache.Model = model;
   m_Cache.ModelTime = model->GetMTime();
-  m_Cache.ConditionalModesVersion = model == m_ConditionalModel.GetPointer() ? m_ConditionalModesVersion : 0;
+  m_Cache.ConditionalModesVersion = conditionalModes;
   m_Cache.Observed = observed;
 
   const ShapeRepresenter * rep = model->GetRepresenter();
-  const IndexType          m = model->GetNumberOfModes();
-  if (m == 0)
+  if (model->GetNumberOfModes() == 0 || this->PriorNumberOfModes() == 0)
   {
-    cfThrowMacro("face reconstruction: the model has no modes");
+    cfThrowMacro("face reconstruction: the model has no modes" << (m_ConditionalModes ? " given the covariates" : ""));
   }
-  m_Cache.K = this->RequestedNumberOfModes(model);
+  m_Cache.K = this->PriorNumberOfModes();
   const unsigned  target = rep->RequireSegment(m_TargetSegment);
   const IndexType t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
   for (IndexType i = 0; i < observed.size(); ++i)
@@ -504,10 +544,18 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
   {
     m_Cache.TargetRows.push_back(r);
   }
-  m_Cache.Cg = GramOfRows(model->GetBasis(), m_Cache.ObservedRows);
+  if (m_ConditionalModes)
+  {
+    const Eigen::MatrixXd & R = m_ConditionalModes->Rotation;
+    m_Cache.Cg = R.transpose() * GramOfRows(model->GetBasis().leftCols(R.rows()), m_Cache.ObservedRows) * R;
+  }
+  else
+  {
+    m_Cache.Cg = GramOfRows(model->GetBasis(), m_Cache.ObservedRows);
+  }
 
   const IndexType       k = m_Cache.K;
-  const Eigen::VectorXd d = model->GetVariance().head(k).cwiseSqrt();
+  const Eigen::VectorXd d = this->PriorVariance().head(k).cwiseSqrt();
   const Eigen::MatrixXd P = d.asDiagonal() * m_Cache.Cg.topLeftCorner(k, k) * d.asDiagonal();
   SortedEigen(P, m_Cache.Lambda, m_Cache.E);
 
@@ -526,7 +574,7 @@ FaceFromSkullReconstructor::Prepare(const ValidityType & observed)
 void
 FaceFromSkullReconstructor::SelectNoiseVariance()
 {
-  const ShapeModel * model = this->GetPredictionModel();
+  const ShapeModel * model = this->GetModel();
   m_UsedModelCalibration = false;
   if (m_Method == MethodType::PartialLeastSquares)
   {
@@ -552,16 +600,15 @@ FaceFromSkullReconstructor::SelectNoiseVariance()
   {
     if (!m_Calibrations.empty())
     {
-      // The calibration is the base model's (its modes), made with the covariates this prediction is given.
-      const ShapeModel *             base = this->GetModel();
+      // The calibration is the model's (its modes), made with the covariates this prediction is given.
       const std::vector<std::string> known =
         model->GetRepresenter()->GetKnownSegmentNames(m_KnownSegments, m_TargetSegment);
       const std::vector<std::string> covariates = m_Covariates.KnownNames();
       for (const auto & c : m_Calibrations)
       {
-        if (c.IsFor(m_TargetSegment, known, this->RequestedNumberOfModes(base), m_SkullWarp, covariates))
+        if (c.IsFor(m_TargetSegment, known, this->RequestedNumberOfModes(), m_SkullWarp, covariates))
         {
-          c.Validate(*base);
+          c.Validate(*model);
           m_SelectedNoiseVariance = c.NoiseVariance;
           m_UncertaintyScale = c.UncertaintyScale;
           m_LeaveOneOutRMS = c.MeanError;
@@ -612,11 +659,20 @@ FaceFromSkullReconstructor::FaceGram()
   // Only the σ² selection by leave-one-out and PLS need it: a prediction with a given σ² does not pay for it.
   if (m_Cache.Cf.size() == 0)
   {
-    const ShapeModel *       model = this->GetPredictionModel();
+    const ShapeModel *       model = this->GetModel();
     const ShapeRepresenter * rep = model->GetRepresenter();
     const unsigned           target = rep->RequireSegment(m_TargetSegment);
     const IndexType          t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
-    m_Cache.Cf = ComputeGram(model->GetBasis().middleRows(3 * t0, 3 * nt));
+    const auto               Uf = model->GetBasis().middleRows(3 * t0, 3 * nt);
+    if (m_ConditionalModes)
+    {
+      const Eigen::MatrixXd & R = m_ConditionalModes->Rotation;
+      m_Cache.Cf = R.transpose() * ComputeGram(Uf.leftCols(R.rows())) * R;
+    }
+    else
+    {
+      m_Cache.Cf = ComputeGram(Uf);
+    }
   }
   return m_Cache.Cf;
 }
@@ -631,23 +687,25 @@ FaceFromSkullReconstructor::UpdateStdFactor()
   {
     return;
   }
-  const ShapeModel *       model = this->GetPredictionModel();
+  const ShapeModel *       model = this->GetModel();
   const ShapeRepresenter * rep = model->GetRepresenter();
   const unsigned           target = rep->RequireSegment(m_TargetSegment);
   const IndexType          t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
   const IndexType          k = m_Cache.K;
-  const Eigen::VectorXd    d = model->GetVariance().head(k).cwiseSqrt();
+  const IndexType          kb = this->PriorBasisColumns();
+  const Eigen::VectorXd    d = this->PriorVariance().head(k).cwiseSqrt();
   const Eigen::VectorXd    inv = InverseShifted(m_Cache.Lambda, s2);
   const Eigen::VectorXd    l = (c * s2 * inv).cwiseMax(0.0).cwiseSqrt();
-  const Eigen::MatrixXd    DL = d.asDiagonal() * m_Cache.E * l.asDiagonal();
-  const auto               Uf = model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(k);
-  const bool               warp = m_Cache.WarpSystem.rows() > 0;
+  // On the model's basis columns: a conditional prior's rotation is folded into this k-column factor.
+  const Eigen::MatrixXd DL = this->ToModelBasis(d.asDiagonal() * m_Cache.E * l.asDiagonal());
+  const auto            Uf = model->GetBasis().middleRows(3 * t0, 3 * nt).leftCols(kb);
+  const bool            warp = m_Cache.WarpSystem.rows() > 0;
   if (warp && m_Cache.WarpedFaceBasis.size() == 0 && m_Cache.StdFactor.size() > 0)
   {
     // A second σ² or scale (a calibration's sweep): keep U_f − W·S⁻¹·U_c, the face's response to the coefficients
     // once the spline has taken the skull's residual, so that each further factor is one product.
     m_Cache.WarpedFaceBasis = Uf;
-    this->SubtractSplineResponse(m_Cache.WarpedFaceBasis, model->GetBasis().leftCols(k));
+    this->SubtractSplineResponse(m_Cache.WarpedFaceBasis, model->GetBasis().leftCols(kb));
   }
   if (m_Cache.WarpedFaceBasis.size() > 0)
   {
@@ -659,7 +717,7 @@ FaceFromSkullReconstructor::UpdateStdFactor()
     m_Cache.StdFactor = MultiplyByRowBlocks(Uf, DL);
     if (warp)
     {
-      this->SubtractSplineResponse(m_Cache.StdFactor, model->GetBasis().leftCols(k), DL);
+      this->SubtractSplineResponse(m_Cache.StdFactor, model->GetBasis().leftCols(kb), DL);
     }
   }
   m_Cache.StdFactorNoiseVariance = s2;
@@ -696,8 +754,8 @@ FaceFromSkullReconstructor::SubtractSplineResponse(Eigen::MatrixXd & B, const Ei
 void
 FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
 {
-  const ShapeModel *      model = this->GetPredictionModel();
-  const Eigen::MatrixXd   Y = model->GetTrainingCoordinates(); // m×n
+  const ShapeModel *      model = this->GetModel();
+  const Eigen::MatrixXd   Y = this->PriorTrainingCoordinates(); // m×n
   const Eigen::Index      m = Y.rows(), n = Y.cols();
   const Eigen::Index      k = m_Cache.K;
   const Eigen::MatrixXd & Cg = m_Cache.Cg;
@@ -790,8 +848,7 @@ FaceFromSkullReconstructor::SelectNoiseVarianceByLeaveOneOut()
 void
 FaceFromSkullReconstructor::PreparePLS()
 {
-  const ShapeModel *    model = this->GetPredictionModel();
-  const Eigen::MatrixXd Y0 = model->GetTrainingCoordinates();
+  const Eigen::MatrixXd Y0 = this->PriorTrainingCoordinates();
   const Eigen::Index    n = Y0.cols();
   if (n < 4)
   {
@@ -880,26 +937,11 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
       observed.push_back(i);
     }
   }
-  const size_t        nc = std::min<size_t>(std::max(10u, m_SkullWarp.ControlPoints), observed.size());
-  std::vector<double> distance(observed.size(), std::numeric_limits<double>::infinity());
-  auto &              ctrl = m_Cache.WarpControlPoints;
-  ctrl.clear();
-  size_t next = 0;
-  while (ctrl.size() < nc)
-  {
-    ctrl.push_back(observed[next]);
-    const Eigen::Vector3d c = mu.segment<3>(3 * observed[next]);
-    size_t                far = 0;
-    for (size_t i = 0; i < observed.size(); ++i)
-    {
-      distance[i] = std::min(distance[i], (mu.segment<3>(3 * observed[i]) - c).norm());
-      if (distance[i] > distance[far])
-      {
-        far = i;
-      }
-    }
-    next = far;
-  }
+  auto & ctrl = m_Cache.WarpControlPoints;
+  ctrl = FarthestPointSamples(Eigen::Map<const TriangleMesh::PointArrayType>(mu.data(), mu.size() / 3, 3),
+                              observed,
+                              std::max(10u, m_SkullWarp.ControlPoints));
+  const size_t       nc = ctrl.size();
   const Eigen::Index n = static_cast<Eigen::Index>(nc);
   // The affine part in coordinates about the control points' centroid, for the conditioning of the system.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -935,16 +977,18 @@ FaceFromSkullReconstructor::PrepareSkullWarp()
   const unsigned  target = rep->RequireSegment(m_TargetSegment);
   const IndexType t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
   m_Cache.WarpEvaluation.resize(nt, n + 4);
-  for (IndexType v = 0; v < nt; ++v)
-  {
-    const Eigen::Vector3d q = mu.segment<3>(3 * (t0 + v));
-    for (Eigen::Index j = 0; j < n; ++j)
-    {
-      m_Cache.WarpEvaluation(v, j) = (q - mu.segment<3>(3 * ctrl[static_cast<size_t>(j)])).norm();
-    }
-    m_Cache.WarpEvaluation(v, n) = 1.0;
-    m_Cache.WarpEvaluation.block<1, 3>(v, n + 1) = (q - centroid).transpose();
-  }
+  ParallelFor(
+    nt,
+    [&](Eigen::Index v) {
+      const Eigen::Vector3d q = mu.segment<3>(3 * (t0 + v));
+      for (Eigen::Index j = 0; j < n; ++j)
+      {
+        m_Cache.WarpEvaluation(v, j) = (q - mu.segment<3>(3 * ctrl[static_cast<size_t>(j)])).norm();
+      }
+      m_Cache.WarpEvaluation(v, n) = 1.0;
+      m_Cache.WarpEvaluation.block<1, 3>(v, n + 1) = (q - centroid).transpose();
+    },
+    256);
 }
 
 FaceFromSkullReconstructor::Prediction
@@ -954,8 +998,8 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
   {
     cfThrowMacro("face reconstruction: no model");
   }
-  this->UpdatePredictionModel();
-  const ShapeModel *       model = this->GetPredictionModel();
+  this->UpdatePrior();
+  const ShapeModel *       model = this->GetModel();
   const ShapeRepresenter * rep = model->GetRepresenter();
   if (x.size() != rep->GetDimension() || valid.size() != rep->GetNumberOfPoints())
   {
@@ -980,8 +1024,8 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
 
   const IndexType         k = m_Cache.K;
   const Eigen::MatrixXd & U = model->GetBasis();
-  const VectorType &      mu = model->GetMean();
-  const Eigen::VectorXd   d = model->GetVariance().head(k).cwiseSqrt();
+  const VectorType &      mu = this->GetPredictionMean();
+  const Eigen::VectorXd   d = this->PriorVariance().head(k).cwiseSqrt();
   const auto &            rows = m_Cache.ObservedRows;
   VectorType              r(static_cast<Eigen::Index>(rows.size()));
   for (size_t i = 0; i < rows.size(); ++i)
@@ -992,11 +1036,16 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
   {
     cfThrowMacro("face reconstruction: the skull has a non-finite coordinate (NaN or infinity)");
   }
-  // Uᵀ_g r over all modes: the only pass over the skull rows.
+  // Uᵀ_g r over all modes (a conditional prior's: the rotated first ones): the only pass over the skull rows.
   Eigen::VectorXd ugr = Eigen::VectorXd::Zero(U.cols());
   for (size_t i = 0; i < rows.size(); ++i)
   {
     ugr.noalias() += U.row(rows[i]).transpose() * r[static_cast<Eigen::Index>(i)];
+  }
+  if (m_ConditionalModes)
+  {
+    const Eigen::MatrixXd & R = m_ConditionalModes->Rotation;
+    ugr = R.transpose() * ugr.head(R.rows());
   }
   Prediction            p;
   Eigen::VectorXd       alphaStd; // coefficients on U·D (k)
@@ -1032,12 +1081,13 @@ FaceFromSkullReconstructor::Predict(const VectorType & x, const ValidityType & v
   }
   if (m_Method == MethodType::PartialLeastSquares)
   {
-    const Eigen::VectorXd z = m_Cache.PLSMap * ugr; // predicted model coordinates (all m modes)
-    p.Shape = mu + U * z;
+    const Eigen::MatrixXd z = this->ToModelBasis(m_Cache.PLSMap * ugr); // predicted coordinates (all modes)
+    p.Shape = mu + U.leftCols(z.rows()) * z;
   }
   else
   {
-    p.Shape = mu + U.leftCols(k) * d.cwiseProduct(alphaStd);
+    const Eigen::MatrixXd z = this->ToModelBasis(d.cwiseProduct(alphaStd));
+    p.Shape = mu + U.leftCols(z.rows()) * z;
     if (m_Cache.WarpSystem.rows() > 0)
     {
       // The skull's residual at the control points, interpolated onto the face by the spline.
@@ -1094,7 +1144,7 @@ std::vector<FaceFromSkullReconstructor::VectorType>
 FaceFromSkullReconstructor::DrawPosteriorSamples(const Prediction & p, unsigned count, unsigned seed)
 {
   const Eigen::MatrixXd    offsets = this->DrawPosteriorOffsets(count, seed);
-  const ShapeRepresenter * rep = this->GetPredictionModel()->GetRepresenter();
+  const ShapeRepresenter * rep = this->GetModel()->GetRepresenter();
   const unsigned           target = rep->RequireSegment(m_TargetSegment);
   const IndexType          t0 = rep->GetSegmentPointOffset(target), nt = rep->GetSegmentNumberOfPoints(target);
   if (p.Shape.size() != rep->GetDimension())
@@ -1124,7 +1174,7 @@ FaceFromSkullReconstructor::DrawPosteriorOffsets(unsigned count, unsigned seed)
   }
   this->UpdateStdFactor();
   const auto & G = m_Cache.StdFactor; // 3·n_f × k, calibrated
-  const double tau = std::sqrt(std::max(0.0, this->GetPredictionModel()->GetNoiseVariance()));
+  const double tau = std::sqrt(std::max(0.0, this->GetModel()->GetNoiseVariance()));
   // Each sample has its own generator, seeded by (seed, sample number): the samples can be drawn in parallel, the
   // draws do not depend on the thread count, and the first samples of a larger draw are those of a smaller one.
   Eigen::MatrixXd   Xi(G.cols(), count);

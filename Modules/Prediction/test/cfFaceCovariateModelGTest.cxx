@@ -337,6 +337,58 @@ TEST(FaceCovariateModel, SameFaceAndSamplesAtAnyThreadCount)
   EXPECT_EQ((thirdSamples[0]->GetPoints() - thirdSamples[1]->GetPoints()).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// The reconstructor keeps the model's basis and applies the conditional modes as a rotation of it; the prediction, its
+// σ, the drawn faces and the σ² and PLS size chosen by cross-validation are those of the conditional model as a
+// ShapeModel (Condition) given to a reconstructor without covariates. The skull warp is off: its geometry is the
+// model's mean, which the conditional ShapeModel does not carry.
+TEST(FaceCovariateModel, PredictingGivenCovariatesIsPredictingWithTheConditionalModel)
+{
+  Fixture             f;
+  const auto          meshes = f.Test.Samples->GetSubjectMeshes(1);
+  FaceCovariateValues known = f.Test.Covariates[1];
+  known.Forget(FaceCovariate::BodyMassIndex);
+  const auto conditional = f.Covariates.Condition(*f.Model, known);
+  using Method = FaceFromSkullReconstructor::MethodType;
+  for (const auto [method, selection] : { std::pair{ Method::Posterior, Selection::Fixed },
+                                          std::pair{ Method::Posterior, Selection::LeaveOneOut },
+                                          std::pair{ Method::PartialLeastSquares, Selection::Fixed } })
+  {
+    std::vector<FaceFromSkullReconstructor::Pointer> r;
+    for (const bool rotated : { true, false })
+    {
+      auto p = FaceFromSkullReconstructor::New();
+      p->SetModel(rotated ? f.Model.GetPointer() : conditional.GetPointer());
+      p->SetCovariateModel(f.Covariates);
+      p->SetCovariates(rotated ? known : FaceCovariateValues());
+      p->SetMethod(method);
+      p->SetNoiseVarianceSelection(selection);
+      p->SetNoiseVariance(0.5);
+      p->SetSkullWarp(false);
+      p->SetNumberOfSamples(method == Method::Posterior ? 10 : 0);
+      p->SetSegmentInput("cranium", meshes[0]);
+      p->SetSegmentInput("mandible", meshes[1]);
+      p->Update();
+      r.push_back(p);
+    }
+    const std::string what =
+      FacePredictionMethodName(method) + std::string(selection == Selection::Fixed ? "" : " LOO");
+    EXPECT_LT(test::RelativeDifference(r[0]->GetOutput()->GetPoints(), r[1]->GetOutput()->GetPoints()), 1e-9) << what;
+    EXPECT_NEAR(r[0]->GetSelectedNoiseVariance(), r[1]->GetSelectedNoiseVariance(), 1e-12) << what;
+    EXPECT_EQ(r[0]->GetSelectedNumberOfPLSComponents(), r[1]->GetSelectedNumberOfPLSComponents()) << what;
+    EXPECT_NEAR(r[0]->GetMahalanobisDistance(), r[1]->GetMahalanobisDistance(), 1e-9) << what;
+    if (method == Method::Posterior)
+    {
+      const char * name = FaceFromSkullReconstructor::PredictedStdArrayName;
+      EXPECT_LT(test::RelativeDifference(r[0]->GetOutput()->GetPointData(name), r[1]->GetOutput()->GetPointData(name)),
+                1e-9)
+        << what;
+      ASSERT_EQ(r[0]->GetSamples().size(), 10u);
+      EXPECT_LT(test::RelativeDifference(r[0]->GetSamples()[9]->GetPoints(), r[1]->GetSamples()[9]->GetPoints()), 1e-9)
+        << what;
+    }
+  }
+}
+
 TEST(FaceCovariateModel, IsStoredInTheModelFile)
 {
   Fixture           f;
