@@ -37,6 +37,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -75,6 +76,9 @@ struct Options
   /** --leaveOut L: the leave-one-out folds of the prediction tables leave out only the first L subjects of each
    * cohort (each model still from the n − 1 others); 0: all n. An estimate of the full mean at L/n of the cost. */
   unsigned LeaveOut{ 0 };
+  /** --faceStartsFromBones 0|1: the face's fit from the template carried by the bones' fits, or from the cranium's
+   * pose; unset: the fitting filter's default. */
+  std::optional<bool> FaceStartsFromBones;
   unsigned
   FoldsOf(size_t n) const
   {
@@ -199,6 +203,10 @@ FitSubject(const Options & o, Variant v, unsigned index, const cf::CraniofacialT
   fitter->SetTemplates(templates);
   fitter->SetNumberOfThreads(1);
   fitter->GetSurfacesFilter()->SetSkinThreshold(-400.0); // the phantom skin's iso-value
+  if (o.FaceStartsFromBones)
+  {
+    fitter->SetFaceStartsFromBones(*o.FaceStartsFromBones);
+  }
   if (v != Variant::NoLandmarks)
   {
     fitter->SetSubjectLandmarks(Landmarks(truth, cut));
@@ -1233,7 +1241,7 @@ Usage()
                "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--covariates 0|1] [--covariateNoiseVariance "
                "nu] [--covariateDegree 1|2] [--noiseVariance mm2] [--modes k] "
                "[--groundTruthTraining 0|1] [--skullWarpPoints n (0: none)] [--skullWarpSmoothing mm] "
-               "[--compareWithoutWarp 0|1] [--leaveOut L (0: every subject)]\n";
+               "[--compareWithoutWarp 0|1] [--leaveOut L (0: every subject)] [--faceStartsFromBones 0|1]\n";
   return 2;
 }
 } // namespace
@@ -1300,6 +1308,8 @@ main(int argc, char * argv[])
         o.SkullWarp.Smoothing = std::stod(v);
       else if (k == "--compareWithoutWarp")
         o.CompareWithoutWarp = v != "0";
+      else if (k == "--faceStartsFromBones")
+        o.FaceStartsFromBones = v != "0";
       else if (k == "--compareLandmarks")
         o.CompareLandmarks = v != "0";
       else if (k == "--sizes")

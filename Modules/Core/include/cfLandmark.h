@@ -44,6 +44,10 @@ LandmarkPairs
 PairLandmarksByLabel(const LandmarkList & first, const LandmarkList & second,
                      const std::string & firstName = "first landmarks",
                      const std::string & secondName = "second landmarks");
+
+/** The same labels at the same positions, in the same order: setting `a` where `b` is set changes nothing. */
+bool
+SameLabelsAndPositions(const LandmarkList & a, const LandmarkList & b);
 } // namespace cf
 
 #endif

@@ -1,5 +1,7 @@
 #include "cfLandmark.h"
 
+#include <algorithm>
+
 #include "cfMacro.h"
 
 #include <map>
@@ -53,5 +55,13 @@ PairLandmarksByLabel(const LandmarkList & first, const LandmarkList & second, co
     }
   }
   return pairs;
+}
+
+bool
+SameLabelsAndPositions(const LandmarkList & a, const LandmarkList & b)
+{
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Landmark & x, const Landmark & y) {
+    return x.Label == y.Label && x.Position == y.Position;
+  });
 }
 } // namespace cf

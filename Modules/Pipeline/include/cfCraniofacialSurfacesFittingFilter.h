@@ -22,10 +22,11 @@ namespace cf
  * as a mesh that is either already fitted — it has the part's fitted vertex count (SetFittedNumberOfPoints; by
  * default the template's): it passes through unchanged — or a raw surface (another vertex count, e.g. from
  * CraniofacialSurfaces or another program), onto which the part's template is fitted. The cranium's fit starts by
- * the pose search (or three paired landmarks), the mandible's and the face's from the cranium's fitted pose when the
- * cranium was fitted here. Subject landmarks (optional, any labels) are split by the templates as in
- * CraniofacialTemplateFittingFilter. Templates are needed only for raw surfaces; a part that is not given has an
- * empty output.
+ * the pose search (or three paired landmarks), the mandible's from the cranium's fitted pose when the cranium was
+ * fitted here, the face's from the face template carried by the cranium and the mandible (fitted here or given
+ * fitted; CarryWithFits, FaceStartsFromBones) when both are there, else from the cranium's pose. Subject landmarks
+ * (optional, any labels) are split by the templates as in CraniofacialTemplateFittingFilter. Templates are needed only
+ * for raw surfaces; a part that is not given has an empty output.
  *
  * GetRegistrationFilter(part) sets each fit's options; GetFitted(part) says whether the last Update() fitted the part
  * (false: passed through, or not given). \ingroup CranioFacePipeline */
@@ -71,6 +72,12 @@ public:
   void
   SetFittedNumberOfPoints(CraniofacialPart part, TriangleMesh::IndexType count);
 
+  /** The face's fit starts from the face template carried by the cranium and the mandible when both are given and can
+   * carry it (CanCarry; as CraniofacialTemplateFittingFilter's; default FaceStartsFromBonesByDefault). */
+  itkSetMacro(FaceStartsFromBones, bool);
+  itkGetConstMacro(FaceStartsFromBones, bool);
+  itkBooleanMacro(FaceStartsFromBones);
+
   /** Whether the last Update() fitted the part's template (false: the mesh was already fitted, or not given). */
   bool
   GetFitted(CraniofacialPart part) const
@@ -112,12 +119,14 @@ private:
   bool
   NeedsFit(unsigned int part) const;
 
-  CraniofacialTemplates                                                  m_Templates;
-  std::string                                                            m_TemplatesName{ "the templates" };
-  LandmarkList                                                           m_SubjectLandmarks;
-  std::array<std::string, NumberOfCraniofacialParts>                     m_SurfaceNames;
-  std::array<TriangleMesh::IndexType, NumberOfCraniofacialParts>         m_FittedNumberOfPoints{};
-  std::array<bool, NumberOfCraniofacialParts>                            m_Fitted{};
+  CraniofacialTemplates                                          m_Templates;
+  std::string                                                    m_TemplatesName{ "the templates" };
+  LandmarkList                                                   m_SubjectLandmarks;
+  std::array<std::string, NumberOfCraniofacialParts>             m_SurfaceNames;
+  std::array<TriangleMesh::IndexType, NumberOfCraniofacialParts> m_FittedNumberOfPoints{};
+  std::array<bool, NumberOfCraniofacialParts>                    m_Fitted{};
+  bool                                                           m_FaceStartsFromBones{ FaceStartsFromBonesByDefault };
+  std::array<LandmarkList, NumberOfCraniofacialParts> m_PairedTemplateLandmarks; // template positions, per part
   std::array<RegistrationFilterType::Pointer, NumberOfCraniofacialParts> m_Registration;
 };
 } // namespace cf

@@ -31,12 +31,14 @@ namespace cf
  * the inner filters').
  *
  * Every fit starts by itself from any scanner frame: the cranium's by the pose search (cf::TemplatePoseSearch), the
- * mandible's and the face's from the cranium's fitted pose (StartFromCraniumPose); three paired landmarks start a fit
- * instead. A mandible that the surface stage cannot separate from the cranium (teeth in occlusion, condyles in their
- * fossae), or whose separated part is not where the cranium's fit puts the mandible template, is split from it by the
- * cranium and mandible templates fitted together (cf::TemplateBoneSplitFilter, GetBoneSplitFilter();
- * GetMandibleSplitByTemplates() says when). Explicitly instantiated for 3D short and float
- * images. \ingroup CranioFacePipeline
+ * mandible's from the cranium's fitted pose (StartFromCraniumPose), the face's from the face template carried by the
+ * cranium's and the mandible's fits when they can carry it (CarryWithFits, CanCarry; FaceStartsFromBones), else from
+ * the cranium's pose; three
+ * paired landmarks start a fit instead of the pose. A mandible that the surface stage cannot separate from the cranium
+ * (teeth in occlusion, condyles in their fossae), or whose separated part is not where the cranium's fit puts the
+ * mandible template, is split from it by the cranium and mandible templates fitted together
+ * (cf::TemplateBoneSplitFilter, GetBoneSplitFilter(); GetMandibleSplitByTemplates() says when). Explicitly instantiated
+ * for 3D short and float images. \ingroup CranioFacePipeline
  */
 template <typename TInputImage>
 class CraniofacialTemplateFittingFilter : public itk::ImageToMeshFilter<TInputImage, TriangleMesh>
@@ -88,6 +90,17 @@ public:
    * image's field of view (a scan of the vault only has none of it there). Default 0.5; 0 turns the check off. */
   itkSetClampMacro(MinimumMandibleInFieldOfView, double, 0.0, 1.0);
   itkGetConstMacro(MinimumMandibleInFieldOfView, double);
+
+  /** The face's fit starts from the face template carried by the bones' fits (CarryWithFits: soft tissue follows
+   * bone, so the face starts in the skull's correspondence) rather than from the cranium's pose, from which the
+   * distance terms let the template slide along the skin, when those fits can carry it (CanCarry: they cover their
+   * templates and lie on the bone). Default on; Modules/Pipeline/README.md compares the two. */
+  itkSetMacro(FaceStartsFromBones, bool);
+  itkGetConstMacro(FaceStartsFromBones, bool);
+  itkBooleanMacro(FaceStartsFromBones);
+  /** After Update(): whether the face's fit started from the carried template (FaceStartsFromBones, and the bones'
+   * fits could carry it: CanCarry), or from the cranium's pose. */
+  itkGetConstMacro(FaceStartedFromBones, bool);
 
   /** Threads of the registrations (0 = ITK's default); results do not depend on it. */
   itkSetMacro(NumberOfThreads, unsigned int);
@@ -149,6 +162,11 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
+  /** With FaceStartsFromBones, when the cranium's and the mandible's fits can carry the face template (CanCarry): the
+   * face's fit given the carried template, its landmarks and the cranium's similarity as its start (the same carried
+   * template again does not re-run it). Returns whether it did. */
+  bool
+  StartFaceFromBones();
   TriangleMesh::IndexType
   NumberOfCraniumTemplatePoints() const;
   /** The mandible template placed where `headFit` (the cranium's fit, or the joint fit's mandible part) put it. */
@@ -171,6 +189,10 @@ private:
   double                m_MinimumMandibleInFieldOfView{ 0.5 };
   double                m_SurfaceSeconds{ 0.0 };
   bool                  m_MandibleSplitByTemplates{ false };
+  bool                  m_FaceStartsFromBones{ FaceStartsFromBonesByDefault };
+  bool                  m_FaceStartedFromBones{ false };
+  /** Per part, the template's landmarks paired with the subject's (template positions). */
+  std::array<LandmarkList, NumberOfCraniofacialParts> m_PairedTemplateLandmarks;
 
   typename SurfacesFilterType::Pointer                                   m_Surfaces;
   TemplateBoneSplitFilter::Pointer                                       m_BoneSplit;

@@ -64,15 +64,12 @@ CraniofacialTemplateFittingFilter<TInputImage>::SetSubjectLandmarks(const Landma
       PairLandmarksByLabel(m_Templates.Landmarks[p], landmarks, m_Templates.Folder, m_InputName + " landmarks");
     const LandmarkList & moving = pairs.First;
     const LandmarkList & subject = pairs.Second;
-    auto                 same = [](const LandmarkList & a, const LandmarkList & b) {
-      return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Landmark & x, const Landmark & y) {
-        return x.Label == y.Label && x.Position == y.Position;
-      });
-    };
-    // Setting the same pairs again must not re-run the fit (lazy update).
-    if (!same(moving, m_Registration[p]->GetMovingLandmarks()) ||
-        !same(subject, m_Registration[p]->GetFixedLandmarks()))
+    // Setting the same pairs again must not re-run the fit (lazy update). The face's template landmarks are carried
+    // with its template when the fit starts (GenerateData).
+    if (!SameLabelsAndPositions(moving, m_PairedTemplateLandmarks[p]) ||
+        !SameLabelsAndPositions(subject, m_Registration[p]->GetFixedLandmarks()))
     {
+      m_PairedTemplateLandmarks[p] = moving;
       m_Registration[p]->SetMovingLandmarks(moving);
       m_Registration[p]->SetFixedLandmarks(subject);
     }
@@ -152,8 +149,18 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
       // it) may be turned by degrees about the jaw.
       StartFromCraniumPose(*m_BoneSplit->GetRegistrationFilter(), *r, this->NumberOfCraniumTemplatePoints());
     }
+    else if (p == static_cast<unsigned int>(CraniofacialPart::Face) && this->StartFaceFromBones())
+    {
+      // from the face template the bones' fits carry
+    }
     else if (p != static_cast<unsigned int>(CraniofacialPart::Cranium))
     {
+      if (r->GetInput() != m_Templates.Meshes[p].GetPointer())
+      {
+        // The face's fit started from a carried template in an earlier update.
+        r->SetMovingMesh(m_Templates.Meshes[p]);
+        r->SetMovingLandmarks(m_PairedTemplateLandmarks[p]);
+      }
       StartFromCraniumPose(*m_Registration[0], *r);
     }
     else if (m_MandibleSplitByTemplates)
@@ -220,6 +227,26 @@ CraniofacialTemplateFittingFilter<TInputImage>::GenerateData()
     fit(p); // the cranium's again only when its subject changed
     this->GetOutput(static_cast<CraniofacialPart>(p))->Graft(m_Registration[p]->GetOutput());
   }
+}
+
+template <typename TInputImage>
+bool
+CraniofacialTemplateFittingFilter<TInputImage>::StartFaceFromBones()
+{
+  constexpr auto              face = static_cast<unsigned int>(CraniofacialPart::Face);
+  std::vector<FittedTemplate> bones;
+  for (const auto p : { CraniofacialPart::Cranium, CraniofacialPart::Mandible })
+  {
+    const auto & r = m_Registration[static_cast<unsigned int>(p)];
+    bones.push_back({ r->GetInput(), r->GetOutput() });
+  }
+  m_FaceStartedFromBones = m_FaceStartsFromBones && CanCarry(bones);
+  if (m_FaceStartedFromBones)
+  {
+    StartFromCarriedTemplate(CarryWithFits(bones, *m_Templates.Meshes[face], m_PairedTemplateLandmarks[face]),
+                             *m_Registration[face]);
+  }
+  return m_FaceStartedFromBones;
 }
 
 template <typename TInputImage>

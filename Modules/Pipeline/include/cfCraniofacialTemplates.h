@@ -83,6 +83,56 @@ GetFittedPartSimilarity(const MeshToMeshRegistrationFilter & fit, TriangleMesh::
 void
 StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshRegistrationFilter & part,
                      TriangleMesh::IndexType first = 0, TriangleMesh::IndexType count = -1);
+
+/** The face's fit starts from the face template carried by the bones' fits (CarryWithFits) rather than from the
+ * cranium's pose, when the fits can carry it (CanCarry): the default of CraniofacialTemplateFittingFilter and
+ * CraniofacialSurfacesFittingFilter. */
+constexpr bool FaceStartsFromBonesByDefault = true;
+
+/** A template in correspondence with a subject's mesh: the same vertices, fitted (a "Valid" point array, when there
+ * is one, says which vertices have a real counterpart). */
+struct FittedTemplate
+{
+  const TriangleMesh * Template{ nullptr };
+  const TriangleMesh * Fitted{ nullptr };
+};
+
+/** A template carried onto a subject, in the template's frame, and the similarity that places it. */
+struct CarriedTemplate
+{
+  TriangleMesh::Pointer Mesh;      ///< the template's vertices carried, mapped back by the similarity
+  LandmarkList          Landmarks; ///< the template's landmarks, likewise
+  Eigen::Matrix3d       Matrix{ Eigen::Matrix3d::Identity() };
+  Eigen::Vector3d       Offset{ Eigen::Vector3d::Zero() };
+};
+
+/** `templateMesh` and its `landmarks` carried onto the subject by other templates' fits: the thin-plate spline (ITK's
+ * ThinPlateSplineKernelTransform, kernel |r| and the affine part) that takes `controlPoints` farthest-point samples of
+ * the fits' valid vertices from their template positions to their fitted ones. Returned in the template's frame with
+ * the similarity S that places it (where the first fit, the cranium's, put its template: least squares over its
+ * valid vertices, as GetFittedPartSimilarity): a fit started from Mesh with S as its
+ * initial pose lays its octree over the template in its own frame, so it does not depend on the scanner's. The face's
+ * fit starts from the face template carried by the bones' fits: soft tissue follows bone, so the face starts in the
+ * skull's correspondence instead of a similarity's, from which the distance terms let it slide along the skin.
+ * Throws one line when the fits have fewer than 10 valid vertices between them, or the first fewer than 3. */
+CarriedTemplate
+CarryWithFits(const std::vector<FittedTemplate> & fits, const TriangleMesh & templateMesh,
+              const LandmarkList & landmarks, unsigned controlPoints = 200);
+
+/** Whether fitted templates can carry another (CarryWithFits): each has a real counterpart for at least
+ * CarryMinimumValidFraction of its vertices, and those lie within CarryMaximumMeanDistance (mm) of the subject on
+ * average (the "Distance" array; a mesh given fitted without one counts as exact). A carried template is only as good
+ * as the fits that carry it: a skull fitted a few millimetres off (generic templates on a real skull, a scan without
+ * the vault) would carry its error onto the face, which the face's fit then could not take back along the skin. */
+constexpr double CarryMinimumValidFraction = 0.9;
+constexpr double CarryMaximumMeanDistance = 0.5;
+bool
+CanCarry(const std::vector<FittedTemplate> & fits);
+
+/** `fit` set to start from `carried` (moving mesh, moving landmarks, initial pose); the same carried template again
+ * does not re-run it. */
+void
+StartFromCarriedTemplate(const CarriedTemplate & carried, MeshToMeshRegistrationFilter & fit);
 } // namespace cf
 
 #endif

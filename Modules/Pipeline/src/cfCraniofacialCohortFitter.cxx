@@ -276,6 +276,10 @@ FitSubject(const CraniofacialCohortSubject & subject, const CraniofacialTemplate
     const auto        part = static_cast<CraniofacialPart>(p);
     const std::string name = CraniofacialPartName(part);
     j["fits"][name] = SummaryToJSON(fitter->GetSummary(part));
+    if (part == CraniofacialPart::Face)
+    {
+      j["fits"][name]["startedFromBones"] = fitter->GetFaceStartedFromBones(); // else from the cranium's pose
+    }
     seconds[name] = fitter->GetSummary(part).Seconds;
     WriteMesh(fitter->GetOutput(part), (folder / (name + ".vtk")).string());
   }

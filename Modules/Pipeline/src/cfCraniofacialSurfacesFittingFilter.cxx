@@ -48,6 +48,7 @@ CraniofacialSurfacesFittingFilter::SetSubjectLandmarks(const LandmarkList & land
     // Pairs only: the template's landmarks of this part that the subject has, and the subject's partners.
     const LandmarkPairs pairs =
       PairLandmarksByLabel(m_Templates.Landmarks[p], landmarks, m_Templates.Folder, "subject landmarks");
+    m_PairedTemplateLandmarks[p] = pairs.First;
     m_Registration[p]->SetMovingLandmarks(pairs.First);
     m_Registration[p]->SetFixedLandmarks(pairs.Second);
   }
@@ -143,13 +144,33 @@ CraniofacialSurfacesFittingFilter::GenerateData()
     }
     RegistrationFilterType & registration = *m_Registration[p];
     registration.SetFixedMesh(surface);
-    if (p != 0 && m_Fitted[0])
+    // The cranium and the mandible as outputs so far (fitted here or given fitted): they may carry the face.
+    std::vector<FittedTemplate> bones;
+    for (unsigned int b = 0; b < p; ++b)
     {
-      StartFromCraniumPose(*m_Registration[0], registration);
+      bones.push_back({ m_Templates.Meshes[b], this->GetOutput(CraniofacialPart(b)) });
     }
-    else if (p != 0)
+    if (p == static_cast<unsigned int>(CraniofacialPart::Face) && m_FaceStartsFromBones && CanCarry(bones))
     {
-      registration.RemoveInitialPose(); // a pose from an earlier update's cranium fit
+      StartFromCarriedTemplate(CarryWithFits(bones, *m_Templates.Meshes[p], m_PairedTemplateLandmarks[p]),
+                               registration);
+    }
+    else
+    {
+      if (registration.GetInput() != m_Templates.Meshes[p].GetPointer())
+      {
+        // The face's fit started from a carried template in an earlier update.
+        registration.SetMovingMesh(m_Templates.Meshes[p]);
+        registration.SetMovingLandmarks(m_PairedTemplateLandmarks[p]);
+      }
+      if (p != 0 && m_Fitted[0])
+      {
+        StartFromCraniumPose(*m_Registration[0], registration);
+      }
+      else if (p != 0)
+      {
+        registration.RemoveInitialPose(); // a pose from an earlier update's cranium fit
+      }
     }
     registration.Update();
     output->Graft(registration.GetOutput());

@@ -1,9 +1,12 @@
 #include "cfCraniofacialTemplates.h"
 
 #include <Eigen/Geometry>
+#include "itkThinPlateSplineKernelTransform.h"
 
 #include "cfLandmarkIO.h"
 #include "cfMacro.h"
+#include "cfMeshMeasures.h"
+#include "cfParallelFor.h"
 #include "cfMeshIO.h"
 #include "cfStringUtilities.h"
 #include "cfTemporaryOutputPath.h"
@@ -16,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <set>
 
 namespace cf
@@ -301,5 +305,154 @@ StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshReg
   Eigen::Vector3d offset;
   GetFittedPartSimilarity(cranium, first, count, matrix, offset);
   part.SetInitialPose(matrix, offset);
+}
+
+CarriedTemplate
+CarryWithFits(const std::vector<FittedTemplate> & fits, const TriangleMesh & templateMesh,
+              const LandmarkList & landmarks, unsigned controlPoints)
+{
+  // The fits' valid vertices, template and fitted positions; the first fit's are the first `first`.
+  std::vector<Eigen::Vector3d> from, to;
+  size_t                       first = 0;
+  for (size_t f = 0; f < fits.size(); ++f)
+  {
+    const FittedTemplate & fit = fits[f];
+    if (f == 1)
+    {
+      first = from.size();
+    }
+    if (!fit.Template || !fit.Fitted || fit.Template->GetNumberOfPoints() != fit.Fitted->GetNumberOfPoints())
+    {
+      continue;
+    }
+    const bool hasValid = fit.Fitted->HasPointData("Valid");
+    for (Eigen::Index i = 0; i < fit.Template->GetNumberOfPoints(); ++i)
+    {
+      if (!hasValid || fit.Fitted->GetPointData("Valid")(i, 0) > 0.5)
+      {
+        from.emplace_back(fit.Template->GetPoints().row(i).transpose());
+        to.emplace_back(fit.Fitted->GetPoints().row(i).transpose());
+      }
+    }
+  }
+  if (from.size() < 10)
+  {
+    cfThrowMacro("carrying a template with the fits: " << from.size()
+                                                       << " valid fitted vertices, at least 10 are needed");
+  }
+  const auto       n = static_cast<Eigen::Index>(from.size());
+  Eigen::Matrix3Xd X(3, n), Y(3, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    X.col(i) = from[static_cast<size_t>(i)];
+    Y.col(i) = to[static_cast<size_t>(i)];
+  }
+  first = fits.size() > 1 ? first : from.size();
+  if (first < 3)
+  {
+    cfThrowMacro("carrying a template with the fits: " << first
+                                                       << " valid vertices in the first fit, at least 3 "
+                                                          "are needed to place the template");
+  }
+  CarriedTemplate       carried;
+  const auto            m = static_cast<Eigen::Index>(first);
+  const Eigen::Matrix4d S = Eigen::umeyama(X.leftCols(m), Y.leftCols(m), true);
+  carried.Matrix = S.topLeftCorner<3, 3>();
+  carried.Offset = S.topRightCorner<3, 1>();
+  const Eigen::Matrix3d back = carried.Matrix.inverse();
+
+  std::vector<TriangleMesh::IndexType> all(from.size());
+  std::iota(all.begin(), all.end(), 0);
+  using SplineType = itk::ThinPlateSplineKernelTransform<double, 3>;
+  auto     sourcePoints = SplineType::PointSetType::New();
+  auto     targetPoints = SplineType::PointSetType::New();
+  unsigned id = 0;
+  for (const auto i : FarthestPointSamples(TriangleMesh::PointArrayType(X.transpose()), all, controlPoints))
+  {
+    SplineType::InputPointType a, b;
+    for (unsigned c = 0; c < 3; ++c)
+    {
+      a[c] = X(c, i);
+      b[c] = Y(c, i);
+    }
+    sourcePoints->SetPoint(id, a);
+    targetPoints->SetPoint(id, b);
+    ++id;
+  }
+  auto spline = SplineType::New();
+  spline->SetSourceLandmarks(sourcePoints);
+  spline->SetTargetLandmarks(targetPoints);
+  spline->ComputeWMatrix();
+  // x ↦ S⁻¹·spline(x): carried onto the subject, back into the template's frame.
+  const auto carry = [&](const double * x, double * y) {
+    SplineType::InputPointType p;
+    for (unsigned c = 0; c < 3; ++c)
+    {
+      p[c] = x[c];
+    }
+    const auto                  q = spline->TransformPoint(p);
+    Eigen::Map<Eigen::Vector3d> out(y);
+    out = back * (Eigen::Vector3d(q[0], q[1], q[2]) - carried.Offset);
+  };
+  carried.Mesh = TriangleMesh::New();
+  carried.Mesh->DeepCopy(&templateMesh);
+  TriangleMesh::PointArrayType points(templateMesh.GetNumberOfPoints(), 3);
+  ParallelFor(
+    points.rows(), [&](Eigen::Index i) { carry(templateMesh.GetPoints().row(i).data(), points.row(i).data()); }, 256);
+  carried.Mesh->SetPoints(std::move(points));
+  carried.Landmarks = landmarks;
+  for (auto & l : carried.Landmarks)
+  {
+    const auto position = l.Position;
+    carry(position.data(), l.Position.data());
+  }
+  return carried;
+}
+
+bool
+CanCarry(const std::vector<FittedTemplate> & fits)
+{
+  for (const auto & fit : fits)
+  {
+    if (!fit.Template || !fit.Fitted || fit.Fitted->GetNumberOfPoints() == 0 ||
+        fit.Template->GetNumberOfPoints() != fit.Fitted->GetNumberOfPoints())
+    {
+      return false;
+    }
+    const Eigen::Index n = fit.Fitted->GetNumberOfPoints();
+    const bool         hasValid = fit.Fitted->HasPointData("Valid"), hasDistance = fit.Fitted->HasPointData("Distance");
+    Eigen::Index       valid = 0;
+    double             distance = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      if (!hasValid || fit.Fitted->GetPointData("Valid")(i, 0) > 0.5)
+      {
+        ++valid;
+        distance += hasDistance ? std::abs(fit.Fitted->GetPointData("Distance")(i, 0)) : 0.0;
+      }
+    }
+    if (static_cast<double>(valid) < CarryMinimumValidFraction * static_cast<double>(n) ||
+        distance > CarryMaximumMeanDistance * static_cast<double>(valid))
+    {
+      return false;
+    }
+  }
+  return !fits.empty();
+}
+
+void
+StartFromCarriedTemplate(const CarriedTemplate & carried, MeshToMeshRegistrationFilter & fit)
+{
+  const TriangleMesh * moving = fit.GetInput();
+  if (moving == nullptr || moving->GetNumberOfPoints() != carried.Mesh->GetNumberOfPoints() ||
+      moving->GetPoints() != carried.Mesh->GetPoints())
+  {
+    fit.SetMovingMesh(carried.Mesh);
+  }
+  if (!SameLabelsAndPositions(carried.Landmarks, fit.GetMovingLandmarks()))
+  {
+    fit.SetMovingLandmarks(carried.Landmarks);
+  }
+  fit.SetInitialPose(carried.Matrix, carried.Offset);
 }
 } // namespace cf

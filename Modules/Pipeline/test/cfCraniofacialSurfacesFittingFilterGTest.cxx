@@ -60,6 +60,36 @@ TEST(CraniofacialSurfacesFittingFilter, PassesFittedMeshesThroughAndFitsRawSurfa
   EXPECT_EQ(filter->GetRegistrationFilter(CraniofacialPart::Cranium)->GetOutput()->GetMTime(), fitTime);
 }
 
+// The face onto a raw skin surface, given the fitted cranium and mandible: from the face template they carry (the
+// default) its vertices land about as close to their anatomical points as from the face's own pose search (the
+// cranium was not fitted here), within the target; switching re-runs it. Over 20 phantom CTs the carried start is
+// closer for 15 and 0.10 mm closer on average, at worst 0.13 mm farther (Modules/Pipeline/README.md); this subject
+// is one of the close ones.
+TEST(CraniofacialSurfacesFittingFilter, FaceStartsFromTheTemplateTheFittedBonesCarry)
+{
+  const auto & truth = Truth();
+  auto         filter = cf::CraniofacialSurfacesFittingFilter::New();
+  filter->SetTemplates(cf::test::PhantomTemplates());
+  filter->SetSurface(CraniofacialPart::Cranium, truth.CraniumTemplate, "fitted cranium");
+  filter->SetSurface(CraniofacialPart::Mandible, truth.MandibleTemplate, "fitted mandible");
+  filter->SetSurface(CraniofacialPart::Face, truth.Skin, "skin surface");
+  EXPECT_TRUE(filter->GetFaceStartsFromBones());
+  filter->Update();
+  EXPECT_TRUE(filter->GetFitted(CraniofacialPart::Face));
+  const double carried = MeanCorrespondenceError(*filter->GetOutput(CraniofacialPart::Face), *truth.FaceTemplate);
+  const auto   fitTime = filter->GetRegistrationFilter(CraniofacialPart::Face)->GetOutput()->GetMTime();
+  filter->Update(); // the same carried template: not fitted again
+  EXPECT_EQ(filter->GetRegistrationFilter(CraniofacialPart::Face)->GetOutput()->GetMTime(), fitTime);
+
+  filter->FaceStartsFromBonesOff();
+  filter->Update();
+  const double fromPose = MeanCorrespondenceError(*filter->GetOutput(CraniofacialPart::Face), *truth.FaceTemplate);
+  std::cout << "face correspondence: " << carried << " mm from the carried template, " << fromPose
+            << " mm from the initial pose search\n";
+  EXPECT_LT(carried, fromPose + 0.05);
+  EXPECT_LT(carried, 1.25);
+}
+
 TEST(CraniofacialSurfacesFittingFilter, SaysWhatIsMissingOrWrong)
 {
   const auto & truth = Truth();

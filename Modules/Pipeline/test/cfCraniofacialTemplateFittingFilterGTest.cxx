@@ -152,6 +152,20 @@ TEST(CraniofacialTemplateFittingFilter, FitsAPhantomCTWithinTheTargetsAndUpdates
   EXPECT_EQ(surfaces.Starts, 1);
   EXPECT_EQ(cranium.Starts, 1);
   EXPECT_EQ(face.Starts, 2);
+
+  // The face from the template carried by the bones' fits (the default) against the face from the cranium's pose:
+  // the switch re-runs the face's fit alone. On this subject the carried start is 0.24 mm closer to the true points
+  // (over 20 subjects: closer for 15, 0.10 mm on average; Modules/Pipeline/README.md).
+  const double carried = CorrespondenceError(*fitter->GetOutput(cf::CraniofacialPart::Face), *truth.FaceTemplate);
+  EXPECT_TRUE(fitter->GetFaceStartsFromBones());
+  fitter->FaceStartsFromBonesOff();
+  fitter->Update();
+  EXPECT_EQ(cranium.Starts, 1);
+  EXPECT_EQ(face.Starts, 3);
+  const double fromPose = CorrespondenceError(*fitter->GetOutput(cf::CraniofacialPart::Face), *truth.FaceTemplate);
+  std::cout << "face correspondence: " << carried << " mm from the carried template, " << fromPose
+            << " mm from the cranium's pose\n";
+  EXPECT_LT(carried, fromPose);
 }
 
 TEST(CraniofacialTemplateFittingFilter, MissingTemplatesAreAnError)
