@@ -62,9 +62,8 @@ TEST(CraniofacialSurfacesFittingFilter, PassesFittedMeshesThroughAndFitsRawSurfa
 
 // The face onto a raw skin surface, given the fitted cranium and mandible: from the face template they carry (the
 // default) its vertices land about as close to their anatomical points as from the face's own pose search (the
-// cranium was not fitted here), within the target; switching re-runs it. Over 20 phantom CTs the carried start is
-// closer for 15 and 0.10 mm closer on average, at worst 0.13 mm farther (Modules/Pipeline/README.md); this subject
-// is one of the close ones.
+// cranium was not fitted here), within the target; switching re-runs it. The carried start is closer on most phantom
+// CTs and a little farther on a few (Modules/Pipeline/README.md has the comparison); this subject is a close one.
 TEST(CraniofacialSurfacesFittingFilter, FaceStartsFromTheTemplateTheFittedBonesCarry)
 {
   const auto & truth = Truth();

@@ -154,8 +154,8 @@ TEST(CraniofacialTemplateFittingFilter, FitsAPhantomCTWithinTheTargetsAndUpdates
   EXPECT_EQ(face.Starts, 2);
 
   // The face from the template carried by the bones' fits (the default) against the face from the cranium's pose:
-  // the switch re-runs the face's fit alone. On this subject the carried start is 0.24 mm closer to the true points
-  // (over 20 subjects: closer for 15, 0.10 mm on average; Modules/Pipeline/README.md).
+  // the switch re-runs the face's fit alone, and on this subject the carried start is closer to the true points (on
+  // most subjects, not all: Modules/Pipeline/README.md has the comparison).
   const double carried = CorrespondenceError(*fitter->GetOutput(cf::CraniofacialPart::Face), *truth.FaceTemplate);
   EXPECT_TRUE(fitter->GetFaceStartsFromBones());
   fitter->FaceStartsFromBonesOff();
