@@ -100,7 +100,7 @@ struct FaceCovariateModel
   {
     return Names.empty();
   }
-  /** Why covariates were left out by Estimate (empty when none was). */
+  /** Why covariates, or the squares a degree-2 design asked for, were left out by Estimate (empty when none was). */
   const std::string &
   GetNote() const
   {

@@ -84,7 +84,6 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
     low.push_back(*std::min_element(v.begin(), v.end()));
     high.push_back(*std::max_element(v.begin(), v.end()));
   }
-  out.m_Note = note.str();
   out.NoiseVariance = design.NoiseVariance;
   const Eigen::Index q = static_cast<Eigen::Index>(index.size());
   const auto         vec = [](const std::vector<double> & v) {
@@ -119,7 +118,11 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
       }
       if (v.size() < MinimumNumberOfSubjectsForSquare)
       {
-        continue; // the covariate stays in, linearly
+        // The covariate stays in, linearly.
+        note << (note.tellp() > 0 ? "; " : "") << out.Names[static_cast<size_t>(c)] << "² left out (" << v.size()
+             << " subject(s) with a value, at least " << MinimumNumberOfSubjectsForSquare
+             << " needed for a square): linear in " << out.Names[static_cast<size_t>(c)];
+        continue;
       }
       std::tie(square.Mean, square.Scale) = MeanAndStandardDeviation(v);
       if (square.Scale > 1e-9) // two values of equal count square to a constant
@@ -128,6 +131,7 @@ FaceCovariateModel::Estimate(const ShapeModel & model, const std::vector<FaceCov
       }
     }
   }
+  out.m_Note = note.str();
   const Eigen::Index p = static_cast<Eigen::Index>(out.Terms.size());
   out.SubjectValues = Eigen::MatrixXd::Constant(p, n, std::numeric_limits<double>::quiet_NaN());
   for (Eigen::Index j = 0; j < p; ++j)

@@ -483,6 +483,10 @@ TEST(FaceCovariateModel, ModelWithoutCovariatesRefusesThemInOneLine)
   EXPECT_TRUE(cm.Has("age"));
   EXPECT_EQ(cm.Terms.size(), 2u) << "too few subjects with an age for its square";
   EXPECT_NE(cm.GetNote().find("bmi left out (3 subject(s) with a value"), std::string::npos) << cm.GetNote();
+  EXPECT_NE(cm.GetNote().find("age² left out (19 subject(s) with a value, at least 20 needed for a square): linear in "
+                              "age"),
+            std::string::npos)
+    << cm.GetNote();
   EXPECT_THROW(cm.RequireCovariates(known), itk::ExceptionObject);
 }
 

@@ -298,6 +298,25 @@ TEST_F(ShapeModelCLI, CovariatesAndPosteriorSamples)
     EXPECT_FALSE(fs::exists(out)) << bad;
     EXPECT_FALSE(fs::exists(Work / "s2")) << bad;
   }
+  // A quadratic design asked of 8 subjects: linear in age and BMI, and one warning line that says why.
+  const fs::path quadratic = Work / "model_quadratic.h5";
+  r = RunCLI(CF_BUILD_CLI,
+             (Work / "cohort").string() + " " + quadratic.string() +
+               " --numberOfModes 6 --covariateDegree 2 --covariates " + (Work / "covariates.csv").string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("age² left out (8 subject(s) with a value, at least 20 needed for a square)"), std::string::npos)
+    << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err; // and the row for no subject
+  cf::FacePredictionCalibrationHDF5IO::Read(quadratic.string(), contents);
+  ASSERT_TRUE(contents.Covariates);
+  EXPECT_EQ(contents.Covariates->GetDegree(), 1u);
+  r = RunCLI(CF_BUILD_CLI,
+             (Work / "cohort").string() + " " + (Work / "model_cubic.h5").string() +
+               " --covariateDegree 3 --covariates " + (Work / "covariates.csv").string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("--covariateDegree: 3 is outside [1, 2]"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Work / "model_cubic.h5"));
+
   const fs::path plain = Work / "model_plain.h5";
   ASSERT_EQ(RunCLI(CF_BUILD_CLI, (Work / "cohort").string() + " " + plain.string()).rc, 0);
   r = RunCLI(CF_RECONSTRUCT_CLI, plain.string() + " " + out.string() + skull + " --age 40");
