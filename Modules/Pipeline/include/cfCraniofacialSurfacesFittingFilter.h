@@ -77,6 +77,9 @@ public:
   itkSetMacro(FaceStartsFromBones, bool);
   itkGetConstMacro(FaceStartsFromBones, bool);
   itkBooleanMacro(FaceStartsFromBones);
+  /** After Update(): whether the face's fit started from the carried template (else from the cranium's pose or its
+   * own pose search; false when the face was not fitted). */
+  itkGetConstMacro(FaceStartedFromBones, bool);
 
   /** Whether the last Update() fitted the part's template (false: the mesh was already fitted, or not given). */
   bool
@@ -126,6 +129,7 @@ private:
   std::array<TriangleMesh::IndexType, NumberOfCraniofacialParts> m_FittedNumberOfPoints{};
   std::array<bool, NumberOfCraniofacialParts>                    m_Fitted{};
   bool                                                           m_FaceStartsFromBones{ FaceStartsFromBonesByDefault };
+  bool                                                           m_FaceStartedFromBones{ false };
   std::array<LandmarkList, NumberOfCraniofacialParts> m_PairedTemplateLandmarks; // template positions, per part
   std::array<RegistrationFilterType::Pointer, NumberOfCraniofacialParts> m_Registration;
 };

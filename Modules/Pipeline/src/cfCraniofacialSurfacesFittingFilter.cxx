@@ -126,6 +126,7 @@ CraniofacialSurfacesFittingFilter::GenerateData()
   {
     progress->RegisterInternalFilter(m_Registration[p], 1.0f / NumberOfCraniofacialParts);
   }
+  m_FaceStartedFromBones = false;
   // The cranium first: the other parts' fits start from its pose.
   for (unsigned int p = 0; p < NumberOfCraniofacialParts; ++p)
   {
@@ -150,7 +151,13 @@ CraniofacialSurfacesFittingFilter::GenerateData()
     {
       bones.push_back({ m_Templates.Meshes[b], this->GetOutput(CraniofacialPart(b)) });
     }
-    if (p == static_cast<unsigned int>(CraniofacialPart::Face) && m_FaceStartsFromBones && CanCarry(bones))
+    const bool carried =
+      p == static_cast<unsigned int>(CraniofacialPart::Face) && m_FaceStartsFromBones && CanCarry(bones);
+    if (p == static_cast<unsigned int>(CraniofacialPart::Face))
+    {
+      m_FaceStartedFromBones = carried;
+    }
+    if (carried)
     {
       StartFromCarriedTemplate(CarryWithFits(bones, *m_Templates.Meshes[p], m_PairedTemplateLandmarks[p]),
                                registration);

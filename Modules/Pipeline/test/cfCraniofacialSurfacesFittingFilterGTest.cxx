@@ -75,6 +75,7 @@ TEST(CraniofacialSurfacesFittingFilter, FaceStartsFromTheTemplateTheFittedBonesC
   EXPECT_TRUE(filter->GetFaceStartsFromBones());
   filter->Update();
   EXPECT_TRUE(filter->GetFitted(CraniofacialPart::Face));
+  EXPECT_TRUE(filter->GetFaceStartedFromBones());
   const double carried = MeanCorrespondenceError(*filter->GetOutput(CraniofacialPart::Face), *truth.FaceTemplate);
   const auto   fitTime = filter->GetRegistrationFilter(CraniofacialPart::Face)->GetOutput()->GetMTime();
   filter->Update(); // the same carried template: not fitted again
@@ -82,6 +83,7 @@ TEST(CraniofacialSurfacesFittingFilter, FaceStartsFromTheTemplateTheFittedBonesC
 
   filter->FaceStartsFromBonesOff();
   filter->Update();
+  EXPECT_FALSE(filter->GetFaceStartedFromBones());
   const double fromPose = MeanCorrespondenceError(*filter->GetOutput(CraniofacialPart::Face), *truth.FaceTemplate);
   std::cout << "face correspondence: " << carried << " mm from the carried template, " << fromPose
             << " mm from the initial pose search\n";

@@ -158,8 +158,10 @@ TEST(CraniofacialTemplateFittingFilter, FitsAPhantomCTWithinTheTargetsAndUpdates
   // most subjects, not all: Modules/Pipeline/README.md has the comparison).
   const double carried = CorrespondenceError(*fitter->GetOutput(cf::CraniofacialPart::Face), *truth.FaceTemplate);
   EXPECT_TRUE(fitter->GetFaceStartsFromBones());
+  EXPECT_TRUE(fitter->GetFaceStartedFromBones()) << "the phantom's bone fits can carry the face";
   fitter->FaceStartsFromBonesOff();
   fitter->Update();
+  EXPECT_FALSE(fitter->GetFaceStartedFromBones());
   EXPECT_EQ(cranium.Starts, 1);
   EXPECT_EQ(face.Starts, 3);
   const double fromPose = CorrespondenceError(*fitter->GetOutput(cf::CraniofacialPart::Face), *truth.FaceTemplate);
