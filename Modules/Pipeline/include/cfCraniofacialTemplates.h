@@ -65,6 +65,21 @@ struct CraniofacialTemplates
   Write(const std::string & folder, const std::string & meshExtension = ".vtk", const std::string & source = "") const;
 };
 
+/** A template in correspondence with a subject's mesh: the same vertices, fitted (a "Valid" point array, when there
+ * is one, says which vertices have a real counterpart). */
+struct FittedTemplate
+{
+  const TriangleMesh * Template{ nullptr };
+  const TriangleMesh * Fitted{ nullptr };
+};
+
+/** Where `fit` put its template's vertices [first, first + count) (count < 0: to the last vertex): the similarity
+ * (least squares over their valid vertices, Umeyama) that maps them onto the same fitted vertices. Returns false, and
+ * leaves `matrix` and `offset` alone, when fewer than 3 of them are valid or the meshes do not correspond. */
+bool
+GetFittedTemplateSimilarity(const FittedTemplate & fit, TriangleMesh::IndexType first, TriangleMesh::IndexType count,
+                            Eigen::Matrix3d & matrix, Eigen::Vector3d & offset);
+
 /** Where a fit put its template, or a part of it: the similarity (least squares over the valid vertices, Umeyama)
  * that maps vertices [first, first + count) of `fit`'s template onto the same vertices of its output; count < 0: to
  * the last vertex. Not the fit's own global similarity, which may take a different share of the motion than its
@@ -88,14 +103,6 @@ StartFromCraniumPose(const MeshToMeshRegistrationFilter & cranium, MeshToMeshReg
  * cranium's pose, when the fits can carry it (CanCarry): the default of CraniofacialTemplateFittingFilter and
  * CraniofacialSurfacesFittingFilter. */
 constexpr bool FaceStartsFromBonesByDefault = true;
-
-/** A template in correspondence with a subject's mesh: the same vertices, fitted (a "Valid" point array, when there
- * is one, says which vertices have a real counterpart). */
-struct FittedTemplate
-{
-  const TriangleMesh * Template{ nullptr };
-  const TriangleMesh * Fitted{ nullptr };
-};
 
 /** A template carried onto a subject, in the template's frame, and the similarity that places it. */
 struct CarriedTemplate

@@ -254,32 +254,30 @@ CraniofacialTemplates::Write(const std::string & folder, const std::string & mes
   }
   tmp.Commit();
 }
-void
-GetFittedPartSimilarity(const MeshToMeshRegistrationFilter & fit, TriangleMesh::IndexType first,
-                        TriangleMesh::IndexType count, Eigen::Matrix3d & matrix, Eigen::Vector3d & offset)
+bool
+GetFittedTemplateSimilarity(const FittedTemplate & fit, TriangleMesh::IndexType first, TriangleMesh::IndexType count,
+                            Eigen::Matrix3d & matrix, Eigen::Vector3d & offset)
 {
-  fit.GetFittedSimilarity(matrix, offset);
-  const TriangleMesh * templ = fit.GetInput();
-  // itk::MeshSource has no const GetOutput(); reading it changes nothing.
-  const TriangleMesh * fitted = const_cast<MeshToMeshRegistrationFilter &>(fit).GetOutput();
-  if (!templ || !fitted || templ->GetNumberOfPoints() != fitted->GetNumberOfPoints() || !fitted->HasPointData("Valid"))
+  const TriangleMesh * templ = fit.Template;
+  const TriangleMesh * fitted = fit.Fitted;
+  if (!templ || !fitted || templ->GetNumberOfPoints() != fitted->GetNumberOfPoints())
   {
-    return;
+    return false;
   }
   const auto                           n = static_cast<TriangleMesh::IndexType>(templ->GetNumberOfPoints());
   const auto                           end = count < 0 ? n : std::min(n, first + count);
-  const auto &                         valid = fitted->GetPointData("Valid");
+  const bool                           hasValid = fitted->HasPointData("Valid");
   std::vector<TriangleMesh::IndexType> ids;
   for (auto i = std::max<TriangleMesh::IndexType>(0, first); i < end; ++i)
   {
-    if (valid(i, 0) > 0.5)
+    if (!hasValid || fitted->GetPointData("Valid")(i, 0) > 0.5)
     {
       ids.push_back(i);
     }
   }
   if (ids.size() < 3)
   {
-    return;
+    return false;
   }
   Eigen::Matrix3Xd from(3, ids.size()), to(3, ids.size());
   for (size_t k = 0; k < ids.size(); ++k)
@@ -290,6 +288,20 @@ GetFittedPartSimilarity(const MeshToMeshRegistrationFilter & fit, TriangleMesh::
   const Eigen::Matrix4d T = Eigen::umeyama(from, to, true);
   matrix = T.topLeftCorner<3, 3>();
   offset = T.topRightCorner<3, 1>();
+  return true;
+}
+
+void
+GetFittedPartSimilarity(const MeshToMeshRegistrationFilter & fit, TriangleMesh::IndexType first,
+                        TriangleMesh::IndexType count, Eigen::Matrix3d & matrix, Eigen::Vector3d & offset)
+{
+  fit.GetFittedSimilarity(matrix, offset);
+  // itk::MeshSource has no const GetOutput(); reading it changes nothing.
+  const TriangleMesh * fitted = const_cast<MeshToMeshRegistrationFilter &>(fit).GetOutput();
+  if (fitted != nullptr && fitted->HasPointData("Valid"))
+  {
+    GetFittedTemplateSimilarity({ fit.GetInput(), fitted }, first, count, matrix, offset);
+  }
 }
 
 void
@@ -311,16 +323,10 @@ CarriedTemplate
 CarryWithFits(const std::vector<FittedTemplate> & fits, const TriangleMesh & templateMesh,
               const LandmarkList & landmarks, unsigned controlPoints)
 {
-  // The fits' valid vertices, template and fitted positions; the first fit's are the first `first`.
+  // The fits' valid vertices, template and fitted positions.
   std::vector<Eigen::Vector3d> from, to;
-  size_t                       first = 0;
-  for (size_t f = 0; f < fits.size(); ++f)
+  for (const auto & fit : fits)
   {
-    const FittedTemplate & fit = fits[f];
-    if (f == 1)
-    {
-      first = from.size();
-    }
     if (!fit.Template || !fit.Fitted || fit.Template->GetNumberOfPoints() != fit.Fitted->GetNumberOfPoints())
     {
       continue;
@@ -347,18 +353,12 @@ CarryWithFits(const std::vector<FittedTemplate> & fits, const TriangleMesh & tem
     X.col(i) = from[static_cast<size_t>(i)];
     Y.col(i) = to[static_cast<size_t>(i)];
   }
-  first = fits.size() > 1 ? first : from.size();
-  if (first < 3)
+  CarriedTemplate carried;
+  if (!GetFittedTemplateSimilarity(fits.front(), 0, -1, carried.Matrix, carried.Offset))
   {
-    cfThrowMacro("carrying a template with the fits: " << first
-                                                       << " valid vertices in the first fit, at least 3 "
-                                                          "are needed to place the template");
+    cfThrowMacro("carrying a template with the fits: fewer than 3 valid vertices in the first fit, which places the "
+                 "template");
   }
-  CarriedTemplate       carried;
-  const auto            m = static_cast<Eigen::Index>(first);
-  const Eigen::Matrix4d S = Eigen::umeyama(X.leftCols(m), Y.leftCols(m), true);
-  carried.Matrix = S.topLeftCorner<3, 3>();
-  carried.Offset = S.topRightCorner<3, 1>();
   const Eigen::Matrix3d back = carried.Matrix.inverse();
 
   std::vector<TriangleMesh::IndexType> all(from.size());
