@@ -18,6 +18,7 @@
 //
 // Needs the phantom's canonical meshes: set CRANIOFACE_PHANTOM_CACHE_DIR to build them once (≈15 s) and load
 // them in ≈1.5 s afterwards.
+#include "cfMeshMeasures.h"                // Core: cf::MeanVertexDistance
 #include "cfFaceFromSkullReconstructor.h"  // Prediction
 #include "cfGeneralizedProcrustesFilter.h" // ShapeModel
 #include "cfHeadPhantomGroundTruth.h"      // Phantom
@@ -42,12 +43,6 @@ struct ExecutionCounter
     object->AddObserver(itk::StartEvent(), [this](const itk::EventObject &) { ++Count; });
   }
 };
-
-double
-MeanVertexDistance(const cf::TriangleMesh & a, const cf::TriangleMesh & b)
-{
-  return (a.GetPoints() - b.GetPoints()).rowwise().norm().mean();
-}
 } // namespace
 
 int
@@ -117,7 +112,7 @@ main(int argc, char * argv[])
     reconstructor->Update();
     std::cout << "retained variance " << estimator->GetRetainedVariance() << ": "
               << estimator->GetOutput()->GetNumberOfModes() << " modes, predicted face of subject " << heldOut
-              << ": mean error " << MeanVertexDistance(*reconstructor->GetOutput(), *truth.FaceTemplate)
+              << ": mean error " << cf::MeanVertexDistance(*reconstructor->GetOutput(), *truth.FaceTemplate)
               << " mm, mean predicted sigma " << reconstructor->GetMeanPredictedStd() << " mm" << std::endl;
     printCounts("after the first Update");
 
@@ -134,7 +129,7 @@ main(int argc, char * argv[])
     reconstructor->Update();
     std::cout << "retained variance " << estimator->GetRetainedVariance() << ": "
               << estimator->GetOutput()->GetNumberOfModes() << " modes, predicted face of subject " << heldOut
-              << ": mean error " << MeanVertexDistance(*reconstructor->GetOutput(), *truth.FaceTemplate)
+              << ": mean error " << cf::MeanVertexDistance(*reconstructor->GetOutput(), *truth.FaceTemplate)
               << " mm, mean predicted sigma " << reconstructor->GetMeanPredictedStd() << " mm" << std::endl;
     printCounts("after changing the retained variance");
 

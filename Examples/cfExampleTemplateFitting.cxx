@@ -15,22 +15,13 @@
 //
 // Needs the phantom's canonical meshes: set CRANIOFACE_PHANTOM_CACHE_DIR to a folder to build them once (≈15 s)
 // and load them in ≈1.5 s afterwards.
+#include "cfMeshMeasures.h"                 // Core: cf::MeanVertexDistance
 #include "cfHeadPhantomGroundTruth.h"       // Phantom: ground truth, landmarks
 #include "cfMeshToMeshRegistrationFilter.h" // Registration
 
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
-
-namespace
-{
-// Mean Euclidean distance between vertex i of `a` and vertex i of `b` (same vertex count).
-double
-MeanVertexDistance(const cf::TriangleMesh & a, const cf::TriangleMesh & b)
-{
-  return (a.GetPoints() - b.GetPoints()).rowwise().norm().mean();
-}
-} // namespace
 
 int
 main(int argc, char * argv[])
@@ -86,8 +77,8 @@ main(int argc, char * argv[])
     const cf::RegistrationSummary & s = fit->GetSummary();
 
     // 5. Figures: surface distance (what the fit minimises) and correspondence error (what it should achieve).
-    const double before = MeanVertexDistance(faceTemplate, *truth.FaceTemplate);
-    const double after = MeanVertexDistance(*fitted, *truth.FaceTemplate);
+    const double before = cf::MeanVertexDistance(faceTemplate, *truth.FaceTemplate);
+    const double after = cf::MeanVertexDistance(*fitted, *truth.FaceTemplate);
     std::cout << std::fixed << std::setprecision(3);
     std::cout << "fit: mean distance " << s.TemplateToSubjectMean << " mm, max distance " << s.TemplateToSubjectMax
               << " mm, landmark RMS " << s.LandmarkRMS << " mm, " << s.ValidVertices << " valid vertices, "

@@ -83,6 +83,11 @@ ConnectedPieces(const TriangleMesh & mesh);
 std::vector<TriangleMesh::IndexType>
 FarthestPointSamples(const Eigen::Ref<const TriangleMesh::PointArrayType> & points,
                      const std::vector<TriangleMesh::IndexType> & candidates, size_t count);
+
+/** Mean distance between the corresponding vertices of two meshes (the correspondence error of a fit against a known
+ * truth, or how far a mesh moved); throws when the vertex counts differ or are 0. */
+double
+MeanVertexDistance(const TriangleMesh & a, const TriangleMesh & b);
 } // namespace cf
 
 #endif

@@ -1,5 +1,7 @@
 #include "cfMeshMeasures.h"
 
+#include "cfMacro.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -384,5 +386,16 @@ FarthestPointSamples(const Eigen::Ref<const TriangleMesh::PointArrayType> & poin
     next = far;
   }
   return taken;
+}
+
+double
+MeanVertexDistance(const TriangleMesh & a, const TriangleMesh & b)
+{
+  if (a.GetNumberOfPoints() != b.GetNumberOfPoints() || a.GetNumberOfPoints() == 0)
+  {
+    cfThrowMacro("MeanVertexDistance: meshes of " << a.GetNumberOfPoints() << " and " << b.GetNumberOfPoints()
+                                                  << " vertices do not correspond");
+  }
+  return (a.GetPoints() - b.GetPoints()).rowwise().norm().mean();
 }
 } // namespace cf

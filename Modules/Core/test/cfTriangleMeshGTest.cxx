@@ -223,3 +223,24 @@ TEST(MeshMeasures, FarthestPointSamplesSpreadFromTheFirstCandidate)
   EXPECT_EQ(cf::FarthestPointSamples(points, some, 10).size(), 3u);
   EXPECT_TRUE(cf::FarthestPointSamples(points, {}, 4).empty());
 }
+
+// The correspondence error of a mesh against itself moved: the mean of the vertices' displacements; meshes whose
+// vertices cannot correspond are refused.
+TEST(MeshMeasures, MeanVertexDistanceIsTheMeanDisplacementOfCorrespondingVertices)
+{
+  const auto cube = MakeCube();
+  auto       moved = cf::TriangleMesh::New();
+  moved->SetPoints(cube->GetPoints());
+  moved->SetTriangles(cube->GetTriangles());
+  moved->GetPoints().col(0).array() += 3.0;                       // every vertex 3 mm along x
+  moved->GetPoints().row(0) += Eigen::RowVector3d(0.0, 4.0, 0.0); // and the first one 4 mm more along y: 5 mm
+  EXPECT_NEAR(cf::MeanVertexDistance(*cube, *moved), (7.0 * 3.0 + 5.0) / 8.0, 1e-12);
+  EXPECT_EQ(cf::MeanVertexDistance(*cube, *cube), 0.0);
+  // Twice the size about the corner at the origin: each vertex moves by its own distance from that corner.
+  EXPECT_NEAR(
+    cf::MeanVertexDistance(*cube, *MakeCube(2.0)), (3.0 + 3.0 * std::sqrt(2.0) + std::sqrt(3.0)) / 8.0, 1e-12);
+  EXPECT_THROW(cf::MeanVertexDistance(*cube, *cf::TriangleMesh::New()), itk::ExceptionObject);
+  auto fewer = cf::TriangleMesh::New();
+  fewer->SetPoints(cube->GetPoints().topRows(7));
+  EXPECT_THROW(cf::MeanVertexDistance(*cube, *fewer), itk::ExceptionObject);
+}

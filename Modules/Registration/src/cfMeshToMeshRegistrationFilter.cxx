@@ -1351,7 +1351,7 @@ public:
         similarity(a, b) = matrix(a, b);
     if (J)
     {
-      // Buffers kept between evaluations: zero-filling 25 MB of triplets each time cost ~10 % in page faults.
+      // Buffers kept between evaluations: zero-filling the triplets afresh each time costs page faults (README).
       m_VertexTriplets.resize(static_cast<size_t>(rows.Vertices * VertexTripletCapacity));
       m_VertexTripletCount.assign(static_cast<size_t>(rows.Vertices), 0);
       m_SampleTriplets.resize(static_cast<size_t>(rows.Samples * SampleTripletCapacity));

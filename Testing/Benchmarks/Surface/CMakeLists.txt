@@ -6,7 +6,7 @@ if(TARGET CranioFaceSurface)
     cf_add_benchmark(cfCraniofacialSurfacesMemoryBenchmark SOURCES cfCraniofacialSurfacesMemoryBenchmark.cxx
       LIBRARIES CranioFaceSurface CranioFaceIO)
     target_include_directories(cfCraniofacialSurfacesMemoryBenchmark PRIVATE
-      ${PROJECT_SOURCE_DIR}/Modules/Surface/test)
+      ${PROJECT_SOURCE_DIR}/Modules/Surface/test ${PROJECT_SOURCE_DIR}/Testing/Regression/Common)
     target_compile_definitions(cfCraniofacialSurfacesMemoryBenchmark PRIVATE
       CRANIOFACE_SURFACES_CLI="$<TARGET_FILE:CraniofacialSurfaces>")
     add_dependencies(cfCraniofacialSurfacesMemoryBenchmark CraniofacialSurfaces)

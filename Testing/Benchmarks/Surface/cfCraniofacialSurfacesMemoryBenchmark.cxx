@@ -5,6 +5,7 @@
 #include "cfImageIO.h"
 
 #include "cfBenchmarkVolume.h"
+#include "cfReturnParameters.h"
 
 #include <benchmark/benchmark.h>
 
@@ -22,27 +23,6 @@ namespace fs = std::filesystem;
 
 namespace
 {
-std::map<std::string, double>
-ReadReturnParameters(const fs::path & path)
-{
-  std::map<std::string, double> values;
-  std::ifstream                 in(path);
-  for (std::string line; std::getline(in, line);)
-  {
-    const auto eq = line.find(" = ");
-    if (eq != std::string::npos)
-    {
-      std::istringstream v(line.substr(eq + 3));
-      double             x = 0;
-      if (v >> x)
-      {
-        values[line.substr(0, eq)] = x;
-      }
-    }
-  }
-  return values;
-}
-
 void
 BM_CraniofacialSurfacesPeakMemory(benchmark::State & state)
 {
@@ -91,7 +71,7 @@ BM_CraniofacialSurfacesPeakMemory(benchmark::State & state)
     rusage usage{};
     getrusage(RUSAGE_CHILDREN, &usage);
     const double peak = static_cast<double>(usage.ru_maxrss) * 1024.0; // Linux: kilobytes
-    auto         r = ReadReturnParameters(dir / "ret.txt");
+    auto         r = cf::regression::ReadNumericReturnParameters(dir / "ret.txt");
     const double points = r["craniumVertexCount"] + r["mandibleVertexCount"] + r["skinVertexCount"];
     const double meshBytes = points * 24.0 + 2.0 * points * 24.0; // F ≈ 2V
     state.counters["cli_s"] = seconds;

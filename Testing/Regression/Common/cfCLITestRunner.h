@@ -4,6 +4,8 @@
 // Running a CLI from a regression test as a user would: through the shell, with stdout, stderr and the
 // return-parameter file captured. Shared by the regression tests of every CLI (header-only, tests only).
 
+#include "cfReturnParameters.h"
+
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -62,15 +64,7 @@ RunCLI(const std::string & executable, const std::string & arguments, const std:
   }
   std::ifstream o(out);
   r.Stdout.assign(std::istreambuf_iterator<char>(o), std::istreambuf_iterator<char>());
-  std::ifstream rp(ret);
-  for (std::string line; std::getline(rp, line);)
-  {
-    const auto eq = line.find(" = ");
-    if (eq != std::string::npos)
-    {
-      r.Returns[line.substr(0, eq)] = line.substr(eq + 3);
-    }
-  }
+  r.Returns = ReadReturnParameters(ret);
   return r;
 }
 } // namespace regression

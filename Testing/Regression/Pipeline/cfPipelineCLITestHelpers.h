@@ -110,18 +110,6 @@ RunTimed(const std::string & cli, const std::string & args, const fs::path & dir
   return r;
 }
 
-/** Mean distance between vertex i of a and vertex i of b. */
-inline double
-MeanVertexDistance(const cf::TriangleMesh & a, const cf::TriangleMesh & b)
-{
-  EXPECT_EQ(a.GetNumberOfPoints(), b.GetNumberOfPoints());
-  if (a.GetNumberOfPoints() != b.GetNumberOfPoints() || a.GetNumberOfPoints() == 0)
-  {
-    return 1e9;
-  }
-  return (a.GetPoints() - b.GetPoints()).rowwise().norm().mean();
-}
-
 inline bool
 HasHiddenEntries(const fs::path & folder)
 {

@@ -59,27 +59,6 @@ RunCLI(const std::string & arguments, const fs::path & dir)
   return cf::regression::RunCLI(CRANIOFACE_REGISTRATION_CLI, arguments, dir);
 }
 
-std::map<std::string, double>
-ReadReturnParameters(const fs::path & path)
-{
-  std::map<std::string, double> values;
-  std::ifstream                 in(path);
-  for (std::string line; std::getline(in, line);)
-  {
-    const auto eq = line.find(" = ");
-    char *     end = nullptr;
-    if (eq == std::string::npos)
-      continue;
-    const std::string text = line.substr(eq + 3);
-    const double      value = std::strtod(text.c_str(), &end);
-    if (end != text.c_str() && *end == '\0')
-    {
-      values[line.substr(0, eq)] = value; // numbers only: "startedFrom" is a word
-    }
-  }
-  return values;
-}
-
 void
 ExpectCleanFailure(const RunResult & r, const fs::path & dir, const std::vector<std::string> & mentions)
 {
@@ -119,7 +98,7 @@ TEST(TemplateMeshRegistrationCLI, FitsADeformedTemplateWithLandmarks)
   EXPECT_NE(r.Stdout.find("<filter-end><filter-name>Template fitting</filter-name>"), std::string::npos);
 
   // Return parameters: the fit reaches the subject in both directions.
-  auto       ret = ReadReturnParameters(dir / "ret.txt");
+  auto       ret = cf::regression::ReadNumericReturnParameters(dir / "ret.txt");
   const auto templ = cf::regtest::MakeTemplate();
   std::cout << "mean " << ret["meanDistance"] << " p95 " << ret["p95Distance"] << " p99 " << ret["p99Distance"]
             << " max " << ret["maxDistance"] << "; reverse mean " << ret["reverseMeanDistance"] << " max "
@@ -223,7 +202,7 @@ TEST(TemplateMeshRegistrationCLI, FitsWithoutLandmarksInOtherFormats)
                             " --displacementFieldSpacing 4 --returnparameterfile " + Q(dir / "ret.txt"),
                           dir);
     ASSERT_EQ(r.ExitCode, 0) << (r.StderrLines.empty() ? "" : r.StderrLines[0]);
-    auto ret = ReadReturnParameters(dir / "ret.txt");
+    auto ret = cf::regression::ReadNumericReturnParameters(dir / "ret.txt");
     std::cout << matching << ": mean " << ret["meanDistance"] << " max " << ret["maxDistance"] << "; reverse mean "
               << ret["reverseMeanDistance"] << "\n";
     EXPECT_LT(ret["meanDistance"], 0.15) << matching;
@@ -327,7 +306,7 @@ TEST(TemplateMeshRegistrationCLI, SubjectWithoutOverlapFailsCleanly)
                              Q(dir / "fitted.vtp") + " --returnparameterfile " + Q(dir / "ret.txt"),
                            dir);
     ASSERT_EQ(ok.ExitCode, 0) << start << ": " << (ok.StderrLines.empty() ? "" : ok.StderrLines[0]);
-    EXPECT_LT(ReadReturnParameters(dir / "ret.txt")["meanDistance"], 0.15) << start;
+    EXPECT_LT(cf::regression::ReadNumericReturnParameters(dir / "ret.txt")["meanDistance"], 0.15) << start;
   }
 }
 

@@ -1,5 +1,6 @@
 // The ShapeModel CLIs end to end on a synthetic cohort (cfMakeSyntheticCraniofacialCohort, 8 subjects from a
 // known linear model): build a model, predict a face, evaluate; assertions on the results a user reads.
+#include "../Common/cfCLITestRunner.h"
 #include "cfFacePredictionCalibrationHDF5IO.h"
 #include "cfMeshIO.h"
 #include "cfShapeModelHDF5IO.h"
@@ -36,27 +37,14 @@ Result
 RunCLI(const std::string & exe, const std::string & args)
 {
   fs::create_directories(Work);
-  const fs::path rp = Work / "returns.txt";
-  const fs::path err = Work / "stderr.txt";
-  fs::remove(rp);
-  const std::string cmd =
-    exe + " " + args + " --quiet --returnparameterfile " + rp.string() + " > /dev/null 2> " + err.string();
-  Result    r;
-  const int status = std::system(cmd.c_str());
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(rp);
-  for (std::string line; std::getline(in, line);)
+  const auto run = cf::regression::RunCLI(exe, args + " --quiet", Work, true);
+  Result     r;
+  r.rc = run.ExitCode;
+  r.returns = run.Returns;
+  for (const auto & line : run.StderrLines)
   {
-    const auto eq = line.find(" = ");
-    if (eq != std::string::npos)
-    {
-      r.returns[line.substr(0, eq)] = line.substr(eq + 3);
-    }
+    r.err += line + "\n";
   }
-  std::ifstream     e(err);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
   return r;
 }
 

@@ -382,16 +382,9 @@ main(int argc, char * argv[])
     const double h = 1.0;
     for (int part = 0; part < 2; ++part)
     {
-      const auto &                m = part == 0 ? *fittedCranium : *fittedMandible;
-      const Vec3                  lo = m.GetPoints().colwise().minCoeff().transpose().array() - 15.0;
-      const Vec3                  hi = m.GetPoints().colwise().maxCoeff().transpose().array() + 15.0;
-      const std::array<double, 6> box{ { std::floor(lo.x()),
-                                         std::floor(lo.y()),
-                                         std::floor(lo.z()),
-                                         std::ceil(hi.x()),
-                                         std::ceil(hi.y()),
-                                         std::ceil(hi.z()) } };
-      const auto                  grid = SampleField(part == 0 ? std::function<double(const Vec3 &)>(craniumField)
+      const auto & m = part == 0 ? *fittedCranium : *fittedMandible;
+      const auto   box = GridBox(m, 15.0);
+      const auto   grid = SampleField(part == 0 ? std::function<double(const Vec3 &)>(craniumField)
                                               : std::function<double(const Vec3 &)>(mandibleField),
                                     box,
                                     h,
@@ -416,17 +409,10 @@ main(int argc, char * argv[])
     // The bone envelope the skin drapes over: the fused skull closed with a ball of radius r (orbits, aperture, the
     // notches between the parts and the fossae filled), smoothed; a signed distance like the others.
     {
-      const double                r = EnvelopeRadius;
-      const Vec3                  lo = skull->GetPoints().colwise().minCoeff().transpose().array() - (r + 45.0);
-      const Vec3                  hi = skull->GetPoints().colwise().maxCoeff().transpose().array() + (r + 45.0);
-      const std::array<double, 6> box{ { std::floor(lo.x()),
-                                         std::floor(lo.y()),
-                                         std::floor(lo.z()),
-                                         std::ceil(hi.x()),
-                                         std::ceil(hi.y()),
-                                         std::ceil(hi.z()) } };
-      auto                        dilated = SignedDistanceMap(Voxelize(*skull, box, EnvelopeSpacing));
-      auto                        mask = LabelImage::New();
+      const double r = EnvelopeRadius;
+      const auto   box = GridBox(*skull, r + 45.0);
+      auto         dilated = SignedDistanceMap(Voxelize(*skull, box, EnvelopeSpacing));
+      auto         mask = LabelImage::New();
       mask->CopyInformation(dilated);
       mask->SetRegions(dilated->GetLargestPossibleRegion());
       mask->Allocate();

@@ -425,16 +425,9 @@ main(int argc, char * argv[])
 
     // 3. The solid under the warped skin (closed for the voxelisation), repaired at the mouth and nose; a
     // smoothed signed distance.
-    const auto                  closed = Closed(*warped, 15.0);
-    const Vec3                  lo = closed->GetPoints().colwise().minCoeff().transpose().array() - 10.0;
-    const Vec3                  hi = closed->GetPoints().colwise().maxCoeff().transpose().array() + 10.0;
-    const std::array<double, 6> box{ { std::floor(lo.x()),
-                                       std::floor(lo.y()),
-                                       std::floor(lo.z()),
-                                       std::ceil(hi.x()),
-                                       std::ceil(hi.y()),
-                                       std::ceil(hi.z()) } };
-    auto                        solid = Voxelize(*closed, box, MaskSpacing);
+    const auto closed = Closed(*warped, 15.0);
+    const auto box = GridBox(*closed, 10.0);
+    auto       solid = Voxelize(*closed, box, MaskSpacing);
     {
       // The tube hangs from between the lips in front of the chin: the lips are closed over it (a closing in the
       // mouth), then the side it runs on is replaced by the mirror image of the other.

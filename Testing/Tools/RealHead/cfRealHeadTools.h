@@ -107,6 +107,20 @@ FitTemplate(const TriangleMesh * templ, const cf::LandmarkList & landmarks, cons
 using FloatImage = itk::Image<float, 3>;
 using LabelImage = itk::Image<unsigned char, 3>;
 
+// The box (xmin, ymin, zmin, xmax, ymax, zmax) on whole millimetres around a mesh, `margin` mm beyond its points.
+inline std::array<double, 6>
+GridBox(const TriangleMesh & mesh, double margin)
+{
+  const Vec3 lo = mesh.GetPoints().colwise().minCoeff().transpose().array() - margin;
+  const Vec3 hi = mesh.GetPoints().colwise().maxCoeff().transpose().array() + margin;
+  return { { std::floor(lo.x()),
+             std::floor(lo.y()),
+             std::floor(lo.z()),
+             std::ceil(hi.x()),
+             std::ceil(hi.y()),
+             std::ceil(hi.z()) } };
+}
+
 // The fused skull's solid voxelised at `h` mm over `box`.
 inline LabelImage::Pointer
 Voxelize(const TriangleMesh & mesh, const std::array<double, 6> & box, double h)
