@@ -77,6 +77,13 @@ main(int argc, char * argv[])
     if (result.Covariates)
     {
       std::cout << "  covariates from " << covariates.Source << ": " << *result.Covariates << std::endl;
+      const auto & errors = result.CovariateNoiseVarianceErrors;
+      for (size_t v = 0; v < errors.size(); ++v)
+      {
+        std::cout << (v == 0 ? "  noise variance chosen by cross-validation, face error given all covariates:" : ",")
+                  << " " << cf::FaceCovariateDesign::NoiseVarianceCandidates()[v] << " -> " << errors[v] << " mm"
+                  << (v + 1 == errors.size() ? "\n" : "");
+      }
     }
     if (!result.CovariateNote.empty())
     {

@@ -929,7 +929,9 @@ WriteCovariateTable(const Options & o, std::ostream & md, const std::vector<Subj
      << "The posterior (skull warp, calibrated) given what the investigator knows besides the skull, leave-one-out "
         "as above: each left-out model is built with the other subjects' sex (as recorded, male / female), age and "
         "BMI (FaceCovariateModel, ν = "
-     << o.CovariateDesign.NoiseVariance << ", degree " << o.CovariateDesign.Degree
+     << (o.CovariateDesign.ChooseNoiseVariance ? std::string("chosen by each model's calibration")
+                                               : (std::ostringstream() << o.CovariateDesign.NoiseVariance).str())
+     << ", degree " << o.CovariateDesign.Degree
      << ") and calibrated for the same knowledge; the error is against the true face. Oracle: E[face | skull] for "
         "the skull alone and for one covariate (the phantom's oracle has no single-covariate form), E[face | skull, "
         "sex, age, BMI] for all three.\n\n"
@@ -1239,7 +1241,7 @@ Usage()
 {
   std::cerr << "usage: cfPhantomStudy <output folder> [--subjects N] [--seed S] [--threads T] [--sizes 9,30,100] "
                "[--stages fit,predict,partial] [--compareLandmarks 0|1] [--covariates 0|1] [--covariateNoiseVariance "
-               "nu] [--covariateDegree 1|2] [--noiseVariance mm2] [--modes k] "
+               "nu] [--chooseCovariateNoiseVariance 0|1] [--covariateDegree 1|2] [--noiseVariance mm2] [--modes k] "
                "[--groundTruthTraining 0|1] [--skullWarpPoints n (0: none)] [--skullWarpSmoothing mm] "
                "[--compareWithoutWarp 0|1] [--leaveOut L (0: every subject)] [--faceStartsFromBones 0|1]\n";
   return 2;
@@ -1289,6 +1291,10 @@ main(int argc, char * argv[])
       else if (k == "--covariateNoiseVariance")
       {
         o.CovariateDesign.NoiseVariance = std::stod(v);
+      }
+      else if (k == "--chooseCovariateNoiseVariance")
+      {
+        o.CovariateDesign.ChooseNoiseVariance = std::stoi(v) != 0;
       }
       else if (k == "--covariateDegree")
       {

@@ -14,6 +14,21 @@
 #include <iomanip>
 #include <sstream>
 
+namespace
+{
+/** "0, 0.1, 0.3, 1": numbers for an option's description. */
+std::string
+NumberList(const std::vector<double> & values)
+{
+  std::ostringstream os;
+  for (size_t i = 0; i < values.size(); ++i)
+  {
+    os << (i > 0 ? ", " : "") << values[i];
+  }
+  return os.str();
+}
+} // namespace
+
 namespace cf
 {
 namespace cli
@@ -299,6 +314,15 @@ AddModelOptions(ModuleDescription & m)
     .Constraints(0.0, 100.0, 0.01)
     .Description("With covariates: how loosely a prediction conditions on the subject's sex, age and BMI (variance "
                  "in units of each covariate's standard deviation squared); 0 = exactly");
+  m.AddStringEnumeration(
+     "covariateNoiseVarianceSelection", "Covariate noise variance selection", { "fixed", "crossValidated" })
+    .LongFlag("covariateNoiseVarianceSelection")
+    .Default(defaults.CovariateDesign.ChooseNoiseVariance ? "crossValidated" : "fixed")
+    .Description("With covariates: fixed = --covariateNoiseVariance; crossValidated = the calibration chooses it "
+                 "among " +
+                 NumberList(cf::FaceCovariateDesign::NoiseVarianceCandidates()) +
+                 " by the cross-validated face error given all the covariates (without calibration: "
+                 "--covariateNoiseVariance)");
   m.AddInteger("covariateDegree", "Covariate degree")
     .LongFlag("covariateDegree")
     .Default(static_cast<long long>(defaults.CovariateDesign.Degree))
@@ -365,6 +389,7 @@ GetModelOptions(const Context & ctx)
   options.NumberOfModes = static_cast<unsigned>(ctx.GetInteger("numberOfModes"));
   options.PPCA = ctx.GetString("missingData") == "ppca";
   options.CovariateDesign.NoiseVariance = ctx.GetDouble("covariateNoiseVariance");
+  options.CovariateDesign.ChooseNoiseVariance = ctx.GetString("covariateNoiseVarianceSelection") == "crossValidated";
   options.CovariateDesign.Degree = static_cast<unsigned>(ctx.GetInteger("covariateDegree"));
   const long long folds = ctx.GetInteger("calibrationFolds");
   if (folds == 1 || folds < 0)

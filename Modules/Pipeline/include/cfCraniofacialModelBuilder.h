@@ -40,7 +40,8 @@ struct CraniofacialModelOptions
   /** The skull warp of the calibrated predictions; a reconstructor uses the stored calibration only with the same
    * settings. */
   SkullWarpSettings SkullWarp;
-  /** How the covariates enter the model: their terms (degree) and ν (0 conditions on known covariates exactly). */
+  /** How the covariates enter the model: their terms (degree) and ν (0 conditions on known covariates exactly), or
+   * ν chosen by the calibration's cross-validation (ChooseNoiseVariance). */
   FaceCovariateDesign CovariateDesign;
 };
 
@@ -54,11 +55,14 @@ struct CraniofacialModelResult
   std::vector<FacePredictionCalibration> Calibrations;
   std::optional<FaceCovariateModel>      Covariates;    ///< when the cohort came with covariates
   std::string                            CovariateNote; ///< covariates left out of the model and why
-  unsigned                               NumberOfSubjects{ 0 };
-  double                                 RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the modes
-  std::string                            CalibrationNote;       ///< why there is no calibration, when there is none
-  std::vector<double>                    CalibrationCandidates; ///< σ² tried (mm²)
-  std::vector<double>                    CalibrationMeanErrors; ///< cross-validated mean face error of each (mm)
+  /** When the calibration chose ν: the cross-validated face error given all the covariates (mm) of each of
+   * FaceCovariateDesign::NoiseVarianceCandidates(); the model's ν is Covariates->NoiseVariance. */
+  std::vector<double> CovariateNoiseVarianceErrors;
+  unsigned            NumberOfSubjects{ 0 };
+  double              RetainedVarianceFraction{ 1.0 }; ///< of the sample variance, by the modes
+  std::string         CalibrationNote;                 ///< why there is no calibration, when there is none
+  std::vector<double> CalibrationCandidates;           ///< σ² tried (mm²)
+  std::vector<double> CalibrationMeanErrors;           ///< cross-validated mean face error of each (mm)
 
   /** What FacePredictionCalibrationHDF5IO::Write stores beside the model. */
   FacePredictionCalibrationHDF5IO::Contents

@@ -148,6 +148,13 @@ BuildCraniofacialShapeModel(const ShapeSampleSet * samples, const std::vector<Fa
       observe(calibrator, "Calibrate face prediction");
     }
     calibrator->Compute();
+    if (result.Covariates && options.CovariateDesign.ChooseNoiseVariance)
+    {
+      // The same covariates, conditioned with the ν the calibration chose.
+      result.Covariates =
+        FaceCovariateModel::Estimate(*result.Model, covariates, calibrator->GetCalibratedCovariateDesign());
+      result.CovariateNoiseVarianceErrors = calibrator->GetNoiseVarianceCandidateErrors();
+    }
     result.Calibration = calibrator->GetCalibrationFor(result.Model);
     result.Calibrations = calibrator->GetCalibrationsFor(result.Model);
     result.CalibrationCandidates = calibrator->GetCandidates();

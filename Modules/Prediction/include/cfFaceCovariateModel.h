@@ -22,11 +22,23 @@ struct FaceCovariateDesign
    * n = 100 and worse at n = 30 on the phantom (Documentation/Covariates.md). */
   static constexpr unsigned DefaultDegree = 1;
   static constexpr unsigned MaximumDegree = 2;
-  /** ν: the variance (standardised units) with which known covariates are taken as observed; 0 = exactly. */
+  /** ν fixed (NoiseVariance) unless asked to choose it (Documentation/Covariates.md compares the two). */
+  static constexpr bool DefaultChooseNoiseVariance = false;
+  /** ν: the variance (standardised units) with which known covariates are taken as observed; 0 = exactly. With
+   * ChooseNoiseVariance, the value used where no cross-validation can choose (a model built without calibration). */
   double NoiseVariance{ DefaultNoiseVariance };
+  /** The ν a calibration chooses from: exact conditioning, and shrinking the covariates' effects more and more. */
+  static std::vector<double>
+  NoiseVarianceCandidates()
+  {
+    return { 0.0, 0.1, 0.3, 1.0 };
+  }
   /** 1: every covariate linearly; 2: the continuous ones (age, BMI) also by their square, when enough subjects have
    * them (FaceCovariateModel::MinimumNumberOfSubjectsForSquare). */
   unsigned Degree{ DefaultDegree };
+  /** Whether the calibration (FacePredictionCalibrator) chooses ν among NoiseVarianceCandidates() by the
+   * cross-validated face error given all the model's covariates; the chosen ν is the model's. */
+  bool ChooseNoiseVariance{ DefaultChooseNoiseVariance };
 };
 
 /** \class FaceCovariateModel

@@ -35,12 +35,17 @@ namespace cf
  * With subject covariates (SetSubjectCovariates) each fold also gets the FaceCovariateModel of its training subjects,
  * and the cross-validation is run for every covariate set asked for (SetCovariateSubsets; default: the skull alone):
  * each held-out subject's face is predicted given those of the set it has, so that every set gets its own σ² and
- * uncertainty scale (GetCalibrations), all from the same k model builds.
+ * uncertainty scale (GetCalibrations), all from the same k model builds. When the covariate design asks to choose ν
+ * (FaceCovariateDesign::ChooseNoiseVariance), each fold's covariate model is first estimated with every candidate ν
+ * and the held-out faces predicted given all the covariates of the largest set, at every candidate σ²; the ν whose
+ * best σ² gives the smallest error (ties: the first candidate) is the one every set is then calibrated with, and
+ * GetCalibratedCovariateDesign() returns it for the final model.
  *
- * Cost: k model builds plus n × candidates predictions that reuse the fold's factorisation (one pass over the skull
- * rows each). Compute() invokes StartEvent, ProgressEvent after each fold (GetProgress) and EndEvent, as a filter's
- * Update does (it has no data output: the result is GetCalibration). Deterministic. Compute() throws when there are
- * fewer than 2 folds' worth of subjects (k ≥ 2 and every training fold ≥ 3 subjects). \ingroup CranioFacePrediction
+ * Cost: k model builds plus n × candidates predictions per covariate set (and per candidate ν when choosing it)
+ * that reuse the fold's factorisation (one pass over the skull rows each). Compute() invokes StartEvent, ProgressEvent
+ * after each fold (GetProgress) and EndEvent, as a filter's Update does (it has no data output: the result is
+ * GetCalibration). Deterministic. Compute() throws when there are fewer than 2 folds' worth of subjects (k ≥ 2 and
+ * every training fold ≥ 3 subjects). \ingroup CranioFacePrediction
  */
 class FacePredictionCalibrator : public itk::ProcessObject
 {
@@ -101,6 +106,20 @@ public:
   {
     return m_CovariateDesign;
   }
+  /** After Compute(): the design the calibrations were made with, the one to estimate the final model's covariate
+   * model with (the set design, with the chosen ν when it was asked to choose). */
+  const FaceCovariateDesign &
+  GetCalibratedCovariateDesign() const
+  {
+    return m_CalibratedCovariateDesign;
+  }
+  /** When Compute() chose ν: the cross-validated mean face error (mm) given all the covariates of each
+   * FaceCovariateDesign::NoiseVarianceCandidates(), at its best σ²; empty otherwise. */
+  const std::vector<double> &
+  GetNoiseVarianceCandidateErrors() const
+  {
+    return m_NoiseVarianceCandidateErrors;
+  }
   /** The folds a calibration of `subjects` subjects can use when `requested` are asked for: at most one per subject
    * (leave-one-out), and 0 when `requested` < 2 or even that leaves fewer than 3 training subjects per fold. The one
    * rule of BuildCraniofacialModel, EvaluateCraniofacialModel and Compute(). */
@@ -157,8 +176,10 @@ private:
   std::vector<FaceCovariateValues>       m_SubjectCovariates;
   std::vector<std::vector<std::string>>  m_CovariateSubsets{ {} };
   FaceCovariateDesign                    m_CovariateDesign;
+  FaceCovariateDesign                    m_CalibratedCovariateDesign;
   std::vector<FacePredictionCalibration> m_Calibrations;
   std::vector<std::vector<double>>       m_SubsetCandidateMeanErrors;
+  std::vector<double>                    m_NoiseVarianceCandidateErrors;
   bool                                   m_Computed{ false };
 };
 } // namespace cf

@@ -90,9 +90,11 @@ FacePredictionCalibrator::SetSubjectCovariates(const std::vector<FaceCovariateVa
 void
 FacePredictionCalibrator::SetCovariateDesign(const FaceCovariateDesign & design)
 {
-  if (design.NoiseVariance != m_CovariateDesign.NoiseVariance || design.Degree != m_CovariateDesign.Degree)
+  if (design.NoiseVariance != m_CovariateDesign.NoiseVariance || design.Degree != m_CovariateDesign.Degree ||
+      design.ChooseNoiseVariance != m_CovariateDesign.ChooseNoiseVariance)
   {
     m_CovariateDesign = design;
+    m_Computed = false;
     this->Modified();
   }
 }
@@ -208,6 +210,12 @@ FacePredictionCalibrator::Compute()
     reconstructor->SetCovariateModel(covariateModels[f]);
   };
 
+  // The fold models and their held-out subjects; with covariates, the fold's covariate model for every candidate ν
+  // (one unless it is to be chosen).
+  const std::vector<double>                    nuCandidates = withCovariates && m_CovariateDesign.ChooseNoiseVariance
+                                                                ? FaceCovariateDesign::NoiseVarianceCandidates()
+                                                                : std::vector<double>{ m_CovariateDesign.NoiseVariance };
+  std::vector<std::vector<FaceCovariateModel>> nuCovariateModels(k);
   for (unsigned f = 0; f < k; ++f)
   {
     std::vector<ShapeSampleSet::IndexType> train;
@@ -230,12 +238,17 @@ FacePredictionCalibrator::Compute()
     }
     if (withCovariates)
     {
-      covariateModels[f] = FaceCovariateModel::Estimate(*models[f], trainCovariates, m_CovariateDesign);
+      for (const double nu : nuCandidates)
+      {
+        FaceCovariateDesign design = m_CovariateDesign;
+        design.NoiseVariance = nu;
+        nuCovariateModels[f].push_back(FaceCovariateModel::Estimate(*models[f], trainCovariates, design));
+      }
+      covariateModels[f] = nuCovariateModels[f].front();
     }
     const ShapeRepresenter * foldRep = models[f]->GetRepresenter();
     const auto &             foldIds = foldRep->GetSegmentTemplatePointIds(foldRep->RequireSegment(m_TargetSegment));
     const Eigen::Index       nf = foldRep->GetSegmentNumberOfPoints(foldRep->RequireSegment(m_TargetSegment));
-    setFold(f);
     for (unsigned i = f; i < n; i += k)
     {
       HeldOut h;
@@ -264,31 +277,80 @@ FacePredictionCalibrator::Compute()
       count += static_cast<double>(h.ModelPoint.size());
       heldOut[f].push_back(std::move(h));
     }
-    // Set by set: the subjects of one set share the conditional model's modes and so the reconstructor's
-    // factorisations.
-    reconstructor->SetComputeUncertainty(false);
-    for (size_t subset = 0; subset < ns; ++subset)
-    {
-      for (const auto & h : heldOut[f])
-      {
-        setSubject(f, h.Subject, subset);
-        for (size_t c = 0; c < nc; ++c)
-        {
-          reconstructor->SetNoiseVariance(m_Candidates[c]);
-          reconstructor->Update();
-          const auto & out = reconstructor->GetOutput()->GetPoints();
-          for (size_t q = 0; q < h.ModelPoint.size(); ++q)
-          {
-            sumError[subset][c] += (out.row(h.ModelPoint[q]).transpose() - truthPoint(h, h.SamplePoint[q])).norm();
-          }
-        }
-      }
-    }
-    this->UpdateProgress(static_cast<float>(0.8 * (f + 1) / k));
   }
+
   if (count == 0.0)
   {
     cfThrowMacro("prediction calibration: no valid " << m_TargetSegment << " point in any held-out subject");
+  }
+
+  // The error of every candidate σ² of one covariate set over the held-out subjects of fold f, added to `sum`.
+  reconstructor->SetComputeUncertainty(false);
+  auto addErrors = [&](unsigned f, size_t subset, std::vector<double> & sum) {
+    setFold(f);
+    for (const auto & h : heldOut[f])
+    {
+      setSubject(f, h.Subject, subset);
+      for (size_t c = 0; c < nc; ++c)
+      {
+        reconstructor->SetNoiseVariance(m_Candidates[c]);
+        reconstructor->Update();
+        const auto & out = reconstructor->GetOutput()->GetPoints();
+        for (size_t q = 0; q < h.ModelPoint.size(); ++q)
+        {
+          sum[c] += (out.row(h.ModelPoint[q]).transpose() - truthPoint(h, h.SamplePoint[q])).norm();
+        }
+      }
+    }
+  };
+
+  // ν: the candidate whose best σ² predicts the held-out faces best given every covariate of the largest set.
+  m_NoiseVarianceCandidateErrors.clear();
+  size_t bestNu = 0;
+  if (nuCandidates.size() > 1)
+  {
+    const size_t largest =
+      static_cast<size_t>(std::max_element(m_CovariateSubsets.begin(),
+                                           m_CovariateSubsets.end(),
+                                           [](const auto & a, const auto & b) { return a.size() < b.size(); }) -
+                          m_CovariateSubsets.begin());
+    for (size_t v = 0; v < nuCandidates.size(); ++v)
+    {
+      std::vector<double> sum(nc, 0.0);
+      for (unsigned f = 0; f < k; ++f)
+      {
+        covariateModels[f] = nuCovariateModels[f][v];
+        addErrors(f, largest, sum);
+      }
+      m_NoiseVarianceCandidateErrors.push_back(*std::min_element(sum.begin(), sum.end()) / count);
+      if (m_NoiseVarianceCandidateErrors[v] < m_NoiseVarianceCandidateErrors[bestNu] * (1.0 - 1e-12))
+      {
+        bestNu = v;
+      }
+      this->UpdateProgress(static_cast<float>(0.4 * (v + 1) / nuCandidates.size()));
+    }
+  }
+  m_CalibratedCovariateDesign = m_CovariateDesign;
+  m_CalibratedCovariateDesign.NoiseVariance = nuCandidates[bestNu];
+  for (unsigned f = 0; f < k; ++f)
+  {
+    if (withCovariates)
+    {
+      covariateModels[f] = nuCovariateModels[f][bestNu];
+    }
+    nuCovariateModels[f].clear();
+  }
+
+  // Set by set: the subjects of one set share the conditional model's modes and so the reconstructor's
+  // factorisations.
+  const float searched = nuCandidates.size() > 1 ? 0.4f : 0.0f;
+  for (unsigned f = 0; f < k; ++f)
+  {
+    for (size_t subset = 0; subset < ns; ++subset)
+    {
+      addErrors(f, subset, sumError[subset]);
+    }
+    this->UpdateProgress(searched + static_cast<float>((0.8 - searched) * (f + 1) / k));
   }
   std::vector<size_t> best(ns, 0);
   for (size_t subset = 0; subset < ns; ++subset)

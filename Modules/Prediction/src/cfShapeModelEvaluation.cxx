@@ -550,6 +550,11 @@ EvaluateLeaveOneOutFacePrediction(const ShapeSampleSet & samples, const std::vec
       }
       calibrator->Compute();
       calibrations = calibrator->GetCalibrationsFor(model);
+      if (withCovariates && covariateDesign.ChooseNoiseVariance)
+      {
+        covariateModel =
+          FaceCovariateModel::Estimate(*model, othersCovariates, calibrator->GetCalibratedCovariateDesign());
+      }
     }
     reconstructor->SetCalibrations(calibrations);
     reconstructor->SetCovariateModel(covariateModel);

@@ -262,6 +262,63 @@ TEST(FaceCovariateModel, KnownCovariatesPredictNewFacesBetterThanTheSkullAlone)
   }
 }
 
+// ν chosen by the calibration: the candidate whose cross-validated error given all the covariates is smallest. On
+// this cohort the faces depend exactly linearly on the covariates and 40 subjects estimate that well, so exact
+// conditioning or nearly so wins, and the model conditioned with the chosen ν predicts new faces given all three at
+// least as well as with the default ν. The skull-only calibration does not depend on ν.
+TEST(FaceCovariateModel, TheCalibrationChoosesTheNoiseVarianceThatPredictsHeldOutFacesBest)
+{
+  Fixture f;
+  auto    calibrate = [&](bool choose) {
+    auto calibrator = FacePredictionCalibrator::New();
+    calibrator->SetSamples(f.Train.Samples);
+    calibrator->SetModelBuilder([](const ShapeSampleSet * s) { return test::BuildModel(s); });
+    calibrator->SetKnownSegments({ "cranium", "mandible" });
+    calibrator->SetTargetSegment("face");
+    calibrator->SetSubjectCovariates(f.Train.Covariates);
+    calibrator->SetCovariateSubsets({ {}, { "sex", "age", "bmi" } });
+    FaceCovariateDesign design;
+    design.ChooseNoiseVariance = choose;
+    calibrator->SetCovariateDesign(design);
+    calibrator->Compute();
+    return calibrator;
+  };
+  const auto fixed = calibrate(false);
+  EXPECT_TRUE(fixed->GetNoiseVarianceCandidateErrors().empty());
+  EXPECT_EQ(fixed->GetCalibratedCovariateDesign().NoiseVariance, FaceCovariateDesign::DefaultNoiseVariance);
+
+  const auto   chosen = calibrate(true);
+  const auto & errors = chosen->GetNoiseVarianceCandidateErrors();
+  const auto   candidates = FaceCovariateDesign::NoiseVarianceCandidates();
+  ASSERT_EQ(errors.size(), candidates.size());
+  const size_t best = static_cast<size_t>(std::min_element(errors.begin(), errors.end()) - errors.begin());
+  const double nu = chosen->GetCalibratedCovariateDesign().NoiseVariance;
+  EXPECT_EQ(nu, candidates[best]);
+  EXPECT_LE(nu, 0.1);
+  for (size_t v = 0; v < errors.size(); ++v)
+  {
+    std::cout << "nu " << candidates[v] << ": cross-validated face error given all three " << errors[v] << " mm\n";
+  }
+  // The set given all three was calibrated at the chosen ν: its cross-validated error is that candidate's.
+  EXPECT_NEAR(chosen->GetCalibrationsFor(f.Model)[1].MeanError, errors[best], 1e-9);
+  EXPECT_EQ(chosen->GetCalibrationsFor(f.Model)[0].MeanError, fixed->GetCalibrationsFor(f.Model)[0].MeanError);
+  EXPECT_EQ(chosen->GetCalibrationsFor(f.Model)[0].NoiseVariance, fixed->GetCalibrationsFor(f.Model)[0].NoiseVariance);
+
+  auto predictNew = [&](const FacePredictionCalibrator * calibrator) {
+    auto r = FaceFromSkullReconstructor::New();
+    r->SetModel(f.Model);
+    r->SetKnownSegments({ "cranium", "mandible" });
+    r->SetCalibrations(calibrator->GetCalibrationsFor(f.Model));
+    r->SetCovariateModel(
+      FaceCovariateModel::Estimate(*f.Model, f.Train.Covariates, calibrator->GetCalibratedCovariateDesign()));
+    return MeanFaceError(r, f.Test, { "sex", "age", "bmi" });
+  };
+  const double withChosen = predictNew(chosen), withDefault = predictNew(fixed);
+  std::cout << "new faces given all three: " << withChosen << " mm with the chosen nu, " << withDefault
+            << " mm with the default\n";
+  EXPECT_LT(withChosen, withDefault);
+}
+
 // Faces drawn from the posterior: their spread along the normals is the predicted σ, and a seed reproduces them.
 TEST(FaceCovariateModel, PosteriorSamplesSpreadAsThePredictedStd)
 {

@@ -31,6 +31,7 @@ struct Result
   int                                rc{ -1 };
   std::map<std::string, std::string> returns;
   std::string                        err;
+  std::string                        out;
 };
 
 Result
@@ -41,6 +42,7 @@ RunCLI(const std::string & exe, const std::string & args)
   Result     r;
   r.rc = run.ExitCode;
   r.returns = run.Returns;
+  r.out = run.Stdout;
   for (const auto & line : run.StderrLines)
   {
     r.err += line + "\n";
@@ -298,6 +300,32 @@ TEST_F(ShapeModelCLI, CovariatesAndPosteriorSamples)
   cf::FacePredictionCalibrationHDF5IO::Read(quadratic.string(), contents);
   ASSERT_TRUE(contents.Covariates);
   EXPECT_EQ(contents.Covariates->GetDegree(), 1u);
+  // ν chosen by the calibration: one of the candidates, stored in the model, the choice printed; without a
+  // calibration to choose, the given --covariateNoiseVariance.
+  const fs::path chosen = Work / "model_chosen_nu.h5";
+  r = RunCLI(CF_BUILD_CLI,
+             (Work / "cohort").string() + " " + chosen.string() +
+               " --numberOfModes 6 --covariateNoiseVarianceSelection crossValidated --covariates " +
+               (Work / "covariates.csv").string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("noise variance chosen by cross-validation, face error given all covariates: 0 -> "),
+            std::string::npos)
+    << r.out;
+  cf::FacePredictionCalibrationHDF5IO::Read(chosen.string(), contents);
+  ASSERT_TRUE(contents.Covariates);
+  const auto nus = cf::FaceCovariateDesign::NoiseVarianceCandidates();
+  EXPECT_NE(std::find(nus.begin(), nus.end(), contents.Covariates->NoiseVariance), nus.end())
+    << contents.Covariates->NoiseVariance;
+  ASSERT_EQ(RunCLI(CF_RECONSTRUCT_CLI, chosen.string() + " " + face.string() + skull + " --sex female --age 40").rc, 0);
+  r = RunCLI(CF_BUILD_CLI,
+             (Work / "cohort").string() + " " + chosen.string() +
+               " --calibrationFolds 0 --covariateNoiseVariance 0.7 --covariateNoiseVarianceSelection crossValidated "
+               "--covariates " +
+               (Work / "covariates.csv").string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  cf::FacePredictionCalibrationHDF5IO::Read(chosen.string(), contents);
+  ASSERT_TRUE(contents.Covariates);
+  EXPECT_EQ(contents.Covariates->NoiseVariance, 0.7);
   r = RunCLI(CF_BUILD_CLI,
              (Work / "cohort").string() + " " + (Work / "model_cubic.h5").string() +
                " --covariateDegree 3 --covariates " + (Work / "covariates.csv").string());
