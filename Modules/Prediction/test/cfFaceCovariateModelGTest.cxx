@@ -89,6 +89,19 @@ struct Fixture
   CovariateCohort           Test = DrawCohort(Truth, 30, Generator, "test");
   ShapeModel::Pointer       Model = test::BuildModel(Train.Samples);
   FaceCovariateModel        Covariates = FaceCovariateModel::Estimate(*Model, Train.Covariates);
+
+  /** A calibration of face-from-skull prediction on the training subjects, with their covariates. */
+  FacePredictionCalibrator::Pointer
+  NewCalibrator() const
+  {
+    auto calibrator = FacePredictionCalibrator::New();
+    calibrator->SetSamples(Train.Samples);
+    calibrator->SetModelBuilder([](const ShapeSampleSet * s) { return test::BuildModel(s); });
+    calibrator->SetKnownSegments({ "cranium", "mandible" });
+    calibrator->SetTargetSegment("face");
+    calibrator->SetSubjectCovariates(Train.Covariates);
+    return calibrator;
+  }
 };
 } // namespace
 
@@ -219,12 +232,7 @@ TEST(FaceCovariateModel, SquaredAgeFollowsAFaceThatChangesFasterInOldAge)
 TEST(FaceCovariateModel, KnownCovariatesPredictNewFacesBetterThanTheSkullAlone)
 {
   Fixture f;
-  auto    calibrator = FacePredictionCalibrator::New();
-  calibrator->SetSamples(f.Train.Samples);
-  calibrator->SetModelBuilder([](const ShapeSampleSet * s) { return test::BuildModel(s); });
-  calibrator->SetKnownSegments({ "cranium", "mandible" });
-  calibrator->SetTargetSegment("face");
-  calibrator->SetSubjectCovariates(f.Train.Covariates);
+  auto    calibrator = f.NewCalibrator();
   calibrator->SetCovariateSubsets(AllFaceCovariateSubsets());
   calibrator->Compute();
   const auto calibrations = calibrator->GetCalibrationsFor(f.Model);
@@ -270,12 +278,7 @@ TEST(FaceCovariateModel, TheCalibrationChoosesTheNoiseVarianceThatPredictsHeldOu
 {
   Fixture f;
   auto    calibrate = [&](bool choose) {
-    auto calibrator = FacePredictionCalibrator::New();
-    calibrator->SetSamples(f.Train.Samples);
-    calibrator->SetModelBuilder([](const ShapeSampleSet * s) { return test::BuildModel(s); });
-    calibrator->SetKnownSegments({ "cranium", "mandible" });
-    calibrator->SetTargetSegment("face");
-    calibrator->SetSubjectCovariates(f.Train.Covariates);
+    auto calibrator = f.NewCalibrator();
     calibrator->SetCovariateSubsets({ {}, { "sex", "age", "bmi" } });
     FaceCovariateDesign design;
     design.ChooseNoiseVariance = choose;
