@@ -6,6 +6,9 @@
 # --tables-done: the study folder already holds a finished run (results.md); only the pictures and the page are made.
 # Takes about 25 minutes on 2 cores; the study folder keeps the fitted subjects, so a rerun only redoes the tables.
 # The pictures need a display or xvfb-run (Debian package xvfb).
+# The page it writes has the study's tables and the text below; the notes Results.md adds under some tables (which
+# fits a table comes from, the figures before a change) and the covariate section's separate runs (their commands are
+# on the page) are edited in by hand after a rerun.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
 BUILD="${1:-$ROOT/build}"
@@ -45,8 +48,8 @@ cp "$STUDY"/*.svg "$IMAGES/"
   cat <<'TEXT'
 ## Where the gap to the oracle comes from
 
-On the real head (this page) the posterior with the skull warp is 1.29 × the oracle at n = 100, against the issue's
-1.25 × (missed); the split below between registration and model was measured on the schematic head and has not been
+On the real head (this page) the posterior with the skull warp is 1.26 × the oracle at n = 100 (1.29 × from the
+fits before the face started from the bones), against the issue's 1.25 × (missed); the split below between registration and model was measured on the schematic head and has not been
 redone on the real one yet.
 
 *On the schematic head (2026-12-13):*
